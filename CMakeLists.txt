@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because VTK's package config looks for MPI::MPI_C (STACK.md).
+project(MavRiskStudio VERSION 0.1.0 DESCRIPTION "Fault-tolerant multirotor design studio" LANGUAGES C CXX)
+
+option(MAVRISK_BUILD_GUI "Build the Qt6/VTK studio (widgets/, GUI part of app/)" ON)
+option(MAVRISK_BUILD_TESTS "Build the QtTest suites" ON)
+option(MAVRISK_BUILD_BENCHMARKS "Build the benchmark executable (needs Google Benchmark)" ON)
+option(MAVRISK_SANITIZE "Instrument core and its tests with AddressSanitizer + UBSan" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Project-wide settings are interface targets that each target links, not global flags.
+add_library(mavrisk_options INTERFACE)
+target_compile_options(mavrisk_options INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(MAVRISK_SANITIZE)
+  target_compile_options(mavrisk_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                   -fno-sanitize-recover=undefined)
+  target_link_options(mavrisk_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+set(MAVRISK_RESOURCE_DIR "${PROJECT_SOURCE_DIR}/resources")
+set(MAVRISK_PROJECTS_DIR "${PROJECT_SOURCE_DIR}/projects")
+
+add_subdirectory(core)
+
+if(MAVRISK_BUILD_GUI)
+  find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts Svg PrintSupport Test)
+  find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel RenderingCore
+               RenderingOpenGL2 InteractionStyle RenderingAnnotation RenderingFreeType FiltersSources
+               FiltersCore FiltersGeneral ChartsCore ViewsContext2D RenderingContextOpenGL2 IOImage IOXML)
+  set(CMAKE_AUTOMOC ON)
+  set(CMAKE_AUTORCC ON)
+  add_subdirectory(widgets)
+  add_subdirectory(app)
+elseif(MAVRISK_BUILD_TESTS)
+  find_package(Qt6 6.2 REQUIRED COMPONENTS Core Test)
+  set(CMAKE_AUTOMOC ON)
+  add_subdirectory(app)
+else()
+  add_subdirectory(app)
+endif()
+
+if(MAVRISK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

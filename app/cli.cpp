@@ -1,0 +1,75 @@
+#include "app/cli.h"
+
+#include <iostream>
+
+#include "core/errors.h"
+#include "core/project.h"
+
+namespace mavrisk::cli {
+
+const std::vector<Command>& commands() {
+    static const std::vector<Command> table = {
+        {"analyze", "fault table: controllability of hover for every fault case (Sec. 3)", runAnalyze},
+        {"hull", "admissible set of one case: facets, CGAL cross-check, sections (Figs. 6-9)", runHull},
+        {"preset", "write one of the paper's airframes as a project file", runPreset},
+        {"paper-check", "the paper's Tables 1-7, printed vs computed, cell by cell", runPaperCheck},
+    };
+    return table;
+}
+
+const Command* findCommand(const std::string& name) {
+    for (const Command& c : commands())
+        if (name == c.name) return &c;
+    return nullptr;
+}
+
+int runCommand(const Command& command, const Args& args, std::ostream& out, std::ostream& err) {
+    const std::string prefix = std::string("mavrisk ") + command.name + ": ";
+    try {
+        return command.run(args, out, err);
+    } catch (const UsageError& e) {
+        err << prefix << e.message << " (see mavrisk " << command.name << " --help)\n";
+        return kExitUsage;
+    } catch (const CancelledError&) {
+        err << prefix << "cancelled\n";
+        return kExitInternal;
+    } catch (const ValidationError& e) {
+        err << prefix << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const FileError& e) {
+        err << prefix << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const std::exception& e) {
+        err << prefix << "internal error: " << e.what() << "\n";
+        return kExitInternal;
+    }
+}
+
+bool hasFlag(const Args& args, const std::string& flag) {
+    for (const std::string& a : args)
+        if (a == flag) return true;
+    return false;
+}
+
+bool takeValue(const Args& args, std::size_t& i, const std::string& flag, std::string& value) {
+    const std::string& a = args[i];
+    if (a == flag) {
+        if (i + 1 >= args.size()) throw UsageError{flag + " needs a value"};
+        value = args[++i];
+        return true;
+    }
+    if (a.rfind(flag + "=", 0) == 0) {
+        value = a.substr(flag.size() + 1);
+        return true;
+    }
+    return false;
+}
+
+void writeOutput(const std::string& target, const std::string& text, std::ostream& out) {
+    if (target == "-")
+        out << text;
+    else
+        writeFileAtomically(target, text);
+}
+
+}  // namespace mavrisk::cli

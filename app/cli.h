@@ -1,0 +1,42 @@
+#pragma once
+// Headless command-line front end. Each command lives in its own cli_*.cpp and is listed in
+// cli.cpp's table; commands use only the core engine, so they need no display.
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace mavrisk::cli {
+
+using Args = std::vector<std::string>;  // arguments after the command name
+
+struct Command {
+    const char* name;
+    const char* summary;
+    int (*run)(const Args& args, std::ostream& out, std::ostream& err);
+};
+
+// Exit codes: 0 success, 1 bad input (file, field or argument), 2 usage error, 3 internal error.
+constexpr int kExitOk = 0, kExitBadInput = 1, kExitUsage = 2, kExitInternal = 3;
+
+const std::vector<Command>& commands();
+const Command* findCommand(const std::string& name);
+// Runs a command by name, turning engine exceptions into one-line messages and exit codes.
+int runCommand(const Command& command, const Args& args, std::ostream& out, std::ostream& err);
+
+// Small argument helpers shared by the commands.
+bool hasFlag(const Args& args, const std::string& flag);
+// Value after `flag` ("--json FILE"); throws UsageError when the value is missing.
+bool takeValue(const Args& args, std::size_t& i, const std::string& flag, std::string& value);
+// Writes `text` to `target`: "-" is stdout, anything else a file written atomically.
+void writeOutput(const std::string& target, const std::string& text, std::ostream& out);
+
+struct UsageError {
+    std::string message;
+};
+
+int runAnalyze(const Args&, std::ostream&, std::ostream&);
+int runHull(const Args&, std::ostream&, std::ostream&);
+int runPreset(const Args&, std::ostream&, std::ostream&);
+int runPaperCheck(const Args&, std::ostream&, std::ostream&);
+
+}  // namespace mavrisk::cli

@@ -1,0 +1,117 @@
+// mavrisk analyze: the fault table of Sec. 3.3 for a project's airframe.
+#include <cstdio>
+#include <iostream>
+
+#include "app/cli.h"
+#include "core/controllability.h"
+#include "core/exports.h"
+#include "core/project.h"
+
+namespace mavrisk::cli {
+
+namespace {
+
+const char* kHelp =
+    "Usage: mavrisk analyze PROJECT [--max-order K] [--fault SPEC]... [--json FILE|-] [--csv FILE|-] [--paper-sign]\n"
+    "\n"
+    "Controllability of hover (u_ref = [m g, 0, 0, 0]) for the healthy case and every fault case,\n"
+    "by exact bounded least squares on the actuation matrix (eq. 31), again with yaw released.\n"
+    "  --max-order K   all combinations of 1..K failed rotors (default 2)\n"
+    "  --fault SPEC    only this case (repeatable): rotors from 1, comma-separated, each optionally\n"
+    "                  with a remaining capacity: 1,6  3:0.4  M16  healthy\n"
+    "  --json FILE     JSON (fields in the README); - for standard output\n"
+    "  --csv FILE      CSV, one row per case; - for standard output\n"
+    "  --paper-sign    print A*Omega - u_ref as the paper's tables do (JSON/CSV always hold eq. 31's e_p)\n"
+    "Without --json/--csv a readable table is printed.\n";
+
+std::string fmt(double v, const char* f = "%8.4f") {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, f, std::abs(v) < 5e-13 ? 0.0 : v);
+    return buf;
+}
+
+}  // namespace
+
+int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
+    if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
+        out << kHelp;
+        return kExitOk;
+    }
+    std::string projectPath, jsonTarget, csvTarget, value;
+    int maxOrder = 2;
+    bool paperSign = false;
+    std::vector<std::string> faultSpecs;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (takeValue(args, i, "--max-order", value)) {
+            char* end = nullptr;
+            const long k = std::strtol(value.c_str(), &end, 10);
+            if (value.empty() || *end != '\0' || k < 0) throw UsageError{"--max-order needs a whole number >= 0, got '" + value + "'"};
+            maxOrder = static_cast<int>(k);
+        } else if (takeValue(args, i, "--fault", value)) {
+            faultSpecs.push_back(value);
+        } else if (takeValue(args, i, "--json", value)) {
+            jsonTarget = value;
+        } else if (takeValue(args, i, "--csv", value)) {
+            csvTarget = value;
+        } else if (args[i] == "--paper-sign") {
+            paperSign = true;
+        } else if (!args[i].empty() && args[i][0] == '-' && args[i] != "-") {
+            throw UsageError{"unknown option '" + args[i] + "'"};
+        } else if (projectPath.empty()) {
+            projectPath = args[i];
+        } else {
+            throw UsageError{"more than one project given ('" + projectPath + "', '" + args[i] + "')"};
+        }
+    }
+    if (projectPath.empty()) throw UsageError{"no project file given"};
+    const Project project = loadProject(projectPath);
+    const Airframe& airframe = project.airframe;
+
+    std::vector<FaultCase> cases;
+    if (faultSpecs.empty()) {
+        if (maxOrder > airframe.rotorCount())
+            throw ValidationError("--max-order", std::to_string(maxOrder) + " exceeds the rotor count " + std::to_string(airframe.rotorCount()));
+        cases = enumerateFaultCases(airframe.rotorCount(), maxOrder);
+    } else {
+        for (const std::string& s : faultSpecs) cases.push_back(parseFaultSpec(s, airframe.rotorCount()));
+    }
+    const ControllabilitySettings settings;
+    const FaultTable table = analyzeFaultTable(airframe, cases, settings);
+
+    if (!jsonTarget.empty()) writeOutput(jsonTarget, faultTableToJson(airframe, table, settings).dump(2) + "\n", out);
+    if (!csvTarget.empty()) writeOutput(csvTarget, faultTableToCsv(table), out);
+    if (!jsonTarget.empty() || !csvTarget.empty()) return kExitOk;
+
+    out << project.name << " (" << airframe.rotorCount() << " rotors, m = " << airframe.mass_kg << " kg, u_ref = ["
+        << fmt(airframe.hoverThrust_N(), "%.4f") << " N, 0, 0, 0])\n"
+        << (paperSign ? "A*Omega - u_ref (the paper's printed sign)" : "e_p = u_ref - A*Omega* (eq. 31)")
+        << "; T in N, torques in N m; margin = signed distance of u_ref to the set boundary\n\n";
+    out << "fault        e_T       e_tau_x   e_tau_y   e_tau_z  | yaw-free: e_T  e_tau_x   e_tau_y  | class          margin  facets\n";
+    const double sign = paperSign ? -1.0 : 1.0;
+    for (const HoverAnalysis& h : table.cases) {
+        std::string name = h.fault.name();
+        name.resize(std::max<std::size_t>(name.size(), 10), ' ');
+        out << name;
+        for (int i = 0; i < 4; ++i) out << ' ' << fmt(sign * h.ep[i], "%9.4f");
+        out << "  |";
+        for (int i = 0; i < 3; ++i) out << ' ' << fmt(sign * h.epYawFree[i], "%9.4f");
+        std::string cls = hoverClassName(h.hoverClass);
+        cls.resize(13, ' ');
+        out << "  | " << cls << ' ' << fmt(h.margin, "%8.4f") << ' ' << h.facets;
+        if (h.setDimension < 4 && h.setDimension >= 0) out << " (no interior, dim " << h.setDimension << ")";
+        out << '\n';
+    }
+    out << "\nsummary:\n";
+    for (const OrderSummary& s : table.summary) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      "  order %d: %d cases, %d controllable (%.1f %%), %d stabilizable (%.1f %%), %d unstable (%.1f %%); "
+                      "controllability lost in %.1f %%\n",
+                      s.order, s.cases, s.controllable, s.percent(s.controllable), s.stabilizable, s.percent(s.stabilizable),
+                      s.unstable, s.percent(s.unstable), s.percent(s.stabilizable + s.unstable));
+        out << buf;
+    }
+    return kExitOk;
+}
+
+}  // namespace mavrisk::cli

@@ -1,0 +1,93 @@
+// mavrisk hull: the admissible set of one fault case (Sec. 3.1, eq. 43) and its sections.
+#include <iostream>
+
+#include "app/cli.h"
+#include "core/admissible_set.h"
+#include "core/exports.h"
+#include "core/json_fields.h"
+#include "core/hull_cgal.h"
+#include "core/project.h"
+
+namespace mavrisk::cli {
+
+namespace {
+
+const char* kHelp =
+    "Usage: mavrisk hull PROJECT [--fault SPEC] [--section tau_z=0|hover] [--json FILE|-] [--obj FILE] [--vtp FILE]\n"
+    "\n"
+    "The control-admissible set A diag(theta) [0, omega_max^2]^m of one case: its distinct facets\n"
+    "(unit normal n, offset e: n . [T, tau_x, tau_y, tau_z] <= e), a CGAL convex hull of the 2^m corner\n"
+    "images as an independent cross-check (with the triangulated simplex count the paper reports),\n"
+    "the hover margin, and a section as a mesh.\n"
+    "  --fault SPEC     case to use (default healthy): 1,6  3:0.4  M16\n"
+    "  --section S      tau_z=0 (3D: T, tau_x, tau_y; Fig. 6, default) or hover (2D: tau_x, tau_y at\n"
+    "                   T = m g, tau_z = 0; Figs. 7-9)\n"
+    "  --json FILE      facets, counts and the section; - for standard output\n"
+    "  --obj FILE       the section as Wavefront OBJ;  --vtp FILE  as VTK PolyData (ParaView)\n";
+
+}  // namespace
+
+int runHull(const Args& args, std::ostream& out, std::ostream&) {
+    if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
+        out << kHelp;
+        return kExitOk;
+    }
+    std::string projectPath, faultSpec = "healthy", sectionName = "tau_z=0", jsonTarget, objTarget, vtpTarget, value;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (takeValue(args, i, "--fault", value)) faultSpec = value;
+        else if (takeValue(args, i, "--section", value)) sectionName = value;
+        else if (takeValue(args, i, "--json", value)) jsonTarget = value;
+        else if (takeValue(args, i, "--obj", value)) objTarget = value;
+        else if (takeValue(args, i, "--vtp", value)) vtpTarget = value;
+        else if (!args[i].empty() && args[i][0] == '-') throw UsageError{"unknown option '" + args[i] + "'"};
+        else if (projectPath.empty()) projectPath = args[i];
+        else throw UsageError{"more than one project given"};
+    }
+    if (projectPath.empty()) throw UsageError{"no project file given"};
+    if (sectionName != "tau_z=0" && sectionName != "hover")
+        throw UsageError{"--section must be tau_z=0 or hover, got '" + sectionName + "'"};
+
+    const Project project = loadProject(projectPath);
+    const Airframe& airframe = project.airframe;
+    const FaultCase fault = parseFaultSpec(faultSpec, airframe.rotorCount());
+    const AdmissibleSet set = computeAdmissibleSet(airframe, fault.capacity(airframe.capacities()));
+    const Eigen::Vector4d hover = hoverWrench(airframe);
+    const PolytopeMesh mesh = sectionName == "hover" ? sectionHover(set, airframe.hoverThrust_N()) : sectionYawFree(set);
+    CornerHull hull;
+    const bool runHull = set.hasInterior() && set.generators.cols() <= 16;
+    if (runHull) hull = convexHullOfCorners(set);
+
+    if (!jsonTarget.empty()) {
+        nlohmann::json j = {{"airframe", airframe.name},
+                            {"fault", fault.name()},
+                            {"set", facetsToJson(set)},
+                            {"hover", {{"u_ref", jsonio::toJsonArray(hover)}, {"margin", set.signedDistance(hover)}}},
+                            {"section", {{"name", sectionName}, {"mesh", meshToJson(mesh)}}}};
+        if (runHull)
+            j["cgal_check"] = {{"corner_points", 1 << set.generators.cols()},
+                               {"triangulated_simplices", hull.simplices},
+                               {"slivers_dropped", hull.slivers},
+                               {"distinct_facets", hull.facets.size()},
+                               {"agrees", hull.facets.size() == set.facets.size()}};
+        writeOutput(jsonTarget, j.dump(2) + "\n", out);
+    }
+    if (!objTarget.empty()) writeOutput(objTarget, meshToObj(mesh, fault.name() + "_" + sectionName), out);
+    if (!vtpTarget.empty()) writeOutput(vtpTarget, meshToVtp(mesh), out);
+    if (jsonTarget.empty()) {
+        out << project.name << ", " << fault.name() << ": admissible set of dimension " << set.dimension
+            << (set.hasInterior() ? "" : " (no interior)") << ", " << set.facets.size() << " distinct facets";
+        if (!set.equalities.empty()) out << " within its span, " << set.equalities.size() << " equalities";
+        out << "\n  hover margin (signed distance of [m g, 0, 0, 0] to the boundary, N / N m): " << set.signedDistance(hover) << "\n";
+        if (runHull)
+            out << "  CGAL hull of " << (1 << set.generators.cols()) << " corner images: " << hull.simplices
+                << " triangulated simplices, " << hull.facets.size() << " distinct facets ("
+                << (hull.facets.size() == set.facets.size() ? "agrees" : "DISAGREES") << ")\n";
+        out << "  section " << sectionName << ": " << mesh.vertices.size() << " vertices, " << mesh.faces.size()
+            << " faces, axes";
+        for (const auto& a : mesh.axes) out << " " << a;
+        out << "\n";
+    }
+    return kExitOk;
+}
+
+}  // namespace mavrisk::cli

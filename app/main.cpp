@@ -1,0 +1,51 @@
+// mavrisk: with a command (analyze, hull, ...) runs headless; with no argument or a project file
+// opens the studio.
+#include <iostream>
+#include <string>
+
+#include "app/cli.h"
+
+#ifdef MAVRISK_WITH_GUI
+#include "app/studio.h"
+#endif
+
+namespace {
+
+void printUsage(std::ostream& out) {
+    out << "Usage: mavrisk [PROJECT.json]        open the studio (default: the bundled octocopter)\n"
+           "       mavrisk COMMAND [OPTIONS]     run headless\n\nCommands:\n";
+    for (const auto& c : mavrisk::cli::commands()) out << "  " << c.name << std::string(14 - std::string(c.name).size(), ' ') << c.summary << "\n";
+    out << "\nmavrisk COMMAND --help describes a command. mavrisk --version prints the version.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace mavrisk::cli;
+    if (argc >= 2) {
+        const std::string first = argv[1];
+        if (first == "--help" || first == "-h" || first == "help") {
+            printUsage(std::cout);
+            return kExitOk;
+        }
+        if (first == "--version") {
+            std::cout << "mavrisk " << MAVRISK_VERSION << "\n";
+            return kExitOk;
+        }
+        if (const Command* c = findCommand(first)) return runCommand(*c, Args(argv + 2, argv + argc), std::cout, std::cerr);
+        if (first.size() > 1 && first[0] == '-' ) {
+            std::cerr << "mavrisk: unknown option '" << first << "' (see mavrisk --help)\n";
+            return kExitUsage;
+        }
+        if (first.find('.') == std::string::npos && first.find('/') == std::string::npos) {
+            std::cerr << "mavrisk: unknown command '" << first << "' (see mavrisk --help)\n";
+            return kExitUsage;
+        }
+    }
+#ifdef MAVRISK_WITH_GUI
+    return mavrisk::runStudio(argc, argv, MAVRISK_PROJECTS_DIR);
+#else
+    std::cerr << "mavrisk: this build has no studio (configured with MAVRISK_BUILD_GUI=OFF); see mavrisk --help\n";
+    return kExitUsage;
+#endif
+}

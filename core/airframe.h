@@ -1,0 +1,74 @@
+#pragma once
+// Airframe model: rotors (position, axis, spin, coefficients, limits, capacity) and rigid body.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace mavrisk {
+
+// Spin seen from above. The paper's P rotors are CCW, its N rotors CW (ERRATA.md).
+enum class Spin { CW, CCW };
+
+const char* spinName(Spin s);  // "CW" / "CCW"
+// Yaw-torque sign s of eq. (13): +1 for CW (N), -1 for CCW (P).
+inline double yawSign(Spin s) { return s == Spin::CW ? 1.0 : -1.0; }
+
+struct Rotor {
+    Eigen::Vector3d position_m{0, 0, 0};  // body frame: x forward, y left, z up
+    Eigen::Vector3d axis{0, 0, 1};        // thrust direction (normalised by the model)
+    Spin spin = Spin::CCW;
+    double thrustCoefficient = 0;  // b [N s^2/rad^2]
+    double dragCoefficient = 0;    // d [N m s^2/rad^2]
+    double omegaMax_radps = 0;     // speed limit [rad/s]
+    double capacity = 1;           // theta in [0, 1]; 1 healthy, 0 failed
+};
+
+constexpr int kMaxRotors = 24;
+
+struct Airframe {
+    std::string name;
+    double mass_kg = 0;
+    double gravity_mps2 = 9.81;
+    Eigen::Vector3d inertia_kgm2{0, 0, 0};  // diag(Ixx, Iyy, Izz)
+    double rotorInertia_kgm2 = 0;           // I_zzm of one rotor (0: gyroscopic term off)
+    std::vector<Rotor> rotors;
+
+    int rotorCount() const { return static_cast<int>(rotors.size()); }
+    double hoverThrust_N() const { return mass_kg * gravity_mps2; }
+    Eigen::VectorXd capacities() const;
+    Eigen::VectorXd omegaMaxSquared() const;  // upper bounds of Omega_s [rad^2/s^2]
+};
+
+// Throws ValidationError naming the field ("rotors[3].omega_max") when the airframe is unusable:
+// NaN/inf, non-positive mass, gravity, inertia or coefficients, capacity outside [0,1],
+// zero-length axis, coincident rotors, no rotors or more than kMaxRotors.
+void validateAirframe(const Airframe& airframe);
+
+// The paper's symmetric planar frames (Sec. 2.3): 2n rotors on arms of length l, rotor k at
+// angle 360k/(2n) from +y towards +x, spins from a string of P (CCW) and N (CW).
+struct SymmetricFrameSpec {
+    std::string name;
+    int rotorCount = 8;
+    double armLength_m = 0.211;
+    std::string spins = "PPNNPPNN";
+    double thrustCoefficient = 8.5485e-6;
+    double dragCoefficient = 1.3678e-7;
+    double omegaMax_radps = 874;
+    double mass_kg = 1.8;
+    double gravity_mps2 = 9.81;
+    Eigen::Vector3d inertia_kgm2{0.0429, 0.0429, 0.0748};
+    double rotorInertia_kgm2 = 2e-5;
+};
+
+Airframe makeSymmetricAirframe(const SymmetricFrameSpec& spec);
+
+// The paper's five airframes with its parameters (Sec. 3.3).
+struct Preset {
+    std::string id;           // "octo-ppnnppnn"
+    std::string description;  // "Octocopter PPNNPPNN (paper Sec. 3.3.3)"
+    SymmetricFrameSpec spec;
+};
+const std::vector<Preset>& paperPresets();
+const Preset* findPreset(const std::string& id);
+
+}  // namespace mavrisk

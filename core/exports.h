@@ -1,0 +1,25 @@
+#pragma once
+// Machine-readable exports shared by the CLI and the studio (fields documented in the README).
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/admissible_set.h"
+#include "core/controllability.h"
+#include "core/hull_cgal.h"
+
+namespace mavrisk {
+
+nlohmann::json hoverAnalysisToJson(const HoverAnalysis& h);
+// {airframe, hover, actuation_matrix, sign_convention, tolerance, cases, summary}
+nlohmann::json faultTableToJson(const Airframe& airframe, const FaultTable& table, const ControllabilitySettings& settings);
+// One row per case; header names carry units.
+std::string faultTableToCsv(const FaultTable& table);
+nlohmann::json summaryToJson(const std::vector<OrderSummary>& summary);
+
+nlohmann::json facetsToJson(const AdmissibleSet& set);
+nlohmann::json meshToJson(const PolytopeMesh& mesh);
+// Wavefront OBJ and VTK XML PolyData (.vtp, ASCII) of a section, readable by ParaView.
+std::string meshToObj(const PolytopeMesh& mesh, const std::string& name);
+std::string meshToVtp(const PolytopeMesh& mesh);
+
+}  // namespace mavrisk

@@ -1,0 +1,157 @@
+#include "core/project.h"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+#include <unistd.h>
+
+#include "core/errors.h"
+#include "core/json_fields.h"
+
+namespace mavrisk {
+
+using nlohmann::json;
+using namespace mavrisk::jsonio;
+
+namespace {
+
+constexpr const char* kFormat = "mavrisk-project";
+
+Rotor rotorFromJson(const json& j, const std::string& path) {
+    rejectUnknownKeys(j, {"position", "axis", "spin", "thrust_coefficient", "drag_coefficient", "omega_max", "capacity"}, path);
+    Rotor r;
+    r.position_m = toVector3(require(j, "position", path), join(path, "position"));
+    if (j.contains("axis")) r.axis = toVector3(j.at("axis"), join(path, "axis"));
+    const std::string spin = requireString(j, "spin", path);
+    if (spin == "CW" || spin == "N")
+        r.spin = Spin::CW;
+    else if (spin == "CCW" || spin == "P")
+        r.spin = Spin::CCW;
+    else
+        throw ValidationError(join(path, "spin"), "must be \"CW\" or \"CCW\", got \"" + spin + "\"");
+    r.thrustCoefficient = requireNumber(j, "thrust_coefficient", path);
+    r.dragCoefficient = requireNumber(j, "drag_coefficient", path);
+    r.omegaMax_radps = requireNumber(j, "omega_max", path);
+    r.capacity = optionalNumber(j, "capacity", path, 1.0);
+    return r;
+}
+
+json rotorToJson(const Rotor& r) {
+    return {{"position", toJsonArray(r.position_m)},
+            {"axis", toJsonArray(r.axis)},
+            {"spin", spinName(r.spin)},
+            {"thrust_coefficient", r.thrustCoefficient},
+            {"drag_coefficient", r.dragCoefficient},
+            {"omega_max", r.omegaMax_radps},
+            {"capacity", r.capacity}};
+}
+
+Airframe airframeFromJson(const json& j, const std::string& path) {
+    if (!j.is_object()) throw ValidationError(path, "must be an object, got " + describe(j));
+    rejectUnknownKeys(j, {"name", "mass", "gravity", "inertia", "rotor_inertia", "rotors"}, path);
+    Airframe a;
+    a.name = requireString(j, "name", path);
+    a.mass_kg = requireNumber(j, "mass", path);
+    a.gravity_mps2 = optionalNumber(j, "gravity", path, 9.81);
+    a.inertia_kgm2 = toVector3(require(j, "inertia", path), join(path, "inertia"));
+    a.rotorInertia_kgm2 = optionalNumber(j, "rotor_inertia", path, 0.0);
+    const json& rotors = requireArray(j, "rotors", path);
+    for (std::size_t i = 0; i < rotors.size(); ++i) a.rotors.push_back(rotorFromJson(rotors[i], index(join(path, "rotors"), i)));
+    validateAirframe(a);  // ranges, NaN, coincident rotors, counts
+    return a;
+}
+
+json airframeToJson(const Airframe& a) {
+    json rotors = json::array();
+    for (const Rotor& r : a.rotors) rotors.push_back(rotorToJson(r));
+    return {{"name", a.name},
+            {"mass", a.mass_kg},
+            {"gravity", a.gravity_mps2},
+            {"inertia", toJsonArray(a.inertia_kgm2)},
+            {"rotor_inertia", a.rotorInertia_kgm2},
+            {"rotors", rotors}};
+}
+
+}  // namespace
+
+Project projectFromJsonText(const std::string& text, const std::string& source) {
+    json root;
+    try {
+        root = json::parse(text);
+    } catch (const json::parse_error& e) {
+        throw FileError(source + ": not valid JSON (" + std::string(e.what()) + ")");
+    }
+    try {
+        if (!root.is_object()) throw ValidationError("", "the file must hold a JSON object");
+        const std::string format = requireString(root, "format", "");
+        if (format != kFormat) throw ValidationError("format", "must be \"" + std::string(kFormat) + "\", got \"" + format + "\"");
+        const json& version = require(root, "version", "");
+        if (!version.is_number_integer())
+            throw ValidationError("version", "must be an integer, got " + describe(version));
+        if (version.get<int>() != kProjectFormatVersion)
+            throw ValidationError("version", "version " + std::to_string(version.get<int>()) +
+                                                 " is not supported (this build reads version " +
+                                                 std::to_string(kProjectFormatVersion) + ")");
+        // Blocks of later subsystems (mission, planner, simulation, results) are read here too.
+        rejectUnknownKeys(root, {"format", "version", "name", "airframe", "mission", "planner", "simulation", "results"}, "");
+        Project p;
+        p.name = root.contains("name") ? requireString(root, "name", "") : std::string();
+        p.airframe = airframeFromJson(require(root, "airframe", ""), "airframe");
+        if (p.name.empty()) p.name = p.airframe.name;
+        return p;
+    } catch (const ValidationError& e) {
+        throw e.inSource(source);
+    }
+}
+
+std::string projectToJsonText(const Project& p) {
+    json root = {{"format", kFormat}, {"version", kProjectFormatVersion}, {"name", p.name}, {"airframe", airframeToJson(p.airframe)}};
+    return root.dump(2) + "\n";
+}
+
+Project loadProject(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw FileError(path.string() + ": cannot be opened for reading");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return projectFromJsonText(ss.str(), path.string());
+}
+
+void writeFileAtomically(const std::filesystem::path& path, const std::string& contents) {
+    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+    std::filesystem::path tmp = dir / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()));
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) throw FileError(path.string() + ": cannot be written (" + std::strerror(errno) + ")");
+        out << contents;
+        out.flush();
+        if (!out) {
+            std::error_code ignored;
+            std::filesystem::remove(tmp, ignored);
+            throw FileError(path.string() + ": writing failed");
+        }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+        std::error_code ignored;
+        std::filesystem::remove(tmp, ignored);
+        throw FileError(path.string() + ": cannot be replaced (" + ec.message() + ")");
+    }
+}
+
+void saveProject(const Project& project, const std::filesystem::path& path) {
+    validateAirframe(project.airframe);
+    writeFileAtomically(path, projectToJsonText(project));
+}
+
+Project projectFromPreset(const Preset& preset) {
+    Project p;
+    p.airframe = makeSymmetricAirframe(preset.spec);
+    p.name = p.airframe.name;
+    return p;
+}
+
+}  // namespace mavrisk

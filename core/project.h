@@ -1,0 +1,31 @@
+#pragma once
+// Project files: versioned JSON ("format": "mavrisk-project", "version": 1), validated key by key.
+#include <filesystem>
+#include <string>
+
+#include "core/airframe.h"
+
+namespace mavrisk {
+
+constexpr int kProjectFormatVersion = 1;
+
+struct Project {
+    std::string name;
+    Airframe airframe;
+};
+
+// Parse and validate; errors are ValidationError("airframe.rotors[2].omega_max: ...") or
+// FileError for unparsable text. `source` names the file in messages.
+Project projectFromJsonText(const std::string& text, const std::string& source = "<text>");
+std::string projectToJsonText(const Project& project);
+
+// load: FileError / ValidationError whose message starts with the file path.
+Project loadProject(const std::filesystem::path& path);
+// Atomic: writes a temporary file beside the target, flushes it, then renames over the target.
+void saveProject(const Project& project, const std::filesystem::path& path);
+// Writes any text atomically (used for CSV/JSON exports as well).
+void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
+
+Project projectFromPreset(const Preset& preset);
+
+}  // namespace mavrisk

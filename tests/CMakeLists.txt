@@ -1,0 +1,32 @@
+# QtTest executables registered with CTest.
+#   mavrisk_add_test(NAME SOURCES a.cpp [LIBS ...] [GL] [LABELS ...])
+# GL tests (QOpenGLWidget/VTK) need an X server (the test command runs ctest under xvfb-run);
+# the others run on the offscreen platform.
+function(mavrisk_add_test name)
+  cmake_parse_arguments(T "GL" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE Qt6::Test ${T_LIBS} mavrisk_options)
+  target_compile_definitions(${name} PRIVATE
+    MAVRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MAVRISK_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    MAVRISK_CLI="$<TARGET_FILE:mavrisk>")
+  add_test(NAME ${name} COMMAND ${name})
+  if(T_GL)
+    set_tests_properties(${name} PROPERTIES LABELS "gl;${T_LABELS}" RUN_SERIAL ON)
+  else()
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  endif()
+endfunction()
+
+foreach(part core sim planning widgets)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
+    if(part STREQUAL "widgets" AND NOT MAVRISK_BUILD_GUI)
+      continue()
+    endif()
+    add_subdirectory(${part})
+  endif()
+endforeach()
+
+if(MAVRISK_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
