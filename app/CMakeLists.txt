@@ -14,7 +14,7 @@ target_compile_definitions(mavrisk_cli PRIVATE
 add_executable(mavrisk main.cpp)
 target_link_libraries(mavrisk PRIVATE mavrisk_cli mavrisk_options)
 target_compile_definitions(mavrisk PRIVATE MAVRISK_PROJECTS_DIR="${MAVRISK_PROJECTS_DIR}")
-if(MAVRISK_BUILD_GUI)
+if(TARGET mavrisk_widgets AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/studio.cpp")
   target_sources(mavrisk PRIVATE studio.cpp)
   target_link_libraries(mavrisk PRIVATE mavrisk_widgets)
   target_compile_definitions(mavrisk PRIVATE MAVRISK_WITH_GUI=1)

@@ -1,6 +1,6 @@
 #pragma once
 // Airframe model: rotors (position, axis, spin, coefficients, limits, capacity) and rigid body.
-#include <Eigen/Core>
+#include <Eigen/Dense>
 #include <string>
 #include <vector>
 

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# One-step set-up for a fresh Debian 12 machine, then one of:
+#   ./bootstrap.sh            install what is missing, configure, build, open the studio
+#   ./bootstrap.sh test       same set-up, then the whole test suite headless (also the ASan/UBSan core run)
+#   ./bootstrap.sh build      set-up and build only
+# Idempotent: packages already installed are not touched, an existing build is only brought up to date.
+# Works as root, or as a user with sudo.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")"
+action="${1:-studio}"
+[ $# -gt 0 ] && shift
+
+packages=(
+  cmake ninja-build g++ pkg-config
+  qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev qt6-qpa-plugins
+  libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libnlopt-dev libnlopt-cxx-dev nlohmann-json3-dev
+  libvtk9-dev libbenchmark-dev
+  xvfb xauth libgl1-mesa-dri fonts-dejavu-core poppler-utils
+)
+
+install_missing_packages() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "bootstrap: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+    sudo=(sudo)
+  fi
+  echo "bootstrap: installing ${#missing[@]} Debian packages: ${missing[*]}"
+  "${sudo[@]}" apt-get update -qq
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
+}
+
+build_preset() {
+  local preset="$1"
+  [ -f "build/$preset/CMakeCache.txt" ] || cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j "$(nproc)"
+}
+
+install_missing_packages
+case "$action" in
+  studio)
+    build_preset release
+    if [ -z "${DISPLAY:-}" ] && [ -z "${WAYLAND_DISPLAY:-}" ]; then
+      echo "bootstrap: built; no display found (DISPLAY is unset), so the studio cannot open here." >&2
+      echo "bootstrap: run it on a desktop, or under Xvfb: xvfb-run -a build/release/app/mavrisk" >&2
+      exit 1
+    fi
+    exec build/release/app/mavrisk "$@"
+    ;;
+  test)
+    build_preset release
+    # GL tests (QOpenGLWidget/VTK) need an X server: the whole suite runs under Xvfb; others use offscreen.
+    xvfb-run -a -s "-screen 0 1280x800x24" ctest --preset release -j 2 "$@"
+    # The engine and its tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
+    build_preset asan
+    ctest --preset asan -j 2 "$@"
+    ;;
+  build)
+    build_preset release
+    ;;
+  *)
+    echo "usage: ./bootstrap.sh [studio|test|build] [arguments]" >&2
+    exit 2
+    ;;
+esac

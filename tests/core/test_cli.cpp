@@ -1,0 +1,176 @@
+// The headless CLI: JSON/CSV fields, round trips through preset files, exit codes and messages.
+#include <QtTest>
+
+using namespace Qt::StringLiterals;
+
+namespace {
+
+struct Run {
+    int exitCode = -1;
+    QByteArray out, err;
+};
+
+Run mavrisk(const QStringList& args) {
+    QProcess p;
+    p.setProgram(QStringLiteral(MAVRISK_CLI));
+    p.setArguments(args);
+    p.start();
+    p.waitForFinished(120000);
+    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(), p.readAllStandardError()};
+}
+
+QString project(const char* id) { return QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + id + ".json"; }
+
+}  // namespace
+
+class TestCli : public QObject {
+    Q_OBJECT
+private slots:
+    void analyzeJsonHasTheDocumentedFields() {
+        const Run r = mavrisk({"analyze", project("octo-ppnnppnn"), "--max-order", "3", "--json", "-"});
+        QCOMPARE(r.exitCode, 0);
+        const QJsonObject j = QJsonDocument::fromJson(r.out).object();
+        QCOMPARE(j["airframe"].toObject()["rotors"].toInt(), 8);
+        QCOMPARE(j["hover"].toObject()["u_ref"].toArray()[0].toDouble(), 1.8 * 9.81);
+        QCOMPARE(j["actuation_matrix"].toArray().size(), 4);
+        const QJsonArray cases = j["cases"].toArray();
+        QCOMPARE(cases.size(), 93);
+        QJsonObject m12;
+        for (const auto& c : cases)
+            if (c.toObject()["fault"].toString() == "M12") m12 = c.toObject();
+        QCOMPARE(m12["failed"].toArray(), QJsonArray({1, 2}));
+        QCOMPARE(m12["class"].toString(), u"stabilizable"_s);
+        QCOMPARE(m12["e_p"].toArray().size(), 4);
+        QCOMPARE(m12["e_p_yaw_free"].toArray().size(), 3);
+        // eq. (31) sign: u_ref - A Omega*; the paper prints +0.13 (exact 0.1155) as A Omega - u.
+        QVERIFY(std::abs(m12["e_p"].toArray()[3].toDouble() + 0.115469) < 1e-5);
+        QCOMPARE(m12["capacity"].toArray()[0].toDouble(), 0.0);
+        QVERIFY(m12["margin"].toDouble() < 0);
+        QCOMPARE(m12["facets"].toInt(), 22);
+        const QJsonArray summary = j["summary"].toArray();
+        QCOMPARE(summary.size(), 4);
+        QCOMPARE(summary[2].toObject()["stabilizable"].toInt(), 4);
+        QCOMPARE(summary[3].toObject()["cases"].toInt(), 56);
+    }
+
+    void analyzeSelectedFaultsAndCsv() {
+        QTemporaryDir dir;
+        const QString csv = dir.filePath("t.csv");
+        const Run r = mavrisk({"analyze", project("octo-pnpnpnpn"), "--fault", "1,3", "--fault", "3:0.4", "--csv", csv});
+        QCOMPARE(r.exitCode, 0);
+        QFile f(csv);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
+        QCOMPARE(lines.size(), 3);
+        QVERIFY(lines[0].contains("e_tau_z [N m]"));
+        QVERIFY(lines[1].startsWith("M13,2,1 3,controllable"));
+        QVERIFY(lines[2].startsWith("M3@40%,1,3,controllable"));
+    }
+
+    void readableTableByDefault() {
+        const Run r = mavrisk({"analyze", project("hexa-pnpnpn")});
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY(r.out.contains("order 2: 15 cases, 3 controllable (20.0 %), 6 stabilizable (40.0 %), 6 unstable (40.0 %)"));
+        QVERIFY(r.out.contains("no interior"));
+    }
+
+    void presetRoundTrip() {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("q.json");
+        QCOMPARE(mavrisk({"preset", "quad-pnpn", "-o", file}).exitCode, 0);
+        const Run r = mavrisk({"analyze", file, "--max-order", "1", "--json", "-"});
+        QCOMPARE(r.exitCode, 0);
+        const QJsonArray cases = QJsonDocument::fromJson(r.out).object()["cases"].toArray();
+        QCOMPARE(cases.size(), 5);
+        for (int i = 1; i < 5; ++i) QCOMPARE(cases[i].toObject()["class"].toString(), u"stabilizable"_s);
+        // Hover speed of the healthy quadcopter (Sec. 3.3.1).
+        QVERIFY(std::abs(cases[0].toObject()["omega"].toArray()[0].toDouble() - 569.357) < 1e-3);
+        const Run list = mavrisk({"preset", "--list"});
+        QCOMPARE(list.exitCode, 0);
+        QCOMPARE(list.out.count('\n'), 5);
+    }
+
+    void hullWritesMeshesAndAgreesWithCgal() {
+        QTemporaryDir dir;
+        const Run r = mavrisk({"hull", project("octo-ppnnppnn"), "--fault", "1", "--json", "-", "--obj", dir.filePath("s.obj"),
+                               "--vtp", dir.filePath("s.vtp")});
+        QCOMPARE(r.exitCode, 0);
+        const QJsonObject j = QJsonDocument::fromJson(r.out).object();
+        QCOMPARE(j["set"].toObject()["facet_count"].toInt(), 40);
+        QCOMPARE(j["cgal_check"].toObject()["distinct_facets"].toInt(), 40);
+        QVERIFY(j["cgal_check"].toObject()["agrees"].toBool());
+        QVERIFY(std::abs(j["hover"].toObject()["margin"].toDouble() - 0.1773) < 1e-4);
+        QVERIFY(QFileInfo(dir.filePath("s.obj")).size() > 100);
+        QVERIFY(QFileInfo(dir.filePath("s.vtp")).size() > 100);
+        const Run hover = mavrisk({"hull", project("octo-pnpnpnpn"), "--section", "hover", "--json", "-"});
+        const QJsonObject mesh = QJsonDocument::fromJson(hover.out).object()["section"].toObject()["mesh"].toObject();
+        QCOMPARE(mesh["dimension"].toInt(), 2);
+        QCOMPARE(mesh["axes"].toArray()[0].toString(), u"tau_x [N m]"_s);
+    }
+
+    void paperCheckReportsEveryTable() {
+        const Run r = mavrisk({"paper-check"});
+        QCOMPARE(r.exitCode, 0);
+        for (int t = 1; t <= 7; ++t) QVERIFY(r.out.contains(QByteArray("Table ") + QByteArray::number(t) + ":"));
+        QVERIFY(r.out.contains("M37=M38"));
+        QVERIFY(r.out.contains("0.2025"));
+        const Run j = mavrisk({"paper-check", "--json", "-"});
+        QCOMPARE(QJsonDocument::fromJson(j.out).object()["tables"].toArray().size(), 7);
+    }
+
+    void badInputGivesOneClearLine_data() {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<int>("exitCode");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("missing file") << QStringList{"analyze", "/nonexistent/p.json"} << 1 << "/nonexistent/p.json: cannot be opened";
+        QTest::newRow("rotor out of range") << QStringList{"analyze", project("quad-pnpn"), "--fault", "5"} << 1 << "rotor 5 does not exist";
+        QTest::newRow("order too high") << QStringList{"analyze", project("quad-pnpn"), "--max-order", "5"} << 1 << "exceeds the rotor count 4";
+        QTest::newRow("order not a number") << QStringList{"analyze", project("quad-pnpn"), "--max-order", "two"} << 2 << "--max-order needs a whole number";
+        QTest::newRow("unknown option") << QStringList{"analyze", project("quad-pnpn"), "--frobnicate"} << 2 << "unknown option '--frobnicate'";
+        QTest::newRow("no project") << QStringList{"analyze"} << 2 << "no project file given";
+        QTest::newRow("unknown preset") << QStringList{"preset", "dodecacopter"} << 1 << "'dodecacopter' is not a bundled airframe";
+        QTest::newRow("bad section") << QStringList{"hull", project("quad-pnpn"), "--section", "tau_x=0"} << 2 << "--section must be";
+        QTest::newRow("unknown command") << QStringList{"analyse"} << 2 << "unknown command 'analyse'";
+    }
+    void badInputGivesOneClearLine() {
+        QFETCH(QStringList, args);
+        QFETCH(int, exitCode);
+        QFETCH(QString, message);
+        const Run r = mavrisk(args);
+        QCOMPARE(r.exitCode, exitCode);
+        QVERIFY2(QString::fromUtf8(r.err).contains(message), r.err.constData());
+        QCOMPARE(r.err.count('\n'), 1);
+        QVERIFY(r.out.isEmpty());
+    }
+
+    void badProjectFileNamesFileAndField() {
+        QTemporaryDir dir;
+        QFile f(dir.filePath("bad.json"));
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        QFile src(project("octo-ppnnppnn"));
+        QVERIFY(src.open(QIODevice::ReadOnly));
+        QByteArray text = src.readAll().replace("\"mass\": 1.8", "\"mass\": -2");
+        f.write(text);
+        f.close();
+        const Run r = mavrisk({"analyze", dir.filePath("bad.json")});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.err.contains("bad.json: airframe.mass: must be positive, got -2"), r.err.constData());
+        // A failed run never leaves a half-written output file.
+        const Run r2 = mavrisk({"analyze", dir.filePath("bad.json"), "--json", dir.filePath("out.json")});
+        QCOMPARE(r2.exitCode, 1);
+        QVERIFY(!QFileInfo::exists(dir.filePath("out.json")));
+    }
+
+    void helpAndVersion() {
+        QCOMPARE(mavrisk({"--version"}).exitCode, 0);
+        QVERIFY(mavrisk({"--help"}).out.contains("paper-check"));
+        for (const char* c : {"analyze", "hull", "preset", "paper-check"}) {
+            const Run r = mavrisk({c, "--help"});
+            QCOMPARE(r.exitCode, 0);
+            QVERIFY(r.out.startsWith("Usage: mavrisk"));
+        }
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCli)
+#include "test_cli.moc"

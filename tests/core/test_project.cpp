@@ -1,0 +1,141 @@
+// Project files: round trips, atomic saving, and every kind of bad input named by field.
+#include <QtTest>
+#include <filesystem>
+#include <fstream>
+
+#include "core/errors.h"
+#include "core/project.h"
+
+#include <nlohmann/json.hpp>
+
+using namespace mavrisk;
+
+namespace {
+
+std::string octoText() { return projectToJsonText(projectFromPreset(*findPreset("octo-ppnnppnn"))); }
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+    const auto pos = text.find(from);
+    if (pos == std::string::npos) throw std::runtime_error("test fixture: '" + from + "' not found");
+    return text.replace(pos, from.size(), to);
+}
+
+}  // namespace
+
+class TestProject : public QObject {
+    Q_OBJECT
+private slots:
+    void roundTripIsExact() {
+        for (const Preset& p : paperPresets()) {
+            const Project a = projectFromPreset(p);
+            const Project b = projectFromJsonText(projectToJsonText(a));
+            QCOMPARE(b.name, a.name);
+            QCOMPARE(b.airframe.rotorCount(), a.airframe.rotorCount());
+            QCOMPARE(b.airframe.mass_kg, a.airframe.mass_kg);
+            QCOMPARE(b.airframe.rotorInertia_kgm2, a.airframe.rotorInertia_kgm2);
+            for (int i = 0; i < a.airframe.rotorCount(); ++i) {
+                QCOMPARE(b.airframe.rotors[i].position_m, a.airframe.rotors[i].position_m);  // bit for bit
+                QCOMPARE(b.airframe.rotors[i].spin, a.airframe.rotors[i].spin);
+                QCOMPARE(b.airframe.rotors[i].thrustCoefficient, a.airframe.rotors[i].thrustCoefficient);
+            }
+            QCOMPARE(projectToJsonText(b), projectToJsonText(a));
+        }
+    }
+
+    void bundledProjectsLoad() {
+        for (const char* id : {"quad-pnpn", "hexa-pnpnpn", "hexa-ppnnpn", "octo-pnpnpnpn", "octo-ppnnppnn"}) {
+            const Project p = loadProject(std::string(MAVRISK_SOURCE_DIR "/projects/") + id + ".json");
+            QCOMPARE(p.airframe.rotorCount(), makeSymmetricAirframe(findPreset(id)->spec).rotorCount());
+        }
+    }
+
+    void issueExampleShapeLoads() {
+        // The shape the README documents, with P/N spin letters accepted as aliases, axis and capacity optional.
+        const std::string text = R"({"format": "mavrisk-project", "version": 1, "name": "Two rotors",
+          "airframe": {"name": "T", "mass": 0.5, "inertia": [0.01, 0.01, 0.02],
+            "rotors": [{"position": [0, 0.2, 0], "spin": "P", "thrust_coefficient": 8e-6, "drag_coefficient": 1e-7, "omega_max": 900},
+                       {"position": [0, -0.2, 0], "axis": [0, 0, 1], "spin": "CW", "thrust_coefficient": 8e-6,
+                        "drag_coefficient": 1e-7, "omega_max": 900, "capacity": 0.5}]}})";
+        const Project p = projectFromJsonText(text);
+        QCOMPARE(p.airframe.gravity_mps2, 9.81);
+        QCOMPARE(p.airframe.rotors[0].spin, Spin::CCW);
+        QCOMPARE(p.airframe.rotors[1].capacity, 0.5);
+    }
+
+    void badInputNamesTheField_data() {
+        QTest::addColumn<QString>("text");
+        QTest::addColumn<QString>("expected");  // part of the message
+        const nlohmann::json ok = nlohmann::json::parse(octoText());
+        // The bundled octocopter with one value at a JSON pointer replaced (or removed if null).
+        auto with = [&](const char* pointer, const char* value) {
+            nlohmann::json j = ok;
+            const nlohmann::json::json_pointer ptr(pointer);
+            if (std::string(value) == "<remove>")
+                j[ptr.parent_pointer()].erase(ptr.back());
+            else
+                j[ptr] = nlohmann::json::parse(value);
+            return QString::fromStdString(j.dump());
+        };
+        QTest::newRow("not json") << "{\"format\": " << "not valid JSON";
+        QTest::newRow("nan literal") << QString::fromStdString(replaced(ok.dump(), "\"mass\":1.8", "\"mass\":NaN")) << "not valid JSON";
+        QTest::newRow("array root") << "[1, 2]" << "JSON object";
+        QTest::newRow("wrong format") << with("/format", "\"other\"") << "format";
+        QTest::newRow("future version") << with("/version", "7") << "version 7 is not supported";
+        QTest::newRow("version string") << with("/version", "\"1\"") << "version: must be an integer";
+        QTest::newRow("missing airframe") << with("/airframe", "<remove>") << "airframe: is missing";
+        QTest::newRow("missing mass") << with("/airframe/mass", "<remove>") << "airframe.mass: is missing";
+        QTest::newRow("negative mass") << with("/airframe/mass", "-1.8") << "airframe.mass: must be positive";
+        QTest::newRow("zero mass") << with("/airframe/mass", "0") << "airframe.mass: must be positive";
+        QTest::newRow("mass as string") << with("/airframe/mass", "\"heavy\"") << "airframe.mass: must be a number";
+        QTest::newRow("zero b") << with("/airframe/rotors/0/thrust_coefficient", "0") << "airframe.rotors[0].thrust_coefficient: must be positive";
+        QTest::newRow("negative d") << with("/airframe/rotors/2/drag_coefficient", "-1e-7") << "airframe.rotors[2].drag_coefficient: must be positive";
+        QTest::newRow("zero omega_max") << with("/airframe/rotors/7/omega_max", "0") << "airframe.rotors[7].omega_max: must be positive";
+        QTest::newRow("capacity above 1") << with("/airframe/rotors/0/capacity", "1.5") << "airframe.rotors[0].capacity: must be in [0, 1]";
+        QTest::newRow("zero axis") << with("/airframe/rotors/3/axis", "[0, 0, 0]") << "airframe.rotors[3].axis: has zero length";
+        QTest::newRow("empty rotors") << with("/airframe/rotors", "[]") << "airframe.rotors: the airframe has no rotors";
+        QTest::newRow("rotors not array") << with("/airframe/rotors", "{}") << "airframe.rotors: must be an array";
+        QTest::newRow("bad spin") << with("/airframe/rotors/0/spin", "\"left\"") << "airframe.rotors[0].spin";
+        QTest::newRow("position of 2") << with("/airframe/rotors/1/position", "[0, 1]") << "airframe.rotors[1].position: must be an array of 3 numbers";
+        QTest::newRow("inertia of 2") << with("/airframe/inertia", "[1, 2]") << "airframe.inertia: must be an array of 3 numbers";
+        QTest::newRow("negative inertia") << with("/airframe/inertia", "[0.04, -0.04, 0.07]") << "airframe.inertia[1]: must be positive";
+        QTest::newRow("unknown key") << with("/airframe/gravty", "1") << "airframe.gravty: is not a known field";
+        QTest::newRow("coincident rotors") << with("/airframe/rotors/1/position", "[0, 0.211, 0]") << "airframe.rotors[1].position: coincides with rotor 1";
+    }
+    void badInputNamesTheField() {
+        QFETCH(QString, text);
+        QFETCH(QString, expected);
+        try {
+            projectFromJsonText(text.toStdString(), "bad.json");
+            QFAIL("accepted a bad project");
+        } catch (const Error& e) {
+            const QString msg = QString::fromUtf8(e.what());
+            QVERIFY2(msg.startsWith("bad.json"), qPrintable(msg));
+            QVERIFY2(msg.contains(expected), qPrintable(msg));
+        }
+    }
+
+    void saveIsAtomic() {
+        QTemporaryDir dir;
+        const std::filesystem::path target = dir.filePath("p.json").toStdString();
+        const Project p = projectFromPreset(*findPreset("quad-pnpn"));
+        saveProject(p, target);
+        const std::string before = projectToJsonText(p);
+        // A project that fails validation is refused and leaves the existing file untouched.
+        Project bad = p;
+        bad.airframe.mass_kg = -1;
+        QVERIFY_THROWS_EXCEPTION(ValidationError, saveProject(bad, target));
+        std::ifstream in(target);
+        const std::string after((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        QCOMPARE(after, before);
+        // No temporary files are left beside it.
+        int files = 0;
+        for (const auto& e : std::filesystem::directory_iterator(dir.path().toStdString())) files += e.is_regular_file();
+        QCOMPARE(files, 1);
+        // An unwritable target is a FileError and writes nothing.
+        QVERIFY_THROWS_EXCEPTION(FileError, saveProject(p, dir.filePath("missing/dir/p.json").toStdString()));
+        QVERIFY_THROWS_EXCEPTION(FileError, loadProject(dir.filePath("nothing.json").toStdString()));
+    }
+};
+
+QTEST_APPLESS_MAIN(TestProject)
+#include "test_project.moc"
