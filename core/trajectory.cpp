@@ -39,7 +39,8 @@ public:
         // Derivatives with respect to s of x = a (1 + cos s), y = a sin s, z = z0 + 2 a sin(s / 2).
         const std::array<double, 5> fx{a * (1 + c), -a * sn, -a * c, a * sn, a * c};
         const std::array<double, 5> fy{a * sn, a * c, -a * sn, -a * c, a * sn};
-        const std::array<double, 5> fz{p_.baseHeight_m + 2 * a * sh, a * ch, -0.5 * a * sh, -0.25 * a * ch, 0.125 * a * sh};
+        const std::array<double, 5> fz{p_.baseHeight_m + 2 * a * sh, a * ch, -0.5 * a * sh, -0.25 * a * ch,
+                                       0.125 * a * sh};
         const auto x = chain(fx, s), y = chain(fy, s), z = chain(fz, s);
 
         FlatOutputSample out;

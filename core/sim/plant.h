@@ -1,0 +1,71 @@
+#pragma once
+// Nonlinear 6-DOF multirotor plant of Sec. 2.2 (eqs. 3-9) with first-order rotor-speed dynamics,
+// true rotor capacities and the rotors' gyroscopic term, integrated by fixed-step RK4.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "core/actuation.h"
+#include "core/airframe.h"
+
+namespace mavrisk::sim {
+
+// Vectors sized by the rotor count, with storage bounded by kMaxRotors (no heap use in the loop).
+using RotorVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRotors, 1>;
+using Wrench = Eigen::Vector4d;  // [T, tau_x, tau_y, tau_z] [N, N m, N m, N m]
+
+struct PlantState {
+    Eigen::Vector3d position_m = Eigen::Vector3d::Zero();    // x in {g} (ENU, z up)
+    Eigen::Vector3d euler_rad = Eigen::Vector3d::Zero();     // Psi = [phi, theta, psi], ZYX
+    Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();  // v = [u, v, w] in the body frame
+    Eigen::Vector3d rates_radps = Eigen::Vector3d::Zero();   // P = [P, Q, R] in the body frame
+    RotorVector rotorSpeed_radps;                            // Omega_i >= 0
+
+    Eigen::Vector3d worldVelocity() const;  // eq. (3)
+};
+
+// Body-to-world rotation R(phi, theta, psi) of eq. (4).
+Eigen::Matrix3d rotationZYX(const Eigen::Vector3d& euler_rad);
+// Euler-angle rates from body rates: R_A^{-1} P, eqs. (5)-(6).
+Eigen::Vector3d eulerRates(const Eigen::Vector3d& euler_rad, const Eigen::Vector3d& rates_radps);
+// Skew-symmetric S(P) of eq. (8): S(P) v = P x v.
+Eigen::Matrix3d skew(const Eigen::Vector3d& w);
+
+// The plant: airframe data, the true capacities (changed by fault events) and the motor model.
+class Plant {
+public:
+    // motorTimeConstant_s == 0 makes the motors ideal (speed equals its reference at once).
+    Plant(const Airframe& airframe, double motorTimeConstant_s);
+
+    int rotorCount() const { return m_; }
+    const ActuationMatrix& actuation() const { return A_; }
+    const RotorVector& omegaMax() const { return omegaMax_; }
+
+    void setTrueCapacity(const RotorVector& theta) { theta_ = theta; }
+    void setTrueCapacity(int rotor, double theta) { theta_[rotor] = theta; }
+    const RotorVector& trueCapacity() const { return theta_; }
+
+    // Wrench the rotors produce at these speeds with the true capacities: A diag(theta) Omega_s (41).
+    Wrench wrench(const RotorVector& rotorSpeed_radps) const;
+    // Angular momentum of the spinning rotors in the body frame (gyroscopic term of eq. 9).
+    Eigen::Vector3d rotorMomentum(const RotorVector& rotorSpeed_radps) const;
+
+    // One RK4 step of length h with the rotor-speed references held constant over it; references
+    // are clipped to [0, omega_max].
+    void step(PlantState& state, const RotorVector& speedRef_radps, double h) const;
+
+private:
+    struct Derivative {
+        Eigen::Vector3d dPosition, dEuler, dVelocity, dRates;
+        RotorVector dRotor;
+    };
+    Derivative derivative(const PlantState& s, const RotorVector& speedRef) const;
+
+    int m_;
+    ActuationMatrix A_;
+    RotorVector theta_, omegaMax_, spinMomentumSign_;
+    Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxRotors> rotorAxes_, thrustVectors_;  // a_i, b_i a_i
+    double mass_kg_, gravity_mps2_, rotorInertia_kgm2_, motorTimeConstant_s_;
+    Eigen::Vector3d inertia_kgm2_;
+};
+
+}  // namespace mavrisk::sim

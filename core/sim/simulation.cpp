@@ -1,0 +1,384 @@
+#include "core/sim/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "core/errors.h"
+
+namespace mavrisk::sim {
+
+namespace {
+
+std::string num(double v) {
+    std::ostringstream s;
+    s.precision(6);
+    s << v;
+    return s.str();
+}
+
+void requireFinite(double v, const std::string& field) {
+    if (!std::isfinite(v)) throw ValidationError(field, "must be finite, got " + num(v));
+}
+void requirePositive(double v, const std::string& field) {
+    requireFinite(v, field);
+    if (v <= 0) throw ValidationError(field, "must be positive, got " + num(v));
+}
+void requireNonNegative(double v, const std::string& field) {
+    requireFinite(v, field);
+    if (v < 0) throw ValidationError(field, "must not be negative, got " + num(v));
+}
+
+}  // namespace
+
+const char* crashReasonName(CrashReason r) {
+    switch (r) {
+        case CrashReason::None:
+            return "none";
+        case CrashReason::GroundContact:
+            return "ground-contact";
+        case CrashReason::AttitudeLimit:
+            return "attitude-limit";
+        case CrashReason::TrackingLost:
+            return "tracking-lost";
+        case CrashReason::Diverged:
+            return "diverged";
+    }
+    return "unknown";
+}
+
+void validateSimulationSettings(const SimulationSettings& s, int rotorCount, const std::string& path) {
+    const auto f = [&](const std::string& key) { return path.empty() ? key : path + "." + key; };
+    requirePositive(s.step_s, f("step"));
+    if (s.step_s > 0.05)
+        throw ValidationError(f("step"), "must be at most 0.05 s for a stable RK4 loop, got " + num(s.step_s));
+    requireNonNegative(s.duration_s, f("duration"));
+    requireNonNegative(s.motorTimeConstant_s, f("motor_time_constant"));
+    if (s.motorTimeConstant_s > 0 && s.motorTimeConstant_s < s.step_s)
+        throw ValidationError(f("motor_time_constant"), "must be 0 (ideal motors) or at least the step (" +
+                                                            num(s.step_s) + " s), got " + num(s.motorTimeConstant_s));
+    requireNonNegative(s.outputInterval_s, f("output_interval"));
+
+    const std::string g = f("gains");
+    requirePositive(s.gains.kpZ, g + ".kp_z");
+    requireNonNegative(s.gains.kdZ, g + ".kd_z");
+    requirePositive(s.gains.kpXY, g + ".kp_xy");
+    requireNonNegative(s.gains.kdXY, g + ".kd_xy");
+    for (int k = 0; k < 3; ++k) {
+        requirePositive(s.gains.kpAttitude[k], g + ".kp_attitude[" + std::to_string(k) + "]");
+        requireNonNegative(s.gains.kdAttitude[k], g + ".kd_attitude[" + std::to_string(k) + "]");
+    }
+
+    const std::string e = f("estimation");
+    requirePositive(s.estimation.memory_s, e + ".memory");
+    requirePositive(s.estimation.priorVariance, e + ".prior_variance");
+    requireNonNegative(s.estimation.filterTimeConstant_s, e + ".filter_time_constant");
+    requireNonNegative(s.estimation.excitation, e + ".excitation");
+    if (s.estimation.excitation > 0.5)
+        throw ValidationError(e + ".excitation", "must be at most 0.5 (a fraction of the hover squared speed), got " +
+                                                     num(s.estimation.excitation));
+    requirePositive(s.estimation.excitationFrequency_Hz, e + ".excitation_frequency");
+
+    const std::string n = f("noise");
+    requireNonNegative(s.noise.position_m, n + ".position");
+    requireNonNegative(s.noise.velocity_mps, n + ".velocity");
+    requireNonNegative(s.noise.attitude_rad, n + ".attitude");
+    requireNonNegative(s.noise.gyro_radps, n + ".gyro");
+    requireNonNegative(s.noise.rotorSpeed_radps, n + ".rotor_speed");
+    requireNonNegative(s.noise.accelerometer_mps2, n + ".accelerometer");
+
+    const std::string l = f("limits");
+    requireFinite(s.limits.groundHeight_m, l + ".ground_height");
+    requirePositive(s.limits.maxTilt_rad, l + ".max_tilt");
+    if (s.limits.maxTilt_rad >= 0.5 * std::numbers::pi)
+        throw ValidationError(l + ".max_tilt",
+                              "must be below pi/2 (Euler angles are singular there), got " + num(s.limits.maxTilt_rad));
+    requirePositive(s.limits.maxPositionError_m, l + ".max_position_error");
+
+    for (std::size_t i = 0; i < s.faults.size(); ++i) {
+        const FaultEvent& ev = s.faults[i];
+        const std::string p = f("faults[" + std::to_string(i) + "]");
+        if (ev.rotor < 0 || ev.rotor >= rotorCount)
+            throw ValidationError(p + ".rotor", "rotor " + std::to_string(ev.rotor + 1) +
+                                                    " does not exist (the airframe has " + std::to_string(rotorCount) +
+                                                    " rotors, numbered from 1)");
+        requireNonNegative(ev.time_s, p + ".time");
+        requireFinite(ev.capacity, p + ".capacity");
+        if (ev.capacity < 0 || ev.capacity > 1)
+            throw ValidationError(p + ".capacity", "must be in [0, 1], got " + num(ev.capacity));
+    }
+}
+
+namespace {
+
+class Noise {
+public:
+    explicit Noise(const SensorNoise& n) : n_(n), rng_(n.seed) {}
+    bool on() const { return n_.any(); }
+    Eigen::Vector3d vec(double sigma) {
+        if (sigma <= 0) return Eigen::Vector3d::Zero();
+        return sigma * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+    }
+    void addRotors(RotorVector& v) {
+        if (n_.rotorSpeed_radps <= 0) return;
+        for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = std::max(0.0, v[i] + n_.rotorSpeed_radps * normal_(rng_));
+    }
+    const SensorNoise& settings() const { return n_; }
+
+private:
+    SensorNoise n_;
+    std::mt19937_64 rng_;
+    std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+// Settling bookkeeping for the fault events at one time.
+struct SettlingTracker {
+    FaultSettling out;
+    double windowEnd_s = 0;
+    double lastViolationAll_s = -1, lastViolationFaulted_s = -1;
+    bool anySample = false;
+};
+
+}  // namespace
+
+SimulationResult runSimulation(const Airframe& airframe, const Trajectory& reference,
+                               const SimulationSettings& settingsIn, const SimulationOptions& options,
+                               ProgressSink* sink) {
+    validateAirframe(airframe);
+    const int m = airframe.rotorCount();
+    validateSimulationSettings(settingsIn, m);
+
+    SimulationResult result;
+    result.settings = settingsIn;
+    SimulationSettings& settings = result.settings;
+    if (settings.duration_s <= 0) settings.duration_s = reference.duration();
+    if (!(settings.duration_s > 0))
+        throw ValidationError("simulation.duration", "the reference has no duration; give one");
+    result.allocation = allocationMethodName(settings.allocation);
+    std::stable_sort(settings.faults.begin(), settings.faults.end(),
+                     [](const FaultEvent& a, const FaultEvent& b) { return a.time_s < b.time_s; });
+
+    const double h = settings.step_s;
+    const long long steps = std::llround(std::ceil(settings.duration_s / h - 1e-9));
+    const long long outputEvery =
+        settings.outputInterval_s > 0 ? std::max(1LL, std::llround(settings.outputInterval_s / h)) : 1;
+
+    Plant plant(airframe, settings.motorTimeConstant_s);
+    const RotorVector nominalTheta = plant.trueCapacity();
+    PdTrackingController controller(airframe, settings.gains);
+    Allocator allocator(plant.actuation(), plant.omegaMax(), settings.allocation);
+    RotorCapacityEstimator estimator(airframe, settings.estimation, h, nominalTheta);
+    RotorVector thetaHat = nominalTheta;  // fault-ignorant belief unless the estimator runs
+    Noise noise(settings.noise);
+
+    // Initial state: at rest at the reference start, rotors at the hover allocation.
+    PlantState state;
+    {
+        const FlatOutputSample r0 = reference.evaluate(0.0);
+        state.position_m = r0.q.head<3>();
+        state.euler_rad = {0, 0, r0.q[3]};
+        const auto& hover = allocator.allocate(hoverWrench(airframe), thetaHat);
+        state.rotorSpeed_radps = hover.speedSquared.cwiseSqrt();
+    }
+    if (options.initialState) {
+        state = *options.initialState;
+        if (state.rotorSpeed_radps.size() != m)
+            throw ValidationError("initial_state.rotor_speed",
+                                  "must have one entry per rotor (" + std::to_string(m) + ")");
+    }
+
+    std::vector<double> errorTimes = options.errorSampleTimes_s;
+    if (errorTimes.empty())
+        for (int i = 0; i < 21; ++i) errorTimes.push_back(settings.duration_s * i / 20.0);
+    std::sort(errorTimes.begin(), errorTimes.end());
+    std::size_t nextErrorTime = 0;
+
+    // Settling trackers, one per distinct event time.
+    std::vector<SettlingTracker> trackers;
+    if (settings.estimation.enabled) {
+        for (const FaultEvent& ev : settings.faults) {
+            if (trackers.empty() || ev.time_s > trackers.back().out.eventTime_s) {
+                trackers.push_back({});
+                trackers.back().out.eventTime_s = ev.time_s;
+            }
+            trackers.back().out.rotors.push_back(ev.rotor);
+        }
+        for (std::size_t k = 0; k < trackers.size(); ++k)
+            trackers[k].windowEnd_s =
+                k + 1 < trackers.size() ? trackers[k + 1].out.eventTime_s : settings.duration_s + h;
+    }
+    std::size_t nextFault = 0;
+
+    SimulationMetrics& metrics = result.metrics;
+    double sumSquaredError = 0;
+    long long saturatedSteps = 0;
+    RotorVector measuredSpeed(m);
+    RotorVector speedRef(m);
+    RotorVector dither = RotorVector::Zero(m);
+    const double ditherAmplitude =
+        settings.estimation.excitation * airframe.hoverThrust_N() / plant.actuation().row(0).sum();
+    const int progressEvery = static_cast<int>(std::max(1LL, steps / 100));
+
+    long long k = 0;
+    for (; k <= steps; ++k) {
+        const double t = k * h;
+        if ((k & 255) == 0) throwIfCancelled(sink);
+        if (k % progressEvery == 0) reportProgress(sink, double(k) / double(steps), "simulating");
+
+        while (nextFault < settings.faults.size() && settings.faults[nextFault].time_s <= t + 1e-12) {
+            plant.setTrueCapacity(settings.faults[nextFault].rotor, settings.faults[nextFault].capacity);
+            ++nextFault;
+        }
+
+        // Sensors.
+        Measurement meas;
+        const Eigen::Matrix3d R = rotationZYX(state.euler_rad);
+        meas.position_m = state.position_m;
+        meas.velocity_mps = R * state.velocity_mps;  // eq. (3)
+        meas.euler_rad = state.euler_rad;
+        meas.rates_radps = state.rates_radps;
+        measuredSpeed = state.rotorSpeed_radps;
+        if (noise.on()) {
+            meas.position_m += noise.vec(settings.noise.position_m);
+            meas.velocity_mps += noise.vec(settings.noise.velocity_mps);
+            meas.euler_rad += noise.vec(settings.noise.attitude_rad);
+            meas.rates_radps += noise.vec(settings.noise.gyro_radps);
+            noise.addRotors(measuredSpeed);
+        }
+
+        // Fault estimation feeds the allocation.
+        if (settings.estimation.enabled) {
+            double specificForceZ = plant.wrench(state.rotorSpeed_radps)[0] / airframe.mass_kg;  // accelerometer
+            if (settings.noise.accelerometer_mps2 > 0)
+                specificForceZ += noise.vec(settings.noise.accelerometer_mps2)[0];
+            estimator.update(meas.rates_radps, measuredSpeed, specificForceZ);
+            thetaHat = estimator.estimate();
+        }
+
+        const FlatOutputSample ref = reference.evaluate(std::min(t, reference.duration()));
+        const ControlOutput control = controller.update(ref, meas);
+        const bool excite = settings.estimation.enabled && settings.estimation.excitation > 0;
+        if (excite) {
+            for (int i = 0; i < m; ++i)
+                dither[i] = ditherAmplitude * std::sin(2 * std::numbers::pi *
+                                                       settings.estimation.excitationFrequency_Hz * (1 + 0.37 * i) * t);
+            dither = allocator.nullSpaceComponent(dither, thetaHat);
+        }
+        const Allocator::Result& alloc = allocator.allocate(control.demanded, thetaHat, excite ? &dither : nullptr);
+        speedRef = alloc.speedSquared.cwiseSqrt();
+        const bool anySaturated = alloc.saturated.any();
+        saturatedSteps += anySaturated ? 1 : 0;
+
+        // Metrics on the true state at time t.
+        const Eigen::Vector3d posError = ref.q.head<3>() - state.position_m;
+        const double errNorm = posError.norm();
+        sumSquaredError += errNorm * errNorm;
+        metrics.maxPositionError_m = std::max(metrics.maxPositionError_m, errNorm);
+        metrics.maxTilt_rad =
+            std::max({metrics.maxTilt_rad, std::abs(state.euler_rad[0]), std::abs(state.euler_rad[1])});
+        while (nextErrorTime < errorTimes.size() && errorTimes[nextErrorTime] <= t + 0.5 * h) {
+            const FlatOutputSample r = reference.evaluate(std::min(errorTimes[nextErrorTime], reference.duration()));
+            metrics.eR_m += (r.q.head<3>() - state.position_m).norm();  // eq. (49)
+            metrics.ePsi_rad +=
+                std::abs(std::remainder(r.q[3] - state.euler_rad[2], 2 * std::numbers::pi));  // eq. (50)
+            ++metrics.errorSamples;
+            ++nextErrorTime;
+        }
+        for (SettlingTracker& tr : trackers) {
+            if (t + 1e-12 < tr.out.eventTime_s || t >= tr.windowEnd_s - 1e-12) continue;
+            tr.anySample = true;
+            const RotorVector& truth = plant.trueCapacity();
+            if ((thetaHat - truth).cwiseAbs().maxCoeff() > metrics.settlingTolerance) tr.lastViolationAll_s = t;
+            for (int r : tr.out.rotors)
+                if (std::abs(thetaHat[r] - truth[r]) > metrics.settlingTolerance) tr.lastViolationFaulted_s = t;
+        }
+
+        if (k % outputEvery == 0 || k == steps) {
+            SimulationSample s;
+            s.t_s = t;
+            s.refPosition_m = ref.q.head<3>();
+            s.position_m = state.position_m;
+            s.positionError_m = posError;
+            s.refEuler_rad = control.eulerRef_rad;
+            s.euler_rad = state.euler_rad;
+            s.speedCommand_radps = speedRef;
+            s.speed_radps = state.rotorSpeed_radps;
+            s.thetaTrue = plant.trueCapacity();
+            s.thetaHat = thetaHat;
+            s.saturated.assign(alloc.saturated.data(), alloc.saturated.data() + m);
+            s.demanded = control.demanded;
+            s.achieved = plant.wrench(state.rotorSpeed_radps);
+            result.samples.push_back(std::move(s));
+        }
+        if (k == steps) break;
+
+        plant.step(state, speedRef, h);
+
+        // Crash detection on the new state.
+        const double tNext = (k + 1) * h;
+        auto crash = [&](CrashReason reason, const std::string& message) {
+            result.crashed = true;
+            result.crashReason = reason;
+            result.crashTime_s = tNext;
+            result.crashMessage = message;
+        };
+        const bool finite = state.position_m.allFinite() && state.euler_rad.allFinite() &&
+                            state.velocity_mps.allFinite() && state.rates_radps.allFinite();
+        if (!finite) {
+            crash(CrashReason::Diverged, "the state became non-finite at t = " + num(tNext) + " s");
+        } else if (state.position_m.z() < settings.limits.groundHeight_m) {
+            crash(CrashReason::GroundContact, "hit the ground at t = " + num(tNext) + " s (vertical speed " +
+                                                  num((rotationZYX(state.euler_rad) * state.velocity_mps).z()) +
+                                                  " m/s)");
+        } else if (std::max(std::abs(state.euler_rad[0]), std::abs(state.euler_rad[1])) > settings.limits.maxTilt_rad) {
+            crash(CrashReason::AttitudeLimit, "tilt beyond " +
+                                                  num(settings.limits.maxTilt_rad * 180 / std::numbers::pi) +
+                                                  " deg at t = " + num(tNext) + " s");
+        } else {
+            const FlatOutputSample r = reference.evaluate(std::min(tNext, reference.duration()));
+            const double err = (r.q.head<3>() - state.position_m).norm();
+            if (err > settings.limits.maxPositionError_m)
+                crash(CrashReason::TrackingLost, "position error " + num(err) + " m beyond the limit of " +
+                                                     num(settings.limits.maxPositionError_m) +
+                                                     " m at t = " + num(tNext) + " s");
+        }
+        if (result.crashed) {
+            ++k;
+            break;
+        }
+    }
+
+    const long long evaluated = std::min(k, steps) + 1;
+    metrics.steps = static_cast<int>(std::min(k, steps));
+    metrics.simulatedTime_s = result.crashed ? result.crashTime_s : steps * h;
+    metrics.rmsPositionError_m = std::sqrt(sumSquaredError / double(evaluated));
+    metrics.saturatedFraction = double(saturatedSteps) / double(evaluated);
+    // Last evaluated sample time (a crash ends the run one step after it).
+    const double lastSample = result.crashed ? result.crashTime_s - h : steps * h;
+    for (SettlingTracker& tr : trackers) {
+        FaultSettling fs = tr.out;
+        const double lastInWindow = std::min(tr.windowEnd_s - h, lastSample);
+        // Settled when the estimate was inside the band at every sample after the last violation
+        // and at least one such sample exists.
+        auto settle = [&](double lastViolation, bool& settled, double& time) {
+            if (!tr.anySample) return;
+            if (lastViolation < fs.eventTime_s) {
+                settled = true;
+                time = 0;
+            } else if (lastViolation < lastInWindow - 0.5 * h) {
+                settled = true;
+                time = lastViolation + h - fs.eventTime_s;
+            }
+        };
+        settle(tr.lastViolationAll_s, fs.settled, fs.settlingTime_s);
+        settle(tr.lastViolationFaulted_s, fs.faultedSettled, fs.faultedSettlingTime_s);
+        metrics.settling.push_back(fs);
+    }
+    reportProgress(sink, 1.0, "done");
+    return result;
+}
+
+}  // namespace mavrisk::sim

@@ -1,0 +1,128 @@
+#pragma once
+// Closed-loop flight simulation (Sec. 2.4 and 4): nonlinear plant, PD tracking, allocation, RLS
+// capacity estimation and mid-flight rotor faults, as a cancellable job.
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/airframe.h"
+#include "core/progress.h"
+#include "core/sim/controller.h"
+#include "core/sim/plant.h"
+#include "core/sim/rls.h"
+#include "core/trajectory.h"
+
+namespace mavrisk::sim {
+
+// At time_s the true capacity of `rotor` (0-based) becomes `capacity` (0 failed, in between partial).
+struct FaultEvent {
+    double time_s = 0;
+    int rotor = 0;
+    double capacity = 0;
+};
+
+// Standard deviations of zero-mean Gaussian sensor noise (all 0: no noise).
+struct SensorNoise {
+    double position_m = 0;
+    double velocity_mps = 0;
+    double attitude_rad = 0;
+    double gyro_radps = 0;          // body rates, used by the controller and the estimator
+    double rotorSpeed_radps = 0;    // rotor speeds seen by the estimator
+    double accelerometer_mps2 = 0;  // specific force along body z (estimator with use_thrust)
+    std::uint64_t seed = 1;
+    bool any() const {
+        return position_m > 0 || velocity_mps > 0 || attitude_rad > 0 || gyro_radps > 0 || rotorSpeed_radps > 0 ||
+               accelerometer_mps2 > 0;
+    }
+};
+
+// Conditions that end a run as a crash.
+struct CrashLimits {
+    double groundHeight_m = 0;       // altitude below this: ground contact
+    double maxTilt_rad = 1.3962634;  // |roll| or |pitch| beyond this (80 deg): attitude lost
+    double maxPositionError_m = 10;  // distance to the reference beyond this: tracking lost
+};
+
+struct SimulationSettings {
+    double step_s = 1e-3;               // fixed RK4 step (and control period)
+    double duration_s = 0;              // 0: the reference's duration
+    double motorTimeConstant_s = 0.02;  // first-order rotor-speed lag; 0: ideal motors
+    double outputInterval_s = 0.01;     // time-series spacing; 0: every step
+    PdGains gains;
+    AllocationMethod allocation = AllocationMethod::PseudoInverse;
+    EstimationSettings estimation;
+    SensorNoise noise;
+    CrashLimits limits;
+    std::vector<FaultEvent> faults;
+};
+
+// Throws ValidationError naming the field as in the project file ("simulation.faults[1].rotor").
+void validateSimulationSettings(const SimulationSettings& settings, int rotorCount,
+                                const std::string& path = "simulation");
+
+// One row of the time series.
+struct SimulationSample {
+    double t_s = 0;
+    Eigen::Vector3d refPosition_m, position_m, positionError_m;  // error = reference - actual
+    Eigen::Vector3d refEuler_rad, euler_rad;                     // roll/pitch references from eq. (26)
+    Eigen::VectorXd speedCommand_radps, speed_radps, thetaTrue, thetaHat;
+    std::vector<bool> saturated;       // allocation hit a speed limit
+    Wrench demanded = Wrench::Zero();  // controller output [T, tau]
+    Wrench achieved = Wrench::Zero();  // A diag(theta) Omega_s of the actual rotor speeds
+};
+
+enum class CrashReason { None, GroundContact, AttitudeLimit, TrackingLost, Diverged };
+const char* crashReasonName(CrashReason r);  // "none", "ground-contact", ...
+
+// theta_hat settling after the fault events at one time: the first time from which every rotor's
+// estimate stays within `tolerance` (absolute, i.e. 5 % of full capacity) of its true capacity until
+// the next event or the end of the run.
+struct FaultSettling {
+    double eventTime_s = 0;
+    std::vector<int> rotors;  // 0-based rotors changed at that time
+    bool settled = false;
+    double settlingTime_s = 0;  // after eventTime_s, all rotors (valid when settled)
+    bool faultedSettled = false;
+    double faultedSettlingTime_s = 0;  // the changed rotors only
+};
+
+struct SimulationMetrics {
+    int steps = 0;
+    double simulatedTime_s = 0;
+    double rmsPositionError_m = 0;  // over every step
+    double maxPositionError_m = 0;
+    double eR_m = 0;       // eq. (49) at the error sample times
+    double ePsi_rad = 0;   // eq. (50) at the same times
+    int errorSamples = 0;  // how many sample times were reached
+    double maxTilt_rad = 0;
+    double saturatedFraction = 0;  // fraction of steps with at least one rotor at a limit
+    double settlingTolerance = 0.05;
+    std::vector<FaultSettling> settling;  // empty when estimation is off
+};
+
+struct SimulationResult {
+    SimulationSettings settings;  // as used (duration resolved)
+    std::string allocation;       // "pinv" / "bvls"
+    std::vector<SimulationSample> samples;
+    SimulationMetrics metrics;
+    bool crashed = false;
+    CrashReason crashReason = CrashReason::None;
+    double crashTime_s = 0;
+    std::string crashMessage;  // one line, empty when not crashed
+};
+
+struct SimulationOptions {
+    // Times for e_R (49) and e_psi (50); empty: 21 times uniform over the run.
+    std::vector<double> errorSampleTimes_s;
+    // Start state; default: at rest at the reference's start, rotors at the hover allocation.
+    std::optional<PlantState> initialState;
+};
+
+// Runs the closed loop. Throws ValidationError for bad settings, CancelledError when `sink` asks.
+SimulationResult runSimulation(const Airframe& airframe, const Trajectory& reference,
+                               const SimulationSettings& settings, const SimulationOptions& options = {},
+                               ProgressSink* sink = nullptr);
+
+}  // namespace mavrisk::sim

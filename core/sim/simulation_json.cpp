@@ -1,0 +1,230 @@
+#include "core/sim/simulation_json.h"
+
+#include "core/json_fields.h"
+#include "core/sim/reference.h"
+
+namespace mavrisk::sim {
+
+using nlohmann::json;
+using namespace mavrisk::jsonio;
+
+AllocationMethod parseAllocationMethod(const std::string& name, const std::string& field) {
+    if (name == "pinv") return AllocationMethod::PseudoInverse;
+    if (name == "bvls") return AllocationMethod::BoundedLeastSquares;
+    throw ValidationError(field, "must be \"pinv\" or \"bvls\", got \"" + name + "\"");
+}
+
+namespace {
+
+const json& optionalObject(const json& obj, const std::string& key, const std::string& path) {
+    static const json empty = json::object();
+    if (!obj.contains(key)) return empty;
+    const json& v = obj.at(key);
+    if (!v.is_object()) throw ValidationError(join(path, key), "must be an object, got " + describe(v));
+    return v;
+}
+
+Eigen::Vector3d optionalVector3(const json& obj, const std::string& key, const std::string& path,
+                                const Eigen::Vector3d& fallback) {
+    return obj.contains(key) ? toVector3(obj.at(key), join(path, key)) : fallback;
+}
+
+PdGains gainsFromJson(const json& j, const std::string& path) {
+    rejectUnknownKeys(j, {"kp_z", "kd_z", "kp_xy", "kd_xy", "kp_attitude", "kd_attitude"}, path);
+    PdGains g;
+    g.kpZ = optionalNumber(j, "kp_z", path, g.kpZ);
+    g.kdZ = optionalNumber(j, "kd_z", path, g.kdZ);
+    g.kpXY = optionalNumber(j, "kp_xy", path, g.kpXY);
+    g.kdXY = optionalNumber(j, "kd_xy", path, g.kdXY);
+    g.kpAttitude = optionalVector3(j, "kp_attitude", path, g.kpAttitude);
+    g.kdAttitude = optionalVector3(j, "kd_attitude", path, g.kdAttitude);
+    return g;
+}
+
+EstimationSettings estimationFromJson(const json& j, const std::string& path) {
+    rejectUnknownKeys(j,
+                      {"enabled", "memory", "prior_variance", "filter_time_constant", "use_thrust", "excitation",
+                       "excitation_frequency"},
+                      path);
+    EstimationSettings e;
+    e.enabled = optionalBool(j, "enabled", path, e.enabled);
+    e.memory_s = optionalNumber(j, "memory", path, e.memory_s);
+    e.priorVariance = optionalNumber(j, "prior_variance", path, e.priorVariance);
+    e.filterTimeConstant_s = optionalNumber(j, "filter_time_constant", path, e.filterTimeConstant_s);
+    e.useThrust = optionalBool(j, "use_thrust", path, e.useThrust);
+    e.excitation = optionalNumber(j, "excitation", path, e.excitation);
+    e.excitationFrequency_Hz = optionalNumber(j, "excitation_frequency", path, e.excitationFrequency_Hz);
+    return e;
+}
+
+SensorNoise noiseFromJson(const json& j, const std::string& path) {
+    rejectUnknownKeys(j, {"position", "velocity", "attitude", "gyro", "rotor_speed", "accelerometer", "seed"}, path);
+    SensorNoise n;
+    n.position_m = optionalNumber(j, "position", path, n.position_m);
+    n.velocity_mps = optionalNumber(j, "velocity", path, n.velocity_mps);
+    n.attitude_rad = optionalNumber(j, "attitude", path, n.attitude_rad);
+    n.gyro_radps = optionalNumber(j, "gyro", path, n.gyro_radps);
+    n.rotorSpeed_radps = optionalNumber(j, "rotor_speed", path, n.rotorSpeed_radps);
+    n.accelerometer_mps2 = optionalNumber(j, "accelerometer", path, n.accelerometer_mps2);
+    if (j.contains("seed")) {
+        const json& s = j.at("seed");
+        if (!s.is_number_integer() || s.get<long long>() < 0)
+            throw ValidationError(join(path, "seed"), "must be a non-negative integer, got " + describe(s));
+        n.seed = s.get<std::uint64_t>();
+    }
+    return n;
+}
+
+CrashLimits limitsFromJson(const json& j, const std::string& path) {
+    rejectUnknownKeys(j, {"ground_height", "max_tilt", "max_position_error"}, path);
+    CrashLimits l;
+    l.groundHeight_m = optionalNumber(j, "ground_height", path, l.groundHeight_m);
+    l.maxTilt_rad = optionalNumber(j, "max_tilt", path, l.maxTilt_rad);
+    l.maxPositionError_m = optionalNumber(j, "max_position_error", path, l.maxPositionError_m);
+    return l;
+}
+
+FaultEvent faultFromJson(const json& j, const std::string& path) {
+    if (!j.is_object())
+        throw ValidationError(path, "must be an object like {\"rotor\": 3, \"time\": 5}, got " + describe(j));
+    rejectUnknownKeys(j, {"rotor", "time", "capacity"}, path);
+    const json& rotor = require(j, "rotor", path);
+    if (!rotor.is_number_integer())
+        throw ValidationError(join(path, "rotor"), "must be a rotor number (from 1), got " + describe(rotor));
+    FaultEvent ev;
+    ev.rotor = rotor.get<int>() - 1;
+    ev.time_s = requireNumber(j, "time", path);
+    ev.capacity = optionalNumber(j, "capacity", path, 0.0);
+    return ev;
+}
+
+ReferenceSpec referenceFromJson(const json& j, const std::string& path) {
+    ReferenceSpec r;
+    const std::string kind = j.contains("kind") ? requireString(j, "kind", path) : std::string("viviani");
+    if (kind == "viviani") {
+        rejectUnknownKeys(j, {"kind", "radius", "base_height", "yaw", "duration"}, path);
+        r.kind = ReferenceSpec::Kind::Viviani;
+        r.viviani.radius_m = optionalNumber(j, "radius", path, r.viviani.radius_m);
+        r.viviani.baseHeight_m = optionalNumber(j, "base_height", path, r.viviani.baseHeight_m);
+        r.viviani.yaw_rad = optionalNumber(j, "yaw", path, r.viviani.yaw_rad);
+        r.viviani.duration_s = optionalNumber(j, "duration", path, r.viviani.duration_s);
+        if (r.viviani.radius_m <= 0)
+            throw ValidationError(join(path, "radius"), "must be positive, got " + describe(j.at("radius")));
+        if (r.viviani.duration_s <= 0)
+            throw ValidationError(join(path, "duration"), "must be positive, got " + describe(j.at("duration")));
+    } else if (kind == "hold") {
+        rejectUnknownKeys(j, {"kind", "position", "yaw", "duration"}, path);
+        r.kind = ReferenceSpec::Kind::Hold;
+        const Eigen::Vector3d p = optionalVector3(j, "position", path, r.hold.head<3>());
+        r.hold = {p.x(), p.y(), p.z(), optionalNumber(j, "yaw", path, r.hold[3])};
+        r.holdDuration_s = optionalNumber(j, "duration", path, r.holdDuration_s);
+        if (r.holdDuration_s <= 0)
+            throw ValidationError(join(path, "duration"), "must be positive, got " + describe(j.at("duration")));
+    } else {
+        throw ValidationError(join(path, "kind"), "must be \"viviani\" or \"hold\", got \"" + kind + "\"");
+    }
+    return r;
+}
+
+}  // namespace
+
+SimulationSetup simulationSetupFromJson(const json& block, int rotorCount, const std::string& path) {
+    if (!block.is_object()) throw ValidationError(path, "must be an object, got " + describe(block));
+    rejectUnknownKeys(block,
+                      {"step", "duration", "motor_time_constant", "output_interval", "allocation", "gains",
+                       "estimation", "noise", "limits", "faults", "reference"},
+                      path);
+    SimulationSetup setup;
+    SimulationSettings& s = setup.settings;
+    s.step_s = optionalNumber(block, "step", path, s.step_s);
+    s.duration_s = optionalNumber(block, "duration", path, s.duration_s);
+    s.motorTimeConstant_s = optionalNumber(block, "motor_time_constant", path, s.motorTimeConstant_s);
+    s.outputInterval_s = optionalNumber(block, "output_interval", path, s.outputInterval_s);
+    if (block.contains("allocation"))
+        s.allocation = parseAllocationMethod(requireString(block, "allocation", path), join(path, "allocation"));
+    s.gains = gainsFromJson(optionalObject(block, "gains", path), join(path, "gains"));
+    s.estimation = estimationFromJson(optionalObject(block, "estimation", path), join(path, "estimation"));
+    s.noise = noiseFromJson(optionalObject(block, "noise", path), join(path, "noise"));
+    s.limits = limitsFromJson(optionalObject(block, "limits", path), join(path, "limits"));
+    if (block.contains("faults")) {
+        const json& faults = requireArray(block, "faults", path);
+        for (std::size_t i = 0; i < faults.size(); ++i)
+            s.faults.push_back(faultFromJson(faults[i], index(join(path, "faults"), i)));
+    }
+    if (block.contains("reference")) {
+        const json& ref = block.at("reference");
+        if (!ref.is_object()) throw ValidationError(join(path, "reference"), "must be an object, got " + describe(ref));
+        setup.reference = referenceFromJson(ref, join(path, "reference"));
+    }
+    validateSimulationSettings(s, rotorCount, path);  // ranges, with the same field names
+    return setup;
+}
+
+json simulationSetupToJson(const SimulationSetup& setup) {
+    const SimulationSettings& s = setup.settings;
+    json faults = json::array();
+    for (const FaultEvent& ev : s.faults)
+        faults.push_back({{"rotor", ev.rotor + 1}, {"time", ev.time_s}, {"capacity", ev.capacity}});
+    json reference;
+    if (setup.reference.kind == ReferenceSpec::Kind::Viviani) {
+        const VivianiCurveParams& v = setup.reference.viviani;
+        reference = {{"kind", "viviani"},
+                     {"radius", v.radius_m},
+                     {"base_height", v.baseHeight_m},
+                     {"yaw", v.yaw_rad},
+                     {"duration", v.duration_s}};
+    } else {
+        reference = {{"kind", "hold"},
+                     {"position", toJsonArray(Eigen::Vector3d(setup.reference.hold.head<3>()))},
+                     {"yaw", setup.reference.hold[3]},
+                     {"duration", setup.reference.holdDuration_s}};
+    }
+    return {{"step", s.step_s},
+            {"duration", s.duration_s},
+            {"motor_time_constant", s.motorTimeConstant_s},
+            {"output_interval", s.outputInterval_s},
+            {"allocation", allocationMethodName(s.allocation)},
+            {"gains",
+             {{"kp_z", s.gains.kpZ},
+              {"kd_z", s.gains.kdZ},
+              {"kp_xy", s.gains.kpXY},
+              {"kd_xy", s.gains.kdXY},
+              {"kp_attitude", toJsonArray(s.gains.kpAttitude)},
+              {"kd_attitude", toJsonArray(s.gains.kdAttitude)}}},
+            {"estimation",
+             {{"enabled", s.estimation.enabled},
+              {"memory", s.estimation.memory_s},
+              {"prior_variance", s.estimation.priorVariance},
+              {"filter_time_constant", s.estimation.filterTimeConstant_s},
+              {"use_thrust", s.estimation.useThrust},
+              {"excitation", s.estimation.excitation},
+              {"excitation_frequency", s.estimation.excitationFrequency_Hz}}},
+            {"noise",
+             {{"position", s.noise.position_m},
+              {"velocity", s.noise.velocity_mps},
+              {"attitude", s.noise.attitude_rad},
+              {"gyro", s.noise.gyro_radps},
+              {"rotor_speed", s.noise.rotorSpeed_radps},
+              {"accelerometer", s.noise.accelerometer_mps2},
+              {"seed", s.noise.seed}}},
+            {"limits",
+             {{"ground_height", s.limits.groundHeight_m},
+              {"max_tilt", s.limits.maxTilt_rad},
+              {"max_position_error", s.limits.maxPositionError_m}}},
+            {"faults", faults},
+            {"reference", reference}};
+}
+
+std::unique_ptr<Trajectory> makeReference(const ReferenceSpec& spec) {
+    if (spec.kind == ReferenceSpec::Kind::Viviani) return makeVivianiTrajectory(spec.viviani);
+    return makeHoldTrajectory(spec.hold, spec.holdDuration_s);
+}
+
+std::vector<double> referenceErrorSampleTimes(const ReferenceSpec& spec) {
+    if (spec.kind == ReferenceSpec::Kind::Viviani) return vivianiWaypointTimes(spec.viviani, 21);
+    std::vector<double> t;
+    for (int i = 0; i < 21; ++i) t.push_back(spec.holdDuration_s * i / 20.0);
+    return t;
+}
+
+}  // namespace mavrisk::sim

@@ -1,0 +1,99 @@
+#include "core/sim/simulation_report.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace mavrisk::sim {
+
+using nlohmann::json;
+
+std::string simulationCsv(const SimulationResult& r) {
+    std::ostringstream out;
+    out.precision(10);
+    const int m = r.samples.empty() ? 0 : static_cast<int>(r.samples.front().speed_radps.size());
+    out << "t [s]";
+    for (const char* a : {"x", "y", "z"}) out << "," << a << "_ref [m]";
+    for (const char* a : {"x", "y", "z"}) out << "," << a << " [m]";
+    for (const char* a : {"x", "y", "z"}) out << ",e_" << a << " [m]";
+    out << ",e_norm [m]";
+    for (const char* a : {"phi", "theta", "psi"}) out << "," << a << "_ref [rad]";
+    for (const char* a : {"phi", "theta", "psi"}) out << "," << a << " [rad]";
+    auto perRotor = [&](const char* name, const char* unit) {
+        for (int i = 1; i <= m; ++i) out << "," << name << "_" << i << " [" << unit << "]";
+    };
+    perRotor("omega_cmd", "rad/s");
+    perRotor("omega", "rad/s");
+    perRotor("saturated", "0/1");
+    perRotor("theta_true", "-");
+    perRotor("theta_hat", "-");
+    for (const char* w : {"demanded", "achieved"})
+        out << ",T_" << w << " [N],tau_x_" << w << " [N m],tau_y_" << w << " [N m],tau_z_" << w << " [N m]";
+    out << "\n";
+    for (const SimulationSample& s : r.samples) {
+        out << s.t_s;
+        auto vec = [&](const auto& v) {
+            for (Eigen::Index i = 0; i < v.size(); ++i) out << "," << v[i];
+        };
+        vec(s.refPosition_m);
+        vec(s.position_m);
+        vec(s.positionError_m);
+        out << "," << s.positionError_m.norm();
+        vec(s.refEuler_rad);
+        vec(s.euler_rad);
+        vec(s.speedCommand_radps);
+        vec(s.speed_radps);
+        for (bool b : s.saturated) out << "," << (b ? 1 : 0);
+        vec(s.thetaTrue);
+        vec(s.thetaHat);
+        vec(s.demanded);
+        vec(s.achieved);
+        out << "\n";
+    }
+    return out.str();
+}
+
+json simulationSummaryJson(const SimulationResult& r, const ReferenceSpec& reference) {
+    const SimulationMetrics& m = r.metrics;
+    json settling = json::array();
+    for (const FaultSettling& f : m.settling) {
+        json rotors = json::array();
+        for (int i : f.rotors) rotors.push_back(i + 1);
+        settling.push_back(
+            {{"event_time", f.eventTime_s},
+             {"rotors", rotors},
+             {"settled", f.settled},
+             {"settling_time", f.settled ? json(f.settlingTime_s) : json(nullptr)},
+             {"faulted_rotors_settled", f.faultedSettled},
+             {"faulted_rotors_settling_time", f.faultedSettled ? json(f.faultedSettlingTime_s) : json(nullptr)}});
+    }
+    SimulationSetup setup{r.settings, reference};
+    return {{"format", "mavrisk-simulation"},
+            {"settings", simulationSetupToJson(setup)},
+            {"metrics",
+             {{"steps", m.steps},
+              {"simulated_time", m.simulatedTime_s},
+              {"rms_position_error", m.rmsPositionError_m},
+              {"max_position_error", m.maxPositionError_m},
+              {"e_R", m.eR_m},
+              {"e_psi", m.ePsi_rad},
+              {"error_samples", m.errorSamples},
+              {"max_tilt", m.maxTilt_rad},
+              {"saturated_fraction", m.saturatedFraction},
+              {"settling_tolerance", m.settlingTolerance},
+              {"theta_settling", settling}}},
+            {"units",
+             {{"simulated_time", "s"},
+              {"rms_position_error", "m"},
+              {"max_position_error", "m"},
+              {"e_R", "m"},
+              {"e_psi", "rad"},
+              {"max_tilt", "rad"},
+              {"settling_time", "s after the event"}}},
+            {"crash",
+             {{"crashed", r.crashed},
+              {"reason", crashReasonName(r.crashReason)},
+              {"time", r.crashed ? json(r.crashTime_s) : json(nullptr)},
+              {"message", r.crashMessage}}}};
+}
+
+}  // namespace mavrisk::sim

@@ -1,0 +1,160 @@
+// The free plant (eqs. 3-9): kinematics, free fall, no drift at hover, torque-free rotation, motors.
+#include <Eigen/Geometry>
+#include <QtTest>
+#include <cmath>
+
+#include "core/actuation.h"
+#include "core/airframe.h"
+#include "core/sim/plant.h"
+
+using namespace mavrisk;
+using namespace mavrisk::sim;
+
+namespace {
+
+Airframe octo() { return makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec); }
+
+PlantState restingState(int m, double speed = 0) {
+    PlantState s;
+    s.position_m = {0, 0, 10};
+    s.rotorSpeed_radps = RotorVector::Constant(m, speed);
+    return s;
+}
+
+}  // namespace
+
+class TestSimPlant : public QObject {
+    Q_OBJECT
+
+private slots:
+    void rotationMatchesZyxComposition_data() {
+        QTest::addColumn<double>("phi");
+        QTest::addColumn<double>("theta");
+        QTest::addColumn<double>("psi");
+        QTest::newRow("level") << 0.0 << 0.0 << 0.0;
+        QTest::newRow("roll") << 0.3 << 0.0 << 0.0;
+        QTest::newRow("mixed") << -0.4 << 0.7 << 2.1;
+    }
+    void rotationMatchesZyxComposition() {
+        QFETCH(double, phi);
+        QFETCH(double, theta);
+        QFETCH(double, psi);
+        const Eigen::Matrix3d expected =
+            (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()) *
+             Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX()))
+                .toRotationMatrix();
+        const Eigen::Matrix3d R = rotationZYX({phi, theta, psi});
+        QVERIFY((R - expected).norm() < 1e-14);
+        // eq. (6) inverts the map from Euler rates to body rates P = W(Psi) dPsi.
+        const Eigen::Vector3d dPsi(0.2, -0.5, 0.9);
+        Eigen::Matrix3d W;
+        W << 1, 0, -std::sin(theta), 0, std::cos(phi), std::sin(phi) * std::cos(theta), 0, -std::sin(phi),
+            std::cos(phi) * std::cos(theta);
+        QVERIFY((eulerRates({phi, theta, psi}, W * dPsi) - dPsi).norm() < 1e-13);
+        QVERIFY((skew(dPsi) * Eigen::Vector3d(1, 2, 3) - dPsi.cross(Eigen::Vector3d(1, 2, 3))).norm() < 1e-15);
+    }
+
+    void freeFallIsExact() {
+        const Airframe a = octo();
+        Plant plant(a, 0.0);  // ideal motors, commanded off
+        PlantState s = restingState(a.rotorCount());
+        const RotorVector off = RotorVector::Zero(a.rotorCount());
+        const double h = 1e-3;
+        for (int k = 0; k < 1000; ++k) plant.step(s, off, h);
+        // RK4 integrates the quadratic exactly (up to rounding).
+        QVERIFY(std::abs(s.position_m.z() - (10 - 0.5 * a.gravity_mps2)) < 1e-9);
+        QVERIFY(std::abs(s.velocity_mps.z() + a.gravity_mps2) < 1e-9);
+        QVERIFY(s.position_m.head<2>().norm() < 1e-15 && s.euler_rad.norm() < 1e-15 && s.rates_radps.norm() < 1e-15);
+    }
+
+    void noDriftAtTheHoverSpeeds() {
+        const Airframe a = octo();
+        Plant plant(a, 0.02);
+        const double hoverSpeed = std::sqrt(a.hoverThrust_N() / actuationMatrix(a).row(0).sum());
+        PlantState s = restingState(a.rotorCount(), hoverSpeed);
+        const RotorVector ref = RotorVector::Constant(a.rotorCount(), hoverSpeed);
+        QVERIFY((plant.wrench(s.rotorSpeed_radps) - hoverWrench(a)).norm() < 1e-12);
+        for (int k = 0; k < 10000; ++k) plant.step(s, ref, 1e-3);
+        QVERIFY2((s.position_m - Eigen::Vector3d(0, 0, 10)).norm() < 1e-9,
+                 qPrintable(QString::number((s.position_m - Eigen::Vector3d(0, 0, 10)).norm())));
+        QVERIFY(s.euler_rad.norm() < 1e-12 && s.rates_radps.norm() < 1e-12 && s.velocity_mps.norm() < 1e-9);
+    }
+
+    void torqueFreeRotationConservesEnergyAndMomentum() {
+        Airframe a = octo();
+        a.rotorInertia_kgm2 = 0;  // rigid body only: the Euler equations (9) with tau = 0
+        a.gravity_mps2 = 9.81;
+        Plant plant(a, 0.0);
+        PlantState s = restingState(a.rotorCount());
+        s.rates_radps = {1.5, -0.4, 2.0};
+        const Eigen::Vector3d J = a.inertia_kgm2;
+        const auto energy = [&](const PlantState& x) { return 0.5 * x.rates_radps.dot(J.cwiseProduct(x.rates_radps)); };
+        const auto worldMomentum = [&](const PlantState& x) {
+            return Eigen::Vector3d(rotationZYX(x.euler_rad) * J.cwiseProduct(x.rates_radps));
+        };
+        const double e0 = energy(s);
+        const Eigen::Vector3d L0 = worldMomentum(s);
+        const RotorVector off = RotorVector::Zero(a.rotorCount());
+        for (int k = 0; k < 500; ++k) plant.step(s, off, 1e-3);  // 0.5 s, away from the Euler singularity
+        QVERIFY(std::abs(s.euler_rad[1]) < 1.2);
+        QVERIFY2(std::abs(energy(s) - e0) < 1e-9 * e0, qPrintable(QString::number(energy(s) - e0)));
+        QVERIFY2((worldMomentum(s) - L0).norm() < 1e-8 * L0.norm(),
+                 qPrintable(QString::number((worldMomentum(s) - L0).norm())));
+    }
+
+    void gyroscopicTermCouplesRollRateIntoPitch() {
+        // Only CW rotors spinning: net rotor momentum -I_r * sum(Omega) along z. A roll rate P then
+        // gives J dQ = -(P x h)_y = -P * I_r * sum(Omega) (eq. 9 with the rotor term); thrust is
+        // switched off by zero capacities.
+        Airframe a = octo();
+        Plant plant(a, 0.0);
+        plant.setTrueCapacity(RotorVector::Zero(a.rotorCount()));
+        PlantState s = restingState(a.rotorCount());
+        RotorVector speeds = RotorVector::Zero(a.rotorCount());
+        double sumCw = 0;
+        for (int i = 0; i < a.rotorCount(); ++i)
+            if (a.rotors[i].spin == Spin::CW) speeds[i] = 500, sumCw += 500;
+        s.rotorSpeed_radps = speeds;
+        s.rates_radps = {0.1, 0, 0};
+        const double h = 1e-5;
+        plant.step(s, speeds, h);
+        const double expectedQdot = -0.1 * a.rotorInertia_kgm2 * sumCw / a.inertia_kgm2.y();
+        QVERIFY(std::abs(expectedQdot) > 1e-3);
+        QVERIFY2(std::abs(s.rates_radps.y() / h - expectedQdot) < 1e-3 * std::abs(expectedQdot),
+                 qPrintable(QString("%1 vs %2").arg(s.rates_radps.y() / h).arg(expectedQdot)));
+    }
+
+    void motorsFollowAFirstOrderLagWithinTheirLimits() {
+        const Airframe a = octo();
+        const double tau = 0.02;
+        Plant plant(a, tau);
+        PlantState s = restingState(a.rotorCount(), 0.0);
+        RotorVector ref = RotorVector::Constant(a.rotorCount(), 400.0);
+        ref[0] = 5000;  // beyond omega_max: clipped to 874
+        for (int k = 0; k < 20; ++k) plant.step(s, ref, 1e-3);
+        const double expected = 400.0 * (1 - std::exp(-0.02 / tau));
+        // RK4 at h / tau = 0.05 is accurate to about 1e-7 relative per time constant.
+        QVERIFY2(std::abs(s.rotorSpeed_radps[1] - expected) < 2e-5,
+                 qPrintable(QString::number(s.rotorSpeed_radps[1] - expected)));
+        QVERIFY(std::abs(s.rotorSpeed_radps[0] - a.rotors[0].omegaMax_radps * (1 - std::exp(-1.0))) < 5e-5);
+        ref.setConstant(-100);  // below zero: clipped to 0, speeds decay towards 0 and stay >= 0
+        for (int k = 0; k < 1000; ++k) plant.step(s, ref, 1e-3);
+        QVERIFY(s.rotorSpeed_radps.minCoeff() >= 0 && s.rotorSpeed_radps.maxCoeff() < 1e-6);
+    }
+
+    void capacityScalesTheRotorsWrench() {
+        const Airframe a = octo();
+        Plant plant(a, 0.0);
+        const RotorVector speeds = RotorVector::Constant(a.rotorCount(), 500.0);
+        const Eigen::Vector4d full = plant.wrench(speeds);
+        plant.setTrueCapacity(2, 0.0);
+        const Eigen::Vector4d faulty = plant.wrench(speeds);
+        const Eigen::Vector4d column = actuationMatrix(a).col(2) * 500.0 * 500.0;
+        QVERIFY((full - faulty - column).norm() < 1e-12);
+        plant.setTrueCapacity(2, 0.5);
+        QVERIFY((full - plant.wrench(speeds) - 0.5 * column).norm() < 1e-12);
+    }
+};
+
+QTEST_APPLESS_MAIN(TestSimPlant)
+#include "test_sim_plant.moc"
