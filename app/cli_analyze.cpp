@@ -45,7 +45,8 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
         if (takeValue(args, i, "--max-order", value)) {
             char* end = nullptr;
             const long k = std::strtol(value.c_str(), &end, 10);
-            if (value.empty() || *end != '\0' || k < 0) throw UsageError{"--max-order needs a whole number >= 0, got '" + value + "'"};
+            if (value.empty() || *end != '\0' || k < 0)
+                throw UsageError{"--max-order needs a whole number >= 0, got '" + value + "'"};
             maxOrder = static_cast<int>(k);
         } else if (takeValue(args, i, "--fault", value)) {
             faultSpecs.push_back(value);
@@ -70,7 +71,8 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
     std::vector<FaultCase> cases;
     if (faultSpecs.empty()) {
         if (maxOrder > airframe.rotorCount())
-            throw ValidationError("--max-order", std::to_string(maxOrder) + " exceeds the rotor count " + std::to_string(airframe.rotorCount()));
+            throw ValidationError("--max-order", std::to_string(maxOrder) + " exceeds the rotor count " +
+                                                     std::to_string(airframe.rotorCount()));
         cases = enumerateFaultCases(airframe.rotorCount(), maxOrder);
     } else {
         for (const std::string& s : faultSpecs) cases.push_back(parseFaultSpec(s, airframe.rotorCount()));
@@ -86,7 +88,8 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
         << fmt(airframe.hoverThrust_N(), "%.4f") << " N, 0, 0, 0])\n"
         << (paperSign ? "A*Omega - u_ref (the paper's printed sign)" : "e_p = u_ref - A*Omega* (eq. 31)")
         << "; T in N, torques in N m; margin = signed distance of u_ref to the set boundary\n\n";
-    out << "fault        e_T       e_tau_x   e_tau_y   e_tau_z  | yaw-free: e_T  e_tau_x   e_tau_y  | class          margin  facets\n";
+    out << "fault        e_T       e_tau_x   e_tau_y   e_tau_z  | yaw-free: e_T  e_tau_x   e_tau_y  | class          "
+           "margin  facets\n";
     const double sign = paperSign ? -1.0 : 1.0;
     for (const HoverAnalysis& h : table.cases) {
         std::string name = h.fault.name();
@@ -104,11 +107,12 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
     out << "\nsummary:\n";
     for (const OrderSummary& s : table.summary) {
         char buf[256];
-        std::snprintf(buf, sizeof buf,
-                      "  order %d: %d cases, %d controllable (%.1f %%), %d stabilizable (%.1f %%), %d unstable (%.1f %%); "
-                      "controllability lost in %.1f %%\n",
-                      s.order, s.cases, s.controllable, s.percent(s.controllable), s.stabilizable, s.percent(s.stabilizable),
-                      s.unstable, s.percent(s.unstable), s.percent(s.stabilizable + s.unstable));
+        std::snprintf(
+            buf, sizeof buf,
+            "  order %d: %d cases, %d controllable (%.1f %%), %d stabilizable (%.1f %%), %d unstable (%.1f %%); "
+            "controllability lost in %.1f %%\n",
+            s.order, s.cases, s.controllable, s.percent(s.controllable), s.stabilizable, s.percent(s.stabilizable),
+            s.unstable, s.percent(s.unstable), s.percent(s.stabilizable + s.unstable));
         out << buf;
     }
     return kExitOk;

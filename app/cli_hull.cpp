@@ -4,8 +4,8 @@
 #include "app/cli.h"
 #include "core/admissible_set.h"
 #include "core/exports.h"
-#include "core/json_fields.h"
 #include "core/hull_cgal.h"
+#include "core/json_fields.h"
 #include "core/project.h"
 
 namespace mavrisk::cli {
@@ -34,14 +34,22 @@ int runHull(const Args& args, std::ostream& out, std::ostream&) {
     }
     std::string projectPath, faultSpec = "healthy", sectionName = "tau_z=0", jsonTarget, objTarget, vtpTarget, value;
     for (std::size_t i = 0; i < args.size(); ++i) {
-        if (takeValue(args, i, "--fault", value)) faultSpec = value;
-        else if (takeValue(args, i, "--section", value)) sectionName = value;
-        else if (takeValue(args, i, "--json", value)) jsonTarget = value;
-        else if (takeValue(args, i, "--obj", value)) objTarget = value;
-        else if (takeValue(args, i, "--vtp", value)) vtpTarget = value;
-        else if (!args[i].empty() && args[i][0] == '-') throw UsageError{"unknown option '" + args[i] + "'"};
-        else if (projectPath.empty()) projectPath = args[i];
-        else throw UsageError{"more than one project given"};
+        if (takeValue(args, i, "--fault", value))
+            faultSpec = value;
+        else if (takeValue(args, i, "--section", value))
+            sectionName = value;
+        else if (takeValue(args, i, "--json", value))
+            jsonTarget = value;
+        else if (takeValue(args, i, "--obj", value))
+            objTarget = value;
+        else if (takeValue(args, i, "--vtp", value))
+            vtpTarget = value;
+        else if (!args[i].empty() && args[i][0] == '-')
+            throw UsageError{"unknown option '" + args[i] + "'"};
+        else if (projectPath.empty())
+            projectPath = args[i];
+        else
+            throw UsageError{"more than one project given"};
     }
     if (projectPath.empty()) throw UsageError{"no project file given"};
     if (sectionName != "tau_z=0" && sectionName != "hover")
@@ -52,7 +60,8 @@ int runHull(const Args& args, std::ostream& out, std::ostream&) {
     const FaultCase fault = parseFaultSpec(faultSpec, airframe.rotorCount());
     const AdmissibleSet set = computeAdmissibleSet(airframe, fault.capacity(airframe.capacities()));
     const Eigen::Vector4d hover = hoverWrench(airframe);
-    const PolytopeMesh mesh = sectionName == "hover" ? sectionHover(set, airframe.hoverThrust_N()) : sectionYawFree(set);
+    const PolytopeMesh mesh =
+        sectionName == "hover" ? sectionHover(set, airframe.hoverThrust_N()) : sectionYawFree(set);
     CornerHull hull;
     const bool runHull = set.hasInterior() && set.generators.cols() <= 16;
     if (runHull) hull = convexHullOfCorners(set);
@@ -77,7 +86,8 @@ int runHull(const Args& args, std::ostream& out, std::ostream&) {
         out << project.name << ", " << fault.name() << ": admissible set of dimension " << set.dimension
             << (set.hasInterior() ? "" : " (no interior)") << ", " << set.facets.size() << " distinct facets";
         if (!set.equalities.empty()) out << " within its span, " << set.equalities.size() << " equalities";
-        out << "\n  hover margin (signed distance of [m g, 0, 0, 0] to the boundary, N / N m): " << set.signedDistance(hover) << "\n";
+        out << "\n  hover margin (signed distance of [m g, 0, 0, 0] to the boundary, N / N m): "
+            << set.signedDistance(hover) << "\n";
         if (runHull)
             out << "  CGAL hull of " << (1 << set.generators.cols()) << " corner images: " << hull.simplices
                 << " triangulated simplices, " << hull.facets.size() << " distinct facets ("

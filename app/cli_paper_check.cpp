@@ -17,9 +17,12 @@ int runPaperCheck(const Args& args, std::ostream& out, std::ostream&) {
     }
     std::string jsonTarget, tables = std::string(MAVRISK_RESOURCE_DIR) + "/paper_tables.json", value;
     for (std::size_t i = 0; i < args.size(); ++i) {
-        if (takeValue(args, i, "--json", value)) jsonTarget = value;
-        else if (takeValue(args, i, "--tables", value)) tables = value;
-        else throw UsageError{"unknown argument '" + args[i] + "'"};
+        if (takeValue(args, i, "--json", value))
+            jsonTarget = value;
+        else if (takeValue(args, i, "--tables", value))
+            tables = value;
+        else
+            throw UsageError{"unknown argument '" + args[i] + "'"};
     }
     const auto checks = checkPaperTables(tables);
     if (!jsonTarget.empty()) {
@@ -30,7 +33,8 @@ int runPaperCheck(const Args& args, std::ostream& out, std::ostream&) {
     char buf[64];
     for (const PaperTableCheck& t : checks) {
         out << "Table " << t.id << ": " << t.title << "\n";
-        out << "  printed -> computed (A*Omega* - u_ref; T in N, torques in N m); '*' marks a cell that does not match\n";
+        out << "  printed -> computed (A*Omega* - u_ref; T in N, torques in N m); '*' marks a cell that does not "
+               "match\n";
         for (const PaperRow& r : t.rows) {
             std::string label = r.printedFault == r.fault ? r.fault : r.printedFault + "=" + r.fault;
             label.resize(9, ' ');
@@ -38,8 +42,8 @@ int runPaperCheck(const Args& args, std::ostream& out, std::ostream&) {
             for (const auto& col : r.columns) {
                 out << " [";
                 for (const PaperCell& c : col) {
-                    std::snprintf(buf, sizeof buf, " %5s->%7.4f%s", c.printed.c_str(), std::abs(c.computed) < 5e-13 ? 0.0 : c.computed,
-                                  c.matches ? " " : "*");
+                    std::snprintf(buf, sizeof buf, " %5s->%7.4f%s", c.printed.c_str(),
+                                  std::abs(c.computed) < 5e-13 ? 0.0 : c.computed, c.matches ? " " : "*");
                     out << buf;
                 }
                 out << " ]";

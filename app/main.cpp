@@ -14,7 +14,8 @@ namespace {
 void printUsage(std::ostream& out) {
     out << "Usage: mavrisk [PROJECT.json]        open the studio (default: the bundled octocopter)\n"
            "       mavrisk COMMAND [OPTIONS]     run headless\n\nCommands:\n";
-    for (const auto& c : mavrisk::cli::commands()) out << "  " << c.name << std::string(14 - std::string(c.name).size(), ' ') << c.summary << "\n";
+    for (const auto& c : mavrisk::cli::commands())
+        out << "  " << c.name << std::string(14 - std::string(c.name).size(), ' ') << c.summary << "\n";
     out << "\nmavrisk COMMAND --help describes a command. mavrisk --version prints the version.\n";
 }
 
@@ -32,8 +33,9 @@ int main(int argc, char** argv) {
             std::cout << "mavrisk " << MAVRISK_VERSION << "\n";
             return kExitOk;
         }
-        if (const Command* c = findCommand(first)) return runCommand(*c, Args(argv + 2, argv + argc), std::cout, std::cerr);
-        if (first.size() > 1 && first[0] == '-' ) {
+        if (const Command* c = findCommand(first))
+            return runCommand(*c, Args(argv + 2, argv + argc), std::cout, std::cerr);
+        if (first.size() > 1 && first[0] == '-') {
             std::cerr << "mavrisk: unknown option '" << first << "' (see mavrisk --help)\n";
             return kExitUsage;
         }

@@ -15,9 +15,7 @@ ActuationMatrix actuationMatrix(const Airframe& airframe) {
     return A;
 }
 
-ActuationMatrix applyCapacity(const ActuationMatrix& A, const Eigen::VectorXd& theta) {
-    return A * theta.asDiagonal();
-}
+ActuationMatrix applyCapacity(const ActuationMatrix& A, const Eigen::VectorXd& theta) { return A * theta.asDiagonal(); }
 
 Eigen::Vector4d hoverWrench(const Airframe& airframe) { return {airframe.hoverThrust_N(), 0, 0, 0}; }
 

@@ -28,9 +28,7 @@ double AdmissibleSet::minimumSlack(const Eigen::Vector4d& u) const {
     return s;
 }
 
-bool AdmissibleSet::contains(const Eigen::Vector4d& u, double tolerance) const {
-    return minimumSlack(u) >= -tolerance;
-}
+bool AdmissibleSet::contains(const Eigen::Vector4d& u, double tolerance) const { return minimumSlack(u) >= -tolerance; }
 
 double AdmissibleSet::signedDistance(const Eigen::Vector4d& u) const {
     if (hasInterior()) {
@@ -41,8 +39,7 @@ double AdmissibleSet::signedDistance(const Eigen::Vector4d& u) const {
     // generators with unit boxes.
     const Eigen::Index k = generators.cols();
     if (k == 0) return -u.norm();
-    const BvlsResult r =
-        solveBoundedLeastSquares(generators, u, Eigen::VectorXd::Zero(k), Eigen::VectorXd::Ones(k));
+    const BvlsResult r = solveBoundedLeastSquares(generators, u, Eigen::VectorXd::Zero(k), Eigen::VectorXd::Ones(k));
     const double scale = std::max(1.0, u.norm());
     return r.residualNorm <= 1e-12 * scale ? 0.0 : -r.residualNorm;
 }

@@ -47,7 +47,8 @@ void validateAirframe(const Airframe& a) {
     requirePositive(a.gravity_mps2, "airframe.gravity");
     for (int k = 0; k < 3; ++k) requirePositive(a.inertia_kgm2[k], "airframe.inertia[" + std::to_string(k) + "]");
     if (!std::isfinite(a.rotorInertia_kgm2) || a.rotorInertia_kgm2 < 0)
-        throw ValidationError("airframe.rotor_inertia", "must be a finite number >= 0, got " + num(a.rotorInertia_kgm2));
+        throw ValidationError("airframe.rotor_inertia",
+                              "must be a finite number >= 0, got " + num(a.rotorInertia_kgm2));
     if (a.rotors.empty()) throw ValidationError("airframe.rotors", "the airframe has no rotors");
     if (a.rotorCount() > kMaxRotors)
         throw ValidationError("airframe.rotors", "has " + std::to_string(a.rotorCount()) + " rotors, at most " +
@@ -72,7 +73,8 @@ void validateAirframe(const Airframe& a) {
 
 Airframe makeSymmetricAirframe(const SymmetricFrameSpec& s) {
     if (s.rotorCount < 1 || s.rotorCount > kMaxRotors)
-        throw ValidationError("rotor_count", "must be 1.." + std::to_string(kMaxRotors) + ", got " + std::to_string(s.rotorCount));
+        throw ValidationError("rotor_count",
+                              "must be 1.." + std::to_string(kMaxRotors) + ", got " + std::to_string(s.rotorCount));
     if (static_cast<int>(s.spins.size()) != s.rotorCount)
         throw ValidationError("spins", "has " + std::to_string(s.spins.size()) + " letters for " +
                                            std::to_string(s.rotorCount) + " rotors");

@@ -13,12 +13,14 @@ namespace {
 
 enum class VarState : unsigned char { AtLower, AtUpper, Free };
 
-void checkShapes(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+void checkShapes(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& lo,
+                 const Eigen::VectorXd& hi) {
     if (b.size() != A.rows()) throw ValidationError("bvls", "right-hand side size does not match the matrix rows");
     if (lo.size() != A.cols() || hi.size() != A.cols())
         throw ValidationError("bvls", "bound sizes do not match the number of variables");
     for (Eigen::Index j = 0; j < A.cols(); ++j)
-        if (!(lo[j] <= hi[j])) throw ValidationError("bvls", "lower bound above upper bound for variable " + std::to_string(j));
+        if (!(lo[j] <= hi[j]))
+            throw ValidationError("bvls", "lower bound above upper bound for variable " + std::to_string(j));
 }
 
 // Least squares on the free columns with the fixed variables moved to the right-hand side.
@@ -77,8 +79,10 @@ BvlsResult solveBoundedLeastSquares(const Eigen::MatrixXd& A, const Eigen::Vecto
         for (Eigen::Index j = 0; j < n; ++j) {
             if (rejected[j] || lo[j] == hi[j]) continue;
             double v = 0;
-            if (state[j] == VarState::AtLower) v = w[j];
-            else if (state[j] == VarState::AtUpper) v = -w[j];
+            if (state[j] == VarState::AtLower)
+                v = w[j];
+            else if (state[j] == VarState::AtUpper)
+                v = -w[j];
             if (v > bestViolation) {
                 bestViolation = v;
                 best = j;
@@ -144,9 +148,12 @@ BvlsResult solveBoundedLeastSquares(const Eigen::MatrixXd& A, const Eigen::Vecto
             for (const Eigen::Index j : freeIdx) {
                 const double eps = 1e-14 * std::max(hi[j] - lo[j], 1e-300);
                 VarState s = VarState::Free;
-                if (j == blocking) s = blockingAtUpper ? VarState::AtUpper : VarState::AtLower;
-                else if (res.x[j] <= lo[j] + eps) s = VarState::AtLower;
-                else if (res.x[j] >= hi[j] - eps) s = VarState::AtUpper;
+                if (j == blocking)
+                    s = blockingAtUpper ? VarState::AtUpper : VarState::AtLower;
+                else if (res.x[j] <= lo[j] + eps)
+                    s = VarState::AtLower;
+                else if (res.x[j] >= hi[j] - eps)
+                    s = VarState::AtUpper;
                 if (s == VarState::Free) continue;
                 state[j] = s;
                 res.x[j] = s == VarState::AtUpper ? hi[j] : lo[j];
@@ -157,7 +164,8 @@ BvlsResult solveBoundedLeastSquares(const Eigen::MatrixXd& A, const Eigen::Vecto
     res.iterations = iter;
     res.residual = b - A * res.x;
     res.residualNorm = res.residual.norm();
-    if (!res.converged) res.message = "bounded least squares reached its iteration limit (" + std::to_string(maxIter) + ")";
+    if (!res.converged)
+        res.message = "bounded least squares reached its iteration limit (" + std::to_string(maxIter) + ")";
     return res;
 }
 

@@ -6,7 +6,7 @@
 namespace mavrisk {
 
 struct BvlsSettings {
-    int maxIterations = 0;          // 0: 20 * (number of variables + 1)
+    int maxIterations = 0;             // 0: 20 * (number of variables + 1)
     double gradientTolerance = 1e-13;  // relative to ||A||_inf * (||b|| + ||A|| ||hi||)
 };
 

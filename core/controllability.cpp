@@ -8,9 +8,12 @@ namespace mavrisk {
 
 const char* hoverClassName(HoverClass c) {
     switch (c) {
-        case HoverClass::Controllable: return "controllable";
-        case HoverClass::Stabilizable: return "stabilizable";
-        case HoverClass::Unstable: return "unstable";
+        case HoverClass::Controllable:
+            return "controllable";
+        case HoverClass::Stabilizable:
+            return "stabilizable";
+        case HoverClass::Unstable:
+            return "unstable";
     }
     return "unstable";
 }
@@ -29,13 +32,14 @@ HoverAnalysis analyze(const Airframe& airframe, const ActuationMatrix& A, const 
     // eq. (31) in scaled variables Omega_s = omega_max^2 y, y in [0, 1], so the problem is
     // well conditioned; the residual is unchanged by the scaling.
     const Eigen::MatrixXd G = applyCapacity(A, h.capacity) * upper.asDiagonal();
-    const BvlsResult full = solveBoundedLeastSquares(G, h.uRef, Eigen::VectorXd::Zero(m), Eigen::VectorXd::Ones(m), settings.bvls);
+    const BvlsResult full =
+        solveBoundedLeastSquares(G, h.uRef, Eigen::VectorXd::Zero(m), Eigen::VectorXd::Ones(m), settings.bvls);
     h.ep = full.residual;
     h.omegaSquared = upper.cwiseProduct(full.x);
     // Yaw released (Sec. 3.2): the same problem without the tau_z row.
     const Eigen::MatrixXd G3 = G.topRows(3);
-    const BvlsResult yawFree =
-        solveBoundedLeastSquares(G3, h.uRef.head<3>(), Eigen::VectorXd::Zero(m), Eigen::VectorXd::Ones(m), settings.bvls);
+    const BvlsResult yawFree = solveBoundedLeastSquares(G3, h.uRef.head<3>(), Eigen::VectorXd::Zero(m),
+                                                        Eigen::VectorXd::Ones(m), settings.bvls);
     h.epYawFree = yawFree.residual;
     h.converged = full.converged && yawFree.converged;
 
@@ -75,9 +79,12 @@ std::vector<OrderSummary> summarize(const std::vector<HoverAnalysis>& cases) {
         OrderSummary& s = byOrder[h.fault.order()];
         s.order = h.fault.order();
         ++s.cases;
-        if (h.hoverClass == HoverClass::Controllable) ++s.controllable;
-        else if (h.hoverClass == HoverClass::Stabilizable) ++s.stabilizable;
-        else ++s.unstable;
+        if (h.hoverClass == HoverClass::Controllable)
+            ++s.controllable;
+        else if (h.hoverClass == HoverClass::Stabilizable)
+            ++s.stabilizable;
+        else
+            ++s.unstable;
     }
     std::vector<OrderSummary> out;
     for (auto& [order, s] : byOrder) out.push_back(s);

@@ -28,19 +28,20 @@ struct HoverAnalysis {
     FaultCase fault;
     Eigen::VectorXd capacity;
     Eigen::Vector4d uRef;
-    Eigen::Vector4d ep;         // e_p = u_ref - A diag(theta) Omega* (eq. 31 sign)
-    Eigen::Vector3d epYawFree;  // same with the yaw row removed: [T, tau_x, tau_y]
+    Eigen::Vector4d ep;            // e_p = u_ref - A diag(theta) Omega* (eq. 31 sign)
+    Eigen::Vector3d epYawFree;     // same with the yaw row removed: [T, tau_x, tau_y]
     Eigen::VectorXd omegaSquared;  // one minimiser Omega* (not unique beyond 4 rotors)
     HoverClass hoverClass = HoverClass::Unstable;
-    double margin = 0;       // signed distance of u_ref to the set boundary (>0 inside)
-    int facets = 0;          // distinct facets of the admissible set (within its affine hull)
-    int setDimension = 0;    // 4 unless the set has no interior
+    double margin = 0;     // signed distance of u_ref to the set boundary (>0 inside)
+    int facets = 0;        // distinct facets of the admissible set (within its affine hull)
+    int setDimension = 0;  // 4 unless the set has no interior
     bool converged = true;
     // The paper's tables print A Omega* - u_ref (ERRATA.md).
     Eigen::Vector4d epPaperSign() const { return -ep; }
 };
 
-HoverAnalysis analyzeHover(const Airframe& airframe, const FaultCase& fault, const ControllabilitySettings& settings = {});
+HoverAnalysis analyzeHover(const Airframe& airframe, const FaultCase& fault,
+                           const ControllabilitySettings& settings = {});
 
 struct OrderSummary {
     int order = 0;

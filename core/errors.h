@@ -19,7 +19,9 @@ public:
         : Error(field.empty() ? problem : field + ": " + problem), field_(std::move(field)) {}
     const std::string& field() const noexcept { return field_; }
     // The same error with the file (or other source) named in front: "x.json: airframe.mass: ...".
-    ValidationError inSource(const std::string& source) const { return ValidationError(field_, source + ": " + what(), 0); }
+    ValidationError inSource(const std::string& source) const {
+        return ValidationError(field_, source + ": " + what(), 0);
+    }
 
 private:
     ValidationError(std::string field, const std::string& message, int) : Error(message), field_(std::move(field)) {}

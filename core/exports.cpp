@@ -8,8 +8,8 @@
 
 namespace mavrisk {
 
-using nlohmann::json;
 using mavrisk::jsonio::toJsonArray;
+using nlohmann::json;
 
 nlohmann::json hoverAnalysisToJson(const HoverAnalysis& h) {
     json failed = json::array();
@@ -45,13 +45,18 @@ nlohmann::json summaryToJson(const std::vector<OrderSummary>& summary) {
     return out;
 }
 
-nlohmann::json faultTableToJson(const Airframe& airframe, const FaultTable& table, const ControllabilitySettings& settings) {
+nlohmann::json faultTableToJson(const Airframe& airframe, const FaultTable& table,
+                                const ControllabilitySettings& settings) {
     const ActuationMatrix A = actuationMatrix(airframe);
     json rows = json::array();
     for (int i = 0; i < 4; ++i) rows.push_back(toJsonArray(Eigen::VectorXd(A.row(i).transpose())));
     json cases = json::array();
     for (const HoverAnalysis& h : table.cases) cases.push_back(hoverAnalysisToJson(h));
-    return {{"airframe", {{"name", airframe.name}, {"rotors", airframe.rotorCount()}, {"mass", airframe.mass_kg}, {"gravity", airframe.gravity_mps2}}},
+    return {{"airframe",
+             {{"name", airframe.name},
+              {"rotors", airframe.rotorCount()},
+              {"mass", airframe.mass_kg},
+              {"gravity", airframe.gravity_mps2}}},
             {"hover", {{"u_ref", toJsonArray(hoverWrench(airframe))}, {"units", {"N", "N m", "N m", "N m"}}}},
             {"actuation_matrix", rows},
             {"sign_convention", "e_p = u_ref - A diag(theta) Omega* (eq. 31); the paper's tables print -e_p"},
@@ -82,15 +87,13 @@ std::string faultTableToCsv(const FaultTable& table) {
 
 nlohmann::json facetsToJson(const AdmissibleSet& set) {
     json facets = json::array();
-    for (const Facet& f : set.hRepresentation()) facets.push_back({{"normal", toJsonArray(f.normal)}, {"offset", f.offset}});
+    for (const Facet& f : set.hRepresentation())
+        facets.push_back({{"normal", toJsonArray(f.normal)}, {"offset", f.offset}});
     json rotors = json::array();
     for (int r : set.generatorRotor) rotors.push_back(r + 1);
-    return {{"dimension", set.dimension},
-            {"has_interior", set.hasInterior()},
-            {"facet_count", set.facets.size()},
-            {"equality_count", set.equalities.size()},
-            {"generator_rotors", rotors},
-            {"inequalities", facets}};
+    return {{"dimension", set.dimension},       {"has_interior", set.hasInterior()},
+            {"facet_count", set.facets.size()}, {"equality_count", set.equalities.size()},
+            {"generator_rotors", rotors},       {"inequalities", facets}};
 }
 
 nlohmann::json meshToJson(const PolytopeMesh& mesh) {
@@ -125,9 +128,11 @@ std::string meshToVtp(const PolytopeMesh& mesh) {
     out.precision(12);
     std::size_t connectivity = 0;
     for (const auto& f : mesh.faces) connectivity += f.size();
-    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
-        << "<Piece NumberOfPoints=\"" << mesh.vertices.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\""
-        << mesh.faces.size() << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" "
+           "byte_order=\"LittleEndian\">\n<PolyData>\n"
+        << "<Piece NumberOfPoints=\"" << mesh.vertices.size()
+        << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"" << mesh.faces.size()
+        << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
     for (const auto& p : mesh.vertices) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
     out << "</DataArray>\n</Points>\n<Polys>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
     for (const auto& f : mesh.faces) {

@@ -11,7 +11,8 @@ namespace mavrisk {
 
 nlohmann::json hoverAnalysisToJson(const HoverAnalysis& h);
 // {airframe, hover, actuation_matrix, sign_convention, tolerance, cases, summary}
-nlohmann::json faultTableToJson(const Airframe& airframe, const FaultTable& table, const ControllabilitySettings& settings);
+nlohmann::json faultTableToJson(const Airframe& airframe, const FaultTable& table,
+                                const ControllabilitySettings& settings);
 // One row per case; header names carry units.
 std::string faultTableToCsv(const FaultTable& table);
 nlohmann::json summaryToJson(const std::vector<OrderSummary>& summary);

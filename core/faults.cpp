@@ -69,8 +69,9 @@ int parseRotorNumber(const std::string& token, const std::string& spec, int roto
         throw ValidationError("fault '" + spec + "'", "'" + token + "' is not a rotor number");
     const int r = std::stoi(token);
     if (r < 1 || r > rotorCount)
-        throw ValidationError("fault '" + spec + "'", "rotor " + token + " does not exist (the airframe has rotors 1.." +
-                                                          std::to_string(rotorCount) + ")");
+        throw ValidationError(
+            "fault '" + spec + "'",
+            "rotor " + token + " does not exist (the airframe has rotors 1.." + std::to_string(rotorCount) + ")");
     return r - 1;
 }
 
@@ -89,7 +90,8 @@ FaultCase parseFaultSpec(const std::string& rawSpec, int rotorCount) {
         const std::string body = spec.substr(1);
         if (body.find('-') != std::string::npos || body.find(',') != std::string::npos) {
             std::stringstream ss(body);
-            for (std::string t; std::getline(ss, t, body.find('-') != std::string::npos ? '-' : ',');) tokens.push_back(t);
+            for (std::string t; std::getline(ss, t, body.find('-') != std::string::npos ? '-' : ',');)
+                tokens.push_back(t);
         } else {
             for (char ch : body) tokens.emplace_back(1, ch);
         }
@@ -111,10 +113,12 @@ FaultCase parseFaultSpec(const std::string& rawSpec, int rotorCount) {
         }
         for (const RotorFault& g : fc.faults)
             if (g.rotor == f.rotor)
-                throw ValidationError("fault '" + rawSpec + "'", "rotor " + std::to_string(f.rotor + 1) + " is named twice");
+                throw ValidationError("fault '" + rawSpec + "'",
+                                      "rotor " + std::to_string(f.rotor + 1) + " is named twice");
         fc.faults.push_back(f);
     }
-    std::sort(fc.faults.begin(), fc.faults.end(), [](const RotorFault& a, const RotorFault& b) { return a.rotor < b.rotor; });
+    std::sort(fc.faults.begin(), fc.faults.end(),
+              [](const RotorFault& a, const RotorFault& b) { return a.rotor < b.rotor; });
     return fc;
 }
 

@@ -7,8 +7,8 @@
 namespace mavrisk {
 
 struct RotorFault {
-    int rotor = 0;          // 0-based
-    double capacity = 0;    // remaining capacity theta in [0, 1); 0 = failed
+    int rotor = 0;        // 0-based
+    double capacity = 0;  // remaining capacity theta in [0, 1); 0 = failed
 };
 
 struct FaultCase {

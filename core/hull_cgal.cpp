@@ -72,7 +72,8 @@ CornerHull convexHullOfCorners(const AdmissibleSet& set) {
         const double offset = normal.dot(v[0]);
         bool merged = false;
         for (const Facet& f : out.facets)
-            merged = merged || (f.normal.dot(normal) > 1 - 1e-9 && std::abs(f.offset - offset) <= 1e-9 * std::max(1.0, scale));
+            merged = merged ||
+                     (f.normal.dot(normal) > 1 - 1e-9 && std::abs(f.offset - offset) <= 1e-9 * std::max(1.0, scale));
         if (!merged) out.facets.push_back({normal, offset});
     }
     return out;

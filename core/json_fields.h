@@ -16,7 +16,9 @@ inline std::string describe(const json& v) {
     return s.size() > 40 ? s.substr(0, 37) + "..." : s;
 }
 
-inline std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+inline std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+}
 inline std::string index(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 inline const json& require(const json& obj, const std::string& key, const std::string& path) {
@@ -68,15 +70,17 @@ inline const json& requireArray(const json& obj, const std::string& key, const s
 }
 
 inline Eigen::Vector3d toVector3(const json& v, const std::string& field) {
-    if (!v.is_array() || v.size() != 3) throw ValidationError(field, "must be an array of 3 numbers, got " + describe(v));
+    if (!v.is_array() || v.size() != 3)
+        throw ValidationError(field, "must be an array of 3 numbers, got " + describe(v));
     return {toNumber(v[0], index(field, 0)), toNumber(v[1], index(field, 1)), toNumber(v[2], index(field, 2))};
 }
 
 inline Eigen::VectorXd toVector(const json& v, const std::string& field, int expectedSize = -1) {
     if (!v.is_array() || (expectedSize >= 0 && static_cast<int>(v.size()) != expectedSize))
-        throw ValidationError(field, (expectedSize >= 0 ? "must be an array of " + std::to_string(expectedSize) + " numbers"
-                                                        : std::string("must be an array of numbers")) +
-                                         ", got " + describe(v));
+        throw ValidationError(field,
+                              (expectedSize >= 0 ? "must be an array of " + std::to_string(expectedSize) + " numbers"
+                                                 : std::string("must be an array of numbers")) +
+                                  ", got " + describe(v));
     Eigen::VectorXd out(v.size());
     for (std::size_t i = 0; i < v.size(); ++i) out[static_cast<Eigen::Index>(i)] = toNumber(v[i], index(field, i));
     return out;

@@ -47,7 +47,8 @@ std::vector<PaperTableCheck> checkPaperTables(const std::filesystem::path& path)
         PaperTableCheck check;
         check.id = t.at("id").get<std::string>();
         check.title = t.at("title").get<std::string>();
-        for (const json& d : t.value("known_differences", json::array())) check.knownDifferences.push_back(d.get<std::string>());
+        for (const json& d : t.value("known_differences", json::array()))
+            check.knownDifferences.push_back(d.get<std::string>());
         const json rowNotes = t.value("row_notes", json::object());
         const json& columns = t.at("columns");
         for (const json& c : columns) check.columnTitles.push_back(c.at("title").get<std::string>());
@@ -96,7 +97,8 @@ nlohmann::json paperCheckToJson(const std::vector<PaperTableCheck>& checks) {
                     cells.push_back({{"printed", c.printedValue}, {"computed", c.computed}, {"matches", c.matches}});
                 cols.push_back(cells);
             }
-            rows.push_back({{"fault", r.fault}, {"printed_fault", r.printedFault}, {"columns", cols}, {"note", r.note}});
+            rows.push_back(
+                {{"fault", r.fault}, {"printed_fault", r.printedFault}, {"columns", cols}, {"note", r.note}});
         }
         tables.push_back({{"table", t.id},
                           {"title", t.title},

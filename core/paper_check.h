@@ -8,17 +8,17 @@
 namespace mavrisk {
 
 struct PaperCell {
-    std::string printed;    // as printed, e.g. "-0.03"
+    std::string printed;  // as printed, e.g. "-0.03"
     double printedValue = 0;
-    double computed = 0;    // exact value in the paper's sign (A Omega* - u_ref)
-    bool matches = false;   // |printed - computed| within half a unit of the printed last digit
+    double computed = 0;   // exact value in the paper's sign (A Omega* - u_ref)
+    bool matches = false;  // |printed - computed| within half a unit of the printed last digit
 };
 
 struct PaperRow {
     std::string printedFault;  // label as printed (Tables 6, 7 print M37 twice)
     std::string fault;         // the case it stands for
     std::vector<std::vector<PaperCell>> columns;
-    std::string note;          // the known reason for a disagreement, if any
+    std::string note;  // the known reason for a disagreement, if any
 };
 
 struct PaperTableCheck {

@@ -1,11 +1,11 @@
 #include "core/project.h"
 
+#include <unistd.h>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <system_error>
-#include <unistd.h>
 
 #include "core/errors.h"
 #include "core/json_fields.h"
@@ -20,7 +20,8 @@ namespace {
 constexpr const char* kFormat = "mavrisk-project";
 
 Rotor rotorFromJson(const json& j, const std::string& path) {
-    rejectUnknownKeys(j, {"position", "axis", "spin", "thrust_coefficient", "drag_coefficient", "omega_max", "capacity"}, path);
+    rejectUnknownKeys(
+        j, {"position", "axis", "spin", "thrust_coefficient", "drag_coefficient", "omega_max", "capacity"}, path);
     Rotor r;
     r.position_m = toVector3(require(j, "position", path), join(path, "position"));
     if (j.contains("axis")) r.axis = toVector3(j.at("axis"), join(path, "axis"));
@@ -58,7 +59,8 @@ Airframe airframeFromJson(const json& j, const std::string& path) {
     a.inertia_kgm2 = toVector3(require(j, "inertia", path), join(path, "inertia"));
     a.rotorInertia_kgm2 = optionalNumber(j, "rotor_inertia", path, 0.0);
     const json& rotors = requireArray(j, "rotors", path);
-    for (std::size_t i = 0; i < rotors.size(); ++i) a.rotors.push_back(rotorFromJson(rotors[i], index(join(path, "rotors"), i)));
+    for (std::size_t i = 0; i < rotors.size(); ++i)
+        a.rotors.push_back(rotorFromJson(rotors[i], index(join(path, "rotors"), i)));
     validateAirframe(a);  // ranges, NaN, coincident rotors, counts
     return a;
 }
@@ -86,7 +88,8 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
     try {
         if (!root.is_object()) throw ValidationError("", "the file must hold a JSON object");
         const std::string format = requireString(root, "format", "");
-        if (format != kFormat) throw ValidationError("format", "must be \"" + std::string(kFormat) + "\", got \"" + format + "\"");
+        if (format != kFormat)
+            throw ValidationError("format", "must be \"" + std::string(kFormat) + "\", got \"" + format + "\"");
         const json& version = require(root, "version", "");
         if (!version.is_number_integer())
             throw ValidationError("version", "must be an integer, got " + describe(version));
@@ -95,7 +98,8 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
                                                  " is not supported (this build reads version " +
                                                  std::to_string(kProjectFormatVersion) + ")");
         // Blocks of later subsystems (mission, planner, simulation, results) are read here too.
-        rejectUnknownKeys(root, {"format", "version", "name", "airframe", "mission", "planner", "simulation", "results"}, "");
+        rejectUnknownKeys(root,
+                          {"format", "version", "name", "airframe", "mission", "planner", "simulation", "results"}, "");
         Project p;
         p.name = root.contains("name") ? requireString(root, "name", "") : std::string();
         p.airframe = airframeFromJson(require(root, "airframe", ""), "airframe");
@@ -107,7 +111,10 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
 }
 
 std::string projectToJsonText(const Project& p) {
-    json root = {{"format", kFormat}, {"version", kProjectFormatVersion}, {"name", p.name}, {"airframe", airframeToJson(p.airframe)}};
+    json root = {{"format", kFormat},
+                 {"version", kProjectFormatVersion},
+                 {"name", p.name},
+                 {"airframe", airframeToJson(p.airframe)}};
     return root.dump(2) + "\n";
 }
 

@@ -66,10 +66,13 @@ Polygon orderOnPlane(std::vector<Eigen::Vector3d> pts, const Eigen::Vector3d& no
     return unique;
 }
 
-PolytopeMesh clip3d(const std::vector<HalfSpace>& halfSpaces, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double eps) {
+PolytopeMesh clip3d(const std::vector<HalfSpace>& halfSpaces, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                    double eps) {
     // Box faces, each counter-clockwise seen from outside.
     std::vector<Polygon> faces;
-    auto corner = [&](int x, int y, int z) { return Eigen::Vector3d(x ? hi.x() : lo.x(), y ? hi.y() : lo.y(), z ? hi.z() : lo.z()); };
+    auto corner = [&](int x, int y, int z) {
+        return Eigen::Vector3d(x ? hi.x() : lo.x(), y ? hi.y() : lo.y(), z ? hi.z() : lo.z());
+    };
     faces.push_back({corner(0, 0, 0), corner(0, 1, 0), corner(1, 1, 0), corner(1, 0, 0)});  // -z
     faces.push_back({corner(0, 0, 1), corner(1, 0, 1), corner(1, 1, 1), corner(0, 1, 1)});  // +z
     faces.push_back({corner(0, 0, 0), corner(1, 0, 0), corner(1, 0, 1), corner(0, 0, 1)});  // -y
@@ -116,7 +119,8 @@ PolytopeMesh clip3d(const std::vector<HalfSpace>& halfSpaces, const Eigen::Vecto
     return mesh;
 }
 
-PolytopeMesh clip2d(const std::vector<HalfSpace>& halfSpaces, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double eps) {
+PolytopeMesh clip2d(const std::vector<HalfSpace>& halfSpaces, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                    double eps) {
     Polygon poly{{lo.x(), lo.y(), 0}, {hi.x(), lo.y(), 0}, {hi.x(), hi.y(), 0}, {lo.x(), hi.y(), 0}};
     for (const HalfSpace& h : halfSpaces) {
         poly = clipPolygon(poly, h, eps, nullptr);

@@ -41,8 +41,8 @@ private slots:
         // Eq. (11) with its yaw row corrected to alternating -d, +d (ERRATA 2).
         const double h = std::sqrt(3.0) / 2;
         Eigen::MatrixXd hexa(4, 6);
-        hexa << b, b, b, b, b, b, b * l, b * l / 2, -b * l / 2, -b * l, -b * l / 2, b * l / 2, 0, -h * b * l, -h * b * l, 0,
-            h * b * l, h * b * l, -d, d, -d, d, -d, d;
+        hexa << b, b, b, b, b, b, b * l, b * l / 2, -b * l / 2, -b * l, -b * l / 2, b * l / 2, 0, -h * b * l,
+            -h * b * l, 0, h * b * l, h * b * l, -d, d, -d, d, -d, d;
         QTest::newRow("eq11 hexa PNPNPN (corrected yaw row)") << "hexa-pnpnpn" << hexa;
         // Eq. (12) with the tau_y signs of rotors 3 and 6 corrected (ERRATA 3): PPNNPN.
         Eigen::MatrixXd hexa2 = hexa;
@@ -51,8 +51,8 @@ private slots:
         // Eq. (2) untransposed, N-rotor yaw entries d instead of d/2 (ERRATA 1): octo PNPNPNPN.
         const double r = std::sqrt(2.0) / 2;
         Eigen::MatrixXd octo(4, 8);
-        octo << b, b, b, b, b, b, b, b, b * l, r * b * l, 0, -r * b * l, -b * l, -r * b * l, 0, r * b * l, 0, -r * b * l, -b * l,
-            -r * b * l, 0, r * b * l, b * l, r * b * l, -d, d, -d, d, -d, d, -d, d;
+        octo << b, b, b, b, b, b, b, b, b * l, r * b * l, 0, -r * b * l, -b * l, -r * b * l, 0, r * b * l, 0,
+            -r * b * l, -b * l, -r * b * l, 0, r * b * l, b * l, r * b * l, -d, d, -d, d, -d, d, -d, d;
         QTest::newRow("eq2 octo PNPNPNPN (corrected)") << "octo-pnpnpnpn" << octo;
         QTest::newRow("eq13 octo PPNNPPNN") << "octo-ppnnppnn" << eq13(8, b, d, l, "PPNNPPNN");
     }
@@ -62,7 +62,8 @@ private slots:
         const ActuationMatrix A = actuationMatrix(presetAirframe(preset.toStdString().c_str()));
         QCOMPARE(A.cols(), expected.cols());
         for (int i = 0; i < 4; ++i)
-            for (int j = 0; j < A.cols(); ++j) QVERIFY2(std::abs(A(i, j) - expected(i, j)) <= 1e-15, qPrintable(QString("entry %1,%2").arg(i).arg(j)));
+            for (int j = 0; j < A.cols(); ++j)
+                QVERIFY2(std::abs(A(i, j) - expected(i, j)) <= 1e-15, qPrintable(QString("entry %1,%2").arg(i).arg(j)));
     }
 
     void generalColumnForTiltedAxis() {
@@ -98,7 +99,9 @@ private slots:
         const BvlsResult r = solveBoundedLeastSquares(A, hoverWrench(a), Eigen::VectorXd::Zero(4), a.omegaMaxSquared());
         QVERIFY(r.converged);
         QVERIFY(r.residualNorm < 1e-12);
-        for (int i = 0; i < 4; ++i) QVERIFY2(std::abs(std::sqrt(r.x[i]) - 569.357) < 5e-4, qPrintable(QString::number(std::sqrt(r.x[i]), 'f', 6)));
+        for (int i = 0; i < 4; ++i)
+            QVERIFY2(std::abs(std::sqrt(r.x[i]) - 569.357) < 5e-4,
+                     qPrintable(QString::number(std::sqrt(r.x[i]), 'f', 6)));
     }
 
     void symmetricGeneratorRejectsBadSpec_data() {

@@ -19,7 +19,9 @@ AdmissibleSet setOf(const Airframe& a, const std::string& fault) {
 }
 
 // Support function of the zonotope: h(v) = sum max(0, v . g_i) (independent of the facets).
-double support(const AdmissibleSet& s, const Eigen::Vector4d& v) { return (v.transpose() * s.generators).cwiseMax(0.0).sum(); }
+double support(const AdmissibleSet& s, const Eigen::Vector4d& v) {
+    return (v.transpose() * s.generators).cwiseMax(0.0).sum();
+}
 
 }  // namespace
 
@@ -30,16 +32,24 @@ private slots:
         QTest::addColumn<QString>("preset");
         QTest::addColumn<QString>("fault");
         QTest::addColumn<int>("facets");
-        QTest::newRow("octo PNPNPNPN healthy") << "octo-pnpnpnpn" << "healthy" << 52;
-        QTest::newRow("octo PPNNPPNN healthy") << "octo-ppnnppnn" << "healthy" << 52;
+        QTest::newRow("octo PNPNPNPN healthy") << "octo-pnpnpnpn"
+                                               << "healthy" << 52;
+        QTest::newRow("octo PPNNPPNN healthy") << "octo-ppnnppnn"
+                                               << "healthy" << 52;
         for (int r = 1; r <= 8; ++r) {
-            QTest::newRow(qPrintable(QString("octo PNPNPNPN M%1").arg(r))) << "octo-pnpnpnpn" << QString::number(r) << 40;
-            QTest::newRow(qPrintable(QString("octo PPNNPPNN M%1").arg(r))) << "octo-ppnnppnn" << QString::number(r) << 40;
+            QTest::newRow(qPrintable(QString("octo PNPNPNPN M%1").arg(r)))
+                << "octo-pnpnpnpn" << QString::number(r) << 40;
+            QTest::newRow(qPrintable(QString("octo PPNNPPNN M%1").arg(r)))
+                << "octo-ppnnppnn" << QString::number(r) << 40;
         }
-        QTest::newRow("octo M16") << "octo-ppnnppnn" << "1,6" << -1;
-        QTest::newRow("octo M12 partial") << "octo-ppnnppnn" << "1:0.3,2" << -1;
-        QTest::newRow("quad healthy") << "quad-pnpn" << "healthy" << 8;
-        QTest::newRow("hexa PPNNPN healthy") << "hexa-ppnnpn" << "healthy" << -1;
+        QTest::newRow("octo M16") << "octo-ppnnppnn"
+                                  << "1,6" << -1;
+        QTest::newRow("octo M12 partial") << "octo-ppnnppnn"
+                                          << "1:0.3,2" << -1;
+        QTest::newRow("quad healthy") << "quad-pnpn"
+                                      << "healthy" << 8;
+        QTest::newRow("hexa PPNNPN healthy") << "hexa-ppnnpn"
+                                             << "healthy" << -1;
     }
     void facetsAgreeWithCgalHull() {
         QFETCH(QString, preset);
@@ -55,7 +65,8 @@ private slots:
         // Every hull facet is one of the enumerated facets (same normal and offset).
         for (const Facet& h : hull.facets) {
             bool found = false;
-            for (const Facet& f : set.facets) found = found || (f.normal.dot(h.normal) > 1 - 1e-9 && std::abs(f.offset - h.offset) < 1e-7);
+            for (const Facet& f : set.facets)
+                found = found || (f.normal.dot(h.normal) > 1 - 1e-9 && std::abs(f.offset - h.offset) < 1e-7);
             QVERIFY(found);
         }
     }
@@ -74,7 +85,8 @@ private slots:
             QTest::newRow(qPrintable(QString("PNPNPNPN %1").arg(f))) << "octo-pnpnpnpn" << f;
             QTest::newRow(qPrintable(QString("PPNNPPNN %1").arg(f))) << "octo-ppnnppnn" << f;
         }
-        QTest::newRow("hexa PPNNPN healthy") << "hexa-ppnnpn" << "healthy";
+        QTest::newRow("hexa PPNNPN healthy") << "hexa-ppnnpn"
+                                             << "healthy";
     }
     void marginEqualsBruteForce() {
         // Inside, the distance to the boundary is min over unit v of h(v) - v . u. Sampling many
@@ -98,13 +110,15 @@ private slots:
             const Eigen::Vector4d v(n01(rng), n01(rng), n01(rng), n01(rng));
             seeds.push_back({f(v), v.normalized()});
         }
-        std::partial_sort(seeds.begin(), seeds.begin() + 8, seeds.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+        std::partial_sort(seeds.begin(), seeds.begin() + 8, seeds.end(),
+                          [](const auto& x, const auto& y) { return x.first < y.first; });
         double best = std::numeric_limits<double>::infinity();
         for (int s0 = 0; s0 < 8; ++s0) {
             Eigen::Vector4d v = seeds[s0].second;
             double fv = seeds[s0].first, step = 0.05;
             for (int it = 0, idle = 0; it < 20000 && step > 1e-10; ++it) {
-                const Eigen::Vector4d w = (v + step * Eigen::Vector4d(n01(rng), n01(rng), n01(rng), n01(rng))).normalized();
+                const Eigen::Vector4d w =
+                    (v + step * Eigen::Vector4d(n01(rng), n01(rng), n01(rng), n01(rng))).normalized();
                 const double fw = f(w);
                 if (fw < fv) {
                     v = w;
@@ -118,12 +132,14 @@ private slots:
             best = std::min(best, fv);
         }
         QVERIFY2(best >= margin - 1e-12, qPrintable(QString("search %1 below margin %2").arg(best).arg(margin)));
-        QVERIFY2(best <= margin * 1.02, qPrintable(QString("search %1 vs margin %2").arg(best, 0, 'g', 12).arg(margin, 0, 'g', 12)));
+        QVERIFY2(best <= margin * 1.02,
+                 qPrintable(QString("search %1 vs margin %2").arg(best, 0, 'g', 12).arg(margin, 0, 'g', 12)));
         // Exactly: the distance to the nearest facet of the independent CGAL hull.
         const CornerHull hull = convexHullOfCorners(set);
         double hullMargin = std::numeric_limits<double>::infinity();
         for (const Facet& h : hull.facets) hullMargin = std::min(hullMargin, h.offset - h.normal.dot(u));
-        QVERIFY2(std::abs(hullMargin - margin) < 1e-9, qPrintable(QString("hull %1 vs margin %2").arg(hullMargin, 0, 'g', 12).arg(margin, 0, 'g', 12)));
+        QVERIFY2(std::abs(hullMargin - margin) < 1e-9,
+                 qPrintable(QString("hull %1 vs margin %2").arg(hullMargin, 0, 'g', 12).arg(margin, 0, 'g', 12)));
     }
 
     void outsideDistanceIsTheResidual() {
@@ -149,7 +165,8 @@ private slots:
             const double d = set.signedDistance(u);
             if (std::abs(set.minimumSlack(u)) < 1e-9) continue;  // skip points on the boundary
             const Eigen::Index k = set.generators.cols();
-            const BvlsResult r = solveBoundedLeastSquares(set.generators, u, Eigen::VectorXd::Zero(k), Eigen::VectorXd::Ones(k));
+            const BvlsResult r =
+                solveBoundedLeastSquares(set.generators, u, Eigen::VectorXd::Zero(k), Eigen::VectorXd::Ones(k));
             QCOMPARE(set.contains(u), r.residualNorm < 1e-9);
             QCOMPARE(d > 0, set.contains(u));
             inside += set.contains(u);

@@ -44,8 +44,10 @@ private slots:
         QTest::addColumn<bool>("yawFree");
         for (int rotors : {4, 5, 6, 7, 8, 10, 12})
             for (int seed = 1; seed <= (rotors <= 8 ? 12 : 3); ++seed) {
-                QTest::newRow(qPrintable(QString("%1 rotors seed %2").arg(rotors).arg(seed))) << rotors << seed << false;
-                QTest::newRow(qPrintable(QString("%1 rotors seed %2 yaw-free").arg(rotors).arg(seed))) << rotors << seed << true;
+                QTest::newRow(qPrintable(QString("%1 rotors seed %2").arg(rotors).arg(seed)))
+                    << rotors << seed << false;
+                QTest::newRow(qPrintable(QString("%1 rotors seed %2 yaw-free").arg(rotors).arg(seed)))
+                    << rotors << seed << true;
             }
     }
     void agreesWithEnumeration() {
@@ -71,8 +73,9 @@ private slots:
         QVERIFY(fast.converged);
         QVERIFY((fast.x.array() >= 0).all() && (fast.x.array() <= 1).all());
         // The residual is unique even when the minimiser is not.
-        QVERIFY2((fast.residual - exact.residual).norm() <= 1e-9,
-                 qPrintable(QString("bvls %1 vs enumeration %2").arg(fast.residualNorm, 0, 'g', 15).arg(exact.residualNorm, 0, 'g', 15)));
+        QVERIFY2((fast.residual - exact.residual).norm() <= 1e-9, qPrintable(QString("bvls %1 vs enumeration %2")
+                                                                                 .arg(fast.residualNorm, 0, 'g', 15)
+                                                                                 .arg(exact.residualNorm, 0, 'g', 15)));
         QVERIFY((fast.residual - (u - G * fast.x)).norm() < 1e-12);
     }
 
@@ -81,16 +84,20 @@ private slots:
         std::mt19937 rng(42);
         for (int trial = 0; trial < 50; ++trial) {
             const Airframe a = randomAirframe(rng, 6 + trial % 7);
-            const Eigen::MatrixXd G = applyCapacity(actuationMatrix(a), a.capacities()) * a.omegaMaxSquared().asDiagonal();
+            const Eigen::MatrixXd G =
+                applyCapacity(actuationMatrix(a), a.capacities()) * a.omegaMaxSquared().asDiagonal();
             const Eigen::Vector4d u(a.hoverThrust_N() * 1.3, 0.3, -0.2, 0.05);
             const Eigen::Index n = G.cols();
             const BvlsResult r = solveBoundedLeastSquares(G, u, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n));
             const Eigen::VectorXd g = G.transpose() * r.residual;
             for (Eigen::Index j = 0; j < n; ++j) {
                 if (G.col(j).norm() == 0) continue;
-                if (r.x[j] <= 0) QVERIFY(g[j] <= 1e-10);
-                else if (r.x[j] >= 1) QVERIFY(g[j] >= -1e-10);
-                else QVERIFY2(std::abs(g[j]) <= 1e-10, qPrintable(QString::number(g[j])));
+                if (r.x[j] <= 0)
+                    QVERIFY(g[j] <= 1e-10);
+                else if (r.x[j] >= 1)
+                    QVERIFY(g[j] >= -1e-10);
+                else
+                    QVERIFY2(std::abs(g[j]) <= 1e-10, qPrintable(QString::number(g[j])));
             }
         }
     }
@@ -110,8 +117,12 @@ private slots:
 
     void rejectsInconsistentShapes() {
         Eigen::MatrixXd A = Eigen::MatrixXd::Identity(2, 2);
-        QVERIFY_THROWS_EXCEPTION(ValidationError, solveBoundedLeastSquares(A, Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones()));
-        QVERIFY_THROWS_EXCEPTION(ValidationError, solveBoundedLeastSquares(A, Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones(), Eigen::Vector2d::Zero()));
+        QVERIFY_THROWS_EXCEPTION(
+            ValidationError,
+            solveBoundedLeastSquares(A, Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones()));
+        QVERIFY_THROWS_EXCEPTION(
+            ValidationError,
+            solveBoundedLeastSquares(A, Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones(), Eigen::Vector2d::Zero()));
     }
 
     void analyzeHoverMatchesEnumerationOnRandomAirframes() {
@@ -120,9 +131,11 @@ private slots:
         for (int trial = 0; trial < 30; ++trial) {
             const Airframe a = randomAirframe(rng, 4 + trial % 5);
             const HoverAnalysis h = analyzeHover(a, FaultCase{});
-            const Eigen::MatrixXd G = applyCapacity(actuationMatrix(a), a.capacities()) * a.omegaMaxSquared().asDiagonal();
+            const Eigen::MatrixXd G =
+                applyCapacity(actuationMatrix(a), a.capacities()) * a.omegaMaxSquared().asDiagonal();
             const Eigen::Index n = G.cols();
-            const BvlsResult e = solveBoundedLeastSquaresByEnumeration(G, hoverWrench(a), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n));
+            const BvlsResult e = solveBoundedLeastSquaresByEnumeration(G, hoverWrench(a), Eigen::VectorXd::Zero(n),
+                                                                       Eigen::VectorXd::Ones(n));
             QVERIFY((h.ep - e.residual).norm() <= 1e-9);
         }
     }

@@ -16,7 +16,8 @@ Run mavrisk(const QStringList& args) {
     p.setArguments(args);
     p.start();
     p.waitForFinished(120000);
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(), p.readAllStandardError()};
+    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(),
+            p.readAllStandardError()};
 }
 
 QString project(const char* id) { return QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + id + ".json"; }
@@ -56,7 +57,8 @@ private slots:
     void analyzeSelectedFaultsAndCsv() {
         QTemporaryDir dir;
         const QString csv = dir.filePath("t.csv");
-        const Run r = mavrisk({"analyze", project("octo-pnpnpnpn"), "--fault", "1,3", "--fault", "3:0.4", "--csv", csv});
+        const Run r =
+            mavrisk({"analyze", project("octo-pnpnpnpn"), "--fault", "1,3", "--fault", "3:0.4", "--csv", csv});
         QCOMPARE(r.exitCode, 0);
         QFile f(csv);
         QVERIFY(f.open(QIODevice::ReadOnly));
@@ -70,7 +72,8 @@ private slots:
     void readableTableByDefault() {
         const Run r = mavrisk({"analyze", project("hexa-pnpnpn")});
         QCOMPARE(r.exitCode, 0);
-        QVERIFY(r.out.contains("order 2: 15 cases, 3 controllable (20.0 %), 6 stabilizable (40.0 %), 6 unstable (40.0 %)"));
+        QVERIFY(
+            r.out.contains("order 2: 15 cases, 3 controllable (20.0 %), 6 stabilizable (40.0 %), 6 unstable (40.0 %)"));
         QVERIFY(r.out.contains("no interior"));
     }
 
@@ -92,8 +95,8 @@ private slots:
 
     void hullWritesMeshesAndAgreesWithCgal() {
         QTemporaryDir dir;
-        const Run r = mavrisk({"hull", project("octo-ppnnppnn"), "--fault", "1", "--json", "-", "--obj", dir.filePath("s.obj"),
-                               "--vtp", dir.filePath("s.vtp")});
+        const Run r = mavrisk({"hull", project("octo-ppnnppnn"), "--fault", "1", "--json", "-", "--obj",
+                               dir.filePath("s.obj"), "--vtp", dir.filePath("s.vtp")});
         QCOMPARE(r.exitCode, 0);
         const QJsonObject j = QJsonDocument::fromJson(r.out).object();
         QCOMPARE(j["set"].toObject()["facet_count"].toInt(), 40);
@@ -122,14 +125,21 @@ private slots:
         QTest::addColumn<QStringList>("args");
         QTest::addColumn<int>("exitCode");
         QTest::addColumn<QString>("message");
-        QTest::newRow("missing file") << QStringList{"analyze", "/nonexistent/p.json"} << 1 << "/nonexistent/p.json: cannot be opened";
-        QTest::newRow("rotor out of range") << QStringList{"analyze", project("quad-pnpn"), "--fault", "5"} << 1 << "rotor 5 does not exist";
-        QTest::newRow("order too high") << QStringList{"analyze", project("quad-pnpn"), "--max-order", "5"} << 1 << "exceeds the rotor count 4";
-        QTest::newRow("order not a number") << QStringList{"analyze", project("quad-pnpn"), "--max-order", "two"} << 2 << "--max-order needs a whole number";
-        QTest::newRow("unknown option") << QStringList{"analyze", project("quad-pnpn"), "--frobnicate"} << 2 << "unknown option '--frobnicate'";
+        QTest::newRow("missing file") << QStringList{"analyze", "/nonexistent/p.json"} << 1
+                                      << "/nonexistent/p.json: cannot be opened";
+        QTest::newRow("rotor out of range")
+            << QStringList{"analyze", project("quad-pnpn"), "--fault", "5"} << 1 << "rotor 5 does not exist";
+        QTest::newRow("order too high") << QStringList{"analyze", project("quad-pnpn"), "--max-order", "5"} << 1
+                                        << "exceeds the rotor count 4";
+        QTest::newRow("order not a number") << QStringList{"analyze", project("quad-pnpn"), "--max-order", "two"} << 2
+                                            << "--max-order needs a whole number";
+        QTest::newRow("unknown option") << QStringList{"analyze", project("quad-pnpn"), "--frobnicate"} << 2
+                                        << "unknown option '--frobnicate'";
         QTest::newRow("no project") << QStringList{"analyze"} << 2 << "no project file given";
-        QTest::newRow("unknown preset") << QStringList{"preset", "dodecacopter"} << 1 << "'dodecacopter' is not a bundled airframe";
-        QTest::newRow("bad section") << QStringList{"hull", project("quad-pnpn"), "--section", "tau_x=0"} << 2 << "--section must be";
+        QTest::newRow("unknown preset") << QStringList{"preset", "dodecacopter"} << 1
+                                        << "'dodecacopter' is not a bundled airframe";
+        QTest::newRow("bad section") << QStringList{"hull", project("quad-pnpn"), "--section", "tau_x=0"} << 2
+                                     << "--section must be";
         QTest::newRow("unknown command") << QStringList{"analyse"} << 2 << "unknown command 'analyse'";
     }
     void badInputGivesOneClearLine() {

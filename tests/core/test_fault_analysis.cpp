@@ -45,7 +45,8 @@ class TestFaultAnalysis : public QObject {
 private slots:
     void paperTablesCellByCell_data() {
         QTest::addColumn<QString>("table");
-        for (const char* t : {"1", "2", "3", "4", "5", "6", "7"}) QTest::newRow(qPrintable(QString("Table %1").arg(t))) << t;
+        for (const char* t : {"1", "2", "3", "4", "5", "6", "7"})
+            QTest::newRow(qPrintable(QString("Table %1").arg(t))) << t;
     }
     void paperTablesCellByCell() {
         QFETCH(QString, table);
@@ -68,8 +69,9 @@ private slots:
                     } else {
                         ++disagreeing;
                         QVERIFY2(!cell.matches, qPrintable(QString::fromStdString(key) + " now matches the print"));
-                        QVERIFY2(std::abs(cell.computed - it->second) <= 2e-6,
-                                 qPrintable(QString::fromStdString(key) + ": " + QString::number(cell.computed, 'f', 7)));
+                        QVERIFY2(
+                            std::abs(cell.computed - it->second) <= 2e-6,
+                            qPrintable(QString::fromStdString(key) + ": " + QString::number(cell.computed, 'f', 7)));
                     }
                 }
         QCOMPARE(t->matching, t->cells - disagreeing);
@@ -127,15 +129,20 @@ private slots:
         QTest::addColumn<double>("margin");
         QTest::addColumn<int>("facets");
         // ERRATA.md: hover margins (N and N m mixed as in eq. 31).
-        QTest::newRow("healthy octo PNPNPNPN") << "octo-pnpnpnpn" << "healthy" << 0.2825 << 52;
-        QTest::newRow("healthy octo PPNNPPNN") << "octo-ppnnppnn" << "healthy" << 0.2825 << 52;
-        QTest::newRow("octo PNPNPNPN M1") << "octo-pnpnpnpn" << "1" << 0.1956 << 40;
-        QTest::newRow("octo PPNNPPNN M1") << "octo-ppnnppnn" << "1" << 0.1773 << 40;
+        QTest::newRow("healthy octo PNPNPNPN") << "octo-pnpnpnpn"
+                                               << "healthy" << 0.2825 << 52;
+        QTest::newRow("healthy octo PPNNPPNN") << "octo-ppnnppnn"
+                                               << "healthy" << 0.2825 << 52;
+        QTest::newRow("octo PNPNPNPN M1") << "octo-pnpnpnpn"
+                                          << "1" << 0.1956 << 40;
+        QTest::newRow("octo PPNNPPNN M1") << "octo-ppnnppnn"
+                                          << "1" << 0.1773 << 40;
         // The eight 'printed +/-0.01' doubles of Table 6: controllable with a 0.0127 N m margin.
         for (const char* f : {"M13", "M17", "M24", "M28", "M35", "M46", "M57", "M68"})
             QTest::newRow(qPrintable(QString("octo PNPNPNPN %1").arg(f))) << "octo-pnpnpnpn" << f << 0.0127 << 28;
         // Hexa PNPNPN: every single fault leaves hover exactly on the boundary.
-        QTest::newRow("hexa PNPNPN M1 on the boundary") << "hexa-pnpnpn" << "1" << 0.0 << 14;
+        QTest::newRow("hexa PNPNPN M1 on the boundary") << "hexa-pnpnpn"
+                                                        << "1" << 0.0 << 14;
     }
     void margins() {
         QFETCH(QString, preset);

@@ -76,9 +76,12 @@ private slots:
                 j[ptr] = nlohmann::json::parse(value);
             return QString::fromStdString(j.dump());
         };
-        QTest::newRow("not json") << "{\"format\": " << "not valid JSON";
-        QTest::newRow("nan literal") << QString::fromStdString(replaced(ok.dump(), "\"mass\":1.8", "\"mass\":NaN")) << "not valid JSON";
-        QTest::newRow("array root") << "[1, 2]" << "JSON object";
+        QTest::newRow("not json") << "{\"format\": "
+                                  << "not valid JSON";
+        QTest::newRow("nan literal") << QString::fromStdString(replaced(ok.dump(), "\"mass\":1.8", "\"mass\":NaN"))
+                                     << "not valid JSON";
+        QTest::newRow("array root") << "[1, 2]"
+                                    << "JSON object";
         QTest::newRow("wrong format") << with("/format", "\"other\"") << "format";
         QTest::newRow("future version") << with("/version", "7") << "version 7 is not supported";
         QTest::newRow("version string") << with("/version", "\"1\"") << "version: must be an integer";
@@ -87,19 +90,29 @@ private slots:
         QTest::newRow("negative mass") << with("/airframe/mass", "-1.8") << "airframe.mass: must be positive";
         QTest::newRow("zero mass") << with("/airframe/mass", "0") << "airframe.mass: must be positive";
         QTest::newRow("mass as string") << with("/airframe/mass", "\"heavy\"") << "airframe.mass: must be a number";
-        QTest::newRow("zero b") << with("/airframe/rotors/0/thrust_coefficient", "0") << "airframe.rotors[0].thrust_coefficient: must be positive";
-        QTest::newRow("negative d") << with("/airframe/rotors/2/drag_coefficient", "-1e-7") << "airframe.rotors[2].drag_coefficient: must be positive";
-        QTest::newRow("zero omega_max") << with("/airframe/rotors/7/omega_max", "0") << "airframe.rotors[7].omega_max: must be positive";
-        QTest::newRow("capacity above 1") << with("/airframe/rotors/0/capacity", "1.5") << "airframe.rotors[0].capacity: must be in [0, 1]";
-        QTest::newRow("zero axis") << with("/airframe/rotors/3/axis", "[0, 0, 0]") << "airframe.rotors[3].axis: has zero length";
-        QTest::newRow("empty rotors") << with("/airframe/rotors", "[]") << "airframe.rotors: the airframe has no rotors";
+        QTest::newRow("zero b") << with("/airframe/rotors/0/thrust_coefficient", "0")
+                                << "airframe.rotors[0].thrust_coefficient: must be positive";
+        QTest::newRow("negative d") << with("/airframe/rotors/2/drag_coefficient", "-1e-7")
+                                    << "airframe.rotors[2].drag_coefficient: must be positive";
+        QTest::newRow("zero omega_max") << with("/airframe/rotors/7/omega_max", "0")
+                                        << "airframe.rotors[7].omega_max: must be positive";
+        QTest::newRow("capacity above 1")
+            << with("/airframe/rotors/0/capacity", "1.5") << "airframe.rotors[0].capacity: must be in [0, 1]";
+        QTest::newRow("zero axis") << with("/airframe/rotors/3/axis", "[0, 0, 0]")
+                                   << "airframe.rotors[3].axis: has zero length";
+        QTest::newRow("empty rotors") << with("/airframe/rotors", "[]")
+                                      << "airframe.rotors: the airframe has no rotors";
         QTest::newRow("rotors not array") << with("/airframe/rotors", "{}") << "airframe.rotors: must be an array";
         QTest::newRow("bad spin") << with("/airframe/rotors/0/spin", "\"left\"") << "airframe.rotors[0].spin";
-        QTest::newRow("position of 2") << with("/airframe/rotors/1/position", "[0, 1]") << "airframe.rotors[1].position: must be an array of 3 numbers";
-        QTest::newRow("inertia of 2") << with("/airframe/inertia", "[1, 2]") << "airframe.inertia: must be an array of 3 numbers";
-        QTest::newRow("negative inertia") << with("/airframe/inertia", "[0.04, -0.04, 0.07]") << "airframe.inertia[1]: must be positive";
+        QTest::newRow("position of 2") << with("/airframe/rotors/1/position", "[0, 1]")
+                                       << "airframe.rotors[1].position: must be an array of 3 numbers";
+        QTest::newRow("inertia of 2") << with("/airframe/inertia", "[1, 2]")
+                                      << "airframe.inertia: must be an array of 3 numbers";
+        QTest::newRow("negative inertia")
+            << with("/airframe/inertia", "[0.04, -0.04, 0.07]") << "airframe.inertia[1]: must be positive";
         QTest::newRow("unknown key") << with("/airframe/gravty", "1") << "airframe.gravty: is not a known field";
-        QTest::newRow("coincident rotors") << with("/airframe/rotors/1/position", "[0, 0.211, 0]") << "airframe.rotors[1].position: coincides with rotor 1";
+        QTest::newRow("coincident rotors") << with("/airframe/rotors/1/position", "[0, 0.211, 0]")
+                                           << "airframe.rotors[1].position: coincides with rotor 1";
     }
     void badInputNamesTheField() {
         QFETCH(QString, text);
@@ -129,7 +142,8 @@ private slots:
         QCOMPARE(after, before);
         // No temporary files are left beside it.
         int files = 0;
-        for (const auto& e : std::filesystem::directory_iterator(dir.path().toStdString())) files += e.is_regular_file();
+        for (const auto& e : std::filesystem::directory_iterator(dir.path().toStdString()))
+            files += e.is_regular_file();
         QCOMPARE(files, 1);
         // An unwritable target is a FileError and writes nothing.
         QVERIFY_THROWS_EXCEPTION(FileError, saveProject(p, dir.filePath("missing/dir/p.json").toStdString()));
