@@ -104,6 +104,8 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
         p.name = root.contains("name") ? requireString(root, "name", "") : std::string();
         p.airframe = airframeFromJson(require(root, "airframe", ""), "airframe");
         if (p.name.empty()) p.name = p.airframe.name;
+        if (root.contains("simulation"))
+            p.simulation = sim::simulationSetupFromJson(root.at("simulation"), p.airframe.rotorCount(), "simulation");
         return p;
     } catch (const ValidationError& e) {
         throw e.inSource(source);
@@ -115,6 +117,7 @@ std::string projectToJsonText(const Project& p) {
                  {"version", kProjectFormatVersion},
                  {"name", p.name},
                  {"airframe", airframeToJson(p.airframe)}};
+    if (p.simulation) root["simulation"] = sim::simulationSetupToJson(*p.simulation);
     return root.dump(2) + "\n";
 }
 

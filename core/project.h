@@ -1,9 +1,11 @@
 #pragma once
 // Project files: versioned JSON ("format": "mavrisk-project", "version": 1), validated key by key.
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "core/airframe.h"
+#include "core/sim/simulation_json.h"
 
 namespace mavrisk {
 
@@ -12,6 +14,7 @@ constexpr int kProjectFormatVersion = 1;
 struct Project {
     std::string name;
     Airframe airframe;
+    std::optional<sim::SimulationSetup> simulation;  // the "simulation" block (issue 5)
 };
 
 // Parse and validate; errors are ValidationError("airframe.rotors[2].omega_max: ...") or

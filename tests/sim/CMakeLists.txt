@@ -4,3 +4,4 @@ mavrisk_add_test(test_sim_plant SOURCES test_sim_plant.cpp LIBS mavrisk_core LAB
 mavrisk_add_test(test_sim_control SOURCES test_sim_control.cpp LIBS mavrisk_core LABELS sim)
 mavrisk_add_test(test_sim_rls SOURCES test_sim_rls.cpp LIBS mavrisk_core LABELS sim)
 mavrisk_add_test(test_sim_flight SOURCES test_sim_flight.cpp LIBS mavrisk_core LABELS sim)
+mavrisk_add_test(test_sim_json SOURCES test_sim_json.cpp LIBS mavrisk_core LABELS sim)

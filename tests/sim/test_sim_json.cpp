@@ -1,0 +1,170 @@
+// The project file's `simulation` block: defaults, every field, round trip through a project,
+// and key-by-key errors that name the field and the value.
+#include <QtTest>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.h"
+#include "core/project.h"
+#include "core/sim/simulation_json.h"
+
+using namespace mavrisk;
+using namespace mavrisk::sim;
+using nlohmann::json;
+
+namespace {
+
+std::string sampleProjectText() {
+    std::ifstream in(MAVRISK_SOURCE_DIR "/projects/octo-ppnnppnn.json");
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+}  // namespace
+
+class TestSimJson : public QObject {
+    Q_OBJECT
+
+private slots:
+    void emptyBlockGivesTheDefaults() {
+        const SimulationSetup s = simulationSetupFromJson(json::object(), 8);
+        const SimulationSettings d;
+        QCOMPARE(s.settings.step_s, 1e-3);
+        QCOMPARE(s.settings.motorTimeConstant_s, d.motorTimeConstant_s);
+        QCOMPARE(s.settings.estimation.memory_s, 0.8);
+        QVERIFY(s.settings.estimation.enabled);
+        QVERIFY(s.settings.allocation == AllocationMethod::PseudoInverse);
+        QVERIFY(s.settings.faults.empty());
+        QVERIFY(s.reference.kind == ReferenceSpec::Kind::Viviani);
+        QCOMPARE(s.reference.viviani.baseHeight_m, 3.0);
+    }
+
+    void everyFieldIsRead() {
+        const json block = json::parse(R"({
+          "step": 0.002, "duration": 12, "motor_time_constant": 0.03, "output_interval": 0.05, "allocation": "bvls",
+          "gains": {"kp_z": 9, "kd_z": 6, "kp_xy": 2, "kd_xy": 3, "kp_attitude": [100, 110, 25], "kd_attitude": [20, 21, 10]},
+          "estimation": {"enabled": false, "memory": 0.5, "prior_variance": 3, "filter_time_constant": 0.02,
+                         "use_thrust": false, "excitation": 0, "excitation_frequency": 3},
+          "noise": {"position": 0.01, "velocity": 0.02, "attitude": 0.003, "gyro": 0.004, "rotor_speed": 1.5,
+                    "accelerometer": 0.05, "seed": 42},
+          "limits": {"ground_height": -1, "max_tilt": 1.0, "max_position_error": 4},
+          "faults": [{"rotor": 3, "time": 5}, {"rotor": 1, "time": 7.5, "capacity": 0.4}],
+          "reference": {"kind": "hold", "position": [1, 2, 3], "yaw": 0.5, "duration": 9}
+        })");
+        const SimulationSetup s = simulationSetupFromJson(block, 8);
+        const SimulationSettings& x = s.settings;
+        QCOMPARE(x.step_s, 0.002);
+        QCOMPARE(x.duration_s, 12.0);
+        QCOMPARE(x.motorTimeConstant_s, 0.03);
+        QCOMPARE(x.outputInterval_s, 0.05);
+        QVERIFY(x.allocation == AllocationMethod::BoundedLeastSquares);
+        QCOMPARE(x.gains.kpZ, 9.0);
+        QCOMPARE(x.gains.kdAttitude[1], 21.0);
+        QVERIFY(!x.estimation.enabled && !x.estimation.useThrust);
+        QCOMPARE(x.estimation.priorVariance, 3.0);
+        QCOMPARE(x.noise.seed, std::uint64_t(42));
+        QCOMPARE(x.noise.rotorSpeed_radps, 1.5);
+        QCOMPARE(x.limits.maxTilt_rad, 1.0);
+        QCOMPARE(int(x.faults.size()), 2);
+        QCOMPARE(x.faults[0].rotor, 2);  // 1-based in the file
+        QCOMPARE(x.faults[0].capacity, 0.0);
+        QCOMPARE(x.faults[1].capacity, 0.4);
+        QVERIFY(s.reference.kind == ReferenceSpec::Kind::Hold);
+        QCOMPARE(s.reference.hold[2], 3.0);
+        QCOMPARE(s.reference.holdDuration_s, 9.0);
+
+        // Written and read back: the same block.
+        const json written = simulationSetupToJson(s);
+        QCOMPARE(simulationSetupToJson(simulationSetupFromJson(written, 8)).dump(), written.dump());
+        QCOMPARE(written["faults"][0]["rotor"].get<int>(), 3);
+    }
+
+    void projectsCarryTheBlock() {
+        json root = json::parse(sampleProjectText());
+        QVERIFY(!projectFromJsonText(root.dump()).simulation.has_value());
+        root["simulation"] = json::parse(R"({"faults": [{"rotor": 3, "time": 5}], "estimation": {"enabled": false}})");
+        const Project p = projectFromJsonText(root.dump(), "octo.json");
+        QVERIFY(p.simulation.has_value());
+        QCOMPARE(p.simulation->settings.faults.front().rotor, 2);
+        const Project again = projectFromJsonText(projectToJsonText(p));
+        QVERIFY(again.simulation.has_value());
+        QVERIFY(!again.simulation->settings.estimation.enabled);
+        QCOMPARE(simulationSetupToJson(*again.simulation).dump(), simulationSetupToJson(*p.simulation).dump());
+    }
+
+    void errorsNameTheFieldAndValue_data() {
+        QTest::addColumn<QString>("block");
+        QTest::addColumn<QString>("field");
+        QTest::addColumn<QString>("mentions");
+        QTest::newRow("zero step") << R"({"step": 0})"
+                                   << "simulation.step"
+                                   << "0";
+        QTest::newRow("negative duration") << R"({"duration": -2})"
+                                           << "simulation.duration"
+                                           << "-2";
+        QTest::newRow("unknown rotor") << R"({"faults": [{"rotor": 9, "time": 5}]})"
+                                       << "simulation.faults[0].rotor"
+                                       << "rotor 9";
+        QTest::newRow("rotor zero") << R"({"faults": [{"rotor": 0, "time": 5}]})"
+                                    << "simulation.faults[0].rotor"
+                                    << "rotor 0";
+        QTest::newRow("fractional rotor") << R"({"faults": [{"rotor": 2.5, "time": 5}]})"
+                                          << "simulation.faults[0].rotor"
+                                          << "2.5";
+        QTest::newRow("fault without time") << R"({"faults": [{"rotor": 2}]})"
+                                            << "simulation.faults[0].time"
+                                            << "missing";
+        QTest::newRow("capacity") << R"({"faults": [{"rotor": 2, "time": 1, "capacity": 2}]})"
+                                  << "simulation.faults[0].capacity"
+                                  << "2";
+        QTest::newRow("allocation") << R"({"allocation": "magic"})"
+                                    << "simulation.allocation"
+                                    << "magic";
+        QTest::newRow("gain type") << R"({"gains": {"kp_z": "high"}})"
+                                   << "simulation.gains.kp_z"
+                                   << "high";
+        QTest::newRow("negative gain") << R"({"gains": {"kp_xy": -1}})"
+                                       << "simulation.gains.kp_xy"
+                                       << "-1";
+        QTest::newRow("unknown key") << R"({"stepp": 0.001})"
+                                     << "simulation.stepp"
+                                     << "not a known field";
+        QTest::newRow("seed") << R"({"noise": {"seed": -3}})"
+                              << "simulation.noise.seed"
+                              << "-3";
+        QTest::newRow("reference kind") << R"({"reference": {"kind": "spiral"}})"
+                                        << "simulation.reference.kind"
+                                        << "spiral";
+        QTest::newRow("enabled type") << R"({"estimation": {"enabled": 1}})"
+                                      << "simulation.estimation.enabled"
+                                      << "1";
+        QTest::newRow("tilt") << R"({"limits": {"max_tilt": 2}})"
+                              << "simulation.limits.max_tilt"
+                              << "2";
+    }
+    void errorsNameTheFieldAndValue() {
+        QFETCH(QString, block);
+        QFETCH(QString, field);
+        QFETCH(QString, mentions);
+        try {
+            simulationSetupFromJson(json::parse(block.toStdString()), 8);
+            QFAIL("accepted");
+        } catch (const ValidationError& e) {
+            QCOMPARE(QString::fromStdString(e.field()), field);
+            QVERIFY2(QString(e.what()).contains(mentions), e.what());
+        }
+        // Inside a project the message also names the file.
+        json root = json::parse(sampleProjectText());
+        root["simulation"] = json::parse(block.toStdString());
+        try {
+            projectFromJsonText(root.dump(), "octo.json");
+            QFAIL("project accepted");
+        } catch (const ValidationError& e) {
+            QVERIFY2(QString(e.what()).startsWith("octo.json: " + field), e.what());
+        }
+    }
+};
+
+QTEST_APPLESS_MAIN(TestSimJson)
+#include "test_sim_json.moc"
