@@ -1,0 +1,9 @@
+# Planners (issue 4): trajectory optimisation of eq. (48), RIP / RCP / RSP, design procedure.
+target_sources(mavrisk_core PRIVATE
+  bspline.cpp
+  qp_solver.cpp
+  mission.cpp
+  planner.cpp
+  design_procedure.cpp
+  mission_json.cpp
+)

@@ -1,0 +1,262 @@
+#include "core/planning/design_procedure.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+#include "core/errors.h"
+
+namespace mavrisk::planning {
+
+namespace {
+
+std::string fmt(double v, int digits = 2) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return buf;
+}
+
+std::string timeText(const std::optional<double>& t) { return t ? fmt(*t) + " s" : std::string("none"); }
+
+// Fills violations and readiness of a run against every mode of interest.
+void evaluate(const PlanningContext& ctx, PlannerRun& run) {
+    run.violations.clear();
+    for (const ModeSet& m : ctx.modes)
+        run.violations.push_back(countViolations(run.plan, m, ctx.settings.violationTolerance));
+    run.readiness = faultReadiness(run.plan, ctx.modes);
+}
+
+PlannerRun searchedRun(const PlanningContext& ctx, const std::string& name, const ConstraintSet& cs, double lower,
+                       ProgressSink* progress) {
+    PlannerRun run;
+    run.name = name;
+    run.searched = true;
+    run.facetsPerSample = static_cast<int>(cs.facets.size());
+    TimeSearchResult r = minimumTime(ctx, cs, lower, progress);
+    run.tMin_s = r.tMin_s;
+    run.plan = std::move(r.plan);
+    evaluate(ctx, run);
+    return run;
+}
+
+PlannerRun fixedRun(const PlanningContext& ctx, const PlanModel& model, const std::string& name,
+                    const ConstraintSet& cs) {
+    PlannerRun run;
+    run.name = name;
+    run.facetsPerSample = static_cast<int>(cs.facets.size());
+    run.plan = solvePlan(ctx, model, cs);
+    evaluate(ctx, run);
+    return run;
+}
+
+ConstraintSet rspConstraints(const PlanningContext& ctx, const std::vector<std::vector<int>>& selected) {
+    ConstraintSet cs = ripConstraints(ctx);
+    for (std::size_t m = 0; m < ctx.modes.size(); ++m) cs.add(ctx.modes[m], static_cast<int>(m), selected[m]);
+    return cs;
+}
+
+std::string rcpName(const PlanningContext& ctx, const std::vector<int>& modes) {
+    std::string s = "RCP ";
+    for (std::size_t i = 0; i < modes.size(); ++i)
+        s += (i ? "+" : "") + ctx.modes[static_cast<std::size_t>(modes[i])].name;
+    return s;
+}
+
+std::string runSummary(const PlannerRun& r) {
+    std::ostringstream os;
+    os << r.name << ": ";
+    if (r.searched) os << "T_min = " << timeText(r.tMin_s) << ", ";
+    os << "at T = " << fmt(r.plan.duration_s) << " s " << (r.plan.feasible() ? "feasible" : qpStatusName(r.plan.status))
+       << ", e_R = " << fmt(r.plan.eR_m, 4) << " m, max deviation " << fmt(r.plan.maxPositionDeviation_m, 4) << " m";
+    if (!r.plan.feasible() && !r.plan.message.empty()) os << " (" << r.plan.message << ")";
+    return os.str();
+}
+
+}  // namespace
+
+DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission, const PlannerSettings& settings,
+                                const DesignSettings& design, ProgressSink* progress) {
+    DesignResult out;
+    if (design.rspStarMaxRounds < 1) throw ValidationError("planner.rsp_star_max_rounds", "must be at least 1");
+    if (design.fixedTime_s && !(*design.fixedTime_s > 0))
+        throw ValidationError("time", "the mission time must be positive, got " + std::to_string(*design.fixedTime_s));
+
+    // (a) Modes of interest, optionally filtered by their probability.
+    std::vector<FaultCase> modes;
+    std::vector<double> probabilities;
+    const auto& p = design.rotorFailureProbability;
+    if (!p.empty() && static_cast<int>(p.size()) != airframe.rotorCount())
+        throw ValidationError("planner.rotor_failure_probability",
+                              "needs one probability per rotor (" + std::to_string(airframe.rotorCount()) + ")");
+    for (double pi : p)
+        if (!(pi >= 0 && pi <= 1))
+            throw ValidationError("planner.rotor_failure_probability", "entries must be in [0, 1]");
+    for (const FaultCase& f : design.modes) {
+        double prob = 1;
+        if (!p.empty()) {
+            for (int r = 0; r < airframe.rotorCount(); ++r) {
+                bool failed = false;
+                for (const RotorFault& rf : f.faults) failed = failed || rf.rotor == r;
+                prob *= failed ? p[static_cast<std::size_t>(r)] : 1.0 - p[static_cast<std::size_t>(r)];
+            }
+        }
+        if (prob < design.minimumModeProbability) {
+            out.droppedModes.push_back(f.name());
+            continue;
+        }
+        modes.push_back(f);
+        probabilities.push_back(prob);
+    }
+    const PlanningContext ctx = makePlanningContext(airframe, mission, settings, modes);
+    out.healthyFacets = static_cast<int>(ctx.healthy.set.facets.size());
+    for (std::size_t i = 0; i < ctx.modes.size(); ++i)
+        out.modes.push_back({ctx.modes[i].name, probabilities[i], static_cast<int>(ctx.modes[i].set.facets.size()),
+                             ctx.modes[i].set.dimension});
+    {
+        std::ostringstream os;
+        os << "(a) " << ctx.modes.size() << " fault mode(s) of interest:";
+        for (const ModeInfo& m : out.modes) os << " " << m.name << " (" << m.facets << " facets)";
+        if (!out.droppedModes.empty()) os << "; dropped as improbable: " << out.droppedModes.size();
+        out.steps.push_back(os.str());
+    }
+    const int M = static_cast<int>(ctx.modes.size());
+    const double units = 4.0 + (design.runRcp ? M + 1 : 0);
+    double done = 0;
+    auto step = [&](const std::string& stage) {
+        throwIfCancelled(progress);
+        reportProgress(progress, std::min(1.0, done / units), stage);
+        done += 1;
+    };
+
+    const ConstraintSet rip = ripConstraints(ctx);
+    if (!design.fixedTime_s) {
+        // (b) RIP minimum time.
+        step("(b) RIP minimum time");
+        out.rip = searchedRun(ctx, "RIP", rip, 0, progress);
+        out.steps.push_back("(b) " + runSummary(out.rip));
+        if (!out.rip.tMin_s)
+            throw SolverError("step (b): the RIP planner finds no plan passing the waypoints up to " +
+                              fmt(settings.timeSearch.max_s) + " s; raise planner.time_search.max or the tolerance");
+        const double tRip = *out.rip.tMin_s;
+        // (c) RCP minimum time per mode (their constraint sets contain RIP's: search from T_RIP).
+        out.missionTime_s = tRip;
+        if (design.runRcp) {
+            for (int m = 0; m < M; ++m) {
+                step("(c) RCP " + ctx.modes[static_cast<std::size_t>(m)].name + " minimum time");
+                out.rcp.push_back(searchedRun(ctx, rcpName(ctx, {m}), rcpConstraints(ctx, {m}), tRip, progress));
+                out.steps.push_back("(c) " + runSummary(out.rcp.back()));
+                if (out.rcp.back().tMin_s) out.missionTime_s = std::max(out.missionTime_s, *out.rcp.back().tMin_s);
+            }
+            if (design.runRcpIntersection && M > 1) {
+                step("(c) RCP over all modes at once");
+                std::vector<int> all(static_cast<std::size_t>(M));
+                for (int m = 0; m < M; ++m) all[static_cast<std::size_t>(m)] = m;
+                out.rcpIntersection = searchedRun(ctx, rcpName(ctx, all), rcpConstraints(ctx, all), tRip, progress);
+                out.steps.push_back("(c) intersection of all mode sets: " + runSummary(*out.rcpIntersection) +
+                                    (out.rcpIntersection->tMin_s ? " (so not infeasible for every T)" : ""));
+            }
+        }
+        // (d) The mission time: the largest minimum time found.
+        out.steps.push_back("(d) mission time T_d = " + fmt(out.missionTime_s) + " s");
+    } else {
+        out.missionTime_s = *design.fixedTime_s;
+        out.steps.push_back("(b)-(d) skipped: fixed mission time " + fmt(out.missionTime_s) + " s");
+    }
+
+    // (e) Inequalities of each mode violated by the RIP plan at T_d.
+    step("(e) RIP violations at T_d");
+    const PlanModel modelD = buildPlanModel(ctx, out.missionTime_s);
+    const PlannerRun ripD = fixedRun(ctx, modelD, "RIP", rip);
+    out.selected.clear();
+    int selectedTotal = 0;
+    {
+        std::ostringstream os;
+        os << "(e) RIP at T_d violates:";
+        for (int m = 0; m < M; ++m) {
+            const ViolationCount& v = ripD.violations[static_cast<std::size_t>(m)];
+            out.selected.push_back(v.facets);
+            out.ripAtMissionTime.push_back(v);
+            selectedTotal += static_cast<int>(v.facets.size());
+            os << " " << ctx.modes[static_cast<std::size_t>(m)].name << ": " << v.facets.size() << " inequalities in "
+               << v.pairs << " (sample, inequality) pairs at " << v.samples << " samples;";
+        }
+        out.steps.push_back(os.str());
+    }
+
+    // (f) RSP: healthy set plus the selected inequalities; its minimum time.
+    const ConstraintSet rsp = rspConstraints(ctx, out.selected);
+    out.comparisonTime_s = out.missionTime_s;
+    if (design.runRsp) {
+        step("(f) RSP minimum time");
+        if (!design.fixedTime_s) {
+            out.rsp = searchedRun(ctx, "RSP", rsp, out.rip.tMin_s.value_or(0), progress);
+            out.steps.push_back("(f) " + runSummary(*out.rsp) + " with " + std::to_string(selectedTotal) +
+                                " selected inequalities");
+            if (out.rsp->tMin_s) out.comparisonTime_s = std::max(out.comparisonTime_s, *out.rsp->tMin_s);
+        }
+    }
+
+    // Comparison of all planners at one time (Tables 9, 11, 13).
+    step("comparison at T = " + fmt(out.comparisonTime_s) + " s");
+    const PlanModel modelC =
+        out.comparisonTime_s == out.missionTime_s ? modelD : buildPlanModel(ctx, out.comparisonTime_s);
+    out.atComparison.push_back(out.comparisonTime_s == out.missionTime_s ? ripD : fixedRun(ctx, modelC, "RIP", rip));
+    if (design.runRcp) {
+        for (int m = 0; m < M; ++m)
+            out.atComparison.push_back(fixedRun(ctx, modelC, rcpName(ctx, {m}), rcpConstraints(ctx, {m})));
+        if (design.runRcpIntersection && M > 1) {
+            std::vector<int> all(static_cast<std::size_t>(M));
+            for (int m = 0; m < M; ++m) all[static_cast<std::size_t>(m)] = m;
+            out.atComparison.push_back(fixedRun(ctx, modelC, rcpName(ctx, all), rcpConstraints(ctx, all)));
+        }
+    }
+    if (design.runRsp) out.atComparison.push_back(fixedRun(ctx, modelC, "RSP", rsp));
+
+    // RSP*: add what the current plan still violates, re-solve, until clean or out of rounds.
+    if (design.runRspStar) {
+        std::vector<std::vector<int>> sel = out.selected;
+        PlannerRun star = design.runRsp ? out.atComparison.back() : fixedRun(ctx, modelC, "RSP", rsp);
+        star.name = "RSP*";
+        int total = selectedTotal;
+        for (int round = 1; round <= design.rspStarMaxRounds; ++round) {
+            step("RSP* round " + std::to_string(round));
+            done -= 1;  // rounds share one progress unit
+            int added = 0;
+            for (int m = 0; m < M; ++m) {
+                auto& s = sel[static_cast<std::size_t>(m)];
+                for (int f : star.violations[static_cast<std::size_t>(m)].facets)
+                    if (std::find(s.begin(), s.end(), f) == s.end()) {
+                        s.push_back(f);
+                        ++added;
+                    }
+            }
+            int pairs = 0;
+            for (const ViolationCount& v : star.violations) pairs += v.pairs;
+            if (pairs == 0) {
+                out.rspStarClean = star.plan.feasible();
+                break;
+            }
+            if (added == 0) break;  // violations of already imposed inequalities: only tolerance-level
+            total += added;
+            star = fixedRun(ctx, modelC, "RSP*", rspConstraints(ctx, sel));
+            int left = 0;
+            for (const ViolationCount& v : star.violations) left += v.pairs;
+            out.rspStarRounds.push_back({round, added, total, left, star.plan.feasible()});
+            if (!star.plan.feasible()) break;
+            if (left == 0) {
+                out.rspStarClean = true;
+                break;
+            }
+        }
+        std::ostringstream os;
+        os << "RSP*: " << out.rspStarRounds.size() << " round(s), " << total << " selected inequalities, "
+           << (out.rspStarClean ? "no selected-mode inequality violated" : "residual violations remain (see the table)")
+           << "; e_R = " << fmt(star.plan.eR_m, 4) << " m";
+        out.steps.push_back(os.str());
+        out.atComparison.push_back(std::move(star));
+    }
+    reportProgress(progress, 1.0, "done");
+    return out;
+}
+
+}  // namespace mavrisk::planning

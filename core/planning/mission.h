@@ -1,0 +1,54 @@
+#pragma once
+// Missions for the planners (Sec. 5.2, 5.4): waypoints q_i = [x, y, z, psi] with weights alpha_i
+// and times t_i, bounds on q, qdot and qddot, and the paper's Viviani-curve mission generator.
+#include <Eigen/Core>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "core/trajectory.h"
+
+namespace mavrisk::planning {
+
+struct Waypoint {
+    Eigen::Vector4d q = Eigen::Vector4d::Zero();  // [x, y, z, psi] [m, m, m, rad]
+    double weight = 1.0;                          // alpha_i in [0, 1] (eq. 47)
+    std::optional<double> time_s;                 // on the mission's nominal duration; scaled with T
+};
+
+struct MissionBounds {
+    static constexpr double inf = std::numeric_limits<double>::infinity();
+    Eigen::Vector4d qMin = Eigen::Vector4d::Constant(-inf), qMax = Eigen::Vector4d::Constant(inf);
+    Eigen::Vector4d qdotMin = Eigen::Vector4d::Constant(-inf), qdotMax = Eigen::Vector4d::Constant(inf);
+    Eigen::Vector4d qddotMin = Eigen::Vector4d::Constant(-inf), qddotMax = Eigen::Vector4d::Constant(inf);
+};
+
+struct Mission {
+    std::vector<Waypoint> waypoints;
+    MissionBounds bounds;
+    // Nominal mission time [s]: the time of a plan when none is asked for, and the time base of
+    // explicit waypoint times (which scale with the planned time T as t_i * T / duration).
+    std::optional<double> duration_s;
+};
+
+// Throws ValidationError ("mission.waypoints[3].q[2]: ...") for fewer than 2 waypoints, NaN/inf,
+// weights outside [0, 1] or all zero, non-increasing or out-of-range times, inverted bounds and
+// waypoints outside the position bounds.
+void validateMission(const Mission& mission);
+
+// Waypoint times for a plan of duration T: explicit times scaled by T / duration, otherwise
+// spread uniformly over [0, T].
+std::vector<double> waypointTimes(const Mission& mission, double duration_s);
+
+// The paper's mission (Sec. 5.4): waypoints uniformly along the Viviani curve of core/trajectory.h
+// (s in [0, 4 pi]), equally spaced in arc length, yaw constant, every weight 1.
+// Calibration (README): the paper states no size; radius 23.5 m (base height 50 m) with the planner defaults gives the
+// octocopter a RIP minimum time near the paper's 16 s.
+struct VivianiMissionSettings {
+    VivianiCurveParams curve{23.5, 50.0, 0.0, 20.0};
+    int waypointCount = 21;
+    bool uniformInArcLength = true;  // false: uniform in the curve parameter s
+};
+Mission makeVivianiMission(const VivianiMissionSettings& settings = {});
+
+}  // namespace mavrisk::planning

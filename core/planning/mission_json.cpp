@@ -1,0 +1,226 @@
+#include "core/planning/mission_json.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/json_fields.h"
+
+namespace mavrisk::planning {
+
+using nlohmann::json;
+namespace jf = mavrisk::jsonio;
+
+namespace {
+
+// Four numbers; null entries mean "unbounded" (+/- infinity by `sign`).
+Eigen::Vector4d boundVector(const json& v, const std::string& field, double sign) {
+    if (!v.is_array() || v.size() != 4)
+        throw ValidationError(field, "must be an array of 4 numbers or nulls [x, y, z, psi], got " + jf::describe(v));
+    Eigen::Vector4d out;
+    for (std::size_t i = 0; i < 4; ++i)
+        out[static_cast<Eigen::Index>(i)] =
+            v[i].is_null() ? sign * std::numeric_limits<double>::infinity() : jf::toNumber(v[i], jf::index(field, i));
+    return out;
+}
+
+json boundJson(const Eigen::Vector4d& v) {
+    json a = json::array();
+    for (int i = 0; i < 4; ++i) a.push_back(std::isfinite(v[i]) ? json(v[i]) : json(nullptr));
+    return a;
+}
+
+int requireInt(const json& obj, const std::string& key, const std::string& path, int fallback) {
+    if (!obj.contains(key)) return fallback;
+    const json& v = obj.at(key);
+    if (!v.is_number_integer())
+        throw ValidationError(jf::join(path, key), "must be an integer, got " + jf::describe(v));
+    return v.get<int>();
+}
+
+}  // namespace
+
+MissionBlock missionFromJson(const json& j, const std::string& path) {
+    if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
+    jf::rejectUnknownKeys(j, {"generator", "waypoints", "duration", "bounds"}, path);
+    MissionBlock block;
+    const bool hasGen = j.contains("generator"), hasWp = j.contains("waypoints");
+    if (hasGen == hasWp) throw ValidationError(path, "needs exactly one of `generator` and `waypoints`");
+    if (hasGen) {
+        const std::string gp = jf::join(path, "generator");
+        const json& g = j.at("generator");
+        if (!g.is_object()) throw ValidationError(gp, "must be an object, got " + jf::describe(g));
+        jf::rejectUnknownKeys(g, {"type", "radius", "base_height", "yaw", "waypoints", "spacing"}, gp);
+        const std::string type = jf::requireString(g, "type", gp);
+        if (type != "viviani") throw ValidationError(jf::join(gp, "type"), "must be \"viviani\", got \"" + type + "\"");
+        VivianiMissionSettings vs;
+        vs.curve.radius_m = g.contains("radius") ? jf::requirePositive(g, "radius", gp) : vs.curve.radius_m;
+        vs.curve.baseHeight_m = jf::optionalNumber(g, "base_height", gp, vs.curve.baseHeight_m);
+        vs.curve.yaw_rad = jf::optionalNumber(g, "yaw", gp, vs.curve.yaw_rad);
+        vs.waypointCount = requireInt(g, "waypoints", gp, vs.waypointCount);
+        if (vs.waypointCount < 2) throw ValidationError(jf::join(gp, "waypoints"), "needs at least 2 waypoints");
+        if (g.contains("spacing")) {
+            const std::string sp = jf::requireString(g, "spacing", gp);
+            if (sp != "arc_length" && sp != "parameter")
+                throw ValidationError(jf::join(gp, "spacing"),
+                                      "must be \"arc_length\" or \"parameter\", got \"" + sp + "\"");
+            vs.uniformInArcLength = sp == "arc_length";
+        }
+        if (j.contains("duration")) vs.curve.duration_s = jf::requirePositive(j, "duration", path);
+        block.generator = vs;
+        block.mission = makeVivianiMission(vs);
+    } else {
+        const json& wps = jf::requireArray(j, "waypoints", path);
+        for (std::size_t i = 0; i < wps.size(); ++i) {
+            const std::string wp = jf::index(jf::join(path, "waypoints"), i);
+            if (!wps[i].is_object()) throw ValidationError(wp, "must be an object, got " + jf::describe(wps[i]));
+            jf::rejectUnknownKeys(wps[i], {"q", "weight", "time"}, wp);
+            Waypoint w;
+            w.q = jf::toVector(jf::require(wps[i], "q", wp), jf::join(wp, "q"), 4);
+            w.weight = jf::optionalNumber(wps[i], "weight", wp, 1.0);
+            if (wps[i].contains("time")) w.time_s = jf::requireNumber(wps[i], "time", wp);
+            block.mission.waypoints.push_back(w);
+        }
+        if (j.contains("duration")) block.mission.duration_s = jf::requirePositive(j, "duration", path);
+    }
+    if (j.contains("bounds")) {
+        const std::string bp = jf::join(path, "bounds");
+        const json& b = j.at("bounds");
+        if (!b.is_object()) throw ValidationError(bp, "must be an object, got " + jf::describe(b));
+        jf::rejectUnknownKeys(b, {"q_min", "q_max", "qdot_min", "qdot_max", "qddot_min", "qddot_max"}, bp);
+        MissionBounds& mb = block.mission.bounds;
+        struct Item {
+            const char* key;
+            Eigen::Vector4d* v;
+            double sign;
+        } items[] = {{"q_min", &mb.qMin, -1},      {"q_max", &mb.qMax, 1},          {"qdot_min", &mb.qdotMin, -1},
+                     {"qdot_max", &mb.qdotMax, 1}, {"qddot_min", &mb.qddotMin, -1}, {"qddot_max", &mb.qddotMax, 1}};
+        for (const Item& it : items)
+            if (b.contains(it.key)) *it.v = boundVector(b.at(it.key), jf::join(bp, it.key), it.sign);
+    }
+    validateMission(block.mission);
+    return block;
+}
+
+json missionToJson(const MissionBlock& block) {
+    json j = json::object();
+    const Mission& m = block.mission;
+    if (block.generator) {
+        const VivianiMissionSettings& vs = *block.generator;
+        j["generator"] = {{"type", "viviani"},
+                          {"radius", vs.curve.radius_m},
+                          {"base_height", vs.curve.baseHeight_m},
+                          {"yaw", vs.curve.yaw_rad},
+                          {"waypoints", vs.waypointCount},
+                          {"spacing", vs.uniformInArcLength ? "arc_length" : "parameter"}};
+        j["duration"] = vs.curve.duration_s;
+    } else {
+        json wps = json::array();
+        for (const Waypoint& w : m.waypoints) {
+            json o = {{"q", jf::toJsonArray(w.q)}, {"weight", w.weight}};
+            if (w.time_s) o["time"] = *w.time_s;
+            wps.push_back(o);
+        }
+        j["waypoints"] = wps;
+        if (m.duration_s) j["duration"] = *m.duration_s;
+    }
+    const MissionBounds& b = m.bounds;
+    json bj = json::object();
+    auto put = [&](const char* key, const Eigen::Vector4d& v) {
+        if (v.allFinite() || (v.array().abs() < std::numeric_limits<double>::infinity()).any()) bj[key] = boundJson(v);
+    };
+    put("q_min", b.qMin);
+    put("q_max", b.qMax);
+    put("qdot_min", b.qdotMin);
+    put("qdot_max", b.qdotMax);
+    put("qddot_min", b.qddotMin);
+    put("qddot_max", b.qddotMax);
+    if (!bj.empty()) j["bounds"] = bj;
+    return j;
+}
+
+PlannerBlock plannerFromJson(const json& j, const std::string& path) {
+    if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
+    jf::rejectUnknownKeys(j,
+                          {"samples", "knots_per_interval", "rest_at_ends", "snap_weight", "acceleration_weight",
+                           "waypoint_tolerance", "yaw_tolerance", "violation_tolerance", "time_search", "modes",
+                           "rotor_failure_probability", "minimum_mode_probability", "rsp_star_max_rounds"},
+                          path);
+    PlannerBlock b;
+    PlannerSettings& s = b.settings;
+    s.samples = requireInt(j, "samples", path, s.samples);
+    s.knotsPerInterval = requireInt(j, "knots_per_interval", path, s.knotsPerInterval);
+    s.restAtEnds = jf::optionalBool(j, "rest_at_ends", path, s.restAtEnds);
+    s.snapWeight = jf::optionalNumber(j, "snap_weight", path, s.snapWeight);
+    s.accelerationWeight = jf::optionalNumber(j, "acceleration_weight", path, s.accelerationWeight);
+    s.waypointTolerance_m = jf::optionalNumber(j, "waypoint_tolerance", path, s.waypointTolerance_m);
+    s.yawTolerance_rad = jf::optionalNumber(j, "yaw_tolerance", path, s.yawTolerance_rad);
+    s.violationTolerance = jf::optionalNumber(j, "violation_tolerance", path, s.violationTolerance);
+    if (j.contains("time_search")) {
+        const std::string tp = jf::join(path, "time_search");
+        const json& t = j.at("time_search");
+        if (!t.is_object()) throw ValidationError(tp, "must be an object, got " + jf::describe(t));
+        jf::rejectUnknownKeys(t, {"method", "min", "max", "tolerance", "step"}, tp);
+        TimeSearchSettings& ts = s.timeSearch;
+        if (t.contains("method")) {
+            const std::string m = jf::requireString(t, "method", tp);
+            if (m != "bisection" && m != "grid")
+                throw ValidationError(jf::join(tp, "method"), "must be \"bisection\" or \"grid\", got \"" + m + "\"");
+            ts.method = m == "grid" ? TimeSearchSettings::Method::Grid : TimeSearchSettings::Method::Bisection;
+        }
+        ts.min_s = jf::optionalNumber(t, "min", tp, ts.min_s);
+        ts.max_s = jf::optionalNumber(t, "max", tp, ts.max_s);
+        ts.tolerance_s = jf::optionalNumber(t, "tolerance", tp, ts.tolerance_s);
+        ts.step_s = jf::optionalNumber(t, "step", tp, ts.step_s);
+    }
+    if (j.contains("modes")) {
+        const json& m = jf::requireArray(j, "modes", path);
+        for (std::size_t i = 0; i < m.size(); ++i) {
+            if (!m[i].is_string())
+                throw ValidationError(jf::index(jf::join(path, "modes"), i),
+                                      "must be a fault spec string like \"M16\"");
+            b.modes.push_back(m[i].get<std::string>());
+        }
+    }
+    if (j.contains("rotor_failure_probability")) {
+        const Eigen::VectorXd p =
+            jf::toVector(j.at("rotor_failure_probability"), jf::join(path, "rotor_failure_probability"));
+        for (Eigen::Index i = 0; i < p.size(); ++i) {
+            if (p[i] < 0 || p[i] > 1)
+                throw ValidationError(
+                    jf::index(jf::join(path, "rotor_failure_probability"), static_cast<std::size_t>(i)),
+                    "must be in [0, 1]");
+            b.rotorFailureProbability.push_back(p[i]);
+        }
+    }
+    b.minimumModeProbability = jf::optionalNumber(j, "minimum_mode_probability", path, 0.0);
+    b.rspStarMaxRounds = requireInt(j, "rsp_star_max_rounds", path, b.rspStarMaxRounds);
+    if (b.rspStarMaxRounds < 1) throw ValidationError(jf::join(path, "rsp_star_max_rounds"), "must be at least 1");
+    validatePlannerSettings(s);
+    return b;
+}
+
+json plannerToJson(const PlannerBlock& b) {
+    const PlannerSettings& s = b.settings;
+    const TimeSearchSettings& ts = s.timeSearch;
+    json j = {{"samples", s.samples},
+              {"knots_per_interval", s.knotsPerInterval},
+              {"rest_at_ends", s.restAtEnds},
+              {"snap_weight", s.snapWeight},
+              {"acceleration_weight", s.accelerationWeight},
+              {"waypoint_tolerance", s.waypointTolerance_m},
+              {"yaw_tolerance", s.yawTolerance_rad},
+              {"violation_tolerance", s.violationTolerance},
+              {"time_search",
+               {{"method", ts.method == TimeSearchSettings::Method::Grid ? "grid" : "bisection"},
+                {"min", ts.min_s},
+                {"max", ts.max_s},
+                {"tolerance", ts.tolerance_s},
+                {"step", ts.step_s}}},
+              {"rsp_star_max_rounds", b.rspStarMaxRounds}};
+    if (!b.modes.empty()) j["modes"] = b.modes;
+    if (!b.rotorFailureProbability.empty()) j["rotor_failure_probability"] = b.rotorFailureProbability;
+    if (b.minimumModeProbability > 0) j["minimum_mode_probability"] = b.minimumModeProbability;
+    return j;
+}
+
+}  // namespace mavrisk::planning

@@ -1,0 +1,32 @@
+#pragma once
+// The project file's `mission` and `planner` blocks (README: "Project file: mission and planner"),
+// read key by key with errors naming the field.
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/planning/mission.h"
+#include "core/planning/planner.h"
+
+namespace mavrisk::planning {
+
+struct MissionBlock {
+    Mission mission;                                  // the waypoints in use (generated or given)
+    std::optional<VivianiMissionSettings> generator;  // set: `mission` was generated from it
+};
+
+struct PlannerBlock {
+    PlannerSettings settings;
+    std::vector<std::string> modes;               // fault specs ("M1", "1,6"); empty: the CLI's choice
+    std::vector<double> rotorFailureProbability;  // optional, one per rotor
+    double minimumModeProbability = 0;
+    int rspStarMaxRounds = 10;
+};
+
+MissionBlock missionFromJson(const nlohmann::json& j, const std::string& path = "mission");
+nlohmann::json missionToJson(const MissionBlock& block);
+PlannerBlock plannerFromJson(const nlohmann::json& j, const std::string& path = "planner");
+nlohmann::json plannerToJson(const PlannerBlock& block);
+
+}  // namespace mavrisk::planning

@@ -1,0 +1,467 @@
+#include "core/planning/planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.h"
+
+namespace mavrisk::planning {
+
+namespace {
+constexpr int kAxes = 4;
+constexpr int kX = 0, kY = 1, kZ = 2, kPsi = 3;
+int degreeOf(int axis) { return axis < 2 ? 7 : 3; }
+// Derivative order whose square is minimised (eqs. 44, 45): snap for x, y, acceleration for z, psi.
+int costOrderOf(int axis) { return axis < 2 ? 4 : 2; }
+}  // namespace
+
+void validatePlannerSettings(const PlannerSettings& s) {
+    // A sample check of a fourth derivative needs a five-point stencil; fewer samples cannot
+    // resolve the snap that drives the torques.
+    if (s.samples < 5) throw ValidationError("planner.samples", "must be at least 5, got " + std::to_string(s.samples));
+    if (s.knotsPerInterval < 1 || s.knotsPerInterval > 64)
+        throw ValidationError("planner.knots_per_interval", "must be in [1, 64]");
+    auto positive = [](double v, const char* f) {
+        if (!(v > 0) || !std::isfinite(v))
+            throw ValidationError(std::string("planner.") + f, "must be positive and finite");
+    };
+    positive(s.snapWeight, "snap_weight");
+    positive(s.accelerationWeight, "acceleration_weight");
+    positive(s.waypointTolerance_m, "waypoint_tolerance");
+    positive(s.yawTolerance_rad, "yaw_tolerance");
+    if (!(s.violationTolerance >= 0) || !std::isfinite(s.violationTolerance))
+        throw ValidationError("planner.violation_tolerance", "must be non-negative and finite");
+    const TimeSearchSettings& t = s.timeSearch;
+    positive(t.min_s, "time_search.min");
+    positive(t.max_s, "time_search.max");
+    positive(t.tolerance_s, "time_search.tolerance");
+    positive(t.step_s, "time_search.step");
+    if (t.max_s < t.min_s) throw ValidationError("planner.time_search.max", "must not be below time_search.min");
+}
+
+ModeSet makeModeSet(const Airframe& airframe, const FaultCase& fault) {
+    ModeSet m;
+    m.name = fault.name();
+    m.fault = fault;
+    m.set = computeAdmissibleSet(airframe, fault.capacity(airframe.capacities()));
+    m.inequalities = m.set.hRepresentation();
+    return m;
+}
+
+void ConstraintSet::add(const ModeSet& set, int modeIndex) {
+    for (std::size_t i = 0; i < set.inequalities.size(); ++i) {
+        facets.push_back(set.inequalities[i]);
+        origins.push_back({modeIndex, static_cast<int>(i)});
+    }
+}
+
+void ConstraintSet::add(const ModeSet& set, int modeIndex, const std::vector<int>& facetIndices) {
+    for (int i : facetIndices) {
+        facets.push_back(set.inequalities.at(static_cast<std::size_t>(i)));
+        origins.push_back({modeIndex, i});
+    }
+}
+
+Eigen::Matrix4d flatWrenchMatrix(const Airframe& airframe, double psi) {
+    const double m = airframe.mass_kg, g = airframe.gravity_mps2;
+    const Eigen::Vector3d J = airframe.inertia_kgm2;
+    const double s = std::sin(psi), c = std::cos(psi);
+    Eigen::Matrix4d M = Eigen::Matrix4d::Zero();  // columns: z'', x'''', y'''', psi''
+    M(0, 0) = m;                                  // eq. (20): T = m (g + z'')
+    // eq. (26) differentiated twice at constant psi_ref: [phi'', theta''] = R(psi) [x'''', y''''] / g;
+    // eq. (22): tau = J [phi'', theta'', psi''].
+    M(1, 1) = J[0] * s / g;
+    M(1, 2) = -J[0] * c / g;
+    M(2, 1) = J[1] * c / g;
+    M(2, 2) = J[1] * s / g;
+    M(3, 3) = J[2];
+    return M;
+}
+
+Eigen::Vector4d flatWrench(const Airframe& airframe, const FlatOutputSample& s, double psiRef) {
+    const Eigen::Vector4d features(s.d2q[kZ], s.d4q[kX], s.d4q[kY], s.d2q[kPsi]);
+    return Eigen::Vector4d(airframe.hoverThrust_N(), 0, 0, 0) + flatWrenchMatrix(airframe, psiRef) * features;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+SplineTrajectory::SplineTrajectory(std::vector<BSplineBasis> bases, std::vector<Eigen::VectorXd> controlPoints)
+    : bases_(std::move(bases)), control_(std::move(controlPoints)) {}
+
+FlatOutputSample SplineTrajectory::evaluate(double t) const {
+    FlatOutputSample out;
+    out.t = t;
+    const double T = duration();
+    Eigen::MatrixXd ders;
+    for (int a = 0; a < kAxes; ++a) {
+        const BSplineBasis& b = bases_[static_cast<std::size_t>(a)];
+        const int first = b.evaluate(std::clamp(t, 0.0, T), 4, ders);
+        const Eigen::VectorXd v = ders * control_[static_cast<std::size_t>(a)].segment(first, b.degree() + 1);
+        out.q[a] = v[0];
+        if (t > T) continue;  // holds the end state (at rest) after the mission
+        out.dq[a] = v[1];
+        out.d2q[a] = v[2];
+        out.d3q[a] = v[3];
+        out.d4q[a] = v[4];
+    }
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+PlanningContext makePlanningContext(const Airframe& airframe, const Mission& mission, const PlannerSettings& settings,
+                                    const std::vector<FaultCase>& modes) {
+    validateAirframe(airframe);
+    validateMission(mission);
+    validatePlannerSettings(settings);
+    PlanningContext ctx{airframe, mission, settings, makeModeSet(airframe, FaultCase{}), {}};
+    for (const FaultCase& f : modes) ctx.modes.push_back(makeModeSet(airframe, f));
+    return ctx;
+}
+
+Eigen::VectorXd PlanModel::controlPointsOf(const Eigen::VectorXd& x, int axis) const {
+    const int n = bases[static_cast<std::size_t>(axis)].controlCount();
+    const int tie = tied[static_cast<std::size_t>(axis)], count = varCount[static_cast<std::size_t>(axis)];
+    Eigen::VectorXd p(n);
+    for (int i = 0; i < n; ++i) p[i] = x[varOffset[static_cast<std::size_t>(axis)] + std::clamp(i - tie, 0, count - 1)];
+    return p;
+}
+
+namespace {
+
+double interpolateYaw(const std::vector<double>& times, const Mission& mission, double t) {
+    const auto& w = mission.waypoints;
+    if (t <= times.front()) return w.front().q[kPsi];
+    for (std::size_t i = 1; i < times.size(); ++i)
+        if (t <= times[i]) {
+            const double f = (t - times[i - 1]) / (times[i] - times[i - 1]);
+            return (1 - f) * w[i - 1].q[kPsi] + f * w[i].q[kPsi];
+        }
+    return w.back().q[kPsi];
+}
+
+// Global variable of control point i of `axis` (end points tied for rest at the ends).
+int varOf(const PlanModel& m, int axis, int i) {
+    const auto a = static_cast<std::size_t>(axis);
+    return m.varOffset[a] + std::clamp(i - m.tied[a], 0, m.varCount[a] - 1);
+}
+
+// Adds coef * (basis row of `axis` at derivative r) to the sparse row (vars, coefs).
+void accumulate(const PlanModel& m, int axis, int first, const Eigen::VectorXd& basisRow, double coef,
+                std::vector<int>& vars, std::vector<double>& coefs) {
+    for (Eigen::Index j = 0; j < basisRow.size(); ++j) {
+        const int v = varOf(m, axis, first + static_cast<int>(j));
+        auto it = std::find(vars.begin(), vars.end(), v);
+        if (it == vars.end()) {
+            vars.push_back(v);
+            coefs.push_back(coef * basisRow[j]);
+        } else {
+            coefs[static_cast<std::size_t>(it - vars.begin())] += coef * basisRow[j];
+        }
+    }
+}
+
+}  // namespace
+
+PlanModel buildPlanModel(const PlanningContext& ctx, double T) {
+    if (!(T > 0) || !std::isfinite(T))
+        throw ValidationError("time", "the mission time must be positive and finite, got " + std::to_string(T));
+    const Mission& mission = ctx.mission;
+    const PlannerSettings& st = ctx.settings;
+    PlanModel m;
+    m.duration_s = T;
+    const int intervals = static_cast<int>(mission.waypoints.size() - 1) * st.knotsPerInterval;
+    int offset = 0;
+    for (int a = 0; a < kAxes; ++a) {
+        m.bases.emplace_back(degreeOf(a), intervals, T);
+        const int tie = st.restAtEnds ? (a < 2 ? 3 : 2) : 0;
+        m.tied.push_back(tie);
+        m.varOffset.push_back(offset);
+        m.varCount.push_back(m.bases.back().controlCount() - 2 * tie);
+        offset += m.varCount.back();
+    }
+    const int n = offset;
+    m.qp.variables = n;
+    m.qp.H = Eigen::MatrixXd::Zero(n, n);
+    m.qp.g = Eigen::VectorXd::Zero(n);
+    m.waypointTimes = waypointTimes(mission, T);
+
+    // Objective of eq. (48): weight * integral of the squared cost derivative (exact by 4-point
+    // Gauss-Legendre per knot interval: the integrand has degree <= 6), plus sum_i alpha_i |q(t_i) - q_i|^2.
+    // Stored as 1/2 x'Hx + g'x (+ constant).
+    static const double gx[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+    static const double gw[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+    Eigen::MatrixXd ders;
+    for (int a = 0; a < kAxes; ++a) {
+        const BSplineBasis& b = m.bases[static_cast<std::size_t>(a)];
+        const int r = costOrderOf(a);
+        const double weight = a < 2 ? st.snapWeight : st.accelerationWeight;
+        const double h = b.knotSpacing();
+        for (int iv = 0; iv < intervals; ++iv)
+            for (int q = 0; q < 4; ++q) {
+                const double t = h * (iv + 0.5 * (1 + gx[q]));
+                const int first = b.evaluate(t, r, ders);
+                const double w = 2.0 * weight * gw[q] * 0.5 * h;
+                for (int i = 0; i <= b.degree(); ++i)
+                    for (int j = 0; j <= b.degree(); ++j)
+                        m.qp.H(varOf(m, a, first + i), varOf(m, a, first + j)) += w * ders(r, i) * ders(r, j);
+            }
+        for (std::size_t i = 0; i < mission.waypoints.size(); ++i) {
+            const Waypoint& wp = mission.waypoints[i];
+            if (wp.weight <= 0) continue;
+            const int first = b.evaluate(m.waypointTimes[i], 0, ders);
+            for (int p = 0; p <= b.degree(); ++p) {
+                const int vp = varOf(m, a, first + p);
+                m.qp.g[vp] -= 2.0 * wp.weight * wp.q[a] * ders(0, p);
+                for (int q = 0; q <= b.degree(); ++q)
+                    m.qp.H(vp, varOf(m, a, first + q)) += 2.0 * wp.weight * ders(0, p) * ders(0, q);
+            }
+            m.objectiveConstant += wp.weight * wp.q[a] * wp.q[a];
+        }
+    }
+
+    // Sample grid: wrench maps (eqs. 20, 22, 26) and the bound rows of eq. (46).
+    const int N = st.samples;
+    const Eigen::Vector4d hover(ctx.airframe.hoverThrust_N(), 0, 0, 0);
+    const MissionBounds& bounds = mission.bounds;
+    const Eigen::Vector4d* lo[3] = {&bounds.qMin, &bounds.qdotMin, &bounds.qddotMin};
+    const Eigen::Vector4d* hi[3] = {&bounds.qMax, &bounds.qdotMax, &bounds.qddotMax};
+    // Feature of each wrench column: (axis, derivative).
+    const int featureAxis[4] = {kZ, kX, kY, kPsi}, featureOrder[4] = {2, 4, 4, 2};
+    for (int k = 0; k < N; ++k) {
+        const double t = T * k / (N - 1);
+        m.sampleTimes.push_back(t);
+        const double psi = interpolateYaw(m.waypointTimes, mission, t);
+        m.psiRef.push_back(psi);
+        const Eigen::Matrix4d M = flatWrenchMatrix(ctx.airframe, psi);
+        std::vector<Eigen::MatrixXd> axisDers(kAxes);
+        std::vector<int> firsts(kAxes);
+        for (int a = 0; a < kAxes; ++a)
+            firsts[static_cast<std::size_t>(a)] =
+                m.bases[static_cast<std::size_t>(a)].evaluate(t, 4, axisDers[static_cast<std::size_t>(a)]);
+        WrenchMap wm;
+        wm.constant = hover;
+        std::vector<std::vector<double>> rows(4);
+        for (int c = 0; c < 4; ++c) {  // feature column c contributes M.col(c) * basis row
+            const auto a = static_cast<std::size_t>(featureAxis[c]);
+            std::vector<double> dummy;
+            std::vector<int> vars;
+            accumulate(m, featureAxis[c], firsts[a], axisDers[a].row(featureOrder[c]).transpose(), 1.0, vars, dummy);
+            for (std::size_t j = 0; j < vars.size(); ++j) {
+                auto it = std::find(wm.vars.begin(), wm.vars.end(), vars[j]);
+                std::size_t col = static_cast<std::size_t>(it - wm.vars.begin());
+                if (it == wm.vars.end()) {
+                    wm.vars.push_back(vars[j]);
+                    for (auto& r : rows) r.push_back(0.0);
+                }
+                for (int w = 0; w < 4; ++w) rows[static_cast<std::size_t>(w)][col] += M(w, c) * dummy[j];
+            }
+        }
+        wm.G.resize(4, static_cast<Eigen::Index>(wm.vars.size()));
+        for (int w = 0; w < 4; ++w)
+            for (std::size_t j = 0; j < wm.vars.size(); ++j)
+                wm.G(w, static_cast<Eigen::Index>(j)) = rows[static_cast<std::size_t>(w)][j];
+        m.qp.samples.push_back(std::move(wm));
+
+        for (int order = 0; order < 3; ++order)
+            for (int a = 0; a < kAxes; ++a) {
+                const auto ua = static_cast<std::size_t>(a);
+                const Eigen::VectorXd basisRow = axisDers[ua].row(order).transpose();
+                for (int sign : {+1, -1}) {
+                    const double limit = sign > 0 ? (*hi[order])[a] : (*lo[order])[a];
+                    if (!std::isfinite(limit)) continue;
+                    SparseRow row;
+                    accumulate(m, a, firsts[ua], basisRow, sign, row.vars, row.coefs);
+                    row.rhs = sign * limit;
+                    m.qp.rows.push_back(std::move(row));
+                }
+            }
+    }
+    return m;
+}
+
+namespace {
+
+std::string describeConstraint(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& cs,
+                               const ConstraintRef& ref, double violation) {
+    std::ostringstream os;
+    if (ref.sample >= 0) {
+        const ConstraintSet::Origin o = cs.origins.at(static_cast<std::size_t>(ref.facet));
+        const std::string mode = o.mode < 0 ? ctx.healthy.name : ctx.modes.at(static_cast<std::size_t>(o.mode)).name;
+        os << "most violated: inequality " << o.facet << " of " << mode << " at sample " << ref.sample
+           << " (t = " << model.sampleTimes.at(static_cast<std::size_t>(ref.sample)) << " s)";
+    } else {
+        os << "most violated: bound row " << ref.facet << " (sample "
+           << ref.facet / std::max<std::size_t>(1, model.qp.rows.size() / model.sampleTimes.size()) << ")";
+    }
+    os << ", by " << violation;
+    return os.str();
+}
+
+}  // namespace
+
+Plan solvePlan(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& cs) {
+    StructuredQp qp = model.qp;  // shares everything but the facet rows
+    qp.normals.resize(static_cast<Eigen::Index>(cs.facets.size()), 4);
+    qp.offsets.resize(static_cast<Eigen::Index>(cs.facets.size()));
+    for (std::size_t f = 0; f < cs.facets.size(); ++f) {
+        qp.normals.row(static_cast<Eigen::Index>(f)) = cs.facets[f].normal.transpose();
+        qp.offsets[static_cast<Eigen::Index>(f)] = cs.facets[f].offset;
+    }
+    const QpResult r = solveStructuredQp(qp, ctx.settings.qp);
+
+    Plan plan;
+    plan.duration_s = model.duration_s;
+    plan.status = r.status;
+    plan.iterations = r.iterations;
+    plan.workingSetRounds = r.workingSetRounds;
+    plan.workingSetRows = r.workingSetRows;
+    plan.kkt = r.kkt;
+    plan.objective = r.objective + model.objectiveConstant;
+    plan.constraintCount = qp.constraintCount();
+    plan.message = r.message;
+    if (r.status == QpStatus::Infeasible)
+        plan.message += "; " + describeConstraint(ctx, model, cs, r.mostViolated, r.maxViolation);
+    std::vector<Eigen::VectorXd> control;
+    for (int a = 0; a < kAxes; ++a) control.push_back(model.controlPointsOf(r.x, a));
+    plan.trajectory = std::make_shared<SplineTrajectory>(model.bases, std::move(control));
+    for (std::size_t k = 0; k < model.sampleTimes.size(); ++k) {
+        PlanSample s;
+        s.t = model.sampleTimes[k];
+        s.flat = plan.trajectory->evaluate(s.t);
+        s.wrench = flatWrench(ctx.airframe, s.flat, model.psiRef[k]);
+        plan.samples.push_back(s);
+    }
+    // Eqs. (49), (50): deviations at the waypoints.
+    for (std::size_t i = 0; i < ctx.mission.waypoints.size(); ++i) {
+        const Waypoint& wp = ctx.mission.waypoints[i];
+        const Eigen::Vector4d q = plan.trajectory->evaluate(model.waypointTimes[i]).q;
+        const double dp = (q.head<3>() - wp.q.head<3>()).norm();  // eq. (49) term
+        const double dpsi = std::abs(q[kPsi] - wp.q[kPsi]);       // eq. (50) term
+        plan.eR_m += dp;
+        plan.ePsi_rad += dpsi;
+        if (wp.weight > 0) {
+            plan.maxPositionDeviation_m = std::max(plan.maxPositionDeviation_m, dp);
+            plan.maxYawDeviation_rad = std::max(plan.maxYawDeviation_rad, dpsi);
+        }
+    }
+    plan.waypointCount = static_cast<int>(ctx.mission.waypoints.size());
+    plan.passesWaypoints = plan.maxPositionDeviation_m <= ctx.settings.waypointTolerance_m &&
+                           plan.maxYawDeviation_rad <= ctx.settings.yawTolerance_rad;
+    return plan;
+}
+
+Plan solvePlan(const PlanningContext& ctx, const ConstraintSet& constraints, double T) {
+    return solvePlan(ctx, buildPlanModel(ctx, T), constraints);
+}
+
+ConstraintSet ripConstraints(const PlanningContext& ctx) {
+    ConstraintSet cs;
+    cs.add(ctx.healthy, -1);
+    return cs;
+}
+
+ConstraintSet rcpConstraints(const PlanningContext& ctx, const std::vector<int>& modeIndices) {
+    ConstraintSet cs = ripConstraints(ctx);
+    for (int i : modeIndices) cs.add(ctx.modes.at(static_cast<std::size_t>(i)), i);
+    return cs;
+}
+
+ViolationCount countViolations(const Plan& plan, const ModeSet& mode, double tolerance) {
+    ViolationCount v;
+    std::vector<char> hit(mode.inequalities.size(), 0);
+    for (const PlanSample& s : plan.samples) {
+        bool any = false;
+        for (std::size_t f = 0; f < mode.inequalities.size(); ++f) {
+            const double excess = mode.inequalities[f].normal.dot(s.wrench) - mode.inequalities[f].offset;
+            v.worst = std::max(v.worst, excess);
+            if (excess > tolerance) {
+                ++v.pairs;
+                any = true;
+                hit[f] = 1;
+            }
+        }
+        v.samples += any ? 1 : 0;
+    }
+    for (std::size_t f = 0; f < hit.size(); ++f)
+        if (hit[f]) v.facets.push_back(static_cast<int>(f));
+    return v;
+}
+
+std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vector<ModeSet>& modes) {
+    std::vector<std::vector<double>> map;
+    map.reserve(plan.samples.size());
+    for (const PlanSample& s : plan.samples) {
+        std::vector<double> row;
+        for (const ModeSet& m : modes) row.push_back(m.set.signedDistance(s.wrench));
+        map.push_back(std::move(row));
+    }
+    return map;
+}
+
+bool acceptable(const Plan& plan) { return plan.feasible() && plan.passesWaypoints; }
+
+TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs, double lowerBound,
+                             ProgressSink* progress) {
+    const TimeSearchSettings& ts = ctx.settings.timeSearch;
+    TimeSearchResult res;
+    auto tryTime = [&](double T) {
+        throwIfCancelled(progress);
+        Plan p = solvePlan(ctx, cs, T);
+        const bool ok = acceptable(p);
+        res.tried.emplace_back(T, ok);
+        return std::make_pair(ok, std::move(p));
+    };
+    const double lo0 = std::max(ts.min_s, lowerBound);
+    if (ts.method == TimeSearchSettings::Method::Grid) {
+        // T = lo0, lo0 + step, ...: the first acceptable one.
+        for (double T = lo0; T <= ts.max_s + 1e-9; T += ts.step_s) {
+            auto [ok, p] = tryTime(T);
+            if (ok) {
+                res.tMin_s = T;
+                res.plan = std::move(p);
+                return res;
+            }
+            res.plan = std::move(p);
+        }
+        return res;
+    }
+    // Bisection: bracket [lo, hi] with hi acceptable (found by growing from lo0 by 1.25x).
+    auto [okLo, pLo] = tryTime(lo0);
+    if (okLo) {
+        res.tMin_s = lo0;
+        res.plan = std::move(pLo);
+        return res;
+    }
+    double lo = lo0, hi = lo0;
+    Plan best;
+    bool found = false;
+    while (hi < ts.max_s) {
+        hi = std::min(ts.max_s, std::max(hi * 1.25, hi + ts.tolerance_s));
+        auto [ok, p] = tryTime(hi);
+        if (ok) {
+            best = std::move(p);
+            found = true;
+            break;
+        }
+        lo = hi;
+        res.plan = std::move(p);
+    }
+    if (!found) return res;
+    while (hi - lo > ts.tolerance_s) {
+        const double mid = 0.5 * (lo + hi);
+        auto [ok, p] = tryTime(mid);
+        if (ok) {
+            hi = mid;
+            best = std::move(p);
+        } else {
+            lo = mid;
+        }
+    }
+    res.tMin_s = hi;
+    res.plan = std::move(best);
+    return res;
+}
+
+}  // namespace mavrisk::planning

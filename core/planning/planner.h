@@ -1,0 +1,182 @@
+#pragma once
+// Trajectory optimisation of eq. (48) over a fixed mission time T, the RIP / RCP / RSP constraint
+// sets, metrics (eqs. 49, 50), violation counts and the fault-readiness map.
+//
+// Representation: clamped uniform B-splines in time, degree 7 for x, y and degree 3 for z, psi,
+// with knots at the waypoint times refined `knotsPerInterval` times. Why: the unconstrained
+// optimum of eq. (48) (min integral snap^2 / acc^2 plus point penalties) is exactly a C^6 piecewise
+// degree-7 (x, y) / C^2 cubic (z, psi) spline with knots at the waypoint times, so it lies in this
+// space; the variables are ~4 x (20 r + 1) control points instead of 4 x 210 samples; the wrench at
+// any sample depends on only 8 + 8 + 4 + 4 control points (a banded, structured QP); and the plan
+// is a smooth Trajectory with analytic derivatives up to 4 for the tracking controller.
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/admissible_set.h"
+#include "core/airframe.h"
+#include "core/faults.h"
+#include "core/planning/bspline.h"
+#include "core/planning/mission.h"
+#include "core/planning/qp_solver.h"
+#include "core/progress.h"
+#include "core/trajectory.h"
+
+namespace mavrisk::planning {
+
+struct TimeSearchSettings {
+    enum class Method { Bisection, Grid };
+    Method method = Method::Bisection;
+    double min_s = 2.0;         // shortest time tried
+    double max_s = 120.0;       // longest time tried; no acceptable plan up to it: t_min = none
+    double tolerance_s = 0.05;  // bisection: final bracket width
+    double step_s = 1.0;        // grid: T = min, min + step, ... (the paper's "decrease the time")
+};
+
+struct PlannerSettings {
+    int samples = 210;         // N: constraint grid over [0, T], both ends included (paper: 210)
+    int knotsPerInterval = 2;  // spline knot intervals per waypoint interval
+    // Zero velocity, acceleration (and jerk for x, y) at t = 0 and T. Off for the paper mission: its
+    // waypoints are equally spaced in time along a closed loop, and starting from rest would make the
+    // first and last legs, not the admissible sets, decide the minimum time.
+    bool restAtEnds = false;
+    // Weights of the smoothness terms of eq. (48) relative to the waypoint penalty (the paper
+    // writes 1 but mixes units; see README: with these defaults waypoints are passed within
+    // millimetres when no admissible-set constraint is active).
+    double snapWeight = 1e-5;          // on the integral of x''''^2 + y''''^2 [s^7]
+    double accelerationWeight = 1e-5;  // on the integral of z''^2 + psi''^2 [s^3]
+    // "Passes the waypoints" (steps (b), (c), (f)): every position within this distance, every
+    // yaw within yawTolerance_rad of its waypoint (weight > 0 only).
+    double waypointTolerance_m = 0.1;
+    double yawTolerance_rad = 0.05;
+    // A sample violates an inequality when n.u - e exceeds this [N or N m].
+    double violationTolerance = 1e-6;
+    TimeSearchSettings timeSearch;
+    QpSettings qp;
+};
+
+// Throws ValidationError ("planner.samples: ...") for unusable settings.
+void validatePlannerSettings(const PlannerSettings& settings);
+
+// A fault mode of interest with its admissible set and inequalities (eq. 43).
+struct ModeSet {
+    std::string name;  // "healthy", "M1", "M16"
+    FaultCase fault;
+    AdmissibleSet set;
+    std::vector<Facet> inequalities;  // set.hRepresentation(): distinct facets (ERRATA.md)
+};
+ModeSet makeModeSet(const Airframe& airframe, const FaultCase& fault);
+
+// The inequalities a planner imposes at every sample, with where each came from.
+struct ConstraintSet {
+    struct Origin {
+        int mode = -1;  // -1: the healthy set, else an index into the modes of the context
+        int facet = 0;  // index into that mode's inequalities
+    };
+    std::vector<Facet> facets;
+    std::vector<Origin> origins;
+    void add(const ModeSet& set, int modeIndex);                                        // every inequality
+    void add(const ModeSet& set, int modeIndex, const std::vector<int>& facetIndices);  // a selection
+};
+
+// Linearised flat mapping (Sec. 2.4): wrench = [m g, 0, 0, 0] + M(psi) [z'', x'''', y'''', psi''].
+Eigen::Matrix4d flatWrenchMatrix(const Airframe& airframe, double psiRef_rad);
+Eigen::Vector4d flatWrench(const Airframe& airframe, const FlatOutputSample& s, double psiRef_rad);
+
+// The planned flat outputs as splines; derivatives up to 4 (x, y), 3 (z, psi; the 4th is 0).
+class SplineTrajectory : public Trajectory {
+public:
+    SplineTrajectory(std::vector<BSplineBasis> bases, std::vector<Eigen::VectorXd> controlPoints);
+    double duration() const override { return bases_[0].duration(); }
+    FlatOutputSample evaluate(double t) const override;
+    const Eigen::VectorXd& controlPoints(int axis) const { return control_[static_cast<std::size_t>(axis)]; }
+
+private:
+    std::vector<BSplineBasis> bases_;
+    std::vector<Eigen::VectorXd> control_;
+};
+
+struct PlanSample {
+    double t = 0;
+    FlatOutputSample flat;
+    Eigen::Vector4d wrench = Eigen::Vector4d::Zero();  // [T, tau_x, tau_y, tau_z] [N, N m]
+};
+
+struct Plan {
+    double duration_s = 0;
+    QpStatus status = QpStatus::NotConverged;
+    bool feasible() const { return status == QpStatus::Optimal; }
+    bool passesWaypoints = false;       // within the planner's deviation tolerances
+    double maxPositionDeviation_m = 0;  // over waypoints with weight > 0
+    double maxYawDeviation_rad = 0;
+    double eR_m = 0;        // eq. (49) over the waypoints
+    double ePsi_rad = 0;    // eq. (50)
+    int waypointCount = 0;  // the paper's "/N" divides by this (Table 8: 0.0412 / 0.0019 = 21)
+    double objective = 0;   // value of eq. (48)'s cost
+    int iterations = 0;     // interior point iterations (all working-set rounds)
+    int workingSetRounds = 0;
+    int workingSetRows = 0;  // rows the final relaxation kept, of constraintCount
+    KktResiduals kkt;
+    int constraintCount = 0;
+    std::string message;              // infeasible: the most violated constraint, by name
+    std::vector<PlanSample> samples;  // the N-sample grid
+    std::shared_ptr<const SplineTrajectory> trajectory;
+};
+
+// Everything that stays fixed while T varies: airframe, mission, settings, modes of interest.
+struct PlanningContext {
+    Airframe airframe;
+    Mission mission;
+    PlannerSettings settings;
+    ModeSet healthy;
+    std::vector<ModeSet> modes;
+};
+// Validates the mission and settings; computes the admissible sets.
+PlanningContext makePlanningContext(const Airframe& airframe, const Mission& mission, const PlannerSettings& settings,
+                                    const std::vector<FaultCase>& modes);
+
+// The QP of eq. (48) at one mission time, without its admissible-set rows.
+struct PlanModel {
+    double duration_s = 0;
+    std::vector<BSplineBasis> bases;
+    std::vector<int> varOffset, varCount, tied;  // per axis
+    std::vector<double> sampleTimes, waypointTimes, psiRef;
+    StructuredQp qp;
+    double objectiveConstant = 0;  // sum alpha_i |q_i|^2
+    Eigen::VectorXd controlPointsOf(const Eigen::VectorXd& x, int axis) const;
+};
+PlanModel buildPlanModel(const PlanningContext& ctx, double duration_s);
+
+Plan solvePlan(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& constraints);
+Plan solvePlan(const PlanningContext& ctx, const ConstraintSet& constraints, double duration_s);
+
+// Constraint sets of the planners.
+ConstraintSet ripConstraints(const PlanningContext& ctx);
+ConstraintSet rcpConstraints(const PlanningContext& ctx, const std::vector<int>& modeIndices);  // sets intersected
+
+struct ViolationCount {
+    int pairs = 0;            // (sample, inequality) pairs with n.u - e > tolerance
+    int samples = 0;          // distinct samples with at least one
+    std::vector<int> facets;  // distinct inequalities violated (indices into the mode's list)
+    double worst = 0;         // largest n.u - e
+};
+ViolationCount countViolations(const Plan& plan, const ModeSet& mode, double tolerance);
+
+// Signed distance of each sample's wrench to each mode's admissible set (> 0 inside):
+// result[sample][mode].
+std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vector<ModeSet>& modes);
+
+struct TimeSearchResult {
+    std::optional<double> tMin_s;                // none: no acceptable plan up to max_s
+    Plan plan;                                   // at tMin (or at max_s when none)
+    std::vector<std::pair<double, bool>> tried;  // (T, accepted) in the order tried
+};
+bool acceptable(const Plan& plan);
+// Smallest T in [max(lower, min_s), max_s] with a feasible plan passing the waypoints (bisection
+// assumes acceptability is monotone in T, which the tests check at the answer).
+TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& constraints, double lowerBound_s = 0,
+                             ProgressSink* progress = nullptr);
+
+}  // namespace mavrisk::planning

@@ -1,0 +1,97 @@
+#pragma once
+// Convex QP with the structure of the planners' problem (eq. 48):
+//   minimise 1/2 x' H x + g' x
+//   subject to  normals * (wrenchConstant_k + G_k x) <= offsets   for every sample k (eq. 43)
+//               a_r' x <= b_r                                       (generic sparse rows: bounds)
+// Every sample shares one facet matrix; the wrench at a sample depends on a few spline control
+// points only. A Mehrotra primal-dual interior point method forms the normal equations as
+// sum_k G_k' (normals' D_k normals) G_k (4x4 per sample), so one iteration costs O(samples x facets)
+// plus one dense Cholesky of the small n x n system. Infeasibility is confirmed by a phase-1
+// problem (minimise the largest violation t) that names the most violated constraint.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace mavrisk::planning {
+
+struct WrenchMap {
+    std::vector<int> vars;                       // global variable indices of the columns of G
+    Eigen::Matrix<double, 4, Eigen::Dynamic> G;  // wrench = constant + G * x(vars)
+    Eigen::Vector4d constant = Eigen::Vector4d::Zero();
+};
+
+struct SparseRow {
+    std::vector<int> vars;
+    std::vector<double> coefs;
+    double rhs = 0;
+};
+
+struct StructuredQp {
+    int variables = 0;
+    Eigen::MatrixXd H;  // dense, symmetric positive semidefinite
+    Eigen::VectorXd g;
+    std::vector<WrenchMap> samples;
+    Eigen::Matrix<double, Eigen::Dynamic, 4> normals;  // one row per facet
+    Eigen::VectorXd offsets;
+    std::vector<SparseRow> rows;
+
+    int facetCount() const { return static_cast<int>(normals.rows()); }
+    int constraintCount() const {
+        return facetCount() * static_cast<int>(samples.size()) + static_cast<int>(rows.size());
+    }
+    // Row values A x - b: a (facets x samples) matrix and the generic rows.
+    void residuals(const Eigen::VectorXd& x, Eigen::MatrixXd& wrenchRows, Eigen::VectorXd& genericRows) const;
+};
+
+enum class QpStatus { Optimal, Infeasible, NotConverged };
+const char* qpStatusName(QpStatus s);
+
+struct QpSettings {
+    double tolerance = 1e-8;  // relative KKT tolerance
+    int maxIterations = 80;
+    double acceptableTolerance = 1e-6;     // accepted when progress stalls above `tolerance`
+    double infeasibilityTolerance = 1e-6;  // phase-1 violation above which the problem is infeasible
+    // Rows within this slack (relative to 1 + max |b|) of active at the unconstrained optimum
+    // start in the working set; the rest join only when a relaxed solution comes near them.
+    double screeningMargin = 0.05;
+};
+
+// A constraint: a wrench row (sample, facet) or a generic row (sample = -1, facet = row index).
+struct ConstraintRef {
+    int sample = -1;
+    int facet = -1;
+};
+
+struct KktResiduals {
+    double stationarity = 0;     // ||H x + g + A' lambda||_inf
+    double primal = 0;           // max(A x - b, 0)
+    double complementarity = 0;  // max |lambda_i (b - A x)_i|
+    double dualSign = 0;         // max(-lambda, 0)
+};
+
+struct QpResult {
+    QpStatus status = QpStatus::NotConverged;
+    Eigen::VectorXd x;
+    Eigen::MatrixXd lambdaWrench;  // facets x samples
+    Eigen::VectorXd lambdaRows;
+    double objective = 0;
+    int iterations = 0;  // interior point iterations, all rounds
+    int workingSetRounds = 0;
+    int workingSetRows = 0;  // rows in the final working set
+    KktResiduals kkt;
+    // Infeasible: the smallest achievable largest violation and the constraint attaining it.
+    double maxViolation = 0;
+    ConstraintRef mostViolated;
+    std::string message;
+};
+
+QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings = {});
+KktResiduals kktResiduals(const StructuredQp& qp, const Eigen::VectorXd& x, const Eigen::MatrixXd& lambdaWrench,
+                          const Eigen::VectorXd& lambdaRows);
+
+// The same QP through NLopt (dense Jacobian of all constraints; algorithm e.g. NLOPT_LD_SLSQP).
+// Kept for the side-by-side measurement (README) that made the IPM the default.
+QpResult solveStructuredQpWithNlopt(const StructuredQp& qp, int nloptAlgorithm, double maxTime_s,
+                                    const Eigen::VectorXd* start = nullptr);
+
+}  // namespace mavrisk::planning

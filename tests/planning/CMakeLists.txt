@@ -1,0 +1,5 @@
+# Planner tests (issue 4).
+mavrisk_add_test(test_plan_qp SOURCES test_plan_qp.cpp LIBS mavrisk_core)
+mavrisk_add_test(test_plan_planner SOURCES test_plan_planner.cpp LIBS mavrisk_core)
+mavrisk_add_test(test_plan_design SOURCES test_plan_design.cpp LIBS mavrisk_core)
+mavrisk_add_test(test_plan_mission SOURCES test_plan_mission.cpp LIBS mavrisk_core)
