@@ -1,0 +1,208 @@
+// Document + undo commands: every edit undoable, undo/redo restore bit for bit, drags merge,
+// invalid edits refused, save/open round trip, bad files keep the current project.
+#include <QFileInfo>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "core/controllability.h"
+#include "core/errors.h"
+#include "test_helpers.h"
+#include "widgets/document.h"
+
+using namespace mavrisk;
+using namespace mavrisk::widgets;
+using namespace mavrisk::widgets::testing;
+
+class TestDocument : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void opensDefaultProject() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        QCOMPARE(doc.airframe().rotorCount(), 8);
+        QVERIFY(!doc.isModified());
+        QCOMPARE(doc.undoStack()->count(), 0);
+        QVERIFY(waitForAnalysis(doc));
+        // Healthy + 8 single + 28 double faults.
+        QCOMPARE(static_cast<int>(doc.faultTable()->table.cases.size()), 37);
+    }
+
+    void everyEditIsUndoableBitForBit() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        const Project original = doc.project();
+        QVERIFY(doc.flipSpin(2).isEmpty());
+        QVERIFY(doc.setRotorCapacity(4, 0.4).isEmpty());
+        QVERIFY(doc.moveRotor(1, {0.3, 0.25, 0.01}).isEmpty());
+        Rotor r = doc.airframe().rotors[0];
+        r.thrustCoefficient *= 1.1;
+        QVERIFY(doc.editRotor(0, r, "b").isEmpty());
+        QVERIFY(doc.addRotor(Rotor{{0.05, -0.05, 0}, {0, 0, 1}, Spin::CW, 8e-6, 1e-7, 800, 1}).isEmpty());
+        QVERIFY(doc.removeRotor(3).isEmpty());
+        SymmetricFrameSpec hexa;
+        hexa.rotorCount = 6;
+        hexa.spins = "PNPNPN";
+        QVERIFY(doc.applySymmetricFrame(hexa).isEmpty());
+        QCOMPARE(doc.airframe().rotorCount(), 6);
+        const Project edited = doc.project();
+        QCOMPARE(doc.undoStack()->count(), 7);
+        QVERIFY(doc.isModified());
+        while (doc.undoStack()->canUndo()) doc.undoStack()->undo();
+        QVERIFY(sameAirframe(doc.airframe(), original.airframe));
+        QCOMPARE(doc.project().name, original.name);
+        QVERIFY(!doc.isModified());
+        while (doc.undoStack()->canRedo()) doc.undoStack()->redo();
+        QVERIFY(sameAirframe(doc.airframe(), edited.airframe));
+    }
+
+    void dragMergesIntoOneCommand() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        const Eigen::Vector3d start = doc.airframe().rotors[0].position_m;
+        const int drag = doc.newDragId();
+        for (int k = 1; k <= 20; ++k)
+            QVERIFY(doc.moveRotor(0, start + Eigen::Vector3d(0.002 * k, 0, 0), drag).isEmpty());
+        QCOMPARE(doc.undoStack()->count(), 1);
+        QCOMPARE(doc.airframe().rotors[0].position_m, Eigen::Vector3d(start + Eigen::Vector3d(0.04, 0, 0)));
+        // A second drag is a second step.
+        const int drag2 = doc.newDragId();
+        QVERIFY(doc.moveRotor(0, start, drag2).isEmpty());
+        QCOMPARE(doc.undoStack()->count(), 2);
+        doc.undoStack()->undo();
+        doc.undoStack()->undo();
+        QCOMPARE(doc.airframe().rotors[0].position_m, start);
+    }
+
+    void invalidEditsAreRefused() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        QSignalSpy rejected(&doc, &Document::editRejected);
+        const Project before = doc.project();
+        Rotor r = doc.airframe().rotors[2];
+        r.thrustCoefficient = 0;
+        const QString zeroB = doc.editRotor(2, r, "b");
+        QVERIFY(!zeroB.isEmpty());
+        QVERIFY2(zeroB.contains("rotors[2]"), qPrintable(zeroB));
+        Airframe a = doc.airframe();
+        a.mass_kg = -1;
+        const QString negativeMass = doc.editAirframe(a, "mass");
+        QVERIFY2(negativeMass.contains("mass"), qPrintable(negativeMass));
+        QVERIFY(!doc.setRotorCapacity(0, 1.5).isEmpty());
+        // Two rotors at one spot.
+        QVERIFY(!doc.moveRotor(1, doc.airframe().rotors[0].position_m).isEmpty());
+        QCOMPARE(rejected.count(), 4);
+        QCOMPARE(doc.undoStack()->count(), 0);
+        QVERIFY(sameAirframe(doc.airframe(), before.airframe));
+    }
+
+    void saveOpenRoundTrip() {
+        QTemporaryDir dir;
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        doc.flipSpin(0);
+        doc.setRotorCapacity(5, 0.25);
+        doc.moveRotor(3, {0.123456789012345, -0.2, 0.0});
+        QVERIFY(doc.isModified());
+        const QString path = dir.filePath("round-trip.json");
+        doc.saveAs(path);
+        QVERIFY(!doc.isModified());
+        QCOMPARE(doc.filePath(), path);
+        Document other;
+        other.openFile(path);
+        QVERIFY(sameAirframe(other.airframe(), doc.airframe()));
+        QCOMPARE(other.project().name, doc.project().name);
+        // Undo after save makes the document modified again; redo back to the saved state is clean.
+        doc.undoStack()->undo();
+        QVERIFY(doc.isModified());
+        doc.undoStack()->redo();
+        QVERIFY(!doc.isModified());
+    }
+
+    void badFilesKeepTheProject_data() {
+        QTest::addColumn<QString>("file");
+        QTest::addColumn<QString>("expected");
+        QTest::newRow("not json") << dataPath("not-json.json") << "not-json.json";
+        QTest::newRow("negative mass") << dataPath("negative-mass.json") << "mass";
+        QTest::newRow("zero b") << dataPath("zero-b.json") << "thrust_coefficient";
+        QTest::newRow("missing rotors") << dataPath("missing-rotors.json") << "rotors";
+        QTest::newRow("future version") << dataPath("future-version.json") << "version";
+        QTest::newRow("missing file") << dataPath("does-not-exist.json") << "does-not-exist.json";
+    }
+    void badFilesKeepTheProject() {
+        QFETCH(QString, file);
+        QFETCH(QString, expected);
+        Document doc;
+        doc.openFile(projectPath("quad-pnpn.json"));
+        doc.flipSpin(1);
+        const Project before = doc.project();
+        QSignalSpy replaced(&doc, &Document::projectReplaced);
+        try {
+            doc.openFile(file);
+            QFAIL("a bad file was accepted");
+        } catch (const Error& e) {
+            const QString message = QString::fromStdString(e.what());
+            QVERIFY2(message.contains(expected), qPrintable(message));
+            QVERIFY2(message.contains(QFileInfo(file).fileName()), qPrintable(message));
+        }
+        QCOMPARE(replaced.count(), 0);
+        QVERIFY(sameAirframe(doc.airframe(), before.airframe));
+        QCOMPARE(doc.undoStack()->count(), 1);  // history kept too
+    }
+
+    void analysisFollowsEditsAndMatchesEngine() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        QVERIFY(waitForAnalysis(doc));
+        doc.flipSpin(0);
+        QVERIFY(waitForAnalysis(doc));
+        const FaultTable expected = analyzeFaultTable(doc.airframe(), enumerateFaultCases(8, 2));
+        const FaultTable& shown = doc.faultTable()->table;
+        QCOMPARE(shown.cases.size(), expected.cases.size());
+        for (std::size_t i = 0; i < expected.cases.size(); ++i) {
+            QCOMPARE(shown.cases[i].fault.name(), expected.cases[i].fault.name());
+            QCOMPARE(shown.cases[i].hoverClass, expected.cases[i].hoverClass);
+            QCOMPARE(shown.cases[i].margin, expected.cases[i].margin);
+            QVERIFY(shown.cases[i].ep == expected.cases[i].ep);
+        }
+        doc.setMaxFaultOrder(3);
+        QVERIFY(waitForAnalysis(doc));
+        QCOMPARE(static_cast<int>(doc.faultTable()->table.cases.size()), 1 + 8 + 28 + 56);
+    }
+
+    void latestResultWinsUnderRapidEdits() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        const int drag = doc.newDragId();
+        const Eigen::Vector3d start = doc.airframe().rotors[0].position_m;
+        for (int k = 1; k <= 50; ++k) doc.moveRotor(0, start + Eigen::Vector3d(0.001 * k, 0.0005 * k, 0), drag);
+        QVERIFY(waitForAnalysis(doc));
+        QVERIFY(sameAirframe(doc.faultTable()->airframe, doc.airframe()));
+        QVERIFY(sameAirframe(doc.sections()->airframe, doc.airframe()));
+    }
+
+    void currentFaultDrivesSections() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        QVERIFY(waitForAnalysis(doc));
+        QCOMPARE(doc.sections()->fault.order(), 0);
+        QSignalSpy changed(&doc, &Document::currentFaultChanged);
+        doc.setCurrentFault(parseFaultSpec("1,2", 8));
+        QCOMPARE(changed.count(), 1);
+        QVERIFY(doc.isRotorFailedInCurrentFault(0));
+        QVERIFY(doc.isRotorFailedInCurrentFault(1));
+        QVERIFY(!doc.isRotorFailedInCurrentFault(2));
+        QVERIFY(waitForAnalysis(doc));
+        QCOMPARE(doc.sections()->fault.name(), std::string("M12"));
+        QVERIFY(doc.sections()->faultSet.facets.size() < doc.sections()->healthySet.facets.size());
+        // Removing a failed rotor resets the fault case (it would name a rotor that is gone).
+        doc.setCurrentFault(parseFaultSpec("8", 8));
+        doc.removeRotor(7);
+        QCOMPARE(doc.currentFault().order(), 0);
+    }
+};
+
+QTEST_MAIN(TestDocument)
+#include "test_document.moc"

@@ -1,0 +1,162 @@
+// Fault-matrix table: rows and values as the engine computes them, summary percentages, sign
+// switch, sorting and filters, selection makes the fault current, copy and CSV export.
+#include <QComboBox>
+#include <QFile>
+#include <QLabel>
+#include <QSpinBox>
+#include <QTableView>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "test_helpers.h"
+#include "widgets/document.h"
+#include "widgets/fault_matrix_view.h"
+#include "widgets/fault_table_model.h"
+
+using namespace mavrisk;
+using namespace mavrisk::widgets;
+using namespace mavrisk::widgets::testing;
+
+class TestFaultMatrix : public QObject {
+    Q_OBJECT
+    Document doc_;
+    FaultMatrixView* view_ = nullptr;
+    FaultTable engine_;
+
+private slots:
+    void initTestCase() {
+        doc_.openFile(projectPath("octo-ppnnppnn.json"));
+        view_ = new FaultMatrixView(&doc_);
+        view_->resize(1100, 500);
+        view_->show();
+        QVERIFY(QTest::qWaitForWindowExposed(view_));
+        QVERIFY(waitForAnalysis(doc_));
+        engine_ = analyzeFaultTable(doc_.airframe(), enumerateFaultCases(8, 2));
+    }
+    void cleanupTestCase() { delete view_; }
+
+    void rowsAndCellsAsEngine() {
+        FaultTableModel* m = view_->model();
+        QCOMPARE(m->rowCount(), 37);
+        QCOMPARE(m->cellText(0, FaultTableModel::FaultName), QStringLiteral("healthy"));
+        QCOMPARE(m->cellText(9, FaultTableModel::FaultName), QStringLiteral("M12"));
+        for (int r = 0; r < m->rowCount(); ++r) {
+            const HoverAnalysis& h = engine_.cases[r];
+            QCOMPARE(m->cellText(r, FaultTableModel::FaultName), QString::fromStdString(h.fault.name()));
+            QCOMPARE(m->cellText(r, FaultTableModel::Class), QString::fromLatin1(hoverClassName(h.hoverClass)));
+            QCOMPARE(m->cellText(r, FaultTableModel::Margin),
+                     QString::number(std::abs(h.margin) < 5e-10 ? 0.0 : h.margin, 'f', 4));
+            QCOMPARE(m->cellText(r, FaultTableModel::Facets).section(' ', 0, 0).toInt(), h.facets);
+        }
+        // Units in the headers.
+        QVERIFY(m->headerText(FaultTableModel::EpT).contains("[N]"));
+        QVERIFY(m->headerText(FaultTableModel::EpTauZ).contains("[N m]"));
+        QVERIFY(m->headerText(FaultTableModel::Margin).contains("["));
+    }
+
+    void summaryHasPaperPercentages() {
+        const QString text = view_->summaryLabel()->text();
+        for (const OrderSummary& s : engine_.summary) {
+            const QString expected =
+                QStringLiteral("%1 unstable (%2 %)").arg(s.unstable).arg(s.percent(s.unstable), 0, 'f', 1);
+            QVERIFY2(text.contains(expected), qPrintable(text + " lacks " + expected));
+        }
+        QVERIFY(text.contains("Order 2: 28 case(s)"));
+    }
+
+    void signSwitchFlipsResiduals() {
+        FaultTableModel* m = view_->model();
+        int row = -1;
+        for (int r = 0; r < m->rowCount() && row < 0; ++r)
+            if (engine_.cases[r].ep.norm() > 1e-6) row = r;
+        QVERIFY(row > 0);
+        int col = FaultTableModel::EpT;
+        while (std::abs(engine_.cases[row].ep[col - FaultTableModel::EpT]) < 1e-4) ++col;
+        const double eq31 = m->cellText(row, col).toDouble();
+        view_->signBox()->setCurrentIndex(1);
+        QCOMPARE(m->cellText(row, col).toDouble(), -eq31);
+        view_->signBox()->setCurrentIndex(0);
+        QCOMPARE(m->cellText(row, col).toDouble(), eq31);
+    }
+
+    void filtersByOrderClassAndRotor() {
+        FaultFilterProxy* proxy = view_->proxy();
+        view_->orderFilter()->setCurrentIndex(3);  // order 2
+        QCOMPARE(proxy->rowCount(), 28);
+        view_->orderFilter()->setCurrentIndex(0);
+        view_->rotorFilter()->setValue(1);
+        QCOMPARE(proxy->rowCount(), 8);  // M1 and M12..M18
+        view_->rotorFilter()->setValue(0);
+        view_->classFilter()->setCurrentIndex(3);  // unstable
+        int unstable = 0;
+        for (const HoverAnalysis& h : engine_.cases) unstable += h.hoverClass == HoverClass::Unstable;
+        QCOMPARE(proxy->rowCount(), unstable);
+        view_->classFilter()->setCurrentIndex(0);
+        QCOMPARE(proxy->rowCount(), 37);
+    }
+
+    void sortingByMargin() {
+        QTableView* t = view_->table();
+        t->sortByColumn(FaultTableModel::Margin, Qt::AscendingOrder);
+        double previous = -1e300;
+        for (int r = 0; r < view_->proxy()->rowCount(); ++r) {
+            const int source = view_->proxy()->mapToSource(view_->proxy()->index(r, 0)).row();
+            QVERIFY(engine_.cases[source].margin >= previous);
+            previous = engine_.cases[source].margin;
+        }
+        t->sortByColumn(FaultTableModel::FaultName, Qt::AscendingOrder);
+        QCOMPARE(view_->proxy()->index(0, 0).data().toString(), QStringLiteral("healthy"));
+    }
+
+    void selectingARowMakesFaultCurrent() {
+        QTableView* t = view_->table();
+        const QModelIndex m12 = view_->proxy()->mapFromSource(view_->model()->index(9, 0));
+        QTest::mouseClick(t->viewport(), Qt::LeftButton, Qt::NoModifier, t->visualRect(m12).center());
+        QCOMPARE(doc_.currentFault().name(), std::string("M12"));
+        QVERIFY(waitForAnalysis(doc_));
+        QCOMPARE(doc_.sections()->fault.name(), std::string("M12"));
+        // And the other way round: setting the fault selects its row.
+        doc_.setCurrentFault(parseFaultSpec("3,4", 8));
+        const int source = view_->proxy()->mapToSource(t->selectionModel()->currentIndex()).row();
+        QCOMPARE(view_->model()->cellText(source, 0), QStringLiteral("M34"));
+        // An edit that keeps the fault list keeps the selection.
+        doc_.flipSpin(0);
+        QVERIFY(waitForAnalysis(doc_));
+        const int after = view_->proxy()->mapToSource(t->selectionModel()->currentIndex()).row();
+        QCOMPARE(view_->model()->cellText(after, 0), QStringLiteral("M34"));
+        doc_.undoStack()->undo();
+        QVERIFY(waitForAnalysis(doc_));
+    }
+
+    void copyAndCsv() {
+        QTableView* t = view_->table();
+        t->clearSelection();
+        t->selectRow(0);
+        const QString text = view_->selectionAsText();
+        QCOMPARE(text.count('\n'), 2);
+        QVERIFY(text.startsWith("Fault\t"));
+        QTemporaryDir dir;
+        const QString path = dir.filePath("faults.csv");
+        view_->exportCsv(path);
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
+        QCOMPARE(lines.size(), 1 + 1 + 37);
+        QVERIFY(lines[0].contains("eq. (31)"));
+        QVERIFY(lines[1].contains("e_p T [N]"));
+        QVERIFY(lines[2].startsWith("healthy,"));
+    }
+
+    void orderThreeAddsTriples() {
+        view_->orderBox()->setCurrentIndex(2);
+        QCOMPARE(doc_.maxFaultOrder(), 3);
+        QVERIFY(waitForAnalysis(doc_));
+        QCOMPARE(view_->model()->rowCount(), 1 + 8 + 28 + 56);
+        QVERIFY(view_->summaryLabel()->text().contains("Order 3: 56 case(s)"));
+        view_->orderBox()->setCurrentIndex(1);
+        QVERIFY(waitForAnalysis(doc_));
+    }
+};
+
+QTEST_MAIN(TestFaultMatrix)
+#include "test_fault_matrix.moc"

@@ -1,0 +1,133 @@
+// Main window: default project, title and modified mark, open errors keep the project, recent
+// files, close with unsaved changes asks, selecting a fault row updates every view, screenshots.
+// GL (the window hosts the VTK view): needs X.
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QLabel>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTableView>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QUndoView>
+
+#include "test_helpers.h"
+#include "widgets/admissible_set_view.h"
+#include "widgets/document.h"
+#include "widgets/fault_matrix_view.h"
+#include "widgets/fault_table_model.h"
+#include "widgets/main_window.h"
+#include "widgets/rotor_editor.h"
+#include "widgets/rotor_layout_view.h"
+#include "widgets/vtk_view.h"
+
+using namespace mavrisk;
+using namespace mavrisk::widgets;
+using namespace mavrisk::widgets::testing;
+
+class TestMainWindow : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() {
+        if (!VtkView::platformSupportsGl())
+            QSKIP("the main window hosts VTK views: needs X (xvfb-run); platform is offscreen");
+        QStandardPaths::setTestModeEnabled(true);
+        QSettings().clear();
+    }
+
+    void titleShowsNameAndModifiedMark() {
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        QVERIFY(w.openProject(w.defaultProjectPath()));
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY2(w.windowTitle().contains("Octocopter"), qPrintable(w.windowTitle()));
+        QVERIFY(!w.isWindowModified());
+        w.document()->flipSpin(0);
+        QVERIFY(w.isWindowModified());
+        w.document()->undoStack()->undo();
+        QVERIFY(!w.isWindowModified());
+        QVERIFY(w.dock("faultMatrixDock") && w.dock("admissibleSetDock") && w.dock("hoverSectionDock") &&
+                w.dock("undoHistoryDock"));
+        w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
+    }
+
+    void openErrorKeepsProject() {
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        QVERIFY(w.openProject(projectPath("hexa-ppnnpn.json")));
+        w.document()->flipSpin(0);
+        const std::string name = w.document()->airframe().name;
+        QVERIFY(!w.openProject(dataPath("negative-mass.json")));
+        QVERIFY2(w.lastMessage().contains("negative-mass.json") && w.lastMessage().contains("mass"),
+                 qPrintable(w.lastMessage()));
+        QCOMPARE(w.document()->airframe().name, name);
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+        QVERIFY(!w.recentFiles().contains(dataPath("negative-mass.json")));
+        w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
+    }
+
+    void closeWithUnsavedChangesAsks() {
+        QTemporaryDir dir;
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        w.document()->setRotorCapacity(3, 0.5);
+        int asked = 0;
+        w.setUnsavedChangesQuestion([&] {
+            ++asked;
+            return QMessageBox::Cancel;
+        });
+        QVERIFY(!w.close());
+        QCOMPARE(asked, 1);
+        QVERIFY(w.isVisible());
+        // Save As, then closing does not ask.
+        QVERIFY(w.saveAs(dir.filePath("saved.json")));
+        QVERIFY(!w.isWindowModified());
+        QVERIFY(w.windowTitle().contains("saved.json"));
+        QCOMPARE(w.recentFiles().front(), dir.filePath("saved.json"));
+        QVERIFY(w.close());
+        QCOMPARE(asked, 1);
+    }
+
+    void faultRowSelectionUpdatesEveryView() {
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(waitForAnalysis(*w.document()));
+        QTest::qWait(50);
+        const QImage layoutBefore = w.rotorEditor()->layoutView()->grab().toImage();
+        const QImage setBefore = w.admissibleSetView()->grabImage();
+        QTableView* t = w.faultMatrix()->table();
+        const QModelIndex m12 = w.faultMatrix()->proxy()->mapFromSource(w.faultMatrix()->model()->index(9, 0));
+        t->scrollTo(m12);
+        QTest::mouseClick(t->viewport(), Qt::LeftButton, Qt::NoModifier, t->visualRect(m12).center());
+        QCOMPARE(w.document()->currentFault().name(), std::string("M12"));
+        QVERIFY(waitForAnalysis(*w.document()));
+        QTest::qWait(50);
+        QVERIFY(w.rotorEditor()->layoutView()->grab().toImage() != layoutBefore);
+        QVERIFY(w.admissibleSetView()->grabImage() != setBefore);
+        QVERIFY(w.statusBar()->findChildren<QLabel*>().size() > 0);
+        w.document()->setCurrentFault(FaultCase{});
+    }
+
+    void screenshotsAreWritten() {
+        QTemporaryDir dir;
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(waitForAnalysis(*w.document()));
+        const QStringList files = w.saveScreenshots(dir.path());
+        QCOMPARE(files.size(), 5);
+        for (const QString& f : files) {
+            QImage img(f);
+            QVERIFY2(!img.isNull() && img.width() > 100, qPrintable(f));
+        }
+    }
+};
+
+QTEST_MAIN(TestMainWindow)
+#include "test_main_window.moc"

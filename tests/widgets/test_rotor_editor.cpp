@@ -1,0 +1,171 @@
+// Rotor layout editor and rotor table driven through QTest mouse events: a drag moves the rotor
+// in the Document as one undo step and the fault table follows exactly as the engine says;
+// double-click flips a spin; table edits are commands; bad values are refused.
+#include <QApplication>
+#include <QMouseEvent>
+#include <QSignalSpy>
+#include <QTableView>
+#include <QTest>
+
+#include "core/controllability.h"
+#include "test_helpers.h"
+#include "widgets/document.h"
+#include "widgets/rotor_editor.h"
+#include "widgets/rotor_layout_view.h"
+#include "widgets/rotor_table_model.h"
+
+using namespace mavrisk;
+using namespace mavrisk::widgets;
+using namespace mavrisk::widgets::testing;
+
+namespace {
+void sendMouse(QWidget* w, QEvent::Type type, QPoint pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
+    QMouseEvent e(type, QPointF(pos), QPointF(w->mapToGlobal(pos)), button, buttons, Qt::NoModifier);
+    QApplication::sendEvent(w, &e);
+}
+
+void checkTableMatchesEngine(const Document& doc) {
+    const FaultTable expected = analyzeFaultTable(doc.airframe(), enumerateFaultCases(doc.airframe().rotorCount(), 2));
+    const FaultTable& shown = doc.faultTable()->table;
+    QCOMPARE(shown.cases.size(), expected.cases.size());
+    for (std::size_t i = 0; i < expected.cases.size(); ++i) {
+        QCOMPARE(shown.cases[i].hoverClass, expected.cases[i].hoverClass);
+        QCOMPARE(shown.cases[i].margin, expected.cases[i].margin);
+    }
+}
+}  // namespace
+
+class TestRotorEditor : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void dragMovesRotorAsOneUndoStep() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        RotorEditor editor(&doc);
+        editor.resize(900, 600);
+        editor.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&editor));
+        QVERIFY(waitForAnalysis(doc));
+        const FaultTable before = doc.faultTable()->table;
+        RotorLayoutView* view = editor.layoutView();
+        QWidget* vp = view->viewport();
+        const QPoint start = view->viewPositionOfRotor(2);  // M3 on +x (screen up)
+        QCOMPARE(view->rotorAt(start), 2);
+        sendMouse(vp, QEvent::MouseButtonPress, start, Qt::LeftButton, Qt::LeftButton);
+        QPoint p = start;
+        for (int k = 1; k <= 6; ++k) {
+            p = start + QPoint(-6 * k, 4 * k);  // towards +y (left) and -x (down)
+            sendMouse(vp, QEvent::MouseMove, p, Qt::NoButton, Qt::LeftButton);
+        }
+        // (the view refits after the release, so map the pointer while it is still down)
+        const Eigen::Vector2d expected = RotorLayoutView::bodyFromScene(view->mapToScene(p));
+        sendMouse(vp, QEvent::MouseButtonRelease, p, Qt::LeftButton, Qt::NoButton);
+        QCOMPARE(doc.undoStack()->count(), 1);
+        QCOMPARE(doc.airframe().rotors[2].position_m.x(), expected.x());
+        QCOMPARE(doc.airframe().rotors[2].position_m.y(), expected.y());
+        QVERIFY(doc.airframe().rotors[2].position_m.y() > 0.0);  // moved to the left = +y
+        QVERIFY(doc.isModified());
+        QVERIFY(waitForAnalysis(doc));
+        checkTableMatchesEngine(doc);
+        // Undo restores the table too.
+        doc.undoStack()->undo();
+        QVERIFY(waitForAnalysis(doc));
+        for (std::size_t i = 0; i < before.cases.size(); ++i)
+            QCOMPARE(doc.faultTable()->table.cases[i].margin, before.cases[i].margin);
+    }
+
+    void snappingRoundsRadiusAndAngle() {
+        Document doc;
+        doc.openFile(projectPath("quad-pnpn.json"));
+        RotorEditor editor(&doc);
+        editor.resize(700, 600);
+        editor.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&editor));
+        RotorLayoutView* view = editor.layoutView();
+        view->setSnapping(true);
+        const QPoint start = view->viewPositionOfRotor(0);
+        sendMouse(view->viewport(), QEvent::MouseButtonPress, start, Qt::LeftButton, Qt::LeftButton);
+        const QPoint end = start + QPoint(-23, 17);
+        sendMouse(view->viewport(), QEvent::MouseMove, end, Qt::NoButton, Qt::LeftButton);
+        sendMouse(view->viewport(), QEvent::MouseButtonRelease, end, Qt::LeftButton, Qt::NoButton);
+        const Eigen::Vector3d p = doc.airframe().rotors[0].position_m;
+        const double radius = p.head<2>().norm(), angleDeg = std::atan2(p.x(), p.y()) * 180 / M_PI;
+        QVERIFY(std::abs(radius / 0.01 - std::round(radius / 0.01)) < 1e-9);
+        QVERIFY(std::abs(angleDeg / 15 - std::round(angleDeg / 15)) < 1e-9);
+    }
+
+    void doubleClickFlipsSpinAndTableFollows() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        RotorEditor editor(&doc);
+        editor.resize(900, 600);
+        editor.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&editor));
+        RotorLayoutView* view = editor.layoutView();
+        const Spin before = doc.airframe().rotors[0].spin;
+        QTest::mouseDClick(view->viewport(), Qt::LeftButton, Qt::NoModifier, view->viewPositionOfRotor(0));
+        QVERIFY(doc.airframe().rotors[0].spin != before);
+        QCOMPARE(editor.model()->index(0, RotorTableModel::SpinColumn).data().toString(),
+                 QString::fromLatin1(spinName(doc.airframe().rotors[0].spin)));
+        QVERIFY(waitForAnalysis(doc));
+        checkTableMatchesEngine(doc);
+        doc.undoStack()->undo();
+        QCOMPARE(doc.airframe().rotors[0].spin, before);
+    }
+
+    void clickSelectsRotorInTable() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        RotorEditor editor(&doc);
+        editor.resize(900, 600);
+        editor.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&editor));
+        QTest::mouseClick(editor.layoutView()->viewport(), Qt::LeftButton, Qt::NoModifier,
+                          editor.layoutView()->viewPositionOfRotor(5));
+        QCOMPARE(editor.layoutView()->selectedRotor(), 5);
+        const QModelIndexList rows = editor.table()->selectionModel()->selectedRows();
+        QCOMPARE(rows.size(), 1);
+        QCOMPARE(rows.front().row(), 5);
+        QCOMPARE(doc.undoStack()->count(), 0);  // a click is not an edit
+        editor.table()->selectRow(2);
+        QCOMPARE(editor.layoutView()->selectedRotor(), 2);
+    }
+
+    void tableEditsAreCommandsAndBadValuesRefused() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        RotorTableModel model(&doc);
+        QSignalSpy rejected(&doc, &Document::editRejected);
+        QVERIFY(!model.setData(model.index(2, RotorTableModel::B), "0", Qt::EditRole));
+        QVERIFY(!model.setData(model.index(2, RotorTableModel::OmegaMax), "fast", Qt::EditRole));
+        QVERIFY(!model.setData(model.index(2, RotorTableModel::SpinColumn), "sideways", Qt::EditRole));
+        QVERIFY(!model.setData(model.index(2, RotorTableModel::Capacity), "150", Qt::EditRole));
+        QCOMPARE(rejected.count(), 4);
+        QCOMPARE(doc.undoStack()->count(), 0);
+        QVERIFY(model.setData(model.index(2, RotorTableModel::B), "9e-6", Qt::EditRole));
+        QVERIFY(model.setData(model.index(2, RotorTableModel::SpinColumn), "p", Qt::EditRole));
+        QVERIFY(model.setData(model.index(2, RotorTableModel::Capacity), "50", Qt::EditRole));
+        QVERIFY(model.setData(model.index(2, RotorTableModel::X), "0.25", Qt::EditRole));
+        QCOMPARE(doc.undoStack()->count(), 4);
+        QCOMPARE(doc.airframe().rotors[2].thrustCoefficient, 9e-6);
+        QCOMPARE(doc.airframe().rotors[2].spin, Spin::CCW);
+        QCOMPARE(doc.airframe().rotors[2].capacity, 0.5);
+        QCOMPARE(doc.airframe().rotors[2].position_m.x(), 0.25);
+        QCOMPARE(model.index(2, RotorTableModel::X).data().toString(), QStringLiteral("0.2500"));
+    }
+
+    void failedRotorsOfCurrentFaultShown() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        RotorTableModel model(&doc);
+        doc.setCurrentFault(parseFaultSpec("3,7", 8));
+        QVERIFY(model.index(2, RotorTableModel::Capacity).data().toString().contains("fault"));
+        QVERIFY(model.index(6, RotorTableModel::Name).data(Qt::FontRole).value<QFont>().strikeOut());
+        QVERIFY(!model.index(0, RotorTableModel::Name).data(Qt::FontRole).value<QFont>().strikeOut());
+    }
+};
+
+QTEST_MAIN(TestRotorEditor)
+#include "test_rotor_editor.moc"

@@ -1,0 +1,131 @@
+// Admissible-set views: the VTK 3D view and the hover section render non-blank images that change
+// when the current fault changes (pixel content checked, not just "no crash"). GL: needs X.
+#include <QImage>
+#include <QSet>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "test_helpers.h"
+#include "widgets/admissible_set_view.h"
+#include "widgets/document.h"
+#include "widgets/hover_section_view.h"
+#include "widgets/vtk_view.h"
+
+using namespace mavrisk;
+using namespace mavrisk::widgets;
+using namespace mavrisk::widgets::testing;
+
+namespace {
+// Share of pixels that differ clearly from the top-left background pixel, and distinct colours.
+struct Content {
+    double nonBackground = 0;
+    int colours = 0;
+};
+Content contentOf(const QImage& image) {
+    const QImage img = image.convertToFormat(QImage::Format_RGB32);
+    QSet<QRgb> colours;
+    int differing = 0;
+    const QRgb bg = img.pixel(img.width() / 2, 2);
+    for (int y = 0; y < img.height(); y += 2)
+        for (int x = 0; x < img.width(); x += 2) {
+            const QRgb p = img.pixel(x, y);
+            colours.insert(p & 0xF0F0F0);
+            if (std::abs(qRed(p) - qRed(bg)) + std::abs(qGreen(p) - qGreen(bg)) + std::abs(qBlue(p) - qBlue(bg)) > 60)
+                ++differing;
+        }
+    return {differing / double((img.width() / 2) * (img.height() / 2)), static_cast<int>(colours.size())};
+}
+int differentPixels(const QImage& a, const QImage& b) {
+    if (a.size() != b.size()) return a.width() * a.height();
+    int n = 0;
+    for (int y = 0; y < a.height(); y += 2)
+        for (int x = 0; x < a.width(); x += 2) n += a.pixel(x, y) != b.pixel(x, y);
+    return n;
+}
+}  // namespace
+
+class TestSetViews : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() {
+        if (!VtkView::platformSupportsGl())
+            QSKIP("GL views need an X server (run under xvfb-run); platform is offscreen");
+        QStandardPaths::setTestModeEnabled(true);
+    }
+
+    void threeDViewRendersSetsAndFollowsFault() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        AdmissibleSetView view(&doc);
+        view.resize(640, 520);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QVERIFY(waitForAnalysis(doc));
+        QTest::qWait(50);
+        const QImage healthy = view.grabImage();
+        QVERIFY(!healthy.isNull());
+        healthy.save(QStringLiteral(MAVRISK_BINARY_DIR "/test-3d-healthy.png"));
+        const Content c = contentOf(healthy);
+        QVERIFY2(c.nonBackground > 0.08, qPrintable(QString("only %1 of the pixels drawn").arg(c.nonBackground)));
+        QVERIFY2(c.colours > 30, qPrintable(QString("%1 colours").arg(c.colours)));
+
+        doc.setCurrentFault(parseFaultSpec("1,2", 8));
+        QVERIFY(waitForAnalysis(doc));
+        QTest::qWait(50);
+        const QImage fault = view.grabImage();
+        fault.save(QStringLiteral(MAVRISK_BINARY_DIR "/test-3d-M12.png"));
+        QVERIFY(differentPixels(healthy, fault) > 500);
+        // The fault's solid colour (orange) is present.
+        int orange = 0;
+        const QImage f = fault.convertToFormat(QImage::Format_RGB32);
+        for (int y = 0; y < f.height(); y += 2)
+            for (int x = 0; x < f.width(); x += 2) {
+                const QColor p = f.pixelColor(x, y);
+                orange += p.red() > 150 && p.green() > 40 && p.green() < 150 && p.blue() < 90;
+            }
+        QVERIFY2(orange > 200, qPrintable(QString("%1 orange samples").arg(orange)));
+
+        view.setStandardView(AdmissibleSetView::StandardView::AlongT);
+        QTest::qWait(20);
+        QVERIFY(differentPixels(fault, view.grabImage()) > 500);
+    }
+
+    void exportsMeshes() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        AdmissibleSetView view(&doc);
+        doc.setCurrentFault(parseFaultSpec("1", 8));
+        QVERIFY(waitForAnalysis(doc));
+        QTemporaryDir dir;
+        view.exportMeshes(dir.filePath("sets.vtp"));
+        view.exportMeshes(dir.filePath("sets.obj"));
+        QFile vtp(dir.filePath("sets.vtp")), obj(dir.filePath("sets.obj"));
+        QVERIFY(vtp.open(QIODevice::ReadOnly));
+        QVERIFY(vtp.readAll().contains("<PolyData"));
+        QVERIFY(obj.open(QIODevice::ReadOnly));
+        const QByteArray objText = obj.readAll();
+        QVERIFY(objText.contains("g healthy_tauz0"));
+        QVERIFY(objText.contains("g M1_tauz0"));
+        QVERIFY(objText.contains("\nf "));
+    }
+
+    void hoverSectionDrawsPolygons() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        HoverSectionView view(&doc);
+        view.resize(420, 420);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QVERIFY(waitForAnalysis(doc));
+        const QImage healthy = view.grab().toImage();
+        QVERIFY(contentOf(healthy).nonBackground > 0.03);
+        doc.setCurrentFault(parseFaultSpec("1,2", 8));
+        QVERIFY(waitForAnalysis(doc));
+        const QImage fault = view.grab().toImage();
+        QVERIFY(differentPixels(healthy, fault) > 300);
+        QVERIFY(!doc.sections()->faultHover.vertices.empty() || doc.sections()->faultHover.dimension < 2);
+    }
+};
+
+QTEST_MAIN(TestSetViews)
+#include "test_set_views.moc"

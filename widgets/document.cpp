@@ -1,0 +1,280 @@
+#include "widgets/document.h"
+
+#include <QFileInfo>
+#include <algorithm>
+
+#include "core/errors.h"
+#include "widgets/analysis_worker.h"
+#include "widgets/commands.h"
+
+namespace mavrisk::widgets {
+
+bool sameAirframe(const Airframe& a, const Airframe& b) {
+    if (a.name != b.name || a.mass_kg != b.mass_kg || a.gravity_mps2 != b.gravity_mps2 ||
+        a.inertia_kgm2 != b.inertia_kgm2 || a.rotorInertia_kgm2 != b.rotorInertia_kgm2 ||
+        a.rotors.size() != b.rotors.size())
+        return false;
+    for (std::size_t i = 0; i < a.rotors.size(); ++i) {
+        const Rotor &r = a.rotors[i], &s = b.rotors[i];
+        if (r.position_m != s.position_m || r.axis != s.axis || r.spin != s.spin ||
+            r.thrustCoefficient != s.thrustCoefficient || r.dragCoefficient != s.dragCoefficient ||
+            r.omegaMax_radps != s.omegaMax_radps || r.capacity != s.capacity)
+            return false;
+    }
+    return true;
+}
+
+bool sameFault(const FaultCase& a, const FaultCase& b) {
+    if (a.faults.size() != b.faults.size()) return false;
+    for (std::size_t i = 0; i < a.faults.size(); ++i)
+        if (a.faults[i].rotor != b.faults[i].rotor || a.faults[i].capacity != b.faults[i].capacity) return false;
+    return true;
+}
+
+Document::Document(QObject* parent)
+    : QObject(parent), tableJob_(new BackgroundJob(this)), sectionJob_(new BackgroundJob(this)) {
+    connect(&undoStack_, &QUndoStack::cleanChanged, this, [this](bool clean) { emit modifiedChanged(!clean); });
+    connect(tableJob_, &BackgroundJob::finished, this, &Document::onFaultTableJob);
+    connect(sectionJob_, &BackgroundJob::finished, this, &Document::onSectionJob);
+    auto busy = [this](bool) { emit analysisBusyChanged(tableJob_->isBusy() || sectionJob_->isBusy()); };
+    connect(tableJob_, &BackgroundJob::busyChanged, this, busy);
+    connect(sectionJob_, &BackgroundJob::busyChanged, this, busy);
+}
+
+Document::~Document() {
+    // Jobs hold snapshots only, but wait for them before members go away.
+    tableJob_->cancelAndWait();
+    sectionJob_->cancelAndWait();
+    undoStack_.disconnect(this);
+}
+
+QString Document::displayName() const {
+    if (!project_.name.empty()) return QString::fromStdString(project_.name);
+    if (!filePath_.isEmpty()) return QFileInfo(filePath_).completeBaseName();
+    return tr("Untitled");
+}
+
+void Document::openFile(const QString& path) {
+    // Throws before anything changes when the file is bad.
+    Project loaded = loadProject(std::filesystem::path(path.toStdString()));
+    replaceProject(loaded, QFileInfo(path).absoluteFilePath());
+}
+
+void Document::saveAs(const QString& path) {
+    saveProject(project_, std::filesystem::path(path.toStdString()));
+    const QString absolute = QFileInfo(path).absoluteFilePath();
+    if (absolute != filePath_) {
+        filePath_ = absolute;
+        emit filePathChanged();
+    }
+    undoStack_.setClean();
+}
+
+void Document::newProject(const Project& project) {
+    validateAirframe(project.airframe);
+    replaceProject(project, QString());
+}
+
+void Document::replaceProject(const Project& project, const QString& path) {
+    tableJob_->cancelAndWait();
+    sectionJob_->cancelAndWait();
+    undoStack_.clear();
+    project_ = project;
+    filePath_ = path;
+    currentFault_ = FaultCase{};
+    faultTable_.reset();
+    sections_.reset();
+    emit filePathChanged();
+    emit projectReplaced();
+    emit projectChanged();
+    emit currentFaultChanged();
+    emit modifiedChanged(false);
+    scheduleFaultTable();
+    scheduleSections();
+}
+
+void Document::applyProjectState(const Project& state) {
+    const bool rotorCountChanged = state.airframe.rotors.size() != project_.airframe.rotors.size();
+    project_ = state;
+    emit projectChanged();
+    if (rotorCountChanged) {
+        const int m = project_.airframe.rotorCount();
+        const bool valid = std::all_of(currentFault_.faults.begin(), currentFault_.faults.end(),
+                                       [m](const RotorFault& f) { return f.rotor < m; });
+        if (!valid) {
+            currentFault_ = FaultCase{};
+            emit currentFaultChanged();
+        }
+    }
+    scheduleFaultTable();
+    scheduleSections();
+}
+
+QString Document::push(const Project& after, const QString& text, int mergeKey) {
+    try {
+        validateAirframe(after.airframe);
+    } catch (const Error& e) {
+        const QString message = QString::fromStdString(e.what());
+        emit editRejected(message);
+        return message;
+    }
+    undoStack_.push(new ProjectEditCommand(this, project_, after, text, mergeKey));
+    return {};
+}
+
+QString Document::editProject(const Project& after, const QString& text) { return push(after, text); }
+
+QString Document::editAirframe(const Airframe& after, const QString& text) {
+    Project p = project_;
+    p.airframe = after;
+    return push(p, text);
+}
+
+namespace {
+QString rotorLabel(int rotor) { return QStringLiteral("M%1").arg(rotor + 1); }
+}  // namespace
+
+QString Document::moveRotor(int rotor, const Eigen::Vector3d& position_m, int dragId) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+    Project p = project_;
+    p.airframe.rotors[rotor].position_m = position_m;
+    return push(p, tr("Move %1").arg(rotorLabel(rotor)), dragId);
+}
+
+QString Document::flipSpin(int rotor) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+    Project p = project_;
+    Spin& s = p.airframe.rotors[rotor].spin;
+    s = s == Spin::CW ? Spin::CCW : Spin::CW;
+    return push(p, tr("Flip spin of %1 to %2").arg(rotorLabel(rotor), QString::fromLatin1(spinName(s))));
+}
+
+QString Document::setRotorCapacity(int rotor, double capacity) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+    Project p = project_;
+    p.airframe.rotors[rotor].capacity = capacity;
+    const QString text = capacity == 0 ? tr("Fail %1").arg(rotorLabel(rotor))
+                         : capacity == 1
+                             ? tr("Restore %1").arg(rotorLabel(rotor))
+                             : tr("Set %1 capacity to %2 %").arg(rotorLabel(rotor)).arg(capacity * 100, 0, 'g', 4);
+    return push(p, text);
+}
+
+QString Document::editRotor(int rotor, const Rotor& after, const QString& text) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+    Project p = project_;
+    p.airframe.rotors[rotor] = after;
+    return push(p, text.isEmpty() ? tr("Edit %1").arg(rotorLabel(rotor)) : text);
+}
+
+QString Document::addRotor(const Rotor& rotor) {
+    Project p = project_;
+    p.airframe.rotors.push_back(rotor);
+    return push(p, tr("Add %1").arg(rotorLabel(p.airframe.rotorCount() - 1)));
+}
+
+QString Document::removeRotor(int rotor) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+    Project p = project_;
+    p.airframe.rotors.erase(p.airframe.rotors.begin() + rotor);
+    return push(p, tr("Remove %1").arg(rotorLabel(rotor)));
+}
+
+QString Document::applySymmetricFrame(const SymmetricFrameSpec& spec) {
+    Project p = project_;
+    try {
+        p.airframe = makeSymmetricAirframe(spec);
+    } catch (const Error& e) {
+        const QString message = QString::fromStdString(e.what());
+        emit editRejected(message);
+        return message;
+    }
+    return push(p, tr("Symmetric frame %1 (%2 rotors)").arg(QString::fromStdString(spec.spins)).arg(spec.rotorCount));
+}
+
+void Document::setMaxFaultOrder(int order) {
+    order = std::clamp(order, 1, 3);
+    if (order == maxFaultOrder_) return;
+    maxFaultOrder_ = order;
+    emit maxFaultOrderChanged(order);
+    scheduleFaultTable();
+}
+
+void Document::setCurrentFault(const FaultCase& fault) {
+    if (sameFault(fault, currentFault_)) return;
+    currentFault_ = fault;
+    emit currentFaultChanged();
+    scheduleSections();
+}
+
+bool Document::isRotorFailedInCurrentFault(int rotor) const {
+    return std::any_of(currentFault_.faults.begin(), currentFault_.faults.end(),
+                       [rotor](const RotorFault& f) { return f.rotor == rotor; });
+}
+
+bool Document::analysisIsCurrent() const {
+    return faultTable_ && sections_ && !tableJob_->isBusy() && !sectionJob_->isBusy() &&
+           sameAirframe(faultTable_->airframe, airframe()) && faultTable_->maxOrder == maxFaultOrder_ &&
+           sameAirframe(sections_->airframe, airframe()) && sameFault(sections_->fault, currentFault_);
+}
+
+void Document::scheduleFaultTable() {
+    const Airframe snapshot = airframe();
+    const int order = std::min(maxFaultOrder_, snapshot.rotorCount());
+    tableJob_->submit([snapshot, order](ProgressSink& progress) -> std::any {
+        auto result = std::make_shared<FaultTableResult>();
+        result->airframe = snapshot;
+        result->maxOrder = order;
+        const std::vector<FaultCase> cases = enumerateFaultCases(snapshot.rotorCount(), order);
+        result->table = analyzeFaultTable(snapshot, cases, ControllabilitySettings{}, &progress);
+        return std::shared_ptr<const FaultTableResult>(result);
+    });
+}
+
+void Document::scheduleSections() {
+    const Airframe snapshot = airframe();
+    const FaultCase fault = currentFault_;
+    sectionJob_->submit([snapshot, fault](ProgressSink& progress) -> std::any {
+        auto result = std::make_shared<SectionResult>();
+        result->airframe = snapshot;
+        result->fault = fault;
+        result->hoverThrust_N = snapshot.hoverThrust_N();
+        const Eigen::VectorXd base = snapshot.capacities();
+        result->healthySet = computeAdmissibleSet(snapshot, base);
+        throwIfCancelled(&progress);
+        result->faultSet =
+            fault.order() == 0 ? result->healthySet : computeAdmissibleSet(snapshot, fault.capacity(base));
+        throwIfCancelled(&progress);
+        result->healthyYawFree = sectionYawFree(result->healthySet);
+        result->faultYawFree = sectionYawFree(result->faultSet);
+        result->healthyHover = sectionHover(result->healthySet, result->hoverThrust_N);
+        result->faultHover = sectionHover(result->faultSet, result->hoverThrust_N);
+        return std::shared_ptr<const SectionResult>(result);
+    });
+}
+
+void Document::onFaultTableJob(const JobOutcome& outcome) {
+    if (!outcome.error.isEmpty()) {
+        lastAnalysisError_ = outcome.error;
+        emit analysisFailed(outcome.error);
+        return;
+    }
+    auto result = std::any_cast<std::shared_ptr<const FaultTableResult>>(outcome.value);
+    auto copy = std::make_shared<FaultTableResult>(*result);
+    copy->elapsed_ms = outcome.elapsed_ms;
+    faultTable_ = copy;
+    lastAnalysisError_.clear();
+    emit faultTableUpdated();
+}
+
+void Document::onSectionJob(const JobOutcome& outcome) {
+    if (!outcome.error.isEmpty()) {
+        lastAnalysisError_ = outcome.error;
+        emit analysisFailed(outcome.error);
+        return;
+    }
+    sections_ = std::any_cast<std::shared_ptr<const SectionResult>>(outcome.value);
+    emit sectionsUpdated();
+}
+
+}  // namespace mavrisk::widgets

@@ -1,0 +1,493 @@
+#include "widgets/main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QInputDialog>
+#include <QLabel>
+#include <QMenuBar>
+#include <QSettings>
+#include <QStatusBar>
+#include <QStyle>
+#include <QTableView>
+#include <QTextBrowser>
+#include <QTimer>
+#include <QToolBar>
+#include <QToolButton>
+#include <QUndoView>
+#include <QVBoxLayout>
+
+#include "core/errors.h"
+#include "widgets/admissible_set_view.h"
+#include "widgets/airframe_dialogs.h"
+#include "widgets/document.h"
+#include "widgets/fault_matrix_view.h"
+#include "widgets/hover_section_view.h"
+#include "widgets/rotor_editor.h"
+#include "widgets/rotor_layout_view.h"
+#include "widgets/version_info.h"
+#include "widgets/vtk_view.h"
+
+// The resources live in a static library: register them explicitly (outside any namespace).
+static void initStudioResources() { Q_INIT_RESOURCE(studio); }
+
+namespace mavrisk::widgets {
+
+namespace {
+constexpr int kMaxRecentFiles = 8;
+const char* kRecentKey = "recentFiles";
+const char* kGeometryKey = "mainWindow/geometry";
+const char* kStateKey = "mainWindow/state";
+}  // namespace
+
+MainWindow::MainWindow(const QString& projectsDir, QWidget* parent)
+    : QMainWindow(parent), projectsDir_(projectsDir), document_(new Document(this)) {
+    initStudioResources();
+    setWindowIcon(QIcon(QStringLiteral(":/icons/mavrisk.svg")));
+    rotorEditor_ = new RotorEditor(document_);
+    setCentralWidget(rotorEditor_);
+    createDocks();
+    createActions();
+
+    statusSummary_ = new QLabel;
+    statusAnalysis_ = new QLabel;
+    statusBar()->addPermanentWidget(statusSummary_, 1);
+    statusBar()->addPermanentWidget(statusAnalysis_);
+
+    connect(document_, &Document::projectChanged, this, &MainWindow::updateTitle);
+    connect(document_, &Document::projectChanged, this, &MainWindow::updateStatus);
+    connect(document_, &Document::filePathChanged, this, &MainWindow::updateTitle);
+    connect(document_, &Document::modifiedChanged, this, &MainWindow::updateTitle);
+    connect(document_, &Document::faultTableUpdated, this, &MainWindow::updateStatus);
+    connect(document_, &Document::currentFaultChanged, this, &MainWindow::updateStatus);
+    connect(document_, &Document::analysisBusyChanged, this,
+            [this](bool busy) { statusAnalysis_->setText(busy ? tr("analysing…") : tr("analysis up to date")); });
+    connect(document_, &Document::analysisFailed, this,
+            [this](const QString& m) { statusBar()->showMessage(tr("Analysis failed: %1").arg(m), 10000); });
+    connect(document_, &Document::editRejected, this,
+            [this](const QString& m) { showMessage(QMessageBox::Warning, tr("Edit refused"), m); });
+    connect(faultMatrix_, &FaultMatrixView::exportFailed, this,
+            [this](const QString& m) { showMessage(QMessageBox::Critical, tr("Export failed"), m); });
+
+    QSettings settings;
+    resize(1280, 800);
+    restoreGeometry(settings.value(kGeometryKey).toByteArray());
+    restoreState(settings.value(kStateKey).toByteArray());
+    rebuildRecentMenu();
+    updateTitle();
+    updateStatus();
+}
+
+MainWindow::~MainWindow() = default;
+
+QDockWidget* MainWindow::dock(const QString& objectName) const { return findChild<QDockWidget*>(objectName); }
+
+void MainWindow::resetLayout() {
+    for (QDockWidget* d : findChildren<QDockWidget*>()) {
+        d->setFloating(false);
+        d->show();
+    }
+    QDockWidget *set3d = dock(QStringLiteral("admissibleSetDock")), *hover = dock(QStringLiteral("hoverSectionDock")),
+                *faults = dock(QStringLiteral("faultMatrixDock")), *undo = dock(QStringLiteral("undoHistoryDock"));
+    // The set views take the full height on the right; the fault matrix sits under the editor.
+    setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+    setCorner(Qt::TopRightCorner, Qt::RightDockWidgetArea);
+    addDockWidget(Qt::RightDockWidgetArea, set3d);
+    addDockWidget(Qt::BottomDockWidgetArea, faults);
+    splitDockWidget(set3d, hover, Qt::Vertical);
+    tabifyDockWidget(hover, undo);
+    hover->raise();
+    // Right column ~36 % of the width, fault matrix ~40 % of the height.
+    resizeDocks({set3d}, {width() * 9 / 25}, Qt::Horizontal);
+    resizeDocks({set3d, hover}, {height() / 2, height() / 2}, Qt::Vertical);
+    resizeDocks({faults}, {height() * 2 / 5}, Qt::Vertical);
+}
+
+void MainWindow::showEvent(QShowEvent* e) {
+    QMainWindow::showEvent(e);
+    if (!layoutApplied_) {
+        layoutApplied_ = true;
+        // Without a saved layout, size the docks once the window has its real size.
+        if (!QSettings().contains(kStateKey)) QTimer::singleShot(0, this, &MainWindow::resetLayout);
+    }
+}
+
+QString MainWindow::defaultProjectPath() const {
+    return QDir(projectsDir_).filePath(QStringLiteral("octo-ppnnppnn.json"));
+}
+
+void MainWindow::createDocks() {
+    setDockOptions(AnimatedDocks | AllowTabbedDocks | AllowNestedDocks);
+    auto makeDock = [this](const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area) {
+        auto* d = new QDockWidget(title, this);
+        d->setObjectName(name);
+        d->setWidget(w);
+        d->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetClosable |
+                       QDockWidget::DockWidgetFloatable);
+        addDockWidget(area, d);
+        return d;
+    };
+    faultMatrix_ = new FaultMatrixView(document_);
+    setView_ = new AdmissibleSetView(document_);
+    hoverView_ = new HoverSectionView(document_);
+    undoView_ = new QUndoView(document_->undoStack());
+    undoView_->setEmptyLabel(tr("<opened project>"));
+    undoView_->setToolTip(tr("Every edit of the project; click an entry to go back to that state"));
+    QDockWidget* set3d =
+        makeDock(tr("Admissible set (τz = 0)"), QStringLiteral("admissibleSetDock"), setView_, Qt::RightDockWidgetArea);
+    QDockWidget* hover = makeDock(tr("Hover section (T = m g)"), QStringLiteral("hoverSectionDock"), hoverView_,
+                                  Qt::RightDockWidgetArea);
+    QDockWidget* faults =
+        makeDock(tr("Fault matrix"), QStringLiteral("faultMatrixDock"), faultMatrix_, Qt::BottomDockWidgetArea);
+    QDockWidget* undo =
+        makeDock(tr("Undo history"), QStringLiteral("undoHistoryDock"), undoView_, Qt::RightDockWidgetArea);
+    setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+    setCorner(Qt::TopRightCorner, Qt::RightDockWidgetArea);
+    splitDockWidget(set3d, hover, Qt::Vertical);
+    tabifyDockWidget(hover, undo);
+    hover->raise();
+    Q_UNUSED(faults);
+}
+
+void MainWindow::createActions() {
+    QStyle* st = style();
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QToolBar* bar = addToolBar(tr("Main"));
+    bar->setObjectName(QStringLiteral("mainToolBar"));
+
+    QMenu* presets = file->addMenu(tr("&New from preset"));
+    presets->setToolTipsVisible(true);
+    for (const Preset& p : paperPresets()) {
+        QAction* a = presets->addAction(QString::fromStdString(p.description));
+        const QString id = QString::fromStdString(p.id);
+        a->setToolTip(
+            tr("%1 rotors, arm %2 m, mass %3 kg").arg(p.spec.rotorCount).arg(p.spec.armLength_m).arg(p.spec.mass_kg));
+        connect(a, &QAction::triggered, this, [this, id] { newFromPreset(id); });
+    }
+    QAction* newAction = new QAction(st->standardIcon(QStyle::SP_FileIcon), tr("&New from preset…"), this);
+    newAction->setShortcut(QKeySequence::New);
+    newAction->setToolTip(tr("New project from one of the paper's airframes (Ctrl+N)"));
+    connect(newAction, &QAction::triggered, this, [this] {
+        QStringList names;
+        for (const Preset& p : paperPresets()) names << QString::fromStdString(p.description);
+        bool ok = false;
+        const QString chosen =
+            QInputDialog::getItem(this, tr("New from preset"), tr("Airframe:"), names, 0, false, &ok);
+        if (ok) newFromPreset(QString::fromStdString(paperPresets().at(names.indexOf(chosen)).id));
+    });
+    file->insertAction(presets->menuAction(), newAction);
+
+    QAction* open = file->addAction(st->standardIcon(QStyle::SP_DialogOpenButton), tr("&Open…"), this, [this] {
+        if (!maybeSave()) return;
+        const QString path =
+            QFileDialog::getOpenFileName(this, tr("Open project"), projectsDir_, tr("Projects (*.json)"));
+        if (!path.isEmpty()) openProject(path);
+    });
+    open->setShortcut(QKeySequence::Open);
+    recentMenu_ = file->addMenu(tr("Open &recent"));
+    QAction* saveAction =
+        file->addAction(st->standardIcon(QStyle::SP_DialogSaveButton), tr("&Save"), this, [this] { save(); });
+    saveAction->setShortcut(QKeySequence::Save);
+    QAction* saveAsAction = file->addAction(tr("Save &as…"), this, [this] {
+        const QString path =
+            QFileDialog::getSaveFileName(this, tr("Save project as"), document_->filePath(), tr("Projects (*.json)"));
+        if (!path.isEmpty()) saveAs(path);
+    });
+    saveAsAction->setShortcut(QKeySequence::SaveAs);
+    file->addSeparator();
+    QMenu* exportMenu = file->addMenu(tr("&Export"));
+    exportMenu->addAction(tr("Fault table as CSV…"), this, [this] { chooseExport("csv", tr("CSV (*.csv)"), "csv"); })
+        ->setShortcut(QKeySequence(tr("Ctrl+Shift+E")));
+    exportMenu->addAction(tr("Rotor layout as PNG…"), this,
+                          [this] { chooseExport("layout", tr("PNG (*.png)"), "png"); });
+    exportMenu->addAction(tr("3D admissible set as PNG…"), this,
+                          [this] { chooseExport("3d", tr("PNG (*.png)"), "png"); });
+    exportMenu->addAction(tr("Hover section as PNG…"), this,
+                          [this] { chooseExport("hover", tr("PNG (*.png)"), "png"); });
+    exportMenu->addAction(tr("Main window as PNG…"), this,
+                          [this] { chooseExport("window", tr("PNG (*.png)"), "png"); });
+    exportMenu->addAction(tr("Sets for ParaView (.vtp)…"), this,
+                          [this] { chooseExport("vtp", tr("VTK poly data (*.vtp)"), "vtp"); });
+    exportMenu->addAction(tr("Sets as Wavefront OBJ…"), this,
+                          [this] { chooseExport("obj", tr("OBJ (*.obj)"), "obj"); });
+    QToolButton* exportButton = new QToolButton;
+    exportButton->setText(tr("Export"));
+    exportButton->setToolTip(tr("Export the fault table (CSV), the views (PNG) or the sets (.vtp/.obj)"));
+    exportButton->setMenu(exportMenu);
+    exportButton->setPopupMode(QToolButton::InstantPopup);
+    file->addSeparator();
+    file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
+
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QAction* undo = document_->undoStack()->createUndoAction(this, tr("&Undo"));
+    undo->setShortcut(QKeySequence::Undo);
+    undo->setIcon(st->standardIcon(QStyle::SP_ArrowBack));
+    QAction* redo = document_->undoStack()->createRedoAction(this, tr("&Redo"));
+    redo->setShortcuts({QKeySequence::Redo, QKeySequence(tr("Ctrl+Y"))});
+    redo->setIcon(st->standardIcon(QStyle::SP_ArrowForward));
+    edit->addAction(undo);
+    edit->addAction(redo);
+    edit->addSeparator();
+    edit->addAction(tr("Airframe &properties…"), this,
+                    [this] {
+                        AirframePropertiesDialog dialog(document_, this);
+                        dialog.exec();
+                    })
+        ->setShortcut(QKeySequence(tr("Ctrl+E")));
+    QAction* symmetric = rotorEditor_->symmetricFrameAction();
+    symmetric->setShortcut(QKeySequence(tr("Ctrl+Shift+F")));
+    edit->addAction(symmetric);
+    rotorEditor_->addRotorAction()->setShortcut(QKeySequence(tr("Ctrl+Shift+A")));
+    edit->addAction(rotorEditor_->addRotorAction());
+    rotorEditor_->removeRotorAction()->setShortcut(QKeySequence::Delete);
+    rotorEditor_->removeRotorAction()->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    edit->addAction(rotorEditor_->removeRotorAction());
+
+    QMenu* analysis = menuBar()->addMenu(tr("&Analysis"));
+    for (int order = 1; order <= 3; ++order) {
+        QAction* a = analysis->addAction(tr("Faults up to order %1").arg(order), this,
+                                         [this, order] { document_->setMaxFaultOrder(order); });
+        a->setShortcut(QKeySequence(QStringLiteral("Ctrl+%1").arg(order)));
+    }
+    analysis->addAction(tr("Show healthy case"), this, [this] { document_->setCurrentFault(FaultCase{}); })
+        ->setShortcut(QKeySequence(tr("Ctrl+0")));
+
+    viewMenu_ = menuBar()->addMenu(tr("&View"));
+    for (QDockWidget* d : findChildren<QDockWidget*>()) viewMenu_->addAction(d->toggleViewAction());
+    viewMenu_->addSeparator();
+    viewMenu_->addAction(tr("Reset window layout"), this, &MainWindow::resetLayout);
+    viewMenu_->addAction(tr("Reset 3D camera"), setView_, &AdmissibleSetView::resetCamera)
+        ->setShortcut(QKeySequence(tr("Ctrl+R")));
+
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("&User guide"), this, &MainWindow::showUserGuide)->setShortcut(QKeySequence::HelpContents);
+    help->addAction(tr("&About MAV Risk Studio"), this, &MainWindow::showAbout);
+    help->addAction(tr("About &Qt"), qApp, &QApplication::aboutQt);
+
+    bar->addAction(newAction);
+    bar->addAction(open);
+    bar->addAction(saveAction);
+    bar->addSeparator();
+    bar->addAction(undo);
+    bar->addAction(redo);
+    bar->addSeparator();
+    bar->addWidget(exportButton);
+    for (QAction* a : {newAction, open, saveAction, saveAsAction, undo, redo})
+        if (!a->shortcut().isEmpty() && !a->toolTip().contains(QLatin1Char('(')))
+            a->setToolTip(QStringLiteral("%1 (%2)").arg(a->text().remove(QLatin1Char('&')), a->shortcut().toString()));
+}
+
+void MainWindow::updateTitle() {
+    QString name = document_->displayName();
+    if (!document_->filePath().isEmpty())
+        name += QStringLiteral(" (%1)").arg(QFileInfo(document_->filePath()).fileName());
+    setWindowTitle(QStringLiteral("%1[*] — MAV Risk Studio").arg(name));
+    setWindowModified(document_->isModified());
+}
+
+void MainWindow::updateStatus() {
+    const Airframe& a = document_->airframe();
+    double maxThrust = 0;
+    for (const Rotor& r : a.rotors) maxThrust += r.thrustCoefficient * r.omegaMax_radps * r.omegaMax_radps * r.capacity;
+    QString text = tr("%1 · %2 rotors · m = %3 kg · hover thrust m g = %4 N · max thrust %5 N (T/W %6)")
+                       .arg(QString::fromStdString(a.name))
+                       .arg(a.rotorCount())
+                       .arg(a.mass_kg, 0, 'f', 3)
+                       .arg(a.hoverThrust_N(), 0, 'f', 2)
+                       .arg(maxThrust, 0, 'f', 2)
+                       .arg(a.hoverThrust_N() > 0 ? maxThrust / a.hoverThrust_N() : 0, 0, 'f', 2);
+    const FaultCase& fault = document_->currentFault();
+    if (const auto& t = document_->faultTable())
+        for (const HoverAnalysis& h : t->table.cases)
+            if (sameFault(h.fault, fault)) {
+                text +=
+                    tr(" · %1: %2, margin %3")
+                        .arg(QString::fromStdString(fault.name()), QString::fromLatin1(hoverClassName(h.hoverClass)))
+                        .arg(h.margin, 0, 'f', 4);
+                break;
+            }
+    statusSummary_->setText(text);
+    statusSummary_->setToolTip(
+        tr("T/W: maximum thrust over weight; margin: signed distance of the hover wrench "
+           "to the admissible-set boundary [N, N m mixed]"));
+}
+
+bool MainWindow::openProject(const QString& path) {
+    try {
+        document_->openFile(path);
+    } catch (const Error& e) {
+        showMessage(QMessageBox::Critical, tr("Cannot open project"), QString::fromStdString(e.what()));
+        return false;
+    }
+    addRecentFile(document_->filePath());
+    statusBar()->showMessage(tr("Opened %1").arg(path), 5000);
+    return true;
+}
+
+bool MainWindow::save() {
+    if (document_->filePath().isEmpty()) {
+        const QString path =
+            QFileDialog::getSaveFileName(this, tr("Save project"), projectsDir_, tr("Projects (*.json)"));
+        return !path.isEmpty() && saveAs(path);
+    }
+    return saveAs(document_->filePath());
+}
+
+bool MainWindow::saveAs(const QString& path) {
+    try {
+        document_->saveAs(path);
+    } catch (const Error& e) {
+        showMessage(QMessageBox::Critical, tr("Cannot save project"), QString::fromStdString(e.what()));
+        return false;
+    }
+    addRecentFile(document_->filePath());
+    statusBar()->showMessage(tr("Saved %1").arg(path), 5000);
+    return true;
+}
+
+void MainWindow::newFromPreset(const QString& presetId) {
+    if (!maybeSave()) return;
+    const Preset* p = findPreset(presetId.toStdString());
+    if (!p) return;
+    document_->newProject(projectFromPreset(*p));
+}
+
+QStringList MainWindow::recentFiles() const { return QSettings().value(kRecentKey).toStringList(); }
+
+void MainWindow::addRecentFile(const QString& path) {
+    QStringList files = recentFiles();
+    files.removeAll(path);
+    files.prepend(path);
+    while (files.size() > kMaxRecentFiles) files.removeLast();
+    QSettings().setValue(kRecentKey, files);
+    rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+    recentMenu_->clear();
+    const QStringList files = recentFiles();
+    for (int i = 0; i < files.size(); ++i) {
+        QAction* a = recentMenu_->addAction(QStringLiteral("&%1 %2").arg(i + 1).arg(QFileInfo(files[i]).fileName()));
+        a->setToolTip(files[i]);
+        const QString path = files[i];
+        connect(a, &QAction::triggered, this, [this, path] {
+            if (maybeSave()) openProject(path);
+        });
+    }
+    recentMenu_->setEnabled(!files.isEmpty());
+}
+
+void MainWindow::showMessage(QMessageBox::Icon icon, const QString& title, const QString& text) {
+    lastMessage_ = text;
+    statusBar()->showMessage(text, 10000);
+    // Non-modal: the GUI keeps running (and tests are never blocked).
+    if (!messageBox_) {
+        messageBox_ = new QMessageBox(this);
+        messageBox_->setWindowModality(Qt::WindowModal);
+    }
+    messageBox_->setIcon(icon);
+    messageBox_->setWindowTitle(title);
+    messageBox_->setText(text);
+    if (!QApplication::platformName().startsWith(QLatin1String("offscreen"))) messageBox_->open();
+}
+
+bool MainWindow::maybeSave() {
+    if (!document_->isModified()) return true;
+    const QMessageBox::StandardButton answer =
+        askUnsaved_
+            ? askUnsaved_()
+            : QMessageBox::question(this, tr("Unsaved changes"),
+                                    tr("%1 has unsaved changes. Save them?").arg(document_->displayName()),
+                                    QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    if (answer == QMessageBox::Save) return save();
+    return answer == QMessageBox::Discard;
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+    if (!maybeSave()) {
+        e->ignore();
+        return;
+    }
+    QSettings settings;
+    settings.setValue(kGeometryKey, saveGeometry());
+    settings.setValue(kStateKey, saveState());
+    e->accept();
+}
+
+void MainWindow::showUserGuide() {
+    auto* dialog = new QDialog(this);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    dialog->setWindowTitle(tr("MAV Risk Studio — user guide"));
+    auto* layout = new QVBoxLayout(dialog);
+    auto* browser = new QTextBrowser;
+    QFile guide(QStringLiteral(":/user-guide.md"));
+    if (guide.open(QIODevice::ReadOnly)) browser->setMarkdown(QString::fromUtf8(guide.readAll()));
+    layout->addWidget(browser);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close);
+    connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::close);
+    layout->addWidget(buttons);
+    dialog->resize(720, 640);
+    dialog->show();
+}
+
+void MainWindow::showAbout() { QMessageBox::about(this, tr("About MAV Risk Studio"), aboutHtml()); }
+
+void MainWindow::chooseExport(const QString& which, const QString& filter, const QString& suffix) {
+    const QString base = QDir(QFileInfo(document_->filePath()).absolutePath())
+                             .filePath(document_->displayName() + QLatin1Char('-') + which + QLatin1Char('.') + suffix);
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export"), base, filter);
+    if (!path.isEmpty() && exportView(which, path)) statusBar()->showMessage(tr("Exported %1").arg(path), 5000);
+}
+
+bool MainWindow::exportView(const QString& which, const QString& path) {
+    try {
+        if (which == QLatin1String("csv")) {
+            faultMatrix_->exportCsv(path);
+            return QFileInfo::exists(path);
+        }
+        if (which == QLatin1String("vtp") || which == QLatin1String("obj")) {
+            setView_->exportMeshes(path);
+            return true;
+        }
+        QImage image;
+        if (which == QLatin1String("layout"))
+            image = rotorEditor_->grab().toImage();
+        else if (which == QLatin1String("3d"))
+            image = setView_->grabImage();
+        else if (which == QLatin1String("hover"))
+            image = hoverView_->grab().toImage();
+        else if (which == QLatin1String("faults"))
+            image = faultMatrix_->grab().toImage();
+        else
+            image = grab().toImage();
+        if (image.isNull() || !image.save(path)) throw FileError(path.toStdString() + ": cannot write image");
+        return true;
+    } catch (const Error& e) {
+        showMessage(QMessageBox::Critical, tr("Export failed"), QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+QStringList MainWindow::saveScreenshots(const QString& directory) {
+    QDir().mkpath(directory);
+    QStringList written;
+    const std::pair<const char*, const char*> views[] = {{"window", "main-window.png"},
+                                                         {"layout", "rotor-editor.png"},
+                                                         {"faults", "fault-matrix.png"},
+                                                         {"3d", "admissible-set-3d.png"},
+                                                         {"hover", "hover-section.png"}};
+    for (const auto& [which, file] : views) {
+        const QString path = QDir(directory).filePath(QString::fromLatin1(file));
+        if (exportView(QString::fromLatin1(which), path)) written << path;
+    }
+    return written;
+}
+
+}  // namespace mavrisk::widgets

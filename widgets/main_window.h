@@ -1,0 +1,92 @@
+#pragma once
+// The studio's main window: menus, toolbar, docks (fault matrix, 3D admissible set, hover section,
+// undo history) around the rotor editor, recent files and window state in QSettings, status bar
+// with the airframe summary. It owns the Document; each view is its own class.
+#include <QMainWindow>
+#include <QMessageBox>
+#include <functional>
+
+class QLabel;
+class QMenu;
+class QUndoView;
+class QDockWidget;
+
+namespace mavrisk::widgets {
+
+class Document;
+class RotorEditor;
+class FaultMatrixView;
+class AdmissibleSetView;
+class HoverSectionView;
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    // `projectsDir` holds the bundled sample projects (default: octo-ppnnppnn.json).
+    explicit MainWindow(const QString& projectsDir, QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    Document* document() const { return document_; }
+    RotorEditor* rotorEditor() const { return rotorEditor_; }
+    FaultMatrixView* faultMatrix() const { return faultMatrix_; }
+    AdmissibleSetView* admissibleSetView() const { return setView_; }
+    HoverSectionView* hoverSectionView() const { return hoverView_; }
+    QDockWidget* dock(const QString& objectName) const;
+
+    QString defaultProjectPath() const;
+    // Opens a project; on error shows the loader's message, keeps the current project and
+    // returns false.
+    bool openProject(const QString& path);
+    bool save();
+    bool saveAs(const QString& path);
+    void newFromPreset(const QString& presetId);
+    QStringList recentFiles() const;
+
+    // Writes main-window.png plus one PNG per view into `directory`.
+    QStringList saveScreenshots(const QString& directory);
+    bool exportView(const QString& which, const QString& path);  // "layout", "3d", "hover", "window"
+
+    // Docks back in place, sized for the current window size.
+    void resetLayout();
+
+    // The last error or warning shown to the user (tests read it; boxes are non-modal).
+    QString lastMessage() const { return lastMessage_; }
+    // Replaces the "save changes?" question (tests); returns Save, Discard or Cancel.
+    void setUnsavedChangesQuestion(std::function<QMessageBox::StandardButton()> ask) { askUnsaved_ = std::move(ask); }
+    // True when it is fine to drop the current project (saved, discarded, or nothing to save).
+    bool maybeSave();
+
+protected:
+    void closeEvent(QCloseEvent* e) override;
+    void showEvent(QShowEvent* e) override;
+
+private:
+    void createActions();
+    void createDocks();
+    void updateTitle();
+    void updateStatus();
+    void addRecentFile(const QString& path);
+    void rebuildRecentMenu();
+    void showMessage(QMessageBox::Icon icon, const QString& title, const QString& text);
+    void showUserGuide();
+    void showAbout();
+    void chooseExport(const QString& which, const QString& filter, const QString& suffix);
+
+    QString projectsDir_;
+    Document* document_;
+    RotorEditor* rotorEditor_;
+    FaultMatrixView* faultMatrix_;
+    AdmissibleSetView* setView_;
+    HoverSectionView* hoverView_;
+    QUndoView* undoView_;
+    QMenu* recentMenu_ = nullptr;
+    QMenu* viewMenu_ = nullptr;
+    QLabel* statusSummary_;
+    QLabel* statusAnalysis_;
+    QMessageBox* messageBox_ = nullptr;
+    QString lastMessage_;
+    bool layoutApplied_ = false;
+    std::function<QMessageBox::StandardButton()> askUnsaved_;
+};
+
+}  // namespace mavrisk::widgets

@@ -1,0 +1,65 @@
+#pragma once
+// Top view of the airframe (QGraphicsView): rotors with number, spin arrow and colour, arms, body
+// axes and a metre scale. Drag a rotor to move it (one undo step per drag, optional snapping to a
+// radius/angle grid); double-click flips its spin; the context menu fails/restores it, sets a
+// partial capacity, removes it or adds a rotor. Rotors failed in the current fault case are drawn
+// failed (grey, crossed).
+#include <Eigen/Core>
+#include <QGraphicsView>
+
+namespace mavrisk::widgets {
+
+class Document;
+
+class RotorLayoutView : public QGraphicsView {
+    Q_OBJECT
+public:
+    explicit RotorLayoutView(Document* document, QWidget* parent = nullptr);
+
+    // Scene units are pixels at zoom 1; body (x forward, y left) maps to screen up / left.
+    static constexpr double kPixelsPerMetre = 1000.0;
+    static QPointF sceneFromBody(const Eigen::Vector3d& p);
+    static Eigen::Vector2d bodyFromScene(const QPointF& s);  // (x, y) in metres
+
+    void setSnapping(bool on) { snapping_ = on; }
+    bool snapping() const { return snapping_; }
+    double radiusStep_m = 0.01;  // snap grid
+    double angleStep_deg = 15.0;
+
+    int selectedRotor() const { return selectedRotor_; }
+    void setSelectedRotor(int rotor);
+    // Widget coordinates of rotor `i` (for tests and tooltips).
+    QPoint viewPositionOfRotor(int rotor) const;
+    int rotorAt(const QPoint& viewPos) const;
+
+signals:
+    void selectedRotorChanged(int rotor);  // -1: none
+
+protected:
+    void mousePressEvent(QMouseEvent* e) override;
+    void mouseMoveEvent(QMouseEvent* e) override;
+    void mouseReleaseEvent(QMouseEvent* e) override;
+    void mouseDoubleClickEvent(QMouseEvent* e) override;
+    void contextMenuEvent(QContextMenuEvent* e) override;
+    void resizeEvent(QResizeEvent* e) override;
+    void drawBackground(QPainter* painter, const QRectF& rect) override;
+    void drawForeground(QPainter* painter, const QRectF& rect) override;
+
+private:
+    void rebuild();
+    void fitAirframe();
+    Eigen::Vector2d snapped(const Eigen::Vector2d& p) const;
+    double displayRadius_m() const;
+    void askCapacity(int rotor);
+
+    Document* document_;
+    QGraphicsScene scene_;
+    int selectedRotor_ = -1;
+    int dragRotor_ = -1, dragId_ = 0;
+    QPoint pressPos_;
+    bool dragMoved_ = false;
+    bool snapping_ = false;
+    QString lastRejection_;
+};
+
+}  // namespace mavrisk::widgets
