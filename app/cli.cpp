@@ -13,6 +13,8 @@ const std::vector<Command>& commands() {
         {"hull", "admissible set of one case: facets, CGAL cross-check, sections (Figs. 6-9)", runHull},
         {"preset", "write one of the paper's airframes as a project file", runPreset},
         {"paper-check", "the paper's Tables 1-7, printed vs computed, cell by cell", runPaperCheck},
+        {"simulate", "closed-loop flight with mid-flight rotor faults, PD + allocation + RLS (Sec. 4)", runSimulate},
+        {"plan", "RIP, RCP, RSP and RSP* planners with the design procedure (a)-(f) of Sec. 5", runPlan},
     };
     return table;
 }

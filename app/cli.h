@@ -38,5 +38,7 @@ int runAnalyze(const Args&, std::ostream&, std::ostream&);
 int runHull(const Args&, std::ostream&, std::ostream&);
 int runPreset(const Args&, std::ostream&, std::ostream&);
 int runPaperCheck(const Args&, std::ostream&, std::ostream&);
+int runSimulate(const Args&, std::ostream&, std::ostream&);
+int runPlan(const Args&, std::ostream&, std::ostream&);
 
 }  // namespace mavrisk::cli

@@ -1,0 +1,116 @@
+// `mavrisk simulate`: runs the built executable on the sample project.
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace {
+
+struct Run {
+    int code = -1;
+    QString out, err;
+};
+
+Run mavrisk(const QStringList& args) {
+    QProcess p;
+    p.start(MAVRISK_CLI, args);
+    Run r;
+    if (!p.waitForFinished(120000)) return r;
+    r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2;
+    r.out = QString::fromUtf8(p.readAllStandardOutput());
+    r.err = QString::fromUtf8(p.readAllStandardError());
+    return r;
+}
+
+const QString kProject = MAVRISK_SOURCE_DIR "/projects/octo-ppnnppnn.json";
+
+QJsonObject readJson(const QString& path) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly)) return {};
+    return QJsonDocument::fromJson(f.readAll()).object();
+}
+
+}  // namespace
+
+class TestSimCli : public QObject {
+    Q_OBJECT
+
+private slots:
+    void helpDescribesTheCommand() {
+        const Run r = mavrisk({"simulate", "--help"});
+        QCOMPARE(r.code, 0);
+        QVERIFY(r.out.startsWith("Usage: mavrisk simulate PROJECT"));
+        QVERIFY(r.out.contains("--fault R@T[:C]") && r.out.contains("--allocation"));
+        QVERIFY(mavrisk({"--help"}).out.contains("simulate"));
+    }
+
+    void writesTimeSeriesAndMetrics() {
+        QTemporaryDir dir;
+        const QString csv = dir.filePath("run.csv"), json = dir.filePath("run.json");
+        const Run r =
+            mavrisk({"simulate", kProject, "--fault", "3@5", "--duration", "8", "--csv", csv, "--json", json});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY(r.out.contains("Completed without a crash"));
+
+        QFile f(csv);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
+        QVERIFY(lines.first().startsWith("t [s],x_ref [m],y_ref [m],z_ref [m]"));
+        QVERIFY(lines.first().contains("theta_hat_8 [-]") && lines.first().contains("tau_z_achieved [N m]"));
+        QCOMPARE(lines.size(), 1 + 801);  // 8 s every 10 ms, both ends
+        const int columns = lines.first().count(',') + 1;
+        QCOMPARE(lines.last().count(',') + 1, columns);
+        QVERIFY(lines.last().startsWith("8,") || lines.last().startsWith("8.0"));
+
+        const QJsonObject o = readJson(json);
+        QCOMPARE(o["format"].toString(), QString("mavrisk-simulation"));
+        const QJsonObject settings = o["settings"].toObject(), metrics = o["metrics"].toObject();
+        QCOMPARE(settings["duration"].toDouble(), 8.0);
+        QCOMPARE(settings["faults"].toArray().at(0).toObject()["rotor"].toInt(), 3);
+        QCOMPARE(settings["allocation"].toString(), QString("pinv"));
+        QVERIFY(settings["estimation"].toObject()["enabled"].toBool());
+        QVERIFY(!o["crash"].toObject()["crashed"].toBool());
+        const double rms = metrics["rms_position_error"].toDouble();
+        QVERIFY2(rms > 0 && rms < 0.1, qPrintable(QString::number(rms)));
+        QCOMPARE(metrics["theta_settling"].toArray().size(), 1);
+
+        // The fault-ignorant controller on the same flight tracks worse.
+        const Run ignorant =
+            mavrisk({"simulate", kProject, "--fault", "3@5", "--duration", "8", "--no-estimation", "--json", "-"});
+        QCOMPARE(ignorant.code, 0);
+        const QJsonObject oi = QJsonDocument::fromJson(ignorant.out.toUtf8()).object();
+        QVERIFY(!oi["settings"].toObject()["estimation"].toObject()["enabled"].toBool());
+        QVERIFY(oi["metrics"].toObject()["rms_position_error"].toDouble() > 2 * rms);
+    }
+
+    void badArgumentsAreExplained_data() {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<int>("code");
+        QTest::addColumn<QString>("mentions");
+        QTest::newRow("unknown rotor") << QStringList{"--fault", "9@5"} << 1 << "rotor 9 does not exist";
+        QTest::newRow("capacity") << QStringList{"--fault", "2@5:1.5"} << 1 << "capacity";
+        QTest::newRow("fault syntax") << QStringList{"--fault", "3at5"} << 2 << "ROTOR@TIME";
+        QTest::newRow("allocation") << QStringList{"--allocation", "lsq"} << 2 << "pinv or bvls";
+        QTest::newRow("duration") << QStringList{"--duration", "-3"} << 2 << "positive";
+        QTest::newRow("unknown option") << QStringList{"--fast"} << 2 << "unknown option";
+    }
+    void badArgumentsAreExplained() {
+        QFETCH(QStringList, args);
+        QFETCH(int, code);
+        QFETCH(QString, mentions);
+        const Run r = mavrisk(QStringList{"simulate", kProject} + args);
+        QCOMPARE(r.code, code);
+        QVERIFY2(r.err.contains(mentions), qPrintable(r.err));
+    }
+
+    void missingProjectIsABadInput() {
+        const Run r = mavrisk({"simulate", "/nonexistent/project.json"});
+        QCOMPARE(r.code, 1);
+        QVERIFY(r.err.contains("/nonexistent/project.json"));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestSimCli)
+#include "test_sim_cli.moc"
