@@ -106,6 +106,11 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
         if (p.name.empty()) p.name = p.airframe.name;
         if (root.contains("simulation"))
             p.simulation = sim::simulationSetupFromJson(root.at("simulation"), p.airframe.rotorCount(), "simulation");
+        if (root.contains("mission")) p.mission = planning::missionFromJson(root.at("mission"), "mission");
+        if (root.contains("planner")) {
+            p.planner = planning::plannerFromJson(root.at("planner"), "planner");
+            (void)planning::plannerModes(*p.planner, p.airframe.rotorCount(), "planner");
+        }
         return p;
     } catch (const ValidationError& e) {
         throw e.inSource(source);
@@ -118,6 +123,8 @@ std::string projectToJsonText(const Project& p) {
                  {"name", p.name},
                  {"airframe", airframeToJson(p.airframe)}};
     if (p.simulation) root["simulation"] = sim::simulationSetupToJson(*p.simulation);
+    if (p.mission) root["mission"] = planning::missionToJson(*p.mission);
+    if (p.planner) root["planner"] = planning::plannerToJson(*p.planner);
     return root.dump(2) + "\n";
 }
 

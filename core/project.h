@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/airframe.h"
+#include "core/planning/mission_json.h"
 #include "core/sim/simulation_json.h"
 
 namespace mavrisk {
@@ -15,6 +16,8 @@ struct Project {
     std::string name;
     Airframe airframe;
     std::optional<sim::SimulationSetup> simulation;  // the "simulation" block (issue 5)
+    std::optional<planning::MissionBlock> mission;   // the "mission" block (issue 4)
+    std::optional<planning::PlannerBlock> planner;   // the "planner" block (issue 4)
 };
 
 // Parse and validate; errors are ValidationError("airframe.rotors[2].omega_max: ...") or

@@ -6,4 +6,5 @@ target_sources(mavrisk_core PRIVATE
   planner.cpp
   design_procedure.cpp
   mission_json.cpp
+  plan_report.cpp
 )

@@ -199,6 +199,22 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
     return b;
 }
 
+std::vector<FaultCase> plannerModes(const PlannerBlock& b, int rotorCount, const std::string& path) {
+    if (!b.rotorFailureProbability.empty() && static_cast<int>(b.rotorFailureProbability.size()) != rotorCount)
+        throw ValidationError(jf::join(path, "rotor_failure_probability"),
+                              "needs one entry per rotor (" + std::to_string(rotorCount) + "), got " +
+                                  std::to_string(b.rotorFailureProbability.size()));
+    std::vector<FaultCase> out;
+    for (std::size_t i = 0; i < b.modes.size(); ++i) {
+        try {
+            out.push_back(parseFaultSpec(b.modes[i], rotorCount));
+        } catch (const ValidationError& e) {
+            throw ValidationError(jf::index(jf::join(path, "modes"), i), e.what());
+        }
+    }
+    return out;
+}
+
 json plannerToJson(const PlannerBlock& b) {
     const PlannerSettings& s = b.settings;
     const TimeSearchSettings& ts = s.timeSearch;

@@ -27,6 +27,9 @@ struct PlannerBlock {
 MissionBlock missionFromJson(const nlohmann::json& j, const std::string& path = "mission");
 nlohmann::json missionToJson(const MissionBlock& block);
 PlannerBlock plannerFromJson(const nlohmann::json& j, const std::string& path = "planner");
+// The block's modes as fault cases for an airframe; checks specs and the probability count against
+// its rotors (ValidationError "planner.modes[1]: ...").
+std::vector<FaultCase> plannerModes(const PlannerBlock& block, int rotorCount, const std::string& path = "planner");
 nlohmann::json plannerToJson(const PlannerBlock& block);
 
 }  // namespace mavrisk::planning

@@ -6,8 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 namespace mavrisk::planning {
@@ -244,9 +242,6 @@ IpmOutput runIpm(const Operator& op, const Eigen::MatrixXd& H, const Eigen::Vect
         // (D = lambda / s spans ~20 decades), so the best iterate is kept.
         const double merit =
             std::max({rp.cwiseAbs().maxCoeff() / bScale, rd.cwiseAbs().maxCoeff() / dScale, mu * m / objScale});
-        if (std::getenv("MAVRISK_IPM_TRACE"))
-            std::fprintf(stderr, "it %d rp %.3e rd %.3e mu %.3e merit %.3e\n", it, rp.cwiseAbs().maxCoeff(),
-                         rd.cwiseAbs().maxCoeff(), mu, merit);
         if (merit < bestMerit) {
             bestMerit = merit;
             bestIt = it;

@@ -1,0 +1,138 @@
+// mavrisk plan: the planners of Sec. 5 (RIP, RCP, RSP, RSP*) and the design procedure (a)-(f).
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include "app/cli.h"
+#include "core/planning/design_procedure.h"
+#include "core/planning/plan_report.h"
+#include "core/project.h"
+
+namespace mavrisk::cli {
+
+namespace {
+
+const char* kHelp =
+    "Usage: mavrisk plan PROJECT [--modes M1,M16,...|--all-single|--all-double]\n"
+    "                    [--planner rip|rcp|rsp|rsp-star|all] [--time T|--min-time]\n"
+    "                    [--json FILE|-] [--csv FILE|-]\n"
+    "\n"
+    "Plans the project's mission (its `mission` block, else the paper's 21-waypoint Viviani curve)\n"
+    "with the risk-insensitive (RIP), risk-conservative (RCP, one per mode and all modes at once),\n"
+    "risk-sensitive (RSP) and iterated risk-sensitive (RSP*) planners, following the design steps\n"
+    "(a)-(f) of Sec. 5.3, and compares them at one mission time.\n"
+    "  --modes LIST     fault modes of interest, comma-separated names (M1,M16; partial: M3@40%)\n"
+    "  --all-single     every single rotor fault (default when the project names no modes)\n"
+    "  --all-double     every double rotor fault\n"
+    "  --planner P      report RIP plus only this planner family (default all)\n"
+    "  --time T         plan every planner at T seconds (no minimum-time searches)\n"
+    "  --min-time       search minimum times (steps (b), (c), (f); default)\n"
+    "  --json FILE      JSON (fields in the README); - for standard output\n"
+    "  --csv FILE       trajectories, wrenches and readiness margins per sample; - for standard output\n"
+    "Without --json/--csv readable tables (like the paper's Tables 8-13) are printed.\n";
+
+std::vector<std::string> splitModes(const std::string& list) {
+    // "M1,M16" -> {"M1", "M16"}; rotor-list specs ("1,6") need the M form here.
+    std::vector<std::string> out;
+    std::stringstream ss(list);
+    std::string item;
+    while (std::getline(ss, item, ','))
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+}  // namespace
+
+int runPlan(const Args& args, std::ostream& out, std::ostream&) {
+    if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
+        out << kHelp;
+        return kExitOk;
+    }
+    std::string projectPath, jsonTarget, csvTarget, value, modeList, planner = "all";
+    int modeOrder = 0;  // 1 all single, 2 all double
+    std::optional<double> fixedTime;
+    bool minTime = false;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (takeValue(args, i, "--modes", value)) {
+            modeList = value;
+        } else if (args[i] == "--all-single") {
+            modeOrder = 1;
+        } else if (args[i] == "--all-double") {
+            modeOrder = 2;
+        } else if (takeValue(args, i, "--planner", value)) {
+            if (value != "rip" && value != "rcp" && value != "rsp" && value != "rsp-star" && value != "all")
+                throw UsageError{"--planner must be rip, rcp, rsp, rsp-star or all, got '" + value + "'"};
+            planner = value;
+        } else if (takeValue(args, i, "--time", value)) {
+            char* end = nullptr;
+            const double t = std::strtod(value.c_str(), &end);
+            if (value.empty() || *end != '\0' || !(t > 0))
+                throw UsageError{"--time needs a positive number of seconds, got '" + value + "'"};
+            fixedTime = t;
+        } else if (args[i] == "--min-time") {
+            minTime = true;
+        } else if (takeValue(args, i, "--json", value)) {
+            jsonTarget = value;
+        } else if (takeValue(args, i, "--csv", value)) {
+            csvTarget = value;
+        } else if (!args[i].empty() && args[i][0] == '-' && args[i] != "-") {
+            throw UsageError{"unknown option '" + args[i] + "'"};
+        } else if (projectPath.empty()) {
+            projectPath = args[i];
+        } else {
+            throw UsageError{"more than one project given ('" + projectPath + "', '" + args[i] + "')"};
+        }
+    }
+    if (projectPath.empty()) throw UsageError{"no project file given"};
+    if (fixedTime && minTime) throw UsageError{"--time and --min-time exclude each other"};
+    if (!modeList.empty() && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
+
+    const Project project = loadProject(projectPath);
+    const Airframe& airframe = project.airframe;
+    const int rotors = airframe.rotorCount();
+    const planning::Mission mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
+    planning::PlannerBlock block = project.planner.value_or(planning::PlannerBlock{});
+
+    planning::DesignSettings design;
+    if (!modeList.empty()) {
+        for (const std::string& s : splitModes(modeList)) design.modes.push_back(parseFaultSpec(s, rotors));
+    } else if (modeOrder) {
+        for (const FaultCase& f : enumerateFaultCases(rotors, modeOrder))
+            if (f.order() == modeOrder) design.modes.push_back(f);
+    } else if (!block.modes.empty()) {
+        design.modes = planning::plannerModes(block, rotors);
+    } else {
+        for (const FaultCase& f : enumerateFaultCases(rotors, 1))
+            if (f.order() == 1) design.modes.push_back(f);
+    }
+    design.rotorFailureProbability = block.rotorFailureProbability;
+    design.minimumModeProbability = block.minimumModeProbability;
+    design.rspStarMaxRounds = block.rspStarMaxRounds;
+    design.fixedTime_s = fixedTime;
+    int selection = 0;
+    if (planner == "rip") selection = 1;
+    if (planner == "rcp") selection = 1 | 2;
+    if (planner == "rsp") selection = 1 | 4;
+    if (planner == "rsp-star") selection = 1 | 4 | 8;
+    design.runRcp = selection == 0 || (selection & 2);
+    design.runRcpIntersection = design.runRcp;
+    design.runRsp = selection == 0 || (selection & 4);
+    design.runRspStar = selection == 0 || (selection & 8);
+
+    const planning::DesignResult result = planning::runDesignProcedure(airframe, mission, block.settings, design);
+    planning::ReportOptions options;
+    options.plannerSelection = selection;
+    if (!jsonTarget.empty()) {
+        nlohmann::json j = planning::designResultToJson(result, options);
+        j["project"] = project.name;
+        writeOutput(jsonTarget, j.dump(1) + "\n", out);
+    }
+    if (!csvTarget.empty()) writeOutput(csvTarget, planning::designResultToCsv(result, options), out);
+    if (!jsonTarget.empty() || !csvTarget.empty()) return kExitOk;
+    out << project.name << ": " << mission.waypoints.size() << " waypoints, " << block.settings.samples
+        << " samples, waypoint tolerance " << block.settings.waypointTolerance_m << " m\n\n";
+    out << planning::designResultToText(result, options);
+    return kExitOk;
+}
+
+}  // namespace mavrisk::cli

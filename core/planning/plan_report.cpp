@@ -1,0 +1,211 @@
+#include "core/planning/plan_report.h"
+
+#include <cstdio>
+#include <sstream>
+
+namespace mavrisk::planning {
+
+using nlohmann::json;
+
+bool plannerSelected(const std::string& name, int sel) {
+    if (sel == 0) return true;
+    if (name == "RIP") return true;  // the reference of every comparison
+    if (name.rfind("RCP", 0) == 0) return sel & 2;
+    if (name == "RSP") return sel & 4;
+    if (name == "RSP*") return sel & 8;
+    return false;
+}
+
+namespace {
+
+json timeOrNull(const std::optional<double>& t) { return t ? json(*t) : json(nullptr); }
+
+const PlannerRun* searchedByName(const DesignResult& r, const std::string& name) {
+    if (r.rip.name == name && r.rip.searched) return &r.rip;
+    for (const PlannerRun& p : r.rcp)
+        if (p.name == name) return &p;
+    if (r.rcpIntersection && r.rcpIntersection->name == name) return &*r.rcpIntersection;
+    if (r.rsp && r.rsp->name == name && r.rsp->searched) return &*r.rsp;
+    return nullptr;
+}
+
+json runJson(const DesignResult& r, const PlannerRun& run, const ReportOptions& o) {
+    const Plan& p = run.plan;
+    json j = {
+        {"name", run.name},
+        {"time", p.duration_s},
+        {"feasible", p.feasible()},
+        {"status", qpStatusName(p.status)},
+        {"passes_waypoints", p.passesWaypoints},
+        {"e_R", p.eR_m},
+        {"e_R_per_waypoint", p.eR_m / p.waypointCount},
+        {"e_psi", p.ePsi_rad},
+        {"e_psi_per_waypoint", p.ePsi_rad / p.waypointCount},
+        {"max_position_deviation", p.maxPositionDeviation_m},
+        {"max_yaw_deviation", p.maxYawDeviation_rad},
+        {"objective", p.objective},
+        {"inequalities_per_sample", run.facetsPerSample},
+        {"constraints", p.constraintCount},
+        {"iterations", p.iterations},
+        {"kkt",
+         {{"stationarity", p.kkt.stationarity}, {"primal", p.kkt.primal}, {"complementarity", p.kkt.complementarity}}}};
+    const PlannerRun* searched = run.searched ? &run : searchedByName(r, run.name);
+    j["t_min"] = searched ? timeOrNull(searched->tMin_s) : json(nullptr);
+    if (!p.message.empty()) j["message"] = p.message;
+    json v = json::object();
+    for (std::size_t m = 0; m < r.modes.size() && m < run.violations.size(); ++m)
+        v[r.modes[m].name] = {{"pairs", run.violations[m].pairs},
+                              {"samples", run.violations[m].samples},
+                              {"inequalities", run.violations[m].facets},
+                              {"worst", run.violations[m].worst}};
+    j["violations"] = v;
+    if (o.includeSamples) {
+        json s = json::array();
+        for (std::size_t k = 0; k < p.samples.size(); ++k) {
+            const PlanSample& ps = p.samples[k];
+            json row = {{"t", ps.t},
+                        {"q", {ps.flat.q[0], ps.flat.q[1], ps.flat.q[2], ps.flat.q[3]}},
+                        {"wrench", {ps.wrench[0], ps.wrench[1], ps.wrench[2], ps.wrench[3]}}};
+            if (k < run.readiness.size()) row["readiness"] = run.readiness[k];
+            s.push_back(row);
+        }
+        j["samples"] = s;
+    }
+    return j;
+}
+
+std::string f(double v, const char* spec = "%.4g") {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, spec, v);
+    return buf;
+}
+
+std::string pad(std::string s, std::size_t w) {
+    if (s.size() < w) s.resize(w, ' ');
+    return s;
+}
+
+}  // namespace
+
+json designResultToJson(const DesignResult& r, const ReportOptions& o) {
+    json j;
+    j["steps"] = r.steps;
+    json modes = json::array();
+    for (const ModeInfo& m : r.modes)
+        modes.push_back(
+            {{"name", m.name}, {"probability", m.probability}, {"facets", m.facets}, {"dimension", m.dimension}});
+    j["modes"] = modes;
+    j["dropped_modes"] = r.droppedModes;
+    j["healthy_facets"] = r.healthyFacets;
+    j["mission_time"] = r.missionTime_s;
+    j["comparison_time"] = r.comparisonTime_s;
+    json sel = json::object();
+    for (std::size_t m = 0; m < r.modes.size() && m < r.selected.size(); ++m) sel[r.modes[m].name] = r.selected[m];
+    j["selected_inequalities"] = sel;
+    json planners = json::array();
+    for (const PlannerRun& run : r.atComparison)
+        if (plannerSelected(run.name, o.plannerSelection)) planners.push_back(runJson(r, run, o));
+    j["planners"] = planners;
+    ReportOptions brief = o;
+    brief.includeSamples = false;
+    json atMin = json::array();
+    std::vector<const PlannerRun*> searched;
+    if (r.rip.searched) searched.push_back(&r.rip);
+    for (const PlannerRun& p : r.rcp) searched.push_back(&p);
+    if (r.rcpIntersection) searched.push_back(&*r.rcpIntersection);
+    if (r.rsp && r.rsp->searched) searched.push_back(&*r.rsp);
+    for (const PlannerRun* p : searched)
+        if (plannerSelected(p->name, o.plannerSelection)) atMin.push_back(runJson(r, *p, brief));
+    j["at_minimum_time"] = atMin;
+    json rounds = json::array();
+    for (const RspStarRound& s : r.rspStarRounds)
+        rounds.push_back({{"round", s.round},
+                          {"inequalities_added", s.facetsAdded},
+                          {"inequalities_total", s.facetsTotal},
+                          {"violated_pairs", s.violatedPairs},
+                          {"feasible", s.feasible}});
+    j["rsp_star"] = {{"rounds", rounds}, {"clean", r.rspStarClean}};
+    return j;
+}
+
+std::string designResultToCsv(const DesignResult& r, const ReportOptions& o) {
+    std::ostringstream os;
+    os << "planner,time,t,x,y,z,psi,T,tau_x,tau_y,tau_z";
+    for (const ModeInfo& m : r.modes) os << ",margin_" << m.name;
+    os << "\n";
+    os.precision(10);
+    for (const PlannerRun& run : r.atComparison) {
+        if (!plannerSelected(run.name, o.plannerSelection)) continue;
+        for (std::size_t k = 0; k < run.plan.samples.size(); ++k) {
+            const PlanSample& s = run.plan.samples[k];
+            os << '"' << run.name << '"' << ',' << run.plan.duration_s << ',' << s.t;
+            for (int a = 0; a < 4; ++a) os << ',' << s.flat.q[a];
+            for (int a = 0; a < 4; ++a) os << ',' << s.wrench[a];
+            if (k < run.readiness.size())
+                for (double d : run.readiness[k]) os << ',' << d;
+            os << "\n";
+        }
+    }
+    return os.str();
+}
+
+std::string designResultToText(const DesignResult& r, const ReportOptions& o) {
+    std::ostringstream os;
+    os << "Design procedure (Sec. 5.3):\n";
+    for (const std::string& s : r.steps) os << "  " << s << "\n";
+    os << "\nMinimum mission times (Tables 8, 10, 12); e_R, e_psi over the " << r.rip.plan.waypointCount
+       << " waypoints, /N per waypoint:\n";
+    os << "  " << pad("planner", 30) << pad("T_min [s]", 11) << pad("e_R [m]", 10) << pad("e_R/N [m]", 11)
+       << pad("e_psi [rad]", 13) << "e_psi/N [rad]\n";
+    auto minRow = [&](const PlannerRun& p) {
+        if (!plannerSelected(p.name, o.plannerSelection)) return;
+        const int n = std::max(1, p.plan.waypointCount);
+        os << "  " << pad(p.name, 30) << pad(p.tMin_s ? f(*p.tMin_s, "%.2f") : "none", 11) << pad(f(p.plan.eR_m), 10)
+           << pad(f(p.plan.eR_m / n), 11) << pad(f(p.plan.ePsi_rad), 13) << f(p.plan.ePsi_rad / n) << "\n";
+    };
+    if (r.rip.searched) minRow(r.rip);
+    for (const PlannerRun& p : r.rcp) minRow(p);
+    if (r.rcpIntersection) minRow(*r.rcpIntersection);
+    if (r.rsp && r.rsp->searched) minRow(*r.rsp);
+
+    os << "\nAll planners at T = " << f(r.comparisonTime_s, "%.2f")
+       << " s (Tables 9, 11, 13); violations per mode as (sample, inequality) pairs / distinct samples,\n"
+          "over the distinct facets of each mode's set (ERRATA.md):\n";
+    os << "  " << pad("planner", 30) << pad("feasible", 10) << pad("e_R [m]", 10) << pad("e_psi [rad]", 13);
+    for (const ModeInfo& m : r.modes) os << pad(m.name, 10);
+    os << "\n";
+    for (const PlannerRun& run : r.atComparison) {
+        if (!plannerSelected(run.name, o.plannerSelection)) continue;
+        os << "  " << pad(run.name, 30)
+           << pad(run.plan.feasible() ? (run.plan.passesWaypoints ? "yes" : "yes*") : "NO", 10)
+           << pad(f(run.plan.eR_m), 10) << pad(f(run.plan.ePsi_rad), 13);
+        for (const ViolationCount& v : run.violations)
+            os << pad(std::to_string(v.pairs) + "/" + std::to_string(v.samples), 10);
+        os << "\n";
+    }
+    os << "  (yes*: feasible but outside the waypoint tolerance)\n";
+    if (!r.rspStarRounds.empty()) {
+        os << "\nRSP* rounds:\n";
+        for (const RspStarRound& s : r.rspStarRounds)
+            os << "  round " << s.round << ": +" << s.facetsAdded << " inequalities (" << s.facetsTotal
+               << " selected), violated pairs left " << s.violatedPairs << (s.feasible ? "" : ", infeasible") << "\n";
+    }
+    os << "\nFault readiness (smallest signed margin of the planned wrench to each mode's set over the mission;\n"
+          "negative: outside, the vehicle could not follow this plan after that fault):\n";
+    os << "  " << pad("planner", 30);
+    for (const ModeInfo& m : r.modes) os << pad(m.name, 10);
+    os << "\n";
+    for (const PlannerRun& run : r.atComparison) {
+        if (!plannerSelected(run.name, o.plannerSelection)) continue;
+        os << "  " << pad(run.name, 30);
+        for (std::size_t m = 0; m < r.modes.size(); ++m) {
+            double worst = 1e300;
+            for (const auto& row : run.readiness) worst = std::min(worst, row[m]);
+            os << pad(f(worst, "%.4f"), 10);
+        }
+        os << "\n";
+    }
+    return os.str();
+}
+
+}  // namespace mavrisk::planning
