@@ -1,0 +1,98 @@
+// Planner speed (issue 4). Targets on the 2-core build machine: a RIP solve under 20 ms, the whole
+// Case 3 procedure under 2 s, cost about linear in N. Results are recorded in core/planning/README.md.
+#include <benchmark/benchmark.h>
+#include <nlopt.h>
+
+#include "core/airframe.h"
+#include "core/planning/design_procedure.h"
+
+using namespace mavrisk;
+using namespace mavrisk::planning;
+
+namespace {
+
+Airframe octo() { return makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec); }
+
+std::vector<FaultCase> singles(int count) {
+    std::vector<FaultCase> m;
+    for (int i = 1; i <= count; ++i) m.push_back(parseFaultSpec("M" + std::to_string(i), 8));
+    return m;
+}
+
+// 16.5 s: just above the RIP minimum time, so healthy constraints are active (the hard case).
+constexpr double kTightTime = 16.5;
+
+void BM_RipSolve(benchmark::State& state) {
+    PlannerSettings s;
+    s.samples = static_cast<int>(state.range(0));
+    const PlanningContext ctx = makePlanningContext(octo(), makeVivianiMission(), s, {});
+    const ConstraintSet cs = ripConstraints(ctx);
+    int iterations = 0;
+    for (auto _ : state) {
+        const Plan p = solvePlan(ctx, cs, kTightTime);
+        iterations = p.iterations;
+        benchmark::DoNotOptimize(p.objective);
+    }
+    state.counters["ipm_iterations"] = iterations;
+    state.counters["rows"] = static_cast<double>(s.samples) * static_cast<double>(cs.facets.size());
+    state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_RipSolve)->Arg(100)->Arg(210)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond)->Complexity();
+
+void BM_RcpM1Solve(benchmark::State& state) {
+    const PlanningContext ctx = makePlanningContext(octo(), makeVivianiMission(), PlannerSettings{}, singles(1));
+    const ConstraintSet cs = rcpConstraints(ctx, {0});
+    for (auto _ : state) benchmark::DoNotOptimize(solvePlan(ctx, cs, 17.0).objective);
+}
+BENCHMARK(BM_RcpM1Solve)->Unit(benchmark::kMillisecond);
+
+// RCP over the intersection of the first k single-fault sets: growth with the number of modes.
+void BM_RcpModes(benchmark::State& state) {
+    const int k = static_cast<int>(state.range(0));
+    const PlanningContext ctx = makePlanningContext(octo(), makeVivianiMission(), PlannerSettings{}, singles(k));
+    std::vector<int> all;
+    for (int i = 0; i < k; ++i) all.push_back(i);
+    const ConstraintSet cs = rcpConstraints(ctx, all);
+    for (auto _ : state) benchmark::DoNotOptimize(solvePlan(ctx, cs, 17.0).objective);
+    state.counters["inequalities_per_sample"] = static_cast<double>(cs.facets.size());
+}
+BENCHMARK(BM_RcpModes)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+
+void BM_Case3Procedure(benchmark::State& state) {
+    DesignSettings ds;
+    ds.modes = singles(8);
+    for (auto _ : state) {
+        const DesignResult r = runDesignProcedure(octo(), makeVivianiMission(), PlannerSettings{}, ds);
+        benchmark::DoNotOptimize(r.comparisonTime_s);
+    }
+}
+BENCHMARK(BM_Case3Procedure)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The same RIP QP through NLopt's dense SLSQP (10 s cap): the measurement behind the solver choice.
+void BM_RipSolveNloptSlsqp(benchmark::State& state) {
+    PlannerSettings s;
+    s.samples = static_cast<int>(state.range(0));
+    const PlanningContext ctx = makePlanningContext(octo(), makeVivianiMission(), s, {});
+    const PlanModel model = buildPlanModel(ctx, kTightTime);
+    StructuredQp qp = model.qp;
+    const ConstraintSet cs = ripConstraints(ctx);
+    qp.normals.resize(static_cast<Eigen::Index>(cs.facets.size()), 4);
+    qp.offsets.resize(static_cast<Eigen::Index>(cs.facets.size()));
+    for (std::size_t f = 0; f < cs.facets.size(); ++f) {
+        qp.normals.row(static_cast<Eigen::Index>(f)) = cs.facets[f].normal.transpose();
+        qp.offsets[static_cast<Eigen::Index>(f)] = cs.facets[f].offset;
+    }
+    const QpResult ipm = solveStructuredQp(qp);
+    double gap = 0;
+    for (auto _ : state) {
+        const QpResult r = solveStructuredQpWithNlopt(qp, NLOPT_LD_SLSQP, 10.0);
+        gap = (r.objective - ipm.objective) / (1 + std::abs(ipm.objective));
+        state.counters["primal_violation"] = r.kkt.primal;
+    }
+    state.counters["relative_objective_gap_vs_ipm"] = gap;
+}
+BENCHMARK(BM_RipSolveNloptSlsqp)->Arg(50)->Arg(210)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
