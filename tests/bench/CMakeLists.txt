@@ -4,3 +4,8 @@ find_package(benchmark REQUIRED)
 
 add_executable(bench_core bench_core.cpp)
 target_link_libraries(bench_core PRIVATE mavrisk_core benchmark::benchmark mavrisk_options)
+
+# Planners (issue 4): one RIP / RCP_M1 solve at N = 210, the whole Case 3 procedure, growth with N
+# and with the number of modes, and the NLopt (dense SLSQP) vs structured IPM comparison.
+add_executable(bench_planning bench_planning.cpp)
+target_link_libraries(bench_planning PRIVATE mavrisk_core benchmark::benchmark mavrisk_options NLopt::nlopt)
