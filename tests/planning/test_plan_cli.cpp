@@ -1,0 +1,122 @@
+// `mavrisk plan` end to end, and the project file's mission / planner blocks.
+#include <QProcess>
+#include <QtTest>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/project.h"
+
+using namespace mavrisk;
+using nlohmann::json;
+
+namespace {
+
+const QString kProject = MAVRISK_SOURCE_DIR "/projects/octo-ppnnppnn.json";
+
+struct Run {
+    int code;
+    QByteArray out, err;
+};
+
+Run runCli(const QStringList& args) {
+    QProcess p;
+    p.start(MAVRISK_CLI, QStringList{"plan"} + args);
+    p.waitForFinished(120000);
+    return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
+}
+
+}  // namespace
+
+class TestPlanCli : public QObject {
+    Q_OBJECT
+private slots:
+    void sampleProjectCarriesTheBlocks() {
+        const Project p = loadProject(kProject.toStdString());
+        QVERIFY(p.mission && p.mission->generator);
+        QCOMPARE(static_cast<int>(p.mission->mission.waypoints.size()), 21);
+        QVERIFY(p.planner);
+        QCOMPARE(p.planner->settings.samples, 210);
+        const Project back = projectFromJsonText(projectToJsonText(p));
+        QCOMPARE(planning::missionToJson(*back.mission), planning::missionToJson(*p.mission));
+        QCOMPARE(planning::plannerToJson(*back.planner), planning::plannerToJson(*p.planner));
+    }
+
+    void badPlannerBlockNamesTheField() {
+        std::ifstream in(kProject.toStdString());
+        json j = json::parse(in);
+        j["planner"]["modes"] = {"M1", "M19"};
+        try {
+            (void)projectFromJsonText(j.dump(), "x.json");
+            QFAIL("no error");
+        } catch (const ValidationError& e) {
+            QVERIFY2(QString(e.what()).contains("planner.modes[1]"), e.what());
+        }
+    }
+
+    void jsonHasTheDocumentedFields() {
+        const Run r = runCli({kProject, "--modes", "M1", "--json", "-"});
+        QVERIFY2(r.code == 0, r.err.constData());
+        const json j = json::parse(r.out.toStdString());
+        QVERIFY(j.contains("steps") && j.contains("mission_time") && j.contains("comparison_time"));
+        QStringList names;
+        for (const json& p : j.at("planners")) {
+            names << QString::fromStdString(p.at("name").get<std::string>());
+            for (const char* k : {"time", "t_min", "feasible", "e_R", "e_psi", "violations", "samples"})
+                QVERIFY2(p.contains(k), k);
+            QCOMPARE(static_cast<int>(p.at("samples").size()), 210);
+            const json& s0 = p.at("samples")[0];
+            QCOMPARE(static_cast<int>(s0.at("q").size()), 4);
+            QCOMPARE(static_cast<int>(s0.at("wrench").size()), 4);
+            QVERIFY(p.at("violations").contains("M1"));
+            QVERIFY(p.at("violations").at("M1").contains("pairs") && p.at("violations").at("M1").contains("samples"));
+        }
+        QCOMPARE(names, (QStringList{"RIP", "RCP M1", "RSP", "RSP*"}));
+        QVERIFY(j.at("planners")[0].at("t_min").is_number());
+        QVERIFY(j.at("planners")[0].at("violations").at("M1").at("pairs").get<int>() > 0);
+        QCOMPARE(j.at("planners")[1].at("violations").at("M1").at("pairs").get<int>(), 0);
+    }
+
+    void fixedTimeAndPlannerChoice() {
+        const Run r = runCli({kProject, "--modes", "M1", "--planner", "rip", "--time", "20", "--json", "-"});
+        QVERIFY2(r.code == 0, r.err.constData());
+        const json j = json::parse(r.out.toStdString());
+        QCOMPARE(static_cast<int>(j.at("planners").size()), 1);
+        QCOMPARE(j.at("planners")[0].at("time").get<double>(), 20.0);
+        QVERIFY(j.at("planners")[0].at("t_min").is_null());
+    }
+
+    void tablesAndCsv() {
+        const Run t = runCli({kProject, "--modes", "M1", "--time", "18"});
+        QVERIFY2(t.code == 0, t.err.constData());
+        QVERIFY(t.out.contains("All planners at T = 18.00 s"));
+        QVERIFY(t.out.contains("Fault readiness"));
+        const Run c = runCli({kProject, "--modes", "M1", "--time", "18", "--csv", "-"});
+        QCOMPARE(c.code, 0);
+        const QList<QByteArray> lines = c.out.trimmed().split('\n');
+        QCOMPARE(lines[0], QByteArray("planner,time,t,x,y,z,psi,T,tau_x,tau_y,tau_z,margin_M1"));
+        QCOMPARE(lines.size(), 1 + 4 * 210);
+    }
+
+    void usageErrors_data() {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<int>("code");
+        QTest::newRow("no project") << QStringList{} << 2;
+        QTest::newRow("bad planner") << QStringList{kProject, "--planner", "fast"} << 2;
+        QTest::newRow("bad time") << QStringList{kProject, "--time", "-3"} << 2;
+        QTest::newRow("time and min-time") << QStringList{kProject, "--time", "3", "--min-time"} << 2;
+        QTest::newRow("bad mode") << QStringList{kProject, "--modes", "M9"} << 1;
+        QTest::newRow("missing file") << QStringList{"/nonexistent.json"} << 1;
+    }
+    void usageErrors() {
+        QFETCH(QStringList, args);
+        QFETCH(int, code);
+        const Run r = runCli(args);
+        QCOMPARE(r.code, code);
+        QVERIFY(!r.err.isEmpty());
+    }
+};
+
+QTEST_APPLESS_MAIN(TestPlanCli)
+#include "test_plan_cli.moc"
