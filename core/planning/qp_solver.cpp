@@ -359,7 +359,6 @@ QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings) {
     std::vector<char> keep(static_cast<std::size_t>(full.m), 0);
     for (int i = 0; i < full.m; ++i) keep[static_cast<std::size_t>(i)] = rFull[i] > -settings.screeningMargin * bScale;
     Eigen::VectorXd x = x0;
-    bool converged = false;
     std::string why;
     for (int round = 0; round < 30; ++round) {
         const Operator op(qp, false, keep);
