@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/actuation.h"
 #include "core/errors.h"
 
 namespace mavrisk::planning {
@@ -111,12 +112,16 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     out.healthyFacets = static_cast<int>(ctx.healthy.set.facets.size());
     for (std::size_t i = 0; i < ctx.modes.size(); ++i)
         out.modes.push_back({ctx.modes[i].name, probabilities[i], static_cast<int>(ctx.modes[i].set.facets.size()),
-                             ctx.modes[i].set.dimension});
+                             ctx.modes[i].set.dimension, ctx.modes[i].set.signedDistance(hoverWrench(airframe))});
     {
         std::ostringstream os;
         os << "(a) " << ctx.modes.size() << " fault mode(s) of interest:";
         for (const ModeInfo& m : out.modes) os << " " << m.name << " (" << m.facets << " facets)";
         if (!out.droppedModes.empty()) os << "; dropped as improbable: " << out.droppedModes.size();
+        for (const ModeInfo& m : out.modes)
+            if (m.hoverMargin < 0)
+                os << "; " << m.name << " cannot hold hover (margin " << fmt(m.hoverMargin, 4)
+                   << "): no mission starting and ending at rest stays inside its set";
         out.steps.push_back(os.str());
     }
     const int M = static_cast<int>(ctx.modes.size());

@@ -49,6 +49,7 @@ struct ModeInfo {
     double probability = 1;  // 1 when no rotor probabilities are given
     int facets = 0;          // distinct facets of its admissible set
     int dimension = 4;
+    double hoverMargin = 0;  // signed distance of [m g, 0, 0, 0] to its set: < 0, hover impossible
 };
 
 struct DesignResult {

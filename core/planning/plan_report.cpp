@@ -92,8 +92,11 @@ json designResultToJson(const DesignResult& r, const ReportOptions& o) {
     j["steps"] = r.steps;
     json modes = json::array();
     for (const ModeInfo& m : r.modes)
-        modes.push_back(
-            {{"name", m.name}, {"probability", m.probability}, {"facets", m.facets}, {"dimension", m.dimension}});
+        modes.push_back({{"name", m.name},
+                         {"probability", m.probability},
+                         {"facets", m.facets},
+                         {"dimension", m.dimension},
+                         {"hover_margin", m.hoverMargin}});
     j["modes"] = modes;
     j["dropped_modes"] = r.droppedModes;
     j["healthy_facets"] = r.healthyFacets;

@@ -120,6 +120,31 @@ private slots:
         for (const ModeSet& m : ctx.modes) QCOMPARE(countViolations(p, m, 1e-6).pairs, 0);
     }
 
+    void rspStarIteratesUntilClean() {
+        // At 17 s the RSP plan for M13 and M57 still leaves their sets through inequalities the
+        // RIP plan did not violate; RSP* adds them round by round.
+        DesignSettings ds;
+        ds.modes = {parseFaultSpec("M13", 8), parseFaultSpec("M57", 8)};
+        ds.fixedTime_s = 17.0;
+        ds.runRcp = false;
+        const DesignResult r = runDesignProcedure(octo(), makeVivianiMission(), PlannerSettings{}, ds);
+        QVERIFY(pairs(run(r, "RSP")) > 0);
+        QVERIFY(!r.rspStarRounds.empty());
+        QVERIFY(r.rspStarClean);
+        QCOMPARE(pairs(run(r, "RSP*")), 0);
+        int selected = 0;
+        for (const auto& s : r.selected) selected += static_cast<int>(s.size());
+        int added = 0;
+        for (const RspStarRound& round : r.rspStarRounds) {
+            QVERIFY(round.facetsAdded > 0);
+            added += round.facetsAdded;
+            QCOMPARE(round.facetsTotal, selected + added);
+        }
+        QCOMPARE(r.rspStarRounds.back().violatedPairs, 0);
+        QCOMPARE(run(r, "RSP*").facetsPerSample, r.healthyFacets + selected + added);
+        QVERIFY(run(r, "RSP*").plan.feasible());
+    }
+
     void fixedTimeSkipsTheSearches() {
         DesignSettings ds;
         ds.modes = {parseFaultSpec("M1", 8)};
@@ -141,6 +166,7 @@ private slots:
         QCOMPARE(QString::fromStdString(r.modes[0].name), QString("M1"));
         QVERIFY(std::abs(r.modes[0].probability - 0.01 * std::pow(0.99, 7)) < 1e-12);
         QCOMPARE(static_cast<int>(r.droppedModes.size()), 1);
+        QVERIFY(r.modes[0].hoverMargin > 0.17);  // 0.1773 (ERRATA.md)
     }
 
     void cancellationStopsTheProcedure() {
