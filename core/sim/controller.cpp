@@ -32,8 +32,12 @@ ControlOutput PdTrackingController::update(const FlatOutputSample& ref, const Me
     // Acceleration and jerk the measured attitude produces by the linear model (19), yaw held
     // constant as eq. (26) assumes; they close the loops of eq. (28).
     const Eigen::Vector3d& e = meas.euler_rad;
-    const Eigen::Vector3d eulerDot = eulerRates(e, meas.rates_radps);
-    const double cpsi = std::cos(e[2]), spsi = std::sin(e[2]);
+    const EulerTrig c(e);
+    const double cpsi = c.cpsi, spsi = c.spsi;
+    const Eigen::Vector3d& w = meas.rates_radps;
+    const double tth = c.sth / c.cth;
+    const Eigen::Vector3d eulerDot(w[0] + c.sphi * tth * w[1] + c.cphi * tth * w[2], c.cphi * w[1] - c.sphi * w[2],
+                                   (c.sphi * w[1] + c.cphi * w[2]) / c.cth);  // eqs. (5)-(6)
     Eigen::Matrix2d Rz;
     Rz << cpsi, -spsi, spsi, cpsi;
     const Eigen::Vector2d accel = g * Rz * Eigen::Vector2d(e[1], -e[0]);               // eq. (19)
@@ -88,10 +92,10 @@ using Matrix4m = Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, kMaxRotors>;
 // estimate says a whole axis is lost).
 Eigen::Vector4d solveGram(const Matrix4m& B, const Eigen::Vector4d& v) {
     const Eigen::Matrix4d BBt = B * B.transpose();
-    const Eigen::LDLT<Eigen::Matrix4d> ldlt(BBt);
+    const Eigen::LLT<Eigen::Matrix4d> llt(BBt);
     const double scale = BBt.diagonal().maxCoeff();
-    if (ldlt.info() == Eigen::Success && ldlt.isPositive() && ldlt.vectorD().minCoeff() > 1e-14 * scale)
-        return ldlt.solve(v);
+    if (llt.info() == Eigen::Success && llt.matrixLLT().diagonal().cwiseAbs2().minCoeff() > 1e-14 * scale)
+        return llt.solve(v);
     return Eigen::JacobiSVD<Eigen::Matrix4d>(BBt, Eigen::ComputeFullU | Eigen::ComputeFullV)
         .setThreshold(1e-12)
         .solve(v);
@@ -108,8 +112,9 @@ const Allocator::Result& Allocator::pseudoInverse(const Wrench& demanded, const 
                                                   const RotorVector* offset) {
     // eq. (42): Omega_s = B^+ u, B^+ = B^T (B B^T)^{-1}, B = A diag(theta_hat); clipped to [0, omega_max^2].
     const Matrix4m B = A_ * thetaHat.asDiagonal();
-    RotorVector raw = B.transpose() * solveGram(B, demanded);
-    if (offset) raw += *offset;
+    // With a dither d: Omega_s = d + B^+ (u - B d), i.e. B^+ u plus d's null-space part, one solve.
+    RotorVector raw = offset ? RotorVector(*offset + B.transpose() * solveGram(B, demanded - B * *offset))
+                             : RotorVector(B.transpose() * solveGram(B, demanded));
     for (Eigen::Index i = 0; i < raw.size(); ++i) {
         // A rotor believed dead (only the excitation dither reaches it) is not counted as saturated.
         result_.saturated[i] = thetaHat[i] > kAliveCapacity && (raw[i] < 0 || raw[i] > upper_[i]);
@@ -135,9 +140,10 @@ const Allocator::Result& Allocator::boundedLeastSquares(const Wrench& demanded, 
     const Eigen::VectorXd lo = Eigen::VectorXd::Zero(m), hi = Eigen::VectorXd::Ones(m);
     const BvlsResult r = solveBoundedLeastSquares(M, rhs, lo, hi, {}, warmStart_.size() == m ? &warmStart_ : nullptr);
     warmStart_ = r.x;
+    const RotorVector nullDither = offset ? nullSpaceComponent(*offset, thetaHat) : RotorVector::Zero(m);
     for (int i = 0; i < m; ++i) {
         double x = r.x[i] * upper_[i];
-        if (offset) x += (*offset)[i];
+        if (offset) x += nullDither[i];
         result_.saturated[i] = thetaHat[i] > kAliveCapacity && (x <= 0 || x >= upper_[i]);
         result_.speedSquared[i] = std::clamp(x, 0.0, upper_[i]);
     }

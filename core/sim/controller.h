@@ -55,8 +55,8 @@ public:
         RotorVector speedSquared;                                            // Omega_s [rad^2/s^2]
         Eigen::Matrix<bool, Eigen::Dynamic, 1, 0, kMaxRotors, 1> saturated;  // rotor at a speed limit
     };
-    // `offset` (squared speeds) is added before clipping (excitation dither).
-    const Result& allocate(const Wrench& demanded, const RotorVector& thetaHat, const RotorVector* offset = nullptr);
+    // `dither` (squared speeds), if given, adds its null-space part (wrench unchanged) before clipping.
+    const Result& allocate(const Wrench& demanded, const RotorVector& thetaHat, const RotorVector* dither = nullptr);
 
     // d - B^+ B d: the part of a squared-speed perturbation that leaves the wrench unchanged.
     RotorVector nullSpaceComponent(const RotorVector& d, const RotorVector& thetaHat) const;

@@ -6,19 +6,8 @@ namespace mavrisk::sim {
 
 namespace {
 
-struct Trig {
-    double cphi, sphi, cth, sth, cpsi, spsi;
-    explicit Trig(const Eigen::Vector3d& e)
-        : cphi(std::cos(e[0])),
-          sphi(std::sin(e[0])),
-          cth(std::cos(e[1])),
-          sth(std::sin(e[1])),
-          cpsi(std::cos(e[2])),
-          spsi(std::sin(e[2])) {}
-};
-
 // eq. (4)
-Eigen::Matrix3d rotationFromTrig(const Trig& c) {
+Eigen::Matrix3d rotationFromTrig(const EulerTrig& c) {
     Eigen::Matrix3d R;
     R << c.cpsi * c.cth, c.cpsi * c.sth * c.sphi - c.spsi * c.cphi, c.cpsi * c.sth * c.cphi + c.spsi * c.sphi,  //
         c.spsi * c.cth, c.spsi * c.sth * c.sphi + c.cpsi * c.cphi, c.spsi * c.sth * c.cphi - c.cpsi * c.sphi,   //
@@ -27,7 +16,7 @@ Eigen::Matrix3d rotationFromTrig(const Trig& c) {
 }
 
 // eqs. (5)-(6)
-Eigen::Vector3d eulerRatesFromTrig(const Trig& c, const Eigen::Vector3d& w) {
+Eigen::Vector3d eulerRatesFromTrig(const EulerTrig& c, const Eigen::Vector3d& w) {
     const double tth = c.sth / c.cth;
     return {w[0] + c.sphi * tth * w[1] + c.cphi * tth * w[2], c.cphi * w[1] - c.sphi * w[2],
             (c.sphi * w[1] + c.cphi * w[2]) / c.cth};
@@ -35,10 +24,10 @@ Eigen::Vector3d eulerRatesFromTrig(const Trig& c, const Eigen::Vector3d& w) {
 
 }  // namespace
 
-Eigen::Matrix3d rotationZYX(const Eigen::Vector3d& euler_rad) { return rotationFromTrig(Trig(euler_rad)); }
+Eigen::Matrix3d rotationZYX(const Eigen::Vector3d& euler_rad) { return rotationFromTrig(EulerTrig(euler_rad)); }
 
 Eigen::Vector3d eulerRates(const Eigen::Vector3d& euler_rad, const Eigen::Vector3d& rates_radps) {
-    return eulerRatesFromTrig(Trig(euler_rad), rates_radps);
+    return eulerRatesFromTrig(EulerTrig(euler_rad), rates_radps);
 }
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& w) {  // eq. (8)
@@ -82,8 +71,18 @@ Eigen::Vector3d Plant::rotorMomentum(const RotorVector& rotorSpeed_radps) const 
     return rotorInertia_kgm2_ * (rotorAxes_ * spinMomentumSign_.cwiseProduct(rotorSpeed_radps));
 }
 
+const EulerTrig& Plant::trig(const Eigen::Vector3d& e) const {
+    if (e != cachedEuler_) {
+        cachedTrig_ = EulerTrig(e);
+        cachedEuler_ = e;
+    }
+    return cachedTrig_;
+}
+
+Eigen::Matrix3d Plant::rotation(const Eigen::Vector3d& euler_rad) const { return rotationFromTrig(trig(euler_rad)); }
+
 Plant::Derivative Plant::derivative(const PlantState& s, const RotorVector& speedRef) const {
-    const Trig c(s.euler_rad);
+    const EulerTrig& c = trig(s.euler_rad);
     const Eigen::Matrix3d R = rotationFromTrig(c);
     const RotorVector effective = theta_.cwiseProduct(s.rotorSpeed_radps.cwiseAbs2());
     const Wrench u = A_ * effective;

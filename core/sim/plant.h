@@ -3,6 +3,7 @@
 // true rotor capacities and the rotors' gyroscopic term, integrated by fixed-step RK4.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "core/actuation.h"
 #include "core/airframe.h"
@@ -21,6 +22,19 @@ struct PlantState {
     RotorVector rotorSpeed_radps;                            // Omega_i >= 0
 
     Eigen::Vector3d worldVelocity() const;  // eq. (3)
+};
+
+// Cosines and sines of the Euler angles.
+struct EulerTrig {
+    double cphi = 1, sphi = 0, cth = 1, sth = 0, cpsi = 1, spsi = 0;
+    EulerTrig() = default;
+    explicit EulerTrig(const Eigen::Vector3d& e)
+        : cphi(std::cos(e[0])),
+          sphi(std::sin(e[0])),
+          cth(std::cos(e[1])),
+          sth(std::sin(e[1])),
+          cpsi(std::cos(e[2])),
+          spsi(std::sin(e[2])) {}
 };
 
 // Body-to-world rotation R(phi, theta, psi) of eq. (4).
@@ -53,12 +67,19 @@ public:
     // are clipped to [0, omega_max].
     void step(PlantState& state, const RotorVector& speedRef_radps, double h) const;
 
+    // Body-to-world rotation of these Euler angles; remembers them so the first RK4 stage of the
+    // next step at the same state reuses the trigonometry.
+    Eigen::Matrix3d rotation(const Eigen::Vector3d& euler_rad) const;
+
 private:
     struct Derivative {
         Eigen::Vector3d dPosition, dEuler, dVelocity, dRates;
         RotorVector dRotor;
     };
     Derivative derivative(const PlantState& s, const RotorVector& speedRef) const;
+    const EulerTrig& trig(const Eigen::Vector3d& euler) const;
+    mutable Eigen::Vector3d cachedEuler_{NAN, NAN, NAN};
+    mutable EulerTrig cachedTrig_;
 
     int m_;
     ActuationMatrix A_;

@@ -25,6 +25,8 @@ RotorCapacityEstimator::RotorCapacityEstimator(const Airframe& airframe, const E
     const double hoverSpeedSquared = airframe.hoverThrust_N() / A.row(0).sum();
     rowScale_.resize(rows_);
     for (int k = 0; k < rows_; ++k) rowScale_[k] = std::max(A_.row(k).cwiseAbs().maxCoeff() * hoverSpeedSquared, 1e-12);
+    // Work in the normalised regression throughout: rows of A and the outputs divided by the scale.
+    for (int k = 0; k < rows_; ++k) A_.row(k) /= rowScale_[k];
     rotorMomentumAxes_.resize(3, m_);
     for (int i = 0; i < m_; ++i)
         rotorMomentumAxes_.col(i) =
@@ -37,14 +39,66 @@ RotorCapacityEstimator::RotorCapacityEstimator(const Airframe& airframe, const E
     yFiltered_.setZero(rows_);
 }
 
+namespace {
+
+// x = R^{-1} r by a Cholesky factor of R's lower triangle (L overwritten). N > 0 fixes the size at
+// compile time (unrolled for the common rotor counts); N = 0 uses n.
+template <int N, typename Mat, typename Vec>
+bool choleskySolve(const Mat& R, const Vec& r, Mat& L, Vec& x, Vec& invDiag, int n) {
+    const int size = N > 0 ? N : n;
+    L = R;
+    for (int j = 0; j < size; ++j) {
+        double d = L(j, j);
+        for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+        if (!(d > 0)) return false;
+        d = std::sqrt(d);
+        const double inv = 1.0 / d;
+        L(j, j) = d;
+        invDiag[j] = inv;
+        for (int i = j + 1; i < size; ++i) {
+            double v = L(i, j);
+            for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
+            L(i, j) = v * inv;
+        }
+    }
+    for (int i = 0; i < size; ++i) {  // L z = r
+        double v = r[i];
+        for (int k = 0; k < i; ++k) v -= L(i, k) * x[k];
+        x[i] = v * invDiag[i];
+    }
+    for (int i = size - 1; i >= 0; --i) {  // L^T x = z
+        double v = x[i];
+        for (int k = i + 1; k < size; ++k) v -= L(k, i) * x[k];
+        x[i] = v * invDiag[i];
+    }
+    return true;
+}
+
+}  // namespace
+
+bool RotorCapacityEstimator::solveCholesky() {
+    invDiag_.resize(m_);
+    switch (m_) {
+        case 4:
+            return choleskySolve<4>(R_, r_, L_, theta_, invDiag_, m_);
+        case 6:
+            return choleskySolve<6>(R_, r_, L_, theta_, invDiag_, m_);
+        case 8:
+            return choleskySolve<8>(R_, r_, L_, theta_, invDiag_, m_);
+        default:
+            return choleskySolve<0>(R_, r_, L_, theta_, invDiag_, m_);
+    }
+}
+
 void RotorCapacityEstimator::update(const Eigen::Vector3d& w, const RotorVector& speed, double specificForceZ_mps2) {
-    const Regressor phi = A_ * speed.cwiseAbs2().asDiagonal();  // eq. (36)
+    const Regressor phi = A_ * speed.cwiseAbs2().asDiagonal();  // eq. (36), rows normalised
     // The non-derivative part of eq. (37), P x (J P), plus the rotors' gyroscopic term P x h;
     // the thrust row's output m a_z needs no derivative.
     Output term(rows_);
     const int t0 = rows_ - 3;
     if (t0) term[0] = mass_kg_ * specificForceZ_mps2;
     term.tail<3>() = w.cross(inertia_kgm2_.cwiseProduct(w) + rotorMomentumAxes_ * speed);
+    term = term.cwiseQuotient(rowScale_);
     if (!havePrevious_) {
         havePrevious_ = true;
         prevRates_ = w;
@@ -54,7 +108,7 @@ void RotorCapacityEstimator::update(const Eigen::Vector3d& w, const RotorVector&
     }
     // eq. (37) over one step, J dP/dt + P x J P = tau = Psi^r theta (35), by the trapezoid rule.
     Output y = 0.5 * (term + prevTerm_);
-    y.tail<3>() += inertia_kgm2_.cwiseProduct(w - prevRates_) / h_;
+    y.tail<3>() += (inertia_kgm2_.cwiseProduct(w - prevRates_) / h_).cwiseQuotient(rowScale_.tail<3>());
     const Regressor avgPhi = 0.5 * (phi + prevPhi_);
     prevRates_ = w;
     prevTerm_ = term;
@@ -68,18 +122,24 @@ void RotorCapacityEstimator::update(const Eigen::Vector3d& w, const RotorVector&
         yFiltered_ += alpha_ * (y - yFiltered_);
         phiFiltered_ += alpha_ * (avgPhi - phiFiltered_);
     }
-    const Output yn = yFiltered_.cwiseQuotient(rowScale_);
-    const Regressor Phi = rowScale_.cwiseInverse().asDiagonal() * phiFiltered_;
+    const Output& yn = yFiltered_;
+    const Regressor& Phi = phiFiltered_;
 
-    // eq. (40) with forgetting, recursively in information form (see the header).
+    // eq. (40) with forgetting, recursively in information form (see the header). Plain loops:
+    // at these sizes (m <= 24, at most 4 rows) they beat the general product kernels by far.
     const double priorWeight = (1 - lambda_) / settings_.priorVariance;
-    R_ *= lambda_;
-    R_.diagonal().array() += priorWeight;
-    R_.noalias() += Phi.transpose() * Phi;
-    r_ *= lambda_;
-    r_ += priorWeight * prior_;
-    r_.noalias() += Phi.transpose() * yn;
-    theta_ = R_.llt().solve(r_);
+    for (int j = 0; j < m_; ++j) {
+        for (int i = j; i < m_; ++i) {  // lower triangle only
+            double v = lambda_ * R_(i, j);
+            for (int k = 0; k < rows_; ++k) v += Phi(k, i) * Phi(k, j);
+            R_(i, j) = v;
+        }
+        R_(j, j) += priorWeight;
+        double v = lambda_ * r_[j] + priorWeight * prior_[j];
+        for (int k = 0; k < rows_; ++k) v += Phi(k, j) * yn[k];
+        r_[j] = v;
+    }
+    if (!solveCholesky()) theta_ = R_.selfadjointView<Eigen::Lower>().ldlt().solve(r_);  // never expected: R >= I/p0
     // Healthy rotors sit on the bound theta = 1: clipping the least-squares solution itself would
     // bias it, so only what the allocation uses is clipped.
     estimate_ = theta_.cwiseMax(0.0).cwiseMin(1.0);

@@ -49,10 +49,11 @@ public:
     const RotorVector& estimate() const { return estimate_; }
     const RotorVector& rawEstimate() const { return theta_; }
     using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRotors, kMaxRotors>;
-    // Information matrix R = P^{-1} of the normalised regression.
-    const Matrix& information() const { return R_; }
+    // Information matrix R = P^{-1} of the normalised regression (full symmetric copy).
+    Matrix information() const { return R_.selfadjointView<Eigen::Lower>(); }
 
 private:
+    bool solveCholesky();
     using Regressor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, kMaxRotors>;
     using Output = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
 
@@ -64,7 +65,9 @@ private:
     Output rowScale_;
     Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxRotors> rotorMomentumAxes_;  // -s_i I_r a_i
     RotorVector theta_, estimate_, prior_;
-    Matrix R_;       // information matrix
+    Matrix R_;  // information matrix (lower triangle kept)
+    Matrix L_;  // its Cholesky factor
+    RotorVector invDiag_;
     RotorVector r_;  // information vector: R theta = r
 
     bool havePrevious_ = false, filterPrimed_ = false;

@@ -221,6 +221,15 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
     const double ditherAmplitude =
         settings.estimation.excitation * airframe.hoverThrust_N() / plant.actuation().row(0).sum();
     const int progressEvery = static_cast<int>(std::max(1LL, steps / 100));
+    // Dither phasors advanced by an exact rotation each step (no sin() per rotor and step).
+    const bool excite = settings.estimation.enabled && settings.estimation.excitation > 0;
+    RotorVector phasorCos = RotorVector::Ones(m), phasorSin = RotorVector::Zero(m), stepCos(m), stepSin(m);
+    for (int i = 0; i < m; ++i) {
+        const double w = 2 * std::numbers::pi * settings.estimation.excitationFrequency_Hz * (1 + 0.37 * i);
+        stepCos[i] = std::cos(w * h);
+        stepSin[i] = std::sin(w * h);
+    }
+    FlatOutputSample ref = reference.evaluate(0.0);  // the reference at the current step
 
     long long k = 0;
     for (; k <= steps; ++k) {
@@ -235,7 +244,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
 
         // Sensors.
         Measurement meas;
-        const Eigen::Matrix3d R = rotationZYX(state.euler_rad);
+        const Eigen::Matrix3d R = plant.rotation(state.euler_rad);
         meas.position_m = state.position_m;
         meas.velocity_mps = R * state.velocity_mps;  // eq. (3)
         meas.euler_rad = state.euler_rad;
@@ -258,14 +267,12 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
             thetaHat = estimator.estimate();
         }
 
-        const FlatOutputSample ref = reference.evaluate(std::min(t, reference.duration()));
         const ControlOutput control = controller.update(ref, meas);
-        const bool excite = settings.estimation.enabled && settings.estimation.excitation > 0;
         if (excite) {
-            for (int i = 0; i < m; ++i)
-                dither[i] = ditherAmplitude * std::sin(2 * std::numbers::pi *
-                                                       settings.estimation.excitationFrequency_Hz * (1 + 0.37 * i) * t);
-            dither = allocator.nullSpaceComponent(dither, thetaHat);
+            dither = ditherAmplitude * phasorSin;  // amplitude * sin(w_i t)
+            const RotorVector c = phasorCos;
+            phasorCos = c.cwiseProduct(stepCos) - phasorSin.cwiseProduct(stepSin);
+            phasorSin = phasorSin.cwiseProduct(stepCos) + c.cwiseProduct(stepSin);
         }
         const Allocator::Result& alloc = allocator.allocate(control.demanded, thetaHat, excite ? &dither : nullptr);
         speedRef = alloc.speedSquared.cwiseSqrt();
@@ -338,8 +345,8 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
                                                   num(settings.limits.maxTilt_rad * 180 / std::numbers::pi) +
                                                   " deg at t = " + num(tNext) + " s");
         } else {
-            const FlatOutputSample r = reference.evaluate(std::min(tNext, reference.duration()));
-            const double err = (r.q.head<3>() - state.position_m).norm();
+            ref = reference.evaluate(std::min(tNext, reference.duration()));  // also the next step's
+            const double err = (ref.q.head<3>() - state.position_m).norm();
             if (err > settings.limits.maxPositionError_m)
                 crash(CrashReason::TrackingLost, "position error " + num(err) + " m beyond the limit of " +
                                                      num(settings.limits.maxPositionError_m) +
