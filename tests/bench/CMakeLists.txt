@@ -5,6 +5,10 @@ find_package(benchmark REQUIRED)
 add_executable(bench_core bench_core.cpp)
 target_link_libraries(bench_core PRIVATE mavrisk_core benchmark::benchmark mavrisk_options)
 
+# Simulation speed (issue 5): simulated seconds per wall second, octocopter at 1 kHz with RLS.
+add_executable(bench_simulation bench_simulation.cpp)
+target_link_libraries(bench_simulation PRIVATE mavrisk_core benchmark::benchmark mavrisk_options)
+
 # Planners (issue 4): one RIP / RCP_M1 solve at N = 210, the whole Case 3 procedure, growth with N
 # and with the number of modes, and the NLopt (dense SLSQP) vs structured IPM comparison.
 add_executable(bench_planning bench_planning.cpp)
