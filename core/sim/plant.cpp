@@ -59,6 +59,7 @@ Plant::Plant(const Airframe& airframe, double motorTimeConstant_s)
         spinMomentumSign_[i] = -yawSign(r.spin);
         rotorAxes_.col(i) = r.axis.normalized();
         thrustVectors_.col(i) = r.thrustCoefficient * rotorAxes_.col(i);
+        allAxesUp_ = allAxesUp_ && (rotorAxes_.col(i) - Eigen::Vector3d::UnitZ()).norm() == 0;
     }
 }
 
@@ -68,6 +69,7 @@ Wrench Plant::wrench(const RotorVector& rotorSpeed_radps) const {
 }
 
 Eigen::Vector3d Plant::rotorMomentum(const RotorVector& rotorSpeed_radps) const {
+    if (allAxesUp_) return {0, 0, rotorInertia_kgm2_ * spinMomentumSign_.dot(rotorSpeed_radps)};
     return rotorInertia_kgm2_ * (rotorAxes_ * spinMomentumSign_.cwiseProduct(rotorSpeed_radps));
 }
 
@@ -88,7 +90,8 @@ Plant::Derivative Plant::derivative(const PlantState& s, const RotorVector& spee
     const Wrench u = A_ * effective;
     // Body force: for rotors along body z this is [0, 0, T] of eq. (7); tilted axes add their
     // in-plane components.
-    const Eigen::Vector3d force = thrustVectors_ * effective;
+    const Eigen::Vector3d force =
+        allAxesUp_ ? Eigen::Vector3d(0, 0, u[0]) : Eigen::Vector3d(thrustVectors_ * effective);
     const Eigen::Vector3d& w = s.rates_radps;
     const Eigen::Vector3d Jw = inertia_kgm2_.cwiseProduct(w);
 

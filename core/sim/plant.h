@@ -86,6 +86,7 @@ private:
     RotorVector theta_, omegaMax_, spinMomentumSign_;
     Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxRotors> rotorAxes_, thrustVectors_;  // a_i, b_i a_i
     double mass_kg_, gravity_mps2_, rotorInertia_kgm2_, motorTimeConstant_s_;
+    bool allAxesUp_ = true;  // planar frame: force [0, 0, T], rotor momentum along z only
     Eigen::Vector3d inertia_kgm2_;
 };
 

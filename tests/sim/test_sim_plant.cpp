@@ -102,26 +102,39 @@ private slots:
                  qPrintable(QString::number((worldMomentum(s) - L0).norm())));
     }
 
+    void gyroscopicTermCouplesRollRateIntoPitch_data() {
+        QTest::addColumn<double>("tilt");
+        QTest::newRow("axes up (planar fast path)") << 0.0;
+        QTest::newRow("axes tilted 0.2 rad (general path)") << 0.2;
+    }
     void gyroscopicTermCouplesRollRateIntoPitch() {
-        // Only CW rotors spinning: net rotor momentum -I_r * sum(Omega) along z. A roll rate P then
-        // gives J dQ = -(P x h)_y = -P * I_r * sum(Omega) (eq. 9 with the rotor term); thrust is
-        // switched off by zero capacities.
+        // Only CW rotors spinning, thrust switched off by zero capacities: the rotor momentum is
+        // h = -I_r sum(Omega_i a_i), and a roll rate P = (p, 0, 0) gives, by eq. (9) with the rotor
+        // term J dP = -P x h: dQ = p h_z / Iyy, dR = -p h_y / Izz.
+        QFETCH(double, tilt);
         Airframe a = octo();
+        for (Rotor& r : a.rotors) r.axis = {0, -std::sin(tilt), std::cos(tilt)};
         Plant plant(a, 0.0);
         plant.setTrueCapacity(RotorVector::Zero(a.rotorCount()));
         PlantState s = restingState(a.rotorCount());
         RotorVector speeds = RotorVector::Zero(a.rotorCount());
-        double sumCw = 0;
+        Eigen::Vector3d h = Eigen::Vector3d::Zero();
         for (int i = 0; i < a.rotorCount(); ++i)
-            if (a.rotors[i].spin == Spin::CW) speeds[i] = 500, sumCw += 500;
+            if (a.rotors[i].spin == Spin::CW) {
+                speeds[i] = 500;
+                h -= a.rotorInertia_kgm2 * 500 * a.rotors[i].axis;
+            }
         s.rotorSpeed_radps = speeds;
-        s.rates_radps = {0.1, 0, 0};
-        const double h = 1e-5;
-        plant.step(s, speeds, h);
-        const double expectedQdot = -0.1 * a.rotorInertia_kgm2 * sumCw / a.inertia_kgm2.y();
-        QVERIFY(std::abs(expectedQdot) > 1e-3);
-        QVERIFY2(std::abs(s.rates_radps.y() / h - expectedQdot) < 1e-3 * std::abs(expectedQdot),
-                 qPrintable(QString("%1 vs %2").arg(s.rates_radps.y() / h).arg(expectedQdot)));
+        const double p = 0.1;
+        s.rates_radps = {p, 0, 0};
+        const double dt = 1e-5;
+        plant.step(s, speeds, dt);
+        const double dQ = p * h.z() / a.inertia_kgm2.y(), dR = -p * h.y() / a.inertia_kgm2.z();
+        QVERIFY(std::abs(dQ) > 1e-3);
+        QVERIFY2(std::abs(s.rates_radps.y() / dt - dQ) < 1e-3 * std::abs(dQ),
+                 qPrintable(QString("%1 vs %2").arg(s.rates_radps.y() / dt).arg(dQ)));
+        QVERIFY2(std::abs(s.rates_radps.z() / dt - dR) < 1e-3 * std::abs(dQ),
+                 qPrintable(QString("%1 vs %2").arg(s.rates_radps.z() / dt).arg(dR)));
     }
 
     void motorsFollowAFirstOrderLagWithinTheirLimits() {
