@@ -1,6 +1,19 @@
 #pragma once
 // The project file's `simulation` block: settings of the closed-loop run and its reference, read
-// key by key with errors naming the field and the value.
+// key by key with errors naming the field and the value. Every key is optional (defaults below);
+// SI units, angles in rad, rotors numbered from 1.
+//   step 0.001 [s] RK4 step and control period     duration 0 [s] (0: the reference's)
+//   motor_time_constant 0.02 [s] (0: ideal)        output_interval 0.01 [s] (0: every step)
+//   allocation "pinv" (eq. 42) | "bvls" (eq. 31)
+//   gains: kp_z 16, kd_z 8, kp_xy 4, kd_xy 4, kp_attitude [144, 144, 36], kd_attitude [24, 24, 12]
+//   estimation: enabled true, memory 0.8 [s], prior_variance 10, filter_time_constant 0.01 [s],
+//               use_thrust true, excitation 0.05 (of the hover squared speed), excitation_frequency 2 [Hz]
+//   noise (standard deviations): position [m], velocity [m/s], attitude [rad], gyro [rad/s],
+//               rotor_speed [rad/s], accelerometer [m/s^2], all 0; seed 1
+//   limits: ground_height 0 [m], max_tilt 1.396 [rad], max_position_error 10 [m]
+//   faults: [{"rotor": 3, "time": 5, "capacity": 0}, ...]   (capacity 0: failed; default 0)
+//   reference: {"kind": "viviani", "radius": 1, "base_height": 3, "yaw": 0, "duration": 20}
+//            | {"kind": "hold", "position": [0, 0, 1], "yaw": 0, "duration": 10}
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>

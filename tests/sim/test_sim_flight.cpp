@@ -16,10 +16,6 @@ namespace {
 
 Airframe octo() { return makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec); }
 
-struct StoryRun {
-    SimulationResult result;
-};
-
 SimulationResult flyViviani(bool fault, bool estimation,
                             AllocationMethod allocation = AllocationMethod::PseudoInverse) {
     const ReferenceSpec spec;  // Viviani, a = 1 m, z0 = 3 m, 20 s
