@@ -91,7 +91,7 @@ using Matrix4m = Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, kMaxRotors>;
 // y = (B B^T)^{-1} v, falling back to the minimum-norm solution when B is rank-deficient (the
 // estimate says a whole axis is lost).
 Eigen::Vector4d solveGram(const Matrix4m& B, const Eigen::Vector4d& v) {
-    const Eigen::Matrix4d BBt = B * B.transpose();
+    const Eigen::Matrix4d BBt = B.lazyProduct(B.transpose());
     const Eigen::LLT<Eigen::Matrix4d> llt(BBt);
     const double scale = BBt.diagonal().maxCoeff();
     if (llt.info() == Eigen::Success && llt.matrixLLT().diagonal().cwiseAbs2().minCoeff() > 1e-14 * scale)
@@ -113,8 +113,9 @@ const Allocator::Result& Allocator::pseudoInverse(const Wrench& demanded, const 
     // eq. (42): Omega_s = B^+ u, B^+ = B^T (B B^T)^{-1}, B = A diag(theta_hat); clipped to [0, omega_max^2].
     const Matrix4m B = A_ * thetaHat.asDiagonal();
     // With a dither d: Omega_s = d + B^+ (u - B d), i.e. B^+ u plus d's null-space part, one solve.
-    RotorVector raw = offset ? RotorVector(*offset + B.transpose() * solveGram(B, demanded - B * *offset))
-                             : RotorVector(B.transpose() * solveGram(B, demanded));
+    RotorVector raw =
+        offset ? RotorVector(*offset + B.transpose().lazyProduct(solveGram(B, demanded - B.lazyProduct(*offset))))
+               : RotorVector(B.transpose().lazyProduct(solveGram(B, demanded)));
     for (Eigen::Index i = 0; i < raw.size(); ++i) {
         // A rotor believed dead (only the excitation dither reaches it) is not counted as saturated.
         result_.saturated[i] = thetaHat[i] > kAliveCapacity && (raw[i] < 0 || raw[i] > upper_[i]);

@@ -87,7 +87,7 @@ Plant::Derivative Plant::derivative(const PlantState& s, const RotorVector& spee
     const EulerTrig& c = trig(s.euler_rad);
     const Eigen::Matrix3d R = rotationFromTrig(c);
     const RotorVector effective = theta_.cwiseProduct(s.rotorSpeed_radps.cwiseAbs2());
-    const Wrench u = A_ * effective;
+    const Wrench u = A_.lazyProduct(effective);
     // Body force: for rotors along body z this is [0, 0, T] of eq. (7); tilted axes add their
     // in-plane components.
     const Eigen::Vector3d force =
