@@ -34,8 +34,8 @@ public:
         for (int k = 0; k < 5; ++k, scale /= T) s[k] = sig[k] * scale;
 
         const double a = p_.radius_m;
-        const double c = std::cos(s[0]), sn = std::sin(s[0]);
         const double ch = std::cos(0.5 * s[0]), sh = std::sin(0.5 * s[0]);
+        const double c = 1 - 2 * sh * sh, sn = 2 * sh * ch;  // double-angle: one sincos per sample
         // Derivatives with respect to s of x = a (1 + cos s), y = a sin s, z = z0 + 2 a sin(s / 2).
         const std::array<double, 5> fx{a * (1 + c), -a * sn, -a * c, a * sn, a * c};
         const std::array<double, 5> fy{a * sn, a * c, -a * sn, -a * c, a * sn};
