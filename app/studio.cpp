@@ -17,13 +17,15 @@ namespace mavrisk {
 
 namespace {
 
-// Screenshot mode (MAVRISK_SCREENSHOT_DIR=dir [MAVRISK_SCREENSHOT_FAULT=1,2]): once the analysis
+// Screenshot mode (MAVRISK_SCREENSHOT_DIR=dir [MAVRISK_SCREENSHOT_FAULT=1,2]
+// [MAVRISK_SCREENSHOT_PREFIX=name-]): once the analysis
 // is up to date, select the fault, let the views redraw, write the PNGs and quit. Used to make the
 // README's screenshots with the program itself under Xvfb.
-void scheduleScreenshots(widgets::MainWindow& window, const QString& directory, const QString& faultSpec) {
+void scheduleScreenshots(widgets::MainWindow& window, const QString& directory, const QString& faultSpec,
+                         const QString& prefix) {
     auto* doc = window.document();
     auto* state = new int(0);  // 0 waiting for analysis, 1 fault chosen, 2 done
-    auto step = [&window, doc, directory, faultSpec, state] {
+    auto step = [&window, doc, directory, faultSpec, prefix, state] {
         if (*state == 2 || !doc->analysisIsCurrent()) return;
         if (*state == 0 && !faultSpec.isEmpty()) {
             *state = 1;
@@ -35,8 +37,8 @@ void scheduleScreenshots(widgets::MainWindow& window, const QString& directory, 
             return;  // wait for the fault's sections
         }
         *state = 2;
-        QTimer::singleShot(500, &window, [&window, directory] {
-            for (const QString& f : window.saveScreenshots(directory)) std::printf("wrote %s\n", qPrintable(f));
+        QTimer::singleShot(500, &window, [&window, directory, prefix] {
+            for (const QString& f : window.saveScreenshots(directory, prefix)) std::printf("wrote %s\n", qPrintable(f));
             QApplication::quit();
         });
     };
@@ -65,15 +67,16 @@ int runStudio(int argc, char** argv, const char* projectsDir) {
     QApplication::setDesktopFileName(QStringLiteral("mavrisk"));
 
     widgets::MainWindow window(QString::fromLocal8Bit(projectsDir));
-    const QString path = argc >= 2 ? QString::fromLocal8Bit(argv[1]) : window.defaultProjectPath();
-    if (!window.openProject(path) && argc < 2) {
-        // The bundled file is missing (unusual install): fall back to the built-in preset.
+    // A bad FILE shows the loader's message (non-modal) and the studio opens the default project;
+    // a missing bundled file (unusual install) falls back to the built-in preset.
+    const bool opened = argc >= 2 && window.openProject(QString::fromLocal8Bit(argv[1]));
+    if (!opened && !window.openProject(window.defaultProjectPath()))
         window.newFromPreset(QStringLiteral("octo-ppnnppnn"));
-    }
     const QString screenshotDir = qEnvironmentVariable("MAVRISK_SCREENSHOT_DIR");
     if (!screenshotDir.isEmpty())
         scheduleScreenshots(window, QDir(screenshotDir).absolutePath(),
-                            qEnvironmentVariable("MAVRISK_SCREENSHOT_FAULT"));
+                            qEnvironmentVariable("MAVRISK_SCREENSHOT_FAULT"),
+                            qEnvironmentVariable("MAVRISK_SCREENSHOT_PREFIX"));
     window.show();
     if (!screenshotDir.isEmpty()) {
         window.resize(1600, 1000);  // same framing on every machine, whatever the saved layout

@@ -77,7 +77,7 @@ AirframePropertiesDialog::AirframePropertiesDialog(Document* document, QWidget* 
 
 QLineEdit* AirframePropertiesDialog::field(const QString& name) const { return findField(fields_, name); }
 
-Project AirframePropertiesDialog::result() const {
+Project AirframePropertiesDialog::editedProject() const {
     Project p = document_->project();
     p.name = field("name")->text().toStdString();
     p.airframe.name = field("airframe")->text().toStdString();
@@ -91,7 +91,7 @@ Project AirframePropertiesDialog::result() const {
 
 void AirframePropertiesDialog::accept() {
     try {
-        const Project p = result();
+        const Project p = editedProject();
         validateAirframe(p.airframe);
         const QString error = document_->editProject(p, tr("Edit airframe properties"));
         if (!error.isEmpty()) throw ValidationError("", error.toStdString());

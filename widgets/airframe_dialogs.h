@@ -21,7 +21,7 @@ class AirframePropertiesDialog : public QDialog {
 public:
     AirframePropertiesDialog(Document* document, QWidget* parent = nullptr);
     // The edited project (valid only after accept()).
-    Project result() const;
+    Project editedProject() const;
     // Fills the fields from text (tests use it; the UI fills them by typing).
     QLineEdit* field(const QString& name) const;
     void accept() override;

@@ -139,6 +139,7 @@ void MainWindow::createDocks() {
     hoverView_ = new HoverSectionView(document_);
     undoView_ = new QUndoView(document_->undoStack());
     undoView_->setEmptyLabel(tr("<opened project>"));
+    undoView_->setCleanIcon(style()->standardIcon(QStyle::SP_DialogSaveButton));  // marks the saved state
     undoView_->setToolTip(tr("Every edit of the project; click an entry to go back to that state"));
     QDockWidget* set3d =
         makeDock(tr("Admissible set (τz = 0)"), QStringLiteral("admissibleSetDock"), setView_, Qt::RightDockWidgetArea);
@@ -475,7 +476,7 @@ bool MainWindow::exportView(const QString& which, const QString& path) {
     }
 }
 
-QStringList MainWindow::saveScreenshots(const QString& directory) {
+QStringList MainWindow::saveScreenshots(const QString& directory, const QString& prefix) {
     QDir().mkpath(directory);
     QStringList written;
     const std::pair<const char*, const char*> views[] = {{"window", "main-window.png"},
@@ -484,7 +485,7 @@ QStringList MainWindow::saveScreenshots(const QString& directory) {
                                                          {"3d", "admissible-set-3d.png"},
                                                          {"hover", "hover-section.png"}};
     for (const auto& [which, file] : views) {
-        const QString path = QDir(directory).filePath(QString::fromLatin1(file));
+        const QString path = QDir(directory).filePath(prefix + QString::fromLatin1(file));
         if (exportView(QString::fromLatin1(which), path)) written << path;
     }
     return written;

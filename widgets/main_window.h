@@ -42,8 +42,8 @@ public:
     void newFromPreset(const QString& presetId);
     QStringList recentFiles() const;
 
-    // Writes main-window.png plus one PNG per view into `directory`.
-    QStringList saveScreenshots(const QString& directory);
+    // Writes <prefix>main-window.png plus one PNG per view into `directory`.
+    QStringList saveScreenshots(const QString& directory, const QString& prefix = {});
     bool exportView(const QString& which, const QString& path);  // "layout", "3d", "hover", "window"
 
     // Docks back in place, sized for the current window size.

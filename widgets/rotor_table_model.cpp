@@ -90,7 +90,7 @@ QVariant RotorTableModel::data(const QModelIndex& index, int role) const {
             case OmegaMax:
                 return QString::number(r.omegaMax_radps, 'g', edit ? 17 : 6);
             case Capacity:
-                if (!edit && failedInFault) return tr("0 (fault case)");
+                if (!edit && failedInFault) return tr("0 (fault)");
                 return QString::number(r.capacity * 100, 'g', edit ? 17 : 4);
         }
     }

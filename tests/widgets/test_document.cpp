@@ -28,6 +28,9 @@ private slots:
         QVERIFY(waitForAnalysis(doc));
         // Healthy + 8 single + 28 double faults.
         QCOMPARE(static_cast<int>(doc.faultTable()->table.cases.size()), 37);
+        // The target: all double faults of the octocopter re-analysed within a 60 Hz frame.
+        qInfo("octocopter, 37 fault cases analysed in %.2f ms", doc.faultTable()->elapsed_ms);
+        QVERIFY(doc.faultTable()->elapsed_ms < 1000.0 / 60);
     }
 
     void everyEditIsUndoableBitForBit() {

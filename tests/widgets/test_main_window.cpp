@@ -1,9 +1,11 @@
 // Main window: default project, title and modified mark, open errors keep the project, recent
 // files, close with unsaved changes asks, selecting a fault row updates every view, screenshots.
 // GL (the window hosts the VTK view): needs X.
+#include <QApplication>
 #include <QCloseEvent>
 #include <QDockWidget>
 #include <QLabel>
+#include <QMouseEvent>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTableView>
@@ -11,11 +13,13 @@
 #include <QTest>
 #include <QUndoView>
 
+#include "core/controllability.h"
 #include "test_helpers.h"
 #include "widgets/admissible_set_view.h"
 #include "widgets/document.h"
 #include "widgets/fault_matrix_view.h"
 #include "widgets/fault_table_model.h"
+#include "widgets/hover_section_view.h"
 #include "widgets/main_window.h"
 #include "widgets/rotor_editor.h"
 #include "widgets/rotor_layout_view.h"
@@ -110,6 +114,97 @@ private slots:
         QVERIFY(w.admissibleSetView()->grabImage() != setBefore);
         QVERIFY(w.statusBar()->findChildren<QLabel*>().size() > 0);
         w.document()->setCurrentFault(FaultCase{});
+    }
+
+    // The "done when": flip a spin, drag a rotor, select a double fault; everything follows
+    // the engine; undo brings everything back.
+    void newUserScenario() {
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
+        QVERIFY(w.openProject(w.defaultProjectPath()));
+        w.resize(1400, 900);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        Document* doc = w.document();
+        QVERIFY(waitForAnalysis(*doc));
+        QTest::qWait(50);
+        const Airframe original = doc->airframe();
+        const QString summaryBefore = w.faultMatrix()->summaryLabel()->text();
+        const QImage setBefore = w.admissibleSetView()->grabImage();
+        const QImage hoverBefore = w.hoverSectionView()->grab().toImage();
+
+        RotorLayoutView* layout = w.rotorEditor()->layoutView();
+        QTest::mouseDClick(layout->viewport(), Qt::LeftButton, Qt::NoModifier, layout->viewPositionOfRotor(0));
+        QCOMPARE(doc->undoStack()->count(), 1);
+        const QPoint from = layout->viewPositionOfRotor(2);
+        QTest::mousePress(layout->viewport(), Qt::LeftButton, Qt::NoModifier, from);
+        for (int k = 1; k <= 5; ++k) {
+            QMouseEvent move(QEvent::MouseMove, QPointF(from + QPoint(0, 5 * k)),
+                             QPointF(layout->viewport()->mapToGlobal(from + QPoint(0, 5 * k))), Qt::NoButton,
+                             Qt::LeftButton, Qt::NoModifier);
+            QApplication::sendEvent(layout->viewport(), &move);
+        }
+        QTest::mouseRelease(layout->viewport(), Qt::LeftButton, Qt::NoModifier, from + QPoint(0, 25));
+        QCOMPARE(doc->undoStack()->count(), 2);
+        QVERIFY(doc->airframe().rotors[2].position_m.x() < original.rotors[2].position_m.x());  // dragged down = aft
+
+        QVERIFY(waitForAnalysis(*doc));
+        QTableView* t = w.faultMatrix()->table();
+        const QModelIndex m12 = w.faultMatrix()->proxy()->mapFromSource(w.faultMatrix()->model()->index(9, 0));
+        t->scrollTo(m12);
+        QTest::mouseClick(t->viewport(), Qt::LeftButton, Qt::NoModifier, t->visualRect(m12).center());
+        QCOMPARE(doc->currentFault().name(), std::string("M12"));
+        QVERIFY(waitForAnalysis(*doc));
+        const FaultTable engine = analyzeFaultTable(doc->airframe(), enumerateFaultCases(8, 2));
+        for (std::size_t i = 0; i < engine.cases.size(); ++i) {
+            QCOMPARE(doc->faultTable()->table.cases[i].hoverClass, engine.cases[i].hoverClass);
+            QCOMPARE(w.faultMatrix()
+                         ->model()
+                         ->index(int(i), FaultTableModel::Class)
+                         .data(Qt::BackgroundRole)
+                         .value<QBrush>()
+                         .color(),
+                     w.faultMatrix()->model()->index(int(i), 0).data(Qt::BackgroundRole).value<QBrush>().color());
+        }
+        for (const OrderSummary& s : engine.summary)
+            QVERIFY(w.faultMatrix()->summaryLabel()->text().contains(QStringLiteral("%1 controllable (%2 %)")
+                                                                         .arg(s.controllable)
+                                                                         .arg(s.percent(s.controllable), 0, 'f', 1)));
+        QCOMPARE(doc->sections()->fault.name(), std::string("M12"));
+        QVERIFY(sameAirframe(doc->sections()->airframe, doc->airframe()));
+        QTest::qWait(50);
+        QVERIFY(w.hoverSectionView()->grab().toImage() != hoverBefore);
+
+        doc->undoStack()->undo();
+        doc->undoStack()->undo();
+        QVERIFY(sameAirframe(doc->airframe(), original));
+        QVERIFY(!w.isWindowModified());
+        doc->setCurrentFault(FaultCase{});
+        QVERIFY(waitForAnalysis(*doc));
+        QTest::qWait(50);
+        QCOMPARE(w.faultMatrix()->summaryLabel()->text().section("\nAnalysed", 0, 0),
+                 summaryBefore.section("\nAnalysed", 0, 0));
+        QCOMPARE(w.hoverSectionView()->grab().toImage(), hoverBefore);
+        QCOMPARE(w.admissibleSetView()->grabImage(), setBefore);
+    }
+
+    void newFromPresetReplacesProject() {
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.document()->flipSpin(0);
+        int asked = 0;
+        w.setUnsavedChangesQuestion([&] {
+            ++asked;
+            return QMessageBox::Discard;
+        });
+        w.newFromPreset("quad-pnpn");
+        QCOMPARE(asked, 1);
+        QCOMPARE(w.document()->airframe().rotorCount(), 4);
+        QCOMPARE(w.document()->undoStack()->count(), 0);
+        QVERIFY(!w.isWindowModified());
+        QVERIFY(w.document()->filePath().isEmpty());
+        QVERIFY(waitForAnalysis(*w.document()));
+        QCOMPARE(w.faultMatrix()->model()->rowCount(), 1 + 4 + 6);
     }
 
     void screenshotsAreWritten() {

@@ -1,0 +1,105 @@
+// Multi-field dialogs are one undo command and refuse bad input with the engine's message;
+// the symmetric-frame dialog builds the paper's frames; the About text names every library.
+#include <QLabel>
+#include <QLineEdit>
+#include <QTest>
+
+#include "test_helpers.h"
+#include "widgets/airframe_dialogs.h"
+#include "widgets/document.h"
+#include "widgets/version_info.h"
+
+using namespace mavrisk;
+using namespace mavrisk::widgets;
+using namespace mavrisk::widgets::testing;
+
+class TestDialogs : public QObject {
+    Q_OBJECT
+private slots:
+    void propertiesDialogIsOneCommand() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        const Project before = doc.project();
+        AirframePropertiesDialog dialog(&doc);
+        dialog.field("name")->setText("Heavy octo");
+        dialog.field("mass")->setText("2.5");
+        dialog.field("gravity")->setText("9.80665");
+        dialog.field("izz")->setText("0.08");
+        dialog.accept();
+        QCOMPARE(dialog.result(), QDialog::Accepted);
+        QCOMPARE(doc.undoStack()->count(), 1);
+        QCOMPARE(doc.project().name, std::string("Heavy octo"));
+        QCOMPARE(doc.airframe().mass_kg, 2.5);
+        QCOMPARE(doc.airframe().gravity_mps2, 9.80665);
+        QCOMPARE(doc.airframe().inertia_kgm2.z(), 0.08);
+        doc.undoStack()->undo();
+        QVERIFY(sameAirframe(doc.airframe(), before.airframe));
+        QCOMPARE(doc.project().name, before.name);
+    }
+
+    void propertiesDialogRefusesBadInput_data() {
+        QTest::addColumn<QString>("field");
+        QTest::addColumn<QString>("text");
+        QTest::addColumn<QString>("expected");
+        QTest::newRow("negative mass") << "mass"
+                                       << "-1"
+                                       << "mass";
+        QTest::newRow("zero gravity") << "gravity"
+                                      << "0"
+                                      << "gravity";
+        QTest::newRow("not a number") << "ixx"
+                                      << "heavy"
+                                      << "not a number";
+    }
+    void propertiesDialogRefusesBadInput() {
+        QFETCH(QString, field);
+        QFETCH(QString, text);
+        QFETCH(QString, expected);
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        AirframePropertiesDialog dialog(&doc);
+        dialog.show();
+        dialog.field(field)->setText(text);
+        dialog.accept();
+        QVERIFY(dialog.isVisible());  // stays open
+        QCOMPARE(doc.undoStack()->count(), 0);
+        bool found = false;
+        for (QLabel* l : dialog.findChildren<QLabel*>())
+            found = found || (l->text().startsWith("Refused") && l->text().contains(expected));
+        QVERIFY(found);
+    }
+
+    void symmetricFrameDialog() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        SymmetricFrameDialog dialog(doc.airframe());
+        QCOMPARE(dialog.field("spins")->text(), QStringLiteral("PPNNPPNN"));
+        QCOMPARE(dialog.field("count")->text(), QStringLiteral("8"));
+        dialog.field("count")->setText("6");
+        dialog.field("spins")->setText("ppnnpn");
+        dialog.field("arm")->setText("0.25");
+        const SymmetricFrameSpec spec = dialog.spec();
+        QCOMPARE(spec.spins, std::string("PPNNPN"));
+        QVERIFY(doc.applySymmetricFrame(spec).isEmpty());
+        QCOMPARE(doc.airframe().rotorCount(), 6);
+        QCOMPARE(doc.undoStack()->count(), 1);
+        // Rotor 2 (k = 1) at 60 degrees from +y towards +x: (l sin a, l cos a).
+        QVERIFY(std::abs(doc.airframe().rotors[1].position_m.x() - 0.25 * std::sin(M_PI / 3)) < 1e-12);
+        QCOMPARE(doc.airframe().rotors[2].spin, Spin::CW);
+        // A spin string of the wrong length is refused by the dialog.
+        dialog.field("spins")->setText("PPN");
+        dialog.show();
+        dialog.accept();
+        QVERIFY(dialog.isVisible());
+    }
+
+    void aboutNamesEveryLibrary() {
+        const LibraryVersions v = libraryVersions();
+        for (const QString& s : {v.qt, v.vtk, v.cgal, v.nlopt, v.eigen}) QVERIFY(!s.isEmpty() && s.at(0).isDigit());
+        const QString html = aboutHtml();
+        for (const char* name : {"Qt", "VTK", "CGAL", "NLopt", "Eigen"}) QVERIFY(html.contains(QLatin1String(name)));
+    }
+};
+
+QTEST_MAIN(TestDialogs)
+#include "test_dialogs.moc"
