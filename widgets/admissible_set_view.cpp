@@ -109,7 +109,7 @@ AdmissibleSetView::AdmissibleSetView(Document* document, QWidget* parent) : QWid
 
     legend_ = vtkSmartPointer<vtkLegendBoxActor>::New();
     legend_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    legend_->GetPositionCoordinate()->SetValue(0.01, 0.74);
+    legend_->GetPositionCoordinate()->SetValue(0.01, 0.66);
     legend_->GetPosition2Coordinate()->SetValue(0.38, 0.17);
     legend_->UseBackgroundOn();
     legend_->SetBackgroundColor(1, 1, 1);
@@ -253,8 +253,8 @@ void AdmissibleSetView::rebuildScene() {
     }
     legend_->SetEntry(next, square(0), "hover point [m g, 0, 0]", bc);
 
-    const std::string title = "Section tau_z = 0 of the admissible set" +
-                              (showFault ? " - healthy vs " + s->fault.name() : std::string(" - healthy")) +
+    const std::string title = "Section tau_z = 0 of the admissible set\n" +
+                              (showFault ? "healthy vs fault " + s->fault.name() : std::string("healthy airframe")) +
                               (s->faultSet.hasInterior() ? "" : " (fault set has no interior)");
     title_->SetInput(title.c_str());
 

@@ -11,7 +11,8 @@ class Document;
 class RotorTableModel : public QAbstractTableModel {
     Q_OBJECT
 public:
-    enum Column { Name, X, Y, Z, Axis, SpinColumn, B, D, OmegaMax, Capacity, ColumnCount };
+    // x, y, z stay consecutive (setData indexes the position by column - X).
+    enum Column { Name, X, Y, Z, SpinColumn, Capacity, B, D, OmegaMax, Axis, ColumnCount };
 
     explicit RotorTableModel(Document* document, QObject* parent = nullptr);
 
