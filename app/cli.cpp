@@ -67,6 +67,12 @@ bool takeValue(const Args& args, std::size_t& i, const std::string& flag, std::s
     return false;
 }
 
+void takeProjectArgument(const std::string& arg, std::string& projectPath) {
+    if (!arg.empty() && arg[0] == '-' && arg != "-") throw UsageError{"unknown option '" + arg + "'"};
+    if (!projectPath.empty()) throw UsageError{"more than one project given ('" + projectPath + "', '" + arg + "')"};
+    projectPath = arg;
+}
+
 void writeOutput(const std::string& target, const std::string& text, std::ostream& out) {
     if (target == "-")
         out << text;

@@ -27,6 +27,9 @@ int runCommand(const Command& command, const Args& args, std::ostream& out, std:
 bool hasFlag(const Args& args, const std::string& flag);
 // Value after `flag` ("--json FILE"); throws UsageError when the value is missing.
 bool takeValue(const Args& args, std::size_t& i, const std::string& flag, std::string& value);
+// The last branch of every command's argument loop: an unknown option is a UsageError, the first
+// positional argument is the project, a second one is a UsageError.
+void takeProjectArgument(const std::string& arg, std::string& projectPath);
 // Writes `text` to `target`: "-" is stdout, anything else a file written atomically.
 void writeOutput(const std::string& target, const std::string& text, std::ostream& out);
 

@@ -44,12 +44,8 @@ int runHull(const Args& args, std::ostream& out, std::ostream&) {
             objTarget = value;
         else if (takeValue(args, i, "--vtp", value))
             vtpTarget = value;
-        else if (!args[i].empty() && args[i][0] == '-')
-            throw UsageError{"unknown option '" + args[i] + "'"};
-        else if (projectPath.empty())
-            projectPath = args[i];
         else
-            throw UsageError{"more than one project given"};
+            takeProjectArgument(args[i], projectPath);
     }
     if (projectPath.empty()) throw UsageError{"no project file given"};
     if (sectionName != "tau_z=0" && sectionName != "hover")

@@ -75,12 +75,8 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
             jsonTarget = value;
         } else if (takeValue(args, i, "--csv", value)) {
             csvTarget = value;
-        } else if (!args[i].empty() && args[i][0] == '-' && args[i] != "-") {
-            throw UsageError{"unknown option '" + args[i] + "'"};
-        } else if (projectPath.empty()) {
-            projectPath = args[i];
         } else {
-            throw UsageError{"more than one project given ('" + projectPath + "', '" + args[i] + "')"};
+            takeProjectArgument(args[i], projectPath);
         }
     }
     if (projectPath.empty()) throw UsageError{"no project file given"};

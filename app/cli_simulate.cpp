@@ -144,12 +144,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
             csvTarget = value;
         } else if (args[i] == "--no-estimation") {
             noEstimation = true;
-        } else if (!args[i].empty() && args[i][0] == '-' && args[i] != "-") {
-            throw UsageError{"unknown option '" + args[i] + "'"};
-        } else if (projectPath.empty()) {
-            projectPath = args[i];
         } else {
-            throw UsageError{"more than one project given ('" + projectPath + "', '" + args[i] + "')"};
+            takeProjectArgument(args[i], projectPath);
         }
     }
     if (projectPath.empty()) throw UsageError{"no project file given"};
