@@ -24,6 +24,19 @@ QLineEdit* addField(QFormLayout* form, std::vector<std::pair<QString, QLineEdit*
     return edit;
 }
 
+// The footer both dialogs share: a red line for the engine's refusal, then OK / Cancel.
+QLabel* addErrorLineAndButtons(QDialog* dialog, QBoxLayout* layout) {
+    auto* error = new QLabel;
+    error->setStyleSheet(QStringLiteral("color: #b00000"));
+    error->setWordWrap(true);
+    layout->addWidget(error);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+    QObject::connect(buttons, &QDialogButtonBox::accepted, dialog, &QDialog::accept);
+    QObject::connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::reject);
+    layout->addWidget(buttons);
+    return error;
+}
+
 QLineEdit* findField(const std::vector<std::pair<QString, QLineEdit*>>& fields, const QString& name) {
     for (const auto& [key, edit] : fields)
         if (key == name) return edit;
@@ -65,14 +78,7 @@ AirframePropertiesDialog::AirframePropertiesDialog(Document* document, QWidget* 
     addField(form, fields_, "izzm", tr("Rotor inertia I_zzm [kg m²]"), num(a.rotorInertia_kgm2),
              tr("Inertia of one rotor about its axis [kg m²] (0: no gyroscopic term)"));
     layout->addLayout(form);
-    error_ = new QLabel;
-    error_->setStyleSheet(QStringLiteral("color: #b00000"));
-    error_->setWordWrap(true);
-    layout->addWidget(error_);
-    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
-    connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
-    connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
-    layout->addWidget(buttons);
+    error_ = addErrorLineAndButtons(this, layout);
 }
 
 QLineEdit* AirframePropertiesDialog::field(const QString& name) const { return findField(fields_, name); }
@@ -140,14 +146,7 @@ SymmetricFrameDialog::SymmetricFrameDialog(const Airframe& current, QWidget* par
     addField(form, fields_, "omega", tr("ω_max [rad/s]"), num(base_.omegaMax_radps), tr("Maximum rotor speed [rad/s]"));
     addField(form, fields_, "mass", tr("Mass m [kg]"), num(base_.mass_kg), tr("Vehicle mass [kg]"));
     layout->addLayout(form);
-    error_ = new QLabel;
-    error_->setStyleSheet(QStringLiteral("color: #b00000"));
-    error_->setWordWrap(true);
-    layout->addWidget(error_);
-    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
-    connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
-    connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
-    layout->addWidget(buttons);
+    error_ = addErrorLineAndButtons(this, layout);
 }
 
 QLineEdit* SymmetricFrameDialog::field(const QString& name) const { return findField(fields_, name); }
