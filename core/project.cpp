@@ -111,6 +111,13 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
             p.planner = planning::plannerFromJson(root.at("planner"), "planner");
             (void)planning::plannerModes(*p.planner, p.airframe.rotorCount(), "planner");
         }
+        if (root.contains("results")) {
+            const json& results = root.at("results");
+            rejectUnknownKeys(results, {"design"}, "results");
+            if (results.contains("design"))
+                p.design = std::make_shared<const planning::StoredDesign>(
+                    planning::storedDesignFromJson(results.at("design"), "results.design"));
+        }
         return p;
     } catch (const ValidationError& e) {
         throw e.inSource(source);
@@ -125,8 +132,18 @@ std::string projectToJsonText(const Project& p) {
     if (p.simulation) root["simulation"] = sim::simulationSetupToJson(*p.simulation);
     if (p.mission) root["mission"] = planning::missionToJson(*p.mission);
     if (p.planner) root["planner"] = planning::plannerToJson(*p.planner);
+    if (p.design) root["results"] = {{"design", planning::storedDesignToJson(*p.design)}};
     return root.dump(2) + "\n";
 }
+
+json designInputsJson(const Project& p) {
+    json j = {{"airframe", airframeToJson(p.airframe)}};
+    j["mission"] = p.mission ? planning::missionToJson(*p.mission) : json(nullptr);
+    j["planner"] = p.planner ? planning::plannerToJson(*p.planner) : json(nullptr);
+    return j;
+}
+
+bool designIsCurrent(const Project& p) { return p.design && p.design->inputs == designInputsJson(p); }
 
 Project loadProject(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);

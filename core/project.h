@@ -1,10 +1,13 @@
 #pragma once
 // Project files: versioned JSON ("format": "mavrisk-project", "version": 1), validated key by key.
 #include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
 #include "core/airframe.h"
+#include "core/planning/design_store.h"
 #include "core/planning/mission_json.h"
 #include "core/sim/simulation_json.h"
 
@@ -18,7 +21,15 @@ struct Project {
     std::optional<sim::SimulationSetup> simulation;  // the "simulation" block (issue 5)
     std::optional<planning::MissionBlock> mission;   // the "mission" block (issue 4)
     std::optional<planning::PlannerBlock> planner;   // the "planner" block (issue 4)
+    // The last planner comparison ("results": {"design": ...}); shared because undo snapshots copy
+    // projects and the result is immutable once made.
+    std::shared_ptr<const planning::StoredDesign> design;
 };
+
+// {"airframe", "mission", "planner"} of a project as written to its file: what a stored design
+// result was computed from. A stored result whose inputs differ from these is stale.
+nlohmann::json designInputsJson(const Project& project);
+bool designIsCurrent(const Project& project);
 
 // Parse and validate; errors are ValidationError("airframe.rotors[2].omega_max: ...") or
 // FileError for unparsable text. `source` names the file in messages.

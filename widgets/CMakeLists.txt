@@ -17,6 +17,12 @@ add_library(mavrisk_widgets STATIC
   airframe_dialogs.cpp
   mesh_export.cpp
   version_info.cpp
+  mission_editor.cpp
+  planner_panel.cpp
+  path_view.cpp
+  readiness_map_view.cpp
+  simulation_panel.cpp
+  report.cpp
   main_window.cpp
   "${MAVRISK_RESOURCE_DIR}/studio.qrc"
 )

@@ -1,6 +1,7 @@
 #include "widgets/analysis_worker.h"
 
 #include <QElapsedTimer>
+#include <QTimer>
 #include <QtConcurrent/QtConcurrentRun>
 #include <exception>
 
@@ -13,7 +14,20 @@ struct BackgroundJob::Running {
     QFutureWatcher<JobOutcome> watcher;
 };
 
-BackgroundJob::BackgroundJob(QObject* parent) : QObject(parent) {}
+BackgroundJob::BackgroundJob(QObject* parent) : QObject(parent), progressTimer_(new QTimer(this)) {
+    progressTimer_->setInterval(100);
+    connect(progressTimer_, &QTimer::timeout, this, &BackgroundJob::publishProgress);
+}
+
+void BackgroundJob::publishProgress() {
+    if (!running_) return;
+    emit progressChanged(running_->progress->fraction(), QString::fromStdString(running_->progress->stage()));
+}
+
+void BackgroundJob::cancel() {
+    pending_.reset();
+    if (running_) running_->progress->cancel();
+}
 
 BackgroundJob::~BackgroundJob() { cancelAndWait(); }
 
@@ -33,6 +47,7 @@ void BackgroundJob::cancelAndWait() {
     running_->watcher.disconnect(this);
     running_->watcher.waitForFinished();
     running_.reset();
+    progressTimer_->stop();
     emit busyChanged(false);
 }
 
@@ -57,6 +72,7 @@ void BackgroundJob::start(Job job) {
         outcome.elapsed_ms = static_cast<double>(timer.nsecsElapsed()) / 1e6;
         return outcome;
     }));
+    progressTimer_->start();
     if (wasIdle) emit busyChanged(true);
 }
 
@@ -72,6 +88,7 @@ void BackgroundJob::onRunningFinished() {
         start(std::move(next));
         return;
     }
+    progressTimer_->stop();
     emit busyChanged(false);
     if (!outcome.cancelled) emit finished(outcome);
 }

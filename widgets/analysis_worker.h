@@ -10,9 +10,13 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <string>
 
 #include "core/progress.h"
+
+class QTimer;
 
 namespace mavrisk::widgets {
 
@@ -20,14 +24,24 @@ namespace mavrisk::widgets {
 // through the owning BackgroundJob's progressChanged signal.
 class JobProgress : public ProgressSink {
 public:
-    void report(double fraction, std::string_view) override { fraction_.store(fraction, std::memory_order_relaxed); }
+    void report(double fraction, std::string_view stage) override {
+        fraction_.store(fraction, std::memory_order_relaxed);
+        std::lock_guard<std::mutex> lock(stageMutex_);
+        stage_.assign(stage);
+    }
     bool isCancelled() const override { return cancelled_.load(std::memory_order_relaxed); }
     void cancel() { cancelled_.store(true, std::memory_order_relaxed); }
     double fraction() const { return fraction_.load(std::memory_order_relaxed); }
+    std::string stage() const {
+        std::lock_guard<std::mutex> lock(stageMutex_);
+        return stage_;
+    }
 
 private:
     std::atomic<bool> cancelled_{false};
     std::atomic<double> fraction_{0};
+    mutable std::mutex stageMutex_;  // the stage text is written by the worker, read by the GUI
+    std::string stage_;
 };
 
 struct JobOutcome {
@@ -49,18 +63,27 @@ public:
     void submit(Job job, bool cancelRunning = false);
     // Cancels the running job, drops the pending one and blocks until the worker thread is idle.
     void cancelAndWait();
+    // Asks the running job to stop and drops the pending one without waiting: busyChanged(false)
+    // follows when the worker has returned (jobs poll their flag, so this is quick). No result of
+    // the cancelled job is delivered.
+    void cancel();
     bool isBusy() const { return running_ != nullptr; }
 
 signals:
     void finished(const mavrisk::widgets::JobOutcome& outcome);  // latest submission only
     void busyChanged(bool busy);
+    // While a job runs, every 100 ms: its last reported fraction in [0, 1] and stage text.
+    void progressChanged(double fraction, const QString& stage);
 
 private:
     void start(Job job);
     void onRunningFinished();
 
     struct Running;
+    void publishProgress();
+
     std::unique_ptr<Running> running_;
+    QTimer* progressTimer_;
     std::optional<Job> pending_;
 };
 

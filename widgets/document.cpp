@@ -2,8 +2,10 @@
 
 #include <QFileInfo>
 #include <algorithm>
+#include <cmath>
 
 #include "core/errors.h"
+#include "core/planning/mission_json.h"
 #include "widgets/analysis_worker.h"
 #include "widgets/commands.h"
 
@@ -84,19 +86,50 @@ void Document::replaceProject(const Project& project, const QString& path) {
     currentFault_ = FaultCase{};
     faultTable_.reset();
     sections_.reset();
+    simulation_.reset();
+    currentTime_s_ = 0;
+    selectedPlanner_.clear();
+    if (project_.design && !project_.design->result.atComparison.empty())
+        selectedPlanner_ = QString::fromStdString(project_.design->result.atComparison.front().name);
     emit filePathChanged();
     emit projectReplaced();
     emit projectChanged();
     emit currentFaultChanged();
+    emit missionChanged();
+    emit plannerSettingsChanged();
+    emit designChanged();
+    emit currentTimeChanged(currentTime_s_);
+    emit selectedPlannerChanged(selectedPlanner_);
+    emit simulationChanged();
     emit modifiedChanged(false);
     scheduleFaultTable();
     scheduleSections();
 }
 
+namespace {
+nlohmann::json missionJson(const Project& p) { return p.mission ? planning::missionToJson(*p.mission) : nullptr; }
+nlohmann::json plannerJson(const Project& p) { return p.planner ? planning::plannerToJson(*p.planner) : nullptr; }
+}  // namespace
+
 void Document::applyProjectState(const Project& state) {
     const bool rotorCountChanged = state.airframe.rotors.size() != project_.airframe.rotors.size();
+    const bool missionDiffers = missionJson(state) != missionJson(project_);
+    const bool plannerDiffers = plannerJson(state) != plannerJson(project_);
+    const bool designDiffers = state.design != project_.design;
     project_ = state;
     emit projectChanged();
+    if (missionDiffers) emit missionChanged();
+    if (plannerDiffers) emit plannerSettingsChanged();
+    if (designDiffers) {
+        emit designChanged();
+        // Keep the selection when the new result has the same planner, else pick its first.
+        if (!selectedPlannerRun()) {
+            const QString first = project_.design && !project_.design->result.atComparison.empty()
+                                      ? QString::fromStdString(project_.design->result.atComparison.front().name)
+                                      : QString();
+            setSelectedPlanner(first);
+        }
+    }
     if (rotorCountChanged) {
         const int m = project_.airframe.rotorCount();
         const bool valid = std::all_of(currentFault_.faults.begin(), currentFault_.faults.end(),
@@ -113,6 +146,11 @@ void Document::applyProjectState(const Project& state) {
 QString Document::push(const Project& after, const QString& text, int mergeKey) {
     try {
         validateAirframe(after.airframe);
+        if (after.mission) planning::validateMission(after.mission->mission);
+        if (after.planner) {
+            planning::validatePlannerSettings(after.planner->settings);
+            (void)planning::plannerModes(*after.planner, after.airframe.rotorCount(), "planner");
+        }
     } catch (const Error& e) {
         const QString message = QString::fromStdString(e.what());
         emit editRejected(message);
@@ -190,6 +228,67 @@ QString Document::applySymmetricFrame(const SymmetricFrameSpec& spec) {
         return message;
     }
     return push(p, tr("Symmetric frame %1 (%2 rotors)").arg(QString::fromStdString(spec.spins)).arg(spec.rotorCount));
+}
+
+QString Document::editMission(const planning::MissionBlock& mission, const QString& text) {
+    Project p = project_;
+    p.mission = mission;
+    return push(p, text.isEmpty() ? tr("Edit mission") : text);
+}
+
+QString Document::editPlanner(const planning::PlannerBlock& planner, const QString& text) {
+    Project p = project_;
+    p.planner = planner;
+    return push(p, text.isEmpty() ? tr("Edit planner settings") : text);
+}
+
+QString Document::setDesign(std::shared_ptr<const planning::StoredDesign> design, const QString& text) {
+    Project p = project_;
+    p.design = std::move(design);
+    return push(p, text.isEmpty() ? tr("Planner comparison") : text);
+}
+
+QString Document::clearDesign() {
+    if (!project_.design) return {};
+    Project p = project_;
+    p.design.reset();
+    return push(p, tr("Clear planner results"));
+}
+
+planning::MissionBlock Document::missionOrDefault() const {
+    if (project_.mission) return *project_.mission;
+    planning::MissionBlock block;
+    block.generator = planning::VivianiMissionSettings{};
+    block.mission = planning::makeVivianiMission(*block.generator);
+    return block;
+}
+
+planning::PlannerBlock Document::plannerOrDefault() const {
+    return project_.planner ? *project_.planner : planning::PlannerBlock{};
+}
+
+void Document::setCurrentTime(double t_s) {
+    if (!std::isfinite(t_s)) return;
+    t_s = std::max(0.0, t_s);
+    if (t_s == currentTime_s_) return;
+    currentTime_s_ = t_s;
+    emit currentTimeChanged(t_s);
+}
+
+void Document::setSelectedPlanner(const QString& name) {
+    if (name == selectedPlanner_) return;
+    selectedPlanner_ = name;
+    emit selectedPlannerChanged(name);
+}
+
+const planning::PlannerRun* Document::selectedPlannerRun() const {
+    if (!project_.design || selectedPlanner_.isEmpty()) return nullptr;
+    return planning::findComparisonRun(project_.design->result, selectedPlanner_.toStdString());
+}
+
+void Document::setSimulation(std::shared_ptr<const SimulationRun> run) {
+    simulation_ = std::move(run);
+    emit simulationChanged();
 }
 
 void Document::setMaxFaultOrder(int order) {

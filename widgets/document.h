@@ -12,6 +12,7 @@
 #include "core/controllability.h"
 #include "core/faults.h"
 #include "core/project.h"
+#include "core/sim/simulation.h"
 
 namespace mavrisk::widgets {
 
@@ -33,6 +34,13 @@ struct SectionResult {
     PolytopeMesh healthyYawFree, faultYawFree;  // tau_z = 0, coordinates (T, tau_x, tau_y)
     PolytopeMesh healthyHover, faultHover;      // T = m g, tau_z = 0, coordinates (tau_x, tau_y)
     double hoverThrust_N = 0;
+};
+
+// A closed-loop flight of one planner's plan (not saved with the project).
+struct SimulationRun {
+    QString planner;  // the planner run whose plan was flown ("RIP", "RCP M1", ...)
+    std::vector<sim::FaultEvent> faults;
+    sim::SimulationResult result;
 };
 
 class Document : public QObject {
@@ -66,6 +74,15 @@ public:
     QString addRotor(const Rotor& rotor);
     QString removeRotor(int rotor);
     QString applySymmetricFrame(const SymmetricFrameSpec& spec);
+    // Mission and planner blocks (validated: mission.waypoints[2].q[1] ... in the message).
+    QString editMission(const planning::MissionBlock& mission, const QString& text);
+    QString editPlanner(const planning::PlannerBlock& planner, const QString& text);
+    // The planner comparison is part of the project: storing or clearing it is undoable.
+    QString setDesign(std::shared_ptr<const planning::StoredDesign> design, const QString& text);
+    QString clearDesign();
+    // The project's mission, or the paper's Viviani mission when it has none (what the planner runs).
+    planning::MissionBlock missionOrDefault() const;
+    planning::PlannerBlock plannerOrDefault() const;
     int newDragId() { return ++lastDragId_; }
 
     // Called by commands only: installs a state without touching the undo stack.
@@ -79,6 +96,20 @@ public:
     // Rotors (0-based) failed or weakened in the current fault case.
     bool isRotorFailedInCurrentFault(int rotor) const;
 
+    // Time along the plans [s] (the 3D path view's slider, the readiness map's column) and the
+    // planner run selected for the path view and the simulation (empty: none).
+    double currentTime() const { return currentTime_s_; }
+    void setCurrentTime(double t_s);
+    QString selectedPlanner() const { return selectedPlanner_; }
+    void setSelectedPlanner(const QString& name);
+    // The stored comparison run of the selected planner, or nullptr.
+    const planning::PlannerRun* selectedPlannerRun() const;
+    // True when the stored design was computed from the current airframe, mission and planner.
+    bool designIsCurrent() const { return mavrisk::designIsCurrent(project_); }
+
+    const std::shared_ptr<const SimulationRun>& simulation() const { return simulation_; }
+    void setSimulation(std::shared_ptr<const SimulationRun> run);
+
     const std::shared_ptr<const FaultTableResult>& faultTable() const { return faultTable_; }
     const std::shared_ptr<const SectionResult>& sections() const { return sections_; }
     // True when both results describe the current airframe, order and fault.
@@ -91,6 +122,12 @@ signals:
     void filePathChanged();
     void modifiedChanged(bool modified);
     void currentFaultChanged();
+    void missionChanged();           // the mission block changed (edit, undo, open)
+    void plannerSettingsChanged();   // the planner block changed
+    void designChanged();            // the stored planner comparison was set, cleared or restored
+    void currentTimeChanged(double t_s);
+    void selectedPlannerChanged(const QString& name);
+    void simulationChanged();
     void maxFaultOrderChanged(int order);
     void faultTableUpdated();
     void sectionsUpdated();
@@ -113,6 +150,9 @@ private:
     int maxFaultOrder_ = 2;
     FaultCase currentFault_;
     int lastDragId_ = 0;
+    double currentTime_s_ = 0;
+    QString selectedPlanner_;
+    std::shared_ptr<const SimulationRun> simulation_;
     std::shared_ptr<const FaultTableResult> faultTable_;
     std::shared_ptr<const SectionResult> sections_;
     QString lastAnalysisError_;

@@ -30,6 +30,12 @@
 #include "widgets/document.h"
 #include "widgets/fault_matrix_view.h"
 #include "widgets/hover_section_view.h"
+#include "widgets/mission_editor.h"
+#include "widgets/path_view.h"
+#include "widgets/planner_panel.h"
+#include "widgets/readiness_map_view.h"
+#include "widgets/report.h"
+#include "widgets/simulation_panel.h"
 #include "widgets/rotor_editor.h"
 #include "widgets/rotor_layout_view.h"
 #include "widgets/version_info.h"
@@ -95,15 +101,17 @@ void MainWindow::resetLayout() {
         d->show();
     }
     QDockWidget *set3d = dock(QStringLiteral("admissibleSetDock")), *hover = dock(QStringLiteral("hoverSectionDock")),
-                *faults = dock(QStringLiteral("faultMatrixDock")), *undo = dock(QStringLiteral("undoHistoryDock"));
+                *faults = dock(QStringLiteral("faultMatrixDock"));
     // The set views take the full height on the right; the fault matrix sits under the editor.
     setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
     setCorner(Qt::TopRightCorner, Qt::RightDockWidgetArea);
     addDockWidget(Qt::RightDockWidgetArea, set3d);
     addDockWidget(Qt::BottomDockWidgetArea, faults);
     splitDockWidget(set3d, hover, Qt::Vertical);
-    tabifyDockWidget(hover, undo);
+    arrangeMissionDocks();
     hover->raise();
+    set3d->raise();
+    faults->raise();
     // Right column ~36 % of the width, fault matrix ~40 % of the height.
     resizeDocks({set3d}, {width() * 9 / 25}, Qt::Horizontal);
     resizeDocks({set3d, hover}, {height() / 2, height() / 2}, Qt::Vertical);
@@ -149,12 +157,34 @@ void MainWindow::createDocks() {
         makeDock(tr("Fault matrix"), QStringLiteral("faultMatrixDock"), faultMatrix_, Qt::BottomDockWidgetArea);
     QDockWidget* undo =
         makeDock(tr("Undo history"), QStringLiteral("undoHistoryDock"), undoView_, Qt::RightDockWidgetArea);
+    missionEditor_ = new MissionEditor(document_);
+    plannerPanel_ = new PlannerPanel(document_);
+    pathView_ = new PathView(document_);
+    readinessMap_ = new ReadinessMapView(document_);
+    simulationPanel_ = new SimulationPanel(document_);
+    makeDock(tr("Mission"), QStringLiteral("missionDock"), missionEditor_, Qt::BottomDockWidgetArea);
+    makeDock(tr("Planner comparison"), QStringLiteral("plannerDock"), plannerPanel_, Qt::BottomDockWidgetArea);
+    makeDock(tr("Fault readiness"), QStringLiteral("readinessDock"), readinessMap_, Qt::BottomDockWidgetArea);
+    makeDock(tr("Simulation"), QStringLiteral("simulationDock"), simulationPanel_, Qt::BottomDockWidgetArea);
+    makeDock(tr("3D path"), QStringLiteral("pathDock"), pathView_, Qt::RightDockWidgetArea);
     setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
     setCorner(Qt::TopRightCorner, Qt::RightDockWidgetArea);
     splitDockWidget(set3d, hover, Qt::Vertical);
-    tabifyDockWidget(hover, undo);
+    arrangeMissionDocks();
     hover->raise();
-    Q_UNUSED(faults);
+    set3d->raise();
+    faults->raise();
+    Q_UNUSED(undo);
+}
+
+void MainWindow::arrangeMissionDocks() {
+    // Bottom: fault matrix | mission | planner comparison | readiness | simulation as tabs;
+    // right: the 3D path beside the admissible set, the undo history beside the hover section.
+    QDockWidget* faults = dock(QStringLiteral("faultMatrixDock"));
+    for (const char* name : {"missionDock", "plannerDock", "readinessDock", "simulationDock"})
+        tabifyDockWidget(faults, dock(QString::fromLatin1(name)));
+    tabifyDockWidget(dock(QStringLiteral("admissibleSetDock")), dock(QStringLiteral("pathDock")));
+    tabifyDockWidget(dock(QStringLiteral("hoverSectionDock")), dock(QStringLiteral("undoHistoryDock")));
 }
 
 void MainWindow::createActions() {
@@ -218,6 +248,14 @@ void MainWindow::createActions() {
                           [this] { chooseExport("vtp", tr("VTK poly data (*.vtp)"), "vtp"); });
     exportMenu->addAction(tr("Sets as Wavefront OBJ…"), this,
                           [this] { chooseExport("obj", tr("OBJ (*.obj)"), "obj"); });
+    exportMenu->addSeparator();
+    exportMenu->addAction(tr("Report (PDF or HTML)…"), this, [this] {
+        const QString base = QDir(QFileInfo(document_->filePath()).absolutePath())
+                                 .filePath(document_->displayName() + QStringLiteral("-report.pdf"));
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export report"), base,
+                                                          tr("PDF (*.pdf);;HTML (*.html)"));
+        if (!path.isEmpty() && exportReport(path)) statusBar()->showMessage(tr("Report written to %1").arg(path), 5000);
+    })->setShortcut(QKeySequence(tr("Ctrl+Shift+R")));
     QToolButton* exportButton = new QToolButton;
     exportButton->setText(tr("Export"));
     exportButton->setToolTip(tr("Export the fault table (CSV), the views (PNG) or the sets (.vtp/.obj)"));
@@ -474,6 +512,13 @@ bool MainWindow::exportView(const QString& which, const QString& path) {
         showMessage(QMessageBox::Critical, tr("Export failed"), QString::fromStdString(e.what()));
         return false;
     }
+}
+
+bool MainWindow::exportReport(const QString& path) {
+    const QString error = writeProjectReport(document_->project(), document_->simulation().get(), path);
+    if (error.isEmpty()) return true;
+    showMessage(QMessageBox::Critical, tr("Report failed"), error);
+    return false;
 }
 
 QStringList MainWindow::saveScreenshots(const QString& directory, const QString& prefix) {

@@ -18,6 +18,11 @@ class RotorEditor;
 class FaultMatrixView;
 class AdmissibleSetView;
 class HoverSectionView;
+class MissionEditor;
+class PlannerPanel;
+class PathView;
+class ReadinessMapView;
+class SimulationPanel;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -31,6 +36,11 @@ public:
     FaultMatrixView* faultMatrix() const { return faultMatrix_; }
     AdmissibleSetView* admissibleSetView() const { return setView_; }
     HoverSectionView* hoverSectionView() const { return hoverView_; }
+    MissionEditor* missionEditor() const { return missionEditor_; }
+    PlannerPanel* plannerPanel() const { return plannerPanel_; }
+    PathView* pathView() const { return pathView_; }
+    ReadinessMapView* readinessMap() const { return readinessMap_; }
+    SimulationPanel* simulationPanel() const { return simulationPanel_; }
     QDockWidget* dock(const QString& objectName) const;
 
     QString defaultProjectPath() const;
@@ -45,6 +55,8 @@ public:
     // Writes <prefix>main-window.png plus one PNG per view into `directory`.
     QStringList saveScreenshots(const QString& directory, const QString& prefix = {});
     bool exportView(const QString& which, const QString& path);  // "layout", "3d", "hover", "window"
+    // HTML or PDF by the suffix; shows the message and returns false on failure.
+    bool exportReport(const QString& path);
 
     // Docks back in place, sized for the current window size.
     void resetLayout();
@@ -63,6 +75,7 @@ protected:
 private:
     void createActions();
     void createDocks();
+    void arrangeMissionDocks();
     void updateTitle();
     void updateStatus();
     void addRecentFile(const QString& path);
@@ -78,6 +91,11 @@ private:
     FaultMatrixView* faultMatrix_;
     AdmissibleSetView* setView_;
     HoverSectionView* hoverView_;
+    MissionEditor* missionEditor_;
+    PlannerPanel* plannerPanel_;
+    PathView* pathView_;
+    ReadinessMapView* readinessMap_;
+    SimulationPanel* simulationPanel_;
     QUndoView* undoView_;
     QMenu* recentMenu_ = nullptr;
     QMenu* viewMenu_ = nullptr;

@@ -7,4 +7,5 @@ target_sources(mavrisk_core PRIVATE
   design_procedure.cpp
   mission_json.cpp
   plan_report.cpp
+  design_store.cpp
 )

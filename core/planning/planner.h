@@ -92,6 +92,7 @@ public:
     double duration() const override { return bases_[0].duration(); }
     FlatOutputSample evaluate(double t) const override;
     const Eigen::VectorXd& controlPoints(int axis) const { return control_[static_cast<std::size_t>(axis)]; }
+    const BSplineBasis& basis(int axis) const { return bases_[static_cast<std::size_t>(axis)]; }
 
 private:
     std::vector<BSplineBasis> bases_;

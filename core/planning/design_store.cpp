@@ -1,0 +1,333 @@
+#include "core/planning/design_store.h"
+
+#include "core/errors.h"
+#include "core/json_fields.h"
+
+namespace mavrisk::planning {
+
+using nlohmann::json;
+using namespace mavrisk::jsonio;
+
+namespace {
+
+json vec(const Eigen::VectorXd& v) {
+    json a = json::array();
+    for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+    return a;
+}
+
+json planToJson(const Plan& p, bool withSamples) {
+    json j = {{"duration", p.duration_s},
+              {"status", qpStatusName(p.status)},
+              {"passes_waypoints", p.passesWaypoints},
+              {"max_position_deviation", p.maxPositionDeviation_m},
+              {"max_yaw_deviation", p.maxYawDeviation_rad},
+              {"e_R", p.eR_m},
+              {"e_psi", p.ePsi_rad},
+              {"waypoints", p.waypointCount},
+              {"objective", p.objective},
+              {"iterations", p.iterations},
+              {"working_set_rounds", p.workingSetRounds},
+              {"working_set_rows", p.workingSetRows},
+              {"constraints", p.constraintCount},
+              {"kkt",
+               {{"stationarity", p.kkt.stationarity},
+                {"primal", p.kkt.primal},
+                {"complementarity", p.kkt.complementarity},
+                {"dual_sign", p.kkt.dualSign}}},
+              {"message", p.message}};
+    if (withSamples && p.trajectory) {
+        json axes = json::array();
+        for (int a = 0; a < 4; ++a) {
+            const BSplineBasis& b = p.trajectory->basis(a);
+            axes.push_back({{"degree", b.degree()},
+                            {"intervals", b.intervals()},
+                            {"duration", b.duration()},
+                            {"control", vec(p.trajectory->controlPoints(a))}});
+        }
+        j["trajectory"] = {{"axes", axes}};
+        json t = json::array(), w = json::array();
+        for (const PlanSample& s : p.samples) {
+            t.push_back(s.t);
+            w.push_back({s.wrench[0], s.wrench[1], s.wrench[2], s.wrench[3]});
+        }
+        j["samples"] = {{"t", t}, {"wrench", w}};
+    }
+    return j;
+}
+
+QpStatus statusFromName(const std::string& name, const std::string& field) {
+    for (QpStatus s : {QpStatus::Optimal, QpStatus::Infeasible, QpStatus::NotConverged})
+        if (name == qpStatusName(s)) return s;
+    throw ValidationError(field, "unknown solver status \"" + name + "\"");
+}
+
+int requireInt(const json& obj, const std::string& key, const std::string& path) {
+    const json& v = require(obj, key, path);
+    if (!v.is_number_integer()) throw ValidationError(join(path, key), "must be an integer, got " + describe(v));
+    return v.get<int>();
+}
+
+Plan planFromJson(const json& j, const std::string& path) {
+    Plan p;
+    p.duration_s = requirePositive(j, "duration", path);
+    p.status = statusFromName(requireString(j, "status", path), join(path, "status"));
+    p.passesWaypoints = optionalBool(j, "passes_waypoints", path, false);
+    p.maxPositionDeviation_m = requireNumber(j, "max_position_deviation", path);
+    p.maxYawDeviation_rad = requireNumber(j, "max_yaw_deviation", path);
+    p.eR_m = requireNumber(j, "e_R", path);
+    p.ePsi_rad = requireNumber(j, "e_psi", path);
+    p.waypointCount = requireInt(j, "waypoints", path);
+    p.objective = requireNumber(j, "objective", path);
+    p.iterations = requireInt(j, "iterations", path);
+    p.workingSetRounds = requireInt(j, "working_set_rounds", path);
+    p.workingSetRows = requireInt(j, "working_set_rows", path);
+    p.constraintCount = requireInt(j, "constraints", path);
+    const json& kkt = require(j, "kkt", path);
+    const std::string kp = join(path, "kkt");
+    p.kkt.stationarity = requireNumber(kkt, "stationarity", kp);
+    p.kkt.primal = requireNumber(kkt, "primal", kp);
+    p.kkt.complementarity = requireNumber(kkt, "complementarity", kp);
+    p.kkt.dualSign = requireNumber(kkt, "dual_sign", kp);
+    p.message = requireString(j, "message", path);
+    if (!j.contains("trajectory")) return p;
+
+    const std::string tp = join(path, "trajectory");
+    const json& axes = requireArray(require(j, "trajectory", path), "axes", tp);
+    if (axes.size() != 4) throw ValidationError(join(tp, "axes"), "must hold 4 axes (x, y, z, psi)");
+    std::vector<BSplineBasis> bases;
+    std::vector<Eigen::VectorXd> control;
+    for (std::size_t a = 0; a < 4; ++a) {
+        const std::string ap = index(join(tp, "axes"), a);
+        const int degree = requireInt(axes[a], "degree", ap), intervals = requireInt(axes[a], "intervals", ap);
+        if (degree < 1 || degree > 9) throw ValidationError(join(ap, "degree"), "must be in 1..9");
+        if (intervals < 1) throw ValidationError(join(ap, "intervals"), "must be at least 1");
+        const double duration = requirePositive(axes[a], "duration", ap);
+        bases.emplace_back(degree, intervals, duration);
+        control.push_back(toVector(require(axes[a], "control", ap), join(ap, "control"), intervals + degree));
+    }
+    p.trajectory = std::make_shared<SplineTrajectory>(bases, control);
+
+    const std::string sp = join(path, "samples");
+    const json& samples = require(j, "samples", path);
+    const json& t = requireArray(samples, "t", sp);
+    const json& w = requireArray(samples, "wrench", sp);
+    if (t.size() != w.size()) throw ValidationError(join(sp, "wrench"), "must have one row per sample time");
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        PlanSample s;
+        s.t = toNumber(t[k], index(join(sp, "t"), k));
+        s.flat = p.trajectory->evaluate(s.t);
+        s.wrench = toVector(w[k], index(join(sp, "wrench"), k), 4);
+        p.samples.push_back(s);
+    }
+    return p;
+}
+
+json runToJson(const PlannerRun& r, bool withSamples) {
+    json v = json::array();
+    for (const ViolationCount& c : r.violations)
+        v.push_back({{"pairs", c.pairs}, {"samples", c.samples}, {"inequalities", c.facets}, {"worst", c.worst}});
+    json j = {{"name", r.name},
+              {"t_min", r.tMin_s ? json(*r.tMin_s) : json(nullptr)},
+              {"searched", r.searched},
+              {"inequalities_per_sample", r.facetsPerSample},
+              {"plan", planToJson(r.plan, withSamples)},
+              {"violations", v}};
+    if (withSamples) j["readiness"] = r.readiness;
+    return j;
+}
+
+ViolationCount violationFromJson(const json& j, const std::string& path) {
+    ViolationCount c;
+    c.pairs = requireInt(j, "pairs", path);
+    c.samples = requireInt(j, "samples", path);
+    c.worst = requireNumber(j, "worst", path);
+    const json& f = requireArray(j, "inequalities", path);
+    for (std::size_t i = 0; i < f.size(); ++i) {
+        if (!f[i].is_number_integer())
+            throw ValidationError(index(join(path, "inequalities"), i), "must be an integer");
+        c.facets.push_back(f[i].get<int>());
+    }
+    return c;
+}
+
+std::vector<std::vector<double>> matrixFromJson(const json& j, const std::string& field) {
+    if (!j.is_array()) throw ValidationError(field, "must be an array of rows");
+    std::vector<std::vector<double>> m;
+    for (std::size_t r = 0; r < j.size(); ++r) {
+        const Eigen::VectorXd row = toVector(j[r], index(field, r));
+        m.emplace_back(row.data(), row.data() + row.size());
+    }
+    return m;
+}
+
+PlannerRun runFromJson(const json& j, const std::string& path) {
+    PlannerRun r;
+    r.name = requireString(j, "name", path);
+    const json& t = require(j, "t_min", path);
+    if (!t.is_null()) r.tMin_s = toNumber(t, join(path, "t_min"));
+    r.searched = optionalBool(j, "searched", path, false);
+    r.facetsPerSample = requireInt(j, "inequalities_per_sample", path);
+    r.plan = planFromJson(require(j, "plan", path), join(path, "plan"));
+    const json& v = requireArray(j, "violations", path);
+    for (std::size_t i = 0; i < v.size(); ++i)
+        r.violations.push_back(violationFromJson(v[i], index(join(path, "violations"), i)));
+    if (j.contains("readiness")) r.readiness = matrixFromJson(j.at("readiness"), join(path, "readiness"));
+    if (!r.readiness.empty() && r.readiness.size() != r.plan.samples.size())
+        throw ValidationError(join(path, "readiness"), "must have one row per plan sample");
+    return r;
+}
+
+json optionalRun(const std::optional<PlannerRun>& r, bool withSamples) {
+    return r ? runToJson(*r, withSamples) : json(nullptr);
+}
+
+std::optional<PlannerRun> optionalRunFromJson(const json& obj, const std::string& key, const std::string& path) {
+    const json& v = require(obj, key, path);
+    if (v.is_null()) return std::nullopt;
+    return runFromJson(v, join(path, key));
+}
+
+}  // namespace
+
+json storedDesignToJson(const StoredDesign& s) {
+    const DesignResult& r = s.result;
+    json modes = json::array();
+    for (std::size_t i = 0; i < r.modes.size(); ++i) {
+        const ModeInfo& m = r.modes[i];
+        json faults = json::array();
+        if (i < s.modes.size())
+            for (const RotorFault& f : s.modes[i].faults) faults.push_back({{"rotor", f.rotor + 1}, {"capacity", f.capacity}});
+        modes.push_back({{"name", m.name},
+                         {"faults", faults},
+                         {"probability", m.probability},
+                         {"facets", m.facets},
+                         {"dimension", m.dimension},
+                         {"hover_margin", m.hoverMargin}});
+    }
+    json rcp = json::array();
+    for (const PlannerRun& p : r.rcp) rcp.push_back(runToJson(p, false));
+    json comparison = json::array();
+    for (const PlannerRun& p : r.atComparison) comparison.push_back(runToJson(p, true));
+    json atTd = json::array();
+    for (const ViolationCount& c : r.ripAtMissionTime)
+        atTd.push_back({{"pairs", c.pairs}, {"samples", c.samples}, {"inequalities", c.facets}, {"worst", c.worst}});
+    json rounds = json::array();
+    for (const RspStarRound& k : r.rspStarRounds)
+        rounds.push_back({{"round", k.round},
+                          {"inequalities_added", k.facetsAdded},
+                          {"inequalities_total", k.facetsTotal},
+                          {"violated_pairs", k.violatedPairs},
+                          {"feasible", k.feasible}});
+    json result = {{"steps", r.steps},
+                   {"modes", modes},
+                   {"dropped_modes", r.droppedModes},
+                   {"healthy_facets", r.healthyFacets},
+                   {"rip", runToJson(r.rip, false)},
+                   {"rcp", rcp},
+                   {"rcp_intersection", optionalRun(r.rcpIntersection, false)},
+                   {"mission_time", r.missionTime_s},
+                   {"selected_inequalities", r.selected},
+                   {"rip_at_mission_time", atTd},
+                   {"rsp", optionalRun(r.rsp, false)},
+                   {"comparison_time", r.comparisonTime_s},
+                   {"planners", comparison},
+                   {"rsp_star_rounds", rounds},
+                   {"rsp_star_clean", r.rspStarClean}};
+    return {{"inputs", s.inputs}, {"created", s.createdAt}, {"result", result}};
+}
+
+StoredDesign storedDesignFromJson(const json& j, const std::string& path) {
+    StoredDesign s;
+    rejectUnknownKeys(j, {"inputs", "created", "result"}, path);
+    s.inputs = require(j, "inputs", path);
+    if (!s.inputs.is_object()) throw ValidationError(join(path, "inputs"), "must be an object");
+    s.createdAt = j.contains("created") ? requireString(j, "created", path) : std::string();
+    const std::string rp = join(path, "result");
+    const json& rj = require(j, "result", path);
+    DesignResult& r = s.result;
+
+    const json& steps = requireArray(rj, "steps", rp);
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+        if (!steps[i].is_string()) throw ValidationError(index(join(rp, "steps"), i), "must be a string");
+        r.steps.push_back(steps[i].get<std::string>());
+    }
+    const json& modes = requireArray(rj, "modes", rp);
+    for (std::size_t i = 0; i < modes.size(); ++i) {
+        const std::string mp = index(join(rp, "modes"), i);
+        ModeInfo m;
+        m.name = requireString(modes[i], "name", mp);
+        m.probability = requireNumber(modes[i], "probability", mp);
+        m.facets = requireInt(modes[i], "facets", mp);
+        m.dimension = requireInt(modes[i], "dimension", mp);
+        m.hoverMargin = requireNumber(modes[i], "hover_margin", mp);
+        FaultCase f;
+        const json& faults = requireArray(modes[i], "faults", mp);
+        for (std::size_t k = 0; k < faults.size(); ++k) {
+            const std::string fp = index(join(mp, "faults"), k);
+            const int rotor = requireInt(faults[k], "rotor", fp);
+            if (rotor < 1) throw ValidationError(join(fp, "rotor"), "rotors are numbered from 1");
+            const double capacity = requireNumber(faults[k], "capacity", fp);
+            if (capacity < 0 || capacity >= 1) throw ValidationError(join(fp, "capacity"), "must be in [0, 1)");
+            f.faults.push_back({rotor - 1, capacity});
+        }
+        r.modes.push_back(m);
+        s.modes.push_back(f);
+    }
+    const json& dropped = requireArray(rj, "dropped_modes", rp);
+    for (const json& d : dropped)
+        if (d.is_string()) r.droppedModes.push_back(d.get<std::string>());
+    r.healthyFacets = requireInt(rj, "healthy_facets", rp);
+    r.rip = runFromJson(require(rj, "rip", rp), join(rp, "rip"));
+    const json& rcp = requireArray(rj, "rcp", rp);
+    for (std::size_t i = 0; i < rcp.size(); ++i) r.rcp.push_back(runFromJson(rcp[i], index(join(rp, "rcp"), i)));
+    r.rcpIntersection = optionalRunFromJson(rj, "rcp_intersection", rp);
+    r.missionTime_s = requireNumber(rj, "mission_time", rp);
+    const json& sel = requireArray(rj, "selected_inequalities", rp);
+    for (std::size_t i = 0; i < sel.size(); ++i) {
+        std::vector<int> row;
+        if (!sel[i].is_array()) throw ValidationError(index(join(rp, "selected_inequalities"), i), "must be an array");
+        for (const json& v : sel[i]) {
+            if (!v.is_number_integer())
+                throw ValidationError(index(join(rp, "selected_inequalities"), i), "entries must be integers");
+            row.push_back(v.get<int>());
+        }
+        r.selected.push_back(row);
+    }
+    const json& atTd = requireArray(rj, "rip_at_mission_time", rp);
+    for (std::size_t i = 0; i < atTd.size(); ++i)
+        r.ripAtMissionTime.push_back(violationFromJson(atTd[i], index(join(rp, "rip_at_mission_time"), i)));
+    r.rsp = optionalRunFromJson(rj, "rsp", rp);
+    r.comparisonTime_s = requireNumber(rj, "comparison_time", rp);
+    const json& planners = requireArray(rj, "planners", rp);
+    for (std::size_t i = 0; i < planners.size(); ++i) {
+        PlannerRun run = runFromJson(planners[i], index(join(rp, "planners"), i));
+        if (run.violations.size() != r.modes.size())
+            throw ValidationError(index(join(rp, "planners"), i) + ".violations", "must have one entry per mode");
+        for (const auto& row : run.readiness)
+            if (row.size() != r.modes.size())
+                throw ValidationError(index(join(rp, "planners"), i) + ".readiness", "must have one column per mode");
+        r.atComparison.push_back(std::move(run));
+    }
+    const json& rounds = requireArray(rj, "rsp_star_rounds", rp);
+    for (std::size_t i = 0; i < rounds.size(); ++i) {
+        const std::string kp = index(join(rp, "rsp_star_rounds"), i);
+        RspStarRound k;
+        k.round = requireInt(rounds[i], "round", kp);
+        k.facetsAdded = requireInt(rounds[i], "inequalities_added", kp);
+        k.facetsTotal = requireInt(rounds[i], "inequalities_total", kp);
+        k.violatedPairs = requireInt(rounds[i], "violated_pairs", kp);
+        k.feasible = optionalBool(rounds[i], "feasible", kp, true);
+        r.rspStarRounds.push_back(k);
+    }
+    r.rspStarClean = optionalBool(rj, "rsp_star_clean", rp, false);
+    return s;
+}
+
+const PlannerRun* findComparisonRun(const DesignResult& result, const std::string& name) {
+    for (const PlannerRun& r : result.atComparison)
+        if (r.name == name) return &r;
+    return nullptr;
+}
+
+}  // namespace mavrisk::planning
