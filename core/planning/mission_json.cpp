@@ -101,10 +101,25 @@ MissionBlock missionFromJson(const json& j, const std::string& path) {
     return block;
 }
 
+namespace {
+// True when the generator reproduces the block's waypoints and time exactly: edited waypoints
+// are then written out instead of the generator, so no edit is lost on saving.
+bool generatorDescribes(const MissionBlock& block) {
+    const Mission generated = makeVivianiMission(*block.generator);
+    const Mission& m = block.mission;
+    if (generated.waypoints.size() != m.waypoints.size() || generated.duration_s != m.duration_s) return false;
+    for (std::size_t i = 0; i < m.waypoints.size(); ++i) {
+        const Waypoint &a = generated.waypoints[i], &b = m.waypoints[i];
+        if (a.q != b.q || a.weight != b.weight || a.time_s != b.time_s) return false;
+    }
+    return true;
+}
+}  // namespace
+
 json missionToJson(const MissionBlock& block) {
     json j = json::object();
     const Mission& m = block.mission;
-    if (block.generator) {
+    if (block.generator && generatorDescribes(block)) {
         const VivianiMissionSettings& vs = *block.generator;
         j["generator"] = {{"type", "viviani"},
                           {"radius", vs.curve.radius_m},

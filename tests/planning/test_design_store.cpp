@@ -1,0 +1,158 @@
+// Planner comparisons stored in project files: the "results.design" block round-trips every number
+// the studio shows, rebuilds the spline trajectories, and tells stale results from current ones.
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include "core/errors.h"
+#include "core/planning/design_store.h"
+#include "core/project.h"
+
+using namespace mavrisk;
+using namespace mavrisk::planning;
+
+namespace {
+
+Project defaultProject() { return loadProject(MAVRISK_SOURCE_DIR "/projects/octo-ppnnppnn.json"); }
+
+StoredDesign computeDesign(const Project& p) {
+    DesignSettings ds;
+    for (const char* m : {"M1", "M3"}) ds.modes.push_back(parseFaultSpec(m, p.airframe.rotorCount()));
+    StoredDesign s;
+    s.result = runDesignProcedure(p.airframe, p.mission->mission, p.planner->settings, ds);
+    s.modes = ds.modes;
+    s.inputs = designInputsJson(p);
+    s.createdAt = "2026-12-13T20:00:00Z";
+    return s;
+}
+
+void compareRuns(const PlannerRun& a, const PlannerRun& b, bool withSamples) {
+    QCOMPARE(b.name, a.name);
+    QCOMPARE(b.tMin_s.has_value(), a.tMin_s.has_value());
+    if (a.tMin_s) QCOMPARE(*b.tMin_s, *a.tMin_s);
+    QCOMPARE(b.searched, a.searched);
+    QCOMPARE(b.facetsPerSample, a.facetsPerSample);
+    QCOMPARE(b.plan.duration_s, a.plan.duration_s);
+    QCOMPARE(b.plan.status, a.plan.status);
+    QCOMPARE(b.plan.passesWaypoints, a.plan.passesWaypoints);
+    QCOMPARE(b.plan.eR_m, a.plan.eR_m);
+    QCOMPARE(b.plan.ePsi_rad, a.plan.ePsi_rad);
+    QCOMPARE(b.plan.waypointCount, a.plan.waypointCount);
+    QCOMPARE(b.plan.constraintCount, a.plan.constraintCount);
+    QCOMPARE(b.plan.kkt.stationarity, a.plan.kkt.stationarity);
+    QCOMPARE(b.plan.message, a.plan.message);
+    QCOMPARE(b.violations.size(), a.violations.size());
+    for (std::size_t m = 0; m < a.violations.size(); ++m) {
+        QCOMPARE(b.violations[m].pairs, a.violations[m].pairs);
+        QCOMPARE(b.violations[m].samples, a.violations[m].samples);
+        QCOMPARE(b.violations[m].facets, a.violations[m].facets);
+        QCOMPARE(b.violations[m].worst, a.violations[m].worst);
+    }
+    if (!withSamples) {
+        QVERIFY(b.plan.samples.empty());
+        QVERIFY(!b.plan.trajectory);
+        return;
+    }
+    QVERIFY(b.plan.trajectory);
+    QCOMPARE(b.readiness, a.readiness);
+    QCOMPARE(b.plan.samples.size(), a.plan.samples.size());
+    for (std::size_t k = 0; k < a.plan.samples.size(); ++k) {
+        QCOMPARE(b.plan.samples[k].t, a.plan.samples[k].t);
+        QCOMPARE(b.plan.samples[k].wrench, a.plan.samples[k].wrench);
+        // The flat outputs are re-evaluated from the stored splines: same curve to rounding.
+        QVERIFY((b.plan.samples[k].flat.q - a.plan.samples[k].flat.q).cwiseAbs().maxCoeff() < 1e-9);
+    }
+    for (double t : {0.0, 0.37 * a.plan.duration_s, a.plan.duration_s}) {
+        const FlatOutputSample x = a.plan.trajectory->evaluate(t), y = b.plan.trajectory->evaluate(t);
+        QCOMPARE(y.q, x.q);
+        QCOMPARE(y.d4q, x.d4q);
+    }
+}
+
+}  // namespace
+
+class TestDesignStore : public QObject {
+    Q_OBJECT
+private slots:
+    void roundTripKeepsEveryShownNumber() {
+        const Project p = defaultProject();
+        const StoredDesign s = computeDesign(p);
+        const StoredDesign back = storedDesignFromJson(nlohmann::json::parse(storedDesignToJson(s).dump()));
+        QCOMPARE(back.inputs, s.inputs);
+        QCOMPARE(back.createdAt, s.createdAt);
+        QCOMPARE(back.modes.size(), std::size_t(2));
+        QCOMPARE(back.modes[1].faults.at(0).rotor, 2);  // M3, rotors stored from 1
+        const DesignResult &a = s.result, &b = back.result;
+        QCOMPARE(b.steps, a.steps);
+        QCOMPARE(b.modes.size(), a.modes.size());
+        QCOMPARE(b.modes[0].hoverMargin, a.modes[0].hoverMargin);
+        QCOMPARE(b.missionTime_s, a.missionTime_s);
+        QCOMPARE(b.comparisonTime_s, a.comparisonTime_s);
+        QCOMPARE(b.selected, a.selected);
+        QCOMPARE(b.rspStarClean, a.rspStarClean);
+        QCOMPARE(b.rspStarRounds.size(), a.rspStarRounds.size());
+        compareRuns(a.rip, b.rip, false);
+        QCOMPARE(b.rcp.size(), a.rcp.size());
+        for (std::size_t i = 0; i < a.rcp.size(); ++i) compareRuns(a.rcp[i], b.rcp[i], false);
+        QVERIFY(b.rsp.has_value());
+        compareRuns(*a.rsp, *b.rsp, false);
+        QCOMPARE(b.atComparison.size(), a.atComparison.size());
+        for (std::size_t i = 0; i < a.atComparison.size(); ++i) compareRuns(a.atComparison[i], b.atComparison[i], true);
+        QVERIFY(findComparisonRun(b, "RSP*"));
+        QVERIFY(!findComparisonRun(b, "RSP**"));
+    }
+
+    void projectFileKeepsTheResultAndKnowsWhenItIsStale() {
+        Project p = defaultProject();
+        QVERIFY(!designIsCurrent(p));
+        p.design = std::make_shared<const StoredDesign>(computeDesign(p));
+        QVERIFY(designIsCurrent(p));
+        QTemporaryDir dir;
+        const std::string path = dir.filePath("with-results.json").toStdString();
+        saveProject(p, path);
+        Project loaded = loadProject(path);
+        QVERIFY(loaded.design);
+        QVERIFY(designIsCurrent(loaded));
+        QCOMPARE(projectToJsonText(loaded), projectToJsonText(p));
+        loaded.airframe.rotors[0].omegaMax_radps *= 0.9;
+        QVERIFY(!designIsCurrent(loaded));
+        loaded = loadProject(path);
+        loaded.mission->mission.duration_s = 25.0;
+        QVERIFY(!designIsCurrent(loaded));
+        loaded = loadProject(path);
+        loaded.planner->modes = {"M2"};
+        QVERIFY(!designIsCurrent(loaded));
+    }
+
+    void badBlocksNameTheField_data() {
+        QTest::addColumn<QString>("pointer");
+        QTest::addColumn<QString>("replacement");
+        QTest::addColumn<QString>("field");
+        QTest::newRow("control count") << "/result/planners/0/plan/trajectory/axes/0/control" << "[1, 2]"
+                                       << "results.design.result.planners[0].plan.trajectory.axes[0].control";
+        QTest::newRow("status") << "/result/planners/1/plan/status" << "\"fine\""
+                                << "results.design.result.planners[1].plan.status";
+        QTest::newRow("NaN-free wrench") << "/result/planners/0/plan/samples/wrench/3" << "[1, 2, \"x\", 4]"
+                                         << "results.design.result.planners[0].plan.samples.wrench[3][2]";
+        QTest::newRow("fault rotor") << "/result/modes/0/faults/0/rotor" << "0"
+                                     << "results.design.result.modes[0].faults[0].rotor";
+        QTest::newRow("readiness columns") << "/result/planners/0/readiness/5" << "[0.1]"
+                                           << "results.design.result.planners[0].readiness";
+    }
+    void badBlocksNameTheField() {
+        QFETCH(QString, pointer);
+        QFETCH(QString, replacement);
+        QFETCH(QString, field);
+        static const nlohmann::json good = storedDesignToJson(computeDesign(defaultProject()));
+        nlohmann::json bad = good;
+        bad[nlohmann::json::json_pointer(pointer.toStdString())] = nlohmann::json::parse(replacement.toStdString());
+        try {
+            (void)storedDesignFromJson(bad);
+            QFAIL("accepted a bad block");
+        } catch (const ValidationError& e) {
+            QVERIFY2(QString::fromStdString(e.what()).startsWith(field), e.what());
+        }
+    }
+};
+
+QTEST_APPLESS_MAIN(TestDesignStore)
+#include "test_design_store.moc"
