@@ -22,6 +22,7 @@ add_library(mavrisk_widgets STATIC
   path_view.cpp
   readiness_map_view.cpp
   simulation_panel.cpp
+  simulation_plots.cpp
   report.cpp
   main_window.cpp
   "${MAVRISK_RESOURCE_DIR}/studio.qrc"

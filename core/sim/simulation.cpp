@@ -168,6 +168,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
 
     Plant plant(airframe, settings.motorTimeConstant_s);
     const RotorVector nominalTheta = plant.trueCapacity();
+    result.omegaMax_radps = plant.omegaMax();
     PdTrackingController controller(airframe, settings.gains);
     Allocator allocator(plant.actuation(), plant.omegaMax(), settings.allocation);
     RotorCapacityEstimator estimator(airframe, settings.estimation, h, nominalTheta);

@@ -105,6 +105,7 @@ struct SimulationMetrics {
 struct SimulationResult {
     SimulationSettings settings;  // as used (duration resolved)
     std::string allocation;       // "pinv" / "bvls"
+    Eigen::VectorXd omegaMax_radps;  // the rotors' speed limits (for plots of the speeds)
     std::vector<SimulationSample> samples;
     SimulationMetrics metrics;
     bool crashed = false;

@@ -1,0 +1,34 @@
+#pragma once
+// The simulation's plots (Figs. 5, 11, 12 style), built in one place for the simulation panel and
+// the report: reference vs flown position per axis, tracking-error norm, rotor speeds with their
+// limit, rotor capacity theta true vs estimated; fault and crash times marked on each.
+#include <QImage>
+#include <QSize>
+#include <QString>
+
+class QChart;
+
+namespace mavrisk::widgets {
+
+struct SimulationRun;
+
+// Series names (tests and the report find series by them):
+//   position: "x ref", "x", "y ref", "y", "z ref", "z"
+//   error:    "|e|"
+//   speeds:   "rotor 1" ... "rotor m", "omega_max = 874 rad/s" (one per distinct limit)
+//   theta:    "theta_hat 1" ... and "theta 1" ... (true, dashed)
+//   markers:  "fault 1" ... (one per event), "crash"
+// Each returns a new chart the caller owns (or hands to a QChartView / QGraphicsScene).
+QChart* makePositionChart(const SimulationRun& run);
+QChart* makeTrackingErrorChart(const SimulationRun& run);
+QChart* makeRotorSpeedChart(const SimulationRun& run);
+QChart* makeCapacityChart(const SimulationRun& run);
+
+// The four charts in a 2x2 grid (position, error / speeds, theta), rendered offscreen (works on
+// the offscreen QPA platform; needs a QApplication).
+QImage renderSimulationPlots(const SimulationRun& run, const QSize& size);
+
+// One line of metrics: RMS and max error, e_R, crash reason and time, theta settling.
+QString simulationMetricsText(const SimulationRun& run);
+
+}  // namespace mavrisk::widgets
