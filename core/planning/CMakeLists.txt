@@ -3,6 +3,7 @@ target_sources(mavrisk_core PRIVATE
   bspline.cpp
   qp_solver.cpp
   mission.cpp
+  mission_generators.cpp
   planner.cpp
   design_procedure.cpp
   mission_json.cpp
