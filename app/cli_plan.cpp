@@ -15,7 +15,7 @@ namespace {
 const char* kHelp =
     "Usage: mavrisk plan PROJECT [--modes M1,M16,...|--all-single|--all-double]\n"
     "                    [--planner rip|rcp|rsp|rsp-star|all] [--time T|--min-time]\n"
-    "                    [--json FILE|-] [--csv FILE|-]\n"
+    "                    [--json FILE|-] [--csv FILE|-] [--save-results FILE]\n"
     "\n"
     "Plans the project's mission (its `mission` block, else the paper's 21-waypoint Viviani curve)\n"
     "with the risk-insensitive (RIP), risk-conservative (RCP, one per mode and all modes at once),\n"
@@ -29,6 +29,9 @@ const char* kHelp =
     "  --min-time       search minimum times (steps (b), (c), (f); default)\n"
     "  --json FILE      JSON (fields in the README); - for standard output\n"
     "  --csv FILE       trajectories, wrenches and readiness margins per sample; - for standard output\n"
+    "  --save-results FILE  the project with this comparison stored in it (its `results` block, what\n"
+    "                   the studio shows and reports); FILE may be PROJECT itself. The planner block's\n"
+    "                   modes are set to the modes planned, so the studio knows the result is current.\n"
     "Without --json/--csv readable tables (like the paper's Tables 8-13) are printed.\n";
 
 std::vector<std::string> splitModes(const std::string& list) {
@@ -48,7 +51,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
         out << kHelp;
         return kExitOk;
     }
-    std::string projectPath, jsonTarget, csvTarget, value, modeList, planner = "all";
+    std::string projectPath, jsonTarget, csvTarget, saveTarget, value, modeList, planner = "all";
     int modeOrder = 0;  // 1 all single, 2 all double
     std::optional<double> fixedTime;
     bool minTime = false;
@@ -75,6 +78,9 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
             jsonTarget = value;
         } else if (takeValue(args, i, "--csv", value)) {
             csvTarget = value;
+        } else if (takeValue(args, i, "--save-results", value)) {
+            if (value == "-") throw UsageError{"--save-results needs a file name"};
+            saveTarget = value;
         } else {
             takeProjectArgument(args[i], projectPath);
         }
@@ -115,7 +121,14 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     design.runRsp = selection == 0 || (selection & 4);
     design.runRspStar = selection == 0 || (selection & 8);
 
-    const planning::DesignResult result = planning::runDesignProcedure(airframe, mission, block.settings, design);
+    // The planned modes become the planner block's, so a stored result describes its inputs.
+    Project planned = project;
+    planned.planner = block;
+    planned.planner->modes.clear();
+    for (const FaultCase& f : design.modes) planned.planner->modes.push_back(f.name());
+    planned.design = std::make_shared<const planning::StoredDesign>(runProjectDesign(planned, design));
+    const planning::DesignResult& result = planned.design->result;
+    if (!saveTarget.empty()) saveProject(planned, saveTarget);
     planning::ReportOptions options;
     options.plannerSelection = selection;
     if (!jsonTarget.empty()) {

@@ -1,5 +1,7 @@
 #include "core/project.h"
 
+#include <ctime>
+
 #include <unistd.h>
 #include <cerrno>
 #include <cstring>
@@ -144,6 +146,43 @@ json designInputsJson(const Project& p) {
 }
 
 bool designIsCurrent(const Project& p) { return p.design && p.design->inputs == designInputsJson(p); }
+
+planning::DesignSettings projectDesignSettings(const Project& p) {
+    planning::DesignSettings design;
+    const int rotors = p.airframe.rotorCount();
+    const planning::PlannerBlock block = p.planner.value_or(planning::PlannerBlock{});
+    if (!block.modes.empty()) {
+        design.modes = planning::plannerModes(block, rotors);
+    } else {
+        for (const FaultCase& f : enumerateFaultCases(rotors, 1))
+            if (f.order() == 1) design.modes.push_back(f);
+    }
+    design.rotorFailureProbability = block.rotorFailureProbability;
+    design.minimumModeProbability = block.minimumModeProbability;
+    design.rspStarMaxRounds = block.rspStarMaxRounds;
+    return design;
+}
+
+planning::StoredDesign runProjectDesign(const Project& p, const planning::DesignSettings& design,
+                                        ProgressSink* progress) {
+    planning::StoredDesign stored;
+    const planning::Mission mission = p.mission ? p.mission->mission : planning::makeVivianiMission();
+    const planning::PlannerSettings settings = p.planner ? p.planner->settings : planning::PlannerSettings{};
+    stored.result = planning::runDesignProcedure(p.airframe, mission, settings, design, progress);
+    // The modes the procedure kept (improbable ones are dropped), in the result's order.
+    for (const planning::ModeInfo& m : stored.result.modes)
+        for (const FaultCase& f : design.modes)
+            if (f.name() == m.name) {
+                stored.modes.push_back(f);
+                break;
+            }
+    stored.inputs = designInputsJson(p);
+    const std::time_t now = std::time(nullptr);
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    stored.createdAt = stamp;
+    return stored;
+}
 
 Project loadProject(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/airframe.h"
+#include "core/progress.h"
 #include "core/planning/design_store.h"
 #include "core/planning/mission_json.h"
 #include "core/sim/simulation_json.h"
@@ -30,6 +31,16 @@ struct Project {
 // result was computed from. A stored result whose inputs differ from these is stale.
 nlohmann::json designInputsJson(const Project& project);
 bool designIsCurrent(const Project& project);
+
+// The design procedure's settings from the project's planner block: its modes (every single
+// rotor fault when it names none), rotor failure probabilities and RSP* rounds.
+planning::DesignSettings projectDesignSettings(const Project& project);
+// Runs the design procedure (a)-(f) on the project's airframe, mission (the paper's Viviani
+// mission when it has none) and planner settings, and returns it ready for Project::design.
+// The modes of `design` should be the planner block's (see projectDesignSettings) for the stored
+// inputs to describe the run.
+planning::StoredDesign runProjectDesign(const Project& project, const planning::DesignSettings& design,
+                                        ProgressSink* progress = nullptr);
 
 // Parse and validate; errors are ValidationError("airframe.rotors[2].omega_max: ...") or
 // FileError for unparsable text. `source` names the file in messages.

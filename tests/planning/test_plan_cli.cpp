@@ -1,5 +1,6 @@
 // `mavrisk plan` end to end, and the project file's mission / planner blocks.
 #include <QProcess>
+#include <QTemporaryDir>
 #include <QtTest>
 
 #include <fstream>
@@ -76,6 +77,29 @@ private slots:
         QVERIFY(j.at("planners")[0].at("t_min").is_number());
         QVERIFY(j.at("planners")[0].at("violations").at("M1").at("pairs").get<int>() > 0);
         QCOMPARE(j.at("planners")[1].at("violations").at("M1").at("pairs").get<int>(), 0);
+    }
+
+    void savedResultsAreTheSameComparison() {
+        QTemporaryDir dir;
+        const QString target = dir.filePath("planned.json");
+        const Run saved = runCli({kProject, "--modes", "M1,M3", "--save-results", target});
+        QVERIFY2(saved.code == 0, saved.err.constData());
+        const Run printed = runCli({kProject, "--modes", "M1,M3", "--json", "-"});
+        const json j = json::parse(printed.out.toStdString());
+        const Project p = loadProject(target.toStdString());
+        QVERIFY(p.design);
+        QVERIFY(designIsCurrent(p));  // the planner block names the planned modes
+        QCOMPARE(p.planner->modes, (std::vector<std::string>{"M1", "M3"}));
+        const auto& runs = p.design->result.atComparison;
+        QCOMPARE(runs.size(), j.at("planners").size());
+        for (std::size_t i = 0; i < runs.size(); ++i) {
+            QCOMPARE(runs[i].name, j.at("planners")[i].at("name").get<std::string>());
+            QCOMPARE(runs[i].plan.eR_m, j.at("planners")[i].at("e_R").get<double>());
+            QCOMPARE(runs[i].violations[1].pairs, j.at("planners")[i].at("violations").at("M3").at("pairs").get<int>());
+        }
+        QCOMPARE(*p.design->result.rip.tMin_s, j.at("at_minimum_time")[0].at("t_min").get<double>());
+        // The source project is untouched.
+        QVERIFY(!loadProject(kProject.toStdString()).design);
     }
 
     void fixedTimeAndPlannerChoice() {
