@@ -20,6 +20,7 @@ add_library(mavrisk_widgets STATIC
   mission_editor.cpp
   planner_panel.cpp
   path_view.cpp
+  path_scene.cpp
   readiness_map_view.cpp
   simulation_panel.cpp
   simulation_plots.cpp

@@ -1,0 +1,253 @@
+// 3D path view and fault-readiness map, driven with a planner comparison computed here (octocopter PPNNPPNN, the
+// project's Viviani mission and planner, all single faults): the paths hold the plans' samples, the slider moves the
+// vehicle to the plan's position, the current fault recolours the rotors, a heat-map click selects planner, time and
+// fault, the map is red where the readiness is negative, and the report pictures are non-blank. GL: needs X.
+#include <QCheckBox>
+#include <QComboBox>
+#include <QImage>
+#include <QSlider>
+#include <QTest>
+#include <memory>
+
+#include "core/planning/design_procedure.h"
+#include "core/planning/design_store.h"
+#include "test_helpers.h"
+#include "widgets/document.h"
+#include "widgets/path_scene.h"
+#include "widgets/path_view.h"
+#include "widgets/readiness_map_view.h"
+#include "widgets/vtk_view.h"
+
+using namespace mavrisk;
+using namespace mavrisk::widgets;
+using namespace mavrisk::widgets::testing;
+
+namespace {
+
+std::shared_ptr<const planning::StoredDesign> computeDesign(const Project& p) {
+    planning::DesignSettings ds;
+    for (const FaultCase& f : enumerateFaultCases(p.airframe.rotorCount(), 1))
+        if (f.order() == 1) ds.modes.push_back(f);
+    auto s = std::make_shared<planning::StoredDesign>();
+    s->result = planning::runDesignProcedure(p.airframe, p.mission->mission, p.planner->settings, ds);
+    s->modes = ds.modes;
+    s->inputs = designInputsJson(p);
+    s->createdAt = "2026-12-13T20:00:00Z";
+    return s;
+}
+
+// Share of sampled pixels that differ clearly from the colour at the top centre.
+double drawnShare(const QImage& image) {
+    const QImage img = image.convertToFormat(QImage::Format_RGB32);
+    const QRgb bg = img.pixel(img.width() / 2, 2);
+    int differing = 0, total = 0;
+    for (int y = 0; y < img.height(); y += 2)
+        for (int x = 0; x < img.width(); x += 2, ++total) {
+            const QRgb p = img.pixel(x, y);
+            differing += std::abs(qRed(p) - qRed(bg)) + std::abs(qGreen(p) - qGreen(bg)) +
+                             std::abs(qBlue(p) - qBlue(bg)) >
+                         60;
+        }
+    return differing / double(std::max(1, total));
+}
+
+bool isRed(QRgb p) { return qRed(p) > 150 && qRed(p) > qGreen(p) + 50 && qRed(p) > qBlue(p) + 50; }
+int redPixels(const QImage& image) {
+    const QImage img = image.convertToFormat(QImage::Format_RGB32);
+    int n = 0;
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x) n += isRed(img.pixel(x, y));
+    return n;
+}
+
+// The first (sample, mode) of a run with a negative / clearly positive margin.
+std::optional<std::pair<int, int>> findCell(const planning::PlannerRun& run, bool negative) {
+    for (std::size_t k = 0; k < run.readiness.size(); ++k)
+        for (std::size_t m = 0; m < run.readiness[k].size(); ++m) {
+            const double v = run.readiness[k][m];
+            if (negative ? v < -0.05 : v > 0.1) return std::make_pair(int(k), int(m));
+        }
+    return std::nullopt;
+}
+
+}  // namespace
+
+class TestPathViews : public QObject {
+    Q_OBJECT
+    std::shared_ptr<const planning::StoredDesign> design_;
+
+    void openWithDesign(Document& doc) {
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        QCOMPARE(doc.setDesign(design_, QStringLiteral("test comparison")), QString());
+        QVERIFY(doc.project().design);
+    }
+
+private slots:
+    void initTestCase() {
+        if (!VtkView::platformSupportsGl())
+            QSKIP("GL views need an X server (run under xvfb-run); platform is offscreen");
+        const Project p = loadProject(projectPath("octo-ppnnppnn.json").toStdString());
+        QVERIFY(p.mission && p.planner);
+        design_ = computeDesign(p);
+        QVERIFY(design_->result.atComparison.size() >= 3);
+        QVERIFY(planning::findComparisonRun(design_->result, "RIP"));
+        QVERIFY(planning::findComparisonRun(design_->result, "RSP"));
+        qInfo("comparison time %.2f s, %zu planners, %zu modes", design_->result.comparisonTime_s,
+              design_->result.atComparison.size(), design_->modes.size());
+    }
+
+    void pictureFunctionsReturnNonBlankImages() {
+        const QImage one = renderReadinessMap(*design_, "RIP", QSize(900, 360));
+        QCOMPARE(one.size(), QSize(900, 360));
+        one.save("/tmp/pv-readiness-RIP.png");
+        QVERIFY2(drawnShare(one) > 0.15, qPrintable(QString::number(drawnShare(one))));
+        const planning::PlannerRun* rip = planning::findComparisonRun(design_->result, "RIP");
+        QVERIFY2(findCell(*rip, true), "RIP is expected to be unready for some fault (the paper's story)");
+        QVERIFY2(redPixels(one) > 500, qPrintable(QString("%1 red pixels").arg(redPixels(one))));
+
+        const QImage all = renderReadinessMap(*design_, "", QSize(1000, 1200));
+        QCOMPARE(all.size(), QSize(1000, 1200));
+        all.save("/tmp/pv-readiness-all.png");
+        QVERIFY(drawnShare(all) > 0.15);
+
+        Project project = loadProject(projectPath("octo-ppnnppnn.json").toStdString());
+        project.design = design_;
+        const FaultCase m3 = parseFaultSpec("M3", 8);
+        const QImage path = renderPathPicture(project, nullptr, m3, QSize(1000, 700));
+        QCOMPARE(path.size(), QSize(1000, 700));
+        path.save("/tmp/pv-path-picture.png");
+        QVERIFY2(drawnShare(path) > 0.03, qPrintable(QString::number(drawnShare(path))));
+
+        PathPictureOptions options;
+        options.fault = m3;
+        options.planner = "RIP";
+        options.time = 8.0;
+        options.colourByMargin = true;
+        const QImage coloured = renderPathPicture(project, options, QSize(1000, 700));
+        coloured.save("/tmp/pv-path-margin.png");
+        QCOMPARE(coloured.size(), QSize(1000, 700));
+        QVERIFY2(redPixels(coloured) > 50, qPrintable(QString("%1 red pixels").arg(redPixels(coloured))));
+    }
+
+    void pathViewHoldsEveryPlanAndMovesTheVehicle() {
+        Document doc;
+        openWithDesign(doc);
+        PathView view(&doc);
+        view.resize(1000, 760);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+
+        for (const planning::PlannerRun& run : design_->result.atComparison) {
+            const QString name = QString::fromStdString(run.name);
+            QCOMPARE(view.pathPointCount(name), static_cast<int>(run.plan.samples.size()));
+            const auto pts = view.scene().pathPoints(name);
+            for (std::size_t k = 0; k < pts.size(); k += 37)
+                QVERIFY((pts[k] - run.plan.samples[k].flat.q.head<3>()).norm() < 1e-12);
+        }
+        QCOMPARE(view.scene().waypointCount(), static_cast<int>(doc.missionOrDefault().mission.waypoints.size()));
+
+        doc.setSelectedPlanner(QStringLiteral("RSP"));
+        const planning::PlannerRun* rsp = doc.selectedPlannerRun();
+        QVERIFY(rsp && rsp->plan.trajectory);
+        QCOMPARE(view.timeSlider()->maximum(), static_cast<int>(std::lround(rsp->plan.duration_s / 0.01)));
+        view.timeSlider()->setValue(523);
+        QCOMPARE(doc.currentTime(), 5.23);
+        QVERIFY(view.vehiclePosition());
+        const Eigen::Vector3d expected = rsp->plan.trajectory->evaluate(5.23).q.head<3>();
+        QVERIFY2((*view.vehiclePosition() - expected).norm() < 1e-9,
+                 qPrintable(QString("vehicle off by %1 m").arg((*view.vehiclePosition() - expected).norm())));
+        // The document's time moves the slider and the vehicle too.
+        doc.setCurrentTime(11.5);
+        QCOMPARE(view.timeSlider()->value(), 1150);
+        QVERIFY((*view.vehiclePosition() - rsp->plan.trajectory->evaluate(11.5).q.head<3>()).norm() < 1e-9);
+        // Attitude from the flat mapping: the tilt is the planned horizontal acceleration over g (small angles).
+        const auto s = rsp->plan.trajectory->evaluate(11.5);
+        const Eigen::Vector3d e = view.scene().vehicleEuler();
+        QVERIFY(std::abs(std::hypot(e[0], e[1]) - s.d2q.head<2>().norm() / doc.airframe().gravity_mps2) < 1e-12);
+        QCOMPARE(e[2], s.q[3]);
+
+        // Rotor colours follow the current fault.
+        QCOMPARE(view.scene().rotorDiscCount(), 8);
+        for (int i = 0; i < 8; ++i) QCOMPARE(view.rotorColour(i), PathScene::healthyRotorColour());
+        doc.setCurrentFault(parseFaultSpec("M3", 8));
+        QCOMPARE(view.rotorColour(2), PathScene::failedRotorColour());
+        for (int i : {0, 1, 3, 4, 5, 6, 7}) QCOMPARE(view.rotorColour(i), PathScene::healthyRotorColour());
+        QCOMPARE(view.scene().vehiclePosition().has_value(), true);
+
+        QTest::qWait(50);
+        const QImage plain = view.grabImage();
+        plain.save("/tmp/pv-path-view.png");
+        QVERIFY(drawnShare(plain) > 0.03);
+
+        // Margin colouring: the selected path's samples against M3's set, the same numbers as the stored readiness.
+        view.marginCheckBox()->setChecked(true);
+        QVERIFY(view.scene().marginColoured());
+        const auto& margins = view.scene().margins();
+        QCOMPARE(margins.size(), rsp->plan.samples.size());
+        int m3 = -1;
+        for (std::size_t m = 0; m < design_->modes.size(); ++m)
+            if (sameFault(design_->modes[m], parseFaultSpec("M3", 8))) m3 = static_cast<int>(m);
+        QVERIFY(m3 >= 0);
+        for (std::size_t k = 0; k < margins.size(); k += 13)
+            QVERIFY2(std::abs(margins[k] - rsp->readiness[k][static_cast<std::size_t>(m3)]) < 1e-9,
+                     qPrintable(QString("sample %1: %2 vs %3").arg(k).arg(margins[k]).arg(rsp->readiness[k][m3])));
+        doc.setSelectedPlanner(QStringLiteral("RIP"));
+        QTest::qWait(50);
+        const QImage coloured = view.grabImage();
+        coloured.save("/tmp/pv-path-view-margin.png");
+        QVERIFY(redPixels(coloured) > 30);
+    }
+
+    void heatMapClickSelectsPlannerTimeAndFault() {
+        Document doc;
+        openWithDesign(doc);
+        ReadinessMapView map(&doc);
+        map.resize(1100, 420);
+        map.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&map));
+        map.setShownPlanner(QStringLiteral("RIP"));
+        QCOMPARE(map.shownPlanner(), QStringLiteral("RIP"));
+        QCOMPARE(doc.selectedPlanner(), QStringLiteral("RIP"));
+
+        const planning::PlannerRun* rip = planning::findComparisonRun(design_->result, "RIP");
+        const auto negative = findCell(*rip, true);
+        const auto positive = findCell(*rip, false);
+        QVERIFY(negative && positive);
+        QTest::qWait(30);
+        const QImage image = map.mapWidget()->grab().toImage().convertToFormat(QImage::Format_RGB32);
+        image.save("/tmp/pv-readiness-view.png");
+        const QPoint red = map.cellCentre("RIP", negative->first, negative->second);
+        const QPoint blue = map.cellCentre("RIP", positive->first, positive->second);
+        QVERIFY(red.x() >= 0 && blue.x() >= 0);
+        QVERIFY2(isRed(image.pixel(red)), qPrintable(QString::number(image.pixel(red), 16)));
+        QVERIFY(!isRed(image.pixel(blue)));
+
+        // Click a cell of RSP in the stacked view: planner, time and fault follow.
+        map.setShownPlanner(QString());
+        const planning::PlannerRun* rsp = planning::findComparisonRun(design_->result, "RSP");
+        const int sample = 150, mode = 4;
+        const QPoint at = map.cellCentre("RSP", sample, mode);
+        QVERIFY(at.x() >= 0);
+        QTest::mouseClick(map.mapWidget(), Qt::LeftButton, {}, at);
+        QCOMPARE(doc.selectedPlanner(), QStringLiteral("RSP"));
+        QCOMPARE(doc.currentTime(), rsp->plan.samples[sample].t);
+        QVERIFY(sameFault(doc.currentFault(), design_->modes[mode]));
+        QTest::qWait(30);
+        map.mapWidget()->grab().save("/tmp/pv-readiness-view-all.png");
+    }
+
+    void emptyStateWithoutDesign() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        ReadinessMapView map(&doc);
+        QVERIFY(!map.plannerCombo()->isEnabled());
+        QCOMPARE(map.cellCentre("RIP", 0, 0), QPoint(-1, -1));
+        PathView view(&doc);
+        QCOMPARE(view.pathPointCount("RIP"), -1);
+        QVERIFY(view.scene().waypointCount() > 0);
+        QVERIFY(!view.vehiclePosition());
+    }
+};
+
+QTEST_MAIN(TestPathViews)
+#include "test_path_views.moc"

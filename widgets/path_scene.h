@@ -1,0 +1,105 @@
+#pragma once
+// The VTK scene of the 3D path view, shared by the dock (PathView) and the report's offscreen pictures
+// (renderPathPicture): waypoints with numbers, the reference, every comparison planner's path at the comparison time
+// with a legend, the selected planner emphasised (optionally coloured by its margin to a fault's admissible set), the
+// vehicle's frame at a time (arms and rotor discs, healthy / failed colours, scaled up), the simulated flight, cube
+// axes in metres.
+#include <Eigen/Core>
+#include <vtkSmartPointer.h>
+#include <QColor>
+#include <QString>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "core/faults.h"
+#include "core/project.h"
+
+class vtkActor;
+class vtkActor2D;
+class vtkBillboardTextActor3D;
+class vtkCubeAxesActor;
+class vtkLegendBoxActor;
+class vtkProp;
+class vtkRenderer;
+class vtkScalarBarActor;
+class vtkTextActor;
+
+namespace mavrisk::widgets {
+
+struct SimulationRun;
+
+struct PathSceneInput {
+    const Project* project = nullptr;
+    const SimulationRun* simulation = nullptr;  // drawn dashed when given
+    FaultCase fault;                            // rotor colours; the margin colouring's admissible set
+    QString selectedPlanner;                    // emphasised; carries the vehicle (empty: none)
+    double time_s = 0;                          // the vehicle's time along the selected plan
+    bool showVehicle = true;
+    bool colourByMargin = false;  // the selected path coloured by its signed distance to `fault`'s set
+    double vehicleScale = 10;     // the airframe is drawn this many times its size
+};
+
+class PathScene {
+public:
+    explicit PathScene(vtkRenderer* renderer);
+    ~PathScene();
+    PathScene(const PathScene&) = delete;
+    PathScene& operator=(const PathScene&) = delete;
+
+    // Everything from scratch (paths, legend, axes, vehicle).
+    void rebuild(const PathSceneInput& input);
+    // The vehicle and the legend line that names its time only (the time slider).
+    void updateVehicle(const PathSceneInput& input);
+    // Isometric camera fitted to the paths.
+    void resetCamera();
+
+    // --- What is drawn (tests, tooltips) ---
+    int pathPointCount(const QString& planner) const;  // -1: no such path
+    std::vector<Eigen::Vector3d> pathPoints(const QString& planner) const;
+    QStringList plannersDrawn() const;
+    int waypointCount() const { return waypointCount_; }
+    int referencePointCount() const { return referencePoints_; }
+    int simulatedPointCount() const { return simulatedPoints_; }
+    std::optional<Eigen::Vector3d> vehiclePosition() const { return vehiclePosition_; }
+    Eigen::Vector3d vehicleEuler() const { return vehicleEuler_; }  // [roll, pitch, yaw] [rad] drawn
+    int rotorDiscCount() const { return static_cast<int>(rotorColours_.size()); }
+    QColor rotorColour(int rotor) const;
+    bool marginColoured() const { return marginColoured_; }
+    // Signed distances [N, N m] of the selected path's samples to the fault's set (empty when not coloured).
+    const std::vector<double>& margins() const { return margins_; }
+    QString title() const { return title_; }
+
+    static QColor healthyRotorColour() { return QColor(46, 160, 67); }
+    static QColor failedRotorColour() { return QColor(215, 40, 40); }
+    static QColor weakenedRotorColour() { return QColor(235, 160, 20); }
+    static QColor plannerColour(int index);
+
+private:
+    void clear();
+    void clearVehicle();
+    void buildVehicle(const PathSceneInput& input);
+    void buildLegend(const PathSceneInput& input);
+    void add(vtkProp* prop, std::vector<vtkSmartPointer<vtkProp>>& list);
+
+    vtkRenderer* renderer_;
+    std::vector<vtkSmartPointer<vtkProp>> props_, vehicleProps_;
+    vtkSmartPointer<vtkCubeAxesActor> axes_;
+    vtkSmartPointer<vtkLegendBoxActor> legend_;
+    vtkSmartPointer<vtkTextActor> title2d_, empty2d_;
+    vtkSmartPointer<vtkScalarBarActor> colourBar_;
+
+    std::map<QString, std::vector<Eigen::Vector3d>> paths_;
+    QStringList order_;
+    int waypointCount_ = 0, referencePoints_ = 0, simulatedPoints_ = 0;
+    std::optional<Eigen::Vector3d> vehiclePosition_;
+    Eigen::Vector3d vehicleEuler_ = Eigen::Vector3d::Zero();
+    std::vector<QColor> rotorColours_;
+    bool marginColoured_ = false;
+    std::vector<double> margins_;
+    QString title_;
+    QString referenceLabel_;
+    double bounds_[6] = {0, 1, 0, 1, 0, 1};
+};
+
+}  // namespace mavrisk::widgets
