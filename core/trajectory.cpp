@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "core/errors.h"
-#include "core/sim/time_scaling.h"
+#include "core/time_scaling.h"
 
 namespace mavrisk {
 
@@ -26,7 +26,7 @@ public:
 
     FlatOutputSample evaluate(double t) const override {
         const double T = p_.duration_s;
-        const auto sig = sim::smoothStep9(t / T);
+        const auto sig = smoothStep9(t / T);
         const double span = 4 * std::numbers::pi;
         // s(t) = 4 pi sigma(t / T); d^k s / dt^k = 4 pi sigma^(k) / T^k.
         std::array<double, 5> s{};

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "core/errors.h"
-#include "core/sim/time_scaling.h"
+#include "core/time_scaling.h"
 
 namespace mavrisk::sim {
 

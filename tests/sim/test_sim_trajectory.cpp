@@ -5,7 +5,7 @@
 
 #include "core/errors.h"
 #include "core/sim/reference.h"
-#include "core/sim/time_scaling.h"
+#include "core/time_scaling.h"
 #include "core/trajectory.h"
 
 using namespace mavrisk;
@@ -51,13 +51,13 @@ private slots:
     }
 
     void timeScalingProperties() {
-        const auto a = sim::smoothStep9(0.0), b = sim::smoothStep9(1.0), c = sim::smoothStep9(0.5);
+        const auto a = smoothStep9(0.0), b = smoothStep9(1.0), c = smoothStep9(0.5);
         QCOMPARE(a[0], 0.0);
         QCOMPARE(b[0], 1.0);
         QVERIFY(std::abs(c[0] - 0.5) < 1e-15);
         QVERIFY(std::abs(c[1] - 630.0 / 256.0) < 1e-12);  // 630 t^4 (1-t)^4 at t = 1/2
         for (double s : {0.01, 0.3, 0.77, 0.999})
-            QVERIFY(std::abs(sim::smoothStep9(sim::smoothStep9Inverse(s))[0] - s) < 1e-13);
+            QVERIFY(std::abs(smoothStep9(smoothStep9Inverse(s))[0] - s) < 1e-13);
     }
 
     void waypointTimesHitTheCurvePoints() {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <array>
 
-namespace mavrisk::sim {
+namespace mavrisk {
 
 // sigma(tau) = 126 tau^5 - 420 tau^6 + 540 tau^7 - 315 tau^8 + 70 tau^9: the 9th-order polynomial
 // from 0 to 1 whose first four derivatives vanish at both ends. Returns d^k sigma / d tau^k, k = 0..4
@@ -33,4 +33,4 @@ inline double smoothStep9Inverse(double sigma) {
     return 0.5 * (lo + hi);
 }
 
-}  // namespace mavrisk::sim
+}  // namespace mavrisk
