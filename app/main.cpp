@@ -7,14 +7,29 @@
 
 #ifdef MAVRISK_WITH_GUI
 #include "app/studio.h"
+namespace mavrisk::cli {
+int runReport(const Args&, std::ostream&, std::ostream&);  // app/cli_report.cpp (needs Qt)
+}
 #endif
 
 namespace {
 
+// Commands that need Qt live outside cli.cpp's Qt-free table.
+std::vector<mavrisk::cli::Command> qtCommands() {
+#ifdef MAVRISK_WITH_GUI
+    return {{"report", "project report as PDF or HTML: airframe, faults, sets, planners, simulation",
+             mavrisk::cli::runReport}};
+#else
+    return {};
+#endif
+}
+
 void printUsage(std::ostream& out) {
     out << "Usage: mavrisk [PROJECT.json]        open the studio (default: the bundled octocopter)\n"
            "       mavrisk COMMAND [OPTIONS]     run headless\n\nCommands:\n";
-    for (const auto& c : mavrisk::cli::commands())
+    auto all = mavrisk::cli::commands();
+    for (const auto& c : qtCommands()) all.push_back(c);
+    for (const auto& c : all)
         out << "  " << c.name << std::string(14 - std::string(c.name).size(), ' ') << c.summary << "\n";
     out << "\nmavrisk COMMAND --help describes a command. mavrisk --version prints the version.\n";
 }
@@ -35,6 +50,8 @@ int main(int argc, char** argv) {
         }
         if (const Command* c = findCommand(first))
             return runCommand(*c, Args(argv + 2, argv + argc), std::cout, std::cerr);
+        for (const Command& c : qtCommands())
+            if (first == c.name) return runCommand(c, Args(argv + 2, argv + argc), std::cout, std::cerr);
         if (first.size() > 1 && first[0] == '-') {
             std::cerr << "mavrisk: unknown option '" << first << "' (see mavrisk --help)\n";
             return kExitUsage;

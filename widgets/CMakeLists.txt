@@ -25,6 +25,8 @@ add_library(mavrisk_widgets STATIC
   simulation_panel.cpp
   simulation_plots.cpp
   report.cpp
+  report_figures.cpp
+  report_plots.cpp
   main_window.cpp
   "${MAVRISK_RESOURCE_DIR}/studio.qrc"
 )

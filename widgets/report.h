@@ -1,7 +1,20 @@
 #pragma once
-// Project reports: one self-contained HTML file (figures embedded) or a PDF, with the airframe,
-// fault table, admissible-set pictures, planner comparison, paths, readiness map and simulation.
+// Project reports: one self-contained HTML file (figures embedded as base64 PNG) or an A4 PDF
+// made from the same content (QTextDocument laid out in pages, drawn with QPdfWriter, with a
+// running head and page numbers). Sections: airframe, fault table, admissible sets, planner
+// comparison, paths and fault readiness, simulation, comparison with the paper, data files.
+// Every figure and table is numbered and captioned, with units; every table can be written as
+// CSV and JSON.
+#include <QColor>
+#include <QImage>
 #include <QString>
+#include <QStringList>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/faults.h"
 
 namespace mavrisk {
 struct Project;
@@ -11,8 +24,83 @@ namespace mavrisk::widgets {
 
 struct SimulationRun;
 
+struct ReportOptions {
+    // Non-empty: one CSV and one JSON file per table are written into this directory (created),
+    // plus the engine's own exports (fault_table.json/.csv, design.json, design_samples.csv).
+    QString tablesDirectory;
+    // Faults of the admissible-set pictures; empty: the worst single fault by margin plus the
+    // stored design's modes of interest (at most kMaxSetFaults in all).
+    std::vector<FaultCase> setFaults;
+    // VTK pictures (paths) need a GL context (an X server); false: they are left out with a note.
+    bool glFigures = true;
+    // Said in the planner section, e.g. "computed for this report by mavrisk report".
+    QString designNote;
+    // Said when the project has no design (the studio: "not run"; the CLI: "--no-plan").
+    QString noDesignNote;
+};
+constexpr int kMaxSetFaults = 4;
+
 // The format follows the suffix (.html / .htm or .pdf). Returns an empty string on success, else
-// the message (nothing is left half-written: the file is replaced atomically).
+// the message naming the path (nothing is left half-written: files are replaced atomically).
+// This overload is the studio's: the tables go into "<report name>-tables/" beside the report.
 QString writeProjectReport(const Project& project, const SimulationRun* simulation, const QString& path);
+QString writeProjectReport(const Project& project, const SimulationRun* simulation, const QString& path,
+                           const ReportOptions& options);
+
+// --- The content, for tests and other front ends ---
+
+struct ReportCell {
+    QString text;                 // as shown
+    std::optional<double> value;  // the number behind it (CSV/JSON get full precision)
+    QColor background;            // invalid: none
+};
+
+struct ReportTable {
+    QString id;       // file stem of its CSV/JSON ("fault_summary")
+    QString caption;  // without the "Table N." prefix
+    QStringList columns;  // with units: "T_min [s]"
+    std::vector<std::vector<ReportCell>> rows;
+    int number = 0;
+};
+
+struct ReportFigure {
+    QString id;
+    QString caption;  // without the "Figure N." prefix; names the units
+    QImage image;
+    int widthPercent = 100;  // of the text width
+    int number = 0;
+};
+
+struct ReportBlock {
+    enum class Kind { Heading, Subheading, Html, Table, Figure };
+    Kind kind = Kind::Html;
+    QString html;  // heading text or an HTML fragment
+    int index = 0;  // into tables / figures
+};
+
+struct ReportContent {
+    QString title, projectName, date, version;
+    std::vector<ReportBlock> blocks;
+    std::vector<ReportTable> tables;
+    std::vector<ReportFigure> figures;
+    // Engine exports written with the tables: file name -> text.
+    std::vector<std::pair<QString, std::string>> extraFiles;
+};
+
+// The section headings, in order (every report has all of them; absent parts say why).
+QStringList reportSectionHeadings();
+
+ReportContent buildProjectReport(const Project& project, const SimulationRun* simulation,
+                                 const ReportOptions& options = {});
+// `embedImages`: data URIs (the HTML file); else "fig<N>.png" resource names (the PDF).
+QString reportHtml(const ReportContent& content, bool embedImages);
+// CSV with a header row (units in the names) and JSON {"id", "caption", "columns", "rows"}.
+std::string reportTableCsv(const ReportTable& table);
+nlohmann::json reportTableJson(const ReportTable& table);
+
+// Writers (atomic; empty string on success, else the message naming the path).
+QString writeReportHtml(const ReportContent& content, const QString& path);
+QString writeReportPdf(const ReportContent& content, const QString& path);
+QString writeReportTables(const ReportContent& content, const QString& directory);
 
 }  // namespace mavrisk::widgets

@@ -1,0 +1,214 @@
+// mavrisk report: the project report (HTML or PDF) headless. Needs Qt (fonts, images, the PDF
+// writer), so it is built into `mavrisk` only with the studio.
+#include <QApplication>
+#include <QDateTime>
+#include <QSurfaceFormat>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <limits>
+#include <memory>
+
+#include "app/cli.h"
+#include "core/errors.h"
+#include "core/planning/design_procedure.h"
+#include "core/planning/design_store.h"
+#include "core/project.h"
+#include "core/sim/simulation.h"
+#include "widgets/document.h"
+#include "widgets/report.h"
+
+namespace mavrisk::cli {
+
+namespace {
+
+const char* kHelp =
+    "Usage: mavrisk report PROJECT -o FILE.pdf|FILE.html [--no-plan]\n"
+    "                      [--simulate PLANNER [--fault SPEC@TIME]] [--tables DIR]\n"
+    "\n"
+    "Writes the project report: airframe (layout, parameters, actuation matrix), fault table up to\n"
+    "double faults with its summary, admissible-set pictures (healthy, the worst single fault and the\n"
+    "planner's modes of interest), planner comparison (Tables 8-13 style, RSP vs RSP*, step log),\n"
+    "planned paths and fault-readiness maps, an optional simulated flight and, for the paper's\n"
+    "airframes, the paper's Tables 1-7 printed vs computed. Every figure and table is numbered and\n"
+    "captioned with units. The format follows the suffix: .html/.htm is one self-contained file\n"
+    "(figures embedded as PNG), .pdf is A4 with page numbers. Files are replaced atomically.\n"
+    "  -o FILE, --output FILE  the report to write (required)\n"
+    "  --no-plan               without a stored planner comparison in the project, leave the planner\n"
+    "                          sections empty (default: run the design procedure with the project's\n"
+    "                          planner block, all single faults when it names no modes; ~1-3 s)\n"
+    "  --simulate PLANNER      fly that planner's plan (RIP, \"RCP M1\", RSP, RSP*, ...) in closed loop\n"
+    "                          with the project's simulation settings and report the flight\n"
+    "  --fault SPEC@TIME       the fault of that flight, e.g. M3@8.5 or 1,6@4 or M3@40%@8.5 [s]\n"
+    "                          (default: the plan's worst single fault at its worst moment, the most\n"
+    "                          negative readiness margin)\n"
+    "  --tables DIR            also write every table as DIR/<table>.csv and DIR/<table>.json, plus\n"
+    "                          the engine's own fault-table and design exports\n"
+    "Display: the report's figures are painted without OpenGL. With no X display (DISPLAY unset)\n"
+    "the command uses Qt's offscreen platform by itself; nothing needs xvfb-run.\n"
+    "Exit codes: 0 written, 1 bad input (project, planner, fault, unwritable path), 2 usage.\n";
+
+double parseTime(const std::string& text, const std::string& what) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0)
+        throw UsageError{what + " needs a time >= 0 in seconds, got '" + text + "'"};
+    return v;
+}
+
+planning::DesignSettings designSettingsFor(const Project& project, const planning::PlannerBlock& block) {
+    planning::DesignSettings design;
+    const int rotors = project.airframe.rotorCount();
+    if (!block.modes.empty()) {
+        design.modes = planning::plannerModes(block, rotors);
+    } else {
+        for (const FaultCase& f : enumerateFaultCases(rotors, 1))
+            if (f.order() == 1) design.modes.push_back(f);
+    }
+    design.rotorFailureProbability = block.rotorFailureProbability;
+    design.minimumModeProbability = block.minimumModeProbability;
+    design.rspStarMaxRounds = block.rspStarMaxRounds;
+    return design;
+}
+
+// The fault of a plan to inject: the single-fault mode with the most negative readiness margin and
+// the sample where it is smallest (all modes when none is a single fault).
+std::pair<FaultCase, double> worstFaultOf(const planning::StoredDesign& stored, const planning::PlannerRun& run) {
+    bool anySingle = false;
+    for (const FaultCase& f : stored.modes) anySingle |= f.order() == 1;
+    double worst = std::numeric_limits<double>::infinity();
+    std::size_t mode = 0, sample = 0;
+    for (std::size_t s = 0; s < run.readiness.size(); ++s)
+        for (std::size_t m = 0; m < run.readiness[s].size() && m < stored.modes.size(); ++m) {
+            if (anySingle && stored.modes[m].order() != 1) continue;
+            if (run.readiness[s][m] < worst) {
+                worst = run.readiness[s][m];
+                mode = m;
+                sample = s;
+            }
+        }
+    if (!std::isfinite(worst) || stored.modes.empty())
+        throw ValidationError("--simulate", "the plan of " + run.name + " has no readiness margins to pick a fault from");
+    const double t = sample < run.plan.samples.size() ? run.plan.samples[sample].t : 0.0;
+    return {stored.modes[mode], t};
+}
+
+}  // namespace
+
+int runReport(const Args& args, std::ostream& out, std::ostream& err) {
+    if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
+        out << kHelp;
+        return kExitOk;
+    }
+    std::string projectPath, output, tables, simulatePlanner, faultSpec, value;
+    bool noPlan = false;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (takeValue(args, i, "-o", value) || takeValue(args, i, "--output", value))
+            output = value;
+        else if (args[i] == "--no-plan")
+            noPlan = true;
+        else if (takeValue(args, i, "--simulate", value))
+            simulatePlanner = value;
+        else if (takeValue(args, i, "--fault", value))
+            faultSpec = value;
+        else if (takeValue(args, i, "--tables", value))
+            tables = value;
+        else
+            takeProjectArgument(args[i], projectPath);
+    }
+    if (projectPath.empty()) throw UsageError{"no project file given"};
+    if (output.empty()) throw UsageError{"no report file given (-o FILE.pdf or -o FILE.html)"};
+    if (!faultSpec.empty() && simulatePlanner.empty()) throw UsageError{"--fault needs --simulate PLANNER"};
+
+    Project project = loadProject(projectPath);
+    const int rotors = project.airframe.rotorCount();
+    // Parse the fault before any long work: "M3@40%@8.5" is the partial fault M3@40% at 8.5 s.
+    std::optional<std::pair<FaultCase, double>> fault;
+    if (!faultSpec.empty()) {
+        const auto at = faultSpec.rfind('@');
+        if (at == std::string::npos || at == 0)
+            throw UsageError{"--fault needs SPEC@TIME (e.g. M3@8.5 or 1,6@4), got '" + faultSpec + "'"};
+        fault.emplace(parseFaultSpec(faultSpec.substr(0, at), rotors),
+                      parseTime(faultSpec.substr(at + 1), "--fault " + faultSpec));
+        if (fault->first.order() == 0) throw ValidationError("--fault " + faultSpec, "names no failed rotor");
+    }
+
+    // Qt: the offscreen platform unless there is a display (the figures need no GL).
+    if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM") && qEnvironmentVariableIsEmpty("DISPLAY") &&
+        qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY"))
+        qputenv("QT_QPA_PLATFORM", "offscreen");
+    QSurfaceFormat format = QSurfaceFormat::defaultFormat();
+    format.setVersion(3, 2);
+    format.setProfile(QSurfaceFormat::CoreProfile);
+    QSurfaceFormat::setDefaultFormat(format);
+    static int qtArgc = 1;
+    static char name[] = "mavrisk";
+    static char* qtArgv[] = {name, nullptr};
+    std::unique_ptr<QApplication> app;
+    if (!QCoreApplication::instance()) app = std::make_unique<QApplication>(qtArgc, qtArgv);
+
+    widgets::ReportOptions options;
+    options.tablesDirectory = QString::fromStdString(tables);
+    const QString platform = QGuiApplication::platformName();
+    options.glFigures = platform != QLatin1String("offscreen") && platform != QLatin1String("minimal");
+
+    if (!project.design && !noPlan) {
+        const planning::Mission mission =
+            project.mission ? project.mission->mission : planning::makeVivianiMission();
+        const planning::PlannerBlock block = project.planner.value_or(planning::PlannerBlock{});
+        auto stored = std::make_shared<planning::StoredDesign>();
+        const planning::DesignSettings design = designSettingsFor(project, block);
+        stored->result = planning::runDesignProcedure(project.airframe, mission, block.settings, design);
+        stored->modes = design.modes;
+        stored->inputs = designInputsJson(project);
+        stored->createdAt = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
+        project.design = stored;
+        options.designNote = QStringLiteral("Computed for this report by <code>mavrisk report</code> (not stored in "
+                                            "the project file).");
+    } else if (!project.design) {
+        options.noDesignNote = QStringLiteral("<b>Not run</b> (<code>--no-plan</code>, and the project holds no "
+                                              "stored planner comparison).");
+    }
+
+    std::unique_ptr<widgets::SimulationRun> run;
+    if (!simulatePlanner.empty()) {
+        if (!project.design)
+            throw UsageError{"--simulate needs a planner comparison: the project has none and --no-plan was given"};
+        const planning::PlannerRun* plan = planning::findComparisonRun(project.design->result, simulatePlanner);
+        if (!plan || !plan->plan.trajectory) {
+            std::string names;
+            for (const planning::PlannerRun& p : project.design->result.atComparison)
+                names += (names.empty() ? "" : ", ") + p.name;
+            throw ValidationError("--simulate " + simulatePlanner, "no such planner run (available: " + names + ")");
+        }
+        if (!fault) fault = worstFaultOf(*project.design, *plan);
+        sim::SimulationSettings settings =
+            project.simulation ? project.simulation->settings : sim::SimulationSettings{};
+        settings.faults.clear();
+        for (const RotorFault& f : fault->first.faults) settings.faults.push_back({fault->second, f.rotor, f.capacity});
+        settings.duration_s = 0;  // the plan's duration
+        const planning::Mission mission =
+            project.mission ? project.mission->mission : planning::makeVivianiMission();
+        sim::SimulationOptions simOptions;
+        simOptions.errorSampleTimes_s = planning::waypointTimes(mission, plan->plan.duration_s);
+        CancelFlag never;
+        run = std::make_unique<widgets::SimulationRun>();
+        run->planner = QString::fromStdString(plan->name);
+        run->faults = settings.faults;
+        run->result = sim::runSimulation(project.airframe, *plan->plan.trajectory, settings, simOptions, &never);
+        out << "simulated " << plan->name << " with fault " << fault->first.name() << " at t = " << fault->second
+            << " s: " << (run->result.crashed ? "crashed (" + run->result.crashMessage + ")" : std::string("no crash"))
+            << ", e_R = " << run->result.metrics.eR_m << " m\n";
+    }
+
+    const QString error =
+        widgets::writeProjectReport(project, run.get(), QString::fromStdString(output), options);
+    if (!error.isEmpty()) {
+        err << "mavrisk report: " << error.toStdString() << "\n";
+        return kExitBadInput;
+    }
+    out << "wrote " << output << (tables.empty() ? "" : " and the tables in " + tables) << "\n";
+    return kExitOk;
+}
+
+}  // namespace mavrisk::cli
