@@ -18,6 +18,7 @@ add_library(mavrisk_widgets STATIC
   mesh_export.cpp
   version_info.cpp
   mission_editor.cpp
+  waypoint_table_model.cpp
   planner_panel.cpp
   path_view.cpp
   path_scene.cpp
