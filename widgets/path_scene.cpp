@@ -218,7 +218,7 @@ PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
     colourBar_->SetWidth(0.12);
     colourBar_->SetHeight(0.6);
     colourBar_->SetNumberOfLabels(5);
-    colourBar_->SetLabelFormat("%.1f");
+    colourBar_->SetLabelFormat("%.2f");
     colourBar_->GetTitleTextProperty()->SetColor(0.1, 0.1, 0.1);
     colourBar_->GetTitleTextProperty()->SetFontSize(13);
     colourBar_->GetTitleTextProperty()->ItalicOff();
@@ -325,6 +325,13 @@ void PathScene::rebuild(const PathSceneInput& input) {
         order_ << name;
         for (const auto& p : paths_[name]) extend(p);
     }
+    pathSpread_m_ = 0;
+    for (const QString& a : order_)
+        for (const QString& b : order_) {
+            const auto &pa = paths_[a], &pb = paths_[b];
+            if (a >= b || pa.size() != pb.size()) continue;
+            for (std::size_t k = 0; k < pa.size(); ++k) pathSpread_m_ = std::max(pathSpread_m_, (pa[k] - pb[k]).norm());
+        }
     std::vector<Eigen::Vector3d> flight;
     if (input.simulation) {
         const auto& samples = input.simulation->result.samples;
@@ -345,6 +352,15 @@ void PathScene::rebuild(const PathSceneInput& input) {
     for (int k = 0; k < 3; ++k) {
         bounds_[2 * k] = lo[k];
         bounds_[2 * k + 1] = hi[k];
+    }
+    vehicleScale_ = input.vehicleScale;
+    if (!(vehicleScale_ > 0)) {
+        double span = 0;
+        for (const Rotor& r : project.airframe.rotors) span = std::max(span, 2 * r.position_m.head<2>().norm());
+        const double wanted = span > 0 ? 0.08 * extent / span : 10;
+        vehicleScale_ = 1;
+        for (double f : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0})
+            if (std::abs(std::log(f / wanted)) < std::abs(std::log(vehicleScale_ / wanted))) vehicleScale_ = f;
     }
 
     {
@@ -474,6 +490,8 @@ void PathScene::rebuild(const PathSceneInput& input) {
                     .arg(design->result.comparisonTime_s, 0, 'f', 2);
         if (!input.selectedPlanner.isEmpty()) title += QStringLiteral(", selected ") + input.selectedPlanner;
         title += QStringLiteral("\nfault ") + QString::fromStdString(input.fault.name());
+        if (order_.size() > 1)
+            title += QStringLiteral("; the planners' paths lie within %1 m of each other").arg(pathSpread_m_, 0, 'f', 2);
         if (input.simulation)
             title += QStringLiteral(", simulated flight of ") + input.simulation->planner + QStringLiteral(" (dashed)");
         if (!designIsCurrent(project)) title += QStringLiteral("\n(computed from other inputs: re-run the comparison)");
@@ -516,7 +534,7 @@ void PathScene::buildVehicle(const PathSceneInput& input) {
     // Body frame R = Rz(psi) Ry(theta) Rx(phi), scaled up, at the plan's position.
     vtkNew<vtkTransform> pose;
     pose->PostMultiply();
-    pose->Scale(input.vehicleScale, input.vehicleScale, input.vehicleScale);
+    pose->Scale(vehicleScale_, vehicleScale_, vehicleScale_);
     pose->RotateX(roll * 180 / M_PI);
     pose->RotateY(pitch * 180 / M_PI);
     pose->RotateZ(psi * 180 / M_PI);
@@ -620,7 +638,7 @@ void PathScene::buildLegend(const PathSceneInput& input) {
                            QColor(20, 20, 20)});
     if (vehiclePosition_) {
         char text[160];
-        std::snprintf(text, sizeof text, "vehicle x%g at t = %.2f s: green healthy, red failed", input.vehicleScale,
+        std::snprintf(text, sizeof text, "vehicle x%g at t = %.2f s: rotors green healthy, red failed", vehicleScale_,
                       input.time_s);
         entries.push_back({legendSquare(), text, QColor(30, 110, 45)});
     }
@@ -633,9 +651,9 @@ void PathScene::buildLegend(const PathSceneInput& input) {
     // Height grows with the entries, width with the longest text; top-left under the title.
     std::size_t longest = 0;
     for (const auto& e : entries) longest = std::max(longest, e.text.size());
-    const double h = std::min(0.62, 0.04 * entries.size());
-    const double w = std::min(0.5, 0.05 + 0.0085 * longest);
-    legend_->GetPositionCoordinate()->SetValue(0.01, 0.88 - h);
+    const double h = std::min(0.6, 0.03 * entries.size());
+    const double w = std::clamp(0.03 + 0.0062 * longest, 0.2, 0.42);
+    legend_->GetPositionCoordinate()->SetValue(0.01, 0.9 - h);
     legend_->GetPosition2Coordinate()->SetValue(w, h);
 }
 
@@ -647,7 +665,9 @@ void PathScene::resetCamera() {
     camera->SetPosition(cx - 1.0, cy - 1.6, cz + 0.9);
     camera->SetViewUp(0, 0, 1);
     renderer_->ResetCamera(bounds_);
-    camera->Zoom(1.05);
+    // Leave the top-left corner to the title and the legend: the scene a little smaller, right of and below centre.
+    camera->SetWindowCenter(-0.14, -0.06);
+    camera->Zoom(0.95);
     renderer_->ResetCameraClippingRange();
 }
 

@@ -37,7 +37,8 @@ struct PathSceneInput {
     double time_s = 0;                          // the vehicle's time along the selected plan
     bool showVehicle = true;
     bool colourByMargin = false;  // the selected path coloured by its signed distance to `fault`'s set
-    double vehicleScale = 10;     // the airframe is drawn this many times its size
+    // The airframe is drawn this many times its size; 0: a round factor that makes it about 8 % of the scene.
+    double vehicleScale = 0;
 };
 
 class PathScene {
@@ -69,6 +70,9 @@ public:
     // Signed distances [N, N m] of the selected path's samples to the fault's set (empty when not coloured).
     const std::vector<double>& margins() const { return margins_; }
     QString title() const { return title_; }
+    double vehicleScaleUsed() const { return vehicleScale_; }
+    // Largest distance [m] between two planners' paths at the same sample (they overlap at this scale when small).
+    double pathSpread_m() const { return pathSpread_m_; }
 
     static QColor healthyRotorColour() { return QColor(46, 160, 67); }
     static QColor failedRotorColour() { return QColor(215, 40, 40); }
@@ -100,6 +104,7 @@ private:
     QString title_;
     QString referenceLabel_;
     double bounds_[6] = {0, 1, 0, 1, 0, 1};
+    double vehicleScale_ = 10, pathSpread_m_ = 0;
 };
 
 }  // namespace mavrisk::widgets

@@ -24,8 +24,9 @@ namespace mavrisk::widgets {
 namespace {
 
 void setBackground(vtkRenderer* renderer) {
-    renderer->SetBackground(1, 1, 1);
-    renderer->SetBackground2(0.86, 0.90, 0.95);
+    // Darker at the bottom than the admissible-set view: the white end of the margin colours must stay visible.
+    renderer->SetBackground(0.78, 0.81, 0.86);
+    renderer->SetBackground2(0.96, 0.97, 0.98);
     renderer->GradientBackgroundOn();
 }
 

@@ -7,6 +7,7 @@
 #include <QLabel>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QScrollArea>
 #include <QToolTip>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -223,7 +224,7 @@ void paintMap(QPainter& p, const QRectF& area, const StoredDesign& design, const
             p.setFont(f);
             p.setPen(Qt::black);
             p.drawText(QRectF(area.left(), panel.plot.top() + m * rh, panel.plot.left() - area.left() - 4, rh),
-                       Qt::AlignRight | Qt::AlignVCenter, modeName(design, m));
+                       Qt::AlignRight | Qt::AlignVCenter | Qt::TextDontClip, modeName(design, m));
         }
         p.setFont(normal);
 
@@ -432,14 +433,20 @@ ReadinessMapView::ReadinessMapView(Document* document, QWidget* parent) : QWidge
     bar->addWidget(status_, 1);
     layout->addLayout(bar);
     canvas_ = new ReadinessMapCanvas(this);
-    canvas_->setToolTip(QString());  // tooltips per cell (event())
-    layout->addWidget(canvas_, 1);
+    // Small multiples of a dozen planners need more height than a dock has: scroll rather than squash the rows.
+    scroll_ = new QScrollArea;
+    scroll_->setWidget(canvas_);
+    scroll_->setWidgetResizable(true);
+    scroll_->setFrameShape(QFrame::NoFrame);
+    scroll_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    layout->addWidget(scroll_, 1);
 
     connect(combo_, &QComboBox::currentIndexChanged, this, [this](int) {
         if (updatingCombo_) return;
         const QString planner = shownPlanner();
         followSelection_ = !planner.isEmpty();
         if (!planner.isEmpty()) document_->setSelectedPlanner(planner);
+        updateCanvasHeight();
         canvas_->update();
     });
     auto refresh = [this] {
@@ -491,6 +498,7 @@ void ReadinessMapView::rebuildCombo() {
     }
     combo_->setEnabled(design != nullptr);
     updatingCombo_ = false;
+    updateCanvasHeight();
     if (!design) {
         status_->clear();
     } else {
@@ -500,6 +508,15 @@ void ReadinessMapView::rebuildCombo() {
                              : tr("<span style='color:#a03000'>computed from other inputs than the current airframe, "
                                   "mission or planner: re-run the comparison</span>"));
     }
+}
+
+void ReadinessMapView::updateCanvasHeight() {
+    // Each panel keeps rows of at least 7 px (40 px per panel), plus the title and axis lines.
+    const auto& design = document_->project().design;
+    const int panels = design ? (shownPlanner().isEmpty() ? static_cast<int>(design->result.atComparison.size()) : 1) : 0;
+    const int modes = design ? modeCount(*design) : 0;
+    const int lineHeight = canvas_->fontMetrics().height();
+    canvas_->setMinimumHeight(std::max(160, panels * (lineHeight + 10 + std::max(40, 7 * modes)) + 4 * lineHeight + 30));
 }
 
 QPoint ReadinessMapView::cellCentre(const QString& planner, int sample, int mode) const {

@@ -13,6 +13,7 @@
 
 class QComboBox;
 class QLabel;
+class QScrollArea;
 
 namespace mavrisk::widgets {
 
@@ -40,12 +41,14 @@ public:
 private:
     friend class ReadinessMapCanvas;
     void rebuildCombo();
+    void updateCanvasHeight();
     void onCellClicked(const QPoint& pos);
 
     Document* document_;
     QComboBox* combo_;
     QLabel* status_;
     QWidget* canvas_;
+    QScrollArea* scroll_;
     bool updatingCombo_ = false;
     bool followSelection_ = true;  // the combo follows the document's selected planner unless "all" was chosen
 };

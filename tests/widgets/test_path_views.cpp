@@ -177,6 +177,7 @@ private slots:
         QTest::qWait(50);
         const QImage plain = view.grabImage();
         plain.save("/tmp/pv-path-view.png");
+        view.grab().save("/tmp/pv-path-view-widget.png");
         QVERIFY(drawnShare(plain) > 0.03);
 
         // Margin colouring: the selected path's samples against M3's set, the same numbers as the stored readiness.
