@@ -1,7 +1,6 @@
 // mavrisk report: the project report (HTML or PDF) headless. Needs Qt (fonts, images, the PDF
 // writer), so it is built into `mavrisk` only with the studio.
 #include <QApplication>
-#include <QDateTime>
 #include <QSurfaceFormat>
 #include <cmath>
 #include <cstdlib>
@@ -54,43 +53,6 @@ double parseTime(const std::string& text, const std::string& what) {
     if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0)
         throw UsageError{what + " needs a time >= 0 in seconds, got '" + text + "'"};
     return v;
-}
-
-planning::DesignSettings designSettingsFor(const Project& project, const planning::PlannerBlock& block) {
-    planning::DesignSettings design;
-    const int rotors = project.airframe.rotorCount();
-    if (!block.modes.empty()) {
-        design.modes = planning::plannerModes(block, rotors);
-    } else {
-        for (const FaultCase& f : enumerateFaultCases(rotors, 1))
-            if (f.order() == 1) design.modes.push_back(f);
-    }
-    design.rotorFailureProbability = block.rotorFailureProbability;
-    design.minimumModeProbability = block.minimumModeProbability;
-    design.rspStarMaxRounds = block.rspStarMaxRounds;
-    return design;
-}
-
-// The fault of a plan to inject: the single-fault mode with the most negative readiness margin and
-// the sample where it is smallest (all modes when none is a single fault).
-std::pair<FaultCase, double> worstFaultOf(const planning::StoredDesign& stored, const planning::PlannerRun& run) {
-    bool anySingle = false;
-    for (const FaultCase& f : stored.modes) anySingle |= f.order() == 1;
-    double worst = std::numeric_limits<double>::infinity();
-    std::size_t mode = 0, sample = 0;
-    for (std::size_t s = 0; s < run.readiness.size(); ++s)
-        for (std::size_t m = 0; m < run.readiness[s].size() && m < stored.modes.size(); ++m) {
-            if (anySingle && stored.modes[m].order() != 1) continue;
-            if (run.readiness[s][m] < worst) {
-                worst = run.readiness[s][m];
-                mode = m;
-                sample = s;
-            }
-        }
-    if (!std::isfinite(worst) || stored.modes.empty())
-        throw ValidationError("--simulate", "the plan of " + run.name + " has no readiness margins to pick a fault from");
-    const double t = sample < run.plan.samples.size() ? run.plan.samples[sample].t : 0.0;
-    return {stored.modes[mode], t};
 }
 
 }  // namespace
@@ -153,16 +115,9 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
     options.glFigures = platform != QLatin1String("offscreen") && platform != QLatin1String("minimal");
 
     if (!project.design && !noPlan) {
-        const planning::Mission mission =
-            project.mission ? project.mission->mission : planning::makeVivianiMission();
-        const planning::PlannerBlock block = project.planner.value_or(planning::PlannerBlock{});
-        auto stored = std::make_shared<planning::StoredDesign>();
-        const planning::DesignSettings design = designSettingsFor(project, block);
-        stored->result = planning::runDesignProcedure(project.airframe, mission, block.settings, design);
-        stored->modes = design.modes;
-        stored->inputs = designInputsJson(project);
-        stored->createdAt = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
-        project.design = stored;
+        // The same engine call as the studio's planner panel and `mavrisk plan`.
+        project.design = std::make_shared<planning::StoredDesign>(
+            runProjectDesign(project, projectDesignSettings(project)));
         options.designNote = QStringLiteral("Computed for this report by <code>mavrisk report</code> (not stored in "
                                             "the project file).");
     } else if (!project.design) {
@@ -181,7 +136,10 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
                 names += (names.empty() ? "" : ", ") + p.name;
             throw ValidationError("--simulate " + simulatePlanner, "no such planner run (available: " + names + ")");
         }
-        if (!fault) fault = worstFaultOf(*project.design, *plan);
+        if (!fault) fault = widgets::worstFaultOfPlan(*project.design, *plan);
+        if (!fault)
+            throw ValidationError("--simulate " + simulatePlanner,
+                                  "the plan has no readiness margins to pick a fault from; give --fault SPEC@TIME");
         sim::SimulationSettings settings =
             project.simulation ? project.simulation->settings : sim::SimulationSettings{};
         settings.faults.clear();

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -28,6 +29,9 @@
 #include "core/project.h"
 #include "core/sim/simulation_report.h"
 #include "widgets/document.h"
+#include "widgets/path_view.h"
+#include "widgets/readiness_map_view.h"
+#include "widgets/simulation_plots.h"
 #include "widgets/report_figures.h"
 #include "widgets/report_plots.h"
 #include "widgets/style.h"
@@ -279,33 +283,44 @@ void setsSection(Builder& b, const Project& project, const FaultTable& table, co
                                                                 .arg(kMaxSetFaults)
                                                           : QStringLiteral("the chosen faults"))));
     const AdmissibleSet healthy = computeAdmissibleSet(a, a.capacities());
-    b.figure(QStringLiteral("set_healthy"), report::paintAdmissibleSetPanels(a, healthy, nullptr, QString()),
-             QStringLiteral("Admissible set of the healthy airframe (%1 facets): (a), (b) yaw-free section projected "
-                            "onto the thrust-torque planes, (c) hover section. T in N, τx, τy in N m.")
-                 .arg(healthy.facets.size()));
+    struct Drawn {
+        FaultCase fault;
+        AdmissibleSet set;
+        HoverAnalysis hover;
+    };
+    std::vector<Drawn> drawn;
+    for (const FaultCase& f : faults)
+        drawn.push_back({f, computeAdmissibleSet(a, f.capacity(a.capacities())), analyzeHover(a, f)});
+
+    // The table first (it names the figures that follow).
+    int fig = b.nextFigureNumber();
     ReportTable sets{QStringLiteral("set_faults"),
-                     QStringLiteral("The cases drawn: class, margin of the hover wrench and size of the set."),
+                     QStringLiteral("The cases drawn: class, margin of the hover wrench [N | N m] and size of the set."),
                      {QStringLiteral("case"), QStringLiteral("class"), QStringLiteral("margin [N | N m]"),
                       QStringLiteral("facets"), QStringLiteral("dimension"), QStringLiteral("figure")}};
-    sets.rows.push_back({cell(QStringLiteral("healthy")), cell(QString()), cell(QString()),
-                         intCell(static_cast<int>(healthy.facets.size())), intCell(healthy.dimension),
-                         intCell(b.content.figures.back().number)});
-    for (const FaultCase& f : faults) {
-        const AdmissibleSet set = computeAdmissibleSet(a, f.capacity(a.capacities()));
-        const HoverAnalysis h = analyzeHover(a, f);
-        const QString name = QString::fromStdString(f.name());
-        const int fig = b.figure(QStringLiteral("set_%1").arg(name),
-                                 report::paintAdmissibleSetPanels(a, healthy, &set, name),
-                                 QStringLiteral("Admissible set after fault %1 (%2, margin %3; filled) over the "
-                                                "healthy set (dashed): (a), (b) yaw-free section projected onto the "
-                                                "thrust-torque planes, (c) hover section. T in N, τx, τy in N m.")
-                                     .arg(name, classLabel(h.hoverClass), fx(h.margin, 4)));
-        sets.rows.push_back({coloured(cell(name), style::classBackground(h.hoverClass)),
-                             coloured(cell(classLabel(h.hoverClass)), style::classBackground(h.hoverClass)),
-                             num(h.margin, fx(h.margin, 4)), intCell(static_cast<int>(set.facets.size())),
-                             intCell(set.dimension), intCell(fig)});
+    sets.rows.push_back({cell(QStringLiteral("healthy")), cell(QStringLiteral("–")), cell(QStringLiteral("–")),
+                         intCell(static_cast<int>(healthy.facets.size())), intCell(healthy.dimension), intCell(fig++)});
+    for (const Drawn& d : drawn) {
+        const QColor bg = style::classBackground(d.hover.hoverClass);
+        sets.rows.push_back({coloured(cell(QString::fromStdString(d.fault.name())), bg),
+                             coloured(cell(classLabel(d.hover.hoverClass)), bg),
+                             num(d.hover.margin, fx(d.hover.margin, 4)), intCell(static_cast<int>(d.set.facets.size())),
+                             intCell(d.set.dimension), intCell(fig++)});
     }
     b.table(sets);
+
+    b.figure(QStringLiteral("set_healthy"), report::paintAdmissibleSetPanels(a, healthy, nullptr, QString()),
+             QStringLiteral("Admissible set of the healthy airframe (%1 facets): (a), (b) yaw-free section τz = 0 "
+                            "projected onto the thrust-torque planes, (c) hover section. T in N, τx, τy in N m.")
+                 .arg(healthy.facets.size()));
+    for (const Drawn& d : drawn) {
+        const QString name = QString::fromStdString(d.fault.name());
+        b.figure(QStringLiteral("set_%1").arg(name), report::paintAdmissibleSetPanels(a, healthy, &d.set, name),
+                 QStringLiteral("Admissible set after fault %1 (%2, margin %3; filled) over the healthy set (dashed): "
+                                "(a), (b) yaw-free section τz = 0 projected onto the thrust-torque planes, (c) hover "
+                                "section. T in N, τx, τy in N m.")
+                     .arg(name, classLabel(d.hover.hoverClass), fx(d.hover.margin, 4)));
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -417,7 +432,7 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
         std::vector<ReportCell> row = {cell(QString::fromStdString(run.name))};
         for (std::size_t m = 0; m < r.modes.size(); ++m) {
             const double w = worstReadiness(run, m);
-            row.push_back(coloured(num(w, fx(w, 4)), w < 0 ? badColour() : goodColour()));
+            row.push_back(coloured(num(w, std::abs(w) < 1e-3 ? g(w, 3) : fx(w, 4)), w < 0 ? badColour() : goodColour()));
         }
         ready.rows.push_back(row);
     }
@@ -492,36 +507,69 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
 
 // The planners whose maps are drawn: RIP, RCP over all modes, RSP, RSP* (the paper's story).
 std::vector<const planning::PlannerRun*> storyRuns(const planning::DesignResult& r) {
+    auto wanted = [&](const planning::PlannerRun& run) {
+        return run.name == "RIP" || run.name == "RSP" || run.name == "RSP*" ||
+               (r.rcpIntersection && run.name == r.rcpIntersection->name);
+    };
+    int picked = 0;
+    for (const planning::PlannerRun& run : r.atComparison) picked += wanted(run);
     std::vector<const planning::PlannerRun*> out;
-    for (const planning::PlannerRun& run : r.atComparison)
-        if (run.name == "RIP" || run.name == "RSP" || run.name == "RSP*" ||
-            (r.rcpIntersection && run.name == r.rcpIntersection->name))
+    int spare = 4 - picked;  // single-mode designs: fill up with the per-mode RCP runs
+    for (const planning::PlannerRun& run : r.atComparison) {
+        if (wanted(run))
             out.push_back(&run);
-    if (out.size() < 4)  // single-mode designs: add the per-mode RCP runs
-        for (const planning::PlannerRun& run : r.atComparison)
-            if (out.size() < 4 && run.name.rfind("RCP", 0) == 0 &&
-                std::find(out.begin(), out.end(), &run) == out.end())
-                out.push_back(&run);
+        else if (spare > 0 && run.name.rfind("RCP", 0) == 0) {
+            out.push_back(&run);
+            --spare;
+        }
+    }
     return out;
 }
 
-void pathsSection(Builder& b, const Project& project, const ReportOptions& o) {
+void pathsSection(Builder& b, const Project& project, const SimulationRun* simulation, const ReportOptions& o) {
     b.heading(headings()[4]);
     if (!project.design) {
         b.para(QStringLiteral("<b>Not run.</b> Paths and readiness maps come from the planner comparison (Section 4)."));
         return;
     }
-    const planning::DesignResult& r = project.design->result;
-    const planning::Mission mission =
-        project.mission ? project.mission->mission : planning::makeVivianiMission();
+    const planning::StoredDesign& stored = *project.design;
+    const planning::DesignResult& r = stored.result;
+    const planning::Mission mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
     b.para(QStringLiteral("Planned paths of every planner at T = %1 s and the fault-readiness maps: the signed margin "
                           "of the planned wrench to each fault's admissible set along the plan (> 0 inside; "
                           "negative: that fault at that moment leaves the vehicle unable to follow the plan).")
                .arg(fx(r.comparisonTime_s, 2)));
-    if (!o.glFigures)
-        b.note(QStringLiteral("The 3D path view needs an X display (VTK); this report was made without one, so the "
-                              "paths are drawn as projections. Run under <code>xvfb-run -a</code> for the 3D "
-                              "picture."));
+    if (o.glFigures) {
+        // The 3D view of the studio's path dock: the simulated plan (or RIP) coloured by its margin to the
+        // fault flown (or RIP's worst fault), the vehicle at that fault's moment.
+        PathPictureOptions picture;
+        picture.simulation = simulation;
+        picture.colourByMargin = true;
+        QString what;
+        if (simulation && !simulation->faults.empty()) {
+            picture.planner = simulation->planner;
+            for (const sim::FaultEvent& e : simulation->faults) picture.fault.faults.push_back({e.rotor, e.capacity});
+            picture.time = simulation->faults.front().time_s;
+            what = QStringLiteral("the simulated %1 plan and its flight").arg(esc(simulation->planner));
+        } else if (const planning::PlannerRun* rip = planning::findComparisonRun(r, "RIP")) {
+            if (const auto worst = worstFaultOfPlan(stored, *rip)) {
+                picture.planner = QStringLiteral("RIP");
+                picture.fault = worst->first;
+                picture.time = worst->second;
+            }
+            what = QStringLiteral("the RIP plan");
+        }
+        const QString faultName = QString::fromStdString(picture.fault.name());
+        b.figure(QStringLiteral("paths_3d"), renderPathPicture(project, picture, QSize(1400, 1000)),
+                 QStringLiteral("3D view of the waypoints and every planner's path at T = %1 s (axes in m); %2 "
+                                "coloured by the margin to fault %3's admissible set (red where that fault would "
+                                "be fatal), the vehicle drawn at t = %4 s with its failed rotors.")
+                     .arg(fx(r.comparisonTime_s, 2), what, faultName, fx(picture.time.value_or(0), 2)),
+                 90);
+    } else {
+        b.note(QStringLiteral("The 3D path picture needs an X display (VTK); this report was made without one. Run "
+                              "the command under <code>xvfb-run -a</code> for it."));
+    }
     b.figure(QStringLiteral("paths"), report::paintPlannedPaths(r, mission),
              QStringLiteral("Planned paths at T = %1 s: (a) top view x, y [m] with the waypoints (black dots), "
                             "(b) altitude z [m] over time t [s].")
@@ -530,10 +578,22 @@ void pathsSection(Builder& b, const Project& project, const ReportOptions& o) {
     if (!runs.empty() && !r.modes.empty()) {
         QStringList names;
         for (const planning::PlannerRun* run : runs) names << QString::fromStdString(run->name);
-        b.figure(QStringLiteral("readiness"), report::paintReadinessMaps(r, runs),
+        const int modes = static_cast<int>(r.modes.size());
+        const int height = std::clamp(static_cast<int>(runs.size()) * (70 + 16 * modes) + 80, 260, 1400);
+        QImage maps(1000, height * static_cast<int>(1), QImage::Format_ARGB32_Premultiplied);
+        maps.fill(Qt::white);
+        {
+            // One map per planner, stacked (the dock's drawing; one colour scale per map).
+            QPainter painter(&maps);
+            const int each = height / static_cast<int>(runs.size());
+            for (std::size_t k = 0; k < runs.size(); ++k)
+                painter.drawImage(QPoint(0, static_cast<int>(k) * each),
+                                  renderReadinessMap(stored, runs[k]->name, QSize(1000, each)));
+        }
+        b.figure(QStringLiteral("readiness"), maps,
                  QStringLiteral("Fault-readiness maps of %1: time t [s] along x, fault mode along y, colour the signed "
-                                "margin [N | N m] of the planned wrench to that mode's admissible set (red outside, "
-                                "green inside; one colour scale for all maps).")
+                                "margin [N | N m] of the planned wrench to that mode's admissible set (red outside: "
+                                "that fault at that moment would be fatal; green inside).")
                      .arg(names.join(QStringLiteral(", "))));
     }
 }
@@ -607,11 +667,11 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     b.table(metrics);
 
     if (!res.samples.empty())
-        b.figure(QStringLiteral("simulation"), report::paintSimulationPlots(project.airframe, res),
-                 QStringLiteral("Simulated flight of the %1 plan: (a) reference (dashed) and actual position x, y, z "
-                                "[m] over t [s], (b) tracking error |r − p| [m], (c) rotor speeds [rad/s] with the "
-                                "limit ω_max (dashed), (d) true capacity θ (dashed) and RLS estimate θ̂ [–]. Fault "
-                                "events are marked by vertical lines.")
+        b.figure(QStringLiteral("simulation"), renderSimulationPlots(*run, QSize(1100, 800)),
+                 QStringLiteral("Simulated flight of the %1 plan (the Simulation panel's plots): reference and flown "
+                                "position x, y, z [m] over t [s], tracking error |e| [m], rotor speeds [rad/s] with "
+                                "the limit ω_max, true capacity θ (dashed) and the RLS estimate θ̂ [–]; fault events "
+                                "and a crash are marked.")
                      .arg(esc(run->planner)));
 }
 
@@ -771,8 +831,9 @@ QString tableHtml(const ReportTable& t) {
     for (std::size_t part = 0; part < parts.size(); ++part) {
         if (parts.size() > 1)
             out += QStringLiteral("<p class=\"part\">(part %1 of %2)</p>").arg(part + 1).arg(parts.size());
-        out += QStringLiteral(
-            "<table class=\"data\" border=\"1\" cellspacing=\"0\" cellpadding=\"3\" width=\"100%\"><thead><tr>");
+        const int shown = 1 + parts[part].second - parts[part].first;
+        out += QStringLiteral("<table class=\"data\" border=\"1\" cellspacing=\"0\" cellpadding=\"3\"%1><thead><tr>")
+                   .arg(shown >= 6 ? QStringLiteral(" width=\"100%\"") : QString());
         auto header = [&](int c) { out += QStringLiteral("<th>%1</th>").arg(esc(t.columns[c])); };
         header(0);
         for (int c = parts[part].first; c < parts[part].second; ++c) header(c);
@@ -917,6 +978,25 @@ QString csvField(const QString& s) {
 
 QStringList reportSectionHeadings() { return headings(); }
 
+std::optional<std::pair<FaultCase, double>> worstFaultOfPlan(const planning::StoredDesign& stored,
+                                                            const planning::PlannerRun& run) {
+    bool anySingle = false;
+    for (const FaultCase& f : stored.modes) anySingle |= f.order() == 1;
+    double worst = std::numeric_limits<double>::infinity();
+    std::size_t mode = 0, sample = 0;
+    for (std::size_t s = 0; s < run.readiness.size(); ++s)
+        for (std::size_t m = 0; m < run.readiness[s].size() && m < stored.modes.size(); ++m) {
+            if (anySingle && stored.modes[m].order() != 1) continue;
+            if (run.readiness[s][m] < worst) {
+                worst = run.readiness[s][m];
+                mode = m;
+                sample = s;
+            }
+        }
+    if (!std::isfinite(worst)) return std::nullopt;
+    return std::make_pair(stored.modes[mode], sample < run.plan.samples.size() ? run.plan.samples[sample].t : 0.0);
+}
+
 ReportContent buildProjectReport(const Project& project, const SimulationRun* simulation, const ReportOptions& options) {
     Builder b;
     const Airframe& a = project.airframe;
@@ -933,7 +1013,7 @@ ReportContent buildProjectReport(const Project& project, const SimulationRun* si
     faultSection(b, a, table, settings);
     setsSection(b, project, table, options);
     plannerSection(b, project, options);
-    pathsSection(b, project, options);
+    pathsSection(b, project, simulation, options);
     simulationSection(b, project, simulation);
     paperSection(b, a);
     dataSection(b);

@@ -18,6 +18,10 @@
 
 namespace mavrisk {
 struct Project;
+namespace planning {
+struct StoredDesign;
+struct PlannerRun;
+}  // namespace planning
 }
 
 namespace mavrisk::widgets {
@@ -46,6 +50,12 @@ constexpr int kMaxSetFaults = 4;
 QString writeProjectReport(const Project& project, const SimulationRun* simulation, const QString& path);
 QString writeProjectReport(const Project& project, const SimulationRun* simulation, const QString& path,
                            const ReportOptions& options);
+
+// The fault of a plan that a report (or `mavrisk report --simulate`) injects by default: the
+// single-fault mode with the most negative readiness margin along the plan and the time of that
+// sample (all modes when none is a single fault). None when the run has no margins.
+std::optional<std::pair<FaultCase, double>> worstFaultOfPlan(const planning::StoredDesign& design,
+                                                            const planning::PlannerRun& run);
 
 // --- The content, for tests and other front ends ---
 

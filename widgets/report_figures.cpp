@@ -286,7 +286,7 @@ QImage paintAirframeLayout(const Airframe& airframe, const FaultCase& fault, int
     }
 
     // Body axes at the hub: x forward (up), y left (left).
-    const double axisLen = std::min(0.55 * reach * scale, plotSide * 0.2);
+    const double axisLen = std::min(std::max(0.3 * reach * scale - disc * scale, 0.12 * reach * scale), plotSide * 0.14);
     const QFont axisFont = pixelFont(side / 32, true);
     p.setFont(axisFont);
     auto axis = [&](const QPointF& dir, const QColor& c, const QString& label) {
@@ -387,7 +387,7 @@ QImage paintAdmissibleSetPanels(const Airframe& airframe, const AdmissibleSet& h
             const int axisIndex = panel + 1;  // tau_x or tau_y in the mesh's (T, tau_x, tau_y)
             PlotFrame frame(area, -torqueHalf, torqueHalf, 0, thrustMax);
             frame.drawAxes(p, tauLabel[panel], QStringLiteral("T [N]"),
-                           QStringLiteral("(%1) τz = 0, all %2").arg(QChar('a' + panel)).arg(panel == 0 ? "τy" : "τx"),
+                           QStringLiteral("(%1) τz = 0, seen along %2").arg(QChar('a' + panel)).arg(panel == 0 ? "τy" : "τx"),
                            fontPx);
             p.save();
             p.setClipRect(area);
@@ -404,7 +404,7 @@ QImage paintAdmissibleSetPanels(const Airframe& airframe, const AdmissibleSet& h
             PlotFrame frame(area, -half, half, -half, half);
             frame.equalizeScale();
             frame.drawAxes(p, tauLabel[0], tauLabel[1],
-                           QStringLiteral("(c) hover: T = m g = %1 N, τz = 0").arg(mg, 0, 'f', 2), fontPx);
+                           QStringLiteral("(c) hover: T = %1 N, τz = 0").arg(mg, 0, 'f', 2), fontPx);
             p.save();
             p.setClipRect(area);
             drawSet(p, frame, hh, healthyColour, faultSet == nullptr, lineWidth);
