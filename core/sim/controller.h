@@ -1,6 +1,7 @@
 #pragma once
-// PD tracking controller of Sec. 2.4 (eqs. 21, 23, 25-28) and control allocation (eq. 42 or the
-// exact bounded least squares of eq. 31).
+// PD tracking controller of Sec. 2.4 (eqs. 21, 23, 25-28), with an exact thrust-vector attitude
+// reference beside the paper's small-angle one, and control allocation (eq. 42 or the exact
+// bounded least squares of eq. 31).
 #include <Eigen/Core>
 
 #include "core/bvls.h"
@@ -28,16 +29,56 @@ struct Measurement {
 
 struct ControlOutput {
     Wrench demanded = Wrench::Zero();                        // [T, tau] from eqs. (21), (23)
-    Eigen::Vector3d eulerRef_rad = Eigen::Vector3d::Zero();  // [phi_ref, theta_ref, psi_ref] of eq. (26)
+    Eigen::Vector3d eulerRef_rad = Eigen::Vector3d::Zero();  // [phi_ref, theta_ref, psi_ref] (eq. 26 or exact)
 };
+
+// How the horizontal acceleration command becomes roll/pitch references and a thrust.
+//  SmallAngle (the paper, eqs. 21, 23, 25-28, default): phi, theta linear in the acceleration
+//    command (eq. 26), thrust m (g + z''), Euler-angle accelerations used as body angular
+//    accelerations (eq. 23). Exact near hover; at large accelerations it asks for the wrong (and
+//    unbounded) tilt: the paper's calibrated mission (Viviani a = 23.5 m at the RIP minimum time)
+//    needs ~1.9 g horizontally, for which eq. (26) asks for > 100 deg and the flight is lost
+//    although the rotors could give the sqrt(1 + 1.9^2) = 2.15 g of specific force it needs.
+//  Exact (beyond the paper): thrust-vector inversion. The desired specific force
+//    f = a_cmd + g e_z (a_cmd: eq. 25 horizontally, eq. 21's z'' + PD vertically) sets the body z
+//    axis along f; roll and pitch are the ZYX Euler angles of that axis at the reference yaw psi
+//    (theta = atan2(f'_x, f_z), phi = atan2(-f'_y, |(f'_x, f_z)|), f' = Rz(-psi) f), and the
+//    thrust is T = m |f|. The references' first and second time derivatives come from the map
+//    evaluated along the commanded acceleration's second-order Taylor curve
+//    a(t +- e) = a +- e j + e^2/2 s (j, s: the jerk/snap commands of eq. 28, psi likewise), by
+//    central differences with e = 1 ms: exact for the quadratic curve up to O(e^2) of the map's
+//    higher derivatives (~1e-6 relative), with round-off ~1e-10 rad/s^2. The attitude loop is
+//    the PD of eq. (23) with its gains per body axis, on SO(3) (the geometric law of Lee et al.
+//    2010: e_R from R_d^T R, e_w = w - R^T R_d w_d, tau = J (-kp e_R - kd e_w - w x R^T R_d w_d +
+//    R^T R_d w_d') + w x J w, w_d and w_d' from R_d at t and t +- e), so that roll/pitch errors are
+//    the thrust axis's and the yaw error the heading's whatever the tilt (Euler-angle errors mix
+//    them at large roll), and the allocation gives up yaw torque first at the speed limits
+//    (Allocator::setYawLowPriority): multirotors have little yaw authority. The horizontal
+//    acceleration the measured attitude produces (the loop closure of eq. 28) is the exact
+//    (g + z''_cmd) Rz(psi) [tan theta, -tan phi / cos theta] instead of eq. (19). Near hover
+//    every term reduces to its small-angle counterpart.
+enum class AttitudeReference { SmallAngle, Exact };
+const char* attitudeReferenceName(AttitudeReference a);  // "small-angle" / "exact"
+
+// Roll and pitch (ZYX at yaw psi) that put the body z axis along f = accel + g e_z, and |f| [m/s^2]
+// (f_z kept at least 0.1 g: a command to fall faster than gravity would flip the vehicle).
+struct TiltReference {
+    double phi = 0, theta = 0, specificForce = 0;
+};
+TiltReference tiltForAcceleration(const Eigen::Vector3d& accel, double psi, double gravity);
 
 class PdTrackingController {
 public:
-    PdTrackingController(const Airframe& airframe, const PdGains& gains);
+    PdTrackingController(const Airframe& airframe, const PdGains& gains,
+                         AttitudeReference mode = AttitudeReference::SmallAngle);
     ControlOutput update(const FlatOutputSample& ref, const Measurement& meas) const;
 
 private:
+    ControlOutput updateSmallAngle(const FlatOutputSample& ref, const Measurement& meas) const;
+    ControlOutput updateExact(const FlatOutputSample& ref, const Measurement& meas) const;
+
     PdGains gains_;
+    AttitudeReference mode_;
     double mass_kg_, gravity_mps2_;
     Eigen::Vector3d inertia_kgm2_;
 };
@@ -58,6 +99,11 @@ public:
     // `dither` (squared speeds), if given, adds its null-space part (wrench unchanged) before clipping.
     const Result& allocate(const Wrench& demanded, const RotorVector& thetaHat, const RotorVector* dither = nullptr);
 
+    // At the speed limits, give up yaw torque first (pinv: the largest fraction of tau_z that keeps
+    // every rotor within its limits; bvls: the yaw residual weighted 0.1). Used with the exact
+    // attitude reference, whose steep manoeuvres need the thrust axis more than the heading.
+    void setYawLowPriority(bool on) { yawLowPriority_ = on; }
+
     // d - B^+ B d: the part of a squared-speed perturbation that leaves the wrench unchanged.
     RotorVector nullSpaceComponent(const RotorVector& d, const RotorVector& thetaHat) const;
 
@@ -68,6 +114,7 @@ private:
     ActuationMatrix A_;
     RotorVector upper_;  // omega_max^2
     AllocationMethod method_;
+    bool yawLowPriority_ = false;
     Result result_;
     Eigen::VectorXd warmStart_;
 };

@@ -169,8 +169,9 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
     Plant plant(airframe, settings.motorTimeConstant_s);
     const RotorVector nominalTheta = plant.trueCapacity();
     result.omegaMax_radps = plant.omegaMax();
-    PdTrackingController controller(airframe, settings.gains);
+    PdTrackingController controller(airframe, settings.gains, settings.attitudeReference);
     Allocator allocator(plant.actuation(), plant.omegaMax(), settings.allocation);
+    allocator.setYawLowPriority(settings.attitudeReference == AttitudeReference::Exact);
     RotorCapacityEstimator estimator(airframe, settings.estimation, h, nominalTheta);
     RotorVector thetaHat = nominalTheta;  // fault-ignorant belief unless the estimator runs
     Noise noise(settings.noise);
@@ -183,6 +184,24 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         state.euler_rad = {0, 0, r0.q[3]};
         const auto& hover = allocator.allocate(hoverWrench(airframe), thetaHat);
         state.rotorSpeed_radps = hover.speedSquared.cwiseSqrt();
+    }
+    if (options.startOnReference && !options.initialState) {
+        const double g = airframe.gravity_mps2, eps = 1e-4;
+        const FlatOutputSample r0 = reference.evaluate(0.0), r1 = reference.evaluate(std::min(eps, reference.duration()));
+        const TiltReference t0 = tiltForAcceleration(r0.d2q.head<3>(), r0.q[3], g);
+        const TiltReference t1 = tiltForAcceleration(r1.d2q.head<3>(), r1.q[3], g);
+        const Eigen::Vector3d euler(t0.phi, t0.theta, r0.q[3]);
+        const Eigen::Vector3d eulerDot = Eigen::Vector3d(t1.phi - t0.phi, t1.theta - t0.theta, r1.q[3] - r0.q[3]) / eps;
+        const EulerTrig c(euler);
+        Eigen::Matrix3d W;  // body rates from Euler rates, the inverse of eqs. (5)-(6)
+        W << 1, 0, -c.sth, 0, c.cphi, c.sphi * c.cth, 0, -c.sphi, c.cphi * c.cth;
+        state.position_m = r0.q.head<3>();
+        state.euler_rad = euler;
+        state.velocity_mps = plant.rotation(euler).transpose() * r0.dq.head<3>();
+        state.rates_radps = W * eulerDot;
+        Wrench thrust = Wrench::Zero();
+        thrust[0] = airframe.mass_kg * t0.specificForce;
+        state.rotorSpeed_radps = allocator.allocate(thrust, thetaHat).speedSquared.cwiseSqrt();
     }
     if (options.initialState) {
         state = *options.initialState;

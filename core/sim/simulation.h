@@ -52,6 +52,9 @@ struct SimulationSettings {
     double outputInterval_s = 0.01;     // time-series spacing; 0: every step
     PdGains gains;
     AllocationMethod allocation = AllocationMethod::PseudoInverse;
+    // small-angle: the paper's eq. (26); exact: thrust-vector inversion for steep manoeuvres
+    // (see controller.h).
+    AttitudeReference attitudeReference = AttitudeReference::SmallAngle;
     EstimationSettings estimation;
     SensorNoise noise;
     CrashLimits limits;
@@ -119,6 +122,10 @@ struct SimulationOptions {
     std::vector<double> errorSampleTimes_s;
     // Start state; default: at rest at the reference's start, rotors at the hover allocation.
     std::optional<PlantState> initialState;
+    // Start in the reference's own state instead (planned missions may begin in motion): its
+    // position, velocity, the attitude whose thrust axis gives its acceleration (exact inversion)
+    // with the matching body rates, rotors at the allocation of that thrust. Ignored with initialState.
+    bool startOnReference = false;
 };
 
 // Runs the closed loop. Throws ValidationError for bad settings, CancelledError when `sink` asks.

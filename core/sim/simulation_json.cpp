@@ -14,6 +14,12 @@ AllocationMethod parseAllocationMethod(const std::string& name, const std::strin
     throw ValidationError(field, "must be \"pinv\" or \"bvls\", got \"" + name + "\"");
 }
 
+AttitudeReference parseAttitudeReference(const std::string& name, const std::string& field) {
+    if (name == "small-angle") return AttitudeReference::SmallAngle;
+    if (name == "exact") return AttitudeReference::Exact;
+    throw ValidationError(field, "must be \"small-angle\" or \"exact\", got \"" + name + "\"");
+}
+
 namespace {
 
 const json& optionalObject(const json& obj, const std::string& key, const std::string& path) {
@@ -131,7 +137,8 @@ ReferenceSpec referenceFromJson(const json& j, const std::string& path) {
 SimulationSetup simulationSetupFromJson(const json& block, int rotorCount, const std::string& path) {
     if (!block.is_object()) throw ValidationError(path, "must be an object, got " + describe(block));
     rejectUnknownKeys(block,
-                      {"step", "duration", "motor_time_constant", "output_interval", "allocation", "gains",
+                      {"step", "duration", "motor_time_constant", "output_interval", "allocation",
+                       "attitude_reference", "gains",
                        "estimation", "noise", "limits", "faults", "reference"},
                       path);
     SimulationSetup setup;
@@ -142,6 +149,9 @@ SimulationSetup simulationSetupFromJson(const json& block, int rotorCount, const
     s.outputInterval_s = optionalNumber(block, "output_interval", path, s.outputInterval_s);
     if (block.contains("allocation"))
         s.allocation = parseAllocationMethod(requireString(block, "allocation", path), join(path, "allocation"));
+    if (block.contains("attitude_reference"))
+        s.attitudeReference = parseAttitudeReference(requireString(block, "attitude_reference", path),
+                                                     join(path, "attitude_reference"));
     s.gains = gainsFromJson(optionalObject(block, "gains", path), join(path, "gains"));
     s.estimation = estimationFromJson(optionalObject(block, "estimation", path), join(path, "estimation"));
     s.noise = noiseFromJson(optionalObject(block, "noise", path), join(path, "noise"));
@@ -184,6 +194,7 @@ json simulationSetupToJson(const SimulationSetup& setup) {
             {"motor_time_constant", s.motorTimeConstant_s},
             {"output_interval", s.outputInterval_s},
             {"allocation", allocationMethodName(s.allocation)},
+            {"attitude_reference", attitudeReferenceName(s.attitudeReference)},
             {"gains",
              {{"kp_z", s.gains.kpZ},
               {"kd_z", s.gains.kdZ},

@@ -5,6 +5,8 @@
 //   step 0.001 [s] RK4 step and control period     duration 0 [s] (0: the reference's)
 //   motor_time_constant 0.02 [s] (0: ideal)        output_interval 0.01 [s] (0: every step)
 //   allocation "pinv" (eq. 42) | "bvls" (eq. 31)
+//   attitude_reference "small-angle" (the paper's eq. 26) | "exact" (thrust-vector inversion, for
+//               steep manoeuvres such as the calibrated paper mission; see controller.h)
 //   gains: kp_z 16, kd_z 8, kp_xy 4, kd_xy 4, kp_attitude [144, 144, 36], kd_attitude [24, 24, 12]
 //   estimation: enabled true, memory 0.8 [s], prior_variance 10, filter_time_constant 0.01 [s],
 //               use_thrust true, excitation 0.05 (of the hover squared speed), excitation_frequency 2 [Hz]
@@ -49,5 +51,6 @@ std::unique_ptr<Trajectory> makeReference(const ReferenceSpec& spec);
 std::vector<double> referenceErrorSampleTimes(const ReferenceSpec& spec);
 
 AllocationMethod parseAllocationMethod(const std::string& name, const std::string& field);  // "pinv" | "bvls"
+AttitudeReference parseAttitudeReference(const std::string& name, const std::string& field);  // "small-angle" | "exact"
 
 }  // namespace mavrisk::sim
