@@ -1,18 +1,124 @@
 #pragma once
-// Planner comparison: fault modes of interest, design procedure (b)-(f) in the background, Tables 8-13.
+// Planner comparison (dock "Planner comparison"): step (a)'s fault modes of interest (all single,
+// all double, or a list such as "M1, M3, 2+5, M4@40%"), optional per-rotor failure probabilities
+// (FMEA), minimum-time search or a fixed time, RSP* rounds; the design procedure (b)-(f) runs in a
+// BackgroundJob on a snapshot of the project with progress naming the step and planner, and a
+// Cancel that stops at once. The result is stored in the project (Document::setDesign, undoable)
+// and shown as the paper's tables: minimum times (Tables 8, 10, 12), all planners at the
+// comparison time with violations per mode (Tables 9, 11, 13), RSP vs RSP*, and the step log.
 #include <QWidget>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/faults.h"
+
+class QCheckBox;
+class QGridLayout;
+class QGroupBox;
+class QLabel;
+class QLineEdit;
+class QProgressBar;
+class QPushButton;
+class QRadioButton;
+class QSpinBox;
+class QTabWidget;
+class QTableWidget;
 
 namespace mavrisk::widgets {
 
+class BackgroundJob;
 class Document;
+struct JobOutcome;
+
+// "M1, M3, 2+5, M4@40%" -> fault cases. Items are separated by commas; an item is a paper-style
+// name (M16 = rotors 1 and 6; M1-12 with 10+ rotors), rotors joined by '+' (2+5, M2+M5), a rotor
+// at a remaining capacity (M4@40% or 4@0.4), or anything parseFaultSpec accepts without commas
+// ("3:0.4", "healthy"). Throws ValidationError("fault modes, item 2 'M9'", ...) naming the item.
+std::vector<FaultCase> parseFaultModeList(const std::string& text, int rotorCount);
+// Fault cases back to the list's text (their names joined by ", ").
+std::string faultModeListText(const std::vector<FaultCase>& modes);
+// A spec for PlannerBlock.modes that parseFaultSpec reads back: "M16", "M1-12", "4:0.4".
+std::string storableFaultSpec(const FaultCase& fault);
 
 class PlannerPanel : public QWidget {
     Q_OBJECT
 public:
+    enum ModeChoice { AllSingle, AllDouble, List };
+    enum Table { MinimumTimes, AtComparison, RspStar, StepLog, TableCount };
+
     explicit PlannerPanel(Document* document, QWidget* parent = nullptr);
+    ~PlannerPanel() override;
+
+    // Step (a) choices, stored in the project's planner block (one undoable command each).
+    QString setModeChoice(ModeChoice choice, const QString& listText = {});
+    ModeChoice modeChoice() const;
+    QString setFailureProbabilities(const std::vector<double>& perRotor, double minimumModeProbability);
+    QString setRspStarMaxRounds(int rounds);
+    // Minimum-time search (none) or every planner at one time [s] (kept in the panel).
+    void setFixedTime(std::optional<double> t_s);
+
+    // Starts the comparison in the background; false (with the message shown) when the settings
+    // are unusable. Cancel stops it at once; the previous result stays.
+    bool run();
+    void cancel();
+    bool isRunning() const;
+    BackgroundJob* job() const { return job_; }
+
+    QString message() const;
+    QString banner() const;
+    QString stageText() const;
+    QProgressBar* progressBar() const { return progress_; }
+    QTableWidget* table(Table t) const { return tables_[t]; }
+    QString caption(Table t) const;
+    // Tab-separated text (header line, then rows) and CSV of a table as shown.
+    QString tableText(Table t) const;
+    QString tableCsv(Table t) const;
+    // Writes the table as CSV, or (".json") the whole result as designResultToJson.
+    QString exportTable(Table t, const QString& path);
+
+signals:
+    // A run ended: stored (true) or failed / cancelled (false).
+    void runFinished(bool stored);
+
+public slots:
+    void refresh();
 
 private:
+    void refreshSettings();
+    void refreshResults();
+    void refreshBanner();
+    void rebuildRotorBoxes(int rotorCount);
+    QString applyPlanner(const std::vector<std::string>& modes, const std::vector<double>& probabilities,
+                         double minimumProbability, int rounds, const QString& text);
+    void applyListText();
+    void applyProbabilityFields();
+    void onJobFinished(const JobOutcome& outcome);
+    void showMessage(const QString& message);
+    void selectPlannerRow(const QString& name);
+
     Document* document_;
+    BackgroundJob* job_;
+    QLabel* banner_ = nullptr;
+    QLabel* message_ = nullptr;
+    QRadioButton *allSingle_ = nullptr, *allDouble_ = nullptr, *list_ = nullptr;
+    QLineEdit* listText_ = nullptr;
+    QWidget* rotorBoxHolder_ = nullptr;
+    QGridLayout* rotorBoxLayout_ = nullptr;
+    std::vector<QCheckBox*> rotorBoxes_;
+    QGroupBox* fmea_ = nullptr;
+    QTableWidget* probabilities_ = nullptr;
+    QLineEdit* minimumProbability_ = nullptr;
+    QRadioButton *minimumTime_ = nullptr, *fixedTimeButton_ = nullptr;
+    QLineEdit* fixedTime_ = nullptr;
+    QSpinBox* rspRounds_ = nullptr;
+    QPushButton *runButton_ = nullptr, *cancelButton_ = nullptr, *clearButton_ = nullptr;
+    QProgressBar* progress_ = nullptr;
+    QLabel* stage_ = nullptr;
+    QTabWidget* tabs_ = nullptr;
+    QTableWidget* tables_[TableCount] = {};
+    QLabel* captions_[TableCount] = {};
+    bool refreshing_ = false;
 };
 
 }  // namespace mavrisk::widgets

@@ -1,0 +1,313 @@
+// Planner comparison panel: a run in the background fills the tables with exactly the engine's
+// numbers, the result is stored in the project (save + reopen shows the same tables), a cancelled
+// second run leaves the previous result intact while the event loop keeps turning, clear + undo,
+// and the fault-mode list syntax.
+#include <QCheckBox>
+#include <QFile>
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QTimer>
+
+#include "core/errors.h"
+#include "core/planning/design_procedure.h"
+#include "core/project.h"
+#include "test_helpers.h"
+#include "widgets/analysis_worker.h"
+#include "widgets/document.h"
+#include "widgets/planner_panel.h"
+
+using namespace mavrisk;
+using namespace mavrisk::widgets;
+using namespace mavrisk::widgets::testing;
+
+namespace {
+
+std::vector<FaultCase> allSingles(int rotors) {
+    std::vector<FaultCase> out;
+    for (const FaultCase& f : enumerateFaultCases(rotors, 1))
+        if (f.order() == 1) out.push_back(f);
+    return out;
+}
+
+QString fmt(double v, const char* spec = "%.4g") {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, spec, v);
+    return QString::fromLatin1(buf);
+}
+
+// The engine's result for the document's inputs, computed here directly.
+planning::DesignResult directRun(const Document& doc) {
+    const planning::PlannerBlock block = doc.plannerOrDefault();
+    planning::DesignSettings design;
+    design.modes = planning::plannerModes(block, doc.airframe().rotorCount());
+    design.rotorFailureProbability = block.rotorFailureProbability;
+    design.minimumModeProbability = block.minimumModeProbability;
+    design.rspStarMaxRounds = block.rspStarMaxRounds;
+    return planning::runDesignProcedure(doc.airframe(), doc.missionOrDefault().mission, block.settings, design);
+}
+
+QString allTables(const PlannerPanel& panel) {
+    QString s;
+    for (int t = 0; t < PlannerPanel::TableCount; ++t) s += panel.tableText(static_cast<PlannerPanel::Table>(t));
+    return s;
+}
+
+}  // namespace
+
+class TestPlannerPanel : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void faultModeListSyntax_data() {
+        QTest::addColumn<QString>("text");
+        QTest::addColumn<QString>("names");  // empty: refused
+        QTest::addColumn<QString>("message");
+        QTest::newRow("mixed") << "M1, M3, 2+5, M4@40%" << "M1, M3, M25, M4@40%" << "";
+        QTest::newRow("paper pair and fraction") << "M16, 3@0.5, m2+M7" << "M16, M3@50%, M27" << "";
+        QTest::newRow("rotor 9 of 8") << "M1, M9" << "" << "fault modes, item 2 'M9'";
+        QTest::newRow("rotor twice") << "2+2" << "" << "fault modes, item 1 '2+2': rotor 2 is named twice";
+        QTest::newRow("repeated") << "M1, M1" << "" << "fault modes, item 2 'M1': repeats an earlier item";
+        QTest::newRow("bad capacity") << "M4@lots" << "" << "fault modes, item 1 'M4@lots'";
+        QTest::newRow("empty") << " , " << "" << "fault modes: the list is empty";
+    }
+    void faultModeListSyntax() {
+        QFETCH(QString, text);
+        QFETCH(QString, names);
+        QFETCH(QString, message);
+        if (names.isEmpty()) {
+            try {
+                parseFaultModeList(text.toStdString(), 8);
+                QFAIL("accepted");
+            } catch (const ValidationError& e) {
+                QVERIFY2(QString::fromStdString(e.what()).startsWith(message), e.what());
+            }
+            return;
+        }
+        const std::vector<FaultCase> modes = parseFaultModeList(text.toStdString(), 8);
+        QCOMPARE(QString::fromStdString(faultModeListText(modes)), names);
+        // What the planner block stores reads back to the same cases.
+        for (const FaultCase& f : modes)
+            QCOMPARE(QString::fromStdString(parseFaultSpec(storableFaultSpec(f), 8).name()), QString::fromStdString(f.name()));
+    }
+
+    void modeChoicesAreUndoableEdits() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        PlannerPanel panel(&doc);
+        QCOMPARE(panel.modeChoice(), PlannerPanel::List);  // the project lists M1
+        QVERIFY(panel.setModeChoice(PlannerPanel::List, "M1, M3, 2+5, M4@40%").isEmpty());
+        QCOMPARE(doc.project().planner->modes, (std::vector<std::string>{"M1", "M3", "M25", "4:0.4"}));
+        QCOMPARE(doc.undoStack()->undoText(), QString("Fault modes: M1, M3, M25, M4@40%"));
+        QVERIFY(panel.findChild<QCheckBox*>("rotorMode3")->isChecked());
+        QVERIFY(!panel.findChild<QCheckBox*>("rotorMode2")->isChecked());
+        // The rotor check boxes edit the list.
+        panel.findChild<QCheckBox*>("rotorMode2")->setChecked(true);
+        QCOMPARE(doc.project().planner->modes.back(), std::string("M2"));
+        QVERIFY(panel.setModeChoice(PlannerPanel::AllDouble).isEmpty());
+        QCOMPARE(doc.project().planner->modes.size(), std::size_t(28));
+        QCOMPARE(panel.modeChoice(), PlannerPanel::AllDouble);
+        QVERIFY(!panel.setModeChoice(PlannerPanel::List, "M1, M9").isEmpty());  // refused: 8 rotors
+        QVERIFY(panel.message().startsWith("fault modes, item 2 'M9'"));
+        QCOMPARE(doc.project().planner->modes.size(), std::size_t(28));
+        QVERIFY(panel.setFailureProbabilities(std::vector<double>(8, 0.01), 1e-3).isEmpty());
+        QCOMPARE(doc.project().planner->minimumModeProbability, 1e-3);
+        QVERIFY(panel.setRspStarMaxRounds(4).isEmpty());
+        QVERIFY(!panel.setRspStarMaxRounds(0).isEmpty());
+        QCOMPARE(doc.project().planner->rspStarMaxRounds, 4);
+        QCOMPARE(doc.undoStack()->count(), 5);  // list, M2 box, all double, probabilities, rounds
+        while (doc.undoStack()->canUndo()) doc.undoStack()->undo();
+        QCOMPARE(doc.project().planner->modes, std::vector<std::string>{"M1"});
+        QCOMPARE(panel.modeChoice(), PlannerPanel::List);
+        QCOMPARE(doc.project().planner->rspStarMaxRounds, 10);
+    }
+
+    void runStoresTheEngineResultAndCancelKeepsIt() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        PlannerPanel panel(&doc);
+        panel.resize(1100, 800);
+        QVERIFY(panel.banner().startsWith("No planner comparison"));
+        QVERIFY(panel.setModeChoice(PlannerPanel::AllSingle).isEmpty());
+        QCOMPARE(panel.modeChoice(), PlannerPanel::AllSingle);
+
+        // The event loop keeps turning while the job runs.
+        int ticks = 0;
+        QTimer timer;
+        timer.setInterval(10);
+        connect(&timer, &QTimer::timeout, [&] { ++ticks; });
+        timer.start();
+        QSignalSpy finished(&panel, &PlannerPanel::runFinished);
+        QSignalSpy progress(panel.job(), &BackgroundJob::progressChanged);
+        const int commands = doc.undoStack()->count();
+        QTest::mouseClick(panel.findChild<QPushButton*>("runComparison"), Qt::LeftButton);
+        QVERIFY(panel.isRunning());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 120000);
+        const int ticksDuringRun = ticks;
+        timer.stop();
+        QVERIFY(finished.at(0).at(0).toBool());
+        qInfo("first run: %d timer ticks, %d progress reports, stage '%s'", ticksDuringRun, int(progress.count()),
+              qPrintable(panel.stageText()));
+        QVERIFY(ticksDuringRun > 0);
+        QVERIFY(progress.count() > 0);
+        // The stage text names the step and planner.
+        bool namedStep = false;
+        for (const auto& args : progress) namedStep = namedStep || args.at(1).toString().startsWith("(");
+        QVERIFY(namedStep);
+
+        // Stored in the project as one undoable command; current.
+        QVERIFY(doc.project().design);
+        QCOMPARE(doc.undoStack()->count(), commands + 1);
+        QCOMPARE(doc.undoStack()->undoText(), QString("Planner comparison (8 modes, T = 17.00 s)"));
+        QVERIFY(doc.designIsCurrent());
+        QVERIFY(panel.banner().isEmpty());
+        const auto stored = doc.project().design;
+        QCOMPARE(stored->modes.size(), std::size_t(8));
+
+        // The tables hold exactly the engine's numbers.
+        const planning::DesignResult direct = directRun(doc);
+        QVERIFY(direct.rip.tMin_s);
+        qInfo("RIP T_min %.4f s, comparison time %.4f s", *direct.rip.tMin_s, direct.comparisonTime_s);
+        QVERIFY(std::abs(*direct.rip.tMin_s - 16.21) <= 0.05);
+        QTableWidget* minTable = panel.table(PlannerPanel::MinimumTimes);
+        std::vector<const planning::PlannerRun*> searched{&direct.rip};
+        for (const auto& p : direct.rcp) searched.push_back(&p);
+        if (direct.rcpIntersection) searched.push_back(&*direct.rcpIntersection);
+        if (direct.rsp) searched.push_back(&*direct.rsp);
+        QCOMPARE(minTable->rowCount(), static_cast<int>(searched.size()));
+        QCOMPARE(minTable->rowCount(), 11);  // RIP, 8 RCP, RCP over all, RSP
+        for (int i = 0; i < minTable->rowCount(); ++i) {
+            const planning::PlannerRun& p = *searched[static_cast<std::size_t>(i)];
+            const int n = p.plan.waypointCount;
+            QCOMPARE(n, 21);
+            QCOMPARE(minTable->item(i, 0)->text(), QString::fromStdString(p.name));
+            QCOMPARE(minTable->item(i, 1)->data(Qt::UserRole).toDouble(), *p.tMin_s);
+            QCOMPARE(minTable->item(i, 1)->text(), fmt(*p.tMin_s, "%.2f"));
+            QCOMPARE(minTable->item(i, 2)->data(Qt::UserRole).toDouble(), p.plan.eR_m);
+            QCOMPARE(minTable->item(i, 3)->data(Qt::UserRole).toDouble(), p.plan.eR_m / n);
+            QCOMPARE(minTable->item(i, 4)->data(Qt::UserRole).toDouble(), p.plan.ePsi_rad);
+            QCOMPARE(minTable->item(i, 5)->data(Qt::UserRole).toDouble(), p.plan.ePsi_rad / n);
+            QCOMPARE(minTable->item(i, 2)->text(), fmt(p.plan.eR_m));
+        }
+        QCOMPARE(minTable->item(0, 1)->text(), QString("16.21"));
+        QTableWidget* cmp = panel.table(PlannerPanel::AtComparison);
+        QCOMPARE(cmp->rowCount(), static_cast<int>(direct.atComparison.size()));
+        QCOMPARE(cmp->columnCount(), 4 + 8);
+        for (int i = 0; i < cmp->rowCount(); ++i) {
+            const planning::PlannerRun& run = direct.atComparison[static_cast<std::size_t>(i)];
+            QCOMPARE(cmp->item(i, 0)->text(), QString::fromStdString(run.name));
+            QCOMPARE(cmp->item(i, 2)->data(Qt::UserRole).toDouble(), run.plan.eR_m);
+            QCOMPARE(cmp->item(i, 3)->data(Qt::UserRole).toDouble(), run.plan.ePsi_rad);
+            for (int m = 0; m < 8; ++m) {
+                const auto& v = run.violations[static_cast<std::size_t>(m)];
+                QCOMPARE(cmp->item(i, 4 + m)->data(Qt::UserRole).toInt(), v.pairs);
+                QCOMPARE(cmp->item(i, 4 + m)->data(Qt::UserRole + 1).toInt(), v.samples);
+                QCOMPARE(cmp->item(i, 4 + m)->text(), QString("%1 / %2").arg(v.pairs).arg(v.samples));
+            }
+        }
+        QVERIFY(panel.caption(PlannerPanel::AtComparison).contains("T = 17.00 s"));
+        QVERIFY(panel.caption(PlannerPanel::AtComparison).contains("(sample, inequality) pairs / distinct samples"));
+        QCOMPARE(panel.table(PlannerPanel::StepLog)->rowCount(), static_cast<int>(direct.steps.size()));
+        QCOMPARE(panel.table(PlannerPanel::RspStar)->item(1, 0)->text(), QString("RSP*"));
+        QCOMPARE(panel.table(PlannerPanel::RspStar)->item(1, 6)->text(), direct.rspStarClean ? QString("yes") : QString("no"));
+        const QString shownText = allTables(panel);
+        qInfo("%s", qPrintable(panel.tableText(PlannerPanel::MinimumTimes)));
+        qInfo("%s", qPrintable(panel.tableText(PlannerPanel::AtComparison)));
+        panel.grab().save("/tmp/planner_panel.png");
+
+        // Selecting a row selects the planner everywhere.
+        panel.table(PlannerPanel::AtComparison)->selectRow(cmp->rowCount() - 2);
+        QCOMPARE(doc.selectedPlanner(), cmp->item(cmp->rowCount() - 2, 0)->text());
+
+        // Export: the table as CSV, the result as the CLI's JSON.
+        QTemporaryDir dir;
+        QVERIFY(panel.exportTable(PlannerPanel::MinimumTimes, dir.filePath("t.csv")).isEmpty());
+        QFile csv(dir.filePath("t.csv"));
+        QVERIFY(csv.open(QIODevice::ReadOnly));
+        QCOMPARE(QString::fromUtf8(csv.readLine()).trimmed(),
+                 QString("planner,T_min [s],e_R [m],e_R/N [m],e_psi [rad],e_psi/N [rad]"));
+        QCOMPARE(QString::fromUtf8(csv.readLine()).trimmed().section(',', 0, 1), QString("RIP,16.21"));
+        QVERIFY(panel.exportTable(PlannerPanel::MinimumTimes, dir.filePath("r.json")).isEmpty());
+        QFile json(dir.filePath("r.json"));
+        QVERIFY(json.open(QIODevice::ReadOnly));
+        const auto j = nlohmann::json::parse(json.readAll().toStdString());
+        QCOMPARE(j.at("comparison_time").get<double>(), direct.comparisonTime_s);
+
+        // Saved with the project and shown again after reopening.
+        const QString path = dir.filePath("with-result.json");
+        doc.saveAs(path);
+        {
+            Document reopened;
+            reopened.openFile(path);
+            QVERIFY(reopened.project().design);
+            QVERIFY(reopened.designIsCurrent());
+            PlannerPanel again(&reopened);
+            QCOMPARE(allTables(again), shownText);
+            QVERIFY(again.banner().isEmpty());
+        }
+
+        // A second run with changed settings, cancelled mid-way: the previous result stays.
+        QVERIFY(panel.setModeChoice(PlannerPanel::AllDouble).isEmpty());
+        QVERIFY(panel.banner().contains("stale"));
+        const int commandsBefore = doc.undoStack()->count();
+        ticks = 0;
+        timer.start();
+        progress.clear();
+        finished.clear();
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(progress.count() >= 2, 60000);  // running for a while
+        QVERIFY(panel.isRunning());
+        QTest::mouseClick(panel.findChild<QPushButton*>("cancelComparison"), Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(!panel.isRunning(), 10000);
+        timer.stop();
+        qInfo("cancelled run: %d timer ticks, last stage before cancel '%s'", ticks,
+              qPrintable(progress.last().at(1).toString()));
+        QVERIFY(ticks > 0);
+        QCOMPARE(finished.count(), 0);  // nothing delivered
+        QVERIFY(doc.project().design == stored);
+        QCOMPARE(doc.undoStack()->count(), commandsBefore);
+        QCOMPARE(allTables(panel), shownText);
+        QVERIFY(panel.stageText().startsWith("Cancelled"));
+        QVERIFY(panel.banner().contains("stale"));
+
+        // Clear + undo.
+        QTest::mouseClick(panel.findChild<QPushButton*>("clearResults"), Qt::LeftButton);
+        QVERIFY(!doc.project().design);
+        QCOMPARE(panel.table(PlannerPanel::MinimumTimes)->rowCount(), 0);
+        QVERIFY(panel.banner().startsWith("No planner comparison"));
+        doc.undoStack()->undo();
+        QVERIFY(doc.project().design == stored);
+        QCOMPARE(allTables(panel), shownText);
+        // Undo of the mode change makes the result current again.
+        doc.undoStack()->undo();
+        QVERIFY(doc.designIsCurrent());
+        QVERIFY(panel.banner().isEmpty());
+    }
+
+    void fixedTimeRunsEveryPlannerThere() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        PlannerPanel panel(&doc);
+        panel.setFixedTime(18.0);
+        QSignalSpy finished(&panel, &PlannerPanel::runFinished);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 60000);
+        QVERIFY(finished.at(0).at(0).toBool());
+        const auto& r = doc.project().design->result;
+        QCOMPARE(r.comparisonTime_s, 18.0);
+        QCOMPARE(panel.table(PlannerPanel::MinimumTimes)->rowCount(), 0);
+        QVERIFY(panel.caption(PlannerPanel::MinimumTimes).contains("fixed time"));
+        QVERIFY(panel.caption(PlannerPanel::AtComparison).contains("T = 18.00 s"));
+        panel.setFixedTime(-1.0);
+        QVERIFY(!panel.run());
+        QVERIFY(panel.message().startsWith("fixed time: '-1'"));
+    }
+};
+
+QTEST_MAIN(TestPlannerPanel)
+#include "test_planner_panel.moc"
