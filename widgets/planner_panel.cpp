@@ -300,6 +300,7 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     sv->addWidget(fmea_);
     sv->addLayout(runRow);
     sv->addWidget(stage_);
+    sv->addStretch(1);  // spare height goes below the settings, not into the group boxes
     auto* scroll = new QScrollArea;
     scroll->setWidgetResizable(true);
     scroll->setWidget(settings);
@@ -345,6 +346,7 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     splitter->addWidget(results);
     splitter->setStretchFactor(0, 0);
     splitter->setStretchFactor(1, 1);
+    splitter->setSizes({250, 550});
     connect(copy, &QPushButton::clicked, this, [this] {
         QApplication::clipboard()->setText(tableText(static_cast<Table>(tabs_->currentIndex())));
     });
@@ -386,7 +388,11 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     });
     connect(document_, &Document::missionChanged, this, &PlannerPanel::refreshBanner);
     connect(document_, &Document::designChanged, this, &PlannerPanel::refreshResults);
-    connect(document_, &Document::projectReplaced, this, &PlannerPanel::refresh);
+    connect(document_, &Document::projectReplaced, this, [this] {
+        // A run of the previous project must not land in the new one.
+        if (job_->isBusy()) cancel();
+        refresh();
+    });
     connect(document_, &Document::selectedPlannerChanged, this, &PlannerPanel::selectPlannerRow);
     refresh();
 }
@@ -402,6 +408,7 @@ QString PlannerPanel::message() const { return message_->text(); }
 QString PlannerPanel::banner() const { return banner_->text(); }
 QString PlannerPanel::stageText() const { return stage_->text(); }
 QString PlannerPanel::caption(Table t) const { return captions_[t]->text(); }
+void PlannerPanel::showTable(Table t) { tabs_->setCurrentIndex(t); }
 bool PlannerPanel::isRunning() const { return job_->isBusy(); }
 
 void PlannerPanel::showMessage(const QString& message) {

@@ -71,6 +71,7 @@ public:
     QProgressBar* progressBar() const { return progress_; }
     QTableWidget* table(Table t) const { return tables_[t]; }
     QString caption(Table t) const;
+    void showTable(Table t);  // brings the table's tab to the front
     // Tab-separated text (header line, then rows) and CSV of a table as shown.
     QString tableText(Table t) const;
     QString tableCsv(Table t) const;

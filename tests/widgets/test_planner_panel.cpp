@@ -219,6 +219,13 @@ private slots:
         qInfo("%s", qPrintable(panel.tableText(PlannerPanel::MinimumTimes)));
         qInfo("%s", qPrintable(panel.tableText(PlannerPanel::AtComparison)));
         panel.grab().save("/tmp/planner_panel.png");
+        panel.showTable(PlannerPanel::AtComparison);
+        panel.grab().save("/tmp/planner_panel_comparison.png");
+        panel.showTable(PlannerPanel::RspStar);
+        panel.grab().save("/tmp/planner_panel_rsp.png");
+        panel.showTable(PlannerPanel::StepLog);
+        panel.grab().save("/tmp/planner_panel_steps.png");
+        panel.showTable(PlannerPanel::MinimumTimes);
 
         // Selecting a row selects the planner everywhere.
         panel.table(PlannerPanel::AtComparison)->selectRow(cmp->rowCount() - 2);
