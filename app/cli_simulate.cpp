@@ -4,9 +4,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
+#include <numbers>
+#include <optional>
 
 #include "app/cli.h"
 #include "core/errors.h"
+#include "core/planning/design_procedure.h"
+#include "core/planning/design_store.h"
+#include "core/planning/mission.h"
 #include "core/project.h"
 #include "core/sim/simulation.h"
 #include "core/sim/simulation_json.h"
@@ -17,18 +23,35 @@ namespace mavrisk::cli {
 namespace {
 
 const char* kHelp =
-    "Usage: mavrisk simulate PROJECT [--fault ROTOR@TIME[:CAPACITY]]... [--no-estimation]\n"
-    "                        [--allocation pinv|bvls] [--duration S] [--csv FILE|-] [--json FILE|-]\n"
+    "Usage: mavrisk simulate PROJECT [--plan NAME [--worst-fault]] [--fault ROTOR@TIME[:CAPACITY]]...\n"
+    "                        [--no-estimation] [--allocation pinv|bvls]\n"
+    "                        [--attitude-reference small-angle|exact] [--max-tilt DEG]\n"
+    "                        [--duration S] [--csv FILE|-] [--json FILE|-]\n"
     "\n"
-    "Flies the project's reference (the `simulation` block, default: the Viviani curve) with the\n"
-    "nonlinear 6-DOF model, the PD tracking controller and control allocation, and reports the\n"
-    "tracking errors, the rotor-capacity estimate and whether the vehicle crashed.\n"
+    "Flies the project's reference (the `simulation` block, default: the Viviani curve) or one\n"
+    "planner's plan with the nonlinear 6-DOF model, the PD tracking controller and control\n"
+    "allocation, and reports the tracking errors, the rotor-capacity estimate and whether the\n"
+    "vehicle crashed.\n"
+    "  --plan NAME       fly the plan of planner NAME (RIP, \"RCP M1\", RSP, RSP*, ...) at the\n"
+    "                    comparison time: from the project's stored design (`results.design`), or\n"
+    "                    when it has none, from the design procedure run now with the project's\n"
+    "                    planner block (as `mavrisk plan`). The flight starts in the plan's own\n"
+    "                    state (position, velocity, attitude); e_R is taken at its waypoint times.\n"
+    "                    The tilt limit is 89 deg unless --max-tilt or the simulation block sets\n"
+    "                    one (the calibrated paper plans need up to 87 deg).\n"
+    "  --worst-fault     with --plan: the worst single fault at the worst moment of that plan (the\n"
+    "                    mode and sample with the most negative readiness margin) is injected;\n"
+    "                    added to any --fault events\n"
     "  --fault R@T[:C]   rotor R (from 1) keeps capacity C (default 0: failed) from time T [s];\n"
     "                    repeatable; replaces the fault events of the project's simulation block\n"
     "  --no-estimation   fault-ignorant controller (no RLS; the allocation assumes healthy rotors)\n"
     "  --allocation M    pinv: pseudo-inverse, clipped (eq. 42, default); bvls: exact bounded\n"
     "                    least squares (eq. 31)\n"
-    "  --duration S      simulated time [s] (default: the reference's duration)\n"
+    "  --attitude-reference R  small-angle: the paper's eq. (26) (default); exact: thrust-vector\n"
+    "                    inversion for steep manoeuvres (needed by the calibrated paper plans,\n"
+    "                    which ask for ~2 g horizontally)\n"
+    "  --max-tilt DEG    crash when |roll| or |pitch| exceeds DEG (below 90; default 80)\n"
+    "  --duration S      simulated time [s] (default: the reference's or the plan's duration)\n"
     "  --csv FILE        time series with a header row and units; - for standard output\n"
     "  --json FILE       settings used and metrics; - for standard output\n"
     "Without --csv/--json - a summary is printed. A crash is a result, not an error (exit 0).\n";
@@ -74,10 +97,12 @@ std::string fmt(const char* f, double v) {
 }
 
 void printSummary(const Project& project, const sim::SimulationSetup& setup, const sim::SimulationResult& r,
-                  std::ostream& out) {
+                  const std::string& planDescription, std::ostream& out) {
     const sim::SimulationSettings& s = r.settings;
     out << "Airframe:    " << project.airframe.name << " (" << project.airframe.rotorCount() << " rotors)\n";
-    if (setup.reference.kind == sim::ReferenceSpec::Kind::Viviani)
+    if (!planDescription.empty())
+        out << "Reference:   " << planDescription << "\n";
+    else if (setup.reference.kind == sim::ReferenceSpec::Kind::Viviani)
         out << "Reference:   Viviani curve, a = " << setup.reference.viviani.radius_m
             << " m, z0 = " << setup.reference.viviani.baseHeight_m << " m, " << setup.reference.viviani.duration_s
             << " s\n";
@@ -87,7 +112,8 @@ void printSummary(const Project& project, const sim::SimulationSetup& setup, con
     out << "Controller:  PD tracking, allocation " << r.allocation << ", estimation "
         << (s.estimation.enabled ? "RLS (memory " + fmt("%.2f", s.estimation.memory_s) + " s)"
                                  : std::string("off (fault-ignorant)"))
-        << ", step " << s.step_s << " s\n";
+        << ", attitude reference " << sim::attitudeReferenceName(s.attitudeReference) << ", step " << s.step_s
+        << " s, tilt limit " << fmt("%.1f", s.limits.maxTilt_rad * 180 / std::numbers::pi) << " deg\n";
     out << "Faults:      ";
     if (s.faults.empty()) out << "none";
     for (std::size_t i = 0; i < s.faults.size(); ++i)
@@ -117,6 +143,70 @@ void printSummary(const Project& project, const sim::SimulationSetup& setup, con
     out << (r.crashed ? "CRASHED: " + r.crashMessage : std::string("Completed without a crash")) << "\n";
 }
 
+// The planner run to fly and where it came from.
+struct PlanChoice {
+    planning::StoredDesign design;
+    const planning::PlannerRun* run = nullptr;
+    planning::Mission mission;
+    std::string source;
+};
+
+PlanChoice choosePlan(const Project& project, const std::string& name) {
+    PlanChoice c;
+    c.mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
+    if (project.design) {
+        c.design = *project.design;
+        c.source = designIsCurrent(project) ? "the project's stored design"
+                                            : "the project's stored design (stale: computed from other inputs)";
+    } else {
+        // As `mavrisk plan`: the planner block's modes, else every single fault.
+        const planning::PlannerBlock block = project.planner.value_or(planning::PlannerBlock{});
+        const int rotors = project.airframe.rotorCount();
+        planning::DesignSettings design;
+        if (!block.modes.empty()) {
+            design.modes = planning::plannerModes(block, rotors);
+        } else {
+            for (const FaultCase& f : enumerateFaultCases(rotors, 1))
+                if (f.order() == 1) design.modes.push_back(f);
+        }
+        design.rotorFailureProbability = block.rotorFailureProbability;
+        design.minimumModeProbability = block.minimumModeProbability;
+        design.rspStarMaxRounds = block.rspStarMaxRounds;
+        c.design.result = planning::runDesignProcedure(project.airframe, c.mission, block.settings, design);
+        c.design.modes = design.modes;
+        c.source = "the design procedure run now (the project stores no design)";
+    }
+    c.run = planning::findComparisonRun(c.design.result, name);
+    if (!c.run || !c.run->plan.trajectory) {
+        std::string names;
+        for (const planning::PlannerRun& r : c.design.result.atComparison)
+            if (r.plan.trajectory) names += (names.empty() ? "" : ", ") + r.name;
+        throw ValidationError("--plan", "no planner \"" + name + "\" with a plan in " + c.source +
+                                            (names.empty() ? std::string(" (it has none)") : " (planners: " + names + ")"));
+    }
+    return c;
+}
+
+// The worst single fault (all modes when none is single) at the worst sample: the most negative
+// readiness margin of the plan.
+struct WorstFault {
+    FaultCase mode;
+    double time_s = 0, margin = 0;
+};
+
+std::optional<WorstFault> worstFault(const planning::StoredDesign& design, const planning::PlannerRun& run) {
+    bool anySingle = false;
+    for (const FaultCase& f : design.modes) anySingle |= f.order() == 1;
+    std::optional<WorstFault> worst;
+    for (std::size_t k = 0; k < run.readiness.size() && k < run.plan.samples.size(); ++k)
+        for (std::size_t m = 0; m < run.readiness[k].size() && m < design.modes.size(); ++m) {
+            if (anySingle && design.modes[m].order() != 1) continue;
+            if (!worst || run.readiness[k][m] < worst->margin)
+                worst = WorstFault{design.modes[m], run.plan.samples[k].t, run.readiness[k][m]};
+        }
+    return worst;
+}
+
 }  // namespace
 
 int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
@@ -124,12 +214,25 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
         out << kHelp;
         return kExitOk;
     }
-    std::string projectPath, jsonTarget, csvTarget, allocation, value;
+    std::string projectPath, jsonTarget, csvTarget, allocation, attitude, planName, value;
     std::vector<std::string> faultSpecs;
-    bool noEstimation = false;
-    double duration = -1;
+    bool noEstimation = false, injectWorst = false, havePlan = false;
+    double duration = -1, maxTiltDeg = -1;
     for (std::size_t i = 0; i < args.size(); ++i) {
-        if (takeValue(args, i, "--fault", value)) {
+        if (takeValue(args, i, "--plan", value)) {
+            planName = value;
+            havePlan = true;
+        } else if (args[i] == "--worst-fault") {
+            injectWorst = true;
+        } else if (takeValue(args, i, "--attitude-reference", value)) {
+            if (value != "small-angle" && value != "exact")
+                throw UsageError{"--attitude-reference must be small-angle or exact, got '" + value + "'"};
+            attitude = value;
+        } else if (takeValue(args, i, "--max-tilt", value)) {
+            maxTiltDeg = parseNumber(value, "--max-tilt");
+            if (maxTiltDeg <= 0 || maxTiltDeg >= 90)
+                throw UsageError{"--max-tilt needs degrees in (0, 90), got '" + value + "'"};
+        } else if (takeValue(args, i, "--fault", value)) {
             faultSpecs.push_back(value);
         } else if (takeValue(args, i, "--allocation", value)) {
             if (value != "pinv" && value != "bvls")
@@ -151,6 +254,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
     if (projectPath.empty()) throw UsageError{"no project file given"};
     if (jsonTarget == "-" && csvTarget == "-")
         throw UsageError{"only one of --csv and --json can go to standard output"};
+    if (injectWorst && !havePlan) throw UsageError{"--worst-fault needs --plan NAME"};
+    if (havePlan && planName.empty()) throw UsageError{"--plan needs a planner name (RIP, \"RCP M1\", RSP, RSP*)"};
 
     const Project project = loadProject(projectPath);
     sim::SimulationSetup setup = project.simulation.value_or(sim::SimulationSetup{});
@@ -161,19 +266,60 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
     }
     if (noEstimation) setup.settings.estimation.enabled = false;
     if (!allocation.empty()) setup.settings.allocation = sim::parseAllocationMethod(allocation, "--allocation");
+    if (!attitude.empty())
+        setup.settings.attitudeReference = sim::parseAttitudeReference(attitude, "--attitude-reference");
     if (duration > 0) setup.settings.duration_s = duration;
 
-    const auto reference = sim::makeReference(setup.reference);
     sim::SimulationOptions options;
-    options.errorSampleTimes_s = sim::referenceErrorSampleTimes(setup.reference);
+    std::unique_ptr<Trajectory> ownReference;
+    const Trajectory* reference = nullptr;
+    std::optional<PlanChoice> plan;
+    std::optional<WorstFault> worst;
+    std::string planDescription;
+    if (havePlan) {
+        plan = choosePlan(project, planName);
+        reference = plan->run->plan.trajectory.get();
+        options.errorSampleTimes_s = planning::waypointTimes(plan->mission, plan->run->plan.duration_s);
+        options.startOnReference = true;  // plans may begin in motion
+        if (setup.settings.limits.maxTilt_rad == sim::CrashLimits{}.maxTilt_rad)
+            setup.settings.limits.maxTilt_rad = 89.0 * std::numbers::pi / 180;
+        if (injectWorst) {
+            worst = worstFault(plan->design, *plan->run);
+            if (!worst) throw ValidationError("--worst-fault", "the plan of " + planName + " has no readiness margins");
+            for (const RotorFault& f : worst->mode.faults)
+                setup.settings.faults.push_back({worst->time_s, f.rotor, f.capacity});
+        }
+        planDescription = "plan " + plan->run->name + " (T = " + fmt("%.2f", plan->run->plan.duration_s) + " s) from " +
+                          plan->source;
+        if (worst)
+            planDescription += "\nWorst fault: " + worst->mode.name() + " at t = " + fmt("%.2f", worst->time_s) +
+                               " s (readiness margin " + fmt("%.4g", worst->margin) + ")";
+    } else {
+        ownReference = sim::makeReference(setup.reference);
+        reference = ownReference.get();
+        options.errorSampleTimes_s = sim::referenceErrorSampleTimes(setup.reference);
+    }
+    if (maxTiltDeg > 0) setup.settings.limits.maxTilt_rad = maxTiltDeg * std::numbers::pi / 180;
+
     CancelFlag never;
     const sim::SimulationResult result =
         sim::runSimulation(project.airframe, *reference, setup.settings, options, &never);
 
     if (!csvTarget.empty()) writeOutput(csvTarget, sim::simulationCsv(result), out);
-    if (!jsonTarget.empty())
-        writeOutput(jsonTarget, sim::simulationSummaryJson(result, setup.reference).dump(2) + "\n", out);
-    if (csvTarget != "-" && jsonTarget != "-") printSummary(project, setup, result, out);
+    if (!jsonTarget.empty()) {
+        nlohmann::json j = sim::simulationSummaryJson(result, setup.reference);
+        if (plan) {
+            j["settings"].erase("reference");
+            j["plan"] = {{"planner", plan->run->name},
+                         {"duration", plan->run->plan.duration_s},
+                         {"source", plan->source}};
+            if (worst)
+                j["plan"]["worst_fault"] = {
+                    {"mode", worst->mode.name()}, {"time", worst->time_s}, {"margin", worst->margin}};
+        }
+        writeOutput(jsonTarget, j.dump(2) + "\n", out);
+    }
+    if (csvTarget != "-" && jsonTarget != "-") printSummary(project, setup, result, planDescription, out);
     return kExitOk;
 }
 

@@ -85,6 +85,49 @@ private slots:
         QVERIFY(oi["metrics"].toObject()["rms_position_error"].toDouble() > 2 * rms);
     }
 
+    // --plan flies a planner's plan (the default project stores no design: the design procedure
+    // runs first); the exact attitude reference flies the calibrated RIP plan, the paper's crashes.
+    void fliesAPlannersPlan() {
+        const Run exact = mavrisk({"simulate", kProject, "--plan", "RIP", "--attitude-reference", "exact", "--json", "-"});
+        QVERIFY2(exact.code == 0, qPrintable(exact.err));
+        const QJsonObject o = QJsonDocument::fromJson(exact.out.toUtf8()).object();
+        const QJsonObject plan = o["plan"].toObject();
+        QCOMPARE(plan["planner"].toString(), QString("RIP"));
+        QVERIFY(plan["source"].toString().contains("design procedure"));
+        const double T = plan["duration"].toDouble();
+        QVERIFY(T > 15 && T < 18);
+        QCOMPARE(o["settings"].toObject()["duration"].toDouble(), T);
+        QCOMPARE(o["settings"].toObject()["attitude_reference"].toString(), QString("exact"));
+        QVERIFY(!o["crash"].toObject()["crashed"].toBool());
+        const QJsonObject metrics = o["metrics"].toObject();
+        QCOMPARE(metrics["error_samples"].toInt(), 21);  // the mission's waypoint times
+        QVERIFY2(metrics["rms_position_error"].toDouble() < 0.2, qPrintable(exact.out));
+
+        const Run small = mavrisk({"simulate", kProject, "--plan", "RIP"});
+        QCOMPARE(small.code, 0);
+        QVERIFY2(small.out.contains("attitude reference small-angle") && small.out.contains("CRASHED"),
+                 qPrintable(small.out));
+
+        // The worst single fault at the worst moment of the plan.
+        const Run worst = mavrisk({"simulate", kProject, "--plan", "RIP", "--worst-fault", "--attitude-reference",
+                                   "exact", "--json", "-"});
+        QVERIFY2(worst.code == 0, qPrintable(worst.err));
+        const QJsonObject ow = QJsonDocument::fromJson(worst.out.toUtf8()).object();
+        const QJsonObject wf = ow["plan"].toObject()["worst_fault"].toObject();
+        QVERIFY(wf["mode"].toString().startsWith("M"));
+        QVERIFY(wf["margin"].toDouble() < 0);  // RIP is not ready for it
+        const QJsonArray faults = ow["settings"].toObject()["faults"].toArray();
+        QCOMPARE(faults.size(), 1);
+        QCOMPARE(faults.at(0).toObject()["time"].toDouble(), wf["time"].toDouble());
+        QCOMPARE(QString("M%1").arg(faults.at(0).toObject()["rotor"].toInt()), wf["mode"].toString());
+    }
+
+    void helpNamesThePlanOptions() {
+        const Run r = mavrisk({"simulate", "--help"});
+        QVERIFY(r.out.contains("--plan NAME") && r.out.contains("--worst-fault") &&
+                r.out.contains("--attitude-reference") && r.out.contains("--max-tilt"));
+    }
+
     void badArgumentsAreExplained_data() {
         QTest::addColumn<QStringList>("args");
         QTest::addColumn<int>("code");
@@ -95,6 +138,10 @@ private slots:
         QTest::newRow("allocation") << QStringList{"--allocation", "lsq"} << 2 << "pinv or bvls";
         QTest::newRow("duration") << QStringList{"--duration", "-3"} << 2 << "positive";
         QTest::newRow("unknown option") << QStringList{"--fast"} << 2 << "unknown option";
+        QTest::newRow("unknown planner") << QStringList{"--plan", "RCP M9"} << 1 << "no planner \"RCP M9\"";
+        QTest::newRow("worst without plan") << QStringList{"--worst-fault"} << 2 << "needs --plan";
+        QTest::newRow("attitude reference") << QStringList{"--attitude-reference", "big"} << 2 << "small-angle or exact";
+        QTest::newRow("max tilt") << QStringList{"--max-tilt", "95"} << 2 << "(0, 90)";
     }
     void badArgumentsAreExplained() {
         QFETCH(QStringList, args);
