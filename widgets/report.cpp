@@ -10,7 +10,10 @@
 #include <QPainter>
 #include <QPdfWriter>
 #include <QSaveFile>
+#include <QTextBlock>
+#include <QTextCursor>
 #include <QTextDocument>
+#include <QTextTable>
 #include <QUrl>
 #include <algorithm>
 #include <cmath>
@@ -505,27 +508,6 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
 // ---------------------------------------------------------------------------------------------
 // 5 Paths and readiness
 
-// The planners whose maps are drawn: RIP, RCP over all modes, RSP, RSP* (the paper's story).
-std::vector<const planning::PlannerRun*> storyRuns(const planning::DesignResult& r) {
-    auto wanted = [&](const planning::PlannerRun& run) {
-        return run.name == "RIP" || run.name == "RSP" || run.name == "RSP*" ||
-               (r.rcpIntersection && run.name == r.rcpIntersection->name);
-    };
-    int picked = 0;
-    for (const planning::PlannerRun& run : r.atComparison) picked += wanted(run);
-    std::vector<const planning::PlannerRun*> out;
-    int spare = 4 - picked;  // single-mode designs: fill up with the per-mode RCP runs
-    for (const planning::PlannerRun& run : r.atComparison) {
-        if (wanted(run))
-            out.push_back(&run);
-        else if (spare > 0 && run.name.rfind("RCP", 0) == 0) {
-            out.push_back(&run);
-            --spare;
-        }
-    }
-    return out;
-}
-
 void pathsSection(Builder& b, const Project& project, const SimulationRun* simulation, const ReportOptions& o) {
     b.heading(headings()[4]);
     if (!project.design) {
@@ -560,7 +542,7 @@ void pathsSection(Builder& b, const Project& project, const SimulationRun* simul
             what = QStringLiteral("the RIP plan");
         }
         const QString faultName = QString::fromStdString(picture.fault.name());
-        b.figure(QStringLiteral("paths_3d"), renderPathPicture(project, picture, QSize(1400, 1000)),
+        b.figure(QStringLiteral("paths_3d"), renderPathPicture(project, picture, QSize(1000, 720)),
                  QStringLiteral("3D view of the waypoints and every planner's path at T = %1 s (axes in m); %2 "
                                 "coloured by the margin to fault %3's admissible set (red where that fault would "
                                 "be fatal), the vehicle drawn at t = %4 s with its failed rotors.")
@@ -574,27 +556,15 @@ void pathsSection(Builder& b, const Project& project, const SimulationRun* simul
              QStringLiteral("Planned paths at T = %1 s: (a) top view x, y [m] with the waypoints (black dots), "
                             "(b) altitude z [m] over time t [s].")
                  .arg(fx(r.comparisonTime_s, 2)));
-    const auto runs = storyRuns(r);
-    if (!runs.empty() && !r.modes.empty()) {
-        QStringList names;
-        for (const planning::PlannerRun* run : runs) names << QString::fromStdString(run->name);
-        const int modes = static_cast<int>(r.modes.size());
-        const int height = std::clamp(static_cast<int>(runs.size()) * (70 + 16 * modes) + 80, 260, 1400);
-        QImage maps(1000, height * static_cast<int>(1), QImage::Format_ARGB32_Premultiplied);
-        maps.fill(Qt::white);
-        {
-            // One map per planner, stacked (the dock's drawing; one colour scale per map).
-            QPainter painter(&maps);
-            const int each = height / static_cast<int>(runs.size());
-            for (std::size_t k = 0; k < runs.size(); ++k)
-                painter.drawImage(QPoint(0, static_cast<int>(k) * each),
-                                  renderReadinessMap(stored, runs[k]->name, QSize(1000, each)));
-        }
-        b.figure(QStringLiteral("readiness"), maps,
-                 QStringLiteral("Fault-readiness maps of %1: time t [s] along x, fault mode along y, colour the signed "
-                                "margin [N | N m] of the planned wrench to that mode's admissible set (red outside: "
-                                "that fault at that moment would be fatal; green inside).")
-                     .arg(names.join(QStringLiteral(", "))));
+    if (!r.atComparison.empty() && !r.modes.empty()) {
+        const int runs = static_cast<int>(r.atComparison.size()), modes = static_cast<int>(r.modes.size());
+        const int height = std::clamp(runs * (64 + 14 * modes) + 90, 300, 1500);
+        b.figure(QStringLiteral("readiness"), renderReadinessMap(stored, std::string(), QSize(1000, height)),
+                 QStringLiteral("Fault-readiness maps of every planner at T = %1 s (the Readiness dock's drawing): "
+                                "time t [s] along x, fault mode along y, colour the signed margin [N | N m] of the "
+                                "planned wrench to that mode's admissible set (red: outside, that fault at that "
+                                "moment would be fatal; blue: inside).")
+                     .arg(fx(r.comparisonTime_s, 2)));
     }
 }
 
@@ -974,6 +944,45 @@ QString csvField(const QString& s) {
     return s;
 }
 
+// The first block at or after `from` that ends a page while what belongs to it starts the next: a
+// heading and the text after it, a table's caption and its first rows, a figure and its caption
+// (QTextDocument knows no keep-with-next). -1: none.
+int firstSplit(const QTextDocument& doc, double pageHeight, int from) {
+    QAbstractTextDocumentLayout* layout = doc.documentLayout();
+    auto pageOf = [&](double y) { return static_cast<int>(std::floor(y / pageHeight)); };
+    auto top = [&](const QTextBlock& b) { return pageOf(layout->blockBoundingRect(b).top() + 1); };
+    auto bottom = [&](const QTextBlock& b) { return pageOf(layout->blockBoundingRect(b).bottom() - 1); };
+    for (QTextBlock b = doc.findBlockByNumber(from); b.isValid(); b = b.next()) {
+        if (QTextCursor(b).currentTable()) continue;
+        const QString text = b.text();
+        const QTextBlock next = b.next();
+        if (!next.isValid()) break;
+        bool split = false;
+        if (b.blockFormat().headingLevel() > 0) {
+            split = bottom(b) != top(next);
+        } else if (text.startsWith(QStringLiteral("Table "))) {
+            QTextBlock c = next;  // the first data row of the table that follows
+            while (c.isValid() && !QTextCursor(c).currentTable()) c = c.next();
+            if (!c.isValid()) continue;
+            QTextTable* table = QTextCursor(c).currentTable();
+            const QTextBlock firstRow = table->rows() > 1 ? table->cellAt(1, 0).firstCursorPosition().block() : c;
+            split = top(b) != bottom(firstRow);
+        } else if (text == QString(QChar::ObjectReplacementCharacter) &&
+                   next.text().startsWith(QStringLiteral("Figure "))) {
+            split = top(b) != bottom(next);
+        }
+        if (split) return b.blockNumber();
+    }
+    return -1;
+}
+
+void breakBefore(QTextDocument& doc, int blockNumber) {
+    const QTextBlock b = doc.findBlockByNumber(blockNumber);
+    QTextBlockFormat f = b.blockFormat();
+    f.setPageBreakPolicy(f.pageBreakPolicy() | QTextFormat::PageBreak_AlwaysBefore);
+    QTextCursor(b).setBlockFormat(f);
+}
+
 }  // namespace
 
 QStringList reportSectionHeadings() { return headings(); }
@@ -1067,23 +1076,38 @@ QString writeReportPdf(const ReportContent& content, const QString& path) {
     if (!file.open(QIODevice::WriteOnly))
         return QStringLiteral("%1: cannot be written (%2)").arg(path, file.errorString());
 
-    QTextDocument doc;
     // Lay out at 96 dpi whatever the screen: figure widths and font sizes are then fixed on paper.
     QImage layoutDevice(8, 8, QImage::Format_ARGB32);
     layoutDevice.setDotsPerMeterX(qRound(kPdfDpi / 0.0254));
     layoutDevice.setDotsPerMeterY(qRound(kPdfDpi / 0.0254));
-    doc.documentLayout()->setPaintDevice(&layoutDevice);
-    doc.setUseDesignMetrics(true);
-    QFont font(QStringLiteral("DejaVu Sans"));
-    font.setPointSizeF(9);
-    doc.setDefaultFont(font);
-    doc.setDocumentMargin(0);
-    doc.setDefaultStyleSheet(QString::fromLatin1(kPdfCss));
-    for (const ReportFigure& f : content.figures)
-        doc.addResource(QTextDocument::ImageResource, QUrl(QStringLiteral("fig%1.png").arg(f.number)), f.image);
-    doc.setHtml(renderHtml(content, false));
+    const QString html = renderHtml(content, false);
     const QSizeF page(pdfTextWidthPx(), mmToPx(kPageHeightMm - kMarginTopMm - kMarginBottomMm));
-    doc.setPageSize(page);
+    std::vector<int> breaks;
+    auto makeDocument = [&] {
+        auto doc = std::make_unique<QTextDocument>();
+        doc->documentLayout()->setPaintDevice(&layoutDevice);
+        doc->setUseDesignMetrics(true);
+        QFont font(QStringLiteral("DejaVu Sans"));
+        font.setPointSizeF(9);
+        doc->setDefaultFont(font);
+        doc->setDocumentMargin(0);
+        doc->setDefaultStyleSheet(QString::fromLatin1(kPdfCss));
+        for (const ReportFigure& f : content.figures)
+            doc->addResource(QTextDocument::ImageResource, QUrl(QStringLiteral("fig%1.png").arg(f.number)), f.image);
+        doc->setHtml(html);
+        for (int b : breaks) breakBefore(*doc, b);  // before the first layout: edits after it leave stale lines
+        doc->setPageSize(page);
+        return doc;
+    };
+    auto docPtr = makeDocument();
+    // Each added break moves everything after it, so lay out afresh and look again after it.
+    for (int round = 0; round < 200; ++round) {
+        const int split = firstSplit(*docPtr, page.height(), breaks.empty() ? 0 : breaks.back() + 1);
+        if (split < 0) break;
+        breaks.push_back(split);
+        docPtr = makeDocument();
+    }
+    QTextDocument& doc = *docPtr;
     const int pages = doc.pageCount();
 
     QPdfWriter writer(&file);

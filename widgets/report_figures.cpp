@@ -286,7 +286,7 @@ QImage paintAirframeLayout(const Airframe& airframe, const FaultCase& fault, int
     }
 
     // Body axes at the hub: x forward (up), y left (left).
-    const double axisLen = std::min(std::max(0.3 * reach * scale - disc * scale, 0.12 * reach * scale), plotSide * 0.14);
+    const double axisLen = std::max(0.6 * (reach - disc), 0.15 * reach) * scale;
     const QFont axisFont = pixelFont(side / 32, true);
     p.setFont(axisFont);
     auto axis = [&](const QPointF& dir, const QColor& c, const QString& label) {
