@@ -400,6 +400,7 @@ void PathScene::rebuild(const PathSceneInput& input) {
 
     // Each planner in its colour; the selected one thick (or coloured by its margin), the others thin and lighter.
     std::optional<AdmissibleSet> faultSet;
+    vtkSmartPointer<vtkActor> selectedActor;
     for (const auto& [run, index] : runs) {
         const QString name = QString::fromStdString(run->name);
         const auto& pts = paths_[name];
@@ -410,8 +411,10 @@ void PathScene::rebuild(const PathSceneInput& input) {
         setColour(actor->GetProperty(), plannerColour(index));
         actor->GetProperty()->LightingOff();
         if (selected) {
-            actor->GetProperty()->SetLineWidth(5);
-            actor->GetProperty()->RenderLinesAsTubesOn();
+            // Under a simulated flight the plan stays a flat line, so the flight's wider dashes drawn after it win the
+            // depth test (a tube would bulge towards the camera and hide them).
+            actor->GetProperty()->SetLineWidth(input.simulation ? 3 : 5);
+            actor->GetProperty()->SetRenderLinesAsTubes(input.simulation == nullptr);
             if (input.colourByMargin && pts.size() == run->plan.samples.size()) {
                 if (!faultSet)
                     faultSet = computeAdmissibleSet(project.airframe,
@@ -439,7 +442,7 @@ void PathScene::rebuild(const PathSceneInput& input) {
                 mapper->SetColorModeToDirectScalars();
                 mapper->SetScalarModeToUsePointData();
                 mapper->ScalarVisibilityOn();
-                actor->GetProperty()->SetLineWidth(7);
+                actor->GetProperty()->SetLineWidth(input.simulation ? 4 : 7);
                 marginColoured_ = true;
 
                 // The bar: a table sampled from the same two-slope map over [most negative, largest].
@@ -461,18 +464,49 @@ void PathScene::rebuild(const PathSceneInput& input) {
             }
         } else {
             actor->GetProperty()->SetLineWidth(2);
-            actor->GetProperty()->SetOpacity(input.selectedPlanner.isEmpty() ? 0.9 : 0.55);
+            actor->GetProperty()->SetOpacity(input.selectedPlanner.isEmpty() ? 1.0 : 0.55);
         }
-        add(actor, props_);
+        if (selected)
+            selectedActor = actor;
+        else
+            add(actor, props_);
     }
+    if (selectedActor) add(selectedActor, props_);  // last: on top of the paths it coincides with
     colourBar_->SetVisibility(marginColoured_);
 
     if (!flight.empty()) {
         auto actor = actorOf(dashedPolyline(flight, extent / 90));
         actor->GetProperty()->SetColor(0.05, 0.05, 0.05);
-        actor->GetProperty()->SetLineWidth(3);
+        actor->GetProperty()->SetLineWidth(5);
         actor->GetProperty()->LightingOff();
         add(actor, props_);
+        const auto& result = input.simulation->result;
+        if (result.crashed) {  // where the flight ended, and why
+            const Eigen::Vector3d& end = flight.back();
+            auto marker = vtkSmartPointer<vtkPolyData>::New();
+            vtkNew<vtkPoints> points;
+            vtkNew<vtkCellArray> verts;
+            const vtkIdType id = points->InsertNextPoint(end.x(), end.y(), end.z());
+            verts->InsertNextCell(1, &id);
+            marker->SetPoints(points);
+            marker->SetVerts(verts);
+            auto dot = actorOf(marker);
+            dot->GetProperty()->SetColor(0.75, 0.05, 0.05);
+            dot->GetProperty()->SetPointSize(16);
+            dot->GetProperty()->RenderPointsAsSpheresOn();
+            add(dot, props_);
+            vtkNew<vtkBillboardTextActor3D> label;
+            char text[96];
+            std::snprintf(text, sizeof text, "crash at t = %.2f s (%s)", result.crashTime_s,
+                          sim::crashReasonName(result.crashReason));
+            label->SetInput(text);
+            label->SetPosition(end.x(), end.y(), end.z());
+            label->SetDisplayOffset(10, -18);
+            label->GetTextProperty()->SetColor(0.6, 0.0, 0.0);
+            label->GetTextProperty()->SetFontSize(14);
+            label->GetTextProperty()->BoldOn();
+            add(label, props_);
+        }
     }
 
     axes_->SetBounds(bounds_);
@@ -666,8 +700,8 @@ void PathScene::resetCamera() {
     camera->SetViewUp(0, 0, 1);
     renderer_->ResetCamera(bounds_);
     // Leave the top-left corner to the title and the legend: the scene a little smaller, right of and below centre.
-    camera->SetWindowCenter(-0.14, -0.06);
-    camera->Zoom(0.95);
+    camera->SetWindowCenter(-0.14, 0.08);  // > 0 moves the scene down
+    camera->Zoom(0.86);
     renderer_->ResetCameraClippingRange();
 }
 

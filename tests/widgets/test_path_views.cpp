@@ -11,6 +11,7 @@
 
 #include "core/planning/design_procedure.h"
 #include "core/planning/design_store.h"
+#include "core/sim/simulation.h"
 #include "test_helpers.h"
 #include "widgets/document.h"
 #include "widgets/path_scene.h"
@@ -49,6 +50,15 @@ double drawnShare(const QImage& image) {
                          60;
         }
     return differing / double(std::max(1, total));
+}
+
+int differentPixels(const QImage& a, const QImage& b) {
+    if (a.size() != b.size()) return a.width() * a.height();
+    const QImage x = a.convertToFormat(QImage::Format_RGB32), y = b.convertToFormat(QImage::Format_RGB32);
+    int n = 0;
+    for (int r = 0; r < x.height(); ++r)
+        for (int c = 0; c < x.width(); ++c) n += x.pixel(c, r) != y.pixel(c, r);
+    return n;
 }
 
 bool isRed(QRgb p) { return qRed(p) > 150 && qRed(p) > qGreen(p) + 50 && qRed(p) > qBlue(p) + 50; }
@@ -235,6 +245,50 @@ private slots:
         QVERIFY(sameFault(doc.currentFault(), design_->modes[mode]));
         QTest::qWait(30);
         map.mapWidget()->grab().save("/tmp/pv-readiness-view-all.png");
+    }
+
+    void simulatedFlightAndOffscreenPictureBesideTheDock() {
+        Document doc;
+        openWithDesign(doc);
+        doc.setSelectedPlanner(QStringLiteral("RSP"));
+        PathView view(&doc);
+        view.resize(900, 700);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        const planning::PlannerRun* rsp = doc.selectedPlannerRun();
+        QVERIFY(rsp && rsp->plan.trajectory);
+
+        // Rotor 3 fails at 8 s of the RSP plan.
+        auto run = std::make_shared<SimulationRun>();
+        run->planner = QStringLiteral("RSP");
+        run->faults = {sim::FaultEvent{8.0, 2, 0.0}};
+        sim::SimulationSettings settings;
+        settings.faults = run->faults;
+        sim::SimulationOptions options;
+        options.startOnReference = true;
+        run->result = sim::runSimulation(doc.airframe(), *rsp->plan.trajectory, settings, options);
+        QVERIFY(run->result.samples.size() > 100);
+        qInfo("simulated %zu samples to t = %.2f s, crashed %d (%s), max position error %.3f m",
+              run->result.samples.size(), run->result.samples.back().t_s, int(run->result.crashed),
+              run->result.crashMessage.c_str(), run->result.metrics.maxPositionError_m);
+        doc.setSimulation(run);
+        QCOMPARE(view.scene().simulatedPointCount(), static_cast<int>(run->result.samples.size()));
+        QTest::qWait(50);
+        const QImage before = view.grabImage();
+        before.save("/tmp/pv-path-view-flight.png");
+
+        // The report's offscreen picture, made while the dock's GL widget lives: both stay correct.
+        const QImage picture =
+            renderPathPicture(doc.project(), run.get(), parseFaultSpec("M3", 8), QSize(800, 600));
+        picture.save("/tmp/pv-path-picture-flight.png");
+        QCOMPARE(picture.size(), QSize(800, 600));
+        QVERIFY(drawnShare(picture) > 0.03);
+        QVERIFY(redPixels(picture) > 20);  // the vehicle at the fault time with rotor 3 failed
+        view.update();
+        QTest::qWait(50);
+        const QImage after = view.grabImage();
+        QVERIFY2(differentPixels(before, after) < before.width() * before.height() / 100,
+                 qPrintable(QString("%1 pixels changed").arg(differentPixels(before, after))));
     }
 
     void emptyStateWithoutDesign() {
