@@ -283,8 +283,11 @@ QWidget* MissionEditor::buildTimingTab() {
                                       tr("psi [deg, deg/s, deg/s²]")});
     bounds_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
     bounds_->setToolTip(tr("Position, velocity and acceleration limits per axis at every sample (eq. 46)"));
+    bounds_->setSizeAdjustPolicy(QAbstractScrollArea::AdjustToContents);
+    bounds_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     bv->addWidget(bounds_);
-    v->addWidget(boundsBox, 1);
+    v->addWidget(boundsBox);
+    v->addStretch(1);
     connect(bounds_, &QTableWidget::cellChanged, this, [this](int r, int c) {
         if (!refreshing_) applyBoundCell(r, c);
     });

@@ -9,6 +9,7 @@
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QLabel>
+#include <QTabWidget>
 #include <QTableView>
 #include <QTableWidget>
 #include <QTemporaryDir>
@@ -157,7 +158,46 @@ private slots:
         while (doc.undoStack()->canRedo()) doc.undoStack()->redo();
         QVERIFY(sameWaypoints(doc.project().mission->mission, edited.mission->mission));
         QCOMPARE(model->index(5, WaypointTableModel::Weight).data(Qt::UserRole).toDouble(), 0.25);
+        editor.resize(640, 480);
         editor.grab().save("/tmp/mission_editor_table.png");
+        auto* tabs = editor.findChild<QTabWidget*>();
+        QVERIFY(tabs);
+        tabs->setCurrentIndex(1);
+        editor.grab().save("/tmp/mission_editor_generator.png");
+        tabs->setCurrentIndex(2);
+        editor.grab().save("/tmp/mission_editor_timing.png");
+    }
+
+    void editingThroughTheTableViewIsOneCommand() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        MissionEditor editor(&doc);
+        editor.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&editor));
+        QTableView* view = editor.waypointView();
+        const QModelIndex index = editor.waypointModel()->index(2, WaypointTableModel::Y);
+        view->setCurrentIndex(index);
+        view->edit(index);
+        auto* line = view->viewport()->findChild<QLineEdit*>();
+        QVERIFY(line);
+        line->selectAll();
+        QTest::keyClicks(line, "7.25");
+        QTest::keyClick(line, Qt::Key_Return);
+        // The delegate commits on Return through a queued call.
+        QTRY_COMPARE(doc.project().mission->mission.waypoints[2].q[1], 7.25);
+        QCOMPARE(doc.undoStack()->count(), 1);
+        // A bad value typed into the cell: refused, message shown, nothing changed.
+        view->edit(index);
+        line = view->viewport()->findChild<QLineEdit*>();
+        QVERIFY(line);
+        line->selectAll();
+        QTest::keyClicks(line, "nan");
+        QTest::keyClick(line, Qt::Key_Return);
+        QTRY_VERIFY(!editor.message().isEmpty());
+        QCOMPARE(doc.project().mission->mission.waypoints[2].q[1], 7.25);
+        QCOMPARE(doc.undoStack()->count(), 1);
+        QVERIFY2(editor.message().startsWith("waypoint 3, y [m]: 'nan'"), qPrintable(editor.message()));
+        QCOMPARE(index.data(Qt::DisplayRole).toString(), QString("7.250"));
     }
 
     void rowOperationsAndBoundsAreUndoable() {
