@@ -14,6 +14,7 @@
 #include "core/planning/design_store.h"
 #include "core/project.h"
 #include "core/sim/simulation.h"
+#include "core/sim/simulation_json.h"
 #include "widgets/document.h"
 #include "widgets/report.h"
 
@@ -23,7 +24,8 @@ namespace {
 
 const char* kHelp =
     "Usage: mavrisk report PROJECT -o FILE.pdf|FILE.html [--no-plan]\n"
-    "                      [--simulate PLANNER [--fault SPEC@TIME]] [--tables DIR]\n"
+    "                      [--simulate PLANNER [--fault SPEC@TIME] [--attitude-reference small-angle|exact]]\n"
+    "                      [--tables DIR]\n"
     "\n"
     "Writes the project report: airframe (layout, parameters, actuation matrix), fault table up to\n"
     "double faults with its summary, admissible-set pictures (healthy, the worst single fault and the\n"
@@ -41,6 +43,10 @@ const char* kHelp =
     "  --fault SPEC@TIME       the fault of that flight, e.g. M3@8.5 or 1,6@4 or M3@40%@8.5 [s]\n"
     "                          (default: the plan's worst single fault at its worst moment, the most\n"
     "                          negative readiness margin)\n"
+    "  --attitude-reference R  controller of that flight: small-angle (the paper's eq. 26) or exact\n"
+    "                          (thrust-vector inversion; default: the project's simulation block)\n"
+    "                          The flight starts in the plan's own state with a tilt limit of 89 deg\n"
+    "                          (unless the simulation block sets one), as `mavrisk simulate --plan`.\n"
     "  --tables DIR            also write every table as DIR/<table>.csv and DIR/<table>.json, plus\n"
     "                          the engine's own fault-table and design exports\n"
     "Display: the report's figures are painted without OpenGL. With no X display (DISPLAY unset)\n"
@@ -62,7 +68,7 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
         out << kHelp;
         return kExitOk;
     }
-    std::string projectPath, output, tables, simulatePlanner, faultSpec, value;
+    std::string projectPath, output, tables, simulatePlanner, faultSpec, attitude, value;
     bool noPlan = false;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeValue(args, i, "-o", value) || takeValue(args, i, "--output", value))
@@ -73,6 +79,8 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
             simulatePlanner = value;
         else if (takeValue(args, i, "--fault", value))
             faultSpec = value;
+        else if (takeValue(args, i, "--attitude-reference", value))
+            attitude = value;
         else if (takeValue(args, i, "--tables", value))
             tables = value;
         else
@@ -81,6 +89,9 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
     if (projectPath.empty()) throw UsageError{"no project file given"};
     if (output.empty()) throw UsageError{"no report file given (-o FILE.pdf or -o FILE.html)"};
     if (!faultSpec.empty() && simulatePlanner.empty()) throw UsageError{"--fault needs --simulate PLANNER"};
+    if (!attitude.empty() && simulatePlanner.empty()) throw UsageError{"--attitude-reference needs --simulate PLANNER"};
+    if (!attitude.empty() && attitude != "small-angle" && attitude != "exact")
+        throw UsageError{"--attitude-reference must be small-angle or exact, got '" + attitude + "'"};
 
     Project project = loadProject(projectPath);
     const int rotors = project.airframe.rotorCount();
@@ -145,10 +156,15 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
         settings.faults.clear();
         for (const RotorFault& f : fault->first.faults) settings.faults.push_back({fault->second, f.rotor, f.capacity});
         settings.duration_s = 0;  // the plan's duration
+        // As `mavrisk simulate --plan`: the calibrated paper plans tilt up to ~87 deg.
+        if (settings.limits.maxTilt_rad == sim::CrashLimits{}.maxTilt_rad)
+            settings.limits.maxTilt_rad = 89.0 * 3.14159265358979323846 / 180;
+        if (!attitude.empty()) settings.attitudeReference = sim::parseAttitudeReference(attitude, "--attitude-reference");
         const planning::Mission mission =
             project.mission ? project.mission->mission : planning::makeVivianiMission();
         sim::SimulationOptions simOptions;
         simOptions.errorSampleTimes_s = planning::waypointTimes(mission, plan->plan.duration_s);
+        simOptions.startOnReference = true;  // plans may begin in motion
         CancelFlag never;
         run = std::make_unique<widgets::SimulationRun>();
         run->planner = QString::fromStdString(plan->name);

@@ -558,7 +558,7 @@ void pathsSection(Builder& b, const Project& project, const SimulationRun* simul
                  .arg(fx(r.comparisonTime_s, 2)));
     if (!r.atComparison.empty() && !r.modes.empty()) {
         const int runs = static_cast<int>(r.atComparison.size()), modes = static_cast<int>(r.modes.size());
-        const int height = std::clamp(runs * (64 + 14 * modes) + 90, 300, 1500);
+        const int height = std::clamp(runs * (64 + 14 * modes) + 90, 300, 1200);
         b.figure(QStringLiteral("readiness"), renderReadinessMap(stored, std::string(), QSize(1000, height)),
                  QStringLiteral("Fault-readiness maps of every planner at T = %1 s (the Readiness dock's drawing): "
                                 "time t [s] along x, fault mode along y, colour the signed margin [N | N m] of the "
@@ -596,9 +596,12 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     srow(QStringLiteral("step (RK4, control period)"), num(s.step_s), QStringLiteral("s"));
     srow(QStringLiteral("motor time constant"), num(s.motorTimeConstant_s), QStringLiteral("s"));
     srow(QStringLiteral("allocation"), cell(QString::fromStdString(res.allocation)), QStringLiteral("–"));
+    srow(QStringLiteral("attitude reference"), cell(QString::fromLatin1(sim::attitudeReferenceName(s.attitudeReference))),
+         QStringLiteral("–"));
     srow(QStringLiteral("estimation (RLS)"), cell(s.estimation.enabled ? "on" : "off (fault-ignorant)"),
          QStringLiteral("–"));
     srow(QStringLiteral("RLS memory"), num(s.estimation.memory_s), QStringLiteral("s"));
+    srow(QStringLiteral("tilt limit (crash)"), num(s.limits.maxTilt_rad * 180 / 3.14159265358979, 3), QStringLiteral("deg"));
     srow(QStringLiteral("sensor noise"), cell(s.noise.any() ? "on" : "off"), QStringLiteral("–"));
     b.table(settings);
 
@@ -863,6 +866,7 @@ constexpr double kPageWidthMm = 210, kPageHeightMm = 297, kMarginSideMm = 18, kM
                  kMarginBottomMm = 18;
 double mmToPx(double mm) { return mm / 25.4 * kPdfDpi; }
 double pdfTextWidthPx() { return mmToPx(kPageWidthMm - 2 * kMarginSideMm); }
+double pdfTextHeightPx() { return mmToPx(kPageHeightMm - kMarginTopMm - kMarginBottomMm); }
 
 QString renderHtml(const ReportContent& c, bool embed) {
     QString out;
@@ -905,8 +909,13 @@ QString renderHtml(const ReportContent& c, bool embed) {
                                .arg(f.widthPercent)
                                .arg(QString::fromLatin1(pngBytes(f.image).toBase64()));
                 } else {
-                    const double w = textWidth * f.widthPercent / 100.0;
-                    const double h = f.image.width() > 0 ? w * f.image.height() / f.image.width() : w;
+                    double w = textWidth * f.widthPercent / 100.0;
+                    double h = f.image.width() > 0 ? w * f.image.height() / f.image.width() : w;
+                    const double maxHeight = 0.8 * pdfTextHeightPx();  // room for the caption on its page
+                    if (h > maxHeight) {
+                        w *= maxHeight / h;
+                        h = maxHeight;
+                    }
                     out += QStringLiteral("<p class=\"figure\" align=\"center\"><img src=\"fig%1.png\" width=\"%2\" "
                                           "height=\"%3\"></p>")
                                .arg(f.number)
@@ -1081,7 +1090,7 @@ QString writeReportPdf(const ReportContent& content, const QString& path) {
     layoutDevice.setDotsPerMeterX(qRound(kPdfDpi / 0.0254));
     layoutDevice.setDotsPerMeterY(qRound(kPdfDpi / 0.0254));
     const QString html = renderHtml(content, false);
-    const QSizeF page(pdfTextWidthPx(), mmToPx(kPageHeightMm - kMarginTopMm - kMarginBottomMm));
+    const QSizeF page(pdfTextWidthPx(), pdfTextHeightPx());
     std::vector<int> breaks;
     auto makeDocument = [&] {
         auto doc = std::make_unique<QTextDocument>();

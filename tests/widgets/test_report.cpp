@@ -273,6 +273,19 @@ void TestReport::simulationSection() {
     QVERIFY(plots);
     const QString html = reportHtml(content, true);
     QVERIFY(!html.contains(QStringLiteral("No closed-loop simulation")));
+    QVERIFY(!html.contains(QStringLiteral("Stale:")));
+    QCOMPARE(findTable(content, QStringLiteral("simulation_settings"))->rows.front()[1].text, QStringLiteral("RSP"));
+
+    // A design computed for other inputs is marked stale; no design says "not run".
+    Project heavier = project;
+    heavier.airframe.mass_kg *= 1.1;
+    QVERIFY(!designIsCurrent(heavier));
+    QVERIFY(reportHtml(buildProjectReport(heavier, nullptr), true).contains(QStringLiteral("Stale:")));
+    Project none = project;
+    none.design.reset();
+    const QString noDesign = reportHtml(buildProjectReport(none, nullptr), false);
+    QVERIFY(noDesign.contains(QStringLiteral("<b>Not run.</b> The project holds no planner comparison")));
+    QVERIFY(!findTable(buildProjectReport(none, nullptr), QStringLiteral("planner_minimum_times")));
 
     // The studio's overload puts the tables beside the report.
     QTemporaryDir dir;
