@@ -3,6 +3,7 @@
 // second run leaves the previous result intact while the event loop keeps turning, clear + undo,
 // and the fault-mode list syntax.
 #include <QCheckBox>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QLabel>
 #include <QPushButton>
@@ -269,11 +270,14 @@ private slots:
         QVERIFY(panel.run());
         QTRY_VERIFY_WITH_TIMEOUT(progress.count() >= 2, 60000);  // running for a while
         QVERIFY(panel.isRunning());
+        QElapsedTimer sinceCancel;
+        sinceCancel.start();
         QTest::mouseClick(panel.findChild<QPushButton*>("cancelComparison"), Qt::LeftButton);
         QTRY_VERIFY_WITH_TIMEOUT(!panel.isRunning(), 10000);
+        const qint64 cancelLatency = sinceCancel.elapsed();
         timer.stop();
-        qInfo("cancelled run: %d timer ticks, last stage before cancel '%s'", ticks,
-              qPrintable(progress.last().at(1).toString()));
+        qInfo("cancelled run: %d timer ticks, last stage before cancel '%s', worker idle %lld ms after Cancel", ticks,
+              qPrintable(progress.last().at(1).toString()), static_cast<long long>(cancelLatency));
         QVERIFY(ticks > 0);
         QCOMPARE(finished.count(), 0);  // nothing delivered
         QVERIFY(doc.project().design == stored);
