@@ -181,8 +181,9 @@ PlanChoice choosePlan(const Project& project, const std::string& name) {
         std::string names;
         for (const planning::PlannerRun& r : c.design.result.atComparison)
             if (r.plan.trajectory) names += (names.empty() ? "" : ", ") + r.name;
-        throw ValidationError("--plan", "no planner \"" + name + "\" with a plan in " + c.source +
-                                            (names.empty() ? std::string(" (it has none)") : " (planners: " + names + ")"));
+        throw ValidationError("--plan",
+                              "no planner \"" + name + "\" with a plan in " + c.source +
+                                  (names.empty() ? std::string(" (it has none)") : " (planners: " + names + ")"));
     }
     return c;
 }
@@ -289,8 +290,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
             for (const RotorFault& f : worst->mode.faults)
                 setup.settings.faults.push_back({worst->time_s, f.rotor, f.capacity});
         }
-        planDescription = "plan " + plan->run->name + " (T = " + fmt("%.2f", plan->run->plan.duration_s) + " s) from " +
-                          plan->source;
+        planDescription =
+            "plan " + plan->run->name + " (T = " + fmt("%.2f", plan->run->plan.duration_s) + " s) from " + plan->source;
         if (worst)
             planDescription += "\nWorst fault: " + worst->mode.name() + " at t = " + fmt("%.2f", worst->time_s) +
                                " s (readiness margin " + fmt("%.4g", worst->margin) + ")";
@@ -310,9 +311,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
         nlohmann::json j = sim::simulationSummaryJson(result, setup.reference);
         if (plan) {
             j["settings"].erase("reference");
-            j["plan"] = {{"planner", plan->run->name},
-                         {"duration", plan->run->plan.duration_s},
-                         {"source", plan->source}};
+            j["plan"] = {
+                {"planner", plan->run->name}, {"duration", plan->run->plan.duration_s}, {"source", plan->source}};
             if (worst)
                 j["plan"]["worst_fault"] = {
                     {"mode", worst->mode.name()}, {"time", worst->time_s}, {"margin", worst->margin}};

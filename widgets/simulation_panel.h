@@ -1,18 +1,111 @@
 #pragma once
 // Simulation panel: closed-loop flight of the selected plan with fault events, in the background, with plots.
+// The plan is one of the stored design's comparison planners (the document's selected planner);
+// fault events come from the table (or the readiness map's selection, or the worst moment of the
+// current fault on that plan); the run is stored in the document (setSimulation) and the plots
+// (widgets/simulation_plots.h) show the document's simulation.
 #include <QWidget>
+#include <memory>
+#include <optional>
+
+#include "core/sim/simulation.h"
+
+class QChart;
+class QChartView;
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QProgressBar;
+class QPushButton;
+class QTableWidget;
+
+namespace mavrisk {
+class Trajectory;
+}
 
 namespace mavrisk::widgets {
 
+class BackgroundJob;
 class Document;
+struct JobOutcome;
 
 class SimulationPanel : public QWidget {
     Q_OBJECT
 public:
     explicit SimulationPanel(Document* document, QWidget* parent = nullptr);
+    ~SimulationPanel() override;
+
+    // Everything one run needs, as the panel would submit it (for tests: the same inputs give the
+    // same, deterministic result).
+    struct Request {
+        QString planner;
+        Airframe airframe;
+        std::shared_ptr<const Trajectory> reference;
+        sim::SimulationSettings settings;
+        sim::SimulationOptions options;
+    };
+    // Reads the panel's inputs; an error (naming the field and value) leaves `message` set.
+    std::optional<Request> buildRequest(QString* message) const;
+
+    // Starts the run (returns false with the message shown when the inputs are bad) / cancels it.
+    bool run();
+    void cancel();
+    bool isRunning() const;
+
+    // Fault rows (rotor from 1, time [s], capacity); appended unvalidated (Run checks them).
+    void addFaultEvent(int rotor, double time_s, double capacity);
+    void clearFaultEvents();
+    // Fills the events from the readiness map's selection (current fault at the current time) /
+    // with the current fault at its most negative margin on the selected plan. False: message shown.
+    bool useReadinessSelection();
+    bool useWorstMoment();
+
+    // --- For tests ---
+    QComboBox* planCombo() const { return planCombo_; }
+    QTableWidget* faultTable() const { return faultTable_; }
+    QCheckBox* estimationCheck() const { return estimation_; }
+    QComboBox* allocationCombo() const { return allocation_; }
+    QComboBox* attitudeCombo() const { return attitude_; }
+    QDoubleSpinBox* tiltLimitSpin() const { return tiltLimit_; }
+    QPushButton* runButton() const { return runButton_; }
+    QPushButton* cancelButton() const { return cancelButton_; }
+    QProgressBar* progressBar() const { return progress_; }
+    QString message() const;
+    QString metricsText() const;
+    // The charts shown now: position, tracking error, rotor speeds, capacity.
+    QChart* chart(int index) const;
+
+signals:
+    void runFinished(bool stored);  // after each finished job (false: failed or cancelled)
 
 private:
+    void refreshPlans();
+    void refreshPlots();
+    void onJobFinished(const JobOutcome& outcome);
+    void showMessage(const QString& text, bool error = true);
+    void setFaultRows(const std::vector<sim::FaultEvent>& events);
+
     Document* document_;
+    BackgroundJob* job_;
+    QComboBox* planCombo_;
+    QLabel* planInfo_;
+    QTableWidget* faultTable_;
+    QCheckBox* estimation_;
+    QComboBox* allocation_;
+    QComboBox* attitude_;
+    QDoubleSpinBox* tiltLimit_;
+    QPushButton* runButton_;
+    QPushButton* cancelButton_;
+    QProgressBar* progress_;
+    QLabel* stage_;
+    QLabel* message_;
+    QLabel* metrics_;
+    QChartView* views_[4];
+    bool refreshing_ = false;
+    bool cancelRequested_ = false;
+    QString runningPlanner_;
+    std::vector<sim::FaultEvent> runningFaults_;
 };
 
 }  // namespace mavrisk::widgets

@@ -173,7 +173,8 @@ QChart* makePositionChart(const SimulationRun& run) {
         const QColor c = paletteColor(k);
         b.add(QStringLiteral("%1 ref").arg(axes[k]), QPen(c, 1.5, Qt::DashLine),
               [k](const sim::SimulationSample& s) { return s.refPosition_m[k]; });
-        b.add(QString::fromLatin1(axes[k]), QPen(c, 1.5), [k](const sim::SimulationSample& s) { return s.position_m[k]; });
+        b.add(QString::fromLatin1(axes[k]), QPen(c, 1.5),
+              [k](const sim::SimulationSample& s) { return s.position_m[k]; });
     }
     return b.finish(false);
 }
@@ -216,8 +217,9 @@ QChart* makeCapacityChart(const SimulationRun& run) {
     const int m = rotorCount(run);
     for (int i = 0; i < m; ++i) {
         const QColor c = paletteColor(i);
-        b.add(QStringLiteral("theta %1").arg(i + 1), QPen(c, 1.2, Qt::DashLine),
-              [i](const sim::SimulationSample& s) { return s.thetaTrue[i]; }, !estimated);
+        b.add(
+            QStringLiteral("theta %1").arg(i + 1), QPen(c, 1.2, Qt::DashLine),
+            [i](const sim::SimulationSample& s) { return s.thetaTrue[i]; }, !estimated);
         if (estimated)
             b.add(QStringLiteral("theta_hat %1").arg(i + 1), QPen(c, 1.5),
                   [i](const sim::SimulationSample& s) { return s.thetaHat[i]; });

@@ -83,10 +83,10 @@ ControlOutput PdTrackingController::updateExact(const FlatOutputSample& ref, con
     const double psi = ref.q[3], dpsi = ref.dq[3], d2psi = ref.d2q[3];
     constexpr double kEps = 1e-3;  // [s]
     const TiltReference now = tiltForAcceleration(a, psi, g);
-    const TiltReference ahead = tiltForAcceleration(a + kEps * j + 0.5 * kEps * kEps * sn,
-                                                    psi + kEps * dpsi + 0.5 * kEps * kEps * d2psi, g);
-    const TiltReference behind = tiltForAcceleration(a - kEps * j + 0.5 * kEps * kEps * sn,
-                                                     psi - kEps * dpsi + 0.5 * kEps * kEps * d2psi, g);
+    const TiltReference ahead =
+        tiltForAcceleration(a + kEps * j + 0.5 * kEps * kEps * sn, psi + kEps * dpsi + 0.5 * kEps * kEps * d2psi, g);
+    const TiltReference behind =
+        tiltForAcceleration(a - kEps * j + 0.5 * kEps * kEps * sn, psi - kEps * dpsi + 0.5 * kEps * kEps * d2psi, g);
     out.demanded[0] = mass_kg_ * now.specificForce;
     out.eulerRef_rad = {now.phi, now.theta, psi};
 
@@ -110,8 +110,8 @@ ControlOutput PdTrackingController::updateExact(const FlatOutputSample& ref, con
     const Eigen::Matrix3d RtRd = R.transpose() * Rd;
     const Eigen::Vector3d eR = vee(Rd.transpose() * R);  // rotation from desired to actual, small: the angle vector
     const Eigen::Vector3d eW = w - RtRd * wd;
-    const Eigen::Vector3d angularAccelCmd = -gains_.kpAttitude.cwiseProduct(eR) - gains_.kdAttitude.cwiseProduct(eW) -
-                                            w.cross(RtRd * wd) + RtRd * dwd;
+    const Eigen::Vector3d angularAccelCmd =
+        -gains_.kpAttitude.cwiseProduct(eR) - gains_.kdAttitude.cwiseProduct(eW) - w.cross(RtRd * wd) + RtRd * dwd;
     const Eigen::Vector3d Jw = inertia_kgm2_.cwiseProduct(w);
     out.demanded.tail<3>() = inertia_kgm2_.cwiseProduct(angularAccelCmd) + w.cross(Jw);
     return out;

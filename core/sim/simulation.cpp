@@ -187,7 +187,8 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
     }
     if (options.startOnReference && !options.initialState) {
         const double g = airframe.gravity_mps2, eps = 1e-4;
-        const FlatOutputSample r0 = reference.evaluate(0.0), r1 = reference.evaluate(std::min(eps, reference.duration()));
+        const FlatOutputSample r0 = reference.evaluate(0.0),
+                               r1 = reference.evaluate(std::min(eps, reference.duration()));
         const TiltReference t0 = tiltForAcceleration(r0.d2q.head<3>(), r0.q[3], g);
         const TiltReference t1 = tiltForAcceleration(r1.d2q.head<3>(), r1.q[3], g);
         const Eigen::Vector3d euler(t0.phi, t0.theta, r0.q[3]);

@@ -106,8 +106,8 @@ struct SimulationMetrics {
 };
 
 struct SimulationResult {
-    SimulationSettings settings;  // as used (duration resolved)
-    std::string allocation;       // "pinv" / "bvls"
+    SimulationSettings settings;     // as used (duration resolved)
+    std::string allocation;          // "pinv" / "bvls"
     Eigen::VectorXd omegaMax_radps;  // the rotors' speed limits (for plots of the speeds)
     std::vector<SimulationSample> samples;
     SimulationMetrics metrics;

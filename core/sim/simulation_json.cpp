@@ -137,9 +137,8 @@ ReferenceSpec referenceFromJson(const json& j, const std::string& path) {
 SimulationSetup simulationSetupFromJson(const json& block, int rotorCount, const std::string& path) {
     if (!block.is_object()) throw ValidationError(path, "must be an object, got " + describe(block));
     rejectUnknownKeys(block,
-                      {"step", "duration", "motor_time_constant", "output_interval", "allocation",
-                       "attitude_reference", "gains",
-                       "estimation", "noise", "limits", "faults", "reference"},
+                      {"step", "duration", "motor_time_constant", "output_interval", "allocation", "attitude_reference",
+                       "gains", "estimation", "noise", "limits", "faults", "reference"},
                       path);
     SimulationSetup setup;
     SimulationSettings& s = setup.settings;
@@ -150,8 +149,8 @@ SimulationSetup simulationSetupFromJson(const json& block, int rotorCount, const
     if (block.contains("allocation"))
         s.allocation = parseAllocationMethod(requireString(block, "allocation", path), join(path, "allocation"));
     if (block.contains("attitude_reference"))
-        s.attitudeReference = parseAttitudeReference(requireString(block, "attitude_reference", path),
-                                                     join(path, "attitude_reference"));
+        s.attitudeReference =
+            parseAttitudeReference(requireString(block, "attitude_reference", path), join(path, "attitude_reference"));
     s.gains = gainsFromJson(optionalObject(block, "gains", path), join(path, "gains"));
     s.estimation = estimationFromJson(optionalObject(block, "estimation", path), join(path, "estimation"));
     s.noise = noiseFromJson(optionalObject(block, "noise", path), join(path, "noise"));

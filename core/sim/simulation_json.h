@@ -50,7 +50,7 @@ std::unique_ptr<Trajectory> makeReference(const ReferenceSpec& spec);
 // Times for e_R (49): the Viviani's 21 mission waypoints, or 21 times uniform over a hold.
 std::vector<double> referenceErrorSampleTimes(const ReferenceSpec& spec);
 
-AllocationMethod parseAllocationMethod(const std::string& name, const std::string& field);  // "pinv" | "bvls"
+AllocationMethod parseAllocationMethod(const std::string& name, const std::string& field);    // "pinv" | "bvls"
 AttitudeReference parseAttitudeReference(const std::string& name, const std::string& field);  // "small-angle" | "exact"
 
 }  // namespace mavrisk::sim

@@ -30,7 +30,8 @@ SimulationResult fly(const Airframe& a, const Trajectory& ref, AttitudeReference
 
 double maxHorizontalAcceleration(const Trajectory& ref) {
     double peak = 0;
-    for (int i = 0; i <= 2000; ++i) peak = std::max(peak, ref.evaluate(ref.duration() * i / 2000.0).d2q.head<2>().norm());
+    for (int i = 0; i <= 2000; ++i)
+        peak = std::max(peak, ref.evaluate(ref.duration() * i / 2000.0).d2q.head<2>().norm());
     return peak;
 }
 
@@ -77,14 +78,16 @@ private slots:
                 for (std::size_t k = 0; k < small.samples.size(); ++k) {
                     const SimulationSample &p = small.samples[k], &q = exact.samples[k];
                     maxPositionGap = std::max(maxPositionGap, (p.position_m - q.position_m).norm());
-                    maxTiltRefGap = std::max(maxTiltRefGap, (p.refEuler_rad.head<2>() - q.refEuler_rad.head<2>()).norm());
+                    maxTiltRefGap =
+                        std::max(maxTiltRefGap, (p.refEuler_rad.head<2>() - q.refEuler_rad.head<2>()).norm());
                     maxTiltRef = std::max(maxTiltRef, p.refEuler_rad.head<2>().norm());
                 }
-                qInfo("Viviani a = 1 m in %.0f s (peak %.3f g), %s: rms error small-angle %.5f m, exact %.5f m; max "
-                      "position gap %.2e m; tilt reference gap %.2e rad of %.3f rad",
-                      duration, peak / a.gravity_mps2, fault ? "rotor 3 fails at 5 s" : "healthy",
-                      small.metrics.rmsPositionError_m, exact.metrics.rmsPositionError_m, maxPositionGap, maxTiltRefGap,
-                      maxTiltRef);
+                qInfo(
+                    "Viviani a = 1 m in %.0f s (peak %.3f g), %s: rms error small-angle %.5f m, exact %.5f m; max "
+                    "position gap %.2e m; tilt reference gap %.2e rad of %.3f rad",
+                    duration, peak / a.gravity_mps2, fault ? "rotor 3 fails at 5 s" : "healthy",
+                    small.metrics.rmsPositionError_m, exact.metrics.rmsPositionError_m, maxPositionGap, maxTiltRefGap,
+                    maxTiltRef);
                 QVERIFY(exact.metrics.rmsPositionError_m <= 1.05 * small.metrics.rmsPositionError_m);
                 if (duration > 30) {
                     QVERIFY(peak < 0.05 * a.gravity_mps2);
@@ -114,14 +117,14 @@ private slots:
     // reference asks for an impossible tilt and crashes; the exact one follows the plan.
     void exactFliesTheSteepPaperPlan() {
         const Project project = loadProject(MAVRISK_SOURCE_DIR "/projects/octo-ppnnppnn.json");
-        const planning::Mission mission =
-            project.mission ? project.mission->mission : planning::makeVivianiMission();
+        const planning::Mission mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
         planning::DesignSettings design;
         design.runRcp = design.runRcpIntersection = design.runRsp = design.runRspStar = false;
         for (const FaultCase& f : enumerateFaultCases(project.airframe.rotorCount(), 1))
             if (f.order() == 1) design.modes.push_back(f);
         const planning::PlannerBlock block = project.planner.value_or(planning::PlannerBlock{});
-        const planning::DesignResult result = planning::runDesignProcedure(project.airframe, mission, block.settings, design);
+        const planning::DesignResult result =
+            planning::runDesignProcedure(project.airframe, mission, block.settings, design);
         const planning::PlannerRun& rip = result.rip;
         QVERIFY(rip.plan.trajectory);
         const Trajectory& plan = *rip.plan.trajectory;
@@ -139,8 +142,11 @@ private slots:
             maxForce = std::max(maxForce, tilt.specificForce);
             if (angle > maxTiltNeeded) maxTiltNeeded = angle, at = t, atPhi = tilt.phi, atTheta = tilt.theta;
         }
-        qInfo("plan needs up to %.1f deg of tilt (at t = %.2f s: roll %.1f, pitch %.1f deg), up to %.2f g of specific force",
-              maxTiltNeeded * 180 / std::numbers::pi, at, atPhi * 180 / std::numbers::pi, atTheta * 180 / std::numbers::pi, maxForce / project.airframe.gravity_mps2);
+        qInfo(
+            "plan needs up to %.1f deg of tilt (at t = %.2f s: roll %.1f, pitch %.1f deg), up to %.2f g of specific "
+            "force",
+            maxTiltNeeded * 180 / std::numbers::pi, at, atPhi * 180 / std::numbers::pi,
+            atTheta * 180 / std::numbers::pi, maxForce / project.airframe.gravity_mps2);
 
         SimulationOptions options;
         options.errorSampleTimes_s = planning::waypointTimes(mission, rip.plan.duration_s);
@@ -161,7 +167,8 @@ private slots:
         QVERIFY2(!exact.crashed, exact.crashMessage.c_str());
         QVERIFY(small.crashTime_s < 3.0);
         QVERIFY2(exact.metrics.maxPositionError_m < 1.0, qPrintable(QString::number(exact.metrics.maxPositionError_m)));
-        QVERIFY2(exact.metrics.rmsPositionError_m < 0.25, qPrintable(QString::number(exact.metrics.rmsPositionError_m)));
+        QVERIFY2(exact.metrics.rmsPositionError_m < 0.25,
+                 qPrintable(QString::number(exact.metrics.rmsPositionError_m)));
         QCOMPARE(exact.metrics.errorSamples, static_cast<int>(mission.waypoints.size()));
     }
 };

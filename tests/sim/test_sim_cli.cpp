@@ -88,7 +88,8 @@ private slots:
     // --plan flies a planner's plan (the default project stores no design: the design procedure
     // runs first); the exact attitude reference flies the calibrated RIP plan, the paper's crashes.
     void fliesAPlannersPlan() {
-        const Run exact = mavrisk({"simulate", kProject, "--plan", "RIP", "--attitude-reference", "exact", "--json", "-"});
+        const Run exact =
+            mavrisk({"simulate", kProject, "--plan", "RIP", "--attitude-reference", "exact", "--json", "-"});
         QVERIFY2(exact.code == 0, qPrintable(exact.err));
         const QJsonObject o = QJsonDocument::fromJson(exact.out.toUtf8()).object();
         const QJsonObject plan = o["plan"].toObject();
@@ -109,8 +110,8 @@ private slots:
                  qPrintable(small.out));
 
         // The worst single fault at the worst moment of the plan.
-        const Run worst = mavrisk({"simulate", kProject, "--plan", "RIP", "--worst-fault", "--attitude-reference",
-                                   "exact", "--json", "-"});
+        const Run worst = mavrisk(
+            {"simulate", kProject, "--plan", "RIP", "--worst-fault", "--attitude-reference", "exact", "--json", "-"});
         QVERIFY2(worst.code == 0, qPrintable(worst.err));
         const QJsonObject ow = QJsonDocument::fromJson(worst.out.toUtf8()).object();
         const QJsonObject wf = ow["plan"].toObject()["worst_fault"].toObject();
@@ -140,7 +141,8 @@ private slots:
         QTest::newRow("unknown option") << QStringList{"--fast"} << 2 << "unknown option";
         QTest::newRow("unknown planner") << QStringList{"--plan", "RCP M9"} << 1 << "no planner \"RCP M9\"";
         QTest::newRow("worst without plan") << QStringList{"--worst-fault"} << 2 << "needs --plan";
-        QTest::newRow("attitude reference") << QStringList{"--attitude-reference", "big"} << 2 << "small-angle or exact";
+        QTest::newRow("attitude reference")
+            << QStringList{"--attitude-reference", "big"} << 2 << "small-angle or exact";
         QTest::newRow("max tilt") << QStringList{"--max-tilt", "95"} << 2 << "(0, 90)";
     }
     void badArgumentsAreExplained() {

@@ -1,16 +1,30 @@
-// Simulation plots and panel: the charts hold the run's samples, the offscreen picture renders.
+// Simulation plots and panel: the charts hold the run's samples (the same as a direct
+// runSimulation with the panel's settings), Cancel keeps the previous run, bad fault input is
+// refused with a message, the readiness selection and worst moment fill the fault events.
 #include <QChart>
+#include <QCheckBox>
+#include <QComboBox>
 #include <QLineSeries>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTableWidget>
 #include <QTest>
+#include <limits>
 
 #include "core/airframe.h"
+#include "core/planning/design_procedure.h"
+#include "core/planning/design_store.h"
+#include "core/project.h"
 #include "core/sim/reference.h"
 #include "core/sim/simulation_json.h"
 #include "test_helpers.h"
+#include "widgets/simulation_panel.h"
 #include "widgets/simulation_plots.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;
+using namespace mavrisk::widgets::testing;
 
 namespace {
 
@@ -18,6 +32,30 @@ QLineSeries* findSeries(QChart* chart, const QString& name) {
     for (QAbstractSeries* s : chart->series())
         if (s->name() == name) return qobject_cast<QLineSeries*>(s);
     return nullptr;
+}
+
+std::shared_ptr<const planning::StoredDesign> computeDesign(const Project& p) {
+    planning::DesignSettings ds;
+    for (const FaultCase& f : enumerateFaultCases(p.airframe.rotorCount(), 1))
+        if (f.order() == 1) ds.modes.push_back(f);
+    auto s = std::make_shared<planning::StoredDesign>();
+    const planning::Mission mission = p.mission ? p.mission->mission : planning::makeVivianiMission();
+    const planning::PlannerBlock block = p.planner.value_or(planning::PlannerBlock{});
+    s->result = planning::runDesignProcedure(p.airframe, mission, block.settings, ds);
+    s->modes = ds.modes;
+    s->inputs = designInputsJson(p);
+    s->createdAt = "2026-12-13T20:00:00Z";
+    return s;
+}
+
+// Every point of `name` in `chart` against the samples' values.
+template <typename Value>
+bool seriesMatches(QChart* chart, const QString& name, const std::vector<sim::SimulationSample>& samples, Value value) {
+    QLineSeries* s = findSeries(chart, name);
+    if (!s || s->count() != static_cast<int>(samples.size())) return false;
+    for (int k = 0; k < s->count(); ++k)
+        if (s->at(k).x() != samples[k].t_s || s->at(k).y() != value(samples[k])) return false;
+    return true;
 }
 
 SimulationRun directRun() {
@@ -74,6 +112,174 @@ private slots:
             }
         QVERIFY2(coloured > 500, qPrintable(QString::number(coloured)));
         image.save("/tmp/simulation-plots.png");
+    }
+
+    void panelRunsThePlanInTheBackground() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        const auto design = computeDesign(doc.project());
+        QVERIFY(doc.setDesign(design, "comparison").isEmpty());
+        SimulationPanel panel(&doc);
+        panel.resize(1500, 640);
+        QStringList plans;
+        for (int i = 0; i < panel.planCombo()->count(); ++i) plans << panel.planCombo()->itemText(i);
+        qInfo("plans: %s", qPrintable(plans.join(", ")));
+        QVERIFY(plans.contains("RIP") && plans.contains("RSP") && plans.contains("RSP*"));
+        panel.planCombo()->setCurrentIndex(panel.planCombo()->findText("RSP"));
+        QCOMPARE(doc.selectedPlanner(), QString("RSP"));
+        QVERIFY(panel.chart(0)->series().isEmpty());  // no simulation yet
+
+        // Rotor 3 fails at 8 s; exact attitude reference (the panel's default).
+        QCOMPARE(panel.attitudeCombo()->currentData().toString(), QString("exact"));
+        panel.addFaultEvent(3, 8.0, 0.0);
+        QSignalSpy finished(&panel, &SimulationPanel::runFinished);
+        QVERIFY(panel.run());
+        QVERIFY(panel.isRunning() && !panel.runButton()->isEnabled() && panel.cancelButton()->isEnabled());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 60000);
+        QVERIFY(finished.first().first().toBool());
+        QVERIFY(doc.simulation());
+        const std::shared_ptr<const SimulationRun> first = doc.simulation();
+        QCOMPARE(first->planner, QString("RSP"));
+        QCOMPARE(static_cast<int>(first->faults.size()), 1);
+        QCOMPARE(first->faults[0].rotor, 2);
+        QCOMPARE(panel.progressBar()->value(), 1000);
+
+        // The same inputs run directly give the same (deterministic) samples, and the charts hold them.
+        QString error;
+        const auto request = panel.buildRequest(&error);
+        QVERIFY2(request, qPrintable(error));
+        const sim::SimulationResult direct =
+            sim::runSimulation(request->airframe, *request->reference, request->settings, request->options);
+        const auto& samples = first->result.samples;
+        QCOMPARE(samples.size(), direct.samples.size());
+        QCOMPARE(first->result.metrics.rmsPositionError_m, direct.metrics.rmsPositionError_m);
+        QCOMPARE(first->result.crashed, direct.crashed);
+        QVERIFY(seriesMatches(panel.chart(0), "x", direct.samples,
+                              [](const sim::SimulationSample& s) { return s.position_m.x(); }));
+        QVERIFY(seriesMatches(panel.chart(0), "z ref", direct.samples,
+                              [](const sim::SimulationSample& s) { return s.refPosition_m.z(); }));
+        QVERIFY(seriesMatches(panel.chart(1), "|e|", direct.samples,
+                              [](const sim::SimulationSample& s) { return s.positionError_m.norm(); }));
+        QVERIFY(seriesMatches(panel.chart(2), "rotor 3", direct.samples,
+                              [](const sim::SimulationSample& s) { return s.speed_radps[2]; }));
+        QVERIFY(seriesMatches(panel.chart(3), "theta_hat 3", direct.samples,
+                              [](const sim::SimulationSample& s) { return s.thetaHat[2]; }));
+        QVERIFY(findSeries(panel.chart(1), "fault 1"));
+        QCOMPARE(findSeries(panel.chart(1), "fault 1")->at(0).x(), 8.0);
+        QVERIFY(panel.metricsText().contains("RSP") && panel.metricsText().contains("RMS error"));
+        qInfo("%s", qPrintable(panel.metricsText()));
+        panel.grab().save("/tmp/simulation-panel.png");
+
+        // Cancel: the previous run stays in the document and on the plots.
+        panel.clearFaultEvents();
+        panel.addFaultEvent(5, 3.0, 0.0);
+        QVERIFY(panel.run());
+        panel.cancel();
+        QTRY_VERIFY_WITH_TIMEOUT(!panel.isRunning(), 20000);
+        QCOMPARE(doc.simulation(), first);
+        QVERIFY(seriesMatches(panel.chart(0), "x", direct.samples,
+                              [](const sim::SimulationSample& s) { return s.position_m.x(); }));
+        QVERIFY(panel.runButton()->isEnabled());
+    }
+
+    void badFaultInputIsRefused_data() {
+        QTest::addColumn<QString>("rotor");
+        QTest::addColumn<QString>("time");
+        QTest::addColumn<QString>("capacity");
+        QTest::addColumn<QString>("mentions");
+        QTest::newRow("rotor 0") << "0"
+                                 << "5"
+                                 << "0"
+                                 << "rotor '0' does not exist";
+        QTest::newRow("rotor 9") << "9"
+                                 << "5"
+                                 << "0"
+                                 << "rotor '9' does not exist (the airframe has 8 rotors";
+        QTest::newRow("not a rotor") << "two"
+                                     << "5"
+                                     << "0"
+                                     << "rotor 'two'";
+        QTest::newRow("capacity above 1") << "2"
+                                          << "5"
+                                          << "1.5"
+                                          << "capacity '1.5' must be in [0, 1]";
+        QTest::newRow("capacity below 0") << "2"
+                                          << "5"
+                                          << "-0.1"
+                                          << "capacity '-0.1'";
+        QTest::newRow("negative time") << "2"
+                                       << "-1"
+                                       << "0"
+                                       << "time [s] '-1' must be a number >= 0";
+        QTest::newRow("time nan") << "2"
+                                  << "nan"
+                                  << "0"
+                                  << "time [s] 'nan'";
+    }
+    void badFaultInputIsRefused() {
+        QFETCH(QString, rotor);
+        QFETCH(QString, time);
+        QFETCH(QString, capacity);
+        QFETCH(QString, mentions);
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        static const auto design = computeDesign(doc.project());
+        QVERIFY(doc.setDesign(design, "comparison").isEmpty());
+        SimulationPanel panel(&doc);
+        panel.addFaultEvent(1, 2.0, 0.0);  // a good row first: the message names the second
+        panel.addFaultEvent(1, 0, 0);
+        panel.faultTable()->item(1, 0)->setText(rotor);
+        panel.faultTable()->item(1, 1)->setText(time);
+        panel.faultTable()->item(1, 2)->setText(capacity);
+        QVERIFY(!panel.run());
+        QVERIFY(!panel.isRunning());
+        QVERIFY2(panel.message().contains("fault 2: ") && panel.message().contains(mentions),
+                 qPrintable(panel.message()));
+        QVERIFY(!doc.simulation());
+    }
+
+    void faultEventsFromTheReadinessMap() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        const auto design = computeDesign(doc.project());
+        QVERIFY(doc.setDesign(design, "comparison").isEmpty());
+        SimulationPanel panel(&doc);
+        panel.planCombo()->setCurrentIndex(panel.planCombo()->findText("RIP"));
+        // Nothing selected: refused with a message.
+        QVERIFY(!panel.useReadinessSelection());
+        QVERIFY(panel.message().contains("no fault selected"));
+
+        FaultCase m5;
+        m5.faults.push_back({4, 0.0});
+        doc.setCurrentFault(m5);
+        doc.setCurrentTime(5.5);
+        QVERIFY(panel.useReadinessSelection());
+        QCOMPARE(panel.faultTable()->rowCount(), 1);
+        QCOMPARE(panel.faultTable()->item(0, 0)->text(), QString("5"));
+        QCOMPARE(panel.faultTable()->item(0, 1)->text().toDouble(), 5.5);
+        QCOMPARE(panel.faultTable()->item(0, 2)->text().toDouble(), 0.0);
+
+        // Worst moment of M5 on the RIP plan: the sample of its most negative margin.
+        const planning::PlannerRun* rip = planning::findComparisonRun(design->result, "RIP");
+        std::size_t mode = 0;
+        while (mode < design->modes.size() && !sameFault(design->modes[mode], m5)) ++mode;
+        QVERIFY(mode < design->modes.size());
+        double worst = std::numeric_limits<double>::infinity(), at = -1;
+        for (std::size_t k = 0; k < rip->readiness.size(); ++k)
+            if (rip->readiness[k][mode] < worst) worst = rip->readiness[k][mode], at = rip->plan.samples[k].t;
+        QVERIFY(panel.useWorstMoment());
+        QCOMPARE(panel.faultTable()->rowCount(), 1);
+        QCOMPARE(panel.faultTable()->item(0, 0)->text(), QString("5"));
+        QVERIFY(std::abs(panel.faultTable()->item(0, 1)->text().toDouble() - at) < 1e-3);
+        QCOMPARE(doc.currentTime(), at);
+        qInfo("M5 on RIP: worst margin %.4g at t = %.3f s", worst, at);
+
+        // A fault that is not a mode of interest (a double fault) has no margins.
+        FaultCase m12;
+        m12.faults = {{0, 0.0}, {1, 0.0}};
+        doc.setCurrentFault(m12);
+        QVERIFY(!panel.useWorstMoment());
+        QVERIFY2(panel.message().contains("not a mode of interest"), qPrintable(panel.message()));
     }
 };
 
