@@ -12,6 +12,7 @@
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "widgets/document.h"
@@ -182,16 +183,32 @@ void paintMap(QPainter& p, const QRectF& area, const StoredDesign& design, const
         QFont titleFont = p.font();
         titleFont.setBold(selected);
         p.setFont(titleFont);
-        int negativeCells = 0;
-        for (const auto& row : run.readiness)
-            for (double v : row) negativeCells += v < kNegativeThreshold;
-        const QString panelTitle = QStringLiteral("%1%2 · %3 of %4 cells negative")
-                                       .arg(QString::fromStdString(run.name))
-                                       .arg(run.plan.feasible() ? QString() : QObject::tr(" (infeasible plan)"))
-                                       .arg(negativeCells)
-                                       .arg(panel.samples * panel.modes);
+        // How many cells are negative and the worst one: where to inject a fault to test the plan hardest.
+        int negativeCells = 0, worstSample = -1, worstMode = -1;
+        double worst = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < run.readiness.size(); ++k)
+            for (std::size_t m = 0; m < run.readiness[k].size(); ++m) {
+                const double v = run.readiness[k][m];
+                negativeCells += v < kNegativeThreshold;
+                if (v < worst) {
+                    worst = v;
+                    worstSample = static_cast<int>(k);
+                    worstMode = static_cast<int>(m);
+                }
+            }
+        QString panelTitle = QStringLiteral("%1%2 · %3 of %4 cells negative")
+                                 .arg(QString::fromStdString(run.name))
+                                 .arg(run.plan.feasible() ? QString() : QObject::tr(" (infeasible plan)"))
+                                 .arg(negativeCells)
+                                 .arg(panel.samples * panel.modes);
+        if (worstSample >= 0 && worstSample < static_cast<int>(run.plan.samples.size()))
+            panelTitle += QObject::tr(" · smallest margin %1 [N, N m]: %2 at t = %3 s")
+                              .arg(worst, 0, 'f', 3)
+                              .arg(modeName(design, worstMode))
+                              .arg(run.plan.samples[static_cast<std::size_t>(worstSample)].t, 0, 'f', 2);
         p.setPen(selected ? QColor(20, 20, 120) : Qt::black);
-        p.drawText(panel.title, Qt::AlignLeft | Qt::AlignBottom, panelTitle);
+        p.drawText(panel.title, Qt::AlignLeft | Qt::AlignBottom,
+                   QFontMetrics(titleFont).elidedText(panelTitle, Qt::ElideRight, static_cast<int>(panel.title.width())));
         QFont normal = p.font();
         normal.setBold(false);
         p.setFont(normal);

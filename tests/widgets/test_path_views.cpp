@@ -6,7 +6,10 @@
 #include <QComboBox>
 #include <QImage>
 #include <QSlider>
+#include <QApplication>
+#include <QHelpEvent>
 #include <QTest>
+#include <QToolTip>
 #include <memory>
 
 #include "core/planning/design_procedure.h"
@@ -233,6 +236,17 @@ private slots:
         QVERIFY2(isRed(image.pixel(red)), qPrintable(QString::number(image.pixel(red), 16)));
         QVERIFY(!isRed(image.pixel(blue)));
 
+        // The tooltip names planner, fault, time and margin of the cell under the mouse.
+        QHelpEvent help(QEvent::ToolTip, red, map.mapWidget()->mapToGlobal(red));
+        QApplication::sendEvent(map.mapWidget(), &help);
+        const QString tip = QToolTip::text();
+        const double v = rip->readiness[negative->first][negative->second];
+        QVERIFY2(tip.contains(QStringLiteral("RIP")) &&
+                     tip.contains(QString::fromStdString(design_->result.modes[negative->second].name)) &&
+                     tip.contains(QStringLiteral("t = %1 s").arg(rip->plan.samples[negative->first].t, 0, 'f', 2)) &&
+                     tip.contains(QString::number(v, 'f', 3)) && tip.contains(QStringLiteral("[N, N m]")),
+                 qPrintable(tip));
+
         // Click a cell of RSP in the stacked view: planner, time and fault follow.
         map.setShownPlanner(QString());
         const planning::PlannerRun* rsp = planning::findComparisonRun(design_->result, "RSP");
@@ -295,9 +309,18 @@ private slots:
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         ReadinessMapView map(&doc);
+        map.resize(700, 300);
+        map.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&map));
         QVERIFY(!map.plannerCombo()->isEnabled());
         QCOMPARE(map.cellCentre("RIP", 0, 0), QPoint(-1, -1));
+        map.grab().save("/tmp/pv-readiness-empty.png");
         PathView view(&doc);
+        view.resize(700, 500);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QTest::qWait(50);
+        view.grab().save("/tmp/pv-path-empty.png");
         QCOMPARE(view.pathPointCount("RIP"), -1);
         QVERIFY(view.scene().waypointCount() > 0);
         QVERIFY(!view.vehiclePosition());
