@@ -131,6 +131,11 @@ void airframeSection(Builder& b, const Airframe& a) {
                .arg(b.nextTableNumber())
                .arg(b.nextTableNumber() + 1)
                .arg(b.nextTableNumber() + 2));
+    b.content.summary << QStringLiteral("<b>Airframe:</b> %1, %2 rotors, mass %3 kg, hover thrust m g = %4 N.")
+                             .arg(esc(a.name))
+                             .arg(a.rotorCount())
+                             .arg(g(a.mass_kg))
+                             .arg(fx(a.hoverThrust_N(), 3));
     b.figure(QStringLiteral("airframe_layout"), report::paintAirframeLayout(a),
              QStringLiteral("Top view of %1 (body x forward = up, y left = left; scale bar in m): rotor numbers, "
                             "spin directions (arrows; CW blue, CCW orange) and arms.")
@@ -212,6 +217,16 @@ void faultSection(Builder& b, const Airframe& a, const FaultTable& table, const 
                          QStringLiteral("stabilizable [%]"), QStringLiteral("unstable"),
                          QStringLiteral("unstable [%]"), QStringLiteral("lost controllability"),
                          QStringLiteral("lost [%]")}};
+    QStringList orders;
+    for (const OrderSummary& s : table.summary)
+        if (s.order > 0)
+            orders << QStringLiteral("%1 of %2 %3 faults controllable (%4 %), controllability lost in %5 %")
+                          .arg(s.controllable)
+                          .arg(s.cases)
+                          .arg(s.order == 1 ? QStringLiteral("single") : QStringLiteral("order-%1").arg(s.order))
+                          .arg(fx(s.percent(s.controllable), 1))
+                          .arg(fx(s.percent(s.stabilizable + s.unstable), 1));
+    b.content.summary << QStringLiteral("<b>Fault table:</b> %1.").arg(orders.join(QStringLiteral("; ")));
     for (const OrderSummary& s : table.summary) {
         const int lost = s.stabilizable + s.unstable;
         summary.rows.push_back({intCell(s.order), intCell(s.cases),
@@ -265,7 +280,7 @@ std::vector<FaultCase> chooseSetFaults(const Project& project, const FaultTable&
     };
     const HoverAnalysis* worst = nullptr;
     for (const HoverAnalysis& h : table.cases)
-        if (h.fault.order() == 1 && (!worst || h.margin < worst->margin)) worst = &h;
+        if (h.fault.order() == 1 && (!worst || h.margin < worst->margin - 1e-9)) worst = &h;  // ties: the first
     if (worst) add(worst->fault);
     if (project.design)
         for (const FaultCase& f : project.design->modes) add(f);
@@ -295,6 +310,10 @@ void setsSection(Builder& b, const Project& project, const FaultTable& table, co
     for (const FaultCase& f : faults)
         drawn.push_back({f, computeAdmissibleSet(a, f.capacity(a.capacities())), analyzeHover(a, f)});
 
+    if (o.setFaults.empty() && !drawn.empty() && drawn.front().fault.order() == 1)
+        b.content.summary << QStringLiteral("<b>Worst single fault</b> by hover margin: %1 (%2, margin %3).")
+                                 .arg(QString::fromStdString(drawn.front().fault.name()),
+                                      classLabel(drawn.front().hover.hoverClass), fx(drawn.front().hover.margin, 4));
     // The table first (it names the figures that follow).
     int fig = b.nextFigureNumber();
     ReportTable sets{QStringLiteral("set_faults"),
@@ -354,6 +373,7 @@ double worstReadiness(const planning::PlannerRun& run, std::size_t mode) {
 void plannerSection(Builder& b, const Project& project, const ReportOptions& o) {
     b.heading(headings()[3]);
     if (!project.design) {
+        b.content.summary << QStringLiteral("<b>Planner comparison:</b> not run.");
         b.para(o.noDesignNote.isEmpty()
                    ? QStringLiteral("<b>Not run.</b> The project holds no planner comparison (run it in the Planner "
                                     "panel, or let <code>mavrisk report</code> run it).")
@@ -381,6 +401,26 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
                .arg(waypoints)
                .arg(o.designNote.isEmpty() ? QString() : QStringLiteral(" ") + o.designNote));
 
+    {
+        QStringList times;
+        for (const planning::PlannerRun* p : searchedRuns(r))
+            if (p->name == "RIP" || p->name == "RSP" || (r.rcpIntersection && p->name == r.rcpIntersection->name))
+                times << QStringLiteral("%1 %2 s").arg(esc(p->name), tminText(p->tMin_s));
+        QStringList unready;
+        if (const planning::PlannerRun* rip = planning::findComparisonRun(r, "RIP"))
+            for (std::size_t m = 0; m < r.modes.size() && m < rip->violations.size(); ++m)
+                if (rip->violations[m].pairs > 0) unready << esc(r.modes[m].name);
+        b.content.summary << QStringLiteral("<b>Planners</b> (minimum times): %1; compared at T = %2 s, where RIP "
+                                            "violates the fault inequalities of %3 of %4 modes%5; RSP* %6.%7")
+                                 .arg(times.join(QStringLiteral(", ")))
+                                 .arg(fx(r.comparisonTime_s, 2))
+                                 .arg(unready.size())
+                                 .arg(r.modes.size())
+                                 .arg(unready.isEmpty() ? QString() : QStringLiteral(" (%1)").arg(unready.join(", ")))
+                                 .arg(r.rspStarClean ? QStringLiteral("violates none of the selected modes")
+                                                     : QStringLiteral("still violates some"))
+                                 .arg(designIsCurrent(project) ? QString() : QStringLiteral(" <b>Stale.</b>"));
+    }
     ReportTable minTimes{QStringLiteral("planner_minimum_times"),
                          QStringLiteral("Minimum mission times and waypoint errors of each planner at its own "
                                         "minimum time (like the paper's Tables 8, 10, 12); none: no acceptable plan "
@@ -574,6 +614,7 @@ void pathsSection(Builder& b, const Project& project, const SimulationRun* simul
 void simulationSection(Builder& b, const Project& project, const SimulationRun* run) {
     b.heading(headings()[5]);
     if (!run) {
+        b.content.summary << QStringLiteral("<b>Simulation:</b> not run.");
         b.para(QStringLiteral("<b>Not run.</b> No closed-loop simulation is part of this report (the studio's "
                               "Simulation panel, or <code>mavrisk report --simulate PLANNER</code>)."));
         return;
@@ -585,6 +626,18 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
                .arg(esc(run->planner))
                .arg(res.crashed ? QStringLiteral("<b style=\"color:#b02020\">Crashed:</b> %1.").arg(esc(res.crashMessage))
                                 : QStringLiteral("Completed without a crash.")));
+    {
+        QStringList events;
+        for (const sim::FaultEvent& f : s.faults)
+            events << QStringLiteral("rotor %1 → %2 at t = %3 s").arg(f.rotor + 1).arg(f.capacity).arg(fx(f.time_s, 2));
+        b.content.summary << QStringLiteral("<b>Simulation</b> of the %1 plan (%2): %3, e_R = %4 m.")
+                                 .arg(esc(run->planner))
+                                 .arg(events.isEmpty() ? QStringLiteral("no fault") : events.join(QStringLiteral(", ")))
+                                 .arg(res.crashed ? QStringLiteral("<b>crashed</b> at t = %1 s (%2)")
+                                                        .arg(fx(res.crashTime_s, 2), esc(res.crashMessage))
+                                                  : QStringLiteral("completed without a crash"))
+                                 .arg(g(res.metrics.eR_m));
+    }
     ReportTable settings{QStringLiteral("simulation_settings"), QStringLiteral("Simulation settings as used."),
                          {QStringLiteral("setting"), QStringLiteral("value"), QStringLiteral("unit")}};
     auto srow = [&](const QString& n, const ReportCell& v, const QString& u) {
@@ -680,6 +733,7 @@ void paperSection(Builder& b, const Airframe& a) {
         if (!match && sameAsPreset(a, makeSymmetricAirframe(p.spec))) match = &p;
     }
     if (!match) {
+        b.content.summary << QStringLiteral("<b>Paper:</b> not one of the paper's airframes.");
         b.para(QStringLiteral("Not one of the paper's airframes: the airframe differs from each of the five presets "
                               "(%1) in some parameter, so there are no printed tables to compare with.")
                    .arg(ids.join(QStringLiteral(", "))));
@@ -756,6 +810,11 @@ void paperSection(Builder& b, const Airframe& a) {
             b.html(list + QStringLiteral("</ul>"));
         }
     }
+    b.content.summary << QStringLiteral("<b>Paper:</b> the airframe is the paper's %1; %2 of %3 printed cells of its "
+                                        "tables match (Section 7 lists the differences and their reasons).")
+                             .arg(esc(match->description))
+                             .arg(allMatching)
+                             .arg(allCells);
     b.para(QStringLiteral("In all: <b>%1 of %2</b> printed cells for this airframe match, %3 differ.")
                .arg(allMatching)
                .arg(allCells)
@@ -880,6 +939,11 @@ QString renderHtml(const ReportContent& c, bool embed) {
                "(Qt %4)</td></tr><tr><td><b>Method</b></td><td>Osmić, Tahirović, Petrović, Automatika 61:2 (2020), "
                "with the corrections of ERRATA.md</td></tr></table>")
                .arg(esc(c.projectName), esc(c.date), esc(c.version), QString::fromLatin1(qVersion()));
+    if (!c.summary.isEmpty()) {
+        out += QStringLiteral("<h3>Summary</h3><ul>");
+        for (const QString& line : c.summary) out += QStringLiteral("<li>") + line + QStringLiteral("</li>");
+        out += QStringLiteral("</ul>");
+    }
     out += QStringLiteral("<h3>Contents</h3><p>");
     for (const QString& h : headings()) out += esc(h) + QStringLiteral("<br>");
     out += QStringLiteral("</p><p>%1 figures, %2 tables.</p>").arg(c.figures.size()).arg(c.tables.size());

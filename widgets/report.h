@@ -93,6 +93,7 @@ struct ReportContent {
     std::vector<ReportBlock> blocks;
     std::vector<ReportTable> tables;
     std::vector<ReportFigure> figures;
+    QStringList summary;  // the findings on the title page, one HTML line each
     // Engine exports written with the tables: file name -> text.
     std::vector<std::pair<QString, std::string>> extraFiles;
 };
