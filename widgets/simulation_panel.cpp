@@ -180,8 +180,10 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     connect(document_, &Document::projectReplaced, this, [this] {
         if (job_->isBusy()) cancel();  // a run of the previous project must not land in the new one
         clearFaultEvents();
+        applyProjectDefaults();
         refreshPlans();
     });
+    applyProjectDefaults();
     refreshPlans();
     refreshPlots();
 }
@@ -197,6 +199,20 @@ void SimulationPanel::showMessage(const QString& text, bool error) {
     message_->setText(text);
     message_->setStyleSheet(error ? QStringLiteral("color: #b00000") : QString());
     message_->setVisible(!text.isEmpty());
+}
+
+void SimulationPanel::applyProjectDefaults() {
+    // The project's simulation block sets estimation and allocation; the attitude reference stays
+    // "exact" (plans are steep) and the tilt limit 89 deg unless the block sets another one.
+    const auto& setup = document_->project().simulation;
+    const sim::SimulationSettings settings = setup ? setup->settings : sim::SimulationSettings{};
+    estimation_->setChecked(settings.estimation.enabled);
+    allocation_->setCurrentIndex(
+        allocation_->findData(QString::fromLatin1(sim::allocationMethodName(settings.allocation))));
+    const double tilt = settings.limits.maxTilt_rad == sim::CrashLimits{}.maxTilt_rad
+                            ? 89.0
+                            : settings.limits.maxTilt_rad * 180 / std::numbers::pi;
+    tiltLimit_->setValue(tilt);
 }
 
 void SimulationPanel::refreshPlans() {

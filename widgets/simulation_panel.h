@@ -80,6 +80,7 @@ signals:
     void runFinished(bool stored);  // after each finished job (false: failed or cancelled)
 
 private:
+    void applyProjectDefaults();
     void refreshPlans();
     void refreshPlots();
     void onJobFinished(const JobOutcome& outcome);

@@ -56,7 +56,11 @@ struct ControlOutput {
 //    (Allocator::setYawLowPriority): multirotors have little yaw authority. The horizontal
 //    acceleration the measured attitude produces (the loop closure of eq. 28) is the exact
 //    (g + z''_cmd) Rz(psi) [tan theta, -tan phi / cos theta] instead of eq. (19). Near hover
-//    every term reduces to its small-angle counterpart.
+//    every term reduces to its small-angle counterpart (test_sim_attitude: the Viviani a = 1 m in
+//    60 s flies the same to 1 mm). Measured on the calibrated RIP plan (16.2-17 s): it needs up to
+//    87 deg of tilt and 3 g of specific force (the planner's linearised wrench T = m (g + z'')
+//    does not see this), so it is flown with the tilt limit raised to 89 deg (CrashLimits); the
+//    exact reference then tracks it with ~0.02-0.13 m rms, the small-angle one crashes at ~2.5 s.
 enum class AttitudeReference { SmallAngle, Exact };
 const char* attitudeReferenceName(AttitudeReference a);  // "small-angle" / "exact"
 
