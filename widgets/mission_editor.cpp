@@ -13,6 +13,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSpinBox>
 #include <QStackedWidget>
 #include <QTabWidget>
@@ -136,6 +137,11 @@ QWidget* MissionEditor::buildWaypointTab() {
         ->setToolTip(tr("Move the selected waypoint one place earlier (times stay in order)"));
     bar->addAction(tr("Down"), this, [this] { moveWaypoint(currentRow(), 1); })
         ->setToolTip(tr("Move the selected waypoint one place later"));
+    bar->addAction(tr("Uniform times"), this, [this] { setUniformTimes(true); })
+        ->setToolTip(tr("Give every waypoint an explicit time, spread uniformly over the mission time; "
+                        "then edit single times in the table"));
+    bar->addAction(tr("Clear times"), this, [this] { setUniformTimes(false); })
+        ->setToolTip(tr("Remove the explicit times: waypoints are spread uniformly over the planned time"));
     bar->addSeparator();
     bar->addAction(tr("Import CSV…"), this, [this] {
            const QString path = QFileDialog::getOpenFileName(this, tr("Import waypoints"), {},
@@ -311,8 +317,14 @@ QString MissionEditor::refuse(const QString& message) {
 
 QString MissionEditor::applyMission(planning::MissionBlock block, const QString& text) {
     if (document_->project().mission && sameBlock(block, *document_->project().mission)) return {};
-    const QString m = document_->editMission(block, text);
-    if (!m.isEmpty()) return refuse(m);
+    QString m = document_->editMission(block, text);
+    if (!m.isEmpty()) {
+        // The core's paths count from 0; the table's # column from 1.
+        static const QRegularExpression index(QStringLiteral("^mission\\.waypoints\\[(\\d+)\\]"));
+        const QRegularExpressionMatch match = index.match(m);
+        if (match.hasMatch()) m += tr(" (waypoint #%1 in the table)").arg(match.captured(1).toInt() + 1);
+        return refuse(m);
+    }
     message_->clear();
     message_->hide();
     return {};
@@ -499,6 +511,23 @@ QString MissionEditor::moveWaypoint(int row, int delta) {
     const QString m = applyMission(block, tr("Move waypoint %1 to %2").arg(row + 1).arg(to + 1));
     if (m.isEmpty()) table_->selectRow(to);
     return m;
+}
+
+QString MissionEditor::setUniformTimes(bool explicitTimes) {
+    planning::MissionBlock block = block_;
+    auto& w = block.mission.waypoints;
+    if (w.size() < 2) return {};
+    const double duration = block.mission.duration_s.value_or(20.0);
+    block.mission.duration_s = duration;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+        if (explicitTimes)
+            w[i].time_s = duration * static_cast<double>(i) / static_cast<double>(w.size() - 1);
+        else
+            w[i].time_s.reset();
+    }
+    block.generator.reset();
+    return applyMission(block, explicitTimes ? tr("Uniform waypoint times over %1 s").arg(duration)
+                                             : tr("Clear waypoint times"));
 }
 
 void MissionEditor::applyMissionTime() {

@@ -48,6 +48,8 @@ public:
     QString addWaypointAfter(int row);
     QString removeWaypoint(int row);
     QString moveWaypoint(int row, int delta);
+    // Explicit times t_i = T i / (n - 1) on every waypoint (true), or none (false); one command.
+    QString setUniformTimes(bool explicitTimes);
 
 public slots:
     void refresh();

@@ -296,6 +296,29 @@ private slots:
         QVERIFY(editor.message().isEmpty());
     }
 
+    void waypointTimesCanBeGivenAndEdited() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        MissionEditor editor(&doc);
+        WaypointTableModel* model = editor.waypointModel();
+        // One time alone is refused (all or none) ...
+        QVERIFY(!model->setData(model->index(3, WaypointTableModel::Time), "3", Qt::EditRole));
+        QVERIFY(editor.message().contains("time"));
+        // ... so times are first spread uniformly (one command), then edited one by one.
+        QVERIFY(editor.setUniformTimes(true).isEmpty());
+        QCOMPARE(*doc.project().mission->mission.waypoints[10].time_s, 10.0);
+        QCOMPARE(*doc.project().mission->mission.waypoints[20].time_s, 20.0);
+        QVERIFY(model->setData(model->index(3, WaypointTableModel::Time), "3.5", Qt::EditRole));
+        QCOMPARE(*doc.project().mission->mission.waypoints[3].time_s, 3.5);
+        // Not increasing: refused with the field.
+        QVERIFY(!model->setData(model->index(3, WaypointTableModel::Time), "5", Qt::EditRole));
+        QVERIFY2(editor.message().startsWith("mission.waypoints[4].time: must be later"), qPrintable(editor.message()));
+        QVERIFY2(editor.message().endsWith("(waypoint #5 in the table)"), qPrintable(editor.message()));
+        QVERIFY(editor.setUniformTimes(false).isEmpty());
+        QVERIFY(!doc.project().mission->mission.waypoints[3].time_s);
+        QCOMPARE(doc.undoStack()->count(), 3);
+    }
+
     void missionTimeIsOneCommand() {
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
