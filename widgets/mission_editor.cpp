@@ -71,12 +71,18 @@ const char* const kBoundNames[6] = {"q min", "q max", "qdot min", "qdot max", "q
 
 Eigen::Vector4d& boundVector(planning::MissionBounds& b, int column) {
     switch (column) {
-        case 0: return b.qMin;
-        case 1: return b.qMax;
-        case 2: return b.qdotMin;
-        case 3: return b.qdotMax;
-        case 4: return b.qddotMin;
-        default: return b.qddotMax;
+        case 0:
+            return b.qMin;
+        case 1:
+            return b.qMax;
+        case 2:
+            return b.qdotMin;
+        case 3:
+            return b.qdotMax;
+        case 4:
+            return b.qddotMin;
+        default:
+            return b.qddotMax;
     }
 }
 
@@ -143,17 +149,19 @@ QWidget* MissionEditor::buildWaypointTab() {
     bar->addAction(tr("Clear times"), this, [this] { setUniformTimes(false); })
         ->setToolTip(tr("Remove the explicit times: waypoints are spread uniformly over the planned time"));
     bar->addSeparator();
-    bar->addAction(tr("Import CSV…"), this, [this] {
-           const QString path = QFileDialog::getOpenFileName(this, tr("Import waypoints"), {},
-                                                             tr("CSV files (*.csv);;All files (*)"));
-           if (!path.isEmpty()) importCsv(path);
-       })
+    bar->addAction(tr("Import CSV…"), this,
+                   [this] {
+                       const QString path = QFileDialog::getOpenFileName(this, tr("Import waypoints"), {},
+                                                                         tr("CSV files (*.csv);;All files (*)"));
+                       if (!path.isEmpty()) importCsv(path);
+                   })
         ->setToolTip(tr("Columns x, y, z [m][, psi [rad][, weight[, time [s]]]], header optional"));
-    bar->addAction(tr("Export CSV…"), this, [this] {
-           const QString path = QFileDialog::getSaveFileName(this, tr("Export waypoints"), "waypoints.csv",
-                                                             tr("CSV files (*.csv)"));
-           if (!path.isEmpty()) exportCsv(path);
-       })
+    bar->addAction(tr("Export CSV…"), this,
+                   [this] {
+                       const QString path = QFileDialog::getSaveFileName(this, tr("Export waypoints"), "waypoints.csv",
+                                                                         tr("CSV files (*.csv)"));
+                       if (!path.isEmpty()) exportCsv(path);
+                   })
         ->setToolTip(tr("Write x, y, z [m], psi [rad], weight[, time [s]] with full precision"));
     v->addWidget(bar);
     table_ = new QTableView;
@@ -256,8 +264,9 @@ QWidget* MissionEditor::buildTimingTab() {
     auto* form = new QFormLayout;
     missionTime_ = new QLineEdit;
     missionTime_->setObjectName("missionTime");
-    missionTime_->setToolTip(tr("Nominal mission time T [s]: the plan's time when none is searched, and the "
-                                "time base of explicit waypoint times"));
+    missionTime_->setToolTip(
+        tr("Nominal mission time T [s]: the plan's time when none is searched, and the "
+           "time base of explicit waypoint times"));
     samples_ = new QLineEdit;
     samples_->setObjectName("plannerSamples");
     samples_->setToolTip(tr("N: constraint samples over [0, T], both ends included (paper: 210)"));
@@ -285,8 +294,8 @@ QWidget* MissionEditor::buildTimingTab() {
     QStringList columns;
     for (const char* c : kBoundNames) columns << QString::fromLatin1(c);
     bounds_->setHorizontalHeaderLabels(columns);
-    bounds_->setVerticalHeaderLabels({tr("x [m, m/s, m/s²]"), tr("y [m, m/s, m/s²]"), tr("z [m, m/s, m/s²]"),
-                                      tr("psi [deg, deg/s, deg/s²]")});
+    bounds_->setVerticalHeaderLabels(
+        {tr("x [m, m/s, m/s²]"), tr("y [m, m/s, m/s²]"), tr("z [m, m/s, m/s²]"), tr("psi [deg, deg/s, deg/s²]")});
     bounds_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
     bounds_->setToolTip(tr("Position, velocity and acceleration limits per axis at every sample (eq. 46)"));
     bounds_->setSizeAdjustPolicy(QAbstractScrollArea::AdjustToContents);
@@ -331,7 +340,8 @@ QString MissionEditor::applyMission(planning::MissionBlock block, const QString&
 }
 
 QString MissionEditor::applyPlanner(const planning::PlannerBlock& block, const QString& text) {
-    if (document_->project().planner && planning::plannerToJson(block) == planning::plannerToJson(*document_->project().planner))
+    if (document_->project().planner &&
+        planning::plannerToJson(block) == planning::plannerToJson(*document_->project().planner))
         return {};
     const QString m = document_->editPlanner(block, text);
     if (!m.isEmpty()) return refuse(m);
@@ -369,7 +379,8 @@ void MissionEditor::refresh() {
     for (int axis = 0; axis < 4; ++axis)
         for (int c = 0; c < 6; ++c) {
             const double v = boundVector(block_.mission.bounds, c)[axis];
-            const QString text = std::isfinite(v) ? QString::number(axis == 3 ? v * kDegPerRad : v, 'g', 10) : QString();
+            const QString text =
+                std::isfinite(v) ? QString::number(axis == 3 ? v * kDegPerRad : v, 'g', 10) : QString();
             auto* item = bounds_->item(axis, c);
             if (!item) bounds_->setItem(axis, c, item = new QTableWidgetItem);
             item->setText(text);
@@ -452,9 +463,8 @@ QString MissionEditor::importCsv(const QString& path) {
     } catch (const Error& e) {
         return refuse(QString::fromStdString(e.what()));
     }
-    return applyMission(block, tr("Import %1 waypoints from %2")
-                                   .arg(block.mission.waypoints.size())
-                                   .arg(QFileInfo(path).fileName()));
+    return applyMission(
+        block, tr("Import %1 waypoints from %2").arg(block.mission.waypoints.size()).arg(QFileInfo(path).fileName()));
 }
 
 QString MissionEditor::exportCsv(const QString& path) {
@@ -526,8 +536,8 @@ QString MissionEditor::setUniformTimes(bool explicitTimes) {
             w[i].time_s.reset();
     }
     block.generator.reset();
-    return applyMission(block, explicitTimes ? tr("Uniform waypoint times over %1 s").arg(duration)
-                                             : tr("Clear waypoint times"));
+    return applyMission(
+        block, explicitTimes ? tr("Uniform waypoint times over %1 s").arg(duration) : tr("Clear waypoint times"));
 }
 
 void MissionEditor::applyMissionTime() {
@@ -577,8 +587,9 @@ void MissionEditor::applyBoundCell(int row, int column) {
     const QString text = bounds_->item(row, column) ? bounds_->item(row, column)->text().trimmed() : QString();
     const bool isMin = column % 2 == 0;
     double v = isMin ? -kInf : kInf;
-    const QString field = tr("mission.bounds.%1 of %2").arg(QString::fromLatin1(kBoundNames[column]).replace(' ', '_'),
-                                                              QString::fromLatin1(kAxisNames[row]));
+    const QString field =
+        tr("mission.bounds.%1 of %2")
+            .arg(QString::fromLatin1(kBoundNames[column]).replace(' ', '_'), QString::fromLatin1(kAxisNames[row]));
     if (!text.isEmpty()) {
         bool ok = false;
         v = text.toDouble(&ok);
@@ -590,8 +601,9 @@ void MissionEditor::applyBoundCell(int row, int column) {
     }
     planning::MissionBlock block = block_;
     boundVector(block.mission.bounds, column)[row] = v;
-    applyMission(block, text.isEmpty() ? tr("Remove bound %1 of %2").arg(kBoundNames[column], kAxisNames[row])
-                                       : tr("Set bound %1 of %2 to %3").arg(kBoundNames[column], kAxisNames[row], text));
+    applyMission(block, text.isEmpty()
+                            ? tr("Remove bound %1 of %2").arg(kBoundNames[column], kAxisNames[row])
+                            : tr("Set bound %1 of %2 to %3").arg(kBoundNames[column], kAxisNames[row], text));
 }
 
 }  // namespace mavrisk::widgets

@@ -201,8 +201,9 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     listText_ = new QLineEdit;
     listText_->setObjectName("modesListText");
     listText_->setPlaceholderText("M1, M3, 2+5, M4@40%");
-    listText_->setToolTip(tr("Comma-separated modes: M1 (rotor 1 failed), M16 or 1+6 (rotors 1 and 6), M4@40% "
-                             "(rotor 4 at 40 % capacity)"));
+    listText_->setToolTip(
+        tr("Comma-separated modes: M1 (rotor 1 failed), M16 or 1+6 (rotors 1 and 6), M4@40% "
+           "(rotor 4 at 40 % capacity)"));
     choiceRow->addWidget(listText_, 1);
     mv->addLayout(choiceRow);
     rotorBoxHolder_ = new QWidget;
@@ -232,8 +233,9 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     auto* minRow = new QFormLayout;
     minimumProbability_ = new QLineEdit;
     minimumProbability_->setObjectName("minimumModeProbability");
-    minimumProbability_->setToolTip(tr("Modes with P(F) = prod_{i in F} p_i prod_{j not in F} (1 - p_j) below this are "
-                                       "dropped at step (a)"));
+    minimumProbability_->setToolTip(
+        tr("Modes with P(F) = prod_{i in F} p_i prod_{j not in F} (1 - p_j) below this are "
+           "dropped at step (a)"));
     minRow->addRow(tr("Minimum mode probability"), minimumProbability_);
     fv->addLayout(minRow);
     connect(fmea_, &QGroupBox::toggled, this, [this] {
@@ -312,8 +314,8 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     auto* rv = new QVBoxLayout(results);
     rv->setContentsMargins(0, 0, 0, 0);
     tabs_ = new QTabWidget;
-    const QString titles[TableCount] = {tr("Minimum times (Tables 8, 10, 12)"), tr("At comparison time (Tables 9, 11, 13)"),
-                                        tr("RSP vs RSP*"), tr("Step log")};
+    const QString titles[TableCount] = {tr("Minimum times (Tables 8, 10, 12)"),
+                                        tr("At comparison time (Tables 9, 11, 13)"), tr("RSP vs RSP*"), tr("Step log")};
     const char* names[TableCount] = {"minimumTimesTable", "comparisonTable", "rspStarTable", "stepLogTable"};
     for (int t = 0; t < TableCount; ++t) {
         auto* page = new QWidget;
@@ -347,12 +349,11 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     splitter->setStretchFactor(0, 0);
     splitter->setStretchFactor(1, 1);
     splitter->setSizes({250, 550});
-    connect(copy, &QPushButton::clicked, this, [this] {
-        QApplication::clipboard()->setText(tableText(static_cast<Table>(tabs_->currentIndex())));
-    });
+    connect(copy, &QPushButton::clicked, this,
+            [this] { QApplication::clipboard()->setText(tableText(static_cast<Table>(tabs_->currentIndex()))); });
     connect(exportCsv, &QPushButton::clicked, this, [this] {
-        const QString path = QFileDialog::getSaveFileName(this, tr("Export table"), "planner-table.csv",
-                                                          tr("CSV files (*.csv)"));
+        const QString path =
+            QFileDialog::getSaveFileName(this, tr("Export table"), "planner-table.csv", tr("CSV files (*.csv)"));
         if (!path.isEmpty()) exportTable(static_cast<Table>(tabs_->currentIndex()), path);
     });
     connect(exportJson, &QPushButton::clicked, this, [this] {
@@ -377,7 +378,8 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     connect(job_, &BackgroundJob::busyChanged, this, [this](bool busy) {
         runButton_->setEnabled(!busy);
         cancelButton_->setEnabled(busy);
-        if (!busy && stage_->text().startsWith(tr("Running"))) stage_->setText(tr("Cancelled; the previous result is kept."));
+        if (!busy && stage_->text().startsWith(tr("Running")))
+            stage_->setText(tr("Cancelled; the previous result is kept."));
     });
     connect(job_, &BackgroundJob::finished, this, &PlannerPanel::onJobFinished);
 
@@ -433,8 +435,9 @@ void PlannerPanel::rebuildRotorBoxes(int rotorCount) {
             } catch (const Error&) {
             }
             const std::string name = "M" + std::to_string(r + 1);
-            modes.erase(std::remove_if(modes.begin(), modes.end(), [&](const FaultCase& f) { return f.name() == name; }),
-                        modes.end());
+            modes.erase(
+                std::remove_if(modes.begin(), modes.end(), [&](const FaultCase& f) { return f.name() == name; }),
+                modes.end());
             if (on) modes.push_back(parseFaultSpec(name, document_->airframe().rotorCount()));
             setModeChoice(List, QString::fromStdString(faultModeListText(modes)));
         });
@@ -542,16 +545,15 @@ QString PlannerPanel::setModeChoice(ModeChoice choice, const QString& listText) 
 
 void PlannerPanel::applyListText() {
     if (refreshing_) return;
-    const QString current = QString::fromStdString(faultModeListText(
-        [&] {
-            try {
-                const auto block = document_->plannerOrDefault();
-                const int rotors = document_->airframe().rotorCount();
-                return block.modes.empty() ? ofOrder(rotors, 1) : planning::plannerModes(block, rotors);
-            } catch (const Error&) {
-                return std::vector<FaultCase>{};
-            }
-        }()));
+    const QString current = QString::fromStdString(faultModeListText([&] {
+        try {
+            const auto block = document_->plannerOrDefault();
+            const int rotors = document_->airframe().rotorCount();
+            return block.modes.empty() ? ofOrder(rotors, 1) : planning::plannerModes(block, rotors);
+        } catch (const Error&) {
+            return std::vector<FaultCase>{};
+        }
+    }()));
     if (listText_->text().trimmed() == current) return;  // focus left without a change
     setModeChoice(List, listText_->text());
 }
@@ -559,8 +561,9 @@ void PlannerPanel::applyListText() {
 QString PlannerPanel::setFailureProbabilities(const std::vector<double>& perRotor, double minimumModeProbability) {
     const planning::PlannerBlock block = document_->plannerOrDefault();
     return applyPlanner(block.modes, perRotor, minimumModeProbability, block.rspStarMaxRounds,
-                        perRotor.empty() ? tr("No failure probabilities")
-                                         : tr("Failure probabilities, minimum mode probability %1").arg(minimumModeProbability));
+                        perRotor.empty()
+                            ? tr("No failure probabilities")
+                            : tr("Failure probabilities, minimum mode probability %1").arg(minimumModeProbability));
 }
 
 void PlannerPanel::applyProbabilityFields() {
@@ -756,7 +759,8 @@ void PlannerPanel::refreshResults() {
         for (int i = 0; i < static_cast<int>(r.atComparison.size()); ++i) {
             const planning::PlannerRun& run = r.atComparison[static_cast<std::size_t>(i)];
             t->setItem(i, 0, cell(QString::fromStdString(run.name)));
-            t->setItem(i, 1, cell(run.plan.feasible() ? (run.plan.passesWaypoints ? tr("yes") : tr("yes*")) : tr("NO")));
+            t->setItem(i, 1,
+                       cell(run.plan.feasible() ? (run.plan.passesWaypoints ? tr("yes") : tr("yes*")) : tr("NO")));
             t->setItem(i, 2, number(run.plan.eR_m));
             t->setItem(i, 3, number(run.plan.ePsi_rad));
             for (std::size_t m = 0; m < run.violations.size() && m < r.modes.size(); ++m) {
@@ -776,8 +780,8 @@ void PlannerPanel::refreshResults() {
             }
         }
         const auto settings = document_->plannerOrDefault().settings;
-        const int samples = r.atComparison.empty() ? settings.samples
-                                                   : static_cast<int>(r.atComparison.front().plan.samples.size());
+        const int samples =
+            r.atComparison.empty() ? settings.samples : static_cast<int>(r.atComparison.front().plan.samples.size());
         captions_[AtComparison]->setText(
             tr("All planners at the comparison time T = %1 s. Violations per fault mode are counted as "
                "(sample, inequality) pairs / distinct samples: a pair is one of the N = %2 samples of the plan and one "
@@ -816,7 +820,9 @@ void PlannerPanel::refreshResults() {
             t->setItem(row, 6, cell(clean ? tr("yes") : tr("no")));
             ++row;
         };
-        if (rsp) add(tr("RSP"), 0, rsp->facetsPerSample, selected, violated(*rsp), rsp->plan.feasible(), violated(*rsp) == 0);
+        if (rsp)
+            add(tr("RSP"), 0, rsp->facetsPerSample, selected, violated(*rsp), rsp->plan.feasible(),
+                violated(*rsp) == 0);
         if (star) {
             const int total = r.rspStarRounds.empty() ? selected : r.rspStarRounds.back().facetsTotal;
             add(tr("RSP*"), static_cast<int>(r.rspStarRounds.size()), star->facetsPerSample, total, violated(*star),
@@ -828,12 +834,13 @@ void PlannerPanel::refreshResults() {
         for (int i = 0; i < t->rowCount(); ++i)
             if (t->item(i, 2) && t->item(i, 2)->text() == "-1") t->item(i, 2)->setText(QString());
         captions_[RspStar]->setText(
-            rsp || star ? tr("RSP imposes the healthy set plus the fault inequalities RIP violates at T_d (step e); RSP* "
-                             "(beyond the paper) adds, round by round, every selected-mode inequality its plan still "
-                             "violates, at T = %1 s, until none is violated (clean) or the plan becomes infeasible. "
-                             "Violated pairs: (sample, inequality) pairs summed over the modes of interest.")
-                              .arg(r.comparisonTime_s, 0, 'f', 2)
-                        : tr("RSP and RSP* were not run."));
+            rsp || star
+                ? tr("RSP imposes the healthy set plus the fault inequalities RIP violates at T_d (step e); RSP* "
+                     "(beyond the paper) adds, round by round, every selected-mode inequality its plan still "
+                     "violates, at T = %1 s, until none is violated (clean) or the plan becomes infeasible. "
+                     "Violated pairs: (sample, inequality) pairs summed over the modes of interest.")
+                      .arg(r.comparisonTime_s, 0, 'f', 2)
+                : tr("RSP and RSP* were not run."));
     }
     // (iv) Step log.
     {
@@ -843,7 +850,8 @@ void PlannerPanel::refreshResults() {
         t->setRowCount(static_cast<int>(r.steps.size()));
         for (int i = 0; i < static_cast<int>(r.steps.size()); ++i)
             t->setItem(i, 0, cell(QString::fromStdString(r.steps[static_cast<std::size_t>(i)])));
-        captions_[StepLog]->setText(tr("What each step found; computed %1.").arg(QString::fromStdString(stored->createdAt)));
+        captions_[StepLog]->setText(
+            tr("What each step found; computed %1.").arg(QString::fromStdString(stored->createdAt)));
     }
     refreshing_ = false;
     selectPlannerRow(document_->selectedPlanner());
@@ -870,7 +878,8 @@ QString PlannerPanel::tableText(Table t) const {
     lines << header.join('\t');
     for (int r = 0; r < table->rowCount(); ++r) {
         QStringList row;
-        for (int c = 0; c < table->columnCount(); ++c) row << (table->item(r, c) ? table->item(r, c)->text() : QString());
+        for (int c = 0; c < table->columnCount(); ++c)
+            row << (table->item(r, c) ? table->item(r, c)->text() : QString());
         lines << row.join('\t');
     }
     return lines.join('\n') + '\n';

@@ -24,13 +24,20 @@ int WaypointTableModel::columnCount(const QModelIndex& parent) const { return pa
 
 QString WaypointTableModel::columnTitle(int column) {
     switch (column) {
-        case Number: return tr("#");
-        case X: return tr("x [m]");
-        case Y: return tr("y [m]");
-        case Z: return tr("z [m]");
-        case Psi: return tr("psi [deg]");
-        case Weight: return tr("weight alpha_i");
-        case Time: return tr("time [s]");
+        case Number:
+            return tr("#");
+        case X:
+            return tr("x [m]");
+        case Y:
+            return tr("y [m]");
+        case Z:
+            return tr("z [m]");
+        case Psi:
+            return tr("psi [deg]");
+        case Weight:
+            return tr("weight alpha_i");
+        case Time:
+            return tr("time [s]");
     }
     return {};
 }
@@ -40,10 +47,14 @@ QVariant WaypointTableModel::headerData(int section, Qt::Orientation orientation
     if (role == Qt::DisplayRole) return columnTitle(section);
     if (role == Qt::ToolTipRole) {
         switch (section) {
-            case Psi: return tr("Yaw in degrees (stored in radians)");
-            case Weight: return tr("Weight alpha_i in [0, 1] of the waypoint in eq. (47); 0: not passed");
-            case Time: return tr("Optional time on the mission's nominal duration [s]; empty: uniform. "
-                                 "Give a time for every waypoint or for none.");
+            case Psi:
+                return tr("Yaw in degrees (stored in radians)");
+            case Weight:
+                return tr("Weight alpha_i in [0, 1] of the waypoint in eq. (47); 0: not passed");
+            case Time:
+                return tr(
+                    "Optional time on the mission's nominal duration [s]; empty: uniform. "
+                    "Give a time for every waypoint or for none.");
         }
     }
     return {};
@@ -59,9 +70,15 @@ QVariant WaypointTableModel::data(const QModelIndex& index, int role) const {
             return role == Qt::DisplayRole ? QVariant(index.row() + 1) : QVariant();
         case X:
         case Y:
-        case Z: value = w.q[c - X]; break;
-        case Psi: value = w.q[3] * kDegPerRad; break;
-        case Weight: value = w.weight; break;
+        case Z:
+            value = w.q[c - X];
+            break;
+        case Psi:
+            value = w.q[3] * kDegPerRad;
+            break;
+        case Weight:
+            value = w.weight;
+            break;
         case Time:
             if (!w.time_s) return role == Qt::DisplayRole || role == Qt::EditRole ? QVariant(QString()) : QVariant();
             value = *w.time_s;
@@ -107,10 +124,18 @@ bool WaypointTableModel::setData(const QModelIndex& index, const QVariant& value
         switch (c) {
             case X:
             case Y:
-            case Z: w.q[c - X] = v; break;
-            case Psi: w.q[3] = v / kDegPerRad; break;
-            case Weight: w.weight = v; break;
-            case Time: w.time_s = v; break;
+            case Z:
+                w.q[c - X] = v;
+                break;
+            case Psi:
+                w.q[3] = v / kDegPerRad;
+                break;
+            case Weight:
+                w.weight = v;
+                break;
+            case Time:
+                w.time_s = v;
+                break;
         }
     }
     const QString message = handler_(after, tr("Edit %1").arg(field));

@@ -20,7 +20,8 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 void requireCount(int count) {
     if (count < 2)
-        throw ValidationError("mission.generator.waypoints", "needs at least 2 waypoints, got " + std::to_string(count));
+        throw ValidationError("mission.generator.waypoints",
+                              "needs at least 2 waypoints, got " + std::to_string(count));
 }
 void requirePositive(double v, const char* field) {
     if (!std::isfinite(v) || !(v > 0))
@@ -133,7 +134,8 @@ Mission missionFromCsv(const std::string& text, const std::string& source) {
             headerSeen = true;
             for (std::size_t c = 0; c < fields.size(); ++c) {
                 std::string name = fields[c];
-                std::transform(name.begin(), name.end(), name.begin(), [](unsigned char ch) { return std::tolower(ch); });
+                std::transform(name.begin(), name.end(), name.begin(),
+                               [](unsigned char ch) { return std::tolower(ch); });
                 // Allow units in the header: "x [m]", "time_s".
                 const auto cut = name.find_first_of(" [(_");
                 if (cut != std::string::npos) name = name.substr(0, cut);

@@ -154,7 +154,8 @@ private slots:
         for (std::size_t i = 0; i < m.waypoints.size(); ++i) m.waypoints[i].time_s = 0.1 + 1.7 * i;
         m.duration_s = *m.waypoints.back().time_s;
         const Mission timed = missionFromCsv(missionToCsv(m));
-        for (std::size_t i = 0; i < m.waypoints.size(); ++i) QCOMPARE(*timed.waypoints[i].time_s, *m.waypoints[i].time_s);
+        for (std::size_t i = 0; i < m.waypoints.size(); ++i)
+            QCOMPARE(*timed.waypoints[i].time_s, *m.waypoints[i].time_s);
     }
 
     void badCsvNamesLineAndColumn_data() {
@@ -164,13 +165,20 @@ private slots:
                                       << "waypoints.csv line 4, column z: 'abc' is not a number";
         QTest::newRow("no header, bad psi") << "0,0,1,0\n1,0,1,east\n"
                                             << "waypoints.csv line 2, column psi: 'east' is not a number";
-        QTest::newRow("NaN") << "0,0,1\nnan,0,1\n" << "waypoints.csv line 2, column x: 'nan' is not finite";
-        QTest::newRow("too few values") << "0,0,1\n1,2\n" << "waypoints.csv line 2: expected 3 to 6 comma-separated";
-        QTest::newRow("too many values") << "0,0,1,0,1,0,9\n" << "waypoints.csv line 1: expected 3 to 6";
-        QTest::newRow("weight") << "0,0,1,0,1.5\n1,0,1\n" << "waypoints.csv line 1, column weight: weight 1.5 must be";
-        QTest::newRow("unknown header") << "x,y,height\n" << "waypoints.csv line 1, column 3: unknown column 'height'";
-        QTest::newRow("missing z header") << "x,y\n" << "waypoints.csv line 1: the header has no column z";
-        QTest::newRow("one waypoint") << "x,y,z\n0,0,1\n" << "waypoints.csv: mission.waypoints: needs at least 2";
+        QTest::newRow("NaN") << "0,0,1\nnan,0,1\n"
+                             << "waypoints.csv line 2, column x: 'nan' is not finite";
+        QTest::newRow("too few values") << "0,0,1\n1,2\n"
+                                        << "waypoints.csv line 2: expected 3 to 6 comma-separated";
+        QTest::newRow("too many values") << "0,0,1,0,1,0,9\n"
+                                         << "waypoints.csv line 1: expected 3 to 6";
+        QTest::newRow("weight") << "0,0,1,0,1.5\n1,0,1\n"
+                                << "waypoints.csv line 1, column weight: weight 1.5 must be";
+        QTest::newRow("unknown header") << "x,y,height\n"
+                                        << "waypoints.csv line 1, column 3: unknown column 'height'";
+        QTest::newRow("missing z header") << "x,y\n"
+                                          << "waypoints.csv line 1: the header has no column z";
+        QTest::newRow("one waypoint") << "x,y,z\n0,0,1\n"
+                                      << "waypoints.csv: mission.waypoints: needs at least 2";
         QTest::newRow("times decrease") << "0,0,1,0,1,5\n1,0,1,0,1,2\n"
                                         << "waypoints.csv: mission.waypoints[1].time: must be later";
     }

@@ -2,13 +2,13 @@
 // undoable command restored bit for bit, bad input is refused with a message naming the field
 // and changes nothing, CSV import / export round trip.
 #include <QComboBox>
-#include <QFile>
 #include <QDoubleSpinBox>
+#include <QFile>
+#include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QStandardPaths>
-#include <QLabel>
 #include <QTabWidget>
 #include <QTableView>
 #include <QTableWidget>
@@ -207,7 +207,8 @@ private slots:
         const auto before = doc.project().mission->mission;
         QVERIFY(editor.addWaypointAfter(0).isEmpty());
         QCOMPARE(doc.project().mission->mission.waypoints.size(), before.waypoints.size() + 1);
-        QCOMPARE(doc.project().mission->mission.waypoints[1].q, Eigen::Vector4d(0.5 * (before.waypoints[0].q + before.waypoints[1].q)));
+        QCOMPARE(doc.project().mission->mission.waypoints[1].q,
+                 Eigen::Vector4d(0.5 * (before.waypoints[0].q + before.waypoints[1].q)));
         QVERIFY(editor.moveWaypoint(1, 1).isEmpty());
         QCOMPARE(doc.project().mission->mission.waypoints[1].q, before.waypoints[1].q);
         QVERIFY(editor.removeWaypoint(2).isEmpty());
@@ -232,17 +233,27 @@ private slots:
     void badInputIsRefusedWithAMessage_data() {
         QTest::addColumn<QString>("what");
         QTest::addColumn<QString>("field");
-        QTest::newRow("fewer than 2 waypoints (remove)") << "remove" << "mission.waypoints: needs at least 2 waypoints";
+        QTest::newRow("fewer than 2 waypoints (remove)") << "remove"
+                                                         << "mission.waypoints: needs at least 2 waypoints";
         QTest::newRow("fewer than 2 waypoints (generator)") << "generate1"
                                                             << "mission.generator.waypoints: needs at least 2";
-        QTest::newRow("NaN in a cell") << "nan" << "waypoint 2, y [m]: 'nan' is not finite";
-        QTest::newRow("text in a cell") << "text" << "waypoint 2, z [m]: 'abc' is not a number";
-        QTest::newRow("weight 1.5") << "weight" << "mission.waypoints[1].weight: must be in [0, 1]";
-        QTest::newRow("mission time 0") << "time0" << "mission.duration: the mission time must be a positive number of seconds, got '0'";
-        QTest::newRow("mission time -3") << "time-3" << "mission.duration: the mission time must be a positive";
-        QTest::newRow("samples 3") << "samples" << "planner.samples";
-        QTest::newRow("bound NaN") << "bound" << "mission.bounds.q_max of x: 'nan' is not a finite number";
-        QTest::newRow("waypoint outside bounds") << "outside" << "mission.waypoints[0].q[2]: lies outside the mission bounds";
+        QTest::newRow("NaN in a cell") << "nan"
+                                       << "waypoint 2, y [m]: 'nan' is not finite";
+        QTest::newRow("text in a cell") << "text"
+                                        << "waypoint 2, z [m]: 'abc' is not a number";
+        QTest::newRow("weight 1.5") << "weight"
+                                    << "mission.waypoints[1].weight: must be in [0, 1]";
+        QTest::newRow("mission time 0")
+            << "time0"
+            << "mission.duration: the mission time must be a positive number of seconds, got '0'";
+        QTest::newRow("mission time -3") << "time-3"
+                                         << "mission.duration: the mission time must be a positive";
+        QTest::newRow("samples 3") << "samples"
+                                   << "planner.samples";
+        QTest::newRow("bound NaN") << "bound"
+                                   << "mission.bounds.q_max of x: 'nan' is not a finite number";
+        QTest::newRow("waypoint outside bounds") << "outside"
+                                                 << "mission.waypoints[0].q[2]: lies outside the mission bounds";
     }
     void badInputIsRefusedWithAMessage() {
         QFETCH(QString, what);

@@ -13,6 +13,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
+#include <cmath>
 
 #include "core/errors.h"
 #include "core/planning/design_procedure.h"
@@ -69,13 +70,27 @@ private slots:
         QTest::addColumn<QString>("text");
         QTest::addColumn<QString>("names");  // empty: refused
         QTest::addColumn<QString>("message");
-        QTest::newRow("mixed") << "M1, M3, 2+5, M4@40%" << "M1, M3, M25, M4@40%" << "";
-        QTest::newRow("paper pair and fraction") << "M16, 3@0.5, m2+M7" << "M16, M3@50%, M27" << "";
-        QTest::newRow("rotor 9 of 8") << "M1, M9" << "" << "fault modes, item 2 'M9'";
-        QTest::newRow("rotor twice") << "2+2" << "" << "fault modes, item 1 '2+2': rotor 2 is named twice";
-        QTest::newRow("repeated") << "M1, M1" << "" << "fault modes, item 2 'M1': repeats an earlier item";
-        QTest::newRow("bad capacity") << "M4@lots" << "" << "fault modes, item 1 'M4@lots'";
-        QTest::newRow("empty") << " , " << "" << "fault modes: the list is empty";
+        QTest::newRow("mixed") << "M1, M3, 2+5, M4@40%"
+                               << "M1, M3, M25, M4@40%"
+                               << "";
+        QTest::newRow("paper pair and fraction") << "M16, 3@0.5, m2+M7"
+                                                 << "M16, M3@50%, M27"
+                                                 << "";
+        QTest::newRow("rotor 9 of 8") << "M1, M9"
+                                      << ""
+                                      << "fault modes, item 2 'M9'";
+        QTest::newRow("rotor twice") << "2+2"
+                                     << ""
+                                     << "fault modes, item 1 '2+2': rotor 2 is named twice";
+        QTest::newRow("repeated") << "M1, M1"
+                                  << ""
+                                  << "fault modes, item 2 'M1': repeats an earlier item";
+        QTest::newRow("bad capacity") << "M4@lots"
+                                      << ""
+                                      << "fault modes, item 1 'M4@lots'";
+        QTest::newRow("empty") << " , "
+                               << ""
+                               << "fault modes: the list is empty";
     }
     void faultModeListSyntax() {
         QFETCH(QString, text);
@@ -94,7 +109,8 @@ private slots:
         QCOMPARE(QString::fromStdString(faultModeListText(modes)), names);
         // What the planner block stores reads back to the same cases.
         for (const FaultCase& f : modes)
-            QCOMPARE(QString::fromStdString(parseFaultSpec(storableFaultSpec(f), 8).name()), QString::fromStdString(f.name()));
+            QCOMPARE(QString::fromStdString(parseFaultSpec(storableFaultSpec(f), 8).name()),
+                     QString::fromStdString(f.name()));
     }
 
     void modeChoicesAreUndoableEdits() {
@@ -215,7 +231,8 @@ private slots:
         QVERIFY(panel.caption(PlannerPanel::AtComparison).contains("(sample, inequality) pairs / distinct samples"));
         QCOMPARE(panel.table(PlannerPanel::StepLog)->rowCount(), static_cast<int>(direct.steps.size()));
         QCOMPARE(panel.table(PlannerPanel::RspStar)->item(1, 0)->text(), QString("RSP*"));
-        QCOMPARE(panel.table(PlannerPanel::RspStar)->item(1, 6)->text(), direct.rspStarClean ? QString("yes") : QString("no"));
+        QCOMPARE(panel.table(PlannerPanel::RspStar)->item(1, 6)->text(),
+                 direct.rspStarClean ? QString("yes") : QString("no"));
         const QString shownText = allTables(panel);
         qInfo("%s", qPrintable(panel.tableText(PlannerPanel::MinimumTimes)));
         qInfo("%s", qPrintable(panel.tableText(PlannerPanel::AtComparison)));
@@ -298,6 +315,28 @@ private slots:
         doc.undoStack()->undo();
         QVERIFY(doc.designIsCurrent());
         QVERIFY(panel.banner().isEmpty());
+    }
+
+    void failureProbabilitiesDropImprobableModes() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        PlannerPanel panel(&doc);
+        // P(single) = 0.01 * 0.99^7 = 9.3e-3 stays, P(M12) = 1e-4 * 0.99^6 = 9.4e-5 is dropped.
+        QVERIFY(panel.setModeChoice(PlannerPanel::List, "M1, M2, 1+2").isEmpty());
+        QVERIFY(panel.setFailureProbabilities(std::vector<double>(8, 0.01), 1e-3).isEmpty());
+        panel.setFixedTime(17.0);  // one QP per planner: quick
+        QSignalSpy finished(&panel, &PlannerPanel::runFinished);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 60000);
+        QVERIFY(finished.at(0).at(0).toBool());
+        const auto& stored = *doc.project().design;
+        QCOMPARE(stored.result.modes.size(), std::size_t(2));
+        QCOMPARE(stored.result.droppedModes, std::vector<std::string>{"M12"});
+        QCOMPARE(stored.modes.size(), std::size_t(2));  // the cases behind the kept modes only
+        QCOMPARE(QString::fromStdString(stored.modes[1].name()), QString("M2"));
+        QVERIFY(std::abs(stored.result.modes[0].probability - 0.01 * std::pow(0.99, 7)) < 1e-15);
+        QCOMPARE(panel.table(PlannerPanel::AtComparison)->columnCount(), 4 + 2);
+        QVERIFY(panel.table(PlannerPanel::StepLog)->item(0, 0)->text().contains("dropped as improbable: 1"));
     }
 
     void fixedTimeRunsEveryPlannerThere() {
