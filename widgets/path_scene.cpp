@@ -90,9 +90,7 @@ vtkSmartPointer<vtkActor> actorOf(vtkPolyData* data) {
     return actor;
 }
 
-vtkSmartPointer<vtkPolyData> legendLine() {
-    return polyline({Eigen::Vector3d(0, 0.5, 0), Eigen::Vector3d(1, 0.5, 0)});
-}
+vtkSmartPointer<vtkPolyData> legendLine() { return polyline({Eigen::Vector3d(0, 0.5, 0), Eigen::Vector3d(1, 0.5, 0)}); }
 vtkSmartPointer<vtkPolyData> legendSquare() {
     vtkNew<vtkCubeSource> cube;
     cube->Update();
@@ -146,7 +144,7 @@ std::optional<FlatOutputSample> planStateAt(const PlannerRun& run, double t) {
 
 QColor PathScene::plannerColour(int index) {
     // Tableau-like, without pure red (red means "fatal" in the margin colouring and the heat map).
-    static const QColor palette[] = {QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44),
+    static const QColor palette[] = {QColor(31, 119, 180),  QColor(255, 127, 14), QColor(44, 160, 44),
                                      QColor(148, 103, 189), QColor(140, 86, 75),  QColor(227, 119, 194),
                                      QColor(127, 127, 127), QColor(188, 189, 34), QColor(23, 190, 207),
                                      QColor(60, 60, 150),   QColor(0, 110, 90),   QColor(170, 110, 0)};
@@ -417,8 +415,8 @@ void PathScene::rebuild(const PathSceneInput& input) {
             actor->GetProperty()->SetRenderLinesAsTubes(input.simulation == nullptr);
             if (input.colourByMargin && pts.size() == run->plan.samples.size()) {
                 if (!faultSet)
-                    faultSet = computeAdmissibleSet(project.airframe,
-                                                    input.fault.capacity(project.airframe.capacities()));
+                    faultSet =
+                        computeAdmissibleSet(project.airframe, input.fault.capacity(project.airframe.capacities()));
                 margins_.clear();
                 for (const auto& s : run->plan.samples) margins_.push_back(faultSet->signedDistance(s.wrench));
                 double neg = 0, pos = 0;
@@ -525,7 +523,8 @@ void PathScene::rebuild(const PathSceneInput& input) {
         if (!input.selectedPlanner.isEmpty()) title += QStringLiteral(", selected ") + input.selectedPlanner;
         title += QStringLiteral("\nfault ") + QString::fromStdString(input.fault.name());
         if (order_.size() > 1)
-            title += QStringLiteral("; the planners' paths lie within %1 m of each other").arg(pathSpread_m_, 0, 'f', 2);
+            title +=
+                QStringLiteral("; the planners' paths lie within %1 m of each other").arg(pathSpread_m_, 0, 'f', 2);
         if (input.simulation)
             title += QStringLiteral(", simulated flight of ") + input.simulation->planner + QStringLiteral(" (dashed)");
         if (!designIsCurrent(project)) title += QStringLiteral("\n(computed from other inputs: re-run the comparison)");
@@ -593,8 +592,8 @@ void PathScene::buildVehicle(const PathSceneInput& input) {
         vtkNew<vtkCellArray> lines;
         const vtkIdType centre = points->InsertNextPoint(0, 0, 0);
         for (const Rotor& r : airframe.rotors) {
-            const vtkIdType ids[2] = {centre, points->InsertNextPoint(r.position_m.x(), r.position_m.y(),
-                                                                      r.position_m.z())};
+            const vtkIdType ids[2] = {centre,
+                                      points->InsertNextPoint(r.position_m.x(), r.position_m.y(), r.position_m.z())};
             lines->InsertNextCell(2, ids);
         }
         data->SetPoints(points);
@@ -639,7 +638,8 @@ void PathScene::buildVehicle(const PathSceneInput& input) {
         auto actor = actorOf(disc->GetOutput());
         actor->SetUserTransform(pose);
         const double c = i < capacity.size() ? capacity[i] : 1;
-        const QColor colour = c <= 1e-9 ? failedRotorColour() : (c < 1 - 1e-9 ? weakenedRotorColour() : healthyRotorColour());
+        const QColor colour =
+            c <= 1e-9 ? failedRotorColour() : (c < 1 - 1e-9 ? weakenedRotorColour() : healthyRotorColour());
         setColour(actor->GetProperty(), colour);
         actor->GetProperty()->SetOpacity(0.9);
         actor->GetProperty()->SetAmbient(0.5);

@@ -4,8 +4,8 @@
 // with a legend, the selected planner emphasised (optionally coloured by its margin to a fault's admissible set), the
 // vehicle's frame at a time (arms and rotor discs, healthy / failed colours, scaled up), the simulated flight, cube
 // axes in metres.
-#include <Eigen/Core>
 #include <vtkSmartPointer.h>
+#include <Eigen/Core>
 #include <QColor>
 #include <QString>
 #include <map>

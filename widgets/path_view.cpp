@@ -9,6 +9,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QOpenGLContext>
+#include <QPainter>
 #include <QPushButton>
 #include <QSlider>
 #include <QVBoxLayout>
@@ -46,6 +47,19 @@ QImage renderPathPicture(const Project& project, const SimulationRun* simulation
 
 QImage renderPathPicture(const Project& project, const PathPictureOptions& options, const QSize& size) {
     const int w = std::max(16, size.width()), h = std::max(16, size.height());
+#if defined(Q_OS_UNIX) && !defined(Q_OS_MACOS)
+    // VTK's X render window aborts the process without a display: say so in the picture instead.
+    if (qEnvironmentVariableIsEmpty("DISPLAY")) {
+        QImage message(w, h, QImage::Format_RGB32);
+        message.fill(Qt::white);
+        QPainter p(&message);
+        p.setPen(QColor(120, 40, 20));
+        p.drawRect(message.rect().adjusted(0, 0, -1, -1));
+        p.drawText(message.rect().adjusted(12, 12, -12, -12), Qt::AlignCenter | Qt::TextWordWrap,
+                   QObject::tr("The 3D path picture needs an X server for OpenGL (run under xvfb-run)."));
+        return message;
+    }
+#endif
     // VTK makes its own GL context current; Qt's bookkeeping would still name a widget's context, so remember it and
     // make it current again afterwards.
     QOpenGLContext* qtContext = QOpenGLContext::currentContext();
@@ -127,12 +141,14 @@ PathView::PathView(Document* document, QWidget* parent) : QWidget(parent), docum
     timeBar->setContentsMargins(4, 0, 4, 2);
     timeBar->addWidget(new QLabel(tr("Time [s]:")));
     slider_ = new QSlider(Qt::Horizontal);
-    slider_->setToolTip(tr("Time along the plans [s]: moves the vehicle on the selected planner's path "
-                           "(shared with the fault-readiness map and the simulation panel)"));
+    slider_->setToolTip(
+        tr("Time along the plans [s]: moves the vehicle on the selected planner's path "
+           "(shared with the fault-readiness map and the simulation panel)"));
     slider_->setRange(0, 0);
     timeBar->addWidget(slider_, 1);
     timeLabel_ = new QLabel;
-    timeLabel_->setMinimumWidth(timeLabel_->fontMetrics().horizontalAdvance(QStringLiteral("t = 000.00 s of 000.00 s")));
+    timeLabel_->setMinimumWidth(
+        timeLabel_->fontMetrics().horizontalAdvance(QStringLiteral("t = 000.00 s of 000.00 s")));
     timeBar->addWidget(timeLabel_);
     layout->addLayout(timeBar);
 
@@ -175,15 +191,18 @@ PathSceneInput inputOf(const Document& document, bool colourByMargin) {
 void PathView::syncSlider() {
     const planning::PlannerRun* run = document_->selectedPlannerRun();
     double duration = 0;
-    if (run) duration = run->plan.duration_s;
-    else if (document_->project().design) duration = document_->project().design->result.comparisonTime_s;
+    if (run)
+        duration = run->plan.duration_s;
+    else if (document_->project().design)
+        duration = document_->project().design->result.comparisonTime_s;
     syncing_ = true;
     slider_->setEnabled(duration > 0);
     slider_->setRange(0, static_cast<int>(std::lround(duration / kSliderResolution_s)));
     slider_->setValue(static_cast<int>(std::lround(document_->currentTime() / kSliderResolution_s)));
     syncing_ = false;
-    timeLabel_->setText(duration > 0 ? tr("t = %1 s of %2 s").arg(document_->currentTime(), 0, 'f', 2).arg(duration, 0, 'f', 2)
-                                     : tr("no plan"));
+    timeLabel_->setText(duration > 0
+                            ? tr("t = %1 s of %2 s").arg(document_->currentTime(), 0, 'f', 2).arg(duration, 0, 'f', 2)
+                            : tr("no plan"));
 }
 
 void PathView::rebuild() {
@@ -202,7 +221,8 @@ void PathView::rebuild() {
             const auto& m = scene_->margins();
             const auto worst = std::min_element(m.begin(), m.end());
             const auto* run = document_->selectedPlannerRun();
-            const double t = run && worst != m.end() ? run->plan.samples[static_cast<std::size_t>(worst - m.begin())].t : 0;
+            const double t =
+                run && worst != m.end() ? run->plan.samples[static_cast<std::size_t>(worst - m.begin())].t : 0;
             status = tr("%1 vs %2: smallest margin %3 [N, N m] at t = %4 s")
                          .arg(document_->selectedPlanner(), QString::fromStdString(document_->currentFault().name()))
                          .arg(*worst, 0, 'f', 2)

@@ -1,5 +1,6 @@
 #pragma once
-// 3D path view (VTK): waypoints, reference, each planner's trajectory, the vehicle at the chosen time, margin colouring, the simulated flight.
+// 3D path view (VTK): waypoints, reference, each planner's trajectory, the vehicle at the chosen time, margin
+// colouring, the simulated flight.
 #include <Eigen/Core>
 #include <QImage>
 #include <QSize>

@@ -115,8 +115,8 @@ Geometry layoutMap(const QRectF& area, const StoredDesign& design, const std::ve
     const double left = area.left() + fm.height() + 8 + labelWidth;  // rotated "fault mode" + names
     const double barWidth = 16, barLabels = fm.horizontalAdvance(QStringLiteral("-00.00")) + 10;
     const double right = area.right() - (barWidth + barLabels + fm.height() + 22);
-    const double top = area.top() + fm.height() + 8;                     // map title
-    const double bottom = area.bottom() - (2 * fm.height() + 12);        // tick labels and "t [s]"
+    const double top = area.top() + fm.height() + 8;               // map title
+    const double bottom = area.bottom() - (2 * fm.height() + 12);  // tick labels and "t [s]"
     const int n = static_cast<int>(runs.size());
     const double titleHeight = fm.height() + 4, gap = 6;
     const double panelHeight = std::max(4.0, (bottom - top - n * (titleHeight + gap) + gap) / n);
@@ -151,8 +151,8 @@ std::optional<Cell> hitTest(const Geometry& g, const QPointF& pos) {
 }
 
 struct Markers {
-    double time_s = -1;               // < 0: none
-    std::optional<int> faultMode;     // row of the current fault
+    double time_s = -1;            // < 0: none
+    std::optional<int> faultMode;  // row of the current fault
     QString selectedPlanner;
 };
 
@@ -166,12 +166,14 @@ void paintMap(QPainter& p, const QRectF& area, const StoredDesign& design, const
         return;
     }
     const QString title =
-        runs.size() == 1 ? QObject::tr("Fault readiness of %1 at T = %2 s: signed margin to each fault's admissible set")
-                               .arg(QString::fromStdString(runs.front()->name))
-                               .arg(runs.front()->plan.duration_s, 0, 'f', 2)
-                         : QObject::tr("Fault readiness of every planner at T = %1 s: signed margin to each fault's "
-                                       "admissible set")
-                               .arg(design.result.comparisonTime_s, 0, 'f', 2);
+        runs.size() == 1
+            ? QObject::tr("Fault readiness of %1 at T = %2 s: signed margin to each fault's admissible set")
+                  .arg(QString::fromStdString(runs.front()->name))
+                  .arg(runs.front()->plan.duration_s, 0, 'f', 2)
+            : QObject::tr(
+                  "Fault readiness of every planner at T = %1 s: signed margin to each fault's "
+                  "admissible set")
+                  .arg(design.result.comparisonTime_s, 0, 'f', 2);
     p.drawText(QRectF(area.left(), area.top() + 2, area.width(), fm.height() + 4), Qt::AlignHCenter | Qt::AlignTop,
                title);
 
@@ -207,8 +209,9 @@ void paintMap(QPainter& p, const QRectF& area, const StoredDesign& design, const
                               .arg(modeName(design, worstMode))
                               .arg(run.plan.samples[static_cast<std::size_t>(worstSample)].t, 0, 'f', 2);
         p.setPen(selected ? QColor(20, 20, 120) : Qt::black);
-        p.drawText(panel.title, Qt::AlignLeft | Qt::AlignBottom,
-                   QFontMetrics(titleFont).elidedText(panelTitle, Qt::ElideRight, static_cast<int>(panel.title.width())));
+        p.drawText(
+            panel.title, Qt::AlignLeft | Qt::AlignBottom,
+            QFontMetrics(titleFont).elidedText(panelTitle, Qt::ElideRight, static_cast<int>(panel.title.width())));
         QFont normal = p.font();
         normal.setBold(false);
         p.setFont(normal);
@@ -270,14 +273,14 @@ void paintMap(QPainter& p, const QRectF& area, const StoredDesign& design, const
                            QString::number(t, 'g', 4));
         }
         if (last)
-            p.drawText(QRectF(panel.plot.left(), panel.plot.bottom() + 4 + fm.height(), panel.plot.width(),
-                              fm.height() + 4),
-                       Qt::AlignHCenter | Qt::AlignTop, QObject::tr("time along the plan t [s]"));
+            p.drawText(
+                QRectF(panel.plot.left(), panel.plot.bottom() + 4 + fm.height(), panel.plot.width(), fm.height() + 4),
+                Qt::AlignHCenter | Qt::AlignTop, QObject::tr("time along the plan t [s]"));
     }
     // "fault mode" along the left edge.
     p.save();
-    p.translate(area.left() + fm.height() * 0.5 + 2, g.panels.front().plot.top() +
-                                                         (g.panels.back().plot.bottom() - g.panels.front().plot.top()) / 2);
+    p.translate(area.left() + fm.height() * 0.5 + 2,
+                g.panels.front().plot.top() + (g.panels.back().plot.bottom() - g.panels.front().plot.top()) / 2);
     p.rotate(-90);
     p.setPen(Qt::black);
     p.drawText(QRectF(-150, -fm.height() / 2.0, 300, fm.height()), Qt::AlignCenter, QObject::tr("fault mode"));
@@ -295,9 +298,9 @@ void paintMap(QPainter& p, const QRectF& area, const StoredDesign& design, const
                    marginColour(g.positiveScale * (1 - (f0 + f1) / 2), g.negativeScale, g.positiveScale));
         if (hasNegative) {
             const double yC = zeroY + f0 * (bar.bottom() - zeroY), yD = zeroY + f1 * (bar.bottom() - zeroY);
-            p.fillRect(QRectF(bar.left(), yC, bar.width(), yD - yC + 0.6),
-                       marginColour(-g.negativeScale * std::max(1e-3, (f0 + f1) / 2), g.negativeScale,
-                                    g.positiveScale));
+            p.fillRect(
+                QRectF(bar.left(), yC, bar.width(), yD - yC + 0.6),
+                marginColour(-g.negativeScale * std::max(1e-3, (f0 + f1) / 2), g.negativeScale, g.positiveScale));
         }
     }
     p.setPen(QPen(QColor(90, 90, 90), 1));
@@ -412,17 +415,18 @@ protected:
                                  ? run.plan.samples[static_cast<std::size_t>(cell->sample)].t
                                  : cell->sample * panel.duration_s / std::max(1, panel.samples - 1);
             const auto& row = run.readiness[static_cast<std::size_t>(cell->sample)];
-            const double v = cell->mode < static_cast<int>(row.size()) ? row[static_cast<std::size_t>(cell->mode)] : NAN;
-            QToolTip::showText(help->globalPos(),
-                               tr("%1 · fault %2 · t = %3 s (sample %4)\nmargin %5 [N, N m]%6\nClick: select this "
-                                  "planner, time and fault everywhere")
-                                   .arg(QString::fromStdString(run.name), modeName(*d, cell->mode))
-                                   .arg(t, 0, 'f', 2)
-                                   .arg(cell->sample + 1)
-                                   .arg(v, 0, 'f', 3)
-                                   .arg(v < kNegativeThreshold ? tr(": outside, this fault would be fatal here")
-                                                               : tr(": inside")),
-                               this);
+            const double v =
+                cell->mode < static_cast<int>(row.size()) ? row[static_cast<std::size_t>(cell->mode)] : NAN;
+            QToolTip::showText(
+                help->globalPos(),
+                tr("%1 · fault %2 · t = %3 s (sample %4)\nmargin %5 [N, N m]%6\nClick: select this "
+                   "planner, time and fault everywhere")
+                    .arg(QString::fromStdString(run.name), modeName(*d, cell->mode))
+                    .arg(t, 0, 'f', 2)
+                    .arg(cell->sample + 1)
+                    .arg(v, 0, 'f', 3)
+                    .arg(v < kNegativeThreshold ? tr(": outside, this fault would be fatal here") : tr(": inside")),
+                this);
             return true;
         }
         return QWidget::event(e);
@@ -519,21 +523,23 @@ void ReadinessMapView::rebuildCombo() {
     if (!design) {
         status_->clear();
     } else {
-        status_->setText(document_->designIsCurrent()
-                             ? tr("comparison time %1 s · click a cell to fly there")
-                                   .arg(design->result.comparisonTime_s, 0, 'f', 2)
-                             : tr("<span style='color:#a03000'>computed from other inputs than the current airframe, "
-                                  "mission or planner: re-run the comparison</span>"));
+        status_->setText(
+            document_->designIsCurrent()
+                ? tr("comparison time %1 s · click a cell to fly there").arg(design->result.comparisonTime_s, 0, 'f', 2)
+                : tr("<span style='color:#a03000'>computed from other inputs than the current airframe, "
+                     "mission or planner: re-run the comparison</span>"));
     }
 }
 
 void ReadinessMapView::updateCanvasHeight() {
     // Each panel keeps rows of at least 7 px (40 px per panel), plus the title and axis lines.
     const auto& design = document_->project().design;
-    const int panels = design ? (shownPlanner().isEmpty() ? static_cast<int>(design->result.atComparison.size()) : 1) : 0;
+    const int panels =
+        design ? (shownPlanner().isEmpty() ? static_cast<int>(design->result.atComparison.size()) : 1) : 0;
     const int modes = design ? modeCount(*design) : 0;
     const int lineHeight = canvas_->fontMetrics().height();
-    canvas_->setMinimumHeight(std::max(160, panels * (lineHeight + 10 + std::max(40, 7 * modes)) + 4 * lineHeight + 30));
+    canvas_->setMinimumHeight(
+        std::max(160, panels * (lineHeight + 10 + std::max(40, 7 * modes)) + 4 * lineHeight + 30));
 }
 
 QPoint ReadinessMapView::cellCentre(const QString& planner, int sample, int mode) const {

@@ -2,12 +2,12 @@
 // project's Viviani mission and planner, all single faults): the paths hold the plans' samples, the slider moves the
 // vehicle to the plan's position, the current fault recolours the rotors, a heat-map click selects planner, time and
 // fault, the map is red where the readiness is negative, and the report pictures are non-blank. GL: needs X.
+#include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QHelpEvent>
 #include <QImage>
 #include <QSlider>
-#include <QApplication>
-#include <QHelpEvent>
 #include <QTest>
 #include <QToolTip>
 #include <memory>
@@ -48,9 +48,8 @@ double drawnShare(const QImage& image) {
     for (int y = 0; y < img.height(); y += 2)
         for (int x = 0; x < img.width(); x += 2, ++total) {
             const QRgb p = img.pixel(x, y);
-            differing += std::abs(qRed(p) - qRed(bg)) + std::abs(qGreen(p) - qGreen(bg)) +
-                             std::abs(qBlue(p) - qBlue(bg)) >
-                         60;
+            differing +=
+                std::abs(qRed(p) - qRed(bg)) + std::abs(qGreen(p) - qGreen(bg)) + std::abs(qBlue(p) - qBlue(bg)) > 60;
         }
     return differing / double(std::max(1, total));
 }
@@ -292,8 +291,7 @@ private slots:
         before.save("/tmp/pv-path-view-flight.png");
 
         // The report's offscreen picture, made while the dock's GL widget lives: both stay correct.
-        const QImage picture =
-            renderPathPicture(doc.project(), run.get(), parseFaultSpec("M3", 8), QSize(800, 600));
+        const QImage picture = renderPathPicture(doc.project(), run.get(), parseFaultSpec("M3", 8), QSize(800, 600));
         picture.save("/tmp/pv-path-picture-flight.png");
         QCOMPARE(picture.size(), QSize(800, 600));
         QVERIFY(drawnShare(picture) > 0.03);
@@ -303,6 +301,17 @@ private slots:
         const QImage after = view.grabImage();
         QVERIFY2(differentPixels(before, after) < before.width() * before.height() / 100,
                  qPrintable(QString("%1 pixels changed").arg(differentPixels(before, after))));
+    }
+
+    void pictureWithoutDisplayIsAMessageNotACrash() {
+        const QByteArray display = qgetenv("DISPLAY");
+        qunsetenv("DISPLAY");
+        Project project = loadProject(projectPath("octo-ppnnppnn.json").toStdString());
+        project.design = design_;
+        const QImage image = renderPathPicture(project, nullptr, FaultCase{}, QSize(400, 300));
+        qputenv("DISPLAY", display);
+        QCOMPARE(image.size(), QSize(400, 300));
+        QVERIFY(drawnShare(image) > 0.001);
     }
 
     void emptyStateWithoutDesign() {
