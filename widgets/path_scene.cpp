@@ -662,6 +662,9 @@ void PathScene::buildLegend(const PathSceneInput& input) {
         for (std::size_t i = 0; i < design->result.atComparison.size(); ++i) {
             const PlannerRun& r = design->result.atComparison[i];
             std::string text = r.name;
+            // "RCP M1+M2+...+M8" would make the legend half the view wide.
+            if (std::count(text.begin(), text.end(), '+') > 2)
+                text = text.substr(0, text.find('+') + 1) + "..." + text.substr(text.rfind('+'));
             if (QString::fromStdString(r.name) == input.selectedPlanner)
                 text += marginColoured_ ? "  (selected, coloured by margin)" : "  (selected)";
             if (!r.plan.feasible()) text += "  infeasible";
@@ -672,7 +675,7 @@ void PathScene::buildLegend(const PathSceneInput& input) {
                            QColor(20, 20, 20)});
     if (vehiclePosition_) {
         char text[160];
-        std::snprintf(text, sizeof text, "vehicle x%g at t = %.2f s: rotors green healthy, red failed", vehicleScale_,
+        std::snprintf(text, sizeof text, "vehicle x%g, t = %.2f s (rotors: green ok, red failed)", vehicleScale_,
                       input.time_s);
         entries.push_back({legendSquare(), text, QColor(30, 110, 45)});
     }

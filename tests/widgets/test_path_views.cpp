@@ -214,6 +214,7 @@ private slots:
     void heatMapClickSelectsPlannerTimeAndFault() {
         Document doc;
         openWithDesign(doc);
+        doc.saveAs(QStringLiteral("/tmp/pv-octo-with-design.json"));  // for looking at the docks in the studio
         ReadinessMapView map(&doc);
         map.resize(1100, 420);
         map.show();
