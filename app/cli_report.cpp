@@ -127,13 +127,15 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
 
     if (!project.design && !noPlan) {
         // The same engine call as the studio's planner panel and `mavrisk plan`.
-        project.design = std::make_shared<planning::StoredDesign>(
-            runProjectDesign(project, projectDesignSettings(project)));
-        options.designNote = QStringLiteral("Computed for this report by <code>mavrisk report</code> (not stored in "
-                                            "the project file).");
+        project.design =
+            std::make_shared<planning::StoredDesign>(runProjectDesign(project, projectDesignSettings(project)));
+        options.designNote = QStringLiteral(
+            "Computed for this report by <code>mavrisk report</code> (not stored in "
+            "the project file).");
     } else if (!project.design) {
-        options.noDesignNote = QStringLiteral("<b>Not run</b> (<code>--no-plan</code>, and the project holds no "
-                                              "stored planner comparison).");
+        options.noDesignNote = QStringLiteral(
+            "<b>Not run</b> (<code>--no-plan</code>, and the project holds no "
+            "stored planner comparison).");
     }
 
     std::unique_ptr<widgets::SimulationRun> run;
@@ -159,9 +161,9 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
         // As `mavrisk simulate --plan`: the calibrated paper plans tilt up to ~87 deg.
         if (settings.limits.maxTilt_rad == sim::CrashLimits{}.maxTilt_rad)
             settings.limits.maxTilt_rad = 89.0 * 3.14159265358979323846 / 180;
-        if (!attitude.empty()) settings.attitudeReference = sim::parseAttitudeReference(attitude, "--attitude-reference");
-        const planning::Mission mission =
-            project.mission ? project.mission->mission : planning::makeVivianiMission();
+        if (!attitude.empty())
+            settings.attitudeReference = sim::parseAttitudeReference(attitude, "--attitude-reference");
+        const planning::Mission mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
         sim::SimulationOptions simOptions;
         simOptions.errorSampleTimes_s = planning::waypointTimes(mission, plan->plan.duration_s);
         simOptions.startOnReference = true;  // plans may begin in motion
@@ -175,8 +177,7 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
             << ", e_R = " << run->result.metrics.eR_m << " m\n";
     }
 
-    const QString error =
-        widgets::writeProjectReport(project, run.get(), QString::fromStdString(output), options);
+    const QString error = widgets::writeProjectReport(project, run.get(), QString::fromStdString(output), options);
     if (!error.isEmpty()) {
         err << "mavrisk report: " << error.toStdString() << "\n";
         return kExitBadInput;

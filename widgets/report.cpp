@@ -18,8 +18,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -34,10 +34,11 @@
 #include "widgets/document.h"
 #include "widgets/path_view.h"
 #include "widgets/readiness_map_view.h"
-#include "widgets/simulation_plots.h"
 #include "widgets/report_figures.h"
 #include "widgets/report_plots.h"
+#include "widgets/simulation_plots.h"
 #include "widgets/style.h"
+#include "widgets/vtk_view.h"
 
 namespace mavrisk::widgets {
 
@@ -97,7 +98,9 @@ public:
     void subheading(const QString& text) { content.blocks.push_back({ReportBlock::Kind::Subheading, text, 0}); }
     void html(const QString& fragment) { content.blocks.push_back({ReportBlock::Kind::Html, fragment, 0}); }
     void para(const QString& text) { html(QStringLiteral("<p>") + text + QStringLiteral("</p>")); }
-    void note(const QString& text) { html(QStringLiteral("<p class=\"note\"><i>") + text + QStringLiteral("</i></p>")); }
+    void note(const QString& text) {
+        html(QStringLiteral("<p class=\"note\"><i>") + text + QStringLiteral("</i></p>"));
+    }
     int table(ReportTable t) {
         const int number = static_cast<int>(content.tables.size()) + 1;
         t.number = number;
@@ -142,7 +145,8 @@ void airframeSection(Builder& b, const Airframe& a) {
                  .arg(esc(a.name)),
              62);
 
-    ReportTable params{QStringLiteral("airframe_parameters"), QStringLiteral("Rigid-body parameters."),
+    ReportTable params{QStringLiteral("airframe_parameters"),
+                       QStringLiteral("Rigid-body parameters."),
                        {QStringLiteral("quantity"), QStringLiteral("value"), QStringLiteral("unit")}};
     auto row = [&](const QString& q, double v, const QString& unit) {
         params.rows.push_back({cell(q), num(v, 6), cell(unit)});
@@ -183,8 +187,7 @@ void airframeSection(Builder& b, const Airframe& a) {
                                    "speeds [rad²/s²]; column i belongs to rotor i."),
                     {QStringLiteral("row"), QStringLiteral("unit")}};
     for (int i = 0; i < a.rotorCount(); ++i) act.columns << QStringLiteral("rotor %1").arg(i + 1);
-    const QString rowNames[4] = {QStringLiteral("T"), QStringLiteral("τx"), QStringLiteral("τy"),
-                                 QStringLiteral("τz")};
+    const QString rowNames[4] = {QStringLiteral("T"), QStringLiteral("τx"), QStringLiteral("τy"), QStringLiteral("τz")};
     for (int r = 0; r < 4; ++r) {
         std::vector<ReportCell> cells = {cell(rowNames[r]),
                                          cell(r == 0 ? QStringLiteral("N s²/rad²") : QStringLiteral("N m s²/rad²"))};
@@ -214,9 +217,8 @@ void faultSection(Builder& b, const Airframe& a, const FaultTable& table, const 
                         QStringLiteral("Summary per fault order: counts and percentages of the cases of that order."),
                         {QStringLiteral("order"), QStringLiteral("cases"), QStringLiteral("controllable"),
                          QStringLiteral("controllable [%]"), QStringLiteral("stabilizable"),
-                         QStringLiteral("stabilizable [%]"), QStringLiteral("unstable"),
-                         QStringLiteral("unstable [%]"), QStringLiteral("lost controllability"),
-                         QStringLiteral("lost [%]")}};
+                         QStringLiteral("stabilizable [%]"), QStringLiteral("unstable"), QStringLiteral("unstable [%]"),
+                         QStringLiteral("lost controllability"), QStringLiteral("lost [%]")}};
     QStringList orders;
     for (const OrderSummary& s : table.summary)
         if (s.order > 0)
@@ -229,8 +231,7 @@ void faultSection(Builder& b, const Airframe& a, const FaultTable& table, const 
     b.content.summary << QStringLiteral("<b>Fault table:</b> %1.").arg(orders.join(QStringLiteral("; ")));
     for (const OrderSummary& s : table.summary) {
         const int lost = s.stabilizable + s.unstable;
-        summary.rows.push_back({intCell(s.order), intCell(s.cases),
-                                coloured(intCell(s.controllable), goodColour()),
+        summary.rows.push_back({intCell(s.order), intCell(s.cases), coloured(intCell(s.controllable), goodColour()),
                                 coloured(fixedCell(s.percent(s.controllable), 1), goodColour()),
                                 coloured(intCell(s.stabilizable), warnColour()),
                                 coloured(fixedCell(s.percent(s.stabilizable), 1), warnColour()),
@@ -250,8 +251,8 @@ void faultSection(Builder& b, const Airframe& a, const FaultTable& table, const 
     for (const HoverAnalysis& h : table.cases) {
         const QColor bg = style::classBackground(h.hoverClass);
         std::vector<ReportCell> row = {cell(QString::fromStdString(h.fault.name())), intCell(h.fault.order()),
-                                       cell(classLabel(h.hoverClass)), num(h.margin, h.margin == 0 ? "0" : fx(h.margin, 4)),
-                                       intCell(h.facets)};
+                                       cell(classLabel(h.hoverClass)),
+                                       num(h.margin, h.margin == 0 ? "0" : fx(h.margin, 4)), intCell(h.facets)};
         for (int k = 0; k < 4; ++k) row.push_back(fixedCell(h.ep[k], 4));
         for (ReportCell& c : row) c.background = bg;
         cases.rows.push_back(row);
@@ -316,10 +317,11 @@ void setsSection(Builder& b, const Project& project, const FaultTable& table, co
                                       classLabel(drawn.front().hover.hoverClass), fx(drawn.front().hover.margin, 4));
     // The table first (it names the figures that follow).
     int fig = b.nextFigureNumber();
-    ReportTable sets{QStringLiteral("set_faults"),
-                     QStringLiteral("The cases drawn: class, margin of the hover wrench [N | N m] and size of the set."),
-                     {QStringLiteral("case"), QStringLiteral("class"), QStringLiteral("margin [N | N m]"),
-                      QStringLiteral("facets"), QStringLiteral("dimension"), QStringLiteral("figure")}};
+    ReportTable sets{
+        QStringLiteral("set_faults"),
+        QStringLiteral("The cases drawn: class, margin of the hover wrench [N | N m] and size of the set."),
+        {QStringLiteral("case"), QStringLiteral("class"), QStringLiteral("margin [N | N m]"), QStringLiteral("facets"),
+         QStringLiteral("dimension"), QStringLiteral("figure")}};
     sets.rows.push_back({cell(QStringLiteral("healthy")), cell(QStringLiteral("–")), cell(QStringLiteral("–")),
                          intCell(static_cast<int>(healthy.facets.size())), intCell(healthy.dimension), intCell(fig++)});
     for (const Drawn& d : drawn) {
@@ -410,8 +412,9 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
         if (const planning::PlannerRun* rip = planning::findComparisonRun(r, "RIP"))
             for (std::size_t m = 0; m < r.modes.size() && m < rip->violations.size(); ++m)
                 if (rip->violations[m].pairs > 0) unready << esc(r.modes[m].name);
-        b.content.summary << QStringLiteral("<b>Planners</b> (minimum times): %1; compared at T = %2 s, where RIP "
-                                            "violates the fault inequalities of %3 of %4 modes%5; RSP* %6.%7")
+        b.content.summary << QStringLiteral(
+                                 "<b>Planners</b> (minimum times): %1; compared at T = %2 s, where RIP "
+                                 "violates the fault inequalities of %3 of %4 modes%5; RSP* %6.%7")
                                  .arg(times.join(QStringLiteral(", ")))
                                  .arg(fx(r.comparisonTime_s, 2))
                                  .arg(unready.size())
@@ -475,7 +478,8 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
         std::vector<ReportCell> row = {cell(QString::fromStdString(run.name))};
         for (std::size_t m = 0; m < r.modes.size(); ++m) {
             const double w = worstReadiness(run, m);
-            row.push_back(coloured(num(w, std::abs(w) < 1e-3 ? g(w, 3) : fx(w, 4)), w < 0 ? badColour() : goodColour()));
+            row.push_back(
+                coloured(num(w, std::abs(w) < 1e-3 ? g(w, 3) : fx(w, 4)), w < 0 ? badColour() : goodColour()));
         }
         ready.rows.push_back(row);
     }
@@ -485,15 +489,15 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
     const planning::PlannerRun* rsp = planning::findComparisonRun(r, "RSP");
     const planning::PlannerRun* star = planning::findComparisonRun(r, "RSP*");
     if (rsp || star) {
-        ReportTable cmp{QStringLiteral("rsp_comparison"),
-                        QStringLiteral("RSP (the paper's single selection of step (e)) against RSP* (selection "
-                                       "iterated until no inequality of a selected mode is violated) at T = %1 s. "
-                                       "Violations summed over all modes of interest.")
-                            .arg(fx(r.comparisonTime_s, 2)),
-                        {QStringLiteral("planner"), QStringLiteral("T_min [s]"), QStringLiteral("feasible"),
-                         QStringLiteral("e_R [m]"), QStringLiteral("e_ψ [rad]"),
-                         QStringLiteral("inequalities per sample"), QStringLiteral("violated pairs"),
-                         QStringLiteral("violated samples (sum)")}};
+        ReportTable cmp{
+            QStringLiteral("rsp_comparison"),
+            QStringLiteral("RSP (the paper's single selection of step (e)) against RSP* (selection "
+                           "iterated until no inequality of a selected mode is violated) at T = %1 s. "
+                           "Violations summed over all modes of interest.")
+                .arg(fx(r.comparisonTime_s, 2)),
+            {QStringLiteral("planner"), QStringLiteral("T_min [s]"), QStringLiteral("feasible"),
+             QStringLiteral("e_R [m]"), QStringLiteral("e_ψ [rad]"), QStringLiteral("inequalities per sample"),
+             QStringLiteral("violated pairs"), QStringLiteral("violated samples (sum)")}};
         for (const planning::PlannerRun* p : {rsp, star}) {
             if (!p) continue;
             int pairs = 0, samples = 0;
@@ -506,19 +510,19 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
                                 p == rsp ? (tmin ? num(*tmin, fx(*tmin, 2)) : cell(QStringLiteral("none")))
                                          : cell(QStringLiteral("(at T)")),
                                 cell(feasibleText(p->plan)), num(p->plan.eR_m), num(p->plan.ePsi_rad),
-                                intCell(p->facetsPerSample), coloured(intCell(pairs), pairs ? badColour() : goodColour()),
-                                intCell(samples)});
+                                intCell(p->facetsPerSample),
+                                coloured(intCell(pairs), pairs ? badColour() : goodColour()), intCell(samples)});
         }
         b.table(cmp);
         if (!r.rspStarRounds.empty()) {
-            ReportTable rounds{QStringLiteral("rsp_star_rounds"),
-                               QStringLiteral("RSP* rounds: inequalities added, selected in all, and violated "
-                                              "(sample, inequality) pairs of the selected modes left; %1.")
-                                   .arg(r.rspStarClean ? QStringLiteral("the final plan is clean")
-                                                       : QStringLiteral("violations remain")),
-                               {QStringLiteral("round"), QStringLiteral("inequalities added"),
-                                QStringLiteral("inequalities selected"), QStringLiteral("violated pairs"),
-                                QStringLiteral("feasible")}};
+            ReportTable rounds{
+                QStringLiteral("rsp_star_rounds"),
+                QStringLiteral("RSP* rounds: inequalities added, selected in all, and violated "
+                               "(sample, inequality) pairs of the selected modes left; %1.")
+                    .arg(r.rspStarClean ? QStringLiteral("the final plan is clean")
+                                        : QStringLiteral("violations remain")),
+                {QStringLiteral("round"), QStringLiteral("inequalities added"), QStringLiteral("inequalities selected"),
+                 QStringLiteral("violated pairs"), QStringLiteral("feasible")}};
             for (const planning::RspStarRound& s : r.rspStarRounds)
                 rounds.rows.push_back({intCell(s.round), intCell(s.facetsAdded), intCell(s.facetsTotal),
                                        intCell(s.violatedPairs), cell(s.feasible ? "yes" : "no")});
@@ -530,7 +534,8 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
         }
     }
 
-    ReportTable steps{QStringLiteral("design_steps"), QStringLiteral("Step log of the design procedure."),
+    ReportTable steps{QStringLiteral("design_steps"),
+                      QStringLiteral("Step log of the design procedure."),
                       {QStringLiteral("#"), QStringLiteral("what the step found")}};
     int k = 0;
     for (const std::string& s : r.steps) steps.rows.push_back({intCell(++k), cell(QString::fromStdString(s))});
@@ -551,7 +556,8 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
 void pathsSection(Builder& b, const Project& project, const SimulationRun* simulation, const ReportOptions& o) {
     b.heading(headings()[4]);
     if (!project.design) {
-        b.para(QStringLiteral("<b>Not run.</b> Paths and readiness maps come from the planner comparison (Section 4)."));
+        b.para(
+            QStringLiteral("<b>Not run.</b> Paths and readiness maps come from the planner comparison (Section 4)."));
         return;
     }
     const planning::StoredDesign& stored = *project.design;
@@ -561,7 +567,7 @@ void pathsSection(Builder& b, const Project& project, const SimulationRun* simul
                           "of the planned wrench to each fault's admissible set along the plan (> 0 inside; "
                           "negative: that fault at that moment leaves the vehicle unable to follow the plan).")
                .arg(fx(r.comparisonTime_s, 2)));
-    if (o.glFigures) {
+    if (o.glFigures && VtkView::platformSupportsGl()) {
         // The 3D view of the studio's path dock: the simulated plan (or RIP) coloured by its margin to the
         // fault flown (or RIP's worst fault), the vehicle at that fault's moment.
         PathPictureOptions picture;
@@ -589,8 +595,9 @@ void pathsSection(Builder& b, const Project& project, const SimulationRun* simul
                      .arg(fx(r.comparisonTime_s, 2), what, faultName, fx(picture.time.value_or(0), 2)),
                  90);
     } else {
-        b.note(QStringLiteral("The 3D path picture needs an X display (VTK); this report was made without one. Run "
-                              "the command under <code>xvfb-run -a</code> for it."));
+        b.note(
+            QStringLiteral("The 3D path picture needs an X display (VTK); this report was made without one. Run "
+                           "the command under <code>xvfb-run -a</code> for it."));
     }
     b.figure(QStringLiteral("paths"), report::paintPlannedPaths(r, mission),
              QStringLiteral("Planned paths at T = %1 s: (a) top view x, y [m] with the waypoints (black dots), "
@@ -615,8 +622,9 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     b.heading(headings()[5]);
     if (!run) {
         b.content.summary << QStringLiteral("<b>Simulation:</b> not run.");
-        b.para(QStringLiteral("<b>Not run.</b> No closed-loop simulation is part of this report (the studio's "
-                              "Simulation panel, or <code>mavrisk report --simulate PLANNER</code>)."));
+        b.para(
+            QStringLiteral("<b>Not run.</b> No closed-loop simulation is part of this report (the studio's "
+                           "Simulation panel, or <code>mavrisk report --simulate PLANNER</code>)."));
         return;
     }
     const sim::SimulationResult& res = run->result;
@@ -624,8 +632,9 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     b.para(QStringLiteral("Closed-loop flight of the %1 plan with the nonlinear 6-DOF model, PD tracking, control "
                           "allocation and RLS capacity estimation (Sec. 2.4, 4). %2")
                .arg(esc(run->planner))
-               .arg(res.crashed ? QStringLiteral("<b style=\"color:#b02020\">Crashed:</b> %1.").arg(esc(res.crashMessage))
-                                : QStringLiteral("Completed without a crash.")));
+               .arg(res.crashed
+                        ? QStringLiteral("<b style=\"color:#b02020\">Crashed:</b> %1.").arg(esc(res.crashMessage))
+                        : QStringLiteral("Completed without a crash.")));
     {
         QStringList events;
         for (const sim::FaultEvent& f : s.faults)
@@ -638,7 +647,8 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
                                                   : QStringLiteral("completed without a crash"))
                                  .arg(g(res.metrics.eR_m));
     }
-    ReportTable settings{QStringLiteral("simulation_settings"), QStringLiteral("Simulation settings as used."),
+    ReportTable settings{QStringLiteral("simulation_settings"),
+                         QStringLiteral("Simulation settings as used."),
                          {QStringLiteral("setting"), QStringLiteral("value"), QStringLiteral("unit")}};
     auto srow = [&](const QString& n, const ReportCell& v, const QString& u) {
         settings.rows.push_back({cell(n), v, cell(u)});
@@ -649,16 +659,18 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     srow(QStringLiteral("step (RK4, control period)"), num(s.step_s), QStringLiteral("s"));
     srow(QStringLiteral("motor time constant"), num(s.motorTimeConstant_s), QStringLiteral("s"));
     srow(QStringLiteral("allocation"), cell(QString::fromStdString(res.allocation)), QStringLiteral("–"));
-    srow(QStringLiteral("attitude reference"), cell(QString::fromLatin1(sim::attitudeReferenceName(s.attitudeReference))),
-         QStringLiteral("–"));
+    srow(QStringLiteral("attitude reference"),
+         cell(QString::fromLatin1(sim::attitudeReferenceName(s.attitudeReference))), QStringLiteral("–"));
     srow(QStringLiteral("estimation (RLS)"), cell(s.estimation.enabled ? "on" : "off (fault-ignorant)"),
          QStringLiteral("–"));
     srow(QStringLiteral("RLS memory"), num(s.estimation.memory_s), QStringLiteral("s"));
-    srow(QStringLiteral("tilt limit (crash)"), num(s.limits.maxTilt_rad * 180 / 3.14159265358979, 3), QStringLiteral("deg"));
+    srow(QStringLiteral("tilt limit (crash)"), num(s.limits.maxTilt_rad * 180 / 3.14159265358979, 3),
+         QStringLiteral("deg"));
     srow(QStringLiteral("sensor noise"), cell(s.noise.any() ? "on" : "off"), QStringLiteral("–"));
     b.table(settings);
 
-    ReportTable faults{QStringLiteral("simulation_faults"), QStringLiteral("Fault events of the flight."),
+    ReportTable faults{QStringLiteral("simulation_faults"),
+                       QStringLiteral("Fault events of the flight."),
                        {QStringLiteral("rotor"), QStringLiteral("time [s]"), QStringLiteral("capacity after [–]")}};
     for (const sim::FaultEvent& f : s.faults)
         faults.rows.push_back({intCell(f.rotor + 1), num(f.time_s, fx(f.time_s, 3)), num(f.capacity, 3)});
@@ -666,7 +678,8 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     b.table(faults);
 
     const sim::SimulationMetrics& m = res.metrics;
-    ReportTable metrics{QStringLiteral("simulation_metrics"), QStringLiteral("Metrics of the flight."),
+    ReportTable metrics{QStringLiteral("simulation_metrics"),
+                        QStringLiteral("Metrics of the flight."),
                         {QStringLiteral("metric"), QStringLiteral("value"), QStringLiteral("unit")}};
     auto mrow = [&](const QString& n, const ReportCell& v, const QString& u) {
         metrics.rows.push_back({cell(n), v, cell(u)});
@@ -686,10 +699,11 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
              f.faultedSettled ? num(f.faultedSettlingTime_s, fx(f.faultedSettlingTime_s, 3))
                               : cell(QStringLiteral("never")),
              QStringLiteral("s"));
-    mrow(QStringLiteral("crashed"), cell(res.crashed ? QString::fromLatin1(sim::crashReasonName(res.crashReason))
-                                                     : QStringLiteral("no")),
+    mrow(QStringLiteral("crashed"),
+         cell(res.crashed ? QString::fromLatin1(sim::crashReasonName(res.crashReason)) : QStringLiteral("no")),
          QStringLiteral("–"));
-    if (res.crashed) mrow(QStringLiteral("crash time"), num(res.crashTime_s, fx(res.crashTime_s, 3)), QStringLiteral("s"));
+    if (res.crashed)
+        mrow(QStringLiteral("crash time"), num(res.crashTime_s, fx(res.crashTime_s, 3)), QStringLiteral("s"));
     b.table(metrics);
 
     if (!res.samples.empty())
@@ -769,19 +783,19 @@ void paperSection(Builder& b, const Airframe& a) {
         const char* comp[4] = {"T [N]", "τx [N m]", "τy [N m]", "τz [N m]"};
         for (std::size_t c : cols) {
             const bool yawFree = columns[c].value("problem", std::string()) == "yaw_free";
-            const QString prefix = cols.size() > 1 ? (yawFree ? QStringLiteral("yaw-free ") : QStringLiteral("full "))
-                                                   : QString();
+            const QString prefix =
+                cols.size() > 1 ? (yawFree ? QStringLiteral("yaw-free ") : QStringLiteral("full ")) : QString();
             for (int k = 0; k < (yawFree ? 3 : 4); ++k)
                 tab.columns << prefix + QString::fromUtf8(comp[k]) + QStringLiteral(" printed → computed");
         }
         tab.columns << QStringLiteral("note");
         int cells = 0, matching = 0;
         for (const PaperRow& row : check.rows) {
-            std::vector<ReportCell> out = {cell(row.printedFault == row.fault
-                                                    ? QString::fromStdString(row.fault)
-                                                    : QStringLiteral("%1 (printed %2)")
-                                                          .arg(QString::fromStdString(row.fault),
-                                                               QString::fromStdString(row.printedFault)))};
+            std::vector<ReportCell> out = {
+                cell(row.printedFault == row.fault
+                         ? QString::fromStdString(row.fault)
+                         : QStringLiteral("%1 (printed %2)")
+                               .arg(QString::fromStdString(row.fault), QString::fromStdString(row.printedFault)))};
             for (std::size_t c : cols) {
                 if (c >= row.columns.size()) continue;
                 for (const PaperCell& pc : row.columns[c]) {
@@ -810,8 +824,9 @@ void paperSection(Builder& b, const Airframe& a) {
             b.html(list + QStringLiteral("</ul>"));
         }
     }
-    b.content.summary << QStringLiteral("<b>Paper:</b> the airframe is the paper's %1; %2 of %3 printed cells of its "
-                                        "tables match (Section 7 lists the differences and their reasons).")
+    b.content.summary << QStringLiteral(
+                             "<b>Paper:</b> the airframe is the paper's %1; %2 of %3 printed cells of its "
+                             "tables match (Section 7 lists the differences and their reasons).")
                              .arg(esc(match->description))
                              .arg(allMatching)
                              .arg(allCells);
@@ -879,8 +894,9 @@ QString tableHtml(const ReportTable& t) {
                 }
                 const ReportCell& rc = row[c];
                 const QString align = rc.value ? QStringLiteral(" align=\"right\"") : QString();
-                const QString bg =
-                    rc.background.isValid() ? QStringLiteral(" bgcolor=\"%1\"").arg(colourName(rc.background)) : QString();
+                const QString bg = rc.background.isValid()
+                                       ? QStringLiteral(" bgcolor=\"%1\"").arg(colourName(rc.background))
+                                       : QString();
                 out += QStringLiteral("<td%1%2>%3</td>").arg(align, bg, esc(rc.text));
             };
             td(0);
@@ -921,8 +937,7 @@ const char* kPdfCss =
 
 // The PDF's text width in layout pixels (A4 at 96 dpi minus 2 x 18 mm margins).
 constexpr double kPdfDpi = 96.0;
-constexpr double kPageWidthMm = 210, kPageHeightMm = 297, kMarginSideMm = 18, kMarginTopMm = 20,
-                 kMarginBottomMm = 18;
+constexpr double kPageWidthMm = 210, kPageHeightMm = 297, kMarginSideMm = 18, kMarginTopMm = 20, kMarginBottomMm = 18;
 double mmToPx(double mm) { return mm / 25.4 * kPdfDpi; }
 double pdfTextWidthPx() { return mmToPx(kPageWidthMm - 2 * kMarginSideMm); }
 double pdfTextHeightPx() { return mmToPx(kPageHeightMm - kMarginTopMm - kMarginBottomMm); }
@@ -951,9 +966,9 @@ QString renderHtml(const ReportContent& c, bool embed) {
     for (const ReportBlock& blk : c.blocks) {
         switch (blk.kind) {
             case ReportBlock::Kind::Heading:
-                out += blk.index && !embed ? QStringLiteral("<h2 style=\"page-break-before: always\">%1</h2>")
-                                                 .arg(esc(blk.html))
-                                           : QStringLiteral("<h2>%1</h2>").arg(esc(blk.html));
+                out += blk.index && !embed
+                           ? QStringLiteral("<h2 style=\"page-break-before: always\">%1</h2>").arg(esc(blk.html))
+                           : QStringLiteral("<h2>%1</h2>").arg(esc(blk.html));
                 break;
             case ReportBlock::Kind::Subheading:
                 out += QStringLiteral("<h3>%1</h3>").arg(esc(blk.html));
@@ -967,8 +982,9 @@ QString renderHtml(const ReportContent& c, bool embed) {
             case ReportBlock::Kind::Figure: {
                 const ReportFigure& f = c.figures[static_cast<std::size_t>(blk.index)];
                 if (embed) {
-                    out += QStringLiteral("<p class=\"figure\"><img alt=\"Figure %1\" style=\"width:%2%\" "
-                                          "src=\"data:image/png;base64,%3\"></p>")
+                    out += QStringLiteral(
+                               "<p class=\"figure\"><img alt=\"Figure %1\" style=\"width:%2%\" "
+                               "src=\"data:image/png;base64,%3\"></p>")
                                .arg(f.number)
                                .arg(f.widthPercent)
                                .arg(QString::fromLatin1(pngBytes(f.image).toBase64()));
@@ -980,8 +996,9 @@ QString renderHtml(const ReportContent& c, bool embed) {
                         w *= maxHeight / h;
                         h = maxHeight;
                     }
-                    out += QStringLiteral("<p class=\"figure\" align=\"center\"><img src=\"fig%1.png\" width=\"%2\" "
-                                          "height=\"%3\"></p>")
+                    out += QStringLiteral(
+                               "<p class=\"figure\" align=\"center\"><img src=\"fig%1.png\" width=\"%2\" "
+                               "height=\"%3\"></p>")
                                .arg(f.number)
                                .arg(qRound(w))
                                .arg(qRound(h));
@@ -1061,7 +1078,7 @@ void breakBefore(QTextDocument& doc, int blockNumber) {
 QStringList reportSectionHeadings() { return headings(); }
 
 std::optional<std::pair<FaultCase, double>> worstFaultOfPlan(const planning::StoredDesign& stored,
-                                                            const planning::PlannerRun& run) {
+                                                             const planning::PlannerRun& run) {
     bool anySingle = false;
     for (const FaultCase& f : stored.modes) anySingle |= f.order() == 1;
     double worst = std::numeric_limits<double>::infinity();
@@ -1079,7 +1096,8 @@ std::optional<std::pair<FaultCase, double>> worstFaultOfPlan(const planning::Sto
     return std::make_pair(stored.modes[mode], sample < run.plan.samples.size() ? run.plan.samples[sample].t : 0.0);
 }
 
-ReportContent buildProjectReport(const Project& project, const SimulationRun* simulation, const ReportOptions& options) {
+ReportContent buildProjectReport(const Project& project, const SimulationRun* simulation,
+                                 const ReportOptions& options) {
     Builder b;
     const Airframe& a = project.airframe;
     validateAirframe(a);
@@ -1090,8 +1108,8 @@ ReportContent buildProjectReport(const Project& project, const SimulationRun* si
 
     airframeSection(b, a);
     const ControllabilitySettings settings;
-    const FaultTable table = analyzeFaultTable(a, enumerateFaultCases(a.rotorCount(), std::min(2, a.rotorCount())),
-                                               settings);
+    const FaultTable table =
+        analyzeFaultTable(a, enumerateFaultCases(a.rotorCount(), std::min(2, a.rotorCount())), settings);
     faultSection(b, a, table, settings);
     setsSection(b, project, table, options);
     plannerSection(b, project, options);
@@ -1111,8 +1129,7 @@ std::string reportTableCsv(const ReportTable& t) {
     out += header.join(QLatin1Char(',')) + QLatin1Char('\n');
     for (const auto& row : t.rows) {
         QStringList fields;
-        for (const ReportCell& c : row)
-            fields << (c.value ? QString::number(*c.value, 'g', 12) : csvField(c.text));
+        for (const ReportCell& c : row) fields << (c.value ? QString::number(*c.value, 'g', 12) : csvField(c.text));
         out += fields.join(QLatin1Char(',')) + QLatin1Char('\n');
     }
     return out.toStdString();

@@ -22,7 +22,7 @@ namespace planning {
 struct StoredDesign;
 struct PlannerRun;
 }  // namespace planning
-}
+}  // namespace mavrisk
 
 namespace mavrisk::widgets {
 
@@ -55,7 +55,7 @@ QString writeProjectReport(const Project& project, const SimulationRun* simulati
 // single-fault mode with the most negative readiness margin along the plan and the time of that
 // sample (all modes when none is a single fault). None when the run has no margins.
 std::optional<std::pair<FaultCase, double>> worstFaultOfPlan(const planning::StoredDesign& design,
-                                                            const planning::PlannerRun& run);
+                                                             const planning::PlannerRun& run);
 
 // --- The content, for tests and other front ends ---
 
@@ -66,8 +66,8 @@ struct ReportCell {
 };
 
 struct ReportTable {
-    QString id;       // file stem of its CSV/JSON ("fault_summary")
-    QString caption;  // without the "Table N." prefix
+    QString id;           // file stem of its CSV/JSON ("fault_summary")
+    QString caption;      // without the "Table N." prefix
     QStringList columns;  // with units: "T_min [s]"
     std::vector<std::vector<ReportCell>> rows;
     int number = 0;
@@ -84,7 +84,7 @@ struct ReportFigure {
 struct ReportBlock {
     enum class Kind { Heading, Subheading, Html, Table, Figure };
     Kind kind = Kind::Html;
-    QString html;  // heading text or an HTML fragment
+    QString html;   // heading text or an HTML fragment
     int index = 0;  // into tables / figures
 };
 

@@ -98,9 +98,8 @@ double niceStep(double range) {
 }
 
 std::vector<QPointF> convexHull(std::vector<QPointF> pts) {
-    std::sort(pts.begin(), pts.end(), [](const QPointF& a, const QPointF& b) {
-        return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-    });
+    std::sort(pts.begin(), pts.end(),
+              [](const QPointF& a, const QPointF& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
     double scale = 0;
     for (const QPointF& q : pts) scale = std::max({scale, std::abs(q.x()), std::abs(q.y())});
     const double eps = 1e-12 * std::max(1.0, scale);
@@ -386,9 +385,10 @@ QImage paintAdmissibleSetPanels(const Airframe& airframe, const AdmissibleSet& h
         if (panel < 2) {
             const int axisIndex = panel + 1;  // tau_x or tau_y in the mesh's (T, tau_x, tau_y)
             PlotFrame frame(area, -torqueHalf, torqueHalf, 0, thrustMax);
-            frame.drawAxes(p, tauLabel[panel], QStringLiteral("T [N]"),
-                           QStringLiteral("(%1) τz = 0, seen along %2").arg(QChar('a' + panel)).arg(panel == 0 ? "τy" : "τx"),
-                           fontPx);
+            frame.drawAxes(
+                p, tauLabel[panel], QStringLiteral("T [N]"),
+                QStringLiteral("(%1) τz = 0, seen along %2").arg(QChar('a' + panel)).arg(panel == 0 ? "τy" : "τx"),
+                fontPx);
             p.save();
             p.setClipRect(area);
             const auto h = projectYawFree(healthyYaw, axisIndex);

@@ -19,7 +19,7 @@ QFont pixelFont(int px, bool bold = false) {
 }
 
 QColor tab10(int i) {
-    static const QColor c[10] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},  {214, 39, 40},   {148, 103, 189},
+    static const QColor c[10] = {{31, 119, 180}, {255, 127, 14},  {44, 160, 44},   {214, 39, 40},  {148, 103, 189},
                                  {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
     return c[((i % 10) + 10) % 10];
 }
@@ -58,7 +58,8 @@ struct Range {
 // Legend entries in rows below a rectangle.
 class Legend {
 public:
-    Legend(QPainter& p, QRectF area, int fontPx) : p_(p), area_(area), fontPx_(fontPx), x_(area.left()), y_(area.top()) {}
+    Legend(QPainter& p, QRectF area, int fontPx)
+        : p_(p), area_(area), fontPx_(fontPx), x_(area.left()), y_(area.top()) {}
     void item(const QPen& pen, const QString& text) {
         p_.setFont(pixelFont(fontPx_));
         const QFontMetrics fm(p_.font());
@@ -162,14 +163,16 @@ QImage paintPlannedPaths(const planning::DesignResult& r, const planning::Missio
     for (const Curve& c : curves) drawPolyline(p, top, c.xy, c.pen);
     p.setPen(Qt::NoPen);
     p.setBrush(Qt::black);
-    for (const planning::Waypoint& w : mission.waypoints) p.drawEllipse(top.map(w.q[0], w.q[1]), fontPx * 0.3, fontPx * 0.3);
+    for (const planning::Waypoint& w : mission.waypoints)
+        p.drawEllipse(top.map(w.q[0], w.q[1]), fontPx * 0.3, fontPx * 0.3);
     p.restore();
     p.save();
     p.setClipRect(b);
     for (const Curve& c : curves) drawPolyline(p, alt, c.tz, c.pen);
     p.restore();
 
-    Legend legend(p, QRectF(fontPx * 2, height - legendHeight + fontPx * 0.3, width - fontPx * 4, legendHeight), fontPx);
+    Legend legend(p, QRectF(fontPx * 2, height - legendHeight + fontPx * 0.3, width - fontPx * 4, legendHeight),
+                  fontPx);
     bool rcpListed = false;
     for (const Curve& c : curves) {
         const bool modeRcp = c.name.rfind("RCP", 0) == 0 && c.name.find('+') == std::string::npos;

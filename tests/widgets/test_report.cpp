@@ -19,7 +19,9 @@
 #include "core/sim/simulation.h"
 #include "tests/widgets/test_helpers.h"
 #include "widgets/document.h"
+#include "widgets/main_window.h"
 #include "widgets/report.h"
+#include "widgets/vtk_view.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;
@@ -53,8 +55,8 @@ std::vector<QImage> renderPages(const QString& pdf, const QString& prefix) {
     if (!p.waitForFinished(60000) || p.exitCode() != 0) return {};
     std::vector<QImage> pages;
     const QFileInfo info(prefix);
-    QStringList files = QDir(info.absolutePath()).entryList({info.fileName() + QStringLiteral("-*.png")}, QDir::Files,
-                                                             QDir::Name);
+    QStringList files =
+        QDir(info.absolutePath()).entryList({info.fileName() + QStringLiteral("-*.png")}, QDir::Files, QDir::Name);
     for (const QString& f : files) pages.emplace_back(QDir(info.absolutePath()).filePath(f));
     return pages;
 }
@@ -104,6 +106,7 @@ private slots:
     void cliSimulationAndTables();
     void cliWithoutDisplay();
     void badPaths();
+    void studioExport();
 };
 
 void TestReport::everyProject_data() {
@@ -119,7 +122,8 @@ void TestReport::everyProject() {
     const QString path = QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + file;
     Project project = loadProject(path.toStdString());
     // A stored comparison, as the planner panel leaves it in the project.
-    project.design = std::make_shared<planning::StoredDesign>(runProjectDesign(project, projectDesignSettings(project)));
+    project.design =
+        std::make_shared<planning::StoredDesign>(runProjectDesign(project, projectDesignSettings(project)));
     QVERIFY(designIsCurrent(project));
 
     QTemporaryDir dir;
@@ -201,13 +205,15 @@ void TestReport::everyProject() {
         const QString csv = QString::fromUtf8(readAll(QDir(options.tablesDirectory).filePath(t.id + ".csv")));
         QVERIFY2(csv.startsWith(t.columns.front()), qPrintable(t.id));
         QCOMPARE(static_cast<std::size_t>(csv.count(QLatin1Char('\n'))), t.rows.size() + 1);
-        const auto j = nlohmann::json::parse(readAll(QDir(options.tablesDirectory).filePath(t.id + ".json")).toStdString());
+        const auto j =
+            nlohmann::json::parse(readAll(QDir(options.tablesDirectory).filePath(t.id + ".json")).toStdString());
         QCOMPARE(j.at("rows").size(), t.rows.size());
         QCOMPARE(j.at("columns").size(), static_cast<std::size_t>(t.columns.size()));
     }
     const auto summaryJson =
         nlohmann::json::parse(readAll(QDir(options.tablesDirectory).filePath("fault_summary.json")).toStdString());
-    QCOMPARE(summaryJson["rows"][0][3].get<double>(), table.summary.front().percent(table.summary.front().controllable));
+    QCOMPARE(summaryJson["rows"][0][3].get<double>(),
+             table.summary.front().percent(table.summary.front().controllable));
     QVERIFY(QFile::exists(QDir(options.tablesDirectory).filePath("engine_fault_table.json")));
     QVERIFY(QFile::exists(QDir(options.tablesDirectory).filePath("engine_design.json")));
 
@@ -247,7 +253,8 @@ void TestReport::everyProject() {
 
 void TestReport::simulationSection() {
     Project project = loadProject(testing::projectPath("octo-ppnnppnn.json").toStdString());
-    project.design = std::make_shared<planning::StoredDesign>(runProjectDesign(project, projectDesignSettings(project)));
+    project.design =
+        std::make_shared<planning::StoredDesign>(runProjectDesign(project, projectDesignSettings(project)));
     const planning::PlannerRun* rsp = planning::findComparisonRun(project.design->result, "RSP");
     QVERIFY(rsp && rsp->plan.trajectory);
     const auto worst = worstFaultOfPlan(*project.design, *rsp);
@@ -269,7 +276,8 @@ void TestReport::simulationSection() {
     QCOMPARE(*faults->rows.front()[0].value, double(worst->first.faults.front().rotor + 1));
     QCOMPARE(*faults->rows.front()[1].value, worst->second);
     bool plots = false;
-    for (const ReportFigure& f : content.figures) plots |= f.id == QLatin1String("simulation") && inkFraction(f.image) > 0.01;
+    for (const ReportFigure& f : content.figures)
+        plots |= f.id == QLatin1String("simulation") && inkFraction(f.image) > 0.01;
     QVERIFY(plots);
     const QString html = reportHtml(content, true);
     QVERIFY(!html.contains(QStringLiteral("No closed-loop simulation")));
@@ -380,6 +388,29 @@ void TestReport::badPaths() {
              1);
     QVERIFY2(out.contains(QStringLiteral("unknown report format")), qPrintable(out));
     QVERIFY(!QFile::exists(txt));
+}
+
+void TestReport::studioExport() {
+    // File > Export > Report of the main window: the open project with the comparison the planner
+    // panel stored, tables beside the report.
+    if (!VtkView::platformSupportsGl()) QSKIP("the main window hosts VTK views: needs X (xvfb-run)");
+    QStandardPaths::setTestModeEnabled(true);
+    MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+    QVERIFY(w.openProject(testing::projectPath("octo-ppnnppnn.json")));
+    Document* doc = w.document();
+    auto design = std::make_shared<planning::StoredDesign>(
+        runProjectDesign(doc->project(), projectDesignSettings(doc->project())));
+    QCOMPARE(doc->setDesign(design, QStringLiteral("Planner comparison")), QString());
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("studio.pdf"));
+    QVERIFY(w.exportReport(path));
+    QVERIFY(readAll(path).startsWith("%PDF"));
+    const QString csv =
+        QString::fromUtf8(readAll(dir.filePath(QStringLiteral("studio-tables/planner_minimum_times.csv"))));
+    QVERIFY2(csv.contains(QStringLiteral("RIP,") + QString::number(*design->result.rip.tMin_s, 'g', 12)),
+             qPrintable(csv));
+    QVERIFY(!w.exportReport(dir.filePath(QStringLiteral("studio.docx"))));  // refused with a message
+    QVERIFY(!QFile::exists(dir.filePath(QStringLiteral("studio.docx"))));
 }
 
 QTEST_MAIN(TestReport)
