@@ -5,6 +5,7 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QElapsedTimer>
 #include <QHelpEvent>
 #include <QImage>
 #include <QSlider>
@@ -125,7 +126,10 @@ private slots:
         Project project = loadProject(projectPath("octo-ppnnppnn.json").toStdString());
         project.design = design_;
         const FaultCase m3 = parseFaultSpec("M3", 8);
+        QElapsedTimer clock;
+        clock.start();
         const QImage path = renderPathPicture(project, nullptr, m3, QSize(1000, 700));
+        qInfo("renderPathPicture 1000 x 700: %lld ms", static_cast<long long>(clock.elapsed()));
         QCOMPARE(path.size(), QSize(1000, 700));
         path.save("/tmp/pv-path-picture.png");
         QVERIFY2(drawnShare(path) > 0.03, qPrintable(QString::number(drawnShare(path))));
@@ -162,7 +166,10 @@ private slots:
         const planning::PlannerRun* rsp = doc.selectedPlannerRun();
         QVERIFY(rsp && rsp->plan.trajectory);
         QCOMPARE(view.timeSlider()->maximum(), static_cast<int>(std::lround(rsp->plan.duration_s / 0.01)));
+        QElapsedTimer clock;
+        clock.start();
         view.timeSlider()->setValue(523);
+        const qint64 sliderUs = clock.nsecsElapsed() / 1000;
         QCOMPARE(doc.currentTime(), 5.23);
         QVERIFY(view.vehiclePosition());
         const Eigen::Vector3d expected = rsp->plan.trajectory->evaluate(5.23).q.head<3>();
@@ -192,6 +199,10 @@ private slots:
         view.grab().save("/tmp/pv-path-view-widget.png");
         QVERIFY(drawnShare(plain) > 0.03);
 
+        clock.restart();
+        view.marginCheckBox()->setChecked(true);  // a full rebuild with the fault's admissible set and 210 distances
+        qInfo("slider move (vehicle rebuilt): %lld us; scene rebuild with margins: %lld us",
+              static_cast<long long>(sliderUs), static_cast<long long>(clock.nsecsElapsed() / 1000));
         // Margin colouring: the selected path's samples against M3's set, the same numbers as the stored readiness.
         view.marginCheckBox()->setChecked(true);
         QVERIFY(view.scene().marginColoured());
