@@ -605,13 +605,51 @@ void pathsSection(Builder& b, const Project& project, const SimulationRun* simul
                  .arg(fx(r.comparisonTime_s, 2)));
     if (!r.atComparison.empty() && !r.modes.empty()) {
         const int runs = static_cast<int>(r.atComparison.size()), modes = static_cast<int>(r.modes.size());
-        const int height = std::clamp(runs * (64 + 14 * modes) + 90, 300, 1200);
-        b.figure(QStringLiteral("readiness"), renderReadinessMap(stored, std::string(), QSize(1000, height)),
-                 QStringLiteral("Fault-readiness maps of every planner at T = %1 s (the Readiness dock's drawing): "
-                                "time t [s] along x, fault mode along y, colour the signed margin [N | N m] of the "
-                                "planned wrench to that mode's admissible set (red: outside, that fault at that "
-                                "moment would be fatal; blue: inside).")
-                     .arg(fx(r.comparisonTime_s, 2)));
+        const int stackedHeight = runs * (64 + 14 * modes) + 90;
+        const QString legend = QStringLiteral(
+            "time t [s] along x, fault mode along y, colour the signed margin [N | N m] of the planned wrench to "
+            "that mode's admissible set (red: outside, that fault at that moment would be fatal; blue: inside)");
+        if (stackedHeight <= 1200) {
+            b.figure(QStringLiteral("readiness"),
+                     renderReadinessMap(stored, std::string(), QSize(1000, std::max(300, stackedHeight))),
+                     QStringLiteral("Fault-readiness maps of every planner at T = %1 s (the Readiness dock's "
+                                    "drawing): %2.")
+                         .arg(fx(r.comparisonTime_s, 2), legend));
+        } else {
+            // Too many to stack readably: the paper's story (RIP, RCP over all modes, RSP, RSP*), a few maps
+            // per figure; Table 9 has every planner's smallest margin.
+            int readinessTable = 0;
+            for (const ReportTable& t : b.content.tables)
+                if (t.id == QLatin1String("planner_readiness")) readinessTable = t.number;
+            std::vector<std::string> story;
+            for (const planning::PlannerRun& run : r.atComparison)
+                if (run.name == "RIP" || run.name == "RSP" || run.name == "RSP*" ||
+                    (r.rcpIntersection && run.name == r.rcpIntersection->name))
+                    story.push_back(run.name);
+            const int each = std::clamp(90 + 16 * modes, 200, 1150);
+            const int perFigure = std::max(1, 1200 / each);
+            for (std::size_t k = 0; k < story.size(); k += perFigure) {
+                const std::size_t end = std::min(story.size(), k + perFigure);
+                QImage image(1000, each * static_cast<int>(end - k), QImage::Format_ARGB32_Premultiplied);
+                image.fill(Qt::white);
+                QStringList names;
+                {
+                    QPainter painter(&image);
+                    for (std::size_t i = k; i < end; ++i) {
+                        painter.drawImage(QPoint(0, each * static_cast<int>(i - k)),
+                                          renderReadinessMap(stored, story[i], QSize(1000, each)));
+                        names << (story[i].find('+') != std::string::npos ? QStringLiteral("RCP over all modes")
+                                                                          : QString::fromStdString(story[i]));
+                    }
+                }
+                b.figure(QStringLiteral("readiness_%1").arg(k / perFigure + 1), image,
+                         QStringLiteral("Fault-readiness maps of %1 at T = %2 s (the Readiness dock's drawing; the "
+                                        "other planners' smallest margins are in Table %3): %4.")
+                             .arg(names.join(QStringLiteral(", ")), fx(r.comparisonTime_s, 2))
+                             .arg(readinessTable)
+                             .arg(legend));
+            }
+        }
     }
 }
 
