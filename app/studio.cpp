@@ -3,48 +3,160 @@
 
 #include <QApplication>
 #include <QDir>
+#include <QDockWidget>
 #include <QIcon>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
+#include <iterator>
+#include <string_view>
 
 #include "core/errors.h"
 #include "core/faults.h"
+#include "core/planning/design_store.h"
 #include "widgets/document.h"
 #include "widgets/main_window.h"
+#include "widgets/planner_panel.h"
+#include "widgets/simulation_panel.h"
 
 namespace mavrisk {
 
 namespace {
 
-// Screenshot mode (MAVRISK_SCREENSHOT_DIR=dir [MAVRISK_SCREENSHOT_FAULT=1,2]
-// [MAVRISK_SCREENSHOT_PREFIX=name-]): once the analysis
-// is up to date, select the fault, let the views redraw, write the PNGs and quit. Used to make the
-// README's screenshots with the program itself under Xvfb.
-void scheduleScreenshots(widgets::MainWindow& window, const QString& directory, const QString& faultSpec,
-                         const QString& prefix) {
-    auto* doc = window.document();
-    auto* state = new int(0);  // 0 waiting for analysis, 1 fault chosen, 2 done
-    auto step = [&window, doc, directory, faultSpec, prefix, state] {
-        if (*state == 2 || !doc->analysisIsCurrent()) return;
-        if (*state == 0 && !faultSpec.isEmpty()) {
-            *state = 1;
-            try {
-                doc->setCurrentFault(parseFaultSpec(faultSpec.toStdString(), doc->airframe().rotorCount()));
-            } catch (const Error& e) {
-                std::fprintf(stderr, "mavrisk: %s\n", e.what());
+// Screenshot mode, used to make the README's screenshots with the program itself under Xvfb:
+//   MAVRISK_SCREENSHOT_DIR=dir          where the PNGs go (turns the mode on)
+//   MAVRISK_SCREENSHOT_FAULT=1,2        fault selected for the design views
+//   MAVRISK_SCREENSHOT_PREFIX=name-     file name prefix
+//   MAVRISK_SCREENSHOT_PLAN=1           run the planner comparison over all single faults first
+//                                       (when the project holds no current one)
+//   MAVRISK_SCREENSHOT_SIMULATE=RIP     fly that plan with its worst single fault at its worst moment
+// Once everything is computed, each view is brought to the front, drawn and written; then it quits.
+class ScreenshotSequence : public QObject {
+public:
+    ScreenshotSequence(widgets::MainWindow& window, QString directory, QString faultSpec, QString prefix, bool plan,
+                       QString simulate)
+        : QObject(&window),
+          window_(window),
+          doc_(window.document()),
+          directory_(std::move(directory)),
+          faultSpec_(std::move(faultSpec)),
+          prefix_(std::move(prefix)),
+          plan_(plan),
+          simulate_(std::move(simulate)) {
+        connect(doc_, &widgets::Document::sectionsUpdated, this, &ScreenshotSequence::advance);
+        connect(doc_, &widgets::Document::faultTableUpdated, this, &ScreenshotSequence::advance);
+        connect(window.plannerPanel(), &widgets::PlannerPanel::runFinished, this, &ScreenshotSequence::advance);
+        connect(window.simulationPanel(), &widgets::SimulationPanel::runFinished, this, &ScreenshotSequence::advance);
+    }
+
+private:
+    enum class Stage { Analysis, Planning, Simulating, Fault, Shooting };
+
+    void advance() {
+        if (stage_ == Stage::Shooting || !doc_->analysisIsCurrent()) return;
+        if (window_.plannerPanel()->isRunning() || window_.simulationPanel()->isRunning()) return;
+        if (stage_ == Stage::Analysis) {
+            stage_ = Stage::Planning;
+            if (plan_ && !doc_->designIsCurrent()) {
+                window_.plannerPanel()->setModeChoice(widgets::PlannerPanel::AllSingle);
+                if (window_.plannerPanel()->run()) return;  // runFinished comes back here
+                fail(window_.plannerPanel()->message());
             }
-            return;  // wait for the fault's sections
         }
-        *state = 2;
-        QTimer::singleShot(500, &window, [&window, directory, prefix] {
-            for (const QString& f : window.saveScreenshots(directory, prefix)) std::printf("wrote %s\n", qPrintable(f));
-            QApplication::quit();
+        if (stage_ == Stage::Planning) {
+            stage_ = Stage::Simulating;
+            if (!simulate_.isEmpty() && startWorstFlight()) return;
+        }
+        if (stage_ == Stage::Simulating) {
+            stage_ = Stage::Fault;
+            if (!faultSpec_.isEmpty()) {
+                try {
+                    doc_->setCurrentFault(parseFaultSpec(faultSpec_.toStdString(), doc_->airframe().rotorCount()));
+                    return;  // wait for the fault's sections
+                } catch (const Error& e) {
+                    fail(QString::fromStdString(e.what()));
+                }
+            }
+        }
+        stage_ = Stage::Shooting;
+        QTimer::singleShot(500, this, [this] { shoot(0); });
+    }
+
+    // The worst (mode, sample) of the plan: its most negative readiness margin.
+    bool startWorstFlight() {
+        const Project& p = doc_->project();
+        const planning::PlannerRun* run =
+            p.design ? planning::findComparisonRun(p.design->result, simulate_.toStdString()) : nullptr;
+        if (!run || run->readiness.empty()) {
+            fail(QStringLiteral("no planner run '%1' in the project's comparison").arg(simulate_));
+            return false;
+        }
+        std::size_t worstSample = 0, worstMode = 0;
+        for (std::size_t k = 0; k < run->readiness.size(); ++k)
+            for (std::size_t m = 0; m < run->readiness[k].size(); ++m)
+                if (run->readiness[k][m] < run->readiness[worstSample][worstMode]) worstSample = k, worstMode = m;
+        doc_->setSelectedPlanner(simulate_);
+        doc_->setCurrentFault(p.design->modes.at(worstMode));
+        doc_->setCurrentTime(run->plan.samples.at(worstSample).t);
+        widgets::SimulationPanel* panel = window_.simulationPanel();
+        if (!panel->useReadinessSelection() || !panel->run()) {
+            fail(panel->message());
+            return false;
+        }
+        return true;
+    }
+
+    void shoot(std::size_t index) {
+        struct Shot {
+            const char* dock;  // brought to the front first (nullptr: none)
+            const char* which;
+            const char* file;
+        };
+        static const Shot shots[] = {
+            {"faultMatrixDock", "layout", "rotor-editor.png"},    {"faultMatrixDock", "faults", "fault-matrix.png"},
+            {"admissibleSetDock", "3d", "admissible-set-3d.png"}, {"hoverSectionDock", "hover", "hover-section.png"},
+            {"faultMatrixDock", "window", "main-window.png"},     {"missionDock", "mission", "mission-editor.png"},
+            {"plannerDock", "planner", "planner-comparison.png"}, {"readinessDock", "readiness", "fault-readiness.png"},
+            {"simulationDock", "simulation", "simulation.png"},   {"pathDock", "path", "path-3d.png"},
+            {"readinessDock", "window", "mission-window.png"},
+        };
+        if (index >= std::size(shots)) {
+            QApplication::exit(failed_ ? 1 : 0);
+            return;
+        }
+        const Shot& shot = shots[index];
+        const bool missionShot = index >= 5;
+        if (missionShot && !doc_->project().design) {  // nothing planned: only the design views
+            shoot(std::size(shots));
+            return;
+        }
+        if (QDockWidget* d = window_.dock(QString::fromLatin1(shot.dock))) d->raise();
+        if (std::string_view(shot.file) == "mission-window.png")
+            if (QDockWidget* d = window_.dock(QStringLiteral("pathDock"))) d->raise();
+        // Let the raised dock lay out and draw before grabbing it.
+        QTimer::singleShot(400, this, [this, index, shot] {
+            const QString path = QDir(directory_).filePath(prefix_ + QString::fromLatin1(shot.file));
+            if (window_.exportView(QString::fromLatin1(shot.which), path))
+                std::printf("wrote %s\n", qPrintable(path));
+            else
+                failed_ = true;
+            shoot(index + 1);
         });
-    };
-    QObject::connect(doc, &widgets::Document::sectionsUpdated, &window, step);
-    QObject::connect(doc, &widgets::Document::faultTableUpdated, &window, step);
-}
+    }
+
+    void fail(const QString& message) {
+        failed_ = true;
+        std::fprintf(stderr, "mavrisk: %s\n", qPrintable(message));
+    }
+
+    widgets::MainWindow& window_;
+    widgets::Document* doc_;
+    QString directory_, faultSpec_, prefix_;
+    bool plan_;
+    QString simulate_;
+    Stage stage_ = Stage::Analysis;
+    bool failed_ = false;
+};
 
 }  // namespace
 
@@ -73,10 +185,14 @@ int runStudio(int argc, char** argv, const char* projectsDir) {
     if (!opened && !window.openProject(window.defaultProjectPath()))
         window.newFromPreset(QStringLiteral("octo-ppnnppnn"));
     const QString screenshotDir = qEnvironmentVariable("MAVRISK_SCREENSHOT_DIR");
-    if (!screenshotDir.isEmpty())
-        scheduleScreenshots(window, QDir(screenshotDir).absolutePath(),
-                            qEnvironmentVariable("MAVRISK_SCREENSHOT_FAULT"),
-                            qEnvironmentVariable("MAVRISK_SCREENSHOT_PREFIX"));
+    if (!screenshotDir.isEmpty()) {
+        QDir().mkpath(screenshotDir);
+        new ScreenshotSequence(window, QDir(screenshotDir).absolutePath(),
+                               qEnvironmentVariable("MAVRISK_SCREENSHOT_FAULT"),
+                               qEnvironmentVariable("MAVRISK_SCREENSHOT_PREFIX"),
+                               qEnvironmentVariable("MAVRISK_SCREENSHOT_PLAN") == QLatin1String("1"),
+                               qEnvironmentVariable("MAVRISK_SCREENSHOT_SIMULATE"));
+    }
     window.show();
     if (!screenshotDir.isEmpty()) {
         window.resize(1600, 1000);  // same framing on every machine, whatever the saved layout

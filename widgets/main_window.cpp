@@ -96,6 +96,9 @@ MainWindow::~MainWindow() = default;
 QDockWidget* MainWindow::dock(const QString& objectName) const { return findChild<QDockWidget*>(objectName); }
 
 void MainWindow::resetLayout() {
+    // Re-docking shows every dock side by side for a moment, which can grow the window past the
+    // screen; the window keeps the size it had.
+    const QSize windowSize = size();
     for (QDockWidget* d : findChildren<QDockWidget*>()) {
         d->setFloating(false);
         d->show();
@@ -112,6 +115,7 @@ void MainWindow::resetLayout() {
     hover->raise();
     set3d->raise();
     faults->raise();
+    resize(windowSize);
     // Right column ~36 % of the width, fault matrix ~40 % of the height.
     resizeDocks({set3d}, {width() * 9 / 25}, Qt::Horizontal);
     resizeDocks({set3d, hover}, {height() / 2, height() / 2}, Qt::Vertical);
@@ -504,6 +508,16 @@ bool MainWindow::exportView(const QString& which, const QString& path) {
             image = hoverView_->grab().toImage();
         else if (which == QLatin1String("faults"))
             image = faultMatrix_->grab().toImage();
+        else if (which == QLatin1String("mission"))
+            image = missionEditor_->grab().toImage();
+        else if (which == QLatin1String("planner"))
+            image = plannerPanel_->grab().toImage();
+        else if (which == QLatin1String("readiness"))
+            image = readinessMap_->grab().toImage();
+        else if (which == QLatin1String("simulation"))
+            image = simulationPanel_->grab().toImage();
+        else if (which == QLatin1String("path"))
+            image = pathView_->grabImage();
         else
             image = grab().toImage();
         if (image.isNull() || !image.save(path)) throw FileError(path.toStdString() + ": cannot write image");

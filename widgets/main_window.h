@@ -54,7 +54,8 @@ public:
 
     // Writes <prefix>main-window.png plus one PNG per view into `directory`.
     QStringList saveScreenshots(const QString& directory, const QString& prefix = {});
-    bool exportView(const QString& which, const QString& path);  // "layout", "3d", "hover", "window"
+    // "layout", "3d", "hover", "faults", "mission", "planner", "readiness", "simulation", "path", "window"
+    bool exportView(const QString& which, const QString& path);
     // HTML or PDF by the suffix; shows the message and returns false on failure.
     bool exportReport(const QString& path);
 

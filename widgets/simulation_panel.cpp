@@ -14,6 +14,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QTableWidget>
+#include <QScrollArea>
 #include <QVBoxLayout>
 #include <cmath>
 #include <limits>
@@ -138,13 +139,21 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     for (int k = 0; k < 4; ++k) {
         views_[k] = new QChartView;
         views_[k]->setRenderHint(QPainter::Antialiasing);
-        views_[k]->setMinimumSize(260, 180);
+        views_[k]->setMinimumSize(220, 150);
         grid->addWidget(views_[k], k / 2, k % 2);
     }
     right->addLayout(grid, 1);
 
+    // The settings column scrolls, so the dock can share the window's height with the editor.
+    auto* controlsScroll = new QScrollArea;
+    controlsScroll->setWidget(controls);
+    controlsScroll->setWidgetResizable(true);
+    controlsScroll->setFrameShape(QFrame::NoFrame);
+    controlsScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    controlsScroll->setMaximumWidth(380);
+    controlsScroll->setMinimumWidth(300);
     auto* layout = new QHBoxLayout(this);
-    layout->addWidget(controls);
+    layout->addWidget(controlsScroll);
     layout->addLayout(right, 1);
 
     connect(planCombo_, &QComboBox::currentIndexChanged, this, [this] {
