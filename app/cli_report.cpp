@@ -40,7 +40,7 @@ const char* kHelp =
     "                          planner block, all single faults when it names no modes; ~1-3 s)\n"
     "  --simulate PLANNER      fly that planner's plan (RIP, \"RCP M1\", RSP, RSP*, ...) in closed loop\n"
     "                          with the project's simulation settings and report the flight\n"
-    "  --fault SPEC@TIME       the fault of that flight, e.g. M3@8.5 or 1,6@4 or M3@40%@8.5 [s]\n"
+    "  --fault SPEC@TIME       the fault of that flight, e.g. M3@8.5, 1,6@4 or 3:0.4@8.5 (rotor 3 at 40 %) [s]\n"
     "                          (default: the plan's worst single fault at its worst moment, the most\n"
     "                          negative readiness margin)\n"
     "  --attitude-reference R  controller of that flight: small-angle (the paper's eq. 26) or exact\n"
@@ -49,8 +49,10 @@ const char* kHelp =
     "                          (unless the simulation block sets one), as `mavrisk simulate --plan`.\n"
     "  --tables DIR            also write every table as DIR/<table>.csv and DIR/<table>.json, plus\n"
     "                          the engine's own fault-table and design exports\n"
-    "Display: the report's figures are painted without OpenGL. With no X display (DISPLAY unset)\n"
-    "the command uses Qt's offscreen platform by itself; nothing needs xvfb-run.\n"
+    "Display: every figure but one is painted without OpenGL. The 3D path picture (VTK) needs an X\n"
+    "display: with DISPLAY set it is included; without one the command switches to Qt's offscreen\n"
+    "platform by itself, leaves that picture out and says so in the report (run it as\n"
+    "`xvfb-run -a mavrisk report ...` to have it on a machine without a display).\n"
     "Exit codes: 0 written, 1 bad input (project, planner, fault, unwritable path), 2 usage.\n";
 
 double parseTime(const std::string& text, const std::string& what) {
@@ -95,7 +97,7 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
 
     Project project = loadProject(projectPath);
     const int rotors = project.airframe.rotorCount();
-    // Parse the fault before any long work: "M3@40%@8.5" is the partial fault M3@40% at 8.5 s.
+    // Parse the fault before any long work: "3:0.4@8.5" is rotor 3 at 40 % from 8.5 s.
     std::optional<std::pair<FaultCase, double>> fault;
     if (!faultSpec.empty()) {
         const auto at = faultSpec.rfind('@');

@@ -1178,7 +1178,14 @@ nlohmann::json reportTableJson(const ReportTable& t) {
     for (const QString& c : t.columns) cols.push_back(c.toStdString());
     for (const auto& row : t.rows) {
         json r = json::array();
-        for (const ReportCell& c : row) r.push_back(c.value ? json(*c.value) : json(c.text.toStdString()));
+        for (const ReportCell& c : row) {
+            if (!c.value)
+                r.push_back(c.text.toStdString());
+            else if (std::floor(*c.value) == *c.value && std::abs(*c.value) < 1e15)
+                r.push_back(static_cast<long long>(*c.value));  // counts stay integers
+            else
+                r.push_back(*c.value);
+        }
         rows.push_back(r);
     }
     QTextDocument plain;
