@@ -27,13 +27,31 @@ void evaluate(const PlanningContext& ctx, PlannerRun& run) {
     run.readiness = faultReadiness(run.plan, ctx.modes);
 }
 
+// Passes a minimum-time search's trials on as "<step>: T = 16.90 s", its fraction mapped into the
+// step's share of the whole job; cancellation goes straight through.
+class StepProgress : public ProgressSink {
+public:
+    StepProgress(ProgressSink* outer, std::string step, double from, double to)
+        : outer_(outer), step_(std::move(step)), from_(from), to_(to) {}
+    void report(double fraction, std::string_view stage) override {
+        if (outer_) outer_->report(from_ + (to_ - from_) * fraction, step_ + ": " + std::string(stage));
+    }
+    bool isCancelled() const override { return outer_ && outer_->isCancelled(); }
+
+private:
+    ProgressSink* outer_;
+    std::string step_;
+    double from_, to_;
+};
+
 PlannerRun searchedRun(const PlanningContext& ctx, const std::string& name, const ConstraintSet& cs, double lower,
-                       ProgressSink* progress) {
+                       ProgressSink* progress, const std::string& label, double from, double to) {
     PlannerRun run;
     run.name = name;
     run.searched = true;
     run.facetsPerSample = static_cast<int>(cs.facets.size());
-    TimeSearchResult r = minimumTime(ctx, cs, lower, progress);
+    StepProgress stepProgress(progress, label, from, to);
+    TimeSearchResult r = minimumTime(ctx, cs, lower, progress ? &stepProgress : nullptr);
     run.tMin_s = r.tMin_s;
     run.plan = std::move(r.plan);
     evaluate(ctx, run);
@@ -127,9 +145,12 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     const int M = static_cast<int>(ctx.modes.size());
     const double units = 4.0 + (design.runRcp ? M + 1 : 0);
     double done = 0;
+    double stepFrom = 0, stepTo = 0;  // the current step's share of the job
     auto step = [&](const std::string& stage) {
         throwIfCancelled(progress);
-        reportProgress(progress, std::min(1.0, done / units), stage);
+        stepFrom = std::min(1.0, done / units);
+        stepTo = std::min(1.0, (done + 1) / units);
+        reportProgress(progress, stepFrom, stage);
         done += 1;
     };
 
@@ -137,7 +158,7 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     if (!design.fixedTime_s) {
         // (b) RIP minimum time.
         step("(b) RIP minimum time");
-        out.rip = searchedRun(ctx, "RIP", rip, 0, progress);
+        out.rip = searchedRun(ctx, "RIP", rip, 0, progress, "(b) RIP", stepFrom, stepTo);
         out.steps.push_back("(b) " + runSummary(out.rip));
         if (!out.rip.tMin_s)
             throw SolverError("step (b): the RIP planner finds no plan passing the waypoints up to " +
@@ -148,7 +169,9 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
         if (design.runRcp) {
             for (int m = 0; m < M; ++m) {
                 step("(c) RCP " + ctx.modes[static_cast<std::size_t>(m)].name + " minimum time");
-                out.rcp.push_back(searchedRun(ctx, rcpName(ctx, {m}), rcpConstraints(ctx, {m}), tRip, progress));
+                const std::string name = rcpName(ctx, {m});
+                out.rcp.push_back(
+                    searchedRun(ctx, name, rcpConstraints(ctx, {m}), tRip, progress, "(c) " + name, stepFrom, stepTo));
                 out.steps.push_back("(c) " + runSummary(out.rcp.back()));
                 if (out.rcp.back().tMin_s) out.missionTime_s = std::max(out.missionTime_s, *out.rcp.back().tMin_s);
             }
@@ -156,7 +179,8 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
                 step("(c) RCP over all modes at once");
                 std::vector<int> all(static_cast<std::size_t>(M));
                 for (int m = 0; m < M; ++m) all[static_cast<std::size_t>(m)] = m;
-                out.rcpIntersection = searchedRun(ctx, rcpName(ctx, all), rcpConstraints(ctx, all), tRip, progress);
+                out.rcpIntersection = searchedRun(ctx, rcpName(ctx, all), rcpConstraints(ctx, all), tRip, progress,
+                                                  "(c) RCP over all modes", stepFrom, stepTo);
                 out.steps.push_back("(c) intersection of all mode sets: " + runSummary(*out.rcpIntersection) +
                                     (out.rcpIntersection->tMin_s ? " (so not infeasible for every T)" : ""));
             }
@@ -194,7 +218,7 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     if (design.runRsp) {
         step("(f) RSP minimum time");
         if (!design.fixedTime_s) {
-            out.rsp = searchedRun(ctx, "RSP", rsp, out.rip.tMin_s.value_or(0), progress);
+            out.rsp = searchedRun(ctx, "RSP", rsp, out.rip.tMin_s.value_or(0), progress, "(f) RSP", stepFrom, stepTo);
             out.steps.push_back("(f) " + runSummary(*out.rsp) + " with " + std::to_string(selectedTotal) +
                                 " selected inequalities");
             if (out.rsp->tMin_s) out.comparisonTime_s = std::max(out.comparisonTime_s, *out.rsp->tMin_s);

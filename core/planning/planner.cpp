@@ -1,5 +1,7 @@
 #include "core/planning/planner.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -406,8 +408,14 @@ TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs
                              ProgressSink* progress) {
     const TimeSearchSettings& ts = ctx.settings.timeSearch;
     TimeSearchResult res;
+    // Bisection needs about log2(range / tolerance) + a few bracketing trials.
+    const double expectedTrials =
+        8.0 + std::log2(std::max(2.0, (ts.max_s - ts.min_s) / std::max(ts.tolerance_s, 1e-6)));
     auto tryTime = [&](double T) {
         throwIfCancelled(progress);
+        char stage[48];
+        std::snprintf(stage, sizeof stage, "T = %.2f s", T);
+        reportProgress(progress, std::min(0.95, static_cast<double>(res.tried.size()) / expectedTrials), stage);
         Plan p = solvePlan(ctx, cs, T);
         const bool ok = acceptable(p);
         res.tried.emplace_back(T, ok);

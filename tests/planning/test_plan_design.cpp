@@ -27,7 +27,11 @@ int pairs(const PlannerRun& r) {
 
 struct Recorder : ProgressSink {
     std::vector<double> fractions;
-    void report(double f, std::string_view) override { fractions.push_back(f); }
+    std::vector<std::string> stages;
+    void report(double f, std::string_view stage) override {
+        fractions.push_back(f);
+        stages.emplace_back(stage);
+    }
     bool isCancelled() const override { return false; }
 };
 
@@ -80,6 +84,12 @@ private slots:
         // Progress is monotone and ends at 1.
         QVERIFY(std::is_sorted(progress.fractions.begin(), progress.fractions.end()));
         QCOMPARE(progress.fractions.back(), 1.0);
+        // Each trial of a minimum-time search names its step, planner and time.
+        const std::string rcpTrial = "(c) RCP " + r.modes.front().name + ": T = ";
+        QVERIFY(std::any_of(progress.stages.begin(), progress.stages.end(),
+                            [&](const std::string& s) { return s.rfind(rcpTrial, 0) == 0; }));
+        QVERIFY(std::any_of(progress.stages.begin(), progress.stages.end(),
+                            [](const std::string& s) { return s.rfind("(f) RSP: T = ", 0) == 0; }));
     }
 
     void rspImposesExactlyTheRipViolatedSet() {
