@@ -505,12 +505,10 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
                 pairs += v.pairs;
                 samples += v.samples;
             }
-            const std::optional<double> tmin = p == rsp && r.rsp ? r.rsp->tMin_s : std::nullopt;
-            cmp.rows.push_back({cell(QString::fromStdString(p->name)),
-                                p == rsp ? (tmin ? num(*tmin, fx(*tmin, 2)) : cell(QStringLiteral("none")))
-                                         : cell(QStringLiteral("(at T)")),
-                                cell(feasibleText(p->plan)), num(p->plan.eR_m), num(p->plan.ePsi_rad),
-                                intCell(p->facetsPerSample),
+            ReportCell tmin = cell(QStringLiteral("(at T)"));  // RSP* is planned at the comparison time only
+            if (p == rsp) tmin = r.rsp && r.rsp->tMin_s ? num(*r.rsp->tMin_s, fx(*r.rsp->tMin_s, 2)) : cell("none");
+            cmp.rows.push_back({cell(QString::fromStdString(p->name)), tmin, cell(feasibleText(p->plan)),
+                                num(p->plan.eR_m), num(p->plan.ePsi_rad), intCell(p->facetsPerSample),
                                 coloured(intCell(pairs), pairs ? badColour() : goodColour()), intCell(samples)});
         }
         b.table(cmp);
@@ -838,7 +836,8 @@ void paperSection(Builder& b, const Airframe& a) {
                 if (c >= row.columns.size()) continue;
                 for (const PaperCell& pc : row.columns[c]) {
                     const double v = std::abs(pc.computed) < 5e-13 ? 0.0 : pc.computed;
-                    ReportCell rc = num(v, QStringLiteral("%1 → %2").arg(QString::fromStdString(pc.printed), fx(v, 4)));
+                    // Text, not a number: the CSV/JSON cell keeps both the printed and the computed value.
+                    ReportCell rc = cell(QStringLiteral("%1 → %2").arg(QString::fromStdString(pc.printed), fx(v, 4)));
                     rc.background = pc.matches ? goodColour() : badColour();
                     out.push_back(rc);
                     ++cells;

@@ -74,18 +74,6 @@ std::vector<QPointF> hoverPolygon(const PolytopeMesh& mesh) {
     return convexHull(pts);
 }
 
-QRectF boundsOf(const std::vector<QPointF>& pts) {
-    if (pts.empty()) return {};
-    double x0 = pts[0].x(), x1 = x0, y0 = pts[0].y(), y1 = y0;
-    for (const QPointF& q : pts) {
-        x0 = std::min(x0, q.x());
-        x1 = std::max(x1, q.x());
-        y0 = std::min(y0, q.y());
-        y1 = std::max(y1, q.y());
-    }
-    return QRectF(QPointF(x0, y0), QPointF(x1, y1));
-}
-
 }  // namespace
 
 double niceStep(double range) {
@@ -368,8 +356,6 @@ QImage paintAdmissibleSetPanels(const Airframe& airframe, const AdmissibleSet& h
     const double lineWidth = std::max(2.0, width / 700.0);
 
     // Common ranges: the healthy set contains every fault set (capacities only shrink it).
-    std::vector<QPointF> allHealthy;
-    for (const Eigen::Vector3d& v : healthyYaw.vertices) allHealthy.emplace_back(v[1], v[2]);
     double torqueHalf = 1e-3, thrustMax = mg * 1.2;
     for (const Eigen::Vector3d& v : healthyYaw.vertices) {
         torqueHalf = std::max({torqueHalf, std::abs(v[1]), std::abs(v[2])});
