@@ -31,15 +31,27 @@ class ChartBuilder {
 public:
     ChartBuilder(const SimulationRun& run, const QString& title, const QString& yTitle)
         : run_(run), chart_(new QChart) {
+        // Compact fonts: the four charts share a dock that is often only a few hundred pixels high.
+        QFont titleFont = chart_->titleFont(), small = titleFont;
+        titleFont.setPointSizeF(9);
+        titleFont.setBold(true);
+        small.setPointSizeF(7.5);
+        small.setBold(false);
         chart_->setTitle(title);
+        chart_->setTitleFont(titleFont);
         chart_->setAnimationOptions(QChart::NoAnimation);
-        chart_->legend()->setAlignment(Qt::AlignRight);
-        chart_->setMargins(QMargins(4, 4, 4, 4));
+        chart_->legend()->setAlignment(Qt::AlignBottom);
+        chart_->legend()->setFont(small);
+        chart_->setMargins(QMargins(2, 2, 2, 2));
         x_ = new QValueAxis;
         x_->setTitleText(QStringLiteral("t [s]"));
         x_->setLabelFormat(QStringLiteral("%.0f"));
         y_ = new QValueAxis;
         y_->setTitleText(yTitle);
+        for (QValueAxis* axis : {x_, y_}) {
+            axis->setTitleFont(small);
+            axis->setLabelsFont(small);
+        }
         chart_->addAxis(x_, Qt::AlignBottom);
         chart_->addAxis(y_, Qt::AlignLeft);
     }
@@ -113,7 +125,7 @@ public:
                      r.crashTime_s, lo, hi, markersInLegend);
         }
         x_->setRange(0.0, duration());
-        x_->setTickCount(std::clamp(static_cast<int>(duration()) / 2 + 1, 3, 11));
+        x_->setTickCount(std::clamp(static_cast<int>(duration()) / 2 + 1, 3, 7));
         return chart_;
     }
 
