@@ -130,6 +130,7 @@ private:
             shoot(std::size(shots));
             return;
         }
+        if (index == 5) window_.showMissionLayout();  // the mission views with room for their tables
         if (QDockWidget* d = window_.dock(QString::fromLatin1(shot.dock))) d->raise();
         if (std::string_view(shot.file) == "mission-window.png")
             if (QDockWidget* d = window_.dock(QStringLiteral("pathDock"))) d->raise();

@@ -122,6 +122,16 @@ void MainWindow::resetLayout() {
     resizeDocks({faults}, {height() * 2 / 5}, Qt::Vertical);
 }
 
+void MainWindow::showMissionLayout() {
+    resetLayout();
+    // The mission docks need height for their tables and plots: they take ~60 % of it, the
+    // rotor editor keeps the rest; the 3D path is in front on the right.
+    QDockWidget* planner = dock(QStringLiteral("plannerDock"));
+    planner->raise();
+    dock(QStringLiteral("pathDock"))->raise();
+    resizeDocks({planner}, {height() * 3 / 5}, Qt::Vertical);
+}
+
 void MainWindow::showEvent(QShowEvent* e) {
     QMainWindow::showEvent(e);
     if (!layoutApplied_) {
@@ -305,7 +315,11 @@ void MainWindow::createActions() {
     viewMenu_ = menuBar()->addMenu(tr("&View"));
     for (QDockWidget* d : findChildren<QDockWidget*>()) viewMenu_->addAction(d->toggleViewAction());
     viewMenu_->addSeparator();
-    viewMenu_->addAction(tr("Reset window layout"), this, &MainWindow::resetLayout);
+    viewMenu_->addAction(tr("Design layout (airframe, faults, sets)"), this, &MainWindow::resetLayout)
+        ->setShortcut(QKeySequence(Qt::Key_F6));
+    viewMenu_->addAction(tr("Mission layout (planners, readiness, 3D path, simulation)"), this,
+                         &MainWindow::showMissionLayout)
+        ->setShortcut(QKeySequence(Qt::Key_F7));
     viewMenu_->addAction(tr("Reset 3D camera"), setView_, &AdmissibleSetView::resetCamera)
         ->setShortcut(QKeySequence(tr("Ctrl+R")));
 

@@ -59,8 +59,11 @@ public:
     // HTML or PDF by the suffix; shows the message and returns false on failure.
     bool exportReport(const QString& path);
 
-    // Docks back in place, sized for the current window size.
+    // Docks back in place, sized for the current window size (the design layout: airframe, fault
+    // matrix and sets in front).
     void resetLayout();
+    // The same docks with the mission views in front and the bottom docks given most of the height.
+    void showMissionLayout();
 
     // The last error or warning shown to the user (tests read it; boxes are non-modal).
     QString lastMessage() const { return lastMessage_; }

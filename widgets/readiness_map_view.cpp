@@ -463,6 +463,7 @@ ReadinessMapView::ReadinessMapView(Document* document, QWidget* parent) : QWidge
     layout->addWidget(scroll_, 1);
 
     connect(combo_, &QComboBox::currentIndexChanged, this, [this](int) {
+        updateCanvasHeight();  // also when the selection follows the document: one panel or many
         if (updatingCombo_) return;
         const QString planner = shownPlanner();
         followSelection_ = !planner.isEmpty();
