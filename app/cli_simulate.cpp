@@ -196,16 +196,9 @@ struct WorstFault {
 };
 
 std::optional<WorstFault> worstFault(const planning::StoredDesign& design, const planning::PlannerRun& run) {
-    bool anySingle = false;
-    for (const FaultCase& f : design.modes) anySingle |= f.order() == 1;
-    std::optional<WorstFault> worst;
-    for (std::size_t k = 0; k < run.readiness.size() && k < run.plan.samples.size(); ++k)
-        for (std::size_t m = 0; m < run.readiness[k].size() && m < design.modes.size(); ++m) {
-            if (anySingle && design.modes[m].order() != 1) continue;
-            if (!worst || run.readiness[k][m] < worst->margin)
-                worst = WorstFault{design.modes[m], run.plan.samples[k].t, run.readiness[k][m]};
-        }
-    return worst;
+    const std::optional<planning::WorstMoment> w = planning::worstMoment(design, run);
+    if (!w) return std::nullopt;
+    return WorstFault{design.modes[w->mode], w->time_s, w->margin};
 }
 
 }  // namespace

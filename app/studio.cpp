@@ -82,22 +82,20 @@ private:
         QTimer::singleShot(500, this, [this] { shoot(0); });
     }
 
-    // The worst (mode, sample) of the plan: its most negative readiness margin.
+    // The plan's worst single fault at its worst moment: its most negative readiness margin.
     bool startWorstFlight() {
         const Project& p = doc_->project();
         const planning::PlannerRun* run =
             p.design ? planning::findComparisonRun(p.design->result, simulate_.toStdString()) : nullptr;
-        if (!run || run->readiness.empty()) {
-            fail(QStringLiteral("no planner run '%1' in the project's comparison").arg(simulate_));
+        const std::optional<planning::WorstMoment> worst = run ? planning::worstMoment(*p.design, *run) : std::nullopt;
+        if (!worst) {
+            fail(QStringLiteral("no planner run '%1' with readiness margins in the project's comparison")
+                     .arg(simulate_));
             return false;
         }
-        std::size_t worstSample = 0, worstMode = 0;
-        for (std::size_t k = 0; k < run->readiness.size(); ++k)
-            for (std::size_t m = 0; m < run->readiness[k].size(); ++m)
-                if (run->readiness[k][m] < run->readiness[worstSample][worstMode]) worstSample = k, worstMode = m;
         doc_->setSelectedPlanner(simulate_);
-        doc_->setCurrentFault(p.design->modes.at(worstMode));
-        doc_->setCurrentTime(run->plan.samples.at(worstSample).t);
+        doc_->setCurrentFault(p.design->modes.at(worst->mode));
+        doc_->setCurrentTime(worst->time_s);
         widgets::SimulationPanel* panel = window_.simulationPanel();
         if (!panel->useReadinessSelection() || !panel->run()) {
             fail(panel->message());

@@ -80,31 +80,10 @@ AdmissibleSetView::AdmissibleSetView(Document* document, QWidget* parent) : QWid
     renderer->SetBackground2(0.88, 0.91, 0.95);
     renderer->GradientBackgroundOn();
 
-    axes_ = vtkSmartPointer<vtkCubeAxesActor>::New();
-    axes_->SetCamera(renderer->GetActiveCamera());
-    axes_->SetFlyModeToOuterEdges();
-    axes_->SetGridLineLocation(vtkCubeAxesActor::VTK_GRID_LINES_FURTHEST);
-    for (int k = 0; k < 3; ++k) {
-        axes_->GetTitleTextProperty(k)->SetColor(0.1, 0.1, 0.1);
-        axes_->GetTitleTextProperty(k)->SetFontSize(14);
-        axes_->GetLabelTextProperty(k)->SetColor(0.2, 0.2, 0.2);
-        axes_->GetLabelTextProperty(k)->SetFontSize(12);
-    }
-    axes_->GetXAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
-    axes_->GetYAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
-    axes_->GetZAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
-    axes_->SetScreenSize(9);
-    axes_->SetLabelOffset(14);
-    axes_->SetTitleOffset(22);
+    axes_ = makeStudioCubeAxes(renderer->GetActiveCamera());
     axes_->SetXLabelFormat("%.0f");
     axes_->SetYLabelFormat("%.1f");
     axes_->SetZLabelFormat("%.1f");
-    axes_->DrawXGridlinesOn();
-    axes_->DrawYGridlinesOn();
-    axes_->DrawZGridlinesOn();
-    axes_->GetXAxesGridlinesProperty()->SetColor(0.8, 0.8, 0.8);
-    axes_->GetYAxesGridlinesProperty()->SetColor(0.8, 0.8, 0.8);
-    axes_->GetZAxesGridlinesProperty()->SetColor(0.8, 0.8, 0.8);
     renderer->AddActor(axes_);
 
     legend_ = vtkSmartPointer<vtkLegendBoxActor>::New();

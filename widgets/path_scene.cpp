@@ -29,6 +29,7 @@
 #include "core/planning/mission_json.h"
 #include "widgets/document.h"
 #include "widgets/readiness_colours.h"
+#include "widgets/vtk_view.h"
 
 namespace mavrisk::widgets {
 
@@ -153,31 +154,10 @@ QColor PathScene::plannerColour(int index) {
 }
 
 PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
-    axes_ = vtkSmartPointer<vtkCubeAxesActor>::New();
-    axes_->SetCamera(renderer_->GetActiveCamera());
-    axes_->SetFlyModeToOuterEdges();
-    axes_->SetGridLineLocation(vtkCubeAxesActor::VTK_GRID_LINES_FURTHEST);
-    for (int k = 0; k < 3; ++k) {
-        axes_->GetTitleTextProperty(k)->SetColor(0.1, 0.1, 0.1);
-        axes_->GetTitleTextProperty(k)->SetFontSize(14);
-        axes_->GetLabelTextProperty(k)->SetColor(0.2, 0.2, 0.2);
-        axes_->GetLabelTextProperty(k)->SetFontSize(12);
-    }
-    axes_->GetXAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
-    axes_->GetYAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
-    axes_->GetZAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
-    axes_->SetScreenSize(9);
-    axes_->SetLabelOffset(14);
-    axes_->SetTitleOffset(22);
+    axes_ = makeStudioCubeAxes(renderer_->GetActiveCamera());
     axes_->SetXLabelFormat("%.0f");
     axes_->SetYLabelFormat("%.0f");
     axes_->SetZLabelFormat("%.0f");
-    axes_->DrawXGridlinesOn();
-    axes_->DrawYGridlinesOn();
-    axes_->DrawZGridlinesOn();
-    axes_->GetXAxesGridlinesProperty()->SetColor(0.82, 0.82, 0.82);
-    axes_->GetYAxesGridlinesProperty()->SetColor(0.82, 0.82, 0.82);
-    axes_->GetZAxesGridlinesProperty()->SetColor(0.82, 0.82, 0.82);
     axes_->SetXTitle("x [m]");
     axes_->SetYTitle("y [m]");
     axes_->SetZTitle("z [m]");

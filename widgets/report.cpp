@@ -1116,21 +1116,9 @@ QStringList reportSectionHeadings() { return headings(); }
 
 std::optional<std::pair<FaultCase, double>> worstFaultOfPlan(const planning::StoredDesign& stored,
                                                              const planning::PlannerRun& run) {
-    bool anySingle = false;
-    for (const FaultCase& f : stored.modes) anySingle |= f.order() == 1;
-    double worst = std::numeric_limits<double>::infinity();
-    std::size_t mode = 0, sample = 0;
-    for (std::size_t s = 0; s < run.readiness.size(); ++s)
-        for (std::size_t m = 0; m < run.readiness[s].size() && m < stored.modes.size(); ++m) {
-            if (anySingle && stored.modes[m].order() != 1) continue;
-            if (run.readiness[s][m] < worst) {
-                worst = run.readiness[s][m];
-                mode = m;
-                sample = s;
-            }
-        }
-    if (!std::isfinite(worst)) return std::nullopt;
-    return std::make_pair(stored.modes[mode], sample < run.plan.samples.size() ? run.plan.samples[sample].t : 0.0);
+    const std::optional<planning::WorstMoment> w = planning::worstMoment(stored, run);
+    if (!w) return std::nullopt;
+    return std::make_pair(stored.modes[w->mode], w->time_s);
 }
 
 ReportContent buildProjectReport(const Project& project, const SimulationRun* simulation,

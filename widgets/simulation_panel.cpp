@@ -13,8 +13,8 @@
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
-#include <QTableWidget>
 #include <QScrollArea>
+#include <QTableWidget>
 #include <QVBoxLayout>
 #include <cmath>
 #include <limits>
@@ -325,21 +325,13 @@ bool SimulationPanel::useWorstMoment() {
                               .arg(QString::fromStdString(current.name())));
         return false;
     }
-    double worst = std::numeric_limits<double>::infinity();
-    std::size_t worstMode = modes.front(), worstSample = 0;
-    for (std::size_t k = 0; k < run->readiness.size() && k < run->plan.samples.size(); ++k)
-        for (std::size_t m : modes)
-            if (m < run->readiness[k].size() && run->readiness[k][m] < worst) {
-                worst = run->readiness[k][m];
-                worstMode = m;
-                worstSample = k;
-            }
-    if (!std::isfinite(worst)) {
+    const std::optional<planning::WorstMoment> worst = planning::worstMoment(*design, *run, modes);
+    if (!worst) {
         showMessage(tr("The plan of %1 has no readiness margins.").arg(planCombo_->currentText()));
         return false;
     }
-    const FaultCase& fault = design->modes[worstMode];
-    const double t = run->plan.samples[worstSample].t;
+    const FaultCase& fault = design->modes[worst->mode];
+    const double t = worst->time_s;
     std::vector<sim::FaultEvent> events;
     for (const RotorFault& f : fault.faults) events.push_back({t, f.rotor, f.capacity});
     setFaultRows(events);
@@ -347,7 +339,7 @@ bool SimulationPanel::useWorstMoment() {
     document_->setCurrentTime(t);
     showMessage(tr("Fault %1 at t = %2 s: its most negative margin on %3 (%4).")
                     .arg(QString::fromStdString(fault.name()), number(t, 2), planCombo_->currentText(),
-                         QString::number(worst, 'g', 4)),
+                         QString::number(worst->margin, 'g', 4)),
                 false);
     return true;
 }

@@ -1,5 +1,9 @@
 #include "widgets/vtk_view.h"
 
+#include <vtkCubeAxesActor.h>
+#include <vtkProperty.h>
+#include <vtkTextProperty.h>
+
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -235,6 +239,32 @@ void VtkView::enterEvent(QEnterEvent* e) {
 void VtkView::leaveEvent(QEvent* e) {
     interactor_->InvokeEvent(vtkCommand::LeaveEvent, e);
     QOpenGLWidget::leaveEvent(e);
+}
+
+vtkSmartPointer<vtkCubeAxesActor> makeStudioCubeAxes(vtkCamera* camera) {
+    auto axes = vtkSmartPointer<vtkCubeAxesActor>::New();
+    axes->SetCamera(camera);
+    axes->SetFlyModeToOuterEdges();
+    axes->SetGridLineLocation(vtkCubeAxesActor::VTK_GRID_LINES_FURTHEST);
+    for (int k = 0; k < 3; ++k) {
+        axes->GetTitleTextProperty(k)->SetColor(0.1, 0.1, 0.1);
+        axes->GetTitleTextProperty(k)->SetFontSize(14);
+        axes->GetLabelTextProperty(k)->SetColor(0.2, 0.2, 0.2);
+        axes->GetLabelTextProperty(k)->SetFontSize(12);
+    }
+    axes->GetXAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
+    axes->GetYAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
+    axes->GetZAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
+    axes->SetScreenSize(9);
+    axes->SetLabelOffset(14);
+    axes->SetTitleOffset(22);
+    axes->DrawXGridlinesOn();
+    axes->DrawYGridlinesOn();
+    axes->DrawZGridlinesOn();
+    axes->GetXAxesGridlinesProperty()->SetColor(0.8, 0.8, 0.8);
+    axes->GetYAxesGridlinesProperty()->SetColor(0.8, 0.8, 0.8);
+    axes->GetZAxesGridlinesProperty()->SetColor(0.8, 0.8, 0.8);
+    return axes;
 }
 
 }  // namespace mavrisk::widgets

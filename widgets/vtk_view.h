@@ -10,6 +10,8 @@ class vtkGenericOpenGLRenderWindow;
 class vtkGenericRenderWindowInteractor;
 class vtkRenderer;
 class vtkObject;
+class vtkCubeAxesActor;
+class vtkCamera;
 
 namespace mavrisk::widgets {
 
@@ -57,5 +59,9 @@ private:
     vtkNew<vtkRenderer> renderer_;
     bool initialized_ = false;
 };
+
+// The studio's 3D axes: outer-edge flying, light grid lines, readable fonts; callers set titles and
+// label formats.
+vtkSmartPointer<vtkCubeAxesActor> makeStudioCubeAxes(vtkCamera* camera);
 
 }  // namespace mavrisk::widgets

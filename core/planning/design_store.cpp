@@ -197,7 +197,8 @@ json storedDesignToJson(const StoredDesign& s) {
         const ModeInfo& m = r.modes[i];
         json faults = json::array();
         if (i < s.modes.size())
-            for (const RotorFault& f : s.modes[i].faults) faults.push_back({{"rotor", f.rotor + 1}, {"capacity", f.capacity}});
+            for (const RotorFault& f : s.modes[i].faults)
+                faults.push_back({{"rotor", f.rotor + 1}, {"capacity", f.capacity}});
         modes.push_back({{"name", m.name},
                          {"faults", faults},
                          {"probability", m.probability},
@@ -328,6 +329,23 @@ const PlannerRun* findComparisonRun(const DesignResult& result, const std::strin
     for (const PlannerRun& r : result.atComparison)
         if (r.name == name) return &r;
     return nullptr;
+}
+
+std::optional<WorstMoment> worstMoment(const StoredDesign& design, const PlannerRun& run,
+                                       const std::vector<std::size_t>& modes) {
+    std::vector<std::size_t> chosen = modes;
+    if (chosen.empty()) {
+        for (std::size_t m = 0; m < design.modes.size(); ++m)
+            if (design.modes[m].order() == 1) chosen.push_back(m);
+        if (chosen.empty())
+            for (std::size_t m = 0; m < design.modes.size(); ++m) chosen.push_back(m);
+    }
+    std::optional<WorstMoment> worst;
+    for (std::size_t k = 0; k < run.readiness.size() && k < run.plan.samples.size(); ++k)
+        for (std::size_t m : chosen)
+            if (m < run.readiness[k].size() && (!worst || run.readiness[k][m] < worst->margin))
+                worst = WorstMoment{m, k, run.plan.samples[k].t, run.readiness[k][m]};
+    return worst;
 }
 
 }  // namespace mavrisk::planning

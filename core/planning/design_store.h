@@ -4,6 +4,7 @@
 // comparison time keep their spline trajectories, sample wrenches and readiness margins; the runs
 // of the minimum-time searches keep their scalars only (their samples are not shown anywhere).
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,5 +29,18 @@ StoredDesign storedDesignFromJson(const nlohmann::json& j, const std::string& pa
 // The planner runs a table or view can show, in the order of Tables 9, 11, 13 (at the comparison
 // time): RIP, RCP per mode, [RCP over all modes], RSP, RSP*.
 const PlannerRun* findComparisonRun(const DesignResult& result, const std::string& name);
+
+// Where a plan is least ready: its most negative readiness margin (the first such sample and mode
+// on ties, samples in time order).
+struct WorstMoment {
+    std::size_t mode = 0;    // index into StoredDesign::modes
+    std::size_t sample = 0;  // index into the plan's samples
+    double time_s = 0;
+    double margin = 0;  // signed distance [N, N m]; < 0: that fault there is outside its set
+};
+// Over the given modes (indices into design.modes); empty: the single-fault modes, or every mode
+// when none is a single fault. None when the run holds no margins for them.
+std::optional<WorstMoment> worstMoment(const StoredDesign& design, const PlannerRun& run,
+                                       const std::vector<std::size_t>& modes = {});
 
 }  // namespace mavrisk::planning

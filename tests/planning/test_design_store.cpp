@@ -123,6 +123,32 @@ private slots:
         QVERIFY(!designIsCurrent(loaded));
     }
 
+    void worstMomentIsTheMostNegativeMargin() {
+        const Project p = defaultProject();
+        StoredDesign s = computeDesign(p);  // modes M1, M3
+        s.modes.push_back(parseFaultSpec("1,6", 8));  // a double mode: left out unless asked for
+        const PlannerRun& rip = *findComparisonRun(s.result, "RIP");
+        PlannerRun withDouble = rip;
+        for (auto& row : withDouble.readiness) row.push_back(-1e3);
+        double brute = 1e300;
+        std::size_t mode = 9, sample = 9;
+        for (std::size_t k = 0; k < rip.readiness.size(); ++k)
+            for (std::size_t m = 0; m < 2; ++m)
+                if (rip.readiness[k][m] < brute) brute = rip.readiness[k][m], mode = m, sample = k;
+        const auto w = worstMoment(s, withDouble);
+        QVERIFY(w);
+        QCOMPARE(w->margin, brute);
+        QCOMPARE(w->mode, mode);
+        QCOMPARE(w->sample, sample);
+        QCOMPARE(w->time_s, rip.plan.samples[sample].t);
+        QVERIFY(w->margin < 0);  // RIP is not ready for M1 / M3
+        QCOMPARE(worstMoment(s, withDouble, {2})->margin, -1e3);
+        QCOMPARE(worstMoment(s, withDouble, {1})->mode, std::size_t(1));
+        PlannerRun empty = rip;
+        empty.readiness.clear();
+        QVERIFY(!worstMoment(s, empty));
+    }
+
     void badBlocksNameTheField_data() {
         QTest::addColumn<QString>("pointer");
         QTest::addColumn<QString>("replacement");
