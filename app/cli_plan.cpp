@@ -95,21 +95,16 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     const planning::Mission mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
     planning::PlannerBlock block = project.planner.value_or(planning::PlannerBlock{});
 
-    planning::DesignSettings design;
+    // The project's choices (planner block modes, else every single fault), then the options.
+    planning::DesignSettings design = projectDesignSettings(project);
     if (!modeList.empty()) {
+        design.modes.clear();
         for (const std::string& s : splitModes(modeList)) design.modes.push_back(parseFaultSpec(s, rotors));
     } else if (modeOrder) {
+        design.modes.clear();
         for (const FaultCase& f : enumerateFaultCases(rotors, modeOrder))
             if (f.order() == modeOrder) design.modes.push_back(f);
-    } else if (!block.modes.empty()) {
-        design.modes = planning::plannerModes(block, rotors);
-    } else {
-        for (const FaultCase& f : enumerateFaultCases(rotors, 1))
-            if (f.order() == 1) design.modes.push_back(f);
     }
-    design.rotorFailureProbability = block.rotorFailureProbability;
-    design.minimumModeProbability = block.minimumModeProbability;
-    design.rspStarMaxRounds = block.rspStarMaxRounds;
     design.fixedTime_s = fixedTime;
     int selection = 0;
     if (planner == "rip") selection = 1;

@@ -160,20 +160,7 @@ PlanChoice choosePlan(const Project& project, const std::string& name) {
                                             : "the project's stored design (stale: computed from other inputs)";
     } else {
         // As `mavrisk plan`: the planner block's modes, else every single fault.
-        const planning::PlannerBlock block = project.planner.value_or(planning::PlannerBlock{});
-        const int rotors = project.airframe.rotorCount();
-        planning::DesignSettings design;
-        if (!block.modes.empty()) {
-            design.modes = planning::plannerModes(block, rotors);
-        } else {
-            for (const FaultCase& f : enumerateFaultCases(rotors, 1))
-                if (f.order() == 1) design.modes.push_back(f);
-        }
-        design.rotorFailureProbability = block.rotorFailureProbability;
-        design.minimumModeProbability = block.minimumModeProbability;
-        design.rspStarMaxRounds = block.rspStarMaxRounds;
-        c.design.result = planning::runDesignProcedure(project.airframe, c.mission, block.settings, design);
-        c.design.modes = design.modes;
+        c.design = runProjectDesign(project, projectDesignSettings(project));
         c.source = "the design procedure run now (the project stores no design)";
     }
     c.run = planning::findComparisonRun(c.design.result, name);
