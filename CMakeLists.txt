@@ -14,6 +14,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# ccache when present; base_dir makes clones and worktrees in other folders share one cache.
+find_program(MAVRISK_CCACHE ccache)
+if(MAVRISK_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=true
+                                ${MAVRISK_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_C_COMPILER_LAUNCHER})
+endif()
+
 # Project-wide settings are interface targets that each target links, not global flags.
 add_library(mavrisk_options INTERFACE)
 target_compile_options(mavrisk_options INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
