@@ -14,9 +14,16 @@ packages=(
   cmake ninja-build g++ pkg-config
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev qt6-qpa-plugins
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libnlopt-dev libnlopt-cxx-dev nlohmann-json3-dev
-  libvtk9-dev libbenchmark-dev
+  libvtk9-dev libbenchmark-dev ccache
   xvfb xauth libgl1-mesa-dri fonts-dejavu-core poppler-utils
 )
+
+# Each stage prints how long it took, so a slow machine shows where the time goes.
+stage_started=$SECONDS
+stage_done() {
+  echo "bootstrap: $1 took $((SECONDS - stage_started)) s"
+  stage_started=$SECONDS
+}
 
 install_missing_packages() {
   local missing=()
@@ -41,9 +48,11 @@ build_preset() {
 }
 
 install_missing_packages
+stage_done "checking/installing packages"
 case "$action" in
   studio)
     build_preset release
+    stage_done "release build"
     if [ -z "${DISPLAY:-}" ] && [ -z "${WAYLAND_DISPLAY:-}" ]; then
       echo "bootstrap: built; no display found (DISPLAY is unset), so the studio cannot open here." >&2
       echo "bootstrap: run it on a desktop, or under Xvfb: xvfb-run -a build/release/app/mavrisk" >&2
@@ -53,14 +62,19 @@ case "$action" in
     ;;
   test)
     build_preset release
+    stage_done "release build"
     # GL tests (QOpenGLWidget/VTK) need an X server: the whole suite runs under Xvfb; others use offscreen.
     xvfb-run -a -s "-screen 0 1280x800x24" ctest --preset release -j 2 "$@"
+    stage_done "release tests"
     # The engine and its tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
     build_preset asan
+    stage_done "asan build"
     ctest --preset asan -j 2 "$@"
+    stage_done "asan tests"
     ;;
   build)
     build_preset release
+    stage_done "release build"
     ;;
   *)
     echo "usage: ./bootstrap.sh [studio|test|build] [arguments]" >&2
