@@ -4,7 +4,10 @@ target_sources(mavrisk_core PRIVATE
   qp_solver.cpp
   mission.cpp
   mission_generators.cpp
-  planner.cpp
+  flat_map.cpp
+  plan_model.cpp
+  plan_metrics.cpp
+  time_search.cpp
   design_procedure.cpp
   mission_json.cpp
   plan_report.cpp

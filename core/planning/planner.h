@@ -19,6 +19,7 @@
 #include "core/airframe.h"
 #include "core/faults.h"
 #include "core/planning/bspline.h"
+#include "core/planning/flat_map.h"
 #include "core/planning/mission.h"
 #include "core/planning/qp_solver.h"
 #include "core/progress.h"

@@ -1,6 +1,6 @@
+// The QP of eq. (48) at one mission time: settings, mode sets, constraint sets, the spline model,
+// its solve and the plan's waypoint metrics (eqs. 49, 50).
 #include "core/planning/planner.h"
-
-#include <cstdio>
 
 #include <algorithm>
 #include <cmath>
@@ -64,29 +64,6 @@ void ConstraintSet::add(const ModeSet& set, int modeIndex, const std::vector<int
         origins.push_back({modeIndex, i});
     }
 }
-
-Eigen::Matrix4d flatWrenchMatrix(const Airframe& airframe, double psi) {
-    const double m = airframe.mass_kg, g = airframe.gravity_mps2;
-    const Eigen::Vector3d J = airframe.inertia_kgm2;
-    const double s = std::sin(psi), c = std::cos(psi);
-    Eigen::Matrix4d M = Eigen::Matrix4d::Zero();  // columns: z'', x'''', y'''', psi''
-    M(0, 0) = m;                                  // eq. (20): T = m (g + z'')
-    // eq. (26) differentiated twice at constant psi_ref: [phi'', theta''] = R(psi) [x'''', y''''] / g;
-    // eq. (22): tau = J [phi'', theta'', psi''].
-    M(1, 1) = J[0] * s / g;
-    M(1, 2) = -J[0] * c / g;
-    M(2, 1) = J[1] * c / g;
-    M(2, 2) = J[1] * s / g;
-    M(3, 3) = J[2];
-    return M;
-}
-
-Eigen::Vector4d flatWrench(const Airframe& airframe, const FlatOutputSample& s, double psiRef) {
-    const Eigen::Vector4d features(s.d2q[kZ], s.d4q[kX], s.d4q[kY], s.d2q[kPsi]);
-    return Eigen::Vector4d(airframe.hoverThrust_N(), 0, 0, 0) + flatWrenchMatrix(airframe, psiRef) * features;
-}
-
-// ---------------------------------------------------------------------------------------------
 
 SplineTrajectory::SplineTrajectory(std::vector<BSplineBasis> bases, std::vector<Eigen::VectorXd> controlPoints)
     : bases_(std::move(bases)), control_(std::move(controlPoints)) {}
@@ -368,108 +345,6 @@ ConstraintSet rcpConstraints(const PlanningContext& ctx, const std::vector<int>&
     ConstraintSet cs = ripConstraints(ctx);
     for (int i : modeIndices) cs.add(ctx.modes.at(static_cast<std::size_t>(i)), i);
     return cs;
-}
-
-ViolationCount countViolations(const Plan& plan, const ModeSet& mode, double tolerance) {
-    ViolationCount v;
-    std::vector<char> hit(mode.inequalities.size(), 0);
-    for (const PlanSample& s : plan.samples) {
-        bool any = false;
-        for (std::size_t f = 0; f < mode.inequalities.size(); ++f) {
-            const double excess = mode.inequalities[f].normal.dot(s.wrench) - mode.inequalities[f].offset;
-            v.worst = std::max(v.worst, excess);
-            if (excess > tolerance) {
-                ++v.pairs;
-                any = true;
-                hit[f] = 1;
-            }
-        }
-        v.samples += any ? 1 : 0;
-    }
-    for (std::size_t f = 0; f < hit.size(); ++f)
-        if (hit[f]) v.facets.push_back(static_cast<int>(f));
-    return v;
-}
-
-std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vector<ModeSet>& modes) {
-    std::vector<std::vector<double>> map;
-    map.reserve(plan.samples.size());
-    for (const PlanSample& s : plan.samples) {
-        std::vector<double> row;
-        for (const ModeSet& m : modes) row.push_back(m.set.signedDistance(s.wrench));
-        map.push_back(std::move(row));
-    }
-    return map;
-}
-
-bool acceptable(const Plan& plan) { return plan.feasible() && plan.passesWaypoints; }
-
-TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs, double lowerBound,
-                             ProgressSink* progress) {
-    const TimeSearchSettings& ts = ctx.settings.timeSearch;
-    TimeSearchResult res;
-    // Bisection needs about log2(range / tolerance) + a few bracketing trials.
-    const double expectedTrials =
-        8.0 + std::log2(std::max(2.0, (ts.max_s - ts.min_s) / std::max(ts.tolerance_s, 1e-6)));
-    auto tryTime = [&](double T) {
-        throwIfCancelled(progress);
-        char stage[48];
-        std::snprintf(stage, sizeof stage, "T = %.2f s", T);
-        reportProgress(progress, std::min(0.95, static_cast<double>(res.tried.size()) / expectedTrials), stage);
-        Plan p = solvePlan(ctx, cs, T);
-        const bool ok = acceptable(p);
-        res.tried.emplace_back(T, ok);
-        return std::make_pair(ok, std::move(p));
-    };
-    const double lo0 = std::max(ts.min_s, lowerBound);
-    if (ts.method == TimeSearchSettings::Method::Grid) {
-        // T = lo0, lo0 + step, ...: the first acceptable one.
-        for (double T = lo0; T <= ts.max_s + 1e-9; T += ts.step_s) {
-            auto [ok, p] = tryTime(T);
-            if (ok) {
-                res.tMin_s = T;
-                res.plan = std::move(p);
-                return res;
-            }
-            res.plan = std::move(p);
-        }
-        return res;
-    }
-    // Bisection: bracket [lo, hi] with hi acceptable (found by growing from lo0 by 1.25x).
-    auto [okLo, pLo] = tryTime(lo0);
-    if (okLo) {
-        res.tMin_s = lo0;
-        res.plan = std::move(pLo);
-        return res;
-    }
-    double lo = lo0, hi = lo0;
-    Plan best;
-    bool found = false;
-    while (hi < ts.max_s) {
-        hi = std::min(ts.max_s, std::max(hi * 1.25, hi + ts.tolerance_s));
-        auto [ok, p] = tryTime(hi);
-        if (ok) {
-            best = std::move(p);
-            found = true;
-            break;
-        }
-        lo = hi;
-        res.plan = std::move(p);
-    }
-    if (!found) return res;
-    while (hi - lo > ts.tolerance_s) {
-        const double mid = 0.5 * (lo + hi);
-        auto [ok, p] = tryTime(mid);
-        if (ok) {
-            hi = mid;
-            best = std::move(p);
-        } else {
-            lo = mid;
-        }
-    }
-    res.tMin_s = hi;
-    res.plan = std::move(best);
-    return res;
 }
 
 }  // namespace mavrisk::planning

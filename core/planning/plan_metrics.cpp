@@ -1,0 +1,39 @@
+// Violation counts and the fault-readiness map of a plan.
+#include "core/planning/planner.h"
+
+#include <algorithm>
+
+namespace mavrisk::planning {
+
+ViolationCount countViolations(const Plan& plan, const ModeSet& mode, double tolerance) {
+    ViolationCount v;
+    std::vector<char> hit(mode.inequalities.size(), 0);
+    for (const PlanSample& s : plan.samples) {
+        bool any = false;
+        for (std::size_t f = 0; f < mode.inequalities.size(); ++f) {
+            const double excess = mode.inequalities[f].normal.dot(s.wrench) - mode.inequalities[f].offset;
+            v.worst = std::max(v.worst, excess);
+            if (excess > tolerance) {
+                ++v.pairs;
+                any = true;
+                hit[f] = 1;
+            }
+        }
+        v.samples += any ? 1 : 0;
+    }
+    for (std::size_t f = 0; f < hit.size(); ++f)
+        if (hit[f]) v.facets.push_back(static_cast<int>(f));
+    return v;
+}
+
+std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vector<ModeSet>& modes) {
+    std::vector<std::vector<double>> map;
+    map.reserve(plan.samples.size());
+    for (const PlanSample& s : plan.samples) {
+        std::vector<double> row;
+        for (const ModeSet& m : modes) row.push_back(m.set.signedDistance(s.wrench));
+        map.push_back(std::move(row));
+    }
+    return map;
+}
+}  // namespace mavrisk::planning
