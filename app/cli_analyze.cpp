@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/cli.h"
+#include "core/actuation.h"
 #include "core/controllability.h"
 #include "core/exports.h"
 #include "core/project.h"
@@ -83,7 +84,10 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
     out << project.name << " (" << airframe.rotorCount() << " rotors, m = " << airframe.mass_kg << " kg, u_ref = ["
         << fmt(airframe.hoverThrust_N(), "%.4f") << " N, 0, 0, 0])\n"
         << (paperSign ? "A*Omega - u_ref (the paper's printed sign)" : "e_p = u_ref - A*Omega* (eq. 31)")
-        << "; T in N, torques in N m; margin = signed distance of u_ref to the set boundary\n\n";
+        << "; T in N, torques in N m; margin = signed distance of u_ref to the set boundary\n"
+        << "marginal: hover reachable only on the boundary (margin <= "
+        << fmt(settings.marginTolerance * std::max(1.0, hoverWrench(airframe).norm()), "%.3g")
+        << "): no disturbance in a weak direction can be rejected\n\n";
     out << "fault        e_T       e_tau_x   e_tau_y   e_tau_z  | yaw-free: e_T  e_tau_x   e_tau_y  | class          "
            "margin  facets\n";
     const double sign = paperSign ? -1.0 : 1.0;
@@ -99,16 +103,21 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
         out << "  | " << cls << ' ' << fmt(h.margin, "%8.4f") << ' ' << h.facets;
         if (h.setDimension < 4 && h.setDimension >= 0) out << " (no interior, dim " << h.setDimension << ")";
         out << '\n';
+        if (h.hoverClass == HoverClass::Marginal)
+            for (const WeakDirection& w : h.weakDirections)
+                out << "             weak: " << describeWeakDirection(w) << '\n';
     }
     out << "\nsummary:\n";
     for (const OrderSummary& s : table.summary) {
-        char buf[256];
+        char buf[400];
         std::snprintf(
             buf, sizeof buf,
-            "  order %d: %d cases, %d controllable (%.1f %%), %d stabilizable (%.1f %%), %d unstable (%.1f %%); "
-            "controllability lost in %.1f %%\n",
-            s.order, s.cases, s.controllable, s.percent(s.controllable), s.stabilizable, s.percent(s.stabilizable),
-            s.unstable, s.percent(s.unstable), s.percent(s.stabilizable + s.unstable));
+            "  order %d: %d cases, %d controllable (%.1f %%), %d marginal (%.1f %%), %d stabilizable (%.1f %%), "
+            "%d unstable (%.1f %%); controllability lost in %.1f %% (the paper's count, marginal cases are "
+            "controllable there)\n",
+            s.order, s.cases, s.controllable, s.percent(s.controllable), s.marginal, s.percent(s.marginal),
+            s.stabilizable, s.percent(s.stabilizable), s.unstable, s.percent(s.unstable),
+            s.percent(s.stabilizable + s.unstable));
         out << buf;
     }
     return kExitOk;

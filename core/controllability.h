@@ -12,27 +12,63 @@
 
 namespace mavrisk {
 
-enum class HoverClass { Controllable, Stabilizable, Unstable };
-const char* hoverClassName(HoverClass c);  // "controllable" / "stabilizable" / "unstable"
+// Controllable: hover reachable with a margin (every small disturbance can be rejected). Marginal: hover
+// reachable but only on the boundary of the admissible set (margin within tolerance of 0, the ACAI = 0 case of
+// Du, Quan and Cai, arXiv 1307.0276): in the weak direction(s) no disturbance can be rejected. Stabilizable:
+// reachable only with yaw released. Unstable: neither. The paper's classification (residual only) has no
+// Marginal: see HoverAnalysis::paperClass.
+enum class HoverClass { Controllable, Marginal, Stabilizable, Unstable };
+// "controllable" / "marginal" / "stabilizable" / "unstable"
+const char* hoverClassName(HoverClass c);
 
 struct ControllabilitySettings {
     // A residual counts as zero when ||e|| <= zeroTolerance * max(1, ||u_ref||). Exact BVLS leaves
     // ~1e-15 relative on reachable hovers; the smallest genuine losses in the paper's frames are
     // above 1e-3 N m, so 1e-9 separates them by six orders of magnitude.
     double zeroTolerance = 1e-9;
-    bool computeFacets = true;  // margin and facet count need the H-representation
+    // A reachable hover is controllable only when margin > marginTolerance * max(1, ||u_ref||), else marginal.
+    // Scaled like zeroTolerance: hovers on a facet by construction leave margins of ~1e-16 (rounding), the
+    // smallest positive margin of the paper's frames is 0.0127 N m (octo PNPNPNPN M13), 7e8 times the
+    // octocopter's 1.8e-8.
+    double marginTolerance = 1e-9;
     BvlsSettings bvls;
 };
+
+// A direction in which hover has (almost) no authority left: the outward unit normal n of a facet of the
+// admissible set that hover lies on (or, for a controllable hover, the nearest facet, where the margin is
+// measured). No wrench change du with n . du > slack is admissible. Coordinates [T, tau_x, tau_y, tau_z] in
+// N and N m, mixed as in eq. (31).
+struct WeakDirection {
+    Eigen::Vector4d normal = Eigen::Vector4d::Zero();
+    double slack = 0;       // offset - n . u_ref: how far hover can move along n
+    bool blocked = false;   // slack within the margin tolerance: hover lies on this facet
+    bool equality = false;  // the set has no interior: hover can move neither along n nor along -n
+};
+// The normal in words: "yaw torque counter-clockwise (seen from above)"; a mixed normal lists every component
+// of at least 0.005 (non-zero at two decimals) with its weight, largest first: "a combination of ... (0.97)
+// and ... (0.24)". +T more thrust, +tau_x roll right side down, +tau_y pitch nose down, +tau_z yaw
+// counter-clockwise seen from above (body x forward, y left, z up).
+std::string describeDirection(const Eigen::Vector4d& normal);
+// "cannot add <direction>" when blocked, "cannot add or take away <direction> (set without interior)" for an
+// equality, else "can add at most <slack> N m of <direction>" (N or N m for a single axis) or "can add at most
+// <slack> (N, N m mixed) along <combination>".
+std::string describeWeakDirection(const WeakDirection& w);
 
 struct HoverAnalysis {
     FaultCase fault;
     Eigen::VectorXd capacity;
     Eigen::Vector4d uRef;
-    Eigen::Vector4d ep;            // e_p = u_ref - A diag(theta) Omega* (eq. 31 sign)
-    Eigen::Vector3d epYawFree;     // same with the yaw row removed: [T, tau_x, tau_y]
-    Eigen::VectorXd omegaSquared;  // one minimiser Omega* (not unique beyond 4 rotors)
-    HoverClass hoverClass = HoverClass::Unstable;
-    double margin = 0;     // signed distance of u_ref to the set boundary (>0 inside)
+    Eigen::Vector4d ep;                            // e_p = u_ref - A diag(theta) Omega* (eq. 31 sign)
+    Eigen::Vector3d epYawFree;                     // same with the yaw row removed: [T, tau_x, tau_y]
+    Eigen::VectorXd omegaSquared;                  // one minimiser Omega* (not unique beyond 4 rotors)
+    HoverClass hoverClass = HoverClass::Unstable;  // with the margin test (Marginal possible)
+    // The paper's classification (Sec. 3.2): residual zero = controllable, so never Marginal.
+    HoverClass paperClass = HoverClass::Unstable;
+    double margin = 0;  // signed distance of u_ref to the set boundary (>0 inside)
+    // Controllable or marginal hovers: the facets within the margin tolerance of the nearest one (for a
+    // marginal hover the facets it lies on, with the equalities of a set without interior); empty when hover
+    // is not reachable (e_p is then the missing wrench).
+    std::vector<WeakDirection> weakDirections;
     int facets = 0;        // distinct facets of the admissible set (within its affine hull)
     int setDimension = 0;  // 4 unless the set has no interior
     bool converged = true;
@@ -45,7 +81,9 @@ HoverAnalysis analyzeHover(const Airframe& airframe, const FaultCase& fault,
 
 struct OrderSummary {
     int order = 0;
-    int cases = 0, controllable = 0, stabilizable = 0, unstable = 0;
+    int cases = 0, controllable = 0, marginal = 0, stabilizable = 0, unstable = 0;
+    // The paper's "controllable" (residual zero): controllable + marginal.
+    int paperControllable() const { return controllable + marginal; }
     double percent(int count) const { return cases ? 100.0 * count / cases : 0.0; }
 };
 

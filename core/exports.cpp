@@ -11,6 +11,19 @@ namespace mavrisk {
 using mavrisk::jsonio::toJsonArray;
 using nlohmann::json;
 
+namespace {
+json weakDirectionsToJson(const std::vector<WeakDirection>& weak) {
+    json out = json::array();
+    for (const WeakDirection& w : weak)
+        out.push_back({{"normal", toJsonArray(w.normal)},
+                       {"slack", w.slack},
+                       {"kind", w.equality ? "equality" : "facet"},
+                       {"blocked", w.blocked},
+                       {"description", describeWeakDirection(w)}});
+    return out;
+}
+}  // namespace
+
 nlohmann::json hoverAnalysisToJson(const HoverAnalysis& h) {
     json failed = json::array();
     for (int r : h.fault.failedRotors1()) failed.push_back(r);
@@ -23,7 +36,9 @@ nlohmann::json hoverAnalysisToJson(const HoverAnalysis& h) {
             {"e_p_norm", h.ep.norm()},
             {"e_p_yaw_free_norm", h.epYawFree.norm()},
             {"class", hoverClassName(h.hoverClass)},
+            {"paper_class", hoverClassName(h.paperClass)},
             {"margin", h.margin},
+            {"weak_directions", weakDirectionsToJson(h.weakDirections)},
             {"facets", h.facets},
             {"set_dimension", h.setDimension},
             {"omega", toJsonArray(h.omegaSquared.cwiseSqrt())},
@@ -36,9 +51,13 @@ nlohmann::json summaryToJson(const std::vector<OrderSummary>& summary) {
         out.push_back({{"order", s.order},
                        {"cases", s.cases},
                        {"controllable", s.controllable},
+                       {"marginal", s.marginal},
                        {"stabilizable", s.stabilizable},
                        {"unstable", s.unstable},
+                       {"paper_controllable", s.paperControllable()},
                        {"controllable_percent", s.percent(s.controllable)},
+                       {"marginal_percent", s.percent(s.marginal)},
+                       {"paper_controllable_percent", s.percent(s.paperControllable())},
                        {"lost_controllability_percent", s.percent(s.stabilizable + s.unstable)},
                        {"stabilizable_percent", s.percent(s.stabilizable)},
                        {"unstable_percent", s.percent(s.unstable)}});
@@ -61,14 +80,17 @@ nlohmann::json faultTableToJson(const Airframe& airframe, const FaultTable& tabl
             {"actuation_matrix", rows},
             {"sign_convention", "e_p = u_ref - A diag(theta) Omega* (eq. 31); the paper's tables print -e_p"},
             {"zero_tolerance", settings.zeroTolerance * std::max(1.0, hoverWrench(airframe).norm())},
+            {"margin_tolerance", settings.marginTolerance * std::max(1.0, hoverWrench(airframe).norm())},
+            {"weak_direction_axes", {"T [N]", "tau_x [N m]", "tau_y [N m]", "tau_z [N m]"}},
             {"cases", cases},
             {"summary", summaryToJson(table.summary)}};
 }
 
 std::string faultTableToCsv(const FaultTable& table) {
     std::ostringstream out;
-    out << "fault,order,failed,class,e_T [N],e_tau_x [N m],e_tau_y [N m],e_tau_z [N m],"
-           "yaw_free_e_T [N],yaw_free_e_tau_x [N m],yaw_free_e_tau_y [N m],margin,facets,set_dimension\n";
+    out << "fault,order,failed,class,paper_class,e_T [N],e_tau_x [N m],e_tau_y [N m],e_tau_z [N m],"
+           "yaw_free_e_T [N],yaw_free_e_tau_x [N m],yaw_free_e_tau_y [N m],margin,facets,set_dimension,"
+           "weak_directions\n";
     char buf[64];
     auto num = [&](double v) {
         std::snprintf(buf, sizeof buf, "%.10g", v);
@@ -76,11 +98,19 @@ std::string faultTableToCsv(const FaultTable& table) {
     };
     for (const HoverAnalysis& h : table.cases) {
         std::string failed;
-        for (int r : h.fault.failedRotors1()) failed += (failed.empty() ? "" : " ") + std::to_string(r);
-        out << h.fault.name() << ',' << h.fault.order() << ',' << failed << ',' << hoverClassName(h.hoverClass);
+        for (int r : h.fault.failedRotors1()) {
+            if (!failed.empty()) failed += ' ';  // (not a + b: GCC 12 warns falsely about that)
+            failed += std::to_string(r);
+        }
+        out << h.fault.name() << ',' << h.fault.order() << ',' << failed << ',' << hoverClassName(h.hoverClass) << ','
+            << hoverClassName(h.paperClass);
         for (int i = 0; i < 4; ++i) out << ',' << num(h.ep[i]);
         for (int i = 0; i < 3; ++i) out << ',' << num(h.epYawFree[i]);
-        out << ',' << num(h.margin) << ',' << h.facets << ',' << h.setDimension << '\n';
+        out << ',' << num(h.margin) << ',' << h.facets << ',' << h.setDimension << ",\"";
+        // Quoted, '; '-separated; empty when hover is not reachable.
+        for (std::size_t k = 0; k < h.weakDirections.size(); ++k)
+            out << (k ? "; " : "") << describeWeakDirection(h.weakDirections[k]);
+        out << "\"\n";
     }
     return out.str();
 }

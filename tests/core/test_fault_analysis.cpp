@@ -78,30 +78,37 @@ private slots:
     }
 
     void classesAndPercentages_data() {
+        // The paper's classification (residual only, Sec. 3.2) and, beside it, the product's: a reachable hover
+        // without margin is marginal, not controllable (issue 17; stabilizable and unstable are the same in both).
         QTest::addColumn<QString>("preset");
         QTest::addColumn<int>("order");
         QTest::addColumn<int>("cases");
+        QTest::addColumn<int>("paperControllable");
         QTest::addColumn<int>("controllable");
+        QTest::addColumn<int>("marginal");
         QTest::addColumn<int>("stabilizable");
         QTest::addColumn<int>("unstable");
-        QTest::newRow("quad singles: all only stabilizable") << "quad-pnpn" << 1 << 4 << 0 << 4 << 0;
-        QTest::newRow("hexa PNPNPN singles") << "hexa-pnpnpn" << 1 << 6 << 6 << 0 << 0;
-        // Sec. 3.3.2: 80 % lose controllability, 40 % are unstable (both hexacopters).
-        QTest::newRow("hexa PNPNPN doubles 80/40") << "hexa-pnpnpn" << 2 << 15 << 3 << 6 << 6;
-        QTest::newRow("hexa PPNNPN doubles 80/40") << "hexa-ppnnpn" << 2 << 15 << 3 << 6 << 6;
+        QTest::newRow("quad singles: all only stabilizable") << "quad-pnpn" << 1 << 4 << 0 << 0 << 0 << 4 << 0;
+        // Hover on the boundary for every single fault (Du, Quan, Cai: this hexacopter is not fault-tolerant).
+        QTest::newRow("hexa PNPNPN singles: all marginal") << "hexa-pnpnpn" << 1 << 6 << 6 << 0 << 6 << 0 << 0;
+        // Sec. 3.3.2: 80 % lose controllability, 40 % are unstable (both hexacopters, the paper's count).
+        QTest::newRow("hexa PNPNPN doubles 80/40") << "hexa-pnpnpn" << 2 << 15 << 3 << 0 << 3 << 6 << 6;
+        QTest::newRow("hexa PPNNPN doubles 80/40") << "hexa-ppnnpn" << 2 << 15 << 3 << 3 << 0 << 6 << 6;
         // Exact: PPNNPN loses yaw for M5 and M6 (Table 2 prints zeros).
-        QTest::newRow("hexa PPNNPN singles (M5, M6 stabilizable)") << "hexa-ppnnpn" << 1 << 6 << 4 << 2 << 0;
-        QTest::newRow("octo PNPNPNPN singles") << "octo-pnpnpnpn" << 1 << 8 << 8 << 0 << 0;
-        QTest::newRow("octo PPNNPPNN singles") << "octo-ppnnppnn" << 1 << 8 << 8 << 0 << 0;
+        QTest::newRow("hexa PPNNPN singles (M5, M6 stabilizable)") << "hexa-ppnnpn" << 1 << 6 << 4 << 4 << 0 << 2 << 0;
+        QTest::newRow("octo PNPNPNPN singles") << "octo-pnpnpnpn" << 1 << 8 << 8 << 8 << 0 << 0 << 0;
+        QTest::newRow("octo PPNNPPNN singles") << "octo-ppnnppnn" << 1 << 8 << 8 << 8 << 0 << 0 << 0;
         // The paper prints 28 %: exactly none of PNPNPNPN's doubles lose control (ERRATA.md).
-        QTest::newRow("octo PNPNPNPN doubles 0 of 28") << "octo-pnpnpnpn" << 2 << 28 << 28 << 0 << 0;
-        QTest::newRow("octo PPNNPPNN doubles 4 of 28") << "octo-ppnnppnn" << 2 << 28 << 24 << 4 << 0;
+        QTest::newRow("octo PNPNPNPN doubles 0 of 28") << "octo-pnpnpnpn" << 2 << 28 << 28 << 28 << 0 << 0 << 0;
+        QTest::newRow("octo PPNNPPNN doubles 4 of 28") << "octo-ppnnppnn" << 2 << 28 << 24 << 24 << 0 << 4 << 0;
     }
     void classesAndPercentages() {
         QFETCH(QString, preset);
         QFETCH(int, order);
         QFETCH(int, cases);
+        QFETCH(int, paperControllable);
         QFETCH(int, controllable);
+        QFETCH(int, marginal);
         QFETCH(int, stabilizable);
         QFETCH(int, unstable);
         const Airframe a = ::preset(preset.toStdString());
@@ -110,8 +117,18 @@ private slots:
         QCOMPARE(s.order, order);
         QCOMPARE(s.cases, cases);
         QCOMPARE(s.controllable, controllable);
+        QCOMPARE(s.marginal, marginal);
         QCOMPARE(s.stabilizable, stabilizable);
         QCOMPARE(s.unstable, unstable);
+        // The paper's classes, counted from the cases themselves.
+        int paper[4] = {0, 0, 0, 0};
+        for (const HoverAnalysis& h : t.cases)
+            if (h.fault.order() == order) ++paper[static_cast<int>(h.paperClass)];
+        QCOMPARE(paper[static_cast<int>(HoverClass::Controllable)], paperControllable);
+        QCOMPARE(paper[static_cast<int>(HoverClass::Marginal)], 0);
+        QCOMPARE(paper[static_cast<int>(HoverClass::Stabilizable)], stabilizable);
+        QCOMPARE(paper[static_cast<int>(HoverClass::Unstable)], unstable);
+        QCOMPARE(s.paperControllable(), paperControllable);
     }
 
     void octocopterPpnnppnnLosesExactlyOppositePairs() {
@@ -119,7 +136,7 @@ private slots:
         const FaultTable t = analyzeFaultTable(a, enumerateFaultCases(8, 2));
         QStringList lost;
         for (const HoverAnalysis& h : t.cases)
-            if (h.hoverClass != HoverClass::Controllable) lost << QString::fromStdString(h.fault.name());
+            if (h.paperClass != HoverClass::Controllable) lost << QString::fromStdString(h.fault.name());
         QCOMPARE(lost, QStringList({"M12", "M34", "M56", "M78"}));
     }
 
@@ -128,31 +145,36 @@ private slots:
         QTest::addColumn<QString>("fault");
         QTest::addColumn<double>("margin");
         QTest::addColumn<int>("facets");
+        QTest::addColumn<int>("hoverClass");
+        const int controllable = static_cast<int>(HoverClass::Controllable);
         // ERRATA.md: hover margins (N and N m mixed as in eq. 31).
         QTest::newRow("healthy octo PNPNPNPN") << "octo-pnpnpnpn"
-                                               << "healthy" << 0.2825 << 52;
+                                               << "healthy" << 0.2825 << 52 << controllable;
         QTest::newRow("healthy octo PPNNPPNN") << "octo-ppnnppnn"
-                                               << "healthy" << 0.2825 << 52;
+                                               << "healthy" << 0.2825 << 52 << controllable;
         QTest::newRow("octo PNPNPNPN M1") << "octo-pnpnpnpn"
-                                          << "1" << 0.1956 << 40;
+                                          << "1" << 0.1956 << 40 << controllable;
         QTest::newRow("octo PPNNPPNN M1") << "octo-ppnnppnn"
-                                          << "1" << 0.1773 << 40;
+                                          << "1" << 0.1773 << 40 << controllable;
         // The eight 'printed +/-0.01' doubles of Table 6: controllable with a 0.0127 N m margin.
         for (const char* f : {"M13", "M17", "M24", "M28", "M35", "M46", "M57", "M68"})
-            QTest::newRow(qPrintable(QString("octo PNPNPNPN %1").arg(f))) << "octo-pnpnpnpn" << f << 0.0127 << 28;
-        // Hexa PNPNPN: every single fault leaves hover exactly on the boundary.
+            QTest::newRow(qPrintable(QString("octo PNPNPNPN %1").arg(f)))
+                << "octo-pnpnpnpn" << f << 0.0127 << 28 << controllable;
+        // Hexa PNPNPN: every single fault leaves hover exactly on the boundary: marginal.
         QTest::newRow("hexa PNPNPN M1 on the boundary") << "hexa-pnpnpn"
-                                                        << "1" << 0.0 << 14;
+                                                        << "1" << 0.0 << 14 << static_cast<int>(HoverClass::Marginal);
     }
     void margins() {
         QFETCH(QString, preset);
         QFETCH(QString, fault);
         QFETCH(double, margin);
         QFETCH(int, facets);
+        QFETCH(int, hoverClass);
         const HoverAnalysis h = caseOf(preset.toStdString(), fault.toStdString());
         QVERIFY2(std::abs(h.margin - margin) < 5e-5, qPrintable(QString::number(h.margin, 'f', 6)));
         QCOMPARE(h.facets, facets);
-        QCOMPARE(h.hoverClass, HoverClass::Controllable);
+        QCOMPARE(h.paperClass, HoverClass::Controllable);
+        QCOMPARE(static_cast<int>(h.hoverClass), hoverClass);
     }
 
     void toleranceSeparatesSmallMarginsFromZero() {
@@ -168,16 +190,19 @@ private slots:
     }
 
     void degenerateSetsAreReported() {
-        // Hexa PNPNPN M14, M25, M36: controllable but the set has no interior (ERRATA.md).
+        // Hexa PNPNPN M14, M25, M36: controllable in the paper's sense but the set has no interior (ERRATA.md),
+        // so hover is on its boundary: marginal.
         for (const char* f : {"M14", "M25", "M36"}) {
             const HoverAnalysis h = caseOf("hexa-pnpnpn", f);
-            QCOMPARE(h.hoverClass, HoverClass::Controllable);
+            QCOMPARE(h.paperClass, HoverClass::Controllable);
+            QCOMPARE(h.hoverClass, HoverClass::Marginal);
             QCOMPARE(h.setDimension, 3);
             QCOMPARE(h.margin, 0.0);
         }
         const HoverAnalysis all = caseOf("quad-pnpn", "1,2,3,4");
         QCOMPARE(all.setDimension, 0);
         QCOMPARE(all.hoverClass, HoverClass::Unstable);
+        QCOMPARE(all.paperClass, HoverClass::Unstable);
         QVERIFY(std::abs(all.ep[0] - hoverWrench(preset("quad-pnpn"))[0]) < 1e-12);
     }
 
@@ -202,6 +227,7 @@ private slots:
             QVERIFY(std::abs(h1.epYawFree.norm() - h2.epYawFree.norm()) < 1e-9);
             QVERIFY(std::abs(h1.margin - h2.margin) < 1e-9);
             QCOMPARE(h1.hoverClass, h2.hoverClass);
+            QCOMPARE(h1.paperClass, h2.paperClass);
         }
     }
 
