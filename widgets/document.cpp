@@ -348,6 +348,8 @@ void Document::scheduleSections() {
         result->faultYawFree = sectionYawFree(result->faultSet);
         result->healthyHover = sectionHover(result->healthySet, result->hoverThrust_N);
         result->faultHover = sectionHover(result->faultSet, result->hoverThrust_N);
+        throwIfCancelled(&progress);
+        result->hover = analyzeHover(snapshot, fault);
         return std::shared_ptr<const SectionResult>(result);
     });
 }

@@ -34,6 +34,7 @@ struct SectionResult {
     PolytopeMesh healthyYawFree, faultYawFree;  // tau_z = 0, coordinates (T, tau_x, tau_y)
     PolytopeMesh healthyHover, faultHover;      // T = m g, tau_z = 0, coordinates (tau_x, tau_y)
     double hoverThrust_N = 0;
+    HoverAnalysis hover;  // the current fault's class, margin and weak directions
 };
 
 // A closed-loop flight of one planner's plan (not saved with the project).

@@ -53,8 +53,12 @@ FaultMatrixView::FaultMatrixView(Document* document, QWidget* parent) : QWidget(
     controls->addWidget(orderFilter_);
     label(tr("class"));
     classFilter_ = new QComboBox;
-    classFilter_->addItems({tr("all"), tr("controllable"), tr("stabilizable"), tr("unstable")});
-    classFilter_->setToolTip(tr("Show only faults of this class"));
+    classFilter_->addItem(tr("all"));
+    for (HoverClass c :
+         {HoverClass::Controllable, HoverClass::Marginal, HoverClass::Stabilizable, HoverClass::Unstable})
+        classFilter_->addItem(QString::fromLatin1(hoverClassName(c)));  // item i + 1 is HoverClass i
+    classFilter_->setToolTip(
+        tr("Show only faults of this class (marginal: hover reachable only on the boundary of the set)"));
     controls->addWidget(classFilter_);
     label(tr("rotor"));
     rotorFilter_ = new QSpinBox;

@@ -14,6 +14,21 @@ double cleaned(double v) { return std::abs(v) < 5e-10 ? 0.0 : v; }
 QString fixed(double v, int decimals = 4) { return QString::number(cleaned(v), 'f', decimals); }
 }  // namespace
 
+QString weakDirectionText(const HoverAnalysis& h) {
+    if (h.weakDirections.empty()) return {};
+    QString text = h.hoverClass == HoverClass::Marginal
+                       ? FaultTableModel::tr("\nHover is on the boundary; weak direction(s), n in [T, τx, τy, τz]:")
+                       : FaultTableModel::tr("\nLeast authority (nearest facet), n in [T, τx, τy, τz]:");
+    for (const WeakDirection& w : h.weakDirections)
+        text += QStringLiteral("\n  n = [%1, %2, %3, %4] (N, N m): %5")
+                    .arg(w.normal[0], 0, 'f', 3)
+                    .arg(w.normal[1], 0, 'f', 3)
+                    .arg(w.normal[2], 0, 'f', 3)
+                    .arg(w.normal[3], 0, 'f', 3)
+                    .arg(QString::fromStdString(describeWeakDirection(w)));
+    return text;
+}
+
 FaultTableModel::FaultTableModel(Document* document, QObject* parent)
     : QAbstractTableModel(parent), document_(document) {
     connect(document_, &Document::faultTableUpdated, this, &FaultTableModel::refresh);
@@ -141,17 +156,24 @@ QVariant FaultTableModel::data(const QModelIndex& index, int role) const {
         case Qt::ToolTipRole: {
             const Eigen::Vector4d ep = sign_ == Sign::Eq31 ? h->ep : h->epPaperSign();
             const Eigen::Vector3d yawFreeSigned = sign_ == Sign::Eq31 ? h->epYawFree : Eigen::Vector3d(-h->epYawFree);
-            return tr("%1 (%2)\ne_p = [%3 N, %4 N m, %5 N m, %6 N m]%7\nyaw-free residual [T, τx, τy] = %8\n"
-                      "margin (signed distance of [m g, 0, 0, 0] to the set boundary) = %9\n%10 distinct facets, set "
-                      "dimension %11")
-                .arg(QString::fromStdString(h->fault.name()), QString::fromLatin1(hoverClassName(h->hoverClass)))
-                .arg(fixed(ep[0], 6), fixed(ep[1], 6), fixed(ep[2], 6), fixed(ep[3], 6))
-                .arg(sign_ == Sign::Eq31 ? tr(" (eq. 31: u_ref − A Ω*)") : tr(" (paper's printed sign: A Ω* − u_ref)"))
-                .arg(QStringLiteral("[%1 N, %2 N m, %3 N m]")
-                         .arg(fixed(yawFreeSigned[0], 6), fixed(yawFreeSigned[1], 6), fixed(yawFreeSigned[2], 6)))
-                .arg(fixed(h->margin, 6))
-                .arg(h->facets)
-                .arg(h->setDimension);
+            QString tip =
+                tr("%1 (%2)\ne_p = [%3 N, %4 N m, %5 N m, %6 N m]%7\nyaw-free residual [T, τx, τy] = %8\n"
+                   "margin (signed distance of [m g, 0, 0, 0] to the set boundary) = %9\n%10 distinct facets, set "
+                   "dimension %11")
+                    .arg(QString::fromStdString(h->fault.name()), QString::fromLatin1(hoverClassName(h->hoverClass)))
+                    .arg(fixed(ep[0], 6), fixed(ep[1], 6), fixed(ep[2], 6), fixed(ep[3], 6))
+                    .arg(sign_ == Sign::Eq31 ? tr(" (eq. 31: u_ref − A Ω*)")
+                                             : tr(" (paper's printed sign: A Ω* − u_ref)"))
+                    .arg(QStringLiteral("[%1 N, %2 N m, %3 N m]")
+                             .arg(fixed(yawFreeSigned[0], 6), fixed(yawFreeSigned[1], 6), fixed(yawFreeSigned[2], 6)))
+                    .arg(fixed(h->margin, 6))
+                    .arg(h->facets)
+                    .arg(h->setDimension);
+            if (h->paperClass != h->hoverClass)
+                tip += tr("\nThe paper's classification (residual only): %1")
+                           .arg(QString::fromLatin1(hoverClassName(h->paperClass)));
+            tip += weakDirectionText(*h);
+            return tip;
         }
     }
     return {};
@@ -204,8 +226,10 @@ QVariant FaultTableModel::headerData(int section, Qt::Orientation orientation, i
                     "zero means at least stabilizable; the vector is in each cell's tooltip");
             case Class:
                 return tr(
-                    "controllable: e_p = 0; stabilizable: only the yaw-free residual is 0 (the vehicle spins); "
-                    "unstable: neither");
+                    "controllable: e_p = 0 with a margin; marginal: e_p = 0 but hover lies on the set's boundary "
+                    "(margin within tolerance of 0), so some direction of torque or thrust cannot be added (the "
+                    "paper counts it as controllable); stabilizable: only the yaw-free residual is 0 (the vehicle "
+                    "spins); unstable: neither");
             case Margin:
                 return tr(
                     "Signed distance of the hover wrench [m g, 0, 0, 0] to the admissible-set boundary "
@@ -222,11 +246,14 @@ QStringList FaultTableModel::summaryLines() const {
     if (!result_) return lines;
     for (const OrderSummary& s : result_->table.summary) {
         const QString label = s.order == 0 ? tr("Healthy") : tr("Order %1").arg(s.order);
-        lines << tr("%1: %2 case(s) · %3 controllable (%4 %) · %5 stabilizable (%6 %) · %7 unstable (%8 %)")
+        lines << tr("%1: %2 case(s) · %3 controllable (%4 %) · %5 marginal (%6 %) · %7 stabilizable (%8 %) · %9 "
+                    "unstable (%10 %)")
                      .arg(label)
                      .arg(s.cases)
                      .arg(s.controllable)
                      .arg(s.percent(s.controllable), 0, 'f', 1)
+                     .arg(s.marginal)
+                     .arg(s.percent(s.marginal), 0, 'f', 1)
                      .arg(s.stabilizable)
                      .arg(s.percent(s.stabilizable), 0, 'f', 1)
                      .arg(s.unstable)

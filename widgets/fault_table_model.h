@@ -30,7 +30,8 @@ public:
     const HoverAnalysis* analysis(int row) const;
     int rowOfFault(const FaultCase& fault) const;
     const FaultTable* table() const { return result_ ? &result_->table : nullptr; }
-    // "Order 2: 28 cases · 24 controllable (85.7 %) · 0 stabilizable (0.0 %) · 4 unstable (14.3 %)"
+    // "Order 2: 28 case(s) · 24 controllable (85.7 %) · 0 marginal (0.0 %) · 4 stabilizable (14.3 %) · 0 unstable
+    // (0.0 %)"
     QStringList summaryLines() const;
     // Displayed value of a cell as text (same as DisplayRole; for CSV and the clipboard).
     QString cellText(int row, int column) const;
@@ -44,6 +45,10 @@ private:
     Sign sign_ = Sign::Eq31;
     double maxAbsMargin_ = 1;
 };
+
+// The weak directions of a case as tooltip lines ("\nHover is on the boundary; weak direction(s) ...", one line per
+// direction with its normal and words), empty when hover is not reachable.
+QString weakDirectionText(const HoverAnalysis& h);
 
 class FaultFilterProxy : public QSortFilterProxyModel {
     Q_OBJECT

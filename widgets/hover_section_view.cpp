@@ -12,7 +12,8 @@ namespace mavrisk::widgets {
 HoverSectionView::HoverSectionView(Document* document, QWidget* parent) : QWidget(parent), document_(document) {
     setToolTip(
         tr("Section of the admissible set at T = m g [N] and τz = 0 [N m]: reachable roll and pitch torques "
-           "τx, τy [N m] while hovering.\nOutline: healthy airframe; filled: current fault case."));
+           "τx, τy [N m] while hovering.\nOutline: healthy airframe; filled: current fault case.\nA marginal "
+           "case (hover on the set's boundary) shows its weak directions: the wrenches that cannot be added."));
     connect(document_, &Document::sectionsUpdated, this, qOverload<>(&QWidget::update));
     setAutoFillBackground(true);
 }
@@ -127,6 +128,53 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
     p.setPen(QPen(Qt::black, 2));
     p.drawLine(o + QPointF(-6, 0), o + QPointF(6, 0));
     p.drawLine(o + QPointF(0, -6), o + QPointF(0, 6));
+
+    // Weak directions of a marginal hover: an arrow along each facet normal's (tau_x, tau_y) part (a wrench
+    // that cannot be added), and every direction in words at the foot of the plot.
+    const HoverAnalysis& h = s->hover;
+    const bool marginal = h.hoverClass == HoverClass::Marginal;
+    const QColor weakColour = style::classColour(HoverClass::Marginal).darker(130);
+    if (marginal)
+        for (const WeakDirection& w : h.weakDirections) {
+            const QPointF d(w.normal[1], -w.normal[2]);  // screen y grows downwards
+            const double len = std::hypot(d.x(), d.y());
+            if (len < 1e-3) continue;  // (almost) pure thrust or yaw: nothing to draw in this plane
+            const QPointF u = d / len, tip = o + 42 * u, side(-u.y(), u.x());
+            p.setPen(QPen(weakColour, 2.5));
+            p.drawLine(o, tip);
+            p.setBrush(weakColour);
+            p.drawPolygon(QPolygonF({tip, tip - 10 * u + 5 * side, tip - 10 * u - 5 * side}));
+            if (w.equality) {  // neither way
+                const QPointF back = o - 42 * u;
+                p.drawLine(o, back);
+                p.drawPolygon(QPolygonF({back, back + 10 * u + 5 * side, back + 10 * u - 5 * side}));
+            }
+            p.setBrush(Qt::NoBrush);
+        }
+    if (!h.weakDirections.empty()) {
+        QStringList lines;
+        lines << (marginal ? tr("%1 marginal: hover is on the set's boundary (margin %2); it")
+                                 .arg(QString::fromStdString(h.fault.name()))
+                                 .arg(h.margin, 0, 'g', 2)
+                           : tr("%1 %2, margin %3; least authority: it")
+                                 .arg(QString::fromStdString(h.fault.name()),
+                                      QString::fromLatin1(hoverClassName(h.hoverClass)))
+                                 .arg(h.margin, 0, 'f', 4));
+        for (const WeakDirection& w : h.weakDirections)
+            lines << QStringLiteral("· ") + QString::fromStdString(describeWeakDirection(w));
+        if (marginal) lines << tr("(arrows: the weak directions' τx, τy part)");
+        p.setFont(small);
+        const QRectF box = plot.adjusted(6, 6, -6, -6);
+        const QRectF needed = sm.boundingRect(box.toRect(), Qt::AlignLeft | Qt::AlignBottom | Qt::TextWordWrap,
+                                              lines.join(QLatin1Char('\n')));
+        p.setPen(Qt::NoPen);
+        p.setBrush(QColor(255, 255, 255, 215));
+        p.drawRect(needed.adjusted(-3, -2, 3, 2));
+        p.setBrush(Qt::NoBrush);
+        p.setPen(marginal ? weakColour.darker(120) : QColor(70, 70, 70));
+        p.drawText(box, Qt::AlignLeft | Qt::AlignBottom | Qt::TextWordWrap, lines.join(QLatin1Char('\n')));
+        p.setFont(font());
+    }
 
     // Legend.
     int y = fm.height() + 8;

@@ -85,6 +85,7 @@ ReportCell coloured(ReportCell c, const QColor& bg) {
 }
 
 QColor goodColour() { return style::classBackground(HoverClass::Controllable); }
+QColor marginalColour() { return style::classBackground(HoverClass::Marginal); }
 QColor warnColour() { return style::classBackground(HoverClass::Stabilizable); }
 QColor badColour() { return style::classBackground(HoverClass::Unstable); }
 
@@ -207,32 +208,43 @@ void faultSection(Builder& b, const Airframe& a, const FaultTable& table, const 
     const int maxOrder = table.summary.empty() ? 0 : table.summary.back().order;
     b.para(QStringLiteral(
                "Hover controllability after rotor failures up to order %1 (Sec. 3.2, eq. 31): a case is "
-               "<b>controllable</b> when u_ref = [m g, 0, 0, 0] is reachable (e_p = 0), <b>stabilizable</b> when "
-               "only the yaw torque is lost (e_p ≠ 0 but the yaw-free residual is 0) and <b>unstable</b> "
-               "otherwise; stabilizable and unstable together have lost controllability. The margin is the signed "
-               "distance of u_ref to the boundary of the admissible set (> 0 inside; mixed N / N m units of "
-               "eq. 31). e_p = u_ref − A diag(θ) Ω* (eq. 31 sign; the paper prints −e_p).")
-               .arg(maxOrder));
-    ReportTable summary{QStringLiteral("fault_summary"),
-                        QStringLiteral("Summary per fault order: counts and percentages of the cases of that order."),
-                        {QStringLiteral("order"), QStringLiteral("cases"), QStringLiteral("controllable"),
-                         QStringLiteral("controllable [%]"), QStringLiteral("stabilizable"),
-                         QStringLiteral("stabilizable [%]"), QStringLiteral("unstable"), QStringLiteral("unstable [%]"),
-                         QStringLiteral("lost controllability"), QStringLiteral("lost [%]")}};
+               "<b>controllable</b> when u_ref = [m g, 0, 0, 0] is reachable (e_p = 0) with a margin, "
+               "<b>marginal</b> when it is reachable only on the boundary of the admissible set (margin at most "
+               "%2), <b>stabilizable</b> when only the yaw torque is lost (e_p ≠ 0 but the yaw-free residual is 0) "
+               "and <b>unstable</b> otherwise; stabilizable and unstable together have lost controllability. The "
+               "margin is the signed distance of u_ref to the boundary of the admissible set (> 0 inside; mixed "
+               "N / N m units of eq. 31), the available control authority index (ACAI) of Du, Quan and Cai "
+               "(arXiv 1307.0276). A marginal hover cannot reject any disturbance in its weak direction: the paper "
+               "counts it as controllable (its classification, the paper class, looks at e_p only), the "
+               "controllability literature does not. e_p = u_ref − A diag(θ) Ω* (eq. 31 sign; the paper prints "
+               "−e_p).")
+               .arg(maxOrder)
+               .arg(settings.marginTolerance * std::max(1.0, hoverWrench(a).norm()), 0, 'g', 2));
+    ReportTable summary{
+        QStringLiteral("fault_summary"),
+        QStringLiteral("Summary per fault order: counts and percentages of the cases of that order."),
+        {QStringLiteral("order"), QStringLiteral("cases"), QStringLiteral("controllable"),
+         QStringLiteral("controllable [%]"), QStringLiteral("marginal"), QStringLiteral("marginal [%]"),
+         QStringLiteral("stabilizable"), QStringLiteral("stabilizable [%]"), QStringLiteral("unstable"),
+         QStringLiteral("unstable [%]"), QStringLiteral("lost controllability"), QStringLiteral("lost [%]")}};
     QStringList orders;
     for (const OrderSummary& s : table.summary)
         if (s.order > 0)
-            orders << QStringLiteral("%1 of %2 %3 faults controllable (%4 %), controllability lost in %5 %")
+            orders << QStringLiteral(
+                          "%1 of %2 %3 faults controllable (%4 %), %5 marginal, controllability lost in %6 %")
                           .arg(s.controllable)
                           .arg(s.cases)
                           .arg(s.order == 1 ? QStringLiteral("single") : QStringLiteral("order-%1").arg(s.order))
                           .arg(fx(s.percent(s.controllable), 1))
+                          .arg(s.marginal)
                           .arg(fx(s.percent(s.stabilizable + s.unstable), 1));
     b.content.summary << QStringLiteral("<b>Fault table:</b> %1.").arg(orders.join(QStringLiteral("; ")));
     for (const OrderSummary& s : table.summary) {
         const int lost = s.stabilizable + s.unstable;
         summary.rows.push_back({intCell(s.order), intCell(s.cases), coloured(intCell(s.controllable), goodColour()),
                                 coloured(fixedCell(s.percent(s.controllable), 1), goodColour()),
+                                coloured(intCell(s.marginal), marginalColour()),
+                                coloured(fixedCell(s.percent(s.marginal), 1), marginalColour()),
                                 coloured(intCell(s.stabilizable), warnColour()),
                                 coloured(fixedCell(s.percent(s.stabilizable), 1), warnColour()),
                                 coloured(intCell(s.unstable), badColour()),
@@ -241,23 +253,49 @@ void faultSection(Builder& b, const Airframe& a, const FaultTable& table, const 
     }
     b.table(summary);
 
-    ReportTable cases{QStringLiteral("fault_table"),
-                      QStringLiteral("Fault table: every case up to order %1, rows coloured by class (green "
-                                     "controllable, yellow stabilizable, red unstable).")
-                          .arg(maxOrder),
-                      {QStringLiteral("fault"), QStringLiteral("order"), QStringLiteral("class"),
-                       QStringLiteral("margin [N | N m]"), QStringLiteral("facets"), QStringLiteral("e_T [N]"),
-                       QStringLiteral("e_τx [N m]"), QStringLiteral("e_τy [N m]"), QStringLiteral("e_τz [N m]")}};
+    ReportTable cases{
+        QStringLiteral("fault_table"),
+        QStringLiteral("Fault table: every case up to order %1, rows coloured by class (green "
+                       "controllable, violet marginal, yellow stabilizable, red unstable); the paper "
+                       "class is the paper's classification by e_p alone.")
+            .arg(maxOrder),
+        {QStringLiteral("fault"), QStringLiteral("order"), QStringLiteral("class"), QStringLiteral("margin [N | N m]"),
+         QStringLiteral("facets"), QStringLiteral("e_T [N]"), QStringLiteral("e_τx [N m]"),
+         QStringLiteral("e_τy [N m]"), QStringLiteral("e_τz [N m]"), QStringLiteral("paper class")}};
     for (const HoverAnalysis& h : table.cases) {
         const QColor bg = style::classBackground(h.hoverClass);
         std::vector<ReportCell> row = {cell(QString::fromStdString(h.fault.name())), intCell(h.fault.order()),
                                        cell(classLabel(h.hoverClass)),
                                        num(h.margin, h.margin == 0 ? "0" : fx(h.margin, 4)), intCell(h.facets)};
         for (int k = 0; k < 4; ++k) row.push_back(fixedCell(h.ep[k], 4));
+        row.push_back(cell(classLabel(h.paperClass)));
         for (ReportCell& c : row) c.background = bg;
         cases.rows.push_back(row);
     }
     b.table(cases);
+
+    // The weak directions of the marginal cases.
+    ReportTable weak{QStringLiteral("marginal_cases"),
+                     QStringLiteral("Marginal cases: hover lies on these facets of the admissible set; n is the "
+                                    "outward unit normal in [T, τx, τy, τz] (N and N m mixed as in eq. 31), a "
+                                    "wrench change with a positive component along n cannot be produced."),
+                     {QStringLiteral("fault"), QStringLiteral("n_T"), QStringLiteral("n_τx"), QStringLiteral("n_τy"),
+                      QStringLiteral("n_τz"), QStringLiteral("weak direction")}};
+    for (const HoverAnalysis& h : table.cases) {
+        if (h.hoverClass != HoverClass::Marginal) continue;
+        for (const WeakDirection& w : h.weakDirections) {
+            std::vector<ReportCell> row = {cell(QString::fromStdString(h.fault.name()))};
+            for (int k = 0; k < 4; ++k) row.push_back(fixedCell(w.normal[k], 4));
+            row.push_back(cell(QString::fromStdString(describeWeakDirection(w))));
+            for (ReportCell& c : row) c.background = marginalColour();
+            weak.rows.push_back(row);
+        }
+    }
+    if (weak.rows.empty())
+        b.para(QStringLiteral("No case is marginal: every reachable hover has a margin above %1.")
+                   .arg(settings.marginTolerance * std::max(1.0, hoverWrench(a).norm()), 0, 'g', 2));
+    else
+        b.table(weak);
     b.content.extraFiles.emplace_back(QStringLiteral("engine_fault_table.json"),
                                       faultTableToJson(a, table, settings).dump(1) + "\n");
     b.content.extraFiles.emplace_back(QStringLiteral("engine_fault_table.csv"), faultTableToCsv(table));

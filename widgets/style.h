@@ -13,6 +13,8 @@ inline QColor classColour(HoverClass c) {
     switch (c) {
         case HoverClass::Controllable:
             return QColor(46, 160, 67);
+        case HoverClass::Marginal:  // reachable only on the boundary: violet, apart from green, yellow and red
+            return QColor(148, 103, 189);
         case HoverClass::Stabilizable:
             return QColor(225, 170, 20);
         case HoverClass::Unstable:

@@ -41,6 +41,8 @@ private slots:
             if (c.toObject()["fault"].toString() == "M12") m12 = c.toObject();
         QCOMPARE(m12["failed"].toArray(), QJsonArray({1, 2}));
         QCOMPARE(m12["class"].toString(), u"stabilizable"_s);
+        QCOMPARE(m12["paper_class"].toString(), u"stabilizable"_s);
+        QVERIFY(m12["weak_directions"].isArray() && m12["weak_directions"].toArray().isEmpty());
         QCOMPARE(m12["e_p"].toArray().size(), 4);
         QCOMPARE(m12["e_p_yaw_free"].toArray().size(), 3);
         // eq. (31) sign: u_ref - A Omega*; the paper prints +0.13 (exact 0.1155) as A Omega - u.
@@ -51,6 +53,11 @@ private slots:
         const QJsonArray summary = j["summary"].toArray();
         QCOMPARE(summary.size(), 4);
         QCOMPARE(summary[2].toObject()["stabilizable"].toInt(), 4);
+        QCOMPARE(summary[2].toObject()["controllable"].toInt(), 24);
+        QCOMPARE(summary[2].toObject()["marginal"].toInt(), 0);
+        QCOMPARE(summary[2].toObject()["paper_controllable"].toInt(), 24);
+        QCOMPARE(j["margin_tolerance"].toDouble(), 1e-9 * 1.8 * 9.81);
+        QCOMPARE(j["weak_direction_axes"].toArray().size(), 4);
         QCOMPARE(summary[3].toObject()["cases"].toInt(), 56);
     }
 
@@ -65,16 +72,64 @@ private slots:
         const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
         QCOMPARE(lines.size(), 3);
         QVERIFY(lines[0].contains("e_tau_z [N m]"));
-        QVERIFY(lines[1].startsWith("M13,2,1 3,controllable"));
-        QVERIFY(lines[2].startsWith("M3@40%,1,3,controllable"));
+        QVERIFY(lines[0].startsWith("fault,order,failed,class,paper_class,"));
+        QVERIFY(lines[0].endsWith(",weak_directions"));
+        QVERIFY(lines[1].startsWith("M13,2,1 3,controllable,controllable,"));
+        // The nearest facet of a controllable case, in words, last and quoted.
+        QVERIFY2(lines[1].endsWith("\"can add at most 0.0127 (N, N m mixed) along a combination of yaw torque "
+                                   "counter-clockwise (seen from above) (1.00) and less thrust (0.02)\""),
+                 qPrintable(lines[1]));
+        QVERIFY(lines[2].startsWith("M3@40%,1,3,controllable,controllable,"));
     }
 
     void readableTableByDefault() {
         const Run r = mavrisk({"analyze", project("hexa-pnpnpn")});
         QCOMPARE(r.exitCode, 0);
-        QVERIFY(
-            r.out.contains("order 2: 15 cases, 3 controllable (20.0 %), 6 stabilizable (40.0 %), 6 unstable (40.0 %)"));
+        // The paper's 80 % / 40 % stay; its 3 controllable doubles (M14, M25, M36) are marginal.
+        QVERIFY2(r.out.contains("order 2: 15 cases, 0 controllable (0.0 %), 3 marginal (20.0 %), 6 stabilizable "
+                                "(40.0 %), 6 unstable (40.0 %); controllability lost in 80.0 %"),
+                 r.out.constData());
+        QVERIFY(r.out.contains("order 1: 6 cases, 0 controllable (0.0 %), 6 marginal (100.0 %)"));
         QVERIFY(r.out.contains("no interior"));
+        QVERIFY(
+            r.out.contains("weak: cannot add a combination of yaw torque clockwise (seen from above) (0.99) and "
+                           "roll torque right side down (0.15)"));
+    }
+
+    void analyzeJsonMarginalCases() {
+        // Hexa PNPNPN: every single fault is marginal (Du, Quan, Cai, arXiv 1307.0276), controllable for the paper.
+        const Run r = mavrisk({"analyze", project("hexa-pnpnpn"), "--max-order", "1", "--json", "-"});
+        QCOMPARE(r.exitCode, 0);
+        const QJsonObject j = QJsonDocument::fromJson(r.out).object();
+        const QJsonArray cases = j["cases"].toArray();
+        QCOMPARE(cases.size(), 7);
+        QCOMPARE(cases[0].toObject()["class"].toString(), u"controllable"_s);
+        for (int i = 1; i <= 6; ++i) {
+            const QJsonObject c = cases[i].toObject();
+            QCOMPARE(c["class"].toString(), u"marginal"_s);
+            QCOMPARE(c["paper_class"].toString(), u"controllable"_s);
+            QVERIFY(std::abs(c["margin"].toDouble()) < 1e-12);
+            const QJsonArray weak = c["weak_directions"].toArray();
+            QCOMPARE(weak.size(), 1);
+            const QJsonObject w = weak[0].toObject();
+            QCOMPARE(w["kind"].toString(), u"facet"_s);
+            QVERIFY(w["blocked"].toBool());
+            QVERIFY(w["description"].toString().startsWith(u"cannot add a combination of yaw torque"_s));
+            const QJsonArray n = w["normal"].toArray();
+            QCOMPARE(n.size(), 4);
+            QVERIFY(std::abs(n[0].toDouble()) < 1e-12);                      // no thrust part
+            QVERIFY(std::abs(std::abs(n[3].toDouble()) - 0.988694) < 1e-6);  // mostly yaw
+        }
+        // M1: rotor 1 (+y, CCW) lost, so clockwise yaw with roll right side down cannot be added.
+        const QJsonArray n1 = cases[1].toObject()["weak_directions"].toArray()[0].toObject()["normal"].toArray();
+        QVERIFY(std::abs(n1[1].toDouble() - 0.149948) < 1e-6);
+        QVERIFY(std::abs(n1[3].toDouble() + 0.988694) < 1e-6);
+        const QJsonObject singles = j["summary"].toArray()[1].toObject();
+        QCOMPARE(singles["controllable"].toInt(), 0);
+        QCOMPARE(singles["marginal"].toInt(), 6);
+        QCOMPARE(singles["paper_controllable"].toInt(), 6);
+        QCOMPARE(singles["marginal_percent"].toDouble(), 100.0);
+        QCOMPARE(singles["lost_controllability_percent"].toDouble(), 0.0);
     }
 
     void presetRoundTrip() {

@@ -1,6 +1,8 @@
 // Fault-matrix table: rows and values as the engine computes them, summary percentages, sign
 // switch, sorting and filters, selection makes the fault current, copy and CSV export.
+#include <QBrush>
 #include <QComboBox>
+#include <QDir>
 #include <QFile>
 #include <QLabel>
 #include <QSpinBox>
@@ -12,6 +14,8 @@
 #include "widgets/document.h"
 #include "widgets/fault_matrix_view.h"
 #include "widgets/fault_table_model.h"
+#include "widgets/hover_section_view.h"
+#include "widgets/style.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;
@@ -87,10 +91,15 @@ private slots:
         view_->rotorFilter()->setValue(1);
         QCOMPARE(proxy->rowCount(), 8);  // M1 and M12..M18
         view_->rotorFilter()->setValue(0);
-        view_->classFilter()->setCurrentIndex(3);  // unstable
-        int unstable = 0;
-        for (const HoverAnalysis& h : engine_.cases) unstable += h.hoverClass == HoverClass::Unstable;
-        QCOMPARE(proxy->rowCount(), unstable);
+        int count[4] = {0, 0, 0, 0};
+        for (const HoverAnalysis& h : engine_.cases) ++count[static_cast<int>(h.hoverClass)];
+        QCOMPARE(count[static_cast<int>(HoverClass::Stabilizable)], 4);  // M12, M34, M56, M78
+        for (HoverClass c :
+             {HoverClass::Controllable, HoverClass::Marginal, HoverClass::Stabilizable, HoverClass::Unstable}) {
+            view_->classFilter()->setCurrentIndex(static_cast<int>(c) + 1);
+            QCOMPARE(view_->classFilter()->currentText(), QString::fromLatin1(hoverClassName(c)));
+            QCOMPARE(proxy->rowCount(), count[static_cast<int>(c)]);
+        }
         view_->classFilter()->setCurrentIndex(0);
         QCOMPARE(proxy->rowCount(), 37);
     }
@@ -155,6 +164,56 @@ private slots:
         QVERIFY(view_->summaryLabel()->text().contains("Order 3: 56 case(s)"));
         view_->orderBox()->setCurrentIndex(1);
         QVERIFY(waitForAnalysis(doc_));
+    }
+
+    void hexacopterSingleFaultsAreMarginal() {
+        // Hexa PNPNPN (last: it replaces the project): M1..M6 and M14, M25, M36 are marginal, in their own
+        // colour, filter and count, with the weak direction in the tooltip and drawn in the hover section.
+        doc_.openFile(projectPath("hexa-pnpnpn.json"));
+        QVERIFY(waitForAnalysis(doc_));
+        FaultTableModel* m = view_->model();
+        QCOMPARE(m->rowCount(), 1 + 6 + 15);
+        for (int r = 1; r <= 6; ++r) {
+            const QModelIndex i = m->index(r, FaultTableModel::Class);
+            QCOMPARE(i.data().toString(), QStringLiteral("marginal"));
+            QCOMPARE(i.data(Qt::BackgroundRole).value<QBrush>().color(), style::classBackground(HoverClass::Marginal));
+            const QString tip = i.data(Qt::ToolTipRole).toString();
+            QVERIFY2(tip.contains("The paper's classification (residual only): controllable"), qPrintable(tip));
+            QVERIFY2(tip.contains("weak direction"), qPrintable(tip));
+        }
+        QVERIFY(m->index(1, 0).data(Qt::ToolTipRole).toString().contains(
+            "n = [0.000, 0.150, 0.000, -0.989] (N, N m): cannot add a combination of yaw torque clockwise"));
+        QVERIFY(style::classColour(HoverClass::Marginal) != style::classColour(HoverClass::Controllable));
+        view_->classFilter()->setCurrentIndex(static_cast<int>(HoverClass::Marginal) + 1);
+        QCOMPARE(view_->proxy()->rowCount(), 6 + 3);
+        view_->classFilter()->setCurrentIndex(0);
+        const QString summary = view_->summaryLabel()->text();
+        QVERIFY2(summary.contains("Order 1: 6 case(s) · 0 controllable (0.0 %) · 6 marginal (100.0 %)"),
+                 qPrintable(summary));
+
+        HoverSectionView section(&doc_);
+        section.resize(420, 420);
+        doc_.setCurrentFault(parseFaultSpec("1", 6));
+        QVERIFY(waitForAnalysis(doc_));
+        QVERIFY(doc_.sections() && doc_.sections()->fault.name() == "M1");
+        QCOMPARE(doc_.sections()->hover.hoverClass, HoverClass::Marginal);
+        // The arrow along +tau_x (n's tau_x, tau_y part is (0.15, 0)) in the marginal colour, from hover (the
+        // plot's centre) to the right; none to the left. The band left out the text at the foot of the plot.
+        const QImage image = section.grab().toImage();
+        const QColor arrow = style::classColour(HoverClass::Marginal).darker(130);
+        int right = 0, left = 0;
+        const int cx = image.width() / 2;
+        for (int y = image.height() * 35 / 100; y < image.height() * 62 / 100; ++y)
+            for (int x = cx - 60; x < cx + 60; ++x) {
+                const QColor c = image.pixelColor(x, y);
+                if (std::abs(c.red() - arrow.red()) + std::abs(c.green() - arrow.green()) +
+                        std::abs(c.blue() - arrow.blue()) <
+                    12)
+                    (x > cx ? right : left)++;
+            }
+        QVERIFY2(right > 40 && left == 0,
+                 qPrintable(QString("%1 arrow pixels right of centre, %2 left").arg(right).arg(left)));
+        QVERIFY(image.save(QDir::temp().filePath("mavrisk-hover-section-marginal.png")));
     }
 };
 

@@ -158,9 +158,11 @@ void TestReport::everyProject() {
         QCOMPARE(*row[1].value, double(s.cases));
         QCOMPARE(*row[2].value, double(s.controllable));
         QCOMPARE(*row[3].value, s.percent(s.controllable));
-        QCOMPARE(*row[5].value, s.percent(s.stabilizable));
-        QCOMPARE(*row[7].value, s.percent(s.unstable));
-        QCOMPARE(*row[9].value, s.percent(s.stabilizable + s.unstable));
+        QCOMPARE(*row[4].value, double(s.marginal));
+        QCOMPARE(*row[5].value, s.percent(s.marginal));
+        QCOMPARE(*row[7].value, s.percent(s.stabilizable));
+        QCOMPARE(*row[9].value, s.percent(s.unstable));
+        QCOMPARE(*row[11].value, s.percent(s.stabilizable + s.unstable));
         QVERIFY(plain.contains(QString::number(s.percent(s.stabilizable + s.unstable), 'f', 1)));
     }
     const ReportTable* cases = findTable(content, QStringLiteral("fault_table"));
@@ -170,6 +172,20 @@ void TestReport::everyProject() {
         QCOMPARE(cases->rows[i][0].text, QString::fromStdString(table.cases[i].fault.name()));
         QCOMPARE(cases->rows[i][2].text, QString::fromLatin1(hoverClassName(table.cases[i].hoverClass)));
         QCOMPARE(*cases->rows[i][3].value, table.cases[i].margin);
+        QCOMPARE(cases->rows[i].back().text, QString::fromLatin1(hoverClassName(table.cases[i].paperClass)));
+    }
+    // The marginal cases with their weak directions, or a sentence saying there are none.
+    const ReportTable* weak = findTable(content, QStringLiteral("marginal_cases"));
+    std::size_t weakRows = 0;
+    for (const HoverAnalysis& h : table.cases)
+        if (h.hoverClass == HoverClass::Marginal) weakRows += h.weakDirections.size();
+    if (weakRows == 0) {
+        QVERIFY(!weak);
+        QVERIFY(text.contains(QStringLiteral("No case is marginal")));
+    } else {
+        QVERIFY(weak);
+        QCOMPARE(weak->rows.size(), weakRows);
+        QVERIFY(weak->rows.front().back().text.startsWith(QStringLiteral("cannot add")));
     }
     // The stored design's RIP minimum time, in the table and in the text.
     const planning::DesignResult& r = project.design->result;
