@@ -153,10 +153,10 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
         }
     if (!h.weakDirections.empty()) {
         QStringList lines;
-        lines << (marginal ? tr("%1 marginal: hover is on the set's boundary (margin %2); it")
+        lines << (marginal ? tr("%1 marginal: hover is on the set's boundary (margin %2). Weak direction(s):")
                                  .arg(QString::fromStdString(h.fault.name()))
                                  .arg(h.margin, 0, 'g', 2)
-                           : tr("%1 %2, margin %3; least authority: it")
+                           : tr("%1 %2, margin %3. Least authority (nearest facet):")
                                  .arg(QString::fromStdString(h.fault.name()),
                                       QString::fromLatin1(hoverClassName(h.hoverClass)))
                                  .arg(h.margin, 0, 'f', 4));

@@ -75,9 +75,11 @@ private slots:
         QVERIFY(lines[0].startsWith("fault,order,failed,class,paper_class,"));
         QVERIFY(lines[0].endsWith(",weak_directions"));
         QVERIFY(lines[1].startsWith("M13,2,1 3,controllable,controllable,"));
-        // The nearest facet of a controllable case, in words, last and quoted.
+        // The nearest facet of a controllable case, in words, last and quoted: rotors 1 (+y) and 3 (+x), both
+        // CCW, are lost, so clockwise yaw, roll right side down and nose-up pitch are what is short.
         QVERIFY2(lines[1].endsWith("\"can add at most 0.0127 (N, N m mixed) along a combination of yaw torque "
-                                   "counter-clockwise (seen from above) (1.00) and less thrust (0.02)\""),
+                                   "clockwise (seen from above) (0.98), roll torque right side down (0.15), pitch "
+                                   "torque nose up (0.15) and more thrust (0.02)\""),
                  qPrintable(lines[1]));
         QVERIFY(lines[2].startsWith("M3@40%,1,3,controllable,controllable,"));
     }
