@@ -92,7 +92,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     const Project project = loadProject(projectPath);
     const Airframe& airframe = project.airframe;
     const int rotors = airframe.rotorCount();
-    const planning::Mission mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
+    const planning::Mission mission = projectMission(project).mission;
     planning::PlannerBlock block = project.planner.value_or(planning::PlannerBlock{});
 
     // The project's choices (planner block modes, else every single fault), then the options.

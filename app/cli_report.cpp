@@ -10,6 +10,7 @@
 
 #include "app/cli.h"
 #include "core/errors.h"
+#include "core/flight.h"
 #include "core/planning/design_procedure.h"
 #include "core/planning/design_store.h"
 #include "core/project.h"
@@ -44,9 +45,10 @@ const char* kHelp =
     "                          (default: the plan's worst single fault at its worst moment, the most\n"
     "                          negative readiness margin)\n"
     "  --attitude-reference R  controller of that flight: small-angle (the paper's eq. 26) or exact\n"
-    "                          (thrust-vector inversion; default: the project's simulation block)\n"
-    "                          The flight starts in the plan's own state with a tilt limit of 89 deg\n"
-    "                          (unless the simulation block sets one), as `mavrisk simulate --plan`.\n"
+    "                          (thrust-vector inversion; default: the simulation block's, exact when\n"
+    "                          it names none). The flight starts in the plan's own state with a tilt\n"
+    "                          limit of 89 deg (unless the simulation block sets one), as\n"
+    "                          `mavrisk simulate --plan` and the studio.\n"
     "  --tables DIR            also write every table as DIR/<table>.csv and DIR/<table>.json, plus\n"
     "                          the engine's own fault-table and design exports\n"
     "Display: every figure but one is painted without OpenGL. The 3D path picture (VTK) needs an X\n"
@@ -155,25 +157,18 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
         if (!fault)
             throw ValidationError("--simulate " + simulatePlanner,
                                   "the plan has no readiness margins to pick a fault from; give --fault SPEC@TIME");
-        sim::SimulationSettings settings =
-            project.simulation ? project.simulation->settings : sim::SimulationSettings{};
-        settings.faults.clear();
-        for (const RotorFault& f : fault->first.faults) settings.faults.push_back({fault->second, f.rotor, f.capacity});
-        settings.duration_s = 0;  // the plan's duration
-        // As `mavrisk simulate --plan`: the calibrated paper plans tilt up to ~87 deg.
-        if (settings.limits.maxTilt_rad == sim::CrashLimits{}.maxTilt_rad)
-            settings.limits.maxTilt_rad = 89.0 * 3.14159265358979323846 / 180;
+        sim::SimulationSettings settings = planFlightSettings(project);  // as `mavrisk simulate --plan`
         if (!attitude.empty())
             settings.attitudeReference = sim::parseAttitudeReference(attitude, "--attitude-reference");
-        const planning::Mission mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
-        sim::SimulationOptions simOptions;
-        simOptions.errorSampleTimes_s = planning::waypointTimes(mission, plan->plan.duration_s);
-        simOptions.startOnReference = true;  // plans may begin in motion
+        std::vector<sim::FaultEvent> faults;
+        for (const RotorFault& f : fault->first.faults)
+            faults.push_back({.time_s = fault->second, .rotor = f.rotor, .capacity = f.capacity});
+        const PlanFlight flight = planFlight(project, *plan, faults, settings);
         CancelFlag never;
         run = std::make_unique<widgets::SimulationRun>();
         run->planner = QString::fromStdString(plan->name);
-        run->faults = settings.faults;
-        run->result = sim::runSimulation(project.airframe, *plan->plan.trajectory, settings, simOptions, &never);
+        run->faults = flight.settings.faults;
+        run->result = flyPlan(project.airframe, flight, &never);
         out << "simulated " << plan->name << " with fault " << fault->first.name() << " at t = " << fault->second
             << " s: " << (run->result.crashed ? "crashed (" + run->result.crashMessage + ")" : std::string("no crash"))
             << ", e_R = " << run->result.metrics.eR_m << " m\n";

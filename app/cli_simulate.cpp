@@ -10,6 +10,7 @@
 
 #include "app/cli.h"
 #include "core/errors.h"
+#include "core/flight.h"
 #include "core/planning/design_procedure.h"
 #include "core/planning/design_store.h"
 #include "core/planning/mission.h"
@@ -37,8 +38,9 @@ const char* kHelp =
     "                    when it has none, from the design procedure run now with the project's\n"
     "                    planner block (as `mavrisk plan`). The flight starts in the plan's own\n"
     "                    state (position, velocity, attitude); e_R is taken at its waypoint times.\n"
-    "                    The tilt limit is 89 deg unless --max-tilt or the simulation block sets\n"
-    "                    one (the calibrated paper plans need up to 87 deg).\n"
+    "                    Unless the simulation block or an option sets them, a plan flies with the\n"
+    "                    exact attitude reference and a tilt limit of 89 deg (the calibrated paper\n"
+    "                    plans need up to 87 deg), as in the studio and `mavrisk report`.\n"
     "  --worst-fault     with --plan: the worst single fault at the worst moment of that plan (the\n"
     "                    mode and sample with the most negative readiness margin) is injected;\n"
     "                    added to any --fault events\n"
@@ -47,9 +49,10 @@ const char* kHelp =
     "  --no-estimation   fault-ignorant controller (no RLS; the allocation assumes healthy rotors)\n"
     "  --allocation M    pinv: pseudo-inverse, clipped (eq. 42, default); bvls: exact bounded\n"
     "                    least squares (eq. 31)\n"
-    "  --attitude-reference R  small-angle: the paper's eq. (26) (default); exact: thrust-vector\n"
-    "                    inversion for steep manoeuvres (needed by the calibrated paper plans,\n"
-    "                    which ask for ~2 g horizontally)\n"
+    "  --attitude-reference R  small-angle: the paper's eq. (26); exact: thrust-vector inversion for\n"
+    "                    steep manoeuvres (needed by the calibrated paper plans, which ask for ~2 g\n"
+    "                    horizontally). Default: the simulation block's; with --plan exact unless\n"
+    "                    the block names one\n"
     "  --max-tilt DEG    crash when |roll| or |pitch| exceeds DEG (below 90; default 80)\n"
     "  --duration S      simulated time [s] (default: the reference's or the plan's duration)\n"
     "  --csv FILE        time series with a header row and units; - for standard output\n"
@@ -153,7 +156,7 @@ struct PlanChoice {
 
 PlanChoice choosePlan(const Project& project, const std::string& name) {
     PlanChoice c;
-    c.mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
+    c.mission = projectMission(project).mission;
     if (project.design) {
         c.design = *project.design;
         c.source = designIsCurrent(project) ? "the project's stored design"
@@ -239,52 +242,50 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
     if (havePlan && planName.empty()) throw UsageError{"--plan needs a planner name (RIP, \"RCP M1\", RSP, RSP*)"};
 
     const Project project = loadProject(projectPath);
-    sim::SimulationSetup setup = project.simulation.value_or(sim::SimulationSetup{});
+    const sim::SimulationSetup setup = project.simulation.value_or(sim::SimulationSetup{});
+    // A plan flies with the plan defaults (core/flight.h), the block's reference with the block.
+    sim::SimulationSettings settings = havePlan ? planFlightSettings(project) : setup.settings;
+    std::vector<sim::FaultEvent> faults = setup.settings.faults;
     if (!faultSpecs.empty()) {
-        setup.settings.faults.clear();
-        for (const std::string& f : faultSpecs)
-            setup.settings.faults.push_back(parseFault(f, project.airframe.rotorCount()));
+        faults.clear();
+        for (const std::string& f : faultSpecs) faults.push_back(parseFault(f, project.airframe.rotorCount()));
     }
-    if (noEstimation) setup.settings.estimation.enabled = false;
-    if (!allocation.empty()) setup.settings.allocation = sim::parseAllocationMethod(allocation, "--allocation");
-    if (!attitude.empty())
-        setup.settings.attitudeReference = sim::parseAttitudeReference(attitude, "--attitude-reference");
-    if (duration > 0) setup.settings.duration_s = duration;
+    if (noEstimation) settings.estimation.enabled = false;
+    if (!allocation.empty()) settings.allocation = sim::parseAllocationMethod(allocation, "--allocation");
+    if (!attitude.empty()) settings.attitudeReference = sim::parseAttitudeReference(attitude, "--attitude-reference");
+    if (duration > 0) settings.duration_s = duration;
+    if (maxTiltDeg > 0) settings.limits.maxTilt_rad = maxTiltDeg * std::numbers::pi / 180;
 
-    sim::SimulationOptions options;
-    std::unique_ptr<Trajectory> ownReference;
-    const Trajectory* reference = nullptr;
     std::optional<PlanChoice> plan;
     std::optional<WorstFault> worst;
     std::string planDescription;
+    std::optional<PlanFlight> flight;
+    std::unique_ptr<Trajectory> ownReference;
+    sim::SimulationOptions options;
     if (havePlan) {
         plan = choosePlan(project, planName);
-        reference = plan->run->plan.trajectory.get();
-        options.errorSampleTimes_s = planning::waypointTimes(plan->mission, plan->run->plan.duration_s);
-        options.startOnReference = true;  // plans may begin in motion
-        if (setup.settings.limits.maxTilt_rad == sim::CrashLimits{}.maxTilt_rad)
-            setup.settings.limits.maxTilt_rad = 89.0 * std::numbers::pi / 180;
         if (injectWorst) {
             worst = worstFault(plan->design, *plan->run);
             if (!worst) throw ValidationError("--worst-fault", "the plan of " + planName + " has no readiness margins");
             for (const RotorFault& f : worst->mode.faults)
-                setup.settings.faults.push_back({worst->time_s, f.rotor, f.capacity});
+                faults.push_back({.time_s = worst->time_s, .rotor = f.rotor, .capacity = f.capacity});
         }
+        flight = planFlight(project, *plan->run, faults, settings);
         planDescription =
             "plan " + plan->run->name + " (T = " + fmt("%.2f", plan->run->plan.duration_s) + " s) from " + plan->source;
         if (worst)
             planDescription += "\nWorst fault: " + worst->mode.name() + " at t = " + fmt("%.2f", worst->time_s) +
                                " s (readiness margin " + fmt("%.4g", worst->margin) + ")";
     } else {
+        settings.faults = faults;
         ownReference = sim::makeReference(setup.reference);
-        reference = ownReference.get();
         options.errorSampleTimes_s = sim::referenceErrorSampleTimes(setup.reference);
     }
-    if (maxTiltDeg > 0) setup.settings.limits.maxTilt_rad = maxTiltDeg * std::numbers::pi / 180;
 
     CancelFlag never;
     const sim::SimulationResult result =
-        sim::runSimulation(project.airframe, *reference, setup.settings, options, &never);
+        flight ? flyPlan(project.airframe, *flight, &never)
+               : sim::runSimulation(project.airframe, *ownReference, settings, options, &never);
 
     if (!csvTarget.empty()) writeOutput(csvTarget, sim::simulationCsv(result), out);
     if (!jsonTarget.empty()) {

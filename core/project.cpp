@@ -147,6 +147,14 @@ json designInputsJson(const Project& p) {
 
 bool designIsCurrent(const Project& p) { return p.design && p.design->inputs == designInputsJson(p); }
 
+planning::MissionBlock projectMission(const Project& p) {
+    if (p.mission) return *p.mission;
+    planning::MissionBlock block;
+    block.generator = planning::VivianiMissionSettings{};
+    block.mission = planning::makeVivianiMission(*block.generator);
+    return block;
+}
+
 planning::DesignSettings projectDesignSettings(const Project& p) {
     planning::DesignSettings design;
     const int rotors = p.airframe.rotorCount();
@@ -166,7 +174,7 @@ planning::DesignSettings projectDesignSettings(const Project& p) {
 planning::StoredDesign runProjectDesign(const Project& p, const planning::DesignSettings& design,
                                         ProgressSink* progress) {
     planning::StoredDesign stored;
-    const planning::Mission mission = p.mission ? p.mission->mission : planning::makeVivianiMission();
+    const planning::Mission mission = projectMission(p).mission;
     const planning::PlannerSettings settings = p.planner ? p.planner->settings : planning::PlannerSettings{};
     stored.result = planning::runDesignProcedure(p.airframe, mission, settings, design, progress);
     // The modes the procedure kept (improbable ones are dropped), in the result's order.

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "core/airframe.h"
-#include "core/progress.h"
 #include "core/planning/design_store.h"
 #include "core/planning/mission_json.h"
+#include "core/progress.h"
 #include "core/sim/simulation_json.h"
 
 namespace mavrisk {
@@ -31,6 +31,10 @@ struct Project {
 // result was computed from. A stored result whose inputs differ from these is stale.
 nlohmann::json designInputsJson(const Project& project);
 bool designIsCurrent(const Project& project);
+
+// The project's mission block, or the paper's Viviani mission (with its generator settings) when it
+// has none: what the planners plan, the plans are flown against and the views show.
+planning::MissionBlock projectMission(const Project& project);
 
 // The design procedure's settings from the project's planner block: its modes (every single
 // rotor fault when it names none), rotor failure probabilities and RSP* rounds.

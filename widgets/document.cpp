@@ -255,13 +255,7 @@ QString Document::clearDesign() {
     return push(p, tr("Clear planner results"));
 }
 
-planning::MissionBlock Document::missionOrDefault() const {
-    if (project_.mission) return *project_.mission;
-    planning::MissionBlock block;
-    block.generator = planning::VivianiMissionSettings{};
-    block.mission = planning::makeVivianiMission(*block.generator);
-    return block;
-}
+planning::MissionBlock Document::missionOrDefault() const { return projectMission(project_); }
 
 planning::PlannerBlock Document::plannerOrDefault() const {
     return project_.planner ? *project_.planner : planning::PlannerBlock{};

@@ -27,6 +27,7 @@
 
 #include "core/admissible_set.h"
 #include "core/planning/mission_json.h"
+#include "core/project.h"
 #include "widgets/document.h"
 #include "widgets/readiness_colours.h"
 #include "widgets/vtk_view.h"
@@ -97,14 +98,6 @@ vtkSmartPointer<vtkPolyData> legendSquare() {
     cube->Update();
     vtkSmartPointer<vtkPolyData> out = cube->GetOutput();
     return out;
-}
-
-planning::MissionBlock missionOf(const Project& project) {
-    if (project.mission) return *project.mission;
-    planning::MissionBlock block;
-    block.generator = planning::VivianiMissionSettings{};
-    block.mission = planning::makeVivianiMission(*block.generator);
-    return block;
 }
 
 std::vector<Eigen::Vector3d> pathOf(const PlannerRun& run) {
@@ -263,7 +256,7 @@ void PathScene::rebuild(const PathSceneInput& input) {
     clear();
     if (!input.project) return;
     const Project& project = *input.project;
-    const planning::MissionBlock mission = missionOf(project);
+    const planning::MissionBlock mission = projectMission(project);
     const auto* design = project.design.get();
 
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());

@@ -598,7 +598,7 @@ void pathsSection(Builder& b, const Project& project, const SimulationRun* simul
     }
     const planning::StoredDesign& stored = *project.design;
     const planning::DesignResult& r = stored.result;
-    const planning::Mission mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
+    const planning::Mission mission = projectMission(project).mission;
     b.para(QStringLiteral("Planned paths of every planner at T = %1 s and the fault-readiness maps: the signed margin "
                           "of the planned wrench to each fault's admissible set along the plan (> 0 inside; "
                           "negative: that fault at that moment leaves the vehicle unable to follow the plan).")

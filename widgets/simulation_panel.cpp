@@ -20,6 +20,7 @@
 #include <limits>
 #include <numbers>
 
+#include "core/flight.h"
 #include "core/planning/design_store.h"
 #include "core/planning/mission.h"
 #include "widgets/analysis_worker.h"
@@ -211,17 +212,15 @@ void SimulationPanel::showMessage(const QString& text, bool error) {
 }
 
 void SimulationPanel::applyProjectDefaults() {
-    // The project's simulation block sets estimation and allocation; the attitude reference stays
-    // "exact" (plans are steep) and the tilt limit 89 deg unless the block sets another one.
-    const auto& setup = document_->project().simulation;
-    const sim::SimulationSettings settings = setup ? setup->settings : sim::SimulationSettings{};
+    // The defaults of every plan flight (core/flight.h): the project's simulation block, with the
+    // exact attitude reference and an 89 deg tilt limit unless the block names others.
+    const sim::SimulationSettings settings = planFlightSettings(document_->project());
     estimation_->setChecked(settings.estimation.enabled);
     allocation_->setCurrentIndex(
         allocation_->findData(QString::fromLatin1(sim::allocationMethodName(settings.allocation))));
-    const double tilt = settings.limits.maxTilt_rad == sim::CrashLimits{}.maxTilt_rad
-                            ? 89.0
-                            : settings.limits.maxTilt_rad * 180 / std::numbers::pi;
-    tiltLimit_->setValue(tilt);
+    attitude_->setCurrentIndex(
+        attitude_->findData(QString::fromLatin1(sim::attitudeReferenceName(settings.attitudeReference))));
+    tiltLimit_->setValue(settings.limits.maxTilt_rad * 180 / std::numbers::pi);
 }
 
 void SimulationPanel::refreshPlans() {
@@ -359,11 +358,8 @@ std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* m
     Request r;
     r.planner = planner;
     r.airframe = document_->airframe();
-    r.reference = run->plan.trajectory;
-    const Project& project = document_->project();
-    r.settings = project.simulation ? project.simulation->settings : sim::SimulationSettings{};
-    r.settings.duration_s = 0;  // the plan's
-    r.settings.faults.clear();
+    sim::SimulationSettings settings = planFlightSettings(document_->project());
+    std::vector<sim::FaultEvent> faults;
     const int rotors = r.airframe.rotorCount();
     for (int row = 0; row < faultTable_->rowCount(); ++row) {
         const auto text = [&](int column) {
@@ -384,23 +380,21 @@ std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* m
         if (!ok || !std::isfinite(capacity) || capacity < 0 || capacity > 1)
             return fail(
                 tr("%1: capacity '%2' must be in [0, 1] (0 failed, 1 healthy)").arg(where, text(CapacityColumn)));
-        r.settings.faults.push_back({time, rotor - 1, capacity});
+        faults.push_back({.time_s = time, .rotor = rotor - 1, .capacity = capacity});
     }
-    r.settings.estimation.enabled = estimation_->isChecked();
-    r.settings.allocation = allocation_->currentData().toString() == QStringLiteral("bvls")
-                                ? sim::AllocationMethod::BoundedLeastSquares
-                                : sim::AllocationMethod::PseudoInverse;
-    r.settings.attitudeReference = attitude_->currentData().toString() == QStringLiteral("exact")
-                                       ? sim::AttitudeReference::Exact
-                                       : sim::AttitudeReference::SmallAngle;
-    r.settings.limits.maxTilt_rad = tiltLimit_->value() * std::numbers::pi / 180;
+    settings.estimation.enabled = estimation_->isChecked();
+    settings.allocation = allocation_->currentData().toString() == QStringLiteral("bvls")
+                              ? sim::AllocationMethod::BoundedLeastSquares
+                              : sim::AllocationMethod::PseudoInverse;
+    settings.attitudeReference = attitude_->currentData().toString() == QStringLiteral("exact")
+                                     ? sim::AttitudeReference::Exact
+                                     : sim::AttitudeReference::SmallAngle;
+    settings.limits.maxTilt_rad = tiltLimit_->value() * std::numbers::pi / 180;
     try {
-        sim::validateSimulationSettings(r.settings, rotors);
+        r.flight = planFlight(document_->project(), *run, std::move(faults), std::move(settings));
     } catch (const std::exception& e) {
         return fail(QString::fromStdString(e.what()));
     }
-    r.options.errorSampleTimes_s = planning::waypointTimes(document_->missionOrDefault().mission, run->plan.duration_s);
-    r.options.startOnReference = true;  // plans may begin in motion
     return r;
 }
 
@@ -414,15 +408,11 @@ bool SimulationPanel::run() {
     showMessage({});
     cancelRequested_ = false;
     runningPlanner_ = request->planner;
-    runningFaults_ = request->settings.faults;
+    runningFaults_ = request->flight.settings.faults;
     progress_->setValue(0);
     stage_->setText(tr("Running %1: starting").arg(runningPlanner_));
     const Request r = *request;
-    job_->submit(
-        [r](ProgressSink& progress) -> std::any {
-            return sim::runSimulation(r.airframe, *r.reference, r.settings, r.options, &progress);
-        },
-        true);
+    job_->submit([r](ProgressSink& progress) -> std::any { return flyPlan(r.airframe, r.flight, &progress); }, true);
     return true;
 }
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "core/flight.h"
 #include "core/sim/simulation.h"
 
 class QChart;
@@ -41,9 +42,7 @@ public:
     struct Request {
         QString planner;
         Airframe airframe;
-        std::shared_ptr<const Trajectory> reference;
-        sim::SimulationSettings settings;
-        sim::SimulationOptions options;
+        PlanFlight flight;  // core/flight.h: the plan, settings and options
     };
     // Reads the panel's inputs; an error (naming the field and value) leaves `message` set.
     std::optional<Request> buildRequest(QString* message) const;

@@ -155,6 +155,8 @@ SimulationSetup simulationSetupFromJson(const json& block, int rotorCount, const
     s.estimation = estimationFromJson(optionalObject(block, "estimation", path), join(path, "estimation"));
     s.noise = noiseFromJson(optionalObject(block, "noise", path), join(path, "noise"));
     s.limits = limitsFromJson(optionalObject(block, "limits", path), join(path, "limits"));
+    setup.attitudeReferenceGiven = block.contains("attitude_reference");
+    setup.maxTiltGiven = optionalObject(block, "limits", path).contains("max_tilt");
     if (block.contains("faults")) {
         const json& faults = requireArray(block, "faults", path);
         for (std::size_t i = 0; i < faults.size(); ++i)
@@ -188,41 +190,45 @@ json simulationSetupToJson(const SimulationSetup& setup) {
                      {"yaw", setup.reference.hold[3]},
                      {"duration", setup.reference.holdDuration_s}};
     }
-    return {{"step", s.step_s},
-            {"duration", s.duration_s},
-            {"motor_time_constant", s.motorTimeConstant_s},
-            {"output_interval", s.outputInterval_s},
-            {"allocation", allocationMethodName(s.allocation)},
-            {"attitude_reference", attitudeReferenceName(s.attitudeReference)},
-            {"gains",
-             {{"kp_z", s.gains.kpZ},
-              {"kd_z", s.gains.kdZ},
-              {"kp_xy", s.gains.kpXY},
-              {"kd_xy", s.gains.kdXY},
-              {"kp_attitude", toJsonArray(s.gains.kpAttitude)},
-              {"kd_attitude", toJsonArray(s.gains.kdAttitude)}}},
-            {"estimation",
-             {{"enabled", s.estimation.enabled},
-              {"memory", s.estimation.memory_s},
-              {"prior_variance", s.estimation.priorVariance},
-              {"filter_time_constant", s.estimation.filterTimeConstant_s},
-              {"use_thrust", s.estimation.useThrust},
-              {"excitation", s.estimation.excitation},
-              {"excitation_frequency", s.estimation.excitationFrequency_Hz}}},
-            {"noise",
-             {{"position", s.noise.position_m},
-              {"velocity", s.noise.velocity_mps},
-              {"attitude", s.noise.attitude_rad},
-              {"gyro", s.noise.gyro_radps},
-              {"rotor_speed", s.noise.rotorSpeed_radps},
-              {"accelerometer", s.noise.accelerometer_mps2},
-              {"seed", s.noise.seed}}},
-            {"limits",
-             {{"ground_height", s.limits.groundHeight_m},
-              {"max_tilt", s.limits.maxTilt_rad},
-              {"max_position_error", s.limits.maxPositionError_m}}},
-            {"faults", faults},
-            {"reference", reference}};
+    json out = {{"step", s.step_s},
+                {"duration", s.duration_s},
+                {"motor_time_constant", s.motorTimeConstant_s},
+                {"output_interval", s.outputInterval_s},
+                {"allocation", allocationMethodName(s.allocation)},
+                {"attitude_reference", attitudeReferenceName(s.attitudeReference)},
+                {"gains",
+                 {{"kp_z", s.gains.kpZ},
+                  {"kd_z", s.gains.kdZ},
+                  {"kp_xy", s.gains.kpXY},
+                  {"kd_xy", s.gains.kdXY},
+                  {"kp_attitude", toJsonArray(s.gains.kpAttitude)},
+                  {"kd_attitude", toJsonArray(s.gains.kdAttitude)}}},
+                {"estimation",
+                 {{"enabled", s.estimation.enabled},
+                  {"memory", s.estimation.memory_s},
+                  {"prior_variance", s.estimation.priorVariance},
+                  {"filter_time_constant", s.estimation.filterTimeConstant_s},
+                  {"use_thrust", s.estimation.useThrust},
+                  {"excitation", s.estimation.excitation},
+                  {"excitation_frequency", s.estimation.excitationFrequency_Hz}}},
+                {"noise",
+                 {{"position", s.noise.position_m},
+                  {"velocity", s.noise.velocity_mps},
+                  {"attitude", s.noise.attitude_rad},
+                  {"gyro", s.noise.gyro_radps},
+                  {"rotor_speed", s.noise.rotorSpeed_radps},
+                  {"accelerometer", s.noise.accelerometer_mps2},
+                  {"seed", s.noise.seed}}},
+                {"limits",
+                 {{"ground_height", s.limits.groundHeight_m},
+                  {"max_tilt", s.limits.maxTilt_rad},
+                  {"max_position_error", s.limits.maxPositionError_m}}},
+                {"faults", faults},
+                {"reference", reference}};
+    if (!setup.attitudeReferenceGiven && s.attitudeReference == SimulationSettings{}.attitudeReference)
+        out.erase("attitude_reference");
+    if (!setup.maxTiltGiven && s.limits.maxTilt_rad == CrashLimits{}.maxTilt_rad) out["limits"].erase("max_tilt");
+    return out;
 }
 
 std::unique_ptr<Trajectory> makeReference(const ReferenceSpec& spec) {

@@ -39,6 +39,11 @@ struct ReferenceSpec {
 struct SimulationSetup {
     SimulationSettings settings;
     ReferenceSpec reference;
+    // Whether the block names `attitude_reference` and `limits.max_tilt`: a plan flown from the
+    // project takes its own defaults for what the block leaves open (core/flight.h). Written back
+    // only when given (or when the value differs from the default).
+    bool attitudeReferenceGiven = false;
+    bool maxTiltGiven = false;
 };
 
 // `rotorCount` checks fault events. Fault rotors are numbered from 1 in the file.

@@ -66,7 +66,10 @@ json simulationSummaryJson(const SimulationResult& r, const ReferenceSpec& refer
              {"faulted_rotors_settled", f.faultedSettled},
              {"faulted_rotors_settling_time", f.faultedSettled ? json(f.faultedSettlingTime_s) : json(nullptr)}});
     }
-    SimulationSetup setup{r.settings, reference};
+    SimulationSetup setup;
+    setup.settings = r.settings;
+    setup.reference = reference;
+    setup.attitudeReferenceGiven = setup.maxTiltGiven = true;  // as used: every key written
     return {{"format", "mavrisk-simulation"},
             {"settings", simulationSetupToJson(setup)},
             {"metrics",

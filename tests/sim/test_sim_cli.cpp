@@ -5,6 +5,7 @@
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <numbers>
 
 namespace {
 
@@ -86,10 +87,10 @@ private slots:
     }
 
     // --plan flies a planner's plan (the default project stores no design: the design procedure
-    // runs first); the exact attitude reference flies the calibrated RIP plan, the paper's crashes.
+    // runs first); the exact attitude reference (the plan default, core/flight.h) flies the
+    // calibrated RIP plan, the paper's small-angle one crashes.
     void fliesAPlannersPlan() {
-        const Run exact =
-            mavrisk({"simulate", kProject, "--plan", "RIP", "--attitude-reference", "exact", "--json", "-"});
+        const Run exact = mavrisk({"simulate", kProject, "--plan", "RIP", "--json", "-"});
         QVERIFY2(exact.code == 0, qPrintable(exact.err));
         const QJsonObject o = QJsonDocument::fromJson(exact.out.toUtf8()).object();
         const QJsonObject plan = o["plan"].toObject();
@@ -104,7 +105,8 @@ private slots:
         QCOMPARE(metrics["error_samples"].toInt(), 21);  // the mission's waypoint times
         QVERIFY2(metrics["rms_position_error"].toDouble() < 0.2, qPrintable(exact.out));
 
-        const Run small = mavrisk({"simulate", kProject, "--plan", "RIP"});
+        QCOMPARE(o["settings"].toObject()["limits"].toObject()["max_tilt"].toDouble(), 89.0 * std::numbers::pi / 180);
+        const Run small = mavrisk({"simulate", kProject, "--plan", "RIP", "--attitude-reference", "small-angle"});
         QCOMPARE(small.code, 0);
         QVERIFY2(small.out.contains("attitude reference small-angle") && small.out.contains("CRASHED"),
                  qPrintable(small.out));

@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "core/airframe.h"
+#include "core/flight.h"
 #include "core/planning/design_procedure.h"
 #include "core/planning/design_store.h"
 #include "core/project.h"
@@ -148,8 +149,15 @@ private slots:
         QString error;
         const auto request = panel.buildRequest(&error);
         QVERIFY2(request, qPrintable(error));
-        const sim::SimulationResult direct =
-            sim::runSimulation(request->airframe, *request->reference, request->settings, request->options);
+        QCOMPARE(request->flight.planner, std::string("RSP"));
+        // The panel's defaults are the core's plan-flight defaults: the same flight set up by the core.
+        const planning::PlannerRun* rsp = planning::findComparisonRun(design->result, "RSP");
+        QVERIFY(rsp);
+        const PlanFlight core = planFlight(doc.project(), *rsp, {{.time_s = 8.0, .rotor = 2, .capacity = 0.0}});
+        QVERIFY(core.settings.attitudeReference == request->flight.settings.attitudeReference);
+        QCOMPARE(core.settings.limits.maxTilt_rad, request->flight.settings.limits.maxTilt_rad);
+        QCOMPARE(core.options.errorSampleTimes_s, request->flight.options.errorSampleTimes_s);
+        const sim::SimulationResult direct = flyPlan(doc.airframe(), core);
         const auto& samples = first->result.samples;
         QCOMPARE(samples.size(), direct.samples.size());
         QCOMPARE(first->result.metrics.rmsPositionError_m, direct.metrics.rmsPositionError_m);
