@@ -18,7 +18,7 @@ function(mavrisk_add_test name)
   endif()
 endfunction()
 
-foreach(part core sim planning widgets)
+foreach(part core sim planning campaign widgets)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     if(part STREQUAL "widgets" AND NOT MAVRISK_BUILD_GUI)
       continue()

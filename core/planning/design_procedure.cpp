@@ -93,6 +93,16 @@ std::string runSummary(const PlannerRun& r) {
 
 }  // namespace
 
+double modeProbability(const FaultCase& mode, const std::vector<double>& p) {
+    double prob = 1;
+    for (std::size_t r = 0; r < p.size(); ++r) {
+        bool failed = false;
+        for (const RotorFault& rf : mode.faults) failed = failed || rf.rotor == static_cast<int>(r);
+        prob *= failed ? p[r] : 1.0 - p[r];
+    }
+    return prob;
+}
+
 DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission, const PlannerSettings& settings,
                                 const DesignSettings& design, ProgressSink* progress) {
     DesignResult out;
@@ -111,14 +121,7 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
         if (!(pi >= 0 && pi <= 1))
             throw ValidationError("planner.rotor_failure_probability", "entries must be in [0, 1]");
     for (const FaultCase& f : design.modes) {
-        double prob = 1;
-        if (!p.empty()) {
-            for (int r = 0; r < airframe.rotorCount(); ++r) {
-                bool failed = false;
-                for (const RotorFault& rf : f.faults) failed = failed || rf.rotor == r;
-                prob *= failed ? p[static_cast<std::size_t>(r)] : 1.0 - p[static_cast<std::size_t>(r)];
-            }
-        }
+        const double prob = modeProbability(f, p);
         if (prob < design.minimumModeProbability) {
             out.droppedModes.push_back(f.name());
             continue;

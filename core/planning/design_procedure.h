@@ -70,6 +70,10 @@ struct DesignResult {
     bool rspStarClean = false;  // RSP* violates no inequality of any selected mode
 };
 
+// Probability of fault mode F from per-rotor failure probabilities p (0-based rotors):
+// prod_{i in F} p_i prod_{j not in F} (1 - p_j); 1 when p is empty.
+double modeProbability(const FaultCase& mode, const std::vector<double>& rotorFailureProbability);
+
 DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission, const PlannerSettings& settings,
                                 const DesignSettings& design, ProgressSink* progress = nullptr);
 

@@ -219,7 +219,8 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
 
     // Settling trackers, one per distinct event time.
     std::vector<SettlingTracker> trackers;
-    if (settings.estimation.enabled) {
+    const bool estimate = settings.estimation.enabled && !settings.idealDetection;
+    if (estimate) {
         for (const FaultEvent& ev : settings.faults) {
             if (trackers.empty() || ev.time_s > trackers.back().out.eventTime_s) {
                 trackers.push_back({});
@@ -243,7 +244,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         settings.estimation.excitation * airframe.hoverThrust_N() / plant.actuation().row(0).sum();
     const int progressEvery = static_cast<int>(std::max(1LL, steps / 100));
     // Dither phasors advanced by an exact rotation each step (no sin() per rotor and step).
-    const bool excite = settings.estimation.enabled && settings.estimation.excitation > 0;
+    const bool excite = estimate && settings.estimation.excitation > 0;
     RotorVector phasorCos = RotorVector::Ones(m), phasorSin = RotorVector::Zero(m), stepCos(m), stepSin(m);
     for (int i = 0; i < m; ++i) {
         const double w = 2 * std::numbers::pi * settings.estimation.excitationFrequency_Hz * (1 + 0.37 * i);
@@ -279,8 +280,10 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
             noise.addRotors(measuredSpeed);
         }
 
-        // Fault estimation feeds the allocation.
-        if (settings.estimation.enabled) {
+        // Fault estimation (or ideal detection) feeds the allocation.
+        if (settings.idealDetection) {
+            thetaHat = plant.trueCapacity();
+        } else if (estimate) {
             double specificForceZ = plant.wrench(state.rotorSpeed_radps)[0] / airframe.mass_kg;  // accelerometer
             if (settings.noise.accelerometer_mps2 > 0)
                 specificForceZ += noise.vec(settings.noise.accelerometer_mps2)[0];

@@ -56,6 +56,10 @@ struct SimulationSettings {
     // (see controller.h).
     AttitudeReference attitudeReference = AttitudeReference::SmallAngle;
     EstimationSettings estimation;
+    // Ideal fault detection: the allocation is given the true capacities from each fault event on
+    // (the estimator and its excitation are bypassed), to separate the cost of estimation from the
+    // limits of the plan (campaigns).
+    bool idealDetection = false;
     SensorNoise noise;
     CrashLimits limits;
     std::vector<FaultEvent> faults;

@@ -13,3 +13,8 @@ target_link_libraries(bench_simulation PRIVATE mavrisk_core benchmark::benchmark
 # and with the number of modes, and the NLopt (dense SLSQP) vs structured IPM comparison.
 add_executable(bench_planning bench_planning.cpp)
 target_link_libraries(bench_planning PRIVATE mavrisk_core benchmark::benchmark mavrisk_options NLopt::nlopt)
+
+# Fault campaigns (issue 13): flights per minute of the default 17 s plan with RLS, on every core.
+add_executable(bench_campaign bench_campaign.cpp)
+target_link_libraries(bench_campaign PRIVATE mavrisk_campaign benchmark::benchmark mavrisk_options)
+target_compile_definitions(bench_campaign PRIVATE MAVRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

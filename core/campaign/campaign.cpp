@@ -1,0 +1,396 @@
+#include "core/campaign/campaign.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "core/admissible_set.h"
+#include "core/errors.h"
+#include "core/flight.h"
+#include "core/planning/design_procedure.h"
+
+namespace mavrisk::campaign {
+
+const char* samplingName(Sampling s) { return s == Sampling::Grid ? "grid" : "monte-carlo"; }
+
+const char* outcomeName(Outcome o) {
+    switch (o) {
+        case Outcome::Survived:
+            return "survived";
+        case Outcome::Degraded:
+            return "degraded";
+        case Outcome::Crashed:
+            return "crashed";
+    }
+    return "unknown";
+}
+
+Proportion wilson(int successes, int trials) {
+    Proportion p;
+    p.successes = successes;
+    p.trials = trials;
+    if (trials <= 0) return p;
+    constexpr double z = 1.959963984540054;  // 97.5 % quantile of the standard normal
+    const double n = trials, f = successes / n, z2 = z * z;
+    const double centre = (f + z2 / (2 * n)) / (1 + z2 / n);
+    const double half = z / (1 + z2 / n) * std::sqrt(f * (1 - f) / n + z2 / (4 * n * n));
+    p.fraction = f;
+    p.low = std::max(0.0, centre - half);
+    p.high = std::min(1.0, centre + half);
+    return p;
+}
+
+namespace {
+
+// SplitMix64: a small, portable generator (the same stream on every platform and library).
+std::uint64_t splitmix(std::uint64_t& state) {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+double unit(std::uint64_t& state) { return double(splitmix(state) >> 11) * 0x1.0p-53; }  // [0, 1)
+std::uint64_t streamState(std::uint64_t seed, std::uint64_t stream, std::uint64_t purpose) {
+    std::uint64_t s = seed;
+    const std::uint64_t a = splitmix(s);
+    s = a ^ (stream * 0xd1b54a32d192ed03ULL) ^ (purpose * 0x8cb92ba72f3d8dd7ULL);
+    splitmix(s);
+    return s;
+}
+
+// One flight to fly.
+struct FlightCase {
+    std::size_t index = 0;
+    int plan = 0, mode = 0;
+    double time_s = 0;
+    std::vector<double> capacities;
+    std::uint64_t noiseSeed = 0;
+};
+
+// A sink for one flight inside the pool: cancelled when the campaign stops or its caller cancels
+// (the caller's isCancelled() is polled from the worker threads).
+class StopSink final : public ProgressSink {
+public:
+    StopSink(const std::atomic<bool>& stop, const ProgressSink* outer) : stop_(stop), outer_(outer) {}
+    void report(double, std::string_view) override {}
+    bool isCancelled() const override {
+        return stop_.load(std::memory_order_relaxed) || (outer_ && outer_->isCancelled());
+    }
+
+private:
+    const std::atomic<bool>& stop_;
+    const ProgressSink* outer_;
+};
+
+// Readiness margin at time t: the signed distance of the planned wrench to the set, linear
+// between the plan's two neighbouring samples (exact at sample times).
+double marginAt(const planning::Plan& plan, const AdmissibleSet& set, double t) {
+    const auto& s = plan.samples;
+    if (s.size() == 1) return set.signedDistance(s.front().wrench);
+    auto hi = std::upper_bound(s.begin(), s.end(), t, [](double v, const planning::PlanSample& x) { return v < x.t; });
+    if (hi == s.begin()) return set.signedDistance(s.front().wrench);
+    if (hi == s.end()) return set.signedDistance(s.back().wrench);
+    const auto lo = hi - 1;
+    const double d0 = set.signedDistance(lo->wrench), d1 = set.signedDistance(hi->wrench);
+    const double w = (t - lo->t) / (hi->t - lo->t);
+    return d0 + w * (d1 - d0);
+}
+
+}  // namespace
+
+void validateCampaignSettings(const CampaignSettings& s, int rotorCount) {
+    if (s.sampling == Sampling::Grid && s.times < 1)
+        throw ValidationError("times", "must be at least 1 fault time per mode, got " + std::to_string(s.times));
+    if (s.sampling == Sampling::MonteCarlo && s.samples < 1)
+        throw ValidationError("samples", "must be at least 1 flight per plan, got " + std::to_string(s.samples));
+    if (s.shardCount < 1 || s.shardIndex < 0 || s.shardIndex >= s.shardCount)
+        throw ValidationError("shard", "must be i/N with 0 <= i < N, got " + std::to_string(s.shardIndex) + "/" +
+                                           std::to_string(s.shardCount));
+    if (s.threads < 0) throw ValidationError("threads", "must not be negative, got " + std::to_string(s.threads));
+    if (!(s.degradedThreshold_m > 0) || !std::isfinite(s.degradedThreshold_m))
+        throw ValidationError("degraded_threshold", "must be a positive number of metres");
+    for (std::size_t i = 0; i < s.modes.size(); ++i) {
+        const std::string field = "modes[" + std::to_string(i) + "]";
+        if (s.modes[i].faults.empty()) throw ValidationError(field, "names no faulted rotor");
+        for (const RotorFault& f : s.modes[i].faults) {
+            if (f.rotor < 0 || f.rotor >= rotorCount)
+                throw ValidationError(field, "rotor " + std::to_string(f.rotor + 1) +
+                                                 " does not exist (the airframe has " + std::to_string(rotorCount) +
+                                                 " rotors, numbered from 1)");
+            if (!(f.capacity >= 0 && f.capacity < 1))
+                throw ValidationError(field, "a capacity must be in [0, 1), got " + std::to_string(f.capacity));
+        }
+    }
+    if (!s.rotorFailureProbability.empty()) {
+        if (static_cast<int>(s.rotorFailureProbability.size()) != rotorCount)
+            throw ValidationError("rotor_failure_probability",
+                                  "needs one probability per rotor (" + std::to_string(rotorCount) + ")");
+        for (double p : s.rotorFailureProbability)
+            if (!(p >= 0 && p <= 1)) throw ValidationError("rotor_failure_probability", "entries must be in [0, 1]");
+    }
+    const CapacityDistribution& c = s.capacity;
+    if (c.kind == CapacityDistribution::Kind::Uniform && !(c.low >= 0 && c.low <= c.high && c.high <= 1))
+        throw ValidationError("capacity", "a uniform range needs 0 <= low <= high <= 1, got [" + std::to_string(c.low) +
+                                              ", " + std::to_string(c.high) + "]");
+}
+
+void summarise(CampaignResult& r) {
+    for (PlanSummary& p : r.plans) {
+        p.perMode.assign(r.modes.size(), OutcomeCounts{});
+        p.overall = {};
+        p.confusion = {};
+    }
+    const auto count = [](OutcomeCounts& c, Outcome o) {
+        ++c.flights;
+        c.survived += o == Outcome::Survived;
+        c.degraded += o == Outcome::Degraded;
+        c.crashed += o == Outcome::Crashed;
+    };
+    for (const FlightOutcome& f : r.flights) {
+        PlanSummary& p = r.plans.at(static_cast<std::size_t>(f.plan));
+        count(p.perMode.at(static_cast<std::size_t>(f.mode)), f.outcome);
+        count(p.overall, f.outcome);
+        const bool ready = f.margin >= 0, survived = f.outcome == Outcome::Survived;
+        (ready ? (survived ? p.confusion.truePositive : p.confusion.falsePositive)
+               : (survived ? p.confusion.falseNegative : p.confusion.trueNegative))++;
+    }
+    for (PlanSummary& p : r.plans) {
+        for (OutcomeCounts& c : p.perMode) c.survival = wilson(c.survived, c.flights);
+        p.overall.survival = wilson(p.overall.survived, p.overall.flights);
+    }
+}
+
+CampaignResult runCampaign(const Project& project, const planning::StoredDesign& design,
+                           const CampaignSettings& settingsIn, ProgressSink* progress) {
+    const Airframe& airframe = project.airframe;
+    const int rotors = airframe.rotorCount();
+    if (!project.mission)
+        throw ValidationError("mission",
+                              "the project has no mission block: a campaign flies the plans of the "
+                              "project's own mission (add one, e.g. in the studio's Mission dock)");
+    CampaignResult result;
+    result.settings = settingsIn;
+    CampaignSettings& st = result.settings;
+    if (st.modes.empty()) st.modes = design.modes;
+    if (st.modes.empty()) throw ValidationError("modes", "none given and the design has no modes of interest");
+    validateCampaignSettings(st, rotors);
+
+    // Plans.
+    std::vector<const planning::PlannerRun*> runs;
+    const auto available = [&] {
+        std::string names;
+        for (const planning::PlannerRun& r : design.result.atComparison)
+            if (r.plan.trajectory) names += (names.empty() ? "" : ", ") + r.name;
+        return names.empty() ? std::string("none") : names;
+    };
+    if (st.planners.empty()) {
+        for (const planning::PlannerRun& r : design.result.atComparison)
+            if (r.plan.trajectory) {
+                runs.push_back(&r);
+                st.planners.push_back(r.name);
+            }
+        if (runs.empty()) throw ValidationError("planners", "the design holds no plan to fly");
+    } else {
+        for (std::size_t i = 0; i < st.planners.size(); ++i) {
+            const planning::PlannerRun* r = planning::findComparisonRun(design.result, st.planners[i]);
+            if (!r || !r->plan.trajectory)
+                throw ValidationError(
+                    "planners[" + std::to_string(i) + "]",
+                    "no planner \"" + st.planners[i] + "\" with a plan in the design (planners: " + available() + ")");
+            runs.push_back(r);
+        }
+    }
+    for (const planning::PlannerRun* r : runs)
+        if (r->plan.samples.empty())
+            throw ValidationError("planners", "the plan of " + r->name + " has no samples to take margins from");
+
+    for (const FaultCase& m : st.modes) result.modes.push_back(m.name());
+    for (const planning::PlannerRun* r : runs) {
+        PlanSummary p;
+        p.planner = r->name;
+        p.duration_s = r->plan.duration_s;
+        result.plans.push_back(std::move(p));
+    }
+    // Every flight starts from the plan-flight settings (core/flight.h).
+    sim::SimulationSettings base = planFlightSettings(project);
+    base.idealDetection = st.idealDetection;
+    result.simulation = base;
+    std::vector<PlanFlight> flights;
+    for (const planning::PlannerRun* r : runs) flights.push_back(planFlight(project, *r, {}, base));
+
+    // Enumerate every flight of the campaign; keep this shard's.
+    const std::size_t P = runs.size(), M = st.modes.size();
+    std::vector<double> weights(M, 1.0);
+    if (!st.rotorFailureProbability.empty())
+        for (std::size_t m = 0; m < M; ++m)
+            weights[m] = planning::modeProbability(st.modes[m], st.rotorFailureProbability);
+    double weightSum = 0;
+    for (double w : weights) weightSum += w;
+    if (st.sampling == Sampling::MonteCarlo && !(weightSum > 0))
+        throw ValidationError("rotor_failure_probability", "gives every mode probability 0");
+
+    std::vector<FlightCase> cases;
+    const std::size_t perPlan =
+        st.sampling == Sampling::Grid ? M * static_cast<std::size_t>(st.times) : static_cast<std::size_t>(st.samples);
+    result.totalFlights = P * perPlan;
+    const auto shard = static_cast<std::size_t>(st.shardIndex), shards = static_cast<std::size_t>(st.shardCount);
+    for (std::size_t p = 0; p < P; ++p) {
+        const double T = runs[p]->plan.duration_s;
+        for (std::size_t c = 0; c < perPlan; ++c) {
+            const std::size_t index = p * perPlan + c;
+            if (index % shards != shard) continue;
+            FlightCase fc;
+            fc.index = index;
+            fc.plan = static_cast<int>(p);
+            // The draws depend on c only: every plan meets the same fault events (common numbers).
+            if (st.sampling == Sampling::Grid) {
+                const std::size_t m = c / static_cast<std::size_t>(st.times),
+                                  j = c % static_cast<std::size_t>(st.times);
+                fc.mode = static_cast<int>(m);
+                fc.time_s = T * (double(j) + 0.5) / st.times;
+                for (const RotorFault& f : st.modes[m].faults) fc.capacities.push_back(f.capacity);
+            } else {
+                std::uint64_t rng = streamState(st.seed, c, 1);
+                const double pick = unit(rng) * weightSum;
+                std::size_t m = M;
+                double acc = 0;
+                for (std::size_t i = 0; i < M && m == M; ++i)
+                    if (pick < (acc += weights[i])) m = i;
+                while (m == M || weights[m] <= 0) --m;  // rounding at the top end: the last probable mode
+                fc.mode = static_cast<int>(m);
+                fc.time_s = T * unit(rng);
+                for (const RotorFault& f : st.modes[m].faults)
+                    fc.capacities.push_back(st.capacity.kind == CapacityDistribution::Kind::Uniform
+                                                ? st.capacity.low + (st.capacity.high - st.capacity.low) * unit(rng)
+                                                : f.capacity);
+            }
+            std::uint64_t noise = streamState(st.seed, c, 2);
+            fc.noiseSeed = splitmix(noise);
+            cases.push_back(std::move(fc));
+        }
+    }
+
+    // Admissible sets of the modes at their own capacities (Monte Carlo draws compute their own).
+    std::vector<AdmissibleSet> modeSets;
+    for (const FaultCase& m : st.modes)
+        modeSets.push_back(computeAdmissibleSet(airframe, m.capacity(airframe.capacities())));
+
+    const auto fly = [&](const FlightCase& fc, ProgressSink* sink) {
+        const FaultCase& mode = st.modes[static_cast<std::size_t>(fc.mode)];
+        const PlanFlight& flight = flights[static_cast<std::size_t>(fc.plan)];
+        sim::SimulationSettings s = flight.settings;
+        FaultCase drawn = mode;
+        for (std::size_t i = 0; i < mode.faults.size(); ++i) {
+            drawn.faults[i].capacity = fc.capacities[i];
+            s.faults.push_back({.time_s = fc.time_s, .rotor = mode.faults[i].rotor, .capacity = fc.capacities[i]});
+        }
+        s.noise.seed = fc.noiseSeed;
+        const sim::SimulationResult r = sim::runSimulation(airframe, *flight.reference, s, flight.options, sink);
+
+        FlightOutcome o;
+        o.index = fc.index;
+        o.plan = fc.plan;
+        o.mode = fc.mode;
+        o.faultTime_s = fc.time_s;
+        o.capacities = fc.capacities;
+        o.noiseSeed = fc.noiseSeed;
+        double sum = 0;
+        int n = 0;
+        for (const sim::SimulationSample& x : r.samples)
+            if (x.t_s >= fc.time_s - 1e-9) {
+                const double e = x.positionError_m.norm();
+                sum += e * e;
+                ++n;
+                o.maxErrorAfter_m = std::max(o.maxErrorAfter_m, e);
+            }
+        o.rmsErrorAfter_m = n ? std::sqrt(sum / n) : 0.0;
+        if (r.crashed) {
+            o.outcome = Outcome::Crashed;
+            o.crashReason = sim::crashReasonName(r.crashReason);
+            o.crashTime_s = r.crashTime_s;
+        } else {
+            o.outcome = o.maxErrorAfter_m > st.degradedThreshold_m ? Outcome::Degraded : Outcome::Survived;
+        }
+        for (const sim::FaultSettling& f : r.metrics.settling)
+            if (std::abs(f.eventTime_s - fc.time_s) < 1e-12 && f.faultedSettled)
+                o.thetaSettling_s = f.faultedSettlingTime_s;
+        bool ownCapacities = true;
+        for (std::size_t i = 0; i < mode.faults.size(); ++i)
+            ownCapacities = ownCapacities && fc.capacities[i] == mode.faults[i].capacity;
+        o.margin = ownCapacities
+                       ? marginAt(runs[static_cast<std::size_t>(fc.plan)]->plan,
+                                  modeSets[static_cast<std::size_t>(fc.mode)], fc.time_s)
+                       : marginAt(runs[static_cast<std::size_t>(fc.plan)]->plan,
+                                  computeAdmissibleSet(airframe, drawn.capacity(airframe.capacities())), fc.time_s);
+        return o;
+    };
+
+    throwIfCancelled(progress);
+    // The pool: workers take the next flight; the calling thread reports progress and cancels.
+    result.flights.resize(cases.size());
+    const std::size_t total = cases.size();
+    unsigned threads = st.threads > 0 ? unsigned(st.threads) : std::max(1u, std::thread::hardware_concurrency());
+    threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(total, 1)));
+    std::atomic<std::size_t> next{0}, done{0};
+    std::atomic<bool> stop{false};
+    std::mutex mutex;
+    std::condition_variable wake;
+    std::exception_ptr error;
+    std::size_t errorIndex = total;
+    const auto worker = [&] {
+        StopSink sink(stop, progress);
+        for (;;) {
+            if (sink.isCancelled()) break;
+            const std::size_t i = next.fetch_add(1);
+            if (i >= total) break;
+            try {
+                result.flights[i] = fly(cases[i], &sink);
+            } catch (const CancelledError&) {
+                stop = true;
+                break;
+            } catch (...) {
+                std::lock_guard lock(mutex);
+                if (i < errorIndex) {
+                    error = std::current_exception();
+                    errorIndex = i;
+                }
+                stop = true;
+            }
+            done.fetch_add(1);
+            wake.notify_one();
+        }
+        wake.notify_one();
+    };
+    std::vector<std::thread> pool;
+    pool.reserve(threads);
+    for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
+    bool cancelled = false;
+    {
+        std::unique_lock lock(mutex);
+        while (done.load() < total && !stop.load()) {
+            wake.wait_for(lock, std::chrono::milliseconds(100));
+            const std::size_t d = done.load();
+            lock.unlock();
+            reportProgress(progress, total ? double(d) / double(total) : 1.0,
+                           "flight " + std::to_string(d) + " of " + std::to_string(total));
+            if (progress && progress->isCancelled()) {
+                cancelled = true;
+                stop = true;
+            }
+            lock.lock();
+        }
+    }
+    for (std::thread& t : pool) t.join();
+    if (error) std::rethrow_exception(error);
+    if (cancelled || done.load() < total || (progress && progress->isCancelled())) throw CancelledError();
+    summarise(result);
+    reportProgress(progress, 1.0, "done");
+    return result;
+}
+
+}  // namespace mavrisk::campaign

@@ -1,0 +1,274 @@
+// The campaign engine: Wilson intervals, flights against direct plan flights, readiness margins
+// against the stored readiness map, determinism over thread counts, shards merged byte for byte,
+// merge refusals, ideal detection, cancellation. Small: an 8 s plan of a 3 m Viviani curve.
+#include <QtTest>
+
+#include <nlohmann/json.hpp>
+
+#include "core/airframe.h"
+#include "core/campaign/campaign.h"
+#include "core/campaign/campaign_json.h"
+#include "core/flight.h"
+#include "core/planning/mission_json.h"
+#include "core/project.h"
+
+using namespace mavrisk;
+using namespace mavrisk::campaign;
+
+namespace {
+
+Project moderateProject() {
+    Project p = projectFromPreset(*findPreset("octo-ppnnppnn"));
+    p.mission = planning::missionFromJson(nlohmann::json::parse(R"({"duration": 8,
+        "generator": {"type": "viviani", "radius": 3, "base_height": 10, "waypoints": 11}})"));
+    return p;
+}
+
+// RIP and RSP... at a fixed 8 s over modes M1 and M3 (no minimum-time searches: fast).
+const planning::StoredDesign& design() {
+    static const planning::StoredDesign d = [] {
+        const Project p = moderateProject();
+        planning::DesignSettings ds;
+        ds.modes = {parseFaultSpec("M1", 8), parseFaultSpec("M3", 8)};
+        ds.fixedTime_s = 8.0;
+        return runProjectDesign(p, ds);
+    }();
+    return d;
+}
+
+CampaignSettings small() {
+    CampaignSettings s;
+    s.planners = {"RIP", "RCP M3"};
+    s.times = 3;
+    s.threads = 2;
+    return s;  // modes: the design's (M1, M3): 2 plans x 2 modes x 3 times = 12 flights
+}
+
+std::string text(const Project& p, const CampaignResult& r) {
+    return campaignJsonText(r, campaignInputsJson(p, true, r));
+}
+
+CampaignPart part(const std::string& text, const std::string& name) {
+    return campaignPartFromJson(nlohmann::json::parse(text), name);
+}
+
+// Cancels at its 40th poll: inside the first flights (each polls every 256 steps), whatever the timing.
+struct CancelAfterPolls : ProgressSink {
+    mutable std::atomic<int> polls{0};
+    void report(double, std::string_view) override {}
+    bool isCancelled() const override { return ++polls > 40; }
+};
+
+}  // namespace
+
+class TestCampaign : public QObject {
+    Q_OBJECT
+private slots:
+    void wilsonIntervals() {
+        const Proportion half = wilson(5, 10);
+        QCOMPARE(half.fraction, 0.5);
+        QVERIFY(std::abs(half.low - 0.236593) < 1e-6 && std::abs(half.high - 0.763407) < 1e-6);
+        const Proportion all = wilson(10, 10);
+        QVERIFY(std::abs(all.low - 0.722467) < 1e-6);
+        QCOMPARE(all.high, 1.0);
+        const Proportion none = wilson(0, 4);
+        QCOMPARE(none.low, 0.0);
+        QVERIFY(std::abs(none.high - 0.489891) < 1e-6);
+        QCOMPARE(wilson(0, 0).trials, 0);
+    }
+
+    void flightsMatchDirectPlanFlights() {
+        const Project p = moderateProject();
+        const CampaignResult r = runCampaign(p, design(), small());
+        QCOMPARE(r.totalFlights, std::size_t(12));
+        QCOMPARE(int(r.flights.size()), 12);
+        QCOMPARE(r.modes, (std::vector<std::string>{"M1", "M3"}));
+        QCOMPARE(r.plans[1].planner, std::string("RCP M3"));
+        // Flight 4: plan RIP, mode M3 (index 1), time index 1: t = 1.5 T / 3 = T / 2.
+        const FlightOutcome& f = r.flights[4];
+        QCOMPARE(f.plan, 0);
+        QCOMPARE(f.mode, 1);
+        const planning::PlannerRun* rip = planning::findComparisonRun(design().result, "RIP");
+        QCOMPARE(f.faultTime_s, rip->plan.duration_s * 1.5 / 3);
+        // The same flight set up by hand through the core's plan-flight call.
+        sim::SimulationSettings s = planFlightSettings(p);
+        s.noise.seed = f.noiseSeed;
+        const sim::SimulationResult direct =
+            flyPlan(p.airframe, planFlight(p, *rip, {{.time_s = f.faultTime_s, .rotor = 2, .capacity = 0.0}}, s));
+        QCOMPARE(f.outcome == Outcome::Crashed, direct.crashed);
+        double maxAfter = 0;
+        for (const auto& x : direct.samples)
+            if (x.t_s >= f.faultTime_s) maxAfter = std::max(maxAfter, x.positionError_m.norm());
+        QCOMPARE(f.maxErrorAfter_m, maxAfter);
+        QVERIFY(f.thetaSettling_s.has_value() ==
+                (!direct.metrics.settling.empty() && direct.metrics.settling[0].faultedSettled));
+        // The margin between the stored readiness map's two neighbouring samples, linearly.
+        const auto& samples = rip->plan.samples;
+        std::size_t k = 0;
+        while (samples[k + 1].t <= f.faultTime_s) ++k;
+        const std::size_t m3 = 1;  // the design's modes: M1, M3
+        const double w = (f.faultTime_s - samples[k].t) / (samples[k + 1].t - samples[k].t);
+        const double expected = rip->readiness[k][m3] + w * (rip->readiness[k + 1][m3] - rip->readiness[k][m3]);
+        QVERIFY2(std::abs(f.margin - expected) < 1e-9, qPrintable(QString::number(f.margin - expected)));
+
+        // Aggregates: counts add up, the confusion table covers every flight.
+        for (const PlanSummary& ps : r.plans) {
+            QCOMPARE(ps.overall.flights, 6);
+            QCOMPARE(ps.overall.survived + ps.overall.degraded + ps.overall.crashed, 6);
+            const Confusion& c = ps.confusion;
+            QCOMPARE(c.truePositive + c.falsePositive + c.falseNegative + c.trueNegative, 6);
+            QCOMPARE(c.truePositive + c.falseNegative, ps.overall.survived);
+            QCOMPARE(ps.perMode[0].flights + ps.perMode[1].flights, 6);
+            QCOMPARE(ps.overall.survival.fraction, ps.overall.survived / 6.0);
+        }
+        qInfo("RIP survived %d/6, RCP M3 %d/6", r.plans[0].overall.survived, r.plans[1].overall.survived);
+    }
+
+    void deterministicOverThreadsAndShardsMergeByteForByte() {
+        const Project p = moderateProject();
+        CampaignSettings s = small();
+        s.threads = 1;
+        const std::string one = text(p, runCampaign(p, design(), s));
+        s.threads = 3;
+        QCOMPARE(text(p, runCampaign(p, design(), s)), one);
+
+        std::vector<std::string> parts;
+        for (int i = 0; i < 3; ++i) {
+            CampaignSettings sh = s;
+            sh.shardIndex = i;
+            sh.shardCount = 3;
+            const CampaignResult r = runCampaign(p, design(), sh);
+            QCOMPARE(int(r.flights.size()), 4);
+            for (const FlightOutcome& f : r.flights) QCOMPARE(int(f.index % 3), i);
+            parts.push_back(text(p, r));
+            QVERIFY(parts.back().find("\"shard\"") != std::string::npos);
+        }
+        const std::vector<CampaignPart> read = {part(parts[2], "c.json"), part(parts[0], "a.json"),
+                                                part(parts[1], "b.json")};
+        const MergedCampaign merged = mergeCampaignParts(read);
+        QCOMPARE(campaignJsonText(merged.result, merged.inputs), one);
+
+        // Refusals name the shard or the field.
+        const auto refusal = [](const std::vector<CampaignPart>& ps) -> QString {
+            try {
+                mergeCampaignParts(ps);
+            } catch (const ValidationError& e) {
+                return QString::fromStdString(e.what());
+            }
+            return {};
+        };
+        QString m = refusal({read[0], read[1]});
+        QVERIFY2(m.contains("shard 1/3 is missing"), qPrintable(m));
+        m = refusal({read[0], read[1], read[2], read[1]});
+        QVERIFY2(m.contains("shard 0/3 is given twice (a.json and a.json)"), qPrintable(m));
+        CampaignSettings other = s;
+        other.seed = 7;
+        other.shardIndex = 1;
+        other.shardCount = 3;
+        const CampaignPart seeded = part(text(p, runCampaign(p, design(), other)), "seed7.json");
+        m = refusal({read[0], read[1], seeded});
+        QVERIFY2(m.startsWith("inputs.seed: seed7.json differs from c.json: 7 vs 1"), qPrintable(m));
+        m = refusal({part(one, "whole.json"), read[0]});
+        QVERIFY2(m.contains("whole.json is a whole campaign"), qPrintable(m));
+    }
+
+    void monteCarloDrawsByProbabilityAndRange() {
+        const Project p = moderateProject();
+        CampaignSettings s;
+        s.planners = {"RIP"};
+        s.sampling = Sampling::MonteCarlo;
+        s.samples = 6;
+        s.seed = 3;
+        // Rotor 3 fails 9 times as often as rotor 1 (others never): only M1 and M3 can be drawn.
+        s.modes = {parseFaultSpec("M1", 8), parseFaultSpec("M3", 8), parseFaultSpec("M5", 8)};
+        s.rotorFailureProbability = {0.01, 0, 0.09, 0, 0, 0, 0, 0};
+        s.capacity.kind = CapacityDistribution::Kind::Uniform;
+        s.capacity.low = 0.2;
+        s.capacity.high = 0.6;
+        const CampaignResult r = runCampaign(p, design(), s);
+        QCOMPARE(int(r.flights.size()), 6);
+        const double T = r.plans[0].duration_s;
+        for (const FlightOutcome& f : r.flights) {
+            QVERIFY(f.mode != 2);
+            QVERIFY(f.faultTime_s >= 0 && f.faultTime_s < T);
+            QCOMPARE(int(f.capacities.size()), 1);
+            QVERIFY(f.capacities[0] >= 0.2 && f.capacities[0] <= 0.6);
+        }
+        QVERIFY(r.flights[0].noiseSeed != r.flights[1].noiseSeed);
+        // The same draws again (and for another plan: common random numbers).
+        s.planners = {"RIP", "RSP"};
+        const CampaignResult again = runCampaign(p, design(), s);
+        for (int k = 0; k < 6; ++k) {
+            QCOMPARE(again.flights[k].faultTime_s, r.flights[k].faultTime_s);
+            QCOMPARE(again.flights[k + 6].mode, r.flights[k].mode);
+            QCOMPARE(again.flights[k + 6].faultTime_s / again.plans[1].duration_s, r.flights[k].faultTime_s / T);
+        }
+    }
+
+    void idealDetectionBypassesTheEstimator() {
+        const Project p = moderateProject();
+        CampaignSettings s = small();
+        s.planners = {"RIP"};
+        s.modes = {parseFaultSpec("M3", 8)};
+        s.times = 1;
+        s.idealDetection = true;
+        const CampaignResult r = runCampaign(p, design(), s);
+        QVERIFY(r.simulation.idealDetection);
+        QVERIFY(!r.flights[0].thetaSettling_s);  // no estimate to settle
+        // The simulation with ideal detection: theta_hat is the true capacity before and after.
+        sim::SimulationSettings st = planFlightSettings(p);
+        st.idealDetection = true;
+        const planning::PlannerRun* rip = planning::findComparisonRun(design().result, "RIP");
+        const sim::SimulationResult direct =
+            flyPlan(p.airframe, planFlight(p, *rip, {{.time_s = 4.0, .rotor = 2, .capacity = 0.0}}, st));
+        QVERIFY(direct.metrics.settling.empty());
+        for (const auto& x : direct.samples) QCOMPARE(x.thetaHat, x.thetaTrue);
+        QCOMPARE(direct.samples.back().thetaHat[2], 0.0);
+    }
+
+    void badSettingsNameTheField() {
+        const Project p = moderateProject();
+        const auto message = [&](CampaignSettings s) -> QString {
+            try {
+                runCampaign(p, design(), s);
+            } catch (const ValidationError& e) {
+                return QString::fromStdString(e.what());
+            }
+            return {};
+        };
+        CampaignSettings s = small();
+        s.times = 0;
+        QVERIFY(message(s).startsWith("times: must be at least 1"));
+        s = small();
+        s.shardIndex = 3;
+        s.shardCount = 2;
+        QVERIFY(message(s).startsWith("shard: must be i/N"));
+        s = small();
+        s.planners = {"RIP", "RCP M7"};
+        QVERIFY2(message(s).startsWith("planners[1]: no planner \"RCP M7\""), qPrintable(message(s)));
+        s = small();
+        s.modes = {FaultCase{{RotorFault{8, 0}}}};
+        QVERIFY2(message(s).startsWith("modes[0]: rotor 9 does not exist"), qPrintable(message(s)));
+        Project noMission = p;
+        noMission.mission.reset();
+        try {
+            runCampaign(noMission, design(), small());
+            QFAIL("a project without a mission was accepted");
+        } catch (const ValidationError& e) {
+            QCOMPARE(QString::fromStdString(e.field()), QString("mission"));
+        }
+    }
+
+    void cancels() {
+        const Project p = moderateProject();
+        CancelFlag cancelled;
+        cancelled.cancel();
+        QVERIFY_THROWS_EXCEPTION(CancelledError, runCampaign(p, design(), small(), &cancelled));
+        CancelAfterPolls later;
+        QVERIFY_THROWS_EXCEPTION(CancelledError, runCampaign(p, design(), small(), &later));
+        QVERIFY(later.polls.load() < 200);  // stopped inside the first flights, not after all 12
+    }
+};
+
+QTEST_APPLESS_MAIN(TestCampaign)
+#include "test_campaign.moc"
