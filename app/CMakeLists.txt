@@ -7,9 +7,10 @@ add_library(mavrisk_cli STATIC
   cli_paper_check.cpp
   cli_simulate.cpp
   cli_plan.cpp
+  cli_campaign.cpp
 )
 target_include_directories(mavrisk_cli PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(mavrisk_cli PUBLIC mavrisk_core mavrisk_options)
+target_link_libraries(mavrisk_cli PUBLIC mavrisk_core mavrisk_campaign mavrisk_options)
 target_compile_definitions(mavrisk_cli PRIVATE
   MAVRISK_RESOURCE_DIR="${MAVRISK_RESOURCE_DIR}" MAVRISK_PROJECTS_DIR="${MAVRISK_PROJECTS_DIR}")
 

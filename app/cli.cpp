@@ -15,6 +15,7 @@ const std::vector<Command>& commands() {
         {"paper-check", "the paper's Tables 1-7, printed vs computed, cell by cell", runPaperCheck},
         {"simulate", "closed-loop flight with mid-flight rotor faults, PD + allocation + RLS (Sec. 4)", runSimulate},
         {"plan", "RIP, RCP, RSP and RSP* planners with the design procedure (a)-(f) of Sec. 5", runPlan},
+        {"campaign", "fault campaigns: every fault at many moments flown, survival per plan, shards", runCampaign},
     };
     return table;
 }

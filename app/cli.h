@@ -43,5 +43,6 @@ int runPreset(const Args&, std::ostream&, std::ostream&);
 int runPaperCheck(const Args&, std::ostream&, std::ostream&);
 int runSimulate(const Args&, std::ostream&, std::ostream&);
 int runPlan(const Args&, std::ostream&, std::ostream&);
+int runCampaign(const Args&, std::ostream&, std::ostream&);
 
 }  // namespace mavrisk::cli

@@ -1,0 +1,314 @@
+// mavrisk campaign: many closed-loop flights of the project's plans with rotor faults injected
+// (every fault at every moment, or Monte Carlo), survival per plan and mode, the readiness
+// prediction checked; sharded runs and their merge.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+#include <tuple>
+
+#include "app/cli.h"
+#include "core/campaign/campaign.h"
+#include "core/campaign/campaign_json.h"
+#include "core/errors.h"
+#include "core/planning/design_store.h"
+#include "core/project.h"
+
+namespace mavrisk::cli {
+
+namespace {
+
+const char* kHelp =
+    "Usage: mavrisk campaign PROJECT [--planners all|RIP,RSP,...] [--modes LIST|--all-single|--all-double]\n"
+    "                        [--times K | --samples N] [--seed S] [--ideal-detection] [--jobs J]\n"
+    "                        [--shard i/N] [--capacity uniform:LOW:HIGH] [--degraded-threshold M]\n"
+    "                        [--json FILE|-] [--csv FILE|-]\n"
+    "       mavrisk campaign merge PART.json... -o FILE.json [--csv FILE|-]\n"
+    "\n"
+    "Flies the project's plans (its stored design's planners at the comparison time, or the design\n"
+    "procedure run first with the project's planner block, as `mavrisk plan`) in the closed-loop\n"
+    "6-DOF simulation with one fault per flight, and counts per plan and mode how often the vehicle\n"
+    "survived, degraded (tracking error after the fault above the threshold) or crashed, with Wilson\n"
+    "95 % intervals, and how well the readiness margin (>= 0: predicted survivable) predicted it.\n"
+    "Flights use the plan-flight settings of `mavrisk simulate --plan` (the simulation block; exact\n"
+    "attitude reference and 89 deg tilt limit unless it names others; RLS as the block says).\n"
+    "  --planners LIST   comma-separated planner names (RIP, \"RCP M1\", RSP, RSP*; default all)\n"
+    "  --modes LIST      fault modes, comma-separated names (M1,M16,M3@40%; default: the design's modes)\n"
+    "  --all-single      every single rotor fault;  --all-double  every double rotor fault\n"
+    "  --times K         grid (default K = 50): every mode at K times t_j = (j + 1/2) T / K\n"
+    "  --samples N       Monte Carlo: N flights per plan, the mode drawn by the planner block's\n"
+    "                    rotor failure probabilities (uniform without them), the time uniform over\n"
+    "                    [0, T), the capacities as --capacity says, a sensor-noise seed per flight\n"
+    "  --capacity uniform:LOW:HIGH  Monte Carlo: each faulted rotor keeps a capacity uniform in\n"
+    "                    [LOW, HIGH] (default: the mode's own, 0 = failed)\n"
+    "  --seed S          seed of the draws and of the noise seeds (default 1)\n"
+    "  --ideal-detection the controller is told the true capacities at the fault time (no RLS)\n"
+    "  --degraded-threshold M  metres of tracking error after the fault above which a flight that\n"
+    "                    did not crash counts as degraded (default 1)\n"
+    "  --jobs J          threads (default: every core); the result does not depend on J\n"
+    "  --shard i/N       fly only the flights whose index k has k mod N = i (0 <= i < N); the parts\n"
+    "                    of all N shards merge into the one-process result, byte for byte\n"
+    "  --json FILE       the result (fields in the README); - for standard output\n"
+    "  --csv FILE        one row per flight; - for standard output\n"
+    "merge: reads the parts of one sharded campaign, refuses parts of different inputs (naming the\n"
+    "field), of different shardings, missing or duplicated shards, and writes the whole result.\n"
+    "Without --json/--csv - a summary table is printed.\n"
+    "Exit codes: 0 done, 1 bad input (project, planner, mode, part), 2 usage.\n";
+
+int parseCount(const std::string& text, const std::string& flag) {
+    char* end = nullptr;
+    const long v = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || v < 1 || v > 100000000)
+        throw UsageError{flag + " needs a whole number >= 1, got '" + text + "'"};
+    return static_cast<int>(v);
+}
+
+double parseReal(const std::string& text, const std::string& what) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(v))
+        throw UsageError{what + " needs a number, got '" + text + "'"};
+    return v;
+}
+
+std::pair<int, int> parseShard(const std::string& text) {
+    const auto slash = text.find('/');
+    const auto whole = [](const std::string& s, long& v) {
+        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 9) return false;
+        v = std::strtol(s.c_str(), nullptr, 10);
+        return true;
+    };
+    long i = 0, n = 0;
+    if (slash == std::string::npos || !whole(text.substr(0, slash), i) || !whole(text.substr(slash + 1), n) || n < 1 ||
+        i >= n)
+        throw UsageError{"--shard needs i/N with whole numbers 0 <= i < N (e.g. 0/4), got '" + text + "'"};
+    return {static_cast<int>(i), static_cast<int>(n)};
+}
+
+std::vector<std::string> splitList(const std::string& list) {
+    std::vector<std::string> out;
+    std::stringstream ss(list);
+    std::string item;
+    while (std::getline(ss, item, ','))
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+std::string fmt(const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+std::string pad(std::string s, std::size_t w) {
+    s.append(s.size() < w ? w - s.size() : 1, ' ');
+    return s;
+}
+
+void printSummary(const campaign::CampaignResult& r, const std::string& source, std::ostream& out) {
+    const campaign::CampaignSettings& s = r.settings;
+    out << "Campaign: " << r.totalFlights << " flights"
+        << (s.shardCount > 1 ? " (this shard " + std::to_string(s.shardIndex) + "/" + std::to_string(s.shardCount) +
+                                   ": " + std::to_string(r.flights.size()) + ")"
+                             : std::string())
+        << ", " << r.plans.size() << " plans x "
+        << (s.sampling == campaign::Sampling::Grid
+                ? std::to_string(r.modes.size()) + " modes x " + std::to_string(s.times) + " fault times"
+                : std::to_string(s.samples) + " Monte Carlo draws")
+        << ", "
+        << (s.idealDetection                  ? "ideal detection"
+            : r.simulation.estimation.enabled ? "RLS"
+                                              : "no estimation")
+        << ", degraded above " << s.degradedThreshold_m << " m; plans from " << source << "\n\n";
+    out << pad("plan", 16) << pad("T [s]", 8) << pad("flights", 9) << pad("survived", 10) << pad("degraded", 10)
+        << pad("crashed", 9) << pad("survival [95 % CI]", 24) << "margin>=0: surv / not   margin<0: surv / not\n";
+    for (const campaign::PlanSummary& p : r.plans) {
+        const campaign::OutcomeCounts& o = p.overall;
+        out << pad(p.planner, 16) << pad(fmt("%.2f", p.duration_s), 8) << pad(std::to_string(o.flights), 9)
+            << pad(std::to_string(o.survived), 10) << pad(std::to_string(o.degraded), 10)
+            << pad(std::to_string(o.crashed), 9)
+            << pad(fmt("%.1f %%", 100 * o.survival.fraction) + " [" + fmt("%.1f", 100 * o.survival.low) + ", " +
+                       fmt("%.1f", 100 * o.survival.high) + "]",
+                   24)
+            << pad(std::to_string(p.confusion.truePositive) + " / " + std::to_string(p.confusion.falsePositive), 23)
+            << std::to_string(p.confusion.falseNegative) << " / " << std::to_string(p.confusion.trueNegative) << "\n";
+    }
+    out << "\nSurvival per mode [%]:\n" << pad("plan", 16);
+    for (const std::string& m : r.modes) out << pad(m, 8);
+    out << "\n";
+    for (const campaign::PlanSummary& p : r.plans) {
+        out << pad(p.planner, 16);
+        for (const campaign::OutcomeCounts& c : p.perMode)
+            out << pad(c.flights ? fmt("%.0f", 100 * c.survival.fraction) : std::string("-"), 8);
+        out << "\n";
+    }
+}
+
+int runMerge(const Args& args, std::ostream& out) {
+    std::vector<std::string> inputs;
+    std::string output, csvTarget, value;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+        if (takeValue(args, i, "-o", value) || takeValue(args, i, "--output", value))
+            output = value;
+        else if (takeValue(args, i, "--csv", value))
+            csvTarget = value;
+        else if (!args[i].empty() && args[i][0] == '-')
+            throw UsageError{"unknown option '" + args[i] + "'"};
+        else
+            inputs.push_back(args[i]);
+    }
+    if (inputs.empty()) throw UsageError{"merge needs the part files (PART.json...)"};
+    if (output.empty()) throw UsageError{"merge needs -o FILE.json"};
+    if (output == "-" && csvTarget == "-") throw UsageError{"only one of -o and --csv can go to standard output"};
+    std::vector<campaign::CampaignPart> parts;
+    for (const std::string& path : inputs) {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw FileError(path + ": cannot be opened for reading");
+        std::ostringstream ss;
+        ss << in.rdbuf();
+        nlohmann::json j;
+        try {
+            j = nlohmann::json::parse(ss.str());
+        } catch (const nlohmann::json::parse_error& e) {
+            throw FileError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+        }
+        parts.push_back(campaign::campaignPartFromJson(j, path));
+    }
+    const campaign::MergedCampaign merged = campaign::mergeCampaignParts(parts);
+    writeOutput(output, campaign::campaignJsonText(merged.result, merged.inputs), out);
+    if (!csvTarget.empty()) writeOutput(csvTarget, campaign::campaignCsv(merged.result), out);
+    if (output != "-" && csvTarget != "-")
+        out << "merged " << parts.size() << " parts (" << merged.result.flights.size() << " flights) into " << output
+            << "\n";
+    return kExitOk;
+}
+
+}  // namespace
+
+int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
+    if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
+        out << kHelp;
+        return kExitOk;
+    }
+    if (!args.empty() && args[0] == "merge") return runMerge(args, out);
+
+    std::string projectPath, jsonTarget, csvTarget, value, modeList, planners;
+    int modeOrder = 0;
+    campaign::CampaignSettings settings;
+    bool haveTimes = false, haveSamples = false, haveCapacity = false;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (takeValue(args, i, "--planners", value)) {
+            planners = value;
+        } else if (takeValue(args, i, "--modes", value)) {
+            modeList = value;
+        } else if (args[i] == "--all-single") {
+            modeOrder = 1;
+        } else if (args[i] == "--all-double") {
+            modeOrder = 2;
+        } else if (takeValue(args, i, "--times", value)) {
+            settings.times = parseCount(value, "--times");
+            haveTimes = true;
+        } else if (takeValue(args, i, "--samples", value)) {
+            settings.samples = parseCount(value, "--samples");
+            haveSamples = true;
+        } else if (takeValue(args, i, "--seed", value)) {
+            if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos || value.size() > 19)
+                throw UsageError{"--seed needs a whole number >= 0, got '" + value + "'"};
+            settings.seed = std::strtoull(value.c_str(), nullptr, 10);
+        } else if (args[i] == "--ideal-detection") {
+            settings.idealDetection = true;
+        } else if (takeValue(args, i, "--jobs", value)) {
+            settings.threads = parseCount(value, "--jobs");
+        } else if (takeValue(args, i, "--shard", value)) {
+            std::tie(settings.shardIndex, settings.shardCount) = parseShard(value);
+        } else if (takeValue(args, i, "--capacity", value)) {
+            const std::vector<std::string> parts = [&] {
+                std::vector<std::string> p;
+                std::stringstream ss(value);
+                std::string item;
+                while (std::getline(ss, item, ':')) p.push_back(item);
+                return p;
+            }();
+            if (parts.size() != 3 || parts[0] != "uniform")
+                throw UsageError{"--capacity needs uniform:LOW:HIGH (e.g. uniform:0:0.5), got '" + value + "'"};
+            settings.capacity.kind = campaign::CapacityDistribution::Kind::Uniform;
+            settings.capacity.low = parseReal(parts[1], "--capacity LOW");
+            settings.capacity.high = parseReal(parts[2], "--capacity HIGH");
+            if (!(settings.capacity.low >= 0 && settings.capacity.low <= settings.capacity.high &&
+                  settings.capacity.high <= 1))
+                throw UsageError{"--capacity needs 0 <= LOW <= HIGH <= 1, got '" + value + "'"};
+            haveCapacity = true;
+        } else if (takeValue(args, i, "--degraded-threshold", value)) {
+            settings.degradedThreshold_m = parseReal(value, "--degraded-threshold");
+            if (!(settings.degradedThreshold_m > 0))
+                throw UsageError{"--degraded-threshold needs a positive number of metres, got '" + value + "'"};
+        } else if (takeValue(args, i, "--json", value)) {
+            jsonTarget = value;
+        } else if (takeValue(args, i, "--csv", value)) {
+            csvTarget = value;
+        } else {
+            takeProjectArgument(args[i], projectPath);
+        }
+    }
+    if (projectPath.empty()) throw UsageError{"no project file given"};
+    if (haveTimes && haveSamples) throw UsageError{"--times and --samples exclude each other"};
+    if (haveCapacity && !haveSamples) throw UsageError{"--capacity needs --samples (Monte Carlo)"};
+    if (!modeList.empty() && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
+    if (jsonTarget == "-" && csvTarget == "-")
+        throw UsageError{"only one of --csv and --json can go to standard output"};
+    settings.sampling = haveSamples ? campaign::Sampling::MonteCarlo : campaign::Sampling::Grid;
+
+    const Project project = loadProject(projectPath);
+    const int rotors = project.airframe.rotorCount();
+    if (!project.mission)
+        throw ValidationError("mission",
+                              "the project has no mission block: a campaign flies the plans of the "
+                              "project's own mission (add one, e.g. in the studio's Mission dock)");
+    if (!modeList.empty()) {
+        for (const std::string& spec : splitList(modeList)) {
+            try {
+                settings.modes.push_back(parseFaultSpec(spec, rotors));
+            } catch (const ValidationError& e) {
+                throw ValidationError("--modes", e.what());
+            }
+            if (settings.modes.back().order() == 0) throw ValidationError("--modes", spec + " names no failed rotor");
+        }
+    } else if (modeOrder) {
+        for (const FaultCase& f : enumerateFaultCases(rotors, modeOrder))
+            if (f.order() == modeOrder) settings.modes.push_back(f);
+    }
+    if (settings.sampling == campaign::Sampling::MonteCarlo && project.planner)
+        settings.rotorFailureProbability = project.planner->rotorFailureProbability;
+
+    // The plans: the stored design, or the design procedure now (as `mavrisk plan`).
+    const bool stored = project.design != nullptr;
+    const planning::StoredDesign design =
+        stored ? *project.design : runProjectDesign(project, projectDesignSettings(project));
+    if (!planners.empty() && planners != "all") {
+        std::string available;
+        for (const planning::PlannerRun& r : design.result.atComparison)
+            if (r.plan.trajectory) available += (available.empty() ? "" : ", ") + r.name;
+        for (const std::string& name : splitList(planners)) {
+            const planning::PlannerRun* r = planning::findComparisonRun(design.result, name);
+            if (!r || !r->plan.trajectory)
+                throw ValidationError("--planners",
+                                      "no planner \"" + name + "\" with a plan in " +
+                                          (stored ? "the project's stored design" : "the design run now") +
+                                          " (planners: " + available + ")");
+            settings.planners.push_back(name);
+        }
+    }
+
+    const campaign::CampaignResult result = campaign::runCampaign(project, design, settings);
+    const nlohmann::json inputs = campaign::campaignInputsJson(project, stored, result);
+    if (!jsonTarget.empty()) writeOutput(jsonTarget, campaign::campaignJsonText(result, inputs), out);
+    if (!csvTarget.empty()) writeOutput(csvTarget, campaign::campaignCsv(result), out);
+    if (jsonTarget != "-" && csvTarget != "-")
+        printSummary(result, stored ? "the project's stored design" : "the design procedure run now", out);
+    return kExitOk;
+}
+
+}  // namespace mavrisk::cli

@@ -1,0 +1,156 @@
+// `mavrisk campaign` and `campaign merge`: the built executable on the moderate sample project, the
+// Slurm scripts' shard / merge logic run locally (bash, no Slurm), every bad-input case of issue 13.
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace {
+
+struct Run {
+    int code = -1;
+    QString out, err;
+};
+
+Run run(const QString& program, const QStringList& args, const QProcessEnvironment& env = {}) {
+    QProcess p;
+    if (!env.isEmpty()) p.setProcessEnvironment(env);
+    p.start(program, args);
+    Run r;
+    if (!p.waitForFinished(300000)) return r;
+    r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2;
+    r.out = QString::fromUtf8(p.readAllStandardOutput());
+    r.err = QString::fromUtf8(p.readAllStandardError());
+    return r;
+}
+Run mavrisk(const QStringList& args) { return run(MAVRISK_CLI, args); }
+
+QByteArray readAll(const QString& path) {
+    QFile f(path);
+    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
+const QString kModerate = MAVRISK_SOURCE_DIR "/projects/octo-moderate.json";
+const QString kScripts = MAVRISK_SOURCE_DIR "/scripts";
+// 2 plans x 2 modes x 2 times = 8 flights of a 10 s plan.
+const QStringList kSmall = {"--planners", "RIP,RCP M3", "--times", "2"};
+
+}  // namespace
+
+class TestCampaignCli : public QObject {
+    Q_OBJECT
+    QTemporaryDir dir_;
+    QString project_;  // the moderate project with a stored design over M1, M3 at 10 s
+
+private slots:
+    void initTestCase() {
+        QVERIFY(dir_.isValid());
+        project_ = dir_.filePath("moderate.json");
+        const Run r = mavrisk({"plan", kModerate, "--modes", "M1,M3", "--time", "10", "--save-results", project_});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+    }
+
+    void helpDescribesTheCommand() {
+        const Run r = mavrisk({"campaign", "--help"});
+        QCOMPARE(r.code, 0);
+        QVERIFY(r.out.startsWith("Usage: mavrisk campaign PROJECT"));
+        QVERIFY(r.out.contains("mavrisk campaign merge PART.json... -o FILE.json"));
+        QVERIFY(mavrisk({"--help"}).out.contains("campaign"));
+    }
+
+    // One run, then the same campaign as three shards through the Slurm task script (run by bash
+    // with the array variables set by hand) and the merge job script: the same bytes.
+    void scriptsShardAndMergeByteForByte() {
+        const QString one = dir_.filePath("one.json"), csv = dir_.filePath("one.csv");
+        const Run r = mavrisk(QStringList{"campaign", project_} + kSmall + QStringList{"--json", one, "--csv", csv});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY2(r.out.contains("Campaign: 8 flights") && r.out.contains("RCP M3"), qPrintable(r.out));
+        const QJsonObject o = QJsonDocument::fromJson(readAll(one)).object();
+        QCOMPARE(o["format"].toString(), QString("mavrisk-campaign"));
+        QCOMPARE(o["total_flights"].toInt(), 8);
+        QVERIFY(!o.contains("shard"));
+        QCOMPARE(o["flights"].toArray().size(), 8);
+        QCOMPARE(o["plans"].toArray().at(1).toObject()["planner"].toString(), QString("RCP M3"));
+        QCOMPARE(QString::fromUtf8(readAll(csv)).count('\n'), 9);  // header + 8 flights
+
+        const QString out = dir_.filePath("parts");
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("PROJECT", project_);
+        env.insert("OUT", out);
+        env.insert("SHARDS", "3");
+        env.insert("MAVRISK", MAVRISK_CLI);
+        env.insert("CAMPAIGN_ARGS", "--planners \"RIP,RCP M3\" --times 2");
+        for (int i = 0; i < 3; ++i) {
+            env.insert("SLURM_ARRAY_TASK_ID", QString::number(i));
+            const Run shard = run("bash", {kScripts + "/campaign-shard.sh"}, env);
+            QVERIFY2(shard.code == 0, qPrintable(shard.err));
+            QVERIFY(QFile::exists(out + QString("/part-%1.json").arg(i)));
+        }
+        const QJsonObject part1 = QJsonDocument::fromJson(readAll(out + "/part-1.json")).object();
+        QCOMPARE(part1["shard"].toObject()["index"].toInt(), 1);
+        QCOMPARE(part1["flights"].toArray().size(), 3);  // indices 1, 4, 7
+        const Run merge = run("bash", {kScripts + "/campaign-merge.sh"}, env);
+        QVERIFY2(merge.code == 0, qPrintable(merge.err));
+        QCOMPARE(readAll(out + "/campaign.json"), readAll(one));
+        QCOMPARE(readAll(out + "/campaign.csv"), readAll(csv));
+
+        // The merge refuses a missing shard, a duplicated one and parts of other inputs, writing nothing.
+        const QString merged = dir_.filePath("merged.json");
+        const auto refused = [&](const QStringList& parts, const QString& what) {
+            const Run m = mavrisk(QStringList{"campaign", "merge"} + parts + QStringList{"-o", merged});
+            QVERIFY2(m.code == 1 && m.err.contains(what) && m.err.count('\n') == 1, qPrintable(m.err));
+            QVERIFY(!QFile::exists(merged));
+        };
+        refused({out + "/part-0.json", out + "/part-2.json"}, "shard 1/3 is missing");
+        refused({out + "/part-0.json", out + "/part-1.json", out + "/part-1.json", out + "/part-2.json"},
+                "shard 1/3 is given twice");
+        const QString seeded = dir_.filePath("seed2.json");
+        QCOMPARE(mavrisk(QStringList{"campaign", project_} + kSmall +
+                         QStringList{"--seed", "2", "--shard", "1/3", "--json", seeded})
+                     .code,
+                 0);
+        refused({out + "/part-0.json", seeded, out + "/part-2.json"}, "inputs.seed:");
+        refused({out + "/part-0.json", dir_.filePath("absent.json")}, "absent.json: cannot be opened");
+    }
+
+    void badInput_data() {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<int>("code");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("K = 0") << QStringList{"--times", "0"} << 2 << "--times needs a whole number >= 1, got '0'";
+        QTest::newRow("K < 0") << QStringList{"--times", "-3"} << 2 << "--times needs a whole number";
+        QTest::newRow("N = 0") << QStringList{"--samples", "0"} << 2 << "--samples needs a whole number";
+        QTest::newRow("N < 0") << QStringList{"--samples", "-1"} << 2 << "--samples needs a whole number";
+        QTest::newRow("shard 3/2") << QStringList{"--shard", "3/2"} << 2 << "--shard needs i/N";
+        QTest::newRow("shard 0/0") << QStringList{"--shard", "0/0"} << 2 << "got '0/0'";
+        QTest::newRow("shard -1/4") << QStringList{"--shard", "-1/4"} << 2 << "got '-1/4'";
+        QTest::newRow("shard a/b") << QStringList{"--shard", "a/b"} << 2 << "got 'a/b'";
+        QTest::newRow("unknown plan") << QStringList{"--planners", "RIP,RCP M7"} << 1
+                                      << "--planners: no planner \"RCP M7\"";
+        QTest::newRow("rotor out of range") << QStringList{"--modes", "M1,M9"} << 1 << "--modes";
+        QTest::newRow("no mission") << QStringList{"NO-MISSION"} << 1 << "mission: the project has no mission";
+    }
+    void badInput() {
+        QFETCH(QStringList, args);
+        QFETCH(int, code);
+        QFETCH(QString, message);
+        const QString json = dir_.filePath("bad.json");
+        QStringList all{"campaign"};
+        if (args == QStringList{"NO-MISSION"})
+            all << MAVRISK_SOURCE_DIR "/projects/quad-pnpn.json";
+        else
+            all << project_ << args;
+        all << "--json" << json;
+        const Run r = mavrisk(all);
+        QCOMPARE(r.code, code);
+        QVERIFY2(r.err.contains(message), qPrintable(r.err));
+        QCOMPARE(r.err.count('\n'), 1);
+        QVERIFY(!QFile::exists(json));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCampaignCli)
+#include "test_campaign_cli.moc"
