@@ -70,7 +70,10 @@ int requireInt(const json& obj, const std::string& key, const std::string& path)
 
 Plan planFromJson(const json& j, const std::string& path) {
     Plan p;
-    p.duration_s = requirePositive(j, "duration", path);
+    // 0: never planned (with a fixed time the minimum-time runs are skipped and keep T = 0).
+    p.duration_s = requireNumber(j, "duration", path);
+    if (p.duration_s < 0)
+        throw ValidationError(join(path, "duration"), "must not be negative, got " + describe(j.at("duration")));
     p.status = statusFromName(requireString(j, "status", path), join(path, "status"));
     p.passesWaypoints = optionalBool(j, "passes_waypoints", path, false);
     p.maxPositionDeviation_m = requireNumber(j, "max_position_deviation", path);
