@@ -1,5 +1,7 @@
 #include "core/planning/design_store.h"
 
+#include <cmath>
+
 #include "core/errors.h"
 #include "core/json_fields.h"
 
@@ -36,6 +38,9 @@ json planToJson(const Plan& p, bool withSamples) {
                 {"complementarity", p.kkt.complementarity},
                 {"dual_sign", p.kkt.dualSign}}},
               {"message", p.message}};
+    // Results stored before the certified solver carry no dual bound (read back as NaN, not written).
+    if (std::isfinite(p.kkt.dualBound)) j["kkt"]["dual_bound"] = p.kkt.dualBound;
+    if (std::isfinite(p.kkt.dualityGap)) j["kkt"]["duality_gap"] = p.kkt.dualityGap;
     if (withSamples && p.trajectory) {
         json axes = json::array();
         for (int a = 0; a < 4; ++a) {
@@ -89,6 +94,8 @@ Plan planFromJson(const json& j, const std::string& path) {
     p.kkt.primal = requireNumber(kkt, "primal", kp);
     p.kkt.complementarity = requireNumber(kkt, "complementarity", kp);
     p.kkt.dualSign = requireNumber(kkt, "dual_sign", kp);
+    p.kkt.dualBound = optionalNumber(kkt, "dual_bound", kp, std::nan(""));
+    p.kkt.dualityGap = optionalNumber(kkt, "duality_gap", kp, std::nan(""));
     p.message = requireString(j, "message", path);
     if (!j.contains("trajectory")) return p;
 

@@ -196,7 +196,7 @@ PlanModel buildPlanModel(const PlanningContext& ctx, double T) {
                 for (int q = 0; q <= b.degree(); ++q)
                     m.qp.H(vp, varOf(m, a, first + q)) += 2.0 * wp.weight * ders(0, p) * ders(0, q);
             }
-            m.objectiveConstant += wp.weight * wp.q[a] * wp.q[a];
+            m.qp.constant += wp.weight * wp.q[a] * wp.q[a];
         }
     }
 
@@ -297,7 +297,7 @@ Plan solvePlan(const PlanningContext& ctx, const PlanModel& model, const Constra
     plan.workingSetRounds = r.workingSetRounds;
     plan.workingSetRows = r.workingSetRows;
     plan.kkt = r.kkt;
-    plan.objective = r.objective + model.objectiveConstant;
+    plan.objective = r.objective;
     plan.constraintCount = qp.constraintCount();
     plan.message = r.message;
     if (r.status == QpStatus::Infeasible)

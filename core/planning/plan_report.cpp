@@ -31,24 +31,27 @@ const PlannerRun* searchedByName(const DesignResult& r, const std::string& name)
 
 json runJson(const DesignResult& r, const PlannerRun& run, const ReportOptions& o) {
     const Plan& p = run.plan;
-    json j = {
-        {"name", run.name},
-        {"time", p.duration_s},
-        {"feasible", p.feasible()},
-        {"status", qpStatusName(p.status)},
-        {"passes_waypoints", p.passesWaypoints},
-        {"e_R", p.eR_m},
-        {"e_R_per_waypoint", p.eR_m / p.waypointCount},
-        {"e_psi", p.ePsi_rad},
-        {"e_psi_per_waypoint", p.ePsi_rad / p.waypointCount},
-        {"max_position_deviation", p.maxPositionDeviation_m},
-        {"max_yaw_deviation", p.maxYawDeviation_rad},
-        {"objective", p.objective},
-        {"inequalities_per_sample", run.facetsPerSample},
-        {"constraints", p.constraintCount},
-        {"iterations", p.iterations},
-        {"kkt",
-         {{"stationarity", p.kkt.stationarity}, {"primal", p.kkt.primal}, {"complementarity", p.kkt.complementarity}}}};
+    json j = {{"name", run.name},
+              {"time", p.duration_s},
+              {"feasible", p.feasible()},
+              {"status", qpStatusName(p.status)},
+              {"passes_waypoints", p.passesWaypoints},
+              {"e_R", p.eR_m},
+              {"e_R_per_waypoint", p.eR_m / p.waypointCount},
+              {"e_psi", p.ePsi_rad},
+              {"e_psi_per_waypoint", p.ePsi_rad / p.waypointCount},
+              {"max_position_deviation", p.maxPositionDeviation_m},
+              {"max_yaw_deviation", p.maxYawDeviation_rad},
+              {"objective", p.objective},
+              {"inequalities_per_sample", run.facetsPerSample},
+              {"constraints", p.constraintCount},
+              {"iterations", p.iterations},
+              {"kkt",
+               {{"stationarity", p.kkt.stationarity},
+                {"primal", p.kkt.primal},
+                {"complementarity", p.kkt.complementarity},
+                {"duality_gap", p.kkt.dualityGap},
+                {"dual_bound", p.kkt.dualBound}}}};
     const PlannerRun* searched = run.searched ? &run : searchedByName(r, run.name);
     j["t_min"] = searched ? timeOrNull(searched->tMin_s) : json(nullptr);
     if (!p.message.empty()) j["message"] = p.message;

@@ -145,8 +145,7 @@ struct PlanModel {
     std::vector<BSplineBasis> bases;
     std::vector<int> varOffset, varCount, tied;  // per axis
     std::vector<double> sampleTimes, waypointTimes, psiRef;
-    StructuredQp qp;
-    double objectiveConstant = 0;  // sum alpha_i |q_i|^2
+    StructuredQp qp;  // qp.constant = sum alpha_i |q_i|^2: qp's objective is eq. (48)'s cost
     Eigen::VectorXd controlPointsOf(const Eigen::VectorXd& x, int axis) const;
 };
 PlanModel buildPlanModel(const PlanningContext& ctx, double duration_s);

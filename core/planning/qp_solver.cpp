@@ -3,9 +3,11 @@
 #include <nlopt.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 namespace mavrisk::planning {
@@ -185,6 +187,47 @@ struct Operator {
     }
 };
 
+// H factorised once: the unconstrained optimum, the dual function and the polish all solve with it.
+struct HessianFactor {
+    Eigen::LDLT<Eigen::MatrixXd> ldlt;
+    explicit HessianFactor(const Eigen::MatrixXd& H) {
+        ldlt.compute(H);
+        if (ldlt.info() != Eigen::Success || (H.size() && !(ldlt.vectorD().minCoeff() > 0))) {
+            Eigen::MatrixXd Hr = H;
+            Hr.diagonal().array() += 1e-12 * std::max(1.0, H.diagonal().cwiseAbs().maxCoeff());
+            ldlt.compute(Hr);
+        }
+    }
+    template <typename T>
+    auto solve(const T& v) const {
+        return ldlt.solve(v);
+    }
+};
+
+// 1/2 x'Hx + g'x + constant accumulated in extended precision: in the planners the terms are ~1e5
+// and the sum ~0.04, so a double evaluation keeps only ~8 digits.
+double objectiveOf(const StructuredQp& qp, const Eigen::VectorXd& x) {
+    long double sum = qp.constant;
+    const Eigen::Index n = x.size();
+    for (Eigen::Index j = 0; j < n; ++j) {
+        long double hx = 0;
+        for (Eigen::Index i = 0; i < n; ++i) hx += static_cast<long double>(qp.H(i, j)) * x[i];
+        sum += (0.5L * hx + qp.g[j]) * x[j];
+    }
+    return static_cast<double>(sum);
+}
+
+// The scale the duality gap is measured against: the objective itself (constant included), or its
+// rise above the unconstrained optimum f0 when that is larger (objectives near zero).
+double gapScale(double f, double f0) { return std::max({std::abs(f), f - f0, std::numeric_limits<double>::min()}); }
+
+// 1 + |b_i| for every row of op (the units of the row: N, N m, m, m/s, ...).
+Eigen::VectorXd rowScales(const Operator& op) {
+    Eigen::VectorXd minusB;
+    op.residual(Eigen::VectorXd::Zero(op.n), minusB);
+    return (1.0 + minusB.array().abs()).matrix();
+}
+
 double maxStep(const Eigen::VectorXd& v, const Eigen::VectorXd& dv) {
     double alpha = 1.0;
     for (Eigen::Index i = 0; i < v.size(); ++i)
@@ -193,16 +236,29 @@ double maxStep(const Eigen::VectorXd& v, const Eigen::VectorXd& dv) {
 }
 
 struct IpmOutput {
-    Eigen::VectorXd z, lambda;
+    Eigen::VectorXd z, lambda, s;
     int iterations = 0;
     bool converged = false;
+    bool finished = false;  // GapMeasure::tryFinish accepted an iterate
     double merit = 0;
     std::string message;
 };
 
+// What the stopping rule measures the duality gap with; hf == nullptr (phase 1, H singular): the
+// older test, residuals and complementarity relative to the magnitudes of the terms.
+struct GapMeasure {
+    const HessianFactor* hf = nullptr;
+    // Called with (z, lambda, s) once the merit is below settings.polishFrom and each time it has
+    // fallen tenfold since the last call; returning true ends the IPM (the caller has a certified
+    // optimum).
+    std::function<bool(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&)> tryFinish;
+    double constant = 0;                // added to 1/2 z'Hz + g'z
+    double unconstrainedObjective = 0;  // f0, constant included
+};
+
 // Mehrotra predictor-corrector on min 1/2 z'Hz + g'z, A z + s = b, s >= 0 (infeasible start).
 IpmOutput runIpm(const Operator& op, const Eigen::MatrixXd& H, const Eigen::VectorXd& g, Eigen::VectorXd z,
-                 const QpSettings& settings) {
+                 const QpSettings& settings, const GapMeasure& gm) {
     const int m = op.m, n = op.n;
     IpmOutput out;
     Eigen::VectorXd r, s(m), lambda = Eigen::VectorXd::Ones(m), ATy, rd, rp, rhs, dz, Adz, ds, dl, rc;
@@ -212,10 +268,11 @@ IpmOutput runIpm(const Operator& op, const Eigen::MatrixXd& H, const Eigen::Vect
     const double regularisation = 1e-13 * std::max(1.0, H.diagonal().cwiseAbs().maxCoeff());
     Eigen::MatrixXd M(n, n);
     Eigen::LLT<Eigen::MatrixXd> llt;
-    Eigen::VectorXd minusB, scale, bestZ, bestLambda;
-    double bestMerit = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd minusB, scale, bestZ, bestLambda, bestS, Hrd;
+    double bestMerit = std::numeric_limits<double>::infinity(), lastTry = bestMerit;
     int bestIt = -1;
     op.residual(Eigen::VectorXd::Zero(n), minusB);
+    const Eigen::ArrayXd rowScale = 1.0 + minusB.array().abs();
 
     auto solveDirection = [&](const Eigen::VectorXd& rcv) {
         // (H + A'DA) dz = -rd + A'((rc - lambda rp) / s)
@@ -236,23 +293,42 @@ IpmOutput runIpm(const Operator& op, const Eigen::MatrixXd& H, const Eigen::Vect
         const Eigen::VectorXd Hz = H * z;
         rd = Hz + g + ATy;
         const double mu = s.dot(lambda) / m;
-        const double dScale = 1.0 + Hz.cwiseAbs().maxCoeff() + g.cwiseAbs().maxCoeff();
-        const double objScale = 1.0 + std::abs(z.dot(Hz)) + std::abs(g.dot(z));
-        // Relative primal, dual and complementarity errors; late iterations can lose accuracy
-        // (D = lambda / s spans ~20 decades), so the best iterate is kept.
-        const double merit =
-            std::max({rp.cwiseAbs().maxCoeff() / bScale, rd.cwiseAbs().maxCoeff() / dScale, mu * m / objScale});
+        double merit = 0;
+        if (gm.hf) {
+            // Primal residuals in row units, and the Lagrangian duality gap f(z) - d(lambda) <=
+            // s'lambda + |lambda'rp| + 1/2 rd'H^-1 rd (the dual function at lambda is a lower bound
+            // on the optimum) relative to the objective.
+            Hrd = gm.hf->solve(rd);
+            const double f = 0.5 * z.dot(Hz) + g.dot(z) + gm.constant;
+            const double gap = s.dot(lambda) + std::abs(lambda.dot(rp)) + 0.5 * std::max(0.0, rd.dot(Hrd));
+            merit = std::max((rp.array().abs() / rowScale).maxCoeff(), gap / gapScale(f, gm.unconstrainedObjective));
+        } else {
+            const double dScale = 1.0 + Hz.cwiseAbs().maxCoeff() + g.cwiseAbs().maxCoeff();
+            const double objScale = 1.0 + std::abs(z.dot(Hz)) + std::abs(g.dot(z));
+            merit = std::max({rp.cwiseAbs().maxCoeff() / bScale, rd.cwiseAbs().maxCoeff() / dScale, mu * m / objScale});
+        }
+        // Late iterations can lose accuracy (D = lambda / s spans ~20 decades): keep the best iterate.
         if (merit < bestMerit) {
             bestMerit = merit;
             bestIt = it;
             bestZ = z;
             bestLambda = lambda;
+            bestS = s;
+        }
+        if (gm.tryFinish && merit <= settings.polishFrom && merit <= 0.1 * lastTry) {
+            lastTry = merit;
+            if (gm.tryFinish(z, lambda, s)) {
+                out.converged = out.finished = true;
+                break;
+            }
         }
         if (merit <= settings.tolerance) {
             out.converged = true;
             break;
         }
-        if (it - bestIt >= 4) {
+        // Stalled: no better iterate for 4 iterations once acceptable (lost accuracy), or for 15 before
+        // (the gap is not monotone while the primal residuals are still being removed).
+        if (it - bestIt >= (bestMerit <= settings.acceptableTolerance ? 4 : 15)) {
             out.message = "stalled";
             break;
         }
@@ -291,8 +367,38 @@ IpmOutput runIpm(const Operator& op, const Eigen::MatrixXd& H, const Eigen::Vect
     if (!out.converged && out.message.empty()) out.message = "iteration limit reached";
     out.z = bestIt >= 0 ? bestZ : z;
     out.lambda = bestIt >= 0 ? bestLambda : lambda;
+    out.s = bestIt >= 0 ? bestS : s;
     out.merit = bestMerit;
     return out;
+}
+
+}  // namespace
+
+namespace {
+
+// KKT residuals, dual function value and duality gap of the full problem at (x, lambda).
+KktResiduals kktOf(const StructuredQp& qp, const Operator& op, const HessianFactor& hf, const Eigen::VectorXd& x,
+                   const Eigen::VectorXd& lambda) {
+    Eigen::VectorXd r, ATy, ATyc;
+    op.residual(x, r);
+    op.transposeTimes(lambda, ATy);
+    const Eigen::VectorXd Hx = qp.H * x;
+    KktResiduals k;
+    k.stationarity = (Hx + qp.g + ATy).cwiseAbs().maxCoeff();
+    k.primal = std::max(0.0, r.size() ? r.maxCoeff() : 0.0);
+    k.complementarity = r.size() ? lambda.cwiseProduct(r).cwiseAbs().maxCoeff() : 0.0;
+    k.dualSign = std::max(0.0, lambda.size() ? -lambda.minCoeff() : 0.0);
+    // Dual function at lambda+ = max(lambda, 0): min_y f(y) + lambda+'(A y - b) = L(x, lambda+) -
+    // 1/2 rd' H^-1 rd with rd = H x + g + A' lambda+ (its gradient at x). The gap is summed from its
+    // terms, not as a difference of objectives (which cancel to a few digits in the planners).
+    const Eigen::VectorXd lc = lambda.cwiseMax(0.0);
+    op.transposeTimes(lc, ATyc);
+    const Eigen::VectorXd rd = Hx + qp.g + ATyc;
+    const double curvature = rd.dot(hf.solve(rd));
+    const double objective = objectiveOf(qp, x);
+    k.dualityGap = -lc.dot(r) + 0.5 * std::max(0.0, curvature);
+    k.dualBound = objective - k.dualityGap;
+    return k;
 }
 
 }  // namespace
@@ -303,15 +409,7 @@ KktResiduals kktResiduals(const StructuredQp& qp, const Eigen::VectorXd& x, cons
     Eigen::VectorXd lambda(op.m);
     Eigen::Map<Eigen::MatrixXd>(lambda.data(), op.F, op.K) = lambdaWrench;
     lambda.tail(op.R) = lambdaRows;
-    Eigen::VectorXd r, ATy;
-    op.residual(x, r);
-    op.transposeTimes(lambda, ATy);
-    KktResiduals k;
-    k.stationarity = (qp.H * x + qp.g + ATy).cwiseAbs().maxCoeff();
-    k.primal = std::max(0.0, r.size() ? r.maxCoeff() : 0.0);
-    k.complementarity = r.size() ? lambda.cwiseProduct(r).cwiseAbs().maxCoeff() : 0.0;
-    k.dualSign = std::max(0.0, lambda.size() ? -lambda.minCoeff() : 0.0);
-    return k;
+    return kktOf(qp, op, HessianFactor(qp.H), x, lambda);
 }
 
 namespace {
@@ -321,13 +419,106 @@ ConstraintRef refOf(const Operator& op, Eigen::Index i) {
     return {-1, static_cast<int>(i - op.F * op.K)};
 }
 
-void fillResult(const StructuredQp& qp, const Operator& op, const Eigen::VectorXd& x, const Eigen::VectorXd& lambda,
-                QpResult& res) {
+void fillResult(const StructuredQp& qp, const Operator& op, const HessianFactor& hf, const Eigen::VectorXd& x,
+                const Eigen::VectorXd& lambda, QpResult& res) {
     res.x = x;
     res.lambdaWrench = Eigen::Map<const Eigen::MatrixXd>(lambda.data(), op.F, op.K);
     res.lambdaRows = lambda.segment(op.F * op.K, op.R);
-    res.objective = 0.5 * x.dot(qp.H * x) + qp.g.dot(x);
-    res.kkt = kktResiduals(qp, x, res.lambdaWrench, res.lambdaRows);
+    res.objective = objectiveOf(qp, x);
+    res.activeRows = static_cast<int>((lambda.array() > 0).count());
+    res.kkt = kktOf(qp, op, hf, x, lambda);
+}
+
+// Row i of the full problem (StructuredQp layout) as a dense a' x <= b.
+void denseRow(const StructuredQp& qp, int i, Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> a, double& b) {
+    const int F = qp.facetCount(), K = static_cast<int>(qp.samples.size());
+    a.setZero();
+    if (i < F * K) {
+        const int f = i % F;
+        const WrenchMap& s = qp.samples[static_cast<std::size_t>(i / F)];
+        const Eigen::RowVector4d nf = qp.normals.row(f);
+        for (std::size_t j = 0; j < s.vars.size(); ++j) a[s.vars[j]] += nf.dot(s.G.col(static_cast<Eigen::Index>(j)));
+        b = qp.offsets[f] - nf.dot(s.constant);
+    } else {
+        const SparseRow& row = qp.rows[static_cast<std::size_t>(i - F * K)];
+        for (std::size_t j = 0; j < row.vars.size(); ++j) a[row.vars[j]] += row.coefs[j];
+        b = row.rhs;
+    }
+}
+
+struct PolishOutput {
+    bool ok = false;
+    Eigen::VectorXd x, lambda;  // lambda over every row of the full problem
+    int iterations = 0;
+    std::string why;
+};
+
+// Active-set polish: on the working set W (rows held as equalities) the KKT system
+// [H A_W'; A_W 0] [x; l] = [-g; b_W] is solved through its Schur complement
+// S = A_W H^-1 A_W' (x = x0 - H^-1 A_W' l with x0 = -H^-1 g, S l = A_W x0 - b_W; a rank-deficient S,
+// from dependent active rows, gets the minimum-norm l, which leaves x unique). A row with a
+// negative multiplier leaves W, the most violated row outside W joins it; when neither exists the
+// KKT conditions of the full problem hold.
+PolishOutput polishActiveSet(const StructuredQp& qp, const Operator& full, const HessianFactor& hf,
+                             const Eigen::VectorXd& x0, std::vector<int> active, const QpSettings& settings,
+                             int maxChanges) {
+    PolishOutput out;
+    const int n = qp.variables;
+    // At most n rows are linearly independent; a guess with more is degenerate or wrong, and the
+    // dense Schur complement would cost O(w^3): leave such problems to the IPM.
+    if (static_cast<int>(active.size()) > n) {
+        out.why =
+            std::to_string(active.size()) + " rows look active, more than the " + std::to_string(n) + " variables";
+        return out;
+    }
+    const Eigen::VectorXd rowScale = rowScales(full);
+    std::vector<char> in(static_cast<std::size_t>(full.m), 0);
+    for (int i : active) in[static_cast<std::size_t>(i)] = 1;
+    Eigen::VectorXd r, x, lw;
+    for (int it = 0; it <= maxChanges; ++it) {
+        out.iterations = it;
+        if (static_cast<int>(active.size()) > n) break;
+        const Eigen::Index w = static_cast<Eigen::Index>(active.size());
+        Eigen::MatrixXd A(w, n);
+        Eigen::VectorXd b(w);
+        for (Eigen::Index q = 0; q < w; ++q) denseRow(qp, active[static_cast<std::size_t>(q)], A.row(q), b[q]);
+        x = x0;
+        lw.resize(w);
+        if (w > 0) {
+            const Eigen::MatrixXd Y = hf.solve(A.transpose());  // H^-1 A_W'
+            const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A * Y);
+            lw = cod.solve(A * x0 - b);
+            x = x0 - Y * lw;
+            lw += cod.solve(A * x - b);  // one step of iterative refinement on A_W x = b_W
+            x = x0 - Y * lw;
+            Eigen::Index j = 0;
+            const double lmin = lw.minCoeff(&j);
+            if (lmin < -settings.polishTolerance * lw.cwiseAbs().maxCoeff()) {
+                in[static_cast<std::size_t>(active[static_cast<std::size_t>(j)])] = 0;
+                active.erase(active.begin() + j);
+                continue;
+            }
+        }
+        full.residual(x, r);
+        int worst = -1;
+        double worstExcess = settings.polishTolerance;
+        for (int i = 0; i < full.m; ++i) {
+            const double v = r[i] / rowScale[i];
+            if (!in[static_cast<std::size_t>(i)] && v > worstExcess) worstExcess = v, worst = i;
+        }
+        if (worst >= 0) {
+            in[static_cast<std::size_t>(worst)] = 1;
+            active.push_back(worst);
+            continue;
+        }
+        out.ok = true;
+        out.x = x;
+        out.lambda = Eigen::VectorXd::Zero(full.m);
+        for (Eigen::Index q = 0; q < w; ++q) out.lambda[active[static_cast<std::size_t>(q)]] = std::max(0.0, lw[q]);
+        return out;
+    }
+    out.why = "the active set did not settle in " + std::to_string(out.iterations) + " changes";
+    return out;
 }
 
 }  // namespace
@@ -335,22 +526,23 @@ void fillResult(const StructuredQp& qp, const Operator& op, const Eigen::VectorX
 QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings) {
     const int n = qp.variables;
     const Operator full(qp, false);
+    const HessianFactor hf(qp.H);
     // Start at the unconstrained optimum (exactly the answer when no constraint is active).
-    Eigen::VectorXd x0 = qp.H.ldlt().solve(-qp.g);
-    if (!x0.allFinite()) {
-        Eigen::MatrixXd Hr = qp.H;
-        Hr.diagonal().array() += 1e-12 * std::max(1.0, qp.H.diagonal().cwiseAbs().maxCoeff());
-        x0 = Hr.ldlt().solve(-qp.g);
-    }
+    const Eigen::VectorXd x0 = hf.solve(-qp.g);
     QpResult res;
     Eigen::VectorXd rFull;
     full.residual(x0, rFull);
     if (full.m == 0 || rFull.maxCoeff() <= 0) {
         // Unconstrained optimum is feasible: it is optimal with zero multipliers.
         res.status = QpStatus::Optimal;
-        fillResult(qp, full, x0, Eigen::VectorXd::Zero(full.m), res);
+        fillResult(qp, full, hf, x0, Eigen::VectorXd::Zero(full.m), res);
         return res;
     }
+    GapMeasure gm;
+    gm.hf = &hf;
+    gm.constant = qp.constant;
+    gm.unconstrainedObjective = objectiveOf(qp, x0);
+    const Eigen::VectorXd rowScale = rowScales(full);
     // Working set (constraint generation): rows violated or nearly active at the unconstrained
     // optimum; rows the relaxed solution violates are added and the relaxation re-solved. A
     // relaxed optimum that satisfies every row is the optimum of the full problem (checked by the
@@ -359,12 +551,51 @@ QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings) {
     std::vector<char> keep(static_cast<std::size_t>(full.m), 0);
     for (int i = 0; i < full.m; ++i) keep[static_cast<std::size_t>(i)] = rFull[i] > -settings.screeningMargin * bScale;
     Eigen::VectorXd x = x0;
-    std::string why;
+    std::string why, polishNote;
+    QpResult polished;
+    const Operator* current = nullptr;
+    // The polish on the rows the IPM iterate of the current working set sees as active (multiplier
+    // above slack); true when it certifies the optimum of the full problem (KKT to rounding and a
+    // relative duality gap <= tolerance), which is then in `polished`.
+    // Early attempts (IPM merit above tolerance) may change the guessed active set only a little.
+    auto tryPolishWith = [&](const Eigen::VectorXd& lambda, const Eigen::VectorXd& s, int maxChanges) {
+        std::vector<int> active;
+        for (int i = 0; i < current->P + current->R; ++i)
+            if (lambda[i] > s[i]) active.push_back(current->globalRow(i));
+        const PolishOutput p = polishActiveSet(qp, full, hf, x0, std::move(active), settings, maxChanges);
+        polished.polishIterations += p.iterations;
+        if (!p.ok) {
+            polishNote = "active-set polish failed (" + p.why + ")";
+            return false;
+        }
+        fillResult(qp, full, hf, p.x, p.lambda, polished);
+        if (polished.kkt.dualityGap > settings.tolerance * gapScale(polished.objective, gm.unconstrainedObjective)) {
+            polishNote = "active-set polish rejected (duality gap " + std::to_string(polished.kkt.dualityGap) + ")";
+            return false;
+        }
+        polished.polished = true;
+        polished.status = QpStatus::Optimal;
+        polished.message.clear();
+        return true;
+    };
+    if (settings.polish)
+        gm.tryFinish = [&](const Eigen::VectorXd&, const Eigen::VectorXd& lambda, const Eigen::VectorXd& s) {
+            return tryPolishWith(lambda, s, settings.maxEarlyPolishChanges);
+        };
     for (int round = 0; round < 30; ++round) {
         const Operator op(qp, false, keep);
-        IpmOutput ipm = runIpm(op, qp.H, qp.g, x0, settings);
+        current = &op;
+        IpmOutput ipm = runIpm(op, qp.H, qp.g, x0, settings, gm);
         res.iterations += ipm.iterations;
         ++res.workingSetRounds;
+        res.workingSetRows = op.P + op.R;
+        if (ipm.finished ||
+            (settings.polish && ipm.converged && tryPolishWith(ipm.lambda, ipm.s, settings.maxPolishIterations))) {
+            polished.iterations = res.iterations;
+            polished.workingSetRounds = res.workingSetRounds;
+            polished.workingSetRows = res.workingSetRows;
+            return polished;
+        }
         if (!ipm.converged) {
             why = ipm.message;
             break;
@@ -375,14 +606,15 @@ QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings) {
         for (int i = 0; i < full.m; ++i)
             if (!keep[static_cast<std::size_t>(i)] && rFull[i] > -0.1 * settings.screeningMargin * bScale) {
                 keep[static_cast<std::size_t>(i)] = 1;
-                added += rFull[i] > settings.tolerance * bScale ? 1 : 0;
+                added += rFull[i] > settings.tolerance * rowScale[i] ? 1 : 0;
             }
         if (added == 0) {
             Eigen::VectorXd lambda = Eigen::VectorXd::Zero(full.m);
             for (int i = 0; i < op.P + op.R; ++i) lambda[op.globalRow(i)] = ipm.lambda[i];
             res.status = QpStatus::Optimal;
-            res.workingSetRows = op.P + op.R;
-            fillResult(qp, full, x, lambda, res);
+            res.polishIterations = polished.polishIterations;
+            fillResult(qp, full, hf, x, lambda, res);
+            if (settings.polish) res.message = polishNote + "; interior point iterate returned";
             return res;
         }
     }
@@ -397,7 +629,7 @@ QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings) {
     Eigen::VectorXd z0(n + 1);
     z0.head(n) = x0;
     z0[n] = std::max(0.0, rFull.maxCoeff()) + 1.0;
-    IpmOutput p1 = runIpm(op1, H1, g1, z0, settings);
+    IpmOutput p1 = runIpm(op1, H1, g1, z0, settings, GapMeasure{});
     Eigen::VectorXd r;
     full.residual(p1.z.head(n), r);
     Eigen::Index worst = 0;
@@ -414,10 +646,9 @@ QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings) {
         res.status = QpStatus::NotConverged;
         res.message = "interior point method did not converge (" + why + "); the constraints are feasible";
     }
-    fillResult(qp, full, p1.z.head(n), Eigen::VectorXd::Zero(full.m), res);
+    fillResult(qp, full, hf, p1.z.head(n), Eigen::VectorXd::Zero(full.m), res);
     return res;
 }
-
 // ---------------------------------------------------------------------------------------------
 // NLopt (dense) for comparison.
 namespace {
@@ -425,14 +656,19 @@ namespace {
 struct NloptData {
     const StructuredQp* qp;
     const Operator* op;
+    Eigen::VectorXd x0, r0;  // unconstrained optimum and the gradient there (~0)
+    double f0 = 0;           // objective at x0, constant included
 };
 
+// The objective (constant included) as f0 + r0'd + 1/2 d'Hd with d = x - x0: accurate to rounding
+// of the objective itself, so NLopt's relative ftol means what it says (evaluated directly, the
+// planners' objective is a ~1e5 sum cancelling to ~0.04).
 double nloptObjective(unsigned n, const double* x, double* grad, void* data) {
     const auto* d = static_cast<NloptData*>(data);
-    const Eigen::Map<const Eigen::VectorXd> xv(x, n);
-    const Eigen::VectorXd Hx = d->qp->H * xv;
-    if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = Hx + d->qp->g;
-    return 0.5 * xv.dot(Hx) + d->qp->g.dot(xv);
+    const Eigen::VectorXd dx = Eigen::Map<const Eigen::VectorXd>(x, n) - d->x0;
+    const Eigen::VectorXd Hd = d->qp->H * dx;
+    if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = d->r0 + Hd;
+    return d->f0 + d->r0.dot(dx) + 0.5 * dx.dot(Hd);
 }
 
 void nloptConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
@@ -465,7 +701,10 @@ void nloptConstraints(unsigned m, double* result, unsigned n, const double* x, d
 QpResult solveStructuredQpWithNlopt(const StructuredQp& qp, int nloptAlgorithm, double maxTime_s,
                                     const Eigen::VectorXd* start) {
     const Operator op(qp, false);
-    NloptData data{&qp, &op};
+    const HessianFactor hf(qp.H);
+    NloptData data{&qp, &op, hf.solve(-qp.g), {}, 0};
+    data.r0 = qp.H * data.x0 + qp.g;
+    data.f0 = objectiveOf(qp, data.x0);
     nlopt_opt opt = nlopt_create(static_cast<nlopt_algorithm>(nloptAlgorithm), static_cast<unsigned>(qp.variables));
     nlopt_set_min_objective(opt, nloptObjective, &data);
     std::vector<double> tol(static_cast<std::size_t>(op.m), 1e-9);
@@ -487,7 +726,7 @@ QpResult solveStructuredQpWithNlopt(const StructuredQp& qp, int nloptAlgorithm, 
     QpResult res;
     res.status = code > 0 ? QpStatus::Optimal : QpStatus::NotConverged;
     res.message = "nlopt code " + std::to_string(static_cast<int>(code));
-    fillResult(qp, op, x, Eigen::VectorXd::Zero(op.m), res);
+    fillResult(qp, op, hf, x, Eigen::VectorXd::Zero(op.m), res);
     return res;
 }
 

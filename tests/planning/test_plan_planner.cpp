@@ -1,6 +1,8 @@
 // Trajectory optimisation of eq. (48) on the paper's octocopter and mission.
 #include <QtTest>
 
+#include <nlopt.h>
+
 #include <Eigen/Dense>
 
 #include "core/airframe.h"
@@ -25,6 +27,63 @@ double worstExcess(const Plan& p, const std::vector<Facet>& facets) {
     for (const PlanSample& s : p.samples)
         for (const Facet& f : facets) worst = std::max(worst, f.normal.dot(s.wrench) - f.offset);
     return worst;
+}
+
+// Eq. (48) evaluated on the planned trajectory itself (5-point Gauss-Legendre per knot interval,
+// exact for these splines), independently of the QP's H, g and constant.
+double costOfPlan(const PlanningContext& ctx, const Plan& p) {
+    static const double gx[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
+    static const double gw[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                                 0.2369268850561891};
+    double cost = 0;
+    const auto times = waypointTimes(ctx.mission, p.duration_s);
+    for (std::size_t i = 0; i < times.size(); ++i)
+        cost += ctx.mission.waypoints[i].weight *
+                (p.trajectory->evaluate(times[i]).q - ctx.mission.waypoints[i].q).squaredNorm();
+    for (int a = 0; a < 4; ++a) {
+        const BSplineBasis& b = p.trajectory->basis(a);
+        const double h = b.knotSpacing();
+        double integral = 0;
+        for (int iv = 0; iv < b.intervals(); ++iv)
+            for (int q = 0; q < 5; ++q) {
+                const FlatOutputSample s = p.trajectory->evaluate(h * (iv + 0.5 * (1 + gx[q])));
+                const double v = a < 2 ? s.d4q[a] : s.d2q[a];
+                integral += gw[q] * 0.5 * h * v * v;
+            }
+        cost += (a < 2 ? ctx.settings.snapWeight : ctx.settings.accelerationWeight) * integral;
+    }
+    return cost;
+}
+
+// The QP solvePlan solves: the model's objective and bounds plus the planner's facets.
+StructuredQp planQp(const PlanModel& model, const ConstraintSet& cs) {
+    StructuredQp qp = model.qp;
+    qp.normals.resize(static_cast<Eigen::Index>(cs.facets.size()), 4);
+    qp.offsets.resize(static_cast<Eigen::Index>(cs.facets.size()));
+    for (std::size_t f = 0; f < cs.facets.size(); ++f) {
+        qp.normals.row(static_cast<Eigen::Index>(f)) = cs.facets[f].normal.transpose();
+        qp.offsets[static_cast<Eigen::Index>(f)] = cs.facets[f].offset;
+    }
+    return qp;
+}
+
+// Every row as dense a_i' x <= b_i (StructuredQp order: facet f of sample k at f + F k, then the rest).
+void denseRows(const StructuredQp& qp, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+    const int F = qp.facetCount(), K = static_cast<int>(qp.samples.size());
+    A = Eigen::MatrixXd::Zero(qp.constraintCount(), qp.variables);
+    b.resize(qp.constraintCount());
+    for (int k = 0; k < K; ++k)
+        for (int f = 0; f < F; ++f) {
+            const WrenchMap& w = qp.samples[static_cast<std::size_t>(k)];
+            for (std::size_t j = 0; j < w.vars.size(); ++j)
+                A(f + F * k, w.vars[j]) += qp.normals.row(f).dot(w.G.col(static_cast<Eigen::Index>(j)));
+            b[f + F * k] = qp.offsets[f] - qp.normals.row(f).dot(w.constant);
+        }
+    for (std::size_t r = 0; r < qp.rows.size(); ++r) {
+        for (std::size_t j = 0; j < qp.rows[r].vars.size(); ++j)
+            A(F * K + static_cast<Eigen::Index>(r), qp.rows[r].vars[j]) += qp.rows[r].coefs[j];
+        b[F * K + static_cast<Eigen::Index>(r)] = qp.rows[r].rhs;
+    }
 }
 
 }  // namespace
@@ -80,6 +139,76 @@ private slots:
         QVERIFY(p.kkt.primal < 1e-6);
         QVERIFY(p.kkt.complementarity < 1e-4);
         QCOMPARE(p.kkt.dualSign, 0.0);
+    }
+
+    void objectiveIsTheCertifiedOptimum_data() {
+        QTest::addColumn<QString>("planner");
+        QTest::addColumn<double>("optimum");  // issue 10's independent measurement: 0.0377311, 0.0391833
+        QTest::newRow("RIP 17 s") << "rip" << 0.0377310558482;
+        QTest::newRow("RCP M1 17 s") << "rcp" << 0.0391833214933;
+    }
+    void objectiveIsTheCertifiedOptimum() {
+        QFETCH(QString, planner);
+        QFETCH(double, optimum);
+        const PlanningContext ctx = context();
+        const ConstraintSet cs = planner == "rip" ? ripConstraints(ctx) : rcpConstraints(ctx, {0});
+        const PlanModel model = buildPlanModel(ctx, 17.0);
+        const Plan plan = solvePlan(ctx, model, cs);
+        QCOMPARE(plan.status, QpStatus::Optimal);
+        // The reported objective is eq. (48) of the returned trajectory.
+        const double cost = costOfPlan(ctx, plan);
+        QVERIFY2(std::abs(plan.objective - cost) <= 1e-10 * cost,
+                 qPrintable(QString("%1 vs %2").arg(plan.objective, 0, 'g', 15).arg(cost, 0, 'g', 15)));
+
+        // Weak duality, computed here with dense algebra: for any lambda >= 0 the dual function
+        // d(lambda) = min_y f(y) + lambda'(A y - b) = f(x) - lambda'(b - A x) - 1/2 rd'H^-1 rd
+        // (rd = H x + g + A' lambda) is below the optimum, and f(x) is above it when x is feasible.
+        const StructuredQp qp = planQp(model, cs);
+        const QpResult r = solveStructuredQp(qp);
+        QCOMPARE(r.objective, plan.objective);
+        Eigen::MatrixXd A;
+        Eigen::VectorXd b;
+        denseRows(qp, A, b);
+        Eigen::VectorXd lambda(A.rows());
+        lambda << Eigen::Map<const Eigen::VectorXd>(r.lambdaWrench.data(), r.lambdaWrench.size()), r.lambdaRows;
+        QCOMPARE(lambda.minCoeff() >= 0, true);
+        const Eigen::VectorXd slack = b - A * r.x;
+        QVERIFY2(slack.minCoeff() >= -1e-9, qPrintable(QString::number(slack.minCoeff())));
+        const Eigen::VectorXd rd = qp.H * r.x + qp.g + A.transpose() * lambda;
+        const double gap = lambda.dot(slack) + 0.5 * rd.dot(qp.H.ldlt().solve(rd));
+        const double dualBound = cost - gap;
+        QVERIFY2(gap <= 1e-9 * cost, qPrintable(QString("gap %1").arg(gap)));
+        QVERIFY(std::abs(plan.kkt.dualBound - dualBound) <= 1e-10 * cost);
+        QVERIFY(std::abs(plan.kkt.dualityGap - gap) <= 1e-10 * cost);
+        const int active = static_cast<int>((lambda.array() > 0).count());
+
+        // A general-purpose SQP (NLopt SLSQP) on the rows within 1 % of active at the plan: a
+        // relaxation, so its optimum is at most the optimum of the full problem, and equal to it
+        // when the relaxed solution satisfies every row.
+        StructuredQp relaxed;
+        relaxed.variables = qp.variables;
+        relaxed.H = qp.H;
+        relaxed.g = qp.g;
+        relaxed.constant = qp.constant;
+        relaxed.normals.resize(0, 4);
+        for (Eigen::Index i = 0; i < A.rows(); ++i) {
+            if (slack[i] > 0.01 * (1 + std::abs(b[i]))) continue;
+            SparseRow row;
+            for (Eigen::Index j = 0; j < A.cols(); ++j)
+                if (A(i, j) != 0) row.vars.push_back(static_cast<int>(j)), row.coefs.push_back(A(i, j));
+            row.rhs = b[i];
+            relaxed.rows.push_back(std::move(row));
+        }
+        const QpResult sqp = solveStructuredQpWithNlopt(relaxed, NLOPT_LD_SLSQP, 30.0);
+        QVERIFY2((A * sqp.x - b).maxCoeff() <= 1e-8, qPrintable(QString::number((A * sqp.x - b).maxCoeff())));
+        qInfo("%s: objective %.13g, dual bound %.13g, SLSQP on %zu rows %.13g (%s), %d active rows, %d IPM iterations",
+              qPrintable(planner), plan.objective, dualBound, relaxed.rows.size(), sqp.objective, sqp.message.c_str(),
+              active, plan.iterations);
+        QVERIFY2(std::abs(sqp.objective - plan.objective) <= 1e-7 * plan.objective,
+                 qPrintable(QString("SLSQP %1 vs %2").arg(sqp.objective, 0, 'g', 15).arg(plan.objective, 0, 'g', 15)));
+        // Pinned: the optimum (the solver before issue 10 stopped at 0.0378203 and 0.0392813).
+        QVERIFY2(std::abs(plan.objective - optimum) <= 1e-9 * optimum,
+                 qPrintable(QString::number(plan.objective, 'g', 15)));
     }
 
     void tightTimeMakesConstraintsActive() {

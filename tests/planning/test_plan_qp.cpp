@@ -3,6 +3,7 @@
 
 #include <nlopt.h>
 #include <Eigen/Dense>
+#include <limits>
 #include <random>
 
 #include "core/planning/bspline.h"
@@ -40,6 +41,98 @@ StructuredQp randomQp(int n, int K, int F, unsigned seed, double offset) {
         qp.offsets[f] = offset;
     }
     return qp;
+}
+
+// A small structured QP (6 variables, 3 samples x 4 facets + 2 bound rows = 14 rows) whose
+// unconstrained optimum violates some rows.
+StructuredQp smallQp(unsigned seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> N(0, 1);
+    std::uniform_real_distribution<double> U(0.05, 1.0);
+    StructuredQp qp;
+    qp.variables = 6;
+    Eigen::MatrixXd B(8, 6);
+    for (int i = 0; i < B.size(); ++i) B.data()[i] = N(rng);
+    qp.H = B.transpose() * B;
+    qp.g.resize(6);
+    for (int i = 0; i < 6; ++i) qp.g[i] = 3 * N(rng);
+    qp.constant = 10 * U(rng);
+    for (int k = 0; k < 3; ++k) {
+        WrenchMap w;
+        for (int j = 0; j < 4; ++j) w.vars.push_back(k + j);
+        w.G.resize(4, 4);
+        for (int i = 0; i < 16; ++i) w.G.data()[i] = N(rng);
+        w.constant = Eigen::Vector4d(N(rng), N(rng), N(rng), N(rng)) * 0.1;
+        qp.samples.push_back(w);
+    }
+    qp.normals.resize(4, 4);
+    qp.offsets.resize(4);
+    for (int f = 0; f < 4; ++f) {
+        qp.normals.row(f) = Eigen::Vector4d(N(rng), N(rng), N(rng), N(rng)).normalized().transpose();
+        qp.offsets[f] = U(rng);
+    }
+    qp.rows.push_back({{0}, {1.0}, U(rng)});
+    qp.rows.push_back({{5}, {-1.0}, U(rng)});
+    return qp;
+}
+
+// Every row of a QP as dense a_i' x <= b_i, built from the structure independently of the solver.
+void denseRows(const StructuredQp& qp, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+    const int F = qp.facetCount(), K = static_cast<int>(qp.samples.size());
+    A = Eigen::MatrixXd::Zero(qp.constraintCount(), qp.variables);
+    b.resize(qp.constraintCount());
+    for (int k = 0; k < K; ++k)
+        for (int f = 0; f < F; ++f) {
+            const WrenchMap& w = qp.samples[static_cast<std::size_t>(k)];
+            for (std::size_t j = 0; j < w.vars.size(); ++j)
+                A(f + F * k, w.vars[j]) += qp.normals.row(f).dot(w.G.col(static_cast<Eigen::Index>(j)));
+            b[f + F * k] = qp.offsets[f] - qp.normals.row(f).dot(w.constant);
+        }
+    for (std::size_t r = 0; r < qp.rows.size(); ++r) {
+        for (std::size_t j = 0; j < qp.rows[r].vars.size(); ++j)
+            A(F * K + static_cast<Eigen::Index>(r), qp.rows[r].vars[j]) += qp.rows[r].coefs[j];
+        b[F * K + static_cast<Eigen::Index>(r)] = qp.rows[r].rhs;
+    }
+}
+
+// The exact optimum by enumeration: every subset W of at most n rows held as equalities, solved
+// through the dense KKT system; the feasible candidate with multipliers >= 0 is the optimum (H > 0).
+struct Enumerated {
+    double objective = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd x;
+    int candidates = 0;
+};
+Enumerated enumerateActiveSets(const StructuredQp& qp) {
+    Eigen::MatrixXd A;
+    Eigen::VectorXd b;
+    denseRows(qp, A, b);
+    const int n = qp.variables, m = static_cast<int>(A.rows());
+    Enumerated best;
+    for (unsigned mask = 0; mask < (1u << m); ++mask) {
+        std::vector<int> W;
+        for (int i = 0; i < m; ++i)
+            if (mask & (1u << i)) W.push_back(i);
+        if (static_cast<int>(W.size()) > n) continue;
+        const int w = static_cast<int>(W.size());
+        Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + w, n + w);
+        Eigen::VectorXd rhs(n + w);
+        K.topLeftCorner(n, n) = qp.H;
+        rhs.head(n) = -qp.g;
+        for (int q = 0; q < w; ++q) {
+            K.block(0, n + q, n, 1) = A.row(W[static_cast<std::size_t>(q)]).transpose();
+            K.block(n + q, 0, 1, n) = A.row(W[static_cast<std::size_t>(q)]);
+            rhs[n + q] = b[W[static_cast<std::size_t>(q)]];
+        }
+        const Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+        if (lu.rank() < n + w) continue;
+        const Eigen::VectorXd sol = lu.solve(rhs);
+        const Eigen::VectorXd x = sol.head(n);
+        if ((A * x - b).maxCoeff() > 1e-10 || (w > 0 && sol.tail(w).minCoeff() < -1e-10)) continue;
+        ++best.candidates;
+        const double f = 0.5 * x.dot(qp.H * x) + qp.g.dot(x) + qp.constant;
+        if (f < best.objective) best.objective = f, best.x = x;
+    }
+    return best;
 }
 
 double maxResidual(const StructuredQp& qp, const Eigen::VectorXd& x) {
@@ -88,11 +181,46 @@ private slots:
 
     void unconstrainedEqualsDirectSolve() {
         StructuredQp qp = randomQp(30, 20, 12, 1, 1e6);  // offsets so large no row is active
+        qp.constant = 7.25;
         const QpResult r = solveStructuredQp(qp);
         QCOMPARE(r.status, QpStatus::Optimal);
         const Eigen::VectorXd direct = qp.H.fullPivLu().solve(-qp.g);
         QVERIFY((r.x - direct).norm() <= 1e-9 * (1 + direct.norm()));
         QVERIFY(r.kkt.stationarity < 1e-8);
+        // Closed form of the optimum, c - 1/2 g'H^-1 g; the dual bound with zero multipliers is it.
+        const double closedForm = qp.constant + 0.5 * qp.g.dot(direct);  // g.direct = -g.H^-1.g
+        QVERIFY2(std::abs(r.objective - closedForm) <= 1e-10 * std::abs(closedForm),
+                 qPrintable(QString("%1 vs %2").arg(r.objective, 0, 'g', 17).arg(closedForm, 0, 'g', 17)));
+        QVERIFY(std::abs(r.kkt.dualBound - closedForm) <= 1e-10 * std::abs(closedForm));
+        QVERIFY(std::abs(r.kkt.dualityGap) <= 1e-12 * std::abs(closedForm));
+        QCOMPARE(r.activeRows, 0);
+    }
+
+    void smallQpsMatchActiveSetEnumeration() {
+        // 40 random 6-variable, 14-row QPs against the exact optimum by enumerating active sets
+        // (independent dense KKT solves): objective to 1e-9 relative, x to 1e-7.
+        int withActiveRows = 0, polished = 0;
+        for (unsigned seed = 1; seed <= 40; ++seed) {
+            const StructuredQp qp = smallQp(seed);
+            const Enumerated ref = enumerateActiveSets(qp);
+            QVERIFY2(ref.candidates == 1, qPrintable(QString("seed %1: %2 KKT points").arg(seed).arg(ref.candidates)));
+            const QpResult r = solveStructuredQp(qp);
+            QCOMPARE(r.status, QpStatus::Optimal);
+            QVERIFY2(std::abs(r.objective - ref.objective) <= 1e-9 * std::abs(ref.objective),
+                     qPrintable(QString("seed %1: %2 vs %3")
+                                    .arg(seed)
+                                    .arg(r.objective, 0, 'g', 15)
+                                    .arg(ref.objective, 0, 'g', 15)));
+            QVERIFY2((r.x - ref.x).norm() <= 1e-7 * (1 + ref.x.norm()), qPrintable(QString("seed %1").arg(seed)));
+            // The reported bound is a lower bound equal to the optimum; the gap is its difference.
+            QVERIFY(r.kkt.dualBound <= ref.objective + 1e-12 * std::abs(ref.objective));
+            QVERIFY(std::abs(r.kkt.dualBound - ref.objective) <= 1e-9 * std::abs(ref.objective));
+            QVERIFY(std::abs(r.objective - r.kkt.dualBound - r.kkt.dualityGap) <= 1e-12 * std::abs(ref.objective));
+            withActiveRows += r.activeRows > 0 ? 1 : 0;
+            polished += r.polished ? 1 : 0;
+        }
+        qInfo("%d of 40 with active rows, %d polished", withActiveRows, polished);
+        QVERIFY(withActiveRows >= 30);  // the comparison is about constrained optima
     }
 
     void constrainedSatisfiesKkt_data() {
@@ -113,12 +241,15 @@ private slots:
         QVERIFY(r.kkt.primal < 1e-7);
         QVERIFY(r.kkt.complementarity < 1e-6);
         QVERIFY(r.kkt.dualSign == 0);
-        // Optimality against NLopt's SLSQP on the same (small) problem: objectives agree.
+        QVERIFY(r.polished);
+        // Optimality against NLopt's SLSQP on the same (small) problem: objectives agree, and the
+        // IPM's dual bound is below NLopt's feasible objective.
         const QpResult n = solveStructuredQpWithNlopt(qp, NLOPT_LD_SLSQP, 10.0);
         QVERIFY(maxResidual(qp, n.x) < 1e-6);
-        QVERIFY2(r.objective <= n.objective + 1e-6 * (1 + std::abs(n.objective)),
-                 qPrintable(QString("ipm %1 nlopt %2").arg(r.objective).arg(n.objective)));
-        QVERIFY(std::abs(r.objective - n.objective) < 1e-4 * (1 + std::abs(n.objective)));
+        QVERIFY2(std::abs(r.objective - n.objective) <= 1e-7 * std::abs(n.objective),
+                 qPrintable(QString("ipm %1 nlopt %2").arg(r.objective, 0, 'g', 15).arg(n.objective, 0, 'g', 15)));
+        QVERIFY(r.kkt.dualBound <= n.objective + 1e-9 * std::abs(n.objective));
+        QVERIFY(r.kkt.dualityGap <= 1e-9 * std::abs(r.objective));
     }
 
     void genericRowsAreBounds() {
