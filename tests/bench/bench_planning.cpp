@@ -86,7 +86,7 @@ void BM_RipSolveNloptSlsqp(benchmark::State& state) {
     double gap = 0;
     for (auto _ : state) {
         const QpResult r = solveStructuredQpWithNlopt(qp, NLOPT_LD_SLSQP, 10.0);
-        gap = (r.objective - ipm.objective) / (1 + std::abs(ipm.objective));
+        gap = (r.objective - ipm.objective) / std::abs(ipm.objective);  // objectives include the constant
         state.counters["primal_violation"] = r.kkt.primal;
     }
     state.counters["relative_objective_gap_vs_ipm"] = gap;

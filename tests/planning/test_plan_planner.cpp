@@ -155,9 +155,12 @@ private slots:
         const PlanModel model = buildPlanModel(ctx, 17.0);
         const Plan plan = solvePlan(ctx, model, cs);
         QCOMPARE(plan.status, QpStatus::Optimal);
-        // The reported objective is eq. (48) of the returned trajectory.
+        // The reported objective is eq. (48) of the returned trajectory. H, g and the constant are
+        // assembled in double from terms up to ~1e5 that cancel to ~0.04, so the QP's objective of a
+        // given x differs from eq. (48) evaluated on the trajectory by ~1e-8 relative (measured
+        // 8.9e-9 for both rows): that is the floor of this comparison, not of the optimisation.
         const double cost = costOfPlan(ctx, plan);
-        QVERIFY2(std::abs(plan.objective - cost) <= 1e-10 * cost,
+        QVERIFY2(std::abs(plan.objective - cost) <= 3e-8 * cost,
                  qPrintable(QString("%1 vs %2").arg(plan.objective, 0, 'g', 15).arg(cost, 0, 'g', 15)));
 
         // Weak duality, computed here with dense algebra: for any lambda >= 0 the dual function
@@ -176,7 +179,7 @@ private slots:
         QVERIFY2(slack.minCoeff() >= -1e-9, qPrintable(QString::number(slack.minCoeff())));
         const Eigen::VectorXd rd = qp.H * r.x + qp.g + A.transpose() * lambda;
         const double gap = lambda.dot(slack) + 0.5 * rd.dot(qp.H.ldlt().solve(rd));
-        const double dualBound = cost - gap;
+        const double dualBound = r.objective - gap;  // f(x) - gap, f the QP's own objective
         QVERIFY2(gap <= 1e-9 * cost, qPrintable(QString("gap %1").arg(gap)));
         QVERIFY(std::abs(plan.kkt.dualBound - dualBound) <= 1e-10 * cost);
         QVERIFY(std::abs(plan.kkt.dualityGap - gap) <= 1e-10 * cost);
