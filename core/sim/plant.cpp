@@ -38,15 +38,17 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& w) {  // eq. (8)
 
 Eigen::Vector3d PlantState::worldVelocity() const { return rotationZYX(euler_rad) * velocity_mps; }  // eq. (3)
 
-Plant::Plant(const Airframe& airframe, double motorTimeConstant_s)
+Plant::Plant(const Airframe& airframe, double motorTimeConstant_s, bool rotorAccelerationTorque)
     : m_(airframe.rotorCount()),
       A_(actuationMatrix(airframe)),
       mass_kg_(airframe.mass_kg),
       gravity_mps2_(airframe.gravity_mps2),
       rotorInertia_kgm2_(airframe.rotorInertia_kgm2),
       motorTimeConstant_s_(motorTimeConstant_s),
+      accelerationTorque_(rotorAccelerationTorque),
       inertia_kgm2_(airframe.inertia_kgm2) {
     theta_.resize(m_);
+    stopped_ = RotorVector::Zero(m_);
     omegaMax_.resize(m_);
     spinMomentumSign_.resize(m_);
     rotorAxes_.resize(3, m_);
@@ -71,6 +73,10 @@ Wrench Plant::wrench(const RotorVector& rotorSpeed_radps) const {
 Eigen::Vector3d Plant::rotorMomentum(const RotorVector& rotorSpeed_radps) const {
     if (allAxesUp_) return {0, 0, rotorInertia_kgm2_ * spinMomentumSign_.dot(rotorSpeed_radps)};
     return rotorInertia_kgm2_ * (rotorAxes_ * spinMomentumSign_.cwiseProduct(rotorSpeed_radps));
+}
+
+Eigen::Vector3d Plant::angularMomentum(const PlantState& s) const {
+    return inertia_kgm2_.cwiseProduct(s.rates_radps) + rotorMomentum(s.rotorSpeed_radps);
 }
 
 const EulerTrig& Plant::trig(const Eigen::Vector3d& e) const {
@@ -100,18 +106,27 @@ Plant::Derivative Plant::derivative(const PlantState& s, const RotorVector& spee
     d.dEuler = eulerRatesFromTrig(c, w);  // eqs. (5)-(6)
     d.dVelocity = force / mass_kg_ + gravity_mps2_ * Eigen::Vector3d(c.sth, -c.sphi * c.cth, -c.cphi * c.cth) -
                   w.cross(s.velocity_mps);  // eq. (7)
-    // eq. (9) with the rotors' gyroscopic term: J dP = tau - P x (J P) - P x h_rotors.
-    d.dRates = (u.tail<3>() - w.cross(Jw + rotorMomentum(s.rotorSpeed_radps))).cwiseQuotient(inertia_kgm2_);
     if (motorTimeConstant_s_ > 0)
         d.dRotor = (speedRef - s.rotorSpeed_radps) / motorTimeConstant_s_;  // first-order motor
     else
         d.dRotor = RotorVector::Zero(m_);
+    // eq. (9) with the rotors' gyroscopic term and the reaction torque of their acceleration:
+    // d/dt (J P + h) + P x (J P + h) = tau, i.e. J dP = tau - P x (J P + h) - dh/dt.
+    Eigen::Vector3d torque = u.tail<3>() - w.cross(Jw + rotorMomentum(s.rotorSpeed_radps));
+    if (accelerationTorque_ && motorTimeConstant_s_ > 0) torque -= rotorMomentum(d.dRotor);
+    d.dRates = torque.cwiseQuotient(inertia_kgm2_);
     return d;
 }
 
 void Plant::step(PlantState& state, const RotorVector& speedRef_radps, double h) const {
-    const RotorVector ref = speedRef_radps.cwiseMax(0.0).cwiseMin(omegaMax_);
-    if (motorTimeConstant_s_ <= 0) state.rotorSpeed_radps = ref;
+    const RotorVector ref =
+        speedRef_radps.cwiseMax(0.0).cwiseMin(omegaMax_).cwiseProduct(RotorVector::Ones(m_) - stopped_);
+    if (motorTimeConstant_s_ <= 0) {
+        // Ideal motors jump to the reference: the reaction is the impulse -Delta h on the body.
+        if (accelerationTorque_)
+            state.rates_radps -= rotorMomentum(ref - state.rotorSpeed_radps).cwiseQuotient(inertia_kgm2_);
+        state.rotorSpeed_radps = ref;
+    }
 
     auto advance = [&](const PlantState& base, const Derivative& d, double dt) {
         PlantState s = base;

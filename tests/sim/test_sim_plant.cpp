@@ -155,6 +155,107 @@ private slots:
         QVERIFY(s.rotorSpeed_radps.minCoeff() >= 0 && s.rotorSpeed_radps.maxCoeff() < 1e-6);
     }
 
+    // Free body (no thrust or drag: zero capacities, no gravity torque) with the rotors spun up and
+    // changing speed: the total angular momentum of body and rotors, R (J P + h), is constant in
+    // the world frame. Without the reaction torque of rotor acceleration it is not.
+    void rotorAccelerationConservesAngularMomentum_data() {
+        QTest::addColumn<double>("tilt");
+        QTest::addColumn<double>("motorTau");
+        QTest::newRow("axes up, 20 ms motors") << 0.0 << 0.02;
+        QTest::newRow("axes tilted 0.3 rad, 20 ms motors") << 0.3 << 0.02;
+        QTest::newRow("axes up, ideal motors (impulse)") << 0.0 << 0.0;
+    }
+    void rotorAccelerationConservesAngularMomentum() {
+        QFETCH(double, tilt);
+        QFETCH(double, motorTau);
+        Airframe a = octo();
+        for (int i = 0; i < a.rotorCount(); ++i) {
+            const double az = 0.7 * i;  // tilt each axis a different way
+            a.rotors[i].axis = {std::sin(tilt) * std::cos(az), std::sin(tilt) * std::sin(az), std::cos(tilt)};
+        }
+        const auto drift = [&](bool reaction) {
+            Plant plant(a, motorTau, reaction);
+            plant.setTrueCapacity(RotorVector::Zero(a.rotorCount()));
+            PlantState s = restingState(a.rotorCount());
+            for (int i = 0; i < a.rotorCount(); ++i) s.rotorSpeed_radps[i] = 300 + 40 * i;
+            s.rates_radps = {0.3, -0.2, 0.5};
+            const auto L = [&](const PlantState& x) {
+                return Eigen::Vector3d(rotationZYX(x.euler_rad) * plant.angularMomentum(x));
+            };
+            const Eigen::Vector3d L0 = L(s);
+            RotorVector ref(a.rotorCount());
+            double worst = 0;
+            for (int k = 0; k < 500; ++k) {  // 0.5 s, references stepping every 50 ms
+                for (int i = 0; i < a.rotorCount(); ++i) ref[i] = 450 + 300 * std::sin(0.9 * i + (k / 50) * 1.7);
+                plant.step(s, ref, 1e-3);
+                worst = std::max(worst, (L(s) - L0).norm());
+            }
+            return worst / L0.norm();
+        };
+        const double with = drift(true), without = drift(false);
+        QVERIFY2(with < 1e-10, qPrintable(QString("relative drift with the reaction torque %1").arg(with)));
+        QVERIFY2(without > 1e-2, qPrintable(QString("relative drift without it %1").arg(without)));
+    }
+
+    // A stopped motor: the rotor's speed decays as Omega_0 exp(-t / tau) whatever is commanded,
+    // its propeller keeps its capacity, and a later capacity event restarts it.
+    void stoppedRotorDecaysThroughTheMotorLag() {
+        const Airframe a = octo();
+        const double tau = 0.02, h = 1e-3;
+        Plant plant(a, tau);
+        const double hoverSpeed = std::sqrt(a.hoverThrust_N() / actuationMatrix(a).row(0).sum());
+        PlantState s = restingState(a.rotorCount(), hoverSpeed);
+        const RotorVector ref = RotorVector::Constant(a.rotorCount(), hoverSpeed);
+        plant.setStopped(2, true);
+        QVERIFY(plant.stopped(2) && !plant.stopped(1));
+        QCOMPARE(plant.actuatorCapacity()[2], 0.0);
+        QCOMPARE(plant.trueCapacity()[2], 1.0);
+        double worst = 0;
+        for (int k = 1; k <= 100; ++k) {
+            plant.step(s, ref, h);
+            worst = std::max(worst, std::abs(s.rotorSpeed_radps[2] - hoverSpeed * std::exp(-k * h / tau)));
+        }
+        // RK4 at h / tau = 0.05: relative error about 2.6e-9 per step.
+        QVERIFY2(worst < 1e-6 * hoverSpeed, qPrintable(QString::number(worst)));
+        const double w = s.rotorSpeed_radps[2];
+        QVERIFY(std::abs(w - hoverSpeed * std::exp(-5.0)) < 1e-6 * hoverSpeed);
+        // Thrust and drag follow the speed: the wrench is the full column at the decayed speed.
+        PlantState probe = s;
+        probe.rotorSpeed_radps[2] = 0;
+        const Eigen::Vector4d column = actuationMatrix(a).col(2) * w * w;
+        QVERIFY((plant.wrench(s.rotorSpeed_radps) - plant.wrench(probe.rotorSpeed_radps) - column).norm() < 1e-12);
+        plant.setStopped(2, false);  // restarted: the rotor follows its reference again
+        for (int k = 0; k < 200; ++k) plant.step(s, ref, h);
+        QVERIFY(std::abs(s.rotorSpeed_radps[2] - hoverSpeed) < 1e-3 * hoverSpeed);
+    }
+
+    // Stopping the CW rotor 3 (PPNNPPNN) at hover: its momentum -I_r Omega e_z goes to 0 and the
+    // body takes it up, so the yaw rate kicks negative (the way the rotor was turning). With
+    // Ixx = Iyy and h along z, Izz dR = tau_z - dh_z/dt, so the yaw rates with and without the
+    // reaction torque differ by exactly -(h_z(t) - h_z(0)) / Izz.
+    void stoppedRotorKicksTheYawTheWayItTurned() {
+        const Airframe a = octo();
+        QCOMPARE(int(a.rotors[2].spin), int(Spin::CW));
+        const double hoverSpeed = std::sqrt(a.hoverThrust_N() / actuationMatrix(a).row(0).sum());
+        const auto fly = [&](bool reaction) {
+            Plant plant(a, 0.02, reaction);
+            PlantState s = restingState(a.rotorCount(), hoverSpeed);
+            const RotorVector ref = RotorVector::Constant(a.rotorCount(), hoverSpeed);
+            plant.setStopped(2, true);
+            for (int k = 0; k < 100; ++k) plant.step(s, ref, 1e-3);
+            return s;
+        };
+        const PlantState on = fly(true), off = fly(false);
+        const double omega = on.rotorSpeed_radps[2];
+        QCOMPARE(omega, off.rotorSpeed_radps[2]);
+        const double dhz = a.rotorInertia_kgm2 * (hoverSpeed - omega);  // h_z(t) - h_z(0), CW rotor
+        const double kick = on.rates_radps.z() - off.rates_radps.z();
+        QVERIFY2(kick < 0 && std::abs(kick + dhz / a.inertia_kgm2.z()) < 1e-9,
+                 qPrintable(QString("%1 vs %2").arg(kick).arg(-dhz / a.inertia_kgm2.z())));
+        QVERIFY(on.rates_radps.z() < 0 && off.rates_radps.z() < 0);     // the drag imbalance turns it the same way
+        QVERIFY(std::abs(kick) > 0.5 * std::abs(off.rates_radps.z()));  // and the kick is the larger part
+    }
+
     void capacityScalesTheRotorsWrench() {
         const Airframe a = octo();
         Plant plant(a, 0.0);
