@@ -43,7 +43,9 @@ const char* kHelp =
     "                    mode and sample with the most negative readiness margin) is injected;\n"
     "                    added to any --fault events\n"
     "  --fault R@T[:C]   rotor R (from 1) keeps capacity C (default 0: failed) from time T [s];\n"
-    "                    repeatable; replaces the fault events of the project's simulation block\n"
+    "                    repeatable; replaces the fault events of the project's simulation block.\n"
+    "                    R@T:stopped: the motor of rotor R dies at T (its speed decays to 0\n"
+    "                    through the motor lag) instead of its propeller losing capacity\n"
     "  --no-estimation   fault-ignorant controller (no RLS; the allocation assumes healthy rotors)\n"
     "  --allocation M    pinv: pseudo-inverse, clipped (eq. 42, default); bvls: exact bounded\n"
     "                    least squares (eq. 31)\n"
@@ -90,6 +92,20 @@ sim::FaultEvent parseFault(const std::string& spec, int rotorCount) {
     return ev;
 }
 
+// A --fault value; a trailing ":stopped" makes the motors of the fault stop (kind stopped: the
+// speed decays through the motor lag) instead of their capacity changing.
+std::vector<sim::FaultEvent> parseFaultOption(const std::string& spec, int rotorCount) {
+    static const std::string kStopped = ":stopped";
+    const bool stopped = spec.size() > kStopped.size() && spec.ends_with(kStopped);
+    if (stopped && spec.substr(0, spec.size() - kStopped.size()).find(':') != std::string::npos)
+        throw ValidationError("--fault " + spec, "a stopped motor has no capacity: write R@T:stopped");
+    std::vector<sim::FaultEvent> events{
+        parseFault(stopped ? spec.substr(0, spec.size() - kStopped.size()) : spec, rotorCount)};
+    for (sim::FaultEvent& ev : events)
+        if (stopped) ev = {ev.time_s, ev.rotor, 0.0, sim::FaultKind::Stopped};
+    return events;
+}
+
 std::string fmt(const char* f, double v) {
     char buf[64];
     std::snprintf(buf, sizeof buf, f, v);
@@ -116,9 +132,14 @@ void printSummary(const Project& project, const sim::SimulationSetup& setup, con
         << " s, tilt limit " << fmt("%.1f", s.limits.maxTilt_rad * 180 / std::numbers::pi) << " deg\n";
     out << "Faults:      ";
     if (s.faults.empty()) out << "none";
-    for (std::size_t i = 0; i < s.faults.size(); ++i)
-        out << (i ? ", " : "") << "rotor " << s.faults[i].rotor + 1 << " -> " << s.faults[i].capacity
-            << " at t = " << s.faults[i].time_s << " s";
+    for (std::size_t i = 0; i < s.faults.size(); ++i) {
+        out << (i ? ", " : "") << "rotor " << s.faults[i].rotor + 1;
+        if (s.faults[i].kind == sim::FaultKind::Stopped)
+            out << " stopped";
+        else
+            out << " -> " << s.faults[i].capacity;
+        out << " at t = " << s.faults[i].time_s << " s";
+    }
     out << "\n\n";
     const sim::SimulationMetrics& m = r.metrics;
     out << "Simulated:   " << fmt("%.3f", m.simulatedTime_s) << " s (" << m.steps << " steps)\n";
@@ -243,7 +264,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
     if (!faultSpecs.empty()) {
         setup.settings.faults.clear();
         for (const std::string& f : faultSpecs)
-            setup.settings.faults.push_back(parseFault(f, project.airframe.rotorCount()));
+            for (const sim::FaultEvent& ev : parseFaultOption(f, project.airframe.rotorCount()))
+                setup.settings.faults.push_back(ev);
     }
     if (noEstimation) setup.settings.estimation.enabled = false;
     if (!allocation.empty()) setup.settings.allocation = sim::parseAllocationMethod(allocation, "--allocation");

@@ -6,8 +6,11 @@
 
 namespace mavrisk::sim {
 
+const char* regressorSpeedsName(RegressorSpeeds s) { return s == RegressorSpeeds::Expected ? "expected" : "measured"; }
+
 RotorCapacityEstimator::RotorCapacityEstimator(const Airframe& airframe, const EstimationSettings& settings,
-                                               double step_s, const RotorVector& thetaInitial)
+                                               double step_s, const RotorVector& thetaInitial,
+                                               const EstimatorPlantModel& model)
     : m_(airframe.rotorCount()),
       rows_(settings.useThrust ? 4 : 3),
       settings_(settings),
@@ -16,6 +19,8 @@ RotorCapacityEstimator::RotorCapacityEstimator(const Airframe& airframe, const E
       alpha_(settings.filterTimeConstant_s > 0 ? step_s / (settings.filterTimeConstant_s + step_s) : 1.0),
       mass_kg_(airframe.mass_kg),
       inertia_kgm2_(airframe.inertia_kgm2),
+      accelerationTorque_(model.rotorAccelerationTorque),
+      lagFactor_(model.motorTimeConstant_s > 0 ? -std::expm1(-step_s / model.motorTimeConstant_s) : 1.0),
       theta_(thetaInitial),
       estimate_(thetaInitial),
       prior_(thetaInitial) {
@@ -28,6 +33,8 @@ RotorCapacityEstimator::RotorCapacityEstimator(const Airframe& airframe, const E
     // Work in the normalised regression throughout: rows of A and the outputs divided by the scale.
     for (int k = 0; k < rows_; ++k) A_.row(k) /= rowScale_[k];
     rotorMomentumAxes_.resize(3, m_);
+    omegaMax_.resize(m_);
+    for (int i = 0; i < m_; ++i) omegaMax_[i] = airframe.rotors[i].omegaMax_radps;
     for (int i = 0; i < m_; ++i)
         rotorMomentumAxes_.col(i) =
             -yawSign(airframe.rotors[i].spin) * airframe.rotorInertia_kgm2 * airframe.rotors[i].axis.normalized();
@@ -90,8 +97,19 @@ bool RotorCapacityEstimator::solveCholesky() {
     }
 }
 
+void RotorCapacityEstimator::commanded(const RotorVector& speedRef) {
+    if (settings_.regressorSpeeds != RegressorSpeeds::Expected || !expectedPrimed_) return;
+    // The exact first-order lag solution over one step with the reference held (plant: RK4).
+    expected_ += lagFactor_ * (speedRef.cwiseMax(0.0).cwiseMin(omegaMax_) - expected_);
+}
+
 void RotorCapacityEstimator::update(const Eigen::Vector3d& w, const RotorVector& speed, double specificForceZ_mps2) {
-    const Regressor phi = A_ * speed.cwiseAbs2().asDiagonal();  // eq. (36), rows normalised
+    if (!expectedPrimed_) {
+        expected_ = speed;
+        expectedPrimed_ = true;
+    }
+    const RotorVector& regressorSpeed = settings_.regressorSpeeds == RegressorSpeeds::Expected ? expected_ : speed;
+    const Regressor phi = A_ * regressorSpeed.cwiseAbs2().asDiagonal();  // eq. (36), rows normalised
     // The non-derivative part of eq. (37), P x (J P), plus the rotors' gyroscopic term P x h;
     // the thrust row's output m a_z needs no derivative.
     Output term(rows_);
@@ -102,15 +120,20 @@ void RotorCapacityEstimator::update(const Eigen::Vector3d& w, const RotorVector&
     if (!havePrevious_) {
         havePrevious_ = true;
         prevRates_ = w;
+        prevSpeed_ = speed;
         prevTerm_ = term;
         prevPhi_ = phi;
         return;
     }
-    // eq. (37) over one step, J dP/dt + P x J P = tau = Psi^r theta (35), by the trapezoid rule.
+    // eq. (37) over one step, J dP/dt + P x (J P + h) + dh/dt = tau = Psi^r theta (35), by the
+    // trapezoid rule (the mean of dh/dt over the step is its difference quotient).
     Output y = 0.5 * (term + prevTerm_);
-    y.tail<3>() += (inertia_kgm2_.cwiseProduct(w - prevRates_) / h_).cwiseQuotient(rowScale_.tail<3>());
+    Eigen::Vector3d dMomentum = inertia_kgm2_.cwiseProduct(w - prevRates_);
+    if (accelerationTorque_) dMomentum += rotorMomentumAxes_ * (speed - prevSpeed_);
+    y.tail<3>() += (dMomentum / h_).cwiseQuotient(rowScale_.tail<3>());
     const Regressor avgPhi = 0.5 * (phi + prevPhi_);
     prevRates_ = w;
+    prevSpeed_ = speed;
     prevTerm_ = term;
     prevPhi_ = phi;
 

@@ -7,6 +7,19 @@
 
 namespace mavrisk::sim {
 
+// Rotor speeds the regressor Psi^r (36) is built from.
+enum class RegressorSpeeds {
+    // The rotor-speed sensors: theta is then the propeller's effectiveness at the speed it actually
+    // turns, and a dead motor (turning at 0) leaves theta unobservable instead of showing a fault.
+    Measured,
+    // The speeds healthy motors reach from the commands through the known motor lag (default):
+    // theta is then the effectiveness of motor and propeller relative to the command, as in eq. (41)
+    // where Omega_s is the allocation's output, and a stopped motor reads as theta = 0. Without
+    // sensor noise it equals Measured for every fault that leaves the motors running.
+    Expected,
+};
+const char* regressorSpeedsName(RegressorSpeeds s);  // "measured" | "expected"
+
 struct EstimationSettings {
     bool enabled = true;    // false: fault-ignorant controller (theta_hat stays nominal)
     double memory_s = 0.8;  // forgetting factor lambda = exp(-dt / memory) (paper: 0.8 s)
@@ -26,6 +39,13 @@ struct EstimationSettings {
     // Rotor i dithers at excitationFrequency_Hz * (1 + 0.37 i).
     double excitation = 0.05;
     double excitationFrequency_Hz = 2.0;
+    RegressorSpeeds regressorSpeeds = RegressorSpeeds::Expected;
+};
+
+// What the estimator knows of the plant besides the airframe (the simulation passes the plant's).
+struct EstimatorPlantModel {
+    double motorTimeConstant_s = 0.02;    // first-order motor lag, for RegressorSpeeds::Expected
+    bool rotorAccelerationTorque = true;  // the known reaction torque dh/dt of measured speed changes
 };
 
 // Exponentially forgetting least squares in information form: after each sample
@@ -33,18 +53,22 @@ struct EstimationSettings {
 //   theta_hat = R^{-1} r,
 // i.e. eq. (40) over the data weighted by lambda^age plus a ridge towards the nominal theta0.
 // Per sample: tau(i) of eq. (37) from the measured rates (difference quotient over the step, plus
-// the known gyroscopic term of the rotors) against the regressor Psi^r(i) = A_{1..3} diag(Omega_s(i))
+// the known rotor terms from the measured rotor speeds: gyroscopic P x h and, when the plant has it,
+// the reaction dh/dt of their acceleration) against the regressor Psi^r(i) = A_{1..3} diag(Omega_s(i))
 // of eq. (36), both averaged over the step (trapezoid) and low-passed alike, rows normalised by
 // the hover torque scale of each axis. With useThrust, m * a_z against A_T diag(Omega_s) as a 4th row.
 class RotorCapacityEstimator {
 public:
     RotorCapacityEstimator(const Airframe& airframe, const EstimationSettings& settings, double step_s,
-                           const RotorVector& thetaInitial);
+                           const RotorVector& thetaInitial, const EstimatorPlantModel& model = {});
 
     // Feeds one sample measured at the current time: body rates, rotor speeds and the specific force
     // along body z (accelerometer; used only with useThrust).
     void update(const Eigen::Vector3d& rates_radps, const RotorVector& rotorSpeed_radps,
                 double specificForceZ_mps2 = 0);
+    // The speed references sent to the motors for the coming step (advances the expected speeds
+    // of RegressorSpeeds::Expected; no effect with Measured).
+    void commanded(const RotorVector& speedRef_radps);
     // The estimate clipped to the physical range [0, 1] (what the allocation uses).
     const RotorVector& estimate() const { return estimate_; }
     const RotorVector& rawEstimate() const { return theta_; }
@@ -64,7 +88,10 @@ private:
     Eigen::Vector3d inertia_kgm2_;
     Output rowScale_;
     Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxRotors> rotorMomentumAxes_;  // -s_i I_r a_i
-    RotorVector theta_, estimate_, prior_;
+    bool accelerationTorque_;
+    double lagFactor_;  // expected-speed update per step: 1 - exp(-h / tau) (1: ideal motors)
+    RotorVector theta_, estimate_, prior_, omegaMax_, expected_, prevSpeed_;
+    bool expectedPrimed_ = false;
     Matrix R_;  // information matrix (lower triangle kept)
     Matrix L_;  // its Cholesky factor
     RotorVector invDiag_;

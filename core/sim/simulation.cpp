@@ -50,6 +50,8 @@ const char* crashReasonName(CrashReason r) {
     return "unknown";
 }
 
+const char* faultKindName(FaultKind k) { return k == FaultKind::Stopped ? "stopped" : "capacity"; }
+
 void validateSimulationSettings(const SimulationSettings& s, int rotorCount, const std::string& path) {
     const auto f = [&](const std::string& key) { return path.empty() ? key : path + "." + key; };
     requirePositive(s.step_s, f("step"));
@@ -60,6 +62,14 @@ void validateSimulationSettings(const SimulationSettings& s, int rotorCount, con
     if (s.motorTimeConstant_s > 0 && s.motorTimeConstant_s < s.step_s)
         throw ValidationError(f("motor_time_constant"), "must be 0 (ideal motors) or at least the step (" +
                                                             num(s.step_s) + " s), got " + num(s.motorTimeConstant_s));
+    // Ideal motors jump to their command: with the reaction torque that is an impulse per step, fed
+    // back through the body rates as an acceleration feedback of gain I_r kd_psi / (2 d Omega), about
+    // 1.5 for the paper's octocopter, which no sampled loop survives (the yaw oscillates and diverges).
+    if (s.motorTimeConstant_s == 0 && s.plant.rotorAccelerationTorque)
+        throw ValidationError(f("motor_time_constant"),
+                              "0 (ideal motors) needs " + f("plant.rotor_acceleration_torque") +
+                                  " false (the paper's model): the reaction torque of an instant speed jump is an "
+                                  "impulse the sampled control loop cannot follow; give a motor lag (default 0.02 s)");
     requireNonNegative(s.outputInterval_s, f("output_interval"));
 
     const std::string g = f("gains");
@@ -106,6 +116,7 @@ void validateSimulationSettings(const SimulationSettings& s, int rotorCount, con
                                                     " does not exist (the airframe has " + std::to_string(rotorCount) +
                                                     " rotors, numbered from 1)");
         requireNonNegative(ev.time_s, p + ".time");
+        if (ev.kind == FaultKind::Stopped) continue;  // no capacity
         requireFinite(ev.capacity, p + ".capacity");
         if (ev.capacity < 0 || ev.capacity > 1)
             throw ValidationError(p + ".capacity", "must be in [0, 1], got " + num(ev.capacity));
@@ -166,13 +177,15 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
     const long long outputEvery =
         settings.outputInterval_s > 0 ? std::max(1LL, std::llround(settings.outputInterval_s / h)) : 1;
 
-    Plant plant(airframe, settings.motorTimeConstant_s);
+    Plant plant(airframe, settings.motorTimeConstant_s, settings.plant.rotorAccelerationTorque);
     const RotorVector nominalTheta = plant.trueCapacity();
+    RotorVector truth = plant.actuatorCapacity();  // per rotor, changed by the fault events
     result.omegaMax_radps = plant.omegaMax();
     PdTrackingController controller(airframe, settings.gains, settings.attitudeReference);
     Allocator allocator(plant.actuation(), plant.omegaMax(), settings.allocation);
     allocator.setYawLowPriority(settings.attitudeReference == AttitudeReference::Exact);
-    RotorCapacityEstimator estimator(airframe, settings.estimation, h, nominalTheta);
+    RotorCapacityEstimator estimator(airframe, settings.estimation, h, nominalTheta,
+                                     {settings.motorTimeConstant_s, settings.plant.rotorAccelerationTorque});
     RotorVector thetaHat = nominalTheta;  // fault-ignorant belief unless the estimator runs
     Noise noise(settings.noise);
 
@@ -259,7 +272,14 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         if (k % progressEvery == 0) reportProgress(sink, double(k) / double(steps), "simulating");
 
         while (nextFault < settings.faults.size() && settings.faults[nextFault].time_s <= t + 1e-12) {
-            plant.setTrueCapacity(settings.faults[nextFault].rotor, settings.faults[nextFault].capacity);
+            const FaultEvent& ev = settings.faults[nextFault];
+            if (ev.kind == FaultKind::Stopped) {
+                plant.setStopped(ev.rotor, true);
+            } else {
+                plant.setStopped(ev.rotor, false);
+                plant.setTrueCapacity(ev.rotor, ev.capacity);
+            }
+            truth = plant.actuatorCapacity();
             ++nextFault;
         }
 
@@ -297,6 +317,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         }
         const Allocator::Result& alloc = allocator.allocate(control.demanded, thetaHat, excite ? &dither : nullptr);
         speedRef = alloc.speedSquared.cwiseSqrt();
+        if (settings.estimation.enabled) estimator.commanded(speedRef);
         const bool anySaturated = alloc.saturated.any();
         saturatedSteps += anySaturated ? 1 : 0;
 
@@ -307,6 +328,8 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         metrics.maxPositionError_m = std::max(metrics.maxPositionError_m, errNorm);
         metrics.maxTilt_rad =
             std::max({metrics.maxTilt_rad, std::abs(state.euler_rad[0]), std::abs(state.euler_rad[1])});
+        metrics.maxBodyRate_radps = std::max(metrics.maxBodyRate_radps, state.rates_radps.norm());
+        metrics.maxYawRate_radps = std::max(metrics.maxYawRate_radps, std::abs(state.rates_radps[2]));
         while (nextErrorTime < errorTimes.size() && errorTimes[nextErrorTime] <= t + 0.5 * h) {
             const FlatOutputSample r = reference.evaluate(std::min(errorTimes[nextErrorTime], reference.duration()));
             metrics.eR_m += (r.q.head<3>() - state.position_m).norm();  // eq. (49)
@@ -318,7 +341,6 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         for (SettlingTracker& tr : trackers) {
             if (t + 1e-12 < tr.out.eventTime_s || t >= tr.windowEnd_s - 1e-12) continue;
             tr.anySample = true;
-            const RotorVector& truth = plant.trueCapacity();
             if ((thetaHat - truth).cwiseAbs().maxCoeff() > metrics.settlingTolerance) tr.lastViolationAll_s = t;
             for (int r : tr.out.rotors)
                 if (std::abs(thetaHat[r] - truth[r]) > metrics.settlingTolerance) tr.lastViolationFaulted_s = t;
@@ -332,9 +354,12 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
             s.positionError_m = posError;
             s.refEuler_rad = control.eulerRef_rad;
             s.euler_rad = state.euler_rad;
+            s.worldVelocity_mps = R * state.velocity_mps;  // eq. (3)
+            s.bodyVelocity_mps = state.velocity_mps;
+            s.rates_radps = state.rates_radps;
             s.speedCommand_radps = speedRef;
             s.speed_radps = state.rotorSpeed_radps;
-            s.thetaTrue = plant.trueCapacity();
+            s.thetaTrue = truth;
             s.thetaHat = thetaHat;
             s.saturated.assign(alloc.saturated.data(), alloc.saturated.data() + m);
             s.demanded = control.demanded;

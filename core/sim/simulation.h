@@ -16,11 +16,31 @@
 
 namespace mavrisk::sim {
 
-// At time_s the true capacity of `rotor` (0-based) becomes `capacity` (0 failed, in between partial).
+// What a fault event does to its rotor.
+enum class FaultKind {
+    // The propeller is damaged (the paper's theta): from the event the rotor's thrust and drag are
+    // scaled by `capacity` while it keeps following its command (0 failed, in between partial).
+    Capacity,
+    // The motor is dead: its speed decays to 0 through the motor lag, with thrust, drag and both
+    // rotor-inertia terms following the speed; `capacity` is not used. A later capacity event on
+    // the same rotor restarts the motor.
+    Stopped,
+};
+const char* faultKindName(FaultKind k);  // "capacity" | "stopped"
+
+// At time_s the rotor (0-based) gets the fault.
 struct FaultEvent {
     double time_s = 0;
     int rotor = 0;
-    double capacity = 0;
+    double capacity = 0;  // Capacity: the rotor's capacity from time_s on
+    FaultKind kind = FaultKind::Capacity;
+};
+
+// Physics of the plant beyond the paper's model.
+struct PlantModel {
+    // The reaction torque of rotor acceleration, -I_r sigma_i dOmega_i/dt about each rotor axis
+    // (false: the paper's model, which leaves it out).
+    bool rotorAccelerationTorque = true;
 };
 
 // Standard deviations of zero-mean Gaussian sensor noise (all 0: no noise).
@@ -49,7 +69,8 @@ struct SimulationSettings {
     double step_s = 1e-3;               // fixed RK4 step (and control period)
     double duration_s = 0;              // 0: the reference's duration
     double motorTimeConstant_s = 0.02;  // first-order rotor-speed lag; 0: ideal motors
-    double outputInterval_s = 0.01;     // time-series spacing; 0: every step
+    PlantModel plant;
+    double outputInterval_s = 0.01;  // time-series spacing; 0: every step
     PdGains gains;
     AllocationMethod allocation = AllocationMethod::PseudoInverse;
     // small-angle: the paper's eq. (26); exact: thrust-vector inversion for steep manoeuvres
@@ -70,6 +91,9 @@ struct SimulationSample {
     double t_s = 0;
     Eigen::Vector3d refPosition_m, position_m, positionError_m;  // error = reference - actual
     Eigen::Vector3d refEuler_rad, euler_rad;                     // roll/pitch references from eq. (26)
+    Eigen::Vector3d worldVelocity_mps, bodyVelocity_mps;         // in {g} (eq. 3) and [u, v, w] in the body
+    Eigen::Vector3d rates_radps;                                 // body rates [P, Q, R]
+    // thetaTrue: what each rotor can deliver as an actuator (its capacity; 0 while its motor is stopped)
     Eigen::VectorXd speedCommand_radps, speed_radps, thetaTrue, thetaHat;
     std::vector<bool> saturated;       // allocation hit a speed limit
     Wrench demanded = Wrench::Zero();  // controller output [T, tau]
@@ -100,6 +124,8 @@ struct SimulationMetrics {
     double ePsi_rad = 0;   // eq. (50) at the same times
     int errorSamples = 0;  // how many sample times were reached
     double maxTilt_rad = 0;
+    double maxBodyRate_radps = 0;  // largest |[P, Q, R]| over every step
+    double maxYawRate_radps = 0;   // largest |R|
     double saturatedFraction = 0;  // fraction of steps with at least one rotor at a limit
     double settlingTolerance = 0.05;
     std::vector<FaultSettling> settling;  // empty when estimation is off

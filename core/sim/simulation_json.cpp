@@ -20,6 +20,18 @@ AttitudeReference parseAttitudeReference(const std::string& name, const std::str
     throw ValidationError(field, "must be \"small-angle\" or \"exact\", got \"" + name + "\"");
 }
 
+FaultKind parseFaultKind(const std::string& name, const std::string& field) {
+    if (name == "capacity") return FaultKind::Capacity;
+    if (name == "stopped") return FaultKind::Stopped;
+    throw ValidationError(field, "must be \"capacity\" or \"stopped\", got \"" + name + "\"");
+}
+
+RegressorSpeeds parseRegressorSpeeds(const std::string& name, const std::string& field) {
+    if (name == "measured") return RegressorSpeeds::Measured;
+    if (name == "expected") return RegressorSpeeds::Expected;
+    throw ValidationError(field, "must be \"measured\" or \"expected\", got \"" + name + "\"");
+}
+
 namespace {
 
 const json& optionalObject(const json& obj, const std::string& key, const std::string& path) {
@@ -50,7 +62,7 @@ PdGains gainsFromJson(const json& j, const std::string& path) {
 EstimationSettings estimationFromJson(const json& j, const std::string& path) {
     rejectUnknownKeys(j,
                       {"enabled", "memory", "prior_variance", "filter_time_constant", "use_thrust", "excitation",
-                       "excitation_frequency"},
+                       "excitation_frequency", "regressor_speeds"},
                       path);
     EstimationSettings e;
     e.enabled = optionalBool(j, "enabled", path, e.enabled);
@@ -60,7 +72,17 @@ EstimationSettings estimationFromJson(const json& j, const std::string& path) {
     e.useThrust = optionalBool(j, "use_thrust", path, e.useThrust);
     e.excitation = optionalNumber(j, "excitation", path, e.excitation);
     e.excitationFrequency_Hz = optionalNumber(j, "excitation_frequency", path, e.excitationFrequency_Hz);
+    if (j.contains("regressor_speeds"))
+        e.regressorSpeeds =
+            parseRegressorSpeeds(requireString(j, "regressor_speeds", path), join(path, "regressor_speeds"));
     return e;
+}
+
+PlantModel plantFromJson(const json& j, const std::string& path) {
+    rejectUnknownKeys(j, {"rotor_acceleration_torque"}, path);
+    PlantModel p;
+    p.rotorAccelerationTorque = optionalBool(j, "rotor_acceleration_torque", path, p.rotorAccelerationTorque);
+    return p;
 }
 
 SensorNoise noiseFromJson(const json& j, const std::string& path) {
@@ -93,13 +115,18 @@ CrashLimits limitsFromJson(const json& j, const std::string& path) {
 FaultEvent faultFromJson(const json& j, const std::string& path) {
     if (!j.is_object())
         throw ValidationError(path, "must be an object like {\"rotor\": 3, \"time\": 5}, got " + describe(j));
-    rejectUnknownKeys(j, {"rotor", "time", "capacity"}, path);
+    rejectUnknownKeys(j, {"rotor", "time", "capacity", "kind"}, path);
     const json& rotor = require(j, "rotor", path);
     if (!rotor.is_number_integer())
         throw ValidationError(join(path, "rotor"), "must be a rotor number (from 1), got " + describe(rotor));
     FaultEvent ev;
     ev.rotor = rotor.get<int>() - 1;
     ev.time_s = requireNumber(j, "time", path);
+    if (j.contains("kind")) ev.kind = parseFaultKind(requireString(j, "kind", path), join(path, "kind"));
+    if (ev.kind == FaultKind::Stopped && j.contains("capacity"))
+        throw ValidationError(join(path, "capacity"),
+                              "does not apply to a stopped rotor (kind \"stopped\": the motor is dead), got " +
+                                  describe(j.at("capacity")));
     ev.capacity = optionalNumber(j, "capacity", path, 0.0);
     return ev;
 }
@@ -137,14 +164,15 @@ ReferenceSpec referenceFromJson(const json& j, const std::string& path) {
 SimulationSetup simulationSetupFromJson(const json& block, int rotorCount, const std::string& path) {
     if (!block.is_object()) throw ValidationError(path, "must be an object, got " + describe(block));
     rejectUnknownKeys(block,
-                      {"step", "duration", "motor_time_constant", "output_interval", "allocation", "attitude_reference",
-                       "gains", "estimation", "noise", "limits", "faults", "reference"},
+                      {"step", "duration", "motor_time_constant", "plant", "output_interval", "allocation",
+                       "attitude_reference", "gains", "estimation", "noise", "limits", "faults", "reference"},
                       path);
     SimulationSetup setup;
     SimulationSettings& s = setup.settings;
     s.step_s = optionalNumber(block, "step", path, s.step_s);
     s.duration_s = optionalNumber(block, "duration", path, s.duration_s);
     s.motorTimeConstant_s = optionalNumber(block, "motor_time_constant", path, s.motorTimeConstant_s);
+    s.plant = plantFromJson(optionalObject(block, "plant", path), join(path, "plant"));
     s.outputInterval_s = optionalNumber(block, "output_interval", path, s.outputInterval_s);
     if (block.contains("allocation"))
         s.allocation = parseAllocationMethod(requireString(block, "allocation", path), join(path, "allocation"));
@@ -172,8 +200,11 @@ SimulationSetup simulationSetupFromJson(const json& block, int rotorCount, const
 json simulationSetupToJson(const SimulationSetup& setup) {
     const SimulationSettings& s = setup.settings;
     json faults = json::array();
-    for (const FaultEvent& ev : s.faults)
-        faults.push_back({{"rotor", ev.rotor + 1}, {"time", ev.time_s}, {"capacity", ev.capacity}});
+    for (const FaultEvent& ev : s.faults) {
+        json f = {{"rotor", ev.rotor + 1}, {"time", ev.time_s}, {"kind", faultKindName(ev.kind)}};
+        if (ev.kind == FaultKind::Capacity) f["capacity"] = ev.capacity;
+        faults.push_back(f);
+    }
     json reference;
     if (setup.reference.kind == ReferenceSpec::Kind::Viviani) {
         const VivianiCurveParams& v = setup.reference.viviani;
@@ -191,6 +222,7 @@ json simulationSetupToJson(const SimulationSetup& setup) {
     return {{"step", s.step_s},
             {"duration", s.duration_s},
             {"motor_time_constant", s.motorTimeConstant_s},
+            {"plant", {{"rotor_acceleration_torque", s.plant.rotorAccelerationTorque}}},
             {"output_interval", s.outputInterval_s},
             {"allocation", allocationMethodName(s.allocation)},
             {"attitude_reference", attitudeReferenceName(s.attitudeReference)},
@@ -208,7 +240,8 @@ json simulationSetupToJson(const SimulationSetup& setup) {
               {"filter_time_constant", s.estimation.filterTimeConstant_s},
               {"use_thrust", s.estimation.useThrust},
               {"excitation", s.estimation.excitation},
-              {"excitation_frequency", s.estimation.excitationFrequency_Hz}}},
+              {"excitation_frequency", s.estimation.excitationFrequency_Hz},
+              {"regressor_speeds", regressorSpeedsName(s.estimation.regressorSpeeds)}}},
             {"noise",
              {{"position", s.noise.position_m},
               {"velocity", s.noise.velocity_mps},

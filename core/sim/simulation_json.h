@@ -4,16 +4,20 @@
 // SI units, angles in rad, rotors numbered from 1.
 //   step 0.001 [s] RK4 step and control period     duration 0 [s] (0: the reference's)
 //   motor_time_constant 0.02 [s] (0: ideal)        output_interval 0.01 [s] (0: every step)
+//   plant: rotor_acceleration_torque true (false: the paper's model without the reaction torque
+//               of rotor acceleration)
 //   allocation "pinv" (eq. 42) | "bvls" (eq. 31)
 //   attitude_reference "small-angle" (the paper's eq. 26) | "exact" (thrust-vector inversion, for
 //               steep manoeuvres such as the calibrated paper mission; see controller.h)
 //   gains: kp_z 16, kd_z 8, kp_xy 4, kd_xy 4, kp_attitude [144, 144, 36], kd_attitude [24, 24, 12]
 //   estimation: enabled true, memory 0.8 [s], prior_variance 10, filter_time_constant 0.01 [s],
-//               use_thrust true, excitation 0.05 (of the hover squared speed), excitation_frequency 2 [Hz]
+//               use_thrust true, excitation 0.05 (of the hover squared speed), excitation_frequency 2 [Hz],
+//               regressor_speeds "expected" (commands through the motor lag) | "measured" (rotor-speed sensors)
 //   noise (standard deviations): position [m], velocity [m/s], attitude [rad], gyro [rad/s],
 //               rotor_speed [rad/s], accelerometer [m/s^2], all 0; seed 1
 //   limits: ground_height 0 [m], max_tilt 1.396 [rad], max_position_error 10 [m]
-//   faults: [{"rotor": 3, "time": 5, "capacity": 0}, ...]   (capacity 0: failed; default 0)
+//   faults: [{"rotor": 3, "time": 5, "capacity": 0}, {"rotor": 2, "time": 8, "kind": "stopped"}, ...]
+//               kind "capacity" (default; capacity 0: failed, default 0) | "stopped" (dead motor, no capacity)
 //   reference: {"kind": "viviani", "radius": 1, "base_height": 3, "yaw": 0, "duration": 20}
 //            | {"kind": "hold", "position": [0, 0, 1], "yaw": 0, "duration": 10}
 #include <memory>
@@ -50,6 +54,8 @@ std::unique_ptr<Trajectory> makeReference(const ReferenceSpec& spec);
 // Times for e_R (49): the Viviani's 21 mission waypoints, or 21 times uniform over a hold.
 std::vector<double> referenceErrorSampleTimes(const ReferenceSpec& spec);
 
+FaultKind parseFaultKind(const std::string& name, const std::string& field);                  // "capacity" | "stopped"
+RegressorSpeeds parseRegressorSpeeds(const std::string& name, const std::string& field);      // "measured" | "expected"
 AllocationMethod parseAllocationMethod(const std::string& name, const std::string& field);    // "pinv" | "bvls"
 AttitudeReference parseAttitudeReference(const std::string& name, const std::string& field);  // "small-angle" | "exact"
 

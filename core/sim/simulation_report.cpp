@@ -18,6 +18,8 @@ std::string simulationCsv(const SimulationResult& r) {
     out << ",e_norm [m]";
     for (const char* a : {"phi", "theta", "psi"}) out << "," << a << "_ref [rad]";
     for (const char* a : {"phi", "theta", "psi"}) out << "," << a << " [rad]";
+    for (const char* a : {"vx", "vy", "vz", "u", "v", "w"}) out << "," << a << " [m/s]";  // {g}, then body
+    for (const char* a : {"P", "Q", "R"}) out << "," << a << " [rad/s]";
     auto perRotor = [&](const char* name, const char* unit) {
         for (int i = 1; i <= m; ++i) out << "," << name << "_" << i << " [" << unit << "]";
     };
@@ -40,6 +42,9 @@ std::string simulationCsv(const SimulationResult& r) {
         out << "," << s.positionError_m.norm();
         vec(s.refEuler_rad);
         vec(s.euler_rad);
+        vec(s.worldVelocity_mps);
+        vec(s.bodyVelocity_mps);
+        vec(s.rates_radps);
         vec(s.speedCommand_radps);
         vec(s.speed_radps);
         for (bool b : s.saturated) out << "," << (b ? 1 : 0);
@@ -78,6 +83,8 @@ json simulationSummaryJson(const SimulationResult& r, const ReferenceSpec& refer
               {"e_psi", m.ePsi_rad},
               {"error_samples", m.errorSamples},
               {"max_tilt", m.maxTilt_rad},
+              {"max_body_rate", m.maxBodyRate_radps},
+              {"max_yaw_rate", m.maxYawRate_radps},
               {"saturated_fraction", m.saturatedFraction},
               {"settling_tolerance", m.settlingTolerance},
               {"theta_settling", settling}}},
@@ -88,6 +95,8 @@ json simulationSummaryJson(const SimulationResult& r, const ReferenceSpec& refer
               {"e_R", "m"},
               {"e_psi", "rad"},
               {"max_tilt", "rad"},
+              {"max_body_rate", "rad/s"},
+              {"max_yaw_rate", "rad/s"},
               {"settling_time", "s after the event"}}},
             {"crash",
              {{"crashed", r.crashed},

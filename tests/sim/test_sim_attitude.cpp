@@ -158,14 +158,25 @@ private slots:
         s.attitudeReference = AttitudeReference::SmallAngle;
         const SimulationResult small = runSimulation(project.airframe, plan, s, options);
         s.attitudeReference = AttitudeReference::Exact;
+        const SimulationResult complete = runSimulation(project.airframe, plan, s, options);
+        s.plant.rotorAccelerationTorque = false;  // the paper's plant
         const SimulationResult exact = runSimulation(project.airframe, plan, s, options);
-        qInfo("small-angle: %s; exact: %s, rms %.4f m, max %.4f m, e_R %.4f m, max tilt %.1f deg",
+        qInfo("small-angle: %s; exact, paper's plant: %s, rms %.4f m, max %.4f m, e_R %.4f m, max tilt %.1f deg",
               small.crashed ? small.crashMessage.c_str() : "no crash",
               exact.crashed ? exact.crashMessage.c_str() : "no crash", exact.metrics.rmsPositionError_m,
               exact.metrics.maxPositionError_m, exact.metrics.eR_m, exact.metrics.maxTilt_rad * 180 / std::numbers::pi);
+        qInfo(
+            "exact, complete plant (reaction torque of rotor acceleration): %s, max tilt %.1f deg, max yaw rate %.2f "
+            "rad/s",
+            complete.crashed ? complete.crashMessage.c_str() : "no crash",
+            complete.metrics.maxTilt_rad * 180 / std::numbers::pi, complete.metrics.maxYawRate_radps);
         QVERIFY(small.crashed);
-        QVERIFY2(!exact.crashed, exact.crashMessage.c_str());
         QVERIFY(small.crashTime_s < 3.0);
+        // With the reaction torque of the rotors' accelerations the plan, which needs 87.3 deg, goes
+        // beyond the 89 deg limit: the steep plan has less than 2 deg to spare (README, Simulation).
+        QVERIFY(complete.crashed && complete.crashReason == CrashReason::AttitudeLimit);
+        QVERIFY(complete.crashTime_s > small.crashTime_s + 2);
+        QVERIFY2(!exact.crashed, exact.crashMessage.c_str());
         QVERIFY2(exact.metrics.maxPositionError_m < 1.0, qPrintable(QString::number(exact.metrics.maxPositionError_m)));
         QVERIFY2(exact.metrics.rmsPositionError_m < 0.25,
                  qPrintable(QString::number(exact.metrics.rmsPositionError_m)));

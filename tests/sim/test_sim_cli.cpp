@@ -5,6 +5,7 @@
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <cmath>
 
 namespace {
 
@@ -63,12 +64,42 @@ private slots:
         const int columns = lines.first().count(',') + 1;
         QCOMPARE(lines.last().count(',') + 1, columns);
         QVERIFY(lines.last().startsWith("8,") || lines.last().startsWith("8.0"));
+        // The full state: world and body velocity and the body rates agree with the differentiated
+        // positions and Euler angles of the same record (central differences over 10 ms).
+        const QStringList header = lines.first().split(',');
+        const auto col = [&](const QString& name) { return int(header.indexOf(name)); };
+        for (const char* name : {"vx [m/s]", "vy [m/s]", "vz [m/s]", "u [m/s]", "v [m/s]", "w [m/s]", "P [rad/s]",
+                                 "Q [rad/s]", "R [rad/s]"})
+            QVERIFY2(col(name) > 0, name);
+        const auto value = [&](int row, const QString& name) { return lines[row].split(',')[col(name)].toDouble(); };
+        for (int row : {150, 400, 620}) {  // 1.49 s, 3.99 s, 6.19 s (after the fault)
+            for (const char* a : {"x", "y", "z"}) {
+                const double d =
+                    (value(row + 1, QString("%1 [m]").arg(a)) - value(row - 1, QString("%1 [m]").arg(a))) / 0.02;
+                const double v = value(row, QString("v%1 [m/s]").arg(a));
+                QVERIFY2(std::abs(d - v) < 2e-3,
+                         qPrintable(QString("%1 at row %2: %3 vs %4").arg(a).arg(row).arg(d).arg(v)));
+            }
+            const double phi = value(row, "phi [rad]"), theta = value(row, "theta [rad]");
+            const double psiDot = (value(row + 1, "psi [rad]") - value(row - 1, "psi [rad]")) / 0.02;
+            const double fromRates =
+                (std::sin(phi) * value(row, "Q [rad/s]") + std::cos(phi) * value(row, "R [rad/s]")) / std::cos(theta);
+            QVERIFY2(std::abs(psiDot - fromRates) < 2e-3, qPrintable(QString("%1 vs %2").arg(psiDot).arg(fromRates)));
+            // The body velocity is the world velocity rotated into the body: the same speed.
+            const double world = std::hypot(value(row, "vx [m/s]"), value(row, "vy [m/s]"), value(row, "vz [m/s]"));
+            const double body = std::hypot(value(row, "u [m/s]"), value(row, "v [m/s]"), value(row, "w [m/s]"));
+            QVERIFY(std::abs(world - body) < 1e-8 && world > 0.05);
+        }
 
         const QJsonObject o = readJson(json);
         QCOMPARE(o["format"].toString(), QString("mavrisk-simulation"));
         const QJsonObject settings = o["settings"].toObject(), metrics = o["metrics"].toObject();
         QCOMPARE(settings["duration"].toDouble(), 8.0);
         QCOMPARE(settings["faults"].toArray().at(0).toObject()["rotor"].toInt(), 3);
+        QCOMPARE(settings["faults"].toArray().at(0).toObject()["kind"].toString(), QString("capacity"));
+        QVERIFY(settings["plant"].toObject()["rotor_acceleration_torque"].toBool());
+        QVERIFY(metrics["max_yaw_rate"].toDouble() > 0 &&
+                metrics["max_body_rate"].toDouble() >= metrics["max_yaw_rate"].toDouble());
         QCOMPARE(settings["allocation"].toString(), QString("pinv"));
         QVERIFY(settings["estimation"].toObject()["enabled"].toBool());
         QVERIFY(!o["crash"].toObject()["crashed"].toBool());
@@ -83,6 +114,23 @@ private slots:
         const QJsonObject oi = QJsonDocument::fromJson(ignorant.out.toUtf8()).object();
         QVERIFY(!oi["settings"].toObject()["estimation"].toObject()["enabled"].toBool());
         QVERIFY(oi["metrics"].toObject()["rms_position_error"].toDouble() > 2 * rms);
+    }
+
+    // R@T:stopped: the motor of rotor 3 dies (kind stopped) instead of its propeller losing capacity.
+    void stoppedMotorFault() {
+        const Run r = mavrisk({"simulate", kProject, "--fault", "3@5:stopped", "--duration", "7", "--json", "-"});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        const QJsonObject o = QJsonDocument::fromJson(r.out.toUtf8()).object();
+        const QJsonObject fault = o["settings"].toObject()["faults"].toArray().at(0).toObject();
+        QCOMPARE(fault["rotor"].toInt(), 3);
+        QCOMPARE(fault["time"].toDouble(), 5.0);
+        QCOMPARE(fault["kind"].toString(), QString("stopped"));
+        QVERIFY(!fault.contains("capacity"));
+        const Run summary = mavrisk({"simulate", kProject, "--fault", "3@5:stopped", "--duration", "5.5"});
+        QVERIFY2(summary.out.contains("rotor 3 stopped at t = 5 s"), qPrintable(summary.out));
+        const Run bad = mavrisk({"simulate", kProject, "--fault", "3@5:0.5:stopped"});
+        QCOMPARE(bad.code, 1);
+        QVERIFY2(bad.err.contains("no capacity"), qPrintable(bad.err));
     }
 
     // --plan flies a planner's plan (the default project stores no design: the design procedure

@@ -77,6 +77,9 @@ private slots:
         const auto ref = makeHoldTrajectory(Eigen::Vector4d(0, 0, 2.5, 0), 4.0);
         SimulationSettings s = quietSettings();
         s.motorTimeConstant_s = motorTau;
+        // Ideal motors are the paper's model: without the reaction torque of rotor acceleration
+        // (an instant speed jump would be a torque impulse; see validateSimulationSettings).
+        s.plant.rotorAccelerationTorque = motorTau > 0;
         PlantState start;
         start.position_m = {0, 0, 2.0};
         start.rotorSpeed_radps =

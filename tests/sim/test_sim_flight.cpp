@@ -94,6 +94,63 @@ private slots:
         QVERIFY(bvls.metrics.rmsPositionError_m < 1.5 * pinv.metrics.rmsPositionError_m);
     }
 
+    // A dead motor (kind stopped) on the paper's flight: the speed of rotor 3 decays through the
+    // 20 ms lag, the record shows its actuator capacity 0, the CW rotor's stop kicks the yaw rate
+    // negative (harder than the same flight without the reaction torque), and only an estimator
+    // regressing on the expected speeds sees the fault.
+    void stoppedMotorOnThePapersFlight() {
+        const ReferenceSpec spec;
+        const auto ref = makeReference(spec);
+        SimulationSettings s;
+        s.outputInterval_s = 0;  // every step
+        s.duration_s = 12;
+        s.faults.push_back({5.0, 2, 0.0, FaultKind::Stopped});
+        const auto fly = [&](RegressorSpeeds speeds, bool reaction) {
+            SimulationSettings x = s;
+            x.estimation.regressorSpeeds = speeds;
+            x.plant.rotorAccelerationTorque = reaction;
+            return runSimulation(octo(), *ref, x);
+        };
+        const SimulationResult expected = fly(RegressorSpeeds::Expected, true);
+        const SimulationResult measured = fly(RegressorSpeeds::Measured, true);
+        const SimulationResult paperPlant = fly(RegressorSpeeds::Expected, false);
+        QVERIFY2(!expected.crashed, expected.crashMessage.c_str());
+
+        const SimulationSample& atFault = expected.samples[5000];
+        QCOMPARE(atFault.t_s, 5.0);
+        QCOMPARE(atFault.thetaTrue[2], 0.0);
+        QCOMPARE(expected.samples[4999].thetaTrue[2], 1.0);
+        const double w0 = atFault.speed_radps[2];
+        for (int k : {10, 50, 100}) {  // the exact first-order decay, whatever the allocation commands
+            const SimulationSample& x = expected.samples[5000 + k];
+            QVERIFY(x.speedCommand_radps[2] > 100);
+            QVERIFY2(std::abs(x.speed_radps[2] - w0 * std::exp(-k * 1e-3 / 0.02)) < 1e-6 * w0,
+                     qPrintable(QString("%1 ms: %2").arg(k).arg(x.speed_radps[2])));
+        }
+
+        const auto minYawRate = [](const SimulationResult& r) {
+            double lowest = 0;
+            for (int k = 5000; k < 5300; ++k) lowest = std::min(lowest, r.samples[k].rates_radps.z());
+            return lowest;
+        };
+        const double kick = minYawRate(expected), kickPaper = minYawRate(paperPlant);
+        qInfo(
+            "stopped rotor 3: lowest yaw rate in the 0.3 s after the stop %.4f rad/s (without the reaction "
+            "torque %.4f rad/s)",
+            kick, kickPaper);
+        QVERIFY(kick < 0 && kick < 2 * kickPaper);
+
+        const double hatExpected = expected.samples.back().thetaHat[2],
+                     hatMeasured = measured.samples.back().thetaHat[2];
+        qInfo("theta_hat_3 at 12 s: expected speeds %.3f, measured speeds %.3f; settled (expected) %s", hatExpected,
+              hatMeasured,
+              expected.metrics.settling.front().faultedSettled
+                  ? qPrintable(QString::number(expected.metrics.settling.front().faultedSettlingTime_s))
+                  : "never");
+        QVERIFY(hatExpected < 0.05 && expected.metrics.settling.front().faultedSettled);
+        QVERIFY(hatMeasured > 0.9 && !measured.metrics.settling.front().faultedSettled);
+    }
+
     void severalFaultEventsAreTracked() {
         const auto ref = makeHoldTrajectory(Eigen::Vector4d(0, 0, 3, 0), 14.0);
         SimulationSettings s;
@@ -163,6 +220,8 @@ private slots:
                                           << "simulation.faults[0].capacity";
         QTest::newRow("motor faster than step") << "motor=0.0001"
                                                 << "simulation.motor_time_constant";
+        QTest::newRow("ideal motors with the reaction torque") << "motor=0"
+                                                               << "simulation.motor_time_constant";
         QTest::newRow("negative noise") << "gyro=-1"
                                         << "simulation.noise.gyro";
         QTest::newRow("zero memory") << "memory=0"
@@ -177,6 +236,7 @@ private slots:
         if (what == "fault rotor=9") s.faults.push_back({5.0, 8, 0.0});
         if (what == "fault capacity=1.5") s.faults.push_back({5.0, 2, 1.5});
         if (what == "motor=0.0001") s.motorTimeConstant_s = 1e-4;
+        if (what == "motor=0") s.motorTimeConstant_s = 0;
         if (what == "gyro=-1") s.noise.gyro_radps = -1;
         if (what == "memory=0") s.estimation.memory_s = 0;
         const auto ref = makeHoldTrajectory(Eigen::Vector4d(0, 0, 3, 0), 1.0);
@@ -186,6 +246,8 @@ private slots:
         } catch (const ValidationError& e) {
             QCOMPARE(QString::fromStdString(e.field()), field);
             if (what == "fault rotor=9") QVERIFY(QString(e.what()).contains("rotor 9 does not exist"));
+            if (what == "motor=0")
+                QVERIFY(QString(e.what()).contains("simulation.plant.rotor_acceleration_torque false"));
         }
     }
 };

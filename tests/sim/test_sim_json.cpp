@@ -36,6 +36,8 @@ private slots:
         QVERIFY(s.settings.estimation.enabled);
         QVERIFY(s.settings.allocation == AllocationMethod::PseudoInverse);
         QVERIFY(s.settings.faults.empty());
+        QVERIFY(s.settings.plant.rotorAccelerationTorque);  // the complete plant
+        QVERIFY(s.settings.estimation.regressorSpeeds == d.estimation.regressorSpeeds);
         QVERIFY(s.reference.kind == ReferenceSpec::Kind::Viviani);
         QCOMPARE(s.reference.viviani.baseHeight_m, 3.0);
     }
@@ -43,13 +45,15 @@ private slots:
     void everyFieldIsRead() {
         const json block = json::parse(R"({
           "step": 0.002, "duration": 12, "motor_time_constant": 0.03, "output_interval": 0.05, "allocation": "bvls",
+          "plant": {"rotor_acceleration_torque": false},
           "gains": {"kp_z": 9, "kd_z": 6, "kp_xy": 2, "kd_xy": 3, "kp_attitude": [100, 110, 25], "kd_attitude": [20, 21, 10]},
           "estimation": {"enabled": false, "memory": 0.5, "prior_variance": 3, "filter_time_constant": 0.02,
-                         "use_thrust": false, "excitation": 0, "excitation_frequency": 3},
+                         "use_thrust": false, "excitation": 0, "excitation_frequency": 3, "regressor_speeds": "expected"},
           "noise": {"position": 0.01, "velocity": 0.02, "attitude": 0.003, "gyro": 0.004, "rotor_speed": 1.5,
                     "accelerometer": 0.05, "seed": 42},
           "limits": {"ground_height": -1, "max_tilt": 1.0, "max_position_error": 4},
-          "faults": [{"rotor": 3, "time": 5}, {"rotor": 1, "time": 7.5, "capacity": 0.4}],
+          "faults": [{"rotor": 3, "time": 5}, {"rotor": 1, "time": 7.5, "capacity": 0.4},
+                     {"rotor": 2, "time": 8, "kind": "stopped"}, {"rotor": 4, "time": 9, "kind": "capacity"}],
           "reference": {"kind": "hold", "position": [1, 2, 3], "yaw": 0.5, "duration": 9}
         })");
         const SimulationSetup s = simulationSetupFromJson(block, 8);
@@ -66,10 +70,15 @@ private slots:
         QCOMPARE(x.noise.seed, std::uint64_t(42));
         QCOMPARE(x.noise.rotorSpeed_radps, 1.5);
         QCOMPARE(x.limits.maxTilt_rad, 1.0);
-        QCOMPARE(int(x.faults.size()), 2);
+        QVERIFY(!x.plant.rotorAccelerationTorque);
+        QVERIFY(x.estimation.regressorSpeeds == RegressorSpeeds::Expected);
+        QCOMPARE(int(x.faults.size()), 4);
         QCOMPARE(x.faults[0].rotor, 2);  // 1-based in the file
         QCOMPARE(x.faults[0].capacity, 0.0);
+        QVERIFY(x.faults[0].kind == FaultKind::Capacity);
         QCOMPARE(x.faults[1].capacity, 0.4);
+        QVERIFY(x.faults[2].kind == FaultKind::Stopped && x.faults[2].rotor == 1);
+        QVERIFY(x.faults[3].kind == FaultKind::Capacity && x.faults[3].capacity == 0.0);
         QVERIFY(s.reference.kind == ReferenceSpec::Kind::Hold);
         QCOMPARE(s.reference.hold[2], 3.0);
         QCOMPARE(s.reference.holdDuration_s, 9.0);
@@ -78,6 +87,11 @@ private slots:
         const json written = simulationSetupToJson(s);
         QCOMPARE(simulationSetupToJson(simulationSetupFromJson(written, 8)).dump(), written.dump());
         QCOMPARE(written["faults"][0]["rotor"].get<int>(), 3);
+        QCOMPARE(written["faults"][0]["kind"].get<std::string>(), std::string("capacity"));
+        QCOMPARE(written["faults"][2]["kind"].get<std::string>(), std::string("stopped"));
+        QVERIFY(!written["faults"][2].contains("capacity"));
+        QCOMPARE(written["estimation"]["regressor_speeds"].get<std::string>(), std::string("expected"));
+        QVERIFY(!written["plant"]["rotor_acceleration_torque"].get<bool>());
     }
 
     void projectsCarryTheBlock() {
@@ -118,6 +132,22 @@ private slots:
         QTest::newRow("capacity") << R"({"faults": [{"rotor": 2, "time": 1, "capacity": 2}]})"
                                   << "simulation.faults[0].capacity"
                                   << "2";
+        QTest::newRow("fault kind") << R"({"faults": [{"rotor": 2, "time": 1, "kind": "exploded"}]})"
+                                    << "simulation.faults[0].kind"
+                                    << "exploded";
+        QTest::newRow("stopped with capacity")
+            << R"({"faults": [{"rotor": 2, "time": 1, "kind": "stopped", "capacity": 0.5}]})"
+            << "simulation.faults[0].capacity"
+            << "stopped";
+        QTest::newRow("plant key") << R"({"plant": {"reaction": true}})"
+                                   << "simulation.plant.reaction"
+                                   << "not a known field";
+        QTest::newRow("plant flag") << R"({"plant": {"rotor_acceleration_torque": 1}})"
+                                    << "simulation.plant.rotor_acceleration_torque"
+                                    << "1";
+        QTest::newRow("regressor speeds") << R"({"estimation": {"regressor_speeds": "guessed"}})"
+                                          << "simulation.estimation.regressor_speeds"
+                                          << "guessed";
         QTest::newRow("allocation") << R"({"allocation": "magic"})"
                                     << "simulation.allocation"
                                     << "magic";
