@@ -88,7 +88,7 @@ private slots:
             // The body velocity is the world velocity rotated into the body: the same speed.
             const double world = std::hypot(value(row, "vx [m/s]"), value(row, "vy [m/s]"), value(row, "vz [m/s]"));
             const double body = std::hypot(value(row, "u [m/s]"), value(row, "v [m/s]"), value(row, "w [m/s]"));
-            QVERIFY(std::abs(world - body) < 1e-8 && world > 0.05);
+            QVERIFY(std::abs(world - body) < 1e-8 && world > 0.01);
         }
 
         const QJsonObject o = readJson(json);

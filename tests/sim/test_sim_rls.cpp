@@ -57,6 +57,7 @@ private slots:
                 for (int i = 0; i < m; ++i) ref[i] = 508 + 60 * U(rng);
             const Eigen::Vector3d gyro = s.rates_radps + gyroNoise * Eigen::Vector3d(N(rng), N(rng), N(rng));
             est.update(gyro, s.rotorSpeed_radps, plant.wrench(s.rotorSpeed_radps)[0] / a.mass_kg);
+            est.commanded(ref);  // the regressor's expected speeds follow the commands through the lag
             plant.step(s, ref, h);
             s.euler_rad.setZero();  // the estimator uses rates only; keep the Euler angles regular
         }
@@ -77,6 +78,7 @@ private slots:
         s.rotorSpeed_radps = RotorVector::Constant(m, 508.0);
         for (int k = 0; k < 10000; ++k) {
             est.update(s.rates_radps, s.rotorSpeed_radps, plant.wrench(s.rotorSpeed_radps)[0] / a.mass_kg);
+            est.commanded(s.rotorSpeed_radps);
             plant.step(s, s.rotorSpeed_radps, 1e-3);
         }
         QVERIFY2((est.estimate().array() - 1.0).abs().maxCoeff() < 1e-6,
