@@ -15,6 +15,7 @@ namespace {
 const char* kHelp =
     "Usage: mavrisk plan PROJECT [--modes M1,M16,...|--all-single|--all-double]\n"
     "                    [--planner rip|rcp|rsp|rsp-star|all] [--time T|--min-time]\n"
+    "                    [--wrench-model linearised|exact]\n"
     "                    [--json FILE|-] [--csv FILE|-] [--save-results FILE]\n"
     "\n"
     "Plans the project's mission (its `mission` block, else the paper's 21-waypoint Viviani curve)\n"
@@ -27,6 +28,10 @@ const char* kHelp =
     "  --planner P      report RIP plus only this planner family (default all)\n"
     "  --time T         plan every planner at T seconds (no minimum-time searches)\n"
     "  --min-time       search minimum times (steps (b), (c), (f); default)\n"
+    "  --wrench-model M the wrench the admissible-set inequalities, violations and readiness use:\n"
+    "                   linearised (the paper's flat map, Cases 1-3) or exact (the rigid body's\n"
+    "                   flat wrench, planned by sequential convex programming: flight-ready);\n"
+    "                   default: the planner block's wrench_model, else linearised\n"
     "  --json FILE      JSON (fields in the README); - for standard output\n"
     "  --csv FILE       trajectories, wrenches and readiness margins per sample; - for standard output\n"
     "  --save-results FILE  the project with this comparison stored in it (its `results` block, what\n"
@@ -55,6 +60,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     int modeOrder = 0;  // 1 all single, 2 all double
     std::optional<double> fixedTime;
     bool minTime = false;
+    std::optional<planning::WrenchModel> wrenchModel;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeValue(args, i, "--modes", value)) {
             modeList = value;
@@ -72,6 +78,10 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
             if (value.empty() || *end != '\0' || !(t > 0))
                 throw UsageError{"--time needs a positive number of seconds, got '" + value + "'"};
             fixedTime = t;
+        } else if (takeValue(args, i, "--wrench-model", value)) {
+            if (value != "linearised" && value != "exact")
+                throw UsageError{"--wrench-model must be linearised or exact, got '" + value + "'"};
+            wrenchModel = planning::parseWrenchModel(value, "--wrench-model");
         } else if (args[i] == "--min-time") {
             minTime = true;
         } else if (takeValue(args, i, "--json", value)) {
@@ -94,6 +104,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     const int rotors = airframe.rotorCount();
     const planning::Mission mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
     planning::PlannerBlock block = project.planner.value_or(planning::PlannerBlock{});
+    if (wrenchModel) block.settings.wrenchModel = *wrenchModel;
 
     // The project's choices (planner block modes, else every single fault), then the options.
     planning::DesignSettings design = projectDesignSettings(project);
@@ -134,7 +145,8 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     if (!csvTarget.empty()) writeOutput(csvTarget, planning::designResultToCsv(result, options), out);
     if (!jsonTarget.empty() || !csvTarget.empty()) return kExitOk;
     out << project.name << ": " << mission.waypoints.size() << " waypoints, " << block.settings.samples
-        << " samples, waypoint tolerance " << block.settings.waypointTolerance_m << " m\n\n";
+        << " samples, waypoint tolerance " << block.settings.waypointTolerance_m << " m, wrench model "
+        << planning::wrenchModelName(block.settings.wrenchModel) << "\n\n";
     out << planning::designResultToText(result, options);
     return kExitOk;
 }

@@ -4,6 +4,7 @@
 #include <QButtonGroup>
 #include <QCheckBox>
 #include <QClipboard>
+#include <QComboBox>
 #include <QDateTime>
 #include <QFileDialog>
 #include <QFormLayout>
@@ -266,6 +267,20 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     tg->addWidget(fixedTime_, 1, 1);
     tg->addWidget(new QLabel(tr("RSP* max rounds")), 2, 0);
     tg->addWidget(rspRounds_, 2, 1);
+    wrenchModel_ = new QComboBox;
+    wrenchModel_->setObjectName("wrenchModel");
+    wrenchModel_->addItem(tr("linearised (paper)"), static_cast<int>(planning::WrenchModel::Linearised));
+    wrenchModel_->addItem(tr("exact (flight-ready)"), static_cast<int>(planning::WrenchModel::Exact));
+    wrenchModel_->setToolTip(
+        tr("The wrench the admissible-set inequalities are imposed on and readiness is measured with: the "
+           "paper's linearised flat map T = m (g + z''), tau = J [phi'', theta'', psi''] (Cases 1-3), or the "
+           "exact rigid-body flat wrench T = m |a + g e_z|, tau = J omega' + omega x J omega, planned by "
+           "sequential convex programming"));
+    tg->addWidget(new QLabel(tr("Wrench model")), 3, 0);
+    tg->addWidget(wrenchModel_, 3, 1);
+    connect(wrenchModel_, &QComboBox::currentIndexChanged, this, [this] {
+        if (!refreshing_) setWrenchModel(static_cast<planning::WrenchModel>(wrenchModel_->currentData().toInt()));
+    });
     connect(rspRounds_, &QSpinBox::editingFinished, this, [this] {
         if (!refreshing_) setRspStarMaxRounds(rspRounds_->value());
     });
@@ -485,6 +500,7 @@ void PlannerPanel::refreshSettings() {
     probabilities_->setVerticalHeaderLabels(rowNames);
     minimumProbability_->setText(QString::number(block.minimumModeProbability, 'g', 10));
     rspRounds_->setValue(block.rspStarMaxRounds);
+    wrenchModel_->setCurrentIndex(wrenchModel_->findData(static_cast<int>(block.settings.wrenchModel)));
     refreshing_ = false;
     refreshBanner();
 }
@@ -600,6 +616,24 @@ QString PlannerPanel::setRspStarMaxRounds(int rounds) {
     const planning::PlannerBlock block = document_->plannerOrDefault();
     return applyPlanner(block.modes, block.rotorFailureProbability, block.minimumModeProbability, rounds,
                         tr("RSP* max rounds %1").arg(rounds));
+}
+
+QString PlannerPanel::setWrenchModel(planning::WrenchModel model) {
+    planning::PlannerBlock block = document_->plannerOrDefault();
+    if (block.settings.wrenchModel == model && document_->project().planner) {
+        refreshSettings();
+        return {};
+    }
+    block.settings.wrenchModel = model;
+    const QString m =
+        document_->editPlanner(block, tr("Wrench model: %1").arg(QLatin1String(planning::wrenchModelName(model))));
+    showMessage(m);
+    refreshSettings();
+    return m;
+}
+
+planning::WrenchModel PlannerPanel::wrenchModel() const {
+    return static_cast<planning::WrenchModel>(wrenchModel_->currentData().toInt());
 }
 
 void PlannerPanel::setFixedTime(std::optional<double> t_s) {

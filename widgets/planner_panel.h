@@ -12,8 +12,10 @@
 #include <vector>
 
 #include "core/faults.h"
+#include "core/planning/flat_map.h"
 
 class QCheckBox;
+class QComboBox;
 class QGridLayout;
 class QGroupBox;
 class QLabel;
@@ -55,6 +57,11 @@ public:
     ModeChoice modeChoice() const;
     QString setFailureProbabilities(const std::vector<double>& perRotor, double minimumModeProbability);
     QString setRspStarMaxRounds(int rounds);
+    // The wrench the planners impose the admissible sets on and the readiness map, path colouring
+    // and worst moment use: the paper's linearised flat map or the exact one (planner block key
+    // wrench_model; one undoable command).
+    QString setWrenchModel(planning::WrenchModel model);
+    planning::WrenchModel wrenchModel() const;
     // Minimum-time search (none) or every planner at one time [s] (kept in the panel).
     void setFixedTime(std::optional<double> t_s);
 
@@ -113,6 +120,7 @@ private:
     QRadioButton *minimumTime_ = nullptr, *fixedTimeButton_ = nullptr;
     QLineEdit* fixedTime_ = nullptr;
     QSpinBox* rspRounds_ = nullptr;
+    QComboBox* wrenchModel_ = nullptr;
     QPushButton *runButton_ = nullptr, *cancelButton_ = nullptr, *clearButton_ = nullptr;
     QProgressBar* progress_ = nullptr;
     QLabel* stage_ = nullptr;

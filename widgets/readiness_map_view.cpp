@@ -165,15 +165,20 @@ void paintMap(QPainter& p, const QRectF& area, const StoredDesign& design, const
         p.drawText(area, Qt::AlignCenter | Qt::TextWordWrap, g.message);
         return;
     }
+    const QString model = QLatin1String(mavrisk::planning::wrenchModelName(design.result.wrenchModel));
     const QString title =
         runs.size() == 1
-            ? QObject::tr("Fault readiness of %1 at T = %2 s: signed margin to each fault's admissible set")
+            ? QObject::tr(
+                  "Fault readiness of %1 at T = %2 s: signed margin of the %3 wrench to each fault's "
+                  "admissible set")
                   .arg(QString::fromStdString(runs.front()->name))
                   .arg(runs.front()->plan.duration_s, 0, 'f', 2)
+                  .arg(model)
             : QObject::tr(
-                  "Fault readiness of every planner at T = %1 s: signed margin to each fault's "
+                  "Fault readiness of every planner at T = %1 s: signed margin of the %2 wrench to each fault's "
                   "admissible set")
-                  .arg(design.result.comparisonTime_s, 0, 'f', 2);
+                  .arg(design.result.comparisonTime_s, 0, 'f', 2)
+                  .arg(model);
     p.drawText(QRectF(area.left(), area.top() + 2, area.width(), fm.height() + 4), Qt::AlignHCenter | Qt::AlignTop,
                title);
 
@@ -524,11 +529,12 @@ void ReadinessMapView::rebuildCombo() {
     if (!design) {
         status_->clear();
     } else {
-        status_->setText(
-            document_->designIsCurrent()
-                ? tr("comparison time %1 s · click a cell to fly there").arg(design->result.comparisonTime_s, 0, 'f', 2)
-                : tr("<span style='color:#a03000'>computed from other inputs than the current airframe, "
-                     "mission or planner: re-run the comparison</span>"));
+        status_->setText(document_->designIsCurrent()
+                             ? tr("comparison time %1 s · %2 wrench · click a cell to fly there")
+                                   .arg(design->result.comparisonTime_s, 0, 'f', 2)
+                                   .arg(QLatin1String(planning::wrenchModelName(design->result.wrenchModel)))
+                             : tr("<span style='color:#a03000'>computed from other inputs than the current airframe, "
+                                  "mission or planner: re-run the comparison</span>"));
     }
 }
 

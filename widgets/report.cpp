@@ -431,6 +431,12 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
     for (const planning::ModeInfo& m : r.modes)
         modes += (modes.isEmpty() ? QString() : QStringLiteral(", ")) + esc(m.name);
     const int waypoints = r.rip.plan.waypointCount;
+    b.para(r.wrenchModel == planning::WrenchModel::Exact
+               ? QStringLiteral("Wrench model: <b>exact</b>. The admissible-set inequalities, violations and readiness "
+                                "margins use the rigid body's exact flat wrench T = m |a + g e_z|, τ = J ω̇ + ω × J ω "
+                                "(flight-ready plans by sequential convex programming).")
+               : QStringLiteral("Wrench model: <b>linearised</b> (the paper's flat map T = m (g + z''), "
+                                "τ = J [φ'', θ'', ψ'']); inequalities, violations and readiness margins use it."));
     b.para(QStringLiteral("Design procedure of Sec. 5.3, steps (a)–(f)%1. Fault modes of interest: %2. Mission time "
                           "T_d = %3 s; all planners compared at T = %4 s. e_R (eq. 49) and e_ψ (eq. 50) sum over the "
                           "%5 waypoints; /N divides by their number.%6")

@@ -8,6 +8,7 @@ target_sources(mavrisk_core PRIVATE
   plan_model.cpp
   plan_metrics.cpp
   time_search.cpp
+  scp.cpp
   design_procedure.cpp
   mission_json.cpp
   plan_report.cpp

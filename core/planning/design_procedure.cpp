@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "core/actuation.h"
@@ -25,6 +26,13 @@ void evaluate(const PlanningContext& ctx, PlannerRun& run) {
     for (const ModeSet& m : ctx.modes)
         run.violations.push_back(countViolations(run.plan, m, ctx.settings.violationTolerance));
     run.readiness = faultReadiness(run.plan, ctx.modes);
+    for (WrenchModel model : {WrenchModel::Linearised, WrenchModel::Exact}) {
+        const auto map = model == run.plan.wrenchModel ? run.readiness : faultReadiness(run.plan, ctx.modes, model);
+        double worst = std::numeric_limits<double>::infinity();
+        for (const auto& row : map)
+            for (double v : row) worst = std::min(worst, v);
+        (model == WrenchModel::Exact ? run.worstMarginExact : run.worstMarginLinearised) = worst;
+    }
 }
 
 // Passes a minimum-time search's trials on as "<step>: T = 16.90 s", its fraction mapped into the
@@ -87,6 +95,9 @@ std::string runSummary(const PlannerRun& r) {
     if (r.searched) os << "T_min = " << timeText(r.tMin_s) << ", ";
     os << "at T = " << fmt(r.plan.duration_s) << " s " << (r.plan.feasible() ? "feasible" : qpStatusName(r.plan.status))
        << ", e_R = " << fmt(r.plan.eR_m, 4) << " m, max deviation " << fmt(r.plan.maxPositionDeviation_m, 4) << " m";
+    if (r.plan.wrenchModel == WrenchModel::Exact)
+        os << ", SCP " << r.plan.scp.iterations << " iteration(s), " << r.plan.scp.stopReason
+           << ", largest exact violation " << fmt(r.plan.scp.maxExactViolation, 7);
     if (!r.plan.feasible() && !r.plan.message.empty()) os << " (" << r.plan.message << ")";
     return os.str();
 }
@@ -127,13 +138,15 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
         probabilities.push_back(prob);
     }
     const PlanningContext ctx = makePlanningContext(airframe, mission, settings, modes);
+    out.wrenchModel = settings.wrenchModel;
     out.healthyFacets = static_cast<int>(ctx.healthy.set.facets.size());
     for (std::size_t i = 0; i < ctx.modes.size(); ++i)
         out.modes.push_back({ctx.modes[i].name, probabilities[i], static_cast<int>(ctx.modes[i].set.facets.size()),
                              ctx.modes[i].set.dimension, ctx.modes[i].set.signedDistance(hoverWrench(airframe))});
     {
         std::ostringstream os;
-        os << "(a) " << ctx.modes.size() << " fault mode(s) of interest:";
+        os << "(a) " << ctx.modes.size() << " fault mode(s) of interest, wrench model "
+           << wrenchModelName(settings.wrenchModel) << ":";
         for (const ModeInfo& m : out.modes) os << " " << m.name << " (" << m.facets << " facets)";
         if (!out.droppedModes.empty()) os << "; dropped as improbable: " << out.droppedModes.size();
         for (const ModeInfo& m : out.modes)

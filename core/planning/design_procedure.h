@@ -34,6 +34,9 @@ struct PlannerRun {
     Plan plan;                                   // at plan.duration_s
     std::vector<ViolationCount> violations;      // per mode of interest
     std::vector<std::vector<double>> readiness;  // [sample][mode] signed distance (> 0 inside)
+    // Smallest readiness margin over the samples and modes of interest on each wrench model
+    // (whatever model the plan was made on); +inf without modes. Not stored in project files.
+    double worstMarginLinearised = 0, worstMarginExact = 0;
 };
 
 struct RspStarRound {
@@ -53,8 +56,9 @@ struct ModeInfo {
 };
 
 struct DesignResult {
-    std::vector<std::string> steps;  // what each step found, one line each
-    std::vector<ModeInfo> modes;     // after step (a)
+    WrenchModel wrenchModel = WrenchModel::Linearised;  // of every plan's inequalities, violations, readiness
+    std::vector<std::string> steps;                     // what each step found, one line each
+    std::vector<ModeInfo> modes;                        // after step (a)
     std::vector<std::string> droppedModes;
     int healthyFacets = 0;
     PlannerRun rip;               // step (b), at its minimum time

@@ -37,10 +37,18 @@ json planToJson(const Plan& p, bool withSamples) {
                 {"primal", p.kkt.primal},
                 {"complementarity", p.kkt.complementarity},
                 {"dual_sign", p.kkt.dualSign}}},
-              {"message", p.message}};
+              {"message", p.message},
+              {"wrench_model", wrenchModelName(p.wrenchModel)}};
     // Results stored before the certified solver carry no dual bound (read back as NaN, not written).
     if (std::isfinite(p.kkt.dualBound)) j["kkt"]["dual_bound"] = p.kkt.dualBound;
     if (std::isfinite(p.kkt.dualityGap)) j["kkt"]["duality_gap"] = p.kkt.dualityGap;
+    if (p.wrenchModel == WrenchModel::Exact)
+        j["scp"] = {{"iterations", p.scp.iterations},
+                    {"qp_solves", p.scp.qpSolves},
+                    {"accepted_steps", p.scp.acceptedSteps},
+                    {"max_exact_violation", p.scp.maxExactViolation},
+                    {"final_trust_radius", p.scp.finalTrustRadius},
+                    {"stop_reason", p.scp.stopReason}};
     if (withSamples && p.trajectory) {
         json axes = json::array();
         for (int a = 0; a < 4; ++a) {
@@ -51,12 +59,14 @@ json planToJson(const Plan& p, bool withSamples) {
                             {"control", vec(p.trajectory->controlPoints(a))}});
         }
         j["trajectory"] = {{"axes", axes}};
-        json t = json::array(), w = json::array();
+        json t = json::array(), w = json::array(), wl = json::array(), we = json::array();
         for (const PlanSample& s : p.samples) {
             t.push_back(s.t);
             w.push_back({s.wrench[0], s.wrench[1], s.wrench[2], s.wrench[3]});
+            wl.push_back(vec(s.linearisedWrench));
+            we.push_back(vec(s.exactWrench));
         }
-        j["samples"] = {{"t", t}, {"wrench", w}};
+        j["samples"] = {{"t", t}, {"wrench", w}, {"wrench_linearised", wl}, {"wrench_exact", we}};
     }
     return j;
 }
@@ -97,6 +107,18 @@ Plan planFromJson(const json& j, const std::string& path) {
     p.kkt.dualBound = optionalNumber(kkt, "dual_bound", kp, std::nan(""));
     p.kkt.dualityGap = optionalNumber(kkt, "duality_gap", kp, std::nan(""));
     p.message = requireString(j, "message", path);
+    if (j.contains("wrench_model"))
+        p.wrenchModel = parseWrenchModel(requireString(j, "wrench_model", path), join(path, "wrench_model"));
+    if (j.contains("scp")) {
+        const json& c = require(j, "scp", path);
+        const std::string cp = join(path, "scp");
+        p.scp.iterations = requireInt(c, "iterations", cp);
+        p.scp.qpSolves = requireInt(c, "qp_solves", cp);
+        p.scp.acceptedSteps = requireInt(c, "accepted_steps", cp);
+        p.scp.maxExactViolation = requireNumber(c, "max_exact_violation", cp);
+        p.scp.finalTrustRadius = requireNumber(c, "final_trust_radius", cp);
+        p.scp.stopReason = requireString(c, "stop_reason", cp);
+    }
     if (!j.contains("trajectory")) return p;
 
     const std::string tp = join(path, "trajectory");
@@ -120,11 +142,23 @@ Plan planFromJson(const json& j, const std::string& path) {
     const json& t = requireArray(samples, "t", sp);
     const json& w = requireArray(samples, "wrench", sp);
     if (t.size() != w.size()) throw ValidationError(join(sp, "wrench"), "must have one row per sample time");
+    // Both models' wrenches (older files: only the plan's own, which then stands for its model).
+    const bool both = samples.contains("wrench_linearised") && samples.contains("wrench_exact");
+    const json* wl = both ? &requireArray(samples, "wrench_linearised", sp) : nullptr;
+    const json* we = both ? &requireArray(samples, "wrench_exact", sp) : nullptr;
+    if (both && (wl->size() != t.size() || we->size() != t.size()))
+        throw ValidationError(join(sp, "wrench_exact"), "must have one row per sample time");
     for (std::size_t k = 0; k < t.size(); ++k) {
         PlanSample s;
         s.t = toNumber(t[k], index(join(sp, "t"), k));
         s.flat = p.trajectory->evaluate(s.t);
         s.wrench = toVector(w[k], index(join(sp, "wrench"), k), 4);
+        if (both) {
+            s.linearisedWrench = toVector((*wl)[k], index(join(sp, "wrench_linearised"), k), 4);
+            s.exactWrench = toVector((*we)[k], index(join(sp, "wrench_exact"), k), 4);
+        } else {
+            (p.wrenchModel == WrenchModel::Exact ? s.exactWrench : s.linearisedWrench) = s.wrench;
+        }
         p.samples.push_back(s);
     }
     return p;
@@ -227,7 +261,8 @@ json storedDesignToJson(const StoredDesign& s) {
                           {"inequalities_total", k.facetsTotal},
                           {"violated_pairs", k.violatedPairs},
                           {"feasible", k.feasible}});
-    json result = {{"steps", r.steps},
+    json result = {{"wrench_model", wrenchModelName(r.wrenchModel)},
+                   {"steps", r.steps},
                    {"modes", modes},
                    {"dropped_modes", r.droppedModes},
                    {"healthy_facets", r.healthyFacets},
@@ -286,6 +321,8 @@ StoredDesign storedDesignFromJson(const json& j, const std::string& path) {
     for (const json& d : dropped)
         if (d.is_string()) r.droppedModes.push_back(d.get<std::string>());
     r.healthyFacets = requireInt(rj, "healthy_facets", rp);
+    if (rj.contains("wrench_model"))
+        r.wrenchModel = parseWrenchModel(requireString(rj, "wrench_model", rp), join(rp, "wrench_model"));
     r.rip = runFromJson(require(rj, "rip", rp), join(rp, "rip"));
     const json& rcp = requireArray(rj, "rcp", rp);
     for (std::size_t i = 0; i < rcp.size(); ++i) r.rcp.push_back(runFromJson(rcp[i], index(join(rp, "rcp"), i)));

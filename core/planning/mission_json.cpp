@@ -155,11 +155,12 @@ json missionToJson(const MissionBlock& block) {
 
 PlannerBlock plannerFromJson(const json& j, const std::string& path) {
     if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
-    jf::rejectUnknownKeys(j,
-                          {"samples", "knots_per_interval", "rest_at_ends", "snap_weight", "acceleration_weight",
-                           "waypoint_tolerance", "yaw_tolerance", "violation_tolerance", "time_search", "modes",
-                           "rotor_failure_probability", "minimum_mode_probability", "rsp_star_max_rounds"},
-                          path);
+    jf::rejectUnknownKeys(
+        j,
+        {"samples", "knots_per_interval", "rest_at_ends", "snap_weight", "acceleration_weight", "waypoint_tolerance",
+         "yaw_tolerance", "violation_tolerance", "time_search", "modes", "rotor_failure_probability",
+         "minimum_mode_probability", "rsp_star_max_rounds", "wrench_model", "scp"},
+        path);
     PlannerBlock b;
     PlannerSettings& s = b.settings;
     s.samples = requireInt(j, "samples", path, s.samples);
@@ -170,6 +171,17 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
     s.waypointTolerance_m = jf::optionalNumber(j, "waypoint_tolerance", path, s.waypointTolerance_m);
     s.yawTolerance_rad = jf::optionalNumber(j, "yaw_tolerance", path, s.yawTolerance_rad);
     s.violationTolerance = jf::optionalNumber(j, "violation_tolerance", path, s.violationTolerance);
+    if (j.contains("wrench_model"))
+        s.wrenchModel = parseWrenchModel(jf::requireString(j, "wrench_model", path), jf::join(path, "wrench_model"));
+    if (j.contains("scp")) {
+        const std::string sp = jf::join(path, "scp");
+        const json& c = j.at("scp");
+        if (!c.is_object()) throw ValidationError(sp, "must be an object, got " + jf::describe(c));
+        jf::rejectUnknownKeys(c, {"max_iterations", "trust_radius", "objective_tolerance"}, sp);
+        s.scp.maxIterations = requireInt(c, "max_iterations", sp, s.scp.maxIterations);
+        s.scp.trustRadius = jf::optionalNumber(c, "trust_radius", sp, s.scp.trustRadius);
+        s.scp.objectiveTolerance = jf::optionalNumber(c, "objective_tolerance", sp, s.scp.objectiveTolerance);
+    }
     if (j.contains("time_search")) {
         const std::string tp = jf::join(path, "time_search");
         const json& t = j.at("time_search");
@@ -247,7 +259,12 @@ json plannerToJson(const PlannerBlock& b) {
                 {"max", ts.max_s},
                 {"tolerance", ts.tolerance_s},
                 {"step", ts.step_s}}},
-              {"rsp_star_max_rounds", b.rspStarMaxRounds}};
+              {"rsp_star_max_rounds", b.rspStarMaxRounds},
+              {"wrench_model", wrenchModelName(s.wrenchModel)},
+              {"scp",
+               {{"max_iterations", s.scp.maxIterations},
+                {"trust_radius", s.scp.trustRadius},
+                {"objective_tolerance", s.scp.objectiveTolerance}}}};
     if (!b.modes.empty()) j["modes"] = b.modes;
     if (!b.rotorFailureProbability.empty()) j["rotor_failure_probability"] = b.rotorFailureProbability;
     if (b.minimumModeProbability > 0) j["minimum_mode_probability"] = b.minimumModeProbability;

@@ -6,12 +6,16 @@
 namespace mavrisk::planning {
 
 ViolationCount countViolations(const Plan& plan, const ModeSet& mode, double tolerance) {
+    return countViolations(plan, mode, tolerance, plan.wrenchModel);
+}
+
+ViolationCount countViolations(const Plan& plan, const ModeSet& mode, double tolerance, WrenchModel model) {
     ViolationCount v;
     std::vector<char> hit(mode.inequalities.size(), 0);
     for (const PlanSample& s : plan.samples) {
         bool any = false;
         for (std::size_t f = 0; f < mode.inequalities.size(); ++f) {
-            const double excess = mode.inequalities[f].normal.dot(s.wrench) - mode.inequalities[f].offset;
+            const double excess = mode.inequalities[f].normal.dot(s.wrenchOf(model)) - mode.inequalities[f].offset;
             v.worst = std::max(v.worst, excess);
             if (excess > tolerance) {
                 ++v.pairs;
@@ -27,11 +31,16 @@ ViolationCount countViolations(const Plan& plan, const ModeSet& mode, double tol
 }
 
 std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vector<ModeSet>& modes) {
+    return faultReadiness(plan, modes, plan.wrenchModel);
+}
+
+std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vector<ModeSet>& modes,
+                                                WrenchModel model) {
     std::vector<std::vector<double>> map;
     map.reserve(plan.samples.size());
     for (const PlanSample& s : plan.samples) {
         std::vector<double> row;
-        for (const ModeSet& m : modes) row.push_back(m.set.signedDistance(s.wrench));
+        for (const ModeSet& m : modes) row.push_back(m.set.signedDistance(s.wrenchOf(model)));
         map.push_back(std::move(row));
     }
     return map;

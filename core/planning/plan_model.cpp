@@ -40,6 +40,11 @@ void validatePlannerSettings(const PlannerSettings& s) {
     positive(t.tolerance_s, "time_search.tolerance");
     positive(t.step_s, "time_search.step");
     if (t.max_s < t.min_s) throw ValidationError("planner.time_search.max", "must not be below time_search.min");
+    if (s.scp.maxIterations < 1 || s.scp.maxIterations > 1000)
+        throw ValidationError("planner.scp.max_iterations",
+                              "must be in [1, 1000], got " + std::to_string(s.scp.maxIterations));
+    positive(s.scp.trustRadius, "scp.trust_radius");
+    positive(s.scp.objectiveTolerance, "scp.objective_tolerance");
 }
 
 ModeSet makeModeSet(const Airframe& airframe, const FaultCase& fault) {
@@ -219,6 +224,10 @@ PlanModel buildPlanModel(const PlanningContext& ctx, double T) {
         for (int a = 0; a < kAxes; ++a)
             firsts[static_cast<std::size_t>(a)] =
                 m.bases[static_cast<std::size_t>(a)].evaluate(t, 4, axisDers[static_cast<std::size_t>(a)]);
+        for (int a = 0; a < kAxes; ++a) {
+            m.sampleBasis.push_back(axisDers[static_cast<std::size_t>(a)]);
+            m.sampleFirst.push_back(firsts[static_cast<std::size_t>(a)]);
+        }
         WrenchMap wm;
         wm.constant = hover;
         std::vector<std::vector<double>> rows(4);
@@ -260,8 +269,6 @@ PlanModel buildPlanModel(const PlanningContext& ctx, double T) {
     return m;
 }
 
-namespace {
-
 std::string describeConstraint(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& cs,
                                const ConstraintRef& ref, double violation) {
     std::ostringstream os;
@@ -278,9 +285,61 @@ std::string describeConstraint(const PlanningContext& ctx, const PlanModel& mode
     return os.str();
 }
 
-}  // namespace
+FlatOutputSample sampleFlatOutputs(const PlanModel& m, int k, const Eigen::VectorXd& x) {
+    FlatOutputSample out;
+    out.t = m.sampleTimes.at(static_cast<std::size_t>(k));
+    for (int a = 0; a < kAxes; ++a) {
+        const auto i = static_cast<std::size_t>(4 * k + a);
+        const Eigen::MatrixXd& d = m.sampleBasis[i];
+        Eigen::VectorXd cp(d.cols());
+        for (Eigen::Index j = 0; j < d.cols(); ++j) cp[j] = x[varOf(m, a, m.sampleFirst[i] + static_cast<int>(j))];
+        const Eigen::VectorXd v = d * cp;
+        out.q[a] = v[0];
+        out.dq[a] = v[1];
+        out.d2q[a] = v[2];
+        out.d3q[a] = v[3];
+        out.d4q[a] = v[4];
+    }
+    return out;
+}
 
-Plan solvePlan(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& cs) {
+WrenchMap exactWrenchMap(const Airframe& airframe, const PlanModel& m, int k, const Eigen::VectorXd& x) {
+    const ExactFlatState e = exactFlatState(airframe, sampleFlatOutputs(m, k, x), true);
+    // Feature f of the exact map is derivative order featureOrder[f] of axis featureAxis[f].
+    static const int featureAxis[kExactFeatureCount] = {kX, kY, kZ, kX, kY, kZ, kX, kY, kZ, kPsi, kPsi, kPsi};
+    static const int featureOrder[kExactFeatureCount] = {2, 2, 2, 3, 3, 3, 4, 4, 4, 0, 1, 2};
+    WrenchMap wm;
+    std::vector<Eigen::Vector4d> cols;
+    for (int f = 0; f < kExactFeatureCount; ++f) {
+        const int a = featureAxis[f];
+        const auto i = static_cast<std::size_t>(4 * k + a);
+        const Eigen::MatrixXd& d = m.sampleBasis[i];
+        const Eigen::Vector4d jf = e.jacobian.col(f);
+        if (jf.isZero(0.0)) continue;
+        for (Eigen::Index j = 0; j < d.cols(); ++j) {
+            const double b = d(featureOrder[f], j);
+            if (b == 0) continue;
+            const int v = varOf(m, a, m.sampleFirst[i] + static_cast<int>(j));
+            auto it = std::find(wm.vars.begin(), wm.vars.end(), v);
+            if (it == wm.vars.end()) {
+                wm.vars.push_back(v);
+                cols.push_back(b * jf);
+            } else {
+                cols[static_cast<std::size_t>(it - wm.vars.begin())] += b * jf;
+            }
+        }
+    }
+    wm.G.resize(4, static_cast<Eigen::Index>(wm.vars.size()));
+    Eigen::Vector4d atX = Eigen::Vector4d::Zero();
+    for (std::size_t j = 0; j < wm.vars.size(); ++j) {
+        wm.G.col(static_cast<Eigen::Index>(j)) = cols[j];
+        atX += cols[j] * x[wm.vars[j]];
+    }
+    wm.constant = e.wrench - atX;
+    return wm;
+}
+
+StructuredQp withFacets(const PlanModel& model, const ConstraintSet& cs) {
     StructuredQp qp = model.qp;  // shares everything but the facet rows
     qp.normals.resize(static_cast<Eigen::Index>(cs.facets.size()), 4);
     qp.offsets.resize(static_cast<Eigen::Index>(cs.facets.size()));
@@ -288,28 +347,42 @@ Plan solvePlan(const PlanningContext& ctx, const PlanModel& model, const Constra
         qp.normals.row(static_cast<Eigen::Index>(f)) = cs.facets[f].normal.transpose();
         qp.offsets[static_cast<Eigen::Index>(f)] = cs.facets[f].offset;
     }
-    const QpResult r = solveStructuredQp(qp, ctx.settings.qp);
+    return qp;
+}
 
+Plan solvePlan(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& cs) {
+    if (ctx.settings.wrenchModel == WrenchModel::Exact) return solveExactPlan(ctx, model, cs);
+    const StructuredQp qp = withFacets(model, cs);
+    const QpResult r = solveStructuredQp(qp, ctx.settings.qp);
+    Plan plan = planFromSolution(ctx, model, cs, r, r.x, WrenchModel::Linearised);
+    if (r.status == QpStatus::Infeasible)
+        plan.message += "; " + describeConstraint(ctx, model, cs, r.mostViolated, r.maxViolation);
+    return plan;
+}
+
+Plan planFromSolution(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& cs, const QpResult& r,
+                      const Eigen::VectorXd& x, WrenchModel wrenchModel) {
     Plan plan;
     plan.duration_s = model.duration_s;
+    plan.wrenchModel = wrenchModel;
     plan.status = r.status;
     plan.iterations = r.iterations;
     plan.workingSetRounds = r.workingSetRounds;
     plan.workingSetRows = r.workingSetRows;
     plan.kkt = r.kkt;
-    plan.objective = r.objective;
-    plan.constraintCount = qp.constraintCount();
+    plan.objective = r.objective;  // qp.constant included: eq. (48)'s cost
+    plan.constraintCount = static_cast<int>(cs.facets.size() * model.sampleTimes.size() + model.qp.rows.size());
     plan.message = r.message;
-    if (r.status == QpStatus::Infeasible)
-        plan.message += "; " + describeConstraint(ctx, model, cs, r.mostViolated, r.maxViolation);
     std::vector<Eigen::VectorXd> control;
-    for (int a = 0; a < kAxes; ++a) control.push_back(model.controlPointsOf(r.x, a));
+    for (int a = 0; a < kAxes; ++a) control.push_back(model.controlPointsOf(x, a));
     plan.trajectory = std::make_shared<SplineTrajectory>(model.bases, std::move(control));
     for (std::size_t k = 0; k < model.sampleTimes.size(); ++k) {
         PlanSample s;
         s.t = model.sampleTimes[k];
         s.flat = plan.trajectory->evaluate(s.t);
-        s.wrench = flatWrench(ctx.airframe, s.flat, model.psiRef[k]);
+        s.linearisedWrench = flatWrench(ctx.airframe, s.flat, model.psiRef[k]);
+        s.exactWrench = exactFlatWrench(ctx.airframe, s.flat);
+        s.wrench = s.wrenchOf(wrenchModel);
         plan.samples.push_back(s);
     }
     // Eqs. (49), (50): deviations at the waypoints.

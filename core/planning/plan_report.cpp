@@ -1,5 +1,6 @@
 #include "core/planning/plan_report.h"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -52,6 +53,16 @@ json runJson(const DesignResult& r, const PlannerRun& run, const ReportOptions& 
                 {"complementarity", p.kkt.complementarity},
                 {"duality_gap", p.kkt.dualityGap},
                 {"dual_bound", p.kkt.dualBound}}}};
+    j["wrench_model"] = wrenchModelName(p.wrenchModel);
+    auto finiteOrNull = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    j["worst_margin"] = {{"linearised", finiteOrNull(run.worstMarginLinearised)},
+                         {"exact", finiteOrNull(run.worstMarginExact)}};
+    if (p.wrenchModel == WrenchModel::Exact)
+        j["scp"] = {{"iterations", p.scp.iterations},
+                    {"qp_solves", p.scp.qpSolves},
+                    {"accepted_steps", p.scp.acceptedSteps},
+                    {"max_exact_violation", p.scp.maxExactViolation},
+                    {"stop_reason", p.scp.stopReason}};
     const PlannerRun* searched = run.searched ? &run : searchedByName(r, run.name);
     j["t_min"] = searched ? timeOrNull(searched->tMin_s) : json(nullptr);
     if (!p.message.empty()) j["message"] = p.message;
@@ -66,9 +77,13 @@ json runJson(const DesignResult& r, const PlannerRun& run, const ReportOptions& 
         json s = json::array();
         for (std::size_t k = 0; k < p.samples.size(); ++k) {
             const PlanSample& ps = p.samples[k];
-            json row = {{"t", ps.t},
-                        {"q", {ps.flat.q[0], ps.flat.q[1], ps.flat.q[2], ps.flat.q[3]}},
-                        {"wrench", {ps.wrench[0], ps.wrench[1], ps.wrench[2], ps.wrench[3]}}};
+            json row = {
+                {"t", ps.t},
+                {"q", {ps.flat.q[0], ps.flat.q[1], ps.flat.q[2], ps.flat.q[3]}},
+                {"wrench", {ps.wrench[0], ps.wrench[1], ps.wrench[2], ps.wrench[3]}},
+                {"wrench_linearised",
+                 {ps.linearisedWrench[0], ps.linearisedWrench[1], ps.linearisedWrench[2], ps.linearisedWrench[3]}},
+                {"wrench_exact", {ps.exactWrench[0], ps.exactWrench[1], ps.exactWrench[2], ps.exactWrench[3]}}};
             if (k < run.readiness.size()) row["readiness"] = run.readiness[k];
             s.push_back(row);
         }
@@ -92,6 +107,7 @@ std::string pad(std::string s, std::size_t w) {
 
 json designResultToJson(const DesignResult& r, const ReportOptions& o) {
     json j;
+    j["wrench_model"] = wrenchModelName(r.wrenchModel);
     j["steps"] = r.steps;
     json modes = json::array();
     for (const ModeInfo& m : r.modes)
@@ -157,7 +173,10 @@ std::string designResultToCsv(const DesignResult& r, const ReportOptions& o) {
 
 std::string designResultToText(const DesignResult& r, const ReportOptions& o) {
     std::ostringstream os;
-    os << "Design procedure (Sec. 5.3):\n";
+    os << "Design procedure (Sec. 5.3), wrench model " << wrenchModelName(r.wrenchModel)
+       << (r.wrenchModel == WrenchModel::Exact ? " (inequalities on the exact flat wrench, SCP)"
+                                               : " (the paper's linearised flat map)")
+       << ":\n";
     for (const std::string& s : r.steps) os << "  " << s << "\n";
     os << "\nMinimum mission times (Tables 8, 10, 12); e_R, e_psi over the " << r.rip.plan.waypointCount
        << " waypoints, /N per waypoint:\n";

@@ -36,6 +36,17 @@ struct TimeSearchSettings {
     double step_s = 1.0;        // grid: T = min, min + step, ... (the paper's "decrease the time")
 };
 
+// Sequential convex programming for the exact wrench model (scp.cpp).
+struct ScpSettings {
+    int maxIterations = 30;
+    double trustRadius = 2.0;      // initial trust region on every control point [m | rad]
+    double maxTrustRadius = 50.0;  // it doubles after an accepted step that reached it
+    double minTrustRadius = 1e-5;  // below it the loop stops ("trust region collapsed")
+    // Stop when every imposed inequality holds on the exact wrench (violation_tolerance) and the
+    // objective changed by less than this, relative to 1 + |objective|.
+    double objectiveTolerance = 1e-6;
+};
+
 struct PlannerSettings {
     int samples = 210;         // N: constraint grid over [0, T], both ends included (paper: 210)
     int knotsPerInterval = 2;  // spline knot intervals per waypoint interval
@@ -54,6 +65,10 @@ struct PlannerSettings {
     double yawTolerance_rad = 0.05;
     // A sample violates an inequality when n.u - e exceeds this [N or N m].
     double violationTolerance = 1e-6;
+    // The wrench the admissible-set inequalities, violation counts and readiness are computed on:
+    // the paper's linearised flat map (default; Cases 1-3) or the exact one (SCP, flight-ready).
+    WrenchModel wrenchModel = WrenchModel::Linearised;
+    ScpSettings scp;
     TimeSearchSettings timeSearch;
     QpSettings qp;
 };
@@ -103,11 +118,28 @@ private:
 struct PlanSample {
     double t = 0;
     FlatOutputSample flat;
-    Eigen::Vector4d wrench = Eigen::Vector4d::Zero();  // [T, tau_x, tau_y, tau_z] [N, N m]
+    Eigen::Vector4d wrench = Eigen::Vector4d::Zero();            // [T, tau_x, tau_y, tau_z] [N, N m], plan's model
+    Eigen::Vector4d linearisedWrench = Eigen::Vector4d::Zero();  // flatWrench at the sample's psi_ref
+    Eigen::Vector4d exactWrench = Eigen::Vector4d::Zero();       // exactFlatWrench
+    const Eigen::Vector4d& wrenchOf(WrenchModel m) const {
+        return m == WrenchModel::Exact ? exactWrench : linearisedWrench;
+    }
+};
+
+// What the sequential convex programming of an exact-wrench plan did.
+struct ScpReport {
+    int iterations = 0;  // linearisations (accepted or rejected steps)
+    int qpSolves = 0;    // structured QP solves incl. the linearised start
+    int acceptedSteps = 0;
+    double maxExactViolation = 0;  // largest n.u - e of the imposed inequalities on the exact wrench
+    double finalTrustRadius = 0;
+    std::string stopReason;  // "converged", "iteration limit", "trust region collapsed", ...
 };
 
 struct Plan {
     double duration_s = 0;
+    WrenchModel wrenchModel = WrenchModel::Linearised;  // of samples[].wrench and the imposed inequalities
+    ScpReport scp;                                      // exact model only
     QpStatus status = QpStatus::NotConverged;
     bool feasible() const { return status == QpStatus::Optimal; }
     bool passesWaypoints = false;       // within the planner's deviation tolerances
@@ -145,12 +177,33 @@ struct PlanModel {
     std::vector<BSplineBasis> bases;
     std::vector<int> varOffset, varCount, tied;  // per axis
     std::vector<double> sampleTimes, waypointTimes, psiRef;
+    // Basis derivatives 0..4 at each sample: sampleBasis[4 k + axis], first index sampleFirst[4 k + axis].
+    std::vector<Eigen::MatrixXd> sampleBasis;
+    std::vector<int> sampleFirst;
     StructuredQp qp;  // qp.constant = sum alpha_i |q_i|^2: qp's objective is eq. (48)'s cost
     Eigen::VectorXd controlPointsOf(const Eigen::VectorXd& x, int axis) const;
 };
 PlanModel buildPlanModel(const PlanningContext& ctx, double duration_s);
 
+// The flat outputs of sample k of the model for the QP variables x.
+FlatOutputSample sampleFlatOutputs(const PlanModel& model, int sample, const Eigen::VectorXd& x);
+// Exact flat wrench of sample k linearised at x: wrench(x') ~ constant + G x'(vars), G the analytic
+// Jacobian with respect to the QP variables (the spline control points; chain rule through the
+// basis rows of exactFlatState's feature Jacobian).
+WrenchMap exactWrenchMap(const Airframe& airframe, const PlanModel& model, int sample, const Eigen::VectorXd& x);
+
+// Solves at the context's wrench model: linearised, one convex QP; exact, sequential convex
+// programming (scp.cpp) started from the linearised plan.
 Plan solvePlan(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& constraints);
+// The model's QP with the constraint set's facet rows.
+StructuredQp withFacets(const PlanModel& model, const ConstraintSet& constraints);
+// A plan from a QP solution x (samples on both wrench models, metrics of eqs. 49, 50).
+Plan planFromSolution(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& constraints,
+                      const QpResult& result, const Eigen::VectorXd& x, WrenchModel model_);
+// Readable "most violated: inequality 3 of M1 at sample 17 (t = 1.2 s), by 0.01".
+std::string describeConstraint(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& cs,
+                               const ConstraintRef& ref, double violation);
+Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& constraints);
 Plan solvePlan(const PlanningContext& ctx, const ConstraintSet& constraints, double duration_s);
 
 // Constraint sets of the planners.
@@ -163,11 +216,14 @@ struct ViolationCount {
     std::vector<int> facets;  // distinct inequalities violated (indices into the mode's list)
     double worst = 0;         // largest n.u - e
 };
+// On the plan's own wrench model, or on the given one.
 ViolationCount countViolations(const Plan& plan, const ModeSet& mode, double tolerance);
+ViolationCount countViolations(const Plan& plan, const ModeSet& mode, double tolerance, WrenchModel model);
 
 // Signed distance of each sample's wrench to each mode's admissible set (> 0 inside):
 // result[sample][mode].
 std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vector<ModeSet>& modes);
+std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vector<ModeSet>& modes, WrenchModel model);
 
 struct TimeSearchResult {
     std::optional<double> tMin_s;                // none: no acceptable plan up to max_s

@@ -68,6 +68,48 @@ void BM_Case3Procedure(benchmark::State& state) {
 }
 BENCHMARK(BM_Case3Procedure)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+// Readiness map of one plan (RIP at 17 s, 8 single faults) on either wrench model: the wrench at
+// every sample from the trajectory, then the signed distance to every mode's set (issue 14 goal:
+// exact <= 2x linearised). Arg 0: linearised, 1: exact.
+void BM_ReadinessMap(benchmark::State& state) {
+    const PlanningContext ctx = makePlanningContext(octo(), makeVivianiMission(), PlannerSettings{}, singles(8));
+    const PlanModel model = buildPlanModel(ctx, 17.0);
+    Plan plan = solvePlan(ctx, model, ripConstraints(ctx));
+    const bool exact = state.range(0) == 1;
+    for (auto _ : state) {
+        for (std::size_t k = 0; k < plan.samples.size(); ++k) {
+            PlanSample& s = plan.samples[k];
+            if (exact)
+                s.exactWrench = exactFlatWrench(ctx.airframe, plan.trajectory->evaluate(s.t));
+            else
+                s.linearisedWrench = flatWrench(ctx.airframe, plan.trajectory->evaluate(s.t), model.psiRef[k]);
+        }
+        const auto map = faultReadiness(plan, ctx.modes, exact ? WrenchModel::Exact : WrenchModel::Linearised);
+        benchmark::DoNotOptimize(map.back().back());
+    }
+}
+BENCHMARK(BM_ReadinessMap)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The design procedure with all single faults (minimum-time searches) on either wrench model
+// (issue 14 goal: exact <= 10x linearised). Reports the SCP iterations per exact solve.
+void BM_DesignProcedureModel(benchmark::State& state) {
+    DesignSettings ds;
+    ds.modes = singles(8);
+    PlannerSettings s;
+    s.wrenchModel = state.range(0) == 1 ? WrenchModel::Exact : WrenchModel::Linearised;
+    for (auto _ : state) {
+        const DesignResult r = runDesignProcedure(octo(), makeVivianiMission(), s, ds);
+        double iterations = 0, solves = 0;
+        for (const PlannerRun& run : r.atComparison) {
+            iterations += run.plan.scp.iterations;
+            solves += 1;
+        }
+        state.counters["scp_iterations_per_comparison_solve"] = solves > 0 ? iterations / solves : 0;
+        state.counters["comparison_time_s"] = r.comparisonTime_s;
+    }
+}
+BENCHMARK(BM_DesignProcedureModel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 // The same RIP QP through NLopt's dense SLSQP (10 s cap): the measurement behind the solver choice.
 void BM_RipSolveNloptSlsqp(benchmark::State& state) {
     PlannerSettings s;

@@ -7,3 +7,4 @@ mavrisk_add_test(test_mission_generators SOURCES test_mission_generators.cpp LIB
 mavrisk_add_test(test_plan_design_store SOURCES test_design_store.cpp LIBS mavrisk_core)
 mavrisk_add_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS mavrisk_core)
 add_dependencies(test_plan_cli mavrisk)
+mavrisk_add_test(test_plan_flat_wrench SOURCES test_plan_flat_wrench.cpp LIBS mavrisk_core)

@@ -3,6 +3,7 @@
 // second run leaves the previous result intact while the event loop keeps turning, clear + undo,
 // and the fault-mode list syntax.
 #include <QCheckBox>
+#include <QComboBox>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QLabel>
@@ -356,6 +357,33 @@ private slots:
         panel.setFixedTime(-1.0);
         QVERIFY(!panel.run());
         QVERIFY(panel.message().startsWith("fixed time: '-1'"));
+    }
+
+    void wrenchModelChoiceIsAnUndoableEditTheRunUses() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        PlannerPanel panel(&doc);
+        auto* combo = panel.findChild<QComboBox*>("wrenchModel");
+        QVERIFY(combo);
+        QCOMPARE(panel.wrenchModel(), planning::WrenchModel::Linearised);
+        combo->setCurrentIndex(combo->findData(static_cast<int>(planning::WrenchModel::Exact)));
+        QCOMPARE(doc.project().planner->settings.wrenchModel, planning::WrenchModel::Exact);
+        QCOMPARE(doc.undoStack()->undoText(), QString("Wrench model: exact"));
+        panel.setFixedTime(18.0);
+        QSignalSpy finished(&panel, &PlannerPanel::runFinished);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 120000);
+        QVERIFY(finished.at(0).at(0).toBool());
+        const auto& r = doc.project().design->result;
+        QCOMPARE(r.wrenchModel, planning::WrenchModel::Exact);
+        for (const auto& run : r.atComparison) {
+            QCOMPARE(run.plan.wrenchModel, planning::WrenchModel::Exact);
+            if (!run.plan.samples.empty()) QCOMPARE(run.plan.samples[5].wrench, run.plan.samples[5].exactWrench);
+        }
+        doc.undoStack()->undo();  // the stored result
+        doc.undoStack()->undo();  // the wrench model
+        QCOMPARE(doc.project().planner->settings.wrenchModel, planning::WrenchModel::Linearised);
+        QCOMPARE(panel.wrenchModel(), planning::WrenchModel::Linearised);
     }
 };
 

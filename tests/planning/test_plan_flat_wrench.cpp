@@ -1,0 +1,324 @@
+// The exact flat wrench (flat_map.h): against the simulation plant, its Jacobians against finite
+// differences, its small-motion limit against the linearised map; exact-wrench (SCP) plans.
+#include <QtTest>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+
+#include "core/airframe.h"
+#include "core/planning/planner.h"
+#include "core/sim/controller.h"
+#include "core/sim/plant.h"
+
+using namespace mavrisk;
+using namespace mavrisk::planning;
+
+namespace {
+
+// q_a(t) = c_a + sum_i A_ai sin(w_ai t + p_ai), analytic derivatives up to 4.
+class SineTrajectory : public Trajectory {
+public:
+    struct Term {
+        double amplitude, omega, phase;
+    };
+    Eigen::Vector4d offset = Eigen::Vector4d::Zero();
+    std::vector<Term> terms[4];
+    double duration() const override { return 100; }
+    FlatOutputSample evaluate(double t) const override {
+        FlatOutputSample s;
+        s.t = t;
+        for (int a = 0; a < 4; ++a) {
+            s.q[a] = offset[a];
+            for (const Term& k : terms[a]) {
+                const double ph = k.omega * t + k.phase, sn = std::sin(ph), cs = std::cos(ph), w = k.omega;
+                s.q[a] += k.amplitude * sn;
+                s.dq[a] += k.amplitude * w * cs;
+                s.d2q[a] -= k.amplitude * w * w * sn;
+                s.d3q[a] -= k.amplitude * w * w * w * cs;
+                s.d4q[a] += k.amplitude * w * w * w * w * sn;
+            }
+        }
+        return s;
+    }
+};
+
+// Random smooth trajectory; `scale` sets the horizontal acceleration (17 m/s^2 ~ 60 deg tilt).
+SineTrajectory randomTrajectory(std::mt19937& rng, double horizontalAccel, double yawAmplitude) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    SineTrajectory tr;
+    tr.offset = Eigen::Vector4d(0, 0, 10, 0.3);
+    for (int a = 0; a < 4; ++a)
+        for (int i = 0; i < 2; ++i) {
+            const double w = 0.6 + 1.4 * u(rng);
+            double amp = a < 2 ? horizontalAccel / (w * w) / 2 : (a == 2 ? 2.0 / (w * w) : yawAmplitude);
+            tr.terms[a].push_back({amp * (0.5 + u(rng)), w, 6.28 * u(rng)});
+        }
+    return tr;
+}
+
+Airframe quadNoRotorInertia() {
+    Airframe a = makeSymmetricAirframe(findPreset("quad-pnpn")->spec);
+    a.rotorInertia_kgm2 = 0;  // the exact flat wrench leaves out the rotors' gyroscopic term
+    for (Rotor& r : a.rotors) {
+        r.omegaMax_radps = 1e5;
+        // Yaw authority and arms scaled up so that steep random manoeuvres keep every rotor speed
+        // real (the check is of the rigid-body equations, not of this vehicle's limits).
+        r.dragCoefficient *= 20;
+        r.position_m *= 2;
+    }
+    return a;
+}
+
+// Euler angles of the reference at t from the simulation's attitude reference (an independent
+// implementation of the same convention).
+Eigen::Vector3d eulerAt(const Trajectory& tr, double t, double g) {
+    const FlatOutputSample s = tr.evaluate(t);
+    const sim::TiltReference r = sim::tiltForAcceleration(s.d2q.head<3>(), s.q[3], g);
+    return {r.phi, r.theta, s.q[3]};
+}
+
+template <class F>
+Eigen::Vector3d fivePoint(F f, double t, double h) {
+    return (-f(t + 2 * h) + 8 * f(t + h) - 8 * f(t - h) + f(t - 2 * h)) / (12 * h);
+}
+
+Eigen::Vector3d bodyRatesAt(const Trajectory& tr, double t, double g) {
+    const double h = 1e-3;
+    const Eigen::Vector3d e = eulerAt(tr, t, g);
+    const Eigen::Vector3d ed = fivePoint([&](double s) { return Eigen::Vector3d(eulerAt(tr, s, g)); }, t, h);
+    // omega = W e', W the inverse of eqs. (5)-(6).
+    const double sp = std::sin(e[0]), cp = std::cos(e[0]), st = std::sin(e[1]), ct = std::cos(e[1]);
+    return {ed[0] - st * ed[2], cp * ed[1] + sp * ct * ed[2], cp * ct * ed[2] - sp * ed[1]};
+}
+
+}  // namespace
+
+class TestPlanFlatWrench : public QObject {
+    Q_OBJECT
+private slots:
+    void agreesWithThePlant() {
+        // The plant, started on the trajectory's state with the rotor speeds that make this wrench,
+        // has exactly the trajectory's acceleration and angular acceleration (RK4 probe, central).
+        const Airframe af = quadNoRotorInertia();
+        const double g = af.gravity_mps2, m = af.mass_kg;
+        const sim::Plant plant(af, 0.0);
+        const Eigen::Matrix4d Ainv = plant.actuation().inverse();
+        std::mt19937 rng(7);
+        double maxTilt = 0, worstThrust = 0, worstTorque = 0;
+        for (int trial = 0; trial < 12; ++trial) {
+            const SineTrajectory tr = randomTrajectory(rng, trial < 6 ? 4.0 : 17.0, 0.8);
+            for (double t : {0.3, 1.7, 2.9, 4.4}) {
+                const FlatOutputSample s = tr.evaluate(t);
+                const ExactFlatState ex = exactFlatState(af, s);
+                const Eigen::Vector3d f = s.d2q.head<3>() + Eigen::Vector3d(0, 0, g);
+                maxTilt = std::max(maxTilt, std::acos(f.z() / f.norm()));
+                // The plant state on the trajectory (attitude and rates from the independent route).
+                sim::PlantState st;
+                st.position_m = s.q.head<3>();
+                st.euler_rad = eulerAt(tr, t, g);
+                const Eigen::Matrix3d R = sim::rotationZYX(st.euler_rad);
+                st.velocity_mps = R.transpose() * s.dq.head<3>();
+                st.rates_radps = bodyRatesAt(tr, t, g);
+                const Eigen::Vector4d speedSq = Ainv * ex.wrench;
+                QVERIFY2(speedSq.minCoeff() > 0, "test trajectory needs a negative rotor speed");
+                st.rotorSpeed_radps = speedSq.cwiseSqrt();
+                const sim::RotorVector ref = st.rotorSpeed_radps;
+                const double hp = 1e-4;
+                sim::PlantState ahead = st, behind = st;
+                plant.step(ahead, ref, hp);
+                plant.step(behind, ref, -hp);
+                const Eigen::Vector3d dv = (ahead.velocity_mps - behind.velocity_mps) / (2 * hp);
+                const Eigen::Vector3d dw = (ahead.rates_radps - behind.rates_radps) / (2 * hp);
+                const Eigen::Vector3d accel = R * (dv + st.rates_radps.cross(st.velocity_mps));
+                const Eigen::Vector3d omegaDot =
+                    fivePoint([&](double x) { return Eigen::Vector3d(bodyRatesAt(tr, x, g)); }, t, 1e-3);
+                // The wrench error these accelerations stand for: m da and J dw'.
+                const double thrustError = m * (accel - s.d2q.head<3>()).norm() / ex.wrench[0];
+                const Eigen::Vector3d tau = ex.wrench.tail<3>();
+                const double torqueError =
+                    af.inertia_kgm2.cwiseProduct(dw - omegaDot).norm() / std::max(tau.norm(), 1e-3);
+                worstThrust = std::max(worstThrust, thrustError);
+                worstTorque = std::max(worstTorque, torqueError);
+                // The map's own body rates and accelerations agree with the independent route.
+                QVERIFY2((ex.omega_radps - st.rates_radps).norm() <= 1e-7 * (1 + st.rates_radps.norm()),
+                         qPrintable(QString("%1 %2 %3 / %4 %5 %6")
+                                        .arg(ex.omega_radps[0])
+                                        .arg(ex.omega_radps[1])
+                                        .arg(ex.omega_radps[2])
+                                        .arg(st.rates_radps[0])
+                                        .arg(st.rates_radps[1])
+                                        .arg(st.rates_radps[2])));
+                QVERIFY((ex.omegaDot_radps2 - omegaDot).norm() <= 1e-6 * (1 + omegaDot.norm()));
+                QVERIFY((ex.euler_rad - st.euler_rad).norm() <= 1e-12);
+            }
+        }
+        qInfo("largest tilt %.1f deg; relative wrench error: thrust %.2e, torque %.2e", maxTilt * 180 / M_PI,
+              worstThrust, worstTorque);
+        QVERIFY(maxTilt >= 60 * M_PI / 180);
+        QVERIFY2(worstThrust <= 1e-6, qPrintable(QString::number(worstThrust)));
+        QVERIFY2(worstTorque <= 1e-6, qPrintable(QString::number(worstTorque)));
+    }
+
+    void rotorGyroscopicTermOnTheDefaultPlan() {
+        // What leaving out omega x h_rotors costs on the default project's RIP plan (17 s): h_rotors
+        // from the plant's own rotorMomentum at the pseudo-inverse allocation of the exact wrench,
+        // cross-checked against I_r |sum s_i Omega_i| |omega_xy| (planar frame: h along body z).
+        const Airframe af = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);
+        const PlanningContext ctx = makePlanningContext(af, makeVivianiMission(), PlannerSettings{}, {});
+        const Plan p = solvePlan(ctx, ripConstraints(ctx), 17.0);
+        QVERIFY(p.feasible());
+        const sim::Plant plant(af, 0.0);
+        const Eigen::MatrixXd A = plant.actuation();
+        const Eigen::MatrixXd pinv = A.transpose() * (A * A.transpose()).inverse();
+        double gyroMax = 0, tauMax = 0, ratioMax = 0;
+        for (const PlanSample& s : p.samples) {
+            const ExactFlatState ex = exactFlatState(af, s.flat);
+            const Eigen::VectorXd sq = (pinv * ex.wrench).cwiseMax(0.0);
+            const sim::RotorVector speeds = sq.cwiseSqrt();
+            const Eigen::Vector3d gyro = ex.omega_radps.cross(plant.rotorMomentum(speeds));
+            double spin = 0;
+            for (int i = 0; i < af.rotorCount(); ++i)
+                spin -= yawSign(af.rotors[static_cast<std::size_t>(i)].spin) * speeds[i];
+            const double expected = af.rotorInertia_kgm2 * std::abs(spin) * ex.omega_radps.head<2>().norm();
+            QVERIFY(std::abs(gyro.norm() - expected) <= 1e-12 + 1e-9 * expected);
+            gyroMax = std::max(gyroMax, gyro.norm());
+            tauMax = std::max(tauMax, ex.wrench.tail<3>().norm());
+            ratioMax = std::max(ratioMax, gyro.norm() / std::max(1e-3, ex.wrench.tail<3>().norm()));
+        }
+        // Measured (README): max 0.050 N m against a largest |tau| of 0.42 N m.
+        qInfo("rotor gyroscopic torque on the default RIP plan: max %.3g N m; max |tau| %.3g N m; largest ratio %.3g",
+              gyroMax, tauMax, ratioMax);
+        QVERIFY(gyroMax > 0);  // the plan turns (omega_xy != 0) while the rotors spin
+    }
+
+    void featureJacobianMatchesFiniteDifferences() {
+        const Airframe af = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);
+        std::mt19937 rng(3);
+        for (int trial = 0; trial < 8; ++trial) {
+            const SineTrajectory tr = randomTrajectory(rng, trial < 4 ? 3.0 : 17.0, 1.0);
+            const FlatOutputSample s = tr.evaluate(1.3 + trial);
+            const ExactFlatState ex = exactFlatState(af, s, true);
+            QVERIFY((ex.wrench - exactFlatWrench(af, s)).norm() == 0.0);
+            const ExactFeatures f0 = exactFeatures(s);
+            for (int i = 0; i < kExactFeatureCount; ++i) {
+                // Feature i as a sample field.
+                auto perturbed = [&](double d) {
+                    FlatOutputSample p = s;
+                    const int axis = i < 9 ? i % 3 : 3, order = i < 9 ? 2 + i / 3 : i - 9;
+                    Eigen::Vector4d* field[5] = {&p.q, &p.dq, &p.d2q, &p.d3q, &p.d4q};
+                    (*field[order])[axis] += d;
+                    return exactFlatWrench(af, p);
+                };
+                const double h = 1e-5 * (1 + std::abs(f0[i]));
+                const Eigen::Vector4d fd = (perturbed(h) - perturbed(-h)) / (2 * h);
+                const Eigen::Vector4d an = ex.jacobian.col(i);
+                QVERIFY2((fd - an).norm() <= 1e-6 * (1 + an.norm()),
+                         qPrintable(QString("feature %1: analytic %2, fd %3").arg(i).arg(an.norm()).arg(fd.norm())));
+            }
+        }
+    }
+
+    void controlPointJacobianMatchesFiniteDifferences() {
+        const Airframe af = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);
+        for (bool rest : {false, true}) {
+            PlannerSettings st;
+            st.samples = 40;
+            st.restAtEnds = rest;
+            const PlanningContext ctx = makePlanningContext(af, makeVivianiMission(), st, {});
+            const PlanModel model = buildPlanModel(ctx, 17.0);
+            const Plan p = solvePlan(ctx, model, ripConstraints(ctx));
+            // x of that plan, perturbed so yaw and every axis move.
+            std::mt19937 rng(5);
+            std::normal_distribution<double> n(0.0, 0.3);
+            Eigen::VectorXd x = model.qp.H.ldlt().solve(-model.qp.g);
+            for (Eigen::Index i = 0; i < x.size(); ++i) x[i] += n(rng);
+            for (int k : {0, 7, 20, 39}) {
+                const WrenchMap wm = exactWrenchMap(af, model, k, x);
+                const Eigen::Vector4d u0 = exactFlatWrench(af, sampleFlatOutputs(model, k, x));
+                Eigen::VectorXd xs(wm.vars.size());
+                for (std::size_t j = 0; j < wm.vars.size(); ++j) xs[static_cast<Eigen::Index>(j)] = x[wm.vars[j]];
+                QVERIFY((wm.constant + wm.G * xs - u0).norm() <= 1e-9 * (1 + u0.norm()));
+                for (int v = 0; v < model.qp.variables; ++v) {
+                    const double h = 1e-6;
+                    Eigen::VectorXd xp = x, xm = x;
+                    xp[v] += h;
+                    xm[v] -= h;
+                    const Eigen::Vector4d fd = (exactFlatWrench(af, sampleFlatOutputs(model, k, xp)) -
+                                                exactFlatWrench(af, sampleFlatOutputs(model, k, xm))) /
+                                               (2 * h);
+                    const auto it = std::find(wm.vars.begin(), wm.vars.end(), v);
+                    const Eigen::Vector4d an =
+                        it == wm.vars.end() ? Eigen::Vector4d::Zero() : Eigen::Vector4d(wm.G.col(it - wm.vars.begin()));
+                    QVERIFY2((fd - an).norm() <= 1e-5 * (1 + an.norm()),
+                             qPrintable(QString("sample %1 var %2: analytic %3 fd %4")
+                                            .arg(k)
+                                            .arg(v)
+                                            .arg(an.norm())
+                                            .arg(fd.norm())));
+                }
+            }
+            QVERIFY(p.feasible());
+        }
+    }
+
+    void smallMotionsReduceToTheLinearisedMap() {
+        // Near hover at yaw psi the exact wrench agrees with eq. (20)/(22)/(26) to second order.
+        const Airframe af = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);
+        std::mt19937 rng(11);
+        for (double eps : {1e-2, 1e-3}) {
+            SineTrajectory tr = randomTrajectory(rng, 1.0, 0.0);
+            for (auto& axis : tr.terms)
+                for (auto& term : axis) term.amplitude *= eps;
+            const FlatOutputSample s = tr.evaluate(0.7);
+            const Eigen::Vector4d lin = flatWrench(af, s, s.q[3]), ex = exactFlatWrench(af, s);
+            const Eigen::Vector4d dev = (lin - Eigen::Vector4d(af.hoverThrust_N(), 0, 0, 0));
+            QVERIFY2((lin - ex).norm() <= 50 * eps * dev.norm(),
+                     qPrintable(QString("eps %1: |lin - exact| %2, |lin - hover| %3")
+                                    .arg(eps)
+                                    .arg((lin - ex).norm())
+                                    .arg(dev.norm())));
+        }
+    }
+
+    void exactPlansHoldTheirInequalitiesOnTheExactWrench_data() {
+        QTest::addColumn<QString>("planner");
+        QTest::addColumn<double>("time");
+        QTest::newRow("RIP 18 s") << "rip" << 18.0;
+        QTest::newRow("RCP M1 20 s") << "rcp" << 20.0;
+    }
+    void exactPlansHoldTheirInequalitiesOnTheExactWrench() {
+        QFETCH(QString, planner);
+        QFETCH(double, time);
+        const Airframe af = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);
+        PlannerSettings st;
+        st.wrenchModel = WrenchModel::Exact;
+        const PlanningContext ctx = makePlanningContext(af, makeVivianiMission(), st, {parseFaultSpec("M1", 8)});
+        const ConstraintSet cs = planner == "rip" ? ripConstraints(ctx) : rcpConstraints(ctx, {0});
+        PlanningContext linCtx = ctx;
+        linCtx.settings.wrenchModel = WrenchModel::Linearised;
+        const Plan lin = solvePlan(linCtx, cs, time);
+        const Plan p = solvePlan(ctx, cs, time);
+        qInfo("%s: %s; linearised plan's worst exact excess %.4g", qPrintable(planner), p.message.c_str(), [&] {
+            double w = -1e300;
+            for (const PlanSample& s : lin.samples)
+                for (const Facet& f : cs.facets) w = std::max(w, f.normal.dot(s.exactWrench) - f.offset);
+            return w;
+        }());
+        QCOMPARE(p.wrenchModel, WrenchModel::Exact);
+        if (!p.feasible()) QSKIP(qPrintable("no exact plan at this time: " + QString::fromStdString(p.message)));
+        double worst = -1e300;
+        for (const PlanSample& s : p.samples) {
+            QCOMPARE(s.wrench, s.exactWrench);
+            QVERIFY((s.exactWrench - exactFlatWrench(af, s.flat)).norm() == 0.0);
+            for (const Facet& f : cs.facets) worst = std::max(worst, f.normal.dot(s.exactWrench) - f.offset);
+        }
+        QVERIFY2(worst <= st.violationTolerance, qPrintable(QString::number(worst)));
+        QCOMPARE(p.scp.maxExactViolation <= st.violationTolerance, true);
+        QVERIFY(p.scp.iterations >= 1);
+        if (planner == "rcp") QCOMPARE(countViolations(p, ctx.modes[0], st.violationTolerance).pairs, 0);
+    }
+};
+
+QTEST_APPLESS_MAIN(TestPlanFlatWrench)
+#include "test_plan_flat_wrench.moc"
