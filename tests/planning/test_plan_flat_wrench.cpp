@@ -306,7 +306,7 @@ private slots:
             return w;
         }());
         QCOMPARE(p.wrenchModel, WrenchModel::Exact);
-        if (!p.feasible()) QSKIP(qPrintable("no exact plan at this time: " + QString::fromStdString(p.message)));
+        QVERIFY2(p.feasible(), p.message.c_str());
         double worst = -1e300;
         for (const PlanSample& s : p.samples) {
             QCOMPARE(s.wrench, s.exactWrench);
