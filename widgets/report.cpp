@@ -712,7 +712,12 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     {
         QStringList events;
         for (const sim::FaultEvent& f : s.faults)
-            events << QStringLiteral("rotor %1 → %2 at t = %3 s").arg(f.rotor + 1).arg(f.capacity).arg(fx(f.time_s, 2));
+            events << (f.kind == sim::FaultKind::Stopped
+                           ? QStringLiteral("rotor %1 stopped at t = %2 s").arg(f.rotor + 1).arg(fx(f.time_s, 2))
+                           : QStringLiteral("rotor %1 → %2 at t = %3 s")
+                                 .arg(f.rotor + 1)
+                                 .arg(f.capacity)
+                                 .arg(fx(f.time_s, 2)));
         b.content.summary << QStringLiteral("<b>Simulation</b> of the %1 plan (%2): %3, e_R = %4 m.")
                                  .arg(esc(run->planner))
                                  .arg(events.isEmpty() ? QStringLiteral("no fault") : events.join(QStringLiteral(", ")))
@@ -732,12 +737,16 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     srow(QStringLiteral("duration"), num(s.duration_s), QStringLiteral("s"));
     srow(QStringLiteral("step (RK4, control period)"), num(s.step_s), QStringLiteral("s"));
     srow(QStringLiteral("motor time constant"), num(s.motorTimeConstant_s), QStringLiteral("s"));
+    srow(QStringLiteral("reaction torque of rotor acceleration"),
+         cell(s.plant.rotorAccelerationTorque ? "on" : "off (the paper's model)"), QStringLiteral("–"));
     srow(QStringLiteral("allocation"), cell(QString::fromStdString(res.allocation)), QStringLiteral("–"));
     srow(QStringLiteral("attitude reference"),
          cell(QString::fromLatin1(sim::attitudeReferenceName(s.attitudeReference))), QStringLiteral("–"));
     srow(QStringLiteral("estimation (RLS)"), cell(s.estimation.enabled ? "on" : "off (fault-ignorant)"),
          QStringLiteral("–"));
     srow(QStringLiteral("RLS memory"), num(s.estimation.memory_s), QStringLiteral("s"));
+    srow(QStringLiteral("RLS regressor speeds"),
+         cell(QString::fromLatin1(sim::regressorSpeedsName(s.estimation.regressorSpeeds))), QStringLiteral("–"));
     srow(QStringLiteral("tilt limit (crash)"), num(s.limits.maxTilt_rad * 180 / 3.14159265358979, 3),
          QStringLiteral("deg"));
     srow(QStringLiteral("sensor noise"), cell(s.noise.any() ? "on" : "off"), QStringLiteral("–"));
@@ -747,7 +756,9 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
                        QStringLiteral("Fault events of the flight."),
                        {QStringLiteral("rotor"), QStringLiteral("time [s]"), QStringLiteral("capacity after [–]")}};
     for (const sim::FaultEvent& f : s.faults)
-        faults.rows.push_back({intCell(f.rotor + 1), num(f.time_s, fx(f.time_s, 3)), num(f.capacity, 3)});
+        faults.rows.push_back(
+            {intCell(f.rotor + 1), num(f.time_s, fx(f.time_s, 3)),
+             f.kind == sim::FaultKind::Stopped ? num(0.0, QStringLiteral("stopped (0)")) : num(f.capacity, 3)});
     if (s.faults.empty()) faults.rows.push_back({cell(QStringLiteral("none")), cell(QString()), cell(QString())});
     b.table(faults);
 

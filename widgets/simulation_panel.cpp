@@ -57,11 +57,12 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     auto* faultBox = new QGroupBox(tr("Fault events"));
     auto* faultLayout = new QVBoxLayout(faultBox);
     faultTable_ = new QTableWidget(0, 3);
-    faultTable_->setHorizontalHeaderLabels({tr("rotor"), tr("time [s]"), tr("capacity [0..1]")});
+    faultTable_->setHorizontalHeaderLabels({tr("rotor"), tr("time [s]"), tr("capacity [0..1] or stopped")});
     faultTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
     faultTable_->verticalHeader()->setVisible(false);
     faultTable_->setToolTip(
-        tr("From the given time the rotor (numbered from 1) keeps this capacity: 0 failed, 1 healthy"));
+        tr("From the given time the rotor (numbered from 1) keeps this capacity: 0 failed, 1 healthy; "
+           "\"stopped\": its motor dies and the rotor spins down through the motor lag"));
     faultTable_->setMinimumHeight(90);
     faultLayout->addWidget(faultTable_);
     auto* rowButtons = new QHBoxLayout;
@@ -136,11 +137,14 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     metrics_->setTextInteractionFlags(Qt::TextSelectableByMouse);
     right->addWidget(metrics_);
     auto* grid = new QGridLayout;
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < kCharts; ++k) {
         views_[k] = new QChartView;
         views_[k]->setRenderHint(QPainter::Antialiasing);
         views_[k]->setMinimumSize(220, 150);
-        grid->addWidget(views_[k], k / 2, k % 2);
+        if (k < 4)
+            grid->addWidget(views_[k], k / 2, k % 2);
+        else
+            grid->addWidget(views_[k], 2, 0, 1, 2);  // body rates across the bottom
     }
     right->addLayout(grid, 1);
 
@@ -201,7 +205,9 @@ SimulationPanel::~SimulationPanel() { job_->cancelAndWait(); }
 
 QString SimulationPanel::message() const { return message_->isHidden() ? QString() : message_->text(); }
 QString SimulationPanel::metricsText() const { return metrics_->text(); }
-QChart* SimulationPanel::chart(int index) const { return index >= 0 && index < 4 ? views_[index]->chart() : nullptr; }
+QChart* SimulationPanel::chart(int index) const {
+    return index >= 0 && index < kCharts ? views_[index]->chart() : nullptr;
+}
 bool SimulationPanel::isRunning() const { return job_->isBusy(); }
 
 void SimulationPanel::showMessage(const QString& text, bool error) {
@@ -252,41 +258,45 @@ void SimulationPanel::refreshPlans() {
 
 void SimulationPanel::refreshPlots() {
     const auto& run = document_->simulation();
-    QChart* charts[4];
+    QChart* charts[kCharts];
     if (run) {
         charts[0] = makePositionChart(*run);
         charts[1] = makeTrackingErrorChart(*run);
         charts[2] = makeRotorSpeedChart(*run);
         charts[3] = makeCapacityChart(*run);
+        charts[4] = makeBodyRateChart(*run);
         metrics_->setText(simulationMetricsText(*run));
     } else {
-        const char* titles[] = {"Position [m]", "Tracking error [m]", "Rotor speeds [rad/s]", "Rotor capacity [0..1]"};
-        for (int k = 0; k < 4; ++k) {
+        const char* titles[] = {"Position [m]", "Tracking error [m]", "Rotor speeds [rad/s]", "Rotor capacity [0..1]",
+                                "Body rates [rad/s]"};
+        for (int k = 0; k < kCharts; ++k) {
             charts[k] = new QChart;
             charts[k]->setTitle(tr("%1: no simulation yet").arg(QString::fromLatin1(titles[k])));
         }
         metrics_->setText(tr("No simulation yet: choose a plan and fault events, then Run."));
     }
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < kCharts; ++k) {
         QChart* old = views_[k]->chart();
         views_[k]->setChart(charts[k]);  // the view owns the new chart; the old one is ours to delete
         delete old;
     }
 }
 
-void SimulationPanel::addFaultEvent(int rotor, double time_s, double capacity) {
+void SimulationPanel::addFaultEvent(int rotor, double time_s, double capacity, sim::FaultKind kind) {
     const int row = faultTable_->rowCount();
     faultTable_->insertRow(row);
     faultTable_->setItem(row, RotorColumn, new QTableWidgetItem(QString::number(rotor)));
     faultTable_->setItem(row, TimeColumn, new QTableWidgetItem(number(time_s)));
-    faultTable_->setItem(row, CapacityColumn, new QTableWidgetItem(QString::number(capacity)));
+    faultTable_->setItem(
+        row, CapacityColumn,
+        new QTableWidgetItem(kind == sim::FaultKind::Stopped ? QStringLiteral("stopped") : QString::number(capacity)));
 }
 
 void SimulationPanel::clearFaultEvents() { faultTable_->setRowCount(0); }
 
 void SimulationPanel::setFaultRows(const std::vector<sim::FaultEvent>& events) {
     clearFaultEvents();
-    for (const sim::FaultEvent& ev : events) addFaultEvent(ev.rotor + 1, ev.time_s, ev.capacity);
+    for (const sim::FaultEvent& ev : events) addFaultEvent(ev.rotor + 1, ev.time_s, ev.capacity, ev.kind);
 }
 
 bool SimulationPanel::useReadinessSelection() {
@@ -380,10 +390,14 @@ std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* m
         const double time = text(TimeColumn).toDouble(&ok);
         if (!ok || !std::isfinite(time) || time < 0)
             return fail(tr("%1: time [s] '%2' must be a number >= 0").arg(where, text(TimeColumn)));
+        if (text(CapacityColumn).compare(QStringLiteral("stopped"), Qt::CaseInsensitive) == 0) {
+            r.settings.faults.push_back({time, rotor - 1, 0.0, sim::FaultKind::Stopped});
+            continue;
+        }
         const double capacity = text(CapacityColumn).toDouble(&ok);
         if (!ok || !std::isfinite(capacity) || capacity < 0 || capacity > 1)
-            return fail(
-                tr("%1: capacity '%2' must be in [0, 1] (0 failed, 1 healthy)").arg(where, text(CapacityColumn)));
+            return fail(tr("%1: capacity '%2' must be in [0, 1] (0 failed, 1 healthy) or \"stopped\"")
+                            .arg(where, text(CapacityColumn)));
         r.settings.faults.push_back({time, rotor - 1, capacity});
     }
     r.settings.estimation.enabled = estimation_->isChecked();

@@ -53,8 +53,8 @@ public:
     void cancel();
     bool isRunning() const;
 
-    // Fault rows (rotor from 1, time [s], capacity); appended unvalidated (Run checks them).
-    void addFaultEvent(int rotor, double time_s, double capacity);
+    // Fault rows (rotor from 1, time [s], capacity or "stopped"); appended unvalidated (Run checks them).
+    void addFaultEvent(int rotor, double time_s, double capacity, sim::FaultKind kind = sim::FaultKind::Capacity);
     void clearFaultEvents();
     // Fills the events from the readiness map's selection (current fault at the current time) /
     // with the current fault at its most negative margin on the selected plan. False: message shown.
@@ -73,7 +73,7 @@ public:
     QProgressBar* progressBar() const { return progress_; }
     QString message() const;
     QString metricsText() const;
-    // The charts shown now: position, tracking error, rotor speeds, capacity.
+    // The charts shown now: 0 position, 1 tracking error, 2 rotor speeds, 3 capacity, 4 body rates.
     QChart* chart(int index) const;
 
 signals:
@@ -102,7 +102,8 @@ private:
     QLabel* stage_;
     QLabel* message_;
     QLabel* metrics_;
-    QChartView* views_[4];
+    static constexpr int kCharts = 5;
+    QChartView* views_[kCharts];
     bool refreshing_ = false;
     bool cancelRequested_ = false;
     QString runningPlanner_;

@@ -241,6 +241,16 @@ QChart* makeCapacityChart(const SimulationRun& run) {
     return b.finish(false);
 }
 
+QChart* makeBodyRateChart(const SimulationRun& run) {
+    ChartBuilder b(run, QStringLiteral("Body rates (a stopped rotor kicks R)"), QStringLiteral("rate [rad/s]"));
+    const char* names[] = {"P", "Q", "R"};
+    for (int k = 0; k < 3; ++k)
+        b.add(QString::fromLatin1(names[k]), QPen(paletteColor(k), 1.2),
+              [k](const sim::SimulationSample& s) { return s.rates_radps[k]; });
+    b.setLabelFormat(QStringLiteral("%.2f"));
+    return b.finish(false);
+}
+
 QImage renderSimulationPlots(const SimulationRun& run, const QSize& size) {
     QImage image(size, QImage::Format_ARGB32_Premultiplied);
     image.fill(Qt::white);

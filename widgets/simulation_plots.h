@@ -17,12 +17,14 @@ struct SimulationRun;
 //   error:    "|e|"
 //   speeds:   "rotor 1" ... "rotor m", "omega_max = 874 rad/s" (one per distinct limit)
 //   theta:    "theta_hat 1" ... and "theta 1" ... (true, dashed)
+//   rates:    "P", "Q", "R" (body rates)
 //   markers:  "fault 1" ... (one per event), "crash"
 // Each returns a new chart the caller owns (or hands to a QChartView / QGraphicsScene).
 QChart* makePositionChart(const SimulationRun& run);
 QChart* makeTrackingErrorChart(const SimulationRun& run);
 QChart* makeRotorSpeedChart(const SimulationRun& run);
 QChart* makeCapacityChart(const SimulationRun& run);
+QChart* makeBodyRateChart(const SimulationRun& run);
 
 // The four charts in a 2x2 grid (position, error / speeds, theta), rendered offscreen (works on
 // the offscreen QPA platform; needs a QApplication).

@@ -164,6 +164,8 @@ private slots:
                               [](const sim::SimulationSample& s) { return s.speed_radps[2]; }));
         QVERIFY(seriesMatches(panel.chart(3), "theta_hat 3", direct.samples,
                               [](const sim::SimulationSample& s) { return s.thetaHat[2]; }));
+        QVERIFY(seriesMatches(panel.chart(4), "R", direct.samples,
+                              [](const sim::SimulationSample& s) { return s.rates_radps.z(); }));
         QVERIFY(findSeries(panel.chart(1), "fault 1"));
         QCOMPARE(findSeries(panel.chart(1), "fault 1")->at(0).x(), 8.0);
         QVERIFY(panel.metricsText().contains("RSP") && panel.metricsText().contains("RMS error"));
@@ -236,6 +238,28 @@ private slots:
         QVERIFY2(panel.message().contains("fault 2: ") && panel.message().contains(mentions),
                  qPrintable(panel.message()));
         QVERIFY(!doc.simulation());
+    }
+
+    // A stopped motor is a row with "stopped" in the capacity column, both ways.
+    void stoppedMotorRows() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        static const auto design = computeDesign(doc.project());
+        QVERIFY(doc.setDesign(design, "comparison").isEmpty());
+        SimulationPanel panel(&doc);
+        panel.addFaultEvent(3, 6.0, 0.0, sim::FaultKind::Stopped);
+        QCOMPARE(panel.faultTable()->item(0, 2)->text(), QString("stopped"));
+        panel.addFaultEvent(5, 7.0, 0.4);
+        panel.addFaultEvent(1, 8.0, 0.0);
+        panel.faultTable()->item(2, 2)->setText(" Stopped ");  // typed by hand
+        QString error;
+        const auto request = panel.buildRequest(&error);
+        QVERIFY2(request, qPrintable(error));
+        const std::vector<sim::FaultEvent>& f = request->settings.faults;
+        QCOMPARE(int(f.size()), 3);
+        QVERIFY(f[0].kind == sim::FaultKind::Stopped && f[0].rotor == 2 && f[0].time_s == 6.0);
+        QVERIFY(f[1].kind == sim::FaultKind::Capacity && f[1].capacity == 0.4);
+        QVERIFY(f[2].kind == sim::FaultKind::Stopped && f[2].rotor == 0);
     }
 
     void faultEventsFromTheReadinessMap() {
