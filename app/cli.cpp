@@ -1,5 +1,9 @@
 #include "app/cli.h"
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "core/errors.h"
@@ -78,6 +82,45 @@ void writeOutput(const std::string& target, const std::string& text, std::ostrea
         out << text;
     else
         writeFileAtomically(target, text);
+}
+
+void checkOutputTargets(const std::vector<std::string>& inputs,
+                        const std::vector<std::pair<std::string, std::string>>& targets) {
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+        const auto& [option, path] = targets[i];
+        if (path.empty() || path == "-") continue;
+        try {
+            checkOutputPath(path);
+        } catch (const FileError& e) {
+            throw ValidationError(option, e.what());
+        }
+        for (const std::string& input : inputs)
+            if (!input.empty() && sameFile(path, input))
+                throw ValidationError(option, "'" + path + "' is an input of this command; refusing to overwrite it");
+        for (std::size_t k = 0; k < i; ++k)
+            if (!targets[k].second.empty() && targets[k].second != "-" && sameFile(path, targets[k].second))
+                throw ValidationError(option, "'" + path + "' is also the file of " + targets[k].first);
+    }
+}
+
+void Outputs::add(const std::string& target, const std::string& text) {
+    if (target == "-")
+        standardOutput_ += text;
+    else
+        files_.stage(target, text);
+}
+
+void Outputs::commit() {
+    // Test hook (tests/core/test_cli.cpp): stop with every file staged, so a test can signal the
+    // process at the moment a run is most likely to leave temporary files behind.
+    if (files_.size() > 0 && std::getenv("MAVRISK_TEST_HOLD_BEFORE_COMMIT")) {
+        std::fputs("mavrisk: outputs staged\n", stderr);
+        std::fflush(stderr);
+        for (;;) ::pause();
+    }
+    files_.commit();
+    out_ << standardOutput_;
+    standardOutput_.clear();
 }
 
 }  // namespace mavrisk::cli

@@ -3,7 +3,10 @@
 // cli.cpp's table; commands use only the core engine, so they need no display.
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "core/output_files.h"
 
 namespace mavrisk::cli {
 
@@ -32,6 +35,27 @@ bool takeValue(const Args& args, std::size_t& i, const std::string& flag, std::s
 void takeProjectArgument(const std::string& arg, std::string& projectPath);
 // Writes `text` to `target`: "-" is stdout, anything else a file written atomically.
 void writeOutput(const std::string& target, const std::string& text, std::ostream& out);
+
+// Before any work: every output target (option, path; empty paths are skipped, "-" is standard
+// output) must be a possible output file (core checkOutputPath), differ from each input file and
+// from the other outputs. Throws ValidationError naming the option and the path.
+void checkOutputTargets(const std::vector<std::string>& inputs,
+                        const std::vector<std::pair<std::string, std::string>>& targets);
+
+// The outputs of one command, committed together or not at all: files are staged (written beside
+// their targets) as they are made; text for "-" is held back; commit() renames every file over its
+// target and then prints the held text. A command that fails before commit() leaves no file.
+class Outputs {
+public:
+    explicit Outputs(std::ostream& out) : out_(out) {}
+    void add(const std::string& target, const std::string& text);
+    void commit();
+
+private:
+    std::ostream& out_;
+    std::string standardOutput_;
+    AtomicFileBatch files_;
+};
 
 struct UsageError {
     std::string message;

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "app/cli.h"
+#include "core/output_files.h"
 
 #ifdef MAVRISK_WITH_GUI
 #include "app/studio.h"
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
             std::cout << "mavrisk " << MAVRISK_VERSION << "\n";
             return kExitOk;
         }
+        mavrisk::installTempFileCleanup();  // a command killed by a signal leaves no temporary file
         if (const Command* c = findCommand(first))
             return runCommand(*c, Args(argv + 2, argv + argc), std::cout, std::cerr);
         for (const Command& c : qtCommands())

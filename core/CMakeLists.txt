@@ -9,6 +9,7 @@ add_library(mavrisk_core STATIC
   controllability.cpp
   hull_cgal.cpp
   project.cpp
+  output_files.cpp
   paper_check.cpp
   trajectory.cpp
   exports.cpp

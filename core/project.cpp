@@ -33,7 +33,7 @@ Rotor rotorFromJson(const json& j, const std::string& path) {
     else if (spin == "CCW" || spin == "P")
         r.spin = Spin::CCW;
     else
-        throw ValidationError(join(path, "spin"), "must be \"CW\" or \"CCW\", got \"" + spin + "\"");
+        throw ValidationError(join(path, "spin"), "must be \"CW\" or \"CCW\", got \"" + cutText(spin) + "\"");
     r.thrustCoefficient = requireNumber(j, "thrust_coefficient", path);
     r.dragCoefficient = requireNumber(j, "drag_coefficient", path);
     r.omegaMax_radps = requireNumber(j, "omega_max", path);
@@ -81,22 +81,20 @@ json airframeToJson(const Airframe& a) {
 }  // namespace
 
 Project projectFromJsonText(const std::string& text, const std::string& source) {
-    json root;
-    try {
-        root = json::parse(text);
-    } catch (const json::parse_error& e) {
-        throw FileError(source + ": not valid JSON (" + std::string(e.what()) + ")");
-    }
+    const json root = parseJsonText(text, source);
     try {
         if (!root.is_object()) throw ValidationError("", "the file must hold a JSON object");
         const std::string format = requireString(root, "format", "");
         if (format != kFormat)
-            throw ValidationError("format", "must be \"" + std::string(kFormat) + "\", got \"" + format + "\"");
+            throw ValidationError("format",
+                                  "must be \"" + std::string(kFormat) + "\", got \"" + cutText(format) + "\"");
         const json& version = require(root, "version", "");
         if (!version.is_number_integer())
             throw ValidationError("version", "must be an integer, got " + describe(version));
-        if (version.get<int>() != kProjectFormatVersion)
-            throw ValidationError("version", "version " + std::to_string(version.get<int>()) +
+        // Compared as written (no wrap: 4294967297 is not version 1).
+        if (!(version.is_number_unsigned() ? version.get<std::uint64_t>() == kProjectFormatVersion
+                                           : version.get<long long>() == kProjectFormatVersion))
+            throw ValidationError("version", "version " + describe(version) +
                                                  " is not supported (this build reads version " +
                                                  std::to_string(kProjectFormatVersion) + ")");
         // Blocks of later subsystems (mission, planner, simulation, results) are read here too.
@@ -185,34 +183,13 @@ planning::StoredDesign runProjectDesign(const Project& p, const planning::Design
 }
 
 Project loadProject(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw FileError(path.string() + ": is a folder, not a project file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw FileError(path.string() + ": cannot be opened for reading");
     std::ostringstream ss;
     ss << in.rdbuf();
     return projectFromJsonText(ss.str(), path.string());
-}
-
-void writeFileAtomically(const std::filesystem::path& path, const std::string& contents) {
-    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-    std::filesystem::path tmp = dir / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()));
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw FileError(path.string() + ": cannot be written (" + std::strerror(errno) + ")");
-        out << contents;
-        out.flush();
-        if (!out) {
-            std::error_code ignored;
-            std::filesystem::remove(tmp, ignored);
-            throw FileError(path.string() + ": writing failed");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::error_code ignored;
-        std::filesystem::remove(tmp, ignored);
-        throw FileError(path.string() + ": cannot be replaced (" + ec.message() + ")");
-    }
 }
 
 void saveProject(const Project& project, const std::filesystem::path& path) {

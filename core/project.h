@@ -7,9 +7,10 @@
 #include <string>
 
 #include "core/airframe.h"
-#include "core/progress.h"
+#include "core/output_files.h"
 #include "core/planning/design_store.h"
 #include "core/planning/mission_json.h"
+#include "core/progress.h"
 #include "core/sim/simulation_json.h"
 
 namespace mavrisk {
@@ -49,10 +50,8 @@ std::string projectToJsonText(const Project& project);
 
 // load: FileError / ValidationError whose message starts with the file path.
 Project loadProject(const std::filesystem::path& path);
-// Atomic: writes a temporary file beside the target, flushes it, then renames over the target.
+// Atomic (core/output_files.h): a temporary file beside the target, fsync'ed, renamed over it.
 void saveProject(const Project& project, const std::filesystem::path& path);
-// Writes any text atomically (used for CSV/JSON exports as well).
-void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
 
 Project projectFromPreset(const Preset& preset);
 

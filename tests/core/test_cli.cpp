@@ -1,6 +1,8 @@
 // The headless CLI: JSON/CSV fields, round trips through preset files, exit codes and messages.
 #include <QtTest>
 
+#include <csignal>
+
 using namespace Qt::StringLiterals;
 
 namespace {
@@ -18,6 +20,11 @@ Run mavrisk(const QStringList& args) {
     p.waitForFinished(120000);
     return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(),
             p.readAllStandardError()};
+}
+
+QByteArray readFile(const QString& path) {
+    QFile f(path);
+    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray("<unreadable>");
 }
 
 QString project(const char* id) { return QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + id + ".json"; }
@@ -226,6 +233,115 @@ private slots:
         const Run r2 = mavrisk({"analyze", dir.filePath("bad.json"), "--json", dir.filePath("out.json")});
         QCOMPARE(r2.exitCode, 1);
         QVERIFY(!QFileInfo::exists(dir.filePath("out.json")));
+    }
+
+    // Issue 11, output files: an output equal to an input is refused, the outputs of one command
+    // are committed together or not at all, links and devices are refused.
+    void outputEqualToTheInputIsRefused() {
+        QTemporaryDir dir;
+        const QString p = dir.filePath("p.json");
+        QVERIFY(QFile::copy(project("quad-pnpn"), p));
+        const QByteArray before = readFile(p);
+        const Run r = mavrisk({"analyze", p, "--max-order", "1", "--json", p});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.err.contains("--json: '" + p.toUtf8() + "' is an input of this command"), r.err.constData());
+        QCOMPARE(readFile(p), before);
+        // The same file under another name, and two outputs naming one file.
+        const Run r2 = mavrisk({"analyze", p, "--max-order", "1", "--csv", dir.path() + "/./p.json"});
+        QCOMPARE(r2.exitCode, 1);
+        QCOMPARE(readFile(p), before);
+        const Run r3 = mavrisk({"hull", p, "--json", dir.filePath("a"), "--obj", dir.filePath("a")});
+        QCOMPARE(r3.exitCode, 1);
+        QVERIFY2(r3.err.contains("--obj: '" + dir.filePath("a").toUtf8() + "' is also the file of --json"),
+                 r3.err.constData());
+        QVERIFY(!QFileInfo::exists(dir.filePath("a")));
+    }
+
+    void allOutputsOrNone() {
+        QTemporaryDir dir;
+        const QString json = dir.filePath("ok.json");
+        const Run r = mavrisk({"analyze", project("quad-pnpn"), "--max-order", "1", "--json", json, "--csv",
+                               "/nonexistent-folder/x.csv"});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.err.contains("/nonexistent-folder/x.csv: the folder /nonexistent-folder does not exist"),
+                 r.err.constData());
+        QVERIFY(!QFileInfo::exists(json));
+        QCOMPARE(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot).size(), 0);
+    }
+
+    void linksAndDevicesAreRefused() {
+        QTemporaryDir dir;
+        const QString target = dir.filePath("target.json"), link = dir.filePath("link.json");
+        {
+            QFile f(target);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("keep\n");
+        }
+        QVERIFY(QFile::link(target, link));
+        const Run r = mavrisk({"analyze", project("quad-pnpn"), "--max-order", "1", "--json", link});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.err.contains("link.json: is a symbolic link"), r.err.constData());
+        QVERIFY(QFileInfo(link).isSymLink());
+        QCOMPARE(readFile(target), QByteArray("keep\n"));
+        const Run d = mavrisk({"analyze", project("quad-pnpn"), "--max-order", "1", "--csv", "/dev/null"});
+        QCOMPARE(d.exitCode, 1);
+        QVERIFY2(d.err.contains("/dev/null: is not a regular file"), d.err.constData());
+        const Run folder = mavrisk({"analyze", project("quad-pnpn"), "--json", dir.path()});
+        QCOMPARE(folder.exitCode, 1);
+        QVERIFY2(folder.err.contains("is a folder"), folder.err.constData());
+    }
+
+    // SIGTERM / SIGINT with every file staged (the test hook stops there): the old target stays,
+    // no temporary file is left. A temporary file of a process that died is removed by the next write.
+    void signalLeavesNoTemporaryFile_data() {
+        QTest::addColumn<int>("sig");
+        QTest::newRow("SIGTERM") << int(SIGTERM);
+        QTest::newRow("SIGINT") << int(SIGINT);
+    }
+    void signalLeavesNoTemporaryFile() {
+        QFETCH(int, sig);
+        QTemporaryDir dir;
+        const QString json = dir.filePath("out.json"), csv = dir.filePath("out.csv");
+        {
+            QFile f(json);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("old\n");
+        }
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("MAVRISK_TEST_HOLD_BEFORE_COMMIT", "1");
+        p.setProcessEnvironment(env);
+        p.start(QStringLiteral(MAVRISK_CLI),
+                {"analyze", project("quad-pnpn"), "--max-order", "1", "--json", json, "--csv", csv});
+        QVERIFY(p.waitForStarted());
+        QByteArray err;
+        QTRY_VERIFY_WITH_TIMEOUT((err += p.readAllStandardError()).contains("outputs staged"), 60000);
+        const QStringList staged = QDir(dir.path()).entryList({".out.*.tmp-*"}, QDir::Files | QDir::Hidden);
+        QCOMPARE(staged.size(), 2);
+        ::kill(static_cast<pid_t>(p.processId()), sig);
+        QVERIFY(p.waitForFinished(30000));
+        QCOMPARE(p.exitStatus(), QProcess::CrashExit);  // ended by the signal, as the signal asks
+        QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::Hidden), QStringList{"out.json"});
+        QCOMPARE(readFile(json), QByteArray("old\n"));
+    }
+
+    void staleTemporaryFileOfADeadProcessIsRemoved() {
+        QTemporaryDir dir;
+        QProcess ended;  // its PID names no live process once it has ended (unless reused at once)
+        ended.start("/bin/true");
+        QVERIFY(ended.waitForStarted());
+        const qint64 deadPid = ended.processId();
+        QVERIFY(ended.waitForFinished());
+        const QString stale = dir.filePath(QStringLiteral(".out.json.tmp-%1-0").arg(deadPid));
+        {
+            QFile f(stale);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("{\"torn");
+        }
+        const Run r =
+            mavrisk({"analyze", project("quad-pnpn"), "--max-order", "1", "--json", dir.filePath("out.json")});
+        QCOMPARE(r.exitCode, 0);
+        QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::Hidden), QStringList{"out.json"});
     }
 
     void helpAndVersion() {

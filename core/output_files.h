@@ -1,0 +1,57 @@
+#pragma once
+// Output files written so that no run corrupts anything: each file is staged in a temporary file
+// beside its target (flushed and fsync'ed), and all files of one batch are renamed over their
+// targets together at commit (then the folders are fsync'ed). A batch destroyed before its commit,
+// or a run ended by SIGINT / SIGTERM / SIGHUP (after installTempFileCleanup), leaves no temporary
+// file behind and the old targets untouched. Temporary files of processes that died (kill -9) are
+// removed the next time the same target is written.
+//
+// Targets that are symbolic links, directories, devices, pipes or sockets are refused (a link is not
+// followed: give the file it points to), so a run never replaces a link or writes into /dev/null.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace mavrisk {
+
+// Throws FileError naming the path when it cannot be an output file: an existing target that is not
+// a regular file (symbolic link, directory, device, pipe, socket), or a folder that does not exist.
+void checkOutputPath(const std::filesystem::path& path);
+
+// True when both name the same file: the same inode when both exist, else the same absolute path
+// after resolving the links of the existing part.
+bool sameFile(const std::filesystem::path& a, const std::filesystem::path& b);
+
+class AtomicFileBatch {
+public:
+    AtomicFileBatch() = default;
+    AtomicFileBatch(const AtomicFileBatch&) = delete;
+    AtomicFileBatch& operator=(const AtomicFileBatch&) = delete;
+    ~AtomicFileBatch();  // removes what was staged and not committed
+
+    // Writes `contents` to a temporary file beside `path`; FileError (and nothing staged kept for
+    // this path) when the target is refused (checkOutputPath) or the write fails.
+    void stage(const std::filesystem::path& path, const std::string& contents);
+    // Renames every staged file over its target, then fsyncs their folders. A rename that fails
+    // throws FileError; the files not yet renamed are removed.
+    void commit();
+    // Removes the staged files (also done by the destructor).
+    void discard() noexcept;
+    std::size_t size() const { return staged_.size(); }
+
+private:
+    struct Staged {
+        std::filesystem::path target, temporary;
+        int registration = -1;  // slot in the signal-cleanup registry
+    };
+    std::vector<Staged> staged_;
+};
+
+// One file, atomically (a batch of one).
+void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
+
+// Installs SIGINT, SIGTERM and SIGHUP handlers that remove the temporary files of every live batch,
+// then end the process with the signal's default action. Idempotent; for command-line runs.
+void installTempFileCleanup();
+
+}  // namespace mavrisk
