@@ -1,5 +1,8 @@
 // mavrisk analyze: the fault table of Sec. 3.3 for a project's airframe.
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "app/cli.h"
@@ -17,7 +20,7 @@ const char* kHelp =
     "\n"
     "Controllability of hover (u_ref = [m g, 0, 0, 0]) for the healthy case and every fault case,\n"
     "by exact bounded least squares on the actuation matrix (eq. 31), again with yaw released.\n"
-    "  --max-order K   all combinations of 1..K failed rotors (default 2)\n"
+    "  --max-order K   all combinations of 1..K failed rotors (default 2, at most the rotor count)\n"
     "  --fault SPEC    only this case (repeatable): rotors from 1, comma-separated, each optionally\n"
     "                  with a remaining capacity: 1,6  3:0.4  M16  healthy\n"
     "  --json FILE     JSON (fields in the README); - for standard output\n"
@@ -39,16 +42,17 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
         return kExitOk;
     }
     std::string projectPath, jsonTarget, csvTarget, value;
-    int maxOrder = 2;
+    long long maxOrder = -1;  // -1: the default, 2 or the rotor count when it has fewer rotors
     bool paperSign = false;
     std::vector<std::string> faultSpecs;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeValue(args, i, "--max-order", value)) {
             char* end = nullptr;
-            const long k = std::strtol(value.c_str(), &end, 10);
-            if (value.empty() || *end != '\0' || k < 0)
+            errno = 0;
+            const long long k = std::strtoll(value.c_str(), &end, 10);
+            if (value.empty() || *end != '\0' || k < 0 || errno == ERANGE)
                 throw UsageError{"--max-order needs a whole number >= 0, got '" + value + "'"};
-            maxOrder = static_cast<int>(k);
+            maxOrder = k;  // compared with the rotor count before any narrowing
         } else if (takeValue(args, i, "--fault", value)) {
             faultSpecs.push_back(value);
         } else if (takeValue(args, i, "--json", value)) {
@@ -62,23 +66,27 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
         }
     }
     if (projectPath.empty()) throw UsageError{"no project file given"};
+    checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
     const Project project = loadProject(projectPath);
     const Airframe& airframe = project.airframe;
 
     std::vector<FaultCase> cases;
     if (faultSpecs.empty()) {
+        if (maxOrder < 0) maxOrder = std::min(2, airframe.rotorCount());
         if (maxOrder > airframe.rotorCount())
             throw ValidationError("--max-order", std::to_string(maxOrder) + " exceeds the rotor count " +
-                                                     std::to_string(airframe.rotorCount()));
-        cases = enumerateFaultCases(airframe.rotorCount(), maxOrder);
+                                                     std::to_string(airframe.rotorCount()) + " of " + projectPath);
+        cases = enumerateFaultCases(airframe.rotorCount(), static_cast<int>(maxOrder));
     } else {
         for (const std::string& s : faultSpecs) cases.push_back(parseFaultSpec(s, airframe.rotorCount()));
     }
     const ControllabilitySettings settings;
     const FaultTable table = analyzeFaultTable(airframe, cases, settings);
 
-    if (!jsonTarget.empty()) writeOutput(jsonTarget, faultTableToJson(airframe, table, settings).dump(2) + "\n", out);
-    if (!csvTarget.empty()) writeOutput(csvTarget, faultTableToCsv(table), out);
+    Outputs outputs(out);
+    if (!jsonTarget.empty()) outputs.add(jsonTarget, faultTableToJson(airframe, table, settings).dump(2) + "\n");
+    if (!csvTarget.empty()) outputs.add(csvTarget, faultTableToCsv(table));
+    outputs.commit();
     if (!jsonTarget.empty() || !csvTarget.empty()) return kExitOk;
 
     out << project.name << " (" << airframe.rotorCount() << " rotors, m = " << airframe.mass_kg << " kg, u_ref = ["

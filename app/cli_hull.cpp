@@ -33,10 +33,13 @@ int runHull(const Args& args, std::ostream& out, std::ostream&) {
         return kExitOk;
     }
     std::string projectPath, faultSpec = "healthy", sectionName = "tau_z=0", jsonTarget, objTarget, vtpTarget, value;
+    bool haveFault = false;
     for (std::size_t i = 0; i < args.size(); ++i) {
-        if (takeValue(args, i, "--fault", value))
+        if (takeValue(args, i, "--fault", value)) {
+            if (haveFault) throw UsageError{"--fault is given twice (hull shows one case)"};
+            haveFault = true;
             faultSpec = value;
-        else if (takeValue(args, i, "--section", value))
+        } else if (takeValue(args, i, "--section", value))
             sectionName = value;
         else if (takeValue(args, i, "--json", value))
             jsonTarget = value;
@@ -50,6 +53,7 @@ int runHull(const Args& args, std::ostream& out, std::ostream&) {
     if (projectPath.empty()) throw UsageError{"no project file given"};
     if (sectionName != "tau_z=0" && sectionName != "hover")
         throw UsageError{"--section must be tau_z=0 or hover, got '" + sectionName + "'"};
+    checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--obj", objTarget}, {"--vtp", vtpTarget}});
 
     const Project project = loadProject(projectPath);
     const Airframe& airframe = project.airframe;
@@ -62,6 +66,7 @@ int runHull(const Args& args, std::ostream& out, std::ostream&) {
     const bool runHull = set.hasInterior() && set.generators.cols() <= 16;
     if (runHull) hull = convexHullOfCorners(set);
 
+    Outputs outputs(out);
     if (!jsonTarget.empty()) {
         nlohmann::json j = {{"airframe", airframe.name},
                             {"fault", fault.name()},
@@ -74,10 +79,11 @@ int runHull(const Args& args, std::ostream& out, std::ostream&) {
                                {"slivers_dropped", hull.slivers},
                                {"distinct_facets", hull.facets.size()},
                                {"agrees", hull.facets.size() == set.facets.size()}};
-        writeOutput(jsonTarget, j.dump(2) + "\n", out);
+        outputs.add(jsonTarget, j.dump(2) + "\n");
     }
-    if (!objTarget.empty()) writeOutput(objTarget, meshToObj(mesh, fault.name() + "_" + sectionName), out);
-    if (!vtpTarget.empty()) writeOutput(vtpTarget, meshToVtp(mesh), out);
+    if (!objTarget.empty()) outputs.add(objTarget, meshToObj(mesh, fault.name() + "_" + sectionName));
+    if (!vtpTarget.empty()) outputs.add(vtpTarget, meshToVtp(mesh));
+    outputs.commit();
     if (jsonTarget.empty()) {
         out << project.name << ", " << fault.name() << ": admissible set of dimension " << set.dimension
             << (set.hasInterior() ? "" : " (no interior)") << ", " << set.facets.size() << " distinct facets";

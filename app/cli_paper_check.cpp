@@ -24,6 +24,7 @@ int runPaperCheck(const Args& args, std::ostream& out, std::ostream&) {
         else
             throw UsageError{"unknown argument '" + args[i] + "'"};
     }
+    checkOutputTargets({tables}, {{"--json", jsonTarget}});
     const auto checks = checkPaperTables(tables);
     if (!jsonTarget.empty()) {
         writeOutput(jsonTarget, paperCheckToJson(checks).dump(2) + "\n", out);

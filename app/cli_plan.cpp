@@ -39,8 +39,13 @@ std::vector<std::string> splitModes(const std::string& list) {
     std::vector<std::string> out;
     std::stringstream ss(list);
     std::string item;
-    while (std::getline(ss, item, ','))
-        if (!item.empty()) out.push_back(item);
+    while (std::getline(ss, item, ',')) {
+        if (item.find_first_not_of(" \t") == std::string::npos)
+            throw UsageError{"--modes has an empty mode name in '" + list + "'"};
+        out.push_back(item);
+    }
+    if (out.empty() || list.back() == ',')
+        throw UsageError{"--modes needs mode names (M1,M16,...), got '" + list + "'"};
     return out;
 }
 
@@ -54,10 +59,12 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     std::string projectPath, jsonTarget, csvTarget, saveTarget, value, modeList, planner = "all";
     int modeOrder = 0;  // 1 all single, 2 all double
     std::optional<double> fixedTime;
-    bool minTime = false;
+    bool minTime = false, haveModes = false;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeValue(args, i, "--modes", value)) {
+            if (value.empty()) throw UsageError{"--modes needs mode names (M1,M16,...), got ''"};
             modeList = value;
+            haveModes = true;
         } else if (args[i] == "--all-single") {
             modeOrder = 1;
         } else if (args[i] == "--all-double") {
@@ -71,6 +78,8 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
             const double t = std::strtod(value.c_str(), &end);
             if (value.empty() || *end != '\0' || !(t > 0))
                 throw UsageError{"--time needs a positive number of seconds, got '" + value + "'"};
+            if (!(t >= planning::kMinMissionTime_s && t <= planning::kMaxMissionTime_s))
+                throw ValidationError("--time", "must be a time between 0.01 and 100000 s, got " + value);
             fixedTime = t;
         } else if (args[i] == "--min-time") {
             minTime = true;
@@ -87,7 +96,11 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     }
     if (projectPath.empty()) throw UsageError{"no project file given"};
     if (fixedTime && minTime) throw UsageError{"--time and --min-time exclude each other"};
-    if (!modeList.empty() && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
+    if (haveModes && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
+    const std::vector<std::string> modeNames = haveModes ? splitModes(modeList) : std::vector<std::string>{};
+    // --save-results may name the project itself (it stores the comparison in it); the others may not.
+    checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
+    checkOutputTargets({}, {{"--json", jsonTarget}, {"--csv", csvTarget}, {"--save-results", saveTarget}});
 
     const Project project = loadProject(projectPath);
     const Airframe& airframe = project.airframe;
@@ -99,7 +112,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     planning::DesignSettings design = projectDesignSettings(project);
     if (!modeList.empty()) {
         design.modes.clear();
-        for (const std::string& s : splitModes(modeList)) design.modes.push_back(parseFaultSpec(s, rotors));
+        for (const std::string& s : modeNames) design.modes.push_back(parseFaultSpec(s, rotors));
     } else if (modeOrder) {
         design.modes.clear();
         for (const FaultCase& f : enumerateFaultCases(rotors, modeOrder))
@@ -123,15 +136,22 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     for (const FaultCase& f : design.modes) planned.planner->modes.push_back(f.name());
     planned.design = std::make_shared<const planning::StoredDesign>(runProjectDesign(planned, design));
     const planning::DesignResult& result = planned.design->result;
-    if (!saveTarget.empty()) saveProject(planned, saveTarget);
+    Outputs outputs(out);
+    if (!saveTarget.empty()) {
+        validateAirframe(planned.airframe);
+        const std::string text = projectToJsonText(planned);
+        (void)projectFromJsonText(text, saveTarget);  // what is saved must load: never store an unreadable result
+        outputs.add(saveTarget, text);
+    }
     planning::ReportOptions options;
     options.plannerSelection = selection;
     if (!jsonTarget.empty()) {
         nlohmann::json j = planning::designResultToJson(result, options);
         j["project"] = project.name;
-        writeOutput(jsonTarget, j.dump(1) + "\n", out);
+        outputs.add(jsonTarget, j.dump(1) + "\n");
     }
-    if (!csvTarget.empty()) writeOutput(csvTarget, planning::designResultToCsv(result, options), out);
+    if (!csvTarget.empty()) outputs.add(csvTarget, planning::designResultToCsv(result, options));
+    outputs.commit();
     if (!jsonTarget.empty() || !csvTarget.empty()) return kExitOk;
     out << project.name << ": " << mission.waypoints.size() << " waypoints, " << block.settings.samples
         << " samples, waypoint tolerance " << block.settings.waypointTolerance_m << " m\n\n";

@@ -34,6 +34,7 @@ int runPreset(const Args& args, std::ostream& out, std::ostream&) {
     const Preset* preset = findPreset(name);
     if (!preset)
         throw ValidationError("preset", "'" + name + "' is not a bundled airframe (mavrisk preset --list shows them)");
+    checkOutputTargets({}, {{"-o", target}});
     writeOutput(target, projectToJsonText(projectFromPreset(*preset)), out);
     return kExitOk;
 }

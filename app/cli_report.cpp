@@ -95,6 +95,7 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
     if (!attitude.empty() && attitude != "small-angle" && attitude != "exact")
         throw UsageError{"--attitude-reference must be small-angle or exact, got '" + attitude + "'"};
 
+    checkOutputTargets({projectPath}, {{"-o", output}});
     Project project = loadProject(projectPath);
     const int rotors = project.airframe.rotorCount();
     // Parse the fault before any long work: "3:0.4@8.5" is rotor 3 at 40 % from 8.5 s.

@@ -1,5 +1,6 @@
 // mavrisk simulate: closed-loop flight of a project's airframe with mid-flight rotor faults
 // (Sec. 2.4 and 4: PD tracking, allocation, RLS capacity estimation).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 
 #include "app/cli.h"
 #include "core/errors.h"
+#include "core/json_fields.h"
 #include "core/planning/design_procedure.h"
 #include "core/planning/design_store.h"
 #include "core/planning/mission.h"
@@ -154,6 +156,26 @@ struct PlanChoice {
 PlanChoice choosePlan(const Project& project, const std::string& name) {
     PlanChoice c;
     c.mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
+    if (!project.design) {
+        // Before the design procedure runs (minutes): the name must be one it makes for these modes.
+        const std::vector<FaultCase> modes = projectDesignSettings(project).modes;
+        std::vector<std::string> names = {"RIP"};
+        std::string all = "RCP ";
+        for (std::size_t i = 0; i < modes.size(); ++i) {
+            names.push_back("RCP " + modes[i].name());
+            all += (i ? "+" : "") + modes[i].name();
+        }
+        if (modes.size() > 1) names.push_back(all);
+        names.push_back("RSP");
+        names.push_back("RSP*");
+        if (std::find(names.begin(), names.end(), name) == names.end()) {
+            std::string list;
+            for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+            throw ValidationError("--plan", "no planner \"" + jsonio::cutText(name) +
+                                                "\" in the design procedure for the project's modes (planners: " +
+                                                jsonio::cutText(list, 200) + ")");
+        }
+    }
     if (project.design) {
         c.design = *project.design;
         c.source = designIsCurrent(project) ? "the project's stored design"
@@ -237,6 +259,7 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
         throw UsageError{"only one of --csv and --json can go to standard output"};
     if (injectWorst && !havePlan) throw UsageError{"--worst-fault needs --plan NAME"};
     if (havePlan && planName.empty()) throw UsageError{"--plan needs a planner name (RIP, \"RCP M1\", RSP, RSP*)"};
+    checkOutputTargets({projectPath}, {{"--csv", csvTarget}, {"--json", jsonTarget}});
 
     const Project project = loadProject(projectPath);
     sim::SimulationSetup setup = project.simulation.value_or(sim::SimulationSetup{});
@@ -286,7 +309,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
     const sim::SimulationResult result =
         sim::runSimulation(project.airframe, *reference, setup.settings, options, &never);
 
-    if (!csvTarget.empty()) writeOutput(csvTarget, sim::simulationCsv(result), out);
+    Outputs outputs(out);
+    if (!csvTarget.empty()) outputs.add(csvTarget, sim::simulationCsv(result));
     if (!jsonTarget.empty()) {
         nlohmann::json j = sim::simulationSummaryJson(result, setup.reference);
         if (plan) {
@@ -297,8 +321,9 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
                 j["plan"]["worst_fault"] = {
                     {"mode", worst->mode.name()}, {"time", worst->time_s}, {"margin", worst->margin}};
         }
-        writeOutput(jsonTarget, j.dump(2) + "\n", out);
+        outputs.add(jsonTarget, j.dump(2) + "\n");
     }
+    outputs.commit();
     if (csvTarget != "-" && jsonTarget != "-") printSummary(project, setup, result, planDescription, out);
     return kExitOk;
 }

@@ -99,6 +99,7 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     if (design.rspStarMaxRounds < 1) throw ValidationError("planner.rsp_star_max_rounds", "must be at least 1");
     if (design.fixedTime_s && !(*design.fixedTime_s > 0))
         throw ValidationError("time", "the mission time must be positive, got " + std::to_string(*design.fixedTime_s));
+    if (design.fixedTime_s) requireMissionTime(*design.fixedTime_s, "time");
 
     // (a) Modes of interest, optionally filtered by their probability.
     std::vector<FaultCase> modes;
@@ -196,6 +197,9 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     step("(e) RIP violations at T_d");
     const PlanModel modelD = buildPlanModel(ctx, out.missionTime_s);
     const PlannerRun ripD = fixedRun(ctx, modelD, "RIP", rip);
+    // A fixed time has no step (b): RIP is the plan at that time (not searched, no minimum time), so
+    // the result holds a real plan there and stores in a form that loads.
+    if (design.fixedTime_s) out.rip = ripD;
     out.selected.clear();
     int selectedTotal = 0;
     {

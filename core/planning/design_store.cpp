@@ -62,15 +62,20 @@ QpStatus statusFromName(const std::string& name, const std::string& field) {
     throw ValidationError(field, "unknown solver status \"" + name + "\"");
 }
 
-int requireInt(const json& obj, const std::string& key, const std::string& path) {
-    const json& v = require(obj, key, path);
-    if (!v.is_number_integer()) throw ValidationError(join(path, key), "must be an integer, got " + describe(v));
-    return v.get<int>();
+// Counts and indices: within int, never wrapped.
+constexpr long long kIntMax = 2147483647;
+int requireInt(const json& obj, const std::string& key, const std::string& path, long long lo = -1,
+               long long hi = kIntMax) {
+    return static_cast<int>(toInteger(require(obj, key, path), join(path, key), lo, hi));
 }
 
-Plan planFromJson(const json& j, const std::string& path) {
+// `mayBeEmpty`: a run that was neither searched nor planned (files written before fixed-time runs
+// stored their RIP plan hold a duration of 0 there): read as an empty plan.
+Plan planFromJson(const json& j, const std::string& path, bool mayBeEmpty) {
     Plan p;
-    p.duration_s = requirePositive(j, "duration", path);
+    p.duration_s = requireNumber(j, "duration", path);
+    if (!(p.duration_s > 0) && !(mayBeEmpty && p.duration_s == 0 && !j.contains("trajectory")))
+        throw ValidationError(join(path, "duration"), "must be positive, got " + describe(j.at("duration")));
     p.status = statusFromName(requireString(j, "status", path), join(path, "status"));
     p.passesWaypoints = optionalBool(j, "passes_waypoints", path, false);
     p.maxPositionDeviation_m = requireNumber(j, "max_position_deviation", path);
@@ -99,9 +104,8 @@ Plan planFromJson(const json& j, const std::string& path) {
     std::vector<Eigen::VectorXd> control;
     for (std::size_t a = 0; a < 4; ++a) {
         const std::string ap = index(join(tp, "axes"), a);
-        const int degree = requireInt(axes[a], "degree", ap), intervals = requireInt(axes[a], "intervals", ap);
-        if (degree < 1 || degree > 9) throw ValidationError(join(ap, "degree"), "must be in 1..9");
-        if (intervals < 1) throw ValidationError(join(ap, "intervals"), "must be at least 1");
+        const int degree = requireInt(axes[a], "degree", ap, 1, 9);
+        const int intervals = requireInt(axes[a], "intervals", ap, 1, 1000000);
         const double duration = requirePositive(axes[a], "duration", ap);
         bases.emplace_back(degree, intervals, duration);
         control.push_back(toVector(require(axes[a], "control", ap), join(ap, "control"), intervals + degree));
@@ -144,9 +148,7 @@ ViolationCount violationFromJson(const json& j, const std::string& path) {
     c.worst = requireNumber(j, "worst", path);
     const json& f = requireArray(j, "inequalities", path);
     for (std::size_t i = 0; i < f.size(); ++i) {
-        if (!f[i].is_number_integer())
-            throw ValidationError(index(join(path, "inequalities"), i), "must be an integer");
-        c.facets.push_back(f[i].get<int>());
+        c.facets.push_back(static_cast<int>(toInteger(f[i], index(join(path, "inequalities"), i), 0, kIntMax)));
     }
     return c;
 }
@@ -168,7 +170,8 @@ PlannerRun runFromJson(const json& j, const std::string& path) {
     if (!t.is_null()) r.tMin_s = toNumber(t, join(path, "t_min"));
     r.searched = optionalBool(j, "searched", path, false);
     r.facetsPerSample = requireInt(j, "inequalities_per_sample", path);
-    r.plan = planFromJson(require(j, "plan", path), join(path, "plan"));
+    if (!j.is_object()) throw ValidationError(path, "must be an object, got " + describe(j));
+    r.plan = planFromJson(require(j, "plan", path), join(path, "plan"), !r.searched && !r.tMin_s);
     const json& v = requireArray(j, "violations", path);
     for (std::size_t i = 0; i < v.size(); ++i)
         r.violations.push_back(violationFromJson(v[i], index(join(path, "violations"), i)));
@@ -289,9 +292,7 @@ StoredDesign storedDesignFromJson(const json& j, const std::string& path) {
         std::vector<int> row;
         if (!sel[i].is_array()) throw ValidationError(index(join(rp, "selected_inequalities"), i), "must be an array");
         for (const json& v : sel[i]) {
-            if (!v.is_number_integer())
-                throw ValidationError(index(join(rp, "selected_inequalities"), i), "entries must be integers");
-            row.push_back(v.get<int>());
+            row.push_back(static_cast<int>(toInteger(v, index(join(rp, "selected_inequalities"), i), 0, kIntMax)));
         }
         r.selected.push_back(row);
     }

@@ -101,6 +101,96 @@ private slots:
         QVERIFY(!findComparisonRun(b, "RSP**"));
     }
 
+    // Every kind of result the CLI and the studio store (fixed or minimum time, any planner
+    // choice) is saved and loaded back to the same file text (issue 11: the fixed-time result
+    // stored an unreadable minimum-time block).
+    void everyKindOfStoredResultLoadsBack_data() {
+        QTest::addColumn<double>("fixedTime");  // 0: minimum-time searches
+        QTest::addColumn<int>("selection");     // 1 RIP, 2 RCP, 4 RSP, 8 RSP* (as mavrisk plan --planner)
+        QTest::addColumn<QString>("modes");
+        QTest::newRow("fixed time, all planners") << 20.0 << 15 << "M1,M3";
+        QTest::newRow("fixed time, RIP only") << 18.0 << 1 << "M1";
+        QTest::newRow("fixed time, RCP") << 20.0 << 3 << "M1,M3";
+        QTest::newRow("fixed time, RSP* without RSP") << 20.0 << 9 << "M3";
+        QTest::newRow("fixed time, double mode") << 20.0 << 15 << "M16";
+        QTest::newRow("minimum time, RIP only") << 0.0 << 1 << "M1";
+    }
+    void everyKindOfStoredResultLoadsBack() {
+        QFETCH(double, fixedTime);
+        QFETCH(int, selection);
+        QFETCH(QString, modes);
+        Project p = defaultProject();
+        DesignSettings ds;
+        for (const QString& m : modes.split(','))
+            ds.modes.push_back(parseFaultSpec(m.toStdString(), p.airframe.rotorCount()));
+        if (fixedTime > 0) ds.fixedTime_s = fixedTime;
+        ds.runRcp = ds.runRcpIntersection = selection & 2;
+        ds.runRsp = selection & 4;
+        ds.runRspStar = selection & 8;
+        p.planner->modes.clear();
+        for (const FaultCase& f : ds.modes) p.planner->modes.push_back(f.name());
+        p.design = std::make_shared<const StoredDesign>(runProjectDesign(p, ds));
+        if (fixedTime > 0) {
+            QVERIFY(!p.design->result.rip.searched);
+            QCOMPARE(p.design->result.rip.plan.duration_s, fixedTime);
+            QCOMPARE(p.design->result.rip.plan.waypointCount, 21);
+        }
+        QTemporaryDir dir;
+        const std::string path = dir.filePath("stored.json").toStdString();
+        saveProject(p, path);
+        const Project loaded = loadProject(path);
+        QVERIFY(loaded.design);
+        QVERIFY(designIsCurrent(loaded));
+        QCOMPARE(projectToJsonText(loaded), projectToJsonText(p));
+        compareRuns(p.design->result.rip, loaded.design->result.rip, false);
+        QCOMPARE(loaded.design->result.atComparison.size(), p.design->result.atComparison.size());
+        for (std::size_t i = 0; i < p.design->result.atComparison.size(); ++i)
+            compareRuns(p.design->result.atComparison[i], loaded.design->result.atComparison[i], true);
+    }
+
+    // Files written before the fix hold the fixed-time RIP block with a duration of 0: they load,
+    // as a run that was neither searched nor planned; a searched run with duration 0 still fails.
+    void legacyFixedTimeBlockLoads() {
+        const Project p = defaultProject();
+        DesignSettings ds;
+        ds.modes.push_back(parseFaultSpec("M1", 8));
+        ds.fixedTime_s = 18.0;
+        ds.runRcp = ds.runRcpIntersection = ds.runRsp = ds.runRspStar = false;
+        StoredDesign s = runProjectDesign(p, ds);
+        nlohmann::json j = storedDesignToJson(s);
+        nlohmann::json& rip = j["result"]["rip"];
+        rip = {{"name", ""},
+               {"t_min", nullptr},
+               {"searched", false},
+               {"inequalities_per_sample", 0},
+               {"violations", nlohmann::json::array()}};
+        rip["plan"] = {{"duration", 0.0},
+                       {"status", "optimal"},
+                       {"passes_waypoints", false},
+                       {"max_position_deviation", 0},
+                       {"max_yaw_deviation", 0},
+                       {"e_R", 0},
+                       {"e_psi", 0},
+                       {"waypoints", 0},
+                       {"objective", 0},
+                       {"iterations", 0},
+                       {"working_set_rounds", 0},
+                       {"working_set_rows", 0},
+                       {"constraints", 0},
+                       {"kkt", {{"stationarity", 0}, {"primal", 0}, {"complementarity", 0}, {"dual_sign", 0}}},
+                       {"message", ""}};
+        const StoredDesign back = storedDesignFromJson(j);
+        QVERIFY(!back.result.rip.searched);
+        QCOMPARE(back.result.rip.plan.duration_s, 0.0);
+        rip["searched"] = true;
+        try {
+            (void)storedDesignFromJson(j);
+            QFAIL("accepted a searched run of duration 0");
+        } catch (const ValidationError& e) {
+            QVERIFY2(QString(e.what()).contains("results.design.result.rip.plan.duration: must be positive"), e.what());
+        }
+    }
+
     void projectFileKeepsTheResultAndKnowsWhenItIsStale() {
         Project p = defaultProject();
         QVERIFY(!designIsCurrent(p));
@@ -125,7 +215,7 @@ private slots:
 
     void worstMomentIsTheMostNegativeMargin() {
         const Project p = defaultProject();
-        StoredDesign s = computeDesign(p);  // modes M1, M3
+        StoredDesign s = computeDesign(p);            // modes M1, M3
         s.modes.push_back(parseFaultSpec("1,6", 8));  // a double mode: left out unless asked for
         const PlannerRun& rip = *findComparisonRun(s.result, "RIP");
         PlannerRun withDouble = rip;
@@ -153,15 +243,20 @@ private slots:
         QTest::addColumn<QString>("pointer");
         QTest::addColumn<QString>("replacement");
         QTest::addColumn<QString>("field");
-        QTest::newRow("control count") << "/result/planners/0/plan/trajectory/axes/0/control" << "[1, 2]"
+        QTest::newRow("control count") << "/result/planners/0/plan/trajectory/axes/0/control"
+                                       << "[1, 2]"
                                        << "results.design.result.planners[0].plan.trajectory.axes[0].control";
-        QTest::newRow("status") << "/result/planners/1/plan/status" << "\"fine\""
+        QTest::newRow("status") << "/result/planners/1/plan/status"
+                                << "\"fine\""
                                 << "results.design.result.planners[1].plan.status";
-        QTest::newRow("NaN-free wrench") << "/result/planners/0/plan/samples/wrench/3" << "[1, 2, \"x\", 4]"
+        QTest::newRow("NaN-free wrench") << "/result/planners/0/plan/samples/wrench/3"
+                                         << "[1, 2, \"x\", 4]"
                                          << "results.design.result.planners[0].plan.samples.wrench[3][2]";
-        QTest::newRow("fault rotor") << "/result/modes/0/faults/0/rotor" << "0"
+        QTest::newRow("fault rotor") << "/result/modes/0/faults/0/rotor"
+                                     << "0"
                                      << "results.design.result.modes[0].faults[0].rotor";
-        QTest::newRow("readiness columns") << "/result/planners/0/readiness/5" << "[0.1]"
+        QTest::newRow("readiness columns") << "/result/planners/0/readiness/5"
+                                           << "[0.1]"
                                            << "results.design.result.planners[0].readiness";
     }
     void badBlocksNameTheField() {

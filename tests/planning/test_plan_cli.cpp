@@ -111,6 +111,25 @@ private slots:
         QVERIFY(j.at("planners")[0].at("t_min").is_null());
     }
 
+    // Issue 11: the fixed-time result saved into the project itself loads back (it stored a
+    // minimum-time block of duration 0), and no other output may replace the project.
+    void fixedTimeResultSavedIntoTheProjectLoads() {
+        QTemporaryDir dir;
+        const QString p = dir.filePath("p.json");
+        QVERIFY(QFile::copy(kProject, p));
+        const Run r = runCli({p, "--modes", "M1", "--time", "10", "--save-results", p});
+        QVERIFY2(r.code == 0, r.err.constData());
+        const Project loaded = loadProject(p.toStdString());
+        QVERIFY(loaded.design);
+        QVERIFY(designIsCurrent(loaded));
+        QCOMPARE(loaded.design->result.rip.plan.duration_s, 10.0);
+        QVERIFY(!loaded.design->result.rip.searched);
+        const Run again = runCli({p, "--modes", "M1", "--time", "10", "--json", p});
+        QCOMPARE(again.code, 1);
+        QVERIFY2(again.err.contains("--json: '" + p.toUtf8() + "' is an input of this command"), again.err.constData());
+        QVERIFY(loadProject(p.toStdString()).design);
+    }
+
     void tablesAndCsv() {
         const Run t = runCli({kProject, "--modes", "M1", "--time", "18"});
         QVERIFY2(t.code == 0, t.err.constData());
