@@ -4,16 +4,20 @@
 #include <QApplication>
 #include <QDir>
 #include <QDockWidget>
+#include <QFileInfo>
 #include <QIcon>
+#include <QMessageBox>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
+#include <exception>
 #include <iterator>
 #include <string_view>
 
 #include "core/errors.h"
 #include "core/faults.h"
 #include "core/planning/design_store.h"
+#include "widgets/autosave.h"
 #include "widgets/document.h"
 #include "widgets/main_window.h"
 #include "widgets/planner_panel.h"
@@ -157,6 +161,37 @@ private:
     bool failed_ = false;
 };
 
+// The last line of defence: an exception escaping an event handler or a slot (a load, a job's
+// result) is shown as a message instead of terminating the studio with unsaved work.
+class StudioApplication : public QApplication {
+public:
+    using QApplication::QApplication;
+    bool notify(QObject* receiver, QEvent* event) override {
+        try {
+            return QApplication::notify(receiver, event);
+        } catch (const std::exception& e) {
+            report(QString::fromStdString(e.what()));
+        } catch (...) {
+            report(QStringLiteral("unknown error"));
+        }
+        return false;
+    }
+
+private:
+    void report(const QString& what) {
+        std::fprintf(stderr, "mavrisk: %s\n", qPrintable(what));
+        QTimer::singleShot(0, this, [what] {
+            auto* box = new QMessageBox(QMessageBox::Critical, QStringLiteral("MAV Risk Studio"),
+                                        QStringLiteral("An operation failed and was abandoned; the project is "
+                                                       "unchanged and can be saved.\n\n%1")
+                                            .arg(what),
+                                        QMessageBox::Ok, QApplication::activeWindow());
+            box->setAttribute(Qt::WA_DeleteOnClose);
+            box->open();
+        });
+    }
+};
+
 }  // namespace
 
 int runStudio(int argc, char** argv, const char* projectsDir) {
@@ -169,7 +204,7 @@ int runStudio(int argc, char** argv, const char* projectsDir) {
     QSurfaceFormat::setDefaultFormat(format);
     QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
 
-    QApplication app(argc, argv);
+    StudioApplication app(argc, argv);
     QApplication::setOrganizationName(QStringLiteral("MAV Risk Studio"));
     QApplication::setApplicationName(QStringLiteral("mavrisk"));
     QApplication::setApplicationDisplayName(QStringLiteral("MAV Risk Studio"));
@@ -178,12 +213,42 @@ int runStudio(int argc, char** argv, const char* projectsDir) {
     QApplication::setDesktopFileName(QStringLiteral("mavrisk"));
 
     widgets::MainWindow window(QString::fromLocal8Bit(projectsDir));
-    // A bad FILE shows the loader's message (non-modal) and the studio opens the default project;
-    // a missing bundled file (unusual install) falls back to the built-in preset.
+    // A bad FILE shows the loader's message (non-modal) and the studio opens an untitled project
+    // from the bundled template (never the sample file itself: Save asks where to write).
     const bool opened = argc >= 2 && window.openProject(QString::fromLocal8Bit(argv[1]));
-    if (!opened && !window.openProject(window.defaultProjectPath()))
-        window.newFromPreset(QStringLiteral("octo-ppnnppnn"));
+    if (!opened) window.newFromTemplate();
     const QString screenshotDir = qEnvironmentVariable("MAVRISK_SCREENSHOT_DIR");
+    if (screenshotDir.isEmpty()) {
+        // Test hooks for tests/widgets/test_recovery.cpp (a studio process killed with unsaved work):
+        //   MAVRISK_TEST_RECOVERY_ANSWER=recover|discard|later  answers the recovery question
+        //   MAVRISK_TEST_EDIT_MASS=KG       an undoable edit of the airframe mass once started
+        //   MAVRISK_TEST_REPORT_AND_QUIT=1  prints the open project's state and quits
+        const QString answer = qEnvironmentVariable("MAVRISK_TEST_RECOVERY_ANSWER");
+        if (!answer.isEmpty())
+            window.setRecoveryQuestion([answer](const QString&) {
+                return answer == QLatin1String("recover")   ? QMessageBox::Yes
+                       : answer == QLatin1String("discard") ? QMessageBox::No
+                                                            : QMessageBox::Cancel;
+            });
+        window.offerRecovery();
+        bool ok = false;
+        const double mass = qEnvironmentVariable("MAVRISK_TEST_EDIT_MASS").toDouble(&ok);
+        if (ok) {
+            Airframe a = window.document()->airframe();
+            a.mass_kg = mass;
+            const QString refused = window.document()->editAirframe(a, QStringLiteral("Mass (test hook)"));
+            std::printf("edited: %s\n", refused.isEmpty() ? "mass" : qPrintable(refused));
+            std::fflush(stdout);
+        }
+        if (qEnvironmentVariable("MAVRISK_TEST_REPORT_AND_QUIT") == QLatin1String("1")) {
+            const widgets::Document* d = window.document();
+            std::printf("project: name=%s mass=%.17g modified=%d autosaved=%d file=%s\n", d->project().name.c_str(),
+                        d->airframe().mass_kg, d->isModified() ? 1 : 0,
+                        QFileInfo::exists(window.autosave()->filePath()) ? 1 : 0, qPrintable(d->filePath()));
+            std::fflush(stdout);
+            return 0;
+        }
+    }
     if (!screenshotDir.isEmpty()) {
         QDir().mkpath(screenshotDir);
         new ScreenshotSequence(window, QDir(screenshotDir).absolutePath(),

@@ -29,6 +29,7 @@ add_library(mavrisk_widgets STATIC
   report_figures.cpp
   report_plots.cpp
   main_window.cpp
+  autosave.cpp
   "${MAVRISK_RESOURCE_DIR}/studio.qrc"
 )
 target_include_directories(mavrisk_widgets PUBLIC "${PROJECT_SOURCE_DIR}")

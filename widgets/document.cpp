@@ -77,6 +77,13 @@ void Document::newProject(const Project& project) {
     replaceProject(project, QString());
 }
 
+void Document::recoverProject(const Project& project, const QString& path) {
+    validateAirframe(project.airframe);
+    replaceProject(project, path.isEmpty() ? QString() : QFileInfo(path).absoluteFilePath());
+    undoStack_.resetClean();  // no saved state in this session: modified until saved
+    emit modifiedChanged(true);
+}
+
 void Document::replaceProject(const Project& project, const QString& path) {
     tableJob_->cancelAndWait();
     sectionJob_->cancelAndWait();

@@ -62,6 +62,9 @@ public:
     void openFile(const QString& path);
     void saveAs(const QString& path);  // atomic (core saveProject); marks the stack clean
     void newProject(const Project& project);
+    // A project recovered after a crash: shown with `path` as its file (empty: untitled) and marked
+    // modified, so nothing is written until the user saves.
+    void recoverProject(const Project& project, const QString& path);
 
     // --- Edits: each one undoable command; an invalid result is refused (returns the message) ---
     // Returns an empty string on success, else the validation message; nothing is changed then.
@@ -123,9 +126,9 @@ signals:
     void filePathChanged();
     void modifiedChanged(bool modified);
     void currentFaultChanged();
-    void missionChanged();           // the mission block changed (edit, undo, open)
-    void plannerSettingsChanged();   // the planner block changed
-    void designChanged();            // the stored planner comparison was set, cleared or restored
+    void missionChanged();          // the mission block changed (edit, undo, open)
+    void plannerSettingsChanged();  // the planner block changed
+    void designChanged();           // the stored planner comparison was set, cleared or restored
     void currentTimeChanged(double t_s);
     void selectedPlannerChanged(const QString& name);
     void simulationChanged();

@@ -14,6 +14,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QSettings>
+#include <QStandardPaths>
 #include <QStatusBar>
 #include <QStyle>
 #include <QTableView>
@@ -27,6 +28,7 @@
 #include "core/errors.h"
 #include "widgets/admissible_set_view.h"
 #include "widgets/airframe_dialogs.h"
+#include "widgets/autosave.h"
 #include "widgets/document.h"
 #include "widgets/fault_matrix_view.h"
 #include "widgets/hover_section_view.h"
@@ -35,9 +37,9 @@
 #include "widgets/planner_panel.h"
 #include "widgets/readiness_map_view.h"
 #include "widgets/report.h"
-#include "widgets/simulation_panel.h"
 #include "widgets/rotor_editor.h"
 #include "widgets/rotor_layout_view.h"
+#include "widgets/simulation_panel.h"
 #include "widgets/version_info.h"
 #include "widgets/vtk_view.h"
 
@@ -81,6 +83,9 @@ MainWindow::MainWindow(const QString& projectsDir, QWidget* parent)
             [this](const QString& m) { showMessage(QMessageBox::Warning, tr("Edit refused"), m); });
     connect(faultMatrix_, &FaultMatrixView::exportFailed, this,
             [this](const QString& m) { showMessage(QMessageBox::Critical, tr("Export failed"), m); });
+
+    autosave_ = new Autosave(document_, this);
+    connect(autosave_, &Autosave::failed, this, [this](const QString& m) { statusBar()->showMessage(m, 10000); });
 
     QSettings settings;
     resize(1280, 800);
@@ -241,8 +246,11 @@ void MainWindow::createActions() {
         file->addAction(st->standardIcon(QStyle::SP_DialogSaveButton), tr("&Save"), this, [this] { save(); });
     saveAction->setShortcut(QKeySequence::Save);
     QAction* saveAsAction = file->addAction(tr("Save &as…"), this, [this] {
-        const QString path =
-            QFileDialog::getSaveFileName(this, tr("Save project as"), document_->filePath(), tr("Projects (*.json)"));
+        const QString path = QFileDialog::getSaveFileName(
+            this, tr("Save project as"),
+            document_->filePath().isEmpty() ? QDir(defaultSaveDirectory()).filePath(document_->displayName() + ".json")
+                                            : document_->filePath(),
+            tr("Projects (*.json)"));
         if (!path.isEmpty()) saveAs(path);
     });
     saveAsAction->setShortcut(QKeySequence::SaveAs);
@@ -263,13 +271,17 @@ void MainWindow::createActions() {
     exportMenu->addAction(tr("Sets as Wavefront OBJ…"), this,
                           [this] { chooseExport("obj", tr("OBJ (*.obj)"), "obj"); });
     exportMenu->addSeparator();
-    exportMenu->addAction(tr("Report (PDF or HTML)…"), this, [this] {
-        const QString base = QDir(QFileInfo(document_->filePath()).absolutePath())
-                                 .filePath(document_->displayName() + QStringLiteral("-report.pdf"));
-        const QString path = QFileDialog::getSaveFileName(this, tr("Export report"), base,
-                                                          tr("PDF (*.pdf);;HTML (*.html)"));
-        if (!path.isEmpty() && exportReport(path)) statusBar()->showMessage(tr("Report written to %1").arg(path), 5000);
-    })->setShortcut(QKeySequence(tr("Ctrl+Shift+R")));
+    exportMenu
+        ->addAction(tr("Report (PDF or HTML)…"), this,
+                    [this] {
+                        const QString base = QDir(QFileInfo(document_->filePath()).absolutePath())
+                                                 .filePath(document_->displayName() + QStringLiteral("-report.pdf"));
+                        const QString path = QFileDialog::getSaveFileName(this, tr("Export report"), base,
+                                                                          tr("PDF (*.pdf);;HTML (*.html)"));
+                        if (!path.isEmpty() && exportReport(path))
+                            statusBar()->showMessage(tr("Report written to %1").arg(path), 5000);
+                    })
+        ->setShortcut(QKeySequence(tr("Ctrl+Shift+R")));
     QToolButton* exportButton = new QToolButton;
     exportButton->setText(tr("Export"));
     exportButton->setToolTip(tr("Export the fault table (CSV), the views (PNG) or the sets (.vtp/.obj)"));
@@ -317,8 +329,9 @@ void MainWindow::createActions() {
     viewMenu_->addSeparator();
     viewMenu_->addAction(tr("Design layout (airframe, faults, sets)"), this, &MainWindow::resetLayout)
         ->setShortcut(QKeySequence(Qt::Key_F6));
-    viewMenu_->addAction(tr("Mission layout (planners, readiness, 3D path, simulation)"), this,
-                         &MainWindow::showMissionLayout)
+    viewMenu_
+        ->addAction(tr("Mission layout (planners, readiness, 3D path, simulation)"), this,
+                    &MainWindow::showMissionLayout)
         ->setShortcut(QKeySequence(Qt::Key_F7));
     viewMenu_->addAction(tr("Reset 3D camera"), setView_, &AdmissibleSetView::resetCamera)
         ->setShortcut(QKeySequence(tr("Ctrl+R")));
@@ -377,10 +390,19 @@ void MainWindow::updateStatus() {
 }
 
 bool MainWindow::openProject(const QString& path) {
+    if (QFileInfo(path).isDir()) {
+        showMessage(QMessageBox::Critical, tr("Cannot open project"),
+                    tr("%1: is a folder, not a project file").arg(path));
+        return false;
+    }
     try {
         document_->openFile(path);
     } catch (const Error& e) {
         showMessage(QMessageBox::Critical, tr("Cannot open project"), QString::fromStdString(e.what()));
+        return false;
+    } catch (const std::exception& e) {  // anything else the loader meets (e.g. out of memory): a message
+        showMessage(QMessageBox::Critical, tr("Cannot open project"),
+                    tr("%1: cannot be read (%2)").arg(path, QString::fromStdString(e.what())));
         return false;
     }
     addRecentFile(document_->filePath());
@@ -388,10 +410,72 @@ bool MainWindow::openProject(const QString& path) {
     return true;
 }
 
+QString MainWindow::defaultSaveDirectory() const {
+    const QString documents = QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation);
+    return documents.isEmpty() ? QDir::homePath() : documents;
+}
+
+void MainWindow::newFromTemplate() {
+    try {
+        Project p = loadProject(std::filesystem::path(defaultProjectPath().toStdString()));
+        document_->newProject(p);
+        return;
+    } catch (const std::exception&) {
+        // A missing or unreadable bundled file (unusual install): the built-in preset instead.
+    }
+    const Preset* p = findPreset("octo-ppnnppnn");
+    if (p) document_->newProject(projectFromPreset(*p));
+}
+
+bool MainWindow::offerRecovery() {
+    for (const QString& file : Autosave::staleFiles()) {
+        Recovery r;
+        try {
+            r = Autosave::read(file);
+        } catch (const std::exception& e) {
+            // Keep it (renamed) for whoever wants to look at it, and stop offering it.
+            QFile::rename(file, file + QStringLiteral(".unreadable"));
+            showMessage(QMessageBox::Warning, tr("Recovery file unreadable"), QString::fromStdString(e.what()));
+            continue;
+        }
+        const QString what = r.originalPath.isEmpty()
+                                 ? tr("an untitled project (%1)").arg(QString::fromStdString(r.project.name))
+                                 : r.originalPath;
+        const QString text =
+            tr("MAV Risk Studio did not close properly. Unsaved changes to %1, autosaved at %2, can be recovered.\n\n"
+               "Recover them (Yes), discard them (No), or decide at the next start (Cancel)?")
+                .arg(what, r.savedAt);
+        const QMessageBox::StandardButton answer =
+            askRecovery_
+                ? askRecovery_(text)
+                : QMessageBox::question(this, tr("Recover unsaved changes"), text,
+                                        QMessageBox::Yes | QMessageBox::No | QMessageBox::Cancel, QMessageBox::Yes);
+        if (answer == QMessageBox::Cancel) continue;
+        if (answer == QMessageBox::Yes) {
+            try {
+                document_->recoverProject(r.project, r.originalPath);
+            } catch (const std::exception& e) {
+                showMessage(QMessageBox::Critical, tr("Cannot recover project"), QString::fromStdString(e.what()));
+                continue;
+            }
+            // Ours now: written again under this process before the old file goes.
+            const QString error = autosave_->writeNow();
+            if (!error.isEmpty()) statusBar()->showMessage(error, 10000);
+            QFile::remove(file);
+            statusBar()->showMessage(tr("Recovered unsaved changes to %1").arg(what), 10000);
+            return true;
+        }
+        QFile::remove(file);
+    }
+    return false;
+}
+
 bool MainWindow::save() {
     if (document_->filePath().isEmpty()) {
-        const QString path =
-            QFileDialog::getSaveFileName(this, tr("Save project"), projectsDir_, tr("Projects (*.json)"));
+        const QString path = QFileDialog::getSaveFileName(
+            this, tr("Save project"),
+            QDir(defaultSaveDirectory()).filePath(document_->displayName() + QStringLiteral(".json")),
+            tr("Projects (*.json)"));
         return !path.isEmpty() && saveAs(path);
     }
     return saveAs(document_->filePath());
@@ -475,6 +559,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     QSettings settings;
     settings.setValue(kGeometryKey, saveGeometry());
     settings.setValue(kStateKey, saveState());
+    autosave_->removeFile();  // a normal end: nothing to recover
     e->accept();
 }
 

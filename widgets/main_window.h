@@ -23,6 +23,7 @@ class PlannerPanel;
 class PathView;
 class ReadinessMapView;
 class SimulationPanel;
+class Autosave;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -44,6 +45,11 @@ public:
     QDockWidget* dock(const QString& objectName) const;
 
     QString defaultProjectPath() const;
+    // A new untitled project from the bundled template (the sample octocopter): the sample file is
+    // read, never the save target; Save asks where to write. Falls back to the built-in preset.
+    void newFromTemplate();
+    // Where Save / Save As start when the project has no file (never the bundled samples' folder).
+    QString defaultSaveDirectory() const;
     // Opens a project; on error shows the loader's message, keeps the current project and
     // returns false.
     bool openProject(const QString& path);
@@ -71,6 +77,17 @@ public:
     void setUnsavedChangesQuestion(std::function<QMessageBox::StandardButton()> ask) { askUnsaved_ = std::move(ask); }
     // True when it is fine to drop the current project (saved, discarded, or nothing to save).
     bool maybeSave();
+
+    // Autosave of unsaved changes to a recovery file (widgets/autosave.h).
+    Autosave* autosave() const { return autosave_; }
+    // Offers back the work of a studio that crashed (its recovery file): Yes recovers it as the
+    // open project (modified, same file), No discards the file, Cancel keeps it for the next start.
+    // Returns true when a project was recovered.
+    bool offerRecovery();
+    // Replaces the recovery question (tests); gets the description, returns Yes, No or Cancel.
+    void setRecoveryQuestion(std::function<QMessageBox::StandardButton(const QString&)> ask) {
+        askRecovery_ = std::move(ask);
+    }
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -109,6 +126,8 @@ private:
     QString lastMessage_;
     bool layoutApplied_ = false;
     std::function<QMessageBox::StandardButton()> askUnsaved_;
+    std::function<QMessageBox::StandardButton(const QString&)> askRecovery_;
+    Autosave* autosave_;
 };
 
 }  // namespace mavrisk::widgets

@@ -3,7 +3,10 @@
 // GL (the window hosts the VTK view): needs X.
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDir>
 #include <QDockWidget>
+#include <QFile>
+#include <QFileInfo>
 #include <QLabel>
 #include <QMouseEvent>
 #include <QSettings>
@@ -67,6 +70,45 @@ private slots:
         QCOMPARE(w.document()->undoStack()->count(), 1);
         QVERIFY(!w.recentFiles().contains(dataPath("negative-mass.json")));
         w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
+    }
+
+    // Issue 15 item 2: with no argument the studio opens an untitled project from the bundled
+    // template; the sample file is never the save target, recent files do not list it, and Save
+    // starts outside the samples' folder.
+    void templateIsUntitledAndNeverTheSaveTarget() {
+        QSettings().remove("recentFiles");
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        QFile sample(w.defaultProjectPath());
+        QVERIFY(sample.open(QIODevice::ReadOnly));
+        const QByteArray before = sample.readAll();
+        sample.close();
+        w.newFromTemplate();
+        QVERIFY(w.document()->filePath().isEmpty());
+        QCOMPARE(w.document()->airframe().name, std::string("Octocopter PPNNPPNN"));
+        QCOMPARE(w.document()->airframe().rotorCount(), 8);
+        QVERIFY(w.document()->project().mission && w.document()->project().planner);  // the whole template
+        QVERIFY(!w.isWindowModified());
+        QVERIFY2(!w.windowTitle().contains(".json"), qPrintable(w.windowTitle()));
+        QVERIFY(!w.recentFiles().contains(w.defaultProjectPath()));
+        const QString projectsDir = QDir(MAVRISK_SOURCE_DIR "/projects").canonicalPath();
+        QVERIFY2(!QDir(w.defaultSaveDirectory()).canonicalPath().startsWith(projectsDir),
+                 qPrintable(w.defaultSaveDirectory()));
+        w.document()->flipSpin(0);
+        QVERIFY(w.isWindowModified());
+        QTemporaryDir dir;
+        const QString mine = dir.filePath("mine.json");
+        QVERIFY(w.saveAs(mine));
+        QCOMPARE(w.document()->filePath(), QFileInfo(mine).absoluteFilePath());
+        QVERIFY(sample.open(QIODevice::ReadOnly));
+        QCOMPARE(sample.readAll(), before);
+    }
+
+    void folderAsProjectIsNamedAsSuch() {
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        w.newFromTemplate();
+        QVERIFY(!w.openProject(QStringLiteral(MAVRISK_SOURCE_DIR "/projects")));
+        QVERIFY2(w.lastMessage().contains("is a folder, not a project file"), qPrintable(w.lastMessage()));
+        QCOMPARE(w.document()->airframe().rotorCount(), 8);
     }
 
     void closeWithUnsavedChangesAsks() {
