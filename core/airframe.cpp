@@ -34,6 +34,12 @@ void requirePositive(double v, const std::string& field) {
     if (v <= 0) throw ValidationError(field, "must be positive, got " + num(v));
 }
 
+void requireWithin(double v, const std::string& field, double lo, double hi, const char* unit) {
+    if (!(v >= lo && v <= hi))
+        throw ValidationError(field, "must be between " + num(lo) + " and " + num(hi) + unit +
+                                         " (a physically plausible value), got " + num(v));
+}
+
 void requireFinite(const Eigen::Vector3d& v, const std::string& field) {
     for (int k = 0; k < 3; ++k)
         if (!std::isfinite(v[k]))
@@ -43,12 +49,20 @@ void requireFinite(const Eigen::Vector3d& v, const std::string& field) {
 }  // namespace
 
 void validateAirframe(const Airframe& a) {
+    using namespace plausible;
     requirePositive(a.mass_kg, "airframe.mass");
+    requireWithin(a.mass_kg, "airframe.mass", kMassMin_kg, kMassMax_kg, " kg");
     requirePositive(a.gravity_mps2, "airframe.gravity");
-    for (int k = 0; k < 3; ++k) requirePositive(a.inertia_kgm2[k], "airframe.inertia[" + std::to_string(k) + "]");
+    requireWithin(a.gravity_mps2, "airframe.gravity", kGravityMin, kGravityMax, " m/s^2");
+    for (int k = 0; k < 3; ++k) {
+        const std::string f = "airframe.inertia[" + std::to_string(k) + "]";
+        requirePositive(a.inertia_kgm2[k], f);
+        requireWithin(a.inertia_kgm2[k], f, kInertiaMin, kInertiaMax, " kg m^2");
+    }
     if (!std::isfinite(a.rotorInertia_kgm2) || a.rotorInertia_kgm2 < 0)
         throw ValidationError("airframe.rotor_inertia",
                               "must be a finite number >= 0, got " + num(a.rotorInertia_kgm2));
+    requireWithin(a.rotorInertia_kgm2, "airframe.rotor_inertia", 0, kRotorInertiaMax, " kg m^2");
     if (a.rotors.empty()) throw ValidationError("airframe.rotors", "the airframe has no rotors");
     if (a.rotorCount() > kMaxRotors)
         throw ValidationError("airframe.rotors", "has " + std::to_string(a.rotorCount()) + " rotors, at most " +
@@ -58,10 +72,20 @@ void validateAirframe(const Airframe& a) {
         const std::string f = "airframe.rotors[" + std::to_string(i) + "]";
         requireFinite(r.position_m, f + ".position");
         requireFinite(r.axis, f + ".axis");
+        for (int k = 0; k < 3; ++k) {
+            requireWithin(r.position_m[k], f + ".position[" + std::to_string(k) + "]", -kPositionMax_m, kPositionMax_m,
+                          " m");
+            requireWithin(r.axis[k], f + ".axis[" + std::to_string(k) + "]", -kAxisMax, kAxisMax, "");
+        }
         if (r.axis.norm() < 1e-9) throw ValidationError(f + ".axis", "has zero length");
         requirePositive(r.thrustCoefficient, f + ".thrust_coefficient");
+        requireWithin(r.thrustCoefficient, f + ".thrust_coefficient", kThrustCoefficientMin, kThrustCoefficientMax,
+                      " N s^2/rad^2");
         requirePositive(r.dragCoefficient, f + ".drag_coefficient");
+        requireWithin(r.dragCoefficient, f + ".drag_coefficient", kDragCoefficientMin, kDragCoefficientMax,
+                      " N m s^2/rad^2");
         requirePositive(r.omegaMax_radps, f + ".omega_max");
+        requireWithin(r.omegaMax_radps, f + ".omega_max", kOmegaMaxMin, kOmegaMaxMax, " rad/s");
         if (!std::isfinite(r.capacity) || r.capacity < 0 || r.capacity > 1)
             throw ValidationError(f + ".capacity", "must be in [0, 1], got " + num(r.capacity));
         for (int j = 0; j < i; ++j)

@@ -25,6 +25,21 @@ struct Rotor {
 
 constexpr int kMaxRotors = 24;
 
+// Physical plausibility ranges (issue 11), documented in resources/project.schema.json and the
+// README: beyond them a value is a typo or a unit mistake, and the analysis would leave the range of
+// double arithmetic (squared speeds times coefficients) or give meaningless classes.
+namespace plausible {
+constexpr double kMassMin_kg = 1e-5, kMassMax_kg = 1e4;
+constexpr double kGravityMin = 0.01, kGravityMax = 100;                     // m/s^2
+constexpr double kInertiaMin = 1e-9, kInertiaMax = 1e5;                     // kg m^2
+constexpr double kRotorInertiaMax = 100;                                    // kg m^2
+constexpr double kPositionMax_m = 100;                                      // |x|, |y|, |z|
+constexpr double kAxisMax = 1e6;                                            // |component| before normalising
+constexpr double kThrustCoefficientMin = 1e-12, kThrustCoefficientMax = 1;  // N s^2/rad^2
+constexpr double kDragCoefficientMin = 1e-14, kDragCoefficientMax = 1;      // N m s^2/rad^2
+constexpr double kOmegaMaxMin = 1, kOmegaMaxMax = 1e5;                      // rad/s
+}  // namespace plausible
+
 struct Airframe {
     std::string name;
     double mass_kg = 0;

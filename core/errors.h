@@ -5,10 +5,21 @@
 
 namespace mavrisk {
 
+// At most this many bytes of a message (cut at a UTF-8 character boundary): a 4 MB value in a file
+// gives a one-line message, not a 4 MB one.
+constexpr std::size_t kMaxMessageBytes = 1000;
+inline std::string boundedMessage(const std::string& m) {
+    if (m.size() <= kMaxMessageBytes) return m;
+    std::size_t n = kMaxMessageBytes - 3;
+    while (n > 0 && (static_cast<unsigned char>(m[n]) & 0xC0) == 0x80) --n;
+    return m.substr(0, n) + "...";
+}
+
 // Base of every error the engine throws.
 class Error : public std::runtime_error {
 public:
-    using std::runtime_error::runtime_error;
+    explicit Error(const std::string& message) : std::runtime_error(boundedMessage(message)) {}
+    explicit Error(const char* message) : Error(std::string(message)) {}
 };
 
 // A value in a project, setting or argument is invalid. `field` is a JSON-pointer-like path

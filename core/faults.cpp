@@ -67,7 +67,7 @@ namespace {
 int parseRotorNumber(const std::string& token, const std::string& spec, int rotorCount) {
     if (token.empty() || !std::all_of(token.begin(), token.end(), [](unsigned char ch) { return std::isdigit(ch); }))
         throw ValidationError("fault '" + spec + "'", "'" + token + "' is not a rotor number");
-    const int r = std::stoi(token);
+    const int r = token.size() > 6 ? 0 : std::stoi(token);  // no rotor has 7 digits; stoi would overflow
     if (r < 1 || r > rotorCount)
         throw ValidationError(
             "fault '" + spec + "'",

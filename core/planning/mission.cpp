@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -33,12 +34,25 @@ void checkOrdered(const Eigen::Vector4d& lo, const Eigen::Vector4d& hi, const st
 
 }  // namespace
 
+void requireMissionTime(double t_s, const std::string& field) {
+    if (!(t_s >= kMinMissionTime_s && t_s <= kMaxMissionTime_s)) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "must be a time between %g and %g s, got %.6g", kMinMissionTime_s,
+                      kMaxMissionTime_s, t_s);
+        throw ValidationError(field, buf);
+    }
+}
+
 void validateMission(const Mission& mission) {
     const auto& w = mission.waypoints;
     if (w.size() < 2)
         throw ValidationError("mission.waypoints", "needs at least 2 waypoints, got " + std::to_string(w.size()));
+    if (w.size() > static_cast<std::size_t>(kMaxWaypoints))
+        throw ValidationError("mission.waypoints", "has " + std::to_string(w.size()) + " waypoints, at most " +
+                                                       std::to_string(kMaxWaypoints) + " are supported");
     if (mission.duration_s && (!std::isfinite(*mission.duration_s) || *mission.duration_s <= 0))
         throw ValidationError("mission.duration", "must be a positive finite time in seconds");
+    if (mission.duration_s) requireMissionTime(*mission.duration_s, "mission.duration");
     const MissionBounds& b = mission.bounds;
     checkOrdered(b.qMin, b.qMax, "q");
     checkOrdered(b.qdotMin, b.qdotMax, "qdot");
@@ -47,6 +61,11 @@ void validateMission(const Mission& mission) {
     const bool timed = w.front().time_s.has_value();
     for (std::size_t i = 0; i < w.size(); ++i) {
         checkFinite(w[i].q, wpField(i, "q"));
+        for (int a = 0; a < 4; ++a)
+            if (std::abs(w[i].q[a]) > kMaxCoordinate_m)
+                throw ValidationError(wpField(i, "q") + "[" + std::to_string(a) + "]",
+                                      "must be within +-" + std::to_string(static_cast<int>(kMaxCoordinate_m)) +
+                                          " (m or rad), got " + std::to_string(w[i].q[a]));
         if (!std::isfinite(w[i].weight) || w[i].weight < 0 || w[i].weight > 1)
             throw ValidationError(wpField(i, "weight"), "must be in [0, 1], got " + std::to_string(w[i].weight));
         anyWeight = anyWeight || w[i].weight > 0;

@@ -4,11 +4,21 @@
 #include <Eigen/Core>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/trajectory.h"
 
 namespace mavrisk::planning {
+
+// Plausibility ranges of the planner's numbers (issue 11; README and project schema): beyond them
+// a value is a typo, and the planner would allocate without bound or divide by nearly zero.
+constexpr int kMaxWaypoints = 10000;
+constexpr int kMaxSamples = 100000;
+constexpr double kMinMissionTime_s = 0.01, kMaxMissionTime_s = 1e5;  // any mission or search time
+constexpr double kMaxCoordinate_m = 1e4;                             // |waypoint q|, generator sizes
+// Throws ValidationError(field) unless kMinMissionTime_s <= t <= kMaxMissionTime_s.
+void requireMissionTime(double t_s, const std::string& field);
 
 struct Waypoint {
     Eigen::Vector4d q = Eigen::Vector4d::Zero();  // [x, y, z, psi] [m, m, m, rad]

@@ -29,12 +29,9 @@ json boundJson(const Eigen::Vector4d& v) {
     return a;
 }
 
-int requireInt(const json& obj, const std::string& key, const std::string& path, int fallback) {
+int requireInt(const json& obj, const std::string& key, const std::string& path, int fallback, int lo, int hi) {
     if (!obj.contains(key)) return fallback;
-    const json& v = obj.at(key);
-    if (!v.is_number_integer())
-        throw ValidationError(jf::join(path, key), "must be an integer, got " + jf::describe(v));
-    return v.get<int>();
+    return static_cast<int>(jf::toInteger(obj.at(key), jf::join(path, key), lo, hi));
 }
 
 }  // namespace
@@ -51,18 +48,24 @@ MissionBlock missionFromJson(const json& j, const std::string& path) {
         if (!g.is_object()) throw ValidationError(gp, "must be an object, got " + jf::describe(g));
         jf::rejectUnknownKeys(g, {"type", "radius", "base_height", "yaw", "waypoints", "spacing"}, gp);
         const std::string type = jf::requireString(g, "type", gp);
-        if (type != "viviani") throw ValidationError(jf::join(gp, "type"), "must be \"viviani\", got \"" + type + "\"");
+        if (type != "viviani")
+            throw ValidationError(jf::join(gp, "type"), "must be \"viviani\", got \"" + jf::cutText(type) + "\"");
         VivianiMissionSettings vs;
         vs.curve.radius_m = g.contains("radius") ? jf::requirePositive(g, "radius", gp) : vs.curve.radius_m;
         vs.curve.baseHeight_m = jf::optionalNumber(g, "base_height", gp, vs.curve.baseHeight_m);
         vs.curve.yaw_rad = jf::optionalNumber(g, "yaw", gp, vs.curve.yaw_rad);
-        vs.waypointCount = requireInt(g, "waypoints", gp, vs.waypointCount);
-        if (vs.waypointCount < 2) throw ValidationError(jf::join(gp, "waypoints"), "needs at least 2 waypoints");
+        vs.waypointCount = requireInt(g, "waypoints", gp, vs.waypointCount, 2, kMaxWaypoints);
+        for (const auto& [key, value] : {std::pair<const char*, double>{"radius", vs.curve.radius_m},
+                                         {"base_height", vs.curve.baseHeight_m},
+                                         {"yaw", vs.curve.yaw_rad}})
+            if (std::abs(value) > kMaxCoordinate_m)
+                throw ValidationError(jf::join(gp, key),
+                                      "must be within +-10000 (m or rad), got " + jf::describe(g.at(key)));
         if (g.contains("spacing")) {
             const std::string sp = jf::requireString(g, "spacing", gp);
             if (sp != "arc_length" && sp != "parameter")
                 throw ValidationError(jf::join(gp, "spacing"),
-                                      "must be \"arc_length\" or \"parameter\", got \"" + sp + "\"");
+                                      "must be \"arc_length\" or \"parameter\", got \"" + jf::cutText(sp) + "\"");
             vs.uniformInArcLength = sp == "arc_length";
         }
         if (j.contains("duration")) vs.curve.duration_s = jf::requirePositive(j, "duration", path);
@@ -162,8 +165,8 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
                           path);
     PlannerBlock b;
     PlannerSettings& s = b.settings;
-    s.samples = requireInt(j, "samples", path, s.samples);
-    s.knotsPerInterval = requireInt(j, "knots_per_interval", path, s.knotsPerInterval);
+    s.samples = requireInt(j, "samples", path, s.samples, 5, kMaxSamples);
+    s.knotsPerInterval = requireInt(j, "knots_per_interval", path, s.knotsPerInterval, 1, 64);
     s.restAtEnds = jf::optionalBool(j, "rest_at_ends", path, s.restAtEnds);
     s.snapWeight = jf::optionalNumber(j, "snap_weight", path, s.snapWeight);
     s.accelerationWeight = jf::optionalNumber(j, "acceleration_weight", path, s.accelerationWeight);
@@ -179,7 +182,8 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
         if (t.contains("method")) {
             const std::string m = jf::requireString(t, "method", tp);
             if (m != "bisection" && m != "grid")
-                throw ValidationError(jf::join(tp, "method"), "must be \"bisection\" or \"grid\", got \"" + m + "\"");
+                throw ValidationError(jf::join(tp, "method"),
+                                      "must be \"bisection\" or \"grid\", got \"" + jf::cutText(m) + "\"");
             ts.method = m == "grid" ? TimeSearchSettings::Method::Grid : TimeSearchSettings::Method::Bisection;
         }
         ts.min_s = jf::optionalNumber(t, "min", tp, ts.min_s);
@@ -208,7 +212,7 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
         }
     }
     b.minimumModeProbability = jf::optionalNumber(j, "minimum_mode_probability", path, 0.0);
-    b.rspStarMaxRounds = requireInt(j, "rsp_star_max_rounds", path, b.rspStarMaxRounds);
+    b.rspStarMaxRounds = requireInt(j, "rsp_star_max_rounds", path, b.rspStarMaxRounds, 1, 1000);
     if (b.rspStarMaxRounds < 1) throw ValidationError(jf::join(path, "rsp_star_max_rounds"), "must be at least 1");
     validatePlannerSettings(s);
     return b;

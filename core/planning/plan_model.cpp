@@ -22,6 +22,9 @@ void validatePlannerSettings(const PlannerSettings& s) {
     // A sample check of a fourth derivative needs a five-point stencil; fewer samples cannot
     // resolve the snap that drives the torques.
     if (s.samples < 5) throw ValidationError("planner.samples", "must be at least 5, got " + std::to_string(s.samples));
+    if (s.samples > kMaxSamples)
+        throw ValidationError("planner.samples",
+                              "must be at most " + std::to_string(kMaxSamples) + ", got " + std::to_string(s.samples));
     if (s.knotsPerInterval < 1 || s.knotsPerInterval > 64)
         throw ValidationError("planner.knots_per_interval", "must be in [1, 64]");
     auto positive = [](double v, const char* f) {
@@ -39,6 +42,15 @@ void validatePlannerSettings(const PlannerSettings& s) {
     positive(t.max_s, "time_search.max");
     positive(t.tolerance_s, "time_search.tolerance");
     positive(t.step_s, "time_search.step");
+    requireMissionTime(t.min_s, "planner.time_search.min");
+    requireMissionTime(t.max_s, "planner.time_search.max");
+    if (t.tolerance_s < 1e-6 || t.tolerance_s > kMaxMissionTime_s)
+        throw ValidationError("planner.time_search.tolerance", "must be between 1e-06 and 100000 s");
+    if (t.step_s < 1e-3 || t.step_s > kMaxMissionTime_s)
+        throw ValidationError("planner.time_search.step", "must be between 0.001 and 100000 s");
+    if (t.method == TimeSearchSettings::Method::Grid && (t.max_s - t.min_s) / t.step_s > 100000)
+        throw ValidationError("planner.time_search.step",
+                              "gives more than 100000 grid times between time_search.min and max; take a larger step");
     if (t.max_s < t.min_s) throw ValidationError("planner.time_search.max", "must not be below time_search.min");
 }
 

@@ -32,6 +32,17 @@ void requireNonNegative(double v, const std::string& field) {
     if (v < 0) throw ValidationError(field, "must not be negative, got " + num(v));
 }
 
+// Bounded runs (issue 11): a flight of at most kMaxDuration_s and kMaxSteps RK4 steps.
+void requireDuration(double duration_s, double step_s, const std::string& field) {
+    if (duration_s > kMaxDuration_s)
+        throw ValidationError(
+            field, "must be at most " + num(kMaxDuration_s) + " s of simulated time, got " + num(duration_s));
+    if (step_s > 0 && duration_s / step_s > static_cast<double>(kMaxSteps))
+        throw ValidationError(field, "needs " + num(duration_s / step_s) + " steps of " + num(step_s) + " s; at most " +
+                                         num(static_cast<double>(kMaxSteps)) +
+                                         " are run (take a larger step or a shorter flight)");
+}
+
 }  // namespace
 
 const char* crashReasonName(CrashReason r) {
@@ -55,7 +66,10 @@ void validateSimulationSettings(const SimulationSettings& s, int rotorCount, con
     requirePositive(s.step_s, f("step"));
     if (s.step_s > 0.05)
         throw ValidationError(f("step"), "must be at most 0.05 s for a stable RK4 loop, got " + num(s.step_s));
+    if (s.step_s < kMinStep_s)
+        throw ValidationError(f("step"), "must be at least " + num(kMinStep_s) + " s, got " + num(s.step_s));
     requireNonNegative(s.duration_s, f("duration"));
+    requireDuration(s.duration_s, s.step_s, f("duration"));
     requireNonNegative(s.motorTimeConstant_s, f("motor_time_constant"));
     if (s.motorTimeConstant_s > 0 && s.motorTimeConstant_s < s.step_s)
         throw ValidationError(f("motor_time_constant"), "must be 0 (ideal motors) or at least the step (" +
@@ -157,6 +171,14 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
     if (settings.duration_s <= 0) settings.duration_s = reference.duration();
     if (!(settings.duration_s > 0))
         throw ValidationError("simulation.duration", "the reference has no duration; give one");
+    requireDuration(settings.duration_s, settings.step_s, "simulation.duration");
+    {
+        const double interval = std::max(settings.outputInterval_s, settings.step_s);
+        if (settings.duration_s / interval > static_cast<double>(kMaxOutputRows))
+            throw ValidationError("simulation.output_interval",
+                                  "gives " + num(settings.duration_s / interval) + " time-series rows, at most " +
+                                      num(static_cast<double>(kMaxOutputRows)) + " are kept (take a longer interval)");
+    }
     result.allocation = allocationMethodName(settings.allocation);
     std::stable_sort(settings.faults.begin(), settings.faults.end(),
                      [](const FaultEvent& a, const FaultEvent& b) { return a.time_s < b.time_s; });

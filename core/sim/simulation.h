@@ -16,6 +16,12 @@
 
 namespace mavrisk::sim {
 
+// Bounds of one run (issue 11; README): simulated time, RK4 steps and kept time-series rows.
+constexpr double kMaxDuration_s = 3600;
+constexpr double kMinStep_s = 1e-5;
+constexpr long long kMaxSteps = 20000000;
+constexpr long long kMaxOutputRows = 2000000;
+
 // At time_s the true capacity of `rotor` (0-based) becomes `capacity` (0 failed, in between partial).
 struct FaultEvent {
     double time_s = 0;

@@ -1,5 +1,6 @@
 #include "core/sim/simulation_json.h"
 
+#include "core/airframe.h"
 #include "core/json_fields.h"
 #include "core/sim/reference.h"
 
@@ -11,13 +12,13 @@ using namespace mavrisk::jsonio;
 AllocationMethod parseAllocationMethod(const std::string& name, const std::string& field) {
     if (name == "pinv") return AllocationMethod::PseudoInverse;
     if (name == "bvls") return AllocationMethod::BoundedLeastSquares;
-    throw ValidationError(field, "must be \"pinv\" or \"bvls\", got \"" + name + "\"");
+    throw ValidationError(field, "must be \"pinv\" or \"bvls\", got \"" + cutText(name) + "\"");
 }
 
 AttitudeReference parseAttitudeReference(const std::string& name, const std::string& field) {
     if (name == "small-angle") return AttitudeReference::SmallAngle;
     if (name == "exact") return AttitudeReference::Exact;
-    throw ValidationError(field, "must be \"small-angle\" or \"exact\", got \"" + name + "\"");
+    throw ValidationError(field, "must be \"small-angle\" or \"exact\", got \"" + cutText(name) + "\"");
 }
 
 namespace {
@@ -74,7 +75,7 @@ SensorNoise noiseFromJson(const json& j, const std::string& path) {
     n.accelerometer_mps2 = optionalNumber(j, "accelerometer", path, n.accelerometer_mps2);
     if (j.contains("seed")) {
         const json& s = j.at("seed");
-        if (!s.is_number_integer() || s.get<long long>() < 0)
+        if (!s.is_number_integer() || (!s.is_number_unsigned() && s.get<long long>() < 0))
             throw ValidationError(join(path, "seed"), "must be a non-negative integer, got " + describe(s));
         n.seed = s.get<std::uint64_t>();
     }
@@ -98,7 +99,7 @@ FaultEvent faultFromJson(const json& j, const std::string& path) {
     if (!rotor.is_number_integer())
         throw ValidationError(join(path, "rotor"), "must be a rotor number (from 1), got " + describe(rotor));
     FaultEvent ev;
-    ev.rotor = rotor.get<int>() - 1;
+    ev.rotor = static_cast<int>(toInteger(rotor, join(path, "rotor"), 1, kMaxRotors)) - 1;
     ev.time_s = requireNumber(j, "time", path);
     ev.capacity = optionalNumber(j, "capacity", path, 0.0);
     return ev;
@@ -127,7 +128,7 @@ ReferenceSpec referenceFromJson(const json& j, const std::string& path) {
         if (r.holdDuration_s <= 0)
             throw ValidationError(join(path, "duration"), "must be positive, got " + describe(j.at("duration")));
     } else {
-        throw ValidationError(join(path, "kind"), "must be \"viviani\" or \"hold\", got \"" + kind + "\"");
+        throw ValidationError(join(path, "kind"), "must be \"viviani\" or \"hold\", got \"" + cutText(kind) + "\"");
     }
     return r;
 }

@@ -6,3 +6,6 @@ mavrisk_add_test(test_admissible_set SOURCES test_admissible_set.cpp LIBS mavris
 mavrisk_add_test(test_project SOURCES test_project.cpp LIBS mavrisk_core LABELS core)
 mavrisk_add_test(test_cli SOURCES test_cli.cpp LIBS mavrisk_core LABELS core)
 add_dependencies(test_cli mavrisk)
+# Hardening (issue 11): every reproducer through the real executable.
+mavrisk_add_test(test_hardening SOURCES test_hardening.cpp LABELS core)
+add_dependencies(test_hardening mavrisk)

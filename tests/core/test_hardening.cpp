@@ -1,0 +1,126 @@
+// Issue 11: no input crashes or corrupts anything. Every reproducer of the issue, run through the
+// real `mavrisk` executable: a clean one-line message naming the file and the field, exit 1, never
+// a signal or exit 3. The regression files are tests/fuzz/regressions/*.json (expected.tsv says
+// what each must give); the command-line reproducers are rows of their own.
+#include <QDir>
+#include <QFile>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace {
+
+struct Run {
+    int exitCode = -1;
+    bool crashed = false;
+    QByteArray out, err;
+};
+
+Run mavrisk(const QStringList& args, int timeoutMs = 120000) {
+    QProcess p;
+    p.start(QStringLiteral(MAVRISK_CLI), args);
+    if (!p.waitForFinished(timeoutMs)) {
+        p.kill();
+        p.waitForFinished();
+        return {-1, true, {}, "timeout"};
+    }
+    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.exitStatus() != QProcess::NormalExit,
+            p.readAllStandardOutput(), p.readAllStandardError()};
+}
+
+const QString kRegressions = QStringLiteral(MAVRISK_SOURCE_DIR "/tests/fuzz/regressions/");
+QString sample(const char* id) { return QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + id + ".json"; }
+
+// The message is one line of valid UTF-8, not longer than the engine's bound (plus the prefix).
+void checkMessage(const Run& r) {
+    QVERIFY2(r.err.count('\n') == 1, r.err.left(2000).constData());
+    QVERIFY2(r.err.size() < 1200, qPrintable(QStringLiteral("message of %1 bytes").arg(r.err.size())));
+    QCOMPARE(QString::fromUtf8(r.err).toUtf8(), r.err);  // no character cut in half
+}
+
+}  // namespace
+
+class TestHardening : public QObject {
+    Q_OBJECT
+private slots:
+    void regressionFiles_data() {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<int>("exitCode");
+        QTest::addColumn<QString>("message");
+        QFile f(kRegressions + "expected.tsv");
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        int rows = 0;
+        for (const QByteArray& line : f.readAll().split('\n')) {
+            if (line.isEmpty() || line.startsWith('#')) continue;
+            const QList<QByteArray> cols = line.split('\t');
+            QVERIFY2(cols.size() == 4, line.constData());
+            QStringList args = QString::fromUtf8(cols[1]).split(' ');
+            for (QString& a : args)
+                if (a == "FILE") a = kRegressions + QString::fromUtf8(cols[0]);
+            QTest::newRow(cols[0].constData()) << args << cols[2].toInt() << QString::fromUtf8(cols[3]);
+            ++rows;
+        }
+        QVERIFY(rows >= 16);
+    }
+    void regressionFiles() {
+        QFETCH(QStringList, args);
+        QFETCH(int, exitCode);
+        QFETCH(QString, message);
+        const Run r = mavrisk(args);
+        QVERIFY2(!r.crashed, r.err.left(2000).constData());
+        QVERIFY2(r.exitCode == exitCode, r.err.left(2000).constData());
+        if (exitCode == 0) return;
+        QVERIFY2(QString::fromUtf8(r.err).contains(message), r.err.left(2000).constData());
+        checkMessage(r);
+    }
+
+    void commandLineReproducers_data() {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<int>("exitCode");
+        QTest::addColumn<QString>("message");
+        const QString quad = sample("quad-pnpn"), octo = sample("octo-ppnnppnn");
+        QTest::newRow("--time 1e-60") << QStringList{"plan", quad, "--time", "1e-60"} << 1
+                                      << "--time: must be a time between 0.01 and 100000 s, got 1e-60";
+        QTest::newRow("--max-order 4294967297") << QStringList{"analyze", quad, "--max-order", "4294967297"} << 1
+                                                << "--max-order: 4294967297 exceeds the rotor count 4 of " + quad;
+        QTest::newRow("--fault 99999999999")
+            << QStringList{"analyze", quad, "--fault", "99999999999"} << 1 << "rotor 99999999999 does not exist";
+        QTest::newRow("--duration 1e6") << QStringList{"simulate", quad, "--duration", "1e6"} << 1
+                                        << "simulation.duration: must be at most 3600 s of simulated time";
+        QTest::newRow("--duration 1e16") << QStringList{"simulate", quad, "--duration", "1e16"} << 1
+                                         << "must be at most 3600 s of simulated time, got 1e+16";
+        QTest::newRow("repeated hull --fault")
+            << QStringList{"hull", quad, "--fault", "1", "--fault", "2"} << 2 << "--fault is given twice";
+        QTest::newRow("--modes ''") << QStringList{"plan", octo, "--modes", ""} << 2 << "--modes needs mode names";
+        QTest::newRow("--modes M1,") << QStringList{"plan", octo, "--modes", "M1,"} << 2 << "--modes needs mode names";
+        QTest::newRow("--modes M1,,M2") << QStringList{"plan", octo, "--modes", "M1,,M2"} << 2
+                                        << "--modes has an empty mode name";
+        QTest::newRow("simulate --plan bogus")
+            << QStringList{"simulate", octo, "--plan", "bogus"} << 1
+            << "--plan: no planner \"bogus\" in the design procedure for the project's modes (planners: RIP, RCP M1";
+        QTest::newRow("folder as project") << QStringList{"analyze", MAVRISK_SOURCE_DIR "/projects"} << 1
+                                           << "/projects: is a folder, not a project file";
+    }
+    void commandLineReproducers() {
+        QFETCH(QStringList, args);
+        QFETCH(int, exitCode);
+        QFETCH(QString, message);
+        const Run r = mavrisk(args, 60000);  // each refused before any long work
+        QVERIFY2(!r.crashed, r.err.constData());
+        QVERIFY2(r.exitCode == exitCode, r.err.constData());
+        QVERIFY2(QString::fromUtf8(r.err).contains(message), r.err.constData());
+        checkMessage(r);
+        QVERIFY(r.out.isEmpty());
+    }
+
+    // Issue 11 item 9: a one-rotor project is analysed up to its rotor count by default.
+    void oneRotorProjectAnalysesWithTheDefaultOrder() {
+        const Run r = mavrisk({"analyze", kRegressions + "one-rotor.json", "--json", "-"});
+        QVERIFY2(r.exitCode == 0, r.err.constData());
+        QVERIFY(r.out.contains("\"fault\": \"M1\""));
+        QVERIFY(r.out.contains("\"fault\": \"healthy\""));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestHardening)
+#include "test_hardening.moc"
