@@ -27,6 +27,9 @@ foreach(part core sim planning widgets)
   endif()
 endforeach()
 
+# The fuzz entry points: the corpus replay is part of the normal suite (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)
+
 if(MAVRISK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -1,0 +1,137 @@
+#include "fuzz_targets.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/cli.h"
+#include "core/errors.h"
+#include "core/faults.h"
+#include "core/planning/mission_generators.h"
+#include "core/project.h"
+
+namespace mavrisk::fuzz {
+
+namespace {
+
+[[noreturn]] void finding(const char* what, const std::string& detail) {
+    std::fprintf(stderr, "FUZZ FINDING: %s: %s\n", what, detail.substr(0, 2000).c_str());
+    std::abort();
+}
+
+// Commands write relative output files: into a private folder, never the caller's.
+void enterScratchFolder() {
+    static bool done = false;
+    if (done) return;
+    done = true;
+    char templ[] = "/tmp/mavrisk-fuzz-XXXXXX";
+    if (const char* dir = ::mkdtemp(templ)) {
+        if (::chdir(dir) != 0) finding("setup", "cannot enter the scratch folder");
+    }
+}
+
+void faultSpecs(const std::string& text, int rotorCount) {
+    try {
+        const FaultCase f = parseFaultSpec(text, rotorCount);
+        for (const RotorFault& r : f.faults)
+            if (r.rotor < 0 || r.rotor >= rotorCount || !(r.capacity >= 0 && r.capacity <= 1))
+                finding("fault spec accepted out of range", text);
+    } catch (const ValidationError&) {
+    }
+}
+
+void missionCsv(const std::string& text) {
+    planning::Mission m;
+    try {
+        m = planning::missionFromCsv(text, "fuzz.csv");
+    } catch (const ValidationError&) {
+        return;
+    } catch (const FileError&) {
+        return;
+    }
+    const std::string csv = planning::missionToCsv(m);
+    planning::Mission back;
+    try {
+        back = planning::missionFromCsv(csv, "round-trip.csv");
+    } catch (const Error& e) {
+        finding("mission CSV does not read back", std::string(e.what()) + "\n" + csv);
+    }
+    if (back.waypoints.size() != m.waypoints.size()) finding("mission CSV round trip: waypoint count", csv);
+    for (std::size_t i = 0; i < m.waypoints.size(); ++i)
+        if (back.waypoints[i].q != m.waypoints[i].q || back.waypoints[i].weight != m.waypoints[i].weight ||
+            back.waypoints[i].time_s != m.waypoints[i].time_s)
+            finding("mission CSV round trip: waypoint differs", csv);
+}
+
+void commandLine(const char* command, const std::string& text) {
+    enterScratchFolder();
+    cli::Args args;
+    std::string arg;
+    std::istringstream in(text);
+    while (std::getline(in, arg) && args.size() < 16) {
+        // Never a path outside the scratch folder (outputs are written), never a long run.
+        if (arg.find('/') != std::string::npos || arg.find("..") != std::string::npos) return;
+        args.push_back(arg);
+    }
+    if (std::string(command) != "preset") args.insert(args.begin(), MAVRISK_SOURCE_DIR "/projects/quad-pnpn.json");
+    const cli::Command* c = cli::findCommand(command);
+    if (!c) finding("setup", std::string("no command ") + command);
+    std::ostringstream out, err;
+    const int code = cli::runCommand(*c, args, out, err);
+    if (code != cli::kExitOk && code != cli::kExitBadInput && code != cli::kExitUsage)
+        finding("command ended with an internal error", std::string(command) + " " + text + "\n" + err.str());
+    if (code != cli::kExitOk && err.str().empty()) finding("refused without a message", text);
+}
+
+}  // namespace
+
+int project(const std::uint8_t* data, std::size_t size) {
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    Project p;
+    try {
+        p = projectFromJsonText(text, "fuzz.json");
+    } catch (const ValidationError&) {
+        return 0;
+    } catch (const FileError&) {
+        return 0;
+    }
+    // What loads must save and load back unchanged (a stored result that cannot be loaded was
+    // issue 11's first finding).
+    const std::string saved = projectToJsonText(p);
+    try {
+        const Project back = projectFromJsonText(saved, "saved.json");
+        if (projectToJsonText(back) != saved) finding("project round trip changes the file", saved);
+    } catch (const Error& e) {
+        finding("a loaded project saves to a file that does not load", std::string(e.what()));
+    }
+    return 0;
+}
+
+int cli(const std::uint8_t* data, std::size_t size) {
+    if (size < 2) return 0;
+    const std::string text(reinterpret_cast<const char*>(data) + 2, size - 2);
+    switch (data[0] % 5) {
+        case 0:
+            faultSpecs(text, 1 + data[1] % kMaxRotors);
+            break;
+        case 1:
+            missionCsv(text);
+            break;
+        case 2:
+            commandLine("analyze", text);
+            break;
+        case 3:
+            commandLine("hull", text);
+            break;
+        default:
+            commandLine("preset", text);
+            break;
+    }
+    return 0;
+}
+
+}  // namespace mavrisk::fuzz
