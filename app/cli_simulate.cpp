@@ -244,6 +244,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
         } else if (takeValue(args, i, "--duration", value)) {
             duration = parseNumber(value, "--duration");
             if (duration <= 0) throw UsageError{"--duration needs a positive number of seconds, got '" + value + "'"};
+            if (duration > sim::kMaxDuration_s)
+                throw ValidationError("--duration", "must be at most 3600 s of simulated time, got " + value);
         } else if (takeValue(args, i, "--json", value)) {
             jsonTarget = value;
         } else if (takeValue(args, i, "--csv", value)) {

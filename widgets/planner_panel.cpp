@@ -434,7 +434,7 @@ void PlannerPanel::rebuildRotorBoxes(int rotorCount) {
                 modes = parseFaultModeList(listText_->text().toStdString(), document_->airframe().rotorCount());
             } catch (const Error&) {
             }
-            const std::string name = "M" + std::to_string(r + 1);
+            const std::string name = std::string("M").append(std::to_string(r + 1));
             modes.erase(
                 std::remove_if(modes.begin(), modes.end(), [&](const FaultCase& f) { return f.name() == name; }),
                 modes.end());
@@ -466,7 +466,7 @@ void PlannerPanel::refreshSettings() {
     (single ? allSingle_ : dbl ? allDouble_ : list_)->setChecked(true);
     listText_->setText(QString::fromStdString(faultModeListText(modes)));
     for (int r = 0; r < rotors; ++r) {
-        const std::string name = "M" + std::to_string(r + 1);
+        const std::string name = std::string("M").append(std::to_string(r + 1));
         rotorBoxes_[static_cast<std::size_t>(r)]->setChecked(
             std::any_of(modes.begin(), modes.end(), [&](const FaultCase& f) { return f.name() == name; }));
     }

@@ -219,7 +219,10 @@ std::string missionToCsv(const Mission& mission) {
     for (const Waypoint& w : mission.waypoints) {
         out += format17(w.q[0]) + "," + format17(w.q[1]) + "," + format17(w.q[2]) + "," + format17(w.q[3]) + "," +
                format17(w.weight);
-        if (timed) out += "," + (w.time_s ? format17(*w.time_s) : std::string());
+        if (timed) {
+            out += ',';
+            if (w.time_s) out += format17(*w.time_s);
+        }
         out += "\n";
     }
     return out;

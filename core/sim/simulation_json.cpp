@@ -99,7 +99,7 @@ FaultEvent faultFromJson(const json& j, const std::string& path) {
     if (!rotor.is_number_integer())
         throw ValidationError(join(path, "rotor"), "must be a rotor number (from 1), got " + describe(rotor));
     FaultEvent ev;
-    ev.rotor = static_cast<int>(toInteger(rotor, join(path, "rotor"), 1, kMaxRotors)) - 1;
+    ev.rotor = static_cast<int>(toInteger(rotor, join(path, "rotor"), -1000000, 1000000)) - 1;  // no wrap; range below
     ev.time_s = requireNumber(j, "time", path);
     ev.capacity = optionalNumber(j, "capacity", path, 0.0);
     return ev;

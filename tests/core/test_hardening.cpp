@@ -86,9 +86,9 @@ private slots:
         QTest::newRow("--fault 99999999999")
             << QStringList{"analyze", quad, "--fault", "99999999999"} << 1 << "rotor 99999999999 does not exist";
         QTest::newRow("--duration 1e6") << QStringList{"simulate", quad, "--duration", "1e6"} << 1
-                                        << "simulation.duration: must be at most 3600 s of simulated time";
+                                        << "--duration: must be at most 3600 s of simulated time, got 1e6";
         QTest::newRow("--duration 1e16") << QStringList{"simulate", quad, "--duration", "1e16"} << 1
-                                         << "must be at most 3600 s of simulated time, got 1e+16";
+                                         << "--duration: must be at most 3600 s of simulated time, got 1e16";
         QTest::newRow("repeated hull --fault")
             << QStringList{"hull", quad, "--fault", "1", "--fault", "2"} << 2 << "--fault is given twice";
         QTest::newRow("--modes ''") << QStringList{"plan", octo, "--modes", ""} << 2 << "--modes needs mode names";

@@ -1,4 +1,6 @@
 // Project files: round trips, atomic saving, and every kind of bad input named by field.
+#include <QDir>
+#include <QTemporaryDir>
 #include <QtTest>
 #include <filesystem>
 #include <fstream>
@@ -125,6 +127,37 @@ private slots:
             QVERIFY2(msg.startsWith("bad.json"), qPrintable(msg));
             QVERIFY2(msg.contains(expected), qPrintable(msg));
         }
+    }
+
+    // Issue 11: the files of one batch are committed together or not at all; nothing staged is
+    // left behind when the batch is dropped.
+    void batchCommitsAllOrNothing() {
+        QTemporaryDir dir;
+        const std::filesystem::path a = dir.filePath("a.json").toStdString(), b = dir.filePath("b.csv").toStdString();
+        auto entries = [&] { return QDir(dir.path()).entryList(QDir::Files | QDir::Hidden); };
+        {
+            AtomicFileBatch batch;
+            batch.stage(a, "first\n");
+            QCOMPARE(entries().size(), 1);  // the temporary file only
+            QVERIFY(!std::filesystem::exists(a));
+            QVERIFY_THROWS_EXCEPTION(FileError, batch.stage(dir.path().toStdString(), "a folder"));
+            QVERIFY_THROWS_EXCEPTION(FileError, batch.stage(a, "the same target twice"));
+        }  // dropped before commit
+        QCOMPARE(entries(), QStringList());
+        {
+            AtomicFileBatch batch;
+            batch.stage(a, "first\n");
+            batch.stage(b, "second\n");
+            QVERIFY(!std::filesystem::exists(a) && !std::filesystem::exists(b));
+            batch.commit();
+        }
+        QCOMPARE(entries(), (QStringList{"a.json", "b.csv"}));
+        std::ifstream in(b);
+        std::string line;
+        std::getline(in, line);
+        QCOMPARE(line, std::string("second"));
+        QVERIFY(sameFile(a, dir.filePath("./a.json").toStdString()));
+        QVERIFY(!sameFile(a, b));
     }
 
     void saveIsAtomic() {

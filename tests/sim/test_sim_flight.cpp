@@ -141,7 +141,8 @@ private slots:
     }
 
     void cancelStopsPromptly() {
-        const auto ref = makeHoldTrajectory(Eigen::Vector4d(0, 0, 3, 0), 10000.0);  // 1e7 steps
+        // The longest flight a run accepts (kMaxDuration_s): 3.6e6 steps.
+        const auto ref = makeHoldTrajectory(Eigen::Vector4d(0, 0, 3, 0), 3600.0);
         SimulationSettings s;
         CancelAfter sink(20);
         QVERIFY_THROWS_EXCEPTION(CancelledError, runSimulation(octo(), *ref, s, {}, &sink));
