@@ -283,9 +283,13 @@ private slots:
         QVERIFY2(r.err.contains("link.json: is a symbolic link"), r.err.constData());
         QVERIFY(QFileInfo(link).isSymLink());
         QCOMPARE(readFile(target), QByteArray("keep\n"));
-        const Run d = mavrisk({"analyze", project("quad-pnpn"), "--max-order", "1", "--csv", "/dev/null"});
-        QCOMPARE(d.exitCode, 1);
-        QVERIFY2(d.err.contains("/dev/null: is not a regular file"), d.err.constData());
+        // (Only where /dev/null is still the device: a program that replaced it by a regular file
+        // breaks that, as issue 11 warned.)
+        if (!QFileInfo(QStringLiteral("/dev/null")).isFile()) {
+            const Run d = mavrisk({"analyze", project("quad-pnpn"), "--max-order", "1", "--csv", "/dev/null"});
+            QCOMPARE(d.exitCode, 1);
+            QVERIFY2(d.err.contains("/dev/null: is not a regular file"), d.err.constData());
+        }
         const Run folder = mavrisk({"analyze", project("quad-pnpn"), "--json", dir.path()});
         QCOMPARE(folder.exitCode, 1);
         QVERIFY2(folder.err.contains("is a folder"), folder.err.constData());
