@@ -16,6 +16,12 @@
 
 namespace mavrisk::sim {
 
+// Bounds of one run (issue 11; README): simulated time, RK4 steps and kept time-series rows.
+constexpr double kMaxDuration_s = 3600;
+constexpr double kMinStep_s = 1e-5;
+constexpr long long kMaxSteps = 20000000;
+constexpr long long kMaxOutputRows = 2000000;
+
 // What a fault event does to its rotor.
 enum class FaultKind {
     // The propeller is damaged (the paper's theta): from the event the rotor's thrust and drag are
