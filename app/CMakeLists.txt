@@ -7,6 +7,7 @@ add_library(mavrisk_cli STATIC
   cli_paper_check.cpp
   cli_simulate.cpp
   cli_plan.cpp
+  cli_exchange.cpp
 )
 target_include_directories(mavrisk_cli PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(mavrisk_cli PUBLIC mavrisk_core mavrisk_options)

@@ -43,5 +43,7 @@ int runPreset(const Args&, std::ostream&, std::ostream&);
 int runPaperCheck(const Args&, std::ostream&, std::ostream&);
 int runSimulate(const Args&, std::ostream&, std::ostream&);
 int runPlan(const Args&, std::ostream&, std::ostream&);
+int runExport(const Args&, std::ostream&, std::ostream&);  // cli_exchange.cpp
+int runImport(const Args&, std::ostream&, std::ostream&);  // cli_exchange.cpp
 
 }  // namespace mavrisk::cli

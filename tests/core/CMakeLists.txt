@@ -6,3 +6,6 @@ mavrisk_add_test(test_admissible_set SOURCES test_admissible_set.cpp LIBS mavris
 mavrisk_add_test(test_project SOURCES test_project.cpp LIBS mavrisk_core LABELS core)
 mavrisk_add_test(test_cli SOURCES test_cli.cpp LIBS mavrisk_core LABELS core)
 add_dependencies(test_cli mavrisk)
+mavrisk_add_test(test_exchange_px4 SOURCES test_exchange_px4.cpp LIBS mavrisk_core LABELS core)
+mavrisk_add_test(test_cli_exchange SOURCES test_cli_exchange.cpp LIBS mavrisk_core LABELS core)
+add_dependencies(test_cli_exchange mavrisk)

@@ -1,0 +1,53 @@
+#include "core/exchange/exchange.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace mavrisk::exchange {
+
+void failAt(const std::string& source, int line, const std::string& parameter, const std::string& problem) {
+    const std::string where = line > 0 ? source + ":" + std::to_string(line) : source;
+    throw ValidationError(parameter, problem).inSource(where);
+}
+
+std::string exactNumber(double v) {
+    char buf[40];
+    for (int precision = 1; precision <= 17; ++precision) {
+        std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+        double back = 0;
+        if (parseNumber(buf, back) && back == v) return buf;
+    }
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
+bool parseNumber(const std::string& token, double& value) {
+    if (token.empty()) return false;
+    const char* begin = token.data();
+    const char* end = begin + token.size();
+    if (*begin == '+') ++begin;
+    const auto r = std::from_chars(begin, end, value);
+    return r.ec == std::errc() && r.ptr == end && std::isfinite(value);
+}
+
+std::string stemOf(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+namespace {
+void requirePositive(const std::optional<double>& v, const char* flag) {
+    if (v && !(std::isfinite(*v) && *v > 0))
+        throw ValidationError(flag, "must be a positive number, got " + exactNumber(*v));
+}
+}  // namespace
+
+void validateImportSettings(const ImportSettings& s) {
+    requirePositive(s.mass_kg, "--mass");
+    for (int k = 0; k < 3; ++k) requirePositive(s.inertia_kgm2[k], "--inertia");
+    requirePositive(s.omegaMax_radps, "--omega-max");
+    requirePositive(s.thrustCoefficient, "--thrust-coefficient");
+    requirePositive(s.dragCoefficient, "--drag-coefficient");
+    requirePositive(s.armLength_m, "--arm-length");
+}
+
+}  // namespace mavrisk::exchange

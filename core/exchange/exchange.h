@@ -1,0 +1,57 @@
+#pragma once
+// Airframes in and out of flight stacks and simulators (issue 16): shared settings and helpers.
+// Conventions and the field-by-field mapping are in docs/flight-stacks.md.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/airframe.h"
+#include "core/errors.h"
+
+namespace mavrisk::exchange {
+
+// What a flight-stack file does not carry, given on import (documented defaults: the paper's
+// octocopter, Sec. 3.3.3).
+struct ImportSettings {
+    std::string name;  // airframe name; empty: taken from the file name by the caller
+    double mass_kg = 1.8;
+    Eigen::Vector3d inertia_kgm2{0.0429, 0.0429, 0.0748};
+    double gravity_mps2 = 9.81;
+    double rotorInertia_kgm2 = 0;  // PX4/ArduPilot do not carry it: gyroscopic term off
+    // b and omega_max: PX4 carries CT = b omega_max^2 only, so one of them fixes the other; with
+    // neither, omega_max = kDefaultOmegaMax. ArduPilot carries neither (defaults below).
+    std::optional<double> omegaMax_radps;
+    std::optional<double> thrustCoefficient;
+    // ArduPilot only: the factors carry no length and no drag/thrust ratio.
+    std::optional<double> dragCoefficient;
+    std::optional<double> armLength_m;
+};
+constexpr double kDefaultOmegaMax = 874;                 // rad/s, the paper's octocopter
+constexpr double kDefaultThrustCoefficient = 8.5485e-6;  // N s^2/rad^2 (ArduPilot import)
+constexpr double kDefaultDragCoefficient = 1.3678e-7;    // N m s^2/rad^2 (ArduPilot import)
+constexpr double kDefaultArmLength = 0.211;              // m (ArduPilot import)
+
+// An import: the airframe and the values that were not in the file (taken from the settings or
+// their defaults), one sentence each, for the caller to show.
+struct ImportResult {
+    Airframe airframe;
+    std::string format;  // "qgc-parameter-file", "param-script", "ardupilot-scripting-matrix"
+    std::vector<std::string> notes;
+};
+
+// Throws ValidationError(parameter, problem) with the message "SOURCE:LINE: PARAMETER: problem"
+// (LINE 0: no line, "SOURCE: PARAMETER: problem").
+[[noreturn]] void failAt(const std::string& source, int line, const std::string& parameter, const std::string& problem);
+
+// Shortest text that reads back to the same double ("%.17g" trimmed when a shorter one does).
+std::string exactNumber(double v);
+// Parses a whole token as a finite double; false when it is not one.
+bool parseNumber(const std::string& token, double& value);
+// The file name without folder and extension ("a/quad_x.params" -> "quad_x").
+std::string stemOf(const std::string& path);
+
+// Checks the settings themselves (positive, finite); names the command-line flag.
+void validateImportSettings(const ImportSettings& settings);
+
+}  // namespace mavrisk::exchange

@@ -1,0 +1,128 @@
+// mavrisk export / import through the binary: files written, read back, refused, exit codes.
+#include <QtTest>
+
+#include "core/actuation.h"
+#include "core/project.h"
+
+using namespace Qt::StringLiterals;
+
+namespace {
+
+struct Run {
+    int exitCode = -1;
+    QByteArray out, err;
+};
+
+Run cli(const QStringList& args) {
+    QProcess p;
+    p.setProgram(QStringLiteral(MAVRISK_CLI));
+    p.setArguments(args);
+    p.start();
+    p.waitForFinished(60000);
+    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(),
+            p.readAllStandardError()};
+}
+
+QString project(const char* id) { return QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + id + ".json"; }
+QString px4Data(const char* name) { return QStringLiteral(MAVRISK_SOURCE_DIR "/tests/core/data/px4/") + name; }
+
+void writeFile(const QString& path, const QByteArray& text) {
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(text);
+}
+
+QByteArray readFile(const QString& path) {
+    QFile f(path);
+    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
+double matrixDifference(const QString& a, const QString& b) {
+    const mavrisk::ActuationMatrix A = mavrisk::actuationMatrix(mavrisk::loadProject(a.toStdString()).airframe);
+    const mavrisk::ActuationMatrix B = mavrisk::actuationMatrix(mavrisk::loadProject(b.toStdString()).airframe);
+    return (A - B).cwiseAbs().maxCoeff() / A.cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
+class TestCliExchange : public QObject {
+    Q_OBJECT
+private slots:
+    void px4ExportImportRoundTrip_data() {
+        QTest::addColumn<QString>("format");
+        QTest::newRow("qgc") << "px4";
+        QTest::newRow("script") << "px4-script";
+    }
+    void px4ExportImportRoundTrip() {
+        QFETCH(QString, format);
+        QTemporaryDir dir;
+        const QString params = dir.filePath("octo.params"), back = dir.filePath("octo.json");
+        Run r = cli({"export", format, project("octo-ppnnppnn"), "-o", params});
+        QCOMPARE(r.exitCode, 0);
+        const QByteArray text = readFile(params);
+        QVERIFY(
+            text.contains(format == "px4" ? "1\t1\tCA_ROTOR_COUNT\t8\t6\n" : "param set-default CA_ROTOR_COUNT 8\n"));
+        r = cli({"import", "px4", params, "-o", back, "--omega-max", "874", "--mass", "1.8", "--inertia",
+                 "0.0429,0.0429,0.0748"});
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY2(r.err.isEmpty(), r.err.constData());  // nothing defaulted: no notes
+        QVERIFY(matrixDifference(project("octo-ppnnppnn"), back) <= 1e-12);
+        const mavrisk::Project p = mavrisk::loadProject(back.toStdString());
+        QCOMPARE(p.airframe.name, std::string("octo"));
+        QCOMPARE(p.airframe.mass_kg, 1.8);
+    }
+
+    void px4ImportOfPx4sOwnAirframeNotesTheDefaults() {
+        const Run r = cli({"import", "px4", px4Data("hexa_x.sh"), "-o", "-"});
+        QCOMPARE(r.exitCode, 0);
+        const QJsonObject j = QJsonDocument::fromJson(r.out).object();
+        const QJsonArray rotors = j["airframe"].toObject()["rotors"].toArray();
+        QCOMPARE(rotors.size(), 6);
+        QCOMPARE(rotors[0].toObject()["spin"].toString(), u"CW"_s);
+        QCOMPARE(rotors[0].toObject()["position"].toArray()[1].toDouble(), -0.5);  // FRD y 0.5 (right) -> y left -0.5
+        QCOMPARE(rotors[0].toObject()["omega_max"].toDouble(), 874.0);
+        QCOMPARE(j["airframe"].toObject()["mass"].toDouble(), 1.8);
+        QVERIFY(r.err.contains("mavrisk import: note: omega_max not given: 874 rad/s"));
+        QVERIFY(r.err.contains("took PX4's defaults"));
+    }
+
+    void badPx4FileIsOneLineAndWritesNothing() {
+        QTemporaryDir dir;
+        const QString bad = dir.filePath("bad.sh"), out = dir.filePath("out.json");
+        writeFile(bad,
+                  "param set CA_ROTOR_COUNT 2\nparam set CA_ROTOR0_PX 0.2\nparam set CA_ROTOR1_PX -0.2\n"
+                  "param set CA_ROTOR2_PX 0.1\n");
+        const Run r = cli({"import", "px4", bad, "-o", out});
+        QCOMPARE(r.exitCode, 1);
+        QCOMPARE(QString::fromUtf8(r.err),
+                 "mavrisk import: " + bad + ":4: CA_ROTOR2_PX: names rotor 2 but CA_ROTOR_COUNT is 2 (rotors 0..1)\n");
+        QVERIFY(!QFile::exists(out));
+        QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::Hidden).size(), 1);  // no temporary file left
+    }
+
+    void outputThatIsTheInputIsRefused() {
+        QTemporaryDir dir;
+        const QString p = dir.filePath("p.json");
+        QVERIFY(QFile::copy(project("quad-pnpn"), p));
+        const QByteArray before = readFile(p);
+        Run r = cli({"export", "px4", p, "-o", p});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY(r.err.contains("is the input file"));
+        QCOMPARE(readFile(p), before);
+        r = cli({"import", "px4", p, "-o", dir.path() + "/./p.json"});
+        QCOMPARE(r.exitCode, 1);
+        QCOMPARE(readFile(p), before);
+    }
+
+    void usageErrors() {
+        QCOMPARE(cli({"export", "betaflight", project("quad-pnpn")}).exitCode, 2);
+        QCOMPARE(cli({"import", "px4", px4Data("quad_x.sh")}).exitCode, 2);  // no -o
+        const Run r = cli({"import", "px4", px4Data("quad_x.sh"), "-o", "-", "--mass", "heavy"});
+        QCOMPARE(r.exitCode, 1);
+        QCOMPARE(QString::fromUtf8(r.err), u"mavrisk import: --mass: must be a positive number, got 'heavy'\n"_s);
+        QCOMPARE(cli({"export", "--help"}).exitCode, 0);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCliExchange)
+#include "test_cli_exchange.moc"

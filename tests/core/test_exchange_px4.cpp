@@ -1,0 +1,238 @@
+// PX4 control-allocation geometry in and out: round trips on every bundled project, PX4's own
+// quad X / hex X / octo X airframes read back with the expected spins and matrix, bad input.
+#include <QtTest>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/actuation.h"
+#include "core/exchange/px4.h"
+#include "core/project.h"
+
+using namespace mavrisk;
+using namespace mavrisk::exchange;
+
+namespace {
+
+std::string dataFile(const std::string& name) {
+    std::ifstream in(std::string(MAVRISK_SOURCE_DIR "/tests/core/data/px4/") + name, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+double relativeDifference(const ActuationMatrix& a, const ActuationMatrix& b) {
+    return (a - b).cwiseAbs().maxCoeff() / a.cwiseAbs().maxCoeff();
+}
+
+ImportSettings settingsOf(const Airframe& a) {
+    ImportSettings s;
+    s.name = a.name;
+    s.mass_kg = a.mass_kg;
+    s.inertia_kgm2 = a.inertia_kgm2;
+    s.omegaMax_radps = a.rotors[0].omegaMax_radps;
+    return s;
+}
+
+// PX4's ActuatorEffectivenessRotors, written out from its source for the cross-check: in FRD,
+// thrust = CT a, moment = CT p x a - CT KM a, per unit normalised command squared.
+Eigen::Matrix<double, 6, Eigen::Dynamic> px4Effectiveness(const std::string& script) {
+    std::map<std::string, double> p;
+    std::istringstream in(script);
+    std::string line;
+    while (std::getline(in, line)) {
+        std::istringstream w(line);
+        std::string a, b, name;
+        double v;
+        if (w >> a >> b >> name >> v && a == "param") p[name] = v;
+    }
+    auto get = [&](int i, const char* f, double fallback) {
+        const auto it = p.find("CA_ROTOR" + std::to_string(i) + "_" + f);
+        return it == p.end() ? fallback : it->second;
+    };
+    const int n = static_cast<int>(p.at("CA_ROTOR_COUNT"));
+    Eigen::Matrix<double, 6, Eigen::Dynamic> E(6, n);
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d pos(get(i, "PX", 0), get(i, "PY", 0), get(i, "PZ", 0));
+        const Eigen::Vector3d axis = Eigen::Vector3d(get(i, "AX", 0), get(i, "AY", 0), get(i, "AZ", -1)).normalized();
+        const double ct = get(i, "CT", 6.5), km = get(i, "KM", 0.05);
+        E.block<3, 1>(0, i) = ct * pos.cross(axis) - ct * km * axis;
+        E.block<3, 1>(3, i) = ct * axis;
+    }
+    return E;
+}
+
+// The project's u = [T, tau] (x forward, y left, z up) from PX4's FRD effectiveness and omega_max:
+// T = -F_z, tau = diag(1, -1, -1) M, divided by omega_max^2 (u = omega / omega_max).
+ActuationMatrix fromPx4Effectiveness(const Eigen::Matrix<double, 6, Eigen::Dynamic>& E, double omegaMax) {
+    ActuationMatrix A(4, E.cols());
+    A.row(0) = -E.row(5);
+    A.row(1) = E.row(0);
+    A.row(2) = -E.row(1);
+    A.row(3) = -E.row(2);
+    return A / (omegaMax * omegaMax);
+}
+
+void expectRejected(const std::string& text, const std::string& message) {
+    try {
+        importPx4(text, "bad.params", ImportSettings{});
+    } catch (const ValidationError& e) {
+        QCOMPARE(QString::fromStdString(e.what()), QString::fromStdString(message));
+        return;
+    }
+    QFAIL(("accepted: " + message).c_str());
+}
+
+}  // namespace
+
+class TestExchangePx4 : public QObject {
+    Q_OBJECT
+private slots:
+    void roundTripOfEveryBundledProject() {
+        int projects = 0;
+        for (const auto& entry : std::filesystem::directory_iterator(MAVRISK_SOURCE_DIR "/projects")) {
+            if (entry.path().extension() != ".json") continue;
+            const Airframe original = loadProject(entry.path()).airframe;
+            for (Px4Format format : {Px4Format::QgcParameterFile, Px4Format::ParamScript}) {
+                const ImportResult back = importPx4(exportPx4(original, format), "x", settingsOf(original));
+                QCOMPARE(back.format,
+                         std::string(format == Px4Format::ParamScript ? "param-script" : "qgc-parameter-file"));
+                QCOMPARE(back.airframe.rotorCount(), original.rotorCount());
+                QVERIFY2(relativeDifference(actuationMatrix(original), actuationMatrix(back.airframe)) <= 1e-12,
+                         entry.path().c_str());
+                for (int i = 0; i < original.rotorCount(); ++i) {
+                    QCOMPARE(back.airframe.rotors[i].spin, original.rotors[i].spin);
+                    QVERIFY((back.airframe.rotors[i].position_m - original.rotors[i].position_m).norm() <= 1e-15);
+                    QCOMPARE(back.airframe.rotors[i].omegaMax_radps, original.rotors[i].omegaMax_radps);
+                }
+                QCOMPARE(back.airframe.mass_kg, original.mass_kg);
+            }
+            ++projects;
+        }
+        QCOMPARE(projects, 5);
+    }
+
+    void roundTripOfACantedFrameWithUnequalRotors() {
+        // Tilted axes, rotors off the plane and unequal b, d: the axis maps like a position.
+        Airframe a = loadProject(MAVRISK_SOURCE_DIR "/projects/hexa-ppnnpn.json").airframe;
+        for (int i = 0; i < a.rotorCount(); ++i) {
+            const double cant = (i % 2 ? -1 : 1) * 0.5;
+            const Eigen::Vector3d radial = a.rotors[i].position_m.normalized();
+            a.rotors[i].axis =
+                std::cos(cant) * Eigen::Vector3d::UnitZ() + std::sin(cant) * radial.cross(Eigen::Vector3d::UnitZ());
+            a.rotors[i].position_m.z() = 0.01 * i;
+            a.rotors[i].thrustCoefficient *= 1 + 0.1 * i;
+            a.rotors[i].dragCoefficient *= 1 - 0.05 * i;
+        }
+        const ImportResult back = importPx4(exportPx4(a, Px4Format::ParamScript), "x", settingsOf(a));
+        QVERIFY(relativeDifference(actuationMatrix(a), actuationMatrix(back.airframe)) <= 1e-12);
+        // The export read with PX4's own effectiveness formula gives the project's matrix too.
+        const ActuationMatrix viaPx4 =
+            fromPx4Effectiveness(px4Effectiveness(exportPx4(a, Px4Format::ParamScript)), 874);
+        QVERIFY(relativeDifference(actuationMatrix(a), viaPx4) <= 1e-12);
+    }
+
+    void px4QuadHexOctoXGiveTheirSpinsAndMatrix_data() {
+        QTest::addColumn<QString>("file");
+        QTest::addColumn<QString>("spins");      // rotor 0.. : P = CCW, N = CW
+        QTest::addColumn<QVector<double>>("A");  // columns [T, tau_x, tau_y, tau_z] in units of b (d = 0.05 b)
+        QTest::newRow("quad X") << "quad_x.sh"
+                                << "PPNN" << QVector<double>{1, -0.15, -0.15, -0.05, 1, 0.15,  0.15, -0.05,
+                                                             1, 0.15,  -0.15, 0.05,  1, -0.15, 0.15, 0.05};
+        QTest::newRow("hex X") << "hexa_x.sh"
+                               << "NPNPPN"
+                               << QVector<double>{1, -0.5,  0,    0.05,  1, 0.5,   0,     -0.05, 1, 0.25, -0.43, 0.05,
+                                                  1, -0.25, 0.43, -0.05, 1, -0.25, -0.43, -0.05, 1, 0.25, 0.43,  0.05};
+        QTest::newRow("octo X") << "octo_x.sh"
+                                << "NNPPPPNN" << QVector<double>{1, -0.19, -0.46, 0.05,  1, 0.19,  0.46, 0.05,
+                                                                 1, -0.46, -0.19, -0.05, 1, -0.19, 0.46, -0.05,
+                                                                 1, 0.19,  -0.46, -0.05, 1, 0.46,  0.19, -0.05,
+                                                                 1, 0.46,  -0.19, 0.05,  1, -0.46, 0.19, 0.05};
+    }
+    void px4QuadHexOctoXGiveTheirSpinsAndMatrix() {
+        QFETCH(QString, file);
+        QFETCH(QString, spins);
+        QFETCH(QVector<double>, A);
+        const std::string script = dataFile(file.toStdString());
+        ImportSettings s;
+        s.omegaMax_radps = 1000;
+        const ImportResult r = importPx4(script, file.toStdString(), s);
+        QCOMPARE(r.format, std::string("param-script"));
+        const int n = r.airframe.rotorCount();
+        QCOMPARE(n, spins.size());
+        const double b = 6.5 / 1e6;  // PX4's default CT over omega_max^2
+        ActuationMatrix expected(4, n);
+        for (int i = 0; i < n; ++i) {
+            QCOMPARE(r.airframe.rotors[i].spin, spins[i] == 'P' ? Spin::CCW : Spin::CW);
+            for (int k = 0; k < 4; ++k) expected(k, i) = b * A[4 * i + k];
+        }
+        QVERIFY(relativeDifference(expected, actuationMatrix(r.airframe)) <= 1e-15);
+        QVERIFY(relativeDifference(fromPx4Effectiveness(px4Effectiveness(script), 1000), actuationMatrix(r.airframe)) <=
+                1e-15);
+        // Around the frame (by azimuth) the spins alternate, as in PX4's airframe reference.
+        std::vector<std::pair<double, Spin>> around;
+        for (const Rotor& rotor : r.airframe.rotors)
+            around.push_back({std::atan2(rotor.position_m.y(), rotor.position_m.x()), rotor.spin});
+        std::sort(around.begin(), around.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+        for (int i = 0; i < n; ++i) QVERIFY(around[i].second != around[(i + 1) % n].second);
+        // Hover needs a quarter, a sixth, an eighth of m g per rotor: row T sums to n b.
+        QCOMPARE(actuationMatrix(r.airframe).row(0).sum(), n * b);
+    }
+
+    void qgcParameterFileAndScriptReadTheSame() {
+        ImportSettings s;
+        const ImportResult qgc = importPx4(dataFile("quad_x.params"), "quad_x.params", s);
+        const ImportResult script = importPx4(dataFile("quad_x.sh"), "quad_x.sh", s);
+        QCOMPARE(qgc.format, std::string("qgc-parameter-file"));
+        // QGC prints PX4's float32 values (0.150000005960464478): equal to float precision.
+        QVERIFY(relativeDifference(actuationMatrix(script.airframe), actuationMatrix(qgc.airframe)) < 1e-7);
+        QCOMPARE(qgc.airframe.rotors[0].omegaMax_radps, kDefaultOmegaMax);
+    }
+
+    void thrustCoefficientInsteadOfOmegaMax() {
+        ImportSettings s;
+        s.thrustCoefficient = 6.5 / (800.0 * 800.0);
+        const ImportResult r = importPx4(dataFile("quad_x.sh"), "quad_x.sh", s);
+        QVERIFY(std::abs(r.airframe.rotors[2].omegaMax_radps - 800) < 1e-12);
+        s.omegaMax_radps = 700;  // CT 6.5 != b 700^2
+        try {
+            importPx4(dataFile("quad_x.sh"), "quad_x.sh", s);
+            QFAIL("inconsistent b and omega_max accepted");
+        } catch (const ValidationError& e) {
+            QCOMPARE(e.field(), std::string("CA_ROTOR0_CT"));
+        }
+    }
+
+    void badInputNamesFileLineAndParameter() {
+        const std::string head = "param set CA_ROTOR_COUNT 2\n";
+        const std::string ok = "param set CA_ROTOR0_PX 0.2\nparam set CA_ROTOR1_PX -0.2\n";
+        QVERIFY(importPx4(head + ok, "ok", ImportSettings{}).airframe.rotorCount() == 2);
+        expectRejected(ok, "bad.params: CA_ROTOR_COUNT: is missing (no PX4 multirotor geometry in the file)");
+        expectRejected(head + ok + "param set CA_ROTOR2_PX 0.1\n",
+                       "bad.params:4: CA_ROTOR2_PX: names rotor 2 but CA_ROTOR_COUNT is 2 (rotors 0..1)");
+        expectRejected(head + "param set CA_ROTOR1_PX -0.2\n",
+                       "bad.params:1: CA_ROTOR0_PX: rotor 0 of CA_ROTOR_COUNT 2 has no CA_ROTOR0_* parameter "
+                       "(missing rotor index)");
+        expectRejected(head + ok + "param set-default CA_ROTOR0_PX 0.3\n",
+                       "bad.params:4: CA_ROTOR0_PX: is set twice (first on line 2)");
+        expectRejected(head + ok + "param set CA_ROTOR1_PY 0.1x\n",
+                       "bad.params:4: CA_ROTOR1_PY: value '0.1x' is not a number");
+        expectRejected(head + ok + "param set CA_ROTOR1_AZ 0\n",
+                       "bad.params:4: CA_ROTOR1_AZ: the thrust axis (AX, AY, AZ) = (0, 0, 0) has zero length");
+        expectRejected(head + ok + "param set CA_ROTOR1_KM 0\n",
+                       "bad.params:4: CA_ROTOR1_KM: is 0: the rotor needs a drag torque, whose sign gives its spin "
+                       "(KM > 0 counter-clockwise)");
+        expectRejected("param set CA_ROTOR_COUNT 2.5\n" + ok,
+                       "bad.params:1: CA_ROTOR_COUNT: must be a whole number 1..24, got 2.5");
+        expectRejected("1\t1\tCA_ROTOR_COUNT\t2\t6\n1\t1\tCA_ROTOR0_PX\t0.2\n",
+                       "bad.params:2: CA_ROTOR0_PX: is not a QGroundControl parameter line (vehicle id, component "
+                       "id, name, value, type separated by tabs)");
+        expectRejected(head + "param set CA_ROTOR0_PX 0.2\nparam set CA_ROTOR1_PX 0.2\n",
+                       "bad.params: airframe.rotors[1].position: coincides with rotor 1 (M1)");
+    }
+};
+
+QTEST_GUILESS_MAIN(TestExchangePx4)
+#include "test_exchange_px4.moc"
