@@ -8,6 +8,7 @@
 
 #include "app/cli.h"
 #include "core/errors.h"
+#include "core/exchange/ardupilot.h"
 #include "core/exchange/px4.h"
 #include "core/project.h"
 
@@ -42,16 +43,21 @@ const char* kExportHelp =
     "Usage: mavrisk export FORMAT PROJECT [-o FILE|-]\n"
     "  FORMAT  px4          PX4 control-allocation geometry as a QGroundControl parameter file\n"
     "          px4-script   the same as 'param set-default' lines (an airframe file's body)\n"
+    "          ardupilot    ArduPilot scripting motor matrix (Lua, FRAME_CLASS 15)\n"
     "Output goes to standard output without -o. Conventions: docs/flight-stacks.md.\n";
 
 const char* kImportHelp =
     "Usage: mavrisk import FORMAT FILE -o PROJECT.json|- [--mass KG] [--inertia IXX,IYY,IZZ]\n"
     "                     [--omega-max RAD_S] [--thrust-coefficient B]\n"
-    "  FORMAT  px4   a QGroundControl parameter file or a 'param set'/'param set-default' script\n"
-    "                (detected from the file)\n"
+    "                     [--drag-coefficient D] [--arm-length M]      (ardupilot only)\n"
+    "  FORMAT  px4        a QGroundControl parameter file or a 'param set'/'param set-default' script\n"
+    "                     (detected from the file)\n"
+    "          ardupilot  an ArduPilot scripting motor matrix (MotorsMatrix:add_motor_raw lines)\n"
     "What the file does not carry (defaults: the paper's octocopter): --mass 1.8, --inertia\n"
     "0.0429,0.0429,0.0748, --omega-max 874 (PX4: b = CT / omega_max^2; with --thrust-coefficient\n"
-    "instead, omega_max = sqrt(CT / b)). Conventions: docs/flight-stacks.md.\n";
+    "instead, omega_max = sqrt(CT / b)). ArduPilot carries no lengths or coefficients: --arm-length\n"
+    "0.211, --thrust-coefficient 8.5485e-6, --drag-coefficient 1.3678e-7 by default.\n"
+    "Conventions: docs/flight-stacks.md.\n";
 
 }  // namespace
 
@@ -69,17 +75,19 @@ int runExport(const Args& args, std::ostream& out, std::ostream&) {
         else
             takeProjectArgument(args[i], projectPath);
     }
-    if (format.empty()) throw UsageError{"no format given (px4, px4-script)"};
+    if (format.empty()) throw UsageError{"no format given (px4, px4-script, ardupilot)"};
     if (projectPath.empty()) throw UsageError{"no project given"};
-    if (format != "px4" && format != "px4-script")
-        throw UsageError{"unknown format '" + format + "' (px4, px4-script)"};
+    if (format != "px4" && format != "px4-script" && format != "ardupilot")
+        throw UsageError{"unknown format '" + format + "' (px4, px4-script, ardupilot)"};
     refuseOutputIsInput(target, projectPath);
     const Project project = loadProject(projectPath);
     std::string text;
     if (format == "px4")
         text = exchange::exportPx4(project.airframe, exchange::Px4Format::QgcParameterFile);
-    else
+    else if (format == "px4-script")
         text = exchange::exportPx4(project.airframe, exchange::Px4Format::ParamScript);
+    else
+        text = exchange::exportArdupilot(project.airframe);
     writeOutput(target, text, out);
     return kExitOk;
 }
@@ -109,20 +117,27 @@ int runImport(const Args& args, std::ostream& out, std::ostream& err) {
             settings.omegaMax_radps = numberArg("--omega-max", value);
         } else if (takeValue(args, i, "--thrust-coefficient", value)) {
             settings.thrustCoefficient = numberArg("--thrust-coefficient", value);
+        } else if (takeValue(args, i, "--drag-coefficient", value)) {
+            settings.dragCoefficient = numberArg("--drag-coefficient", value);
+        } else if (takeValue(args, i, "--arm-length", value)) {
+            settings.armLength_m = numberArg("--arm-length", value);
         } else if (format.empty() && !args[i].empty() && args[i][0] != '-') {
             format = args[i];
         } else {
             takeProjectArgument(args[i], input);
         }
     }
-    if (format.empty()) throw UsageError{"no format given (px4)"};
-    if (format != "px4") throw UsageError{"unknown format '" + format + "' (px4)"};
+    if (format.empty()) throw UsageError{"no format given (px4, ardupilot)"};
+    if (format != "px4" && format != "ardupilot") throw UsageError{"unknown format '" + format + "' (px4, ardupilot)"};
+    if (format == "px4" && (settings.dragCoefficient || settings.armLength_m))
+        throw UsageError{"--drag-coefficient and --arm-length are for ardupilot (PX4 files carry them)"};
     if (input.empty()) throw UsageError{"no file to import given"};
     if (target.empty()) throw UsageError{"no output project given (-o PROJECT.json, or -o - for standard output)"};
     refuseOutputIsInput(target, input);
     settings.name = exchange::stemOf(input);
     const std::string text = readText(input);
-    const exchange::ImportResult result = exchange::importPx4(text, input, settings);
+    const exchange::ImportResult result =
+        format == "px4" ? exchange::importPx4(text, input, settings) : exchange::importArdupilot(text, input, settings);
     Project project;
     project.name = result.airframe.name;
     project.airframe = result.airframe;

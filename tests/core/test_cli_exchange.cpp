@@ -100,6 +100,33 @@ private slots:
         QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::Hidden).size(), 1);  // no temporary file left
     }
 
+    void ardupilotExportImportRoundTrip() {
+        QTemporaryDir dir;
+        const QString lua = dir.filePath("hexa.lua"), back = dir.filePath("hexa.json");
+        Run r = cli({"export", "ardupilot", project("hexa-ppnnpn"), "-o", lua});
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY(readFile(lua).contains("\nMotorsMatrix:add_motor_raw(1, 0.25, 0.5, 0.5, 2)\n"));
+        r = cli({"import", "ardupilot", lua, "-o", back, "--arm-length", "0.211", "--thrust-coefficient", "8.5485e-6",
+                 "--drag-coefficient", "1.3678e-7", "--omega-max", "874", "--mass", "1.54", "--inertia",
+                 "0.0168,0.0168,0.0308"});
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY2(r.err.isEmpty(), r.err.constData());
+        QVERIFY(matrixDifference(project("hexa-ppnnpn"), back) <= 1e-12);
+        QCOMPARE(mavrisk::loadProject(back.toStdString()).airframe.name, std::string("Hexacopter PPNNPN"));
+    }
+
+    void badArdupilotScriptIsOneLineAndWritesNothing() {
+        QTemporaryDir dir;
+        const QString bad = dir.filePath("bad.lua"), out = dir.filePath("out.json");
+        writeFile(bad, "MotorsMatrix:add_motor_raw(0, -1, 0, 1, 2)\nMotorsMatrix:add_motor(1, 90, 1, 4)\n");
+        const Run r = cli({"import", "ardupilot", bad, "-o", out});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY(r.err.startsWith(("mavrisk import: " + bad + ":2: MotorsMatrix:add_motor: unknown call").toUtf8()));
+        QCOMPARE(r.err.count('\n'), 1);
+        QVERIFY(!QFile::exists(out));
+        QCOMPARE(cli({"import", "px4", px4Data("quad_x.sh"), "-o", out, "--arm-length", "1"}).exitCode, 2);
+    }
+
     void outputThatIsTheInputIsRefused() {
         QTemporaryDir dir;
         const QString p = dir.filePath("p.json");

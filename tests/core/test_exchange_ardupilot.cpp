@@ -1,0 +1,211 @@
+// ArduPilot scripting motor matrix out and in: the paper's frames against ArduPilot's own
+// add_motor(angle) formula, round trips on every bundled project, ArduPilot's quad X, bad input.
+#include <QtTest>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "core/actuation.h"
+#include "core/exchange/ardupilot.h"
+#include "core/project.h"
+
+using namespace mavrisk;
+using namespace mavrisk::exchange;
+
+namespace {
+
+Airframe projectAirframe(const char* id) {
+    return loadProject(std::string(MAVRISK_SOURCE_DIR "/projects/") + id + ".json").airframe;
+}
+
+double relativeDifference(const ActuationMatrix& a, const ActuationMatrix& b) {
+    return (a - b).cwiseAbs().maxCoeff() / a.cwiseAbs().maxCoeff();
+}
+
+ImportSettings settingsOf(const Airframe& a) {
+    ImportSettings s;
+    s.mass_kg = a.mass_kg;
+    s.inertia_kgm2 = a.inertia_kgm2;
+    s.omegaMax_radps = a.rotors[0].omegaMax_radps;
+    s.armLength_m = a.rotors[0].position_m.norm();
+    double b = 0, d = 0;
+    for (const Rotor& r : a.rotors) b = std::max(b, r.thrustCoefficient), d = std::max(d, r.dragCoefficient);
+    s.thrustCoefficient = b;
+    s.dragCoefficient = d;
+    return s;
+}
+
+void expectRejected(const std::string& text, const std::string& message) {
+    try {
+        importArdupilot(text, "frame.lua", ImportSettings{});
+    } catch (const ValidationError& e) {
+        QCOMPARE(QString::fromStdString(e.what()), QString::fromStdString(message));
+        return;
+    }
+    QFAIL(("accepted: " + message).c_str());
+}
+
+const std::string kInit4 = "assert(MotorsMatrix:init(4), \"Failed to init MotorsMatrix\")\n";
+
+}  // namespace
+
+class TestExchangeArdupilot : public QObject {
+    Q_OBJECT
+private slots:
+    void paperFramesGiveArduPilotsOwnFactors_data() {
+        QTest::addColumn<QString>("id");
+        for (const char* id : {"quad-pnpn", "hexa-pnpnpn", "hexa-ppnnpn", "octo-pnpnpnpn", "octo-ppnnppnn"})
+            QTest::newRow(id) << id;
+    }
+    void paperFramesGiveArduPilotsOwnFactors() {
+        // ArduPilot's add_motor(angle, yaw_factor): roll = cos(angle + 90), pitch = cos(angle), angle
+        // clockwise from the nose; yaw_factor +1 CCW, -1 CW; then normalise_rpy_factors. The paper's
+        // rotor k sits at 360 k / n from +y towards +x, i.e. at angle 360 k / n - 90 from the nose.
+        QFETCH(QString, id);
+        const Airframe a = projectAirframe(id.toUtf8().constData());
+        const int n = a.rotorCount();
+        std::vector<double> roll(n), pitch(n), yaw(n);
+        double maxRoll = 0, maxPitch = 0;
+        for (int k = 0; k < n; ++k) {
+            const double angle = 2 * std::numbers::pi * k / n - std::numbers::pi / 2;
+            roll[k] = std::cos(angle + std::numbers::pi / 2);
+            pitch[k] = std::cos(angle);
+            yaw[k] = a.rotors[k].spin == Spin::CCW ? 1 : -1;
+            maxRoll = std::max(maxRoll, std::abs(roll[k]));
+            maxPitch = std::max(maxPitch, std::abs(pitch[k]));
+        }
+        const std::vector<MotorFactors> f = ardupilotFactors(a);
+        QCOMPARE(static_cast<int>(f.size()), n);
+        for (int k = 0; k < n; ++k) {
+            QVERIFY(std::abs(f[k].roll - 0.5 * roll[k] / maxRoll) < 1e-12);
+            QVERIFY(std::abs(f[k].pitch - 0.5 * pitch[k] / maxPitch) < 1e-12);
+            QCOMPARE(f[k].yaw, 0.5 * yaw[k]);
+            QCOMPARE(f[k].throttle, 1.0);
+            QCOMPARE(f[k].testingOrder, k + 1);
+        }
+    }
+
+    void octoScriptText() {
+        const std::string lua = exportArdupilot(projectAirframe("octo-ppnnppnn"));
+        QVERIFY(lua.find("\nMotorsMatrix:add_motor_raw(0, 0.5, 0, 0.5, 1)\n") != std::string::npos);  // M1 on +y, CCW
+        QVERIFY(lua.find("\nMotorsMatrix:add_motor_raw(2, 0, 0.5, -0.5, 3)\n") !=
+                std::string::npos);  // M3 at the nose, CW
+        QVERIFY(lua.find("\nassert(MotorsMatrix:init(8), \"Failed to init MotorsMatrix\")\n") != std::string::npos);
+        QVERIFY(lua.find("motors:set_frame_string(\"Octocopter PPNNPPNN\")") != std::string::npos);
+        QVERIFY(lua.find("set_throttle_factor") == std::string::npos);  // equal rotors: all 1
+        // Hexa: M2 at 60 deg, roll cos 60 = 0.5 of 1 -> 0.25, pitch sin 60 of sin 60 -> 0.5.
+        const std::vector<MotorFactors> hexa = ardupilotFactors(projectAirframe("hexa-ppnnpn"));
+        QVERIFY(std::abs(hexa[1].roll - 0.25) < 1e-15 && std::abs(hexa[1].pitch - 0.5) < 1e-15);
+    }
+
+    void roundTripOfEveryBundledProject() {
+        int projects = 0;
+        for (const auto& entry : std::filesystem::directory_iterator(MAVRISK_SOURCE_DIR "/projects")) {
+            if (entry.path().extension() != ".json") continue;
+            const Airframe a = loadProject(entry.path()).airframe;
+            const ImportResult back = importArdupilot(exportArdupilot(a), "x.lua", settingsOf(a));
+            QVERIFY2(back.notes.empty(), back.notes.empty() ? "" : back.notes[0].c_str());  // on their circle
+            QVERIFY2(relativeDifference(actuationMatrix(a), actuationMatrix(back.airframe)) <= 1e-12,
+                     entry.path().c_str());
+            QCOMPARE(back.airframe.name, a.name);
+            ++projects;
+        }
+        QCOMPARE(projects, 5);
+    }
+
+    void unequalRotorsUseThrottleFactors() {
+        Airframe a = projectAirframe("hexa-pnpnpn");
+        for (int i = 0; i < a.rotorCount(); ++i) {
+            a.rotors[i].thrustCoefficient *= 1 - 0.05 * i;
+            a.rotors[i].dragCoefficient *= 1 - 0.03 * i;
+        }
+        const std::string lua = exportArdupilot(a);
+        QVERIFY(lua.find("MotorsMatrix:set_throttle_factor(5, 0.75") != std::string::npos);
+        const ImportResult back = importArdupilot(lua, "x.lua", settingsOf(a));
+        QVERIFY(relativeDifference(actuationMatrix(a), actuationMatrix(back.airframe)) <= 1e-12);
+        const std::vector<MotorFactors> f = ardupilotFactors(a), g = ardupilotFactors(back.airframe);
+        for (std::size_t i = 0; i < f.size(); ++i) {
+            QVERIFY(std::abs(f[i].roll - g[i].roll) < 1e-12 && std::abs(f[i].pitch - g[i].pitch) < 1e-12);
+            QVERIFY(std::abs(f[i].yaw - g[i].yaw) < 1e-12 && std::abs(f[i].throttle - g[i].throttle) < 1e-12);
+        }
+    }
+
+    void arduPilotQuadXWrittenByHand() {
+        // ArduPilot's quad X (setup_quad_matrix): 45 CCW test 1, -135 CCW 3, -45 CW 4, 135 CW 2, as the
+        // raw cos(angle + 90), cos(angle) factors before normalisation.
+        const double h = std::sqrt(0.5);
+        char text[1024];
+        std::snprintf(text, sizeof text,
+                      "-- quad X\nMotorsMatrix:add_motor_raw(0, %.17g, %.17g, 1, 1)\n"
+                      "MotorsMatrix:add_motor_raw(1, %.17g, %.17g, 1, 3)\n"
+                      "MotorsMatrix:add_motor_raw(2, %.17g, %.17g, -1, 4)\n"
+                      "MotorsMatrix:add_motor_raw(3, %.17g, %.17g, -1, 2)\n%s",
+                      -h, h, h, -h, h, h, -h, -h, kInit4.c_str());
+        ImportSettings s;
+        s.armLength_m = 0.25;
+        const ImportResult r = importArdupilot(text, "quad_x.lua", s);
+        QVERIFY(r.notes.size() == 3);  // b, d, omega_max defaulted; the arm length was given
+        const Airframe& a = r.airframe;
+        const double e = 0.25 * h;
+        const Eigen::Vector3d expected[4] = {{e, -e, 0}, {-e, e, 0}, {e, e, 0}, {-e, -e, 0}};  // FR, RL, FL, RR
+        const Spin spins[4] = {Spin::CCW, Spin::CCW, Spin::CW, Spin::CW};
+        for (int i = 0; i < 4; ++i) {
+            QVERIFY((a.rotors[i].position_m - expected[i]).norm() < 1e-15);
+            QCOMPARE(a.rotors[i].spin, spins[i]);
+        }
+        QCOMPARE(a.rotors[0].thrustCoefficient, kDefaultThrustCoefficient);
+        QCOMPARE(a.rotors[0].dragCoefficient, kDefaultDragCoefficient);
+        QCOMPARE(a.name, std::string());
+    }
+
+    void aFrameOffTheCircleIsScaledEquallyAndSaysSo() {
+        const std::string text =
+            "MotorsMatrix:add_motor_raw(0, -1, 0.5, 1, 1)\nMotorsMatrix:add_motor_raw(1, 1, -0.5, 1, 3)\n"
+            "MotorsMatrix:add_motor_raw(2, 1, 0.5, -1, 4)\nMotorsMatrix:add_motor_raw(3, -1, -0.5, -1, 2)\n"
+            "MotorsMatrix:add_motor_raw(4, 0, 0.25, 1, 5)\nMotorsMatrix:add_motor_raw(5, 0, -0.25, -1, 6)\n"
+            "MotorsMatrix:init(6)\n";
+        ImportSettings s;
+        s.armLength_m = 1;
+        const ImportResult r = importArdupilot(text, "h.lua", s);
+        QVERIFY(r.notes[0].find("do not fit one circle") != std::string::npos);
+        QVERIFY((r.airframe.rotors[0].position_m - Eigen::Vector3d(1, -1, 0) / std::sqrt(2.0)).norm() < 1e-15);
+        QVERIFY((r.airframe.rotors[4].position_m - Eigen::Vector3d(0.5, 0, 0) / std::sqrt(2.0)).norm() < 1e-15);
+    }
+
+    void badInputNamesFileLineAndCall() {
+        const std::string m =
+            "MotorsMatrix:add_motor_raw(0, -1, 0, 1, 2)\nMotorsMatrix:add_motor_raw(1, 1, 0, 1, 4)\n"
+            "MotorsMatrix:add_motor_raw(2, 0, 1, -1, 1)\n";
+        const std::string last = "MotorsMatrix:add_motor_raw(3, 0, -1, -1, 3)\n";
+        QCOMPARE(importArdupilot(m + last + kInit4, "ok.lua", ImportSettings{}).airframe.rotorCount(), 4);
+        const std::string known =
+            ": unknown call: only MotorsMatrix:add_motor_raw, MotorsMatrix:set_throttle_factor, MotorsMatrix:init "
+            "and motors:set_frame_string are read";
+        expectRejected("local CW = -1\n" + m + last + kInit4, "frame.lua:1: local CW = -1" + known);
+        expectRejected(m + "MotorsMatrix:add_motor(3, 180, -1, 3)\n" + kInit4,
+                       "frame.lua:4: MotorsMatrix:add_motor" + known);
+        expectRejected(
+            m + "MotorsMatrix:add_motor_raw(3, 0, -1, CW, 3)\n" + kInit4,
+            "frame.lua:4: MotorsMatrix:add_motor_raw yaw: 'CW' is not a number (only literal numbers are read)");
+        expectRejected(m + "MotorsMatrix:add_motor_raw(2, 0, -1, -1, 3)\n" + kInit4,
+                       "frame.lua:4: MotorsMatrix:add_motor_raw motor: motor 2 is added twice (first on line 3)");
+        expectRejected(m + last,
+                       "frame.lua: MotorsMatrix:init: is missing (ArduPilot does not start a matrix without it)");
+        expectRejected(m + kInit4, "frame.lua:4: MotorsMatrix:init: expects 4 motors but 3 are added");
+        expectRejected(m + "MotorsMatrix:add_motor_raw(4, 0, -1, -1, 3)\n" + kInit4,
+                       "frame.lua:5: MotorsMatrix:add_motor_raw: motor 3 is missing (motors 0..3 are needed)");
+        expectRejected(
+            m + "MotorsMatrix:add_motor_raw(3, 0, -1, 0, 3)\n" + kInit4,
+            "frame.lua:4: MotorsMatrix:add_motor_raw yaw: is 0 for motor 3: no drag torque, so no spin direction");
+        expectRejected(
+            m + "MotorsMatrix:add_motor_raw(3, 0, -1, -1, 1, 3)\n" + kInit4,
+            "frame.lua:4: MotorsMatrix:add_motor_raw: takes 5 arguments (motor, roll, pitch, yaw, testing_order), "
+            "got 6; a throttle factor is set with MotorsMatrix:set_throttle_factor(motor, factor)");
+        expectRejected(
+            "MotorsMatrix:set_throttle_factor(0, 0.5)\n" + m + last + kInit4,
+            "frame.lua:1: MotorsMatrix:set_throttle_factor motor: motor 0 is not added yet (ArduPilot refuses it)");
+    }
+};
+
+QTEST_GUILESS_MAIN(TestExchangeArdupilot)
+#include "test_exchange_ardupilot.moc"
