@@ -10,6 +10,7 @@
 #include "core/errors.h"
 #include "core/exchange/ardupilot.h"
 #include "core/exchange/px4.h"
+#include "core/exchange/sdf.h"
 #include "core/project.h"
 
 namespace mavrisk::cli {
@@ -44,6 +45,7 @@ const char* kExportHelp =
     "  FORMAT  px4          PX4 control-allocation geometry as a QGroundControl parameter file\n"
     "          px4-script   the same as 'param set-default' lines (an airframe file's body)\n"
     "          ardupilot    ArduPilot scripting motor matrix (Lua, FRAME_CLASS 15)\n"
+    "          sdf          Gazebo SDF model: rotor links, joints, one MulticopterMotorModel per rotor\n"
     "Output goes to standard output without -o. Conventions: docs/flight-stacks.md.\n";
 
 const char* kImportHelp =
@@ -75,10 +77,10 @@ int runExport(const Args& args, std::ostream& out, std::ostream&) {
         else
             takeProjectArgument(args[i], projectPath);
     }
-    if (format.empty()) throw UsageError{"no format given (px4, px4-script, ardupilot)"};
+    if (format.empty()) throw UsageError{"no format given (px4, px4-script, ardupilot, sdf)"};
     if (projectPath.empty()) throw UsageError{"no project given"};
-    if (format != "px4" && format != "px4-script" && format != "ardupilot")
-        throw UsageError{"unknown format '" + format + "' (px4, px4-script, ardupilot)"};
+    if (format != "px4" && format != "px4-script" && format != "ardupilot" && format != "sdf")
+        throw UsageError{"unknown format '" + format + "' (px4, px4-script, ardupilot, sdf)"};
     refuseOutputIsInput(target, projectPath);
     const Project project = loadProject(projectPath);
     std::string text;
@@ -86,8 +88,10 @@ int runExport(const Args& args, std::ostream& out, std::ostream&) {
         text = exchange::exportPx4(project.airframe, exchange::Px4Format::QgcParameterFile);
     else if (format == "px4-script")
         text = exchange::exportPx4(project.airframe, exchange::Px4Format::ParamScript);
-    else
+    else if (format == "ardupilot")
         text = exchange::exportArdupilot(project.airframe);
+    else
+        text = exchange::exportSdf(project.airframe);
     writeOutput(target, text, out);
     return kExitOk;
 }

@@ -3,4 +3,5 @@ target_sources(mavrisk_core PRIVATE
   exchange.cpp
   px4.cpp
   ardupilot.cpp
+  sdf.cpp
 )

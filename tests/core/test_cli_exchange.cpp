@@ -127,6 +127,18 @@ private slots:
         QCOMPARE(cli({"import", "px4", px4Data("quad_x.sh"), "-o", out, "--arm-length", "1"}).exitCode, 2);
     }
 
+    void sdfExport() {
+        QTemporaryDir dir;
+        const QString sdf = dir.filePath("octo.sdf");
+        const Run r = cli({"export", "sdf", project("octo-pnpnpnpn"), "-o", sdf});
+        QCOMPARE(r.exitCode, 0);
+        const QByteArray text = readFile(sdf);
+        QCOMPARE(text.count("<plugin name=\"rotor_"), 8);
+        QVERIFY(text.contains("<motorConstant>8.5485e-06</motorConstant>"));
+        QVERIFY(text.contains("<turningDirection>cw</turningDirection>"));
+        QVERIFY(text.endsWith("</sdf>\n"));
+    }
+
     void outputThatIsTheInputIsRefused() {
         QTemporaryDir dir;
         const QString p = dir.filePath("p.json");

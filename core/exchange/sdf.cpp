@@ -1,0 +1,156 @@
+#include "core/exchange/sdf.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.h"
+#include "core/exchange/exchange.h"
+
+namespace mavrisk::exchange {
+
+namespace {
+
+std::string xmlEscaped(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        switch (c) {
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            case '\'':
+                out += "&apos;";
+                break;
+            default:
+                out += c;
+        }
+    }
+    return out;
+}
+
+// XML comments may not contain "--".
+std::string commentSafe(std::string s) {
+    for (std::size_t i; (i = s.find("--")) != std::string::npos;) s.replace(i, 2, "- -");
+    return s;
+}
+
+std::string num(double v) { return exactNumber(v + 0.0); }
+
+}  // namespace
+
+void sdfRollPitchOfAxis(const Eigen::Vector3d& a, double& roll, double& pitch) {
+    // Rz(0) Ry(pitch) Rx(roll) e_z = (cos r sin p, -sin r, cos r cos p).
+    roll = std::atan2(-a.y(), std::hypot(a.x(), a.z()));
+    pitch = std::atan2(a.x(), a.z());
+}
+
+std::string exportSdf(const Airframe& airframe, const SdfSettings& s) {
+    validateAirframe(airframe);
+    const int n = airframe.rotorCount();
+    const double baseMass = airframe.mass_kg - n * s.rotorLinkMass_kg;
+    if (!(s.rotorLinkMass_kg > 0) || baseMass <= 0)
+        throw ValidationError("airframe.mass", num(airframe.mass_kg) + " kg does not exceed the " + std::to_string(n) +
+                                                   " rotor links of " + num(s.rotorLinkMass_kg) + " kg");
+    // A rotor link needs an inertia: the project's rotor inertia, or the PX4 iris propeller's.
+    const double izz = airframe.rotorInertia_kgm2 > 0 ? airframe.rotorInertia_kgm2 : 2.74004e-4;
+    const std::string model = xmlEscaped(s.modelName.empty() ? airframe.name : s.modelName);
+    std::ostringstream out;
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<!-- Gazebo model of '" << commentSafe(xmlEscaped(airframe.name)) << "', written by MAV Risk Studio.\n"
+        << "     Frame x forward, y left, z up (the project's and Gazebo's). One MulticopterMotorModel per rotor:\n"
+        << "     thrust = motorConstant omega^2 along the rotor link's z (the thrust axis), drag torque =\n"
+        << "     momentConstant thrust, against the turning direction. The rotor links' masses ("
+        << num(s.rotorLinkMass_kg) << " kg each)\n"
+        << "     are taken from base_link so the model weighs " << num(airframe.mass_kg)
+        << " kg. Add the sensor and MAVLink plugins of\n"
+        << "     a PX4 model (e.g. iris); with its mavlink_interface channels at input_offset 0,\n"
+        << "     zero_position_armed 0 and input_scaling = maxRotVelocity, PX4's command u gives\n"
+        << "     omega = u maxRotVelocity, so thrust = CT u^2 with the CT of mavrisk export px4. -->\n"
+        << "<sdf version=\"1.6\">\n"
+        << "  <model name=\"" << model << "\">\n"
+        << "    <link name=\"base_link\">\n"
+        << "      <pose>0 0 0 0 0 0</pose>\n"
+        << "      <inertial>\n"
+        << "        <pose>0 0 0 0 0 0</pose>\n"
+        << "        <mass>" << num(baseMass) << "</mass>\n"
+        << "        <inertia>\n"
+        << "          <ixx>" << num(airframe.inertia_kgm2[0]) << "</ixx>\n"
+        << "          <ixy>0</ixy>\n"
+        << "          <ixz>0</ixz>\n"
+        << "          <iyy>" << num(airframe.inertia_kgm2[1]) << "</iyy>\n"
+        << "          <iyz>0</iyz>\n"
+        << "          <izz>" << num(airframe.inertia_kgm2[2]) << "</izz>\n"
+        << "        </inertia>\n"
+        << "      </inertial>\n"
+        << "    </link>\n";
+    for (int i = 0; i < n; ++i) {
+        const Rotor& r = airframe.rotors[i];
+        double roll = 0, pitch = 0;
+        sdfRollPitchOfAxis(r.axis.normalized(), roll, pitch);
+        const std::string link = "rotor_" + std::to_string(i);
+        out << "    <link name=\"" << link << "\">\n"
+            << "      <pose>" << num(r.position_m.x()) << " " << num(r.position_m.y()) << " " << num(r.position_m.z())
+            << " " << num(roll) << " " << num(pitch) << " 0</pose>\n"
+            << "      <inertial>\n"
+            << "        <pose>0 0 0 0 0 0</pose>\n"
+            << "        <mass>" << num(s.rotorLinkMass_kg) << "</mass>\n"
+            << "        <inertia>\n"
+            << "          <ixx>" << num(izz / 2) << "</ixx>\n"
+            << "          <ixy>0</ixy>\n"
+            << "          <ixz>0</ixz>\n"
+            << "          <iyy>" << num(izz / 2) << "</iyy>\n"
+            << "          <iyz>0</iyz>\n"
+            << "          <izz>" << num(izz) << "</izz>\n"
+            << "        </inertia>\n"
+            << "      </inertial>\n"
+            << "    </link>\n"
+            << "    <joint name=\"" << link << "_joint\" type=\"revolute\">\n"
+            << "      <child>" << link << "</child>\n"
+            << "      <parent>base_link</parent>\n"
+            << "      <axis>\n"
+            << "        <xyz>0 0 1</xyz>\n"
+            << "        <limit>\n"
+            << "          <lower>-1e+16</lower>\n"
+            << "          <upper>1e+16</upper>\n"
+            << "        </limit>\n"
+            << "        <dynamics>\n"
+            << "          <spring_reference>0</spring_reference>\n"
+            << "          <spring_stiffness>0</spring_stiffness>\n"
+            << "        </dynamics>\n"
+            << "      </axis>\n"
+            << "    </joint>\n";
+    }
+    for (int i = 0; i < n; ++i) {
+        const Rotor& r = airframe.rotors[i];
+        const std::string link = "rotor_" + std::to_string(i);
+        out << "    <plugin name=\"" << link << "_motor_model\" filename=\"libgazebo_motor_model.so\">\n"
+            << "      <robotNamespace></robotNamespace>\n"
+            << "      <jointName>" << link << "_joint</jointName>\n"
+            << "      <linkName>" << link << "</linkName>\n"
+            << "      <turningDirection>" << (r.spin == Spin::CCW ? "ccw" : "cw") << "</turningDirection>\n"
+            << "      <timeConstantUp>" << num(s.timeConstantUp_s) << "</timeConstantUp>\n"
+            << "      <timeConstantDown>" << num(s.timeConstantDown_s) << "</timeConstantDown>\n"
+            << "      <maxRotVelocity>" << num(r.omegaMax_radps) << "</maxRotVelocity>\n"
+            << "      <motorConstant>" << num(r.thrustCoefficient) << "</motorConstant>\n"
+            << "      <momentConstant>" << num(r.dragCoefficient / r.thrustCoefficient) << "</momentConstant>\n"
+            << "      <commandSubTopic>/gazebo/command/motor_speed</commandSubTopic>\n"
+            << "      <motorNumber>" << i << "</motorNumber>\n"
+            << "      <rotorDragCoefficient>0</rotorDragCoefficient>\n"
+            << "      <rollingMomentCoefficient>0</rollingMomentCoefficient>\n"
+            << "      <motorSpeedPubTopic>/motor_speed/" << i << "</motorSpeedPubTopic>\n"
+            << "      <rotorVelocitySlowdownSim>" << num(s.rotorVelocitySlowdownSim) << "</rotorVelocitySlowdownSim>\n"
+            << "    </plugin>\n";
+    }
+    out << "  </model>\n</sdf>\n";
+    return out.str();
+}
+
+}  // namespace mavrisk::exchange
