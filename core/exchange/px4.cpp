@@ -159,6 +159,7 @@ ImportResult importPx4(const std::string& text, const std::string& source, const
     std::vector<std::array<std::optional<double>, 8>> values(n);
     std::vector<std::array<int, 8>> lines(n);
     std::vector<bool> seen(n, false);
+    int unusedSlots = 0;
     for (const auto& [name, p] : params) {
         if (name.rfind("CA_ROTOR", 0) != 0 || name == "CA_ROTOR_COUNT") continue;
         const auto underscore = name.find('_', 8);
@@ -172,6 +173,11 @@ ImportResult importPx4(const std::string& text, const std::string& source, const
         if (f < 0) {
             result.notes.push_back(name + " (line " + std::to_string(p.line) +
                                    ") is not part of the fixed geometry; ignored");
+            continue;
+        }
+        if (i >= n && detected == 0) {
+            // A vehicle's full parameter dump lists every rotor slot PX4 has, used or not.
+            ++unusedSlots;
             continue;
         }
         if (i >= n)
@@ -250,6 +256,9 @@ ImportResult importPx4(const std::string& text, const std::string& source, const
     if (!settings.omegaMax_radps && !settings.thrustCoefficient)
         result.notes.push_back("omega_max not given: " + exactNumber(kDefaultOmegaMax) +
                                " rad/s (b = CT / omega_max^2)");
+    if (unusedSlots > 0)
+        result.notes.push_back(std::to_string(unusedSlots) + " parameters of rotor slots at or above CA_ROTOR_COUNT " +
+                               std::to_string(n) + " were ignored (a parameter dump lists every slot)");
     if (ignoredLines > 0)
         result.notes.push_back(std::to_string(ignoredLines) + " script lines without 'param set' were ignored");
     return result;

@@ -21,8 +21,9 @@ std::string exportPx4(const Airframe& airframe, Px4Format format);
 
 // Reads either format (detected from the first line that is not blank or a comment). Parameters
 // a file does not set take PX4's defaults (PX/PY/PZ/AX/AY 0, AZ -1, CT 6.5, KM 0.05); other
-// parameters are ignored. Errors (ValidationError, "SOURCE:LINE: PARAMETER: problem"): a
-// missing or out-of-range CA_ROTOR_COUNT, a rotor index at or above it, a rotor below it with no
+// parameters are ignored, and so are, in a QGC file (a vehicle's full dump lists every rotor slot),
+// rotor indices at or above CA_ROTOR_COUNT. Errors (ValidationError, "SOURCE:LINE: PARAMETER: problem"): a
+// missing or out-of-range CA_ROTOR_COUNT, in a script a rotor index at or above it, a rotor below it with no
 // parameter, a parameter set twice, a value that is not a number, a zero axis, CT <= 0, KM = 0.
 ImportResult importPx4(const std::string& text, const std::string& source, const ImportSettings& settings);
 

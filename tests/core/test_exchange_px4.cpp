@@ -191,6 +191,22 @@ private slots:
         QCOMPARE(qgc.airframe.rotors[0].omegaMax_radps, kDefaultOmegaMax);
     }
 
+    void qgcDumpWithUnusedRotorSlots() {
+        // A vehicle's parameter dump has every CA_ROTORn_* slot PX4 knows, beyond CA_ROTOR_COUNT too.
+        std::string dump = dataFile("quad_x.params");
+        dump += "1\t1\tCA_ROTOR4_PX\t0\t9\n1\t1\tCA_ROTOR4_KM\t0.05\t9\n1\t1\tCA_ROTOR7_AZ\t-1\t9\n";
+        const ImportResult r = importPx4(dump, "dump.params", ImportSettings{});
+        QCOMPARE(r.airframe.rotorCount(), 4);
+        QVERIFY(std::any_of(r.notes.begin(), r.notes.end(), [](const std::string& n) {
+            return n ==
+                   "3 parameters of rotor slots at or above CA_ROTOR_COUNT 4 were ignored (a parameter dump lists "
+                   "every slot)";
+        }));
+        // In a script the same line is a mistake.
+        expectRejected(dataFile("quad_x.sh") + "param set-default CA_ROTOR4_PX 0\n",
+                       "bad.params:17: CA_ROTOR4_PX: names rotor 4 but CA_ROTOR_COUNT is 4 (rotors 0..3)");
+    }
+
     void thrustCoefficientInsteadOfOmegaMax() {
         ImportSettings s;
         s.thrustCoefficient = 6.5 / (800.0 * 800.0);
