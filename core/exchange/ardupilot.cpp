@@ -92,7 +92,10 @@ std::string factorText(double v) {
 std::string exportArdupilot(const Airframe& airframe) {
     const std::vector<MotorFactors> motors = ardupilotFactors(airframe);
     std::ostringstream out;
-    out << "-- ArduPilot scripting motor matrix of '" << airframe.name << "', written by MAV Risk Studio.\n"
+    std::string name = airframe.name;  // one comment line whatever the name holds
+    std::replace_if(
+        name.begin(), name.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+    out << "-- ArduPilot scripting motor matrix of '" << name << "', written by MAV Risk Studio.\n"
         << "-- Use with FRAME_CLASS = 15 (Scripting Matrix): copy to the APM/scripts folder, SCR_ENABLE = 1.\n"
         << "-- Factors as AP_MotorsMatrix::normalise_rpy_factors leaves them (largest |roll|, |pitch|, |yaw|\n"
         << "-- 0.5, largest throttle 1): roll = tau_x, pitch = -tau_y, yaw = -tau_z, throttle = T of the\n"

@@ -61,7 +61,9 @@ std::string exportSdf(const Airframe& airframe, const SdfSettings& s) {
                                                    " rotor links of " + num(s.rotorLinkMass_kg) + " kg");
     // A rotor link needs an inertia: the project's rotor inertia, or the PX4 iris propeller's.
     const double izz = airframe.rotorInertia_kgm2 > 0 ? airframe.rotorInertia_kgm2 : 2.74004e-4;
-    const std::string model = xmlEscaped(s.modelName.empty() ? airframe.name : s.modelName);
+    const std::string model = xmlEscaped(!s.modelName.empty()     ? s.modelName
+                                         : !airframe.name.empty() ? airframe.name
+                                                                  : "airframe");
     std::ostringstream out;
     out << "<?xml version=\"1.0\"?>\n"
         << "<!-- Gazebo model of '" << commentSafe(xmlEscaped(airframe.name)) << "', written by MAV Risk Studio.\n"

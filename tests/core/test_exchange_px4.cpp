@@ -114,6 +114,13 @@ private slots:
         QCOMPARE(projects, 5);
     }
 
+    void aNameOnSeveralLinesStaysInItsComment() {
+        Airframe a = loadProject(MAVRISK_SOURCE_DIR "/projects/quad-pnpn.json").airframe;
+        a.name = "quad\n1\t1\tCA_ROTOR_COUNT\t9\t6";
+        const ImportResult back = importPx4(exportPx4(a, Px4Format::QgcParameterFile), "x", settingsOf(a));
+        QCOMPARE(back.airframe.rotorCount(), 4);
+    }
+
     void roundTripOfACantedFrameWithUnequalRotors() {
         // Tilted axes, rotors off the plane and unequal b, d: the axis maps like a position.
         Airframe a = loadProject(MAVRISK_SOURCE_DIR "/projects/hexa-ppnnpn.json").airframe;
