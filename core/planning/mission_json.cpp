@@ -181,7 +181,7 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
         const json& c = j.at("scp");
         if (!c.is_object()) throw ValidationError(sp, "must be an object, got " + jf::describe(c));
         jf::rejectUnknownKeys(c, {"max_iterations", "trust_radius", "objective_tolerance"}, sp);
-        s.scp.maxIterations = requireInt(c, "max_iterations", sp, s.scp.maxIterations);
+        s.scp.maxIterations = requireInt(c, "max_iterations", sp, s.scp.maxIterations, 1, 10000);
         s.scp.trustRadius = jf::optionalNumber(c, "trust_radius", sp, s.scp.trustRadius);
         s.scp.objectiveTolerance = jf::optionalNumber(c, "objective_tolerance", sp, s.scp.objectiveTolerance);
     }

@@ -9,3 +9,8 @@ add_dependencies(test_cli mavrisk)
 # Hardening (issue 11): every reproducer through the real executable.
 mavrisk_add_test(test_hardening SOURCES test_hardening.cpp LABELS core)
 add_dependencies(test_hardening mavrisk)
+mavrisk_add_test(test_exchange_px4 SOURCES test_exchange_px4.cpp LIBS mavrisk_core LABELS core)
+mavrisk_add_test(test_cli_exchange SOURCES test_cli_exchange.cpp LIBS mavrisk_core LABELS core)
+add_dependencies(test_cli_exchange mavrisk)
+mavrisk_add_test(test_exchange_ardupilot SOURCES test_exchange_ardupilot.cpp LIBS mavrisk_core LABELS core)
+mavrisk_add_test(test_exchange_sdf SOURCES test_exchange_sdf.cpp LIBS mavrisk_core LABELS core)
