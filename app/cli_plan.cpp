@@ -21,7 +21,7 @@ const char* kHelp =
     "with the risk-insensitive (RIP), risk-conservative (RCP, one per mode and all modes at once),\n"
     "risk-sensitive (RSP) and iterated risk-sensitive (RSP*) planners, following the design steps\n"
     "(a)-(f) of Sec. 5.3, and compares them at one mission time.\n"
-    "  --modes LIST     fault modes of interest, comma-separated names (M1,M16; partial: M3@40%)\n"
+    "  --modes LIST     fault modes of interest, comma-separated names (M1,M16,2+5; partial: M3:40%)\n"
     "  --all-single     every single rotor fault (default when the project names no modes)\n"
     "  --all-double     every double rotor fault\n"
     "  --planner P      report RIP plus only this planner family (default all)\n"
@@ -33,16 +33,6 @@ const char* kHelp =
     "                   the studio shows and reports); FILE may be PROJECT itself. The planner block's\n"
     "                   modes are set to the modes planned, so the studio knows the result is current.\n"
     "Without --json/--csv readable tables (like the paper's Tables 8-13) are printed.\n";
-
-std::vector<std::string> splitModes(const std::string& list) {
-    // "M1,M16" -> {"M1", "M16"}; rotor-list specs ("1,6") need the M form here.
-    std::vector<std::string> out;
-    std::stringstream ss(list);
-    std::string item;
-    while (std::getline(ss, item, ','))
-        if (!item.empty()) out.push_back(item);
-    return out;
-}
 
 }  // namespace
 
@@ -99,7 +89,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     planning::DesignSettings design = projectDesignSettings(project);
     if (!modeList.empty()) {
         design.modes.clear();
-        for (const std::string& s : splitModes(modeList)) design.modes.push_back(parseFaultSpec(s, rotors));
+        design.modes = parseFaultList(modeList, rotors);
     } else if (modeOrder) {
         design.modes.clear();
         for (const FaultCase& f : enumerateFaultCases(rotors, modeOrder))
@@ -120,7 +110,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     Project planned = project;
     planned.planner = block;
     planned.planner->modes.clear();
-    for (const FaultCase& f : design.modes) planned.planner->modes.push_back(f.name());
+    for (const FaultCase& f : design.modes) planned.planner->modes.push_back(f.spec());
     planned.design = std::make_shared<const planning::StoredDesign>(runProjectDesign(planned, design));
     const planning::DesignResult& result = planned.design->result;
     if (!saveTarget.empty()) saveProject(planned, saveTarget);

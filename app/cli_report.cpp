@@ -40,7 +40,7 @@ const char* kHelp =
     "                          planner block, all single faults when it names no modes; ~1-3 s)\n"
     "  --simulate PLANNER      fly that planner's plan (RIP, \"RCP M1\", RSP, RSP*, ...) in closed loop\n"
     "                          with the project's simulation settings and report the flight\n"
-    "  --fault SPEC@TIME       the fault of that flight, e.g. M3@8.5, 1,6@4 or 3:0.4@8.5 (rotor 3 at 40 %) [s]\n"
+    "  --fault SPEC@TIME       the fault of that flight, e.g. M3@8.5, 1,6@4 or 3:40%@8.5 (rotor 3 at 40 %) [s]\n"
     "                          (default: the plan's worst single fault at its worst moment, the most\n"
     "                          negative readiness margin)\n"
     "  --attitude-reference R  controller of that flight: small-angle (the paper's eq. 26) or exact\n"
@@ -54,14 +54,6 @@ const char* kHelp =
     "platform by itself, leaves that picture out and says so in the report (run it as\n"
     "`xvfb-run -a mavrisk report ...` to have it on a machine without a display).\n"
     "Exit codes: 0 written, 1 bad input (project, planner, fault, unwritable path), 2 usage.\n";
-
-double parseTime(const std::string& text, const std::string& what) {
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0)
-        throw UsageError{what + " needs a time >= 0 in seconds, got '" + text + "'"};
-    return v;
-}
 
 }  // namespace
 
@@ -97,15 +89,11 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
 
     Project project = loadProject(projectPath);
     const int rotors = project.airframe.rotorCount();
-    // Parse the fault before any long work: "3:0.4@8.5" is rotor 3 at 40 % from 8.5 s.
+    // Parse the fault before any long work: "3:0.4@8.5" is rotor 3 at 40 % from 8.5 s (core/faults.h).
     std::optional<std::pair<FaultCase, double>> fault;
     if (!faultSpec.empty()) {
-        const auto at = faultSpec.rfind('@');
-        if (at == std::string::npos || at == 0)
-            throw UsageError{"--fault needs SPEC@TIME (e.g. M3@8.5 or 1,6@4), got '" + faultSpec + "'"};
-        fault.emplace(parseFaultSpec(faultSpec.substr(0, at), rotors),
-                      parseTime(faultSpec.substr(at + 1), "--fault " + faultSpec));
-        if (fault->first.order() == 0) throw ValidationError("--fault " + faultSpec, "names no failed rotor");
+        const TimedFault tf = parseTimedFault(faultSpec, rotors, "--fault");
+        fault.emplace(tf.fault, tf.time_s);
     }
 
     // Qt: the offscreen platform unless there is a display (the figures need no GL).

@@ -23,7 +23,7 @@ namespace mavrisk::cli {
 namespace {
 
 const char* kHelp =
-    "Usage: mavrisk simulate PROJECT [--plan NAME [--worst-fault]] [--fault ROTOR@TIME[:CAPACITY]]...\n"
+    "Usage: mavrisk simulate PROJECT [--plan NAME [--worst-fault]] [--fault FAULT@TIME]...\n"
     "                        [--no-estimation] [--allocation pinv|bvls]\n"
     "                        [--attitude-reference small-angle|exact] [--max-tilt DEG]\n"
     "                        [--duration S] [--csv FILE|-] [--json FILE|-]\n"
@@ -42,8 +42,9 @@ const char* kHelp =
     "  --worst-fault     with --plan: the worst single fault at the worst moment of that plan (the\n"
     "                    mode and sample with the most negative readiness margin) is injected;\n"
     "                    added to any --fault events\n"
-    "  --fault R@T[:C]   rotor R (from 1) keeps capacity C (default 0: failed) from time T [s];\n"
-    "                    repeatable; replaces the fault events of the project's simulation block\n"
+    "  --fault F@T       fault F from time T [s]: 3@5 (rotor 3 fails at 5 s), 1,6@4 (rotors 1 and\n"
+    "                    6), 3:0.4@5 or 3:40%@5 (rotor 3 keeps 40 % of its capacity); the grammar of\n"
+    "                    every fault option; repeatable; replaces the project's fault events\n"
     "  --no-estimation   fault-ignorant controller (no RLS; the allocation assumes healthy rotors)\n"
     "  --allocation M    pinv: pseudo-inverse, clipped (eq. 42, default); bvls: exact bounded\n"
     "                    least squares (eq. 31)\n"
@@ -62,32 +63,6 @@ double parseNumber(const std::string& text, const std::string& what) {
     if (text.empty() || *end != '\0' || !std::isfinite(v))
         throw UsageError{what + " needs a number, got '" + text + "'"};
     return v;
-}
-
-sim::FaultEvent parseFault(const std::string& spec, int rotorCount) {
-    const auto at = spec.find('@');
-    if (at == std::string::npos || at == 0)
-        throw UsageError{"--fault needs ROTOR@TIME[:CAPACITY] (e.g. 3@5 or 3@5:0.4), got '" + spec + "'"};
-    const std::string rotorText = spec.substr(0, at);
-    std::string timeText = spec.substr(at + 1), capacityText;
-    if (const auto colon = timeText.find(':'); colon != std::string::npos) {
-        capacityText = timeText.substr(colon + 1);
-        timeText = timeText.substr(0, colon);
-    }
-    char* end = nullptr;
-    const long rotor = std::strtol(rotorText.c_str(), &end, 10);
-    if (*end != '\0')
-        throw UsageError{"--fault " + spec + ": the rotor must be a whole number, got '" + rotorText + "'"};
-    sim::FaultEvent ev;
-    ev.rotor = static_cast<int>(rotor) - 1;
-    ev.time_s = parseNumber(timeText, "--fault " + spec + ": the time");
-    ev.capacity = capacityText.empty() ? 0.0 : parseNumber(capacityText, "--fault " + spec + ": the capacity");
-    if (rotor < 1 || rotor > rotorCount)
-        throw ValidationError("--fault " + spec, "rotor " + rotorText + " does not exist (the airframe has " +
-                                                     std::to_string(rotorCount) + " rotors, numbered from 1)");
-    if (ev.time_s < 0) throw ValidationError("--fault " + spec, "the time must not be negative");
-    if (ev.capacity < 0 || ev.capacity > 1) throw ValidationError("--fault " + spec, "the capacity must be in [0, 1]");
-    return ev;
 }
 
 std::string fmt(const char* f, double v) {
@@ -243,7 +218,9 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
     if (!faultSpecs.empty()) {
         setup.settings.faults.clear();
         for (const std::string& f : faultSpecs)
-            setup.settings.faults.push_back(parseFault(f, project.airframe.rotorCount()));
+            for (const sim::FaultEvent& ev :
+                 sim::faultEvents(parseTimedFault(f, project.airframe.rotorCount(), "--fault")))
+                setup.settings.faults.push_back(ev);
     }
     if (noEstimation) setup.settings.estimation.enabled = false;
     if (!allocation.empty()) setup.settings.allocation = sim::parseAllocationMethod(allocation, "--allocation");

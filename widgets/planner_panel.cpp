@@ -36,86 +36,6 @@
 
 namespace mavrisk::widgets {
 
-// ---------------------------------------------------------------- fault mode lists
-
-namespace {
-
-std::string trimmed(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t");
-    if (b == std::string::npos) return {};
-    return s.substr(b, s.find_last_not_of(" \t") - b + 1);
-}
-
-// One '+'-part: "M4@40%", "4@0.4", or a parseFaultSpec spec.
-FaultCase parsePart(const std::string& part, int rotorCount) {
-    const auto at = part.find('@');
-    if (at == std::string::npos) return parseFaultSpec(part, rotorCount);
-    std::string rotor = trimmed(part.substr(0, at)), cap = trimmed(part.substr(at + 1));
-    if (!rotor.empty() && (rotor[0] == 'M' || rotor[0] == 'm')) rotor = rotor.substr(1);
-    const bool percent = !cap.empty() && cap.back() == '%';
-    if (percent) cap.pop_back();
-    char* end = nullptr;
-    const double v = std::strtod(cap.c_str(), &end);
-    if (cap.empty() || *end != '\0' || !std::isfinite(v))
-        throw ValidationError("capacity '" + part.substr(at + 1) + "'", "is not a number (write M4@40% or 4@0.4)");
-    const double capacity = percent ? v / 100.0 : v;
-    std::ostringstream spec;
-    spec << rotor << ":" << capacity;
-    return parseFaultSpec(spec.str(), rotorCount);
-}
-
-}  // namespace
-
-std::vector<FaultCase> parseFaultModeList(const std::string& text, int rotorCount) {
-    std::vector<FaultCase> out;
-    std::stringstream ss(text);
-    int item = 0;
-    for (std::string raw; std::getline(ss, raw, ',');) {
-        const std::string spec = trimmed(raw);
-        if (spec.empty()) continue;
-        ++item;
-        const std::string where = "fault modes, item " + std::to_string(item) + " '" + spec + "'";
-        try {
-            FaultCase fc;
-            std::stringstream parts(spec);
-            for (std::string part; std::getline(parts, part, '+');) {
-                const FaultCase p = parsePart(trimmed(part), rotorCount);
-                for (const RotorFault& f : p.faults) {
-                    for (const RotorFault& g : fc.faults)
-                        if (g.rotor == f.rotor)
-                            throw ValidationError("", "rotor " + std::to_string(f.rotor + 1) + " is named twice");
-                    fc.faults.push_back(f);
-                }
-            }
-            std::sort(fc.faults.begin(), fc.faults.end(),
-                      [](const RotorFault& a, const RotorFault& b) { return a.rotor < b.rotor; });
-            for (const FaultCase& o : out)
-                if (o.name() == fc.name()) throw ValidationError("", "repeats an earlier item");
-            out.push_back(fc);
-        } catch (const ValidationError& e) {
-            throw ValidationError(where, e.field().empty() ? e.what() : std::string(e.what()));
-        }
-    }
-    if (out.empty()) throw ValidationError("fault modes", "the list is empty; give at least one mode (e.g. M1)");
-    return out;
-}
-
-std::string faultModeListText(const std::vector<FaultCase>& modes) {
-    std::string out;
-    for (const FaultCase& f : modes) out += (out.empty() ? "" : ", ") + f.name();
-    return out;
-}
-
-std::string storableFaultSpec(const FaultCase& fault) {
-    bool partial = false;
-    for (const RotorFault& f : fault.faults) partial = partial || f.capacity > 0;
-    if (!partial) return fault.name();
-    std::ostringstream os;
-    for (std::size_t i = 0; i < fault.faults.size(); ++i)
-        os << (i ? "," : "") << fault.faults[i].rotor + 1 << ":" << fault.faults[i].capacity;
-    return os.str();
-}
-
 // ---------------------------------------------------------------- helpers
 
 namespace {
@@ -145,7 +65,7 @@ std::vector<FaultCase> ofOrder(int rotorCount, int order) {
 }
 std::vector<std::string> specsOf(const std::vector<FaultCase>& modes) {
     std::vector<std::string> out;
-    for (const FaultCase& f : modes) out.push_back(storableFaultSpec(f));
+    for (const FaultCase& f : modes) out.push_back(f.spec());
     return out;
 }
 
@@ -200,9 +120,9 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     choiceRow->addWidget(list_);
     listText_ = new QLineEdit;
     listText_->setObjectName("modesListText");
-    listText_->setPlaceholderText("M1, M3, 2+5, M4@40%");
+    listText_->setPlaceholderText("M1, M3, 2+5, M4:40%");
     listText_->setToolTip(
-        tr("Comma-separated modes: M1 (rotor 1 failed), M16 or 1+6 (rotors 1 and 6), M4@40% "
+        tr("Comma-separated modes: M1 (rotor 1 failed), M16 or 1+6 (rotors 1 and 6), M4:40% "
            "(rotor 4 at 40 % capacity)"));
     choiceRow->addWidget(listText_, 1);
     mv->addLayout(choiceRow);
@@ -431,7 +351,7 @@ void PlannerPanel::rebuildRotorBoxes(int rotorCount) {
             // Add or remove the single fault "M<r>" in the list.
             std::vector<FaultCase> modes;
             try {
-                modes = parseFaultModeList(listText_->text().toStdString(), document_->airframe().rotorCount());
+                modes = parseFaultList(listText_->text().toStdString(), document_->airframe().rotorCount());
             } catch (const Error&) {
             }
             const std::string name = "M" + std::to_string(r + 1);
@@ -439,7 +359,7 @@ void PlannerPanel::rebuildRotorBoxes(int rotorCount) {
                 std::remove_if(modes.begin(), modes.end(), [&](const FaultCase& f) { return f.name() == name; }),
                 modes.end());
             if (on) modes.push_back(parseFaultSpec(name, document_->airframe().rotorCount()));
-            setModeChoice(List, QString::fromStdString(faultModeListText(modes)));
+            setModeChoice(List, QString::fromStdString(faultListText(modes)));
         });
         rotorBoxes_.push_back(box);
     }
@@ -464,7 +384,7 @@ void PlannerPanel::refreshSettings() {
     const bool single = block.modes.empty() || names(modes) == names(ofOrder(rotors, 1));
     const bool dbl = rotors >= 2 && names(modes) == names(ofOrder(rotors, 2));
     (single ? allSingle_ : dbl ? allDouble_ : list_)->setChecked(true);
-    listText_->setText(QString::fromStdString(faultModeListText(modes)));
+    listText_->setText(QString::fromStdString(faultListText(modes)));
     for (int r = 0; r < rotors; ++r) {
         const std::string name = "M" + std::to_string(r + 1);
         rotorBoxes_[static_cast<std::size_t>(r)]->setChecked(
@@ -530,8 +450,8 @@ QString PlannerPanel::setModeChoice(ModeChoice choice, const QString& listText) 
             modes = ofOrder(rotors, 2);
             text = tr("Fault modes: all double faults");
         } else {
-            modes = parseFaultModeList(listText.toStdString(), rotors);
-            text = tr("Fault modes: %1").arg(QString::fromStdString(faultModeListText(modes)));
+            modes = parseFaultList(listText.toStdString(), rotors);
+            text = tr("Fault modes: %1").arg(QString::fromStdString(faultListText(modes)));
         }
     } catch (const Error& e) {
         const QString m = QString::fromStdString(e.what());
@@ -545,7 +465,7 @@ QString PlannerPanel::setModeChoice(ModeChoice choice, const QString& listText) 
 
 void PlannerPanel::applyListText() {
     if (refreshing_) return;
-    const QString current = QString::fromStdString(faultModeListText([&] {
+    const QString current = QString::fromStdString(faultListText([&] {
         try {
             const auto block = document_->plannerOrDefault();
             const int rotors = document_->airframe().rotorCount();

@@ -1,7 +1,7 @@
 #pragma once
 // Planner comparison (dock "Planner comparison"): step (a)'s fault modes of interest (all single,
-// all double, or a list such as "M1, M3, 2+5, M4@40%"), optional per-rotor failure probabilities
-// (FMEA), minimum-time search or a fixed time, RSP* rounds; the design procedure (b)-(f) runs in a
+// all double, or a list such as "M1, M3, 2+5, M4:40%; parsed by core/faults.h"), optional per-rotor failure
+// probabilities (FMEA), minimum-time search or a fixed time, RSP* rounds; the design procedure (b)-(f) runs in a
 // BackgroundJob on a snapshot of the project with progress naming the step and planner, and a
 // Cancel that stops at once. The result is stored in the project (Document::setDesign, undoable)
 // and shown as the paper's tables: minimum times (Tables 8, 10, 12), all planners at the
@@ -30,16 +30,6 @@ namespace mavrisk::widgets {
 class BackgroundJob;
 class Document;
 struct JobOutcome;
-
-// "M1, M3, 2+5, M4@40%" -> fault cases. Items are separated by commas; an item is a paper-style
-// name (M16 = rotors 1 and 6; M1-12 with 10+ rotors), rotors joined by '+' (2+5, M2+M5), a rotor
-// at a remaining capacity (M4@40% or 4@0.4), or anything parseFaultSpec accepts without commas
-// ("3:0.4", "healthy"). Throws ValidationError("fault modes, item 2 'M9'", ...) naming the item.
-std::vector<FaultCase> parseFaultModeList(const std::string& text, int rotorCount);
-// Fault cases back to the list's text (their names joined by ", ").
-std::string faultModeListText(const std::vector<FaultCase>& modes);
-// A spec for PlannerBlock.modes that parseFaultSpec reads back: "M16", "M1-12", "4:0.4".
-std::string storableFaultSpec(const FaultCase& fault);
 
 class PlannerPanel : public QWidget {
     Q_OBJECT

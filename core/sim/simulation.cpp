@@ -50,6 +50,12 @@ const char* crashReasonName(CrashReason r) {
     return "unknown";
 }
 
+std::vector<FaultEvent> faultEvents(const TimedFault& fault) {
+    std::vector<FaultEvent> out;
+    for (const RotorFault& f : fault.fault.faults) out.push_back({fault.time_s, f.rotor, f.capacity});
+    return out;
+}
+
 void validateSimulationSettings(const SimulationSettings& s, int rotorCount, const std::string& path) {
     const auto f = [&](const std::string& key) { return path.empty() ? key : path + "." + key; };
     requirePositive(s.step_s, f("step"));

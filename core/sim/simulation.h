@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/airframe.h"
+#include "core/faults.h"
 #include "core/progress.h"
 #include "core/sim/controller.h"
 #include "core/sim/plant.h"
@@ -21,7 +22,11 @@ struct FaultEvent {
     double time_s = 0;
     int rotor = 0;
     double capacity = 0;
+    bool operator==(const FaultEvent&) const = default;
 };
+
+// The events of a timed fault case: one per rotor, all at its time ("1,6@4" -> rotors 1 and 6 at 4 s).
+std::vector<FaultEvent> faultEvents(const TimedFault& fault);
 
 // Standard deviations of zero-mean Gaussian sensor noise (all 0: no noise).
 struct SensorNoise {

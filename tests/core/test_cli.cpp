@@ -81,7 +81,7 @@ private slots:
                                    "clockwise (seen from above) (0.98), roll torque right side down (0.15), pitch "
                                    "torque nose up (0.15) and more thrust (0.02)\""),
                  qPrintable(lines[1]));
-        QVERIFY(lines[2].startsWith("M3@40%,1,3,controllable,controllable,"));
+        QVERIFY(lines[2].startsWith("M3:40%,1,3,controllable,controllable,"));
     }
 
     void readableTableByDefault() {

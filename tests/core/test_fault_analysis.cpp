@@ -231,40 +231,6 @@ private slots:
         }
     }
 
-    void faultNamesAndSpecs_data() {
-        QTest::addColumn<QString>("spec");
-        QTest::addColumn<int>("rotors");
-        QTest::addColumn<QString>("name");
-        QTest::newRow("pair") << "1,6" << 8 << "M16";
-        QTest::newRow("paper name") << "M16" << 8 << "M16";
-        QTest::newRow("unsorted") << "6,1" << 8 << "M16";
-        QTest::newRow("partial") << "3:0.4" << 8 << "M3@40%";
-        QTest::newRow("healthy") << "healthy" << 8 << "healthy";
-        QTest::newRow("two digit") << "1,12" << 12 << "M1-12";
-        QTest::newRow("two digit paper") << "M1-12" << 12 << "M1-12";
-    }
-    void faultNamesAndSpecs() {
-        QFETCH(QString, spec);
-        QFETCH(int, rotors);
-        QFETCH(QString, name);
-        QCOMPARE(QString::fromStdString(parseFaultSpec(spec.toStdString(), rotors).name()), name);
-    }
-
-    void badFaultSpecs_data() {
-        QTest::addColumn<QString>("spec");
-        QTest::newRow("rotor 0") << "0";
-        QTest::newRow("rotor 9 of 8") << "9";
-        QTest::newRow("letters") << "a,b";
-        QTest::newRow("capacity above 1") << "3:1.5";
-        QTest::newRow("capacity nan") << "3:nan";
-        QTest::newRow("twice") << "2,2";
-        QTest::newRow("empty") << "";
-    }
-    void badFaultSpecs() {
-        QFETCH(QString, spec);
-        QVERIFY_THROWS_EXCEPTION(ValidationError, parseFaultSpec(spec.toStdString(), 8));
-    }
-
     void enumerationCounts() {
         QCOMPARE(enumerateFaultCases(8, 3).size(), std::size_t(1 + 8 + 28 + 56));
         QCOMPARE(enumerateFaultCases(6, 2).size(), std::size_t(1 + 6 + 15));

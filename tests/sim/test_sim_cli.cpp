@@ -42,7 +42,7 @@ private slots:
         const Run r = mavrisk({"simulate", "--help"});
         QCOMPARE(r.code, 0);
         QVERIFY(r.out.startsWith("Usage: mavrisk simulate PROJECT"));
-        QVERIFY(r.out.contains("--fault R@T[:C]") && r.out.contains("--allocation"));
+        QVERIFY(r.out.contains("--fault F@T") && r.out.contains("--allocation"));
         QVERIFY(mavrisk({"--help"}).out.contains("simulate"));
     }
 
@@ -83,6 +83,21 @@ private slots:
         const QJsonObject oi = QJsonDocument::fromJson(ignorant.out.toUtf8()).object();
         QVERIFY(!oi["settings"].toObject()["estimation"].toObject()["enabled"].toBool());
         QVERIFY(oi["metrics"].toObject()["rms_position_error"].toDouble() > 2 * rms);
+    }
+
+    // The fault grammar of every option (core/faults.h): "1,3:40%@2" is rotor 1 failed and rotor 3
+    // at 40 % from 2 s, the same events `report --fault` flies.
+    void faultOptionUsesTheOneGrammar() {
+        const Run r = mavrisk({"simulate", kProject, "--fault", "1,3:40%@2", "--duration", "0.5", "--json", "-"});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        const QJsonArray faults =
+            QJsonDocument::fromJson(r.out.toUtf8()).object()["settings"].toObject()["faults"].toArray();
+        QCOMPARE(faults.size(), 2);
+        QCOMPARE(faults.at(0).toObject()["rotor"].toInt(), 1);
+        QCOMPARE(faults.at(0).toObject()["capacity"].toDouble(), 0.0);
+        QCOMPARE(faults.at(1).toObject()["rotor"].toInt(), 3);
+        QCOMPARE(faults.at(1).toObject()["capacity"].toDouble(), 0.4);
+        QCOMPARE(faults.at(1).toObject()["time"].toDouble(), 2.0);
     }
 
     // --plan flies a planner's plan (the default project stores no design: the design procedure
@@ -134,8 +149,10 @@ private slots:
         QTest::addColumn<int>("code");
         QTest::addColumn<QString>("mentions");
         QTest::newRow("unknown rotor") << QStringList{"--fault", "9@5"} << 1 << "rotor 9 does not exist";
-        QTest::newRow("capacity") << QStringList{"--fault", "2@5:1.5"} << 1 << "capacity";
-        QTest::newRow("fault syntax") << QStringList{"--fault", "3at5"} << 2 << "ROTOR@TIME";
+        QTest::newRow("capacity") << QStringList{"--fault", "2:1.5@5"} << 1 << "capacity '1.5' of rotor 2";
+        QTest::newRow("old fault form") << QStringList{"--fault", "2@5:0.4"} << 1
+                                        << "write the capacity before '@': 2:0.4@5";
+        QTest::newRow("fault syntax") << QStringList{"--fault", "3at5"} << 1 << "needs FAULT@TIME";
         QTest::newRow("allocation") << QStringList{"--allocation", "lsq"} << 2 << "pinv or bvls";
         QTest::newRow("duration") << QStringList{"--duration", "-3"} << 2 << "positive";
         QTest::newRow("unknown option") << QStringList{"--fast"} << 2 << "unknown option";

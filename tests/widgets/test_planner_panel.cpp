@@ -66,61 +66,14 @@ class TestPlannerPanel : public QObject {
 private slots:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
 
-    void faultModeListSyntax_data() {
-        QTest::addColumn<QString>("text");
-        QTest::addColumn<QString>("names");  // empty: refused
-        QTest::addColumn<QString>("message");
-        QTest::newRow("mixed") << "M1, M3, 2+5, M4@40%"
-                               << "M1, M3, M25, M4@40%"
-                               << "";
-        QTest::newRow("paper pair and fraction") << "M16, 3@0.5, m2+M7"
-                                                 << "M16, M3@50%, M27"
-                                                 << "";
-        QTest::newRow("rotor 9 of 8") << "M1, M9"
-                                      << ""
-                                      << "fault modes, item 2 'M9'";
-        QTest::newRow("rotor twice") << "2+2"
-                                     << ""
-                                     << "fault modes, item 1 '2+2': rotor 2 is named twice";
-        QTest::newRow("repeated") << "M1, M1"
-                                  << ""
-                                  << "fault modes, item 2 'M1': repeats an earlier item";
-        QTest::newRow("bad capacity") << "M4@lots"
-                                      << ""
-                                      << "fault modes, item 1 'M4@lots'";
-        QTest::newRow("empty") << " , "
-                               << ""
-                               << "fault modes: the list is empty";
-    }
-    void faultModeListSyntax() {
-        QFETCH(QString, text);
-        QFETCH(QString, names);
-        QFETCH(QString, message);
-        if (names.isEmpty()) {
-            try {
-                parseFaultModeList(text.toStdString(), 8);
-                QFAIL("accepted");
-            } catch (const ValidationError& e) {
-                QVERIFY2(QString::fromStdString(e.what()).startsWith(message), e.what());
-            }
-            return;
-        }
-        const std::vector<FaultCase> modes = parseFaultModeList(text.toStdString(), 8);
-        QCOMPARE(QString::fromStdString(faultModeListText(modes)), names);
-        // What the planner block stores reads back to the same cases.
-        for (const FaultCase& f : modes)
-            QCOMPARE(QString::fromStdString(parseFaultSpec(storableFaultSpec(f), 8).name()),
-                     QString::fromStdString(f.name()));
-    }
-
     void modeChoicesAreUndoableEdits() {
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         PlannerPanel panel(&doc);
         QCOMPARE(panel.modeChoice(), PlannerPanel::List);  // the project lists M1
-        QVERIFY(panel.setModeChoice(PlannerPanel::List, "M1, M3, 2+5, M4@40%").isEmpty());
+        QVERIFY(panel.setModeChoice(PlannerPanel::List, "M1, M3, 2+5, M4:40%").isEmpty());
         QCOMPARE(doc.project().planner->modes, (std::vector<std::string>{"M1", "M3", "M25", "4:0.4"}));
-        QCOMPARE(doc.undoStack()->undoText(), QString("Fault modes: M1, M3, M25, M4@40%"));
+        QCOMPARE(doc.undoStack()->undoText(), QString("Fault modes: M1, M3, M25, M4:40%"));
         QVERIFY(panel.findChild<QCheckBox*>("rotorMode3")->isChecked());
         QVERIFY(!panel.findChild<QCheckBox*>("rotorMode2")->isChecked());
         // The rotor check boxes edit the list.
