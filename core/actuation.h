@@ -9,7 +9,7 @@ namespace mavrisk {
 using ActuationMatrix = Eigen::Matrix<double, 4, Eigen::Dynamic>;
 
 // Column i = [b a; b (r x a) + s d a] per unit squared speed, a the unit thrust axis, s = +1 CW,
-// -1 CCW. For the paper's planar frames this is eq. (13) (with ERRATA.md's corrections).
+// -1 CCW. For the paper's planar frames this is eq. (13) (with the corrections of docs/paper-errata.md).
 ActuationMatrix actuationMatrix(const Airframe& airframe);
 
 // B = A diag(theta) (eq. 41).

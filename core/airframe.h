@@ -6,7 +6,7 @@
 
 namespace mavrisk {
 
-// Spin seen from above. The paper's P rotors are CCW, its N rotors CW (ERRATA.md).
+// Spin seen from above. The paper's P rotors are CCW, its N rotors CW (docs/paper-errata.md).
 enum class Spin { CW, CCW };
 
 const char* spinName(Spin s);  // "CW" / "CCW"

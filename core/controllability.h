@@ -72,7 +72,7 @@ struct HoverAnalysis {
     int facets = 0;        // distinct facets of the admissible set (within its affine hull)
     int setDimension = 0;  // 4 unless the set has no interior
     bool converged = true;
-    // The paper's tables print A Omega* - u_ref (ERRATA.md).
+    // The paper's tables print A Omega* - u_ref (docs/paper-errata.md).
     Eigen::Vector4d epPaperSign() const { return -ep; }
 };
 

@@ -9,7 +9,7 @@ namespace mavrisk {
 
 struct CornerHull {
     int dimension = 0;          // affine dimension of the corner images
-    int simplices = 0;          // triangulated boundary simplices (what convhulln reports; ERRATA.md)
+    int simplices = 0;          // triangulated boundary simplices (what convhulln reports; docs/paper-errata.md)
     int slivers = 0;            // near-zero-volume simplices dropped before merging
     std::vector<Facet> facets;  // distinct facets after merging coplanar simplices
 };

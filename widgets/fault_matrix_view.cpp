@@ -41,7 +41,7 @@ FaultMatrixView::FaultMatrixView(Document* document, QWidget* parent) : QWidget(
     sign_ = new QComboBox;
     sign_->addItem(tr("eq. (31): u_ref − AΩ*"));
     sign_->addItem(tr("paper tables: AΩ* − u_ref"));
-    sign_->setToolTip(tr("The paper's tables print the opposite of eq. (31)'s residual (ERRATA.md)"));
+    sign_->setToolTip(tr("The paper's tables print the opposite of eq. (31)'s residual (docs/paper-errata.md)"));
     controls->addWidget(sign_);
 
     controls->addSpacing(12);

@@ -210,7 +210,7 @@ QVariant FaultTableModel::headerData(int section, Qt::Orientation orientation, i
     if (role == Qt::DisplayRole) return headerText(section);
     if (role == Qt::ToolTipRole) {
         const QString sign = sign_ == Sign::Eq31 ? tr("sign of eq. (31): e_p = u_ref − A Ω*")
-                                                 : tr("paper's printed sign: A Ω* − u_ref (ERRATA.md)");
+                                                 : tr("paper's printed sign: A Ω* − u_ref (docs/paper-errata.md)");
         switch (section) {
             case FaultName:
                 return tr("Failed rotors (M16 = rotors 1 and 6 failed)");

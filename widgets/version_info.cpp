@@ -27,7 +27,7 @@ QString aboutHtml() {
                "<h3>MAV Risk Studio %1</h3>"
                "<p>Fault-tolerant multirotor design: rotor layouts, fault-dependent controllability and admissible "
                "sets after Osmić, Tahirović, Petrović (Automatika 61:2, 2020), with the corrections listed in "
-               "ERRATA.md.</p>"
+               "docs/paper-errata.md.</p>"
                "<table><tr><td>Qt</td><td>%2</td></tr><tr><td>VTK</td><td>%3</td></tr>"
                "<tr><td>CGAL</td><td>%4</td></tr><tr><td>NLopt</td><td>%5</td></tr>"
                "<tr><td>Eigen</td><td>%6</td></tr></table>")

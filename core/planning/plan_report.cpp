@@ -176,7 +176,7 @@ std::string designResultToText(const DesignResult& r, const ReportOptions& o) {
 
     os << "\nAll planners at T = " << f(r.comparisonTime_s, "%.2f")
        << " s (Tables 9, 11, 13); violations per mode as (sample, inequality) pairs / distinct samples,\n"
-          "over the distinct facets of each mode's set (ERRATA.md):\n";
+          "over the distinct facets of each mode's set (docs/paper-errata.md):\n";
     os << "  " << pad("planner", 30) << pad("feasible", 10) << pad("e_R [m]", 10) << pad("e_psi [rad]", 13);
     for (const ModeInfo& m : r.modes) os << pad(m.name, 10);
     os << "\n";

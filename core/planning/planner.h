@@ -66,7 +66,7 @@ struct ModeSet {
     std::string name;  // "healthy", "M1", "M16"
     FaultCase fault;
     AdmissibleSet set;
-    std::vector<Facet> inequalities;  // set.hRepresentation(): distinct facets (ERRATA.md)
+    std::vector<Facet> inequalities;  // set.hRepresentation(): distinct facets (docs/paper-errata.md)
 };
 ModeSet makeModeSet(const Airframe& airframe, const FaultCase& fault);
 

@@ -38,17 +38,17 @@ private slots:
         Eigen::MatrixXd quad(4, 4);
         quad << bq, bq, bq, bq, bq * l, 0, -bq * l, 0, 0, -bq * l, 0, bq * l, -dq, dq, -dq, dq;
         QTest::newRow("eq10 quad PNPN") << "quad-pnpn" << quad;
-        // Eq. (11) with its yaw row corrected to alternating -d, +d (ERRATA 2).
+        // Eq. (11) with its yaw row corrected to alternating -d, +d (docs/paper-errata.md, error 2).
         const double h = std::sqrt(3.0) / 2;
         Eigen::MatrixXd hexa(4, 6);
         hexa << b, b, b, b, b, b, b * l, b * l / 2, -b * l / 2, -b * l, -b * l / 2, b * l / 2, 0, -h * b * l,
             -h * b * l, 0, h * b * l, h * b * l, -d, d, -d, d, -d, d;
         QTest::newRow("eq11 hexa PNPNPN (corrected yaw row)") << "hexa-pnpnpn" << hexa;
-        // Eq. (12) with the tau_y signs of rotors 3 and 6 corrected (ERRATA 3): PPNNPN.
+        // Eq. (12) with the tau_y signs of rotors 3 and 6 corrected (docs/paper-errata.md, error 3): PPNNPN.
         Eigen::MatrixXd hexa2 = hexa;
         hexa2.row(3) << -d, -d, d, d, -d, d;
         QTest::newRow("eq12 hexa PPNNPN (corrected)") << "hexa-ppnnpn" << hexa2;
-        // Eq. (2) untransposed, N-rotor yaw entries d instead of d/2 (ERRATA 1): octo PNPNPNPN.
+        // Eq. (2) untransposed, N-rotor yaw entries d instead of d/2 (docs/paper-errata.md, error 1): octo PNPNPNPN.
         const double r = std::sqrt(2.0) / 2;
         Eigen::MatrixXd octo(4, 8);
         octo << b, b, b, b, b, b, b, b, b * l, r * b * l, 0, -r * b * l, -b * l, -r * b * l, 0, r * b * l, 0,

@@ -1,6 +1,6 @@
 // The fault tables of Sec. 3.3: every cell of the paper's Tables 1-7 (the printed value where exact
 // computation reproduces it, the exact value where it does not), the summary percentages, the
-// margins of ERRATA.md and the frames' symmetry.
+// margins of docs/paper-errata.md and the frames' symmetry.
 #include <QtTest>
 #include <fstream>
 #include <map>
@@ -98,7 +98,7 @@ private slots:
         QTest::newRow("hexa PPNNPN singles (M5, M6 stabilizable)") << "hexa-ppnnpn" << 1 << 6 << 4 << 4 << 0 << 2 << 0;
         QTest::newRow("octo PNPNPNPN singles") << "octo-pnpnpnpn" << 1 << 8 << 8 << 8 << 0 << 0 << 0;
         QTest::newRow("octo PPNNPPNN singles") << "octo-ppnnppnn" << 1 << 8 << 8 << 8 << 0 << 0 << 0;
-        // The paper prints 28 %: exactly none of PNPNPNPN's doubles lose control (ERRATA.md).
+        // The paper prints 28 %: exactly none of PNPNPNPN's doubles lose control (docs/paper-errata.md).
         QTest::newRow("octo PNPNPNPN doubles 0 of 28") << "octo-pnpnpnpn" << 2 << 28 << 28 << 28 << 0 << 0 << 0;
         QTest::newRow("octo PPNNPPNN doubles 4 of 28") << "octo-ppnnppnn" << 2 << 28 << 24 << 24 << 0 << 4 << 0;
     }
@@ -147,7 +147,7 @@ private slots:
         QTest::addColumn<int>("facets");
         QTest::addColumn<int>("hoverClass");
         const int controllable = static_cast<int>(HoverClass::Controllable);
-        // ERRATA.md: hover margins (N and N m mixed as in eq. 31).
+        // docs/paper-errata.md: hover margins (N and N m mixed as in eq. 31).
         QTest::newRow("healthy octo PNPNPNPN") << "octo-pnpnpnpn"
                                                << "healthy" << 0.2825 << 52 << controllable;
         QTest::newRow("healthy octo PPNNPPNN") << "octo-ppnnppnn"
@@ -190,7 +190,7 @@ private slots:
     }
 
     void degenerateSetsAreReported() {
-        // Hexa PNPNPN M14, M25, M36: controllable in the paper's sense but the set has no interior (ERRATA.md),
+        // Hexa PNPNPN M14, M25, M36: controllable in the paper's sense but the set has no interior (docs/paper-errata.md),
         // so hover is on its boundary: marginal.
         for (const char* f : {"M14", "M25", "M36"}) {
             const HoverAnalysis h = caseOf("hexa-pnpnpn", f);

@@ -119,7 +119,7 @@ private slots:
 
     void allSingleFaultsIntersectedAreFeasible() {
         // The paper says RCP cannot take all eight single faults at once ("an empty set"). Every
-        // single-fault set contains the hover wrench with margin 0.1773 (ERRATA.md), so their
+        // single-fault set contains the hover wrench with margin 0.1773 (docs/paper-errata.md), so their
         // intersection contains a ball around hover and slow enough missions are feasible.
         DesignSettings ds;
         for (int i = 1; i <= 8; ++i) ds.modes.push_back(parseFaultSpec("M" + std::to_string(i), 8));
@@ -176,7 +176,7 @@ private slots:
         QCOMPARE(QString::fromStdString(r.modes[0].name), QString("M1"));
         QVERIFY(std::abs(r.modes[0].probability - 0.01 * std::pow(0.99, 7)) < 1e-12);
         QCOMPARE(static_cast<int>(r.droppedModes.size()), 1);
-        QVERIFY(r.modes[0].hoverMargin > 0.17);  // 0.1773 (ERRATA.md)
+        QVERIFY(r.modes[0].hoverMargin > 0.17);  // 0.1773 (docs/paper-errata.md)
     }
 
     void cancellationStopsTheProcedure() {

@@ -282,7 +282,7 @@ private slots:
     }
 
     void unstabilizableModeIsInfeasible() {
-        // PPNNPPNN loses controllability with rotors 1 and 2 (ERRATA.md): hover is outside the set.
+        // PPNNPPNN loses controllability with rotors 1 and 2 (docs/paper-errata.md): hover is outside the set.
         // Starting and ending at rest, the mean wrench over the mission is hover, so no plan keeps
         // every sample inside the set. (With free ends the QP stays feasible by drifting away from
         // the waypoints; the deviation tolerance then rejects it.)
