@@ -1,12 +1,13 @@
 # The studio's widgets: Document + undo commands, editors, views, the VTK-in-Qt6 bridge and the
-# analysis worker. The main window lives here too so that tests can drive it; app/ stays thin.
+# typed background jobs (background_job.h). The main window lives here too so that tests can drive
+# it; app/ stays thin.
 find_package(Qt6 REQUIRED COMPONENTS Concurrent)
 
 add_library(mavrisk_widgets STATIC
   vtk_view.cpp
   document.cpp
   commands.cpp
-  analysis_worker.cpp
+  background_job.cpp
   rotor_layout_view.cpp
   rotor_table_model.cpp
   rotor_editor.cpp
@@ -37,9 +38,9 @@ target_link_libraries(mavrisk_widgets
          Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL Qt6::Charts Qt6::Svg Qt6::PrintSupport Qt6::Concurrent
          ${VTK_LIBRARIES}
   PRIVATE NLopt::nlopt)
-target_compile_definitions(mavrisk_widgets PRIVATE MAVRISK_RESOURCE_DIR="${MAVRISK_RESOURCE_DIR}")
 # CGAL's version header only (no CGAL code is compiled here).
 target_include_directories(mavrisk_widgets PRIVATE ${CGAL_INCLUDE_DIRS})
+target_compile_definitions(mavrisk_widgets PRIVATE MAVRISK_RESOURCE_DIR="${MAVRISK_RESOURCE_DIR}")
 vtk_module_autoinit(TARGETS mavrisk_widgets MODULES ${VTK_LIBRARIES})
 
 # Desktop integration, installed with `cmake --install`.

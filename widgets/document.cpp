@@ -6,7 +6,7 @@
 
 #include "core/errors.h"
 #include "core/planning/mission_json.h"
-#include "widgets/analysis_worker.h"
+#include "widgets/background_job.h"
 #include "widgets/commands.h"
 
 namespace mavrisk::widgets {
@@ -34,13 +34,15 @@ bool sameFault(const FaultCase& a, const FaultCase& b) {
 }
 
 Document::Document(QObject* parent)
-    : QObject(parent), tableJob_(new BackgroundJob(this)), sectionJob_(new BackgroundJob(this)) {
+    : QObject(parent),
+      tableJob_(new BackgroundJob<std::shared_ptr<const FaultTableResult>>(this)),
+      sectionJob_(new BackgroundJob<std::shared_ptr<const SectionResult>>(this)) {
     connect(&undoStack_, &QUndoStack::cleanChanged, this, [this](bool clean) { emit modifiedChanged(!clean); });
-    connect(tableJob_, &BackgroundJob::finished, this, &Document::onFaultTableJob);
-    connect(sectionJob_, &BackgroundJob::finished, this, &Document::onSectionJob);
+    tableJob_->setOnFinished([this](const auto& outcome) { onFaultTableJob(outcome); });
+    sectionJob_->setOnFinished([this](const auto& outcome) { onSectionJob(outcome); });
     auto busy = [this](bool) { emit analysisBusyChanged(tableJob_->isBusy() || sectionJob_->isBusy()); };
-    connect(tableJob_, &BackgroundJob::busyChanged, this, busy);
-    connect(sectionJob_, &BackgroundJob::busyChanged, this, busy);
+    connect(tableJob_, &JobSignals::busyChanged, this, busy);
+    connect(sectionJob_, &JobSignals::busyChanged, this, busy);
 }
 
 Document::~Document() {
@@ -113,6 +115,9 @@ nlohmann::json plannerJson(const Project& p) { return p.planner ? planning::plan
 
 void Document::applyProjectState(const Project& state) {
     const bool rotorCountChanged = state.airframe.rotors.size() != project_.airframe.rotors.size();
+    // The fault table and the sections depend on the airframe only: a mission, planner or result
+    // edit does not re-run them.
+    const bool airframeDiffers = !sameAirframe(state.airframe, project_.airframe);
     const bool missionDiffers = missionJson(state) != missionJson(project_);
     const bool plannerDiffers = plannerJson(state) != plannerJson(project_);
     const bool designDiffers = state.design != project_.design;
@@ -139,8 +144,10 @@ void Document::applyProjectState(const Project& state) {
             emit currentFaultChanged();
         }
     }
-    scheduleFaultTable();
-    scheduleSections();
+    if (airframeDiffers) {
+        scheduleFaultTable();
+        scheduleSections();
+    }
 }
 
 QString Document::push(const Project& after, const QString& text, int mergeKey) {
@@ -320,7 +327,7 @@ bool Document::analysisIsCurrent() const {
 void Document::scheduleFaultTable() {
     const Airframe snapshot = airframe();
     const int order = std::min(maxFaultOrder_, snapshot.rotorCount());
-    tableJob_->submit([snapshot, order](ProgressSink& progress) -> std::any {
+    tableJob_->submit([snapshot, order](ProgressSink& progress) -> std::shared_ptr<const FaultTableResult> {
         auto result = std::make_shared<FaultTableResult>();
         result->airframe = snapshot;
         result->maxOrder = order;
@@ -333,7 +340,7 @@ void Document::scheduleFaultTable() {
 void Document::scheduleSections() {
     const Airframe snapshot = airframe();
     const FaultCase fault = currentFault_;
-    sectionJob_->submit([snapshot, fault](ProgressSink& progress) -> std::any {
+    sectionJob_->submit([snapshot, fault](ProgressSink& progress) -> std::shared_ptr<const SectionResult> {
         auto result = std::make_shared<SectionResult>();
         result->airframe = snapshot;
         result->fault = fault;
@@ -354,27 +361,26 @@ void Document::scheduleSections() {
     });
 }
 
-void Document::onFaultTableJob(const JobOutcome& outcome) {
+void Document::onFaultTableJob(const JobOutcome<std::shared_ptr<const FaultTableResult>>& outcome) {
     if (!outcome.error.isEmpty()) {
         lastAnalysisError_ = outcome.error;
         emit analysisFailed(outcome.error);
         return;
     }
-    auto result = std::any_cast<std::shared_ptr<const FaultTableResult>>(outcome.value);
-    auto copy = std::make_shared<FaultTableResult>(*result);
+    auto copy = std::make_shared<FaultTableResult>(**outcome.value);
     copy->elapsed_ms = outcome.elapsed_ms;
     faultTable_ = copy;
     lastAnalysisError_.clear();
     emit faultTableUpdated();
 }
 
-void Document::onSectionJob(const JobOutcome& outcome) {
+void Document::onSectionJob(const JobOutcome<std::shared_ptr<const SectionResult>>& outcome) {
     if (!outcome.error.isEmpty()) {
         lastAnalysisError_ = outcome.error;
         emit analysisFailed(outcome.error);
         return;
     }
-    sections_ = std::any_cast<std::shared_ptr<const SectionResult>>(outcome.value);
+    sections_ = *outcome.value;
     emit sectionsUpdated();
 }
 

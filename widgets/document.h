@@ -16,8 +16,12 @@
 
 namespace mavrisk::widgets {
 
+template <class T>
 class BackgroundJob;
+template <class T>
 struct JobOutcome;
+struct FaultTableResult;
+struct SectionResult;
 
 // Everything the fault views show for one airframe state.
 struct FaultTableResult {
@@ -123,9 +127,9 @@ signals:
     void filePathChanged();
     void modifiedChanged(bool modified);
     void currentFaultChanged();
-    void missionChanged();           // the mission block changed (edit, undo, open)
-    void plannerSettingsChanged();   // the planner block changed
-    void designChanged();            // the stored planner comparison was set, cleared or restored
+    void missionChanged();          // the mission block changed (edit, undo, open)
+    void plannerSettingsChanged();  // the planner block changed
+    void designChanged();           // the stored planner comparison was set, cleared or restored
     void currentTimeChanged(double t_s);
     void selectedPlannerChanged(const QString& name);
     void simulationChanged();
@@ -142,8 +146,8 @@ private:
     void scheduleFaultTable();
     void scheduleSections();
     void replaceProject(const Project& project, const QString& path);
-    void onFaultTableJob(const JobOutcome& outcome);
-    void onSectionJob(const JobOutcome& outcome);
+    void onFaultTableJob(const JobOutcome<std::shared_ptr<const FaultTableResult>>& outcome);
+    void onSectionJob(const JobOutcome<std::shared_ptr<const SectionResult>>& outcome);
 
     Project project_;
     QString filePath_;
@@ -157,8 +161,8 @@ private:
     std::shared_ptr<const FaultTableResult> faultTable_;
     std::shared_ptr<const SectionResult> sections_;
     QString lastAnalysisError_;
-    BackgroundJob* tableJob_;
-    BackgroundJob* sectionJob_;
+    BackgroundJob<std::shared_ptr<const FaultTableResult>>* tableJob_;
+    BackgroundJob<std::shared_ptr<const SectionResult>>* sectionJob_;
 };
 
 // Equality of airframes field by field (exact: undo must restore bit for bit).

@@ -4,7 +4,6 @@
 #include <QButtonGroup>
 #include <QCheckBox>
 #include <QClipboard>
-#include <QDateTime>
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QGridLayout>
@@ -31,7 +30,7 @@
 #include "core/planning/design_store.h"
 #include "core/planning/plan_report.h"
 #include "core/project.h"
-#include "widgets/analysis_worker.h"
+#include "widgets/background_job.h"
 #include "widgets/document.h"
 
 namespace mavrisk::widgets {
@@ -79,7 +78,7 @@ QString csvField(QString s) {
 // ---------------------------------------------------------------- panel
 
 PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
-    : QWidget(parent), document_(document), job_(new BackgroundJob(this)) {
+    : QWidget(parent), document_(document), job_(new Job(this)) {
     auto* outer = new QVBoxLayout(this);
     outer->setContentsMargins(4, 4, 4, 4);
     banner_ = new QLabel;
@@ -291,17 +290,17 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
         });
 
     // --- Job ---
-    connect(job_, &BackgroundJob::progressChanged, this, [this](double fraction, const QString& stage) {
+    connect(job_, &JobSignals::progressChanged, this, [this](double fraction, const QString& stage) {
         progress_->setValue(static_cast<int>(std::lround(1000 * fraction)));
         stage_->setText(tr("Running: %1").arg(stage));
     });
-    connect(job_, &BackgroundJob::busyChanged, this, [this](bool busy) {
+    connect(job_, &JobSignals::busyChanged, this, [this](bool busy) {
         runButton_->setEnabled(!busy);
         cancelButton_->setEnabled(busy);
         if (!busy && stage_->text().startsWith(tr("Running")))
             stage_->setText(tr("Cancelled; the previous result is kept."));
     });
-    connect(job_, &BackgroundJob::finished, this, &PlannerPanel::onJobFinished);
+    job_->setOnFinished([this](const auto& outcome) { onJobFinished(outcome); });
 
     connect(document_, &Document::plannerSettingsChanged, this, &PlannerPanel::refreshSettings);
     connect(document_, &Document::projectChanged, this, [this] {
@@ -354,11 +353,9 @@ void PlannerPanel::rebuildRotorBoxes(int rotorCount) {
                 modes = parseFaultList(listText_->text().toStdString(), document_->airframe().rotorCount());
             } catch (const Error&) {
             }
-            const std::string name = "M" + std::to_string(r + 1);
-            modes.erase(
-                std::remove_if(modes.begin(), modes.end(), [&](const FaultCase& f) { return f.name() == name; }),
-                modes.end());
-            if (on) modes.push_back(parseFaultSpec(name, document_->airframe().rotorCount()));
+            const FaultCase single{{RotorFault{r, 0.0}}};
+            modes.erase(std::remove(modes.begin(), modes.end(), single), modes.end());
+            if (on) modes.push_back(single);
             setModeChoice(List, QString::fromStdString(faultListText(modes)));
         });
         rotorBoxes_.push_back(box);
@@ -386,9 +383,9 @@ void PlannerPanel::refreshSettings() {
     (single ? allSingle_ : dbl ? allDouble_ : list_)->setChecked(true);
     listText_->setText(QString::fromStdString(faultListText(modes)));
     for (int r = 0; r < rotors; ++r) {
-        const std::string name = "M" + std::to_string(r + 1);
-        rotorBoxes_[static_cast<std::size_t>(r)]->setChecked(
-            std::any_of(modes.begin(), modes.end(), [&](const FaultCase& f) { return f.name() == name; }));
+        const FaultCase single{{RotorFault{r, 0.0}}};
+        rotorBoxes_[static_cast<std::size_t>(r)]->setChecked(std::find(modes.begin(), modes.end(), single) !=
+                                                             modes.end());
     }
     fmea_->setChecked(!block.rotorFailureProbability.empty());
     probabilities_->setRowCount(rotors);
@@ -531,7 +528,6 @@ void PlannerPanel::setFixedTime(std::optional<double> t_s) {
 
 bool PlannerPanel::run() {
     const Project snapshot = document_->project();
-    const planning::MissionBlock mission = document_->missionOrDefault();
     const planning::PlannerBlock block = document_->plannerOrDefault();
     const int rotors = snapshot.airframe.rotorCount();
     planning::DesignSettings design;
@@ -557,20 +553,9 @@ bool PlannerPanel::run() {
     progress_->setValue(0);
     stage_->setText(tr("Running: starting"));
     job_->submit(
-        [snapshot, mission, block, design](ProgressSink& progress) -> std::any {
-            auto stored = std::make_shared<planning::StoredDesign>();
-            stored->result =
-                planning::runDesignProcedure(snapshot.airframe, mission.mission, block.settings, design, &progress);
-            // The cases behind result.modes (step (a) may have dropped improbable ones).
-            for (const planning::ModeInfo& m : stored->result.modes)
-                for (const FaultCase& f : design.modes)
-                    if (f.name() == m.name) {
-                        stored->modes.push_back(f);
-                        break;
-                    }
-            stored->inputs = designInputsJson(snapshot);
-            stored->createdAt = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
-            return std::shared_ptr<const planning::StoredDesign>(std::move(stored));
+        [snapshot, design](ProgressSink& progress) -> std::shared_ptr<const planning::StoredDesign> {
+            // The same core call as `mavrisk plan` and `mavrisk report`, with the panel's overrides.
+            return std::make_shared<const planning::StoredDesign>(runProjectDesign(snapshot, design, &progress));
         },
         true);
     return true;
@@ -582,14 +567,14 @@ void PlannerPanel::cancel() {
     stage_->setText(tr("Cancelled; the previous result is kept."));
 }
 
-void PlannerPanel::onJobFinished(const JobOutcome& outcome) {
+void PlannerPanel::onJobFinished(const JobOutcome<std::shared_ptr<const planning::StoredDesign>>& outcome) {
     if (!outcome.error.isEmpty()) {
         showMessage(tr("The comparison failed: %1").arg(outcome.error));
         stage_->setText(tr("Failed; the previous result is kept."));
         emit runFinished(false);
         return;
     }
-    auto stored = std::any_cast<std::shared_ptr<const planning::StoredDesign>>(outcome.value);
+    const std::shared_ptr<const planning::StoredDesign>& stored = *outcome.value;
     const QString text = tr("Planner comparison (%1 modes, T = %2 s)")
                              .arg(stored->result.modes.size())
                              .arg(stored->result.comparisonTime_s, 0, 'f', 2);
@@ -705,7 +690,8 @@ void PlannerPanel::refreshResults() {
         captions_[AtComparison]->setText(
             tr("All planners at the comparison time T = %1 s. Violations per fault mode are counted as "
                "(sample, inequality) pairs / distinct samples: a pair is one of the N = %2 samples of the plan and one "
-               "of the distinct facets of that mode's admissible set (ERRATA.md) with n·u − e > %3 (N or N m), "
+               "of the distinct facets of that mode's admissible set (docs/paper-errata.md) with n·u − e > %3 (N or N "
+               "m), "
                "u = the planned wrench [T, tau_x, tau_y, tau_z]. yes*: feasible but outside the waypoint tolerance; "
                "NO: infeasible.")
                 .arg(r.comparisonTime_s, 0, 'f', 2)

@@ -7,6 +7,7 @@
 // and shown as the paper's tables: minimum times (Tables 8, 10, 12), all planners at the
 // comparison time with violations per mode (Tables 9, 11, 13), RSP vs RSP*, and the step log.
 #include <QWidget>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,10 +26,16 @@ class QSpinBox;
 class QTabWidget;
 class QTableWidget;
 
+namespace mavrisk::planning {
+struct StoredDesign;
+}
+
 namespace mavrisk::widgets {
 
+template <class T>
 class BackgroundJob;
 class Document;
+template <class T>
 struct JobOutcome;
 
 class PlannerPanel : public QWidget {
@@ -53,7 +60,8 @@ public:
     bool run();
     void cancel();
     bool isRunning() const;
-    BackgroundJob* job() const { return job_; }
+    using Job = BackgroundJob<std::shared_ptr<const planning::StoredDesign>>;
+    Job* job() const { return job_; }
 
     QString message() const;
     QString banner() const;
@@ -84,12 +92,12 @@ private:
                          double minimumProbability, int rounds, const QString& text);
     void applyListText();
     void applyProbabilityFields();
-    void onJobFinished(const JobOutcome& outcome);
+    void onJobFinished(const JobOutcome<std::shared_ptr<const planning::StoredDesign>>& outcome);
     void showMessage(const QString& message);
     void selectPlannerRow(const QString& name);
 
     Document* document_;
-    BackgroundJob* job_;
+    Job* job_;
     QLabel* banner_ = nullptr;
     QLabel* message_ = nullptr;
     QRadioButton *allSingle_ = nullptr, *allDouble_ = nullptr, *list_ = nullptr;

@@ -22,7 +22,7 @@
 
 #include "core/planning/design_store.h"
 #include "core/planning/mission.h"
-#include "widgets/analysis_worker.h"
+#include "widgets/background_job.h"
 #include "widgets/document.h"
 #include "widgets/simulation_plots.h"
 
@@ -37,7 +37,7 @@ QString number(double v, int decimals = 3) { return QString::number(v, 'f', deci
 }  // namespace
 
 SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
-    : QWidget(parent), document_(document), job_(new BackgroundJob(this)) {
+    : QWidget(parent), document_(document), job_(new BackgroundJob<sim::SimulationResult>(this)) {
     auto* controls = new QWidget;
     auto* side = new QVBoxLayout(controls);
     side->setContentsMargins(0, 0, 0, 0);
@@ -173,15 +173,15 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     connect(runButton_, &QPushButton::clicked, this, &SimulationPanel::run);
     connect(cancelButton_, &QPushButton::clicked, this, &SimulationPanel::cancel);
 
-    connect(job_, &BackgroundJob::progressChanged, this, [this](double fraction, const QString& stage) {
+    connect(job_, &JobSignals::progressChanged, this, [this](double fraction, const QString& stage) {
         progress_->setValue(static_cast<int>(std::lround(1000 * fraction)));
         stage_->setText(tr("Running %1: %2").arg(runningPlanner_, stage));
     });
-    connect(job_, &BackgroundJob::busyChanged, this, [this](bool busy) {
+    connect(job_, &JobSignals::busyChanged, this, [this](bool busy) {
         runButton_->setEnabled(!busy);
         cancelButton_->setEnabled(busy);
     });
-    connect(job_, &BackgroundJob::finished, this, &SimulationPanel::onJobFinished);
+    job_->setOnFinished([this](const auto& outcome) { onJobFinished(outcome); });
 
     connect(document_, &Document::designChanged, this, &SimulationPanel::refreshPlans);
     connect(document_, &Document::selectedPlannerChanged, this, &SimulationPanel::refreshPlans);
@@ -412,14 +412,13 @@ bool SimulationPanel::run() {
         return false;
     }
     showMessage({});
-    cancelRequested_ = false;
     runningPlanner_ = request->planner;
     runningFaults_ = request->settings.faults;
     progress_->setValue(0);
     stage_->setText(tr("Running %1: starting").arg(runningPlanner_));
     const Request r = *request;
     job_->submit(
-        [r](ProgressSink& progress) -> std::any {
+        [r](ProgressSink& progress) -> sim::SimulationResult {
             return sim::runSimulation(r.airframe, *r.reference, r.settings, r.options, &progress);
         },
         true);
@@ -428,14 +427,12 @@ bool SimulationPanel::run() {
 
 void SimulationPanel::cancel() {
     if (!job_->isBusy()) return;
-    cancelRequested_ = true;  // a run that ends before it sees the flag is dropped too
     job_->cancel();
     stage_->setText(tr("Cancelled; the previous run is kept."));
     emit runFinished(false);
 }
 
-void SimulationPanel::onJobFinished(const JobOutcome& outcome) {
-    if (outcome.cancelled || cancelRequested_) return;
+void SimulationPanel::onJobFinished(const JobOutcome<sim::SimulationResult>& outcome) {
     if (!outcome.error.isEmpty()) {
         showMessage(tr("The simulation failed: %1").arg(outcome.error));
         stage_->setText(tr("Failed; the previous run is kept."));
@@ -445,7 +442,7 @@ void SimulationPanel::onJobFinished(const JobOutcome& outcome) {
     auto run = std::make_shared<SimulationRun>();
     run->planner = runningPlanner_;
     run->faults = runningFaults_;
-    run->result = std::any_cast<sim::SimulationResult>(outcome.value);
+    run->result = *outcome.value;
     progress_->setValue(1000);
     stage_->setText(tr("Done in %1 s: %2 %3")
                         .arg(outcome.elapsed_ms / 1000, 0, 'f', 2)

@@ -26,8 +26,10 @@ class Trajectory;
 
 namespace mavrisk::widgets {
 
+template <class T>
 class BackgroundJob;
 class Document;
+template <class T>
 struct JobOutcome;
 
 class SimulationPanel : public QWidget {
@@ -83,12 +85,12 @@ private:
     void applyProjectDefaults();
     void refreshPlans();
     void refreshPlots();
-    void onJobFinished(const JobOutcome& outcome);
+    void onJobFinished(const JobOutcome<sim::SimulationResult>& outcome);
     void showMessage(const QString& text, bool error = true);
     void setFaultRows(const std::vector<sim::FaultEvent>& events);
 
     Document* document_;
-    BackgroundJob* job_;
+    BackgroundJob<sim::SimulationResult>* job_;
     QComboBox* planCombo_;
     QLabel* planInfo_;
     QTableWidget* faultTable_;
@@ -104,7 +106,6 @@ private:
     QLabel* metrics_;
     QChartView* views_[4];
     bool refreshing_ = false;
-    bool cancelRequested_ = false;
     QString runningPlanner_;
     std::vector<sim::FaultEvent> runningFaults_;
 };

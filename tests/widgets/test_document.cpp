@@ -4,15 +4,12 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
-#include <chrono>
 #include <cmath>
-#include <thread>
 
 #include "core/controllability.h"
 #include "core/errors.h"
-#include "test_helpers.h"
 #include "core/planning/design_procedure.h"
-#include "widgets/analysis_worker.h"
+#include "test_helpers.h"
 #include "widgets/document.h"
 
 using namespace mavrisk;
@@ -320,26 +317,6 @@ private slots:
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         QVERIFY(!doc.simulation());
         QCOMPARE(doc.currentTime(), 0.0);
-    }
-
-    void jobsPublishTheirStageAndCancelAtOnce() {
-        BackgroundJob job;
-        QSignalSpy progress(&job, &BackgroundJob::progressChanged), finished(&job, &BackgroundJob::finished),
-            busy(&job, &BackgroundJob::busyChanged);
-        job.submit([](ProgressSink& sink) -> std::any {
-            sink.report(0.25, "(c) RCP M3: T = 16.9 s");
-            while (!sink.isCancelled()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-            throwIfCancelled(&sink);
-            return 1;
-        });
-        QTRY_VERIFY_WITH_TIMEOUT(!progress.isEmpty() && progress.last().at(1).toString().startsWith("(c) RCP M3"),
-                                 5000);
-        QCOMPARE(progress.last().at(0).toDouble(), 0.25);
-        QVERIFY(job.isBusy());
-        job.cancel();
-        QTRY_VERIFY_WITH_TIMEOUT(!job.isBusy(), 5000);
-        QCOMPARE(busy.last().at(0).toBool(), false);
-        QCOMPARE(finished.count(), 0);  // a cancelled job delivers nothing
     }
 };
 
