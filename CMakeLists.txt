@@ -6,6 +6,7 @@ option(MAVRISK_BUILD_GUI "Build the Qt6/VTK studio (widgets/, GUI part of app/)"
 option(MAVRISK_BUILD_TESTS "Build the QtTest suites" ON)
 option(MAVRISK_BUILD_BENCHMARKS "Build the benchmark executable (needs Google Benchmark)" ON)
 option(MAVRISK_SANITIZE "Instrument core and its tests with AddressSanitizer + UBSan" OFF)
+option(MAVRISK_WERROR "Treat compiler warnings as errors (the CI build, .ci/run)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -25,6 +26,9 @@ endif()
 # Project-wide settings are interface targets that each target links, not global flags.
 add_library(mavrisk_options INTERFACE)
 target_compile_options(mavrisk_options INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(MAVRISK_WERROR)
+  target_compile_options(mavrisk_options INTERFACE -Werror)
+endif()
 if(MAVRISK_SANITIZE)
   target_compile_options(mavrisk_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                    -fno-sanitize-recover=undefined)

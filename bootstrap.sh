@@ -14,7 +14,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev qt6-qpa-plugins
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libnlopt-dev libnlopt-cxx-dev nlohmann-json3-dev
-  libvtk9-dev libbenchmark-dev ccache
+  libvtk9-dev libbenchmark-dev ccache clang-format-14
   xvfb xauth libgl1-mesa-dri fonts-dejavu-core poppler-utils
 )
 
@@ -41,9 +41,13 @@ install_missing_packages() {
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
 }
 
+# MAVRISK_CMAKE_ARGS (e.g. -DMAVRISK_WERROR=ON, set by .ci/run) is passed to every configure.
 build_preset() {
   local preset="$1"
-  [ -f "build/$preset/CMakeCache.txt" ] || cmake --preset "$preset" >/dev/null
+  if [ ! -f "build/$preset/CMakeCache.txt" ] || [ -n "${MAVRISK_CMAKE_ARGS:-}" ]; then
+    # shellcheck disable=SC2086  # the arguments are words
+    cmake --preset "$preset" ${MAVRISK_CMAKE_ARGS:-} >/dev/null
+  fi
   cmake --build --preset "$preset" -j "$(nproc)"
 }
 

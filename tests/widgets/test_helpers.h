@@ -1,7 +1,11 @@
 #pragma once
 // Shared helpers of the widget tests.
+#include <QDir>
+#include <QImage>
+#include <QPixmap>
 #include <QStandardPaths>
 #include <QString>
+#include <QTemporaryDir>
 #include <QTest>
 
 #include "widgets/document.h"
@@ -19,5 +23,17 @@ inline QString dataPath(const char* file) {
 inline bool waitForAnalysis(Document& doc, int timeout_ms = 20000) {
     return QTest::qWaitFor([&] { return doc.analysisIsCurrent(); }, timeout_ms);
 }
+
+// Pictures the tests take for a person to look at: saved under $MAVRISK_TEST_PICTURES when it is set,
+// else into a temporary folder removed when the test ends (never a fixed system path). False when
+// the image is empty or cannot be written.
+inline bool savePicture(const QImage& image, const QString& name) {
+    static QTemporaryDir fallback;
+    const QString dir = qEnvironmentVariableIsSet("MAVRISK_TEST_PICTURES")
+                            ? qEnvironmentVariable("MAVRISK_TEST_PICTURES")
+                            : fallback.path();
+    return !image.isNull() && QDir().mkpath(dir) && image.save(QDir(dir).filePath(name));
+}
+inline bool savePicture(const QPixmap& pixmap, const QString& name) { return savePicture(pixmap.toImage(), name); }
 
 }  // namespace mavrisk::widgets::testing

@@ -100,7 +100,7 @@ private slots:
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         QVERIFY(waitForAnalysis(*w.document()));
-        QTest::qWait(50);
+        QCoreApplication::processEvents();  // repaint after the analysis
         const QImage layoutBefore = w.rotorEditor()->layoutView()->grab().toImage();
         const QImage setBefore = w.admissibleSetView()->grabImage();
         QTableView* t = w.faultMatrix()->table();
@@ -109,9 +109,8 @@ private slots:
         QTest::mouseClick(t->viewport(), Qt::LeftButton, Qt::NoModifier, t->visualRect(m12).center());
         QCOMPARE(w.document()->currentFault().name(), std::string("M12"));
         QVERIFY(waitForAnalysis(*w.document()));
-        QTest::qWait(50);
-        QVERIFY(w.rotorEditor()->layoutView()->grab().toImage() != layoutBefore);
-        QVERIFY(w.admissibleSetView()->grabImage() != setBefore);
+        QTRY_VERIFY(w.rotorEditor()->layoutView()->grab().toImage() != layoutBefore);
+        QTRY_VERIFY(w.admissibleSetView()->grabImage() != setBefore);
         QVERIFY(w.statusBar()->findChildren<QLabel*>().size() > 0);
         w.document()->setCurrentFault(FaultCase{});
     }
@@ -127,7 +126,7 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         Document* doc = w.document();
         QVERIFY(waitForAnalysis(*doc));
-        QTest::qWait(50);
+        QCoreApplication::processEvents();  // repaint after the analysis
         const Airframe original = doc->airframe();
         const QString summaryBefore = w.faultMatrix()->summaryLabel()->text();
         const QImage setBefore = w.admissibleSetView()->grabImage();
@@ -172,8 +171,7 @@ private slots:
                                                                          .arg(s.percent(s.controllable), 0, 'f', 1)));
         QCOMPARE(doc->sections()->fault.name(), std::string("M12"));
         QVERIFY(sameAirframe(doc->sections()->airframe, doc->airframe()));
-        QTest::qWait(50);
-        QVERIFY(w.hoverSectionView()->grab().toImage() != hoverBefore);
+        QTRY_VERIFY(w.hoverSectionView()->grab().toImage() != hoverBefore);
 
         doc->undoStack()->undo();
         doc->undoStack()->undo();
@@ -181,11 +179,10 @@ private slots:
         QVERIFY(!w.isWindowModified());
         doc->setCurrentFault(FaultCase{});
         QVERIFY(waitForAnalysis(*doc));
-        QTest::qWait(50);
         QCOMPARE(w.faultMatrix()->summaryLabel()->text().section("\nAnalysed", 0, 0),
                  summaryBefore.section("\nAnalysed", 0, 0));
-        QCOMPARE(w.hoverSectionView()->grab().toImage(), hoverBefore);
-        QCOMPARE(w.admissibleSetView()->grabImage(), setBefore);
+        QTRY_COMPARE(w.hoverSectionView()->grab().toImage(), hoverBefore);
+        QTRY_COMPARE(w.admissibleSetView()->grabImage(), setBefore);
     }
 
     void newFromPresetReplacesProject() {

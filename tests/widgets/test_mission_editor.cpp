@@ -129,7 +129,7 @@ private slots:
         QCOMPARE(editor.waypointModel()->rowCount(), 15);
         QCOMPARE(editor.waypointModel()->index(3, WaypointTableModel::X).data(Qt::UserRole).toDouble(),
                  expected.waypoints[3].q[0]);
-        if (generator == MissionEditor::Viviani) editor.grab().save("/tmp/mission_editor_generate.png");
+        if (generator == MissionEditor::Viviani) QVERIFY(savePicture(editor.grab(), "mission_editor_generate.png"));
     }
 
     void cellEditIsOneCommandAndUndoRestoresBitForBit() {
@@ -159,13 +159,13 @@ private slots:
         QVERIFY(sameWaypoints(doc.project().mission->mission, edited.mission->mission));
         QCOMPARE(model->index(5, WaypointTableModel::Weight).data(Qt::UserRole).toDouble(), 0.25);
         editor.resize(640, 480);
-        editor.grab().save("/tmp/mission_editor_table.png");
+        QVERIFY(savePicture(editor.grab(), "mission_editor_table.png"));
         auto* tabs = editor.findChild<QTabWidget*>();
         QVERIFY(tabs);
         tabs->setCurrentIndex(1);
-        editor.grab().save("/tmp/mission_editor_generator.png");
+        QVERIFY(savePicture(editor.grab(), "mission_editor_generator.png"));
         tabs->setCurrentIndex(2);
-        editor.grab().save("/tmp/mission_editor_timing.png");
+        QVERIFY(savePicture(editor.grab(), "mission_editor_timing.png"));
     }
 
     void editingThroughTheTableViewIsOneCommand() {
@@ -301,7 +301,7 @@ private slots:
         QCOMPARE(doc.undoStack()->count(), commands);
         // The fields show the project's values again.
         QCOMPARE(child<QLineEdit>(editor, "missionTime")->text(), QString("20"));
-        if (what == "time0") editor.grab().save("/tmp/mission_editor_refused.png");
+        if (what == "time0") QVERIFY(savePicture(editor.grab(), "mission_editor_refused.png"));
         // The next accepted edit clears the message.
         QVERIFY(model->setData(model->index(0, WaypointTableModel::Weight), "0.5", Qt::EditRole));
         QVERIFY(editor.message().isEmpty());

@@ -9,6 +9,7 @@
 #include <QHelpEvent>
 #include <QImage>
 #include <QSlider>
+#include <QTemporaryDir>
 #include <QTest>
 #include <QToolTip>
 #include <memory>
@@ -112,7 +113,7 @@ private slots:
     void pictureFunctionsReturnNonBlankImages() {
         const QImage one = renderReadinessMap(*design_, "RIP", QSize(900, 360));
         QCOMPARE(one.size(), QSize(900, 360));
-        one.save("/tmp/pv-readiness-RIP.png");
+        QVERIFY(savePicture(one, "pv-readiness-RIP.png"));
         QVERIFY2(drawnShare(one) > 0.15, qPrintable(QString::number(drawnShare(one))));
         const planning::PlannerRun* rip = planning::findComparisonRun(design_->result, "RIP");
         QVERIFY2(findCell(*rip, true), "RIP is expected to be unready for some fault (the paper's story)");
@@ -120,7 +121,7 @@ private slots:
 
         const QImage all = renderReadinessMap(*design_, "", QSize(1000, 1200));
         QCOMPARE(all.size(), QSize(1000, 1200));
-        all.save("/tmp/pv-readiness-all.png");
+        QVERIFY(savePicture(all, "pv-readiness-all.png"));
         QVERIFY(drawnShare(all) > 0.15);
 
         Project project = loadProject(projectPath("octo-ppnnppnn.json").toStdString());
@@ -131,7 +132,7 @@ private slots:
         const QImage path = renderPathPicture(project, nullptr, m3, QSize(1000, 700));
         qInfo("renderPathPicture 1000 x 700: %lld ms", static_cast<long long>(clock.elapsed()));
         QCOMPARE(path.size(), QSize(1000, 700));
-        path.save("/tmp/pv-path-picture.png");
+        QVERIFY(savePicture(path, "pv-path-picture.png"));
         QVERIFY2(drawnShare(path) > 0.03, qPrintable(QString::number(drawnShare(path))));
 
         PathPictureOptions options;
@@ -140,9 +141,12 @@ private slots:
         options.time = 8.0;
         options.colourByMargin = true;
         const QImage coloured = renderPathPicture(project, options, QSize(1000, 700));
-        coloured.save("/tmp/pv-path-margin.png");
+        QVERIFY(savePicture(coloured, "pv-path-margin.png"));
         QCOMPARE(coloured.size(), QSize(1000, 700));
         QVERIFY2(redPixels(coloured) > 50, qPrintable(QString("%1 red pixels").arg(redPixels(coloured))));
+        // The pictures show what was asked: colouring by margin at t = 8 s changes the drawing.
+        QVERIFY(drawnShare(coloured) > 0.03);
+        QVERIFY2(differentPixels(path, coloured) > 1000, qPrintable(QString::number(differentPixels(path, coloured))));
     }
 
     void pathViewHoldsEveryPlanAndMovesTheVehicle() {
@@ -193,10 +197,10 @@ private slots:
         for (int i : {0, 1, 3, 4, 5, 6, 7}) QCOMPARE(view.rotorColour(i), PathScene::healthyRotorColour());
         QCOMPARE(view.scene().vehiclePosition().has_value(), true);
 
-        QTest::qWait(50);
+        QTRY_VERIFY(drawnShare(view.grabImage()) > 0.03);
         const QImage plain = view.grabImage();
-        plain.save("/tmp/pv-path-view.png");
-        view.grab().save("/tmp/pv-path-view-widget.png");
+        QVERIFY(savePicture(plain, "pv-path-view.png"));
+        QVERIFY(savePicture(view.grab(), "pv-path-view-widget.png"));
         QVERIFY(drawnShare(plain) > 0.03);
 
         clock.restart();
@@ -216,16 +220,24 @@ private slots:
             QVERIFY2(std::abs(margins[k] - rsp->readiness[k][static_cast<std::size_t>(m3)]) < 1e-9,
                      qPrintable(QString("sample %1: %2 vs %3").arg(k).arg(margins[k]).arg(rsp->readiness[k][m3])));
         doc.setSelectedPlanner(QStringLiteral("RIP"));
-        QTest::qWait(50);
+        QTRY_VERIFY(redPixels(view.grabImage()) > 30);
         const QImage coloured = view.grabImage();
-        coloured.save("/tmp/pv-path-view-margin.png");
+        QVERIFY(savePicture(coloured, "pv-path-view-margin.png"));
         QVERIFY(redPixels(coloured) > 30);
     }
 
     void heatMapClickSelectsPlannerTimeAndFault() {
         Document doc;
         openWithDesign(doc);
-        doc.saveAs(QStringLiteral("/tmp/pv-octo-with-design.json"));  // for looking at the docks in the studio
+        {  // the stored comparison survives a save and reopen
+            QTemporaryDir dir;
+            doc.saveAs(dir.filePath(QStringLiteral("octo-with-design.json")));
+            Document again;
+            again.openFile(dir.filePath(QStringLiteral("octo-with-design.json")));
+            QVERIFY(again.project().design);
+            QCOMPARE(again.project().design->result.atComparison.size(),
+                     doc.project().design->result.atComparison.size());
+        }
         ReadinessMapView map(&doc);
         map.resize(1100, 420);
         map.show();
@@ -238,9 +250,8 @@ private slots:
         const auto negative = findCell(*rip, true);
         const auto positive = findCell(*rip, false);
         QVERIFY(negative && positive);
-        QTest::qWait(30);
         const QImage image = map.mapWidget()->grab().toImage().convertToFormat(QImage::Format_RGB32);
-        image.save("/tmp/pv-readiness-view.png");
+        QVERIFY(savePicture(image, "pv-readiness-view.png"));
         const QPoint red = map.cellCentre("RIP", negative->first, negative->second);
         const QPoint blue = map.cellCentre("RIP", positive->first, positive->second);
         QVERIFY(red.x() >= 0 && blue.x() >= 0);
@@ -268,8 +279,7 @@ private slots:
         QCOMPARE(doc.selectedPlanner(), QStringLiteral("RSP"));
         QCOMPARE(doc.currentTime(), rsp->plan.samples[sample].t);
         QVERIFY(sameFault(doc.currentFault(), design_->modes[mode]));
-        QTest::qWait(30);
-        map.mapWidget()->grab().save("/tmp/pv-readiness-view-all.png");
+        QVERIFY(savePicture(map.mapWidget()->grab(), "pv-readiness-view-all.png"));
     }
 
     void simulatedFlightAndOffscreenPictureBesideTheDock() {
@@ -298,18 +308,18 @@ private slots:
               run->result.crashMessage.c_str(), run->result.metrics.maxPositionError_m);
         doc.setSimulation(run);
         QCOMPARE(view.scene().simulatedPointCount(), static_cast<int>(run->result.samples.size()));
-        QTest::qWait(50);
+        QTRY_VERIFY(drawnShare(view.grabImage()) > 0.03);
         const QImage before = view.grabImage();
-        before.save("/tmp/pv-path-view-flight.png");
+        QVERIFY(savePicture(before, "pv-path-view-flight.png"));
 
         // The report's offscreen picture, made while the dock's GL widget lives: both stay correct.
         const QImage picture = renderPathPicture(doc.project(), run.get(), parseFaultSpec("M3", 8), QSize(800, 600));
-        picture.save("/tmp/pv-path-picture-flight.png");
+        QVERIFY(savePicture(picture, "pv-path-picture-flight.png"));
         QCOMPARE(picture.size(), QSize(800, 600));
         QVERIFY(drawnShare(picture) > 0.03);
         QVERIFY(redPixels(picture) > 20);  // the vehicle at the fault time with rotor 3 failed
         view.update();
-        QTest::qWait(50);
+        QTRY_VERIFY(differentPixels(before, view.grabImage()) < before.width() * before.height() / 100);
         const QImage after = view.grabImage();
         QVERIFY2(differentPixels(before, after) < before.width() * before.height() / 100,
                  qPrintable(QString("%1 pixels changed").arg(differentPixels(before, after))));
@@ -335,13 +345,12 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&map));
         QVERIFY(!map.plannerCombo()->isEnabled());
         QCOMPARE(map.cellCentre("RIP", 0, 0), QPoint(-1, -1));
-        map.grab().save("/tmp/pv-readiness-empty.png");
+        QVERIFY(savePicture(map.grab(), "pv-readiness-empty.png"));
         PathView view(&doc);
         view.resize(700, 500);
         view.show();
         QVERIFY(QTest::qWaitForWindowExposed(&view));
-        QTest::qWait(50);
-        view.grab().save("/tmp/pv-path-empty.png");
+        QVERIFY(savePicture(view.grab(), "pv-path-empty.png"));
         QCOMPARE(view.pathPointCount("RIP"), -1);
         QVERIFY(view.scene().waypointCount() > 0);
         QVERIFY(!view.vehiclePosition());

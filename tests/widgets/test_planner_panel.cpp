@@ -19,7 +19,7 @@
 #include "core/planning/design_procedure.h"
 #include "core/project.h"
 #include "test_helpers.h"
-#include "widgets/analysis_worker.h"
+#include "widgets/background_job.h"
 #include "widgets/document.h"
 #include "widgets/planner_panel.h"
 
@@ -113,7 +113,7 @@ private slots:
         connect(&timer, &QTimer::timeout, [&] { ++ticks; });
         timer.start();
         QSignalSpy finished(&panel, &PlannerPanel::runFinished);
-        QSignalSpy progress(panel.job(), &BackgroundJob::progressChanged);
+        QSignalSpy progress(panel.job(), &JobSignals::progressChanged);
         const int commands = doc.undoStack()->count();
         QTest::mouseClick(panel.findChild<QPushButton*>("runComparison"), Qt::LeftButton);
         QVERIFY(panel.isRunning());
@@ -189,13 +189,13 @@ private slots:
         const QString shownText = allTables(panel);
         qInfo("%s", qPrintable(panel.tableText(PlannerPanel::MinimumTimes)));
         qInfo("%s", qPrintable(panel.tableText(PlannerPanel::AtComparison)));
-        panel.grab().save("/tmp/planner_panel.png");
+        QVERIFY(savePicture(panel.grab(), "planner_panel.png"));
         panel.showTable(PlannerPanel::AtComparison);
-        panel.grab().save("/tmp/planner_panel_comparison.png");
+        QVERIFY(savePicture(panel.grab(), "planner_panel_comparison.png"));
         panel.showTable(PlannerPanel::RspStar);
-        panel.grab().save("/tmp/planner_panel_rsp.png");
+        QVERIFY(savePicture(panel.grab(), "planner_panel_rsp.png"));
         panel.showTable(PlannerPanel::StepLog);
-        panel.grab().save("/tmp/planner_panel_steps.png");
+        QVERIFY(savePicture(panel.grab(), "planner_panel_steps.png"));
         panel.showTable(PlannerPanel::MinimumTimes);
 
         // Selecting a row selects the planner everywhere.
@@ -242,13 +242,24 @@ private slots:
         QVERIFY(panel.isRunning());
         QElapsedTimer sinceCancel;
         sinceCancel.start();
+        const qsizetype reportsBeforeCancel = progress.count();
+        const QString stageAtCancel = progress.last().at(1).toString();
         QTest::mouseClick(panel.findChild<QPushButton*>("cancelComparison"), Qt::LeftButton);
         QTRY_VERIFY_WITH_TIMEOUT(!panel.isRunning(), 10000);
         const qint64 cancelLatency = sinceCancel.elapsed();
         timer.stop();
         qInfo("cancelled run: %d timer ticks, last stage before cancel '%s', worker idle %lld ms after Cancel", ticks,
-              qPrintable(progress.last().at(1).toString()), static_cast<long long>(cancelLatency));
+              qPrintable(stageAtCancel), static_cast<long long>(cancelLatency));
         QVERIFY(ticks > 0);
+        // Cancel stops the design procedure within its current step (stages read "(c) RCP M3: ..."):
+        // nothing after the cancel reports a step beyond the next one, and the run never completes.
+        QVERIFY2(stageAtCancel.startsWith('(') && stageAtCancel.size() > 2, qPrintable(stageAtCancel));
+        for (qsizetype i = reportsBeforeCancel; i < progress.count(); ++i) {
+            const QString stage = progress.at(i).at(1).toString();
+            QVERIFY2(stage.size() > 1 && stage[1] <= QChar(stageAtCancel[1].unicode() + 1),
+                     qPrintable(stageAtCancel + QStringLiteral(" -> ") + stage));
+            QVERIFY(progress.at(i).at(0).toDouble() < 1.0);
+        }
         QCOMPARE(finished.count(), 0);  // nothing delivered
         QVERIFY(doc.project().design == stored);
         QCOMPARE(doc.undoStack()->count(), commandsBefore);

@@ -207,7 +207,9 @@ void TestReport::everyProject() {
     // Figures are numbered, captioned and the captions name units.
     for (const ReportFigure& f : content.figures) {
         QVERIFY(text.contains(QStringLiteral("<b>Figure %1.</b>").arg(f.number)));
-        QVERIFY2(f.caption.contains(QStringLiteral(" m")) || f.caption.contains(QStringLiteral("[")), qPrintable(f.id));
+        // A unit as a word: "[m]", "in N m", "axes in m", "T = 16.90 s".
+        static const QRegularExpression unit(QStringLiteral(R"(\[[^\]]+\]|\bin (m|N|N m|s|rad/s)\b|\d s\b)"));
+        QVERIFY2(unit.match(f.caption).hasMatch(), qPrintable(f.id + QStringLiteral(": ") + f.caption));
         QVERIFY2(inkFraction(f.image) > 0.01, qPrintable(f.id));
     }
     QVERIFY(!content.figures.empty());
@@ -243,13 +245,13 @@ void TestReport::everyProject() {
     for (std::size_t i = 0; i < pages.size(); ++i)
         QVERIFY2(inkFraction(pages[i]) > 0.003, qPrintable(QStringLiteral("page %1 is blank").arg(i + 1)));
     QVERIFY(pages.front().height() > pages.front().width());  // A4 portrait
-    QVERIFY(pages.front().save(QStringLiteral("/tmp/mavrisk-report-%1-page1.png").arg(stem)));
+    QVERIFY(savePicture(pages.front(), QStringLiteral("mavrisk-report-%1-page1.png").arg(stem)));
+    if (QStandardPaths::findExecutable(QStringLiteral("pdftotext")).isEmpty()) QSKIP("pdftotext is not installed");
     const QString pdfWords = pdfText(pdf);
-    if (!pdfWords.isEmpty()) {
-        for (const QString& h : reportSectionHeadings()) QVERIFY2(pdfWords.contains(h), qPrintable(h));
-        QVERIFY(pdfWords.contains(QStringLiteral("Page 1 of %1").arg(pages.size())));
-        QVERIFY(pdfWords.contains(QString::number(*r.rip.tMin_s, 'f', 2)));
-    }
+    QVERIFY2(!pdfWords.isEmpty(), "pdftotext found no text in the PDF");
+    for (const QString& h : reportSectionHeadings()) QVERIFY2(pdfWords.contains(h), qPrintable(h));
+    QVERIFY(pdfWords.contains(QStringLiteral("Page 1 of %1").arg(pages.size())));
+    QVERIFY(pdfWords.contains(QString::number(*r.rip.tMin_s, 'f', 2)));
 
     // --- PDF through the command line (its own design run: the same numbers) ---
     const QString cliPdf = dir.filePath(stem + QStringLiteral("-cli.pdf"));

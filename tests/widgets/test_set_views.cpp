@@ -61,19 +61,19 @@ private slots:
         view.show();
         QVERIFY(QTest::qWaitForWindowExposed(&view));
         QVERIFY(waitForAnalysis(doc));
-        QTest::qWait(50);
+        QTRY_VERIFY(contentOf(view.grabImage()).nonBackground > 0.08);  // the view has rendered the sets
         const QImage healthy = view.grabImage();
         QVERIFY(!healthy.isNull());
-        healthy.save(QStringLiteral(MAVRISK_BINARY_DIR "/test-3d-healthy.png"));
+        QVERIFY(savePicture(healthy, "test-3d-healthy.png"));
         const Content c = contentOf(healthy);
         QVERIFY2(c.nonBackground > 0.08, qPrintable(QString("only %1 of the pixels drawn").arg(c.nonBackground)));
         QVERIFY2(c.colours > 30, qPrintable(QString("%1 colours").arg(c.colours)));
 
         doc.setCurrentFault(parseFaultSpec("1,2", 8));
         QVERIFY(waitForAnalysis(doc));
-        QTest::qWait(50);
+        QTRY_VERIFY(differentPixels(healthy, view.grabImage()) > 500);
         const QImage fault = view.grabImage();
-        fault.save(QStringLiteral(MAVRISK_BINARY_DIR "/test-3d-M12.png"));
+        QVERIFY(savePicture(fault, "test-3d-M12.png"));
         QVERIFY(differentPixels(healthy, fault) > 500);
         // The fault's solid colour (orange) is present.
         int orange = 0;
@@ -86,8 +86,7 @@ private slots:
         QVERIFY2(orange > 200, qPrintable(QString("%1 orange samples").arg(orange)));
 
         view.setStandardView(AdmissibleSetView::StandardView::AlongT);
-        QTest::qWait(20);
-        QVERIFY(differentPixels(fault, view.grabImage()) > 500);
+        QTRY_VERIFY(differentPixels(fault, view.grabImage()) > 500);
     }
 
     void exportsMeshes() {

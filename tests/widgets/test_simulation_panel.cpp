@@ -111,7 +111,7 @@ private slots:
                 if (std::abs(c.red() - c.blue()) > 60) ++coloured;
             }
         QVERIFY2(coloured > 500, qPrintable(QString::number(coloured)));
-        image.save("/tmp/simulation-plots.png");
+        QVERIFY(savePicture(image, "simulation-plots.png"));
     }
 
     void panelRunsThePlanInTheBackground() {
@@ -168,7 +168,7 @@ private slots:
         QCOMPARE(findSeries(panel.chart(1), "fault 1")->at(0).x(), 8.0);
         QVERIFY(panel.metricsText().contains("RSP") && panel.metricsText().contains("RMS error"));
         qInfo("%s", qPrintable(panel.metricsText()));
-        panel.grab().save("/tmp/simulation-panel.png");
+        QVERIFY(savePicture(panel.grab(), "simulation-panel.png"));
 
         // Cancel: the previous run stays in the document and on the plots.
         panel.clearFaultEvents();
