@@ -10,15 +10,27 @@ add_library(mavrisk_cli STATIC
 )
 target_include_directories(mavrisk_cli PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(mavrisk_cli PUBLIC mavrisk_core mavrisk_options)
-target_compile_definitions(mavrisk_cli PRIVATE
-  MAVRISK_RESOURCE_DIR="${MAVRISK_RESOURCE_DIR}" MAVRISK_PROJECTS_DIR="${MAVRISK_PROJECTS_DIR}")
 
+# `mavrisk` links the engine only (no Qt, no VTK: headless runs start in milliseconds); the studio
+# and `report` are `mavrisk-studio`, which `mavrisk` starts in its place when asked for them.
 add_executable(mavrisk main.cpp)
 target_link_libraries(mavrisk PRIVATE mavrisk_cli mavrisk_options)
-target_compile_definitions(mavrisk PRIVATE MAVRISK_PROJECTS_DIR="${MAVRISK_PROJECTS_DIR}")
+install(TARGETS mavrisk RUNTIME DESTINATION bin)
+
+# The sample projects beside the binaries as in an install (<prefix>/share/mavrisk/projects): the
+# studio finds them relative to its executable, in the build tree and installed alike.
+add_custom_target(mavrisk_sample_projects ALL
+  COMMAND "${CMAKE_COMMAND}" -E copy_directory "${MAVRISK_PROJECTS_DIR}" "${PROJECT_BINARY_DIR}/share/mavrisk/projects"
+  COMMENT "Copying the sample projects to share/mavrisk/projects")
+install(DIRECTORY "${MAVRISK_PROJECTS_DIR}/" DESTINATION share/mavrisk/projects FILES_MATCHING PATTERN "*.json")
+install(FILES "${PROJECT_SOURCE_DIR}/README.md" "${PROJECT_SOURCE_DIR}/docs/paper-errata.md"
+              "${PROJECT_SOURCE_DIR}/docs/DESIGN.md" DESTINATION share/doc/mavrisk)
+
 if(TARGET mavrisk_widgets AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/studio.cpp")
-  target_sources(mavrisk PRIVATE studio.cpp cli_report.cpp)
-  target_link_libraries(mavrisk PRIVATE mavrisk_widgets)
-  target_compile_definitions(mavrisk PRIVATE MAVRISK_WITH_GUI=1)
-  install(TARGETS mavrisk RUNTIME DESTINATION bin)
+  add_executable(mavrisk-studio studio_main.cpp studio.cpp cli_report.cpp)
+  target_link_libraries(mavrisk-studio PRIVATE mavrisk_cli mavrisk_widgets mavrisk_options)
+  add_dependencies(mavrisk-studio mavrisk_sample_projects)
+  # Running `mavrisk` (tests, users) may start mavrisk-studio: build it with it.
+  add_dependencies(mavrisk mavrisk-studio)
+  install(TARGETS mavrisk-studio RUNTIME DESTINATION bin)
 endif()

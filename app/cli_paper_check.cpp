@@ -15,7 +15,7 @@ int runPaperCheck(const Args& args, std::ostream& out, std::ostream&) {
                "unit of the printed last digit; each table lists the known reasons for its disagreements.\n";
         return kExitOk;
     }
-    std::string jsonTarget, tables = std::string(MAVRISK_RESOURCE_DIR) + "/paper_tables.json", value;
+    std::string jsonTarget, tables, value;  // tables: the built-in copy unless --tables FILE
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeValue(args, i, "--json", value))
             jsonTarget = value;
@@ -24,7 +24,7 @@ int runPaperCheck(const Args& args, std::ostream& out, std::ostream&) {
         else
             throw UsageError{"unknown argument '" + args[i] + "'"};
     }
-    const auto checks = checkPaperTables(tables);
+    const auto checks = tables.empty() ? checkEmbeddedPaperTables() : checkPaperTables(tables);
     if (!jsonTarget.empty()) {
         writeOutput(jsonTarget, paperCheckToJson(checks).dump(2) + "\n", out);
         return kExitOk;

@@ -1,4 +1,12 @@
 # The Qt-free engine. CGAL is confined to hull_cgal.cpp (slow, memory-hungry to compile).
+
+# The paper's printed tables are compiled in (embeddedPaperTablesJson): no resource path is baked
+# into the binaries, so an installed mavrisk works without the source tree.
+set(MAVRISK_PAPER_TABLES_FILE "${PROJECT_SOURCE_DIR}/resources/paper_tables.json")
+file(READ "${MAVRISK_PAPER_TABLES_FILE}" MAVRISK_PAPER_TABLES_JSON)
+configure_file(paper_tables_data.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/paper_tables_data.cpp" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${MAVRISK_PAPER_TABLES_FILE}")
+
 add_library(mavrisk_core STATIC
   airframe.cpp
   actuation.cpp
@@ -12,6 +20,7 @@ add_library(mavrisk_core STATIC
   paper_check.cpp
   trajectory.cpp
   exports.cpp
+  "${CMAKE_CURRENT_BINARY_DIR}/paper_tables_data.cpp"
 )
 target_include_directories(mavrisk_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(mavrisk_core

@@ -26,19 +26,32 @@ double printedTolerance(const std::string& s) {
 
 std::vector<PaperTableCheck> checkPaperTables(const std::filesystem::path& path) {
     std::ifstream in(path);
-    if (!in) throw FileError(path.string() + ": cannot be opened (the paper's tables ship in resources/)");
+    if (!in) throw FileError(path.string() + ": cannot be opened for reading");
     json doc;
     try {
         doc = json::parse(in);
     } catch (const json::parse_error& e) {
         throw FileError(path.string() + ": not valid JSON (" + e.what() + ")");
     }
+    return checkPaperTables(doc, path.string());
+}
+
+const json& embeddedPaperTables() {
+    static const json doc = json::parse(embeddedPaperTablesJson());
+    return doc;
+}
+
+std::vector<PaperTableCheck> checkEmbeddedPaperTables() {
+    return checkPaperTables(embeddedPaperTables(), "paper_tables.json (built in)");
+}
+
+std::vector<PaperTableCheck> checkPaperTables(const json& doc, const std::string& source) {
     std::map<std::string, Airframe> airframes;
     auto airframeFor = [&](const std::string& id) -> const Airframe& {
         auto it = airframes.find(id);
         if (it != airframes.end()) return it->second;
         const Preset* p = findPreset(id);
-        if (!p) throw ValidationError(path.string() + ": preset", "'" + id + "' is unknown");
+        if (!p) throw ValidationError(source + ": preset", "'" + id + "' is unknown");
         return airframes.emplace(id, makeSymmetricAirframe(p->spec)).first->second;
     };
 

@@ -26,11 +26,17 @@ struct PaperTableCheck {
     std::vector<std::string> columnTitles;
     std::vector<PaperRow> rows;
     int cells = 0, matching = 0;
-    std::vector<std::string> knownDifferences;  // from ERRATA.md
+    std::vector<std::string> knownDifferences;  // from docs/paper-errata.md
 };
 
 // Reads the stored tables and computes every cell. Throws FileError/ValidationError on a bad file.
 std::vector<PaperTableCheck> checkPaperTables(const std::filesystem::path& tablesJson);
+// The same from a parsed document, and from the copy of resources/paper_tables.json compiled into
+// the engine (what the CLI and the report use unless given another file).
+std::vector<PaperTableCheck> checkPaperTables(const nlohmann::json& tables, const std::string& source);
+const std::string& embeddedPaperTablesJson();
+const nlohmann::json& embeddedPaperTables();
+std::vector<PaperTableCheck> checkEmbeddedPaperTables();
 nlohmann::json paperCheckToJson(const std::vector<PaperTableCheck>& checks);
 
 }  // namespace mavrisk

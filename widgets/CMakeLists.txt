@@ -40,7 +40,6 @@ target_link_libraries(mavrisk_widgets
   PRIVATE NLopt::nlopt)
 # CGAL's version header only (no CGAL code is compiled here).
 target_include_directories(mavrisk_widgets PRIVATE ${CGAL_INCLUDE_DIRS})
-target_compile_definitions(mavrisk_widgets PRIVATE MAVRISK_RESOURCE_DIR="${MAVRISK_RESOURCE_DIR}")
 vtk_module_autoinit(TARGETS mavrisk_widgets MODULES ${VTK_LIBRARIES})
 
 # Desktop integration, installed with `cmake --install`.

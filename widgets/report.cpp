@@ -810,8 +810,6 @@ bool sameAsPreset(const Airframe& a, const Airframe& p) {
     return true;
 }
 
-QString paperTablesPath() { return QStringLiteral(MAVRISK_RESOURCE_DIR "/paper_tables.json"); }
-
 void paperSection(Builder& b, const Airframe& a) {
     b.heading(headings()[6]);
     const Preset* match = nullptr;
@@ -830,9 +828,8 @@ void paperSection(Builder& b, const Airframe& a) {
     std::vector<PaperTableCheck> checks;
     json doc;
     try {
-        checks = checkPaperTables(paperTablesPath().toStdString());
-        std::ifstream in(paperTablesPath().toStdString());
-        doc = json::parse(in);
+        checks = checkEmbeddedPaperTables();
+        doc = embeddedPaperTables();
     } catch (const std::exception& e) {
         b.para(QStringLiteral("The airframe is the paper's %1, but its tables could not be read: %2")
                    .arg(esc(match->description), esc(std::string(e.what()))));
@@ -841,7 +838,7 @@ void paperSection(Builder& b, const Airframe& a) {
     b.para(QStringLiteral("The airframe is the paper's <b>%1</b>. The paper's printed residuals (its sign, "
                           "A Ω* − u_ref; T in N, torques in N m) against exact computation, cell by cell: a cell "
                           "matches when it agrees within half a unit of the printed last digit. Green: matches, red: "
-                          "differs (known reasons below each table, from ERRATA.md).")
+                          "differs (known reasons below each table, from docs/paper-errata.md).")
                .arg(esc(match->description)));
     int allCells = 0, allMatching = 0;
     for (std::size_t t = 0; t < checks.size(); ++t) {
@@ -1027,7 +1024,7 @@ QString renderHtml(const ReportContent& c, bool embed) {
                "<table class=\"info\" cellpadding=\"2\"><tr><td><b>Project</b></td><td>%1</td></tr>"
                "<tr><td><b>Date</b></td><td>%2</td></tr><tr><td><b>Program</b></td><td>MAV Risk Studio %3 "
                "(Qt %4)</td></tr><tr><td><b>Method</b></td><td>Osmić, Tahirović, Petrović, Automatika 61:2 (2020), "
-               "with the corrections of ERRATA.md</td></tr></table>")
+               "with the corrections of docs/paper-errata.md</td></tr></table>")
                .arg(esc(c.projectName), esc(c.date), esc(c.version), QString::fromLatin1(qVersion()));
     if (!c.summary.isEmpty()) {
         out += QStringLiteral("<h3>Summary</h3><ul>");
