@@ -5,6 +5,9 @@
 // docs are installed under the prefix).
 #include <QDir>
 #include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QProcess>
 #include <QProcessEnvironment>
 #include <QTemporaryDir>
@@ -71,8 +74,16 @@ private slots:
         const Run r =
             run(mavrisk_, {QStringLiteral("paper-check"), QStringLiteral("--json"), QStringLiteral("-")}, work_.path());
         QVERIFY2(r.code == 0, qPrintable(r.err));
-        QVERIFY2(r.out.contains(QStringLiteral("\"Table")) || r.out.contains(QStringLiteral("\"id\"")),
-                 qPrintable(r.out.left(400)));
+        // The built-in copy of the paper's Tables 1-7, every cell compared: 621 of 730 match.
+        const QJsonArray tables = QJsonDocument::fromJson(r.out.toUtf8()).object()[QStringLiteral("tables")].toArray();
+        QCOMPARE(tables.size(), 7);
+        int cells = 0, matching = 0;
+        for (const QJsonValue& t : tables) {
+            cells += t.toObject()[QStringLiteral("cells")].toInt();
+            matching += t.toObject()[QStringLiteral("matching")].toInt();
+        }
+        QCOMPARE(cells, 730);
+        QCOMPARE(matching, 621);
     }
 
     void reportRuns() {

@@ -29,13 +29,6 @@ using namespace mavrisk::widgets::testing;
 
 namespace {
 
-std::vector<FaultCase> allSingles(int rotors) {
-    std::vector<FaultCase> out;
-    for (const FaultCase& f : enumerateFaultCases(rotors, 1))
-        if (f.order() == 1) out.push_back(f);
-    return out;
-}
-
 QString fmt(double v, const char* spec = "%.4g") {
     char buf[64];
     std::snprintf(buf, sizeof buf, spec, v);
