@@ -245,7 +245,8 @@ void TestReport::everyProject() {
     for (std::size_t i = 0; i < pages.size(); ++i)
         QVERIFY2(inkFraction(pages[i]) > 0.003, qPrintable(QStringLiteral("page %1 is blank").arg(i + 1)));
     QVERIFY(pages.front().height() > pages.front().width());  // A4 portrait
-    QVERIFY(savePicture(pages.front(), QStringLiteral("mavrisk-report-%1-page1.png").arg(stem)));
+    QVERIFY(
+        mavrisk::widgets::testing::savePicture(pages.front(), QStringLiteral("mavrisk-report-%1-page1.png").arg(stem)));
     if (QStandardPaths::findExecutable(QStringLiteral("pdftotext")).isEmpty()) QSKIP("pdftotext is not installed");
     const QString pdfWords = pdfText(pdf);
     QVERIFY2(!pdfWords.isEmpty(), "pdftotext found no text in the PDF");
