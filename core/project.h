@@ -7,9 +7,9 @@
 #include <string>
 
 #include "core/airframe.h"
-#include "core/progress.h"
 #include "core/planning/design_store.h"
 #include "core/planning/mission_json.h"
+#include "core/progress.h"
 #include "core/sim/simulation_json.h"
 
 namespace mavrisk {

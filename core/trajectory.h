@@ -28,9 +28,9 @@ public:
 // vanish at both ends (so the vehicle starts and ends at rest). The paper gives no size; the
 // planner and the simulation each set theirs (README). z reaches z0 - 2a: the default keeps it 1 m up.
 struct VivianiCurveParams {
-    double radius_m = 1.0;     // a
-    double baseHeight_m = 3.0; // z0
-    double yaw_rad = 0.0;      // psi0
+    double radius_m = 1.0;      // a
+    double baseHeight_m = 3.0;  // z0
+    double yaw_rad = 0.0;       // psi0
     double duration_s = 20.0;
 };
 

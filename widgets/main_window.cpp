@@ -35,9 +35,9 @@
 #include "widgets/planner_panel.h"
 #include "widgets/readiness_map_view.h"
 #include "widgets/report.h"
-#include "widgets/simulation_panel.h"
 #include "widgets/rotor_editor.h"
 #include "widgets/rotor_layout_view.h"
+#include "widgets/simulation_panel.h"
 #include "widgets/version_info.h"
 #include "widgets/vtk_view.h"
 
@@ -263,13 +263,17 @@ void MainWindow::createActions() {
     exportMenu->addAction(tr("Sets as Wavefront OBJ…"), this,
                           [this] { chooseExport("obj", tr("OBJ (*.obj)"), "obj"); });
     exportMenu->addSeparator();
-    exportMenu->addAction(tr("Report (PDF or HTML)…"), this, [this] {
-        const QString base = QDir(QFileInfo(document_->filePath()).absolutePath())
-                                 .filePath(document_->displayName() + QStringLiteral("-report.pdf"));
-        const QString path = QFileDialog::getSaveFileName(this, tr("Export report"), base,
-                                                          tr("PDF (*.pdf);;HTML (*.html)"));
-        if (!path.isEmpty() && exportReport(path)) statusBar()->showMessage(tr("Report written to %1").arg(path), 5000);
-    })->setShortcut(QKeySequence(tr("Ctrl+Shift+R")));
+    exportMenu
+        ->addAction(tr("Report (PDF or HTML)…"), this,
+                    [this] {
+                        const QString base = QDir(QFileInfo(document_->filePath()).absolutePath())
+                                                 .filePath(document_->displayName() + QStringLiteral("-report.pdf"));
+                        const QString path = QFileDialog::getSaveFileName(this, tr("Export report"), base,
+                                                                          tr("PDF (*.pdf);;HTML (*.html)"));
+                        if (!path.isEmpty() && exportReport(path))
+                            statusBar()->showMessage(tr("Report written to %1").arg(path), 5000);
+                    })
+        ->setShortcut(QKeySequence(tr("Ctrl+Shift+R")));
     QToolButton* exportButton = new QToolButton;
     exportButton->setText(tr("Export"));
     exportButton->setToolTip(tr("Export the fault table (CSV), the views (PNG) or the sets (.vtp/.obj)"));
@@ -317,8 +321,9 @@ void MainWindow::createActions() {
     viewMenu_->addSeparator();
     viewMenu_->addAction(tr("Design layout (airframe, faults, sets)"), this, &MainWindow::resetLayout)
         ->setShortcut(QKeySequence(Qt::Key_F6));
-    viewMenu_->addAction(tr("Mission layout (planners, readiness, 3D path, simulation)"), this,
-                         &MainWindow::showMissionLayout)
+    viewMenu_
+        ->addAction(tr("Mission layout (planners, readiness, 3D path, simulation)"), this,
+                    &MainWindow::showMissionLayout)
         ->setShortcut(QKeySequence(Qt::Key_F7));
     viewMenu_->addAction(tr("Reset 3D camera"), setView_, &AdmissibleSetView::resetCamera)
         ->setShortcut(QKeySequence(tr("Ctrl+R")));

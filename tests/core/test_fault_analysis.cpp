@@ -190,8 +190,8 @@ private slots:
     }
 
     void degenerateSetsAreReported() {
-        // Hexa PNPNPN M14, M25, M36: controllable in the paper's sense but the set has no interior (docs/paper-errata.md),
-        // so hover is on its boundary: marginal.
+        // Hexa PNPNPN M14, M25, M36: controllable in the paper's sense but the set has no interior
+        // (docs/paper-errata.md), so hover is on its boundary: marginal.
         for (const char* f : {"M14", "M25", "M36"}) {
             const HoverAnalysis h = caseOf("hexa-pnpnpn", f);
             QCOMPARE(h.paperClass, HoverClass::Controllable);

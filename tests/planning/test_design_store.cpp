@@ -125,7 +125,7 @@ private slots:
 
     void worstMomentIsTheMostNegativeMargin() {
         const Project p = defaultProject();
-        StoredDesign s = computeDesign(p);  // modes M1, M3
+        StoredDesign s = computeDesign(p);            // modes M1, M3
         s.modes.push_back(parseFaultSpec("1,6", 8));  // a double mode: left out unless asked for
         const PlannerRun& rip = *findComparisonRun(s.result, "RIP");
         PlannerRun withDouble = rip;
@@ -153,15 +153,20 @@ private slots:
         QTest::addColumn<QString>("pointer");
         QTest::addColumn<QString>("replacement");
         QTest::addColumn<QString>("field");
-        QTest::newRow("control count") << "/result/planners/0/plan/trajectory/axes/0/control" << "[1, 2]"
+        QTest::newRow("control count") << "/result/planners/0/plan/trajectory/axes/0/control"
+                                       << "[1, 2]"
                                        << "results.design.result.planners[0].plan.trajectory.axes[0].control";
-        QTest::newRow("status") << "/result/planners/1/plan/status" << "\"fine\""
+        QTest::newRow("status") << "/result/planners/1/plan/status"
+                                << "\"fine\""
                                 << "results.design.result.planners[1].plan.status";
-        QTest::newRow("NaN-free wrench") << "/result/planners/0/plan/samples/wrench/3" << "[1, 2, \"x\", 4]"
+        QTest::newRow("NaN-free wrench") << "/result/planners/0/plan/samples/wrench/3"
+                                         << "[1, 2, \"x\", 4]"
                                          << "results.design.result.planners[0].plan.samples.wrench[3][2]";
-        QTest::newRow("fault rotor") << "/result/modes/0/faults/0/rotor" << "0"
+        QTest::newRow("fault rotor") << "/result/modes/0/faults/0/rotor"
+                                     << "0"
                                      << "results.design.result.modes[0].faults[0].rotor";
-        QTest::newRow("readiness columns") << "/result/planners/0/readiness/5" << "[0.1]"
+        QTest::newRow("readiness columns") << "/result/planners/0/readiness/5"
+                                           << "[0.1]"
                                            << "results.design.result.planners[0].readiness";
     }
     void badBlocksNameTheField() {

@@ -56,8 +56,7 @@ private slots:
         QCOMPARE(b[0], 1.0);
         QVERIFY(std::abs(c[0] - 0.5) < 1e-15);
         QVERIFY(std::abs(c[1] - 630.0 / 256.0) < 1e-12);  // 630 t^4 (1-t)^4 at t = 1/2
-        for (double s : {0.01, 0.3, 0.77, 0.999})
-            QVERIFY(std::abs(smoothStep9(smoothStep9Inverse(s))[0] - s) < 1e-13);
+        for (double s : {0.01, 0.3, 0.77, 0.999}) QVERIFY(std::abs(smoothStep9(smoothStep9Inverse(s))[0] - s) < 1e-13);
     }
 
     void waypointTimesHitTheCurvePoints() {

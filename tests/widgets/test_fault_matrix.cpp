@@ -181,8 +181,12 @@ private slots:
             QVERIFY2(tip.contains("The paper's classification (residual only): controllable"), qPrintable(tip));
             QVERIFY2(tip.contains("weak direction"), qPrintable(tip));
         }
-        QVERIFY(m->index(1, 0).data(Qt::ToolTipRole).toString().contains(
-            "n = [0.000, 0.150, 0.000, -0.989] (N, N m): cannot add a combination of yaw torque clockwise"));
+        QVERIFY(
+            m->index(1, 0)
+                .data(Qt::ToolTipRole)
+                .toString()
+                .contains(
+                    "n = [0.000, 0.150, 0.000, -0.989] (N, N m): cannot add a combination of yaw torque clockwise"));
         QVERIFY(style::classColour(HoverClass::Marginal) != style::classColour(HoverClass::Controllable));
         view_->classFilter()->setCurrentIndex(static_cast<int>(HoverClass::Marginal) + 1);
         QCOMPARE(view_->proxy()->rowCount(), 6 + 3);
