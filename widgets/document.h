@@ -16,8 +16,12 @@
 
 namespace mavrisk::widgets {
 
+template <class T>
 class BackgroundJob;
+template <class T>
 struct JobOutcome;
+struct FaultTableResult;
+struct SectionResult;
 
 // Everything the fault views show for one airframe state.
 struct FaultTableResult {
@@ -145,8 +149,8 @@ private:
     void scheduleFaultTable();
     void scheduleSections();
     void replaceProject(const Project& project, const QString& path);
-    void onFaultTableJob(const JobOutcome& outcome);
-    void onSectionJob(const JobOutcome& outcome);
+    void onFaultTableJob(const JobOutcome<std::shared_ptr<const FaultTableResult>>& outcome);
+    void onSectionJob(const JobOutcome<std::shared_ptr<const SectionResult>>& outcome);
 
     Project project_;
     QString filePath_;
@@ -160,8 +164,8 @@ private:
     std::shared_ptr<const FaultTableResult> faultTable_;
     std::shared_ptr<const SectionResult> sections_;
     QString lastAnalysisError_;
-    BackgroundJob* tableJob_;
-    BackgroundJob* sectionJob_;
+    BackgroundJob<std::shared_ptr<const FaultTableResult>>* tableJob_;
+    BackgroundJob<std::shared_ptr<const SectionResult>>* sectionJob_;
 };
 
 // Equality of airframes field by field (exact: undo must restore bit for bit).

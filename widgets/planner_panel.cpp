@@ -32,90 +32,10 @@
 #include "core/planning/design_store.h"
 #include "core/planning/plan_report.h"
 #include "core/project.h"
-#include "widgets/analysis_worker.h"
+#include "widgets/background_job.h"
 #include "widgets/document.h"
 
 namespace mavrisk::widgets {
-
-// ---------------------------------------------------------------- fault mode lists
-
-namespace {
-
-std::string trimmed(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t");
-    if (b == std::string::npos) return {};
-    return s.substr(b, s.find_last_not_of(" \t") - b + 1);
-}
-
-// One '+'-part: "M4@40%", "4@0.4", or a parseFaultSpec spec.
-FaultCase parsePart(const std::string& part, int rotorCount) {
-    const auto at = part.find('@');
-    if (at == std::string::npos) return parseFaultSpec(part, rotorCount);
-    std::string rotor = trimmed(part.substr(0, at)), cap = trimmed(part.substr(at + 1));
-    if (!rotor.empty() && (rotor[0] == 'M' || rotor[0] == 'm')) rotor = rotor.substr(1);
-    const bool percent = !cap.empty() && cap.back() == '%';
-    if (percent) cap.pop_back();
-    char* end = nullptr;
-    const double v = std::strtod(cap.c_str(), &end);
-    if (cap.empty() || *end != '\0' || !std::isfinite(v))
-        throw ValidationError("capacity '" + part.substr(at + 1) + "'", "is not a number (write M4@40% or 4@0.4)");
-    const double capacity = percent ? v / 100.0 : v;
-    std::ostringstream spec;
-    spec << rotor << ":" << capacity;
-    return parseFaultSpec(spec.str(), rotorCount);
-}
-
-}  // namespace
-
-std::vector<FaultCase> parseFaultModeList(const std::string& text, int rotorCount) {
-    std::vector<FaultCase> out;
-    std::stringstream ss(text);
-    int item = 0;
-    for (std::string raw; std::getline(ss, raw, ',');) {
-        const std::string spec = trimmed(raw);
-        if (spec.empty()) continue;
-        ++item;
-        const std::string where = "fault modes, item " + std::to_string(item) + " '" + spec + "'";
-        try {
-            FaultCase fc;
-            std::stringstream parts(spec);
-            for (std::string part; std::getline(parts, part, '+');) {
-                const FaultCase p = parsePart(trimmed(part), rotorCount);
-                for (const RotorFault& f : p.faults) {
-                    for (const RotorFault& g : fc.faults)
-                        if (g.rotor == f.rotor)
-                            throw ValidationError("", "rotor " + std::to_string(f.rotor + 1) + " is named twice");
-                    fc.faults.push_back(f);
-                }
-            }
-            std::sort(fc.faults.begin(), fc.faults.end(),
-                      [](const RotorFault& a, const RotorFault& b) { return a.rotor < b.rotor; });
-            for (const FaultCase& o : out)
-                if (o.name() == fc.name()) throw ValidationError("", "repeats an earlier item");
-            out.push_back(fc);
-        } catch (const ValidationError& e) {
-            throw ValidationError(where, e.field().empty() ? e.what() : std::string(e.what()));
-        }
-    }
-    if (out.empty()) throw ValidationError("fault modes", "the list is empty; give at least one mode (e.g. M1)");
-    return out;
-}
-
-std::string faultModeListText(const std::vector<FaultCase>& modes) {
-    std::string out;
-    for (const FaultCase& f : modes) out += (out.empty() ? "" : ", ") + f.name();
-    return out;
-}
-
-std::string storableFaultSpec(const FaultCase& fault) {
-    bool partial = false;
-    for (const RotorFault& f : fault.faults) partial = partial || f.capacity > 0;
-    if (!partial) return fault.name();
-    std::ostringstream os;
-    for (std::size_t i = 0; i < fault.faults.size(); ++i)
-        os << (i ? "," : "") << fault.faults[i].rotor + 1 << ":" << fault.faults[i].capacity;
-    return os.str();
-}
 
 // ---------------------------------------------------------------- helpers
 
@@ -146,7 +66,7 @@ std::vector<FaultCase> ofOrder(int rotorCount, int order) {
 }
 std::vector<std::string> specsOf(const std::vector<FaultCase>& modes) {
     std::vector<std::string> out;
-    for (const FaultCase& f : modes) out.push_back(storableFaultSpec(f));
+    for (const FaultCase& f : modes) out.push_back(f.spec());
     return out;
 }
 
@@ -160,7 +80,7 @@ QString csvField(QString s) {
 // ---------------------------------------------------------------- panel
 
 PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
-    : QWidget(parent), document_(document), job_(new BackgroundJob(this)) {
+    : QWidget(parent), document_(document), job_(new Job(this)) {
     auto* outer = new QVBoxLayout(this);
     outer->setContentsMargins(4, 4, 4, 4);
     banner_ = new QLabel;
@@ -201,9 +121,9 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     choiceRow->addWidget(list_);
     listText_ = new QLineEdit;
     listText_->setObjectName("modesListText");
-    listText_->setPlaceholderText("M1, M3, 2+5, M4@40%");
+    listText_->setPlaceholderText("M1, M3, 2+5, M4:40%");
     listText_->setToolTip(
-        tr("Comma-separated modes: M1 (rotor 1 failed), M16 or 1+6 (rotors 1 and 6), M4@40% "
+        tr("Comma-separated modes: M1 (rotor 1 failed), M16 or 1+6 (rotors 1 and 6), M4:40% "
            "(rotor 4 at 40 % capacity)"));
     choiceRow->addWidget(listText_, 1);
     mv->addLayout(choiceRow);
@@ -386,17 +306,17 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
         });
 
     // --- Job ---
-    connect(job_, &BackgroundJob::progressChanged, this, [this](double fraction, const QString& stage) {
+    connect(job_, &JobSignals::progressChanged, this, [this](double fraction, const QString& stage) {
         progress_->setValue(static_cast<int>(std::lround(1000 * fraction)));
         stage_->setText(tr("Running: %1").arg(stage));
     });
-    connect(job_, &BackgroundJob::busyChanged, this, [this](bool busy) {
+    connect(job_, &JobSignals::busyChanged, this, [this](bool busy) {
         runButton_->setEnabled(!busy);
         cancelButton_->setEnabled(busy);
         if (!busy && stage_->text().startsWith(tr("Running")))
             stage_->setText(tr("Cancelled; the previous result is kept."));
     });
-    connect(job_, &BackgroundJob::finished, this, &PlannerPanel::onJobFinished);
+    job_->setOnFinished([this](const auto& outcome) { onJobFinished(outcome); });
 
     connect(document_, &Document::plannerSettingsChanged, this, &PlannerPanel::refreshSettings);
     connect(document_, &Document::projectChanged, this, [this] {
@@ -446,15 +366,13 @@ void PlannerPanel::rebuildRotorBoxes(int rotorCount) {
             // Add or remove the single fault "M<r>" in the list.
             std::vector<FaultCase> modes;
             try {
-                modes = parseFaultModeList(listText_->text().toStdString(), document_->airframe().rotorCount());
+                modes = parseFaultList(listText_->text().toStdString(), document_->airframe().rotorCount());
             } catch (const Error&) {
             }
-            const std::string name = std::string("M").append(std::to_string(r + 1));
-            modes.erase(
-                std::remove_if(modes.begin(), modes.end(), [&](const FaultCase& f) { return f.name() == name; }),
-                modes.end());
-            if (on) modes.push_back(parseFaultSpec(name, document_->airframe().rotorCount()));
-            setModeChoice(List, QString::fromStdString(faultModeListText(modes)));
+            const FaultCase single{{RotorFault{r, 0.0}}};
+            modes.erase(std::remove(modes.begin(), modes.end(), single), modes.end());
+            if (on) modes.push_back(single);
+            setModeChoice(List, QString::fromStdString(faultListText(modes)));
         });
         rotorBoxes_.push_back(box);
     }
@@ -479,11 +397,11 @@ void PlannerPanel::refreshSettings() {
     const bool single = block.modes.empty() || names(modes) == names(ofOrder(rotors, 1));
     const bool dbl = rotors >= 2 && names(modes) == names(ofOrder(rotors, 2));
     (single ? allSingle_ : dbl ? allDouble_ : list_)->setChecked(true);
-    listText_->setText(QString::fromStdString(faultModeListText(modes)));
+    listText_->setText(QString::fromStdString(faultListText(modes)));
     for (int r = 0; r < rotors; ++r) {
-        const std::string name = std::string("M").append(std::to_string(r + 1));
-        rotorBoxes_[static_cast<std::size_t>(r)]->setChecked(
-            std::any_of(modes.begin(), modes.end(), [&](const FaultCase& f) { return f.name() == name; }));
+        const FaultCase single{{RotorFault{r, 0.0}}};
+        rotorBoxes_[static_cast<std::size_t>(r)]->setChecked(std::find(modes.begin(), modes.end(), single) !=
+                                                             modes.end());
     }
     fmea_->setChecked(!block.rotorFailureProbability.empty());
     probabilities_->setRowCount(rotors);
@@ -546,8 +464,8 @@ QString PlannerPanel::setModeChoice(ModeChoice choice, const QString& listText) 
             modes = ofOrder(rotors, 2);
             text = tr("Fault modes: all double faults");
         } else {
-            modes = parseFaultModeList(listText.toStdString(), rotors);
-            text = tr("Fault modes: %1").arg(QString::fromStdString(faultModeListText(modes)));
+            modes = parseFaultList(listText.toStdString(), rotors);
+            text = tr("Fault modes: %1").arg(QString::fromStdString(faultListText(modes)));
         }
     } catch (const Error& e) {
         const QString m = QString::fromStdString(e.what());
@@ -561,7 +479,7 @@ QString PlannerPanel::setModeChoice(ModeChoice choice, const QString& listText) 
 
 void PlannerPanel::applyListText() {
     if (refreshing_) return;
-    const QString current = QString::fromStdString(faultModeListText([&] {
+    const QString current = QString::fromStdString(faultListText([&] {
         try {
             const auto block = document_->plannerOrDefault();
             const int rotors = document_->airframe().rotorCount();
@@ -645,7 +563,6 @@ void PlannerPanel::setFixedTime(std::optional<double> t_s) {
 
 bool PlannerPanel::run() {
     const Project snapshot = document_->project();
-    const planning::MissionBlock mission = document_->missionOrDefault();
     const planning::PlannerBlock block = document_->plannerOrDefault();
     const int rotors = snapshot.airframe.rotorCount();
     planning::DesignSettings design;
@@ -671,20 +588,9 @@ bool PlannerPanel::run() {
     progress_->setValue(0);
     stage_->setText(tr("Running: starting"));
     job_->submit(
-        [snapshot, mission, block, design](ProgressSink& progress) -> std::any {
-            auto stored = std::make_shared<planning::StoredDesign>();
-            stored->result =
-                planning::runDesignProcedure(snapshot.airframe, mission.mission, block.settings, design, &progress);
-            // The cases behind result.modes (step (a) may have dropped improbable ones).
-            for (const planning::ModeInfo& m : stored->result.modes)
-                for (const FaultCase& f : design.modes)
-                    if (f.name() == m.name) {
-                        stored->modes.push_back(f);
-                        break;
-                    }
-            stored->inputs = designInputsJson(snapshot);
-            stored->createdAt = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
-            return std::shared_ptr<const planning::StoredDesign>(std::move(stored));
+        [snapshot, design](ProgressSink& progress) -> std::shared_ptr<const planning::StoredDesign> {
+            // The same core call as `mavrisk plan` and `mavrisk report`, with the panel's overrides.
+            return std::make_shared<const planning::StoredDesign>(runProjectDesign(snapshot, design, &progress));
         },
         true);
     return true;
@@ -696,14 +602,14 @@ void PlannerPanel::cancel() {
     stage_->setText(tr("Cancelled; the previous result is kept."));
 }
 
-void PlannerPanel::onJobFinished(const JobOutcome& outcome) {
+void PlannerPanel::onJobFinished(const JobOutcome<std::shared_ptr<const planning::StoredDesign>>& outcome) {
     if (!outcome.error.isEmpty()) {
         showMessage(tr("The comparison failed: %1").arg(outcome.error));
         stage_->setText(tr("Failed; the previous result is kept."));
         emit runFinished(false);
         return;
     }
-    auto stored = std::any_cast<std::shared_ptr<const planning::StoredDesign>>(outcome.value);
+    const std::shared_ptr<const planning::StoredDesign>& stored = *outcome.value;
     const QString text = tr("Planner comparison (%1 modes, T = %2 s)")
                              .arg(stored->result.modes.size())
                              .arg(stored->result.comparisonTime_s, 0, 'f', 2);
@@ -819,7 +725,8 @@ void PlannerPanel::refreshResults() {
         captions_[AtComparison]->setText(
             tr("All planners at the comparison time T = %1 s. Violations per fault mode are counted as "
                "(sample, inequality) pairs / distinct samples: a pair is one of the N = %2 samples of the plan and one "
-               "of the distinct facets of that mode's admissible set (ERRATA.md) with n·u − e > %3 (N or N m), "
+               "of the distinct facets of that mode's admissible set (docs/paper-errata.md) with n·u − e > %3 (N or N "
+               "m), "
                "u = the planned wrench [T, tau_x, tau_y, tau_z]. yes*: feasible but outside the waypoint tolerance; "
                "NO: infeasible.")
                 .arg(r.comparisonTime_s, 0, 'f', 2)

@@ -1,6 +1,7 @@
 #include "core/sim/simulation.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -62,6 +63,30 @@ const char* crashReasonName(CrashReason r) {
 }
 
 const char* faultKindName(FaultKind k) { return k == FaultKind::Stopped ? "stopped" : "capacity"; }
+
+std::vector<FaultEvent> faultEvents(const TimedFault& fault) {
+    std::vector<FaultEvent> out;
+    for (const RotorFault& f : fault.fault.faults) out.push_back({fault.time_s, f.rotor, f.capacity});
+    return out;
+}
+
+std::vector<FaultEvent> parseFaultEvents(const std::string& rawSpec, int rotorCount, const std::string& what) {
+    static const std::string kStopped = ":stopped";
+    std::string spec;
+    for (char ch : rawSpec)
+        if (!std::isspace(static_cast<unsigned char>(ch))) spec += ch;
+    const auto at = spec.rfind('@');
+    const std::string caseText = at == std::string::npos ? spec : spec.substr(0, at);
+    if (at == std::string::npos || caseText.size() <= kStopped.size() || !caseText.ends_with(kStopped))
+        return faultEvents(parseTimedFault(rawSpec, rotorCount, what));
+    const std::string rotors = caseText.substr(0, caseText.size() - kStopped.size());
+    if (rotors.find(':') != std::string::npos)
+        throw ValidationError(what + " '" + rawSpec + "'",
+                              "a stopped motor has no capacity: write the rotors, then :stopped (e.g. 3:stopped@5)");
+    std::vector<FaultEvent> events = faultEvents(parseTimedFault(rotors + spec.substr(at), rotorCount, what));
+    for (FaultEvent& ev : events) ev = {ev.time_s, ev.rotor, 0.0, FaultKind::Stopped};
+    return events;
+}
 
 void validateSimulationSettings(const SimulationSettings& s, int rotorCount, const std::string& path) {
     const auto f = [&](const std::string& key) { return path.empty() ? key : path + "." + key; };

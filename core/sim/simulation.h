@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/airframe.h"
+#include "core/faults.h"
 #include "core/progress.h"
 #include "core/sim/controller.h"
 #include "core/sim/plant.h"
@@ -40,6 +41,7 @@ struct FaultEvent {
     int rotor = 0;
     double capacity = 0;  // Capacity: the rotor's capacity from time_s on
     FaultKind kind = FaultKind::Capacity;
+    bool operator==(const FaultEvent&) const = default;
 };
 
 // Physics of the plant beyond the paper's model.
@@ -48,6 +50,12 @@ struct PlantModel {
     // (false: the paper's model, which leaves it out).
     bool rotorAccelerationTorque = true;
 };
+
+// The events of a timed fault case: one per rotor, all at its time ("1,6@4" -> rotors 1 and 6 at 4 s).
+std::vector<FaultEvent> faultEvents(const TimedFault& fault);
+// A timed fault of the one grammar (core/faults.h), or "F:stopped@T": the motors of every rotor of F
+// stop at T (kind Stopped) — "3:stopped@5", "1,6:stopped@4". ValidationError naming `what` and the spec.
+std::vector<FaultEvent> parseFaultEvents(const std::string& spec, int rotorCount, const std::string& what);
 
 // Standard deviations of zero-mean Gaussian sensor noise (all 0: no noise).
 struct SensorNoise {

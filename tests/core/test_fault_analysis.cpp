@@ -1,6 +1,6 @@
 // The fault tables of Sec. 3.3: every cell of the paper's Tables 1-7 (the printed value where exact
 // computation reproduces it, the exact value where it does not), the summary percentages, the
-// margins of ERRATA.md and the frames' symmetry.
+// margins of docs/paper-errata.md and the frames' symmetry.
 #include <QtTest>
 #include <fstream>
 #include <map>
@@ -98,7 +98,7 @@ private slots:
         QTest::newRow("hexa PPNNPN singles (M5, M6 stabilizable)") << "hexa-ppnnpn" << 1 << 6 << 4 << 4 << 0 << 2 << 0;
         QTest::newRow("octo PNPNPNPN singles") << "octo-pnpnpnpn" << 1 << 8 << 8 << 8 << 0 << 0 << 0;
         QTest::newRow("octo PPNNPPNN singles") << "octo-ppnnppnn" << 1 << 8 << 8 << 8 << 0 << 0 << 0;
-        // The paper prints 28 %: exactly none of PNPNPNPN's doubles lose control (ERRATA.md).
+        // The paper prints 28 %: exactly none of PNPNPNPN's doubles lose control (docs/paper-errata.md).
         QTest::newRow("octo PNPNPNPN doubles 0 of 28") << "octo-pnpnpnpn" << 2 << 28 << 28 << 28 << 0 << 0 << 0;
         QTest::newRow("octo PPNNPPNN doubles 4 of 28") << "octo-ppnnppnn" << 2 << 28 << 24 << 24 << 0 << 4 << 0;
     }
@@ -147,7 +147,7 @@ private slots:
         QTest::addColumn<int>("facets");
         QTest::addColumn<int>("hoverClass");
         const int controllable = static_cast<int>(HoverClass::Controllable);
-        // ERRATA.md: hover margins (N and N m mixed as in eq. 31).
+        // docs/paper-errata.md: hover margins (N and N m mixed as in eq. 31).
         QTest::newRow("healthy octo PNPNPNPN") << "octo-pnpnpnpn"
                                                << "healthy" << 0.2825 << 52 << controllable;
         QTest::newRow("healthy octo PPNNPPNN") << "octo-ppnnppnn"
@@ -190,8 +190,8 @@ private slots:
     }
 
     void degenerateSetsAreReported() {
-        // Hexa PNPNPN M14, M25, M36: controllable in the paper's sense but the set has no interior (ERRATA.md),
-        // so hover is on its boundary: marginal.
+        // Hexa PNPNPN M14, M25, M36: controllable in the paper's sense but the set has no interior
+        // (docs/paper-errata.md), so hover is on its boundary: marginal.
         for (const char* f : {"M14", "M25", "M36"}) {
             const HoverAnalysis h = caseOf("hexa-pnpnpn", f);
             QCOMPARE(h.paperClass, HoverClass::Controllable);
@@ -229,40 +229,6 @@ private slots:
             QCOMPARE(h1.hoverClass, h2.hoverClass);
             QCOMPARE(h1.paperClass, h2.paperClass);
         }
-    }
-
-    void faultNamesAndSpecs_data() {
-        QTest::addColumn<QString>("spec");
-        QTest::addColumn<int>("rotors");
-        QTest::addColumn<QString>("name");
-        QTest::newRow("pair") << "1,6" << 8 << "M16";
-        QTest::newRow("paper name") << "M16" << 8 << "M16";
-        QTest::newRow("unsorted") << "6,1" << 8 << "M16";
-        QTest::newRow("partial") << "3:0.4" << 8 << "M3@40%";
-        QTest::newRow("healthy") << "healthy" << 8 << "healthy";
-        QTest::newRow("two digit") << "1,12" << 12 << "M1-12";
-        QTest::newRow("two digit paper") << "M1-12" << 12 << "M1-12";
-    }
-    void faultNamesAndSpecs() {
-        QFETCH(QString, spec);
-        QFETCH(int, rotors);
-        QFETCH(QString, name);
-        QCOMPARE(QString::fromStdString(parseFaultSpec(spec.toStdString(), rotors).name()), name);
-    }
-
-    void badFaultSpecs_data() {
-        QTest::addColumn<QString>("spec");
-        QTest::newRow("rotor 0") << "0";
-        QTest::newRow("rotor 9 of 8") << "9";
-        QTest::newRow("letters") << "a,b";
-        QTest::newRow("capacity above 1") << "3:1.5";
-        QTest::newRow("capacity nan") << "3:nan";
-        QTest::newRow("twice") << "2,2";
-        QTest::newRow("empty") << "";
-    }
-    void badFaultSpecs() {
-        QFETCH(QString, spec);
-        QVERIFY_THROWS_EXCEPTION(ValidationError, parseFaultSpec(spec.toStdString(), 8));
     }
 
     void enumerationCounts() {
