@@ -14,7 +14,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev qt6-qpa-plugins
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libnlopt-dev libnlopt-cxx-dev nlohmann-json3-dev
-  libvtk9-dev libbenchmark-dev ccache clang-format-14
+  libvtk9-dev libbenchmark-dev ccache clang-format-14 clang-format-14
   xvfb xauth libgl1-mesa-dri fonts-dejavu-core poppler-utils
 )
 
@@ -41,7 +41,7 @@ install_missing_packages() {
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
 }
 
-# MAVRISK_CMAKE_ARGS (e.g. -DMAVRISK_WERROR=ON, set by .ci/run) is passed to every configure.
+# MAVRISK_CMAKE_ARGS (e.g. -DMAVRISK_WERROR=ON for a warnings-as-errors build) is passed to every configure.
 build_preset() {
   local preset="$1"
   if [ ! -f "build/$preset/CMakeCache.txt" ] || [ -n "${MAVRISK_CMAKE_ARGS:-}" ]; then
@@ -65,6 +65,8 @@ case "$action" in
     exec build/release/app/mavrisk "$@"
     ;;
   test)
+    # Every tracked C++ file formatted as .clang-format says (only in a git checkout).
+    if [ -e .git ]; then .ci/check-format; stage_done "format check"; fi
     build_preset release
     stage_done "release build"
     # GL tests (QOpenGLWidget/VTK) need an X server: the whole suite runs under Xvfb; others use offscreen.

@@ -19,7 +19,8 @@ const std::vector<Command>& commands() {
         {"paper-check", "the paper's Tables 1-7, printed vs computed, cell by cell", runPaperCheck},
         {"simulate", "closed-loop flight with mid-flight rotor faults, PD + allocation + RLS (Sec. 4)", runSimulate},
         {"plan", "RIP, RCP, RSP and RSP* planners with the design procedure (a)-(f) of Sec. 5", runPlan},
-        {"export", "airframe to PX4 parameters, an ArduPilot motor matrix or a Gazebo model (docs/flight-stacks.md)", runExport},
+        {"export", "airframe to PX4 parameters, an ArduPilot motor matrix or a Gazebo model (docs/flight-stacks.md)",
+         runExport},
         {"import", "PX4 parameters or an ArduPilot motor matrix to a project (docs/flight-stacks.md)", runImport},
     };
     return table;

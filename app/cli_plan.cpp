@@ -92,7 +92,6 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     if (projectPath.empty()) throw UsageError{"no project file given"};
     if (fixedTime && minTime) throw UsageError{"--time and --min-time exclude each other"};
     if (haveModes && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
-    const std::vector<std::string> modeNames = haveModes ? splitModes(modeList) : std::vector<std::string>{};
     // --save-results may name the project itself (it stores the comparison in it); the others may not.
     checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
     checkOutputTargets({}, {{"--json", jsonTarget}, {"--csv", csvTarget}, {"--save-results", saveTarget}});

@@ -249,12 +249,16 @@ FaultCase parseFaultSpec(const std::string& rawSpec, int rotorCount) {
 
 std::vector<FaultCase> parseFaultList(const std::string& text, int rotorCount) {
     std::vector<FaultCase> out;
-    std::stringstream ss(text);
+    if (trimmed(text).empty())
+        throw ValidationError("fault modes", "the list is empty; give at least one mode (e.g. M1)");
+    std::stringstream ss(text + " ");  // so a trailing comma yields an empty last item
     int item = 0;
     for (std::string raw; std::getline(ss, raw, ',');) {
         const std::string spec = trimmed(raw);
-        if (spec.empty()) continue;
         ++item;
+        if (spec.empty())
+            throw ValidationError("fault modes, item " + std::to_string(item),
+                                  "is empty (a comma at an end or two commas in '" + text + "')");
         const std::string where = "fault modes, item " + std::to_string(item) + " '" + spec + "'";
         FaultCase fc;
         try {

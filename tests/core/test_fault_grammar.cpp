@@ -187,9 +187,18 @@ private slots:
         QTest::newRow("bad capacity") << "M4:lots"
                                       << ""
                                       << "fault modes, item 1 'M4:lots': capacity";
-        QTest::newRow("empty") << " , "
+        QTest::newRow("empty") << "  "
                                << ""
                                << "fault modes: the list is empty";
+        QTest::newRow("only a comma") << " , "
+                                      << ""
+                                      << "fault modes, item 1: is empty";
+        QTest::newRow("trailing comma") << "M1,"
+                                        << ""
+                                        << "fault modes, item 2: is empty";
+        QTest::newRow("two commas") << "M1,,M2"
+                                    << ""
+                                    << "fault modes, item 2: is empty";
     }
     void lists() {
         QFETCH(QString, text);

@@ -92,9 +92,8 @@ private slots:
         QTest::newRow("repeated hull --fault")
             << QStringList{"hull", quad, "--fault", "1", "--fault", "2"} << 2 << "--fault is given twice";
         QTest::newRow("--modes ''") << QStringList{"plan", octo, "--modes", ""} << 2 << "--modes needs mode names";
-        QTest::newRow("--modes M1,") << QStringList{"plan", octo, "--modes", "M1,"} << 2 << "--modes needs mode names";
-        QTest::newRow("--modes M1,,M2") << QStringList{"plan", octo, "--modes", "M1,,M2"} << 2
-                                        << "--modes has an empty mode name";
+        QTest::newRow("--modes M1,") << QStringList{"plan", octo, "--modes", "M1,"} << 1 << "item 2: is empty";
+        QTest::newRow("--modes M1,,M2") << QStringList{"plan", octo, "--modes", "M1,,M2"} << 1 << "item 2: is empty";
         QTest::newRow("simulate --plan bogus")
             << QStringList{"simulate", octo, "--plan", "bogus"} << 1
             << "--plan: no planner \"bogus\" in the design procedure for the project's modes (planners: RIP, RCP M1";
