@@ -230,6 +230,19 @@ Eigen::Vector4d exactFlatWrench(const Airframe& airframe, const FlatOutputSample
     return exactFlatState(airframe, s).wrench;
 }
 
+FlatOutputSample flatSampleOfFeatures(const ExactFeatures& f) {
+    FlatOutputSample s;
+    for (int a = 0; a < 3; ++a) {
+        s.d2q[a] = f[a];
+        s.d3q[a] = f[3 + a];
+        s.d4q[a] = f[6 + a];
+    }
+    s.q[3] = f[9];
+    s.dq[3] = f[10];
+    s.d2q[3] = f[11];
+    return s;
+}
+
 const char* wrenchModelName(WrenchModel m) { return m == WrenchModel::Linearised ? "linearised" : "exact"; }
 
 WrenchModel parseWrenchModel(const std::string& text, const std::string& field) {

@@ -46,6 +46,8 @@ struct ExactFlatState {
 };
 ExactFlatState exactFlatState(const Airframe& airframe, const FlatOutputSample& s, bool withJacobian = false);
 Eigen::Vector4d exactFlatWrench(const Airframe& airframe, const FlatOutputSample& s);
+// The flat sample whose features (exactFeatures) are f (other fields zero).
+FlatOutputSample flatSampleOfFeatures(const ExactFeatures& f);
 
 enum class WrenchModel { Linearised, Exact };
 const char* wrenchModelName(WrenchModel m);  // "linearised" / "exact"

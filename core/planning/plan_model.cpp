@@ -315,40 +315,49 @@ FlatOutputSample sampleFlatOutputs(const PlanModel& m, int k, const Eigen::Vecto
     return out;
 }
 
-WrenchMap exactWrenchMap(const Airframe& airframe, const PlanModel& m, int k, const Eigen::VectorXd& x) {
-    const ExactFlatState e = exactFlatState(airframe, sampleFlatOutputs(m, k, x), true);
+ExactFeatureBasis exactFeatureBasis(const PlanModel& m, int k) {
     // Feature f of the exact map is derivative order featureOrder[f] of axis featureAxis[f].
     static const int featureAxis[kExactFeatureCount] = {kX, kY, kZ, kX, kY, kZ, kX, kY, kZ, kPsi, kPsi, kPsi};
     static const int featureOrder[kExactFeatureCount] = {2, 2, 2, 3, 3, 3, 4, 4, 4, 0, 1, 2};
-    WrenchMap wm;
-    std::vector<Eigen::Vector4d> cols;
-    for (int f = 0; f < kExactFeatureCount; ++f) {
-        const int a = featureAxis[f];
+    ExactFeatureBasis fb;
+    std::vector<int> column[kAxes];  // column of each basis function of each axis
+    for (int a = 0; a < kAxes; ++a) {
         const auto i = static_cast<std::size_t>(4 * k + a);
-        const Eigen::MatrixXd& d = m.sampleBasis[i];
-        const Eigen::Vector4d jf = e.jacobian.col(f);
-        if (jf.isZero(0.0)) continue;
-        for (Eigen::Index j = 0; j < d.cols(); ++j) {
-            const double b = d(featureOrder[f], j);
-            if (b == 0) continue;
+        for (Eigen::Index j = 0; j < m.sampleBasis[i].cols(); ++j) {
             const int v = varOf(m, a, m.sampleFirst[i] + static_cast<int>(j));
-            auto it = std::find(wm.vars.begin(), wm.vars.end(), v);
-            if (it == wm.vars.end()) {
-                wm.vars.push_back(v);
-                cols.push_back(b * jf);
-            } else {
-                cols[static_cast<std::size_t>(it - wm.vars.begin())] += b * jf;
-            }
+            auto it = std::find(fb.vars.begin(), fb.vars.end(), v);
+            column[a].push_back(static_cast<int>(it - fb.vars.begin()));
+            if (it == fb.vars.end()) fb.vars.push_back(v);
         }
     }
-    wm.G.resize(4, static_cast<Eigen::Index>(wm.vars.size()));
-    Eigen::Vector4d atX = Eigen::Vector4d::Zero();
-    for (std::size_t j = 0; j < wm.vars.size(); ++j) {
-        wm.G.col(static_cast<Eigen::Index>(j)) = cols[j];
-        atX += cols[j] * x[wm.vars[j]];
+    fb.B.setZero(kExactFeatureCount, static_cast<Eigen::Index>(fb.vars.size()));
+    for (int f = 0; f < kExactFeatureCount; ++f) {
+        const int a = featureAxis[f];
+        const Eigen::MatrixXd& d = m.sampleBasis[static_cast<std::size_t>(4 * k + a)];
+        for (Eigen::Index j = 0; j < d.cols(); ++j)
+            fb.B(f, column[a][static_cast<std::size_t>(j)]) += d(featureOrder[f], j);
     }
-    wm.constant = e.wrench - atX;
+    return fb;
+}
+
+ExactFeatures ExactFeatureBasis::features(const Eigen::VectorXd& x) const {
+    Eigen::VectorXd xv(static_cast<Eigen::Index>(vars.size()));
+    for (std::size_t j = 0; j < vars.size(); ++j) xv[static_cast<Eigen::Index>(j)] = x[vars[j]];
+    return B * xv;
+}
+
+WrenchMap exactWrenchMap(const Airframe& airframe, const ExactFeatureBasis& fb, const Eigen::VectorXd& x) {
+    const ExactFeatures f = fb.features(x);
+    const ExactFlatState e = exactFlatState(airframe, flatSampleOfFeatures(f), true);
+    WrenchMap wm;
+    wm.vars = fb.vars;
+    wm.G = e.jacobian * fb.B;
+    wm.constant = e.wrench - e.jacobian * f;
     return wm;
+}
+
+WrenchMap exactWrenchMap(const Airframe& airframe, const PlanModel& m, int k, const Eigen::VectorXd& x) {
+    return exactWrenchMap(airframe, exactFeatureBasis(m, k), x);
 }
 
 StructuredQp withFacets(const PlanModel& model, const ConstraintSet& cs) {

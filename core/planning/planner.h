@@ -131,6 +131,7 @@ struct ScpReport {
     int iterations = 0;  // linearisations (accepted or rejected steps)
     int qpSolves = 0;    // structured QP solves incl. the linearised start
     int acceptedSteps = 0;
+    int corrections = 0;           // accepted steps that needed the second-order correction
     double maxExactViolation = 0;  // largest n.u - e of the imposed inequalities on the exact wrench
     double finalTrustRadius = 0;
     std::string stopReason;  // "converged", "iteration limit", "trust region collapsed", ...
@@ -191,6 +192,15 @@ FlatOutputSample sampleFlatOutputs(const PlanModel& model, int sample, const Eig
 // Jacobian with respect to the QP variables (the spline control points; chain rule through the
 // basis rows of exactFlatState's feature Jacobian).
 WrenchMap exactWrenchMap(const Airframe& airframe, const PlanModel& model, int sample, const Eigen::VectorXd& x);
+// The exact map's features at sample k as a linear function of the QP variables: features = B x(vars)
+// (basis rows of the derivative each feature needs; at most 8 + 8 + 4 + 4 control points).
+struct ExactFeatureBasis {
+    std::vector<int> vars;
+    Eigen::Matrix<double, kExactFeatureCount, Eigen::Dynamic> B;
+    ExactFeatures features(const Eigen::VectorXd& x) const;
+};
+ExactFeatureBasis exactFeatureBasis(const PlanModel& model, int sample);
+WrenchMap exactWrenchMap(const Airframe& airframe, const ExactFeatureBasis& basis, const Eigen::VectorXd& x);
 
 // Solves at the context's wrench model: linearised, one convex QP; exact, sequential convex
 // programming (scp.cpp) started from the linearised plan.

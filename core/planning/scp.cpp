@@ -4,16 +4,24 @@
 // The inequality n . u_exact(x) <= e is not convex in the control points x. Each iteration
 // linearises u_exact around the iterate x_k (exactWrenchMap: analytic Jacobian), solves the convex
 // QP of eq. (48) with those rows by the structured IPM, restricted to a trust region
-// |x - x_k|_inf <= Delta on the control points, and accepts the step when it lowers the exact merit
-// objective + mu max(0, largest exact violation) (mu above the sum of the QP's multipliers, so that
-// the l-inf penalty is exact). Rejected steps shrink Delta by 4; accepted steps that reach it
-// double it. Start: the linearised plan (the paper's QP), or without admissible-set rows when that
-// is infeasible. Stop: every imposed inequality holds on the exact wrench within
-// violation_tolerance and the objective changed by less than scp.objective_tolerance (converged);
-// or the iteration limit, a collapsed trust region, a convexified problem that is infeasible even
-// without the trust region. A plan whose exact violation is above the tolerance at the stop is
-// never returned as feasible: its status is infeasible / not converged with the most violated
-// constraint named.
+// |x - x_k|_inf <= Delta on the control points. Two phases:
+//  - while x_k violates an imposed inequality on the exact wrench (beyond violation_tolerance), a
+//    step is accepted when it lowers the exact l-inf merit objective + mu max(0, largest exact
+//    violation) (mu above twice the sum of the QP's multipliers, so that the penalty is exact) or
+//    reaches feasibility; the linear rows are backed off by half the tolerance;
+//  - once x_k holds them, only points that hold them too and do not raise the objective are
+//    accepted (so whatever stops the loop, the plan is feasible); the back-off never exceeds the
+//    iterate's own slack, so x_k is feasible for its subproblem.
+// A rejected step gets a second-order correction (each sample's linear model shifted by the
+// observed linearisation error at the trial point, re-solved, up to 3 times while it lowers the
+// violation), then a backtrack (halving, to 1/64), then Delta shrinks (by 2 after a backtrack, else
+// 4); a step that reached Delta doubles it. Start: the linearised plan (the paper's QP), or without
+// admissible-set rows when that is infeasible. Stop: converged when feasible and the objective
+// changed by less than scp.objective_tolerance on a step inside the trust region or over the last
+// three accepted feasible steps; or the iteration limit, a collapsed trust region, a convexified
+// problem that is infeasible even without the trust region. A plan whose exact violation is above
+// the tolerance at the stop is never returned as feasible: its status is infeasible / not
+// converged with the most violated constraint named.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -28,15 +36,20 @@ struct ExactEvaluation {
     double objective = 0;
     double maxViolation = -1e300;  // over imposed facet rows, on the exact wrench
     ConstraintRef worst;
+    std::vector<Eigen::Vector4d> wrench;  // per sample
 };
 
-ExactEvaluation evaluateExact(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& cs,
+ExactEvaluation evaluateExact(const PlanningContext& ctx, const PlanModel& model,
+                              const std::vector<ExactFeatureBasis>& bases, const ConstraintSet& cs,
                               const Eigen::VectorXd& x) {
     ExactEvaluation e;
     e.objective = 0.5 * x.dot(model.qp.H * x) + model.qp.g.dot(x) + model.qp.constant;
     const int N = static_cast<int>(model.sampleTimes.size());
+    e.wrench.resize(static_cast<std::size_t>(N));
     for (int k = 0; k < N; ++k) {
-        const Eigen::Vector4d u = exactFlatWrench(ctx.airframe, sampleFlatOutputs(model, k, x));
+        const Eigen::Vector4d u =
+            exactFlatState(ctx.airframe, flatSampleOfFeatures(bases[static_cast<std::size_t>(k)].features(x))).wrench;
+        e.wrench[static_cast<std::size_t>(k)] = u;
         for (std::size_t f = 0; f < cs.facets.size(); ++f) {
             const double v = cs.facets[f].normal.dot(u) - cs.facets[f].offset;
             if (v > e.maxViolation) {
@@ -56,6 +69,10 @@ Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const Co
     const double tol = ctx.settings.violationTolerance;
     ScpReport rep;
     int ipmIterations = 0;
+    const int N = static_cast<int>(model.sampleTimes.size());
+    std::vector<ExactFeatureBasis> bases;
+    bases.reserve(static_cast<std::size_t>(N));
+    for (int k = 0; k < N; ++k) bases.push_back(exactFeatureBasis(model, k));
 
     // Start: the linearised plan.
     QpResult last = solveStructuredQp(withFacets(model, cs), ctx.settings.qp);
@@ -67,7 +84,7 @@ Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const Co
         ipmIterations += last.iterations;
     }
     Eigen::VectorXd x = last.x;
-    ExactEvaluation cur = evaluateExact(ctx, model, cs, x);
+    ExactEvaluation cur = evaluateExact(ctx, model, bases, cs, x);
     double mu = 0;
     double delta = sc.trustRadius;
     QpStatus status = QpStatus::NotConverged;
@@ -81,20 +98,44 @@ Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const Co
     const int n = model.qp.variables;
     const Eigen::Index F = static_cast<Eigen::Index>(cs.facets.size());
     StructuredQp qp = withFacets(model, cs);
-    for (Eigen::Index f = 0; f < F; ++f) qp.offsets[f] -= 0.5 * tol;  // back-off: linear rows hold strictly
+    // Back-off of the linear rows: by half the tolerance while the iterate violates the exact
+    // inequalities (so that the iterates approach them from inside); once it holds them, by at most
+    // that and never beyond the iterate's own slack on each inequality, so that the iterate itself is
+    // feasible for the subproblem: a step then never pays objective to restore a margin, and at a
+    // stationary point of the exact problem the subproblem's step is zero.
+    auto setBackOff = [&](const ExactEvaluation& e) {
+        for (Eigen::Index f = 0; f < F; ++f) {
+            double backOff = 0.5 * tol;
+            if (e.maxViolation <= tol) {
+                double worst = -1e300;
+                for (const Eigen::Vector4d& u : e.wrench)
+                    worst = std::max(worst, cs.facets[static_cast<std::size_t>(f)].normal.dot(u) -
+                                                cs.facets[static_cast<std::size_t>(f)].offset);
+                backOff = std::min(backOff, -worst);
+            }
+            qp.offsets[f] = cs.facets[static_cast<std::size_t>(f)].offset - backOff;
+        }
+    };
     const std::size_t boundRows = model.qp.rows.size();
+    auto setTrustRegion = [&](double radius) {
+        qp.rows.resize(boundRows);
+        for (int i = 0; i < n; ++i)
+            for (int sign : {+1, -1}) qp.rows.push_back({{i}, {static_cast<double>(sign)}, sign * x[i] + radius});
+    };
+    std::vector<double> feasibleObjectives;  // of the accepted iterates since the last infeasible one
+    auto merit = [&](const ExactEvaluation& e) { return e.objective + mu * std::max(0.0, e.maxViolation); };
     while (!done) {
         if (rep.iterations >= sc.maxIterations) {
             rep.stopReason = "iteration limit";
             break;
         }
         ++rep.iterations;
-        for (int k = 0; k < static_cast<int>(model.sampleTimes.size()); ++k)
-            qp.samples[static_cast<std::size_t>(k)] = exactWrenchMap(ctx.airframe, model, k, x);
-        // Trust region rows |x_i - x_k,i| <= delta.
-        qp.rows.resize(boundRows);
-        for (int i = 0; i < n; ++i)
-            for (int sign : {+1, -1}) qp.rows.push_back({{i}, {static_cast<double>(sign)}, sign * x[i] + delta});
+        // Subproblem at x: the exact wrench linearised, within the trust region.
+        for (int k = 0; k < N; ++k)
+            qp.samples[static_cast<std::size_t>(k)] =
+                exactWrenchMap(ctx.airframe, bases[static_cast<std::size_t>(k)], x);
+        setBackOff(cur);
+        setTrustRegion(delta);
         QpResult r = solveStructuredQp(qp, ctx.settings.qp);
         ++rep.qpSolves;
         ipmIterations += r.iterations;
@@ -116,20 +157,74 @@ Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const Co
             rep.stopReason = std::string("inner QP ") + qpStatusName(r.status);
             break;
         }
-        last = r;
         mu = std::max(mu, 2.0 * r.lambdaWrench.cwiseMax(0.0).sum() + 1e-6);
-        const ExactEvaluation next = evaluateExact(ctx, model, cs, r.x);
-        const double phiCur = cur.objective + mu * std::max(0.0, cur.maxViolation);
-        const double phiNext = next.objective + mu * std::max(0.0, next.maxViolation);
+        ExactEvaluation next = evaluateExact(ctx, model, bases, cs, r.x);
+        const double phiCur = merit(cur);
         const double stepSize = (r.x - x).cwiseAbs().maxCoeff();
-        const bool feasibleNext = next.maxViolation <= tol;
-        if (phiNext <= phiCur + 1e-12 * (1 + std::abs(phiCur)) || (feasibleNext && cur.maxViolation > tol)) {
+        // Once an iterate holds every imposed inequality on the exact wrench, only exactly feasible
+        // points that do not raise the objective are accepted (whatever stops the loop then, the plan
+        // is feasible); before that, points that lower the l-inf merit or become feasible.
+        const bool feasibleNow = cur.maxViolation <= tol;
+        auto better = [&](const ExactEvaluation& e) {
+            if (feasibleNow)
+                return e.maxViolation <= tol && e.objective <= cur.objective + 1e-12 * (1 + std::abs(cur.objective));
+            return merit(e) <= phiCur + 1e-12 * (1 + std::abs(phiCur)) || e.maxViolation <= tol;
+        };
+        bool accepted = better(next);
+        Eigen::VectorXd xNext = r.x;
+        // Second-order correction (constraint back-off by the observed linearisation error): the
+        // exact wrench at the trial point differs from the linear model by e_k; shift each sample's
+        // model by it (same Jacobian) and re-solve, so the rows hold on the exact wrench to second
+        // order; repeated while it lowers the violation (at most 3 times).
+        StructuredQp soc;
+        ExactEvaluation trial = next;
+        Eigen::VectorXd xTrial = r.x;
+        for (int c = 0; c < 3 && !accepted; ++c) {
+            if (c == 0) soc = qp;
+            for (int k = 0; k < N; ++k) {
+                WrenchMap& wm = soc.samples[static_cast<std::size_t>(k)];
+                Eigen::VectorXd xv(static_cast<Eigen::Index>(wm.vars.size()));
+                for (std::size_t j = 0; j < wm.vars.size(); ++j) xv[static_cast<Eigen::Index>(j)] = xTrial[wm.vars[j]];
+                wm.constant += trial.wrench[static_cast<std::size_t>(k)] - (wm.constant + wm.G * xv);
+            }
+            const QpResult rs = solveStructuredQp(soc, ctx.settings.qp);
+            ++rep.qpSolves;
+            ipmIterations += rs.iterations;
+            if (rs.status != QpStatus::Optimal) break;
+            ExactEvaluation e = evaluateExact(ctx, model, bases, cs, rs.x);
+            const bool improves = e.maxViolation < trial.maxViolation;
+            trial = std::move(e);
+            xTrial = rs.x;
+            if (better(trial)) {
+                next = trial;
+                xNext = xTrial;
+                accepted = true;
+                ++rep.corrections;
+            }
+            if (!improves) break;
+        }
+        if (accepted) {
             const double change = std::abs(next.objective - cur.objective);
-            x = r.x;
-            cur = next;
+            const bool feasibleNext = next.maxViolation <= tol;
+            x = xNext;
+            cur = std::move(next);
+            last = r;
             ++rep.acceptedSteps;
-            if (stepSize >= 0.99 * delta) delta = std::min(2 * delta, sc.maxTrustRadius);
-            if (feasibleNext && change <= sc.objectiveTolerance * (1 + std::abs(cur.objective))) {
+            const bool interior = stepSize < 0.99 * delta;
+            if (!interior) delta = std::min(2 * delta, sc.maxTrustRadius);
+            if (feasibleNext)
+                feasibleObjectives.push_back(cur.objective);
+            else
+                feasibleObjectives.clear();
+            // Converged: feasible and the objective settled, either on a step the trust region did not
+            // hold, or over the last three accepted feasible steps (held by the trust region, which
+            // doubled after each of them: the remaining descent along the curved inequalities is
+            // below the tolerance).
+            const double objTol = sc.objectiveTolerance * (1 + std::abs(cur.objective));
+            const std::size_t h = feasibleObjectives.size();
+            const bool settled = (interior && change <= objTol) ||
+                                 (h >= 4 && feasibleObjectives[h - 4] - feasibleObjectives[h - 1] <= objTol);
+            if (feasibleNext && settled) {
                 status = QpStatus::Optimal;
                 rep.stopReason = "converged";
                 break;
@@ -137,19 +232,25 @@ Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const Co
         } else {
             // Backtrack along the step (a descent direction of the merit for this mu) before
             // shrinking the trust region.
-            bool accepted = false;
+            bool backtracked = false;
             for (double alpha = 0.5; alpha >= 1.0 / 64; alpha *= 0.5) {
                 const Eigen::VectorXd y = x + alpha * (r.x - x);
-                const ExactEvaluation e = evaluateExact(ctx, model, cs, y);
-                if (e.objective + mu * std::max(0.0, e.maxViolation) < phiCur - 1e-12 * (1 + std::abs(phiCur))) {
+                ExactEvaluation e = evaluateExact(ctx, model, bases, cs, y);
+                const bool lower = feasibleNow ? e.objective < cur.objective - 1e-12 * (1 + std::abs(cur.objective))
+                                               : merit(e) < phiCur - 1e-12 * (1 + std::abs(phiCur));
+                if (lower && better(e)) {
                     x = y;
-                    cur = e;
+                    cur = std::move(e);
+                    if (cur.maxViolation <= tol)
+                        feasibleObjectives.push_back(cur.objective);
+                    else
+                        feasibleObjectives.clear();
                     ++rep.acceptedSteps;
-                    accepted = true;
+                    backtracked = true;
                     break;
                 }
             }
-            delta = std::min(delta, stepSize) / (accepted ? 2 : 4);
+            delta = std::min(delta, stepSize) / (backtracked ? 2 : 4);
             if (delta < sc.minTrustRadius) {
                 rep.stopReason = "trust region collapsed";
                 break;

@@ -286,6 +286,7 @@ private slots:
         QTest::addColumn<double>("time");
         QTest::newRow("RIP 18 s") << "rip" << 18.0;
         QTest::newRow("RCP M1 20 s") << "rcp" << 20.0;
+        QTest::newRow("RCP M1+M2+M3 20 s") << "rcp3" << 20.0;
     }
     void exactPlansHoldTheirInequalitiesOnTheExactWrench() {
         QFETCH(QString, planner);
@@ -293,36 +294,51 @@ private slots:
         const Airframe af = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);
         PlannerSettings st;
         st.wrenchModel = WrenchModel::Exact;
-        const PlanningContext ctx = makePlanningContext(af, makeVivianiMission(), st, {parseFaultSpec("M1", 8)});
-        const ConstraintSet cs = planner == "rip" ? ripConstraints(ctx) : rcpConstraints(ctx, {0});
+        const PlanningContext ctx = makePlanningContext(
+            af, makeVivianiMission(), st, {parseFaultSpec("M1", 8), parseFaultSpec("M2", 8), parseFaultSpec("M3", 8)});
+        const ConstraintSet cs = planner == "rip"   ? ripConstraints(ctx)
+                                 : planner == "rcp" ? rcpConstraints(ctx, {0})
+                                                    : rcpConstraints(ctx, {0, 1, 2});
         PlanningContext linCtx = ctx;
         linCtx.settings.wrenchModel = WrenchModel::Linearised;
         const Plan lin = solvePlan(linCtx, cs, time);
         const Plan p = solvePlan(ctx, cs, time);
-        qInfo("%s: %s; linearised plan's worst exact excess %.4g", qPrintable(planner), p.message.c_str(), [&] {
-            double w = -1e300;
-            for (const PlanSample& s : lin.samples)
-                for (const Facet& f : cs.facets) w = std::max(w, f.normal.dot(s.exactWrench) - f.offset);
-            return w;
-        }());
+        double linWorst = -1e300;
+        for (const PlanSample& s : lin.samples)
+            for (const Facet& f : cs.facets) linWorst = std::max(linWorst, f.normal.dot(s.exactWrench) - f.offset);
+        qInfo("%s: %s; linearised plan's worst exact excess %.4g", qPrintable(planner), p.message.c_str(), linWorst);
         QCOMPARE(p.wrenchModel, WrenchModel::Exact);
-        if (!p.feasible()) {
-            // Never a bad plan: an SCP that did not reach the exact inequalities says so and names
-            // the most violated one (RCP M1 at 20 s with the certified QP of issue 10: iteration limit).
-            QVERIFY(p.scp.maxExactViolation > st.violationTolerance);
-            QVERIFY(p.message.find("most violated: inequality") != std::string::npos);
-            return;
-        }
+        QVERIFY2(p.feasible(), p.message.c_str());
         double worst = -1e300;
         for (const PlanSample& s : p.samples) {
             QCOMPARE(s.wrench, s.exactWrench);
             QVERIFY((s.exactWrench - exactFlatWrench(af, s.flat)).norm() == 0.0);
             for (const Facet& f : cs.facets) worst = std::max(worst, f.normal.dot(s.exactWrench) - f.offset);
         }
+        // Every imposed inequality holds on the exact wrench at every sample, and the report says so.
         QVERIFY2(worst <= st.violationTolerance, qPrintable(QString::number(worst)));
-        QCOMPARE(p.scp.maxExactViolation <= st.violationTolerance, true);
+        QCOMPARE(p.scp.maxExactViolation, worst);
         QVERIFY(p.scp.iterations >= 1);
-        if (planner == "rcp") QCOMPARE(countViolations(p, ctx.modes[0], st.violationTolerance).pairs, 0);
+        if (planner != "rip") {
+            // The linearised plan is outside these sets on the exact wrench: the SCP had work to do.
+            QVERIFY(linWorst > 0.1);
+            for (int m = 0; m < (planner == "rcp" ? 1 : 3); ++m)
+                QCOMPARE(countViolations(p, ctx.modes[static_cast<std::size_t>(m)], st.violationTolerance).pairs, 0);
+        }
+    }
+
+    void exactPlanTooShortIsRefusedWithTheMostViolatedInequality() {
+        // Far below any feasible time: never a bad plan, the status says so and names the inequality.
+        const Airframe af = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);
+        PlannerSettings st;
+        st.wrenchModel = WrenchModel::Exact;
+        const PlanningContext ctx = makePlanningContext(af, makeVivianiMission(), st, {parseFaultSpec("M1", 8)});
+        const Plan p = solvePlan(ctx, rcpConstraints(ctx, {0}), 4.0);
+        qInfo("%s", p.message.c_str());
+        QVERIFY(!p.feasible());
+        QVERIFY(!acceptable(p));
+        QVERIFY(p.scp.maxExactViolation > st.violationTolerance);
+        QVERIFY(p.message.find("most violated: inequality") != std::string::npos);
     }
 };
 
