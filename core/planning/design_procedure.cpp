@@ -1,9 +1,13 @@
 #include "core/planning/design_procedure.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "core/actuation.h"
 #include "core/errors.h"
@@ -51,6 +55,75 @@ private:
     std::string step_;
     double from_, to_;
 };
+
+// Progress of tasks running at once on several threads: the outer sink sees the mean of the
+// tasks' fractions mapped into [from, to] (monotone, as each task's is), one report at a time.
+class ParallelProgress {
+public:
+    ParallelProgress(ProgressSink* outer, double from, double to, int tasks)
+        : outer_(outer), from_(from), to_(to), fractions_(static_cast<std::size_t>(tasks), 0.0) {}
+    void report(int task, double fraction, std::string_view stage) {
+        if (!outer_) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        double& f = fractions_[static_cast<std::size_t>(task)];
+        f = std::max(f, fraction);
+        double sum = 0;
+        for (double v : fractions_) sum += v;
+        const double overall = from_ + (to_ - from_) * sum / static_cast<double>(fractions_.size());
+        if (overall < reported_) return;
+        reported_ = overall;
+        outer_->report(overall, stage);
+    }
+    bool isCancelled() const {
+        if (!outer_) return false;
+        std::lock_guard<std::mutex> lock(mutex_);
+        return outer_->isCancelled();
+    }
+
+private:
+    ProgressSink* outer_;
+    double from_, to_;
+    std::vector<double> fractions_;
+    double reported_ = 0;
+    mutable std::mutex mutex_;
+};
+
+class TaskProgress : public ProgressSink {
+public:
+    TaskProgress(ParallelProgress& shared, int task) : shared_(shared), task_(task) {}
+    void report(double fraction, std::string_view stage) override { shared_.report(task_, fraction, stage); }
+    bool isCancelled() const override { return shared_.isCancelled(); }
+
+private:
+    ParallelProgress& shared_;
+    int task_;
+};
+
+// Runs task(i, progress) for i in [0, count) on up to `threads` threads. Each task writes only its
+// own result, so the results do not depend on the thread count or the schedule; the exception of
+// the first failed task (in task order) is rethrown after all have stopped.
+template <class Task>
+void runTasks(int count, int threads, ProgressSink* progress, double from, double to, Task&& task) {
+    ParallelProgress shared(progress, from, to, count);
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(count));
+    std::atomic<int> next{0};
+    auto worker = [&] {
+        for (int i = next.fetch_add(1); i < count; i = next.fetch_add(1)) {
+            try {
+                TaskProgress sink(shared, i);
+                task(i, progress ? &sink : nullptr);
+            } catch (...) {
+                errors[static_cast<std::size_t>(i)] = std::current_exception();
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < std::min(threads, count); ++t) pool.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool) t.join();
+    for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+}
 
 PlannerRun searchedRun(const PlanningContext& ctx, const std::string& name, const ConstraintSet& cs, double lower,
                        ProgressSink* progress, const std::string& label, double from, double to) {
@@ -157,6 +230,11 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
         out.steps.push_back(os.str());
     }
     const int M = static_cast<int>(ctx.modes.size());
+    if (design.threads < 0)
+        throw ValidationError("threads",
+                              "must be 0 (all hardware threads) or positive, got " + std::to_string(design.threads));
+    const int threads =
+        design.threads > 0 ? design.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     const double units = 4.0 + (design.runRcp ? M + 1 : 0);
     double done = 0;
     double stepFrom = 0, stepTo = 0;  // the current step's share of the job
@@ -181,20 +259,30 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
         // (c) RCP minimum time per mode (their constraint sets contain RIP's: search from T_RIP).
         out.missionTime_s = tRip;
         if (design.runRcp) {
+            // The per-mode searches and the one over all modes at once are independent: run together.
+            const bool intersection = design.runRcpIntersection && M > 1;
+            const int tasks = M + (intersection ? 1 : 0);
+            std::vector<int> all(static_cast<std::size_t>(M));
+            for (int m = 0; m < M; ++m) all[static_cast<std::size_t>(m)] = m;
+            std::vector<PlannerRun> runs(static_cast<std::size_t>(tasks));
+            throwIfCancelled(progress);
+            const double from = std::min(1.0, done / units), to = std::min(1.0, (done + tasks) / units);
+            reportProgress(progress, from, "(c) RCP minimum times");
+            runTasks(tasks, threads, progress, from, to, [&](int i, ProgressSink* sink) {
+                const std::vector<int> set = i < M ? std::vector<int>{i} : all;
+                const std::string name = rcpName(ctx, set);
+                const std::string label = i < M ? "(c) " + name : std::string("(c) RCP over all modes");
+                runs[static_cast<std::size_t>(i)] =
+                    searchedRun(ctx, name, rcpConstraints(ctx, set), tRip, sink, label, 0, 1);
+            });
+            done += tasks;
             for (int m = 0; m < M; ++m) {
-                step("(c) RCP " + ctx.modes[static_cast<std::size_t>(m)].name + " minimum time");
-                const std::string name = rcpName(ctx, {m});
-                out.rcp.push_back(
-                    searchedRun(ctx, name, rcpConstraints(ctx, {m}), tRip, progress, "(c) " + name, stepFrom, stepTo));
+                out.rcp.push_back(std::move(runs[static_cast<std::size_t>(m)]));
                 out.steps.push_back("(c) " + runSummary(out.rcp.back()));
                 if (out.rcp.back().tMin_s) out.missionTime_s = std::max(out.missionTime_s, *out.rcp.back().tMin_s);
             }
-            if (design.runRcpIntersection && M > 1) {
-                step("(c) RCP over all modes at once");
-                std::vector<int> all(static_cast<std::size_t>(M));
-                for (int m = 0; m < M; ++m) all[static_cast<std::size_t>(m)] = m;
-                out.rcpIntersection = searchedRun(ctx, rcpName(ctx, all), rcpConstraints(ctx, all), tRip, progress,
-                                                  "(c) RCP over all modes", stepFrom, stepTo);
+            if (intersection) {
+                out.rcpIntersection = std::move(runs.back());
                 out.steps.push_back("(c) intersection of all mode sets: " + runSummary(*out.rcpIntersection) +
                                     (out.rcpIntersection->tMin_s ? " (so not infeasible for every T)" : ""));
             }
@@ -246,17 +334,32 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     step("comparison at T = " + fmt(out.comparisonTime_s) + " s");
     const PlanModel modelC =
         out.comparisonTime_s == out.missionTime_s ? modelD : buildPlanModel(ctx, out.comparisonTime_s);
-    out.atComparison.push_back(out.comparisonTime_s == out.missionTime_s ? ripD : fixedRun(ctx, modelC, "RIP", rip));
-    if (design.runRcp) {
-        for (int m = 0; m < M; ++m)
-            out.atComparison.push_back(fixedRun(ctx, modelC, rcpName(ctx, {m}), rcpConstraints(ctx, {m})));
-        if (design.runRcpIntersection && M > 1) {
-            std::vector<int> all(static_cast<std::size_t>(M));
-            for (int m = 0; m < M; ++m) all[static_cast<std::size_t>(m)] = m;
-            out.atComparison.push_back(fixedRun(ctx, modelC, rcpName(ctx, all), rcpConstraints(ctx, all)));
+    {
+        // The planners at the comparison time are independent: run together, kept in this order.
+        struct Fixed {
+            std::string name;
+            ConstraintSet cs;
+        };
+        std::vector<Fixed> fixed;
+        if (out.comparisonTime_s != out.missionTime_s) fixed.push_back({"RIP", rip});
+        if (design.runRcp) {
+            for (int m = 0; m < M; ++m) fixed.push_back({rcpName(ctx, {m}), rcpConstraints(ctx, {m})});
+            if (design.runRcpIntersection && M > 1) {
+                std::vector<int> all(static_cast<std::size_t>(M));
+                for (int m = 0; m < M; ++m) all[static_cast<std::size_t>(m)] = m;
+                fixed.push_back({rcpName(ctx, all), rcpConstraints(ctx, all)});
+            }
         }
+        if (design.runRsp) fixed.push_back({"RSP", rsp});
+        std::vector<PlannerRun> runs(fixed.size());
+        runTasks(static_cast<int>(fixed.size()), threads, progress, stepFrom, stepTo, [&](int i, ProgressSink* sink) {
+            throwIfCancelled(sink);
+            const Fixed& f = fixed[static_cast<std::size_t>(i)];
+            runs[static_cast<std::size_t>(i)] = fixedRun(ctx, modelC, f.name, f.cs);
+        });
+        if (out.comparisonTime_s == out.missionTime_s) out.atComparison.push_back(ripD);
+        for (PlannerRun& r : runs) out.atComparison.push_back(std::move(r));
     }
-    if (design.runRsp) out.atComparison.push_back(fixedRun(ctx, modelC, "RSP", rsp));
 
     // RSP*: add what the current plan still violates, re-solve, until clean or out of rounds.
     if (design.runRspStar) {

@@ -24,6 +24,9 @@ struct DesignSettings {
     int rspStarMaxRounds = 10;
     // Given: no time searches; every planner runs at this time (steps (b)-(d) skipped).
     std::optional<double> fixedTime_s;
+    // Threads for the independent planners of step (c) and of the comparison (0: the machine's
+    // hardware threads). Every planner writes only its own result: the results do not depend on it.
+    int threads = 0;
 };
 
 struct PlannerRun {

@@ -110,6 +110,39 @@ void BM_DesignProcedureModel(benchmark::State& state) {
 }
 BENCHMARK(BM_DesignProcedureModel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// The same on the moderate mission of the README's flight table (Viviani a = 3 m, base height 10 m,
+// rest at the ends), args: wrench model (0 linearised, 1 exact), threads of the design procedure.
+void BM_DesignProcedureModerate(benchmark::State& state) {
+    DesignSettings ds;
+    ds.modes = singles(8);
+    ds.threads = static_cast<int>(state.range(1));
+    PlannerSettings s;
+    s.restAtEnds = true;
+    s.wrenchModel = state.range(0) == 1 ? WrenchModel::Exact : WrenchModel::Linearised;
+    VivianiMissionSettings vm;
+    vm.curve.radius_m = 3;
+    vm.curve.baseHeight_m = 10;
+    const Mission mission = makeVivianiMission(vm);
+    for (auto _ : state) {
+        const DesignResult r = runDesignProcedure(octo(), mission, s, ds);
+        double iterations = 0, solves = 0;
+        for (const PlannerRun& run : r.atComparison) {
+            iterations += run.plan.scp.iterations;
+            solves += 1;
+        }
+        state.counters["scp_iterations_per_comparison_solve"] = solves > 0 ? iterations / solves : 0;
+        state.counters["comparison_time_s"] = r.comparisonTime_s;
+    }
+}
+BENCHMARK(BM_DesignProcedureModerate)
+    ->Args({0, 1})
+    ->Args({0, 2})
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
 // The same RIP QP through NLopt's dense SLSQP (10 s cap): the measurement behind the solver choice.
 void BM_RipSolveNloptSlsqp(benchmark::State& state) {
     PlannerSettings s;

@@ -92,6 +92,44 @@ private slots:
                             [](const std::string& s) { return s.rfind("(f) RSP: T = ", 0) == 0; }));
     }
 
+    void resultsDoNotDependOnTheThreadCount() {
+        // Case 3: the eight RCP searches, the intersection and the comparison planners run on
+        // several threads; every number must be the one the sequential run gives, bit for bit.
+        DesignSettings ds;
+        for (int m = 1; m <= 8; ++m) ds.modes.push_back(parseFaultSpec("M" + std::to_string(m), 8));
+        ds.threads = 1;
+        const DesignResult one = runDesignProcedure(octo(), makeVivianiMission(), PlannerSettings{}, ds);
+        ds.threads = 3;
+        Recorder progress;
+        const DesignResult three = runDesignProcedure(octo(), makeVivianiMission(), PlannerSettings{}, ds, &progress);
+        QVERIFY(std::is_sorted(progress.fractions.begin(), progress.fractions.end()));
+        QCOMPARE(three.steps, one.steps);
+        QCOMPARE(three.missionTime_s, one.missionTime_s);
+        QCOMPARE(three.comparisonTime_s, one.comparisonTime_s);
+        QCOMPARE(three.selected, one.selected);
+        QCOMPARE(three.rcp.size(), one.rcp.size());
+        for (std::size_t i = 0; i < one.rcp.size(); ++i) {
+            QCOMPARE(three.rcp[i].name, one.rcp[i].name);
+            QCOMPARE(three.rcp[i].tMin_s, one.rcp[i].tMin_s);
+            QCOMPARE(three.rcp[i].plan.objective, one.rcp[i].plan.objective);
+        }
+        QVERIFY(one.rcpIntersection && three.rcpIntersection);
+        QCOMPARE(three.rcpIntersection->tMin_s, one.rcpIntersection->tMin_s);
+        QCOMPARE(three.atComparison.size(), one.atComparison.size());
+        for (std::size_t i = 0; i < one.atComparison.size(); ++i) {
+            const PlannerRun &a = one.atComparison[i], &b = three.atComparison[i];
+            QCOMPARE(b.name, a.name);
+            QCOMPARE(b.plan.objective, a.plan.objective);
+            QCOMPARE(b.plan.eR_m, a.plan.eR_m);
+            QCOMPARE(b.worstMarginExact, a.worstMarginExact);
+            for (std::size_t m = 0; m < a.violations.size(); ++m)
+                QCOMPARE(b.violations[m].pairs, a.violations[m].pairs);
+        }
+        ds.threads = -1;
+        QVERIFY_THROWS_EXCEPTION(ValidationError,
+                                 runDesignProcedure(octo(), makeVivianiMission(), PlannerSettings{}, ds));
+    }
+
     void rspImposesExactlyTheRipViolatedSet() {
         DesignSettings ds;
         ds.modes = {parseFaultSpec("M1", 8), parseFaultSpec("M16", 8)};
