@@ -15,34 +15,29 @@ namespace {
 const char* kHelp =
     "Usage: mavrisk plan PROJECT [--modes M1,M16,...|--all-single|--all-double]\n"
     "                    [--planner rip|rcp|rsp|rsp-star|all] [--time T|--min-time]\n"
+    "                    [--wrench-model linearised|exact]\n"
     "                    [--json FILE|-] [--csv FILE|-] [--save-results FILE]\n"
     "\n"
     "Plans the project's mission (its `mission` block, else the paper's 21-waypoint Viviani curve)\n"
     "with the risk-insensitive (RIP), risk-conservative (RCP, one per mode and all modes at once),\n"
     "risk-sensitive (RSP) and iterated risk-sensitive (RSP*) planners, following the design steps\n"
     "(a)-(f) of Sec. 5.3, and compares them at one mission time.\n"
-    "  --modes LIST     fault modes of interest, comma-separated names (M1,M16; partial: M3@40%)\n"
+    "  --modes LIST     fault modes of interest, comma-separated names (M1,M16,2+5; partial: M3:40%)\n"
     "  --all-single     every single rotor fault (default when the project names no modes)\n"
     "  --all-double     every double rotor fault\n"
     "  --planner P      report RIP plus only this planner family (default all)\n"
     "  --time T         plan every planner at T seconds (no minimum-time searches)\n"
     "  --min-time       search minimum times (steps (b), (c), (f); default)\n"
+    "  --wrench-model M the wrench the admissible-set inequalities, violations and readiness use:\n"
+    "                   linearised (the paper's flat map, Cases 1-3) or exact (the rigid body's\n"
+    "                   flat wrench, planned by sequential convex programming: flight-ready);\n"
+    "                   default: the planner block's wrench_model, else linearised\n"
     "  --json FILE      JSON (fields in the README); - for standard output\n"
     "  --csv FILE       trajectories, wrenches and readiness margins per sample; - for standard output\n"
     "  --save-results FILE  the project with this comparison stored in it (its `results` block, what\n"
     "                   the studio shows and reports); FILE may be PROJECT itself. The planner block's\n"
     "                   modes are set to the modes planned, so the studio knows the result is current.\n"
     "Without --json/--csv readable tables (like the paper's Tables 8-13) are printed.\n";
-
-std::vector<std::string> splitModes(const std::string& list) {
-    // "M1,M16" -> {"M1", "M16"}; rotor-list specs ("1,6") need the M form here.
-    std::vector<std::string> out;
-    std::stringstream ss(list);
-    std::string item;
-    while (std::getline(ss, item, ','))
-        if (!item.empty()) out.push_back(item);
-    return out;
-}
 
 }  // namespace
 
@@ -54,10 +49,13 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     std::string projectPath, jsonTarget, csvTarget, saveTarget, value, modeList, planner = "all";
     int modeOrder = 0;  // 1 all single, 2 all double
     std::optional<double> fixedTime;
-    bool minTime = false;
+    bool minTime = false, haveModes = false;
+    std::optional<planning::WrenchModel> wrenchModel;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeValue(args, i, "--modes", value)) {
+            if (value.empty()) throw UsageError{"--modes needs mode names (M1,M16,...), got ''"};
             modeList = value;
+            haveModes = true;
         } else if (args[i] == "--all-single") {
             modeOrder = 1;
         } else if (args[i] == "--all-double") {
@@ -71,7 +69,13 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
             const double t = std::strtod(value.c_str(), &end);
             if (value.empty() || *end != '\0' || !(t > 0))
                 throw UsageError{"--time needs a positive number of seconds, got '" + value + "'"};
+            if (!(t >= planning::kMinMissionTime_s && t <= planning::kMaxMissionTime_s))
+                throw ValidationError("--time", "must be a time between 0.01 and 100000 s, got " + value);
             fixedTime = t;
+        } else if (takeValue(args, i, "--wrench-model", value)) {
+            if (value != "linearised" && value != "exact")
+                throw UsageError{"--wrench-model must be linearised or exact, got '" + value + "'"};
+            wrenchModel = planning::parseWrenchModel(value, "--wrench-model");
         } else if (args[i] == "--min-time") {
             minTime = true;
         } else if (takeValue(args, i, "--json", value)) {
@@ -87,19 +91,23 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     }
     if (projectPath.empty()) throw UsageError{"no project file given"};
     if (fixedTime && minTime) throw UsageError{"--time and --min-time exclude each other"};
-    if (!modeList.empty() && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
+    if (haveModes && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
+    // --save-results may name the project itself (it stores the comparison in it); the others may not.
+    checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
+    checkOutputTargets({}, {{"--json", jsonTarget}, {"--csv", csvTarget}, {"--save-results", saveTarget}});
 
     const Project project = loadProject(projectPath);
     const Airframe& airframe = project.airframe;
     const int rotors = airframe.rotorCount();
     const planning::Mission mission = projectMission(project).mission;
     planning::PlannerBlock block = project.planner.value_or(planning::PlannerBlock{});
+    if (wrenchModel) block.settings.wrenchModel = *wrenchModel;
 
     // The project's choices (planner block modes, else every single fault), then the options.
     planning::DesignSettings design = projectDesignSettings(project);
     if (!modeList.empty()) {
         design.modes.clear();
-        for (const std::string& s : splitModes(modeList)) design.modes.push_back(parseFaultSpec(s, rotors));
+        design.modes = parseFaultList(modeList, rotors);
     } else if (modeOrder) {
         design.modes.clear();
         for (const FaultCase& f : enumerateFaultCases(rotors, modeOrder))
@@ -120,21 +128,29 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     Project planned = project;
     planned.planner = block;
     planned.planner->modes.clear();
-    for (const FaultCase& f : design.modes) planned.planner->modes.push_back(f.name());
+    for (const FaultCase& f : design.modes) planned.planner->modes.push_back(f.spec());
     planned.design = std::make_shared<const planning::StoredDesign>(runProjectDesign(planned, design));
     const planning::DesignResult& result = planned.design->result;
-    if (!saveTarget.empty()) saveProject(planned, saveTarget);
+    Outputs outputs(out);
+    if (!saveTarget.empty()) {
+        validateAirframe(planned.airframe);
+        const std::string text = projectToJsonText(planned);
+        (void)projectFromJsonText(text, saveTarget);  // what is saved must load: never store an unreadable result
+        outputs.add(saveTarget, text);
+    }
     planning::ReportOptions options;
     options.plannerSelection = selection;
     if (!jsonTarget.empty()) {
         nlohmann::json j = planning::designResultToJson(result, options);
         j["project"] = project.name;
-        writeOutput(jsonTarget, j.dump(1) + "\n", out);
+        outputs.add(jsonTarget, j.dump(1) + "\n");
     }
-    if (!csvTarget.empty()) writeOutput(csvTarget, planning::designResultToCsv(result, options), out);
+    if (!csvTarget.empty()) outputs.add(csvTarget, planning::designResultToCsv(result, options));
+    outputs.commit();
     if (!jsonTarget.empty() || !csvTarget.empty()) return kExitOk;
     out << project.name << ": " << mission.waypoints.size() << " waypoints, " << block.settings.samples
-        << " samples, waypoint tolerance " << block.settings.waypointTolerance_m << " m\n\n";
+        << " samples, waypoint tolerance " << block.settings.waypointTolerance_m << " m, wrench model "
+        << planning::wrenchModelName(block.settings.wrenchModel) << "\n\n";
     out << planning::designResultToText(result, options);
     return kExitOk;
 }

@@ -1,5 +1,6 @@
 // mavrisk simulate: closed-loop flight of a project's airframe with mid-flight rotor faults
 // (Sec. 2.4 and 4: PD tracking, allocation, RLS capacity estimation).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include "app/cli.h"
 #include "core/errors.h"
 #include "core/flight.h"
+#include "core/json_fields.h"
 #include "core/planning/design_procedure.h"
 #include "core/planning/design_store.h"
 #include "core/planning/mission.h"
@@ -24,7 +26,7 @@ namespace mavrisk::cli {
 namespace {
 
 const char* kHelp =
-    "Usage: mavrisk simulate PROJECT [--plan NAME [--worst-fault]] [--fault ROTOR@TIME[:CAPACITY]]...\n"
+    "Usage: mavrisk simulate PROJECT [--plan NAME [--worst-fault]] [--fault FAULT@TIME]...\n"
     "                        [--no-estimation] [--allocation pinv|bvls]\n"
     "                        [--attitude-reference small-angle|exact] [--max-tilt DEG]\n"
     "                        [--duration S] [--csv FILE|-] [--json FILE|-]\n"
@@ -44,8 +46,11 @@ const char* kHelp =
     "  --worst-fault     with --plan: the worst single fault at the worst moment of that plan (the\n"
     "                    mode and sample with the most negative readiness margin) is injected;\n"
     "                    added to any --fault events\n"
-    "  --fault R@T[:C]   rotor R (from 1) keeps capacity C (default 0: failed) from time T [s];\n"
-    "                    repeatable; replaces the fault events of the project's simulation block\n"
+    "  --fault F@T       fault F from time T [s]: 3@5 (rotor 3 fails at 5 s), 1,6@4 (rotors 1 and\n"
+    "                    6), 3:0.4@5 or 3:40%@5 (rotor 3 keeps 40 % of its capacity); the grammar of\n"
+    "                    every fault option; repeatable; replaces the project's fault events.\n"
+    "                    F:stopped@T (3:stopped@5, 1,6:stopped@4): the motors of F die at T (their\n"
+    "                    speed decays to 0 through the motor lag) instead of losing capacity\n"
     "  --no-estimation   fault-ignorant controller (no RLS; the allocation assumes healthy rotors)\n"
     "  --allocation M    pinv: pseudo-inverse, clipped (eq. 42, default); bvls: exact bounded\n"
     "                    least squares (eq. 31)\n"
@@ -65,32 +70,6 @@ double parseNumber(const std::string& text, const std::string& what) {
     if (text.empty() || *end != '\0' || !std::isfinite(v))
         throw UsageError{what + " needs a number, got '" + text + "'"};
     return v;
-}
-
-sim::FaultEvent parseFault(const std::string& spec, int rotorCount) {
-    const auto at = spec.find('@');
-    if (at == std::string::npos || at == 0)
-        throw UsageError{"--fault needs ROTOR@TIME[:CAPACITY] (e.g. 3@5 or 3@5:0.4), got '" + spec + "'"};
-    const std::string rotorText = spec.substr(0, at);
-    std::string timeText = spec.substr(at + 1), capacityText;
-    if (const auto colon = timeText.find(':'); colon != std::string::npos) {
-        capacityText = timeText.substr(colon + 1);
-        timeText = timeText.substr(0, colon);
-    }
-    char* end = nullptr;
-    const long rotor = std::strtol(rotorText.c_str(), &end, 10);
-    if (*end != '\0')
-        throw UsageError{"--fault " + spec + ": the rotor must be a whole number, got '" + rotorText + "'"};
-    sim::FaultEvent ev;
-    ev.rotor = static_cast<int>(rotor) - 1;
-    ev.time_s = parseNumber(timeText, "--fault " + spec + ": the time");
-    ev.capacity = capacityText.empty() ? 0.0 : parseNumber(capacityText, "--fault " + spec + ": the capacity");
-    if (rotor < 1 || rotor > rotorCount)
-        throw ValidationError("--fault " + spec, "rotor " + rotorText + " does not exist (the airframe has " +
-                                                     std::to_string(rotorCount) + " rotors, numbered from 1)");
-    if (ev.time_s < 0) throw ValidationError("--fault " + spec, "the time must not be negative");
-    if (ev.capacity < 0 || ev.capacity > 1) throw ValidationError("--fault " + spec, "the capacity must be in [0, 1]");
-    return ev;
 }
 
 std::string fmt(const char* f, double v) {
@@ -119,9 +98,14 @@ void printSummary(const Project& project, const sim::SimulationSetup& setup, con
         << " s, tilt limit " << fmt("%.1f", s.limits.maxTilt_rad * 180 / std::numbers::pi) << " deg\n";
     out << "Faults:      ";
     if (s.faults.empty()) out << "none";
-    for (std::size_t i = 0; i < s.faults.size(); ++i)
-        out << (i ? ", " : "") << "rotor " << s.faults[i].rotor + 1 << " -> " << s.faults[i].capacity
-            << " at t = " << s.faults[i].time_s << " s";
+    for (std::size_t i = 0; i < s.faults.size(); ++i) {
+        out << (i ? ", " : "") << "rotor " << s.faults[i].rotor + 1;
+        if (s.faults[i].kind == sim::FaultKind::Stopped)
+            out << " stopped";
+        else
+            out << " -> " << s.faults[i].capacity;
+        out << " at t = " << s.faults[i].time_s << " s";
+    }
     out << "\n\n";
     const sim::SimulationMetrics& m = r.metrics;
     out << "Simulated:   " << fmt("%.3f", m.simulatedTime_s) << " s (" << m.steps << " steps)\n";
@@ -157,6 +141,26 @@ struct PlanChoice {
 PlanChoice choosePlan(const Project& project, const std::string& name) {
     PlanChoice c;
     c.mission = projectMission(project).mission;
+    if (!project.design) {
+        // Before the design procedure runs (minutes): the name must be one it makes for these modes.
+        const std::vector<FaultCase> modes = projectDesignSettings(project).modes;
+        std::vector<std::string> names = {"RIP"};
+        std::string all = "RCP ";
+        for (std::size_t i = 0; i < modes.size(); ++i) {
+            names.push_back("RCP " + modes[i].name());
+            all += (i ? "+" : "") + modes[i].name();
+        }
+        if (modes.size() > 1) names.push_back(all);
+        names.push_back("RSP");
+        names.push_back("RSP*");
+        if (std::find(names.begin(), names.end(), name) == names.end()) {
+            std::string list;
+            for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+            throw ValidationError("--plan", "no planner \"" + jsonio::cutText(name) +
+                                                "\" in the design procedure for the project's modes (planners: " +
+                                                jsonio::cutText(list, 200) + ")");
+        }
+    }
     if (project.design) {
         c.design = *project.design;
         c.source = designIsCurrent(project) ? "the project's stored design"
@@ -225,6 +229,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
         } else if (takeValue(args, i, "--duration", value)) {
             duration = parseNumber(value, "--duration");
             if (duration <= 0) throw UsageError{"--duration needs a positive number of seconds, got '" + value + "'"};
+            if (duration > sim::kMaxDuration_s)
+                throw ValidationError("--duration", "must be at most 3600 s of simulated time, got " + value);
         } else if (takeValue(args, i, "--json", value)) {
             jsonTarget = value;
         } else if (takeValue(args, i, "--csv", value)) {
@@ -240,6 +246,7 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
         throw UsageError{"only one of --csv and --json can go to standard output"};
     if (injectWorst && !havePlan) throw UsageError{"--worst-fault needs --plan NAME"};
     if (havePlan && planName.empty()) throw UsageError{"--plan needs a planner name (RIP, \"RCP M1\", RSP, RSP*)"};
+    checkOutputTargets({projectPath}, {{"--csv", csvTarget}, {"--json", jsonTarget}});
 
     const Project project = loadProject(projectPath);
     const sim::SimulationSetup setup = project.simulation.value_or(sim::SimulationSetup{});
@@ -248,7 +255,9 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
     std::vector<sim::FaultEvent> faults = setup.settings.faults;
     if (!faultSpecs.empty()) {
         faults.clear();
-        for (const std::string& f : faultSpecs) faults.push_back(parseFault(f, project.airframe.rotorCount()));
+        for (const std::string& f : faultSpecs)
+            for (const sim::FaultEvent& ev : sim::parseFaultEvents(f, project.airframe.rotorCount(), "--fault"))
+                faults.push_back(ev);
     }
     if (noEstimation) settings.estimation.enabled = false;
     if (!allocation.empty()) settings.allocation = sim::parseAllocationMethod(allocation, "--allocation");
@@ -287,7 +296,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
         flight ? flyPlan(project.airframe, *flight, &never)
                : sim::runSimulation(project.airframe, *ownReference, settings, options, &never);
 
-    if (!csvTarget.empty()) writeOutput(csvTarget, sim::simulationCsv(result), out);
+    Outputs outputs(out);
+    if (!csvTarget.empty()) outputs.add(csvTarget, sim::simulationCsv(result));
     if (!jsonTarget.empty()) {
         nlohmann::json j = sim::simulationSummaryJson(result, setup.reference);
         if (plan) {
@@ -298,8 +308,9 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
                 j["plan"]["worst_fault"] = {
                     {"mode", worst->mode.name()}, {"time", worst->time_s}, {"margin", worst->margin}};
         }
-        writeOutput(jsonTarget, j.dump(2) + "\n", out);
+        outputs.add(jsonTarget, j.dump(2) + "\n");
     }
+    outputs.commit();
     if (csvTarget != "-" && jsonTarget != "-") printSummary(project, setup, result, planDescription, out);
     return kExitOk;
 }

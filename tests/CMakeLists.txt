@@ -18,14 +18,17 @@ function(mavrisk_add_test name)
   endif()
 endfunction()
 
-foreach(part core sim planning campaign widgets)
+foreach(part core sim planning campaign widgets install)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
-    if(part STREQUAL "widgets" AND NOT MAVRISK_BUILD_GUI)
+    if((part STREQUAL "widgets" OR part STREQUAL "install") AND NOT MAVRISK_BUILD_GUI)
       continue()
     endif()
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# The fuzz entry points: the corpus replay is part of the normal suite (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)
 
 if(MAVRISK_BUILD_BENCHMARKS)
   add_subdirectory(bench)

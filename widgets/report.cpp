@@ -431,6 +431,12 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
     for (const planning::ModeInfo& m : r.modes)
         modes += (modes.isEmpty() ? QString() : QStringLiteral(", ")) + esc(m.name);
     const int waypoints = r.rip.plan.waypointCount;
+    b.para(r.wrenchModel == planning::WrenchModel::Exact
+               ? QStringLiteral("Wrench model: <b>exact</b>. The admissible-set inequalities, violations and readiness "
+                                "margins use the rigid body's exact flat wrench T = m |a + g e_z|, τ = J ω̇ + ω × J ω "
+                                "(flight-ready plans by sequential convex programming).")
+               : QStringLiteral("Wrench model: <b>linearised</b> (the paper's flat map T = m (g + z''), "
+                                "τ = J [φ'', θ'', ψ'']); inequalities, violations and readiness margins use it."));
     b.para(QStringLiteral("Design procedure of Sec. 5.3, steps (a)–(f)%1. Fault modes of interest: %2. Mission time "
                           "T_d = %3 s; all planners compared at T = %4 s. e_R (eq. 49) and e_ψ (eq. 50) sum over the "
                           "%5 waypoints; /N divides by their number.%6")
@@ -712,7 +718,12 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     {
         QStringList events;
         for (const sim::FaultEvent& f : s.faults)
-            events << QStringLiteral("rotor %1 → %2 at t = %3 s").arg(f.rotor + 1).arg(f.capacity).arg(fx(f.time_s, 2));
+            events << (f.kind == sim::FaultKind::Stopped
+                           ? QStringLiteral("rotor %1 stopped at t = %2 s").arg(f.rotor + 1).arg(fx(f.time_s, 2))
+                           : QStringLiteral("rotor %1 → %2 at t = %3 s")
+                                 .arg(f.rotor + 1)
+                                 .arg(f.capacity)
+                                 .arg(fx(f.time_s, 2)));
         b.content.summary << QStringLiteral("<b>Simulation</b> of the %1 plan (%2): %3, e_R = %4 m.")
                                  .arg(esc(run->planner))
                                  .arg(events.isEmpty() ? QStringLiteral("no fault") : events.join(QStringLiteral(", ")))
@@ -732,12 +743,16 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     srow(QStringLiteral("duration"), num(s.duration_s), QStringLiteral("s"));
     srow(QStringLiteral("step (RK4, control period)"), num(s.step_s), QStringLiteral("s"));
     srow(QStringLiteral("motor time constant"), num(s.motorTimeConstant_s), QStringLiteral("s"));
+    srow(QStringLiteral("reaction torque of rotor acceleration"),
+         cell(s.plant.rotorAccelerationTorque ? "on" : "off (the paper's model)"), QStringLiteral("–"));
     srow(QStringLiteral("allocation"), cell(QString::fromStdString(res.allocation)), QStringLiteral("–"));
     srow(QStringLiteral("attitude reference"),
          cell(QString::fromLatin1(sim::attitudeReferenceName(s.attitudeReference))), QStringLiteral("–"));
     srow(QStringLiteral("estimation (RLS)"), cell(s.estimation.enabled ? "on" : "off (fault-ignorant)"),
          QStringLiteral("–"));
     srow(QStringLiteral("RLS memory"), num(s.estimation.memory_s), QStringLiteral("s"));
+    srow(QStringLiteral("RLS regressor speeds"),
+         cell(QString::fromLatin1(sim::regressorSpeedsName(s.estimation.regressorSpeeds))), QStringLiteral("–"));
     srow(QStringLiteral("tilt limit (crash)"), num(s.limits.maxTilt_rad * 180 / 3.14159265358979, 3),
          QStringLiteral("deg"));
     srow(QStringLiteral("sensor noise"), cell(s.noise.any() ? "on" : "off"), QStringLiteral("–"));
@@ -747,7 +762,9 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
                        QStringLiteral("Fault events of the flight."),
                        {QStringLiteral("rotor"), QStringLiteral("time [s]"), QStringLiteral("capacity after [–]")}};
     for (const sim::FaultEvent& f : s.faults)
-        faults.rows.push_back({intCell(f.rotor + 1), num(f.time_s, fx(f.time_s, 3)), num(f.capacity, 3)});
+        faults.rows.push_back(
+            {intCell(f.rotor + 1), num(f.time_s, fx(f.time_s, 3)),
+             f.kind == sim::FaultKind::Stopped ? num(0.0, QStringLiteral("stopped (0)")) : num(f.capacity, 3)});
     if (s.faults.empty()) faults.rows.push_back({cell(QStringLiteral("none")), cell(QString()), cell(QString())});
     b.table(faults);
 
@@ -810,8 +827,6 @@ bool sameAsPreset(const Airframe& a, const Airframe& p) {
     return true;
 }
 
-QString paperTablesPath() { return QStringLiteral(MAVRISK_RESOURCE_DIR "/paper_tables.json"); }
-
 void paperSection(Builder& b, const Airframe& a) {
     b.heading(headings()[6]);
     const Preset* match = nullptr;
@@ -830,9 +845,8 @@ void paperSection(Builder& b, const Airframe& a) {
     std::vector<PaperTableCheck> checks;
     json doc;
     try {
-        checks = checkPaperTables(paperTablesPath().toStdString());
-        std::ifstream in(paperTablesPath().toStdString());
-        doc = json::parse(in);
+        checks = checkEmbeddedPaperTables();
+        doc = embeddedPaperTables();
     } catch (const std::exception& e) {
         b.para(QStringLiteral("The airframe is the paper's %1, but its tables could not be read: %2")
                    .arg(esc(match->description), esc(std::string(e.what()))));
@@ -841,7 +855,7 @@ void paperSection(Builder& b, const Airframe& a) {
     b.para(QStringLiteral("The airframe is the paper's <b>%1</b>. The paper's printed residuals (its sign, "
                           "A Ω* − u_ref; T in N, torques in N m) against exact computation, cell by cell: a cell "
                           "matches when it agrees within half a unit of the printed last digit. Green: matches, red: "
-                          "differs (known reasons below each table, from ERRATA.md).")
+                          "differs (known reasons below each table, from docs/paper-errata.md).")
                .arg(esc(match->description)));
     int allCells = 0, allMatching = 0;
     for (std::size_t t = 0; t < checks.size(); ++t) {
@@ -1027,7 +1041,7 @@ QString renderHtml(const ReportContent& c, bool embed) {
                "<table class=\"info\" cellpadding=\"2\"><tr><td><b>Project</b></td><td>%1</td></tr>"
                "<tr><td><b>Date</b></td><td>%2</td></tr><tr><td><b>Program</b></td><td>MAV Risk Studio %3 "
                "(Qt %4)</td></tr><tr><td><b>Method</b></td><td>Osmić, Tahirović, Petrović, Automatika 61:2 (2020), "
-               "with the corrections of ERRATA.md</td></tr></table>")
+               "with the corrections of docs/paper-errata.md</td></tr></table>")
                .arg(esc(c.projectName), esc(c.date), esc(c.version), QString::fromLatin1(qVersion()));
     if (!c.summary.isEmpty()) {
         out += QStringLiteral("<h3>Summary</h3><ul>");

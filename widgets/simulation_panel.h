@@ -27,8 +27,10 @@ class Trajectory;
 
 namespace mavrisk::widgets {
 
+template <class T>
 class BackgroundJob;
 class Document;
+template <class T>
 struct JobOutcome;
 
 class SimulationPanel : public QWidget {
@@ -52,8 +54,8 @@ public:
     void cancel();
     bool isRunning() const;
 
-    // Fault rows (rotor from 1, time [s], capacity); appended unvalidated (Run checks them).
-    void addFaultEvent(int rotor, double time_s, double capacity);
+    // Fault rows (rotor from 1, time [s], capacity or "stopped"); appended unvalidated (Run checks them).
+    void addFaultEvent(int rotor, double time_s, double capacity, sim::FaultKind kind = sim::FaultKind::Capacity);
     void clearFaultEvents();
     // Fills the events from the readiness map's selection (current fault at the current time) /
     // with the current fault at its most negative margin on the selected plan. False: message shown.
@@ -72,7 +74,7 @@ public:
     QProgressBar* progressBar() const { return progress_; }
     QString message() const;
     QString metricsText() const;
-    // The charts shown now: position, tracking error, rotor speeds, capacity.
+    // The charts shown now: 0 position, 1 tracking error, 2 rotor speeds, 3 capacity, 4 body rates.
     QChart* chart(int index) const;
 
 signals:
@@ -82,12 +84,12 @@ private:
     void applyProjectDefaults();
     void refreshPlans();
     void refreshPlots();
-    void onJobFinished(const JobOutcome& outcome);
+    void onJobFinished(const JobOutcome<sim::SimulationResult>& outcome);
     void showMessage(const QString& text, bool error = true);
     void setFaultRows(const std::vector<sim::FaultEvent>& events);
 
     Document* document_;
-    BackgroundJob* job_;
+    BackgroundJob<sim::SimulationResult>* job_;
     QComboBox* planCombo_;
     QLabel* planInfo_;
     QTableWidget* faultTable_;
@@ -101,9 +103,9 @@ private:
     QLabel* stage_;
     QLabel* message_;
     QLabel* metrics_;
-    QChartView* views_[4];
+    static constexpr int kCharts = 5;
+    QChartView* views_[kCharts];
     bool refreshing_ = false;
-    bool cancelRequested_ = false;
     QString runningPlanner_;
     std::vector<sim::FaultEvent> runningFaults_;
 };

@@ -1,5 +1,7 @@
 #include "core/planning/design_store.h"
 
+#include <cmath>
+
 #include "core/errors.h"
 #include "core/json_fields.h"
 
@@ -35,7 +37,18 @@ json planToJson(const Plan& p, bool withSamples) {
                 {"primal", p.kkt.primal},
                 {"complementarity", p.kkt.complementarity},
                 {"dual_sign", p.kkt.dualSign}}},
-              {"message", p.message}};
+              {"message", p.message},
+              {"wrench_model", wrenchModelName(p.wrenchModel)}};
+    // Results stored before the certified solver carry no dual bound (read back as NaN, not written).
+    if (std::isfinite(p.kkt.dualBound)) j["kkt"]["dual_bound"] = p.kkt.dualBound;
+    if (std::isfinite(p.kkt.dualityGap)) j["kkt"]["duality_gap"] = p.kkt.dualityGap;
+    if (p.wrenchModel == WrenchModel::Exact)
+        j["scp"] = {{"iterations", p.scp.iterations},
+                    {"qp_solves", p.scp.qpSolves},
+                    {"accepted_steps", p.scp.acceptedSteps},
+                    {"max_exact_violation", p.scp.maxExactViolation},
+                    {"final_trust_radius", p.scp.finalTrustRadius},
+                    {"stop_reason", p.scp.stopReason}};
     if (withSamples && p.trajectory) {
         json axes = json::array();
         for (int a = 0; a < 4; ++a) {
@@ -46,12 +59,14 @@ json planToJson(const Plan& p, bool withSamples) {
                             {"control", vec(p.trajectory->controlPoints(a))}});
         }
         j["trajectory"] = {{"axes", axes}};
-        json t = json::array(), w = json::array();
+        json t = json::array(), w = json::array(), wl = json::array(), we = json::array();
         for (const PlanSample& s : p.samples) {
             t.push_back(s.t);
             w.push_back({s.wrench[0], s.wrench[1], s.wrench[2], s.wrench[3]});
+            wl.push_back(vec(s.linearisedWrench));
+            we.push_back(vec(s.exactWrench));
         }
-        j["samples"] = {{"t", t}, {"wrench", w}};
+        j["samples"] = {{"t", t}, {"wrench", w}, {"wrench_linearised", wl}, {"wrench_exact", we}};
     }
     return j;
 }
@@ -62,18 +77,20 @@ QpStatus statusFromName(const std::string& name, const std::string& field) {
     throw ValidationError(field, "unknown solver status \"" + name + "\"");
 }
 
-int requireInt(const json& obj, const std::string& key, const std::string& path) {
-    const json& v = require(obj, key, path);
-    if (!v.is_number_integer()) throw ValidationError(join(path, key), "must be an integer, got " + describe(v));
-    return v.get<int>();
+// Counts and indices: within int, never wrapped.
+constexpr long long kIntMax = 2147483647;
+int requireInt(const json& obj, const std::string& key, const std::string& path, long long lo = -1,
+               long long hi = kIntMax) {
+    return static_cast<int>(toInteger(require(obj, key, path), join(path, key), lo, hi));
 }
 
-Plan planFromJson(const json& j, const std::string& path) {
+// `mayBeEmpty`: a run that was neither searched nor planned (files written before fixed-time runs
+// stored their RIP plan hold a duration of 0 there): read as an empty plan.
+Plan planFromJson(const json& j, const std::string& path, bool mayBeEmpty) {
     Plan p;
-    // 0: never planned (with a fixed time the minimum-time runs are skipped and keep T = 0).
     p.duration_s = requireNumber(j, "duration", path);
-    if (p.duration_s < 0)
-        throw ValidationError(join(path, "duration"), "must not be negative, got " + describe(j.at("duration")));
+    if (!(p.duration_s > 0) && !(mayBeEmpty && p.duration_s == 0 && !j.contains("trajectory")))
+        throw ValidationError(join(path, "duration"), "must be positive, got " + describe(j.at("duration")));
     p.status = statusFromName(requireString(j, "status", path), join(path, "status"));
     p.passesWaypoints = optionalBool(j, "passes_waypoints", path, false);
     p.maxPositionDeviation_m = requireNumber(j, "max_position_deviation", path);
@@ -92,7 +109,21 @@ Plan planFromJson(const json& j, const std::string& path) {
     p.kkt.primal = requireNumber(kkt, "primal", kp);
     p.kkt.complementarity = requireNumber(kkt, "complementarity", kp);
     p.kkt.dualSign = requireNumber(kkt, "dual_sign", kp);
+    p.kkt.dualBound = optionalNumber(kkt, "dual_bound", kp, std::nan(""));
+    p.kkt.dualityGap = optionalNumber(kkt, "duality_gap", kp, std::nan(""));
     p.message = requireString(j, "message", path);
+    if (j.contains("wrench_model"))
+        p.wrenchModel = parseWrenchModel(requireString(j, "wrench_model", path), join(path, "wrench_model"));
+    if (j.contains("scp")) {
+        const json& c = require(j, "scp", path);
+        const std::string cp = join(path, "scp");
+        p.scp.iterations = requireInt(c, "iterations", cp);
+        p.scp.qpSolves = requireInt(c, "qp_solves", cp);
+        p.scp.acceptedSteps = requireInt(c, "accepted_steps", cp);
+        p.scp.maxExactViolation = requireNumber(c, "max_exact_violation", cp);
+        p.scp.finalTrustRadius = requireNumber(c, "final_trust_radius", cp);
+        p.scp.stopReason = requireString(c, "stop_reason", cp);
+    }
     if (!j.contains("trajectory")) return p;
 
     const std::string tp = join(path, "trajectory");
@@ -102,9 +133,8 @@ Plan planFromJson(const json& j, const std::string& path) {
     std::vector<Eigen::VectorXd> control;
     for (std::size_t a = 0; a < 4; ++a) {
         const std::string ap = index(join(tp, "axes"), a);
-        const int degree = requireInt(axes[a], "degree", ap), intervals = requireInt(axes[a], "intervals", ap);
-        if (degree < 1 || degree > 9) throw ValidationError(join(ap, "degree"), "must be in 1..9");
-        if (intervals < 1) throw ValidationError(join(ap, "intervals"), "must be at least 1");
+        const int degree = requireInt(axes[a], "degree", ap, 1, 9);
+        const int intervals = requireInt(axes[a], "intervals", ap, 1, 1000000);
         const double duration = requirePositive(axes[a], "duration", ap);
         bases.emplace_back(degree, intervals, duration);
         control.push_back(toVector(require(axes[a], "control", ap), join(ap, "control"), intervals + degree));
@@ -116,11 +146,23 @@ Plan planFromJson(const json& j, const std::string& path) {
     const json& t = requireArray(samples, "t", sp);
     const json& w = requireArray(samples, "wrench", sp);
     if (t.size() != w.size()) throw ValidationError(join(sp, "wrench"), "must have one row per sample time");
+    // Both models' wrenches (older files: only the plan's own, which then stands for its model).
+    const bool both = samples.contains("wrench_linearised") && samples.contains("wrench_exact");
+    const json* wl = both ? &requireArray(samples, "wrench_linearised", sp) : nullptr;
+    const json* we = both ? &requireArray(samples, "wrench_exact", sp) : nullptr;
+    if (both && (wl->size() != t.size() || we->size() != t.size()))
+        throw ValidationError(join(sp, "wrench_exact"), "must have one row per sample time");
     for (std::size_t k = 0; k < t.size(); ++k) {
         PlanSample s;
         s.t = toNumber(t[k], index(join(sp, "t"), k));
         s.flat = p.trajectory->evaluate(s.t);
         s.wrench = toVector(w[k], index(join(sp, "wrench"), k), 4);
+        if (both) {
+            s.linearisedWrench = toVector((*wl)[k], index(join(sp, "wrench_linearised"), k), 4);
+            s.exactWrench = toVector((*we)[k], index(join(sp, "wrench_exact"), k), 4);
+        } else {
+            (p.wrenchModel == WrenchModel::Exact ? s.exactWrench : s.linearisedWrench) = s.wrench;
+        }
         p.samples.push_back(s);
     }
     return p;
@@ -147,9 +189,7 @@ ViolationCount violationFromJson(const json& j, const std::string& path) {
     c.worst = requireNumber(j, "worst", path);
     const json& f = requireArray(j, "inequalities", path);
     for (std::size_t i = 0; i < f.size(); ++i) {
-        if (!f[i].is_number_integer())
-            throw ValidationError(index(join(path, "inequalities"), i), "must be an integer");
-        c.facets.push_back(f[i].get<int>());
+        c.facets.push_back(static_cast<int>(toInteger(f[i], index(join(path, "inequalities"), i), 0, kIntMax)));
     }
     return c;
 }
@@ -171,7 +211,8 @@ PlannerRun runFromJson(const json& j, const std::string& path) {
     if (!t.is_null()) r.tMin_s = toNumber(t, join(path, "t_min"));
     r.searched = optionalBool(j, "searched", path, false);
     r.facetsPerSample = requireInt(j, "inequalities_per_sample", path);
-    r.plan = planFromJson(require(j, "plan", path), join(path, "plan"));
+    if (!j.is_object()) throw ValidationError(path, "must be an object, got " + describe(j));
+    r.plan = planFromJson(require(j, "plan", path), join(path, "plan"), !r.searched && !r.tMin_s);
     const json& v = requireArray(j, "violations", path);
     for (std::size_t i = 0; i < v.size(); ++i)
         r.violations.push_back(violationFromJson(v[i], index(join(path, "violations"), i)));
@@ -223,7 +264,8 @@ json storedDesignToJson(const StoredDesign& s) {
                           {"inequalities_total", k.facetsTotal},
                           {"violated_pairs", k.violatedPairs},
                           {"feasible", k.feasible}});
-    json result = {{"steps", r.steps},
+    json result = {{"wrench_model", wrenchModelName(r.wrenchModel)},
+                   {"steps", r.steps},
                    {"modes", modes},
                    {"dropped_modes", r.droppedModes},
                    {"healthy_facets", r.healthyFacets},
@@ -282,6 +324,8 @@ StoredDesign storedDesignFromJson(const json& j, const std::string& path) {
     for (const json& d : dropped)
         if (d.is_string()) r.droppedModes.push_back(d.get<std::string>());
     r.healthyFacets = requireInt(rj, "healthy_facets", rp);
+    if (rj.contains("wrench_model"))
+        r.wrenchModel = parseWrenchModel(requireString(rj, "wrench_model", rp), join(rp, "wrench_model"));
     r.rip = runFromJson(require(rj, "rip", rp), join(rp, "rip"));
     const json& rcp = requireArray(rj, "rcp", rp);
     for (std::size_t i = 0; i < rcp.size(); ++i) r.rcp.push_back(runFromJson(rcp[i], index(join(rp, "rcp"), i)));
@@ -292,9 +336,7 @@ StoredDesign storedDesignFromJson(const json& j, const std::string& path) {
         std::vector<int> row;
         if (!sel[i].is_array()) throw ValidationError(index(join(rp, "selected_inequalities"), i), "must be an array");
         for (const json& v : sel[i]) {
-            if (!v.is_number_integer())
-                throw ValidationError(index(join(rp, "selected_inequalities"), i), "entries must be integers");
-            row.push_back(v.get<int>());
+            row.push_back(static_cast<int>(toInteger(v, index(join(rp, "selected_inequalities"), i), 0, kIntMax)));
         }
         r.selected.push_back(row);
     }

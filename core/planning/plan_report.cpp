@@ -1,5 +1,6 @@
 #include "core/planning/plan_report.h"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -31,24 +32,37 @@ const PlannerRun* searchedByName(const DesignResult& r, const std::string& name)
 
 json runJson(const DesignResult& r, const PlannerRun& run, const ReportOptions& o) {
     const Plan& p = run.plan;
-    json j = {
-        {"name", run.name},
-        {"time", p.duration_s},
-        {"feasible", p.feasible()},
-        {"status", qpStatusName(p.status)},
-        {"passes_waypoints", p.passesWaypoints},
-        {"e_R", p.eR_m},
-        {"e_R_per_waypoint", p.eR_m / p.waypointCount},
-        {"e_psi", p.ePsi_rad},
-        {"e_psi_per_waypoint", p.ePsi_rad / p.waypointCount},
-        {"max_position_deviation", p.maxPositionDeviation_m},
-        {"max_yaw_deviation", p.maxYawDeviation_rad},
-        {"objective", p.objective},
-        {"inequalities_per_sample", run.facetsPerSample},
-        {"constraints", p.constraintCount},
-        {"iterations", p.iterations},
-        {"kkt",
-         {{"stationarity", p.kkt.stationarity}, {"primal", p.kkt.primal}, {"complementarity", p.kkt.complementarity}}}};
+    json j = {{"name", run.name},
+              {"time", p.duration_s},
+              {"feasible", p.feasible()},
+              {"status", qpStatusName(p.status)},
+              {"passes_waypoints", p.passesWaypoints},
+              {"e_R", p.eR_m},
+              {"e_R_per_waypoint", p.eR_m / p.waypointCount},
+              {"e_psi", p.ePsi_rad},
+              {"e_psi_per_waypoint", p.ePsi_rad / p.waypointCount},
+              {"max_position_deviation", p.maxPositionDeviation_m},
+              {"max_yaw_deviation", p.maxYawDeviation_rad},
+              {"objective", p.objective},
+              {"inequalities_per_sample", run.facetsPerSample},
+              {"constraints", p.constraintCount},
+              {"iterations", p.iterations},
+              {"kkt",
+               {{"stationarity", p.kkt.stationarity},
+                {"primal", p.kkt.primal},
+                {"complementarity", p.kkt.complementarity},
+                {"duality_gap", p.kkt.dualityGap},
+                {"dual_bound", p.kkt.dualBound}}}};
+    j["wrench_model"] = wrenchModelName(p.wrenchModel);
+    auto finiteOrNull = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    j["worst_margin"] = {{"linearised", finiteOrNull(run.worstMarginLinearised)},
+                         {"exact", finiteOrNull(run.worstMarginExact)}};
+    if (p.wrenchModel == WrenchModel::Exact)
+        j["scp"] = {{"iterations", p.scp.iterations},
+                    {"qp_solves", p.scp.qpSolves},
+                    {"accepted_steps", p.scp.acceptedSteps},
+                    {"max_exact_violation", p.scp.maxExactViolation},
+                    {"stop_reason", p.scp.stopReason}};
     const PlannerRun* searched = run.searched ? &run : searchedByName(r, run.name);
     j["t_min"] = searched ? timeOrNull(searched->tMin_s) : json(nullptr);
     if (!p.message.empty()) j["message"] = p.message;
@@ -63,9 +77,13 @@ json runJson(const DesignResult& r, const PlannerRun& run, const ReportOptions& 
         json s = json::array();
         for (std::size_t k = 0; k < p.samples.size(); ++k) {
             const PlanSample& ps = p.samples[k];
-            json row = {{"t", ps.t},
-                        {"q", {ps.flat.q[0], ps.flat.q[1], ps.flat.q[2], ps.flat.q[3]}},
-                        {"wrench", {ps.wrench[0], ps.wrench[1], ps.wrench[2], ps.wrench[3]}}};
+            json row = {
+                {"t", ps.t},
+                {"q", {ps.flat.q[0], ps.flat.q[1], ps.flat.q[2], ps.flat.q[3]}},
+                {"wrench", {ps.wrench[0], ps.wrench[1], ps.wrench[2], ps.wrench[3]}},
+                {"wrench_linearised",
+                 {ps.linearisedWrench[0], ps.linearisedWrench[1], ps.linearisedWrench[2], ps.linearisedWrench[3]}},
+                {"wrench_exact", {ps.exactWrench[0], ps.exactWrench[1], ps.exactWrench[2], ps.exactWrench[3]}}};
             if (k < run.readiness.size()) row["readiness"] = run.readiness[k];
             s.push_back(row);
         }
@@ -89,6 +107,7 @@ std::string pad(std::string s, std::size_t w) {
 
 json designResultToJson(const DesignResult& r, const ReportOptions& o) {
     json j;
+    j["wrench_model"] = wrenchModelName(r.wrenchModel);
     j["steps"] = r.steps;
     json modes = json::array();
     for (const ModeInfo& m : r.modes)
@@ -154,7 +173,10 @@ std::string designResultToCsv(const DesignResult& r, const ReportOptions& o) {
 
 std::string designResultToText(const DesignResult& r, const ReportOptions& o) {
     std::ostringstream os;
-    os << "Design procedure (Sec. 5.3):\n";
+    os << "Design procedure (Sec. 5.3), wrench model " << wrenchModelName(r.wrenchModel)
+       << (r.wrenchModel == WrenchModel::Exact ? " (inequalities on the exact flat wrench, SCP)"
+                                               : " (the paper's linearised flat map)")
+       << ":\n";
     for (const std::string& s : r.steps) os << "  " << s << "\n";
     os << "\nMinimum mission times (Tables 8, 10, 12); e_R, e_psi over the " << r.rip.plan.waypointCount
        << " waypoints, /N per waypoint:\n";
@@ -173,7 +195,7 @@ std::string designResultToText(const DesignResult& r, const ReportOptions& o) {
 
     os << "\nAll planners at T = " << f(r.comparisonTime_s, "%.2f")
        << " s (Tables 9, 11, 13); violations per mode as (sample, inequality) pairs / distinct samples,\n"
-          "over the distinct facets of each mode's set (ERRATA.md):\n";
+          "over the distinct facets of each mode's set (docs/paper-errata.md):\n";
     os << "  " << pad("planner", 30) << pad("feasible", 10) << pad("e_R [m]", 10) << pad("e_psi [rad]", 13);
     for (const ModeInfo& m : r.modes) os << pad(m.name, 10);
     os << "\n";

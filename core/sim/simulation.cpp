@@ -1,6 +1,7 @@
 #include "core/sim/simulation.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -32,6 +33,17 @@ void requireNonNegative(double v, const std::string& field) {
     if (v < 0) throw ValidationError(field, "must not be negative, got " + num(v));
 }
 
+// Bounded runs (issue 11): a flight of at most kMaxDuration_s and kMaxSteps RK4 steps.
+void requireDuration(double duration_s, double step_s, const std::string& field) {
+    if (duration_s > kMaxDuration_s)
+        throw ValidationError(
+            field, "must be at most " + num(kMaxDuration_s) + " s of simulated time, got " + num(duration_s));
+    if (step_s > 0 && duration_s / step_s > static_cast<double>(kMaxSteps))
+        throw ValidationError(field, "needs " + num(duration_s / step_s) + " steps of " + num(step_s) + " s; at most " +
+                                         num(static_cast<double>(kMaxSteps)) +
+                                         " are run (take a larger step or a shorter flight)");
+}
+
 }  // namespace
 
 const char* crashReasonName(CrashReason r) {
@@ -50,16 +62,53 @@ const char* crashReasonName(CrashReason r) {
     return "unknown";
 }
 
+const char* faultKindName(FaultKind k) { return k == FaultKind::Stopped ? "stopped" : "capacity"; }
+
+std::vector<FaultEvent> faultEvents(const TimedFault& fault) {
+    std::vector<FaultEvent> out;
+    for (const RotorFault& f : fault.fault.faults) out.push_back({fault.time_s, f.rotor, f.capacity});
+    return out;
+}
+
+std::vector<FaultEvent> parseFaultEvents(const std::string& rawSpec, int rotorCount, const std::string& what) {
+    static const std::string kStopped = ":stopped";
+    std::string spec;
+    for (char ch : rawSpec)
+        if (!std::isspace(static_cast<unsigned char>(ch))) spec += ch;
+    const auto at = spec.rfind('@');
+    const std::string caseText = at == std::string::npos ? spec : spec.substr(0, at);
+    if (at == std::string::npos || caseText.size() <= kStopped.size() || !caseText.ends_with(kStopped))
+        return faultEvents(parseTimedFault(rawSpec, rotorCount, what));
+    const std::string rotors = caseText.substr(0, caseText.size() - kStopped.size());
+    if (rotors.find(':') != std::string::npos)
+        throw ValidationError(what + " '" + rawSpec + "'",
+                              "a stopped motor has no capacity: write the rotors, then :stopped (e.g. 3:stopped@5)");
+    std::vector<FaultEvent> events = faultEvents(parseTimedFault(rotors + spec.substr(at), rotorCount, what));
+    for (FaultEvent& ev : events) ev = {ev.time_s, ev.rotor, 0.0, FaultKind::Stopped};
+    return events;
+}
+
 void validateSimulationSettings(const SimulationSettings& s, int rotorCount, const std::string& path) {
     const auto f = [&](const std::string& key) { return path.empty() ? key : path + "." + key; };
     requirePositive(s.step_s, f("step"));
     if (s.step_s > 0.05)
         throw ValidationError(f("step"), "must be at most 0.05 s for a stable RK4 loop, got " + num(s.step_s));
+    if (s.step_s < kMinStep_s)
+        throw ValidationError(f("step"), "must be at least " + num(kMinStep_s) + " s, got " + num(s.step_s));
     requireNonNegative(s.duration_s, f("duration"));
+    requireDuration(s.duration_s, s.step_s, f("duration"));
     requireNonNegative(s.motorTimeConstant_s, f("motor_time_constant"));
     if (s.motorTimeConstant_s > 0 && s.motorTimeConstant_s < s.step_s)
         throw ValidationError(f("motor_time_constant"), "must be 0 (ideal motors) or at least the step (" +
                                                             num(s.step_s) + " s), got " + num(s.motorTimeConstant_s));
+    // Ideal motors jump to their command: with the reaction torque that is an impulse per step, fed
+    // back through the body rates as an acceleration feedback of gain I_r kd_psi / (2 d Omega), about
+    // 1.5 for the paper's octocopter, which no sampled loop survives (the yaw oscillates and diverges).
+    if (s.motorTimeConstant_s == 0 && s.plant.rotorAccelerationTorque)
+        throw ValidationError(f("motor_time_constant"),
+                              "0 (ideal motors) needs " + f("plant.rotor_acceleration_torque") +
+                                  " false (the paper's model): the reaction torque of an instant speed jump is an "
+                                  "impulse the sampled control loop cannot follow; give a motor lag (default 0.02 s)");
     requireNonNegative(s.outputInterval_s, f("output_interval"));
 
     const std::string g = f("gains");
@@ -106,6 +155,7 @@ void validateSimulationSettings(const SimulationSettings& s, int rotorCount, con
                                                     " does not exist (the airframe has " + std::to_string(rotorCount) +
                                                     " rotors, numbered from 1)");
         requireNonNegative(ev.time_s, p + ".time");
+        if (ev.kind == FaultKind::Stopped) continue;  // no capacity
         requireFinite(ev.capacity, p + ".capacity");
         if (ev.capacity < 0 || ev.capacity > 1)
             throw ValidationError(p + ".capacity", "must be in [0, 1], got " + num(ev.capacity));
@@ -157,6 +207,14 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
     if (settings.duration_s <= 0) settings.duration_s = reference.duration();
     if (!(settings.duration_s > 0))
         throw ValidationError("simulation.duration", "the reference has no duration; give one");
+    requireDuration(settings.duration_s, settings.step_s, "simulation.duration");
+    {
+        const double interval = std::max(settings.outputInterval_s, settings.step_s);
+        if (settings.duration_s / interval > static_cast<double>(kMaxOutputRows))
+            throw ValidationError("simulation.output_interval",
+                                  "gives " + num(settings.duration_s / interval) + " time-series rows, at most " +
+                                      num(static_cast<double>(kMaxOutputRows)) + " are kept (take a longer interval)");
+    }
     result.allocation = allocationMethodName(settings.allocation);
     std::stable_sort(settings.faults.begin(), settings.faults.end(),
                      [](const FaultEvent& a, const FaultEvent& b) { return a.time_s < b.time_s; });
@@ -166,13 +224,15 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
     const long long outputEvery =
         settings.outputInterval_s > 0 ? std::max(1LL, std::llround(settings.outputInterval_s / h)) : 1;
 
-    Plant plant(airframe, settings.motorTimeConstant_s);
+    Plant plant(airframe, settings.motorTimeConstant_s, settings.plant.rotorAccelerationTorque);
     const RotorVector nominalTheta = plant.trueCapacity();
+    RotorVector truth = plant.actuatorCapacity();  // per rotor, changed by the fault events
     result.omegaMax_radps = plant.omegaMax();
     PdTrackingController controller(airframe, settings.gains, settings.attitudeReference);
     Allocator allocator(plant.actuation(), plant.omegaMax(), settings.allocation);
     allocator.setYawLowPriority(settings.attitudeReference == AttitudeReference::Exact);
-    RotorCapacityEstimator estimator(airframe, settings.estimation, h, nominalTheta);
+    RotorCapacityEstimator estimator(airframe, settings.estimation, h, nominalTheta,
+                                     {settings.motorTimeConstant_s, settings.plant.rotorAccelerationTorque});
     RotorVector thetaHat = nominalTheta;  // fault-ignorant belief unless the estimator runs
     Noise noise(settings.noise);
 
@@ -260,7 +320,14 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         if (k % progressEvery == 0) reportProgress(sink, double(k) / double(steps), "simulating");
 
         while (nextFault < settings.faults.size() && settings.faults[nextFault].time_s <= t + 1e-12) {
-            plant.setTrueCapacity(settings.faults[nextFault].rotor, settings.faults[nextFault].capacity);
+            const FaultEvent& ev = settings.faults[nextFault];
+            if (ev.kind == FaultKind::Stopped) {
+                plant.setStopped(ev.rotor, true);
+            } else {
+                plant.setStopped(ev.rotor, false);
+                plant.setTrueCapacity(ev.rotor, ev.capacity);
+            }
+            truth = plant.actuatorCapacity();
             ++nextFault;
         }
 
@@ -300,6 +367,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         }
         const Allocator::Result& alloc = allocator.allocate(control.demanded, thetaHat, excite ? &dither : nullptr);
         speedRef = alloc.speedSquared.cwiseSqrt();
+        if (settings.estimation.enabled) estimator.commanded(speedRef);
         const bool anySaturated = alloc.saturated.any();
         saturatedSteps += anySaturated ? 1 : 0;
 
@@ -310,6 +378,8 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         metrics.maxPositionError_m = std::max(metrics.maxPositionError_m, errNorm);
         metrics.maxTilt_rad =
             std::max({metrics.maxTilt_rad, std::abs(state.euler_rad[0]), std::abs(state.euler_rad[1])});
+        metrics.maxBodyRate_radps = std::max(metrics.maxBodyRate_radps, state.rates_radps.norm());
+        metrics.maxYawRate_radps = std::max(metrics.maxYawRate_radps, std::abs(state.rates_radps[2]));
         while (nextErrorTime < errorTimes.size() && errorTimes[nextErrorTime] <= t + 0.5 * h) {
             const FlatOutputSample r = reference.evaluate(std::min(errorTimes[nextErrorTime], reference.duration()));
             metrics.eR_m += (r.q.head<3>() - state.position_m).norm();  // eq. (49)
@@ -321,7 +391,6 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         for (SettlingTracker& tr : trackers) {
             if (t + 1e-12 < tr.out.eventTime_s || t >= tr.windowEnd_s - 1e-12) continue;
             tr.anySample = true;
-            const RotorVector& truth = plant.trueCapacity();
             if ((thetaHat - truth).cwiseAbs().maxCoeff() > metrics.settlingTolerance) tr.lastViolationAll_s = t;
             for (int r : tr.out.rotors)
                 if (std::abs(thetaHat[r] - truth[r]) > metrics.settlingTolerance) tr.lastViolationFaulted_s = t;
@@ -335,9 +404,12 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
             s.positionError_m = posError;
             s.refEuler_rad = control.eulerRef_rad;
             s.euler_rad = state.euler_rad;
+            s.worldVelocity_mps = R * state.velocity_mps;  // eq. (3)
+            s.bodyVelocity_mps = state.velocity_mps;
+            s.rates_radps = state.rates_radps;
             s.speedCommand_radps = speedRef;
             s.speed_radps = state.rotorSpeed_radps;
-            s.thetaTrue = plant.trueCapacity();
+            s.thetaTrue = truth;
             s.thetaHat = thetaHat;
             s.saturated.assign(alloc.saturated.data(), alloc.saturated.data() + m);
             s.demanded = control.demanded;

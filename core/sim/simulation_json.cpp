@@ -1,5 +1,6 @@
 #include "core/sim/simulation_json.h"
 
+#include "core/airframe.h"
 #include "core/json_fields.h"
 #include "core/sim/reference.h"
 
@@ -11,13 +12,25 @@ using namespace mavrisk::jsonio;
 AllocationMethod parseAllocationMethod(const std::string& name, const std::string& field) {
     if (name == "pinv") return AllocationMethod::PseudoInverse;
     if (name == "bvls") return AllocationMethod::BoundedLeastSquares;
-    throw ValidationError(field, "must be \"pinv\" or \"bvls\", got \"" + name + "\"");
+    throw ValidationError(field, "must be \"pinv\" or \"bvls\", got \"" + cutText(name) + "\"");
 }
 
 AttitudeReference parseAttitudeReference(const std::string& name, const std::string& field) {
     if (name == "small-angle") return AttitudeReference::SmallAngle;
     if (name == "exact") return AttitudeReference::Exact;
-    throw ValidationError(field, "must be \"small-angle\" or \"exact\", got \"" + name + "\"");
+    throw ValidationError(field, "must be \"small-angle\" or \"exact\", got \"" + cutText(name) + "\"");
+}
+
+FaultKind parseFaultKind(const std::string& name, const std::string& field) {
+    if (name == "capacity") return FaultKind::Capacity;
+    if (name == "stopped") return FaultKind::Stopped;
+    throw ValidationError(field, "must be \"capacity\" or \"stopped\", got \"" + name + "\"");
+}
+
+RegressorSpeeds parseRegressorSpeeds(const std::string& name, const std::string& field) {
+    if (name == "measured") return RegressorSpeeds::Measured;
+    if (name == "expected") return RegressorSpeeds::Expected;
+    throw ValidationError(field, "must be \"measured\" or \"expected\", got \"" + name + "\"");
 }
 
 namespace {
@@ -50,7 +63,7 @@ PdGains gainsFromJson(const json& j, const std::string& path) {
 EstimationSettings estimationFromJson(const json& j, const std::string& path) {
     rejectUnknownKeys(j,
                       {"enabled", "memory", "prior_variance", "filter_time_constant", "use_thrust", "excitation",
-                       "excitation_frequency"},
+                       "excitation_frequency", "regressor_speeds"},
                       path);
     EstimationSettings e;
     e.enabled = optionalBool(j, "enabled", path, e.enabled);
@@ -60,7 +73,17 @@ EstimationSettings estimationFromJson(const json& j, const std::string& path) {
     e.useThrust = optionalBool(j, "use_thrust", path, e.useThrust);
     e.excitation = optionalNumber(j, "excitation", path, e.excitation);
     e.excitationFrequency_Hz = optionalNumber(j, "excitation_frequency", path, e.excitationFrequency_Hz);
+    if (j.contains("regressor_speeds"))
+        e.regressorSpeeds =
+            parseRegressorSpeeds(requireString(j, "regressor_speeds", path), join(path, "regressor_speeds"));
     return e;
+}
+
+PlantModel plantFromJson(const json& j, const std::string& path) {
+    rejectUnknownKeys(j, {"rotor_acceleration_torque"}, path);
+    PlantModel p;
+    p.rotorAccelerationTorque = optionalBool(j, "rotor_acceleration_torque", path, p.rotorAccelerationTorque);
+    return p;
 }
 
 SensorNoise noiseFromJson(const json& j, const std::string& path) {
@@ -74,7 +97,7 @@ SensorNoise noiseFromJson(const json& j, const std::string& path) {
     n.accelerometer_mps2 = optionalNumber(j, "accelerometer", path, n.accelerometer_mps2);
     if (j.contains("seed")) {
         const json& s = j.at("seed");
-        if (!s.is_number_integer() || s.get<long long>() < 0)
+        if (!s.is_number_integer() || (!s.is_number_unsigned() && s.get<long long>() < 0))
             throw ValidationError(join(path, "seed"), "must be a non-negative integer, got " + describe(s));
         n.seed = s.get<std::uint64_t>();
     }
@@ -93,13 +116,18 @@ CrashLimits limitsFromJson(const json& j, const std::string& path) {
 FaultEvent faultFromJson(const json& j, const std::string& path) {
     if (!j.is_object())
         throw ValidationError(path, "must be an object like {\"rotor\": 3, \"time\": 5}, got " + describe(j));
-    rejectUnknownKeys(j, {"rotor", "time", "capacity"}, path);
+    rejectUnknownKeys(j, {"rotor", "time", "capacity", "kind"}, path);
     const json& rotor = require(j, "rotor", path);
     if (!rotor.is_number_integer())
         throw ValidationError(join(path, "rotor"), "must be a rotor number (from 1), got " + describe(rotor));
     FaultEvent ev;
-    ev.rotor = rotor.get<int>() - 1;
+    ev.rotor = static_cast<int>(toInteger(rotor, join(path, "rotor"), -1000000, 1000000)) - 1;  // no wrap; range below
     ev.time_s = requireNumber(j, "time", path);
+    if (j.contains("kind")) ev.kind = parseFaultKind(requireString(j, "kind", path), join(path, "kind"));
+    if (ev.kind == FaultKind::Stopped && j.contains("capacity"))
+        throw ValidationError(join(path, "capacity"),
+                              "does not apply to a stopped rotor (kind \"stopped\": the motor is dead), got " +
+                                  describe(j.at("capacity")));
     ev.capacity = optionalNumber(j, "capacity", path, 0.0);
     return ev;
 }
@@ -127,7 +155,7 @@ ReferenceSpec referenceFromJson(const json& j, const std::string& path) {
         if (r.holdDuration_s <= 0)
             throw ValidationError(join(path, "duration"), "must be positive, got " + describe(j.at("duration")));
     } else {
-        throw ValidationError(join(path, "kind"), "must be \"viviani\" or \"hold\", got \"" + kind + "\"");
+        throw ValidationError(join(path, "kind"), "must be \"viviani\" or \"hold\", got \"" + cutText(kind) + "\"");
     }
     return r;
 }
@@ -137,14 +165,15 @@ ReferenceSpec referenceFromJson(const json& j, const std::string& path) {
 SimulationSetup simulationSetupFromJson(const json& block, int rotorCount, const std::string& path) {
     if (!block.is_object()) throw ValidationError(path, "must be an object, got " + describe(block));
     rejectUnknownKeys(block,
-                      {"step", "duration", "motor_time_constant", "output_interval", "allocation", "attitude_reference",
-                       "gains", "estimation", "noise", "limits", "faults", "reference"},
+                      {"step", "duration", "motor_time_constant", "plant", "output_interval", "allocation",
+                       "attitude_reference", "gains", "estimation", "noise", "limits", "faults", "reference"},
                       path);
     SimulationSetup setup;
     SimulationSettings& s = setup.settings;
     s.step_s = optionalNumber(block, "step", path, s.step_s);
     s.duration_s = optionalNumber(block, "duration", path, s.duration_s);
     s.motorTimeConstant_s = optionalNumber(block, "motor_time_constant", path, s.motorTimeConstant_s);
+    s.plant = plantFromJson(optionalObject(block, "plant", path), join(path, "plant"));
     s.outputInterval_s = optionalNumber(block, "output_interval", path, s.outputInterval_s);
     if (block.contains("allocation"))
         s.allocation = parseAllocationMethod(requireString(block, "allocation", path), join(path, "allocation"));
@@ -174,8 +203,11 @@ SimulationSetup simulationSetupFromJson(const json& block, int rotorCount, const
 json simulationSetupToJson(const SimulationSetup& setup) {
     const SimulationSettings& s = setup.settings;
     json faults = json::array();
-    for (const FaultEvent& ev : s.faults)
-        faults.push_back({{"rotor", ev.rotor + 1}, {"time", ev.time_s}, {"capacity", ev.capacity}});
+    for (const FaultEvent& ev : s.faults) {
+        json f = {{"rotor", ev.rotor + 1}, {"time", ev.time_s}, {"kind", faultKindName(ev.kind)}};
+        if (ev.kind == FaultKind::Capacity) f["capacity"] = ev.capacity;
+        faults.push_back(f);
+    }
     json reference;
     if (setup.reference.kind == ReferenceSpec::Kind::Viviani) {
         const VivianiCurveParams& v = setup.reference.viviani;
@@ -193,6 +225,7 @@ json simulationSetupToJson(const SimulationSetup& setup) {
     json out = {{"step", s.step_s},
                 {"duration", s.duration_s},
                 {"motor_time_constant", s.motorTimeConstant_s},
+                {"plant", {{"rotor_acceleration_torque", s.plant.rotorAccelerationTorque}}},
                 {"output_interval", s.outputInterval_s},
                 {"allocation", allocationMethodName(s.allocation)},
                 {"attitude_reference", attitudeReferenceName(s.attitudeReference)},
@@ -210,7 +243,8 @@ json simulationSetupToJson(const SimulationSetup& setup) {
                   {"filter_time_constant", s.estimation.filterTimeConstant_s},
                   {"use_thrust", s.estimation.useThrust},
                   {"excitation", s.estimation.excitation},
-                  {"excitation_frequency", s.estimation.excitationFrequency_Hz}}},
+                  {"excitation_frequency", s.estimation.excitationFrequency_Hz},
+                  {"regressor_speeds", regressorSpeedsName(s.estimation.regressorSpeeds)}}},
                 {"noise",
                  {{"position", s.noise.position_m},
                   {"velocity", s.noise.velocity_mps},

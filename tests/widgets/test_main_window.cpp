@@ -3,7 +3,10 @@
 // GL (the window hosts the VTK view): needs X.
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDir>
 #include <QDockWidget>
+#include <QFile>
+#include <QFileInfo>
 #include <QLabel>
 #include <QMouseEvent>
 #include <QSettings>
@@ -69,6 +72,45 @@ private slots:
         w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
     }
 
+    // Issue 15 item 2: with no argument the studio opens an untitled project from the bundled
+    // template; the sample file is never the save target, recent files do not list it, and Save
+    // starts outside the samples' folder.
+    void templateIsUntitledAndNeverTheSaveTarget() {
+        QSettings().remove("recentFiles");
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        QFile sample(w.defaultProjectPath());
+        QVERIFY(sample.open(QIODevice::ReadOnly));
+        const QByteArray before = sample.readAll();
+        sample.close();
+        w.newFromTemplate();
+        QVERIFY(w.document()->filePath().isEmpty());
+        QCOMPARE(w.document()->airframe().name, std::string("Octocopter PPNNPPNN"));
+        QCOMPARE(w.document()->airframe().rotorCount(), 8);
+        QVERIFY(w.document()->project().mission && w.document()->project().planner);  // the whole template
+        QVERIFY(!w.isWindowModified());
+        QVERIFY2(!w.windowTitle().contains(".json"), qPrintable(w.windowTitle()));
+        QVERIFY(!w.recentFiles().contains(w.defaultProjectPath()));
+        const QString projectsDir = QDir(MAVRISK_SOURCE_DIR "/projects").canonicalPath();
+        QVERIFY2(!QDir(w.defaultSaveDirectory()).canonicalPath().startsWith(projectsDir),
+                 qPrintable(w.defaultSaveDirectory()));
+        w.document()->flipSpin(0);
+        QVERIFY(w.isWindowModified());
+        QTemporaryDir dir;
+        const QString mine = dir.filePath("mine.json");
+        QVERIFY(w.saveAs(mine));
+        QCOMPARE(w.document()->filePath(), QFileInfo(mine).absoluteFilePath());
+        QVERIFY(sample.open(QIODevice::ReadOnly));
+        QCOMPARE(sample.readAll(), before);
+    }
+
+    void folderAsProjectIsNamedAsSuch() {
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        w.newFromTemplate();
+        QVERIFY(!w.openProject(QStringLiteral(MAVRISK_SOURCE_DIR "/projects")));
+        QVERIFY2(w.lastMessage().contains("is a folder, not a project file"), qPrintable(w.lastMessage()));
+        QCOMPARE(w.document()->airframe().rotorCount(), 8);
+    }
+
     void closeWithUnsavedChangesAsks() {
         QTemporaryDir dir;
         MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
@@ -100,7 +142,7 @@ private slots:
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         QVERIFY(waitForAnalysis(*w.document()));
-        QTest::qWait(50);
+        QCoreApplication::processEvents();  // repaint after the analysis
         const QImage layoutBefore = w.rotorEditor()->layoutView()->grab().toImage();
         const QImage setBefore = w.admissibleSetView()->grabImage();
         QTableView* t = w.faultMatrix()->table();
@@ -109,9 +151,8 @@ private slots:
         QTest::mouseClick(t->viewport(), Qt::LeftButton, Qt::NoModifier, t->visualRect(m12).center());
         QCOMPARE(w.document()->currentFault().name(), std::string("M12"));
         QVERIFY(waitForAnalysis(*w.document()));
-        QTest::qWait(50);
-        QVERIFY(w.rotorEditor()->layoutView()->grab().toImage() != layoutBefore);
-        QVERIFY(w.admissibleSetView()->grabImage() != setBefore);
+        QTRY_VERIFY(w.rotorEditor()->layoutView()->grab().toImage() != layoutBefore);
+        QTRY_VERIFY(w.admissibleSetView()->grabImage() != setBefore);
         QVERIFY(w.statusBar()->findChildren<QLabel*>().size() > 0);
         w.document()->setCurrentFault(FaultCase{});
     }
@@ -127,7 +168,7 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         Document* doc = w.document();
         QVERIFY(waitForAnalysis(*doc));
-        QTest::qWait(50);
+        QCoreApplication::processEvents();  // repaint after the analysis
         const Airframe original = doc->airframe();
         const QString summaryBefore = w.faultMatrix()->summaryLabel()->text();
         const QImage setBefore = w.admissibleSetView()->grabImage();
@@ -172,8 +213,7 @@ private slots:
                                                                          .arg(s.percent(s.controllable), 0, 'f', 1)));
         QCOMPARE(doc->sections()->fault.name(), std::string("M12"));
         QVERIFY(sameAirframe(doc->sections()->airframe, doc->airframe()));
-        QTest::qWait(50);
-        QVERIFY(w.hoverSectionView()->grab().toImage() != hoverBefore);
+        QTRY_VERIFY(w.hoverSectionView()->grab().toImage() != hoverBefore);
 
         doc->undoStack()->undo();
         doc->undoStack()->undo();
@@ -181,11 +221,10 @@ private slots:
         QVERIFY(!w.isWindowModified());
         doc->setCurrentFault(FaultCase{});
         QVERIFY(waitForAnalysis(*doc));
-        QTest::qWait(50);
         QCOMPARE(w.faultMatrix()->summaryLabel()->text().section("\nAnalysed", 0, 0),
                  summaryBefore.section("\nAnalysed", 0, 0));
-        QCOMPARE(w.hoverSectionView()->grab().toImage(), hoverBefore);
-        QCOMPARE(w.admissibleSetView()->grabImage(), setBefore);
+        QTRY_COMPARE(w.hoverSectionView()->grab().toImage(), hoverBefore);
+        QTRY_COMPARE(w.admissibleSetView()->grabImage(), setBefore);
     }
 
     void newFromPresetReplacesProject() {

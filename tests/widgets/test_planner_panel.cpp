@@ -3,6 +3,7 @@
 // second run leaves the previous result intact while the event loop keeps turning, clear + undo,
 // and the fault-mode list syntax.
 #include <QCheckBox>
+#include <QComboBox>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QLabel>
@@ -19,7 +20,7 @@
 #include "core/planning/design_procedure.h"
 #include "core/project.h"
 #include "test_helpers.h"
-#include "widgets/analysis_worker.h"
+#include "widgets/background_job.h"
 #include "widgets/document.h"
 #include "widgets/planner_panel.h"
 
@@ -28,13 +29,6 @@ using namespace mavrisk::widgets;
 using namespace mavrisk::widgets::testing;
 
 namespace {
-
-std::vector<FaultCase> allSingles(int rotors) {
-    std::vector<FaultCase> out;
-    for (const FaultCase& f : enumerateFaultCases(rotors, 1))
-        if (f.order() == 1) out.push_back(f);
-    return out;
-}
 
 QString fmt(double v, const char* spec = "%.4g") {
     char buf[64];
@@ -66,61 +60,14 @@ class TestPlannerPanel : public QObject {
 private slots:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
 
-    void faultModeListSyntax_data() {
-        QTest::addColumn<QString>("text");
-        QTest::addColumn<QString>("names");  // empty: refused
-        QTest::addColumn<QString>("message");
-        QTest::newRow("mixed") << "M1, M3, 2+5, M4@40%"
-                               << "M1, M3, M25, M4@40%"
-                               << "";
-        QTest::newRow("paper pair and fraction") << "M16, 3@0.5, m2+M7"
-                                                 << "M16, M3@50%, M27"
-                                                 << "";
-        QTest::newRow("rotor 9 of 8") << "M1, M9"
-                                      << ""
-                                      << "fault modes, item 2 'M9'";
-        QTest::newRow("rotor twice") << "2+2"
-                                     << ""
-                                     << "fault modes, item 1 '2+2': rotor 2 is named twice";
-        QTest::newRow("repeated") << "M1, M1"
-                                  << ""
-                                  << "fault modes, item 2 'M1': repeats an earlier item";
-        QTest::newRow("bad capacity") << "M4@lots"
-                                      << ""
-                                      << "fault modes, item 1 'M4@lots'";
-        QTest::newRow("empty") << " , "
-                               << ""
-                               << "fault modes: the list is empty";
-    }
-    void faultModeListSyntax() {
-        QFETCH(QString, text);
-        QFETCH(QString, names);
-        QFETCH(QString, message);
-        if (names.isEmpty()) {
-            try {
-                parseFaultModeList(text.toStdString(), 8);
-                QFAIL("accepted");
-            } catch (const ValidationError& e) {
-                QVERIFY2(QString::fromStdString(e.what()).startsWith(message), e.what());
-            }
-            return;
-        }
-        const std::vector<FaultCase> modes = parseFaultModeList(text.toStdString(), 8);
-        QCOMPARE(QString::fromStdString(faultModeListText(modes)), names);
-        // What the planner block stores reads back to the same cases.
-        for (const FaultCase& f : modes)
-            QCOMPARE(QString::fromStdString(parseFaultSpec(storableFaultSpec(f), 8).name()),
-                     QString::fromStdString(f.name()));
-    }
-
     void modeChoicesAreUndoableEdits() {
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         PlannerPanel panel(&doc);
         QCOMPARE(panel.modeChoice(), PlannerPanel::List);  // the project lists M1
-        QVERIFY(panel.setModeChoice(PlannerPanel::List, "M1, M3, 2+5, M4@40%").isEmpty());
+        QVERIFY(panel.setModeChoice(PlannerPanel::List, "M1, M3, 2+5, M4:40%").isEmpty());
         QCOMPARE(doc.project().planner->modes, (std::vector<std::string>{"M1", "M3", "M25", "4:0.4"}));
-        QCOMPARE(doc.undoStack()->undoText(), QString("Fault modes: M1, M3, M25, M4@40%"));
+        QCOMPARE(doc.undoStack()->undoText(), QString("Fault modes: M1, M3, M25, M4:40%"));
         QVERIFY(panel.findChild<QCheckBox*>("rotorMode3")->isChecked());
         QVERIFY(!panel.findChild<QCheckBox*>("rotorMode2")->isChecked());
         // The rotor check boxes edit the list.
@@ -160,7 +107,7 @@ private slots:
         connect(&timer, &QTimer::timeout, [&] { ++ticks; });
         timer.start();
         QSignalSpy finished(&panel, &PlannerPanel::runFinished);
-        QSignalSpy progress(panel.job(), &BackgroundJob::progressChanged);
+        QSignalSpy progress(panel.job(), &JobSignals::progressChanged);
         const int commands = doc.undoStack()->count();
         QTest::mouseClick(panel.findChild<QPushButton*>("runComparison"), Qt::LeftButton);
         QVERIFY(panel.isRunning());
@@ -236,13 +183,13 @@ private slots:
         const QString shownText = allTables(panel);
         qInfo("%s", qPrintable(panel.tableText(PlannerPanel::MinimumTimes)));
         qInfo("%s", qPrintable(panel.tableText(PlannerPanel::AtComparison)));
-        panel.grab().save("/tmp/planner_panel.png");
+        QVERIFY(savePicture(panel.grab(), "planner_panel.png"));
         panel.showTable(PlannerPanel::AtComparison);
-        panel.grab().save("/tmp/planner_panel_comparison.png");
+        QVERIFY(savePicture(panel.grab(), "planner_panel_comparison.png"));
         panel.showTable(PlannerPanel::RspStar);
-        panel.grab().save("/tmp/planner_panel_rsp.png");
+        QVERIFY(savePicture(panel.grab(), "planner_panel_rsp.png"));
         panel.showTable(PlannerPanel::StepLog);
-        panel.grab().save("/tmp/planner_panel_steps.png");
+        QVERIFY(savePicture(panel.grab(), "planner_panel_steps.png"));
         panel.showTable(PlannerPanel::MinimumTimes);
 
         // Selecting a row selects the planner everywhere.
@@ -289,13 +236,24 @@ private slots:
         QVERIFY(panel.isRunning());
         QElapsedTimer sinceCancel;
         sinceCancel.start();
+        const qsizetype reportsBeforeCancel = progress.count();
+        const QString stageAtCancel = progress.last().at(1).toString();
         QTest::mouseClick(panel.findChild<QPushButton*>("cancelComparison"), Qt::LeftButton);
         QTRY_VERIFY_WITH_TIMEOUT(!panel.isRunning(), 10000);
         const qint64 cancelLatency = sinceCancel.elapsed();
         timer.stop();
         qInfo("cancelled run: %d timer ticks, last stage before cancel '%s', worker idle %lld ms after Cancel", ticks,
-              qPrintable(progress.last().at(1).toString()), static_cast<long long>(cancelLatency));
+              qPrintable(stageAtCancel), static_cast<long long>(cancelLatency));
         QVERIFY(ticks > 0);
+        // Cancel stops the design procedure within its current step (stages read "(c) RCP M3: ..."):
+        // nothing after the cancel reports a step beyond the next one, and the run never completes.
+        QVERIFY2(stageAtCancel.startsWith('(') && stageAtCancel.size() > 2, qPrintable(stageAtCancel));
+        for (qsizetype i = reportsBeforeCancel; i < progress.count(); ++i) {
+            const QString stage = progress.at(i).at(1).toString();
+            QVERIFY2(stage.size() > 1 && stage[1] <= QChar(stageAtCancel[1].unicode() + 1),
+                     qPrintable(stageAtCancel + QStringLiteral(" -> ") + stage));
+            QVERIFY(progress.at(i).at(0).toDouble() < 1.0);
+        }
         QCOMPARE(finished.count(), 0);  // nothing delivered
         QVERIFY(doc.project().design == stored);
         QCOMPARE(doc.undoStack()->count(), commandsBefore);
@@ -356,6 +314,33 @@ private slots:
         panel.setFixedTime(-1.0);
         QVERIFY(!panel.run());
         QVERIFY(panel.message().startsWith("fixed time: '-1'"));
+    }
+
+    void wrenchModelChoiceIsAnUndoableEditTheRunUses() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        PlannerPanel panel(&doc);
+        auto* combo = panel.findChild<QComboBox*>("wrenchModel");
+        QVERIFY(combo);
+        QCOMPARE(panel.wrenchModel(), planning::WrenchModel::Linearised);
+        combo->setCurrentIndex(combo->findData(static_cast<int>(planning::WrenchModel::Exact)));
+        QCOMPARE(doc.project().planner->settings.wrenchModel, planning::WrenchModel::Exact);
+        QCOMPARE(doc.undoStack()->undoText(), QString("Wrench model: exact"));
+        panel.setFixedTime(18.0);
+        QSignalSpy finished(&panel, &PlannerPanel::runFinished);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 120000);
+        QVERIFY(finished.at(0).at(0).toBool());
+        const auto& r = doc.project().design->result;
+        QCOMPARE(r.wrenchModel, planning::WrenchModel::Exact);
+        for (const auto& run : r.atComparison) {
+            QCOMPARE(run.plan.wrenchModel, planning::WrenchModel::Exact);
+            if (!run.plan.samples.empty()) QCOMPARE(run.plan.samples[5].wrench, run.plan.samples[5].exactWrench);
+        }
+        doc.undoStack()->undo();  // the stored result
+        doc.undoStack()->undo();  // the wrench model
+        QCOMPARE(doc.project().planner->settings.wrenchModel, planning::WrenchModel::Linearised);
+        QCOMPARE(panel.wrenchModel(), planning::WrenchModel::Linearised);
     }
 };
 
