@@ -111,7 +111,7 @@ private slots:
             }
             ++projects;
         }
-        QCOMPARE(projects, 5);
+        QCOMPARE(projects, 6);  // the six bundled projects
     }
 
     void aNameOnSeveralLinesStaysInItsComment() {

@@ -130,7 +130,7 @@ private slots:
             if (QTest::currentTestFailed()) return;
             ++projects;
         }
-        QCOMPARE(projects, 5);
+        QCOMPARE(projects, 6);  // the six bundled projects
     }
 
     void cantedFrameWithAnEscapedName() {

@@ -113,7 +113,7 @@ void TestReport::everyProject_data() {
     QTest::addColumn<QString>("file");
     const QStringList files = QDir(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"))
                                   .entryList({QStringLiteral("*.json")}, QDir::Files, QDir::Name);
-    QCOMPARE(files.size(), 5);
+    QCOMPARE(files.size(), 6);  // the six bundled projects
     for (const QString& f : files) QTest::newRow(qPrintable(f)) << f;
 }
 

@@ -263,7 +263,7 @@ private slots:
         QString error;
         const auto request = panel.buildRequest(&error);
         QVERIFY2(request, qPrintable(error));
-        const std::vector<sim::FaultEvent>& f = request->settings.faults;
+        const std::vector<sim::FaultEvent>& f = request->flight.settings.faults;
         QCOMPARE(int(f.size()), 3);
         QVERIFY(f[0].kind == sim::FaultKind::Stopped && f[0].rotor == 2 && f[0].time_s == 6.0);
         QVERIFY(f[1].kind == sim::FaultKind::Capacity && f[1].capacity == 0.4);
