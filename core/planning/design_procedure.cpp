@@ -126,13 +126,13 @@ void runTasks(int count, int threads, ProgressSink* progress, double from, doubl
 }
 
 PlannerRun searchedRun(const PlanningContext& ctx, const std::string& name, const ConstraintSet& cs, double lower,
-                       ProgressSink* progress, const std::string& label, double from, double to) {
+                       ProgressSink* progress, const std::string& label, double from, double to, int threads = 1) {
     PlannerRun run;
     run.name = name;
     run.searched = true;
     run.facetsPerSample = static_cast<int>(cs.facets.size());
     StepProgress stepProgress(progress, label, from, to);
-    TimeSearchResult r = minimumTime(ctx, cs, lower, progress ? &stepProgress : nullptr);
+    TimeSearchResult r = minimumTime(ctx, cs, lower, progress ? &stepProgress : nullptr, threads);
     run.tMin_s = r.tMin_s;
     run.plan = std::move(r.plan);
     evaluate(ctx, run);
@@ -250,7 +250,7 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     if (!design.fixedTime_s) {
         // (b) RIP minimum time.
         step("(b) RIP minimum time");
-        out.rip = searchedRun(ctx, "RIP", rip, 0, progress, "(b) RIP", stepFrom, stepTo);
+        out.rip = searchedRun(ctx, "RIP", rip, 0, progress, "(b) RIP", stepFrom, stepTo, threads);
         out.steps.push_back("(b) " + runSummary(out.rip));
         if (!out.rip.tMin_s)
             throw SolverError("step (b): the RIP planner finds no plan passing the waypoints up to " +
@@ -323,7 +323,8 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     if (design.runRsp) {
         step("(f) RSP minimum time");
         if (!design.fixedTime_s) {
-            out.rsp = searchedRun(ctx, "RSP", rsp, out.rip.tMin_s.value_or(0), progress, "(f) RSP", stepFrom, stepTo);
+            out.rsp = searchedRun(ctx, "RSP", rsp, out.rip.tMin_s.value_or(0), progress, "(f) RSP", stepFrom, stepTo,
+                                  threads);
             out.steps.push_back("(f) " + runSummary(*out.rsp) + " with " + std::to_string(selectedTotal) +
                                 " selected inequalities");
             if (out.rsp->tMin_s) out.comparisonTime_s = std::max(out.comparisonTime_s, *out.rsp->tMin_s);

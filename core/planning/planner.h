@@ -242,8 +242,9 @@ struct TimeSearchResult {
 };
 bool acceptable(const Plan& plan);
 // Smallest T in [max(lower, min_s), max_s] with a feasible plan passing the waypoints (bisection
-// assumes acceptability is monotone in T, which the tests check at the answer).
+// assumes acceptability is monotone in T, which the tests check at the answer). With threads > 1 the
+// bisection evaluates the trials it may need next at once (same trials used, same result).
 TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& constraints, double lowerBound_s = 0,
-                             ProgressSink* progress = nullptr);
+                             ProgressSink* progress = nullptr, int threads = 1);
 
 }  // namespace mavrisk::planning

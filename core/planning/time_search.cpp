@@ -5,27 +5,62 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <thread>
+#include <vector>
 
 namespace mavrisk::planning {
 
 bool acceptable(const Plan& plan) { return plan.feasible() && plan.passesWaypoints; }
 
+namespace {
+
+// Evaluates trial times at once on threads (each writes only its own slot; the first exception in
+// slot order is rethrown after all have stopped).
+std::vector<std::pair<bool, Plan>> evaluateAll(const PlanningContext& ctx, const ConstraintSet& cs,
+                                               const std::vector<double>& times, ProgressSink* progress) {
+    std::vector<std::pair<bool, Plan>> out(times.size());
+    std::vector<std::exception_ptr> errors(times.size());
+    auto one = [&](std::size_t i) {
+        try {
+            throwIfCancelled(progress);
+            Plan p = solvePlan(ctx, cs, times[i]);
+            const bool ok = acceptable(p);
+            out[i] = {ok, std::move(p)};
+        } catch (...) {
+            errors[i] = std::current_exception();
+        }
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t i = 1; i < times.size(); ++i) pool.emplace_back(one, i);
+    if (!times.empty()) one(0);
+    for (std::thread& t : pool) t.join();
+    for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+    return out;
+}
+
+}  // namespace
+
 TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs, double lowerBound,
-                             ProgressSink* progress) {
+                             ProgressSink* progress, int threads) {
     const TimeSearchSettings& ts = ctx.settings.timeSearch;
     TimeSearchResult res;
+    threads = std::max(1, threads);
     // Bisection needs about log2(range / tolerance) + a few bracketing trials.
     const double expectedTrials =
         8.0 + std::log2(std::max(2.0, (ts.max_s - ts.min_s) / std::max(ts.tolerance_s, 1e-6)));
-    auto tryTime = [&](double T) {
-        throwIfCancelled(progress);
+    auto record = [&](double T, bool ok) {
         char stage[48];
         std::snprintf(stage, sizeof stage, "T = %.2f s", T);
         reportProgress(progress, std::min(0.95, static_cast<double>(res.tried.size()) / expectedTrials), stage);
-        Plan p = solvePlan(ctx, cs, T);
-        const bool ok = acceptable(p);
         res.tried.emplace_back(T, ok);
-        return std::make_pair(ok, std::move(p));
+    };
+    auto tryTime = [&](double T) {
+        throwIfCancelled(progress);
+        auto r = std::move(evaluateAll(ctx, cs, {T}, progress).front());
+        record(T, r.first);
+        return r;
     };
     const double lo0 = std::max(ts.min_s, lowerBound);
     if (ts.method == TimeSearchSettings::Method::Grid) {
@@ -41,37 +76,66 @@ TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs
         }
         return res;
     }
-    // Bisection: bracket [lo, hi] with hi acceptable (found by growing from lo0 by 1.25x).
-    auto [okLo, pLo] = tryTime(lo0);
-    if (okLo) {
-        res.tMin_s = lo0;
-        res.plan = std::move(pLo);
-        return res;
-    }
+    // Bisection: bracket [lo, hi] with hi acceptable, found by trying lo0 and then growing by 1.25x.
+    // With several threads the trials are evaluated ahead (the next times of the growth sequence; the
+    // two halves the bisection may go to next) and only those the sequential search would try are
+    // used, in its order: the same trials, decisions and result whatever the thread count.
+    auto grow = [&](double T) { return std::min(ts.max_s, std::max(T * 1.25, T + ts.tolerance_s)); };
     double lo = lo0, hi = lo0;
     Plan best;
     bool found = false;
-    while (hi < ts.max_s) {
-        hi = std::min(ts.max_s, std::max(hi * 1.25, hi + ts.tolerance_s));
-        auto [ok, p] = tryTime(hi);
-        if (ok) {
-            best = std::move(p);
-            found = true;
-            break;
+    bool first = true;
+    while (!found && (first || hi < ts.max_s)) {
+        std::vector<double> batch;
+        double T = hi;
+        for (int i = 0; i < threads; ++i) {
+            if (!(first && i == 0)) {
+                if (T >= ts.max_s) break;
+                T = grow(T);
+            }
+            batch.push_back(T);
         }
-        lo = hi;
-        res.plan = std::move(p);
+        auto results = evaluateAll(ctx, cs, batch, progress);
+        for (std::size_t i = 0; i < batch.size(); ++i) {
+            record(batch[i], results[i].first);
+            if (first && i == 0 && results[i].first) {
+                res.tMin_s = lo0;
+                res.plan = std::move(results[i].second);
+                return res;
+            }
+            hi = batch[i];
+            if (results[i].first) {
+                best = std::move(results[i].second);
+                found = true;
+                break;
+            }
+            lo = hi;
+            if (!(first && i == 0)) res.plan = std::move(results[i].second);
+        }
+        first = false;
     }
     if (!found) return res;
     while (hi - lo > ts.tolerance_s) {
         const double mid = 0.5 * (lo + hi);
-        auto [ok, p] = tryTime(mid);
-        if (ok) {
-            hi = mid;
-            best = std::move(p);
-        } else {
-            lo = mid;
+        std::vector<double> batch{mid};
+        // Ahead: the lower half's midpoint (taken when mid is acceptable), then the upper half's.
+        if (0.5 * (hi - lo) > ts.tolerance_s) {
+            if (threads >= 2) batch.push_back(0.5 * (lo + mid));
+            if (threads >= 3) batch.push_back(0.5 * (mid + hi));
         }
+        auto results = evaluateAll(ctx, cs, batch, progress);
+        auto take = [&](std::size_t i) {
+            record(batch[i], results[i].first);
+            if (results[i].first) {
+                hi = batch[i];
+                best = std::move(results[i].second);
+            } else {
+                lo = batch[i];
+            }
+        };
+        take(0);
+        const std::size_t next = results[0].first ? 1 : 2;
+        if (next < batch.size() && hi - lo > ts.tolerance_s) take(next);
     }
     res.tMin_s = hi;
     res.plan = std::move(best);

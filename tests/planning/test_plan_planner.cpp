@@ -281,6 +281,25 @@ private slots:
         QVERIFY(rg.tMin_s && *rg.tMin_s >= t - 1e-9 && *rg.tMin_s <= t + 0.5 + 1e-9);
     }
 
+    void minimumTimeDoesNotDependOnTheThreadCount() {
+        // The threaded bisection evaluates ahead but must try, accept and return exactly what the
+        // sequential one does: from 2 s (bracket growth) and from a lower bound that is acceptable.
+        const PlanningContext ctx = context(PlannerSettings{});
+        const ConstraintSet cs = rcpConstraints(ctx, {0});
+        for (double lower : {0.0, 17.5}) {
+            const TimeSearchResult one = minimumTime(ctx, cs, lower, nullptr, 1);
+            QVERIFY(one.tMin_s.has_value());
+            QVERIFY(one.tried.size() >= (lower > 0 ? 1u : 8u));
+            for (int threads : {2, 3}) {
+                const TimeSearchResult r = minimumTime(ctx, cs, lower, nullptr, threads);
+                QCOMPARE(r.tried, one.tried);
+                QCOMPARE(r.tMin_s, one.tMin_s);
+                QCOMPARE(r.plan.objective, one.plan.objective);
+                QCOMPARE(r.plan.duration_s, one.plan.duration_s);
+            }
+        }
+    }
+
     void unstabilizableModeIsInfeasible() {
         // PPNNPPNN loses controllability with rotors 1 and 2 (docs/paper-errata.md): hover is outside the set.
         // Starting and ending at rest, the mean wrench over the mission is hover, so no plan keeps
