@@ -9,9 +9,11 @@
 #include "core/errors.h"
 #include "core/planning/planner.h"
 #include "core/progress.h"
+#include "tests/planning/dense_qp_rows.h"
 
 using namespace mavrisk;
 using namespace mavrisk::planning;
+using mavrisk::planning::testing::denseRows;
 
 namespace {
 
@@ -65,25 +67,6 @@ StructuredQp planQp(const PlanModel& model, const ConstraintSet& cs) {
         qp.offsets[static_cast<Eigen::Index>(f)] = cs.facets[f].offset;
     }
     return qp;
-}
-
-// Every row as dense a_i' x <= b_i (StructuredQp order: facet f of sample k at f + F k, then the rest).
-void denseRows(const StructuredQp& qp, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
-    const int F = qp.facetCount(), K = static_cast<int>(qp.samples.size());
-    A = Eigen::MatrixXd::Zero(qp.constraintCount(), qp.variables);
-    b.resize(qp.constraintCount());
-    for (int k = 0; k < K; ++k)
-        for (int f = 0; f < F; ++f) {
-            const WrenchMap& w = qp.samples[static_cast<std::size_t>(k)];
-            for (std::size_t j = 0; j < w.vars.size(); ++j)
-                A(f + F * k, w.vars[j]) += qp.normals.row(f).dot(w.G.col(static_cast<Eigen::Index>(j)));
-            b[f + F * k] = qp.offsets[f] - qp.normals.row(f).dot(w.constant);
-        }
-    for (std::size_t r = 0; r < qp.rows.size(); ++r) {
-        for (std::size_t j = 0; j < qp.rows[r].vars.size(); ++j)
-            A(F * K + static_cast<Eigen::Index>(r), qp.rows[r].vars[j]) += qp.rows[r].coefs[j];
-        b[F * K + static_cast<Eigen::Index>(r)] = qp.rows[r].rhs;
-    }
 }
 
 }  // namespace

@@ -8,8 +8,10 @@
 
 #include "core/planning/bspline.h"
 #include "core/planning/qp_solver.h"
+#include "tests/planning/dense_qp_rows.h"
 
 using namespace mavrisk::planning;
+using mavrisk::planning::testing::denseRows;
 
 namespace {
 
@@ -74,25 +76,6 @@ StructuredQp smallQp(unsigned seed) {
     qp.rows.push_back({{0}, {1.0}, U(rng)});
     qp.rows.push_back({{5}, {-1.0}, U(rng)});
     return qp;
-}
-
-// Every row of a QP as dense a_i' x <= b_i, built from the structure independently of the solver.
-void denseRows(const StructuredQp& qp, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
-    const int F = qp.facetCount(), K = static_cast<int>(qp.samples.size());
-    A = Eigen::MatrixXd::Zero(qp.constraintCount(), qp.variables);
-    b.resize(qp.constraintCount());
-    for (int k = 0; k < K; ++k)
-        for (int f = 0; f < F; ++f) {
-            const WrenchMap& w = qp.samples[static_cast<std::size_t>(k)];
-            for (std::size_t j = 0; j < w.vars.size(); ++j)
-                A(f + F * k, w.vars[j]) += qp.normals.row(f).dot(w.G.col(static_cast<Eigen::Index>(j)));
-            b[f + F * k] = qp.offsets[f] - qp.normals.row(f).dot(w.constant);
-        }
-    for (std::size_t r = 0; r < qp.rows.size(); ++r) {
-        for (std::size_t j = 0; j < qp.rows[r].vars.size(); ++j)
-            A(F * K + static_cast<Eigen::Index>(r), qp.rows[r].vars[j]) += qp.rows[r].coefs[j];
-        b[F * K + static_cast<Eigen::Index>(r)] = qp.rows[r].rhs;
-    }
 }
 
 // The exact optimum by enumeration: every subset W of at most n rows held as equalities, solved
