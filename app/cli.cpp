@@ -23,6 +23,7 @@ const std::vector<Command>& commands() {
         {"export", "airframe to PX4 parameters, an ArduPilot motor matrix or a Gazebo model (docs/flight-stacks.md)",
          runExport},
         {"import", "PX4 parameters or an ArduPilot motor matrix to a project (docs/flight-stacks.md)", runImport},
+        {"search", "layout search: spin strings and geometries ranked by fault tolerance, Pareto front", runSearch},
     };
     return table;
 }

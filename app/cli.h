@@ -70,5 +70,6 @@ int runPlan(const Args&, std::ostream&, std::ostream&);
 int runCampaign(const Args&, std::ostream&, std::ostream&);
 int runExport(const Args&, std::ostream&, std::ostream&);  // cli_exchange.cpp
 int runImport(const Args&, std::ostream&, std::ostream&);  // cli_exchange.cpp
+int runSearch(const Args&, std::ostream&, std::ostream&);  // cli_search.cpp
 
 }  // namespace mavrisk::cli

@@ -31,7 +31,7 @@ target_link_libraries(mavrisk_core
 target_compile_definitions(mavrisk_core PUBLIC MAVRISK_VERSION="${PROJECT_VERSION}")
 
 # Subsystems added by later work attach their sources to the same library.
-foreach(part sim planning exchange campaign)
+foreach(part sim planning exchange campaign search)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()

@@ -18,7 +18,7 @@ function(mavrisk_add_test name)
   endif()
 endfunction()
 
-foreach(part core sim planning campaign widgets install)
+foreach(part core sim planning campaign search widgets install)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     if((part STREQUAL "widgets" OR part STREQUAL "install") AND NOT MAVRISK_BUILD_GUI)
       continue()
