@@ -18,3 +18,7 @@ target_link_libraries(bench_planning PRIVATE mavrisk_core benchmark::benchmark m
 add_executable(bench_campaign bench_campaign.cpp)
 target_link_libraries(bench_campaign PRIVATE mavrisk_campaign benchmark::benchmark mavrisk_options)
 target_compile_definitions(bench_campaign PRIVATE MAVRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Layout search (issue 16): every distinct spin string of an octocopter with faults up to order 2 (< 1 s).
+add_executable(bench_search bench_search.cpp)
+target_link_libraries(bench_search PRIVATE mavrisk_core benchmark::benchmark mavrisk_options)
