@@ -35,7 +35,9 @@
 // The operations are found from the generated geometry (numerically, to 1e-9 m and 1e-9 in the
 // axes), not assumed: a regular planar frame has the 4n of rotations x mirrors x spin flip, a canted
 // regular frame the 2n of rotations x mirrors, an offset frame half of those. The lexicographically
-// smallest image (P before N) names a class. Two different classes may still score the same.
+// smallest image (P before N) names a class. Two different classes may still score the same, and
+// so may layouts of different grid points: without dihedral, cant -c of s scores as cant +c of s
+// with every spin flipped (Q = diag(1, 1, 1, -1) again).
 #include <string>
 #include <vector>
 

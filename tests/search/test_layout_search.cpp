@@ -273,6 +273,18 @@ private slots:
             QCOMPARE(differ, 0);
     }
 
+    void oppositeCantScoresAsTheFlippedString() {
+        // Without dihedral, cant -c of a string scores as cant +c of its flip: the lateral drag torque
+        // s d sin(c) e_r changes sign either way, and diag(1, 1, 1, -1) maps the yaw rows onto each other.
+        const PhysicalParameters p = defaultPhysicalParameters(6);
+        for (unsigned m = 0; m < 64; ++m) {
+            const std::string s = allStrings(6, m);
+            QVERIFY2(sameScores(scoreLayout(makeLayoutAirframe(6, s, {0, -20, 0}, p), 2),
+                                scoreLayout(makeLayoutAirframe(6, complement(s), {0, 20, 0}, p), 2), 1e-12),
+                     s.c_str());
+        }
+    }
+
     void papersOctocoptersScoreAsTheirProjects() {
         for (const char* id : {"octo-ppnnppnn", "octo-pnpnpnpn"}) {
             const Project project = loadProject(projectPath(id));
