@@ -201,6 +201,7 @@ int runSearch(const Args& args, std::ostream& out, std::ostream&) {
         base = loadProject(basePath);
         try {
             settings.physics = search::physicalParametersFrom(base->airframe);
+            if (!base->name.empty()) settings.physics.baseName = base->name;
         } catch (const ValidationError& e) {
             throw e.inSource("--base " + basePath);
         }
