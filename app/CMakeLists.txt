@@ -12,7 +12,7 @@ add_library(mavrisk_cli STATIC
   cli_search.cpp
 )
 target_include_directories(mavrisk_cli PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(mavrisk_cli PUBLIC mavrisk_core mavrisk_campaign mavrisk_options)
+target_link_libraries(mavrisk_cli PUBLIC mavrisk_core mavrisk_campaign mavrisk_search mavrisk_options)
 
 # `mavrisk` links the engine only (no Qt, no VTK: headless runs start in milliseconds); the studio
 # and `report` are `mavrisk-studio`, which `mavrisk` starts in its place when asked for them.

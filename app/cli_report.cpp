@@ -16,8 +16,8 @@
 #include "core/project.h"
 #include "core/sim/simulation.h"
 #include "core/sim/simulation_json.h"
-#include "widgets/document.h"
-#include "widgets/report.h"
+#include "report/report.h"
+#include "studio/document.h"
 
 namespace mavrisk::cli {
 

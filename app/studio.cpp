@@ -17,11 +17,11 @@
 #include "core/errors.h"
 #include "core/faults.h"
 #include "core/planning/design_store.h"
-#include "widgets/autosave.h"
-#include "widgets/document.h"
+#include "studio/autosave.h"
+#include "studio/document.h"
 #include "widgets/main_window.h"
-#include "widgets/planner_panel.h"
-#include "widgets/simulation_panel.h"
+#include "widgets/mission/planner_panel.h"
+#include "widgets/mission/simulation_panel.h"
 
 namespace mavrisk {
 

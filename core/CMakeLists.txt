@@ -1,4 +1,12 @@
-# The Qt-free engine. CGAL is confined to hull_cgal.cpp (slow, memory-hungry to compile).
+# The Qt-free engine, one library per layer (docs/DESIGN.md):
+#   mavrisk_analysis  airframe, actuation, fault analysis, admissible sets, hulls, the paper check
+#   mavrisk_planning  trajectory optimisation and the design procedure (core/planning)
+#   mavrisk_sim       the 6-DOF flight simulation (core/sim)
+#   mavrisk_exchange  flight-stack and simulator formats (core/exchange)
+#   mavrisk_core      projects and plan flights over all of them (what the CLI and the studio link)
+#   mavrisk_campaign  fault campaigns on a thread pool (core/campaign)
+#   mavrisk_search    the layout search (core/search)
+# CGAL is confined to hull_cgal.cpp (slow, memory-hungry to compile).
 
 # The paper's printed tables are compiled in (embeddedPaperTablesJson): no resource path is baked
 # into the binaries, so an installed mavrisk works without the source tree.
@@ -7,7 +15,7 @@ file(READ "${MAVRISK_PAPER_TABLES_FILE}" MAVRISK_PAPER_TABLES_JSON)
 configure_file(paper_tables_data.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/paper_tables_data.cpp" @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${MAVRISK_PAPER_TABLES_FILE}")
 
-add_library(mavrisk_core STATIC
+add_library(mavrisk_analysis STATIC
   airframe.cpp
   actuation.cpp
   bvls.cpp
@@ -16,22 +24,30 @@ add_library(mavrisk_core STATIC
   sections.cpp
   controllability.cpp
   hull_cgal.cpp
-  project.cpp
-  flight.cpp
   output_files.cpp
   paper_check.cpp
   trajectory.cpp
   exports.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/paper_tables_data.cpp"
 )
-target_include_directories(mavrisk_core PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(mavrisk_core
+target_include_directories(mavrisk_analysis PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(mavrisk_analysis
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json mavrisk_options
-  PRIVATE CGAL::CGAL NLopt::nlopt)
-target_compile_definitions(mavrisk_core PUBLIC MAVRISK_VERSION="${PROJECT_VERSION}")
+  PRIVATE CGAL::CGAL)
+target_compile_definitions(mavrisk_analysis PUBLIC MAVRISK_VERSION="${PROJECT_VERSION}")
 
-# Subsystems added by later work attach their sources to the same library.
-foreach(part sim planning exchange campaign search)
+add_subdirectory(planning)
+add_subdirectory(sim)
+add_subdirectory(exchange)
+
+add_library(mavrisk_core STATIC
+  project.cpp
+  flight.cpp
+)
+target_link_libraries(mavrisk_core PUBLIC mavrisk_analysis mavrisk_planning mavrisk_sim mavrisk_exchange)
+
+# Subsystems on top of mavrisk_core, each its own library.
+foreach(part campaign search)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()

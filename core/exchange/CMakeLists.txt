@@ -1,7 +1,8 @@
-# Airframes in and out of flight stacks and simulators (issue 16): attached to the engine library.
-target_sources(mavrisk_core PRIVATE
+# Airframes in and out of flight stacks and simulators (issue 16): PX4, ArduPilot, Gazebo SDF.
+add_library(mavrisk_exchange STATIC
   exchange.cpp
   px4.cpp
   ardupilot.cpp
   sdf.cpp
 )
+target_link_libraries(mavrisk_exchange PUBLIC mavrisk_analysis)

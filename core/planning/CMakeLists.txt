@@ -1,5 +1,6 @@
-# Planners (issue 4): trajectory optimisation of eq. (48), RIP / RCP / RSP, design procedure.
-target_sources(mavrisk_core PRIVATE
+# Planners (issue 4): trajectory optimisation of eq. (48), RIP / RCP / RSP, the design procedure.
+find_package(Threads REQUIRED)
+add_library(mavrisk_planning STATIC
   bspline.cpp
   qp_solver.cpp
   mission.cpp
@@ -14,3 +15,4 @@ target_sources(mavrisk_core PRIVATE
   plan_report.cpp
   design_store.cpp
 )
+target_link_libraries(mavrisk_planning PUBLIC mavrisk_analysis PRIVATE NLopt::nlopt Threads::Threads)

@@ -1,8 +1,9 @@
 # Layout search (issue 16, item 4): spin strings x geometry grid scored by the fault analysis, on a
-# thread pool. Attached to the engine library.
+# thread pool. A library of its own on the analysis layer (no planner, no simulation).
 find_package(Threads REQUIRED)
-target_sources(mavrisk_core PRIVATE
+add_library(mavrisk_search STATIC
   layout_search.cpp
   search_json.cpp
 )
-target_link_libraries(mavrisk_core PRIVATE Threads::Threads)
+target_include_directories(mavrisk_search PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(mavrisk_search PUBLIC mavrisk_analysis PRIVATE Threads::Threads)

@@ -1,5 +1,5 @@
-# Flight simulation (issue 5): attached to the engine library.
-target_sources(mavrisk_core PRIVATE
+# Flight simulation (issue 5): plant, controller, RLS estimator, references, the flight loop.
+add_library(mavrisk_sim STATIC
   plant.cpp
   controller.cpp
   rls.cpp
@@ -8,3 +8,4 @@ target_sources(mavrisk_core PRIVATE
   simulation_json.cpp
   simulation_report.cpp
 )
+target_link_libraries(mavrisk_sim PUBLIC mavrisk_analysis)

@@ -21,4 +21,4 @@ target_compile_definitions(bench_campaign PRIVATE MAVRISK_SOURCE_DIR="${PROJECT_
 
 # Layout search (issue 16): every distinct spin string of an octocopter with faults up to order 2 (< 1 s).
 add_executable(bench_search bench_search.cpp)
-target_link_libraries(bench_search PRIVATE mavrisk_core benchmark::benchmark mavrisk_options)
+target_link_libraries(bench_search PRIVATE mavrisk_search benchmark::benchmark mavrisk_options)

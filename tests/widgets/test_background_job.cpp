@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/errors.h"
-#include "widgets/background_job.h"
+#include "studio/background_job.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;

@@ -4,10 +4,10 @@
 #include <QLineEdit>
 #include <QTest>
 
+#include "studio/document.h"
 #include "test_helpers.h"
-#include "widgets/airframe_dialogs.h"
-#include "widgets/document.h"
-#include "widgets/version_info.h"
+#include "widgets/airframe/airframe_dialogs.h"
+#include "widgets/common/version_info.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;

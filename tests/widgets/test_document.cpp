@@ -9,8 +9,8 @@
 #include "core/controllability.h"
 #include "core/errors.h"
 #include "core/planning/design_procedure.h"
+#include "studio/document.h"
 #include "test_helpers.h"
-#include "widgets/document.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;

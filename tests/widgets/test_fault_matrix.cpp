@@ -10,12 +10,12 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include "studio/document.h"
 #include "test_helpers.h"
-#include "widgets/document.h"
-#include "widgets/fault_matrix_view.h"
-#include "widgets/fault_table_model.h"
-#include "widgets/hover_section_view.h"
-#include "widgets/style.h"
+#include "widgets/airframe/fault_matrix_view.h"
+#include "widgets/airframe/fault_table_model.h"
+#include "widgets/airframe/hover_section_view.h"
+#include "widgets/common/style.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;

@@ -8,7 +8,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 
-#include "widgets/document.h"
+#include "studio/document.h"
 
 namespace mavrisk::widgets::testing {
 

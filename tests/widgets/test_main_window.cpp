@@ -17,16 +17,16 @@
 #include <QUndoView>
 
 #include "core/controllability.h"
+#include "studio/document.h"
 #include "test_helpers.h"
-#include "widgets/admissible_set_view.h"
-#include "widgets/document.h"
-#include "widgets/fault_matrix_view.h"
-#include "widgets/fault_table_model.h"
-#include "widgets/hover_section_view.h"
+#include "widgets/airframe/admissible_set_view.h"
+#include "widgets/airframe/fault_matrix_view.h"
+#include "widgets/airframe/fault_table_model.h"
+#include "widgets/airframe/hover_section_view.h"
+#include "widgets/airframe/rotor_editor.h"
+#include "widgets/airframe/rotor_layout_view.h"
+#include "widgets/common/vtk_view.h"
 #include "widgets/main_window.h"
-#include "widgets/rotor_editor.h"
-#include "widgets/rotor_layout_view.h"
-#include "widgets/vtk_view.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;

@@ -18,10 +18,10 @@
 
 #include "core/planning/mission_generators.h"
 #include "core/project.h"
+#include "studio/document.h"
 #include "test_helpers.h"
-#include "widgets/document.h"
-#include "widgets/mission_editor.h"
-#include "widgets/waypoint_table_model.h"
+#include "widgets/mission/mission_editor.h"
+#include "widgets/mission/waypoint_table_model.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;

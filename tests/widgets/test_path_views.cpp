@@ -17,12 +17,12 @@
 #include "core/planning/design_procedure.h"
 #include "core/planning/design_store.h"
 #include "core/sim/simulation.h"
+#include "studio/document.h"
 #include "test_helpers.h"
-#include "widgets/document.h"
-#include "widgets/path_scene.h"
-#include "widgets/path_view.h"
-#include "widgets/readiness_map_view.h"
-#include "widgets/vtk_view.h"
+#include "widgets/common/vtk_view.h"
+#include "widgets/mission/path_scene.h"
+#include "widgets/mission/path_view.h"
+#include "widgets/mission/readiness_map_view.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;

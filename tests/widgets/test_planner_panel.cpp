@@ -19,10 +19,10 @@
 #include "core/errors.h"
 #include "core/planning/design_procedure.h"
 #include "core/project.h"
+#include "studio/background_job.h"
+#include "studio/document.h"
 #include "test_helpers.h"
-#include "widgets/background_job.h"
-#include "widgets/document.h"
-#include "widgets/planner_panel.h"
+#include "widgets/mission/planner_panel.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;

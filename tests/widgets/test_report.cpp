@@ -17,11 +17,11 @@
 #include "core/controllability.h"
 #include "core/project.h"
 #include "core/sim/simulation.h"
+#include "report/report.h"
+#include "studio/document.h"
 #include "tests/widgets/test_helpers.h"
-#include "widgets/document.h"
+#include "widgets/common/vtk_view.h"
 #include "widgets/main_window.h"
-#include "widgets/report.h"
-#include "widgets/vtk_view.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;

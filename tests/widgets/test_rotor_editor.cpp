@@ -8,11 +8,11 @@
 #include <QTest>
 
 #include "core/controllability.h"
+#include "studio/document.h"
 #include "test_helpers.h"
-#include "widgets/document.h"
-#include "widgets/rotor_editor.h"
-#include "widgets/rotor_layout_view.h"
-#include "widgets/rotor_table_model.h"
+#include "widgets/airframe/rotor_editor.h"
+#include "widgets/airframe/rotor_layout_view.h"
+#include "widgets/airframe/rotor_table_model.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;

@@ -5,11 +5,11 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include "studio/document.h"
 #include "test_helpers.h"
-#include "widgets/admissible_set_view.h"
-#include "widgets/document.h"
-#include "widgets/hover_section_view.h"
-#include "widgets/vtk_view.h"
+#include "widgets/airframe/admissible_set_view.h"
+#include "widgets/airframe/hover_section_view.h"
+#include "widgets/common/vtk_view.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;

@@ -20,8 +20,8 @@
 #include "core/sim/reference.h"
 #include "core/sim/simulation_json.h"
 #include "test_helpers.h"
-#include "widgets/simulation_panel.h"
-#include "widgets/simulation_plots.h"
+#include "widgets/mission/simulation_panel.h"
+#include "widgets/mission/simulation_plots.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;

@@ -1,0 +1,53 @@
+#include "report/report.h"
+
+#include <QDir>
+#include <QFileInfo>
+#include <exception>
+
+namespace mavrisk::widgets {
+
+namespace {
+
+enum class Format { Html, Pdf, Unknown };
+Format formatOf(const QString& path) {
+    const QString suffix = QFileInfo(path).suffix().toLower();
+    if (suffix == QLatin1String("html") || suffix == QLatin1String("htm")) return Format::Html;
+    if (suffix == QLatin1String("pdf")) return Format::Pdf;
+    return Format::Unknown;
+}
+
+QString unknownFormatMessage(const QString& path) {
+    return QStringLiteral("%1: unknown report format '%2' (the name must end in .pdf, .html or .htm)")
+        .arg(path, QFileInfo(path).suffix().isEmpty() ? QStringLiteral("no suffix")
+                                                      : QStringLiteral(".") + QFileInfo(path).suffix());
+}
+}  // namespace
+
+QString writeProjectReport(const Project& project, const SimulationRun* simulation, const QString& path,
+                           const ReportOptions& options) {
+    const Format format = formatOf(path);
+    if (format == Format::Unknown) return unknownFormatMessage(path);
+    const QFileInfo target(path);
+    if (!target.absoluteDir().exists())
+        return QStringLiteral("%1: the folder %2 does not exist").arg(path, target.absolutePath());
+    ReportContent content;
+    try {
+        content = buildProjectReport(project, simulation, options);
+    } catch (const std::exception& e) {
+        return QStringLiteral("%1: the report could not be made: %2").arg(path, QString::fromStdString(e.what()));
+    }
+    QString error = format == Format::Pdf ? writeReportPdf(content, path) : writeReportHtml(content, path);
+    if (!error.isEmpty()) return error;
+    if (!options.tablesDirectory.isEmpty()) error = writeReportTables(content, options.tablesDirectory);
+    return error;
+}
+
+QString writeProjectReport(const Project& project, const SimulationRun* simulation, const QString& path) {
+    ReportOptions options;
+    const QFileInfo info(path);
+    if (formatOf(path) != Format::Unknown)
+        options.tablesDirectory = info.absoluteDir().filePath(info.completeBaseName() + QStringLiteral("-tables"));
+    return writeProjectReport(project, simulation, path, options);
+}
+
+}  // namespace mavrisk::widgets

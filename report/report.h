@@ -1,0 +1,20 @@
+#pragma once
+// Project reports: the content built once (report_content.h), written as HTML or PDF by the path's
+// suffix, with the tables as CSV and JSON files beside it.
+#include <QString>
+
+#include "report/report_content.h"
+#include "report/report_html.h"
+#include "report/report_pdf.h"
+#include "report/report_tables.h"
+
+namespace mavrisk::widgets {
+
+// The format follows the suffix (.html / .htm or .pdf). Returns an empty string on success, else
+// the message naming the path (nothing is left half-written: files are replaced atomically).
+// This overload is the studio's: the tables go into "<report name>-tables/" beside the report.
+QString writeProjectReport(const Project& project, const SimulationRun* simulation, const QString& path);
+QString writeProjectReport(const Project& project, const SimulationRun* simulation, const QString& path,
+                           const ReportOptions& options);
+
+}  // namespace mavrisk::widgets

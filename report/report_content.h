@@ -1,0 +1,96 @@
+#pragma once
+// The content of a project report, independent of its format: numbered sections, tables (with the
+// number behind every cell, for CSV and JSON) and captioned figures with units. Sections: airframe,
+// fault table, admissible sets, planner comparison, paths and fault readiness, simulation,
+// comparison with the paper, data files. Formats: report_html.h, report_pdf.h, report_tables.h.
+#include <QColor>
+#include <QImage>
+#include <QString>
+#include <QStringList>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/faults.h"
+
+namespace mavrisk {
+struct Project;
+namespace planning {
+struct StoredDesign;
+struct PlannerRun;
+}  // namespace planning
+}  // namespace mavrisk
+
+namespace mavrisk::widgets {
+
+struct SimulationRun;
+
+struct ReportOptions {
+    // Non-empty: one CSV and one JSON file per table are written into this directory (created),
+    // plus the engine's own exports (fault_table.json/.csv, design.json, design_samples.csv).
+    QString tablesDirectory;
+    // Faults of the admissible-set pictures; empty: the worst single fault by margin plus the
+    // stored design's modes of interest (at most kMaxSetFaults in all).
+    std::vector<FaultCase> setFaults;
+    // VTK pictures (paths) need a GL context (an X server); false: they are left out with a note.
+    bool glFigures = true;
+    // Said in the planner section, e.g. "computed for this report by mavrisk report".
+    QString designNote;
+    // Said when the project has no design (the studio: "not run"; the CLI: "--no-plan").
+    QString noDesignNote;
+};
+constexpr int kMaxSetFaults = 4;
+
+// The fault of a plan that a report (or `mavrisk report --simulate`) injects by default: the
+// single-fault mode with the most negative readiness margin along the plan and the time of that
+// sample (all modes when none is a single fault). None when the run has no margins.
+std::optional<std::pair<FaultCase, double>> worstFaultOfPlan(const planning::StoredDesign& design,
+                                                             const planning::PlannerRun& run);
+
+struct ReportCell {
+    QString text;                 // as shown
+    std::optional<double> value;  // the number behind it (CSV/JSON get full precision)
+    QColor background;            // invalid: none
+};
+
+struct ReportTable {
+    QString id;           // file stem of its CSV/JSON ("fault_summary")
+    QString caption;      // without the "Table N." prefix
+    QStringList columns;  // with units: "T_min [s]"
+    std::vector<std::vector<ReportCell>> rows;
+    int number = 0;
+};
+
+struct ReportFigure {
+    QString id;
+    QString caption;  // without the "Figure N." prefix; names the units
+    QImage image;
+    int widthPercent = 100;  // of the text width
+    int number = 0;
+};
+
+struct ReportBlock {
+    enum class Kind { Heading, Subheading, Html, Table, Figure };
+    Kind kind = Kind::Html;
+    QString html;   // heading text or an HTML fragment
+    int index = 0;  // into tables / figures
+};
+
+struct ReportContent {
+    QString title, projectName, date, version;
+    std::vector<ReportBlock> blocks;
+    std::vector<ReportTable> tables;
+    std::vector<ReportFigure> figures;
+    QStringList summary;  // the findings on the title page, one HTML line each
+    // Engine exports written with the tables: file name -> text.
+    std::vector<std::pair<QString, std::string>> extraFiles;
+};
+
+// The section headings, in order (every report has all of them; absent parts say why).
+QStringList reportSectionHeadings();
+
+ReportContent buildProjectReport(const Project& project, const SimulationRun* simulation,
+                                 const ReportOptions& options = {});
+
+}  // namespace mavrisk::widgets

@@ -1,0 +1,388 @@
+#include "studio/document.h"
+
+#include <QFileInfo>
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.h"
+#include "core/planning/mission_json.h"
+#include "studio/background_job.h"
+#include "studio/commands.h"
+
+namespace mavrisk::widgets {
+
+bool sameAirframe(const Airframe& a, const Airframe& b) {
+    if (a.name != b.name || a.mass_kg != b.mass_kg || a.gravity_mps2 != b.gravity_mps2 ||
+        a.inertia_kgm2 != b.inertia_kgm2 || a.rotorInertia_kgm2 != b.rotorInertia_kgm2 ||
+        a.rotors.size() != b.rotors.size())
+        return false;
+    for (std::size_t i = 0; i < a.rotors.size(); ++i) {
+        const Rotor &r = a.rotors[i], &s = b.rotors[i];
+        if (r.position_m != s.position_m || r.axis != s.axis || r.spin != s.spin ||
+            r.thrustCoefficient != s.thrustCoefficient || r.dragCoefficient != s.dragCoefficient ||
+            r.omegaMax_radps != s.omegaMax_radps || r.capacity != s.capacity)
+            return false;
+    }
+    return true;
+}
+
+bool sameFault(const FaultCase& a, const FaultCase& b) {
+    if (a.faults.size() != b.faults.size()) return false;
+    for (std::size_t i = 0; i < a.faults.size(); ++i)
+        if (a.faults[i].rotor != b.faults[i].rotor || a.faults[i].capacity != b.faults[i].capacity) return false;
+    return true;
+}
+
+Document::Document(QObject* parent)
+    : QObject(parent),
+      tableJob_(new BackgroundJob<std::shared_ptr<const FaultTableResult>>(this)),
+      sectionJob_(new BackgroundJob<std::shared_ptr<const SectionResult>>(this)) {
+    connect(&undoStack_, &QUndoStack::cleanChanged, this, [this](bool clean) { emit modifiedChanged(!clean); });
+    tableJob_->setOnFinished([this](const auto& outcome) { onFaultTableJob(outcome); });
+    sectionJob_->setOnFinished([this](const auto& outcome) { onSectionJob(outcome); });
+    auto busy = [this](bool) { emit analysisBusyChanged(tableJob_->isBusy() || sectionJob_->isBusy()); };
+    connect(tableJob_, &JobSignals::busyChanged, this, busy);
+    connect(sectionJob_, &JobSignals::busyChanged, this, busy);
+}
+
+Document::~Document() {
+    // Jobs hold snapshots only, but wait for them before members go away.
+    tableJob_->cancelAndWait();
+    sectionJob_->cancelAndWait();
+    undoStack_.disconnect(this);
+}
+
+QString Document::displayName() const {
+    if (!project_.name.empty()) return QString::fromStdString(project_.name);
+    if (!filePath_.isEmpty()) return QFileInfo(filePath_).completeBaseName();
+    return tr("Untitled");
+}
+
+void Document::openFile(const QString& path) {
+    // Throws before anything changes when the file is bad.
+    Project loaded = loadProject(std::filesystem::path(path.toStdString()));
+    replaceProject(loaded, QFileInfo(path).absoluteFilePath());
+}
+
+void Document::saveAs(const QString& path) {
+    saveProject(project_, std::filesystem::path(path.toStdString()));
+    const QString absolute = QFileInfo(path).absoluteFilePath();
+    if (absolute != filePath_) {
+        filePath_ = absolute;
+        emit filePathChanged();
+    }
+    undoStack_.setClean();
+}
+
+void Document::newProject(const Project& project) {
+    validateAirframe(project.airframe);
+    replaceProject(project, QString());
+}
+
+void Document::recoverProject(const Project& project, const QString& path) {
+    validateAirframe(project.airframe);
+    replaceProject(project, path.isEmpty() ? QString() : QFileInfo(path).absoluteFilePath());
+    undoStack_.resetClean();  // no saved state in this session: modified until saved
+    emit modifiedChanged(true);
+}
+
+void Document::replaceProject(const Project& project, const QString& path) {
+    tableJob_->cancelAndWait();
+    sectionJob_->cancelAndWait();
+    undoStack_.clear();
+    project_ = project;
+    filePath_ = path;
+    currentFault_ = FaultCase{};
+    faultTable_.reset();
+    sections_.reset();
+    simulation_.reset();
+    currentTime_s_ = 0;
+    selectedPlanner_.clear();
+    if (project_.design && !project_.design->result.atComparison.empty())
+        selectedPlanner_ = QString::fromStdString(project_.design->result.atComparison.front().name);
+    emit filePathChanged();
+    emit projectReplaced();
+    emit projectChanged();
+    emit currentFaultChanged();
+    emit missionChanged();
+    emit plannerSettingsChanged();
+    emit designChanged();
+    emit currentTimeChanged(currentTime_s_);
+    emit selectedPlannerChanged(selectedPlanner_);
+    emit simulationChanged();
+    emit modifiedChanged(false);
+    scheduleFaultTable();
+    scheduleSections();
+}
+
+namespace {
+nlohmann::json missionJson(const Project& p) { return p.mission ? planning::missionToJson(*p.mission) : nullptr; }
+nlohmann::json plannerJson(const Project& p) { return p.planner ? planning::plannerToJson(*p.planner) : nullptr; }
+}  // namespace
+
+void Document::applyProjectState(const Project& state) {
+    const bool rotorCountChanged = state.airframe.rotors.size() != project_.airframe.rotors.size();
+    // The fault table and the sections depend on the airframe only: a mission, planner or result
+    // edit does not re-run them.
+    const bool airframeDiffers = !sameAirframe(state.airframe, project_.airframe);
+    const bool missionDiffers = missionJson(state) != missionJson(project_);
+    const bool plannerDiffers = plannerJson(state) != plannerJson(project_);
+    const bool designDiffers = state.design != project_.design;
+    project_ = state;
+    emit projectChanged();
+    if (missionDiffers) emit missionChanged();
+    if (plannerDiffers) emit plannerSettingsChanged();
+    if (designDiffers) {
+        emit designChanged();
+        // Keep the selection when the new result has the same planner, else pick its first.
+        if (!selectedPlannerRun()) {
+            const QString first = project_.design && !project_.design->result.atComparison.empty()
+                                      ? QString::fromStdString(project_.design->result.atComparison.front().name)
+                                      : QString();
+            setSelectedPlanner(first);
+        }
+    }
+    if (rotorCountChanged) {
+        const int m = project_.airframe.rotorCount();
+        const bool valid = std::all_of(currentFault_.faults.begin(), currentFault_.faults.end(),
+                                       [m](const RotorFault& f) { return f.rotor < m; });
+        if (!valid) {
+            currentFault_ = FaultCase{};
+            emit currentFaultChanged();
+        }
+    }
+    if (airframeDiffers) {
+        scheduleFaultTable();
+        scheduleSections();
+    }
+}
+
+QString Document::push(const Project& after, const QString& text, int mergeKey) {
+    try {
+        validateAirframe(after.airframe);
+        if (after.mission) planning::validateMission(after.mission->mission);
+        if (after.planner) {
+            planning::validatePlannerSettings(after.planner->settings);
+            (void)planning::plannerModes(*after.planner, after.airframe.rotorCount(), "planner");
+        }
+    } catch (const Error& e) {
+        const QString message = QString::fromStdString(e.what());
+        emit editRejected(message);
+        return message;
+    }
+    undoStack_.push(new ProjectEditCommand(this, project_, after, text, mergeKey));
+    return {};
+}
+
+QString Document::editProject(const Project& after, const QString& text) { return push(after, text); }
+
+QString Document::editAirframe(const Airframe& after, const QString& text) {
+    Project p = project_;
+    p.airframe = after;
+    return push(p, text);
+}
+
+namespace {
+QString rotorLabel(int rotor) { return QStringLiteral("M%1").arg(rotor + 1); }
+}  // namespace
+
+QString Document::moveRotor(int rotor, const Eigen::Vector3d& position_m, int dragId) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+    Project p = project_;
+    p.airframe.rotors[rotor].position_m = position_m;
+    return push(p, tr("Move %1").arg(rotorLabel(rotor)), dragId);
+}
+
+QString Document::flipSpin(int rotor) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+    Project p = project_;
+    Spin& s = p.airframe.rotors[rotor].spin;
+    s = s == Spin::CW ? Spin::CCW : Spin::CW;
+    return push(p, tr("Flip spin of %1 to %2").arg(rotorLabel(rotor), QString::fromLatin1(spinName(s))));
+}
+
+QString Document::setRotorCapacity(int rotor, double capacity) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+    Project p = project_;
+    p.airframe.rotors[rotor].capacity = capacity;
+    const QString text = capacity == 0 ? tr("Fail %1").arg(rotorLabel(rotor))
+                         : capacity == 1
+                             ? tr("Restore %1").arg(rotorLabel(rotor))
+                             : tr("Set %1 capacity to %2 %").arg(rotorLabel(rotor)).arg(capacity * 100, 0, 'g', 4);
+    return push(p, text);
+}
+
+QString Document::editRotor(int rotor, const Rotor& after, const QString& text) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+    Project p = project_;
+    p.airframe.rotors[rotor] = after;
+    return push(p, text.isEmpty() ? tr("Edit %1").arg(rotorLabel(rotor)) : text);
+}
+
+QString Document::addRotor(const Rotor& rotor) {
+    Project p = project_;
+    p.airframe.rotors.push_back(rotor);
+    return push(p, tr("Add %1").arg(rotorLabel(p.airframe.rotorCount() - 1)));
+}
+
+QString Document::removeRotor(int rotor) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+    Project p = project_;
+    p.airframe.rotors.erase(p.airframe.rotors.begin() + rotor);
+    return push(p, tr("Remove %1").arg(rotorLabel(rotor)));
+}
+
+QString Document::applySymmetricFrame(const SymmetricFrameSpec& spec) {
+    Project p = project_;
+    try {
+        p.airframe = makeSymmetricAirframe(spec);
+    } catch (const Error& e) {
+        const QString message = QString::fromStdString(e.what());
+        emit editRejected(message);
+        return message;
+    }
+    return push(p, tr("Symmetric frame %1 (%2 rotors)").arg(QString::fromStdString(spec.spins)).arg(spec.rotorCount));
+}
+
+QString Document::editMission(const planning::MissionBlock& mission, const QString& text) {
+    Project p = project_;
+    p.mission = mission;
+    return push(p, text.isEmpty() ? tr("Edit mission") : text);
+}
+
+QString Document::editPlanner(const planning::PlannerBlock& planner, const QString& text) {
+    Project p = project_;
+    p.planner = planner;
+    return push(p, text.isEmpty() ? tr("Edit planner settings") : text);
+}
+
+QString Document::setDesign(std::shared_ptr<const planning::StoredDesign> design, const QString& text) {
+    Project p = project_;
+    p.design = std::move(design);
+    return push(p, text.isEmpty() ? tr("Planner comparison") : text);
+}
+
+QString Document::clearDesign() {
+    if (!project_.design) return {};
+    Project p = project_;
+    p.design.reset();
+    return push(p, tr("Clear planner results"));
+}
+
+planning::MissionBlock Document::missionOrDefault() const { return projectMission(project_); }
+
+planning::PlannerBlock Document::plannerOrDefault() const {
+    return project_.planner ? *project_.planner : planning::PlannerBlock{};
+}
+
+void Document::setCurrentTime(double t_s) {
+    if (!std::isfinite(t_s)) return;
+    t_s = std::max(0.0, t_s);
+    if (t_s == currentTime_s_) return;
+    currentTime_s_ = t_s;
+    emit currentTimeChanged(t_s);
+}
+
+void Document::setSelectedPlanner(const QString& name) {
+    if (name == selectedPlanner_) return;
+    selectedPlanner_ = name;
+    emit selectedPlannerChanged(name);
+}
+
+const planning::PlannerRun* Document::selectedPlannerRun() const {
+    if (!project_.design || selectedPlanner_.isEmpty()) return nullptr;
+    return planning::findComparisonRun(project_.design->result, selectedPlanner_.toStdString());
+}
+
+void Document::setSimulation(std::shared_ptr<const SimulationRun> run) {
+    simulation_ = std::move(run);
+    emit simulationChanged();
+}
+
+void Document::setMaxFaultOrder(int order) {
+    order = std::clamp(order, 1, 3);
+    if (order == maxFaultOrder_) return;
+    maxFaultOrder_ = order;
+    emit maxFaultOrderChanged(order);
+    scheduleFaultTable();
+}
+
+void Document::setCurrentFault(const FaultCase& fault) {
+    if (sameFault(fault, currentFault_)) return;
+    currentFault_ = fault;
+    emit currentFaultChanged();
+    scheduleSections();
+}
+
+bool Document::isRotorFailedInCurrentFault(int rotor) const {
+    return std::any_of(currentFault_.faults.begin(), currentFault_.faults.end(),
+                       [rotor](const RotorFault& f) { return f.rotor == rotor; });
+}
+
+bool Document::analysisIsCurrent() const {
+    return faultTable_ && sections_ && !tableJob_->isBusy() && !sectionJob_->isBusy() &&
+           sameAirframe(faultTable_->airframe, airframe()) && faultTable_->maxOrder == maxFaultOrder_ &&
+           sameAirframe(sections_->airframe, airframe()) && sameFault(sections_->fault, currentFault_);
+}
+
+void Document::scheduleFaultTable() {
+    const Airframe snapshot = airframe();
+    const int order = std::min(maxFaultOrder_, snapshot.rotorCount());
+    tableJob_->submit([snapshot, order](ProgressSink& progress) -> std::shared_ptr<const FaultTableResult> {
+        auto result = std::make_shared<FaultTableResult>();
+        result->airframe = snapshot;
+        result->maxOrder = order;
+        const std::vector<FaultCase> cases = enumerateFaultCases(snapshot.rotorCount(), order);
+        result->table = analyzeFaultTable(snapshot, cases, ControllabilitySettings{}, &progress);
+        return std::shared_ptr<const FaultTableResult>(result);
+    });
+}
+
+void Document::scheduleSections() {
+    const Airframe snapshot = airframe();
+    const FaultCase fault = currentFault_;
+    sectionJob_->submit([snapshot, fault](ProgressSink& progress) -> std::shared_ptr<const SectionResult> {
+        auto result = std::make_shared<SectionResult>();
+        result->airframe = snapshot;
+        result->fault = fault;
+        result->hoverThrust_N = snapshot.hoverThrust_N();
+        const Eigen::VectorXd base = snapshot.capacities();
+        result->healthySet = computeAdmissibleSet(snapshot, base);
+        throwIfCancelled(&progress);
+        result->faultSet =
+            fault.order() == 0 ? result->healthySet : computeAdmissibleSet(snapshot, fault.capacity(base));
+        throwIfCancelled(&progress);
+        result->healthyYawFree = sectionYawFree(result->healthySet);
+        result->faultYawFree = sectionYawFree(result->faultSet);
+        result->healthyHover = sectionHover(result->healthySet, result->hoverThrust_N);
+        result->faultHover = sectionHover(result->faultSet, result->hoverThrust_N);
+        throwIfCancelled(&progress);
+        result->hover = analyzeHover(snapshot, fault);
+        return std::shared_ptr<const SectionResult>(result);
+    });
+}
+
+void Document::onFaultTableJob(const JobOutcome<std::shared_ptr<const FaultTableResult>>& outcome) {
+    if (!outcome.error.isEmpty()) {
+        lastAnalysisError_ = outcome.error;
+        emit analysisFailed(outcome.error);
+        return;
+    }
+    auto copy = std::make_shared<FaultTableResult>(**outcome.value);
+    copy->elapsed_ms = outcome.elapsed_ms;
+    faultTable_ = copy;
+    lastAnalysisError_.clear();
+    emit faultTableUpdated();
+}
+
+void Document::onSectionJob(const JobOutcome<std::shared_ptr<const SectionResult>>& outcome) {
+    if (!outcome.error.isEmpty()) {
+        lastAnalysisError_ = outcome.error;
+        emit analysisFailed(outcome.error);
+        return;
+    }
+    sections_ = *outcome.value;
+    emit sectionsUpdated();
+}
+
+}  // namespace mavrisk::widgets

@@ -1,0 +1,202 @@
+#include "widgets/airframe/hover_section_view.h"
+
+#include <QPainter>
+#include <QPainterPath>
+#include <cmath>
+
+#include "studio/document.h"
+#include "widgets/common/plot_frame.h"
+#include "widgets/common/style.h"
+
+namespace mavrisk::widgets {
+
+HoverSectionView::HoverSectionView(Document* document, QWidget* parent) : QWidget(parent), document_(document) {
+    setToolTip(
+        tr("Section of the admissible set at T = m g [N] and τz = 0 [N m]: reachable roll and pitch torques "
+           "τx, τy [N m] while hovering.\nOutline: healthy airframe; filled: current fault case.\nA marginal "
+           "case (hover on the set's boundary) shows its weak directions: the wrenches that cannot be added."));
+    connect(document_, &Document::sectionsUpdated, this, qOverload<>(&QWidget::update));
+    setAutoFillBackground(true);
+}
+
+namespace {
+
+QPolygonF polygonOf(const PolytopeMesh& mesh) {
+    QPolygonF poly;
+    if (mesh.faces.empty()) {
+        for (const Eigen::Vector3d& v : mesh.vertices) poly << QPointF(v.x(), v.y());
+        return poly;
+    }
+    for (int i : mesh.faces.front()) poly << QPointF(mesh.vertices[i].x(), mesh.vertices[i].y());
+    return poly;
+}
+
+}  // namespace
+
+void HoverSectionView::paintEvent(QPaintEvent*) {
+    QPainter p(this);
+    p.setRenderHint(QPainter::Antialiasing);
+    p.fillRect(rect(), Qt::white);
+    const auto& s = document_->sections();
+    const QFontMetrics fm(font());
+    const QString title = s ? tr("Hover section T = m g = %1 N, τz = 0 · fault %2")
+                                  .arg(s->hoverThrust_N, 0, 'f', 2)
+                                  .arg(QString::fromStdString(s->fault.name()))
+                            : tr("Hover section (computing…)");
+    p.setPen(Qt::black);
+    p.drawText(QRect(0, 4, width(), fm.height()), Qt::AlignHCenter, title);
+    if (!s) return;
+
+    const QPolygonF healthy = polygonOf(s->healthyHover), fault = polygonOf(s->faultHover);
+    QRectF bounds = healthy.boundingRect().united(fault.boundingRect()).united(QRectF(-1e-3, -1e-3, 2e-3, 2e-3));
+    const double half =
+        std::max(std::abs(bounds.left()),
+                 std::max(std::abs(bounds.right()), std::max(std::abs(bounds.top()), std::abs(bounds.bottom())))) *
+        1.1;
+    const int marginLeft = fm.horizontalAdvance(QStringLiteral("-0.00")) + fm.height() + 12;
+    const int marginBottom = 2 * fm.height() + 14, marginTop = fm.height() * 3 + 10, marginRight = 12;
+    const double side = std::max(10, std::min(width() - marginLeft - marginRight, height() - marginTop - marginBottom));
+    const QRectF plot(marginLeft + (width() - marginLeft - marginRight - side) / 2, marginTop, side, side);
+    const double scale = side / (2 * half);
+    auto toScreen = [&](QPointF v) {
+        return QPointF(plot.center().x() + v.x() * scale, plot.center().y() - v.y() * scale);
+    };
+
+    // Grid and ticks.
+    const double step = niceStep(2 * half);
+    p.setPen(QPen(QColor(230, 230, 230), 1));
+    QFont small = font();
+    small.setPointSizeF(font().pointSizeF() * 0.9);
+    p.setFont(small);
+    const QFontMetrics sm(small);
+    for (double t = -std::floor(half / step) * step; t <= half + 1e-12; t += step) {
+        const QPointF vx = toScreen({t, 0}), vy = toScreen({0, t});
+        p.setPen(QPen(QColor(232, 232, 232), 1));
+        p.drawLine(QPointF(vx.x(), plot.top()), QPointF(vx.x(), plot.bottom()));
+        p.drawLine(QPointF(plot.left(), vy.y()), QPointF(plot.right(), vy.y()));
+        p.setPen(QColor(70, 70, 70));
+        const QString label = QString::number(std::abs(t) < 1e-12 ? 0.0 : t, 'g', 3);
+        p.drawText(QRectF(vx.x() - 30, plot.bottom() + 2, 60, sm.height()), Qt::AlignHCenter, label);
+        p.drawText(QRectF(plot.left() - 64, vy.y() - sm.height() / 2.0, 60, sm.height()), Qt::AlignRight, label);
+    }
+    p.setPen(QPen(QColor(150, 150, 150), 1));
+    p.drawRect(plot);
+    p.drawLine(toScreen({-half, 0}), toScreen({half, 0}));
+    p.drawLine(toScreen({0, -half}), toScreen({0, half}));
+    p.setFont(font());
+    p.setPen(Qt::black);
+    p.drawText(QRectF(plot.left(), plot.bottom() + sm.height() + 4, plot.width(), fm.height()), Qt::AlignHCenter,
+               tr("τx [N m]"));
+    p.save();
+    p.translate(fm.height() * 0.5 + 4, plot.center().y());
+    p.rotate(-90);
+    p.drawText(QRectF(-plot.height() / 2, -fm.height() / 2.0, plot.height(), fm.height() * 1.5), Qt::AlignHCenter,
+               tr("τy [N m]"));
+    p.restore();
+
+    auto drawPolygon = [&](const QPolygonF& poly, const QPen& pen, const QBrush& brush) {
+        QPolygonF screen;
+        for (const QPointF& v : poly) screen << toScreen(v);
+        p.setPen(pen);
+        p.setBrush(brush);
+        if (screen.size() >= 3)
+            p.drawPolygon(screen);
+        else if (screen.size() == 2)
+            p.drawLine(screen[0], screen[1]);
+        else if (screen.size() == 1)
+            p.drawEllipse(screen[0], 3, 3);
+    };
+    QColor faultFill = style::faultSetColour();
+    faultFill.setAlpha(150);
+    if (s->fault.order() > 0) drawPolygon(fault, QPen(style::faultSetColour().darker(130), 2), faultFill);
+    drawPolygon(healthy, QPen(style::healthySetColour().darker(140), 2, Qt::DashLine), Qt::NoBrush);
+    if (s->fault.order() == 0) {
+        QColor healthyFill = style::healthySetColour();
+        healthyFill.setAlpha(90);
+        drawPolygon(healthy, QPen(style::healthySetColour().darker(140), 2), healthyFill);
+    }
+
+    // Hover point.
+    const QPointF o = toScreen({0, 0});
+    p.setPen(QPen(Qt::black, 2));
+    p.drawLine(o + QPointF(-6, 0), o + QPointF(6, 0));
+    p.drawLine(o + QPointF(0, -6), o + QPointF(0, 6));
+
+    // Weak directions of a marginal hover: an arrow along each facet normal's (tau_x, tau_y) part (a wrench
+    // that cannot be added), and every direction in words at the foot of the plot.
+    const HoverAnalysis& h = s->hover;
+    const bool marginal = h.hoverClass == HoverClass::Marginal;
+    const QColor weakColour = style::classColour(HoverClass::Marginal).darker(130);
+    if (marginal)
+        for (const WeakDirection& w : h.weakDirections) {
+            const QPointF d(w.normal[1], -w.normal[2]);  // screen y grows downwards
+            const double len = std::hypot(d.x(), d.y());
+            if (len < 1e-3) continue;  // (almost) pure thrust or yaw: nothing to draw in this plane
+            const QPointF u = d / len, tip = o + 42 * u, side(-u.y(), u.x());
+            p.setPen(QPen(weakColour, 2.5));
+            p.drawLine(o, tip);
+            p.setBrush(weakColour);
+            p.drawPolygon(QPolygonF({tip, tip - 10 * u + 5 * side, tip - 10 * u - 5 * side}));
+            if (w.equality) {  // neither way
+                const QPointF back = o - 42 * u;
+                p.drawLine(o, back);
+                p.drawPolygon(QPolygonF({back, back + 10 * u + 5 * side, back + 10 * u - 5 * side}));
+            }
+            p.setBrush(Qt::NoBrush);
+        }
+    if (!h.weakDirections.empty()) {
+        QStringList lines;
+        lines << (marginal ? tr("%1 marginal: hover is on the set's boundary (margin %2). Weak direction(s):")
+                                 .arg(QString::fromStdString(h.fault.name()))
+                                 .arg(h.margin, 0, 'g', 2)
+                           : tr("%1 %2, margin %3. Least authority (nearest facet):")
+                                 .arg(QString::fromStdString(h.fault.name()),
+                                      QString::fromLatin1(hoverClassName(h.hoverClass)))
+                                 .arg(h.margin, 0, 'f', 4));
+        for (const WeakDirection& w : h.weakDirections)
+            lines << QStringLiteral("· ") + QString::fromStdString(describeWeakDirection(w));
+        if (marginal) lines << tr("(arrows: the weak directions' τx, τy part)");
+        p.setFont(small);
+        const QRectF box = plot.adjusted(6, 6, -6, -6);
+        const QRectF needed = sm.boundingRect(box.toRect(), Qt::AlignLeft | Qt::AlignBottom | Qt::TextWordWrap,
+                                              lines.join(QLatin1Char('\n')));
+        p.setPen(Qt::NoPen);
+        p.setBrush(QColor(255, 255, 255, 215));
+        p.drawRect(needed.adjusted(-3, -2, 3, 2));
+        p.setBrush(Qt::NoBrush);
+        p.setPen(marginal ? weakColour.darker(120) : QColor(70, 70, 70));
+        p.drawText(box, Qt::AlignLeft | Qt::AlignBottom | Qt::TextWordWrap, lines.join(QLatin1Char('\n')));
+        p.setFont(font());
+    }
+
+    // Legend.
+    int y = fm.height() + 8;
+    auto legend = [&](const QColor& colour, Qt::PenStyle styleLine, const QString& text) {
+        p.setPen(QPen(colour, 2, styleLine));
+        p.drawLine(QPointF(plot.left() + 6, y + fm.height() / 2.0), QPointF(plot.left() + 26, y + fm.height() / 2.0));
+        p.setPen(Qt::black);
+        p.drawText(QPointF(plot.left() + 30, y + fm.ascent()), text);
+    };
+    legend(style::healthySetColour().darker(140), Qt::DashLine, tr("healthy"));
+    if (s->fault.order() > 0) {
+        p.translate(fm.horizontalAdvance(tr("healthy")) + 46, 0);
+        legend(style::faultSetColour(), Qt::SolidLine,
+               fault.isEmpty() ? tr("%1: T = m g not reachable").arg(QString::fromStdString(s->fault.name()))
+                               : QString::fromStdString(s->fault.name()));
+        p.translate(fm.horizontalAdvance(
+                        fault.isEmpty() ? tr("%1: T = m g not reachable").arg(QString::fromStdString(s->fault.name()))
+                                        : QString::fromStdString(s->fault.name())) +
+                        46,
+                    0);
+    } else {
+        p.translate(fm.horizontalAdvance(tr("healthy")) + 46, 0);
+    }
+    p.setPen(QPen(Qt::black, 2));
+    const QPointF mark(plot.left() + 16, y + fm.height() / 2.0);
+    p.drawLine(mark + QPointF(-6, 0), mark + QPointF(6, 0));
+    p.drawLine(mark + QPointF(0, -6), mark + QPointF(0, 6));
+    p.drawText(QPointF(plot.left() + 30, y + fm.ascent()), tr("hover (τx = τy = 0)"));
+    p.resetTransform();
+}
+
+}  // namespace mavrisk::widgets

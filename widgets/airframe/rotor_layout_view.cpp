@@ -1,0 +1,384 @@
+#include "widgets/airframe/rotor_layout_view.h"
+
+#include <QApplication>
+#include <QContextMenuEvent>
+#include <QGraphicsEllipseItem>
+#include <QGraphicsLineItem>
+#include <QGraphicsPathItem>
+#include <QGraphicsSimpleTextItem>
+#include <QInputDialog>
+#include <QMenu>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QScrollBar>
+#include <cmath>
+#include <numbers>
+
+#include "studio/document.h"
+#include "widgets/common/style.h"
+
+namespace mavrisk::widgets {
+
+QPointF RotorLayoutView::sceneFromBody(const Eigen::Vector3d& p) {
+    return {-p.y() * kPixelsPerMetre, -p.x() * kPixelsPerMetre};
+}
+
+Eigen::Vector2d RotorLayoutView::bodyFromScene(const QPointF& s) {
+    return {-s.y() / kPixelsPerMetre, -s.x() / kPixelsPerMetre};
+}
+
+RotorLayoutView::RotorLayoutView(Document* document, QWidget* parent) : QGraphicsView(parent), document_(document) {
+    setScene(&scene_);
+    setRenderHint(QPainter::Antialiasing);
+    setDragMode(QGraphicsView::NoDrag);
+    setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    setTransformationAnchor(QGraphicsView::AnchorViewCenter);
+    setViewportUpdateMode(QGraphicsView::FullViewportUpdate);  // the scale bar lives in the foreground
+    setMinimumSize(320, 320);
+    setToolTip(
+        tr("Top view (x forward = up, y left = left).\nDrag a rotor to move it; double-click flips its spin;\n"
+           "right-click for fail/restore, capacity, add and remove."));
+    connect(document_, &Document::projectChanged, this, &RotorLayoutView::rebuild);
+    connect(document_, &Document::currentFaultChanged, this, &RotorLayoutView::rebuild);
+    connect(document_, &Document::projectReplaced, this, [this] {
+        selectedRotor_ = -1;
+        rebuild();
+        fitAirframe();
+    });
+    rebuild();
+    fitAirframe();
+}
+
+double RotorLayoutView::displayRadius_m() const {
+    const Airframe& a = document_->airframe();
+    if (a.rotors.empty()) return 0.05;
+    double meanRadius = 0;
+    for (const Rotor& r : a.rotors) meanRadius += r.position_m.head<2>().norm();
+    meanRadius = std::max(0.05, meanRadius / a.rotorCount());
+    const double chordHalf = meanRadius * std::sin(std::numbers::pi / std::max(2, a.rotorCount()));
+    return std::clamp(0.75 * chordHalf, 0.02, 0.12);
+}
+
+void RotorLayoutView::setSelectedRotor(int rotor) {
+    if (rotor >= document_->airframe().rotorCount()) rotor = -1;
+    if (rotor == selectedRotor_) return;
+    selectedRotor_ = rotor;
+    rebuild();
+    emit selectedRotorChanged(rotor);
+}
+
+void RotorLayoutView::rebuild() {
+    scene_.clear();
+    const Airframe& a = document_->airframe();
+    const double ppm = kPixelsPerMetre;
+    const double r = displayRadius_m() * ppm;
+
+    // Body and arms first so rotors paint over them.
+    QPen armPen(QColor(90, 90, 90), r * 0.12, Qt::SolidLine, Qt::RoundCap);
+    for (const Rotor& rotor : a.rotors) scene_.addLine(QLineF(QPointF(0, 0), sceneFromBody(rotor.position_m)), armPen);
+    scene_.addEllipse(-r * 0.5, -r * 0.5, r, r, QPen(QColor(60, 60, 60), r * 0.05), QBrush(QColor(200, 200, 200)));
+
+    QFont font = QApplication::font();
+    font.setPixelSize(std::max(1, static_cast<int>(r * 0.42)));
+    font.setBold(true);
+    QFont small = font;
+    small.setBold(false);
+    small.setPixelSize(std::max(1, static_cast<int>(r * 0.3)));
+
+    for (int i = 0; i < a.rotorCount(); ++i) {
+        const Rotor& rotor = a.rotors[i];
+        const QPointF c = sceneFromBody(rotor.position_m);
+        const bool failedInFault = document_->isRotorFailedInCurrentFault(i);
+        const bool failed = failedInFault || rotor.capacity == 0;
+        const QColor spinColour = rotor.spin == Spin::CW ? style::cwColour() : style::ccwColour();
+        const QColor fill = failed ? QColor(185, 185, 185) : spinColour.lighter(175);
+        QPen outline(i == selectedRotor_ ? QColor(20, 20, 20) : spinColour.darker(130),
+                     r * (i == selectedRotor_ ? 0.12 : 0.06));
+        if (i == selectedRotor_) outline.setStyle(Qt::DashLine);
+        auto* disc = scene_.addEllipse(c.x() - r, c.y() - r, 2 * r, 2 * r, outline, QBrush(fill));
+        const double capacity = failedInFault ? 0.0 : rotor.capacity;
+        disc->setToolTip(
+            tr("M%1: %2 (%3)\nposition x = %4 m, y = %5 m, z = %6 m\nb = %7 N s²/rad², d = %8 N m s²/rad²\n"
+               "ω_max = %9 rad/s, capacity %10 %%11")
+                .arg(i + 1)
+                .arg(QString::fromLatin1(spinName(rotor.spin)))
+                .arg(rotor.spin == Spin::CW ? tr("clockwise seen from above, N") : tr("counter-clockwise, P"))
+                .arg(rotor.position_m.x(), 0, 'f', 4)
+                .arg(rotor.position_m.y(), 0, 'f', 4)
+                .arg(rotor.position_m.z(), 0, 'f', 4)
+                .arg(rotor.thrustCoefficient, 0, 'g', 5)
+                .arg(rotor.dragCoefficient, 0, 'g', 5)
+                .arg(rotor.omegaMax_radps, 0, 'g', 5)
+                .arg(capacity * 100, 0, 'g', 4)
+                .arg(failedInFault ? tr("\nfailed in the selected fault case %1")
+                                         .arg(QString::fromStdString(document_->currentFault().name()))
+                                   : QString()));
+
+        // Spin arrow: a 270-degree arc with a head, drawn in the direction of rotation on screen.
+        if (!failed) {
+            const double ar = r * 0.72;
+            QRectF box(c.x() - ar, c.y() - ar, 2 * ar, 2 * ar);
+            const double start = 135, sweep = rotor.spin == Spin::CCW ? 270 : -270;  // Qt: positive = CCW on screen
+            QPainterPath arc;
+            arc.arcMoveTo(box, start);
+            arc.arcTo(box, start, sweep);
+            const double endDeg = (start + sweep) * std::numbers::pi / 180;
+            const QPointF tip(c.x() + ar * std::cos(endDeg), c.y() - ar * std::sin(endDeg));
+            // Tangent at the end of the arc, in screen coordinates (y down).
+            const double dir = sweep > 0 ? 1 : -1;
+            const QPointF tangent(-std::sin(endDeg) * dir, -std::cos(endDeg) * dir);
+            const QPointF normal(-tangent.y(), tangent.x());
+            const double h = r * 0.28;
+            QPainterPath head;
+            head.moveTo(tip + tangent * h);
+            head.lineTo(tip - tangent * h * 0.2 + normal * h * 0.7);
+            head.lineTo(tip - tangent * h * 0.2 - normal * h * 0.7);
+            head.closeSubpath();
+            scene_.addPath(arc, QPen(spinColour.darker(140), r * 0.08, Qt::SolidLine, Qt::RoundCap))
+                ->setToolTip(disc->toolTip());
+            scene_.addPath(head, Qt::NoPen, QBrush(spinColour.darker(140)));
+        } else {
+            QPen cross(QColor(200, 30, 30), r * 0.1, Qt::SolidLine, Qt::RoundCap);
+            const double k = r * 0.6;
+            scene_.addLine(QLineF(c + QPointF(-k, -k), c + QPointF(k, k)), cross);
+            scene_.addLine(QLineF(c + QPointF(-k, k), c + QPointF(k, -k)), cross);
+        }
+
+        auto* label = scene_.addSimpleText(QStringLiteral("M%1").arg(i + 1), font);
+        label->setBrush(QColor(20, 20, 20));
+        label->setPos(c - label->boundingRect().center());
+        QString sub = QString::fromLatin1(spinName(rotor.spin));
+        if (failed)
+            sub = tr("failed");
+        else if (rotor.capacity < 1)
+            sub += QStringLiteral(" %1 %").arg(rotor.capacity * 100, 0, 'g', 3);
+        auto* subLabel = scene_.addSimpleText(sub, small);
+        subLabel->setBrush(failed ? QColor(170, 20, 20) : QColor(40, 40, 40));
+        subLabel->setPos(c + QPointF(-subLabel->boundingRect().width() / 2, r + r * 0.05));
+    }
+
+    // Body axes: x forward (up), y left (left), kept inside the innermost rotor ring.
+    double innermost = 1e9;
+    for (const Rotor& rotor : a.rotors) innermost = std::min(innermost, rotor.position_m.head<2>().norm());
+    if (a.rotors.empty()) innermost = 0.2;
+    const double axisLength = std::max(0.6 * r, 0.75 * (innermost * ppm - r));
+    auto arrow = [&](QPointF to, const QColor& colour, const QString& text, QPointF labelOffset) {
+        QPen pen(colour, r * 0.07);
+        const QPointF d = to / std::hypot(to.x(), to.y());
+        const QPointF n(-d.y(), d.x());
+        const double h = r * 0.25;
+        scene_.addLine(QLineF(QPointF(0, 0), to - d * h * 0.5), pen);
+        QPainterPath head;
+        head.moveTo(to + d * h * 0.6);
+        head.lineTo(to - d * h * 0.6 + n * h * 0.6);
+        head.lineTo(to - d * h * 0.6 - n * h * 0.6);
+        head.closeSubpath();
+        scene_.addPath(head, Qt::NoPen, QBrush(colour));
+        auto* t = scene_.addSimpleText(text, small);
+        t->setBrush(colour.darker(120));
+        t->setPos(to + labelOffset);
+    };
+    const QFontMetricsF sm(small);
+    arrow(QPointF(0, -axisLength), QColor(200, 40, 40), tr("x forward"), QPointF(r * 0.2, -sm.height() * 0.5));
+    arrow(QPointF(-axisLength, 0), QColor(30, 140, 30), tr("y left"), QPointF(0, -sm.height() * 1.2));
+    viewport()->update();
+}
+
+void RotorLayoutView::fitAirframe() {
+    const Airframe& a = document_->airframe();
+    double extent = 0.1;
+    for (const Rotor& r : a.rotors) extent = std::max(extent, r.position_m.head<2>().lpNorm<Eigen::Infinity>());
+    extent = (extent + displayRadius_m() * 1.6) * kPixelsPerMetre;
+    const QRectF box(-extent, -extent, 2 * extent, 2 * extent);
+    scene_.setSceneRect(box.adjusted(-extent * 4, -extent * 4, extent * 4, extent * 4));
+    fitInView(box, Qt::KeepAspectRatio);
+}
+
+void RotorLayoutView::resizeEvent(QResizeEvent* e) {
+    QGraphicsView::resizeEvent(e);
+    fitAirframe();
+}
+
+void RotorLayoutView::drawBackground(QPainter* painter, const QRectF& rect) {
+    painter->fillRect(rect, QColor(250, 250, 247));
+    // Light polar grid every 0.1 m and 30 degrees, matching the snapping grid's spirit.
+    QPen grid(QColor(225, 225, 220), 0);
+    painter->setPen(grid);
+    const double maxR = std::hypot(std::max(std::abs(rect.left()), std::abs(rect.right())),
+                                   std::max(std::abs(rect.top()), std::abs(rect.bottom())));
+    for (double rr = 0.1 * kPixelsPerMetre; rr < maxR; rr += 0.1 * kPixelsPerMetre)
+        painter->drawEllipse(QPointF(0, 0), rr, rr);
+    for (int k = 0; k < 12; ++k) {
+        const double ang = k * std::numbers::pi / 6;
+        painter->drawLine(QPointF(0, 0), QPointF(maxR * std::sin(ang), -maxR * std::cos(ang)));
+    }
+}
+
+void RotorLayoutView::drawForeground(QPainter* painter, const QRectF&) {
+    // Metre scale in viewport coordinates: the longest 1-2-5 length under 30 % of the width.
+    painter->save();
+    painter->resetTransform();
+    const double pxPerMetre = kPixelsPerMetre * transform().m11();
+    double length = 1;
+    for (double candidate : {1.0, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01})
+        if (candidate * pxPerMetre <= viewport()->width() * 0.3) {
+            length = candidate;
+            break;
+        }
+    const double px = length * pxPerMetre;
+    const QPointF origin(16, viewport()->height() - 18);
+    painter->setPen(QPen(QColor(30, 30, 30), 2));
+    painter->drawLine(origin, origin + QPointF(px, 0));
+    painter->drawLine(origin + QPointF(0, -5), origin + QPointF(0, 5));
+    painter->drawLine(origin + QPointF(px, -5), origin + QPointF(px, 5));
+    QFont f = QApplication::font();
+    painter->setFont(f);
+    painter->drawText(origin + QPointF(0, -8), QStringLiteral("%1 m").arg(length));
+    painter->setPen(QColor(30, 30, 30));
+    const QFontMetrics fm(f);
+    const int x0 = 10, y0 = fm.height() + 4;
+    painter->drawText(x0, y0, tr("Top view (x forward, y left) ·"));
+    int x = x0 + fm.horizontalAdvance(tr("Top view (x forward, y left) ·")) + 6;
+    painter->setPen(style::cwColour());
+    painter->drawText(x, y0, tr("● CW (N)"));
+    x += fm.horizontalAdvance(tr("● CW (N)")) + 10;
+    painter->setPen(style::ccwColour());
+    painter->drawText(x, y0, tr("● CCW (P)"));
+    if (!document_->currentFault().faults.empty()) {
+        painter->setPen(QColor(170, 20, 20));
+        painter->drawText(
+            x0, y0 + fm.height() + 2,
+            tr("Fault case %1: crossed rotors failed").arg(QString::fromStdString(document_->currentFault().name())));
+    }
+    painter->restore();
+}
+
+QPoint RotorLayoutView::viewPositionOfRotor(int rotor) const {
+    return mapFromScene(sceneFromBody(document_->airframe().rotors.at(rotor).position_m));
+}
+
+int RotorLayoutView::rotorAt(const QPoint& viewPos) const {
+    const QPointF s = mapToScene(viewPos);
+    const double r = displayRadius_m() * kPixelsPerMetre;
+    int best = -1;
+    double bestDistance = r;
+    const Airframe& a = document_->airframe();
+    for (int i = 0; i < a.rotorCount(); ++i) {
+        const QPointF c = sceneFromBody(a.rotors[i].position_m);
+        const double dist = std::hypot(c.x() - s.x(), c.y() - s.y());
+        if (dist <= bestDistance) {
+            bestDistance = dist;
+            best = i;
+        }
+    }
+    return best;
+}
+
+Eigen::Vector2d RotorLayoutView::snapped(const Eigen::Vector2d& p) const {
+    if (!snapping_) return p;
+    double radius = p.norm();
+    double angle = std::atan2(p.x(), p.y());  // the paper's angle: from +y towards +x
+    radius = std::round(radius / radiusStep_m) * radiusStep_m;
+    const double step = angleStep_deg * std::numbers::pi / 180;
+    angle = std::round(angle / step) * step;
+    return {radius * std::sin(angle), radius * std::cos(angle)};
+}
+
+void RotorLayoutView::mousePressEvent(QMouseEvent* e) {
+    if (e->button() != Qt::LeftButton) {
+        QGraphicsView::mousePressEvent(e);
+        return;
+    }
+    const int rotor = rotorAt(e->position().toPoint());
+    setSelectedRotor(rotor);
+    dragRotor_ = rotor;
+    dragMoved_ = false;
+    pressPos_ = e->position().toPoint();
+    if (rotor >= 0) dragId_ = document_->newDragId();
+    e->accept();
+}
+
+void RotorLayoutView::mouseMoveEvent(QMouseEvent* e) {
+    if (dragRotor_ < 0 || !(e->buttons() & Qt::LeftButton)) {
+        QGraphicsView::mouseMoveEvent(e);
+        return;
+    }
+    if (!dragMoved_ && (e->position().toPoint() - pressPos_).manhattanLength() < QApplication::startDragDistance())
+        return;
+    dragMoved_ = true;
+    const Eigen::Vector2d p = snapped(bodyFromScene(mapToScene(e->position().toPoint())));
+    Eigen::Vector3d position = document_->airframe().rotors.at(dragRotor_).position_m;
+    position.x() = p.x();
+    position.y() = p.y();
+    document_->moveRotor(dragRotor_, position, dragId_);
+    e->accept();
+}
+
+void RotorLayoutView::mouseReleaseEvent(QMouseEvent* e) {
+    if (e->button() == Qt::LeftButton && dragRotor_ >= 0) {
+        dragRotor_ = -1;
+        if (dragMoved_) fitAirframe();
+        e->accept();
+        return;
+    }
+    QGraphicsView::mouseReleaseEvent(e);
+}
+
+void RotorLayoutView::mouseDoubleClickEvent(QMouseEvent* e) {
+    const int rotor = rotorAt(e->position().toPoint());
+    if (rotor >= 0 && e->button() == Qt::LeftButton) {
+        document_->flipSpin(rotor);
+        e->accept();
+        return;
+    }
+    QGraphicsView::mouseDoubleClickEvent(e);
+}
+
+void RotorLayoutView::askCapacity(int rotor) {
+    bool ok = false;
+    const double percent = QInputDialog::getDouble(
+        this, tr("Rotor capacity"), tr("Remaining capacity θ of M%1 [%] (0 = failed, 100 = healthy):").arg(rotor + 1),
+        document_->airframe().rotors.at(rotor).capacity * 100, 0, 100, 1, &ok);
+    if (ok) document_->setRotorCapacity(rotor, percent / 100);
+}
+
+void RotorLayoutView::contextMenuEvent(QContextMenuEvent* e) {
+    const int rotor = rotorAt(e->pos());
+    const Eigen::Vector2d at = bodyFromScene(mapToScene(e->pos()));
+    QMenu menu(this);
+    if (rotor >= 0) {
+        setSelectedRotor(rotor);
+        const Rotor& r = document_->airframe().rotors.at(rotor);
+        menu.addSection(tr("Rotor M%1").arg(rotor + 1));
+        menu.addAction(tr("Flip spin to %1").arg(r.spin == Spin::CW ? tr("CCW (P)") : tr("CW (N)")), this,
+                       [this, rotor] { document_->flipSpin(rotor); });
+        if (r.capacity > 0)
+            menu.addAction(tr("Fail rotor (capacity 0 %)"), this,
+                           [this, rotor] { document_->setRotorCapacity(rotor, 0); });
+        if (r.capacity < 1)
+            menu.addAction(tr("Restore rotor (capacity 100 %)"), this,
+                           [this, rotor] { document_->setRotorCapacity(rotor, 1); });
+        menu.addAction(tr("Set partial capacity…"), this, [this, rotor] { askCapacity(rotor); });
+        menu.addSeparator();
+        menu.addAction(tr("Remove rotor"), this, [this, rotor] { document_->removeRotor(rotor); });
+    }
+    menu.addAction(tr("Add rotor here (x = %1 m, y = %2 m)").arg(at.x(), 0, 'f', 3).arg(at.y(), 0, 'f', 3), this,
+                   [this, at] {
+                       const Airframe& a = document_->airframe();
+                       Rotor r = a.rotors.empty() ? Rotor{} : a.rotors.back();
+                       const Eigen::Vector2d p = snapped(at);
+                       r.position_m = {p.x(), p.y(), r.position_m.z()};
+                       r.capacity = 1;
+                       if (!a.rotors.empty()) r.spin = a.rotors.back().spin == Spin::CW ? Spin::CCW : Spin::CW;
+                       document_->addRotor(r);
+                   });
+    QAction* snap = menu.addAction(tr("Snap to grid (%1 m, %2°)").arg(radiusStep_m).arg(angleStep_deg));
+    snap->setCheckable(true);
+    snap->setChecked(snapping_);
+    connect(snap, &QAction::toggled, this, [this](bool on) { snapping_ = on; });
+    menu.exec(e->globalPos());
+}
+
+}  // namespace mavrisk::widgets

@@ -1,0 +1,684 @@
+#include "widgets/mission/path_scene.h"
+
+#include <vtkActor.h>
+#include <vtkBillboardTextActor3D.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCubeAxesActor.h>
+#include <vtkCubeSource.h>
+#include <vtkLegendBoxActor.h>
+#include <vtkLookupTable.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRegularPolygonSource.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkSphereSource.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkTransform.h>
+#include <vtkUnsignedCharArray.h>
+#include <QStringList>
+#include <algorithm>
+#include <cmath>
+
+#include "core/admissible_set.h"
+#include "core/planning/mission_json.h"
+#include "core/project.h"
+#include "studio/document.h"
+#include "widgets/common/readiness_colours.h"
+#include "widgets/common/vtk_view.h"
+
+namespace mavrisk::widgets {
+
+namespace {
+
+using planning::PlannerRun;
+
+void setColour(vtkProperty* p, const QColor& c) { p->SetColor(c.redF(), c.greenF(), c.blueF()); }
+
+vtkSmartPointer<vtkPolyData> polyline(const std::vector<Eigen::Vector3d>& pts) {
+    auto data = vtkSmartPointer<vtkPolyData>::New();
+    vtkNew<vtkPoints> points;
+    for (const Eigen::Vector3d& p : pts) points->InsertNextPoint(p.x(), p.y(), p.z());
+    vtkNew<vtkCellArray> lines;
+    if (pts.size() >= 2) {
+        lines->InsertNextCell(static_cast<vtkIdType>(pts.size()));
+        for (vtkIdType i = 0; i < static_cast<vtkIdType>(pts.size()); ++i) lines->InsertCellPoint(i);
+    }
+    data->SetPoints(points);
+    data->SetLines(lines);
+    return data;
+}
+
+// Dashes of `dash` metres with gaps as long, along the polyline (VTK's OpenGL2 backend has no line stipple).
+vtkSmartPointer<vtkPolyData> dashedPolyline(const std::vector<Eigen::Vector3d>& pts, double dash) {
+    auto data = vtkSmartPointer<vtkPolyData>::New();
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> lines;
+    double s = 0;
+    std::vector<vtkIdType> current;
+    auto flush = [&] {
+        if (current.size() >= 2) {
+            lines->InsertNextCell(static_cast<vtkIdType>(current.size()));
+            for (vtkIdType id : current) lines->InsertCellPoint(id);
+        }
+        current.clear();
+    };
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        if (i > 0) s += (pts[i] - pts[i - 1]).norm();
+        const bool on = static_cast<long long>(std::floor(s / dash)) % 2 == 0;
+        if (on) {
+            current.push_back(points->InsertNextPoint(pts[i].x(), pts[i].y(), pts[i].z()));
+        } else {
+            if (!current.empty()) current.push_back(points->InsertNextPoint(pts[i].x(), pts[i].y(), pts[i].z()));
+            flush();
+        }
+    }
+    flush();
+    data->SetPoints(points);
+    data->SetLines(lines);
+    return data;
+}
+
+vtkSmartPointer<vtkActor> actorOf(vtkPolyData* data) {
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputData(data);
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    return actor;
+}
+
+vtkSmartPointer<vtkPolyData> legendLine() { return polyline({Eigen::Vector3d(0, 0.5, 0), Eigen::Vector3d(1, 0.5, 0)}); }
+vtkSmartPointer<vtkPolyData> legendSquare() {
+    vtkNew<vtkCubeSource> cube;
+    cube->Update();
+    vtkSmartPointer<vtkPolyData> out = cube->GetOutput();
+    return out;
+}
+
+std::vector<Eigen::Vector3d> pathOf(const PlannerRun& run) {
+    std::vector<Eigen::Vector3d> pts;
+    if (!run.plan.samples.empty()) {
+        pts.reserve(run.plan.samples.size());
+        for (const auto& s : run.plan.samples) pts.push_back(s.flat.q.head<3>());
+    } else if (run.plan.trajectory) {
+        const double T = run.plan.trajectory->duration();
+        for (int k = 0; k <= 200; ++k) pts.push_back(run.plan.trajectory->evaluate(T * k / 200.0).q.head<3>());
+    }
+    return pts;
+}
+
+// The plan's flat outputs at t: the spline when stored, else linear between samples.
+std::optional<FlatOutputSample> planStateAt(const PlannerRun& run, double t) {
+    if (run.plan.trajectory) {
+        const double T = run.plan.trajectory->duration();
+        return run.plan.trajectory->evaluate(std::clamp(t, 0.0, T));
+    }
+    const auto& s = run.plan.samples;
+    if (s.empty()) return std::nullopt;
+    if (t <= s.front().t) return s.front().flat;
+    if (t >= s.back().t) return s.back().flat;
+    const auto it = std::upper_bound(s.begin(), s.end(), t, [](double v, const auto& x) { return v < x.t; });
+    const auto& b = *it;
+    const auto& a = *(it - 1);
+    const double w = (t - a.t) / std::max(1e-12, b.t - a.t);
+    FlatOutputSample out = a.flat;
+    out.t = t;
+    out.q = (1 - w) * a.flat.q + w * b.flat.q;
+    out.dq = (1 - w) * a.flat.dq + w * b.flat.dq;
+    out.d2q = (1 - w) * a.flat.d2q + w * b.flat.d2q;
+    return out;
+}
+
+}  // namespace
+
+QColor PathScene::plannerColour(int index) {
+    // Tableau-like, without pure red (red means "fatal" in the margin colouring and the heat map).
+    static const QColor palette[] = {QColor(31, 119, 180),  QColor(255, 127, 14), QColor(44, 160, 44),
+                                     QColor(148, 103, 189), QColor(140, 86, 75),  QColor(227, 119, 194),
+                                     QColor(127, 127, 127), QColor(188, 189, 34), QColor(23, 190, 207),
+                                     QColor(60, 60, 150),   QColor(0, 110, 90),   QColor(170, 110, 0)};
+    constexpr int n = sizeof(palette) / sizeof(palette[0]);
+    return palette[((index % n) + n) % n];
+}
+
+PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
+    axes_ = makeStudioCubeAxes(renderer_->GetActiveCamera());
+    axes_->SetXLabelFormat("%.0f");
+    axes_->SetYLabelFormat("%.0f");
+    axes_->SetZLabelFormat("%.0f");
+    axes_->SetXTitle("x [m]");
+    axes_->SetYTitle("y [m]");
+    axes_->SetZTitle("z [m]");
+    axes_->SetLabelScaling(false, 0, 0, 0);
+    renderer_->AddActor(axes_);
+
+    legend_ = vtkSmartPointer<vtkLegendBoxActor>::New();
+    legend_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    legend_->UseBackgroundOn();
+    legend_->SetBackgroundColor(1, 1, 1);
+    legend_->SetBackgroundOpacity(0.85);
+    legend_->BorderOn();
+    legend_->GetEntryTextProperty()->SetColor(0.1, 0.1, 0.1);
+    renderer_->AddViewProp(legend_);
+
+    title2d_ = vtkSmartPointer<vtkTextActor>::New();
+    title2d_->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+    title2d_->GetTextProperty()->SetFontSize(15);
+    title2d_->GetTextProperty()->SetJustificationToLeft();
+    title2d_->GetTextProperty()->SetVerticalJustificationToTop();
+    title2d_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    title2d_->GetPositionCoordinate()->SetValue(0.01, 0.985);
+    renderer_->AddViewProp(title2d_);
+
+    empty2d_ = vtkSmartPointer<vtkTextActor>::New();
+    empty2d_->GetTextProperty()->SetColor(0.35, 0.2, 0.1);
+    empty2d_->GetTextProperty()->SetFontSize(15);
+    empty2d_->GetTextProperty()->SetJustificationToCentered();
+    empty2d_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    empty2d_->GetPositionCoordinate()->SetValue(0.5, 0.06);
+    renderer_->AddViewProp(empty2d_);
+
+    colourBar_ = vtkSmartPointer<vtkScalarBarActor>::New();
+    colourBar_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    colourBar_->GetPositionCoordinate()->SetValue(0.86, 0.12);
+    colourBar_->SetWidth(0.12);
+    colourBar_->SetHeight(0.6);
+    colourBar_->SetNumberOfLabels(5);
+    colourBar_->SetLabelFormat("%.2f");
+    colourBar_->GetTitleTextProperty()->SetColor(0.1, 0.1, 0.1);
+    colourBar_->GetTitleTextProperty()->SetFontSize(13);
+    colourBar_->GetTitleTextProperty()->ItalicOff();
+    colourBar_->GetTitleTextProperty()->BoldOff();
+    colourBar_->GetTitleTextProperty()->ShadowOff();
+    colourBar_->GetLabelTextProperty()->SetColor(0.1, 0.1, 0.1);
+    colourBar_->GetLabelTextProperty()->ItalicOff();
+    colourBar_->GetLabelTextProperty()->ShadowOff();
+    colourBar_->GetLabelTextProperty()->SetFontSize(12);
+    colourBar_->UnconstrainedFontSizeOn();
+    colourBar_->VisibilityOff();
+    renderer_->AddViewProp(colourBar_);
+}
+
+PathScene::~PathScene() {
+    clear();
+    for (vtkProp* p : {static_cast<vtkProp*>(axes_.Get()), static_cast<vtkProp*>(legend_.Get()),
+                       static_cast<vtkProp*>(title2d_.Get()), static_cast<vtkProp*>(empty2d_.Get()),
+                       static_cast<vtkProp*>(colourBar_.Get())})
+        renderer_->RemoveViewProp(p);
+}
+
+void PathScene::add(vtkProp* prop, std::vector<vtkSmartPointer<vtkProp>>& list) {
+    renderer_->AddViewProp(prop);
+    list.emplace_back(prop);
+}
+
+void PathScene::clearVehicle() {
+    for (auto& p : vehicleProps_) renderer_->RemoveViewProp(p);
+    vehicleProps_.clear();
+    vehiclePosition_.reset();
+    rotorColours_.clear();
+}
+
+void PathScene::clear() {
+    for (auto& p : props_) renderer_->RemoveViewProp(p);
+    props_.clear();
+    clearVehicle();
+    paths_.clear();
+    order_.clear();
+    waypointCount_ = referencePoints_ = simulatedPoints_ = 0;
+    marginColoured_ = false;
+    margins_.clear();
+}
+
+int PathScene::pathPointCount(const QString& planner) const {
+    const auto it = paths_.find(planner);
+    return it == paths_.end() ? -1 : static_cast<int>(it->second.size());
+}
+
+std::vector<Eigen::Vector3d> PathScene::pathPoints(const QString& planner) const {
+    const auto it = paths_.find(planner);
+    return it == paths_.end() ? std::vector<Eigen::Vector3d>{} : it->second;
+}
+
+QStringList PathScene::plannersDrawn() const { return order_; }
+
+QColor PathScene::rotorColour(int rotor) const {
+    if (rotor < 0 || rotor >= static_cast<int>(rotorColours_.size())) return {};
+    return rotorColours_[static_cast<std::size_t>(rotor)];
+}
+
+void PathScene::rebuild(const PathSceneInput& input) {
+    clear();
+    if (!input.project) return;
+    const Project& project = *input.project;
+    const planning::MissionBlock mission = projectMission(project);
+    const auto* design = project.design.get();
+
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector3d hi = -lo;
+    auto extend = [&](const Eigen::Vector3d& p) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    };
+
+    // Waypoints: black points with their numbers.
+    std::vector<Eigen::Vector3d> waypoints;
+    for (const auto& w : mission.mission.waypoints) waypoints.push_back(w.q.head<3>());
+    waypointCount_ = static_cast<int>(waypoints.size());
+    for (const auto& p : waypoints) extend(p);
+
+    // Reference: the generating Viviani curve, else the waypoint polyline.
+    std::vector<Eigen::Vector3d> reference;
+    if (mission.generator) {
+        const VivianiCurveParams& curve = mission.generator->curve;
+        for (int k = 0; k <= 400; ++k) reference.push_back(vivianiPoint(curve, 4 * M_PI * k / 400.0));
+        referenceLabel_ = QStringLiteral("reference: Viviani curve a = %1 m").arg(curve.radius_m, 0, 'g', 4);
+    } else {
+        reference = waypoints;
+        referenceLabel_ = QStringLiteral("reference: waypoint polyline");
+    }
+    referencePoints_ = static_cast<int>(reference.size());
+    for (const auto& p : reference) extend(p);
+
+    // Paths.
+    std::vector<std::pair<const PlannerRun*, int>> runs;
+    if (design)
+        for (std::size_t i = 0; i < design->result.atComparison.size(); ++i)
+            runs.emplace_back(&design->result.atComparison[i], static_cast<int>(i));
+    for (const auto& [run, index] : runs) {
+        const QString name = QString::fromStdString(run->name);
+        paths_[name] = pathOf(*run);
+        order_ << name;
+        for (const auto& p : paths_[name]) extend(p);
+    }
+    pathSpread_m_ = 0;
+    for (const QString& a : order_)
+        for (const QString& b : order_) {
+            const auto &pa = paths_[a], &pb = paths_[b];
+            if (a >= b || pa.size() != pb.size()) continue;
+            for (std::size_t k = 0; k < pa.size(); ++k) pathSpread_m_ = std::max(pathSpread_m_, (pa[k] - pb[k]).norm());
+        }
+    std::vector<Eigen::Vector3d> flight;
+    if (input.simulation) {
+        const auto& samples = input.simulation->result.samples;
+        const std::size_t stride = std::max<std::size_t>(1, samples.size() / 4000);
+        for (std::size_t k = 0; k < samples.size(); k += stride) flight.push_back(samples[k].position_m);
+        if (!samples.empty() && (samples.size() - 1) % stride != 0) flight.push_back(samples.back().position_m);
+        simulatedPoints_ = static_cast<int>(flight.size());
+        for (const auto& p : flight) extend(p);
+    }
+    if (!(lo.array() <= hi.array()).all()) {
+        lo = Eigen::Vector3d::Zero();
+        hi = Eigen::Vector3d::Ones();
+    }
+    const double extent = std::max(1.0, (hi - lo).maxCoeff());
+    const Eigen::Vector3d pad = Eigen::Vector3d::Constant(0.04 * extent);
+    lo -= pad;
+    hi += pad;
+    for (int k = 0; k < 3; ++k) {
+        bounds_[2 * k] = lo[k];
+        bounds_[2 * k + 1] = hi[k];
+    }
+    vehicleScale_ = input.vehicleScale;
+    if (!(vehicleScale_ > 0)) {
+        double span = 0;
+        for (const Rotor& r : project.airframe.rotors) span = std::max(span, 2 * r.position_m.head<2>().norm());
+        const double wanted = span > 0 ? 0.08 * extent / span : 10;
+        vehicleScale_ = 1;
+        for (double f : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0})
+            if (std::abs(std::log(f / wanted)) < std::abs(std::log(vehicleScale_ / wanted))) vehicleScale_ = f;
+    }
+
+    {
+        auto data = polyline(reference);
+        auto actor = actorOf(data);
+        actor->GetProperty()->SetColor(0.45, 0.45, 0.45);
+        actor->GetProperty()->SetLineWidth(1.5);
+        actor->GetProperty()->LightingOff();
+        add(actor, props_);
+    }
+    {
+        auto data = vtkSmartPointer<vtkPolyData>::New();
+        vtkNew<vtkPoints> points;
+        vtkNew<vtkCellArray> verts;
+        for (const auto& p : waypoints) {
+            const vtkIdType id = points->InsertNextPoint(p.x(), p.y(), p.z());
+            verts->InsertNextCell(1, &id);
+        }
+        data->SetPoints(points);
+        data->SetVerts(verts);
+        auto actor = actorOf(data);
+        actor->GetProperty()->SetColor(0.05, 0.05, 0.05);
+        actor->GetProperty()->SetPointSize(9);
+        actor->GetProperty()->RenderPointsAsSpheresOn();
+        add(actor, props_);
+        for (std::size_t i = 0; i < waypoints.size(); ++i) {
+            vtkNew<vtkBillboardTextActor3D> label;
+            label->SetInput(std::to_string(i + 1).c_str());
+            label->SetPosition(waypoints[i].x(), waypoints[i].y(), waypoints[i].z());
+            label->SetDisplayOffset(6, 6);
+            label->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+            label->GetTextProperty()->SetFontSize(12);
+            label->GetTextProperty()->BoldOn();
+            add(label, props_);
+        }
+    }
+
+    // Each planner in its colour; the selected one thick (or coloured by its margin), the others thin and lighter.
+    std::optional<AdmissibleSet> faultSet;
+    vtkSmartPointer<vtkActor> selectedActor;
+    for (const auto& [run, index] : runs) {
+        const QString name = QString::fromStdString(run->name);
+        const auto& pts = paths_[name];
+        if (pts.size() < 2) continue;
+        const bool selected = name == input.selectedPlanner;
+        auto data = polyline(pts);
+        auto actor = actorOf(data);
+        setColour(actor->GetProperty(), plannerColour(index));
+        actor->GetProperty()->LightingOff();
+        if (selected) {
+            // Under a simulated flight the plan stays a flat line, so the flight's wider dashes drawn after it win the
+            // depth test (a tube would bulge towards the camera and hide them).
+            actor->GetProperty()->SetLineWidth(input.simulation ? 3 : 5);
+            actor->GetProperty()->SetRenderLinesAsTubes(input.simulation == nullptr);
+            if (input.colourByMargin && pts.size() == run->plan.samples.size()) {
+                if (!faultSet)
+                    faultSet =
+                        computeAdmissibleSet(project.airframe, input.fault.capacity(project.airframe.capacities()));
+                margins_.clear();
+                for (const auto& s : run->plan.samples) margins_.push_back(faultSet->signedDistance(s.wrench));
+                double neg = 0, pos = 0;
+                for (double v : margins_) {
+                    neg = std::min(neg, v);
+                    pos = std::max(pos, v);
+                }
+                const double negScale = neg < readiness::kNegativeThreshold ? -neg : 0, posScale = pos > 0 ? pos : 1;
+                vtkNew<vtkUnsignedCharArray> colours;
+                colours->SetNumberOfComponents(3);
+                colours->SetName("margin colour");
+                for (double v : margins_) {
+                    const QColor c = readiness::marginColour(v, negScale, posScale);
+                    const unsigned char rgb[3] = {static_cast<unsigned char>(c.red()),
+                                                  static_cast<unsigned char>(c.green()),
+                                                  static_cast<unsigned char>(c.blue())};
+                    colours->InsertNextTypedTuple(rgb);
+                }
+                data->GetPointData()->SetScalars(colours);
+                auto* mapper = vtkPolyDataMapper::SafeDownCast(actor->GetMapper());
+                mapper->SetColorModeToDirectScalars();
+                mapper->SetScalarModeToUsePointData();
+                mapper->ScalarVisibilityOn();
+                actor->GetProperty()->SetLineWidth(input.simulation ? 4 : 7);
+                marginColoured_ = true;
+
+                // The bar: a table sampled from the same two-slope map over [most negative, largest].
+                const double barLo = negScale > 0 ? -negScale : 0, barHi = posScale;
+                vtkNew<vtkLookupTable> lut;
+                const int n = 256;
+                lut->SetNumberOfTableValues(n);
+                lut->SetRange(barLo, barHi);
+                for (int i = 0; i < n; ++i) {
+                    const double v = barLo + (barHi - barLo) * (i + 0.5) / n;
+                    const QColor c = readiness::marginColour(v, negScale, posScale);
+                    lut->SetTableValue(i, c.redF(), c.greenF(), c.blueF(), 1);
+                }
+                lut->Build();
+                colourBar_->SetLookupTable(lut);
+                const std::string title = "margin of " + run->name + "\nto " + input.fault.name() + " [N, N m]\n" +
+                                          (negScale > 0 ? "red < 0: fatal" : "never negative");
+                colourBar_->SetTitle(title.c_str());
+            }
+        } else {
+            actor->GetProperty()->SetLineWidth(2);
+            actor->GetProperty()->SetOpacity(input.selectedPlanner.isEmpty() ? 1.0 : 0.55);
+        }
+        if (selected)
+            selectedActor = actor;
+        else
+            add(actor, props_);
+    }
+    if (selectedActor) add(selectedActor, props_);  // last: on top of the paths it coincides with
+    colourBar_->SetVisibility(marginColoured_);
+
+    if (!flight.empty()) {
+        auto actor = actorOf(dashedPolyline(flight, extent / 90));
+        actor->GetProperty()->SetColor(0.05, 0.05, 0.05);
+        actor->GetProperty()->SetLineWidth(5);
+        actor->GetProperty()->LightingOff();
+        add(actor, props_);
+        const auto& result = input.simulation->result;
+        if (result.crashed) {  // where the flight ended, and why
+            const Eigen::Vector3d& end = flight.back();
+            auto marker = vtkSmartPointer<vtkPolyData>::New();
+            vtkNew<vtkPoints> points;
+            vtkNew<vtkCellArray> verts;
+            const vtkIdType id = points->InsertNextPoint(end.x(), end.y(), end.z());
+            verts->InsertNextCell(1, &id);
+            marker->SetPoints(points);
+            marker->SetVerts(verts);
+            auto dot = actorOf(marker);
+            dot->GetProperty()->SetColor(0.75, 0.05, 0.05);
+            dot->GetProperty()->SetPointSize(16);
+            dot->GetProperty()->RenderPointsAsSpheresOn();
+            add(dot, props_);
+            vtkNew<vtkBillboardTextActor3D> label;
+            char text[96];
+            std::snprintf(text, sizeof text, "crash at t = %.2f s (%s)", result.crashTime_s,
+                          sim::crashReasonName(result.crashReason));
+            label->SetInput(text);
+            label->SetPosition(end.x(), end.y(), end.z());
+            label->SetDisplayOffset(10, -18);
+            label->GetTextProperty()->SetColor(0.6, 0.0, 0.0);
+            label->GetTextProperty()->SetFontSize(14);
+            label->GetTextProperty()->BoldOn();
+            add(label, props_);
+        }
+    }
+
+    axes_->SetBounds(bounds_);
+    axes_->SetXAxisRange(lo.x(), hi.x());
+    axes_->SetYAxisRange(lo.y(), hi.y());
+    axes_->SetZAxisRange(lo.z(), hi.z());
+
+    QString title;
+    if (!design) {
+        title = QStringLiteral("Mission: %1 waypoints").arg(waypointCount_);
+        empty2d_->SetInput("No planner comparison yet: run it in the Planner dock to see the planned paths.");
+        empty2d_->VisibilityOn();
+    } else {
+        title = QStringLiteral("Planned paths at the comparison time T = %1 s")
+                    .arg(design->result.comparisonTime_s, 0, 'f', 2);
+        if (!input.selectedPlanner.isEmpty()) title += QStringLiteral(", selected ") + input.selectedPlanner;
+        title += QStringLiteral("\nfault ") + QString::fromStdString(input.fault.name());
+        if (order_.size() > 1)
+            title +=
+                QStringLiteral("; the planners' paths lie within %1 m of each other").arg(pathSpread_m_, 0, 'f', 2);
+        if (input.simulation)
+            title += QStringLiteral(", simulated flight of ") + input.simulation->planner + QStringLiteral(" (dashed)");
+        if (!designIsCurrent(project)) title += QStringLiteral("\n(computed from other inputs: re-run the comparison)");
+        empty2d_->VisibilityOff();
+    }
+    title_ = title;
+    const QByteArray utf8 = title.toUtf8();
+    title2d_->SetInput(utf8.constData());
+
+    buildVehicle(input);
+    buildLegend(input);
+}
+
+void PathScene::updateVehicle(const PathSceneInput& input) {
+    clearVehicle();
+    buildVehicle(input);
+    buildLegend(input);
+}
+
+void PathScene::buildVehicle(const PathSceneInput& input) {
+    if (!input.project || !input.showVehicle || !input.project->design || input.selectedPlanner.isEmpty()) return;
+    const Project& project = *input.project;
+    const PlannerRun* run = planning::findComparisonRun(project.design->result, input.selectedPlanner.toStdString());
+    if (!run) return;
+    const auto state = planStateAt(*run, input.time_s);
+    if (!state) return;
+    const Airframe& airframe = project.airframe;
+    if (airframe.rotors.empty()) return;
+
+    // Attitude of the plan: yaw from psi, roll and pitch from the flat mapping of eq. (26) (small angles from the
+    // planned acceleration, as core/sim/controller.cpp references them).
+    const double g = airframe.gravity_mps2 > 0 ? airframe.gravity_mps2 : 9.81;
+    const double psi = state->q[3];
+    const double ax = state->d2q[0], ay = state->d2q[1];
+    const double roll = (std::sin(psi) * ax - std::cos(psi) * ay) / g;
+    const double pitch = (std::cos(psi) * ax + std::sin(psi) * ay) / g;
+    vehicleEuler_ = Eigen::Vector3d(roll, pitch, psi);
+    vehiclePosition_ = state->q.head<3>();
+
+    // Body frame R = Rz(psi) Ry(theta) Rx(phi), scaled up, at the plan's position.
+    vtkNew<vtkTransform> pose;
+    pose->PostMultiply();
+    pose->Scale(vehicleScale_, vehicleScale_, vehicleScale_);
+    pose->RotateX(roll * 180 / M_PI);
+    pose->RotateY(pitch * 180 / M_PI);
+    pose->RotateZ(psi * 180 / M_PI);
+    pose->Translate(vehiclePosition_->x(), vehiclePosition_->y(), vehiclePosition_->z());
+
+    double minArm = std::numeric_limits<double>::infinity(), minGap = minArm, maxArm = 0;
+    for (std::size_t i = 0; i < airframe.rotors.size(); ++i) {
+        const double arm = airframe.rotors[i].position_m.head<2>().norm();
+        minArm = std::min(minArm, arm);
+        maxArm = std::max(maxArm, arm);
+        for (std::size_t j = i + 1; j < airframe.rotors.size(); ++j)
+            minGap = std::min(minGap, (airframe.rotors[i].position_m - airframe.rotors[j].position_m).norm());
+    }
+    if (!std::isfinite(minGap)) minGap = 2 * std::max(0.1, maxArm);
+    if (!(maxArm > 0)) maxArm = 0.25;
+    const double discRadius = std::max(0.02, std::min(0.45 * minGap, 0.6 * std::max(minArm, 0.05)));
+
+    // Arms and a nose line along body x.
+    {
+        auto data = vtkSmartPointer<vtkPolyData>::New();
+        vtkNew<vtkPoints> points;
+        vtkNew<vtkCellArray> lines;
+        const vtkIdType centre = points->InsertNextPoint(0, 0, 0);
+        for (const Rotor& r : airframe.rotors) {
+            const vtkIdType ids[2] = {centre,
+                                      points->InsertNextPoint(r.position_m.x(), r.position_m.y(), r.position_m.z())};
+            lines->InsertNextCell(2, ids);
+        }
+        data->SetPoints(points);
+        data->SetLines(lines);
+        auto arms = actorOf(data);
+        arms->SetUserTransform(pose);
+        arms->GetProperty()->SetColor(0.15, 0.15, 0.15);
+        arms->GetProperty()->SetLineWidth(4);
+        arms->GetProperty()->LightingOff();
+        add(arms, vehicleProps_);
+
+        auto nose = actorOf(polyline({Eigen::Vector3d::Zero(), Eigen::Vector3d(1.3 * maxArm, 0, 0)}));
+        nose->SetUserTransform(pose);
+        nose->GetProperty()->SetColor(0.1, 0.1, 0.6);
+        nose->GetProperty()->SetLineWidth(5);
+        nose->GetProperty()->LightingOff();
+        add(nose, vehicleProps_);
+
+        vtkNew<vtkSphereSource> hub;
+        hub->SetRadius(0.25 * discRadius);
+        hub->Update();
+        auto hubActor = actorOf(hub->GetOutput());
+        hubActor->SetUserTransform(pose);
+        hubActor->GetProperty()->SetColor(0.15, 0.15, 0.15);
+        add(hubActor, vehicleProps_);
+    }
+
+    // Rotor discs, coloured by the fault: failed, weakened or healthy.
+    const Eigen::VectorXd base = airframe.capacities();
+    const Eigen::VectorXd capacity = input.fault.capacity(base);
+    for (int i = 0; i < airframe.rotorCount(); ++i) {
+        const Rotor& r = airframe.rotors[static_cast<std::size_t>(i)];
+        vtkNew<vtkRegularPolygonSource> disc;
+        disc->SetNumberOfSides(32);
+        disc->SetRadius(discRadius);
+        disc->SetCenter(r.position_m.x(), r.position_m.y(), r.position_m.z());
+        const Eigen::Vector3d axis = r.axis.norm() > 0 ? r.axis.normalized() : Eigen::Vector3d::UnitZ();
+        disc->SetNormal(axis.x(), axis.y(), axis.z());
+        disc->GeneratePolygonOn();
+        disc->GeneratePolylineOff();
+        disc->Update();
+        auto actor = actorOf(disc->GetOutput());
+        actor->SetUserTransform(pose);
+        const double c = i < capacity.size() ? capacity[i] : 1;
+        const QColor colour =
+            c <= 1e-9 ? failedRotorColour() : (c < 1 - 1e-9 ? weakenedRotorColour() : healthyRotorColour());
+        setColour(actor->GetProperty(), colour);
+        actor->GetProperty()->SetOpacity(0.9);
+        actor->GetProperty()->SetAmbient(0.5);
+        rotorColours_.push_back(colour);
+        add(actor, vehicleProps_);
+    }
+}
+
+void PathScene::buildLegend(const PathSceneInput& input) {
+    struct Entry {
+        vtkSmartPointer<vtkPolyData> symbol;
+        std::string text;
+        QColor colour;
+    };
+    std::vector<Entry> entries;
+    entries.push_back({legendSquare(), "waypoints (numbered)", QColor(20, 20, 20)});
+    entries.push_back({legendLine(), referenceLabel_.toStdString(), QColor(100, 100, 100)});
+    const auto* design = input.project ? input.project->design.get() : nullptr;
+    if (design)
+        for (std::size_t i = 0; i < design->result.atComparison.size(); ++i) {
+            const PlannerRun& r = design->result.atComparison[i];
+            std::string text = r.name;
+            // "RCP M1+M2+...+M8" would make the legend half the view wide.
+            if (std::count(text.begin(), text.end(), '+') > 2)
+                text = text.substr(0, text.find('+') + 1) + "..." + text.substr(text.rfind('+'));
+            if (QString::fromStdString(r.name) == input.selectedPlanner)
+                text += marginColoured_ ? "  (selected, coloured by margin)" : "  (selected)";
+            if (!r.plan.feasible()) text += "  infeasible";
+            entries.push_back({legendLine(), text, plannerColour(static_cast<int>(i)).darker(115)});
+        }
+    if (input.simulation && simulatedPoints_ > 0)
+        entries.push_back({legendLine(), "simulated flight of " + input.simulation->planner.toStdString() + " (dashed)",
+                           QColor(20, 20, 20)});
+    if (vehiclePosition_) {
+        char text[160];
+        std::snprintf(text, sizeof text, "vehicle x%g, t = %.2f s (rotors: green ok, red failed)", vehicleScale_,
+                      input.time_s);
+        entries.push_back({legendSquare(), text, QColor(30, 110, 45)});
+    }
+    legend_->SetNumberOfEntries(static_cast<int>(entries.size()));
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        const QColor c = entries[i].colour;
+        double rgb[3] = {c.redF(), c.greenF(), c.blueF()};
+        legend_->SetEntry(static_cast<int>(i), entries[i].symbol, entries[i].text.c_str(), rgb);
+    }
+    // Height grows with the entries, width with the longest text; top-left under the title.
+    std::size_t longest = 0;
+    for (const auto& e : entries) longest = std::max(longest, e.text.size());
+    const double h = std::min(0.6, 0.03 * entries.size());
+    const double w = std::clamp(0.03 + 0.0062 * longest, 0.2, 0.42);
+    legend_->GetPositionCoordinate()->SetValue(0.01, 0.9 - h);
+    legend_->GetPosition2Coordinate()->SetValue(w, h);
+}
+
+void PathScene::resetCamera() {
+    vtkCamera* camera = renderer_->GetActiveCamera();
+    const double cx = (bounds_[0] + bounds_[1]) / 2, cy = (bounds_[2] + bounds_[3]) / 2,
+                 cz = (bounds_[4] + bounds_[5]) / 2;
+    camera->SetFocalPoint(cx, cy, cz);
+    camera->SetPosition(cx - 1.0, cy - 1.6, cz + 0.9);
+    camera->SetViewUp(0, 0, 1);
+    renderer_->ResetCamera(bounds_);
+    // Leave the top-left corner to the title and the legend: the scene a little smaller, right of and below centre.
+    camera->SetWindowCenter(-0.14, 0.08);  // > 0 moves the scene down
+    camera->Zoom(0.86);
+    renderer_->ResetCameraClippingRange();
+}
+
+}  // namespace mavrisk::widgets

@@ -1,0 +1,461 @@
+#include "widgets/mission/simulation_panel.h"
+
+#include <QChart>
+#include <QChartView>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "core/flight.h"
+#include "core/planning/design_store.h"
+#include "core/planning/mission.h"
+#include "studio/background_job.h"
+#include "studio/document.h"
+#include "widgets/mission/simulation_plots.h"
+
+namespace mavrisk::widgets {
+
+namespace {
+
+enum FaultColumn { RotorColumn, TimeColumn, CapacityColumn };
+
+QString number(double v, int decimals = 3) { return QString::number(v, 'f', decimals); }
+
+}  // namespace
+
+SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
+    : QWidget(parent), document_(document), job_(new BackgroundJob<sim::SimulationResult>(this)) {
+    auto* controls = new QWidget;
+    auto* side = new QVBoxLayout(controls);
+    side->setContentsMargins(0, 0, 0, 0);
+
+    // Plan.
+    auto* planBox = new QGroupBox(tr("Plan"));
+    auto* planLayout = new QVBoxLayout(planBox);
+    planCombo_ = new QComboBox;
+    planCombo_->setToolTip(tr("The stored comparison's planner whose plan is flown (the selected planner)"));
+    planInfo_ = new QLabel;
+    planInfo_->setWordWrap(true);
+    planLayout->addWidget(planCombo_);
+    planLayout->addWidget(planInfo_);
+    side->addWidget(planBox);
+
+    // Fault events.
+    auto* faultBox = new QGroupBox(tr("Fault events"));
+    auto* faultLayout = new QVBoxLayout(faultBox);
+    faultTable_ = new QTableWidget(0, 3);
+    faultTable_->setHorizontalHeaderLabels({tr("rotor"), tr("time [s]"), tr("capacity [0..1] or stopped")});
+    faultTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    faultTable_->verticalHeader()->setVisible(false);
+    faultTable_->setToolTip(
+        tr("From the given time the rotor (numbered from 1) keeps this capacity: 0 failed, 1 healthy; "
+           "\"stopped\": its motor dies and the rotor spins down through the motor lag"));
+    faultTable_->setMinimumHeight(90);
+    faultLayout->addWidget(faultTable_);
+    auto* rowButtons = new QHBoxLayout;
+    auto* add = new QPushButton(tr("Add"));
+    auto* remove = new QPushButton(tr("Remove"));
+    rowButtons->addWidget(add);
+    rowButtons->addWidget(remove);
+    faultLayout->addLayout(rowButtons);
+    auto* fromMap = new QPushButton(tr("Use the readiness map's selection"));
+    fromMap->setToolTip(tr("The selected fault at the selected time of the readiness map / path slider"));
+    auto* worst = new QPushButton(tr("Worst moment"));
+    worst->setToolTip(
+        tr("The selected fault at the time of its most negative margin on the plan (no fault selected: "
+           "the worst single fault)"));
+    faultLayout->addWidget(fromMap);
+    faultLayout->addWidget(worst);
+    side->addWidget(faultBox);
+
+    // Controller.
+    auto* controllerBox = new QGroupBox(tr("Controller"));
+    auto* form = new QFormLayout(controllerBox);
+    estimation_ = new QCheckBox(tr("RLS capacity estimation"));
+    estimation_->setChecked(true);
+    estimation_->setToolTip(tr("Off: fault-ignorant (the allocation assumes healthy rotors)"));
+    allocation_ = new QComboBox;
+    allocation_->addItem(tr("pinv (eq. 42, clipped)"), QStringLiteral("pinv"));
+    allocation_->addItem(tr("bvls (eq. 31, exact bounds)"), QStringLiteral("bvls"));
+    attitude_ = new QComboBox;
+    attitude_->addItem(tr("exact (thrust-vector inversion)"), QStringLiteral("exact"));
+    attitude_->addItem(tr("small-angle (the paper's eq. 26)"), QStringLiteral("small-angle"));
+    attitude_->setToolTip(
+        tr("Steep plans (such as the calibrated paper mission, ~2 g horizontally) need the exact "
+           "reference; the small-angle one loses the vehicle on them"));
+    tiltLimit_ = new QDoubleSpinBox;
+    tiltLimit_->setRange(10, 89.9);
+    tiltLimit_->setDecimals(1);
+    tiltLimit_->setValue(89);
+    tiltLimit_->setSuffix(tr(" deg"));
+    tiltLimit_->setToolTip(tr("The flight ends as a crash when |roll| or |pitch| exceeds this"));
+    form->addRow(estimation_);
+    form->addRow(tr("Allocation"), allocation_);
+    form->addRow(tr("Attitude reference"), attitude_);
+    form->addRow(tr("Tilt limit"), tiltLimit_);
+    side->addWidget(controllerBox);
+
+    // Run.
+    auto* runRow = new QHBoxLayout;
+    runButton_ = new QPushButton(tr("Run"));
+    cancelButton_ = new QPushButton(tr("Cancel"));
+    cancelButton_->setEnabled(false);
+    runRow->addWidget(runButton_);
+    runRow->addWidget(cancelButton_);
+    side->addLayout(runRow);
+    progress_ = new QProgressBar;
+    progress_->setRange(0, 1000);
+    progress_->setValue(0);
+    progress_->setTextVisible(false);
+    side->addWidget(progress_);
+    stage_ = new QLabel;
+    side->addWidget(stage_);
+    message_ = new QLabel;
+    message_->setWordWrap(true);
+    message_->setVisible(false);
+    side->addWidget(message_);
+    side->addStretch(1);
+    controls->setMaximumWidth(360);
+
+    // Plots.
+    auto* right = new QVBoxLayout;
+    metrics_ = new QLabel;
+    metrics_->setWordWrap(true);
+    metrics_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    right->addWidget(metrics_);
+    auto* grid = new QGridLayout;
+    for (int k = 0; k < kCharts; ++k) {
+        views_[k] = new QChartView;
+        views_[k]->setRenderHint(QPainter::Antialiasing);
+        views_[k]->setMinimumSize(220, 150);
+        if (k < 4)
+            grid->addWidget(views_[k], k / 2, k % 2);
+        else
+            grid->addWidget(views_[k], 2, 0, 1, 2);  // body rates across the bottom
+    }
+    right->addLayout(grid, 1);
+
+    // The settings column scrolls, so the dock can share the window's height with the editor.
+    auto* controlsScroll = new QScrollArea;
+    controlsScroll->setWidget(controls);
+    controlsScroll->setWidgetResizable(true);
+    controlsScroll->setFrameShape(QFrame::NoFrame);
+    controlsScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    controlsScroll->setMaximumWidth(380);
+    controlsScroll->setMinimumWidth(300);
+    auto* layout = new QHBoxLayout(this);
+    layout->addWidget(controlsScroll);
+    layout->addLayout(right, 1);
+
+    connect(planCombo_, &QComboBox::currentIndexChanged, this, [this] {
+        if (refreshing_) return;
+        document_->setSelectedPlanner(planCombo_->currentText());
+    });
+    connect(add, &QPushButton::clicked, this, [this] {
+        const double t = document_->currentTime();
+        addFaultEvent(1, std::isfinite(t) ? t : 0.0, 0.0);
+    });
+    connect(remove, &QPushButton::clicked, this, [this] {
+        const int row = faultTable_->currentRow();
+        faultTable_->removeRow(row >= 0 ? row : faultTable_->rowCount() - 1);
+    });
+    connect(fromMap, &QPushButton::clicked, this, &SimulationPanel::useReadinessSelection);
+    connect(worst, &QPushButton::clicked, this, &SimulationPanel::useWorstMoment);
+    connect(runButton_, &QPushButton::clicked, this, &SimulationPanel::run);
+    connect(cancelButton_, &QPushButton::clicked, this, &SimulationPanel::cancel);
+
+    connect(job_, &JobSignals::progressChanged, this, [this](double fraction, const QString& stage) {
+        progress_->setValue(static_cast<int>(std::lround(1000 * fraction)));
+        stage_->setText(tr("Running %1: %2").arg(runningPlanner_, stage));
+    });
+    connect(job_, &JobSignals::busyChanged, this, [this](bool busy) {
+        runButton_->setEnabled(!busy);
+        cancelButton_->setEnabled(busy);
+    });
+    job_->setOnFinished([this](const auto& outcome) { onJobFinished(outcome); });
+
+    connect(document_, &Document::designChanged, this, &SimulationPanel::refreshPlans);
+    connect(document_, &Document::selectedPlannerChanged, this, &SimulationPanel::refreshPlans);
+    connect(document_, &Document::simulationChanged, this, &SimulationPanel::refreshPlots);
+    connect(document_, &Document::projectReplaced, this, [this] {
+        if (job_->isBusy()) cancel();  // a run of the previous project must not land in the new one
+        clearFaultEvents();
+        applyProjectDefaults();
+        refreshPlans();
+    });
+    applyProjectDefaults();
+    refreshPlans();
+    refreshPlots();
+}
+
+SimulationPanel::~SimulationPanel() { job_->cancelAndWait(); }
+
+QString SimulationPanel::message() const { return message_->isHidden() ? QString() : message_->text(); }
+QString SimulationPanel::metricsText() const { return metrics_->text(); }
+QChart* SimulationPanel::chart(int index) const {
+    return index >= 0 && index < kCharts ? views_[index]->chart() : nullptr;
+}
+bool SimulationPanel::isRunning() const { return job_->isBusy(); }
+
+void SimulationPanel::showMessage(const QString& text, bool error) {
+    message_->setText(text);
+    message_->setStyleSheet(error ? QStringLiteral("color: #b00000") : QString());
+    message_->setVisible(!text.isEmpty());
+}
+
+void SimulationPanel::applyProjectDefaults() {
+    // The defaults of every plan flight (core/flight.h): the project's simulation block, with the
+    // exact attitude reference and an 89 deg tilt limit unless the block names others.
+    const sim::SimulationSettings settings = planFlightSettings(document_->project());
+    estimation_->setChecked(settings.estimation.enabled);
+    allocation_->setCurrentIndex(
+        allocation_->findData(QString::fromLatin1(sim::allocationMethodName(settings.allocation))));
+    attitude_->setCurrentIndex(
+        attitude_->findData(QString::fromLatin1(sim::attitudeReferenceName(settings.attitudeReference))));
+    tiltLimit_->setValue(settings.limits.maxTilt_rad * 180 / std::numbers::pi);
+}
+
+void SimulationPanel::refreshPlans() {
+    refreshing_ = true;
+    planCombo_->clear();
+    const auto& design = document_->project().design;
+    if (design)
+        for (const planning::PlannerRun& r : design->result.atComparison)
+            if (r.plan.trajectory) planCombo_->addItem(QString::fromStdString(r.name));
+    const int index = planCombo_->findText(document_->selectedPlanner());
+    planCombo_->setCurrentIndex(index >= 0 ? index : (planCombo_->count() ? 0 : -1));
+    refreshing_ = false;
+    const planning::PlannerRun* run =
+        design ? planning::findComparisonRun(design->result, planCombo_->currentText().toStdString()) : nullptr;
+    if (!design)
+        planInfo_->setText(tr("No planner comparison in the project: run one in the Planner comparison panel."));
+    else if (!run)
+        planInfo_->setText(tr("Choose a plan."));
+    else
+        planInfo_->setText(tr("T = %1 s, %2 samples%3")
+                               .arg(number(run->plan.duration_s, 2))
+                               .arg(run->plan.samples.size())
+                               .arg(document_->designIsCurrent()
+                                        ? QString()
+                                        : tr("; stale: the inputs changed since it was computed")));
+    runButton_->setEnabled(run && !job_->isBusy());
+}
+
+void SimulationPanel::refreshPlots() {
+    const auto& run = document_->simulation();
+    QChart* charts[kCharts];
+    if (run) {
+        charts[0] = makePositionChart(*run);
+        charts[1] = makeTrackingErrorChart(*run);
+        charts[2] = makeRotorSpeedChart(*run);
+        charts[3] = makeCapacityChart(*run);
+        charts[4] = makeBodyRateChart(*run);
+        metrics_->setText(simulationMetricsText(*run));
+    } else {
+        const char* titles[] = {"Position [m]", "Tracking error [m]", "Rotor speeds [rad/s]", "Rotor capacity [0..1]",
+                                "Body rates [rad/s]"};
+        for (int k = 0; k < kCharts; ++k) {
+            charts[k] = new QChart;
+            charts[k]->setTitle(tr("%1: no simulation yet").arg(QString::fromLatin1(titles[k])));
+        }
+        metrics_->setText(tr("No simulation yet: choose a plan and fault events, then Run."));
+    }
+    for (int k = 0; k < kCharts; ++k) {
+        QChart* old = views_[k]->chart();
+        views_[k]->setChart(charts[k]);  // the view owns the new chart; the old one is ours to delete
+        delete old;
+    }
+}
+
+void SimulationPanel::addFaultEvent(int rotor, double time_s, double capacity, sim::FaultKind kind) {
+    const int row = faultTable_->rowCount();
+    faultTable_->insertRow(row);
+    faultTable_->setItem(row, RotorColumn, new QTableWidgetItem(QString::number(rotor)));
+    faultTable_->setItem(row, TimeColumn, new QTableWidgetItem(number(time_s)));
+    faultTable_->setItem(
+        row, CapacityColumn,
+        new QTableWidgetItem(kind == sim::FaultKind::Stopped ? QStringLiteral("stopped") : QString::number(capacity)));
+}
+
+void SimulationPanel::clearFaultEvents() { faultTable_->setRowCount(0); }
+
+void SimulationPanel::setFaultRows(const std::vector<sim::FaultEvent>& events) {
+    clearFaultEvents();
+    for (const sim::FaultEvent& ev : events) addFaultEvent(ev.rotor + 1, ev.time_s, ev.capacity, ev.kind);
+}
+
+bool SimulationPanel::useReadinessSelection() {
+    const FaultCase& fault = document_->currentFault();
+    if (fault.faults.empty()) {
+        showMessage(tr("The readiness map has no fault selected (the current fault case is healthy)."));
+        return false;
+    }
+    std::vector<sim::FaultEvent> events;
+    for (const RotorFault& f : fault.faults) events.push_back({document_->currentTime(), f.rotor, f.capacity});
+    setFaultRows(events);
+    showMessage(tr("Fault %1 at t = %2 s (the readiness map's selection).")
+                    .arg(QString::fromStdString(fault.name()), number(document_->currentTime(), 2)),
+                false);
+    return true;
+}
+
+bool SimulationPanel::useWorstMoment() {
+    const auto& design = document_->project().design;
+    const planning::PlannerRun* run =
+        design ? planning::findComparisonRun(design->result, planCombo_->currentText().toStdString()) : nullptr;
+    if (!run) {
+        showMessage(tr("No plan chosen: the worst moment is looked up on the chosen plan's readiness margins."));
+        return false;
+    }
+    const FaultCase current = document_->currentFault();
+    // The modes to search: the current fault when it is a mode of interest; none selected: every single fault.
+    std::vector<std::size_t> modes;
+    for (std::size_t m = 0; m < design->modes.size(); ++m)
+        if (current.faults.empty() ? design->modes[m].order() == 1 : sameFault(design->modes[m], current))
+            modes.push_back(m);
+    if (modes.empty()) {
+        showMessage(current.faults.empty()
+                        ? tr("The stored design has no single-fault mode of interest.")
+                        : tr("Fault %1 is not a mode of interest of the stored design: it has no margins on the plan.")
+                              .arg(QString::fromStdString(current.name())));
+        return false;
+    }
+    const std::optional<planning::WorstMoment> worst = planning::worstMoment(*design, *run, modes);
+    if (!worst) {
+        showMessage(tr("The plan of %1 has no readiness margins.").arg(planCombo_->currentText()));
+        return false;
+    }
+    const FaultCase& fault = design->modes[worst->mode];
+    const double t = worst->time_s;
+    std::vector<sim::FaultEvent> events;
+    for (const RotorFault& f : fault.faults) events.push_back({t, f.rotor, f.capacity});
+    setFaultRows(events);
+    if (!sameFault(fault, current)) document_->setCurrentFault(fault);
+    document_->setCurrentTime(t);
+    showMessage(tr("Fault %1 at t = %2 s: its most negative margin on %3 (%4).")
+                    .arg(QString::fromStdString(fault.name()), number(t, 2), planCombo_->currentText(),
+                         QString::number(worst->margin, 'g', 4)),
+                false);
+    return true;
+}
+
+std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* message) const {
+    const auto fail = [&](const QString& text) -> std::optional<Request> {
+        if (message) *message = text;
+        return std::nullopt;
+    };
+    const auto& design = document_->project().design;
+    if (!design) return fail(tr("No planner comparison in the project: run one in the Planner comparison panel."));
+    const QString planner = planCombo_->currentText();
+    const planning::PlannerRun* run = planning::findComparisonRun(design->result, planner.toStdString());
+    if (!run || !run->plan.trajectory)
+        return fail(tr("plan: no planner '%1' with a plan in the stored design").arg(planner));
+
+    Request r;
+    r.planner = planner;
+    r.airframe = document_->airframe();
+    sim::SimulationSettings settings = planFlightSettings(document_->project());
+    std::vector<sim::FaultEvent> faults;
+    const int rotors = r.airframe.rotorCount();
+    for (int row = 0; row < faultTable_->rowCount(); ++row) {
+        const auto text = [&](int column) {
+            const QTableWidgetItem* item = faultTable_->item(row, column);
+            return item ? item->text().trimmed() : QString();
+        };
+        const QString where = tr("fault %1").arg(row + 1);
+        bool ok = false;
+        const int rotor = text(RotorColumn).toInt(&ok);
+        if (!ok || rotor < 1 || rotor > rotors)
+            return fail(tr("%1: rotor '%2' does not exist (the airframe has %3 rotors, numbered from 1)")
+                            .arg(where, text(RotorColumn))
+                            .arg(rotors));
+        const double time = text(TimeColumn).toDouble(&ok);
+        if (!ok || !std::isfinite(time) || time < 0)
+            return fail(tr("%1: time [s] '%2' must be a number >= 0").arg(where, text(TimeColumn)));
+        if (text(CapacityColumn).compare(QStringLiteral("stopped"), Qt::CaseInsensitive) == 0) {
+            faults.push_back({time, rotor - 1, 0.0, sim::FaultKind::Stopped});
+            continue;
+        }
+        const double capacity = text(CapacityColumn).toDouble(&ok);
+        if (!ok || !std::isfinite(capacity) || capacity < 0 || capacity > 1)
+            return fail(tr("%1: capacity '%2' must be in [0, 1] (0 failed, 1 healthy) or \"stopped\"")
+                            .arg(where, text(CapacityColumn)));
+        faults.push_back({.time_s = time, .rotor = rotor - 1, .capacity = capacity});
+    }
+    settings.estimation.enabled = estimation_->isChecked();
+    settings.allocation = allocation_->currentData().toString() == QStringLiteral("bvls")
+                              ? sim::AllocationMethod::BoundedLeastSquares
+                              : sim::AllocationMethod::PseudoInverse;
+    settings.attitudeReference = attitude_->currentData().toString() == QStringLiteral("exact")
+                                     ? sim::AttitudeReference::Exact
+                                     : sim::AttitudeReference::SmallAngle;
+    settings.limits.maxTilt_rad = tiltLimit_->value() * std::numbers::pi / 180;
+    try {
+        r.flight = planFlight(document_->project(), *run, std::move(faults), std::move(settings));
+    } catch (const std::exception& e) {
+        return fail(QString::fromStdString(e.what()));
+    }
+    return r;
+}
+
+bool SimulationPanel::run() {
+    QString error;
+    const std::optional<Request> request = buildRequest(&error);
+    if (!request) {
+        showMessage(error);
+        return false;
+    }
+    showMessage({});
+    runningPlanner_ = request->planner;
+    runningFaults_ = request->flight.settings.faults;
+    progress_->setValue(0);
+    stage_->setText(tr("Running %1: starting").arg(runningPlanner_));
+    const Request r = *request;
+    job_->submit(
+        [r](ProgressSink& progress) -> sim::SimulationResult { return flyPlan(r.airframe, r.flight, &progress); },
+        true);
+    return true;
+}
+
+void SimulationPanel::cancel() {
+    if (!job_->isBusy()) return;
+    job_->cancel();
+    stage_->setText(tr("Cancelled; the previous run is kept."));
+    emit runFinished(false);
+}
+
+void SimulationPanel::onJobFinished(const JobOutcome<sim::SimulationResult>& outcome) {
+    if (!outcome.error.isEmpty()) {
+        showMessage(tr("The simulation failed: %1").arg(outcome.error));
+        stage_->setText(tr("Failed; the previous run is kept."));
+        emit runFinished(false);
+        return;
+    }
+    auto run = std::make_shared<SimulationRun>();
+    run->planner = runningPlanner_;
+    run->faults = runningFaults_;
+    run->result = *outcome.value;
+    progress_->setValue(1000);
+    stage_->setText(tr("Done in %1 s: %2 %3")
+                        .arg(outcome.elapsed_ms / 1000, 0, 'f', 2)
+                        .arg(runningPlanner_)
+                        .arg(run->result.crashed ? tr("crashed") : tr("completed")));
+    document_->setSimulation(std::move(run));
+    emit runFinished(true);
+}
+
+}  // namespace mavrisk::widgets

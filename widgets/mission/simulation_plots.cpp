@@ -1,0 +1,296 @@
+#include "widgets/mission/simulation_plots.h"
+
+#include <QChart>
+#include <QGraphicsScene>
+#include <QLegendMarker>
+#include <QLineSeries>
+#include <QPainter>
+#include <QPen>
+#include <QValueAxis>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "studio/document.h"
+
+namespace mavrisk::widgets {
+
+namespace {
+
+// Distinct colours for axes and rotors (Tableau 10).
+QColor paletteColor(int i) {
+    static const char* const kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                          "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+    return QColor(kColors[i % 10]);
+}
+
+// Accumulates series into one chart with shared axes and finishes it with the event markers.
+class ChartBuilder {
+public:
+    ChartBuilder(const SimulationRun& run, const QString& title, const QString& yTitle)
+        : run_(run), chart_(new QChart) {
+        // Compact fonts: the four charts share a dock that is often only a few hundred pixels high.
+        QFont titleFont = chart_->titleFont(), small = titleFont;
+        titleFont.setPointSizeF(9);
+        titleFont.setBold(true);
+        small.setPointSizeF(7.5);
+        small.setBold(false);
+        chart_->setTitle(title);
+        chart_->setTitleFont(titleFont);
+        chart_->setAnimationOptions(QChart::NoAnimation);
+        chart_->legend()->setAlignment(Qt::AlignBottom);
+        chart_->legend()->setFont(small);
+        chart_->setMargins(QMargins(2, 2, 2, 2));
+        x_ = new QValueAxis;
+        x_->setTitleText(QStringLiteral("t [s]"));
+        x_->setLabelFormat(QStringLiteral("%.0f"));
+        y_ = new QValueAxis;
+        y_->setTitleText(yTitle);
+        for (QValueAxis* axis : {x_, y_}) {
+            axis->setTitleFont(small);
+            axis->setLabelsFont(small);
+        }
+        chart_->addAxis(x_, Qt::AlignBottom);
+        chart_->addAxis(y_, Qt::AlignLeft);
+    }
+
+    template <typename Value>
+    QLineSeries* add(const QString& name, const QPen& pen, Value value, bool inLegend = true) {
+        auto* s = new QLineSeries;
+        s->setName(name);
+        s->setPen(pen);
+        QList<QPointF> points;
+        points.reserve(static_cast<qsizetype>(run_.result.samples.size()));
+        for (const sim::SimulationSample& sample : run_.result.samples) {
+            const double v = value(sample);
+            points.append(QPointF(sample.t_s, v));
+            if (std::isfinite(v)) {
+                yMin_ = std::min(yMin_, v);
+                yMax_ = std::max(yMax_, v);
+            }
+        }
+        s->replace(points);
+        attach(s, inLegend);
+        return s;
+    }
+
+    QLineSeries* addHorizontal(const QString& name, const QPen& pen, double y) {
+        auto* s = new QLineSeries;
+        s->setName(name);
+        s->setPen(pen);
+        s->append(0.0, y);
+        s->append(duration(), y);
+        yMin_ = std::min(yMin_, y);
+        yMax_ = std::max(yMax_, y);
+        attach(s, true);
+        return s;
+    }
+
+    // Includes `lo`..`hi` in the y range (e.g. the capacity's [0, 1]).
+    // Non-negative quantities (speeds, error norms) start their axis at 0.
+    void floorAtZero() { floorAtZero_ = true; }
+
+    void setLabelFormat(const QString& format) { y_->setLabelFormat(format); }
+
+    void includeY(double lo, double hi) {
+        yMin_ = std::min(yMin_, lo);
+        yMax_ = std::max(yMax_, hi);
+    }
+
+    // Vertical lines at the fault events and the crash, then the axis ranges.
+    QChart* finish(bool markersInLegend) {
+        if (!(yMin_ <= yMax_)) yMin_ = 0, yMax_ = 1;
+        double pad = 0.05 * (yMax_ - yMin_);
+        if (pad <= 0) pad = std::max(0.05, 0.05 * std::abs(yMax_));
+        y_->setRange(floorAtZero_ && yMin_ >= 0 ? 0.0 : yMin_ - pad, yMax_ + pad);
+        y_->applyNiceNumbers();
+        if (floorAtZero_ && yMin_ >= 0) y_->setMin(0.0);
+        const double lo = y_->min(), hi = y_->max();
+        const sim::SimulationResult& r = run_.result;
+        for (std::size_t i = 0; i < r.settings.faults.size(); ++i) {
+            const sim::FaultEvent& ev = r.settings.faults[i];
+            QPen pen(QColor("#444444"), 1.2, Qt::DashDotLine);
+            vertical(QStringLiteral("fault %1: rotor %2 -> %3 at %4 s")
+                         .arg(i + 1)
+                         .arg(ev.rotor + 1)
+                         .arg(ev.capacity, 0, 'g', 3)
+                         .arg(ev.time_s, 0, 'f', 2),
+                     QStringLiteral("fault %1").arg(i + 1), pen, ev.time_s, lo, hi, markersInLegend);
+        }
+        if (r.crashed) {
+            QPen pen(QColor("#d00000"), 1.5, Qt::DashLine);
+            vertical(QStringLiteral("crash at %1 s").arg(r.crashTime_s, 0, 'f', 2), QStringLiteral("crash"), pen,
+                     r.crashTime_s, lo, hi, markersInLegend);
+        }
+        x_->setRange(0.0, duration());
+        x_->setTickCount(std::clamp(static_cast<int>(duration()) / 2 + 1, 3, 7));
+        return chart_;
+    }
+
+private:
+    double duration() const {
+        const double d = run_.result.settings.duration_s;
+        if (d > 0) return d;
+        return run_.result.samples.empty() ? 1.0 : std::max(1e-3, run_.result.samples.back().t_s);
+    }
+
+    void attach(QLineSeries* s, bool inLegend) {
+        chart_->addSeries(s);
+        s->attachAxis(x_);
+        s->attachAxis(y_);
+        if (!inLegend)
+            for (QLegendMarker* marker : chart_->legend()->markers(s)) marker->setVisible(false);
+    }
+
+    // The series is named `name` (tests look for "fault 1", "crash"); the legend shows `label`.
+    void vertical(const QString& label, const QString& name, const QPen& pen, double t, double lo, double hi,
+                  bool inLegend) {
+        auto* s = new QLineSeries;
+        s->setName(name);
+        s->setPen(pen);
+        s->append(t, lo);
+        s->append(t, hi);
+        attach(s, inLegend);
+        if (inLegend)
+            for (QLegendMarker* marker : chart_->legend()->markers(s)) marker->setLabel(label);
+    }
+
+    const SimulationRun& run_;
+    QChart* chart_;
+    QValueAxis* x_;
+    QValueAxis* y_;
+    double yMin_ = std::numeric_limits<double>::infinity();
+    double yMax_ = -std::numeric_limits<double>::infinity();
+    bool floorAtZero_ = false;
+};
+
+QString plannerLabel(const SimulationRun& run) {
+    return run.planner.isEmpty() ? QStringLiteral("reference") : run.planner;
+}
+
+int rotorCount(const SimulationRun& run) {
+    return run.result.samples.empty() ? static_cast<int>(run.result.omegaMax_radps.size())
+                                      : static_cast<int>(run.result.samples.front().speed_radps.size());
+}
+
+}  // namespace
+
+QChart* makePositionChart(const SimulationRun& run) {
+    ChartBuilder b(run, QStringLiteral("Position, %1: reference (dashed) vs flown").arg(plannerLabel(run)),
+                   QStringLiteral("position [m]"));
+    const char* axes[] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+        const QColor c = paletteColor(k);
+        b.add(QStringLiteral("%1 ref").arg(axes[k]), QPen(c, 1.5, Qt::DashLine),
+              [k](const sim::SimulationSample& s) { return s.refPosition_m[k]; });
+        b.add(QString::fromLatin1(axes[k]), QPen(c, 1.5),
+              [k](const sim::SimulationSample& s) { return s.position_m[k]; });
+    }
+    return b.finish(false);
+}
+
+QChart* makeTrackingErrorChart(const SimulationRun& run) {
+    ChartBuilder b(run, QStringLiteral("Tracking error |reference - position|"), QStringLiteral("|e| [m]"));
+    b.add(QStringLiteral("|e|"), QPen(paletteColor(0), 1.5),
+          [](const sim::SimulationSample& s) { return s.positionError_m.norm(); });
+    b.floorAtZero();
+    return b.finish(true);
+}
+
+QChart* makeRotorSpeedChart(const SimulationRun& run) {
+    ChartBuilder b(run, QStringLiteral("Rotor speeds"), QStringLiteral("speed [rad/s]"));
+    const int m = rotorCount(run);
+    for (int i = 0; i < m; ++i)
+        b.add(QStringLiteral("rotor %1").arg(i + 1), QPen(paletteColor(i), 1.2),
+              [i](const sim::SimulationSample& s) { return s.speed_radps[i]; });
+    std::vector<double> limits;
+    for (Eigen::Index i = 0; i < run.result.omegaMax_radps.size(); ++i) {
+        const double w = run.result.omegaMax_radps[i];
+        if (std::none_of(limits.begin(), limits.end(), [w](double l) { return std::abs(l - w) < 1e-9; }))
+            limits.push_back(w);
+    }
+    for (std::size_t k = 0; k < limits.size(); ++k) {
+        b.addHorizontal(QStringLiteral("omega_max = %1 rad/s").arg(limits[k], 0, 'f', 0),
+                        QPen(QColor("#d00000"), 2.0, Qt::DashLine), limits[k]);
+    }
+    b.floorAtZero();
+    b.setLabelFormat(QStringLiteral("%.0f"));
+    return b.finish(false);
+}
+
+QChart* makeCapacityChart(const SimulationRun& run) {
+    const bool estimated = run.result.settings.estimation.enabled;
+    ChartBuilder b(run,
+                   estimated ? QStringLiteral("Rotor capacity: true (dashed) vs estimated")
+                             : QStringLiteral("Rotor capacity (true; estimation off)"),
+                   QStringLiteral("capacity theta [0..1]"));
+    const int m = rotorCount(run);
+    for (int i = 0; i < m; ++i) {
+        const QColor c = paletteColor(i);
+        b.add(
+            QStringLiteral("theta %1").arg(i + 1), QPen(c, 1.2, Qt::DashLine),
+            [i](const sim::SimulationSample& s) { return s.thetaTrue[i]; }, !estimated);
+        if (estimated)
+            b.add(QStringLiteral("theta_hat %1").arg(i + 1), QPen(c, 1.5),
+                  [i](const sim::SimulationSample& s) { return s.thetaHat[i]; });
+    }
+    b.includeY(0.0, 1.0);
+    b.setLabelFormat(QStringLiteral("%.2f"));
+    return b.finish(false);
+}
+
+QChart* makeBodyRateChart(const SimulationRun& run) {
+    ChartBuilder b(run, QStringLiteral("Body rates (a stopped rotor kicks R)"), QStringLiteral("rate [rad/s]"));
+    const char* names[] = {"P", "Q", "R"};
+    for (int k = 0; k < 3; ++k)
+        b.add(QString::fromLatin1(names[k]), QPen(paletteColor(k), 1.2),
+              [k](const sim::SimulationSample& s) { return s.rates_radps[k]; });
+    b.setLabelFormat(QStringLiteral("%.2f"));
+    return b.finish(false);
+}
+
+QImage renderSimulationPlots(const SimulationRun& run, const QSize& size) {
+    QImage image(size, QImage::Format_ARGB32_Premultiplied);
+    image.fill(Qt::white);
+    QGraphicsScene scene(QRectF(QPointF(0, 0), QSizeF(size)));  // owns the charts
+    QChart* charts[] = {makePositionChart(run), makeTrackingErrorChart(run), makeRotorSpeedChart(run),
+                        makeCapacityChart(run)};
+    const double w = size.width() / 2.0, h = size.height() / 2.0;
+    for (int k = 0; k < 4; ++k) {
+        scene.addItem(charts[k]);
+        charts[k]->setGeometry(QRectF((k % 2) * w, (k / 2) * h, w, h));
+    }
+    QPainter painter(&image);
+    painter.setRenderHint(QPainter::Antialiasing);
+    scene.render(&painter, QRectF(QPointF(0, 0), QSizeF(size)), scene.sceneRect());
+    painter.end();
+    return image;
+}
+
+QString simulationMetricsText(const SimulationRun& run) {
+    const sim::SimulationResult& r = run.result;
+    const sim::SimulationMetrics& m = r.metrics;
+    QString text = QStringLiteral("%1: RMS error %2 m, max %3 m, e_R %4 m (%5 waypoints), max tilt %6 deg")
+                       .arg(plannerLabel(run))
+                       .arg(m.rmsPositionError_m, 0, 'f', 3)
+                       .arg(m.maxPositionError_m, 0, 'f', 3)
+                       .arg(m.eR_m, 0, 'f', 3)
+                       .arg(m.errorSamples)
+                       .arg(m.maxTilt_rad * 180.0 / std::numbers::pi, 0, 'f', 1);
+    if (r.crashed)
+        text += QStringLiteral("; CRASHED (%1) at t = %2 s")
+                    .arg(QString::fromLatin1(sim::crashReasonName(r.crashReason)))
+                    .arg(r.crashTime_s, 0, 'f', 3);
+    else
+        text += QStringLiteral("; no crash");
+    for (const sim::FaultSettling& f : m.settling) {
+        text += QStringLiteral("; theta_hat after t = %1 s: ").arg(f.eventTime_s, 0, 'f', 2);
+        text += f.faultedSettled ? QStringLiteral("settled in %1 s").arg(f.faultedSettlingTime_s, 0, 'f', 3)
+                                 : QStringLiteral("not settled");
+    }
+    return text;
+}
+
+}  // namespace mavrisk::widgets
