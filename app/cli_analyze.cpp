@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "app/cli.h"
+#include "app/cli_wrench.h"
 #include "core/actuation.h"
 #include "core/controllability.h"
 #include "core/exports.h"
@@ -16,13 +17,17 @@ namespace mavrisk::cli {
 namespace {
 
 const char* kHelp =
-    "Usage: mavrisk analyze PROJECT [--max-order K] [--fault SPEC]... [--json FILE|-] [--csv FILE|-] [--paper-sign]\n"
+    "Usage: mavrisk analyze PROJECT [--max-order K] [--fault SPEC]... [--wrench 4d|6d] [--json FILE|-] [--csv FILE|-]\n"
+    "                       [--paper-sign]\n"
     "\n"
     "Controllability of hover (u_ref = [m g, 0, 0, 0]) for the healthy case and every fault case,\n"
     "by exact bounded least squares on the actuation matrix (eq. 31), again with yaw released.\n"
     "  --max-order K   all combinations of 1..K failed rotors (default 2, at most the rotor count)\n"
     "  --fault SPEC    only this case (repeatable): rotors from 1, comma-separated, each optionally\n"
     "                  with a remaining capacity: 1,6  3:0.4  M16  healthy\n"
+    "  --wrench 4d|6d  4d: the paper's u = [T, tau_x, tau_y, tau_z]; 6d: u = [T, tau_x, tau_y, tau_z, F_x, F_y]\n"
+    "                  with the lateral forces of tilted rotor axes (docs/wrench-6d.md); default: the\n"
+    "                  project's analysis.wrench, else 4d\n"
     "  --json FILE     JSON (fields in the README); - for standard output\n"
     "  --csv FILE      CSV, one row per case; - for standard output\n"
     "  --paper-sign    print A*Omega - u_ref as the paper's tables do (JSON/CSV always hold eq. 31's e_p)\n"
@@ -45,8 +50,11 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
     long long maxOrder = -1;  // -1: the default, 2 or the rotor count when it has fewer rotors
     bool paperSign = false;
     std::vector<std::string> faultSpecs;
+    std::optional<WrenchModel> wrench;
     for (std::size_t i = 0; i < args.size(); ++i) {
-        if (takeValue(args, i, "--max-order", value)) {
+        if (takeWrenchOption(args, i, wrench)) {
+            continue;
+        } else if (takeValue(args, i, "--max-order", value)) {
             char* end = nullptr;
             errno = 0;
             const long long k = std::strtoll(value.c_str(), &end, 10);
@@ -80,7 +88,8 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
     } else {
         for (const std::string& s : faultSpecs) cases.push_back(parseFaultSpec(s, airframe.rotorCount()));
     }
-    const ControllabilitySettings settings;
+    ControllabilitySettings settings;
+    settings.wrench = chosenWrenchModel(project, wrench);
     const FaultTable table = analyzeFaultTable(airframe, cases, settings);
 
     Outputs outputs(out);
@@ -88,6 +97,10 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
     if (!csvTarget.empty()) outputs.add(csvTarget, faultTableToCsv(table));
     outputs.commit();
     if (!jsonTarget.empty() || !csvTarget.empty()) return kExitOk;
+    if (settings.wrench == WrenchModel::Full6D) {
+        printFaultTable6(out, project, table, settings, paperSign);
+        return kExitOk;
+    }
 
     out << project.name << " (" << airframe.rotorCount() << " rotors, m = " << airframe.mass_kg << " kg, u_ref = ["
         << fmt(airframe.hoverThrust_N(), "%.4f") << " N, 0, 0, 0])\n"
@@ -128,6 +141,7 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
             s.percent(s.stabilizable + s.unstable));
         out << buf;
     }
+    printNeglectedLateralForce(out, airframe, table);
     return kExitOk;
 }
 

@@ -21,6 +21,7 @@ add_library(mavrisk_analysis STATIC
   bvls.cpp
   faults.cpp
   admissible_set.cpp
+  wrench6d.cpp
   sections.cpp
   controllability.cpp
   hull_cgal.cpp

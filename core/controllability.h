@@ -9,6 +9,7 @@
 #include "core/bvls.h"
 #include "core/faults.h"
 #include "core/progress.h"
+#include "core/wrench6d.h"
 
 namespace mavrisk {
 
@@ -32,6 +33,9 @@ struct ControllabilitySettings {
     // octocopter's 1.8e-8.
     double marginTolerance = 1e-9;
     BvlsSettings bvls;
+    // The wrench model (core/wrench6d.h, docs/wrench-6d.md): the paper's 4-D u = [T, tau_x, tau_y, tau_z], or
+    // 6-D with the lateral forces F_x, F_y of tilted rotor axes.
+    WrenchModel wrench = WrenchModel::Planar4D;
 };
 
 // A direction in which hover has (almost) no authority left: the outward unit normal n of a facet of the
@@ -43,12 +47,16 @@ struct WeakDirection {
     double slack = 0;       // offset - n . u_ref: how far hover can move along n
     bool blocked = false;   // slack within the margin tolerance: hover lies on this facet
     bool equality = false;  // the set has no interior: hover can move neither along n nor along -n
+    // 6-D wrench model: the F_x, F_y components of the unit normal [normal; normalLateral] (zero under 4d).
+    Eigen::Vector2d normalLateral = Eigen::Vector2d::Zero();
 };
 // The normal in words: "yaw torque counter-clockwise (seen from above)"; a mixed normal lists every component
 // of at least 0.005 (non-zero at two decimals) with its weight, largest first: "a combination of ... (0.97)
 // and ... (0.24)". +T more thrust, +tau_x roll right side down, +tau_y pitch nose down, +tau_z yaw
 // counter-clockwise seen from above (body x forward, y left, z up).
 std::string describeDirection(const Eigen::Vector4d& normal);
+// The same for a 6-D normal [T, tau_x, tau_y, tau_z, F_x, F_y]: +F_x "forward force", +F_y "leftward force".
+std::string describeDirection(const Eigen::Vector4d& normal, const Eigen::Vector2d& lateral);
 // "cannot add <direction>" when blocked, "cannot add or take away <direction> (set without interior)" for an
 // equality, else "can add at most <slack> N m of <direction>" (N or N m for a single axis) or "can add at most
 // <slack> (N, N m mixed) along <combination>".
@@ -72,8 +80,34 @@ struct HoverAnalysis {
     int facets = 0;        // distinct facets of the admissible set (within its affine hull)
     int setDimension = 0;  // 4 unless the set has no interior
     bool converged = true;
+    // The wrench model of this analysis (ControllabilitySettings::wrench). Under 6d the class, margin, facets,
+    // setDimension and weak directions are those of the 6-D wrench u = [T, tau_x, tau_y, tau_z, F_x, F_y]
+    // (docs/wrench-6d.md); ep, epYawFree and WeakDirection::normal keep its T and torque components and the
+    // *Lateral fields below its F_x, F_y components, so the paper's u means the same in both models.
+    WrenchModel wrench = WrenchModel::Planar4D;
+    Eigen::Vector2d epLateral = Eigen::Vector2d::Zero();         // 6d: [F_x, F_y] of e_p [N]
+    Eigen::Vector2d epYawFreeLateral = Eigen::Vector2d::Zero();  // 6d: [F_x, F_y] of the yaw-free residual [N]
+    // Dimension of the analysed wrench space: 4 under 4d; under 6d 4 plus the lateral directions the
+    // airframe's rotors produce (4 for a planar frame, 6 for a canted hexacopter).
+    int wrenchDimension = 4;
+    // The airframe has a rotor axis with a lateral component (core/wrench6d.h hasTiltedAxes).
+    bool tiltedAxes = false;
+    // The body-frame lateral force [F_x, F_y] [N] the rotors produce at Omega* (sum of b theta a_xy Omega*_i).
+    // Under 4d on a tilted frame this is the force the model neglects (zero for planar frames); Omega* is not
+    // unique beyond 4 rotors, so it is the force of the minimiser found (the one in `omegaSquared`).
+    Eigen::Vector2d lateralForce_N = Eigen::Vector2d::Zero();
+    double lateralForceFraction = 0;  // |lateralForce_N| / (m g)
+    // Tilted axes: the smallest |F_xy| [N] over every Omega with the same wrench A diag(theta) Omega as Omega*
+    // (every hover solution of this model when hover is reachable): a lower bound no allocation avoids. Equal
+    // to |lateralForce_N| when Omega* is unique (4 rotors); by bounded least squares with the 4-D (or, under
+    // 6d, the T/torque) rows weighted 1e6, so within about 1e-9 N.
+    double minimumLateralForce_N = 0;
+    double minimumLateralForceFraction = 0;  // minimumLateralForce_N / (m g)
     // The paper's tables print A Omega* - u_ref (docs/paper-errata.md).
     Eigen::Vector4d epPaperSign() const { return -ep; }
+    // The full residuals: [ep; epLateral] and [epYawFree; epYawFreeLateral] ([T, tau_x, tau_y, F_x, F_y]).
+    Wrench6 ep6() const;
+    Eigen::Matrix<double, 5, 1> epYawFree5() const;
 };
 
 HoverAnalysis analyzeHover(const Airframe& airframe, const FaultCase& fault,
@@ -89,7 +123,9 @@ struct OrderSummary {
 
 struct FaultTable {
     std::vector<HoverAnalysis> cases;
-    std::vector<OrderSummary> summary;  // one per order present, ascending
+    std::vector<OrderSummary> summary;           // one per order present, ascending
+    WrenchModel wrench = WrenchModel::Planar4D;  // the model every case was analysed with
+    bool tiltedAxes = false;                     // the airframe has a tilted rotor axis (hasTiltedAxes)
 };
 
 FaultTable analyzeFaultTable(const Airframe& airframe, const std::vector<FaultCase>& cases,

@@ -79,4 +79,101 @@ CornerHull convexHullOfCorners(const AdmissibleSet& set) {
     return out;
 }
 
+CornerHull6 convexHullOfCorners6(const AdmissibleSet6& set) {
+    using Kernel = CGAL::Epick_d<CGAL::Dynamic_dimension_tag>;
+    using Triangulation = CGAL::Triangulation<Kernel>;
+    using Point = Triangulation::Point;
+
+    const Eigen::Index k = set.generators.cols();
+    if (k > 12)
+        throw ValidationError("hull", "the 6-D corner hull is limited to 12 generators, got " + std::to_string(k));
+    const int D = set.wrenchDimension();
+    // Corner images in the coordinates of W.
+    const Eigen::MatrixXd P = set.basis.transpose() * set.generators;
+    CornerHull6 out;
+    std::vector<Point> points;
+    points.reserve(std::size_t{1} << k);
+    Eigen::VectorXd centroid = Eigen::VectorXd::Zero(D);
+    double scale = 0;
+    for (std::size_t mask = 0; mask < (std::size_t{1} << k); ++mask) {
+        Eigen::VectorXd c = Eigen::VectorXd::Zero(D);
+        for (Eigen::Index i = 0; i < k; ++i)
+            if (mask & (std::size_t{1} << i)) c += P.col(i);
+        centroid += c;
+        scale = std::max(scale, c.norm());
+        points.emplace_back(c.data(), c.data() + D);
+    }
+    centroid /= static_cast<double>(points.size());
+
+    Triangulation t(D);
+    t.insert(points.begin(), points.end());
+    out.dimension = t.current_dimension();
+    if (out.dimension < D) return out;
+
+    std::vector<std::pair<Eigen::VectorXd, double>> merged;
+    for (auto cell = t.full_cells_begin(); cell != t.full_cells_end(); ++cell) {
+        if (!t.is_infinite(cell)) continue;
+        ++out.simplices;
+        std::vector<Eigen::VectorXd> v;
+        for (int i = 0; i <= D; ++i) {
+            const auto vh = cell->vertex(i);
+            if (t.is_infinite(vh)) continue;
+            const Point& p = vh->point();
+            Eigen::VectorXd x(D);
+            for (int c = 0; c < D; ++c) x[c] = p[c];
+            v.push_back(x);
+        }
+        // Normal of the simplex's hyperplane: generalised cross product of its D-1 edges.
+        Eigen::MatrixXd E(D - 1, D);
+        double edgeScale = 1;
+        for (int i = 0; i + 1 < D; ++i) {
+            E.row(i) = (v[i + 1] - v[0]).transpose();
+            edgeScale *= E.row(i).norm();
+        }
+        Eigen::VectorXd normal(D);
+        Eigen::MatrixXd M(D - 1, D - 1);
+        for (int i = 0; i < D; ++i) {
+            for (int c = 0, col = 0; c < D; ++c)
+                if (c != i) M.col(col++) = E.col(c);
+            normal[i] = ((i % 2) ? -1.0 : 1.0) * M.determinant();
+        }
+        if (normal.norm() <= 1e-9 * edgeScale) {  // flat simplex left by rounding
+            ++out.slivers;
+            continue;
+        }
+        normal.normalize();
+        if (normal.dot(v[0] - centroid) < 0) normal = -normal;
+        const double offset = normal.dot(v[0]);
+        bool same = false;
+        for (const auto& [n, e] : merged)
+            same = same || (n.dot(normal) > 1 - 1e-9 && std::abs(e - offset) <= 1e-9 * std::max(1.0, scale));
+        if (!same) merged.push_back({normal, offset});
+    }
+    // With double inputs a degenerate (symmetric) corner cloud leaves flat simplices whose hyperplane only
+    // touches a lower-dimensional face: keep a hyperplane only when the corners on it span D - 1 dimensions.
+    std::vector<Eigen::VectorXd> corners;
+    corners.reserve(points.size());
+    for (const Point& p : points) {
+        Eigen::VectorXd x(D);
+        for (int c = 0; c < D; ++c) x[c] = p[c];
+        corners.push_back(x);
+    }
+    const double onPlane = 1e-9 * std::max(1.0, scale);
+    for (const auto& [n, e] : merged) {
+        std::vector<const Eigen::VectorXd*> on;
+        for (const Eigen::VectorXd& c : corners)
+            if (std::abs(n.dot(c) - e) <= onPlane) on.push_back(&c);
+        Eigen::MatrixXd Dif(D, static_cast<Eigen::Index>(on.size() > 0 ? on.size() - 1 : 0));
+        for (std::size_t i = 1; i < on.size(); ++i) Dif.col(static_cast<Eigen::Index>(i - 1)) = *on[i] - *on[0];
+        Eigen::FullPivLU<Eigen::MatrixXd> lu(Dif);
+        lu.setThreshold(1e-9);
+        if (Dif.cols() == 0 || lu.rank() < D - 1) {
+            ++out.flatFaces;
+            continue;
+        }
+        out.facets.push_back({set.basis * n, e});
+    }
+    return out;
+}
+
 }  // namespace mavrisk

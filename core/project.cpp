@@ -78,7 +78,20 @@ json airframeToJson(const Airframe& a) {
             {"rotors", rotors}};
 }
 
+AnalysisBlock analysisFromJson(const json& j, const std::string& path) {
+    rejectUnknownKeys(j, {"wrench"}, path);
+    AnalysisBlock a;
+    if (j.contains("wrench")) a.wrench = parseWrenchModel(requireString(j, "wrench", path), join(path, "wrench"));
+    return a;
+}
+
+json analysisToJson(const AnalysisBlock& a) { return {{"wrench", wrenchModelName(a.wrench)}}; }
+
 }  // namespace
+
+WrenchModel projectWrenchModel(const Project& project) {
+    return project.analysis ? project.analysis->wrench : WrenchModel::Planar4D;
+}
 
 Project projectFromJsonText(const std::string& text, const std::string& source) {
     const json root = parseJsonText(text, source);
@@ -98,12 +111,14 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
                                                  " is not supported (this build reads version " +
                                                  std::to_string(kProjectFormatVersion) + ")");
         // Blocks of later subsystems (mission, planner, simulation, results) are read here too.
-        rejectUnknownKeys(root,
-                          {"format", "version", "name", "airframe", "mission", "planner", "simulation", "results"}, "");
+        rejectUnknownKeys(
+            root, {"format", "version", "name", "airframe", "analysis", "mission", "planner", "simulation", "results"},
+            "");
         Project p;
         p.name = root.contains("name") ? requireString(root, "name", "") : std::string();
         p.airframe = airframeFromJson(require(root, "airframe", ""), "airframe");
         if (p.name.empty()) p.name = p.airframe.name;
+        if (root.contains("analysis")) p.analysis = analysisFromJson(root.at("analysis"), "analysis");
         if (root.contains("simulation"))
             p.simulation = sim::simulationSetupFromJson(root.at("simulation"), p.airframe.rotorCount(), "simulation");
         if (root.contains("mission")) p.mission = planning::missionFromJson(root.at("mission"), "mission");
@@ -129,6 +144,7 @@ std::string projectToJsonText(const Project& p) {
                  {"version", kProjectFormatVersion},
                  {"name", p.name},
                  {"airframe", airframeToJson(p.airframe)}};
+    if (p.analysis) root["analysis"] = analysisToJson(*p.analysis);
     if (p.simulation) root["simulation"] = sim::simulationSetupToJson(*p.simulation);
     if (p.mission) root["mission"] = planning::missionToJson(*p.mission);
     if (p.planner) root["planner"] = planning::plannerToJson(*p.planner);

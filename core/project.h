@@ -12,10 +12,17 @@
 #include "core/planning/mission_json.h"
 #include "core/progress.h"
 #include "core/sim/simulation_json.h"
+#include "core/wrench6d.h"
 
 namespace mavrisk {
 
 constexpr int kProjectFormatVersion = 1;
+
+// The "analysis" block: settings of the hover analysis (issue 16).
+struct AnalysisBlock {
+    WrenchModel wrench = WrenchModel::Planar4D;  // "wrench": "4d" (the paper's, default) or "6d"
+    bool operator==(const AnalysisBlock&) const = default;
+};
 
 struct Project {
     std::string name;
@@ -23,10 +30,14 @@ struct Project {
     std::optional<sim::SimulationSetup> simulation;  // the "simulation" block (issue 5)
     std::optional<planning::MissionBlock> mission;   // the "mission" block (issue 4)
     std::optional<planning::PlannerBlock> planner;   // the "planner" block (issue 4)
+    std::optional<AnalysisBlock> analysis;           // the "analysis" block (issue 16)
     // The last planner comparison ("results": {"design": ...}); shared because undo snapshots copy
     // projects and the result is immutable once made.
     std::shared_ptr<const planning::StoredDesign> design;
 };
+
+// The wrench model of the project's hover analysis: its analysis block's, "4d" without one.
+WrenchModel projectWrenchModel(const Project& project);
 
 // {"airframe", "mission", "planner"} of a project as written to its file: what a stored design
 // result was computed from. A stored result whose inputs differ from these is stale.

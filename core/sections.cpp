@@ -9,6 +9,7 @@
 
 #include "core/admissible_set.h"
 #include "core/errors.h"
+#include "core/wrench6d.h"
 
 namespace mavrisk {
 
@@ -153,29 +154,40 @@ double thinnestExtent(const std::vector<Eigen::Vector3d>& v, int dims) {
 
 }  // namespace
 
-PolytopeMesh section(const AdmissibleSet& set, const std::vector<int>& fixedAxes, const std::vector<double>& values) {
-    if (fixedAxes.size() != values.size() || fixedAxes.empty() || fixedAxes.size() > 2)
-        throw ValidationError("section", "fix one or two of the four coordinates");
+namespace {
+
+// The section of a set given by its H-representation and generators (rows = ambient coordinates): fix
+// `fixedAxes` at `values`, clip a padded bounding box of the free coordinates with every half-space.
+template <class FacetT, class Generators>
+PolytopeMesh sectionOf(const std::vector<FacetT>& hRepresentation, const Generators& generators,
+                       const char* const* axisNames, int ambient, int minFixed, int maxFixed, const char* howMany,
+                       const std::vector<int>& fixedAxes, const std::vector<double>& values) {
+    if (fixedAxes.size() != values.size() || static_cast<int>(fixedAxes.size()) < minFixed ||
+        static_cast<int>(fixedAxes.size()) > maxFixed)
+        throw ValidationError("section", howMany);
     std::vector<int> freeAxes;
-    for (int a = 0; a < 4; ++a) {
+    for (int a = 0; a < ambient; ++a) {
         const bool fixed = std::find(fixedAxes.begin(), fixedAxes.end(), a) != fixedAxes.end();
         if (!fixed) freeAxes.push_back(a);
     }
     for (int a : fixedAxes)
-        if (a < 0 || a > 3) throw ValidationError("section", "axis " + std::to_string(a) + " is not one of 0..3");
-    if (freeAxes.size() + fixedAxes.size() != 4) throw ValidationError("section", "an axis is fixed twice");
+        if (a < 0 || a > ambient - 1)
+            throw ValidationError("section",
+                                  "axis " + std::to_string(a) + " is not one of 0.." + std::to_string(ambient - 1));
+    if (freeAxes.size() + fixedAxes.size() != static_cast<std::size_t>(ambient))
+        throw ValidationError("section", "an axis is fixed twice");
     const int dims = static_cast<int>(freeAxes.size());
 
     PolytopeMesh empty;
     empty.dimension = -1;
-    for (int a : freeAxes) empty.axes.push_back(kAxisNames[a]);
-    if (set.generators.cols() == 0) return empty;
+    for (int a : freeAxes) empty.axes.push_back(axisNames[a]);
+    if (generators.cols() == 0) return empty;
 
     // Bounding box of the zonotope in the free coordinates, padded.
     Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
     double scale = 0;
     for (int k = 0; k < dims; ++k) {
-        const Eigen::RowVectorXd row = set.generators.row(freeAxes[k]);
+        const Eigen::RowVectorXd row = generators.row(freeAxes[k]);
         lo[k] = row.cwiseMin(0.0).sum();
         hi[k] = row.cwiseMax(0.0).sum();
         scale = std::max(scale, hi[k] - lo[k]);
@@ -186,7 +198,7 @@ PolytopeMesh section(const AdmissibleSet& set, const std::vector<int>& fixedAxes
     const double eps = 1e-11 * std::max(scale, 1e-9);
 
     std::vector<HalfSpace> halfSpaces;
-    for (const Facet& f : set.hRepresentation()) {
+    for (const FacetT& f : hRepresentation) {
         Eigen::Vector3d n = Eigen::Vector3d::Zero();
         for (int k = 0; k < dims; ++k) n[k] = f.normal[freeAxes[k]];
         double offset = f.offset;
@@ -206,6 +218,26 @@ PolytopeMesh section(const AdmissibleSet& set, const std::vector<int>& fixedAxes
     }
     mesh.dimension = thinnestExtent(mesh.vertices, dims) > 1e-7 * scale ? dims : dims - 1;
     return mesh;
+}
+
+const char* kAxisNames6[6] = {"T [N]", "tau_x [N m]", "tau_y [N m]", "tau_z [N m]", "F_x [N]", "F_y [N]"};
+
+}  // namespace
+
+PolytopeMesh section(const AdmissibleSet& set, const std::vector<int>& fixedAxes, const std::vector<double>& values) {
+    return sectionOf(set.hRepresentation(), set.generators, kAxisNames, 4, 1, 2,
+                     "fix one or two of the four coordinates", fixedAxes, values);
+}
+
+PolytopeMesh section6(const AdmissibleSet6& set, const std::vector<int>& fixedAxes, const std::vector<double>& values) {
+    return sectionOf(set.hRepresentation(), set.generators, kAxisNames6, 6, 3, 4,
+                     "fix three or four of the six coordinates", fixedAxes, values);
+}
+
+PolytopeMesh sectionYawFree6(const AdmissibleSet6& set) { return section6(set, {3, 4, 5}, {0.0, 0.0, 0.0}); }
+
+PolytopeMesh sectionHover6(const AdmissibleSet6& set, double thrust_N) {
+    return section6(set, {0, 3, 4, 5}, {thrust_N, 0.0, 0.0, 0.0});
 }
 
 PolytopeMesh sectionYawFree(const AdmissibleSet& set) { return section(set, {3}, {0.0}); }

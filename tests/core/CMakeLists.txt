@@ -15,3 +15,6 @@ mavrisk_add_test(test_cli_exchange SOURCES test_cli_exchange.cpp LIBS mavrisk_co
 add_dependencies(test_cli_exchange mavrisk)
 mavrisk_add_test(test_exchange_ardupilot SOURCES test_exchange_ardupilot.cpp LIBS mavrisk_core LABELS core)
 mavrisk_add_test(test_exchange_sdf SOURCES test_exchange_sdf.cpp LIBS mavrisk_core LABELS core)
+# The 6-D wrench model (issue 16): core checks and the CLI option through the real executable.
+mavrisk_add_test(test_wrench6d SOURCES test_wrench6d.cpp LIBS mavrisk_core LABELS core)
+add_dependencies(test_wrench6d mavrisk)
