@@ -33,6 +33,7 @@
 #include "widgets/airframe/airframe_dialogs.h"
 #include "widgets/airframe/fault_matrix_view.h"
 #include "widgets/airframe/hover_section_view.h"
+#include "widgets/airframe/layout_search_panel.h"
 #include "widgets/airframe/rotor_editor.h"
 #include "widgets/airframe/rotor_layout_view.h"
 #include "widgets/common/version_info.h"
@@ -176,6 +177,8 @@ void MainWindow::createDocks() {
         makeDock(tr("Fault matrix"), QStringLiteral("faultMatrixDock"), faultMatrix_, Qt::BottomDockWidgetArea);
     QDockWidget* undo =
         makeDock(tr("Undo history"), QStringLiteral("undoHistoryDock"), undoView_, Qt::RightDockWidgetArea);
+    layoutSearchPanel_ = new LayoutSearchPanel(document_);
+    makeDock(tr("Layout search"), QStringLiteral("layoutSearchDock"), layoutSearchPanel_, Qt::BottomDockWidgetArea);
     missionEditor_ = new MissionEditor(document_);
     plannerPanel_ = new PlannerPanel(document_);
     pathView_ = new PathView(document_);
@@ -197,10 +200,10 @@ void MainWindow::createDocks() {
 }
 
 void MainWindow::arrangeMissionDocks() {
-    // Bottom: fault matrix | mission | planner comparison | readiness | simulation as tabs;
+    // Bottom: fault matrix | layout search | mission | planner comparison | readiness | simulation as tabs;
     // right: the 3D path beside the admissible set, the undo history beside the hover section.
     QDockWidget* faults = dock(QStringLiteral("faultMatrixDock"));
-    for (const char* name : {"missionDock", "plannerDock", "readinessDock", "simulationDock"})
+    for (const char* name : {"layoutSearchDock", "missionDock", "plannerDock", "readinessDock", "simulationDock"})
         tabifyDockWidget(faults, dock(QString::fromLatin1(name)));
     tabifyDockWidget(dock(QStringLiteral("admissibleSetDock")), dock(QStringLiteral("pathDock")));
     tabifyDockWidget(dock(QStringLiteral("hoverSectionDock")), dock(QStringLiteral("undoHistoryDock")));

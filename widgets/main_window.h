@@ -20,6 +20,7 @@ class AdmissibleSetView;
 class HoverSectionView;
 class MissionEditor;
 class PlannerPanel;
+class LayoutSearchPanel;
 class PathView;
 class ReadinessMapView;
 class SimulationPanel;
@@ -39,6 +40,7 @@ public:
     HoverSectionView* hoverSectionView() const { return hoverView_; }
     MissionEditor* missionEditor() const { return missionEditor_; }
     PlannerPanel* plannerPanel() const { return plannerPanel_; }
+    LayoutSearchPanel* layoutSearchPanel() const { return layoutSearchPanel_; }
     PathView* pathView() const { return pathView_; }
     ReadinessMapView* readinessMap() const { return readinessMap_; }
     SimulationPanel* simulationPanel() const { return simulationPanel_; }
@@ -114,6 +116,7 @@ private:
     HoverSectionView* hoverView_;
     MissionEditor* missionEditor_;
     PlannerPanel* plannerPanel_;
+    LayoutSearchPanel* layoutSearchPanel_;
     PathView* pathView_;
     ReadinessMapView* readinessMap_;
     SimulationPanel* simulationPanel_;

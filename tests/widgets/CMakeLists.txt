@@ -6,6 +6,7 @@ mavrisk_add_test(widgets_fault_matrix SOURCES test_fault_matrix.cpp LIBS mavrisk
 mavrisk_add_test(widgets_set_views SOURCES test_set_views.cpp LIBS mavrisk_widgets GL)
 mavrisk_add_test(widgets_main_window SOURCES test_main_window.cpp LIBS mavrisk_widgets GL)
 mavrisk_add_test(widgets_dialogs SOURCES test_dialogs.cpp LIBS mavrisk_widgets)
+mavrisk_add_test(widgets_layout_search_panel SOURCES test_layout_search_panel.cpp LIBS mavrisk_widgets_airframe)
 
 # Mission studio: mission editor, planner panel, path views, simulation panel, reports.
 mavrisk_add_test(widgets_mission_editor SOURCES test_mission_editor.cpp LIBS mavrisk_widgets)

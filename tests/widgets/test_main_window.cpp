@@ -54,7 +54,8 @@ private slots:
         w.document()->undoStack()->undo();
         QVERIFY(!w.isWindowModified());
         QVERIFY(w.dock("faultMatrixDock") && w.dock("admissibleSetDock") && w.dock("hoverSectionDock") &&
-                w.dock("undoHistoryDock"));
+                w.dock("undoHistoryDock") && w.dock("layoutSearchDock"));
+        QVERIFY(w.layoutSearchPanel());
         w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
     }
 
