@@ -22,7 +22,7 @@ const char* kHelp =
     "Usage: mavrisk search --rotors N [--spins all|balanced|PNPN...[,PPNN...]] [--arm-offset DEG,...]\n"
     "                      [--cant DEG,...] [--dihedral DEG,...] [--arm-length M] [--max-order K]\n"
     "                      [--base PROJECT] [--jobs J] [--json FILE|-] [--csv FILE|-] [--top K]\n"
-    "                      [--write-project FILE|- [--rank R]]\n"
+    "                      [--wrench 4d|6d] [--write-project FILE|- [--rank R]]\n"
     "\n"
     "Every spin string of an N-rotor frame (4..12), one per symmetry class, on a grid of geometries,\n"
     "scored by the hover fault analysis of every fault of order 1..K and ranked: the Pareto front of\n"
@@ -36,6 +36,8 @@ const char* kHelp =
     "  --dihedral DEG    arm rise angles (rotor axis perpendicular to the arm)\n"
     "  --arm-length M    arm length (default: the base's mean rotor distance)\n"
     "  --max-order K     faults of order 1..K (default 2)\n"
+    "  --wrench 4d|6d    the paper's u = [T, tau] (default) or with the lateral forces F_x, F_y of\n"
+    "                    tilted rotors (the same on planar frames)\n"
     "  --base PROJECT    mass, gravity, inertias, b, d, omega_max from this project (default: the paper's\n"
     "                    airframe with N rotors: quad 4, hexa 6, octo 8; else the paper's octocopter)\n"
     "  --jobs J          threads (default: every core); the result does not depend on it\n"
@@ -44,8 +46,8 @@ const char* kHelp =
     "  --top K           rows of the printed table (default 10; 0: all)\n"
     "  --write-project F the layout of rank R (default 1) as a project: the base project (its\n"
     "                    mission, planner and simulation blocks) with this airframe\n"
-    "Without --json/--csv a readable table is printed. The 4-D analysis of the paper is used: for canted\n"
-    "and dihedral frames it leaves the lateral thrust out (see the README).\n";
+    "Without --json/--csv a readable table is printed. With --wrench 4d (the paper's analysis) canted and\n"
+    "dihedral frames are scored without their lateral thrust; --wrench 6d keeps it at zero (README).\n";
 
 long long wholeNumber(const std::string& option, const std::string& value) {
     long long v = 0;
@@ -165,6 +167,8 @@ int runSearch(const Args& args, std::ostream& out, std::ostream&) {
             if (k < 1 || k > search::kMaxRotors)
                 throw ValidationError("--max-order", "must be 1..the rotor count, got " + value);
             settings.maxFaultOrder = static_cast<int>(k);
+        } else if (takeValue(args, i, "--wrench", value)) {
+            settings.controllability.wrench = parseWrenchModel(value, "--wrench");
         } else if (takeValue(args, i, "--base", value)) {
             basePath = value;
         } else if (takeValue(args, i, "--jobs", value)) {
@@ -246,7 +250,8 @@ int runSearch(const Args& args, std::ostream& out, std::ostream&) {
 
     const search::PhysicalParameters& p = settings.physics;
     out << "layout search: " << settings.rotorCount << " rotors, spins " << search::spinSelectionName(settings.spins)
-        << ", faults of order 1.." << settings.maxFaultOrder << "; " << p.baseName << " (m = " << p.mass_kg
+        << ", faults of order 1.." << settings.maxFaultOrder << ", wrench "
+        << wrenchModelName(settings.controllability.wrench) << "; " << p.baseName << " (m = " << p.mass_kg
         << " kg, b = " << p.thrustCoefficient << ", d = " << p.dragCoefficient << ", omega_max = " << p.omegaMax_radps
         << " rad/s, arm " << p.armLength_m << " m)\n"
         << result.candidates.size() << " layouts, " << result.frontSize

@@ -14,9 +14,11 @@
 #include <set>
 #include <thread>
 
+#include "core/actuation.h"
 #include "core/admissible_set.h"
 #include "core/errors.h"
 #include "core/faults.h"
+#include "core/wrench6d.h"
 
 namespace mavrisk::search {
 
@@ -380,14 +382,26 @@ LayoutScores scoreLayout(const Airframe& airframe, int maxFaultOrder, const Cont
         }
     // The largest T with [T, 0, 0, 0] in the healthy set: the set contains 0 (all rotors stopped), so
     // along +T only the facets with a positive thrust component bound it (offset >= 0 for the others).
-    const AdmissibleSet set = computeAdmissibleSet(airframe, airframe.capacities());
-    bool onAxis = true;
-    for (const Eigen::Vector4d& e : set.equalities) onAxis = onAxis && std::abs(e[0]) <= 1e-9;
-    double tMax = onAxis ? std::numeric_limits<double>::infinity() : 0.0;
-    if (onAxis)
-        for (const Facet& f : set.facets)
-            if (f.normal[0] > 1e-12) tMax = std::min(tMax, std::max(0.0, f.offset) / f.normal[0]);
-    s.maxThrust_N = std::isfinite(tMax) ? tMax : 0.0;
+    // Under the 6-D model the lateral forces must be zero too (the set in its wrench space W; the
+    // unactuated lateral directions have no thrust component).
+    double tMax = 0;
+    auto bound = [&](const auto& set) {
+        bool onAxis = true;
+        for (const auto& e : set.equalities) onAxis = onAxis && std::abs(e[0]) <= 1e-9;
+        double t = onAxis ? std::numeric_limits<double>::infinity() : 0.0;
+        if (onAxis)
+            for (const auto& f : set.facets)
+                if (f.normal[0] > 1e-12) t = std::min(t, std::max(0.0, f.offset) / f.normal[0]);
+        return t;
+    };
+    if (settings.wrench == WrenchModel::Full6D)
+        tMax = bound(computeAdmissibleSet6(airframe, airframe.capacities()));
+    else
+        tMax = bound(computeAdmissibleSet(airframe, airframe.capacities()));
+    // A bound within rounding of zero (a facet through the origin) is zero: relative to the thrust of
+    // every rotor at full speed.
+    const double allRotors = actuationMatrix(airframe).row(0).dot(airframe.omegaMaxSquared());
+    s.maxThrust_N = std::isfinite(tMax) && tMax > 1e-9 * allRotors ? tMax : 0.0;
     s.thrustToWeight = s.maxThrust_N / airframe.hoverThrust_N();
     return s;
 }

@@ -32,6 +32,9 @@
 //     dihedral): then Q = diag(1, 1, 1, -1) (only the yaw row changes sign). A tilted axis puts the
 //     drag torque s d a partly into tau_x, tau_y, which a flip changes and no Q undoes, so canted and
 //     dihedral frames do not have it (test_layout_search shows scores that differ).
+// The same operations keep the 6-D wrench model's scores (ControllabilitySettings::wrench, core/wrench6d.h):
+// the lateral force F_xy is a vector, so it turns with R under rotations and mirrors alike, and on frames
+// with vertical axes it is zero.
 // The operations are found from the generated geometry (numerically, to 1e-9 m and 1e-9 in the
 // axes), not assumed: a regular planar frame has the 4n of rotations x mirrors x spin flip, a canted
 // regular frame the 2n of rotations x mirrors, an offset frame half of those. The lexicographically
@@ -93,10 +96,10 @@ struct SearchSettings {
     std::vector<double> armOffsets_deg{0.0};
     std::vector<double> cants_deg{0.0};
     std::vector<double> dihedrals_deg{0.0};
-    PhysicalParameters physics;  // arm length included
-    int maxFaultOrder = 2;       // faults of order 1..K are analysed (1 <= K <= n)
-    int threads = 0;             // 0: every core
-    ControllabilitySettings controllability;
+    PhysicalParameters physics;               // arm length included
+    int maxFaultOrder = 2;                    // faults of order 1..K are analysed (1 <= K <= n)
+    int threads = 0;                          // 0: every core
+    ControllabilitySettings controllability;  // its `wrench` picks the 4-D (paper) or 6-D model
 };
 
 // Throws ValidationError naming the setting and the value ("rotors", "spins[2]", "cants_deg[1]", ...).
@@ -135,7 +138,8 @@ struct LayoutScores {
     double doubleControllableFraction = 0;  // *
     double doubleMarginalFraction = 0;
     double doubleStabilizableFraction = 0;  // *
-    // * The largest pure thrust [T, 0, 0, 0] of the healthy admissible set [N] (0 when none).
+    // * The largest pure thrust [T, 0, 0, 0] of the healthy admissible set [N] (0 when none); under the
+    // 6-D model with zero lateral force too.
     double maxThrust_N = 0;
     double thrustToWeight = 0;
     std::vector<OrderSummary> summary;  // orders 0..K

@@ -92,6 +92,7 @@ nlohmann::json searchResultToJson(const SearchResult& r) {
               {"cants_deg", s.cants_deg},
               {"dihedrals_deg", s.dihedrals_deg},
               {"max_fault_order", s.maxFaultOrder},
+              {"wrench", wrenchModelName(s.controllability.wrench)},
               {"base", p.baseName},
               {"arm_length", p.armLength_m},
               {"mass", p.mass_kg},

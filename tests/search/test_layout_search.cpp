@@ -232,16 +232,22 @@ private slots:
         QTest::addColumn<double>("offset");
         QTest::addColumn<double>("cant");
         QTest::addColumn<double>("dihedral");
-        QTest::newRow("planar") << 0.0 << 0.0 << 0.0;
-        QTest::newRow("cant 20") << 0.0 << 20.0 << 0.0;
-        QTest::newRow("dihedral 10, cant -5") << 0.0 << -5.0 << 10.0;
-        QTest::newRow("offset 15") << 15.0 << 0.0 << 0.0;
+        QTest::addColumn<bool>("sixD");
+        QTest::newRow("planar") << 0.0 << 0.0 << 0.0 << false;
+        QTest::newRow("cant 20") << 0.0 << 20.0 << 0.0 << false;
+        QTest::newRow("dihedral 10, cant -5") << 0.0 << -5.0 << 10.0 << false;
+        QTest::newRow("offset 15") << 15.0 << 0.0 << 0.0 << false;
+        QTest::newRow("6d cant 20") << 0.0 << 20.0 << 0.0 << true;
+        QTest::newRow("6d offset 10, dihedral 8, cant 15") << 10.0 << 15.0 << 8.0 << true;
     }
     void scoresAreEqualInsideEveryClass() {
         // Every one of the 64 hexacopter strings scored on its own: the members of a class agree.
         QFETCH(double, offset);
         QFETCH(double, cant);
         QFETCH(double, dihedral);
+        QFETCH(bool, sixD);
+        ControllabilitySettings model;
+        model.wrench = sixD ? WrenchModel::Full6D : WrenchModel::Planar4D;
         const int n = 6;
         const LayoutGeometry g{offset, cant, dihedral};
         const PhysicalParameters p = defaultPhysicalParameters(n);
@@ -250,11 +256,12 @@ private slots:
         int compared = 0;
         for (unsigned m = 0; m < (1u << n); ++m) {
             const std::string s = allStrings(n, m);
-            const LayoutScores scores = scoreLayout(makeLayoutAirframe(n, s, g, p), 2);
+            const LayoutScores scores = scoreLayout(makeLayoutAirframe(n, s, g, p), 2, model);
             const std::string c = canonicalSpins(s, group);
             auto [it, fresh] = byClass.emplace(c, scores);
             if (!fresh) {
-                QVERIFY2(sameScores(it->second, scores, 1e-12), (s + " vs its class " + c).c_str());
+                // 1e-10: the 6-D facets of two members differ by rounding (about 1e-12 N).
+                QVERIFY2(sameScores(it->second, scores, 1e-10), (s + " vs its class " + c).c_str());
                 ++compared;
             }
         }
@@ -264,8 +271,8 @@ private slots:
         int differ = 0;
         for (unsigned m = 0; m < (1u << n); ++m) {
             const std::string s = allStrings(n, m);
-            differ += !sameScores(scoreLayout(makeLayoutAirframe(n, s, g, p), 2),
-                                  scoreLayout(makeLayoutAirframe(n, complement(s), g, p), 2), 1e-9);
+            differ += !sameScores(scoreLayout(makeLayoutAirframe(n, s, g, p), 2, model),
+                                  scoreLayout(makeLayoutAirframe(n, complement(s), g, p), 2, model), 1e-9);
         }
         if (cant != 0 || dihedral != 0)
             QVERIFY(differ > 0);
@@ -275,14 +282,44 @@ private slots:
 
     void oppositeCantScoresAsTheFlippedString() {
         // Without dihedral, cant -c of a string scores as cant +c of its flip: the lateral drag torque
-        // s d sin(c) e_r changes sign either way, and diag(1, 1, 1, -1) maps the yaw rows onto each other.
+        // s d sin(c) e_r changes sign either way, and diag(1, 1, 1, -1) maps the yaw rows onto each other
+        // (under 6-D with the lateral force, b sin(c) e_r, negated as well).
         const PhysicalParameters p = defaultPhysicalParameters(6);
-        for (unsigned m = 0; m < 64; ++m) {
-            const std::string s = allStrings(6, m);
-            QVERIFY2(sameScores(scoreLayout(makeLayoutAirframe(6, s, {0, -20, 0}, p), 2),
-                                scoreLayout(makeLayoutAirframe(6, complement(s), {0, 20, 0}, p), 2), 1e-12),
-                     s.c_str());
+        for (WrenchModel w : {WrenchModel::Planar4D, WrenchModel::Full6D}) {
+            ControllabilitySettings model;
+            model.wrench = w;
+            for (unsigned m = 0; m < 64; ++m) {
+                const std::string s = allStrings(6, m);
+                QVERIFY2(sameScores(scoreLayout(makeLayoutAirframe(6, s, {0, -20, 0}, p), 2, model),
+                                    scoreLayout(makeLayoutAirframe(6, complement(s), {0, 20, 0}, p), 2, model), 1e-10),
+                         s.c_str());
+            }
         }
+    }
+
+    void sixDimensionalWrench() {
+        SearchSettings s;
+        s.rotorCount = 8;
+        s.physics = defaultPhysicalParameters(8);
+        const SearchResult four = runLayoutSearch(s);
+        s.controllability.wrench = WrenchModel::Full6D;
+        const SearchResult six = runLayoutSearch(s);
+        // Planar frames: no rotor makes a lateral force, the 6-D search is the 4-D one.
+        QCOMPARE(six.ranking, four.ranking);
+        for (std::size_t i = 0; i < six.candidates.size(); ++i)
+            QVERIFY(sameScores(six.candidates[i].scores, four.candidates[i].scores, 1e-12));
+        // Canted hexacopter PNPNPN: the lateral force held at zero changes the scores; the pure thrust is
+        // then 6 b omega_max^2 cos(20 deg) in both models (balanced lateral forces).
+        const PhysicalParameters p = defaultPhysicalParameters(6);
+        ControllabilitySettings model;
+        model.wrench = WrenchModel::Full6D;
+        const Airframe canted = makeLayoutAirframe(6, "PNPNPN", {0, 20, 0}, p);
+        const LayoutScores s4 = scoreLayout(canted, 2), s6 = scoreLayout(canted, 2, model);
+        QVERIFY(!sameScores(s4, s6, 1e-9));
+        const double pure =
+            6 * p.thrustCoefficient * p.omegaMax_radps * p.omegaMax_radps * std::cos(20 * std::numbers::pi / 180);
+        QVERIFY(std::abs(s4.maxThrust_N - pure) < 1e-9);
+        QVERIFY(std::abs(s6.maxThrust_N - pure) < 1e-9);
     }
 
     void papersOctocoptersScoreAsTheirProjects() {

@@ -55,6 +55,7 @@ private slots:
         QCOMPARE(j["format"].toString(), u"mavrisk-layout-search"_s);
         QCOMPARE(j["settings"].toObject()["rotors"].toInt(), 8);
         QCOMPARE(j["settings"].toObject()["base"].toString(), u"Octocopter PPNNPPNN"_s);
+        QCOMPARE(j["settings"].toObject()["wrench"].toString(), u"4d"_s);
         QCOMPARE(j["objectives"].toArray().size(), 5);
         QCOMPARE(j["symmetry"].toArray()[0].toObject()["group_order"].toInt(), 32);
         const QJsonArray candidates = j["candidates"].toArray();
@@ -175,6 +176,7 @@ private slots:
         QTest::newRow("jobs") << QStringList{"--rotors", "4", "--jobs", "0"} << 1 << "--jobs: must be 1..1024";
         QTest::newRow("base missing") << QStringList{"--rotors", "4", "--base", "/no/such/base.json"} << 1
                                       << "/no/such/base.json";
+        QTest::newRow("wrench") << QStringList{"--rotors", "6", "--wrench", "5d"} << 1 << "--wrench: ";
         QTest::newRow("no rotors") << QStringList{"--spins", "all"} << 2 << "--rotors N is required";
         QTest::newRow("unknown option") << QStringList{"--rotors", "4", "--frobnicate"} << 2
                                         << "unknown option '--frobnicate'";
