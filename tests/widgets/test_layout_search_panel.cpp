@@ -66,6 +66,7 @@ private slots:
         panel.setShowAll(true);
         QCOMPARE(panel.table()->rowCount(), int(direct.candidates.size()));
         QVERIFY(testing::savePicture(panel.grab(), QStringLiteral("layout_search_panel.png")));
+        QVERIFY(panel.message().contains(QStringLiteral("4-D analysis")));
 
         // Apply rank 2: one command; the airframe is the engine's candidate.
         const int commands = doc.undoStack()->count();
@@ -83,6 +84,26 @@ private slots:
         QVERIFY(sameAirframe(doc.airframe(), before));
         doc.undoStack()->redo();
         QVERIFY(sameAirframe(doc.airframe(), expected));
+    }
+
+    void sixDimensionalWrenchModel() {
+        Document doc;
+        doc.openFile(testing::projectPath("hexa-pnpnpn.json"));
+        LayoutSearchPanel panel(&doc);
+        panel.setSpins(QStringLiteral("PNPNPN"));
+        panel.setGrids(QStringLiteral("0"), QStringLiteral("20"), QStringLiteral("0"));
+        panel.setWrenchModel(WrenchModel::Full6D);
+        QString problem;
+        QCOMPARE(panel.settings(&problem)->controllability.wrench, WrenchModel::Full6D);
+        QSignalSpy finished(&panel, &LayoutSearchPanel::searchFinished);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 60000);
+        QVERIFY(panel.message().contains(QStringLiteral("6-D wrench")));
+        // The engine's 6-D score of this layout (README: -0.0376, hover lost in a single fault).
+        search::SearchSettings s = *panel.settings(&problem);
+        const search::SearchResult direct = search::runLayoutSearch(s);
+        QCOMPARE(panel.result()->candidates[0].scores.worstSingleMargin, direct.candidates[0].scores.worstSingleMargin);
+        QVERIFY(panel.result()->candidates[0].scores.worstSingleMargin < 0);
     }
 
     void cancelKeepsThePreviousResult() {

@@ -89,6 +89,12 @@ LayoutSearchPanel::LayoutSearchPanel(Document* document, QWidget* parent)
     maxOrder_ = new QSpinBox;
     maxOrder_->setRange(1, search::kMaxRotors);
     maxOrder_->setValue(2);
+    wrench_ = new QComboBox;
+    wrench_->addItem(tr("4-D (the paper's: T, torques)"), static_cast<int>(WrenchModel::Planar4D));
+    wrench_->addItem(tr("6-D (with the lateral forces)"), static_cast<int>(WrenchModel::Full6D));
+    wrench_->setToolTip(
+        tr("6-D keeps the lateral thrust of canted and dihedral rotors at zero too; on planar "
+           "frames both models agree"));
     showAll_ = new QCheckBox(tr("Every layout, not only the Pareto front"));
 
     auto* form = new QFormLayout;
@@ -99,6 +105,7 @@ LayoutSearchPanel::LayoutSearchPanel(Document* document, QWidget* parent)
     form->addRow(tr("Dihedrals [deg]"), dihedrals_);
     form->addRow(tr("Arm length [m]"), armLength_);
     form->addRow(tr("Faults up to order"), maxOrder_);
+    form->addRow(tr("Wrench model"), wrench_);
 
     runButton_ = new QPushButton(tr("Run"));
     cancelButton_ = new QPushButton(tr("Cancel"));
@@ -222,6 +229,9 @@ void LayoutSearchPanel::setGrids(const QString& armOffsets, const QString& cants
 void LayoutSearchPanel::setArmLength(const QString& metres) { armLength_->setText(metres); }
 void LayoutSearchPanel::setMaxFaultOrder(int k) { maxOrder_->setValue(k); }
 void LayoutSearchPanel::setShowAll(bool all) { showAll_->setChecked(all); }
+void LayoutSearchPanel::setWrenchModel(WrenchModel model) {
+    wrench_->setCurrentIndex(wrench_->findData(static_cast<int>(model)));
+}
 QString LayoutSearchPanel::message() const { return message_->text(); }
 bool LayoutSearchPanel::isRunning() const { return job_->isBusy(); }
 
@@ -248,6 +258,7 @@ std::optional<search::SearchSettings> LayoutSearchPanel::settings(QString* messa
     s.cants_deg = *cants;
     s.dihedrals_deg = *dihedrals;
     s.maxFaultOrder = maxOrder_->value();
+    s.controllability.wrench = static_cast<WrenchModel>(wrench_->currentData().toInt());
     try {
         s.physics = search::physicalParametersFrom(document_->airframe());
         s.physics.baseName = document_->project().name;
@@ -302,11 +313,13 @@ void LayoutSearchPanel::onFinished(const JobOutcome<std::shared_ptr<const search
     result_ = *outcome.value;
     progress_->setValue(1000);
     const search::SearchResult& r = *result_;
-    setMessage(tr("%1 layouts in %2 ms, %3 on the Pareto front. Margins in N and N m mixed (eq. 31); the 4-D "
-                  "analysis leaves the lateral thrust of tilted rotors out.")
+    const bool sixD = r.settings.controllability.wrench == WrenchModel::Full6D;
+    setMessage(tr("%1 layouts in %2 ms, %3 on the Pareto front. Margins in N and N m mixed (eq. 31); %4")
                    .arg(r.candidates.size())
                    .arg(outcome.elapsed_ms, 0, 'f', 0)
-                   .arg(r.frontSize));
+                   .arg(r.frontSize)
+                   .arg(sixD ? tr("6-D wrench: lateral forces held at zero.")
+                             : tr("the 4-D analysis leaves the lateral thrust of tilted rotors out.")));
     showResult();
     emit searchFinished();
 }

@@ -1,6 +1,6 @@
 #pragma once
 // Layout search (dock "Layout search", issue 16 item 4): the settings of core/search (rotor count,
-// spin strings, arm-offset / cant / dihedral grids, arm length, fault order) over the project's
+// spin strings, arm-offset / cant / dihedral grids, arm length, fault order, wrench model) over the project's
 // physical parameters; Run / Cancel in a BackgroundJob with progress; the Pareto front (or every
 // layout) as a table and a scatter plot of worst single-fault margin against the double faults kept
 // controllable; Apply replaces the project's airframe with the chosen layout as ONE undoable command
@@ -61,6 +61,8 @@ public:
     void setArmLength(const QString& metres);
     void setMaxFaultOrder(int k);
     void setShowAll(bool all);
+    // The wrench model the layouts are scored with: the paper's 4-D one or with the lateral forces (6-D).
+    void setWrenchModel(WrenchModel model);
 
     // The form as engine settings over the project's physical parameters; nullopt with the message
     // naming the field when unusable.
@@ -107,6 +109,7 @@ private:
     QComboBox* spins_;
     QLineEdit *offsets_, *cants_, *dihedrals_, *armLength_;
     QSpinBox* maxOrder_;
+    QComboBox* wrench_;
     QCheckBox* showAll_;
     QPushButton *runButton_, *cancelButton_, *applyButton_;
     QProgressBar* progress_;
