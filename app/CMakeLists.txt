@@ -28,7 +28,8 @@ add_custom_target(mavrisk_sample_projects ALL
   COMMENT "Copying the sample projects to share/mavrisk/projects")
 install(DIRECTORY "${MAVRISK_PROJECTS_DIR}/" DESTINATION share/mavrisk/projects FILES_MATCHING PATTERN "*.json")
 install(FILES "${PROJECT_SOURCE_DIR}/README.md" "${PROJECT_SOURCE_DIR}/docs/paper-errata.md"
-              "${PROJECT_SOURCE_DIR}/docs/DESIGN.md" DESTINATION share/doc/mavrisk)
+              "${PROJECT_SOURCE_DIR}/docs/DESIGN.md" "${PROJECT_SOURCE_DIR}/docs/wrench-6d.md"
+        DESTINATION share/doc/mavrisk)
 
 if(TARGET mavrisk_widgets AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/studio.cpp")
   add_executable(mavrisk-studio studio_main.cpp studio.cpp cli_report.cpp)

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "app/cli.h"
+#include "app/cli_wrench.h"
 #include "core/errors.h"
 #include "core/flight.h"
 #include "core/planning/design_procedure.h"
@@ -26,7 +27,7 @@ namespace {
 const char* kHelp =
     "Usage: mavrisk report PROJECT -o FILE.pdf|FILE.html [--no-plan]\n"
     "                      [--simulate PLANNER [--fault SPEC@TIME] [--attitude-reference small-angle|exact]]\n"
-    "                      [--tables DIR]\n"
+    "                      [--tables DIR] [--wrench 4d|6d]\n"
     "\n"
     "Writes the project report: airframe (layout, parameters, actuation matrix), fault table up to\n"
     "double faults with its summary, admissible-set pictures (healthy, the worst single fault and the\n"
@@ -36,6 +37,8 @@ const char* kHelp =
     "captioned with units. The format follows the suffix: .html/.htm is one self-contained file\n"
     "(figures embedded as PNG), .pdf is A4 with page numbers. Files are replaced atomically.\n"
     "  -o FILE, --output FILE  the report to write (required)\n"
+    "  --wrench 4d|6d          the fault table's wrench model (default: the project's analysis.wrench, else\n"
+    "                          4d; docs/wrench-6d.md)\n"
     "  --no-plan               without a stored planner comparison in the project, leave the planner\n"
     "                          sections empty (default: run the design procedure with the project's\n"
     "                          planner block, all single faults when it names no modes; ~1-3 s)\n"
@@ -66,8 +69,11 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
     }
     std::string projectPath, output, tables, simulatePlanner, faultSpec, attitude, value;
     bool noPlan = false;
+    std::optional<WrenchModel> wrench;
     for (std::size_t i = 0; i < args.size(); ++i) {
-        if (takeValue(args, i, "-o", value) || takeValue(args, i, "--output", value))
+        if (takeWrenchOption(args, i, wrench))
+            continue;
+        else if (takeValue(args, i, "-o", value) || takeValue(args, i, "--output", value))
             output = value;
         else if (args[i] == "--no-plan")
             noPlan = true;
@@ -91,6 +97,7 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
 
     checkOutputTargets({projectPath}, {{"-o", output}});
     Project project = loadProject(projectPath);
+    if (wrench) project.analysis = AnalysisBlock{*wrench};
     const int rotors = project.airframe.rotorCount();
     // Parse the fault before any long work: "3:0.4@8.5" is rotor 3 at 40 % from 8.5 s (core/faults.h).
     std::optional<std::pair<FaultCase, double>> fault;

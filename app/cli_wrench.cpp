@@ -20,8 +20,9 @@ std::string fmt(double v, const char* f = "%8.4f") {
     return buf;
 }
 
-// The CGAL cross-check of `hull --wrench 6d` runs up to this many generators (2^10 corners in 6-D).
-constexpr Eigen::Index kMaxHull6Generators = 10;
+// The CGAL cross-check of `hull --wrench 6d` runs up to this many generators (2^8 corners in 6-D: about 11 s for a
+// symmetric canted octocopter).
+constexpr Eigen::Index kMaxHull6Generators = 8;
 
 }  // namespace
 

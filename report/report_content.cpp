@@ -204,6 +204,58 @@ void airframeSection(Builder& b, const Airframe& a) {
 
 QString classLabel(HoverClass c) { return QString::fromLatin1(hoverClassName(c)); }
 
+// The wrench model of the fault table (docs/wrench-6d.md): under 6d what is analysed, under 4d on a frame
+// with tilted axes the lateral force the model neglects at the hover solution.
+void wrenchModelParagraph(Builder& b, const Airframe& a, const FaultTable& table) {
+    if (table.cases.empty()) return;
+    const HoverAnalysis& healthy = table.cases.front();
+    if (table.wrench == WrenchModel::Full6D) {
+        b.para(QStringLiteral(
+                   "<b>Wrench model: 6-D.</b> The analysis uses u = [T, τx, τy, τz, Fx, Fy] with u_ref = [m g, 0, 0, "
+                   "0, 0, 0]: hover must also hold the body-frame lateral forces of the rotors at zero. Classes, "
+                   "margins and facets are those of the admissible set in the wrench space the rotors actuate "
+                   "(dimension %1 here; a lateral direction no rotor produces is left to attitude as in the "
+                   "paper's model), and the yaw-free test keeps the lateral rows. e_p lists its lateral "
+                   "components e_Fx, e_Fy in the fault table. The pictures of Section 3 show the 4-D set.")
+                   .arg(healthy.wrenchDimension));
+        b.content.summary << QStringLiteral(
+                                 "<b>Wrench model:</b> 6-D (lateral forces held at zero; wrench space of "
+                                 "dimension %1).")
+                                 .arg(healthy.wrenchDimension);
+        return;
+    }
+    if (!table.tiltedAxes) return;
+    const HoverAnalysis* largest = &healthy;
+    for (const HoverAnalysis& h : table.cases)
+        if (h.lateralForce_N.norm() > largest->lateralForce_N.norm()) largest = &h;
+    QString text = QStringLiteral(
+                       "<b>Neglected lateral force.</b> Some rotor axes are tilted, and the 4-D model (the paper's u "
+                       "= [T, τx, τy, τz]) leaves out their lateral thrust. At the hover solution Ω* of the healthy "
+                       "case the rotors push |F_xy| = %1 N sideways (%2 % of m g = %3 N)")
+                       .arg(fx(healthy.lateralForce_N.norm(), 4))
+                       .arg(fx(100 * healthy.lateralForceFraction, 2))
+                       .arg(fx(a.hoverThrust_N(), 3));
+    if (a.rotorCount() > 4)
+        text += QStringLiteral(
+                    "; Ω* is not unique beyond 4 rotors, and the smallest over all hover solutions is %1 N "
+                    "(%2 %)")
+                    .arg(fx(healthy.minimumLateralForce_N, 4))
+                    .arg(fx(100 * healthy.minimumLateralForceFraction, 2));
+    if (largest != &healthy)
+        text += QStringLiteral("; the largest over the cases of the table is %1 N (%2)")
+                    .arg(fx(largest->lateralForce_N.norm(), 4))
+                    .arg(QString::fromStdString(largest->fault.name()));
+    text += QStringLiteral(
+        ". The 6-D wrench model (project analysis block <code>\"wrench\": \"6d\"</code>) requires "
+        "F_x = F_y = 0.");
+    b.para(text);
+    b.content.summary << QStringLiteral(
+                             "<b>Neglected lateral force</b> (tilted axes, 4-D model): %1 N (%2 % of m g) "
+                             "at the healthy hover solution.")
+                             .arg(fx(healthy.lateralForce_N.norm(), 4))
+                             .arg(fx(100 * healthy.lateralForceFraction, 2));
+}
+
 void faultSection(Builder& b, const Airframe& a, const FaultTable& table, const ControllabilitySettings& settings) {
     b.heading(headings()[1]);
     const int maxOrder = table.summary.empty() ? 0 : table.summary.back().order;
@@ -221,6 +273,7 @@ void faultSection(Builder& b, const Airframe& a, const FaultTable& table, const 
                "−e_p).")
                .arg(maxOrder)
                .arg(settings.marginTolerance * std::max(1.0, hoverWrench(a).norm()), 0, 'g', 2));
+    wrenchModelParagraph(b, a, table);
     ReportTable summary{
         QStringLiteral("fault_summary"),
         QStringLiteral("Summary per fault order: counts and percentages of the cases of that order."),
@@ -263,12 +316,19 @@ void faultSection(Builder& b, const Airframe& a, const FaultTable& table, const 
         {QStringLiteral("fault"), QStringLiteral("order"), QStringLiteral("class"), QStringLiteral("margin [N | N m]"),
          QStringLiteral("facets"), QStringLiteral("e_T [N]"), QStringLiteral("e_τx [N m]"),
          QStringLiteral("e_τy [N m]"), QStringLiteral("e_τz [N m]"), QStringLiteral("paper class")}};
+    const bool sixD = table.wrench == WrenchModel::Full6D;
+    if (sixD) {
+        cases.columns.insert(9, QStringLiteral("e_Fx [N]"));
+        cases.columns.insert(10, QStringLiteral("e_Fy [N]"));
+    }
     for (const HoverAnalysis& h : table.cases) {
         const QColor bg = style::classBackground(h.hoverClass);
         std::vector<ReportCell> row = {cell(QString::fromStdString(h.fault.name())), intCell(h.fault.order()),
                                        cell(classLabel(h.hoverClass)),
                                        num(h.margin, h.margin == 0 ? "0" : fx(h.margin, 4)), intCell(h.facets)};
         for (int k = 0; k < 4; ++k) row.push_back(fixedCell(h.ep[k], 4));
+        if (sixD)
+            for (int k = 0; k < 2; ++k) row.push_back(fixedCell(h.epLateral[k], 4));
         row.push_back(cell(classLabel(h.paperClass)));
         for (ReportCell& c : row) c.background = bg;
         cases.rows.push_back(row);
@@ -969,7 +1029,8 @@ ReportContent buildProjectReport(const Project& project, const SimulationRun* si
     b.content.version = QStringLiteral(MAVRISK_VERSION);
 
     airframeSection(b, a);
-    const ControllabilitySettings settings;
+    ControllabilitySettings settings;
+    settings.wrench = projectWrenchModel(project);
     const FaultTable table =
         analyzeFaultTable(a, enumerateFaultCases(a.rotorCount(), std::min(2, a.rotorCount())), settings);
     faultSection(b, a, table, settings);

@@ -107,6 +107,7 @@ void Document::replaceProject(const Project& project, const QString& path) {
     emit missionChanged();
     emit plannerSettingsChanged();
     emit designChanged();
+    emit wrenchModelChanged();
     emit currentTimeChanged(currentTime_s_);
     emit selectedPlannerChanged(selectedPlanner_);
     emit simulationChanged();
@@ -128,6 +129,7 @@ void Document::applyProjectState(const Project& state) {
     const bool missionDiffers = missionJson(state) != missionJson(project_);
     const bool plannerDiffers = plannerJson(state) != plannerJson(project_);
     const bool designDiffers = state.design != project_.design;
+    const bool wrenchDiffers = projectWrenchModel(state) != projectWrenchModel(project_);
     project_ = state;
     emit projectChanged();
     if (missionDiffers) emit missionChanged();
@@ -151,7 +153,8 @@ void Document::applyProjectState(const Project& state) {
             emit currentFaultChanged();
         }
     }
-    if (airframeDiffers) {
+    if (wrenchDiffers) emit wrenchModelChanged();
+    if (airframeDiffers || wrenchDiffers) {
         scheduleFaultTable();
         scheduleSections();
     }
@@ -269,6 +272,14 @@ QString Document::clearDesign() {
     return push(p, tr("Clear planner results"));
 }
 
+QString Document::setWrenchModel(WrenchModel model) {
+    if (model == wrenchModel()) return {};
+    Project p = project_;
+    p.analysis = AnalysisBlock{model};
+    return push(p, model == WrenchModel::Full6D ? tr("Wrench model 6-D (lateral forces)")
+                                                : tr("Wrench model 4-D (the paper's)"));
+}
+
 planning::MissionBlock Document::missionOrDefault() const { return projectMission(project_); }
 
 planning::PlannerBlock Document::plannerOrDefault() const {
@@ -322,18 +333,23 @@ bool Document::isRotorFailedInCurrentFault(int rotor) const {
 bool Document::analysisIsCurrent() const {
     return faultTable_ && sections_ && !tableJob_->isBusy() && !sectionJob_->isBusy() &&
            sameAirframe(faultTable_->airframe, airframe()) && faultTable_->maxOrder == maxFaultOrder_ &&
+           faultTable_->wrench == wrenchModel() && sections_->wrench == wrenchModel() &&
            sameAirframe(sections_->airframe, airframe()) && sameFault(sections_->fault, currentFault_);
 }
 
 void Document::scheduleFaultTable() {
     const Airframe snapshot = airframe();
     const int order = std::min(maxFaultOrder_, snapshot.rotorCount());
-    tableJob_->submit([snapshot, order](ProgressSink& progress) -> std::shared_ptr<const FaultTableResult> {
+    const WrenchModel wrench = wrenchModel();
+    tableJob_->submit([snapshot, order, wrench](ProgressSink& progress) -> std::shared_ptr<const FaultTableResult> {
         auto result = std::make_shared<FaultTableResult>();
         result->airframe = snapshot;
         result->maxOrder = order;
+        result->wrench = wrench;
         const std::vector<FaultCase> cases = enumerateFaultCases(snapshot.rotorCount(), order);
-        result->table = analyzeFaultTable(snapshot, cases, ControllabilitySettings{}, &progress);
+        ControllabilitySettings settings;
+        settings.wrench = wrench;
+        result->table = analyzeFaultTable(snapshot, cases, settings, &progress);
         return std::shared_ptr<const FaultTableResult>(result);
     });
 }
@@ -341,10 +357,12 @@ void Document::scheduleFaultTable() {
 void Document::scheduleSections() {
     const Airframe snapshot = airframe();
     const FaultCase fault = currentFault_;
-    sectionJob_->submit([snapshot, fault](ProgressSink& progress) -> std::shared_ptr<const SectionResult> {
+    const WrenchModel wrench = wrenchModel();
+    sectionJob_->submit([snapshot, fault, wrench](ProgressSink& progress) -> std::shared_ptr<const SectionResult> {
         auto result = std::make_shared<SectionResult>();
         result->airframe = snapshot;
         result->fault = fault;
+        result->wrench = wrench;
         result->hoverThrust_N = snapshot.hoverThrust_N();
         const Eigen::VectorXd base = snapshot.capacities();
         result->healthySet = computeAdmissibleSet(snapshot, base);
@@ -352,12 +370,26 @@ void Document::scheduleSections() {
         result->faultSet =
             fault.order() == 0 ? result->healthySet : computeAdmissibleSet(snapshot, fault.capacity(base));
         throwIfCancelled(&progress);
-        result->healthyYawFree = sectionYawFree(result->healthySet);
-        result->faultYawFree = sectionYawFree(result->faultSet);
-        result->healthyHover = sectionHover(result->healthySet, result->hoverThrust_N);
-        result->faultHover = sectionHover(result->faultSet, result->hoverThrust_N);
+        ControllabilitySettings settings;
+        settings.wrench = wrench;
+        if (wrench == WrenchModel::Full6D) {
+            // The same pictures with F_x = F_y = 0 held (on a planar frame they are the 4-D ones).
+            const AdmissibleSet6 healthy6 = computeAdmissibleSet6(snapshot, base);
+            const AdmissibleSet6 fault6 =
+                fault.order() == 0 ? healthy6 : computeAdmissibleSet6(snapshot, fault.capacity(base));
+            throwIfCancelled(&progress);
+            result->healthyYawFree = sectionYawFree6(healthy6);
+            result->faultYawFree = sectionYawFree6(fault6);
+            result->healthyHover = sectionHover6(healthy6, result->hoverThrust_N);
+            result->faultHover = sectionHover6(fault6, result->hoverThrust_N);
+        } else {
+            result->healthyYawFree = sectionYawFree(result->healthySet);
+            result->faultYawFree = sectionYawFree(result->faultSet);
+            result->healthyHover = sectionHover(result->healthySet, result->hoverThrust_N);
+            result->faultHover = sectionHover(result->faultSet, result->hoverThrust_N);
+        }
         throwIfCancelled(&progress);
-        result->hover = analyzeHover(snapshot, fault);
+        result->hover = analyzeHover(snapshot, fault, settings);
         return std::shared_ptr<const SectionResult>(result);
     });
 }

@@ -27,6 +27,7 @@ struct SectionResult;
 struct FaultTableResult {
     Airframe airframe;  // the state that was analysed
     int maxOrder = 2;
+    WrenchModel wrench = WrenchModel::Planar4D;  // the model it was analysed with
     FaultTable table;
     double elapsed_ms = 0;
 };
@@ -34,6 +35,9 @@ struct FaultTableResult {
 struct SectionResult {
     Airframe airframe;
     FaultCase fault;
+    // Under 6d the meshes are sections of the 6-D sets with F_x = F_y = 0 (docs/wrench-6d.md) and `hover` is
+    // the 6-D analysis; healthySet / faultSet stay the 4-D sets.
+    WrenchModel wrench = WrenchModel::Planar4D;
     AdmissibleSet healthySet, faultSet;
     PolytopeMesh healthyYawFree, faultYawFree;  // tau_z = 0, coordinates (T, tau_x, tau_y)
     PolytopeMesh healthyHover, faultHover;      // T = m g, tau_z = 0, coordinates (tau_x, tau_y)
@@ -88,6 +92,9 @@ public:
     // The planner comparison is part of the project: storing or clearing it is undoable.
     QString setDesign(std::shared_ptr<const planning::StoredDesign> design, const QString& text);
     QString clearDesign();
+    // The hover analysis's wrench model (the project's analysis block): undoable like every project edit.
+    WrenchModel wrenchModel() const { return projectWrenchModel(project_); }
+    QString setWrenchModel(WrenchModel model);
     // The project's mission, or the paper's Viviani mission when it has none (what the planner runs).
     planning::MissionBlock missionOrDefault() const;
     planning::PlannerBlock plannerOrDefault() const;
@@ -133,6 +140,7 @@ signals:
     void missionChanged();          // the mission block changed (edit, undo, open)
     void plannerSettingsChanged();  // the planner block changed
     void designChanged();           // the stored planner comparison was set, cleared or restored
+    void wrenchModelChanged();      // the analysis block's wrench model changed (edit, undo, open)
     void currentTimeChanged(double t_s);
     void selectedPlannerChanged(const QString& name);
     void simulationChanged();

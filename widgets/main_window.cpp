@@ -1,6 +1,7 @@
 #include "widgets/main_window.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDialog>
@@ -326,6 +327,27 @@ void MainWindow::createActions() {
     }
     analysis->addAction(tr("Show healthy case"), this, [this] { document_->setCurrentFault(FaultCase{}); })
         ->setShortcut(QKeySequence(tr("Ctrl+0")));
+    // The wrench model is part of the project (its analysis block): choosing it is an undoable edit.
+    analysis->addSeparator();
+    QMenu* wrench = analysis->addMenu(tr("&Wrench model"));
+    auto* wrenchGroup = new QActionGroup(this);
+    wrench4d_ = wrench->addAction(tr("&4-D: [T, τx, τy, τz] (the paper's)"), this,
+                                  [this] { document_->setWrenchModel(WrenchModel::Planar4D); });
+    wrench6d_ = wrench->addAction(tr("&6-D: with the lateral forces Fx, Fy of tilted rotors"), this,
+                                  [this] { document_->setWrenchModel(WrenchModel::Full6D); });
+    for (QAction* a : {wrench4d_, wrench6d_}) {
+        a->setCheckable(true);
+        wrenchGroup->addAction(a);
+    }
+    wrench4d_->setToolTip(tr("Hover analysis of u = [T, τx, τy, τz] (eq. 31); lateral forces are left out"));
+    wrench6d_->setToolTip(
+        tr("Hover analysis of u = [T, τx, τy, τz, Fx, Fy] with Fx = Fy = 0 required "
+           "(docs/wrench-6d.md); the same as 4-D on a planar frame"));
+    auto syncWrench = [this] {
+        (document_->wrenchModel() == WrenchModel::Full6D ? wrench6d_ : wrench4d_)->setChecked(true);
+    };
+    syncWrench();
+    connect(document_, &Document::wrenchModelChanged, this, syncWrench);
 
     viewMenu_ = menuBar()->addMenu(tr("&View"));
     for (QDockWidget* d : findChildren<QDockWidget*>()) viewMenu_->addAction(d->toggleViewAction());

@@ -6,6 +6,8 @@
 #include <QMessageBox>
 #include <functional>
 
+#include "core/wrench6d.h"
+
 class QLabel;
 class QMenu;
 class QUndoView;
@@ -73,6 +75,9 @@ public:
     // The same docks with the mission views in front and the bottom docks given most of the height.
     void showMissionLayout();
 
+    // Analysis > Wrench model: the 4-D (paper's) and 6-D actions (tests trigger them).
+    QAction* wrenchModelAction(WrenchModel model) const { return model == WrenchModel::Full6D ? wrench6d_ : wrench4d_; }
+
     // The last error or warning shown to the user (tests read it; boxes are non-modal).
     QString lastMessage() const { return lastMessage_; }
     // Replaces the "save changes?" question (tests); returns Save, Discard or Cancel.
@@ -121,6 +126,8 @@ private:
     ReadinessMapView* readinessMap_;
     SimulationPanel* simulationPanel_;
     QUndoView* undoView_;
+    QAction* wrench4d_ = nullptr;  // Analysis > Wrench model (exclusive, mirrors the project's block)
+    QAction* wrench6d_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     QMenu* viewMenu_ = nullptr;
     QLabel* statusSummary_;

@@ -176,6 +176,61 @@ private slots:
         QCOMPARE(static_cast<int>(doc.faultTable()->table.cases.size()), 1 + 8 + 28 + 56);
     }
 
+    void wrenchModelIsAnUndoableProjectEdit() {
+        // The canted hexacopter of docs/wrench-6d.md: 4-D by default, 6-D through the document's command.
+        Document doc;
+        doc.openFile(QStringLiteral(MAVRISK_SOURCE_DIR "/tests/core/data/wrench6d/hexa-cant30.json"));
+        QVERIFY(waitForAnalysis(doc));
+        QCOMPARE(doc.wrenchModel(), WrenchModel::Planar4D);
+        QCOMPARE(doc.faultTable()->wrench, WrenchModel::Planar4D);
+        QVERIFY(doc.faultTable()->table.tiltedAxes);
+        QVERIFY(doc.faultTable()->table.cases[0].lateralForce_N.norm() >= 0);
+        QSignalSpy changed(&doc, &Document::wrenchModelChanged);
+        QVERIFY(doc.setWrenchModel(WrenchModel::Full6D).isEmpty());
+        QCOMPARE(changed.count(), 1);
+        QCOMPARE(doc.undoStack()->count(), 1);
+        QVERIFY(doc.isModified());
+        QVERIFY(doc.project().analysis && doc.project().analysis->wrench == WrenchModel::Full6D);
+        QVERIFY(!doc.analysisIsCurrent() || doc.faultTable()->wrench == WrenchModel::Full6D);
+        QVERIFY(waitForAnalysis(doc));
+        QCOMPARE(doc.faultTable()->wrench, WrenchModel::Full6D);
+        ControllabilitySettings six;
+        six.wrench = WrenchModel::Full6D;
+        const FaultTable expected = analyzeFaultTable(doc.airframe(), enumerateFaultCases(6, 2), six);
+        const FaultTable& shown = doc.faultTable()->table;
+        QCOMPARE(shown.cases.size(), expected.cases.size());
+        for (std::size_t i = 0; i < expected.cases.size(); ++i) {
+            QCOMPARE(shown.cases[i].hoverClass, expected.cases[i].hoverClass);
+            QCOMPARE(shown.cases[i].margin, expected.cases[i].margin);
+            QVERIFY(shown.cases[i].ep6() == expected.cases[i].ep6());
+        }
+        QCOMPARE(shown.cases[0].hoverClass, HoverClass::Controllable);
+        QCOMPARE(shown.cases[0].wrenchDimension, 6);
+        // The section pictures hold F_x = F_y = 0.
+        QCOMPARE(doc.sections()->wrench, WrenchModel::Full6D);
+        QCOMPARE(doc.sections()->hover.wrench, WrenchModel::Full6D);
+        const AdmissibleSet6 healthy6 = computeAdmissibleSet6(doc.airframe(), doc.airframe().capacities());
+        QCOMPARE(doc.sections()->healthyYawFree.vertices.size(), sectionYawFree6(healthy6).vertices.size());
+        // Choosing the same model again is no edit; undo and redo restore the project bit for bit.
+        QVERIFY(doc.setWrenchModel(WrenchModel::Full6D).isEmpty());
+        QCOMPARE(doc.undoStack()->count(), 1);
+        doc.undoStack()->undo();
+        QCOMPARE(changed.count(), 2);
+        QVERIFY(!doc.project().analysis);
+        QVERIFY(waitForAnalysis(doc));
+        QCOMPARE(doc.faultTable()->wrench, WrenchModel::Planar4D);
+        doc.undoStack()->redo();
+        QVERIFY(waitForAnalysis(doc));
+        QCOMPARE(doc.faultTable()->wrench, WrenchModel::Full6D);
+        // Saved with the project.
+        QTemporaryDir dir;
+        const QString path = dir.filePath("canted.json");
+        doc.saveAs(path);
+        Document other;
+        other.openFile(path);
+        QCOMPARE(other.wrenchModel(), WrenchModel::Full6D);
+    }
+
     void latestResultWinsUnderRapidEdits() {
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));

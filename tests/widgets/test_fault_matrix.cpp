@@ -219,6 +219,25 @@ private slots:
                  qPrintable(QString("%1 arrow pixels right of centre, %2 left").arg(right).arg(left)));
         QVERIFY(image.save(QDir::temp().filePath("mavrisk-hover-section-marginal.png")));
     }
+
+    void wrenchNoteOnTiltedFrames() {
+        // A planar frame under 4d has no note; a quadcopter whose axes lean 10 deg forward says how large
+        // the neglected lateral force is (m g tan 10 deg = 17.6 % of m g); under 6d the note names the space.
+        QVERIFY(view_->model()->wrenchNote().isEmpty());
+        Document doc;
+        doc.openFile(QStringLiteral(MAVRISK_SOURCE_DIR "/tests/core/data/wrench6d/quad-tilt10.json"));
+        FaultMatrixView view(&doc);
+        QVERIFY(waitForAnalysis(doc));
+        const QString note = view.model()->wrenchNote();
+        QVERIFY2(note.contains("neglects") && note.contains("17.6 % of m g"), qPrintable(note));
+        QVERIFY2(view.summaryLabel()->text().contains(note), qPrintable(view.summaryLabel()->text()));
+        const QString tip =
+            view.model()->data(view.model()->index(0, FaultTableModel::Class), Qt::ToolTipRole).toString();
+        QVERIFY2(tip.contains("Neglected lateral force"), qPrintable(tip));
+        QVERIFY(doc.setWrenchModel(WrenchModel::Full6D).isEmpty());
+        QVERIFY(waitForAnalysis(doc));
+        QVERIFY2(view.model()->wrenchNote().contains("dimension 5"), qPrintable(view.model()->wrenchNote()));
+    }
 };
 
 QTEST_MAIN(TestFaultMatrix)

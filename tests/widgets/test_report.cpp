@@ -107,6 +107,7 @@ private slots:
     void cliWithoutDisplay();
     void badPaths();
     void studioExport();
+    void wrenchModel();
 };
 
 void TestReport::everyProject_data() {
@@ -430,6 +431,39 @@ void TestReport::studioExport() {
              qPrintable(csv));
     QVERIFY(!w.exportReport(dir.filePath(QStringLiteral("studio.docx"))));  // refused with a message
     QVERIFY(!QFile::exists(dir.filePath(QStringLiteral("studio.docx"))));
+}
+
+void TestReport::wrenchModel() {
+    // A quadcopter whose axes lean 10 deg forward: under 4d the report says how large the neglected lateral
+    // force is (m g tan 10 deg, 17.63 % of m g); under 6d it says so and lists e_Fx, e_Fy.
+    Project project = loadProject(MAVRISK_SOURCE_DIR "/tests/core/data/wrench6d/quad-tilt10.json");
+    ReportOptions options;
+    options.glFigures = false;
+    ReportContent content = buildProjectReport(project, nullptr, options);
+    QString text = plainText(reportHtml(content, true));
+    QVERIFY2(
+        text.contains(QStringLiteral("Neglected lateral force")) && text.contains(QStringLiteral("17.63 % of m g")),
+        qPrintable(text.left(3000)));
+    const ReportTable* cases = findTable(content, QStringLiteral("fault_table"));
+    QVERIFY(cases && !cases->columns.contains(QStringLiteral("e_Fx [N]")));
+    project.analysis = AnalysisBlock{WrenchModel::Full6D};
+    content = buildProjectReport(project, nullptr, options);
+    text = plainText(reportHtml(content, true));
+    QVERIFY(text.contains(QStringLiteral("Wrench model: 6-D")));
+    QVERIFY(!text.contains(QStringLiteral("Neglected lateral force")));
+    cases = findTable(content, QStringLiteral("fault_table"));
+    QVERIFY(cases);
+    QCOMPARE(cases->columns.indexOf(QStringLiteral("e_Fx [N]")), 9);
+    QCOMPARE(cases->columns.size(), cases->rows.front().size());
+    // Healthy: hover unreachable with F_x = 0; e_Fx = -m g sin(alpha) cos(alpha).
+    const double alpha = 10 * M_PI / 180;
+    QVERIFY(std::abs(*cases->rows.front()[9].value +
+                     project.airframe.hoverThrust_N() * std::sin(alpha) * std::cos(alpha)) < 1e-9);
+    // A planar frame under 4d gets neither paragraph.
+    content = buildProjectReport(loadProject(testing::projectPath("quad-pnpn.json").toStdString()), nullptr, options);
+    text = plainText(reportHtml(content, true));
+    QVERIFY(!text.contains(QStringLiteral("Neglected lateral force")) &&
+            !text.contains(QStringLiteral("Wrench model")));
 }
 
 QTEST_MAIN(TestReport)

@@ -151,6 +151,8 @@ void FaultMatrixView::updateSummary() {
     const QStringList lines = model_->summaryLines();
     const auto& result = document_->faultTable();
     QString text = lines.join(QLatin1Char('\n'));
+    const QString note = model_->wrenchNote();
+    if (!note.isEmpty()) text += QLatin1Char('\n') + note;
     if (result)
         text += tr("\nAnalysed %1 case(s) in %2 ms").arg(result->table.cases.size()).arg(result->elapsed_ms, 0, 'f', 1);
     summary_->setText(text);

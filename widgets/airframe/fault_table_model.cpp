@@ -16,18 +16,36 @@ QString fixed(double v, int decimals = 4) { return QString::number(cleaned(v), '
 
 QString weakDirectionText(const HoverAnalysis& h) {
     if (h.weakDirections.empty()) return {};
+    const bool sixD = h.wrench == WrenchModel::Full6D;
+    const QString axes = sixD ? QStringLiteral("[T, τx, τy, τz, Fx, Fy]") : QStringLiteral("[T, τx, τy, τz]");
     QString text = h.hoverClass == HoverClass::Marginal
-                       ? FaultTableModel::tr("\nHover is on the boundary; weak direction(s), n in [T, τx, τy, τz]:")
-                       : FaultTableModel::tr("\nLeast authority (nearest facet), n in [T, τx, τy, τz]:");
-    for (const WeakDirection& w : h.weakDirections)
-        text += QStringLiteral("\n  n = [%1, %2, %3, %4] (N, N m): %5")
-                    .arg(w.normal[0], 0, 'f', 3)
-                    .arg(w.normal[1], 0, 'f', 3)
-                    .arg(w.normal[2], 0, 'f', 3)
-                    .arg(w.normal[3], 0, 'f', 3)
-                    .arg(QString::fromStdString(describeWeakDirection(w)));
+                       ? FaultTableModel::tr("\nHover is on the boundary; weak direction(s), n in %1:").arg(axes)
+                       : FaultTableModel::tr("\nLeast authority (nearest facet), n in %1:").arg(axes);
+    for (const WeakDirection& w : h.weakDirections) {
+        QString n = QStringLiteral("%1, %2, %3, %4")
+                        .arg(w.normal[0], 0, 'f', 3)
+                        .arg(w.normal[1], 0, 'f', 3)
+                        .arg(w.normal[2], 0, 'f', 3)
+                        .arg(w.normal[3], 0, 'f', 3);
+        if (sixD) n += QStringLiteral(", %1, %2").arg(w.normalLateral[0], 0, 'f', 3).arg(w.normalLateral[1], 0, 'f', 3);
+        text += QStringLiteral("\n  n = [%1] (N, N m): %2").arg(n, QString::fromStdString(describeWeakDirection(w)));
+    }
     return text;
 }
+
+namespace {
+// The lateral force of a case's hover solution, in words (N and % of m g, the smallest over all solutions).
+QString lateralForceText(const HoverAnalysis& h) {
+    QString text = FaultTableModel::tr("|F_xy| = %1 N (%2 % of m g) at Ω*")
+                       .arg(h.lateralForce_N.norm(), 0, 'g', 4)
+                       .arg(100 * h.lateralForceFraction, 0, 'g', 3);
+    if (std::abs(h.minimumLateralForce_N - h.lateralForce_N.norm()) > 1e-9)
+        text += FaultTableModel::tr(", smallest over all hover solutions %1 N (%2 %)")
+                    .arg(h.minimumLateralForce_N, 0, 'g', 4)
+                    .arg(100 * h.minimumLateralForceFraction, 0, 'g', 3);
+    return text;
+}
+}  // namespace
 
 FaultTableModel::FaultTableModel(Document* document, QObject* parent)
     : QAbstractTableModel(parent), document_(document) {
@@ -91,15 +109,16 @@ QString FaultTableModel::cellText(int row, int column) const {
         case EpTauY:
         case EpTauZ:
             return fixed(ep[column - EpT]);
-        case YawFree:
-            return fixed(yawFree.norm());  // the vector is in the tooltip
+        case YawFree:  // the vector is in the tooltip; under 6d the lateral rows count too
+            return fixed(h->wrench == WrenchModel::Full6D ? h->epYawFree5().norm() : yawFree.norm());
         case Class:
             return QString::fromLatin1(hoverClassName(h->hoverClass));
         case Margin:
             return fixed(h->margin);
         case Facets:
-            return h->setDimension < 4 ? QStringLiteral("%1 (dim %2)").arg(h->facets).arg(h->setDimension)
-                                       : QString::number(h->facets);
+            return h->setDimension < h->wrenchDimension
+                       ? QStringLiteral("%1 (dim %2)").arg(h->facets).arg(h->setDimension)
+                       : QString::number(h->facets);
     }
     return {};
 }
@@ -124,7 +143,7 @@ QVariant FaultTableModel::data(const QModelIndex& index, int role) const {
                 case EpTauZ:
                     return cleaned(ep[c - EpT]);
                 case YawFree:
-                    return h->epYawFree.norm();
+                    return h->wrench == WrenchModel::Full6D ? h->epYawFree5().norm() : h->epYawFree.norm();
                 case Class:
                     return static_cast<int>(h->hoverClass);
                 case Margin:
@@ -169,6 +188,16 @@ QVariant FaultTableModel::data(const QModelIndex& index, int role) const {
                     .arg(fixed(h->margin, 6))
                     .arg(h->facets)
                     .arg(h->setDimension);
+            if (h->wrench == WrenchModel::Full6D) {
+                const double sign = sign_ == Sign::Eq31 ? 1.0 : -1.0;
+                tip += tr("\n6-D wrench: e_p lateral [Fx, Fy] = [%1 N, %2 N], yaw-free [Fx, Fy] = [%3 N, %4 N]; "
+                          "wrench space of dimension %5")
+                           .arg(fixed(sign * h->epLateral[0], 6), fixed(sign * h->epLateral[1], 6),
+                                fixed(sign * h->epYawFreeLateral[0], 6), fixed(sign * h->epYawFreeLateral[1], 6))
+                           .arg(h->wrenchDimension);
+            } else if (h->tiltedAxes) {
+                tip += tr("\nNeglected lateral force (tilted axes, 4-D model): %1").arg(lateralForceText(*h));
+            }
             if (h->paperClass != h->hoverClass)
                 tip += tr("\nThe paper's classification (residual only): %1")
                            .arg(QString::fromLatin1(hoverClassName(h->paperClass)));
@@ -260,6 +289,20 @@ QStringList FaultTableModel::summaryLines() const {
                      .arg(s.percent(s.unstable), 0, 'f', 1);
     }
     return lines;
+}
+
+QString FaultTableModel::wrenchNote() const {
+    if (!result_ || result_->table.cases.empty()) return {};
+    const FaultTable& t = result_->table;
+    const HoverAnalysis& healthy = t.cases.front();
+    if (t.wrench == WrenchModel::Full6D)
+        return tr("6-D wrench [T, τx, τy, τz, Fx, Fy] (hover with Fx = Fy = 0): wrench space of dimension %1%2")
+            .arg(healthy.wrenchDimension)
+            .arg(healthy.wrenchDimension == 4 ? tr(" (no rotor pushes sideways: the 4-D analysis)") : QString());
+    if (!t.tiltedAxes) return {};
+    return tr("Tilted rotor axes: the 4-D model neglects their lateral force, %1 in the %2 case; Analysis ▸ Wrench "
+              "model ▸ 6-D requires Fx = Fy = 0")
+        .arg(lateralForceText(healthy), QString::fromStdString(healthy.fault.name()));
 }
 
 void FaultFilterProxy::setOrder(int order) {

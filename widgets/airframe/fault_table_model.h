@@ -33,6 +33,10 @@ public:
     // "Order 2: 28 case(s) · 24 controllable (85.7 %) · 0 marginal (0.0 %) · 4 stabilizable (14.3 %) · 0 unstable
     // (0.0 %)"
     QStringList summaryLines() const;
+    // The wrench model in words: under 6d the wrench space analysed; under 4d on a frame with tilted axes the
+    // lateral force the model neglects at the healthy hover solution (docs/wrench-6d.md). Empty for a planar
+    // frame under 4d.
+    QString wrenchNote() const;
     // Displayed value of a cell as text (same as DisplayRole; for CSV and the clipboard).
     QString cellText(int row, int column) const;
     QString headerText(int column) const;
