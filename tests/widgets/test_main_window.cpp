@@ -1,6 +1,7 @@
 // Main window: default project, title and modified mark, open errors keep the project, recent
 // files, close with unsaved changes asks, selecting a fault row updates every view, screenshots.
 // GL (the window hosts the VTK view): needs X.
+#include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDir>
@@ -56,6 +57,22 @@ private slots:
         QVERIFY(w.dock("faultMatrixDock") && w.dock("admissibleSetDock") && w.dock("hoverSectionDock") &&
                 w.dock("undoHistoryDock") && w.dock("layoutSearchDock"));
         QVERIFY(w.layoutSearchPanel());
+        w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
+    }
+
+    void wrenchModelMenuIsAnUndoableEdit() {
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        QVERIFY(w.openProject(w.defaultProjectPath()));
+        QAction* four = w.wrenchModelAction(WrenchModel::Planar4D);
+        QAction* six = w.wrenchModelAction(WrenchModel::Full6D);
+        QVERIFY(four && six && four->isChecked() && !six->isChecked());
+        six->trigger();
+        QCOMPARE(w.document()->wrenchModel(), WrenchModel::Full6D);
+        QVERIFY(six->isChecked() && w.isWindowModified());
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->wrenchModel(), WrenchModel::Planar4D);
+        QVERIFY(four->isChecked() && !w.isWindowModified());
         w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
     }
 
