@@ -3,8 +3,8 @@
 #   mavrisk_planning  trajectory optimisation and the design procedure (core/planning)
 #   mavrisk_sim       the 6-DOF flight simulation (core/sim)
 #   mavrisk_exchange  flight-stack and simulator formats (core/exchange)
-#   mavrisk_core      projects and plan flights over all of them (what the CLI and the studio link)
-#   mavrisk_campaign  fault campaigns on a thread pool (core/campaign)
+#   mavrisk_core      projects, plan flights and fault campaigns (core/campaign) over all of them
+#   mavrisk_campaign  an alias of mavrisk_core for the campaign's users (projects store campaigns)
 #   mavrisk_search    the layout search (core/search)
 # CGAL is confined to hull_cgal.cpp (slow, memory-hungry to compile).
 
@@ -41,11 +41,17 @@ add_subdirectory(planning)
 add_subdirectory(sim)
 add_subdirectory(exchange)
 
+# The campaign engine (core/campaign) is compiled into mavrisk_core: projects store campaign
+# results (results.campaign), so loading a project parses them; mavrisk_campaign names the part.
+find_package(Threads REQUIRED)
 add_library(mavrisk_core STATIC
   project.cpp
   flight.cpp
+  campaign/campaign.cpp
+  campaign/campaign_json.cpp
 )
-target_link_libraries(mavrisk_core PUBLIC mavrisk_analysis mavrisk_planning mavrisk_sim mavrisk_exchange)
+target_link_libraries(mavrisk_core PUBLIC mavrisk_analysis mavrisk_planning mavrisk_sim mavrisk_exchange
+                                   PRIVATE Threads::Threads)
 
 # Subsystems on top of mavrisk_core, each its own library.
 foreach(part campaign search)

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "core/campaign/campaign_json.h"
 #include "core/errors.h"
 #include "core/json_fields.h"
 
@@ -128,10 +129,13 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
         }
         if (root.contains("results")) {
             const json& results = root.at("results");
-            rejectUnknownKeys(results, {"design"}, "results");
+            rejectUnknownKeys(results, {"design", "campaign"}, "results");
             if (results.contains("design"))
                 p.design = std::make_shared<const planning::StoredDesign>(
                     planning::storedDesignFromJson(results.at("design"), "results.design"));
+            if (results.contains("campaign"))
+                p.campaign = std::make_shared<const campaign::StoredCampaign>(campaign::storedCampaignFromJson(
+                    results.at("campaign"), p.airframe.rotorCount(), "results.campaign"));
         }
         return p;
     } catch (const ValidationError& e) {
@@ -148,7 +152,8 @@ std::string projectToJsonText(const Project& p) {
     if (p.simulation) root["simulation"] = sim::simulationSetupToJson(*p.simulation);
     if (p.mission) root["mission"] = planning::missionToJson(*p.mission);
     if (p.planner) root["planner"] = planning::plannerToJson(*p.planner);
-    if (p.design) root["results"] = {{"design", planning::storedDesignToJson(*p.design)}};
+    if (p.design) root["results"]["design"] = planning::storedDesignToJson(*p.design);
+    if (p.campaign) root["results"]["campaign"] = campaign::storedCampaignToJson(*p.campaign);
     return root.dump(2) + "\n";
 }
 

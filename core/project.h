@@ -16,6 +16,10 @@
 
 namespace mavrisk {
 
+namespace campaign {
+struct StoredCampaign;  // core/campaign/campaign_json.h
+}
+
 constexpr int kProjectFormatVersion = 1;
 
 // The "analysis" block: settings of the hover analysis (issue 16).
@@ -34,6 +38,9 @@ struct Project {
     // The last planner comparison ("results": {"design": ...}); shared because undo snapshots copy
     // projects and the result is immutable once made.
     std::shared_ptr<const planning::StoredDesign> design;
+    // The last fault campaign ("results": {"campaign": ...}, core/campaign/campaign_json.h), with
+    // the inputs it was flown from (campaignIsCurrent there); shared and immutable like `design`.
+    std::shared_ptr<const campaign::StoredCampaign> campaign;
 };
 
 // The wrench model of the project's hover analysis: its analysis block's, "4d" without one.

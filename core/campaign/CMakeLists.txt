@@ -1,9 +1,5 @@
-# Fault campaigns (issue 13): many plan flights with faults injected, on a thread pool. A library
-# of its own on top of the engine.
-find_package(Threads REQUIRED)
-add_library(mavrisk_campaign STATIC
-  campaign.cpp
-  campaign_json.cpp
-)
-target_include_directories(mavrisk_campaign PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(mavrisk_campaign PUBLIC mavrisk_core mavrisk_options PRIVATE Threads::Threads)
+# Fault campaigns (issue 13): many plan flights with faults injected, on a thread pool. The sources
+# are compiled into mavrisk_core (a project stores its campaign result and is parsed with it); this
+# target stays as the name the campaign's users link.
+add_library(mavrisk_campaign INTERFACE)
+target_link_libraries(mavrisk_campaign INTERFACE mavrisk_core mavrisk_options)

@@ -139,6 +139,80 @@ void validateCampaignSettings(const CampaignSettings& s, int rotorCount) {
                                               ", " + std::to_string(c.high) + "]");
 }
 
+sim::SimulationSettings campaignBaseSettings(const Project& project, const CampaignSettings& settings) {
+    sim::SimulationSettings base = planFlightSettings(project);
+    base.idealDetection = settings.idealDetection;
+    return base;
+}
+
+PlanFlight campaignCaseFlight(const PlanFlight& plan, const FaultCase& mode, const std::vector<double>& capacities,
+                              double faultTime_s, std::uint64_t noiseSeed) {
+    if (capacities.size() != mode.faults.size())
+        throw ValidationError("capacity", "needs one capacity per faulted rotor of " + mode.name() + " (" +
+                                              std::to_string(mode.faults.size()) + "), got " +
+                                              std::to_string(capacities.size()));
+    PlanFlight flight = plan;
+    for (std::size_t i = 0; i < mode.faults.size(); ++i)
+        flight.settings.faults.push_back(
+            {.time_s = faultTime_s, .rotor = mode.faults[i].rotor, .capacity = capacities[i]});
+    flight.settings.noise.seed = noiseSeed;
+    return flight;
+}
+
+PlanFlight campaignCaseFlight(const Project& project, const planning::StoredDesign& design,
+                              const CampaignResult& result, const FlightOutcome& f) {
+    if (f.plan < 0 || f.plan >= static_cast<int>(result.plans.size()) || f.mode < 0 ||
+        f.mode >= static_cast<int>(result.settings.modes.size()))
+        throw ValidationError("flight", "flight " + std::to_string(f.index) + " names no plan or mode of the campaign");
+    const std::string& name = result.plans[static_cast<std::size_t>(f.plan)].planner;
+    const planning::PlannerRun* run = planning::findComparisonRun(design.result, name);
+    if (!run || !run->plan.trajectory)
+        throw ValidationError("planners", "no planner \"" + name + "\" with a plan in the stored design");
+    const PlanFlight plan = planFlight(project, *run, {}, campaignBaseSettings(project, result.settings));
+    return campaignCaseFlight(plan, result.settings.modes[static_cast<std::size_t>(f.mode)], f.capacities,
+                              f.faultTime_s, f.noiseSeed);
+}
+
+void judgeFlight(const sim::SimulationResult& r, double threshold, FlightOutcome& o) {
+    double sum = 0;
+    int n = 0;
+    o.maxErrorAfter_m = 0;
+    for (const sim::SimulationSample& x : r.samples)
+        if (x.t_s >= o.faultTime_s - 1e-9) {
+            const double e = x.positionError_m.norm();
+            sum += e * e;
+            ++n;
+            o.maxErrorAfter_m = std::max(o.maxErrorAfter_m, e);
+        }
+    o.rmsErrorAfter_m = n ? std::sqrt(sum / n) : 0.0;
+    o.crashReason.clear();
+    o.crashTime_s = 0;
+    if (r.crashed) {
+        o.outcome = Outcome::Crashed;
+        o.crashReason = sim::crashReasonName(r.crashReason);
+        o.crashTime_s = r.crashTime_s;
+    } else {
+        o.outcome = o.maxErrorAfter_m > threshold ? Outcome::Degraded : Outcome::Survived;
+    }
+    o.thetaSettling_s.reset();
+    for (const sim::FaultSettling& f : r.metrics.settling)
+        if (std::abs(f.eventTime_s - o.faultTime_s) < 1e-12 && f.faultedSettled)
+            o.thetaSettling_s = f.faultedSettlingTime_s;
+}
+
+std::vector<std::vector<double>> planMargins(const Airframe& airframe, const planning::Plan& plan,
+                                             const std::vector<FaultCase>& modes) {
+    std::vector<AdmissibleSet> sets;
+    for (const FaultCase& m : modes) sets.push_back(computeAdmissibleSet(airframe, m.capacity(airframe.capacities())));
+    std::vector<std::vector<double>> margins;
+    for (const planning::PlanSample& s : plan.samples) {
+        std::vector<double> row;
+        for (const AdmissibleSet& set : sets) row.push_back(set.signedDistance(s.wrench));
+        margins.push_back(std::move(row));
+    }
+    return margins;
+}
+
 void summarise(CampaignResult& r) {
     for (PlanSummary& p : r.plans) {
         p.perMode.assign(r.modes.size(), OutcomeCounts{});
@@ -217,8 +291,7 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
         result.plans.push_back(std::move(p));
     }
     // Every flight starts from the plan-flight settings (core/flight.h).
-    sim::SimulationSettings base = planFlightSettings(project);
-    base.idealDetection = st.idealDetection;
+    const sim::SimulationSettings base = campaignBaseSettings(project, st);
     result.simulation = base;
     std::vector<PlanFlight> flights;
     for (const planning::PlannerRun* r : runs) flights.push_back(planFlight(project, *r, {}, base));
@@ -282,15 +355,11 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
 
     const auto fly = [&](const FlightCase& fc, ProgressSink* sink) {
         const FaultCase& mode = st.modes[static_cast<std::size_t>(fc.mode)];
-        const PlanFlight& flight = flights[static_cast<std::size_t>(fc.plan)];
-        sim::SimulationSettings s = flight.settings;
         FaultCase drawn = mode;
-        for (std::size_t i = 0; i < mode.faults.size(); ++i) {
-            drawn.faults[i].capacity = fc.capacities[i];
-            s.faults.push_back({.time_s = fc.time_s, .rotor = mode.faults[i].rotor, .capacity = fc.capacities[i]});
-        }
-        s.noise.seed = fc.noiseSeed;
-        const sim::SimulationResult r = sim::runSimulation(airframe, *flight.reference, s, flight.options, sink);
+        for (std::size_t i = 0; i < mode.faults.size(); ++i) drawn.faults[i].capacity = fc.capacities[i];
+        const PlanFlight flight = campaignCaseFlight(flights[static_cast<std::size_t>(fc.plan)], mode, fc.capacities,
+                                                     fc.time_s, fc.noiseSeed);
+        const sim::SimulationResult r = flyPlan(airframe, flight, sink);
 
         FlightOutcome o;
         o.index = fc.index;
@@ -299,26 +368,7 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
         o.faultTime_s = fc.time_s;
         o.capacities = fc.capacities;
         o.noiseSeed = fc.noiseSeed;
-        double sum = 0;
-        int n = 0;
-        for (const sim::SimulationSample& x : r.samples)
-            if (x.t_s >= fc.time_s - 1e-9) {
-                const double e = x.positionError_m.norm();
-                sum += e * e;
-                ++n;
-                o.maxErrorAfter_m = std::max(o.maxErrorAfter_m, e);
-            }
-        o.rmsErrorAfter_m = n ? std::sqrt(sum / n) : 0.0;
-        if (r.crashed) {
-            o.outcome = Outcome::Crashed;
-            o.crashReason = sim::crashReasonName(r.crashReason);
-            o.crashTime_s = r.crashTime_s;
-        } else {
-            o.outcome = o.maxErrorAfter_m > st.degradedThreshold_m ? Outcome::Degraded : Outcome::Survived;
-        }
-        for (const sim::FaultSettling& f : r.metrics.settling)
-            if (std::abs(f.eventTime_s - fc.time_s) < 1e-12 && f.faultedSettled)
-                o.thetaSettling_s = f.faultedSettlingTime_s;
+        judgeFlight(r, st.degradedThreshold_m, o);
         bool ownCapacities = true;
         for (std::size_t i = 0; i < mode.faults.size(); ++i)
             ownCapacities = ownCapacities && fc.capacities[i] == mode.faults[i].capacity;

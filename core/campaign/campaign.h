@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/faults.h"
+#include "core/flight.h"
 #include "core/planning/design_store.h"
 #include "core/progress.h"
 #include "core/project.h"
@@ -117,6 +118,26 @@ void validateCampaignSettings(const CampaignSettings& settings, int rotorCount);
 // stored design, or runProjectDesign's). CancelledError when `progress` asks.
 CampaignResult runCampaign(const Project& project, const planning::StoredDesign& design,
                            const CampaignSettings& settings, ProgressSink* progress = nullptr);
+
+// --- One case, as runCampaign flies and judges it (the studio flies a clicked cell with these) ---
+// The settings every flight of a campaign starts from: planFlightSettings(project) with the
+// detection of `settings`.
+sim::SimulationSettings campaignBaseSettings(const Project& project, const CampaignSettings& settings);
+// The flight of one case: `plan` (planFlight(project, run, {}, campaignBaseSettings(...))) with the
+// case's fault events (the mode's rotors at `capacities`, all at `faultTime_s`) and noise seed.
+PlanFlight campaignCaseFlight(const PlanFlight& plan, const FaultCase& mode, const std::vector<double>& capacities,
+                              double faultTime_s, std::uint64_t noiseSeed);
+// The flight of result.flights[k] on the project (its stored design's plan); ValidationError when
+// the plan is not in the design.
+PlanFlight campaignCaseFlight(const Project& project, const planning::StoredDesign& design,
+                              const CampaignResult& result, const FlightOutcome& flight);
+// Fills the outcome, crash reason and time, errors after o.faultTime_s and theta settling of `o`
+// from a flown result (threshold: CampaignSettings::degradedThreshold_m).
+void judgeFlight(const sim::SimulationResult& flown, double degradedThreshold_m, FlightOutcome& o);
+// Readiness margins of `plan` at its samples for each of `modes` (at their own capacities), as
+// [sample][mode]: the signed distance of the planned wrench to the mode's admissible set.
+std::vector<std::vector<double>> planMargins(const Airframe& airframe, const planning::Plan& plan,
+                                             const std::vector<FaultCase>& modes);
 
 // The aggregates of result.plans recomputed from result.flights (after a merge).
 void summarise(CampaignResult& result);

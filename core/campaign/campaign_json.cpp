@@ -112,7 +112,10 @@ json campaignInputsJson(const Project& project, bool designStored, const Campaig
     json simulation = sim::simulationSetupToJson(setup);
     simulation.erase("reference");
     simulation.erase("faults");
-    json j = {{"project", {{"name", project.name}, {"digest", digest64(projectToJsonText(project))}}},
+    // The digest leaves out a stored campaign: flying again on the same inputs gives the same file.
+    Project digested = project;
+    digested.campaign.reset();
+    json j = {{"project", {{"name", project.name}, {"digest", digest64(projectToJsonText(digested))}}},
               {"design", designStored ? "stored" : "computed"},
               {"planners", s.planners},
               {"modes", modes},
@@ -332,6 +335,70 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
     } catch (const ValidationError& e) {
         throw e.inSource(source);
     }
+}
+
+json campaignProjectInputsJson(const Project& project) {
+    json j = designInputsJson(project);
+    j["simulation"] = project.simulation ? sim::simulationSetupToJson(*project.simulation) : json(nullptr);
+    j["design"] = project.design ? json(digest64(planning::storedDesignToJson(*project.design).dump())) : json(nullptr);
+    return j;
+}
+
+StoredCampaign makeStoredCampaign(const Project& project, CampaignResult result) {
+    if (result.settings.shardCount != 1)
+        throw ValidationError("shard", "a project stores a whole campaign, not shard " +
+                                           std::to_string(result.settings.shardIndex) + "/" +
+                                           std::to_string(result.settings.shardCount));
+    StoredCampaign s;
+    s.computedFrom = campaignProjectInputsJson(project);
+    s.inputs = campaignInputsJson(project, true, result);
+    s.result = std::move(result);
+    return s;
+}
+
+json storedCampaignToJson(const StoredCampaign& s) {
+    return {{"computed_from", s.computedFrom}, {"result", campaignToJson(s.result, s.inputs)}};
+}
+
+StoredCampaign storedCampaignFromJson(const json& j, int rotorCount, const std::string& path) {
+    rejectUnknownKeys(j, {"computed_from", "result"}, path);
+    StoredCampaign s;
+    s.computedFrom = require(j, "computed_from", path);
+    const std::string from = join(path, "computed_from");
+    rejectUnknownKeys(s.computedFrom, {"airframe", "mission", "planner", "simulation", "design"}, from);
+    for (const char* key : {"airframe", "mission", "planner", "simulation", "design"})
+        (void)require(s.computedFrom, key, from);
+    const std::string at = join(path, "result");
+    const json& result = require(j, "result", path);
+    rejectUnknownKeys(result, {"format", "version", "inputs", "total_flights", "shard", "plans", "flights"}, at);
+    CampaignPart part = campaignPartFromJson(result, at);  // messages "results.campaign.result: flights[3]...: ..."
+    if (part.isShard) throw ValidationError(join(at, "shard"), "a project stores a whole campaign, not a shard");
+    if (part.result.flights.size() != part.result.totalFlights)
+        throw ValidationError(join(at, "flights"), "holds " + std::to_string(part.result.flights.size()) +
+                                                       " flights of total_flights " +
+                                                       std::to_string(part.result.totalFlights));
+    for (std::size_t k = 0; k < part.result.flights.size(); ++k)
+        if (part.result.flights[k].index != k)
+            throw ValidationError(index(join(at, "flights"), k) + ".index",
+                                  "must be " + std::to_string(k) + " (flights in order, each once)");
+    const json& in = part.inputs;
+    const json& seed = require(in, "seed", join(at, "inputs"));
+    if (!seed.is_number_unsigned())
+        throw ValidationError(join(at, "inputs.seed"), "must be an unsigned integer, got " + describe(seed));
+    part.result.settings.seed = seed.get<std::uint64_t>();
+    try {
+        validateCampaignSettings(part.result.settings, rotorCount);
+    } catch (const ValidationError& e) {
+        throw e.inSource(join(at, "inputs"));
+    }
+    summarise(part.result);
+    s.inputs = std::move(part.inputs);
+    s.result = std::move(part.result);
+    return s;
+}
+
+bool campaignIsCurrent(const Project& project) {
+    return project.campaign && project.campaign->computedFrom == campaignProjectInputsJson(project);
 }
 
 MergedCampaign mergeCampaignParts(const std::vector<CampaignPart>& parts) {

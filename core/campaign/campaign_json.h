@@ -43,6 +43,29 @@ struct MergedCampaign {
 };
 MergedCampaign mergeCampaignParts(const std::vector<CampaignPart>& parts);
 
+// --- A campaign stored in a project ("results": {"campaign": ...}) ---
+// {"computed_from": what of the project the flights depend on, "result": the campaign file's JSON
+// (campaignToJson of a whole campaign)}. The stored campaign is stale once computed_from differs
+// from the project's (an edit of the airframe, mission, planner or simulation block, or another
+// stored design).
+struct StoredCampaign {
+    nlohmann::json computedFrom;  // campaignProjectInputsJson of the project it was flown on
+    nlohmann::json inputs;        // the file's `inputs` (campaignInputsJson)
+    CampaignResult result;        // whole (shard 0/1), aggregates summarised; settings.seed from inputs
+};
+// {"airframe", "mission", "planner" (designInputsJson), "simulation": the block or null, "design":
+// digest64 of the stored design's JSON or null}.
+nlohmann::json campaignProjectInputsJson(const Project& project);
+// A whole campaign flown on `project` (with its stored design) ready for Project::campaign.
+StoredCampaign makeStoredCampaign(const Project& project, CampaignResult result);
+nlohmann::json storedCampaignToJson(const StoredCampaign& stored);
+// Throws ValidationError naming the field ("results.campaign.result.flights[3].outcome: ..."):
+// unknown keys, a shard instead of a whole campaign, modes with rotors the airframe lacks.
+StoredCampaign storedCampaignFromJson(const nlohmann::json& j, int rotorCount, const std::string& path);
+// True when the project holds a campaign computed from its current airframe, mission, planner,
+// simulation block and stored design.
+bool campaignIsCurrent(const Project& project);
+
 // The first path where two JSON values differ ("inputs.seed", "inputs.modes[2].faults[0].rotor"); empty when equal.
 std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b, const std::string& path);
 

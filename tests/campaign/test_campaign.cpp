@@ -3,6 +3,7 @@
 // merge refusals, ideal detection, cancellation. Small: an 8 s plan of a 3 m Viviani curve.
 #include <QtTest>
 
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "core/airframe.h"
@@ -256,6 +257,81 @@ private slots:
             QFAIL("a project without a mission was accepted");
         } catch (const ValidationError& e) {
             QCOMPARE(QString::fromStdString(e.field()), QString("mission"));
+        }
+    }
+
+    // results.campaign: saved and loaded key by key, text identical after the round trip, stale
+    // when an input changes; every stored flight flown again through campaignCaseFlight gives the
+    // same outcome (what the studio's click-to-fly relies on).
+    void storedCampaignRoundTripStalenessAndCaseFlights() {
+        Project p = moderateProject();
+        p.design = std::make_shared<const planning::StoredDesign>(design());
+        CampaignSettings cs = small();
+        cs.planners = {"RIP"};
+        cs.times = 2;
+        const CampaignResult r = runCampaign(p, *p.design, cs);
+        p.campaign = std::make_shared<const StoredCampaign>(makeStoredCampaign(p, r));
+        QVERIFY(campaignIsCurrent(p));
+        const std::string text = projectToJsonText(p);
+        const Project back = projectFromJsonText(text, "p.json");
+        QVERIFY(back.campaign);
+        QVERIFY(campaignIsCurrent(back));
+        QCOMPARE(projectToJsonText(back), text);
+        QCOMPARE(back.campaign->result.settings.seed, r.settings.seed);
+        QCOMPARE(int(back.campaign->result.flights.size()), 4);
+        QCOMPARE(back.campaign->result.plans[0].overall.survived, r.plans[0].overall.survived);
+        QCOMPARE(back.campaign->result.plans[0].confusion.trueNegative, r.plans[0].confusion.trueNegative);
+        // The campaign file of the same inputs does not depend on a stored campaign (digest).
+        {
+            Project bare = back;
+            bare.campaign.reset();
+            QCOMPARE(campaignInputsJson(back, true, r), campaignInputsJson(bare, true, r));
+        }
+
+        // Stale after an input changes.
+        Project edited = back;
+        edited.airframe.mass_kg *= 1.01;
+        QVERIFY(!campaignIsCurrent(edited));
+        edited = back;
+        edited.simulation = sim::SimulationSetup{};
+        QVERIFY(!campaignIsCurrent(edited));
+        edited = back;
+        edited.design.reset();
+        QVERIFY(!campaignIsCurrent(edited));
+
+        // Bad stored campaigns are refused naming the field.
+        const auto refused = [&](const std::function<void(nlohmann::json&)>& change) {
+            nlohmann::json j = nlohmann::json::parse(text);
+            change(j);
+            try {
+                projectFromJsonText(j.dump(), "p.json");
+            } catch (const ValidationError& e) {
+                return QString::fromStdString(e.what());
+            }
+            return QString();
+        };
+        QString m = refused([](nlohmann::json& j) { j["results"]["campaign"]["extra"] = 1; });
+        QVERIFY2(m.contains("results.campaign.extra: is not a known field"), qPrintable(m));
+        m = refused([](nlohmann::json& j) { j["results"]["campaign"]["result"]["flights"][1]["outcome"] = "fine"; });
+        QVERIFY2(m.contains("flights[1].outcome: must be survived, degraded or crashed"), qPrintable(m));
+        m = refused([](nlohmann::json& j) { j["results"]["campaign"]["result"]["flights"].erase(3); });
+        QVERIFY2(m.contains("results.campaign.result.flights: holds 3 flights of total_flights 4"), qPrintable(m));
+        m = refused([](nlohmann::json& j) {
+            j["results"]["campaign"]["result"]["inputs"]["modes"][0]["faults"][0]["rotor"] = 9;
+        });
+        QVERIFY2(m.contains("modes[0]: rotor 9 does not exist"), qPrintable(m));
+        m = refused([](nlohmann::json& j) { j["results"]["campaign"]["computed_from"].erase("design"); });
+        QVERIFY2(m.contains("results.campaign.computed_from.design: is missing"), qPrintable(m));
+
+        for (const FlightOutcome& f : back.campaign->result.flights) {
+            const sim::SimulationResult flown =
+                flyPlan(back.airframe, campaignCaseFlight(back, *back.design, back.campaign->result, f));
+            FlightOutcome again = f;
+            judgeFlight(flown, back.campaign->result.settings.degradedThreshold_m, again);
+            QCOMPARE(again.outcome, f.outcome);
+            QCOMPARE(again.maxErrorAfter_m, f.maxErrorAfter_m);
+            QCOMPARE(again.rmsErrorAfter_m, f.rmsErrorAfter_m);
+            QCOMPARE(again.crashTime_s, f.crashTime_s);
         }
     }
 
