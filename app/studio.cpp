@@ -2,11 +2,14 @@
 #include "app/studio.h"
 
 #include <QApplication>
+#include <QComboBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QFileInfo>
 #include <QIcon>
+#include <QListWidget>
 #include <QMessageBox>
+#include <QSpinBox>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
@@ -20,6 +23,7 @@
 #include "studio/autosave.h"
 #include "studio/document.h"
 #include "widgets/main_window.h"
+#include "widgets/mission/campaign_panel.h"
 #include "widgets/mission/planner_panel.h"
 #include "widgets/mission/simulation_panel.h"
 
@@ -34,6 +38,8 @@ namespace {
 //   MAVRISK_SCREENSHOT_PLAN=1           run the planner comparison over all single faults first
 //                                       (when the project holds no current one)
 //   MAVRISK_SCREENSHOT_SIMULATE=RIP     fly that plan with its worst single fault at its worst moment
+//   MAVRISK_SCREENSHOT_CAMPAIGN=RIP,RSP  fly a campaign of those plans (all single faults) first
+//   MAVRISK_SCREENSHOT_CAMPAIGN_TIMES=K  its fault times per mode (default 10)
 // Once everything is computed, each view is brought to the front, drawn and written; then it quits.
 class ScreenshotSequence : public QObject {
 public:
@@ -51,14 +57,18 @@ public:
         connect(doc_, &widgets::Document::faultTableUpdated, this, &ScreenshotSequence::advance);
         connect(window.plannerPanel(), &widgets::PlannerPanel::runFinished, this, &ScreenshotSequence::advance);
         connect(window.simulationPanel(), &widgets::SimulationPanel::runFinished, this, &ScreenshotSequence::advance);
+        connect(window.campaignPanel(), &widgets::CampaignPanel::runFinished, this, &ScreenshotSequence::advance);
+        connect(window.campaignPanel(), &widgets::CampaignPanel::mapUpdated, this, &ScreenshotSequence::advance);
     }
 
 private:
-    enum class Stage { Analysis, Planning, Simulating, Fault, Shooting };
+    enum class Stage { Analysis, Planning, Simulating, Campaign, Fault, Shooting };
 
     void advance() {
         if (stage_ == Stage::Shooting || !doc_->analysisIsCurrent()) return;
-        if (window_.plannerPanel()->isRunning() || window_.simulationPanel()->isRunning()) return;
+        if (window_.plannerPanel()->isRunning() || window_.simulationPanel()->isRunning() ||
+            window_.campaignPanel()->isRunning())
+            return;
         if (stage_ == Stage::Analysis) {
             stage_ = Stage::Planning;
             if (plan_ && !doc_->designIsCurrent()) {
@@ -72,6 +82,15 @@ private:
             if (!simulate_.isEmpty() && startWorstFlight()) return;
         }
         if (stage_ == Stage::Simulating) {
+            stage_ = Stage::Campaign;
+            if (!campaign_.isEmpty() && startCampaign()) return;
+        }
+        if (stage_ == Stage::Campaign) {
+            // The figure's margins are computed in the background after the result is stored.
+            const auto& data = window_.campaignPanel()->mapData();
+            if (!campaign_.isEmpty() && doc_->project().campaign &&
+                (!data || data->campaign != doc_->project().campaign))
+                return;  // mapUpdated comes back here
             stage_ = Stage::Fault;
             if (!faultSpec_.isEmpty()) {
                 try {
@@ -84,6 +103,25 @@ private:
         }
         stage_ = Stage::Shooting;
         QTimer::singleShot(500, this, [this] { shoot(0); });
+    }
+
+    // A grid campaign of the named plans over every single fault.
+    bool startCampaign() {
+        widgets::CampaignPanel* panel = window_.campaignPanel();
+        const QStringList names = campaign_.split(QLatin1Char(','), Qt::SkipEmptyParts);
+        for (int i = 0; i < panel->planList()->count(); ++i) {
+            QListWidgetItem* item = panel->planList()->item(i);
+            item->setCheckState(names.contains(item->text()) ? Qt::Checked : Qt::Unchecked);
+        }
+        panel->modeCombo()->setCurrentIndex(widgets::CampaignPanel::AllSingle);
+        panel->samplingCombo()->setCurrentIndex(0);
+        const int times = qEnvironmentVariableIntValue("MAVRISK_SCREENSHOT_CAMPAIGN_TIMES");
+        panel->timesSpin()->setValue(times > 0 ? times : 10);
+        if (!panel->run()) {
+            fail(panel->message());
+            return false;
+        }
+        return true;
     }
 
     // The plan's worst single fault at its worst moment: its most negative readiness margin.
@@ -115,11 +153,17 @@ private:
             const char* file;
         };
         static const Shot shots[] = {
-            {"faultMatrixDock", "layout", "rotor-editor.png"},    {"faultMatrixDock", "faults", "fault-matrix.png"},
-            {"admissibleSetDock", "3d", "admissible-set-3d.png"}, {"hoverSectionDock", "hover", "hover-section.png"},
-            {"faultMatrixDock", "window", "main-window.png"},     {"missionDock", "mission", "mission-editor.png"},
-            {"plannerDock", "planner", "planner-comparison.png"}, {"readinessDock", "readiness", "fault-readiness.png"},
-            {"simulationDock", "simulation", "simulation.png"},   {"pathDock", "path", "path-3d.png"},
+            {"faultMatrixDock", "layout", "rotor-editor.png"},
+            {"faultMatrixDock", "faults", "fault-matrix.png"},
+            {"admissibleSetDock", "3d", "admissible-set-3d.png"},
+            {"hoverSectionDock", "hover", "hover-section.png"},
+            {"faultMatrixDock", "window", "main-window.png"},
+            {"missionDock", "mission", "mission-editor.png"},
+            {"plannerDock", "planner", "planner-comparison.png"},
+            {"readinessDock", "readiness", "fault-readiness.png"},
+            {"simulationDock", "simulation", "simulation.png"},
+            {"campaignDock", "campaign", "campaign.png"},
+            {"pathDock", "path", "path-3d.png"},
             {"readinessDock", "window", "mission-window.png"},
         };
         if (index >= std::size(shots)) {
@@ -157,6 +201,7 @@ private:
     QString directory_, faultSpec_, prefix_;
     bool plan_;
     QString simulate_;
+    QString campaign_ = qEnvironmentVariable("MAVRISK_SCREENSHOT_CAMPAIGN");
     Stage stage_ = Stage::Analysis;
     bool failed_ = false;
 };

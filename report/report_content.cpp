@@ -24,6 +24,7 @@
 #include <sstream>
 
 #include "core/actuation.h"
+#include "core/campaign/campaign_json.h"
 #include "core/controllability.h"
 #include "core/errors.h"
 #include "core/exports.h"
@@ -37,6 +38,7 @@
 #include "studio/document.h"
 #include "widgets/common/style.h"
 #include "widgets/common/vtk_view.h"
+#include "widgets/mission/campaign_map.h"
 #include "widgets/mission/path_view.h"
 #include "widgets/mission/readiness_map_view.h"
 #include "widgets/mission/simulation_plots.h"
@@ -55,8 +57,9 @@ const QStringList& headings() {
         QStringLiteral("4 Planner comparison"),
         QStringLiteral("5 Paths and fault readiness"),
         QStringLiteral("6 Simulation"),
-        QStringLiteral("7 Comparison with the paper"),
-        QStringLiteral("8 Data files"),
+        QStringLiteral("7 Fault campaign"),
+        QStringLiteral("8 Comparison with the paper"),
+        QStringLiteral("9 Data files"),
     };
     return h;
 }
@@ -868,7 +871,110 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
 }
 
 // ---------------------------------------------------------------------------------------------
-// 7 Paper comparison
+// 7 Fault campaign
+
+void campaignSection(Builder& b, const Project& project) {
+    b.heading(headings()[6]);
+    if (!project.campaign) {
+        b.content.summary << QStringLiteral("<b>Fault campaign:</b> no campaign stored.");
+        b.para(QStringLiteral(
+            "<b>No campaign stored.</b> A fault campaign flies every plan with faults injected at many moments "
+            "(the studio's Campaign dock, or <code>mavrisk campaign</code>); the project stores the last one."));
+        return;
+    }
+    const campaign::StoredCampaign& stored = *project.campaign;
+    const campaign::CampaignResult& r = stored.result;
+    const campaign::CampaignSettings& s = r.settings;
+    const bool current = campaign::campaignIsCurrent(project);
+    QStringList planners;
+    for (const campaign::PlanSummary& p : r.plans) planners << esc(p.planner);
+    // What the flights estimated, from the stored inputs (the simulation settings as flown).
+    const nlohmann::json flown = stored.inputs.value("simulation", nlohmann::json::object());
+    const bool rls = flown.value("estimation", nlohmann::json::object()).value("enabled", false);
+    const QString estimation = s.idealDetection
+                                   ? QStringLiteral(
+                                         "ideal detection (the controller is told the true capacities at the fault "
+                                         "time)")
+                               : rls ? QStringLiteral("RLS capacity estimation")
+                                     : QStringLiteral("no estimation (fault-ignorant)");
+    b.para(QStringLiteral("Closed-loop flights of the plans %1 with rotor faults injected: %2 modes (%3) x %4, "
+                          "%5 flights in all; seed %6; %7. A flight <i>survived</i> when it did not crash and its "
+                          "position error after the fault stayed within %8 m, <i>degraded</i> above that, "
+                          "<i>crashed</i> when the simulation stopped it.%9")
+               .arg(planners.join(QStringLiteral(", ")))
+               .arg(r.modes.size())
+               .arg(esc(QString::fromStdString(faultListText(s.modes))))
+               .arg(s.sampling == campaign::Sampling::Grid
+                        ? QStringLiteral("K = %1 fault times t_j = (j + 1/2) T / K over each plan").arg(s.times)
+                        : QStringLiteral("Monte Carlo, N = %1 draws per plan (modes by the rotor failure "
+                                         "probabilities, times uniform over the plan)")
+                              .arg(s.samples))
+               .arg(r.totalFlights)
+               .arg(s.seed)
+               .arg(estimation)
+               .arg(g(s.degradedThreshold_m))
+               .arg(current ? QString()
+                            : QStringLiteral(" <b style=\"color:#b02020\">Stale:</b> the airframe, mission, planner, "
+                                             "simulation block or stored design changed since it was flown.")));
+
+    ReportTable survival{
+        QStringLiteral("campaign_survival"),
+        QStringLiteral("Survival per plan and fault mode, with the Wilson 95 % interval."),
+        {QStringLiteral("plan"), QStringLiteral("mode"), QStringLiteral("flights"), QStringLiteral("survived"),
+         QStringLiteral("degraded"), QStringLiteral("crashed"), QStringLiteral("survival [%]"),
+         QStringLiteral("95 % low [%]"), QStringLiteral("95 % high [%]")}};
+    const auto srow = [&](const QString& plan, const QString& mode, const campaign::OutcomeCounts& c) {
+        survival.rows.push_back({cell(plan), cell(mode), intCell(c.flights), intCell(c.survived), intCell(c.degraded),
+                                 intCell(c.crashed),
+                                 coloured(num(100 * c.survival.fraction, fx(100 * c.survival.fraction, 1)),
+                                          c.survived == c.flights ? goodColour()
+                                          : c.survived == 0       ? badColour()
+                                                                  : warnColour()),
+                                 num(100 * c.survival.low, fx(100 * c.survival.low, 1)),
+                                 num(100 * c.survival.high, fx(100 * c.survival.high, 1))});
+    };
+    for (const campaign::PlanSummary& p : r.plans) {
+        srow(QString::fromStdString(p.planner), QStringLiteral("all"), p.overall);
+        for (std::size_t m = 0; m < p.perMode.size(); ++m)
+            srow(QString::fromStdString(p.planner), QString::fromStdString(r.modes[m]), p.perMode[m]);
+        b.content.summary << QStringLiteral(
+                                 "<b>Fault campaign, %1:</b> survived %2 of %3 flights (%4 %, 95 % "
+                                 "interval %5-%6 %).")
+                                 .arg(esc(p.planner))
+                                 .arg(p.overall.survived)
+                                 .arg(p.overall.flights)
+                                 .arg(fx(100 * p.overall.survival.fraction, 0), fx(100 * p.overall.survival.low, 0),
+                                      fx(100 * p.overall.survival.high, 0));
+    }
+    b.table(survival);
+
+    ReportTable confusion{QStringLiteral("campaign_confusion"),
+                          QStringLiteral("The readiness prediction (margin >= 0 at the fault time: predicted "
+                                         "survivable) against the flights (survived or not)."),
+                          {QStringLiteral("plan"), QStringLiteral("TP: margin >= 0, survived"),
+                           QStringLiteral("FP: margin >= 0, not survived"), QStringLiteral("FN: margin < 0, survived"),
+                           QStringLiteral("TN: margin < 0, not survived")}};
+    for (const campaign::PlanSummary& p : r.plans)
+        confusion.rows.push_back({cell(QString::fromStdString(p.planner)), intCell(p.confusion.truePositive),
+                                  intCell(p.confusion.falsePositive), intCell(p.confusion.falseNegative),
+                                  intCell(p.confusion.trueNegative)});
+    b.table(confusion);
+
+    const CampaignMapData data = campaignMapData(project);
+    for (std::size_t plan = 0; plan < r.plans.size(); ++plan)
+        b.figure(QStringLiteral("campaign_%1").arg(plan + 1),
+                 renderCampaignPlan(data, static_cast<int>(plan), 1400, 17),
+                 QStringLiteral("Fault campaign of the %1 plan. Left: every flight, at its fault time t [s] (x) and "
+                                "fault mode (y), coloured survived (green), degraded (amber: position error after the "
+                                "fault above %2 m) or crashed (dark red). Right: the readiness margin of the same plan "
+                                "over the same axes, the signed distance [N, N m] of the planned wrench to the mode's "
+                                "admissible set (red: the fault would be fatal there; blue: margin kept).")
+                     .arg(esc(r.plans[plan].planner))
+                     .arg(g(s.degradedThreshold_m)));
+}
+
+// ---------------------------------------------------------------------------------------------
+// 8 Paper comparison
 
 bool sameAsPreset(const Airframe& a, const Airframe& p) {
     auto close = [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max({1.0, std::abs(x), std::abs(y)}); };
@@ -889,7 +995,7 @@ bool sameAsPreset(const Airframe& a, const Airframe& p) {
 }
 
 void paperSection(Builder& b, const Airframe& a) {
-    b.heading(headings()[6]);
+    b.heading(headings()[7]);
     const Preset* match = nullptr;
     QStringList ids;
     for (const Preset& p : paperPresets()) {
@@ -976,7 +1082,7 @@ void paperSection(Builder& b, const Airframe& a) {
     }
     b.content.summary << QStringLiteral(
                              "<b>Paper:</b> the airframe is the paper's %1; %2 of %3 printed cells of its "
-                             "tables match (Section 7 lists the differences and their reasons).")
+                             "tables match (Section 8 lists the differences and their reasons).")
                              .arg(esc(match->description))
                              .arg(allMatching)
                              .arg(allCells);
@@ -990,7 +1096,7 @@ void paperSection(Builder& b, const Airframe& a) {
 // 8 Data files
 
 void dataSection(Builder& b) {
-    b.heading(headings()[7], false);
+    b.heading(headings()[8], false);
     QString list = QStringLiteral(
         "<p>Every table of this report is also written as CSV (header row with units) and JSON "
         "({\"id\", \"caption\", \"columns\", \"rows\"}, numbers at full precision) when tables are exported "
@@ -1038,6 +1144,7 @@ ReportContent buildProjectReport(const Project& project, const SimulationRun* si
     plannerSection(b, project, options);
     pathsSection(b, project, simulation, options);
     simulationSection(b, project, simulation);
+    campaignSection(b, project);
     paperSection(b, a);
     dataSection(b);
     return b.content;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/campaign/campaign_json.h"
 #include "core/errors.h"
 #include "core/planning/mission_json.h"
 #include "studio/background_job.h"
@@ -108,6 +109,7 @@ void Document::replaceProject(const Project& project, const QString& path) {
     emit plannerSettingsChanged();
     emit designChanged();
     emit wrenchModelChanged();
+    emit campaignChanged();
     emit currentTimeChanged(currentTime_s_);
     emit selectedPlannerChanged(selectedPlanner_);
     emit simulationChanged();
@@ -130,6 +132,7 @@ void Document::applyProjectState(const Project& state) {
     const bool plannerDiffers = plannerJson(state) != plannerJson(project_);
     const bool designDiffers = state.design != project_.design;
     const bool wrenchDiffers = projectWrenchModel(state) != projectWrenchModel(project_);
+    const bool campaignDiffers = state.campaign != project_.campaign;
     project_ = state;
     emit projectChanged();
     if (missionDiffers) emit missionChanged();
@@ -144,6 +147,7 @@ void Document::applyProjectState(const Project& state) {
             setSelectedPlanner(first);
         }
     }
+    if (campaignDiffers) emit campaignChanged();
     if (rotorCountChanged) {
         const int m = project_.airframe.rotorCount();
         const bool valid = std::all_of(currentFault_.faults.begin(), currentFault_.faults.end(),
@@ -279,6 +283,21 @@ QString Document::setWrenchModel(WrenchModel model) {
     return push(p, model == WrenchModel::Full6D ? tr("Wrench model 6-D (lateral forces)")
                                                 : tr("Wrench model 4-D (the paper's)"));
 }
+
+QString Document::setCampaign(std::shared_ptr<const campaign::StoredCampaign> campaign, const QString& text) {
+    Project p = project_;
+    p.campaign = std::move(campaign);
+    return push(p, text.isEmpty() ? tr("Fault campaign") : text);
+}
+
+QString Document::clearCampaign() {
+    if (!project_.campaign) return {};
+    Project p = project_;
+    p.campaign.reset();
+    return push(p, tr("Clear fault campaign"));
+}
+
+bool Document::campaignIsCurrent() const { return mavrisk::campaign::campaignIsCurrent(project_); }
 
 planning::MissionBlock Document::missionOrDefault() const { return projectMission(project_); }
 

@@ -95,6 +95,9 @@ public:
     // The hover analysis's wrench model (the project's analysis block): undoable like every project edit.
     WrenchModel wrenchModel() const { return projectWrenchModel(project_); }
     QString setWrenchModel(WrenchModel model);
+    // The fault campaign stored in the project (core/campaign/campaign_json.h); undoable like the design.
+    QString setCampaign(std::shared_ptr<const campaign::StoredCampaign> campaign, const QString& text);
+    QString clearCampaign();
     // The project's mission, or the paper's Viviani mission when it has none (what the planner runs).
     planning::MissionBlock missionOrDefault() const;
     planning::PlannerBlock plannerOrDefault() const;
@@ -121,6 +124,9 @@ public:
     const planning::PlannerRun* selectedPlannerRun() const;
     // True when the stored design was computed from the current airframe, mission and planner.
     bool designIsCurrent() const { return mavrisk::designIsCurrent(project_); }
+    // True when the stored campaign was flown on the current airframe, mission, planner,
+    // simulation block and stored design.
+    bool campaignIsCurrent() const;
 
     const std::shared_ptr<const SimulationRun>& simulation() const { return simulation_; }
     void setSimulation(std::shared_ptr<const SimulationRun> run);
@@ -141,6 +147,7 @@ signals:
     void plannerSettingsChanged();  // the planner block changed
     void designChanged();           // the stored planner comparison was set, cleared or restored
     void wrenchModelChanged();      // the analysis block's wrench model changed (edit, undo, open)
+    void campaignChanged();         // the stored fault campaign was set, cleared or restored
     void currentTimeChanged(double t_s);
     void selectedPlannerChanged(const QString& name);
     void simulationChanged();

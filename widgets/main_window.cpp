@@ -39,6 +39,7 @@
 #include "widgets/airframe/rotor_layout_view.h"
 #include "widgets/common/version_info.h"
 #include "widgets/common/vtk_view.h"
+#include "widgets/mission/campaign_panel.h"
 #include "widgets/mission/mission_editor.h"
 #include "widgets/mission/path_view.h"
 #include "widgets/mission/planner_panel.h"
@@ -189,6 +190,17 @@ void MainWindow::createDocks() {
     makeDock(tr("Planner comparison"), QStringLiteral("plannerDock"), plannerPanel_, Qt::BottomDockWidgetArea);
     makeDock(tr("Fault readiness"), QStringLiteral("readinessDock"), readinessMap_, Qt::BottomDockWidgetArea);
     makeDock(tr("Simulation"), QStringLiteral("simulationDock"), simulationPanel_, Qt::BottomDockWidgetArea);
+    campaignPanel_ = new CampaignPanel(document_);
+    makeDock(tr("Campaign"), QStringLiteral("campaignDock"), campaignPanel_, Qt::BottomDockWidgetArea);
+    // A clicked campaign cell is flown into the Document's simulation: show it with its fault events.
+    connect(campaignPanel_, &CampaignPanel::caseFlown, this, [this] {
+        if (const auto& run = document_->simulation()) {
+            simulationPanel_->clearFaultEvents();
+            for (const sim::FaultEvent& ev : run->faults)
+                simulationPanel_->addFaultEvent(ev.rotor + 1, ev.time_s, ev.capacity, ev.kind);
+        }
+        dock(QStringLiteral("simulationDock"))->raise();
+    });
     makeDock(tr("3D path"), QStringLiteral("pathDock"), pathView_, Qt::RightDockWidgetArea);
     setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
     setCorner(Qt::TopRightCorner, Qt::RightDockWidgetArea);
@@ -204,7 +216,8 @@ void MainWindow::arrangeMissionDocks() {
     // Bottom: fault matrix | layout search | mission | planner comparison | readiness | simulation as tabs;
     // right: the 3D path beside the admissible set, the undo history beside the hover section.
     QDockWidget* faults = dock(QStringLiteral("faultMatrixDock"));
-    for (const char* name : {"layoutSearchDock", "missionDock", "plannerDock", "readinessDock", "simulationDock"})
+    for (const char* name :
+         {"layoutSearchDock", "missionDock", "plannerDock", "readinessDock", "simulationDock", "campaignDock"})
         tabifyDockWidget(faults, dock(QString::fromLatin1(name)));
     tabifyDockWidget(dock(QStringLiteral("admissibleSetDock")), dock(QStringLiteral("pathDock")));
     tabifyDockWidget(dock(QStringLiteral("hoverSectionDock")), dock(QStringLiteral("undoHistoryDock")));
@@ -640,6 +653,8 @@ bool MainWindow::exportView(const QString& which, const QString& path) {
             image = readinessMap_->grab().toImage();
         else if (which == QLatin1String("simulation"))
             image = simulationPanel_->grab().toImage();
+        else if (which == QLatin1String("campaign"))
+            image = campaignPanel_->grab().toImage();
         else if (which == QLatin1String("path"))
             image = pathView_->grabImage();
         else

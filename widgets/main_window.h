@@ -26,6 +26,7 @@ class LayoutSearchPanel;
 class PathView;
 class ReadinessMapView;
 class SimulationPanel;
+class CampaignPanel;
 class Autosave;
 
 class MainWindow : public QMainWindow {
@@ -46,6 +47,7 @@ public:
     PathView* pathView() const { return pathView_; }
     ReadinessMapView* readinessMap() const { return readinessMap_; }
     SimulationPanel* simulationPanel() const { return simulationPanel_; }
+    CampaignPanel* campaignPanel() const { return campaignPanel_; }
     QDockWidget* dock(const QString& objectName) const;
 
     QString defaultProjectPath() const;
@@ -125,6 +127,7 @@ private:
     PathView* pathView_;
     ReadinessMapView* readinessMap_;
     SimulationPanel* simulationPanel_;
+    CampaignPanel* campaignPanel_;
     QUndoView* undoView_;
     QAction* wrench4d_ = nullptr;  // Analysis > Wrench model (exclusive, mirrors the project's block)
     QAction* wrench6d_ = nullptr;

@@ -13,6 +13,7 @@ mavrisk_add_test(widgets_mission_editor SOURCES test_mission_editor.cpp LIBS mav
 mavrisk_add_test(widgets_planner_panel SOURCES test_planner_panel.cpp LIBS mavrisk_widgets)
 mavrisk_add_test(widgets_path_views SOURCES test_path_views.cpp LIBS mavrisk_widgets GL)
 mavrisk_add_test(widgets_simulation_panel SOURCES test_simulation_panel.cpp LIBS mavrisk_widgets)
+mavrisk_add_test(widgets_campaign_panel SOURCES test_campaign_panel.cpp LIBS mavrisk_widgets)
 mavrisk_add_test(widgets_report SOURCES test_report.cpp LIBS mavrisk_widgets GL)
 
 # Never lose work (issue 11): the real studio process killed with unsaved edits, then recovered.

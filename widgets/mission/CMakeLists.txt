@@ -1,5 +1,5 @@
 # The mission side of the studio: mission editor, planner comparison, 3-D path and readiness map,
-# the Simulation dock and its charts.
+# the Simulation dock and its charts, the Campaign dock and its painted survival maps.
 add_library(mavrisk_widgets_mission STATIC
   mission_editor.cpp
   waypoint_table_model.cpp
@@ -9,6 +9,8 @@ add_library(mavrisk_widgets_mission STATIC
   readiness_map_view.cpp
   simulation_panel.cpp
   simulation_plots.cpp
+  campaign_map.cpp
+  campaign_panel.cpp
 )
 target_link_libraries(mavrisk_widgets_mission PUBLIC mavrisk_document mavrisk_widgets_common Qt6::Charts)
 vtk_module_autoinit(TARGETS mavrisk_widgets_mission MODULES ${VTK_LIBRARIES})

@@ -1,0 +1,249 @@
+// Campaign dock: driven on the bundled octo-moderate project (2 plans x modes M3, 1+2 x K = 3) against a
+// direct engine run (the same file, byte for byte), the survival cells coloured by outcome, a click
+// flying that case (the same flight as the campaign's), cancel delivering nothing, undo/redo of the
+// stored result, staleness after an edit, bad input refused, and the report's campaign section.
+#include <QApplication>
+#include <QComboBox>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QSignalSpy>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTest>
+#include <algorithm>
+
+#include "core/campaign/campaign.h"
+#include "core/campaign/campaign_json.h"
+#include "core/flight.h"
+#include "core/planning/design_procedure.h"
+#include "core/project.h"
+#include "report/report_content.h"
+#include "test_helpers.h"
+#include "widgets/mission/campaign_map.h"
+#include "widgets/mission/campaign_panel.h"
+
+using namespace mavrisk;
+using namespace mavrisk::widgets;
+using namespace mavrisk::widgets::testing;
+
+namespace {
+
+// The bundled moderate octocopter with the design procedure at its mission's 10 s over M1 and M3
+// (the campaign flies M3 and the double fault 1+2, which is not one of the design's modes).
+Project projectWithDesign() {
+    Project p = loadProject(projectPath("octo-moderate.json").toStdString());
+    planning::DesignSettings ds;
+    ds.modes = {parseFaultSpec("M1", 8), parseFaultSpec("M3", 8)};
+    ds.fixedTime_s = 10.0;
+    p.design = std::make_shared<const planning::StoredDesign>(runProjectDesign(p, ds));
+    return p;
+}
+
+campaign::CampaignSettings smallSettings() {
+    campaign::CampaignSettings s;
+    s.planners = {"RIP", "RCP M3"};
+    s.modes = {parseFaultSpec("M3", 8), parseFaultSpec("1+2", 8)};
+    s.times = 3;
+    s.threads = 1;
+    return s;
+}
+
+void configure(CampaignPanel& panel, int times) {
+    for (int i = 0; i < panel.planList()->count(); ++i) {
+        QListWidgetItem* item = panel.planList()->item(i);
+        item->setCheckState(item->text() == "RIP" || item->text() == "RCP M3" ? Qt::Checked : Qt::Unchecked);
+    }
+    panel.modeCombo()->setCurrentIndex(CampaignPanel::ModeSpec);
+    panel.modeSpecEdit()->setText("M3, 1+2");
+    panel.samplingCombo()->setCurrentIndex(0);
+    panel.timesSpin()->setValue(times);
+    panel.jobsSpin()->setValue(2);
+}
+
+}  // namespace
+
+class TestCampaignPanel : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void drivesTheDockAgainstTheEngine() {
+        const Project start = projectWithDesign();
+        Document doc;
+        doc.newProject(start);
+        CampaignPanel panel(&doc);
+        panel.resize(1400, 900);
+        panel.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&panel));
+        QCOMPARE(panel.planList()->count() >= 2, true);
+        QVERIFY(panel.statusText().contains("No campaign stored"));
+
+        // Bad input: a rotor the airframe lacks, no plan ticked.
+        configure(panel, 3);
+        panel.modeSpecEdit()->setText("M3, M9");
+        QVERIFY(!panel.run());
+        QVERIFY2(panel.message().startsWith("modes:") && panel.message().contains("M9"), qPrintable(panel.message()));
+        configure(panel, 3);
+        for (int i = 0; i < panel.planList()->count(); ++i) panel.planList()->item(i)->setCheckState(Qt::Unchecked);
+        QVERIFY(!panel.run());
+        QVERIFY(panel.message().startsWith("plans:"));
+
+        // Run: 2 plans x 2 modes x 3 times.
+        configure(panel, 3);
+        const int commandsBefore = doc.undoStack()->count();
+        QSignalSpy finished(&panel, &CampaignPanel::runFinished);
+        QSignalSpy mapped(&panel, &CampaignPanel::mapUpdated);
+        QVERIFY(panel.run());
+        QVERIFY(panel.isRunning());
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 120000);
+        QCOMPARE(finished.at(0).at(0).toBool(), true);
+        const auto stored = doc.project().campaign;
+        QVERIFY(stored);
+        QCOMPARE(doc.undoStack()->count(), commandsBefore + 1);
+        QVERIFY(doc.campaignIsCurrent());
+
+        // The same campaign flown directly by the engine: the same file.
+        const campaign::CampaignResult direct = campaign::runCampaign(start, *start.design, smallSettings());
+        QCOMPARE(direct.totalFlights, std::size_t(12));
+        QCOMPARE(stored->result.totalFlights, std::size_t(12));
+        QCOMPARE(campaign::campaignToJson(stored->result, stored->inputs).dump(2),
+                 campaign::campaignToJson(direct, campaign::campaignInputsJson(start, true, direct)).dump(2));
+        for (std::size_t k = 0; k < direct.flights.size(); ++k) {
+            QCOMPARE(stored->result.flights[k].outcome, direct.flights[k].outcome);
+            QCOMPARE(stored->result.flights[k].margin, direct.flights[k].margin);
+        }
+
+        // Tables: per plan "all" + 2 modes; the confusion table one row per plan.
+        QCOMPARE(panel.survivalTable()->rowCount(), 6);
+        QCOMPARE(panel.confusionTable()->rowCount(), 2);
+        const campaign::PlanSummary& rip = direct.plans[0];
+        QCOMPARE(panel.survivalTable()->item(0, 0)->text(), QString("RIP"));
+        QCOMPARE(panel.survivalTable()->item(0, 1)->text(), QString("all"));
+        QCOMPARE(panel.survivalTable()->item(0, 3)->text(), QString::number(rip.overall.survived));
+        QCOMPARE(panel.survivalTable()->item(0, 5)->text(), QString::number(rip.overall.crashed));
+        QCOMPARE(panel.survivalTable()->item(0, 7)->text(), QString("%1 - %2")
+                                                                .arg(100 * rip.overall.survival.low, 0, 'f', 1)
+                                                                .arg(100 * rip.overall.survival.high, 0, 'f', 1));
+        QCOMPARE(panel.confusionTable()->item(1, 4)->text(), QString::number(direct.plans[1].confusion.trueNegative));
+        QCOMPARE(panel.confusionTable()->item(0, 1)->text(), QString::number(rip.confusion.truePositive));
+
+        // The heat map: every flight's cell in its outcome's colour.
+        QTRY_VERIFY_WITH_TIMEOUT(panel.mapData() && panel.mapData()->campaign == stored, 20000);
+        QCOMPARE(int(panel.mapData()->margins.size()), 2);
+        QVERIFY(!panel.mapData()->margins[0].empty());
+        QCOMPARE(int(panel.mapData()->margins[0][0].size()), 2);
+        QApplication::processEvents();
+        const QImage image = panel.mapWidget()->grab().toImage();
+        QVERIFY(savePicture(image, "campaign-panel-map.png"));
+        int outcomes[3] = {0, 0, 0};
+        for (std::size_t k = 0; k < stored->result.flights.size(); ++k) {
+            const QPoint c = panel.flightCellCentre(k);
+            QVERIFY(image.rect().contains(c));
+            const campaign::Outcome o = stored->result.flights[k].outcome;
+            QCOMPARE(image.pixelColor(c).rgb(), campaignOutcomeColour(o).rgb());
+            ++outcomes[static_cast<int>(o)];
+        }
+        qInfo("outcomes: %d survived, %d degraded, %d crashed", outcomes[0], outcomes[1], outcomes[2]);
+        // The colours were checked on more than one outcome (single faults are survived here, the
+        // adjacent double fault 1+2 is not).
+        QVERIFY(outcomes[0] > 0 && outcomes[1] + outcomes[2] > 0);
+
+        // A click flies that case into the Document's simulation: the campaign's own flight.
+        const std::size_t pick = 4;  // RIP, M12, the middle fault time
+        const campaign::FlightOutcome& f = stored->result.flights[pick];
+        QCOMPARE(f.plan, 0);
+        QCOMPARE(f.mode, 1);
+        QSignalSpy flown(&panel, &CampaignPanel::caseFlown);
+        QTest::mouseClick(panel.mapWidget(), Qt::LeftButton, {}, panel.flightCellCentre(pick));
+        QTRY_COMPARE_WITH_TIMEOUT(flown.count(), 1, 30000);
+        QCOMPARE(flown.at(0).at(0).toInt(), int(pick));
+        QVERIFY(doc.simulation());
+        QCOMPARE(doc.simulation()->planner, QString("RIP"));
+        QCOMPARE(doc.selectedPlanner(), QString("RIP"));
+        QCOMPARE(doc.currentTime(), f.faultTime_s);
+        QCOMPARE(QString::fromStdString(doc.currentFault().name()), QString("M12"));
+        QCOMPARE(int(doc.simulation()->faults.size()), 2);
+        QCOMPARE(doc.simulation()->faults[0].rotor, 0);
+        QCOMPARE(doc.simulation()->faults[1].rotor, 1);
+        QCOMPARE(doc.simulation()->faults[1].time_s, f.faultTime_s);
+        QVERIFY(panel.lastFlownCase());
+        QCOMPARE(panel.lastFlownCase()->outcome, f.outcome);
+        QCOMPARE(panel.lastFlownCase()->maxErrorAfter_m, f.maxErrorAfter_m);
+        QCOMPARE(panel.lastFlownCase()->rmsErrorAfter_m, f.rmsErrorAfter_m);
+        QCOMPARE(panel.lastFlownCase()->crashTime_s, f.crashTime_s);
+        const sim::SimulationResult again =
+            flyPlan(start.airframe, campaign::campaignCaseFlight(start, *start.design, stored->result, f));
+        QCOMPARE(doc.simulation()->result.samples.size(), again.samples.size());
+        QCOMPARE(doc.simulation()->result.crashed, again.crashed);
+        QVERIFY(doc.simulation()->result.samples.back().position_m == again.samples.back().position_m);
+
+        // The report's campaign section.
+        ReportOptions options;
+        options.glFigures = false;
+        {
+            const ReportContent report = buildProjectReport(doc.project(), nullptr, options);
+            const auto table = std::find_if(report.tables.begin(), report.tables.end(),
+                                            [](const ReportTable& t) { return t.id == "campaign_survival"; });
+            QVERIFY(table != report.tables.end());
+            QCOMPARE(int(table->rows.size()), 6);
+            QCOMPARE(table->rows[0][3].value.value(), double(rip.overall.survived));
+            QCOMPARE(table->rows[0][7].value.value(), 100 * rip.overall.survival.low);
+            const auto confusion = std::find_if(report.tables.begin(), report.tables.end(),
+                                                [](const ReportTable& t) { return t.id == "campaign_confusion"; });
+            QVERIFY(confusion != report.tables.end());
+            QCOMPARE(confusion->rows[1][4].value.value(), double(direct.plans[1].confusion.trueNegative));
+            int figures = 0;
+            for (const ReportFigure& fig : report.figures)
+                if (fig.id.startsWith("campaign_")) {
+                    ++figures;
+                    QVERIFY(!fig.image.isNull());
+                    QVERIFY(fig.caption.contains("fault time t [s]"));
+                }
+            QCOMPARE(figures, 2);
+            QVERIFY(reportSectionHeadings().contains("7 Fault campaign"));
+        }
+
+        // Stale after an edit of the airframe; current again after its undo.
+        Airframe heavier = doc.airframe();
+        heavier.mass_kg *= 1.01;
+        QVERIFY(doc.editAirframe(heavier, "heavier").isEmpty());
+        QVERIFY(!doc.campaignIsCurrent());
+        QVERIFY(panel.statusText().contains("stale"));
+        doc.undoStack()->undo();
+        QVERIFY(doc.campaignIsCurrent());
+        QVERIFY(!panel.statusText().contains("stale"));
+
+        // Cancel: a larger campaign is stopped; nothing is delivered, the stored result stays.
+        configure(panel, 50);
+        finished.clear();
+        const int commands = doc.undoStack()->count();
+        QVERIFY(panel.run());
+        QVERIFY(panel.isRunning());
+        panel.cancel();
+        QCOMPARE(finished.count(), 1);
+        QCOMPARE(finished.at(0).at(0).toBool(), false);
+        QTRY_VERIFY_WITH_TIMEOUT(!panel.isRunning(), 30000);
+        QTest::qWait(50);  // any late delivery would land in this event loop turn
+        QCOMPARE(finished.count(), 1);
+        QCOMPARE(doc.project().campaign, stored);
+        QCOMPARE(doc.undoStack()->count(), commands);
+
+        // Undo removes the stored campaign (tables and report say so), redo restores the same one.
+        doc.undoStack()->setIndex(commandsBefore);
+        QVERIFY(!doc.project().campaign);
+        QCOMPARE(panel.survivalTable()->rowCount(), 0);
+        QVERIFY(panel.statusText().contains("No campaign stored"));
+        {
+            const ReportContent report = buildProjectReport(doc.project(), nullptr, options);
+            bool said = false;
+            for (const ReportBlock& b : report.blocks) said = said || b.html.contains("No campaign stored");
+            QVERIFY(said);
+        }
+        doc.undoStack()->redo();
+        QCOMPARE(doc.project().campaign, stored);
+        QCOMPARE(panel.survivalTable()->rowCount(), 6);
+    }
+};
+
+QTEST_MAIN(TestCampaignPanel)
+#include "test_campaign_panel.moc"

@@ -1,0 +1,312 @@
+#include "widgets/mission/campaign_map.h"
+
+#include <QFontMetrics>
+#include <QObject>
+#include <QPainter>
+#include <algorithm>
+#include <cmath>
+
+#include "core/planning/design_store.h"
+#include "widgets/common/plot_frame.h"
+#include "widgets/common/readiness_colours.h"
+
+namespace mavrisk::widgets {
+
+using campaign::Outcome;
+
+QColor campaignOutcomeColour(Outcome o) {
+    switch (o) {
+        case Outcome::Survived:
+            return QColor(44, 160, 44);
+        case Outcome::Degraded:
+            return QColor(255, 176, 0);
+        case Outcome::Crashed:
+            return QColor(120, 0, 20);
+    }
+    return QColor(150, 150, 150);
+}
+
+CampaignMapData campaignMapData(const Project& project, ProgressSink* progress) {
+    CampaignMapData d;
+    d.campaign = project.campaign;
+    if (!d.campaign) return d;
+    d.current = campaign::campaignIsCurrent(project);
+    const campaign::CampaignResult& r = d.campaign->result;
+    for (const campaign::PlanSummary& p : r.plans) {
+        throwIfCancelled(progress);
+        const planning::PlannerRun* run =
+            project.design ? planning::findComparisonRun(project.design->result, p.planner) : nullptr;
+        std::vector<double> times;
+        std::vector<std::vector<double>> margins;
+        if (run && !run->plan.samples.empty()) {
+            for (const planning::PlanSample& s : run->plan.samples) times.push_back(s.t);
+            margins = campaign::planMargins(project.airframe, run->plan, r.settings.modes);
+        }
+        d.sampleTimes.push_back(std::move(times));
+        d.margins.push_back(std::move(margins));
+    }
+    return d;
+}
+
+namespace {
+
+int labelWidth(const CampaignMapData& d, int fontPx) {
+    const QFontMetrics fm(pixelFont(fontPx * 85 / 100));
+    int w = fm.horizontalAdvance(QStringLiteral("M00"));
+    if (d.campaign)
+        for (const std::string& m : d.campaign->result.modes)
+            w = std::max(w, fm.horizontalAdvance(QString::fromStdString(m)));
+    return w + 8;
+}
+
+int rowHeightFor(int modes, int fontPx) { return modes > 12 ? std::max(10, fontPx * 7 / 10) : fontPx + 6; }
+
+QString percent(double f) { return QString::number(100 * f, 'f', 0); }
+
+// Time axis under a plot: ticks, numbers and the label (with its unit).
+void drawTimeAxis(QPainter& p, const QRectF& plot, double T, const QString& label, int fontPx) {
+    const QFont small = pixelFont(fontPx * 85 / 100), normal = pixelFont(fontPx);
+    const QFontMetrics sm(small);
+    const double step = niceStep(T, 6);
+    p.setFont(small);
+    for (double t = 0; t <= T + 1e-9 * step; t += step) {
+        const double x = plot.left() + t / T * plot.width();
+        p.setPen(QPen(Qt::black, 1.5));
+        p.drawLine(QPointF(x, plot.bottom()), QPointF(x, plot.bottom() + 6));
+        p.drawText(QRectF(x - 60, plot.bottom() + 8, 120, sm.height()), Qt::AlignHCenter | Qt::AlignTop,
+                   tickText(t, step));
+    }
+    p.setFont(normal);
+    p.drawText(QRectF(plot.left(), plot.bottom() + 10 + sm.height(), plot.width(), QFontMetrics(normal).height() + 2),
+               Qt::AlignHCenter | Qt::AlignTop, label);
+}
+
+// Mode names left of a plot and the frame around it.
+void drawModeAxis(QPainter& p, const QRectF& plot, const std::vector<std::string>& modes, int fontPx) {
+    const QFont small = pixelFont(fontPx * 85 / 100);
+    const QFontMetrics sm(small);
+    p.setFont(small);
+    p.setPen(Qt::black);
+    const double h = plot.height() / std::max<std::size_t>(1, modes.size());
+    const int every = std::max(1, static_cast<int>(std::ceil(sm.height() / std::max(1.0, h))));
+    for (std::size_t m = 0; m < modes.size(); m += static_cast<std::size_t>(every))
+        p.drawText(QRectF(plot.left() - 206, plot.top() + m * h, 200, h),
+                   Qt::AlignRight | Qt::AlignVCenter | Qt::TextDontClip, QString::fromStdString(modes[m]));
+    p.setPen(QPen(Qt::black, 1.5));
+    p.setBrush(Qt::NoBrush);
+    p.drawRect(plot);
+}
+
+}  // namespace
+
+int campaignPlanHeight(int modes, int fontPx) {
+    const int title = fontPx * 2 + 12, sub = fontPx + 10, axis = fontPx * 3 + 12, legend = fontPx * 2 + 14;
+    return title + sub + std::max(1, modes) * rowHeightFor(modes, fontPx) + axis + legend;
+}
+
+CampaignPlanLayout campaignPlanLayout(const CampaignMapData& d, int plan, const QRectF& area, int fontPx) {
+    CampaignPlanLayout l;
+    if (!d.campaign || plan < 0 || plan >= static_cast<int>(d.campaign->result.plans.size())) return l;
+    const campaign::CampaignResult& r = d.campaign->result;
+    l.modes = static_cast<int>(r.modes.size());
+    l.duration_s = r.plans[static_cast<std::size_t>(plan)].duration_s;
+    const double label = labelWidth(d, fontPx) + fontPx + 6;  // mode names + the rotated "fault mode"
+    const double top = area.top() + fontPx * 2 + 12 + fontPx + 10;
+    const double h = l.modes * rowHeightFor(l.modes, fontPx);
+    const double gap = 24;
+    const double w = (area.width() - 2 * label - gap - 12) / 2;
+    l.survival = QRectF(area.left() + label, top, std::max(40.0, w), h);
+    l.readiness = QRectF(l.survival.right() + gap + label, top, std::max(40.0, w), h);
+    return l;
+}
+
+void paintCampaignPlan(QPainter& p, const CampaignMapData& d, int plan, const QRectF& area, int fontPx) {
+    const CampaignPlanLayout l = campaignPlanLayout(d, plan, area, fontPx);
+    if (l.modes == 0) return;
+    const campaign::CampaignResult& r = d.campaign->result;
+    const campaign::PlanSummary& ps = r.plans[static_cast<std::size_t>(plan)];
+    const double T = l.duration_s > 0 ? l.duration_s : 1;
+    p.save();
+    p.setRenderHint(QPainter::Antialiasing, false);
+
+    // Title: the plan and its survival with the Wilson 95 % interval.
+    const QFont bold = pixelFont(fontPx, true), normal = pixelFont(fontPx), small = pixelFont(fontPx * 85 / 100);
+    p.setPen(Qt::black);
+    p.setFont(bold);
+    const campaign::Proportion& s = ps.overall.survival;
+    p.drawText(QRectF(area.left(), area.top(), area.width(), fontPx + 6), Qt::AlignLeft | Qt::AlignVCenter,
+               QObject::tr("%1 (T = %2 s): survived %3 of %4 flights = %5 % (95 % interval %6-%7 %)%8")
+                   .arg(QString::fromStdString(ps.planner), QString::number(ps.duration_s, 'f', 2))
+                   .arg(ps.overall.survived)
+                   .arg(ps.overall.flights)
+                   .arg(percent(s.fraction), percent(s.low), percent(s.high))
+                   .arg(d.current ? QString() : QObject::tr("; stale: the inputs changed")));
+    p.setFont(normal);
+    p.drawText(QRectF(area.left(), area.top() + fontPx + 6, area.width(), fontPx + 6), Qt::AlignLeft | Qt::AlignVCenter,
+               QObject::tr("degraded %1, crashed %2; readiness margin >= 0 vs survived: TP %3, FP %4, FN %5, TN %6")
+                   .arg(ps.overall.degraded)
+                   .arg(ps.overall.crashed)
+                   .arg(ps.confusion.truePositive)
+                   .arg(ps.confusion.falsePositive)
+                   .arg(ps.confusion.falseNegative)
+                   .arg(ps.confusion.trueNegative));
+    p.setFont(bold);
+    p.drawText(QRectF(l.survival.left(), l.survival.top() - fontPx - 8, l.survival.width(), fontPx + 4),
+               Qt::AlignHCenter | Qt::AlignBottom, QObject::tr("flown: outcome after the fault"));
+    p.drawText(QRectF(l.readiness.left(), l.readiness.top() - fontPx - 8, l.readiness.width(), fontPx + 4),
+               Qt::AlignHCenter | Qt::AlignBottom, QObject::tr("predicted: readiness margin"));
+
+    // Survival cells (grid) or dots (Monte Carlo).
+    const double rowH = l.rowHeight();
+    const bool grid = r.settings.sampling == campaign::Sampling::Grid;
+    const int K = std::max(1, r.settings.times);
+    p.fillRect(l.survival, QColor(235, 235, 235));
+    for (const campaign::FlightOutcome& f : r.flights) {
+        if (f.plan != plan) continue;
+        const QColor c = campaignOutcomeColour(f.outcome);
+        if (grid) {
+            const int j = std::clamp(static_cast<int>(std::floor(f.faultTime_s / T * K)), 0, K - 1);
+            const double x0 = l.survival.left() + l.survival.width() * j / K;
+            const double x1 = l.survival.left() + l.survival.width() * (j + 1) / K;
+            p.fillRect(QRectF(x0, l.survival.top() + f.mode * rowH, x1 - x0 + 0.5, rowH + 0.5), c);
+        } else {
+            p.setRenderHint(QPainter::Antialiasing, true);
+            p.setPen(Qt::NoPen);
+            p.setBrush(c);
+            const double radius = std::max(2.5, std::min(rowH * 0.35, 6.0));
+            p.drawEllipse(QPointF(l.survival.left() + f.faultTime_s / T * l.survival.width(),
+                                  l.survival.top() + (f.mode + 0.5) * rowH),
+                          radius, radius);
+            p.setRenderHint(QPainter::Antialiasing, false);
+        }
+    }
+    if (grid && rowH >= 6) {  // thin separators between rows
+        p.setPen(QPen(QColor(255, 255, 255, 160), 1));
+        for (int m = 1; m < l.modes; ++m)
+            p.drawLine(QPointF(l.survival.left(), l.survival.top() + m * rowH),
+                       QPointF(l.survival.right(), l.survival.top() + m * rowH));
+    }
+
+    // Readiness cells: sample k spans half-way to its neighbours.
+    const auto& times = d.sampleTimes.at(static_cast<std::size_t>(plan));
+    const auto& margins = d.margins.at(static_cast<std::size_t>(plan));
+    double negScale = 0, posScale = 0;
+    for (const auto& row : margins)
+        for (double v : row) {
+            if (v < readiness::kNegativeThreshold) negScale = std::max(negScale, -v);
+            if (v > 0) posScale = std::max(posScale, v);
+        }
+    if (times.empty()) {
+        p.fillRect(l.readiness, QColor(235, 235, 235));
+        p.setFont(normal);
+        p.setPen(Qt::black);
+        p.drawText(l.readiness, Qt::AlignCenter | Qt::TextWordWrap,
+                   QObject::tr("the stored design has no plan %1").arg(QString::fromStdString(ps.planner)));
+    } else {
+        const double xScale = l.readiness.width() / T;
+        for (std::size_t k = 0; k < times.size(); ++k) {
+            const double a = k == 0 ? 0 : (times[k - 1] + times[k]) / 2;
+            const double b = k + 1 == times.size() ? T : (times[k] + times[k + 1]) / 2;
+            for (int m = 0; m < l.modes && m < static_cast<int>(margins[k].size()); ++m)
+                p.fillRect(QRectF(l.readiness.left() + a * xScale, l.readiness.top() + m * rowH, (b - a) * xScale + 0.5,
+                                  rowH + 0.5),
+                           readiness::marginColour(margins[k][static_cast<std::size_t>(m)], negScale, posScale));
+        }
+    }
+
+    // Axes: the same time axis [0, T] and the same mode rows on both maps.
+    for (const QRectF& plot : {l.survival, l.readiness}) {
+        drawModeAxis(p, plot, r.modes, fontPx);
+        p.save();
+        p.setFont(normal);
+        p.translate(plot.left() - labelWidth(d, fontPx) - fontPx - 2, plot.center().y());
+        p.rotate(-90);
+        p.drawText(QRectF(-plot.height() / 2 - 40, 0, plot.height() + 80, fontPx + 4), Qt::AlignCenter,
+                   QObject::tr("fault mode"));
+        p.restore();
+    }
+    drawTimeAxis(p, l.survival, T, QObject::tr("fault time t [s]"), fontPx);
+    drawTimeAxis(p, l.readiness, T, QObject::tr("time along the plan t [s]"), fontPx);
+
+    // Legend: the three outcomes, then the margin colours.
+    const double ly = l.survival.bottom() + fontPx * 3 + 16;
+    p.setFont(small);
+    const QFontMetrics sm(small);
+    double x = l.survival.left();
+    const auto swatch = [&](const QColor& c, const QString& text) {
+        p.fillRect(QRectF(x, ly, fontPx, fontPx), c);
+        p.setPen(QPen(Qt::black, 1));
+        p.setBrush(Qt::NoBrush);
+        p.drawRect(QRectF(x, ly, fontPx, fontPx));
+        p.drawText(QRectF(x + fontPx + 4, ly - 2, sm.horizontalAdvance(text) + 4, fontPx + 4),
+                   Qt::AlignLeft | Qt::AlignVCenter, text);
+        x += fontPx + 4 + sm.horizontalAdvance(text) + 14;
+    };
+    swatch(campaignOutcomeColour(Outcome::Survived), QObject::tr("survived"));
+    swatch(campaignOutcomeColour(Outcome::Degraded),
+           QObject::tr("degraded (error > %1 m)").arg(r.settings.degradedThreshold_m, 0, 'g', 3));
+    swatch(campaignOutcomeColour(Outcome::Crashed), QObject::tr("crashed"));
+    x = std::max(x, l.readiness.left());
+    if (negScale > 0)
+        swatch(readiness::marginColour(-negScale, negScale, posScale),
+               QObject::tr("margin %1 (fault fatal)").arg(-negScale, 0, 'g', 3));
+    swatch(readiness::marginColour(0, negScale, posScale), QObject::tr("margin 0"));
+    if (posScale > 0)
+        swatch(readiness::marginColour(posScale, negScale, posScale),
+               QObject::tr("margin %1 [N, N m]").arg(posScale, 0, 'g', 3));
+    p.restore();
+}
+
+QImage renderCampaignPlan(const CampaignMapData& d, int plan, int width, int fontPx) {
+    const int modes = d.campaign ? static_cast<int>(d.campaign->result.modes.size()) : 0;
+    QImage image(width, campaignPlanHeight(modes, fontPx), QImage::Format_ARGB32);
+    image.fill(Qt::white);
+    QPainter p(&image);
+    paintCampaignPlan(p, d, plan, QRectF(8, 4, width - 16, image.height() - 8), fontPx);
+    return image;
+}
+
+std::optional<std::size_t> campaignFlightAt(const CampaignMapData& d, int plan, const QRectF& area, int fontPx,
+                                            const QPointF& pos) {
+    const CampaignPlanLayout l = campaignPlanLayout(d, plan, area, fontPx);
+    if (l.modes == 0 || !l.survival.contains(pos)) return std::nullopt;
+    const campaign::CampaignResult& r = d.campaign->result;
+    const int mode = std::clamp(static_cast<int>((pos.y() - l.survival.top()) / l.rowHeight()), 0, l.modes - 1);
+    const double T = l.duration_s > 0 ? l.duration_s : 1;
+    std::optional<std::size_t> best;
+    double bestDistance = 0;
+    for (std::size_t k = 0; k < r.flights.size(); ++k) {
+        const campaign::FlightOutcome& f = r.flights[k];
+        if (f.plan != plan || f.mode != mode) continue;
+        if (r.settings.sampling == campaign::Sampling::Grid) {
+            const int K = std::max(1, r.settings.times);
+            const int j =
+                std::clamp(static_cast<int>((pos.x() - l.survival.left()) / l.survival.width() * K), 0, K - 1);
+            if (std::clamp(static_cast<int>(std::floor(f.faultTime_s / T * K)), 0, K - 1) == j) return k;
+        } else {
+            const double dx = std::abs(l.survival.left() + f.faultTime_s / T * l.survival.width() - pos.x());
+            if (dx <= 8 && (!best || dx < bestDistance)) {
+                best = k;
+                bestDistance = dx;
+            }
+        }
+    }
+    return best;
+}
+
+QPointF campaignFlightCentre(const CampaignMapData& d, int plan, const QRectF& area, int fontPx, std::size_t index) {
+    const CampaignPlanLayout l = campaignPlanLayout(d, plan, area, fontPx);
+    if (l.modes == 0 || index >= d.campaign->result.flights.size()) return {-1, -1};
+    const campaign::CampaignResult& r = d.campaign->result;
+    const campaign::FlightOutcome& f = r.flights[index];
+    const double T = l.duration_s > 0 ? l.duration_s : 1;
+    double x = l.survival.left() + f.faultTime_s / T * l.survival.width();
+    if (r.settings.sampling == campaign::Sampling::Grid) {
+        const int K = std::max(1, r.settings.times);
+        const int j = std::clamp(static_cast<int>(std::floor(f.faultTime_s / T * K)), 0, K - 1);
+        x = l.survival.left() + l.survival.width() * (j + 0.5) / K;
+    }
+    return {x, l.survival.top() + (f.mode + 0.5) * l.rowHeight()};
+}
+
+}  // namespace mavrisk::widgets

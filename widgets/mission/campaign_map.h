@@ -1,0 +1,65 @@
+#pragma once
+// The painted campaign figure of one plan: its survival map (x = fault time [s], y = fault mode, a
+// cell per flight coloured survived / degraded / crashed) beside its readiness map over the same
+// axes (the signed margin of the planned wrench to each mode's admissible set, the colours of the
+// Fault readiness dock), with a legend naming the outcomes and the margin colours. QPainter only,
+// so the report draws the same figure without GL.
+#include <QColor>
+#include <QImage>
+#include <QPointF>
+#include <QRectF>
+#include <QString>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "core/campaign/campaign.h"
+#include "core/campaign/campaign_json.h"
+#include "core/progress.h"
+#include "core/project.h"
+
+class QPainter;
+
+namespace mavrisk::widgets {
+
+// The colour of a flight's outcome in the survival map and its legend.
+QColor campaignOutcomeColour(campaign::Outcome outcome);
+
+// What the figure shows: the stored campaign and, per plan, the readiness margins of its plan in
+// the project's stored design for the campaign's modes.
+struct CampaignMapData {
+    std::shared_ptr<const campaign::StoredCampaign> campaign;
+    bool current = true;  // the campaign was flown on the project as it is now
+    // Per plan (campaign order): the plan's sample times [s] and margins [sample][mode] [N, N m];
+    // both empty when the stored design has no plan of that name.
+    std::vector<std::vector<double>> sampleTimes;
+    std::vector<std::vector<std::vector<double>>> margins;
+};
+// Computes the margins (an admissible set per mode: run it off the GUI thread). Empty data when the
+// project has no campaign.
+CampaignMapData campaignMapData(const Project& project, ProgressSink* progress = nullptr);
+
+// Where one plan's figure puts its two plots inside `area` (the hit test and the painting agree).
+struct CampaignPlanLayout {
+    QRectF survival, readiness;  // the plot areas (cells only)
+    int modes = 0;
+    double duration_s = 0;
+    double rowHeight() const { return modes > 0 ? survival.height() / modes : 0; }
+};
+// The height a plan's figure needs at `width` for `modes` rows, in pixels.
+int campaignPlanHeight(int modes, int fontPx);
+CampaignPlanLayout campaignPlanLayout(const CampaignMapData& data, int plan, const QRectF& area, int fontPx);
+
+// Paints plan `plan` (title with the survival fraction and interval, the two maps, axes with units,
+// the legend) into `area`.
+void paintCampaignPlan(QPainter& painter, const CampaignMapData& data, int plan, const QRectF& area, int fontPx);
+// The figure as an image of `width` pixels (its own height).
+QImage renderCampaignPlan(const CampaignMapData& data, int plan, int width, int fontPx = 15);
+
+// The flight (index into the campaign's flights) whose survival cell holds `pos`, if any.
+std::optional<std::size_t> campaignFlightAt(const CampaignMapData& data, int plan, const QRectF& area, int fontPx,
+                                            const QPointF& pos);
+// The centre of flight `index`'s survival cell (grid) or dot (Monte Carlo).
+QPointF campaignFlightCentre(const CampaignMapData& data, int plan, const QRectF& area, int fontPx, std::size_t index);
+
+}  // namespace mavrisk::widgets

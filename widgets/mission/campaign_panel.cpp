@@ -1,0 +1,593 @@
+#include "widgets/mission/campaign_panel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QSpinBox>
+#include <QSplitter>
+#include <QTableWidget>
+#include <QToolTip>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "core/campaign/campaign_json.h"
+#include "core/faults.h"
+#include "core/planning/design_store.h"
+#include "studio/background_job.h"
+#include "studio/document.h"
+#include "widgets/common/plot_frame.h"
+
+namespace mavrisk::widgets {
+
+namespace {
+constexpr int kFontPx = 13;
+QString pct(double f) { return QString::number(100 * f, 'f', 1); }
+}  // namespace
+
+// The painted figures, one per plan, stacked; a click on a survival cell flies that case.
+class CampaignCanvas : public QWidget {
+public:
+    explicit CampaignCanvas(CampaignPanel* panel) : QWidget(panel), panel_(panel) {
+        setMouseTracking(true);
+        setMinimumHeight(120);
+    }
+    QRectF planArea(int plan) const {
+        const int modes = modeCount();
+        const int h = campaignPlanHeight(modes, kFontPx);
+        return QRectF(8, 4 + plan * (h + 8), width() - 16, h);
+    }
+    int modeCount() const {
+        const auto& d = panel_->mapData_;
+        return d && d->campaign ? static_cast<int>(d->campaign->result.modes.size()) : 0;
+    }
+    int planCount() const {
+        const auto& d = panel_->mapData_;
+        return d && d->campaign ? static_cast<int>(d->campaign->result.plans.size()) : 0;
+    }
+    int neededHeight() const {
+        const int n = planCount();
+        return n ? n * (campaignPlanHeight(modeCount(), kFontPx) + 8) + 8 : 120;
+    }
+    std::optional<std::size_t> flightAt(const QPointF& pos) const {
+        for (int p = 0; p < planCount(); ++p)
+            if (const auto k = campaignFlightAt(*panel_->mapData_, p, planArea(p), kFontPx, pos)) return k;
+        return std::nullopt;
+    }
+
+protected:
+    void paintEvent(QPaintEvent*) override {
+        QPainter p(this);
+        p.fillRect(rect(), Qt::white);
+        const auto& d = panel_->mapData_;
+        if (!d || !d->campaign) {
+            p.setPen(Qt::black);
+            p.setFont(pixelFont(kFontPx));
+            p.drawText(rect().adjusted(12, 12, -12, -12), Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap,
+                       panel_->document_->project().campaign
+                           ? tr("Computing the readiness margins of the stored campaign...")
+                           : tr("No campaign stored: choose plans and modes, then Run. Each survival cell is one "
+                                "flight; click it to fly that case in the Simulation dock."));
+            return;
+        }
+        for (int plan = 0; plan < planCount(); ++plan) paintCampaignPlan(p, *d, plan, planArea(plan), kFontPx);
+    }
+    void mouseMoveEvent(QMouseEvent* e) override {
+        const auto k = panel_->mapData_ && panel_->mapData_->campaign ? flightAt(e->position()) : std::nullopt;
+        if (!k) {
+            QToolTip::hideText();
+            return;
+        }
+        const campaign::CampaignResult& r = panel_->mapData_->campaign->result;
+        const campaign::FlightOutcome& f = r.flights[*k];
+        QString text = tr("%1, %2 at t = %3 s: %4")
+                           .arg(QString::fromStdString(r.plans[static_cast<std::size_t>(f.plan)].planner),
+                                QString::fromStdString(r.modes[static_cast<std::size_t>(f.mode)]),
+                                QString::number(f.faultTime_s, 'f', 2), QString::fromLatin1(outcomeName(f.outcome)));
+        if (f.outcome == campaign::Outcome::Crashed)
+            text += tr(" (%1 at %2 s)").arg(QString::fromStdString(f.crashReason)).arg(f.crashTime_s, 0, 'f', 2);
+        text += tr("\nmax error after the fault %1 m, readiness margin %2\nclick to fly it in the Simulation dock")
+                    .arg(f.maxErrorAfter_m, 0, 'g', 3)
+                    .arg(f.margin, 0, 'g', 3);
+        QToolTip::showText(e->globalPosition().toPoint(), text, this);
+    }
+    void mousePressEvent(QMouseEvent* e) override {
+        if (e->button() != Qt::LeftButton || !panel_->mapData_ || !panel_->mapData_->campaign) return;
+        if (const auto k = flightAt(e->position())) panel_->flyCase(*k);
+    }
+
+private:
+    CampaignPanel* panel_;
+};
+
+CampaignPanel::CampaignPanel(Document* document, QWidget* parent)
+    : QWidget(parent),
+      document_(document),
+      job_(new BackgroundJob<std::shared_ptr<const campaign::StoredCampaign>>(this)),
+      mapJob_(new BackgroundJob<std::shared_ptr<const CampaignMapData>>(this)),
+      flyJob_(new BackgroundJob<sim::SimulationResult>(this)) {
+    auto* controls = new QWidget;
+    auto* side = new QVBoxLayout(controls);
+    side->setContentsMargins(0, 0, 0, 0);
+
+    auto* planBox = new QGroupBox(tr("Plans (the stored design's planners)"));
+    auto* planLayout = new QVBoxLayout(planBox);
+    plans_ = new QListWidget;
+    plans_->setToolTip(tr("The comparison planners whose plans are flown"));
+    plans_->setMaximumHeight(130);
+    planLayout->addWidget(plans_);
+    side->addWidget(planBox);
+
+    auto* faultBox = new QGroupBox(tr("Fault events"));
+    auto* form = new QFormLayout(faultBox);
+    modeChoice_ = new QComboBox;
+    modeChoice_->addItem(tr("all single faults"));
+    modeChoice_->addItem(tr("all double faults"));
+    modeChoice_->addItem(tr("the design's modes"));
+    modeChoice_->addItem(tr("these modes:"));
+    modeSpec_ = new QLineEdit;
+    modeSpec_->setPlaceholderText(tr("M1, M3, 2+5, M4:40%"));
+    modeSpec_->setToolTip(
+        tr("Fault modes in the one fault grammar: M3 (rotor 3 failed), M16 or 1+6 (two rotors), "
+           "M4:40% (rotor 4 at 40 % capacity)"));
+    sampling_ = new QComboBox;
+    sampling_->addItem(tr("grid: every mode x K times"));
+    sampling_->addItem(tr("Monte Carlo: N draws"));
+    sampling_->setToolTip(
+        tr("Grid: fault times t_j = (j + 1/2) T / K. Monte Carlo: modes drawn by the planner "
+           "block's rotor failure probabilities, times uniform over the plan"));
+    times_ = new QSpinBox;
+    times_->setRange(1, 1000);
+    times_->setValue(10);
+    times_->setSuffix(tr(" times per mode"));
+    samples_ = new QSpinBox;
+    samples_->setRange(1, 100000);
+    samples_->setValue(100);
+    samples_->setSuffix(tr(" flights per plan"));
+    seed_ = new QSpinBox;
+    seed_->setRange(0, 2147483647);
+    seed_->setValue(1);
+    seed_->setToolTip(tr("Seed of the Monte Carlo draws and of every flight's sensor noise"));
+    ideal_ = new QCheckBox(tr("ideal detection"));
+    ideal_->setToolTip(tr("The controller is told the true capacities at the fault time (estimation bypassed)"));
+    jobs_ = new QSpinBox;
+    jobs_->setRange(0, 256);
+    jobs_->setSpecialValueText(tr("every core"));
+    jobs_->setToolTip(tr("Threads flying the campaign (the result does not depend on it)"));
+    form->addRow(tr("Modes"), modeChoice_);
+    form->addRow(QString(), modeSpec_);
+    form->addRow(tr("Sampling"), sampling_);
+    form->addRow(tr("K"), times_);
+    form->addRow(tr("N"), samples_);
+    form->addRow(tr("Seed"), seed_);
+    form->addRow(QString(), ideal_);
+    form->addRow(tr("Jobs"), jobs_);
+    side->addWidget(faultBox);
+
+    auto* buttons = new QHBoxLayout;
+    runButton_ = new QPushButton(tr("Run"));
+    cancelButton_ = new QPushButton(tr("Cancel"));
+    cancelButton_->setEnabled(false);
+    clearButton_ = new QPushButton(tr("Clear"));
+    clearButton_->setToolTip(tr("Remove the stored campaign from the project (undoable)"));
+    buttons->addWidget(runButton_);
+    buttons->addWidget(cancelButton_);
+    buttons->addWidget(clearButton_);
+    side->addLayout(buttons);
+    progress_ = new QProgressBar;
+    progress_->setRange(0, 1000);
+    stage_ = new QLabel;
+    stage_->setWordWrap(true);
+    message_ = new QLabel;
+    message_->setWordWrap(true);
+    message_->hide();
+    status_ = new QLabel;
+    status_->setWordWrap(true);
+    side->addWidget(progress_);
+    side->addWidget(stage_);
+    side->addWidget(message_);
+    side->addWidget(status_);
+    side->addStretch(1);
+
+    // Right: the figures over the tables.
+    canvas_ = new CampaignCanvas(this);
+    scroll_ = new QScrollArea;
+    scroll_->setWidget(canvas_);
+    scroll_->setWidgetResizable(true);
+    survival_ = new QTableWidget(0, 8);
+    survival_->setHorizontalHeaderLabels({tr("plan"), tr("mode"), tr("flights"), tr("survived"), tr("degraded"),
+                                          tr("crashed"), tr("survival [%]"), tr("95 % interval [%]")});
+    survival_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    survival_->verticalHeader()->hide();
+    survival_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    confusion_ = new QTableWidget(0, 5);
+    confusion_->setHorizontalHeaderLabels({tr("plan"), tr("TP: margin >= 0, survived"),
+                                           tr("FP: margin >= 0, not survived"), tr("FN: margin < 0, survived"),
+                                           tr("TN: margin < 0, not survived")});
+    confusion_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    confusion_->verticalHeader()->hide();
+    confusion_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    auto* tables = new QWidget;
+    auto* tableLayout = new QHBoxLayout(tables);
+    tableLayout->setContentsMargins(0, 0, 0, 0);
+    tableLayout->addWidget(survival_, 3);
+    tableLayout->addWidget(confusion_, 2);
+    auto* split = new QSplitter(Qt::Vertical);
+    split->addWidget(scroll_);
+    split->addWidget(tables);
+    split->setStretchFactor(0, 3);
+    split->setStretchFactor(1, 1);
+
+    auto* controlsScroll = new QScrollArea;
+    controlsScroll->setWidget(controls);
+    controlsScroll->setWidgetResizable(true);
+    controlsScroll->setFrameShape(QFrame::NoFrame);
+    controlsScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    controlsScroll->setMaximumWidth(360);
+    controlsScroll->setMinimumWidth(280);
+    auto* layout = new QHBoxLayout(this);
+    layout->addWidget(controlsScroll);
+    layout->addWidget(split, 1);
+
+    connect(modeChoice_, &QComboBox::currentIndexChanged, this, &CampaignPanel::updateControls);
+    connect(sampling_, &QComboBox::currentIndexChanged, this, &CampaignPanel::updateControls);
+    connect(runButton_, &QPushButton::clicked, this, &CampaignPanel::run);
+    connect(cancelButton_, &QPushButton::clicked, this, &CampaignPanel::cancel);
+    connect(clearButton_, &QPushButton::clicked, this, [this] { document_->clearCampaign(); });
+    connect(job_, &JobSignals::progressChanged, this, [this](double fraction, const QString& stage) {
+        progress_->setValue(static_cast<int>(std::lround(1000 * fraction)));
+        stage_->setText(tr("Running: %1").arg(stage));
+    });
+    connect(job_, &JobSignals::busyChanged, this, [this] { updateControls(); });
+    job_->setOnFinished([this](const auto& outcome) { onRunFinished(outcome); });
+    mapJob_->setOnFinished([this](const JobOutcome<std::shared_ptr<const CampaignMapData>>& outcome) {
+        if (!outcome.value) {
+            showMessage(tr("The readiness margins could not be computed: %1").arg(outcome.error));
+            return;
+        }
+        mapData_ = *outcome.value;
+        canvas_->setMinimumHeight(canvas_->neededHeight());
+        canvas_->update();
+        emit mapUpdated();
+    });
+    flyJob_->setOnFinished([this](const JobOutcome<sim::SimulationResult>& outcome) {
+        if (!outcome.value) {
+            showMessage(tr("The flight failed: %1").arg(outcome.error));
+            return;
+        }
+        campaign::FlightOutcome judged = flying_;
+        campaign::judgeFlight(*outcome.value, flyingThreshold_, judged);
+        lastFlown_ = judged;
+        auto run = std::make_shared<SimulationRun>();
+        run->planner = flyingPlanner_;
+        run->faults = flyingFaults_;
+        run->result = *outcome.value;
+        const auto& stored = document_->project().campaign;
+        if (stored && flying_.mode < static_cast<int>(stored->result.settings.modes.size()))
+            document_->setCurrentFault(stored->result.settings.modes[static_cast<std::size_t>(flying_.mode)]);
+        document_->setSelectedPlanner(flyingPlanner_);
+        document_->setCurrentTime(flying_.faultTime_s);
+        document_->setSimulation(std::move(run));
+        stage_->setText(
+            tr("Flown: %1, %2 at t = %3 s: %4 (the campaign: %5)")
+                .arg(flyingPlanner_,
+                     stored ? QString::fromStdString(stored->result.modes[static_cast<std::size_t>(flying_.mode)])
+                            : QString(),
+                     QString::number(flying_.faultTime_s, 'f', 2), QString::fromLatin1(outcomeName(judged.outcome)),
+                     QString::fromLatin1(outcomeName(flying_.outcome))));
+        emit caseFlown(static_cast<int>(flying_.index));
+    });
+
+    connect(document_, &Document::designChanged, this, [this] {
+        refreshPlans();
+        scheduleMap();
+    });
+    connect(document_, &Document::campaignChanged, this, [this] {
+        refreshResult();
+        scheduleMap();
+    });
+    connect(document_, &Document::projectChanged, this, &CampaignPanel::refreshStatus);
+    connect(document_, &Document::projectReplaced, this, [this] {
+        if (job_->isBusy()) cancel();  // a campaign of the previous project must not land in the new one
+        flyJob_->cancel();
+    });
+    refreshPlans();
+    refreshResult();
+    scheduleMap();
+    updateControls();
+}
+
+CampaignPanel::~CampaignPanel() {
+    job_->cancelAndWait();
+    mapJob_->cancelAndWait();
+    flyJob_->cancelAndWait();
+}
+
+QWidget* CampaignPanel::mapWidget() const { return canvas_; }
+QString CampaignPanel::message() const { return message_->isHidden() ? QString() : message_->text(); }
+QString CampaignPanel::statusText() const { return status_->text(); }
+bool CampaignPanel::isRunning() const { return job_->isBusy(); }
+bool CampaignPanel::isFlying() const { return flyJob_->isBusy(); }
+
+QPoint CampaignPanel::flightCellCentre(std::size_t index) const {
+    if (!mapData_ || !mapData_->campaign || index >= mapData_->campaign->result.flights.size()) return {-1, -1};
+    const int plan = mapData_->campaign->result.flights[index].plan;
+    return campaignFlightCentre(*mapData_, plan, canvas_->planArea(plan), kFontPx, index).toPoint();
+}
+
+void CampaignPanel::showMessage(const QString& text, bool error) {
+    message_->setText(text);
+    message_->setStyleSheet(error ? QStringLiteral("color: #b00000") : QString());
+    message_->setVisible(!text.isEmpty());
+}
+
+void CampaignPanel::updateControls() {
+    const bool busy = job_->isBusy();
+    modeSpec_->setEnabled(modeChoice_->currentIndex() == ModeSpec);
+    times_->setEnabled(sampling_->currentIndex() == 0);
+    samples_->setEnabled(sampling_->currentIndex() == 1);
+    runButton_->setEnabled(!busy && plans_->count() > 0);
+    cancelButton_->setEnabled(busy);
+    clearButton_->setEnabled(!busy && document_->project().campaign != nullptr);
+}
+
+void CampaignPanel::refreshPlans() {
+    // Keep the ticks of planners that stay; new planners start ticked.
+    QStringList unticked;
+    for (int i = 0; i < plans_->count(); ++i)
+        if (plans_->item(i)->checkState() != Qt::Checked) unticked << plans_->item(i)->text();
+    plans_->clear();
+    const auto& design = document_->project().design;
+    if (design)
+        for (const planning::PlannerRun& r : design->result.atComparison)
+            if (r.plan.trajectory) {
+                auto* item = new QListWidgetItem(QString::fromStdString(r.name), plans_);
+                item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
+                item->setCheckState(unticked.contains(item->text()) ? Qt::Unchecked : Qt::Checked);
+            }
+    updateControls();
+    refreshStatus();
+}
+
+void CampaignPanel::refreshStatus() {
+    const auto& stored = document_->project().campaign;
+    QString text;
+    if (!document_->project().design)
+        text = tr("No planner comparison in the project: run one in the Planner comparison panel first.");
+    else if (!stored)
+        text = tr("No campaign stored.");
+    else {
+        const campaign::CampaignResult& r = stored->result;
+        text =
+            tr("Stored: %1 flights (%2 plans x %3 modes, %4, seed %5, %6)")
+                .arg(r.totalFlights)
+                .arg(r.plans.size())
+                .arg(r.modes.size())
+                .arg(r.settings.sampling == campaign::Sampling::Grid ? tr("K = %1").arg(r.settings.times)
+                                                                     : tr("Monte Carlo N = %1").arg(r.settings.samples))
+                .arg(r.settings.seed)
+                .arg(r.settings.idealDetection ? tr("ideal detection") : tr("estimated capacities"));
+        if (!document_->campaignIsCurrent())
+            text +=
+                tr("; stale: the airframe, mission, planner, simulation block or design changed since it was "
+                   "flown");
+    }
+    status_->setText(text);
+    if (mapData_ && mapData_->campaign == stored && stored && mapData_->current != document_->campaignIsCurrent()) {
+        auto d = std::make_shared<CampaignMapData>(*mapData_);
+        d->current = document_->campaignIsCurrent();
+        mapData_ = d;
+        canvas_->update();
+    }
+    updateControls();
+}
+
+void CampaignPanel::refreshResult() {
+    survival_->setRowCount(0);
+    confusion_->setRowCount(0);
+    const auto& stored = document_->project().campaign;
+    if (stored) {
+        const campaign::CampaignResult& r = stored->result;
+        const auto addRow = [this](const QString& plan, const QString& mode, const campaign::OutcomeCounts& c) {
+            const int row = survival_->rowCount();
+            survival_->insertRow(row);
+            const QStringList cells = {plan,
+                                       mode,
+                                       QString::number(c.flights),
+                                       QString::number(c.survived),
+                                       QString::number(c.degraded),
+                                       QString::number(c.crashed),
+                                       pct(c.survival.fraction),
+                                       tr("%1 - %2").arg(pct(c.survival.low), pct(c.survival.high))};
+            for (int col = 0; col < cells.size(); ++col) survival_->setItem(row, col, new QTableWidgetItem(cells[col]));
+        };
+        for (const campaign::PlanSummary& p : r.plans) {
+            const QString plan = QString::fromStdString(p.planner);
+            addRow(plan, tr("all"), p.overall);
+            for (std::size_t m = 0; m < p.perMode.size(); ++m)
+                addRow(plan, QString::fromStdString(r.modes[m]), p.perMode[m]);
+            const int row = confusion_->rowCount();
+            confusion_->insertRow(row);
+            const QStringList cells = {
+                plan, QString::number(p.confusion.truePositive), QString::number(p.confusion.falsePositive),
+                QString::number(p.confusion.falseNegative), QString::number(p.confusion.trueNegative)};
+            for (int col = 0; col < cells.size(); ++col)
+                confusion_->setItem(row, col, new QTableWidgetItem(cells[col]));
+        }
+    }
+    refreshStatus();
+}
+
+void CampaignPanel::scheduleMap() {
+    const Project snapshot = document_->project();
+    if (!snapshot.campaign) {
+        mapJob_->cancel();
+        mapData_.reset();
+        canvas_->setMinimumHeight(120);
+        canvas_->update();
+        emit mapUpdated();
+        return;
+    }
+    if (mapData_ && mapData_->campaign != snapshot.campaign) {
+        mapData_.reset();  // the figure of another campaign is not shown meanwhile
+        canvas_->update();
+    }
+    mapJob_->submit(
+        [snapshot](ProgressSink& progress) -> std::shared_ptr<const CampaignMapData> {
+            return std::make_shared<const CampaignMapData>(campaignMapData(snapshot, &progress));
+        },
+        true);
+}
+
+std::optional<CampaignPanel::Request> CampaignPanel::buildRequest(QString* message) const {
+    const auto fail = [&](const QString& text) -> std::optional<Request> {
+        if (message) *message = text;
+        return std::nullopt;
+    };
+    Request r;
+    r.project = document_->project();
+    if (!r.project.design)
+        return fail(tr("No planner comparison in the project: run one in the Planner comparison panel."));
+    if (!r.project.mission)
+        return fail(
+            tr("mission: the project has no mission block: a campaign flies the plans of the project's own "
+               "mission (add one in the Mission dock)"));
+    campaign::CampaignSettings& s = r.settings;
+    for (int i = 0; i < plans_->count(); ++i)
+        if (plans_->item(i)->checkState() == Qt::Checked) s.planners.push_back(plans_->item(i)->text().toStdString());
+    if (s.planners.empty()) return fail(tr("plans: tick at least one plan to fly"));
+    const int rotors = r.project.airframe.rotorCount();
+    switch (modeChoice_->currentIndex()) {
+        case AllSingle:
+        case AllDouble: {
+            const int order = modeChoice_->currentIndex() == AllSingle ? 1 : 2;
+            if (order > rotors) return fail(tr("modes: the airframe has only %1 rotor").arg(rotors));
+            for (const FaultCase& f : enumerateFaultCases(rotors, order))
+                if (f.order() == order) s.modes.push_back(f);
+            break;
+        }
+        case DesignModes:
+            s.modes = r.project.design->modes;
+            if (s.modes.empty()) return fail(tr("modes: the stored design has no modes of interest"));
+            break;
+        default:
+            try {
+                s.modes = parseFaultList(modeSpec_->text().toStdString(), rotors);
+            } catch (const std::exception& e) {
+                return fail(tr("modes: %1").arg(QString::fromStdString(e.what())));
+            }
+            for (const FaultCase& f : s.modes)
+                if (f.order() == 0)
+                    return fail(tr("modes: %1 names no failed rotor").arg(QString::fromStdString(f.name())));
+    }
+    if (sampling_->currentIndex() == 0) {
+        s.sampling = campaign::Sampling::Grid;
+        s.times = times_->value();
+    } else {
+        s.sampling = campaign::Sampling::MonteCarlo;
+        s.samples = samples_->value();
+        if (r.project.planner) s.rotorFailureProbability = r.project.planner->rotorFailureProbability;
+    }
+    s.seed = static_cast<std::uint64_t>(seed_->value());
+    s.idealDetection = ideal_->isChecked();
+    s.threads = jobs_->value();
+    try {
+        campaign::validateCampaignSettings(s, rotors);
+    } catch (const std::exception& e) {
+        return fail(QString::fromStdString(e.what()));
+    }
+    return r;
+}
+
+bool CampaignPanel::run() {
+    QString error;
+    std::optional<Request> request = buildRequest(&error);
+    if (!request) {
+        showMessage(error);
+        return false;
+    }
+    showMessage({});
+    progress_->setValue(0);
+    stage_->setText(tr("Running: starting"));
+    const Request r = std::move(*request);
+    job_->submit(
+        [r](ProgressSink& progress) -> std::shared_ptr<const campaign::StoredCampaign> {
+            campaign::CampaignResult result =
+                campaign::runCampaign(r.project, *r.project.design, r.settings, &progress);
+            return std::make_shared<const campaign::StoredCampaign>(
+                campaign::makeStoredCampaign(r.project, std::move(result)));
+        },
+        true);
+    return true;
+}
+
+void CampaignPanel::cancel() {
+    if (!job_->isBusy()) return;
+    job_->cancel();
+    stage_->setText(tr("Cancelled; the stored campaign is kept."));
+    emit runFinished(false);
+}
+
+void CampaignPanel::onRunFinished(const JobOutcome<std::shared_ptr<const campaign::StoredCampaign>>& outcome) {
+    if (!outcome.value) {
+        showMessage(tr("The campaign failed: %1").arg(outcome.error));
+        stage_->setText(tr("Failed; the stored campaign is kept."));
+        emit runFinished(false);
+        return;
+    }
+    const campaign::CampaignResult& r = (*outcome.value)->result;
+    progress_->setValue(1000);
+    stage_->setText(tr("Done in %1 s: %2 flights").arg(outcome.elapsed_ms / 1000, 0, 'f', 2).arg(r.totalFlights));
+    const QString refused =
+        document_->setCampaign(*outcome.value, tr("Fault campaign (%1 flights)").arg(r.totalFlights));
+    if (!refused.isEmpty()) showMessage(refused);
+    emit runFinished(refused.isEmpty());
+}
+
+bool CampaignPanel::flyCase(std::size_t index) {
+    const Project& project = document_->project();
+    if (!project.campaign || index >= project.campaign->result.flights.size()) {
+        showMessage(tr("No stored campaign flight %1.").arg(index));
+        return false;
+    }
+    if (!project.design) {
+        showMessage(tr("The project has no stored design: its plans are needed to fly a case."));
+        return false;
+    }
+    const campaign::CampaignResult& r = project.campaign->result;
+    const campaign::FlightOutcome& f = r.flights[index];
+    PlanFlight flight;
+    try {
+        flight = campaign::campaignCaseFlight(project, *project.design, r, f);
+    } catch (const std::exception& e) {
+        showMessage(QString::fromStdString(e.what()));
+        return false;
+    }
+    showMessage(document_->campaignIsCurrent()
+                    ? QString()
+                    : tr("The stored campaign is stale: this flight uses the project as it is now and may differ "
+                         "from the campaign's."),
+                true);
+    flying_ = f;
+    flyingPlanner_ = QString::fromStdString(r.plans[static_cast<std::size_t>(f.plan)].planner);
+    flyingFaults_ = flight.settings.faults;
+    flyingThreshold_ = r.settings.degradedThreshold_m;
+    stage_->setText(tr("Flying %1, %2 at t = %3 s...")
+                        .arg(flyingPlanner_, QString::fromStdString(r.modes[static_cast<std::size_t>(f.mode)]),
+                             QString::number(f.faultTime_s, 'f', 2)));
+    const Airframe airframe = project.airframe;
+    flyJob_->submit([airframe, flight](ProgressSink& progress) { return flyPlan(airframe, flight, &progress); }, true);
+    return true;
+}
+
+}  // namespace mavrisk::widgets

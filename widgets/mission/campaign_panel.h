@@ -1,0 +1,135 @@
+#pragma once
+// Campaign dock: a fault campaign (core/campaign) over the stored design's plans, run in the
+// background with progress and cancel; per plan the survival map beside the readiness map
+// (widgets/mission/campaign_map.h), the survival fractions with Wilson 95 % intervals per plan and
+// mode, the confusion table "readiness margin >= 0" vs "survived". The result is stored in the
+// project through an undoable command (Document::setCampaign). Clicking a survival cell flies that
+// case (campaignCaseFlight: the campaign's own flight) and shows it in the Simulation dock.
+#include <QWidget>
+#include <memory>
+#include <optional>
+
+#include "core/campaign/campaign.h"
+#include "core/flight.h"
+#include "widgets/mission/campaign_map.h"
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QLineEdit;
+class QListWidget;
+class QProgressBar;
+class QPushButton;
+class QScrollArea;
+class QSpinBox;
+class QTableWidget;
+
+namespace mavrisk::widgets {
+
+template <class T>
+class BackgroundJob;
+class Document;
+template <class T>
+struct JobOutcome;
+class CampaignCanvas;
+
+class CampaignPanel : public QWidget {
+    Q_OBJECT
+public:
+    explicit CampaignPanel(Document* document, QWidget* parent = nullptr);
+    ~CampaignPanel() override;
+
+    // Everything one run needs, as the panel submits it.
+    struct Request {
+        Project project;  // a snapshot (its stored design holds the plans)
+        campaign::CampaignSettings settings;
+    };
+    // Reads the panel's inputs; an error (naming the field and value) leaves `message` set.
+    std::optional<Request> buildRequest(QString* message) const;
+
+    bool run();  // false (message shown) when the inputs are bad
+    void cancel();
+    bool isRunning() const;
+    // Flies flight `index` of the stored campaign in the background; its result goes to the
+    // Document's simulation (the Simulation dock) with the planner, fault and time selected.
+    bool flyCase(std::size_t index);
+    bool isFlying() const;
+
+    // Mode choices of modeCombo().
+    enum ModeChoice { AllSingle = 0, AllDouble = 1, DesignModes = 2, ModeSpec = 3 };
+
+    // --- For tests ---
+    QListWidget* planList() const { return plans_; }
+    QComboBox* modeCombo() const { return modeChoice_; }
+    QLineEdit* modeSpecEdit() const { return modeSpec_; }
+    QComboBox* samplingCombo() const { return sampling_; }  // 0 grid, 1 Monte Carlo
+    QSpinBox* timesSpin() const { return times_; }
+    QSpinBox* samplesSpin() const { return samples_; }
+    QSpinBox* seedSpin() const { return seed_; }
+    QCheckBox* idealDetectionCheck() const { return ideal_; }
+    QSpinBox* jobsSpin() const { return jobs_; }
+    QPushButton* runButton() const { return runButton_; }
+    QPushButton* cancelButton() const { return cancelButton_; }
+    QProgressBar* progressBar() const { return progress_; }
+    QTableWidget* survivalTable() const { return survival_; }
+    QTableWidget* confusionTable() const { return confusion_; }
+    QWidget* mapWidget() const;
+    QString message() const;
+    QString statusText() const;
+    // The figure data shown now (null until the margins are computed) and where flight `index`'s
+    // cell sits in mapWidget() coordinates ((-1, -1): not shown).
+    std::shared_ptr<const CampaignMapData> mapData() const { return mapData_; }
+    QPoint flightCellCentre(std::size_t index) const;
+    // The last case flown by a click, judged as the campaign judges its flights.
+    std::optional<campaign::FlightOutcome> lastFlownCase() const { return lastFlown_; }
+
+signals:
+    void runFinished(bool stored);  // after each finished run (false: failed or cancelled)
+    void mapUpdated();              // the figure data was recomputed
+    // A case was flown and stored as the Document's simulation (index into the campaign's flights).
+    void caseFlown(int index);
+
+private:
+    friend class CampaignCanvas;
+    void refreshPlans();
+    void refreshResult();
+    void refreshStatus();
+    void scheduleMap();
+    void updateControls();
+    void onRunFinished(const JobOutcome<std::shared_ptr<const campaign::StoredCampaign>>& outcome);
+    void showMessage(const QString& text, bool error = true);
+
+    Document* document_;
+    BackgroundJob<std::shared_ptr<const campaign::StoredCampaign>>* job_;
+    BackgroundJob<std::shared_ptr<const CampaignMapData>>* mapJob_;
+    BackgroundJob<sim::SimulationResult>* flyJob_;
+    QListWidget* plans_;
+    QComboBox* modeChoice_;
+    QLineEdit* modeSpec_;
+    QComboBox* sampling_;
+    QSpinBox* times_;
+    QSpinBox* samples_;
+    QSpinBox* seed_;
+    QCheckBox* ideal_;
+    QSpinBox* jobs_;
+    QPushButton* runButton_;
+    QPushButton* cancelButton_;
+    QPushButton* clearButton_;
+    QProgressBar* progress_;
+    QLabel* stage_;
+    QLabel* message_;
+    QLabel* status_;
+    QTableWidget* survival_;
+    QTableWidget* confusion_;
+    CampaignCanvas* canvas_;
+    QScrollArea* scroll_;
+    std::shared_ptr<const CampaignMapData> mapData_;
+    std::optional<campaign::FlightOutcome> lastFlown_;
+    // The case being flown: its stored outcome (index, time, mode) and planner.
+    campaign::FlightOutcome flying_;
+    QString flyingPlanner_;
+    std::vector<sim::FaultEvent> flyingFaults_;
+    double flyingThreshold_ = 1.0;
+};
+
+}  // namespace mavrisk::widgets
