@@ -15,7 +15,7 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSpinBox>
-#include <QSplitter>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QToolTip>
 #include <QVBoxLayout>
@@ -217,16 +217,23 @@ CampaignPanel::CampaignPanel(Document* document, QWidget* parent)
     confusion_->setEditTriggers(QAbstractItemView::NoEditTriggers);
     confusion_->verticalHeader()->hide();
     confusion_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    // Tables beside the maps as a second tab, so the maps get the dock's full height.
     auto* tables = new QWidget;
-    auto* tableLayout = new QHBoxLayout(tables);
-    tableLayout->setContentsMargins(0, 0, 0, 0);
+    auto* tableLayout = new QVBoxLayout(tables);
+    tableLayout->setContentsMargins(4, 4, 4, 4);
+    auto* survivalTitle = new QLabel(tr("<b>Survival</b> per plan and fault mode, with the Wilson 95 % interval"));
+    auto* confusionTitle = new QLabel(
+        tr("<b>Readiness prediction vs flight</b>: margin >= 0 at the fault time (predicted survivable) against "
+           "survived"));
+    confusionTitle->setWordWrap(true);
+    tableLayout->addWidget(survivalTitle);
     tableLayout->addWidget(survival_, 3);
-    tableLayout->addWidget(confusion_, 2);
-    auto* split = new QSplitter(Qt::Vertical);
-    split->addWidget(scroll_);
-    split->addWidget(tables);
-    split->setStretchFactor(0, 3);
-    split->setStretchFactor(1, 1);
+    tableLayout->addWidget(confusionTitle);
+    tableLayout->addWidget(confusion_, 1);
+    auto* split = new QTabWidget;
+    split->addTab(scroll_, tr("Survival and readiness maps"));
+    split->addTab(tables, tr("Survival and confusion tables"));
+    tabs_ = split;
 
     auto* controlsScroll = new QScrollArea;
     controlsScroll->setWidget(controls);

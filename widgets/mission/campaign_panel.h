@@ -23,6 +23,7 @@ class QPushButton;
 class QScrollArea;
 class QSpinBox;
 class QTableWidget;
+class QTabWidget;
 
 namespace mavrisk::widgets {
 
@@ -73,6 +74,7 @@ public:
     QProgressBar* progressBar() const { return progress_; }
     QTableWidget* survivalTable() const { return survival_; }
     QTableWidget* confusionTable() const { return confusion_; }
+    QTabWidget* resultTabs() const { return tabs_; }  // 0: the maps, 1: the tables
     QWidget* mapWidget() const;
     QString message() const;
     QString statusText() const;
@@ -122,6 +124,7 @@ private:
     QTableWidget* survival_;
     QTableWidget* confusion_;
     CampaignCanvas* canvas_;
+    QTabWidget* tabs_;
     QScrollArea* scroll_;
     std::shared_ptr<const CampaignMapData> mapData_;
     std::optional<campaign::FlightOutcome> lastFlown_;
