@@ -55,8 +55,9 @@ private slots:
         w.document()->undoStack()->undo();
         QVERIFY(!w.isWindowModified());
         QVERIFY(w.dock("faultMatrixDock") && w.dock("admissibleSetDock") && w.dock("hoverSectionDock") &&
-                w.dock("undoHistoryDock") && w.dock("layoutSearchDock"));
+                w.dock("undoHistoryDock") && w.dock("layoutSearchDock") && w.dock("campaignDock"));
         QVERIFY(w.layoutSearchPanel());
+        QVERIFY(w.campaignPanel());
         w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
     }
 
