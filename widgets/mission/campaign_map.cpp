@@ -246,14 +246,18 @@ void paintCampaignPlan(QPainter& p, const CampaignMapData& d, int plan, const QR
     swatch(campaignOutcomeColour(Outcome::Degraded),
            QObject::tr("degraded (error > %1 m)").arg(r.settings.degradedThreshold_m, 0, 'g', 3));
     swatch(campaignOutcomeColour(Outcome::Crashed), QObject::tr("crashed"));
+    // The margin colours, short enough to fit under the readiness map.
     x = std::max(x, l.readiness.left());
+    p.setPen(Qt::black);
+    const QString marginLabel = QObject::tr("margin [N, N m]:");
+    p.drawText(QRectF(x, ly - 2, sm.horizontalAdvance(marginLabel) + 4, fontPx + 4), Qt::AlignLeft | Qt::AlignVCenter,
+               marginLabel);
+    x += sm.horizontalAdvance(marginLabel) + 8;
     if (negScale > 0)
         swatch(readiness::marginColour(-negScale, negScale, posScale),
-               QObject::tr("margin %1 (fault fatal)").arg(-negScale, 0, 'g', 3));
-    swatch(readiness::marginColour(0, negScale, posScale), QObject::tr("margin 0"));
-    if (posScale > 0)
-        swatch(readiness::marginColour(posScale, negScale, posScale),
-               QObject::tr("margin %1 [N, N m]").arg(posScale, 0, 'g', 3));
+               QObject::tr("%1 (fatal)").arg(-negScale, 0, 'g', 3));
+    swatch(readiness::marginColour(0, negScale, posScale), QObject::tr("0"));
+    if (posScale > 0) swatch(readiness::marginColour(posScale, negScale, posScale), QString::number(posScale, 'g', 3));
     p.restore();
 }
 
