@@ -1,7 +1,15 @@
 # Planner tests (issue 4).
 mavrisk_add_test(test_plan_qp SOURCES test_plan_qp.cpp LIBS mavrisk_core)
 mavrisk_add_test(test_plan_planner SOURCES test_plan_planner.cpp LIBS mavrisk_core)
-mavrisk_add_test(test_plan_design SOURCES test_plan_design.cpp LIBS mavrisk_core)
+if(MAVRISK_SANITIZE)
+  # Under ASan (about 15x slower) the design procedure runs once per code path: Case 2 and Case 3
+  # (RSP and RSP* with several modes) but not Case 1 again, and the thread-count determinism check
+  # (three full designs) is left to the release run and the tsan preset. Keeps CI under 30 min.
+  set(plan_design_args "casesKeepThePapersOrdering:Case 2: M16" "casesKeepThePapersOrdering:Case 3: M1..M8"
+      rspImposesExactlyTheRipViolatedSet allSingleFaultsIntersectedAreFeasible rspStarIteratesUntilClean
+      fixedTimeSkipsTheSearches improbableModesAreDropped cancellationStopsTheProcedure)
+endif()
+mavrisk_add_test(test_plan_design SOURCES test_plan_design.cpp LIBS mavrisk_core ARGS ${plan_design_args})
 mavrisk_add_test(test_plan_mission SOURCES test_plan_mission.cpp LIBS mavrisk_core)
 mavrisk_add_test(test_mission_generators SOURCES test_mission_generators.cpp LIBS mavrisk_core)
 mavrisk_add_test(test_plan_design_store SOURCES test_design_store.cpp LIBS mavrisk_core)
