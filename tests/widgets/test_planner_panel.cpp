@@ -7,6 +7,7 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QLabel>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QStandardPaths>
@@ -59,6 +60,24 @@ class TestPlannerPanel : public QObject {
     Q_OBJECT
 private slots:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    void openingAProjectShowsNoFalseError() {
+        // Issue 15, item 1: the panel exists before any project is open (0 rotors); opening one
+        // showed "max_order: must be between 0 and the rotor count 0, got 1".
+        Document doc;
+        PlannerPanel panel(&doc);
+        QCOMPARE(panel.message(), QString());
+        QVERIFY(!panel.findChild<QLabel*>("plannerMessage")->isVisibleTo(&panel));
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        QCOMPARE(panel.message(), QString());
+        QVERIFY(!panel.findChild<QLabel*>("plannerMessage")->isVisibleTo(&panel));
+        QCOMPARE(panel.findChild<QCheckBox*>("rotorMode1")->isChecked(), true);
+        // A message about one project does not stay when another is opened.
+        QVERIFY(!panel.setModeChoice(PlannerPanel::List, "M1, M9").isEmpty());
+        QVERIFY(!panel.message().isEmpty());
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        QCOMPARE(panel.message(), QString());
+    }
 
     void modeChoicesAreUndoableEdits() {
         Document doc;
@@ -259,6 +278,7 @@ private slots:
         QCOMPARE(doc.undoStack()->count(), commandsBefore);
         QCOMPARE(allTables(panel), shownText);
         QVERIFY(panel.stageText().startsWith("Cancelled"));
+        QCOMPARE(panel.progressBar()->value(), 0);  // not left part-filled (issue 15, item 8)
         QVERIFY(panel.banner().contains("stale"));
 
         // Clear + undo.

@@ -311,6 +311,8 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
         cancelButton_->setEnabled(busy);
         if (!busy && stage_->text().startsWith(tr("Running")))
             stage_->setText(tr("Cancelled; the previous result is kept."));
+        // Empty after a cancel or a failure; a delivered result fills it (onJobFinished comes next).
+        if (!busy) progress_->setValue(0);
     });
     job_->setOnFinished([this](const auto& outcome) { onJobFinished(outcome); });
 
@@ -324,6 +326,7 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     connect(document_, &Document::projectReplaced, this, [this] {
         // A run of the previous project must not land in the new one.
         if (job_->isBusy()) cancel();
+        showMessage({});  // a message about the previous project does not apply to this one
         refresh();
     });
     connect(document_, &Document::selectedPlannerChanged, this, &PlannerPanel::selectPlannerRow);
@@ -380,10 +383,14 @@ void PlannerPanel::refreshSettings() {
     const int rotors = document_->airframe().rotorCount();
     if (static_cast<int>(rotorBoxes_.size()) != rotors) rebuildRotorBoxes(rotors);
     std::vector<FaultCase> modes;
-    try {
-        modes = block.modes.empty() ? ofOrder(rotors, 1) : planning::plannerModes(block, rotors);
-    } catch (const Error& e) {
-        showMessage(QString::fromStdString(e.what()));
+    // An airframe without rotors (the empty document before a project is open) has no modes: that
+    // is not an error of the user's settings.
+    if (rotors > 0) {
+        try {
+            modes = block.modes.empty() ? ofOrder(rotors, 1) : planning::plannerModes(block, rotors);
+        } catch (const Error& e) {
+            showMessage(QString::fromStdString(e.what()));
+        }
     }
     const auto names = [](const std::vector<FaultCase>& v) {
         std::vector<std::string> out;
