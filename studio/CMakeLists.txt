@@ -7,6 +7,7 @@ add_library(mavrisk_document STATIC
   commands.cpp
   background_job.cpp
   autosave.cpp
+  messages.cpp
 )
 target_include_directories(mavrisk_document PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(mavrisk_document PUBLIC mavrisk_core mavrisk_options Qt6::Core Qt6::Gui Qt6::Concurrent)

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "core/errors.h"
+#include "core/json_fields.h"
 #include "studio/document.h"
 
 namespace mavrisk::widgets {
@@ -122,12 +123,8 @@ Recovery Autosave::read(const QString& recoveryFile) {
     QFile f(recoveryFile);
     if (!f.open(QIODevice::ReadOnly)) throw FileError(recoveryFile.toStdString() + ": cannot be opened for reading");
     const std::string source = recoveryFile.toStdString();
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(f.readAll().toStdString());
-    } catch (const nlohmann::json::exception& e) {
-        throw FileError(source + ": not a recovery file (" + e.what() + ")");
-    }
+    // Line and column of a syntax error, never the library's "[json.exception...]" text.
+    const nlohmann::json j = jsonio::parseJsonText(f.readAll().toStdString(), source);
     if (!j.is_object() || j.value("format", std::string()) != kFormat || !j.contains("project"))
         throw FileError(source + ": not a recovery file");
     Recovery r;

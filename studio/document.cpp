@@ -1,4 +1,5 @@
 #include "studio/document.h"
+#include "studio/messages.h"
 
 #include <QFileInfo>
 #include <algorithm>
@@ -173,7 +174,7 @@ QString Document::push(const Project& after, const QString& text, int mergeKey) 
             (void)planning::plannerModes(*after.planner, after.airframe.rotorCount(), "planner");
         }
     } catch (const Error& e) {
-        const QString message = QString::fromStdString(e.what());
+        const QString message = humanMessage(e);
         emit editRejected(message);
         return message;
     }
@@ -244,7 +245,7 @@ QString Document::applySymmetricFrame(const SymmetricFrameSpec& spec) {
     try {
         p.airframe = makeSymmetricAirframe(spec);
     } catch (const Error& e) {
-        const QString message = QString::fromStdString(e.what());
+        const QString message = humanMessage(e);
         emit editRejected(message);
         return message;
     }

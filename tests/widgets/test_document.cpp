@@ -10,6 +10,7 @@
 #include "core/errors.h"
 #include "core/planning/design_procedure.h"
 #include "studio/document.h"
+#include "studio/messages.h"
 #include "test_helpers.h"
 
 using namespace mavrisk;
@@ -80,6 +81,25 @@ private slots:
         QCOMPARE(doc.airframe().rotors[0].position_m, start);
     }
 
+    void messagesNameRotorsAndWaypointsFrom1() {
+        QCOMPARE(humanField("airframe.rotors[0].thrust_coefficient"), QString("M1 thrust coefficient"));
+        QCOMPARE(humanField("airframe.rotors[7].position[2]"), QString("M8 position z"));
+        QCOMPARE(humanField("airframe.rotors[1]"), QString("M2"));
+        QCOMPARE(humanField("mission.waypoints[2].q[1]"), QString("waypoint 3 y"));
+        QCOMPARE(humanField("mission.waypoints[0].q[3]"), QString("waypoint 1 psi"));
+        QCOMPARE(humanField("mission.waypoints[4].time"), QString("waypoint 5 time"));
+        QCOMPARE(humanField("planner.rotor_failure_probability[3]"), QString("M4 failure probability"));
+        QCOMPARE(humanField("airframe.mass"), QString());
+        QCOMPARE(humanMessage(ValidationError("airframe.rotors[0].omega_max", "must be positive, got -1")),
+                 QString("M1 omega max (airframe.rotors[0].omega_max): must be positive, got -1"));
+        // After a file name in front (a load error), and unchanged where there is no index.
+        QCOMPARE(humanMessage(ValidationError("mission.waypoints[1].weight", "must be in [0, 1]").inSource("x.json")),
+                 QString("x.json: waypoint 2 weight (mission.waypoints[1].weight): must be in [0, 1]"));
+        QCOMPARE(humanMessage(ValidationError("airframe.mass", "must be positive")),
+                 QString("airframe.mass: must be positive"));
+        QCOMPARE(humanMessage(FileError("x.json: cannot be read")), QString("x.json: cannot be read"));
+    }
+
     void invalidEditsAreRefused() {
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
@@ -89,7 +109,9 @@ private slots:
         r.thrustCoefficient = 0;
         const QString zeroB = doc.editRotor(2, r, "b");
         QVERIFY(!zeroB.isEmpty());
-        QVERIFY2(zeroB.contains("rotors[2]"), qPrintable(zeroB));
+        // Issue 15, item 7: the studio counts rotors from 1; the core's 0-based path stays beside it.
+        QVERIFY2(zeroB.startsWith("M3 thrust coefficient (airframe.rotors[2].thrust_coefficient): must be positive"),
+                 qPrintable(zeroB));
         Airframe a = doc.airframe();
         a.mass_kg = -1;
         const QString negativeMass = doc.editAirframe(a, "mass");
@@ -289,7 +311,7 @@ private slots:
         QTest::addColumn<int>("kind");
         QTest::addColumn<QString>("field");
         QTest::newRow("one waypoint") << 0 << "mission.waypoints";
-        QTest::newRow("NaN coordinate") << 1 << "mission.waypoints[2].q[1]";
+        QTest::newRow("NaN coordinate") << 1 << "waypoint 3 y (mission.waypoints[2].q[1]): must be finite";
         QTest::newRow("zero mission time") << 2 << "mission.duration";
         QTest::newRow("no samples") << 3 << "planner.samples";
     }

@@ -7,6 +7,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QSignalSpy>
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QTabWidget>
@@ -174,6 +175,12 @@ private slots:
         MissionEditor editor(&doc);
         editor.show();
         QVERIFY(QTest::qWaitForWindowExposed(&editor));
+        // Issue 15, item 8: Qt warned "closeEditor called with an editor that does not belong to this
+        // view" after every committed cell (the model was reset under the open editor).
+        static QStringList warnings;
+        warnings.clear();
+        const QtMessageHandler previous =
+            qInstallMessageHandler([](QtMsgType, const QMessageLogContext&, const QString& m) { warnings << m; });
         QTableView* view = editor.waypointView();
         const QModelIndex index = editor.waypointModel()->index(2, WaypointTableModel::Y);
         view->setCurrentIndex(index);
@@ -197,6 +204,10 @@ private slots:
         QCOMPARE(doc.project().mission->mission.waypoints[2].q[1], 7.25);
         QCOMPARE(doc.undoStack()->count(), 1);
         QVERIFY2(editor.message().startsWith("waypoint 3, y [m]: 'nan'"), qPrintable(editor.message()));
+        QCoreApplication::processEvents();  // the view's queued editor handling
+        QCoreApplication::sendPostedEvents(nullptr, QEvent::DeferredDelete);
+        qInstallMessageHandler(previous);
+        QVERIFY2(warnings.filter("closeEditor").isEmpty(), qPrintable(warnings.join('\n')));
         QCOMPARE(index.data(Qt::DisplayRole).toString(), QString("7.250"));
     }
 
@@ -242,7 +253,7 @@ private slots:
         QTest::newRow("text in a cell") << "text"
                                         << "waypoint 2, z [m]: 'abc' is not a number";
         QTest::newRow("weight 1.5") << "weight"
-                                    << "mission.waypoints[1].weight: must be in [0, 1]";
+                                    << "waypoint 2 weight (mission.waypoints[1].weight): must be in [0, 1]";
         QTest::newRow("mission time 0")
             << "time0"
             << "mission.duration: the mission time must be a positive number of seconds, got '0'";
@@ -252,8 +263,9 @@ private slots:
                                    << "planner.samples";
         QTest::newRow("bound NaN") << "bound"
                                    << "mission.bounds.q_max of x: 'nan' is not a finite number";
-        QTest::newRow("waypoint outside bounds") << "outside"
-                                                 << "mission.waypoints[0].q[2]: lies outside the mission bounds";
+        QTest::newRow("waypoint outside bounds")
+            << "outside"
+            << "waypoint 1 z (mission.waypoints[0].q[2]): lies outside the mission bounds";
     }
     void badInputIsRefusedWithAMessage() {
         QFETCH(QString, what);
@@ -272,6 +284,7 @@ private slots:
         const nlohmann::json before = missionJson(doc);
         const nlohmann::json plannerBefore = planning::plannerToJson(*doc.project().planner);
         const int commands = doc.undoStack()->count();
+        QSignalSpy rejected(&doc, &Document::editRejected);
         if (what == "remove") {
             QVERIFY(!editor.removeWaypoint(0).isEmpty());
         } else if (what == "generate1") {
@@ -296,6 +309,10 @@ private slots:
         }
         QVERIFY2(editor.message().startsWith(field), qPrintable(editor.message()));
         QVERIFY(editor.findChild<QLabel*>("missionMessage")->isVisibleTo(&editor));
+        // One way to refuse (issue 15, item 7): text, NaN and a weight of 1.5 all reach the window the
+        // same way (the document's editRejected: the status bar), none in a dialog.
+        QVERIFY(!rejected.isEmpty());
+        QCOMPARE(rejected.last().at(0).toString(), editor.message());
         QVERIFY(missionJson(doc) == before);
         QVERIFY(planning::plannerToJson(*doc.project().planner) == plannerBefore);
         QCOMPARE(doc.undoStack()->count(), commands);
@@ -323,8 +340,8 @@ private slots:
         QCOMPARE(*doc.project().mission->mission.waypoints[3].time_s, 3.5);
         // Not increasing: refused with the field.
         QVERIFY(!model->setData(model->index(3, WaypointTableModel::Time), "5", Qt::EditRole));
-        QVERIFY2(editor.message().startsWith("mission.waypoints[4].time: must be later"), qPrintable(editor.message()));
-        QVERIFY2(editor.message().endsWith("(waypoint #5 in the table)"), qPrintable(editor.message()));
+        QVERIFY2(editor.message().startsWith("waypoint 5 time (mission.waypoints[4].time): must be later"),
+                 qPrintable(editor.message()));
         QVERIFY(editor.setUniformTimes(false).isEmpty());
         QVERIFY(!doc.project().mission->mission.waypoints[3].time_s);
         QCOMPARE(doc.undoStack()->count(), 3);

@@ -28,6 +28,7 @@
 #include "core/planning/mission_generators.h"
 #include "core/project.h"
 #include "studio/document.h"
+#include "studio/messages.h"
 #include "widgets/mission/waypoint_table_model.h"
 
 namespace mavrisk::widgets {
@@ -320,20 +321,18 @@ int MissionEditor::currentRow() const {
 QString MissionEditor::refuse(const QString& message) {
     message_->setText(message);
     message_->setVisible(!message.isEmpty());
+    // Every refusal reaches the window the same way (status bar), whether the editor's own check or
+    // the document's validation refused it.
+    if (!message.isEmpty()) emit document_->editRejected(message);
     refresh();  // fields back to the project's values
     return message;
 }
 
 QString MissionEditor::applyMission(planning::MissionBlock block, const QString& text) {
     if (document_->project().mission && sameBlock(block, *document_->project().mission)) return {};
-    QString m = document_->editMission(block, text);
-    if (!m.isEmpty()) {
-        // The core's paths count from 0; the table's # column from 1.
-        static const QRegularExpression index(QStringLiteral("^mission\\.waypoints\\[(\\d+)\\]"));
-        const QRegularExpressionMatch match = index.match(m);
-        if (match.hasMatch()) m += tr(" (waypoint #%1 in the table)").arg(match.captured(1).toInt() + 1);
-        return refuse(m);
-    }
+    // The document names the waypoint as the table counts (from 1) beside the core's 0-based path.
+    const QString m = document_->editMission(block, text);
+    if (!m.isEmpty()) return refuse(m);
     message_->clear();
     message_->hide();
     return {};
@@ -359,10 +358,13 @@ void MissionEditor::refresh() {
                                 : tr("This project has no mission: showing the default (the paper's Viviani mission, "
                                      "what the planner runs). Any edit stores it in the project."));
     notice_->setVisible(!hasMission);
-    // Keep the selected row across the reset.
+    // Keep the selected row across a reset (a change of the row count). With the same rows the model
+    // changes its cells in place and the current cell stays: moving it would close the cell editor the
+    // view is still committing ("closeEditor called with an editor that does not belong to this view").
     const int row = table_->selectionModel() ? table_->selectionModel()->currentIndex().row() : -1;
+    const bool sameRows = static_cast<int>(block_.mission.waypoints.size()) == model_->rowCount();
     model_->setMission(block_.mission);
-    if (row >= 0 && row < model_->rowCount()) table_->selectRow(row);
+    if (!sameRows && row >= 0 && row < model_->rowCount()) table_->selectRow(row);
 
     if (block_.generator) {
         const auto& vs = *block_.generator;
@@ -447,7 +449,7 @@ QString MissionEditor::generate() {
         generated.duration_s = duration;
         block.mission = generated;
     } catch (const Error& e) {
-        return refuse(QString::fromStdString(e.what()));
+        return refuse(humanMessage(e));
     }
     return applyMission(block, text);
 }
@@ -461,7 +463,7 @@ QString MissionEditor::importCsv(const QString& path) {
         block.mission = imported;
         block.generator.reset();
     } catch (const Error& e) {
-        return refuse(QString::fromStdString(e.what()));
+        return refuse(humanMessage(e));
     }
     return applyMission(
         block, tr("Import %1 waypoints from %2").arg(block.mission.waypoints.size()).arg(QFileInfo(path).fileName()));

@@ -12,6 +12,13 @@ constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 WaypointTableModel::WaypointTableModel(QObject* parent) : QAbstractTableModel(parent) {}
 
 void WaypointTableModel::setMission(const planning::Mission& mission) {
+    // Same rows: change the cells in place. A reset would destroy the open cell editor while the view
+    // is still committing it ("closeEditor called with an editor that does not belong to this view").
+    if (mission.waypoints.size() == mission_.waypoints.size() && !mission_.waypoints.empty()) {
+        mission_ = mission;
+        emit dataChanged(index(0, 0), index(rowCount() - 1, columnCount() - 1));
+        return;
+    }
     beginResetModel();
     mission_ = mission;
     endResetModel();
