@@ -4,12 +4,17 @@
 #include <QChart>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QGraphicsTextItem>
+#include <QLabel>
+#include <QLegend>
+#include <QLegendMarker>
 #include <QLineSeries>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTableWidget>
 #include <QTest>
+#include <functional>
 #include <limits>
 
 #include "core/airframe.h"
@@ -47,6 +52,18 @@ std::shared_ptr<const planning::StoredDesign> computeDesign(const Project& p) {
     s->inputs = designInputsJson(p);
     s->createdAt = "2026-12-13T20:00:00Z";
     return s;
+}
+
+// The texts the chart's legend draws, in order: Qt Charts elides a label that does not fit ("rot...")
+// or drops it (a bare colour square), whatever the marker's label() says.
+QStringList drawnLegendTexts(QChart* chart) {
+    QStringList out;
+    std::function<void(QGraphicsItem*)> walk = [&](QGraphicsItem* item) {
+        if (auto* text = dynamic_cast<QGraphicsTextItem*>(item); text && text->isVisible()) out << text->toPlainText();
+        for (QGraphicsItem* child : item->childItems()) walk(child);
+    };
+    walk(chart->legend());
+    return out;
 }
 
 // Every point of `name` in `chart` against the samples' values.
@@ -180,6 +197,27 @@ private slots:
         qInfo("%s", qPrintable(panel.metricsText()));
         QVERIFY(savePicture(panel.grab(), "simulation-panel.png"));
 
+        // Issue 15, item 3: every legend entry has its whole text (rotor names M1..M8), at the size the
+        // panel has in a 1280x800 window's dock, and at this test's size.
+        for (const QSize size : {QSize(1500, 640), QSize(1000, 500)}) {
+            panel.resize(size);
+            panel.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&panel));
+            QCoreApplication::processEvents();
+            for (int c = 0; c < 4; ++c) {
+                QChart* chart = panel.chart(c);
+                QStringList expected;
+                for (QLegendMarker* marker : chart->legend()->markers())
+                    if (marker->isVisible()) expected << marker->label();
+                QVERIFY2(!expected.isEmpty(), qPrintable(chart->title()));
+                QCOMPARE(drawnLegendTexts(chart), expected);
+            }
+            QStringList rotors;
+            for (int i = 1; i <= 8; ++i) rotors << QStringLiteral("M%1").arg(i);
+            QCOMPARE(drawnLegendTexts(panel.chart(2)).mid(0, 8), rotors);
+            QCOMPARE(drawnLegendTexts(panel.chart(3)).mid(0, 8), rotors);
+        }
+
         // Cancel: the previous run stays in the document and on the plots.
         panel.clearFaultEvents();
         panel.addFaultEvent(5, 3.0, 0.0);
@@ -190,6 +228,12 @@ private slots:
         QVERIFY(seriesMatches(panel.chart(0), "x", direct.samples,
                               [](const sim::SimulationSample& s) { return s.position_m.x(); }));
         QVERIFY(panel.runButton()->isEnabled());
+        // Issue 15, item 8: the bar does not stay part-filled after Cancel, and the status of a run
+        // of one project does not stay when another is opened.
+        QCOMPARE(panel.progressBar()->value(), 0);
+        QVERIFY(panel.findChild<QLabel*>("simulationStage")->text().startsWith("Cancelled"));
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        QCOMPARE(panel.findChild<QLabel*>("simulationStage")->text(), QString());
     }
 
     void badFaultInputIsRefused_data() {

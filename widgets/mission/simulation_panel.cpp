@@ -123,6 +123,7 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     progress_->setTextVisible(false);
     side->addWidget(progress_);
     stage_ = new QLabel;
+    stage_->setObjectName("simulationStage");
     side->addWidget(stage_);
     message_ = new QLabel;
     message_->setWordWrap(true);
@@ -185,6 +186,8 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     connect(job_, &JobSignals::busyChanged, this, [this](bool busy) {
         runButton_->setEnabled(!busy);
         cancelButton_->setEnabled(busy);
+        // Empty after a cancel or a failure; a delivered run fills it (onJobFinished comes next).
+        if (!busy) progress_->setValue(0);
     });
     job_->setOnFinished([this](const auto& outcome) { onJobFinished(outcome); });
 
@@ -193,6 +196,8 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     connect(document_, &Document::simulationChanged, this, &SimulationPanel::refreshPlots);
     connect(document_, &Document::projectReplaced, this, [this] {
         if (job_->isBusy()) cancel();  // a run of the previous project must not land in the new one
+        stage_->clear();               // "Done ... crashed" was about the previous project
+        progress_->setValue(0);
         clearFaultEvents();
         applyProjectDefaults();
         refreshPlans();

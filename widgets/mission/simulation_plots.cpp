@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "studio/document.h"
+#include "widgets/common/plot_frame.h"
 
 namespace mavrisk::widgets {
 
@@ -42,10 +43,10 @@ public:
         chart_->setAnimationOptions(QChart::NoAnimation);
         chart_->legend()->setAlignment(Qt::AlignBottom);
         chart_->legend()->setFont(small);
+        chart_->legend()->setShowToolTips(true);
         chart_->setMargins(QMargins(2, 2, 2, 2));
         x_ = new QValueAxis;
         x_->setTitleText(QStringLiteral("t [s]"));
-        x_->setLabelFormat(QStringLiteral("%.0f"));
         y_ = new QValueAxis;
         y_->setTitleText(yTitle);
         for (QValueAxis* axis : {x_, y_}) {
@@ -56,8 +57,14 @@ public:
         chart_->addAxis(y_, Qt::AlignLeft);
     }
 
+    // Rotor charts list M1..Mn: a column at the right has room for every name (a row below has not:
+    // Qt Charts then drops the labels and leaves bare colour squares).
+    void legendAtRight() { chart_->legend()->setAlignment(Qt::AlignRight); }
+
+    // The series is found by `name` (tests, the report); the legend shows `label` when given.
     template <typename Value>
-    QLineSeries* add(const QString& name, const QPen& pen, Value value, bool inLegend = true) {
+    QLineSeries* add(const QString& name, const QPen& pen, Value value, bool inLegend = true,
+                     const QString& label = QString()) {
         auto* s = new QLineSeries;
         s->setName(name);
         s->setPen(pen);
@@ -73,10 +80,12 @@ public:
         }
         s->replace(points);
         attach(s, inLegend);
+        if (inLegend && !label.isEmpty())
+            for (QLegendMarker* marker : chart_->legend()->markers(s)) marker->setLabel(label);
         return s;
     }
 
-    QLineSeries* addHorizontal(const QString& name, const QPen& pen, double y) {
+    QLineSeries* addHorizontal(const QString& name, const QPen& pen, double y, const QString& label) {
         auto* s = new QLineSeries;
         s->setName(name);
         s->setPen(pen);
@@ -85,14 +94,13 @@ public:
         yMin_ = std::min(yMin_, y);
         yMax_ = std::max(yMax_, y);
         attach(s, true);
+        for (QLegendMarker* marker : chart_->legend()->markers(s)) marker->setLabel(label);
         return s;
     }
 
     // Includes `lo`..`hi` in the y range (e.g. the capacity's [0, 1]).
     // Non-negative quantities (speeds, error norms) start their axis at 0.
     void floorAtZero() { floorAtZero_ = true; }
-
-    void setLabelFormat(const QString& format) { y_->setLabelFormat(format); }
 
     void includeY(double lo, double hi) {
         yMin_ = std::min(yMin_, lo);
@@ -104,32 +112,43 @@ public:
         if (!(yMin_ <= yMax_)) yMin_ = 0, yMax_ = 1;
         double pad = 0.05 * (yMax_ - yMin_);
         if (pad <= 0) pad = std::max(0.05, 0.05 * std::abs(yMax_));
-        y_->setRange(floorAtZero_ && yMin_ >= 0 ? 0.0 : yMin_ - pad, yMax_ + pad);
-        y_->applyNiceNumbers();
-        if (floorAtZero_ && yMin_ >= 0) y_->setMin(0.0);
-        const double lo = y_->min(), hi = y_->max();
+        // The one tick rule of the studio's plots (niceStep): about 4 labelled ticks, as many decimals
+        // as the step needs; the range ends on whole steps.
+        const double y0 = floorAtZero_ && yMin_ >= 0 ? 0.0 : yMin_ - pad, y1 = yMax_ + pad;
+        const double ys = niceStep(y1 - y0, 4);
+        const double lo = std::floor(y0 / ys + 1e-9) * ys, hi = std::ceil(y1 / ys - 1e-9) * ys;
+        ticks(y_, lo, hi, ys);
         const sim::SimulationResult& r = run_.result;
         for (std::size_t i = 0; i < r.settings.faults.size(); ++i) {
             const sim::FaultEvent& ev = r.settings.faults[i];
             QPen pen(QColor("#444444"), 1.2, Qt::DashDotLine);
-            vertical(QStringLiteral("fault %1: rotor %2 -> %3 at %4 s")
-                         .arg(i + 1)
-                         .arg(ev.rotor + 1)
-                         .arg(ev.capacity, 0, 'g', 3)
-                         .arg(ev.time_s, 0, 'f', 2),
+            const QString what =
+                ev.capacity <= 0 ? QStringLiteral("M%1 fails").arg(ev.rotor + 1)
+                                 : QStringLiteral("M%1 to %2 %").arg(ev.rotor + 1).arg(100 * ev.capacity, 0, 'g', 3);
+            vertical(QStringLiteral("%1, %2 s").arg(what).arg(ev.time_s, 0, 'f', 2),
                      QStringLiteral("fault %1").arg(i + 1), pen, ev.time_s, lo, hi, markersInLegend);
         }
         if (r.crashed) {
             QPen pen(QColor("#d00000"), 1.5, Qt::DashLine);
-            vertical(QStringLiteral("crash at %1 s").arg(r.crashTime_s, 0, 'f', 2), QStringLiteral("crash"), pen,
+            vertical(QStringLiteral("crash, %1 s").arg(r.crashTime_s, 0, 'f', 2), QStringLiteral("crash"), pen,
                      r.crashTime_s, lo, hi, markersInLegend);
         }
-        x_->setRange(0.0, duration());
-        x_->setTickCount(std::clamp(static_cast<int>(duration()) / 2 + 1, 3, 7));
+        ticks(x_, 0.0, duration(), niceStep(duration(), 5));
         return chart_;
     }
 
 private:
+    // Ticks at whole multiples of `step` (anchored at 0) over [lo, hi], labels with the decimals
+    // the step needs.
+    static void ticks(QValueAxis* axis, double lo, double hi, double step) {
+        axis->setRange(lo, hi);
+        axis->setTickType(QValueAxis::TicksDynamic);
+        axis->setTickAnchor(0.0);
+        axis->setTickInterval(step);
+        const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
+        axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
+    }
+
     double duration() const {
         const double d = run_.result.settings.duration_s;
         if (d > 0) return d;
@@ -201,10 +220,12 @@ QChart* makeTrackingErrorChart(const SimulationRun& run) {
 
 QChart* makeRotorSpeedChart(const SimulationRun& run) {
     ChartBuilder b(run, QStringLiteral("Rotor speeds"), QStringLiteral("speed [rad/s]"));
+    b.legendAtRight();
     const int m = rotorCount(run);
     for (int i = 0; i < m; ++i)
-        b.add(QStringLiteral("rotor %1").arg(i + 1), QPen(paletteColor(i), 1.2),
-              [i](const sim::SimulationSample& s) { return s.speed_radps[i]; });
+        b.add(
+            QStringLiteral("rotor %1").arg(i + 1), QPen(paletteColor(i), 1.2),
+            [i](const sim::SimulationSample& s) { return s.speed_radps[i]; }, true, QStringLiteral("M%1").arg(i + 1));
     std::vector<double> limits;
     for (Eigen::Index i = 0; i < run.result.omegaMax_radps.size(); ++i) {
         const double w = run.result.omegaMax_radps[i];
@@ -213,31 +234,33 @@ QChart* makeRotorSpeedChart(const SimulationRun& run) {
     }
     for (std::size_t k = 0; k < limits.size(); ++k) {
         b.addHorizontal(QStringLiteral("omega_max = %1 rad/s").arg(limits[k], 0, 'f', 0),
-                        QPen(QColor("#d00000"), 2.0, Qt::DashLine), limits[k]);
+                        QPen(QColor("#d00000"), 2.0, Qt::DashLine), limits[k],
+                        QStringLiteral("ω_max %1").arg(limits[k], 0, 'f', 0));
     }
     b.floorAtZero();
-    b.setLabelFormat(QStringLiteral("%.0f"));
     return b.finish(false);
 }
 
 QChart* makeCapacityChart(const SimulationRun& run) {
     const bool estimated = run.result.settings.estimation.enabled;
     ChartBuilder b(run,
-                   estimated ? QStringLiteral("Rotor capacity: true (dashed) vs estimated")
-                             : QStringLiteral("Rotor capacity (true; estimation off)"),
-                   QStringLiteral("capacity theta [0..1]"));
+                   estimated ? QStringLiteral("Capacity θ: true (dashed), estimated")
+                             : QStringLiteral("Capacity θ (estimation off)"),
+                   QStringLiteral("capacity θ [0..1]"));
+    b.legendAtRight();
     const int m = rotorCount(run);
     for (int i = 0; i < m; ++i) {
         const QColor c = paletteColor(i);
         b.add(
             QStringLiteral("theta %1").arg(i + 1), QPen(c, 1.2, Qt::DashLine),
-            [i](const sim::SimulationSample& s) { return s.thetaTrue[i]; }, !estimated);
+            [i](const sim::SimulationSample& s) { return s.thetaTrue[i]; }, !estimated,
+            QStringLiteral("M%1").arg(i + 1));
         if (estimated)
-            b.add(QStringLiteral("theta_hat %1").arg(i + 1), QPen(c, 1.5),
-                  [i](const sim::SimulationSample& s) { return s.thetaHat[i]; });
+            b.add(
+                QStringLiteral("theta_hat %1").arg(i + 1), QPen(c, 1.5),
+                [i](const sim::SimulationSample& s) { return s.thetaHat[i]; }, true, QStringLiteral("M%1").arg(i + 1));
     }
     b.includeY(0.0, 1.0);
-    b.setLabelFormat(QStringLiteral("%.2f"));
     return b.finish(false);
 }
 
@@ -247,7 +270,6 @@ QChart* makeBodyRateChart(const SimulationRun& run) {
     for (int k = 0; k < 3; ++k)
         b.add(QString::fromLatin1(names[k]), QPen(paletteColor(k), 1.2),
               [k](const sim::SimulationSample& s) { return s.rates_radps[k]; });
-    b.setLabelFormat(QStringLiteral("%.2f"));
     return b.finish(false);
 }
 
