@@ -4,6 +4,8 @@
 #include <QFileInfo>
 #include <exception>
 
+#include "core/errors.h"
+
 namespace mavrisk::widgets {
 
 namespace {
@@ -33,6 +35,8 @@ QString writeProjectReport(const Project& project, const SimulationRun* simulati
     ReportContent content;
     try {
         content = buildProjectReport(project, simulation, options);
+    } catch (const CancelledError&) {
+        throw;  // the caller's job was cancelled: no message, nothing written
     } catch (const std::exception& e) {
         return QStringLiteral("%1: the report could not be made: %2").arg(path, QString::fromStdString(e.what()));
     }
@@ -42,11 +46,24 @@ QString writeProjectReport(const Project& project, const SimulationRun* simulati
     return error;
 }
 
+QString checkReportPath(const QString& path) {
+    if (formatOf(path) == Format::Unknown) return unknownFormatMessage(path);
+    const QFileInfo target(path);
+    if (!target.absoluteDir().exists())
+        return QStringLiteral("%1: the folder %2 does not exist").arg(path, target.absolutePath());
+    return {};
+}
+
+QString studioTablesDirectory(const QString& path) {
+    const QFileInfo info(path);
+    return formatOf(path) == Format::Unknown
+               ? QString()
+               : info.absoluteDir().filePath(info.completeBaseName() + QStringLiteral("-tables"));
+}
+
 QString writeProjectReport(const Project& project, const SimulationRun* simulation, const QString& path) {
     ReportOptions options;
-    const QFileInfo info(path);
-    if (formatOf(path) != Format::Unknown)
-        options.tablesDirectory = info.absoluteDir().filePath(info.completeBaseName() + QStringLiteral("-tables"));
+    options.tablesDirectory = studioTablesDirectory(path);
     return writeProjectReport(project, simulation, path, options);
 }
 

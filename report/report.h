@@ -14,7 +14,13 @@ namespace mavrisk::widgets {
 // the message naming the path (nothing is left half-written: files are replaced atomically).
 // This overload is the studio's: the tables go into "<report name>-tables/" beside the report.
 QString writeProjectReport(const Project& project, const SimulationRun* simulation, const QString& path);
+// Throws CancelledError when options.progress is cancelled (nothing is written then).
 QString writeProjectReport(const Project& project, const SimulationRun* simulation, const QString& path,
                            const ReportOptions& options);
+// The checks writeProjectReport makes before any work (format by suffix, folder exists): an empty
+// string, or the message.
+QString checkReportPath(const QString& path);
+// Where the studio writes a report's tables: "<report name>-tables/" beside it.
+QString studioTablesDirectory(const QString& path);
 
 }  // namespace mavrisk::widgets

@@ -30,6 +30,7 @@
 #include "core/exports.h"
 #include "core/paper_check.h"
 #include "core/planning/plan_report.h"
+#include "core/progress.h"
 #include "core/project.h"
 #include "core/sim/simulation_report.h"
 #include "report/report_figures.h"
@@ -196,7 +197,9 @@ void airframeSection(Builder& b, const Airframe& a) {
     for (int r = 0; r < 4; ++r) {
         std::vector<ReportCell> cells = {cell(rowNames[r]),
                                          cell(r == 0 ? QStringLiteral("N s²/rad²") : QStringLiteral("N m s²/rad²"))};
-        for (int c = 0; c < a.rotorCount(); ++c) cells.push_back(num(A(r, c), 4));
+        // Rounding leaves ~1e-22 where the geometry gives an exact 0 (an axis-aligned arm): print 0.
+        const double zero = 1e-12 * A.row(r).cwiseAbs().maxCoeff();
+        for (int c = 0; c < a.rotorCount(); ++c) cells.push_back(num(std::abs(A(r, c)) <= zero ? 0.0 : A(r, c), 4));
         act.rows.push_back(cells);
     }
     b.table(act);
@@ -659,6 +662,53 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
 // ---------------------------------------------------------------------------------------------
 // 5 Paths and readiness
 
+const QSize kPathPictureSize(1000, 720);
+const QSize kSimulationPictureSize(1100, 800);
+
+// The 3D view of the studio's path dock: the simulated plan (or RIP) coloured by its margin to the
+// fault flown (or RIP's worst fault), the vehicle at that fault's moment.
+struct PathPictureChoice {
+    PathPictureOptions picture;
+    QString what;
+};
+PathPictureChoice choosePathPicture(const Project& project, const SimulationRun* simulation) {
+    PathPictureChoice c;
+    c.picture.simulation = simulation;
+    c.picture.colourByMargin = true;
+    if (!project.design) return c;
+    const planning::StoredDesign& stored = *project.design;
+    if (simulation && !simulation->faults.empty()) {
+        c.picture.planner = simulation->planner;
+        for (const sim::FaultEvent& e : simulation->faults) c.picture.fault.faults.push_back({e.rotor, e.capacity});
+        c.picture.time = simulation->faults.front().time_s;
+        c.what = QStringLiteral("the simulated %1 plan and its flight").arg(esc(simulation->planner));
+    } else if (const planning::PlannerRun* rip = planning::findComparisonRun(stored.result, "RIP")) {
+        if (const auto worst = worstFaultOfPlan(stored, *rip)) {
+            c.picture.planner = QStringLiteral("RIP");
+            c.picture.fault = worst->first;
+            c.picture.time = worst->second;
+        }
+        c.what = QStringLiteral("the RIP plan");
+    }
+    return c;
+}
+
+// A part of a job's progress: [0, 1] of the part is [from, to] of the whole; cancel is the whole's.
+class PartProgress : public ProgressSink {
+public:
+    PartProgress(ProgressSink* whole, double from, double to, std::string prefix)
+        : whole_(whole), from_(from), to_(to), prefix_(std::move(prefix)) {}
+    void report(double fraction, std::string_view stage) override {
+        reportProgress(whole_, from_ + (to_ - from_) * fraction, prefix_ + std::string(stage));
+    }
+    bool isCancelled() const override { return whole_ && whole_->isCancelled(); }
+
+private:
+    ProgressSink* whole_;
+    double from_, to_;
+    std::string prefix_;
+};
+
 void pathsSection(Builder& b, const Project& project, const SimulationRun* simulation, const ReportOptions& o) {
     b.heading(headings()[4]);
     if (!project.design) {
@@ -673,28 +723,13 @@ void pathsSection(Builder& b, const Project& project, const SimulationRun* simul
                           "of the planned wrench to each fault's admissible set along the plan (> 0 inside; "
                           "negative: that fault at that moment leaves the vehicle unable to follow the plan).")
                .arg(fx(r.comparisonTime_s, 2)));
-    if (o.glFigures && VtkView::platformSupportsGl()) {
-        // The 3D view of the studio's path dock: the simulated plan (or RIP) coloured by its margin to the
-        // fault flown (or RIP's worst fault), the vehicle at that fault's moment.
-        PathPictureOptions picture;
-        picture.simulation = simulation;
-        picture.colourByMargin = true;
-        QString what;
-        if (simulation && !simulation->faults.empty()) {
-            picture.planner = simulation->planner;
-            for (const sim::FaultEvent& e : simulation->faults) picture.fault.faults.push_back({e.rotor, e.capacity});
-            picture.time = simulation->faults.front().time_s;
-            what = QStringLiteral("the simulated %1 plan and its flight").arg(esc(simulation->planner));
-        } else if (const planning::PlannerRun* rip = planning::findComparisonRun(r, "RIP")) {
-            if (const auto worst = worstFaultOfPlan(stored, *rip)) {
-                picture.planner = QStringLiteral("RIP");
-                picture.fault = worst->first;
-                picture.time = worst->second;
-            }
-            what = QStringLiteral("the RIP plan");
-        }
+    if (o.pathPicture || (o.glFigures && VtkView::platformSupportsGl())) {
+        const PathPictureChoice choice = choosePathPicture(project, simulation);
+        const PathPictureOptions& picture = choice.picture;
+        const QString& what = choice.what;
         const QString faultName = QString::fromStdString(picture.fault.name());
-        b.figure(QStringLiteral("paths_3d"), renderPathPicture(project, picture, QSize(1000, 720)),
+        b.figure(QStringLiteral("paths_3d"),
+                 o.pathPicture ? *o.pathPicture : renderPathPicture(project, picture, kPathPictureSize),
                  QStringLiteral("3D view of the waypoints and every planner's path at T = %1 s (axes in m); %2 "
                                 "coloured by the margin to fault %3's admissible set (red where that fault would "
                                 "be fatal), the vehicle drawn at t = %4 s with its failed rotors.")
@@ -762,7 +797,7 @@ void pathsSection(Builder& b, const Project& project, const SimulationRun* simul
 // ---------------------------------------------------------------------------------------------
 // 6 Simulation
 
-void simulationSection(Builder& b, const Project& project, const SimulationRun* run) {
+void simulationSection(Builder& b, const Project& project, const SimulationRun* run, const ReportOptions& o) {
     b.heading(headings()[5]);
     if (!run) {
         b.content.summary << QStringLiteral("<b>Simulation:</b> not run.");
@@ -862,7 +897,8 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     b.table(metrics);
 
     if (!res.samples.empty())
-        b.figure(QStringLiteral("simulation"), renderSimulationPlots(*run, QSize(1100, 800)),
+        b.figure(QStringLiteral("simulation"),
+                 o.simulationPicture ? *o.simulationPicture : renderSimulationPlots(*run, kSimulationPictureSize),
                  QStringLiteral("Simulated flight of the %1 plan (the Simulation panel's plots): reference and flown "
                                 "position x, y, z [m] over t [s], tracking error |e| [m], rotor speeds [rad/s] with "
                                 "the limit ω_max, true capacity θ (dashed) and the RLS estimate θ̂ [–]; fault events "
@@ -1134,20 +1170,47 @@ ReportContent buildProjectReport(const Project& project, const SimulationRun* si
     b.content.date = QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyy-MM-dd HH:mm 'UTC'"));
     b.content.version = QStringLiteral(MAVRISK_VERSION);
 
+    ProgressSink* progress = options.progress;
+    auto step = [progress](double fraction, const char* stage) {
+        throwIfCancelled(progress);
+        reportProgress(progress, fraction, stage);
+    };
+    step(0.0, "airframe");
     airframeSection(b, a);
     ControllabilitySettings settings;
     settings.wrench = projectWrenchModel(project);
-    const FaultTable table =
-        analyzeFaultTable(a, enumerateFaultCases(a.rotorCount(), std::min(2, a.rotorCount())), settings);
+    PartProgress tableProgress(progress, 0.02, 0.5, "fault table: ");
+    const FaultTable table = analyzeFaultTable(a, enumerateFaultCases(a.rotorCount(), std::min(2, a.rotorCount())),
+                                               settings, progress ? &tableProgress : nullptr);
+    step(0.5, "fault table");
     faultSection(b, a, table, settings);
+    step(0.55, "admissible sets");
     setsSection(b, project, table, options);
+    step(0.75, "planner comparison");
     plannerSection(b, project, options);
+    step(0.8, "paths and readiness");
     pathsSection(b, project, simulation, options);
-    simulationSection(b, project, simulation);
+    step(0.88, "simulation");
+    simulationSection(b, project, simulation, options);
+    step(0.89, "campaign");
     campaignSection(b, project);
+    step(0.9, "comparison with the paper");
     paperSection(b, a);
     dataSection(b);
+    step(0.92, "writing");
     return b.content;
+}
+
+void renderReportPictures(const Project& project, const SimulationRun* simulation, ReportOptions& options) {
+    if (project.design && options.glFigures && !options.pathPicture) {
+        if (VtkView::platformSupportsGl())
+            options.pathPicture =
+                renderPathPicture(project, choosePathPicture(project, simulation).picture, kPathPictureSize);
+        else
+            options.glFigures = false;  // the report notes that the picture needs a display
+    }
+    if (simulation && !simulation->result.samples.empty() && !options.simulationPicture)
+        options.simulationPicture = renderSimulationPlots(*simulation, kSimulationPictureSize);
 }
 
 }  // namespace mavrisk::widgets

@@ -15,6 +15,7 @@
 #include "core/faults.h"
 
 namespace mavrisk {
+class ProgressSink;
 struct Project;
 namespace planning {
 struct StoredDesign;
@@ -39,6 +40,14 @@ struct ReportOptions {
     QString designNote;
     // Said when the project has no design (the studio: "not run"; the CLI: "--no-plan").
     QString noDesignNote;
+    // Pictures drawn beforehand on the GUI thread (renderReportPictures): VTK needs its GL context
+    // and Qt Charts its graphics items there. When they are given, the rest of the report (the
+    // analyses, the painted figures, the PDF or HTML) can be built on a worker thread.
+    std::optional<QImage> pathPicture;        // the 3D path picture of the paths section
+    std::optional<QImage> simulationPicture;  // the simulation plots
+    // Progress (fraction, the section being built) and Cancel (CancelledError between steps and
+    // inside the fault analysis); null: none.
+    ProgressSink* progress = nullptr;
 };
 constexpr int kMaxSetFaults = 4;
 
@@ -92,5 +101,10 @@ QStringList reportSectionHeadings();
 
 ReportContent buildProjectReport(const Project& project, const SimulationRun* simulation,
                                  const ReportOptions& options = {});
+
+// The GUI-thread part of a report: draws into `options` the pictures that need GL (the 3D path
+// picture; when there is no display, glFigures is set false and the report says so) or Qt Charts
+// (the simulation plots). Fast: two pictures, no analysis.
+void renderReportPictures(const Project& project, const SimulationRun* simulation, ReportOptions& options);
 
 }  // namespace mavrisk::widgets

@@ -14,6 +14,8 @@
 #include <QInputDialog>
 #include <QLabel>
 #include <QMenuBar>
+#include <QProgressBar>
+#include <QScreen>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -29,7 +31,9 @@
 #include "core/errors.h"
 #include "report/report.h"
 #include "studio/autosave.h"
+#include "studio/background_job.h"
 #include "studio/document.h"
+#include "studio/messages.h"
 #include "widgets/airframe/admissible_set_view.h"
 #include "widgets/airframe/airframe_dialogs.h"
 #include "widgets/airframe/fault_matrix_view.h"
@@ -68,9 +72,48 @@ MainWindow::MainWindow(const QString& projectsDir, QWidget* parent)
     createActions();
 
     statusSummary_ = new QLabel;
+    statusSummary_->setObjectName("statusSummary");
     statusAnalysis_ = new QLabel;
-    statusBar()->addPermanentWidget(statusSummary_, 1);
+    // The summary is a normal status-bar widget: a message (report written, edit refused) takes its
+    // place for a while. As a permanent widget with stretch it left the messages no room at all.
+    statusBar()->addWidget(statusSummary_, 1);
     statusBar()->addPermanentWidget(statusAnalysis_);
+    // Report export runs in a background job: its progress and Cancel sit in the status bar.
+    reportProgress_ = new QProgressBar;
+    reportProgress_->setObjectName("reportProgress");
+    reportProgress_->setRange(0, 1000);
+    reportProgress_->setMaximumWidth(160);
+    reportProgress_->setFormat(tr("report %p %"));
+    reportProgress_->hide();
+    cancelReport_ = new QToolButton;
+    cancelReport_->setObjectName("cancelReport");
+    cancelReport_->setText(tr("Cancel report"));
+    cancelReport_->hide();
+    statusBar()->addPermanentWidget(reportProgress_);
+    statusBar()->addPermanentWidget(cancelReport_);
+    reportJob_ = new BackgroundJob<QString>(this);
+    connect(cancelReport_, &QToolButton::clicked, this, &MainWindow::cancelReport);
+    connect(reportJob_, &JobSignals::progressChanged, this, [this](double fraction, const QString& stage) {
+        reportProgress_->setValue(static_cast<int>(std::lround(1000 * fraction)));
+        reportProgress_->setToolTip(tr("Report: %1").arg(stage));
+    });
+    connect(reportJob_, &JobSignals::busyChanged, this, [this](bool busy) {
+        reportProgress_->setVisible(busy);
+        cancelReport_->setVisible(busy);
+        reportProgress_->setValue(0);
+    });
+    reportJob_->setOnFinished([this](const JobOutcome<QString>& outcome) {
+        if (!outcome.error.isEmpty()) {
+            showMessage(QMessageBox::Critical, tr("Report failed"), outcome.error);
+            emit reportFinished(false, outcome.error);
+            return;
+        }
+        const QString message =
+            tr("Report written to %1 (%2 s)").arg(*outcome.value).arg(outcome.elapsed_ms / 1000, 0, 'f', 1);
+        lastMessage_ = message;
+        statusBar()->showMessage(message, 15000);
+        emit reportFinished(true, *outcome.value);
+    });
 
     connect(document_, &Document::projectChanged, this, &MainWindow::updateTitle);
     connect(document_, &Document::projectChanged, this, &MainWindow::updateStatus);
@@ -82,8 +125,12 @@ MainWindow::MainWindow(const QString& projectsDir, QWidget* parent)
             [this](bool busy) { statusAnalysis_->setText(busy ? tr("analysing…") : tr("analysis up to date")); });
     connect(document_, &Document::analysisFailed, this,
             [this](const QString& m) { statusBar()->showMessage(tr("Analysis failed: %1").arg(m), 10000); });
-    connect(document_, &Document::editRejected, this,
-            [this](const QString& m) { showMessage(QMessageBox::Warning, tr("Edit refused"), m); });
+    // A refused edit is shown where it was typed (the panel's red line) and in the status bar, never in
+    // a dialog: the value simply is not taken, whichever check refused it.
+    connect(document_, &Document::editRejected, this, [this](const QString& m) {
+        lastMessage_ = m;
+        statusBar()->showMessage(tr("Refused: %1").arg(m), 15000);
+    });
     connect(faultMatrix_, &FaultMatrixView::exportFailed, this,
             [this](const QString& m) { showMessage(QMessageBox::Critical, tr("Export failed"), m); });
 
@@ -91,7 +138,7 @@ MainWindow::MainWindow(const QString& projectsDir, QWidget* parent)
     connect(autosave_, &Autosave::failed, this, [this](const QString& m) { statusBar()->showMessage(m, 10000); });
 
     QSettings settings;
-    resize(1280, 800);
+    resize(initialWindowSize());
     restoreGeometry(settings.value(kGeometryKey).toByteArray());
     restoreState(settings.value(kStateKey).toByteArray());
     rebuildRecentMenu();
@@ -100,6 +147,15 @@ MainWindow::MainWindow(const QString& projectsDir, QWidget* parent)
 }
 
 MainWindow::~MainWindow() = default;
+
+QSize MainWindow::initialWindowSize() const {
+    // 1600 x 1000 where the screen has room, else the screen's free area less the window frame (a
+    // title bar and borders; 1280 x 800 gave a 1280 x 838 window that ran off the screen).
+    const QScreen* s = screen() ? screen() : QGuiApplication::primaryScreen();
+    if (!s) return {1280, 760};
+    const QSize free = s->availableGeometry().size() - QSize(16, 48);
+    return QSize(std::min(1600, free.width()), std::min(1000, free.height())).expandedTo(QSize(800, 560));
+}
 
 QDockWidget* MainWindow::dock(const QString& objectName) const { return findChild<QDockWidget*>(objectName); }
 
@@ -270,7 +326,8 @@ void MainWindow::createActions() {
             tr("Projects (*.json)"));
         if (!path.isEmpty()) saveAs(path);
     });
-    saveAsAction->setShortcut(QKeySequence::SaveAs);
+    // QKeySequence::SaveAs is empty on some desktops (KDE, X11 without a theme): the guide's Ctrl+Shift+S.
+    saveAsAction->setShortcut(QKeySequence(tr("Ctrl+Shift+S")));
     file->addSeparator();
     QMenu* exportMenu = file->addMenu(tr("&Export"));
     exportMenu->addAction(tr("Fault table as CSV…"), this, [this] { chooseExport("csv", tr("CSV (*.csv)"), "csv"); })
@@ -295,8 +352,7 @@ void MainWindow::createActions() {
                                                  .filePath(document_->displayName() + QStringLiteral("-report.pdf"));
                         const QString path = QFileDialog::getSaveFileName(this, tr("Export report"), base,
                                                                           tr("PDF (*.pdf);;HTML (*.html)"));
-                        if (!path.isEmpty() && exportReport(path))
-                            statusBar()->showMessage(tr("Report written to %1").arg(path), 5000);
+                        if (!path.isEmpty()) exportReport(path);
                     })
         ->setShortcut(QKeySequence(tr("Ctrl+Shift+R")));
     QToolButton* exportButton = new QToolButton;
@@ -415,10 +471,10 @@ void MainWindow::updateStatus() {
     if (const auto& t = document_->faultTable())
         for (const HoverAnalysis& h : t->table.cases)
             if (sameFault(h.fault, fault)) {
-                text +=
-                    tr(" · %1: %2, margin %3")
-                        .arg(QString::fromStdString(fault.name()), QString::fromLatin1(hoverClassName(h.hoverClass)))
-                        .arg(h.margin, 0, 'f', 4);
+                text += tr(" · %1: %2, margin %3")
+                            .arg(faultCaseName(fault, document_->airframe()),
+                                 QString::fromLatin1(hoverClassName(h.hoverClass)))
+                            .arg(h.margin, 0, 'f', 4);
                 break;
             }
     statusSummary_->setText(text);
@@ -436,7 +492,7 @@ bool MainWindow::openProject(const QString& path) {
     try {
         document_->openFile(path);
     } catch (const Error& e) {
-        showMessage(QMessageBox::Critical, tr("Cannot open project"), QString::fromStdString(e.what()));
+        showMessage(QMessageBox::Critical, tr("Cannot open project"), humanMessage(e));
         return false;
     } catch (const std::exception& e) {  // anything else the loader meets (e.g. out of memory): a message
         showMessage(QMessageBox::Critical, tr("Cannot open project"),
@@ -668,10 +724,40 @@ bool MainWindow::exportView(const QString& which, const QString& path) {
 }
 
 bool MainWindow::exportReport(const QString& path) {
-    const QString error = writeProjectReport(document_->project(), document_->simulation().get(), path);
-    if (error.isEmpty()) return true;
-    showMessage(QMessageBox::Critical, tr("Report failed"), error);
-    return false;
+    if (const QString error = checkReportPath(path); !error.isEmpty()) {
+        showMessage(QMessageBox::Critical, tr("Report failed"), error);
+        return false;
+    }
+    // On the GUI thread only what needs it: the 3D path picture (VTK, GL) and the simulation plots
+    // (Qt Charts), a fraction of a second. The analyses, the painted figures and the PDF or HTML are
+    // built in the background; the window keeps working and Cancel stops it.
+    ReportOptions options;
+    options.tablesDirectory = studioTablesDirectory(path);
+    const Project project = document_->project();
+    const std::shared_ptr<const SimulationRun> simulation = document_->simulation();
+    renderReportPictures(project, simulation.get(), options);
+    reportProgress_->setValue(0);
+    statusBar()->showMessage(tr("Writing the report %1…").arg(path));
+    reportJob_->submit(
+        [project, simulation, path, options](ProgressSink& progress) mutable {
+            options.progress = &progress;
+            const QString error = writeProjectReport(project, simulation.get(), path, options);
+            if (!error.isEmpty()) throw Error(error.toStdString());
+            return path;
+        },
+        true);
+    return true;
+}
+
+bool MainWindow::isExportingReport() const { return reportJob_->isBusy(); }
+
+void MainWindow::cancelReport() {
+    if (!reportJob_->isBusy()) return;
+    reportJob_->cancel();
+    const QString message = tr("Report cancelled: nothing was written.");
+    lastMessage_ = message;
+    statusBar()->showMessage(message, 10000);
+    emit reportFinished(false, message);
 }
 
 QStringList MainWindow::saveScreenshots(const QString& directory, const QString& prefix) {

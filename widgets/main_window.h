@@ -12,6 +12,8 @@ class QLabel;
 class QMenu;
 class QUndoView;
 class QDockWidget;
+class QProgressBar;
+class QToolButton;
 
 namespace mavrisk::widgets {
 
@@ -28,6 +30,8 @@ class ReadinessMapView;
 class SimulationPanel;
 class CampaignPanel;
 class Autosave;
+template <class T>
+class BackgroundJob;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -68,14 +72,20 @@ public:
     QStringList saveScreenshots(const QString& directory, const QString& prefix = {});
     // "layout", "3d", "hover", "faults", "mission", "planner", "readiness", "simulation", "path", "window"
     bool exportView(const QString& which, const QString& path);
-    // HTML or PDF by the suffix; shows the message and returns false on failure.
+    // HTML or PDF by the suffix, written in a background job (progress and Cancel in the status
+    // bar): false, with the message shown, when the path is refused at once; else reportFinished
+    // follows (written, or the message of the failure or cancel).
     bool exportReport(const QString& path);
+    bool isExportingReport() const;
+    void cancelReport();
 
     // Docks back in place, sized for the current window size (the design layout: airframe, fault
     // matrix and sets in front).
     void resetLayout();
     // The same docks with the mission views in front and the bottom docks given most of the height.
     void showMissionLayout();
+    // The size of a first window (no saved geometry): fits the screen's free area with its frame.
+    QSize initialWindowSize() const;
 
     // Analysis > Wrench model: the 4-D (paper's) and 6-D actions (tests trigger them).
     QAction* wrenchModelAction(WrenchModel model) const { return model == WrenchModel::Full6D ? wrench6d_ : wrench4d_; }
@@ -97,6 +107,9 @@ public:
     void setRecoveryQuestion(std::function<QMessageBox::StandardButton(const QString&)> ask) {
         askRecovery_ = std::move(ask);
     }
+
+signals:
+    void reportFinished(bool written, const QString& pathOrMessage);
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -141,6 +154,9 @@ private:
     std::function<QMessageBox::StandardButton()> askUnsaved_;
     std::function<QMessageBox::StandardButton(const QString&)> askRecovery_;
     Autosave* autosave_;
+    QProgressBar* reportProgress_;
+    QToolButton* cancelReport_;
+    BackgroundJob<QString>* reportJob_;
 };
 
 }  // namespace mavrisk::widgets

@@ -5,6 +5,7 @@
 #include <QDir>
 #include <QFile>
 #include <QLabel>
+#include <QSignalSpy>
 #include <QSpinBox>
 #include <QTableView>
 #include <QTemporaryDir>
@@ -135,6 +136,50 @@ private slots:
         QCOMPARE(view_->model()->cellText(after, 0), QStringLiteral("M34"));
         doc_.undoStack()->undo();
         QVERIFY(waitForAnalysis(doc_));
+    }
+
+    // Issue 15, item 6: filtering keeps the current fault (in the document, so in every view), selects
+    // and shows its row while it is listed, shows no selection (and says so) while it is hidden, and
+    // the column widths come back with the rows.
+    void filteringKeepsTheCurrentFault() {
+        QTableView* t = view_->table();
+        view_->classFilter()->setCurrentIndex(0);
+        const FaultCase m12 = parseFaultSpec("1,2", 8);
+        doc_.setCurrentFault(m12);
+        QVERIFY(waitForAnalysis(doc_));
+        const int classWidth = t->columnWidth(FaultTableModel::Class);
+        const int marginWidth = t->columnWidth(FaultTableModel::Margin);
+        const int m12Row = view_->model()->rowOfFault(m12);
+        const QModelIndex m12Index = view_->model()->index(m12Row, FaultTableModel::Class);
+        const QString m12Class = view_->model()->data(m12Index, Qt::DisplayRole).toString();
+        QSignalSpy changed(&doc_, &Document::currentFaultChanged);
+        int hidden = 0, shown = 0;
+        for (int i = 1; i < view_->classFilter()->count(); ++i) {
+            view_->classFilter()->setCurrentIndex(i);
+            QCOMPARE(changed.count(), 0);
+            QCOMPARE(doc_.currentFault().name(), std::string("M12"));
+            const QModelIndex current = t->selectionModel()->currentIndex();
+            if (view_->classFilter()->currentText() == m12Class) {
+                ++shown;
+                QVERIFY(current.isValid());
+                QCOMPARE(view_->proxy()->mapToSource(current).row(), m12Row);
+                QVERIFY(t->selectionModel()->isRowSelected(current.row()));
+                QVERIFY(t->viewport()->rect().intersects(t->visualRect(current)));  // scrolled into view
+            } else {
+                ++hidden;
+                QVERIFY(t->selectionModel()->selectedRows().isEmpty());
+                QVERIFY2(view_->summaryLabel()->text().contains("M12 is hidden by the filter"),
+                         qPrintable(view_->summaryLabel()->text()));
+            }
+        }
+        QCOMPARE(shown, 1);
+        QVERIFY(hidden >= 1);
+        view_->classFilter()->setCurrentIndex(0);
+        QCOMPARE(changed.count(), 0);
+        QCOMPARE(view_->proxy()->mapToSource(t->selectionModel()->currentIndex()).row(), m12Row);
+        QVERIFY(!view_->summaryLabel()->text().contains("hidden"));
+        QCOMPARE(t->columnWidth(FaultTableModel::Class), classWidth);
+        QCOMPARE(t->columnWidth(FaultTableModel::Margin), marginWidth);
     }
 
     void copyAndCsv() {

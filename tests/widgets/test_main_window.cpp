@@ -8,8 +8,11 @@
 #include <QDockWidget>
 #include <QFile>
 #include <QFileInfo>
+#include <QHeaderView>
 #include <QLabel>
 #include <QMouseEvent>
+#include <QPushButton>
+#include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTableView>
@@ -120,6 +123,75 @@ private slots:
         QCOMPARE(w.document()->filePath(), QFileInfo(mine).absoluteFilePath());
         QVERIFY(sample.open(QIODevice::ReadOnly));
         QCOMPARE(sample.readAll(), before);
+    }
+
+    // Issue 15, item 7: a parse error names line and column (not the JSON library's code); a refused
+    // edit goes to the status bar with 1-based names, never into a dialog.
+    void refusalsAreHumanAndNeverModal() {
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        w.newFromTemplate();
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(!w.openProject(dataPath("not-json.json")));
+        QVERIFY2(w.lastMessage().contains("not-json.json: not valid JSON: line 1, column "),
+                 qPrintable(w.lastMessage()));
+        QVERIFY2(!w.lastMessage().contains("json.exception"), qPrintable(w.lastMessage()));
+        for (QMessageBox* box : w.findChildren<QMessageBox*>()) box->close();
+        Rotor r = w.document()->airframe().rotors[0];
+        r.thrustCoefficient = -1;
+        QVERIFY(!w.document()->editRotor(0, r, "b").isEmpty());
+        QVERIFY2(
+            w.statusBar()->currentMessage().startsWith("Refused: M1 thrust coefficient "
+                                                       "(airframe.rotors[0].thrust_coefficient): must be positive"),
+            qPrintable(w.statusBar()->currentMessage()));
+        for (QMessageBox* box : w.findChildren<QMessageBox*>()) QVERIFY(!box->isVisible());
+        QVERIFY(!w.findChild<QLabel*>("statusSummary")->isVisible());  // the message has the room
+    }
+
+    // Issue 15, item 5: on a 1280 x 800 screen (this test's Xvfb) the first window fits the screen,
+    // every column of the rotor table and of the fault matrix is shown whole, and in the mission
+    // layout the planner's Run comparison button is on screen.
+    void firstWindowFitsTheScreen() {
+        QSettings().remove("mainWindow/geometry");
+        QSettings().remove("mainWindow/state");
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        w.newFromTemplate();
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        const QRect screen = w.screen()->availableGeometry();
+        qInfo("screen %dx%d, window %dx%d (frame %dx%d)", screen.width(), screen.height(), w.width(), w.height(),
+              w.frameGeometry().width(), w.frameGeometry().height());
+        QVERIFY(w.width() <= screen.width() && w.height() + 32 <= screen.height());
+        QVERIFY(waitForAnalysis(*w.document()));
+        auto allColumnsShown = [](QTableView* t) {
+            QCoreApplication::processEvents();
+            const QHeaderView* h = t->horizontalHeader();
+            for (int c = 0; c < h->count(); ++c) {
+                if (h->isSectionHidden(c)) return false;
+                const int right = h->sectionViewportPosition(c) + h->sectionSize(c);
+                if (h->sectionViewportPosition(c) < 0 || right > t->viewport()->width() + 1) {
+                    qWarning("column %d (%s) ends at %d, the viewport is %d wide", c,
+                             qPrintable(t->model()->headerData(c, Qt::Horizontal).toString()), right,
+                             t->viewport()->width());
+                    return false;
+                }
+            }
+            return true;
+        };
+        // The layout is applied once the window has its size.
+        QTRY_VERIFY(allColumnsShown(w.findChild<RotorEditor*>()->table()));
+        QTRY_VERIFY(allColumnsShown(w.findChild<FaultMatrixView*>()->table()));
+        w.showMissionLayout();
+        auto* run = w.findChild<QPushButton*>("runComparison");
+        QVERIFY(run);
+        QTRY_VERIFY(run->isVisible());
+        const QRect inWindow(run->mapTo(&w, QPoint(0, 0)), run->size());
+        QVERIFY2(w.rect().contains(inWindow),
+                 qPrintable(QStringLiteral("button at %1,%2").arg(inWindow.x()).arg(inWindow.y())));
+        // Not scrolled out of its dock either: the button's own area is visible.
+        QVERIFY(!run->visibleRegion().isEmpty());
+        QVERIFY(savePicture(w.grab(), "main-window-1280x800.png"));
+        w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
     }
 
     void folderAsProjectIsNamedAsSuch() {

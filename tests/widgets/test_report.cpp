@@ -5,12 +5,17 @@
 #include <QDir>
 #include <QFile>
 #include <QImage>
+#include <QLabel>
 #include <QProcess>
+#include <QProgressBar>
 #include <QRegularExpression>
+#include <QSignalSpy>
 #include <QStandardPaths>
+#include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTextDocument>
+#include <QTimer>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -149,6 +154,19 @@ void TestReport::everyProject() {
     const int rotors = project.airframe.rotorCount();
     const FaultTable table = analyzeFaultTable(project.airframe, enumerateFaultCases(rotors, std::min(2, rotors)));
     const ReportContent content = buildProjectReport(project, nullptr, options);
+    // Exact zeros of the actuation matrix print as 0, not as rounding noise (1.104e-22; issue 15, item 8).
+    const ReportTable* actuation = findTable(content, QStringLiteral("actuation_matrix"));
+    QVERIFY(actuation);
+    for (const auto& row : actuation->rows) {
+        double largest = 0;
+        for (const ReportCell& c : row)
+            if (c.value) largest = std::max(largest, std::abs(*c.value));
+        for (const ReportCell& c : row)
+            if (c.value) {
+                QVERIFY2(*c.value == 0 || std::abs(*c.value) > 1e-9 * largest, qPrintable(c.text));
+                if (*c.value == 0) QCOMPARE(c.text, QStringLiteral("0"));
+            }
+    }
     const ReportTable* summary = findTable(content, QStringLiteral("fault_summary"));
     QVERIFY(summary);
     QCOMPARE(summary->rows.size(), table.summary.size());
@@ -421,10 +439,54 @@ void TestReport::studioExport() {
     auto design = std::make_shared<planning::StoredDesign>(
         runProjectDesign(doc->project(), projectDesignSettings(doc->project())));
     QCOMPARE(doc->setDesign(design, QStringLiteral("Planner comparison")), QString());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("studio.pdf"));
+    // Issue 15, item 9: the report is built in a background job; the event loop keeps turning (a
+    // zero-interval timer counts its turns while the job is busy) and the status bar names the file.
+    QSignalSpy finished(&w, &MainWindow::reportFinished);
+    int turnsWhileExporting = 0;
+    QTimer ticker;
+    QObject::connect(&ticker, &QTimer::timeout, [&] { turnsWhileExporting += w.isExportingReport(); });
+    ticker.start(0);
     QVERIFY(w.exportReport(path));
+    QVERIFY(w.isExportingReport());  // returned at once: the work goes on in the background
+    QVERIFY(w.findChild<QProgressBar*>("reportProgress")->isVisible());
+    QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 300000);
+    ticker.stop();
+    qInfo("event loop turns while the report was written: %d", turnsWhileExporting);
+    QVERIFY2(turnsWhileExporting >= 3, qPrintable(QString::number(turnsWhileExporting)));
+    QCOMPARE(finished.first().at(0).toBool(), true);
+    QCOMPARE(finished.first().at(1).toString(), path);
     QVERIFY(readAll(path).startsWith("%PDF"));
+    QVERIFY2(w.statusBar()->currentMessage().contains(path), qPrintable(w.statusBar()->currentMessage()));
+    // The message has the room: the summary gives way to it (it did not, as a permanent widget).
+    QVERIFY(!w.findChild<QLabel*>("statusSummary")->isVisible());
+    QVERIFY(!w.findChild<QProgressBar*>("reportProgress")->isVisible());
+    // The pictures drawn on the GUI thread beforehand are the report's figures (the worker draws no VTK).
+    ReportOptions pictures;
+    renderReportPictures(doc->project(), nullptr, pictures);
+    QVERIFY(pictures.pathPicture && !pictures.pathPicture->isNull());
+    QVERIFY(!pictures.simulationPicture);  // no simulation run
+    pictures.glFigures = false;            // would render VTK itself: must not be needed
+    const ReportContent content = buildProjectReport(doc->project(), nullptr, pictures);
+    bool found = false;
+    for (const ReportFigure& f : content.figures)
+        if (f.id == QLatin1String("paths_3d")) found = f.image == *pictures.pathPicture;
+    QVERIFY(found);
+
+    // Cancel: nothing is written, the bar goes away.
+    finished.clear();
+    const QString cancelled = dir.filePath(QStringLiteral("cancelled.html"));
+    QVERIFY(w.exportReport(cancelled));
+    w.cancelReport();
+    QCOMPARE(finished.count(), 1);
+    QCOMPARE(finished.first().at(0).toBool(), false);
+    QTRY_VERIFY_WITH_TIMEOUT(!w.isExportingReport(), 60000);
+    QCOMPARE(finished.count(), 1);  // nothing delivered after the cancel
+    QVERIFY(!QFile::exists(cancelled));
+    QVERIFY(!w.findChild<QProgressBar*>("reportProgress")->isVisible());
     const QString csv =
         QString::fromUtf8(readAll(dir.filePath(QStringLiteral("studio-tables/planner_minimum_times.csv"))));
     QVERIFY2(csv.contains(QStringLiteral("RIP,") + QString::number(*design->result.rip.tMin_s, 'g', 12)),

@@ -1,10 +1,13 @@
 // Admissible-set views: the VTK 3D view and the hover section render non-blank images that change
 // when the current fault changes (pixel content checked, not just "no crash"). GL: needs X.
+#include <QComboBox>
 #include <QImage>
+#include <QLineEdit>
 #include <QSet>
 #include <QTemporaryDir>
 #include <QTest>
 
+#include "core/admissible_set.h"
 #include "studio/document.h"
 #include "test_helpers.h"
 #include "widgets/airframe/admissible_set_view.h"
@@ -87,6 +90,58 @@ private slots:
 
         view.setStandardView(AdmissibleSetView::StandardView::AlongT);
         QTRY_VERIFY(differentPixels(fault, view.grabImage()) > 500);
+    }
+
+    // Issue 15, item 10: the section chooser. tau_z = 0 shows the document's section (Fig. 6); any
+    // other choice is the core's general section of the same sets, re-cut as the value is typed.
+    void sectionChooserReslicesLive() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        AdmissibleSetView view(&doc);
+        view.resize(640, 520);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QVERIFY(waitForAnalysis(doc));
+        const auto s = doc.sections();
+        QCOMPARE(view.sectionAxis(), 3);
+        QCOMPARE(view.sectionName(), QString("tau_z = 0 N m"));
+        QCOMPARE(view.shownHealthySection().vertices, s->healthyYawFree.vertices);
+        // The general section with tau_z fixed at 0 is the yaw-free one (the core's two paths agree).
+        const PolytopeMesh general = section(s->healthySet, {3}, {0.0});
+        QCOMPARE(general.vertices.size(), s->healthyYawFree.vertices.size());
+        QCOMPARE(general.faces.size(), s->healthyYawFree.faces.size());
+        const QImage yawFree = view.grabImage();
+
+        // T = 30 N typed into the value field: the section of (tau_x, tau_y, tau_z).
+        auto* axis = view.findChild<QComboBox*>("sectionAxis");
+        auto* value = view.findChild<QLineEdit*>("sectionValue");
+        QVERIFY(axis && value);
+        axis->setCurrentIndex(0);
+        QCOMPARE(view.sectionAxis(), 0);
+        QCOMPARE(view.sectionValue(), s->hoverThrust_N);  // a new coordinate starts at the hover wrench
+        value->selectAll();
+        QTest::keyClicks(value, "30");
+        QCOMPARE(view.sectionValue(), 30.0);
+        QCOMPARE(view.sectionName(), QString("T = 30 N"));
+        const PolytopeMesh t30 = section(s->healthySet, {0}, {30.0});
+        QVERIFY(!t30.vertices.empty());
+        QCOMPARE(view.shownHealthySection().vertices, t30.vertices);
+        for (const Eigen::Vector3d& v : t30.vertices) {  // (tau_x, tau_y, tau_z) of wrenches in the set
+            QVERIFY(s->healthySet.contains(Eigen::Vector4d(30.0, v.x(), v.y(), v.z()), 1e-7));
+        }
+        QTRY_VERIFY(differentPixels(yawFree, view.grabImage()) > 500);
+        QVERIFY(savePicture(view.grabImage(), "test-3d-T30.png"));
+        // Text is refused in place: the section stays.
+        QTest::keyClicks(value, "x");
+        QCOMPARE(view.sectionValue(), 30.0);
+        QVERIFY(!value->styleSheet().isEmpty());
+        // tau_x = 0 through the API; a section beyond the set is empty and said so.
+        QVERIFY(view.setSection(1, 0.0).isEmpty());
+        QCOMPARE(view.shownHealthySection().vertices, section(s->healthySet, {1}, {0.0}).vertices);
+        QVERIFY(view.setSection(0, 1e4).isEmpty());
+        QVERIFY(view.shownHealthySection().vertices.empty());
+        QVERIFY(!view.setSection(4, 0.0).isEmpty());
+        QCOMPARE(view.sectionAxis(), 0);
     }
 
     void exportsMeshes() {

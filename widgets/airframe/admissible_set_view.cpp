@@ -16,13 +16,23 @@
 #include <vtkTextProperty.h>
 #include <vtkTransform.h>
 #include <vtkTransformPolyDataFilter.h>
+#include <QComboBox>
 #include <QFileInfo>
+#include <QLabel>
+#include <QLineEdit>
+#include <QLocale>
+#include <QSignalBlocker>
 #include <QToolBar>
 #include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
 
 #include "core/errors.h"
 #include "studio/document.h"
+#include "studio/messages.h"
 #include "widgets/common/mesh_export.h"
+#include "widgets/common/plot_frame.h"
 #include "widgets/common/style.h"
 #include "widgets/common/vtk_view.h"
 
@@ -68,6 +78,42 @@ AdmissibleSetView::AdmissibleSetView(Document* document, QWidget* parent) : QWid
         ->setToolTip(tr("Look along τx [N m]: the (T, τy) plane"));
     bar->addAction(tr("along τy"), this, [this] { setStandardView(StandardView::AlongTauY); })
         ->setToolTip(tr("Look along τy [N m]: the (T, τx) plane"));
+    // The section shown: one wrench coordinate fixed at a value (default tau_z = 0, Fig. 6), re-cut
+    // as the value is typed.
+    layout->addWidget(bar);
+    bar = new QToolBar(tr("Section"));  // a row of its own: the dock is often narrow
+    bar->addWidget(new QLabel(tr("Section: fix ")));
+    sectionAxisBox_ = new QComboBox;
+    sectionAxisBox_->setObjectName("sectionAxis");
+    for (const char* name : {"T", "τx", "τy", "τz"}) sectionAxisBox_->addItem(QString::fromUtf8(name));
+    sectionAxisBox_->setCurrentIndex(3);
+    sectionAxisBox_->setToolTip(tr("The wrench coordinate held fixed; the view shows the other three"));
+    bar->addWidget(sectionAxisBox_);
+    bar->addWidget(new QLabel(QStringLiteral(" = ")));
+    sectionValueEdit_ = new QLineEdit(QStringLiteral("0"));
+    sectionValueEdit_->setObjectName("sectionValue");
+    sectionValueEdit_->setMaximumWidth(70);
+    sectionValueEdit_->setToolTip(tr("Value of the fixed coordinate (T in N, torques in N m)"));
+    bar->addWidget(sectionValueEdit_);
+    sectionUnit_ = new QLabel(tr(" N m"));
+    bar->addWidget(sectionUnit_);
+    bar->addWidget(new QLabel(tr("  (the view shows the other three coordinates)")));
+    connect(sectionAxisBox_, &QComboBox::currentIndexChanged, this, [this](int axis) {
+        // A new coordinate starts at the hover wrench's value of it (T = m g, torques 0).
+        const auto& s = document_->sections();
+        const double value = axis == 0 ? (s ? s->hoverThrust_N : document_->airframe().hoverThrust_N()) : 0.0;
+        setSection(axis, value);
+    });
+    connect(sectionValueEdit_, &QLineEdit::textEdited, this, [this](const QString& text) {
+        bool ok = false;
+        const double v = QLocale::c().toDouble(text.trimmed(), &ok);
+        if (!ok || !std::isfinite(v)) {
+            sectionValueEdit_->setStyleSheet(QStringLiteral("QLineEdit { background: #fde8e8; }"));
+            sectionValueEdit_->setToolTip(tr("'%1' is not a number; the section stays at %2").arg(text, sectionName()));
+            return;
+        }
+        setSection(sectionAxis_, v);
+    });
     layout->addWidget(bar);
     view_ = new VtkView;
     view_->setToolTip(
@@ -81,15 +127,10 @@ AdmissibleSetView::AdmissibleSetView(Document* document, QWidget* parent) : QWid
     renderer->GradientBackgroundOn();
 
     axes_ = makeStudioCubeAxes(renderer->GetActiveCamera());
-    axes_->SetXLabelFormat("%.0f");
-    axes_->SetYLabelFormat("%.1f");
-    axes_->SetZLabelFormat("%.1f");
     renderer->AddActor(axes_);
 
     legend_ = vtkSmartPointer<vtkLegendBoxActor>::New();
-    legend_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    legend_->GetPositionCoordinate()->SetValue(0.01, 0.66);
-    legend_->GetPosition2Coordinate()->SetValue(0.38, 0.17);
+    legendPin_ = std::make_unique<LegendSizePin>(renderer, legend_);
     legend_->UseBackgroundOn();
     legend_->SetBackgroundColor(1, 1, 1);
     legend_->SetBackgroundOpacity(0.85);
@@ -105,20 +146,6 @@ AdmissibleSetView::AdmissibleSetView(Document* document, QWidget* parent) : QWid
     title_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
     title_->GetPositionCoordinate()->SetValue(0.01, 0.98);
     renderer->AddViewProp(title_);
-
-    hoverCaption_ = vtkSmartPointer<vtkCaptionActor2D>::New();
-    hoverCaption_->BorderOff();
-    hoverCaption_->LeaderOn();
-    hoverCaption_->ThreeDimensionalLeaderOff();
-    hoverCaption_->GetCaptionTextProperty()->SetColor(0, 0, 0);
-    hoverCaption_->GetCaptionTextProperty()->BoldOff();
-    hoverCaption_->GetCaptionTextProperty()->ItalicOff();
-    hoverCaption_->GetCaptionTextProperty()->ShadowOff();
-    hoverCaption_->GetCaptionTextProperty()->SetFontSize(13);
-    hoverCaption_->SetWidth(0.22);
-    hoverCaption_->SetHeight(0.05);
-    hoverCaption_->SetPosition(25, 25);
-    renderer->AddViewProp(hoverCaption_);
 
     connect(document_, &Document::sectionsUpdated, this, &AdmissibleSetView::rebuildScene);
     connect(document_, &Document::projectReplaced, this, [this] { cameraInitialised_ = false; });
@@ -136,15 +163,25 @@ void AdmissibleSetView::rebuildScene() {
     const auto& s = document_->sections();
     if (!s) {
         title_->SetInput("Admissible set: computing...");
+        healthySection_ = faultSection_ = PolytopeMesh{};
         view_->update();
         return;
     }
 
+    // The chosen section: the document's tau_z = 0 meshes, or a section of the sets it holds (a few
+    // dozen facets clipped: well under a millisecond, so it is cut here, live).
+    const bool yawFree = sectionAxis_ == 3 && sectionValue_ == 0;
+    healthySection_ = yawFree ? s->healthyYawFree : section(s->healthySet, {sectionAxis_}, {sectionValue_});
+    faultSection_ = yawFree ? s->faultYawFree : section(s->faultSet, {sectionAxis_}, {sectionValue_});
+    int axes[3], n = 0;  // the section's coordinates: the free wrench axes, in order
+    for (int k = 0; k < 4; ++k)
+        if (k != sectionAxis_) axes[n++] = k;
+
     // Display scale from the healthy section's extent, so the box is roughly a unit cube.
     double range[3][2] = {{0, 1}, {-1, 1}, {-1, 1}};
-    if (!s->healthyYawFree.vertices.empty()) {
-        for (int k = 0; k < 3; ++k) range[k][0] = range[k][1] = s->healthyYawFree.vertices.front()[k];
-        for (const Eigen::Vector3d& v : s->healthyYawFree.vertices)
+    if (!healthySection_.vertices.empty()) {
+        for (int k = 0; k < 3; ++k) range[k][0] = range[k][1] = healthySection_.vertices.front()[k];
+        for (const Eigen::Vector3d& v : healthySection_.vertices)
             for (int k = 0; k < 3; ++k) {
                 range[k][0] = std::min(range[k][0], v[k]);
                 range[k][1] = std::max(range[k][1], v[k]);
@@ -156,7 +193,7 @@ void AdmissibleSetView::rebuildScene() {
     }
 
     const bool showFault = s->fault.order() > 0;
-    auto healthyData = scaled(polyDataFromMesh(s->healthyYawFree), scale_);
+    auto healthyData = scaled(polyDataFromMesh(healthySection_), scale_);
     healthySurface_ = meshActor(healthyData);
     setColour(healthySurface_->GetProperty(), style::healthySetColour());
     healthySurface_->GetProperty()->SetOpacity(showFault ? 0.18 : 0.85);
@@ -169,7 +206,7 @@ void AdmissibleSetView::rebuildScene() {
     renderer->AddActor(healthyEdges_);
 
     if (showFault) {
-        auto faultData = scaled(polyDataFromMesh(s->faultYawFree), scale_);
+        auto faultData = scaled(polyDataFromMesh(faultSection_), scale_);
         faultSurface_ = meshActor(faultData);
         setColour(faultSurface_->GetProperty(), style::faultSetColour());
         faultSurface_->GetProperty()->SetOpacity(1.0);
@@ -183,7 +220,11 @@ void AdmissibleSetView::rebuildScene() {
         renderer->AddActor(faultEdges_);
     }
 
-    const double hover[3] = {s->hoverThrust_N * scale_[0], 0, 0};
+    // The hover wrench [m g, 0, 0, 0] in the section's coordinates; drawn when it lies in the section.
+    const double hoverWrench[4] = {s->hoverThrust_N, 0, 0, 0};
+    const bool hoverInSection = std::abs(hoverWrench[sectionAxis_] - sectionValue_) <= 1e-9 * (1 + s->hoverThrust_N);
+    const double hover[3] = {hoverWrench[axes[0]] * scale_[0], hoverWrench[axes[1]] * scale_[1],
+                             hoverWrench[axes[2]] * scale_[2]};
     vtkNew<vtkSphereSource> sphere;
     sphere->SetCenter(hover[0], hover[1], hover[2]);
     sphere->SetRadius(0.018);
@@ -192,10 +233,7 @@ void AdmissibleSetView::rebuildScene() {
     sphere->Update();
     hoverPoint_ = meshActor(sphere->GetOutput());
     hoverPoint_->GetProperty()->SetColor(0.05, 0.05, 0.05);
-    renderer->AddActor(hoverPoint_);
-    const QString caption = tr("hover T = m g = %1 N").arg(s->hoverThrust_N, 0, 'f', 2);
-    hoverCaption_->SetCaption(caption.toUtf8().constData());
-    hoverCaption_->SetAttachmentPoint(const_cast<double*>(hover));
+    if (hoverInSection) renderer->AddActor(hoverPoint_);
 
     double bounds[6];
     for (int k = 0; k < 3; ++k) {
@@ -206,10 +244,21 @@ void AdmissibleSetView::rebuildScene() {
     axes_->SetXAxisRange(range[0][0], range[0][1]);
     axes_->SetYAxisRange(range[1][0], range[1][1]);
     axes_->SetZAxisRange(range[2][0], range[2][1]);
-    axes_->SetXTitle("T [N]");
-    axes_->SetYTitle("tau_x [N m]");
-    axes_->SetZTitle("tau_y [N m]");
+    static const char* const kTitles[4] = {"T [N]", "tau_x [N m]", "tau_y [N m]", "tau_z [N m]"};
+    axes_->SetXTitle(kTitles[axes[0]]);
+    axes_->SetYTitle(kTitles[axes[1]]);
+    axes_->SetZTitle(kTitles[axes[2]]);
     axes_->SetXUnits(nullptr);
+    // Labels as short as the spacing allows (VTK puts up to ~10 on an axis: "3.0 2.0 1.0 0.0 -1.0"
+    // ran together; "3 2 1 0 -1" does not).
+    const char* formats[] = {"%.0f", "%.1f", "%.2f", "%.3f"};
+    auto format = [&](int k) {
+        const double step = niceStep(range[k][1] - range[k][0], 8);
+        return formats[std::clamp(static_cast<int>(std::ceil(-std::log10(step) - 1e-9)), 0, 3)];
+    };
+    axes_->SetXLabelFormat(format(0));
+    axes_->SetYLabelFormat(format(1));
+    axes_->SetZLabelFormat(format(2));
     axes_->SetLabelScaling(false, 0, 0, 0);
 
     auto square = [](double) {
@@ -224,17 +273,26 @@ void AdmissibleSetView::rebuildScene() {
     const QColor hd = h.darker(150), fd = f.darker(115);
     double hc[3] = {hd.redF(), hd.greenF(), hd.blueF()}, fc[3] = {fd.redF(), fd.greenF(), fd.blueF()},
            bc[3] = {0, 0, 0};
-    legend_->SetEntry(0, square(0), showFault ? "healthy (translucent, wireframe)" : "healthy", hc);
+    const std::string base = faultCaseName(FaultCase{}, document_->airframe()).toStdString();
+    legend_->SetEntry(0, square(0), (showFault ? base + " (translucent, wireframe)" : base).c_str(), hc);
     int next = 1;
     if (showFault) {
         const std::string label = "fault " + s->fault.name() + " (solid)";
         legend_->SetEntry(next++, square(0), label.c_str(), fc);
     }
-    legend_->SetEntry(next, square(0), "hover point [m g, 0, 0]", bc);
+    // The hover point's value is in the legend (a caption beside the point was tiny and sat on the set).
+    const std::string hoverText = (hoverInSection ? "hover point T = m g = " : "hover T = m g = ") +
+                                  QString::number(s->hoverThrust_N, 'f', 2).toStdString() +
+                                  (hoverInSection ? " N, tau = 0" : " N, tau = 0: not in this section");
+    legend_->SetEntry(next, square(0), hoverText.c_str(), bc);
+    std::size_t longest = hoverText.size();
+    for (int i = 0; i < next; ++i) longest = std::max(longest, std::strlen(legend_->GetEntryString(i)));
+    legendPin_->set(0.01, 0.86, next + 1, static_cast<int>(longest));
 
-    const std::string title = "Section tau_z = 0 of the admissible set\n" +
-                              (showFault ? "healthy vs fault " + s->fault.name() : std::string("healthy airframe")) +
-                              (s->faultSet.hasInterior() ? "" : " (fault set has no interior)");
+    const std::string title = "Section " + sectionName().toStdString() + " of the admissible set\n" +
+                              (showFault ? base + " vs fault " + s->fault.name() : base + " airframe") +
+                              (s->faultSet.hasInterior() ? "" : " (fault set has no interior)") +
+                              (healthySection_.vertices.empty() ? "\n(this section misses the set)" : "");
     title_->SetInput(title.c_str());
 
     if (!cameraInitialised_) {
@@ -244,6 +302,35 @@ void AdmissibleSetView::rebuildScene() {
         renderer->ResetCameraClippingRange();
         view_->update();
     }
+}
+
+QString AdmissibleSetView::setSection(int axis, double value) {
+    if (axis < 0 || axis > 3) return tr("section axis %1: must be 0 (T), 1, 2 or 3 (tau_x, tau_y, tau_z)").arg(axis);
+    if (!std::isfinite(value)) return tr("section value: must be a finite number");
+    const bool newAxis = axis != sectionAxis_;
+    sectionAxis_ = axis;
+    sectionValue_ = value;
+    {
+        const QSignalBlocker block(sectionAxisBox_);
+        sectionAxisBox_->setCurrentIndex(axis);
+    }
+    bool ok = false;
+    const double shown = QLocale::c().toDouble(sectionValueEdit_->text().trimmed(), &ok);
+    if (!ok || shown != value) sectionValueEdit_->setText(QString::number(value, 'g', 6));
+    sectionValueEdit_->setStyleSheet(QString());
+    sectionValueEdit_->setToolTip(tr("Value of the fixed coordinate (T in N, torques in N m)"));
+    sectionUnit_->setText(axis == 0 ? tr(" N") : tr(" N m"));
+    if (newAxis) cameraInitialised_ = false;
+    rebuildScene();
+    return {};
+}
+
+QString AdmissibleSetView::sectionName() const {
+    static const char* const kNames[4] = {"T", "tau_x", "tau_y", "tau_z"};
+    return QStringLiteral("%1 = %2 %3")
+        .arg(QLatin1String(kNames[sectionAxis_]))
+        .arg(sectionValue_, 0, 'g', 6)
+        .arg(sectionAxis_ == 0 ? QStringLiteral("N") : QStringLiteral("N m"));
 }
 
 void AdmissibleSetView::resetCamera() {

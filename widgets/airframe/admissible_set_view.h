@@ -1,12 +1,20 @@
 #pragma once
-// 3D view (VTK) of the admissible set's section tau_z = 0 (Fig. 6), coordinates (T, tau_x, tau_y):
-// the healthy set translucent with a wireframe, the current fault's set solid, the hover point
-// [m g, 0, 0] marked, cube axes labelled with units, a legend, camera reset and standard views.
+// 3D view (VTK) of a section of the admissible set: tau_z = 0 by default (Fig. 6), coordinates
+// (T, tau_x, tau_y), or any one wrench coordinate fixed at a value the user chooses (T = 30 N,
+// tau_x = 0, ...): the healthy set translucent with a wireframe, the current fault's set solid, the
+// hover point [m g, 0, 0, 0] marked when it lies in the section, cube axes labelled with units, a
+// legend, camera reset and standard views.
 // T and the torques differ by an order of magnitude, so each axis is scaled to a unit box for
 // display; the axis labels show the true values.
 #include <vtkSmartPointer.h>
 #include <QWidget>
+#include <memory>
 
+#include "core/admissible_set.h"
+
+class QComboBox;
+class QLabel;
+class QLineEdit;
 class vtkActor;
 class vtkCubeAxesActor;
 class vtkLegendBoxActor;
@@ -18,6 +26,7 @@ namespace mavrisk::widgets {
 
 class Document;
 class VtkView;
+class LegendSizePin;
 
 class AdmissibleSetView : public QWidget {
     Q_OBJECT
@@ -33,8 +42,19 @@ public:
     QImage grabImage();
     // Writes healthy and current-fault sections (tau_z = 0 and hover) as .vtp or .obj by suffix.
     void exportMeshes(const QString& path) const;
-    // Display scale of (T, tau_x, tau_y) used for the current scene.
+    // Display scale of the section's three coordinates used for the current scene.
     const double* displayScale() const { return scale_; }
+
+    // The section shown: wrench coordinate `axis` (0 T, 1 tau_x, 2 tau_y, 3 tau_z) fixed at `value`
+    // [N or N m]; the view shows the other three in order. Default tau_z = 0 (Fig. 6). Returns an
+    // empty string, or why the section was refused (nothing changes then).
+    QString setSection(int axis, double value);
+    int sectionAxis() const { return sectionAxis_; }
+    double sectionValue() const { return sectionValue_; }
+    QString sectionName() const;  // "tau_z = 0 N m"
+    // The meshes shown (coordinates: the free axes in order).
+    const PolytopeMesh& shownHealthySection() const { return healthySection_; }
+    const PolytopeMesh& shownFaultSection() const { return faultSection_; }
 
 private:
     void rebuildScene();
@@ -45,8 +65,14 @@ private:
     vtkSmartPointer<vtkCubeAxesActor> axes_;
     vtkSmartPointer<vtkLegendBoxActor> legend_;
     vtkSmartPointer<vtkTextActor> title_;
-    vtkSmartPointer<vtkCaptionActor2D> hoverCaption_;
+    std::unique_ptr<LegendSizePin> legendPin_;
     double scale_[3] = {1, 1, 1};
+    int sectionAxis_ = 3;
+    double sectionValue_ = 0;
+    PolytopeMesh healthySection_, faultSection_;
+    QComboBox* sectionAxisBox_ = nullptr;
+    QLineEdit* sectionValueEdit_ = nullptr;
+    QLabel* sectionUnit_ = nullptr;
     bool cameraInitialised_ = false;
 };
 

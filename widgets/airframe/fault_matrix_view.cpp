@@ -11,10 +11,12 @@
 #include <QTableView>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <functional>
 
 #include "core/errors.h"
 #include "core/project.h"
 #include "studio/document.h"
+#include "studio/messages.h"
 #include "widgets/airframe/fault_table_model.h"
 #include "widgets/common/csv.h"
 
@@ -109,12 +111,16 @@ FaultMatrixView::FaultMatrixView(Document* document, QWidget* parent) : QWidget(
     connect(sign_, &QComboBox::currentIndexChanged, this, [this](int i) {
         model_->setSign(i == 0 ? FaultTableModel::Sign::Eq31 : FaultTableModel::Sign::PaperPrinted);
     });
-    connect(orderFilter_, &QComboBox::currentIndexChanged, this, [this](int i) { proxy_->setOrder(i - 1); });
-    connect(classFilter_, &QComboBox::currentIndexChanged, this, [this](int i) { proxy_->setHoverClass(i - 1); });
-    connect(rotorFilter_, &QSpinBox::valueChanged, this, [this](int v) { proxy_->setRotor(v); });
+    connect(orderFilter_, &QComboBox::currentIndexChanged, this,
+            [this](int i) { applyFilter([this, i] { proxy_->setOrder(i - 1); }); });
+    connect(classFilter_, &QComboBox::currentIndexChanged, this,
+            [this](int i) { applyFilter([this, i] { proxy_->setHoverClass(i - 1); }); });
+    connect(rotorFilter_, &QSpinBox::valueChanged, this,
+            [this](int v) { applyFilter([this, v] { proxy_->setRotor(v); }); });
 
     connect(table_->selectionModel(), &QItemSelectionModel::currentRowChanged, this, &FaultMatrixView::onRowSelected);
     connect(document, &Document::currentFaultChanged, this, &FaultMatrixView::selectCurrentFault);
+    connect(document, &Document::currentFaultChanged, this, &FaultMatrixView::updateSummary);
     connect(model_, &QAbstractItemModel::modelReset, this, [this] {
         selectCurrentFault();
         updateSummary();
@@ -123,6 +129,28 @@ FaultMatrixView::FaultMatrixView(Document* document, QWidget* parent) : QWidget(
     connect(document, &Document::projectChanged, this,
             [this] { rotorFilter_->setMaximum(document_->airframe().rotorCount()); });
     rotorFilter_->setMaximum(document->airframe().rotorCount());
+    updateSummary();
+}
+
+void FaultMatrixView::applyFilter(const std::function<void()>& change) {
+    // Filtering moves Qt's current row when the current fault's row is hidden: that is not the
+    // user's choice, so the document's current fault stays. Its row is selected again (and scrolled
+    // to) when shown; while it is hidden the table shows no selection and the note says so.
+    selecting_ = true;
+    change();
+    selecting_ = false;
+    table_->horizontalHeader()->resizeSections(QHeaderView::ResizeToContents);  // widths of the rows shown
+    const int row = model_->rowOfFault(document_->currentFault());
+    const QModelIndex i = row < 0 ? QModelIndex() : proxy_->mapFromSource(model_->index(row, 0));
+    if (!i.isValid()) {
+        selecting_ = true;
+        table_->selectionModel()->clearSelection();
+        table_->selectionModel()->setCurrentIndex(QModelIndex(), QItemSelectionModel::NoUpdate);
+        selecting_ = false;
+    } else {
+        selectCurrentFault();
+        table_->scrollTo(i);
+    }
     updateSummary();
 }
 
@@ -155,6 +183,10 @@ void FaultMatrixView::updateSummary() {
     if (!note.isEmpty()) text += QLatin1Char('\n') + note;
     if (result)
         text += tr("\nAnalysed %1 case(s) in %2 ms").arg(result->table.cases.size()).arg(result->elapsed_ms, 0, 'f', 1);
+    const int row = model_->rowOfFault(document_->currentFault());
+    if (row >= 0 && !proxy_->mapFromSource(model_->index(row, 0)).isValid())
+        text += tr("\nThe current fault %1 is hidden by the filter (it stays current in every view).")
+                    .arg(faultCaseName(document_->currentFault(), document_->airframe()));
     summary_->setText(text);
 }
 

@@ -3,6 +3,7 @@
 // summary line per order with the paper's percentages, copy and CSV export. Selecting a row makes
 // that fault the Document's current fault (shown in every view).
 #include <QWidget>
+#include <functional>
 
 class QTableView;
 class QComboBox;
@@ -41,6 +42,7 @@ signals:
     void exportFailed(const QString& message);
 
 private:
+    void applyFilter(const std::function<void()>& change);
     void selectCurrentFault();
     void updateSummary();
     void onRowSelected();

@@ -4,6 +4,7 @@
 #include <QPainter>
 #include <cmath>
 
+#include "studio/messages.h"
 #include "widgets/common/style.h"
 
 namespace mavrisk::widgets {
@@ -101,7 +102,7 @@ QString FaultTableModel::cellText(int row, int column) const {
     const Eigen::Vector3d yawFree = sign_ == Sign::Eq31 ? h->epYawFree : Eigen::Vector3d(-h->epYawFree);
     switch (column) {
         case FaultName:
-            return QString::fromStdString(h->fault.name());
+            return faultCaseName(h->fault, document_->airframe());
         case Order:
             return QString::number(h->fault.order());
         case EpT:
@@ -179,7 +180,8 @@ QVariant FaultTableModel::data(const QModelIndex& index, int role) const {
                 tr("%1 (%2)\ne_p = [%3 N, %4 N m, %5 N m, %6 N m]%7\nyaw-free residual [T, τx, τy] = %8\n"
                    "margin (signed distance of [m g, 0, 0, 0] to the set boundary) = %9\n%10 distinct facets, set "
                    "dimension %11")
-                    .arg(QString::fromStdString(h->fault.name()), QString::fromLatin1(hoverClassName(h->hoverClass)))
+                    .arg(faultCaseName(h->fault, document_->airframe()),
+                         QString::fromLatin1(hoverClassName(h->hoverClass)))
                     .arg(fixed(ep[0], 6), fixed(ep[1], 6), fixed(ep[2], 6), fixed(ep[3], 6))
                     .arg(sign_ == Sign::Eq31 ? tr(" (eq. 31: u_ref − A Ω*)")
                                              : tr(" (paper's printed sign: A Ω* − u_ref)"))
@@ -236,7 +238,8 @@ QString FaultTableModel::headerText(int column) const {
 
 QVariant FaultTableModel::headerData(int section, Qt::Orientation orientation, int role) const {
     if (orientation != Qt::Horizontal) return {};
-    if (role == Qt::DisplayRole) return headerText(section);
+    // The unit on a second line: the columns are as wide as their numbers (the CSV keeps one line).
+    if (role == Qt::DisplayRole) return headerText(section).replace(QStringLiteral(" ["), QStringLiteral("\n["));
     if (role == Qt::ToolTipRole) {
         const QString sign = sign_ == Sign::Eq31 ? tr("sign of eq. (31): e_p = u_ref − A Ω*")
                                                  : tr("paper's printed sign: A Ω* − u_ref (docs/paper-errata.md)");

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "studio/document.h"
+#include "studio/messages.h"
 #include "widgets/common/plot_frame.h"
 #include "widgets/common/style.h"
 
@@ -41,7 +42,7 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
     const QFontMetrics fm(font());
     const QString title = s ? tr("Hover section T = m g = %1 N, τz = 0 · fault %2")
                                   .arg(s->hoverThrust_N, 0, 'f', 2)
-                                  .arg(QString::fromStdString(s->fault.name()))
+                                  .arg(faultCaseName(s->fault, document_->airframe()))
                             : tr("Hover section (computing…)");
     p.setPen(Qt::black);
     p.drawText(QRect(0, 4, width(), fm.height()), Qt::AlignHCenter, title);
@@ -147,10 +148,10 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
     if (!h.weakDirections.empty()) {
         QStringList lines;
         lines << (marginal ? tr("%1 marginal: hover is on the set's boundary (margin %2). Weak direction(s):")
-                                 .arg(QString::fromStdString(h.fault.name()))
+                                 .arg(faultCaseName(h.fault, document_->airframe()))
                                  .arg(h.margin, 0, 'g', 2)
                            : tr("%1 %2, margin %3. Least authority (nearest facet):")
-                                 .arg(QString::fromStdString(h.fault.name()),
+                                 .arg(faultCaseName(h.fault, document_->airframe()),
                                       QString::fromLatin1(hoverClassName(h.hoverClass)))
                                  .arg(h.margin, 0, 'f', 4));
         for (const WeakDirection& w : h.weakDirections)
@@ -177,19 +178,20 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
         p.setPen(Qt::black);
         p.drawText(QPointF(plot.left() + 30, y + fm.ascent()), text);
     };
-    legend(style::healthySetColour().darker(140), Qt::DashLine, tr("healthy"));
+    legend(style::healthySetColour().darker(140), Qt::DashLine, faultCaseName(FaultCase{}, document_->airframe()));
     if (s->fault.order() > 0) {
-        p.translate(fm.horizontalAdvance(tr("healthy")) + 46, 0);
+        p.translate(fm.horizontalAdvance(faultCaseName(FaultCase{}, document_->airframe())) + 46, 0);
         legend(style::faultSetColour(), Qt::SolidLine,
-               fault.isEmpty() ? tr("%1: T = m g not reachable").arg(QString::fromStdString(s->fault.name()))
-                               : QString::fromStdString(s->fault.name()));
-        p.translate(fm.horizontalAdvance(
-                        fault.isEmpty() ? tr("%1: T = m g not reachable").arg(QString::fromStdString(s->fault.name()))
-                                        : QString::fromStdString(s->fault.name())) +
-                        46,
-                    0);
+               fault.isEmpty() ? tr("%1: T = m g not reachable").arg(faultCaseName(s->fault, document_->airframe()))
+                               : faultCaseName(s->fault, document_->airframe()));
+        p.translate(
+            fm.horizontalAdvance(
+                fault.isEmpty() ? tr("%1: T = m g not reachable").arg(faultCaseName(s->fault, document_->airframe()))
+                                : faultCaseName(s->fault, document_->airframe())) +
+                46,
+            0);
     } else {
-        p.translate(fm.horizontalAdvance(tr("healthy")) + 46, 0);
+        p.translate(fm.horizontalAdvance(faultCaseName(FaultCase{}, document_->airframe())) + 46, 0);
     }
     p.setPen(QPen(Qt::black, 2));
     const QPointF mark(plot.left() + 16, y + fm.height() / 2.0);

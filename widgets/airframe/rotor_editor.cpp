@@ -4,6 +4,7 @@
 #include <QCheckBox>
 #include <QHeaderView>
 #include <QItemSelectionModel>
+#include <QScrollBar>
 #include <QSplitter>
 #include <QTableView>
 #include <QToolBar>
@@ -37,9 +38,21 @@ RotorEditor::RotorEditor(Document* document, QWidget* parent) : QWidget(parent),
     table_->setToolTip(tr("Double-click a cell to edit it; units are in the headers."));
     splitter->addWidget(layout_);
     splitter->addWidget(table_);
+    // The table is as wide as its columns (no column hidden behind a scroll bar); the layout view
+    // takes what is left and any extra width.
     splitter->setStretchFactor(0, 1);
-    splitter->setStretchFactor(1, 1);
-    splitter->setSizes({400, 620});
+    splitter->setStretchFactor(1, 0);
+    splitter->setCollapsible(1, false);
+    auto fitTable = [this] {
+        const QHeaderView* h = table_->horizontalHeader();
+        int width = 2 * table_->frameWidth();
+        for (int c = 0; c < h->count(); ++c)
+            if (!h->isSectionHidden(c)) width += h->sectionSize(c);
+        if (table_->verticalScrollBar()->isVisible()) width += table_->verticalScrollBar()->sizeHint().width();
+        table_->setMinimumWidth(width);
+    };
+    connect(table_->horizontalHeader(), &QHeaderView::sectionResized, this, fitTable);
+    connect(table_->horizontalHeader(), &QHeaderView::geometriesChanged, this, fitTable);
     layout->addWidget(splitter);
 
     addAction_ = bar->addAction(tr("Add rotor"), this, [this] {

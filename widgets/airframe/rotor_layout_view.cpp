@@ -16,6 +16,7 @@
 #include <numbers>
 
 #include "studio/document.h"
+#include "studio/messages.h"
 #include "widgets/common/style.h"
 
 namespace mavrisk::widgets {
@@ -113,7 +114,7 @@ void RotorLayoutView::rebuild() {
                 .arg(rotor.omegaMax_radps, 0, 'g', 5)
                 .arg(capacity * 100, 0, 'g', 4)
                 .arg(failedInFault ? tr("\nfailed in the selected fault case %1")
-                                         .arg(QString::fromStdString(document_->currentFault().name()))
+                                         .arg(faultCaseName(document_->currentFault(), document_->airframe()))
                                    : QString()));
 
         // Spin arrow: a 270-degree arc with a head, drawn in the direction of rotation on screen.
@@ -248,9 +249,9 @@ void RotorLayoutView::drawForeground(QPainter* painter, const QRectF&) {
     painter->drawText(x, y0, tr("● CCW (P)"));
     if (!document_->currentFault().faults.empty()) {
         painter->setPen(QColor(170, 20, 20));
-        painter->drawText(
-            x0, y0 + fm.height() + 2,
-            tr("Fault case %1: crossed rotors failed").arg(QString::fromStdString(document_->currentFault().name())));
+        painter->drawText(x0, y0 + fm.height() + 2,
+                          tr("Fault case %1: crossed rotors failed")
+                              .arg(faultCaseName(document_->currentFault(), document_->airframe())));
     }
     painter->restore();
 }

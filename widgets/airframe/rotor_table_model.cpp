@@ -117,6 +117,12 @@ QVariant RotorTableModel::headerData(int section, Qt::Orientation orientation, i
     if (orientation == Qt::Vertical) return {};
     if (role == Qt::ToolTipRole) return tr(columnUnitTip(section));
     if (role != Qt::DisplayRole) return {};
+    // The unit on a second line: the columns are as wide as their numbers, and every column fits
+    // beside the layout view in a 1280-pixel window.
+    return headerText(section).replace(QStringLiteral(" ["), QStringLiteral("\n["));
+}
+
+QString RotorTableModel::headerText(int section) const {
     switch (section) {
         case Name:
             return tr("Rotor");

@@ -1,6 +1,8 @@
 #include "widgets/common/vtk_view.h"
 
+#include <vtkCoordinate.h>
 #include <vtkCubeAxesActor.h>
+#include <vtkLegendBoxActor.h>
 #include <vtkProperty.h>
 #include <vtkTextProperty.h>
 
@@ -17,6 +19,7 @@
 #include <QOpenGLExtraFunctions>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
+#include <algorithm>
 
 namespace mavrisk::widgets {
 
@@ -239,6 +242,49 @@ void VtkView::enterEvent(QEnterEvent* e) {
 void VtkView::leaveEvent(QEvent* e) {
     interactor_->InvokeEvent(vtkCommand::LeaveEvent, e);
     QOpenGLWidget::leaveEvent(e);
+}
+
+namespace {
+
+class LegendPin : public vtkCommand {
+public:
+    static LegendPin* New() { return new LegendPin; }
+    void Execute(vtkObject* caller, unsigned long, void*) override {
+        auto* renderer = static_cast<vtkRenderer*>(caller);
+        const int* size = renderer->GetSize();
+        if (!legend || size[0] <= 0 || size[1] <= 0) return;
+        // Rows of ~1.45 font heights; text ~0.58 font heights a character plus the symbol and padding.
+        const double hPx = entries * fontPx * 1.45 + 8, wPx = longestChars * fontPx * 0.58 + 3.2 * fontPx + 10;
+        const double w = std::min(0.98, wPx / size[0]), h = std::min(0.95, hPx / size[1]);
+        legend->GetPositionCoordinate()->SetValue(left, std::max(0.0, top - h));
+        legend->GetPosition2Coordinate()->SetValue(w, h);
+    }
+    vtkLegendBoxActor* legend = nullptr;
+    double left = 0, top = 1;
+    int entries = 1, longestChars = 10, fontPx = 13;
+};
+
+}  // namespace
+
+LegendSizePin::LegendSizePin(vtkRenderer* renderer, vtkLegendBoxActor* legend) : renderer_(renderer) {
+    auto pin = vtkSmartPointer<LegendPin>::New();
+    pin->legend = legend;
+    legend->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    legend->GetPosition2Coordinate()->SetCoordinateSystemToNormalizedViewport();
+    tag_ = renderer->AddObserver(vtkCommand::StartEvent, pin);
+    command_ = pin;
+}
+
+LegendSizePin::~LegendSizePin() { renderer_->RemoveObserver(tag_); }
+
+void LegendSizePin::set(double left, double top, int entries, int longestChars, int fontPx) {
+    auto* pin = static_cast<LegendPin*>(command_.Get());
+    pin->left = left;
+    pin->top = top;
+    pin->entries = std::max(1, entries);
+    pin->longestChars = std::max(1, longestChars);
+    pin->fontPx = fontPx;
+    pin->Execute(renderer_, vtkCommand::StartEvent, nullptr);
 }
 
 vtkSmartPointer<vtkCubeAxesActor> makeStudioCubeAxes(vtkCamera* camera) {

@@ -12,6 +12,8 @@ class vtkRenderer;
 class vtkObject;
 class vtkCubeAxesActor;
 class vtkCamera;
+class vtkLegendBoxActor;
+class vtkCommand;
 
 namespace mavrisk::widgets {
 
@@ -63,5 +65,23 @@ private:
 // The studio's 3D axes: outer-edge flying, light grid lines, readable fonts; callers set titles and
 // label formats.
 vtkSmartPointer<vtkCubeAxesActor> makeStudioCubeAxes(vtkCamera* camera);
+
+// vtkLegendBoxActor scales its text to its box, and the box is given in viewport fractions: the
+// text grows and shrinks with the dock. A pin keeps the box (and so the text) at a fixed size in
+// pixels: `entries` rows of `fontPx` text, `longestChars` wide, its top-left corner at (left, top)
+// in viewport fractions, recomputed before every render of the renderer.
+class LegendSizePin {
+public:
+    LegendSizePin(vtkRenderer* renderer, vtkLegendBoxActor* legend);
+    ~LegendSizePin();
+    LegendSizePin(const LegendSizePin&) = delete;
+    LegendSizePin& operator=(const LegendSizePin&) = delete;
+    void set(double left, double top, int entries, int longestChars, int fontPx = 13);
+
+private:
+    vtkRenderer* renderer_;
+    vtkSmartPointer<vtkCommand> command_;
+    unsigned long tag_ = 0;
+};
 
 }  // namespace mavrisk::widgets

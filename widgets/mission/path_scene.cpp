@@ -165,6 +165,7 @@ PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
     legend_->BorderOn();
     legend_->GetEntryTextProperty()->SetColor(0.1, 0.1, 0.1);
     renderer_->AddViewProp(legend_);
+    legendPin_ = std::make_unique<LegendSizePin>(renderer_, legend_);
 
     title2d_ = vtkSmartPointer<vtkTextActor>::New();
     title2d_->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
@@ -185,8 +186,8 @@ PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
 
     colourBar_ = vtkSmartPointer<vtkScalarBarActor>::New();
     colourBar_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    colourBar_->GetPositionCoordinate()->SetValue(0.86, 0.12);
-    colourBar_->SetWidth(0.12);
+    colourBar_->GetPositionCoordinate()->SetValue(0.84, 0.1);
+    colourBar_->SetWidth(0.14);
     colourBar_->SetHeight(0.6);
     colourBar_->SetNumberOfLabels(5);
     colourBar_->SetLabelFormat("%.2f");
@@ -429,8 +430,9 @@ void PathScene::rebuild(const PathSceneInput& input) {
                 }
                 lut->Build();
                 colourBar_->SetLookupTable(lut);
-                const std::string title = "margin of " + run->name + "\nto " + input.fault.name() + " [N, N m]\n" +
-                                          (negScale > 0 ? "red < 0: fatal" : "never negative");
+                // Short lines: the bar sits at the right edge and its title is not clipped there.
+                const std::string title = "margin\n" + run->name + " to " + input.fault.name() + "\n[N, N m]\n" +
+                                          (negScale > 0 ? "< 0: fatal" : "never < 0");
                 colourBar_->SetTitle(title.c_str());
             }
         } else {
@@ -491,15 +493,15 @@ void PathScene::rebuild(const PathSceneInput& input) {
         empty2d_->SetInput("No planner comparison yet: run it in the Planner dock to see the planned paths.");
         empty2d_->VisibilityOn();
     } else {
-        title = QStringLiteral("Planned paths at the comparison time T = %1 s")
-                    .arg(design->result.comparisonTime_s, 0, 'f', 2);
+        // One short clause a line: a long line ran out of the view at the right.
+        title = QStringLiteral("Planned paths at T = %1 s").arg(design->result.comparisonTime_s, 0, 'f', 2);
         if (!input.selectedPlanner.isEmpty()) title += QStringLiteral(", selected ") + input.selectedPlanner;
-        title += QStringLiteral("\nfault ") + QString::fromStdString(input.fault.name());
+        title += QStringLiteral("; fault ") + QString::fromStdString(input.fault.name());
         if (order_.size() > 1)
             title +=
-                QStringLiteral("; the planners' paths lie within %1 m of each other").arg(pathSpread_m_, 0, 'f', 2);
+                QStringLiteral("\nthe planners' paths lie within %1 m of each other").arg(pathSpread_m_, 0, 'f', 2);
         if (input.simulation)
-            title += QStringLiteral(", simulated flight of ") + input.simulation->planner + QStringLiteral(" (dashed)");
+            title += QStringLiteral("\nsimulated flight of ") + input.simulation->planner + QStringLiteral(" (dashed)");
         if (!designIsCurrent(project)) title += QStringLiteral("\n(computed from other inputs: re-run the comparison)");
         empty2d_->VisibilityOff();
     }
@@ -661,10 +663,8 @@ void PathScene::buildLegend(const PathSceneInput& input) {
     // Height grows with the entries, width with the longest text; top-left under the title.
     std::size_t longest = 0;
     for (const auto& e : entries) longest = std::max(longest, e.text.size());
-    const double h = std::min(0.6, 0.03 * entries.size());
-    const double w = std::clamp(0.03 + 0.0062 * longest, 0.2, 0.42);
-    legend_->GetPositionCoordinate()->SetValue(0.01, 0.9 - h);
-    legend_->GetPosition2Coordinate()->SetValue(w, h);
+    // A fixed size in pixels (12 px text), whatever the dock's size; below the title's lines.
+    legendPin_->set(0.01, 0.84, static_cast<int>(entries.size()), static_cast<int>(longest), 12);
 }
 
 void PathScene::resetCamera() {
@@ -676,8 +676,9 @@ void PathScene::resetCamera() {
     camera->SetViewUp(0, 0, 1);
     renderer_->ResetCamera(bounds_);
     // Leave the top-left corner to the title and the legend: the scene a little smaller, right of and below centre.
-    camera->SetWindowCenter(-0.14, 0.08);  // > 0 moves the scene down
-    camera->Zoom(0.86);
+    // (The x axis flies along the top edge: the scene low enough that its labels stay clear of the title.)
+    camera->SetWindowCenter(-0.14, 0.16);  // > 0 moves the scene down
+    camera->Zoom(0.8);
     renderer_->ResetCameraClippingRange();
 }
 

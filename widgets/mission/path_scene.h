@@ -9,6 +9,7 @@
 #include <QColor>
 #include <QString>
 #include <map>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -26,6 +27,8 @@ class vtkScalarBarActor;
 class vtkTextActor;
 
 namespace mavrisk::widgets {
+
+class LegendSizePin;
 
 struct SimulationRun;
 
@@ -90,6 +93,7 @@ private:
     std::vector<vtkSmartPointer<vtkProp>> props_, vehicleProps_;
     vtkSmartPointer<vtkCubeAxesActor> axes_;
     vtkSmartPointer<vtkLegendBoxActor> legend_;
+    std::unique_ptr<LegendSizePin> legendPin_;
     vtkSmartPointer<vtkTextActor> title2d_, empty2d_;
     vtkSmartPointer<vtkScalarBarActor> colourBar_;
 

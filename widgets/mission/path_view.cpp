@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "studio/document.h"
+#include "studio/messages.h"
 #include "widgets/common/vtk_view.h"
 #include "widgets/mission/path_scene.h"
 
@@ -223,10 +224,11 @@ void PathView::rebuild() {
             const auto* run = document_->selectedPlannerRun();
             const double t =
                 run && worst != m.end() ? run->plan.samples[static_cast<std::size_t>(worst - m.begin())].t : 0;
-            status = tr("%1 vs %2: smallest margin %3 [N, N m] at t = %4 s")
-                         .arg(document_->selectedPlanner(), QString::fromStdString(document_->currentFault().name()))
-                         .arg(*worst, 0, 'f', 2)
-                         .arg(t, 0, 'f', 2);
+            status =
+                tr("%1 vs %2: smallest margin %3 [N, N m] at t = %4 s")
+                    .arg(document_->selectedPlanner(), faultCaseName(document_->currentFault(), document_->airframe()))
+                    .arg(*worst, 0, 'f', 2)
+                    .arg(t, 0, 'f', 2);
         } else {
             status = tr("select a planner with a stored plan to colour its path");
         }
