@@ -344,7 +344,9 @@ void AdmissibleSetView::setStandardView(StandardView v) {
     camera->SetFocalPoint(0, 0, 0);
     switch (v) {
         case StandardView::Isometric:
-            camera->SetPosition(-1.2, -1.6, 1.1);
+            // 45 degrees between the first two axes: neither is foreshortened so much that VTK's
+            // tick labels (it chooses their number) run together along it.
+            camera->SetPosition(-1.45, -1.45, 1.1);
             camera->SetViewUp(0, 0, 1);
             break;
         case StandardView::AlongT:

@@ -231,8 +231,10 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     top->addLayout(right, 1);
     sv->addLayout(top);
     sv->addWidget(fmea_);
-    sv->addLayout(runRow);
-    sv->addWidget(stage_);
+    // Run / Cancel and the progress stay above the scrolled settings: in a short dock (the mission
+    // layout of a 1280 x 800 window) they were below the fold.
+    outer->insertLayout(outer->indexOf(splitter), runRow);
+    outer->insertWidget(outer->indexOf(splitter), stage_);
     sv->addStretch(1);  // spare height goes below the settings, not into the group boxes
     auto* scroll = new QScrollArea;
     scroll->setWidgetResizable(true);
