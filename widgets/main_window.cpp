@@ -16,6 +16,8 @@
 #include <QMenuBar>
 #include <QProgressBar>
 #include <QScreen>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -60,6 +62,38 @@ constexpr int kMaxRecentFiles = 8;
 const char* kRecentKey = "recentFiles";
 const char* kGeometryKey = "mainWindow/geometry";
 const char* kStateKey = "mainWindow/state";
+
+// A tall dock's contents scroll vertically when the dock is lower than their minimum height, so the
+// docks tabbed under the rotor editor do not push the window past a 1280 x 800 screen (their
+// minimum heights were up to 519 px). The width is not scrolled: the area is as wide as the contents
+// need, so no column of a table or a plot's axis is hidden at the right.
+class DockScrollArea : public QScrollArea {
+public:
+    explicit DockScrollArea(QWidget* contents) {
+        setObjectName(QStringLiteral("dockScroll"));
+        setWidget(contents);
+        setWidgetResizable(true);
+        setFrameShape(QFrame::NoFrame);
+        setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+        contents->installEventFilter(this);
+    }
+    QSize minimumSizeHint() const override {
+        const QSize inner = widget()->minimumSizeHint().expandedTo(widget()->minimumSize());
+        return QSize(inner.width() + verticalScrollBar()->sizeHint().width(), std::min(inner.height(), kMinHeight));
+    }
+    QSize sizeHint() const override {
+        const QSize inner = widget()->sizeHint().expandedTo(widget()->minimumSize());
+        return QSize(inner.width() + verticalScrollBar()->sizeHint().width(), inner.height());
+    }
+    // Lower than this the dock is not worth showing; above it, nothing is cut: the contents scroll.
+    static constexpr int kMinHeight = 150;
+
+protected:
+    bool eventFilter(QObject* o, QEvent* e) override {
+        if (o == widget() && e->type() == QEvent::LayoutRequest) updateGeometry();  // the contents' minimum changed
+        return QScrollArea::eventFilter(o, e);
+    }
+};
 }  // namespace
 
 MainWindow::MainWindow(const QString& projectsDir, QWidget* parent)
@@ -211,10 +245,11 @@ QString MainWindow::defaultProjectPath() const {
 
 void MainWindow::createDocks() {
     setDockOptions(AnimatedDocks | AllowTabbedDocks | AllowNestedDocks);
-    auto makeDock = [this](const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area) {
+    auto makeDock = [this](const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area,
+                           bool scrolled = false) {
         auto* d = new QDockWidget(title, this);
         d->setObjectName(name);
-        d->setWidget(w);
+        d->setWidget(scrolled ? new DockScrollArea(w) : w);
         d->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetClosable |
                        QDockWidget::DockWidgetFloatable);
         addDockWidget(area, d);
@@ -236,18 +271,19 @@ void MainWindow::createDocks() {
     QDockWidget* undo =
         makeDock(tr("Undo history"), QStringLiteral("undoHistoryDock"), undoView_, Qt::RightDockWidgetArea);
     layoutSearchPanel_ = new LayoutSearchPanel(document_);
-    makeDock(tr("Layout search"), QStringLiteral("layoutSearchDock"), layoutSearchPanel_, Qt::BottomDockWidgetArea);
+    makeDock(tr("Layout search"), QStringLiteral("layoutSearchDock"), layoutSearchPanel_, Qt::BottomDockWidgetArea,
+             true);
     missionEditor_ = new MissionEditor(document_);
     plannerPanel_ = new PlannerPanel(document_);
     pathView_ = new PathView(document_);
     readinessMap_ = new ReadinessMapView(document_);
     simulationPanel_ = new SimulationPanel(document_);
-    makeDock(tr("Mission"), QStringLiteral("missionDock"), missionEditor_, Qt::BottomDockWidgetArea);
-    makeDock(tr("Planner comparison"), QStringLiteral("plannerDock"), plannerPanel_, Qt::BottomDockWidgetArea);
+    makeDock(tr("Mission"), QStringLiteral("missionDock"), missionEditor_, Qt::BottomDockWidgetArea, true);
+    makeDock(tr("Planner comparison"), QStringLiteral("plannerDock"), plannerPanel_, Qt::BottomDockWidgetArea, true);
     makeDock(tr("Fault readiness"), QStringLiteral("readinessDock"), readinessMap_, Qt::BottomDockWidgetArea);
-    makeDock(tr("Simulation"), QStringLiteral("simulationDock"), simulationPanel_, Qt::BottomDockWidgetArea);
+    makeDock(tr("Simulation"), QStringLiteral("simulationDock"), simulationPanel_, Qt::BottomDockWidgetArea, true);
     campaignPanel_ = new CampaignPanel(document_);
-    makeDock(tr("Campaign"), QStringLiteral("campaignDock"), campaignPanel_, Qt::BottomDockWidgetArea);
+    makeDock(tr("Campaign"), QStringLiteral("campaignDock"), campaignPanel_, Qt::BottomDockWidgetArea, true);
     // A clicked campaign cell is flown into the Document's simulation: show it with its fault events.
     connect(campaignPanel_, &CampaignPanel::caseFlown, this, [this] {
         if (const auto& run = document_->simulation()) {

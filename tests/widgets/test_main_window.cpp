@@ -162,10 +162,12 @@ private slots:
         qInfo("screen %dx%d, window %dx%d (frame %dx%d)", screen.width(), screen.height(), w.width(), w.height(),
               w.frameGeometry().width(), w.frameGeometry().height());
         QVERIFY(w.width() <= screen.width());
-        // Not yet: the docks' minimum height (toolbars, two-line headers, the planner's run row) makes
-        // the window 991 px high on this 800 px screen; the width fits.
-        QEXPECT_FAIL("", "issue 15, item 5: the docks' minimum height exceeds a 800 px screen", Continue);
+        // Room for a title bar (32 px): the window, and the smallest the docks let it be, fit the
+        // screen's free area (the docks' minimum height used to make it 991 px high here).
         QVERIFY(w.height() + 32 <= screen.height());
+        qInfo("window minimum %dx%d", w.minimumSizeHint().width(), w.minimumSizeHint().height());
+        QVERIFY(w.minimumSizeHint().height() + 32 <= screen.height());
+        QVERIFY(w.minimumSizeHint().width() <= screen.width());
         QVERIFY(waitForAnalysis(*w.document()));
         auto allColumnsShown = [](QTableView* t) {
             QCoreApplication::processEvents();
