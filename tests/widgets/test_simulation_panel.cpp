@@ -4,6 +4,8 @@
 #include <QChart>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QGraphicsLayout>
+#include <QGraphicsSimpleTextItem>
 #include <QGraphicsTextItem>
 #include <QLabel>
 #include <QLegend>
@@ -54,16 +56,73 @@ std::shared_ptr<const planning::StoredDesign> computeDesign(const Project& p) {
     return s;
 }
 
-// The texts the chart's legend draws, in order: Qt Charts elides a label that does not fit ("rot...")
-// or drops it (a bare colour square), whatever the marker's label() says.
-QStringList drawnLegendTexts(QChart* chart) {
-    QStringList out;
+// Every text the chart draws (title, tick labels, axis titles, legend or key entries) with its
+// rectangle in scene coordinates; `clipped` when part of it lies outside an ancestor that clips its
+// children (Qt Charts' legend scrolls entries that do not fit out of its clip) or outside the chart.
+struct DrawnText {
+    QString text;
+    QRectF rect;
+    bool clipped = false;
+};
+std::vector<DrawnText> drawnTexts(QChart* chart) {
+    std::vector<DrawnText> out;
+    // The chart's white card: its rectangle less the layout's margins.
+    qreal l = 0, t = 0, r = 0, b = 0;
+    chart->layout()->getContentsMargins(&l, &t, &r, &b);
+    const QRectF bounds = chart->mapRectToScene(chart->rect().adjusted(l, t, -r, -b)).adjusted(-0.5, -0.5, 0.5, 0.5);
     std::function<void(QGraphicsItem*)> walk = [&](QGraphicsItem* item) {
-        if (auto* text = dynamic_cast<QGraphicsTextItem*>(item); text && text->isVisible()) out << text->toPlainText();
+        if (!item->isVisible()) return;
+        QString text;
+        if (auto* t = dynamic_cast<QGraphicsTextItem*>(item)) text = t->toPlainText();
+        if (auto* t = dynamic_cast<QGraphicsSimpleTextItem*>(item)) text = t->text();
+        if (!text.isEmpty()) {
+            DrawnText d{text, item->sceneBoundingRect()};
+            d.clipped = !bounds.contains(d.rect);
+            for (QGraphicsItem* a = item->parentItem(); a; a = a->parentItem())
+                if (a->flags() & QGraphicsItem::ItemClipsChildrenToShape &&
+                    !a->sceneBoundingRect().adjusted(-0.5, -0.5, 0.5, 0.5).contains(d.rect))
+                    d.clipped = true;
+            out.push_back(d);
+        }
         for (QGraphicsItem* child : item->childItems()) walk(child);
     };
-    walk(chart->legend());
+    walk(chart);
     return out;
+}
+
+// Issue 15, item 3: at this size every chart shows each of `labels[c]` whole and unclipped, no text
+// is elided ("posit...", tick labels "..."), and no two texts overlap.
+void checkChartsReadable(SimulationPanel& panel, const std::vector<QStringList>& labels) {
+    for (int c = 0; c < 5; ++c) {
+        QChart* chart = panel.chart(c);
+        const std::vector<DrawnText> texts = drawnTexts(chart);
+        QStringList shown;
+        int numbers = 0;
+        for (const DrawnText& t : texts) {
+            QVERIFY2(!t.text.contains("...") && !t.text.contains(QChar(0x2026)),
+                     qPrintable(QString("%1: '%2' elided").arg(chart->title(), t.text)));
+            if (t.clipped) continue;
+            shown << t.text;
+            bool ok = false;
+            t.text.toDouble(&ok);
+            numbers += ok;
+        }
+        // Tick labels: at least two on each axis.
+        QVERIFY2(
+            numbers >= 4,
+            qPrintable(QString("%1: %2 tick labels (%3)").arg(chart->title()).arg(numbers).arg(shown.join(" | "))));
+        for (const QString& label : labels[static_cast<std::size_t>(c)])
+            QVERIFY2(shown.contains(label), qPrintable(QString("%1 at %2x%3: '%4' not drawn whole (drawn: %5)")
+                                                           .arg(chart->title())
+                                                           .arg(panel.width())
+                                                           .arg(panel.height())
+                                                           .arg(label, shown.join(" | "))));
+        for (std::size_t i = 0; i < texts.size(); ++i)
+            for (std::size_t j = i + 1; j < texts.size(); ++j)
+                QVERIFY2(
+                    !texts[i].rect.adjusted(1, 1, -1, -1).intersects(texts[j].rect.adjusted(1, 1, -1, -1)),
+                    qPrintable(QString("%1: '%2' overlaps '%3'").arg(chart->title(), texts[i].text, texts[j].text)));
+    }
 }
 
 // Every point of `name` in `chart` against the samples' values.
@@ -197,25 +256,29 @@ private slots:
         qInfo("%s", qPrintable(panel.metricsText()));
         QVERIFY(savePicture(panel.grab(), "simulation-panel.png"));
 
-        // Issue 15, item 3: every legend entry has its whole text (rotor names M1..M8), at the size the
-        // panel has in a 1280x800 window's dock, and at this test's size.
-        for (const QSize size : {QSize(1500, 640), QSize(1000, 500)}) {
+        // Issue 15, item 3: every key entry (rotor names M1..M8), tick label and axis title is drawn
+        // whole, at the size of the README's screenshot (the dock 1018 x 509), at this test's size and
+        // in the 1280 x 800 window's mission layout (890 px wide; the dock scrolls below 504 px).
+        QStringList rotors;
+        for (int i = 1; i <= 8; ++i) rotors << QStringLiteral("M%1").arg(i);
+        const QString fault = QStringLiteral("M3 fails, 8.00 s");
+        std::vector<QStringList> labels = {{"x", "y", "z", "reference", "x, y, z [m]", "t [s]"},
+                                           {"|e|", fault, "|e| [m]", "t [s]"},
+                                           rotors + QStringList{"ω_max 874", "ω [rad/s]", "t [s]"},
+                                           rotors + QStringList{"θ [0..1]", "t [s]"},
+                                           {"P", "Q", "R", "rate [rad/s]", "t [s]"}};
+        if (first->result.crashed) labels[1] << QStringLiteral("crash, %1 s").arg(first->result.crashTime_s, 0, 'f', 2);
+        for (const QSize size : {QSize(1018, 490), QSize(1500, 640), QSize(890, 400)}) {
             panel.resize(size);
             panel.show();
             QVERIFY(QTest::qWaitForWindowExposed(&panel));
             QCoreApplication::processEvents();
-            for (int c = 0; c < 4; ++c) {
-                QChart* chart = panel.chart(c);
-                QStringList expected;
-                for (QLegendMarker* marker : chart->legend()->markers())
-                    if (marker->isVisible()) expected << marker->label();
-                QVERIFY2(!expected.isEmpty(), qPrintable(chart->title()));
-                QCOMPARE(drawnLegendTexts(chart), expected);
-            }
-            QStringList rotors;
-            for (int i = 1; i <= 8; ++i) rotors << QStringLiteral("M%1").arg(i);
-            QCOMPARE(drawnLegendTexts(panel.chart(2)).mid(0, 8), rotors);
-            QCOMPARE(drawnLegendTexts(panel.chart(3)).mid(0, 8), rotors);
+            qInfo("panel %dx%d, chart %.0fx%.0f", panel.width(), panel.height(), panel.chart(0)->size().width(),
+                  panel.chart(0)->size().height());
+            QVERIFY(savePicture(panel.grab(),
+                                QStringLiteral("simulation-panel-%1x%2.png").arg(size.width()).arg(size.height())));
+            checkChartsReadable(panel, labels);
+            if (QTest::currentTestFailed()) return;
         }
 
         // Cancel: the previous run stays in the document and on the plots.

@@ -1,8 +1,11 @@
 #include "widgets/mission/simulation_plots.h"
 
 #include <QChart>
+#include <QFontMetricsF>
+#include <QGraphicsLayout>
 #include <QGraphicsScene>
-#include <QLegendMarker>
+#include <QGraphicsSimpleTextItem>
+#include <QLegend>
 #include <QLineSeries>
 #include <QPainter>
 #include <QPen>
@@ -27,6 +30,93 @@ QColor paletteColor(int i) {
     return QColor(kColors[i % 10]);
 }
 
+// The chart's key, drawn at the right of the plot area in as many columns as its entries need to fit
+// the chart's height, every entry with its whole text. (Qt Charts' legend is one column or one row:
+// what does not fit is scrolled out of sight, elided to "M..." or left a bare colour square.)
+class ColourKey : public QGraphicsObject {
+public:
+    struct Entry {
+        QString label;
+        QPen pen;
+    };
+
+    ColourKey(QChart* chart, std::vector<Entry> entries, const QFont& font)
+        : QGraphicsObject(chart), chart_(chart), entries_(std::move(entries)) {
+        setObjectName(QStringLiteral("colourKey"));
+        const QFontMetricsF fm(font);
+        rowH_ = std::ceil(fm.height()) + 1;
+        for (const Entry& e : entries_) {
+            auto* text = new QGraphicsSimpleTextItem(e.label, this);
+            text->setFont(font);
+            text->setBrush(QColor(40, 40, 40));
+            texts_.push_back(text);
+        }
+        connect(chart, &QChart::plotAreaChanged, this, &ColourKey::relayout);
+        connect(chart, &QGraphicsWidget::geometryChanged, this, &ColourKey::relayout);
+        relayout();
+    }
+
+    QRectF boundingRect() const override { return QRectF(0, 0, width_, height_); }
+
+    void paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) override {
+        for (std::size_t i = 0; i < entries_.size(); ++i) {
+            QPen pen = entries_[i].pen;
+            pen.setWidthF(std::min(2.0, pen.widthF()));
+            pen.setCapStyle(Qt::FlatCap);
+            p->setPen(pen);
+            const QPointF o = cell(static_cast<int>(i));
+            p->drawLine(o + QPointF(0, rowH_ / 2), o + QPointF(kSwatch, rowH_ / 2));
+        }
+    }
+
+private:
+    static constexpr double kSwatch = 14, kGap = 3, kColumnGap = 8;
+
+    QPointF cell(int i) const { return QPointF(columnX_[static_cast<std::size_t>(i / rows_)], (i % rows_) * rowH_); }
+
+    // Rows as the chart's height allows, then columns; the chart's right margin makes room for them.
+    void relayout() {
+        // Inside the chart's white card (the layout's contents margins around it), from its top: the
+        // title is centred over the plot, left of the key.
+        qreal cl = 0, ct = 0, cr = 0, cb = 0;
+        if (chart_->layout()) chart_->layout()->getContentsMargins(&cl, &ct, &cr, &cb);
+        const QRectF r = chart_->rect().adjusted(cl, ct, -cr, -cb);
+        const double top = r.top() + 4;
+        const int n = static_cast<int>(entries_.size());
+        const int fit = std::max(1, static_cast<int>((r.bottom() - 4 - top) / rowH_));
+        const int cols = (n + fit - 1) / fit;
+        const int rows = std::max(1, (n + cols - 1) / cols);
+        prepareGeometryChange();
+        rows_ = rows;
+        columnX_.assign(static_cast<std::size_t>(cols) + 1, 0.0);
+        for (int c = 0; c < cols; ++c) {  // each column as wide as its widest entry
+            double widest = 0;
+            for (int i = c * rows; i < std::min(n, (c + 1) * rows); ++i)
+                widest = std::max(widest, texts_[static_cast<std::size_t>(i)]->boundingRect().width());
+            columnX_[static_cast<std::size_t>(c) + 1] =
+                columnX_[static_cast<std::size_t>(c)] + kSwatch + kGap + std::ceil(widest) + kColumnGap;
+        }
+        width_ = columnX_.back() - kColumnGap;
+        height_ = rows * rowH_;
+        for (int i = 0; i < n; ++i) {
+            QGraphicsSimpleTextItem* text = texts_[static_cast<std::size_t>(i)];
+            text->setPos(cell(i) + QPointF(kSwatch + kGap, (rowH_ - text->boundingRect().height()) / 2));
+        }
+        setPos(std::round(r.right() - 6 - width_), std::round(top));
+        const QMargins m = chart_->margins();
+        const int right = static_cast<int>(std::ceil(width_)) + 10;
+        if (m.right() != right) chart_->setMargins(QMargins(m.left(), m.top(), right, m.bottom()));
+        update();
+    }
+
+    QChart* chart_;
+    std::vector<Entry> entries_;
+    std::vector<QGraphicsSimpleTextItem*> texts_;
+    std::vector<double> columnX_{0.0};
+    double rowH_ = 12, width_ = 0, height_ = 0;
+    int rows_ = 1;
+};
+
 // Accumulates series into one chart with shared axes and finishes it with the event markers.
 class ChartBuilder {
 public:
@@ -41,10 +131,9 @@ public:
         chart_->setTitle(title);
         chart_->setTitleFont(titleFont);
         chart_->setAnimationOptions(QChart::NoAnimation);
-        chart_->legend()->setAlignment(Qt::AlignBottom);
-        chart_->legend()->setFont(small);
-        chart_->legend()->setShowToolTips(true);
+        chart_->legend()->hide();  // the ColourKey instead
         chart_->setMargins(QMargins(2, 2, 2, 2));
+        keyFont_ = small;
         x_ = new QValueAxis;
         x_->setTitleText(QStringLiteral("t [s]"));
         y_ = new QValueAxis;
@@ -57,9 +146,8 @@ public:
         chart_->addAxis(y_, Qt::AlignLeft);
     }
 
-    // Rotor charts list M1..Mn: a column at the right has room for every name (a row below has not:
-    // Qt Charts then drops the labels and leaves bare colour squares).
-    void legendAtRight() { chart_->legend()->setAlignment(Qt::AlignRight); }
+    // A key entry that names no single series (e.g. "reference" for the dashed lines).
+    void keyEntry(const QString& label, const QPen& pen) { key_.push_back({label, pen}); }
 
     // The series is found by `name` (tests, the report); the legend shows `label` when given.
     template <typename Value>
@@ -79,9 +167,8 @@ public:
             }
         }
         s->replace(points);
-        attach(s, inLegend);
-        if (inLegend && !label.isEmpty())
-            for (QLegendMarker* marker : chart_->legend()->markers(s)) marker->setLabel(label);
+        attach(s);
+        if (inLegend) keyEntry(label.isEmpty() ? name : label, pen);
         return s;
     }
 
@@ -93,8 +180,8 @@ public:
         s->append(duration(), y);
         yMin_ = std::min(yMin_, y);
         yMax_ = std::max(yMax_, y);
-        attach(s, true);
-        for (QLegendMarker* marker : chart_->legend()->markers(s)) marker->setLabel(label);
+        attach(s);
+        keyEntry(label, pen);
         return s;
     }
 
@@ -134,6 +221,22 @@ public:
                      r.crashTime_s, lo, hi, markersInLegend);
         }
         ticks(x_, 0.0, duration(), niceStep(duration(), 5));
+        if (!key_.empty()) new ColourKey(chart_, key_, keyFont_);  // a child of the chart
+        // Fewer ticks where the plot is small (Qt Charts elides labels that run together to "..."):
+        // x labels at least three digits and a gap apart, y labels 1.7 text lines apart; at most 5 and
+        // 4 as above. (The y step depends on the height only, the x step on the width: no loop.)
+        const QFontMetricsF fm(keyFont_);
+        const double xRange = duration(), yRange = hi - lo;
+        QValueAxis *xAxis = x_, *yAxis = y_;
+        QObject::connect(chart_, &QChart::plotAreaChanged, chart_, [=](const QRectF& plot) {
+            if (!(plot.width() > 0 && plot.height() > 0)) return;
+            const double labelW = fm.horizontalAdvance(QStringLiteral("000")) + 16;
+            const int nx = std::clamp(static_cast<int>(plot.width() / labelW), 1, 5);
+            const int ny = std::clamp(static_cast<int>(plot.height() / (1.7 * fm.height())), 1, 4);
+            const double xs = niceStep(xRange, nx), ys = niceStep(yRange, ny);
+            if (xAxis->tickInterval() != xs) setStep(xAxis, xs);
+            if (yAxis->tickInterval() != ys) setStep(yAxis, ys);
+        });
         return chart_;
     }
 
@@ -144,6 +247,10 @@ private:
         axis->setRange(lo, hi);
         axis->setTickType(QValueAxis::TicksDynamic);
         axis->setTickAnchor(0.0);
+        setStep(axis, step);
+    }
+
+    static void setStep(QValueAxis* axis, double step) {
         axis->setTickInterval(step);
         const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
         axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
@@ -155,12 +262,10 @@ private:
         return run_.result.samples.empty() ? 1.0 : std::max(1e-3, run_.result.samples.back().t_s);
     }
 
-    void attach(QLineSeries* s, bool inLegend) {
+    void attach(QLineSeries* s) {
         chart_->addSeries(s);
         s->attachAxis(x_);
         s->attachAxis(y_);
-        if (!inLegend)
-            for (QLegendMarker* marker : chart_->legend()->markers(s)) marker->setVisible(false);
     }
 
     // The series is named `name` (tests look for "fault 1", "crash"); the legend shows `label`.
@@ -171,9 +276,8 @@ private:
         s->setPen(pen);
         s->append(t, lo);
         s->append(t, hi);
-        attach(s, inLegend);
-        if (inLegend)
-            for (QLegendMarker* marker : chart_->legend()->markers(s)) marker->setLabel(label);
+        attach(s);
+        if (inLegend) keyEntry(label, pen);
     }
 
     const SimulationRun& run_;
@@ -183,6 +287,8 @@ private:
     double yMin_ = std::numeric_limits<double>::infinity();
     double yMax_ = -std::numeric_limits<double>::infinity();
     bool floorAtZero_ = false;
+    std::vector<ColourKey::Entry> key_;
+    QFont keyFont_;
 };
 
 QString plannerLabel(const SimulationRun& run) {
@@ -197,21 +303,22 @@ int rotorCount(const SimulationRun& run) {
 }  // namespace
 
 QChart* makePositionChart(const SimulationRun& run) {
-    ChartBuilder b(run, QStringLiteral("Position, %1: reference (dashed) vs flown").arg(plannerLabel(run)),
-                   QStringLiteral("position [m]"));
+    ChartBuilder b(run, QStringLiteral("Position, %1").arg(plannerLabel(run)), QStringLiteral("x, y, z [m]"));
     const char* axes[] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k) {
         const QColor c = paletteColor(k);
-        b.add(QStringLiteral("%1 ref").arg(axes[k]), QPen(c, 1.5, Qt::DashLine),
-              [k](const sim::SimulationSample& s) { return s.refPosition_m[k]; });
+        b.add(
+            QStringLiteral("%1 ref").arg(axes[k]), QPen(c, 1.5, Qt::DashLine),
+            [k](const sim::SimulationSample& s) { return s.refPosition_m[k]; }, false);
         b.add(QString::fromLatin1(axes[k]), QPen(c, 1.5),
               [k](const sim::SimulationSample& s) { return s.position_m[k]; });
     }
+    b.keyEntry(QStringLiteral("reference"), QPen(QColor("#555555"), 1.5, Qt::DashLine));
     return b.finish(false);
 }
 
 QChart* makeTrackingErrorChart(const SimulationRun& run) {
-    ChartBuilder b(run, QStringLiteral("Tracking error |reference - position|"), QStringLiteral("|e| [m]"));
+    ChartBuilder b(run, QStringLiteral("Tracking error"), QStringLiteral("|e| [m]"));
     b.add(QStringLiteral("|e|"), QPen(paletteColor(0), 1.5),
           [](const sim::SimulationSample& s) { return s.positionError_m.norm(); });
     b.floorAtZero();
@@ -219,8 +326,7 @@ QChart* makeTrackingErrorChart(const SimulationRun& run) {
 }
 
 QChart* makeRotorSpeedChart(const SimulationRun& run) {
-    ChartBuilder b(run, QStringLiteral("Rotor speeds"), QStringLiteral("speed [rad/s]"));
-    b.legendAtRight();
+    ChartBuilder b(run, QStringLiteral("Rotor speeds"), QStringLiteral("ω [rad/s]"));
     const int m = rotorCount(run);
     for (int i = 0; i < m; ++i)
         b.add(
@@ -244,10 +350,8 @@ QChart* makeRotorSpeedChart(const SimulationRun& run) {
 QChart* makeCapacityChart(const SimulationRun& run) {
     const bool estimated = run.result.settings.estimation.enabled;
     ChartBuilder b(run,
-                   estimated ? QStringLiteral("Capacity θ: true (dashed), estimated")
-                             : QStringLiteral("Capacity θ (estimation off)"),
-                   QStringLiteral("capacity θ [0..1]"));
-    b.legendAtRight();
+                   estimated ? QStringLiteral("Capacity θ, estimated") : QStringLiteral("Capacity θ (estimation off)"),
+                   QStringLiteral("θ [0..1]"));
     const int m = rotorCount(run);
     for (int i = 0; i < m; ++i) {
         const QColor c = paletteColor(i);
@@ -260,6 +364,7 @@ QChart* makeCapacityChart(const SimulationRun& run) {
                 QStringLiteral("theta_hat %1").arg(i + 1), QPen(c, 1.5),
                 [i](const sim::SimulationSample& s) { return s.thetaHat[i]; }, true, QStringLiteral("M%1").arg(i + 1));
     }
+    if (estimated) b.keyEntry(QStringLiteral("true"), QPen(QColor("#555555"), 1.2, Qt::DashLine));
     b.includeY(0.0, 1.0);
     return b.finish(false);
 }
@@ -284,6 +389,11 @@ QImage renderSimulationPlots(const SimulationRun& run, const QSize& size) {
         scene.addItem(charts[k]);
         charts[k]->setGeometry(QRectF((k % 2) * w, (k / 2) * h, w, h));
     }
+    // No view runs the posted layout requests before the render: lay out now (the key's margin and the
+    // fitted ticks re-lay the chart once more).
+    for (int pass = 0; pass < 3; ++pass)
+        for (QChart* chart : charts)
+            if (chart->layout()) chart->layout()->activate();
     QPainter painter(&image);
     painter.setRenderHint(QPainter::Antialiasing);
     scene.render(&painter, QRectF(QPointF(0, 0), QSizeF(size)), scene.sceneRect());
