@@ -1,6 +1,7 @@
 // mavrisk plan: the planners of Sec. 5 (RIP, RCP, RSP, RSP*) and the design procedure (a)-(f).
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "app/cli.h"
@@ -15,7 +16,7 @@ namespace {
 const char* kHelp =
     "Usage: mavrisk plan PROJECT [--modes M1,M16,...|--all-single|--all-double]\n"
     "                    [--planner rip|rcp|rsp|rsp-star|all] [--time T|--min-time]\n"
-    "                    [--wrench-model linearised|exact]\n"
+    "                    [--wrench-model linearised|exact] [--both-models]\n"
     "                    [--json FILE|-] [--csv FILE|-] [--save-results FILE]\n"
     "\n"
     "Plans the project's mission (its `mission` block, else the paper's 21-waypoint Viviani curve)\n"
@@ -32,6 +33,9 @@ const char* kHelp =
     "                   linearised (the paper's flat map, Cases 1-3) or exact (the rigid body's\n"
     "                   flat wrench, planned by sequential convex programming: flight-ready);\n"
     "                   default: the planner block's wrench_model, else linearised\n"
+    "  --both-models    also run the design on the other wrench model and compare the planners side\n"
+    "                   by side (T_min on each, worst margins of each plan on both models; JSON key\n"
+    "                   wrench_model_comparison); the exact design is the slow one\n"
     "  --json FILE      JSON (fields in the README); - for standard output\n"
     "  --csv FILE       trajectories, wrenches and readiness margins per sample; - for standard output\n"
     "  --save-results FILE  the project with this comparison stored in it (its `results` block, what\n"
@@ -49,7 +53,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     std::string projectPath, jsonTarget, csvTarget, saveTarget, value, modeList, planner = "all";
     int modeOrder = 0;  // 1 all single, 2 all double
     std::optional<double> fixedTime;
-    bool minTime = false, haveModes = false;
+    bool minTime = false, haveModes = false, bothModels = false;
     std::optional<planning::WrenchModel> wrenchModel;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeValue(args, i, "--modes", value)) {
@@ -76,6 +80,8 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
             if (value != "linearised" && value != "exact")
                 throw UsageError{"--wrench-model must be linearised or exact, got '" + value + "'"};
             wrenchModel = planning::parseWrenchModel(value, "--wrench-model");
+        } else if (args[i] == "--both-models") {
+            bothModels = true;
         } else if (args[i] == "--min-time") {
             minTime = true;
         } else if (takeValue(args, i, "--json", value)) {
@@ -131,6 +137,18 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     for (const FaultCase& f : design.modes) planned.planner->modes.push_back(f.spec());
     planned.design = std::make_shared<const planning::StoredDesign>(runProjectDesign(planned, design));
     const planning::DesignResult& result = planned.design->result;
+    // The same design on the other wrench model, for the side-by-side comparison only (not stored).
+    std::optional<planning::DesignResult> other;
+    if (bothModels) {
+        Project otherProject = planned;
+        otherProject.planner->settings.wrenchModel = block.settings.wrenchModel == planning::WrenchModel::Exact
+                                                         ? planning::WrenchModel::Linearised
+                                                         : planning::WrenchModel::Exact;
+        other = runProjectDesign(otherProject, design).result;
+    }
+    const bool primaryIsLinearised = result.wrenchModel == planning::WrenchModel::Linearised;
+    auto linearisedResult = [&]() -> const planning::DesignResult& { return primaryIsLinearised ? result : *other; };
+    auto exactResult = [&]() -> const planning::DesignResult& { return primaryIsLinearised ? *other : result; };
     Outputs outputs(out);
     if (!saveTarget.empty()) {
         validateAirframe(planned.airframe);
@@ -143,6 +161,8 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     if (!jsonTarget.empty()) {
         nlohmann::json j = planning::designResultToJson(result, options);
         j["project"] = project.name;
+        if (other)
+            j["wrench_model_comparison"] = planning::wrenchModelComparisonToJson(linearisedResult(), exactResult());
         outputs.add(jsonTarget, j.dump(1) + "\n");
     }
     if (!csvTarget.empty()) outputs.add(csvTarget, planning::designResultToCsv(result, options));
@@ -152,6 +172,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
         << " samples, waypoint tolerance " << block.settings.waypointTolerance_m << " m, wrench model "
         << planning::wrenchModelName(block.settings.wrenchModel) << "\n\n";
     out << planning::designResultToText(result, options);
+    if (other) out << "\n" << planning::wrenchModelComparisonToText(linearisedResult(), exactResult());
     return kExitOk;
 }
 

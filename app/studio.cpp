@@ -37,6 +37,8 @@ namespace {
 //   MAVRISK_SCREENSHOT_PREFIX=name-     file name prefix
 //   MAVRISK_SCREENSHOT_PLAN=1           run the planner comparison over all single faults first
 //                                       (when the project holds no current one)
+//   MAVRISK_SCREENSHOT_BOTH_MODELS=1    that run on both wrench models (always run then), and the
+//                                       planner picture shows the side-by-side table
 //   MAVRISK_SCREENSHOT_SIMULATE=RIP     fly that plan with its worst single fault at its worst moment
 //   MAVRISK_SCREENSHOT_CAMPAIGN=RIP,RSP  fly a campaign of those plans (all single faults) first
 //   MAVRISK_SCREENSHOT_CAMPAIGN_TIMES=K  its fault times per mode (default 10)
@@ -71,8 +73,9 @@ private:
             return;
         if (stage_ == Stage::Analysis) {
             stage_ = Stage::Planning;
-            if (plan_ && !doc_->designIsCurrent()) {
+            if (plan_ && (!doc_->designIsCurrent() || bothModels_)) {
                 window_.plannerPanel()->setModeChoice(widgets::PlannerPanel::AllSingle);
+                window_.plannerPanel()->setBothModels(bothModels_);
                 if (window_.plannerPanel()->run()) return;  // runFinished comes back here
                 fail(window_.plannerPanel()->message());
             }
@@ -178,6 +181,8 @@ private:
         }
         if (index == 5) window_.showMissionLayout();  // the mission views with room for their tables
         if (QDockWidget* d = window_.dock(QString::fromLatin1(shot.dock))) d->raise();
+        if (bothModels_ && std::string_view(shot.which) == "planner")
+            window_.plannerPanel()->showTable(widgets::PlannerPanel::WrenchModels);
         if (std::string_view(shot.file) == "mission-window.png")
             if (QDockWidget* d = window_.dock(QStringLiteral("pathDock"))) d->raise();
         // Let the raised dock lay out and draw before grabbing it.
@@ -202,6 +207,7 @@ private:
     bool plan_;
     QString simulate_;
     QString campaign_ = qEnvironmentVariable("MAVRISK_SCREENSHOT_CAMPAIGN");
+    bool bothModels_ = qEnvironmentVariableIntValue("MAVRISK_SCREENSHOT_BOTH_MODELS") == 1;
     Stage stage_ = Stage::Analysis;
     bool failed_ = false;
 };

@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
+
+#include "core/errors.h"
 
 namespace mavrisk::planning {
 
@@ -229,6 +232,88 @@ std::string designResultToText(const DesignResult& r, const ReportOptions& o) {
             os << pad(f(worst, "%.4f"), 10);
         }
         os << "\n";
+    }
+    return os.str();
+}
+
+std::vector<WrenchModelRow> compareWrenchModels(const DesignResult& linearised, const DesignResult& exact) {
+    if (linearised.wrenchModel != WrenchModel::Linearised)
+        throw ValidationError("wrench_model",
+                              std::string("the first design must be made on the linearised model, got ") +
+                                  wrenchModelName(linearised.wrenchModel));
+    if (exact.wrenchModel != WrenchModel::Exact)
+        throw ValidationError("wrench_model", std::string("the second design must be made on the exact model, got ") +
+                                                  wrenchModelName(exact.wrenchModel));
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    std::vector<WrenchModelRow> rows;
+    auto rowOf = [&](const std::string& name) -> WrenchModelRow& {
+        for (WrenchModelRow& r : rows)
+            if (r.name == name) return r;
+        WrenchModelRow r;
+        r.name = name;
+        r.linearisedPlanOnLinearised = r.linearisedPlanOnExact = r.exactPlanOnLinearised = r.exactPlanOnExact = nan;
+        rows.push_back(r);
+        return rows.back();
+    };
+    for (const PlannerRun& run : linearised.atComparison) {
+        WrenchModelRow& r = rowOf(run.name);
+        r.inLinearised = true;
+        const PlannerRun* searched = searchedByName(linearised, run.name);
+        if (searched) r.tMinLinearised_s = searched->tMin_s;
+        r.feasibleLinearised = run.plan.feasible();
+        r.linearisedPlanOnLinearised = run.worstMarginLinearised;
+        r.linearisedPlanOnExact = run.worstMarginExact;
+    }
+    for (const PlannerRun& run : exact.atComparison) {
+        WrenchModelRow& r = rowOf(run.name);
+        r.inExact = true;
+        const PlannerRun* searched = searchedByName(exact, run.name);
+        if (searched) r.tMinExact_s = searched->tMin_s;
+        r.feasibleExact = run.plan.feasible();
+        r.exactPlanOnLinearised = run.worstMarginLinearised;
+        r.exactPlanOnExact = run.worstMarginExact;
+    }
+    return rows;
+}
+
+json wrenchModelComparisonToJson(const DesignResult& linearised, const DesignResult& exact) {
+    auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    json planners = json::array();
+    for (const WrenchModelRow& r : compareWrenchModels(linearised, exact)) {
+        planners.push_back(
+            {{"name", r.name},
+             {"t_min", {{"linearised", timeOrNull(r.tMinLinearised_s)}, {"exact", timeOrNull(r.tMinExact_s)}}},
+             {"time_cost",
+              r.tMinLinearised_s && r.tMinExact_s ? json(*r.tMinExact_s - *r.tMinLinearised_s) : json(nullptr)},
+             {"feasible",
+              {{"linearised", r.inLinearised ? json(r.feasibleLinearised) : json(nullptr)},
+               {"exact", r.inExact ? json(r.feasibleExact) : json(nullptr)}}},
+             {"worst_margin",
+              {{"linearised_plan",
+                {{"linearised", num(r.linearisedPlanOnLinearised)}, {"exact", num(r.linearisedPlanOnExact)}}},
+               {"exact_plan", {{"linearised", num(r.exactPlanOnLinearised)}, {"exact", num(r.exactPlanOnExact)}}}}}});
+    }
+    return {
+        {"linearised", {{"mission_time", linearised.missionTime_s}, {"comparison_time", linearised.comparisonTime_s}}},
+        {"exact", {{"mission_time", exact.missionTime_s}, {"comparison_time", exact.comparisonTime_s}}},
+        {"planners", planners}};
+}
+
+std::string wrenchModelComparisonToText(const DesignResult& linearised, const DesignResult& exact) {
+    std::ostringstream os;
+    auto t = [](const std::optional<double>& v) { return v ? f(*v, "%.2f") : std::string("-"); };
+    auto m = [](double v) { return std::isfinite(v) ? f(v, "%.3f") : std::string("-"); };
+    os << "Both wrench models (comparison times: linearised " << f(linearised.comparisonTime_s, "%.2f") << " s, exact "
+       << f(exact.comparisonTime_s, "%.2f")
+       << " s; worst margin [N, N m]: smallest readiness margin over the samples and modes):\n";
+    os << "  " << pad("planner", 30) << pad("T_min lin.", 12) << pad("T_min exact", 12) << pad("cost [s]", 10)
+       << pad("lin. plan: lin.", 17) << pad("lin. plan: exact", 18) << pad("exact plan: lin.", 18)
+       << "exact plan: exact\n";
+    for (const WrenchModelRow& r : compareWrenchModels(linearised, exact)) {
+        os << "  " << pad(r.name, 30) << pad(t(r.tMinLinearised_s), 12) << pad(t(r.tMinExact_s), 12)
+           << pad(r.tMinLinearised_s && r.tMinExact_s ? f(*r.tMinExact_s - *r.tMinLinearised_s, "%+.2f") : "-", 10)
+           << pad(m(r.linearisedPlanOnLinearised), 17) << pad(m(r.linearisedPlanOnExact), 18)
+           << pad(m(r.exactPlanOnLinearised), 18) << m(r.exactPlanOnExact) << "\n";
     }
     return os.str();
 }

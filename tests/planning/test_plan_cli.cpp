@@ -111,6 +111,37 @@ private slots:
         QVERIFY(j.at("planners")[0].at("t_min").is_null());
     }
 
+    // Issue 14: --both-models runs the design on the other wrench model too; the side-by-side rows
+    // are each design's own planner values (the exact one checked against a separate exact run).
+    void bothModelsSideBySide() {
+        const QString moderate = MAVRISK_SOURCE_DIR "/projects/octo-viviani-3m.json";
+        const QStringList common{moderate, "--modes", "M1", "--time", "19", "--json", "-"};
+        const Run both = runCli(common + QStringList{"--both-models"});
+        QVERIFY2(both.code == 0, both.err.constData());
+        const Run exact = runCli(common + QStringList{"--wrench-model", "exact"});
+        QVERIFY2(exact.code == 0, exact.err.constData());
+        const json j = json::parse(both.out.toStdString());
+        const json e = json::parse(exact.out.toStdString());
+        QCOMPARE(j.at("wrench_model").get<std::string>(), std::string("linearised"));  // the primary
+        const json& c = j.at("wrench_model_comparison");
+        QCOMPARE(c.at("linearised").at("comparison_time").get<double>(), 19.0);
+        QCOMPARE(c.at("exact").at("comparison_time").get<double>(), 19.0);
+        QCOMPARE(c.at("planners").size(), j.at("planners").size());
+        for (std::size_t i = 0; i < c.at("planners").size(); ++i) {
+            const json& row = c.at("planners")[i];
+            QCOMPARE(row.at("name"), j.at("planners")[i].at("name"));
+            QCOMPARE(row.at("name"), e.at("planners")[i].at("name"));
+            QCOMPARE(row.at("worst_margin").at("linearised_plan"), j.at("planners")[i].at("worst_margin"));
+            QCOMPARE(row.at("worst_margin").at("exact_plan"), e.at("planners")[i].at("worst_margin"));
+            QVERIFY(row.at("t_min").at("linearised").is_null());  // fixed time: nothing searched
+            QVERIFY(row.at("time_cost").is_null());
+        }
+        // Not in the JSON without the option; the text output prints the table.
+        QVERIFY(!json::parse(runCli(common).out.toStdString()).contains("wrench_model_comparison"));
+        const Run text = runCli({moderate, "--modes", "M1", "--time", "19", "--both-models"});
+        QVERIFY(text.out.contains("Both wrench models (comparison times: linearised 19.00 s, exact 19.00 s"));
+    }
+
     // Issue 11: the fixed-time result saved into the project itself loads back (it stored a
     // minimum-time block of duration 0), and no other output may replace the project.
     void fixedTimeResultSavedIntoTheProjectLoads() {

@@ -19,6 +19,8 @@
 
 #include "core/errors.h"
 #include "core/planning/design_procedure.h"
+#include "core/planning/design_store.h"
+#include "core/planning/plan_report.h"
 #include "core/project.h"
 #include "studio/background_job.h"
 #include "studio/document.h"
@@ -38,14 +40,27 @@ QString fmt(double v, const char* spec = "%.4g") {
 }
 
 // The engine's result for the document's inputs, computed here directly.
-planning::DesignResult directRun(const Document& doc) {
-    const planning::PlannerBlock block = doc.plannerOrDefault();
+planning::DesignResult directRun(const Document& doc, std::optional<planning::WrenchModel> model = {}) {
+    planning::PlannerBlock block = doc.plannerOrDefault();
+    if (model) block.settings.wrenchModel = *model;
     planning::DesignSettings design;
     design.modes = planning::plannerModes(block, doc.airframe().rotorCount());
     design.rotorFailureProbability = block.rotorFailureProbability;
     design.minimumModeProbability = block.minimumModeProbability;
     design.rspStarMaxRounds = block.rspStarMaxRounds;
     return planning::runDesignProcedure(doc.airframe(), doc.missionOrDefault().mission, block.settings, design);
+}
+
+// The moderate mission (Viviani a = 3 m, rest at the ends) with one mode, 80 samples and the time
+// search starting at 16 s: both designs in a few seconds.
+QString smallProject(const QTemporaryDir& dir) {
+    Project p = loadProject(projectPath("octo-viviani-3m.json").toStdString());
+    p.planner->modes = {"M1"};
+    p.planner->settings.samples = 80;
+    p.planner->settings.timeSearch.min_s = 16;  // the minimum times are 18.4-18.8 s: fewer bracket trials
+    const QString path = dir.filePath("small.json");
+    saveProject(p, path.toStdString());
+    return path;
 }
 
 QString allTables(const PlannerPanel& panel) {
@@ -361,6 +376,117 @@ private slots:
         doc.undoStack()->undo();  // the wrench model
         QCOMPARE(doc.project().planner->settings.wrenchModel, planning::WrenchModel::Linearised);
         QCOMPARE(panel.wrenchModel(), planning::WrenchModel::Linearised);
+    }
+
+    void bothWrenchModelsSideBySideShowTheEngineValues() {
+        QTemporaryDir dir;
+        Document doc;
+        doc.openFile(smallProject(dir));
+        PlannerPanel panel(&doc);
+        QCOMPARE(panel.table(PlannerPanel::WrenchModels)->rowCount(), 0);
+        panel.setBothModels(true);
+        QVERIFY(panel.findChild<QCheckBox*>("bothWrenchModels")->isChecked());
+        QSignalSpy finished(&panel, &PlannerPanel::runFinished);
+        QSignalSpy progress(panel.job(), &JobSignals::progressChanged);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 120000);
+        QVERIFY(finished.at(0).at(0).toBool());
+        // The stored result is the project's (linearised) model; the exact one ran in the same job.
+        QCOMPARE(doc.project().design->result.wrenchModel, planning::WrenchModel::Linearised);
+        QVERIFY(panel.otherModelDesign());
+        QCOMPARE(panel.otherModelDesign()->wrenchModel, planning::WrenchModel::Exact);
+        bool sawExactStage = false;
+        for (const auto& args : progress)
+            sawExactStage = sawExactStage || args.at(1).toString().startsWith("exact model, (");
+        QVERIFY(sawExactStage);
+
+        // The engine, called here directly on both models.
+        const planning::DesignResult lin = directRun(doc);
+        const planning::DesignResult exact = directRun(doc, planning::WrenchModel::Exact);
+        const std::vector<planning::WrenchModelRow> rows = planning::compareWrenchModels(lin, exact);
+        QTableWidget* t = panel.table(PlannerPanel::WrenchModels);
+        QCOMPARE(t->rowCount(), static_cast<int>(rows.size()));
+        QCOMPARE(t->columnCount(), 8);
+        QVERIFY(rows.size() >= 3);  // RIP, RCP M1, RSP, RSP*
+        bool anyCost = false;
+        for (int i = 0; i < t->rowCount(); ++i) {
+            const planning::WrenchModelRow& r = rows[static_cast<std::size_t>(i)];
+            QCOMPARE(t->item(i, 0)->text(), QString::fromStdString(r.name));
+            QVERIFY(r.inLinearised && r.inExact);
+            if (r.tMinLinearised_s && r.tMinExact_s) {
+                anyCost = true;
+                QCOMPARE(t->item(i, 1)->data(Qt::UserRole).toDouble(), *r.tMinLinearised_s);
+                QCOMPARE(t->item(i, 2)->data(Qt::UserRole).toDouble(), *r.tMinExact_s);
+                QCOMPARE(t->item(i, 1)->text(), fmt(*r.tMinLinearised_s, "%.2f"));
+                QCOMPARE(t->item(i, 3)->data(Qt::UserRole).toDouble(), *r.tMinExact_s - *r.tMinLinearised_s);
+                if (r.name == "RIP") {  // the designs' own step (b)
+                    QCOMPARE(*r.tMinLinearised_s, *lin.rip.tMin_s);
+                    QCOMPARE(*r.tMinExact_s, *exact.rip.tMin_s);
+                }
+            } else {
+                QCOMPARE(t->item(i, 3)->text(), QString("–"));
+            }
+            QCOMPARE(t->item(i, 4)->data(Qt::UserRole).toDouble(), r.linearisedPlanOnLinearised);
+            QCOMPARE(t->item(i, 5)->data(Qt::UserRole).toDouble(), r.linearisedPlanOnExact);
+            QCOMPARE(t->item(i, 6)->data(Qt::UserRole).toDouble(), r.exactPlanOnLinearised);
+            QCOMPARE(t->item(i, 7)->data(Qt::UserRole).toDouble(), r.exactPlanOnExact);
+            QCOMPARE(t->item(i, 7)->text(), fmt(r.exactPlanOnExact, "%.3f"));
+            // Independent of the table: the rows are the planners' own worst margins.
+            const planning::PlannerRun* l = planning::findComparisonRun(lin, r.name);
+            const planning::PlannerRun* e = planning::findComparisonRun(exact, r.name);
+            QVERIFY(l && e);
+            QCOMPARE(r.linearisedPlanOnExact, l->worstMarginExact);
+            QCOMPARE(r.exactPlanOnExact, e->worstMarginExact);
+        }
+        QVERIFY(anyCost);
+        // RCP M1 made on the exact wrench holds M1's set on it at every sample (the SCP's promise).
+        const auto rcp = std::find_if(rows.begin(), rows.end(), [](const auto& r) { return r.name == "RCP M1"; });
+        QVERIFY(rcp != rows.end());
+        QVERIFY2(rcp->exactPlanOnExact >= -1e-6, qPrintable(QString::number(rcp->exactPlanOnExact)));
+        QVERIFY(panel.caption(PlannerPanel::WrenchModels).contains("uses the linearised model"));
+        panel.showTable(PlannerPanel::WrenchModels);
+        panel.resize(1100, 700);
+        QVERIFY(savePicture(panel.grab(), "planner_panel_wrench_models.png"));
+        qInfo("%s", qPrintable(panel.tableText(PlannerPanel::WrenchModels)));
+
+        // The side-by-side belongs to the stored result it was run with: undo hides it, redo shows it.
+        const QString shown = panel.tableText(PlannerPanel::WrenchModels);
+        doc.undoStack()->undo();
+        QVERIFY(!panel.otherModelDesign());
+        QCOMPARE(panel.table(PlannerPanel::WrenchModels)->rowCount(), 0);
+        doc.undoStack()->redo();
+        QCOMPARE(panel.tableText(PlannerPanel::WrenchModels), shown);
+        // A run without the other model says how to get it; undoing that run brings the pair back.
+        panel.setBothModels(false);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 2, 120000);
+        QVERIFY(panel.caption(PlannerPanel::WrenchModels).startsWith("Not computed"));
+        QCOMPARE(panel.table(PlannerPanel::WrenchModels)->rowCount(), 0);
+        doc.undoStack()->undo();
+        QCOMPARE(panel.tableText(PlannerPanel::WrenchModels), shown);
+    }
+
+    void cancellingTheBothModelsRunKeepsThePreviousResult() {
+        QTemporaryDir dir;
+        Document doc;
+        doc.openFile(smallProject(dir));
+        PlannerPanel panel(&doc);
+        panel.setBothModels(true);
+        QSignalSpy finished(&panel, &PlannerPanel::runFinished);
+        QSignalSpy progress(panel.job(), &JobSignals::progressChanged);
+        QVERIFY(panel.run());
+        // Cancel once the exact model's design is under way (the linearised one is done).
+        QTRY_VERIFY_WITH_TIMEOUT(!progress.isEmpty() && progress.last().at(1).toString().startsWith("exact model"),
+                                 120000);
+        QVERIFY(panel.isRunning());
+        panel.cancel();
+        QTRY_VERIFY_WITH_TIMEOUT(!panel.isRunning(), 10000);
+        QCOMPARE(finished.count(), 0);
+        QVERIFY(!doc.project().design);  // nothing stored, not even the finished linearised design
+        QVERIFY(!panel.otherModelDesign());
+        QCOMPARE(panel.table(PlannerPanel::WrenchModels)->rowCount(), 0);
+        QVERIFY(panel.stageText().startsWith("Cancelled"));
+        QVERIFY(panel.findChild<QPushButton*>("runComparison")->isEnabled());
     }
 };
 

@@ -35,6 +35,7 @@
 #include "studio/background_job.h"
 #include "studio/document.h"
 #include "widgets/common/csv.h"
+#include "widgets/common/readiness_colours.h"
 
 namespace mavrisk::widgets {
 
@@ -69,6 +70,27 @@ std::vector<std::string> specsOf(const std::vector<FaultCase>& modes) {
     std::vector<std::string> out;
     for (const FaultCase& f : modes) out.push_back(f.spec());
     return out;
+}
+
+// One design of a two-design job: its fractions mapped into [from, to] of the job, its stages
+// prefixed with the wrench model; cancellation goes straight through.
+class ShareProgress : public ProgressSink {
+public:
+    ShareProgress(ProgressSink& outer, double from, double to, std::string prefix)
+        : outer_(outer), from_(from), to_(to), prefix_(std::move(prefix)) {}
+    void report(double fraction, std::string_view stage) override {
+        outer_.report(from_ + (to_ - from_) * fraction, prefix_ + std::string(stage));
+    }
+    bool isCancelled() const override { return outer_.isCancelled(); }
+
+private:
+    ProgressSink& outer_;
+    double from_, to_;
+    std::string prefix_;
+};
+
+planning::WrenchModel otherModel(planning::WrenchModel m) {
+    return m == planning::WrenchModel::Exact ? planning::WrenchModel::Linearised : planning::WrenchModel::Exact;
 }
 
 }  // namespace
@@ -194,6 +216,13 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
            "sequential convex programming"));
     tg->addWidget(new QLabel(tr("Wrench model")), 3, 0);
     tg->addWidget(wrenchModel_, 3, 1);
+    bothModels_ = new QCheckBox(tr("both wrench models side by side"));
+    bothModels_->setObjectName("bothWrenchModels");
+    bothModels_->setToolTip(
+        tr("Also run the design procedure on the other wrench model, in the same background job, and show every "
+           "planner on both in the tab 'Both wrench models': the time cost of flight-readiness. The exact model's "
+           "design solves a sequence of QPs per plan and takes minutes on the default project."));
+    tg->addWidget(bothModels_, 4, 0, 1, 2);
     connect(wrenchModel_, &QComboBox::currentIndexChanged, this, [this] {
         if (!refreshing_) setWrenchModel(static_cast<planning::WrenchModel>(wrenchModel_->currentData().toInt()));
     });
@@ -248,8 +277,10 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
     rv->setContentsMargins(0, 0, 0, 0);
     tabs_ = new QTabWidget;
     const QString titles[TableCount] = {tr("Minimum times (Tables 8, 10, 12)"),
-                                        tr("At comparison time (Tables 9, 11, 13)"), tr("RSP vs RSP*"), tr("Step log")};
-    const char* names[TableCount] = {"minimumTimesTable", "comparisonTable", "rspStarTable", "stepLogTable"};
+                                        tr("At comparison time (Tables 9, 11, 13)"), tr("RSP vs RSP*"),
+                                        tr("Both wrench models"), tr("Step log")};
+    const char* names[TableCount] = {"minimumTimesTable", "comparisonTable", "rspStarTable", "wrenchModelsTable",
+                                     "stepLogTable"};
     for (int t = 0; t < TableCount; ++t) {
         auto* page = new QWidget;
         auto* pv = new QVBoxLayout(page);
@@ -294,7 +325,7 @@ PlannerPanel::PlannerPanel(Document* document, QWidget* parent)
                                                           tr("JSON files (*.json)"));
         if (!path.isEmpty()) exportTable(MinimumTimes, path);
     });
-    for (Table t : {MinimumTimes, AtComparison})
+    for (Table t : {MinimumTimes, AtComparison, WrenchModels})
         connect(tables_[t], &QTableWidget::itemSelectionChanged, this, [this, t] {
             if (refreshing_) return;
             const auto rows = tables_[t]->selectionModel()->selectedRows();
@@ -564,6 +595,14 @@ void PlannerPanel::setFixedTime(std::optional<double> t_s) {
     if (t_s) fixedTime_->setText(QString::number(*t_s, 'g', 10));
 }
 
+void PlannerPanel::setBothModels(bool on) { bothModels_->setChecked(on); }
+bool PlannerPanel::bothModels() const { return bothModels_->isChecked(); }
+
+std::shared_ptr<const planning::DesignResult> PlannerPanel::otherModelDesign() const {
+    const auto& stored = document_->project().design;
+    return stored && stored == otherPairedWith_ ? other_ : nullptr;
+}
+
 // ---------------------------------------------------------------- run
 
 bool PlannerPanel::run() {
@@ -592,10 +631,33 @@ bool PlannerPanel::run() {
     showMessage({});
     progress_->setValue(0);
     stage_->setText(tr("Running: starting"));
+    const bool both = bothModels_->isChecked();
     job_->submit(
-        [snapshot, design](ProgressSink& progress) -> std::shared_ptr<const planning::StoredDesign> {
-            // The same core call as `mavrisk plan` and `mavrisk report`, with the panel's overrides.
-            return std::make_shared<const planning::StoredDesign>(runProjectDesign(snapshot, design, &progress));
+        [snapshot, design, both](ProgressSink& progress) -> JobResult {
+            // The same core call as `mavrisk plan` (with --both-models) and `mavrisk report`, with the
+            // panel's overrides.
+            JobResult out;
+            const planning::WrenchModel model =
+                snapshot.planner ? snapshot.planner->settings.wrenchModel : planning::WrenchModel::Linearised;
+            if (!both) {
+                out.stored =
+                    std::make_shared<const planning::StoredDesign>(runProjectDesign(snapshot, design, &progress));
+                return out;
+            }
+            // The progress bar's share of each design: the exact one takes 15-70 times as long
+            // (core/planning/README.md, Benchmarks).
+            const double split = model == planning::WrenchModel::Exact ? 0.9 : 0.1;
+            auto prefix = [](planning::WrenchModel m) {
+                return std::string(planning::wrenchModelName(m)) + " model, ";
+            };
+            ShareProgress first(progress, 0, split, prefix(model));
+            out.stored = std::make_shared<const planning::StoredDesign>(runProjectDesign(snapshot, design, &first));
+            Project other = snapshot;
+            if (!other.planner) other.planner = planning::PlannerBlock{};
+            other.planner->settings.wrenchModel = otherModel(model);
+            ShareProgress second(progress, split, 1, prefix(otherModel(model)));
+            out.other = std::make_shared<const planning::DesignResult>(runProjectDesign(other, design, &second).result);
+            return out;
         },
         true);
     return true;
@@ -607,17 +669,23 @@ void PlannerPanel::cancel() {
     stage_->setText(tr("Cancelled; the previous result is kept."));
 }
 
-void PlannerPanel::onJobFinished(const JobOutcome<std::shared_ptr<const planning::StoredDesign>>& outcome) {
+void PlannerPanel::onJobFinished(const JobOutcome<JobResult>& outcome) {
     if (!outcome.error.isEmpty()) {
         showMessage(tr("The comparison failed: %1").arg(outcome.error));
         stage_->setText(tr("Failed; the previous result is kept."));
         emit runFinished(false);
         return;
     }
-    const std::shared_ptr<const planning::StoredDesign>& stored = *outcome.value;
+    const std::shared_ptr<const planning::StoredDesign>& stored = outcome.value->stored;
     const QString text = tr("Planner comparison (%1 modes, T = %2 s)")
                              .arg(stored->result.modes.size())
                              .arg(stored->result.comparisonTime_s, 0, 'f', 2);
+    // Paired before storing: the tables are filled when the design changes. A run without the other
+    // model keeps the previous pair, which shows again when undo brings its design back.
+    if (outcome.value->other) {
+        otherPairedWith_ = stored;
+        other_ = outcome.value->other;
+    }
     const QString m = document_->setDesign(stored, text);
     if (!m.isEmpty()) {
         showMessage(tr("The result could not be stored: %1").arg(m));
@@ -788,7 +856,9 @@ void PlannerPanel::refreshResults() {
                       .arg(r.comparisonTime_s, 0, 'f', 2)
                 : tr("RSP and RSP* were not run."));
     }
-    // (iv) Step log.
+    // (iv) Both wrench models.
+    fillWrenchModelTable();
+    // (v) Step log.
     {
         QTableWidget* t = tables_[StepLog];
         t->setColumnCount(1);
@@ -803,10 +873,77 @@ void PlannerPanel::refreshResults() {
     selectPlannerRow(document_->selectedPlanner());
 }
 
+void PlannerPanel::fillWrenchModelTable() {
+    QTableWidget* t = tables_[WrenchModels];
+    const auto& stored = document_->project().design;
+    const std::shared_ptr<const planning::DesignResult> other = otherModelDesign();
+    if (!stored || !other) {
+        captions_[WrenchModels]->setText(
+            tr("Not computed for this result: tick 'both wrench models side by side' and run the comparison. It "
+               "runs the design procedure on the linearised and on the exact wrench model and shows each planner on "
+               "both (the exact design takes minutes on the default project)."));
+        return;
+    }
+    const planning::DesignResult& own = stored->result;
+    const bool ownLinearised = own.wrenchModel == planning::WrenchModel::Linearised;
+    const planning::DesignResult& lin = ownLinearised ? own : *other;
+    const planning::DesignResult& exact = ownLinearised ? *other : own;
+    std::vector<planning::WrenchModelRow> rows;
+    try {
+        rows = planning::compareWrenchModels(lin, exact);
+    } catch (const Error& e) {
+        captions_[WrenchModels]->setText(QString::fromStdString(e.what()));
+        return;
+    }
+    t->setColumnCount(8);
+    t->setHorizontalHeaderLabels({tr("planner"), tr("T_min\nlinearised [s]"), tr("T_min\nexact [s]"),
+                                  tr("cost of flight-\nreadiness [s]"), tr("linearised plan:\nmargin lin. [N, N m]"),
+                                  tr("linearised plan:\nmargin exact [N, N m]"),
+                                  tr("exact plan:\nmargin lin. [N, N m]"), tr("exact plan:\nmargin exact [N, N m]")});
+    t->setRowCount(static_cast<int>(rows.size()));
+    auto tcell = [](const std::optional<double>& v) { return v ? number(*v, "%.2f") : cell(QStringLiteral("–")); };
+    auto margin = [](double v, bool present) {
+        if (!present || !std::isfinite(v)) return cell(QStringLiteral("–"));
+        QTableWidgetItem* item = number(v, "%.3f");
+        if (v < readiness::kNegativeThreshold) item->setBackground(QColor(250, 215, 210));
+        return item;
+    };
+    for (int i = 0; i < static_cast<int>(rows.size()); ++i) {
+        const planning::WrenchModelRow& r = rows[static_cast<std::size_t>(i)];
+        t->setItem(i, 0, cell(QString::fromStdString(r.name)));
+        t->setItem(i, 1, tcell(r.tMinLinearised_s));
+        t->setItem(i, 2, tcell(r.tMinExact_s));
+        if (r.tMinLinearised_s && r.tMinExact_s) {
+            const double cost = *r.tMinExact_s - *r.tMinLinearised_s;
+            QTableWidgetItem* item =
+                cell(QStringLiteral("%1 (%2 %)")
+                         .arg(QString::fromStdString(fmt(cost, "%+.2f")))
+                         .arg(QString::fromStdString(fmt(100 * cost / *r.tMinLinearised_s, "%+.1f"))),
+                     cost);
+            t->setItem(i, 3, item);
+        } else {
+            t->setItem(i, 3, cell(QStringLiteral("–")));
+        }
+        t->setItem(i, 4, margin(r.linearisedPlanOnLinearised, r.inLinearised));
+        t->setItem(i, 5, margin(r.linearisedPlanOnExact, r.inLinearised));
+        t->setItem(i, 6, margin(r.exactPlanOnLinearised, r.inExact));
+        t->setItem(i, 7, margin(r.exactPlanOnExact, r.inExact));
+    }
+    captions_[WrenchModels]->setText(
+        tr("Each planner designed on the linearised wrench (the paper's readiness; compared at %1 s) and on the exact "
+           "wrench (flight-ready; compared at %2 s). This project uses the %3 model; its result is the stored one. "
+           "Cost: T_min exact − T_min linearised. Margin: the smallest readiness margin of that design's plan over "
+           "the samples and modes of interest, on the linearised and on the exact wrench (red, below -1e-6: "
+           "outside a fault's admissible set at some moment; an uncoloured -0.000 is on its boundary).")
+            .arg(lin.comparisonTime_s, 0, 'f', 2)
+            .arg(exact.comparisonTime_s, 0, 'f', 2)
+            .arg(QLatin1String(planning::wrenchModelName(own.wrenchModel))));
+}
+
 void PlannerPanel::selectPlannerRow(const QString& name) {
     const bool was = refreshing_;
     refreshing_ = true;
-    for (Table t : {MinimumTimes, AtComparison}) {
+    for (Table t : {MinimumTimes, AtComparison, WrenchModels}) {
         QTableWidget* table = tables_[t];
         table->clearSelection();
         for (int i = 0; i < table->rowCount(); ++i)
@@ -820,7 +957,9 @@ QString PlannerPanel::tableText(Table t) const {
     QStringList lines;
     QStringList header;
     for (int c = 0; c < table->columnCount(); ++c)
-        header << (table->horizontalHeaderItem(c) ? table->horizontalHeaderItem(c)->text() : QString());
+        // Two-line headers are shown on two lines, copied and exported on one.
+        header << (table->horizontalHeaderItem(c) ? table->horizontalHeaderItem(c)->text().replace('\n', ' ')
+                                                  : QString());
     lines << header.join('\t');
     for (int r = 0; r < table->rowCount(); ++r) {
         QStringList row;

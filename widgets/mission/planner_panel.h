@@ -6,6 +6,10 @@
 // Cancel that stops at once. The result is stored in the project (Document::setDesign, undoable)
 // and shown as the paper's tables: minimum times (Tables 8, 10, 12), all planners at the
 // comparison time with violations per mode (Tables 9, 11, 13), RSP vs RSP*, and the step log.
+// On request ("both wrench models") the same job also runs the design on the other wrench model
+// and a table shows every planner on both side by side (T_min on each, the time cost of
+// flight-readiness, worst margins of each plan on both models); that second design is kept in the
+// panel beside the stored one, not in the project.
 #include <QWidget>
 #include <memory>
 #include <optional>
@@ -29,8 +33,9 @@ class QTabWidget;
 class QTableWidget;
 
 namespace mavrisk::planning {
+struct DesignResult;
 struct StoredDesign;
-}
+}  // namespace mavrisk::planning
 
 namespace mavrisk::widgets {
 
@@ -44,7 +49,7 @@ class PlannerPanel : public QWidget {
     Q_OBJECT
 public:
     enum ModeChoice { AllSingle, AllDouble, List };
-    enum Table { MinimumTimes, AtComparison, RspStar, StepLog, TableCount };
+    enum Table { MinimumTimes, AtComparison, RspStar, WrenchModels, StepLog, TableCount };
 
     explicit PlannerPanel(Document* document, QWidget* parent = nullptr);
     ~PlannerPanel() override;
@@ -61,13 +66,23 @@ public:
     planning::WrenchModel wrenchModel() const;
     // Minimum-time search (none) or every planner at one time [s] (kept in the panel).
     void setFixedTime(std::optional<double> t_s);
+    // Also run the design on the other wrench model, for the side-by-side table (kept in the panel).
+    void setBothModels(bool on);
+    bool bothModels() const;
+    // The other model's design of the last run with both models, while the stored design is the
+    // one it was run with (else null: undo, clear or another run replaced it).
+    std::shared_ptr<const planning::DesignResult> otherModelDesign() const;
 
     // Starts the comparison in the background; false (with the message shown) when the settings
     // are unusable. Cancel stops it at once; the previous result stays.
     bool run();
     void cancel();
     bool isRunning() const;
-    using Job = BackgroundJob<std::shared_ptr<const planning::StoredDesign>>;
+    struct JobResult {
+        std::shared_ptr<const planning::StoredDesign> stored;  // the project's wrench model
+        std::shared_ptr<const planning::DesignResult> other;   // the other model (both models only)
+    };
+    using Job = BackgroundJob<JobResult>;
     Job* job() const { return job_; }
 
     QString message() const;
@@ -99,7 +114,8 @@ private:
                          double minimumProbability, int rounds, const QString& text);
     void applyListText();
     void applyProbabilityFields();
-    void onJobFinished(const JobOutcome<std::shared_ptr<const planning::StoredDesign>>& outcome);
+    void onJobFinished(const JobOutcome<JobResult>& outcome);
+    void fillWrenchModelTable();
     void showMessage(const QString& message);
     void selectPlannerRow(const QString& name);
 
@@ -119,6 +135,10 @@ private:
     QLineEdit* fixedTime_ = nullptr;
     QSpinBox* rspRounds_ = nullptr;
     QComboBox* wrenchModel_ = nullptr;
+    QCheckBox* bothModels_ = nullptr;
+    // The other model's design and the stored design it belongs to.
+    std::shared_ptr<const planning::StoredDesign> otherPairedWith_;
+    std::shared_ptr<const planning::DesignResult> other_;
     QPushButton *runButton_ = nullptr, *cancelButton_ = nullptr, *clearButton_ = nullptr;
     QProgressBar* progress_ = nullptr;
     QLabel* stage_ = nullptr;
