@@ -72,26 +72,46 @@ public:
     explicit DockScrollArea(QWidget* contents) {
         setObjectName(QStringLiteral("dockScroll"));
         setWidget(contents);
-        setWidgetResizable(true);
+        // Sized here, not by QScrollArea's resizable mode: that gives contents with a word-wrapped label
+        // their height-for-width, the preferred height (the simulation panel became 1504 px high).
+        setWidgetResizable(false);
         setFrameShape(QFrame::NoFrame);
         setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
         contents->installEventFilter(this);
     }
     QSize minimumSizeHint() const override {
-        const QSize inner = widget()->minimumSizeHint().expandedTo(widget()->minimumSize());
+        const QSize inner = contentsMinimum();
         return QSize(inner.width() + verticalScrollBar()->sizeHint().width(), std::min(inner.height(), kMinHeight));
     }
     QSize sizeHint() const override {
-        const QSize inner = widget()->sizeHint().expandedTo(widget()->minimumSize());
+        const QSize inner = widget()->sizeHint().expandedTo(contentsMinimum());
         return QSize(inner.width() + verticalScrollBar()->sizeHint().width(), inner.height());
     }
     // Lower than this the dock is not worth showing; above it, nothing is cut: the contents scroll.
     static constexpr int kMinHeight = 150;
 
 protected:
+    void resizeEvent(QResizeEvent* e) override {
+        QScrollArea::resizeEvent(e);
+        fitContents();
+    }
     bool eventFilter(QObject* o, QEvent* e) override {
-        if (o == widget() && e->type() == QEvent::LayoutRequest) updateGeometry();  // the contents' minimum changed
+        if (o == widget() && e->type() == QEvent::LayoutRequest) {  // the contents' minimum may have changed
+            updateGeometry();
+            fitContents();
+        }
         return QScrollArea::eventFilter(o, e);
+    }
+
+private:
+    QSize contentsMinimum() const { return widget()->minimumSizeHint().expandedTo(widget()->minimumSize()); }
+    // The viewport's width (less the scroll bar when the contents need it) and at least their minimum height.
+    void fitContents() {
+        const QSize room = maximumViewportSize(), min = contentsMinimum();
+        const int w =
+            min.height() > room.height() ? room.width() - verticalScrollBar()->sizeHint().width() : room.width();
+        const QSize size(std::max(w, min.width()), std::max(room.height(), min.height()));
+        if (widget()->size() != size) widget()->resize(size);
     }
 };
 }  // namespace
