@@ -226,6 +226,76 @@ private slots:
         QVERIFY(redPixels(coloured) > 30);
     }
 
+    // Issue 15, item 4: the legend's text has the same size in pixels whatever the view's size, the compact legend
+    // covers a small part of the scene and almost none of the selected path, the title has a band of its own above
+    // the scene's viewport (the cube axes and their labels are clipped to that viewport, so they cannot run under
+    // it) and fits its width, the colour bar lies inside the view beside the legend.
+    void overlayFitsTheViewAtEverySize() {
+        Document doc;
+        openWithDesign(doc);
+        doc.setSelectedPlanner(QStringLiteral("RIP"));
+        doc.setCurrentFault(parseFaultSpec("M4", 8));
+        doc.setCurrentTime(12.77);
+        PathView view(&doc);
+        view.marginCheckBox()->setChecked(true);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        const planning::PlannerRun* rip = doc.selectedPlannerRun();
+        QVERIFY(rip);
+        std::vector<int> fonts;
+        for (const QSize size : {QSize(576, 420), QSize(1000, 760)}) {
+            view.resize(size);
+            QCoreApplication::processEvents();
+            const QImage image = view.grabImage();  // renders: the overlay is laid out for this size
+            QVERIFY(savePicture(image, QStringLiteral("pv-overlay-%1x%2.png").arg(size.width()).arg(size.height())));
+            const PathScene& scene = view.scene();
+            const QRect vp = scene.sceneViewport(), band = scene.titleBand(), title = scene.titleBox(),
+                        legend = scene.legendBox(), bar = scene.colourBarBox();
+            qInfo(
+                "view %dx%d: scene %dx%d, title band %d px (title %dx%d), legend %dx%d at %d,%d (text %d px), "
+                "colour bar %dx%d at %d,%d",
+                image.width(), image.height(), vp.width(), vp.height(), band.height(), title.width(), title.height(),
+                legend.width(), legend.height(), legend.x(), legend.y(), scene.legendFontPx(), bar.width(),
+                bar.height(), bar.x(), bar.y());
+            QCOMPARE(vp.width(), image.width());
+            QCOMPARE(vp.height() + band.height(), image.height());
+            QVERIFY(!band.intersects(vp));
+            QVERIFY2(band.contains(title), "the title fits its band (not clipped at the right either)");
+            fonts.push_back(scene.legendFontPx());
+            QVERIFY(scene.legendFontPx() >= 9 && scene.legendFontPx() <= 16);
+            QVERIFY(vp.contains(legend));
+            const double share = double(legend.width()) * legend.height() / (double(vp.width()) * vp.height());
+            QVERIFY2(share < 0.2, qPrintable(QString("the legend covers %1 of the scene").arg(share)));
+            QVERIFY(scene.marginColoured() && !bar.isEmpty());
+            QVERIFY(vp.contains(bar));
+            QVERIFY(!bar.intersects(legend));
+            int covered = 0;
+            for (const auto& sample : rip->plan.samples) {
+                const Eigen::Vector2d d = scene.toDisplay(sample.flat.q.head<3>());
+                covered += legend.contains(QPoint(int(d.x()), int(d.y())));
+            }
+            QVERIFY2(
+                covered <= int(rip->plan.samples.size()) / 20,
+                qPrintable(
+                    QString("%1 of %2 samples of RIP under the legend").arg(covered).arg(rip->plan.samples.size())));
+        }
+        QCOMPARE(fonts[0], fonts[1]);
+
+        // Compact: the selected plan by name, the others as one entry; "List every plan" names them all.
+        const int plans = static_cast<int>(design_->result.atComparison.size());
+        QVERIFY(view.scene().legendTexts().contains(QStringLiteral("RIP (selected, coloured by margin)")));
+        QVERIFY(view.scene().legendTexts().contains(QStringLiteral("%1 other plans").arg(plans - 1)));
+        QVERIFY(!view.scene().legendTexts().contains(QStringLiteral("RSP")));
+        view.fullLegendCheckBox()->setChecked(true);
+        for (const QString& name : {QStringLiteral("RSP"), QStringLiteral("RCP M1"), QStringLiteral("RCP M1+...+M8")})
+            QVERIFY2(view.scene().legendTexts().contains(name), qPrintable(view.scene().legendTexts().join(" | ")));
+        QCOMPARE(view.scene().legendTexts().size(), 2 + plans + 1);  // waypoints, reference, plans, vehicle
+        const QImage full = view.grabImage();
+        QVERIFY(savePicture(full, "pv-overlay-full-legend.png"));
+        QCOMPARE(view.scene().legendFontPx(), fonts[0]);
+        QVERIFY(view.scene().sceneViewport().contains(view.scene().legendBox()));
+    }
+
     void heatMapClickSelectsPlannerTimeAndFault() {
         Document doc;
         openWithDesign(doc);

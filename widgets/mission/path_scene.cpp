@@ -4,16 +4,20 @@
 #include <vtkBillboardTextActor3D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCommand.h>
+#include <vtkCoordinate.h>
 #include <vtkCubeAxesActor.h>
-#include <vtkCubeSource.h>
-#include <vtkLegendBoxActor.h>
 #include <vtkLookupTable.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
+#include <vtkPolyDataMapper2D.h>
 #include <vtkProperty.h>
+#include <vtkProperty2D.h>
 #include <vtkRegularPolygonSource.h>
+#include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkSphereSource.h>
@@ -92,14 +96,6 @@ vtkSmartPointer<vtkActor> actorOf(vtkPolyData* data) {
     return actor;
 }
 
-vtkSmartPointer<vtkPolyData> legendLine() { return polyline({Eigen::Vector3d(0, 0.5, 0), Eigen::Vector3d(1, 0.5, 0)}); }
-vtkSmartPointer<vtkPolyData> legendSquare() {
-    vtkNew<vtkCubeSource> cube;
-    cube->Update();
-    vtkSmartPointer<vtkPolyData> out = cube->GetOutput();
-    return out;
-}
-
 std::vector<Eigen::Vector3d> pathOf(const PlannerRun& run) {
     std::vector<Eigen::Vector3d> pts;
     if (!run.plan.samples.empty()) {
@@ -136,6 +132,16 @@ std::optional<FlatOutputSample> planStateAt(const PlannerRun& run, double t) {
 
 }  // namespace
 
+// Calls PathScene::layoutOverlay at the start of each render of the scene's renderer (the window's size is known).
+class OverlayLayoutCommand : public vtkCommand {
+public:
+    static OverlayLayoutCommand* New() { return new OverlayLayoutCommand; }
+    void Execute(vtkObject*, unsigned long, void*) override {
+        if (scene) scene->layoutOverlay();
+    }
+    PathScene* scene = nullptr;
+};
+
 QColor PathScene::plannerColour(int index) {
     // Tableau-like, without pure red (red means "fatal" in the margin colouring and the heat map).
     static const QColor palette[] = {QColor(31, 119, 180),  QColor(255, 127, 14), QColor(44, 160, 44),
@@ -157,38 +163,50 @@ PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
     axes_->SetLabelScaling(false, 0, 0, 0);
     renderer_->AddActor(axes_);
 
-    legend_ = vtkSmartPointer<vtkLegendBoxActor>::New();
-    legend_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    legend_->UseBackgroundOn();
-    legend_->SetBackgroundColor(1, 1, 1);
-    legend_->SetBackgroundOpacity(0.85);
-    legend_->BorderOn();
-    legend_->GetEntryTextProperty()->SetColor(0.1, 0.1, 0.1);
-    renderer_->AddViewProp(legend_);
-    legendPin_ = std::make_unique<LegendSizePin>(renderer_, legend_);
+    // The legend: a translucent box, the symbols and one text actor per entry (laid out before each render).
+    auto make2d = [this](vtkSmartPointer<vtkActor2D>& actor) {
+        actor = vtkSmartPointer<vtkActor2D>::New();
+        vtkNew<vtkPolyDataMapper2D> mapper;
+        vtkNew<vtkCoordinate> coordinate;
+        coordinate->SetCoordinateSystemToViewport();
+        mapper->SetTransformCoordinate(coordinate);
+        mapper->SetInputData(vtkSmartPointer<vtkPolyData>::New());
+        actor->SetMapper(mapper);
+        renderer_->AddViewProp(actor);
+    };
+    make2d(legendBackground_);
+    legendBackground_->GetProperty()->SetColor(1, 1, 1);
+    legendBackground_->GetProperty()->SetOpacity(0.85);
+    make2d(legendBorder_);
+    legendBorder_->GetProperty()->SetColor(0.55, 0.55, 0.55);
+    legendBorder_->GetProperty()->SetLineWidth(1);
+    make2d(legendSymbols_);
+    legendSymbols_->GetProperty()->SetLineWidth(3);
 
+    // The title in a band of its own above the scene (same colour as the gradient's top), not interactive.
+    band_ = vtkSmartPointer<vtkRenderer>::New();
+    band_->SetBackground(0.96, 0.97, 0.98);
+    band_->InteractiveOff();
+    if (vtkRenderWindow* window = renderer_->GetRenderWindow()) window->AddRenderer(band_);
     title2d_ = vtkSmartPointer<vtkTextActor>::New();
     title2d_->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
-    title2d_->GetTextProperty()->SetFontSize(15);
+    title2d_->GetTextProperty()->SetFontSize(14);
     title2d_->GetTextProperty()->SetJustificationToLeft();
     title2d_->GetTextProperty()->SetVerticalJustificationToTop();
-    title2d_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    title2d_->GetPositionCoordinate()->SetValue(0.01, 0.985);
-    renderer_->AddViewProp(title2d_);
+    title2d_->GetPositionCoordinate()->SetCoordinateSystemToViewport();
+    band_->AddViewProp(title2d_);
 
     empty2d_ = vtkSmartPointer<vtkTextActor>::New();
     empty2d_->GetTextProperty()->SetColor(0.35, 0.2, 0.1);
-    empty2d_->GetTextProperty()->SetFontSize(15);
+    empty2d_->GetTextProperty()->SetFontSize(13);
     empty2d_->GetTextProperty()->SetJustificationToCentered();
     empty2d_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
     empty2d_->GetPositionCoordinate()->SetValue(0.5, 0.06);
     renderer_->AddViewProp(empty2d_);
 
     colourBar_ = vtkSmartPointer<vtkScalarBarActor>::New();
-    colourBar_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    colourBar_->GetPositionCoordinate()->SetValue(0.84, 0.1);
-    colourBar_->SetWidth(0.14);
-    colourBar_->SetHeight(0.6);
+    colourBar_->GetPositionCoordinate()->SetCoordinateSystemToViewport();
+    colourBar_->GetPosition2Coordinate()->SetCoordinateSystemToViewport();
     colourBar_->SetNumberOfLabels(5);
     colourBar_->SetLabelFormat("%.2f");
     colourBar_->GetTitleTextProperty()->SetColor(0.1, 0.1, 0.1);
@@ -203,14 +221,23 @@ PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
     colourBar_->UnconstrainedFontSizeOn();
     colourBar_->VisibilityOff();
     renderer_->AddViewProp(colourBar_);
+
+    layoutCommand_ = vtkSmartPointer<OverlayLayoutCommand>::New();
+    static_cast<OverlayLayoutCommand*>(layoutCommand_.Get())->scene = this;
+    layoutTag_ = renderer_->AddObserver(vtkCommand::StartEvent, layoutCommand_);
 }
 
 PathScene::~PathScene() {
+    renderer_->RemoveObserver(layoutTag_);
     clear();
-    for (vtkProp* p : {static_cast<vtkProp*>(axes_.Get()), static_cast<vtkProp*>(legend_.Get()),
-                       static_cast<vtkProp*>(title2d_.Get()), static_cast<vtkProp*>(empty2d_.Get()),
-                       static_cast<vtkProp*>(colourBar_.Get())})
+    for (auto& t : legendTexts_) renderer_->RemoveViewProp(t);
+    for (vtkProp* p : {static_cast<vtkProp*>(axes_.Get()), static_cast<vtkProp*>(legendBackground_.Get()),
+                       static_cast<vtkProp*>(legendBorder_.Get()), static_cast<vtkProp*>(legendSymbols_.Get()),
+                       static_cast<vtkProp*>(empty2d_.Get()), static_cast<vtkProp*>(colourBar_.Get())})
         renderer_->RemoveViewProp(p);
+    band_->RemoveViewProp(title2d_);
+    if (vtkRenderWindow* window = band_->GetRenderWindow()) window->RemoveRenderer(band_);
+    renderer_->SetViewport(0, 0, 1, 1);
 }
 
 void PathScene::add(vtkProp* prop, std::vector<vtkSmartPointer<vtkProp>>& list) {
@@ -431,8 +458,9 @@ void PathScene::rebuild(const PathSceneInput& input) {
                 lut->Build();
                 colourBar_->SetLookupTable(lut);
                 // Short lines: the bar sits at the right edge and its title is not clipped there.
-                const std::string title = "margin\n" + run->name + " to " + input.fault.name() + "\n[N, N m]\n" +
-                                          (negScale > 0 ? "< 0: fatal" : "never < 0");
+                // (The plan and the fault are named in the title above.)
+                const std::string title =
+                    std::string("margin\n[N, N m]\n") + (negScale > 0 ? "< 0: fatal" : "never < 0");
                 colourBar_->SetTitle(title.c_str());
             }
         } else {
@@ -476,7 +504,7 @@ void PathScene::rebuild(const PathSceneInput& input) {
             label->SetPosition(end.x(), end.y(), end.z());
             label->SetDisplayOffset(10, -18);
             label->GetTextProperty()->SetColor(0.6, 0.0, 0.0);
-            label->GetTextProperty()->SetFontSize(14);
+            label->GetTextProperty()->SetFontSize(12);
             label->GetTextProperty()->BoldOn();
             add(label, props_);
         }
@@ -490,7 +518,7 @@ void PathScene::rebuild(const PathSceneInput& input) {
     QString title;
     if (!design) {
         title = QStringLiteral("Mission: %1 waypoints").arg(waypointCount_);
-        empty2d_->SetInput("No planner comparison yet: run it in the Planner dock to see the planned paths.");
+        empty2d_->SetInput("No planner comparison yet:\nrun it in the Planner dock\nto see the planned paths.");
         empty2d_->VisibilityOn();
     } else {
         // One short clause a line: a long line ran out of the view at the right.
@@ -624,47 +652,222 @@ void PathScene::buildVehicle(const PathSceneInput& input) {
 }
 
 void PathScene::buildLegend(const PathSceneInput& input) {
-    struct Entry {
-        vtkSmartPointer<vtkPolyData> symbol;
-        std::string text;
-        QColor colour;
-    };
-    std::vector<Entry> entries;
-    entries.push_back({legendSquare(), "waypoints (numbered)", QColor(20, 20, 20)});
-    entries.push_back({legendLine(), referenceLabel_.toStdString(), QColor(100, 100, 100)});
+    std::vector<LegendEntry> entries;
+    entries.push_back({LegendEntry::Square, {QColor(20, 20, 20)}, QStringLiteral("waypoints (numbered)")});
+    entries.push_back({LegendEntry::Line, {QColor(100, 100, 100)}, referenceLabel_});
     const auto* design = input.project ? input.project->design.get() : nullptr;
-    if (design)
+    if (design) {
+        // Compact: the selected plan by name, the others as one entry with their colours (they lie within a few
+        // centimetres of each other at this scale); full: every plan.
+        std::vector<QColor> others;
+        int infeasible = 0;
         for (std::size_t i = 0; i < design->result.atComparison.size(); ++i) {
             const PlannerRun& r = design->result.atComparison[i];
-            std::string text = r.name;
+            const QColor colour = plannerColour(static_cast<int>(i)).darker(115);
+            const QString name = QString::fromStdString(r.name);
+            const bool selected = name == input.selectedPlanner;
+            if (!selected && !input.fullLegend) {
+                others.push_back(colour);
+                infeasible += !r.plan.feasible();
+                continue;
+            }
+            QString text = name;
             // "RCP M1+M2+...+M8" would make the legend half the view wide.
-            if (std::count(text.begin(), text.end(), '+') > 2)
-                text = text.substr(0, text.find('+') + 1) + "..." + text.substr(text.rfind('+'));
-            if (QString::fromStdString(r.name) == input.selectedPlanner)
-                text += marginColoured_ ? "  (selected, coloured by margin)" : "  (selected)";
-            if (!r.plan.feasible()) text += "  infeasible";
-            entries.push_back({legendLine(), text, plannerColour(static_cast<int>(i)).darker(115)});
+            if (text.count(QLatin1Char('+')) > 2)
+                text = text.left(text.indexOf(QLatin1Char('+')) + 1) + QStringLiteral("...") +
+                       text.mid(text.lastIndexOf(QLatin1Char('+')));
+            if (selected)
+                text +=
+                    marginColoured_ ? QStringLiteral(" (selected, coloured by margin)") : QStringLiteral(" (selected)");
+            if (!r.plan.feasible()) text += QStringLiteral(", infeasible");
+            entries.push_back({LegendEntry::Line, {colour}, text});
         }
+        if (!others.empty()) {
+            QString text = input.selectedPlanner.isEmpty() ? QStringLiteral("%1 plans").arg(others.size())
+                                                           : QStringLiteral("%1 other plans").arg(others.size());
+            if (infeasible > 0) text += QStringLiteral(" (%1 infeasible)").arg(infeasible);
+            entries.push_back({LegendEntry::Colours, others, text});
+        }
+    }
     if (input.simulation && simulatedPoints_ > 0)
-        entries.push_back({legendLine(), "simulated flight of " + input.simulation->planner.toStdString() + " (dashed)",
-                           QColor(20, 20, 20)});
-    if (vehiclePosition_) {
-        char text[160];
-        std::snprintf(text, sizeof text, "vehicle x%g, t = %.2f s (rotors: green ok, red failed)", vehicleScale_,
-                      input.time_s);
-        entries.push_back({legendSquare(), text, QColor(30, 110, 45)});
+        entries.push_back({LegendEntry::Dashed,
+                           {QColor(20, 20, 20)},
+                           QStringLiteral("simulated flight of %1").arg(input.simulation->planner)});
+    if (vehiclePosition_)
+        entries.push_back({LegendEntry::Square,
+                           {QColor(30, 110, 45)},
+                           QStringLiteral("vehicle x%1 at t = %2 s (red: failed rotor)")
+                               .arg(vehicleScale_, 0, 'g', 4)
+                               .arg(input.time_s, 0, 'f', 2)});
+
+    for (auto& t : legendTexts_) renderer_->RemoveViewProp(t);
+    legendTexts_.clear();
+    for (const LegendEntry& e : entries) {
+        auto text = vtkSmartPointer<vtkTextActor>::New();
+        const QByteArray utf8 = e.text.toUtf8();
+        text->SetInput(utf8.constData());
+        text->SetTextScaleModeToNone();
+        vtkTextProperty* tp = text->GetTextProperty();
+        tp->SetFontSize(kLegendFontPx);
+        tp->SetColor(0.1, 0.1, 0.1);
+        tp->SetJustificationToLeft();
+        tp->SetVerticalJustificationToCentered();
+        tp->ShadowOff();
+        text->GetPositionCoordinate()->SetCoordinateSystemToViewport();
+        renderer_->AddViewProp(text);
+        legendTexts_.push_back(text);
     }
-    legend_->SetNumberOfEntries(static_cast<int>(entries.size()));
-    for (std::size_t i = 0; i < entries.size(); ++i) {
-        const QColor c = entries[i].colour;
-        double rgb[3] = {c.redF(), c.greenF(), c.blueF()};
-        legend_->SetEntry(static_cast<int>(i), entries[i].symbol, entries[i].text.c_str(), rgb);
+    legendEntries_ = std::move(entries);
+}
+
+void PathScene::layoutOverlay() {
+    vtkRenderWindow* window = renderer_->GetRenderWindow();
+    if (!window) return;
+    const int W = window->GetSize()[0], H = window->GetSize()[1];
+    if (W <= 0 || H <= 0) return;
+    double bb[4] = {0, 0, 0, 0};
+
+    // The title's band: as high as its lines.
+    int bandH = 0, titleW = 0, titleH = 0;
+    if (!title_.isEmpty() && band_->GetRenderWindow()) {
+        title2d_->GetBoundingBox(band_, bb);
+        titleW = static_cast<int>(std::ceil(bb[1] - bb[0]));
+        titleH = static_cast<int>(std::ceil(bb[3] - bb[2]));
+        bandH = std::min(H / 2, titleH + 10);
     }
-    // Height grows with the entries, width with the longest text; top-left under the title.
-    std::size_t longest = 0;
-    for (const auto& e : entries) longest = std::max(longest, e.text.size());
-    // A fixed size in pixels (12 px text), whatever the dock's size; below the title's lines.
-    legendPin_->set(0.01, 0.84, static_cast<int>(entries.size()), static_cast<int>(longest), 12);
+    const double split = 1.0 - static_cast<double>(bandH) / H;
+    band_->SetViewport(0, split, 1, 1);
+    renderer_->SetViewport(0, 0, 1, split);
+    title2d_->GetPositionCoordinate()->SetValue(6, bandH - 5);
+    titleBand_ = QRect(0, H - bandH, W, bandH);
+    titleBox_ = QRect(6, H - 5 - titleH, titleW, titleH);
+    const int sceneH = H - bandH;
+    sceneViewport_ = QRect(0, 0, W, sceneH);
+
+    // The legend at the scene's top-left, in columns when the rows would not fit the height.
+    const int n = static_cast<int>(legendTexts_.size());
+    const int pad = 5, symbolW = 20, gap = 5, rowH = kLegendFontPx + 5;
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> lines, polys;
+    std::vector<QColor> lineColours, polyColours;
+    auto boxData = vtkSmartPointer<vtkPolyData>::New(), borderData = vtkSmartPointer<vtkPolyData>::New();
+    legendBox_ = QRect();
+    legendTextPx_ = 0;
+    if (n > 0) {
+        const int fit = std::max(1, (sceneH - 12 - 2 * pad) / rowH);
+        const int cols = (n + fit - 1) / fit, rows = (n + cols - 1) / cols;
+        std::vector<int> widths(static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i) {
+            legendTexts_[static_cast<std::size_t>(i)]->GetBoundingBox(renderer_, bb);
+            widths[static_cast<std::size_t>(i)] = static_cast<int>(std::ceil(bb[1] - bb[0]));
+            legendTextPx_ = std::max(legendTextPx_, static_cast<int>(std::ceil(bb[3] - bb[2])));
+        }
+        std::vector<int> colX(static_cast<std::size_t>(cols) + 1, 0);
+        for (int c = 0; c < cols; ++c) {
+            int widest = 0;
+            for (int i = c * rows; i < std::min(n, (c + 1) * rows); ++i)
+                widest = std::max(widest, widths[static_cast<std::size_t>(i)]);
+            colX[static_cast<std::size_t>(c) + 1] =
+                colX[static_cast<std::size_t>(c)] + symbolW + gap + widest + 3 * gap;
+        }
+        const int left = 6, top = sceneH - 6;
+        const int boxW = colX.back() - 3 * gap + 2 * pad, boxH = rows * rowH + 2 * pad;
+        legendBox_ = QRect(left, top - boxH, boxW, boxH);
+        auto segment = [&](double x0, double x1, double y, const QColor& c) {
+            const vtkIdType ids[2] = {points->InsertNextPoint(x0, y, 0), points->InsertNextPoint(x1, y, 0)};
+            lines->InsertNextCell(2, ids);
+            lineColours.push_back(c);
+        };
+        for (int i = 0; i < n; ++i) {
+            const LegendEntry& e = legendEntries_[static_cast<std::size_t>(i)];
+            const int c = i / rows, r = i % rows;
+            const double x = left + pad + colX[static_cast<std::size_t>(c)];
+            const double y = top - pad - r * rowH - rowH / 2.0;
+            legendTexts_[static_cast<std::size_t>(i)]->GetPositionCoordinate()->SetValue(x + symbolW + gap, y);
+            switch (e.symbol) {
+                case LegendEntry::Line:
+                    segment(x, x + symbolW, y, e.colours.front());
+                    break;
+                case LegendEntry::Dashed:
+                    for (int k = 0; k < 3; ++k) segment(x + k * 7.5, x + k * 7.5 + 5, y, e.colours.front());
+                    break;
+                case LegendEntry::Colours: {
+                    const double w = static_cast<double>(symbolW) / static_cast<double>(e.colours.size());
+                    for (std::size_t k = 0; k < e.colours.size(); ++k)
+                        segment(x + k * w, x + (k + 1) * w, y, e.colours[k]);
+                    break;
+                }
+                case LegendEntry::Square: {
+                    const double h = kLegendFontPx * 0.35;
+                    const vtkIdType ids[4] = {points->InsertNextPoint(x + symbolW / 2.0 - h, y - h, 0),
+                                              points->InsertNextPoint(x + symbolW / 2.0 + h, y - h, 0),
+                                              points->InsertNextPoint(x + symbolW / 2.0 + h, y + h, 0),
+                                              points->InsertNextPoint(x + symbolW / 2.0 - h, y + h, 0)};
+                    polys->InsertNextCell(4, ids);
+                    polyColours.push_back(e.colours.front());
+                    break;
+                }
+            }
+        }
+        // Box and border.
+        vtkNew<vtkPoints> corners;
+        const double x0 = legendBox_.left(), x1 = legendBox_.left() + boxW, y0 = top - boxH, y1 = top;
+        const vtkIdType c[5] = {corners->InsertNextPoint(x0, y0, 0), corners->InsertNextPoint(x1, y0, 0),
+                                corners->InsertNextPoint(x1, y1, 0), corners->InsertNextPoint(x0, y1, 0), 0};
+        vtkNew<vtkCellArray> quad, outline;
+        quad->InsertNextCell(4, c);
+        outline->InsertNextCell(5, c);
+        boxData->SetPoints(corners);
+        boxData->SetPolys(quad);
+        borderData->SetPoints(corners);
+        borderData->SetLines(outline);
+    }
+    auto symbolData = vtkSmartPointer<vtkPolyData>::New();
+    symbolData->SetPoints(points);
+    symbolData->SetLines(lines);
+    symbolData->SetPolys(polys);
+    vtkNew<vtkUnsignedCharArray> colours;  // cells: the lines first, then the polygons
+    colours->SetNumberOfComponents(3);
+    for (const auto* list : {&lineColours, &polyColours})
+        for (const QColor& q : *list) {
+            const unsigned char rgb[3] = {static_cast<unsigned char>(q.red()), static_cast<unsigned char>(q.green()),
+                                          static_cast<unsigned char>(q.blue())};
+            colours->InsertNextTypedTuple(rgb);
+        }
+    symbolData->GetCellData()->SetScalars(colours);
+    static_cast<vtkPolyDataMapper2D*>(legendSymbols_->GetMapper())->SetInputData(symbolData);
+    static_cast<vtkPolyDataMapper2D*>(legendSymbols_->GetMapper())->SetScalarModeToUseCellData();
+    static_cast<vtkPolyDataMapper2D*>(legendBackground_->GetMapper())->SetInputData(boxData);
+    static_cast<vtkPolyDataMapper2D*>(legendBorder_->GetMapper())->SetInputData(borderData);
+
+    // The colour bar at the scene's right edge, its title's lines short enough for its box.
+    colourBarBox_ = QRect();
+    if (colourBar_->GetVisibility()) {
+        const int boxW = 100, boxH = std::max(60, static_cast<int>(0.62 * sceneH));
+        const int x = W - boxW - 6, y = static_cast<int>(0.08 * sceneH);
+        colourBar_->GetPositionCoordinate()->SetValue(x, y);
+        colourBar_->GetPosition2Coordinate()->SetValue(boxW, boxH);
+        colourBarBox_ = QRect(x, y, boxW, boxH);
+    }
+}
+
+QStringList PathScene::legendTexts() const {
+    QStringList out;
+    for (const LegendEntry& e : legendEntries_) out << e.text;
+    return out;
+}
+int PathScene::legendFontPx() const { return legendTextPx_; }
+QRect PathScene::legendBox() const { return legendBox_; }
+QRect PathScene::titleBox() const { return titleBox_; }
+QRect PathScene::titleBand() const { return titleBand_; }
+QRect PathScene::sceneViewport() const { return sceneViewport_; }
+QRect PathScene::colourBarBox() const { return colourBarBox_; }
+
+Eigen::Vector2d PathScene::toDisplay(const Eigen::Vector3d& p) const {
+    renderer_->SetWorldPoint(p.x(), p.y(), p.z(), 1.0);
+    renderer_->WorldToDisplay();
+    const double* d = renderer_->GetDisplayPoint();
+    return Eigen::Vector2d(d[0], d[1]);
 }
 
 void PathScene::resetCamera() {
@@ -675,9 +878,9 @@ void PathScene::resetCamera() {
     camera->SetPosition(cx - 1.0, cy - 1.6, cz + 0.9);
     camera->SetViewUp(0, 0, 1);
     renderer_->ResetCamera(bounds_);
-    // Leave the top-left corner to the title and the legend: the scene a little smaller, right of and below centre.
-    // (The x axis flies along the top edge: the scene low enough that its labels stay clear of the title.)
-    camera->SetWindowCenter(-0.14, 0.16);  // > 0 moves the scene down
+    // Leave the top-left corner to the legend: the scene a little smaller, right of centre. (The title has a band of
+    // its own above the scene's viewport.)
+    camera->SetWindowCenter(-0.2, 0.04);  // > 0 moves the scene down
     camera->Zoom(0.8);
     renderer_->ResetCameraClippingRange();
 }

@@ -7,7 +7,9 @@
 #include <vtkSmartPointer.h>
 #include <Eigen/Core>
 #include <QColor>
+#include <QRect>
 #include <QString>
+#include <QStringList>
 #include <map>
 #include <memory>
 #include <optional>
@@ -19,16 +21,15 @@
 class vtkActor;
 class vtkActor2D;
 class vtkBillboardTextActor3D;
+class vtkCommand;
 class vtkCubeAxesActor;
-class vtkLegendBoxActor;
+class vtkPolyData;
 class vtkProp;
 class vtkRenderer;
 class vtkScalarBarActor;
 class vtkTextActor;
 
 namespace mavrisk::widgets {
-
-class LegendSizePin;
 
 struct SimulationRun;
 
@@ -42,6 +43,8 @@ struct PathSceneInput {
     bool colourByMargin = false;  // the selected path coloured by its signed distance to `fault`'s set
     // The airframe is drawn this many times its size; 0: a round factor that makes it about 8 % of the scene.
     double vehicleScale = 0;
+    // The legend names every plan; otherwise (compact) the selected one and "N other plans".
+    bool fullLegend = false;
 };
 
 class PathScene {
@@ -77,6 +80,20 @@ public:
     // Largest distance [m] between two planners' paths at the same sample (they overlap at this scale when small).
     double pathSpread_m() const { return pathSpread_m_; }
 
+    // --- The 2D overlay as last drawn, in the render window's pixels (VTK display coordinates, y up) ---
+    // The title has a band of its own above the 3D scene's viewport, so the cube axes (clipped to that
+    // viewport) never run under it; the legend and the colour bar sit inside the scene's viewport.
+    static constexpr int kLegendFontPx = 11;  // whatever the view's size
+    QStringList legendTexts() const;
+    int legendFontPx() const;  // the font size the legend's texts are drawn with
+    QRect legendBox() const;   // empty: no legend
+    QRect titleBox() const;    // the title's text
+    QRect titleBand() const;   // the title's viewport
+    QRect sceneViewport() const;
+    QRect colourBarBox() const;  // bar, labels and title (empty when hidden)
+    // A point of the scene projected to display coordinates (x, y up).
+    Eigen::Vector2d toDisplay(const Eigen::Vector3d& p) const;
+
     static QColor healthyRotorColour() { return QColor(46, 160, 67); }
     static QColor failedRotorColour() { return QColor(215, 40, 40); }
     static QColor weakenedRotorColour() { return QColor(235, 160, 20); }
@@ -88,12 +105,26 @@ private:
     void buildVehicle(const PathSceneInput& input);
     void buildLegend(const PathSceneInput& input);
     void add(vtkProp* prop, std::vector<vtkSmartPointer<vtkProp>>& list);
+    // Before each render: the title band's height, the legend's rows and columns, the colour bar at the right.
+    void layoutOverlay();
+    friend class OverlayLayoutCommand;
 
     vtkRenderer* renderer_;
     std::vector<vtkSmartPointer<vtkProp>> props_, vehicleProps_;
     vtkSmartPointer<vtkCubeAxesActor> axes_;
-    vtkSmartPointer<vtkLegendBoxActor> legend_;
-    std::unique_ptr<LegendSizePin> legendPin_;
+    vtkSmartPointer<vtkRenderer> band_;  // the title's viewport, above the scene's
+    vtkSmartPointer<vtkCommand> layoutCommand_;
+    unsigned long layoutTag_ = 0;
+    struct LegendEntry {
+        enum Symbol { Line, Dashed, Square, Colours } symbol;
+        std::vector<QColor> colours;  // one; several for Colours (a line in segments)
+        QString text;
+    };
+    std::vector<LegendEntry> legendEntries_;
+    std::vector<vtkSmartPointer<vtkTextActor>> legendTexts_;
+    vtkSmartPointer<vtkActor2D> legendSymbols_, legendBackground_, legendBorder_;
+    QRect legendBox_, titleBox_, titleBand_, sceneViewport_, colourBarBox_;
+    int legendTextPx_ = 0;
     vtkSmartPointer<vtkTextActor> title2d_, empty2d_;
     vtkSmartPointer<vtkScalarBarActor> colourBar_;
 

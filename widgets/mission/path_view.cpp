@@ -84,6 +84,7 @@ QImage renderPathPicture(const Project& project, const PathPictureOptions& optio
         input.showVehicle = options.time.has_value();
         input.time_s = options.time.value_or(0);
         input.colourByMargin = options.colourByMargin;
+        input.fullLegend = options.fullLegend;
         scene.rebuild(input);
         scene.resetCamera();
         window->Render();
@@ -122,11 +123,17 @@ PathView::PathView(Document* document, QWidget* parent) : QWidget(parent), docum
     auto* reset = new QPushButton(tr("Reset view"));
     reset->setToolTip(tr("Fit every path in view, isometric"));
     bar->addWidget(reset);
-    marginBox_ = new QCheckBox(tr("Colour by margin to the current fault"));
+    marginBox_ = new QCheckBox(tr("Colour by margin"));
     marginBox_->setToolTip(
         tr("Colour the selected planner's path by the signed distance [N, N m] of each sample's wrench to the "
            "current fault's admissible set: red where that fault would be fatal at that moment"));
     bar->addWidget(marginBox_);
+    legendBox_ = new QCheckBox(tr("Legend: all plans"));
+    legendBox_->setObjectName(QStringLiteral("pathLegendFull"));
+    legendBox_->setToolTip(
+        tr("Name every compared plan in the legend (otherwise the selected plan by name, the "
+           "others as one entry with their colours)"));
+    bar->addWidget(legendBox_);
     status_ = new QLabel;
     status_->setWordWrap(true);
     bar->addWidget(status_, 1);
@@ -158,6 +165,7 @@ PathView::PathView(Document* document, QWidget* parent) : QWidget(parent), docum
 
     connect(reset, &QPushButton::clicked, this, &PathView::resetCamera);
     connect(marginBox_, &QCheckBox::toggled, this, &PathView::rebuild);
+    connect(legendBox_, &QCheckBox::toggled, this, &PathView::rebuild);
     connect(slider_, &QSlider::valueChanged, this, [this](int v) {
         if (syncing_) return;
         document_->setCurrentTime(v * kSliderResolution_s);
@@ -177,7 +185,7 @@ PathView::PathView(Document* document, QWidget* parent) : QWidget(parent), docum
 PathView::~PathView() { scene_.reset(); }
 
 namespace {
-PathSceneInput inputOf(const Document& document, bool colourByMargin) {
+PathSceneInput inputOf(const Document& document, bool colourByMargin, bool fullLegend) {
     PathSceneInput input;
     input.project = &document.project();
     input.simulation = document.simulation().get();
@@ -185,6 +193,7 @@ PathSceneInput inputOf(const Document& document, bool colourByMargin) {
     input.selectedPlanner = document.selectedPlanner();
     input.time_s = document.currentTime();
     input.colourByMargin = colourByMargin;
+    input.fullLegend = fullLegend;
     return input;
 }
 }  // namespace
@@ -207,7 +216,7 @@ void PathView::syncSlider() {
 }
 
 void PathView::rebuild() {
-    const PathSceneInput input = inputOf(*document_, marginBox_->isChecked());
+    const PathSceneInput input = inputOf(*document_, marginBox_->isChecked(), legendBox_->isChecked());
     scene_->rebuild(input);
     syncSlider();
     if (!cameraInitialised_) {
@@ -238,7 +247,7 @@ void PathView::rebuild() {
 }
 
 void PathView::updateVehicle() {
-    scene_->updateVehicle(inputOf(*document_, marginBox_->isChecked()));
+    scene_->updateVehicle(inputOf(*document_, marginBox_->isChecked(), legendBox_->isChecked()));
     view_->update();
 }
 

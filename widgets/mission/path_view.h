@@ -37,6 +37,7 @@ struct PathPictureOptions {
     QString planner;             // emphasised; empty: none
     std::optional<double> time;  // vehicle on `planner` at this time [s]; none: no vehicle
     bool colourByMargin = false;
+    bool fullLegend = false;  // the legend names every plan
 };
 QImage renderPathPicture(const Project& project, const PathPictureOptions& options, const QSize& size);
 
@@ -49,6 +50,7 @@ public:
     VtkView* vtkView() const { return view_; }
     QSlider* timeSlider() const { return slider_; }
     QCheckBox* marginCheckBox() const { return marginBox_; }
+    QCheckBox* fullLegendCheckBox() const { return legendBox_; }
     QImage grabImage();
     void resetCamera();
 
@@ -72,6 +74,7 @@ private:
     QSlider* slider_;
     QLabel* timeLabel_;
     QCheckBox* marginBox_;
+    QCheckBox* legendBox_;
     QLabel* status_;
     bool syncing_ = false;
     bool cameraInitialised_ = false;
