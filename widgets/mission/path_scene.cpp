@@ -161,6 +161,8 @@ PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
     axes_->SetYTitle("y [m]");
     axes_->SetZTitle("z [m]");
     axes_->SetLabelScaling(false, 0, 0, 0);
+    // Smaller tick labels than the set view's: the path's box is narrow on screen and 0 ... 50 ran together.
+    axes_->SetScreenSize(8);
     renderer_->AddActor(axes_);
 
     // The legend: a translucent box, the symbols and one text actor per entry (laid out before each render).
@@ -880,7 +882,7 @@ void PathScene::resetCamera() {
     renderer_->ResetCamera(bounds_);
     // Leave the top-left corner to the legend: the scene a little smaller, right of centre. (The title has a band of
     // its own above the scene's viewport.)
-    camera->SetWindowCenter(-0.2, 0.04);  // > 0 moves the scene down
+    camera->SetWindowCenter(-0.27, 0.06);  // > 0 moves the scene down
     camera->Zoom(0.8);
     renderer_->ResetCameraClippingRange();
 }
