@@ -187,6 +187,7 @@ private slots:
         // The layout is applied once the window has its size.
         QTRY_VERIFY(allColumnsShown(w.findChild<RotorEditor*>()->table()));
         QTRY_VERIFY(allColumnsShown(w.findChild<FaultMatrixView*>()->table()));
+        QVERIFY(savePicture(w.grab(), "main-window-1280x800-design.png"));
         w.showMissionLayout();
         auto* run = w.findChild<QPushButton*>("runComparison");
         QVERIFY(run);
