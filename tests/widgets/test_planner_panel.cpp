@@ -406,7 +406,7 @@ private slots:
         const std::vector<planning::WrenchModelRow> rows = planning::compareWrenchModels(lin, exact);
         QTableWidget* t = panel.table(PlannerPanel::WrenchModels);
         QCOMPARE(t->rowCount(), static_cast<int>(rows.size()));
-        QCOMPARE(t->columnCount(), 8);
+        QCOMPARE(t->columnCount(), 7);
         QVERIFY(rows.size() >= 3);  // RIP, RCP M1, RSP, RSP*
         bool anyCost = false;
         for (int i = 0; i < t->rowCount(); ++i) {
@@ -428,9 +428,8 @@ private slots:
             }
             QCOMPARE(t->item(i, 4)->data(Qt::UserRole).toDouble(), r.linearisedPlanOnLinearised);
             QCOMPARE(t->item(i, 5)->data(Qt::UserRole).toDouble(), r.linearisedPlanOnExact);
-            QCOMPARE(t->item(i, 6)->data(Qt::UserRole).toDouble(), r.exactPlanOnLinearised);
-            QCOMPARE(t->item(i, 7)->data(Qt::UserRole).toDouble(), r.exactPlanOnExact);
-            QCOMPARE(t->item(i, 7)->text(), fmt(r.exactPlanOnExact, "%.3f"));
+            QCOMPARE(t->item(i, 6)->data(Qt::UserRole).toDouble(), r.exactPlanOnExact);
+            QCOMPARE(t->item(i, 6)->text(), fmt(r.exactPlanOnExact, "%.3f"));
             // Independent of the table: the rows are the planners' own worst margins.
             const planning::PlannerRun* l = planning::findComparisonRun(lin, r.name);
             const planning::PlannerRun* e = planning::findComparisonRun(exact, r.name);
@@ -443,7 +442,7 @@ private slots:
         const auto rcp = std::find_if(rows.begin(), rows.end(), [](const auto& r) { return r.name == "RCP M1"; });
         QVERIFY(rcp != rows.end());
         QVERIFY2(rcp->exactPlanOnExact >= -1e-6, qPrintable(QString::number(rcp->exactPlanOnExact)));
-        QVERIFY(panel.caption(PlannerPanel::WrenchModels).contains("uses the linearised model"));
+        QVERIFY(panel.caption(PlannerPanel::WrenchModels).contains("the project uses the linearised model"));
         panel.showTable(PlannerPanel::WrenchModels);
         panel.resize(1100, 700);
         QVERIFY(savePicture(panel.grab(), "planner_panel_wrench_models.png"));

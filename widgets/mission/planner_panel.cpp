@@ -895,11 +895,14 @@ void PlannerPanel::fillWrenchModelTable() {
         captions_[WrenchModels]->setText(QString::fromStdString(e.what()));
         return;
     }
-    t->setColumnCount(8);
+    // The exact plan's margin on the linearised wrench is in the JSON (wrench_model_comparison), not
+    // here: the three margins shown are the paper's readiness, what it is on the wrench the vehicle
+    // needs, and the flight-ready plan's.
+    t->setColumnCount(7);
     t->setHorizontalHeaderLabels({tr("planner"), tr("T_min\nlinearised [s]"), tr("T_min\nexact [s]"),
-                                  tr("cost of flight-\nreadiness [s]"), tr("linearised plan:\nmargin lin. [N, N m]"),
-                                  tr("linearised plan:\nmargin exact [N, N m]"),
-                                  tr("exact plan:\nmargin lin. [N, N m]"), tr("exact plan:\nmargin exact [N, N m]")});
+                                  tr("cost of flight-\nreadiness [s]"), tr("linearised plan,\nlin. wrench\n[N, N m]"),
+                                  tr("linearised plan,\nexact wrench\n[N, N m]"),
+                                  tr("exact plan,\nexact wrench\n[N, N m]")});
     t->setRowCount(static_cast<int>(rows.size()));
     auto tcell = [](const std::optional<double>& v) { return v ? number(*v, "%.2f") : cell(QStringLiteral("–")); };
     auto margin = [](double v, bool present) {
@@ -915,29 +918,31 @@ void PlannerPanel::fillWrenchModelTable() {
         t->setItem(i, 2, tcell(r.tMinExact_s));
         if (r.tMinLinearised_s && r.tMinExact_s) {
             const double cost = *r.tMinExact_s - *r.tMinLinearised_s;
-            QTableWidgetItem* item =
-                cell(QStringLiteral("%1 (%2 %)")
-                         .arg(QString::fromStdString(fmt(cost, "%+.2f")))
-                         .arg(QString::fromStdString(fmt(100 * cost / *r.tMinLinearised_s, "%+.1f"))),
-                     cost);
-            t->setItem(i, 3, item);
+            t->setItem(i, 3,
+                       cell(QStringLiteral("%1 (%2 %)")
+                                .arg(QString::fromStdString(fmt(cost, "%+.2f")))
+                                .arg(QString::fromStdString(fmt(100 * cost / *r.tMinLinearised_s, "%+.1f"))),
+                            cost));
         } else {
             t->setItem(i, 3, cell(QStringLiteral("–")));
         }
         t->setItem(i, 4, margin(r.linearisedPlanOnLinearised, r.inLinearised));
         t->setItem(i, 5, margin(r.linearisedPlanOnExact, r.inLinearised));
-        t->setItem(i, 6, margin(r.exactPlanOnLinearised, r.inExact));
-        t->setItem(i, 7, margin(r.exactPlanOnExact, r.inExact));
+        t->setItem(i, 6, margin(r.exactPlanOnExact, r.inExact));
     }
     captions_[WrenchModels]->setText(
-        tr("Each planner designed on the linearised wrench (the paper's readiness; compared at %1 s) and on the exact "
-           "wrench (flight-ready; compared at %2 s). This project uses the %3 model; its result is the stored one. "
-           "Cost: T_min exact − T_min linearised. Margin: the smallest readiness margin of that design's plan over "
-           "the samples and modes of interest, on the linearised and on the exact wrench (red, below -1e-6: "
-           "outside a fault's admissible set at some moment; an uncoloured -0.000 is on its boundary).")
+        tr("Each planner designed on the linearised wrench (the paper's; compared at %1 s) and on the exact wrench "
+           "(flight-ready; at %2 s); the project uses the %3 model. Cost: T_min exact − T_min linearised. Margin: the "
+           "plan's smallest readiness margin over samples and modes; red below -1e-6 (outside a fault's set).")
             .arg(lin.comparisonTime_s, 0, 'f', 2)
             .arg(exact.comparisonTime_s, 0, 'f', 2)
             .arg(QLatin1String(planning::wrenchModelName(own.wrenchModel))));
+    captions_[WrenchModels]->setToolTip(
+        tr("T_min: the searched minimum time on each model ('–': not searched, e.g. RSP*, or none found). Margin: "
+           "the smallest signed distance [N, N m] of the plan's wrench to the admissible sets of the modes of "
+           "interest over its samples, at its own design's comparison time, on the linearised wrench "
+           "m (g + z''), J [phi'', theta'', psi''] or the exact one m |a + g e_z|, J omega' + omega x J omega. An "
+           "uncoloured -0.000 is on a set's boundary within the 1e-6 tolerance."));
 }
 
 void PlannerPanel::selectPlannerRow(const QString& name) {
