@@ -110,7 +110,7 @@ private slots:
             QCOMPARE(back.airframe.name, a.name);
             ++projects;
         }
-        QCOMPARE(projects, 6);  // the six bundled projects
+        QCOMPARE(projects, 7);  // the seven bundled projects
     }
 
     void unequalRotorsUseThrottleFactors() {

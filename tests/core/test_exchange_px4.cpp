@@ -111,7 +111,7 @@ private slots:
             }
             ++projects;
         }
-        QCOMPARE(projects, 6);  // the six bundled projects
+        QCOMPARE(projects, 7);  // the seven bundled projects
     }
 
     void aNameOnSeveralLinesStaysInItsComment() {

@@ -130,7 +130,7 @@ private slots:
             if (QTest::currentTestFailed()) return;
             ++projects;
         }
-        QCOMPARE(projects, 6);  // the six bundled projects
+        QCOMPARE(projects, 7);  // the seven bundled projects
     }
 
     void cantedFrameWithAnEscapedName() {
