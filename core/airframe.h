@@ -21,6 +21,7 @@ struct Rotor {
     double dragCoefficient = 0;    // d [N m s^2/rad^2]
     double omegaMax_radps = 0;     // speed limit [rad/s]
     double capacity = 1;           // theta in [0, 1]; 1 healthy, 0 failed
+    bool operator==(const Rotor&) const = default;
 };
 
 constexpr int kMaxRotors = 24;
@@ -52,6 +53,7 @@ struct Airframe {
     double hoverThrust_N() const { return mass_kg * gravity_mps2; }
     Eigen::VectorXd capacities() const;
     Eigen::VectorXd omegaMaxSquared() const;  // upper bounds of Omega_s [rad^2/s^2]
+    bool operator==(const Airframe&) const = default;
 };
 
 // Throws ValidationError naming the field ("rotors[3].omega_max") when the airframe is unusable:

@@ -32,6 +32,7 @@ struct VivianiCurveParams {
     double baseHeight_m = 3.0;  // z0
     double yaw_rad = 0.0;       // psi0
     double duration_s = 20.0;
+    bool operator==(const VivianiCurveParams&) const = default;
 };
 
 std::unique_ptr<Trajectory> makeVivianiTrajectory(const VivianiCurveParams& params);

@@ -381,7 +381,7 @@ std::vector<FaultCase> chooseSetFaults(const Project& project, const FaultTable&
     auto add = [&](const FaultCase& f) {
         if (f.order() == 0 || static_cast<int>(out.size()) >= kMaxSetFaults) return;
         for (const FaultCase& e : out)
-            if (sameFault(e, f)) return;
+            if (e == f) return;
         out.push_back(f);
     };
     const HoverAnalysis* worst = nullptr;
@@ -1012,7 +1012,8 @@ void campaignSection(Builder& b, const Project& project) {
 // ---------------------------------------------------------------------------------------------
 // 8 Paper comparison
 
-bool sameAsPreset(const Airframe& a, const Airframe& p) {
+// Near, not equal: a file's positions are decimals where the preset's come from cos/sin.
+bool matchesPreset(const Airframe& a, const Airframe& p) {
     auto close = [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max({1.0, std::abs(x), std::abs(y)}); };
     if (a.rotorCount() != p.rotorCount() || !close(a.mass_kg, p.mass_kg) || !close(a.gravity_mps2, p.gravity_mps2))
         return false;
@@ -1036,7 +1037,7 @@ void paperSection(Builder& b, const Airframe& a) {
     QStringList ids;
     for (const Preset& p : paperPresets()) {
         ids << QString::fromStdString(p.id);
-        if (!match && sameAsPreset(a, makeSymmetricAirframe(p.spec))) match = &p;
+        if (!match && matchesPreset(a, makeSymmetricAirframe(p.spec))) match = &p;
     }
     if (!match) {
         b.content.summary << QStringLiteral("<b>Paper:</b> not one of the paper's airframes.");

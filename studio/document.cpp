@@ -13,28 +13,6 @@
 
 namespace mavrisk::widgets {
 
-bool sameAirframe(const Airframe& a, const Airframe& b) {
-    if (a.name != b.name || a.mass_kg != b.mass_kg || a.gravity_mps2 != b.gravity_mps2 ||
-        a.inertia_kgm2 != b.inertia_kgm2 || a.rotorInertia_kgm2 != b.rotorInertia_kgm2 ||
-        a.rotors.size() != b.rotors.size())
-        return false;
-    for (std::size_t i = 0; i < a.rotors.size(); ++i) {
-        const Rotor &r = a.rotors[i], &s = b.rotors[i];
-        if (r.position_m != s.position_m || r.axis != s.axis || r.spin != s.spin ||
-            r.thrustCoefficient != s.thrustCoefficient || r.dragCoefficient != s.dragCoefficient ||
-            r.omegaMax_radps != s.omegaMax_radps || r.capacity != s.capacity)
-            return false;
-    }
-    return true;
-}
-
-bool sameFault(const FaultCase& a, const FaultCase& b) {
-    if (a.faults.size() != b.faults.size()) return false;
-    for (std::size_t i = 0; i < a.faults.size(); ++i)
-        if (a.faults[i].rotor != b.faults[i].rotor || a.faults[i].capacity != b.faults[i].capacity) return false;
-    return true;
-}
-
 Document::Document(QObject* parent)
     : QObject(parent),
       tableJob_(new BackgroundJob<std::shared_ptr<const FaultTableResult>>(this)),
@@ -108,6 +86,7 @@ void Document::replaceProject(const Project& project, const QString& path) {
     emit currentFaultChanged();
     emit missionChanged();
     emit plannerSettingsChanged();
+    emit simulationSettingsChanged();
     emit designChanged();
     emit wrenchModelChanged();
     emit campaignChanged();
@@ -119,25 +98,22 @@ void Document::replaceProject(const Project& project, const QString& path) {
     scheduleSections();
 }
 
-namespace {
-nlohmann::json missionJson(const Project& p) { return p.mission ? planning::missionToJson(*p.mission) : nullptr; }
-nlohmann::json plannerJson(const Project& p) { return p.planner ? planning::plannerToJson(*p.planner) : nullptr; }
-}  // namespace
-
 void Document::applyProjectState(const Project& state) {
     const bool rotorCountChanged = state.airframe.rotors.size() != project_.airframe.rotors.size();
     // The fault table and the sections depend on the airframe only: a mission, planner or result
     // edit does not re-run them.
-    const bool airframeDiffers = !sameAirframe(state.airframe, project_.airframe);
-    const bool missionDiffers = missionJson(state) != missionJson(project_);
-    const bool plannerDiffers = plannerJson(state) != plannerJson(project_);
+    const bool airframeDiffers = state.airframe != project_.airframe;
+    const bool missionDiffers = state.mission != project_.mission;
+    const bool plannerDiffers = state.planner != project_.planner;
     const bool designDiffers = state.design != project_.design;
     const bool wrenchDiffers = projectWrenchModel(state) != projectWrenchModel(project_);
     const bool campaignDiffers = state.campaign != project_.campaign;
+    const bool simulationDiffers = state.simulation != project_.simulation;
     project_ = state;
     emit projectChanged();
     if (missionDiffers) emit missionChanged();
     if (plannerDiffers) emit plannerSettingsChanged();
+    if (simulationDiffers) emit simulationSettingsChanged();
     if (designDiffers) {
         emit designChanged();
         // Keep the selection when the new result has the same planner, else pick its first.
@@ -173,6 +149,7 @@ QString Document::push(const Project& after, const QString& text, int mergeKey) 
             planning::validatePlannerSettings(after.planner->settings);
             (void)planning::plannerModes(*after.planner, after.airframe.rotorCount(), "planner");
         }
+        if (after.simulation) sim::validateSimulationSettings(after.simulation->settings, after.airframe.rotorCount());
     } catch (const Error& e) {
         const QString message = humanMessage(e);
         emit editRejected(message);
@@ -264,6 +241,13 @@ QString Document::editPlanner(const planning::PlannerBlock& planner, const QStri
     return push(p, text.isEmpty() ? tr("Edit planner settings") : text);
 }
 
+QString Document::editSimulation(const sim::SimulationSetup& simulation, const QString& text) {
+    if (project_.simulation == simulation) return {};
+    Project p = project_;
+    p.simulation = simulation;
+    return push(p, text.isEmpty() ? tr("Edit simulation settings") : text);
+}
+
 QString Document::setDesign(std::shared_ptr<const planning::StoredDesign> design, const QString& text) {
     Project p = project_;
     p.design = std::move(design);
@@ -339,7 +323,7 @@ void Document::setMaxFaultOrder(int order) {
 }
 
 void Document::setCurrentFault(const FaultCase& fault) {
-    if (sameFault(fault, currentFault_)) return;
+    if (fault == currentFault_) return;
     currentFault_ = fault;
     emit currentFaultChanged();
     scheduleSections();
@@ -352,9 +336,9 @@ bool Document::isRotorFailedInCurrentFault(int rotor) const {
 
 bool Document::analysisIsCurrent() const {
     return faultTable_ && sections_ && !tableJob_->isBusy() && !sectionJob_->isBusy() &&
-           sameAirframe(faultTable_->airframe, airframe()) && faultTable_->maxOrder == maxFaultOrder_ &&
+           faultTable_->airframe == airframe() && faultTable_->maxOrder == maxFaultOrder_ &&
            faultTable_->wrench == wrenchModel() && sections_->wrench == wrenchModel() &&
-           sameAirframe(sections_->airframe, airframe()) && sameFault(sections_->fault, currentFault_);
+           sections_->airframe == airframe() && sections_->fault == currentFault_;
 }
 
 void Document::scheduleFaultTable() {

@@ -45,7 +45,8 @@ struct SectionResult {
     HoverAnalysis hover;  // the current fault's class, margin and weak directions
 };
 
-// A closed-loop flight of one planner's plan (not saved with the project).
+// A closed-loop flight of one planner's plan (its result is not saved with the project; the
+// settings and fault events it was flown with are, in the simulation block).
 struct SimulationRun {
     QString planner;  // the planner run whose plan was flown ("RIP", "RCP M1", ...)
     std::vector<sim::FaultEvent> faults;
@@ -89,6 +90,9 @@ public:
     // Mission and planner blocks (validated: mission.waypoints[2].q[1] ... in the message).
     QString editMission(const planning::MissionBlock& mission, const QString& text);
     QString editPlanner(const planning::PlannerBlock& planner, const QString& text);
+    // The simulation block: the Simulation dock's controller settings and fault events (saved with
+    // the project, flown by `mavrisk simulate --plan` too). Validated like the file's block.
+    QString editSimulation(const sim::SimulationSetup& simulation, const QString& text);
     // The planner comparison is part of the project: storing or clearing it is undoable.
     QString setDesign(std::shared_ptr<const planning::StoredDesign> design, const QString& text);
     QString clearDesign();
@@ -143,11 +147,12 @@ signals:
     void filePathChanged();
     void modifiedChanged(bool modified);
     void currentFaultChanged();
-    void missionChanged();          // the mission block changed (edit, undo, open)
-    void plannerSettingsChanged();  // the planner block changed
-    void designChanged();           // the stored planner comparison was set, cleared or restored
-    void wrenchModelChanged();      // the analysis block's wrench model changed (edit, undo, open)
-    void campaignChanged();         // the stored fault campaign was set, cleared or restored
+    void missionChanged();             // the mission block changed (edit, undo, open)
+    void plannerSettingsChanged();     // the planner block changed
+    void simulationSettingsChanged();  // the simulation block changed
+    void designChanged();              // the stored planner comparison was set, cleared or restored
+    void wrenchModelChanged();         // the analysis block's wrench model changed (edit, undo, open)
+    void campaignChanged();            // the stored fault campaign was set, cleared or restored
     void currentTimeChanged(double t_s);
     void selectedPlannerChanged(const QString& name);
     void simulationChanged();
@@ -182,9 +187,5 @@ private:
     BackgroundJob<std::shared_ptr<const FaultTableResult>>* tableJob_;
     BackgroundJob<std::shared_ptr<const SectionResult>>* sectionJob_;
 };
-
-// Equality of airframes field by field (exact: undo must restore bit for bit).
-bool sameAirframe(const Airframe& a, const Airframe& b);
-bool sameFault(const FaultCase& a, const FaultCase& b);
 
 }  // namespace mavrisk::widgets

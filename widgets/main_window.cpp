@@ -526,7 +526,7 @@ void MainWindow::updateStatus() {
     const FaultCase& fault = document_->currentFault();
     if (const auto& t = document_->faultTable())
         for (const HoverAnalysis& h : t->table.cases)
-            if (sameFault(h.fault, fault)) {
+            if (h.fault == fault) {
                 text += tr(" · %1: %2, margin %3")
                             .arg(faultCaseName(fault, document_->airframe()),
                                  QString::fromLatin1(hoverClassName(h.hoverClass)))

@@ -24,6 +24,7 @@ struct Waypoint {
     Eigen::Vector4d q = Eigen::Vector4d::Zero();  // [x, y, z, psi] [m, m, m, rad]
     double weight = 1.0;                          // alpha_i in [0, 1] (eq. 47)
     std::optional<double> time_s;                 // on the mission's nominal duration; scaled with T
+    bool operator==(const Waypoint&) const = default;
 };
 
 struct MissionBounds {
@@ -31,6 +32,7 @@ struct MissionBounds {
     Eigen::Vector4d qMin = Eigen::Vector4d::Constant(-inf), qMax = Eigen::Vector4d::Constant(inf);
     Eigen::Vector4d qdotMin = Eigen::Vector4d::Constant(-inf), qdotMax = Eigen::Vector4d::Constant(inf);
     Eigen::Vector4d qddotMin = Eigen::Vector4d::Constant(-inf), qddotMax = Eigen::Vector4d::Constant(inf);
+    bool operator==(const MissionBounds&) const = default;
 };
 
 struct Mission {
@@ -39,6 +41,7 @@ struct Mission {
     // Nominal mission time [s]: the time of a plan when none is asked for, and the time base of
     // explicit waypoint times (which scale with the planned time T as t_i * T / duration).
     std::optional<double> duration_s;
+    bool operator==(const Mission&) const = default;
 };
 
 // Throws ValidationError ("mission.waypoints[3].q[2]: ...") for fewer than 2 waypoints, NaN/inf,
@@ -58,6 +61,7 @@ struct VivianiMissionSettings {
     VivianiCurveParams curve{23.5, 50.0, 0.0, 20.0};
     int waypointCount = 21;
     bool uniformInArcLength = true;  // false: uniform in the curve parameter s
+    bool operator==(const VivianiMissionSettings&) const = default;
 };
 Mission makeVivianiMission(const VivianiMissionSettings& settings = {});
 

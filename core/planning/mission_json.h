@@ -14,6 +14,7 @@ namespace mavrisk::planning {
 struct MissionBlock {
     Mission mission;                                  // the waypoints in use (generated or given)
     std::optional<VivianiMissionSettings> generator;  // set: `mission` was generated from it
+    bool operator==(const MissionBlock&) const = default;
 };
 
 struct PlannerBlock {
@@ -22,6 +23,7 @@ struct PlannerBlock {
     std::vector<double> rotorFailureProbability;  // optional, one per rotor
     double minimumModeProbability = 0;
     int rspStarMaxRounds = 10;
+    bool operator==(const PlannerBlock&) const = default;
 };
 
 MissionBlock missionFromJson(const nlohmann::json& j, const std::string& path = "mission");

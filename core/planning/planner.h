@@ -34,6 +34,7 @@ struct TimeSearchSettings {
     double max_s = 120.0;       // longest time tried; no acceptable plan up to it: t_min = none
     double tolerance_s = 0.05;  // bisection: final bracket width
     double step_s = 1.0;        // grid: T = min, min + step, ... (the paper's "decrease the time")
+    bool operator==(const TimeSearchSettings&) const = default;
 };
 
 // Sequential convex programming for the exact wrench model (scp.cpp).
@@ -45,6 +46,7 @@ struct ScpSettings {
     // Stop when every imposed inequality holds on the exact wrench (violation_tolerance) and the
     // objective changed by less than this, relative to 1 + |objective|.
     double objectiveTolerance = 1e-6;
+    bool operator==(const ScpSettings&) const = default;
 };
 
 struct PlannerSettings {
@@ -71,6 +73,7 @@ struct PlannerSettings {
     ScpSettings scp;
     TimeSearchSettings timeSearch;
     QpSettings qp;
+    bool operator==(const PlannerSettings&) const = default;
 };
 
 // Throws ValidationError ("planner.samples: ...") for unusable settings.

@@ -72,6 +72,7 @@ struct QpSettings {
     // Rows within this slack (relative to 1 + max |b|) of active at the unconstrained optimum
     // start in the working set; the rest join only when a relaxed solution comes near them.
     double screeningMargin = 0.05;
+    bool operator==(const QpSettings&) const = default;
 };
 
 // A constraint: a wrench row (sample, facet) or a generic row (sample = -1, facet = row index).

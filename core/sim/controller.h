@@ -17,6 +17,7 @@ struct PdGains {
     double kpXY = 4.0, kdXY = 4.0;                   // eqs. (25), (28) [1/s^2, 1/s]
     Eigen::Vector3d kpAttitude{144.0, 144.0, 36.0};  // eq. (23), [roll, pitch, yaw] [1/s^2]
     Eigen::Vector3d kdAttitude{24.0, 24.0, 12.0};    // [1/s]
+    bool operator==(const PdGains&) const = default;
 };
 
 // What the controller measures (possibly with noise).

@@ -40,6 +40,7 @@ struct EstimationSettings {
     double excitation = 0.05;
     double excitationFrequency_Hz = 2.0;
     RegressorSpeeds regressorSpeeds = RegressorSpeeds::Expected;
+    bool operator==(const EstimationSettings&) const = default;
 };
 
 // What the estimator knows of the plant besides the airframe (the simulation passes the plant's).

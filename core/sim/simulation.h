@@ -49,6 +49,7 @@ struct PlantModel {
     // The reaction torque of rotor acceleration, -I_r sigma_i dOmega_i/dt about each rotor axis
     // (false: the paper's model, which leaves it out).
     bool rotorAccelerationTorque = true;
+    bool operator==(const PlantModel&) const = default;
 };
 
 // The events of a timed fault case: one per rotor, all at its time ("1,6@4" -> rotors 1 and 6 at 4 s).
@@ -70,6 +71,7 @@ struct SensorNoise {
         return position_m > 0 || velocity_mps > 0 || attitude_rad > 0 || gyro_radps > 0 || rotorSpeed_radps > 0 ||
                accelerometer_mps2 > 0;
     }
+    bool operator==(const SensorNoise&) const = default;
 };
 
 // Conditions that end a run as a crash.
@@ -77,6 +79,7 @@ struct CrashLimits {
     double groundHeight_m = 0;       // altitude below this: ground contact
     double maxTilt_rad = 1.3962634;  // |roll| or |pitch| beyond this (80 deg): attitude lost
     double maxPositionError_m = 10;  // distance to the reference beyond this: tracking lost
+    bool operator==(const CrashLimits&) const = default;
 };
 
 struct SimulationSettings {
@@ -98,6 +101,7 @@ struct SimulationSettings {
     SensorNoise noise;
     CrashLimits limits;
     std::vector<FaultEvent> faults;
+    bool operator==(const SimulationSettings&) const = default;
 };
 
 // Throws ValidationError naming the field as in the project file ("simulation.faults[1].rotor").

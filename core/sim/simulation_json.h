@@ -38,6 +38,7 @@ struct ReferenceSpec {
     VivianiCurveParams viviani{1.0, 3.0, 0.0, 20.0};
     Eigen::Vector4d hold{0.0, 0.0, 1.0, 0.0};  // [x, y, z, psi] of a set point
     double holdDuration_s = 10.0;
+    bool operator==(const ReferenceSpec&) const = default;
 };
 
 struct SimulationSetup {
@@ -48,6 +49,7 @@ struct SimulationSetup {
     // only when given (or when the value differs from the default).
     bool attitudeReferenceGiven = false;
     bool maxTiltGiven = false;
+    bool operator==(const SimulationSetup&) const = default;
 };
 
 // `rotorCount` checks fault events. Fault rotors are numbered from 1 in the file.

@@ -44,6 +44,45 @@ private slots:
         }
     }
 
+    // The model structs compare with defaulted operator== (the studio's undo and staleness checks):
+    // every bundled project's blocks survive save and load equal, and a change of any one field is seen.
+    void blocksCompareEqualAfterRoundTrip() {
+        for (const auto& entry : std::filesystem::directory_iterator(MAVRISK_SOURCE_DIR "/projects")) {
+            const Project a = loadProject(entry.path());
+            const Project b = projectFromJsonText(projectToJsonText(a));
+            QVERIFY2(b.airframe == a.airframe, entry.path().c_str());
+            QVERIFY2(b.mission == a.mission, entry.path().c_str());
+            QVERIFY2(b.planner == a.planner, entry.path().c_str());
+            QVERIFY2(b.simulation == a.simulation, entry.path().c_str());
+        }
+    }
+
+    void changeOfOneFieldIsUnequal() {
+        const Project base = loadProject(MAVRISK_SOURCE_DIR "/projects/octo-moderate.json");
+        QVERIFY(base.mission && base.planner);
+        auto differs = [&](auto edit) {
+            Project p = base;
+            edit(p);
+            return !(p.airframe == base.airframe && p.mission == base.mission && p.planner == base.planner &&
+                     p.simulation == base.simulation);
+        };
+        QVERIFY(!differs([](Project&) {}));
+        QVERIFY(differs([](Project& p) { p.airframe.rotors[7].position_m.z() += 1e-12; }));
+        QVERIFY(differs([](Project& p) {
+            p.airframe.rotors[3].spin = p.airframe.rotors[3].spin == Spin::CW ? Spin::CCW : Spin::CW;
+        }));
+        QVERIFY(differs([](Project& p) { p.airframe.inertia_kgm2.y() *= 2; }));
+        QVERIFY(differs([](Project& p) { p.mission->mission.waypoints[2].time_s = 1.5; }));
+        QVERIFY(differs([](Project& p) { p.mission->mission.bounds.qddotMax[1] = 3; }));
+        QVERIFY(differs([](Project& p) { p.planner->settings.scp.maxIterations += 1; }));
+        QVERIFY(differs([](Project& p) { p.planner->modes.push_back("M1"); }));
+        QVERIFY(differs([](Project& p) { p.simulation = sim::SimulationSetup{}; }));
+        QVERIFY(differs([](Project& p) {
+            if (!p.simulation) p.simulation = sim::SimulationSetup{};
+            p.simulation->settings.faults.push_back({4.0, 2, 0.0, sim::FaultKind::Stopped});
+        }));
+    }
+
     void bundledProjectsLoad() {
         for (const char* id : {"quad-pnpn", "hexa-pnpnpn", "hexa-ppnnpn", "octo-pnpnpnpn", "octo-ppnnppnn"}) {
             const Project p = loadProject(std::string(MAVRISK_SOURCE_DIR "/projects/") + id + ".json");

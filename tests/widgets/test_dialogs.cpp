@@ -33,7 +33,7 @@ private slots:
         QCOMPARE(doc.airframe().gravity_mps2, 9.80665);
         QCOMPARE(doc.airframe().inertia_kgm2.z(), 0.08);
         doc.undoStack()->undo();
-        QVERIFY(sameAirframe(doc.airframe(), before.airframe));
+        QVERIFY(doc.airframe() == before.airframe);
         QCOMPARE(doc.project().name, before.name);
     }
 

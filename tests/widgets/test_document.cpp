@@ -56,11 +56,11 @@ private slots:
         QCOMPARE(doc.undoStack()->count(), 7);
         QVERIFY(doc.isModified());
         while (doc.undoStack()->canUndo()) doc.undoStack()->undo();
-        QVERIFY(sameAirframe(doc.airframe(), original.airframe));
+        QVERIFY(doc.airframe() == original.airframe);
         QCOMPARE(doc.project().name, original.name);
         QVERIFY(!doc.isModified());
         while (doc.undoStack()->canRedo()) doc.undoStack()->redo();
-        QVERIFY(sameAirframe(doc.airframe(), edited.airframe));
+        QVERIFY(doc.airframe() == edited.airframe);
     }
 
     void dragMergesIntoOneCommand() {
@@ -121,7 +121,7 @@ private slots:
         QVERIFY(!doc.moveRotor(1, doc.airframe().rotors[0].position_m).isEmpty());
         QCOMPARE(rejected.count(), 4);
         QCOMPARE(doc.undoStack()->count(), 0);
-        QVERIFY(sameAirframe(doc.airframe(), before.airframe));
+        QVERIFY(doc.airframe() == before.airframe);
     }
 
     void saveOpenRoundTrip() {
@@ -138,7 +138,7 @@ private slots:
         QCOMPARE(doc.filePath(), path);
         Document other;
         other.openFile(path);
-        QVERIFY(sameAirframe(other.airframe(), doc.airframe()));
+        QVERIFY(other.airframe() == doc.airframe());
         QCOMPARE(other.project().name, doc.project().name);
         // Undo after save makes the document modified again; redo back to the saved state is clean.
         doc.undoStack()->undo();
@@ -174,7 +174,7 @@ private slots:
             QVERIFY2(message.contains(QFileInfo(file).fileName()), qPrintable(message));
         }
         QCOMPARE(replaced.count(), 0);
-        QVERIFY(sameAirframe(doc.airframe(), before.airframe));
+        QVERIFY(doc.airframe() == before.airframe);
         QCOMPARE(doc.undoStack()->count(), 1);  // history kept too
     }
 
@@ -260,8 +260,8 @@ private slots:
         const Eigen::Vector3d start = doc.airframe().rotors[0].position_m;
         for (int k = 1; k <= 50; ++k) doc.moveRotor(0, start + Eigen::Vector3d(0.001 * k, 0.0005 * k, 0), drag);
         QVERIFY(waitForAnalysis(doc));
-        QVERIFY(sameAirframe(doc.faultTable()->airframe, doc.airframe()));
-        QVERIFY(sameAirframe(doc.sections()->airframe, doc.airframe()));
+        QVERIFY(doc.faultTable()->airframe == doc.airframe());
+        QVERIFY(doc.sections()->airframe == doc.airframe());
     }
 
     void currentFaultDrivesSections() {

@@ -77,13 +77,13 @@ private slots:
         QCOMPARE(applied.count(), 1);
         QCOMPARE(doc.undoStack()->count(), commands + 1);
         const Airframe expected = search::candidateAirframe(direct, direct.ranked(2));
-        QVERIFY(sameAirframe(doc.airframe(), expected));
+        QVERIFY(doc.airframe() == expected);
         QVERIFY((actuationMatrix(doc.airframe()) - actuationMatrix(expected)).cwiseAbs().maxCoeff() == 0);
-        QVERIFY(!sameAirframe(doc.airframe(), before));
+        QVERIFY(doc.airframe() != before);
         doc.undoStack()->undo();
-        QVERIFY(sameAirframe(doc.airframe(), before));
+        QVERIFY(doc.airframe() == before);
         doc.undoStack()->redo();
-        QVERIFY(sameAirframe(doc.airframe(), expected));
+        QVERIFY(doc.airframe() == expected);
     }
 
     void sixDimensionalWrenchModel() {

@@ -310,12 +310,12 @@ private slots:
                                                                          .arg(s.controllable)
                                                                          .arg(s.percent(s.controllable), 0, 'f', 1)));
         QCOMPARE(doc->sections()->fault.name(), std::string("M12"));
-        QVERIFY(sameAirframe(doc->sections()->airframe, doc->airframe()));
+        QVERIFY(doc->sections()->airframe == doc->airframe());
         QTRY_VERIFY(w.hoverSectionView()->grab().toImage() != hoverBefore);
 
         doc->undoStack()->undo();
         doc->undoStack()->undo();
-        QVERIFY(sameAirframe(doc->airframe(), original));
+        QVERIFY(doc->airframe() == original);
         QVERIFY(!w.isWindowModified());
         doc->setCurrentFault(FaultCase{});
         QVERIFY(waitForAnalysis(*doc));

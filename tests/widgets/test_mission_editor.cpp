@@ -30,15 +30,6 @@ using namespace mavrisk::widgets::testing;
 
 namespace {
 
-bool sameWaypoints(const planning::Mission& a, const planning::Mission& b) {
-    if (a.waypoints.size() != b.waypoints.size()) return false;
-    for (std::size_t i = 0; i < a.waypoints.size(); ++i) {
-        const auto &p = a.waypoints[i], &q = b.waypoints[i];
-        if (p.q != q.q || p.weight != q.weight || p.time_s != q.time_s) return false;
-    }
-    return true;
-}
-
 nlohmann::json missionJson(const Document& doc) {
     return doc.project().mission ? planning::missionToJson(*doc.project().mission) : nlohmann::json();
 }
@@ -121,7 +112,7 @@ private slots:
         QTest::mouseClick(child<QPushButton>(editor, "generateButton"), Qt::LeftButton);
         QVERIFY2(editor.message().isEmpty(), qPrintable(editor.message()));
         QVERIFY(doc.project().mission);
-        QVERIFY(sameWaypoints(doc.project().mission->mission, expected));
+        QVERIFY(doc.project().mission->mission.waypoints == expected.waypoints);
         QCOMPARE(*doc.project().mission->mission.duration_s, 20.0);
         QCOMPARE(doc.project().mission->generator.has_value(), generator == MissionEditor::Viviani);
         // One command, named after the generator; the table shows the new waypoints.
@@ -151,13 +142,13 @@ private slots:
         const Project edited = doc.project();
         QCOMPARE(doc.undoStack()->count(), 3);
         while (doc.undoStack()->canUndo()) doc.undoStack()->undo();
-        QVERIFY(sameWaypoints(doc.project().mission->mission, original.mission->mission));
+        QVERIFY(doc.project().mission->mission.waypoints == original.mission->mission.waypoints);
         QVERIFY(planning::missionToJson(*doc.project().mission) == planning::missionToJson(*original.mission));
         // The editor follows undo.
         QCOMPARE(model->index(3, WaypointTableModel::X).data(Qt::UserRole).toDouble(),
                  original.mission->mission.waypoints[3].q[0]);
         while (doc.undoStack()->canRedo()) doc.undoStack()->redo();
-        QVERIFY(sameWaypoints(doc.project().mission->mission, edited.mission->mission));
+        QVERIFY(doc.project().mission->mission.waypoints == edited.mission->mission.waypoints);
         QCOMPARE(model->index(5, WaypointTableModel::Weight).data(Qt::UserRole).toDouble(), 0.25);
         editor.resize(640, 480);
         QVERIFY(savePicture(editor.grab(), "mission_editor_table.png"));
@@ -223,7 +214,7 @@ private slots:
         QVERIFY(editor.moveWaypoint(1, 1).isEmpty());
         QCOMPARE(doc.project().mission->mission.waypoints[1].q, before.waypoints[1].q);
         QVERIFY(editor.removeWaypoint(2).isEmpty());
-        QVERIFY(sameWaypoints(doc.project().mission->mission, before));
+        QVERIFY(doc.project().mission->mission.waypoints == before.waypoints);
         QCOMPARE(doc.undoStack()->count(), 3);
         // A bound: z >= 0 [m]; empty again removes it.
         auto* bounds = child<QTableWidget>(editor, "missionBounds");
@@ -374,12 +365,12 @@ private slots:
         QVERIFY(editor.exportCsv(path).isEmpty());
         editor.setGenerator(MissionEditor::Circle);
         QVERIFY(editor.generate().isEmpty());
-        QVERIFY(!sameWaypoints(doc.project().mission->mission, exported));
+        QVERIFY(doc.project().mission->mission.waypoints != exported.waypoints);
         const int commands = doc.undoStack()->count();
         QVERIFY2(editor.importCsv(path).isEmpty(), qPrintable(editor.message()));
         QCOMPARE(doc.undoStack()->count(), commands + 1);
         QCOMPARE(doc.undoStack()->undoText(), QString("Import 21 waypoints from waypoints.csv"));
-        QVERIFY(sameWaypoints(doc.project().mission->mission, exported));
+        QVERIFY(doc.project().mission->mission.waypoints == exported.waypoints);
 
         // A bad file: the message names line and column; nothing changes.
         const QString bad = dir.filePath("bad.csv");
@@ -402,7 +393,7 @@ private slots:
         MissionEditor editor(&doc);
         QVERIFY(editor.notice().contains("no mission"));
         QCOMPARE(editor.waypointModel()->rowCount(), 21);
-        QVERIFY(sameWaypoints(editor.waypointModel()->mission(), planning::makeVivianiMission()));
+        QVERIFY(editor.waypointModel()->mission().waypoints == planning::makeVivianiMission().waypoints);
         // An edit stores the shown mission in the project; undo removes it again.
         WaypointTableModel* model = editor.waypointModel();
         QVERIFY(model->setData(model->index(0, WaypointTableModel::Z), "51", Qt::EditRole));

@@ -214,7 +214,7 @@ private slots:
         QCOMPARE(margins.size(), rsp->plan.samples.size());
         int m3 = -1;
         for (std::size_t m = 0; m < design_->modes.size(); ++m)
-            if (sameFault(design_->modes[m], parseFaultSpec("M3", 8))) m3 = static_cast<int>(m);
+            if (design_->modes[m] == parseFaultSpec("M3", 8)) m3 = static_cast<int>(m);
         QVERIFY(m3 >= 0);
         for (std::size_t k = 0; k < margins.size(); k += 13)
             QVERIFY2(std::abs(margins[k] - rsp->readiness[k][static_cast<std::size_t>(m3)]) < 1e-9,
@@ -348,7 +348,7 @@ private slots:
         QTest::mouseClick(map.mapWidget(), Qt::LeftButton, {}, at);
         QCOMPARE(doc.selectedPlanner(), QStringLiteral("RSP"));
         QCOMPARE(doc.currentTime(), rsp->plan.samples[sample].t);
-        QVERIFY(sameFault(doc.currentFault(), design_->modes[mode]));
+        QVERIFY(doc.currentFault() == design_->modes[mode]);
         QVERIFY(savePicture(map.mapWidget()->grab(), "pv-readiness-view-all.png"));
     }
 

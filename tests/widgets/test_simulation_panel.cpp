@@ -15,6 +15,7 @@
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTableWidget>
+#include <QTemporaryDir>
 #include <QTest>
 #include <functional>
 #include <limits>
@@ -299,44 +300,30 @@ private slots:
         QCOMPARE(panel.findChild<QLabel*>("simulationStage")->text(), QString());
     }
 
+    // Fault rows are the project's simulation block: a bad cell is refused with the row and the value
+    // named, and the block and the table stay as they were.
     void badFaultInputIsRefused_data() {
-        QTest::addColumn<QString>("rotor");
-        QTest::addColumn<QString>("time");
-        QTest::addColumn<QString>("capacity");
+        QTest::addColumn<int>("column");
+        QTest::addColumn<QString>("text");
         QTest::addColumn<QString>("mentions");
-        QTest::newRow("rotor 0") << "0"
-                                 << "5"
-                                 << "0"
+        QTest::newRow("rotor 0") << 0 << "0"
                                  << "rotor '0' does not exist";
-        QTest::newRow("rotor 9") << "9"
-                                 << "5"
-                                 << "0"
+        QTest::newRow("rotor 9") << 0 << "9"
                                  << "rotor '9' does not exist (the airframe has 8 rotors";
-        QTest::newRow("not a rotor") << "two"
-                                     << "5"
-                                     << "0"
+        QTest::newRow("not a rotor") << 0 << "two"
                                      << "rotor 'two'";
-        QTest::newRow("capacity above 1") << "2"
-                                          << "5"
-                                          << "1.5"
+        QTest::newRow("capacity above 1") << 2 << "1.5"
                                           << "capacity '1.5' must be in [0, 1]";
-        QTest::newRow("capacity below 0") << "2"
-                                          << "5"
-                                          << "-0.1"
+        QTest::newRow("capacity below 0") << 2 << "-0.1"
                                           << "capacity '-0.1'";
-        QTest::newRow("negative time") << "2"
-                                       << "-1"
-                                       << "0"
+        QTest::newRow("negative time") << 1 << "-1"
                                        << "time [s] '-1' must be a number >= 0";
-        QTest::newRow("time nan") << "2"
-                                  << "nan"
-                                  << "0"
+        QTest::newRow("time nan") << 1 << "nan"
                                   << "time [s] 'nan'";
     }
     void badFaultInputIsRefused() {
-        QFETCH(QString, rotor);
-        QFETCH(QString, time);
-        QFETCH(QString, capacity);
+        QFETCH(int, column);
+        QFETCH(QString, text);
         QFETCH(QString, mentions);
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
@@ -344,15 +331,64 @@ private slots:
         QVERIFY(doc.setDesign(design, "comparison").isEmpty());
         SimulationPanel panel(&doc);
         panel.addFaultEvent(1, 2.0, 0.0);  // a good row first: the message names the second
-        panel.addFaultEvent(1, 0, 0);
-        panel.faultTable()->item(1, 0)->setText(rotor);
-        panel.faultTable()->item(1, 1)->setText(time);
-        panel.faultTable()->item(1, 2)->setText(capacity);
-        QVERIFY(!panel.run());
-        QVERIFY(!panel.isRunning());
+        panel.addFaultEvent(4, 3.0, 0.5);
+        QVERIFY(doc.project().simulation);
+        const sim::SimulationSetup before = *doc.project().simulation;
+        QCOMPARE(int(before.settings.faults.size()), 2);
+        const int undoSteps = doc.undoStack()->count();
+        panel.faultTable()->item(1, column)->setText(text);
         QVERIFY2(panel.message().contains("fault 2: ") && panel.message().contains(mentions),
                  qPrintable(panel.message()));
+        QVERIFY(*doc.project().simulation == before);  // nothing stored
+        QCOMPARE(doc.undoStack()->count(), undoSteps);
+        QCOMPARE(panel.faultTable()->item(1, 0)->text(), QString("4"));  // the form shows the block again
+        QCOMPARE(panel.faultTable()->item(1, 2)->text(), QString("0.5"));
         QVERIFY(!doc.simulation());
+    }
+
+    // The dock's settings and fault events are the project's simulation block: each change one undo
+    // step, saved with the project and shown again when it is opened; the defaults are not written.
+    void settingsAreTheProjectsSimulationBlock() {
+        QTemporaryDir dir;
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        QVERIFY(!doc.project().simulation);
+        SimulationPanel panel(&doc);
+        QVERIFY(!doc.project().simulation);  // showing the defaults stores nothing
+        panel.estimationCheck()->setChecked(false);
+        QVERIFY(doc.project().simulation && !doc.project().simulation->settings.estimation.enabled);
+        QVERIFY(!doc.project().simulation->attitudeReferenceGiven && !doc.project().simulation->maxTiltGiven);
+        panel.attitudeCombo()->setCurrentIndex(panel.attitudeCombo()->findData("small-angle"));
+        QVERIFY(doc.project().simulation->attitudeReferenceGiven);
+        QVERIFY(doc.project().simulation->settings.attitudeReference == sim::AttitudeReference::SmallAngle);
+        panel.addFaultEvent(3, 6.5, 0.0, sim::FaultKind::Stopped);
+        const std::vector<sim::FaultEvent> expected{{6.5, 2, 0.0, sim::FaultKind::Stopped}};
+        QVERIFY(doc.project().simulation->settings.faults == expected);
+
+        // Undo walks back one change at a time and the form follows.
+        doc.undoStack()->undo();
+        QCOMPARE(panel.faultTable()->rowCount(), 0);
+        QVERIFY(doc.project().simulation->settings.faults.empty());
+        doc.undoStack()->undo();
+        QCOMPARE(panel.attitudeCombo()->currentData().toString(), QString("exact"));
+        doc.undoStack()->redo();
+        doc.undoStack()->redo();
+        QCOMPARE(panel.faultTable()->rowCount(), 1);
+        QCOMPARE(panel.faultTable()->item(0, 2)->text(), QString("stopped"));
+
+        // Saved and opened again: the same block, the same form.
+        const QString path = dir.filePath("saved.json");
+        doc.saveAs(path);
+        Document reopened;
+        reopened.openFile(path);
+        QVERIFY(reopened.project().simulation == doc.project().simulation);
+        SimulationPanel second(&reopened);
+        QVERIFY(!second.estimationCheck()->isChecked());
+        QCOMPARE(second.attitudeCombo()->currentData().toString(), QString("small-angle"));
+        QCOMPARE(second.faultTable()->rowCount(), 1);
+        QCOMPARE(second.faultTable()->item(0, 0)->text(), QString("3"));
+        // The CLI flies the block's events by default: the same flight as the dock's (core/flight.h).
+        QVERIFY(reopened.project().simulation->settings.faults == expected);
     }
 
     // A stopped motor is a row with "stopped" in the capacity column, both ways.
@@ -401,7 +437,7 @@ private slots:
         // Worst moment of M5 on the RIP plan: the sample of its most negative margin.
         const planning::PlannerRun* rip = planning::findComparisonRun(design->result, "RIP");
         std::size_t mode = 0;
-        while (mode < design->modes.size() && !sameFault(design->modes[mode], m5)) ++mode;
+        while (mode < design->modes.size() && (design->modes[mode] != m5)) ++mode;
         QVERIFY(mode < design->modes.size());
         double worst = std::numeric_limits<double>::infinity(), at = -1;
         for (std::size_t k = 0; k < rip->readiness.size(); ++k)

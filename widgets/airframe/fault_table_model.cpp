@@ -59,7 +59,7 @@ void FaultTableModel::refresh() {
     const bool sameRows =
         result_ && next && result_->table.cases.size() == next->table.cases.size() &&
         std::equal(result_->table.cases.begin(), result_->table.cases.end(), next->table.cases.begin(),
-                   [](const HoverAnalysis& a, const HoverAnalysis& b) { return sameFault(a.fault, b.fault); });
+                   [](const HoverAnalysis& a, const HoverAnalysis& b) { return (a.fault == b.fault); });
     if (!sameRows) beginResetModel();
     result_ = next;
     maxAbsMargin_ = 1e-12;
@@ -84,7 +84,7 @@ const HoverAnalysis* FaultTableModel::analysis(int row) const {
 
 int FaultTableModel::rowOfFault(const FaultCase& fault) const {
     for (int r = 0; r < rowCount(); ++r)
-        if (sameFault(result_->table.cases[r].fault, fault)) return r;
+        if (result_->table.cases[r].fault == fault) return r;
     return -1;
 }
 

@@ -13,7 +13,6 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
-#include <QRegularExpression>
 #include <QSpinBox>
 #include <QStackedWidget>
 #include <QTabWidget>
@@ -54,16 +53,6 @@ QSpinBox* countSpin(const char* name, int value) {
     s->setRange(1, 100000);  // 1 is allowed so that the core's "needs at least 2" message is shown
     s->setValue(value);
     return s;
-}
-
-bool sameBlock(const planning::MissionBlock& a, const planning::MissionBlock& b) {
-    if (planning::missionToJson(a) != planning::missionToJson(b)) return false;
-    if (a.mission.waypoints.size() != b.mission.waypoints.size()) return false;
-    for (std::size_t i = 0; i < a.mission.waypoints.size(); ++i) {
-        const auto &p = a.mission.waypoints[i], &q = b.mission.waypoints[i];
-        if (p.q != q.q || p.weight != q.weight || p.time_s != q.time_s) return false;
-    }
-    return a.mission.duration_s == b.mission.duration_s;
 }
 
 // Bound table layout: rows are the axes, columns (q, qdot, qddot) x (min, max).
@@ -329,7 +318,7 @@ QString MissionEditor::refuse(const QString& message) {
 }
 
 QString MissionEditor::applyMission(planning::MissionBlock block, const QString& text) {
-    if (document_->project().mission && sameBlock(block, *document_->project().mission)) return {};
+    if (document_->project().mission && block == *document_->project().mission) return {};
     // The document names the waypoint as the table counts (from 1) beside the core's 0-based path.
     const QString m = document_->editMission(block, text);
     if (!m.isEmpty()) return refuse(m);
@@ -339,9 +328,7 @@ QString MissionEditor::applyMission(planning::MissionBlock block, const QString&
 }
 
 QString MissionEditor::applyPlanner(const planning::PlannerBlock& block, const QString& text) {
-    if (document_->project().planner &&
-        planning::plannerToJson(block) == planning::plannerToJson(*document_->project().planner))
-        return {};
+    if (document_->project().planner && block == *document_->project().planner) return {};
     const QString m = document_->editPlanner(block, text);
     if (!m.isEmpty()) return refuse(m);
     message_->clear();

@@ -470,8 +470,7 @@ QString PlannerPanel::applyPlanner(const std::vector<std::string>& modes, const 
     block.rotorFailureProbability = probabilities;
     block.minimumModeProbability = minimumProbability;
     block.rspStarMaxRounds = rounds;
-    if (document_->project().planner &&
-        planning::plannerToJson(block) == planning::plannerToJson(*document_->project().planner)) {
+    if (document_->project().planner && block == *document_->project().planner) {
         showMessage({});
         return {};
     }

@@ -326,7 +326,7 @@ void paintMap(QPainter& p, const QRectF& area, const StoredDesign& design, const
 
 std::optional<int> modeOfFault(const StoredDesign& design, const FaultCase& fault) {
     for (std::size_t m = 0; m < design.modes.size(); ++m)
-        if (sameFault(design.modes[m], fault)) return static_cast<int>(m);
+        if (design.modes[m] == fault) return static_cast<int>(m);
     return std::nullopt;
 }
 

@@ -172,7 +172,26 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     });
     connect(remove, &QPushButton::clicked, this, [this] {
         const int row = faultTable_->currentRow();
+        if (faultTable_->rowCount() == 0) return;
+        refreshing_ = true;
         faultTable_->removeRow(row >= 0 ? row : faultTable_->rowCount() - 1);
+        refreshing_ = false;
+        commitSettings(tr("Remove fault event"));
+    });
+    connect(faultTable_, &QTableWidget::itemChanged, this, [this] {
+        if (!refreshing_) commitSettings(tr("Edit fault event"));
+    });
+    connect(estimation_, &QCheckBox::toggled, this, [this](bool on) {
+        if (!refreshing_) commitSettings(on ? tr("RLS estimation on") : tr("RLS estimation off"));
+    });
+    connect(allocation_, &QComboBox::currentIndexChanged, this, [this] {
+        if (!refreshing_) commitSettings(tr("Allocation %1").arg(allocation_->currentData().toString()));
+    });
+    connect(attitude_, &QComboBox::currentIndexChanged, this, [this] {
+        if (!refreshing_) commitSettings(tr("Attitude reference %1").arg(attitude_->currentData().toString()));
+    });
+    connect(tiltLimit_, &QDoubleSpinBox::editingFinished, this, [this] {
+        if (!refreshing_) commitSettings(tr("Tilt limit %1 deg").arg(tiltLimit_->value(), 0, 'f', 1));
     });
     connect(fromMap, &QPushButton::clicked, this, &SimulationPanel::useReadinessSelection);
     connect(worst, &QPushButton::clicked, this, &SimulationPanel::useWorstMoment);
@@ -194,15 +213,15 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     connect(document_, &Document::designChanged, this, &SimulationPanel::refreshPlans);
     connect(document_, &Document::selectedPlannerChanged, this, &SimulationPanel::refreshPlans);
     connect(document_, &Document::simulationChanged, this, &SimulationPanel::refreshPlots);
+    connect(document_, &Document::simulationSettingsChanged, this, &SimulationPanel::refreshSettings);
     connect(document_, &Document::projectReplaced, this, [this] {
         if (job_->isBusy()) cancel();  // a run of the previous project must not land in the new one
         stage_->clear();               // "Done ... crashed" was about the previous project
         progress_->setValue(0);
-        clearFaultEvents();
-        applyProjectDefaults();
+        refreshSettings();
         refreshPlans();
     });
-    applyProjectDefaults();
+    refreshSettings();
     refreshPlans();
     refreshPlots();
 }
@@ -222,16 +241,76 @@ void SimulationPanel::showMessage(const QString& text, bool error) {
     message_->setVisible(!text.isEmpty());
 }
 
-void SimulationPanel::applyProjectDefaults() {
+void SimulationPanel::refreshSettings() {
     // The defaults of every plan flight (core/flight.h): the project's simulation block, with the
     // exact attitude reference and an 89 deg tilt limit unless the block names others.
     const sim::SimulationSettings settings = planFlightSettings(document_->project());
+    refreshing_ = true;
     estimation_->setChecked(settings.estimation.enabled);
     allocation_->setCurrentIndex(
         allocation_->findData(QString::fromLatin1(sim::allocationMethodName(settings.allocation))));
     attitude_->setCurrentIndex(
         attitude_->findData(QString::fromLatin1(sim::attitudeReferenceName(settings.attitudeReference))));
     tiltLimit_->setValue(settings.limits.maxTilt_rad * 180 / std::numbers::pi);
+    static const std::vector<sim::FaultEvent> none;
+    const std::vector<sim::FaultEvent>& events =
+        document_->project().simulation ? document_->project().simulation->settings.faults : none;
+    const std::optional<std::vector<sim::FaultEvent>> shown = tableFaults(nullptr);
+    if (!shown || *shown != events) {
+        // Texts are set in place when the row count matches: this may run inside the table's own
+        // itemChanged (a refused cell), where removing its items is not allowed.
+        if (faultTable_->rowCount() != static_cast<int>(events.size()))
+            faultTable_->setRowCount(static_cast<int>(events.size()));
+        for (int row = 0; row < faultTable_->rowCount(); ++row) {
+            const sim::FaultEvent& ev = events[static_cast<std::size_t>(row)];
+            const QString texts[3] = {
+                QString::number(ev.rotor + 1), QString::number(ev.time_s, 'g', 10),
+                ev.kind == sim::FaultKind::Stopped ? QStringLiteral("stopped") : QString::number(ev.capacity, 'g', 10)};
+            for (int column = 0; column < 3; ++column) {
+                if (QTableWidgetItem* item = faultTable_->item(row, column))
+                    item->setText(texts[column]);
+                else
+                    faultTable_->setItem(row, column, new QTableWidgetItem(texts[column]));
+            }
+        }
+    }
+    refreshing_ = false;
+}
+
+bool SimulationPanel::commitSettings(const QString& text) {
+    const auto refuse = [&](const QString& message) {
+        showMessage(message);
+        refreshSettings();
+        return false;
+    };
+    QString error;
+    std::optional<std::vector<sim::FaultEvent>> faults = tableFaults(&error);
+    if (!faults) return refuse(error);
+    const Project& project = document_->project();
+    sim::SimulationSetup setup = project.simulation.value_or(sim::SimulationSetup{});
+    const sim::SimulationSettings shown = planFlightSettings(project);  // what the form showed
+    setup.settings.estimation.enabled = estimation_->isChecked();
+    setup.settings.allocation = allocation_->currentData().toString() == QStringLiteral("bvls")
+                                    ? sim::AllocationMethod::BoundedLeastSquares
+                                    : sim::AllocationMethod::PseudoInverse;
+    const sim::AttitudeReference attitude = attitude_->currentData().toString() == QStringLiteral("exact")
+                                                ? sim::AttitudeReference::Exact
+                                                : sim::AttitudeReference::SmallAngle;
+    // A plan-flight default becomes the block's own value only when the user changes it.
+    if (attitude != shown.attitudeReference) {
+        setup.settings.attitudeReference = attitude;
+        setup.attitudeReferenceGiven = true;
+    }
+    if (std::abs(tiltLimit_->value() - shown.limits.maxTilt_rad * 180 / std::numbers::pi) > 0.05) {
+        setup.settings.limits.maxTilt_rad = tiltLimit_->value() * std::numbers::pi / 180;
+        setup.maxTiltGiven = true;
+    }
+    setup.settings.faults = std::move(*faults);
+    if (project.simulation ? setup == *project.simulation : setup == sim::SimulationSetup{}) return true;
+    const QString m = document_->editSimulation(setup, text);
+    if (!m.isEmpty()) return refuse(m);
+    showMessage({});
+    return true;
 }
 
 void SimulationPanel::refreshPlans() {
@@ -287,6 +366,7 @@ void SimulationPanel::refreshPlots() {
 }
 
 void SimulationPanel::addFaultEvent(int rotor, double time_s, double capacity, sim::FaultKind kind) {
+    refreshing_ = true;
     const int row = faultTable_->rowCount();
     faultTable_->insertRow(row);
     faultTable_->setItem(row, RotorColumn, new QTableWidgetItem(QString::number(rotor)));
@@ -294,13 +374,30 @@ void SimulationPanel::addFaultEvent(int rotor, double time_s, double capacity, s
     faultTable_->setItem(
         row, CapacityColumn,
         new QTableWidgetItem(kind == sim::FaultKind::Stopped ? QStringLiteral("stopped") : QString::number(capacity)));
+    refreshing_ = false;
+    commitSettings(tr("Add fault event"));
 }
 
-void SimulationPanel::clearFaultEvents() { faultTable_->setRowCount(0); }
+void SimulationPanel::clearFaultEvents() {
+    if (faultTable_->rowCount() == 0) return;
+    refreshing_ = true;
+    faultTable_->setRowCount(0);
+    refreshing_ = false;
+    commitSettings(tr("Clear fault events"));
+}
 
-void SimulationPanel::setFaultRows(const std::vector<sim::FaultEvent>& events) {
-    clearFaultEvents();
-    for (const sim::FaultEvent& ev : events) addFaultEvent(ev.rotor + 1, ev.time_s, ev.capacity, ev.kind);
+void SimulationPanel::setFaultRows(const std::vector<sim::FaultEvent>& events, const QString& text) {
+    refreshing_ = true;
+    faultTable_->setRowCount(0);
+    for (const sim::FaultEvent& ev : events) {
+        const int row = faultTable_->rowCount();
+        faultTable_->insertRow(row);
+        faultTable_->setItem(row, RotorColumn, new QTableWidgetItem(QString::number(ev.rotor + 1)));
+        faultTable_->setItem(row, TimeColumn, new QTableWidgetItem(number(ev.time_s)));
+        faultTable_->setItem(row, CapacityColumn, new QTableWidgetItem(QString::number(ev.capacity)));
+    }
+    refreshing_ = false;
+    commitSettings(text);
 }
 
 bool SimulationPanel::useReadinessSelection() {
@@ -311,7 +408,7 @@ bool SimulationPanel::useReadinessSelection() {
     }
     std::vector<sim::FaultEvent> events;
     for (const RotorFault& f : fault.faults) events.push_back({document_->currentTime(), f.rotor, f.capacity});
-    setFaultRows(events);
+    setFaultRows(events, tr("Fault events from the readiness map"));
     showMessage(tr("Fault %1 at t = %2 s (the readiness map's selection).")
                     .arg(QString::fromStdString(fault.name()), number(document_->currentTime(), 2)),
                 false);
@@ -330,8 +427,7 @@ bool SimulationPanel::useWorstMoment() {
     // The modes to search: the current fault when it is a mode of interest; none selected: every single fault.
     std::vector<std::size_t> modes;
     for (std::size_t m = 0; m < design->modes.size(); ++m)
-        if (current.faults.empty() ? design->modes[m].order() == 1 : sameFault(design->modes[m], current))
-            modes.push_back(m);
+        if (current.faults.empty() ? design->modes[m].order() == 1 : design->modes[m] == current) modes.push_back(m);
     if (modes.empty()) {
         showMessage(current.faults.empty()
                         ? tr("The stored design has no single-fault mode of interest.")
@@ -348,8 +444,8 @@ bool SimulationPanel::useWorstMoment() {
     const double t = worst->time_s;
     std::vector<sim::FaultEvent> events;
     for (const RotorFault& f : fault.faults) events.push_back({t, f.rotor, f.capacity});
-    setFaultRows(events);
-    if (!sameFault(fault, current)) document_->setCurrentFault(fault);
+    setFaultRows(events, tr("Fault events at the worst moment"));
+    if (fault != current) document_->setCurrentFault(fault);
     document_->setCurrentTime(t);
     showMessage(tr("Fault %1 at t = %2 s: its most negative margin on %3 (%4).")
                     .arg(QString::fromStdString(fault.name()), number(t, 2), planCombo_->currentText(),
@@ -374,8 +470,31 @@ std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* m
     r.planner = planner;
     r.airframe = document_->airframe();
     sim::SimulationSettings settings = planFlightSettings(document_->project());
+    std::optional<std::vector<sim::FaultEvent>> faults = tableFaults(message);
+    if (!faults) return std::nullopt;
+    settings.estimation.enabled = estimation_->isChecked();
+    settings.allocation = allocation_->currentData().toString() == QStringLiteral("bvls")
+                              ? sim::AllocationMethod::BoundedLeastSquares
+                              : sim::AllocationMethod::PseudoInverse;
+    settings.attitudeReference = attitude_->currentData().toString() == QStringLiteral("exact")
+                                     ? sim::AttitudeReference::Exact
+                                     : sim::AttitudeReference::SmallAngle;
+    settings.limits.maxTilt_rad = tiltLimit_->value() * std::numbers::pi / 180;
+    try {
+        r.flight = planFlight(document_->project(), *run, std::move(*faults), std::move(settings));
+    } catch (const std::exception& e) {
+        return fail(QString::fromStdString(e.what()));
+    }
+    return r;
+}
+
+std::optional<std::vector<sim::FaultEvent>> SimulationPanel::tableFaults(QString* message) const {
+    const auto fail = [&](const QString& text) -> std::optional<std::vector<sim::FaultEvent>> {
+        if (message) *message = text;
+        return std::nullopt;
+    };
     std::vector<sim::FaultEvent> faults;
-    const int rotors = r.airframe.rotorCount();
+    const int rotors = document_->airframe().rotorCount();
     for (int row = 0; row < faultTable_->rowCount(); ++row) {
         const auto text = [&](int column) {
             const QTableWidgetItem* item = faultTable_->item(row, column);
@@ -401,20 +520,7 @@ std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* m
                             .arg(where, text(CapacityColumn)));
         faults.push_back({.time_s = time, .rotor = rotor - 1, .capacity = capacity});
     }
-    settings.estimation.enabled = estimation_->isChecked();
-    settings.allocation = allocation_->currentData().toString() == QStringLiteral("bvls")
-                              ? sim::AllocationMethod::BoundedLeastSquares
-                              : sim::AllocationMethod::PseudoInverse;
-    settings.attitudeReference = attitude_->currentData().toString() == QStringLiteral("exact")
-                                     ? sim::AttitudeReference::Exact
-                                     : sim::AttitudeReference::SmallAngle;
-    settings.limits.maxTilt_rad = tiltLimit_->value() * std::numbers::pi / 180;
-    try {
-        r.flight = planFlight(document_->project(), *run, std::move(faults), std::move(settings));
-    } catch (const std::exception& e) {
-        return fail(QString::fromStdString(e.what()));
-    }
-    return r;
+    return faults;
 }
 
 bool SimulationPanel::run() {

@@ -54,7 +54,9 @@ public:
     void cancel();
     bool isRunning() const;
 
-    // Fault rows (rotor from 1, time [s], capacity or "stopped"); appended unvalidated (Run checks them).
+    // The controller settings and fault rows are the project's simulation block: every change is
+    // one undoable edit of it, refused (message shown, the form back to the block) when invalid.
+    // Fault rows: rotor from 1, time [s], capacity or "stopped".
     void addFaultEvent(int rotor, double time_s, double capacity, sim::FaultKind kind = sim::FaultKind::Capacity);
     void clearFaultEvents();
     // Fills the events from the readiness map's selection (current fault at the current time) /
@@ -81,12 +83,16 @@ signals:
     void runFinished(bool stored);  // after each finished job (false: failed or cancelled)
 
 private:
-    void applyProjectDefaults();
+    // The form from the project's block (with the plan-flight defaults of core/flight.h).
+    void refreshSettings();
+    // The form into the block as one edit named `text`; false (message shown, form reset) when refused.
+    bool commitSettings(const QString& text);
+    std::optional<std::vector<sim::FaultEvent>> tableFaults(QString* message) const;
     void refreshPlans();
     void refreshPlots();
     void onJobFinished(const JobOutcome<sim::SimulationResult>& outcome);
     void showMessage(const QString& text, bool error = true);
-    void setFaultRows(const std::vector<sim::FaultEvent>& events);
+    void setFaultRows(const std::vector<sim::FaultEvent>& events, const QString& text);
 
     Document* document_;
     BackgroundJob<sim::SimulationResult>* job_;
