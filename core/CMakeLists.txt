@@ -29,6 +29,7 @@ add_library(mavrisk_analysis STATIC
   paper_check.cpp
   trajectory.cpp
   exports.cpp
+  parallel.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/paper_tables_data.cpp"
 )
 target_include_directories(mavrisk_analysis PUBLIC "${PROJECT_SOURCE_DIR}")

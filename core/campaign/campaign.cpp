@@ -1,17 +1,12 @@
 #include "core/campaign/campaign.h"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
-#include <condition_variable>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "core/admissible_set.h"
 #include "core/errors.h"
 #include "core/flight.h"
+#include "core/parallel.h"
 #include "core/planning/design_procedure.h"
 
 namespace mavrisk::campaign {
@@ -70,21 +65,6 @@ struct FlightCase {
     double time_s = 0;
     std::vector<double> capacities;
     std::uint64_t noiseSeed = 0;
-};
-
-// A sink for one flight inside the pool: cancelled when the campaign stops or its caller cancels
-// (the caller's isCancelled() is polled from the worker threads).
-class StopSink final : public ProgressSink {
-public:
-    StopSink(const std::atomic<bool>& stop, const ProgressSink* outer) : stop_(stop), outer_(outer) {}
-    void report(double, std::string_view) override {}
-    bool isCancelled() const override {
-        return stop_.load(std::memory_order_relaxed) || (outer_ && outer_->isCancelled());
-    }
-
-private:
-    const std::atomic<bool>& stop_;
-    const ProgressSink* outer_;
 };
 
 // Readiness margin at time t: the signed distance of the planned wrench to the set, linear
@@ -381,63 +361,13 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
     };
 
     throwIfCancelled(progress);
-    // The pool: workers take the next flight; the calling thread reports progress and cancels.
+    // Flights on a pool; each writes only its own slot, so the result does not depend on the threads.
     result.flights.resize(cases.size());
-    const std::size_t total = cases.size();
-    unsigned threads = st.threads > 0 ? unsigned(st.threads) : std::max(1u, std::thread::hardware_concurrency());
-    threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(total, 1)));
-    std::atomic<std::size_t> next{0}, done{0};
-    std::atomic<bool> stop{false};
-    std::mutex mutex;
-    std::condition_variable wake;
-    std::exception_ptr error;
-    std::size_t errorIndex = total;
-    const auto worker = [&] {
-        StopSink sink(stop, progress);
-        for (;;) {
-            if (sink.isCancelled()) break;
-            const std::size_t i = next.fetch_add(1);
-            if (i >= total) break;
-            try {
-                result.flights[i] = fly(cases[i], &sink);
-            } catch (const CancelledError&) {
-                stop = true;
-                break;
-            } catch (...) {
-                std::lock_guard lock(mutex);
-                if (i < errorIndex) {
-                    error = std::current_exception();
-                    errorIndex = i;
-                }
-                stop = true;
-            }
-            done.fetch_add(1);
-            wake.notify_one();
-        }
-        wake.notify_one();
-    };
-    std::vector<std::thread> pool;
-    pool.reserve(threads);
-    for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
-    bool cancelled = false;
-    {
-        std::unique_lock lock(mutex);
-        while (done.load() < total && !stop.load()) {
-            wake.wait_for(lock, std::chrono::milliseconds(100));
-            const std::size_t d = done.load();
-            lock.unlock();
-            reportProgress(progress, total ? double(d) / double(total) : 1.0,
-                           "flight " + std::to_string(d) + " of " + std::to_string(total));
-            if (progress && progress->isCancelled()) {
-                cancelled = true;
-                stop = true;
-            }
-            lock.lock();
-        }
-    }
-    for (std::thread& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
-    if (cancelled || done.load() < total || (progress && progress->isCancelled())) throw CancelledError();
+    ParallelSettings pool;
+    pool.threads = st.threads;
+    pool.itemName = "flight";
+    parallelFor(cases.size(), pool, progress,
+                [&](std::size_t i, ProgressSink* sink) { result.flights[i] = fly(cases[i], sink); });
     summarise(result);
     reportProgress(progress, 1.0, "done");
     return result;

@@ -1,23 +1,18 @@
 #include "core/search/layout_search.h"
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
-#include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
-#include <exception>
 #include <limits>
-#include <mutex>
 #include <numbers>
 #include <set>
-#include <thread>
 
 #include "core/actuation.h"
 #include "core/admissible_set.h"
 #include "core/errors.h"
 #include "core/faults.h"
+#include "core/parallel.h"
 #include "core/wrench6d.h"
 
 namespace mavrisk::search {
@@ -465,20 +460,6 @@ bool dominatesKey(const std::vector<long long>& a, const std::vector<long long>&
     return better;
 }
 
-// A sink for the workers: cancelled when the search stops or its caller cancels.
-class StopSink final : public ProgressSink {
-public:
-    StopSink(const std::atomic<bool>& stop, const ProgressSink* outer) : stop_(stop), outer_(outer) {}
-    void report(double, std::string_view) override {}
-    bool isCancelled() const override {
-        return stop_.load(std::memory_order_relaxed) || (outer_ && outer_->isCancelled());
-    }
-
-private:
-    const std::atomic<bool>& stop_;
-    const ProgressSink* outer_;
-};
-
 }  // namespace
 
 bool dominates(const LayoutScores& a, const LayoutScores& b, const std::vector<Objective>& objectives) {
@@ -527,62 +508,17 @@ SearchResult runLayoutSearch(const SearchSettings& settings, ProgressSink* progr
                         "grid", "more than " + std::to_string(kMaxCandidates) + " layouts; use fewer grid values");
             }
 
-    // Scoring on a pool: workers take the next candidate; the calling thread reports progress.
+    // Scoring on a pool; each candidate's scores are its own, so they do not depend on the threads.
     const std::size_t total = result.candidates.size();
-    unsigned threads =
-        settings.threads > 0 ? unsigned(settings.threads) : std::max(1u, std::thread::hardware_concurrency());
-    threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(total, 1)));
-    std::atomic<std::size_t> next{0}, done{0};
-    std::atomic<bool> stop{false};
-    std::mutex mutex;
-    std::condition_variable wake;
-    std::exception_ptr error;
-    std::size_t errorIndex = total;
-    const auto worker = [&] {
-        StopSink sink(stop, progress);
-        for (;;) {
-            if (sink.isCancelled()) break;
-            const std::size_t i = next.fetch_add(1);
-            if (i >= total) break;
-            try {
-                LayoutCandidate& c = result.candidates[i];
-                c.scores = scoreLayout(makeLayoutAirframe(n, c.spins, c.geometry, settings.physics),
-                                       settings.maxFaultOrder, settings.controllability);
-            } catch (...) {
-                std::lock_guard lock(mutex);
-                if (i < errorIndex) {
-                    error = std::current_exception();
-                    errorIndex = i;
-                }
-                stop = true;
-            }
-            done.fetch_add(1);
-            wake.notify_one();
-        }
-        wake.notify_one();
-    };
-    std::vector<std::thread> pool;
-    pool.reserve(threads);
-    for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
-    bool cancelled = false;
-    {
-        std::unique_lock lock(mutex);
-        while (done.load() < total && !stop.load()) {
-            wake.wait_for(lock, std::chrono::milliseconds(50));
-            const std::size_t d = done.load();
-            lock.unlock();
-            reportProgress(progress, total ? 0.99 * double(d) / double(total) : 0.99,
-                           "layout " + std::to_string(d) + " of " + std::to_string(total));
-            if (progress && progress->isCancelled()) {
-                cancelled = true;
-                stop = true;
-            }
-            lock.lock();
-        }
-    }
-    for (std::thread& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
-    if (cancelled || done.load() < total || (progress && progress->isCancelled())) throw CancelledError();
+    ParallelSettings pool;
+    pool.threads = settings.threads;
+    pool.progressTo = 0.99;
+    pool.itemName = "layout";
+    parallelFor(total, pool, progress, [&](std::size_t i, ProgressSink*) {
+        LayoutCandidate& c = result.candidates[i];
+        c.scores = scoreLayout(makeLayoutAirframe(n, c.spins, c.geometry, settings.physics), settings.maxFaultOrder,
+                               settings.controllability);
+    });
 
     // The front: candidates no other dominates (rounded objectives). Sorted by the objectives, a
     // candidate can only be dominated by one before it or with the same key.

@@ -5,6 +5,7 @@ mavrisk_add_test(test_marginal SOURCES test_marginal.cpp LIBS mavrisk_core LABEL
 mavrisk_add_test(test_fault_grammar SOURCES test_fault_grammar.cpp LIBS mavrisk_core LABELS core)
 mavrisk_add_test(test_admissible_set SOURCES test_admissible_set.cpp LIBS mavrisk_core LABELS core)
 mavrisk_add_test(test_project SOURCES test_project.cpp LIBS mavrisk_core LABELS core)
+mavrisk_add_test(test_parallel SOURCES test_parallel.cpp LIBS mavrisk_core LABELS core)
 mavrisk_add_test(test_cli SOURCES test_cli.cpp LIBS mavrisk_core LABELS core)
 add_dependencies(test_cli mavrisk)
 # Hardening (issue 11): every reproducer through the real executable.
