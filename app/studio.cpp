@@ -287,7 +287,7 @@ int runStudio(int argc, char** argv, const char* projectsDir) {
         if (ok) {
             Airframe a = window.document()->airframe();
             a.mass_kg = mass;
-            const QString refused = window.document()->editAirframe(a, QStringLiteral("Mass (test hook)"));
+            const QString refused = window.document()->editAirframe(a, QStringLiteral("Mass (test hook)")).message();
             std::printf("edited: %s\n", refused.isEmpty() ? "mass" : qPrintable(refused));
             std::fflush(stdout);
         }

@@ -141,7 +141,7 @@ void Document::applyProjectState(const Project& state) {
     }
 }
 
-QString Document::push(const Project& after, const QString& text, int mergeKey) {
+EditResult Document::push(const Project& after, const QString& text, int mergeKey) {
     try {
         validateAirframe(after.airframe);
         if (after.mission) planning::validateMission(after.mission->mission);
@@ -151,17 +151,17 @@ QString Document::push(const Project& after, const QString& text, int mergeKey) 
         }
         if (after.simulation) sim::validateSimulationSettings(after.simulation->settings, after.airframe.rotorCount());
     } catch (const Error& e) {
-        const QString message = humanMessage(e);
-        emit editRejected(message);
-        return message;
+        const EditError error = editError(e);
+        emit editRejected(error);
+        return error;
     }
     undoStack_.push(new ProjectEditCommand(this, project_, after, text, mergeKey));
     return {};
 }
 
-QString Document::editProject(const Project& after, const QString& text) { return push(after, text); }
+EditResult Document::editProject(const Project& after, const QString& text) { return push(after, text); }
 
-QString Document::editAirframe(const Airframe& after, const QString& text) {
+EditResult Document::editAirframe(const Airframe& after, const QString& text) {
     Project p = project_;
     p.airframe = after;
     return push(p, text);
@@ -169,25 +169,33 @@ QString Document::editAirframe(const Airframe& after, const QString& text) {
 
 namespace {
 QString rotorLabel(int rotor) { return QStringLiteral("M%1").arg(rotor + 1); }
+std::string rotorField(int rotor) { return "airframe.rotors[" + std::to_string(rotor) + "]"; }
 }  // namespace
 
-QString Document::moveRotor(int rotor, const Eigen::Vector3d& position_m, int dragId) {
-    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+EditResult Document::refuseMissingRotor(int rotor) {
+    const EditError error = editError(
+        rotorField(rotor), tr("no rotor %1: the airframe has %2").arg(rotorLabel(rotor)).arg(airframe().rotorCount()));
+    emit editRejected(error);
+    return error;
+}
+
+EditResult Document::moveRotor(int rotor, const Eigen::Vector3d& position_m, int dragId) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return refuseMissingRotor(rotor);
     Project p = project_;
     p.airframe.rotors[rotor].position_m = position_m;
     return push(p, tr("Move %1").arg(rotorLabel(rotor)), dragId);
 }
 
-QString Document::flipSpin(int rotor) {
-    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+EditResult Document::flipSpin(int rotor) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return refuseMissingRotor(rotor);
     Project p = project_;
     Spin& s = p.airframe.rotors[rotor].spin;
     s = s == Spin::CW ? Spin::CCW : Spin::CW;
     return push(p, tr("Flip spin of %1 to %2").arg(rotorLabel(rotor), QString::fromLatin1(spinName(s))));
 }
 
-QString Document::setRotorCapacity(int rotor, double capacity) {
-    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+EditResult Document::setRotorCapacity(int rotor, double capacity) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return refuseMissingRotor(rotor);
     Project p = project_;
     p.airframe.rotors[rotor].capacity = capacity;
     const QString text = capacity == 0 ? tr("Fail %1").arg(rotorLabel(rotor))
@@ -197,71 +205,71 @@ QString Document::setRotorCapacity(int rotor, double capacity) {
     return push(p, text);
 }
 
-QString Document::editRotor(int rotor, const Rotor& after, const QString& text) {
-    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+EditResult Document::editRotor(int rotor, const Rotor& after, const QString& text) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return refuseMissingRotor(rotor);
     Project p = project_;
     p.airframe.rotors[rotor] = after;
     return push(p, text.isEmpty() ? tr("Edit %1").arg(rotorLabel(rotor)) : text);
 }
 
-QString Document::addRotor(const Rotor& rotor) {
+EditResult Document::addRotor(const Rotor& rotor) {
     Project p = project_;
     p.airframe.rotors.push_back(rotor);
     return push(p, tr("Add %1").arg(rotorLabel(p.airframe.rotorCount() - 1)));
 }
 
-QString Document::removeRotor(int rotor) {
-    if (rotor < 0 || rotor >= airframe().rotorCount()) return tr("no rotor %1").arg(rotor + 1);
+EditResult Document::removeRotor(int rotor) {
+    if (rotor < 0 || rotor >= airframe().rotorCount()) return refuseMissingRotor(rotor);
     Project p = project_;
     p.airframe.rotors.erase(p.airframe.rotors.begin() + rotor);
     return push(p, tr("Remove %1").arg(rotorLabel(rotor)));
 }
 
-QString Document::applySymmetricFrame(const SymmetricFrameSpec& spec) {
+EditResult Document::applySymmetricFrame(const SymmetricFrameSpec& spec) {
     Project p = project_;
     try {
         p.airframe = makeSymmetricAirframe(spec);
     } catch (const Error& e) {
-        const QString message = humanMessage(e);
-        emit editRejected(message);
-        return message;
+        const EditError error = editError(e);
+        emit editRejected(error);
+        return error;
     }
     return push(p, tr("Symmetric frame %1 (%2 rotors)").arg(QString::fromStdString(spec.spins)).arg(spec.rotorCount));
 }
 
-QString Document::editMission(const planning::MissionBlock& mission, const QString& text) {
+EditResult Document::editMission(const planning::MissionBlock& mission, const QString& text) {
     Project p = project_;
     p.mission = mission;
     return push(p, text.isEmpty() ? tr("Edit mission") : text);
 }
 
-QString Document::editPlanner(const planning::PlannerBlock& planner, const QString& text) {
+EditResult Document::editPlanner(const planning::PlannerBlock& planner, const QString& text) {
     Project p = project_;
     p.planner = planner;
     return push(p, text.isEmpty() ? tr("Edit planner settings") : text);
 }
 
-QString Document::editSimulation(const sim::SimulationSetup& simulation, const QString& text) {
+EditResult Document::editSimulation(const sim::SimulationSetup& simulation, const QString& text) {
     if (project_.simulation == simulation) return {};
     Project p = project_;
     p.simulation = simulation;
     return push(p, text.isEmpty() ? tr("Edit simulation settings") : text);
 }
 
-QString Document::setDesign(std::shared_ptr<const planning::StoredDesign> design, const QString& text) {
+EditResult Document::setDesign(std::shared_ptr<const planning::StoredDesign> design, const QString& text) {
     Project p = project_;
     p.design = std::move(design);
     return push(p, text.isEmpty() ? tr("Planner comparison") : text);
 }
 
-QString Document::clearDesign() {
+EditResult Document::clearDesign() {
     if (!project_.design) return {};
     Project p = project_;
     p.design.reset();
     return push(p, tr("Clear planner results"));
 }
 
-QString Document::setWrenchModel(WrenchModel model) {
+EditResult Document::setWrenchModel(WrenchModel model) {
     if (model == wrenchModel()) return {};
     Project p = project_;
     p.analysis = AnalysisBlock{model};
@@ -269,13 +277,13 @@ QString Document::setWrenchModel(WrenchModel model) {
                                                 : tr("Wrench model 4-D (the paper's)"));
 }
 
-QString Document::setCampaign(std::shared_ptr<const campaign::StoredCampaign> campaign, const QString& text) {
+EditResult Document::setCampaign(std::shared_ptr<const campaign::StoredCampaign> campaign, const QString& text) {
     Project p = project_;
     p.campaign = std::move(campaign);
     return push(p, text.isEmpty() ? tr("Fault campaign") : text);
 }
 
-QString Document::clearCampaign() {
+EditResult Document::clearCampaign() {
     if (!project_.campaign) return {};
     Project p = project_;
     p.campaign.reset();

@@ -13,6 +13,7 @@
 #include "core/faults.h"
 #include "core/project.h"
 #include "core/sim/simulation.h"
+#include "studio/messages.h"
 
 namespace mavrisk::widgets {
 
@@ -75,33 +76,34 @@ public:
     // modified, so nothing is written until the user saves.
     void recoverProject(const Project& project, const QString& path);
 
-    // --- Edits: each one undoable command; an invalid result is refused (returns the message) ---
-    // Returns an empty string on success, else the validation message; nothing is changed then.
-    QString editAirframe(const Airframe& after, const QString& text);
-    QString editProject(const Project& after, const QString& text);
+    // --- Edits: each one undoable command; an invalid result is refused and nothing is changed ---
+    // The result says which: accepted, or refused with the field and message (also emitted as
+    // editRejected).
+    EditResult editAirframe(const Airframe& after, const QString& text);
+    EditResult editProject(const Project& after, const QString& text);
     // `dragId` > 0 merges all moves of one drag gesture into one command.
-    QString moveRotor(int rotor, const Eigen::Vector3d& position_m, int dragId = 0);
-    QString flipSpin(int rotor);
-    QString setRotorCapacity(int rotor, double capacity);
-    QString editRotor(int rotor, const Rotor& after, const QString& text);
-    QString addRotor(const Rotor& rotor);
-    QString removeRotor(int rotor);
-    QString applySymmetricFrame(const SymmetricFrameSpec& spec);
+    EditResult moveRotor(int rotor, const Eigen::Vector3d& position_m, int dragId = 0);
+    EditResult flipSpin(int rotor);
+    EditResult setRotorCapacity(int rotor, double capacity);
+    EditResult editRotor(int rotor, const Rotor& after, const QString& text);
+    EditResult addRotor(const Rotor& rotor);
+    EditResult removeRotor(int rotor);
+    EditResult applySymmetricFrame(const SymmetricFrameSpec& spec);
     // Mission and planner blocks (validated: mission.waypoints[2].q[1] ... in the message).
-    QString editMission(const planning::MissionBlock& mission, const QString& text);
-    QString editPlanner(const planning::PlannerBlock& planner, const QString& text);
+    EditResult editMission(const planning::MissionBlock& mission, const QString& text);
+    EditResult editPlanner(const planning::PlannerBlock& planner, const QString& text);
     // The simulation block: the Simulation dock's controller settings and fault events (saved with
     // the project, flown by `mavrisk simulate --plan` too). Validated like the file's block.
-    QString editSimulation(const sim::SimulationSetup& simulation, const QString& text);
+    EditResult editSimulation(const sim::SimulationSetup& simulation, const QString& text);
     // The planner comparison is part of the project: storing or clearing it is undoable.
-    QString setDesign(std::shared_ptr<const planning::StoredDesign> design, const QString& text);
-    QString clearDesign();
+    EditResult setDesign(std::shared_ptr<const planning::StoredDesign> design, const QString& text);
+    EditResult clearDesign();
     // The hover analysis's wrench model (the project's analysis block): undoable like every project edit.
     WrenchModel wrenchModel() const { return projectWrenchModel(project_); }
-    QString setWrenchModel(WrenchModel model);
+    EditResult setWrenchModel(WrenchModel model);
     // The fault campaign stored in the project (core/campaign/campaign_json.h); undoable like the design.
-    QString setCampaign(std::shared_ptr<const campaign::StoredCampaign> campaign, const QString& text);
-    QString clearCampaign();
+    EditResult setCampaign(std::shared_ptr<const campaign::StoredCampaign> campaign, const QString& text);
+    EditResult clearCampaign();
     // The project's mission, or the paper's Viviani mission when it has none (what the planner runs).
     planning::MissionBlock missionOrDefault() const;
     planning::PlannerBlock plannerOrDefault() const;
@@ -161,11 +163,13 @@ signals:
     void sectionsUpdated();
     void analysisBusyChanged(bool busy);
     void analysisFailed(const QString& message);
-    // An edit was refused; the message names the field (for the status bar / message box).
-    void editRejected(const QString& message);
+    // An edit was refused: by the document's validation, or by a panel's own check of what was
+    // typed (the panels emit it too, so every refusal reaches the window the same way).
+    void editRejected(const mavrisk::widgets::EditError& error);
 
 private:
-    QString push(const Project& after, const QString& text, int mergeKey = 0);
+    EditResult push(const Project& after, const QString& text, int mergeKey = 0);
+    EditResult refuseMissingRotor(int rotor);
     void scheduleFaultTable();
     void scheduleSections();
     void replaceProject(const Project& project, const QString& path);

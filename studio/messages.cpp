@@ -61,6 +61,18 @@ QString humanMessage(const std::exception& e) {
     return what.left(at) + name + QStringLiteral(" (") + field + QStringLiteral("): ") + what.mid(at + tagged.size());
 }
 
+EditError editError(const std::exception& e) {
+    EditError error;
+    if (const auto* v = dynamic_cast<const ValidationError*>(&e)) error.field = v->field();
+    error.fieldName = humanField(error.field);
+    error.message = humanMessage(e);
+    return error;
+}
+
+EditError editError(const std::string& field, const QString& message) {
+    return EditError{field, humanField(field), message};
+}
+
 QString faultCaseName(const FaultCase& fault, const Airframe& airframe) {
     if (!fault.faults.empty()) return QString::fromStdString(fault.name());
     QStringList weak;

@@ -181,9 +181,9 @@ MainWindow::MainWindow(const QString& projectsDir, QWidget* parent)
             [this](const QString& m) { statusBar()->showMessage(tr("Analysis failed: %1").arg(m), 10000); });
     // A refused edit is shown where it was typed (the panel's red line) and in the status bar, never in
     // a dialog: the value simply is not taken, whichever check refused it.
-    connect(document_, &Document::editRejected, this, [this](const QString& m) {
-        lastMessage_ = m;
-        statusBar()->showMessage(tr("Refused: %1").arg(m), 15000);
+    connect(document_, &Document::editRejected, this, [this](const EditError& e) {
+        lastMessage_ = e.message;
+        statusBar()->showMessage(tr("Refused: %1").arg(e.message), 15000);
     });
     connect(faultMatrix_, &FaultMatrixView::exportFailed, this,
             [this](const QString& m) { showMessage(QMessageBox::Critical, tr("Export failed"), m); });

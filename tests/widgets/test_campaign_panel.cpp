@@ -206,7 +206,7 @@ private slots:
         // Stale after an edit of the airframe; current again after its undo.
         Airframe heavier = doc.airframe();
         heavier.mass_kg *= 1.01;
-        QVERIFY(doc.editAirframe(heavier, "heavier").isEmpty());
+        QVERIFY(doc.editAirframe(heavier, "heavier").accepted());
         QVERIFY(!doc.campaignIsCurrent());
         QVERIFY(panel.statusText().contains("stale"));
         doc.undoStack()->undo();

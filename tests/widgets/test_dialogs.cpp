@@ -80,7 +80,7 @@ private slots:
         dialog.field("arm")->setText("0.25");
         const SymmetricFrameSpec spec = dialog.spec();
         QCOMPARE(spec.spins, std::string("PPNNPN"));
-        QVERIFY(doc.applySymmetricFrame(spec).isEmpty());
+        QVERIFY(doc.applySymmetricFrame(spec).accepted());
         QCOMPARE(doc.airframe().rotorCount(), 6);
         QCOMPARE(doc.undoStack()->count(), 1);
         // Rotor 2 (k = 1) at 60 degrees from +y towards +x: (l sin a, l cos a).

@@ -39,18 +39,18 @@ private slots:
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         const Project original = doc.project();
-        QVERIFY(doc.flipSpin(2).isEmpty());
-        QVERIFY(doc.setRotorCapacity(4, 0.4).isEmpty());
-        QVERIFY(doc.moveRotor(1, {0.3, 0.25, 0.01}).isEmpty());
+        QVERIFY(doc.flipSpin(2).accepted());
+        QVERIFY(doc.setRotorCapacity(4, 0.4).accepted());
+        QVERIFY(doc.moveRotor(1, {0.3, 0.25, 0.01}).accepted());
         Rotor r = doc.airframe().rotors[0];
         r.thrustCoefficient *= 1.1;
-        QVERIFY(doc.editRotor(0, r, "b").isEmpty());
-        QVERIFY(doc.addRotor(Rotor{{0.05, -0.05, 0}, {0, 0, 1}, Spin::CW, 8e-6, 1e-7, 800, 1}).isEmpty());
-        QVERIFY(doc.removeRotor(3).isEmpty());
+        QVERIFY(doc.editRotor(0, r, "b").accepted());
+        QVERIFY(doc.addRotor(Rotor{{0.05, -0.05, 0}, {0, 0, 1}, Spin::CW, 8e-6, 1e-7, 800, 1}).accepted());
+        QVERIFY(doc.removeRotor(3).accepted());
         SymmetricFrameSpec hexa;
         hexa.rotorCount = 6;
         hexa.spins = "PNPNPN";
-        QVERIFY(doc.applySymmetricFrame(hexa).isEmpty());
+        QVERIFY(doc.applySymmetricFrame(hexa).accepted());
         QCOMPARE(doc.airframe().rotorCount(), 6);
         const Project edited = doc.project();
         QCOMPARE(doc.undoStack()->count(), 7);
@@ -69,12 +69,12 @@ private slots:
         const Eigen::Vector3d start = doc.airframe().rotors[0].position_m;
         const int drag = doc.newDragId();
         for (int k = 1; k <= 20; ++k)
-            QVERIFY(doc.moveRotor(0, start + Eigen::Vector3d(0.002 * k, 0, 0), drag).isEmpty());
+            QVERIFY(doc.moveRotor(0, start + Eigen::Vector3d(0.002 * k, 0, 0), drag).accepted());
         QCOMPARE(doc.undoStack()->count(), 1);
         QCOMPARE(doc.airframe().rotors[0].position_m, Eigen::Vector3d(start + Eigen::Vector3d(0.04, 0, 0)));
         // A second drag is a second step.
         const int drag2 = doc.newDragId();
-        QVERIFY(doc.moveRotor(0, start, drag2).isEmpty());
+        QVERIFY(doc.moveRotor(0, start, drag2).accepted());
         QCOMPARE(doc.undoStack()->count(), 2);
         doc.undoStack()->undo();
         doc.undoStack()->undo();
@@ -107,19 +107,33 @@ private slots:
         const Project before = doc.project();
         Rotor r = doc.airframe().rotors[2];
         r.thrustCoefficient = 0;
-        const QString zeroB = doc.editRotor(2, r, "b");
+        const QString zeroB = doc.editRotor(2, r, "b").message();
         QVERIFY(!zeroB.isEmpty());
         // Issue 15, item 7: the studio counts rotors from 1; the core's 0-based path stays beside it.
         QVERIFY2(zeroB.startsWith("M3 thrust coefficient (airframe.rotors[2].thrust_coefficient): must be positive"),
                  qPrintable(zeroB));
         Airframe a = doc.airframe();
         a.mass_kg = -1;
-        const QString negativeMass = doc.editAirframe(a, "mass");
+        const QString negativeMass = doc.editAirframe(a, "mass").message();
         QVERIFY2(negativeMass.contains("mass"), qPrintable(negativeMass));
-        QVERIFY(!doc.setRotorCapacity(0, 1.5).isEmpty());
+        QVERIFY(doc.setRotorCapacity(0, 1.5).refused());
         // Two rotors at one spot.
-        QVERIFY(!doc.moveRotor(1, doc.airframe().rotors[0].position_m).isEmpty());
+        QVERIFY(doc.moveRotor(1, doc.airframe().rotors[0].position_m).refused());
         QCOMPARE(rejected.count(), 4);
+        // The refusal as a struct: the engine's path, the studio's name, the sentence.
+        const EditResult zeroBAgain = doc.editRotor(2, r, "b");
+        QVERIFY(zeroBAgain.refused());
+        QCOMPARE(zeroBAgain.error().field, std::string("airframe.rotors[2].thrust_coefficient"));
+        QCOMPARE(zeroBAgain.error().fieldName, QStringLiteral("M3 thrust coefficient"));
+        QCOMPARE(zeroBAgain.message(), zeroB);
+        QCOMPARE(rejected.count(), 5);
+        QCOMPARE(rejected.last().at(0).value<EditError>().message, zeroB);
+        // A rotor that does not exist is named too.
+        const EditResult missing = doc.flipSpin(8);
+        QCOMPARE(missing.error().field, std::string("airframe.rotors[8]"));
+        QCOMPARE(missing.error().fieldName, QStringLiteral("M9"));
+        QVERIFY2(missing.message().contains("no rotor M9"), qPrintable(missing.message()));
+        QVERIFY(EditResult().message().isEmpty());
         QCOMPARE(doc.undoStack()->count(), 0);
         QVERIFY(doc.airframe() == before.airframe);
     }
@@ -208,7 +222,7 @@ private slots:
         QVERIFY(doc.faultTable()->table.tiltedAxes);
         QVERIFY(doc.faultTable()->table.cases[0].lateralForce_N.norm() >= 0);
         QSignalSpy changed(&doc, &Document::wrenchModelChanged);
-        QVERIFY(doc.setWrenchModel(WrenchModel::Full6D).isEmpty());
+        QVERIFY(doc.setWrenchModel(WrenchModel::Full6D).accepted());
         QCOMPARE(changed.count(), 1);
         QCOMPARE(doc.undoStack()->count(), 1);
         QVERIFY(doc.isModified());
@@ -234,7 +248,7 @@ private slots:
         const AdmissibleSet6 healthy6 = computeAdmissibleSet6(doc.airframe(), doc.airframe().capacities());
         QCOMPARE(doc.sections()->healthyYawFree.vertices.size(), sectionYawFree6(healthy6).vertices.size());
         // Choosing the same model again is no edit; undo and redo restore the project bit for bit.
-        QVERIFY(doc.setWrenchModel(WrenchModel::Full6D).isEmpty());
+        QVERIFY(doc.setWrenchModel(WrenchModel::Full6D).accepted());
         QCOMPARE(doc.undoStack()->count(), 1);
         doc.undoStack()->undo();
         QCOMPARE(changed.count(), 2);
@@ -292,13 +306,13 @@ private slots:
         planning::MissionBlock m = doc.missionOrDefault();
         m.generator->curve.radius_m = 10.0;
         m.mission = planning::makeVivianiMission(*m.generator);
-        QVERIFY(doc.editMission(m, "radius 10 m").isEmpty());
+        QVERIFY(doc.editMission(m, "radius 10 m").accepted());
         QCOMPARE(mission.count(), 1);
         QCOMPARE(planner.count(), 0);
         QCOMPARE(doc.project().mission->mission.waypoints[5].q, m.mission.waypoints[5].q);
         planning::PlannerBlock pb = doc.plannerOrDefault();
         pb.settings.samples = 120;
-        QVERIFY(doc.editPlanner(pb, {}).isEmpty());
+        QVERIFY(doc.editPlanner(pb, {}).accepted());
         QCOMPARE(planner.count(), 1);
         doc.undoStack()->undo();
         doc.undoStack()->undo();
@@ -328,11 +342,11 @@ private slots:
         if (kind == 1) m.mission.waypoints[2].q[1] = std::nan("");
         if (kind == 2) m.mission.duration_s = 0.0;
         if (kind < 3) {
-            message = doc.editMission(m, {});
+            message = doc.editMission(m, {}).message();
         } else {
             planning::PlannerBlock pb = doc.plannerOrDefault();
             pb.settings.samples = 0;
-            message = doc.editPlanner(pb, {});
+            message = doc.editPlanner(pb, {}).message();
         }
         QVERIFY2(message.startsWith(field), qPrintable(message));
         QCOMPARE(projectToJsonText(doc.project()), before);
@@ -350,7 +364,7 @@ private slots:
         stored->modes = ds.modes;
         stored->inputs = designInputsJson(p);
         QSignalSpy design(&doc, &Document::designChanged), selected(&doc, &Document::selectedPlannerChanged);
-        QVERIFY(doc.setDesign(stored, {}).isEmpty());
+        QVERIFY(doc.setDesign(stored, {}).accepted());
         QCOMPARE(design.count(), 1);
         QVERIFY(doc.designIsCurrent());
         QCOMPARE(doc.selectedPlanner(), QStringLiteral("RIP"));  // the first comparison run
@@ -362,7 +376,7 @@ private slots:
         QVERIFY(!doc.designIsCurrent());  // stale, still shown
         doc.undoStack()->undo();
         QVERIFY(doc.designIsCurrent());
-        QVERIFY(doc.clearDesign().isEmpty());
+        QVERIFY(doc.clearDesign().accepted());
         QVERIFY(!doc.project().design);
         QVERIFY(!doc.selectedPlannerRun());
         doc.undoStack()->undo();

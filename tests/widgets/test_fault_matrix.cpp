@@ -279,7 +279,7 @@ private slots:
         const QString tip =
             view.model()->data(view.model()->index(0, FaultTableModel::Class), Qt::ToolTipRole).toString();
         QVERIFY2(tip.contains("Neglected lateral force"), qPrintable(tip));
-        QVERIFY(doc.setWrenchModel(WrenchModel::Full6D).isEmpty());
+        QVERIFY(doc.setWrenchModel(WrenchModel::Full6D).accepted());
         QVERIFY(waitForAnalysis(doc));
         QVERIFY2(view.model()->wrenchNote().contains("dimension 5"), qPrintable(view.model()->wrenchNote()));
     }

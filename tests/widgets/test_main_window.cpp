@@ -139,7 +139,7 @@ private slots:
         for (QMessageBox* box : w.findChildren<QMessageBox*>()) box->close();
         Rotor r = w.document()->airframe().rotors[0];
         r.thrustCoefficient = -1;
-        QVERIFY(!w.document()->editRotor(0, r, "b").isEmpty());
+        QVERIFY(!w.document()->editRotor(0, r, "b").accepted());
         QVERIFY2(
             w.statusBar()->currentMessage().startsWith("Refused: M1 thrust coefficient "
                                                        "(airframe.rotors[0].thrust_coefficient): must be positive"),

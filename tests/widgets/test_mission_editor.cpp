@@ -235,32 +235,44 @@ private slots:
     void badInputIsRefusedWithAMessage_data() {
         QTest::addColumn<QString>("what");
         QTest::addColumn<QString>("field");
+        QTest::addColumn<QString>("path");  // EditError::field, the engine's 0-based path
         QTest::newRow("fewer than 2 waypoints (remove)") << "remove"
-                                                         << "mission.waypoints: needs at least 2 waypoints";
+                                                         << "mission.waypoints: needs at least 2 waypoints"
+                                                         << "mission.waypoints";
         QTest::newRow("fewer than 2 waypoints (generator)") << "generate1"
-                                                            << "mission.generator.waypoints: needs at least 2";
+                                                            << "mission.generator.waypoints: needs at least 2"
+                                                            << "mission.generator.waypoints";
         QTest::newRow("NaN in a cell") << "nan"
-                                       << "waypoint 2, y [m]: 'nan' is not finite";
+                                       << "waypoint 2, y [m]: 'nan' is not finite"
+                                       << "mission.waypoints[1].q[1]";
         QTest::newRow("text in a cell") << "text"
-                                        << "waypoint 2, z [m]: 'abc' is not a number";
+                                        << "waypoint 2, z [m]: 'abc' is not a number"
+                                        << "mission.waypoints[1].q[2]";
         QTest::newRow("weight 1.5") << "weight"
-                                    << "waypoint 2 weight (mission.waypoints[1].weight): must be in [0, 1]";
+                                    << "waypoint 2 weight (mission.waypoints[1].weight): must be in [0, 1]"
+                                    << "mission.waypoints[1].weight";
         QTest::newRow("mission time 0")
             << "time0"
-            << "mission.duration: the mission time must be a positive number of seconds, got '0'";
+            << "mission.duration: the mission time must be a positive number of seconds, got '0'"
+            << "mission.duration";
         QTest::newRow("mission time -3") << "time-3"
-                                         << "mission.duration: the mission time must be a positive";
+                                         << "mission.duration: the mission time must be a positive"
+                                         << "mission.duration";
         QTest::newRow("samples 3") << "samples"
+                                   << "planner.samples"
                                    << "planner.samples";
         QTest::newRow("bound NaN") << "bound"
-                                   << "mission.bounds.q_max of x: 'nan' is not a finite number";
+                                   << "mission.bounds.q_max of x: 'nan' is not a finite number"
+                                   << "mission.bounds.q_max[0]";
         QTest::newRow("waypoint outside bounds")
             << "outside"
-            << "waypoint 1 z (mission.waypoints[0].q[2]): lies outside the mission bounds";
+            << "waypoint 1 z (mission.waypoints[0].q[2]): lies outside the mission bounds"
+            << "mission.waypoints[0].q[2]";
     }
     void badInputIsRefusedWithAMessage() {
         QFETCH(QString, what);
         QFETCH(QString, field);
+        QFETCH(QString, path);
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         MissionEditor editor(&doc);
@@ -270,7 +282,7 @@ private slots:
             planning::MissionBlock two = *doc.project().mission;
             two.generator.reset();
             two.mission.waypoints.resize(2);
-            QVERIFY(doc.editMission(two, "two").isEmpty());
+            QVERIFY(doc.editMission(two, "two").accepted());
         }
         const nlohmann::json before = missionJson(doc);
         const nlohmann::json plannerBefore = planning::plannerToJson(*doc.project().planner);
@@ -302,8 +314,12 @@ private slots:
         QVERIFY(editor.findChild<QLabel*>("missionMessage")->isVisibleTo(&editor));
         // One way to refuse (issue 15, item 7): text, NaN and a weight of 1.5 all reach the window the
         // same way (the document's editRejected: the status bar), none in a dialog.
-        QVERIFY(!rejected.isEmpty());
-        QCOMPARE(rejected.last().at(0).toString(), editor.message());
+        // Once, as a struct: the engine's path of the field (for the CLI's and the file's names) and
+        // the message shown.
+        QCOMPARE(rejected.count(), 1);
+        const EditError refusal = rejected.last().at(0).value<EditError>();
+        QCOMPARE(refusal.message, editor.message());
+        QCOMPARE(QString::fromStdString(refusal.field), path);
         QVERIFY(missionJson(doc) == before);
         QVERIFY(planning::plannerToJson(*doc.project().planner) == plannerBefore);
         QCOMPARE(doc.undoStack()->count(), commands);

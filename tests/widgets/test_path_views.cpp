@@ -92,7 +92,7 @@ class TestPathViews : public QObject {
 
     void openWithDesign(Document& doc) {
         doc.openFile(projectPath("octo-ppnnppnn.json"));
-        QCOMPARE(doc.setDesign(design_, QStringLiteral("test comparison")), QString());
+        QVERIFY(doc.setDesign(design_, QStringLiteral("test comparison")).accepted());
         QVERIFY(doc.project().design);
     }
 

@@ -438,7 +438,7 @@ void TestReport::studioExport() {
     Document* doc = w.document();
     auto design = std::make_shared<planning::StoredDesign>(
         runProjectDesign(doc->project(), projectDesignSettings(doc->project())));
-    QCOMPARE(doc->setDesign(design, QStringLiteral("Planner comparison")), QString());
+    QVERIFY(doc->setDesign(design, QStringLiteral("Planner comparison")).accepted());
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QTemporaryDir dir;

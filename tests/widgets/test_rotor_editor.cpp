@@ -143,6 +143,16 @@ private slots:
         QVERIFY(!model.setData(model.index(2, RotorTableModel::SpinColumn), "sideways", Qt::EditRole));
         QVERIFY(!model.setData(model.index(2, RotorTableModel::Capacity), "150", Qt::EditRole));
         QCOMPARE(rejected.count(), 4);
+        // Each refusal names its field by the engine's path: b = 0 by the document's validation,
+        // the rest by the table's own check of the text.
+        const char* const fields[] = {"airframe.rotors[2].thrust_coefficient", "airframe.rotors[2].omega_max",
+                                      "airframe.rotors[2].spin", "airframe.rotors[2].capacity"};
+        for (int k = 0; k < 4; ++k) {
+            const EditError e = rejected.at(k).at(0).value<EditError>();
+            QCOMPARE(QString::fromStdString(e.field), QString::fromLatin1(fields[k]));
+            QVERIFY2(e.message.startsWith(QStringLiteral("M3 ")), qPrintable(e.message));
+        }
+        QCOMPARE(rejected.at(0).at(0).value<EditError>().fieldName, QStringLiteral("M3 thrust coefficient"));
         QCOMPARE(doc.undoStack()->count(), 0);
         QVERIFY(model.setData(model.index(2, RotorTableModel::B), "9e-6", Qt::EditRole));
         QVERIFY(model.setData(model.index(2, RotorTableModel::SpinColumn), "p", Qt::EditRole));

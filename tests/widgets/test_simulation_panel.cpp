@@ -196,7 +196,7 @@ private slots:
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         const auto design = computeDesign(doc.project());
-        QVERIFY(doc.setDesign(design, "comparison").isEmpty());
+        QVERIFY(doc.setDesign(design, "comparison").accepted());
         SimulationPanel panel(&doc);
         panel.resize(1500, 640);
         QStringList plans;
@@ -328,7 +328,7 @@ private slots:
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         static const auto design = computeDesign(doc.project());
-        QVERIFY(doc.setDesign(design, "comparison").isEmpty());
+        QVERIFY(doc.setDesign(design, "comparison").accepted());
         SimulationPanel panel(&doc);
         panel.addFaultEvent(1, 2.0, 0.0);  // a good row first: the message names the second
         panel.addFaultEvent(4, 3.0, 0.5);
@@ -396,7 +396,7 @@ private slots:
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         static const auto design = computeDesign(doc.project());
-        QVERIFY(doc.setDesign(design, "comparison").isEmpty());
+        QVERIFY(doc.setDesign(design, "comparison").accepted());
         SimulationPanel panel(&doc);
         panel.addFaultEvent(3, 6.0, 0.0, sim::FaultKind::Stopped);
         QCOMPARE(panel.faultTable()->item(0, 2)->text(), QString("stopped"));
@@ -417,7 +417,7 @@ private slots:
         Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         const auto design = computeDesign(doc.project());
-        QVERIFY(doc.setDesign(design, "comparison").isEmpty());
+        QVERIFY(doc.setDesign(design, "comparison").accepted());
         SimulationPanel panel(&doc);
         panel.planCombo()->setCurrentIndex(panel.planCombo()->findText("RIP"));
         // Nothing selected: refused with a message.

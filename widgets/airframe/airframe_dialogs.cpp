@@ -99,7 +99,7 @@ void AirframePropertiesDialog::accept() {
     try {
         const Project p = editedProject();
         validateAirframe(p.airframe);
-        const QString error = document_->editProject(p, tr("Edit airframe properties"));
+        const QString error = document_->editProject(p, tr("Edit airframe properties")).message();
         if (!error.isEmpty()) throw ValidationError("", error.toStdString());
         QDialog::accept();
     } catch (const Error& e) {

@@ -420,8 +420,11 @@ QString LayoutSearchPanel::applyRank(int rank) {
         setMessage(QString::fromStdString(e.what()));
         return QString::fromStdString(e.what());
     }
-    const QString problem = document_->editAirframe(
-        airframe, tr("Apply layout %1 (search rank %2)").arg(QString::fromStdString(c.spins)).arg(rank));
+    const QString problem =
+        document_
+            ->editAirframe(airframe,
+                           tr("Apply layout %1 (search rank %2)").arg(QString::fromStdString(c.spins)).arg(rank))
+            .message();
     if (!problem.isEmpty()) {
         setMessage(tr("Layout not applied: %1").arg(problem));
         return problem;

@@ -162,15 +162,19 @@ bool RotorTableModel::setData(const QModelIndex& index, const QVariant& value, i
     bool ok = true;
     const double number = QLocale::c().toDouble(text, &ok);
     QString what;
-    auto refuse = [this](const QString& message) {
-        emit document_->editRejected(message);
+    // The editor's own check of the text; the document's validation refuses the rest itself.
+    const std::string rotorPath = "airframe.rotors[" + std::to_string(row) + "].";
+    auto refuse = [&](const std::string& key, const QString& message) {
+        emit document_->editRejected(editError(rotorPath + key, message));
         return false;
     };
     switch (index.column()) {
         case X:
         case Y:
         case Z:
-            if (!ok) return refuse(tr("M%1 position: '%2' is not a number [m]").arg(row + 1).arg(text));
+            if (!ok)
+                return refuse("position[" + std::to_string(index.column() - X) + "]",
+                              tr("M%1 position: '%2' is not a number [m]").arg(row + 1).arg(text));
             r.position_m[index.column() - X] = number;
             what = tr("position");
             break;
@@ -179,7 +183,7 @@ bool RotorTableModel::setData(const QModelIndex& index, const QVariant& value, i
             Eigen::Vector3d axis;
             bool all = parts.size() == 3;
             for (int k = 0; all && k < 3; ++k) axis[k] = QLocale::c().toDouble(parts[k], &all);
-            if (!all) return refuse(tr("M%1 axis: '%2' is not three numbers 'x, y, z'").arg(row + 1).arg(text));
+            if (!all) return refuse("axis", tr("M%1 axis: '%2' is not three numbers 'x, y, z'").arg(row + 1).arg(text));
             r.axis = axis;
             what = tr("axis");
             break;
@@ -191,34 +195,38 @@ bool RotorTableModel::setData(const QModelIndex& index, const QVariant& value, i
             else if (s == QLatin1String("CCW") || s == QLatin1String("P"))
                 r.spin = Spin::CCW;
             else
-                return refuse(tr("M%1 spin: '%2' is not CW (N) or CCW (P)").arg(row + 1).arg(text));
+                return refuse("spin", tr("M%1 spin: '%2' is not CW (N) or CCW (P)").arg(row + 1).arg(text));
             what = tr("spin");
             break;
         }
         case B:
-            if (!ok) return refuse(tr("M%1 b: '%2' is not a number [N s²/rad²]").arg(row + 1).arg(text));
+            if (!ok)
+                return refuse("thrust_coefficient",
+                              tr("M%1 b: '%2' is not a number [N s²/rad²]").arg(row + 1).arg(text));
             r.thrustCoefficient = number;
             what = tr("b");
             break;
         case D:
-            if (!ok) return refuse(tr("M%1 d: '%2' is not a number [N m s²/rad²]").arg(row + 1).arg(text));
+            if (!ok)
+                return refuse("drag_coefficient",
+                              tr("M%1 d: '%2' is not a number [N m s²/rad²]").arg(row + 1).arg(text));
             r.dragCoefficient = number;
             what = tr("d");
             break;
         case OmegaMax:
-            if (!ok) return refuse(tr("M%1 ω_max: '%2' is not a number [rad/s]").arg(row + 1).arg(text));
+            if (!ok) return refuse("omega_max", tr("M%1 ω_max: '%2' is not a number [rad/s]").arg(row + 1).arg(text));
             r.omegaMax_radps = number;
             what = tr("ω_max");
             break;
         case Capacity:
-            if (!ok) return refuse(tr("M%1 capacity: '%2' is not a number [%]").arg(row + 1).arg(text));
+            if (!ok) return refuse("capacity", tr("M%1 capacity: '%2' is not a number [%]").arg(row + 1).arg(text));
             r.capacity = number / 100;
             what = tr("capacity");
             break;
         default:
             return false;
     }
-    return document_->editRotor(row, r, tr("Set M%1 %2").arg(row + 1).arg(what)).isEmpty();
+    return document_->editRotor(row, r, tr("Set M%1 %2").arg(row + 1).arg(what)).accepted();
 }
 
 }  // namespace mavrisk::widgets

@@ -556,7 +556,7 @@ void CampaignPanel::onRunFinished(const JobOutcome<std::shared_ptr<const campaig
     progress_->setValue(1000);
     stage_->setText(tr("Done in %1 s: %2 flights").arg(outcome.elapsed_ms / 1000, 0, 'f', 2).arg(r.totalFlights));
     const QString refused =
-        document_->setCampaign(*outcome.value, tr("Fault campaign (%1 flights)").arg(r.totalFlights));
+        document_->setCampaign(*outcome.value, tr("Fault campaign (%1 flights)").arg(r.totalFlights)).message();
     if (!refused.isEmpty()) showMessage(refused);
     emit runFinished(refused.isEmpty());
 }

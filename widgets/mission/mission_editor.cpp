@@ -107,7 +107,7 @@ MissionEditor::MissionEditor(Document* document, QWidget* parent)
         block.generator.reset();  // edited waypoints are no longer the generator's
         return applyMission(block, text);
     });
-    connect(model_, &WaypointTableModel::editRefused, this, [this](const QString& m) { refuse(m); });
+    connect(model_, &WaypointTableModel::editRefused, this, [this](const EditError& e) { refuse(e); });
 
     connect(document_, &Document::missionChanged, this, &MissionEditor::refresh);
     connect(document_, &Document::plannerSettingsChanged, this, &MissionEditor::refresh);
@@ -307,33 +307,43 @@ int MissionEditor::currentRow() const {
     return i.isValid() ? i.row() : model_->rowCount() - 1;
 }
 
-QString MissionEditor::refuse(const QString& message) {
-    message_->setText(message);
-    message_->setVisible(!message.isEmpty());
+QString MissionEditor::refuse(const EditError& error) {
     // Every refusal reaches the window the same way (status bar), whether the editor's own check or
-    // the document's validation refused it.
-    if (!message.isEmpty()) emit document_->editRejected(message);
-    refresh();  // fields back to the project's values
-    return message;
+    // the document's validation (which emits it itself) refused it.
+    emit document_->editRejected(error);
+    showRefusal(error);
+    return error.message;
 }
 
-QString MissionEditor::applyMission(planning::MissionBlock block, const QString& text) {
+void MissionEditor::showRefusal(const EditError& error) {
+    message_->setText(error.message);
+    message_->setVisible(!error.message.isEmpty());
+    refresh();  // fields back to the project's values
+}
+
+EditResult MissionEditor::applyMission(planning::MissionBlock block, const QString& text) {
     if (document_->project().mission && block == *document_->project().mission) return {};
     // The document names the waypoint as the table counts (from 1) beside the core's 0-based path.
-    const QString m = document_->editMission(block, text);
-    if (!m.isEmpty()) return refuse(m);
+    const EditResult result = document_->editMission(block, text);
+    if (result.refused()) {
+        showRefusal(result.error());
+        return result;
+    }
     message_->clear();
     message_->hide();
-    return {};
+    return result;
 }
 
-QString MissionEditor::applyPlanner(const planning::PlannerBlock& block, const QString& text) {
+EditResult MissionEditor::applyPlanner(const planning::PlannerBlock& block, const QString& text) {
     if (document_->project().planner && block == *document_->project().planner) return {};
-    const QString m = document_->editPlanner(block, text);
-    if (!m.isEmpty()) return refuse(m);
+    const EditResult result = document_->editPlanner(block, text);
+    if (result.refused()) {
+        showRefusal(result.error());
+        return result;
+    }
     message_->clear();
     message_->hide();
-    return {};
+    return result;
 }
 
 void MissionEditor::refresh() {
@@ -436,9 +446,9 @@ QString MissionEditor::generate() {
         generated.duration_s = duration;
         block.mission = generated;
     } catch (const Error& e) {
-        return refuse(humanMessage(e));
+        return refuse(editError(e));
     }
-    return applyMission(block, text);
+    return applyMission(block, text).message();
 }
 
 QString MissionEditor::importCsv(const QString& path) {
@@ -450,10 +460,12 @@ QString MissionEditor::importCsv(const QString& path) {
         block.mission = imported;
         block.generator.reset();
     } catch (const Error& e) {
-        return refuse(humanMessage(e));
+        return refuse(editError(e));
     }
     return applyMission(
-        block, tr("Import %1 waypoints from %2").arg(block.mission.waypoints.size()).arg(QFileInfo(path).fileName()));
+               block,
+               tr("Import %1 waypoints from %2").arg(block.mission.waypoints.size()).arg(QFileInfo(path).fileName()))
+        .message();
 }
 
 QString MissionEditor::exportCsv(const QString& path) {
@@ -484,7 +496,7 @@ QString MissionEditor::addWaypointAfter(int row) {
         row = static_cast<int>(a + 1);
     }
     block.generator.reset();
-    const QString m = applyMission(block, tr("Add waypoint %1").arg(row + 1));
+    const QString m = applyMission(block, tr("Add waypoint %1").arg(row + 1)).message();
     if (m.isEmpty() && row < model_->rowCount()) table_->selectRow(row);
     return m;
 }
@@ -495,7 +507,7 @@ QString MissionEditor::removeWaypoint(int row) {
     if (row < 0 || row >= static_cast<int>(w.size())) return {};
     w.erase(w.begin() + row);
     block.generator.reset();
-    return applyMission(block, tr("Remove waypoint %1").arg(row + 1));
+    return applyMission(block, tr("Remove waypoint %1").arg(row + 1)).message();
 }
 
 QString MissionEditor::moveWaypoint(int row, int delta) {
@@ -507,7 +519,7 @@ QString MissionEditor::moveWaypoint(int row, int delta) {
     std::swap(w[static_cast<std::size_t>(row)].q, w[static_cast<std::size_t>(to)].q);
     std::swap(w[static_cast<std::size_t>(row)].weight, w[static_cast<std::size_t>(to)].weight);
     block.generator.reset();
-    const QString m = applyMission(block, tr("Move waypoint %1 to %2").arg(row + 1).arg(to + 1));
+    const QString m = applyMission(block, tr("Move waypoint %1 to %2").arg(row + 1).arg(to + 1)).message();
     if (m.isEmpty()) table_->selectRow(to);
     return m;
 }
@@ -526,7 +538,8 @@ QString MissionEditor::setUniformTimes(bool explicitTimes) {
     }
     block.generator.reset();
     return applyMission(
-        block, explicitTimes ? tr("Uniform waypoint times over %1 s").arg(duration) : tr("Clear waypoint times"));
+               block, explicitTimes ? tr("Uniform waypoint times over %1 s").arg(duration) : tr("Clear waypoint times"))
+        .message();
 }
 
 void MissionEditor::applyMissionTime() {
@@ -535,7 +548,9 @@ void MissionEditor::applyMissionTime() {
     bool ok = false;
     const double v = text.toDouble(&ok);
     if (!ok || !std::isfinite(v) || !(v > 0)) {
-        refuse(tr("mission.duration: the mission time must be a positive number of seconds, got '%1'").arg(text));
+        refuse(editError(
+            "mission.duration",
+            tr("mission.duration: the mission time must be a positive number of seconds, got '%1'").arg(text)));
         return;
     }
     planning::MissionBlock block = block_;
@@ -551,13 +566,14 @@ void MissionEditor::applyPlannerFields() {
     const QString samplesText = samples_->text().trimmed();
     const int n = samplesText.toInt(&ok);
     if (!ok) {
-        refuse(tr("planner.samples: '%1' is not a whole number").arg(samplesText));
+        refuse(editError("planner.samples", tr("planner.samples: '%1' is not a whole number").arg(samplesText)));
         return;
     }
     const QString tolText = waypointTolerance_->text().trimmed();
     const double tol = tolText.toDouble(&ok);
     if (!ok || !std::isfinite(tol)) {
-        refuse(tr("planner.waypoint_tolerance: '%1' is not a number of metres").arg(tolText));
+        refuse(editError("planner.waypoint_tolerance",
+                         tr("planner.waypoint_tolerance: '%1' is not a number of metres").arg(tolText)));
         return;
     }
     QString text;
@@ -583,7 +599,10 @@ void MissionEditor::applyBoundCell(int row, int column) {
         bool ok = false;
         v = text.toDouble(&ok);
         if (!ok || !std::isfinite(v)) {
-            refuse(tr("%1: '%2' is not a finite number (leave empty for no bound)").arg(field, text));
+            const std::string path = "mission.bounds." +
+                                     QString::fromLatin1(kBoundNames[column]).replace(' ', '_').toStdString() + "[" +
+                                     std::to_string(row) + "]";
+            refuse(editError(path, tr("%1: '%2' is not a finite number (leave empty for no bound)").arg(field, text)));
             return;
         }
         if (row == 3) v /= kDegPerRad;

@@ -59,9 +59,12 @@ private:
     QWidget* buildGeneratorTab();
     QWidget* buildTimingTab();
     int currentRow() const;
-    QString applyMission(planning::MissionBlock block, const QString& text);
-    QString applyPlanner(const planning::PlannerBlock& block, const QString& text);
-    QString refuse(const QString& message);
+    EditResult applyMission(planning::MissionBlock block, const QString& text);
+    EditResult applyPlanner(const planning::PlannerBlock& block, const QString& text);
+    // A refusal by the editor's own check: sent to the window (Document::editRejected) and shown.
+    QString refuse(const EditError& error);
+    // Shows a refusal (red line) and puts the fields back to the project's values.
+    void showRefusal(const EditError& error);
     void applyMissionTime();
     void applyPlannerFields();
     void applyBoundCell(int row, int column);

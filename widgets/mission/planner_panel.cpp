@@ -480,7 +480,7 @@ QString PlannerPanel::applyPlanner(const std::vector<std::string>& modes, const 
         refreshSettings();
         return m;
     }
-    const QString m = document_->editPlanner(block, text);
+    const QString m = document_->editPlanner(block, text).message();
     showMessage(m);
     if (!m.isEmpty()) refreshSettings();
     return m;
@@ -579,7 +579,8 @@ QString PlannerPanel::setWrenchModel(planning::WrenchModel model) {
     }
     block.settings.wrenchModel = model;
     const QString m =
-        document_->editPlanner(block, tr("Wrench model: %1").arg(QLatin1String(planning::wrenchModelName(model))));
+        document_->editPlanner(block, tr("Wrench model: %1").arg(QLatin1String(planning::wrenchModelName(model))))
+            .message();
     showMessage(m);
     refreshSettings();
     return m;
@@ -685,7 +686,7 @@ void PlannerPanel::onJobFinished(const JobOutcome<JobResult>& outcome) {
         otherPairedWith_ = stored;
         other_ = outcome.value->other;
     }
-    const QString m = document_->setDesign(stored, text);
+    const QString m = document_->setDesign(stored, text).message();
     if (!m.isEmpty()) {
         showMessage(tr("The result could not be stored: %1").arg(m));
         emit runFinished(false);

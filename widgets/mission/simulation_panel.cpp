@@ -307,7 +307,7 @@ bool SimulationPanel::commitSettings(const QString& text) {
     }
     setup.settings.faults = std::move(*faults);
     if (project.simulation ? setup == *project.simulation : setup == sim::SimulationSetup{}) return true;
-    const QString m = document_->editSimulation(setup, text);
+    const QString m = document_->editSimulation(setup, text).message();
     if (!m.isEmpty()) return refuse(m);
     showMessage({});
     return true;

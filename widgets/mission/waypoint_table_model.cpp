@@ -118,13 +118,9 @@ bool WaypointTableModel::setData(const QModelIndex& index, const QVariant& value
     } else {
         bool ok = false;
         const double v = text.toDouble(&ok);
-        if (!ok) {
-            lastError_ = tr("%1: '%2' is not a number").arg(field, text);
-            emit editRefused(lastError_);
-            return false;
-        }
-        if (!std::isfinite(v)) {
-            lastError_ = tr("%1: '%2' is not finite").arg(field, text);
+        if (!ok || !std::isfinite(v)) {
+            lastError_ = editError(fieldPath(row, c), !ok ? tr("%1: '%2' is not a number").arg(field, text)
+                                                          : tr("%1: '%2' is not finite").arg(field, text));
             emit editRefused(lastError_);
             return false;
         }
@@ -145,10 +141,26 @@ bool WaypointTableModel::setData(const QModelIndex& index, const QVariant& value
                 break;
         }
     }
-    const QString message = handler_(after, tr("Edit %1").arg(field));
-    lastError_ = message;
-    if (!message.isEmpty()) emit editRefused(message);
-    return message.isEmpty();
+    const EditResult result = handler_(after, tr("Edit %1").arg(field));
+    lastError_ = result.error();
+    return result.accepted();
+}
+
+std::string WaypointTableModel::fieldPath(int row, int column) {
+    const std::string waypoint = "mission.waypoints[" + std::to_string(row) + "]";
+    switch (column) {
+        case X:
+        case Y:
+        case Z:
+            return waypoint + ".q[" + std::to_string(column - X) + "]";
+        case Psi:
+            return waypoint + ".q[3]";
+        case Weight:
+            return waypoint + ".weight";
+        case Time:
+            return waypoint + ".time";
+    }
+    return waypoint;
 }
 
 }  // namespace mavrisk::widgets

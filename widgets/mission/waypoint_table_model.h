@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "core/planning/mission.h"
+#include "studio/messages.h"
 
 namespace mavrisk::widgets {
 
@@ -14,16 +15,18 @@ class WaypointTableModel : public QAbstractTableModel {
     Q_OBJECT
 public:
     enum Column { Number, X, Y, Z, Psi, Weight, Time, ColumnCount };
-    // Returns an empty string when the edit was applied, else the message.
-    using EditHandler = std::function<QString(const planning::Mission& after, const QString& text)>;
+    // Applies the edit (one Document command) or refuses it; a refusal is shown by the handler.
+    using EditHandler = std::function<EditResult(const planning::Mission& after, const QString& text)>;
 
     explicit WaypointTableModel(QObject* parent = nullptr);
 
     void setMission(const planning::Mission& mission);
     const planning::Mission& mission() const { return mission_; }
     void setEditHandler(EditHandler handler) { handler_ = std::move(handler); }
-    // The message of the last refused cell edit (empty after an accepted one).
-    QString lastError() const { return lastError_; }
+    // The last refused cell edit (empty after an accepted one).
+    const EditError& lastError() const { return lastError_; }
+    // The engine's path of a cell's field: mission.waypoints[row].q[k], .weight or .time.
+    static std::string fieldPath(int row, int column);
 
     int rowCount(const QModelIndex& parent = {}) const override;
     int columnCount(const QModelIndex& parent = {}) const override;
@@ -36,13 +39,13 @@ public:
     static QString columnTitle(int column);
 
 signals:
-    // A cell edit was refused (bad text, or the handler's validation message).
-    void editRefused(const QString& message);
+    // A cell's text was refused before it reached the handler (not a number, not finite).
+    void editRefused(const mavrisk::widgets::EditError& error);
 
 private:
     planning::Mission mission_;
     EditHandler handler_;
-    QString lastError_;
+    EditError lastError_;
 };
 
 }  // namespace mavrisk::widgets
