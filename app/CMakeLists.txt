@@ -19,6 +19,11 @@ target_link_libraries(mavrisk_cli PUBLIC mavrisk_core mavrisk_campaign mavrisk_s
 # and `report` are `mavrisk-studio`, which `mavrisk` starts in its place when asked for them.
 add_executable(mavrisk main.cpp)
 target_link_libraries(mavrisk PRIVATE mavrisk_cli mavrisk_options)
+# The C++ runtime linked in: a batch of thousands of short runs pays the dynamic loader's
+# relocations of libstdc++ on every start (about 1.5 ms of 12 ms for `analyze` on an idle machine).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT (MAVRISK_SANITIZE OR MAVRISK_TSAN OR MAVRISK_FUZZ))
+  target_link_options(mavrisk PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 install(TARGETS mavrisk RUNTIME DESTINATION bin)
 
 # The sample projects beside the binaries as in an install (<prefix>/share/mavrisk/projects): the

@@ -4,6 +4,7 @@
 // stored result, staleness after an edit, bad input refused, and the report's campaign section.
 #include <QApplication>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QSignalSpy>
@@ -242,6 +243,64 @@ private slots:
         doc.undoStack()->redo();
         QCOMPARE(doc.project().campaign, stored);
         QCOMPARE(panel.survivalTable()->rowCount(), 6);
+    }
+
+    void monteCarloCapacitiesAndDegradedThreshold() {
+        // The dock's Monte Carlo capacity range and degraded threshold reach the engine as the CLI's
+        // --capacity uniform:0.2:0.6 --degraded-threshold 0.25 would: the same flights as a direct run.
+        const Project start = projectWithDesign();
+        Document doc;
+        doc.newProject(start);
+        CampaignPanel panel(&doc);
+        configure(panel, 3);
+        QVERIFY(!panel.capacityCombo()->isEnabled());  // grid flights keep the modes' own capacities
+        panel.samplingCombo()->setCurrentIndex(1);
+        panel.samplesSpin()->setValue(4);
+        panel.seedSpin()->setValue(7);
+        QVERIFY(panel.capacityCombo()->isEnabled());
+        QVERIFY(!panel.capacityLowSpin()->isEnabled());
+        panel.capacityCombo()->setCurrentIndex(1);
+        QVERIFY(panel.capacityLowSpin()->isEnabled() && panel.capacityHighSpin()->isEnabled());
+        panel.capacityLowSpin()->setValue(70);
+        panel.capacityHighSpin()->setValue(60);
+        QVERIFY(!panel.run());
+        QVERIFY2(panel.message().startsWith("capacity:") && panel.message().contains("70"),
+                 qPrintable(panel.message()));
+        panel.capacityLowSpin()->setValue(20);
+        panel.degradedThresholdSpin()->setValue(0.25);
+
+        QString problem;
+        const auto request = panel.buildRequest(&problem);
+        QVERIFY2(request, qPrintable(problem));
+        const campaign::CampaignSettings& s = request->settings;
+        QCOMPARE(s.sampling, campaign::Sampling::MonteCarlo);
+        QCOMPARE(s.samples, 4);
+        QCOMPARE(s.seed, std::uint64_t(7));
+        QCOMPARE(s.capacity.kind, campaign::CapacityDistribution::Kind::Uniform);
+        QCOMPARE(s.capacity.low, 0.2);
+        QCOMPARE(s.capacity.high, 0.6);
+        QCOMPARE(s.degradedThreshold_m, 0.25);
+
+        QSignalSpy finished(&panel, &CampaignPanel::runFinished);
+        QVERIFY(panel.run());
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 120000);
+        QCOMPARE(finished.at(0).at(0).toBool(), true);
+        const auto stored = doc.project().campaign;
+        QVERIFY(stored);
+        campaign::CampaignSettings direct = smallSettings();
+        direct.sampling = campaign::Sampling::MonteCarlo;
+        direct.samples = 4;
+        direct.seed = 7;
+        direct.capacity = {campaign::CapacityDistribution::Kind::Uniform, 0.2, 0.6};
+        direct.degradedThreshold_m = 0.25;
+        const campaign::CampaignResult r = campaign::runCampaign(start, *start.design, direct);
+        QCOMPARE(campaign::campaignToJson(stored->result, stored->inputs).dump(2),
+                 campaign::campaignToJson(r, campaign::campaignInputsJson(start, true, r)).dump(2));
+        QCOMPARE(r.flights.size(), std::size_t(8));
+        for (const campaign::FlightOutcome& f : stored->result.flights)
+            for (double c : f.capacities) QVERIFY2(c >= 0.2 && c <= 0.6, qPrintable(QString::number(c)));
+        QVERIFY2(panel.statusText().contains("degraded above 0.25 m") && panel.statusText().contains("20-60 %"),
+                 qPrintable(panel.statusText()));
     }
 };
 

@@ -2,6 +2,7 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -160,6 +161,35 @@ CampaignPanel::CampaignPanel(Document* document, QWidget* parent)
     seed_->setToolTip(tr("Seed of the Monte Carlo draws and of every flight's sensor noise"));
     ideal_ = new QCheckBox(tr("ideal detection"));
     ideal_->setToolTip(tr("The controller is told the true capacities at the fault time (estimation bypassed)"));
+    capacityChoice_ = new QComboBox;
+    capacityChoice_->addItem(tr("the mode's own (failed: 0 %)"));
+    capacityChoice_->addItem(tr("uniform in [low, high]"));
+    capacityChoice_->setToolTip(
+        tr("Monte Carlo: the capacity each faulted rotor keeps; uniform draws one per faulted rotor and flight "
+           "(CLI: --capacity uniform:LOW:HIGH)"));
+    capacityLow_ = new QDoubleSpinBox;
+    capacityHigh_ = new QDoubleSpinBox;
+    for (QDoubleSpinBox* spin : {capacityLow_, capacityHigh_}) {
+        spin->setRange(0, 100);
+        spin->setDecimals(1);
+        spin->setSuffix(tr(" %"));
+    }
+    capacityLow_->setValue(0);
+    capacityHigh_->setValue(50);
+    capacityLow_->setToolTip(tr("Lowest remaining capacity of a faulted rotor"));
+    capacityHigh_->setToolTip(tr("Highest remaining capacity of a faulted rotor"));
+    auto* capacityRange = new QHBoxLayout;
+    capacityRange->addWidget(capacityLow_);
+    capacityRange->addWidget(new QLabel(tr("to")));
+    capacityRange->addWidget(capacityHigh_);
+    degradedThreshold_ = new QDoubleSpinBox;
+    degradedThreshold_->setRange(0.01, 1000);
+    degradedThreshold_->setDecimals(2);
+    degradedThreshold_->setValue(campaign::CampaignSettings{}.degradedThreshold_m);
+    degradedThreshold_->setSuffix(tr(" m"));
+    degradedThreshold_->setToolTip(
+        tr("A flight that did not crash counts as degraded when its largest tracking error after the fault "
+           "exceeds this (CLI: --degraded-threshold)"));
     jobs_ = new QSpinBox;
     jobs_->setRange(0, 256);
     jobs_->setSpecialValueText(tr("every core"));
@@ -170,7 +200,10 @@ CampaignPanel::CampaignPanel(Document* document, QWidget* parent)
     form->addRow(tr("K"), times_);
     form->addRow(tr("N"), samples_);
     form->addRow(tr("Seed"), seed_);
+    form->addRow(tr("Capacity"), capacityChoice_);
+    form->addRow(QString(), capacityRange);
     form->addRow(QString(), ideal_);
+    form->addRow(tr("Degraded above"), degradedThreshold_);
     form->addRow(tr("Jobs"), jobs_);
     side->addWidget(faultBox);
 
@@ -248,6 +281,7 @@ CampaignPanel::CampaignPanel(Document* document, QWidget* parent)
 
     connect(modeChoice_, &QComboBox::currentIndexChanged, this, &CampaignPanel::updateControls);
     connect(sampling_, &QComboBox::currentIndexChanged, this, &CampaignPanel::updateControls);
+    connect(capacityChoice_, &QComboBox::currentIndexChanged, this, &CampaignPanel::updateControls);
     connect(runButton_, &QPushButton::clicked, this, &CampaignPanel::run);
     connect(cancelButton_, &QPushButton::clicked, this, &CampaignPanel::cancel);
     connect(clearButton_, &QPushButton::clicked, this, [this] { document_->clearCampaign(); });
@@ -343,6 +377,9 @@ void CampaignPanel::updateControls() {
     modeSpec_->setEnabled(modeChoice_->currentIndex() == ModeSpec);
     times_->setEnabled(sampling_->currentIndex() == 0);
     samples_->setEnabled(sampling_->currentIndex() == 1);
+    capacityChoice_->setEnabled(sampling_->currentIndex() == 1);
+    capacityLow_->setEnabled(sampling_->currentIndex() == 1 && capacityChoice_->currentIndex() == 1);
+    capacityHigh_->setEnabled(capacityLow_->isEnabled());
     runButton_->setEnabled(!busy && plans_->count() > 0);
     cancelButton_->setEnabled(busy);
     clearButton_->setEnabled(!busy && document_->project().campaign != nullptr);
@@ -376,14 +413,20 @@ void CampaignPanel::refreshStatus() {
     else {
         const campaign::CampaignResult& r = stored->result;
         text =
-            tr("Stored: %1 flights (%2 plans x %3 modes, %4, seed %5, %6)")
+            tr("Stored: %1 flights (%2 plans x %3 modes, %4, seed %5, %6, degraded above %7 m)")
                 .arg(r.totalFlights)
                 .arg(r.plans.size())
                 .arg(r.modes.size())
                 .arg(r.settings.sampling == campaign::Sampling::Grid ? tr("K = %1").arg(r.settings.times)
                                                                      : tr("Monte Carlo N = %1").arg(r.settings.samples))
                 .arg(r.settings.seed)
-                .arg(r.settings.idealDetection ? tr("ideal detection") : tr("estimated capacities"));
+                .arg(r.settings.idealDetection ? tr("ideal detection") : tr("estimated capacities"))
+                .arg(r.settings.degradedThreshold_m);
+        if (r.settings.sampling == campaign::Sampling::MonteCarlo &&
+            r.settings.capacity.kind == campaign::CapacityDistribution::Kind::Uniform)
+            text += tr("; faulted rotors keep %1-%2 % (uniform)")
+                        .arg(100 * r.settings.capacity.low)
+                        .arg(100 * r.settings.capacity.high);
         if (!document_->campaignIsCurrent())
             text +=
                 tr("; stale: the airframe, mission, planner, simulation block or design changed since it was "
@@ -504,7 +547,17 @@ std::optional<CampaignPanel::Request> CampaignPanel::buildRequest(QString* messa
         s.sampling = campaign::Sampling::MonteCarlo;
         s.samples = samples_->value();
         if (r.project.planner) s.rotorFailureProbability = r.project.planner->rotorFailureProbability;
+        if (capacityChoice_->currentIndex() == 1) {
+            s.capacity.kind = campaign::CapacityDistribution::Kind::Uniform;
+            s.capacity.low = capacityLow_->value() / 100;
+            s.capacity.high = capacityHigh_->value() / 100;
+            if (s.capacity.low > s.capacity.high)
+                return fail(tr("capacity: the low end %1 % is above the high end %2 %")
+                                .arg(capacityLow_->value())
+                                .arg(capacityHigh_->value()));
+        }
     }
+    s.degradedThreshold_m = degradedThreshold_->value();
     s.seed = static_cast<std::uint64_t>(seed_->value());
     s.idealDetection = ideal_->isChecked();
     s.threads = jobs_->value();

@@ -15,6 +15,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
 class QListWidget;
@@ -68,6 +69,11 @@ public:
     QSpinBox* samplesSpin() const { return samples_; }
     QSpinBox* seedSpin() const { return seed_; }
     QCheckBox* idealDetectionCheck() const { return ideal_; }
+    // Monte Carlo capacities: 0 the mode's own, 1 uniform in [low, high] (percent spins).
+    QComboBox* capacityCombo() const { return capacityChoice_; }
+    QDoubleSpinBox* capacityLowSpin() const { return capacityLow_; }
+    QDoubleSpinBox* capacityHighSpin() const { return capacityHigh_; }
+    QDoubleSpinBox* degradedThresholdSpin() const { return degradedThreshold_; }
     QSpinBox* jobsSpin() const { return jobs_; }
     QPushButton* runButton() const { return runButton_; }
     QPushButton* cancelButton() const { return cancelButton_; }
@@ -113,6 +119,10 @@ private:
     QSpinBox* samples_;
     QSpinBox* seed_;
     QCheckBox* ideal_;
+    QComboBox* capacityChoice_;
+    QDoubleSpinBox* capacityLow_;
+    QDoubleSpinBox* capacityHigh_;
+    QDoubleSpinBox* degradedThreshold_;
     QSpinBox* jobs_;
     QPushButton* runButton_;
     QPushButton* cancelButton_;

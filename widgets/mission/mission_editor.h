@@ -7,6 +7,7 @@
 #include <QWidget>
 
 #include "core/planning/mission_json.h"
+#include "studio/messages.h"
 
 class QCheckBox;
 class QComboBox;
