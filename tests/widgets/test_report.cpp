@@ -119,7 +119,7 @@ void TestReport::everyProject_data() {
     QTest::addColumn<QString>("file");
     const QStringList files = QDir(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"))
                                   .entryList({QStringLiteral("*.json")}, QDir::Files, QDir::Name);
-    QCOMPARE(files.size(), 6);  // the six bundled projects
+    QCOMPARE(files.size(), 7);  // the seven bundled projects (an empty glob must not pass)
     for (const QString& f : files) QTest::newRow(qPrintable(f)) << f;
 }
 
