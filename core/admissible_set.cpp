@@ -9,6 +9,7 @@
 
 #include "core/bvls.h"
 #include "core/errors.h"
+#include "core/zonotope_generators.h"
 
 namespace mavrisk {
 
@@ -91,20 +92,8 @@ AdmissibleSet computeAdmissibleSet(const ActuationMatrix& A, const Eigen::Vector
     AdmissibleSet set;
 
     // Generators A_i theta_i omega_max_i^2; failed rotors contribute nothing.
-    Eigen::Matrix<double, 4, Eigen::Dynamic> all(4, m);
-    double longest = 0;
-    for (Eigen::Index i = 0; i < m; ++i) {
-        all.col(i) = A.col(i) * capacity[i] * omegaMaxSquared[i];
-        longest = std::max(longest, all.col(i).norm());
-    }
-    std::vector<Eigen::Index> keep;
-    for (Eigen::Index i = 0; i < m; ++i)
-        if (all.col(i).norm() > settings.zeroGeneratorTolerance * longest && longest > 0) keep.push_back(i);
-    set.generators.resize(4, static_cast<Eigen::Index>(keep.size()));
-    for (std::size_t k = 0; k < keep.size(); ++k) {
-        set.generators.col(static_cast<Eigen::Index>(k)) = all.col(keep[k]);
-        set.generatorRotor.push_back(static_cast<int>(keep[k]));
-    }
+    set.generators = detail::zonotopeGenerators<4>(A, omegaMaxSquared, capacity, settings.zeroGeneratorTolerance,
+                                                   set.generatorRotor);
     const Eigen::Index g = set.generators.cols();
     if (g == 0) {
         set.dimension = 0;

@@ -9,6 +9,7 @@
 
 #include "core/bvls.h"
 #include "core/errors.h"
+#include "core/zonotope_generators.h"
 
 namespace mavrisk {
 
@@ -222,20 +223,8 @@ AdmissibleSet6 computeAdmissibleSet6(const ActuationMatrix6& A, const Eigen::Vec
     }
 
     // Generators A6_i theta_i omega_max_i^2; failed rotors contribute nothing.
-    Eigen::Matrix<double, 6, Eigen::Dynamic> all(6, m);
-    double longest = 0;
-    for (Eigen::Index i = 0; i < m; ++i) {
-        all.col(i) = A.col(i) * capacity[i] * omegaMaxSquared[i];
-        longest = std::max(longest, all.col(i).norm());
-    }
-    std::vector<Eigen::Index> keep;
-    for (Eigen::Index i = 0; i < m; ++i)
-        if (all.col(i).norm() > settings.zeroGeneratorTolerance * longest && longest > 0) keep.push_back(i);
-    set.generators.resize(6, static_cast<Eigen::Index>(keep.size()));
-    for (std::size_t k = 0; k < keep.size(); ++k) {
-        set.generators.col(static_cast<Eigen::Index>(k)) = all.col(keep[k]);
-        set.generatorRotor.push_back(static_cast<int>(keep[k]));
-    }
+    set.generators = detail::zonotopeGenerators<6>(A, omegaMaxSquared, capacity, settings.zeroGeneratorTolerance,
+                                                   set.generatorRotor);
 
     // Facets in the coordinates of W (for a planar frame the first four rows: the 4-D problem).
     const Eigen::MatrixXd P = set.basis.transpose() * set.generators;
