@@ -28,6 +28,11 @@ endif()
 # Project-wide settings are interface targets that each target links, not global flags.
 add_library(mavrisk_options INTERFACE)
 target_compile_options(mavrisk_options INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+# GCC 12 warns -Wrestrict inside libstdc++ for `"literal" + std::string&&` at -O2 and above
+# (GCC bug 105329, a false positive); the tree is otherwise warning-free.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(mavrisk_options INTERFACE -Wno-restrict)
+endif()
 if(MAVRISK_WERROR)
   target_compile_options(mavrisk_options INTERFACE -Werror)
 endif()

@@ -41,12 +41,14 @@ install_missing_packages() {
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
 }
 
-# MAVRISK_CMAKE_ARGS (e.g. -DMAVRISK_WERROR=ON for a warnings-as-errors build) is passed to every configure.
+# MAVRISK_CMAKE_ARGS (e.g. -DMAVRISK_WERROR=ON for a warnings-as-errors build) is passed to every
+# configure; so are the arguments after the preset's name.
 build_preset() {
   local preset="$1"
-  if [ ! -f "build/$preset/CMakeCache.txt" ] || [ -n "${MAVRISK_CMAKE_ARGS:-}" ]; then
+  shift
+  if [ ! -f "build/$preset/CMakeCache.txt" ] || [ -n "${MAVRISK_CMAKE_ARGS:-}" ] || [ "$#" -gt 0 ]; then
     # shellcheck disable=SC2086  # the arguments are words
-    cmake --preset "$preset" ${MAVRISK_CMAKE_ARGS:-} >/dev/null
+    cmake --preset "$preset" ${MAVRISK_CMAKE_ARGS:-} "$@" >/dev/null
   fi
   cmake --build --preset "$preset" -j "$(nproc)"
 }
@@ -67,8 +69,9 @@ case "$action" in
   test)
     # Every tracked C++ file formatted as .clang-format says (only in a git checkout).
     if [ -e .git ]; then .ci/check-format; stage_done "format check"; fi
-    build_preset release
-    stage_done "release build"
+    # The whole tree (engine, studio, tests) with warnings as errors: a warning fails the run.
+    build_preset release -DMAVRISK_WERROR=ON
+    stage_done "release build (warnings as errors)"
     # GL tests (QOpenGLWidget/VTK) need an X server: the whole suite runs under Xvfb; others use offscreen.
     xvfb-run -a -s "-screen 0 1280x800x24" ctest --preset release -j 2 "$@"
     stage_done "release tests"
