@@ -250,9 +250,30 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
         } else if (sampling == "monte-carlo") {
             s.sampling = Sampling::MonteCarlo;
             s.samples = static_cast<int>(requireNumber(in, "samples", "inputs"));
+            if (in.contains("rotor_failure_probability")) {
+                const json& probabilities = requireArray(in, "rotor_failure_probability", "inputs");
+                for (std::size_t i = 0; i < probabilities.size(); ++i)
+                    s.rotorFailureProbability.push_back(
+                        toNumber(probabilities[i], index("inputs.rotor_failure_probability", i)));
+            }
+            if (in.contains("capacity")) {
+                const json& c = in.at("capacity");
+                const std::string kind = requireString(c, "kind", "inputs.capacity");
+                if (kind == "uniform") {
+                    s.capacity.kind = CapacityDistribution::Kind::Uniform;
+                    s.capacity.low = requireNumber(c, "low", "inputs.capacity");
+                    s.capacity.high = requireNumber(c, "high", "inputs.capacity");
+                } else if (kind != "mode") {
+                    throw ValidationError("inputs.capacity.kind",
+                                          "must be \"mode\" or \"uniform\", got \"" + kind + "\"");
+                }
+            }
         } else {
             throw ValidationError("inputs.sampling", "must be \"grid\" or \"monte-carlo\", got \"" + sampling + "\"");
         }
+        const json& seed = require(in, "seed", "inputs");
+        if (!seed.is_number_unsigned()) throw ValidationError("inputs.seed", "must be a count, got " + describe(seed));
+        s.seed = seed.get<std::uint64_t>();
         s.idealDetection = optionalBool(in, "ideal_detection", "inputs", false);
         s.degradedThreshold_m = requireNumber(in, "degraded_threshold", "inputs");
         const json& total = require(j, "total_flights", "");

@@ -206,6 +206,39 @@ private slots:
         }
     }
 
+    void storedMonteCarloSettingsLoadBack() {
+        // A stored Monte Carlo campaign keeps what it was flown with after save and load: seed,
+        // mode probabilities, capacity range, degraded threshold (the dock's status names them).
+        Project p = moderateProject();
+        p.design = std::make_shared<const planning::StoredDesign>(design());
+        CampaignSettings s;
+        s.planners = {"RIP"};
+        s.modes = {parseFaultSpec("M1", 8), parseFaultSpec("M3", 8)};
+        s.sampling = Sampling::MonteCarlo;
+        s.samples = 2;
+        s.seed = 5;
+        s.rotorFailureProbability = {0.01, 0, 0.09, 0, 0, 0, 0, 0};
+        s.capacity = {CapacityDistribution::Kind::Uniform, 0.2, 0.6};
+        s.degradedThreshold_m = 0.5;
+        s.threads = 1;
+        const CampaignResult r = runCampaign(p, *p.design, s);
+        p.campaign = std::make_shared<const StoredCampaign>(makeStoredCampaign(p, r));
+        const std::string text = projectToJsonText(p);
+        const Project back = projectFromJsonText(text, "p.json");
+        QVERIFY(back.campaign);
+        const CampaignSettings& b = back.campaign->result.settings;
+        QCOMPARE(b.sampling, Sampling::MonteCarlo);
+        QCOMPARE(b.samples, 2);
+        QCOMPARE(b.seed, std::uint64_t(5));
+        QVERIFY(b.rotorFailureProbability == s.rotorFailureProbability);
+        QCOMPARE(b.capacity.kind, CapacityDistribution::Kind::Uniform);
+        QCOMPARE(b.capacity.low, 0.2);
+        QCOMPARE(b.capacity.high, 0.6);
+        QCOMPARE(b.degradedThreshold_m, 0.5);
+        QCOMPARE(projectToJsonText(back), text);
+        QVERIFY(campaignIsCurrent(back));
+    }
+
     void idealDetectionBypassesTheEstimator() {
         const Project p = moderateProject();
         CampaignSettings s = small();
