@@ -2,12 +2,15 @@
 // in the Document as one undo step and the fault table follows exactly as the engine says;
 // double-click flips a spin; table edits are commands; bad values are refused.
 #include <QApplication>
+#include <QDir>
+#include <QFileInfo>
 #include <QMouseEvent>
 #include <QSignalSpy>
 #include <QTableView>
 #include <QTest>
 
 #include "core/controllability.h"
+#include "core/faults.h"
 #include "studio/document.h"
 #include "test_helpers.h"
 #include "widgets/airframe/rotor_editor.h"
@@ -174,6 +177,52 @@ private slots:
         QVERIFY(model.index(2, RotorTableModel::Capacity).data().toString().contains("fault"));
         QVERIFY(model.index(6, RotorTableModel::Name).data(Qt::FontRole).value<QFont>().strikeOut());
         QVERIFY(!model.index(0, RotorTableModel::Name).data(Qt::FontRole).value<QFont>().strikeOut());
+    }
+
+    // The body axes' labels ("x forward", "y left") never cover a rotor's number or its tag ("N", "P",
+    // "failed"), nor a rotor's disc, and stay in view: every bundled project, healthy and with each
+    // rotor failed in turn (the hexacopter's "x forward" sat on the front rotor's "failed").
+    void axisLabelsClearOfRotorLabels() {
+        const QStringList files = QDir(QStringLiteral(MAVRISK_SOURCE_DIR "/projects")).entryList({"*.json"});
+        QVERIFY(files.size() >= 7);
+        for (const QString& file : files) {
+            Document doc;
+            doc.openFile(QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + file);
+            RotorLayoutView view(&doc);
+            view.resize(520, 520);
+            view.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&view));
+            const int n = doc.airframe().rotorCount();
+            for (int failed = 0; failed <= n; ++failed) {  // 0: healthy, else rotor `failed` (1-based)
+                doc.setCurrentFault(failed == 0 ? FaultCase{} : parseFaultSpec(std::to_string(failed), n));
+                const QString where = QStringLiteral("%1, fault %2").arg(file).arg(failed);
+                const auto labels = view.paintedLabels();
+                QCOMPARE(static_cast<int>(labels.size()), 2 * n + 2);
+                if (failed == 1)
+                    QVERIFY(savePicture(view.grab(), QFileInfo(file).baseName() + QStringLiteral("-M1-layout.png")));
+                int axisLabels = 0;
+                for (std::size_t i = 0; i < labels.size(); ++i) {
+                    QVERIFY2(labels[i].rect.width() > 0 && labels[i].rect.height() > 0, qPrintable(where));
+                    if (failed > 0 && labels[i].rotor == failed - 1 &&
+                        labels[i].text != QStringLiteral("M%1").arg(failed))
+                        QCOMPARE(labels[i].text, QStringLiteral("failed"));
+                    for (std::size_t j = i + 1; j < labels.size(); ++j)
+                        QVERIFY2(
+                            !labels[i].rect.intersects(labels[j].rect),
+                            qPrintable(
+                                QStringLiteral("%1: '%2' overlaps '%3'").arg(where, labels[i].text, labels[j].text)));
+                    if (labels[i].rotor >= 0) continue;
+                    ++axisLabels;
+                    for (const QRectF& disc : view.rotorDiscs())
+                        QVERIFY2(!labels[i].rect.intersects(disc),
+                                 qPrintable(QStringLiteral("%1: '%2' on a rotor").arg(where, labels[i].text)));
+                    const QRect shown = view.mapFromScene(labels[i].rect).boundingRect();
+                    QVERIFY2(view.viewport()->rect().contains(shown),
+                             qPrintable(QStringLiteral("%1: '%2' out of view").arg(where, labels[i].text)));
+                }
+                QCOMPARE(axisLabels, 2);
+            }
+        }
     }
 };
 

@@ -88,6 +88,7 @@ void RotorLayoutView::rebuild() {
     small.setBold(false);
     small.setPixelSize(std::max(1, static_cast<int>(r * 0.3)));
 
+    std::vector<QRectF> obstacles;  // rotor discs and labels, then the axes' arrows and labels
     for (int i = 0; i < a.rotorCount(); ++i) {
         const Rotor& rotor = a.rotors[i];
         const QPointF c = sceneFromBody(rotor.position_m);
@@ -99,6 +100,7 @@ void RotorLayoutView::rebuild() {
                      r * (i == selectedRotor_ ? 0.12 : 0.06));
         if (i == selectedRotor_) outline.setStyle(Qt::DashLine);
         auto* disc = scene_.addEllipse(c.x() - r, c.y() - r, 2 * r, 2 * r, outline, QBrush(fill));
+        obstacles.push_back(disc->sceneBoundingRect());
         const double capacity = failedInFault ? 0.0 : rotor.capacity;
         disc->setToolTip(
             tr("M%1: %2 (%3)\nposition x = %4 m, y = %5 m, z = %6 m\nb = %7 N s²/rad², d = %8 N m s²/rad²\n"
@@ -149,6 +151,7 @@ void RotorLayoutView::rebuild() {
 
         auto* label = scene_.addSimpleText(QStringLiteral("M%1").arg(i + 1), font);
         label->setBrush(QColor(20, 20, 20));
+        label->setData(kLabelRole, i);
         label->setPos(c - label->boundingRect().center());
         QString sub = QString::fromLatin1(spinName(rotor.spin));
         if (failed)
@@ -157,41 +160,137 @@ void RotorLayoutView::rebuild() {
             sub += QStringLiteral(" %1 %").arg(rotor.capacity * 100, 0, 'g', 3);
         auto* subLabel = scene_.addSimpleText(sub, small);
         subLabel->setBrush(failed ? QColor(170, 20, 20) : QColor(40, 40, 40));
+        subLabel->setData(kLabelRole, i);
         subLabel->setPos(c + QPointF(-subLabel->boundingRect().width() / 2, r + r * 0.05));
+        obstacles.push_back(label->sceneBoundingRect());
+        obstacles.push_back(subLabel->sceneBoundingRect());
     }
 
-    // Body axes: x forward (up), y left (left), kept inside the innermost rotor ring.
+    // Body axes: x forward (up), y left (left), from the hub inside the innermost rotor ring, each
+    // arrow stopping short of the rotors' discs and texts and its label at the first place beside it
+    // (at the tip, then further back; right/left or above/below) that overlaps nothing (the
+    // hexacopter's "x forward" sat on the front rotor's "failed"). Where the ring leaves no such room
+    // (a small quadrotor's tags nearly touch the hub), the pair goes to a free corner of the view.
     double innermost = 1e9;
     for (const Rotor& rotor : a.rotors) innermost = std::min(innermost, rotor.position_m.head<2>().norm());
     if (a.rotors.empty()) innermost = 0.2;
-    const double axisLength = std::max(0.6 * r, 0.75 * (innermost * ppm - r));
-    auto arrow = [&](QPointF to, const QColor& colour, const QString& text, QPointF labelOffset) {
-        QPen pen(colour, r * 0.07);
-        const QPointF d = to / std::hypot(to.x(), to.y());
-        const QPointF n(-d.y(), d.x());
-        const double h = r * 0.25;
-        scene_.addLine(QLineF(QPointF(0, 0), to - d * h * 0.5), pen);
+    const double h = r * 0.25;  // arrow head length
+    const double extent = fitExtent_m() * ppm;
+    const QRectF shown(-extent, -extent, 2 * extent, 2 * extent);  // always in view (fitAirframe)
+    struct Axis {
+        QPointF direction;
+        QColor colour;
+        QString text;
+        double length = 0;
+        QRectF shaft, label;
+    };
+    struct AxesLayout {
+        QPointF origin;
+        Axis axes[2];
+        double overlap = 0;
+    };
+    const QFontMetricsF metrics(small);
+    auto overlapOf = [&](const QRectF& box, const std::vector<QRectF>& taken) {
+        const double m = r * 0.05;  // a little air between texts
+        const QRectF padded = box.adjusted(-m, -m, m, m);
+        double area = 0;
+        for (const QRectF& o : taken)
+            if (padded.intersects(o)) {
+                const QRectF i = padded.intersected(o);
+                area += std::max(1e-9, i.width() * i.height());
+            }
+        if (!shown.contains(box)) area += 1e9;  // out of view
+        return area;
+    };
+    auto layoutAt = [&](QPointF origin, double start, double defaultLength, double minLength) {
+        AxesLayout out;
+        out.origin = origin;
+        out.axes[0] = {QPointF(0, -1), QColor(200, 40, 40), tr("x forward")};
+        out.axes[1] = {QPointF(-1, 0), QColor(30, 140, 30), tr("y left")};
+        std::vector<QRectF> taken = obstacles;
+        const QRectF hub(-r * 0.5, -r * 0.5, r, r);  // the arrows start at its edge; texts keep off it
+        for (Axis& axis : out.axes) {
+            const QPointF d = axis.direction, side(d.y() * h * 0.6, d.x() * h * 0.6);
+            auto shaftBox = [&](double length) {
+                return QRectF(origin + d * start + side, origin + d * (length + h * 0.6) - side).normalized();
+            };
+            double length = defaultLength;
+            while (length > minLength && overlapOf(shaftBox(length), taken) > 0) length *= 0.95;
+            axis.length = std::max(length, minLength);
+            axis.shaft = shaftBox(axis.length);
+            out.overlap += overlapOf(axis.shaft, taken);
+            taken.push_back(axis.shaft);
+            const QSizeF size(metrics.horizontalAdvance(axis.text) + 1, metrics.height());
+            const bool vertical = std::abs(d.y()) > std::abs(d.x());
+            std::vector<QPointF> candidates;  // top-left corners
+            for (double f : {1.0, 0.85, 0.7, 0.55, 0.4}) {
+                const QPointF at = origin + d * (axis.length * f);
+                if (vertical) {
+                    const double y = at.y() - size.height() * 0.5;
+                    candidates.push_back({at.x() + r * 0.25, y});
+                    candidates.push_back({at.x() - r * 0.25 - size.width(), y});
+                } else {
+                    const double x = at.x() - (f == 1.0 ? 0.0 : size.width() * 0.5);
+                    candidates.push_back({x, at.y() - r * 0.25 - size.height()});
+                    candidates.push_back({x, at.y() + r * 0.25});
+                }
+            }
+            double best = -1;
+            for (const QPointF& c : candidates) {
+                const QRectF onHub = QRectF(c, size).intersected(hub);
+                const double area =
+                    overlapOf(QRectF(c, size), taken) + (onHub.isEmpty() ? 0.0 : onHub.width() * onHub.height());
+                if (best < 0 || area < best) {
+                    best = area;
+                    axis.label = QRectF(c, size);
+                }
+                if (area == 0) break;
+            }
+            out.overlap += best;
+            taken.push_back(axis.label);
+        }
+        return out;
+    };
+    AxesLayout axes = layoutAt(QPointF(0, 0), r * 0.5, std::max(0.6 * r, 0.75 * (innermost * ppm - r)), 0.6 * r);
+    if (axes.overlap > 0) {
+        // The corners, bottom-right first (the scale bar is at the bottom-left, the title top-left).
+        const double inset = r * 0.3;
+        for (QPointF corner : {QPointF(extent - inset, extent - inset), QPointF(extent - inset, -extent + 2.2 * r),
+                               QPointF(-extent + 2.2 * r, extent - 2.0 * inset)}) {
+            // (the boxes of the two shafts start clear of their common origin)
+            const AxesLayout candidate = layoutAt(corner, r * 0.3, 1.2 * r, 0.6 * r);
+            if (candidate.overlap < axes.overlap) axes = candidate;
+            if (axes.overlap == 0) break;
+        }
+    }
+    for (const Axis& axis : axes.axes) {
+        const QPointF d = axis.direction, n(-d.y(), d.x());
+        const QPointF from = axes.origin;
+        const QPointF to = axes.origin + d * axis.length;
+        scene_.addLine(QLineF(from, to - d * h * 0.5), QPen(axis.colour, r * 0.07));
         QPainterPath head;
         head.moveTo(to + d * h * 0.6);
         head.lineTo(to - d * h * 0.6 + n * h * 0.6);
         head.lineTo(to - d * h * 0.6 - n * h * 0.6);
         head.closeSubpath();
-        scene_.addPath(head, Qt::NoPen, QBrush(colour));
-        auto* t = scene_.addSimpleText(text, small);
-        t->setBrush(colour.darker(120));
-        t->setPos(to + labelOffset);
-    };
-    const QFontMetricsF sm(small);
-    arrow(QPointF(0, -axisLength), QColor(200, 40, 40), tr("x forward"), QPointF(r * 0.2, -sm.height() * 0.5));
-    arrow(QPointF(-axisLength, 0), QColor(30, 140, 30), tr("y left"), QPointF(0, -sm.height() * 1.2));
+        scene_.addPath(head, Qt::NoPen, QBrush(axis.colour));
+        auto* t = scene_.addSimpleText(axis.text, small);
+        t->setBrush(axis.colour.darker(120));
+        t->setData(kLabelRole, -1);
+        t->setPos(axis.label.topLeft());
+    }
     viewport()->update();
 }
 
-void RotorLayoutView::fitAirframe() {
-    const Airframe& a = document_->airframe();
+double RotorLayoutView::fitExtent_m() const {
     double extent = 0.1;
-    for (const Rotor& r : a.rotors) extent = std::max(extent, r.position_m.head<2>().lpNorm<Eigen::Infinity>());
-    extent = (extent + displayRadius_m() * 1.6) * kPixelsPerMetre;
+    for (const Rotor& r : document_->airframe().rotors)
+        extent = std::max(extent, r.position_m.head<2>().lpNorm<Eigen::Infinity>());
+    return extent + displayRadius_m() * 1.6;
+}
+
+void RotorLayoutView::fitAirframe() {
+    const double extent = fitExtent_m() * kPixelsPerMetre;
     const QRectF box(-extent, -extent, 2 * extent, 2 * extent);
     scene_.setSceneRect(box.adjusted(-extent * 4, -extent * 4, extent * 4, extent * 4));
     fitInView(box, Qt::KeepAspectRatio);
@@ -254,6 +353,27 @@ void RotorLayoutView::drawForeground(QPainter* painter, const QRectF&) {
                               .arg(faultCaseName(document_->currentFault(), document_->airframe())));
     }
     painter->restore();
+}
+
+std::vector<RotorLayoutView::PaintedLabel> RotorLayoutView::paintedLabels() const {
+    std::vector<PaintedLabel> out;
+    for (QGraphicsItem* item : scene_.items(Qt::AscendingOrder)) {
+        const QVariant rotor = item->data(kLabelRole);
+        if (!rotor.isValid()) continue;
+        const auto* text = static_cast<const QGraphicsSimpleTextItem*>(item);
+        out.push_back({text->text(), text->sceneBoundingRect(), rotor.toInt()});
+    }
+    return out;
+}
+
+std::vector<QRectF> RotorLayoutView::rotorDiscs() const {
+    std::vector<QRectF> out;
+    const double r = displayRadius_m() * kPixelsPerMetre;
+    for (const Rotor& rotor : document_->airframe().rotors) {
+        const QPointF c = sceneFromBody(rotor.position_m);
+        out.emplace_back(c.x() - r, c.y() - r, 2 * r, 2 * r);
+    }
+    return out;
 }
 
 QPoint RotorLayoutView::viewPositionOfRotor(int rotor) const {

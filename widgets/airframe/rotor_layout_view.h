@@ -6,6 +6,7 @@
 // failed (grey, crossed).
 #include <Eigen/Core>
 #include <QGraphicsView>
+#include <vector>
 
 namespace mavrisk::widgets {
 
@@ -31,6 +32,15 @@ public:
     // Widget coordinates of rotor `i` (for tests and tooltips).
     QPoint viewPositionOfRotor(int rotor) const;
     int rotorAt(const QPoint& viewPos) const;
+    // Every text painted in the scene (rotor numbers, their "N"/"P"/"failed" tags, the body axes'
+    // labels) with its box in scene coordinates; `rotor` is the rotor's index, -1 for an axis label.
+    struct PaintedLabel {
+        QString text;
+        QRectF rect;
+        int rotor = -1;
+    };
+    std::vector<PaintedLabel> paintedLabels() const;
+    std::vector<QRectF> rotorDiscs() const;  // scene boxes of the rotors' discs
 
 signals:
     void selectedRotorChanged(int rotor);  // -1: none
@@ -46,10 +56,12 @@ protected:
     void drawForeground(QPainter* painter, const QRectF& rect) override;
 
 private:
+    static constexpr int kLabelRole = 0;  // QGraphicsItem::data key of the texts: the rotor index, -1 axis
     void rebuild();
     void fitAirframe();
     Eigen::Vector2d snapped(const Eigen::Vector2d& p) const;
     double displayRadius_m() const;
+    double fitExtent_m() const;  // half the side of the square always in view
     void askCapacity(int rotor);
 
     Document* document_;
