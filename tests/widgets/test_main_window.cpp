@@ -1,8 +1,10 @@
 // Main window: default project, title and modified mark, open errors keep the project, recent
 // files, close with unsaved changes asks, selecting a fault row updates every view, screenshots.
 // GL (the window hosts the VTK view): needs X.
+#include <vtkRenderer.h>
 #include <QAction>
 #include <QApplication>
+#include <QChartView>
 #include <QCloseEvent>
 #include <QDir>
 #include <QDockWidget>
@@ -11,8 +13,10 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QMouseEvent>
+#include <QPainter>
 #include <QPushButton>
 #include <QScreen>
+#include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTableView>
@@ -21,6 +25,7 @@
 #include <QUndoView>
 
 #include "core/controllability.h"
+#include "core/faults.h"
 #include "studio/document.h"
 #include "test_helpers.h"
 #include "widgets/airframe/admissible_set_view.h"
@@ -29,8 +34,10 @@
 #include "widgets/airframe/hover_section_view.h"
 #include "widgets/airframe/rotor_editor.h"
 #include "widgets/airframe/rotor_layout_view.h"
+#include "widgets/common/scene_band.h"
 #include "widgets/common/vtk_view.h"
 #include "widgets/main_window.h"
+#include "widgets/mission/simulation_panel.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;
@@ -342,6 +349,147 @@ private slots:
         QVERIFY(w.document()->filePath().isEmpty());
         QVERIFY(waitForAnalysis(*w.document()));
         QCOMPARE(w.faultMatrix()->model()->rowCount(), 1 + 4 + 6);
+    }
+
+    // Issue 15: the admissible-set view's legend covered the top of the set and the tau_x title
+    // touched the view's bottom edge. In the window at 1280 x 800 and at 1600 x 1000, the set's
+    // bounds projected to the display lie in the scene's viewport, apart from the legend and the
+    // title (a band of their own above the scene), and every axis title and tick label drawn lies
+    // inside the scene's viewport; the legend's text has the same pixel size at both sizes.
+    void admissibleSetLegendAndAxisTitlesClearOfTheSet() {
+        int textPx[2] = {0, 0};
+        const QSize sizes[2] = {QSize(1280, 800), QSize(1600, 1000)};
+        for (int s = 0; s < 2; ++s) {
+            MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+            w.openProject(w.defaultProjectPath());
+            w.resize(sizes[s]);
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            w.document()->setCurrentFault(parseFaultSpec("3", 8));
+            QVERIFY(waitForAnalysis(*w.document()));
+            QTRY_VERIFY(w.document()->sections() && w.document()->sections()->fault.order() == 1);
+            AdmissibleSetView* view = w.admissibleSetView();
+            QTRY_VERIFY(view->band()->legendTexts().size() == 3);
+            QImage image = view->grabImage();
+            const QString where = QStringLiteral("window %1x%2, view %3x%4")
+                                      .arg(sizes[s].width())
+                                      .arg(sizes[s].height())
+                                      .arg(view->vtkView()->width())
+                                      .arg(view->vtkView()->height());
+            qInfo("%s", qPrintable(where));
+            vtkRenderer* renderer = view->vtkView()->renderer();
+            const SceneBand* band = view->band();
+            const QRectF scene(band->sceneViewport());
+            QCOMPARE(scene.width(), double(view->vtkView()->width()));
+            QVERIFY(scene.height() > 0.6 * view->vtkView()->height());  // the band takes little of it
+            // The set's bounds (the axes' box, in display units) projected: the 8 corners' hull box.
+            double b[6];
+            view->axes()->GetBounds(b);
+            double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+            for (int c = 0; c < 8; ++c) {
+                renderer->SetWorldPoint(b[c & 1], b[2 + ((c >> 1) & 1)], b[4 + ((c >> 2) & 1)], 1.0);
+                renderer->WorldToDisplay();
+                const double* d = renderer->GetDisplayPoint();
+                x0 = std::min(x0, d[0]), x1 = std::max(x1, d[0]), y0 = std::min(y0, d[1]), y1 = std::max(y1, d[1]);
+            }
+            const QRectF footprint(QPointF(x0, y0), QPointF(x1, y1));
+            const auto text = [](const QRectF& r) {
+                return QStringLiteral("(%1, %2)-(%3, %4)").arg(r.left()).arg(r.top()).arg(r.right()).arg(r.bottom());
+            };
+            const bool big = footprint.width() > 100 && footprint.height() > 100;
+            QVERIFY2(scene.contains(footprint), qPrintable(where + ": set " + text(footprint) + " in " + text(scene)));
+            const QRectF legend(band->legendBox()), title(band->titleBox());
+            QVERIFY(!legend.isEmpty() && !title.isEmpty());
+            QVERIFY2(!legend.intersects(footprint),
+                     qPrintable(where + ": legend " + text(legend) + " on the set " + text(footprint)));
+            QVERIFY2(!title.intersects(footprint), qPrintable(where + ": title " + text(title)));
+            const QRectF window(0, 0, view->vtkView()->width(), view->vtkView()->height());
+            QVERIFY2(window.contains(legend), qPrintable(where + ": legend " + text(legend)));
+            QVERIFY2(window.contains(title), qPrintable(where + ": title " + text(title)));
+            const std::vector<QRectF> titles = view->axes()->titleBoxes(renderer);
+            {  // for a person to look at: the measured boxes drawn on the view (display y runs up)
+                QPainter p(&image);
+                const double H = image.height();
+                auto draw = [&](const QRectF& r, const QColor& c) {
+                    p.setPen(c);
+                    p.drawRect(QRectF(r.left(), H - r.bottom(), r.width(), r.height()));
+                };
+                draw(footprint, Qt::blue);
+                draw(legend, Qt::darkGreen);
+                for (const QRectF& t : titles) draw(t, Qt::red);
+                for (const QRectF& l : view->axes()->labelBoxes(renderer)) draw(l, Qt::magenta);
+            }
+            QVERIFY(savePicture(
+                image, QStringLiteral("admissible-set-%1x%2.png").arg(sizes[s].width()).arg(sizes[s].height())));
+            QCOMPARE(static_cast<int>(titles.size()), 3);
+            for (const QRectF& t : titles)
+                QVERIFY2(t.width() > 10 && scene.contains(t),
+                         qPrintable(where + ": axis title " + text(t) + " outside " + text(scene)));
+            const std::vector<QRectF> labels = view->axes()->labelBoxes(renderer);
+            QVERIFY(labels.size() >= 6);
+            for (const QRectF& l : labels)
+                QVERIFY2(scene.contains(l), qPrintable(where + ": tick label " + text(l) + " outside " + text(scene)));
+            textPx[s] = band->legendTextPx();
+            for (const QString& entry : band->legendTexts()) QVERIFY(!entry.trimmed().isEmpty());
+            QVERIFY2(big, qPrintable(where + ": set only " + text(footprint)));
+            w.document()->setCurrentFault(FaultCase{});
+        }
+        QVERIFY(textPx[0] >= 10);
+        QCOMPARE(textPx[1], textPx[0]);
+    }
+
+    // Issue 15: at 1280 x 800 the Simulation dock was lower than its plots' minimum (504 px) and the
+    // body-rates plot could not be reached. Every plot can be scrolled into view, whole, inside the
+    // window, at a readable height.
+    void simulationPlotsReachableAt1280x800() {
+        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        w.showMissionLayout();
+        QDockWidget* dock = w.findChild<QDockWidget*>("simulationDock");
+        QVERIFY(dock);
+        dock->raise();
+        SimulationPanel* panel = w.simulationPanel();
+        QTRY_VERIFY(panel->isVisible() && panel->plotScroll()->viewport()->height() > 0);
+        qInfo("dock %dx%d, plot column viewport %dx%d", dock->width(), dock->height(),
+              panel->plotScroll()->viewport()->width(), panel->plotScroll()->viewport()->height());
+        // The part of a widget that its ancestors up to the window leave uncut, in its own coordinates.
+        auto shownPart = [&w](QWidget* widget) {
+            QRect r = widget->rect();
+            QPoint offset;
+            for (QWidget* x = widget; x != &w && x->parentWidget(); x = x->parentWidget()) {
+                offset += x->pos();
+                r &= x->parentWidget()->rect().translated(-offset);
+            }
+            return r;
+        };
+        for (int k = 0; k < SimulationPanel::kPlotCount; ++k) {
+            QChartView* plot = panel->chartView(k);
+            // (scrolled again while the window's first layout settles)
+            const bool shown = QTest::qWaitFor(
+                [&] {
+                    // (ensureWidgetVisible only brings a graphics view's input-method point into view)
+                    const QPoint c = plot->mapTo(panel->plotScroll()->widget(), plot->rect().center());
+                    panel->plotScroll()->ensureVisible(c.x(), c.y(), plot->width() / 2 + 1, plot->height() / 2 + 1);
+                    return shownPart(plot) == plot->rect();
+                },
+                5000);
+            const QString what = QStringLiteral("plot %1 (%2x%3)").arg(k).arg(plot->width()).arg(plot->height());
+            QVERIFY2(plot->height() >= 180, qPrintable(what));
+            QVERIFY2(plot->width() >= 220, qPrintable(what));
+            const QRect seen = shownPart(plot);
+            Q_UNUSED(shown);  // the message below says what was seen
+            QVERIFY2(seen == plot->rect(), qPrintable(what + QStringLiteral(": not wholly shown, only (%1, %2) %3x%4")
+                                                                 .arg(seen.x())
+                                                                 .arg(seen.y())
+                                                                 .arg(seen.width())
+                                                                 .arg(seen.height())));
+            const QRect inWindow(plot->mapTo(&w, QPoint(0, 0)), plot->size());
+            QVERIFY2(w.rect().contains(inWindow), qPrintable(what + ": outside the window"));
+        }
+        QVERIFY(savePicture(w.grab(), "main-window-1280x800-simulation.png"));  // scrolled to the body rates
     }
 
     void screenshotsAreWritten() {

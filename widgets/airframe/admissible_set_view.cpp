@@ -2,21 +2,18 @@
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
-#include <vtkCaptionActor2D.h>
+#include <vtkCommand.h>
 #include <vtkCubeAxesActor.h>
-#include <vtkCubeSource.h>
 #include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkLegendBoxActor.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkSphereSource.h>
-#include <vtkTextActor.h>
-#include <vtkTextProperty.h>
 #include <vtkTransform.h>
 #include <vtkTransformPolyDataFilter.h>
 #include <QComboBox>
+#include <QEvent>
 #include <QFileInfo>
 #include <QLabel>
 #include <QLineEdit>
@@ -26,13 +23,14 @@
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
-#include <cstring>
+#include <functional>
 
 #include "core/errors.h"
 #include "studio/document.h"
 #include "studio/messages.h"
 #include "widgets/common/mesh_export.h"
 #include "widgets/common/plot_frame.h"
+#include "widgets/common/scene_band.h"
 #include "widgets/common/style.h"
 #include "widgets/common/vtk_view.h"
 
@@ -60,6 +58,13 @@ vtkSmartPointer<vtkActor> meshActor(vtkPolyData* data) {
     actor->SetMapper(mapper);
     return actor;
 }
+
+class FitCommand : public vtkCommand {
+public:
+    static FitCommand* New() { return new FitCommand; }
+    void Execute(vtkObject*, unsigned long, void*) override { fit(); }
+    std::function<void()> fit;
+};
 
 }  // namespace
 
@@ -129,30 +134,90 @@ AdmissibleSetView::AdmissibleSetView(Document* document, QWidget* parent) : QWid
     axes_ = makeStudioCubeAxes(renderer->GetActiveCamera());
     renderer->AddActor(axes_);
 
-    legend_ = vtkSmartPointer<vtkLegendBoxActor>::New();
-    legendPin_ = std::make_unique<LegendSizePin>(renderer, legend_);
-    legend_->UseBackgroundOn();
-    legend_->SetBackgroundColor(1, 1, 1);
-    legend_->SetBackgroundOpacity(0.85);
-    legend_->BorderOn();
-    legend_->GetEntryTextProperty()->SetColor(0.1, 0.1, 0.1);
-    renderer->AddViewProp(legend_);
-
-    title_ = vtkSmartPointer<vtkTextActor>::New();
-    title_->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
-    title_->GetTextProperty()->SetFontSize(16);
-    title_->GetTextProperty()->SetJustificationToLeft();
-    title_->GetTextProperty()->SetVerticalJustificationToTop();
-    title_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    title_->GetPositionCoordinate()->SetValue(0.01, 0.98);
-    renderer->AddViewProp(title_);
+    band_ = std::make_unique<SceneBand>(renderer, 14, 13);
+    band_->setBackground(0.88, 0.91, 0.95);  // the gradient's top
+    auto fit = vtkSmartPointer<FitCommand>::New();
+    fit->fit = [this] { fitAxesTexts(); };
+    fitCommand_ = fit;
+    fitTag_ = renderer->AddObserver(vtkCommand::EndEvent, fitCommand_);
+    view_->installEventFilter(this);
 
     connect(document_, &Document::sectionsUpdated, this, &AdmissibleSetView::rebuildScene);
     connect(document_, &Document::projectReplaced, this, [this] { cameraInitialised_ = false; });
     rebuildScene();
 }
 
-AdmissibleSetView::~AdmissibleSetView() = default;
+AdmissibleSetView::~AdmissibleSetView() { view_->renderer()->RemoveObserver(fitTag_); }
+
+bool AdmissibleSetView::eventFilter(QObject* watched, QEvent* event) {
+    if (watched == view_) {
+        switch (event->type()) {
+            case QEvent::MouseButtonPress:
+            case QEvent::Wheel:
+                userMovedCamera_ = true;
+                fitRenders_ = 0;
+                break;
+            case QEvent::Resize:
+                if (!userMovedCamera_ && cameraInitialised_) resetCamera();
+                break;
+            default:
+                break;
+        }
+    }
+    return QWidget::eventFilter(watched, event);
+}
+
+void AdmissibleSetView::fitAxesTexts() {
+    if (fitRenders_ <= 0) return;
+    --fitRenders_;
+    vtkRenderer* renderer = view_->renderer();
+    const QRect viewport = band_->sceneViewport();
+    if (viewport.isEmpty()) return;
+    const QRectF room = QRectF(viewport).adjusted(4, 4, -4, -4);
+    // What must be seen: the box of the sets and every axis title and tick label drawn.
+    double b[6];
+    axes_->GetBounds(b);
+    QRectF all;
+    for (int c = 0; c < 8; ++c) {
+        renderer->SetWorldPoint(b[c & 1], b[2 + ((c >> 1) & 1)], b[4 + ((c >> 2) & 1)], 1.0);
+        renderer->WorldToDisplay();
+        const double* d = renderer->GetDisplayPoint();
+        all |= QRectF(d[0], d[1], 1e-6, 1e-6);
+    }
+    for (const QRectF& t : axes_->titleBoxes(renderer)) all |= t;
+    for (const QRectF& l : axes_->labelBoxes(renderer)) all |= l;
+    const double reach = std::max(all.width() / room.width(), all.height() / room.height());
+    const bool inside = room.contains(all);
+    if (inside && reach >= 0.8) {  // in view and using most of it
+        fitRenders_ = 0;
+        return;
+    }
+    vtkCamera* camera = renderer->GetActiveCamera();
+    // Centre it: move the camera in its view plane by the offset of the two centres...
+    const QPointF shift = room.center() - all.center();
+    double focal[3], position[3];
+    camera->GetFocalPoint(focal);
+    camera->GetPosition(position);
+    renderer->SetWorldPoint(focal[0], focal[1], focal[2], 1.0);
+    renderer->WorldToDisplay();
+    double display[3];
+    renderer->GetDisplayPoint(display);
+    renderer->SetDisplayPoint(display[0] - shift.x(), display[1] - shift.y(), display[2]);
+    renderer->DisplayToWorld();
+    const double* w = renderer->GetWorldPoint();
+    for (int k = 0; k < 3; ++k) {
+        const double delta = w[k] / w[3] - focal[k];
+        focal[k] += delta;
+        position[k] += delta;
+    }
+    camera->SetFocalPoint(focal);
+    camera->SetPosition(position);
+    // ...and scale it with a dolly (a wider view angle would distort the perspective). The texts keep
+    // their pixel sizes and offsets, so the step is a little short of the ratio; the next render checks.
+    camera->Dolly(std::clamp(0.95 / reach, 0.6, 1.25));
+    renderer->ResetCameraClippingRange();
+    view_->update();
+}
 
 void AdmissibleSetView::rebuildScene() {
     vtkRenderer* renderer = view_->renderer();
@@ -162,7 +227,8 @@ void AdmissibleSetView::rebuildScene() {
     healthySurface_ = healthyEdges_ = faultSurface_ = faultEdges_ = hoverPoint_ = nullptr;
     const auto& s = document_->sections();
     if (!s) {
-        title_->SetInput("Admissible set: computing...");
+        band_->setTitle(tr("Admissible set: computing..."));
+        band_->setLegend({});
         healthySection_ = faultSection_ = PolytopeMesh{};
         view_->update();
         return;
@@ -261,43 +327,29 @@ void AdmissibleSetView::rebuildScene() {
     axes_->SetZLabelFormat(format(2));
     axes_->SetLabelScaling(false, 0, 0, 0);
 
-    auto square = [](double) {
-        vtkNew<vtkCubeSource> cube;
-        cube->Update();
-        vtkSmartPointer<vtkPolyData> out = cube->GetOutput();
-        return out;
-    };
-    legend_->SetNumberOfEntries(showFault ? 3 : 2);
     const QColor h = style::healthySetColour(), f = style::faultSetColour();
-    // The legend writes each entry in its colour: use darker shades so the text reads on white.
-    const QColor hd = h.darker(150), fd = f.darker(115);
-    double hc[3] = {hd.redF(), hd.greenF(), hd.blueF()}, fc[3] = {fd.redF(), fd.greenF(), fd.blueF()},
-           bc[3] = {0, 0, 0};
-    const std::string base = faultCaseName(FaultCase{}, document_->airframe()).toStdString();
-    legend_->SetEntry(0, square(0), (showFault ? base + " (translucent, wireframe)" : base).c_str(), hc);
-    int next = 1;
-    if (showFault) {
-        const std::string label = "fault " + s->fault.name() + " (solid)";
-        legend_->SetEntry(next++, square(0), label.c_str(), fc);
-    }
+    const QString base = faultCaseName(FaultCase{}, document_->airframe());
+    std::vector<SceneBand::Entry> legend;
+    legend.push_back({h.darker(110), showFault ? base + tr(" (translucent)") : base});
+    if (showFault) legend.push_back({f, tr("fault %1 (solid)").arg(QString::fromStdString(s->fault.name()))});
     // The hover point's value is in the legend (a caption beside the point was tiny and sat on the set).
-    const std::string hoverText = (hoverInSection ? "hover point T = m g = " : "hover T = m g = ") +
-                                  QString::number(s->hoverThrust_N, 'f', 2).toStdString() +
-                                  (hoverInSection ? " N, tau = 0" : " N, tau = 0: not in this section");
-    legend_->SetEntry(next, square(0), hoverText.c_str(), bc);
-    std::size_t longest = hoverText.size();
-    for (int i = 0; i < next; ++i) longest = std::max(longest, std::strlen(legend_->GetEntryString(i)));
-    legendPin_->set(0.01, 0.86, next + 1, static_cast<int>(longest));
+    const QString thrust = QString::number(s->hoverThrust_N, 'f', 2);
+    legend.push_back({QColor(13, 13, 13), hoverInSection
+                                              ? tr("hover point (m g = %1 N, tau = 0)").arg(thrust)
+                                              : tr("hover (m g = %1 N, tau = 0): not in this section").arg(thrust)});
+    band_->setLegend(legend);
 
-    const std::string title = "Section " + sectionName().toStdString() + " of the admissible set\n" +
-                              (showFault ? base + " vs fault " + s->fault.name() : base + " airframe") +
-                              (s->faultSet.hasInterior() ? "" : " (fault set has no interior)") +
-                              (healthySection_.vertices.empty() ? "\n(this section misses the set)" : "");
-    title_->SetInput(title.c_str());
+    // One line: the legend names the airframe and the fault.
+    QString title = tr("Section %1 of the admissible set").arg(sectionName());
+    if (!s->faultSet.hasInterior()) title += tr(" (fault set has no interior)");
+    if (healthySection_.vertices.empty()) title += tr("\n(this section misses the set)");
+    band_->setTitle(title);
 
     if (!cameraInitialised_) {
         setStandardView(StandardView::Isometric);
         cameraInitialised_ = true;
+    } else if (!userMovedCamera_) {
+        resetCamera();  // the new texts fitted in as after a reset
     } else {
         renderer->ResetCameraClippingRange();
         view_->update();
@@ -336,6 +388,8 @@ QString AdmissibleSetView::sectionName() const {
 void AdmissibleSetView::resetCamera() {
     view_->renderer()->ResetCamera();
     view_->renderer()->GetActiveCamera()->Zoom(0.9);
+    userMovedCamera_ = false;
+    fitRenders_ = 12;
     view_->update();
 }
 
@@ -365,7 +419,10 @@ void AdmissibleSetView::setStandardView(StandardView v) {
     resetCamera();
 }
 
-QImage AdmissibleSetView::grabImage() { return view_->renderToImage(); }
+QImage AdmissibleSetView::grabImage() {
+    for (int i = 0; i < 12 && fitRenders_ > 0; ++i) view_->renderToImage();
+    return view_->renderToImage();
+}
 
 void AdmissibleSetView::exportMeshes(const QString& path) const {
     const auto& s = document_->sections();

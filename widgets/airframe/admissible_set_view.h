@@ -2,8 +2,10 @@
 // 3D view (VTK) of a section of the admissible set: tau_z = 0 by default (Fig. 6), coordinates
 // (T, tau_x, tau_y), or any one wrench coordinate fixed at a value the user chooses (T = 30 N,
 // tau_x = 0, ...): the healthy set translucent with a wireframe, the current fault's set solid, the
-// hover point [m g, 0, 0, 0] marked when it lies in the section, cube axes labelled with units, a
-// legend, camera reset and standard views.
+// hover point [m g, 0, 0, 0] marked when it lies in the section, cube axes labelled with units, the
+// title and legend in a band above the scene (they never cover the sets), camera reset and standard
+// views. A camera reset fits the axes' titles and tick labels inside the view too (it zooms out,
+// render by render, until they are), and follows resizes until the user moves the camera.
 // T and the torques differ by an order of magnitude, so each axis is scaled to a unit box for
 // display; the axis labels show the true values.
 #include <vtkSmartPointer.h>
@@ -11,22 +13,19 @@
 #include <memory>
 
 #include "core/admissible_set.h"
+#include "widgets/common/vtk_view.h"  // StudioCubeAxes (held in a smart pointer)
 
 class QComboBox;
 class QLabel;
 class QLineEdit;
 class vtkActor;
-class vtkCubeAxesActor;
-class vtkLegendBoxActor;
-class vtkTextActor;
-class vtkCaptionActor2D;
+class vtkCommand;
 class vtkPolyData;
 
 namespace mavrisk::widgets {
 
 class Document;
-class VtkView;
-class LegendSizePin;
+class SceneBand;
 
 class AdmissibleSetView : public QWidget {
     Q_OBJECT
@@ -37,9 +36,11 @@ public:
     ~AdmissibleSetView() override;
 
     VtkView* vtkView() const { return view_; }
+    SceneBand* band() const { return band_.get(); }       // the title and legend
+    StudioCubeAxes* axes() const { return axes_.Get(); }  // for the positions of its texts
     void resetCamera();
     void setStandardView(StandardView v);
-    QImage grabImage();
+    QImage grabImage();  // after the renders a pending fit of the axes' texts needs
     // Writes healthy and current-fault sections (tau_z = 0 and hover) as .vtp or .obj by suffix.
     void exportMeshes(const QString& path) const;
     // Display scale of the section's three coordinates used for the current scene.
@@ -56,16 +57,22 @@ public:
     const PolytopeMesh& shownHealthySection() const { return healthySection_; }
     const PolytopeMesh& shownFaultSection() const { return faultSection_; }
 
+protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
+
 private:
     void rebuildScene();
+    void fitAxesTexts();  // after a render: zoom out when an axis title or label leaves the view
 
     Document* document_;
     VtkView* view_;
     vtkSmartPointer<vtkActor> healthySurface_, healthyEdges_, faultSurface_, faultEdges_, hoverPoint_;
-    vtkSmartPointer<vtkCubeAxesActor> axes_;
-    vtkSmartPointer<vtkLegendBoxActor> legend_;
-    vtkSmartPointer<vtkTextActor> title_;
-    std::unique_ptr<LegendSizePin> legendPin_;
+    vtkSmartPointer<StudioCubeAxes> axes_;
+    std::unique_ptr<SceneBand> band_;
+    vtkSmartPointer<vtkCommand> fitCommand_;
+    unsigned long fitTag_ = 0;
+    int fitRenders_ = 0;            // renders left to fit the axes' texts in after a camera reset
+    bool userMovedCamera_ = false;  // since the last reset: then resizes keep the user's camera
     double scale_[3] = {1, 1, 1};
     int sectionAxis_ = 3;
     double sectionValue_ = 0;

@@ -2,6 +2,7 @@
 # tick rule, CSV quoting, mesh export and the library versions shown in About.
 add_library(mavrisk_widgets_common STATIC
   vtk_view.cpp
+  scene_band.cpp
   mesh_export.cpp
   plot_frame.cpp
   version_info.cpp

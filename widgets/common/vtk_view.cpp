@@ -1,8 +1,13 @@
 #include "widgets/common/vtk_view.h"
 
+#include <vtkAxisActor.h>
+#include <vtkAxisFollower.h>
 #include <vtkCoordinate.h>
 #include <vtkCubeAxesActor.h>
-#include <vtkLegendBoxActor.h>
+#include <vtkDataSet.h>
+#include <vtkMapper.h>
+#include <vtkMatrix4x4.h>
+#include <vtkObjectFactory.h>
 #include <vtkProperty.h>
 #include <vtkTextProperty.h>
 
@@ -245,50 +250,93 @@ void VtkView::leaveEvent(QEvent* e) {
 }
 
 namespace {
-
-class LegendPin : public vtkCommand {
-public:
-    static LegendPin* New() { return new LegendPin; }
-    void Execute(vtkObject* caller, unsigned long, void*) override {
-        auto* renderer = static_cast<vtkRenderer*>(caller);
-        const int* size = renderer->GetSize();
-        if (!legend || size[0] <= 0 || size[1] <= 0) return;
-        // Rows of ~1.45 font heights; text ~0.58 font heights a character plus the symbol and padding.
-        const double hPx = entries * fontPx * 1.45 + 8, wPx = longestChars * fontPx * 0.58 + 3.2 * fontPx + 10;
-        const double w = std::min(0.98, wPx / size[0]), h = std::min(0.95, hPx / size[1]);
-        legend->GetPositionCoordinate()->SetValue(left, std::max(0.0, top - h));
-        legend->GetPosition2Coordinate()->SetValue(w, h);
-    }
-    vtkLegendBoxActor* legend = nullptr;
-    double left = 0, top = 1;
-    int entries = 1, longestChars = 10, fontPx = 13;
+// Access to two private members of vtkCubeAxesActor (which axes its fly mode drew last): an explicit
+// instantiation may name private members, and the friend function it defines hands out the pointer.
+template <class Tag, typename Tag::type Member>
+struct PrivateMember {
+    friend typename Tag::type get(Tag) { return Member; }
 };
-
+#define MAVRISK_PRIVATE_TAG(name, memberType)        \
+    struct name {                                    \
+        using type = memberType vtkCubeAxesActor::*; \
+        friend type get(name);                       \
+    }
+using AxisIndices = int[4];
+MAVRISK_PRIVATE_TAG(RenderAxesXTag, AxisIndices);
+MAVRISK_PRIVATE_TAG(RenderAxesYTag, AxisIndices);
+MAVRISK_PRIVATE_TAG(RenderAxesZTag, AxisIndices);
+MAVRISK_PRIVATE_TAG(NumberOfAxesXTag, int);
+MAVRISK_PRIVATE_TAG(NumberOfAxesYTag, int);
+MAVRISK_PRIVATE_TAG(NumberOfAxesZTag, int);
+#undef MAVRISK_PRIVATE_TAG
+template struct PrivateMember<RenderAxesXTag, &vtkCubeAxesActor::RenderAxesX>;
+template struct PrivateMember<RenderAxesYTag, &vtkCubeAxesActor::RenderAxesY>;
+template struct PrivateMember<RenderAxesZTag, &vtkCubeAxesActor::RenderAxesZ>;
+template struct PrivateMember<NumberOfAxesXTag, &vtkCubeAxesActor::NumberOfAxesX>;
+template struct PrivateMember<NumberOfAxesYTag, &vtkCubeAxesActor::NumberOfAxesY>;
+template struct PrivateMember<NumberOfAxesZTag, &vtkCubeAxesActor::NumberOfAxesZ>;
 }  // namespace
 
-LegendSizePin::LegendSizePin(vtkRenderer* renderer, vtkLegendBoxActor* legend) : renderer_(renderer) {
-    auto pin = vtkSmartPointer<LegendPin>::New();
-    pin->legend = legend;
-    legend->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    legend->GetPosition2Coordinate()->SetCoordinateSystemToNormalizedViewport();
-    tag_ = renderer->AddObserver(vtkCommand::StartEvent, pin);
-    command_ = pin;
+vtkStandardNewMacro(StudioCubeAxes);
+
+std::vector<QRectF> StudioCubeAxes::titleBoxes(vtkRenderer* renderer) { return boxes(renderer, true); }
+std::vector<QRectF> StudioCubeAxes::labelBoxes(vtkRenderer* renderer) { return boxes(renderer, false); }
+
+std::vector<QRectF> StudioCubeAxes::boxes(vtkRenderer* renderer, bool titles) {
+    std::vector<QRectF> out;
+    // A follower's text (its mapper's points) placed by the matrix of its last render, projected.
+    auto project = [&](vtkActor* follower) {
+        vtkMapper* mapper = follower->GetMapper();
+        vtkDataSet* text = mapper ? mapper->GetInput() : nullptr;
+        if (!text || text->GetNumberOfPoints() == 0) return;
+        vtkMatrix4x4* m = follower->GetMatrix();
+        double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+        for (vtkIdType i = 0; i < text->GetNumberOfPoints(); ++i) {
+            double p[4] = {0, 0, 0, 1}, w[4];
+            text->GetPoint(i, p);
+            p[3] = 1;
+            m->MultiplyPoint(p, w);
+            renderer->SetWorldPoint(w[0] / w[3], w[1] / w[3], w[2] / w[3], 1.0);
+            renderer->WorldToDisplay();
+            const double* d = renderer->GetDisplayPoint();
+            x0 = std::min(x0, d[0]);
+            x1 = std::max(x1, d[0]);
+            y0 = std::min(y0, d[1]);
+            y1 = std::max(y1, d[1]);
+        }
+        out.emplace_back(QPointF(x0, y0), QPointF(x1, y1));
+    };
+    // The axes VTK drew in its last render (chosen by the fly mode): their indices are private to
+    // vtkCubeAxesActor, read through the members' pointers taken in the explicit instantiations above.
+    const struct {
+        vtkAxisActor* const* axes;
+        const int* shown;
+        int count;
+        vtkTypeBool visible;
+    } sets[3] = {{XAxes, this->*get(RenderAxesXTag{}), this->*get(NumberOfAxesXTag{}), XAxisVisibility},
+                 {YAxes, this->*get(RenderAxesYTag{}), this->*get(NumberOfAxesYTag{}), YAxisVisibility},
+                 {ZAxes, this->*get(RenderAxesZTag{}), this->*get(NumberOfAxesZTag{}), ZAxisVisibility}};
+    for (const auto& set : sets) {
+        if (!set.visible) continue;
+        // [0] is the axis with the labels and the title; further ones (the furthest, for the grid
+        // lines) draw no text.
+        if (set.count > 0) {
+            const int index = set.shown[0];
+            if (index < 0 || index >= static_cast<int>(NUMBER_OF_ALIGNED_AXIS)) continue;
+            vtkAxisActor* axis = set.axes[index];
+            if (!axis || !axis->GetVisibility()) continue;
+            if (titles) {
+                if (axis->GetTitleVisibility() && axis->GetTitle() && *axis->GetTitle()) project(axis->GetTitleActor());
+            } else if (axis->GetLabelVisibility()) {
+                for (int k = 0; k < axis->GetNumberOfLabelsBuilt(); ++k) project(axis->GetLabelActors()[k]);
+            }
+        }
+    }
+    return out;
 }
 
-LegendSizePin::~LegendSizePin() { renderer_->RemoveObserver(tag_); }
-
-void LegendSizePin::set(double left, double top, int entries, int longestChars, int fontPx) {
-    auto* pin = static_cast<LegendPin*>(command_.Get());
-    pin->left = left;
-    pin->top = top;
-    pin->entries = std::max(1, entries);
-    pin->longestChars = std::max(1, longestChars);
-    pin->fontPx = fontPx;
-    pin->Execute(renderer_, vtkCommand::StartEvent, nullptr);
-}
-
-vtkSmartPointer<vtkCubeAxesActor> makeStudioCubeAxes(vtkCamera* camera) {
-    auto axes = vtkSmartPointer<vtkCubeAxesActor>::New();
+vtkSmartPointer<StudioCubeAxes> makeStudioCubeAxes(vtkCamera* camera) {
+    auto axes = vtkSmartPointer<StudioCubeAxes>::New();
     axes->SetCamera(camera);
     axes->SetFlyModeToOuterEdges();
     axes->SetGridLineLocation(vtkCubeAxesActor::VTK_GRID_LINES_FURTHEST);

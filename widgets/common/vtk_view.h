@@ -2,17 +2,18 @@
 // A QOpenGLWidget hosting a vtkGenericOpenGLRenderWindow: Debian's VTK Qt module is built for Qt5,
 // so the studio bridges VTK into Qt6 itself (STACK.md). VTK renders into the widget's framebuffer
 // inside paintGL; mouse and wheel events drive a vtkGenericRenderWindowInteractor.
+#include <vtkCubeAxesActor.h>
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 #include <QOpenGLWidget>
+#include <QRectF>
+#include <vector>
 
 class vtkGenericOpenGLRenderWindow;
 class vtkGenericRenderWindowInteractor;
 class vtkRenderer;
 class vtkObject;
-class vtkCubeAxesActor;
 class vtkCamera;
-class vtkLegendBoxActor;
 class vtkCommand;
 
 namespace mavrisk::widgets {
@@ -62,26 +63,20 @@ private:
     bool initialized_ = false;
 };
 
-// The studio's 3D axes: outer-edge flying, light grid lines, readable fonts; callers set titles and
-// label formats.
-vtkSmartPointer<vtkCubeAxesActor> makeStudioCubeAxes(vtkCamera* camera);
-
-// vtkLegendBoxActor scales its text to its box, and the box is given in viewport fractions: the
-// text grows and shrinks with the dock. A pin keeps the box (and so the text) at a fixed size in
-// pixels: `entries` rows of `fontPx` text, `longestChars` wide, its top-left corner at (left, top)
-// in viewport fractions, recomputed before every render of the renderer.
-class LegendSizePin {
+// vtkCubeAxesActor that tells where it drew its texts: display-pixel boxes (origin bottom-left) of
+// the axis titles and tick labels of the axes drawn in the last render of `renderer`.
+class StudioCubeAxes : public vtkCubeAxesActor {
 public:
-    LegendSizePin(vtkRenderer* renderer, vtkLegendBoxActor* legend);
-    ~LegendSizePin();
-    LegendSizePin(const LegendSizePin&) = delete;
-    LegendSizePin& operator=(const LegendSizePin&) = delete;
-    void set(double left, double top, int entries, int longestChars, int fontPx = 13);
+    static StudioCubeAxes* New();
+    vtkTypeMacro(StudioCubeAxes, vtkCubeAxesActor) std::vector<QRectF> titleBoxes(vtkRenderer* renderer);
+    std::vector<QRectF> labelBoxes(vtkRenderer* renderer);
 
 private:
-    vtkRenderer* renderer_;
-    vtkSmartPointer<vtkCommand> command_;
-    unsigned long tag_ = 0;
+    std::vector<QRectF> boxes(vtkRenderer* renderer, bool titles);
 };
+
+// The studio's 3D axes: outer-edge flying, light grid lines, readable fonts; callers set titles and
+// label formats.
+vtkSmartPointer<StudioCubeAxes> makeStudioCubeAxes(vtkCamera* camera);
 
 }  // namespace mavrisk::widgets

@@ -138,17 +138,29 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     metrics_->setWordWrap(true);
     metrics_->setTextInteractionFlags(Qt::TextSelectableByMouse);
     right->addWidget(metrics_);
-    auto* grid = new QGridLayout;
+    // The plots scroll in a column of their own (as in a flight-log viewer), each at a readable
+    // height: on a 1280 x 800 screen the dock is lower than the five together, and the body rates
+    // were below its fold. The settings column beside them stays in place.
+    auto* plots = new QWidget;
+    auto* grid = new QGridLayout(plots);
+    grid->setContentsMargins(0, 0, 0, 0);
     for (int k = 0; k < kCharts; ++k) {
         views_[k] = new QChartView;
         views_[k]->setRenderHint(QPainter::Antialiasing);
-        views_[k]->setMinimumSize(220, 150);
+        views_[k]->setMinimumSize(220, kPlotMinimumHeight);
         if (k < 4)
             grid->addWidget(views_[k], k / 2, k % 2);
         else
             grid->addWidget(views_[k], 2, 0, 1, 2);  // body rates across the bottom
     }
-    right->addLayout(grid, 1);
+    plotScroll_ = new QScrollArea;
+    plotScroll_->setObjectName(QStringLiteral("simulationPlots"));
+    plotScroll_->setWidget(plots);
+    plotScroll_->setWidgetResizable(true);
+    plotScroll_->setFrameShape(QFrame::NoFrame);
+    plotScroll_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    plotScroll_->setMinimumHeight(kPlotMinimumHeight);
+    right->addWidget(plotScroll_, 1);
 
     // The settings column scrolls, so the dock can share the window's height with the editor.
     auto* controlsScroll = new QScrollArea;

@@ -19,6 +19,7 @@ class QDoubleSpinBox;
 class QLabel;
 class QProgressBar;
 class QPushButton;
+class QScrollArea;
 class QTableWidget;
 
 namespace mavrisk {
@@ -78,6 +79,10 @@ public:
     QString metricsText() const;
     // The charts shown now: 0 position, 1 tracking error, 2 rotor speeds, 3 capacity, 4 body rates.
     QChart* chart(int index) const;
+    QChartView* chartView(int index) const { return index >= 0 && index < kCharts ? views_[index] : nullptr; }
+    QScrollArea* plotScroll() const { return plotScroll_; }  // the plots' column
+    static constexpr int kPlotCount = 5;
+    static constexpr int kPlotMinimumHeight = 200;  // each plot at least this high [px]; the column scrolls
 
 signals:
     void runFinished(bool stored);  // after each finished job (false: failed or cancelled)
@@ -109,7 +114,8 @@ private:
     QLabel* stage_;
     QLabel* message_;
     QLabel* metrics_;
-    static constexpr int kCharts = 5;
+    static constexpr int kCharts = kPlotCount;
+    QScrollArea* plotScroll_;
     QChartView* views_[kCharts];
     bool refreshing_ = false;
     QString runningPlanner_;
