@@ -1,5 +1,7 @@
 #include "core/planning/qp_solver.h"
 
+#include "core/planning/qp_warm_start.h"
+
 #include <nlopt.h>
 
 #include <Eigen/Cholesky>
@@ -524,6 +526,31 @@ PolishOutput polishActiveSet(const StructuredQp& qp, const Operator& full, const
 }  // namespace
 
 QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings) {
+    return solveStructuredQp(qp, settings, QpWarmStart{});
+}
+
+std::vector<char> trustRegionWorkingSet(const StructuredQp& qp, const Eigen::VectorXd& center, double radius,
+                                        double margin) {
+    const int F = qp.facetCount(), K = static_cast<int>(qp.samples.size());
+    std::vector<char> keep(static_cast<std::size_t>(qp.constraintCount()), 1);
+    Eigen::MatrixXd a;
+    for (int k = 0; k < K; ++k) {
+        const WrenchMap& s = qp.samples[static_cast<std::size_t>(k)];
+        Eigen::Vector4d w = s.constant;
+        for (std::size_t j = 0; j < s.vars.size(); ++j) w += s.G.col(static_cast<Eigen::Index>(j)) * center[s.vars[j]];
+        a.noalias() = qp.normals * s.G;  // row f: the wrench row's coefficients on the sample's variables
+        for (int f = 0; f < F; ++f) {
+            const double value = qp.normals.row(f).dot(w) - qp.offsets[f];
+            const double scale = 1.0 + std::abs(qp.offsets[f]);
+            // A margin of rounding so that a row touching the box's edge is kept.
+            const bool reachable = value + radius * a.row(f).cwiseAbs().sum() >= -1e-9 * scale;
+            keep[static_cast<std::size_t>(f + F * k)] = reachable && value > -margin * scale;
+        }
+    }
+    return keep;
+}
+
+QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings, const QpWarmStart& warm) {
     const int n = qp.variables;
     const Operator full(qp, false);
     const HessianFactor hf(qp.H);
@@ -549,7 +576,11 @@ QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings) {
     // KKT residuals on all rows).
     const double bScale = 1.0 + full.rhsNorm();
     std::vector<char> keep(static_cast<std::size_t>(full.m), 0);
-    for (int i = 0; i < full.m; ++i) keep[static_cast<std::size_t>(i)] = rFull[i] > -settings.screeningMargin * bScale;
+    if (warm.workingSet.size() == keep.size())
+        keep = warm.workingSet;
+    else
+        for (int i = 0; i < full.m; ++i)
+            keep[static_cast<std::size_t>(i)] = rFull[i] > -settings.screeningMargin * bScale;
     Eigen::VectorXd x = x0;
     std::string why, polishNote;
     QpResult polished;
@@ -582,6 +613,25 @@ QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings) {
         gm.tryFinish = [&](const Eigen::VectorXd&, const Eigen::VectorXd& lambda, const Eigen::VectorXd& s) {
             return tryPolishWith(lambda, s, settings.maxEarlyPolishChanges);
         };
+    if (settings.polish && !warm.activeRows.empty()) {
+        std::vector<int> guess;
+        for (int i : warm.activeRows)
+            if (i >= 0 && i < full.m) guess.push_back(i);
+        const PolishOutput p =
+            polishActiveSet(qp, full, hf, x0, std::move(guess), settings, settings.maxEarlyPolishChanges);
+        polished.polishIterations += p.iterations;
+        if (p.ok) {
+            fillResult(qp, full, hf, p.x, p.lambda, polished);
+            if (polished.kkt.dualityGap <=
+                settings.tolerance * gapScale(polished.objective, gm.unconstrainedObjective)) {
+                polished.polished = true;
+                polished.status = QpStatus::Optimal;
+                polished.message.clear();
+                return polished;
+            }
+        }
+        polished = QpResult{};
+    }
     for (int round = 0; round < 30; ++round) {
         const Operator op(qp, false, keep);
         current = &op;

@@ -22,15 +22,31 @@
 // problem that is infeasible even without the trust region. A plan whose exact violation is above
 // the tolerance at the stop is never returned as feasible: its status is infeasible / not
 // converged with the most violated constraint named.
+//
+// Cost (README, Benchmarks): each subproblem starts its QP solver with the wrench rows that can be
+// active inside the trust region and are near active at the iterate (instead of all F x N rows),
+// and tries the active-set polish on the rows active at the previous subproblem before any
+// interior point iteration; both change the cost, not the certified optimum of the subproblem.
+// A trial of the minimum-time search (solveExactPlanUntilAcceptable) stops at the first
+// acceptable iterate.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "core/planning/planner.h"
+#include "core/planning/qp_warm_start.h"
+#include "core/planning/scp_trial.h"
 
 namespace mavrisk::planning {
 
 namespace {
+
+constexpr int kAxes = 4, kPsi = 3;  // the flat outputs x, y, z, psi (as in plan_model.cpp)
+
+// Wrench rows farther than this (relative to 1 + |offset|) from active at the iterate start outside
+// the subproblems' working set. Measured (README, Benchmarks): 0.05 left out rows the solution
+// needed (more working-set rounds), 0.2 kept more rows than needed; both slower than 0.1.
+constexpr double kWorkingSetMargin = 0.1;
 
 struct ExactEvaluation {
     double objective = 0;
@@ -62,9 +78,37 @@ ExactEvaluation evaluateExact(const PlanningContext& ctx, const PlanModel& model
     return e;
 }
 
+// Whether the plan at x passes the waypoints (the same test as planFromSolution's).
+bool passesWaypointsAt(const PlanningContext& ctx, const PlanModel& model, const Eigen::VectorXd& x) {
+    std::vector<Eigen::VectorXd> control;
+    for (int a = 0; a < kAxes; ++a) control.push_back(model.controlPointsOf(x, a));
+    const SplineTrajectory trajectory(model.bases, std::move(control));
+    for (std::size_t i = 0; i < ctx.mission.waypoints.size(); ++i) {
+        const Waypoint& wp = ctx.mission.waypoints[i];
+        if (!(wp.weight > 0)) continue;
+        const Eigen::Vector4d q = trajectory.evaluate(model.waypointTimes[i]).q;
+        if (!((q.head<3>() - wp.q.head<3>()).norm() <= ctx.settings.waypointTolerance_m) ||
+            !(std::abs(q[kPsi] - wp.q[kPsi]) <= ctx.settings.yawTolerance_rad))
+            return false;
+    }
+    return true;
+}
+
+Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& cs, bool untilAcceptable);
+
 }  // namespace
 
 Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& cs) {
+    return solveExact(ctx, model, cs, false);
+}
+
+Plan solveExactPlanUntilAcceptable(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& cs) {
+    return solveExact(ctx, model, cs, true);
+}
+
+namespace {
+
+Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const ConstraintSet& cs, bool untilAcceptable) {
     const ScpSettings& sc = ctx.settings.scp;
     const double tol = ctx.settings.violationTolerance;
     ScpReport rep;
@@ -122,6 +166,27 @@ Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const Co
         for (int i = 0; i < n; ++i)
             for (int sign : {+1, -1}) qp.rows.push_back({{i}, {static_cast<double>(sign)}, sign * x[i] + radius});
     };
+    // A search trial stops at the first acceptable iterate (the start included).
+    auto acceptableNow = [&] { return untilAcceptable && cur.maxViolation <= tol && passesWaypointsAt(ctx, model, x); };
+    if (!done && acceptableNow()) {
+        rep.stopReason = "acceptable (search trial)";
+        status = QpStatus::Optimal;
+        done = true;
+    }
+    // The rows active at the last subproblem's solution: the next subproblem (a nearby linearisation
+    // or its correction) tries its active-set polish on them first.
+    std::vector<int> activeRows;
+    auto noteActive = [&](const QpResult& q) {
+        if (q.status != QpStatus::Optimal) return;
+        activeRows.clear();
+        const Eigen::Index rowsF = q.lambdaWrench.rows(), K = q.lambdaWrench.cols();
+        for (Eigen::Index k = 0; k < K; ++k)
+            for (Eigen::Index f = 0; f < rowsF; ++f)
+                if (q.lambdaWrench(f, k) > 0) activeRows.push_back(static_cast<int>(f + rowsF * k));
+        for (Eigen::Index i = 0; i < q.lambdaRows.size(); ++i)
+            if (q.lambdaRows[i] > 0) activeRows.push_back(static_cast<int>(rowsF * K + i));
+    };
+    noteActive(last);
     std::vector<double> feasibleObjectives;  // of the accepted iterates since the last infeasible one
     auto merit = [&](const ExactEvaluation& e) { return e.objective + mu * std::max(0.0, e.maxViolation); };
     while (!done) {
@@ -136,7 +201,16 @@ Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const Co
                 exactWrenchMap(ctx.airframe, bases[static_cast<std::size_t>(k)], x);
         setBackOff(cur);
         setTrustRegion(delta);
-        QpResult r = solveStructuredQp(qp, ctx.settings.qp);
+        // The working set of the subproblems: the rows that can be active inside the trust region and
+        // are near active at the iterate (the others join if the relaxed solution comes near them;
+        // the QP's optimum is the same, its cost is not: the full set has F x N rows, ~40 active).
+        auto warmAt = [&](const StructuredQp& q) {
+            QpWarmStart w{trustRegionWorkingSet(q, x, delta, kWorkingSetMargin), {}};
+            w.activeRows = activeRows;
+            return w;
+        };
+        QpResult r = solveStructuredQp(qp, ctx.settings.qp, warmAt(qp));
+        noteActive(r);
         ++rep.qpSolves;
         ipmIterations += r.iterations;
         if (r.status == QpStatus::Infeasible) {
@@ -187,7 +261,8 @@ Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const Co
                 for (std::size_t j = 0; j < wm.vars.size(); ++j) xv[static_cast<Eigen::Index>(j)] = xTrial[wm.vars[j]];
                 wm.constant += trial.wrench[static_cast<std::size_t>(k)] - (wm.constant + wm.G * xv);
             }
-            const QpResult rs = solveStructuredQp(soc, ctx.settings.qp);
+            const QpResult rs = solveStructuredQp(soc, ctx.settings.qp, warmAt(soc));
+            noteActive(rs);
             ++rep.qpSolves;
             ipmIterations += rs.iterations;
             if (rs.status != QpStatus::Optimal) break;
@@ -229,6 +304,11 @@ Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const Co
                 rep.stopReason = "converged";
                 break;
             }
+            if (acceptableNow()) {
+                status = QpStatus::Optimal;
+                rep.stopReason = "acceptable (search trial)";
+                break;
+            }
         } else {
             // Backtrack along the step (a descent direction of the merit for this mu) before
             // shrinking the trust region.
@@ -249,6 +329,11 @@ Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const Co
                     backtracked = true;
                     break;
                 }
+            }
+            if (backtracked && acceptableNow()) {
+                status = QpStatus::Optimal;
+                rep.stopReason = "acceptable (search trial)";
+                break;
             }
             delta = std::min(delta, stepSize) / (backtracked ? 2 : 4);
             if (delta < sc.minTrustRadius) {
@@ -277,5 +362,7 @@ Plan solveExactPlan(const PlanningContext& ctx, const PlanModel& model, const Co
             "; at the last iterate " + describeConstraint(ctx, model, cs, cur.worst, cur.maxViolation) + failure;
     return plan;
 }
+
+}  // namespace
 
 }  // namespace mavrisk::planning

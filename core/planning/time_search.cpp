@@ -1,5 +1,6 @@
 // The minimum-time search over the mission time T.
 #include "core/planning/planner.h"
+#include "core/planning/scp_trial.h"
 
 #include <cstdio>
 
@@ -18,13 +19,15 @@ namespace {
 // Evaluates trial times at once on threads (each writes only its own slot; the first exception in
 // slot order is rethrown after all have stopped).
 std::vector<std::pair<bool, Plan>> evaluateAll(const PlanningContext& ctx, const ConstraintSet& cs,
-                                               const std::vector<double>& times, ProgressSink* progress) {
+                                               const std::vector<double>& times, ProgressSink* progress,
+                                               bool untilAcceptable) {
     std::vector<std::pair<bool, Plan>> out(times.size());
     std::vector<std::exception_ptr> errors(times.size());
     auto one = [&](std::size_t i) {
         try {
             throwIfCancelled(progress);
-            Plan p = solvePlan(ctx, cs, times[i]);
+            Plan p = untilAcceptable ? solveExactPlanUntilAcceptable(ctx, buildPlanModel(ctx, times[i]), cs)
+                                     : solvePlan(ctx, cs, times[i]);
             const bool ok = acceptable(p);
             out[i] = {ok, std::move(p)};
         } catch (...) {
@@ -40,10 +43,34 @@ std::vector<std::pair<bool, Plan>> evaluateAll(const PlanningContext& ctx, const
     return out;
 }
 
+TimeSearchResult search(const PlanningContext& ctx, const ConstraintSet& cs, double lowerBound, ProgressSink* progress,
+                        int threads, bool untilAcceptable);
+
 }  // namespace
 
+// On the exact wrench model a trial only decides whether T is acceptable: its SCP stops at the first
+// acceptable iterate (solveExactPlanUntilAcceptable; a trial it rejects, the full SCP rejects too),
+// and the plan at the minimum time found is then solved in full. Should that full plan not be
+// acceptable (an iterate was, the converged plan is not), the search is repeated with full trials,
+// as on the linearised model.
 TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs, double lowerBound,
                              ProgressSink* progress, int threads) {
+    if (ctx.settings.wrenchModel != WrenchModel::Exact) return search(ctx, cs, lowerBound, progress, threads, false);
+    TimeSearchResult r = search(ctx, cs, lowerBound, progress, threads, true);
+    if (!r.tMin_s) return r;
+    throwIfCancelled(progress);
+    Plan full = solvePlan(ctx, cs, *r.tMin_s);
+    if (acceptable(full)) {
+        r.plan = std::move(full);
+        return r;
+    }
+    return search(ctx, cs, lowerBound, progress, threads, false);
+}
+
+namespace {
+
+TimeSearchResult search(const PlanningContext& ctx, const ConstraintSet& cs, double lowerBound, ProgressSink* progress,
+                        int threads, bool untilAcceptable) {
     const TimeSearchSettings& ts = ctx.settings.timeSearch;
     TimeSearchResult res;
     threads = std::max(1, threads);
@@ -58,7 +85,7 @@ TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs
     };
     auto tryTime = [&](double T) {
         throwIfCancelled(progress);
-        auto r = std::move(evaluateAll(ctx, cs, {T}, progress).front());
+        auto r = std::move(evaluateAll(ctx, cs, {T}, progress, untilAcceptable).front());
         record(T, r.first);
         return r;
     };
@@ -95,7 +122,7 @@ TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs
             }
             batch.push_back(T);
         }
-        auto results = evaluateAll(ctx, cs, batch, progress);
+        auto results = evaluateAll(ctx, cs, batch, progress, untilAcceptable);
         for (std::size_t i = 0; i < batch.size(); ++i) {
             record(batch[i], results[i].first);
             if (first && i == 0 && results[i].first) {
@@ -123,7 +150,7 @@ TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs
             if (threads >= 2) batch.push_back(0.5 * (lo + mid));
             if (threads >= 3) batch.push_back(0.5 * (mid + hi));
         }
-        auto results = evaluateAll(ctx, cs, batch, progress);
+        auto results = evaluateAll(ctx, cs, batch, progress, untilAcceptable);
         auto take = [&](std::size_t i) {
             record(batch[i], results[i].first);
             if (results[i].first) {
@@ -141,5 +168,7 @@ TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs
     res.plan = std::move(best);
     return res;
 }
+
+}  // namespace
 
 }  // namespace mavrisk::planning

@@ -4,10 +4,13 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "core/airframe.h"
 #include "core/planning/planner.h"
+#include "core/planning/qp_warm_start.h"
+#include "core/planning/scp_trial.h"
 #include "core/sim/controller.h"
 #include "core/sim/plant.h"
 
@@ -325,6 +328,93 @@ private slots:
             for (int m = 0; m < (planner == "rcp" ? 1 : 3); ++m)
                 QCOMPARE(countViolations(p, ctx.modes[static_cast<std::size_t>(m)], st.violationTolerance).pairs, 0);
         }
+    }
+
+    // The SCP's subproblem (exact wrench linearised at the linearised RCP M1 plan, trust region 0.5 on
+    // every control point) solved with the trust region's working set and a guessed active set has
+    // the same certified optimum as the plain solve over all rows, with a fraction of the rows.
+    void warmStartedSubproblemHasTheSameOptimum() {
+        const Airframe af = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);
+        PlannerSettings st;
+        const PlanningContext ctx = makePlanningContext(af, makeVivianiMission(), st, {parseFaultSpec("M1", 8)});
+        const ConstraintSet cs = rcpConstraints(ctx, {0});
+        const PlanModel model = buildPlanModel(ctx, 20.0);
+        StructuredQp qp = withFacets(model, cs);
+        const QpResult start = solveStructuredQp(qp, st.qp);
+        QCOMPARE(start.status, QpStatus::Optimal);
+        const Eigen::VectorXd x = start.x;
+        for (int k = 0; k < static_cast<int>(model.sampleTimes.size()); ++k)
+            qp.samples[static_cast<std::size_t>(k)] = exactWrenchMap(af, model, k, x);
+        const double radius = 0.5;
+        for (int i = 0; i < qp.variables; ++i)
+            for (int sign : {+1, -1}) qp.rows.push_back({{i}, {static_cast<double>(sign)}, sign * x[i] + radius});
+        const QpResult plain = solveStructuredQp(qp, st.qp);
+        QCOMPARE(plain.status, QpStatus::Optimal);
+        QVERIFY(plain.activeRows > 0);
+        QpWarmStart warm;
+        warm.workingSet = trustRegionWorkingSet(qp, x, radius, 0.1);
+        const long kept = std::count(warm.workingSet.begin(), warm.workingSet.end(), 1);
+        // The linearised start's active rows (no trust-region rows among them) as the guess.
+        const Eigen::Index F = start.lambdaWrench.rows();
+        for (Eigen::Index k = 0; k < start.lambdaWrench.cols(); ++k)
+            for (Eigen::Index f = 0; f < F; ++f)
+                if (start.lambdaWrench(f, k) > 0) warm.activeRows.push_back(static_cast<int>(f + F * k));
+        const QpResult warmed = solveStructuredQp(qp, st.qp, warm);
+        qInfo(
+            "rows %d, in the trust region's working set %ld; IPM iterations plain %d, warm %d; objective %.12g / %.12g",
+            qp.constraintCount(), kept, plain.iterations, warmed.iterations, plain.objective, warmed.objective);
+        QCOMPARE(warmed.status, QpStatus::Optimal);
+        QVERIFY(kept < qp.constraintCount() / 4);
+        QVERIFY2((warmed.x - plain.x).cwiseAbs().maxCoeff() < 1e-7,
+                 qPrintable(QString::number((warmed.x - plain.x).cwiseAbs().maxCoeff())));
+        QVERIFY(std::abs(warmed.objective - plain.objective) <= 1e-8 * std::abs(plain.objective));
+        QVERIFY(warmed.kkt.primal <= 1e-8 && plain.kkt.primal <= 1e-8);
+        // A row that cannot be reached inside the trust region (reachability alone, no margin) holds strictly on the
+        // whole box, so at the solution too; rows left out only for their margin may join and be active.
+        const std::vector<char> reachable =
+            trustRegionWorkingSet(qp, x, radius, std::numeric_limits<double>::infinity());
+        Eigen::MatrixXd wrenchRows;
+        Eigen::VectorXd genericRows;
+        qp.residuals(warmed.x, wrenchRows, genericRows);
+        int unreachable = 0;
+        for (Eigen::Index i = 0; i < wrenchRows.size(); ++i)
+            if (!reachable[static_cast<std::size_t>(i)]) {
+                ++unreachable;
+                QVERIFY(wrenchRows(i) < 0);
+            }
+        QVERIFY(unreachable > 0);
+    }
+
+    // A search trial on the exact model stops at the first acceptable iterate; where the full SCP's plan
+    // never reaches an acceptable iterate (too short a time), the trial is the full SCP.
+    void searchTrialStopsAtTheFirstAcceptableIterate() {
+        const Airframe af = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);
+        PlannerSettings st;
+        st.wrenchModel = WrenchModel::Exact;
+        const PlanningContext ctx = makePlanningContext(af, makeVivianiMission(), st, {parseFaultSpec("M1", 8)});
+        const ConstraintSet cs = rcpConstraints(ctx, {0});
+        const PlanModel model = buildPlanModel(ctx, 21.91);
+        const Plan full = solvePlan(ctx, model, cs);
+        const Plan trial = solveExactPlanUntilAcceptable(ctx, model, cs);
+        qInfo("full: %d iterations, %d QP solves, %s; trial: %d iterations, %d QP solves, %s", full.scp.iterations,
+              full.scp.qpSolves, full.scp.stopReason.c_str(), trial.scp.iterations, trial.scp.qpSolves,
+              trial.scp.stopReason.c_str());
+        QVERIFY(acceptable(full));
+        QVERIFY(acceptable(trial));
+        QCOMPARE(trial.scp.stopReason, std::string("acceptable (search trial)"));
+        QVERIFY(trial.scp.qpSolves < full.scp.qpSolves);
+        double worst = -1e300;
+        for (const PlanSample& s : trial.samples)
+            for (const Facet& f : cs.facets) worst = std::max(worst, f.normal.dot(s.exactWrench) - f.offset);
+        QVERIFY(worst <= st.violationTolerance);
+        // Too short: never acceptable, so the trial is the full SCP, iterate for iterate.
+        const PlanModel shortModel = buildPlanModel(ctx, 4.0);
+        const Plan a = solvePlan(ctx, shortModel, cs), b = solveExactPlanUntilAcceptable(ctx, shortModel, cs);
+        QVERIFY(!acceptable(a) && !acceptable(b));
+        QCOMPARE(b.scp.iterations, a.scp.iterations);
+        QCOMPARE(b.scp.qpSolves, a.scp.qpSolves);
+        QCOMPARE(b.objective, a.objective);
+        QCOMPARE(b.message, a.message);
     }
 
     void exactPlanTooShortIsRefusedWithTheMostViolatedInequality() {
