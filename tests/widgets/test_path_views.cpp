@@ -210,6 +210,9 @@ private slots:
         // Margin colouring: the selected path's samples against M3's set, the same numbers as the stored readiness.
         view.marginCheckBox()->setChecked(true);
         QVERIFY(view.scene().marginColoured());
+        // The colour bar names the wrench model the margins are on (this design's: the paper's linearised one).
+        QVERIFY2(view.scene().colourBarTitle().startsWith(QStringLiteral("margin, linearised\nwrench [N, N m]\n")),
+                 qPrintable(view.scene().colourBarTitle()));
         const auto& margins = view.scene().margins();
         QCOMPARE(margins.size(), rsp->plan.samples.size());
         int m3 = -1;
@@ -224,6 +227,59 @@ private slots:
         const QImage coloured = view.grabImage();
         QVERIFY(savePicture(coloured, "pv-path-view-margin.png"));
         QVERIFY(redPixels(coloured) > 30);
+        // RIP leaves M3's set: the bar says where the margin is fatal.
+        QCOMPARE(view.scene().colourBarTitle(), QStringLiteral("margin, linearised\nwrench [N, N m]\n< 0: fatal"));
+    }
+
+    // Issue 14: colouring a plan made on the exact wrench model, the colour bar says so and the margins are the
+    // signed distances of that plan's exact wrench (an exact-model RIP plan at the comparison time in place of RIP).
+    void colourBarNamesTheExactWrenchModel() {
+        const Project p = loadProject(projectPath("octo-ppnnppnn.json").toStdString());
+        planning::PlannerSettings settings = p.planner->settings;
+        settings.wrenchModel = planning::WrenchModel::Exact;
+        const auto ctx = planning::makePlanningContext(p.airframe, p.mission->mission, settings, design_->modes);
+        auto exact = std::make_shared<planning::StoredDesign>(*design_);
+        exact->result.wrenchModel = planning::WrenchModel::Exact;
+        planning::PlannerRun* rip = nullptr;
+        for (planning::PlannerRun& run : exact->result.atComparison)
+            if (run.name == "RIP") rip = &run;
+        QVERIFY(rip);
+        rip->plan = planning::solvePlan(ctx, planning::ripConstraints(ctx), exact->result.comparisonTime_s);
+        QVERIFY2(rip->plan.feasible(), rip->plan.message.c_str());
+        QCOMPARE(rip->plan.wrenchModel, planning::WrenchModel::Exact);
+        rip->readiness = planning::faultReadiness(rip->plan, ctx.modes);
+
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        QVERIFY(doc.setDesign(exact, QStringLiteral("exact RIP")).accepted());
+        doc.setSelectedPlanner(QStringLiteral("RIP"));
+        doc.setCurrentFault(parseFaultSpec("M3", 8));
+        PathView view(&doc);
+        view.resize(900, 640);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        view.marginCheckBox()->setChecked(true);
+        QVERIFY(view.scene().marginColoured());
+        QVERIFY2(view.scene().colourBarTitle().startsWith(QStringLiteral("margin, exact\nwrench [N, N m]\n")),
+                 qPrintable(view.scene().colourBarTitle()));
+        const auto& margins = view.scene().margins();
+        QCOMPARE(margins.size(), rip->plan.samples.size());
+        int m3 = -1;
+        for (std::size_t m = 0; m < exact->modes.size(); ++m)
+            if (exact->modes[m] == parseFaultSpec("M3", 8)) m3 = static_cast<int>(m);
+        QVERIFY(m3 >= 0);
+        for (std::size_t k = 0; k < margins.size(); k += 13) {
+            const double onExact =
+                ctx.modes[static_cast<std::size_t>(m3)].set.signedDistance(rip->plan.samples[k].exactWrench);
+            QVERIFY2(std::abs(margins[k] - onExact) < 1e-9,
+                     qPrintable(QString("sample %1: %2 vs %3").arg(k).arg(margins[k]).arg(onExact)));
+        }
+        // The exact and the linearised wrench differ along this plan, so the check above tells them apart.
+        double largestDifference = 0;
+        for (const auto& s : rip->plan.samples)
+            largestDifference = std::max(largestDifference, (s.exactWrench - s.linearisedWrench).norm());
+        QVERIFY2(largestDifference > 0.1, qPrintable(QString::number(largestDifference)));
+        QTRY_VERIFY(drawnShare(view.grabImage()) > 0.03);
     }
 
     // Issue 15, item 4: the legend's text has the same size in pixels whatever the view's size, the compact legend

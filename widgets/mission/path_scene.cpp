@@ -30,6 +30,7 @@
 #include <cmath>
 
 #include "core/admissible_set.h"
+#include "core/planning/flat_map.h"
 #include "core/planning/mission_json.h"
 #include "core/project.h"
 #include "studio/document.h"
@@ -460,10 +461,12 @@ void PathScene::rebuild(const PathSceneInput& input) {
                 lut->Build();
                 colourBar_->SetLookupTable(lut);
                 // Short lines: the bar sits at the right edge and its title is not clipped there.
-                // (The plan and the fault are named in the title above.)
-                const std::string title =
-                    std::string("margin\n[N, N m]\n") + (negScale > 0 ? "< 0: fatal" : "never < 0");
-                colourBar_->SetTitle(title.c_str());
+                // (The plan and the fault are named in the title above.) The margins are on the
+                // plan's own wrench model (samples[].wrench), which the title names.
+                colourBarTitle_ = QStringLiteral("margin, %1\nwrench [N, N m]\n%2")
+                                      .arg(QLatin1String(planning::wrenchModelName(run->plan.wrenchModel)),
+                                           QLatin1String(negScale > 0 ? "< 0: fatal" : "never < 0"));
+                colourBar_->SetTitle(colourBarTitle_.toStdString().c_str());
             }
         } else {
             actor->GetProperty()->SetLineWidth(2);

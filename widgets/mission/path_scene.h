@@ -75,6 +75,8 @@ public:
     bool marginColoured() const { return marginColoured_; }
     // Signed distances [N, N m] of the selected path's samples to the fault's set (empty when not coloured).
     const std::vector<double>& margins() const { return margins_; }
+    // The colour bar's title (names the wrench model of the margins; empty when not coloured).
+    QString colourBarTitle() const { return marginColoured_ ? colourBarTitle_ : QString(); }
     QString title() const { return title_; }
     double vehicleScaleUsed() const { return vehicleScale_; }
     // Largest distance [m] between two planners' paths at the same sample (they overlap at this scale when small).
@@ -137,6 +139,7 @@ private:
     bool marginColoured_ = false;
     std::vector<double> margins_;
     QString title_;
+    QString colourBarTitle_;
     QString referenceLabel_;
     double bounds_[6] = {0, 1, 0, 1, 0, 1};
     double vehicleScale_ = 10, pathSpread_m_ = 0;
