@@ -490,6 +490,22 @@ private slots:
             QVERIFY2(w.rect().contains(inWindow), qPrintable(what + ": outside the window"));
         }
         QVERIFY(savePicture(w.grab(), "main-window-1280x800-simulation.png"));  // scrolled to the body rates
+
+        // On a 1600 x 1000 screen in the mission layout the five plots share the column: all shown at once.
+        w.resize(1600, 1000);
+        w.showMissionLayout();
+        dock->raise();
+        auto allShown = [&] {
+            for (int k = 0; k < SimulationPanel::kPlotCount; ++k) {
+                QChartView* plot = panel->chartView(k);
+                if (shownPart(plot) != plot->rect() || plot->height() < SimulationPanel::kPlotFitHeight) return false;
+            }
+            return true;
+        };
+        QTRY_VERIFY(allShown());
+        qInfo("1600x1000: plot column viewport %dx%d, plot height %d", panel->plotScroll()->viewport()->width(),
+              panel->plotScroll()->viewport()->height(), panel->chartView(0)->height());
+        QVERIFY(savePicture(w.grab(), "main-window-1600x1000-simulation.png"));
     }
 
     void screenshotsAreWritten() {

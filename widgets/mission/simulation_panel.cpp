@@ -5,6 +5,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QEvent>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
@@ -134,6 +135,7 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
 
     // Plots.
     auto* right = new QVBoxLayout;
+    right->setSpacing(4);
     metrics_ = new QLabel;
     metrics_->setWordWrap(true);
     metrics_->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -144,6 +146,7 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     auto* plots = new QWidget;
     auto* grid = new QGridLayout(plots);
     grid->setContentsMargins(0, 0, 0, 0);
+    grid->setSpacing(4);
     for (int k = 0; k < kCharts; ++k) {
         views_[k] = new QChartView;
         views_[k]->setRenderHint(QPainter::Antialiasing);
@@ -160,6 +163,7 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     plotScroll_->setFrameShape(QFrame::NoFrame);
     plotScroll_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     plotScroll_->setMinimumHeight(kPlotMinimumHeight);
+    plotScroll_->viewport()->installEventFilter(this);
     right->addWidget(plotScroll_, 1);
 
     // The settings column scrolls, so the dock can share the window's height with the editor.
@@ -171,6 +175,7 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     controlsScroll->setMaximumWidth(380);
     controlsScroll->setMinimumWidth(300);
     auto* layout = new QHBoxLayout(this);
+    layout->setContentsMargins(4, 4, 4, 4);  // the plots' column gets the pixels
     layout->addWidget(controlsScroll);
     layout->addLayout(right, 1);
 
@@ -239,6 +244,20 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
 }
 
 SimulationPanel::~SimulationPanel() { job_->cancelAndWait(); }
+
+bool SimulationPanel::eventFilter(QObject* watched, QEvent* event) {
+    if (watched == plotScroll_->viewport() && event->type() == QEvent::Resize) fitPlotHeights();
+    return QWidget::eventFilter(watched, event);
+}
+
+void SimulationPanel::fitPlotHeights() {
+    const auto* grid = static_cast<QGridLayout*>(plotScroll_->widget()->layout());
+    constexpr int rows = 3;
+    const int share = (plotScroll_->viewport()->height() - (rows - 1) * grid->verticalSpacing()) / rows;
+    const int height = share >= kPlotFitHeight ? kPlotFitHeight : kPlotMinimumHeight;
+    for (QChartView* v : views_)
+        if (v->minimumHeight() != height) v->setMinimumHeight(height);
+}
 
 QString SimulationPanel::message() const { return message_->isHidden() ? QString() : message_->text(); }
 QString SimulationPanel::metricsText() const { return metrics_->text(); }

@@ -82,12 +82,20 @@ public:
     QChartView* chartView(int index) const { return index >= 0 && index < kCharts ? views_[index] : nullptr; }
     QScrollArea* plotScroll() const { return plotScroll_; }  // the plots' column
     static constexpr int kPlotCount = 5;
-    static constexpr int kPlotMinimumHeight = 200;  // each plot at least this high [px]; the column scrolls
+    // The plots' heights: when the column is high enough for all three rows at kPlotFitHeight or more
+    // they share it (no scrolling, as on a 1600 x 1000 screen); lower, each is kPlotMinimumHeight
+    // high and the column scrolls (on a 1280 x 800 screen the five did not fit).
+    static constexpr int kPlotFitHeight = 150;  // lower, the body rates' axis title is elided
+    static constexpr int kPlotMinimumHeight = 200;
 
 signals:
     void runFinished(bool stored);  // after each finished job (false: failed or cancelled)
 
+protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
+
 private:
+    void fitPlotHeights();
     // The form from the project's block (with the plan-flight defaults of core/flight.h).
     void refreshSettings();
     // The form into the block as one edit named `text`; false (message shown, form reset) when refused.
