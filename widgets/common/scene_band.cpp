@@ -143,7 +143,9 @@ void SceneBand::layout() {
         cursor += w + spacing;
     }
     const int legendH = rows * rowH;
-    const int bandH = std::min(H / 2, pad + titleH + (n > 0 ? (titleH > 0 ? 3 : 0) + legendH : 0) + pad - 2);
+    const int bandH = titleH == 0 && n == 0
+                          ? 0
+                          : std::min(H / 2, pad + titleH + (n > 0 ? (titleH > 0 ? 3 : 0) + legendH : 0) + pad - 2);
     const double split = 1.0 - static_cast<double>(bandH) / H;
     renderer_->SetViewport(0, split, 1, 1);
     scene_->SetViewport(0, 0, 1, split);

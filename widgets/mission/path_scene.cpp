@@ -35,6 +35,7 @@
 #include "core/project.h"
 #include "studio/document.h"
 #include "widgets/common/readiness_colours.h"
+#include "widgets/common/scene_band.h"
 #include "widgets/common/vtk_view.h"
 
 namespace mavrisk::widgets {
@@ -187,17 +188,7 @@ PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
     legendSymbols_->GetProperty()->SetLineWidth(3);
 
     // The title in a band of its own above the scene (same colour as the gradient's top), not interactive.
-    band_ = vtkSmartPointer<vtkRenderer>::New();
-    band_->SetBackground(0.96, 0.97, 0.98);
-    band_->InteractiveOff();
-    if (vtkRenderWindow* window = renderer_->GetRenderWindow()) window->AddRenderer(band_);
-    title2d_ = vtkSmartPointer<vtkTextActor>::New();
-    title2d_->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
-    title2d_->GetTextProperty()->SetFontSize(14);
-    title2d_->GetTextProperty()->SetJustificationToLeft();
-    title2d_->GetTextProperty()->SetVerticalJustificationToTop();
-    title2d_->GetPositionCoordinate()->SetCoordinateSystemToViewport();
-    band_->AddViewProp(title2d_);
+    band_ = std::make_unique<SceneBand>(renderer_, 14);
 
     empty2d_ = vtkSmartPointer<vtkTextActor>::New();
     empty2d_->GetTextProperty()->SetColor(0.35, 0.2, 0.1);
@@ -238,8 +229,7 @@ PathScene::~PathScene() {
                        static_cast<vtkProp*>(legendBorder_.Get()), static_cast<vtkProp*>(legendSymbols_.Get()),
                        static_cast<vtkProp*>(empty2d_.Get()), static_cast<vtkProp*>(colourBar_.Get())})
         renderer_->RemoveViewProp(p);
-    band_->RemoveViewProp(title2d_);
-    if (vtkRenderWindow* window = band_->GetRenderWindow()) window->RemoveRenderer(band_);
+    band_.reset();
     renderer_->SetViewport(0, 0, 1, 1);
 }
 
@@ -539,8 +529,7 @@ void PathScene::rebuild(const PathSceneInput& input) {
         empty2d_->VisibilityOff();
     }
     title_ = title;
-    const QByteArray utf8 = title.toUtf8();
-    title2d_->SetInput(utf8.constData());
+    band_->setTitle(title);
 
     buildVehicle(input);
     buildLegend(input);
@@ -732,22 +721,10 @@ void PathScene::layoutOverlay() {
     if (W <= 0 || H <= 0) return;
     double bb[4] = {0, 0, 0, 0};
 
-    // The title's band: as high as its lines.
-    int bandH = 0, titleW = 0, titleH = 0;
-    if (!title_.isEmpty() && band_->GetRenderWindow()) {
-        title2d_->GetBoundingBox(band_, bb);
-        titleW = static_cast<int>(std::ceil(bb[1] - bb[0]));
-        titleH = static_cast<int>(std::ceil(bb[3] - bb[2]));
-        bandH = std::min(H / 2, titleH + 10);
-    }
-    const double split = 1.0 - static_cast<double>(bandH) / H;
-    band_->SetViewport(0, split, 1, 1);
-    renderer_->SetViewport(0, 0, 1, split);
-    title2d_->GetPositionCoordinate()->SetValue(6, bandH - 5);
-    titleBand_ = QRect(0, H - bandH, W, bandH);
-    titleBox_ = QRect(6, H - 5 - titleH, titleW, titleH);
-    const int sceneH = H - bandH;
-    sceneViewport_ = QRect(0, 0, W, sceneH);
+    // The title's band: as high as its lines (laid out here too, so the scene's height is known).
+    band_->layout();
+    sceneViewport_ = band_->sceneViewport();
+    const int sceneH = sceneViewport_.height();
 
     // The legend at the scene's top-left, in columns when the rows would not fit the height.
     const int n = static_cast<int>(legendTexts_.size());
@@ -863,8 +840,8 @@ QStringList PathScene::legendTexts() const {
 }
 int PathScene::legendFontPx() const { return legendTextPx_; }
 QRect PathScene::legendBox() const { return legendBox_; }
-QRect PathScene::titleBox() const { return titleBox_; }
-QRect PathScene::titleBand() const { return titleBand_; }
+QRect PathScene::titleBox() const { return band_->titleBox(); }
+QRect PathScene::titleBand() const { return band_->band(); }
 QRect PathScene::sceneViewport() const { return sceneViewport_; }
 QRect PathScene::colourBarBox() const { return colourBarBox_; }
 

@@ -31,6 +31,8 @@ class vtkTextActor;
 
 namespace mavrisk::widgets {
 
+class SceneBand;
+
 struct SimulationRun;
 
 struct PathSceneInput {
@@ -114,7 +116,7 @@ private:
     vtkRenderer* renderer_;
     std::vector<vtkSmartPointer<vtkProp>> props_, vehicleProps_;
     vtkSmartPointer<vtkCubeAxesActor> axes_;
-    vtkSmartPointer<vtkRenderer> band_;  // the title's viewport, above the scene's
+    std::unique_ptr<SceneBand> band_;  // the title's viewport, above the scene's
     vtkSmartPointer<vtkCommand> layoutCommand_;
     unsigned long layoutTag_ = 0;
     struct LegendEntry {
@@ -125,9 +127,9 @@ private:
     std::vector<LegendEntry> legendEntries_;
     std::vector<vtkSmartPointer<vtkTextActor>> legendTexts_;
     vtkSmartPointer<vtkActor2D> legendSymbols_, legendBackground_, legendBorder_;
-    QRect legendBox_, titleBox_, titleBand_, sceneViewport_, colourBarBox_;
+    QRect legendBox_, sceneViewport_, colourBarBox_;
     int legendTextPx_ = 0;
-    vtkSmartPointer<vtkTextActor> title2d_, empty2d_;
+    vtkSmartPointer<vtkTextActor> empty2d_;
     vtkSmartPointer<vtkScalarBarActor> colourBar_;
 
     std::map<QString, std::vector<Eigen::Vector3d>> paths_;
