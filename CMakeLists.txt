@@ -33,12 +33,24 @@ target_compile_options(mavrisk_options INTERFACE -Wall -Wextra -Wpedantic -Wno-m
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(mavrisk_options INTERFACE -Wno-restrict)
 endif()
+# One Eigen allocator for every object: Eigen takes glibc's malloc, or its own aligned allocator
+# when the file is compiled with ASan (Eigen/src/Core/util/Memory.h), and the sanitizer tree links
+# the instrumented engine with uninstrumented test drivers that free the engine's matrices.
+target_compile_definitions(mavrisk_options INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=0)
+# The sanitizer tree instruments the engine and the CLI (at -O1, with asserts and line tables); the
+# test drivers (MAVRISK_TEST_DRIVER, tests/CMakeLists.txt) keep the release flags, so that the
+# compiler cache hands the release tree's test objects over, and only link the runtime.
+set(mavrisk_instrumented 0)
+if(MAVRISK_SANITIZE)
+  set(mavrisk_instrumented "$<NOT:$<BOOL:$<TARGET_PROPERTY:MAVRISK_TEST_DRIVER>>>")
+endif()
 if(MAVRISK_WERROR)
-  target_compile_options(mavrisk_options INTERFACE -Werror)
+  # The release build is the warnings gate; the instrumented -O1 engine is not.
+  target_compile_options(mavrisk_options INTERFACE $<$<NOT:${mavrisk_instrumented}>:-Werror>)
 endif()
 if(MAVRISK_SANITIZE)
-  target_compile_options(mavrisk_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                                   -fno-sanitize-recover=undefined)
+  target_compile_options(mavrisk_options INTERFACE
+    "$<${mavrisk_instrumented}:-O1;-g1;-UNDEBUG;-fsanitize=address,undefined;-fno-omit-frame-pointer;-fno-sanitize-recover=undefined>")
   target_link_options(mavrisk_options INTERFACE -fsanitize=address,undefined)
 endif()
 if(MAVRISK_FUZZ)

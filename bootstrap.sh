@@ -75,8 +75,9 @@ case "$action" in
     # GL tests (QOpenGLWidget/VTK) need an X server: the whole suite runs under Xvfb; others use offscreen.
     xvfb-run -a -s "-screen 0 1280x800x24" ctest --preset release -j 2 "$@"
     stage_done "release tests"
-    # The engine and its tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
-    build_preset asan
+    # The engine and the CLI again under AddressSanitizer + UndefinedBehaviorSanitizer, run by the
+    # core tests (their drivers compile as in the release tree, so the compiler cache has them).
+    build_preset asan -DMAVRISK_WERROR=ON
     stage_done "asan build"
     ctest --preset asan -j 2 "$@"
     stage_done "asan tests"

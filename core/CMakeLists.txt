@@ -37,6 +37,12 @@ target_link_libraries(mavrisk_analysis
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json mavrisk_options
   PRIVATE CGAL::CGAL)
 target_compile_definitions(mavrisk_analysis PUBLIC MAVRISK_VERSION="${PROJECT_VERSION}")
+if(MAVRISK_SANITIZE)
+  # UBSan doubles this file's compile time in the sanitizer tree (CGAL's exact-predicate templates,
+  # 157 s against 71 s with ASan alone); ASan still instruments it, and hulls are cross-checked
+  # against the zonotope generators by test_admissible_set and test_wrench6d.
+  set_source_files_properties(hull_cgal.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=undefined)
+endif()
 
 add_subdirectory(planning)
 add_subdirectory(sim)

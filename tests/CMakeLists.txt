@@ -1,21 +1,38 @@
 # QtTest executables registered with CTest.
-#   mavrisk_add_test(NAME SOURCES a.cpp [LIBS ...] [GL] [LABELS ...] [ARGS ...])
+#   mavrisk_add_test(NAME SOURCES a.cpp [LIBS ...] [GL] [LABELS ...] [ARGS ...] [COST seconds])
 # ARGS: command-line arguments of the QtTest run (e.g. the test functions to run).
+# COST: the test's rough run time in the sanitizer tree, so that ctest -j starts the long ones first
+#   (a fresh clone has no timing history).
+# Functions that repeat a code path to check numbers skip themselves under the sanitizers
+# (tests/sanitizers.h).
 # GL tests (QOpenGLWidget/VTK) need an X server (the test command runs ctest under xvfb-run);
 # the others run on the offscreen platform.
+# Qt6::Test compiles the test's source and build folders into it (for QFINDTESTDATA, unused here):
+# dropped, so that a test compiles to the same object in every build tree and clone.
+get_target_property(qt_test_definitions Qt6::Test INTERFACE_COMPILE_DEFINITIONS)
+list(FILTER qt_test_definitions EXCLUDE REGEX "^QT_TESTCASE_")
+set_target_properties(Qt6::Test PROPERTIES INTERFACE_COMPILE_DEFINITIONS "${qt_test_definitions}")
+
 function(mavrisk_add_test name)
-  cmake_parse_arguments(T "GL" "" "SOURCES;LIBS;LABELS;ARGS" ${ARGN})
+  cmake_parse_arguments(T "GL" "COST" "SOURCES;LIBS;LABELS;ARGS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE Qt6::Test ${T_LIBS} mavrisk_options)
-  target_compile_definitions(${name} PRIVATE
-    MAVRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    MAVRISK_BINARY_DIR="${PROJECT_BINARY_DIR}"
-    MAVRISK_CLI="$<TARGET_FILE:mavrisk>")
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")
+  # The test drivers are compiled the same in every tree (tests/test_paths.h), so the sanitizer
+  # tree links the objects the release tree compiled (the compiler cache hands them over).
+  set_target_properties(${name} PROPERTIES MAVRISK_TEST_DRIVER ON)
   add_test(NAME ${name} COMMAND ${name} ${T_ARGS})
+  set(environment "MAVRISK_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MAVRISK_BINARY_DIR=${PROJECT_BINARY_DIR}"
+                  "MAVRISK_CLI=$<TARGET_FILE:mavrisk>")
   if(T_GL)
     set_tests_properties(${name} PROPERTIES LABELS "gl;${T_LABELS}" RUN_SERIAL ON)
   else()
-    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+    list(APPEND environment "QT_QPA_PLATFORM=offscreen")
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${environment}")
+  if(T_COST)
+    set_tests_properties(${name} PROPERTIES COST ${T_COST})
   endif()
 endfunction()
 

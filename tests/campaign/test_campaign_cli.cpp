@@ -7,6 +7,9 @@
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 namespace {
 
@@ -26,15 +29,15 @@ Run run(const QString& program, const QStringList& args, const QProcessEnvironme
     r.err = QString::fromUtf8(p.readAllStandardError());
     return r;
 }
-Run mavrisk(const QStringList& args) { return run(MAVRISK_CLI, args); }
+Run mavrisk(const QStringList& args) { return run(cliExecutable(), args); }
 
 QByteArray readAll(const QString& path) {
     QFile f(path);
     return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
 }
 
-const QString kModerate = MAVRISK_SOURCE_DIR "/projects/octo-moderate.json";
-const QString kScripts = MAVRISK_SOURCE_DIR "/scripts";
+const QString kModerate = sourceTreeFile("/projects/octo-moderate.json");
+const QString kScripts = sourceTreeFile("/scripts");
 // 2 plans x 2 modes x 2 times = 8 flights of a 10 s plan.
 const QStringList kSmall = {"--planners", "RIP,RCP M3", "--times", "2"};
 
@@ -81,7 +84,7 @@ private slots:
         env.insert("PROJECT", project_);
         env.insert("OUT", out);
         env.insert("SHARDS", "3");
-        env.insert("MAVRISK", MAVRISK_CLI);
+        env.insert("MAVRISK", cliExecutable());
         env.insert("CAMPAIGN_ARGS", "--planners \"RIP,RCP M3\" --times 2");
         for (int i = 0; i < 3; ++i) {
             env.insert("SLURM_ARRAY_TASK_ID", QString::number(i));
@@ -140,7 +143,7 @@ private slots:
         const QString json = dir_.filePath("bad.json");
         QStringList all{"campaign"};
         if (args == QStringList{"NO-MISSION"})
-            all << MAVRISK_SOURCE_DIR "/projects/quad-pnpn.json";
+            all << sourceTreeFile("/projects/quad-pnpn.json");
         else
             all << project_ << args;
         all << "--json" << json;

@@ -1,5 +1,5 @@
 mavrisk_add_test(test_actuation SOURCES test_actuation.cpp LIBS mavrisk_core LABELS core)
-mavrisk_add_test(test_bvls SOURCES test_bvls.cpp LIBS mavrisk_core LABELS core)
+mavrisk_add_test(test_bvls SOURCES test_bvls.cpp LIBS mavrisk_core LABELS core COST 40)
 mavrisk_add_test(test_fault_analysis SOURCES test_fault_analysis.cpp LIBS mavrisk_core LABELS core)
 mavrisk_add_test(test_marginal SOURCES test_marginal.cpp LIBS mavrisk_core LABELS core)
 mavrisk_add_test(test_fault_grammar SOURCES test_fault_grammar.cpp LIBS mavrisk_core LABELS core)
@@ -17,5 +17,5 @@ add_dependencies(test_cli_exchange mavrisk)
 mavrisk_add_test(test_exchange_ardupilot SOURCES test_exchange_ardupilot.cpp LIBS mavrisk_core LABELS core)
 mavrisk_add_test(test_exchange_sdf SOURCES test_exchange_sdf.cpp LIBS mavrisk_core LABELS core)
 # The 6-D wrench model (issue 16): core checks and the CLI option through the real executable.
-mavrisk_add_test(test_wrench6d SOURCES test_wrench6d.cpp LIBS mavrisk_core LABELS core)
+mavrisk_add_test(test_wrench6d SOURCES test_wrench6d.cpp LIBS mavrisk_core LABELS core COST 35)
 add_dependencies(test_wrench6d mavrisk)

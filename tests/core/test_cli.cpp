@@ -2,6 +2,9 @@
 #include <QtTest>
 
 #include <csignal>
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace Qt::StringLiterals;
 
@@ -14,7 +17,7 @@ struct Run {
 
 Run mavrisk(const QStringList& args) {
     QProcess p;
-    p.setProgram(QStringLiteral(MAVRISK_CLI));
+    p.setProgram(cliExecutable());
     p.setArguments(args);
     p.start();
     p.waitForFinished(120000);
@@ -27,7 +30,7 @@ QByteArray readFile(const QString& path) {
     return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray("<unreadable>");
 }
 
-QString project(const char* id) { return QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + id + ".json"; }
+QString project(const char* id) { return sourceTreeFile("/projects/") + id + ".json"; }
 
 }  // namespace
 
@@ -315,8 +318,7 @@ private slots:
         QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
         env.insert("MAVRISK_TEST_HOLD_BEFORE_COMMIT", "1");
         p.setProcessEnvironment(env);
-        p.start(QStringLiteral(MAVRISK_CLI),
-                {"analyze", project("quad-pnpn"), "--max-order", "1", "--json", json, "--csv", csv});
+        p.start(cliExecutable(), {"analyze", project("quad-pnpn"), "--max-order", "1", "--json", json, "--csv", csv});
         QVERIFY(p.waitForStarted());
         QByteArray err;
         QTRY_VERIFY_WITH_TIMEOUT((err += p.readAllStandardError()).contains("outputs staged"), 60000);

@@ -3,6 +3,9 @@
 
 #include "core/actuation.h"
 #include "core/project.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace Qt::StringLiterals;
 
@@ -15,7 +18,7 @@ struct Run {
 
 Run cli(const QStringList& args) {
     QProcess p;
-    p.setProgram(QStringLiteral(MAVRISK_CLI));
+    p.setProgram(cliExecutable());
     p.setArguments(args);
     p.start();
     p.waitForFinished(60000);
@@ -23,8 +26,8 @@ Run cli(const QStringList& args) {
             p.readAllStandardError()};
 }
 
-QString project(const char* id) { return QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + id + ".json"; }
-QString px4Data(const char* name) { return QStringLiteral(MAVRISK_SOURCE_DIR "/tests/core/data/px4/") + name; }
+QString project(const char* id) { return sourceTreeFile("/projects/") + id + ".json"; }
+QString px4Data(const char* name) { return sourceTreeFile("/tests/core/data/px4/") + name; }
 
 void writeFile(const QString& path, const QByteArray& text) {
     QFile f(path);

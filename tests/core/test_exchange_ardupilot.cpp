@@ -8,15 +8,16 @@
 #include "core/actuation.h"
 #include "core/exchange/ardupilot.h"
 #include "core/project.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using namespace mavrisk::exchange;
 
 namespace {
 
-Airframe projectAirframe(const char* id) {
-    return loadProject(std::string(MAVRISK_SOURCE_DIR "/projects/") + id + ".json").airframe;
-}
+Airframe projectAirframe(const char* id) { return loadProject(sourceTreePath("/projects/") + id + ".json").airframe; }
 
 double relativeDifference(const ActuationMatrix& a, const ActuationMatrix& b) {
     return (a - b).cwiseAbs().maxCoeff() / a.cwiseAbs().maxCoeff();
@@ -100,7 +101,7 @@ private slots:
 
     void roundTripOfEveryBundledProject() {
         int projects = 0;
-        for (const auto& entry : std::filesystem::directory_iterator(MAVRISK_SOURCE_DIR "/projects")) {
+        for (const auto& entry : std::filesystem::directory_iterator(sourceTreePath("/projects"))) {
             if (entry.path().extension() != ".json") continue;
             const Airframe a = loadProject(entry.path()).airframe;
             const ImportResult back = importArdupilot(exportArdupilot(a), "x.lua", settingsOf(a));

@@ -10,6 +10,9 @@
 #include "core/actuation.h"
 #include "core/exchange/px4.h"
 #include "core/project.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using namespace mavrisk::exchange;
@@ -17,7 +20,7 @@ using namespace mavrisk::exchange;
 namespace {
 
 std::string dataFile(const std::string& name) {
-    std::ifstream in(std::string(MAVRISK_SOURCE_DIR "/tests/core/data/px4/") + name, std::ios::binary);
+    std::ifstream in(sourceTreePath("/tests/core/data/px4/") + name, std::ios::binary);
     std::ostringstream ss;
     ss << in.rdbuf();
     return ss.str();
@@ -92,7 +95,7 @@ class TestExchangePx4 : public QObject {
 private slots:
     void roundTripOfEveryBundledProject() {
         int projects = 0;
-        for (const auto& entry : std::filesystem::directory_iterator(MAVRISK_SOURCE_DIR "/projects")) {
+        for (const auto& entry : std::filesystem::directory_iterator(sourceTreePath("/projects"))) {
             if (entry.path().extension() != ".json") continue;
             const Airframe original = loadProject(entry.path()).airframe;
             for (Px4Format format : {Px4Format::QgcParameterFile, Px4Format::ParamScript}) {
@@ -115,7 +118,7 @@ private slots:
     }
 
     void aNameOnSeveralLinesStaysInItsComment() {
-        Airframe a = loadProject(MAVRISK_SOURCE_DIR "/projects/quad-pnpn.json").airframe;
+        Airframe a = loadProject(sourceTreePath("/projects/quad-pnpn.json")).airframe;
         a.name = "quad\n1\t1\tCA_ROTOR_COUNT\t9\t6";
         const ImportResult back = importPx4(exportPx4(a, Px4Format::QgcParameterFile), "x", settingsOf(a));
         QCOMPARE(back.airframe.rotorCount(), 4);
@@ -123,7 +126,7 @@ private slots:
 
     void roundTripOfACantedFrameWithUnequalRotors() {
         // Tilted axes, rotors off the plane and unequal b, d: the axis maps like a position.
-        Airframe a = loadProject(MAVRISK_SOURCE_DIR "/projects/hexa-ppnnpn.json").airframe;
+        Airframe a = loadProject(sourceTreePath("/projects/hexa-ppnnpn.json")).airframe;
         for (int i = 0; i < a.rotorCount(); ++i) {
             const double cant = (i % 2 ? -1 : 1) * 0.5;
             const Eigen::Vector3d radial = a.rotors[i].position_m.normalized();

@@ -10,6 +10,9 @@
 #include "core/actuation.h"
 #include "core/exchange/sdf.h"
 #include "core/project.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using namespace mavrisk::exchange;
@@ -124,7 +127,7 @@ class TestExchangeSdf : public QObject {
 private slots:
     void everyBundledProject() {
         int projects = 0;
-        for (const auto& entry : std::filesystem::directory_iterator(MAVRISK_SOURCE_DIR "/projects")) {
+        for (const auto& entry : std::filesystem::directory_iterator(sourceTreePath("/projects"))) {
             if (entry.path().extension() != ".json") continue;
             checkModel(loadProject(entry.path()).airframe);
             if (QTest::currentTestFailed()) return;
@@ -134,7 +137,7 @@ private slots:
     }
 
     void cantedFrameWithAnEscapedName() {
-        Airframe a = loadProject(MAVRISK_SOURCE_DIR "/projects/hexa-pnpnpn.json").airframe;
+        Airframe a = loadProject(sourceTreePath("/projects/hexa-pnpnpn.json")).airframe;
         a.name = "Hexa <canted> & 'tilted' -- 30 deg";
         for (int i = 0; i < a.rotorCount(); ++i) {
             const double cant = (i % 2 ? -1 : 1) * 30 * std::numbers::pi / 180;
@@ -148,7 +151,7 @@ private slots:
     }
 
     void tooLightForTheRotorLinksIsRefused() {
-        Airframe a = loadProject(MAVRISK_SOURCE_DIR "/projects/octo-ppnnppnn.json").airframe;
+        Airframe a = loadProject(sourceTreePath("/projects/octo-ppnnppnn.json")).airframe;
         a.mass_kg = 0.04;
         QVERIFY_THROWS_EXCEPTION(ValidationError, exportSdf(a));
     }

@@ -8,6 +8,9 @@
 
 #include "core/controllability.h"
 #include "core/paper_check.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 
@@ -23,7 +26,7 @@ HoverAnalysis caseOf(const std::string& presetId, const std::string& fault) {
 // table,fault,column,component -> exact value (paper sign), from tests/core/data.
 std::map<std::string, double> disagreements() {
     std::map<std::string, double> out;
-    std::ifstream in(MAVRISK_SOURCE_DIR "/tests/core/data/paper_disagreements.csv");
+    std::ifstream in(sourceTreePath("/tests/core/data/paper_disagreements.csv"));
     for (std::string line; std::getline(in, line);) {
         if (line.empty() || line[0] == '#') continue;
         std::stringstream ss(line);
@@ -50,7 +53,7 @@ private slots:
     }
     void paperTablesCellByCell() {
         QFETCH(QString, table);
-        static const auto checks = checkPaperTables(MAVRISK_SOURCE_DIR "/resources/paper_tables.json");
+        static const auto checks = checkPaperTables(sourceTreePath("/resources/paper_tables.json"));
         static const auto exact = disagreements();
         const PaperTableCheck* t = nullptr;
         for (const auto& c : checks)

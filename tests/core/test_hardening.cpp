@@ -7,6 +7,9 @@
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 namespace {
 
@@ -18,7 +21,7 @@ struct Run {
 
 Run mavrisk(const QStringList& args, int timeoutMs = 120000) {
     QProcess p;
-    p.start(QStringLiteral(MAVRISK_CLI), args);
+    p.start(cliExecutable(), args);
     if (!p.waitForFinished(timeoutMs)) {
         p.kill();
         p.waitForFinished();
@@ -28,8 +31,8 @@ Run mavrisk(const QStringList& args, int timeoutMs = 120000) {
             p.readAllStandardOutput(), p.readAllStandardError()};
 }
 
-const QString kRegressions = QStringLiteral(MAVRISK_SOURCE_DIR "/tests/fuzz/regressions/");
-QString sample(const char* id) { return QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + id + ".json"; }
+const QString kRegressions = sourceTreeFile("/tests/fuzz/regressions/");
+QString sample(const char* id) { return sourceTreeFile("/projects/") + id + ".json"; }
 
 // The message is one line of valid UTF-8, not longer than the engine's bound (plus the prefix).
 void checkMessage(const Run& r) {
@@ -97,8 +100,8 @@ private slots:
         QTest::newRow("simulate --plan bogus")
             << QStringList{"simulate", octo, "--plan", "bogus"} << 1
             << "--plan: no planner \"bogus\" in the design procedure for the project's modes (planners: RIP, RCP M1";
-        QTest::newRow("folder as project") << QStringList{"analyze", MAVRISK_SOURCE_DIR "/projects"} << 1
-                                           << "/projects: is a folder, not a project file";
+        QTest::newRow("folder as project")
+            << QStringList{"analyze", sourceTreeFile("/projects")} << 1 << "/projects: is a folder, not a project file";
     }
     void commandLineReproducers() {
         QFETCH(QStringList, args);

@@ -9,6 +9,9 @@
 #include "core/project.h"
 
 #include <nlohmann/json.hpp>
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 
@@ -47,7 +50,7 @@ private slots:
     // The model structs compare with defaulted operator== (the studio's undo and staleness checks):
     // every bundled project's blocks survive save and load equal, and a change of any one field is seen.
     void blocksCompareEqualAfterRoundTrip() {
-        for (const auto& entry : std::filesystem::directory_iterator(MAVRISK_SOURCE_DIR "/projects")) {
+        for (const auto& entry : std::filesystem::directory_iterator(sourceTreePath("/projects"))) {
             const Project a = loadProject(entry.path());
             const Project b = projectFromJsonText(projectToJsonText(a));
             QVERIFY2(b.airframe == a.airframe, entry.path().c_str());
@@ -58,7 +61,7 @@ private slots:
     }
 
     void changeOfOneFieldIsUnequal() {
-        const Project base = loadProject(MAVRISK_SOURCE_DIR "/projects/octo-moderate.json");
+        const Project base = loadProject(sourceTreePath("/projects/octo-moderate.json"));
         QVERIFY(base.mission && base.planner);
         auto differs = [&](auto edit) {
             Project p = base;
@@ -85,7 +88,7 @@ private slots:
 
     void bundledProjectsLoad() {
         for (const char* id : {"quad-pnpn", "hexa-pnpnpn", "hexa-ppnnpn", "octo-pnpnpnpn", "octo-ppnnppnn"}) {
-            const Project p = loadProject(std::string(MAVRISK_SOURCE_DIR "/projects/") + id + ".json");
+            const Project p = loadProject(sourceTreePath("/projects/") + id + ".json");
             QCOMPARE(p.airframe.rotorCount(), makeSymmetricAirframe(findPreset(id)->spec).rotorCount());
         }
     }

@@ -12,6 +12,9 @@
 #include "core/hull_cgal.h"
 #include "core/project.h"
 #include "core/wrench6d.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 
@@ -20,7 +23,7 @@ namespace {
 const char* const kProjects[] = {"quad-pnpn",     "hexa-pnpnpn",   "hexa-ppnnpn",
                                  "octo-pnpnpnpn", "octo-ppnnppnn", "octo-moderate"};
 
-Project bundled(const char* id) { return loadProject(std::string(MAVRISK_SOURCE_DIR "/projects/") + id + ".json"); }
+Project bundled(const char* id) { return loadProject(sourceTreePath("/projects/") + id + ".json"); }
 
 // Rotor k (from 0) of a symmetric frame with its axis leaning by +deg (k even) or -deg (k odd) away from the
 // centre (radial) or about its arm (tangential, counter-clockwise seen from above for +).
@@ -46,7 +49,7 @@ struct Run {
 
 Run runCli(const QStringList& args) {
     QProcess p;
-    p.setProgram(QStringLiteral(MAVRISK_CLI));
+    p.setProgram(cliExecutable());
     p.setArguments(args);
     p.start();
     p.waitForFinished(120000);
@@ -54,7 +57,7 @@ Run runCli(const QStringList& args) {
             p.readAllStandardError()};
 }
 
-QString fixture(const char* name) { return QStringLiteral(MAVRISK_SOURCE_DIR "/tests/core/data/wrench6d/") + name; }
+QString fixture(const char* name) { return sourceTreeFile("/tests/core/data/wrench6d/") + name; }
 
 }  // namespace
 
@@ -312,7 +315,7 @@ private slots:
         const std::string base = R"({"format": "mavrisk-project", "version": 1, "airframe": )";
         std::string airframe;
         {
-            QFile f(QStringLiteral(MAVRISK_SOURCE_DIR "/projects/quad-pnpn.json"));
+            QFile f(sourceTreeFile("/projects/quad-pnpn.json"));
             QVERIFY(f.open(QIODevice::ReadOnly));
             const QJsonObject root = QJsonDocument::fromJson(f.readAll()).object();
             airframe = QJsonDocument(root["airframe"].toObject()).toJson(QJsonDocument::Compact).toStdString();
@@ -382,7 +385,7 @@ private slots:
         QCOMPARE(r.exitCode, 0);
         QVERIFY2(r.out.contains("neglected lateral force"), r.out);
         // A planar frame under 4d says nothing of it.
-        r = runCli({"analyze", QStringLiteral(MAVRISK_SOURCE_DIR "/projects/quad-pnpn.json")});
+        r = runCli({"analyze", sourceTreeFile("/projects/quad-pnpn.json")});
         QVERIFY(!r.out.contains("neglected"));
         // hull --wrench 6d: facets, CGAL check, section.
         r = runCli({"hull", fixture("hexa-cant30.json"), "--wrench", "6d", "--json", "-"});

@@ -28,8 +28,10 @@ void enterScratchFolder() {
     static bool done = false;
     if (done) return;
     done = true;
-    char templ[] = "/tmp/mavrisk-fuzz-XXXXXX";
-    if (const char* dir = ::mkdtemp(templ)) {
+    // TMPDIR lets a long run put the scratch folder on a RAM disk (outputs are fsync'ed).
+    const char* tmp = std::getenv("TMPDIR");
+    std::string templ = std::string(tmp && *tmp ? tmp : "/tmp") + "/mavrisk-fuzz-XXXXXX";
+    if (const char* dir = ::mkdtemp(templ.data())) {
         if (::chdir(dir) != 0) finding("setup", "cannot enter the scratch folder");
     }
 }

@@ -12,6 +12,9 @@
 #include <QProcessEnvironment>
 #include <QTemporaryDir>
 #include <QTest>
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 namespace {
 
@@ -50,8 +53,7 @@ private slots:
     void installsIntoATemporaryPrefix() {
         QVERIFY(prefix_.isValid() && work_.isValid());
         const Run r = run(QStringLiteral(MAVRISK_CMAKE_COMMAND),
-                          {QStringLiteral("--install"), QStringLiteral(MAVRISK_BINARY_DIR), QStringLiteral("--prefix"),
-                           prefix_.path()},
+                          {QStringLiteral("--install"), buildTreeDir(), QStringLiteral("--prefix"), prefix_.path()},
                           work_.path());
         QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
         mavrisk_ = QDir(prefix_.path()).filePath(QStringLiteral("bin/mavrisk"));
@@ -66,8 +68,8 @@ private slots:
         QVERIFY(bin.open(QIODevice::ReadOnly));
         const QByteArray bytes = bin.readAll();
         QVERIFY(bytes.size() > 100000);
-        QVERIFY2(!bytes.contains(QByteArrayLiteral(MAVRISK_SOURCE_DIR "/")), "the binary names the source tree");
-        QVERIFY2(!bytes.contains(QByteArrayLiteral(MAVRISK_BINARY_DIR "/")), "the binary names the build tree");
+        QVERIFY2(!bytes.contains(sourceTreeFile("/").toUtf8()), "the binary names the source tree");
+        QVERIFY2(!bytes.contains((buildTreeDir() + "/").toUtf8()), "the binary names the build tree");
     }
 
     void paperCheckRuns() {

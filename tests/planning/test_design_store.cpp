@@ -6,13 +6,17 @@
 #include "core/errors.h"
 #include "core/planning/design_store.h"
 #include "core/project.h"
+#include "tests/sanitizers.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using namespace mavrisk::planning;
 
 namespace {
 
-Project defaultProject() { return loadProject(MAVRISK_SOURCE_DIR "/projects/octo-ppnnppnn.json"); }
+Project defaultProject() { return loadProject(sourceTreePath("/projects/octo-ppnnppnn.json")); }
 
 StoredDesign computeDesign(const Project& p) {
     DesignSettings ds;
@@ -192,6 +196,7 @@ private slots:
     }
 
     void projectFileKeepsTheResultAndKnowsWhenItIsStale() {
+        MAVRISK_RELEASE_RUN_ONLY("staleness logic on a result the round-trip functions store and load");
         Project p = defaultProject();
         QVERIFY(!designIsCurrent(p));
         p.design = std::make_shared<const StoredDesign>(computeDesign(p));
@@ -214,6 +219,7 @@ private slots:
     }
 
     void worstMomentIsTheMostNegativeMargin() {
+        MAVRISK_RELEASE_RUN_ONLY("arithmetic on a stored result the round-trip functions load");
         const Project p = defaultProject();
         StoredDesign s = computeDesign(p);            // modes M1, M3
         s.modes.push_back(parseFaultSpec("1,6", 8));  // a double mode: left out unless asked for

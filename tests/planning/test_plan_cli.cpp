@@ -8,13 +8,17 @@
 #include <sstream>
 
 #include "core/project.h"
+#include "tests/sanitizers.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using nlohmann::json;
 
 namespace {
 
-const QString kProject = MAVRISK_SOURCE_DIR "/projects/octo-ppnnppnn.json";
+const QString kProject = sourceTreeFile("/projects/octo-ppnnppnn.json");
 
 struct Run {
     int code;
@@ -23,7 +27,7 @@ struct Run {
 
 Run runCli(const QStringList& args) {
     QProcess p;
-    p.start(MAVRISK_CLI, QStringList{"plan"} + args);
+    p.start(cliExecutable(), QStringList{"plan"} + args);
     p.waitForFinished(120000);
     return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
 }
@@ -80,6 +84,8 @@ private slots:
     }
 
     void savedResultsAreTheSameComparison() {
+        MAVRISK_RELEASE_RUN_ONLY(
+            "the comparison of jsonHasTheDocumentedFields, then the store round trip of test_plan_design_store");
         QTemporaryDir dir;
         const QString target = dir.filePath("planned.json");
         const Run saved = runCli({kProject, "--modes", "M1,M3", "--save-results", target});
@@ -114,7 +120,9 @@ private slots:
     // Issue 14: --both-models runs the design on the other wrench model too; the side-by-side rows
     // are each design's own planner values (the exact one checked against a separate exact run).
     void bothModelsSideBySide() {
-        const QString moderate = MAVRISK_SOURCE_DIR "/projects/octo-viviani-3m.json";
+        MAVRISK_RELEASE_RUN_ONLY(
+            "the exact-wrench planner runs in test_plan_flat_wrench, the comparison in jsonHasTheDocumentedFields");
+        const QString moderate = sourceTreeFile("/projects/octo-viviani-3m.json");
         const QStringList common{moderate, "--modes", "M1", "--time", "19", "--json", "-"};
         const Run both = runCli(common + QStringList{"--both-models"});
         QVERIFY2(both.code == 0, both.err.constData());

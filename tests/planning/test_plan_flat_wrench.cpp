@@ -13,6 +13,7 @@
 #include "core/planning/scp_trial.h"
 #include "core/sim/controller.h"
 #include "core/sim/plant.h"
+#include "tests/sanitizers.h"
 
 using namespace mavrisk;
 using namespace mavrisk::planning;
@@ -292,6 +293,8 @@ private slots:
         QTest::newRow("RCP M1+M2+M3 20 s") << "rcp3" << 20.0;
     }
     void exactPlansHoldTheirInequalitiesOnTheExactWrench() {
+        if (QByteArray(QTest::currentDataTag()) == "RCP M1+M2+M3 20 s")
+            MAVRISK_RELEASE_RUN_ONLY("three modes run the SCP code of the one-mode row");
         QFETCH(QString, planner);
         QFETCH(double, time);
         const Airframe af = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);

@@ -10,6 +10,7 @@
 #include "core/planning/planner.h"
 #include "core/progress.h"
 #include "tests/planning/dense_qp_rows.h"
+#include "tests/sanitizers.h"
 
 using namespace mavrisk;
 using namespace mavrisk::planning;
@@ -242,6 +243,7 @@ private slots:
     }
 
     void minimumTimeIsMonotoneAtTheAnswer() {
+        MAVRISK_RELEASE_RUN_ONLY("the minimum-time search runs in the other functions; this checks its numbers");
         PlannerSettings s;
         s.timeSearch.tolerance_s = 0.05;
         const PlanningContext ctx = context(s);
@@ -265,6 +267,7 @@ private slots:
     }
 
     void minimumTimeDoesNotDependOnTheThreadCount() {
+        MAVRISK_RELEASE_RUN_ONLY("three full searches; threads are checked by the tsan preset");
         // The threaded bisection evaluates ahead but must try, accept and return exactly what the
         // sequential one does: from 2 s (bracket growth) and from a lower bound that is acceptable.
         const PlanningContext ctx = context(PlannerSettings{});

@@ -15,6 +15,9 @@
 #include "core/errors.h"
 #include "core/project.h"
 #include "core/search/layout_search.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using namespace mavrisk::search;
@@ -122,7 +125,7 @@ bool sameScores(const LayoutScores& a, const LayoutScores& b, double tol) {
     return true;
 }
 
-std::string projectPath(const char* id) { return std::string(MAVRISK_SOURCE_DIR "/projects/") + id + ".json"; }
+std::string projectPath(const char* id) { return sourceTreePath("/projects/") + id + ".json"; }
 
 // Cancels at its first progress report.
 class CancelOnReport : public ProgressSink {

@@ -7,6 +7,9 @@
 #include "core/actuation.h"
 #include "core/project.h"
 #include "core/search/layout_search.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace Qt::StringLiterals;
 
@@ -19,7 +22,7 @@ struct Run {
 
 Run cli(const QStringList& args) {
     QProcess p;
-    p.setProgram(QStringLiteral(MAVRISK_CLI));
+    p.setProgram(cliExecutable());
     p.setArguments(QStringList{"search"} + args);
     p.start();
     p.waitForFinished(120000);
@@ -27,7 +30,7 @@ Run cli(const QStringList& args) {
             p.readAllStandardError()};
 }
 
-QString project(const char* id) { return QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + id + ".json"; }
+QString project(const char* id) { return sourceTreeFile("/projects/") + id + ".json"; }
 
 QByteArray readFile(const QString& path) {
     QFile f(path);

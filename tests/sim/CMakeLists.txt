@@ -7,4 +7,4 @@ mavrisk_add_test(test_sim_flight SOURCES test_sim_flight.cpp LIBS mavrisk_core L
 mavrisk_add_test(test_sim_json SOURCES test_sim_json.cpp LIBS mavrisk_core LABELS sim)
 mavrisk_add_test(test_sim_cli SOURCES test_sim_cli.cpp LIBS mavrisk_core LABELS sim)
 add_dependencies(test_sim_cli mavrisk)
-mavrisk_add_test(test_sim_attitude SOURCES test_sim_attitude.cpp LIBS mavrisk_core LABELS sim)
+mavrisk_add_test(test_sim_attitude SOURCES test_sim_attitude.cpp LIBS mavrisk_core LABELS sim COST 27)

@@ -13,6 +13,9 @@
 #include "core/sim/reference.h"
 #include "core/sim/simulation.h"
 #include "core/sim/simulation_json.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using namespace mavrisk::sim;
@@ -116,7 +119,7 @@ private slots:
     // The paper's calibrated mission (default project, RIP at its minimum time): the small-angle
     // reference asks for an impossible tilt and crashes; the exact one follows the plan.
     void exactFliesTheSteepPaperPlan() {
-        const Project project = loadProject(MAVRISK_SOURCE_DIR "/projects/octo-ppnnppnn.json");
+        const Project project = loadProject(sourceTreePath("/projects/octo-ppnnppnn.json"));
         const planning::Mission mission = project.mission ? project.mission->mission : planning::makeVivianiMission();
         planning::DesignSettings design;
         design.runRcp = design.runRcpIntersection = design.runRsp = design.runRspStar = false;

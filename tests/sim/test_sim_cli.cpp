@@ -7,6 +7,10 @@
 #include <QtTest>
 #include <cmath>
 #include <numbers>
+#include "tests/sanitizers.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 namespace {
 
@@ -17,7 +21,7 @@ struct Run {
 
 Run mavrisk(const QStringList& args) {
     QProcess p;
-    p.start(MAVRISK_CLI, args);
+    p.start(cliExecutable(), args);
     Run r;
     if (!p.waitForFinished(120000)) return r;
     r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2;
@@ -26,7 +30,7 @@ Run mavrisk(const QStringList& args) {
     return r;
 }
 
-const QString kProject = MAVRISK_SOURCE_DIR "/projects/octo-ppnnppnn.json";
+const QString kProject = sourceTreeFile("/projects/octo-ppnnppnn.json");
 
 QJsonObject readJson(const QString& path) {
     QFile f(path);
@@ -157,6 +161,8 @@ private slots:
     // runs first); the exact attitude reference (the plan default, core/flight.h) flies the
     // calibrated RIP plan, the paper's small-angle one crashes.
     void fliesAPlannersPlan() {
+        MAVRISK_RELEASE_RUN_ONLY(
+            "a design procedure and a flight, each run under the sanitizers by test_plan_design and test_sim_flight");
         const Run exact = mavrisk({"simulate", kProject, "--plan", "RIP", "--json", "-"});
         QVERIFY2(exact.code == 0, qPrintable(exact.err));
         const QJsonObject o = QJsonDocument::fromJson(exact.out.toUtf8()).object();

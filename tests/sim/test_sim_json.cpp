@@ -7,6 +7,9 @@
 #include "core/errors.h"
 #include "core/project.h"
 #include "core/sim/simulation_json.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using namespace mavrisk::sim;
@@ -15,7 +18,7 @@ using nlohmann::json;
 namespace {
 
 std::string sampleProjectText() {
-    std::ifstream in(MAVRISK_SOURCE_DIR "/projects/octo-ppnnppnn.json");
+    std::ifstream in(sourceTreePath("/projects/octo-ppnnppnn.json"));
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();

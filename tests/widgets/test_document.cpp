@@ -12,6 +12,9 @@
 #include "studio/document.h"
 #include "studio/messages.h"
 #include "test_helpers.h"
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;
@@ -215,7 +218,7 @@ private slots:
     void wrenchModelIsAnUndoableProjectEdit() {
         // The canted hexacopter of docs/wrench-6d.md: 4-D by default, 6-D through the document's command.
         Document doc;
-        doc.openFile(QStringLiteral(MAVRISK_SOURCE_DIR "/tests/core/data/wrench6d/hexa-cant30.json"));
+        doc.openFile(sourceTreeFile("/tests/core/data/wrench6d/hexa-cant30.json"));
         QVERIFY(waitForAnalysis(doc));
         QCOMPARE(doc.wrenchModel(), WrenchModel::Planar4D);
         QCOMPARE(doc.faultTable()->wrench, WrenchModel::Planar4D);

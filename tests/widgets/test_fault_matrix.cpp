@@ -13,10 +13,13 @@
 
 #include "studio/document.h"
 #include "test_helpers.h"
+#include "tests/test_paths.h"
 #include "widgets/airframe/fault_matrix_view.h"
 #include "widgets/airframe/fault_table_model.h"
 #include "widgets/airframe/hover_section_view.h"
 #include "widgets/common/style.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;
@@ -270,7 +273,7 @@ private slots:
         // the neglected lateral force is (m g tan 10 deg = 17.6 % of m g); under 6d the note names the space.
         QVERIFY(view_->model()->wrenchNote().isEmpty());
         Document doc;
-        doc.openFile(QStringLiteral(MAVRISK_SOURCE_DIR "/tests/core/data/wrench6d/quad-tilt10.json"));
+        doc.openFile(sourceTreeFile("/tests/core/data/wrench6d/quad-tilt10.json"));
         FaultMatrixView view(&doc);
         QVERIFY(waitForAnalysis(doc));
         const QString note = view.model()->wrenchNote();

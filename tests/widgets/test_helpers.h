@@ -9,14 +9,13 @@
 #include <QTest>
 
 #include "studio/document.h"
+#include "tests/test_paths.h"
 
 namespace mavrisk::widgets::testing {
 
-inline QString projectPath(const char* file) {
-    return QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + QLatin1String(file);
-}
+inline QString projectPath(const char* file) { return test_paths::sourceTreeFile("/projects/") + QLatin1String(file); }
 inline QString dataPath(const char* file) {
-    return QStringLiteral(MAVRISK_SOURCE_DIR "/tests/widgets/data/") + QLatin1String(file);
+    return test_paths::sourceTreeFile("/tests/widgets/data/") + QLatin1String(file);
 }
 
 // The analysis runs in a background job; the tests wait for it through the event loop.

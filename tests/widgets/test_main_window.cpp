@@ -28,6 +28,7 @@
 #include "core/faults.h"
 #include "studio/document.h"
 #include "test_helpers.h"
+#include "tests/test_paths.h"
 #include "widgets/airframe/admissible_set_view.h"
 #include "widgets/airframe/fault_matrix_view.h"
 #include "widgets/airframe/fault_table_model.h"
@@ -38,6 +39,8 @@
 #include "widgets/common/vtk_view.h"
 #include "widgets/main_window.h"
 #include "widgets/mission/simulation_panel.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;
@@ -54,7 +57,7 @@ private slots:
     }
 
     void titleShowsNameAndModifiedMark() {
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         QVERIFY(w.openProject(w.defaultProjectPath()));
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -72,7 +75,7 @@ private slots:
     }
 
     void wrenchModelMenuIsAnUndoableEdit() {
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         QVERIFY(w.openProject(w.defaultProjectPath()));
         QAction* four = w.wrenchModelAction(WrenchModel::Planar4D);
         QAction* six = w.wrenchModelAction(WrenchModel::Full6D);
@@ -88,7 +91,7 @@ private slots:
     }
 
     void openErrorKeepsProject() {
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         QVERIFY(w.openProject(projectPath("hexa-ppnnpn.json")));
         w.document()->flipSpin(0);
         const std::string name = w.document()->airframe().name;
@@ -106,7 +109,7 @@ private slots:
     // starts outside the samples' folder.
     void templateIsUntitledAndNeverTheSaveTarget() {
         QSettings().remove("recentFiles");
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         QFile sample(w.defaultProjectPath());
         QVERIFY(sample.open(QIODevice::ReadOnly));
         const QByteArray before = sample.readAll();
@@ -119,7 +122,7 @@ private slots:
         QVERIFY(!w.isWindowModified());
         QVERIFY2(!w.windowTitle().contains(".json"), qPrintable(w.windowTitle()));
         QVERIFY(!w.recentFiles().contains(w.defaultProjectPath()));
-        const QString projectsDir = QDir(MAVRISK_SOURCE_DIR "/projects").canonicalPath();
+        const QString projectsDir = QDir(sourceTreeFile("/projects")).canonicalPath();
         QVERIFY2(!QDir(w.defaultSaveDirectory()).canonicalPath().startsWith(projectsDir),
                  qPrintable(w.defaultSaveDirectory()));
         w.document()->flipSpin(0);
@@ -135,7 +138,7 @@ private slots:
     // Issue 15, item 7: a parse error names line and column (not the JSON library's code); a refused
     // edit goes to the status bar with 1-based names, never into a dialog.
     void refusalsAreHumanAndNeverModal() {
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         w.newFromTemplate();
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -161,7 +164,7 @@ private slots:
     void firstWindowFitsTheScreen() {
         QSettings().remove("mainWindow/geometry");
         QSettings().remove("mainWindow/state");
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         w.newFromTemplate();
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -209,16 +212,16 @@ private slots:
     }
 
     void folderAsProjectIsNamedAsSuch() {
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         w.newFromTemplate();
-        QVERIFY(!w.openProject(QStringLiteral(MAVRISK_SOURCE_DIR "/projects")));
+        QVERIFY(!w.openProject(sourceTreeFile("/projects")));
         QVERIFY2(w.lastMessage().contains("is a folder, not a project file"), qPrintable(w.lastMessage()));
         QCOMPARE(w.document()->airframe().rotorCount(), 8);
     }
 
     void closeWithUnsavedChangesAsks() {
         QTemporaryDir dir;
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         w.openProject(w.defaultProjectPath());
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -241,7 +244,7 @@ private slots:
     }
 
     void faultRowSelectionUpdatesEveryView() {
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         w.openProject(w.defaultProjectPath());
         w.resize(1280, 800);
         w.show();
@@ -265,7 +268,7 @@ private slots:
     // The issue's "done when": flip a spin, drag a rotor, select a double fault; everything follows
     // the engine; undo brings everything back.
     void newUserScenario() {
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
         QVERIFY(w.openProject(w.defaultProjectPath()));
         w.resize(1400, 900);
@@ -333,7 +336,7 @@ private slots:
     }
 
     void newFromPresetReplacesProject() {
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         w.openProject(w.defaultProjectPath());
         w.document()->flipSpin(0);
         int asked = 0;
@@ -360,7 +363,7 @@ private slots:
         int textPx[2] = {0, 0};
         const QSize sizes[2] = {QSize(1280, 800), QSize(1600, 1000)};
         for (int s = 0; s < 2; ++s) {
-            MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+            MainWindow w(sourceTreeFile("/projects"));
             w.openProject(w.defaultProjectPath());
             w.resize(sizes[s]);
             w.show();
@@ -442,7 +445,7 @@ private slots:
     // body-rates plot could not be reached. Every plot can be scrolled into view, whole, inside the
     // window, at a readable height.
     void simulationPlotsReachableAt1280x800() {
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         w.openProject(w.defaultProjectPath());
         w.resize(1280, 800);
         w.show();
@@ -510,7 +513,7 @@ private slots:
 
     void screenshotsAreWritten() {
         QTemporaryDir dir;
-        MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+        MainWindow w(sourceTreeFile("/projects"));
         w.openProject(w.defaultProjectPath());
         w.resize(1280, 800);
         w.show();

@@ -7,6 +7,9 @@
 #include <QtTest>
 
 #include <csignal>
+#include "tests/test_paths.h"
+
+using namespace test_paths;
 
 namespace {
 
@@ -39,7 +42,7 @@ QByteArray readAll(const QString& path) {
 void crashWithUnsavedMass(const QTemporaryDir& home, const QStringList& args, const QString& mass) {
     QProcess p;
     p.setProcessEnvironment(environment(home, {{"MAVRISK_TEST_EDIT_MASS", mass}}));
-    p.start(QStringLiteral(MAVRISK_CLI), args);
+    p.start(cliExecutable(), args);
     QVERIFY(p.waitForStarted());
     QByteArray out;
     QTRY_VERIFY_WITH_TIMEOUT((out += p.readAllStandardOutput()).contains("edited: mass"), 60000);
@@ -56,7 +59,7 @@ QByteArray restart(const QTemporaryDir& home, const QString& answer, const QStri
     QProcess p;
     p.setProcessEnvironment(
         environment(home, {{"MAVRISK_TEST_RECOVERY_ANSWER", answer}, {"MAVRISK_TEST_REPORT_AND_QUIT", "1"}}));
-    p.start(QStringLiteral(MAVRISK_CLI), args);
+    p.start(cliExecutable(), args);
     if (!p.waitForFinished(120000)) return "timeout";
     return p.readAllStandardOutput();
 }
@@ -73,7 +76,7 @@ private slots:
     void killedStudioWithAProjectFileIsRecovered() {
         QTemporaryDir home;
         const QString project = home.filePath("mine.json");
-        QVERIFY(QFile::copy(MAVRISK_SOURCE_DIR "/projects/quad-pnpn.json", project));
+        QVERIFY(QFile::copy(sourceTreeFile("/projects/quad-pnpn.json"), project));
         const QByteArray before = readAll(project);
         crashWithUnsavedMass(home, {project}, "2.75");
         if (QTest::currentTestFailed()) return;

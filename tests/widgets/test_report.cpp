@@ -24,9 +24,12 @@
 #include "core/sim/simulation.h"
 #include "report/report.h"
 #include "studio/document.h"
+#include "tests/test_paths.h"
 #include "tests/widgets/test_helpers.h"
 #include "widgets/common/vtk_view.h"
 #include "widgets/main_window.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;
@@ -94,7 +97,7 @@ QString plainText(const QString& html) {
 int runCli(const QStringList& args, QString* output = nullptr, const QProcessEnvironment* env = nullptr) {
     QProcess p;
     if (env) p.setProcessEnvironment(*env);
-    p.start(QStringLiteral(MAVRISK_CLI), args);
+    p.start(cliExecutable(), args);
     if (!p.waitForFinished(180000)) return -1;
     if (output) *output = QString::fromUtf8(p.readAllStandardOutput() + p.readAllStandardError());
     return p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
@@ -117,15 +120,15 @@ private slots:
 
 void TestReport::everyProject_data() {
     QTest::addColumn<QString>("file");
-    const QStringList files = QDir(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"))
-                                  .entryList({QStringLiteral("*.json")}, QDir::Files, QDir::Name);
+    const QStringList files =
+        QDir(sourceTreeFile("/projects")).entryList({QStringLiteral("*.json")}, QDir::Files, QDir::Name);
     QCOMPARE(files.size(), 7);  // the seven bundled projects (an empty glob must not pass)
     for (const QString& f : files) QTest::newRow(qPrintable(f)) << f;
 }
 
 void TestReport::everyProject() {
     QFETCH(QString, file);
-    const QString path = QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + file;
+    const QString path = sourceTreeFile("/projects/") + file;
     Project project = loadProject(path.toStdString());
     // A stored comparison, as the planner panel leaves it in the project.
     project.design =
@@ -433,7 +436,7 @@ void TestReport::studioExport() {
     // panel stored, tables beside the report.
     if (!VtkView::platformSupportsGl()) QSKIP("the main window hosts VTK views: needs X (xvfb-run)");
     QStandardPaths::setTestModeEnabled(true);
-    MainWindow w(QStringLiteral(MAVRISK_SOURCE_DIR "/projects"));
+    MainWindow w(sourceTreeFile("/projects"));
     QVERIFY(w.openProject(testing::projectPath("octo-ppnnppnn.json")));
     Document* doc = w.document();
     auto design = std::make_shared<planning::StoredDesign>(
@@ -498,7 +501,7 @@ void TestReport::studioExport() {
 void TestReport::wrenchModel() {
     // A quadcopter whose axes lean 10 deg forward: under 4d the report says how large the neglected lateral
     // force is (m g tan 10 deg, 17.63 % of m g); under 6d it says so and lists e_Fx, e_Fy.
-    Project project = loadProject(MAVRISK_SOURCE_DIR "/tests/core/data/wrench6d/quad-tilt10.json");
+    Project project = loadProject(sourceTreePath("/tests/core/data/wrench6d/quad-tilt10.json"));
     ReportOptions options;
     options.glFigures = false;
     ReportContent content = buildProjectReport(project, nullptr, options);

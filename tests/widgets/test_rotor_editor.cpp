@@ -13,9 +13,12 @@
 #include "core/faults.h"
 #include "studio/document.h"
 #include "test_helpers.h"
+#include "tests/test_paths.h"
 #include "widgets/airframe/rotor_editor.h"
 #include "widgets/airframe/rotor_layout_view.h"
 #include "widgets/airframe/rotor_table_model.h"
+
+using namespace test_paths;
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;
@@ -183,11 +186,11 @@ private slots:
     // "failed"), nor a rotor's disc, and stay in view: every bundled project, healthy and with each
     // rotor failed in turn (the hexacopter's "x forward" sat on the front rotor's "failed").
     void axisLabelsClearOfRotorLabels() {
-        const QStringList files = QDir(QStringLiteral(MAVRISK_SOURCE_DIR "/projects")).entryList({"*.json"});
+        const QStringList files = QDir(sourceTreeFile("/projects")).entryList({"*.json"});
         QVERIFY(files.size() >= 7);
         for (const QString& file : files) {
             Document doc;
-            doc.openFile(QStringLiteral(MAVRISK_SOURCE_DIR "/projects/") + file);
+            doc.openFile(sourceTreeFile("/projects/") + file);
             RotorLayoutView view(&doc);
             view.resize(520, 520);
             view.show();
