@@ -14,7 +14,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev qt6-qpa-plugins
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libnlopt-dev libnlopt-cxx-dev nlohmann-json3-dev
-  libvtk9-dev libbenchmark-dev ccache clang-format-14 clang-format-14
+  libvtk9-dev libbenchmark-dev ccache clang-format-14
   xvfb xauth libgl1-mesa-dri fonts-dejavu-core poppler-utils
 )
 
