@@ -257,6 +257,14 @@ void MainWindow::showEvent(QShowEvent* e) {
         // Without a saved layout, size the docks once the window has its real size.
         if (!QSettings().contains(kStateKey)) QTimer::singleShot(0, this, &MainWindow::resetLayout);
     }
+    // QStatusBar hides the summary for a message only if the summary is visible then: a message
+    // shown before the window was ("Opened ..." at start-up) was drawn over it. Show it again
+    // (showMessage ignores an unchanged message, hence the clear).
+    const QString message = statusBar()->currentMessage();
+    if (!message.isEmpty() && statusSummary_->isVisible()) {
+        statusBar()->clearMessage();
+        statusBar()->showMessage(message, 5000);
+    }
 }
 
 QString MainWindow::defaultProjectPath() const {

@@ -158,6 +158,20 @@ private slots:
         QVERIFY(!w.findChild<QLabel*>("statusSummary")->isVisible());  // the message has the room
     }
 
+    // A message shown before the window was (the project opened at start-up) is not drawn over the
+    // status summary: QStatusBar hid the summary only when it was already visible.
+    void startUpMessageIsNotDrawnOverTheSummary() {
+        MainWindow w(sourceTreeFile("/projects"));
+        QVERIFY(w.openProject(projectPath("quad-pnpn.json")));
+        QVERIFY(w.statusBar()->currentMessage().startsWith("Opened "));
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.statusBar()->currentMessage().startsWith("Opened "));
+        QVERIFY(!w.findChild<QLabel*>("statusSummary")->isVisible());
+        w.statusBar()->clearMessage();
+        QTRY_VERIFY(w.findChild<QLabel*>("statusSummary")->isVisible());
+    }
+
     // Issue 15, item 5: on a 1280 x 800 screen (this test's Xvfb) the first window fits the screen,
     // every column of the rotor table and of the fault matrix is shown whole, and in the mission
     // layout the planner's Run comparison button is on screen.
