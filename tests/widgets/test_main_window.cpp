@@ -28,6 +28,7 @@
 #include "core/faults.h"
 #include "studio/document.h"
 #include "test_helpers.h"
+#include "tick_labels.h"
 #include "tests/test_paths.h"
 #include "widgets/airframe/admissible_set_view.h"
 #include "widgets/airframe/fault_matrix_view.h"
@@ -453,6 +454,47 @@ private slots:
         }
         QVERIFY(textPx[0] >= 10);
         QCOMPARE(textPx[1], textPx[0]);
+    }
+
+    // Issue 15: the hexacopter's T axis read "0 5 10 15 20 25 30 35" run together as "20253035" (VTK
+    // chose the ticks from the range alone). In the window at both sizes, for the three airframes and
+    // a fault each: every axis has at least two labels, at round values (multiples of the labelled
+    // step) that VTK drew where the studio put them, and no two labels of one axis touch.
+    void admissibleSetTickLabelsApartAndRound_data() {
+        QTest::addColumn<QString>("project");
+        QTest::addColumn<QString>("fault");
+        QTest::addColumn<QSize>("size");
+        for (const QSize size : {QSize(1280, 800), QSize(1600, 1000)})
+            for (const auto& [project, fault] :
+                 {std::pair{"hexa-pnpnpn.json", "3,6"}, std::pair{"hexa-pnpnpn.json", ""},
+                  std::pair{"octo-ppnnppnn.json", "1,2"}, std::pair{"quad-pnpn.json", ""}})
+                QTest::addRow("%s %s %dx%d", project, *fault ? fault : "healthy", size.width(), size.height())
+                    << QString::fromLatin1(project) << QString::fromLatin1(fault) << size;
+    }
+    void admissibleSetTickLabelsApartAndRound() {
+        QFETCH(QString, project);
+        QFETCH(QString, fault);
+        QFETCH(QSize, size);
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(sourceTreeFile(qPrintable("/projects/" + project)));
+        w.resize(size);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        Document* doc = w.document();
+        if (!fault.isEmpty()) doc->setCurrentFault(parseFaultSpec(fault.toStdString(), doc->airframe().rotorCount()));
+        QVERIFY(waitForAnalysis(*doc));
+        QTRY_VERIFY(doc->sections() && doc->sections()->fault.order() == (fault.isEmpty() ? 0 : 1 + fault.count(',')));
+        AdmissibleSetView* view = w.admissibleSetView();
+        QImage image = view->grabImage();
+        vtkRenderer* renderer = view->vtkView()->renderer();
+        StudioCubeAxes* axes = view->axes();
+        drawTickLabelBoxes(image, axes, renderer);
+        QVERIFY(savePicture(image, QStringLiteral("admissible-set-ticks-%1-%2-%3x%4.png")
+                                       .arg(QFileInfo(project).baseName(), fault.isEmpty() ? "healthy" : fault)
+                                       .arg(size.width())
+                                       .arg(size.height())));
+        const QString problems = tickLabelProblems(axes, renderer);
+        QVERIFY2(problems.isEmpty(), qPrintable(problems));
     }
 
     // Issue 15: at 1280 x 800 the Simulation dock was lower than its plots' minimum (504 px) and the

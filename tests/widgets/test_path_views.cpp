@@ -19,6 +19,7 @@
 #include "core/sim/simulation.h"
 #include "studio/document.h"
 #include "test_helpers.h"
+#include "tick_labels.h"
 #include "widgets/common/vtk_view.h"
 #include "widgets/mission/path_scene.h"
 #include "widgets/mission/path_view.h"
@@ -285,7 +286,8 @@ private slots:
     // Issue 15, item 4: the legend's text has the same size in pixels whatever the view's size, the compact legend
     // covers a small part of the scene and almost none of the selected path, the title has a band of its own above
     // the scene's viewport (the cube axes and their labels are clipped to that viewport, so they cannot run under
-    // it) and fits its width, the colour bar lies inside the view beside the legend.
+    // it) and fits its width, the colour bar lies inside the view beside the legend, and the cube axes' tick labels
+    // are round and apart.
     void overlayFitsTheViewAtEverySize() {
         Document doc;
         openWithDesign(doc);
@@ -304,6 +306,8 @@ private slots:
             QCoreApplication::processEvents();
             const QImage image = view.grabImage();  // renders: the overlay is laid out for this size
             QVERIFY(savePicture(image, QStringLiteral("pv-overlay-%1x%2.png").arg(size.width()).arg(size.height())));
+            const QString tickProblems = tickLabelProblems(view.scene().axes(), view.vtkView()->renderer());
+            QVERIFY2(tickProblems.isEmpty(), qPrintable(tickProblems));
             const PathScene& scene = view.scene();
             const QRect vp = scene.sceneViewport(), band = scene.titleBand(), title = scene.titleBox(),
                         legend = scene.legendBox(), bar = scene.colourBarBox();

@@ -1,6 +1,7 @@
 // Admissible-set views: the VTK 3D view and the hover section render non-blank images that change
 // when the current fault changes (pixel content checked, not just "no crash"). GL: needs X.
 #include <QComboBox>
+#include <QFileInfo>
 #include <QImage>
 #include <QLineEdit>
 #include <QSet>
@@ -178,6 +179,79 @@ private slots:
         const QImage fault = view.grab().toImage();
         QVERIFY(differentPixels(healthy, fault) > 300);
         QVERIFY(!doc.sections()->faultHover.vertices.empty() || doc.sections()->faultHover.dimension < 2);
+    }
+
+    // Issue 15: the hover section's note (weak directions, least authority) was drawn on the plot and
+    // covered the sets. At the sizes the docks give it, the note lies beside or below the plot, whole
+    // inside the view, and the plot keeps a usable size.
+    void hoverSectionNoteClearOfThePlot_data() {
+        QTest::addColumn<QString>("project");
+        QTest::addColumn<QString>("fault");
+        QTest::addColumn<QSize>("size");
+        for (const QSize size : {QSize(420, 420), QSize(576, 340), QSize(460, 300), QSize(300, 520)})
+            for (const auto& [project, fault] :
+                 {std::pair{"octo-ppnnppnn.json", ""}, std::pair{"hexa-pnpnpn.json", "3,6"}})
+                QTest::addRow("%s %s %dx%d", project, *fault ? fault : "healthy", size.width(), size.height())
+                    << QString::fromLatin1(project) << QString::fromLatin1(fault) << size;
+    }
+    void hoverSectionNoteClearOfThePlot() {
+        QFETCH(QString, project);
+        QFETCH(QString, fault);
+        QFETCH(QSize, size);
+        Document doc;
+        doc.openFile(projectPath(qPrintable(project)));
+        HoverSectionView view(&doc);
+        view.resize(size);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QVERIFY(waitForAnalysis(doc));
+        if (!fault.isEmpty()) {
+            doc.setCurrentFault(parseFaultSpec(fault.toStdString(), doc.airframe().rotorCount()));
+            QVERIFY(waitForAnalysis(doc));
+        }
+        const QImage image = view.grab().toImage();
+        QVERIFY(savePicture(image, QStringLiteral("hover-note-%1-%2-%3x%4.png")
+                                       .arg(QFileInfo(project).baseName(), fault.isEmpty() ? "healthy" : fault)
+                                       .arg(size.width())
+                                       .arg(size.height())));
+        const QRectF plot = view.plotRect(), note = view.noteRect();
+        QVERIFY(!view.noteText().isEmpty());  // both cases have one (least authority / weak directions)
+        const auto text = [](const QRectF& r) {
+            return QStringLiteral("(%1, %2) %3 x %4").arg(r.x()).arg(r.y()).arg(r.width()).arg(r.height());
+        };
+        QVERIFY2(!note.intersects(plot), qPrintable("note " + text(note) + " on the plot " + text(plot)));
+        QVERIFY2(QRectF(view.rect()).contains(note), qPrintable("note " + text(note) + " cut by the view's edge"));
+        QVERIFY(plot.width() >= 100);
+    }
+
+    // The axis ticks of the 3D views: round steps, the data's range widened to whole steps.
+    void roundAxisTicksWidenToWholeSteps_data() {
+        QTest::addColumn<double>("lo");
+        QTest::addColumn<double>("hi");
+        QTest::addColumn<double>("tickLo");
+        QTest::addColumn<double>("tickHi");
+        QTest::addColumn<double>("step");
+        QTest::newRow("hexa thrust 0..37.8 N") << 0.0 << 37.8 << 0.0 << 40.0 << 10.0;
+        QTest::newRow("torque -2.4..2.4 N m") << -2.4 << 2.4 << -3.0 << 3.0 << 1.0;
+        QTest::newRow("octo thrust 0..60.1 N") << 0.0 << 60.1 << 0.0 << 70.0 << 10.0;
+        QTest::newRow("quad thrust 0..25.9 N") << 0.0 << 25.9 << 0.0 << 30.0 << 5.0;
+        QTest::newRow("off zero 1.02..1.98") << 1.02 << 1.98 << 1.0 << 2.0 << 0.2;
+        QTest::newRow("reversed 3..-3") << 3.0 << -3.0 << -3.0 << 3.0 << 1.0;
+        QTest::newRow("a point at 5") << 5.0 << 5.0 << 4.4 << 5.6 << 0.2;
+        QTest::newRow("small -0.013..0.021") << -0.013 << 0.021 << -0.02 << 0.03 << 0.01;
+    }
+    void roundAxisTicksWidenToWholeSteps() {
+        QFETCH(double, lo);
+        QFETCH(double, hi);
+        QFETCH(double, tickLo);
+        QFETCH(double, tickHi);
+        QFETCH(double, step);
+        const AxisTicks t = roundAxisTicks(lo, hi);
+        QVERIFY2(std::abs(t.step - step) < 1e-12 * step, qPrintable(QString::number(t.step)));
+        QVERIFY2(std::abs(t.lo - tickLo) < 1e-9 * step, qPrintable(QString::number(t.lo)));
+        QVERIFY2(std::abs(t.hi - tickHi) < 1e-9 * step, qPrintable(QString::number(t.hi)));
+        QCOMPARE(t.count, int(std::lround((tickHi - tickLo) / step)) + 1);
+        QVERIFY(t.lo <= std::min(lo, hi) && t.hi >= std::max(lo, hi));
     }
 };
 

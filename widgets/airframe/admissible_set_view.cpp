@@ -168,9 +168,13 @@ bool AdmissibleSetView::eventFilter(QObject* watched, QEvent* event) {
 }
 
 void AdmissibleSetView::fitAxesTexts() {
+    vtkRenderer* renderer = view_->renderer();
+    // Fewer tick labels where they touched, more where there is room (after any render: the user may
+    // have turned the set); the next render draws them.
+    labelsPending_ = axes_->adaptLabelDensity(renderer);
+    if (labelsPending_) view_->update();
     if (fitRenders_ <= 0) return;
     --fitRenders_;
-    vtkRenderer* renderer = view_->renderer();
     const QRect viewport = band_->sceneViewport();
     if (viewport.isEmpty()) return;
     const QRectF room = QRectF(viewport).adjusted(4, 4, -4, -4);
@@ -301,31 +305,13 @@ void AdmissibleSetView::rebuildScene() {
     hoverPoint_->GetProperty()->SetColor(0.05, 0.05, 0.05);
     if (hoverInSection) renderer->AddActor(hoverPoint_);
 
-    double bounds[6];
-    for (int k = 0; k < 3; ++k) {
-        bounds[2 * k] = range[k][0] * scale_[k];
-        bounds[2 * k + 1] = range[k][1] * scale_[k];
-    }
-    axes_->SetBounds(bounds);
-    axes_->SetXAxisRange(range[0][0], range[0][1]);
-    axes_->SetYAxisRange(range[1][0], range[1][1]);
-    axes_->SetZAxisRange(range[2][0], range[2][1]);
+    // The box: the healthy section's extent widened to whole tick steps (round labels at its ends).
+    for (int k = 0; k < 3; ++k) axes_->setAxisData(k, range[k][0], range[k][1], scale_[k]);
     static const char* const kTitles[4] = {"T [N]", "tau_x [N m]", "tau_y [N m]", "tau_z [N m]"};
     axes_->SetXTitle(kTitles[axes[0]]);
     axes_->SetYTitle(kTitles[axes[1]]);
     axes_->SetZTitle(kTitles[axes[2]]);
     axes_->SetXUnits(nullptr);
-    // Labels as short as the spacing allows (VTK puts up to ~10 on an axis: "3.0 2.0 1.0 0.0 -1.0"
-    // ran together; "3 2 1 0 -1" does not).
-    const char* formats[] = {"%.0f", "%.1f", "%.2f", "%.3f"};
-    auto format = [&](int k) {
-        const double step = niceStep(range[k][1] - range[k][0], 8);
-        return formats[std::clamp(static_cast<int>(std::ceil(-std::log10(step) - 1e-9)), 0, 3)];
-    };
-    axes_->SetXLabelFormat(format(0));
-    axes_->SetYLabelFormat(format(1));
-    axes_->SetZLabelFormat(format(2));
-    axes_->SetLabelScaling(false, 0, 0, 0);
 
     const QColor h = style::healthySetColour(), f = style::faultSetColour();
     const QString base = faultCaseName(FaultCase{}, document_->airframe());
@@ -420,8 +406,9 @@ void AdmissibleSetView::setStandardView(StandardView v) {
 }
 
 QImage AdmissibleSetView::grabImage() {
-    for (int i = 0; i < 12 && fitRenders_ > 0; ++i) view_->renderToImage();
-    return view_->renderToImage();
+    QImage image = view_->renderToImage();
+    for (int i = 0; i < 16 && (fitRenders_ > 0 || labelsPending_); ++i) image = view_->renderToImage();
+    return image;
 }
 
 void AdmissibleSetView::exportMeshes(const QString& path) const {

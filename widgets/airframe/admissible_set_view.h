@@ -71,7 +71,9 @@ private:
     std::unique_ptr<SceneBand> band_;
     vtkSmartPointer<vtkCommand> fitCommand_;
     unsigned long fitTag_ = 0;
-    int fitRenders_ = 0;            // renders left to fit the axes' texts in after a camera reset
+    int fitRenders_ = 0;
+    bool labelsPending_ = false;    // the last render changed the tick labels: not drawn yet            // renders left
+                                    // to fit the axes' texts in after a camera reset
     bool userMovedCamera_ = false;  // since the last reset: then resizes keep the user's camera
     double scale_[3] = {1, 1, 1};
     int sectionAxis_ = 3;

@@ -44,8 +44,15 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
                                   .arg(s->hoverThrust_N, 0, 'f', 2)
                                   .arg(faultCaseName(s->fault, document_->airframe()))
                             : tr("Hover section (computing…)");
+    // A narrow view gets the short form (the section is in the tooltip), elided only if still too wide.
+    const QString shortTitle =
+        s ? tr("T = m g, τz = 0 · %1").arg(faultCaseName(s->fault, document_->airframe())) : title;
+    const QString shown =
+        fm.horizontalAdvance(title) <= width() - 8 ? title : fm.elidedText(shortTitle, Qt::ElideRight, width() - 8);
     p.setPen(Qt::black);
-    p.drawText(QRect(0, 4, width(), fm.height()), Qt::AlignHCenter, title);
+    p.drawText(QRect(0, 4, width(), fm.height()), Qt::AlignHCenter, shown);
+    plotRect_ = noteRect_ = QRectF();
+    noteText_.clear();
     if (!s) return;
 
     const QPolygonF healthy = polygonOf(s->healthyHover), fault = polygonOf(s->faultHover);
@@ -56,8 +63,52 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
         1.1;
     const int marginLeft = fm.horizontalAdvance(QStringLiteral("-0.00")) + fm.height() + 12;
     const int marginBottom = 2 * fm.height() + 14, marginTop = fm.height() * 3 + 10, marginRight = 12;
-    const double side = std::max(10, std::min(width() - marginLeft - marginRight, height() - marginTop - marginBottom));
-    const QRectF plot(marginLeft + (width() - marginLeft - marginRight - side) / 2, marginTop, side, side);
+    QFont small = font();
+    small.setPointSizeF(font().pointSizeF() * 0.9);
+    const QFontMetrics sm(small);
+
+    // The weak directions of a marginal hover, or the least authority of another case, in words: beside
+    // or below the plot, whichever leaves it larger (drawn on the plot, the text covered the sets).
+    const HoverAnalysis& h = s->hover;
+    const bool marginal = h.hoverClass == HoverClass::Marginal;
+    QString noteText;
+    if (!h.weakDirections.empty()) {
+        QStringList lines;
+        lines << (marginal ? tr("%1 marginal: hover is on the set's boundary (margin %2). Weak direction(s):")
+                                 .arg(faultCaseName(h.fault, document_->airframe()))
+                                 .arg(h.margin, 0, 'g', 2)
+                           : tr("%1 %2, margin %3. Least authority (nearest facet):")
+                                 .arg(faultCaseName(h.fault, document_->airframe()),
+                                      QString::fromLatin1(hoverClassName(h.hoverClass)))
+                                 .arg(h.margin, 0, 'f', 4));
+        for (const WeakDirection& w : h.weakDirections)
+            lines << QStringLiteral("· ") + QString::fromStdString(describeWeakDirection(w));
+        if (marginal) lines << tr("(arrows: the weak directions' τx, τy part)");
+        noteText = lines.join(QLatin1Char('\n'));
+    }
+    const int availW = width() - marginLeft - marginRight, availH = height() - marginTop - marginBottom;
+    auto noteHeight = [&](int w) {
+        return noteText.isEmpty()
+                   ? 0
+                   : sm.boundingRect(QRect(0, 0, std::max(1, w), 100000), Qt::TextWordWrap, noteText).height();
+    };
+    const int belowW = width() - 16, belowH = noteHeight(belowW);
+    const int sideBelow = std::min(availW, availH - (belowH > 0 ? belowH + 8 : 0));
+    constexpr int kNoteMinWidth = 200, kNoteGap = 14;
+    int sideBeside = std::min(availH, availW - kNoteMinWidth - kNoteGap);
+    if (!noteText.isEmpty() && noteHeight(availW - sideBeside - kNoteGap) > height() - marginTop - 8) sideBeside = -1;
+    const bool beside = !noteText.isEmpty() && sideBeside > sideBelow;
+    const double side = std::max(10, beside ? sideBeside : sideBelow);
+    const QRectF plot(beside ? marginLeft : marginLeft + (availW - side) / 2, marginTop, side, side);
+    QRectF note;
+    if (!noteText.isEmpty()) {
+        note = beside ? QRectF(plot.right() + kNoteGap, plot.top(), width() - plot.right() - kNoteGap - 8,
+                               noteHeight(int(width() - plot.right() - kNoteGap - 8)))
+                      : QRectF(8, plot.bottom() + marginBottom, belowW, belowH);
+    }
+    plotRect_ = plot;
+    noteRect_ = note;
+    noteText_ = noteText;
     const double scale = side / (2 * half);
     auto toScreen = [&](QPointF v) {
         return QPointF(plot.center().x() + v.x() * scale, plot.center().y() - v.y() * scale);
@@ -66,10 +117,7 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
     // Grid and ticks.
     const double step = niceStep(2 * half);
     p.setPen(QPen(QColor(230, 230, 230), 1));
-    QFont small = font();
-    small.setPointSizeF(font().pointSizeF() * 0.9);
     p.setFont(small);
-    const QFontMetrics sm(small);
     for (double t = -std::floor(half / step) * step; t <= half + 1e-12; t += step) {
         const QPointF vx = toScreen({t, 0}), vy = toScreen({0, t});
         p.setPen(QPen(QColor(232, 232, 232), 1));
@@ -125,8 +173,6 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
 
     // Weak directions of a marginal hover: an arrow along each facet normal's (tau_x, tau_y) part (a wrench
     // that cannot be added), and every direction in words at the foot of the plot.
-    const HoverAnalysis& h = s->hover;
-    const bool marginal = h.hoverClass == HoverClass::Marginal;
     const QColor weakColour = style::classColour(HoverClass::Marginal).darker(130);
     if (marginal)
         for (const WeakDirection& w : h.weakDirections) {
@@ -145,28 +191,10 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
             }
             p.setBrush(Qt::NoBrush);
         }
-    if (!h.weakDirections.empty()) {
-        QStringList lines;
-        lines << (marginal ? tr("%1 marginal: hover is on the set's boundary (margin %2). Weak direction(s):")
-                                 .arg(faultCaseName(h.fault, document_->airframe()))
-                                 .arg(h.margin, 0, 'g', 2)
-                           : tr("%1 %2, margin %3. Least authority (nearest facet):")
-                                 .arg(faultCaseName(h.fault, document_->airframe()),
-                                      QString::fromLatin1(hoverClassName(h.hoverClass)))
-                                 .arg(h.margin, 0, 'f', 4));
-        for (const WeakDirection& w : h.weakDirections)
-            lines << QStringLiteral("· ") + QString::fromStdString(describeWeakDirection(w));
-        if (marginal) lines << tr("(arrows: the weak directions' τx, τy part)");
+    if (!noteText.isEmpty()) {
         p.setFont(small);
-        const QRectF box = plot.adjusted(6, 6, -6, -6);
-        const QRectF needed = sm.boundingRect(box.toRect(), Qt::AlignLeft | Qt::AlignBottom | Qt::TextWordWrap,
-                                              lines.join(QLatin1Char('\n')));
-        p.setPen(Qt::NoPen);
-        p.setBrush(QColor(255, 255, 255, 215));
-        p.drawRect(needed.adjusted(-3, -2, 3, 2));
-        p.setBrush(Qt::NoBrush);
         p.setPen(marginal ? weakColour.darker(120) : QColor(70, 70, 70));
-        p.drawText(box, Qt::AlignLeft | Qt::AlignBottom | Qt::TextWordWrap, lines.join(QLatin1Char('\n')));
+        p.drawText(note, Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap, noteText);
         p.setFont(font());
     }
 

@@ -2,6 +2,8 @@
 // The 2D hover section of the admissible set (Figs. 7-9): T = m g, tau_z = 0, coordinates
 // (tau_x, tau_y), healthy polygon outlined and the current fault's polygon filled, the hover point
 // (0, 0) marked. Drawn with QPainter (no GL), equal scale on both axes.
+#include <QRectF>
+#include <QString>
 #include <QWidget>
 
 namespace mavrisk::widgets {
@@ -15,11 +17,19 @@ public:
     QSize sizeHint() const override { return {420, 420}; }
     QSize minimumSizeHint() const override { return {220, 220}; }
 
+    // Of the last paint, in widget pixels: the plot's square, and the box and text of the note in
+    // words (weak directions or least authority; empty when there is none).
+    QRectF plotRect() const { return plotRect_; }
+    QRectF noteRect() const { return noteRect_; }
+    QString noteText() const { return noteText_; }
+
 protected:
     void paintEvent(QPaintEvent* e) override;
 
 private:
     Document* document_;
+    QRectF plotRect_, noteRect_;
+    QString noteText_;
 };
 
 }  // namespace mavrisk::widgets

@@ -9,6 +9,7 @@
 #include <vtkMatrix4x4.h>
 #include <vtkObjectFactory.h>
 #include <vtkProperty.h>
+#include <vtkStringArray.h>
 #include <vtkTextProperty.h>
 
 #include <vtkCallbackCommand.h>
@@ -25,6 +26,8 @@
 #include <QSurfaceFormat>
 #include <QWheelEvent>
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 namespace mavrisk::widgets {
 
@@ -250,7 +253,8 @@ void VtkView::leaveEvent(QEvent* e) {
 }
 
 namespace {
-// Access to two private members of vtkCubeAxesActor (which axes its fly mode drew last): an explicit
+// Access to private members of vtkCubeAxesActor (which axes its fly mode drew last, and the ranges it
+// last built the labels for): an explicit
 // instantiation may name private members, and the friend function it defines hands out the pointer.
 template <class Tag, typename Tag::type Member>
 struct PrivateMember {
@@ -262,12 +266,16 @@ struct PrivateMember {
         friend type get(name);                       \
     }
 using AxisIndices = int[4];
+using AxisRange = double[2];
 MAVRISK_PRIVATE_TAG(RenderAxesXTag, AxisIndices);
 MAVRISK_PRIVATE_TAG(RenderAxesYTag, AxisIndices);
 MAVRISK_PRIVATE_TAG(RenderAxesZTag, AxisIndices);
 MAVRISK_PRIVATE_TAG(NumberOfAxesXTag, int);
 MAVRISK_PRIVATE_TAG(NumberOfAxesYTag, int);
 MAVRISK_PRIVATE_TAG(NumberOfAxesZTag, int);
+MAVRISK_PRIVATE_TAG(LastXRangeTag, AxisRange);
+MAVRISK_PRIVATE_TAG(LastYRangeTag, AxisRange);
+MAVRISK_PRIVATE_TAG(LastZRangeTag, AxisRange);
 #undef MAVRISK_PRIVATE_TAG
 template struct PrivateMember<RenderAxesXTag, &vtkCubeAxesActor::RenderAxesX>;
 template struct PrivateMember<RenderAxesYTag, &vtkCubeAxesActor::RenderAxesY>;
@@ -275,14 +283,208 @@ template struct PrivateMember<RenderAxesZTag, &vtkCubeAxesActor::RenderAxesZ>;
 template struct PrivateMember<NumberOfAxesXTag, &vtkCubeAxesActor::NumberOfAxesX>;
 template struct PrivateMember<NumberOfAxesYTag, &vtkCubeAxesActor::NumberOfAxesY>;
 template struct PrivateMember<NumberOfAxesZTag, &vtkCubeAxesActor::NumberOfAxesZ>;
+template struct PrivateMember<LastXRangeTag, &vtkCubeAxesActor::LastXRange>;
+template struct PrivateMember<LastYRangeTag, &vtkCubeAxesActor::LastYRange>;
+template struct PrivateMember<LastZRangeTag, &vtkCubeAxesActor::LastZRange>;
 }  // namespace
+
+namespace {
+
+// vtkCubeAxesActor::AdjustTicksComputeRange's own major step for an axis range (VTK 9.1): a power of
+// ten below the range, halved when that gives fewer than five ticks and fifthed when fewer than three.
+double vtkMajorStep(double range) {
+    double pow10 = std::log10(range);
+    if (pow10 != 0.) pow10 = std::copysign(std::abs(pow10) + 10.0e-10, pow10);
+    if (pow10 < 0.) pow10 -= 1.;
+    const double fxt = std::pow(10., std::trunc(pow10));
+    const double whole = std::trunc(range / fxt);
+    const int numTicks = whole <= 0.5 ? static_cast<int>(whole) : static_cast<int>(whole) + 1;
+    double div = 1.;
+    if (numTicks < 5) div = 2.;
+    if (numTicks <= 2) div = 5.;
+    return fxt / div;
+}
+
+// The 1-2-5 steps: index i is {1, 2, 5}[i mod 3] * 10^(i div 3).
+double ladderStep(int index) {
+    const int decade = index >= 0 ? index / 3 : -((-index + 2) / 3);
+    static const double kMantissa[3] = {1, 2, 5};
+    return kMantissa[index - 3 * decade] * std::pow(10.0, decade);
+}
+int ladderIndexAtLeast(double step) {
+    int i = 3 * static_cast<int>(std::floor(std::log10(step))) - 3;
+    while (ladderStep(i) < step * (1 - 1e-9)) ++i;
+    return i;
+}
+bool onLadder(double step) { return std::abs(ladderStep(ladderIndexAtLeast(step)) - step) <= 1e-9 * step; }
+
+// A tick value as a label: as many decimals as the labelled step needs, never "-0".
+std::string tickLabel(double value, double labelStep) {
+    int decimals = 0;
+    while (decimals < 6 &&
+           std::abs(labelStep * std::pow(10.0, decimals) - std::round(labelStep * std::pow(10.0, decimals))) > 1e-6)
+        ++decimals;
+    if (std::abs(value) < 1e-9 * labelStep) value = 0;
+    char text[48];
+    std::snprintf(text, sizeof text, "%.*f", decimals, value);
+    return text;
+}
+
+}  // namespace
+
+AxisTicks roundAxisTicks(double lo, double hi) {
+    AxisTicks t;
+    if (!std::isfinite(lo) || !std::isfinite(hi)) return t;
+    if (hi < lo) std::swap(lo, hi);
+    double span = hi - lo;
+    if (!(span > 1e-12 * std::max(1.0, std::max(std::abs(lo), std::abs(hi))))) {  // a point: a unit around it
+        const double half = std::max(0.5, 0.05 * std::abs(lo));
+        lo -= half, hi += half, span = hi - lo;
+    }
+    // The finest step with at most seven intervals once widened (labels that would touch are thinned
+    // after a render), and not finer than VTK's own.
+    int index = ladderIndexAtLeast(span / 8);
+    for (int guard = 0; guard < 12; ++guard, ++index) {
+        t.step = ladderStep(index);
+        t.lo = t.step * std::floor(lo / t.step + 1e-9);
+        t.hi = t.step * std::ceil(hi / t.step - 1e-9);
+        t.count = static_cast<int>(std::lround((t.hi - t.lo) / t.step)) + 1;
+        if (t.count <= 8 && vtkMajorStep(t.hi - t.lo) <= t.step * (1 + 1e-9)) break;
+    }
+    return t;
+}
 
 vtkStandardNewMacro(StudioCubeAxes);
 
-std::vector<QRectF> StudioCubeAxes::titleBoxes(vtkRenderer* renderer) { return boxes(renderer, true); }
-std::vector<QRectF> StudioCubeAxes::labelBoxes(vtkRenderer* renderer) { return boxes(renderer, false); }
+void StudioCubeAxes::setAxisData(int axis, double lo, double hi, double scale) {
+    if (axis < 0 || axis > 2) return;
+    ticks_[axis] = roundAxisTicks(lo, hi);
+    stride_[axis] = 1;
+    scale_[axis] = scale;
+    const AxisTicks& t = ticks_[axis];
+    double b[6];
+    GetBounds(b);
+    b[2 * axis] = t.lo * scale;
+    b[2 * axis + 1] = t.hi * scale;
+    SetBounds(b);
+    if (axis == 0) SetXAxisRange(t.lo, t.hi);
+    if (axis == 1) SetYAxisRange(t.lo, t.hi);
+    if (axis == 2) SetZAxisRange(t.lo, t.hi);
+    applyLabels(axis);
+}
 
-std::vector<QRectF> StudioCubeAxes::boxes(vtkRenderer* renderer, bool titles) {
+int StudioCubeAxes::labelledTicks(int axis, int stride) const {
+    const AxisTicks& t = ticks_[axis];
+    int n = 0;
+    for (int i = 0; i < t.count; ++i) {
+        const double multiple = (t.lo / t.step + i) / stride;
+        n += std::abs(multiple - std::round(multiple)) < 1e-6;
+    }
+    return n;
+}
+
+std::vector<std::string> StudioCubeAxes::labelTexts(int axis) const {
+    const AxisTicks& t = ticks_[axis];
+    std::vector<std::string> out;
+    for (int i = 0; i < t.count; ++i) {
+        const double multiple = (t.lo / t.step + i) / stride_[axis];
+        const bool labelled = std::abs(multiple - std::round(multiple)) < 1e-6;
+        out.push_back(labelled ? tickLabel(t.lo + i * t.step, t.step * stride_[axis]) : std::string());
+    }
+    return out;
+}
+
+void StudioCubeAxes::applyLabels(int axis) {
+    vtkNew<vtkStringArray> labels;
+    for (const std::string& text : labelTexts(axis)) labels->InsertNextValue(text);
+    SetAxisLabels(axis, labels);
+    // vtkCubeAxesActor rebuilds an axis' labels only when it sees the axis' range change: make it
+    // forget the range it last built them for.
+    AxisRange& last = axis == 0   ? this->*get(LastXRangeTag{})
+                      : axis == 1 ? this->*get(LastYRangeTag{})
+                                  : this->*get(LastZRangeTag{});
+    last[0] = last[1] = VTK_FLOAT_MAX;
+    Modified();
+}
+
+// Strides that keep the labelled values round: 2, then those whose labelled step is again 1, 2 or 5
+// times a power of ten (for a step of 5: 2, 4, 10, 20, ...).
+std::vector<int> StudioCubeAxes::strideChoices(int axis) const {
+    std::vector<int> out{1};
+    for (int k = 2; k <= ticks_[axis].count; ++k)
+        if (k == 2 || onLadder(k * ticks_[axis].step)) out.push_back(k);
+    return out;
+}
+
+vtkAxisActor* StudioCubeAxes::drawnAxis(int axis) {
+    vtkAxisActor* const* all = axis == 0 ? XAxes : axis == 1 ? YAxes : ZAxes;
+    const int* shown = axis == 0   ? this->*get(RenderAxesXTag{})
+                       : axis == 1 ? this->*get(RenderAxesYTag{})
+                                   : this->*get(RenderAxesZTag{});
+    const int count = axis == 0   ? this->*get(NumberOfAxesXTag{})
+                      : axis == 1 ? this->*get(NumberOfAxesYTag{})
+                                  : this->*get(NumberOfAxesZTag{});
+    const vtkTypeBool visible = axis == 0 ? XAxisVisibility : axis == 1 ? YAxisVisibility : ZAxisVisibility;
+    // [0] is the axis with the labels and the title; further ones (the furthest, for the grid lines)
+    // draw no text.
+    if (!visible || count <= 0) return nullptr;
+    const int index = shown[0];
+    if (index < 0 || index >= static_cast<int>(NUMBER_OF_ALIGNED_AXIS)) return nullptr;
+    vtkAxisActor* a = all[index];
+    return a && a->GetVisibility() ? a : nullptr;
+}
+
+bool StudioCubeAxes::adaptLabelDensity(vtkRenderer* renderer) {
+    constexpr double kGapPx = 6;  // about half a digit: closer labels read as one number
+    bool changed = false;
+    for (int axis = 0; axis < 3; ++axis) {
+        vtkAxisActor* drawn = drawnAxis(axis);
+        if (!drawn || !drawn->GetLabelVisibility()) continue;
+        const std::vector<QRectF> boxes = labelBoxes(renderer, axis);
+        if (boxes.size() < 2) continue;
+        bool crowded = false;
+        double widest = 0, tallest = 0;
+        for (std::size_t i = 0; i < boxes.size(); ++i) {
+            widest = std::max(widest, boxes[i].width());
+            tallest = std::max(tallest, boxes[i].height());
+            if (i > 0 && boxes[i - 1].adjusted(-kGapPx, -kGapPx, kGapPx, kGapPx).intersects(boxes[i])) crowded = true;
+        }
+        const std::vector<int> choices = strideChoices(axis);
+        const auto at = std::find(choices.begin(), choices.end(), stride_[axis]);
+        if (crowded) {
+            for (auto next = at + 1; next < choices.end(); ++next)
+                if (labelledTicks(axis, *next) >= 2) {
+                    stride_[axis] = *next;
+                    changed = true;
+                    applyLabels(axis);
+                    break;
+                }
+        } else if (at != choices.begin()) {
+            // Room for the next finer stride? Its labels would be closer by the ratio of the strides;
+            // they need their extent along the axis' screen direction, with room to spare.
+            const int finer = *(at - 1);
+            const QPointF along = boxes.back().center() - boxes.front().center();
+            const double length = std::hypot(along.x(), along.y());
+            if (length <= 0) continue;
+            const double spacing = length / (boxes.size() - 1) * finer / stride_[axis];
+            const double need = 1.3 * (widest * std::abs(along.x()) + tallest * std::abs(along.y())) / length + kGapPx;
+            if (spacing >= 1.5 * need) {
+                stride_[axis] = finer;
+                changed = true;
+                applyLabels(axis);
+            }
+        }
+    }
+    return changed;
+}
+
+std::vector<QRectF> StudioCubeAxes::titleBoxes(vtkRenderer* renderer) { return boxes(renderer, Texts::Titles, -1); }
+std::vector<QRectF> StudioCubeAxes::labelBoxes(vtkRenderer* renderer) { return boxes(renderer, Texts::Labels, -1); }
+std::vector<QRectF> StudioCubeAxes::labelBoxes(vtkRenderer* renderer, int axis) {
+    return boxes(renderer, Texts::Labels, axis);
+}
+
+std::vector<QRectF> StudioCubeAxes::boxes(vtkRenderer* renderer, Texts texts, int onlyAxis) {
     std::vector<QRectF> out;
     // A follower's text (its mapper's points) placed by the matrix of its last render, projected.
     auto project = [&](vtkActor* follower) {
@@ -308,28 +510,14 @@ std::vector<QRectF> StudioCubeAxes::boxes(vtkRenderer* renderer, bool titles) {
     };
     // The axes VTK drew in its last render (chosen by the fly mode): their indices are private to
     // vtkCubeAxesActor, read through the members' pointers taken in the explicit instantiations above.
-    const struct {
-        vtkAxisActor* const* axes;
-        const int* shown;
-        int count;
-        vtkTypeBool visible;
-    } sets[3] = {{XAxes, this->*get(RenderAxesXTag{}), this->*get(NumberOfAxesXTag{}), XAxisVisibility},
-                 {YAxes, this->*get(RenderAxesYTag{}), this->*get(NumberOfAxesYTag{}), YAxisVisibility},
-                 {ZAxes, this->*get(RenderAxesZTag{}), this->*get(NumberOfAxesZTag{}), ZAxisVisibility}};
-    for (const auto& set : sets) {
-        if (!set.visible) continue;
-        // [0] is the axis with the labels and the title; further ones (the furthest, for the grid
-        // lines) draw no text.
-        if (set.count > 0) {
-            const int index = set.shown[0];
-            if (index < 0 || index >= static_cast<int>(NUMBER_OF_ALIGNED_AXIS)) continue;
-            vtkAxisActor* axis = set.axes[index];
-            if (!axis || !axis->GetVisibility()) continue;
-            if (titles) {
-                if (axis->GetTitleVisibility() && axis->GetTitle() && *axis->GetTitle()) project(axis->GetTitleActor());
-            } else if (axis->GetLabelVisibility()) {
-                for (int k = 0; k < axis->GetNumberOfLabelsBuilt(); ++k) project(axis->GetLabelActors()[k]);
-            }
+    for (int axis = 0; axis < 3; ++axis) {
+        if (onlyAxis >= 0 && axis != onlyAxis) continue;
+        vtkAxisActor* drawn = drawnAxis(axis);
+        if (!drawn) continue;
+        if (texts == Texts::Titles) {
+            if (drawn->GetTitleVisibility() && drawn->GetTitle() && *drawn->GetTitle()) project(drawn->GetTitleActor());
+        } else if (drawn->GetLabelVisibility()) {
+            for (int k = 0; k < drawn->GetNumberOfLabelsBuilt(); ++k) project(drawn->GetLabelActors()[k]);
         }
     }
     return out;

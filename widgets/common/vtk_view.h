@@ -7,6 +7,7 @@
 #include <vtkSmartPointer.h>
 #include <QOpenGLWidget>
 #include <QRectF>
+#include <string>
 #include <vector>
 
 class vtkGenericOpenGLRenderWindow;
@@ -15,6 +16,7 @@ class vtkRenderer;
 class vtkObject;
 class vtkCamera;
 class vtkCommand;
+class vtkAxisActor;
 
 namespace mavrisk::widgets {
 
@@ -63,20 +65,62 @@ private:
     bool initialized_ = false;
 };
 
-// vtkCubeAxesActor that tells where it drew its texts: display-pixel boxes (origin bottom-left) of
-// the axis titles and tick labels of the axes drawn in the last render of `renderer`.
+// The ticks of one cube axis at round values. VTK's vtkCubeAxesActor chooses 4 to 10 ticks from the
+// range alone, whatever the axis' length on screen, and on a short or foreshortened axis their labels
+// ran together ("20253035"). The studio widens the axis to whole steps and hands VTK the labels.
+struct AxisTicks {
+    double lo = 0, hi = 1;  // the axis' range: the data's, widened to whole steps
+    double step = 1;        // between ticks (1, 2 or 5 times a power of ten)
+    int count = 2;          // ticks, both ends included
+};
+
+// Ticks for data spanning [lo, hi]: the finest 1-2-5 step with at most seven intervals once widened
+// to whole steps, and never finer than the step vtkCubeAxesActor would take for the widened range
+// (it spaces custom labels evenly over the range only when it would have drawn more ticks than
+// there are labels).
+AxisTicks roundAxisTicks(double lo, double hi);
+
+// vtkCubeAxesActor with round tick labels, as many as fit, that tells where it drew its texts:
+// display-pixel boxes (origin bottom-left) of the axis titles and tick labels of the axes drawn in
+// the last render of `renderer`.
 class StudioCubeAxes : public vtkCubeAxesActor {
 public:
     static StudioCubeAxes* New();
-    vtkTypeMacro(StudioCubeAxes, vtkCubeAxesActor) std::vector<QRectF> titleBoxes(vtkRenderer* renderer);
+    vtkTypeMacro(StudioCubeAxes, vtkCubeAxesActor)
+
+        // The data range of axis `axis` (0 x, 1 y, 2 z) and its display scale (world = data * scale): sets
+        // the axis' range (widened to whole steps), its part of the bounds and labels on every tick.
+        void setAxisData(int axis, double lo, double hi, double scale = 1.0);
+    const AxisTicks& ticks(int axis) const { return ticks_[axis]; }
+    // Labels are drawn at the ticks whose values are multiples of labelStride * step.
+    int labelStride(int axis) const { return stride_[axis]; }
+    // After a render: labels fewer ticks of an axis whose drawn labels touch, more where a finer
+    // choice fits with room to spare (so it never flips back and forth). True when labels changed:
+    // render again to see them.
+    bool adaptLabelDensity(vtkRenderer* renderer);
+
+    std::vector<QRectF> titleBoxes(vtkRenderer* renderer);
     std::vector<QRectF> labelBoxes(vtkRenderer* renderer);
+    std::vector<QRectF> labelBoxes(vtkRenderer* renderer, int axis);  // one axis' drawn labels, in order
+    std::vector<std::string> labelTexts(int axis) const;              // the labels VTK draws ("" = none)
+    // The one of the axis' four parallel edges that carries its labels and title in the last render
+    // (null: the axis is hidden).
+    vtkAxisActor* drawnAxis(int axis);
 
 private:
-    std::vector<QRectF> boxes(vtkRenderer* renderer, bool titles);
+    enum class Texts { Titles, Labels };
+    std::vector<QRectF> boxes(vtkRenderer* renderer, Texts texts, int onlyAxis);
+    void applyLabels(int axis);
+    int labelledTicks(int axis, int stride) const;
+    std::vector<int> strideChoices(int axis) const;
+
+    AxisTicks ticks_[3];
+    int stride_[3] = {1, 1, 1};
+    double scale_[3] = {1, 1, 1};
 };
 
-// The studio's 3D axes: outer-edge flying, light grid lines, readable fonts; callers set titles and
-// label formats.
+// The studio's 3D axes: outer-edge flying, light grid lines, readable fonts; callers set the titles
+// and each axis' data (setAxisData).
 vtkSmartPointer<StudioCubeAxes> makeStudioCubeAxes(vtkCamera* camera);
 
 }  // namespace mavrisk::widgets

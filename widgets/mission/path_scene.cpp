@@ -156,14 +156,12 @@ QColor PathScene::plannerColour(int index) {
 
 PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
     axes_ = makeStudioCubeAxes(renderer_->GetActiveCamera());
-    axes_->SetXLabelFormat("%.0f");
-    axes_->SetYLabelFormat("%.0f");
-    axes_->SetZLabelFormat("%.0f");
     axes_->SetXTitle("x [m]");
     axes_->SetYTitle("y [m]");
     axes_->SetZTitle("z [m]");
     axes_->SetLabelScaling(false, 0, 0, 0);
-    // Smaller tick labels than the set view's: the path's box is narrow on screen and 0 ... 50 ran together.
+    // Smaller tick labels than the set view's: the path's box is narrow on screen (and labels that
+    // would still touch are thinned after each render, adaptAxisLabels).
     axes_->SetScreenSize(8);
     renderer_->AddActor(axes_);
 
@@ -338,13 +336,9 @@ void PathScene::rebuild(const PathSceneInput& input) {
         hi = Eigen::Vector3d::Ones();
     }
     const double extent = std::max(1.0, (hi - lo).maxCoeff());
-    const Eigen::Vector3d pad = Eigen::Vector3d::Constant(0.04 * extent);
-    lo -= pad;
-    hi += pad;
-    for (int k = 0; k < 3; ++k) {
-        bounds_[2 * k] = lo[k];
-        bounds_[2 * k + 1] = hi[k];
-    }
+    // The box: the paths' extent widened to whole tick steps (round labels at its ends).
+    for (int k = 0; k < 3; ++k) axes_->setAxisData(k, lo[k], hi[k]);
+    axes_->GetBounds(bounds_);
     vehicleScale_ = input.vehicleScale;
     if (!(vehicleScale_ > 0)) {
         double span = 0;
@@ -504,11 +498,6 @@ void PathScene::rebuild(const PathSceneInput& input) {
             add(label, props_);
         }
     }
-
-    axes_->SetBounds(bounds_);
-    axes_->SetXAxisRange(lo.x(), hi.x());
-    axes_->SetYAxisRange(lo.y(), hi.y());
-    axes_->SetZAxisRange(lo.z(), hi.z());
 
     QString title;
     if (!design) {
@@ -713,6 +702,8 @@ void PathScene::buildLegend(const PathSceneInput& input) {
     }
     legendEntries_ = std::move(entries);
 }
+
+bool PathScene::adaptAxisLabels() { return axes_->adaptLabelDensity(renderer_); }
 
 void PathScene::layoutOverlay() {
     vtkRenderWindow* window = renderer_->GetRenderWindow();

@@ -30,6 +30,10 @@ class vtkScalarBarActor;
 class vtkTextActor;
 
 namespace mavrisk::widgets {
+class StudioCubeAxes;
+}
+
+namespace mavrisk::widgets {
 
 class SceneBand;
 
@@ -95,6 +99,10 @@ public:
     QRect titleBand() const;   // the title's viewport
     QRect sceneViewport() const;
     QRect colourBarBox() const;  // bar, labels and title (empty when hidden)
+    // After a render: thins or thickens the cube axes' tick labels to what fits (true: they changed,
+    // render again to draw them).
+    bool adaptAxisLabels();
+    StudioCubeAxes* axes() const { return axes_.Get(); }
     // A point of the scene projected to display coordinates (x, y up).
     Eigen::Vector2d toDisplay(const Eigen::Vector3d& p) const;
 
@@ -115,7 +123,7 @@ private:
 
     vtkRenderer* renderer_;
     std::vector<vtkSmartPointer<vtkProp>> props_, vehicleProps_;
-    vtkSmartPointer<vtkCubeAxesActor> axes_;
+    vtkSmartPointer<StudioCubeAxes> axes_;
     std::unique_ptr<SceneBand> band_;  // the title's viewport, above the scene's
     vtkSmartPointer<vtkCommand> layoutCommand_;
     unsigned long layoutTag_ = 0;

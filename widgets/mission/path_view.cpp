@@ -88,6 +88,7 @@ QImage renderPathPicture(const Project& project, const PathPictureOptions& optio
         scene.rebuild(input);
         scene.resetCamera();
         window->Render();
+        for (int i = 0; i < 8 && scene.adaptAxisLabels(); ++i) window->Render();  // tick labels that fit
 
         vtkNew<vtkWindowToImageFilter> grab;
         grab->SetInput(window);
@@ -162,6 +163,10 @@ PathView::PathView(Document* document, QWidget* parent) : QWidget(parent), docum
 
     setBackground(view_->renderer());
     scene_ = std::make_unique<PathScene>(view_->renderer());
+    connect(view_, &VtkView::rendered, this, [this] {
+        labelsPending_ = scene_->adaptAxisLabels();
+        if (labelsPending_) view_->update();
+    });
 
     connect(reset, &QPushButton::clicked, this, &PathView::resetCamera);
     connect(marginBox_, &QCheckBox::toggled, this, &PathView::rebuild);
@@ -256,7 +261,11 @@ void PathView::resetCamera() {
     view_->update();
 }
 
-QImage PathView::grabImage() { return view_->renderToImage(); }
+QImage PathView::grabImage() {
+    QImage image = view_->renderToImage();
+    for (int i = 0; i < 8 && labelsPending_; ++i) image = view_->renderToImage();
+    return image;
+}
 
 int PathView::pathPointCount(const QString& planner) const { return scene_->pathPointCount(planner); }
 std::optional<Eigen::Vector3d> PathView::vehiclePosition() const { return scene_->vehiclePosition(); }

@@ -78,6 +78,7 @@ private:
     QLabel* status_;
     bool syncing_ = false;
     bool cameraInitialised_ = false;
+    bool labelsPending_ = false;  // the last render changed the tick labels: not drawn yet
 };
 
 }  // namespace mavrisk::widgets
