@@ -183,8 +183,9 @@ private slots:
     }
 
     // The body axes' labels ("x forward", "y left") never cover a rotor's number or its tag ("N", "P",
-    // "failed"), nor a rotor's disc, and stay in view: every bundled project, healthy and with each
-    // rotor failed in turn (the hexacopter's "x forward" sat on the front rotor's "failed").
+    // "failed"), a rotor's disc or an arm, and stay in view: every bundled project, healthy and with
+    // each rotor failed in turn (the hexacopter's "x forward" sat on the front rotor's "failed", then
+    // across M3's arm).
     void axisLabelsClearOfRotorLabels() {
         const QStringList files = QDir(sourceTreeFile("/projects")).entryList({"*.json"});
         QVERIFY(files.size() >= 7);
@@ -219,6 +220,10 @@ private slots:
                     for (const QRectF& disc : view.rotorDiscs())
                         QVERIFY2(!labels[i].rect.intersects(disc),
                                  qPrintable(QStringLiteral("%1: '%2' on a rotor").arg(where, labels[i].text)));
+                    for (const QLineF& arm : view.arms())  // points every 0.25 px along its centre line
+                        for (int k = 0, steps = int(arm.length() * 4) + 1; k <= steps; ++k)
+                            QVERIFY2(!labels[i].rect.contains(arm.pointAt(double(k) / steps)),
+                                     qPrintable(QStringLiteral("%1: '%2' on an arm").arg(where, labels[i].text)));
                     const QRect shown = view.mapFromScene(labels[i].rect).boundingRect();
                     QVERIFY2(view.viewport()->rect().contains(shown),
                              qPrintable(QStringLiteral("%1: '%2' out of view").arg(where, labels[i].text)));

@@ -1,7 +1,8 @@
 #pragma once
 // Checks of a 3D view's cube-axes tick labels after a render (issue 15: "20253035"): for every axis,
 // at least two labels, at round values (multiples of the labelled step), drawn by VTK at the ticks the
-// studio chose, and no two labels of one axis touching. Empty result: all fine; else what is wrong.
+// studio chose, and no two labels touching (of one axis, or of two at a corner of the box). Empty result: all fine;
+// else what is wrong.
 #include <vtkAxisActor.h>
 #include <vtkRenderer.h>
 #include <QImage>
@@ -52,6 +53,12 @@ inline QString tickLabelProblems(StudioCubeAxes* axes, vtkRenderer* renderer) {
             if (boxes[i - 1].adjusted(-2, -2, 2, 2).intersects(boxes[i]))
                 return QStringLiteral("axis %1: labels %2 and %3 touch").arg(k).arg(i - 1).arg(i);
     }
+    for (int a = 0; a < 3; ++a)  // at the box's corners, labels of two axes read as one number
+        for (int b = a + 1; b < 3; ++b)
+            for (const QRectF& p : axes->labelBoxes(renderer, a))
+                for (const QRectF& q : axes->labelBoxes(renderer, b))
+                    if (p.adjusted(-2, -2, 2, 2).intersects(q))
+                        return QStringLiteral("a label of axis %1 touches one of axis %2").arg(a).arg(b);
     return {};
 }
 

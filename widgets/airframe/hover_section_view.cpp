@@ -76,7 +76,7 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
         QStringList lines;
         lines << (marginal ? tr("%1 marginal: hover is on the set's boundary (margin %2). Weak direction(s):")
                                  .arg(faultCaseName(h.fault, document_->airframe()))
-                                 .arg(h.margin, 0, 'g', 2)
+                                 .arg(std::abs(h.margin) < 1e-9 ? 0.0 : h.margin, 0, 'g', 2)  // 7.3e-17: 0
                            : tr("%1 %2, margin %3. Least authority (nearest facet):")
                                  .arg(faultCaseName(h.fault, document_->airframe()),
                                       QString::fromLatin1(hoverClassName(h.hoverClass)))

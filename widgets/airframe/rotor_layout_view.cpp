@@ -78,7 +78,7 @@ void RotorLayoutView::rebuild() {
 
     // Body and arms first so rotors paint over them.
     QPen armPen(QColor(90, 90, 90), r * 0.12, Qt::SolidLine, Qt::RoundCap);
-    for (const Rotor& rotor : a.rotors) scene_.addLine(QLineF(QPointF(0, 0), sceneFromBody(rotor.position_m)), armPen);
+    for (const QLineF& arm : arms()) scene_.addLine(arm, armPen);
     scene_.addEllipse(-r * 0.5, -r * 0.5, r, r, QPen(QColor(60, 60, 60), r * 0.05), QBrush(QColor(200, 200, 200)));
 
     QFont font = QApplication::font();
@@ -168,9 +168,9 @@ void RotorLayoutView::rebuild() {
 
     // Body axes: x forward (up), y left (left), from the hub inside the innermost rotor ring, each
     // arrow stopping short of the rotors' discs and texts and its label at the first place beside it
-    // (at the tip, then further back; right/left or above/below) that overlaps nothing (the
-    // hexacopter's "x forward" sat on the front rotor's "failed"). Where the ring leaves no such room
-    // (a small quadrotor's tags nearly touch the hub), the pair goes to a free corner of the view.
+    // (at the tip, beyond it, then further back; right/left or above/below) that overlaps nothing, not
+    // even an arm (the hexacopter's "x forward" sat on the front rotor's "failed", then on M3's arm). Where the ring
+    // leaves no such room (a small quadrotor's tags nearly touch the hub), the pair goes to a free corner of the view.
     double innermost = 1e9;
     for (const Rotor& rotor : a.rotors) innermost = std::min(innermost, rotor.position_m.head<2>().norm());
     if (a.rotors.empty()) innermost = 0.2;
@@ -200,6 +200,32 @@ void RotorLayoutView::rebuild() {
                 area += std::max(1e-9, i.width() * i.height());
             }
         if (!shown.contains(box)) area += 1e9;  // out of view
+        return area;
+    };
+    // How much of the arms (drawn r * 0.12 wide) runs through a box: the clipped length of each arm's
+    // centre line in the box widened by half the pen (Liang-Barsky), times the pen's width.
+    const std::vector<QLineF> armLines = arms();
+    auto armsIn = [&](const QRectF& box) {
+        const QRectF b = box.adjusted(-r * 0.06, -r * 0.06, r * 0.06, r * 0.06);
+        double area = 0;
+        for (const QLineF& arm : armLines) {
+            const QPointF d = arm.p2() - arm.p1();
+            double t0 = 0, t1 = 1;
+            const double p[4] = {-d.x(), d.x(), -d.y(), d.y()};
+            const double q[4] = {arm.p1().x() - b.left(), b.right() - arm.p1().x(), arm.p1().y() - b.top(),
+                                 b.bottom() - arm.p1().y()};
+            bool outside = false;
+            for (int k = 0; k < 4 && !outside; ++k) {
+                if (p[k] == 0) {
+                    outside = q[k] < 0;
+                } else if (p[k] < 0) {
+                    t0 = std::max(t0, q[k] / p[k]);
+                } else {
+                    t1 = std::min(t1, q[k] / p[k]);
+                }
+            }
+            if (!outside && t1 > t0) area += (t1 - t0) * std::hypot(d.x(), d.y()) * r * 0.12;
+        }
         return area;
     };
     auto layoutAt = [&](QPointF origin, double start, double defaultLength, double minLength) {
@@ -234,12 +260,19 @@ void RotorLayoutView::rebuild() {
                     candidates.push_back({x, at.y() - r * 0.25 - size.height()});
                     candidates.push_back({x, at.y() + r * 0.25});
                 }
+                if (f == 1.0) {  // beyond the tip, centred on the shaft (between two arms, they part there)
+                    const QPointF beyond = at + d * (h * 0.6 + r * 0.12);
+                    candidates.push_back(vertical ? QPointF(beyond.x() - size.width() / 2,
+                                                            d.y() < 0 ? beyond.y() - size.height() : beyond.y())
+                                                  : QPointF(d.x() < 0 ? beyond.x() - size.width() : beyond.x(),
+                                                            beyond.y() - size.height() / 2));
+                }
             }
             double best = -1;
             for (const QPointF& c : candidates) {
                 const QRectF onHub = QRectF(c, size).intersected(hub);
-                const double area =
-                    overlapOf(QRectF(c, size), taken) + (onHub.isEmpty() ? 0.0 : onHub.width() * onHub.height());
+                const double area = overlapOf(QRectF(c, size), taken) +
+                                    (onHub.isEmpty() ? 0.0 : onHub.width() * onHub.height()) + armsIn(QRectF(c, size));
                 if (best < 0 || area < best) {
                     best = area;
                     axis.label = QRectF(c, size);
@@ -363,6 +396,13 @@ std::vector<RotorLayoutView::PaintedLabel> RotorLayoutView::paintedLabels() cons
         const auto* text = static_cast<const QGraphicsSimpleTextItem*>(item);
         out.push_back({text->text(), text->sceneBoundingRect(), rotor.toInt()});
     }
+    return out;
+}
+
+std::vector<QLineF> RotorLayoutView::arms() const {
+    std::vector<QLineF> out;
+    for (const Rotor& rotor : document_->airframe().rotors)
+        out.emplace_back(QPointF(0, 0), sceneFromBody(rotor.position_m));
     return out;
 }
 

@@ -6,6 +6,7 @@
 // failed (grey, crossed).
 #include <Eigen/Core>
 #include <QGraphicsView>
+#include <QLineF>
 #include <vector>
 
 namespace mavrisk::widgets {
@@ -41,6 +42,7 @@ public:
     };
     std::vector<PaintedLabel> paintedLabels() const;
     std::vector<QRectF> rotorDiscs() const;  // scene boxes of the rotors' discs
+    std::vector<QLineF> arms() const;        // scene lines from the hub to each rotor's centre
 
 signals:
     void selectedRotorChanged(int rotor);  // -1: none

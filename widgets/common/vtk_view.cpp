@@ -360,6 +360,7 @@ void StudioCubeAxes::setAxisData(int axis, double lo, double hi, double scale) {
     if (axis < 0 || axis > 2) return;
     ticks_[axis] = roundAxisTicks(lo, hi);
     stride_[axis] = 1;
+    thinnedAtCorner_[axis] = false;
     scale_[axis] = scale;
     const AxisTicks& t = ticks_[axis];
     double b[6];
@@ -436,22 +437,49 @@ vtkAxisActor* StudioCubeAxes::drawnAxis(int axis) {
 
 bool StudioCubeAxes::adaptLabelDensity(vtkRenderer* renderer) {
     constexpr double kGapPx = 6;  // about half a digit: closer labels read as one number
-    bool changed = false;
+    auto touch = [](const QRectF& a, const QRectF& b) {
+        return a.adjusted(-kGapPx, -kGapPx, kGapPx, kGapPx).intersects(b);
+    };
+    std::vector<QRectF> boxes[3];
+    bool crowded[3] = {false, false, false};
     for (int axis = 0; axis < 3; ++axis) {
         vtkAxisActor* drawn = drawnAxis(axis);
         if (!drawn || !drawn->GetLabelVisibility()) continue;
-        const std::vector<QRectF> boxes = labelBoxes(renderer, axis);
-        if (boxes.size() < 2) continue;
-        bool crowded = false;
+        boxes[axis] = labelBoxes(renderer, axis);
+        for (std::size_t i = 1; i < boxes[axis].size(); ++i) crowded[axis] |= touch(boxes[axis][i - 1], boxes[axis][i]);
+    }
+    auto canThin = [&](int axis) {
+        const std::vector<int> choices = strideChoices(axis);
+        const auto at = std::find(choices.begin(), choices.end(), stride_[axis]);
+        for (auto next = at + 1; next < choices.end(); ++next)
+            if (labelledTicks(axis, *next) >= 2) return true;
+        return false;
+    };
+    // Two axes meet at a corner of the box: "-3" beside "0" read as "-30". Thin the axis with more
+    // labels there (or the other, if it cannot), and do not thicken it again for this data.
+    for (int a = 0; a < 3; ++a)
+        for (int b = a + 1; b < 3; ++b) {
+            bool meet = false;
+            for (const QRectF& p : boxes[a])
+                for (const QRectF& q : boxes[b]) meet |= touch(p, q);
+            if (!meet) continue;
+            int thin = boxes[a].size() >= boxes[b].size() ? a : b;
+            if (!canThin(thin)) thin = thin == a ? b : a;
+            if (!canThin(thin)) continue;
+            crowded[thin] = true;
+            thinnedAtCorner_[thin] = true;
+        }
+    bool changed = false;
+    for (int axis = 0; axis < 3; ++axis) {
+        if (boxes[axis].size() < 2) continue;
         double widest = 0, tallest = 0;
-        for (std::size_t i = 0; i < boxes.size(); ++i) {
-            widest = std::max(widest, boxes[i].width());
-            tallest = std::max(tallest, boxes[i].height());
-            if (i > 0 && boxes[i - 1].adjusted(-kGapPx, -kGapPx, kGapPx, kGapPx).intersects(boxes[i])) crowded = true;
+        for (const QRectF& box : boxes[axis]) {
+            widest = std::max(widest, box.width());
+            tallest = std::max(tallest, box.height());
         }
         const std::vector<int> choices = strideChoices(axis);
         const auto at = std::find(choices.begin(), choices.end(), stride_[axis]);
-        if (crowded) {
+        if (crowded[axis]) {
             for (auto next = at + 1; next < choices.end(); ++next)
                 if (labelledTicks(axis, *next) >= 2) {
                     stride_[axis] = *next;
@@ -459,14 +487,14 @@ bool StudioCubeAxes::adaptLabelDensity(vtkRenderer* renderer) {
                     applyLabels(axis);
                     break;
                 }
-        } else if (at != choices.begin()) {
+        } else if (at != choices.begin() && !thinnedAtCorner_[axis]) {
             // Room for the next finer stride? Its labels would be closer by the ratio of the strides;
             // they need their extent along the axis' screen direction, with room to spare.
             const int finer = *(at - 1);
-            const QPointF along = boxes.back().center() - boxes.front().center();
+            const QPointF along = boxes[axis].back().center() - boxes[axis].front().center();
             const double length = std::hypot(along.x(), along.y());
             if (length <= 0) continue;
-            const double spacing = length / (boxes.size() - 1) * finer / stride_[axis];
+            const double spacing = length / (boxes[axis].size() - 1) * finer / stride_[axis];
             const double need = 1.3 * (widest * std::abs(along.x()) + tallest * std::abs(along.y())) / length + kGapPx;
             if (spacing >= 1.5 * need) {
                 stride_[axis] = finer;

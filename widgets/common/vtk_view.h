@@ -94,9 +94,9 @@ public:
     const AxisTicks& ticks(int axis) const { return ticks_[axis]; }
     // Labels are drawn at the ticks whose values are multiples of labelStride * step.
     int labelStride(int axis) const { return stride_[axis]; }
-    // After a render: labels fewer ticks of an axis whose drawn labels touch, more where a finer
-    // choice fits with room to spare (so it never flips back and forth). True when labels changed:
-    // render again to see them.
+    // After a render: labels fewer ticks of an axis whose drawn labels touch (each other, or another
+    // axis' at a corner), more where a finer choice fits with room to spare (so it never flips back
+    // and forth). True when labels changed: render again to see them.
     bool adaptLabelDensity(vtkRenderer* renderer);
 
     std::vector<QRectF> titleBoxes(vtkRenderer* renderer);
@@ -116,6 +116,7 @@ private:
 
     AxisTicks ticks_[3];
     int stride_[3] = {1, 1, 1};
+    bool thinnedAtCorner_[3] = {false, false, false};  // thinned where it met another axis' labels
     double scale_[3] = {1, 1, 1};
 };
 
