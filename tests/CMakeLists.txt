@@ -16,6 +16,19 @@ set_target_properties(Qt6::Test PROPERTIES INTERFACE_COMPILE_DEFINITIONS "${qt_t
 function(mavrisk_add_test name)
   cmake_parse_arguments(T "GL" "COST" "SOURCES;LIBS;LABELS;ARGS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  # The test class's moc (the source ends with #include "NAME.moc"), run on the source alone. AUTOMOC
+  # would first ask the compiler for its predefined macros and hand moc every include path, which it
+  # then reads: about 2.8 s a test and tree on the 2-core machine, where moc on the file alone takes
+  # 0.04 s and writes the same file (a test class needs nothing from the headers).
+  set_target_properties(${name} PROPERTIES AUTOMOC OFF)
+  foreach(source IN LISTS T_SOURCES)
+    get_filename_component(base "${source}" NAME_WE)
+    set(moc "${CMAKE_CURRENT_BINARY_DIR}/${name}_moc/${base}.moc")
+    add_custom_command(OUTPUT "${moc}" COMMAND Qt6::moc "${CMAKE_CURRENT_SOURCE_DIR}/${source}" -o "${moc}"
+                       DEPENDS "${source}" Qt6::moc COMMENT "moc ${source}" VERBATIM)
+    target_sources(${name} PRIVATE "${moc}")
+  endforeach()
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/${name}_moc")
   target_link_libraries(${name} PRIVATE Qt6::Test ${T_LIBS} mavrisk_options)
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")
   # The test drivers are compiled the same in every tree (tests/test_paths.h), so the sanitizer

@@ -1,6 +1,6 @@
 # Widget tests: non-GL ones on the offscreen platform, GL ones (VTK views, main window) under X.
 mavrisk_add_test(widgets_document SOURCES test_document.cpp LIBS mavrisk_widgets)
-mavrisk_add_test(widgets_background_job SOURCES test_background_job.cpp LIBS mavrisk_widgets)
+mavrisk_add_test(widgets_background_job SOURCES test_background_job.cpp LIBS mavrisk_jobs)
 mavrisk_add_test(widgets_rotor_editor SOURCES test_rotor_editor.cpp LIBS mavrisk_widgets)
 mavrisk_add_test(widgets_fault_matrix SOURCES test_fault_matrix.cpp LIBS mavrisk_widgets)
 mavrisk_add_test(widgets_set_views SOURCES test_set_views.cpp LIBS mavrisk_widgets GL)
