@@ -212,7 +212,7 @@ private slots:
         view.marginCheckBox()->setChecked(true);
         QVERIFY(view.scene().marginColoured());
         // The colour bar names the wrench model the margins are on (this design's: the paper's linearised one).
-        QVERIFY2(view.scene().colourBarTitle().startsWith(QStringLiteral("margin, linearised\nwrench [N, N m]\n")),
+        QVERIFY2(view.scene().colourBarTitle().startsWith(QStringLiteral("margin,\nlinearised\nwrench [N, N m]\n")),
                  qPrintable(view.scene().colourBarTitle()));
         const auto& margins = view.scene().margins();
         QCOMPARE(margins.size(), rsp->plan.samples.size());
@@ -229,7 +229,7 @@ private slots:
         QVERIFY(savePicture(coloured, "pv-path-view-margin.png"));
         QVERIFY(redPixels(coloured) > 30);
         // RIP leaves M3's set: the bar says where the margin is fatal.
-        QCOMPARE(view.scene().colourBarTitle(), QStringLiteral("margin, linearised\nwrench [N, N m]\n< 0: fatal"));
+        QCOMPARE(view.scene().colourBarTitle(), QStringLiteral("margin,\nlinearised\nwrench [N, N m]\n< 0: fatal"));
     }
 
     // Issue 14: colouring a plan made on the exact wrench model, the colour bar says so and the margins are the
@@ -261,7 +261,7 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&view));
         view.marginCheckBox()->setChecked(true);
         QVERIFY(view.scene().marginColoured());
-        QVERIFY2(view.scene().colourBarTitle().startsWith(QStringLiteral("margin, exact\nwrench [N, N m]\n")),
+        QVERIFY2(view.scene().colourBarTitle().startsWith(QStringLiteral("margin,\nexact\nwrench [N, N m]\n")),
                  qPrintable(view.scene().colourBarTitle()));
         const auto& margins = view.scene().margins();
         QCOMPARE(margins.size(), rip->plan.samples.size());
@@ -308,6 +308,8 @@ private slots:
             QVERIFY(savePicture(image, QStringLiteral("pv-overlay-%1x%2.png").arg(size.width()).arg(size.height())));
             const QString tickProblems = tickLabelProblems(view.scene().axes(), view.vtkView()->renderer());
             QVERIFY2(tickProblems.isEmpty(), qPrintable(tickProblems));
+            for (const QRectF& t : view.scene().axes()->titleBoxes(view.vtkView()->renderer()))
+                QVERIFY2(QRectF(view.scene().sceneViewport()).contains(t), "an axis title outside the scene");
             const PathScene& scene = view.scene();
             const QRect vp = scene.sceneViewport(), band = scene.titleBand(), title = scene.titleBox(),
                         legend = scene.legendBox(), bar = scene.colourBarBox();
@@ -480,8 +482,19 @@ private slots:
         view.resize(700, 500);
         view.show();
         QVERIFY(QTest::qWaitForWindowExposed(&view));
-        QVERIFY(savePicture(view.grab(), "pv-path-empty.png"));
+        QVERIFY(savePicture(view.grabImage(), "pv-path-empty.png"));
+        for (const QRectF& t : view.scene().axes()->titleBoxes(view.vtkView()->renderer()))  // "x [m]" was cut
+            QVERIFY2(QRectF(view.scene().sceneViewport()).contains(t),
+                     qPrintable(QStringLiteral("axis title at (%1, %2) %3 x %4 outside the scene")
+                                    .arg(t.x())
+                                    .arg(t.y())
+                                    .arg(t.width())
+                                    .arg(t.height())));
         QCOMPARE(view.pathPointCount("RIP"), -1);
+        // The hint is in the title's band, above the scene (drawn in it, it ran over the waypoints).
+        QVERIFY(view.scene().title().contains("no planner comparison yet"));
+        QVERIFY(view.scene().titleBand().contains(view.scene().titleBox()));
+        QVERIFY(!view.scene().titleBand().intersects(view.scene().sceneViewport()));
         QVERIFY(view.scene().waypointCount() > 0);
         QVERIFY(!view.vehiclePosition());
     }

@@ -188,14 +188,6 @@ PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
     // The title in a band of its own above the scene (same colour as the gradient's top), not interactive.
     band_ = std::make_unique<SceneBand>(renderer_, 14);
 
-    empty2d_ = vtkSmartPointer<vtkTextActor>::New();
-    empty2d_->GetTextProperty()->SetColor(0.35, 0.2, 0.1);
-    empty2d_->GetTextProperty()->SetFontSize(13);
-    empty2d_->GetTextProperty()->SetJustificationToCentered();
-    empty2d_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    empty2d_->GetPositionCoordinate()->SetValue(0.5, 0.06);
-    renderer_->AddViewProp(empty2d_);
-
     colourBar_ = vtkSmartPointer<vtkScalarBarActor>::New();
     colourBar_->GetPositionCoordinate()->SetCoordinateSystemToViewport();
     colourBar_->GetPosition2Coordinate()->SetCoordinateSystemToViewport();
@@ -225,7 +217,7 @@ PathScene::~PathScene() {
     for (auto& t : legendTexts_) renderer_->RemoveViewProp(t);
     for (vtkProp* p : {static_cast<vtkProp*>(axes_.Get()), static_cast<vtkProp*>(legendBackground_.Get()),
                        static_cast<vtkProp*>(legendBorder_.Get()), static_cast<vtkProp*>(legendSymbols_.Get()),
-                       static_cast<vtkProp*>(empty2d_.Get()), static_cast<vtkProp*>(colourBar_.Get())})
+                       static_cast<vtkProp*>(colourBar_.Get())})
         renderer_->RemoveViewProp(p);
     band_.reset();
     renderer_->SetViewport(0, 0, 1, 1);
@@ -447,7 +439,7 @@ void PathScene::rebuild(const PathSceneInput& input) {
                 // Short lines: the bar sits at the right edge and its title is not clipped there.
                 // (The plan and the fault are named in the title above.) The margins are on the
                 // plan's own wrench model (samples[].wrench), which the title names.
-                colourBarTitle_ = QStringLiteral("margin, %1\nwrench [N, N m]\n%2")
+                colourBarTitle_ = QStringLiteral("margin,\n%1\nwrench [N, N m]\n%2")
                                       .arg(QLatin1String(planning::wrenchModelName(run->plan.wrenchModel)),
                                            QLatin1String(negScale > 0 ? "< 0: fatal" : "never < 0"));
                 colourBar_->SetTitle(colourBarTitle_.toStdString().c_str());
@@ -501,9 +493,11 @@ void PathScene::rebuild(const PathSceneInput& input) {
 
     QString title;
     if (!design) {
-        title = QStringLiteral("Mission: %1 waypoints").arg(waypointCount_);
-        empty2d_->SetInput("No planner comparison yet:\nrun it in the Planner dock\nto see the planned paths.");
-        empty2d_->VisibilityOn();
+        // In the title's band: drawn in the scene, the hint ran over the waypoints and the axes.
+        title = QStringLiteral(
+                    "Mission: %1 waypoints, no planner comparison yet\n(run it in the Planner dock to "
+                    "see the paths)")
+                    .arg(waypointCount_);
     } else {
         // One short clause a line: a long line ran out of the view at the right.
         title = QStringLiteral("Planned paths at T = %1 s").arg(design->result.comparisonTime_s, 0, 'f', 2);
@@ -515,7 +509,6 @@ void PathScene::rebuild(const PathSceneInput& input) {
         if (input.simulation)
             title += QStringLiteral("\nsimulated flight of ") + input.simulation->planner + QStringLiteral(" (dashed)");
         if (!designIsCurrent(project)) title += QStringLiteral("\n(computed from other inputs: re-run the comparison)");
-        empty2d_->VisibilityOff();
     }
     title_ = title;
     band_->setTitle(title);
@@ -705,6 +698,23 @@ void PathScene::buildLegend(const PathSceneInput& input) {
 
 bool PathScene::adaptAxisLabels() { return axes_->adaptLabelDensity(renderer_); }
 
+bool PathScene::fitAxesTexts() {
+    if (fitRenders_ <= 0) return false;
+    --fitRenders_;
+    // Every axis title and tick label of the last render inside the scene's viewport, or zoom out a step.
+    const QRectF room = QRectF(sceneViewport_).adjusted(2, 2, -2, -2);
+    bool inside = true;
+    for (const QRectF& t : axes_->titleBoxes(renderer_)) inside &= room.contains(t);
+    for (const QRectF& l : axes_->labelBoxes(renderer_)) inside &= room.contains(l);
+    if (inside || room.isEmpty()) {
+        fitRenders_ = 0;
+        return false;
+    }
+    renderer_->GetActiveCamera()->Zoom(0.93);
+    renderer_->ResetCameraClippingRange();
+    return true;
+}
+
 void PathScene::layoutOverlay() {
     vtkRenderWindow* window = renderer_->GetRenderWindow();
     if (!window) return;
@@ -816,7 +826,8 @@ void PathScene::layoutOverlay() {
     // The colour bar at the scene's right edge, its title's lines short enough for its box.
     colourBarBox_ = QRect();
     if (colourBar_->GetVisibility()) {
-        const int boxW = 100, boxH = std::max(60, static_cast<int>(0.62 * sceneH));
+        // 112 px: the title's longest line ("wrench [N, N m]") at 13 px ("margin, linearised" ran over).
+        const int boxW = 112, boxH = std::max(60, static_cast<int>(0.62 * sceneH));
         const int x = W - boxW - 6, y = static_cast<int>(0.08 * sceneH);
         colourBar_->GetPositionCoordinate()->SetValue(x, y);
         colourBar_->GetPosition2Coordinate()->SetValue(boxW, boxH);
@@ -853,9 +864,11 @@ void PathScene::resetCamera() {
     renderer_->ResetCamera(bounds_);
     // Leave the top-left corner to the legend: the scene a little smaller, right of centre. (The title has a band of
     // its own above the scene's viewport.)
-    camera->SetWindowCenter(-0.27, 0.06);  // > 0 moves the scene down
+    // (The box is widened to whole tick steps: centred vertically, the x axis' title stays in view.)
+    camera->SetWindowCenter(-0.27, 0.0);  // > 0 moves the scene down
     camera->Zoom(0.8);
     renderer_->ResetCameraClippingRange();
+    fitRenders_ = 10;  // the next renders zoom out until the axes' texts are in view (fitAxesTexts)
 }
 
 }  // namespace mavrisk::widgets

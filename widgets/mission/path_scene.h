@@ -102,6 +102,9 @@ public:
     // After a render: thins or thickens the cube axes' tick labels to what fits (true: they changed,
     // render again to draw them).
     bool adaptAxisLabels();
+    // After a render following resetCamera: zooms out a step when an axis title or tick label lies
+    // outside the scene's viewport (true: render again).
+    bool fitAxesTexts();
     StudioCubeAxes* axes() const { return axes_.Get(); }
     // A point of the scene projected to display coordinates (x, y up).
     Eigen::Vector2d toDisplay(const Eigen::Vector3d& p) const;
@@ -137,7 +140,6 @@ private:
     vtkSmartPointer<vtkActor2D> legendSymbols_, legendBackground_, legendBorder_;
     QRect legendBox_, sceneViewport_, colourBarBox_;
     int legendTextPx_ = 0;
-    vtkSmartPointer<vtkTextActor> empty2d_;
     vtkSmartPointer<vtkScalarBarActor> colourBar_;
 
     std::map<QString, std::vector<Eigen::Vector3d>> paths_;
@@ -149,6 +151,7 @@ private:
     bool marginColoured_ = false;
     std::vector<double> margins_;
     QString title_;
+    int fitRenders_ = 0;  // renders left to fit the axes' texts in after a camera reset
     QString colourBarTitle_;
     QString referenceLabel_;
     double bounds_[6] = {0, 1, 0, 1, 0, 1};

@@ -88,7 +88,11 @@ QImage renderPathPicture(const Project& project, const PathPictureOptions& optio
         scene.rebuild(input);
         scene.resetCamera();
         window->Render();
-        for (int i = 0; i < 8 && scene.adaptAxisLabels(); ++i) window->Render();  // tick labels that fit
+        for (int i = 0; i < 12; ++i) {  // tick labels that fit, and every axis text in view
+            const bool relabelled = scene.adaptAxisLabels();
+            if (!(scene.fitAxesTexts() | relabelled)) break;
+            window->Render();
+        }
 
         vtkNew<vtkWindowToImageFilter> grab;
         grab->SetInput(window);
@@ -165,6 +169,7 @@ PathView::PathView(Document* document, QWidget* parent) : QWidget(parent), docum
     scene_ = std::make_unique<PathScene>(view_->renderer());
     connect(view_, &VtkView::rendered, this, [this] {
         labelsPending_ = scene_->adaptAxisLabels();
+        labelsPending_ |= scene_->fitAxesTexts();
         if (labelsPending_) view_->update();
     });
 
@@ -263,7 +268,7 @@ void PathView::resetCamera() {
 
 QImage PathView::grabImage() {
     QImage image = view_->renderToImage();
-    for (int i = 0; i < 8 && labelsPending_; ++i) image = view_->renderToImage();
+    for (int i = 0; i < 16 && labelsPending_; ++i) image = view_->renderToImage();
     return image;
 }
 
