@@ -330,6 +330,12 @@ private slots:
             QVERIFY2(share < 0.2, qPrintable(QString("the legend covers %1 of the scene").arg(share)));
             QVERIFY(scene.marginColoured() && !bar.isEmpty());
             QVERIFY(vp.contains(bar));
+            // The title as drawn ("margin, linearised" ran over the right edge), centred over the bar's
+            // box by VTK, is no wider than the box.
+            const double barTitle = scene.colourBarTitleWidth();
+            QVERIFY2(barTitle > 20 && barTitle <= bar.width(),
+                     qPrintable(
+                         QStringLiteral("colour bar title %1 px wide, its box %2 px").arg(barTitle).arg(bar.width())));
             QVERIFY(!bar.intersects(legend));
             int covered = 0;
             for (const auto& sample : rip->plan.samples) {

@@ -9,6 +9,7 @@
 #include <vtkCoordinate.h>
 #include <vtkCubeAxesActor.h>
 #include <vtkLookupTable.h>
+#include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -144,6 +145,22 @@ public:
     PathScene* scene = nullptr;
 };
 
+// vtkScalarBarActor that tells where it drew its title (its text actor is protected).
+class StudioScalarBar : public vtkScalarBarActor {
+public:
+    static StudioScalarBar* New();
+    vtkTypeMacro(StudioScalarBar, vtkScalarBarActor)
+
+        // Width in pixels of the title as last drawn (VTK centres it over the bar's box); 0 before a render.
+        double titleWidth(vtkViewport* viewport) {
+        if (!TitleActor || !GetTitle() || !*GetTitle()) return 0;
+        double b[4] = {0, 0, 0, 0};
+        TitleActor->GetBoundingBox(viewport, b);
+        return b[1] - b[0];
+    }
+};
+vtkStandardNewMacro(StudioScalarBar);
+
 QColor PathScene::plannerColour(int index) {
     // Tableau-like, without pure red (red means "fatal" in the margin colouring and the heat map).
     static const QColor palette[] = {QColor(31, 119, 180),  QColor(255, 127, 14), QColor(44, 160, 44),
@@ -188,7 +205,7 @@ PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
     // The title in a band of its own above the scene (same colour as the gradient's top), not interactive.
     band_ = std::make_unique<SceneBand>(renderer_, 14);
 
-    colourBar_ = vtkSmartPointer<vtkScalarBarActor>::New();
+    colourBar_ = vtkSmartPointer<StudioScalarBar>::New();
     colourBar_->GetPositionCoordinate()->SetCoordinateSystemToViewport();
     colourBar_->GetPosition2Coordinate()->SetCoordinateSystemToViewport();
     colourBar_->SetNumberOfLabels(5);
@@ -846,6 +863,9 @@ QRect PathScene::titleBox() const { return band_->titleBox(); }
 QRect PathScene::titleBand() const { return band_->band(); }
 QRect PathScene::sceneViewport() const { return sceneViewport_; }
 QRect PathScene::colourBarBox() const { return colourBarBox_; }
+double PathScene::colourBarTitleWidth() const {
+    return colourBar_->GetVisibility() ? static_cast<StudioScalarBar*>(colourBar_.Get())->titleWidth(renderer_) : 0.0;
+}
 
 Eigen::Vector2d PathScene::toDisplay(const Eigen::Vector3d& p) const {
     renderer_->SetWorldPoint(p.x(), p.y(), p.z(), 1.0);

@@ -98,7 +98,8 @@ public:
     QRect titleBox() const;    // the title's text
     QRect titleBand() const;   // the title's viewport
     QRect sceneViewport() const;
-    QRect colourBarBox() const;  // bar, labels and title (empty when hidden)
+    QRect colourBarBox() const;          // bar, labels and title (empty when hidden)
+    double colourBarTitleWidth() const;  // of the title as last drawn, centred over the box (0: hidden)
     // After a render: thins or thickens the cube axes' tick labels to what fits (true: they changed,
     // render again to draw them).
     bool adaptAxisLabels();
