@@ -1,5 +1,7 @@
 #include "widgets/common/vtk_view.h"
 
+#include "widgets/common/plot_frame.h"
+
 #include <vtkAxisActor.h>
 #include <vtkAxisFollower.h>
 #include <vtkCoordinate.h>
@@ -318,18 +320,6 @@ int ladderIndexAtLeast(double step) {
 }
 bool onLadder(double step) { return std::abs(ladderStep(ladderIndexAtLeast(step)) - step) <= 1e-9 * step; }
 
-// A tick value as a label: as many decimals as the labelled step needs, never "-0".
-std::string tickLabel(double value, double labelStep) {
-    int decimals = 0;
-    while (decimals < 6 &&
-           std::abs(labelStep * std::pow(10.0, decimals) - std::round(labelStep * std::pow(10.0, decimals))) > 1e-6)
-        ++decimals;
-    if (std::abs(value) < 1e-9 * labelStep) value = 0;
-    char text[48];
-    std::snprintf(text, sizeof text, "%.*f", decimals, value);
-    return text;
-}
-
 }  // namespace
 
 AxisTicks roundAxisTicks(double lo, double hi) {
@@ -390,7 +380,7 @@ std::vector<std::string> StudioCubeAxes::labelTexts(int axis) const {
     for (int i = 0; i < t.count; ++i) {
         const double multiple = (t.lo / t.step + i) / stride_[axis];
         const bool labelled = std::abs(multiple - std::round(multiple)) < 1e-6;
-        out.push_back(labelled ? tickLabel(t.lo + i * t.step, t.step * stride_[axis]) : std::string());
+        out.push_back(labelled ? tickText(t.lo + i * t.step, t.step * stride_[axis]).toStdString() : std::string());
     }
     return out;
 }
