@@ -31,7 +31,7 @@ double AdmissibleSet::minimumSlack(const Eigen::Vector4d& u) const {
 
 bool AdmissibleSet::contains(const Eigen::Vector4d& u, double tolerance) const { return minimumSlack(u) >= -tolerance; }
 
-double AdmissibleSet::signedDistance(const Eigen::Vector4d& u) const {
+double AdmissibleSet::signedDistance(const Eigen::Vector4d& u, Eigen::VectorXd* nearestCoefficients) const {
     if (hasInterior()) {
         const double slack = minimumSlack(u);
         if (slack >= 0) return slack;  // inside: distance to the nearest facet hyperplane
@@ -40,7 +40,27 @@ double AdmissibleSet::signedDistance(const Eigen::Vector4d& u) const {
     // generators with unit boxes.
     const Eigen::Index k = generators.cols();
     if (k == 0) return -u.norm();
-    const BvlsResult r = solveBoundedLeastSquares(generators, u, Eigen::VectorXd::Zero(k), Eigen::VectorXd::Ones(k));
+    // The start changes the work, not the result (the residual is unique). A caller's previous
+    // nearest point (e.g. the sample before along a path) keeps its free set: usually one
+    // least-squares solve. Otherwise start at the vertex of the most violated facet.
+    BvlsSettings bvls;
+    Eigen::VectorXd start;
+    if (nearestCoefficients && nearestCoefficients->size() == k) {
+        start = *nearestCoefficients;
+        bvls.warmStartFreeSet = true;
+    } else {
+        const Facet* mostViolated = nullptr;
+        for (const Facet& f : facets)
+            if (!mostViolated || f.normal.dot(u) - f.offset > mostViolated->normal.dot(u) - mostViolated->offset)
+                mostViolated = &f;
+        if (mostViolated) {
+            start.resize(k);
+            for (Eigen::Index c = 0; c < k; ++c) start[c] = generators.col(c).dot(mostViolated->normal) > 0 ? 1.0 : 0.0;
+        }
+    }
+    const BvlsResult r = solveBoundedLeastSquares(generators, u, Eigen::VectorXd::Zero(k), Eigen::VectorXd::Ones(k),
+                                                  bvls, start.size() == k ? &start : nullptr);
+    if (nearestCoefficients) *nearestCoefficients = r.x;
     const double scale = std::max(1.0, u.norm());
     return r.residualNorm <= 1e-12 * scale ? 0.0 : -r.residualNorm;
 }

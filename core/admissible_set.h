@@ -35,8 +35,10 @@ struct AdmissibleSet {
     double minimumSlack(const Eigen::Vector4d& u) const;
     // Signed Euclidean distance to the boundary: inside the distance to the nearest facet,
     // outside minus the distance to the set (found by bounded least squares); 0 on the boundary
-    // and for every point of a set with no interior.
-    double signedDistance(const Eigen::Vector4d& u) const;
+    // and for every point of a set with no interior. `nearestCoefficients` (optional, in/out): a
+    // start for the search outside (the generator coefficients of a nearby point's nearest point,
+    // e.g. the previous sample's); on return outside, those of u's nearest point.
+    double signedDistance(const Eigen::Vector4d& u, Eigen::VectorXd* nearestCoefficients = nullptr) const;
 };
 
 struct AdmissibleSetSettings {

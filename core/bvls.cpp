@@ -23,6 +23,17 @@ void checkShapes(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen
             throw ValidationError("bvls", "lower bound above upper bound for variable " + std::to_string(j));
 }
 
+// Least squares on the columns freeIdx of A (rank-revealing QR).
+template <class Matrix>
+Eigen::VectorXd solveColumns(const Eigen::MatrixXd& A, const Eigen::VectorXd& rhs,
+                             const std::vector<Eigen::Index>& freeIdx, bool& fullRank) {
+    Matrix Af(A.rows(), static_cast<Eigen::Index>(freeIdx.size()));
+    for (std::size_t k = 0; k < freeIdx.size(); ++k) Af.col(static_cast<Eigen::Index>(k)) = A.col(freeIdx[k]);
+    Eigen::ColPivHouseholderQR<Matrix> qr(Af);
+    fullRank = qr.rank() == Af.cols();
+    return qr.solve(rhs);
+}
+
 // Least squares on the free columns with the fixed variables moved to the right-hand side.
 Eigen::VectorXd solveFree(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x,
                           const std::vector<VarState>& state, std::vector<Eigen::Index>& freeIdx, bool& fullRank) {
@@ -36,11 +47,13 @@ Eigen::VectorXd solveFree(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, co
     }
     fullRank = true;
     if (freeIdx.empty()) return Eigen::VectorXd();
-    Eigen::MatrixXd Af(A.rows(), static_cast<Eigen::Index>(freeIdx.size()));
-    for (std::size_t k = 0; k < freeIdx.size(); ++k) Af.col(static_cast<Eigen::Index>(k)) = A.col(freeIdx[k]);
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Af);
-    fullRank = qr.rank() == Af.cols();
-    return qr.solve(rhs);
+    // Wrench-sized problems (4 or 6 rows) are solved in fixed-capacity storage: no heap allocation
+    // in the inner loop, which dominated the readiness map's distances.
+    constexpr int kSmall = 8;
+    if (A.rows() <= kSmall && static_cast<Eigen::Index>(freeIdx.size()) <= kSmall)
+        return solveColumns<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, kSmall>>(A, rhs, freeIdx,
+                                                                                                      fullRank);
+    return solveColumns<Eigen::MatrixXd>(A, rhs, freeIdx, fullRank);
 }
 
 }  // namespace
@@ -53,16 +66,28 @@ BvlsResult solveBoundedLeastSquares(const Eigen::MatrixXd& A, const Eigen::Vecto
     BvlsResult res;
     res.x = lo;
     std::vector<VarState> state(static_cast<std::size_t>(n), VarState::AtLower);
+    bool startsFree = false;
     if (warmStart && warmStart->size() == n) {
-        // Start from the nearest bound of the warm start; the free set is rebuilt by the method.
+        // Start from the nearest bound of the warm start (the free set is rebuilt by the method),
+        // or, with warmStartFreeSet, keep the values strictly inside their bounds free.
         for (Eigen::Index j = 0; j < n; ++j) {
-            const bool upper = (*warmStart)[j] > 0.5 * (lo[j] + hi[j]);
+            const double v = (*warmStart)[j];
+            if (settings.warmStartFreeSet && v > lo[j] && v < hi[j]) {
+                state[j] = VarState::Free;
+                res.x[j] = v;
+                startsFree = true;
+                continue;
+            }
+            const bool upper = v > 0.5 * (lo[j] + hi[j]);
             state[j] = upper ? VarState::AtUpper : VarState::AtLower;
             res.x[j] = upper ? hi[j] : lo[j];
         }
     }
     for (Eigen::Index j = 0; j < n; ++j)
-        if (lo[j] == hi[j]) state[j] = VarState::AtLower;  // fixed variable: never freed
+        if (lo[j] == hi[j]) {
+            state[j] = VarState::AtLower;  // fixed variable: never freed
+            res.x[j] = lo[j];
+        }
 
     const double scale = A.cwiseAbs().maxCoeff() * (b.norm() + A.norm() * hi.cwiseAbs().maxCoeff()) + 1e-300;
     const double gradTol = settings.gradientTolerance * scale;
@@ -70,6 +95,83 @@ BvlsResult solveBoundedLeastSquares(const Eigen::MatrixXd& A, const Eigen::Vecto
 
     std::vector<Eigen::Index> freeIdx;
     std::vector<char> rejected(static_cast<std::size_t>(n), 0);
+
+    // Inner loop: move towards the free least-squares solution, dropping variables that hit a
+    // bound. `entering` (or -1 for the start's free set) must move into the box, else it goes back
+    // to `previous` and is skipped this round. Returns whether the free solution was reached.
+    auto relax = [&](Eigen::Index entering, VarState previous) {
+        bool firstInner = true;
+        for (int inner = 0; inner <= n; ++inner) {
+            bool fullRank = true;
+            const Eigen::VectorXd z = solveFree(A, b, res.x, state, freeIdx, fullRank);
+            if (freeIdx.empty()) return true;  // every variable is back at a bound
+            if (firstInner) {
+                firstInner = false;
+                if (entering < 0 && !fullRank) {
+                    // Dependent columns in the start's free set: start from their nearest bounds.
+                    for (const Eigen::Index j : freeIdx) {
+                        const bool upper = res.x[j] > 0.5 * (lo[j] + hi[j]);
+                        state[j] = upper ? VarState::AtUpper : VarState::AtLower;
+                        res.x[j] = upper ? hi[j] : lo[j];
+                    }
+                    return false;
+                }
+                if (entering >= 0) {
+                    // A dependent column or rounding can make the entering variable not move inwards.
+                    Eigen::Index k = 0;
+                    while (freeIdx[static_cast<std::size_t>(k)] != entering) ++k;
+                    const double step = z[k] - res.x[entering];
+                    const bool inward = previous == VarState::AtLower ? step > 0 : step < 0;
+                    if (!fullRank || !inward) {
+                        state[entering] = previous;
+                        rejected[entering] = 1;
+                        return false;
+                    }
+                }
+            }
+            double alpha = 1.0;
+            Eigen::Index blocking = -1;
+            bool blockingAtUpper = false;
+            for (std::size_t k = 0; k < freeIdx.size(); ++k) {
+                const Eigen::Index j = freeIdx[k];
+                const double zj = z[static_cast<Eigen::Index>(k)], xj = res.x[j];
+                if (zj >= lo[j] && zj <= hi[j]) continue;
+                const bool upper = zj > hi[j];
+                const double a = ((upper ? hi[j] : lo[j]) - xj) / (zj - xj);
+                if (a < alpha) {
+                    alpha = a;
+                    blocking = j;
+                    blockingAtUpper = upper;
+                }
+            }
+            if (blocking < 0) {
+                for (std::size_t k = 0; k < freeIdx.size(); ++k) res.x[freeIdx[k]] = z[static_cast<Eigen::Index>(k)];
+                return true;
+            }
+            alpha = std::clamp(alpha, 0.0, 1.0);
+            for (std::size_t k = 0; k < freeIdx.size(); ++k) {
+                const Eigen::Index j = freeIdx[k];
+                res.x[j] += alpha * (z[static_cast<Eigen::Index>(k)] - res.x[j]);
+            }
+            // The blocking variable, and any other that reached a bound with it, leaves the free set.
+            for (const Eigen::Index j : freeIdx) {
+                const double eps = 1e-14 * std::max(hi[j] - lo[j], 1e-300);
+                VarState s = VarState::Free;
+                if (j == blocking)
+                    s = blockingAtUpper ? VarState::AtUpper : VarState::AtLower;
+                else if (res.x[j] <= lo[j] + eps)
+                    s = VarState::AtLower;
+                else if (res.x[j] >= hi[j] - eps)
+                    s = VarState::AtUpper;
+                if (s == VarState::Free) continue;
+                state[j] = s;
+                res.x[j] = s == VarState::AtUpper ? hi[j] : lo[j];
+            }
+        }
+        return false;
+    };
+    if (startsFree) relax(-1, VarState::Free);
+
     int iter = 0;
     for (; iter < maxIter; ++iter) {
         // Outer step: the bound variable whose gradient most wants to leave its bound.
@@ -94,71 +196,7 @@ BvlsResult solveBoundedLeastSquares(const Eigen::MatrixXd& A, const Eigen::Vecto
         }
         const VarState previous = state[best];
         state[best] = VarState::Free;
-
-        // Inner loop: move towards the free least-squares solution, dropping variables that hit a bound.
-        bool firstInner = true;
-        bool accepted = false;
-        for (int inner = 0; inner <= n; ++inner) {
-            bool fullRank = true;
-            const Eigen::VectorXd z = solveFree(A, b, res.x, state, freeIdx, fullRank);
-            if (freeIdx.empty()) {
-                accepted = true;  // every variable is back at a bound
-                break;
-            }
-            if (firstInner) {
-                // The entering variable must move into the box (a dependent column or rounding
-                // can make it not): then it stays at its bound and is skipped this round.
-                Eigen::Index k = 0;
-                while (freeIdx[static_cast<std::size_t>(k)] != best) ++k;
-                const double step = z[k] - res.x[best];
-                const bool inward = previous == VarState::AtLower ? step > 0 : step < 0;
-                if (!fullRank || !inward) {
-                    state[best] = previous;
-                    rejected[best] = 1;
-                    break;
-                }
-                firstInner = false;
-            }
-            double alpha = 1.0;
-            Eigen::Index blocking = -1;
-            bool blockingAtUpper = false;
-            for (std::size_t k = 0; k < freeIdx.size(); ++k) {
-                const Eigen::Index j = freeIdx[k];
-                const double zj = z[static_cast<Eigen::Index>(k)], xj = res.x[j];
-                if (zj >= lo[j] && zj <= hi[j]) continue;
-                const bool upper = zj > hi[j];
-                const double a = ((upper ? hi[j] : lo[j]) - xj) / (zj - xj);
-                if (a < alpha) {
-                    alpha = a;
-                    blocking = j;
-                    blockingAtUpper = upper;
-                }
-            }
-            if (blocking < 0) {
-                for (std::size_t k = 0; k < freeIdx.size(); ++k) res.x[freeIdx[k]] = z[static_cast<Eigen::Index>(k)];
-                accepted = true;
-                break;
-            }
-            alpha = std::clamp(alpha, 0.0, 1.0);
-            for (std::size_t k = 0; k < freeIdx.size(); ++k) {
-                const Eigen::Index j = freeIdx[k];
-                res.x[j] += alpha * (z[static_cast<Eigen::Index>(k)] - res.x[j]);
-            }
-            // The blocking variable, and any other that reached a bound with it, leaves the free set.
-            for (const Eigen::Index j : freeIdx) {
-                const double eps = 1e-14 * std::max(hi[j] - lo[j], 1e-300);
-                VarState s = VarState::Free;
-                if (j == blocking)
-                    s = blockingAtUpper ? VarState::AtUpper : VarState::AtLower;
-                else if (res.x[j] <= lo[j] + eps)
-                    s = VarState::AtLower;
-                else if (res.x[j] >= hi[j] - eps)
-                    s = VarState::AtUpper;
-                if (s == VarState::Free) continue;
-                state[j] = s;
-                res.x[j] = s == VarState::AtUpper ? hi[j] : lo[j];
-            }
-        }
+        const bool accepted = relax(best, previous);
         if (accepted || state[best] != previous) std::fill(rejected.begin(), rejected.end(), 0);
     }
     res.iterations = iter;

@@ -8,6 +8,9 @@ namespace mavrisk {
 struct BvlsSettings {
     int maxIterations = 0;             // 0: 20 * (number of variables + 1)
     double gradientTolerance = 1e-13;  // relative to ||A||_inf * (||b|| + ||A|| ||hi||)
+    // Warm-start values strictly inside their bounds start free (relaxed to their least-squares
+    // solution first) instead of at the nearest bound.
+    bool warmStartFreeSet = false;
 };
 
 struct BvlsResult {
@@ -21,7 +24,7 @@ struct BvlsResult {
 
 // Exact active-set method (Lawson-Hanson NNLS generalised to two bounds, as in Stark & Parker
 // 1995): finite termination; free columns stay linearly independent, so at most rank(A) free.
-// `warmStart`, if given, is clamped to the bounds and used as the starting point.
+// `warmStart`, if given, is the starting point: clamped to the nearest bounds, or see warmStartFreeSet.
 BvlsResult solveBoundedLeastSquares(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& lo,
                                     const Eigen::VectorXd& hi, const BvlsSettings& settings = {},
                                     const Eigen::VectorXd* warmStart = nullptr);

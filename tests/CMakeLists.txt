@@ -35,8 +35,10 @@ function(mavrisk_add_test name)
   # tree links the objects the release tree compiled (the compiler cache hands them over).
   set_target_properties(${name} PROPERTIES MAVRISK_TEST_DRIVER ON)
   add_test(NAME ${name} COMMAND ${name} ${T_ARGS})
+  # MAVRISK_SANITIZED: whether this tree links the sanitizers (tests/sanitizers.h checks its own
+  # run-time test against it).
   set(environment "MAVRISK_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MAVRISK_BINARY_DIR=${PROJECT_BINARY_DIR}"
-                  "MAVRISK_CLI=$<TARGET_FILE:mavrisk>")
+                  "MAVRISK_CLI=$<TARGET_FILE:mavrisk>" "MAVRISK_SANITIZED=$<BOOL:${MAVRISK_SANITIZE}>")
   if(T_GL)
     set_tests_properties(${name} PROPERTIES LABELS "gl;${T_LABELS}" RUN_SERIAL ON)
   else()

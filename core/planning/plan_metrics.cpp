@@ -38,9 +38,14 @@ std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vec
                                                 WrenchModel model) {
     std::vector<std::vector<double>> map;
     map.reserve(plan.samples.size());
+    // Each mode's nearest point outside starts the next sample's search (neighbouring samples share
+    // the face they are nearest to).
+    std::vector<Eigen::VectorXd> nearest(modes.size());
     for (const PlanSample& s : plan.samples) {
         std::vector<double> row;
-        for (const ModeSet& m : modes) row.push_back(m.set.signedDistance(s.wrenchOf(model)));
+        row.reserve(modes.size());
+        for (std::size_t m = 0; m < modes.size(); ++m)
+            row.push_back(modes[m].set.signedDistance(s.wrenchOf(model), &nearest[m]));
         map.push_back(std::move(row));
     }
     return map;

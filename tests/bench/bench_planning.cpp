@@ -143,6 +143,33 @@ BENCHMARK(BM_DesignProcedureModerate)
     ->Iterations(1)
     ->UseRealTime();
 
+// Issue 14's speed goal: exact-wrench RSP on the default project for all single faults with its
+// minimum-time search (steps (a), (b), (d) with T_d = T_min(RIP), (e), (f); no RCP searches, no
+// RSP*) against the linearised design procedure (BM_Case3Procedure). Arg: threads (the look-ahead
+// bisection of the searches).
+void BM_ExactRspMinimumTime(benchmark::State& state) {
+    DesignSettings ds;
+    ds.modes = singles(8);
+    ds.runRcp = false;
+    ds.runRcpIntersection = false;
+    ds.runRspStar = false;
+    ds.threads = static_cast<int>(state.range(0));
+    PlannerSettings s;
+    s.wrenchModel = WrenchModel::Exact;
+    for (auto _ : state) {
+        const DesignResult r = runDesignProcedure(octo(), makeVivianiMission(), s, ds);
+        if (!r.rsp || !r.rsp->tMin_s) {
+            state.SkipWithError("exact RSP found no minimum time");
+            break;
+        }
+        state.counters["rsp_t_min_s"] = *r.rsp->tMin_s;
+        state.counters["rip_t_min_s"] = r.rip.tMin_s.value_or(0);
+        state.counters["rsp_scp_iterations"] = r.rsp->plan.scp.iterations;
+        state.counters["rsp_qp_solves"] = r.rsp->plan.scp.qpSolves;
+    }
+}
+BENCHMARK(BM_ExactRspMinimumTime)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
 // The same RIP QP through NLopt's dense SLSQP (10 s cap): the measurement behind the solver choice.
 void BM_RipSolveNloptSlsqp(benchmark::State& state) {
     PlannerSettings s;

@@ -153,6 +153,35 @@ private slots:
         QVERIFY(set.contains(hoverWrench(a) - h.ep, 1e-9));  // its projection is in the set
     }
 
+    void warmStartedDistancesAlongAPathAreTheSame() {
+        // The readiness map starts each outside distance at the previous sample's nearest point:
+        // the distances are those of a cold start, on a path that leaves and re-enters the set.
+        const Airframe a = preset("octo-ppnnppnn");
+        for (const char* f : {"healthy", "1", "3", "1,2"}) {
+            const AdmissibleSet set = setOf(a, f);
+            Eigen::VectorXd nearest;
+            int outside = 0;
+            for (int i = 0; i <= 400; ++i) {
+                const double t = 0.05 * i;
+                const Eigen::Vector4d u(hoverWrench(a)[0] * (1.0 + 0.6 * std::sin(0.7 * t)), 2.0 * std::sin(t),
+                                        2.0 * std::cos(1.3 * t), 0.4 * std::sin(2.1 * t));
+                const double cold = set.signedDistance(u);
+                const double warm = set.signedDistance(u, &nearest);
+                QVERIFY2(std::abs(warm - cold) <= 1e-10 * (1 + std::abs(cold)),
+                         qPrintable(QString("%1 at %2: warm %3, cold %4")
+                                        .arg(f)
+                                        .arg(t)
+                                        .arg(warm, 0, 'g', 15)
+                                        .arg(cold, 0, 'g', 15)));
+                if (cold < 0) {
+                    ++outside;
+                    QVERIFY((set.generators * nearest - u).norm() - (-cold) <= 1e-10 * (1 + u.norm()));
+                }
+            }
+            QVERIFY2(outside > 40 && outside < 401, qPrintable(QString("%1: %2 of 401 outside").arg(f).arg(outside)));
+        }
+    }
+
     void membershipMatchesBvls() {
         // contains() from facets and zero residual from BVLS agree on random wrenches.
         const Airframe a = preset("octo-pnpnpnpn");

@@ -42,18 +42,21 @@ private slots:
         QTest::addColumn<int>("rotors");
         QTest::addColumn<int>("seed");
         QTest::addColumn<bool>("yawFree");
+        QTest::addColumn<QString>("start");  // cold, bounds (warm start at bounds), free (interior warm start)
         for (int rotors : {4, 5, 6, 7, 8, 10, 12})
-            for (int seed = 1; seed <= (rotors <= 8 ? 12 : 3); ++seed) {
-                QTest::newRow(qPrintable(QString("%1 rotors seed %2").arg(rotors).arg(seed)))
-                    << rotors << seed << false;
-                QTest::newRow(qPrintable(QString("%1 rotors seed %2 yaw-free").arg(rotors).arg(seed)))
-                    << rotors << seed << true;
-            }
+            for (int seed = 1; seed <= (rotors <= 8 ? 12 : 3); ++seed)
+                for (const char* start : {"cold", "bounds", "free"}) {
+                    QTest::newRow(qPrintable(QString("%1 rotors seed %2 %3").arg(rotors).arg(seed).arg(start)))
+                        << rotors << seed << false << QString(start);
+                    QTest::newRow(qPrintable(QString("%1 rotors seed %2 yaw-free %3").arg(rotors).arg(seed).arg(start)))
+                        << rotors << seed << true << QString(start);
+                }
     }
     void agreesWithEnumeration() {
         QFETCH(int, rotors);
         QFETCH(int, seed);
         QFETCH(bool, yawFree);
+        QFETCH(QString, start);
         std::mt19937 rng(static_cast<unsigned>(seed * 7919 + rotors));
         const Airframe a = randomAirframe(rng, rotors);
         Eigen::MatrixXd G = applyCapacity(actuationMatrix(a), a.capacities()) * a.omegaMaxSquared().asDiagonal();
@@ -68,7 +71,18 @@ private slots:
             u = Eigen::VectorXd(u.head(3));
         }
         const Eigen::VectorXd lo = Eigen::VectorXd::Zero(rotors), hi = Eigen::VectorXd::Ones(rotors);
-        const BvlsResult fast = solveBoundedLeastSquares(G, u, lo, hi);
+        // Warm starts: random values, some exactly at a bound; with "free" the interior ones start
+        // free (dependent or zero columns among them exercise the rank-deficient fallback).
+        std::uniform_int_distribution<int> kind(0, 3);
+        std::uniform_real_distribution<double> inside(0.0, 1.0);
+        Eigen::VectorXd warm(rotors);
+        for (int j = 0; j < rotors; ++j) {
+            const int k = kind(rng);
+            warm[j] = k == 0 ? 0.0 : (k == 1 ? 1.0 : inside(rng));
+        }
+        BvlsSettings settings;
+        settings.warmStartFreeSet = start == "free";
+        const BvlsResult fast = solveBoundedLeastSquares(G, u, lo, hi, settings, start == "cold" ? nullptr : &warm);
         const BvlsResult exact = solveBoundedLeastSquaresByEnumeration(G, u, lo, hi);
         QVERIFY(fast.converged);
         QVERIFY((fast.x.array() >= 0).all() && (fast.x.array() <= 1).all());

@@ -6,7 +6,6 @@
 #include "core/errors.h"
 #include "core/planning/design_store.h"
 #include "core/project.h"
-#include "tests/sanitizers.h"
 #include "tests/test_paths.h"
 
 using namespace test_paths;
@@ -27,6 +26,13 @@ StoredDesign computeDesign(const Project& p) {
     s.inputs = designInputsJson(p);
     s.createdAt = "2026-12-13T20:00:00Z";
     return s;
+}
+
+// The default project's design for M1 and M3, computed once per run: the functions below only read
+// it (one design procedure under the sanitizers takes about 30 s).
+const StoredDesign& defaultDesign() {
+    static const StoredDesign design = computeDesign(defaultProject());
+    return design;
 }
 
 void compareRuns(const PlannerRun& a, const PlannerRun& b, bool withSamples) {
@@ -78,8 +84,7 @@ class TestDesignStore : public QObject {
     Q_OBJECT
 private slots:
     void roundTripKeepsEveryShownNumber() {
-        const Project p = defaultProject();
-        const StoredDesign s = computeDesign(p);
+        const StoredDesign& s = defaultDesign();
         const StoredDesign back = storedDesignFromJson(nlohmann::json::parse(storedDesignToJson(s).dump()));
         QCOMPARE(back.inputs, s.inputs);
         QCOMPARE(back.createdAt, s.createdAt);
@@ -196,10 +201,9 @@ private slots:
     }
 
     void projectFileKeepsTheResultAndKnowsWhenItIsStale() {
-        MAVRISK_RELEASE_RUN_ONLY("staleness logic on a result the round-trip functions store and load");
         Project p = defaultProject();
         QVERIFY(!designIsCurrent(p));
-        p.design = std::make_shared<const StoredDesign>(computeDesign(p));
+        p.design = std::make_shared<const StoredDesign>(defaultDesign());
         QVERIFY(designIsCurrent(p));
         QTemporaryDir dir;
         const std::string path = dir.filePath("with-results.json").toStdString();
@@ -219,9 +223,7 @@ private slots:
     }
 
     void worstMomentIsTheMostNegativeMargin() {
-        MAVRISK_RELEASE_RUN_ONLY("arithmetic on a stored result the round-trip functions load");
-        const Project p = defaultProject();
-        StoredDesign s = computeDesign(p);            // modes M1, M3
+        StoredDesign s = defaultDesign();             // modes M1, M3
         s.modes.push_back(parseFaultSpec("1,6", 8));  // a double mode: left out unless asked for
         const PlannerRun& rip = *findComparisonRun(s.result, "RIP");
         PlannerRun withDouble = rip;
@@ -269,7 +271,7 @@ private slots:
         QFETCH(QString, pointer);
         QFETCH(QString, replacement);
         QFETCH(QString, field);
-        static const nlohmann::json good = storedDesignToJson(computeDesign(defaultProject()));
+        static const nlohmann::json good = storedDesignToJson(defaultDesign());
         nlohmann::json bad = good;
         bad[nlohmann::json::json_pointer(pointer.toStdString())] = nlohmann::json::parse(replacement.toStdString());
         try {

@@ -242,6 +242,13 @@ private slots:
         QCOMPARE(p.waypointCount, 21);
     }
 
+    void releaseRunOnlySkipsExactlyInTheSanitizerTree() {
+        // MAVRISK_RELEASE_RUN_ONLY decides at run time; the tree says at configure time which it is.
+        const QByteArray tree = qgetenv("MAVRISK_SANITIZED");
+        QVERIFY2(tree == "0" || tree == "1", "MAVRISK_SANITIZED is set by tests/CMakeLists.txt");
+        QCOMPARE(test_sanitizers::linkedWithAddressSanitizer(), tree == "1");
+    }
+
     void minimumTimeIsMonotoneAtTheAnswer() {
         MAVRISK_RELEASE_RUN_ONLY("the minimum-time search runs in the other functions; this checks its numbers");
         PlannerSettings s;
