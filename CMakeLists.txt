@@ -9,6 +9,7 @@ option(MAVRISK_SANITIZE "Instrument core and its tests with AddressSanitizer + U
 option(MAVRISK_FUZZ "libFuzzer targets (clang): core + CLI with -fsanitize=fuzzer-no-link,address,undefined" OFF)
 option(MAVRISK_TSAN "Instrument everything with ThreadSanitizer (preset tsan)" OFF)
 option(MAVRISK_WERROR "Treat compiler warnings as errors (the CI build, .ci/run)" OFF)
+option(MAVRISK_UNITY_BUILD "Compile the engine's, studio's and CLI's sources in batches of 8 (a quarter less CPU)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -71,6 +72,13 @@ find_package(nlohmann_json 3.10 REQUIRED)
 set(MAVRISK_RESOURCE_DIR "${PROJECT_SOURCE_DIR}/resources")
 set(MAVRISK_PROJECTS_DIR "${PROJECT_SOURCE_DIR}/projects")
 
+# The libraries and executables of the product compile their sources in batches (unity build):
+# a cold build parses the Eigen, CGAL, Qt and VTK headers once per batch instead of once per file
+# (measured on the engine: 26 % less CPU). The test drivers stay one file each (below), so that
+# they compile to the same object in every tree and the compiler cache hands them over.
+set(CMAKE_UNITY_BUILD ${MAVRISK_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+
 add_subdirectory(core)
 
 if(MAVRISK_BUILD_GUI)
@@ -92,6 +100,7 @@ else()
   add_subdirectory(app)
 endif()
 
+set(CMAKE_UNITY_BUILD OFF)
 if(MAVRISK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -10,7 +10,7 @@ namespace mavrisk::widgets {
 
 namespace {
 
-QString esc(const QString& s) { return s.toHtmlEscaped(); }
+QString escapedHtml(const QString& s) { return s.toHtmlEscaped(); }
 
 QString colourName(const QColor& c) { return c.name(QColor::HexRgb); }
 
@@ -33,7 +33,7 @@ QString tableHtml(const ReportTable& t) {
         const int shown = 1 + parts[part].second - parts[part].first;
         out += QStringLiteral("<table class=\"data\" border=\"1\" cellspacing=\"0\" cellpadding=\"3\"%1><thead><tr>")
                    .arg(shown >= 6 ? QStringLiteral(" width=\"100%\"") : QString());
-        auto header = [&](int c) { out += QStringLiteral("<th>%1</th>").arg(esc(t.columns[c])); };
+        auto header = [&](int c) { out += QStringLiteral("<th>%1</th>").arg(escapedHtml(t.columns[c])); };
         header(0);
         for (int c = parts[part].first; c < parts[part].second; ++c) header(c);
         out += QStringLiteral("</tr></thead><tbody>");
@@ -49,7 +49,7 @@ QString tableHtml(const ReportTable& t) {
                 const QString bg = rc.background.isValid()
                                        ? QStringLiteral(" bgcolor=\"%1\"").arg(colourName(rc.background))
                                        : QString();
-                out += QStringLiteral("<td%1%2>%3</td>").arg(align, bg, esc(rc.text));
+                out += QStringLiteral("<td%1%2>%3</td>").arg(align, bg, escapedHtml(rc.text));
             };
             td(0);
             for (int c = parts[part].first; c < parts[part].second; ++c) td(c);
@@ -81,34 +81,37 @@ const char* kBrowserCss =
 
 QString renderHtml(const ReportContent& c, bool embed) {
     QString out;
-    out += QStringLiteral("<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>%1</title>").arg(esc(c.title));
+    out += QStringLiteral("<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>%1</title>")
+               .arg(escapedHtml(c.title));
     if (embed) out += QStringLiteral("<style>") + QString::fromLatin1(kBrowserCss) + QStringLiteral("</style>");
     out += QStringLiteral("</head><body>");
-    out += QStringLiteral("<h1>%1</h1>").arg(esc(c.title));
+    out += QStringLiteral("<h1>%1</h1>").arg(escapedHtml(c.title));
     out += QStringLiteral(
                "<table class=\"info\" cellpadding=\"2\"><tr><td><b>Project</b></td><td>%1</td></tr>"
                "<tr><td><b>Date</b></td><td>%2</td></tr><tr><td><b>Program</b></td><td>MAV Risk Studio %3 "
                "(Qt %4)</td></tr><tr><td><b>Method</b></td><td>Osmić, Tahirović, Petrović, Automatika 61:2 (2020), "
                "with the corrections of docs/paper-errata.md</td></tr></table>")
-               .arg(esc(c.projectName), esc(c.date), esc(c.version), QString::fromLatin1(qVersion()));
+               .arg(escapedHtml(c.projectName), escapedHtml(c.date), escapedHtml(c.version),
+                    QString::fromLatin1(qVersion()));
     if (!c.summary.isEmpty()) {
         out += QStringLiteral("<h3>Summary</h3><ul>");
         for (const QString& line : c.summary) out += QStringLiteral("<li>") + line + QStringLiteral("</li>");
         out += QStringLiteral("</ul>");
     }
     out += QStringLiteral("<h3>Contents</h3><p>");
-    for (const QString& h : reportSectionHeadings()) out += esc(h) + QStringLiteral("<br>");
+    for (const QString& h : reportSectionHeadings()) out += escapedHtml(h) + QStringLiteral("<br>");
     out += QStringLiteral("</p><p>%1 figures, %2 tables.</p>").arg(c.figures.size()).arg(c.tables.size());
     const double textWidth = pdf_page::textWidthPx();
     for (const ReportBlock& blk : c.blocks) {
         switch (blk.kind) {
             case ReportBlock::Kind::Heading:
-                out += blk.index && !embed
-                           ? QStringLiteral("<h2 style=\"page-break-before: always\">%1</h2>").arg(esc(blk.html))
-                           : QStringLiteral("<h2>%1</h2>").arg(esc(blk.html));
+                out +=
+                    blk.index && !embed
+                        ? QStringLiteral("<h2 style=\"page-break-before: always\">%1</h2>").arg(escapedHtml(blk.html))
+                        : QStringLiteral("<h2>%1</h2>").arg(escapedHtml(blk.html));
                 break;
             case ReportBlock::Kind::Subheading:
-                out += QStringLiteral("<h3>%1</h3>").arg(esc(blk.html));
+                out += QStringLiteral("<h3>%1</h3>").arg(escapedHtml(blk.html));
                 break;
             case ReportBlock::Kind::Html:
                 out += blk.html;

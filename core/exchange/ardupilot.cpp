@@ -53,12 +53,6 @@ std::string luaString(const std::string& s) {
     return out + "\"";
 }
 
-std::string trimmed(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r");
-    if (b == std::string::npos) return {};
-    return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-
 // The line without its `--` comment (a `--` inside a string literal is kept).
 std::string withoutComment(const std::string& line) {
     char quote = 0;

@@ -32,6 +32,12 @@ bool parseNumber(const std::string& token, double& value) {
     return r.ec == std::errc() && r.ptr == end && std::isfinite(value);
 }
 
+std::string trimmed(const std::string& s) {
+    const auto b = s.find_first_not_of(" \t\r");
+    if (b == std::string::npos) return {};
+    return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
 std::string stemOf(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 namespace {

@@ -50,6 +50,8 @@ std::string exactNumber(double v);
 bool parseNumber(const std::string& token, double& value);
 // The file name without folder and extension ("a/quad_x.params" -> "quad_x").
 std::string stemOf(const std::string& path);
+// s without leading and trailing spaces, tabs and carriage returns.
+std::string trimmed(const std::string& s);
 
 // Checks the settings themselves (positive, finite); names the command-line flag.
 void validateImportSettings(const ImportSettings& settings);

@@ -38,12 +38,6 @@ bool isInteger(const std::string& s) {
     return true;
 }
 
-std::string trimmed(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r");
-    if (b == std::string::npos) return {};
-    return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-
 }  // namespace
 
 std::string exportPx4(const Airframe& airframe, Px4Format format) {

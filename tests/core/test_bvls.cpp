@@ -2,6 +2,7 @@
 // airframes: random positions, axes, spins, coefficients and partial capacities, 4..12 rotors.
 #include <QtTest>
 #include <random>
+#include <string>
 
 #include "core/actuation.h"
 #include "core/airframe.h"
@@ -42,21 +43,20 @@ private slots:
         QTest::addColumn<int>("rotors");
         QTest::addColumn<int>("seed");
         QTest::addColumn<bool>("yawFree");
-        QTest::addColumn<QString>("start");  // cold, bounds (warm start at bounds), free (interior warm start)
         for (int rotors : {4, 5, 6, 7, 8, 10, 12})
-            for (int seed = 1; seed <= (rotors <= 8 ? 12 : 3); ++seed)
-                for (const char* start : {"cold", "bounds", "free"}) {
-                    QTest::newRow(qPrintable(QString("%1 rotors seed %2 %3").arg(rotors).arg(seed).arg(start)))
-                        << rotors << seed << false << QString(start);
-                    QTest::newRow(qPrintable(QString("%1 rotors seed %2 yaw-free %3").arg(rotors).arg(seed).arg(start)))
-                        << rotors << seed << true << QString(start);
-                }
+            for (int seed = 1; seed <= (rotors <= 8 ? 12 : 3); ++seed) {
+                QTest::newRow(qPrintable(QString("%1 rotors seed %2").arg(rotors).arg(seed)))
+                    << rotors << seed << false;
+                QTest::newRow(qPrintable(QString("%1 rotors seed %2 yaw-free").arg(rotors).arg(seed)))
+                    << rotors << seed << true;
+            }
     }
+    // Each problem from a cold start, from a warm start at bounds and from one that keeps its
+    // interior values free.
     void agreesWithEnumeration() {
         QFETCH(int, rotors);
         QFETCH(int, seed);
         QFETCH(bool, yawFree);
-        QFETCH(QString, start);
         std::mt19937 rng(static_cast<unsigned>(seed * 7919 + rotors));
         const Airframe a = randomAirframe(rng, rotors);
         Eigen::MatrixXd G = applyCapacity(actuationMatrix(a), a.capacities()) * a.omegaMaxSquared().asDiagonal();
@@ -80,17 +80,22 @@ private slots:
             const int k = kind(rng);
             warm[j] = k == 0 ? 0.0 : (k == 1 ? 1.0 : inside(rng));
         }
-        BvlsSettings settings;
-        settings.warmStartFreeSet = start == "free";
-        const BvlsResult fast = solveBoundedLeastSquares(G, u, lo, hi, settings, start == "cold" ? nullptr : &warm);
         const BvlsResult exact = solveBoundedLeastSquaresByEnumeration(G, u, lo, hi);
-        QVERIFY(fast.converged);
-        QVERIFY((fast.x.array() >= 0).all() && (fast.x.array() <= 1).all());
-        // The residual is unique even when the minimiser is not.
-        QVERIFY2((fast.residual - exact.residual).norm() <= 1e-9, qPrintable(QString("bvls %1 vs enumeration %2")
-                                                                                 .arg(fast.residualNorm, 0, 'g', 15)
-                                                                                 .arg(exact.residualNorm, 0, 'g', 15)));
-        QVERIFY((fast.residual - (u - G * fast.x)).norm() < 1e-12);
+        for (const char* start : {"cold", "bounds", "free"}) {
+            BvlsSettings settings;
+            settings.warmStartFreeSet = std::string(start) == "free";
+            const BvlsResult fast =
+                solveBoundedLeastSquares(G, u, lo, hi, settings, std::string(start) == "cold" ? nullptr : &warm);
+            QVERIFY2(fast.converged, start);
+            QVERIFY((fast.x.array() >= 0).all() && (fast.x.array() <= 1).all());
+            // The residual is unique even when the minimiser is not.
+            QVERIFY2((fast.residual - exact.residual).norm() <= 1e-9,
+                     qPrintable(QString("%1 start: bvls %2 vs enumeration %3")
+                                    .arg(start)
+                                    .arg(fast.residualNorm, 0, 'g', 15)
+                                    .arg(exact.residualNorm, 0, 'g', 15)));
+            QVERIFY((fast.residual - (u - G * fast.x)).norm() < 1e-12);
+        }
     }
 
     void kktConditionsHold() {

@@ -1,5 +1,7 @@
 #include "widgets/mission/mission_editor.h"
 
+#include "widgets/common/units.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -34,7 +36,6 @@ namespace mavrisk::widgets {
 
 namespace {
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 QDoubleSpinBox* lengthSpin(const char* name, double lo, double hi, double value, const QString& suffix = " m") {

@@ -34,7 +34,7 @@ namespace {
 
 enum FaultColumn { RotorColumn, TimeColumn, CapacityColumn };
 
-QString number(double v, int decimals = 3) { return QString::number(v, 'f', decimals); }
+QString fixedText(double v, int decimals = 3) { return QString::number(v, 'f', decimals); }
 
 }  // namespace
 
@@ -362,7 +362,7 @@ void SimulationPanel::refreshPlans() {
         planInfo_->setText(tr("Choose a plan."));
     else
         planInfo_->setText(tr("T = %1 s, %2 samples%3")
-                               .arg(number(run->plan.duration_s, 2))
+                               .arg(fixedText(run->plan.duration_s, 2))
                                .arg(run->plan.samples.size())
                                .arg(document_->designIsCurrent()
                                         ? QString()
@@ -401,7 +401,7 @@ void SimulationPanel::addFaultEvent(int rotor, double time_s, double capacity, s
     const int row = faultTable_->rowCount();
     faultTable_->insertRow(row);
     faultTable_->setItem(row, RotorColumn, new QTableWidgetItem(QString::number(rotor)));
-    faultTable_->setItem(row, TimeColumn, new QTableWidgetItem(number(time_s)));
+    faultTable_->setItem(row, TimeColumn, new QTableWidgetItem(fixedText(time_s)));
     faultTable_->setItem(
         row, CapacityColumn,
         new QTableWidgetItem(kind == sim::FaultKind::Stopped ? QStringLiteral("stopped") : QString::number(capacity)));
@@ -424,7 +424,7 @@ void SimulationPanel::setFaultRows(const std::vector<sim::FaultEvent>& events, c
         const int row = faultTable_->rowCount();
         faultTable_->insertRow(row);
         faultTable_->setItem(row, RotorColumn, new QTableWidgetItem(QString::number(ev.rotor + 1)));
-        faultTable_->setItem(row, TimeColumn, new QTableWidgetItem(number(ev.time_s)));
+        faultTable_->setItem(row, TimeColumn, new QTableWidgetItem(fixedText(ev.time_s)));
         faultTable_->setItem(row, CapacityColumn, new QTableWidgetItem(QString::number(ev.capacity)));
     }
     refreshing_ = false;
@@ -441,7 +441,7 @@ bool SimulationPanel::useReadinessSelection() {
     for (const RotorFault& f : fault.faults) events.push_back({document_->currentTime(), f.rotor, f.capacity});
     setFaultRows(events, tr("Fault events from the readiness map"));
     showMessage(tr("Fault %1 at t = %2 s (the readiness map's selection).")
-                    .arg(QString::fromStdString(fault.name()), number(document_->currentTime(), 2)),
+                    .arg(QString::fromStdString(fault.name()), fixedText(document_->currentTime(), 2)),
                 false);
     return true;
 }
@@ -479,7 +479,7 @@ bool SimulationPanel::useWorstMoment() {
     if (fault != current) document_->setCurrentFault(fault);
     document_->setCurrentTime(t);
     showMessage(tr("Fault %1 at t = %2 s: its most negative margin on %3 (%4).")
-                    .arg(QString::fromStdString(fault.name()), number(t, 2), planCombo_->currentText(),
+                    .arg(QString::fromStdString(fault.name()), fixedText(t, 2), planCombo_->currentText(),
                          QString::number(worst->margin, 'g', 4)),
                 false);
     return true;

@@ -1,13 +1,11 @@
 #include "widgets/mission/waypoint_table_model.h"
 
+#include "widgets/common/units.h"
+
 #include <cmath>
 #include <numbers>
 
 namespace mavrisk::widgets {
-
-namespace {
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
-}
 
 WaypointTableModel::WaypointTableModel(QObject* parent) : QAbstractTableModel(parent) {}
 
