@@ -13,8 +13,6 @@ add_library(mavrisk_cli STATIC
   cli_wrench.cpp
 )
 target_include_directories(mavrisk_cli PUBLIC "${PROJECT_SOURCE_DIR}")
-# Each command's file keeps its own help text and number formatting under the same names.
-set_target_properties(mavrisk_cli PROPERTIES UNITY_BUILD OFF)
 target_link_libraries(mavrisk_cli PUBLIC mavrisk_core mavrisk_campaign mavrisk_search mavrisk_options)
 
 # `mavrisk` links the engine only (no Qt, no VTK: headless runs start in milliseconds); the studio

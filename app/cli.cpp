@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -54,6 +55,18 @@ int runCommand(const Command& command, const Args& args, std::ostream& out, std:
         err << prefix << "internal error: " << e.what() << "\n";
         return kExitInternal;
     }
+}
+
+std::string tableNumber(double v, const char* spec) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, spec, std::abs(v) < 5e-13 ? 0.0 : v);
+    return buf;
+}
+
+std::string printfNumber(const char* spec, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, spec, v);
+    return buf;
 }
 
 bool hasFlag(const Args& args, const std::string& flag) {

@@ -27,6 +27,11 @@ const Command* findCommand(const std::string& name);
 int runCommand(const Command& command, const Args& args, std::ostream& out, std::ostream& err);
 
 // Small argument helpers shared by the commands.
+// A number of the readable tables: printf `spec`, |v| < 5e-13 printed as 0 (no "-0.0000").
+std::string tableNumber(double v, const char* spec = "%8.4f");
+// A number formatted by printf `spec` as it is.
+std::string printfNumber(const char* spec, double v);
+
 bool hasFlag(const Args& args, const std::string& flag);
 // Value after `flag` ("--json FILE"); throws UsageError when the value is missing.
 bool takeValue(const Args& args, std::size_t& i, const std::string& flag, std::string& value);

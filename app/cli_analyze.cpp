@@ -16,7 +16,7 @@ namespace mavrisk::cli {
 
 namespace {
 
-const char* kHelp =
+const char* kAnalyzeHelp =
     "Usage: mavrisk analyze PROJECT [--max-order K] [--fault SPEC]... [--wrench 4d|6d] [--json FILE|-] [--csv FILE|-]\n"
     "                       [--paper-sign]\n"
     "\n"
@@ -33,17 +33,11 @@ const char* kHelp =
     "  --paper-sign    print A*Omega - u_ref as the paper's tables do (JSON/CSV always hold eq. 31's e_p)\n"
     "Without --json/--csv a readable table is printed.\n";
 
-std::string fmt(double v, const char* f = "%8.4f") {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, f, std::abs(v) < 5e-13 ? 0.0 : v);
-    return buf;
-}
-
 }  // namespace
 
 int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
     if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
-        out << kHelp;
+        out << kAnalyzeHelp;
         return kExitOk;
     }
     std::string projectPath, jsonTarget, csvTarget, value;
@@ -103,11 +97,11 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
     }
 
     out << project.name << " (" << airframe.rotorCount() << " rotors, m = " << airframe.mass_kg << " kg, u_ref = ["
-        << fmt(airframe.hoverThrust_N(), "%.4f") << " N, 0, 0, 0])\n"
+        << tableNumber(airframe.hoverThrust_N(), "%.4f") << " N, 0, 0, 0])\n"
         << (paperSign ? "A*Omega - u_ref (the paper's printed sign)" : "e_p = u_ref - A*Omega* (eq. 31)")
         << "; T in N, torques in N m; margin = signed distance of u_ref to the set boundary\n"
         << "marginal: hover reachable only on the boundary (margin <= "
-        << fmt(settings.marginTolerance * std::max(1.0, hoverWrench(airframe).norm()), "%.3g")
+        << tableNumber(settings.marginTolerance * std::max(1.0, hoverWrench(airframe).norm()), "%.3g")
         << "): no disturbance in a weak direction can be rejected\n\n";
     out << "fault        e_T       e_tau_x   e_tau_y   e_tau_z  | yaw-free: e_T  e_tau_x   e_tau_y  | class          "
            "margin  facets\n";
@@ -116,12 +110,12 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
         std::string name = h.fault.name();
         name.resize(std::max<std::size_t>(name.size(), 10), ' ');
         out << name;
-        for (int i = 0; i < 4; ++i) out << ' ' << fmt(sign * h.ep[i], "%9.4f");
+        for (int i = 0; i < 4; ++i) out << ' ' << tableNumber(sign * h.ep[i], "%9.4f");
         out << "  |";
-        for (int i = 0; i < 3; ++i) out << ' ' << fmt(sign * h.epYawFree[i], "%9.4f");
+        for (int i = 0; i < 3; ++i) out << ' ' << tableNumber(sign * h.epYawFree[i], "%9.4f");
         std::string cls = hoverClassName(h.hoverClass);
         cls.resize(13, ' ');
-        out << "  | " << cls << ' ' << fmt(h.margin, "%8.4f") << ' ' << h.facets;
+        out << "  | " << cls << ' ' << tableNumber(h.margin, "%8.4f") << ' ' << h.facets;
         if (h.setDimension < 4 && h.setDimension >= 0) out << " (no interior, dim " << h.setDimension << ")";
         out << '\n';
         if (h.hoverClass == HoverClass::Marginal)

@@ -21,7 +21,7 @@ namespace mavrisk::cli {
 
 namespace {
 
-const char* kHelp =
+const char* kCampaignHelp =
     "Usage: mavrisk campaign PROJECT [--planners all|RIP,RSP,...] [--modes LIST|--all-single|--all-double]\n"
     "                        [--times K | --samples N] [--seed S] [--ideal-detection] [--jobs J]\n"
     "                        [--shard i/N] [--capacity uniform:LOW:HIGH] [--degraded-threshold M]\n"
@@ -97,12 +97,6 @@ std::vector<std::string> splitList(const std::string& list) {
     return out;
 }
 
-std::string fmt(const char* f, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
-
 std::string pad(std::string s, std::size_t w) {
     s.append(s.size() < w ? w - s.size() : 1, ' ');
     return s;
@@ -127,11 +121,12 @@ void printSummary(const campaign::CampaignResult& r, const std::string& source, 
         << pad("crashed", 9) << pad("survival [95 % CI]", 24) << "margin>=0: surv / not   margin<0: surv / not\n";
     for (const campaign::PlanSummary& p : r.plans) {
         const campaign::OutcomeCounts& o = p.overall;
-        out << pad(p.planner, 16) << pad(fmt("%.2f", p.duration_s), 8) << pad(std::to_string(o.flights), 9)
+        out << pad(p.planner, 16) << pad(printfNumber("%.2f", p.duration_s), 8) << pad(std::to_string(o.flights), 9)
             << pad(std::to_string(o.survived), 10) << pad(std::to_string(o.degraded), 10)
             << pad(std::to_string(o.crashed), 9)
-            << pad(fmt("%.1f %%", 100 * o.survival.fraction) + " [" + fmt("%.1f", 100 * o.survival.low) + ", " +
-                       fmt("%.1f", 100 * o.survival.high) + "]",
+            << pad(printfNumber("%.1f %%", 100 * o.survival.fraction) + " [" +
+                       printfNumber("%.1f", 100 * o.survival.low) + ", " + printfNumber("%.1f", 100 * o.survival.high) +
+                       "]",
                    24)
             << pad(std::to_string(p.confusion.truePositive) + " / " + std::to_string(p.confusion.falsePositive), 23)
             << std::to_string(p.confusion.falseNegative) << " / " << std::to_string(p.confusion.trueNegative) << "\n";
@@ -142,7 +137,7 @@ void printSummary(const campaign::CampaignResult& r, const std::string& source, 
     for (const campaign::PlanSummary& p : r.plans) {
         out << pad(p.planner, 16);
         for (const campaign::OutcomeCounts& c : p.perMode)
-            out << pad(c.flights ? fmt("%.0f", 100 * c.survival.fraction) : std::string("-"), 8);
+            out << pad(c.flights ? printfNumber("%.0f", 100 * c.survival.fraction) : std::string("-"), 8);
         out << "\n";
     }
 }
@@ -190,7 +185,7 @@ int runMerge(const Args& args, std::ostream& out) {
 
 int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
     if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
-        out << kHelp;
+        out << kCampaignHelp;
         return kExitOk;
     }
     if (!args.empty() && args[0] == "merge") return runMerge(args, out);

@@ -14,7 +14,7 @@ namespace mavrisk::cli {
 
 namespace {
 
-const char* kHelp =
+const char* kHullHelp =
     "Usage: mavrisk hull PROJECT [--fault SPEC] [--section tau_z=0|hover] [--wrench 4d|6d] [--json FILE|-] [--obj "
     "FILE]\n"
     "                    [--vtp FILE]\n"
@@ -36,7 +36,7 @@ const char* kHelp =
 
 int runHull(const Args& args, std::ostream& out, std::ostream&) {
     if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
-        out << kHelp;
+        out << kHullHelp;
         return kExitOk;
     }
     std::string projectPath, faultSpec = "healthy", sectionName = "tau_z=0", jsonTarget, objTarget, vtpTarget, value;

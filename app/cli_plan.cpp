@@ -13,7 +13,7 @@ namespace mavrisk::cli {
 
 namespace {
 
-const char* kHelp =
+const char* kPlanHelp =
     "Usage: mavrisk plan PROJECT [--modes M1,M16,...|--all-single|--all-double]\n"
     "                    [--planner rip|rcp|rsp|rsp-star|all] [--time T|--min-time]\n"
     "                    [--wrench-model linearised|exact] [--both-models]\n"
@@ -47,7 +47,7 @@ const char* kHelp =
 
 int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
-        out << kHelp;
+        out << kPlanHelp;
         return kExitOk;
     }
     std::string projectPath, jsonTarget, csvTarget, saveTarget, value, modeList, planner = "all";

@@ -24,7 +24,7 @@ namespace mavrisk::cli {
 
 namespace {
 
-const char* kHelp =
+const char* kReportHelp =
     "Usage: mavrisk report PROJECT -o FILE.pdf|FILE.html [--no-plan]\n"
     "                      [--simulate PLANNER [--fault SPEC@TIME] [--attitude-reference small-angle|exact]]\n"
     "                      [--tables DIR] [--wrench 4d|6d]\n"
@@ -64,7 +64,7 @@ const char* kHelp =
 
 int runReport(const Args& args, std::ostream& out, std::ostream& err) {
     if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
-        out << kHelp;
+        out << kReportHelp;
         return kExitOk;
     }
     std::string projectPath, output, tables, simulatePlanner, faultSpec, attitude, value;

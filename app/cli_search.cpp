@@ -18,7 +18,7 @@ namespace mavrisk::cli {
 
 namespace {
 
-const char* kHelp =
+const char* kSearchHelp =
     "Usage: mavrisk search --rotors N [--spins all|balanced|PNPN...[,PPNN...]] [--arm-offset DEG,...]\n"
     "                      [--cant DEG,...] [--dihedral DEG,...] [--arm-length M] [--max-order K]\n"
     "                      [--base PROJECT] [--jobs J] [--json FILE|-] [--csv FILE|-] [--top K]\n"
@@ -119,17 +119,11 @@ std::vector<double> degrees(const std::string& option, const std::string& text) 
     throw ValidationError("--base: " + field, problem);
 }
 
-std::string fmt(double v, const char* f) {
-    char buf[48];
-    std::snprintf(buf, sizeof buf, f, std::abs(v) < 5e-13 ? 0.0 : v);
-    return buf;
-}
-
 }  // namespace
 
 int runSearch(const Args& args, std::ostream& out, std::ostream&) {
     if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
-        out << kHelp;
+        out << kSearchHelp;
         return kExitOk;
     }
     search::SearchSettings settings;
@@ -266,18 +260,20 @@ int runSearch(const Args& args, std::ostream& out, std::ostream&) {
         const search::LayoutScores& s = c.scores;
         std::string spins = c.spins;
         spins.resize(std::max<std::size_t>(spins.size(), 12), ' ');
-        out << fmt(double(c.rank), "%4.0f") << (c.pareto ? "*  " : "   ") << spins << ' '
-            << fmt(c.geometry.armOffset_deg, "%6.1f") << ' ' << fmt(c.geometry.cant_deg, "%6.1f") << ' '
-            << fmt(c.geometry.dihedral_deg, "%8.1f") << "  " << fmt(s.worstSingleMargin, "%8.4f") << ' ';
+        out << tableNumber(double(c.rank), "%4.0f") << (c.pareto ? "*  " : "   ") << spins << ' '
+            << tableNumber(c.geometry.armOffset_deg, "%6.1f") << ' ' << tableNumber(c.geometry.cant_deg, "%6.1f") << ' '
+            << tableNumber(c.geometry.dihedral_deg, "%8.1f") << "  " << tableNumber(s.worstSingleMargin, "%8.4f")
+            << ' ';
         std::string fault = s.worstSingleFault;
         fault.resize(5, ' ');
         out << fault << ' ';
         if (doubles)
-            out << fmt(100 * s.doubleControllableFraction, "%6.1f%%") << ' '
-                << fmt(100 * s.doubleStabilizableFraction, "%6.1f%%") << ' ';
+            out << tableNumber(100 * s.doubleControllableFraction, "%6.1f%%") << ' '
+                << tableNumber(100 * s.doubleStabilizableFraction, "%6.1f%%") << ' ';
         else
             out << "     -       - ";
-        out << "  " << fmt(s.meanMargin, "%9.4f") << "  " << fmt(s.maxThrust_N, "%6.2f") << "  " << c.classSize << "\n";
+        out << "  " << tableNumber(s.meanMargin, "%9.4f") << "  " << tableNumber(s.maxThrust_N, "%6.2f") << "  "
+            << c.classSize << "\n";
     }
     if (!written.empty()) out << "\n" << written << "\n";
     return kExitOk;

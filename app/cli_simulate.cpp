@@ -25,7 +25,7 @@ namespace mavrisk::cli {
 
 namespace {
 
-const char* kHelp =
+const char* kSimulateHelp =
     "Usage: mavrisk simulate PROJECT [--plan NAME [--worst-fault]] [--fault FAULT@TIME]...\n"
     "                        [--no-estimation] [--allocation pinv|bvls]\n"
     "                        [--attitude-reference small-angle|exact] [--max-tilt DEG]\n"
@@ -72,12 +72,6 @@ double parseNumber(const std::string& text, const std::string& what) {
     return v;
 }
 
-std::string fmt(const char* f, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
-
 void printSummary(const Project& project, const sim::SimulationSetup& setup, const sim::SimulationResult& r,
                   const std::string& planDescription, std::ostream& out) {
     const sim::SimulationSettings& s = r.settings;
@@ -92,10 +86,10 @@ void printSummary(const Project& project, const sim::SimulationSetup& setup, con
         out << "Reference:   hold at [" << setup.reference.hold[0] << ", " << setup.reference.hold[1] << ", "
             << setup.reference.hold[2] << "] m\n";
     out << "Controller:  PD tracking, allocation " << r.allocation << ", estimation "
-        << (s.estimation.enabled ? "RLS (memory " + fmt("%.2f", s.estimation.memory_s) + " s)"
+        << (s.estimation.enabled ? "RLS (memory " + printfNumber("%.2f", s.estimation.memory_s) + " s)"
                                  : std::string("off (fault-ignorant)"))
         << ", attitude reference " << sim::attitudeReferenceName(s.attitudeReference) << ", step " << s.step_s
-        << " s, tilt limit " << fmt("%.1f", s.limits.maxTilt_rad * 180 / std::numbers::pi) << " deg\n";
+        << " s, tilt limit " << printfNumber("%.1f", s.limits.maxTilt_rad * 180 / std::numbers::pi) << " deg\n";
     out << "Faults:      ";
     if (s.faults.empty()) out << "none";
     for (std::size_t i = 0; i < s.faults.size(); ++i) {
@@ -108,23 +102,24 @@ void printSummary(const Project& project, const sim::SimulationSetup& setup, con
     }
     out << "\n\n";
     const sim::SimulationMetrics& m = r.metrics;
-    out << "Simulated:   " << fmt("%.3f", m.simulatedTime_s) << " s (" << m.steps << " steps)\n";
-    out << "Position error: RMS " << fmt("%.4f", m.rmsPositionError_m) << " m, max "
-        << fmt("%.4f", m.maxPositionError_m) << " m\n";
-    out << "e_R (eq. 49): " << fmt("%.4f", m.eR_m) << " m over " << m.errorSamples
-        << " waypoints; e_psi (eq. 50): " << fmt("%.2e", m.ePsi_rad) << " rad\n";
-    out << "Max tilt:    " << fmt("%.1f", m.maxTilt_rad * 180 / 3.14159265358979)
-        << " deg; steps with a rotor at a limit: " << fmt("%.1f", 100 * m.saturatedFraction) << " %\n";
+    out << "Simulated:   " << printfNumber("%.3f", m.simulatedTime_s) << " s (" << m.steps << " steps)\n";
+    out << "Position error: RMS " << printfNumber("%.4f", m.rmsPositionError_m) << " m, max "
+        << printfNumber("%.4f", m.maxPositionError_m) << " m\n";
+    out << "e_R (eq. 49): " << printfNumber("%.4f", m.eR_m) << " m over " << m.errorSamples
+        << " waypoints; e_psi (eq. 50): " << printfNumber("%.2e", m.ePsi_rad) << " rad\n";
+    out << "Max tilt:    " << printfNumber("%.1f", m.maxTilt_rad * 180 / 3.14159265358979)
+        << " deg; steps with a rotor at a limit: " << printfNumber("%.1f", 100 * m.saturatedFraction) << " %\n";
     for (const sim::FaultSettling& f : m.settling) {
         out << "theta_hat after t = " << f.eventTime_s << " s: changed rotors within 5 % "
-            << (f.faultedSettled ? "after " + fmt("%.3f", f.faultedSettlingTime_s) + " s" : std::string("never"))
-            << ", all rotors " << (f.settled ? "after " + fmt("%.3f", f.settlingTime_s) + " s" : std::string("never"))
-            << "\n";
+            << (f.faultedSettled ? "after " + printfNumber("%.3f", f.faultedSettlingTime_s) + " s"
+                                 : std::string("never"))
+            << ", all rotors "
+            << (f.settled ? "after " + printfNumber("%.3f", f.settlingTime_s) + " s" : std::string("never")) << "\n";
     }
     if (!r.samples.empty() && s.estimation.enabled) {
         out << "Final theta_hat:";
         for (Eigen::Index i = 0; i < r.samples.back().thetaHat.size(); ++i)
-            out << " " << fmt("%.3f", r.samples.back().thetaHat[i]);
+            out << " " << printfNumber("%.3f", r.samples.back().thetaHat[i]);
         out << "\n";
     }
     out << (r.crashed ? "CRASHED: " + r.crashMessage : std::string("Completed without a crash")) << "\n";
@@ -199,7 +194,7 @@ std::optional<WorstFault> worstFault(const planning::StoredDesign& design, const
 
 int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
     if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
-        out << kHelp;
+        out << kSimulateHelp;
         return kExitOk;
     }
     std::string projectPath, jsonTarget, csvTarget, allocation, attitude, planName, value;
@@ -280,11 +275,12 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
                 faults.push_back({.time_s = worst->time_s, .rotor = f.rotor, .capacity = f.capacity});
         }
         flight = planFlight(project, *plan->run, faults, settings);
-        planDescription =
-            "plan " + plan->run->name + " (T = " + fmt("%.2f", plan->run->plan.duration_s) + " s) from " + plan->source;
+        planDescription = "plan " + plan->run->name + " (T = " + printfNumber("%.2f", plan->run->plan.duration_s) +
+                          " s) from " + plan->source;
         if (worst)
-            planDescription += "\nWorst fault: " + worst->mode.name() + " at t = " + fmt("%.2f", worst->time_s) +
-                               " s (readiness margin " + fmt("%.4g", worst->margin) + ")";
+            planDescription += "\nWorst fault: " + worst->mode.name() +
+                               " at t = " + printfNumber("%.2f", worst->time_s) + " s (readiness margin " +
+                               printfNumber("%.4g", worst->margin) + ")";
     } else {
         settings.faults = faults;
         ownReference = sim::makeReference(setup.reference);

@@ -14,12 +14,6 @@ namespace mavrisk::cli {
 
 namespace {
 
-std::string fmt(double v, const char* f = "%8.4f") {
-    char buf[48];
-    std::snprintf(buf, sizeof buf, f, std::abs(v) < 5e-13 ? 0.0 : v);
-    return buf;
-}
-
 // The CGAL cross-check of `hull --wrench 6d` runs up to this many generators (2^8 corners in 6-D: about 11 s for a
 // symmetric canted octocopter).
 constexpr Eigen::Index kMaxHull6Generators = 8;
@@ -43,19 +37,20 @@ void printFaultTable6(std::ostream& out, const Project& project, const FaultTabl
     const Airframe& airframe = project.airframe;
     const AdmissibleSet6 healthy = computeAdmissibleSet6(airframe, Eigen::VectorXd::Ones(airframe.rotorCount()));
     out << project.name << " (" << airframe.rotorCount() << " rotors, m = " << airframe.mass_kg
-        << " kg, 6-D wrench u = [T, tau_x, tau_y, tau_z, F_x, F_y], u_ref = [" << fmt(airframe.hoverThrust_N(), "%.4f")
-        << " N, 0, 0, 0, 0, 0])\n"
+        << " kg, 6-D wrench u = [T, tau_x, tau_y, tau_z, F_x, F_y], u_ref = ["
+        << tableNumber(airframe.hoverThrust_N(), "%.4f") << " N, 0, 0, 0, 0, 0])\n"
         << "wrench space actuated by the rotors: dimension " << healthy.wrenchDimension();
     if (healthy.unactuated.size() == 2)
         out << " (no rotor produces a lateral force: left to attitude, as in the 4-D model)";
     else if (healthy.unactuated.size() == 1)
-        out << " (lateral direction [" << fmt(healthy.unactuated[0][4], "%.4f") << ", "
-            << fmt(healthy.unactuated[0][5], "%.4f") << "] of (F_x, F_y) is produced by no rotor: left to attitude)";
+        out << " (lateral direction [" << tableNumber(healthy.unactuated[0][4], "%.4f") << ", "
+            << tableNumber(healthy.unactuated[0][5], "%.4f")
+            << "] of (F_x, F_y) is produced by no rotor: left to attitude)";
     out << "\n"
         << (paperSign ? "A*Omega - u_ref (the paper's printed sign)" : "e_p = u_ref - A*Omega* (eq. 31)")
         << "; T and F in N, torques in N m; margin = signed distance of u_ref to the set boundary in that space\n"
         << "marginal: hover reachable only on the boundary (margin <= "
-        << fmt(settings.marginTolerance * std::max(1.0, hoverWrench(airframe).norm()), "%.3g") << ")\n\n";
+        << tableNumber(settings.marginTolerance * std::max(1.0, hoverWrench(airframe).norm()), "%.3g") << ")\n\n";
     out << "fault        e_T       e_tau_x   e_tau_y   e_tau_z   e_F_x     e_F_y    | yaw-free: e_T  e_tau_x   "
            "e_tau_y   e_F_x     e_F_y    | class          margin  facets\n";
     const double sign = paperSign ? -1.0 : 1.0;
@@ -65,12 +60,12 @@ void printFaultTable6(std::ostream& out, const Project& project, const FaultTabl
         out << name;
         const Wrench6 ep = h.ep6();
         const Eigen::Matrix<double, 5, 1> yf = h.epYawFree5();
-        for (int i = 0; i < 6; ++i) out << ' ' << fmt(sign * ep[i], "%9.4f");
+        for (int i = 0; i < 6; ++i) out << ' ' << tableNumber(sign * ep[i], "%9.4f");
         out << "  |";
-        for (int i = 0; i < 5; ++i) out << ' ' << fmt(sign * yf[i], "%9.4f");
+        for (int i = 0; i < 5; ++i) out << ' ' << tableNumber(sign * yf[i], "%9.4f");
         std::string cls = hoverClassName(h.hoverClass);
         cls.resize(13, ' ');
-        out << "  | " << cls << ' ' << fmt(h.margin, "%8.4f") << ' ' << h.facets;
+        out << "  | " << cls << ' ' << tableNumber(h.margin, "%8.4f") << ' ' << h.facets;
         if (h.setDimension < h.wrenchDimension)
             out << " (no interior, dim " << h.setDimension << " of " << h.wrenchDimension << ")";
         out << '\n';
@@ -99,13 +94,14 @@ void printNeglectedLateralForce(std::ostream& out, const Airframe& airframe, con
         if (!largest || h.lateralForce_N.norm() > largest->lateralForce_N.norm()) largest = &h;
     }
     auto force = [&](const HoverAnalysis& h) {
-        std::string text = fmt(h.lateralForce_N.norm(), "%.4g") + " N = " + fmt(100 * h.lateralForceFraction, "%.3g") +
-                           " % of m g (F_x " + fmt(h.lateralForce_N[0], "%.4g") + " N, F_y " +
-                           fmt(h.lateralForce_N[1], "%.4g") + " N)";
+        std::string text = tableNumber(h.lateralForce_N.norm(), "%.4g") +
+                           " N = " + tableNumber(100 * h.lateralForceFraction, "%.3g") + " % of m g (F_x " +
+                           tableNumber(h.lateralForce_N[0], "%.4g") + " N, F_y " +
+                           tableNumber(h.lateralForce_N[1], "%.4g") + " N)";
         if (std::abs(h.minimumLateralForce_N - h.lateralForce_N.norm()) >
             1e-9 * std::max(1.0, airframe.hoverThrust_N()))
-            text += "; smallest over all hover solutions " + fmt(h.minimumLateralForce_N, "%.4g") +
-                    " N = " + fmt(100 * h.minimumLateralForceFraction, "%.3g") + " %";
+            text += "; smallest over all hover solutions " + tableNumber(h.minimumLateralForce_N, "%.4g") +
+                    " N = " + tableNumber(100 * h.minimumLateralForceFraction, "%.3g") + " %";
         return text;
     };
     out << "\nneglected lateral force: rotor axes are tilted, and the 4-D model (the paper's u = [T, tau_x, tau_y, "
