@@ -14,8 +14,10 @@
 #include "core/campaign/campaign.h"
 #include "core/campaign/campaign_json.h"
 #include "core/errors.h"
+#include "core/flight.h"
 #include "core/planning/design_store.h"
 #include "core/project.h"
+#include "core/sim/simulation_json.h"
 
 namespace mavrisk::cli {
 
@@ -23,8 +25,8 @@ namespace {
 
 const char* kCampaignHelp =
     "Usage: mavrisk campaign PROJECT [--planners all|RIP,RSP,...] [--modes LIST|--all-single|--all-double]\n"
-    "                        [--times K | --samples N] [--seed S] [--ideal-detection] [--jobs J]\n"
-    "                        [--shard i/N] [--capacity uniform:LOW:HIGH] [--degraded-threshold M]\n"
+    "                        [--times K | --samples N] [--seed S] [--detection D] [--allocation M]\n"
+    "                        [--jobs J] [--shard i/N] [--capacity uniform:LOW:HIGH] [--degraded-threshold M]\n"
     "                        [--json FILE|-] [--csv FILE|-]\n"
     "       mavrisk campaign merge PART.json... -o FILE.json [--csv FILE|-]\n"
     "\n"
@@ -45,7 +47,13 @@ const char* kCampaignHelp =
     "  --capacity uniform:LOW:HIGH  Monte Carlo: each faulted rotor keeps a capacity uniform in\n"
     "                    [LOW, HIGH] (default: the mode's own, 0 = failed)\n"
     "  --seed S          seed of the draws and of the noise seeds (default 1)\n"
-    "  --ideal-detection the controller is told the true capacities at the fault time (no RLS)\n"
+    "  --detection D     fault detection of every flight: rls (default when the simulation block\n"
+    "                    estimates: a rotor whose RLS estimate stays below the threshold is declared\n"
+    "                    failed), estimate (the raw RLS estimate, the paper's scheme), ideal (the\n"
+    "                    controller is told the true capacities at the fault time, no RLS) or\n"
+    "                    delay:D (told D seconds after the fault); threshold and hold from the block\n"
+    "  --ideal-detection the same as --detection ideal\n"
+    "  --allocation M    prioritised (default for plans), pinv or bvls: see `mavrisk simulate --help`\n"
     "  --degraded-threshold M  metres of tracking error after the fault above which a flight that\n"
     "                    did not crash counts as degraded (default 1)\n"
     "  --jobs J          threads (default: every core); the result does not depend on J\n"
@@ -113,9 +121,8 @@ void printSummary(const campaign::CampaignResult& r, const std::string& source, 
                 ? std::to_string(r.modes.size()) + " modes x " + std::to_string(s.times) + " fault times"
                 : std::to_string(s.samples) + " Monte Carlo draws")
         << ", "
-        << (s.idealDetection                  ? "ideal detection"
-            : r.simulation.estimation.enabled ? "RLS"
-                                              : "no estimation")
+        << "allocation " << sim::allocationMethodName(r.simulation.allocation) << ", detection "
+        << sim::detectionSpec(r.simulation.detection) << (r.simulation.estimation.enabled ? "" : " (no estimation)")
         << ", degraded above " << s.degradedThreshold_m << " m; plans from " << source << "\n\n";
     out << pad("plan", 16) << pad("T [s]", 8) << pad("flights", 9) << pad("survived", 10) << pad("degraded", 10)
         << pad("crashed", 9) << pad("survival [95 % CI]", 24) << "margin>=0: surv / not   margin<0: surv / not\n";
@@ -190,7 +197,7 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
     }
     if (!args.empty() && args[0] == "merge") return runMerge(args, out);
 
-    std::string projectPath, jsonTarget, csvTarget, value, modeList, planners;
+    std::string projectPath, jsonTarget, csvTarget, value, modeList, planners, detectionSpec, allocation;
     int modeOrder = 0;
     campaign::CampaignSettings settings;
     bool haveTimes = false, haveSamples = false, haveCapacity = false;
@@ -214,7 +221,11 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
                 throw UsageError{"--seed needs a whole number >= 0, got '" + value + "'"};
             settings.seed = std::strtoull(value.c_str(), nullptr, 10);
         } else if (args[i] == "--ideal-detection") {
-            settings.idealDetection = true;
+            detectionSpec = "ideal";
+        } else if (takeValue(args, i, "--detection", value)) {
+            detectionSpec = value;
+        } else if (takeValue(args, i, "--allocation", value)) {
+            allocation = value;
         } else if (takeValue(args, i, "--jobs", value)) {
             settings.threads = parseCount(value, "--jobs");
         } else if (takeValue(args, i, "--shard", value)) {
@@ -275,6 +286,9 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
         for (const FaultCase& f : enumerateFaultCases(rotors, modeOrder))
             if (f.order() == modeOrder) settings.modes.push_back(f);
     }
+    if (!detectionSpec.empty())
+        settings.detection = sim::parseDetection(detectionSpec, "--detection", planFlightSettings(project).detection);
+    if (!allocation.empty()) settings.allocation = sim::parseAllocationMethod(allocation, "--allocation");
     if (settings.sampling == campaign::Sampling::MonteCarlo && project.planner)
         settings.rotorFailureProbability = project.planner->rotorFailureProbability;
 

@@ -27,8 +27,10 @@ namespace {
 
 const char* kSimulateHelp =
     "Usage: mavrisk simulate PROJECT [--plan NAME [--worst-fault]] [--fault FAULT@TIME]...\n"
-    "                        [--no-estimation] [--allocation pinv|bvls]\n"
-    "                        [--attitude-reference small-angle|exact] [--max-tilt DEG]\n"
+    "                        [--no-estimation] [--allocation prioritised|pinv|bvls]\n"
+    "                        [--detection estimate|rls|ideal|delay:D] [--detection-threshold X]\n"
+    "                        [--detection-hold S] [--attitude-reference small-angle|exact]\n"
+    "                        [--attitude-error tilt-prioritised|geometric] [--max-tilt DEG]\n"
     "                        [--duration S] [--csv FILE|-] [--json FILE|-]\n"
     "\n"
     "Flies the project's reference (the `simulation` block, default: the Viviani curve) or one\n"
@@ -52,12 +54,25 @@ const char* kSimulateHelp =
     "                    F:stopped@T (3:stopped@5, 1,6:stopped@4): the motors of F die at T (their\n"
     "                    speed decays to 0 through the motor lag) instead of losing capacity\n"
     "  --no-estimation   fault-ignorant controller (no RLS; the allocation assumes healthy rotors)\n"
-    "  --allocation M    pinv: pseudo-inverse, clipped (eq. 42, default); bvls: exact bounded\n"
-    "                    least squares (eq. 31)\n"
+    "  --allocation M    pinv: pseudo-inverse, clipped (eq. 42; near the limits like PX4's allocator);\n"
+    "                    bvls: bounded least squares (eq. 31); prioritised: every wrench inside the\n"
+    "                    believed admissible set exactly, outside it thrust and tilt before yaw.\n"
+    "                    Default: the simulation block's (pinv); with --plan prioritised unless the\n"
+    "                    block names one\n"
+    "  --detection D     which capacities the allocation is given: estimate (the RLS estimate as it\n"
+    "                    is, the paper's scheme), rls (a rotor whose estimate stays below the\n"
+    "                    threshold for the hold time is declared failed and allocated nothing),\n"
+    "                    ideal (the true capacities from each fault event on, no RLS) or delay:D\n"
+    "                    (the true capacities D seconds after each fault event). Default: the\n"
+    "                    block's (estimate); with --plan rls unless the block names one\n"
+    "  --detection-threshold X  rls: estimated capacity below X (0 < X < 1; default 0.25)\n"
+    "  --detection-hold S  rls: for S seconds (default 0.1)\n"
     "  --attitude-reference R  small-angle: the paper's eq. (26); exact: thrust-vector inversion for\n"
     "                    steep manoeuvres (needed by the calibrated paper plans, which ask for ~2 g\n"
     "                    horizontally). Default: the simulation block's; with --plan exact unless\n"
     "                    the block names one\n"
+    "  --attitude-error E  the exact reference's attitude error: tilt-prioritised (default; the\n"
+    "                    thrust axis's error exactly, yaw separately) or geometric (vee(Rd^T R))\n"
     "  --max-tilt DEG    crash when |roll| or |pitch| exceeds DEG (below 90; default 80)\n"
     "  --duration S      simulated time [s] (default: the reference's or the plan's duration)\n"
     "  --csv FILE        time series with a header row and units; - for standard output\n"
@@ -88,8 +103,13 @@ void printSummary(const Project& project, const sim::SimulationSetup& setup, con
     out << "Controller:  PD tracking, allocation " << r.allocation << ", estimation "
         << (s.estimation.enabled ? "RLS (memory " + printfNumber("%.2f", s.estimation.memory_s) + " s)"
                                  : std::string("off (fault-ignorant)"))
-        << ", attitude reference " << sim::attitudeReferenceName(s.attitudeReference) << ", step " << s.step_s
-        << " s, tilt limit " << printfNumber("%.1f", s.limits.maxTilt_rad * 180 / std::numbers::pi) << " deg\n";
+        << ", detection " << sim::detectionSpec(s.detection) << ", attitude reference "
+        << sim::attitudeReferenceName(s.attitudeReference)
+        << (s.attitudeReference == sim::AttitudeReference::Exact
+                ? std::string(" (") + sim::attitudeErrorLawName(s.attitudeError) + " error)"
+                : std::string())
+        << ", step " << s.step_s << " s, tilt limit "
+        << printfNumber("%.1f", s.limits.maxTilt_rad * 180 / std::numbers::pi) << " deg\n";
     out << "Faults:      ";
     if (s.faults.empty()) out << "none";
     for (std::size_t i = 0; i < s.faults.size(); ++i) {
@@ -116,6 +136,12 @@ void printSummary(const Project& project, const sim::SimulationSetup& setup, con
             << ", all rotors "
             << (f.settled ? "after " + printfNumber("%.3f", f.settlingTime_s) + " s" : std::string("never")) << "\n";
     }
+    for (const sim::Detection& d : r.detections)
+        out << "Detected:    rotor " << d.rotor + 1 << " failed at t = " << printfNumber("%.3f", d.time_s) << " s"
+            << (std::isnan(d.faultTime_s) ? std::string(" (no fault event on it: false alarm)")
+                                          : " (" + printfNumber("%.3f", d.time_s - d.faultTime_s) +
+                                                " s after its fault" + (d.falseAlarm ? "; false alarm)" : ")"))
+            << "\n";
     if (!r.samples.empty() && s.estimation.enabled) {
         out << "Final theta_hat:";
         for (Eigen::Index i = 0; i < r.samples.back().thetaHat.size(); ++i)
@@ -197,7 +223,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
         out << kSimulateHelp;
         return kExitOk;
     }
-    std::string projectPath, jsonTarget, csvTarget, allocation, attitude, planName, value;
+    std::string projectPath, jsonTarget, csvTarget, allocation, attitude, attitudeError, detection, planName, value;
+    double detectionThreshold = NAN, detectionHold = NAN;
     std::vector<std::string> faultSpecs;
     bool noEstimation = false, injectWorst = false, havePlan = false;
     double duration = -1, maxTiltDeg = -1;
@@ -218,9 +245,19 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
         } else if (takeValue(args, i, "--fault", value)) {
             faultSpecs.push_back(value);
         } else if (takeValue(args, i, "--allocation", value)) {
-            if (value != "pinv" && value != "bvls")
-                throw UsageError{"--allocation must be pinv or bvls, got '" + value + "'"};
+            if (value != "pinv" && value != "bvls" && value != "prioritised")
+                throw UsageError{"--allocation must be prioritised, pinv or bvls, got '" + value + "'"};
             allocation = value;
+        } else if (takeValue(args, i, "--detection", value)) {
+            detection = value;
+        } else if (takeValue(args, i, "--detection-threshold", value)) {
+            detectionThreshold = parseNumber(value, "--detection-threshold");
+        } else if (takeValue(args, i, "--detection-hold", value)) {
+            detectionHold = parseNumber(value, "--detection-hold");
+        } else if (takeValue(args, i, "--attitude-error", value)) {
+            if (value != "tilt-prioritised" && value != "geometric")
+                throw UsageError{"--attitude-error must be tilt-prioritised or geometric, got '" + value + "'"};
+            attitudeError = value;
         } else if (takeValue(args, i, "--duration", value)) {
             duration = parseNumber(value, "--duration");
             if (duration <= 0) throw UsageError{"--duration needs a positive number of seconds, got '" + value + "'"};
@@ -254,7 +291,21 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
             for (const sim::FaultEvent& ev : sim::parseFaultEvents(f, project.airframe.rotorCount(), "--fault"))
                 faults.push_back(ev);
     }
-    if (noEstimation) settings.estimation.enabled = false;
+    if (noEstimation) {
+        settings.estimation.enabled = false;
+        // The plan default rls detects from the estimate: without one, the belief stays as it is.
+        if (detection.empty() && settings.detection.mode == sim::DetectionMode::Rls)
+            settings.detection.mode = sim::DetectionMode::Estimate;
+    }
+    if (!std::isnan(detectionThreshold)) settings.detection.threshold = detectionThreshold;
+    if (!std::isnan(detectionHold)) settings.detection.hold_s = detectionHold;
+    if (!detection.empty()) settings.detection = sim::parseDetection(detection, "--detection", settings.detection);
+    if (!(settings.detection.threshold > 0 && settings.detection.threshold < 1))
+        throw ValidationError("--detection-threshold", "must be in (0, 1), got " + std::to_string(detectionThreshold));
+    if (!(settings.detection.hold_s >= 0))
+        throw ValidationError("--detection-hold",
+                              "must be a non-negative number of seconds, got " + std::to_string(detectionHold));
+    if (!attitudeError.empty()) settings.attitudeError = sim::parseAttitudeErrorLaw(attitudeError, "--attitude-error");
     if (!allocation.empty()) settings.allocation = sim::parseAllocationMethod(allocation, "--allocation");
     if (!attitude.empty()) settings.attitudeReference = sim::parseAttitudeReference(attitude, "--attitude-reference");
     if (duration > 0) settings.duration_s = duration;

@@ -12,6 +12,8 @@ sim::SimulationSettings planFlightSettings(const Project& project) {
     sim::SimulationSettings s = setup.settings;
     if (!setup.attitudeReferenceGiven) s.attitudeReference = sim::AttitudeReference::Exact;
     if (!setup.maxTiltGiven) s.limits.maxTilt_rad = kPlanFlightMaxTilt_deg * std::numbers::pi / 180;
+    if (!setup.allocationGiven) s.allocation = sim::AllocationMethod::Prioritised;
+    if (!setup.detectionGiven && s.estimation.enabled) s.detection.mode = sim::DetectionMode::Rls;
     s.duration_s = 0;  // the plan's
     s.faults.clear();
     return s;

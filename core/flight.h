@@ -6,6 +6,10 @@
 // - the attitude reference is "exact" unless the block names `attitude_reference` (the paper's
 //   small-angle eq. 26 crashes the calibrated paper plans even without a fault);
 // - the tilt limit is 89 deg unless the block sets `limits.max_tilt` (those plans tilt to ~87 deg);
+// - the allocation is "prioritised" unless the block names `allocation` (the clipped pseudo-inverse
+//   cannot realise every wrench inside the admissible set the plan was certified for);
+// - fault detection is "rls" (a failed rotor is declared from the RLS estimate and then allocated
+//   nothing) unless the block names `detection` or turns estimation off;
 // - the duration is the plan's and the block's own fault events are not taken (the caller names
 //   the events of the flight).
 // The flight starts in the plan's own state (plans may begin in motion) and e_R (eq. 49) is taken

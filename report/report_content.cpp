@@ -927,12 +927,25 @@ void campaignSection(Builder& b, const Project& project) {
     // What the flights estimated, from the stored inputs (the simulation settings as flown).
     const nlohmann::json flown = stored.inputs.value("simulation", nlohmann::json::object());
     const bool rls = flown.value("estimation", nlohmann::json::object()).value("enabled", false);
-    const QString estimation = s.idealDetection
-                                   ? QStringLiteral(
-                                         "ideal detection (the controller is told the true capacities at the fault "
-                                         "time)")
-                               : rls ? QStringLiteral("RLS capacity estimation")
-                                     : QStringLiteral("no estimation (fault-ignorant)");
+    const sim::DetectionMode detection = r.simulation.detection.mode;
+    const QString allocation = QString::fromUtf8(sim::allocationMethodName(r.simulation.allocation));
+    QString estimation;
+    if (detection == sim::DetectionMode::Ideal)
+        estimation = QStringLiteral("ideal detection (the controller is told the true capacities at the fault time)");
+    else if (detection == sim::DetectionMode::Delay)
+        estimation = QStringLiteral("detection %1 s after the fault (the controller is then told the true capacities)")
+                         .arg(r.simulation.detection.delay_s);
+    else if (!rls)
+        estimation = QStringLiteral("no estimation (fault-ignorant)");
+    else if (detection == sim::DetectionMode::Rls)
+        estimation = QStringLiteral(
+                         "RLS capacity estimation with fault detection (a rotor estimated below %1 for "
+                         "%2 s is declared failed)")
+                         .arg(r.simulation.detection.threshold)
+                         .arg(r.simulation.detection.hold_s);
+    else
+        estimation = QStringLiteral("RLS capacity estimation (the raw estimate allocated)");
+    estimation += QStringLiteral(", %1 allocation").arg(allocation);
     b.para(QStringLiteral("Closed-loop flights of the plans %1 with rotor faults injected: %2 modes (%3) x %4, "
                           "%5 flights in all; seed %6; %7. A flight <i>survived</i> when it did not crash and its "
                           "position error after the fault stayed within %8 m, <i>degraded</i> above that, "

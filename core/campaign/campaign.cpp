@@ -121,7 +121,8 @@ void validateCampaignSettings(const CampaignSettings& s, int rotorCount) {
 
 sim::SimulationSettings campaignBaseSettings(const Project& project, const CampaignSettings& settings) {
     sim::SimulationSettings base = planFlightSettings(project);
-    base.idealDetection = settings.idealDetection;
+    if (settings.detection) base.detection = *settings.detection;
+    if (settings.allocation) base.allocation = *settings.allocation;
     return base;
 }
 

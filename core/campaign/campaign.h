@@ -48,10 +48,13 @@ struct CampaignSettings {
     std::vector<double> rotorFailureProbability;
     CapacityDistribution capacity;
     std::uint64_t seed = 1;  // Monte Carlo draws and the sensor-noise seed of every flight
-    // The controller is told the true capacities at the fault time (estimation bypassed).
-    bool idealDetection = false;
-    double degradedThreshold_m = 1.0;  // max tracking error after the fault above this: degraded
-    int threads = 0;                   // 0: every core
+    // Fault detection of every flight (sim/fault_detection.h); none: the plan-flight default (rls
+    // when the simulation block estimates). "ideal" tells the controller the true capacities at the
+    // fault time (estimation bypassed).
+    std::optional<sim::DetectionSettings> detection;
+    std::optional<sim::AllocationMethod> allocation;  // none: the plan-flight default (prioritised)
+    double degradedThreshold_m = 1.0;                 // max tracking error after the fault above this: degraded
+    int threads = 0;                                  // 0: every core
     int shardIndex = 0, shardCount = 1;
 };
 

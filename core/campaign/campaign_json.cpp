@@ -108,7 +108,8 @@ json campaignInputsJson(const Project& project, bool designStored, const Campaig
     for (const FaultCase& m : s.modes) modes.push_back(modeJson(m));
     sim::SimulationSetup setup;
     setup.settings = r.simulation;
-    setup.attitudeReferenceGiven = setup.maxTiltGiven = true;  // as flown: every key
+    setup.attitudeReferenceGiven = setup.maxTiltGiven = setup.allocationGiven = setup.detectionGiven =
+        true;  // as flown: every key
     json simulation = sim::simulationSetupToJson(setup);
     simulation.erase("reference");
     simulation.erase("faults");
@@ -121,7 +122,8 @@ json campaignInputsJson(const Project& project, bool designStored, const Campaig
               {"modes", modes},
               {"sampling", samplingName(s.sampling)},
               {"seed", s.seed},
-              {"ideal_detection", s.idealDetection},
+              {"detection", sim::detectionSpec(r.simulation.detection)},
+              {"allocation", sim::allocationMethodName(r.simulation.allocation)},
               {"degraded_threshold", s.degradedThreshold_m},
               {"simulation", simulation}};
     if (s.sampling == Sampling::Grid) {
@@ -274,7 +276,12 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
         const json& seed = require(in, "seed", "inputs");
         if (!seed.is_number_unsigned()) throw ValidationError("inputs.seed", "must be a count, got " + describe(seed));
         s.seed = seed.get<std::uint64_t>();
-        s.idealDetection = optionalBool(in, "ideal_detection", "inputs", false);
+        if (in.contains("detection"))
+            s.detection = sim::parseDetection(requireString(in, "detection", "inputs"), "inputs.detection");
+        else if (optionalBool(in, "ideal_detection", "inputs", false))  // files written before `detection`
+            s.detection = sim::DetectionSettings{.mode = sim::DetectionMode::Ideal};
+        if (in.contains("allocation"))
+            s.allocation = sim::parseAllocationMethod(requireString(in, "allocation", "inputs"), "inputs.allocation");
         s.degradedThreshold_m = requireNumber(in, "degraded_threshold", "inputs");
         const json& total = require(j, "total_flights", "");
         if (!total.is_number_unsigned())

@@ -1,7 +1,9 @@
-# Flight simulation (issue 5): plant, controller, RLS estimator, references, the flight loop.
+# Flight simulation: plant, controller, RLS estimator, references, the flight loop.
 add_library(mavrisk_sim STATIC
   plant.cpp
   controller.cpp
+  allocation.cpp
+  fault_detection.cpp
   rls.cpp
   reference.cpp
   simulation.cpp

@@ -1,7 +1,6 @@
 #include "core/sim/controller.h"
 
-#include <Eigen/Cholesky>
-#include <Eigen/SVD>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 
@@ -11,17 +10,56 @@ namespace {
 
 double wrapAngle(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
-constexpr double kAliveCapacity = 0.05;  // below this the allocation's belief is "rotor dead"
-
 }  // namespace
 
 const char* attitudeReferenceName(AttitudeReference a) {
     return a == AttitudeReference::SmallAngle ? "small-angle" : "exact";
 }
 
-PdTrackingController::PdTrackingController(const Airframe& airframe, const PdGains& gains, AttitudeReference mode)
+const char* attitudeErrorLawName(AttitudeErrorLaw l) {
+    return l == AttitudeErrorLaw::TiltPrioritised ? "tilt-prioritised" : "geometric";
+}
+
+namespace {
+
+Eigen::Vector3d veeOfAntisymmetricPart(const Eigen::Matrix3d& M) {
+    return {0.5 * (M(2, 1) - M(1, 2)), 0.5 * (M(0, 2) - M(2, 0)), 0.5 * (M(1, 0) - M(0, 1))};
+}
+
+}  // namespace
+
+Eigen::Vector3d geometricAttitudeError(const Eigen::Matrix3d& R, const Eigen::Matrix3d& Rd) {
+    return veeOfAntisymmetricPart(Rd.transpose() * R);
+}
+
+AttitudeError tiltPrioritisedAttitudeError(const Eigen::Matrix3d& R, const Eigen::Matrix3d& Rd) {
+    AttitudeError out;
+    const Eigen::Vector3d b3 = R.col(2), b3d = Rd.col(2);
+    const Eigen::Vector3d axis = b3d.cross(b3);  // world frame, from the desired axis to the actual
+    const double s = axis.norm(), c = b3d.dot(b3);
+    out.tilt_rad = std::atan2(s, c);
+    Eigen::Vector3d unitAxis;
+    if (s > 1e-12)
+        unitAxis = axis / s;
+    else if (c > 0)
+        unitAxis = Eigen::Vector3d::UnitX();  // aligned: no tilt, any axis
+    else
+        unitAxis = R.col(0);  // upside down: tilt pi about the body x axis
+    // In the body frame the axis has no z part (it is normal to b3).
+    const Eigen::Vector3d tiltBody = out.tilt_rad * (R.transpose() * unitAxis);
+    // Undo the tilt: Rt R has the desired thrust axis; Rd^T Rt R is then a rotation about z.
+    const Eigen::Matrix3d Rt = Eigen::AngleAxisd(-out.tilt_rad, unitAxis).toRotationMatrix();
+    const Eigen::Matrix3d M = Rd.transpose() * Rt * R;
+    out.yaw_rad = std::atan2(M(1, 0) - M(0, 1), M(0, 0) + M(1, 1));
+    out.vector = {tiltBody.x(), tiltBody.y(), out.yaw_rad};
+    return out;
+}
+
+PdTrackingController::PdTrackingController(const Airframe& airframe, const PdGains& gains, AttitudeReference mode,
+                                           AttitudeErrorLaw errorLaw)
     : gains_(gains),
       mode_(mode),
+      errorLaw_(errorLaw),
       mass_kg_(airframe.mass_kg),
       gravity_mps2_(airframe.gravity_mps2),
       inertia_kgm2_(airframe.inertia_kgm2) {}
@@ -92,9 +130,7 @@ ControlOutput PdTrackingController::updateExact(const FlatOutputSample& ref, con
 
     // Desired attitude and its body rates / accelerations from the three rotations:
     // R0^T R+- = exp(+-e w(t +- e/2)), so w_d ~ (w(+1/2) + w(-1/2)) / 2, w_d' ~ (w(+1/2) - w(-1/2)) / e.
-    const auto vee = [](const Eigen::Matrix3d& M) -> Eigen::Vector3d {  // of the antisymmetric part
-        return {0.5 * (M(2, 1) - M(1, 2)), 0.5 * (M(0, 2) - M(2, 0)), 0.5 * (M(1, 0) - M(0, 1))};
-    };
+    const auto vee = veeOfAntisymmetricPart;
     const Eigen::Matrix3d Rd = rotationZYX(out.eulerRef_rad);
     const Eigen::Matrix3d RdAhead =
         rotationZYX(Eigen::Vector3d(ahead.phi, ahead.theta, psi + kEps * dpsi + 0.5 * kEps * kEps * d2psi));
@@ -104,11 +140,13 @@ ControlOutput PdTrackingController::updateExact(const FlatOutputSample& ref, con
     const Eigen::Vector3d wBehind = vee(RdBehind.transpose() * Rd) / kEps;
     const Eigen::Vector3d wd = 0.5 * (wAhead + wBehind), dwd = (wAhead - wBehind) / kEps;
 
-    // Attitude law on SO(3) with the PD gains of eq. (23) per body axis: the errors' x, y parts are
-    // the thrust axis's, z the heading's, so the allocation can give way on yaw first.
+    // Attitude law on SO(3) with the PD gains of eq. (23) per body axis; with the tilt-prioritised
+    // error its x, y parts are the thrust axis's whatever the yaw error, z the heading's.
     const Eigen::Matrix3d R = rotationZYX(e);
     const Eigen::Matrix3d RtRd = R.transpose() * Rd;
-    const Eigen::Vector3d eR = vee(Rd.transpose() * R);  // rotation from desired to actual, small: the angle vector
+    const Eigen::Vector3d eR = errorLaw_ == AttitudeErrorLaw::TiltPrioritised
+                                   ? tiltPrioritisedAttitudeError(R, Rd).vector
+                                   : geometricAttitudeError(R, Rd);
     const Eigen::Vector3d eW = w - RtRd * wd;
     const Eigen::Vector3d angularAccelCmd =
         -gains_.kpAttitude.cwiseProduct(eR) - gains_.kdAttitude.cwiseProduct(eW) - w.cross(RtRd * wd) + RtRd * dwd;
@@ -164,115 +202,6 @@ ControlOutput PdTrackingController::updateSmallAngle(const FlatOutputSample& ref
     out.demanded.tail<3>() = inertia_kgm2_.cwiseProduct(d2EulerRef + gains_.kdAttitude.cwiseProduct(deAtt) +
                                                         gains_.kpAttitude.cwiseProduct(eAtt));
     return out;
-}
-
-const char* allocationMethodName(AllocationMethod m) { return m == AllocationMethod::PseudoInverse ? "pinv" : "bvls"; }
-
-Allocator::Allocator(const ActuationMatrix& A, const RotorVector& omegaMax_radps, AllocationMethod method)
-    : A_(A), upper_(omegaMax_radps.cwiseAbs2()), method_(method) {
-    result_.speedSquared = RotorVector::Zero(A.cols());
-    result_.saturated.setConstant(A.cols(), false);
-}
-
-const Allocator::Result& Allocator::allocate(const Wrench& demanded, const RotorVector& thetaHat,
-                                             const RotorVector* offset) {
-    return method_ == AllocationMethod::PseudoInverse ? pseudoInverse(demanded, thetaHat, offset)
-                                                      : boundedLeastSquares(demanded, thetaHat, offset);
-}
-
-namespace {
-
-using Matrix4m = Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, kMaxRotors>;
-
-// y = (B B^T)^{-1} v, falling back to the minimum-norm solution when B is rank-deficient (the
-// estimate says a whole axis is lost).
-Eigen::Vector4d solveGram(const Matrix4m& B, const Eigen::Vector4d& v) {
-    const Eigen::Matrix4d BBt = B.lazyProduct(B.transpose());
-    const Eigen::LLT<Eigen::Matrix4d> llt(BBt);
-    const double scale = BBt.diagonal().maxCoeff();
-    if (llt.info() == Eigen::Success && llt.matrixLLT().diagonal().cwiseAbs2().minCoeff() > 1e-14 * scale)
-        return llt.solve(v);
-    return Eigen::JacobiSVD<Eigen::Matrix4d>(BBt, Eigen::ComputeFullU | Eigen::ComputeFullV)
-        .setThreshold(1e-12)
-        .solve(v);
-}
-
-}  // namespace
-
-RotorVector Allocator::nullSpaceComponent(const RotorVector& d, const RotorVector& thetaHat) const {
-    const Matrix4m B = A_ * thetaHat.asDiagonal();
-    return d - B.transpose() * solveGram(B, B * d);
-}
-
-const Allocator::Result& Allocator::pseudoInverse(const Wrench& demanded, const RotorVector& thetaHat,
-                                                  const RotorVector* offset) {
-    // eq. (42): Omega_s = B^+ u, B^+ = B^T (B B^T)^{-1}, B = A diag(theta_hat); clipped to [0, omega_max^2].
-    const Matrix4m B = A_ * thetaHat.asDiagonal();
-    // With a dither d: Omega_s = d + B^+ (u - B d), i.e. B^+ u plus d's null-space part, one solve.
-    RotorVector raw =
-        offset ? RotorVector(*offset + B.transpose().lazyProduct(solveGram(B, demanded - B.lazyProduct(*offset))))
-               : RotorVector(B.transpose().lazyProduct(solveGram(B, demanded)));
-    if (yawLowPriority_ && demanded[3] != 0) {
-        // Outside the limits: keep as much of the yaw torque as fits, raw = raw0 + s dz, s in [0, 1]
-        // (raw0 without yaw torque, dz = B^+ [0, 0, 0, tau_z]); s = 0 when raw0 does not fit either.
-        const auto outside = [&](const RotorVector& v) {
-            for (Eigen::Index i = 0; i < v.size(); ++i)
-                if (thetaHat[i] > kAliveCapacity && (v[i] < 0 || v[i] > upper_[i])) return true;
-            return false;
-        };
-        if (outside(raw)) {
-            const RotorVector dz = B.transpose().lazyProduct(solveGram(B, Wrench(0, 0, 0, demanded[3])));
-            const RotorVector raw0 = raw - dz;
-            double scale = 0;
-            if (!outside(raw0)) {
-                scale = 1;
-                for (Eigen::Index i = 0; i < raw.size(); ++i) {
-                    if (thetaHat[i] <= kAliveCapacity || dz[i] == 0) continue;
-                    const double limit = dz[i] > 0 ? upper_[i] : 0.0;
-                    scale = std::min(scale, (limit - raw0[i]) / dz[i]);
-                }
-                scale = std::clamp(scale, 0.0, 1.0);
-            }
-            raw = raw0 + scale * dz;
-        }
-    }
-    for (Eigen::Index i = 0; i < raw.size(); ++i) {
-        // A rotor believed dead (only the excitation dither reaches it) is not counted as saturated.
-        result_.saturated[i] = thetaHat[i] > kAliveCapacity && (raw[i] < 0 || raw[i] > upper_[i]);
-        result_.speedSquared[i] = std::clamp(raw[i], 0.0, upper_[i]);
-    }
-    return result_;
-}
-
-const Allocator::Result& Allocator::boundedLeastSquares(const Wrench& demanded, const RotorVector& thetaHat,
-                                                        const RotorVector* offset) {
-    // The exact minimiser of eq. (31) for B = A diag(theta_hat), which respects the limits exactly.
-    // Solved in z = Omega_s / omega_max^2 with a vanishing Tikhonov term mu |z|^2 (mu = 1e-10, far
-    // below the wrench residuals that matter): it picks the minimum-norm allocation among the
-    // equivalent exact ones, where the plain active-set solution would leave at most four rotors
-    // off their limits.
-    const int m = static_cast<int>(A_.cols());
-    constexpr double kMu = 1e-10;
-    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(4 + m, m);
-    M.topRows(4) = A_ * (thetaHat.cwiseProduct(upper_)).asDiagonal();
-    M.bottomRows(m).diagonal().setConstant(std::sqrt(kMu));
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(4 + m);
-    rhs.head(4) = demanded;
-    if (yawLowPriority_) {  // a yaw residual costs 1 % of the same residual elsewhere
-        M.row(3) *= 0.1;
-        rhs[3] *= 0.1;
-    }
-    const Eigen::VectorXd lo = Eigen::VectorXd::Zero(m), hi = Eigen::VectorXd::Ones(m);
-    const BvlsResult r = solveBoundedLeastSquares(M, rhs, lo, hi, {}, warmStart_.size() == m ? &warmStart_ : nullptr);
-    warmStart_ = r.x;
-    const RotorVector nullDither = offset ? nullSpaceComponent(*offset, thetaHat) : RotorVector::Zero(m);
-    for (int i = 0; i < m; ++i) {
-        double x = r.x[i] * upper_[i];
-        if (offset) x += nullDither[i];
-        result_.saturated[i] = thetaHat[i] > kAliveCapacity && (x <= 0 || x >= upper_[i]);
-        result_.speedSquared[i] = std::clamp(x, 0.0, upper_[i]);
-    }
-    return result_;
 }
 
 }  // namespace mavrisk::sim

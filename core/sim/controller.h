@@ -4,7 +4,7 @@
 // bounded least squares of eq. 31).
 #include <Eigen/Core>
 
-#include "core/bvls.h"
+#include "core/sim/allocation.h"
 #include "core/sim/plant.h"
 #include "core/trajectory.h"
 
@@ -49,12 +49,11 @@ struct ControlOutput {
 //    a(t +- e) = a +- e j + e^2/2 s (j, s: the jerk/snap commands of eq. 28, psi likewise), by
 //    central differences with e = 1 ms: exact for the quadratic curve up to O(e^2) of the map's
 //    higher derivatives (~1e-6 relative), with round-off ~1e-10 rad/s^2. The attitude loop is
-//    the PD of eq. (23) with its gains per body axis, on SO(3) (the geometric law of Lee et al.
-//    2010: e_R from R_d^T R, e_w = w - R^T R_d w_d, tau = J (-kp e_R - kd e_w - w x R^T R_d w_d +
-//    R^T R_d w_d') + w x J w, w_d and w_d' from R_d at t and t +- e), so that roll/pitch errors are
-//    the thrust axis's and the yaw error the heading's whatever the tilt (Euler-angle errors mix
-//    them at large roll), and the allocation gives up yaw torque first at the speed limits
-//    (Allocator::setYawLowPriority): multirotors have little yaw authority. The horizontal
+//    the PD of eq. (23) with its gains per body axis, on SO(3) (the law of Lee et al. 2010:
+//    e_w = w - R^T R_d w_d, tau = J (-kp e_R - kd e_w - w x R^T R_d w_d + R^T R_d w_d') + w x J w,
+//    w_d and w_d' from R_d at t and t +- e) with the attitude error e_R of AttitudeErrorLaw, and
+//    the allocation gives up yaw torque first at the speed limits (Allocator::setYawLowPriority;
+//    the prioritised allocation always does): multirotors have little yaw authority. The horizontal
 //    acceleration the measured attitude produces (the loop closure of eq. 28) is the exact
 //    (g + z''_cmd) Rz(psi) [tan theta, -tan phi / cos theta] instead of eq. (19). Near hover
 //    every term reduces to its small-angle counterpart (test_sim_attitude: the Viviani a = 1 m in
@@ -72,10 +71,30 @@ struct TiltReference {
 };
 TiltReference tiltForAcceleration(const Eigen::Vector3d& accel, double psi, double gravity);
 
+// The attitude error of the exact reference's SO(3) law.
+//  TiltPrioritised (default): the thrust axis's error exactly, whatever the yaw error: e_R's x, y
+//    are the body-frame angle vector of the rotation that takes the desired thrust axis to the
+//    actual one (|e_xy| is the angle between the axes), z is the heading error left after that
+//    tilt is undone, in (-pi, pi] (the tilt/yaw split of Brescianini & D'Andrea, "Tilt-prioritized
+//    quadrocopter attitude control", IEEE TCST 2020). Yaw is corrected by its own gain and may lag.
+//  Geometric: vee(R_d^T R) of Lee et al. Its x, y part is the thrust axis's error only for small
+//    yaw error: for a tilt a and a yaw error y it reads about a cos^2(y / 2) (nothing at y = pi).
+enum class AttitudeErrorLaw { TiltPrioritised, Geometric };
+const char* attitudeErrorLawName(AttitudeErrorLaw l);  // "tilt-prioritised" / "geometric"
+
+struct AttitudeError {
+    Eigen::Vector3d vector = Eigen::Vector3d::Zero();  // e_R [rad], body frame, from desired to actual
+    double tilt_rad = 0;                               // angle between the desired and actual thrust axes
+    double yaw_rad = 0;                                // heading error after the tilt, (-pi, pi]
+};
+AttitudeError tiltPrioritisedAttitudeError(const Eigen::Matrix3d& R, const Eigen::Matrix3d& Rd);
+Eigen::Vector3d geometricAttitudeError(const Eigen::Matrix3d& R, const Eigen::Matrix3d& Rd);  // vee(R_d^T R)
+
 class PdTrackingController {
 public:
     PdTrackingController(const Airframe& airframe, const PdGains& gains,
-                         AttitudeReference mode = AttitudeReference::SmallAngle);
+                         AttitudeReference mode = AttitudeReference::SmallAngle,
+                         AttitudeErrorLaw errorLaw = AttitudeErrorLaw::TiltPrioritised);
     ControlOutput update(const FlatOutputSample& ref, const Measurement& meas) const;
 
 private:
@@ -84,44 +103,9 @@ private:
 
     PdGains gains_;
     AttitudeReference mode_;
+    AttitudeErrorLaw errorLaw_;
     double mass_kg_, gravity_mps2_;
     Eigen::Vector3d inertia_kgm2_;
-};
-
-enum class AllocationMethod { PseudoInverse, BoundedLeastSquares };
-const char* allocationMethodName(AllocationMethod m);  // "pinv" / "bvls"
-
-// Maps a demanded wrench to squared rotor-speed references in [0, omega_max^2] for the controller's
-// belief theta_hat about the rotor capacities (B = A diag(theta_hat)).
-class Allocator {
-public:
-    Allocator(const ActuationMatrix& A, const RotorVector& omegaMax_radps, AllocationMethod method);
-
-    struct Result {
-        RotorVector speedSquared;                                            // Omega_s [rad^2/s^2]
-        Eigen::Matrix<bool, Eigen::Dynamic, 1, 0, kMaxRotors, 1> saturated;  // rotor at a speed limit
-    };
-    // `dither` (squared speeds), if given, adds its null-space part (wrench unchanged) before clipping.
-    const Result& allocate(const Wrench& demanded, const RotorVector& thetaHat, const RotorVector* dither = nullptr);
-
-    // At the speed limits, give up yaw torque first (pinv: the largest fraction of tau_z that keeps
-    // every rotor within its limits; bvls: the yaw residual weighted 0.1). Used with the exact
-    // attitude reference, whose steep manoeuvres need the thrust axis more than the heading.
-    void setYawLowPriority(bool on) { yawLowPriority_ = on; }
-
-    // d - B^+ B d: the part of a squared-speed perturbation that leaves the wrench unchanged.
-    RotorVector nullSpaceComponent(const RotorVector& d, const RotorVector& thetaHat) const;
-
-private:
-    const Result& pseudoInverse(const Wrench& demanded, const RotorVector& thetaHat, const RotorVector* offset);
-    const Result& boundedLeastSquares(const Wrench& demanded, const RotorVector& thetaHat, const RotorVector* offset);
-
-    ActuationMatrix A_;
-    RotorVector upper_;  // omega_max^2
-    AllocationMethod method_;
-    bool yawLowPriority_ = false;
-    Result result_;
-    Eigen::VectorXd warmStart_;
 };
 
 }  // namespace mavrisk::sim

@@ -33,7 +33,7 @@ void requireNonNegative(double v, const std::string& field) {
     if (v < 0) throw ValidationError(field, "must not be negative, got " + num(v));
 }
 
-// Bounded runs (issue 11): a flight of at most kMaxDuration_s and kMaxSteps RK4 steps.
+// Bounded runs: a flight of at most kMaxDuration_s and kMaxSteps RK4 steps.
 void requireDuration(double duration_s, double step_s, const std::string& field) {
     if (duration_s > kMaxDuration_s)
         throw ValidationError(
@@ -130,6 +130,11 @@ void validateSimulationSettings(const SimulationSettings& s, int rotorCount, con
         throw ValidationError(e + ".excitation", "must be at most 0.5 (a fraction of the hover squared speed), got " +
                                                      num(s.estimation.excitation));
     requirePositive(s.estimation.excitationFrequency_Hz, e + ".excitation_frequency");
+
+    validateDetectionSettings(s.detection, f("detection"));
+    if (s.detection.mode == DetectionMode::Rls && !s.estimation.enabled)
+        throw ValidationError(f("detection"), "rls detects failed rotors from the RLS estimate: it needs " +
+                                                  f("estimation.enabled") + " true (or use ideal or delay:D)");
 
     const std::string n = f("noise");
     requireNonNegative(s.noise.position_m, n + ".position");
@@ -228,11 +233,12 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
     const RotorVector nominalTheta = plant.trueCapacity();
     RotorVector truth = plant.actuatorCapacity();  // per rotor, changed by the fault events
     result.omegaMax_radps = plant.omegaMax();
-    PdTrackingController controller(airframe, settings.gains, settings.attitudeReference);
+    PdTrackingController controller(airframe, settings.gains, settings.attitudeReference, settings.attitudeError);
     Allocator allocator(plant.actuation(), plant.omegaMax(), settings.allocation);
     allocator.setYawLowPriority(settings.attitudeReference == AttitudeReference::Exact);
     RotorCapacityEstimator estimator(airframe, settings.estimation, h, nominalTheta,
                                      {settings.motorTimeConstant_s, settings.plant.rotorAccelerationTorque});
+    FaultDetector detector(settings.detection, nominalTheta);
     RotorVector thetaHat = nominalTheta;  // fault-ignorant belief unless the estimator runs
     Noise noise(settings.noise);
 
@@ -279,7 +285,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
 
     // Settling trackers, one per distinct event time.
     std::vector<SettlingTracker> trackers;
-    const bool estimate = settings.estimation.enabled && !settings.idealDetection;
+    const bool estimate = settings.estimation.enabled && !detector.bypassesEstimation();
     if (estimate) {
         for (const FaultEvent& ev : settings.faults) {
             if (trackers.empty() || ev.time_s > trackers.back().out.eventTime_s) {
@@ -296,7 +302,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
 
     SimulationMetrics& metrics = result.metrics;
     double sumSquaredError = 0;
-    long long saturatedSteps = 0;
+    long long saturatedSteps = 0, qpSteps = 0;
     RotorVector measuredSpeed(m);
     RotorVector speedRef(m);
     RotorVector dither = RotorVector::Zero(m);
@@ -328,6 +334,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
                 plant.setTrueCapacity(ev.rotor, ev.capacity);
             }
             truth = plant.actuatorCapacity();
+            detector.faultEvent(ev.time_s, ev.rotor, truth[ev.rotor]);
             ++nextFault;
         }
 
@@ -347,16 +354,14 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
             noise.addRotors(measuredSpeed);
         }
 
-        // Fault estimation (or ideal detection) feeds the allocation.
-        if (settings.idealDetection) {
-            thetaHat = plant.trueCapacity();
-        } else if (estimate) {
+        // Fault estimation and detection feed the allocation.
+        if (estimate) {
             double specificForceZ = plant.wrench(state.rotorSpeed_radps)[0] / airframe.mass_kg;  // accelerometer
             if (settings.noise.accelerometer_mps2 > 0)
                 specificForceZ += noise.vec(settings.noise.accelerometer_mps2)[0];
             estimator.update(meas.rates_radps, measuredSpeed, specificForceZ);
-            thetaHat = estimator.estimate();
         }
+        thetaHat = detector.update(t, estimate ? &estimator.estimate() : nullptr, truth, h);
 
         const ControlOutput control = controller.update(ref, meas);
         if (excite) {
@@ -370,6 +375,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         if (settings.estimation.enabled) estimator.commanded(speedRef);
         const bool anySaturated = alloc.saturated.any();
         saturatedSteps += anySaturated ? 1 : 0;
+        qpSteps += alloc.solvedByQp ? 1 : 0;
 
         // Metrics on the true state at time t.
         const Eigen::Vector3d posError = ref.q.head<3>() - state.position_m;
@@ -412,6 +418,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
             s.thetaTrue = truth;
             s.thetaHat = thetaHat;
             s.saturated.assign(alloc.saturated.data(), alloc.saturated.data() + m);
+            s.detected = detector.declared();
             s.demanded = control.demanded;
             s.achieved = plant.wrench(state.rotorSpeed_radps);
             result.samples.push_back(std::move(s));
@@ -459,6 +466,9 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
     metrics.simulatedTime_s = result.crashed ? result.crashTime_s : steps * h;
     metrics.rmsPositionError_m = std::sqrt(sumSquaredError / double(evaluated));
     metrics.saturatedFraction = double(saturatedSteps) / double(evaluated);
+    metrics.qpAllocationFraction = double(qpSteps) / double(evaluated);
+    result.detections = detector.detections();
+    for (const Detection& d : result.detections) metrics.falseAlarms += d.falseAlarm ? 1 : 0;
     // Last evaluated sample time (a crash ends the run one step after it).
     const double lastSample = result.crashed ? result.crashTime_s - h : steps * h;
     for (SettlingTracker& tr : trackers) {

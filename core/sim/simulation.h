@@ -11,13 +11,14 @@
 #include "core/faults.h"
 #include "core/progress.h"
 #include "core/sim/controller.h"
+#include "core/sim/fault_detection.h"
 #include "core/sim/plant.h"
 #include "core/sim/rls.h"
 #include "core/trajectory.h"
 
 namespace mavrisk::sim {
 
-// Bounds of one run (issue 11; README): simulated time, RK4 steps and kept time-series rows.
+// Bounds of one run: simulated time, RK4 steps and kept time-series rows.
 constexpr double kMaxDuration_s = 3600;
 constexpr double kMinStep_s = 1e-5;
 constexpr long long kMaxSteps = 20000000;
@@ -93,11 +94,12 @@ struct SimulationSettings {
     // small-angle: the paper's eq. (26); exact: thrust-vector inversion for steep manoeuvres
     // (see controller.h).
     AttitudeReference attitudeReference = AttitudeReference::SmallAngle;
+    // The exact reference's attitude error (controller.h): tilt-prioritised or geometric.
+    AttitudeErrorLaw attitudeError = AttitudeErrorLaw::TiltPrioritised;
     EstimationSettings estimation;
-    // Ideal fault detection: the allocation is given the true capacities from each fault event on
-    // (the estimator and its excitation are bypassed), to separate the cost of estimation from the
-    // limits of the plan (campaigns).
-    bool idealDetection = false;
+    // Which capacities the allocation is given (fault_detection.h). ideal and delay bypass the
+    // estimator and its excitation, to separate the cost of estimation from the limits of the plan.
+    DetectionSettings detection;
     SensorNoise noise;
     CrashLimits limits;
     std::vector<FaultEvent> faults;
@@ -118,6 +120,7 @@ struct SimulationSample {
     // thetaTrue: what each rotor can deliver as an actuator (its capacity; 0 while its motor is stopped)
     Eigen::VectorXd speedCommand_radps, speed_radps, thetaTrue, thetaHat;
     std::vector<bool> saturated;       // allocation hit a speed limit
+    std::vector<bool> detected;        // the detector has declared the rotor failed (or been told)
     Wrench demanded = Wrench::Zero();  // controller output [T, tau]
     Wrench achieved = Wrench::Zero();  // A diag(theta) Omega_s of the actual rotor speeds
 };
@@ -146,18 +149,21 @@ struct SimulationMetrics {
     double ePsi_rad = 0;   // eq. (50) at the same times
     int errorSamples = 0;  // how many sample times were reached
     double maxTilt_rad = 0;
-    double maxBodyRate_radps = 0;  // largest |[P, Q, R]| over every step
-    double maxYawRate_radps = 0;   // largest |R|
-    double saturatedFraction = 0;  // fraction of steps with at least one rotor at a limit
+    double maxBodyRate_radps = 0;     // largest |[P, Q, R]| over every step
+    double maxYawRate_radps = 0;      // largest |R|
+    double saturatedFraction = 0;     // fraction of steps with at least one rotor at a limit
+    double qpAllocationFraction = 0;  // prioritised allocation: fraction of steps the QP ran
+    int falseAlarms = 0;              // rls detections of a rotor at or above the threshold
     double settlingTolerance = 0.05;
     std::vector<FaultSettling> settling;  // empty when estimation is off
 };
 
 struct SimulationResult {
     SimulationSettings settings;     // as used (duration resolved)
-    std::string allocation;          // "pinv" / "bvls"
+    std::string allocation;          // "pinv" / "bvls" / "prioritised"
     Eigen::VectorXd omegaMax_radps;  // the rotors' speed limits (for plots of the speeds)
     std::vector<SimulationSample> samples;
+    std::vector<Detection> detections;  // in time order
     SimulationMetrics metrics;
     bool crashed = false;
     CrashReason crashReason = CrashReason::None;

@@ -12,7 +12,46 @@ using namespace mavrisk::jsonio;
 AllocationMethod parseAllocationMethod(const std::string& name, const std::string& field) {
     if (name == "pinv") return AllocationMethod::PseudoInverse;
     if (name == "bvls") return AllocationMethod::BoundedLeastSquares;
-    throw ValidationError(field, "must be \"pinv\" or \"bvls\", got \"" + cutText(name) + "\"");
+    if (name == "prioritised") return AllocationMethod::Prioritised;
+    throw ValidationError(field, "must be \"pinv\", \"bvls\" or \"prioritised\", got \"" + cutText(name) + "\"");
+}
+
+AttitudeErrorLaw parseAttitudeErrorLaw(const std::string& name, const std::string& field) {
+    if (name == "tilt-prioritised") return AttitudeErrorLaw::TiltPrioritised;
+    if (name == "geometric") return AttitudeErrorLaw::Geometric;
+    throw ValidationError(field, "must be \"tilt-prioritised\" or \"geometric\", got \"" + cutText(name) + "\"");
+}
+
+DetectionSettings detectionFromJson(const json& value, const std::string& path) {
+    if (value.is_string()) return parseDetection(value.get<std::string>(), path);
+    if (!value.is_object())
+        throw ValidationError(path, "must be a string like \"rls\" or an object with \"mode\", got " + describe(value));
+    rejectUnknownKeys(value, {"mode", "threshold", "hold", "delay"}, path);
+    DetectionSettings d;
+    d.threshold = optionalNumber(value, "threshold", path, d.threshold);
+    d.hold_s = optionalNumber(value, "hold", path, d.hold_s);
+    d.delay_s = optionalNumber(value, "delay", path, d.delay_s);
+    const std::string mode = requireString(value, "mode", path);
+    if (mode == "delay")
+        d.mode = DetectionMode::Delay;
+    else if (mode.starts_with("delay:"))
+        throw ValidationError(join(path, "mode"),
+                              "in an object the delay is its own key: \"mode\": \"delay\", "
+                              "\"delay\": D");
+    else
+        d.mode = parseDetection(mode, join(path, "mode")).mode;
+    validateDetectionSettings(d, path);
+    return d;
+}
+
+json detectionToJson(const DetectionSettings& d) {
+    json out = {{"mode", detectionModeName(d.mode)}};
+    if (d.mode == DetectionMode::Rls) {
+        out["threshold"] = d.threshold;
+        out["hold"] = d.hold_s;
+    }
+    if (d.mode == DetectionMode::Delay) out["delay"] = d.delay_s;
+    return out;
 }
 
 AttitudeReference parseAttitudeReference(const std::string& name, const std::string& field) {
@@ -164,10 +203,11 @@ ReferenceSpec referenceFromJson(const json& j, const std::string& path) {
 
 SimulationSetup simulationSetupFromJson(const json& block, int rotorCount, const std::string& path) {
     if (!block.is_object()) throw ValidationError(path, "must be an object, got " + describe(block));
-    rejectUnknownKeys(block,
-                      {"step", "duration", "motor_time_constant", "plant", "output_interval", "allocation",
-                       "attitude_reference", "gains", "estimation", "noise", "limits", "faults", "reference"},
-                      path);
+    rejectUnknownKeys(
+        block,
+        {"step", "duration", "motor_time_constant", "plant", "output_interval", "allocation", "attitude_reference",
+         "attitude_error", "detection", "gains", "estimation", "noise", "limits", "faults", "reference"},
+        path);
     SimulationSetup setup;
     SimulationSettings& s = setup.settings;
     s.step_s = optionalNumber(block, "step", path, s.step_s);
@@ -180,12 +220,18 @@ SimulationSetup simulationSetupFromJson(const json& block, int rotorCount, const
     if (block.contains("attitude_reference"))
         s.attitudeReference =
             parseAttitudeReference(requireString(block, "attitude_reference", path), join(path, "attitude_reference"));
+    if (block.contains("attitude_error"))
+        s.attitudeError =
+            parseAttitudeErrorLaw(requireString(block, "attitude_error", path), join(path, "attitude_error"));
+    if (block.contains("detection")) s.detection = detectionFromJson(block.at("detection"), join(path, "detection"));
     s.gains = gainsFromJson(optionalObject(block, "gains", path), join(path, "gains"));
     s.estimation = estimationFromJson(optionalObject(block, "estimation", path), join(path, "estimation"));
     s.noise = noiseFromJson(optionalObject(block, "noise", path), join(path, "noise"));
     s.limits = limitsFromJson(optionalObject(block, "limits", path), join(path, "limits"));
     setup.attitudeReferenceGiven = block.contains("attitude_reference");
     setup.maxTiltGiven = optionalObject(block, "limits", path).contains("max_tilt");
+    setup.allocationGiven = block.contains("allocation");
+    setup.detectionGiven = block.contains("detection");
     if (block.contains("faults")) {
         const json& faults = requireArray(block, "faults", path);
         for (std::size_t i = 0; i < faults.size(); ++i)
@@ -229,6 +275,8 @@ json simulationSetupToJson(const SimulationSetup& setup) {
                 {"output_interval", s.outputInterval_s},
                 {"allocation", allocationMethodName(s.allocation)},
                 {"attitude_reference", attitudeReferenceName(s.attitudeReference)},
+                {"attitude_error", attitudeErrorLawName(s.attitudeError)},
+                {"detection", detectionToJson(s.detection)},
                 {"gains",
                  {{"kp_z", s.gains.kpZ},
                   {"kd_z", s.gains.kdZ},
@@ -262,6 +310,10 @@ json simulationSetupToJson(const SimulationSetup& setup) {
     if (!setup.attitudeReferenceGiven && s.attitudeReference == SimulationSettings{}.attitudeReference)
         out.erase("attitude_reference");
     if (!setup.maxTiltGiven && s.limits.maxTilt_rad == CrashLimits{}.maxTilt_rad) out["limits"].erase("max_tilt");
+    if (!setup.allocationGiven && s.allocation == SimulationSettings{}.allocation) out.erase("allocation");
+    if (!setup.detectionGiven && s.detection == DetectionSettings{}) out.erase("detection");
+    if (!setup.attitudeReferenceGiven && s.attitudeError == SimulationSettings{}.attitudeError)
+        out.erase("attitude_error");
     return out;
 }
 

@@ -6,9 +6,13 @@
 //   motor_time_constant 0.02 [s] (0: ideal)        output_interval 0.01 [s] (0: every step)
 //   plant: rotor_acceleration_torque true (false: the paper's model without the reaction torque
 //               of rotor acceleration)
-//   allocation "pinv" (eq. 42) | "bvls" (eq. 31)
+//   allocation "pinv" (eq. 42) | "bvls" (eq. 31) | "prioritised" (exact inside the set, thrust and
+//               tilt before yaw outside it; see allocation.h)
 //   attitude_reference "small-angle" (the paper's eq. 26) | "exact" (thrust-vector inversion, for
 //               steep manoeuvres such as the calibrated paper mission; see controller.h)
+//   attitude_error "tilt-prioritised" | "geometric" (the exact reference's attitude error)
+//   detection "estimate" | "rls" | "ideal" | "delay:D", or {"mode": ..., "threshold": 0.25,
+//               "hold": 0.1 [s], "delay": 0.5 [s]} (see fault_detection.h)
 //   gains: kp_z 16, kd_z 8, kp_xy 4, kd_xy 4, kp_attitude [144, 144, 36], kd_attitude [24, 24, 12]
 //   estimation: enabled true, memory 0.8 [s], prior_variance 10, filter_time_constant 0.01 [s],
 //               use_thrust true, excitation 0.05 (of the hover squared speed), excitation_frequency 2 [Hz],
@@ -44,11 +48,13 @@ struct ReferenceSpec {
 struct SimulationSetup {
     SimulationSettings settings;
     ReferenceSpec reference;
-    // Whether the block names `attitude_reference` and `limits.max_tilt`: a plan flown from the
-    // project takes its own defaults for what the block leaves open (core/flight.h). Written back
-    // only when given (or when the value differs from the default).
+    // Whether the block names `attitude_reference`, `limits.max_tilt`, `allocation` and `detection`:
+    // a plan flown from the project takes its own defaults for what the block leaves open
+    // (core/flight.h). Written back only when given (or when the value differs from the default).
     bool attitudeReferenceGiven = false;
     bool maxTiltGiven = false;
+    bool allocationGiven = false;
+    bool detectionGiven = false;
     bool operator==(const SimulationSetup&) const = default;
 };
 
@@ -65,5 +71,10 @@ FaultKind parseFaultKind(const std::string& name, const std::string& field);    
 RegressorSpeeds parseRegressorSpeeds(const std::string& name, const std::string& field);      // "measured" | "expected"
 AllocationMethod parseAllocationMethod(const std::string& name, const std::string& field);    // "pinv" | "bvls"
 AttitudeReference parseAttitudeReference(const std::string& name, const std::string& field);  // "small-angle" | "exact"
+AttitudeErrorLaw parseAttitudeErrorLaw(const std::string& name,
+                                       const std::string& field);  // "tilt-prioritised" | "geometric"
+// The block's `detection`: a spec string (parseDetection) or an object with mode, threshold, hold, delay.
+DetectionSettings detectionFromJson(const nlohmann::json& value, const std::string& path);
+nlohmann::json detectionToJson(const DetectionSettings& settings);
 
 }  // namespace mavrisk::sim

@@ -28,6 +28,7 @@ std::string simulationCsv(const SimulationResult& r) {
     perRotor("saturated", "0/1");
     perRotor("theta_true", "-");
     perRotor("theta_hat", "-");
+    perRotor("detected", "0/1");
     for (const char* w : {"demanded", "achieved"})
         out << ",T_" << w << " [N],tau_x_" << w << " [N m],tau_y_" << w << " [N m],tau_z_" << w << " [N m]";
     out << "\n";
@@ -50,6 +51,7 @@ std::string simulationCsv(const SimulationResult& r) {
         for (bool b : s.saturated) out << "," << (b ? 1 : 0);
         vec(s.thetaTrue);
         vec(s.thetaHat);
+        for (bool b : s.detected) out << "," << (b ? 1 : 0);
         vec(s.demanded);
         vec(s.achieved);
         out << "\n";
@@ -74,8 +76,16 @@ json simulationSummaryJson(const SimulationResult& r, const ReferenceSpec& refer
     SimulationSetup setup;
     setup.settings = r.settings;
     setup.reference = reference;
-    setup.attitudeReferenceGiven = setup.maxTiltGiven = true;  // as used: every key written
+    setup.attitudeReferenceGiven = setup.maxTiltGiven = setup.allocationGiven = setup.detectionGiven =
+        true;  // as used: every key written
+    json detections = json::array();
+    for (const Detection& d : r.detections)
+        detections.push_back({{"rotor", d.rotor + 1},
+                              {"time", d.time_s},
+                              {"fault_time", std::isnan(d.faultTime_s) ? json(nullptr) : json(d.faultTime_s)},
+                              {"false_alarm", d.falseAlarm}});
     return {{"format", "mavrisk-simulation"},
+            {"detections", detections},
             {"settings", simulationSetupToJson(setup)},
             {"metrics",
              {{"steps", m.steps},
@@ -89,6 +99,8 @@ json simulationSummaryJson(const SimulationResult& r, const ReferenceSpec& refer
               {"max_body_rate", m.maxBodyRate_radps},
               {"max_yaw_rate", m.maxYawRate_radps},
               {"saturated_fraction", m.saturatedFraction},
+              {"qp_allocation_fraction", m.qpAllocationFraction},
+              {"false_alarms", m.falseAlarms},
               {"settling_tolerance", m.settlingTolerance},
               {"theta_settling", settling}}},
             {"units",

@@ -245,19 +245,24 @@ private slots:
         s.planners = {"RIP"};
         s.modes = {parseFaultSpec("M3", 8)};
         s.times = 1;
-        s.idealDetection = true;
+        s.detection = sim::DetectionSettings{.mode = sim::DetectionMode::Ideal};
         const CampaignResult r = runCampaign(p, design(), s);
-        QVERIFY(r.simulation.idealDetection);
+        QVERIFY(r.simulation.detection.mode == sim::DetectionMode::Ideal);
         QVERIFY(!r.flights[0].thetaSettling_s);  // no estimate to settle
         // The simulation with ideal detection: theta_hat is the true capacity before and after.
         sim::SimulationSettings st = planFlightSettings(p);
-        st.idealDetection = true;
+        st.detection.mode = sim::DetectionMode::Ideal;
         const planning::PlannerRun* rip = planning::findComparisonRun(design().result, "RIP");
         const sim::SimulationResult direct =
             flyPlan(p.airframe, planFlight(p, *rip, {{.time_s = 4.0, .rotor = 2, .capacity = 0.0}}, st));
         QVERIFY(direct.metrics.settling.empty());
         for (const auto& x : direct.samples) QCOMPARE(x.thetaHat, x.thetaTrue);
         QCOMPARE(direct.samples.back().thetaHat[2], 0.0);
+        // Told at the fault time: one detection of rotor 3 at 4 s, and the time series shows it.
+        QCOMPARE(int(direct.detections.size()), 1);
+        QCOMPARE(direct.detections[0].rotor, 2);
+        QCOMPARE(direct.detections[0].time_s, 4.0);
+        for (const auto& x : direct.samples) QCOMPARE(bool(x.detected[2]), x.t_s >= 4.0 - 1e-9);
     }
 
     void badSettingsNameTheField() {

@@ -1,4 +1,4 @@
-# Simulation (issue 5): plant, controller, estimator, closed loop, project block and CLI.
+# Simulation: plant, controller, estimator, closed loop, project block and CLI.
 mavrisk_add_test(test_sim_trajectory SOURCES test_sim_trajectory.cpp LIBS mavrisk_core LABELS sim)
 mavrisk_add_test(test_sim_plant SOURCES test_sim_plant.cpp LIBS mavrisk_core LABELS sim)
 mavrisk_add_test(test_sim_control SOURCES test_sim_control.cpp LIBS mavrisk_core LABELS sim)
@@ -8,3 +8,5 @@ mavrisk_add_test(test_sim_json SOURCES test_sim_json.cpp LIBS mavrisk_core LABEL
 mavrisk_add_test(test_sim_cli SOURCES test_sim_cli.cpp LIBS mavrisk_core LABELS sim)
 add_dependencies(test_sim_cli mavrisk)
 mavrisk_add_test(test_sim_attitude SOURCES test_sim_attitude.cpp LIBS mavrisk_core LABELS sim COST 27)
+mavrisk_add_test(test_sim_allocation SOURCES test_sim_allocation.cpp LIBS mavrisk_sim LABELS sim)
+mavrisk_add_test(test_sim_detection SOURCES test_sim_detection.cpp LIBS mavrisk_core LABELS sim)

@@ -158,6 +158,10 @@ private slots:
         QVERIFY(maxTiltNeeded > 85 * std::numbers::pi / 180);
         SimulationSettings s;
         s.limits.maxTilt_rad = 89.0 * std::numbers::pi / 180;
+        // The attitude reference is what this compares; the error law is the geometric one. With the
+        // tilt-prioritised error this plan, 1.7 deg short of the limit, overshoots it at ~5.9 s
+        // (docs/findings.md, "Flying what was certified").
+        s.attitudeError = AttitudeErrorLaw::Geometric;
         s.attitudeReference = AttitudeReference::SmallAngle;
         const SimulationResult small = runSimulation(project.airframe, plan, s, options);
         s.attitudeReference = AttitudeReference::Exact;

@@ -221,6 +221,40 @@ private slots:
         QTest::newRow("attitude reference")
             << QStringList{"--attitude-reference", "big"} << 2 << "small-angle or exact";
         QTest::newRow("max tilt") << QStringList{"--max-tilt", "95"} << 2 << "(0, 90)";
+        QTest::newRow("detection mode") << QStringList{"--detection", "oracle"} << 1
+                                        << "--detection: must be estimate, rls, ideal or delay:D";
+        QTest::newRow("negative delay") << QStringList{"--detection", "delay:-0.3"} << 1 << "--detection.delay";
+        QTest::newRow("detection threshold")
+            << QStringList{"--detection-threshold", "1.5"} << 1 << "--detection-threshold: must be in (0, 1)";
+        QTest::newRow("detection hold") << QStringList{"--detection-hold", "-1"} << 1 << "--detection-hold";
+        QTest::newRow("rls without estimation")
+            << QStringList{"--detection", "rls", "--no-estimation"} << 1 << "needs simulation.estimation.enabled true";
+        QTest::newRow("attitude error") << QStringList{"--attitude-error", "euler"} << 2
+                                        << "tilt-prioritised or geometric";
+    }
+
+    void detectionIsReportedAndWritten() {
+        const QString json = QDir(QDir::tempPath()).filePath("mavrisk_sim_detection.json");
+        QFile::remove(json);
+        const Run r = mavrisk({"simulate", kProject, "--fault", "3@2", "--duration", "4", "--detection", "delay:0.5",
+                               "--allocation", "prioritised", "--json", json});
+        QCOMPARE(r.code, 0);
+        QFile f(json);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(f.readAll()).object();
+        const QJsonArray d = o["detections"].toArray();
+        QCOMPARE(d.size(), 1);
+        QCOMPARE(d.at(0).toObject()["rotor"].toInt(), 3);
+        QCOMPARE(d.at(0).toObject()["time"].toDouble(), 2.5);
+        QCOMPARE(o["settings"].toObject()["detection"].toObject()["mode"].toString(), QString("delay"));
+        QCOMPARE(o["settings"].toObject()["allocation"].toString(), QString("prioritised"));
+        const Run text = mavrisk({"simulate", kProject, "--fault", "3@2", "--duration", "4", "--detection", "ideal"});
+        QVERIFY2(text.out.contains("Detected:    rotor 3 failed at t = 2.000 s (0.000 s after its fault)"),
+                 qPrintable(text.out));
+        // A refused option writes nothing.
+        QFile::remove(json);
+        QCOMPARE(mavrisk({"simulate", kProject, "--detection", "delay:x", "--json", json}).code, 1);
+        QVERIFY(!QFile::exists(json));
     }
     void badArgumentsAreExplained() {
         QFETCH(QStringList, args);

@@ -24,7 +24,9 @@
 
 #include "core/campaign/campaign_json.h"
 #include "core/faults.h"
+#include "core/flight.h"
 #include "core/planning/design_store.h"
+#include "core/sim/simulation_json.h"
 #include "studio/background_job.h"
 #include "studio/document.h"
 #include "widgets/common/plot_frame.h"
@@ -159,8 +161,29 @@ CampaignPanel::CampaignPanel(Document* document, QWidget* parent)
     seed_->setRange(0, 2147483647);
     seed_->setValue(1);
     seed_->setToolTip(tr("Seed of the Monte Carlo draws and of every flight's sensor noise"));
-    ideal_ = new QCheckBox(tr("ideal detection"));
-    ideal_->setToolTip(tr("The controller is told the true capacities at the fault time (estimation bypassed)"));
+    detection_ = new QComboBox;
+    detection_->addItem(tr("plan default (as the Simulation dock)"), QString());
+    detection_->addItem(tr("rls (declare failed rotors from the estimate)"), QStringLiteral("rls"));
+    detection_->addItem(tr("estimate (the raw RLS estimate; the paper)"), QStringLiteral("estimate"));
+    detection_->addItem(tr("ideal (told at the fault time)"), QStringLiteral("ideal"));
+    detection_->addItem(tr("delay (told a delay after the fault)"), QStringLiteral("delay"));
+    detection_->setToolTip(tr("Fault detection of every flight (CLI: --detection rls|estimate|ideal|delay:D)"));
+    detectionDelay_ = new QDoubleSpinBox;
+    detectionDelay_->setRange(0, 10);
+    detectionDelay_->setDecimals(3);
+    detectionDelay_->setSingleStep(0.1);
+    detectionDelay_->setValue(sim::DetectionSettings{}.delay_s);
+    detectionDelay_->setSuffix(tr(" s"));
+    detectionDelay_->setEnabled(false);
+    detectionDelay_->setToolTip(tr("delay: seconds from the fault until the controller is told"));
+    connect(detection_, &QComboBox::currentIndexChanged, this,
+            [this] { detectionDelay_->setEnabled(detection_->currentData().toString() == QStringLiteral("delay")); });
+    allocation_ = new QComboBox;
+    allocation_->addItem(tr("plan default (as the Simulation dock)"), QString());
+    allocation_->addItem(tr("prioritised"), QStringLiteral("prioritised"));
+    allocation_->addItem(tr("pinv (clipped; PX4-like)"), QStringLiteral("pinv"));
+    allocation_->addItem(tr("bvls"), QStringLiteral("bvls"));
+    allocation_->setToolTip(tr("Control allocation of every flight (CLI: --allocation)"));
     capacityChoice_ = new QComboBox;
     capacityChoice_->addItem(tr("the mode's own (failed: 0 %)"));
     capacityChoice_->addItem(tr("uniform in [low, high]"));
@@ -202,7 +225,11 @@ CampaignPanel::CampaignPanel(Document* document, QWidget* parent)
     form->addRow(tr("Seed"), seed_);
     form->addRow(tr("Capacity"), capacityChoice_);
     form->addRow(QString(), capacityRange);
-    form->addRow(QString(), ideal_);
+    auto* detectionRow = new QHBoxLayout;
+    detectionRow->addWidget(detection_, 1);
+    detectionRow->addWidget(detectionDelay_);
+    form->addRow(tr("Detection"), detectionRow);
+    form->addRow(tr("Allocation"), allocation_);
     form->addRow(tr("Degraded above"), degradedThreshold_);
     form->addRow(tr("Jobs"), jobs_);
     side->addWidget(faultBox);
@@ -420,7 +447,9 @@ void CampaignPanel::refreshStatus() {
                 .arg(r.settings.sampling == campaign::Sampling::Grid ? tr("K = %1").arg(r.settings.times)
                                                                      : tr("Monte Carlo N = %1").arg(r.settings.samples))
                 .arg(r.settings.seed)
-                .arg(r.settings.idealDetection ? tr("ideal detection") : tr("estimated capacities"))
+                .arg(tr("%1 allocation, detection %2")
+                         .arg(QString::fromLatin1(sim::allocationMethodName(r.simulation.allocation)))
+                         .arg(QString::fromStdString(sim::detectionSpec(r.simulation.detection))))
                 .arg(r.settings.degradedThreshold_m);
         if (r.settings.sampling == campaign::Sampling::MonteCarlo &&
             r.settings.capacity.kind == campaign::CapacityDistribution::Kind::Uniform)
@@ -559,7 +588,19 @@ std::optional<CampaignPanel::Request> CampaignPanel::buildRequest(QString* messa
     }
     s.degradedThreshold_m = degradedThreshold_->value();
     s.seed = static_cast<std::uint64_t>(seed_->value());
-    s.idealDetection = ideal_->isChecked();
+    try {
+        const QString mode = detection_->currentData().toString();
+        if (!mode.isEmpty()) {
+            const std::string spec = mode == QStringLiteral("delay")
+                                         ? "delay:" + QString::number(detectionDelay_->value(), 'g', 10).toStdString()
+                                         : mode.toStdString();
+            s.detection = sim::parseDetection(spec, "detection", planFlightSettings(document_->project()).detection);
+        }
+        const QString allocation = allocation_->currentData().toString();
+        if (!allocation.isEmpty()) s.allocation = sim::parseAllocationMethod(allocation.toStdString(), "allocation");
+    } catch (const std::exception& e) {
+        return fail(QString::fromStdString(e.what()));
+    }
     s.threads = jobs_->value();
     try {
         campaign::validateCampaignSettings(s, rotors);

@@ -68,7 +68,9 @@ public:
     QSpinBox* timesSpin() const { return times_; }
     QSpinBox* samplesSpin() const { return samples_; }
     QSpinBox* seedSpin() const { return seed_; }
-    QCheckBox* idealDetectionCheck() const { return ideal_; }
+    QComboBox* detectionCombo() const { return detection_; }
+    QDoubleSpinBox* detectionDelaySpin() const { return detectionDelay_; }
+    QComboBox* allocationCombo() const { return allocation_; }
     // Monte Carlo capacities: 0 the mode's own, 1 uniform in [low, high] (percent spins).
     QComboBox* capacityCombo() const { return capacityChoice_; }
     QDoubleSpinBox* capacityLowSpin() const { return capacityLow_; }
@@ -118,7 +120,9 @@ private:
     QSpinBox* times_;
     QSpinBox* samples_;
     QSpinBox* seed_;
-    QCheckBox* ideal_;
+    QComboBox* detection_;
+    QDoubleSpinBox* detectionDelay_;
+    QComboBox* allocation_;
     QComboBox* capacityChoice_;
     QDoubleSpinBox* capacityLow_;
     QDoubleSpinBox* capacityHigh_;

@@ -24,6 +24,7 @@
 #include "core/flight.h"
 #include "core/planning/design_store.h"
 #include "core/planning/mission.h"
+#include "core/sim/simulation_json.h"
 #include "studio/background_job.h"
 #include "studio/document.h"
 #include "widgets/mission/simulation_plots.h"
@@ -90,8 +91,35 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     estimation_->setChecked(true);
     estimation_->setToolTip(tr("Off: fault-ignorant (the allocation assumes healthy rotors)"));
     allocation_ = new QComboBox;
-    allocation_->addItem(tr("pinv (eq. 42, clipped)"), QStringLiteral("pinv"));
+    allocation_->addItem(tr("prioritised (exact in the set; thrust, tilt, then yaw)"), QStringLiteral("prioritised"));
+    allocation_->addItem(tr("pinv (eq. 42, clipped; PX4-like)"), QStringLiteral("pinv"));
     allocation_->addItem(tr("bvls (eq. 31, exact bounds)"), QStringLiteral("bvls"));
+    allocation_->setToolTip(
+        tr("prioritised realises every wrench inside the believed admissible set; outside it keeps thrust and "
+           "the thrust axis before yaw. pinv clips the pseudo-inverse, as the paper (and, near the limits, "
+           "PX4's allocator) does"));
+    detection_ = new QComboBox;
+    detection_->addItem(tr("rls (declare failed rotors from the estimate)"), QStringLiteral("rls"));
+    detection_->addItem(tr("estimate (the raw RLS estimate; the paper)"), QStringLiteral("estimate"));
+    detection_->addItem(tr("ideal (told at the fault time)"), QStringLiteral("ideal"));
+    detection_->addItem(tr("delay (told a delay after the fault)"), QStringLiteral("delay"));
+    detection_->setToolTip(
+        tr("Which capacities the allocation is given. rls: a rotor whose estimate stays below the threshold for "
+           "the hold time is declared failed and allocated nothing. ideal and delay bypass the estimator"));
+    detectionDelay_ = new QDoubleSpinBox;
+    detectionDelay_->setRange(0, 10);
+    detectionDelay_->setDecimals(3);
+    detectionDelay_->setSingleStep(0.1);
+    detectionDelay_->setSuffix(tr(" s"));
+    detectionDelay_->setToolTip(
+        tr("delay: seconds from each fault event until the controller is told "
+           "(PX4 documents a few hundred milliseconds at best, about a second in practice)"));
+    attitudeError_ = new QComboBox;
+    attitudeError_->addItem(tr("tilt-prioritised (exact thrust-axis error)"), QStringLiteral("tilt-prioritised"));
+    attitudeError_->addItem(tr("geometric (vee(Rd^T R))"), QStringLiteral("geometric"));
+    attitudeError_->setToolTip(
+        tr("The exact reference's attitude error. The geometric error hides the thrust axis's error as the yaw "
+           "error grows; the tilt-prioritised one keeps it exact and lets yaw lag"));
     attitude_ = new QComboBox;
     attitude_->addItem(tr("exact (thrust-vector inversion)"), QStringLiteral("exact"));
     attitude_->addItem(tr("small-angle (the paper's eq. 26)"), QStringLiteral("small-angle"));
@@ -106,7 +134,12 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     tiltLimit_->setToolTip(tr("The flight ends as a crash when |roll| or |pitch| exceeds this"));
     form->addRow(estimation_);
     form->addRow(tr("Allocation"), allocation_);
+    auto* detectionRow = new QHBoxLayout;
+    detectionRow->addWidget(detection_, 1);
+    detectionRow->addWidget(detectionDelay_);
+    form->addRow(tr("Detection"), detectionRow);
     form->addRow(tr("Attitude reference"), attitude_);
+    form->addRow(tr("Attitude error"), attitudeError_);
     form->addRow(tr("Tilt limit"), tiltLimit_);
     side->addWidget(controllerBox);
 
@@ -207,6 +240,16 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     connect(attitude_, &QComboBox::currentIndexChanged, this, [this] {
         if (!refreshing_) commitSettings(tr("Attitude reference %1").arg(attitude_->currentData().toString()));
     });
+    connect(attitudeError_, &QComboBox::currentIndexChanged, this, [this] {
+        if (!refreshing_) commitSettings(tr("Attitude error %1").arg(attitudeError_->currentData().toString()));
+    });
+    connect(detection_, &QComboBox::currentIndexChanged, this, [this] {
+        detectionDelay_->setEnabled(detection_->currentData().toString() == QStringLiteral("delay"));
+        if (!refreshing_) commitSettings(tr("Detection %1").arg(detection_->currentData().toString()));
+    });
+    connect(detectionDelay_, &QDoubleSpinBox::editingFinished, this, [this] {
+        if (!refreshing_) commitSettings(tr("Detection delay %1 s").arg(detectionDelay_->value()));
+    });
     connect(tiltLimit_, &QDoubleSpinBox::editingFinished, this, [this] {
         if (!refreshing_) commitSettings(tr("Tilt limit %1 deg").arg(tiltLimit_->value(), 0, 'f', 1));
     });
@@ -282,6 +325,12 @@ void SimulationPanel::refreshSettings() {
         allocation_->findData(QString::fromLatin1(sim::allocationMethodName(settings.allocation))));
     attitude_->setCurrentIndex(
         attitude_->findData(QString::fromLatin1(sim::attitudeReferenceName(settings.attitudeReference))));
+    attitudeError_->setCurrentIndex(
+        attitudeError_->findData(QString::fromLatin1(sim::attitudeErrorLawName(settings.attitudeError))));
+    detection_->setCurrentIndex(
+        detection_->findData(QString::fromLatin1(sim::detectionModeName(settings.detection.mode))));
+    detectionDelay_->setValue(settings.detection.delay_s);
+    detectionDelay_->setEnabled(settings.detection.mode == sim::DetectionMode::Delay);
     tiltLimit_->setValue(settings.limits.maxTilt_rad * 180 / std::numbers::pi);
     static const std::vector<sim::FaultEvent> none;
     const std::vector<sim::FaultEvent>& events =
@@ -308,6 +357,19 @@ void SimulationPanel::refreshSettings() {
     refreshing_ = false;
 }
 
+sim::SimulationSettings SimulationPanel::formSettings(sim::SimulationSettings base) const {
+    base.allocation = sim::parseAllocationMethod(allocation_->currentData().toString().toStdString(), "allocation");
+    base.attitudeError =
+        sim::parseAttitudeErrorLaw(attitudeError_->currentData().toString().toStdString(), "attitude_error");
+    base.detection.mode = sim::parseDetection(detection_->currentData().toString() == QStringLiteral("delay")
+                                                  ? "delay:0"
+                                                  : detection_->currentData().toString().toStdString(),
+                                              "detection")
+                              .mode;
+    if (base.detection.mode == sim::DetectionMode::Delay) base.detection.delay_s = detectionDelay_->value();
+    return base;
+}
+
 bool SimulationPanel::commitSettings(const QString& text) {
     const auto refuse = [&](const QString& message) {
         showMessage(message);
@@ -321,13 +383,20 @@ bool SimulationPanel::commitSettings(const QString& text) {
     sim::SimulationSetup setup = project.simulation.value_or(sim::SimulationSetup{});
     const sim::SimulationSettings shown = planFlightSettings(project);  // what the form showed
     setup.settings.estimation.enabled = estimation_->isChecked();
-    setup.settings.allocation = allocation_->currentData().toString() == QStringLiteral("bvls")
-                                    ? sim::AllocationMethod::BoundedLeastSquares
-                                    : sim::AllocationMethod::PseudoInverse;
+    const sim::SimulationSettings chosen = formSettings(shown);
+    // A plan-flight default becomes the block's own value only when the user changes it.
+    if (chosen.allocation != shown.allocation) {
+        setup.settings.allocation = chosen.allocation;
+        setup.allocationGiven = true;
+    }
+    if (chosen.detection != shown.detection) {
+        setup.settings.detection = chosen.detection;
+        setup.detectionGiven = true;
+    }
+    setup.settings.attitudeError = chosen.attitudeError;
     const sim::AttitudeReference attitude = attitude_->currentData().toString() == QStringLiteral("exact")
                                                 ? sim::AttitudeReference::Exact
                                                 : sim::AttitudeReference::SmallAngle;
-    // A plan-flight default becomes the block's own value only when the user changes it.
     if (attitude != shown.attitudeReference) {
         setup.settings.attitudeReference = attitude;
         setup.attitudeReferenceGiven = true;
@@ -503,10 +572,8 @@ std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* m
     sim::SimulationSettings settings = planFlightSettings(document_->project());
     std::optional<std::vector<sim::FaultEvent>> faults = tableFaults(message);
     if (!faults) return std::nullopt;
+    settings = formSettings(settings);
     settings.estimation.enabled = estimation_->isChecked();
-    settings.allocation = allocation_->currentData().toString() == QStringLiteral("bvls")
-                              ? sim::AllocationMethod::BoundedLeastSquares
-                              : sim::AllocationMethod::PseudoInverse;
     settings.attitudeReference = attitude_->currentData().toString() == QStringLiteral("exact")
                                      ? sim::AttitudeReference::Exact
                                      : sim::AttitudeReference::SmallAngle;

@@ -71,6 +71,9 @@ public:
     QCheckBox* estimationCheck() const { return estimation_; }
     QComboBox* allocationCombo() const { return allocation_; }
     QComboBox* attitudeCombo() const { return attitude_; }
+    QComboBox* attitudeErrorCombo() const { return attitudeError_; }
+    QComboBox* detectionCombo() const { return detection_; }
+    QDoubleSpinBox* detectionDelaySpin() const { return detectionDelay_; }
     QDoubleSpinBox* tiltLimitSpin() const { return tiltLimit_; }
     QPushButton* runButton() const { return runButton_; }
     QPushButton* cancelButton() const { return cancelButton_; }
@@ -99,6 +102,8 @@ private:
     // The form from the project's block (with the plan-flight defaults of core/flight.h).
     void refreshSettings();
     // The form into the block as one edit named `text`; false (message shown, form reset) when refused.
+    // The allocation, attitude error and detection the form shows, onto `base`.
+    sim::SimulationSettings formSettings(sim::SimulationSettings base) const;
     bool commitSettings(const QString& text);
     std::optional<std::vector<sim::FaultEvent>> tableFaults(QString* message) const;
     void refreshPlans();
@@ -115,6 +120,9 @@ private:
     QCheckBox* estimation_;
     QComboBox* allocation_;
     QComboBox* attitude_;
+    QComboBox* attitudeError_;
+    QComboBox* detection_;
+    QDoubleSpinBox* detectionDelay_;
     QDoubleSpinBox* tiltLimit_;
     QPushButton* runButton_;
     QPushButton* cancelButton_;
