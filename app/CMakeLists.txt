@@ -34,6 +34,10 @@ add_custom_target(mavrisk_sample_projects ALL
 install(DIRECTORY "${MAVRISK_PROJECTS_DIR}/" DESTINATION share/mavrisk/projects FILES_MATCHING PATTERN "*.json")
 install(FILES "${PROJECT_SOURCE_DIR}/README.md" "${PROJECT_SOURCE_DIR}/docs/paper-errata.md"
               "${PROJECT_SOURCE_DIR}/docs/DESIGN.md" "${PROJECT_SOURCE_DIR}/docs/wrench-6d.md"
+              "${PROJECT_SOURCE_DIR}/docs/flight-stacks.md" "${PROJECT_SOURCE_DIR}/docs/user-guide.md"
+              "${PROJECT_SOURCE_DIR}/docs/cli.md" "${PROJECT_SOURCE_DIR}/docs/project-format.md"
+              "${PROJECT_SOURCE_DIR}/docs/engine.md" "${PROJECT_SOURCE_DIR}/docs/findings.md"
+              "${PROJECT_SOURCE_DIR}/docs/benchmarks.md" "${PROJECT_SOURCE_DIR}/docs/development.md"
         DESTINATION share/doc/mavrisk)
 
 if(TARGET mavrisk_widgets AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/studio.cpp")
