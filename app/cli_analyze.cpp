@@ -28,7 +28,7 @@ const char* kAnalyzeHelp =
     "  --wrench 4d|6d  4d: the paper's u = [T, tau_x, tau_y, tau_z]; 6d: u = [T, tau_x, tau_y, tau_z, F_x, F_y]\n"
     "                  with the lateral forces of tilted rotor axes (docs/wrench-6d.md); default: the\n"
     "                  project's analysis.wrench, else 4d\n"
-    "  --json FILE     JSON (fields in the README); - for standard output\n"
+    "  --json FILE     JSON (fields in docs/cli.md); - for standard output\n"
     "  --csv FILE      CSV, one row per case; - for standard output\n"
     "  --paper-sign    print A*Omega - u_ref as the paper's tables do (JSON/CSV always hold eq. 31's e_p)\n"
     "Without --json/--csv a readable table is printed.\n";

@@ -1,4 +1,4 @@
-// mavrisk export / import: airframes to and from PX4, ArduPilot and Gazebo (issue 16,
+// mavrisk export / import: airframes to and from PX4, ArduPilot and Gazebo (docs/cli.md,
 // docs/flight-stacks.md). The conversions are the engine's (core/exchange); this file only reads
 // arguments and files.
 #include <filesystem>

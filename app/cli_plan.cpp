@@ -36,7 +36,7 @@ const char* kPlanHelp =
     "  --both-models    also run the design on the other wrench model and compare the planners side\n"
     "                   by side (T_min on each, worst margins of each plan on both models; JSON key\n"
     "                   wrench_model_comparison); the exact design is the slow one\n"
-    "  --json FILE      JSON (fields in the README); - for standard output\n"
+    "  --json FILE      JSON (fields in docs/cli.md); - for standard output\n"
     "  --csv FILE       trajectories, wrenches and readiness margins per sample; - for standard output\n"
     "  --save-results FILE  the project with this comparison stored in it (its `results` block, what\n"
     "                   the studio shows and reports); FILE may be PROJECT itself. The planner block's\n"

@@ -1,4 +1,4 @@
-// mavrisk search: the layout search of core/search (issue 16, item 4). This file only reads
+// mavrisk search: the layout search of core/search (docs/cli.md). This file only reads
 // arguments and writes the engine's results.
 #include <cerrno>
 #include <charconv>
@@ -41,13 +41,13 @@ const char* kSearchHelp =
     "  --base PROJECT    mass, gravity, inertias, b, d, omega_max from this project (default: the paper's\n"
     "                    airframe with N rotors: quad 4, hexa 6, octo 8; else the paper's octocopter)\n"
     "  --jobs J          threads (default: every core); the result does not depend on it\n"
-    "  --json FILE       every candidate, rank order (fields in the README); - for standard output\n"
+    "  --json FILE       every candidate, rank order (fields in docs/cli.md); - for standard output\n"
     "  --csv FILE        one row per candidate, rank order; - for standard output\n"
     "  --top K           rows of the printed table (default 10; 0: all)\n"
     "  --write-project F the layout of rank R (default 1) as a project: the base project (its\n"
     "                    mission, planner and simulation blocks) with this airframe\n"
     "Without --json/--csv a readable table is printed. With --wrench 4d (the paper's analysis) canted and\n"
-    "dihedral frames are scored without their lateral thrust; --wrench 6d keeps it at zero (README).\n";
+    "dihedral frames are scored without their lateral thrust; --wrench 6d keeps it at zero (docs/engine.md).\n";
 
 long long wholeNumber(const std::string& option, const std::string& value) {
     long long v = 0;

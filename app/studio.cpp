@@ -31,7 +31,7 @@ namespace mavrisk {
 
 namespace {
 
-// Screenshot mode, used to make the README's screenshots with the program itself under Xvfb:
+// Screenshot mode, used to make the documentation's screenshots with the program itself under Xvfb:
 //   MAVRISK_SCREENSHOT_DIR=dir          where the PNGs go (turns the mode on)
 //   MAVRISK_SCREENSHOT_FAULT=1,2        fault selected for the design views
 //   MAVRISK_SCREENSHOT_PREFIX=name-     file name prefix

@@ -26,8 +26,8 @@ struct Rotor {
 
 constexpr int kMaxRotors = 24;
 
-// Physical plausibility ranges (issue 11), documented in resources/project.schema.json and the
-// README: beyond them a value is a typo or a unit mistake, and the analysis would leave the range of
+// Physical plausibility ranges, documented in resources/project.schema.json and
+// docs/project-format.md: beyond them a value is a typo or a unit mistake, and the analysis would leave the range of
 // double arithmetic (squared speeds times coefficients) or give meaningless classes.
 namespace plausible {
 constexpr double kMassMin_kg = 1e-5, kMassMax_kg = 1e4;

@@ -1,5 +1,5 @@
 #pragma once
-// Machine-readable exports shared by the CLI and the studio (fields documented in the README).
+// Machine-readable exports shared by the CLI and the studio (fields documented in docs/cli.md).
 #include <nlohmann/json.hpp>
 #include <string>
 

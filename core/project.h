@@ -22,7 +22,7 @@ struct StoredCampaign;  // core/campaign/campaign_json.h
 
 constexpr int kProjectFormatVersion = 1;
 
-// The "analysis" block: settings of the hover analysis (issue 16).
+// The "analysis" block: settings of the hover analysis (the 4-D or 6-D wrench model).
 struct AnalysisBlock {
     WrenchModel wrench = WrenchModel::Planar4D;  // "wrench": "4d" (the paper's, default) or "6d"
     bool operator==(const AnalysisBlock&) const = default;
@@ -31,10 +31,10 @@ struct AnalysisBlock {
 struct Project {
     std::string name;
     Airframe airframe;
-    std::optional<sim::SimulationSetup> simulation;  // the "simulation" block (issue 5)
-    std::optional<planning::MissionBlock> mission;   // the "mission" block (issue 4)
-    std::optional<planning::PlannerBlock> planner;   // the "planner" block (issue 4)
-    std::optional<AnalysisBlock> analysis;           // the "analysis" block (issue 16)
+    std::optional<sim::SimulationSetup> simulation;  // the "simulation" block (the flight)
+    std::optional<planning::MissionBlock> mission;   // the "mission" block (waypoints)
+    std::optional<planning::PlannerBlock> planner;   // the "planner" block (settings)
+    std::optional<AnalysisBlock> analysis;           // the "analysis" block (wrench)
     // The last planner comparison ("results": {"design": ...}); shared because undo snapshots copy
     // projects and the result is immutable once made.
     std::shared_ptr<const planning::StoredDesign> design;

@@ -1,6 +1,6 @@
 #!/bin/bash
-# One shard of a fault campaign per Slurm array task (see campaign-submit.sh and the README,
-# "Fault campaigns"). Runs anywhere else too: set SLURM_ARRAY_TASK_ID (the shard) and SHARDS.
+# One shard of a fault campaign per Slurm array task (see campaign-submit.sh and docs/cli.md,
+# "Shards and merge"). Runs anywhere else too: set SLURM_ARRAY_TASK_ID (the shard) and SHARDS.
 #SBATCH --job-name=mavrisk-campaign
 #SBATCH --cpus-per-task=2
 #SBATCH --output=mavrisk-campaign-%A_%a.log

@@ -1,4 +1,4 @@
-# Airframes in and out of flight stacks and simulators (issue 16): PX4, ArduPilot, Gazebo SDF.
+# Airframes in and out of flight stacks and simulators (docs/flight-stacks.md): PX4, ArduPilot, Gazebo SDF.
 add_library(mavrisk_exchange STATIC
   exchange.cpp
   px4.cpp

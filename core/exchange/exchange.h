@@ -1,5 +1,5 @@
 #pragma once
-// Airframes in and out of flight stacks and simulators (issue 16): shared settings and helpers.
+// Airframes in and out of flight stacks and simulators (docs/flight-stacks.md): shared settings and helpers.
 // Conventions and the field-by-field mapping are in docs/flight-stacks.md.
 #include <Eigen/Core>
 #include <optional>

@@ -1,4 +1,4 @@
-# Planners (issue 4): trajectory optimisation of eq. (48), RIP / RCP / RSP, the design procedure.
+# Planners (core/planning/README.md): trajectory optimisation of eq. (48), RIP / RCP / RSP, the design procedure.
 find_package(Threads REQUIRED)
 add_library(mavrisk_planning STATIC
   bspline.cpp

@@ -26,7 +26,7 @@ Eigen::Vector4d flatWrench(const Airframe& airframe, const FlatOutputSample& s, 
 //     omega' its time derivative;
 //   tau = J omega' + omega x J omega (eq. 9 solved for the torque).
 // The rotors' gyroscopic term of eq. (9), omega x h_rotors, is NOT included: h_rotors depends on
-// the individual rotor speeds (the allocation), not on the wrench; README "Exact flat wrench" gives
+// the individual rotor speeds (the allocation), not on the wrench; docs/findings.md ("Every plan of both models") gives
 // its size on the default plan.
 // The derivatives (the Jacobian below, and the time derivatives) are exact: computed by forward
 // propagation of second-order Taylor jets in time whose coefficients are dual numbers (analytic

@@ -11,7 +11,7 @@
 
 namespace mavrisk::planning {
 
-// Plausibility ranges of the planner's numbers (issue 11; README and project schema): beyond them
+// Plausibility ranges of the planner's numbers (docs/project-format.md and the project schema): beyond them
 // a value is a typo, and the planner would allocate without bound or divide by nearly zero.
 constexpr int kMaxWaypoints = 10000;
 constexpr int kMaxSamples = 100000;
@@ -55,7 +55,7 @@ std::vector<double> waypointTimes(const Mission& mission, double duration_s);
 
 // The paper's mission (Sec. 5.4): waypoints uniformly along the Viviani curve of core/trajectory.h
 // (s in [0, 4 pi]), equally spaced in arc length, yaw constant, every weight 1.
-// Calibration (README): the paper states no size; radius 23.5 m (base height 50 m) with the planner defaults gives the
+// Calibration (core/planning/README.md): the paper states no size; radius 23.5 m (base height 50 m) with the planner defaults gives the
 // octocopter a RIP minimum time near the paper's 16 s.
 struct VivianiMissionSettings {
     VivianiCurveParams curve{23.5, 50.0, 0.0, 20.0};

@@ -1,5 +1,5 @@
 #pragma once
-// The project file's `mission` and `planner` blocks (README: "Project file: mission and planner"),
+// The project file's `mission` and `planner` blocks (docs/project-format.md),
 // read key by key with errors naming the field.
 #include <nlohmann/json.hpp>
 #include <optional>

@@ -1,6 +1,6 @@
 #pragma once
-// JSON, CSV and text tables of a design-procedure result (the CLI's `plan` output; fields in the
-// README under "mavrisk plan").
+// JSON, CSV and text tables of a design-procedure result (the CLI's `plan` output; fields in
+// docs/cli.md under "plan").
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -22,7 +22,7 @@ std::string designResultToCsv(const DesignResult& r, const ReportOptions& option
 // Tables like the paper's 8-13 plus the step log.
 std::string designResultToText(const DesignResult& r, const ReportOptions& options = {});
 
-// One planner on both wrench models (issue 14): the run of that name in a design made on the
+// One planner on both wrench models (`plan --both-models`): the run of that name in a design made on the
 // linearised model and in one made on the exact model, each at its own design's comparison time.
 // The difference of the minimum times is the time cost of flight-readiness over the paper's
 // readiness; the worst margins (smallest readiness margin over the samples and modes of interest)

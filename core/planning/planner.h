@@ -57,7 +57,7 @@ struct PlannerSettings {
     // first and last legs, not the admissible sets, decide the minimum time.
     bool restAtEnds = false;
     // Weights of the smoothness terms of eq. (48) relative to the waypoint penalty (the paper
-    // writes 1 but mixes units; see README: with these defaults waypoints are passed within
+    // writes 1 but mixes units; see core/planning/README.md: with these defaults waypoints are passed within
     // millimetres when no admissible-set constraint is active).
     double snapWeight = 1e-5;          // on the integral of x''''^2 + y''''^2 [s^7]
     double accelerationWeight = 1e-5;  // on the integral of z''^2 + psi''^2 [s^3]

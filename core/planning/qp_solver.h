@@ -117,7 +117,7 @@ KktResiduals kktResiduals(const StructuredQp& qp, const Eigen::VectorXd& x, cons
                           const Eigen::VectorXd& lambdaRows);
 
 // The same QP through NLopt (dense Jacobian of all constraints; algorithm e.g. NLOPT_LD_SLSQP).
-// Kept for the side-by-side measurement (README) that made the IPM the default.
+// Kept for the side-by-side measurement (docs/benchmarks.md) that made the IPM the default.
 QpResult solveStructuredQpWithNlopt(const StructuredQp& qp, int nloptAlgorithm, double maxTime_s,
                                     const Eigen::VectorXd* start = nullptr);
 

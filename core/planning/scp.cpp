@@ -23,7 +23,7 @@
 // the tolerance at the stop is never returned as feasible: its status is infeasible / not
 // converged with the most violated constraint named.
 //
-// Cost (README, Benchmarks): each subproblem starts its QP solver with the wrench rows that can be
+// Cost (docs/benchmarks.md): each subproblem starts its QP solver with the wrench rows that can be
 // active inside the trust region and are near active at the iterate (instead of all F x N rows),
 // and tries the active-set polish on the rows active at the previous subproblem before any
 // interior point iteration; both change the cost, not the certified optimum of the subproblem.
@@ -44,7 +44,7 @@ namespace {
 constexpr int kAxes = 4, kPsi = 3;  // the flat outputs x, y, z, psi (as in plan_model.cpp)
 
 // Wrench rows farther than this (relative to 1 + |offset|) from active at the iterate start outside
-// the subproblems' working set. Measured (README, Benchmarks): 0.05 left out rows the solution
+// the subproblems' working set. Measured (docs/benchmarks.md): 0.05 left out rows the solution
 // needed (more working-set rounds), 0.2 kept more rows than needed; both slower than 0.1.
 constexpr double kWorkingSetMargin = 0.1;
 

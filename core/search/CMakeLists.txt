@@ -1,4 +1,4 @@
-# Layout search (issue 16, item 4): spin strings x geometry grid scored by the fault analysis, on a
+# Layout search (docs/engine.md): spin strings x geometry grid scored by the fault analysis, on a
 # thread pool. A library of its own on the analysis layer (no planner, no simulation).
 find_package(Threads REQUIRED)
 add_library(mavrisk_search STATIC

@@ -1,5 +1,5 @@
 #pragma once
-// Layout search (issue 16, item 4): every spin string of an n-rotor frame (4..12 rotors), up to the
+// Layout search (docs/engine.md): every spin string of an n-rotor frame (4..12 rotors), up to the
 // symmetries that leave every score unchanged, on a grid of arm-angle offsets, cants and dihedrals,
 // scored by the fault analysis of Sec. 3 (core/controllability.h) and ranked by fault tolerance with
 // the Pareto front of the objectives flagged. Qt-free; multi-threaded, cancellable with progress

@@ -1,5 +1,5 @@
 #pragma once
-// Layout-search results as JSON and CSV (fields documented in the README's CLI section), shared by
+// Layout-search results as JSON and CSV (fields documented in docs/cli.md), shared by
 // `mavrisk search` and the studio.
 #include <nlohmann/json.hpp>
 #include <string>

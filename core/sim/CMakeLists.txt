@@ -1,4 +1,4 @@
-# Flight simulation (issue 5): plant, controller, RLS estimator, references, the flight loop.
+# Flight simulation (docs/engine.md): plant, controller, RLS estimator, references, the flight loop.
 add_library(mavrisk_sim STATIC
   plant.cpp
   controller.cpp

@@ -5,20 +5,20 @@ find_package(benchmark REQUIRED)
 add_executable(bench_core bench_core.cpp)
 target_link_libraries(bench_core PRIVATE mavrisk_core benchmark::benchmark mavrisk_options)
 
-# Simulation speed (issue 5): simulated seconds per wall second, octocopter at 1 kHz with RLS.
+# Simulation speed (docs/benchmarks.md): simulated seconds per wall second, octocopter at 1 kHz with RLS.
 add_executable(bench_simulation bench_simulation.cpp)
 target_link_libraries(bench_simulation PRIVATE mavrisk_core benchmark::benchmark mavrisk_options)
 
-# Planners (issue 4): one RIP / RCP_M1 solve at N = 210, the whole Case 3 procedure, growth with N
+# Planners (docs/benchmarks.md): one RIP / RCP_M1 solve at N = 210, the whole Case 3 procedure, growth with N
 # and with the number of modes, and the NLopt (dense SLSQP) vs structured IPM comparison.
 add_executable(bench_planning bench_planning.cpp)
 target_link_libraries(bench_planning PRIVATE mavrisk_core benchmark::benchmark mavrisk_options NLopt::nlopt)
 
-# Fault campaigns (issue 13): flights per minute of the default 17 s plan with RLS, on every core.
+# Fault campaigns (docs/benchmarks.md): flights per minute of the default 17 s plan with RLS, on every core.
 add_executable(bench_campaign bench_campaign.cpp)
 target_link_libraries(bench_campaign PRIVATE mavrisk_campaign benchmark::benchmark mavrisk_options)
 target_compile_definitions(bench_campaign PRIVATE MAVRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Layout search (issue 16): every distinct spin string of an octocopter with faults up to order 2 (< 1 s).
+# Layout search (docs/benchmarks.md): every distinct spin string of an octocopter with faults up to order 2 (< 1 s).
 add_executable(bench_search bench_search.cpp)
 target_link_libraries(bench_search PRIVATE mavrisk_search benchmark::benchmark mavrisk_options)

@@ -1,5 +1,5 @@
-// Campaign speed (issue 13): flights per minute of the default project's 17.00 s plan (RSP of the
-// design over all single faults, the README's "Flying the plans") with RLS on, on every core.
+// Campaign speed (docs/benchmarks.md): flights per minute of the default project's 17.00 s plan (RSP of the
+// design over all single faults, docs/findings.md "Flying the plans") with RLS on, on every core.
 // Counters: flights_per_min (wall clock), sim_s_per_flight (crashed flights end early, so this
 // says how much was flown). Target: >= 2000 flights per minute on a 2-core machine.
 // Run: build/release/tests/bench/bench_campaign --benchmark_min_time=5

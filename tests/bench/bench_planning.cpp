@@ -1,5 +1,5 @@
-// Planner speed (issue 4). Targets on the 2-core build machine: a RIP solve under 20 ms, the whole
-// Case 3 procedure under 2 s, cost about linear in N. Results are recorded in core/planning/README.md.
+// Planner speed. Targets on a 2-core machine: a RIP solve under 20 ms, the whole
+// Case 3 procedure under 2 s, cost about linear in N. Results are recorded in docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 #include <nlopt.h>
 
@@ -69,7 +69,7 @@ void BM_Case3Procedure(benchmark::State& state) {
 BENCHMARK(BM_Case3Procedure)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // Readiness map of one plan (RIP at 17 s, 8 single faults) on either wrench model: the wrench at
-// every sample from the trajectory, then the signed distance to every mode's set (issue 14 goal:
+// every sample from the trajectory, then the signed distance to every mode's set (goal:
 // exact <= 2x linearised). Arg 0: linearised, 1: exact.
 void BM_ReadinessMap(benchmark::State& state) {
     const PlanningContext ctx = makePlanningContext(octo(), makeVivianiMission(), PlannerSettings{}, singles(8));
@@ -91,7 +91,7 @@ void BM_ReadinessMap(benchmark::State& state) {
 BENCHMARK(BM_ReadinessMap)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The design procedure with all single faults (minimum-time searches) on either wrench model
-// (issue 14 goal: exact <= 10x linearised). Reports the SCP iterations per exact solve.
+// (goal: exact <= 10x linearised). Reports the SCP iterations per exact solve.
 void BM_DesignProcedureModel(benchmark::State& state) {
     DesignSettings ds;
     ds.modes = singles(8);
@@ -110,7 +110,7 @@ void BM_DesignProcedureModel(benchmark::State& state) {
 }
 BENCHMARK(BM_DesignProcedureModel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// The same on the moderate mission of the README's flight table (Viviani a = 3 m, base height 10 m,
+// The same on the moderate mission of docs/findings.md's flight table (Viviani a = 3 m, base height 10 m,
 // rest at the ends), args: wrench model (0 linearised, 1 exact), threads of the design procedure.
 void BM_DesignProcedureModerate(benchmark::State& state) {
     DesignSettings ds;
@@ -143,7 +143,7 @@ BENCHMARK(BM_DesignProcedureModerate)
     ->Iterations(1)
     ->UseRealTime();
 
-// Issue 14's speed goal: exact-wrench RSP on the default project for all single faults with its
+// The speed goal of flight-ready planning: exact-wrench RSP on the default project for all single faults with its
 // minimum-time search (steps (a), (b), (d) with T_d = T_min(RIP), (e), (f); no RCP searches, no
 // RSP*) against the linearised design procedure (BM_Case3Procedure). Arg: threads (the look-ahead
 // bisection of the searches).

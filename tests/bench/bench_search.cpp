@@ -1,4 +1,4 @@
-// Layout search (issue 16, item 4): every distinct spin string of an octocopter (18 classes of the
+// Layout search (docs/benchmarks.md): every distinct spin string of an octocopter (18 classes of the
 // 256 strings) scored with faults up to order 2 (37 cases each), target < 1 s. Argument: threads
 // (1, or 0 = every core).
 #include <benchmark/benchmark.h>

@@ -1,5 +1,5 @@
 // `mavrisk campaign` and `campaign merge`: the built executable on the moderate sample project, the
-// Slurm scripts' shard / merge logic run locally (bash, no Slurm), every bad-input case of issue 13.
+// Slurm scripts' shard / merge logic run locally (bash, no Slurm), every bad-input case of docs/cli.md.
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>

@@ -8,7 +8,7 @@ mavrisk_add_test(test_project SOURCES test_project.cpp LIBS mavrisk_core LABELS 
 mavrisk_add_test(test_parallel SOURCES test_parallel.cpp LIBS mavrisk_core LABELS core)
 mavrisk_add_test(test_cli SOURCES test_cli.cpp LIBS mavrisk_core LABELS core)
 add_dependencies(test_cli mavrisk)
-# Hardening (issue 11): every reproducer through the real executable.
+# Hardening (no input crashes or corrupts anything): every reproducer through the real executable.
 mavrisk_add_test(test_hardening SOURCES test_hardening.cpp LABELS core)
 add_dependencies(test_hardening mavrisk)
 mavrisk_add_test(test_exchange_px4 SOURCES test_exchange_px4.cpp LIBS mavrisk_core LABELS core)
@@ -16,6 +16,6 @@ mavrisk_add_test(test_cli_exchange SOURCES test_cli_exchange.cpp LIBS mavrisk_co
 add_dependencies(test_cli_exchange mavrisk)
 mavrisk_add_test(test_exchange_ardupilot SOURCES test_exchange_ardupilot.cpp LIBS mavrisk_core LABELS core)
 mavrisk_add_test(test_exchange_sdf SOURCES test_exchange_sdf.cpp LIBS mavrisk_core LABELS core)
-# The 6-D wrench model (issue 16): core checks and the CLI option through the real executable.
+# The 6-D wrench model (docs/wrench-6d.md): core checks and the CLI option through the real executable.
 mavrisk_add_test(test_wrench6d SOURCES test_wrench6d.cpp LIBS mavrisk_core LABELS core COST 35)
 add_dependencies(test_wrench6d mavrisk)

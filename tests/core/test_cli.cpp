@@ -238,7 +238,7 @@ private slots:
         QVERIFY(!QFileInfo::exists(dir.filePath("out.json")));
     }
 
-    // Issue 11, output files: an output equal to an input is refused, the outputs of one command
+    // Output files (docs/cli.md): an output equal to an input is refused, the outputs of one command
     // are committed together or not at all, links and devices are refused.
     void outputEqualToTheInputIsRefused() {
         QTemporaryDir dir;
@@ -287,7 +287,7 @@ private slots:
         QVERIFY(QFileInfo(link).isSymLink());
         QCOMPARE(readFile(target), QByteArray("keep\n"));
         // (Only where /dev/null is still the device: a program that replaced it by a regular file
-        // breaks that, as issue 11 warned.)
+        // breaks that.)
         if (!QFileInfo(QStringLiteral("/dev/null")).isFile()) {
             const Run d = mavrisk({"analyze", project("quad-pnpn"), "--max-order", "1", "--csv", "/dev/null"});
             QCOMPARE(d.exitCode, 1);

@@ -1,4 +1,4 @@
-// Issue 11: no input crashes or corrupts anything. Every reproducer of the issue, run through the
+// No input crashes or corrupts anything. Every reproducer found so far, run through the
 // real `mavrisk` executable: a clean one-line message naming the file and the field, exit 1, never
 // a signal or exit 3. The regression files are tests/fuzz/regressions/*.json (expected.tsv says
 // what each must give); the command-line reproducers are rows of their own.
@@ -115,7 +115,7 @@ private slots:
         QVERIFY(r.out.isEmpty());
     }
 
-    // Issue 11 item 9: a one-rotor project is analysed up to its rotor count by default.
+    // A one-rotor project is analysed up to its rotor count by default.
     void oneRotorProjectAnalysesWithTheDefaultOrder() {
         const Run r = mavrisk({"analyze", kRegressions + "one-rotor.json", "--json", "-"});
         QVERIFY2(r.exitCode == 0, r.err.constData());

@@ -1,4 +1,4 @@
-// The marginal verdict (issue 17): hover reachable only on the boundary of the admissible set, as the
+// The marginal verdict (docs/engine.md): hover reachable only on the boundary of the admissible set, as the
 // controllability literature defines it (Du, Quan, Cai, arXiv 1307.0276: ACAI = 0), with its weak direction(s);
 // the margin tolerance on both sides; the paper's classification kept beside it.
 #include <QtTest>

@@ -1,6 +1,6 @@
-# Fuzzing (issue 11). fuzz_replay runs the seed corpus and the regression files through the fuzz
+# Fuzzing (docs/development.md). fuzz_replay runs the seed corpus and the regression files through the fuzz
 # entry points without libFuzzer: part of the normal test suite. With MAVRISK_FUZZ (preset `fuzz`,
-# clang) the libFuzzer executables fuzz_project and fuzz_cli are built as well (README: Fuzzing).
+# clang) the libFuzzer executables fuzz_project and fuzz_cli are built as well.
 add_library(mavrisk_fuzz_targets STATIC fuzz_targets.cpp)
 target_link_libraries(mavrisk_fuzz_targets PUBLIC mavrisk_cli mavrisk_options)
 target_compile_definitions(mavrisk_fuzz_targets PRIVATE MAVRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -102,7 +102,7 @@ int project(const std::uint8_t* data, std::size_t size) {
         return 0;
     }
     // What loads must save and load back unchanged (a stored result that cannot be loaded was
-    // issue 11's first finding).
+    // the first finding of the fuzzer).
     const std::string saved = projectToJsonText(p);
     try {
         const Project back = projectFromJsonText(saved, "saved.json");

@@ -1,5 +1,5 @@
 #pragma once
-// Fuzz entry points (issue 11), shared by the libFuzzer executables (preset `fuzz`) and by
+// Fuzz entry points (docs/development.md), shared by the libFuzzer executables (preset `fuzz`) and by
 // fuzz_replay, which runs the seed corpus and the regression files in the normal test suite.
 // Each returns 0; a finding (an exception that is not the engine's typed error, an exit 3 of a
 // command, a broken round trip) prints what happened and aborts.

@@ -1,4 +1,4 @@
-# Planner tests (issue 4).
+# Planner tests (core/planning/README.md).
 mavrisk_add_test(test_plan_qp SOURCES test_plan_qp.cpp LIBS mavrisk_core)
 mavrisk_add_test(test_plan_planner SOURCES test_plan_planner.cpp LIBS mavrisk_core COST 35)
 if(MAVRISK_SANITIZE)

@@ -111,8 +111,8 @@ private slots:
     }
 
     // Every kind of result the CLI and the studio store (fixed or minimum time, any planner
-    // choice) is saved and loaded back to the same file text (issue 11: the fixed-time result
-    // stored an unreadable minimum-time block).
+    // choice) is saved and loaded back to the same file text (the fixed-time result
+    // once stored an unreadable minimum-time block).
     void everyKindOfStoredResultLoadsBack_data() {
         QTest::addColumn<double>("fixedTime");  // 0: minimum-time searches
         QTest::addColumn<int>("selection");     // 1 RIP, 2 RCP, 4 RSP, 8 RSP* (as mavrisk plan --planner)

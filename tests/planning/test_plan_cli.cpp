@@ -117,7 +117,7 @@ private slots:
         QVERIFY(j.at("planners")[0].at("t_min").is_null());
     }
 
-    // Issue 14: --both-models runs the design on the other wrench model too; the side-by-side rows
+    // --both-models runs the design on the other wrench model too; the side-by-side rows
     // are each design's own planner values (the exact one checked against a separate exact run).
     void bothModelsSideBySide() {
         MAVRISK_RELEASE_RUN_ONLY(
@@ -150,7 +150,7 @@ private slots:
         QVERIFY(text.out.contains("Both wrench models (comparison times: linearised 19.00 s, exact 19.00 s"));
     }
 
-    // Issue 11: the fixed-time result saved into the project itself loads back (it stored a
+    // The fixed-time result saved into the project itself loads back (it once stored a
     // minimum-time block of duration 0), and no other output may replace the project.
     void fixedTimeResultSavedIntoTheProjectLoads() {
         QTemporaryDir dir;

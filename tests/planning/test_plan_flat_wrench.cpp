@@ -190,7 +190,7 @@ private slots:
             tauMax = std::max(tauMax, ex.wrench.tail<3>().norm());
             ratioMax = std::max(ratioMax, gyro.norm() / std::max(1e-3, ex.wrench.tail<3>().norm()));
         }
-        // Measured (README): max 0.050 N m against a largest |tau| of 0.42 N m.
+        // Measured (docs/findings.md): max 0.050 N m against a largest |tau| of 0.42 N m.
         qInfo("rotor gyroscopic torque on the default RIP plan: max %.3g N m; max |tau| %.3g N m; largest ratio %.3g",
               gyroMax, tauMax, ratioMax);
         QVERIFY(gyroMax > 0);  // the plan turns (omega_xy != 0) while the rotors spin

@@ -127,7 +127,7 @@ private slots:
 
     void objectiveIsTheCertifiedOptimum_data() {
         QTest::addColumn<QString>("planner");
-        QTest::addColumn<double>("optimum");  // issue 10's independent measurement: 0.0377311, 0.0391833
+        QTest::addColumn<double>("optimum");  // measured independently: 0.0377311, 0.0391833
         QTest::newRow("RIP 17 s") << "rip" << 0.0377310558482;
         QTest::newRow("RCP M1 17 s") << "rcp" << 0.0391833214933;
     }
@@ -193,7 +193,7 @@ private slots:
               active, plan.iterations);
         QVERIFY2(std::abs(sqp.objective - plan.objective) <= 1e-7 * plan.objective,
                  qPrintable(QString("SLSQP %1 vs %2").arg(sqp.objective, 0, 'g', 15).arg(plan.objective, 0, 'g', 15)));
-        // Pinned: the optimum (the solver before issue 10 stopped at 0.0378203 and 0.0392813).
+        // Pinned: the optimum (an earlier, looser stopping rule stopped at 0.0378203 and 0.0392813).
         QVERIFY2(std::abs(plan.objective - optimum) <= 1e-9 * optimum,
                  qPrintable(QString::number(plan.objective, 'g', 15)));
     }
@@ -261,7 +261,7 @@ private slots:
         QVERIFY(!acceptable(solvePlan(ctx, ripConstraints(ctx), t - s.timeSearch.tolerance_s)));
         for (double above : {t + 0.5, t + 2.0, t + 8.0})
             QVERIFY(acceptable(solvePlan(ctx, ripConstraints(ctx), above)));
-        // Calibration (README): near the paper's 16 s.
+        // Calibration (core/planning/README.md): near the paper's 16 s.
         QVERIFY2(t > 15.0 && t < 17.5, qPrintable(QString::number(t)));
         // Grid search agrees to within its step.
         PlannerSettings g = s;

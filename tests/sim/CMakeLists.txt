@@ -1,4 +1,4 @@
-# Simulation (issue 5): plant, controller, estimator, closed loop, project block and CLI.
+# Simulation (docs/engine.md): plant, controller, estimator, closed loop, project block and CLI.
 mavrisk_add_test(test_sim_trajectory SOURCES test_sim_trajectory.cpp LIBS mavrisk_core LABELS sim)
 mavrisk_add_test(test_sim_plant SOURCES test_sim_plant.cpp LIBS mavrisk_core LABELS sim)
 mavrisk_add_test(test_sim_control SOURCES test_sim_control.cpp LIBS mavrisk_core LABELS sim)

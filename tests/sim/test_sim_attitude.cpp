@@ -176,7 +176,7 @@ private slots:
         QVERIFY(small.crashed);
         QVERIFY(small.crashTime_s < 3.0);
         // With the reaction torque of the rotors' accelerations the plan, which needs 87.3 deg, goes
-        // beyond the 89 deg limit: the steep plan has less than 2 deg to spare (README, Simulation).
+        // beyond the 89 deg limit: the steep plan has less than 2 deg to spare (docs/findings.md, Flying the plans).
         QVERIFY(complete.crashed && complete.crashReason == CrashReason::AttitudeLimit);
         QVERIFY(complete.crashTime_s > small.crashTime_s + 2);
         QVERIFY2(!exact.crashed, exact.crashMessage.c_str());

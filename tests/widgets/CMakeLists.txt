@@ -16,6 +16,6 @@ mavrisk_add_test(widgets_simulation_panel SOURCES test_simulation_panel.cpp LIBS
 mavrisk_add_test(widgets_campaign_panel SOURCES test_campaign_panel.cpp LIBS mavrisk_widgets)
 mavrisk_add_test(widgets_report SOURCES test_report.cpp LIBS mavrisk_widgets GL)
 
-# Never lose work (issue 11): the real studio process killed with unsaved edits, then recovered.
+# Never lose work (docs/user-guide.md): the real studio process killed with unsaved edits, then recovered.
 mavrisk_add_test(widgets_recovery SOURCES test_recovery.cpp GL)
 add_dependencies(widgets_recovery mavrisk)

@@ -112,7 +112,7 @@ private slots:
         r.thrustCoefficient = 0;
         const QString zeroB = doc.editRotor(2, r, "b").message();
         QVERIFY(!zeroB.isEmpty());
-        // Issue 15, item 7: the studio counts rotors from 1; the core's 0-based path stays beside it.
+        // The studio counts rotors from 1; the core's 0-based path stays beside it.
         QVERIFY2(zeroB.startsWith("M3 thrust coefficient (airframe.rotors[2].thrust_coefficient): must be positive"),
                  qPrintable(zeroB));
         Airframe a = doc.airframe();

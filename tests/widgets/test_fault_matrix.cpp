@@ -141,7 +141,7 @@ private slots:
         QVERIFY(waitForAnalysis(doc_));
     }
 
-    // Issue 15, item 6: filtering keeps the current fault (in the document, so in every view), selects
+    // Filtering keeps the current fault (in the document, so in every view), selects
     // and shows its row while it is listed, shows no selection (and says so) while it is hidden, and
     // the column widths come back with the rows.
     void filteringKeepsTheCurrentFault() {

@@ -50,7 +50,7 @@ private slots:
         const search::SearchResult& shown = *panel.result();
         QCOMPARE(shown.candidates.size(), direct.candidates.size());
         QCOMPARE(shown.ranking, direct.ranking);
-        QCOMPARE(int(shown.candidates.size()), 8 + 9);  // planar 8 classes, canted 9 (docs: README)
+        QCOMPARE(int(shown.candidates.size()), 8 + 9);  // planar 8 classes, canted 9 (docs/engine.md)
         // The table holds the front, in rank order; the plot one point per layout.
         QCOMPARE(panel.table()->rowCount(), direct.frontSize);
         for (int row = 0; row < panel.table()->rowCount(); ++row) {
@@ -99,7 +99,7 @@ private slots:
         QVERIFY(panel.run());
         QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 60000);
         QVERIFY(panel.message().contains(QStringLiteral("6-D wrench")));
-        // The engine's 6-D score of this layout (README: -0.0376, hover lost in a single fault).
+        // The engine's 6-D score of this layout (docs/findings.md: -0.0376, hover lost in a single fault).
         search::SearchSettings s = *panel.settings(&problem);
         const search::SearchResult direct = search::runLayoutSearch(s);
         QCOMPARE(panel.result()->candidates[0].scores.worstSingleMargin, direct.candidates[0].scores.worstSingleMargin);

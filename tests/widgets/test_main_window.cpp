@@ -105,7 +105,7 @@ private slots:
         w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
     }
 
-    // Issue 15 item 2: with no argument the studio opens an untitled project from the bundled
+    // With no argument the studio opens an untitled project from the bundled
     // template; the sample file is never the save target, recent files do not list it, and Save
     // starts outside the samples' folder.
     void templateIsUntitledAndNeverTheSaveTarget() {
@@ -136,7 +136,7 @@ private slots:
         QCOMPARE(sample.readAll(), before);
     }
 
-    // Issue 15, item 7: a parse error names line and column (not the JSON library's code); a refused
+    // A parse error names line and column (not the JSON library's code); a refused
     // edit goes to the status bar with 1-based names, never into a dialog.
     void refusalsAreHumanAndNeverModal() {
         MainWindow w(sourceTreeFile("/projects"));
@@ -173,7 +173,7 @@ private slots:
         QTRY_VERIFY(w.findChild<QLabel*>("statusSummary")->isVisible());
     }
 
-    // Issue 15, item 5: on a 1280 x 800 screen (this test's Xvfb) the first window fits the screen,
+    // On a 1280 x 800 screen (this test's Xvfb) the first window fits the screen,
     // every column of the rotor table and of the fault matrix is shown whole, and in the mission
     // layout the planner's Run comparison button is on screen.
     void firstWindowFitsTheScreen() {
@@ -369,7 +369,7 @@ private slots:
         QCOMPARE(w.faultMatrix()->model()->rowCount(), 1 + 4 + 6);
     }
 
-    // Issue 15: the admissible-set view's legend covered the top of the set and the tau_x title
+    // Once, the admissible-set view's legend covered the top of the set and the tau_x title
     // touched the view's bottom edge. In the window at 1280 x 800 and at 1600 x 1000, the set's
     // bounds projected to the display lie in the scene's viewport, apart from the legend and the
     // title (a band of their own above the scene), and every axis title and tick label drawn lies
@@ -456,7 +456,7 @@ private slots:
         QCOMPARE(textPx[1], textPx[0]);
     }
 
-    // Issue 15: the hexacopter's T axis read "0 5 10 15 20 25 30 35" run together as "20253035" (VTK
+    // Once, the hexacopter's T axis read "0 5 10 15 20 25 30 35" run together as "20253035" (VTK
     // chose the ticks from the range alone). In the window at both sizes, for the three airframes and
     // a fault each: every axis has at least two labels, at round values (multiples of the labelled
     // step) that VTK drew where the studio put them, and no two labels of one axis touch.
@@ -497,7 +497,7 @@ private slots:
         QVERIFY2(problems.isEmpty(), qPrintable(problems));
     }
 
-    // Issue 15: at 1280 x 800 the Simulation dock was lower than its plots' minimum (504 px) and the
+    // Once, at 1280 x 800 the Simulation dock was lower than its plots' minimum (504 px) and the
     // body-rates plot could not be reached. Every plot can be scrolled into view, whole, inside the
     // window, at a readable height.
     void simulationPlotsReachableAt1280x800() {

@@ -166,7 +166,7 @@ private slots:
         MissionEditor editor(&doc);
         editor.show();
         QVERIFY(QTest::qWaitForWindowExposed(&editor));
-        // Issue 15, item 8: Qt warned "closeEditor called with an editor that does not belong to this
+        // Qt once warned "closeEditor called with an editor that does not belong to this
         // view" after every committed cell (the model was reset under the open editor).
         static QStringList warnings;
         warnings.clear();
@@ -312,7 +312,7 @@ private slots:
         }
         QVERIFY2(editor.message().startsWith(field), qPrintable(editor.message()));
         QVERIFY(editor.findChild<QLabel*>("missionMessage")->isVisibleTo(&editor));
-        // One way to refuse (issue 15, item 7): text, NaN and a weight of 1.5 all reach the window the
+        // One way to refuse: text, NaN and a weight of 1.5 all reach the window the
         // same way (the document's editRejected: the status bar), none in a dialog.
         // Once, as a struct: the engine's path of the field (for the CLI's and the file's names) and
         // the message shown.

@@ -232,7 +232,7 @@ private slots:
         QCOMPARE(view.scene().colourBarTitle(), QStringLiteral("margin,\nlinearised\nwrench [N, N m]\n< 0: fatal"));
     }
 
-    // Issue 14: colouring a plan made on the exact wrench model, the colour bar says so and the margins are the
+    // Colouring a plan made on the exact wrench model, the colour bar says so and the margins are the
     // signed distances of that plan's exact wrench (an exact-model RIP plan at the comparison time in place of RIP).
     void colourBarNamesTheExactWrenchModel() {
         const Project p = loadProject(projectPath("octo-ppnnppnn.json").toStdString());
@@ -283,7 +283,7 @@ private slots:
         QTRY_VERIFY(drawnShare(view.grabImage()) > 0.03);
     }
 
-    // Issue 15, item 4: the legend's text has the same size in pixels whatever the view's size, the compact legend
+    // The legend's text has the same size in pixels whatever the view's size, the compact legend
     // covers a small part of the scene and almost none of the selected path, the title has a band of its own above
     // the scene's viewport (the cube axes and their labels are clipped to that viewport, so they cannot run under
     // it) and fits its width, the colour bar lies inside the view beside the legend, and the cube axes' tick labels

@@ -77,7 +77,7 @@ private slots:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
 
     void openingAProjectShowsNoFalseError() {
-        // Issue 15, item 1: the panel exists before any project is open (0 rotors); opening one
+        // The panel exists before any project is open (0 rotors); opening one
         // showed "max_order: must be between 0 and the rotor count 0, got 1".
         Document doc;
         PlannerPanel panel(&doc);
@@ -293,7 +293,7 @@ private slots:
         QCOMPARE(doc.undoStack()->count(), commandsBefore);
         QCOMPARE(allTables(panel), shownText);
         QVERIFY(panel.stageText().startsWith("Cancelled"));
-        QCOMPARE(panel.progressBar()->value(), 0);  // not left part-filled (issue 15, item 8)
+        QCOMPARE(panel.progressBar()->value(), 0);  // not left part-filled
         QVERIFY(panel.banner().contains("stale"));
 
         // Clear + undo.

@@ -1,4 +1,4 @@
-// The studio never loses work (issue 11): a studio process with unsaved edits is killed with
+// The studio never loses work (docs/user-guide.md): a studio process with unsaved edits is killed with
 // SIGKILL; the next start offers the autosaved changes back and recovers them. Runs the real
 // `mavrisk` executable (it needs a display: run under xvfb-run), each in its own settings and data
 // folders, with a short autosave interval and the test hooks of app/studio.cpp.

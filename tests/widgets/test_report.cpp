@@ -157,7 +157,7 @@ void TestReport::everyProject() {
     const int rotors = project.airframe.rotorCount();
     const FaultTable table = analyzeFaultTable(project.airframe, enumerateFaultCases(rotors, std::min(2, rotors)));
     const ReportContent content = buildProjectReport(project, nullptr, options);
-    // Exact zeros of the actuation matrix print as 0, not as rounding noise (1.104e-22; issue 15, item 8).
+    // Exact zeros of the actuation matrix print as 0, not as rounding noise (such as 1.104e-22).
     const ReportTable* actuation = findTable(content, QStringLiteral("actuation_matrix"));
     QVERIFY(actuation);
     for (const auto& row : actuation->rows) {
@@ -446,7 +446,7 @@ void TestReport::studioExport() {
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("studio.pdf"));
-    // Issue 15, item 9: the report is built in a background job; the event loop keeps turning (a
+    // The report is built in a background job; the event loop keeps turning (a
     // zero-interval timer counts its turns while the job is busy) and the status bar names the file.
     QSignalSpy finished(&w, &MainWindow::reportFinished);
     int turnsWhileExporting = 0;

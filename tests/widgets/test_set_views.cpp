@@ -93,7 +93,7 @@ private slots:
         QTRY_VERIFY(differentPixels(fault, view.grabImage()) > 500);
     }
 
-    // Issue 15, item 10: the section chooser. tau_z = 0 shows the document's section (Fig. 6); any
+    // The section chooser. tau_z = 0 shows the document's section (Fig. 6); any
     // other choice is the core's general section of the same sets, re-cut as the value is typed.
     void sectionChooserReslicesLive() {
         Document doc;
@@ -181,7 +181,7 @@ private slots:
         QVERIFY(!doc.sections()->faultHover.vertices.empty() || doc.sections()->faultHover.dimension < 2);
     }
 
-    // Issue 15: the hover section's note (weak directions, least authority) was drawn on the plot and
+    // Once, the hover section's note (weak directions, least authority) was drawn on the plot and
     // covered the sets. At the sizes the docks give it, the note lies beside or below the plot, whole
     // inside the view, and the plot keeps a usable size.
     void hoverSectionNoteClearOfThePlot_data() {

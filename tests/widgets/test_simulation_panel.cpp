@@ -91,7 +91,7 @@ std::vector<DrawnText> drawnTexts(QChart* chart) {
     return out;
 }
 
-// Issue 15, item 3: at this size every chart shows each of `labels[c]` whole and unclipped, no text
+// At this size every chart shows each of `labels[c]` whole and unclipped, no text
 // is elided ("posit...", tick labels "..."), and no two texts overlap.
 void checkChartsReadable(SimulationPanel& panel, const std::vector<QStringList>& labels) {
     for (int c = 0; c < 5; ++c) {
@@ -257,8 +257,8 @@ private slots:
         qInfo("%s", qPrintable(panel.metricsText()));
         QVERIFY(savePicture(panel.grab(), "simulation-panel.png"));
 
-        // Issue 15, item 3: every key entry (rotor names M1..M8), tick label and axis title is drawn
-        // whole, at the size of the README's screenshot (the dock 1018 x 509), at this test's size and
+        // Every key entry (rotor names M1..M8), tick label and axis title is drawn
+        // whole, at the size of the documentation's screenshot (the dock 1018 x 509), at this test's size and
         // in the 1280 x 800 window's mission layout (890 px wide; the dock scrolls below 504 px).
         QStringList rotors;
         for (int i = 1; i <= 8; ++i) rotors << QStringLiteral("M%1").arg(i);
@@ -292,7 +292,7 @@ private slots:
         QVERIFY(seriesMatches(panel.chart(0), "x", direct.samples,
                               [](const sim::SimulationSample& s) { return s.position_m.x(); }));
         QVERIFY(panel.runButton()->isEnabled());
-        // Issue 15, item 8: the bar does not stay part-filled after Cancel, and the status of a run
+        // The bar does not stay part-filled after Cancel, and the status of a run
         // of one project does not stay when another is opened.
         QCOMPARE(panel.progressBar()->value(), 0);
         QVERIFY(panel.findChild<QLabel*>("simulationStage")->text().startsWith("Cancelled"));

@@ -1,5 +1,5 @@
 #pragma once
-// Checks of a 3D view's cube-axes tick labels after a render (issue 15: "20253035"): for every axis,
+// Checks of a 3D view's cube-axes tick labels after a render (once "20253035"): for every axis,
 // at least two labels, at round values (multiples of the labelled step), drawn by VTK at the ticks the
 // studio chose, and no two labels touching (of one axis, or of two at a corner of the box). Empty result: all fine;
 // else what is wrong.

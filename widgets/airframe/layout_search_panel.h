@@ -1,10 +1,10 @@
 #pragma once
-// Layout search (dock "Layout search", issue 16 item 4): the settings of core/search (rotor count,
+// Layout search (dock "Layout search"; docs/engine.md): the settings of core/search (rotor count,
 // spin strings, arm-offset / cant / dihedral grids, arm length, fault order, wrench model) over the project's
 // physical parameters; Run / Cancel in a BackgroundJob with progress; the Pareto front (or every
 // layout) as a table and a scatter plot of worst single-fault margin against the double faults kept
 // controllable; Apply replaces the project's airframe with the chosen layout as ONE undoable command
-// (Document::editAirframe). What the panel computes, `mavrisk search` computes too (README).
+// (Document::editAirframe). What the panel computes, `mavrisk search` computes too (docs/cli.md).
 #include <QWidget>
 #include <memory>
 #include <optional>

@@ -645,7 +645,7 @@ bool PlannerPanel::run() {
                 return out;
             }
             // The progress bar's share of each design: the exact one takes 15-70 times as long
-            // (core/planning/README.md, Benchmarks).
+            // (docs/benchmarks.md).
             const double split = model == planning::WrenchModel::Exact ? 0.9 : 0.1;
             auto prefix = [](planning::WrenchModel m) {
                 return std::string(planning::wrenchModelName(m)) + " model, ";
