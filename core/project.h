@@ -31,10 +31,10 @@ struct AnalysisBlock {
 struct Project {
     std::string name;
     Airframe airframe;
-    std::optional<sim::SimulationSetup> simulation;  // the "simulation" block (the flight)
-    std::optional<planning::MissionBlock> mission;   // the "mission" block (waypoints)
-    std::optional<planning::PlannerBlock> planner;   // the "planner" block (settings)
-    std::optional<AnalysisBlock> analysis;           // the "analysis" block (wrench)
+    std::optional<sim::SimulationSetup> simulation;  // the "simulation" block (docs/project-format.md)
+    std::optional<planning::MissionBlock> mission;   // the "mission" block (docs/project-format.md)
+    std::optional<planning::PlannerBlock> planner;   // the "planner" block (docs/project-format.md)
+    std::optional<AnalysisBlock> analysis;           // the "analysis" block (docs/project-format.md)
     // The last planner comparison ("results": {"design": ...}); shared because undo snapshots copy
     // projects and the result is immutable once made.
     std::shared_ptr<const planning::StoredDesign> design;

@@ -26,7 +26,8 @@ public:
 //   x = a (1 + cos s), y = a sin s, z = z0 + 2 a sin(s / 2), s in [0, 4 pi], psi = psi0,
 // traversed in `duration` seconds with a smooth time scaling s(t) whose first four derivatives
 // vanish at both ends (so the vehicle starts and ends at rest). The paper gives no size; the
-// planner and the simulation each set theirs (core/planning/README.md, docs/project-format.md). z reaches z0 - 2a: the default keeps it 1 m up.
+// planner and the simulation each set theirs (core/planning/README.md, docs/project-format.md). z reaches z0 - 2a: the
+// default keeps it 1 m up.
 struct VivianiCurveParams {
     double radius_m = 1.0;      // a
     double baseHeight_m = 3.0;  // z0

@@ -55,8 +55,8 @@ std::vector<double> waypointTimes(const Mission& mission, double duration_s);
 
 // The paper's mission (Sec. 5.4): waypoints uniformly along the Viviani curve of core/trajectory.h
 // (s in [0, 4 pi]), equally spaced in arc length, yaw constant, every weight 1.
-// Calibration (core/planning/README.md): the paper states no size; radius 23.5 m (base height 50 m) with the planner defaults gives the
-// octocopter a RIP minimum time near the paper's 16 s.
+// Calibration (core/planning/README.md): the paper states no size; radius 23.5 m (base height 50 m) with the planner
+// defaults gives the octocopter a RIP minimum time near the paper's 16 s.
 struct VivianiMissionSettings {
     VivianiCurveParams curve{23.5, 50.0, 0.0, 20.0};
     int waypointCount = 21;

@@ -82,7 +82,8 @@ private slots:
 
     void classesAndPercentages_data() {
         // The paper's classification (residual only, Sec. 3.2) and, beside it, the product's: a reachable hover
-        // without margin is marginal, not controllable (docs/engine.md; stabilizable and unstable are the same in both).
+        // without margin is marginal, not controllable (docs/engine.md; stabilizable and unstable are the same in
+        // both).
         QTest::addColumn<QString>("preset");
         QTest::addColumn<int>("order");
         QTest::addColumn<int>("cases");

@@ -94,7 +94,8 @@ private slots:
     }
 
     void issueExampleShapeLoads() {
-        // The shape docs/project-format.md documents, with P/N spin letters accepted as aliases, axis and capacity optional.
+        // The shape docs/project-format.md documents, with P/N spin letters accepted as aliases, axis and capacity
+        // optional.
         const std::string text = R"({"format": "mavrisk-project", "version": 1, "name": "Two rotors",
           "airframe": {"name": "T", "mass": 0.5, "inertia": [0.01, 0.01, 0.02],
             "rotors": [{"position": [0, 0.2, 0], "spin": "P", "thrust_coefficient": 8e-6, "drag_coefficient": 1e-7, "omega_max": 900},
