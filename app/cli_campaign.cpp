@@ -59,7 +59,7 @@ const char* kCampaignHelp =
     "  --jobs J          threads (default: every core); the result does not depend on J\n"
     "  --shard i/N       fly only the flights whose index k has k mod N = i (0 <= i < N); the parts\n"
     "                    of all N shards merge into the one-process result, byte for byte\n"
-    "  --json FILE       the result (fields in the README); - for standard output\n"
+    "  --json FILE       the result (fields in docs/cli.md); - for standard output\n"
     "  --csv FILE        one row per flight; - for standard output\n"
     "merge: reads the parts of one sharded campaign, refuses parts of different inputs (naming the\n"
     "field), of different shardings, missing or duplicated shards, and writes the whole result.\n"
