@@ -4,6 +4,7 @@
 #include <QChart>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QGraphicsLayout>
 #include <QGraphicsSimpleTextItem>
 #include <QGraphicsTextItem>
@@ -233,6 +234,10 @@ private slots:
         const PlanFlight core = planFlight(doc.project(), *rsp, {{.time_s = 8.0, .rotor = 2, .capacity = 0.0}});
         QVERIFY(core.settings.attitudeReference == request->flight.settings.attitudeReference);
         QCOMPARE(core.settings.limits.maxTilt_rad, request->flight.settings.limits.maxTilt_rad);
+        QVERIFY(core.settings.allocation == request->flight.settings.allocation);
+        QVERIFY(core.settings.allocation == sim::AllocationMethod::Prioritised);
+        QVERIFY(core.settings.detection == request->flight.settings.detection);
+        QVERIFY(core.settings.attitudeError == request->flight.settings.attitudeError);
         QCOMPARE(core.options.errorSampleTimes_s, request->flight.options.errorSampleTimes_s);
         const sim::SimulationResult direct = flyPlan(doc.airframe(), core);
         const auto& samples = first->result.samples;
@@ -389,6 +394,35 @@ private slots:
         QCOMPARE(second.faultTable()->item(0, 0)->text(), QString("3"));
         // The CLI flies the block's events by default: the same flight as the dock's (core/flight.h).
         QVERIFY(reopened.project().simulation->settings.faults == expected);
+    }
+
+    void detectionAllocationAndAttitudeErrorAreUndoableSettings() {
+        Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        SimulationPanel panel(&doc);
+        QCOMPARE(panel.detectionCombo()->currentData().toString(), QString("rls"));
+        QCOMPARE(panel.allocationCombo()->currentData().toString(), QString("prioritised"));
+        QCOMPARE(panel.attitudeErrorCombo()->currentData().toString(), QString("tilt-prioritised"));
+        QVERIFY(!panel.detectionDelaySpin()->isEnabled());
+        panel.detectionDelaySpin()->setValue(0.3);
+        panel.detectionCombo()->setCurrentIndex(panel.detectionCombo()->findData("delay"));
+        QVERIFY(panel.detectionDelaySpin()->isEnabled());
+        QVERIFY(doc.project().simulation && doc.project().simulation->detectionGiven);
+        QVERIFY(doc.project().simulation->settings.detection.mode == sim::DetectionMode::Delay);
+        QCOMPARE(doc.project().simulation->settings.detection.delay_s, 0.3);
+        panel.allocationCombo()->setCurrentIndex(panel.allocationCombo()->findData("pinv"));
+        QVERIFY(doc.project().simulation->allocationGiven);
+        QVERIFY(planFlightSettings(doc.project()).allocation == sim::AllocationMethod::PseudoInverse);
+        panel.attitudeErrorCombo()->setCurrentIndex(panel.attitudeErrorCombo()->findData("geometric"));
+        QVERIFY(planFlightSettings(doc.project()).attitudeError == sim::AttitudeErrorLaw::Geometric);
+        // Each change is one undo step; the form follows.
+        doc.undoStack()->undo();
+        QCOMPARE(panel.attitudeErrorCombo()->currentData().toString(), QString("tilt-prioritised"));
+        doc.undoStack()->undo();
+        QCOMPARE(panel.allocationCombo()->currentData().toString(), QString("prioritised"));
+        doc.undoStack()->undo();
+        QCOMPARE(panel.detectionCombo()->currentData().toString(), QString("rls"));
+        QVERIFY(planFlightSettings(doc.project()).detection.mode == sim::DetectionMode::Rls);
     }
 
     // A stopped motor is a row with "stopped" in the capacity column, both ways.

@@ -162,12 +162,14 @@ CampaignPanel::CampaignPanel(Document* document, QWidget* parent)
     seed_->setValue(1);
     seed_->setToolTip(tr("Seed of the Monte Carlo draws and of every flight's sensor noise"));
     detection_ = new QComboBox;
-    detection_->addItem(tr("plan default (as the Simulation dock)"), QString());
-    detection_->addItem(tr("rls (declare failed rotors from the estimate)"), QStringLiteral("rls"));
-    detection_->addItem(tr("estimate (the raw RLS estimate; the paper)"), QStringLiteral("estimate"));
-    detection_->addItem(tr("ideal (told at the fault time)"), QStringLiteral("ideal"));
-    detection_->addItem(tr("delay (told a delay after the fault)"), QStringLiteral("delay"));
-    detection_->setToolTip(tr("Fault detection of every flight (CLI: --detection rls|estimate|ideal|delay:D)"));
+    detection_->addItem(tr("plan default"), QString());
+    detection_->addItem(tr("rls"), QStringLiteral("rls"));
+    detection_->addItem(tr("estimate (paper)"), QStringLiteral("estimate"));
+    detection_->addItem(tr("ideal"), QStringLiteral("ideal"));
+    detection_->addItem(tr("delay"), QStringLiteral("delay"));
+    detection_->setToolTip(
+        tr("Fault detection of every flight (CLI: --detection rls|estimate|ideal|delay:D). Plan default: as the "
+           "Simulation dock shows (rls when estimating). ideal was the former \"ideal detection\" box"));
     detectionDelay_ = new QDoubleSpinBox;
     detectionDelay_->setRange(0, 10);
     detectionDelay_->setDecimals(3);
@@ -179,11 +181,13 @@ CampaignPanel::CampaignPanel(Document* document, QWidget* parent)
     connect(detection_, &QComboBox::currentIndexChanged, this,
             [this] { detectionDelay_->setEnabled(detection_->currentData().toString() == QStringLiteral("delay")); });
     allocation_ = new QComboBox;
-    allocation_->addItem(tr("plan default (as the Simulation dock)"), QString());
+    allocation_->addItem(tr("plan default"), QString());
     allocation_->addItem(tr("prioritised"), QStringLiteral("prioritised"));
     allocation_->addItem(tr("pinv (clipped; PX4-like)"), QStringLiteral("pinv"));
     allocation_->addItem(tr("bvls"), QStringLiteral("bvls"));
-    allocation_->setToolTip(tr("Control allocation of every flight (CLI: --allocation)"));
+    allocation_->setToolTip(
+        tr("Control allocation of every flight (CLI: --allocation). Plan default: as the "
+           "Simulation dock shows (prioritised unless the simulation block names one)"));
     capacityChoice_ = new QComboBox;
     capacityChoice_->addItem(tr("the mode's own (failed: 0 %)"));
     capacityChoice_->addItem(tr("uniform in [low, high]"));

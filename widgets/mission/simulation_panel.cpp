@@ -91,21 +91,23 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
     estimation_->setChecked(true);
     estimation_->setToolTip(tr("Off: fault-ignorant (the allocation assumes healthy rotors)"));
     allocation_ = new QComboBox;
-    allocation_->addItem(tr("prioritised (exact in the set; thrust, tilt, then yaw)"), QStringLiteral("prioritised"));
-    allocation_->addItem(tr("pinv (eq. 42, clipped; PX4-like)"), QStringLiteral("pinv"));
-    allocation_->addItem(tr("bvls (eq. 31, exact bounds)"), QStringLiteral("bvls"));
+    allocation_->addItem(tr("prioritised"), QStringLiteral("prioritised"));
+    allocation_->addItem(tr("pinv (clipped, eq. 42)"), QStringLiteral("pinv"));
+    allocation_->addItem(tr("bvls (eq. 31)"), QStringLiteral("bvls"));
     allocation_->setToolTip(
         tr("prioritised realises every wrench inside the believed admissible set; outside it keeps thrust and "
            "the thrust axis before yaw. pinv clips the pseudo-inverse, as the paper (and, near the limits, "
            "PX4's allocator) does"));
     detection_ = new QComboBox;
-    detection_->addItem(tr("rls (declare failed rotors from the estimate)"), QStringLiteral("rls"));
-    detection_->addItem(tr("estimate (the raw RLS estimate; the paper)"), QStringLiteral("estimate"));
-    detection_->addItem(tr("ideal (told at the fault time)"), QStringLiteral("ideal"));
-    detection_->addItem(tr("delay (told a delay after the fault)"), QStringLiteral("delay"));
+    detection_->addItem(tr("rls"), QStringLiteral("rls"));
+    detection_->addItem(tr("estimate (paper)"), QStringLiteral("estimate"));
+    detection_->addItem(tr("ideal"), QStringLiteral("ideal"));
+    detection_->addItem(tr("delay"), QStringLiteral("delay"));
     detection_->setToolTip(
         tr("Which capacities the allocation is given. rls: a rotor whose estimate stays below the threshold for "
-           "the hold time is declared failed and allocated nothing. ideal and delay bypass the estimator"));
+           "the hold time is declared failed and allocated nothing; estimate allocates the raw RLS estimate (the "
+           "paper); ideal tells the true capacities at the fault time, delay the given seconds later (both bypass "
+           "the estimator)"));
     detectionDelay_ = new QDoubleSpinBox;
     detectionDelay_->setRange(0, 10);
     detectionDelay_->setDecimals(3);
@@ -115,8 +117,8 @@ SimulationPanel::SimulationPanel(Document* document, QWidget* parent)
         tr("delay: seconds from each fault event until the controller is told "
            "(PX4 documents a few hundred milliseconds at best, about a second in practice)"));
     attitudeError_ = new QComboBox;
-    attitudeError_->addItem(tr("tilt-prioritised (exact thrust-axis error)"), QStringLiteral("tilt-prioritised"));
-    attitudeError_->addItem(tr("geometric (vee(Rd^T R))"), QStringLiteral("geometric"));
+    attitudeError_->addItem(tr("tilt-prioritised"), QStringLiteral("tilt-prioritised"));
+    attitudeError_->addItem(tr("geometric"), QStringLiteral("geometric"));
     attitudeError_->setToolTip(
         tr("The exact reference's attitude error. The geometric error hides the thrust axis's error as the yaw "
            "error grows; the tilt-prioritised one keeps it exact and lets yaw lag"));

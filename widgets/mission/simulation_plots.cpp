@@ -189,6 +189,13 @@ public:
     // Non-negative quantities (speeds, error norms) start their axis at 0.
     void floorAtZero() { floorAtZero_ = true; }
 
+    // Dotted green lines at the detector's declarations, with one key entry "detected".
+    void showDetections() {
+        if (run_.result.detections.empty()) return;
+        showDetections_ = true;
+        keyEntry(QStringLiteral("detected"), QPen(QColor("#1b7f3b"), 1.2, Qt::DotLine));
+    }
+
     void includeY(double lo, double hi) {
         yMin_ = std::min(yMin_, lo);
         yMax_ = std::max(yMax_, hi);
@@ -214,6 +221,12 @@ public:
                                  : QStringLiteral("M%1 to %2 %").arg(ev.rotor + 1).arg(100 * ev.capacity, 0, 'g', 3);
             vertical(QStringLiteral("%1, %2 s").arg(what).arg(ev.time_s, 0, 'f', 2),
                      QStringLiteral("fault %1").arg(i + 1), pen, ev.time_s, lo, hi, markersInLegend);
+        }
+        for (std::size_t i = 0; showDetections_ && i < r.detections.size(); ++i) {
+            const sim::Detection& d = r.detections[i];
+            QPen pen(QColor("#1b7f3b"), 1.2, Qt::DotLine);
+            vertical(QStringLiteral("M%1 detected, %2 s").arg(d.rotor + 1).arg(d.time_s, 0, 'f', 2),
+                     QStringLiteral("detection %1").arg(i + 1), pen, d.time_s, lo, hi, false);
         }
         if (r.crashed) {
             QPen pen(QColor("#d00000"), 1.5, Qt::DashLine);
@@ -286,6 +299,7 @@ private:
     QValueAxis* y_;
     double yMin_ = std::numeric_limits<double>::infinity();
     double yMax_ = -std::numeric_limits<double>::infinity();
+    bool showDetections_ = false;
     bool floorAtZero_ = false;
     std::vector<ColourKey::Entry> key_;
     QFont keyFont_;
@@ -365,6 +379,7 @@ QChart* makeCapacityChart(const SimulationRun& run) {
                 [i](const sim::SimulationSample& s) { return s.thetaHat[i]; }, true, QStringLiteral("M%1").arg(i + 1));
     }
     if (estimated) b.keyEntry(QStringLiteral("true"), QPen(QColor("#555555"), 1.2, Qt::DashLine));
+    b.showDetections();
     b.includeY(0.0, 1.0);
     return b.finish(false);
 }
@@ -417,6 +432,14 @@ QString simulationMetricsText(const SimulationRun& run) {
                     .arg(r.crashTime_s, 0, 'f', 3);
     else
         text += QStringLiteral("; no crash");
+    for (const sim::Detection& d : r.detections)
+        text += std::isnan(d.faultTime_s) ? QStringLiteral("; M%1 declared failed at %2 s (false alarm)")
+                                                .arg(d.rotor + 1)
+                                                .arg(d.time_s, 0, 'f', 3)
+                                          : QStringLiteral("; M%1 detected %2 s after its fault%3")
+                                                .arg(d.rotor + 1)
+                                                .arg(d.time_s - d.faultTime_s, 0, 'f', 3)
+                                                .arg(d.falseAlarm ? QStringLiteral(" (false alarm)") : QString());
     for (const sim::FaultSettling& f : m.settling) {
         text += QStringLiteral("; theta_hat after t = %1 s: ").arg(f.eventTime_s, 0, 'f', 2);
         text += f.faultedSettled ? QStringLiteral("settled in %1 s").arg(f.faultedSettlingTime_s, 0, 'f', 3)
