@@ -13,6 +13,7 @@
 #include "core/sim/controller.h"
 #include "core/sim/reference.h"
 #include "core/sim/simulation.h"
+#include "tests/sanitizers.h"
 
 using namespace mavrisk;
 using namespace mavrisk::sim;
@@ -114,8 +115,10 @@ private slots:
         QTest::newRow("octo PPNNPPNN healthy") << 8 << "PPNNPPNN" << -1 << 150;
         QTest::newRow("octo PPNNPPNN M3 failed") << 8 << "PPNNPPNN" << 2 << 150;
         QTest::newRow("hexa PPNNPN M1 failed") << 6 << "PPNNPN" << 0 << 150;
-        // The enumeration of 12 variables costs ~3e5 small solves: fewer demands.
-        QTest::newRow("12 rotors PNPN... M5 failed") << 12 << "PNPNPNPNPNPN" << 4 << 20;
+        // The enumeration of 12 variables costs ~3e5 small solves: fewer demands, and left to the
+        // release run under the sanitizers (the allocation's code paths are the 8-rotor rows').
+        if (!test_sanitizers::linkedWithAddressSanitizer())
+            QTest::newRow("12 rotors PNPN... M5 failed") << 12 << "PNPNPNPNPNPN" << 4 << 20;
     }
     void prioritisedAgainstTheEnumeration() {
         QFETCH(int, rotors);
