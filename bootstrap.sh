@@ -73,7 +73,9 @@ case "$action" in
     build_preset release -DMAVRISK_WERROR=ON
     stage_done "release build (warnings as errors)"
     # GL tests (QOpenGLWidget/VTK) need an X server: the whole suite runs under Xvfb; others use offscreen.
-    xvfb-run -a -s "-screen 0 1280x800x24" ctest --preset release -j 2 "$@"
+    # MAVRISK_REQUIRE_ENVIRONMENT=1: a test that cannot run here (no X server, no pdftoppm) fails
+    # instead of skipping itself.
+    MAVRISK_REQUIRE_ENVIRONMENT=1 xvfb-run -a -s "-screen 0 1280x800x24" ctest --preset release -j 2 "$@"
     stage_done "release tests"
     # The engine and the CLI again under AddressSanitizer + UndefinedBehaviorSanitizer, run by the
     # core tests (their drivers compile as in the release tree, so the compiler cache has them).

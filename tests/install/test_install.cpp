@@ -12,6 +12,7 @@
 #include <QProcessEnvironment>
 #include <QTemporaryDir>
 #include <QTest>
+#include "tests/requirements.h"
 #include "tests/test_paths.h"
 
 using namespace test_paths;
@@ -104,8 +105,8 @@ private slots:
     }
 
     void studioStartsDrawsAndQuits() {
-        if (qEnvironmentVariableIsEmpty("DISPLAY"))
-            QSKIP("the studio's VTK views need X (run the suite under xvfb-run)");
+        MAVRISK_SKIP_WITHOUT(!qEnvironmentVariableIsEmpty("DISPLAY"),
+                             "the studio's VTK views need X (run the suite under xvfb-run)");
         const QString shots = QDir(work_.path()).filePath(QStringLiteral("shots"));
         QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
         env.insert(QStringLiteral("MAVRISK_SCREENSHOT_DIR"), shots);

@@ -28,6 +28,7 @@
 #include "core/faults.h"
 #include "studio/document.h"
 #include "test_helpers.h"
+#include "tests/requirements.h"
 #include "tests/test_paths.h"
 #include "tick_labels.h"
 #include "widgets/airframe/admissible_set_view.h"
@@ -51,8 +52,8 @@ class TestMainWindow : public QObject {
     Q_OBJECT
 private slots:
     void initTestCase() {
-        if (!VtkView::platformSupportsGl())
-            QSKIP("the main window hosts VTK views: needs X (xvfb-run); platform is offscreen");
+        MAVRISK_SKIP_WITHOUT(VtkView::platformSupportsGl(),
+                             "the main window hosts VTK views: needs X (xvfb-run); platform is offscreen");
         QStandardPaths::setTestModeEnabled(true);
         QSettings().clear();
     }

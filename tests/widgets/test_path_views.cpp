@@ -19,6 +19,7 @@
 #include "core/sim/simulation.h"
 #include "studio/document.h"
 #include "test_helpers.h"
+#include "tests/requirements.h"
 #include "tick_labels.h"
 #include "widgets/common/vtk_view.h"
 #include "widgets/mission/path_scene.h"
@@ -99,8 +100,8 @@ class TestPathViews : public QObject {
 
 private slots:
     void initTestCase() {
-        if (!VtkView::platformSupportsGl())
-            QSKIP("GL views need an X server (run under xvfb-run); platform is offscreen");
+        MAVRISK_SKIP_WITHOUT(VtkView::platformSupportsGl(),
+                             "GL views need an X server (run under xvfb-run); platform is offscreen");
         const Project p = loadProject(projectPath("octo-ppnnppnn.json").toStdString());
         QVERIFY(p.mission && p.planner);
         design_ = computeDesign(p);

@@ -7,6 +7,7 @@
 #include <QtTest>
 
 #include <csignal>
+#include "tests/requirements.h"
 #include "tests/test_paths.h"
 
 using namespace test_paths;
@@ -70,7 +71,7 @@ class TestRecovery : public QObject {
     Q_OBJECT
 private slots:
     void initTestCase() {
-        if (qEnvironmentVariableIsEmpty("DISPLAY")) QSKIP("the studio needs a display: run under xvfb-run");
+        MAVRISK_SKIP_WITHOUT(!qEnvironmentVariableIsEmpty("DISPLAY"), "the studio needs a display: run under xvfb-run");
     }
 
     void killedStudioWithAProjectFileIsRecovered() {

@@ -24,6 +24,7 @@
 #include "core/sim/simulation.h"
 #include "report/report.h"
 #include "studio/document.h"
+#include "tests/requirements.h"
 #include "tests/test_paths.h"
 #include "tests/widgets/test_helpers.h"
 #include "widgets/common/vtk_view.h"
@@ -262,14 +263,16 @@ void TestReport::everyProject() {
     QCOMPARE(writeProjectReport(project, nullptr, pdf, ReportOptions{}), QString());
     QVERIFY(readAll(pdf).startsWith("%PDF"));
     const auto pages = renderPages(pdf, dir.filePath(stem + QStringLiteral("-page")));
-    if (QStandardPaths::findExecutable(QStringLiteral("pdftoppm")).isEmpty()) QSKIP("pdftoppm is not installed");
+    MAVRISK_SKIP_WITHOUT(!QStandardPaths::findExecutable(QStringLiteral("pdftoppm")).isEmpty(),
+                         "pdftoppm is not installed");
     QVERIFY2(pages.size() >= 8, qPrintable(QString::number(pages.size())));
     for (std::size_t i = 0; i < pages.size(); ++i)
         QVERIFY2(inkFraction(pages[i]) > 0.003, qPrintable(QStringLiteral("page %1 is blank").arg(i + 1)));
     QVERIFY(pages.front().height() > pages.front().width());  // A4 portrait
     QVERIFY(
         mavrisk::widgets::testing::savePicture(pages.front(), QStringLiteral("mavrisk-report-%1-page1.png").arg(stem)));
-    if (QStandardPaths::findExecutable(QStringLiteral("pdftotext")).isEmpty()) QSKIP("pdftotext is not installed");
+    MAVRISK_SKIP_WITHOUT(!QStandardPaths::findExecutable(QStringLiteral("pdftotext")).isEmpty(),
+                         "pdftotext is not installed");
     const QString pdfWords = pdfText(pdf);
     QVERIFY2(!pdfWords.isEmpty(), "pdftotext found no text in the PDF");
     for (const QString& h : reportSectionHeadings()) QVERIFY2(pdfWords.contains(h), qPrintable(h));
@@ -434,7 +437,7 @@ void TestReport::badPaths() {
 void TestReport::studioExport() {
     // File > Export > Report of the main window: the open project with the comparison the planner
     // panel stored, tables beside the report.
-    if (!VtkView::platformSupportsGl()) QSKIP("the main window hosts VTK views: needs X (xvfb-run)");
+    MAVRISK_SKIP_WITHOUT(VtkView::platformSupportsGl(), "the main window hosts VTK views: needs X (xvfb-run)");
     QStandardPaths::setTestModeEnabled(true);
     MainWindow w(sourceTreeFile("/projects"));
     QVERIFY(w.openProject(testing::projectPath("octo-ppnnppnn.json")));

@@ -11,6 +11,7 @@
 #include "core/admissible_set.h"
 #include "studio/document.h"
 #include "test_helpers.h"
+#include "tests/requirements.h"
 #include "widgets/airframe/admissible_set_view.h"
 #include "widgets/airframe/hover_section_view.h"
 #include "widgets/common/vtk_view.h"
@@ -52,8 +53,8 @@ class TestSetViews : public QObject {
     Q_OBJECT
 private slots:
     void initTestCase() {
-        if (!VtkView::platformSupportsGl())
-            QSKIP("GL views need an X server (run under xvfb-run); platform is offscreen");
+        MAVRISK_SKIP_WITHOUT(VtkView::platformSupportsGl(),
+                             "GL views need an X server (run under xvfb-run); platform is offscreen");
         QStandardPaths::setTestModeEnabled(true);
     }
 
