@@ -845,8 +845,18 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     srow(QStringLiteral("reaction torque of rotor acceleration"),
          cell(s.plant.rotorAccelerationTorque ? "on" : "off (the paper's model)"), QStringLiteral("–"));
     srow(QStringLiteral("allocation"), cell(QString::fromStdString(res.allocation)), QStringLiteral("–"));
+    srow(QStringLiteral("fault detection"), cell(QString::fromStdString(sim::detectionSpec(s.detection))),
+         QStringLiteral("–"));
+    if (s.detection.mode == sim::DetectionMode::Rls) {
+        srow(QStringLiteral("detection threshold (estimated capacity)"), num(s.detection.threshold, 3),
+             QStringLiteral("–"));
+        srow(QStringLiteral("detection hold"), num(s.detection.hold_s, 3), QStringLiteral("s"));
+    }
     srow(QStringLiteral("attitude reference"),
          cell(QString::fromLatin1(sim::attitudeReferenceName(s.attitudeReference))), QStringLiteral("–"));
+    if (s.attitudeReference == sim::AttitudeReference::Exact)
+        srow(QStringLiteral("attitude error"), cell(QString::fromLatin1(sim::attitudeErrorLawName(s.attitudeError))),
+             QStringLiteral("–"));
     srow(QStringLiteral("estimation (RLS)"), cell(s.estimation.enabled ? "on" : "off (fault-ignorant)"),
          QStringLiteral("–"));
     srow(QStringLiteral("RLS memory"), num(s.estimation.memory_s), QStringLiteral("s"));
@@ -889,6 +899,11 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
              f.faultedSettled ? num(f.faultedSettlingTime_s, fx(f.faultedSettlingTime_s, 3))
                               : cell(QStringLiteral("never")),
              QStringLiteral("s"));
+    for (const sim::Detection& d : res.detections)
+        mrow(QStringLiteral("M%1 declared failed%2")
+                 .arg(d.rotor + 1)
+                 .arg(d.falseAlarm ? QStringLiteral(" (false alarm)") : QString()),
+             num(d.time_s, fx(d.time_s, 3)), QStringLiteral("s"));
     mrow(QStringLiteral("crashed"),
          cell(res.crashed ? QString::fromLatin1(sim::crashReasonName(res.crashReason)) : QStringLiteral("no")),
          QStringLiteral("–"));
@@ -897,13 +912,14 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
     b.table(metrics);
 
     if (!res.samples.empty())
-        b.figure(QStringLiteral("simulation"),
-                 o.simulationPicture ? *o.simulationPicture : renderSimulationPlots(*run, kSimulationPictureSize),
-                 QStringLiteral("Simulated flight of the %1 plan (the Simulation panel's plots): reference and flown "
-                                "position x, y, z [m] over t [s], tracking error |e| [m], rotor speeds [rad/s] with "
-                                "the limit ω_max, true capacity θ (dashed) and the RLS estimate θ̂ [–]; fault events "
-                                "and a crash are marked.")
-                     .arg(esc(run->planner)));
+        b.figure(
+            QStringLiteral("simulation"),
+            o.simulationPicture ? *o.simulationPicture : renderSimulationPlots(*run, kSimulationPictureSize),
+            QStringLiteral("Simulated flight of the %1 plan (the Simulation panel's plots): reference and flown "
+                           "position x, y, z [m] over t [s], tracking error |e| [m], rotor speeds [rad/s] with "
+                           "the limit ω_max, true capacity θ (dashed) and the capacity θ̂ the allocation was given [–]; "
+                           "fault events, detections and a crash are marked.")
+                .arg(esc(run->planner)));
 }
 
 // ---------------------------------------------------------------------------------------------
