@@ -283,8 +283,7 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
             if (settings.modes.back().order() == 0) throw ValidationError("--modes", spec + " names no failed rotor");
         }
     } else if (modeOrder) {
-        for (const FaultCase& f : enumerateFaultCases(rotors, modeOrder))
-            if (f.order() == modeOrder) settings.modes.push_back(f);
+        settings.modes = faultCasesOfOrder(rotors, modeOrder);
     }
     if (!detectionSpec.empty())
         settings.detection = sim::parseDetection(detectionSpec, "--detection", planFlightSettings(project).detection);

@@ -116,8 +116,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
         design.modes = parseFaultList(modeList, rotors);
     } else if (modeOrder) {
         design.modes.clear();
-        for (const FaultCase& f : enumerateFaultCases(rotors, modeOrder))
-            if (f.order() == modeOrder) design.modes.push_back(f);
+        design.modes = faultCasesOfOrder(rotors, modeOrder);
     }
     design.fixedTime_s = fixedTime;
     int selection = 0;

@@ -141,6 +141,8 @@ void printSummary(const Project& project, const sim::SimulationSetup& setup, con
             << (std::isnan(d.faultTime_s) ? std::string(" (no fault event on it: false alarm)")
                                           : " (" + printfNumber("%.3f", d.time_s - d.faultTime_s) +
                                                 " s after its fault" + (d.falseAlarm ? "; false alarm)" : ")"))
+            << (std::isnan(d.withdrawnTime_s) ? std::string()
+                                              : ", withdrawn at t = " + printfNumber("%.3f", d.withdrawnTime_s) + " s")
             << "\n";
     if (!r.samples.empty() && s.estimation.enabled) {
         out << "Final theta_hat:";

@@ -219,6 +219,13 @@ std::vector<FaultCase> enumerateFaultCases(int rotorCount, int maxOrder) {
     return cases;
 }
 
+std::vector<FaultCase> faultCasesOfOrder(int rotorCount, int order) {
+    std::vector<FaultCase> out;
+    for (FaultCase& f : enumerateFaultCases(rotorCount, order))
+        if (f.order() == order) out.push_back(std::move(f));
+    return out;
+}
+
 FaultCase parseFaultSpec(const std::string& rawSpec, int rotorCount) {
     std::string spec;
     for (char ch : rawSpec)

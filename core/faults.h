@@ -49,6 +49,8 @@ struct TimedFault {
 // Healthy case, then every combination of order 1..maxOrder in lexicographic order (M1, M2, ...,
 // M12, M13, ...). Throws ValidationError when maxOrder is outside [0, rotorCount].
 std::vector<FaultCase> enumerateFaultCases(int rotorCount, int maxOrder);
+// Every combination of exactly `order` failed rotors, in the same order (no healthy case).
+std::vector<FaultCase> faultCasesOfOrder(int rotorCount, int order);
 
 // Parses a `case` of the grammar above. Throws ValidationError naming the spec and the problem
 // (an '@' gets a hint: a case has no time; the capacity is written with ':').

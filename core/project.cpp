@@ -181,8 +181,7 @@ planning::DesignSettings projectDesignSettings(const Project& p) {
     if (!block.modes.empty()) {
         design.modes = planning::plannerModes(block, rotors);
     } else {
-        for (const FaultCase& f : enumerateFaultCases(rotors, 1))
-            if (f.order() == 1) design.modes.push_back(f);
+        design.modes = faultCasesOfOrder(rotors, 1);
     }
     design.rotorFailureProbability = block.rotorFailureProbability;
     design.minimumModeProbability = block.minimumModeProbability;

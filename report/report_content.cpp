@@ -900,9 +900,12 @@ void simulationSection(Builder& b, const Project& project, const SimulationRun* 
                               : cell(QStringLiteral("never")),
              QStringLiteral("s"));
     for (const sim::Detection& d : res.detections)
-        mrow(QStringLiteral("M%1 declared failed%2")
+        mrow(QStringLiteral("M%1 declared failed%2%3")
                  .arg(d.rotor + 1)
-                 .arg(d.falseAlarm ? QStringLiteral(" (false alarm)") : QString()),
+                 .arg(d.falseAlarm ? QStringLiteral(" (false alarm)") : QString())
+                 .arg(std::isnan(d.withdrawnTime_s)
+                          ? QString()
+                          : QStringLiteral(", withdrawn at %1 s").arg(fx(d.withdrawnTime_s, 3))),
              num(d.time_s, fx(d.time_s, 3)), QStringLiteral("s"));
     mrow(QStringLiteral("crashed"),
          cell(res.crashed ? QString::fromLatin1(sim::crashReasonName(res.crashReason)) : QStringLiteral("no")),

@@ -84,6 +84,8 @@ FaultDetector::FaultDetector(const DetectionSettings& settings, const RotorVecto
       told_(nominal),
       lastFaultTime_s_(static_cast<std::size_t>(nominal.size()), std::numeric_limits<double>::quiet_NaN()),
       belowSince_s_(static_cast<std::size_t>(nominal.size()), std::numeric_limits<double>::quiet_NaN()),
+      aboveSince_s_(static_cast<std::size_t>(nominal.size()), std::numeric_limits<double>::quiet_NaN()),
+      openDetection_(static_cast<std::size_t>(nominal.size()), 0),
       declared_(static_cast<std::size_t>(nominal.size()), false) {}
 
 void FaultDetector::faultEvent(double time_s, int rotor, double actuatorCapacity) {
@@ -121,18 +123,36 @@ const RotorVector& FaultDetector::update(double t, const RotorVector* estimate, 
             if (!estimate) break;  // estimation off: nothing to detect from, the belief stays nominal
             for (Eigen::Index i = 0; i < estimate->size(); ++i) {
                 const auto k = static_cast<std::size_t>(i);
+                constexpr double kNever = std::numeric_limits<double>::quiet_NaN();
+                const bool below = (*estimate)[i] < settings_.threshold;
+                // Withdrawn only as near healthy as it was near failed when declared (1 - threshold),
+                // so a dead rotor's estimate drifting up as the vehicle slows is not reinstated.
+                const bool healthyAgain = (*estimate)[i] >= std::max(settings_.threshold, 1 - settings_.threshold);
+                // A change of state once the estimate has been on the other side for `hold`.
+                const auto held = [&](double since) { return t - since >= settings_.hold_s - 0.5 * step_s; };
                 if (!declared_[k]) {
-                    if ((*estimate)[i] < settings_.threshold) {
-                        if (std::isnan(belowSince_s_[k])) belowSince_s_[k] = t;
-                        // Declared once the estimate has been below for `hold` (a whole step count).
-                        if (t - belowSince_s_[k] >= settings_.hold_s - 0.5 * step_s) {
-                            declared_[k] = true;
-                            const double fault = lastFaultTime_s_[k];
-                            detections_.push_back(
-                                {static_cast<int>(i), t, fault, actuatorCapacity[i] >= settings_.threshold});
-                        }
+                    aboveSince_s_[k] = kNever;
+                    if (!below) {
+                        belowSince_s_[k] = kNever;
                     } else {
-                        belowSince_s_[k] = std::numeric_limits<double>::quiet_NaN();
+                        if (std::isnan(belowSince_s_[k])) belowSince_s_[k] = t;
+                        if (held(belowSince_s_[k])) {
+                            declared_[k] = true;
+                            openDetection_[k] = detections_.size();
+                            detections_.push_back({static_cast<int>(i), t, lastFaultTime_s_[k],
+                                                   actuatorCapacity[i] >= settings_.threshold});
+                        }
+                    }
+                } else {
+                    belowSince_s_[k] = kNever;
+                    if (!healthyAgain) {
+                        aboveSince_s_[k] = kNever;
+                    } else {
+                        if (std::isnan(aboveSince_s_[k])) aboveSince_s_[k] = t;
+                        if (held(aboveSince_s_[k])) {
+                            declared_[k] = false;
+                            detections_[openDetection_[k]].withdrawnTime_s = t;
+                        }
                     }
                 }
                 belief_[i] = declared_[k] ? 0.0 : (*estimate)[i];

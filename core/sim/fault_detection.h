@@ -5,8 +5,11 @@
 //             estimation is off); nothing is declared.
 //   rls       a rotor whose RLS estimate stays below `threshold` for `hold` seconds is declared
 //             failed: from then on the allocation takes 0 for it (not the still-settling
-//             estimate) and the estimate for every other rotor (partial faults keep theirs). A
-//             declaration holds for the rest of the flight. Needs estimation.
+//             estimate) and the estimate for every other rotor (partial faults keep theirs). The
+//             estimator goes on (the excitation still spins a rotor declared failed), and a
+//             declaration is withdrawn once the estimate has been at or above 1 - threshold (as
+//             near healthy as it was near failed) for `hold` seconds: right after a fault the
+//             estimate can blame a neighbouring rotor of the same spin first. Needs estimation.
 //   ideal     at each fault event the allocation is told the true capacities (estimation bypassed).
 //   delay:D   the same D seconds after each fault event (estimation bypassed; healthy capacities
 //             until then): what-if studies of a flight stack's detection latency (PX4 documents
@@ -45,6 +48,8 @@ struct Detection {
     double faultTime_s = std::numeric_limits<double>::quiet_NaN();
     // The rotor's true capacity was at least the threshold when declared (rls only).
     bool falseAlarm = false;
+    // When the declaration was withdrawn (rls; NaN: it held to the end).
+    double withdrawnTime_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Steps through one flight: told the fault events as they happen and the estimate each step, it
@@ -77,7 +82,8 @@ private:
     DetectionSettings settings_;
     RotorVector belief_, told_;
     std::vector<Pending> pending_;
-    std::vector<double> lastFaultTime_s_, belowSince_s_;
+    std::vector<double> lastFaultTime_s_, belowSince_s_, aboveSince_s_;
+    std::vector<std::size_t> openDetection_;  // per rotor: index into detections_ of its declaration
     std::vector<bool> declared_;
     std::vector<Detection> detections_;
 };

@@ -80,10 +80,12 @@ json simulationSummaryJson(const SimulationResult& r, const ReferenceSpec& refer
         true;  // as used: every key written
     json detections = json::array();
     for (const Detection& d : r.detections)
-        detections.push_back({{"rotor", d.rotor + 1},
-                              {"time", d.time_s},
-                              {"fault_time", std::isnan(d.faultTime_s) ? json(nullptr) : json(d.faultTime_s)},
-                              {"false_alarm", d.falseAlarm}});
+        detections.push_back(
+            {{"rotor", d.rotor + 1},
+             {"time", d.time_s},
+             {"fault_time", std::isnan(d.faultTime_s) ? json(nullptr) : json(d.faultTime_s)},
+             {"false_alarm", d.falseAlarm},
+             {"withdrawn_time", std::isnan(d.withdrawnTime_s) ? json(nullptr) : json(d.withdrawnTime_s)}});
     return {{"format", "mavrisk-simulation"},
             {"detections", detections},
             {"settings", simulationSetupToJson(setup)},

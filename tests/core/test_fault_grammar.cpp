@@ -45,6 +45,16 @@ QString errorOf(const std::function<void()>& f) {
 class TestFaultGrammar : public QObject {
     Q_OBJECT
 private slots:
+    void casesOfOneOrder() {
+        const std::vector<FaultCase> doubles = faultCasesOfOrder(8, 2);
+        QCOMPARE(int(doubles.size()), 28);  // 8 choose 2
+        for (const FaultCase& f : doubles) QCOMPARE(f.order(), 2);
+        QCOMPARE(QString::fromStdString(doubles.front().name()), QString("M12"));
+        QCOMPARE(QString::fromStdString(doubles.back().name()), QString("M78"));
+        QCOMPARE(int(faultCasesOfOrder(6, 1).size()), 6);
+        QVERIFY_THROWS_EXCEPTION(ValidationError, faultCasesOfOrder(4, 5));
+    }
+
     // FaultCase::name() is what the fault table, `analyze`, `hull`, `plan`, the report and the studio
     // print; TimedFault::name() and faultListText() are built on it.
     void everyPrintedNameParsesBack_data() {

@@ -49,6 +49,8 @@ private slots:
         QCOMPARE(d.rotor, 2);
         QCOMPARE(d.faultTime_s, 2.0);
         QVERIFY(!d.falseAlarm);
+        // The excitation keeps the dead rotor observed: its estimate stays low, the declaration holds.
+        QVERIFY(std::isnan(d.withdrawnTime_s));
         // In hover the estimate takes seconds to fall (little excitation): declared within the flight.
         QVERIFY2(d.time_s > 2.0 + 0.1 - 1e-9 && d.time_s < 6.0, qPrintable(QString::number(d.time_s)));
         qInfo("rotor 3 declared failed %.3f s after its fault", d.time_s - d.faultTime_s);
@@ -108,6 +110,38 @@ private slots:
         QVERIFY(touchy.detections.front().falseAlarm);
         qInfo("healthy noisy hover: %d false alarms at threshold 0.25 / 0.1 s, %d at 0.999 / 0 s",
               r.metrics.falseAlarms, touchy.metrics.falseAlarms);
+    }
+
+    void rlsDeclarationsAreWithdrawnWhenTheEstimateRecovers() {
+        // The detector alone, fed an estimate: rotor 2 dips to 0.1 (declared after the 0.1 s hold),
+        // comes back only to 0.5 (between the threshold and 1 - threshold: still declared), then to
+        // 0.9 (withdrawn after the hold); rotor 4 dips for less than the hold (never declared).
+        DetectionSettings settings;
+        settings.mode = DetectionMode::Rls;
+        FaultDetector detector(settings, RotorVector::Ones(6));
+        const double h = 0.001;
+        std::vector<double> declaredAt, withdrawnAt;
+        bool was = false;
+        for (int k = 0; k <= 3000; ++k) {
+            const double t = k * h;
+            RotorVector estimate = RotorVector::Ones(6);
+            estimate[1] = t < 1.0 ? 1.0 : t < 1.5 ? 0.1 : t < 2.0 ? 0.5 : 0.9;
+            if (t >= 0.5 && t < 0.55) estimate[3] = 0.05;
+            const RotorVector& belief = detector.update(t, &estimate, RotorVector::Ones(6), h);
+            const bool now = detector.declared()[1];
+            if (now && !was) declaredAt.push_back(t);
+            if (!now && was) withdrawnAt.push_back(t);
+            was = now;
+            QCOMPARE(belief[1], now ? 0.0 : estimate[1]);
+            QVERIFY(!detector.declared()[3]);
+        }
+        QCOMPARE(int(declaredAt.size()), 1);
+        QCOMPARE(int(withdrawnAt.size()), 1);
+        QVERIFY(std::abs(declaredAt[0] - 1.1) < 1.5 * h);
+        QVERIFY(std::abs(withdrawnAt[0] - 2.1) < 1.5 * h);
+        QCOMPARE(int(detector.detections().size()), 1);
+        QVERIFY(detector.detections()[0].falseAlarm);  // its true capacity was 1
+        QVERIFY(std::abs(detector.detections()[0].withdrawnTime_s - withdrawnAt[0]) < 1e-12);
     }
 
     void idealAndDelayTellTheTrueCapacity() {

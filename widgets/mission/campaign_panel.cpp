@@ -555,8 +555,7 @@ std::optional<CampaignPanel::Request> CampaignPanel::buildRequest(QString* messa
         case AllDouble: {
             const int order = modeChoice_->currentIndex() == AllSingle ? 1 : 2;
             if (order > rotors) return fail(tr("modes: the airframe has only %1 rotor").arg(rotors));
-            for (const FaultCase& f : enumerateFaultCases(rotors, order))
-                if (f.order() == order) s.modes.push_back(f);
+            s.modes = faultCasesOfOrder(rotors, order);
             break;
         }
         case DesignModes:

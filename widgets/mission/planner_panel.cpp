@@ -60,12 +60,6 @@ QTableWidgetItem* cell(const QString& text, const QVariant& value = {}) {
 }
 QTableWidgetItem* number(double v, const char* spec = "%.4g") { return cell(QString::fromStdString(fmt(v, spec)), v); }
 
-std::vector<FaultCase> ofOrder(int rotorCount, int order) {
-    std::vector<FaultCase> out;
-    for (const FaultCase& f : enumerateFaultCases(rotorCount, order))
-        if (f.order() == order) out.push_back(f);
-    return out;
-}
 std::vector<std::string> specsOf(const std::vector<FaultCase>& modes) {
     std::vector<std::string> out;
     for (const FaultCase& f : modes) out.push_back(f.spec());
@@ -420,7 +414,7 @@ void PlannerPanel::refreshSettings() {
     // is not an error of the user's settings.
     if (rotors > 0) {
         try {
-            modes = block.modes.empty() ? ofOrder(rotors, 1) : planning::plannerModes(block, rotors);
+            modes = block.modes.empty() ? faultCasesOfOrder(rotors, 1) : planning::plannerModes(block, rotors);
         } catch (const Error& e) {
             showMessage(QString::fromStdString(e.what()));
         }
@@ -430,8 +424,8 @@ void PlannerPanel::refreshSettings() {
         for (const FaultCase& f : v) out.push_back(f.name());
         return out;
     };
-    const bool single = block.modes.empty() || names(modes) == names(ofOrder(rotors, 1));
-    const bool dbl = rotors >= 2 && names(modes) == names(ofOrder(rotors, 2));
+    const bool single = block.modes.empty() || names(modes) == names(faultCasesOfOrder(rotors, 1));
+    const bool dbl = rotors >= 2 && names(modes) == names(faultCasesOfOrder(rotors, 2));
     (single ? allSingle_ : dbl ? allDouble_ : list_)->setChecked(true);
     listText_->setText(QString::fromStdString(faultListText(modes)));
     for (int r = 0; r < rotors; ++r) {
@@ -493,10 +487,10 @@ QString PlannerPanel::setModeChoice(ModeChoice choice, const QString& listText) 
     QString text;
     try {
         if (choice == AllSingle) {
-            modes = ofOrder(rotors, 1);
+            modes = faultCasesOfOrder(rotors, 1);
             text = tr("Fault modes: all single faults");
         } else if (choice == AllDouble) {
-            modes = ofOrder(rotors, 2);
+            modes = faultCasesOfOrder(rotors, 2);
             text = tr("Fault modes: all double faults");
         } else {
             modes = parseFaultList(listText.toStdString(), rotors);
@@ -518,7 +512,7 @@ void PlannerPanel::applyListText() {
         try {
             const auto block = document_->plannerOrDefault();
             const int rotors = document_->airframe().rotorCount();
-            return block.modes.empty() ? ofOrder(rotors, 1) : planning::plannerModes(block, rotors);
+            return block.modes.empty() ? faultCasesOfOrder(rotors, 1) : planning::plannerModes(block, rotors);
         } catch (const Error&) {
             return std::vector<FaultCase>{};
         }
@@ -611,7 +605,7 @@ bool PlannerPanel::run() {
     const int rotors = snapshot.airframe.rotorCount();
     planning::DesignSettings design;
     try {
-        design.modes = block.modes.empty() ? ofOrder(rotors, 1) : planning::plannerModes(block, rotors);
+        design.modes = block.modes.empty() ? faultCasesOfOrder(rotors, 1) : planning::plannerModes(block, rotors);
     } catch (const Error& e) {
         showMessage(QString::fromStdString(e.what()));
         return false;

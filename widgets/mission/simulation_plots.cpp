@@ -432,7 +432,7 @@ QString simulationMetricsText(const SimulationRun& run) {
                     .arg(r.crashTime_s, 0, 'f', 3);
     else
         text += QStringLiteral("; no crash");
-    for (const sim::Detection& d : r.detections)
+    for (const sim::Detection& d : r.detections) {
         text += std::isnan(d.faultTime_s) ? QStringLiteral("; M%1 declared failed at %2 s (false alarm)")
                                                 .arg(d.rotor + 1)
                                                 .arg(d.time_s, 0, 'f', 3)
@@ -440,6 +440,9 @@ QString simulationMetricsText(const SimulationRun& run) {
                                                 .arg(d.rotor + 1)
                                                 .arg(d.time_s - d.faultTime_s, 0, 'f', 3)
                                                 .arg(d.falseAlarm ? QStringLiteral(" (false alarm)") : QString());
+        if (!std::isnan(d.withdrawnTime_s))
+            text += QStringLiteral(", withdrawn at %1 s").arg(d.withdrawnTime_s, 0, 'f', 3);
+    }
     for (const sim::FaultSettling& f : m.settling) {
         text += QStringLiteral("; theta_hat after t = %1 s: ").arg(f.eventTime_s, 0, 'f', 2);
         text += f.faultedSettled ? QStringLiteral("settled in %1 s").arg(f.faultedSettlingTime_s, 0, 'f', 3)
