@@ -9,8 +9,13 @@ namespace mavrisk::planning {
 
 BSplineBasis::BSplineBasis(int degree, int intervals, double duration_s)
     : degree_(degree), intervals_(intervals), duration_(duration_s) {
-    if (degree < 1 || intervals < 1 || !(duration_s > 0) || !std::isfinite(duration_s))
-        throw ValidationError("bspline", "needs degree >= 1, intervals >= 1 and a positive finite duration");
+    // The knot spacing must be a normal positive number too: a denormal duration over many intervals
+    // rounds to a spacing of 0, and the span of t would be inf.
+    if (degree < 1 || degree > kMaxDegree || intervals < 1 || !(duration_s > 0) || !std::isfinite(duration_s) ||
+        !std::isnormal(duration_s / intervals))
+        throw ValidationError("bspline", "needs degree 1.." + std::to_string(kMaxDegree) +
+                                             ", intervals >= 1 and a positive finite duration with a knot spacing "
+                                             "above the smallest normal double");
     knots_.reserve(static_cast<std::size_t>(intervals + 2 * degree + 1));
     for (int i = 0; i < degree; ++i) knots_.push_back(0.0);
     for (int i = 0; i <= intervals; ++i) knots_.push_back(duration_s * i / intervals);
@@ -21,7 +26,8 @@ int BSplineBasis::evaluate(double t, int maxDerivative, Eigen::MatrixXd& ders) c
     const int p = degree_;
     const double u = std::clamp(t, 0.0, duration_);
     // Uniform interior knots: the span follows directly from t.
-    const int interval = std::min(static_cast<int>(std::floor(u / knotSpacing())), intervals_ - 1);
+    // Clamped as a double before the conversion (never an out-of-range cast).
+    const int interval = static_cast<int>(std::clamp(std::floor(u / knotSpacing()), 0.0, double(intervals_ - 1)));
     const int span = interval + p;
     const int n = std::min(maxDerivative, p);
 

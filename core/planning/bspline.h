@@ -7,6 +7,8 @@ namespace mavrisk::planning {
 
 class BSplineBasis {
 public:
+    static constexpr int kMaxDegree = 15;  // evaluate()'s work arrays hold degree + 1 functions
+
     // `intervals` uniform knot intervals, end knots repeated degree + 1 times (clamped).
     BSplineBasis(int degree, int intervals, double duration_s);
 

@@ -79,6 +79,10 @@ QpStatus statusFromName(const std::string& name, const std::string& field) {
 
 // Counts and indices: within int, never wrapped.
 constexpr long long kIntMax = 2147483647;
+// A stored spline: at most the planner's knot intervals (waypoints x knots per interval), control
+// points within 100 times the largest waypoint coordinate.
+constexpr int kMaxSplineIntervals = kMaxWaypoints * kMaxKnotsPerInterval;
+constexpr double kMaxControlPoint = 100 * kMaxCoordinate_m;
 int requireInt(const json& obj, const std::string& key, const std::string& path, long long lo = -1,
                long long hi = kIntMax) {
     return static_cast<int>(toInteger(require(obj, key, path), join(path, key), lo, hi));
@@ -89,8 +93,8 @@ int requireInt(const json& obj, const std::string& key, const std::string& path,
 Plan planFromJson(const json& j, const std::string& path, bool mayBeEmpty) {
     Plan p;
     p.duration_s = requireNumber(j, "duration", path);
-    if (!(p.duration_s > 0) && !(mayBeEmpty && p.duration_s == 0 && !j.contains("trajectory")))
-        throw ValidationError(join(path, "duration"), "must be positive, got " + describe(j.at("duration")));
+    if (!(mayBeEmpty && p.duration_s == 0 && !j.contains("trajectory")))
+        requireMissionTime(p.duration_s, join(path, "duration"));  // as every mission time of the file
     p.status = statusFromName(requireString(j, "status", path), join(path, "status"));
     p.passesWaypoints = optionalBool(j, "passes_waypoints", path, false);
     p.maxPositionDeviation_m = requireNumber(j, "max_position_deviation", path);
@@ -133,11 +137,23 @@ Plan planFromJson(const json& j, const std::string& path, bool mayBeEmpty) {
     std::vector<Eigen::VectorXd> control;
     for (std::size_t a = 0; a < 4; ++a) {
         const std::string ap = index(join(tp, "axes"), a);
+        if (!axes[a].is_object()) throw ValidationError(ap, "must be an object, got " + describe(axes[a]));
         const int degree = requireInt(axes[a], "degree", ap, 1, 9);
-        const int intervals = requireInt(axes[a], "intervals", ap, 1, 1000000);
-        const double duration = requirePositive(axes[a], "duration", ap);
+        const int intervals = requireInt(axes[a], "intervals", ap, 1, kMaxSplineIntervals);
+        // The plan's own duration (a knot spacing of at least 1e-8 s): a denormal or huge value would
+        // give a knot spacing of 0 or a spline the simulation cannot fly.
+        const double duration = requireNumber(axes[a], "duration", ap);
+        requireMissionTime(duration, join(ap, "duration"));
+        if (std::abs(duration - p.duration_s) > 1e-9 * p.duration_s)
+            throw ValidationError(join(ap, "duration"), "must equal the plan's duration " + describe(j.at("duration")) +
+                                                            ", got " + describe(axes[a].at("duration")));
         bases.emplace_back(degree, intervals, duration);
         control.push_back(toVector(require(axes[a], "control", ap), join(ap, "control"), intervals + degree));
+        for (Eigen::Index i = 0; i < control.back().size(); ++i)
+            if (std::abs(control.back()[i]) > kMaxControlPoint)
+                throw ValidationError(index(join(ap, "control"), static_cast<std::size_t>(i)),
+                                      "must be within +-1e+06 (100 times the largest waypoint coordinate), got " +
+                                          describe(axes[a].at("control")[static_cast<std::size_t>(i)]));
     }
     p.trajectory = std::make_shared<SplineTrajectory>(bases, control);
 

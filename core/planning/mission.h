@@ -15,6 +15,7 @@ namespace mavrisk::planning {
 // a value is a typo, and the planner would allocate without bound or divide by nearly zero.
 constexpr int kMaxWaypoints = 10000;
 constexpr int kMaxSamples = 100000;
+constexpr int kMaxKnotsPerInterval = 64;                             // planner.knots_per_interval
 constexpr double kMinMissionTime_s = 0.01, kMaxMissionTime_s = 1e5;  // any mission or search time
 constexpr double kMaxCoordinate_m = 1e4;                             // |waypoint q|, generator sizes
 // Throws ValidationError(field) unless kMinMissionTime_s <= t <= kMaxMissionTime_s.

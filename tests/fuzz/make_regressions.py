@@ -1,6 +1,11 @@
 #!/usr/bin/env python3
-"""Writes the issue-11 reproducers as regression files (tests/fuzz/regressions/*.json) from the
-bundled quadcopter and octocopter. Run from the repository root: /usr/bin/python3 tests/fuzz/make_regressions.py
+"""Writes the reproducers as regression files (tests/fuzz/regressions/*.json) from the bundled
+quadcopter and octocopter and from two valid projects with stored results kept beside them:
+  stored-design.json    octo-moderate.json with 5 waypoints, 12 samples and planner.modes ["M1"],
+                        then `mavrisk plan P --planner rip --time 10 --save-results stored-design.json`
+  stored-campaign.json  the same with results.campaign: the file of
+                        `mavrisk campaign stored-design.json --times 2 --json C` as its "result"
+Run from the repository root: /usr/bin/python3 tests/fuzz/make_regressions.py
 The expected outcome of each file is in tests/fuzz/regressions/expected.tsv (replayed by
 test_hardening and by the fuzz replay in the normal test suite)."""
 import copy
@@ -12,6 +17,8 @@ out = os.path.join(here, "regressions")
 root = os.path.dirname(os.path.dirname(here))
 quad = json.load(open(os.path.join(root, "projects", "quad-pnpn.json")))
 octo = json.load(open(os.path.join(root, "projects", "octo-ppnnppnn.json")))
+design = json.load(open(os.path.join(out, "stored-design.json")))
+stored_campaign = json.load(open(os.path.join(out, "stored-campaign.json")))
 
 
 def write(name, project=None, text=None):
@@ -43,3 +50,21 @@ write("long-utf8-value.json", edited(quad, lambda p: p["airframe"]["rotors"][0].
 write("long-utf8-key.json", edited(quad, lambda p: p["airframe"].__setitem__("ü" * 300, 1)))
 write("simulation-duration-1e16.json", edited(quad, lambda p: p.__setitem__("simulation", {"duration": 1e16})))
 write("one-rotor.json", edited(quad, lambda p: p["airframe"].__setitem__("rotors", p["airframe"]["rotors"][:1])))
+
+
+# Stored designs: validated like the rest of the file (trajectory durations, knots, rotors).
+def rip_plan(p):
+    return p["results"]["design"]["result"]["planners"][0]["plan"]
+
+
+def axis(p, a=0):
+    return rip_plan(p)["trajectory"]["axes"][a]
+
+
+write("design-axis-duration-denormal.json", edited(design, lambda p: axis(p).__setitem__("duration", 5e-324)))
+write("design-axis-duration-0.json", edited(design, lambda p: axis(p, 3).__setitem__("duration", 0)))
+write("design-duration-1e308.json",
+      edited(design, lambda p: (rip_plan(p).__setitem__("duration", 1e308),
+                                [axis(p, a).__setitem__("duration", 1e308) for a in range(4)])))
+write("design-intervals-4294967297.json", edited(design, lambda p: axis(p, 1).__setitem__("intervals", 4294967297)))
+write("design-control-1e300.json", edited(design, lambda p: axis(p, 2)["control"].__setitem__(3, 1e300)))

@@ -162,7 +162,7 @@ private slots:
     void legacyFixedTimeBlockLoads() {
         const Project p = defaultProject();
         DesignSettings ds;
-        ds.modes.push_back(parseFaultSpec("M1", 8));
+        ds.modes.push_back(parseFaultSpec("M1"));
         ds.fixedTime_s = 18.0;
         ds.runRcp = ds.runRcpIntersection = ds.runRsp = ds.runRspStar = false;
         StoredDesign s = runProjectDesign(p, ds);
@@ -196,7 +196,9 @@ private slots:
             (void)storedDesignFromJson(j);
             QFAIL("accepted a searched run of duration 0");
         } catch (const ValidationError& e) {
-            QVERIFY2(QString(e.what()).contains("results.design.result.rip.plan.duration: must be positive"), e.what());
+            QVERIFY2(QString(e.what()).contains(
+                         "results.design.result.rip.plan.duration: must be a time between 0.01 and 100000 s"),
+                     e.what());
         }
     }
 
@@ -223,8 +225,8 @@ private slots:
     }
 
     void worstMomentIsTheMostNegativeMargin() {
-        StoredDesign s = defaultDesign();             // modes M1, M3
-        s.modes.push_back(parseFaultSpec("1,6", 8));  // a double mode: left out unless asked for
+        StoredDesign s = defaultDesign();          // modes M1, M3
+        s.modes.push_back(parseFaultSpec("1,6"));  // a double mode: left out unless asked for
         const PlannerRun& rip = *findComparisonRun(s.result, "RIP");
         PlannerRun withDouble = rip;
         for (auto& row : withDouble.readiness) row.push_back(-1e3);
@@ -263,6 +265,23 @@ private slots:
         QTest::newRow("fault rotor") << "/result/modes/0/faults/0/rotor"
                                      << "0"
                                      << "results.design.result.modes[0].faults[0].rotor";
+        QTest::newRow("denormal axis duration")
+            << "/result/planners/0/plan/trajectory/axes/0/duration"
+            << "5e-324"
+            << "results.design.result.planners[0].plan.trajectory.axes[0].duration: must be a time between";
+        QTest::newRow("huge plan duration") << "/result/planners/0/plan/duration"
+                                            << "1e308"
+                                            << "results.design.result.planners[0].plan.duration: must be a time";
+        QTest::newRow("axis duration not the plan's")
+            << "/result/planners/0/plan/trajectory/axes/2/duration"
+            << "3.5"
+            << "results.design.result.planners[0].plan.trajectory.axes[2].duration: must equal the plan's duration";
+        QTest::newRow("intervals beyond int") << "/result/planners/0/plan/trajectory/axes/1/intervals"
+                                              << "4294967297"
+                                              << "results.design.result.planners[0].plan.trajectory.axes[1].intervals";
+        QTest::newRow("control point 1e300") << "/result/planners/0/plan/trajectory/axes/0/control/2"
+                                             << "1e300"
+                                             << "results.design.result.planners[0].plan.trajectory.axes[0].control[2]";
         QTest::newRow("readiness columns") << "/result/planners/0/readiness/5"
                                            << "[0.1]"
                                            << "results.design.result.planners[0].readiness";
