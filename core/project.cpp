@@ -132,7 +132,7 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
             rejectUnknownKeys(results, {"design", "campaign"}, "results");
             if (results.contains("design"))
                 p.design = std::make_shared<const planning::StoredDesign>(
-                    planning::storedDesignFromJson(results.at("design"), "results.design"));
+                    planning::storedDesignFromJson(results.at("design"), p.airframe.rotorCount(), "results.design"));
             if (results.contains("campaign"))
                 p.campaign = std::make_shared<const campaign::StoredCampaign>(campaign::storedCampaignFromJson(
                     results.at("campaign"), p.airframe.rotorCount(), "results.campaign"));

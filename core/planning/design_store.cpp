@@ -299,7 +299,7 @@ json storedDesignToJson(const StoredDesign& s) {
     return {{"inputs", s.inputs}, {"created", s.createdAt}, {"result", result}};
 }
 
-StoredDesign storedDesignFromJson(const json& j, const std::string& path) {
+StoredDesign storedDesignFromJson(const json& j, int rotorCount, const std::string& path) {
     StoredDesign s;
     rejectUnknownKeys(j, {"inputs", "created", "result"}, path);
     s.inputs = require(j, "inputs", path);
@@ -329,6 +329,16 @@ StoredDesign storedDesignFromJson(const json& j, const std::string& path) {
             const std::string fp = index(join(mp, "faults"), k);
             const int rotor = requireInt(faults[k], "rotor", fp);
             if (rotor < 1) throw ValidationError(join(fp, "rotor"), "rotors are numbered from 1");
+            // The airframe of the file: a mode naming a rotor it lacks is refused here, where the
+            // field is, not later by whatever flies the mode.
+            if (rotor > rotorCount)
+                throw ValidationError(join(fp, "rotor"), "rotor " + std::to_string(rotor) +
+                                                             " does not exist (the airframe has " +
+                                                             std::to_string(rotorCount) + " rotors, numbered from 1)");
+            for (const RotorFault& earlier : f.faults)
+                if (earlier.rotor == rotor - 1)
+                    throw ValidationError(join(fp, "rotor"),
+                                          "rotor " + std::to_string(rotor) + " is named twice in this mode");
             const double capacity = requireNumber(faults[k], "capacity", fp);
             if (capacity < 0 || capacity >= 1) throw ValidationError(join(fp, "capacity"), "must be in [0, 1)");
             f.faults.push_back({rotor - 1, capacity});

@@ -23,8 +23,11 @@ struct StoredDesign {
 };
 
 nlohmann::json storedDesignToJson(const StoredDesign& stored);
-// Errors name the field ("results.design.result.planners[2].plan.trajectory.axes[0].control").
-StoredDesign storedDesignFromJson(const nlohmann::json& j, const std::string& path = "results.design");
+// Validated like the rest of a project file: errors name the field
+// ("results.design.result.planners[2].plan.trajectory.axes[0].control"). Plan and trajectory
+// durations are mission times (requireMissionTime), the modes' rotors must exist among the
+// `rotorCount` rotors of the airframe.
+StoredDesign storedDesignFromJson(const nlohmann::json& j, int rotorCount, const std::string& path = "results.design");
 
 // The planner runs a table or view can show, in the order of Tables 9, 11, 13 (at the comparison
 // time): RIP, RCP per mode, [RCP over all modes], RSP, RSP*.

@@ -68,3 +68,5 @@ write("design-duration-1e308.json",
                                 [axis(p, a).__setitem__("duration", 1e308) for a in range(4)])))
 write("design-intervals-4294967297.json", edited(design, lambda p: axis(p, 1).__setitem__("intervals", 4294967297)))
 write("design-control-1e300.json", edited(design, lambda p: axis(p, 2)["control"].__setitem__(3, 1e300)))
+write("design-mode-rotor-100.json",
+      edited(design, lambda p: p["results"]["design"]["result"]["modes"][0]["faults"][0].__setitem__("rotor", 100)))

@@ -85,7 +85,7 @@ class TestDesignStore : public QObject {
 private slots:
     void roundTripKeepsEveryShownNumber() {
         const StoredDesign& s = defaultDesign();
-        const StoredDesign back = storedDesignFromJson(nlohmann::json::parse(storedDesignToJson(s).dump()));
+        const StoredDesign back = storedDesignFromJson(nlohmann::json::parse(storedDesignToJson(s).dump()), 8);
         QCOMPARE(back.inputs, s.inputs);
         QCOMPARE(back.createdAt, s.createdAt);
         QCOMPARE(back.modes.size(), std::size_t(2));
@@ -162,7 +162,7 @@ private slots:
     void legacyFixedTimeBlockLoads() {
         const Project p = defaultProject();
         DesignSettings ds;
-        ds.modes.push_back(parseFaultSpec("M1"));
+        ds.modes.push_back(parseFaultSpec("M1", 8));
         ds.fixedTime_s = 18.0;
         ds.runRcp = ds.runRcpIntersection = ds.runRsp = ds.runRspStar = false;
         StoredDesign s = runProjectDesign(p, ds);
@@ -188,12 +188,12 @@ private slots:
                        {"constraints", 0},
                        {"kkt", {{"stationarity", 0}, {"primal", 0}, {"complementarity", 0}, {"dual_sign", 0}}},
                        {"message", ""}};
-        const StoredDesign back = storedDesignFromJson(j);
+        const StoredDesign back = storedDesignFromJson(j, 8);
         QVERIFY(!back.result.rip.searched);
         QCOMPARE(back.result.rip.plan.duration_s, 0.0);
         rip["searched"] = true;
         try {
-            (void)storedDesignFromJson(j);
+            (void)storedDesignFromJson(j, 8);
             QFAIL("accepted a searched run of duration 0");
         } catch (const ValidationError& e) {
             QVERIFY2(QString(e.what()).contains(
@@ -225,8 +225,8 @@ private slots:
     }
 
     void worstMomentIsTheMostNegativeMargin() {
-        StoredDesign s = defaultDesign();          // modes M1, M3
-        s.modes.push_back(parseFaultSpec("1,6"));  // a double mode: left out unless asked for
+        StoredDesign s = defaultDesign();             // modes M1, M3
+        s.modes.push_back(parseFaultSpec("1,6", 8));  // a double mode: left out unless asked for
         const PlannerRun& rip = *findComparisonRun(s.result, "RIP");
         PlannerRun withDouble = rip;
         for (auto& row : withDouble.readiness) row.push_back(-1e3);
@@ -265,6 +265,10 @@ private slots:
         QTest::newRow("fault rotor") << "/result/modes/0/faults/0/rotor"
                                      << "0"
                                      << "results.design.result.modes[0].faults[0].rotor";
+        QTest::newRow("fault rotor beyond the airframe") << "/result/modes/0/faults/0/rotor"
+                                                         << "9"
+                                                         << "results.design.result.modes[0].faults[0].rotor: rotor 9 "
+                                                            "does not exist (the airframe has 8 rotors";
         QTest::newRow("denormal axis duration")
             << "/result/planners/0/plan/trajectory/axes/0/duration"
             << "5e-324"
@@ -294,7 +298,7 @@ private slots:
         nlohmann::json bad = good;
         bad[nlohmann::json::json_pointer(pointer.toStdString())] = nlohmann::json::parse(replacement.toStdString());
         try {
-            (void)storedDesignFromJson(bad);
+            (void)storedDesignFromJson(bad, 8);
             QFAIL("accepted a bad block");
         } catch (const ValidationError& e) {
             QVERIFY2(QString::fromStdString(e.what()).startsWith(field), e.what());
