@@ -165,6 +165,9 @@ int runMerge(const Args& args, std::ostream& out) {
     if (inputs.empty()) throw UsageError{"merge needs the part files (PART.json...)"};
     if (output.empty()) throw UsageError{"merge needs -o FILE.json"};
     if (output == "-" && csvTarget == "-") throw UsageError{"only one of -o and --csv can go to standard output"};
+    // Before anything is read: an output naming a part (in any spelling, or through a link) would
+    // replace an input of the merge.
+    checkOutputTargets(inputs, {{"-o", output}, {"--csv", csvTarget}});
     std::vector<campaign::CampaignPart> parts;
     for (const std::string& path : inputs) {
         std::ifstream in(path, std::ios::binary);
@@ -180,8 +183,10 @@ int runMerge(const Args& args, std::ostream& out) {
         parts.push_back(campaign::campaignPartFromJson(j, path));
     }
     const campaign::MergedCampaign merged = campaign::mergeCampaignParts(parts);
-    writeOutput(output, campaign::campaignJsonText(merged.result, merged.inputs), out);
-    if (!csvTarget.empty()) writeOutput(csvTarget, campaign::campaignCsv(merged.result), out);
+    Outputs outputs(out);
+    outputs.add(output, campaign::campaignJsonText(merged.result, merged.inputs));
+    if (!csvTarget.empty()) outputs.add(csvTarget, campaign::campaignCsv(merged.result));
+    outputs.commit();
     if (output != "-" && csvTarget != "-")
         out << "merged " << parts.size() << " parts (" << merged.result.flights.size() << " flights) into " << output
             << "\n";
@@ -265,6 +270,7 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
     if (!modeList.empty() && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
     if (jsonTarget == "-" && csvTarget == "-")
         throw UsageError{"only one of --csv and --json can go to standard output"};
+    checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
     settings.sampling = haveSamples ? campaign::Sampling::MonteCarlo : campaign::Sampling::Grid;
 
     const Project project = loadProject(projectPath);
@@ -313,8 +319,10 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
 
     const campaign::CampaignResult result = campaign::runCampaign(project, design, settings);
     const nlohmann::json inputs = campaign::campaignInputsJson(project, stored, result);
-    if (!jsonTarget.empty()) writeOutput(jsonTarget, campaign::campaignJsonText(result, inputs), out);
-    if (!csvTarget.empty()) writeOutput(csvTarget, campaign::campaignCsv(result), out);
+    Outputs outputs(out);
+    if (!jsonTarget.empty()) outputs.add(jsonTarget, campaign::campaignJsonText(result, inputs));
+    if (!csvTarget.empty()) outputs.add(csvTarget, campaign::campaignCsv(result));
+    outputs.commit();
     if (jsonTarget != "-" && csvTarget != "-")
         printSummary(result, stored ? "the project's stored design" : "the design procedure run now", out);
     return kExitOk;

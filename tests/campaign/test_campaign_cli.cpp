@@ -1,6 +1,7 @@
 // `mavrisk campaign` and `campaign merge`: the built executable on the moderate sample project, the
 // Slurm scripts' shard / merge logic run locally (bash, no Slurm), every bad-input case of docs/cli.md.
 #include <QFile>
+#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -18,9 +19,11 @@ struct Run {
     QString out, err;
 };
 
-Run run(const QString& program, const QStringList& args, const QProcessEnvironment& env = {}) {
+Run run(const QString& program, const QStringList& args, const QProcessEnvironment& env = {},
+        const QString& workingDirectory = {}) {
     QProcess p;
     if (!env.isEmpty()) p.setProcessEnvironment(env);
+    if (!workingDirectory.isEmpty()) p.setWorkingDirectory(workingDirectory);
     p.start(program, args);
     Run r;
     if (!p.waitForFinished(300000)) return r;
@@ -117,6 +120,25 @@ private slots:
                  0);
         refused({out + "/part-0.json", seeded, out + "/part-2.json"}, "inputs.seed:");
         refused({out + "/part-0.json", dir_.filePath("absent.json")}, "absent.json: cannot be opened");
+
+        // An output naming one of the parts, in any spelling, is refused before anything is read or
+        // written: the part stays as it was.
+        const QByteArray part0 = readAll(out + "/part-0.json");
+        QVERIFY(QFile::link(out + "/part-0.json", out + "/link-0.json"));
+        const QStringList parts = {"part-0.json", "part-1.json", "part-2.json"};
+        for (const QStringList& target :
+             {QStringList{"-o", "part-0.json"}, QStringList{"-o", "./part-0.json"},
+              QStringList{"-o", out + "/part-0.json"}, QStringList{"-o", "link-0.json"},
+              QStringList{"-o", "../parts/part-0.json"}, QStringList{"-o", "m.json", "--csv", "part-2.json"}}) {
+            const Run m = run(cliExecutable(), QStringList{"campaign", "merge"} + parts + target, {}, out);
+            QVERIFY2(m.code == 1 && m.err.count('\n') == 1, qPrintable(target.join(' ') + ": " + m.err));
+            QVERIFY2(m.err.contains("is an input of this command") || m.err.contains("is a symbolic link"),
+                     qPrintable(m.err));
+            QCOMPARE(readAll(out + "/part-0.json"), part0);
+            QVERIFY(!QFile::exists(out + "/m.json"));
+        }
+        QVERIFY(QFileInfo(out + "/link-0.json").isSymLink());
+        QVERIFY(QFile::remove(out + "/link-0.json"));
     }
 
     void badInput_data() {
