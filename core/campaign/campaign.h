@@ -37,6 +37,11 @@ struct CapacityDistribution {
     double low = 0, high = 0;
 };
 
+// Bounds of a campaign's counts (the CLI's options and the files' fields alike; docs/cli.md).
+constexpr int kMaxCampaignCount = 100000000;  // fault times per mode (--times), flights per plan (--samples)
+constexpr int kMaxShards = 999999999;         // N of --shard i/N
+constexpr int kMaxCampaignThreads = 1024;     // --jobs
+
 struct CampaignSettings {
     std::vector<std::string> planners;  // comparison runs to fly ("RIP", "RCP M1", ...); empty: all with a plan
     std::vector<FaultCase> modes;       // modes tried; empty: the design's modes of interest

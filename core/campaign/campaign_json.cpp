@@ -216,7 +216,9 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
         if (requireString(j, "format", "") != kFormat)
             throw ValidationError("format", "must be \"" + std::string(kFormat) + "\" (a campaign result)");
         const json& version = require(j, "version", "");
-        if (!version.is_number_integer() || version.get<int>() != kVersion)
+        // Compared as written (no wrap: 4294967297 is not version 1).
+        if (!version.is_number_integer() || (version.is_number_unsigned() ? version.get<std::uint64_t>() != kVersion
+                                                                          : version.get<long long>() != kVersion))
             throw ValidationError("version", "must be " + std::to_string(kVersion) + ", got " + describe(version));
         CampaignPart part;
         part.source = source;
@@ -238,7 +240,8 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
             for (std::size_t k = 0; k < faults.size(); ++k) {
                 const std::string q = index(join(p, "faults"), k);
                 RotorFault rf;
-                rf.rotor = static_cast<int>(requireNumber(faults[k], "rotor", q)) - 1;
+                rf.rotor =
+                    static_cast<int>(toInteger(require(faults[k], "rotor", q), join(q, "rotor"), 1, kMaxRotors)) - 1;
                 rf.capacity = requireNumber(faults[k], "capacity", q);
                 f.faults.push_back(rf);
             }
@@ -248,10 +251,11 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
         const std::string sampling = requireString(in, "sampling", "inputs");
         if (sampling == "grid") {
             s.sampling = Sampling::Grid;
-            s.times = static_cast<int>(requireNumber(in, "times", "inputs"));
+            s.times = static_cast<int>(toInteger(require(in, "times", "inputs"), "inputs.times", 1, kMaxCampaignCount));
         } else if (sampling == "monte-carlo") {
             s.sampling = Sampling::MonteCarlo;
-            s.samples = static_cast<int>(requireNumber(in, "samples", "inputs"));
+            s.samples =
+                static_cast<int>(toInteger(require(in, "samples", "inputs"), "inputs.samples", 1, kMaxCampaignCount));
             if (in.contains("rotor_failure_probability")) {
                 const json& probabilities = requireArray(in, "rotor_failure_probability", "inputs");
                 for (std::size_t i = 0; i < probabilities.size(); ++i)
@@ -290,14 +294,10 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
         if (j.contains("shard")) {
             part.isShard = true;
             const json& sh = j.at("shard");
-            const json& i = require(sh, "index", "shard");
-            const json& n = require(sh, "count", "shard");
-            if (!i.is_number_integer() || !n.is_number_integer() || n.get<int>() < 1 || i.get<int>() < 0 ||
-                i.get<int>() >= n.get<int>())
-                throw ValidationError("shard",
-                                      "must be {\"index\": i, \"count\": N} with 0 <= i < N, got " + sh.dump());
-            s.shardIndex = i.get<int>();
-            s.shardCount = n.get<int>();
+            rejectUnknownKeys(sh, {"index", "count"}, "shard");
+            s.shardCount = static_cast<int>(toInteger(require(sh, "count", "shard"), "shard.count", 1, kMaxShards));
+            s.shardIndex =
+                static_cast<int>(toInteger(require(sh, "index", "shard"), "shard.index", 0, s.shardCount - 1));
         }
         std::map<std::string, int> planIndex, modeIndex;
         const json& plans = requireArray(j, "plans", "");

@@ -141,6 +141,61 @@ private slots:
         QVERIFY(QFile::remove(out + "/link-0.json"));
     }
 
+    // Integers of a part are read as written: beyond their range they are refused naming the field,
+    // never wrapped (4294967297 is not version 1, 4294967297/4294967298 is not shard 1/2).
+    void mergeRefusesIntegersBeyondTheirRange_data() {
+        QTest::addColumn<QString>("from");
+        QTest::addColumn<QString>("to");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("version") << "\"version\": 1\n}"
+                                 << "\"version\": 4294967297\n}"
+                                 << "version: must be 1, got 4294967297";
+        QTest::newRow("shard") << "\"count\": 2,\n    \"index\": 1"
+                               << "\"count\": 4294967298,\n    \"index\": 4294967297"
+                               << "shard.count: must be an integer between 1 and 999999999, got 4294967298";
+        QTest::newRow("times") << "\"times\": 2\n"
+                               << "\"times\": 4294967298\n"
+                               << "inputs.times: must be an integer between 1 and 100000000, got 4294967298";
+        QTest::newRow("fractional times") << "\"times\": 2\n"
+                                          << "\"times\": 2.5\n"
+                                          << "inputs.times: must be an integer between 1 and 100000000, got 2.5";
+        QTest::newRow("rotor")
+            << "\"rotor\": 3\n"
+            << "\"rotor\": 4294967299\n"
+            << "inputs.modes[1].faults[0].rotor: must be an integer between 1 and 24, got 4294967299";
+    }
+    void mergeRefusesIntegersBeyondTheirRange() {
+        QFETCH(QString, from);
+        QFETCH(QString, to);
+        QFETCH(QString, message);
+        QStringList parts;
+        for (int i = 0; i < 2; ++i) {
+            const QString part = dir_.filePath(QString("wrap-%1.json").arg(i));
+            if (!QFile::exists(part)) {
+                const Run r = mavrisk(QStringList{"campaign", project_} + kSmall +
+                                      QStringList{"--shard", QString("%1/2").arg(i), "--json", part});
+                QVERIFY2(r.code == 0, qPrintable(r.err));
+            }
+            parts << part;
+        }
+        // The edit goes into shard 1; shard 0 is as written (a wrapped shard 4294967296/4294967298 would
+        // read as 0/2 and merge with it).
+        QByteArray text = readAll(parts[1]);
+        QVERIFY2(text.contains(from.toUtf8()), text.left(4000).constData());
+        text.replace(from.toUtf8(), to.toUtf8());
+        const QString edited = dir_.filePath("wrap-edited.json");
+        QFile f(edited);
+        QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+        f.write(text);
+        f.close();
+        const QString merged = dir_.filePath("wrap-merged.json");
+        const Run m = mavrisk({"campaign", "merge", parts[0], edited, "-o", merged});
+        QVERIFY2(m.code == 1, qPrintable(m.err));
+        QVERIFY2(m.err.contains("wrap-edited.json: " + message), qPrintable(m.err));
+        QCOMPARE(m.err.count('\n'), 1);
+        QVERIFY(!QFile::exists(merged));
+    }
+
     void badInput_data() {
         QTest::addColumn<QStringList>("args");
         QTest::addColumn<int>("code");

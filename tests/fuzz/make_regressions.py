@@ -70,3 +70,16 @@ write("design-intervals-4294967297.json", edited(design, lambda p: axis(p, 1).__
 write("design-control-1e300.json", edited(design, lambda p: axis(p, 2)["control"].__setitem__(3, 1e300)))
 write("design-mode-rotor-100.json",
       edited(design, lambda p: p["results"]["design"]["result"]["modes"][0]["faults"][0].__setitem__("rotor", 100)))
+
+# Integers in stored campaigns: read as written, never wrapped.
+def campaign_result(p):
+    return p["results"]["campaign"]["result"]
+
+
+write("campaign-version-4294967297.json",
+      edited(stored_campaign, lambda p: campaign_result(p).__setitem__("version", 4294967297)))
+write("campaign-times-4294967298.json",
+      edited(stored_campaign, lambda p: campaign_result(p)["inputs"].__setitem__("times", 4294967298)))
+write("campaign-mode-rotor-4294967297.json",
+      edited(stored_campaign,
+             lambda p: campaign_result(p)["inputs"]["modes"][0]["faults"][0].__setitem__("rotor", 4294967297)))
