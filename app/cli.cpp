@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <new>
 
 #include "core/errors.h"
 #include "core/project.h"
@@ -51,6 +52,9 @@ int runCommand(const Command& command, const Args& args, std::ostream& out, std:
     } catch (const FileError& e) {
         err << prefix << e.what() << "\n";
         return kExitBadInput;
+    } catch (const std::bad_alloc&) {
+        err << prefix << "out of memory (fewer --jobs, or a smaller input, may fit)\n";
+        return kExitInternal;
     } catch (const std::exception& e) {
         err << prefix << "internal error: " << e.what() << "\n";
         return kExitInternal;

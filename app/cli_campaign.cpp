@@ -56,7 +56,7 @@ const char* kCampaignHelp =
     "  --allocation M    prioritised (default for plans), pinv or bvls: see `mavrisk simulate --help`\n"
     "  --degraded-threshold M  metres of tracking error after the fault above which a flight that\n"
     "                    did not crash counts as degraded (default 1)\n"
-    "  --jobs J          threads (default: every core); the result does not depend on J\n"
+    "  --jobs J          threads, 1..1024 (default: every core); the result does not depend on J\n"
     "  --shard i/N       fly only the flights whose index k has k mod N = i (0 <= i < N); the parts\n"
     "                    of all N shards merge into the one-process result, byte for byte\n"
     "  --json FILE       the result (fields in docs/cli.md); - for standard output\n"
@@ -233,6 +233,9 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
             allocation = value;
         } else if (takeValue(args, i, "--jobs", value)) {
             settings.threads = parseCount(value, "--jobs");
+            if (settings.threads > campaign::kMaxCampaignThreads)
+                throw ValidationError(
+                    "--jobs", "must be 1.." + std::to_string(campaign::kMaxCampaignThreads) + " threads, got " + value);
         } else if (takeValue(args, i, "--shard", value)) {
             std::tie(settings.shardIndex, settings.shardCount) = parseShard(value);
         } else if (takeValue(args, i, "--capacity", value)) {

@@ -28,6 +28,22 @@ private:
 
 }  // namespace
 
+bool JoiningThreads::start(std::function<void()> body) noexcept {
+    try {
+        threads_.reserve(threads_.size() + 1);
+        threads_.emplace_back(std::move(body));
+        return true;
+    } catch (...) {  // std::system_error (EAGAIN: no thread), std::bad_alloc
+        return false;
+    }
+}
+
+void JoiningThreads::join(std::size_t first) noexcept {
+    for (std::size_t k = first; k < threads_.size(); ++k)
+        if (threads_[k].joinable()) threads_[k].join();
+    if (first < threads_.size()) threads_.resize(first);
+}
+
 void parallelFor(std::size_t count, const ParallelSettings& settings, ProgressSink* progress,
                  const std::function<void(std::size_t, ProgressSink*)>& task) {
     if (settings.threads < 0)
@@ -42,10 +58,17 @@ void parallelFor(std::size_t count, const ParallelSettings& settings, ProgressSi
     std::condition_variable wake;
     std::exception_ptr error;
     std::size_t errorIndex = count;
-    const auto worker = [&] {
+    std::atomic<unsigned> workers{threads};  // a worker whose number is not below this stops
+    bool go = false;                         // under `mutex`: every thread is started (or refused)
+    std::condition_variable started;
+    const auto worker = [&](unsigned number) {
+        {
+            std::unique_lock lock(mutex);
+            started.wait(lock, [&] { return go; });
+        }
         StopSink sink(stop, progress);
         for (;;) {
-            if (sink.isCancelled()) break;
+            if (number >= workers.load() || sink.isCancelled()) break;
             const std::size_t i = next.fetch_add(1);
             if (i >= count) break;
             try {
@@ -71,9 +94,35 @@ void parallelFor(std::size_t count, const ParallelSettings& settings, ProgressSi
         reportProgress(progress, settings.progressFrom + part * (settings.progressTo - settings.progressFrom),
                        settings.itemName + " " + std::to_string(d) + " of " + std::to_string(count));
     };
-    std::vector<std::thread> pool;
-    pool.reserve(threads);
-    for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
+    const auto release = [&]() noexcept {  // lets the started threads go
+        std::lock_guard lock(mutex);
+        go = true;
+        started.notify_all();
+    };
+    // Stops the workers before they are joined when the calling thread unwinds (a progress sink
+    // that throws): no thread is left joinable, so nothing calls std::terminate.
+    struct StopAndJoin {
+        std::atomic<bool>& stop;
+        const decltype(release)& releaseAll;
+        JoiningThreads pool;
+        ~StopAndJoin() {
+            stop = true;
+            releaseAll();  // threads still waiting to start see `stop` and end
+            pool.join();
+        }
+    } running{stop, release, {}};
+    // Every thread is started before any task runs: when the system refuses one (no more threads,
+    // or no memory for their stacks), half of those started are given back before the tasks need
+    // memory, and the others do the work.
+    for (unsigned k = 0; k < threads; ++k) {
+        if (running.pool.start([&worker, k] { worker(k); })) continue;
+        workers = std::max(1u, k / 2);
+        release();
+        running.pool.join(workers);
+        break;
+    }
+    release();
+    if (running.pool.size() == 0) worker(0);  // not even one thread: the calling thread does the work
     bool cancelled = false;
     {
         std::unique_lock lock(mutex);
@@ -89,7 +138,7 @@ void parallelFor(std::size_t count, const ParallelSettings& settings, ProgressSi
             lock.lock();
         }
     }
-    for (std::thread& t : pool) t.join();
+    running.pool.join();
     // A failure outranks a cancel: it says why the pool stopped.
     if (error) std::rethrow_exception(error);
     if (cancelled || done.load() < count || (progress && progress->isCancelled())) throw CancelledError();

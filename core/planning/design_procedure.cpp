@@ -11,6 +11,7 @@
 
 #include "core/actuation.h"
 #include "core/errors.h"
+#include "core/parallel.h"
 
 namespace mavrisk::planning {
 
@@ -117,10 +118,11 @@ void runTasks(int count, int threads, ProgressSink* progress, double from, doubl
             }
         }
     };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < std::min(threads, count); ++t) pool.emplace_back(worker);
+    JoiningThreads pool;  // joined on every path; fewer threads when the system has no more
+    for (int t = 1; t < std::min(threads, count); ++t)
+        if (!pool.start(worker)) break;
     worker();
-    for (std::thread& t : pool) t.join();
+    pool.join();
     for (const std::exception_ptr& e : errors)
         if (e) std::rethrow_exception(e);
 }

@@ -1,4 +1,5 @@
 // The minimum-time search over the mission time T.
+#include "core/parallel.h"
 #include "core/planning/planner.h"
 #include "core/planning/scp_trial.h"
 
@@ -34,10 +35,11 @@ std::vector<std::pair<bool, Plan>> evaluateAll(const PlanningContext& ctx, const
             errors[i] = std::current_exception();
         }
     };
-    std::vector<std::thread> pool;
-    for (std::size_t i = 1; i < times.size(); ++i) pool.emplace_back(one, i);
+    JoiningThreads pool;  // joined on every path; a time without a thread is tried here
+    for (std::size_t i = 1; i < times.size(); ++i)
+        if (!pool.start([&one, i] { one(i); })) one(i);
     if (!times.empty()) one(0);
-    for (std::thread& t : pool) t.join();
+    pool.join();
     for (const std::exception_ptr& e : errors)
         if (e) std::rethrow_exception(e);
     return out;

@@ -100,6 +100,10 @@ private slots:
         QTest::newRow("simulate --plan bogus")
             << QStringList{"simulate", octo, "--plan", "bogus"} << 1
             << "--plan: no planner \"bogus\" in the design procedure for the project's modes (planners: RIP, RCP M1";
+        QTest::newRow("campaign --jobs 1025")
+            << QStringList{"campaign", quad, "--jobs", "1025"} << 1 << "--jobs: must be 1..1024 threads, got 1025";
+        QTest::newRow("campaign --jobs 100000000") << QStringList{"campaign", quad, "--jobs", "100000000"} << 1
+                                                   << "--jobs: must be 1..1024 threads, got 100000000";
         QTest::newRow("folder as project")
             << QStringList{"analyze", sourceTreeFile("/projects")} << 1 << "/projects: is a folder, not a project file";
     }
@@ -113,6 +117,29 @@ private slots:
         QVERIFY2(QString::fromUtf8(r.err).contains(message), r.err.constData());
         checkMessage(r);
         QVERIFY(r.out.isEmpty());
+    }
+
+    // More threads asked for than the address space has room for: the pool joins every thread it
+    // started (it aborted in std::terminate with started threads still joinable). The flights then
+    // run on the threads the system gave, or, when the address space left is too small for them,
+    // the command ends with its one-line "out of memory" (glibc reserves 64 MiB of address space per
+    // malloc arena, so which of the two happens depends on the schedule).
+    void campaignJobsBeyondTheAddressSpace() {
+        if (qgetenv("MAVRISK_SANITIZED") == "1") QSKIP("the sanitizers reserve more address space than any limit");
+        QProcess p;
+        p.start("sh", {"-c", "ulimit -v 600000 && exec \"$0\" campaign \"$1\" --times 100 --jobs 1000 --json -",
+                       cliExecutable(), kRegressions + "stored-design.json"});
+        QVERIFY(p.waitForFinished(300000));
+        const QByteArray err = p.readAllStandardError();
+        QVERIFY2(p.exitStatus() == QProcess::NormalExit, err.constData());
+        if (p.exitCode() == 0) {
+            QVERIFY(p.readAllStandardOutput().contains("\"total_flights\": 100"));
+        } else {
+            QVERIFY2(p.exitCode() == 3 &&
+                         err == "mavrisk campaign: out of memory (fewer --jobs, or a smaller input, may fit)\n",
+                     err.constData());
+            QVERIFY(p.readAllStandardOutput().isEmpty());
+        }
     }
 
     // A one-rotor project is analysed up to its rotor count by default.

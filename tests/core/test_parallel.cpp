@@ -2,12 +2,17 @@
 // cancel, progress only from the calling thread and within the caller's range.
 #include <QtTest>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <fstream>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
 #include "core/parallel.h"
+#include "tests/sanitizers.h"
 
 using namespace mavrisk;
 
@@ -116,6 +121,36 @@ private slots:
             QVERIFY2(sink.stages[k].rfind("flight ", 0) == 0 && sink.stages[k].find(" of 40") != std::string::npos,
                      sink.stages[k].c_str());
         }
+    }
+
+    // Under an address-space limit that leaves room for a few thread stacks only, 1000 threads
+    // asked for: the tasks run on the threads that could be created, every one is joined, nothing
+    // aborts (a pool that threw with started threads still joinable ended in std::terminate).
+    void threadCreationFailureJoinsWhatStarted() {
+        MAVRISK_RELEASE_RUN_ONLY("ASan reserves terabytes of address space: no address-space limit fits");
+        rlimit old{};
+        QVERIFY(::getrlimit(RLIMIT_AS, &old) == 0);
+        std::size_t pages = 0;
+        {
+            std::ifstream statm("/proc/self/statm");
+            statm >> pages;
+        }
+        QVERIFY(pages > 0);
+        rlimit tight = old;
+        tight.rlim_cur = pages * static_cast<rlim_t>(::sysconf(_SC_PAGESIZE)) + (64u << 20);  // ~7 stacks of 8 MiB
+        QVERIFY(::setrlimit(RLIMIT_AS, &tight) == 0);
+        std::vector<std::size_t> out(5000, 0);
+        ParallelSettings settings;
+        settings.threads = 1000;
+        std::string failure;
+        try {
+            parallelFor(out.size(), settings, nullptr, [&](std::size_t i, ProgressSink*) { out[i] = 2 * i + 1; });
+        } catch (const std::exception& e) {
+            failure = e.what();
+        }
+        ::setrlimit(RLIMIT_AS, &old);
+        QVERIFY2(failure.empty(), failure.c_str());
+        for (std::size_t i = 0; i < out.size(); ++i) QCOMPARE(out[i], 2 * i + 1);
     }
 
     void negativeThreadsNamed() {
