@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/errors.h"
 #include "core/output_files.h"
 
 namespace mavrisk::cli {
@@ -38,6 +39,18 @@ bool takeValue(const Args& args, std::size_t& i, const std::string& flag, std::s
 // The last branch of every command's argument loop: an unknown option is a UsageError, the first
 // positional argument is the project, a second one is a UsageError.
 void takeProjectArgument(const std::string& arg, std::string& projectPath);
+// Runs `work` on the project read from `source`: a ValidationError it throws names a field of the
+// project's blocks ("planner.time_search.max: ... finds no plan"), so it gets the file in front, as
+// the errors of loading do.
+template <class Work>
+auto namingProject(const std::string& source, Work&& work) -> decltype(work()) {
+    try {
+        return work();
+    } catch (const ValidationError& e) {
+        throw e.inSource(source);
+    }
+}
+
 // Writes `text` to `target`: "-" is stdout, anything else a file written atomically.
 void writeOutput(const std::string& target, const std::string& text, std::ostream& out);
 

@@ -304,7 +304,8 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
     // The plans: the stored design, or the design procedure now (as `mavrisk plan`).
     const bool stored = project.design != nullptr;
     const planning::StoredDesign design =
-        stored ? *project.design : runProjectDesign(project, projectDesignSettings(project));
+        stored ? *project.design
+               : namingProject(projectPath, [&] { return runProjectDesign(project, projectDesignSettings(project)); });
     if (!planners.empty() && planners != "all") {
         std::string available;
         for (const planning::PlannerRun& r : design.result.atComparison)

@@ -135,7 +135,8 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     planned.planner = block;
     planned.planner->modes.clear();
     for (const FaultCase& f : design.modes) planned.planner->modes.push_back(f.spec());
-    planned.design = std::make_shared<const planning::StoredDesign>(runProjectDesign(planned, design));
+    planned.design = std::make_shared<const planning::StoredDesign>(
+        namingProject(projectPath, [&] { return runProjectDesign(planned, design); }));
     const planning::DesignResult& result = planned.design->result;
     // The same design on the other wrench model, for the side-by-side comparison only (not stored).
     std::optional<planning::DesignResult> other;
@@ -144,7 +145,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
         otherProject.planner->settings.wrenchModel = block.settings.wrenchModel == planning::WrenchModel::Exact
                                                          ? planning::WrenchModel::Linearised
                                                          : planning::WrenchModel::Exact;
-        other = runProjectDesign(otherProject, design).result;
+        other = namingProject(projectPath, [&] { return runProjectDesign(otherProject, design); }).result;
     }
     const bool primaryIsLinearised = result.wrenchModel == planning::WrenchModel::Linearised;
     auto linearisedResult = [&]() -> const planning::DesignResult& { return primaryIsLinearised ? result : *other; };

@@ -127,8 +127,8 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
 
     if (!project.design && !noPlan) {
         // The same engine call as the studio's planner panel and `mavrisk plan`.
-        project.design =
-            std::make_shared<planning::StoredDesign>(runProjectDesign(project, projectDesignSettings(project)));
+        project.design = std::make_shared<planning::StoredDesign>(
+            namingProject(projectPath, [&] { return runProjectDesign(project, projectDesignSettings(project)); }));
         options.designNote = QStringLiteral(
             "Computed for this report by <code>mavrisk report</code> (not stored in "
             "the project file).");

@@ -258,8 +258,12 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
         out.rip = searchedRun(ctx, "RIP", rip, 0, progress, "(b) RIP", stepFrom, stepTo, threads);
         out.steps.push_back("(b) " + runSummary(out.rip));
         if (!out.rip.tMin_s)
-            throw SolverError("step (b): the RIP planner finds no plan passing the waypoints up to " +
-                              fmt(settings.timeSearch.max_s) + " s; raise planner.time_search.max or the tolerance");
+            // The project's settings leave no feasible mission time: an error of the input (exit 1
+            // in the CLI), named by the field to change.
+            throw ValidationError("planner.time_search.max",
+                                  "step (b): the RIP planner finds no plan passing the waypoints up to " +
+                                      fmt(settings.timeSearch.max_s) +
+                                      " s; raise planner.time_search.max or the tolerance");
         const double tRip = *out.rip.tMin_s;
         // (c) RCP minimum time per mode (their constraint sets contain RIP's: search from T_RIP).
         out.missionTime_s = tRip;
