@@ -78,7 +78,11 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
         if (maxOrder > airframe.rotorCount())
             throw ValidationError("--max-order", std::to_string(maxOrder) + " exceeds the rotor count " +
                                                      std::to_string(airframe.rotorCount()) + " of " + projectPath);
-        cases = enumerateFaultCases(airframe.rotorCount(), static_cast<int>(maxOrder));
+        try {
+            cases = enumerateFaultCases(airframe.rotorCount(), static_cast<int>(maxOrder));
+        } catch (const ValidationError& e) {  // beyond the cases enumerated at once (core/faults.h)
+            throw ValidationError("--max-order", std::string(e.what()).substr(e.field().size() + 2));
+        }
     } else {
         for (const std::string& s : faultSpecs) cases.push_back(parseFaultSpec(s, airframe.rotorCount()));
     }

@@ -15,6 +15,8 @@
 #include "core/campaign/campaign_json.h"
 #include "core/errors.h"
 #include "core/flight.h"
+#include "core/input_files.h"
+#include "core/json_fields.h"
 #include "core/planning/design_store.h"
 #include "core/project.h"
 #include "core/sim/simulation_json.h"
@@ -170,16 +172,8 @@ int runMerge(const Args& args, std::ostream& out) {
     checkOutputTargets(inputs, {{"-o", output}, {"--csv", csvTarget}});
     std::vector<campaign::CampaignPart> parts;
     for (const std::string& path : inputs) {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw FileError(path + ": cannot be opened for reading");
-        std::ostringstream ss;
-        ss << in.rdbuf();
-        nlohmann::json j;
-        try {
-            j = nlohmann::json::parse(ss.str());
-        } catch (const nlohmann::json::parse_error& e) {
-            throw FileError(path + ": not valid JSON (" + std::string(e.what()) + ")");
-        }
+        // Bounded, nesting checked, line and column of a syntax error (as a project file).
+        const nlohmann::json j = jsonio::parseJsonText(readInputFile(path, "a campaign part"), path);
         parts.push_back(campaign::campaignPartFromJson(j, path));
     }
     const campaign::MergedCampaign merged = campaign::mergeCampaignParts(parts);

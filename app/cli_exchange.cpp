@@ -11,19 +11,14 @@
 #include "core/exchange/ardupilot.h"
 #include "core/exchange/px4.h"
 #include "core/exchange/sdf.h"
+#include "core/input_files.h"
 #include "core/project.h"
 
 namespace mavrisk::cli {
 
 namespace {
 
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path + ": cannot be opened for reading");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+std::string readText(const std::string& path) { return readInputFile(path, "a flight-stack file"); }
 
 // An output that is the input (also through another path) is refused before any work.
 void refuseOutputIsInput(const std::string& output, const std::string& input) {

@@ -26,6 +26,7 @@ add_library(mavrisk_analysis STATIC
   controllability.cpp
   hull_cgal.cpp
   output_files.cpp
+  input_files.cpp
   paper_check.cpp
   trajectory.cpp
   exports.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 #include "core/errors.h"
@@ -196,10 +197,29 @@ Eigen::VectorXd FaultCase::capacity(const Eigen::VectorXd& base) const {
     return c;
 }
 
+std::uintmax_t faultCaseCount(int rotorCount, int maxOrder) {
+    constexpr std::uintmax_t kMax = std::numeric_limits<std::uintmax_t>::max();
+    std::uintmax_t total = 1, choose = 1;  // C(n, 0)
+    for (int k = 1; k <= maxOrder && k <= rotorCount; ++k) {
+        // C(n, k) = C(n, k - 1) (n - k + 1) / k, exact in integers; saturates instead of wrapping.
+        const auto factor = static_cast<std::uintmax_t>(rotorCount - k + 1);
+        if (choose > kMax / factor) return kMax;
+        choose = choose * factor / static_cast<std::uintmax_t>(k);
+        if (total > kMax - choose) return kMax;
+        total += choose;
+    }
+    return total;
+}
+
 std::vector<FaultCase> enumerateFaultCases(int rotorCount, int maxOrder) {
     if (maxOrder < 0 || maxOrder > rotorCount)
         throw ValidationError("max_order", "must be between 0 and the rotor count " + std::to_string(rotorCount) +
                                                ", got " + std::to_string(maxOrder));
+    if (const std::uintmax_t n = faultCaseCount(rotorCount, maxOrder); n > kMaxFaultCases)
+        throw ValidationError("max_order", "order " + std::to_string(maxOrder) + " of " + std::to_string(rotorCount) +
+                                               " rotors gives " + std::to_string(n) + " fault cases, more than the " +
+                                               std::to_string(kMaxFaultCases) +
+                                               " enumerated at once (a lower order, or the cases named one by one)");
     std::vector<FaultCase> cases{FaultCase{}};
     for (int order = 1; order <= maxOrder; ++order) {
         // Lexicographic combinations of `order` rotors out of rotorCount.

@@ -13,6 +13,7 @@
 // Capacity is written with ':', time with '@'. Every name FaultCase::name() prints parses back to the
 // same name, and every TimedFault::name() parses back through parseTimedFault.
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -46,8 +47,15 @@ struct TimedFault {
     bool operator==(const TimedFault&) const = default;
 };
 
+// At most this many fault cases are enumerated at once (2^24 of 24 rotors would need some 250 GB):
+// 24 rotors up to order 4 (12 951 cases), 16 rotors up to order 5 (6 885), 14 rotors all (16 384).
+constexpr std::uintmax_t kMaxFaultCases = 20000;
+// 1 + C(n, 1) + ... + C(n, maxOrder), saturating at UINTMAX_MAX.
+std::uintmax_t faultCaseCount(int rotorCount, int maxOrder);
+
 // Healthy case, then every combination of order 1..maxOrder in lexicographic order (M1, M2, ...,
-// M12, M13, ...). Throws ValidationError when maxOrder is outside [0, rotorCount].
+// M12, M13, ...). Throws ValidationError("max_order") when maxOrder is outside [0, rotorCount] or
+// the cases would be more than kMaxFaultCases.
 std::vector<FaultCase> enumerateFaultCases(int rotorCount, int maxOrder);
 
 // Parses a `case` of the grammar above. Throws ValidationError naming the spec and the problem

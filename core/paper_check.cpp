@@ -7,6 +7,7 @@
 
 #include "core/controllability.h"
 #include "core/errors.h"
+#include "core/input_files.h"
 #include "core/json_fields.h"
 
 namespace mavrisk {
@@ -25,14 +26,7 @@ double printedTolerance(const std::string& s) {
 }  // namespace
 
 std::vector<PaperTableCheck> checkPaperTables(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    if (!in) throw FileError(path.string() + ": cannot be opened for reading");
-    json doc;
-    try {
-        doc = json::parse(in);
-    } catch (const json::parse_error& e) {
-        throw FileError(path.string() + ": not valid JSON (" + e.what() + ")");
-    }
+    const json doc = jsonio::parseJsonText(readInputFile(path, "a tables file"), path.string());
     return checkPaperTables(doc, path.string());
 }
 

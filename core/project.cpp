@@ -11,6 +11,7 @@
 
 #include "core/campaign/campaign_json.h"
 #include "core/errors.h"
+#include "core/input_files.h"
 #include "core/json_fields.h"
 
 namespace mavrisk {
@@ -212,13 +213,7 @@ planning::StoredDesign runProjectDesign(const Project& p, const planning::Design
 }
 
 Project loadProject(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw FileError(path.string() + ": is a folder, not a project file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path.string() + ": cannot be opened for reading");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return projectFromJsonText(ss.str(), path.string());
+    return projectFromJsonText(readInputFile(path, "a project file"), path.string());
 }
 
 void saveProject(const Project& project, const std::filesystem::path& path) {

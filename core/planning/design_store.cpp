@@ -79,9 +79,8 @@ QpStatus statusFromName(const std::string& name, const std::string& field) {
 
 // Counts and indices: within int, never wrapped.
 constexpr long long kIntMax = 2147483647;
-// A stored spline: at most the planner's knot intervals (waypoints x knots per interval), control
-// points within 100 times the largest waypoint coordinate.
-constexpr int kMaxSplineIntervals = kMaxWaypoints * kMaxKnotsPerInterval;
+// A stored spline: at most the planner's knot intervals (kMaxSplineIntervals), control points
+// within 100 times the largest waypoint coordinate.
 constexpr double kMaxControlPoint = 100 * kMaxCoordinate_m;
 int requireInt(const json& obj, const std::string& key, const std::string& path, long long lo = -1,
                long long hi = kIntMax) {

@@ -15,7 +15,11 @@ namespace mavrisk::planning {
 // a value is a typo, and the planner would allocate without bound or divide by nearly zero.
 constexpr int kMaxWaypoints = 10000;
 constexpr int kMaxSamples = 100000;
-constexpr int kMaxKnotsPerInterval = 64;                             // planner.knots_per_interval
+// The planner's QP is dense in the spline's control points (4 axes x (intervals + degree)): its
+// time grows with the cube of the knot intervals. knots_per_interval 16 on the paper's 21 waypoints
+// (320 intervals) takes about 2 s and 90 MB per QP; 512 intervals about 10 s and 0.3 GB.
+constexpr int kMaxKnotsPerInterval = 16;                             // planner.knots_per_interval
+constexpr int kMaxSplineIntervals = 512;                             // (waypoints - 1) x knots_per_interval, per axis
 constexpr double kMinMissionTime_s = 0.01, kMaxMissionTime_s = 1e5;  // any mission or search time
 constexpr double kMaxCoordinate_m = 1e4;                             // |waypoint q|, generator sizes
 // Throws ValidationError(field) unless kMinMissionTime_s <= t <= kMaxMissionTime_s.

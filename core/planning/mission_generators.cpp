@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/input_files.h"
 
 namespace mavrisk::planning {
 
@@ -206,11 +207,7 @@ Mission missionFromCsv(const std::string& text, const std::string& source) {
 }
 
 Mission loadMissionCsv(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path.string() + ": cannot open for reading");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return missionFromCsv(ss.str(), path.filename().string());
+    return missionFromCsv(readInputFile(path, "a mission CSV file"), path.filename().string());
 }
 
 std::string missionToCsv(const Mission& mission) {

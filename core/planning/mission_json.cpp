@@ -167,7 +167,7 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
     PlannerBlock b;
     PlannerSettings& s = b.settings;
     s.samples = requireInt(j, "samples", path, s.samples, 5, kMaxSamples);
-    s.knotsPerInterval = requireInt(j, "knots_per_interval", path, s.knotsPerInterval, 1, 64);
+    s.knotsPerInterval = requireInt(j, "knots_per_interval", path, s.knotsPerInterval, 1, kMaxKnotsPerInterval);
     s.restAtEnds = jf::optionalBool(j, "rest_at_ends", path, s.restAtEnds);
     s.snapWeight = jf::optionalNumber(j, "snap_weight", path, s.snapWeight);
     s.accelerationWeight = jf::optionalNumber(j, "acceleration_weight", path, s.accelerationWeight);

@@ -25,8 +25,10 @@ void validatePlannerSettings(const PlannerSettings& s) {
     if (s.samples > kMaxSamples)
         throw ValidationError("planner.samples",
                               "must be at most " + std::to_string(kMaxSamples) + ", got " + std::to_string(s.samples));
-    if (s.knotsPerInterval < 1 || s.knotsPerInterval > 64)
-        throw ValidationError("planner.knots_per_interval", "must be in [1, 64]");
+    if (s.knotsPerInterval < 1 || s.knotsPerInterval > kMaxKnotsPerInterval)
+        throw ValidationError("planner.knots_per_interval", "must be an integer between 1 and " +
+                                                                std::to_string(kMaxKnotsPerInterval) + ", got " +
+                                                                std::to_string(s.knotsPerInterval));
     auto positive = [](double v, const char* f) {
         if (!(v > 0) || !std::isfinite(v))
             throw ValidationError(std::string("planner.") + f, "must be positive and finite");
@@ -111,6 +113,15 @@ PlanningContext makePlanningContext(const Airframe& airframe, const Mission& mis
     validateAirframe(airframe);
     validateMission(mission);
     validatePlannerSettings(settings);
+    // The spline's size bounds the dense QP (kMaxSplineIntervals): checked before anything is built.
+    const long long intervals =
+        static_cast<long long>(std::max<std::size_t>(mission.waypoints.size(), 1) - 1) * settings.knotsPerInterval;
+    if (intervals > kMaxSplineIntervals)
+        throw ValidationError(
+            "planner.knots_per_interval",
+            std::to_string(mission.waypoints.size()) + " waypoints with " + std::to_string(settings.knotsPerInterval) +
+                " knots per interval give " + std::to_string(intervals) + " spline intervals, more than the " +
+                std::to_string(kMaxSplineIntervals) + " the planner takes (fewer waypoints or knots per interval)");
     PlanningContext ctx{airframe, mission, settings, makeModeSet(airframe, FaultCase{}), {}};
     for (const FaultCase& f : modes) ctx.modes.push_back(makeModeSet(airframe, f));
     return ctx;

@@ -60,7 +60,9 @@ private slots:
             QStringList args = QString::fromUtf8(cols[1]).split(' ');
             for (QString& a : args)
                 if (a == "FILE") a = kRegressions + QString::fromUtf8(cols[0]);
-            QTest::newRow(cols[0].constData()) << args << cols[2].toInt() << QString::fromUtf8(cols[3]);
+            // A file may have several rows (one per command): the command names the row too.
+            const QByteArray tag = cols[0] + " (" + cols[1].left(cols[1].indexOf(' ')) + ")";
+            QTest::newRow(tag.constData()) << args << cols[2].toInt() << QString::fromUtf8(cols[3]);
             ++rows;
         }
         QVERIFY(rows >= 16);
@@ -104,6 +106,11 @@ private slots:
             << QStringList{"campaign", quad, "--jobs", "1025"} << 1 << "--jobs: must be 1..1024 threads, got 1025";
         QTest::newRow("campaign --jobs 100000000") << QStringList{"campaign", quad, "--jobs", "100000000"} << 1
                                                    << "--jobs: must be 1..1024 threads, got 100000000";
+        QTest::newRow("/dev/zero as project")
+            << QStringList{"analyze", "/dev/zero"} << 1 << "/dev/zero: is a device or socket, not a project file";
+        QTest::newRow("/dev/zero as campaign part")
+            << QStringList{"campaign", "merge", "/dev/zero", "-o", QDir::tempPath() + "/never-written.json"} << 1
+            << "/dev/zero: is a device or socket, not a campaign part";
         QTest::newRow("folder as project")
             << QStringList{"analyze", sourceTreeFile("/projects")} << 1 << "/projects: is a folder, not a project file";
     }
@@ -140,6 +147,31 @@ private slots:
                      err.constData());
             QVERIFY(p.readAllStandardOutput().isEmpty());
         }
+    }
+
+    // A file beyond the input limit (64 MiB) is refused before it is read: its JSON tree would take
+    // some 20 times its size. Sparse files: no disk space is used.
+    void filesBeyondTheInputLimit() {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        const QString big = dir.filePath("big.json");
+        QFile f(big);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        QVERIFY(f.resize((qint64(64) << 20) + 1));
+        f.close();
+        Run r = mavrisk({"analyze", big});
+        QVERIFY2(r.exitCode == 1, r.err.constData());
+        QVERIFY2(r.err.contains(": is 64.0 MiB, more than the 64 MiB a project file may have"), r.err.constData());
+        checkMessage(r);
+        r = mavrisk({"campaign", "merge", big, "-o", dir.filePath("merged.json")});
+        QVERIFY2(r.exitCode == 1, r.err.constData());
+        QVERIFY2(r.err.contains(": is 64.0 MiB, more than the 64 MiB a campaign part may have"), r.err.constData());
+        checkMessage(r);
+        QVERIFY(!QFile::exists(dir.filePath("merged.json")));
+        // At the limit a file is read (and here refused as JSON).
+        QVERIFY(QFile::resize(big, qint64(64) << 20));
+        r = mavrisk({"analyze", big});
+        QVERIFY2(r.exitCode == 1 && r.err.contains("big.json: not valid JSON"), r.err.constData());
     }
 
     // A one-rotor project is analysed up to its rotor count by default.

@@ -87,3 +87,23 @@ write("campaign-mode-rotor-4294967297.json",
 # A valid project whose time search ends before any plan: the user's input (exit 1), not exit 3.
 write("time-search-max-2.json",
       edited(octo, lambda p: p["planner"]["time_search"].update(min=1.0, max=2.0)))
+
+# Resource limits: fault cases enumerated at once, spline intervals of the planner.
+def rotors_24(p):
+    import math
+    r0 = p["airframe"]["rotors"][0]
+    rotors = []
+    for k in range(24):
+        a = 2 * math.pi * k / 24
+        r = copy.deepcopy(r0)
+        r["position"] = [round(0.4 * math.sin(a), 6), round(0.4 * math.cos(a), 6), 0.0]
+        r["spin"] = "CW" if k % 2 else "CCW"
+        rotors.append(r)
+    p["airframe"]["rotors"] = rotors
+
+
+write("rotors-24.json", edited(quad, rotors_24))
+write("knots-per-interval-17.json", edited(octo, lambda p: p["planner"].__setitem__("knots_per_interval", 17)))
+write("waypoints-600-knots-1.json",
+      edited(octo, lambda p: (p["mission"]["generator"].__setitem__("waypoints", 600),
+                              p["planner"].__setitem__("knots_per_interval", 1))))
