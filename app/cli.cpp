@@ -79,18 +79,28 @@ bool hasFlag(const Args& args, const std::string& flag) {
     return false;
 }
 
+namespace {
+// Options whose value names a file (or "-"): an empty name is a usage error, not "no file".
+bool namesAFile(const std::string& flag) {
+    for (const char* f : {"--json", "--csv", "-o", "--output", "--obj", "--vtp", "--save-results", "--write-project",
+                          "--tables", "--base"})
+        if (flag == f) return true;
+    return false;
+}
+}  // namespace
+
 bool takeValue(const Args& args, std::size_t& i, const std::string& flag, std::string& value) {
     const std::string& a = args[i];
     if (a == flag) {
         if (i + 1 >= args.size()) throw UsageError{flag + " needs a value"};
         value = args[++i];
-        return true;
-    }
-    if (a.rfind(flag + "=", 0) == 0) {
+    } else if (a.rfind(flag + "=", 0) == 0) {
         value = a.substr(flag.size() + 1);
-        return true;
+    } else {
+        return false;
     }
-    return false;
+    if (value.empty() && namesAFile(flag)) throw UsageError{flag + " needs a file name, got ''"};
+    return true;
 }
 
 void takeProjectArgument(const std::string& arg, std::string& projectPath) {

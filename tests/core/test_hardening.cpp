@@ -111,6 +111,14 @@ private slots:
         QTest::newRow("/dev/zero as campaign part")
             << QStringList{"campaign", "merge", "/dev/zero", "-o", QDir::tempPath() + "/never-written.json"} << 1
             << "/dev/zero: is a device or socket, not a campaign part";
+        QTest::newRow("--json ''") << QStringList{"analyze", quad, "--json", ""} << 2
+                                   << "--json needs a file name, got ''";
+        QTest::newRow("--csv=") << QStringList{"analyze", quad, "--csv="} << 2 << "--csv needs a file name, got ''";
+        QTest::newRow("plan --save-results ''")
+            << QStringList{"plan", octo, "--save-results", ""} << 2 << "--save-results needs a file name, got ''";
+        QTest::newRow("merge -o ''") << QStringList{"campaign", "merge", quad, "-o", ""} << 2
+                                     << "-o needs a file name, got ''";
+        QTest::newRow("hull --obj ''") << QStringList{"hull", quad, "--obj", ""} << 2 << "--obj needs a file name";
         QTest::newRow("folder as project")
             << QStringList{"analyze", sourceTreeFile("/projects")} << 1 << "/projects: is a folder, not a project file";
     }
