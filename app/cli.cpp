@@ -41,7 +41,7 @@ int runCommand(const Command& command, const Args& args, std::ostream& out, std:
     try {
         return command.run(args, out, err);
     } catch (const UsageError& e) {
-        err << prefix << e.message << " (see mavrisk " << command.name << " --help)\n";
+        err << prefix << printableText(e.message) << " (see mavrisk " << command.name << " --help)\n";
         return kExitUsage;
     } catch (const CancelledError&) {
         err << prefix << "cancelled\n";

@@ -140,7 +140,7 @@ int runImport(const Args& args, std::ostream& out, std::ostream& err) {
     Project project;
     project.name = result.airframe.name;
     project.airframe = result.airframe;
-    for (const std::string& note : result.notes) err << "mavrisk import: note: " << note << "\n";
+    for (const std::string& note : result.notes) err << "mavrisk import: note: " << printableText(note) << "\n";
     writeOutput(target, projectToJsonText(project), out);
     return kExitOk;
 }

@@ -172,7 +172,7 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
 
     const QString error = widgets::writeProjectReport(project, run.get(), QString::fromStdString(output), options);
     if (!error.isEmpty()) {
-        err << "mavrisk report: " << error.toStdString() << "\n";
+        err << "mavrisk report: " << printableText(error.toStdString()) << "\n";
         return kExitBadInput;
     }
     out << "wrote " << output << (tables.empty() ? "" : " and the tables in " + tables) << "\n";

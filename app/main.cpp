@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/cli.h"
+#include "core/errors.h"
 #include "core/output_files.h"
 
 namespace {
@@ -78,11 +79,11 @@ int main(int argc, char** argv) {
         for (const auto& c : kStudioCommands)
             if (first == c.name) return runStudioExecutable(argc, argv);
         if (first.size() > 1 && first[0] == '-') {
-            std::cerr << "mavrisk: unknown option '" << first << "' (see mavrisk --help)\n";
+            std::cerr << "mavrisk: unknown option '" << mavrisk::printableText(first) << "' (see mavrisk --help)\n";
             return kExitUsage;
         }
         if (first.find('.') == std::string::npos && first.find('/') == std::string::npos) {
-            std::cerr << "mavrisk: unknown command '" << first << "' (see mavrisk --help)\n";
+            std::cerr << "mavrisk: unknown command '" << mavrisk::printableText(first) << "' (see mavrisk --help)\n";
             return kExitUsage;
         }
     }

@@ -51,9 +51,15 @@ inline std::string textPosition(const std::string& text, std::size_t offset) {
 }
 
 // Parses JSON text; errors are FileError naming `source`, the line and column and the problem:
-// invalid JSON, nesting deeper than kMaxNesting (checked before parsing: deep values would exhaust
-// the stack later), numbers beyond the range of double (1e400).
+// invalid JSON, anything after the value (also after a NUL byte, where the parser would stop
+// reading), nesting deeper than kMaxNesting (checked before parsing: deep values would exhaust the
+// stack later), numbers beyond the range of double (1e400).
 inline json parseJsonText(const std::string& text, const std::string& source) {
+    // JSON has no NUL byte (in a string it is escaped): one is refused where it is, so that
+    // nothing after it passes unread.
+    if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+        throw FileError(source + ": not valid JSON: " + textPosition(text, nul) +
+                        ": a NUL byte (a file holds one JSON value and nothing after it)");
     int depth = 0;
     bool inString = false;
     for (std::size_t i = 0; i < text.size(); ++i) {

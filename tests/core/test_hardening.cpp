@@ -157,6 +157,33 @@ private slots:
         }
     }
 
+    // Bytes that are not UTF-8, and control characters, in the arguments: the message shows them as
+    // \xNN and stays one line of valid UTF-8 (checkMessage). Given through the shell: a QString
+    // cannot hold them.
+    void invalidBytesInArgumentsAreShownEscaped_data() {
+        QTest::addColumn<QString>("arguments");
+        QTest::addColumn<int>("exitCode");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("option") << "analyze \"$1\" \"--bogus$(printf '\\377')\"" << 2
+                                << "unknown option '--bogus\\xFF'";
+        QTest::newRow("project") << "analyze \"$(printf 'p\\377.json')\"" << 1 << "p\\xFF.json: cannot be opened";
+        QTest::newRow("newline") << "analyze \"$1\" --fault \"$(printf '1\\n2')\"" << 1 << "fault '1\\x0A2'";
+        QTest::newRow("command") << "\"$(printf 'x\\300')\"" << 2 << "unknown command 'x\\xC0'";
+    }
+    void invalidBytesInArgumentsAreShownEscaped() {
+        QFETCH(QString, arguments);
+        QFETCH(int, exitCode);
+        QFETCH(QString, message);
+        QProcess p;
+        p.start("sh", {"-c", "exec \"$0\" " + arguments, cliExecutable(), sample("quad-pnpn")});
+        QVERIFY(p.waitForFinished(60000));
+        const Run r{p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.exitStatus() != QProcess::NormalExit,
+                    p.readAllStandardOutput(), p.readAllStandardError()};
+        QVERIFY2(!r.crashed && r.exitCode == exitCode, r.err.constData());
+        QVERIFY2(QString::fromUtf8(r.err).contains(message), r.err.constData());
+        checkMessage(r);
+    }
+
     // A file beyond the input limit (64 MiB) is refused before it is read: its JSON tree would take
     // some 20 times its size. Sparse files: no disk space is used.
     void filesBeyondTheInputLimit() {

@@ -21,7 +21,11 @@ design = json.load(open(os.path.join(out, "stored-design.json")))
 stored_campaign = json.load(open(os.path.join(out, "stored-campaign.json")))
 
 
-def write(name, project=None, text=None):
+def write(name, project=None, text=None, data=None):
+    if data is not None:  # bytes as they are (NUL bytes, invalid UTF-8)
+        with open(os.path.join(out, name), "wb") as f:
+            f.write(data)
+        return
     with open(os.path.join(out, name), "w", encoding="utf-8") as f:
         f.write(text if text is not None else json.dumps(project, indent=1, ensure_ascii=False) + "\n")
 
@@ -107,3 +111,12 @@ write("knots-per-interval-17.json", edited(octo, lambda p: p["planner"].__setite
 write("waypoints-600-knots-1.json",
       edited(octo, lambda p: (p["mission"]["generator"].__setitem__("waypoints", 600),
                               p["planner"].__setitem__("knots_per_interval", 1))))
+
+# Data after the JSON value, also after a NUL byte (where the parser stopped reading).
+quad_text = open(os.path.join(root, "projects", "quad-pnpn.json"), "rb").read()
+write("trailing-after-nul.json", data=quad_text + b"\0THIS IS NOT JSON {{{")
+write("trailing-garbage.json", data=quad_text + b"THIS IS NOT JSON {{{")
+
+# Invalid UTF-8 in the text: the message shows the bytes as \xNN and stays valid UTF-8.
+write("invalid-utf8-number.json", data=b'{"format": "mavrisk-project", "version": 1\xff}')
+write("invalid-utf8-string.json", data=b'{"format": "mavrisk-project", "version": 1, "name": "a\xffb"}')
