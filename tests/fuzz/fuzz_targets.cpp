@@ -9,8 +9,11 @@
 #include <vector>
 
 #include "app/cli.h"
+#include "core/campaign/campaign_json.h"
 #include "core/errors.h"
 #include "core/faults.h"
+#include "core/json_fields.h"
+#include "core/planning/design_store.h"
 #include "core/planning/mission_generators.h"
 #include "core/project.h"
 
@@ -89,10 +92,52 @@ void commandLine(const char* command, const std::string& text) {
     if (code != cli::kExitOk && err.str().empty()) finding("refused without a message", text);
 }
 
+// What the commands do with a stored design that loaded (simulate --plan flies its splines, the
+// studio draws them): every plan evaluates to finite values over its duration, worstMoment stays
+// within the samples and modes.
+void storedDesign(const planning::StoredDesign& d) {
+    for (const planning::PlannerRun& run : d.result.atComparison) {
+        if (const auto w = planning::worstMoment(d, run))
+            if (w->sample >= run.plan.samples.size() || w->mode >= d.modes.size())
+                finding("worstMoment outside the stored samples or modes", run.name);
+        if (!run.plan.trajectory) continue;
+        const double T = run.plan.trajectory->duration();
+        for (double t : {0.0, 0.37 * T, T, 2 * T}) {
+            const FlatOutputSample s = run.plan.trajectory->evaluate(t);
+            if (!s.q.allFinite() || !s.dq.allFinite() || !s.d2q.allFinite() || !s.d3q.allFinite() ||
+                !s.d4q.allFinite())
+                finding("a stored plan evaluates to a non-finite value", run.name + " at t = " + std::to_string(t));
+        }
+    }
+}
+
+// The same bytes as a campaign part (`campaign merge`): what loads merges on its own when it is a
+// whole campaign, and writes back to a part that loads.
+void campaignPart(const std::string& text) {
+    campaign::CampaignPart part;
+    try {
+        part = campaign::campaignPartFromJson(jsonio::parseJsonText(text, "part.json"), "part.json");
+    } catch (const ValidationError&) {
+        return;
+    } catch (const FileError&) {
+        return;
+    }
+    try {
+        const campaign::MergedCampaign merged = campaign::mergeCampaignParts({part});
+        (void)campaign::campaignPartFromJson(
+            jsonio::parseJsonText(campaign::campaignJsonText(merged.result, merged.inputs), "merged.json"),
+            "merged.json");
+    } catch (const ValidationError&) {  // a shard alone, or flights missing: refused with a message
+    } catch (const Error& e) {
+        finding("a campaign part fails to merge with an error that is not a validation", e.what());
+    }
+}
+
 }  // namespace
 
 int project(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
+    campaignPart(text);
     Project p;
     try {
         p = projectFromJsonText(text, "fuzz.json");
@@ -101,6 +146,8 @@ int project(const std::uint8_t* data, std::size_t size) {
     } catch (const FileError&) {
         return 0;
     }
+    if (p.design) storedDesign(*p.design);
+    if (p.campaign) (void)campaign::campaignJsonText(p.campaign->result, p.campaign->inputs);
     // What loads must save and load back unchanged (a stored result that cannot be loaded was
     // the first finding of the fuzzer).
     const std::string saved = projectToJsonText(p);

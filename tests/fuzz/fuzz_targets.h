@@ -9,7 +9,9 @@
 namespace mavrisk::fuzz {
 
 // The project loader: projectFromJsonText on the bytes; a project that loads must save and load
-// back to the same text.
+// back to the same text, and its stored design's plans must evaluate to finite values. The same
+// bytes go through the campaign-part reader of `campaign merge` (what loads must merge or be
+// refused with a ValidationError).
 int project(const std::uint8_t* data, std::size_t size);
 
 // The command-line parsers. The first byte picks: fault specs (parseFaultSpec, the rotor count from
