@@ -224,6 +224,10 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
         }
     }
     b.minimumModeProbability = jf::optionalNumber(j, "minimum_mode_probability", path, 0.0);
+    // A probability: above 1 every mode would be dropped (and a design of none compared).
+    if (!(b.minimumModeProbability >= 0 && b.minimumModeProbability <= 1))
+        throw ValidationError(jf::join(path, "minimum_mode_probability"),
+                              "must be a probability in [0, 1], got " + jf::describe(j.at("minimum_mode_probability")));
     b.rspStarMaxRounds = requireInt(j, "rsp_star_max_rounds", path, b.rspStarMaxRounds, 1, 1000);
     if (b.rspStarMaxRounds < 1) throw ValidationError(jf::join(path, "rsp_star_max_rounds"), "must be at least 1");
     validatePlannerSettings(s);

@@ -22,6 +22,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 // Layouts a search may hold: the front is found by comparing candidates pairwise.
 constexpr std::size_t kMaxCandidates = 50000;
+constexpr double kMinArmLength_m = 1e-3;  // --arm-length, 0.001 .. 100 m
 
 std::string num(double v) {
     char buf[32];
@@ -206,9 +207,10 @@ void validateSearchSettings(const SearchSettings& s) {
     checkPositive("drag_coefficient", p.dragCoefficient);
     checkPositive("omega_max", p.omegaMax_radps);
     checkPositive("arm_length", p.armLength_m);
-    if (p.armLength_m > plausible::kPositionMax_m)
-        throw ValidationError("arm_length",
-                              "must be at most " + num(plausible::kPositionMax_m) + " m, got " + num(p.armLength_m));
+    // Below a millimetre neighbouring rotors would coincide (validateAirframe: 1e-6 m apart).
+    if (p.armLength_m < kMinArmLength_m || p.armLength_m > plausible::kPositionMax_m)
+        throw ValidationError("arm_length", "must be between " + num(kMinArmLength_m) + " and " +
+                                                num(plausible::kPositionMax_m) + " m, got " + num(p.armLength_m));
     if (s.maxFaultOrder < 1 || s.maxFaultOrder > n)
         throw ValidationError("max_fault_order", "must be 1.." + std::to_string(n) + " (the rotor count), got " +
                                                      std::to_string(s.maxFaultOrder));

@@ -119,6 +119,8 @@ private slots:
         QTest::newRow("merge -o ''") << QStringList{"campaign", "merge", quad, "-o", ""} << 2
                                      << "-o needs a file name, got ''";
         QTest::newRow("hull --obj ''") << QStringList{"hull", quad, "--obj", ""} << 2 << "--obj needs a file name";
+        QTest::newRow("search --arm-length 1e-300") << QStringList{"search", "--rotors", "4", "--arm-length", "1e-300"}
+                                                    << 1 << "--arm-length: must be between 0.001 and 100 m, got 1e-300";
         QTest::newRow("folder as project")
             << QStringList{"analyze", sourceTreeFile("/projects")} << 1 << "/projects: is a folder, not a project file";
     }

@@ -120,3 +120,7 @@ write("trailing-garbage.json", data=quad_text + b"THIS IS NOT JSON {{{")
 # Invalid UTF-8 in the text: the message shows the bytes as \xNN and stays valid UTF-8.
 write("invalid-utf8-number.json", data=b'{"format": "mavrisk-project", "version": 1\xff}')
 write("invalid-utf8-string.json", data=b'{"format": "mavrisk-project", "version": 1, "name": "a\xffb"}')
+
+# Minor ranges: a probability above 1, an arm no rotor layout can have.
+write("minimum-mode-probability-2.json",
+      edited(octo, lambda p: p["planner"].__setitem__("minimum_mode_probability", 2)))
