@@ -60,6 +60,15 @@ const char* kReportHelp =
     "`xvfb-run -a mavrisk report ...` to have it on a machine without a display).\n"
     "Exit codes: 0 written, 1 bad input (project, planner, fault, unwritable path), 2 usage.\n";
 
+QtMessageHandler g_qtMessageHandler = nullptr;
+
+// Qt notes that XDG_RUNTIME_DIR is unset on a headless machine (and takes a folder of its own):
+// nothing the report's user has to act on, and it came before the report's own message.
+void dropRuntimeDirNote(QtMsgType type, const QMessageLogContext& context, const QString& message) {
+    if (message.startsWith(QLatin1String("QStandardPaths: XDG_RUNTIME_DIR"))) return;
+    if (g_qtMessageHandler) g_qtMessageHandler(type, context, message);
+}
+
 }  // namespace
 
 int runReport(const Args& args, std::ostream& out, std::ostream& err) {
@@ -117,6 +126,7 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
     static int qtArgc = 1;
     static char name[] = "mavrisk";
     static char* qtArgv[] = {name, nullptr};
+    g_qtMessageHandler = qInstallMessageHandler(dropRuntimeDirNote);
     std::unique_ptr<QApplication> app;
     if (!QCoreApplication::instance()) app = std::make_unique<QApplication>(qtArgc, qtArgv);
 

@@ -395,6 +395,14 @@ void TestReport::cliWithoutDisplay() {
                     &out, &env),
              0);
     QVERIFY(QString::fromUtf8(readAll(html)).contains(QStringLiteral("--no-plan")));
+    // Without XDG_RUNTIME_DIR either (a bare headless machine): a refusal is the report's one line,
+    // without Qt's note about the runtime folder before it.
+    env.remove(QStringLiteral("XDG_RUNTIME_DIR"));
+    QCOMPARE(runCli({QStringLiteral("report"), testing::projectPath("quad-pnpn.json"), QStringLiteral("-o"),
+                     dir.filePath(QStringLiteral("r.txt")), QStringLiteral("--no-plan")},
+                    &out, &env),
+             1);
+    QVERIFY2(out.startsWith(QStringLiteral("mavrisk report: ")) && out.count(QLatin1Char('\n')) == 1, qPrintable(out));
 }
 
 void TestReport::badPaths() {
