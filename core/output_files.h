@@ -2,9 +2,17 @@
 // Output files written so that no run corrupts anything: each file is staged in a temporary file
 // beside its target (flushed and fsync'ed), and all files of one batch are renamed over their
 // targets together at commit (then the folders are fsync'ed). A batch destroyed before its commit,
-// or a run ended by SIGINT / SIGTERM / SIGHUP (after installTempFileCleanup), leaves no temporary
-// file behind and the old targets untouched. Temporary files of processes that died (kill -9) are
-// removed the next time the same target is written.
+// or a run ended by SIGINT / SIGTERM / SIGHUP (after installTempFileCleanup) before it, leaves no
+// temporary file behind and the old targets untouched. Temporary files of processes that died
+// (kill -9) are removed the next time the same target is written.
+//
+// All old or all new: a batch of several files first writes a commit journal into each of its
+// folders (".mavrisk-commit-PID-N": the temporary file and target of each of its files there,
+// fsync'ed with the folder), then renames, then removes the journals. A signal during the renames
+// has the handler rename the rest (all new). A run killed with SIGKILL between two renames leaves
+// its journal: the next batch staged in that folder by any run finishes those renames first (all
+// new), before stale temporary files are removed. Journals of other users, or naming files outside
+// their folder or not the temporary files of their targets, are not followed.
 //
 // Targets that are symbolic links, directories, devices, pipes or sockets are refused (a link is not
 // followed: give the file it points to), so a run never replaces a link or writes into /dev/null.
@@ -32,8 +40,9 @@ public:
     // Writes `contents` to a temporary file beside `path`; FileError (and nothing staged kept for
     // this path) when the target is refused (checkOutputPath) or the write fails.
     void stage(const std::filesystem::path& path, const std::string& contents);
-    // Renames every staged file over its target, then fsyncs their folders. A rename that fails
-    // throws FileError; the files not yet renamed are removed.
+    // Renames every staged file over its target (journalled as above when there are several), then
+    // fsyncs their folders. A rename that fails throws FileError naming the files already replaced;
+    // the files not yet renamed are removed.
     void commit();
     // Removes the staged files (also done by the destructor).
     void discard() noexcept;

@@ -331,6 +331,50 @@ private slots:
         QCOMPARE(readFile(json), QByteArray("old\n"));
     }
 
+    // A signal or a kill between the first and the second rename of a commit (the test hook stops
+    // there): the outputs end all new, never one new and one old. SIGTERM: the signal handler renames
+    // the rest. SIGKILL: the commit journal left beside them lets the next run that writes into the
+    // folder finish the renames.
+    void killBetweenRenamesLeavesAllOldOrAllNew_data() {
+        QTest::addColumn<int>("sig");
+        QTest::newRow("SIGTERM") << int(SIGTERM);
+        QTest::newRow("SIGKILL") << int(SIGKILL);
+    }
+    void killBetweenRenamesLeavesAllOldOrAllNew() {
+        QFETCH(int, sig);
+        QTemporaryDir dir, reference;
+        const QStringList args = {"analyze", project("quad-pnpn"), "--max-order", "1"};
+        const QString json = dir.filePath("out.json"), csv = dir.filePath("out.csv");
+        const Run whole = mavrisk(
+            args + QStringList{"--json", reference.filePath("out.json"), "--csv", reference.filePath("out.csv")});
+        QCOMPARE(whole.exitCode, 0);
+        for (const QString& f : {json, csv}) {
+            QFile file(f);
+            QVERIFY(file.open(QIODevice::WriteOnly));
+            file.write("old\n");
+        }
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("MAVRISK_TEST_HOLD_BETWEEN_RENAMES", "1");
+        p.setProcessEnvironment(env);
+        p.start(cliExecutable(), args + QStringList{"--json", json, "--csv", csv});
+        QVERIFY(p.waitForStarted());
+        QByteArray err;
+        QTRY_VERIFY_WITH_TIMEOUT((err += p.readAllStandardError()).contains("one output renamed"), 60000);
+        ::kill(static_cast<pid_t>(p.processId()), sig);
+        QVERIFY(p.waitForFinished(30000));
+        QCOMPARE(p.exitStatus(), QProcess::CrashExit);
+        if (sig == SIGKILL) {
+            // Half committed, with the journal that says so; any later write into the folder finishes it.
+            QCOMPARE(QDir(dir.path()).entryList({".mavrisk-commit-*"}, QDir::Files | QDir::Hidden).size(), 1);
+            QCOMPARE(mavrisk({"preset", "quad-pnpn", "-o", dir.filePath("other.json")}).exitCode, 0);
+            QVERIFY(QFile::remove(dir.filePath("other.json")));
+        }
+        QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::Hidden), (QStringList{"out.csv", "out.json"}));
+        QCOMPARE(readFile(json), readFile(reference.filePath("out.json")));
+        QCOMPARE(readFile(csv), readFile(reference.filePath("out.csv")));
+    }
+
     void staleTemporaryFileOfADeadProcessIsRemoved() {
         QTemporaryDir dir;
         QProcess ended;  // its PID names no live process once it has ended (unless reused at once)
