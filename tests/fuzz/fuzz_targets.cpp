@@ -104,8 +104,7 @@ void storedDesign(const planning::StoredDesign& d) {
         const double T = run.plan.trajectory->duration();
         for (double t : {0.0, 0.37 * T, T, 2 * T}) {
             const FlatOutputSample s = run.plan.trajectory->evaluate(t);
-            if (!s.q.allFinite() || !s.dq.allFinite() || !s.d2q.allFinite() || !s.d3q.allFinite() ||
-                !s.d4q.allFinite())
+            if (!s.q.allFinite() || !s.dq.allFinite() || !s.d2q.allFinite() || !s.d3q.allFinite() || !s.d4q.allFinite())
                 finding("a stored plan evaluates to a non-finite value", run.name + " at t = " + std::to_string(t));
         }
     }
