@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <new>
 
 #include "core/errors.h"
 #include "core/project.h"
@@ -40,7 +41,7 @@ int runCommand(const Command& command, const Args& args, std::ostream& out, std:
     try {
         return command.run(args, out, err);
     } catch (const UsageError& e) {
-        err << prefix << e.message << " (see mavrisk " << command.name << " --help)\n";
+        err << prefix << printableText(e.message) << " (see mavrisk " << command.name << " --help)\n";
         return kExitUsage;
     } catch (const CancelledError&) {
         err << prefix << "cancelled\n";
@@ -51,6 +52,9 @@ int runCommand(const Command& command, const Args& args, std::ostream& out, std:
     } catch (const FileError& e) {
         err << prefix << e.what() << "\n";
         return kExitBadInput;
+    } catch (const std::bad_alloc&) {
+        err << prefix << "out of memory (fewer --jobs, or a smaller input, may fit)\n";
+        return kExitInternal;
     } catch (const std::exception& e) {
         err << prefix << "internal error: " << e.what() << "\n";
         return kExitInternal;
@@ -75,18 +79,28 @@ bool hasFlag(const Args& args, const std::string& flag) {
     return false;
 }
 
+namespace {
+// Options whose value names a file (or "-"): an empty name is a usage error, not "no file".
+bool namesAFile(const std::string& flag) {
+    for (const char* f : {"--json", "--csv", "-o", "--output", "--obj", "--vtp", "--save-results", "--write-project",
+                          "--tables", "--base"})
+        if (flag == f) return true;
+    return false;
+}
+}  // namespace
+
 bool takeValue(const Args& args, std::size_t& i, const std::string& flag, std::string& value) {
     const std::string& a = args[i];
     if (a == flag) {
         if (i + 1 >= args.size()) throw UsageError{flag + " needs a value"};
         value = args[++i];
-        return true;
-    }
-    if (a.rfind(flag + "=", 0) == 0) {
+    } else if (a.rfind(flag + "=", 0) == 0) {
         value = a.substr(flag.size() + 1);
-        return true;
+    } else {
+        return false;
     }
-    return false;
+    if (value.empty() && namesAFile(flag)) throw UsageError{flag + " needs a file name, got ''"};
+    return true;
 }
 
 void takeProjectArgument(const std::string& arg, std::string& projectPath) {

@@ -15,6 +15,8 @@
 #include "core/campaign/campaign_json.h"
 #include "core/errors.h"
 #include "core/flight.h"
+#include "core/input_files.h"
+#include "core/json_fields.h"
 #include "core/planning/design_store.h"
 #include "core/project.h"
 #include "core/sim/simulation_json.h"
@@ -56,7 +58,7 @@ const char* kCampaignHelp =
     "  --allocation M    prioritised (default for plans), pinv or bvls: see `mavrisk simulate --help`\n"
     "  --degraded-threshold M  metres of tracking error after the fault above which a flight that\n"
     "                    did not crash counts as degraded (default 1)\n"
-    "  --jobs J          threads (default: every core); the result does not depend on J\n"
+    "  --jobs J          threads, 1..1024 (default: every core); the result does not depend on J\n"
     "  --shard i/N       fly only the flights whose index k has k mod N = i (0 <= i < N); the parts\n"
     "                    of all N shards merge into the one-process result, byte for byte\n"
     "  --json FILE       the result (fields in docs/cli.md); - for standard output\n"
@@ -165,23 +167,20 @@ int runMerge(const Args& args, std::ostream& out) {
     if (inputs.empty()) throw UsageError{"merge needs the part files (PART.json...)"};
     if (output.empty()) throw UsageError{"merge needs -o FILE.json"};
     if (output == "-" && csvTarget == "-") throw UsageError{"only one of -o and --csv can go to standard output"};
+    // Before anything is read: an output naming a part (in any spelling, or through a link) would
+    // replace an input of the merge.
+    checkOutputTargets(inputs, {{"-o", output}, {"--csv", csvTarget}});
     std::vector<campaign::CampaignPart> parts;
     for (const std::string& path : inputs) {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw FileError(path + ": cannot be opened for reading");
-        std::ostringstream ss;
-        ss << in.rdbuf();
-        nlohmann::json j;
-        try {
-            j = nlohmann::json::parse(ss.str());
-        } catch (const nlohmann::json::parse_error& e) {
-            throw FileError(path + ": not valid JSON (" + std::string(e.what()) + ")");
-        }
+        // Bounded, nesting checked, line and column of a syntax error (as a project file).
+        const nlohmann::json j = jsonio::parseJsonText(readInputFile(path, "a campaign part"), path);
         parts.push_back(campaign::campaignPartFromJson(j, path));
     }
     const campaign::MergedCampaign merged = campaign::mergeCampaignParts(parts);
-    writeOutput(output, campaign::campaignJsonText(merged.result, merged.inputs), out);
-    if (!csvTarget.empty()) writeOutput(csvTarget, campaign::campaignCsv(merged.result), out);
+    Outputs outputs(out);
+    outputs.add(output, campaign::campaignJsonText(merged.result, merged.inputs));
+    if (!csvTarget.empty()) outputs.add(csvTarget, campaign::campaignCsv(merged.result));
+    outputs.commit();
     if (output != "-" && csvTarget != "-")
         out << "merged " << parts.size() << " parts (" << merged.result.flights.size() << " flights) into " << output
             << "\n";
@@ -228,6 +227,9 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
             allocation = value;
         } else if (takeValue(args, i, "--jobs", value)) {
             settings.threads = parseCount(value, "--jobs");
+            if (settings.threads > campaign::kMaxCampaignThreads)
+                throw ValidationError(
+                    "--jobs", "must be 1.." + std::to_string(campaign::kMaxCampaignThreads) + " threads, got " + value);
         } else if (takeValue(args, i, "--shard", value)) {
             std::tie(settings.shardIndex, settings.shardCount) = parseShard(value);
         } else if (takeValue(args, i, "--capacity", value)) {
@@ -265,6 +267,7 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
     if (!modeList.empty() && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
     if (jsonTarget == "-" && csvTarget == "-")
         throw UsageError{"only one of --csv and --json can go to standard output"};
+    checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
     settings.sampling = haveSamples ? campaign::Sampling::MonteCarlo : campaign::Sampling::Grid;
 
     const Project project = loadProject(projectPath);
@@ -294,7 +297,8 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
     // The plans: the stored design, or the design procedure now (as `mavrisk plan`).
     const bool stored = project.design != nullptr;
     const planning::StoredDesign design =
-        stored ? *project.design : runProjectDesign(project, projectDesignSettings(project));
+        stored ? *project.design
+               : namingProject(projectPath, [&] { return runProjectDesign(project, projectDesignSettings(project)); });
     if (!planners.empty() && planners != "all") {
         std::string available;
         for (const planning::PlannerRun& r : design.result.atComparison)
@@ -312,8 +316,10 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
 
     const campaign::CampaignResult result = campaign::runCampaign(project, design, settings);
     const nlohmann::json inputs = campaign::campaignInputsJson(project, stored, result);
-    if (!jsonTarget.empty()) writeOutput(jsonTarget, campaign::campaignJsonText(result, inputs), out);
-    if (!csvTarget.empty()) writeOutput(csvTarget, campaign::campaignCsv(result), out);
+    Outputs outputs(out);
+    if (!jsonTarget.empty()) outputs.add(jsonTarget, campaign::campaignJsonText(result, inputs));
+    if (!csvTarget.empty()) outputs.add(csvTarget, campaign::campaignCsv(result));
+    outputs.commit();
     if (jsonTarget != "-" && csvTarget != "-")
         printSummary(result, stored ? "the project's stored design" : "the design procedure run now", out);
     return kExitOk;

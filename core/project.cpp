@@ -11,6 +11,7 @@
 
 #include "core/campaign/campaign_json.h"
 #include "core/errors.h"
+#include "core/input_files.h"
 #include "core/json_fields.h"
 
 namespace mavrisk {
@@ -132,7 +133,7 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
             rejectUnknownKeys(results, {"design", "campaign"}, "results");
             if (results.contains("design"))
                 p.design = std::make_shared<const planning::StoredDesign>(
-                    planning::storedDesignFromJson(results.at("design"), "results.design"));
+                    planning::storedDesignFromJson(results.at("design"), p.airframe.rotorCount(), "results.design"));
             if (results.contains("campaign"))
                 p.campaign = std::make_shared<const campaign::StoredCampaign>(campaign::storedCampaignFromJson(
                     results.at("campaign"), p.airframe.rotorCount(), "results.campaign"));
@@ -211,13 +212,7 @@ planning::StoredDesign runProjectDesign(const Project& p, const planning::Design
 }
 
 Project loadProject(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw FileError(path.string() + ": is a folder, not a project file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path.string() + ": cannot be opened for reading");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return projectFromJsonText(ss.str(), path.string());
+    return projectFromJsonText(readInputFile(path, "a project file"), path.string());
 }
 
 void saveProject(const Project& project, const std::filesystem::path& path) {

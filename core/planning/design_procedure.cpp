@@ -11,6 +11,7 @@
 
 #include "core/actuation.h"
 #include "core/errors.h"
+#include "core/parallel.h"
 
 namespace mavrisk::planning {
 
@@ -117,10 +118,11 @@ void runTasks(int count, int threads, ProgressSink* progress, double from, doubl
             }
         }
     };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < std::min(threads, count); ++t) pool.emplace_back(worker);
+    JoiningThreads pool;  // joined on every path; fewer threads when the system has no more
+    for (int t = 1; t < std::min(threads, count); ++t)
+        if (!pool.start(worker)) break;
     worker();
-    for (std::thread& t : pool) t.join();
+    pool.join();
     for (const std::exception_ptr& e : errors)
         if (e) std::rethrow_exception(e);
 }
@@ -256,8 +258,12 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
         out.rip = searchedRun(ctx, "RIP", rip, 0, progress, "(b) RIP", stepFrom, stepTo, threads);
         out.steps.push_back("(b) " + runSummary(out.rip));
         if (!out.rip.tMin_s)
-            throw SolverError("step (b): the RIP planner finds no plan passing the waypoints up to " +
-                              fmt(settings.timeSearch.max_s) + " s; raise planner.time_search.max or the tolerance");
+            // The project's settings leave no feasible mission time: an error of the input (exit 1
+            // in the CLI), named by the field to change.
+            throw ValidationError("planner.time_search.max",
+                                  "step (b): the RIP planner finds no plan passing the waypoints up to " +
+                                      fmt(settings.timeSearch.max_s) +
+                                      " s; raise planner.time_search.max or the tolerance");
         const double tRip = *out.rip.tMin_s;
         // (c) RCP minimum time per mode (their constraint sets contain RIP's: search from T_RIP).
         out.missionTime_s = tRip;

@@ -79,6 +79,9 @@ QpStatus statusFromName(const std::string& name, const std::string& field) {
 
 // Counts and indices: within int, never wrapped.
 constexpr long long kIntMax = 2147483647;
+// A stored spline: at most the planner's knot intervals (kMaxSplineIntervals), control points
+// within 100 times the largest waypoint coordinate.
+constexpr double kMaxControlPoint = 100 * kMaxCoordinate_m;
 int requireInt(const json& obj, const std::string& key, const std::string& path, long long lo = -1,
                long long hi = kIntMax) {
     return static_cast<int>(toInteger(require(obj, key, path), join(path, key), lo, hi));
@@ -89,8 +92,8 @@ int requireInt(const json& obj, const std::string& key, const std::string& path,
 Plan planFromJson(const json& j, const std::string& path, bool mayBeEmpty) {
     Plan p;
     p.duration_s = requireNumber(j, "duration", path);
-    if (!(p.duration_s > 0) && !(mayBeEmpty && p.duration_s == 0 && !j.contains("trajectory")))
-        throw ValidationError(join(path, "duration"), "must be positive, got " + describe(j.at("duration")));
+    if (!(mayBeEmpty && p.duration_s == 0 && !j.contains("trajectory")))
+        requireMissionTime(p.duration_s, join(path, "duration"));  // as every mission time of the file
     p.status = statusFromName(requireString(j, "status", path), join(path, "status"));
     p.passesWaypoints = optionalBool(j, "passes_waypoints", path, false);
     p.maxPositionDeviation_m = requireNumber(j, "max_position_deviation", path);
@@ -133,11 +136,23 @@ Plan planFromJson(const json& j, const std::string& path, bool mayBeEmpty) {
     std::vector<Eigen::VectorXd> control;
     for (std::size_t a = 0; a < 4; ++a) {
         const std::string ap = index(join(tp, "axes"), a);
+        if (!axes[a].is_object()) throw ValidationError(ap, "must be an object, got " + describe(axes[a]));
         const int degree = requireInt(axes[a], "degree", ap, 1, 9);
-        const int intervals = requireInt(axes[a], "intervals", ap, 1, 1000000);
-        const double duration = requirePositive(axes[a], "duration", ap);
+        const int intervals = requireInt(axes[a], "intervals", ap, 1, kMaxSplineIntervals);
+        // The plan's own duration (a knot spacing of at least 1e-8 s): a denormal or huge value would
+        // give a knot spacing of 0 or a spline the simulation cannot fly.
+        const double duration = requireNumber(axes[a], "duration", ap);
+        requireMissionTime(duration, join(ap, "duration"));
+        if (std::abs(duration - p.duration_s) > 1e-9 * p.duration_s)
+            throw ValidationError(join(ap, "duration"), "must equal the plan's duration " + describe(j.at("duration")) +
+                                                            ", got " + describe(axes[a].at("duration")));
         bases.emplace_back(degree, intervals, duration);
         control.push_back(toVector(require(axes[a], "control", ap), join(ap, "control"), intervals + degree));
+        for (Eigen::Index i = 0; i < control.back().size(); ++i)
+            if (std::abs(control.back()[i]) > kMaxControlPoint)
+                throw ValidationError(index(join(ap, "control"), static_cast<std::size_t>(i)),
+                                      "must be within +-1e+06 (100 times the largest waypoint coordinate), got " +
+                                          describe(axes[a].at("control")[static_cast<std::size_t>(i)]));
     }
     p.trajectory = std::make_shared<SplineTrajectory>(bases, control);
 
@@ -283,7 +298,7 @@ json storedDesignToJson(const StoredDesign& s) {
     return {{"inputs", s.inputs}, {"created", s.createdAt}, {"result", result}};
 }
 
-StoredDesign storedDesignFromJson(const json& j, const std::string& path) {
+StoredDesign storedDesignFromJson(const json& j, int rotorCount, const std::string& path) {
     StoredDesign s;
     rejectUnknownKeys(j, {"inputs", "created", "result"}, path);
     s.inputs = require(j, "inputs", path);
@@ -313,6 +328,16 @@ StoredDesign storedDesignFromJson(const json& j, const std::string& path) {
             const std::string fp = index(join(mp, "faults"), k);
             const int rotor = requireInt(faults[k], "rotor", fp);
             if (rotor < 1) throw ValidationError(join(fp, "rotor"), "rotors are numbered from 1");
+            // The airframe of the file: a mode naming a rotor it lacks is refused here, where the
+            // field is, not later by whatever flies the mode.
+            if (rotor > rotorCount)
+                throw ValidationError(join(fp, "rotor"), "rotor " + std::to_string(rotor) +
+                                                             " does not exist (the airframe has " +
+                                                             std::to_string(rotorCount) + " rotors, numbered from 1)");
+            for (const RotorFault& earlier : f.faults)
+                if (earlier.rotor == rotor - 1)
+                    throw ValidationError(join(fp, "rotor"),
+                                          "rotor " + std::to_string(rotor) + " is named twice in this mode");
             const double capacity = requireNumber(faults[k], "capacity", fp);
             if (capacity < 0 || capacity >= 1) throw ValidationError(join(fp, "capacity"), "must be in [0, 1)");
             f.faults.push_back({rotor - 1, capacity});

@@ -1,6 +1,7 @@
 // `mavrisk campaign` and `campaign merge`: the built executable on the moderate sample project, the
 // Slurm scripts' shard / merge logic run locally (bash, no Slurm), every bad-input case of docs/cli.md.
 #include <QFile>
+#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -18,9 +19,11 @@ struct Run {
     QString out, err;
 };
 
-Run run(const QString& program, const QStringList& args, const QProcessEnvironment& env = {}) {
+Run run(const QString& program, const QStringList& args, const QProcessEnvironment& env = {},
+        const QString& workingDirectory = {}) {
     QProcess p;
     if (!env.isEmpty()) p.setProcessEnvironment(env);
+    if (!workingDirectory.isEmpty()) p.setWorkingDirectory(workingDirectory);
     p.start(program, args);
     Run r;
     if (!p.waitForFinished(300000)) return r;
@@ -117,6 +120,80 @@ private slots:
                  0);
         refused({out + "/part-0.json", seeded, out + "/part-2.json"}, "inputs.seed:");
         refused({out + "/part-0.json", dir_.filePath("absent.json")}, "absent.json: cannot be opened");
+
+        // An output naming one of the parts, in any spelling, is refused before anything is read or
+        // written: the part stays as it was.
+        const QByteArray part0 = readAll(out + "/part-0.json");
+        QVERIFY(QFile::link(out + "/part-0.json", out + "/link-0.json"));
+        const QStringList parts = {"part-0.json", "part-1.json", "part-2.json"};
+        for (const QStringList& target :
+             {QStringList{"-o", "part-0.json"}, QStringList{"-o", "./part-0.json"},
+              QStringList{"-o", out + "/part-0.json"}, QStringList{"-o", "link-0.json"},
+              QStringList{"-o", "../parts/part-0.json"}, QStringList{"-o", "m.json", "--csv", "part-2.json"}}) {
+            const Run m = run(cliExecutable(), QStringList{"campaign", "merge"} + parts + target, {}, out);
+            QVERIFY2(m.code == 1 && m.err.count('\n') == 1, qPrintable(target.join(' ') + ": " + m.err));
+            QVERIFY2(m.err.contains("is an input of this command") || m.err.contains("is a symbolic link"),
+                     qPrintable(m.err));
+            QCOMPARE(readAll(out + "/part-0.json"), part0);
+            QVERIFY(!QFile::exists(out + "/m.json"));
+        }
+        QVERIFY(QFileInfo(out + "/link-0.json").isSymLink());
+        QVERIFY(QFile::remove(out + "/link-0.json"));
+    }
+
+    // Integers of a part are read as written: beyond their range they are refused naming the field,
+    // never wrapped (4294967297 is not version 1, 4294967297/4294967298 is not shard 1/2).
+    void mergeRefusesIntegersBeyondTheirRange_data() {
+        QTest::addColumn<QString>("from");
+        QTest::addColumn<QString>("to");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("version") << "\"version\": 1\n}"
+                                 << "\"version\": 4294967297\n}"
+                                 << "version: must be 1, got 4294967297";
+        QTest::newRow("shard") << "\"count\": 2,\n    \"index\": 1"
+                               << "\"count\": 4294967298,\n    \"index\": 4294967297"
+                               << "shard.count: must be an integer between 1 and 999999999, got 4294967298";
+        QTest::newRow("times") << "\"times\": 2\n"
+                               << "\"times\": 4294967298\n"
+                               << "inputs.times: must be an integer between 1 and 100000000, got 4294967298";
+        QTest::newRow("fractional times") << "\"times\": 2\n"
+                                          << "\"times\": 2.5\n"
+                                          << "inputs.times: must be an integer between 1 and 100000000, got 2.5";
+        QTest::newRow("rotor")
+            << "\"rotor\": 3\n"
+            << "\"rotor\": 4294967299\n"
+            << "inputs.modes[1].faults[0].rotor: must be an integer between 1 and 24, got 4294967299";
+    }
+    void mergeRefusesIntegersBeyondTheirRange() {
+        QFETCH(QString, from);
+        QFETCH(QString, to);
+        QFETCH(QString, message);
+        QStringList parts;
+        for (int i = 0; i < 2; ++i) {
+            const QString part = dir_.filePath(QString("wrap-%1.json").arg(i));
+            if (!QFile::exists(part)) {
+                const Run r = mavrisk(QStringList{"campaign", project_} + kSmall +
+                                      QStringList{"--shard", QString("%1/2").arg(i), "--json", part});
+                QVERIFY2(r.code == 0, qPrintable(r.err));
+            }
+            parts << part;
+        }
+        // The edit goes into shard 1; shard 0 is as written (a wrapped shard 4294967296/4294967298 would
+        // read as 0/2 and merge with it).
+        QByteArray text = readAll(parts[1]);
+        QVERIFY2(text.contains(from.toUtf8()), text.left(4000).constData());
+        text.replace(from.toUtf8(), to.toUtf8());
+        const QString edited = dir_.filePath("wrap-edited.json");
+        QFile f(edited);
+        QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+        f.write(text);
+        f.close();
+        const QString merged = dir_.filePath("wrap-merged.json");
+        const Run m = mavrisk({"campaign", "merge", parts[0], edited, "-o", merged});
+        QVERIFY2(m.code == 1, qPrintable(m.err));
+        QVERIFY2(m.err.contains("wrap-edited.json: " + message), qPrintable(m.err));
+        QCOMPARE(m.err.count('\n'), 1);
+        QVERIFY(!QFile::exists(merged));
     }
 
     void badInput_data() {

@@ -60,7 +60,9 @@ private slots:
             QStringList args = QString::fromUtf8(cols[1]).split(' ');
             for (QString& a : args)
                 if (a == "FILE") a = kRegressions + QString::fromUtf8(cols[0]);
-            QTest::newRow(cols[0].constData()) << args << cols[2].toInt() << QString::fromUtf8(cols[3]);
+            // A file may have several rows (one per command): the command names the row too.
+            const QByteArray tag = cols[0] + " (" + cols[1].left(cols[1].indexOf(' ')) + ")";
+            QTest::newRow(tag.constData()) << args << cols[2].toInt() << QString::fromUtf8(cols[3]);
             ++rows;
         }
         QVERIFY(rows >= 16);
@@ -100,6 +102,25 @@ private slots:
         QTest::newRow("simulate --plan bogus")
             << QStringList{"simulate", octo, "--plan", "bogus"} << 1
             << "--plan: no planner \"bogus\" in the design procedure for the project's modes (planners: RIP, RCP M1";
+        QTest::newRow("campaign --jobs 1025")
+            << QStringList{"campaign", quad, "--jobs", "1025"} << 1 << "--jobs: must be 1..1024 threads, got 1025";
+        QTest::newRow("campaign --jobs 100000000") << QStringList{"campaign", quad, "--jobs", "100000000"} << 1
+                                                   << "--jobs: must be 1..1024 threads, got 100000000";
+        QTest::newRow("/dev/zero as project")
+            << QStringList{"analyze", "/dev/zero"} << 1 << "/dev/zero: is a device or socket, not a project file";
+        QTest::newRow("/dev/zero as campaign part")
+            << QStringList{"campaign", "merge", "/dev/zero", "-o", QDir::tempPath() + "/never-written.json"} << 1
+            << "/dev/zero: is a device or socket, not a campaign part";
+        QTest::newRow("--json ''") << QStringList{"analyze", quad, "--json", ""} << 2
+                                   << "--json needs a file name, got ''";
+        QTest::newRow("--csv=") << QStringList{"analyze", quad, "--csv="} << 2 << "--csv needs a file name, got ''";
+        QTest::newRow("plan --save-results ''")
+            << QStringList{"plan", octo, "--save-results", ""} << 2 << "--save-results needs a file name, got ''";
+        QTest::newRow("merge -o ''") << QStringList{"campaign", "merge", quad, "-o", ""} << 2
+                                     << "-o needs a file name, got ''";
+        QTest::newRow("hull --obj ''") << QStringList{"hull", quad, "--obj", ""} << 2 << "--obj needs a file name";
+        QTest::newRow("search --arm-length 1e-300") << QStringList{"search", "--rotors", "4", "--arm-length", "1e-300"}
+                                                    << 1 << "--arm-length: must be between 0.001 and 100 m, got 1e-300";
         QTest::newRow("folder as project")
             << QStringList{"analyze", sourceTreeFile("/projects")} << 1 << "/projects: is a folder, not a project file";
     }
@@ -113,6 +134,81 @@ private slots:
         QVERIFY2(QString::fromUtf8(r.err).contains(message), r.err.constData());
         checkMessage(r);
         QVERIFY(r.out.isEmpty());
+    }
+
+    // More threads asked for than the address space has room for: the pool joins every thread it
+    // started (it aborted in std::terminate with started threads still joinable). The flights then
+    // run on the threads the system gave, or, when the address space left is too small for them,
+    // the command ends with its one-line "out of memory" (glibc reserves 64 MiB of address space per
+    // malloc arena, so which of the two happens depends on the schedule).
+    void campaignJobsBeyondTheAddressSpace() {
+        if (qgetenv("MAVRISK_SANITIZED") == "1") QSKIP("the sanitizers reserve more address space than any limit");
+        QProcess p;
+        p.start("sh", {"-c", "ulimit -v 600000 && exec \"$0\" campaign \"$1\" --times 100 --jobs 1000 --json -",
+                       cliExecutable(), kRegressions + "stored-design.json"});
+        QVERIFY(p.waitForFinished(300000));
+        const QByteArray err = p.readAllStandardError();
+        QVERIFY2(p.exitStatus() == QProcess::NormalExit, err.constData());
+        if (p.exitCode() == 0) {
+            QVERIFY(p.readAllStandardOutput().contains("\"total_flights\": 100"));
+        } else {
+            QVERIFY2(p.exitCode() == 3 &&
+                         err == "mavrisk campaign: out of memory (fewer --jobs, or a smaller input, may fit)\n",
+                     err.constData());
+            QVERIFY(p.readAllStandardOutput().isEmpty());
+        }
+    }
+
+    // Bytes that are not UTF-8, and control characters, in the arguments: the message shows them as
+    // \xNN and stays one line of valid UTF-8 (checkMessage). Given through the shell: a QString
+    // cannot hold them.
+    void invalidBytesInArgumentsAreShownEscaped_data() {
+        QTest::addColumn<QString>("arguments");
+        QTest::addColumn<int>("exitCode");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("option") << "analyze \"$1\" \"--bogus$(printf '\\377')\"" << 2
+                                << "unknown option '--bogus\\xFF'";
+        QTest::newRow("project") << "analyze \"$(printf 'p\\377.json')\"" << 1 << "p\\xFF.json: cannot be opened";
+        QTest::newRow("newline") << "analyze \"$1\" --fault \"$(printf '1\\n2')\"" << 1 << "fault '1\\x0A2'";
+        QTest::newRow("command") << "\"$(printf 'x\\300')\"" << 2 << "unknown command 'x\\xC0'";
+    }
+    void invalidBytesInArgumentsAreShownEscaped() {
+        QFETCH(QString, arguments);
+        QFETCH(int, exitCode);
+        QFETCH(QString, message);
+        QProcess p;
+        p.start("sh", {"-c", "exec \"$0\" " + arguments, cliExecutable(), sample("quad-pnpn")});
+        QVERIFY(p.waitForFinished(60000));
+        const Run r{p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.exitStatus() != QProcess::NormalExit,
+                    p.readAllStandardOutput(), p.readAllStandardError()};
+        QVERIFY2(!r.crashed && r.exitCode == exitCode, r.err.constData());
+        QVERIFY2(QString::fromUtf8(r.err).contains(message), r.err.constData());
+        checkMessage(r);
+    }
+
+    // A file beyond the input limit (64 MiB) is refused before it is read: its JSON tree would take
+    // some 20 times its size. Sparse files: no disk space is used.
+    void filesBeyondTheInputLimit() {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        const QString big = dir.filePath("big.json");
+        QFile f(big);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        QVERIFY(f.resize((qint64(64) << 20) + 1));
+        f.close();
+        Run r = mavrisk({"analyze", big});
+        QVERIFY2(r.exitCode == 1, r.err.constData());
+        QVERIFY2(r.err.contains(": is 64.0 MiB, more than the 64 MiB a project file may have"), r.err.constData());
+        checkMessage(r);
+        r = mavrisk({"campaign", "merge", big, "-o", dir.filePath("merged.json")});
+        QVERIFY2(r.exitCode == 1, r.err.constData());
+        QVERIFY2(r.err.contains(": is 64.0 MiB, more than the 64 MiB a campaign part may have"), r.err.constData());
+        checkMessage(r);
+        QVERIFY(!QFile::exists(dir.filePath("merged.json")));
+        // At the limit a file is read (and here refused as JSON).
+        QVERIFY(QFile::resize(big, qint64(64) << 20));
+        r = mavrisk({"analyze", big});
+        QVERIFY2(r.exitCode == 1 && r.err.contains("big.json: not valid JSON"), r.err.constData());
     }
 
     // A one-rotor project is analysed up to its rotor count by default.

@@ -85,7 +85,7 @@ class TestDesignStore : public QObject {
 private slots:
     void roundTripKeepsEveryShownNumber() {
         const StoredDesign& s = defaultDesign();
-        const StoredDesign back = storedDesignFromJson(nlohmann::json::parse(storedDesignToJson(s).dump()));
+        const StoredDesign back = storedDesignFromJson(nlohmann::json::parse(storedDesignToJson(s).dump()), 8);
         QCOMPARE(back.inputs, s.inputs);
         QCOMPARE(back.createdAt, s.createdAt);
         QCOMPARE(back.modes.size(), std::size_t(2));
@@ -188,15 +188,17 @@ private slots:
                        {"constraints", 0},
                        {"kkt", {{"stationarity", 0}, {"primal", 0}, {"complementarity", 0}, {"dual_sign", 0}}},
                        {"message", ""}};
-        const StoredDesign back = storedDesignFromJson(j);
+        const StoredDesign back = storedDesignFromJson(j, 8);
         QVERIFY(!back.result.rip.searched);
         QCOMPARE(back.result.rip.plan.duration_s, 0.0);
         rip["searched"] = true;
         try {
-            (void)storedDesignFromJson(j);
+            (void)storedDesignFromJson(j, 8);
             QFAIL("accepted a searched run of duration 0");
         } catch (const ValidationError& e) {
-            QVERIFY2(QString(e.what()).contains("results.design.result.rip.plan.duration: must be positive"), e.what());
+            QVERIFY2(QString(e.what()).contains(
+                         "results.design.result.rip.plan.duration: must be a time between 0.01 and 100000 s"),
+                     e.what());
         }
     }
 
@@ -263,6 +265,27 @@ private slots:
         QTest::newRow("fault rotor") << "/result/modes/0/faults/0/rotor"
                                      << "0"
                                      << "results.design.result.modes[0].faults[0].rotor";
+        QTest::newRow("fault rotor beyond the airframe") << "/result/modes/0/faults/0/rotor"
+                                                         << "9"
+                                                         << "results.design.result.modes[0].faults[0].rotor: rotor 9 "
+                                                            "does not exist (the airframe has 8 rotors";
+        QTest::newRow("denormal axis duration")
+            << "/result/planners/0/plan/trajectory/axes/0/duration"
+            << "5e-324"
+            << "results.design.result.planners[0].plan.trajectory.axes[0].duration: must be a time between";
+        QTest::newRow("huge plan duration") << "/result/planners/0/plan/duration"
+                                            << "1e308"
+                                            << "results.design.result.planners[0].plan.duration: must be a time";
+        QTest::newRow("axis duration not the plan's")
+            << "/result/planners/0/plan/trajectory/axes/2/duration"
+            << "3.5"
+            << "results.design.result.planners[0].plan.trajectory.axes[2].duration: must equal the plan's duration";
+        QTest::newRow("intervals beyond int") << "/result/planners/0/plan/trajectory/axes/1/intervals"
+                                              << "4294967297"
+                                              << "results.design.result.planners[0].plan.trajectory.axes[1].intervals";
+        QTest::newRow("control point 1e300") << "/result/planners/0/plan/trajectory/axes/0/control/2"
+                                             << "1e300"
+                                             << "results.design.result.planners[0].plan.trajectory.axes[0].control[2]";
         QTest::newRow("readiness columns") << "/result/planners/0/readiness/5"
                                            << "[0.1]"
                                            << "results.design.result.planners[0].readiness";
@@ -275,7 +298,7 @@ private slots:
         nlohmann::json bad = good;
         bad[nlohmann::json::json_pointer(pointer.toStdString())] = nlohmann::json::parse(replacement.toStdString());
         try {
-            (void)storedDesignFromJson(bad);
+            (void)storedDesignFromJson(bad, 8);
             QFAIL("accepted a bad block");
         } catch (const ValidationError& e) {
             QVERIFY2(QString::fromStdString(e.what()).startsWith(field), e.what());
