@@ -1,11 +1,13 @@
 // mavrisk plan: the planners of Sec. 5 (RIP, RCP, RSP, RSP*) and the design procedure (a)-(f).
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
 
 #include "app/cli.h"
 #include "core/planning/design_procedure.h"
+#include "core/planning/design_tables.h"
 #include "core/planning/plan_report.h"
 #include "core/project/design_requests.h"
 #include "core/project/project.h"
@@ -18,7 +20,7 @@ const char* kPlanHelp =
     "Usage: mavrisk plan PROJECT [--modes M1,M16,...|--all-single|--all-double]\n"
     "                    [--planner rip|rcp|rsp|rsp-star|all] [--time T|--min-time]\n"
     "                    [--wrench-model linearised|exact] [--both-models]\n"
-    "                    [--json FILE|-] [--csv FILE|-] [--save-results FILE]\n"
+    "                    [--json FILE|-] [--csv FILE|-] [--tables DIR] [--save-results FILE]\n"
     "\n"
     "Plans the project's mission (its `mission` block, else the paper's 21-waypoint Viviani curve)\n"
     "with the risk-insensitive (RIP), risk-conservative (RCP, one per mode and all modes at once),\n"
@@ -39,6 +41,8 @@ const char* kPlanHelp =
     "                   wrench_model_comparison); the exact design is the slow one\n"
     "  --json FILE      JSON (fields in docs/cli.md); - for standard output\n"
     "  --csv FILE       trajectories, wrenches and readiness margins per sample; - for standard output\n"
+    "  --tables DIR     also write every table printed below as DIR/<id>.csv and DIR/<id>.json\n"
+    "                   (the planner panel's tables; DIR is created when missing)\n"
     "  --save-results FILE  the project with this comparison stored in it (its `results` block, what\n"
     "                   the studio shows and reports); FILE may be PROJECT itself. Modes and wrench\n"
     "                   model given here are written into its planner block, so the stored result\n"
@@ -52,7 +56,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
         out << kPlanHelp;
         return kExitOk;
     }
-    std::string projectPath, jsonTarget, csvTarget, saveTarget, value, modeList, planner = "all";
+    std::string projectPath, jsonTarget, csvTarget, saveTarget, tablesDir, value, modeList, planner = "all";
     int modeOrder = 0;  // 1 all single, 2 all double
     std::optional<double> fixedTime;
     bool minTime = false, haveModes = false, bothModels = false;
@@ -90,6 +94,9 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
             jsonTarget = value;
         } else if (takeValue(args, i, "--csv", value)) {
             csvTarget = value;
+        } else if (takeValue(args, i, "--tables", value)) {
+            if (value.empty() || value == "-") throw UsageError{"--tables needs a folder name"};
+            tablesDir = value;
         } else if (takeValue(args, i, "--save-results", value)) {
             if (value == "-") throw UsageError{"--save-results needs a file name"};
             saveTarget = value;
@@ -145,6 +152,22 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
         outputs.add(jsonTarget, j.dump(1) + "\n");
     }
     if (!csvTarget.empty()) outputs.add(csvTarget, planning::designResultToCsv(result, options));
+    if (!tablesDir.empty()) {
+        planning::DesignTableOptions tableOptions;
+        tableOptions.planners = request.planners;
+        tableOptions.timeTolerance_s = block.timeSearch.tolerance_s;
+        std::vector<Table> tables = planning::designTables(result, tableOptions);
+        if (other) tables.push_back(planning::wrenchModelTable(linearisedResult(), exactResult(), tableOptions));
+        std::error_code error;
+        std::filesystem::create_directories(tablesDir, error);
+        if (error || !std::filesystem::is_directory(tablesDir))
+            throw ValidationError("--tables", "'" + tablesDir + "' cannot be created as a folder");
+        const std::filesystem::path dir(tablesDir);
+        for (const Table& t : tables) {
+            outputs.add((dir / (t.id + ".csv")).string(), tableToCsv(t));
+            outputs.add((dir / (t.id + ".json")).string(), tableToJson(t).dump(1) + "\n");
+        }
+    }
     outputs.commit();
     if (!jsonTarget.empty() || !csvTarget.empty()) return kExitOk;
     out << project.name << ": " << mission.waypoints.size() << " waypoints, " << block.samples

@@ -29,6 +29,7 @@
 #include "core/analysis/paper_check.h"
 #include "core/base/errors.h"
 #include "core/base/progress.h"
+#include "core/planning/design_tables.h"
 #include "core/planning/plan_report.h"
 #include "core/project/campaign_json.h"
 #include "core/project/design_requests.h"
@@ -94,6 +95,25 @@ QColor goodColour() { return widgets::style::classBackground(HoverClass::Control
 QColor marginalColour() { return widgets::style::classBackground(HoverClass::Marginal); }
 QColor warnColour() { return widgets::style::classBackground(HoverClass::Stabilizable); }
 QColor badColour() { return widgets::style::classBackground(HoverClass::Unstable); }
+
+// A core table as the report typesets it: the caption escaped, tones as the report's colours.
+ReportTable reportTableOf(const Table& t) {
+    ReportTable out;
+    out.id = QString::fromStdString(t.id);
+    out.caption = esc(t.caption);
+    for (const TableColumn& c : t.columns) out.columns << QString::fromStdString(c.header());
+    for (const auto& row : t.rows) {
+        std::vector<ReportCell> cells;
+        for (const TableCell& c : row) {
+            ReportCell rc{QString::fromStdString(c.text), c.value, QColor()};
+            if (c.tone == CellTone::Good) rc.background = goodColour();
+            if (c.tone == CellTone::Bad) rc.background = badColour();
+            cells.push_back(rc);
+        }
+        out.rows.push_back(cells);
+    }
+    return out;
+}
 
 class Builder {
 public:
@@ -458,17 +478,6 @@ void setsSection(Builder& b, const Project& project, const FaultTable& table, co
 
 QString tminText(const std::optional<double>& t) { return t ? fx(*t, 2) : QStringLiteral("none"); }
 
-QString feasibleText(const planning::Plan& p) {
-    return p.feasible() ? (p.passesWaypoints ? QStringLiteral("yes") : QStringLiteral("yes*")) : QStringLiteral("NO");
-}
-
-double worstReadiness(const planning::PlannerRun& run, std::size_t mode) {
-    double worst = std::numeric_limits<double>::infinity();
-    for (const auto& row : run.readiness)
-        if (mode < row.size()) worst = std::min(worst, row[mode]);
-    return worst;
-}
-
 void plannerSection(Builder& b, const Project& project, const ReportOptions& o) {
     b.heading(headings()[3]);
     if (!project.design) {
@@ -527,120 +536,25 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
                                                      : QStringLiteral("still violates some"))
                                  .arg(designIsCurrent(project) ? QString() : QStringLiteral(" <b>Stale.</b>"));
     }
-    ReportTable minTimes{QStringLiteral("planner_minimum_times"),
-                         QStringLiteral("Minimum mission times and waypoint errors of each planner at its own "
-                                        "minimum time (like the paper's Tables 8, 10, 12); none: no acceptable plan "
-                                        "up to the search limit."),
-                         {QStringLiteral("planner"), QStringLiteral("T_min [s]"), QStringLiteral("e_R [m]"),
-                          QStringLiteral("e_R/N [m]"), QStringLiteral("e_ψ [rad]"), QStringLiteral("e_ψ/N [rad]"),
-                          QStringLiteral("feasible"), QStringLiteral("inequalities per sample")}};
-    for (const planning::PlannerRun* p : planning::searchedRuns(r)) {
-        const int n = std::max(1, p->plan.waypointCount);
-        ReportCell t = p->tMin_s ? num(*p->tMin_s, fx(*p->tMin_s, 2)) : cell(QStringLiteral("none"));
-        if (!p->tMin_s) t.background = badColour();
-        minTimes.rows.push_back({cell(QString::fromStdString(p->name)), t, num(p->plan.eR_m), num(p->plan.eR_m / n),
-                                 num(p->plan.ePsi_rad), num(p->plan.ePsi_rad / n), cell(feasibleText(p->plan)),
-                                 intCell(p->facetsPerSample)});
+    planning::DesignTableOptions to;
+    if (project.planner) {
+        to.violationTolerance = project.planner->settings.violationTolerance;
+        to.timeTolerance_s = project.planner->settings.timeSearch.tolerance_s;
     }
-    b.table(minTimes);
-
-    ReportTable viol{QStringLiteral("planner_violations"),
-                     QStringLiteral("All planners at the comparison time T = %1 s (like the paper's Tables 9, 11, 13): "
-                                    "violated fault inequalities per mode as (sample, inequality) pairs / distinct "
-                                    "samples, counted over the distinct facets of each mode's admissible set (eq. 43) "
-                                    "at the %2 constraint samples; green: none. yes*: feasible but outside the "
-                                    "waypoint tolerance.")
-                         .arg(fx(r.comparisonTime_s, 2))
-                         .arg(r.rip.plan.samples.size()),
-                     {QStringLiteral("planner"), QStringLiteral("feasible"), QStringLiteral("e_R [m]"),
-                      QStringLiteral("e_ψ [rad]")}};
-    for (const planning::ModeInfo& m : r.modes) viol.columns << QString::fromStdString(m.name);
-    for (const planning::PlannerRun& run : r.atComparison) {
-        std::vector<ReportCell> row = {cell(QString::fromStdString(run.name)), cell(feasibleText(run.plan)),
-                                       num(run.plan.eR_m), num(run.plan.ePsi_rad)};
-        for (std::size_t m = 0; m < r.modes.size(); ++m) {
-            if (m >= run.violations.size()) {
-                row.push_back(cell(QStringLiteral("–")));
-                continue;
-            }
-            const planning::ViolationCount& v = run.violations[m];
-            row.push_back(coloured(cell(QStringLiteral("%1/%2").arg(v.pairs).arg(v.samples)),
-                                   v.pairs ? badColour() : goodColour()));
-        }
-        viol.rows.push_back(row);
-    }
-    b.table(viol);
-
-    ReportTable ready{QStringLiteral("planner_readiness"),
-                      QStringLiteral("Fault readiness: the smallest signed margin [N | N m] of the planned wrench to "
-                                     "each mode's admissible set over the mission (negative, red: the vehicle could "
-                                     "not follow the plan after that fault at some moment)."),
-                      {QStringLiteral("planner")}};
-    for (const planning::ModeInfo& m : r.modes) ready.columns << QString::fromStdString(m.name);
-    for (const planning::PlannerRun& run : r.atComparison) {
-        std::vector<ReportCell> row = {cell(QString::fromStdString(run.name))};
-        for (std::size_t m = 0; m < r.modes.size(); ++m) {
-            const double w = worstReadiness(run, m);
-            row.push_back(
-                coloured(num(w, std::abs(w) < 1e-3 ? g(w, 3) : fx(w, 4)), w < 0 ? badColour() : goodColour()));
-        }
-        ready.rows.push_back(row);
-    }
-    b.table(ready);
-
+    for (const Table& t :
+         {planning::minimumTimesTable(r, to), planning::comparisonTable(r, to), planning::readinessTable(r, to)})
+        b.table(reportTableOf(t));
     // RSP against RSP*: the paper's one selection round against the iteration to a clean plan.
-    const planning::PlannerRun* rsp = planning::findComparisonRun(r, "RSP");
-    const planning::PlannerRun* star = planning::findComparisonRun(r, "RSP*");
-    if (rsp || star) {
-        ReportTable cmp{
-            QStringLiteral("rsp_comparison"),
-            QStringLiteral("RSP (the paper's single selection of step (e)) against RSP* (selection "
-                           "iterated until no inequality of a selected mode is violated) at T = %1 s. "
-                           "Violations summed over all modes of interest.")
-                .arg(fx(r.comparisonTime_s, 2)),
-            {QStringLiteral("planner"), QStringLiteral("T_min [s]"), QStringLiteral("feasible"),
-             QStringLiteral("e_R [m]"), QStringLiteral("e_ψ [rad]"), QStringLiteral("inequalities per sample"),
-             QStringLiteral("violated pairs"), QStringLiteral("violated samples (sum)")}};
-        for (const planning::PlannerRun* p : {rsp, star}) {
-            if (!p) continue;
-            int pairs = 0, samples = 0;
-            for (const planning::ViolationCount& v : p->violations) {
-                pairs += v.pairs;
-                samples += v.samples;
-            }
-            ReportCell tmin = cell(QStringLiteral("(at T)"));  // RSP* is planned at the comparison time only
-            if (p == rsp) tmin = r.rsp && r.rsp->tMin_s ? num(*r.rsp->tMin_s, fx(*r.rsp->tMin_s, 2)) : cell("none");
-            cmp.rows.push_back({cell(QString::fromStdString(p->name)), tmin, cell(feasibleText(p->plan)),
-                                num(p->plan.eR_m), num(p->plan.ePsi_rad), intCell(p->facetsPerSample),
-                                coloured(intCell(pairs), pairs ? badColour() : goodColour()), intCell(samples)});
-        }
-        b.table(cmp);
-        if (!r.rspStarRounds.empty()) {
-            ReportTable rounds{
-                QStringLiteral("rsp_star_rounds"),
-                QStringLiteral("RSP* rounds: inequalities added, selected in all, and violated "
-                               "(sample, inequality) pairs of the selected modes left; %1.")
-                    .arg(r.rspStarClean ? QStringLiteral("the final plan is clean")
-                                        : QStringLiteral("violations remain")),
-                {QStringLiteral("round"), QStringLiteral("inequalities added"), QStringLiteral("inequalities selected"),
-                 QStringLiteral("violated pairs"), QStringLiteral("feasible")}};
-            for (const planning::RspStarRound& s : r.rspStarRounds)
-                rounds.rows.push_back({intCell(s.round), intCell(s.facetsAdded), intCell(s.facetsTotal),
-                                       intCell(s.violatedPairs), cell(s.feasible ? "yes" : "no")});
-            b.table(rounds);
-        } else {
-            b.para(QStringLiteral("RSP* needed no extra round: %1.")
-                       .arg(r.rspStarClean ? QStringLiteral("RSP already violates no inequality of a selected mode")
-                                           : QStringLiteral("no round could improve on RSP")));
-        }
+    const Table rsp = planning::rspComparisonTable(r, to);
+    if (!rsp.rows.empty()) {
+        b.table(reportTableOf(rsp));
+        const Table rounds = planning::rspStarRoundsTable(r);
+        if (rounds.rows.empty())
+            b.para(esc(rounds.caption));
+        else
+            b.table(reportTableOf(rounds));
     }
-
-    ReportTable steps{QStringLiteral("design_steps"),
-                      QStringLiteral("Step log of the design procedure."),
-                      {QStringLiteral("#"), QStringLiteral("what the step found")}};
-    int k = 0;
-    for (const std::string& s : r.steps) steps.rows.push_back({intCell(++k), cell(QString::fromStdString(s))});
-    b.table(steps);
+    b.table(reportTableOf(planning::designStepsTable(r)));
 
     planning::ReportOptions ro;
     json j = planning::designResultToJson(r, ro);

@@ -5,6 +5,7 @@ add_library(mavrisk_base STATIC
   parallel.cpp
   input_files.cpp
   output_files.cpp
+  table.cpp
 )
 target_include_directories(mavrisk_base PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(mavrisk_base PUBLIC nlohmann_json::nlohmann_json mavrisk_options PRIVATE Threads::Threads)

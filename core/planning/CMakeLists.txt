@@ -13,6 +13,7 @@ add_library(mavrisk_planning STATIC
   design_procedure.cpp
   mission_json.cpp
   plan_report.cpp
+  design_tables.cpp
   design_store.cpp
 )
 target_link_libraries(mavrisk_planning PUBLIC mavrisk_analysis PRIVATE NLopt::nlopt Threads::Threads)

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/base/errors.h"
+#include "core/planning/design_tables.h"
 
 namespace mavrisk::planning {
 
@@ -92,17 +93,6 @@ json runJson(const DesignResult& r, const PlannerRun& run, const ReportOptions& 
     return j;
 }
 
-std::string f(double v, const char* spec = "%.4g") {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, spec, v);
-    return buf;
-}
-
-std::string pad(std::string s, std::size_t w) {
-    if (s.size() < w) s.resize(w, ' ');
-    return s;
-}
-
 }  // namespace
 
 json designResultToJson(const DesignResult& r, const ReportOptions& o) {
@@ -173,55 +163,11 @@ std::string designResultToText(const DesignResult& r, const ReportOptions& o) {
                                                : " (the paper's linearised flat map)")
        << ":\n";
     for (const std::string& s : r.steps) os << "  " << s << "\n";
-    os << "\nMinimum mission times (Tables 8, 10, 12); e_R, e_psi over the " << r.rip.plan.waypointCount
-       << " waypoints, /N per waypoint:\n";
-    os << "  " << pad("planner", 30) << pad("T_min [s]", 11) << pad("e_R [m]", 10) << pad("e_R/N [m]", 11)
-       << pad("e_psi [rad]", 13) << "e_psi/N [rad]\n";
-    auto minRow = [&](const PlannerRun& p) {
-        if (!plannerSelected(p.name, o.planners)) return;
-        const int n = std::max(1, p.plan.waypointCount);
-        os << "  " << pad(p.name, 30) << pad(p.tMin_s ? f(*p.tMin_s, "%.2f") : "none", 11) << pad(f(p.plan.eR_m), 10)
-           << pad(f(p.plan.eR_m / n), 11) << pad(f(p.plan.ePsi_rad), 13) << f(p.plan.ePsi_rad / n) << "\n";
-    };
-    for (const PlannerRun* p : searchedRuns(r)) minRow(*p);
-
-    os << "\nAll planners at T = " << f(r.comparisonTime_s, "%.2f")
-       << " s (Tables 9, 11, 13); violations per mode as (sample, inequality) pairs / distinct samples,\n"
-          "over the distinct facets of each mode's set (docs/paper-errata.md):\n";
-    os << "  " << pad("planner", 30) << pad("feasible", 10) << pad("e_R [m]", 10) << pad("e_psi [rad]", 13);
-    for (const ModeInfo& m : r.modes) os << pad(m.name, 10);
-    os << "\n";
-    for (const PlannerRun& run : r.atComparison) {
-        if (!plannerSelected(run.name, o.planners)) continue;
-        os << "  " << pad(run.name, 30)
-           << pad(run.plan.feasible() ? (run.plan.passesWaypoints ? "yes" : "yes*") : "NO", 10)
-           << pad(f(run.plan.eR_m), 10) << pad(f(run.plan.ePsi_rad), 13);
-        for (const ViolationCount& v : run.violations)
-            os << pad(std::to_string(v.pairs) + "/" + std::to_string(v.samples), 10);
-        os << "\n";
-    }
-    os << "  (yes*: feasible but outside the waypoint tolerance)\n";
-    if (!r.rspStarRounds.empty()) {
-        os << "\nRSP* rounds:\n";
-        for (const RspStarRound& s : r.rspStarRounds)
-            os << "  round " << s.round << ": +" << s.facetsAdded << " inequalities (" << s.facetsTotal
-               << " selected), violated pairs left " << s.violatedPairs << (s.feasible ? "" : ", infeasible") << "\n";
-    }
-    os << "\nFault readiness (smallest signed margin of the planned wrench to each mode's set over the mission;\n"
-          "negative: outside, the vehicle could not follow this plan after that fault):\n";
-    os << "  " << pad("planner", 30);
-    for (const ModeInfo& m : r.modes) os << pad(m.name, 10);
-    os << "\n";
-    for (const PlannerRun& run : r.atComparison) {
-        if (!plannerSelected(run.name, o.planners)) continue;
-        os << "  " << pad(run.name, 30);
-        for (std::size_t m = 0; m < r.modes.size(); ++m) {
-            double worst = 1e300;
-            for (const auto& row : run.readiness) worst = std::min(worst, row[m]);
-            os << pad(f(worst, "%.4f"), 10);
-        }
-        os << "\n";
-    }
+    DesignTableOptions to;
+    to.planners = o.planners;
+    for (const Table& t : {minimumTimesTable(r, to), comparisonTable(r, to), rspComparisonTable(r, to),
+                           rspStarRoundsTable(r), readinessTable(r, to)})
+        if (!t.rows.empty()) os << "\n" << tableToText(t);
     return os.str();
 }
 
@@ -289,22 +235,7 @@ json wrenchModelComparisonToJson(const DesignResult& linearised, const DesignRes
 }
 
 std::string wrenchModelComparisonToText(const DesignResult& linearised, const DesignResult& exact) {
-    std::ostringstream os;
-    auto t = [](const std::optional<double>& v) { return v ? f(*v, "%.2f") : std::string("-"); };
-    auto m = [](double v) { return std::isfinite(v) ? f(v, "%.3f") : std::string("-"); };
-    os << "Both wrench models (comparison times: linearised " << f(linearised.comparisonTime_s, "%.2f") << " s, exact "
-       << f(exact.comparisonTime_s, "%.2f")
-       << " s; worst margin [N, N m]: smallest readiness margin over the samples and modes):\n";
-    os << "  " << pad("planner", 30) << pad("T_min lin.", 12) << pad("T_min exact", 12) << pad("cost [s]", 10)
-       << pad("lin. plan: lin.", 17) << pad("lin. plan: exact", 18) << pad("exact plan: lin.", 18)
-       << "exact plan: exact\n";
-    for (const WrenchModelRow& r : compareWrenchModels(linearised, exact)) {
-        os << "  " << pad(r.name, 30) << pad(t(r.tMinLinearised_s), 12) << pad(t(r.tMinExact_s), 12)
-           << pad(r.tMinLinearised_s && r.tMinExact_s ? f(*r.tMinExact_s - *r.tMinLinearised_s, "%+.2f") : "-", 10)
-           << pad(m(r.linearisedPlanOnLinearised), 17) << pad(m(r.linearisedPlanOnExact), 18)
-           << pad(m(r.exactPlanOnLinearised), 18) << m(r.exactPlanOnExact) << "\n";
-    }
-    return os.str();
+    return tableToText(wrenchModelTable(linearised, exact));
 }
 
 }  // namespace mavrisk::planning

@@ -139,7 +139,9 @@ private slots:
         // Not in the JSON without the option; the text output prints the table.
         QVERIFY(!json::parse(runCli(common).out.toStdString()).contains("wrench_model_comparison"));
         const Run text = runCli({moderate, "--modes", "M1", "--time", "19", "--both-models"});
-        QVERIFY(text.out.contains("Both wrench models (comparison times: linearised 19.00 s, exact 19.00 s"));
+        QVERIFY(text.out.contains("Both wrench models\n"));
+        QVERIFY(text.out.contains("(the paper's; compared at 19.00 s)"));
+        QVERIFY(text.out.contains("(flight-ready; at 19.00 s)"));
     }
 
     // The fixed-time result saved into the project itself loads back (it once stored a
@@ -161,10 +163,46 @@ private slots:
         QVERIFY(loadProject(p.toStdString()).design);
     }
 
+    void tablesFolderHoldsThePrintedTablesWithTheJsonNumbers() {
+        QTemporaryDir dir;
+        const QString tables = dir.filePath("tables");  // created by the command
+        const Run r = runCli({kProject, "--modes", "M1,M2", "--time", "18", "--json", "-", "--tables", tables});
+        QVERIFY2(r.exitCode == 0, r.err.constData());
+        const json j = json::parse(r.out.toStdString());
+        for (const char* id : {"planner_violations", "planner_readiness", "rsp_comparison", "design_steps"}) {
+            QVERIFY2(QFile::exists(tables + "/" + id + ".csv"), id);
+            QVERIFY2(QFile::exists(tables + "/" + id + ".json"), id);
+        }
+        QVERIFY(!QFile::exists(tables + "/planner_minimum_times.csv"));  // fixed time: no searches
+        std::ifstream in((tables + "/planner_violations.json").toStdString());
+        const json v = json::parse(in);
+        QCOMPARE(v.at("columns")[4].get<std::string>(), std::string("M1"));
+        QCOMPARE(v.at("rows").size(), j.at("planners").size());
+        for (std::size_t i = 0; i < v.at("rows").size(); ++i) {
+            const json& row = v.at("rows")[i];
+            const json& planner = j.at("planners")[i];
+            QCOMPARE(row[0].get<std::string>(), planner.at("name").get<std::string>());
+            QCOMPARE(row[2].get<double>(), planner.at("e_R").get<double>());
+            QCOMPARE(row[4].get<int>(), planner.at("violations").at("M1").at("pairs").get<int>());
+            QCOMPARE(row[5].get<int>(), planner.at("violations").at("M2").at("pairs").get<int>());
+        }
+        QFile csv(tables + "/planner_violations.csv");
+        QVERIFY(csv.open(QIODevice::ReadOnly));
+        QCOMPARE(csv.readLine().trimmed(), QByteArray("planner,feasible,e_R [m],e_ψ [rad],M1,M2"));
+        // A folder that cannot be made: one line naming the option, exit 1.
+        QFile blocker(dir.filePath("file"));
+        QVERIFY(blocker.open(QIODevice::WriteOnly));
+        blocker.close();
+        const Run bad = runCli({kProject, "--modes", "M1", "--time", "18", "--tables", dir.filePath("file")});
+        QCOMPARE(bad.exitCode, 1);
+        QVERIFY2(bad.err.contains("--tables"), bad.err.constData());
+    }
+
     void tablesAndCsv() {
         const Run t = runCli({kProject, "--modes", "M1", "--time", "18"});
         QVERIFY2(t.exitCode == 0, t.err.constData());
-        QVERIFY(t.out.contains("All planners at T = 18.00 s"));
+        QVERIFY(t.out.contains("At comparison time (Tables 9, 11, 13)"));
+        QVERIFY(t.out.contains("All planners at the comparison time T = 18.00 s"));
         QVERIFY(t.out.contains("Fault readiness"));
         const Run c = runCli({kProject, "--modes", "M1", "--time", "18", "--csv", "-"});
         QCOMPARE(c.exitCode, 0);
