@@ -11,13 +11,14 @@
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QStandardPaths>
-#include <QTableWidget>
+#include <QTableView>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
 #include <cmath>
 
 #include "core/base/errors.h"
+#include "core/base/table.h"
 #include "core/planning/design_procedure.h"
 #include "core/planning/design_store.h"
 #include "core/planning/plan_report.h"
@@ -62,6 +63,19 @@ QString smallProject(const QTemporaryDir& dir) {
     saveProject(p, path.toStdString());
     return path;
 }
+
+// A results table read by row and column: each cell's text, its value (Qt::UserRole) and tooltip.
+struct ShownCell {
+    QModelIndex index;
+    QString text() const { return index.data().toString(); }
+    QVariant data(int role) const { return index.data(role); }
+};
+struct ShownTable {
+    QTableView* view;
+    int rowCount() const { return view->model()->rowCount(); }
+    int columnCount() const { return view->model()->columnCount(); }
+    ShownCell item(int row, int column) const { return {view->model()->index(row, column)}; }
+};
 
 QString allTables(const PlannerPanel& panel) {
     QString s;
@@ -172,47 +186,46 @@ private slots:
         QVERIFY(direct.rip.tMin_s);
         qInfo("RIP T_min %.4f s, comparison time %.4f s", *direct.rip.tMin_s, direct.comparisonTime_s);
         QVERIFY(std::abs(*direct.rip.tMin_s - 16.21) <= 0.05);
-        QTableWidget* minTable = panel.table(PlannerPanel::MinimumTimes);
+        const ShownTable minTable{panel.table(PlannerPanel::MinimumTimes)};
         std::vector<const planning::PlannerRun*> searched{&direct.rip};
         for (const auto& p : direct.rcp) searched.push_back(&p);
         if (direct.rcpIntersection) searched.push_back(&*direct.rcpIntersection);
         if (direct.rsp) searched.push_back(&*direct.rsp);
-        QCOMPARE(minTable->rowCount(), static_cast<int>(searched.size()));
-        QCOMPARE(minTable->rowCount(), 11);  // RIP, 8 RCP, RCP over all, RSP
-        for (int i = 0; i < minTable->rowCount(); ++i) {
+        QCOMPARE(minTable.rowCount(), static_cast<int>(searched.size()));
+        QCOMPARE(minTable.rowCount(), 11);  // RIP, 8 RCP, RCP over all, RSP
+        for (int i = 0; i < minTable.rowCount(); ++i) {
             const planning::PlannerRun& p = *searched[static_cast<std::size_t>(i)];
             const int n = p.plan.waypointCount;
             QCOMPARE(n, 21);
-            QCOMPARE(minTable->item(i, 0)->text(), QString::fromStdString(p.name));
-            QCOMPARE(minTable->item(i, 1)->data(Qt::UserRole).toDouble(), *p.tMin_s);
-            QCOMPARE(minTable->item(i, 1)->text(), fmt(*p.tMin_s, "%.2f"));
-            QCOMPARE(minTable->item(i, 2)->data(Qt::UserRole).toDouble(), p.plan.eR_m);
-            QCOMPARE(minTable->item(i, 3)->data(Qt::UserRole).toDouble(), p.plan.eR_m / n);
-            QCOMPARE(minTable->item(i, 4)->data(Qt::UserRole).toDouble(), p.plan.ePsi_rad);
-            QCOMPARE(minTable->item(i, 5)->data(Qt::UserRole).toDouble(), p.plan.ePsi_rad / n);
-            QCOMPARE(minTable->item(i, 2)->text(), fmt(p.plan.eR_m));
+            QCOMPARE(minTable.item(i, 0).text(), QString::fromStdString(p.name));
+            QCOMPARE(minTable.item(i, 1).data(Qt::UserRole).toDouble(), *p.tMin_s);
+            QCOMPARE(minTable.item(i, 1).text(), fmt(*p.tMin_s, "%.2f"));
+            QCOMPARE(minTable.item(i, 2).data(Qt::UserRole).toDouble(), p.plan.eR_m);
+            QCOMPARE(minTable.item(i, 3).data(Qt::UserRole).toDouble(), p.plan.eR_m / n);
+            QCOMPARE(minTable.item(i, 4).data(Qt::UserRole).toDouble(), p.plan.ePsi_rad);
+            QCOMPARE(minTable.item(i, 5).data(Qt::UserRole).toDouble(), p.plan.ePsi_rad / n);
+            QCOMPARE(minTable.item(i, 2).text(), fmt(p.plan.eR_m));
         }
-        QCOMPARE(minTable->item(0, 1)->text(), QString("16.21"));
-        QTableWidget* cmp = panel.table(PlannerPanel::AtComparison);
-        QCOMPARE(cmp->rowCount(), static_cast<int>(direct.atComparison.size()));
-        QCOMPARE(cmp->columnCount(), 4 + 8);
-        for (int i = 0; i < cmp->rowCount(); ++i) {
+        QCOMPARE(minTable.item(0, 1).text(), QString("16.21"));
+        const ShownTable cmp{panel.table(PlannerPanel::AtComparison)};
+        QCOMPARE(cmp.rowCount(), static_cast<int>(direct.atComparison.size()));
+        QCOMPARE(cmp.columnCount(), 4 + 8);
+        for (int i = 0; i < cmp.rowCount(); ++i) {
             const planning::PlannerRun& run = direct.atComparison[static_cast<std::size_t>(i)];
-            QCOMPARE(cmp->item(i, 0)->text(), QString::fromStdString(run.name));
-            QCOMPARE(cmp->item(i, 2)->data(Qt::UserRole).toDouble(), run.plan.eR_m);
-            QCOMPARE(cmp->item(i, 3)->data(Qt::UserRole).toDouble(), run.plan.ePsi_rad);
+            QCOMPARE(cmp.item(i, 0).text(), QString::fromStdString(run.name));
+            QCOMPARE(cmp.item(i, 2).data(Qt::UserRole).toDouble(), run.plan.eR_m);
+            QCOMPARE(cmp.item(i, 3).data(Qt::UserRole).toDouble(), run.plan.ePsi_rad);
             for (int m = 0; m < 8; ++m) {
                 const auto& v = run.violations[static_cast<std::size_t>(m)];
-                QCOMPARE(cmp->item(i, 4 + m)->data(Qt::UserRole).toInt(), v.pairs);
-                QCOMPARE(cmp->item(i, 4 + m)->data(Qt::UserRole + 1).toInt(), v.samples);
-                QCOMPARE(cmp->item(i, 4 + m)->text(), QString("%1 / %2").arg(v.pairs).arg(v.samples));
+                QCOMPARE(cmp.item(i, 4 + m).data(Qt::UserRole).toInt(), v.pairs);
+                QCOMPARE(cmp.item(i, 4 + m).text(), QString("%1/%2").arg(v.pairs).arg(v.samples));
             }
         }
         QVERIFY(panel.caption(PlannerPanel::AtComparison).contains("T = 17.00 s"));
         QVERIFY(panel.caption(PlannerPanel::AtComparison).contains("(sample, inequality) pairs / distinct samples"));
-        QCOMPARE(panel.table(PlannerPanel::StepLog)->rowCount(), static_cast<int>(direct.steps.size()));
-        QCOMPARE(panel.table(PlannerPanel::RspStar)->item(1, 0)->text(), QString("RSP*"));
-        QCOMPARE(panel.table(PlannerPanel::RspStar)->item(1, 6)->text(),
+        QCOMPARE(ShownTable{panel.table(PlannerPanel::StepLog)}.rowCount(), static_cast<int>(direct.steps.size()));
+        QCOMPARE(ShownTable{panel.table(PlannerPanel::RspStar)}.item(1, 0).text(), QString("RSP*"));
+        QCOMPARE(ShownTable{panel.table(PlannerPanel::RspStar)}.item(1, 10).text(),
                  direct.rspStarClean ? QString("yes") : QString("no"));
         const QString shownText = allTables(panel);
         qInfo("%s", qPrintable(panel.tableText(PlannerPanel::MinimumTimes)));
@@ -227,8 +240,8 @@ private slots:
         panel.showTable(PlannerPanel::MinimumTimes);
 
         // Selecting a row selects the planner everywhere.
-        panel.table(PlannerPanel::AtComparison)->selectRow(cmp->rowCount() - 2);
-        QCOMPARE(doc.selectedPlanner(), cmp->item(cmp->rowCount() - 2, 0)->text());
+        panel.table(PlannerPanel::AtComparison)->selectRow(cmp.rowCount() - 2);
+        QCOMPARE(doc.selectedPlanner(), cmp.item(cmp.rowCount() - 2, 0).text());
 
         // Export: the table as CSV, the result as the CLI's JSON.
         QTemporaryDir dir;
@@ -236,8 +249,10 @@ private slots:
         QFile csv(dir.filePath("t.csv"));
         QVERIFY(csv.open(QIODevice::ReadOnly));
         QCOMPARE(QString::fromUtf8(csv.readLine()).trimmed(),
-                 QString("planner,T_min [s],e_R [m],e_R/N [m],e_psi [rad],e_psi/N [rad]"));
-        QCOMPARE(QString::fromUtf8(csv.readLine()).trimmed().section(',', 0, 1), QString("RIP,16.21"));
+                 QString("planner,T_min [s],e_R [m],e_R/N [m],e_ψ [rad],e_ψ/N [rad],feasible,inequalities per sample"));
+        const QString firstRow = QString::fromUtf8(csv.readLine()).trimmed();
+        QCOMPARE(firstRow.section(',', 0, 0), QString("RIP"));
+        QCOMPARE(firstRow.section(',', 1, 1), QString::number(*direct.rip.tMin_s, 'g', 12));  // full precision
         QVERIFY(panel.exportTable(PlannerPanel::MinimumTimes, dir.filePath("r.json")).isEmpty());
         QFile json(dir.filePath("r.json"));
         QVERIFY(json.open(QIODevice::ReadOnly));
@@ -299,7 +314,7 @@ private slots:
         // Clear + undo.
         QTest::mouseClick(panel.findChild<QPushButton*>("clearResults"), Qt::LeftButton);
         QVERIFY(!doc.project().design);
-        QCOMPARE(panel.table(PlannerPanel::MinimumTimes)->rowCount(), 0);
+        QCOMPARE(ShownTable{panel.table(PlannerPanel::MinimumTimes)}.rowCount(), 0);
         QVERIFY(panel.banner().startsWith("No planner comparison"));
         doc.undoStack()->undo();
         QVERIFY(doc.project().design == stored);
@@ -328,8 +343,8 @@ private slots:
         QCOMPARE(stored.modes.size(), std::size_t(2));  // the cases behind the kept modes only
         QCOMPARE(QString::fromStdString(stored.modes[1].name()), QString("M2"));
         QVERIFY(std::abs(stored.result.modes[0].probability - 0.01 * std::pow(0.99, 7)) < 1e-15);
-        QCOMPARE(panel.table(PlannerPanel::AtComparison)->columnCount(), 4 + 2);
-        QVERIFY(panel.table(PlannerPanel::StepLog)->item(0, 0)->text().contains("dropped as improbable: 1"));
+        QCOMPARE(ShownTable{panel.table(PlannerPanel::AtComparison)}.columnCount(), 4 + 2);
+        QVERIFY(ShownTable{panel.table(PlannerPanel::StepLog)}.item(0, 1).text().contains("dropped as improbable: 1"));
     }
 
     void fixedTimeRunsEveryPlannerThere() {
@@ -343,7 +358,7 @@ private slots:
         QVERIFY(finished.at(0).at(0).toBool());
         const auto& r = doc.project().design->result;
         QCOMPARE(r.comparisonTime_s, 18.0);
-        QCOMPARE(panel.table(PlannerPanel::MinimumTimes)->rowCount(), 0);
+        QCOMPARE(ShownTable{panel.table(PlannerPanel::MinimumTimes)}.rowCount(), 0);
         QVERIFY(panel.caption(PlannerPanel::MinimumTimes).contains("fixed time"));
         QVERIFY(panel.caption(PlannerPanel::AtComparison).contains("T = 18.00 s"));
         panel.setFixedTime(-1.0);
@@ -383,7 +398,7 @@ private slots:
         studio::Document doc;
         doc.openFile(smallProject(dir));
         PlannerPanel panel(&doc);
-        QCOMPARE(panel.table(PlannerPanel::WrenchModels)->rowCount(), 0);
+        QCOMPARE(ShownTable{panel.table(PlannerPanel::WrenchModels)}.rowCount(), 0);
         panel.setBothModels(true);
         QVERIFY(panel.findChild<QCheckBox*>("bothWrenchModels")->isChecked());
         QSignalSpy finished(&panel, &PlannerPanel::runFinished);
@@ -404,32 +419,35 @@ private slots:
         const planning::DesignResult lin = directRun(doc);
         const planning::DesignResult exact = directRun(doc, planning::WrenchModel::Exact);
         const std::vector<planning::WrenchModelRow> rows = planning::compareWrenchModels(lin, exact);
-        QTableWidget* t = panel.table(PlannerPanel::WrenchModels);
-        QCOMPARE(t->rowCount(), static_cast<int>(rows.size()));
-        QCOMPARE(t->columnCount(), 7);
+        const ShownTable t{panel.table(PlannerPanel::WrenchModels)};
+        QCOMPARE(t.rowCount(), static_cast<int>(rows.size()));
+        QCOMPARE(t.columnCount(), 8);
         QVERIFY(rows.size() >= 3);  // RIP, RCP M1, RSP, RSP*
         bool anyCost = false;
-        for (int i = 0; i < t->rowCount(); ++i) {
+        for (int i = 0; i < t.rowCount(); ++i) {
             const planning::WrenchModelRow& r = rows[static_cast<std::size_t>(i)];
-            QCOMPARE(t->item(i, 0)->text(), QString::fromStdString(r.name));
+            QCOMPARE(t.item(i, 0).text(), QString::fromStdString(r.name));
             QVERIFY(r.inLinearised && r.inExact);
             if (r.tMinLinearised_s && r.tMinExact_s) {
                 anyCost = true;
-                QCOMPARE(t->item(i, 1)->data(Qt::UserRole).toDouble(), *r.tMinLinearised_s);
-                QCOMPARE(t->item(i, 2)->data(Qt::UserRole).toDouble(), *r.tMinExact_s);
-                QCOMPARE(t->item(i, 1)->text(), fmt(*r.tMinLinearised_s, "%.2f"));
-                QCOMPARE(t->item(i, 3)->data(Qt::UserRole).toDouble(), *r.tMinExact_s - *r.tMinLinearised_s);
+                QCOMPARE(t.item(i, 1).data(Qt::UserRole).toDouble(), *r.tMinLinearised_s);
+                QCOMPARE(t.item(i, 2).data(Qt::UserRole).toDouble(), *r.tMinExact_s);
+                QCOMPARE(t.item(i, 1).text(), fmt(*r.tMinLinearised_s, "%.2f"));
+                QCOMPARE(t.item(i, 3).data(Qt::UserRole).toDouble(), *r.tMinExact_s - *r.tMinLinearised_s);
                 if (r.name == "RIP") {  // the designs' own step (b)
                     QCOMPARE(*r.tMinLinearised_s, *lin.rip.tMin_s);
                     QCOMPARE(*r.tMinExact_s, *exact.rip.tMin_s);
                 }
             } else {
-                QCOMPARE(t->item(i, 3)->text(), QString("–"));
+                QCOMPARE(t.item(i, 3).text(), QString("–"));
             }
-            QCOMPARE(t->item(i, 4)->data(Qt::UserRole).toDouble(), r.linearisedPlanOnLinearised);
-            QCOMPARE(t->item(i, 5)->data(Qt::UserRole).toDouble(), r.linearisedPlanOnExact);
-            QCOMPARE(t->item(i, 6)->data(Qt::UserRole).toDouble(), r.exactPlanOnExact);
-            QCOMPARE(t->item(i, 6)->text(), fmt(r.exactPlanOnExact, "%.3f"));
+            QCOMPARE(t.item(i, 4).data(Qt::UserRole).toDouble(), r.linearisedPlanOnLinearised);
+            QCOMPARE(t.item(i, 5).data(Qt::UserRole).toDouble(), r.linearisedPlanOnExact);
+            QCOMPARE(t.item(i, 6).data(Qt::UserRole).toDouble(), r.exactPlanOnLinearised);
+            QCOMPARE(t.item(i, 7).data(Qt::UserRole).toDouble(), r.exactPlanOnExact);
+            const double m = r.exactPlanOnExact;  // 4 decimals, 3 significant digits below 1e-3
+            QCOMPARE(t.item(i, 7).text(),
+                     QString::fromStdString(std::abs(m) < 1e-3 ? generalText(m, 3) : fixedText(m, 4)));
             // Independent of the table: the rows are the planners' own worst margins.
             const planning::PlannerRun* l = planning::findComparisonRun(lin, r.name);
             const planning::PlannerRun* e = planning::findComparisonRun(exact, r.name);
@@ -442,7 +460,7 @@ private slots:
         const auto rcp = std::find_if(rows.begin(), rows.end(), [](const auto& r) { return r.name == "RCP M1"; });
         QVERIFY(rcp != rows.end());
         QVERIFY2(rcp->exactPlanOnExact >= -1e-6, qPrintable(QString::number(rcp->exactPlanOnExact)));
-        QVERIFY(panel.caption(PlannerPanel::WrenchModels).contains("the project uses the linearised model"));
+        QVERIFY(panel.caption(PlannerPanel::WrenchModels).contains("The project uses the linearised model"));
         panel.showTable(PlannerPanel::WrenchModels);
         panel.resize(1100, 700);
         QVERIFY(savePicture(panel.grab(), "planner_panel_wrench_models.png"));
@@ -452,7 +470,7 @@ private slots:
         const QString shown = panel.tableText(PlannerPanel::WrenchModels);
         doc.undoStack()->undo();
         QVERIFY(!panel.otherModelDesign());
-        QCOMPARE(panel.table(PlannerPanel::WrenchModels)->rowCount(), 0);
+        QCOMPARE(ShownTable{panel.table(PlannerPanel::WrenchModels)}.rowCount(), 0);
         doc.undoStack()->redo();
         QCOMPARE(panel.tableText(PlannerPanel::WrenchModels), shown);
         // A run without the other model says how to get it; undoing that run brings the pair back.
@@ -460,7 +478,7 @@ private slots:
         QVERIFY(panel.run());
         QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 2, 120000);
         QVERIFY(panel.caption(PlannerPanel::WrenchModels).startsWith("Not computed"));
-        QCOMPARE(panel.table(PlannerPanel::WrenchModels)->rowCount(), 0);
+        QCOMPARE(ShownTable{panel.table(PlannerPanel::WrenchModels)}.rowCount(), 0);
         doc.undoStack()->undo();
         QCOMPARE(panel.tableText(PlannerPanel::WrenchModels), shown);
     }
@@ -483,7 +501,7 @@ private slots:
         QCOMPARE(finished.count(), 0);
         QVERIFY(!doc.project().design);  // nothing stored, not even the finished linearised design
         QVERIFY(!panel.otherModelDesign());
-        QCOMPARE(panel.table(PlannerPanel::WrenchModels)->rowCount(), 0);
+        QCOMPARE(ShownTable{panel.table(PlannerPanel::WrenchModels)}.rowCount(), 0);
         QVERIFY(panel.stageText().startsWith("Cancelled"));
         QVERIFY(panel.findChild<QPushButton*>("runComparison")->isEnabled());
     }

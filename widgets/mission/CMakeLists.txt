@@ -3,6 +3,8 @@
 add_library(mavrisk_widgets_mission STATIC
   mission_editor.cpp
   waypoint_table_model.cpp
+  planner_settings_form.cpp
+  planner_results_view.cpp
   planner_panel.cpp
   path_view.cpp
   path_scene.cpp
