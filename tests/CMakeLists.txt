@@ -51,6 +51,12 @@ function(mavrisk_add_test name)
   endif()
 endfunction()
 
+# The planners' QP through NLopt's dense SLSQP (tests/bench/nlopt_qp.h): the independent solver the QP
+# tests check the interior point method against, and the benchmarks' side-by-side; not in the product.
+add_library(mavrisk_test_nlopt_qp STATIC bench/nlopt_qp.cpp)
+target_link_libraries(mavrisk_test_nlopt_qp PUBLIC mavrisk_planning NLopt::nlopt PRIVATE mavrisk_options)
+target_include_directories(mavrisk_test_nlopt_qp PUBLIC "${PROJECT_SOURCE_DIR}")
+
 # One folder per layer of the tree, each test linking the narrowest library it tests.
 foreach(part core sim planning campaign search)
   add_subdirectory(${part})

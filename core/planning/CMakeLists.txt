@@ -16,4 +16,4 @@ add_library(mavrisk_planning STATIC
   design_tables.cpp
   design_store.cpp
 )
-target_link_libraries(mavrisk_planning PUBLIC mavrisk_analysis PRIVATE NLopt::nlopt Threads::Threads)
+target_link_libraries(mavrisk_planning PUBLIC mavrisk_analysis PRIVATE Threads::Threads)

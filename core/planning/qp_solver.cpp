@@ -2,8 +2,6 @@
 
 #include "core/planning/qp_warm_start.h"
 
-#include <nlopt.h>
-
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <algorithm>
@@ -699,85 +697,7 @@ QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings, c
     fillResult(qp, full, hf, p1.z.head(n), Eigen::VectorXd::Zero(full.m), res);
     return res;
 }
-// ---------------------------------------------------------------------------------------------
-// NLopt (dense) for comparison.
-namespace {
 
-struct NloptData {
-    const StructuredQp* qp;
-    const Operator* op;
-    Eigen::VectorXd x0, r0;  // unconstrained optimum and the gradient there (~0)
-    double f0 = 0;           // objective at x0, constant included
-};
-
-// The objective (constant included) as f0 + r0'd + 1/2 d'Hd with d = x - x0: accurate to rounding
-// of the objective itself, so NLopt's relative ftol means what it says (evaluated directly, the
-// planners' objective is a ~1e5 sum cancelling to ~0.04).
-double nloptObjective(unsigned n, const double* x, double* grad, void* data) {
-    const auto* d = static_cast<NloptData*>(data);
-    const Eigen::VectorXd dx = Eigen::Map<const Eigen::VectorXd>(x, n) - d->x0;
-    const Eigen::VectorXd Hd = d->qp->H * dx;
-    if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = d->r0 + Hd;
-    return d->f0 + d->r0.dot(dx) + 0.5 * dx.dot(Hd);
-}
-
-void nloptConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
-    const auto* d = static_cast<NloptData*>(data);
-    const Eigen::Map<const Eigen::VectorXd> xv(x, n);
-    Eigen::VectorXd r;
-    d->op->residual(xv, r);
-    Eigen::Map<Eigen::VectorXd>(result, m) = r;
-    if (grad) {
-        // Row i of the Jacobian = A' e_i; built row by row from the structure.
-        Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(grad, m, n);
-        J.setZero();
-        const Operator& op = *d->op;
-        for (int k = 0; k < op.K; ++k) {
-            const WrenchMap& s = d->qp->samples[static_cast<std::size_t>(k)];
-            const Eigen::MatrixXd rowsK = d->qp->normals * s.G;  // F x L
-            for (int f = 0; f < op.F; ++f)
-                for (std::size_t j = 0; j < s.vars.size(); ++j)
-                    J(f + op.F * k, s.vars[j]) += rowsK(f, static_cast<Eigen::Index>(j));
-        }
-        for (int rr = 0; rr < op.R; ++rr) {
-            const SparseRow& row = d->qp->rows[static_cast<std::size_t>(rr)];
-            for (std::size_t j = 0; j < row.vars.size(); ++j) J(op.F * op.K + rr, row.vars[j]) += row.coefs[j];
-        }
-    }
-}
-
-}  // namespace
-
-QpResult solveStructuredQpWithNlopt(const StructuredQp& qp, int nloptAlgorithm, double maxTime_s,
-                                    const Eigen::VectorXd* start) {
-    const Operator op(qp, false);
-    const HessianFactor hf(qp.H);
-    NloptData data{&qp, &op, hf.solve(-qp.g), {}, 0};
-    data.r0 = qp.H * data.x0 + qp.g;
-    data.f0 = objectiveOf(qp, data.x0);
-    nlopt_opt opt = nlopt_create(static_cast<nlopt_algorithm>(nloptAlgorithm), static_cast<unsigned>(qp.variables));
-    nlopt_set_min_objective(opt, nloptObjective, &data);
-    std::vector<double> tol(static_cast<std::size_t>(op.m), 1e-9);
-    nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(op.m), nloptConstraints, &data, tol.data());
-    nlopt_set_ftol_rel(opt, 1e-12);
-    nlopt_set_xtol_rel(opt, 1e-10);
-    nlopt_set_maxtime(opt, maxTime_s);
-    Eigen::VectorXd x;
-    if (start) {
-        x = *start;
-    } else {
-        Eigen::MatrixXd Hr = qp.H;
-        Hr.diagonal().array() += 1e-12 * std::max(1.0, qp.H.diagonal().maxCoeff());
-        x = Hr.llt().solve(-qp.g);
-    }
-    double f = 0;
-    const nlopt_result code = nlopt_optimize(opt, x.data(), &f);
-    nlopt_destroy(opt);
-    QpResult res;
-    res.status = code > 0 ? QpStatus::Optimal : QpStatus::NotConverged;
-    res.message = "nlopt code " + std::to_string(static_cast<int>(code));
-    fillResult(qp, op, hf, x, Eigen::VectorXd::Zero(op.m), res);
-    return res;
-}
+double qpObjective(const StructuredQp& qp, const Eigen::VectorXd& x) { return objectiveOf(qp, x); }
 
 }  // namespace mavrisk::planning

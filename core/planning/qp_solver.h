@@ -116,9 +116,8 @@ QpResult solveStructuredQp(const StructuredQp& qp, const QpSettings& settings = 
 KktResiduals kktResiduals(const StructuredQp& qp, const Eigen::VectorXd& x, const Eigen::MatrixXd& lambdaWrench,
                           const Eigen::VectorXd& lambdaRows);
 
-// The same QP through NLopt (dense Jacobian of all constraints; algorithm e.g. NLOPT_LD_SLSQP).
-// Kept for the side-by-side measurement (docs/benchmarks.md) that made the IPM the default.
-QpResult solveStructuredQpWithNlopt(const StructuredQp& qp, int nloptAlgorithm, double maxTime_s,
-                                    const Eigen::VectorXd* start = nullptr);
+// 1/2 x'Hx + g'x + constant, accumulated in extended precision (the planners' terms are ~1e5 and
+// their sum ~0.04).
+double qpObjective(const StructuredQp& qp, const Eigen::VectorXd& x);
 
 }  // namespace mavrisk::planning

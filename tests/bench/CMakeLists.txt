@@ -12,7 +12,7 @@ target_link_libraries(bench_simulation PRIVATE mavrisk_sim benchmark::benchmark 
 # Planners (docs/benchmarks.md): one RIP / RCP_M1 solve at N = 210, the whole Case 3 procedure, growth with N
 # and with the number of modes, and the NLopt (dense SLSQP) vs structured IPM comparison.
 add_executable(bench_planning bench_planning.cpp)
-target_link_libraries(bench_planning PRIVATE mavrisk_planning benchmark::benchmark mavrisk_options NLopt::nlopt)
+target_link_libraries(bench_planning PRIVATE mavrisk_test_nlopt_qp benchmark::benchmark mavrisk_options)
 
 # Fault campaigns (docs/benchmarks.md): flights per minute of the default 17 s plan with RLS, on every core.
 add_executable(bench_campaign bench_campaign.cpp)

@@ -5,6 +5,7 @@
 
 #include "core/analysis/airframe.h"
 #include "core/planning/design_procedure.h"
+#include "tests/bench/nlopt_qp.h"
 
 using namespace mavrisk;
 using namespace mavrisk::planning;
@@ -187,7 +188,7 @@ void BM_RipSolveNloptSlsqp(benchmark::State& state) {
     const QpResult ipm = solveStructuredQp(qp);
     double gap = 0;
     for (auto _ : state) {
-        const QpResult r = solveStructuredQpWithNlopt(qp, NLOPT_LD_SLSQP, 10.0);
+        const QpResult r = mavrisk::testing::solveStructuredQpWithNlopt(qp, NLOPT_LD_SLSQP, 10.0);
         gap = (r.objective - ipm.objective) / std::abs(ipm.objective);  // objectives include the constant
         state.counters["primal_violation"] = r.kkt.primal;
     }

@@ -1,6 +1,6 @@
 # Planner tests (core/planning/README.md).
-mavrisk_add_test(test_plan_qp SOURCES test_plan_qp.cpp LIBS mavrisk_planning)
-mavrisk_add_test(test_plan_planner SOURCES test_plan_planner.cpp LIBS mavrisk_planning COST 35)
+mavrisk_add_test(test_plan_qp SOURCES test_plan_qp.cpp LIBS mavrisk_test_nlopt_qp)
+mavrisk_add_test(test_plan_planner SOURCES test_plan_planner.cpp LIBS mavrisk_test_nlopt_qp COST 35)
 if(MAVRISK_SANITIZE)
   # Under ASan (about 15x slower) the design procedure runs once per code path: Case 2 and Case 3
   # (RSP and RSP* with several modes) but not Case 1 again, and the thread-count determinism check

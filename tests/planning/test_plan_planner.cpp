@@ -9,6 +9,7 @@
 #include "core/base/errors.h"
 #include "core/base/progress.h"
 #include "core/planning/planner.h"
+#include "tests/bench/nlopt_qp.h"
 #include "tests/planning/dense_qp_rows.h"
 #include "tests/sanitizers.h"
 
@@ -186,7 +187,7 @@ private slots:
             row.rhs = b[i];
             relaxed.rows.push_back(std::move(row));
         }
-        const QpResult sqp = solveStructuredQpWithNlopt(relaxed, NLOPT_LD_SLSQP, 30.0);
+        const QpResult sqp = mavrisk::testing::solveStructuredQpWithNlopt(relaxed, NLOPT_LD_SLSQP, 30.0);
         QVERIFY2((A * sqp.x - b).maxCoeff() <= 1e-8, qPrintable(QString::number((A * sqp.x - b).maxCoeff())));
         qInfo("%s: objective %.13g, dual bound %.13g, SLSQP on %zu rows %.13g (%s), %d active rows, %d IPM iterations",
               qPrintable(planner), plan.objective, dualBound, relaxed.rows.size(), sqp.objective, sqp.message.c_str(),

@@ -8,6 +8,7 @@
 
 #include "core/planning/bspline.h"
 #include "core/planning/qp_solver.h"
+#include "tests/bench/nlopt_qp.h"
 #include "tests/planning/dense_qp_rows.h"
 
 using namespace mavrisk::planning;
@@ -227,7 +228,7 @@ private slots:
         QVERIFY(r.polished);
         // Optimality against NLopt's SLSQP on the same (small) problem: objectives agree, and the
         // IPM's dual bound is below NLopt's feasible objective.
-        const QpResult n = solveStructuredQpWithNlopt(qp, NLOPT_LD_SLSQP, 10.0);
+        const QpResult n = mavrisk::testing::solveStructuredQpWithNlopt(qp, NLOPT_LD_SLSQP, 10.0);
         QVERIFY(maxResidual(qp, n.x) < 1e-6);
         QVERIFY2(std::abs(r.objective - n.objective) <= 1e-7 * std::abs(n.objective),
                  qPrintable(QString("ipm %1 nlopt %2").arg(r.objective, 0, 'g', 15).arg(n.objective, 0, 'g', 15)));
