@@ -37,6 +37,37 @@ private slots:
         QCOMPARE(doc.project().name, before.name);
     }
 
+    void propertiesDialogEditsTheAerodynamicCoefficients() {
+        studio::Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        const Project before = doc.project();
+        AirframePropertiesDialog dialog(&doc);
+        // The fields show the project's coefficients.
+        QCOMPARE(dialog.field("kdrag")->text(),
+                 QString::number(before.airframe.aerodynamics.rotorDragCoefficient, 'g', 10));
+        QCOMPARE(dialog.field("cdz")->text(),
+                 QString::number(before.airframe.aerodynamics.bodyDragCoefficient.z(), 'g', 10));
+        dialog.field("cdx")->setText("1.05");
+        dialog.field("areay")->setText("0.062");
+        dialog.field("kdrag")->setText("8.06e-5");
+        dialog.field("kroll")->setText("1e-6");
+        dialog.field("radius")->setText("0.127");
+        dialog.accept();
+        QCOMPARE(dialog.result(), QDialog::Accepted);
+        QCOMPARE(doc.undoStack()->count(), 1);
+        const AerodynamicCoefficients& c = doc.airframe().aerodynamics;
+        QCOMPARE(c.bodyDragCoefficient.x(), 1.05);
+        QCOMPARE(c.referenceArea_m2.y(), 0.062);
+        QCOMPARE(c.rotorDragCoefficient, 8.06e-5);
+        QCOMPARE(c.rollingMomentCoefficient, 1e-6);
+        QCOMPARE(c.rotorRadius_m, 0.127);
+        QCOMPARE(c.bodyDragCoefficient.y(), before.airframe.aerodynamics.bodyDragCoefficient.y());  // untouched
+        doc.undoStack()->undo();
+        QVERIFY(doc.airframe() == before.airframe);
+        doc.undoStack()->redo();
+        QCOMPARE(doc.airframe().aerodynamics.rotorRadius_m, 0.127);
+    }
+
     void propertiesDialogRefusesBadInput_data() {
         QTest::addColumn<QString>("field");
         QTest::addColumn<QString>("text");
@@ -50,6 +81,15 @@ private slots:
         QTest::newRow("not a number") << "ixx"
                                       << "heavy"
                                       << "not a number";
+        QTest::newRow("negative body drag") << "cdy"
+                                            << "-0.5"
+                                            << "airframe.aerodynamics.body_drag_coefficient[1]";
+        QTest::newRow("area beyond range") << "areaz"
+                                           << "1000"
+                                           << "airframe.aerodynamics.reference_area[2]";
+        QTest::newRow("rotor drag not a number") << "kdrag"
+                                                 << "lots"
+                                                 << "aerodynamics.rotor_drag_coefficient";
     }
     void propertiesDialogRefusesBadInput() {
         QFETCH(QString, field);

@@ -2,6 +2,7 @@
 
 #include <QDialogButtonBox>
 #include <QFormLayout>
+#include <QGroupBox>
 #include <QLabel>
 #include <QLineEdit>
 #include <QLocale>
@@ -78,6 +79,27 @@ AirframePropertiesDialog::AirframePropertiesDialog(studio::Document* document, Q
     addField(form, fields_, "izzm", tr("Rotor inertia I_zzm [kg m²]"), num(a.rotorInertia_kgm2),
              tr("Inertia of one rotor about its axis [kg m²] (0: no gyroscopic term)"));
     layout->addLayout(form);
+
+    // The air: used by the simulation (and the exact-wrench planner) when aerodynamics is on; all 0: none.
+    auto* air = new QGroupBox(tr("Aerodynamics (used when the simulation's aerodynamics is on; 0: none)"));
+    auto* airForm = new QFormLayout(air);
+    const AerodynamicCoefficients& c = a.aerodynamics;
+    const char* axes[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+        addField(airForm, fields_, QStringLiteral("cd%1").arg(axes[k]), tr("Body drag C_d,%1 [-]").arg(axes[k]),
+                 num(c.bodyDragCoefficient[k]),
+                 tr("Drag coefficient along the body %1 axis, 0-10: F = -½ ρ C_d A |v| v per axis").arg(axes[k]));
+        addField(airForm, fields_, QStringLiteral("area%1").arg(axes[k]), tr("Reference area A_%1 [m²]").arg(axes[k]),
+                 num(c.referenceArea_m2[k]), tr("Area facing the air along the body %1 axis [m²]").arg(axes[k]));
+    }
+    addField(airForm, fields_, "kdrag", tr("Rotor drag k_drag [N s²/(rad m)]"), num(c.rotorDragCoefficient),
+             tr("Per rotor: F = -Ω k_drag v⊥, v⊥ the hub's airspeed in the rotor plane (RotorS / PX4 Gazebo "
+                "motor model)"));
+    addField(airForm, fields_, "kroll", tr("Rolling moment k_roll [N s²/rad]"), num(c.rollingMomentCoefficient),
+             tr("Per rotor: M = -Ω k_roll v⊥ (RotorS / PX4 Gazebo motor model)"));
+    addField(airForm, fields_, "radius", tr("Rotor radius R [m]"), num(c.rotorRadius_m),
+             tr("Propeller radius of the ground effect (Cheeseman-Bennett; 0: no ground effect)"));
+    layout->addWidget(air);
     error_ = addErrorLineAndButtons(this, layout);
 }
 
@@ -92,6 +114,18 @@ Project AirframePropertiesDialog::editedProject() const {
     p.airframe.inertia_kgm2 = {number(fields_, "ixx", "inertia[0]"), number(fields_, "iyy", "inertia[1]"),
                                number(fields_, "izz", "inertia[2]")};
     p.airframe.rotorInertia_kgm2 = number(fields_, "izzm", "rotor_inertia");
+    AerodynamicCoefficients& c = p.airframe.aerodynamics;
+    const char* axes[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+        const std::string index = "[" + std::to_string(k) + "]";
+        c.bodyDragCoefficient[k] = number(fields_, QStringLiteral("cd%1").arg(axes[k]),
+                                          QString::fromStdString("aerodynamics.body_drag_coefficient" + index));
+        c.referenceArea_m2[k] = number(fields_, QStringLiteral("area%1").arg(axes[k]),
+                                       QString::fromStdString("aerodynamics.reference_area" + index));
+    }
+    c.rotorDragCoefficient = number(fields_, "kdrag", "aerodynamics.rotor_drag_coefficient");
+    c.rollingMomentCoefficient = number(fields_, "kroll", "aerodynamics.rolling_moment_coefficient");
+    c.rotorRadius_m = number(fields_, "radius", "aerodynamics.rotor_radius");
     return p;
 }
 

@@ -17,7 +17,7 @@ class Document;
 
 namespace mavrisk::widgets {
 
-// Project name, mass, gravity, inertia, rotor inertia.
+// Project name, mass, gravity, inertia, rotor inertia and the aerodynamic coefficients.
 class AirframePropertiesDialog : public QDialog {
     Q_OBJECT
 public:
