@@ -528,6 +528,7 @@ private slots:
         };
         for (int k = 0; k < SimulationPanel::kPlotCount; ++k) {
             QChartView* plot = panel->chartView(k);
+            if (plot->isHidden()) continue;  // the air's plots, for a flight in the air only
             // (scrolled again while the window's first layout settles)
             const bool shown = QTest::qWaitFor(
                 [&] {
@@ -559,6 +560,7 @@ private slots:
         auto allShown = [&] {
             for (int k = 0; k < SimulationPanel::kPlotCount; ++k) {
                 QChartView* plot = panel->chartView(k);
+                if (plot->isHidden()) continue;
                 if (shownPart(plot) != plot->rect() || plot->height() < SimulationPanel::kPlotFitHeight) return false;
             }
             return true;

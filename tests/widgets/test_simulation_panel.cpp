@@ -2,6 +2,7 @@
 // runSimulation with the panel's settings), Cancel keeps the previous run, bad fault input is
 // refused with a message, the readiness selection and worst moment fill the fault events.
 #include <QChart>
+#include <QChartView>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -424,6 +425,54 @@ private slots:
         doc.undoStack()->undo();
         QCOMPARE(panel.detectionCombo()->currentData().toString(), QString("rls"));
         QVERIFY(planFlightSettings(doc.project()).detection.mode == sim::DetectionMode::Rls);
+    }
+
+    // A flight in the air: the airspeed and aerodynamic-force plots hold its samples and show in the
+    // dock; a flight in the vacuum hides them.
+    void airPlotsHoldTheSamplesOfAFlightInTheAir() {
+        Airframe octo = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);
+        octo.aerodynamics.bodyDragCoefficient = {1.0, 1.0, 1.2};
+        octo.aerodynamics.referenceArea_m2 = {0.05, 0.05, 0.1};
+        octo.aerodynamics.rotorDragCoefficient = 8e-5;
+        const sim::ReferenceSpec spec;  // Viviani, a = 1 m, 20 s
+        const auto ref = sim::makeReference(spec);
+        sim::SimulationSettings settings;
+        settings.air.enabled = true;
+        settings.air.wind_mps = {4, -3, 0};
+        auto run = std::make_shared<studio::SimulationRun>();
+        run->planner = "Viviani a = 1 m";
+        run->result = sim::runSimulation(octo, *ref, settings);
+        const auto& samples = run->result.samples;
+        QVERIFY(samples.size() > 100);
+        QCOMPARE(samples[300].wind_mps.norm(), 5.0);  // steady wind: 5 m/s throughout
+        std::unique_ptr<QChart> air(makeAirspeedChart(*run));
+        QVERIFY(seriesMatches(air.get(), "airspeed", samples,
+                              [](const sim::SimulationSample& x) { return x.airVelocity_mps.norm(); }));
+        QVERIFY(seriesMatches(air.get(), "wind", samples,
+                              [](const sim::SimulationSample& x) { return x.wind_mps.norm(); }));
+        std::unique_ptr<QChart> force(makeAerodynamicForceChart(*run));
+        for (int k = 0; k < 3; ++k)
+            QVERIFY(seriesMatches(force.get(), QStringLiteral("F_%1").arg(QChar("xyz"[k])), samples,
+                                  [k](const sim::SimulationSample& x) { return x.aeroForce_N[k]; }));
+        // The drag opposes the airspeed: in the body frame F . v_air < 0 once the vehicle moves through the air.
+        QVERIFY(samples[500].aeroForce_N.dot(samples[500].airVelocity_mps) < 0);
+
+        studio::Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        SimulationPanel panel(&doc);
+        QVERIFY(panel.chartView(5)->isHidden() && panel.chartView(6)->isHidden());  // no flight yet
+        doc.setSimulation(run);
+        QVERIFY(!panel.chartView(5)->isHidden() && !panel.chartView(6)->isHidden());
+        QVERIFY(findSeries(panel.chart(5), "airspeed"));
+        QCOMPARE(panel.chart(6)->title(), QString("Aerodynamic force (body frame)"));
+        panel.resize(1500, 900);
+        QVERIFY(savePicture(panel.grab(), "simulation-panel-air.png"));
+        auto vacuum = std::make_shared<studio::SimulationRun>(directRun());
+        doc.setSimulation(vacuum);
+        QVERIFY(panel.chartView(5)->isHidden() && panel.chartView(6)->isHidden());
+        std::unique_ptr<QChart> none(makeAirspeedChart(*vacuum));
+        QVERIFY(none->series().isEmpty());
+        QVERIFY(none->title().contains("aerodynamics off"));
     }
 
     // The air of the flights: aerodynamics, wind and turbulence are the block's keys, each change one

@@ -200,8 +200,10 @@ SimulationPanel::SimulationPanel(studio::Document* document, QWidget* parent)
         views_[k]->setMinimumSize(220, kPlotMinimumHeight);
         if (k < 4)
             grid->addWidget(views_[k], k / 2, k % 2);
+        else if (k == 4)
+            grid->addWidget(views_[k], 2, 0, 1, 2);  // body rates across the bottom (in the vacuum)
         else
-            grid->addWidget(views_[k], 2, 0, 1, 2);  // body rates across the bottom
+            grid->addWidget(views_[k], 3, k - 5);  // airspeed, aerodynamic force
     }
     plotScroll_ = new QScrollArea;
     plotScroll_->setObjectName(QStringLiteral("simulationPlots"));
@@ -323,7 +325,7 @@ bool SimulationPanel::eventFilter(QObject* watched, QEvent* event) {
 
 void SimulationPanel::fitPlotHeights() {
     const auto* grid = static_cast<QGridLayout*>(plotScroll_->widget()->layout());
-    constexpr int rows = 3;
+    const int rows = views_[kCharts - 1]->isHidden() ? 3 : 4;  // the air's plots: a fourth row
     const int share = (plotScroll_->viewport()->height() - (rows - 1) * grid->verticalSpacing()) / rows;
     const int height = share >= kPlotFitHeight ? kPlotFitHeight : kPlotMinimumHeight;
     for (QChartView* v : views_)
@@ -498,10 +500,13 @@ void SimulationPanel::refreshPlots() {
         charts[2] = makeRotorSpeedChart(*run);
         charts[3] = makeCapacityChart(*run);
         charts[4] = makeBodyRateChart(*run);
+        charts[5] = makeAirspeedChart(*run);
+        charts[6] = makeAerodynamicForceChart(*run);
         metrics_->setText(simulationMetricsText(*run));
     } else {
-        const char* titles[] = {"Position [m]", "Tracking error [m]", "Rotor speeds [rad/s]", "Rotor capacity [0..1]",
-                                "Body rates [rad/s]"};
+        const char* titles[] = {"Position [m]",          "Tracking error [m]", "Rotor speeds [rad/s]",
+                                "Rotor capacity [0..1]", "Body rates [rad/s]", "Airspeed [m/s]",
+                                "Aerodynamic force [N]"};
         for (int k = 0; k < kCharts; ++k) {
             charts[k] = new QChart;
             charts[k]->setTitle(tr("%1: no simulation yet").arg(QString::fromLatin1(titles[k])));
@@ -513,6 +518,10 @@ void SimulationPanel::refreshPlots() {
         views_[k]->setChart(charts[k]);  // the view owns the new chart; the old one is ours to delete
         delete old;
     }
+    // The air's plots only for a flight in the air (the vacuum has none to show).
+    const bool air = run && run->result.settings.air.enabled;
+    for (int k = 5; k < kCharts; ++k) views_[k]->setHidden(!air);
+    fitPlotHeights();
 }
 
 void SimulationPanel::addFaultEvent(int rotor, double time_s, double capacity, sim::FaultKind kind) {

@@ -92,7 +92,7 @@ public:
     QChart* chart(int index) const;
     QChartView* chartView(int index) const { return index >= 0 && index < kCharts ? views_[index] : nullptr; }
     QScrollArea* plotScroll() const { return plotScroll_; }  // the plots' column
-    static constexpr int kPlotCount = 5;
+    static constexpr int kPlotCount = 7;  // the last two: the air (shown when the run had aerodynamics on)
     // The plots' heights: when the column is high enough for all three rows at kPlotFitHeight or more
     // they share it (no scrolling, as on a 1600 x 1000 screen); lower, each is kPlotMinimumHeight
     // high and the column scrolls (on a 1280 x 800 screen the five did not fit).

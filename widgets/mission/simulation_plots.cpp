@@ -393,6 +393,35 @@ QChart* makeBodyRateChart(const studio::SimulationRun& run) {
     return b.finish(false);
 }
 
+QChart* makeAirspeedChart(const studio::SimulationRun& run) {
+    if (!run.result.settings.air.enabled) {
+        auto* chart = new QChart;
+        chart->setTitle(QStringLiteral("Airspeed [m/s]: aerodynamics off (the paper's vacuum)"));
+        return chart;
+    }
+    ChartBuilder b(run, QStringLiteral("Airspeed and wind speed"), QStringLiteral("speed [m/s]"));
+    b.add(QStringLiteral("airspeed"), QPen(paletteColor(0), 1.2),
+          [](const sim::SimulationSample& s) { return s.airVelocity_mps.norm(); });
+    b.add(QStringLiteral("wind"), QPen(paletteColor(2), 1.2),
+          [](const sim::SimulationSample& s) { return s.wind_mps.norm(); });
+    b.floorAtZero();
+    return b.finish(false);
+}
+
+QChart* makeAerodynamicForceChart(const studio::SimulationRun& run) {
+    if (!run.result.settings.air.enabled) {
+        auto* chart = new QChart;
+        chart->setTitle(QStringLiteral("Aerodynamic force [N]: aerodynamics off (the paper's vacuum)"));
+        return chart;
+    }
+    ChartBuilder b(run, QStringLiteral("Aerodynamic force (body frame)"), QStringLiteral("force [N]"));
+    const char* names[] = {"F_x", "F_y", "F_z"};
+    for (int k = 0; k < 3; ++k)
+        b.add(QString::fromLatin1(names[k]), QPen(paletteColor(k), 1.2),
+              [k](const sim::SimulationSample& s) { return s.aeroForce_N[k]; });
+    return b.finish(false);
+}
+
 QImage renderSimulationPlots(const studio::SimulationRun& run, const QSize& size) {
     QImage image(size, QImage::Format_ARGB32_Premultiplied);
     image.fill(Qt::white);

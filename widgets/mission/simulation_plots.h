@@ -20,6 +20,8 @@ namespace mavrisk::widgets {
 //   speeds:   "rotor 1" ... "rotor m", "omega_max = 874 rad/s" (one per distinct limit)
 //   theta:    "theta_hat 1" ... and "theta 1" ... (true, dashed)
 //   rates:    "P", "Q", "R" (body rates)
+//   air:      "airspeed", "wind" (magnitudes; aerodynamics on only)
+//   aero:     "F_x", "F_y", "F_z" (the aerodynamic force in the body frame; aerodynamics on only)
 //   markers:  "fault 1" ... (one per event), "crash"
 // Each returns a new chart the caller owns (or hands to a QChartView / QGraphicsScene).
 QChart* makePositionChart(const studio::SimulationRun& run);
@@ -27,6 +29,10 @@ QChart* makeTrackingErrorChart(const studio::SimulationRun& run);
 QChart* makeRotorSpeedChart(const studio::SimulationRun& run);
 QChart* makeCapacityChart(const studio::SimulationRun& run);
 QChart* makeBodyRateChart(const studio::SimulationRun& run);
+// The air (the run's aerodynamics on): the speed through the air and the wind speed; the drag,
+// ground effect and rotor drag force in the body frame. Off: an empty chart that says so.
+QChart* makeAirspeedChart(const studio::SimulationRun& run);
+QChart* makeAerodynamicForceChart(const studio::SimulationRun& run);
 
 // The four charts in a 2x2 grid (position, error / speeds, theta), rendered offscreen (works on
 // the offscreen QPA platform; needs a QApplication).
