@@ -86,6 +86,18 @@ std::optional<std::pair<int, int>> findCell(const planning::PlannerRun& run, boo
     return std::nullopt;
 }
 
+// Pixels of the wind arrow's blue (26, 115, 204), shaded.
+int windBluePixels(const QImage& image) {
+    int n = 0;
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+            const QColor c = image.pixelColor(x, y);
+            if (c.blue() > 120 && c.blue() - c.red() > 90 && c.green() > 0.35 * c.blue() && c.green() < 0.75 * c.blue())
+                ++n;
+        }
+    return n;
+}
+
 }  // namespace
 
 class TestPathViews : public QObject {
@@ -462,6 +474,40 @@ private slots:
         const QImage after = view.grabImage();
         QVERIFY2(differentPixels(before, after) < before.width() * before.height() / 100,
                  qPrintable(QString("%1 pixels changed").arg(differentPixels(before, after))));
+    }
+
+    // A flight in the air: its steady wind is an arrow above the box, named in the legend; the vacuum has none.
+    void windArrowShowsTheFlightsSteadyWind() {
+        studio::Document doc;
+        openWithDesign(doc);
+        doc.setSelectedPlanner(QStringLiteral("RSP"));
+        PathView view(&doc);
+        view.resize(900, 700);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QVERIFY(!view.scene().windShown());
+        const planning::PlannerRun* rsp = doc.selectedPlannerRun();
+        QVERIFY(rsp && rsp->plan.trajectory);
+        QTRY_VERIFY(drawnShare(view.grabImage()) > 0.03);
+        const int blueBefore = windBluePixels(view.grabImage());
+        auto run = std::make_shared<studio::SimulationRun>();
+        run->planner = QStringLiteral("RSP");
+        sim::SimulationSettings settings;
+        settings.air.enabled = true;
+        settings.air.wind_mps = {0, 6, 0};
+        sim::SimulationOptions options;
+        options.startOnReference = true;
+        run->result = sim::runSimulation(doc.airframe(), *rsp->plan.trajectory, settings, options);
+        doc.setSimulation(run);
+        QVERIFY(view.scene().windShown());
+        QVERIFY(*view.scene().windShown() == Eigen::Vector3d(0, 6, 0));
+        QCOMPARE(view.scene().windLabel(), QString("wind 6.0 m/s towards 90° from +x"));
+        QVERIFY(view.scene().legendTexts().contains(view.scene().windLabel()));
+        QTRY_VERIFY(windBluePixels(view.grabImage()) > blueBefore + 200);  // the arrow is drawn
+        QVERIFY(savePicture(view.grabImage(), "pv-path-view-wind.png"));
+        // The project's simulation block names the air when no flight is shown.
+        doc.setSimulation(nullptr);
+        QVERIFY(!view.scene().windShown());
     }
 
     void pictureWithoutDisplayIsAMessageNotACrash() {

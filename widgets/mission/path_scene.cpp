@@ -1,6 +1,7 @@
 #include "widgets/mission/path_scene.h"
 
 #include <vtkActor.h>
+#include <vtkArrowSource.h>
 #include <vtkBillboardTextActor3D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
@@ -34,6 +35,7 @@
 #include "core/planning/flat_map.h"
 #include "core/planning/mission_json.h"
 #include "core/project/project.h"
+#include "core/sim/simulation_json.h"
 #include "studio/document.h"
 #include "widgets/common/readiness_colours.h"
 #include "widgets/common/scene_band.h"
@@ -508,6 +510,8 @@ void PathScene::rebuild(const PathSceneInput& input) {
         }
     }
 
+    buildWindArrow(input, extent);
+
     QString title;
     if (!design) {
         // In the title's band: drawn in the scene, the hint ran over the waypoints and the axes.
@@ -644,6 +648,68 @@ void PathScene::buildVehicle(const PathSceneInput& input) {
     }
 }
 
+// The steady wind of the flight shown (else of the simulation block, when its aerodynamics is on): an
+// arrow along it above the middle of the box, 15 % of the scene per 5 m/s (at most a third).
+void PathScene::buildWindArrow(const PathSceneInput& input, double extent) {
+    wind_mps_.reset();
+    windLabel_.clear();
+    const sim::AerodynamicsSettings* air = nullptr;
+    if (input.simulation)
+        air = &input.simulation->result.settings.air;
+    else if (input.project && input.project->simulation)
+        air = &input.project->simulation->settings.air;
+    if (!air || !air->enabled) return;
+    const Eigen::Vector3d wind = air->wind_mps;
+    const double speed = wind.norm();
+    const bool turbulent = air->turbulence.enabled;
+    if (!(speed > 1e-9) && !turbulent) return;
+    wind_mps_ = wind;
+    const double direction_deg = std::atan2(wind.y(), wind.x()) * 180 / M_PI;
+    windLabel_ = speed > 1e-9 ? QStringLiteral("wind %1 m/s towards %2° from +x")
+                                    .arg(speed, 0, 'f', 1)
+                                    .arg(std::fmod(direction_deg + 360, 360), 0, 'f', 0)
+                              : QStringLiteral("wind: calm");
+    if (turbulent)
+        windLabel_ += QStringLiteral(", %1 turbulence")
+                          .arg(QLatin1String(sim::turbulenceIntensityName(air->turbulence.intensity)));
+    if (!(speed > 1e-9)) return;
+    const double length = std::min(extent / 3, 0.15 * extent * speed / 5);
+    const Eigen::Vector3d d = wind / speed;
+    const Eigen::Vector3d centre(0.5 * (bounds_[0] + bounds_[1]), 0.5 * (bounds_[2] + bounds_[3]), bounds_[5]);
+    const Eigen::Vector3d start = centre - 0.5 * length * d;
+    vtkNew<vtkArrowSource> arrow;  // along +x, length 1
+    arrow->SetTipResolution(24);
+    arrow->SetShaftResolution(24);
+    arrow->SetShaftRadius(0.05);
+    arrow->SetTipRadius(0.12);
+    arrow->SetTipLength(0.25);
+    arrow->Update();
+    auto data = vtkSmartPointer<vtkPolyData>::New();
+    data->DeepCopy(arrow->GetOutput());
+    auto actor = actorOf(data);
+    vtkNew<vtkTransform> t;
+    t->Translate(start.x(), start.y(), start.z());
+    const Eigen::Vector3d axis = Eigen::Vector3d::UnitX().cross(d);
+    const double angle = std::atan2(axis.norm(), d.x()) * 180 / M_PI;
+    if (axis.norm() > 1e-12)
+        t->RotateWXYZ(angle, axis.x(), axis.y(), axis.z());
+    else if (d.x() < 0)
+        t->RotateZ(180);
+    t->Scale(length, length, length);
+    actor->SetUserTransform(t);
+    actor->GetProperty()->SetColor(0.10, 0.45, 0.80);
+    add(actor, props_);
+    vtkNew<vtkBillboardTextActor3D> label;
+    label->SetInput(windLabel_.toStdString().c_str());
+    const Eigen::Vector3d tip = start + length * d;
+    label->SetPosition(tip.x(), tip.y(), tip.z());
+    label->SetDisplayOffset(8, 8);
+    label->GetTextProperty()->SetColor(0.05, 0.30, 0.60);
+    label->GetTextProperty()->SetFontSize(12);
+    label->GetTextProperty()->BoldOn();
+    add(label, props_);
+}
+
 void PathScene::buildLegend(const PathSceneInput& input) {
     std::vector<LegendEntry> entries;
     entries.push_back({LegendEntry::Square, {QColor(20, 20, 20)}, QStringLiteral("waypoints (numbered)")});
@@ -686,6 +752,7 @@ void PathScene::buildLegend(const PathSceneInput& input) {
         entries.push_back({LegendEntry::Dashed,
                            {QColor(20, 20, 20)},
                            QStringLiteral("simulated flight of %1").arg(input.simulation->planner)});
+    if (!windLabel_.isEmpty()) entries.push_back({LegendEntry::Line, {QColor(26, 115, 204)}, windLabel_});
     if (vehiclePosition_)
         entries.push_back({LegendEntry::Square,
                            {QColor(30, 110, 45)},

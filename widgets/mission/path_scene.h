@@ -87,6 +87,9 @@ public:
     QString colourBarTitle() const { return marginColoured_ ? colourBarTitle_ : QString(); }
     QString title() const { return title_; }
     double vehicleScaleUsed() const { return vehicleScale_; }
+    // The steady wind drawn as an arrow [m/s] (none: aerodynamics off or calm air) and its legend text.
+    std::optional<Eigen::Vector3d> windShown() const { return wind_mps_; }
+    QString windLabel() const { return windLabel_; }
     // Largest distance [m] between two planners' paths at the same sample (they overlap at this scale when small).
     double pathSpread_m() const { return pathSpread_m_; }
 
@@ -122,6 +125,7 @@ private:
     void clearVehicle();
     void buildVehicle(const PathSceneInput& input);
     void buildLegend(const PathSceneInput& input);
+    void buildWindArrow(const PathSceneInput& input, double extent);
     void add(vtkProp* prop, std::vector<vtkSmartPointer<vtkProp>>& list);
     // Before each render: the title band's height, the legend's rows and columns, the colour bar at the right.
     void layoutOverlay();
@@ -157,6 +161,8 @@ private:
     int fitRenders_ = 0;  // renders left to fit the axes' texts in after a camera reset
     QString colourBarTitle_;
     QString referenceLabel_;
+    std::optional<Eigen::Vector3d> wind_mps_;
+    QString windLabel_;
     double bounds_[6] = {0, 1, 0, 1, 0, 1};
     double vehicleScale_ = 10, pathSpread_m_ = 0;
 };
