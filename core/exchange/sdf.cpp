@@ -145,8 +145,10 @@ std::string exportSdf(const Airframe& airframe, const SdfSettings& s) {
             << "      <momentConstant>" << num(r.dragCoefficient / r.thrustCoefficient) << "</momentConstant>\n"
             << "      <commandSubTopic>/gazebo/command/motor_speed</commandSubTopic>\n"
             << "      <motorNumber>" << i << "</motorNumber>\n"
-            << "      <rotorDragCoefficient>0</rotorDragCoefficient>\n"
-            << "      <rollingMomentCoefficient>0</rollingMomentCoefficient>\n"
+            << "      <rotorDragCoefficient>" << num(airframe.aerodynamics.rotorDragCoefficient)
+            << "</rotorDragCoefficient>\n"
+            << "      <rollingMomentCoefficient>" << num(airframe.aerodynamics.rollingMomentCoefficient)
+            << "</rollingMomentCoefficient>\n"
             << "      <motorSpeedPubTopic>/motor_speed/" << i << "</motorSpeedPubTopic>\n"
             << "      <rotorVelocitySlowdownSim>" << num(s.rotorVelocitySlowdownSim) << "</rotorVelocitySlowdownSim>\n"
             << "    </plugin>\n";

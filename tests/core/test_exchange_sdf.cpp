@@ -100,6 +100,10 @@ void checkModel(const Airframe& a) {
         QCOMPARE(plugin.at("motorConstant").toDouble(), r.thrustCoefficient);
         QCOMPARE(plugin.at("momentConstant").toDouble(), r.dragCoefficient / r.thrustCoefficient);
         QCOMPARE(plugin.at("maxRotVelocity").toDouble(), r.omegaMax_radps);
+        // The rotor drag and rolling moment of the plant's model (the same law as the motor plugin's:
+        // F = -|Omega| k_drag v_perp, M = -|Omega| k_roll v_perp).
+        QCOMPARE(plugin.at("rotorDragCoefficient").toDouble(), a.aerodynamics.rotorDragCoefficient);
+        QCOMPARE(plugin.at("rollingMomentCoefficient").toDouble(), a.aerodynamics.rollingMomentCoefficient);
         const std::vector<double> pose = numbers(p.linkPose.at(linkName));
         QCOMPARE(static_cast<int>(pose.size()), 6);
         const Eigen::Vector3d position(pose[0], pose[1], pose[2]);
