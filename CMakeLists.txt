@@ -9,6 +9,13 @@ option(MAVRISK_SANITIZE "Instrument core and its tests with AddressSanitizer + U
 option(MAVRISK_FUZZ "libFuzzer targets (clang): core + CLI with -fsanitize=fuzzer-no-link,address,undefined" OFF)
 option(MAVRISK_TSAN "Instrument everything with ThreadSanitizer (preset tsan)" OFF)
 option(MAVRISK_WERROR "Treat compiler warnings as errors (the CI build, .ci/run)" OFF)
+# The instrumented trees leave the module out: a sanitizer runtime must be preloaded into Python.
+if(MAVRISK_SANITIZE OR MAVRISK_FUZZ OR MAVRISK_TSAN)
+  set(mavrisk_python_default OFF)
+else()
+  set(mavrisk_python_default ON)
+endif()
+option(MAVRISK_BUILD_PYTHON "Build the mavrisk Python module (pybind11; docs/python.md)" ${mavrisk_python_default})
 option(MAVRISK_UNITY_BUILD "Compile the engine's, studio's and CLI's sources in batches of 8 (a quarter less CPU)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -101,6 +108,9 @@ else()
 endif()
 
 set(CMAKE_UNITY_BUILD OFF)
+if(MAVRISK_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(MAVRISK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -16,6 +16,7 @@ packages=(
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libnlopt-dev libnlopt-cxx-dev nlohmann-json3-dev
   libvtk9-dev libbenchmark-dev ccache clang-format-14
   xvfb xauth libgl1-mesa-dri fonts-dejavu-core poppler-utils
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
 )
 
 # Each stage prints how long it took, so a slow machine shows where the time goes.
