@@ -28,11 +28,19 @@ foreach(file IN LISTS mavrisk_python_files)
   configure_file(${file} "${CMAKE_CURRENT_BINARY_DIR}/${file}" COPYONLY)
 endforeach()
 
+# cmake --install puts the package into PREFIX/lib/python3.X/dist-packages/mavrisk (Debian's
+# interpreter searches that folder of /usr/local; another prefix is put on PYTHONPATH). Component
+# `python`: `cmake --install build/release --component python` installs the package alone.
 set(MAVRISK_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
     CACHE STRING "Where cmake --install puts the mavrisk package, relative to the prefix")
-install(TARGETS _mavrisk LIBRARY DESTINATION "${MAVRISK_PYTHON_INSTALL_DIR}/mavrisk")
-install(FILES ${mavrisk_python_files} DESTINATION "${MAVRISK_PYTHON_INSTALL_DIR}/mavrisk")
+install(TARGETS _mavrisk LIBRARY DESTINATION "${MAVRISK_PYTHON_INSTALL_DIR}/mavrisk" COMPONENT python)
+install(FILES ${mavrisk_python_files} DESTINATION "${MAVRISK_PYTHON_INSTALL_DIR}/mavrisk" COMPONENT python)
 
 # For the pytest runs (tests/python): this interpreter, this package folder.
 set(MAVRISK_PYTHON_EXECUTABLE "${Python_EXECUTABLE}" CACHE INTERNAL "")
 set(MAVRISK_PYTHON_MODULE_DIR "${CMAKE_CURRENT_BINARY_DIR}" CACHE INTERNAL "")
+
+# The module's guide with its example and figure, beside the other documents.
+install(FILES "${PROJECT_SOURCE_DIR}/docs/python.md" DESTINATION share/doc/mavrisk)
+install(FILES "${PROJECT_SOURCE_DIR}/docs/examples/hexacopter_study.py" DESTINATION share/doc/mavrisk/examples)
+install(FILES "${PROJECT_SOURCE_DIR}/docs/figures/hexacopter-study.png" DESTINATION share/doc/mavrisk/figures)

@@ -369,8 +369,10 @@ py::array_t<double> stacked(const Rows& rows, Eigen::Index width, Get get) {
     auto v = out.template mutable_unchecked<2>();
     py::ssize_t i = 0;
     for (const auto& r : rows) {
-        const Eigen::VectorXd x = get(r);
-        for (Eigen::Index j = 0; j < width; ++j) v(i, j) = j < x.size() ? x[j] : NAN;
+        const auto& x = get(r);  // a reference to the row's vector where the getter returns one: no copy
+        const Eigen::Index n = std::min<Eigen::Index>(width, x.size());
+        for (Eigen::Index j = 0; j < n; ++j) v(i, j) = x[j];
+        for (Eigen::Index j = n; j < width; ++j) v(i, j) = NAN;
         ++i;
     }
     return out;
@@ -423,7 +425,7 @@ void setRotorColumn(Airframe& a, py::handle value, const std::string& name, Set 
 // airframe (airframe.rotors[i]), whose edits change that airframe, validated like every edit.
 struct RotorHandle {
     Rotor own;
-    py::object owner;  // the Airframe it views, or None
+    py::object owner = py::none();  // the Airframe it views, or None
     int index = -1;
 
     Airframe& airframe() const {
@@ -697,18 +699,25 @@ py::dict planArrays(const planning::PlannerRun& run) {
     d["feasible"] = run.plan.feasible();
     d["passes_waypoints"] = run.plan.passesWaypoints;
     d["t"] = column<double>(s, [](const planning::PlanSample& p) { return p.t; });
-    d["q"] = stacked(s, 4, [](const planning::PlanSample& p) -> Eigen::VectorXd { return p.flat.q; });
-    d["dq"] = stacked(s, 4, [](const planning::PlanSample& p) -> Eigen::VectorXd { return p.flat.dq; });
-    d["d2q"] = stacked(s, 4, [](const planning::PlanSample& p) -> Eigen::VectorXd { return p.flat.d2q; });
-    d["d3q"] = stacked(s, 4, [](const planning::PlanSample& p) -> Eigen::VectorXd { return p.flat.d3q; });
-    d["d4q"] = stacked(s, 4, [](const planning::PlanSample& p) -> Eigen::VectorXd { return p.flat.d4q; });
-    d["wrench"] = stacked(s, 4, [](const planning::PlanSample& p) -> Eigen::VectorXd { return p.wrench; });
-    d["linearised_wrench"] =
-        stacked(s, 4, [](const planning::PlanSample& p) -> Eigen::VectorXd { return p.linearisedWrench; });
-    d["exact_wrench"] = stacked(s, 4, [](const planning::PlanSample& p) -> Eigen::VectorXd { return p.exactWrench; });
+    d["q"] = stacked(
+        s, 4, [](const planning::PlanSample& p) -> const auto& { return p.flat.q; });
+    d["dq"] = stacked(
+        s, 4, [](const planning::PlanSample& p) -> const auto& { return p.flat.dq; });
+    d["d2q"] = stacked(
+        s, 4, [](const planning::PlanSample& p) -> const auto& { return p.flat.d2q; });
+    d["d3q"] = stacked(
+        s, 4, [](const planning::PlanSample& p) -> const auto& { return p.flat.d3q; });
+    d["d4q"] = stacked(
+        s, 4, [](const planning::PlanSample& p) -> const auto& { return p.flat.d4q; });
+    d["wrench"] = stacked(
+        s, 4, [](const planning::PlanSample& p) -> const auto& { return p.wrench; });
+    d["linearised_wrench"] = stacked(
+        s, 4, [](const planning::PlanSample& p) -> const auto& { return p.linearisedWrench; });
+    d["exact_wrench"] = stacked(
+        s, 4, [](const planning::PlanSample& p) -> const auto& { return p.exactWrench; });
     const std::size_t modes = run.readiness.empty() ? 0 : run.readiness.front().size();
     d["margins"] = stacked(run.readiness, static_cast<Eigen::Index>(modes), [](const std::vector<double>& r) {
-        return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size())));
+        return Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));
     });
     d["violations"] = column<int>(run.violations, [](const planning::ViolationCount& v) { return v.pairs; });
     d["violated_samples"] = column<int>(run.violations, [](const planning::ViolationCount& v) { return v.samples; });
@@ -717,16 +726,7 @@ py::dict planArrays(const planning::PlannerRun& run) {
 
 planning::PlannerSet plannerSetArgument(py::handle planners) {
     if (planners.is_none()) return planning::kAllPlanners;
-    std::vector<std::string> names;
-    if (py::isinstance<py::str>(planners))
-        names.push_back(planners.cast<std::string>());
-    else
-        for (auto item : planners) {
-            if (!py::isinstance<py::str>(item))
-                throw py::type_error("planners must be str or a sequence of str, got an item of type " +
-                                     typeName(item));
-            names.push_back(item.cast<std::string>());
-        }
+    const std::vector<std::string> names = stringsArgument(planners, "planners");
     planning::PlannerSet set;
     for (const std::string& n : names) {
         if (n == "all") return planning::kAllPlanners;
@@ -805,26 +805,44 @@ py::dict simulationArrays(const sim::SimulationResult& r) {
     };
     py::dict d;
     d["t"] = column<double>(s, [](const S& x) { return x.t_s; });
-    d["reference_position"] = stacked(s, 3, [](const S& x) -> Eigen::VectorXd { return x.refPosition_m; });
-    d["position"] = stacked(s, 3, [](const S& x) -> Eigen::VectorXd { return x.position_m; });
-    d["position_error"] = stacked(s, 3, [](const S& x) -> Eigen::VectorXd { return x.positionError_m; });
-    d["reference_euler"] = stacked(s, 3, [](const S& x) -> Eigen::VectorXd { return x.refEuler_rad; });
-    d["euler"] = stacked(s, 3, [](const S& x) -> Eigen::VectorXd { return x.euler_rad; });
-    d["velocity"] = stacked(s, 3, [](const S& x) -> Eigen::VectorXd { return x.worldVelocity_mps; });
-    d["body_velocity"] = stacked(s, 3, [](const S& x) -> Eigen::VectorXd { return x.bodyVelocity_mps; });
-    d["rates"] = stacked(s, 3, [](const S& x) -> Eigen::VectorXd { return x.rates_radps; });
-    d["speed_command"] = stacked(s, m, [](const S& x) -> Eigen::VectorXd { return x.speedCommand_radps; });
-    d["speed"] = stacked(s, m, [](const S& x) -> Eigen::VectorXd { return x.speed_radps; });
-    d["theta_true"] = stacked(s, m, [](const S& x) -> Eigen::VectorXd { return x.thetaTrue; });
-    d["theta_hat"] = stacked(s, m, [](const S& x) -> Eigen::VectorXd { return x.thetaHat; });
+    d["reference_position"] = stacked(
+        s, 3, [](const S& x) -> const auto& { return x.refPosition_m; });
+    d["position"] = stacked(
+        s, 3, [](const S& x) -> const auto& { return x.position_m; });
+    d["position_error"] = stacked(
+        s, 3, [](const S& x) -> const auto& { return x.positionError_m; });
+    d["reference_euler"] = stacked(
+        s, 3, [](const S& x) -> const auto& { return x.refEuler_rad; });
+    d["euler"] = stacked(
+        s, 3, [](const S& x) -> const auto& { return x.euler_rad; });
+    d["velocity"] = stacked(
+        s, 3, [](const S& x) -> const auto& { return x.worldVelocity_mps; });
+    d["body_velocity"] = stacked(
+        s, 3, [](const S& x) -> const auto& { return x.bodyVelocity_mps; });
+    d["rates"] = stacked(
+        s, 3, [](const S& x) -> const auto& { return x.rates_radps; });
+    d["speed_command"] = stacked(
+        s, m, [](const S& x) -> const auto& { return x.speedCommand_radps; });
+    d["speed"] = stacked(
+        s, m, [](const S& x) -> const auto& { return x.speed_radps; });
+    d["theta_true"] = stacked(
+        s, m, [](const S& x) -> const auto& { return x.thetaTrue; });
+    d["theta_hat"] = stacked(
+        s, m, [](const S& x) -> const auto& { return x.thetaHat; });
     d["saturated"] = bools([](const S& x) -> const std::vector<bool>& { return x.saturated; });
     d["detected"] = bools([](const S& x) -> const std::vector<bool>& { return x.detected; });
-    d["demanded"] = stacked(s, 4, [](const S& x) -> Eigen::VectorXd { return x.demanded; });
-    d["achieved"] = stacked(s, 4, [](const S& x) -> Eigen::VectorXd { return x.achieved; });
-    d["wind"] = stacked(s, 3, [](const S& x) -> Eigen::VectorXd { return x.wind_mps; });
-    d["air_velocity"] = stacked(s, 3, [](const S& x) -> Eigen::VectorXd { return x.airVelocity_mps; });
-    d["aero_force"] = stacked(s, 3, [](const S& x) -> Eigen::VectorXd { return x.aeroForce_N; });
-    d["aero_moment"] = stacked(s, 3, [](const S& x) -> Eigen::VectorXd { return x.aeroMoment_Nm; });
+    d["demanded"] = stacked(
+        s, 4, [](const S& x) -> const auto& { return x.demanded; });
+    d["achieved"] = stacked(
+        s, 4, [](const S& x) -> const auto& { return x.achieved; });
+    d["wind"] = stacked(
+        s, 3, [](const S& x) -> const auto& { return x.wind_mps; });
+    d["air_velocity"] = stacked(
+        s, 3, [](const S& x) -> const auto& { return x.airVelocity_mps; });
+    d["aero_force"] = stacked(
+        s, 3, [](const S& x) -> const auto& { return x.aeroForce_N; });
+    d["aero_moment"] = stacked(
+        s, 3, [](const S& x) -> const auto& { return x.aeroMoment_Nm; });
     return d;
 }
 
@@ -841,20 +859,17 @@ py::dict simulateProject(const Project& project, py::object plan, py::object fau
     std::vector<sim::FaultEvent> events = setup.settings.faults;
     if (!faults.is_none()) {
         events.clear();
-        std::vector<std::string> specs;
-        if (py::isinstance<py::str>(faults))
-            specs.push_back(faults.cast<std::string>());
-        else
-            for (auto item : faults) {
-                if (!py::isinstance<py::str>(item))
-                    throw py::type_error("faults must be a str or a sequence of str, got an item of type " +
-                                         typeName(item));
-                specs.push_back(item.cast<std::string>());
+        const std::vector<std::string> specs = stringsArgument(faults, "faults");
+        for (std::size_t i = 0; i < specs.size(); ++i) {
+            const std::string field = "faults[" + std::to_string(i) + "]";
+            try {
+                for (const sim::FaultEvent& ev : sim::parseFaultEvents(specs[i], project.airframe.rotorCount(), field))
+                    events.push_back(ev);
+            } catch (const ValidationError& e) {
+                if (e.field() == field) throw;
+                throw ValidationError(field, e.what());
             }
-        for (std::size_t i = 0; i < specs.size(); ++i)
-            for (const sim::FaultEvent& ev :
-                 sim::parseFaultEvents(specs[i], project.airframe.rotorCount(), "faults[" + std::to_string(i) + "]"))
-                events.push_back(ev);
+        }
     }
     if (!estimation) {
         settings.estimation.enabled = false;

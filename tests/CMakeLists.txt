@@ -61,6 +61,10 @@ if(MAVRISK_BUILD_GUI)
   endforeach()
 endif()
 
+if(MAVRISK_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 # The fuzz entry points: the corpus replay is part of the normal suite (tests/fuzz/CMakeLists.txt).
 add_subdirectory(fuzz)
 
