@@ -22,3 +22,9 @@ target_compile_definitions(bench_campaign PRIVATE MAVRISK_SOURCE_DIR="${PROJECT_
 # Layout search (docs/benchmarks.md): every distinct spin string of an octocopter with faults up to order 2 (< 1 s).
 add_executable(bench_search bench_search.cpp)
 target_link_libraries(bench_search PRIVATE mavrisk_search benchmark::benchmark mavrisk_options)
+
+# The Python module's overhead (docs/benchmarks.md): the engine calls of mavrisk.margins and mavrisk.simulate
+# without Python; tests/bench/bench_python.py times the module against them.
+add_executable(bench_python bench_python.cpp)
+target_link_libraries(bench_python PRIVATE mavrisk_project benchmark::benchmark mavrisk_options)
+target_compile_definitions(bench_python PRIVATE MAVRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
