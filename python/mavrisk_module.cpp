@@ -595,7 +595,8 @@ py::dict analyzeAirframe(const Airframe& airframe, py::object maxOrder, py::obje
 // Each row of `capacities` is a capacity vector theta (it replaces the airframe's own capacities).
 py::array_t<double> hoverMargins(const Airframe& airframe, py::handle capacities, const std::string& wrench,
                                  py::object progress) {
-    validateAirframe(airframe);
+    // No validateAirframe here (the hot path of batch studies): every Airframe the module holds was
+    // validated when it was made or edited.
     const ControllabilitySettings settings = analysisSettings(wrench);
     const RowMatrix theta = matrixArgument(capacities, "capacities", -1, airframe.rotorCount());
     std::vector<FaultCase> cases(static_cast<std::size_t>(theta.rows()));
@@ -933,6 +934,7 @@ py::dict simulateProject(const Project& project, py::object plan, py::object fau
     }
     py::dict d = simulationArrays(flown.result);
     d["summary"] = toPython(summary);
+    d["metrics"] = d["summary"]["metrics"];
     d["crashed"] = flown.result.crashed;
     d["crash_reason"] = sim::crashReasonName(flown.result.crashReason);
     d["crash_time"] = flown.result.crashed ? py::object(py::float_(flown.result.crashTime_s)) : py::none();
@@ -948,9 +950,7 @@ py::dict campaignOf(const Project& project, py::object modes, py::object times, 
     campaign::CampaignSettings settings;
     const int rotors = project.airframe.rotorCount();
     auto count = [](py::handle v, const char* name) {
-        if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v))
-            throw py::type_error(std::string(name) + " must be an int, got " + typeName(v));
-        const long long n = v.cast<long long>();
+        const long long n = intArgument(v, name);
         if (n < 1 || n > campaign::kMaxCampaignCount)
             throw ValidationError(name, "must be a whole number from 1 to " +
                                             std::to_string(campaign::kMaxCampaignCount) + ", got " + std::to_string(n));
@@ -964,9 +964,9 @@ py::dict campaignOf(const Project& project, py::object modes, py::object times, 
         settings.sampling = campaign::Sampling::MonteCarlo;
     }
     if (!seed.is_none()) {
-        if (!py::isinstance<py::int_>(seed) || seed.cast<long long>() < 0)
-            throw ValidationError("seed", "must be a whole number >= 0");
-        settings.seed = seed.cast<std::uint64_t>();
+        const long long v = intArgument(seed, "seed");
+        if (v < 0) throw ValidationError("seed", "must be a whole number >= 0, got " + std::to_string(v));
+        settings.seed = static_cast<std::uint64_t>(v);
     }
     if (!threads.is_none()) settings.threads = count(threads, "threads");
     if (!modes.is_none()) {
@@ -1078,6 +1078,7 @@ py::dict searchOf(int rotors, py::object spins, py::handle armOffsets, py::handl
     if (!threads.is_none())
         settings.threads = static_cast<int>(std::clamp(intArgument(threads, "threads"), -1LL, 1LL << 20));
     if (!base.is_none()) {
+        if (!py::isinstance<Project>(base)) throw py::type_error("base must be a Project, got " + typeName(base));
         const Project& p = base.cast<const Project&>();
         settings.physics = search::physicalParametersFrom(p.airframe);
         if (!p.name.empty()) settings.physics.baseName = p.name;

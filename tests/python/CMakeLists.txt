@@ -7,3 +7,5 @@ foreach(name IN LISTS python_tests)
   set_tests_properties(${name} PROPERTIES LABELS python ENVIRONMENT
     "PYTHONPATH=${MAVRISK_PYTHON_MODULE_DIR};MAVRISK_SOURCE_DIR=${PROJECT_SOURCE_DIR};MAVRISK_BINARY_DIR=${PROJECT_BINARY_DIR};MAVRISK_CLI=$<TARGET_FILE:mavrisk>;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endforeach()
+# Its GIL test times two threads against one: it needs both cores, so no other test runs beside it.
+set_tests_properties(test_python_calls PROPERTIES RUN_SERIAL ON)

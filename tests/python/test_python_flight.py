@@ -82,6 +82,7 @@ def test_simulate_equals_the_cli():
     got = mavrisk.simulate(mavrisk.Project.load(path), faults=["3@2", "5:0.5@3"], duration=4.0)
     args = [path, "--fault", "3@2", "--fault", "5:0.5@3", "--duration", "4"]
     assert got["summary"] == cli_json("simulate", *args)
+    assert got["metrics"] == got["summary"]["metrics"] and got["metrics"]["simulated_time"] == 4.0
     assert got["crashed"] == got["summary"]["crash"]["crashed"]
     series = simulation_csv(*args)
     t = got["t"]

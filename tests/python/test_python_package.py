@@ -58,6 +58,55 @@ def test_the_stub_is_complete():
     assert set(mavrisk.__all__) == public(dir(_mavrisk)) | {"__version__"}
 
 
+def signatures(doc, name):
+    """The parameter names of each signature pybind11 writes at the top of a docstring."""
+    out = []
+    for line in doc.splitlines():
+        line = line.strip()
+        if line[:1].isdigit() and ". " in line:
+            line = line.split(". ", 1)[1]
+        if not line.startswith(name + "("):
+            continue
+        depth, part, parts = 0, "", []
+        for ch in line[len(name) + 1:]:
+            if ch in "([{":
+                depth += 1
+            elif ch in ")]}":
+                if depth == 0:
+                    break
+                depth -= 1
+            if ch == "," and depth == 0:
+                parts.append(part)
+                part = ""
+            else:
+                part += ch
+        parts.append(part)
+        names = [p.split(":")[0].split("=")[0].strip() for p in parts]
+        out.append([n for n in names if n not in ("", "*", "self")])
+    return out
+
+
+def test_the_stub_has_the_modules_signatures():
+    tree = ast.parse(STUB.read_text())
+    checked = 0
+    for node in tree.body:
+        functions = []
+        if isinstance(node, ast.FunctionDef):
+            functions = [(node, getattr(_mavrisk, node.name))]
+        elif isinstance(node, ast.ClassDef) and node.name in ("Rotor", "Airframe", "Project"):
+            cls = getattr(_mavrisk, node.name)
+            functions = [(item, getattr(cls, item.name)) for item in node.body
+                         if isinstance(item, ast.FunctionDef) and (item.name == "__init__" or not (
+                             item.name.startswith("__") or isinstance(getattr(cls, item.name), property)))]
+        for stub, item in functions:
+            names = [a.arg for a in stub.args.args + stub.args.kwonlyargs if a.arg != "self"]
+            documented = signatures(item.__doc__ or "", stub.name)
+            assert documented, (stub.name, item.__doc__)
+            assert names in documented, (stub.name, names, documented)
+            checked += 1
+    assert checked > 20
+
+
 def test_install_puts_the_package_into_the_prefix(tmp_path):
     binary = os.environ["MAVRISK_BINARY_DIR"]
     subprocess.run(["cmake", "--install", binary, "--prefix", tmp_path, "--component", "python"], check=True,
