@@ -33,6 +33,8 @@ const char* kCampaignHelp =
     "                        [--jobs J] [--shard i/N] [--capacity uniform:LOW:HIGH] [--degraded-threshold M]\n"
     "                        [--aerodynamics on|off] [--wind VX,VY,VZ]\n"
     "                        [--turbulence light|moderate|severe --turbulence-seed N]\n"
+    "                        [--wind-speeds LIST|LOW:HIGH] [--wind-directions LIST|LOW:HIGH]\n"
+    "                        [--turbulence-levels LIST] [--wind-speed-bins B]\n"
     "                        [--json FILE|-] [--csv FILE|-]\n"
     "       mavrisk campaign merge PART.json... -o FILE.json [--csv FILE|-]\n"
     "\n"
@@ -63,6 +65,18 @@ const char* kCampaignHelp =
     "  --degraded-threshold M  metres of tracking error after the fault above which a flight that\n"
     "                    did not crash counts as degraded (default 1)\n"
     "%s"
+    "Wind as campaign dimensions (each flight's aerodynamics on, its steady wind horizontal):\n"
+    "  --wind-speeds LIST  grid: the wind speeds flown, comma-separated [m/s] (e.g. 0,5,10), each in\n"
+    "                    [0, 50]; every speed x direction x turbulence level meets every mode and time.\n"
+    "                    Monte Carlo: LOW:HIGH, a speed uniform in the range per draw\n"
+    "  --wind-directions LIST  where the wind blows to [deg], counter-clockwise from {g}'s +x (0 east,\n"
+    "                    90 north), each in [0, 360) (default 0); Monte Carlo: LOW:HIGH in [0, 360]\n"
+    "                    (default 0:360)\n"
+    "  --turbulence-levels LIST  none, light, moderate, severe, comma-separated (default none); grid:\n"
+    "                    each is flown, Monte Carlo: one drawn per flight; a flight's turbulence\n"
+    "                    seed comes from --seed and the flight's number\n"
+    "  --wind-speed-bins B  Monte Carlo: the per-wind tables split the speed range into B equal\n"
+    "                    bins (1..100, default 1)\n"
     "  --jobs J          threads, 1..1024 (default: every core); the result does not depend on J\n"
     "  --shard i/N       fly only the flights whose index k has k mod N = i (0 <= i < N); the parts\n"
     "                    of all N shards merge into the one-process result, byte for byte\n"
@@ -72,6 +86,25 @@ const char* kCampaignHelp =
     "field), of different shardings, missing or duplicated shards, and writes the whole result.\n"
     "Without --json/--csv - a summary table is printed.\n"
     "Exit codes: 0 done, 1 bad input (project, planner, mode, part), 2 usage.\n";
+
+// "0,5,10" (grid) or "0:10" (Monte Carlo range) of a wind option.
+std::vector<double> parseWindValues(const std::string& text, const std::string& option, bool range) {
+    const char separator = range ? ':' : ',';
+    const ValidationError bad(
+        option, range ? "needs LOW:HIGH with Monte Carlo (e.g. 0:10), got '" + printableText(text.substr(0, 60)) + "'"
+                      : "needs a comma-separated list of numbers (e.g. 0,5,10), got '" +
+                            printableText(text.substr(0, 60)) + "'");
+    std::vector<double> values;
+    std::stringstream ss(text);
+    for (std::string item; std::getline(ss, item, separator);) {
+        char* end = nullptr;
+        const double v = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0' || !std::isfinite(v)) throw bad;
+        values.push_back(v);
+    }
+    if (text.empty() || text.back() == separator || (range && values.size() != 2)) throw bad;
+    return values;
+}
 
 int parseCount(const std::string& text, const std::string& flag) {
     char* end = nullptr;
@@ -125,8 +158,13 @@ void printSummary(const campaign::CampaignResult& r, const std::string& source, 
                              : std::string())
         << ", " << r.plans.size() << " plans x "
         << (s.sampling == campaign::Sampling::Grid
-                ? std::to_string(r.modes.size()) + " modes x " + std::to_string(s.times) + " fault times"
-                : std::to_string(s.samples) + " Monte Carlo draws")
+                ? std::to_string(r.modes.size()) + " modes x " + std::to_string(s.times) + " fault times" +
+                      (s.wind ? " x " +
+                                    std::to_string(s.wind->speeds_mps.size() * s.wind->directions_deg.size() *
+                                                   s.wind->turbulence.size()) +
+                                    " winds"
+                              : std::string())
+                : std::to_string(s.samples) + " Monte Carlo draws" + (s.wind ? " (wind drawn)" : ""))
         << ", "
         << "allocation " << sim::allocationMethodName(r.simulation.allocation) << ", detection "
         << sim::detectionSpec(r.simulation.detection) << (r.simulation.estimation.enabled ? "" : " (no estimation)")
@@ -154,6 +192,86 @@ void printSummary(const campaign::CampaignResult& r, const std::string& source, 
             out << pad(c.flights ? printfNumber("%.0f", 100 * c.survival.fraction) : std::string("-"), 8);
         out << "\n";
     }
+    if (r.winds.empty()) return;
+    out << "\nSurvival per wind condition [%, 95 % CI] (directions pooled):\n"
+        << pad("wind [m/s]", 14) << pad("turbulence", 12);
+    for (const campaign::PlanSummary& p : r.plans) out << pad(p.planner, 30);
+    out << "\n";
+    for (std::size_t w = 0; w < r.winds.size(); ++w) {
+        const campaign::WindClass& c = r.winds[w];
+        out << pad(c.speedLow_mps == c.speedHigh_mps
+                       ? printfNumber("%g", c.speedLow_mps)
+                       : printfNumber("%g", c.speedLow_mps) + "-" + printfNumber("%g", c.speedHigh_mps),
+                   14)
+            << pad(campaign::turbulenceLevelName(c.turbulence), 12);
+        for (const campaign::PlanSummary& p : r.plans) {
+            const campaign::OutcomeCounts& o = p.perWind[w];
+            out << pad(o.flights ? printfNumber("%.1f", 100 * o.survival.fraction) + " [" +
+                                       printfNumber("%.1f", 100 * o.survival.low) + ", " +
+                                       printfNumber("%.1f", 100 * o.survival.high) + "] n=" + std::to_string(o.flights)
+                                 : std::string("-"),
+                       30);
+        }
+        out << "\n";
+    }
+}
+
+campaign::WindSweep windSweepOptions(const std::string& speeds, const std::string& directions,
+                                     const std::string& levels, const std::string& bins, campaign::Sampling sampling,
+                                     const AirOptions& air) {
+    const bool monteCarlo = sampling == campaign::Sampling::MonteCarlo;
+    if (speeds.empty()) throw ValidationError("--wind-speeds", "is needed with the other wind dimensions");
+    if (air.aerodynamics && !*air.aerodynamics)
+        throw ValidationError("--aerodynamics", "off is the vacuum: it excludes --wind-speeds");
+    if (air.wind_mps)
+        throw ValidationError("--wind", "excludes --wind-speeds (each flight's wind comes from the sweep)");
+    if (!levels.empty() && (air.turbulence || air.turbulenceSeed))
+        throw ValidationError(air.turbulence ? "--turbulence" : "--turbulence-seed",
+                              "excludes --turbulence-levels (each flight's turbulence comes from the sweep)");
+    if (!bins.empty() && !monteCarlo) throw UsageError{"--wind-speed-bins needs --samples (Monte Carlo)"};
+    campaign::WindSweep w;
+    const std::vector<double> v = parseWindValues(speeds, "--wind-speeds", monteCarlo);
+    const std::vector<double> d = directions.empty() ? std::vector<double>{0.0, monteCarlo ? 360.0 : 0.0}
+                                                     : parseWindValues(directions, "--wind-directions", monteCarlo);
+    if (monteCarlo) {
+        w.speedLow_mps = v[0];
+        w.speedHigh_mps = v[1];
+        w.directionLow_deg = d[0];
+        w.directionHigh_deg = d[1];
+        if (!bins.empty()) {
+            char* end = nullptr;
+            const long b = std::strtol(bins.c_str(), &end, 10);
+            if (*end != '\0' || b < 1 || b > campaign::kMaxWindValues)
+                throw ValidationError("--wind-speed-bins", "must be a whole number 1.." +
+                                                               std::to_string(campaign::kMaxWindValues) + ", got '" +
+                                                               printableText(bins.substr(0, 40)) + "'");
+            w.speedBins = static_cast<int>(b);
+        }
+    } else {
+        w.speeds_mps = v;
+        w.directions_deg = directions.empty() ? std::vector<double>{0.0} : d;
+    }
+    if (!levels.empty()) {
+        w.turbulence.clear();
+        std::stringstream ss(levels);
+        for (std::string item; std::getline(ss, item, ',');)
+            w.turbulence.push_back(campaign::parseTurbulenceLevel(item, "--turbulence-levels"));
+        if (levels.back() == ',')
+            throw ValidationError("--turbulence-levels",
+                                  "must be a comma-separated list of none, light, moderate, severe");
+    }
+    // The core's ranges, named by the option.
+    try {
+        campaign::validateWindSweep(w, sampling);
+    } catch (const ValidationError& e) {
+        const std::string field = e.field();
+        const std::string option = field.rfind("wind.speed_bins", 0) == 0  ? "--wind-speed-bins"
+                                   : field.rfind("wind.speed", 0) == 0     ? "--wind-speeds"
+                                   : field.rfind("wind.direction", 0) == 0 ? "--wind-directions"
+                                                                           : "--turbulence-levels";
+        throw ValidationError(option, std::string(e.what()).substr(field.size() + 2));
+    }
+    return w;
 }
 
 int runMerge(const Args& args, std::ostream& out) {
@@ -206,8 +324,17 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
     campaign::CampaignSettings settings;
     bool haveTimes = false, haveSamples = false, haveCapacity = false;
     AirOptions air;
+    std::string windSpeeds, windDirections, turbulenceLevels, windSpeedBins;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeAirOption(args, i, air)) {
+        } else if (takeValue(args, i, "--wind-speeds", value)) {
+            windSpeeds = value;
+        } else if (takeValue(args, i, "--wind-directions", value)) {
+            windDirections = value;
+        } else if (takeValue(args, i, "--turbulence-levels", value)) {
+            turbulenceLevels = value;
+        } else if (takeValue(args, i, "--wind-speed-bins", value)) {
+            windSpeedBins = value;
         } else if (takeValue(args, i, "--planners", value)) {
             planners = value;
         } else if (takeValue(args, i, "--modes", value)) {
@@ -276,6 +403,9 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
         throw UsageError{"only one of --csv and --json can go to standard output"};
     checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
     settings.sampling = haveSamples ? campaign::Sampling::MonteCarlo : campaign::Sampling::Grid;
+    if (!windSpeeds.empty() || !windDirections.empty() || !turbulenceLevels.empty() || !windSpeedBins.empty())
+        settings.wind =
+            windSweepOptions(windSpeeds, windDirections, turbulenceLevels, windSpeedBins, settings.sampling, air);
 
     const Project project = loadProject(projectPath);
     const int rotors = project.airframe.rotorCount();

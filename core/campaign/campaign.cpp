@@ -36,6 +36,8 @@ struct FlightCase {
     double time_s = 0;
     std::vector<double> capacities;
     std::uint64_t noiseSeed = 0;
+    int windClass = 0;
+    std::optional<FlightWind> wind;
 };
 
 // Readiness margin at time t: the signed distance of the planned wrench to the set, linear
@@ -63,7 +65,7 @@ sim::SimulationSettings campaignBaseSettings(const Project& project, const Campa
 }
 
 PlanFlight campaignCaseFlight(const PlanFlight& plan, const FaultCase& mode, const std::vector<double>& capacities,
-                              double faultTime_s, std::uint64_t noiseSeed) {
+                              double faultTime_s, std::uint64_t noiseSeed, const std::optional<FlightWind>& wind) {
     if (capacities.size() != mode.faults.size())
         throw ValidationError("capacity", "needs one capacity per faulted rotor of " + mode.name() + " (" +
                                               std::to_string(mode.faults.size()) + "), got " +
@@ -73,6 +75,7 @@ PlanFlight campaignCaseFlight(const PlanFlight& plan, const FaultCase& mode, con
         flight.settings.faults.push_back(
             {.time_s = faultTime_s, .rotor = mode.faults[i].rotor, .capacity = capacities[i]});
     flight.settings.noise.seed = noiseSeed;
+    if (wind) flight.settings.air = withFlightWind(flight.settings.air, *wind);
     return flight;
 }
 
@@ -87,7 +90,7 @@ PlanFlight campaignCaseFlight(const Project& project, const planning::StoredDesi
         throw ValidationError("planners", "no planner \"" + name + "\" with a plan in the stored design");
     const PlanFlight plan = planFlight(project, *run, {}, campaignBaseSettings(project, result.settings));
     return campaignCaseFlight(plan, result.settings.modes[static_cast<std::size_t>(f.mode)], f.capacities,
-                              f.faultTime_s, f.noiseSeed);
+                              f.faultTime_s, f.noiseSeed, f.wind);
 }
 
 void judgeFlight(const sim::SimulationResult& r, double threshold, FlightOutcome& o) {
@@ -180,6 +183,7 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
             throw ValidationError("planners", "the plan of " + r->name + " has no samples to take margins from");
 
     for (const FaultCase& m : st.modes) result.modes.push_back(m.name());
+    if (st.wind) result.winds = windClasses(*st.wind, st.sampling);
     for (const planning::PlannerRun* r : runs) {
         PlanSummary p;
         p.planner = r->name;
@@ -204,8 +208,19 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
         throw ValidationError("rotor_failure_probability", "gives every mode probability 0");
 
     std::vector<FlightCase> cases;
-    const std::size_t perPlan =
-        st.sampling == Sampling::Grid ? M * static_cast<std::size_t>(st.times) : static_cast<std::size_t>(st.samples);
+    // Grid wind conditions: every speed x direction x turbulence (one without a sweep).
+    struct GridWind {
+        double speed_mps = 0, direction_deg = 0;
+        std::optional<sim::TurbulenceIntensity> turbulence;
+    };
+    std::vector<GridWind> gridWinds;
+    if (st.wind && st.sampling == Sampling::Grid)
+        for (double v : st.wind->speeds_mps)
+            for (double d : st.wind->directions_deg)
+                for (const auto& level : st.wind->turbulence) gridWinds.push_back({v, d, level});
+    const std::size_t perWind = M * static_cast<std::size_t>(st.times);
+    const std::size_t perPlan = st.sampling == Sampling::Grid ? perWind * std::max<std::size_t>(1, gridWinds.size())
+                                                              : static_cast<std::size_t>(st.samples);
     result.totalFlights = P * perPlan;
     const auto shard = static_cast<std::size_t>(st.shardIndex), shards = static_cast<std::size_t>(st.shardCount);
     for (std::size_t p = 0; p < P; ++p) {
@@ -218,8 +233,13 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
             fc.plan = static_cast<int>(p);
             // The draws depend on c only: every plan meets the same fault events (common numbers).
             if (st.sampling == Sampling::Grid) {
-                const std::size_t m = c / static_cast<std::size_t>(st.times),
+                const std::size_t m = c % perWind / static_cast<std::size_t>(st.times),
                                   j = c % static_cast<std::size_t>(st.times);
+                if (!gridWinds.empty()) {
+                    const GridWind& w = gridWinds[c / perWind];
+                    fc.wind = FlightWind{
+                        .speed_mps = w.speed_mps, .direction_deg = w.direction_deg, .turbulence = w.turbulence};
+                }
                 fc.mode = static_cast<int>(m);
                 fc.time_s = T * (double(j) + 0.5) / st.times;
                 for (const RotorFault& f : st.modes[m].faults) fc.capacities.push_back(f.capacity);
@@ -240,6 +260,23 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
             }
             std::uint64_t noise = streamState(st.seed, c, 2);
             fc.noiseSeed = splitmix(noise);
+            if (st.wind && st.sampling == Sampling::MonteCarlo) {
+                const WindSweep& w = *st.wind;
+                std::uint64_t rng = streamState(st.seed, c, 3);
+                FlightWind drawn;
+                drawn.speed_mps = w.speedLow_mps + (w.speedHigh_mps - w.speedLow_mps) * unit(rng);
+                drawn.direction_deg = w.directionLow_deg + (w.directionHigh_deg - w.directionLow_deg) * unit(rng);
+                drawn.turbulence = w.turbulence[std::min(w.turbulence.size() - 1,
+                                                         static_cast<std::size_t>(unit(rng) * w.turbulence.size()))];
+                fc.wind = drawn;
+            }
+            if (fc.wind) {
+                if (fc.wind->turbulence) {
+                    std::uint64_t turbulence = streamState(st.seed, c, 4);
+                    fc.wind->turbulenceSeed = splitmix(turbulence);
+                }
+                fc.windClass = windClassOf(*st.wind, st.sampling, fc.wind->speed_mps, fc.wind->turbulence);
+            }
             cases.push_back(std::move(fc));
         }
     }
@@ -254,7 +291,7 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
         FaultCase drawn = mode;
         for (std::size_t i = 0; i < mode.faults.size(); ++i) drawn.faults[i].capacity = fc.capacities[i];
         const PlanFlight flight = campaignCaseFlight(flights[static_cast<std::size_t>(fc.plan)], mode, fc.capacities,
-                                                     fc.time_s, fc.noiseSeed);
+                                                     fc.time_s, fc.noiseSeed, fc.wind);
         const sim::SimulationResult r = flyPlan(airframe, flight, sink);
 
         FlightOutcome o;
@@ -264,6 +301,8 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
         o.faultTime_s = fc.time_s;
         o.capacities = fc.capacities;
         o.noiseSeed = fc.noiseSeed;
+        o.windClass = fc.windClass;
+        o.wind = fc.wind;
         judgeFlight(r, st.degradedThreshold_m, o);
         bool ownCapacities = true;
         for (std::size_t i = 0; i < mode.faults.size(); ++i)

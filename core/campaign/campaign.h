@@ -3,8 +3,8 @@
 // many moments, counted per plan and mode with Wilson 95 % intervals, and the readiness
 // prediction ("margin >= 0") checked against what was flown.
 //
-// Flights are enumerated in a fixed order (plan, then mode and time for a grid, or sample for
-// Monte Carlo); flight k's fault event and noise seed depend only on the settings and k, so the
+// Flights are enumerated in a fixed order (plan, then wind condition, mode and time for a grid, or
+// sample for Monte Carlo); flight k's fault event and noise seed depend only on the settings and k, so the
 // result is the same for any thread count and a shard (the flights with k % N == i) is a
 // deterministic part of the whole. Qt-free; cancellable with progress (core/base/progress.h).
 #include <cstdint>
@@ -36,9 +36,11 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
 // detection of `settings`.
 sim::SimulationSettings campaignBaseSettings(const Project& project, const CampaignSettings& settings);
 // The flight of one case: `plan` (planFlight(project, run, {}, campaignBaseSettings(...))) with the
-// case's fault events (the mode's rotors at `capacities`, all at `faultTime_s`) and noise seed.
+// case's fault events (the mode's rotors at `capacities`, all at `faultTime_s`), noise seed and, in
+// a wind sweep, its wind (withFlightWind).
 PlanFlight campaignCaseFlight(const PlanFlight& plan, const FaultCase& mode, const std::vector<double>& capacities,
-                              double faultTime_s, std::uint64_t noiseSeed);
+                              double faultTime_s, std::uint64_t noiseSeed,
+                              const std::optional<FlightWind>& wind = std::nullopt);
 // The flight of result.flights[k] on the project (its stored design's plan); ValidationError when
 // the plan is not in the design.
 PlanFlight campaignCaseFlight(const Project& project, const planning::StoredDesign& design,

@@ -35,6 +35,59 @@ json countsJson(const OutcomeCounts& c) {
             {"survival", proportionJson(c.survival)}};
 }
 
+json windSweepJson(const WindSweep& w, Sampling sampling) {
+    json levels = json::array();
+    for (const auto& level : w.turbulence) levels.push_back(turbulenceLevelName(level));
+    if (sampling == Sampling::Grid)
+        return {{"speeds", w.speeds_mps}, {"directions", w.directions_deg}, {"turbulence", levels}};
+    return {{"speed_range", {w.speedLow_mps, w.speedHigh_mps}},
+            {"direction_range", {w.directionLow_deg, w.directionHigh_deg}},
+            {"speed_bins", w.speedBins},
+            {"turbulence", levels}};
+}
+
+std::vector<double> numberList(const json& obj, const std::string& key, const std::string& path) {
+    std::vector<double> values;
+    const json& list = requireArray(obj, key, path);
+    for (std::size_t i = 0; i < list.size(); ++i) values.push_back(toNumber(list[i], index(join(path, key), i)));
+    return values;
+}
+
+WindSweep windSweepFromJson(const json& j, Sampling sampling, const std::string& path) {
+    if (!j.is_object()) throw ValidationError(path, "must be an object, got " + describe(j));
+    WindSweep w;
+    if (sampling == Sampling::Grid) {
+        rejectUnknownKeys(j, {"speeds", "directions", "turbulence"}, path);
+        w.speeds_mps = numberList(j, "speeds", path);
+        w.directions_deg = numberList(j, "directions", path);
+    } else {
+        rejectUnknownKeys(j, {"speed_range", "direction_range", "speed_bins", "turbulence"}, path);
+        for (const char* key : {"speed_range", "direction_range"}) {
+            const std::vector<double> range = numberList(j, key, path);
+            if (range.size() != 2) throw ValidationError(join(path, key), "must be [low, high]");
+            (std::string(key) == "speed_range" ? w.speedLow_mps : w.directionLow_deg) = range[0];
+            (std::string(key) == "speed_range" ? w.speedHigh_mps : w.directionHigh_deg) = range[1];
+        }
+        w.speedBins =
+            static_cast<int>(toInteger(require(j, "speed_bins", path), join(path, "speed_bins"), 1, kMaxWindValues));
+    }
+    w.turbulence.clear();
+    const json& levels = requireArray(j, "turbulence", path);
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+        const std::string field = index(join(path, "turbulence"), i);
+        if (!levels[i].is_string()) throw ValidationError(field, "must be none, light, moderate or severe");
+        w.turbulence.push_back(parseTurbulenceLevel(levels[i].get<std::string>(), field));
+    }
+    try {
+        validateWindSweep(w, sampling);
+    } catch (const ValidationError& e) {
+        // "wind.speeds[1]: ..." as "inputs.wind.speeds[1]: ..."
+        const std::string prefix = path.substr(0, path.size() - std::string("wind").size());
+        throw ValidationError(prefix + e.field(), std::string(e.what()).substr(e.field().size() + 2));
+    }
+    return w;
+}
+
 json optionalNumberJson(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
 std::string shortDump(const json& v) {
@@ -126,6 +179,7 @@ json campaignInputsJson(const Project& project, bool designStored, const Campaig
               {"allocation", sim::allocationMethodName(r.simulation.allocation)},
               {"degraded_threshold", s.degradedThreshold_m},
               {"simulation", simulation}};
+    if (s.wind) j["wind"] = windSweepJson(*s.wind, s.sampling);
     if (s.sampling == Sampling::Grid) {
         j["times"] = s.times;
     } else {
@@ -151,6 +205,17 @@ json campaignToJson(const CampaignResult& r, const json& inputs) {
         o["planner"] = p.planner;
         o["duration"] = p.duration_s;
         o["modes"] = perMode;
+        if (!r.winds.empty()) {
+            json perWind = json::array();
+            for (std::size_t w = 0; w < p.perWind.size(); ++w) {
+                json c = countsJson(p.perWind[w]);
+                c["wind_speed_low"] = r.winds[w].speedLow_mps;
+                c["wind_speed_high"] = r.winds[w].speedHigh_mps;
+                c["turbulence"] = turbulenceLevelName(r.winds[w].turbulence);
+                perWind.push_back(c);
+            }
+            o["winds"] = perWind;
+        }
         o["confusion"] = {{"true_positive", p.confusion.truePositive},
                           {"false_positive", p.confusion.falsePositive},
                           {"false_negative", p.confusion.falseNegative},
@@ -173,6 +238,13 @@ json campaignToJson(const CampaignResult& r, const json& inputs) {
                            {"max_error_after", f.maxErrorAfter_m},
                            {"theta_settling", optionalNumberJson(f.thetaSettling_s)},
                            {"margin", f.margin}});
+        if (f.wind) {
+            json& x = flights.back();
+            x["wind_speed"] = f.wind->speed_mps;
+            x["wind_direction"] = f.wind->direction_deg;
+            x["turbulence"] = turbulenceLevelName(f.wind->turbulence);
+            x["turbulence_seed"] = f.wind->turbulence ? json(f.wind->turbulenceSeed) : json(nullptr);
+        }
     }
     json j = {{"format", kFormat}, {"version", kVersion}, {"inputs", inputs}, {"total_flights", r.totalFlights},
               {"plans", plans},    {"flights", flights}};
@@ -188,7 +260,9 @@ std::string campaignCsv(const CampaignResult& r) {
     std::ostringstream out;
     out.precision(17);
     out << "index,planner,mode,fault_time [s],capacity,noise_seed,outcome,crash_reason,crash_time [s],"
-           "rms_error_after [m],max_error_after [m],theta_settling [s],margin [N; N m]\n";
+           "rms_error_after [m],max_error_after [m],theta_settling [s],margin [N; N m]";
+    if (r.settings.wind) out << ",wind_speed [m/s],wind_direction [deg],turbulence,turbulence_seed";
+    out << '\n';
     for (const FlightOutcome& f : r.flights) {
         std::string caps;
         for (std::size_t i = 0; i < f.capacities.size(); ++i) {
@@ -205,7 +279,18 @@ std::string campaignCsv(const CampaignResult& r) {
         if (crashed) out << f.crashTime_s;
         out << ',' << f.rmsErrorAfter_m << ',' << f.maxErrorAfter_m << ',';
         if (f.thetaSettling_s) out << *f.thetaSettling_s;
-        out << ',' << f.margin << '\n';
+        out << ',' << f.margin;
+        if (r.settings.wind) {
+            out << ',';
+            if (f.wind) {
+                out << f.wind->speed_mps << ',' << f.wind->direction_deg << ','
+                    << turbulenceLevelName(f.wind->turbulence) << ',';
+                if (f.wind->turbulence) out << f.wind->turbulenceSeed;
+            } else {
+                out << ",,";
+            }
+        }
+        out << '\n';
     }
     return out.str();
 }
@@ -292,6 +377,10 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
             s.air = sim::aerodynamicsSettingsFromJson(in.at("simulation"), "inputs.simulation");
             sim::validateAerodynamicsSettings(*s.air, "inputs.simulation");
         }
+        if (in.contains("wind")) {
+            s.wind = windSweepFromJson(in.at("wind"), s.sampling, "inputs.wind");
+            r.winds = windClasses(*s.wind, s.sampling);
+        }
         s.degradedThreshold_m = requireNumber(in, "degraded_threshold", "inputs");
         const json& total = require(j, "total_flights", "");
         if (!total.is_number_unsigned())
@@ -363,6 +452,24 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
             const json& settling = require(x, "theta_settling", p);
             if (!settling.is_null()) f.thetaSettling_s = toNumber(settling, join(p, "theta_settling"));
             f.margin = requireNumber(x, "margin", p);
+            if (s.wind) {
+                FlightWind w;
+                w.speed_mps = requireNumber(x, "wind_speed", p);
+                w.direction_deg = requireNumber(x, "wind_direction", p);
+                w.turbulence = parseTurbulenceLevel(requireString(x, "turbulence", p), join(p, "turbulence"));
+                const json& seed = require(x, "turbulence_seed", p);
+                if (w.turbulence) {
+                    if (!seed.is_number_unsigned())
+                        throw ValidationError(join(p, "turbulence_seed"), "must be a count, got " + describe(seed));
+                    w.turbulenceSeed = seed.get<std::uint64_t>();
+                } else if (!seed.is_null()) {
+                    throw ValidationError(join(p, "turbulence_seed"), "must be null in calm air");
+                }
+                f.windClass = windClassOf(*s.wind, s.sampling, w.speed_mps, w.turbulence);
+                if (f.windClass < 0)
+                    throw ValidationError(join(p, "wind_speed"), "this wind is not one of the campaign's conditions");
+                f.wind = w;
+            }
             r.flights.push_back(std::move(f));
         }
         return part;
