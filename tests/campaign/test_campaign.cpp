@@ -25,6 +25,14 @@ Project moderateProject() {
     return p;
 }
 
+// The moderate project with the bundled projects' rotor drag and rolling moment (RotorS / PX4 x500).
+Project draggedProject() {
+    Project p = moderateProject();
+    p.airframe.aerodynamics.rotorDragCoefficient = 8.06428e-5;
+    p.airframe.aerodynamics.rollingMomentCoefficient = 1e-6;
+    return p;
+}
+
 // RIP and RSP... at a fixed 8 s over modes M1 and M3 (no minimum-time searches: fast).
 const planning::StoredDesign& design() {
     static const planning::StoredDesign d = [] {
@@ -295,6 +303,167 @@ private slots:
             QFAIL("a project without a mission was accepted");
         } catch (const ValidationError& e) {
             QCOMPARE(QString::fromStdString(e.field()), QString("mission"));
+        }
+    }
+
+    // A grid over wind speed x turbulence: every condition meets every mode and time, the
+    // per-wind table is the direct count of the flights, the file reads back to the same text
+    // and a turbulent flight flown again from its stored wind gives the same outcome.
+    void windGridTablesRoundTripAndCaseFlights() {
+        Project p = draggedProject();
+        p.design = std::make_shared<const planning::StoredDesign>(design());
+        CampaignSettings s = small();
+        s.planners = {"RIP"};
+        s.times = 2;
+        s.wind = WindSweep{.speeds_mps = {0, 9}, .directions_deg = {0, 90}};
+        s.wind->turbulence = {std::nullopt, sim::TurbulenceIntensity::Moderate};
+        const CampaignResult r = runCampaign(p, *p.design, s);
+        // 2 speeds x 2 directions x 2 levels x 2 modes x 2 times.
+        QCOMPARE(int(r.flights.size()), 32);
+        QCOMPARE(int(r.winds.size()), 4);
+        QCOMPARE(int(r.plans[0].perWind.size()), 4);
+        std::vector<int> flights(4, 0), survived(4, 0);
+        for (const FlightOutcome& f : r.flights) {
+            QVERIFY(f.wind);
+            const int speed = f.wind->speed_mps == 9.0, turbulent = bool(f.wind->turbulence);
+            QCOMPARE(f.windClass, 2 * speed + turbulent);
+            QCOMPARE(f.wind->turbulenceSeed != 0, bool(turbulent));
+            ++flights[2 * speed + turbulent];
+            survived[2 * speed + turbulent] += f.outcome == Outcome::Survived;
+        }
+        for (int w = 0; w < 4; ++w) {
+            const OutcomeCounts& c = r.plans[0].perWind[w];
+            QCOMPARE(c.flights, 8);
+            QCOMPARE(c.flights, flights[w]);
+            QCOMPARE(c.survived, survived[w]);
+            const Proportion direct = wilson(survived[w], flights[w]);
+            QCOMPARE(c.survival.low, direct.low);
+            QCOMPARE(c.survival.high, direct.high);
+        }
+        QCOMPARE(r.winds[3].speedLow_mps, 9.0);
+        QVERIFY(r.winds[3].turbulence == sim::TurbulenceIntensity::Moderate);
+        // The wind blows: at 9 m/s the error after the fault differs from the calm flight's.
+        QVERIFY(r.flights[0].maxErrorAfter_m != r.flights[16].maxErrorAfter_m);
+
+        const std::string one = text(p, r);
+        const MergedCampaign back = mergeCampaignParts({part(one, "w.json")});
+        QVERIFY(back.result.settings.wind == s.wind);
+        QCOMPARE(campaignJsonText(back.result, back.inputs), one);
+        for (std::size_t k = 0; k < r.flights.size(); ++k) QVERIFY(back.result.flights[k].wind == r.flights[k].wind);
+        QVERIFY(campaignCsv(r).find(",wind_speed [m/s],wind_direction [deg],turbulence,turbulence_seed\n") !=
+                std::string::npos);
+
+        // Stored in the project, flown again: the same outcome and error (moderate, 9 m/s, 90 deg).
+        p.campaign = std::make_shared<const StoredCampaign>(makeStoredCampaign(p, r));
+        const Project loaded = projectFromJsonText(projectToJsonText(p), "p.json");
+        const FlightOutcome& windy = loaded.campaign->result.flights[31];
+        QCOMPARE(windy.wind->direction_deg, 90.0);
+        const PlanFlight again = campaignCaseFlight(loaded, *loaded.design, loaded.campaign->result, windy);
+        QVERIFY(again.settings.air.enabled && again.settings.air.turbulence.enabled);
+        QVERIFY(std::abs(again.settings.air.wind_mps.y() - 9.0) < 1e-12 &&
+                std::abs(again.settings.air.wind_mps.x()) < 1e-12);
+        FlightOutcome judged = windy;
+        judgeFlight(flyPlan(loaded.airframe, again), s.degradedThreshold_m, judged);
+        QCOMPARE(judged.outcome, r.flights[31].outcome);
+        QCOMPARE(judged.maxErrorAfter_m, r.flights[31].maxErrorAfter_m);
+    }
+
+    // Monte Carlo wind: draws inside the ranges, the fault draws those of the campaign without
+    // wind, the same result on 1 and 3 threads, the bins counting every flight once.
+    void monteCarloWindDrawsDeterministicOverThreads() {
+        const Project p = draggedProject();
+        CampaignSettings s;
+        s.planners = {"RIP"};
+        s.sampling = Sampling::MonteCarlo;
+        s.samples = 8;
+        s.seed = 4;
+        s.threads = 1;
+        const CampaignResult calm = runCampaign(p, design(), s);
+        s.wind = WindSweep{
+            .speedLow_mps = 2, .speedHigh_mps = 9, .directionLow_deg = 90, .directionHigh_deg = 180, .speedBins = 3};
+        s.wind->turbulence = {std::nullopt, sim::TurbulenceIntensity::Light};
+        const CampaignResult one = runCampaign(p, design(), s);
+        s.threads = 3;
+        const CampaignResult three = runCampaign(p, design(), s);
+        QCOMPARE(text(p, three), text(p, one));
+        QCOMPARE(int(one.winds.size()), 6);
+        int counted = 0;
+        for (const OutcomeCounts& c : one.plans[0].perWind) counted += c.flights;
+        QCOMPARE(counted, 8);
+        bool bothLevels[2] = {false, false};
+        for (std::size_t k = 0; k < one.flights.size(); ++k) {
+            const FlightOutcome& f = one.flights[k];
+            QVERIFY(f.wind->speed_mps >= 2 && f.wind->speed_mps < 9);
+            QVERIFY(f.wind->direction_deg >= 90 && f.wind->direction_deg < 180);
+            const WindClass& c = one.winds[static_cast<std::size_t>(f.windClass)];
+            QVERIFY(f.wind->speed_mps >= c.speedLow_mps && f.wind->speed_mps <= c.speedHigh_mps);
+            QVERIFY(c.turbulence == f.wind->turbulence);
+            bothLevels[bool(f.wind->turbulence)] = true;
+            QCOMPARE(f.mode, calm.flights[k].mode);
+            QCOMPARE(f.faultTime_s, calm.flights[k].faultTime_s);
+            QCOMPARE(f.noiseSeed, calm.flights[k].noiseSeed);
+        }
+        QVERIFY(bothLevels[0] && bothLevels[1]);
+        QVERIFY(one.flights[0].wind->speed_mps != one.flights[1].wind->speed_mps);
+    }
+
+    void badWindSettingsNameTheField() {
+        const auto message = [](CampaignSettings s) -> QString {
+            try {
+                validateCampaignSettings(s, 8);
+            } catch (const ValidationError& e) {
+                return QString::fromStdString(e.what());
+            }
+            return {};
+        };
+        CampaignSettings s = small();
+        s.wind = WindSweep{};
+        QCOMPARE(message(s), QString("wind.speeds: needs at least one value"));
+        s.wind->speeds_mps = {0, 51};
+        QCOMPARE(message(s), QString("wind.speeds[1]: must be in [0, 50] m/s, got 51"));
+        s.wind->speeds_mps = {5, 5};
+        QCOMPARE(message(s), QString("wind.speeds[1]: repeats 5 (values must be distinct)"));
+        s.wind->speeds_mps = {5};
+        s.wind->directions_deg = {360};
+        QCOMPARE(message(s), QString("wind.directions[0]: must be in [0, 360) deg, got 360"));
+        s.wind->directions_deg = {0};
+        s.wind->turbulence = {sim::TurbulenceIntensity::Light, sim::TurbulenceIntensity::Light};
+        QCOMPARE(message(s), QString("wind.turbulence[1]: repeats light"));
+        s.wind->turbulence.clear();
+        QCOMPARE(message(s), QString("wind.turbulence: needs at least one level (none for calm air)"));
+        s = small();
+        s.sampling = Sampling::MonteCarlo;
+        s.samples = 2;
+        s.wind = WindSweep{.speedLow_mps = 8, .speedHigh_mps = 3};
+        QCOMPARE(message(s), QString("wind.speed_range: needs low <= high, got [8, 3]"));
+        s.wind->speedHigh_mps = 9;
+        s.wind->speedBins = 0;
+        QCOMPARE(message(s), QString("wind.speed_bins: must be 1..100, got 0"));
+        // In a file: the path under inputs.
+        const Project p = moderateProject();
+        CampaignSettings g = small();
+        g.planners = {"RIP"};
+        g.times = 1;
+        g.modes = {parseFaultSpec("M1", 8)};
+        g.wind = WindSweep{.speeds_mps = {4}};
+        nlohmann::json j = nlohmann::json::parse(text(p, runCampaign(p, design(), g)));
+        j["inputs"]["wind"]["speeds"] = {-1};
+        try {
+            campaignPartFromJson(j, "bad.json");
+            QFAIL("a negative wind speed was read");
+        } catch (const ValidationError& e) {
+            QCOMPARE(QString::fromStdString(e.what()),
+                     QString("bad.json: inputs.wind.speeds[0]: must be in [0, 50] m/s, got -1"));
+        }
+        j["inputs"]["wind"]["speeds"] = {4};
+        j["flights"][0]["turbulence"] = "gale";
+        try {
+            campaignPartFromJson(j, "bad.json");
+            QFAIL("an unknown turbulence level was read");
+        } catch (const ValidationError& e) {
+            QVERIFY2(
+                QString::fromStdString(e.what()).startsWith("bad.json: flights[0].turbulence: must be none, light"),
+                e.what());
         }
     }
 
