@@ -368,6 +368,88 @@ private slots:
         QCOMPARE(judged.maxErrorAfter_m, r.flights[31].maxErrorAfter_m);
     }
 
+    // A grid's flights meet exactly the listed winds, speed-major, then direction, then turbulence,
+    // each condition with the calm campaign's modes and times; the shards of a windy campaign merge
+    // into the one-process file; a calm-turbulence flight's recorded wind is its FlightWind.
+    void windGridEnumerationShardsAndFlownWind() {
+        const Project p = draggedProject();
+        CampaignSettings s = small();  // RIP, RCP M3 x M1, M3 x 3 times
+        s.times = 2;
+        s.threads = 2;
+        const CampaignResult calm = runCampaign(p, design(), s);
+        const std::vector<double> speeds = {3, 0}, directions = {45, 270};
+        s.wind = WindSweep{.speeds_mps = speeds, .directions_deg = directions};
+        s.wind->turbulence = {std::nullopt, sim::TurbulenceIntensity::Light};
+        const CampaignResult r = runCampaign(p, design(), s);
+        QCOMPARE(int(r.totalFlights), 2 * 8 * 4);
+        QCOMPARE(int(r.flights.size()), 64);
+        for (std::size_t k = 0; k < r.flights.size(); ++k) {
+            const FlightOutcome& f = r.flights[k];
+            const std::size_t plan = k / 32, c = k % 32, w = c / 4;
+            QCOMPARE(f.index, k);
+            QCOMPARE(std::size_t(f.plan), plan);
+            QVERIFY(f.wind);
+            QCOMPARE(f.wind->speed_mps, speeds[w / 4]);
+            QCOMPARE(f.wind->direction_deg, directions[w / 2 % 2]);
+            QVERIFY(f.wind->turbulence == s.wind->turbulence[w % 2]);
+            QCOMPARE(f.windClass, int(w / 4 * 2 + w % 2));  // directions pooled
+            const FlightOutcome& same = calm.flights[plan * 4 + c % 4];
+            QCOMPARE(f.mode, same.mode);
+            QCOMPARE(f.faultTime_s, same.faultTime_s);
+            QVERIFY(f.capacities == same.capacities);
+        }
+        // Per-wind aggregates: the recount of the flights, per plan.
+        for (std::size_t plan = 0; plan < 2; ++plan)
+            for (std::size_t w = 0; w < r.winds.size(); ++w) {
+                int flights = 0, survived = 0, degraded = 0, crashed = 0;
+                for (const FlightOutcome& f : r.flights)
+                    if (std::size_t(f.plan) == plan && std::size_t(f.windClass) == w) {
+                        ++flights;
+                        survived += f.outcome == Outcome::Survived;
+                        degraded += f.outcome == Outcome::Degraded;
+                        crashed += f.outcome == Outcome::Crashed;
+                    }
+                const OutcomeCounts& c = r.plans[plan].perWind[w];
+                QCOMPARE(c.flights, 8);
+                QCOMPARE(c.flights, flights);
+                QCOMPARE(c.survived, survived);
+                QCOMPARE(c.degraded, degraded);
+                QCOMPARE(c.crashed, crashed);
+                QCOMPARE(c.survival.fraction, wilson(survived, flights).fraction);
+            }
+
+        const std::string one = text(p, r);
+        std::vector<CampaignPart> parts;
+        for (int i = 0; i < 3; ++i) {
+            CampaignSettings sh = s;
+            sh.shardIndex = i;
+            sh.shardCount = 3;
+            parts.push_back(part(text(p, runCampaign(p, design(), sh)), "w" + std::to_string(i) + ".json"));
+        }
+        const MergedCampaign merged = mergeCampaignParts({parts[1], parts[2], parts[0]});
+        QCOMPARE(campaignJsonText(merged.result, merged.inputs), one);
+
+        // The flight flies in its wind: 3 m/s towards 45 deg, no turbulence, at every sample.
+        const FlightOutcome& steady = r.flights[0];
+        QVERIFY(!steady.wind->turbulence);
+        const sim::SimulationResult flown = flyPlan(p.airframe, campaignCaseFlight(p, design(), r, steady));
+        QVERIFY(flown.samples.size() > 100);
+        const double a = 45 * 3.14159265358979323846 / 180;
+        for (const sim::SimulationSample& x : flown.samples) {
+            QVERIFY(std::abs(x.wind_mps.x() - 3 * std::cos(a)) < 1e-12);
+            QVERIFY(std::abs(x.wind_mps.y() - 3 * std::sin(a)) < 1e-12);
+            QCOMPARE(x.wind_mps.z(), 0.0);
+        }
+        // ... and the turbulent one in the same mean wind with fluctuations on it.
+        const FlightOutcome& gusty = r.flights[4];
+        QVERIFY(gusty.wind->turbulence && gusty.wind->speed_mps == 3 && gusty.wind->direction_deg == 45);
+        const sim::SimulationResult rough = flyPlan(p.airframe, campaignCaseFlight(p, design(), r, gusty));
+        double largest = 0;
+        for (const sim::SimulationSample& x : rough.samples)
+            largest = std::max(largest, (x.wind_mps - Eigen::Vector3d(3 * std::cos(a), 3 * std::sin(a), 0)).norm());
+        QVERIFY2(largest > 0.05, qPrintable(QString::number(largest)));
+    }
+
     // Monte Carlo wind: draws inside the ranges, the fault draws those of the campaign without
     // wind, the same result on 1 and 3 threads, the bins counting every flight once.
     void monteCarloWindDrawsDeterministicOverThreads() {
