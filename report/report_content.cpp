@@ -904,7 +904,9 @@ void simulationSection(Builder& b, const Project& project, const studio::Simulat
 // ---------------------------------------------------------------------------------------------
 // 7 Fault campaign
 
-void campaignSection(Builder& b, const Project& project) {
+const QSize kWindPictureSize(1100, 600);
+
+void campaignSection(Builder& b, const Project& project, const ReportOptions& o) {
     b.heading(headings()[6]);
     if (!project.campaign) {
         b.content.summary << QStringLiteral("<b>Fault campaign:</b> no campaign stored.");
@@ -1003,6 +1005,35 @@ void campaignSection(Builder& b, const Project& project) {
                                   intCell(p.confusion.falsePositive), intCell(p.confusion.falseNegative),
                                   intCell(p.confusion.trueNegative)});
     b.table(confusion);
+
+    if (!r.winds.empty()) {  // a wind sweep: the per-wind table and survival against wind speed
+        ReportTable wind{
+            QStringLiteral("campaign_wind"),
+            QStringLiteral("Survival per plan and wind condition (speed [m/s], or a Monte Carlo speed "
+                           "bin, and turbulence; directions pooled), with the Wilson 95 % interval."),
+            {QStringLiteral("plan"), QStringLiteral("wind speed low [m/s]"), QStringLiteral("wind speed high [m/s]"),
+             QStringLiteral("turbulence"), QStringLiteral("flights"), QStringLiteral("survived"),
+             QStringLiteral("degraded"), QStringLiteral("crashed"), QStringLiteral("survival [%]"),
+             QStringLiteral("95 % low [%]"), QStringLiteral("95 % high [%]")}};
+        for (const campaign::PlanSummary& p : r.plans)
+            for (std::size_t w = 0; w < p.perWind.size(); ++w) {
+                const campaign::OutcomeCounts& c = p.perWind[w];
+                wind.rows.push_back({cell(QString::fromStdString(p.planner)),
+                                     num(r.winds[w].speedLow_mps, g(r.winds[w].speedLow_mps)),
+                                     num(r.winds[w].speedHigh_mps, g(r.winds[w].speedHigh_mps)),
+                                     cell(QString::fromLatin1(campaign::turbulenceLevelName(r.winds[w].turbulence))),
+                                     intCell(c.flights), intCell(c.survived), intCell(c.degraded), intCell(c.crashed),
+                                     num(100 * c.survival.fraction, fx(100 * c.survival.fraction, 1)),
+                                     num(100 * c.survival.low, fx(100 * c.survival.low, 1)),
+                                     num(100 * c.survival.high, fx(100 * c.survival.high, 1))});
+            }
+        b.table(wind);
+        b.figure(QStringLiteral("campaign_wind"),
+                 o.windPicture ? *o.windPicture : widgets::renderWindSurvivalChart(r, kWindPictureSize),
+                 QStringLiteral("Survival [%] against wind speed [m/s] per plan (and turbulence level), each point "
+                                "the flights of one wind condition, directions pooled; the band is the Wilson 95 % "
+                                "interval."));
+    }
 
     const widgets::CampaignMapData data = widgets::campaignMapData(project);
     for (std::size_t plan = 0; plan < r.plans.size(); ++plan)
@@ -1195,7 +1226,7 @@ ReportContent buildProjectReport(const Project& project, const studio::Simulatio
     step(0.88, "simulation");
     simulationSection(b, project, simulation, options);
     step(0.89, "campaign");
-    campaignSection(b, project);
+    campaignSection(b, project, options);
     step(0.9, "comparison with the paper");
     paperSection(b, a);
     dataSection(b);
@@ -1213,6 +1244,8 @@ void renderReportPictures(const Project& project, const studio::SimulationRun* s
     }
     if (simulation && !simulation->result.samples.empty() && !options.simulationPicture)
         options.simulationPicture = widgets::renderSimulationPlots(*simulation, kSimulationPictureSize);
+    if (project.campaign && !project.campaign->result.winds.empty() && !options.windPicture)
+        options.windPicture = widgets::renderWindSurvivalChart(project.campaign->result, kWindPictureSize);
 }
 
 }  // namespace mavrisk::report

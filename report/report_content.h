@@ -47,6 +47,7 @@ struct ReportOptions {
     // analyses, the painted figures, the PDF or HTML) can be built on a worker thread.
     std::optional<QImage> pathPicture;        // the 3D path picture of the paths section
     std::optional<QImage> simulationPicture;  // the simulation plots
+    std::optional<QImage> windPicture;        // the stored campaign's survival against wind speed
     // Progress (fraction, the section being built) and Cancel (CancelledError between steps and
     // inside the fault analysis); null: none.
     ProgressSink* progress = nullptr;

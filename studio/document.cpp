@@ -150,6 +150,7 @@ EditResult Document::push(const Project& after, const QString& text, int mergeKe
             (void)planning::plannerModes(*after.planner, after.airframe.rotorCount(), "planner");
         }
         if (after.simulation) sim::validateSimulationSettings(after.simulation->settings, after.airframe.rotorCount());
+        if (after.campaignWind) campaign::validateWindSettings(*after.campaignWind, "campaign.wind");
     } catch (const Error& e) {
         const EditError error = editError(e);
         emit editRejected(error);
@@ -288,6 +289,13 @@ EditResult Document::clearCampaign() {
     Project p = project_;
     p.campaign.reset();
     return push(p, tr("Clear fault campaign"));
+}
+
+EditResult Document::editCampaignWind(const std::optional<campaign::WindSweep>& wind, const QString& text) {
+    if (project_.campaignWind == wind) return {};
+    Project p = project_;
+    p.campaignWind = wind;
+    return push(p, text.isEmpty() ? tr("Campaign wind") : text);
 }
 
 bool Document::campaignIsCurrent() const { return mavrisk::campaign::campaignIsCurrent(project_); }

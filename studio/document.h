@@ -104,6 +104,8 @@ public:
     // The fault campaign stored in the project (core/project/campaign_json.h); undoable like the design.
     EditResult setCampaign(std::shared_ptr<const campaign::StoredCampaign> campaign, const QString& text);
     EditResult clearCampaign();
+    // The Campaign dock's wind dimensions (the project's campaign block; none: no wind sweep).
+    EditResult editCampaignWind(const std::optional<campaign::WindSweep>& wind, const QString& text = {});
     // The project's mission, or the paper's Viviani mission when it has none (what the planner runs).
     planning::MissionBlock missionOrDefault() const;
     planning::PlannerBlock plannerOrDefault() const;

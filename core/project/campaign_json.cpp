@@ -53,6 +53,16 @@ std::vector<double> numberList(const json& obj, const std::string& key, const st
     return values;
 }
 
+// validateWindSweep with its "wind." fields under `path` ("inputs.wind.speeds[1]").
+void validateWindSweepAt(const WindSweep& w, Sampling sampling, const std::string& path) {
+    try {
+        validateWindSweep(w, sampling);
+    } catch (const ValidationError& e) {
+        throw ValidationError(path + e.field().substr(std::string("wind").size()),
+                              std::string(e.what()).substr(e.field().size() + 2));
+    }
+}
+
 WindSweep windSweepFromJson(const json& j, Sampling sampling, const std::string& path) {
     if (!j.is_object()) throw ValidationError(path, "must be an object, got " + describe(j));
     WindSweep w;
@@ -78,13 +88,7 @@ WindSweep windSweepFromJson(const json& j, Sampling sampling, const std::string&
         if (!levels[i].is_string()) throw ValidationError(field, "must be none, light, moderate or severe");
         w.turbulence.push_back(parseTurbulenceLevel(levels[i].get<std::string>(), field));
     }
-    try {
-        validateWindSweep(w, sampling);
-    } catch (const ValidationError& e) {
-        // "wind.speeds[1]: ..." as "inputs.wind.speeds[1]: ..."
-        const std::string prefix = path.substr(0, path.size() - std::string("wind").size());
-        throw ValidationError(prefix + e.field(), std::string(e.what()).substr(e.field().size() + 2));
-    }
+    validateWindSweepAt(w, sampling, path);
     return w;
 }
 
@@ -119,6 +123,35 @@ const json* at(const json& root, const std::string& path, const std::string& pre
 }
 
 }  // namespace
+
+json windSettingsToJson(const WindSweep& w) {
+    json j = windSweepJson(w, Sampling::Grid);
+    const json ranges = windSweepJson(w, Sampling::MonteCarlo);
+    for (auto it = ranges.begin(); it != ranges.end(); ++it) j[it.key()] = it.value();
+    return j;
+}
+
+void validateWindSettings(const WindSweep& w, const std::string& path) {
+    validateWindSweepAt(w, Sampling::Grid, path);
+    validateWindSweepAt(w, Sampling::MonteCarlo, path);
+}
+
+WindSweep windSettingsFromJson(const json& j, const std::string& path) {
+    if (!j.is_object()) throw ValidationError(path, "must be an object, got " + describe(j));
+    rejectUnknownKeys(j, {"speeds", "directions", "speed_range", "direction_range", "speed_bins", "turbulence"}, path);
+    json grid = json::object(), monteCarlo = json::object();
+    for (const char* key : {"speeds", "directions", "turbulence"}) grid[key] = require(j, key, path);
+    for (const char* key : {"speed_range", "direction_range", "speed_bins", "turbulence"})
+        monteCarlo[key] = require(j, key, path);
+    WindSweep w = windSweepFromJson(grid, Sampling::Grid, path);
+    const WindSweep ranges = windSweepFromJson(monteCarlo, Sampling::MonteCarlo, path);
+    w.speedLow_mps = ranges.speedLow_mps;
+    w.speedHigh_mps = ranges.speedHigh_mps;
+    w.directionLow_deg = ranges.directionLow_deg;
+    w.directionHigh_deg = ranges.directionHigh_deg;
+    w.speedBins = ranges.speedBins;
+    return w;
+}
 
 std::string digest64(const std::string& text) {
     std::uint64_t h = 0xcbf29ce484222325ULL;

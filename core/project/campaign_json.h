@@ -43,6 +43,14 @@ struct MergedCampaign {
 };
 MergedCampaign mergeCampaignParts(const std::vector<CampaignPart>& parts);
 
+// The Campaign dock's wind dimensions (the project's "campaign": {"wind": ...} block): both forms
+// in one object, {"speeds", "directions" (grid), "speed_range", "direction_range", "speed_bins"
+// (Monte Carlo), "turbulence"}; each form validated as validateWindSweep says, the fields under
+// `path` ("campaign.wind.speeds[1]: ...").
+nlohmann::json windSettingsToJson(const WindSweep& wind);
+WindSweep windSettingsFromJson(const nlohmann::json& j, const std::string& path);
+void validateWindSettings(const WindSweep& wind, const std::string& path);
+
 // --- A campaign stored in a project ("results": {"campaign": ...}) ---
 // {"computed_from": what of the project the flights depend on, "result": the campaign file's JSON
 // (campaignToJson of a whole campaign)}. The stored campaign is stale once computed_from differs

@@ -143,9 +143,10 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
                                                  " is not supported (this build reads version " +
                                                  std::to_string(kProjectFormatVersion) + ")");
         // Blocks of later subsystems (mission, planner, simulation, results) are read here too.
-        rejectUnknownKeys(
-            root, {"format", "version", "name", "airframe", "analysis", "mission", "planner", "simulation", "results"},
-            "");
+        rejectUnknownKeys(root,
+                          {"format", "version", "name", "airframe", "analysis", "mission", "planner", "simulation",
+                           "campaign", "results"},
+                          "");
         Project p;
         p.name = root.contains("name") ? requireString(root, "name", "") : std::string();
         p.airframe = airframeFromJson(require(root, "airframe", ""), "airframe");
@@ -157,6 +158,13 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
         if (root.contains("planner")) {
             p.planner = planning::plannerFromJson(root.at("planner"), "planner");
             (void)planning::plannerModes(*p.planner, p.airframe.rotorCount(), "planner");
+        }
+        if (root.contains("campaign")) {
+            const json& block = root.at("campaign");
+            if (!block.is_object()) throw ValidationError("campaign", "must be an object, got " + describe(block));
+            rejectUnknownKeys(block, {"wind"}, "campaign");
+            if (block.contains("wind"))
+                p.campaignWind = campaign::windSettingsFromJson(block.at("wind"), "campaign.wind");
         }
         if (root.contains("results")) {
             const json& results = root.at("results");
@@ -183,6 +191,7 @@ std::string projectToJsonText(const Project& p) {
     if (p.simulation) root["simulation"] = sim::simulationSetupToJson(*p.simulation);
     if (p.mission) root["mission"] = planning::missionToJson(*p.mission);
     if (p.planner) root["planner"] = planning::plannerToJson(*p.planner);
+    if (p.campaignWind) root["campaign"]["wind"] = campaign::windSettingsToJson(*p.campaignWind);
     if (p.design) root["results"]["design"] = planning::storedDesignToJson(*p.design);
     if (p.campaign) root["results"]["campaign"] = campaign::storedCampaignToJson(*p.campaign);
     return root.dump(2) + "\n";

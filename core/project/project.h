@@ -12,6 +12,7 @@
 #include "core/base/progress.h"
 #include "core/planning/design_store.h"
 #include "core/planning/mission_json.h"
+#include "core/project/campaign_result.h"
 #include "core/sim/simulation_json.h"
 
 namespace mavrisk {
@@ -35,6 +36,9 @@ struct Project {
     std::optional<planning::MissionBlock> mission;   // the "mission" block (docs/project-format.md)
     std::optional<planning::PlannerBlock> planner;   // the "planner" block (docs/project-format.md)
     std::optional<AnalysisBlock> analysis;           // the "analysis" block (docs/project-format.md)
+    // The Campaign dock's wind dimensions ("campaign": {"wind": ...}); none: campaigns in the
+    // simulation block's air.
+    std::optional<campaign::WindSweep> campaignWind;
     // The last planner comparison ("results": {"design": ...}); shared because undo snapshots copy
     // projects and the result is immutable once made.
     std::shared_ptr<const planning::StoredDesign> design;

@@ -1,16 +1,25 @@
 // Campaign dock: driven on the bundled octo-moderate project (2 plans x modes M3, 1+2 x K = 3) against a
 // direct engine run (the same file, byte for byte), the survival cells coloured by outcome, a click
 // flying that case (the same flight as the campaign's), cancel delivering nothing, undo/redo of the
-// stored result, staleness after an edit, bad input refused, and the report's campaign section.
+// stored result, staleness after an edit, bad input refused, the report's campaign section, and the
+// wind dimensions (undoable settings, the survival-against-wind chart, the report's per-wind table).
+#include <QAbstractSeries>
 #include <QApplication>
+#include <QAreaSeries>
+#include <QChart>
+#include <QChartView>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLineEdit>
+#include <QLineSeries>
 #include <QListWidget>
 #include <QSignalSpy>
 #include <QSpinBox>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QTest>
+#include <QUndoStack>
 #include <algorithm>
 
 #include "core/campaign/campaign.h"
@@ -302,6 +311,133 @@ private slots:
             for (double c : f.capacities) QVERIFY2(c >= 0.2 && c <= 0.6, qPrintable(QString::number(c)));
         QVERIFY2(panel.statusText().contains("degraded above 0.25 m") && panel.statusText().contains("20-60 %"),
                  qPrintable(panel.statusText()));
+    }
+
+    // The wind dimensions are project settings: each edit one undo step, undo and redo restore the
+    // widgets, bad lists refused naming the field; a run in wind stores per-wind tables, the chart
+    // draws one line (and one interval band) per plan through the per-wind survival, and the report
+    // has the per-wind table and figure.
+    void windSettingsUndoRedoAndSurvivalChart() {
+        const Project start = projectWithDesign();
+        studio::Document doc;
+        doc.newProject(start);
+        CampaignPanel panel(&doc);
+        panel.resize(1400, 900);
+        QVERIFY(!doc.project().campaignWind);
+        QVERIFY(!panel.windSpeedsEdit()->isEnabled());
+        const int base = doc.undoStack()->count();
+
+        panel.windCheck()->setChecked(true);
+        QCOMPARE(doc.undoStack()->count(), base + 1);
+        QVERIFY(doc.project().campaignWind);
+        QCOMPARE(doc.project().campaignWind->speeds_mps, (std::vector<double>{0, 5, 10}));
+        QVERIFY(panel.windSpeedsEdit()->isEnabled() && !panel.windSpeedLowSpin()->isEnabled());
+        panel.windSpeedsEdit()->setText("0, 8");
+        emit panel.windSpeedsEdit()->editingFinished();
+        QCOMPARE(doc.undoStack()->count(), base + 2);
+        QCOMPARE(doc.project().campaignWind->speeds_mps, (std::vector<double>{0, 8}));
+        panel.turbulenceCheck(2)->setChecked(true);
+        QCOMPARE(doc.undoStack()->count(), base + 3);
+        QCOMPARE(int(doc.project().campaignWind->turbulence.size()), 2);
+        QVERIFY(doc.project().campaignWind->turbulence[1] == sim::TurbulenceIntensity::Moderate);
+
+        doc.undoStack()->undo();
+        QVERIFY(!panel.turbulenceCheck(2)->isChecked());
+        QCOMPARE(int(doc.project().campaignWind->turbulence.size()), 1);
+        doc.undoStack()->undo();
+        QCOMPARE(panel.windSpeedsEdit()->text(), QString("0, 5, 10"));
+        doc.undoStack()->undo();
+        QVERIFY(!doc.project().campaignWind && !panel.windCheck()->isChecked());
+        doc.undoStack()->redo();
+        doc.undoStack()->redo();
+        QCOMPARE(panel.windSpeedsEdit()->text(), QString("0, 8"));
+        doc.undoStack()->redo();
+        QVERIFY(panel.turbulenceCheck(2)->isChecked());
+        QCOMPARE(doc.project().campaignWind->speeds_mps, (std::vector<double>{0, 8}));
+
+        // Refused: nothing pushed, the widgets back to the project's values.
+        const int edits = doc.undoStack()->count();
+        panel.windSpeedsEdit()->setText("0, 0");
+        emit panel.windSpeedsEdit()->editingFinished();
+        QVERIFY2(panel.message().startsWith("campaign.wind.speeds[1]: repeats 0"), qPrintable(panel.message()));
+        panel.windSpeedsEdit()->setText("0, 60");
+        emit panel.windSpeedsEdit()->editingFinished();
+        QVERIFY2(panel.message().startsWith("campaign.wind.speeds[1]: must be in [0, 50] m/s, got 60"),
+                 qPrintable(panel.message()));
+        panel.windDirectionsEdit()->setText("east");
+        emit panel.windDirectionsEdit()->editingFinished();
+        QVERIFY2(panel.message().startsWith("campaign.wind.directions: needs comma-separated numbers"),
+                 qPrintable(panel.message()));
+        QCOMPARE(doc.undoStack()->count(), edits);
+        QCOMPARE(panel.windSpeedsEdit()->text(), QString("0, 8"));
+        QCOMPARE(panel.windDirectionsEdit()->text(), QString("0"));
+
+        // Saved and read back with the project.
+        const Project loaded = projectFromJsonText(projectToJsonText(doc.project()), "w.json");
+        QVERIFY(loaded.campaignWind == doc.project().campaignWind);
+
+        // A run: 2 plans x M3 x 1 time x 2 speeds, calm air only (one line per plan).
+        panel.turbulenceCheck(2)->setChecked(false);
+        configure(panel, 1);
+        panel.modeSpecEdit()->setText("M3");
+        QSignalSpy finished(&panel, &CampaignPanel::runFinished);
+        QVERIFY(panel.run());
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 120000);
+        QCOMPARE(finished.at(0).at(0).toBool(), true);
+        const auto stored = doc.project().campaign;
+        QVERIFY(stored);
+        const campaign::CampaignResult& r = stored->result;
+        QVERIFY(r.settings.wind == doc.project().campaignWind);
+        QCOMPARE(int(r.flights.size()), 4);
+        QCOMPARE(int(r.winds.size()), 2);
+        QCOMPARE(panel.windTable()->rowCount(), 4);
+        QCOMPARE(panel.windTable()->item(3, 1)->text(), QString("8 m/s, none"));
+        QCOMPARE(panel.windTable()->item(3, 2)->text(), QString("1"));
+
+        QChart* chart = panel.windChartView()->chart();
+        QVERIFY(chart);
+        QList<QLineSeries*> lines;
+        int bands = 0;
+        for (QAbstractSeries* series : chart->series()) {
+            if (auto* line = qobject_cast<QLineSeries*>(series)) lines << line;
+            if (qobject_cast<QAreaSeries*>(series)) ++bands;
+        }
+        QCOMPARE(int(lines.size()), int(r.plans.size()));
+        QCOMPARE(bands, int(r.plans.size()));
+        for (int p = 0; p < int(lines.size()); ++p) {
+            QCOMPARE(lines[p]->name(), QString::fromStdString(r.plans[std::size_t(p)].planner));
+            QCOMPARE(int(lines[p]->count()), 2);
+            for (int w = 0; w < 2; ++w) {
+                QCOMPARE(lines[p]->at(w).x(), r.winds[std::size_t(w)].speedLow_mps);
+                QCOMPARE(lines[p]->at(w).y(), 100 * r.plans[std::size_t(p)].perWind[std::size_t(w)].survival.fraction);
+            }
+        }
+        panel.resultTabs()->setCurrentIndex(2);
+        panel.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&panel));
+        QVERIFY(savePicture(panel.grab(), "campaign-panel-wind.png"));
+
+        // The report: the per-wind table (a row per plan and wind) and the figure.
+        ReportOptions options;
+        options.glFigures = false;
+        const ReportContent report = buildProjectReport(doc.project(), nullptr, options);
+        const auto table = std::find_if(report.tables.begin(), report.tables.end(),
+                                        [](const ReportTable& t) { return t.id == "campaign_wind"; });
+        QVERIFY(table != report.tables.end());
+        QCOMPARE(int(table->rows.size()), 4);
+        QCOMPARE(table->rows[1][1].value.value(), 8.0);
+        QCOMPARE(table->rows[1][4].value.value(), double(r.plans[0].perWind[1].flights));
+        QCOMPARE(table->rows[1][8].value.value(), 100 * r.plans[0].perWind[1].survival.fraction);
+        const auto figure = std::find_if(report.figures.begin(), report.figures.end(),
+                                         [](const ReportFigure& f) { return f.id == "campaign_wind"; });
+        QVERIFY(figure != report.figures.end() && !figure->image.isNull());
+        QVERIFY(savePicture(figure->image, "report-campaign-wind.png"));
+
+        // A campaign without a sweep has no chart.
+        campaign::CampaignResult calm = r;
+        calm.settings.wind.reset();
+        calm.winds.clear();
+        QVERIFY(makeWindSurvivalChart(calm) == nullptr);
     }
 };
 

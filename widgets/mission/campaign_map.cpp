@@ -1,10 +1,18 @@
 #include "widgets/mission/campaign_map.h"
 
+#include <QAreaSeries>
+#include <QChart>
 #include <QFontMetrics>
+#include <QGraphicsLayout>
+#include <QGraphicsScene>
+#include <QLegendMarker>
+#include <QLineSeries>
 #include <QObject>
 #include <QPainter>
+#include <QValueAxis>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/planning/design_store.h"
 #include "widgets/common/plot_frame.h"
@@ -311,6 +319,91 @@ QPointF campaignFlightCentre(const CampaignMapData& d, int plan, const QRectF& a
         x = l.survival.left() + l.survival.width() * (j + 0.5) / K;
     }
     return {x, l.survival.top() + (f.mode + 0.5) * l.rowHeight()};
+}
+
+QChart* makeWindSurvivalChart(const campaign::CampaignResult& r) {
+    if (!r.settings.wind || r.winds.empty()) return nullptr;
+    const campaign::WindSweep& sweep = *r.settings.wind;
+    static const QColor kColours[] = {QColor("#1f77b4"), QColor("#d62728"), QColor("#2ca02c"), QColor("#9467bd"),
+                                      QColor("#ff7f0e"), QColor("#8c564b"), QColor("#e377c2"), QColor("#17becf")};
+    static const Qt::PenStyle kStyles[] = {Qt::SolidLine, Qt::DashLine, Qt::DotLine, Qt::DashDotLine};
+    auto* chart = new QChart;
+    chart->setAnimationOptions(QChart::NoAnimation);
+    chart->setTitle(QObject::tr("Survival against wind speed (Wilson 95 % bands, directions pooled)"));
+    auto* x = new QValueAxis;
+    x->setTitleText(QObject::tr("wind speed [m/s]"));
+    auto* y = new QValueAxis;
+    y->setTitleText(QObject::tr("survival [%]"));
+    y->setRange(0, 100);
+    y->setTickCount(6);
+    y->setLabelFormat(QStringLiteral("%.0f"));
+    chart->addAxis(x, Qt::AlignBottom);
+    chart->addAxis(y, Qt::AlignLeft);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    const std::size_t levels = sweep.turbulence.size();
+    for (std::size_t p = 0; p < r.plans.size(); ++p)
+        for (std::size_t l = 0; l < levels; ++l) {
+            QString name = QString::fromStdString(r.plans[p].planner);
+            if (levels > 1)
+                name +=
+                    QStringLiteral(", %1").arg(QString::fromLatin1(campaign::turbulenceLevelName(sweep.turbulence[l])));
+            const QColor colour = kColours[p % std::size(kColours)];
+            auto* line = new QLineSeries;
+            auto* upper = new QLineSeries;
+            auto* lower = new QLineSeries;
+            line->setName(name);
+            line->setPen(QPen(colour, 2, kStyles[l % std::size(kStyles)]));
+            line->setPointsVisible(true);
+            for (std::size_t w = l; w < r.winds.size(); w += levels) {
+                const campaign::OutcomeCounts& c = r.plans[p].perWind[w];
+                if (c.flights == 0) continue;
+                const double v = 0.5 * (r.winds[w].speedLow_mps + r.winds[w].speedHigh_mps);
+                line->append(v, 100 * c.survival.fraction);
+                upper->append(v, 100 * c.survival.high);
+                lower->append(v, 100 * c.survival.low);
+                lo = std::min(lo, r.winds[w].speedLow_mps);
+                hi = std::max(hi, r.winds[w].speedHigh_mps);
+            }
+            auto* band = new QAreaSeries(upper, lower);
+            band->setName(name + QObject::tr(" 95 %"));
+            QColor fill = colour;
+            fill.setAlpha(levels > 1 ? 35 : 55);
+            band->setBrush(fill);
+            band->setPen(Qt::NoPen);
+            for (QAbstractSeries* s : {static_cast<QAbstractSeries*>(band), static_cast<QAbstractSeries*>(line)}) {
+                chart->addSeries(s);
+                s->attachAxis(x);
+                s->attachAxis(y);
+            }
+            for (QLegendMarker* m : chart->legend()->markers(band)) m->setVisible(false);
+        }
+    if (!(lo <= hi)) lo = 0, hi = 1;
+    if (hi - lo < 1) hi = lo + 1;
+    const double step = niceStep(hi - lo, 5);
+    x->setRange(std::floor(lo / step) * step, std::ceil(hi / step) * step);
+    x->setTickType(QValueAxis::TicksDynamic);
+    x->setTickAnchor(0.0);
+    x->setTickInterval(step);
+    x->setLabelFormat(step >= 1 ? QStringLiteral("%.0f") : QStringLiteral("%.1f"));
+    chart->legend()->setAlignment(Qt::AlignBottom);
+    return chart;
+}
+
+QImage renderWindSurvivalChart(const campaign::CampaignResult& result, const QSize& size) {
+    QImage image(size, QImage::Format_ARGB32_Premultiplied);
+    image.fill(Qt::white);
+    QChart* chart = makeWindSurvivalChart(result);
+    if (!chart) return image;
+    QGraphicsScene scene(QRectF(QPointF(0, 0), QSizeF(size)));  // owns the chart
+    scene.addItem(chart);
+    chart->setGeometry(QRectF(QPointF(0, 0), QSizeF(size)));
+    for (int pass = 0; pass < 3; ++pass)
+        if (chart->layout()) chart->layout()->activate();
+    QPainter painter(&image);
+    painter.setRenderHint(QPainter::Antialiasing);
+    scene.render(&painter, QRectF(QPointF(0, 0), QSizeF(size)), scene.sceneRect());
+    painter.end();
+    return image;
 }
 
 }  // namespace mavrisk::widgets

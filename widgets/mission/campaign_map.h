@@ -8,6 +8,7 @@
 #include <QImage>
 #include <QPointF>
 #include <QRectF>
+#include <QSize>
 #include <QString>
 #include <memory>
 #include <optional>
@@ -18,6 +19,7 @@
 #include "core/project/campaign_json.h"
 #include "core/project/project.h"
 
+class QChart;
 class QPainter;
 
 namespace mavrisk::widgets {
@@ -61,5 +63,13 @@ std::optional<std::size_t> campaignFlightAt(const CampaignMapData& data, int pla
                                             const QPointF& pos);
 // The centre of flight `index`'s survival cell (grid) or dot (Monte Carlo).
 QPointF campaignFlightCentre(const CampaignMapData& data, int plan, const QRectF& area, int fontPx, std::size_t index);
+
+// Survival against wind speed of a campaign with a wind sweep (null without one): per plan and
+// turbulence level a line of the survival [%] per wind class (x: the speed, or a Monte Carlo bin's
+// centre [m/s]) named by the plan ("RIP"; "RIP, light" when the sweep has several levels), and its
+// Wilson 95 % interval as a band named "<line> 95 %"; directions pooled. The caller owns the chart.
+QChart* makeWindSurvivalChart(const campaign::CampaignResult& result);
+// The same chart rendered offscreen (white without a sweep); needs a QApplication.
+QImage renderWindSurvivalChart(const campaign::CampaignResult& result, const QSize& size);
 
 }  // namespace mavrisk::widgets

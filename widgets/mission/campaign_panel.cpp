@@ -1,5 +1,7 @@
 #include "widgets/mission/campaign_panel.h"
 
+#include <QChart>
+#include <QChartView>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -15,14 +17,17 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QSignalBlocker>
 #include <QSpinBox>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QToolTip>
 #include <QVBoxLayout>
 #include <cmath>
+#include <sstream>
 
 #include "core/analysis/faults.h"
+#include "core/base/errors.h"
 #include "core/planning/design_store.h"
 #include "core/project/campaign_json.h"
 #include "core/project/flight.h"
@@ -37,6 +42,37 @@ namespace mavrisk::widgets {
 namespace {
 constexpr int kFontPx = 13;
 QString pct(double f) { return QString::number(100 * f, 'f', 1); }
+
+const std::optional<sim::TurbulenceIntensity> kTurbulenceLevels[4] = {std::nullopt, sim::TurbulenceIntensity::Light,
+                                                                      sim::TurbulenceIntensity::Moderate,
+                                                                      sim::TurbulenceIntensity::Severe};
+
+QString windList(const std::vector<double>& values) {
+    QStringList items;
+    for (double v : values) items << QString::number(v, 'g', 12);
+    return items.join(QStringLiteral(", "));
+}
+
+// "0, 5, 10" as numbers; throws ValidationError naming `field` on anything else.
+std::vector<double> parseWindList(const QString& text, const std::string& field) {
+    std::vector<double> values;
+    for (const QString& item : text.split(QLatin1Char(','))) {
+        bool ok = false;
+        const double v = item.trimmed().toDouble(&ok);
+        if (!ok || !std::isfinite(v))
+            throw ValidationError(
+                field, "needs comma-separated numbers (e.g. 0, 5, 10), got \"" + text.left(60).toStdString() + "\"");
+        values.push_back(v);
+    }
+    return values;
+}
+
+QString windClassLabel(const campaign::WindClass& c) {
+    const QString speed = c.speedLow_mps == c.speedHigh_mps
+                              ? QString::number(c.speedLow_mps, 'g', 6)
+                              : QStringLiteral("%1-%2").arg(c.speedLow_mps, 0, 'g', 6).arg(c.speedHigh_mps, 0, 'g', 6);
+    return QStringLiteral("%1 m/s, %2").arg(speed, QString::fromLatin1(campaign::turbulenceLevelName(c.turbulence)));
+}
 }  // namespace
 
 // The painted figures, one per plan, stacked; a click on a survival cell flies that case.
@@ -221,6 +257,62 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
     form->addRow(tr("Jobs"), jobs_);
     side->addWidget(faultBox);
 
+    auto* windBox = new QGroupBox(tr("Wind (campaign dimensions)"));
+    auto* windForm = new QFormLayout(windBox);
+    windOn_ = new QCheckBox(tr("fly in wind"));
+    windOn_->setToolTip(
+        tr("Every flight in a horizontal steady wind (aerodynamics on): grid, every speed x direction x "
+           "turbulence level meets every mode and time; Monte Carlo, each draw takes a speed and direction "
+           "uniform in the ranges and one of the levels (CLI: --wind-speeds, --wind-directions, "
+           "--turbulence-levels, --wind-speed-bins)"));
+    windSpeeds_ = new QLineEdit;
+    windSpeeds_->setPlaceholderText(tr("0, 5, 10"));
+    windSpeeds_->setToolTip(tr("Grid: the wind speeds flown [m/s], each in [0, 50], distinct"));
+    windDirections_ = new QLineEdit;
+    windDirections_->setPlaceholderText(tr("0"));
+    windDirections_->setToolTip(
+        tr("Grid: where the wind blows to [deg], counter-clockwise from +x (0 east, 90 north), each in [0, 360)"));
+    windSpeedLow_ = new QDoubleSpinBox;
+    windSpeedHigh_ = new QDoubleSpinBox;
+    for (QDoubleSpinBox* spin : {windSpeedLow_, windSpeedHigh_}) {
+        spin->setRange(0, sim::kMaxWindSpeed_mps);
+        spin->setDecimals(1);
+        spin->setSuffix(tr(" m/s"));
+    }
+    windDirectionLow_ = new QDoubleSpinBox;
+    windDirectionHigh_ = new QDoubleSpinBox;
+    for (QDoubleSpinBox* spin : {windDirectionLow_, windDirectionHigh_}) {
+        spin->setRange(0, 360);
+        spin->setDecimals(0);
+        spin->setSuffix(tr(" deg"));
+    }
+    windSpeedBins_ = new QSpinBox;
+    windSpeedBins_->setRange(1, campaign::kMaxWindValues);
+    windSpeedBins_->setSuffix(tr(" speed bins"));
+    windSpeedBins_->setToolTip(tr("Monte Carlo: the per-wind tables split the speed range into equal bins"));
+    auto* speedRange = new QHBoxLayout;
+    speedRange->addWidget(windSpeedLow_);
+    speedRange->addWidget(new QLabel(tr("to")));
+    speedRange->addWidget(windSpeedHigh_);
+    auto* directionRange = new QHBoxLayout;
+    directionRange->addWidget(windDirectionLow_);
+    directionRange->addWidget(new QLabel(tr("to")));
+    directionRange->addWidget(windDirectionHigh_);
+    auto* levels = new QHBoxLayout;
+    const QString levelNames[4] = {tr("none"), tr("light"), tr("moderate"), tr("severe")};
+    for (int l = 0; l < 4; ++l) {
+        turbulence_[l] = new QCheckBox(levelNames[l]);
+        levels->addWidget(turbulence_[l]);
+    }
+    windForm->addRow(windOn_);
+    windForm->addRow(tr("Speeds [m/s]"), windSpeeds_);
+    windForm->addRow(tr("Directions [deg]"), windDirections_);
+    windForm->addRow(tr("MC speed"), speedRange);
+    windForm->addRow(tr("MC direction"), directionRange);
+    windForm->addRow(QString(), windSpeedBins_);
+    windForm->addRow(tr("Turbulence"), levels);
+    side->addWidget(windBox);
+
     auto* buttons = new QHBoxLayout;
     runButton_ = new QPushButton(tr("Run"));
     cancelButton_ = new QPushButton(tr("Cancel"));
@@ -277,9 +369,24 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
     tableLayout->addWidget(survival_, 3);
     tableLayout->addWidget(confusionTitle);
     tableLayout->addWidget(confusion_, 1);
+    windChart_ = new QChartView;
+    windChart_->setRenderHint(QPainter::Antialiasing);
+    windChart_->setMinimumHeight(260);
+    windTable_ = new QTableWidget(0, 8);
+    windTable_->setHorizontalHeaderLabels({tr("plan"), tr("wind"), tr("flights"), tr("survived"), tr("degraded"),
+                                           tr("crashed"), tr("survival [%]"), tr("95 % interval [%]")});
+    windTable_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    windTable_->verticalHeader()->hide();
+    windTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    auto* windTab = new QWidget;
+    auto* windLayout = new QVBoxLayout(windTab);
+    windLayout->setContentsMargins(4, 4, 4, 4);
+    windLayout->addWidget(windChart_, 3);
+    windLayout->addWidget(windTable_, 2);
     auto* split = new QTabWidget;
     split->addTab(scroll_, tr("Survival and readiness maps"));
     split->addTab(tables, tr("Survival and confusion tables"));
+    split->addTab(windTab, tr("Survival against wind"));
     tabs_ = split;
 
     auto* controlsScroll = new QScrollArea;
@@ -296,6 +403,13 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
     connect(modeChoice_, &QComboBox::currentIndexChanged, this, &CampaignPanel::updateControls);
     connect(sampling_, &QComboBox::currentIndexChanged, this, &CampaignPanel::updateControls);
     connect(capacityChoice_, &QComboBox::currentIndexChanged, this, &CampaignPanel::updateControls);
+    connect(windOn_, &QCheckBox::toggled, this, &CampaignPanel::commitWind);
+    for (QLineEdit* edit : {windSpeeds_, windDirections_})
+        connect(edit, &QLineEdit::editingFinished, this, &CampaignPanel::commitWind);
+    for (QDoubleSpinBox* spin : {windSpeedLow_, windSpeedHigh_, windDirectionLow_, windDirectionHigh_})
+        connect(spin, &QDoubleSpinBox::editingFinished, this, &CampaignPanel::commitWind);
+    connect(windSpeedBins_, &QSpinBox::editingFinished, this, &CampaignPanel::commitWind);
+    for (QCheckBox* box : turbulence_) connect(box, &QCheckBox::toggled, this, &CampaignPanel::commitWind);
     connect(runButton_, &QPushButton::clicked, this, &CampaignPanel::run);
     connect(cancelButton_, &QPushButton::clicked, this, &CampaignPanel::cancel);
     connect(clearButton_, &QPushButton::clicked, this, [this] { document_->clearCampaign(); });
@@ -351,11 +465,15 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
         refreshResult();
         scheduleMap();
     });
-    connect(document_, &studio::Document::projectChanged, this, &CampaignPanel::refreshStatus);
+    connect(document_, &studio::Document::projectChanged, this, [this] {
+        refreshWind();
+        refreshStatus();
+    });
     connect(document_, &studio::Document::projectReplaced, this, [this] {
         if (job_->isBusy()) cancel();  // a campaign of the previous project must not land in the new one
         flyJob_->cancel();
     });
+    refreshWind();
     refreshPlans();
     refreshResult();
     scheduleMap();
@@ -396,9 +514,76 @@ void CampaignPanel::updateControls() {
     capacityChoice_->setEnabled(sampling_->currentIndex() == 1);
     capacityLow_->setEnabled(sampling_->currentIndex() == 1 && capacityChoice_->currentIndex() == 1);
     capacityHigh_->setEnabled(capacityLow_->isEnabled());
+    const bool wind = windOn_->isChecked();
+    windSpeeds_->setEnabled(wind && sampling_->currentIndex() == 0);
+    windDirections_->setEnabled(windSpeeds_->isEnabled());
+    for (QWidget* w : std::initializer_list<QWidget*>{windSpeedLow_, windSpeedHigh_, windDirectionLow_,
+                                                      windDirectionHigh_, windSpeedBins_})
+        w->setEnabled(wind && sampling_->currentIndex() == 1);
+    for (QCheckBox* box : turbulence_) box->setEnabled(wind);
     runButton_->setEnabled(!busy && plans_->count() > 0);
     cancelButton_->setEnabled(busy);
     clearButton_->setEnabled(!busy && document_->project().campaign != nullptr);
+}
+
+void CampaignPanel::refreshWind() {
+    const std::optional<campaign::WindSweep>& wind = document_->project().campaignWind;
+    const campaign::WindSweep w = wind ? *wind : campaign::WindSweep{.speeds_mps = {0, 5, 10}};
+    const QSignalBlocker blockers[] = {QSignalBlocker(windOn_),
+                                       QSignalBlocker(windSpeeds_),
+                                       QSignalBlocker(windDirections_),
+                                       QSignalBlocker(windSpeedLow_),
+                                       QSignalBlocker(windSpeedHigh_),
+                                       QSignalBlocker(windDirectionLow_),
+                                       QSignalBlocker(windDirectionHigh_),
+                                       QSignalBlocker(windSpeedBins_),
+                                       QSignalBlocker(turbulence_[0]),
+                                       QSignalBlocker(turbulence_[1]),
+                                       QSignalBlocker(turbulence_[2]),
+                                       QSignalBlocker(turbulence_[3])};
+    windOn_->setChecked(wind.has_value());
+    if (wind || windSpeeds_->text().isEmpty()) {  // off: the last values stay for the next time on
+        windSpeeds_->setText(windList(w.speeds_mps));
+        windDirections_->setText(windList(w.directions_deg));
+        windSpeedLow_->setValue(w.speedLow_mps);
+        windSpeedHigh_->setValue(w.speedHigh_mps);
+        windDirectionLow_->setValue(w.directionLow_deg);
+        windDirectionHigh_->setValue(w.directionHigh_deg);
+        windSpeedBins_->setValue(w.speedBins);
+        for (int l = 0; l < 4; ++l)
+            turbulence_[l]->setChecked(std::find(w.turbulence.begin(), w.turbulence.end(), kTurbulenceLevels[l]) !=
+                                       w.turbulence.end());
+    }
+    updateControls();
+}
+
+void CampaignPanel::commitWind() {
+    std::optional<campaign::WindSweep> wind;
+    if (windOn_->isChecked()) {
+        campaign::WindSweep w;
+        try {
+            w.speeds_mps = parseWindList(windSpeeds_->text(), "campaign.wind.speeds");
+            w.directions_deg = parseWindList(windDirections_->text(), "campaign.wind.directions");
+        } catch (const ValidationError& e) {
+            const studio::EditError error = studio::editError(e);
+            showMessage(error.message);
+            emit document_->editRejected(error);
+            refreshWind();  // back to what the project holds
+            return;
+        }
+        w.speedLow_mps = windSpeedLow_->value();
+        w.speedHigh_mps = windSpeedHigh_->value();
+        w.directionLow_deg = windDirectionLow_->value();
+        w.directionHigh_deg = windDirectionHigh_->value();
+        w.speedBins = windSpeedBins_->value();
+        w.turbulence.clear();
+        for (int l = 0; l < 4; ++l)
+            if (turbulence_[l]->isChecked()) w.turbulence.push_back(kTurbulenceLevels[l]);
+        wind = w;
+    }
+    const QString refused = document_->editCampaignWind(wind).message();
+    showMessage(refused);
+    if (!refused.isEmpty()) refreshWind();  // back to what the project holds
 }
 
 void CampaignPanel::refreshPlans() {
@@ -493,6 +678,32 @@ void CampaignPanel::refreshResult() {
                 confusion_->setItem(row, col, new QTableWidgetItem(cells[col]));
         }
     }
+    windTable_->setRowCount(0);
+    if (stored)
+        for (const campaign::PlanSummary& p : stored->result.plans)
+            for (std::size_t w = 0; w < p.perWind.size(); ++w) {
+                const campaign::OutcomeCounts& c = p.perWind[w];
+                const int row = windTable_->rowCount();
+                windTable_->insertRow(row);
+                const QStringList cells = {QString::fromStdString(p.planner),
+                                           windClassLabel(stored->result.winds[w]),
+                                           QString::number(c.flights),
+                                           QString::number(c.survived),
+                                           QString::number(c.degraded),
+                                           QString::number(c.crashed),
+                                           c.flights ? pct(c.survival.fraction) : QStringLiteral("-"),
+                                           tr("%1 - %2").arg(pct(c.survival.low), pct(c.survival.high))};
+                for (int col = 0; col < cells.size(); ++col)
+                    windTable_->setItem(row, col, new QTableWidgetItem(cells[col]));
+            }
+    QChart* chart = stored ? makeWindSurvivalChart(stored->result) : nullptr;
+    if (!chart) {
+        chart = new QChart;
+        chart->setTitle(stored ? tr("The stored campaign was flown without a wind sweep.") : tr("No campaign stored."));
+    }
+    QChart* old = windChart_->chart();
+    windChart_->setChart(chart);
+    delete old;
     refreshStatus();
 }
 
@@ -580,6 +791,7 @@ std::optional<CampaignPanel::Request> CampaignPanel::buildRequest(QString* messa
         return fail(QString::fromStdString(e.what()));
     }
     s.threads = jobs_->value();
+    s.wind = r.project.campaignWind;
     try {
         campaign::checkInputs(r.project, s);
     } catch (const std::exception& e) {

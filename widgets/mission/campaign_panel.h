@@ -13,6 +13,7 @@
 #include "core/project/flight.h"
 #include "widgets/mission/campaign_map.h"
 
+class QChartView;
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
@@ -86,7 +87,20 @@ public:
     QProgressBar* progressBar() const { return progress_; }
     QTableWidget* survivalTable() const { return survival_; }
     QTableWidget* confusionTable() const { return confusion_; }
-    QTabWidget* resultTabs() const { return tabs_; }  // 0: the maps, 1: the tables
+    QTabWidget* resultTabs() const { return tabs_; }  // 0: the maps, 1: the tables, 2: survival against wind
+    // Wind dimensions (the project's campaign block, each edit one undo step): on/off, grid lists
+    // "0, 5, 10" [m/s] and [deg], Monte Carlo ranges and speed bins, the turbulence levels flown.
+    QCheckBox* windCheck() const { return windOn_; }
+    QLineEdit* windSpeedsEdit() const { return windSpeeds_; }
+    QLineEdit* windDirectionsEdit() const { return windDirections_; }
+    QDoubleSpinBox* windSpeedLowSpin() const { return windSpeedLow_; }
+    QDoubleSpinBox* windSpeedHighSpin() const { return windSpeedHigh_; }
+    QDoubleSpinBox* windDirectionLowSpin() const { return windDirectionLow_; }
+    QDoubleSpinBox* windDirectionHighSpin() const { return windDirectionHigh_; }
+    QSpinBox* windSpeedBinsSpin() const { return windSpeedBins_; }
+    QCheckBox* turbulenceCheck(int level) const { return turbulence_[level]; }  // 0 none .. 3 severe
+    QChartView* windChartView() const { return windChart_; }                    // survival against wind speed
+    QTableWidget* windTable() const { return windTable_; }                      // per plan and wind class
     QWidget* mapWidget() const;
     QString message() const;
     QString statusText() const;
@@ -107,6 +121,8 @@ private:
     friend class CampaignCanvas;
     void refreshPlans();
     void refreshResult();
+    void refreshWind();  // the wind widgets from the project's campaign block
+    void commitWind();   // the wind widgets into the project (one undoable edit)
     void refreshStatus();
     void scheduleMap();
     void updateControls();
@@ -140,6 +156,17 @@ private:
     QLabel* status_;
     QTableWidget* survival_;
     QTableWidget* confusion_;
+    QCheckBox* windOn_;
+    QLineEdit* windSpeeds_;
+    QLineEdit* windDirections_;
+    QDoubleSpinBox* windSpeedLow_;
+    QDoubleSpinBox* windSpeedHigh_;
+    QDoubleSpinBox* windDirectionLow_;
+    QDoubleSpinBox* windDirectionHigh_;
+    QSpinBox* windSpeedBins_;
+    QCheckBox* turbulence_[4];
+    QChartView* windChart_;
+    QTableWidget* windTable_;
     CampaignCanvas* canvas_;
     QTabWidget* tabs_;
     QScrollArea* scroll_;
