@@ -203,6 +203,45 @@ private slots:
         QTest::newRow("wind") << QStringList{"--wind", "0,0,51"} << 1 << "--wind: must be at most 50 m/s";
         QTest::newRow("turbulence without seed")
             << QStringList{"--turbulence", "severe"} << 1 << "--turbulence-seed: is required with turbulence";
+        QTest::newRow("negative wind speed")
+            << QStringList{"--wind-speeds", "-1"} << 1 << "--wind-speeds: must be in [0, 50] m/s, got -1";
+        QTest::newRow("wind speed above 50")
+            << QStringList{"--wind-speeds", "0,51"} << 1 << "--wind-speeds: must be in [0, 50] m/s, got 51";
+        QTest::newRow("wind speed twice")
+            << QStringList{"--wind-speeds", "5,0,5"} << 1 << "--wind-speeds: repeats 5 (values must be distinct)";
+        QTest::newRow("wind speeds not numbers")
+            << QStringList{"--wind-speeds", "calm"} << 1 << "--wind-speeds: needs a comma-separated list of numbers";
+        QTest::newRow("direction 360") << QStringList{"--wind-speeds", "5", "--wind-directions", "0,360"} << 1
+                                       << "--wind-directions: must be in [0, 360) deg, got 360";
+        QTest::newRow("direction negative") << QStringList{"--wind-speeds", "5", "--wind-directions", "-10"} << 1
+                                            << "--wind-directions: must be in [0, 360) deg, got -10";
+        QTest::newRow("direction twice") << QStringList{"--wind-speeds", "5", "--wind-directions", "90,90"} << 1
+                                         << "--wind-directions: repeats 90";
+        QTest::newRow("unknown turbulence level")
+            << QStringList{"--wind-speeds", "5", "--turbulence-levels", "none,gale"} << 1
+            << "--turbulence-levels: must be none, light, moderate or severe, got \"gale\"";
+        QTest::newRow("turbulence level twice")
+            << QStringList{"--wind-speeds", "5", "--turbulence-levels", "light,light"} << 1
+            << "--turbulence-levels: repeats light";
+        QTest::newRow("sweep with one turbulence")
+            << QStringList{"--wind-speeds", "5", "--turbulence-levels", "light", "--turbulence", "light"} << 1
+            << "--turbulence: excludes --turbulence-levels";
+        QTest::newRow("sweep with a steady wind")
+            << QStringList{"--wind-speeds", "5", "--wind", "1,0,0"} << 1 << "--wind: excludes --wind-speeds";
+        QTest::newRow("directions without speeds")
+            << QStringList{"--wind-directions", "90"} << 1 << "--wind-speeds: is needed with the other wind dimensions";
+        QTest::newRow("Monte Carlo speed list") << QStringList{"--samples", "4", "--wind-speeds", "0,10"} << 1
+                                                << "--wind-speeds: needs LOW:HIGH with Monte Carlo";
+        QTest::newRow("Monte Carlo speed range reversed") << QStringList{"--samples", "4", "--wind-speeds", "10:2"} << 1
+                                                          << "--wind-speeds: needs low <= high, got [10, 2]";
+        QTest::newRow("Monte Carlo direction range")
+            << QStringList{"--samples", "4", "--wind-speeds", "0:10", "--wind-directions", "0:400"} << 1
+            << "--wind-directions: must be in [0, 360] deg, got 400";
+        QTest::newRow("speed bins 0") << QStringList{"--samples",         "4", "--wind-speeds", "0:10",
+                                                     "--wind-speed-bins", "0"}
+                                      << 1 << "--wind-speed-bins: must be a whole number 1..100, got '0'";
+        QTest::newRow("speed bins on a grid") << QStringList{"--wind-speeds", "0,10", "--wind-speed-bins", "2"} << 2
+                                              << "--wind-speed-bins needs --samples";
     }
 
     // The same small campaign in a steady wind with light turbulence: the air is recorded with the
@@ -225,6 +264,61 @@ private slots:
         const double windyError = w["flights"].toArray().at(0).toObject()["max_error_after"].toDouble();
         QVERIFY2(calmError != windyError, qPrintable(QString("%1 %2").arg(calmError).arg(windyError)));
     }
+    // Wind as campaign dimensions: the summary's per-wind table, the JSON's inputs.wind, plans[].winds
+    // (the recount of flights[]) and the flights' winds, the CSV's wind columns.
+    void sweepsWindInTextJsonAndCsv() {
+        const QString json = dir_.filePath("sweep.json"), csv = dir_.filePath("sweep.csv");
+        const QStringList sweep = {"--wind-speeds",       "0,6",       "--wind-directions", "90",
+                                   "--turbulence-levels", "none,light"};
+        const Run text = mavrisk(QStringList{"campaign", project_} + kSmall + sweep + QStringList{"--jobs", "2"});
+        QVERIFY2(text.exitCode == 0, qPrintable(text.err));
+        QVERIFY2(text.outText().contains("2 plans x 2 modes x 2 fault times x 4 winds"), qPrintable(text.out));
+        QVERIFY(text.outText().contains("Survival per wind condition"));
+        const Run r = mavrisk(QStringList{"campaign", project_} + kSmall + sweep +
+                              QStringList{"--jobs", "2", "--json", json, "--csv", csv});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const QJsonObject j = QJsonDocument::fromJson(readAll(json)).object();
+        const QJsonObject wind = j["inputs"].toObject()["wind"].toObject();
+        QCOMPARE(wind["speeds"].toArray().size(), 2);
+        QCOMPARE(wind["speeds"].toArray().at(1).toDouble(), 6.0);
+        QCOMPARE(wind["directions"].toArray().at(0).toDouble(), 90.0);
+        QCOMPARE(wind["turbulence"].toArray().at(1).toString(), QString("light"));
+        const QJsonArray flights = j["flights"].toArray();
+        QCOMPARE(flights.size(), 32);
+        const QJsonArray plans = j["plans"].toArray();
+        for (int p = 0; p < plans.size(); ++p) {
+            const QJsonArray winds = plans[p].toObject()["winds"].toArray();
+            QCOMPARE(winds.size(), 4);
+            for (int w = 0; w < 4; ++w) {
+                const QJsonObject c = winds[w].toObject();
+                QCOMPARE(c["wind_speed_low"].toDouble(), w < 2 ? 0.0 : 6.0);
+                QCOMPARE(c["wind_speed_high"].toDouble(), c["wind_speed_low"].toDouble());
+                QCOMPARE(c["turbulence"].toString(), QString(w % 2 ? "light" : "none"));
+                int n = 0, survived = 0;
+                for (const QJsonValue& v : flights) {
+                    const QJsonObject f = v.toObject();
+                    if (f["planner"] != plans[p].toObject()["planner"] ||
+                        f["wind_speed"].toDouble() != c["wind_speed_low"].toDouble() ||
+                        f["turbulence"] != c["turbulence"])
+                        continue;
+                    ++n;
+                    survived += f["outcome"].toString() == "survived";
+                    QCOMPARE(f["wind_direction"].toDouble(), 90.0);
+                    QCOMPARE(f["turbulence_seed"].isNull(), w % 2 == 0);
+                }
+                QCOMPARE(c["flights"].toInt(), n);
+                QCOMPARE(n, 4);
+                QCOMPARE(c["survived"].toInt(), survived);
+            }
+        }
+        const QList<QByteArray> rows = readAll(csv).split('\n');
+        QVERIFY2(rows[0].endsWith(",wind_speed [m/s],wind_direction [deg],turbulence,turbulence_seed"),
+                 rows[0].constData());
+        QCOMPARE(rows.size(), 1 + 32 + 1);  // header, flights, the final newline
+        QVERIFY2(rows[32].contains(",6,90,light,") && !rows[32].endsWith(","), rows[32].constData());
+        QVERIFY2(rows[1].endsWith(",0,90,none,"), rows[1].constData());
+    }
+
     void badInput() {
         QFETCH(QStringList, args);
         QFETCH(int, code);
