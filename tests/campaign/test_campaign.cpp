@@ -549,6 +549,73 @@ private slots:
         }
     }
 
+    // The project's campaign block (the Campaign dock's wind dimensions): saved and read back, every
+    // key required and checked with its field path; a turbulent flight needs its turbulence seed.
+    void campaignWindBlockReadKeyByKey() {
+        Project p = moderateProject();
+        p.campaignWind = WindSweep{.speeds_mps = {0, 5, 10},
+                                   .directions_deg = {0, 90},
+                                   .speedLow_mps = 2,
+                                   .speedHigh_mps = 12,
+                                   .directionLow_deg = 45,
+                                   .directionHigh_deg = 135,
+                                   .speedBins = 4};
+        p.campaignWind->turbulence = {std::nullopt, sim::TurbulenceIntensity::Severe};
+        const std::string saved = projectToJsonText(p);
+        const Project back = projectFromJsonText(saved, "p.json");
+        QVERIFY(back.campaignWind == p.campaignWind);
+        QCOMPARE(projectToJsonText(back), saved);
+        QVERIFY(!projectFromJsonText(projectToJsonText(moderateProject()), "p.json").campaignWind);
+
+        const auto refusal = [&](const std::function<void(nlohmann::json&)>& edit) -> QString {
+            nlohmann::json j = nlohmann::json::parse(saved);
+            edit(j["campaign"]["wind"]);
+            try {
+                projectFromJsonText(j.dump(), "p.json");
+            } catch (const ValidationError& e) {
+                return QString::fromStdString(e.what());
+            }
+            return {};
+        };
+        QCOMPARE(refusal([](nlohmann::json& w) {
+                     w["speeds"] = {5, 5};
+                 }),
+                 QString("p.json: campaign.wind.speeds[1]: repeats 5 (values must be distinct)"));
+        QCOMPARE(refusal([](nlohmann::json& w) { w["speeds"] = {-1}; }),
+                 QString("p.json: campaign.wind.speeds[0]: must be in [0, 50] m/s, got -1"));
+        QCOMPARE(refusal([](nlohmann::json& w) {
+                     w["directions"] = {0, 360};
+                 }),
+                 QString("p.json: campaign.wind.directions[1]: must be in [0, 360) deg, got 360"));
+        QCOMPARE(refusal([](nlohmann::json& w) {
+                     w["speed_range"] = {12, 2};
+                 }),
+                 QString("p.json: campaign.wind.speed_range: needs low <= high, got [12, 2]"));
+        QVERIFY(refusal([](nlohmann::json& w) {
+                    w["turbulence"] = {"none", "storm"};
+                }).startsWith("p.json: campaign.wind.turbulence[1]: must be none, light"));
+        QVERIFY(refusal([](nlohmann::json& w) { w.erase("speed_bins"); }).startsWith("p.json: campaign.wind"));
+        QVERIFY(refusal([](nlohmann::json& w) { w["gusts"] = 1; }).contains("gusts"));
+
+        // A turbulent flight of a stored part without its seed.
+        CampaignSettings g = small();
+        g.planners = {"RIP"};
+        g.times = 1;
+        g.modes = {parseFaultSpec("M1", 8)};
+        g.wind = WindSweep{.speeds_mps = {4}};
+        g.wind->turbulence = {sim::TurbulenceIntensity::Light};
+        nlohmann::json j = nlohmann::json::parse(text(p, runCampaign(p, design(), g)));
+        QVERIFY(j["flights"][0]["turbulence_seed"].is_number_unsigned());
+        j["flights"][0]["turbulence_seed"] = nullptr;
+        try {
+            campaignPartFromJson(j, "t.json");
+            QFAIL("a turbulent flight without its seed was read");
+        } catch (const ValidationError& e) {
+            QVERIFY2(QString::fromStdString(e.what()).startsWith("t.json: flights[0].turbulence_seed: must be a count"),
+                     e.what());
+        }
+    }
+
     // results.campaign: saved and loaded key by key, text identical after the round trip, stale
     // when an input changes; every stored flight flown again through campaignCaseFlight gives the
     // same outcome (what the studio's click-to-fly relies on).
