@@ -391,6 +391,7 @@ private slots:
         QCOMPARE(int(r.flights.size()), 4);
         QCOMPARE(int(r.winds.size()), 2);
         QCOMPARE(panel.windTable()->rowCount(), 4);
+        QVERIFY2(panel.statusText().contains("in wind: 2 conditions"), qPrintable(panel.statusText()));
         QCOMPARE(panel.windTable()->item(3, 1)->text(), QString("8 m/s, none"));
         QCOMPARE(panel.windTable()->item(3, 2)->text(), QString("1"));
 

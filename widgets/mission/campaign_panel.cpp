@@ -630,6 +630,8 @@ void CampaignPanel::refreshStatus() {
             text += tr("; faulted rotors keep %1-%2 % (uniform)")
                         .arg(100 * r.settings.capacity.low)
                         .arg(100 * r.settings.capacity.high);
+        if (!r.winds.empty())
+            text += tr("; in wind: %1 conditions (speed x turbulence, directions pooled)").arg(r.winds.size());
         if (!document_->campaignIsCurrent())
             text +=
                 tr("; stale: the airframe, mission, planner, simulation block or design changed since it was "

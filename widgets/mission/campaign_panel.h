@@ -4,7 +4,9 @@
 // (widgets/mission/campaign_map.h), the survival fractions with Wilson 95 % intervals per plan and
 // mode, the confusion table "readiness margin >= 0" vs "survived". The result is stored in the
 // project through an undoable command (Document::setCampaign). Clicking a survival cell flies that
-// case (campaignCaseFlight: the campaign's own flight) and shows it in the Simulation dock.
+// case (campaignCaseFlight: the campaign's own flight) and shows it in the Simulation dock. Wind
+// speed, direction and turbulence can be campaign dimensions (the project's campaign block, edited
+// through the Document); a campaign flown in wind adds survival against wind speed per plan.
 #include <QWidget>
 #include <memory>
 #include <optional>
