@@ -25,6 +25,14 @@ Project moderateProject() {
     return p;
 }
 
+// The moderate project with the bundled projects' rotor drag and rolling moment (RotorS / PX4 x500).
+Project draggedProject() {
+    Project p = moderateProject();
+    p.airframe.aerodynamics.rotorDragCoefficient = 8.06428e-5;
+    p.airframe.aerodynamics.rollingMomentCoefficient = 1e-6;
+    return p;
+}
+
 // RIP and RSP... at a fixed 8 s over modes M1 and M3 (no minimum-time searches: fast).
 const planning::StoredDesign& design() {
     static const planning::StoredDesign d = [] {
@@ -295,6 +303,316 @@ private slots:
             QFAIL("a project without a mission was accepted");
         } catch (const ValidationError& e) {
             QCOMPARE(QString::fromStdString(e.field()), QString("mission"));
+        }
+    }
+
+    // A grid over wind speed x turbulence: every condition meets every mode and time, the
+    // per-wind table is the direct count of the flights, the file reads back to the same text
+    // and a turbulent flight flown again from its stored wind gives the same outcome.
+    void windGridTablesRoundTripAndCaseFlights() {
+        Project p = draggedProject();
+        p.design = std::make_shared<const planning::StoredDesign>(design());
+        CampaignSettings s = small();
+        s.planners = {"RIP"};
+        s.times = 2;
+        s.wind = WindSweep{.speeds_mps = {0, 9}, .directions_deg = {0, 90}};
+        s.wind->turbulence = {std::nullopt, sim::TurbulenceIntensity::Moderate};
+        const CampaignResult r = runCampaign(p, *p.design, s);
+        // 2 speeds x 2 directions x 2 levels x 2 modes x 2 times.
+        QCOMPARE(int(r.flights.size()), 32);
+        QCOMPARE(int(r.winds.size()), 4);
+        QCOMPARE(int(r.plans[0].perWind.size()), 4);
+        std::vector<int> flights(4, 0), survived(4, 0);
+        for (const FlightOutcome& f : r.flights) {
+            QVERIFY(f.wind);
+            const int speed = f.wind->speed_mps == 9.0, turbulent = bool(f.wind->turbulence);
+            QCOMPARE(f.windClass, 2 * speed + turbulent);
+            QCOMPARE(f.wind->turbulenceSeed != 0, bool(turbulent));
+            ++flights[2 * speed + turbulent];
+            survived[2 * speed + turbulent] += f.outcome == Outcome::Survived;
+        }
+        for (int w = 0; w < 4; ++w) {
+            const OutcomeCounts& c = r.plans[0].perWind[w];
+            QCOMPARE(c.flights, 8);
+            QCOMPARE(c.flights, flights[w]);
+            QCOMPARE(c.survived, survived[w]);
+            const Proportion direct = wilson(survived[w], flights[w]);
+            QCOMPARE(c.survival.low, direct.low);
+            QCOMPARE(c.survival.high, direct.high);
+        }
+        QCOMPARE(r.winds[3].speedLow_mps, 9.0);
+        QVERIFY(r.winds[3].turbulence == sim::TurbulenceIntensity::Moderate);
+        // The wind blows: at 9 m/s the error after the fault differs from the calm flight's.
+        QVERIFY(r.flights[0].maxErrorAfter_m != r.flights[16].maxErrorAfter_m);
+
+        const std::string one = text(p, r);
+        const MergedCampaign back = mergeCampaignParts({part(one, "w.json")});
+        QVERIFY(back.result.settings.wind == s.wind);
+        QCOMPARE(campaignJsonText(back.result, back.inputs), one);
+        for (std::size_t k = 0; k < r.flights.size(); ++k) QVERIFY(back.result.flights[k].wind == r.flights[k].wind);
+        QVERIFY(campaignCsv(r).find(",wind_speed [m/s],wind_direction [deg],turbulence,turbulence_seed\n") !=
+                std::string::npos);
+
+        // Stored in the project, flown again: the same outcome and error (moderate, 9 m/s, 90 deg).
+        p.campaign = std::make_shared<const StoredCampaign>(makeStoredCampaign(p, r));
+        const Project loaded = projectFromJsonText(projectToJsonText(p), "p.json");
+        const FlightOutcome& windy = loaded.campaign->result.flights[31];
+        QCOMPARE(windy.wind->direction_deg, 90.0);
+        const PlanFlight again = campaignCaseFlight(loaded, *loaded.design, loaded.campaign->result, windy);
+        QVERIFY(again.settings.air.enabled && again.settings.air.turbulence.enabled);
+        QVERIFY(std::abs(again.settings.air.wind_mps.y() - 9.0) < 1e-12 &&
+                std::abs(again.settings.air.wind_mps.x()) < 1e-12);
+        FlightOutcome judged = windy;
+        judgeFlight(flyPlan(loaded.airframe, again), s.degradedThreshold_m, judged);
+        QCOMPARE(judged.outcome, r.flights[31].outcome);
+        QCOMPARE(judged.maxErrorAfter_m, r.flights[31].maxErrorAfter_m);
+    }
+
+    // A grid's flights meet exactly the listed winds, speed-major, then direction, then turbulence,
+    // each condition with the calm campaign's modes and times; the shards of a windy campaign merge
+    // into the one-process file; a calm-turbulence flight's recorded wind is its FlightWind.
+    void windGridEnumerationShardsAndFlownWind() {
+        const Project p = draggedProject();
+        CampaignSettings s = small();  // RIP, RCP M3 x M1, M3 x 3 times
+        s.times = 2;
+        s.threads = 2;
+        const CampaignResult calm = runCampaign(p, design(), s);
+        const std::vector<double> speeds = {3, 0}, directions = {45, 270};
+        s.wind = WindSweep{.speeds_mps = speeds, .directions_deg = directions};
+        s.wind->turbulence = {std::nullopt, sim::TurbulenceIntensity::Light};
+        const CampaignResult r = runCampaign(p, design(), s);
+        QCOMPARE(int(r.totalFlights), 2 * 8 * 4);
+        QCOMPARE(int(r.flights.size()), 64);
+        for (std::size_t k = 0; k < r.flights.size(); ++k) {
+            const FlightOutcome& f = r.flights[k];
+            const std::size_t plan = k / 32, c = k % 32, w = c / 4;
+            QCOMPARE(f.index, k);
+            QCOMPARE(std::size_t(f.plan), plan);
+            QVERIFY(f.wind);
+            QCOMPARE(f.wind->speed_mps, speeds[w / 4]);
+            QCOMPARE(f.wind->direction_deg, directions[w / 2 % 2]);
+            QVERIFY(f.wind->turbulence == s.wind->turbulence[w % 2]);
+            QCOMPARE(f.windClass, int(w / 4 * 2 + w % 2));  // directions pooled
+            const FlightOutcome& same = calm.flights[plan * 4 + c % 4];
+            QCOMPARE(f.mode, same.mode);
+            QCOMPARE(f.faultTime_s, same.faultTime_s);
+            QVERIFY(f.capacities == same.capacities);
+        }
+        // Per-wind aggregates: the recount of the flights, per plan.
+        for (std::size_t plan = 0; plan < 2; ++plan)
+            for (std::size_t w = 0; w < r.winds.size(); ++w) {
+                int flights = 0, survived = 0, degraded = 0, crashed = 0;
+                for (const FlightOutcome& f : r.flights)
+                    if (std::size_t(f.plan) == plan && std::size_t(f.windClass) == w) {
+                        ++flights;
+                        survived += f.outcome == Outcome::Survived;
+                        degraded += f.outcome == Outcome::Degraded;
+                        crashed += f.outcome == Outcome::Crashed;
+                    }
+                const OutcomeCounts& c = r.plans[plan].perWind[w];
+                QCOMPARE(c.flights, 8);
+                QCOMPARE(c.flights, flights);
+                QCOMPARE(c.survived, survived);
+                QCOMPARE(c.degraded, degraded);
+                QCOMPARE(c.crashed, crashed);
+                QCOMPARE(c.survival.fraction, wilson(survived, flights).fraction);
+            }
+
+        const std::string one = text(p, r);
+        std::vector<CampaignPart> parts;
+        for (int i = 0; i < 3; ++i) {
+            CampaignSettings sh = s;
+            sh.shardIndex = i;
+            sh.shardCount = 3;
+            parts.push_back(part(text(p, runCampaign(p, design(), sh)), "w" + std::to_string(i) + ".json"));
+        }
+        const MergedCampaign merged = mergeCampaignParts({parts[1], parts[2], parts[0]});
+        QCOMPARE(campaignJsonText(merged.result, merged.inputs), one);
+
+        // The flight flies in its wind: 3 m/s towards 45 deg, no turbulence, at every sample.
+        const FlightOutcome& steady = r.flights[0];
+        QVERIFY(!steady.wind->turbulence);
+        const sim::SimulationResult flown = flyPlan(p.airframe, campaignCaseFlight(p, design(), r, steady));
+        QVERIFY(flown.samples.size() > 100);
+        const double a = 45 * 3.14159265358979323846 / 180;
+        for (const sim::SimulationSample& x : flown.samples) {
+            QVERIFY(std::abs(x.wind_mps.x() - 3 * std::cos(a)) < 1e-12);
+            QVERIFY(std::abs(x.wind_mps.y() - 3 * std::sin(a)) < 1e-12);
+            QCOMPARE(x.wind_mps.z(), 0.0);
+        }
+        // ... and the turbulent one in the same mean wind with fluctuations on it.
+        const FlightOutcome& gusty = r.flights[4];
+        QVERIFY(gusty.wind->turbulence && gusty.wind->speed_mps == 3 && gusty.wind->direction_deg == 45);
+        const sim::SimulationResult rough = flyPlan(p.airframe, campaignCaseFlight(p, design(), r, gusty));
+        double largest = 0;
+        for (const sim::SimulationSample& x : rough.samples)
+            largest = std::max(largest, (x.wind_mps - Eigen::Vector3d(3 * std::cos(a), 3 * std::sin(a), 0)).norm());
+        QVERIFY2(largest > 0.05, qPrintable(QString::number(largest)));
+    }
+
+    // Monte Carlo wind: draws inside the ranges, the fault draws those of the campaign without
+    // wind, the same result on 1 and 3 threads, the bins counting every flight once.
+    void monteCarloWindDrawsDeterministicOverThreads() {
+        const Project p = draggedProject();
+        CampaignSettings s;
+        s.planners = {"RIP"};
+        s.sampling = Sampling::MonteCarlo;
+        s.samples = 8;
+        s.seed = 4;
+        s.threads = 1;
+        const CampaignResult calm = runCampaign(p, design(), s);
+        s.wind = WindSweep{
+            .speedLow_mps = 2, .speedHigh_mps = 9, .directionLow_deg = 90, .directionHigh_deg = 180, .speedBins = 3};
+        s.wind->turbulence = {std::nullopt, sim::TurbulenceIntensity::Light};
+        const CampaignResult one = runCampaign(p, design(), s);
+        s.threads = 3;
+        const CampaignResult three = runCampaign(p, design(), s);
+        QCOMPARE(text(p, three), text(p, one));
+        QCOMPARE(int(one.winds.size()), 6);
+        int counted = 0;
+        for (const OutcomeCounts& c : one.plans[0].perWind) counted += c.flights;
+        QCOMPARE(counted, 8);
+        bool bothLevels[2] = {false, false};
+        for (std::size_t k = 0; k < one.flights.size(); ++k) {
+            const FlightOutcome& f = one.flights[k];
+            QVERIFY(f.wind->speed_mps >= 2 && f.wind->speed_mps < 9);
+            QVERIFY(f.wind->direction_deg >= 90 && f.wind->direction_deg < 180);
+            const WindClass& c = one.winds[static_cast<std::size_t>(f.windClass)];
+            QVERIFY(f.wind->speed_mps >= c.speedLow_mps && f.wind->speed_mps <= c.speedHigh_mps);
+            QVERIFY(c.turbulence == f.wind->turbulence);
+            bothLevels[bool(f.wind->turbulence)] = true;
+            QCOMPARE(f.mode, calm.flights[k].mode);
+            QCOMPARE(f.faultTime_s, calm.flights[k].faultTime_s);
+            QCOMPARE(f.noiseSeed, calm.flights[k].noiseSeed);
+        }
+        QVERIFY(bothLevels[0] && bothLevels[1]);
+        QVERIFY(one.flights[0].wind->speed_mps != one.flights[1].wind->speed_mps);
+    }
+
+    void badWindSettingsNameTheField() {
+        const auto message = [](CampaignSettings s) -> QString {
+            try {
+                validateCampaignSettings(s, 8);
+            } catch (const ValidationError& e) {
+                return QString::fromStdString(e.what());
+            }
+            return {};
+        };
+        CampaignSettings s = small();
+        s.wind = WindSweep{};
+        QCOMPARE(message(s), QString("wind.speeds: needs at least one value"));
+        s.wind->speeds_mps = {0, 51};
+        QCOMPARE(message(s), QString("wind.speeds[1]: must be in [0, 50] m/s, got 51"));
+        s.wind->speeds_mps = {5, 5};
+        QCOMPARE(message(s), QString("wind.speeds[1]: repeats 5 (values must be distinct)"));
+        s.wind->speeds_mps = {5};
+        s.wind->directions_deg = {360};
+        QCOMPARE(message(s), QString("wind.directions[0]: must be in [0, 360) deg, got 360"));
+        s.wind->directions_deg = {0};
+        s.wind->turbulence = {sim::TurbulenceIntensity::Light, sim::TurbulenceIntensity::Light};
+        QCOMPARE(message(s), QString("wind.turbulence[1]: repeats light"));
+        s.wind->turbulence.clear();
+        QCOMPARE(message(s), QString("wind.turbulence: needs at least one level (none for calm air)"));
+        s = small();
+        s.sampling = Sampling::MonteCarlo;
+        s.samples = 2;
+        s.wind = WindSweep{.speedLow_mps = 8, .speedHigh_mps = 3};
+        QCOMPARE(message(s), QString("wind.speed_range: needs low <= high, got [8, 3]"));
+        s.wind->speedHigh_mps = 9;
+        s.wind->speedBins = 0;
+        QCOMPARE(message(s), QString("wind.speed_bins: must be 1..100, got 0"));
+        // In a file: the path under inputs.
+        const Project p = moderateProject();
+        CampaignSettings g = small();
+        g.planners = {"RIP"};
+        g.times = 1;
+        g.modes = {parseFaultSpec("M1", 8)};
+        g.wind = WindSweep{.speeds_mps = {4}};
+        nlohmann::json j = nlohmann::json::parse(text(p, runCampaign(p, design(), g)));
+        j["inputs"]["wind"]["speeds"] = {-1};
+        try {
+            campaignPartFromJson(j, "bad.json");
+            QFAIL("a negative wind speed was read");
+        } catch (const ValidationError& e) {
+            QCOMPARE(QString::fromStdString(e.what()),
+                     QString("bad.json: inputs.wind.speeds[0]: must be in [0, 50] m/s, got -1"));
+        }
+        j["inputs"]["wind"]["speeds"] = {4};
+        j["flights"][0]["turbulence"] = "gale";
+        try {
+            campaignPartFromJson(j, "bad.json");
+            QFAIL("an unknown turbulence level was read");
+        } catch (const ValidationError& e) {
+            QVERIFY2(
+                QString::fromStdString(e.what()).startsWith("bad.json: flights[0].turbulence: must be none, light"),
+                e.what());
+        }
+    }
+
+    // The project's campaign block (the Campaign dock's wind dimensions): saved and read back, every
+    // key required and checked with its field path; a turbulent flight needs its turbulence seed.
+    void campaignWindBlockReadKeyByKey() {
+        Project p = moderateProject();
+        p.campaignWind = WindSweep{.speeds_mps = {0, 5, 10},
+                                   .directions_deg = {0, 90},
+                                   .speedLow_mps = 2,
+                                   .speedHigh_mps = 12,
+                                   .directionLow_deg = 45,
+                                   .directionHigh_deg = 135,
+                                   .speedBins = 4};
+        p.campaignWind->turbulence = {std::nullopt, sim::TurbulenceIntensity::Severe};
+        const std::string saved = projectToJsonText(p);
+        const Project back = projectFromJsonText(saved, "p.json");
+        QVERIFY(back.campaignWind == p.campaignWind);
+        QCOMPARE(projectToJsonText(back), saved);
+        QVERIFY(!projectFromJsonText(projectToJsonText(moderateProject()), "p.json").campaignWind);
+
+        const auto refusal = [&](const std::function<void(nlohmann::json&)>& edit) -> QString {
+            nlohmann::json j = nlohmann::json::parse(saved);
+            edit(j["campaign"]["wind"]);
+            try {
+                projectFromJsonText(j.dump(), "p.json");
+            } catch (const ValidationError& e) {
+                return QString::fromStdString(e.what());
+            }
+            return {};
+        };
+        QCOMPARE(refusal([](nlohmann::json& w) {
+                     w["speeds"] = {5, 5};
+                 }),
+                 QString("p.json: campaign.wind.speeds[1]: repeats 5 (values must be distinct)"));
+        QCOMPARE(refusal([](nlohmann::json& w) { w["speeds"] = {-1}; }),
+                 QString("p.json: campaign.wind.speeds[0]: must be in [0, 50] m/s, got -1"));
+        QCOMPARE(refusal([](nlohmann::json& w) {
+                     w["directions"] = {0, 360};
+                 }),
+                 QString("p.json: campaign.wind.directions[1]: must be in [0, 360) deg, got 360"));
+        QCOMPARE(refusal([](nlohmann::json& w) {
+                     w["speed_range"] = {12, 2};
+                 }),
+                 QString("p.json: campaign.wind.speed_range: needs low <= high, got [12, 2]"));
+        QVERIFY(refusal([](nlohmann::json& w) {
+                    w["turbulence"] = {"none", "storm"};
+                }).startsWith("p.json: campaign.wind.turbulence[1]: must be none, light"));
+        QVERIFY(refusal([](nlohmann::json& w) { w.erase("speed_bins"); }).startsWith("p.json: campaign.wind"));
+        QVERIFY(refusal([](nlohmann::json& w) { w["gusts"] = 1; }).contains("gusts"));
+
+        // A turbulent flight of a stored part without its seed.
+        CampaignSettings g = small();
+        g.planners = {"RIP"};
+        g.times = 1;
+        g.modes = {parseFaultSpec("M1", 8)};
+        g.wind = WindSweep{.speeds_mps = {4}};
+        g.wind->turbulence = {sim::TurbulenceIntensity::Light};
+        nlohmann::json j = nlohmann::json::parse(text(p, runCampaign(p, design(), g)));
+        QVERIFY(j["flights"][0]["turbulence_seed"].is_number_unsigned());
+        j["flights"][0]["turbulence_seed"] = nullptr;
+        try {
+            campaignPartFromJson(j, "t.json");
+            QFAIL("a turbulent flight without its seed was read");
+        } catch (const ValidationError& e) {
+            QVERIFY2(QString::fromStdString(e.what()).startsWith("t.json: flights[0].turbulence_seed: must be a count"),
+                     e.what());
         }
     }
 
