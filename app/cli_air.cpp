@@ -19,9 +19,11 @@ const char* const kAirOptionsHelp =
     "                    simulation block gives one\n"
     "  --turbulence-seed N  seed of the turbulence (a whole number >= 0)\n";
 
-Eigen::Vector3d parseWindOption(const std::string& text) {
+}  // namespace
+
+Eigen::Vector3d parseWindVector(const std::string& text, const std::string& option) {
     const ValidationError bad(
-        "--wind", "needs three numbers VX,VY,VZ [m/s] (e.g. 5,0,0), got '" + printableText(text.substr(0, 60)) + "'");
+        option, "needs three numbers VX,VY,VZ [m/s] (e.g. 5,0,0), got '" + printableText(text.substr(0, 60)) + "'");
     std::vector<std::string> items;
     std::stringstream ss(text);
     for (std::string item; std::getline(ss, item, ',');) items.push_back(item);
@@ -33,10 +35,14 @@ Eigen::Vector3d parseWindOption(const std::string& text) {
         if (items[k].empty() || *end != '\0' || !std::isfinite(wind[k])) throw bad;
     }
     if (wind.norm() > sim::kMaxWindSpeed_mps)
-        throw ValidationError("--wind", "must be at most 50 m/s in magnitude (a plausible wind), got " +
-                                            printfNumber("%.6g", wind.norm()) + " m/s");
+        throw ValidationError(option, "must be at most 50 m/s in magnitude (a plausible wind), got " +
+                                          printfNumber("%.6g", wind.norm()) + " m/s");
     return wind;
 }
+
+namespace {
+
+Eigen::Vector3d parseWindOption(const std::string& text) { return parseWindVector(text, "--wind"); }
 
 }  // namespace
 

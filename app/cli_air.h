@@ -26,6 +26,10 @@ bool takeAirOption(const Args& args, std::size_t& i, AirOptions& options);
 // --turbulence turn the aerodynamics on. ValidationError naming the option for a contradiction.
 sim::AerodynamicsSettings applyAirOptions(const AirOptions& options, sim::AerodynamicsSettings air);
 
+// Three numbers VX,VY,VZ [m/s], at most sim::kMaxWindSpeed_mps in magnitude; ValidationError naming
+// `option` otherwise.
+Eigen::Vector3d parseWindVector(const std::string& text, const std::string& option);
+
 // `help` with the options' usage lines in place of its "%s".
 std::string withAirOptionsHelp(const char* help);
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "app/cli.h"
+#include "app/cli_air.h"
 #include "core/planning/design_procedure.h"
 #include "core/planning/plan_report.h"
 #include "core/project/design_requests.h"
@@ -18,6 +19,7 @@ const char* kPlanHelp =
     "Usage: mavrisk plan PROJECT [--modes M1,M16,...|--all-single|--all-double]\n"
     "                    [--planner rip|rcp|rsp|rsp-star|all] [--time T|--min-time]\n"
     "                    [--wrench-model linearised|exact] [--both-models]\n"
+    "                    [--aerodynamics on|off] [--design-wind VX,VY,VZ]\n"
     "                    [--json FILE|-] [--csv FILE|-] [--save-results FILE]\n"
     "\n"
     "Plans the project's mission (its `mission` block, else the paper's 21-waypoint Viviani curve)\n"
@@ -37,6 +39,11 @@ const char* kPlanHelp =
     "  --both-models    also run the design on the other wrench model and compare the planners side\n"
     "                   by side (T_min on each, worst margins of each plan on both models; JSON key\n"
     "                   wrench_model_comparison); the exact design is the slow one\n"
+    "  --aerodynamics on|off  body and rotor drag (the airframe's coefficients) in the exact flat\n"
+    "                   wrench at the planned velocity; default: the planner block's aerodynamics\n"
+    "                   (off: the paper's vacuum). The linearised model does not see it\n"
+    "  --design-wind VX,VY,VZ  steady wind in {g} (ENU) [m/s] the exact wrench is planned in, at\n"
+    "                   most 50 m/s; turns the aerodynamics on\n"
     "  --json FILE      JSON (fields in docs/cli.md); - for standard output\n"
     "  --csv FILE       trajectories, wrenches and readiness margins per sample; - for standard output\n"
     "  --save-results FILE  the project with this comparison stored in it (its `results` block, what\n"
@@ -57,6 +64,8 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     std::optional<double> fixedTime;
     bool minTime = false, haveModes = false, bothModels = false;
     std::optional<planning::WrenchModel> wrenchModel;
+    std::optional<bool> aerodynamics;
+    std::optional<Eigen::Vector3d> designWind;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeValue(args, i, "--modes", value)) {
             if (value.empty()) throw UsageError{"--modes needs mode names (M1,M16,...), got ''"};
@@ -82,6 +91,13 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
             if (value != "linearised" && value != "exact")
                 throw UsageError{"--wrench-model must be linearised or exact, got '" + value + "'"};
             wrenchModel = planning::parseWrenchModel(value, "--wrench-model");
+        } else if (takeValue(args, i, "--aerodynamics", value)) {
+            if (value != "on" && value != "off")
+                throw ValidationError("--aerodynamics",
+                                      "must be on or off, got '" + printableText(value.substr(0, 40)) + "'");
+            aerodynamics = value == "on";
+        } else if (takeValue(args, i, "--design-wind", value)) {
+            designWind = parseWindVector(value, "--design-wind");
         } else if (args[i] == "--both-models") {
             bothModels = true;
         } else if (args[i] == "--min-time") {
@@ -100,6 +116,8 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     if (projectPath.empty()) throw UsageError{"no project file given"};
     if (fixedTime && minTime) throw UsageError{"--time and --min-time exclude each other"};
     if (haveModes && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
+    if (aerodynamics && !*aerodynamics && designWind)
+        throw ValidationError("--aerodynamics", "off is the vacuum: it excludes --design-wind");
     // --save-results may name the project itself (it stores the comparison in it); the others may not.
     checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
     checkOutputTargets({}, {{"--json", jsonTarget}, {"--csv", csvTarget}, {"--save-results", saveTarget}});
@@ -113,6 +131,8 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
         request.modes = faultCasesOfOrder(rotors, modeOrder);
     request.fixedTime_s = fixedTime;
     request.wrenchModel = wrenchModel;
+    request.aerodynamics = aerodynamics;
+    request.designWind_mps = designWind;
     if (planner != "all") request.planners.clear();
     if (planner == "rcp") request.planners = {planning::Planner::Rcp};
     if (planner == "rsp") request.planners = {planning::Planner::Rsp};

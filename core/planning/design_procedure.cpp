@@ -201,6 +201,7 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     }
     const PlanningContext ctx = makePlanningContext(airframe, mission, settings, modes);
     out.wrenchModel = settings.wrenchModel;
+    out.aerodynamics = settings.aerodynamics;
     out.healthyFacets = static_cast<int>(ctx.healthy.set.facets.size());
     for (std::size_t i = 0; i < ctx.modes.size(); ++i)
         out.modes.push_back({ctx.modes[i].name, probabilities[i], static_cast<int>(ctx.modes[i].set.facets.size()),
@@ -208,7 +209,13 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     {
         std::ostringstream os;
         os << "(a) " << ctx.modes.size() << " fault mode(s) of interest, wrench model "
-           << wrenchModelName(settings.wrenchModel) << ":";
+           << wrenchModelName(settings.wrenchModel);
+        if (settings.aerodynamics.enabled) {
+            const Eigen::Vector3d& w = settings.aerodynamics.designWind_mps;
+            os << " with drag (air density " << settings.aerodynamics.airDensity_kgpm3 << " kg/m^3, design wind ["
+               << w[0] << ", " << w[1] << ", " << w[2] << "] m/s)";
+        }
+        os << ":";
         for (const ModeInfo& m : out.modes) os << " " << m.name << " (" << m.facets << " facets)";
         if (!out.droppedModes.empty()) os << "; dropped as improbable: " << out.droppedModes.size();
         for (const ModeInfo& m : out.modes)

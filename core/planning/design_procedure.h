@@ -68,6 +68,7 @@ struct ModeInfo {
 
 struct DesignResult {
     WrenchModel wrenchModel = WrenchModel::Linearised;  // of every plan's inequalities, violations, readiness
+    PlannerAerodynamics aerodynamics;                   // the air of every plan's exact wrench
     std::vector<std::string> steps;                     // what each step found, one line each
     std::vector<ModeInfo> modes;                        // after step (a)
     std::vector<std::string> droppedModes;

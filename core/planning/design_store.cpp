@@ -4,6 +4,7 @@
 
 #include "core/base/errors.h"
 #include "core/base/json_fields.h"
+#include "core/planning/mission_json.h"
 
 namespace mavrisk::planning {
 
@@ -295,6 +296,7 @@ json storedDesignToJson(const StoredDesign& s) {
                    {"planners", comparison},
                    {"rsp_star_rounds", rounds},
                    {"rsp_star_clean", r.rspStarClean}};
+    if (r.aerodynamics.enabled) result["aerodynamics"] = plannerAerodynamicsToJson(r.aerodynamics);
     return {{"inputs", s.inputs}, {"created", s.createdAt}, {"result", result}};
 }
 
@@ -351,6 +353,8 @@ StoredDesign storedDesignFromJson(const json& j, int rotorCount, const std::stri
     r.healthyFacets = requireInt(rj, "healthy_facets", rp);
     if (rj.contains("wrench_model"))
         r.wrenchModel = parseWrenchModel(requireString(rj, "wrench_model", rp), join(rp, "wrench_model"));
+    if (rj.contains("aerodynamics"))
+        r.aerodynamics = plannerAerodynamicsFromJson(rj.at("aerodynamics"), join(rp, "aerodynamics"));
     r.rip = runFromJson(require(rj, "rip", rp), join(rp, "rip"));
     const json& rcp = requireArray(rj, "rcp", rp);
     for (std::size_t i = 0; i < rcp.size(); ++i) r.rcp.push_back(runFromJson(rcp[i], index(join(rp, "rcp"), i)));

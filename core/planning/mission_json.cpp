@@ -158,12 +158,12 @@ json missionToJson(const MissionBlock& block) {
 
 PlannerBlock plannerFromJson(const json& j, const std::string& path) {
     if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
-    jf::rejectUnknownKeys(
-        j,
-        {"samples", "knots_per_interval", "rest_at_ends", "snap_weight", "acceleration_weight", "waypoint_tolerance",
-         "yaw_tolerance", "violation_tolerance", "time_search", "modes", "rotor_failure_probability",
-         "minimum_mode_probability", "rsp_star_max_rounds", "wrench_model", "scp"},
-        path);
+    jf::rejectUnknownKeys(j,
+                          {"samples", "knots_per_interval", "rest_at_ends", "snap_weight", "acceleration_weight",
+                           "waypoint_tolerance", "yaw_tolerance", "violation_tolerance", "time_search", "modes",
+                           "rotor_failure_probability", "minimum_mode_probability", "rsp_star_max_rounds",
+                           "wrench_model", "scp", "aerodynamics", "air_density", "design_wind"},
+                          path);
     PlannerBlock b;
     PlannerSettings& s = b.settings;
     s.samples = requireInt(j, "samples", path, s.samples, 5, kMaxSamples);
@@ -176,6 +176,10 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
     s.violationTolerance = jf::optionalNumber(j, "violation_tolerance", path, s.violationTolerance);
     if (j.contains("wrench_model"))
         s.wrenchModel = parseWrenchModel(jf::requireString(j, "wrench_model", path), jf::join(path, "wrench_model"));
+    s.aerodynamics.enabled = jf::optionalBool(j, "aerodynamics", path, s.aerodynamics.enabled);
+    s.aerodynamics.airDensity_kgpm3 = jf::optionalNumber(j, "air_density", path, s.aerodynamics.airDensity_kgpm3);
+    if (j.contains("design_wind"))
+        s.aerodynamics.designWind_mps = jf::toVector3(j.at("design_wind"), jf::join(path, "design_wind"));
     if (j.contains("scp")) {
         const std::string sp = jf::join(path, "scp");
         const json& c = j.at("scp");
@@ -273,10 +277,32 @@ json plannerToJson(const PlannerBlock& b) {
                {{"max_iterations", s.scp.maxIterations},
                 {"trust_radius", s.scp.trustRadius},
                 {"objective_tolerance", s.scp.objectiveTolerance}}}};
+    // Written only when on, so that a project planned in the vacuum is saved as before.
+    if (s.aerodynamics.enabled) {
+        j["aerodynamics"] = true;
+        j.update(plannerAerodynamicsToJson(s.aerodynamics));
+    }
     if (!b.modes.empty()) j["modes"] = b.modes;
     if (!b.rotorFailureProbability.empty()) j["rotor_failure_probability"] = b.rotorFailureProbability;
     if (b.minimumModeProbability > 0) j["minimum_mode_probability"] = b.minimumModeProbability;
     return j;
+}
+
+json plannerAerodynamicsToJson(const PlannerAerodynamics& air) {
+    const Eigen::Vector3d& w = air.designWind_mps;
+    return {{"air_density", air.airDensity_kgpm3}, {"design_wind", {w[0], w[1], w[2]}}};
+}
+
+PlannerAerodynamics plannerAerodynamicsFromJson(const json& j, const std::string& path) {
+    if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
+    jf::rejectUnknownKeys(j, {"air_density", "design_wind"}, path);
+    PlannerAerodynamics air;
+    air.enabled = true;
+    air.airDensity_kgpm3 = jf::optionalNumber(j, "air_density", path, air.airDensity_kgpm3);
+    if (j.contains("design_wind"))
+        air.designWind_mps = jf::toVector3(j.at("design_wind"), jf::join(path, "design_wind"));
+    validatePlannerAerodynamics(air, path);
+    return air;
 }
 
 }  // namespace mavrisk::planning

@@ -33,5 +33,9 @@ PlannerBlock plannerFromJson(const nlohmann::json& j, const std::string& path = 
 // its rotors (ValidationError "planner.modes[1]: ...").
 std::vector<FaultCase> plannerModes(const PlannerBlock& block, int rotorCount, const std::string& path = "planner");
 nlohmann::json plannerToJson(const PlannerBlock& block);
+// The air of a result's exact wrench: {"air_density": rho, "design_wind": [vx, vy, vz]} (written
+// only when on); the reader turns it on.
+nlohmann::json plannerAerodynamicsToJson(const PlannerAerodynamics& air);
+PlannerAerodynamics plannerAerodynamicsFromJson(const nlohmann::json& j, const std::string& path);
 
 }  // namespace mavrisk::planning

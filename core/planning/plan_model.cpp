@@ -58,6 +58,7 @@ void validatePlannerSettings(const PlannerSettings& s) {
         throw ValidationError("planner.scp.max_iterations",
                               "must be in [1, 1000], got " + std::to_string(s.scp.maxIterations));
     positive(s.scp.trustRadius, "scp.trust_radius");
+    validatePlannerAerodynamics(s.aerodynamics, "planner");
     positive(s.scp.objectiveTolerance, "scp.objective_tolerance");
 }
 
@@ -348,6 +349,11 @@ ExactFeatureBasis exactFeatureBasis(const PlanModel& m, int k) {
         for (Eigen::Index j = 0; j < d.cols(); ++j)
             fb.B(f, column[a][static_cast<std::size_t>(j)]) += d(featureOrder[f], j);
     }
+    fb.velocityB.setZero(3, static_cast<Eigen::Index>(fb.vars.size()));
+    for (int a = 0; a < 3; ++a) {
+        const Eigen::MatrixXd& d = m.sampleBasis[static_cast<std::size_t>(4 * k + a)];
+        for (Eigen::Index j = 0; j < d.cols(); ++j) fb.velocityB(a, column[a][static_cast<std::size_t>(j)]) += d(1, j);
+    }
     return fb;
 }
 
@@ -355,6 +361,19 @@ ExactFeatures ExactFeatureBasis::features(const Eigen::VectorXd& x) const {
     Eigen::VectorXd xv(static_cast<Eigen::Index>(vars.size()));
     for (std::size_t j = 0; j < vars.size(); ++j) xv[static_cast<Eigen::Index>(j)] = x[vars[j]];
     return B * xv;
+}
+
+Eigen::Vector3d ExactFeatureBasis::velocity(const Eigen::VectorXd& x) const {
+    Eigen::VectorXd xv(static_cast<Eigen::Index>(vars.size()));
+    for (std::size_t j = 0; j < vars.size(); ++j) xv[static_cast<Eigen::Index>(j)] = x[vars[j]];
+    return velocityB * xv;
+}
+
+FlatOutputSample ExactFeatureBasis::sample(const Eigen::VectorXd& x) const {
+    FlatOutputSample s = flatSampleOfFeatures(features(x));
+    const Eigen::Vector3d v = velocity(x);
+    for (int a = 0; a < 3; ++a) s.dq[a] = v[a];
+    return s;
 }
 
 WrenchMap exactWrenchMap(const Airframe& airframe, const ExactFeatureBasis& fb, const Eigen::VectorXd& x) {
@@ -369,6 +388,24 @@ WrenchMap exactWrenchMap(const Airframe& airframe, const ExactFeatureBasis& fb, 
 
 WrenchMap exactWrenchMap(const Airframe& airframe, const PlanModel& m, int k, const Eigen::VectorXd& x) {
     return exactWrenchMap(airframe, exactFeatureBasis(m, k), x);
+}
+
+WrenchMap exactWrenchMap(const Airframe& airframe, const PlannerAerodynamics& air, const ExactFeatureBasis& fb,
+                         const Eigen::VectorXd& x) {
+    if (!air.enabled) return exactWrenchMap(airframe, fb, x);
+    const ExactFeatures f = fb.features(x);
+    const Eigen::Vector3d v = fb.velocity(x);
+    const ExactFlatState e = exactFlatState(airframe, air, fb.sample(x), true);
+    WrenchMap wm;
+    wm.vars = fb.vars;
+    wm.G = e.jacobian * fb.B + e.velocityJacobian * fb.velocityB;
+    wm.constant = e.wrench - e.jacobian * f - e.velocityJacobian * v;
+    return wm;
+}
+
+WrenchMap exactWrenchMap(const Airframe& airframe, const PlannerAerodynamics& air, const PlanModel& m, int k,
+                         const Eigen::VectorXd& x) {
+    return exactWrenchMap(airframe, air, exactFeatureBasis(m, k), x);
 }
 
 StructuredQp withFacets(const PlanModel& model, const ConstraintSet& cs) {
@@ -413,7 +450,7 @@ Plan planFromSolution(const PlanningContext& ctx, const PlanModel& model, const 
         s.t = model.sampleTimes[k];
         s.flat = plan.trajectory->evaluate(s.t);
         s.linearisedWrench = flatWrench(ctx.airframe, s.flat, model.psiRef[k]);
-        s.exactWrench = exactFlatWrench(ctx.airframe, s.flat);
+        s.exactWrench = exactFlatWrench(ctx.airframe, ctx.settings.aerodynamics, s.flat);
         s.wrench = s.wrenchOf(wrenchModel);
         plan.samples.push_back(s);
     }

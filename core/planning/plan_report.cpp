@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/base/errors.h"
+#include "core/planning/mission_json.h"
 
 namespace mavrisk::planning {
 
@@ -108,6 +109,7 @@ std::string pad(std::string s, std::size_t w) {
 json designResultToJson(const DesignResult& r, const ReportOptions& o) {
     json j;
     j["wrench_model"] = wrenchModelName(r.wrenchModel);
+    if (r.aerodynamics.enabled) j["aerodynamics"] = plannerAerodynamicsToJson(r.aerodynamics);
     j["steps"] = r.steps;
     json modes = json::array();
     for (const ModeInfo& m : r.modes)

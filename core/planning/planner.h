@@ -70,6 +70,8 @@ struct PlannerSettings {
     // The wrench the admissible-set inequalities, violation counts and readiness are computed on:
     // the paper's linearised flat map (default; Cases 1-3) or the exact one (SCP, flight-ready).
     WrenchModel wrenchModel = WrenchModel::Linearised;
+    // The air the exact wrench accounts for (flat_map.h): off, the vacuum of the paper.
+    PlannerAerodynamics aerodynamics;
     ScpSettings scp;
     TimeSearchSettings timeSearch;
     QpSettings qp;
@@ -195,15 +197,22 @@ FlatOutputSample sampleFlatOutputs(const PlanModel& model, int sample, const Eig
 // Jacobian with respect to the QP variables (the spline control points; chain rule through the
 // basis rows of exactFlatState's feature Jacobian).
 WrenchMap exactWrenchMap(const Airframe& airframe, const PlanModel& model, int sample, const Eigen::VectorXd& x);
+WrenchMap exactWrenchMap(const Airframe& airframe, const PlannerAerodynamics& air, const PlanModel& model, int sample,
+                         const Eigen::VectorXd& x);
 // The exact map's features at sample k as a linear function of the QP variables: features = B x(vars)
 // (basis rows of the derivative each feature needs; at most 8 + 8 + 4 + 4 control points).
 struct ExactFeatureBasis {
     std::vector<int> vars;
     Eigen::Matrix<double, kExactFeatureCount, Eigen::Dynamic> B;
+    Eigen::Matrix<double, 3, Eigen::Dynamic> velocityB;  // the velocity [x', y', z'] (the map in the air)
     ExactFeatures features(const Eigen::VectorXd& x) const;
+    Eigen::Vector3d velocity(const Eigen::VectorXd& x) const;
+    FlatOutputSample sample(const Eigen::VectorXd& x) const;  // the features and the velocity
 };
 ExactFeatureBasis exactFeatureBasis(const PlanModel& model, int sample);
 WrenchMap exactWrenchMap(const Airframe& airframe, const ExactFeatureBasis& basis, const Eigen::VectorXd& x);
+WrenchMap exactWrenchMap(const Airframe& airframe, const PlannerAerodynamics& air, const ExactFeatureBasis& basis,
+                         const Eigen::VectorXd& x);
 
 // Solves at the context's wrench model: linearised, one convex QP; exact, sequential convex
 // programming (scp.cpp) started from the linearised plan.

@@ -64,7 +64,8 @@ ExactEvaluation evaluateExact(const PlanningContext& ctx, const PlanModel& model
     e.wrench.resize(static_cast<std::size_t>(N));
     for (int k = 0; k < N; ++k) {
         const Eigen::Vector4d u =
-            exactFlatState(ctx.airframe, flatSampleOfFeatures(bases[static_cast<std::size_t>(k)].features(x))).wrench;
+            exactFlatState(ctx.airframe, ctx.settings.aerodynamics, bases[static_cast<std::size_t>(k)].sample(x))
+                .wrench;
         e.wrench[static_cast<std::size_t>(k)] = u;
         for (std::size_t f = 0; f < cs.facets.size(); ++f) {
             const double v = cs.facets[f].normal.dot(u) - cs.facets[f].offset;
@@ -198,7 +199,7 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
         // Subproblem at x: the exact wrench linearised, within the trust region.
         for (int k = 0; k < N; ++k)
             qp.samples[static_cast<std::size_t>(k)] =
-                exactWrenchMap(ctx.airframe, bases[static_cast<std::size_t>(k)], x);
+                exactWrenchMap(ctx.airframe, ctx.settings.aerodynamics, bases[static_cast<std::size_t>(k)], x);
         setBackOff(cur);
         setTrustRegion(delta);
         // The working set of the subproblems: the rows that can be active inside the trust region and
