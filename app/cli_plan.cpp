@@ -41,9 +41,10 @@ const char* kPlanHelp =
     "                   wrench_model_comparison); the exact design is the slow one\n"
     "  --aerodynamics on|off  body and rotor drag (the airframe's coefficients) in the exact flat\n"
     "                   wrench at the planned velocity; default: the planner block's aerodynamics\n"
-    "                   (off: the paper's vacuum). The linearised model does not see it\n"
-    "  --design-wind VX,VY,VZ  steady wind in {g} (ENU) [m/s] the exact wrench is planned in, at\n"
-    "                   most 50 m/s; turns the aerodynamics on\n"
+    "                   (off: the paper's vacuum). The linearised model does not see the drag\n"
+    "  --design-wind VX,VY,VZ  a steady wind in {g} (ENU) [m/s], at most 50 m/s; repeated, a list:\n"
+    "                   every sample's exact wrench holds the fault sets at each wind (in place of the\n"
+    "                   planner block's design_winds); turns the aerodynamics on\n"
     "  --json FILE      JSON (fields in docs/cli.md); - for standard output\n"
     "  --csv FILE       trajectories, wrenches and readiness margins per sample; - for standard output\n"
     "  --save-results FILE  the project with this comparison stored in it (its `results` block, what\n"
@@ -65,7 +66,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     bool minTime = false, haveModes = false, bothModels = false;
     std::optional<planning::WrenchModel> wrenchModel;
     std::optional<bool> aerodynamics;
-    std::optional<Eigen::Vector3d> designWind;
+    std::vector<Eigen::Vector3d> designWinds;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeValue(args, i, "--modes", value)) {
             if (value.empty()) throw UsageError{"--modes needs mode names (M1,M16,...), got ''"};
@@ -97,7 +98,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
                                       "must be on or off, got '" + printableText(value.substr(0, 40)) + "'");
             aerodynamics = value == "on";
         } else if (takeValue(args, i, "--design-wind", value)) {
-            designWind = parseWindVector(value, "--design-wind");
+            designWinds.push_back(parseWindVector(value, "--design-wind"));
         } else if (args[i] == "--both-models") {
             bothModels = true;
         } else if (args[i] == "--min-time") {
@@ -116,7 +117,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     if (projectPath.empty()) throw UsageError{"no project file given"};
     if (fixedTime && minTime) throw UsageError{"--time and --min-time exclude each other"};
     if (haveModes && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
-    if (aerodynamics && !*aerodynamics && designWind)
+    if (aerodynamics && !*aerodynamics && !designWinds.empty())
         throw ValidationError("--aerodynamics", "off is the vacuum: it excludes --design-wind");
     // --save-results may name the project itself (it stores the comparison in it); the others may not.
     checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
@@ -132,7 +133,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     request.fixedTime_s = fixedTime;
     request.wrenchModel = wrenchModel;
     request.aerodynamics = aerodynamics;
-    request.designWind_mps = designWind;
+    request.designWinds_mps = designWinds;
     if (planner != "all") request.planners.clear();
     if (planner == "rcp") request.planners = {planning::Planner::Rcp};
     if (planner == "rsp") request.planners = {planning::Planner::Rsp};

@@ -211,9 +211,17 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
         os << "(a) " << ctx.modes.size() << " fault mode(s) of interest, wrench model "
            << wrenchModelName(settings.wrenchModel);
         if (settings.aerodynamics.enabled) {
-            const Eigen::Vector3d& w = settings.aerodynamics.designWind_mps;
-            os << " with drag (air density " << settings.aerodynamics.airDensity_kgpm3 << " kg/m^3, design wind ["
-               << w[0] << ", " << w[1] << ", " << w[2] << "] m/s)";
+            os << " with drag (air density " << settings.aerodynamics.airDensity_kgpm3 << " kg/m^3, ";
+            if (settings.aerodynamics.designWinds_mps.empty()) os << "calm air";
+            for (std::size_t i = 0; i < settings.aerodynamics.designWinds_mps.size(); ++i) {
+                const Eigen::Vector3d& w = settings.aerodynamics.designWinds_mps[i];
+                os << (i == 0 ? "design wind(s) " : ", ") << "[" << w[0] << ", " << w[1] << ", " << w[2] << "]";
+            }
+            if (!settings.aerodynamics.designWinds_mps.empty()) os << " m/s";
+            os << ")";
+            if (settings.wrenchModel == WrenchModel::Linearised)
+                os << " -- the linearised model does not see the drag: its inequalities, violations and readiness "
+                      "are the vacuum's (only the exact wrench of each sample is in the air)";
         }
         os << ":";
         for (const ModeInfo& m : out.modes) os << " " << m.name << " (" << m.facets << " facets)";

@@ -252,7 +252,7 @@ struct AirConstants {
     Eigen::Vector3d wind = Eigen::Vector3d::Zero();
 };
 
-AirConstants airConstants(const Airframe& af, const PlannerAerodynamics& air) {
+AirConstants airConstants(const Airframe& af, const PlannerAerodynamics& air, int wind) {
     AirConstants k;
     const AerodynamicCoefficients& c = af.aerodynamics;
     k.bodyDrag = 0.5 * air.airDensity_kgpm3 * c.bodyDragCoefficient.cwiseProduct(c.referenceArea_m2);
@@ -263,7 +263,7 @@ AirConstants airConstants(const Airframe& af, const PlannerAerodynamics& air) {
         k.rotorInPlane += r.capacity * (Eigen::Matrix3d::Identity() - a * a.transpose());
         k.thrustPerSquaredSpeed += r.capacity * r.thrustCoefficient * a.z();
     }
-    k.wind = air.designWind_mps;
+    k.wind = air.wind(wind);
     return k;
 }
 
@@ -476,11 +476,11 @@ Eigen::Vector4d exactFlatWrench(const Airframe& airframe, const FlatOutputSample
 }
 
 ExactFlatState exactFlatState(const Airframe& airframe, const PlannerAerodynamics& air, const FlatOutputSample& sample,
-                              bool withJacobian) {
+                              bool withJacobian, int wind) {
     if (!air.enabled) return exactFlatState(airframe, sample, withJacobian);
     const ExactFeatures feat = exactFeatures(sample);
     const Eigen::Vector3d velocity(sample.dq[0], sample.dq[1], sample.dq[2]);
-    const AirConstants k = airConstants(airframe, air);
+    const AirConstants k = airConstants(airframe, air, wind);
     const BalanceSolution sol = solveForceBalance(airframe, k, feat, velocity);
     ExactFlatState out;
     double force[3], moment[3];
@@ -518,8 +518,9 @@ ExactFlatState exactFlatState(const Airframe& airframe, const PlannerAerodynamic
     return out;
 }
 
-Eigen::Vector4d exactFlatWrench(const Airframe& airframe, const PlannerAerodynamics& air, const FlatOutputSample& s) {
-    return exactFlatState(airframe, air, s).wrench;
+Eigen::Vector4d exactFlatWrench(const Airframe& airframe, const PlannerAerodynamics& air, const FlatOutputSample& s,
+                                int wind) {
+    return exactFlatState(airframe, air, s, false, wind).wrench;
 }
 
 void validatePlannerAerodynamics(const PlannerAerodynamics& air, const std::string& path) {
@@ -532,17 +533,23 @@ void validatePlannerAerodynamics(const PlannerAerodynamics& air, const std::stri
     if (!(air.airDensity_kgpm3 >= 0.01 && air.airDensity_kgpm3 <= 2.0))
         throw ValidationError(field("air_density"),
                               "must be between 0.01 and 2 kg/m^3, got " + number(air.airDensity_kgpm3));
-    for (int i = 0; i < 3; ++i)
-        if (!std::isfinite(air.designWind_mps[i]))
-            throw ValidationError(field("design_wind") + "[" + std::to_string(i) + "]",
-                                  "must be a finite number, got " + number(air.designWind_mps[i]));
-    if (air.designWind_mps.norm() > kMaxDesignWind_mps)
-        throw ValidationError(field("design_wind"), "must be at most " + number(kMaxDesignWind_mps) +
-                                                        " m/s in magnitude (a plausible wind), got " +
-                                                        number(air.designWind_mps.norm()) + " m/s");
-    if (!air.enabled && air.designWind_mps != Eigen::Vector3d::Zero())
+    if (air.designWinds_mps.size() > static_cast<std::size_t>(kMaxDesignWinds))
+        throw ValidationError(field("design_winds"), "must list at most " + std::to_string(kMaxDesignWinds) +
+                                                         " winds, got " + std::to_string(air.designWinds_mps.size()));
+    for (std::size_t w = 0; w < air.designWinds_mps.size(); ++w) {
+        const std::string wp = field("design_winds") + "[" + std::to_string(w) + "]";
+        const Eigen::Vector3d& v = air.designWinds_mps[w];
+        for (int i = 0; i < 3; ++i)
+            if (!std::isfinite(v[i]))
+                throw ValidationError(wp + "[" + std::to_string(i) + "]",
+                                      "must be a finite number, got " + number(v[i]));
+        if (v.norm() > kMaxDesignWind_mps)
+            throw ValidationError(wp, "must be at most " + number(kMaxDesignWind_mps) +
+                                          " m/s in magnitude (a plausible wind), got " + number(v.norm()) + " m/s");
+    }
+    if (!air.enabled && !air.designWinds_mps.empty())
         throw ValidationError(field("aerodynamics"),
-                              "must be true for a design wind: without aerodynamics the air exerts no force");
+                              "must be true for design winds: without aerodynamics the air exerts no force");
 }
 
 FlatOutputSample flatSampleOfFeatures(const ExactFeatures& f) {

@@ -4,6 +4,7 @@
 // place for these equations.
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "core/analysis/airframe.h"
 #include "core/analysis/trajectory.h"
@@ -62,12 +63,20 @@ ExactFeatures exactFeatures(const FlatOutputSample& s);
 // effect is not modelled in the planner (it plans away from the ground).
 struct PlannerAerodynamics {
     bool enabled = false;
-    double airDensity_kgpm3 = 1.225;          // ISA sea level
-    Eigen::Vector3d designWind_mps{0, 0, 0};  // steady wind in {g} (ENU, the air's velocity)
+    double airDensity_kgpm3 = 1.225;  // ISA sea level
+    // Steady design winds in {g} (ENU, the air's velocity); empty: calm air. The plan's inequalities
+    // hold at every sample for each of them (one exact wrench per wind).
+    std::vector<Eigen::Vector3d> designWinds_mps;
     bool operator==(const PlannerAerodynamics&) const = default;
+    int windCount() const { return enabled && !designWinds_mps.empty() ? static_cast<int>(designWinds_mps.size()) : 1; }
+    Eigen::Vector3d wind(int i) const {
+        return enabled && !designWinds_mps.empty() ? designWinds_mps[static_cast<std::size_t>(i)]
+                                                   : Eigen::Vector3d::Zero();
+    }
 };
 constexpr double kMaxDesignWind_mps = 50;  // plausibility bound (as the simulation's wind)
-// Throws ValidationError naming `path`.air_density / .design_wind / .aerodynamics.
+constexpr int kMaxDesignWinds = 64;
+// Throws ValidationError naming `path`.air_density / .design_winds[i] / .aerodynamics.
 void validatePlannerAerodynamics(const PlannerAerodynamics& air, const std::string& path);
 
 struct ExactFlatState {
@@ -86,11 +95,13 @@ struct ExactFlatState {
 };
 ExactFlatState exactFlatState(const Airframe& airframe, const FlatOutputSample& s, bool withJacobian = false);
 Eigen::Vector4d exactFlatWrench(const Airframe& airframe, const FlatOutputSample& s);
-// In the air (the velocity is the sample's dq[0..2]); air.enabled false: the overloads above.
+// In the air (the velocity is the sample's dq[0..2]) at its design wind `wind` (an index of
+// air.designWinds_mps; calm air when the list is empty); air.enabled false: the overloads above.
 // Throws SolverError when the force balance has no solution (the drag exceeds what a tilt can hold).
 ExactFlatState exactFlatState(const Airframe& airframe, const PlannerAerodynamics& air, const FlatOutputSample& s,
-                              bool withJacobian = false);
-Eigen::Vector4d exactFlatWrench(const Airframe& airframe, const PlannerAerodynamics& air, const FlatOutputSample& s);
+                              bool withJacobian = false, int wind = 0);
+Eigen::Vector4d exactFlatWrench(const Airframe& airframe, const PlannerAerodynamics& air, const FlatOutputSample& s,
+                                int wind = 0);
 // The flat sample whose features (exactFeatures) are f (other fields zero).
 FlatOutputSample flatSampleOfFeatures(const ExactFeatures& f);
 

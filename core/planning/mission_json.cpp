@@ -156,6 +156,21 @@ json missionToJson(const MissionBlock& block) {
     return j;
 }
 
+namespace {
+
+std::vector<Eigen::Vector3d> designWindsFromJson(const json& j, const std::string& path) {
+    const std::string wp = jf::join(path, "design_winds");
+    if (!j.is_array()) throw ValidationError(wp, "must be a list of [vx, vy, vz] winds [m/s], got " + jf::describe(j));
+    if (j.size() > static_cast<std::size_t>(kMaxDesignWinds))
+        throw ValidationError(
+            wp, "must list at most " + std::to_string(kMaxDesignWinds) + " winds, got " + std::to_string(j.size()));
+    std::vector<Eigen::Vector3d> winds;
+    for (std::size_t i = 0; i < j.size(); ++i) winds.push_back(jf::toVector3(j[i], jf::index(wp, i)));
+    return winds;
+}
+
+}  // namespace
+
 PlannerBlock plannerFromJson(const json& j, const std::string& path) {
     if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
     jf::rejectUnknownKeys(j,
@@ -178,8 +193,7 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
         s.wrenchModel = parseWrenchModel(jf::requireString(j, "wrench_model", path), jf::join(path, "wrench_model"));
     s.aerodynamics.enabled = jf::optionalBool(j, "aerodynamics", path, s.aerodynamics.enabled);
     s.aerodynamics.airDensity_kgpm3 = jf::optionalNumber(j, "air_density", path, s.aerodynamics.airDensity_kgpm3);
-    if (j.contains("design_wind"))
-        s.aerodynamics.designWind_mps = jf::toVector3(j.at("design_wind"), jf::join(path, "design_wind"));
+    if (j.contains("design_winds")) s.aerodynamics.designWinds_mps = designWindsFromJson(j.at("design_winds"), path);
     if (j.contains("scp")) {
         const std::string sp = jf::join(path, "scp");
         const json& c = j.at("scp");
@@ -289,18 +303,18 @@ json plannerToJson(const PlannerBlock& b) {
 }
 
 json plannerAerodynamicsToJson(const PlannerAerodynamics& air) {
-    const Eigen::Vector3d& w = air.designWind_mps;
-    return {{"air_density", air.airDensity_kgpm3}, {"design_wind", {w[0], w[1], w[2]}}};
+    json winds = json::array();
+    for (const Eigen::Vector3d& w : air.designWinds_mps) winds.push_back({w[0], w[1], w[2]});
+    return {{"air_density", air.airDensity_kgpm3}, {"design_winds", winds}};
 }
 
 PlannerAerodynamics plannerAerodynamicsFromJson(const json& j, const std::string& path) {
     if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
-    jf::rejectUnknownKeys(j, {"air_density", "design_wind"}, path);
+    jf::rejectUnknownKeys(j, {"air_density", "design_winds"}, path);
     PlannerAerodynamics air;
     air.enabled = true;
     air.airDensity_kgpm3 = jf::optionalNumber(j, "air_density", path, air.airDensity_kgpm3);
-    if (j.contains("design_wind"))
-        air.designWind_mps = jf::toVector3(j.at("design_wind"), jf::join(path, "design_wind"));
+    if (j.contains("design_winds")) air.designWinds_mps = designWindsFromJson(j.at("design_winds"), path);
     validatePlannerAerodynamics(air, path);
     return air;
 }

@@ -5,6 +5,18 @@
 
 namespace mavrisk::planning {
 
+namespace {
+
+// The wrenches of a sample on a model: with the exact one, one per design wind.
+template <class F>
+void forEachWrench(const PlanSample& s, WrenchModel model, F f) {
+    f(s.wrenchOf(model));
+    if (model == WrenchModel::Exact)
+        for (const Eigen::Vector4d& u : s.otherWindWrenches) f(u);
+}
+
+}  // namespace
+
 ViolationCount countViolations(const Plan& plan, const ModeSet& mode, double tolerance) {
     return countViolations(plan, mode, tolerance, plan.wrenchModel);
 }
@@ -15,7 +27,10 @@ ViolationCount countViolations(const Plan& plan, const ModeSet& mode, double tol
     for (const PlanSample& s : plan.samples) {
         bool any = false;
         for (std::size_t f = 0; f < mode.inequalities.size(); ++f) {
-            const double excess = mode.inequalities[f].normal.dot(s.wrenchOf(model)) - mode.inequalities[f].offset;
+            double excess = -1e300;
+            forEachWrench(s, model, [&](const Eigen::Vector4d& u) {
+                excess = std::max(excess, mode.inequalities[f].normal.dot(u) - mode.inequalities[f].offset);
+            });
             v.worst = std::max(v.worst, excess);
             if (excess > tolerance) {
                 ++v.pairs;
@@ -44,8 +59,13 @@ std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vec
     for (const PlanSample& s : plan.samples) {
         std::vector<double> row;
         row.reserve(modes.size());
-        for (std::size_t m = 0; m < modes.size(); ++m)
-            row.push_back(modes[m].set.signedDistance(s.wrenchOf(model), &nearest[m]));
+        for (std::size_t m = 0; m < modes.size(); ++m) {
+            double margin = 1e300;
+            forEachWrench(s, model, [&](const Eigen::Vector4d& u) {
+                margin = std::min(margin, modes[m].set.signedDistance(u, &nearest[m]));
+            });
+            row.push_back(margin);
+        }
         map.push_back(std::move(row));
     }
     return map;

@@ -391,11 +391,11 @@ WrenchMap exactWrenchMap(const Airframe& airframe, const PlanModel& m, int k, co
 }
 
 WrenchMap exactWrenchMap(const Airframe& airframe, const PlannerAerodynamics& air, const ExactFeatureBasis& fb,
-                         const Eigen::VectorXd& x) {
+                         const Eigen::VectorXd& x, int wind) {
     if (!air.enabled) return exactWrenchMap(airframe, fb, x);
     const ExactFeatures f = fb.features(x);
     const Eigen::Vector3d v = fb.velocity(x);
-    const ExactFlatState e = exactFlatState(airframe, air, fb.sample(x), true);
+    const ExactFlatState e = exactFlatState(airframe, air, fb.sample(x), true, wind);
     WrenchMap wm;
     wm.vars = fb.vars;
     wm.G = e.jacobian * fb.B + e.velocityJacobian * fb.velocityB;
@@ -404,8 +404,8 @@ WrenchMap exactWrenchMap(const Airframe& airframe, const PlannerAerodynamics& ai
 }
 
 WrenchMap exactWrenchMap(const Airframe& airframe, const PlannerAerodynamics& air, const PlanModel& m, int k,
-                         const Eigen::VectorXd& x) {
-    return exactWrenchMap(airframe, air, exactFeatureBasis(m, k), x);
+                         const Eigen::VectorXd& x, int wind) {
+    return exactWrenchMap(airframe, air, exactFeatureBasis(m, k), x, wind);
 }
 
 StructuredQp withFacets(const PlanModel& model, const ConstraintSet& cs) {
@@ -450,7 +450,10 @@ Plan planFromSolution(const PlanningContext& ctx, const PlanModel& model, const 
         s.t = model.sampleTimes[k];
         s.flat = plan.trajectory->evaluate(s.t);
         s.linearisedWrench = flatWrench(ctx.airframe, s.flat, model.psiRef[k]);
-        s.exactWrench = exactFlatWrench(ctx.airframe, ctx.settings.aerodynamics, s.flat);
+        const PlannerAerodynamics& air = ctx.settings.aerodynamics;
+        s.exactWrench = exactFlatWrench(ctx.airframe, air, s.flat);
+        for (int w = 1; w < air.windCount(); ++w)
+            s.otherWindWrenches.push_back(exactFlatWrench(ctx.airframe, air, s.flat, w));
         s.wrench = s.wrenchOf(wrenchModel);
         plan.samples.push_back(s);
     }

@@ -125,7 +125,10 @@ struct PlanSample {
     FlatOutputSample flat;
     Eigen::Vector4d wrench = Eigen::Vector4d::Zero();            // [T, tau_x, tau_y, tau_z] [N, N m], plan's model
     Eigen::Vector4d linearisedWrench = Eigen::Vector4d::Zero();  // flatWrench at the sample's psi_ref
-    Eigen::Vector4d exactWrench = Eigen::Vector4d::Zero();       // exactFlatWrench
+    Eigen::Vector4d exactWrench = Eigen::Vector4d::Zero();       // exactFlatWrench (at the first design wind)
+    // With more than one design wind: the exact wrench at the others (violations and readiness on the
+    // exact model take the worst over all of them).
+    std::vector<Eigen::Vector4d> otherWindWrenches;
     const Eigen::Vector4d& wrenchOf(WrenchModel m) const {
         return m == WrenchModel::Exact ? exactWrench : linearisedWrench;
     }
@@ -197,8 +200,9 @@ FlatOutputSample sampleFlatOutputs(const PlanModel& model, int sample, const Eig
 // Jacobian with respect to the QP variables (the spline control points; chain rule through the
 // basis rows of exactFlatState's feature Jacobian).
 WrenchMap exactWrenchMap(const Airframe& airframe, const PlanModel& model, int sample, const Eigen::VectorXd& x);
+// In the air at design wind `wind` (flat_map.h).
 WrenchMap exactWrenchMap(const Airframe& airframe, const PlannerAerodynamics& air, const PlanModel& model, int sample,
-                         const Eigen::VectorXd& x);
+                         const Eigen::VectorXd& x, int wind = 0);
 // The exact map's features at sample k as a linear function of the QP variables: features = B x(vars)
 // (basis rows of the derivative each feature needs; at most 8 + 8 + 4 + 4 control points).
 struct ExactFeatureBasis {
@@ -212,7 +216,7 @@ struct ExactFeatureBasis {
 ExactFeatureBasis exactFeatureBasis(const PlanModel& model, int sample);
 WrenchMap exactWrenchMap(const Airframe& airframe, const ExactFeatureBasis& basis, const Eigen::VectorXd& x);
 WrenchMap exactWrenchMap(const Airframe& airframe, const PlannerAerodynamics& air, const ExactFeatureBasis& basis,
-                         const Eigen::VectorXd& x);
+                         const Eigen::VectorXd& x, int wind = 0);
 
 // Solves at the context's wrench model: linearised, one convex QP; exact, sequential convex
 // programming (scp.cpp) started from the linearised plan.

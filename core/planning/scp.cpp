@@ -52,7 +52,7 @@ struct ExactEvaluation {
     double objective = 0;
     double maxViolation = -1e300;  // over imposed facet rows, on the exact wrench
     ConstraintRef worst;
-    std::vector<Eigen::Vector4d> wrench;  // per sample
+    std::vector<Eigen::Vector4d> wrench;  // per sample and design wind: wind w of sample k at w N + k
 };
 
 ExactEvaluation evaluateExact(const PlanningContext& ctx, const PlanModel& model,
@@ -61,20 +61,22 @@ ExactEvaluation evaluateExact(const PlanningContext& ctx, const PlanModel& model
     ExactEvaluation e;
     e.objective = 0.5 * x.dot(model.qp.H * x) + model.qp.g.dot(x) + model.qp.constant;
     const int N = static_cast<int>(model.sampleTimes.size());
-    e.wrench.resize(static_cast<std::size_t>(N));
-    for (int k = 0; k < N; ++k) {
-        const Eigen::Vector4d u =
-            exactFlatState(ctx.airframe, ctx.settings.aerodynamics, bases[static_cast<std::size_t>(k)].sample(x))
-                .wrench;
-        e.wrench[static_cast<std::size_t>(k)] = u;
-        for (std::size_t f = 0; f < cs.facets.size(); ++f) {
-            const double v = cs.facets[f].normal.dot(u) - cs.facets[f].offset;
-            if (v > e.maxViolation) {
-                e.maxViolation = v;
-                e.worst = {k, static_cast<int>(f)};
+    const PlannerAerodynamics& air = ctx.settings.aerodynamics;
+    const int W = air.windCount();
+    e.wrench.resize(static_cast<std::size_t>(N * W));
+    for (int w = 0; w < W; ++w)
+        for (int k = 0; k < N; ++k) {
+            const Eigen::Vector4d u =
+                exactFlatState(ctx.airframe, air, bases[static_cast<std::size_t>(k)].sample(x), false, w).wrench;
+            e.wrench[static_cast<std::size_t>(w * N + k)] = u;
+            for (std::size_t f = 0; f < cs.facets.size(); ++f) {
+                const double v = cs.facets[f].normal.dot(u) - cs.facets[f].offset;
+                if (v > e.maxViolation) {
+                    e.maxViolation = v;
+                    e.worst = {k, static_cast<int>(f)};
+                }
             }
         }
-    }
     if (cs.facets.empty()) e.maxViolation = 0;
     return e;
 }
@@ -142,7 +144,10 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
     }
     const int n = model.qp.variables;
     const Eigen::Index F = static_cast<Eigen::Index>(cs.facets.size());
+    // One block of wrench rows per design wind: sample k at wind w is the QP's sample w N + k.
+    const int W = ctx.settings.aerodynamics.windCount();
     StructuredQp qp = withFacets(model, cs);
+    qp.samples.resize(static_cast<std::size_t>(N * W));
     // Back-off of the linear rows: by half the tolerance while the iterate violates the exact
     // inequalities (so that the iterates approach them from inside); once it holds them, by at most
     // that and never beyond the iterate's own slack on each inequality, so that the iterate itself is
@@ -197,9 +202,10 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
         }
         ++rep.iterations;
         // Subproblem at x: the exact wrench linearised, within the trust region.
-        for (int k = 0; k < N; ++k)
-            qp.samples[static_cast<std::size_t>(k)] =
-                exactWrenchMap(ctx.airframe, ctx.settings.aerodynamics, bases[static_cast<std::size_t>(k)], x);
+        for (int w = 0; w < W; ++w)
+            for (int k = 0; k < N; ++k)
+                qp.samples[static_cast<std::size_t>(w * N + k)] =
+                    exactWrenchMap(ctx.airframe, ctx.settings.aerodynamics, bases[static_cast<std::size_t>(k)], x, w);
         setBackOff(cur);
         setTrustRegion(delta);
         // The working set of the subproblems: the rows that can be active inside the trust region and
@@ -256,7 +262,7 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
         Eigen::VectorXd xTrial = r.x;
         for (int c = 0; c < 3 && !accepted; ++c) {
             if (c == 0) soc = qp;
-            for (int k = 0; k < N; ++k) {
+            for (int k = 0; k < N * W; ++k) {
                 WrenchMap& wm = soc.samples[static_cast<std::size_t>(k)];
                 Eigen::VectorXd xv(static_cast<Eigen::Index>(wm.vars.size()));
                 for (std::size_t j = 0; j < wm.vars.size(); ++j) xv[static_cast<Eigen::Index>(j)] = xTrial[wm.vars[j]];

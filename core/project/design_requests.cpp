@@ -35,16 +35,15 @@ PlanOutcome planProject(const Project& project, const PlanRequest& request, Prog
     design.runRcpIntersection = design.runRcp;
     design.runRsp = request.planners.count(planning::Planner::Rsp) > 0;
     design.runRspStar = request.planners.count(planning::Planner::RspStar) > 0;
-    if (request.aerodynamics && !*request.aerodynamics && request.designWind_mps)
+    if (request.aerodynamics && !*request.aerodynamics && !request.designWinds_mps.empty())
         throw ValidationError("aerodynamics", "off is the vacuum: it excludes a design wind");
-    if (request.modes || request.wrenchModel || request.aerodynamics || request.designWind_mps) {
+    if (request.modes || request.wrenchModel || request.aerodynamics || !request.designWinds_mps.empty()) {
         planning::PlannerBlock block = project.planner.value_or(planning::PlannerBlock{});
         if (request.wrenchModel) block.settings.wrenchModel = *request.wrenchModel;
         planning::PlannerAerodynamics& air = block.settings.aerodynamics;
-        if (request.aerodynamics) air = *request.aerodynamics ? air : planning::PlannerAerodynamics{};
-        if (request.aerodynamics || request.designWind_mps)
-            air.enabled = !request.aerodynamics || *request.aerodynamics;
-        if (request.designWind_mps) air.designWind_mps = *request.designWind_mps;
+        if (request.aerodynamics && !*request.aerodynamics) air = planning::PlannerAerodynamics{};
+        if ((request.aerodynamics && *request.aerodynamics) || !request.designWinds_mps.empty()) air.enabled = true;
+        if (!request.designWinds_mps.empty()) air.designWinds_mps = request.designWinds_mps;
         planning::validatePlannerAerodynamics(air, "planner");
         block.modes.clear();
         for (const FaultCase& f : design.modes) block.modes.push_back(f.spec());

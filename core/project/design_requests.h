@@ -20,10 +20,10 @@ struct PlanRequest {
     std::optional<std::vector<FaultCase>> modes;       // none: the planner block's (every single fault if none)
     std::optional<double> fixedTime_s;                 // none: the minimum-time searches of steps (b)-(d)
     std::optional<planning::WrenchModel> wrenchModel;  // none: the planner block's
-    // Drag in the exact flat wrench and its design wind (none: the planner block's); a design wind
-    // turns the aerodynamics on.
+    // Drag in the exact flat wrench (none: the planner block's) and its design winds (empty: the
+    // planner block's); a design wind turns the aerodynamics on.
     std::optional<bool> aerodynamics;
-    std::optional<Eigen::Vector3d> designWind_mps;
+    std::vector<Eigen::Vector3d> designWinds_mps;
     planning::PlannerSet planners = planning::kAllPlanners;
     bool bothModels = false;  // also run the same design on the other wrench model (not stored)
 };

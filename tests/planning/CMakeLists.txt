@@ -16,3 +16,4 @@ mavrisk_add_test(test_plan_design_store SOURCES test_design_store.cpp LIBS mavri
 mavrisk_add_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS mavrisk_project COST 45)
 add_dependencies(test_plan_cli mavrisk)
 mavrisk_add_test(test_plan_flat_wrench SOURCES test_plan_flat_wrench.cpp LIBS mavrisk_planning mavrisk_sim COST 80)
+mavrisk_add_test(test_plan_drag SOURCES test_plan_drag.cpp LIBS mavrisk_planning mavrisk_sim COST 10)
