@@ -177,7 +177,7 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
                           {"samples", "knots_per_interval", "rest_at_ends", "snap_weight", "acceleration_weight",
                            "waypoint_tolerance", "yaw_tolerance", "violation_tolerance", "time_search", "modes",
                            "rotor_failure_probability", "minimum_mode_probability", "rsp_star_max_rounds",
-                           "wrench_model", "scp", "aerodynamics", "air_density", "design_wind"},
+                           "wrench_model", "scp", "aerodynamics", "air_density", "design_winds"},
                           path);
     PlannerBlock b;
     PlannerSettings& s = b.settings;

@@ -173,6 +173,93 @@ private slots:
         QCOMPARE(lines.size(), 1 + 4 * 210);
     }
 
+    void planInTheAir() {
+        const QString moderate = sourceTreeFile("/projects/octo-moderate.json");
+        const QStringList common{moderate, "--modes",        "M1",   "--planner", "rip", "--time",
+                                 "24",     "--wrench-model", "exact"};
+        const Run vac = runCli(common + QStringList{"--json", "-"});
+        QVERIFY2(vac.exitCode == 0, vac.err.constData());
+        const Run air = runCli(common + QStringList{"--aerodynamics", "on", "--design-wind", "5,0,0", "--design-wind",
+                                                    "0,-5,0", "--json", "-"});
+        QVERIFY2(air.exitCode == 0, air.err.constData());
+        const json jv = json::parse(vac.out.toStdString()), ja = json::parse(air.out.toStdString());
+        QVERIFY(!jv.contains("aerodynamics"));
+        QCOMPARE(ja.at("aerodynamics").at("air_density").get<double>(), 1.225);
+        QCOMPARE(ja.at("aerodynamics").at("design_winds"), json::parse("[[5.0, 0.0, 0.0], [0.0, -5.0, 0.0]]"));
+        QVERIFY(QString::fromStdString(ja.at("steps")[0].get<std::string>()).contains("with drag (air density 1.225"));
+        // The air changes the exact wrench the plan is certified on (rotor drag at 5 m/s: ~1 N of a
+        // ~25 N thrust, so the tilt and the torques move).
+        const json& sv = jv.at("planners")[0].at("samples");
+        const json& sa = ja.at("planners")[0].at("samples");
+        QCOMPARE(sv.size(), sa.size());
+        double largest = 0;
+        for (std::size_t k = 0; k < sv.size(); ++k)
+            for (int i = 0; i < 4; ++i)
+                largest = std::max(largest, std::abs(sv[k].at("wrench_exact")[i].get<double>() -
+                                                     sa[k].at("wrench_exact")[i].get<double>()));
+        QVERIFY2(largest > 1e-3, qPrintable(QString::number(largest)));
+        // Stored: the planner block and the stored design say it was planned in the air.
+        QTemporaryDir dir;
+        const QString saved = dir.filePath("air.json");
+        const Run s = runCli(common + QStringList{"--design-wind", "0,3,0", "--save-results", saved});
+        QVERIFY2(s.exitCode == 0, s.err.constData());
+        std::ifstream in(saved.toStdString());
+        const json p = json::parse(in);
+        QCOMPARE(p.at("planner").at("aerodynamics"), json(true));
+        QCOMPARE(p.at("planner").at("design_winds"), json::parse("[[0.0, 3.0, 0.0]]"));
+        QCOMPARE(p.at("results").at("design").at("result").at("aerodynamics").at("design_winds"),
+                 json::parse("[[0.0, 3.0, 0.0]]"));
+        const Project loaded = loadProject(saved.toStdString());
+        QVERIFY(loaded.design);
+        QVERIFY(loaded.design->result.aerodynamics.enabled);
+        QCOMPARE(loaded.design->result.aerodynamics.designWinds_mps.size(), std::size_t(1));
+    }
+
+    void badAirExitsOneAndWritesNothing_data() {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<QString>("planner");  // a planner block edit: key=value (JSON)
+        QTest::addColumn<QString>("message");
+        QTest::newRow("aerodynamics maybe") << QStringList{"--aerodynamics", "maybe"} << ""
+                                            << "--aerodynamics: must be on or off, got 'maybe'";
+        QTest::newRow("wind above 50") << QStringList{"--design-wind", "40,40,0"} << ""
+                                       << "--design-wind: must be at most 50 m/s in magnitude";
+        QTest::newRow("wind NaN") << QStringList{"--design-wind", "nan,0,0"} << ""
+                                  << "--design-wind: needs three numbers VX,VY,VZ";
+        QTest::newRow("wind two numbers") << QStringList{"--design-wind", "1,2"} << ""
+                                          << "--design-wind: needs three numbers VX,VY,VZ";
+        QTest::newRow("off with a wind") << QStringList{"--aerodynamics", "off", "--design-wind", "1,0,0"} << ""
+                                         << "--aerodynamics: off is the vacuum: it excludes --design-wind";
+        QTest::newRow("negative density") << QStringList{} << "air_density=-1"
+                                          << "planner.air_density: must be between 0.01 and 2 kg/m^3, got -1";
+        QTest::newRow("block wind above 50") << QStringList{} << "design_winds=[[0, 0, 70]]"
+                                             << "planner.design_winds[0]: must be at most 50 m/s";
+        QTest::newRow("block wind not a list") << QStringList{} << "design_winds=[1, 2, 3]"
+                                               << "planner.design_winds[0]";
+    }
+    void badAirExitsOneAndWritesNothing() {
+        QFETCH(QStringList, args);
+        QFETCH(QString, planner);
+        QFETCH(QString, message);
+        QTemporaryDir dir;
+        QString project = sourceTreeFile("/projects/octo-moderate.json");
+        if (!planner.isEmpty()) {
+            std::ifstream in(project.toStdString());
+            json j = json::parse(in);
+            const QStringList kv = planner.split('=');
+            j["planner"]["aerodynamics"] = true;
+            j["planner"][kv[0].toStdString()] = json::parse(kv[1].toStdString());
+            project = dir.filePath("p.json");
+            std::ofstream(project.toStdString()) << j.dump();
+        }
+        const QString out = dir.filePath("out.json");
+        const Run r =
+            runCli(QStringList{project, "--modes", "M1", "--planner", "rip", "--time", "24", "--json", out} + args);
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.err.contains(message.toUtf8()), r.err.constData());
+        QCOMPARE(r.err.trimmed().count('\n'), 0);
+        QVERIFY(!QFile::exists(out));
+    }
+
     void usageErrors_data() {
         QTest::addColumn<QStringList>("args");
         QTest::addColumn<int>("code");
