@@ -316,6 +316,55 @@ private slots:
         // Without the drag the planner's wrench misses about the whole drag.
         QVERIFY2(vacuumForce >= 0.5, qPrintable(QString::number(vacuumForce)));
     }
+
+    void flownPlanNeedsTheWrenchPlannedInTheAir() {
+        // A plan flown in closed loop by the simulation (aerodynamics on, a steady wind, ideal motors,
+        // no rotor inertia): the wrench the rotors produced (achieved) at the plan's samples against
+        // the planner's exact wrench in that air and against the vacuum's.
+        Airframe af = octoInAir();
+        af.rotorInertia_kgm2 = 0;
+        const Eigen::Vector3d wind(5, 0, 0);
+        PlannerSettings st;
+        st.samples = 60;
+        const PlanningContext ctx = makePlanningContext(af, makeVivianiMission(), st, {});
+        const Plan p = solvePlan(ctx, ripConstraints(ctx), 20.0);
+        QVERIFY(p.feasible() && p.trajectory);
+        sim::SimulationSettings ss;
+        ss.motorTimeConstant_s = 0;
+        ss.plant.rotorAccelerationTorque = false;
+        ss.air.enabled = true;
+        ss.air.wind_mps = wind;
+        ss.attitudeReference = sim::AttitudeReference::Exact;
+        ss.estimation.enabled = false;
+        ss.detection.mode = sim::DetectionMode::Ideal;
+        ss.outputInterval_s = 0;
+        sim::SimulationOptions opt;
+        opt.startOnReference = true;
+        const sim::SimulationResult r = sim::runSimulation(af, *p.trajectory, ss, opt);
+        QVERIFY2(!r.crashed, r.crashMessage.c_str());
+        const PlannerAerodynamics a = air({wind});
+        Eigen::Vector4d sqAir = Eigen::Vector4d::Zero(), sqVac = Eigen::Vector4d::Zero();
+        double maxPositionError = 0;
+        int n = 0;
+        for (const PlanSample& s : p.samples) {
+            if (s.t < 2.0 || s.t > p.duration_s - 0.5) continue;  // past the start's transient
+            const auto it = std::min_element(r.samples.begin(), r.samples.end(), [&](const auto& x, const auto& y) {
+                return std::abs(x.t_s - s.t) < std::abs(y.t_s - s.t);
+            });
+            QVERIFY(std::abs(it->t_s - s.t) <= 1e-3);
+            const Eigen::Vector4d achieved = it->achieved;
+            sqAir += (achieved - exactFlatWrench(af, a, s.flat)).cwiseAbs2();
+            sqVac += (achieved - exactFlatWrench(af, s.flat)).cwiseAbs2();
+            maxPositionError = std::max(maxPositionError, it->positionError_m.norm());
+            ++n;
+        }
+        const Eigen::Vector4d rmsAir = (sqAir / n).cwiseSqrt(), rmsVac = (sqVac / n).cwiseSqrt();
+        qInfo(
+            "flown in a 5 m/s wind, %d samples, largest position error %.3f m: rms |achieved - planned| in the air "
+            "[%.4f N, %.4f %.4f %.4f N m], in the vacuum [%.4f N, %.4f %.4f %.4f N m]",
+            n, maxPositionError, rmsAir[0], rmsAir[1], rmsAir[2], rmsAir[3], rmsVac[0], rmsVac[1], rmsVac[2],
+            rmsVac[3]);
+    }
 };
 
 QTEST_APPLESS_MAIN(TestPlanDrag)
