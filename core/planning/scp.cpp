@@ -229,8 +229,10 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
             if (r.status == QpStatus::Infeasible) {
                 status = QpStatus::Infeasible;
                 rep.stopReason = "the problem linearised at the iterate is infeasible";
-                failure = "; convexified at the last iterate: " +
-                          describeConstraint(ctx, model, cs, r.mostViolated, r.maxViolation);
+                ConstraintRef worst = r.mostViolated;  // a wrench row's QP sample is w N + k
+                if (worst.sample >= 0) worst.sample %= N;
+                failure =
+                    "; convexified at the last iterate: " + describeConstraint(ctx, model, cs, worst, r.maxViolation);
                 break;
             }
         }

@@ -230,6 +230,54 @@ private slots:
         }
     }
 
+    void everyDesignWindHoldsTheInequalities() {
+        // An exact RCP M1 plan with two opposite design winds: at every sample the exact wrench at
+        // each wind holds every imposed inequality; the plan for one wind alone does not hold them at
+        // the other (so the second wind is really imposed).
+        const Airframe af = octoInAir();
+        PlannerSettings st;
+        st.samples = 40;
+        st.wrenchModel = WrenchModel::Exact;
+        const std::vector<Eigen::Vector3d> winds{{6, 0, 0}, {-6, 0, 0}};
+        st.aerodynamics = air(winds);
+        const std::vector<FaultCase> m1{parseFaultSpec("M1", 8)};
+        const PlanningContext two = makePlanningContext(af, makeVivianiMission(), st, m1);
+        const ConstraintSet cs = rcpConstraints(two, {0});
+        const double T = 22.5;
+        const Plan p = solvePlan(two, cs, T);
+        QVERIFY2(p.feasible(), p.message.c_str());
+        double worst = -1e300;
+        for (const PlanSample& s : p.samples) {
+            QCOMPARE(s.otherWindWrenches.size(), std::size_t(1));
+            for (int w = 0; w < 2; ++w) {
+                const Eigen::Vector4d u = exactFlatWrench(af, st.aerodynamics, s.flat, w);
+                QVERIFY(sameBits(u, w == 0 ? s.exactWrench : s.otherWindWrenches[0]));
+                for (const Facet& f : cs.facets) worst = std::max(worst, f.normal.dot(u) - f.offset);
+            }
+        }
+        QVERIFY2(worst <= st.violationTolerance, qPrintable(QString::number(worst)));
+        // Planned for the first wind only, evaluated at the second.
+        PlannerSettings one = st;
+        one.aerodynamics = air({winds[0]});
+        const PlanningContext c1 = makePlanningContext(af, makeVivianiMission(), one, m1);
+        const Plan p1 = solvePlan(c1, rcpConstraints(c1, {0}), T);
+        QVERIFY2(p1.feasible(), p1.message.c_str());
+        double worstOther = -1e300;
+        for (const PlanSample& s : p1.samples) {
+            const Eigen::Vector4d u = exactFlatWrench(af, st.aerodynamics, s.flat, 1);
+            for (const Facet& f : cs.facets) worstOther = std::max(worstOther, f.normal.dot(u) - f.offset);
+        }
+        qInfo("RCP M1 at %.1f s: largest exact excess over both winds %.3g; planned for +6 m/s only, at -6 m/s %.3g", T,
+              worst, worstOther);
+        QVERIFY2(worstOther > 10 * st.violationTolerance, qPrintable(QString::number(worstOther)));
+        // Too short: the message names a sample of the plan (not a row of the second wind's block).
+        const Plan tooShort = solvePlan(two, cs, 9.0);
+        QVERIFY(!tooShort.feasible());
+        const std::string& msg = tooShort.message;
+        const auto at = msg.find("at sample ");
+        if (at != std::string::npos) QVERIFY2(std::stoi(msg.substr(at + 10)) < st.samples, msg.c_str());
+    }
+
     void agreesWithThePlantInTheAir() {
         // The plant with its aerodynamics on (sim::Plant::aerodynamicWrench, the same coefficients), put
         // on the planner's state in the air (attitude, body rates, the velocity through the wind) with
