@@ -31,8 +31,10 @@
 // acceptable iterate.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
+#include "core/base/errors.h"
 #include "core/planning/planner.h"
 #include "core/planning/qp_warm_start.h"
 #include "core/planning/scp_trial.h"
@@ -53,6 +55,7 @@ struct ExactEvaluation {
     double maxViolation = -1e300;  // over imposed facet rows, on the exact wrench
     ConstraintRef worst;
     std::vector<Eigen::Vector4d> wrench;  // per sample and design wind: wind w of sample k at w N + k
+    std::string airFailure;               // set when the force balance in the air has no solution
 };
 
 ExactEvaluation evaluateExact(const PlanningContext& ctx, const PlanModel& model,
@@ -66,8 +69,17 @@ ExactEvaluation evaluateExact(const PlanningContext& ctx, const PlanModel& model
     e.wrench.resize(static_cast<std::size_t>(N * W));
     for (int w = 0; w < W; ++w)
         for (int k = 0; k < N; ++k) {
-            const Eigen::Vector4d u =
-                exactFlatState(ctx.airframe, air, bases[static_cast<std::size_t>(k)].sample(x), false, w).wrench;
+            Eigen::Vector4d u;
+            try {
+                u = exactFlatState(ctx.airframe, air, bases[static_cast<std::size_t>(k)].sample(x), false, w).wrench;
+            } catch (const SolverError& err) {
+                // In the air: no attitude and thrust balance the drag at this sample. The point is
+                // unusable (infinitely infeasible): a step to it is rejected.
+                e.maxViolation = std::numeric_limits<double>::infinity();
+                e.worst = {k, 0};
+                e.airFailure = err.what();
+                return e;
+            }
             e.wrench[static_cast<std::size_t>(w * N + k)] = u;
             for (std::size_t f = 0; f < cs.facets.size(); ++f) {
                 const double v = cs.facets[f].normal.dot(u) - cs.facets[f].offset;
@@ -137,6 +149,20 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
     QpStatus status = QpStatus::NotConverged;
     std::string failure;
     bool done = false;
+    if (!cur.airFailure.empty()) {
+        // The start has no exact wrench in the air: nothing to linearise. An infeasible plan (so a
+        // minimum-time search goes on); its samples carry the vacuum's exact wrench, as it says.
+        PlanningContext vacuum = ctx;
+        vacuum.settings.aerodynamics = PlannerAerodynamics{};
+        Plan plan = planFromSolution(vacuum, model, cs, last, x, WrenchModel::Exact);
+        plan.status = QpStatus::Infeasible;
+        plan.scp = rep;
+        plan.scp.stopReason = "no exact wrench in the air at the start";
+        plan.scp.maxExactViolation = cur.maxViolation;
+        plan.message = "SCP: no exact wrench in the air at sample " + std::to_string(cur.worst.sample) +
+                       " of the start (" + cur.airFailure + "; the samples' exact wrench is the vacuum's)";
+        return plan;
+    }
     if (cs.facets.empty()) {
         rep.stopReason = "converged (no inequalities imposed)";
         status = last.status;
@@ -262,7 +288,7 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
         StructuredQp soc;
         ExactEvaluation trial = next;
         Eigen::VectorXd xTrial = r.x;
-        for (int c = 0; c < 3 && !accepted; ++c) {
+        for (int c = 0; c < 3 && !accepted && trial.airFailure.empty(); ++c) {
             if (c == 0) soc = qp;
             for (int k = 0; k < N * W; ++k) {
                 WrenchMap& wm = soc.samples[static_cast<std::size_t>(k)];

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "core/analysis/airframe.h"
+#include "core/base/errors.h"
 #include "core/planning/planner.h"
 #include "core/sim/plant.h"
 #include "core/sim/simulation.h"
@@ -276,6 +277,25 @@ private slots:
         const std::string& msg = tooShort.message;
         const auto at = msg.find("at sample ");
         if (at != std::string::npos) QVERIFY2(std::stoi(msg.substr(at + 10)) < st.samples, msg.c_str());
+    }
+
+    void noBalanceInTheAirIsAnInfeasiblePlan() {
+        // Rotor drag far beyond any airframe's (k_drag at its upper bound 1) in a 20 m/s wind: no tilt
+        // and thrust balance it. The exact map says so (SolverError); a plan is infeasible, naming it.
+        Airframe af = octoInAir();
+        af.aerodynamics.rotorDragCoefficient = 1.0;
+        const PlannerAerodynamics a = air({Eigen::Vector3d(20, 0, 0)});
+        FlatOutputSample hover;
+        hover.q = Eigen::Vector4d(0, 0, 10, 0);
+        QVERIFY_THROWS_EXCEPTION(SolverError, exactFlatState(af, a, hover));
+        PlannerSettings st;
+        st.samples = 20;
+        st.wrenchModel = WrenchModel::Exact;
+        st.aerodynamics = a;
+        const PlanningContext ctx = makePlanningContext(af, makeVivianiMission(), st, {});
+        const Plan p = solvePlan(ctx, ripConstraints(ctx), 20.0);
+        QVERIFY(!p.feasible());
+        QVERIFY2(p.message.find("no exact wrench in the air at sample") != std::string::npos, p.message.c_str());
     }
 
     void agreesWithThePlantInTheAir() {
