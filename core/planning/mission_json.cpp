@@ -156,14 +156,29 @@ json missionToJson(const MissionBlock& block) {
     return j;
 }
 
+namespace {
+
+std::vector<Eigen::Vector3d> designWindsFromJson(const json& j, const std::string& path) {
+    const std::string wp = jf::join(path, "design_winds");
+    if (!j.is_array()) throw ValidationError(wp, "must be a list of [vx, vy, vz] winds [m/s], got " + jf::describe(j));
+    if (j.size() > static_cast<std::size_t>(kMaxDesignWinds))
+        throw ValidationError(
+            wp, "must list at most " + std::to_string(kMaxDesignWinds) + " winds, got " + std::to_string(j.size()));
+    std::vector<Eigen::Vector3d> winds;
+    for (std::size_t i = 0; i < j.size(); ++i) winds.push_back(jf::toVector3(j[i], jf::index(wp, i)));
+    return winds;
+}
+
+}  // namespace
+
 PlannerBlock plannerFromJson(const json& j, const std::string& path) {
     if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
-    jf::rejectUnknownKeys(
-        j,
-        {"samples", "knots_per_interval", "rest_at_ends", "snap_weight", "acceleration_weight", "waypoint_tolerance",
-         "yaw_tolerance", "violation_tolerance", "time_search", "modes", "rotor_failure_probability",
-         "minimum_mode_probability", "rsp_star_max_rounds", "wrench_model", "scp"},
-        path);
+    jf::rejectUnknownKeys(j,
+                          {"samples", "knots_per_interval", "rest_at_ends", "snap_weight", "acceleration_weight",
+                           "waypoint_tolerance", "yaw_tolerance", "violation_tolerance", "time_search", "modes",
+                           "rotor_failure_probability", "minimum_mode_probability", "rsp_star_max_rounds",
+                           "wrench_model", "scp", "aerodynamics", "air_density", "design_winds"},
+                          path);
     PlannerBlock b;
     PlannerSettings& s = b.settings;
     s.samples = requireInt(j, "samples", path, s.samples, 5, kMaxSamples);
@@ -176,6 +191,9 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
     s.violationTolerance = jf::optionalNumber(j, "violation_tolerance", path, s.violationTolerance);
     if (j.contains("wrench_model"))
         s.wrenchModel = parseWrenchModel(jf::requireString(j, "wrench_model", path), jf::join(path, "wrench_model"));
+    s.aerodynamics.enabled = jf::optionalBool(j, "aerodynamics", path, s.aerodynamics.enabled);
+    s.aerodynamics.airDensity_kgpm3 = jf::optionalNumber(j, "air_density", path, s.aerodynamics.airDensity_kgpm3);
+    if (j.contains("design_winds")) s.aerodynamics.designWinds_mps = designWindsFromJson(j.at("design_winds"), path);
     if (j.contains("scp")) {
         const std::string sp = jf::join(path, "scp");
         const json& c = j.at("scp");
@@ -273,10 +291,32 @@ json plannerToJson(const PlannerBlock& b) {
                {{"max_iterations", s.scp.maxIterations},
                 {"trust_radius", s.scp.trustRadius},
                 {"objective_tolerance", s.scp.objectiveTolerance}}}};
+    // Written only when on, so that a project planned in the vacuum is saved as before.
+    if (s.aerodynamics.enabled) {
+        j["aerodynamics"] = true;
+        j.update(plannerAerodynamicsToJson(s.aerodynamics));
+    }
     if (!b.modes.empty()) j["modes"] = b.modes;
     if (!b.rotorFailureProbability.empty()) j["rotor_failure_probability"] = b.rotorFailureProbability;
     if (b.minimumModeProbability > 0) j["minimum_mode_probability"] = b.minimumModeProbability;
     return j;
+}
+
+json plannerAerodynamicsToJson(const PlannerAerodynamics& air) {
+    json winds = json::array();
+    for (const Eigen::Vector3d& w : air.designWinds_mps) winds.push_back({w[0], w[1], w[2]});
+    return {{"air_density", air.airDensity_kgpm3}, {"design_winds", winds}};
+}
+
+PlannerAerodynamics plannerAerodynamicsFromJson(const json& j, const std::string& path) {
+    if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
+    jf::rejectUnknownKeys(j, {"air_density", "design_winds"}, path);
+    PlannerAerodynamics air;
+    air.enabled = true;
+    air.airDensity_kgpm3 = jf::optionalNumber(j, "air_density", path, air.airDensity_kgpm3);
+    if (j.contains("design_winds")) air.designWinds_mps = designWindsFromJson(j.at("design_winds"), path);
+    validatePlannerAerodynamics(air, path);
+    return air;
 }
 
 }  // namespace mavrisk::planning

@@ -7,6 +7,7 @@
 
 #include "core/base/errors.h"
 #include "core/planning/design_tables.h"
+#include "core/planning/mission_json.h"
 
 namespace mavrisk::planning {
 
@@ -98,6 +99,7 @@ json runJson(const DesignResult& r, const PlannerRun& run, const ReportOptions& 
 json designResultToJson(const DesignResult& r, const ReportOptions& o) {
     json j;
     j["wrench_model"] = wrenchModelName(r.wrenchModel);
+    if (r.aerodynamics.enabled) j["aerodynamics"] = plannerAerodynamicsToJson(r.aerodynamics);
     j["steps"] = r.steps;
     json modes = json::array();
     for (const ModeInfo& m : r.modes)

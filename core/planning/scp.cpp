@@ -31,8 +31,10 @@
 // acceptable iterate.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
+#include "core/base/errors.h"
 #include "core/planning/planner.h"
 #include "core/planning/qp_warm_start.h"
 #include "core/planning/scp_trial.h"
@@ -52,7 +54,8 @@ struct ExactEvaluation {
     double objective = 0;
     double maxViolation = -1e300;  // over imposed facet rows, on the exact wrench
     ConstraintRef worst;
-    std::vector<Eigen::Vector4d> wrench;  // per sample
+    std::vector<Eigen::Vector4d> wrench;  // per sample and design wind: wind w of sample k at w N + k
+    std::string airFailure;               // set when the force balance in the air has no solution
 };
 
 ExactEvaluation evaluateExact(const PlanningContext& ctx, const PlanModel& model,
@@ -61,19 +64,31 @@ ExactEvaluation evaluateExact(const PlanningContext& ctx, const PlanModel& model
     ExactEvaluation e;
     e.objective = 0.5 * x.dot(model.qp.H * x) + model.qp.g.dot(x) + model.qp.constant;
     const int N = static_cast<int>(model.sampleTimes.size());
-    e.wrench.resize(static_cast<std::size_t>(N));
-    for (int k = 0; k < N; ++k) {
-        const Eigen::Vector4d u =
-            exactFlatState(ctx.airframe, flatSampleOfFeatures(bases[static_cast<std::size_t>(k)].features(x))).wrench;
-        e.wrench[static_cast<std::size_t>(k)] = u;
-        for (std::size_t f = 0; f < cs.facets.size(); ++f) {
-            const double v = cs.facets[f].normal.dot(u) - cs.facets[f].offset;
-            if (v > e.maxViolation) {
-                e.maxViolation = v;
-                e.worst = {k, static_cast<int>(f)};
+    const PlannerAerodynamics& air = ctx.settings.aerodynamics;
+    const int W = air.windCount();
+    e.wrench.resize(static_cast<std::size_t>(N * W));
+    for (int w = 0; w < W; ++w)
+        for (int k = 0; k < N; ++k) {
+            Eigen::Vector4d u;
+            try {
+                u = exactFlatState(ctx.airframe, air, bases[static_cast<std::size_t>(k)].sample(x), false, w).wrench;
+            } catch (const SolverError& err) {
+                // In the air: no attitude and thrust balance the drag at this sample. The point is
+                // unusable (infinitely infeasible): a step to it is rejected.
+                e.maxViolation = std::numeric_limits<double>::infinity();
+                e.worst = {k, 0};
+                e.airFailure = err.what();
+                return e;
+            }
+            e.wrench[static_cast<std::size_t>(w * N + k)] = u;
+            for (std::size_t f = 0; f < cs.facets.size(); ++f) {
+                const double v = cs.facets[f].normal.dot(u) - cs.facets[f].offset;
+                if (v > e.maxViolation) {
+                    e.maxViolation = v;
+                    e.worst = {k, static_cast<int>(f)};
+                }
             }
         }
-    }
     if (cs.facets.empty()) e.maxViolation = 0;
     return e;
 }
@@ -134,6 +149,20 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
     QpStatus status = QpStatus::NotConverged;
     std::string failure;
     bool done = false;
+    if (!cur.airFailure.empty()) {
+        // The start has no exact wrench in the air: nothing to linearise. An infeasible plan (so a
+        // minimum-time search goes on); its samples carry the vacuum's exact wrench, as it says.
+        PlanningContext vacuum = ctx;
+        vacuum.settings.aerodynamics = PlannerAerodynamics{};
+        Plan plan = planFromSolution(vacuum, model, cs, last, x, WrenchModel::Exact);
+        plan.status = QpStatus::Infeasible;
+        plan.scp = rep;
+        plan.scp.stopReason = "no exact wrench in the air at the start";
+        plan.scp.maxExactViolation = cur.maxViolation;
+        plan.message = "SCP: no exact wrench in the air at sample " + std::to_string(cur.worst.sample) +
+                       " of the start (" + cur.airFailure + "; the samples' exact wrench is the vacuum's)";
+        return plan;
+    }
     if (cs.facets.empty()) {
         rep.stopReason = "converged (no inequalities imposed)";
         status = last.status;
@@ -141,7 +170,10 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
     }
     const int n = model.qp.variables;
     const Eigen::Index F = static_cast<Eigen::Index>(cs.facets.size());
+    // One block of wrench rows per design wind: sample k at wind w is the QP's sample w N + k.
+    const int W = ctx.settings.aerodynamics.windCount();
     StructuredQp qp = withFacets(model, cs);
+    qp.samples.resize(static_cast<std::size_t>(N * W));
     // Back-off of the linear rows: by half the tolerance while the iterate violates the exact
     // inequalities (so that the iterates approach them from inside); once it holds them, by at most
     // that and never beyond the iterate's own slack on each inequality, so that the iterate itself is
@@ -196,9 +228,10 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
         }
         ++rep.iterations;
         // Subproblem at x: the exact wrench linearised, within the trust region.
-        for (int k = 0; k < N; ++k)
-            qp.samples[static_cast<std::size_t>(k)] =
-                exactWrenchMap(ctx.airframe, bases[static_cast<std::size_t>(k)], x);
+        for (int w = 0; w < W; ++w)
+            for (int k = 0; k < N; ++k)
+                qp.samples[static_cast<std::size_t>(w * N + k)] =
+                    exactWrenchMap(ctx.airframe, ctx.settings.aerodynamics, bases[static_cast<std::size_t>(k)], x, w);
         setBackOff(cur);
         setTrustRegion(delta);
         // The working set of the subproblems: the rows that can be active inside the trust region and
@@ -222,8 +255,10 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
             if (r.status == QpStatus::Infeasible) {
                 status = QpStatus::Infeasible;
                 rep.stopReason = "the problem linearised at the iterate is infeasible";
-                failure = "; convexified at the last iterate: " +
-                          describeConstraint(ctx, model, cs, r.mostViolated, r.maxViolation);
+                ConstraintRef worst = r.mostViolated;  // a wrench row's QP sample is w N + k
+                if (worst.sample >= 0) worst.sample %= N;
+                failure =
+                    "; convexified at the last iterate: " + describeConstraint(ctx, model, cs, worst, r.maxViolation);
                 break;
             }
         }
@@ -253,9 +288,9 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
         StructuredQp soc;
         ExactEvaluation trial = next;
         Eigen::VectorXd xTrial = r.x;
-        for (int c = 0; c < 3 && !accepted; ++c) {
+        for (int c = 0; c < 3 && !accepted && trial.airFailure.empty(); ++c) {
             if (c == 0) soc = qp;
-            for (int k = 0; k < N; ++k) {
+            for (int k = 0; k < N * W; ++k) {
                 WrenchMap& wm = soc.samples[static_cast<std::size_t>(k)];
                 Eigen::VectorXd xv(static_cast<Eigen::Index>(wm.vars.size()));
                 for (std::size_t j = 0; j < wm.vars.size(); ++j) xv[static_cast<Eigen::Index>(j)] = xTrial[wm.vars[j]];
