@@ -73,8 +73,8 @@ private:
         if (stage_ == Stage::Analysis) {
             stage_ = Stage::Planning;
             if (plan_ && (!doc_->designIsCurrent() || bothModels_)) {
-                window_.plannerPanel()->setModeChoice(widgets::PlannerPanel::AllSingle);
-                window_.plannerPanel()->setBothModels(bothModels_);
+                window_.plannerPanel()->settings()->setModeChoice(widgets::PlannerSettingsForm::AllSingle);
+                window_.plannerPanel()->settings()->setBothModels(bothModels_);
                 if (window_.plannerPanel()->run()) return;  // runFinished comes back here
                 fail(window_.plannerPanel()->message());
             }

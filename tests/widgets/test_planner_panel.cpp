@@ -102,7 +102,7 @@ private slots:
         QVERIFY(!panel.findChild<QLabel*>("plannerMessage")->isVisibleTo(&panel));
         QCOMPARE(panel.findChild<QCheckBox*>("rotorMode1")->isChecked(), true);
         // A message about one project does not stay when another is opened.
-        QVERIFY(!panel.setModeChoice(PlannerPanel::List, "M1, M9").isEmpty());
+        QVERIFY(!panel.settings()->setModeChoice(PlannerSettingsForm::List, "M1, M9").isEmpty());
         QVERIFY(!panel.message().isEmpty());
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         QCOMPARE(panel.message(), QString());
@@ -112,8 +112,8 @@ private slots:
         studio::Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         PlannerPanel panel(&doc);
-        QCOMPARE(panel.modeChoice(), PlannerPanel::List);  // the project lists M1
-        QVERIFY(panel.setModeChoice(PlannerPanel::List, "M1, M3, 2+5, M4:40%").isEmpty());
+        QCOMPARE(panel.settings()->modeChoice(), PlannerSettingsForm::List);  // the project lists M1
+        QVERIFY(panel.settings()->setModeChoice(PlannerSettingsForm::List, "M1, M3, 2+5, M4:40%").isEmpty());
         QCOMPARE(doc.project().planner->modes, (std::vector<std::string>{"M1", "M3", "M25", "4:0.4"}));
         QCOMPARE(doc.undoStack()->undoText(), QString("Fault modes: M1, M3, M25, M4:40%"));
         QVERIFY(panel.findChild<QCheckBox*>("rotorMode3")->isChecked());
@@ -121,21 +121,21 @@ private slots:
         // The rotor check boxes edit the list.
         panel.findChild<QCheckBox*>("rotorMode2")->setChecked(true);
         QCOMPARE(doc.project().planner->modes.back(), std::string("M2"));
-        QVERIFY(panel.setModeChoice(PlannerPanel::AllDouble).isEmpty());
+        QVERIFY(panel.settings()->setModeChoice(PlannerSettingsForm::AllDouble).isEmpty());
         QCOMPARE(doc.project().planner->modes.size(), std::size_t(28));
-        QCOMPARE(panel.modeChoice(), PlannerPanel::AllDouble);
-        QVERIFY(!panel.setModeChoice(PlannerPanel::List, "M1, M9").isEmpty());  // refused: 8 rotors
+        QCOMPARE(panel.settings()->modeChoice(), PlannerSettingsForm::AllDouble);
+        QVERIFY(!panel.settings()->setModeChoice(PlannerSettingsForm::List, "M1, M9").isEmpty());  // refused: 8 rotors
         QVERIFY(panel.message().startsWith("fault modes, item 2 'M9'"));
         QCOMPARE(doc.project().planner->modes.size(), std::size_t(28));
-        QVERIFY(panel.setFailureProbabilities(std::vector<double>(8, 0.01), 1e-3).isEmpty());
+        QVERIFY(panel.settings()->setFailureProbabilities(std::vector<double>(8, 0.01), 1e-3).isEmpty());
         QCOMPARE(doc.project().planner->minimumModeProbability, 1e-3);
-        QVERIFY(panel.setRspStarMaxRounds(4).isEmpty());
-        QVERIFY(!panel.setRspStarMaxRounds(0).isEmpty());
+        QVERIFY(panel.settings()->setRspStarMaxRounds(4).isEmpty());
+        QVERIFY(!panel.settings()->setRspStarMaxRounds(0).isEmpty());
         QCOMPARE(doc.project().planner->rspStarMaxRounds, 4);
         QCOMPARE(doc.undoStack()->count(), 5);  // list, M2 box, all double, probabilities, rounds
         while (doc.undoStack()->canUndo()) doc.undoStack()->undo();
         QCOMPARE(doc.project().planner->modes, std::vector<std::string>{"M1"});
-        QCOMPARE(panel.modeChoice(), PlannerPanel::List);
+        QCOMPARE(panel.settings()->modeChoice(), PlannerSettingsForm::List);
         QCOMPARE(doc.project().planner->rspStarMaxRounds, 10);
     }
 
@@ -145,8 +145,8 @@ private slots:
         PlannerPanel panel(&doc);
         panel.resize(1100, 800);
         QVERIFY(panel.banner().startsWith("No planner comparison"));
-        QVERIFY(panel.setModeChoice(PlannerPanel::AllSingle).isEmpty());
-        QCOMPARE(panel.modeChoice(), PlannerPanel::AllSingle);
+        QVERIFY(panel.settings()->setModeChoice(PlannerSettingsForm::AllSingle).isEmpty());
+        QCOMPARE(panel.settings()->modeChoice(), PlannerSettingsForm::AllSingle);
 
         // The event loop keeps turning while the job runs.
         int ticks = 0;
@@ -273,7 +273,7 @@ private slots:
         }
 
         // A second run with changed settings, cancelled mid-way: the previous result stays.
-        QVERIFY(panel.setModeChoice(PlannerPanel::AllDouble).isEmpty());
+        QVERIFY(panel.settings()->setModeChoice(PlannerSettingsForm::AllDouble).isEmpty());
         QVERIFY(panel.banner().contains("stale"));
         const int commandsBefore = doc.undoStack()->count();
         ticks = 0;
@@ -330,9 +330,9 @@ private slots:
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         PlannerPanel panel(&doc);
         // P(single) = 0.01 * 0.99^7 = 9.3e-3 stays, P(M12) = 1e-4 * 0.99^6 = 9.4e-5 is dropped.
-        QVERIFY(panel.setModeChoice(PlannerPanel::List, "M1, M2, 1+2").isEmpty());
-        QVERIFY(panel.setFailureProbabilities(std::vector<double>(8, 0.01), 1e-3).isEmpty());
-        panel.setFixedTime(17.0);  // one QP per planner: quick
+        QVERIFY(panel.settings()->setModeChoice(PlannerSettingsForm::List, "M1, M2, 1+2").isEmpty());
+        QVERIFY(panel.settings()->setFailureProbabilities(std::vector<double>(8, 0.01), 1e-3).isEmpty());
+        panel.settings()->setFixedTime(17.0);  // one QP per planner: quick
         QSignalSpy finished(&panel, &PlannerPanel::runFinished);
         QVERIFY(panel.run());
         QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 60000);
@@ -351,7 +351,7 @@ private slots:
         studio::Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
         PlannerPanel panel(&doc);
-        panel.setFixedTime(18.0);
+        panel.settings()->setFixedTime(18.0);
         QSignalSpy finished(&panel, &PlannerPanel::runFinished);
         QVERIFY(panel.run());
         QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 60000);
@@ -361,7 +361,7 @@ private slots:
         QCOMPARE(ShownTable{panel.table(PlannerPanel::MinimumTimes)}.rowCount(), 0);
         QVERIFY(panel.caption(PlannerPanel::MinimumTimes).contains("fixed time"));
         QVERIFY(panel.caption(PlannerPanel::AtComparison).contains("T = 18.00 s"));
-        panel.setFixedTime(-1.0);
+        panel.settings()->setFixedTime(-1.0);
         QVERIFY(!panel.run());
         QVERIFY(panel.message().startsWith("fixed time: '-1'"));
     }
@@ -372,11 +372,11 @@ private slots:
         PlannerPanel panel(&doc);
         auto* combo = panel.findChild<QComboBox*>("wrenchModel");
         QVERIFY(combo);
-        QCOMPARE(panel.wrenchModel(), planning::WrenchModel::Linearised);
+        QCOMPARE(panel.settings()->wrenchModel(), planning::WrenchModel::Linearised);
         combo->setCurrentIndex(combo->findData(static_cast<int>(planning::WrenchModel::Exact)));
         QCOMPARE(doc.project().planner->settings.wrenchModel, planning::WrenchModel::Exact);
         QCOMPARE(doc.undoStack()->undoText(), QString("Wrench model: exact"));
-        panel.setFixedTime(18.0);
+        panel.settings()->setFixedTime(18.0);
         QSignalSpy finished(&panel, &PlannerPanel::runFinished);
         QVERIFY(panel.run());
         QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 120000);
@@ -390,7 +390,7 @@ private slots:
         doc.undoStack()->undo();  // the stored result
         doc.undoStack()->undo();  // the wrench model
         QCOMPARE(doc.project().planner->settings.wrenchModel, planning::WrenchModel::Linearised);
-        QCOMPARE(panel.wrenchModel(), planning::WrenchModel::Linearised);
+        QCOMPARE(panel.settings()->wrenchModel(), planning::WrenchModel::Linearised);
     }
 
     void bothWrenchModelsSideBySideShowTheEngineValues() {
@@ -399,7 +399,7 @@ private slots:
         doc.openFile(smallProject(dir));
         PlannerPanel panel(&doc);
         QCOMPARE(ShownTable{panel.table(PlannerPanel::WrenchModels)}.rowCount(), 0);
-        panel.setBothModels(true);
+        panel.settings()->setBothModels(true);
         QVERIFY(panel.findChild<QCheckBox*>("bothWrenchModels")->isChecked());
         QSignalSpy finished(&panel, &PlannerPanel::runFinished);
         QSignalSpy progress(panel.job(), &studio::JobSignals::progressChanged);
@@ -474,7 +474,7 @@ private slots:
         doc.undoStack()->redo();
         QCOMPARE(panel.tableText(PlannerPanel::WrenchModels), shown);
         // A run without the other model says how to get it; undoing that run brings the pair back.
-        panel.setBothModels(false);
+        panel.settings()->setBothModels(false);
         QVERIFY(panel.run());
         QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 2, 120000);
         QVERIFY(panel.caption(PlannerPanel::WrenchModels).startsWith("Not computed"));
@@ -488,7 +488,7 @@ private slots:
         studio::Document doc;
         doc.openFile(smallProject(dir));
         PlannerPanel panel(&doc);
-        panel.setBothModels(true);
+        panel.settings()->setBothModels(true);
         QSignalSpy finished(&panel, &PlannerPanel::runFinished);
         QSignalSpy progress(panel.job(), &studio::JobSignals::progressChanged);
         QVERIFY(panel.run());

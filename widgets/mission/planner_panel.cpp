@@ -123,20 +123,6 @@ void PlannerPanel::showMessage(const QString& message) {
     message_->setVisible(!message.isEmpty());
 }
 
-QString PlannerPanel::setModeChoice(ModeChoice choice, const QString& listText) {
-    return form_->setModeChoice(choice, listText);
-}
-PlannerPanel::ModeChoice PlannerPanel::modeChoice() const { return form_->modeChoice(); }
-QString PlannerPanel::setFailureProbabilities(const std::vector<double>& perRotor, double minimumModeProbability) {
-    return form_->setFailureProbabilities(perRotor, minimumModeProbability);
-}
-QString PlannerPanel::setRspStarMaxRounds(int rounds) { return form_->setRspStarMaxRounds(rounds); }
-QString PlannerPanel::setWrenchModel(planning::WrenchModel model) { return form_->setWrenchModel(model); }
-planning::WrenchModel PlannerPanel::wrenchModel() const { return form_->wrenchModel(); }
-void PlannerPanel::setFixedTime(std::optional<double> t_s) { form_->setFixedTime(t_s); }
-void PlannerPanel::setBothModels(bool on) { form_->setBothModels(on); }
-bool PlannerPanel::bothModels() const { return form_->bothModels(); }
-
 std::shared_ptr<const planning::DesignResult> PlannerPanel::otherModelDesign() const {
     const auto& stored = document_->project().design;
     return stored && stored == otherPairedWith_ ? other_ : nullptr;

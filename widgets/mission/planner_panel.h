@@ -37,27 +37,17 @@ namespace mavrisk::widgets {
 class PlannerPanel : public QWidget {
     Q_OBJECT
 public:
-    using ModeChoice = PlannerSettingsForm::ModeChoice;
     using Table = PlannerResultsView::Table;
-    using enum PlannerSettingsForm::ModeChoice;  // PlannerPanel::AllSingle, ...
-    using enum PlannerResultsView::Table;        // PlannerPanel::MinimumTimes, ...
+    using enum PlannerResultsView::Table;  // PlannerPanel::MinimumTimes, ...
 
     explicit PlannerPanel(studio::Document* document, QWidget* parent = nullptr);
     ~PlannerPanel() override;
 
+    // The run's settings (modes, FMEA, time, RSP* rounds, wrench model; each setter returns the
+    // refusal shown).
     PlannerSettingsForm* settings() const { return form_; }
     PlannerResultsView* results() const { return results_; }
 
-    // The settings (forwarded to the form; each returns the refusal shown).
-    QString setModeChoice(ModeChoice choice, const QString& listText = {});
-    ModeChoice modeChoice() const;
-    QString setFailureProbabilities(const std::vector<double>& perRotor, double minimumModeProbability);
-    QString setRspStarMaxRounds(int rounds);
-    QString setWrenchModel(planning::WrenchModel model);
-    planning::WrenchModel wrenchModel() const;
-    void setFixedTime(std::optional<double> t_s);
-    void setBothModels(bool on);
-    bool bothModels() const;
     // The other model's design of the last run with both models, while the stored design is the
     // one it was run with (else null: undo, clear or another run replaced it).
     std::shared_ptr<const planning::DesignResult> otherModelDesign() const;
