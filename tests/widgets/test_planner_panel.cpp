@@ -7,6 +7,7 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QLabel>
+#include <QLineEdit>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -364,6 +365,43 @@ private slots:
         panel.settings()->setFixedTime(-1.0);
         QVERIFY(!panel.run());
         QVERIFY(panel.message().startsWith("fixed time: '-1'"));
+    }
+
+    // Drag in the exact wrench and the design winds are the planner block's keys, each change one
+    // undo step; a malformed or implausible wind is refused naming its entry.
+    void plannerAirIsAnUndoableSetting() {
+        studio::Document doc;
+        doc.openFile(projectPath("octo-moderate.json"));
+        PlannerPanel panel(&doc);
+        auto* air = panel.findChild<QCheckBox*>("plannerAerodynamics");
+        auto* winds = panel.findChild<QLineEdit*>("designWinds");
+        QVERIFY(air && winds);
+        QVERIFY(!air->isChecked() && !winds->isEnabled());
+        air->setChecked(true);
+        QVERIFY(doc.project().planner->settings.aerodynamics.enabled);
+        QCOMPARE(doc.undoStack()->undoText(), QString("Planner with drag, calm air"));
+        QVERIFY(winds->isEnabled());
+        winds->setText("5,0,0; 0, -3.5, 0");
+        emit winds->editingFinished();
+        const auto& set = doc.project().planner->settings.aerodynamics.designWinds_mps;
+        QCOMPARE(set.size(), std::size_t(2));
+        QVERIFY(set[0] == Eigen::Vector3d(5, 0, 0) && set[1] == Eigen::Vector3d(0, -3.5, 0));
+        QCOMPARE(doc.undoStack()->undoText(), QString("Planner with drag, 2 design wind(s)"));
+        const int steps = doc.undoStack()->count();
+        winds->setText("5,0,0; 7,1");
+        emit winds->editingFinished();
+        QCOMPARE(doc.undoStack()->count(), steps);
+        QVERIFY2(panel.message().contains("planner.design_winds[1]"), qPrintable(panel.message()));
+        winds->setText("60,0,0");
+        emit winds->editingFinished();
+        QCOMPARE(doc.undoStack()->count(), steps);
+        QVERIFY2(panel.message().contains("design_winds[0]"), qPrintable(panel.message()));
+        QCOMPARE(winds->text(), QString("5,0,0; 0,-3.5,0"));  // the block's winds shown again
+        doc.undoStack()->undo();
+        QVERIFY(doc.project().planner->settings.aerodynamics.designWinds_mps.empty());
+        doc.undoStack()->undo();
+        QVERIFY(!air->isChecked());
+        QVERIFY(!doc.project().planner || !doc.project().planner->settings.aerodynamics.enabled);
     }
 
     void wrenchModelChoiceIsAnUndoableEditTheRunUses() {

@@ -10,6 +10,7 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
+#include <QLocale>
 #include <QRadioButton>
 #include <QSpinBox>
 #include <QTableWidget>
@@ -140,6 +141,41 @@ PlannerSettingsForm::PlannerSettingsForm(studio::Document* document, QWidget* pa
            "planner on both in the tab 'Both wrench models': the time cost of flight-readiness. The exact model's "
            "design solves a sequence of QPs per plan and takes minutes on the default project."));
     tg->addWidget(bothModels_, 4, 0, 1, 2);
+    planInAir_ = new QCheckBox(tr("drag in the exact wrench"));
+    planInAir_->setObjectName("plannerAerodynamics");
+    planInAir_->setToolTip(
+        tr("Body drag, rotor drag and rolling moment (the airframe's aerodynamic coefficients, the simulation's "
+           "laws) in the exact flat wrench at the planned velocity, through each design wind. The linearised "
+           "model does not see the air."));
+    designWinds_ = new QLineEdit;
+    designWinds_->setObjectName("designWinds");
+    designWinds_->setPlaceholderText(tr("calm; e.g. 5,0,0; -5,0,0"));
+    designWinds_->setToolTip(
+        tr("Design winds in the world frame (ENU) [m/s], 'vx,vy,vz' separated by ';', each "
+           "at most 50 m/s: every inequality holds at each of them. Empty: calm air."));
+    tg->addWidget(planInAir_, 5, 0, 1, 2);
+    tg->addWidget(new QLabel(tr("Design winds [m/s]")), 6, 0);
+    tg->addWidget(designWinds_, 6, 1);
+    auto applyAir = [this] {
+        if (refreshing_) return;
+        std::vector<Eigen::Vector3d> winds;
+        const QStringList parts = designWinds_->text().split(';', Qt::SkipEmptyParts);
+        for (int i = 0; i < parts.size(); ++i) {
+            const QStringList xyz = parts[i].split(',');
+            Eigen::Vector3d w;
+            bool ok = xyz.size() == 3;
+            for (int k = 0; ok && k < 3; ++k) w[k] = QLocale::c().toDouble(xyz[k].trimmed(), &ok);
+            if (!ok) {
+                report(
+                    tr("planner.design_winds[%1]: '%2' is not three numbers vx,vy,vz").arg(i).arg(parts[i].trimmed()));
+                return;
+            }
+            winds.push_back(w);
+        }
+        setPlannerAir(planInAir_->isChecked(), winds);
+    };
+    connect(planInAir_, &QCheckBox::toggled, this, applyAir);
+    connect(designWinds_, &QLineEdit::editingFinished, this, applyAir);
     connect(wrenchModel_, &QComboBox::currentIndexChanged, this, [this] {
         if (!refreshing_) setWrenchModel(static_cast<planning::WrenchModel>(wrenchModel_->currentData().toInt()));
     });
@@ -240,6 +276,13 @@ void PlannerSettingsForm::refresh() {
     minimumProbability_->setText(QString::number(block.minimumModeProbability, 'g', 10));
     rspRounds_->setValue(block.rspStarMaxRounds);
     wrenchModel_->setCurrentIndex(wrenchModel_->findData(static_cast<int>(block.settings.wrenchModel)));
+    const planning::PlannerAerodynamics& air = block.settings.aerodynamics;
+    planInAir_->setChecked(air.enabled);
+    QStringList winds;
+    for (const Eigen::Vector3d& w : air.designWinds_mps)
+        winds << QStringLiteral("%1,%2,%3").arg(w.x(), 0, 'g', 10).arg(w.y(), 0, 'g', 10).arg(w.z(), 0, 'g', 10);
+    designWinds_->setText(winds.join(QStringLiteral("; ")));
+    designWinds_->setEnabled(air.enabled);
     refreshing_ = false;
 }
 
@@ -367,6 +410,26 @@ QString PlannerSettingsForm::setWrenchModel(planning::WrenchModel model) {
     const QString m =
         document_->editPlanner(block, tr("Wrench model: %1").arg(QLatin1String(planning::wrenchModelName(model))))
             .message();
+    report(m);
+    refresh();
+    return m;
+}
+
+QString PlannerSettingsForm::setPlannerAir(bool enabled, const std::vector<Eigen::Vector3d>& designWinds_mps) {
+    planning::PlannerBlock block = document_->plannerOrDefault();
+    planning::PlannerAerodynamics air = block.settings.aerodynamics;
+    air.enabled = enabled;
+    air.designWinds_mps = enabled ? designWinds_mps : std::vector<Eigen::Vector3d>{};
+    if (block.settings.aerodynamics == air && document_->project().planner) {
+        refresh();
+        return {};
+    }
+    block.settings.aerodynamics = air;
+    const QString text = !enabled                  ? tr("Planner in the vacuum")
+                         : designWinds_mps.empty() ? tr("Planner with drag, calm air")
+                                                   : tr("Planner with drag, %n design wind(s)", nullptr,
+                                                        static_cast<int>(designWinds_mps.size()));
+    const QString m = document_->editPlanner(block, text).message();
     report(m);
     refresh();
     return m;

@@ -4,6 +4,7 @@
 // failure probabilities (FMEA), the wrench model and RSP* rounds (the project's planner block, one
 // undoable command each), and the run's own choices kept in the form: minimum-time search or a
 // fixed time, and both wrench models side by side.
+#include <Eigen/Core>
 #include <QWidget>
 #include <optional>
 #include <string>
@@ -49,6 +50,9 @@ public:
     void setFixedTime(std::optional<double> t_s);
     void setBothModels(bool on);
     bool bothModels() const;
+    // Drag in the exact wrench, with design winds [m/s] in {g} (the planner block's aerodynamics and
+    // design_winds): one undoable edit; the refusal names the field.
+    QString setPlannerAir(bool enabled, const std::vector<Eigen::Vector3d>& designWinds_mps);
     // The run's choices into `request`; the refusal naming the field when they are unusable.
     QString fillRequest(PlanRequest& request) const;
 
@@ -81,6 +85,8 @@ private:
     QSpinBox* rspRounds_ = nullptr;
     QComboBox* wrenchModel_ = nullptr;
     QCheckBox* bothModels_ = nullptr;
+    QCheckBox* planInAir_ = nullptr;
+    QLineEdit* designWinds_ = nullptr;
     bool refreshing_ = false;
 };
 
