@@ -106,6 +106,16 @@ void validate(const ControllabilitySettings& s) {
     check("controllability.margin_tolerance", s.marginTolerance);
 }
 
+// The paper's class from eq. (31)'s residuals: zero with every row, zero with yaw released, or neither
+// (tolerance relative to the reference wrench's scale).
+HoverClass paperClassOf(double fullResidual, double yawFreeResidual, double scale,
+                        const ControllabilitySettings& settings) {
+    const double zero = settings.zeroTolerance * scale;
+    if (fullResidual <= zero) return HoverClass::Controllable;
+    if (yawFreeResidual <= zero) return HoverClass::Stabilizable;
+    return HoverClass::Unstable;
+}
+
 // The lateral force of Omega*: under 4d what the model neglects (docs/wrench-6d.md).
 // G4 are the scaled T/torque rows (4 x m, variables y = Omega / omega_max^2 in [0, 1]), y the minimiser found.
 void setLateralForce(const Airframe& airframe, const Eigen::MatrixXd& G4, const Eigen::VectorXd& y,
@@ -154,13 +164,7 @@ HoverAnalysis analyze(const Airframe& airframe, const ActuationMatrix& A, const 
     setLateralForce(airframe, G, full.x, settings, h);
 
     const double scale = std::max(1.0, h.uRef.norm());
-    const double zero = settings.zeroTolerance * scale;
-    if (full.residualNorm <= zero)
-        h.paperClass = HoverClass::Controllable;
-    else if (yawFree.residualNorm <= zero)
-        h.paperClass = HoverClass::Stabilizable;
-    else
-        h.paperClass = HoverClass::Unstable;
+    h.paperClass = paperClassOf(full.residualNorm, yawFree.residualNorm, scale, settings);
 
     const AdmissibleSet set = computeAdmissibleSet(A, upper, h.capacity);
     h.facets = static_cast<int>(set.facets.size());
@@ -218,13 +222,7 @@ HoverAnalysis analyze6(const Airframe& airframe, const ActuationMatrix6& A, cons
     setLateralForce(airframe, G.topRows(4), full.x, settings, h);
 
     const double scale = std::max(1.0, u.norm());
-    const double zero = settings.zeroTolerance * scale;
-    if (full.residualNorm <= zero)
-        h.paperClass = HoverClass::Controllable;
-    else if (yawFree.residualNorm <= zero)
-        h.paperClass = HoverClass::Stabilizable;
-    else
-        h.paperClass = HoverClass::Unstable;
+    h.paperClass = paperClassOf(full.residualNorm, yawFree.residualNorm, scale, settings);
 
     const AdmissibleSet6 set = computeAdmissibleSet6(A, upper, h.capacity);
     h.facets = static_cast<int>(set.facets.size());
