@@ -23,6 +23,7 @@ add_library(mavrisk_analysis STATIC
   paper_check.cpp
   trajectory.cpp
   exports.cpp
+  fault_audit.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/paper_tables_data.cpp"
 )
 target_link_libraries(mavrisk_analysis PUBLIC mavrisk_base Eigen3::Eigen PRIVATE CGAL::CGAL)

@@ -2,6 +2,7 @@ mavrisk_add_test(test_actuation SOURCES test_actuation.cpp LIBS mavrisk_analysis
 mavrisk_add_test(test_bvls SOURCES test_bvls.cpp LIBS mavrisk_analysis LABELS core COST 40)
 mavrisk_add_test(test_fault_analysis SOURCES test_fault_analysis.cpp LIBS mavrisk_analysis LABELS core)
 mavrisk_add_test(test_marginal SOURCES test_marginal.cpp LIBS mavrisk_analysis LABELS core)
+mavrisk_add_test(test_fault_audit SOURCES test_fault_audit.cpp LIBS mavrisk_project LABELS core)
 mavrisk_add_test(test_fault_grammar SOURCES test_fault_grammar.cpp LIBS mavrisk_sim LABELS core)
 mavrisk_add_test(test_admissible_set SOURCES test_admissible_set.cpp LIBS mavrisk_analysis LABELS core)
 mavrisk_add_test(test_project SOURCES test_project.cpp LIBS mavrisk_project LABELS core)
