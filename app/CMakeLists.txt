@@ -2,6 +2,7 @@
 add_library(mavrisk_cli STATIC
   cli.cpp
   cli_analyze.cpp
+  cli_audit.cpp
   cli_hull.cpp
   cli_preset.cpp
   cli_paper_check.cpp
@@ -35,6 +36,7 @@ add_custom_target(mavrisk_sample_projects ALL
 install(DIRECTORY "${MAVRISK_PROJECTS_DIR}/" DESTINATION share/mavrisk/projects FILES_MATCHING PATTERN "*.json")
 install(FILES "${PROJECT_SOURCE_DIR}/README.md" "${PROJECT_SOURCE_DIR}/docs/paper-errata.md"
               "${PROJECT_SOURCE_DIR}/docs/DESIGN.md" "${PROJECT_SOURCE_DIR}/docs/wrench-6d.md"
+              "${PROJECT_SOURCE_DIR}/docs/fault-audit.md"
               "${PROJECT_SOURCE_DIR}/docs/flight-stacks.md" "${PROJECT_SOURCE_DIR}/docs/user-guide.md"
               "${PROJECT_SOURCE_DIR}/docs/cli.md" "${PROJECT_SOURCE_DIR}/docs/project-format.md"
               "${PROJECT_SOURCE_DIR}/docs/engine.md" "${PROJECT_SOURCE_DIR}/docs/findings.md"

@@ -89,5 +89,6 @@ int runCampaign(const Args&, std::ostream&, std::ostream&);
 int runExport(const Args&, std::ostream&, std::ostream&);  // cli_exchange.cpp
 int runImport(const Args&, std::ostream&, std::ostream&);  // cli_exchange.cpp
 int runSearch(const Args&, std::ostream&, std::ostream&);  // cli_search.cpp
+int runAudit(const Args&, std::ostream&, std::ostream&);   // cli_audit.cpp
 
 }  // namespace mavrisk::cli

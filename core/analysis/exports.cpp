@@ -1,5 +1,6 @@
 #include "core/analysis/exports.h"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -69,6 +70,73 @@ nlohmann::json hoverAnalysisToJson(const HoverAnalysis& h) {
         j["neglected_lateral_force"] = lateralForceToJson(h);
     }
     return j;
+}
+
+namespace {
+// A finite number, or null (an infinite condition number or hover thrust ratio).
+json finiteOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+}  // namespace
+
+nlohmann::json faultAuditToJson(const Airframe& airframe, const FaultAudit& audit) {
+    json cases = json::array();
+    json nearSingular = json::array(), thrustShort = json::array();
+    for (const FaultAuditCase& c : audit.cases) {
+        json failed = json::array();
+        for (int r : c.fault.failedRotors1()) failed.push_back(r);
+        const AllocationAfterRemoval& a = c.allocation;
+        json yaw = nullptr;
+        if (c.yaw)
+            yaw = {{"torque_min", c.yaw->torqueMin_Nm},
+                   {"torque_max", c.yaw->torqueMax_Nm},
+                   {"authority", c.yaw->authority_Nm},
+                   {"authority_fraction", c.yaw->authorityFraction}};
+        cases.push_back(
+            {{"fault", c.fault.name()},
+             {"order", c.fault.order()},
+             {"failed", failed},
+             {"allocation",
+              {{"rotors_left", a.rotorsLeft},
+               {"rank", a.rank},
+               {"condition_number", finiteOrNull(a.conditionNumber)},
+               {"near_singular", a.nearSingular},
+               {"pseudo_inverse_gain", toJsonArray(a.pseudoInverseGain)},
+               {"gain_growth", a.gainGrowth},
+               {"closest_rows",
+                {{"rows", {wrenchAxisName(a.closestRowA), wrenchAxisName(a.closestRowB)}},
+                 {"angle_deg", a.closestRowAngle_deg}}},
+               {"weakest_row", {{"row", wrenchAxisName(a.weakestRow)}, {"angle_deg", a.weakestRowAngle_deg}}}}},
+             {"hover", {{"class", hoverClassName(c.hoverClass)}, {"margin", c.margin}}},
+             {"hover_thrust_ratio", finiteOrNull(c.hoverThrustRatio)},
+             {"yaw", yaw},
+             {"px4",
+              {{"ca_failure_mode", c.px4.failureMode ? json(*c.px4.failureMode) : json(nullptr)},
+               {"reason", c.px4.reason},
+               {"stop_opposite", c.px4.stopOpposite},
+               {"opposite_rotor", c.px4.oppositeRotor >= 0 ? json(c.px4.oppositeRotor + 1) : json(nullptr)},
+               {"opposite_reason", c.px4.oppositeReason}}},
+             {"ardupilot",
+              {{"thrust_margin_ok", c.ardupilot.thrustMarginOk},
+               {"required_thrust_to_weight", finiteOrNull(c.ardupilot.requiredThrustToWeight)},
+               {"reason", c.ardupilot.reason}}}});
+        if (a.nearSingular) nearSingular.push_back(c.fault.name());
+        if (!c.ardupilot.thrustMarginOk) thrustShort.push_back(c.fault.name());
+    }
+    const FaultAuditSettings& s = audit.settings;
+    return {{"airframe",
+             {{"name", airframe.name},
+              {"rotors", airframe.rotorCount()},
+              {"mass", airframe.mass_kg},
+              {"gravity", airframe.gravity_mps2}}},
+            {"settings",
+             {{"max_order", s.maxOrder},
+              {"rank_tolerance", s.rankTolerance},
+              {"condition_limit", s.conditionLimit},
+              {"hover_thrust_limit", s.hoverThrustLimit},
+              {"opposite_tolerance", s.oppositeTolerance}}},
+            {"healthy_thrust_to_weight", audit.healthyThrustToWeight},
+            {"cases", cases},
+            {"summary",
+             {{"cases", audit.cases.size()}, {"near_singular", nearSingular}, {"thrust_margin_short", thrustShort}}}};
 }
 
 nlohmann::json summaryToJson(const std::vector<OrderSummary>& summary) {

@@ -5,6 +5,7 @@
 
 #include "core/analysis/admissible_set.h"
 #include "core/analysis/controllability.h"
+#include "core/analysis/fault_audit.h"
 #include "core/analysis/hull_cgal.h"
 
 namespace mavrisk {
@@ -18,6 +19,8 @@ nlohmann::json faultTableToJson(const Airframe& airframe, const FaultTable& tabl
 // One row per case; header names carry units.
 std::string faultTableToCsv(const FaultTable& table);
 nlohmann::json summaryToJson(const std::vector<OrderSummary>& summary);
+// {airframe, settings, healthy_thrust_to_weight, cases, summary}: the pre-flight fault audit (mavrisk audit).
+nlohmann::json faultAuditToJson(const Airframe& airframe, const FaultAudit& audit);
 
 nlohmann::json facetsToJson(const AdmissibleSet& set);
 // The 6-D set: as above with 6-D normals, `wrench_dimension` (D), `unactuated` directions and `axes`.

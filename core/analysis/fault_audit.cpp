@@ -276,8 +276,8 @@ AllocationAfterRemoval allocationStatistics(const Airframe& airframe, const Eige
             if (k != i) others.row(r++) = N.row(k);
         const Eigen::VectorXd row = N.row(i).transpose();
         const Eigen::VectorXd coefficients = others.transpose().completeOrthogonalDecomposition().solve(row);
-        const double sine = std::min(1.0, (row - others.transpose() * coefficients).norm());
-        const double angle = std::asin(sine) * 180 / M_PI;
+        const Eigen::VectorXd inSpan = others.transpose() * coefficients;
+        const double angle = std::atan2((row - inSpan).norm(), inSpan.norm()) * 180 / M_PI;
         if (angle < out.weakestRowAngle_deg) {
             out.weakestRowAngle_deg = angle;
             out.weakestRow = i;

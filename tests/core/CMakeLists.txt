@@ -15,6 +15,8 @@ add_dependencies(test_hardening mavrisk)
 mavrisk_add_test(test_exchange_px4 SOURCES test_exchange_px4.cpp LIBS mavrisk_exchange mavrisk_project LABELS core)
 mavrisk_add_test(test_cli_exchange SOURCES test_cli_exchange.cpp LIBS mavrisk_project LABELS core)
 add_dependencies(test_cli_exchange mavrisk)
+mavrisk_add_test(test_audit_cli SOURCES test_audit_cli.cpp LIBS mavrisk_project LABELS core)
+add_dependencies(test_audit_cli mavrisk)
 mavrisk_add_test(test_exchange_ardupilot SOURCES test_exchange_ardupilot.cpp LIBS mavrisk_exchange mavrisk_project LABELS core)
 mavrisk_add_test(test_exchange_sdf SOURCES test_exchange_sdf.cpp LIBS mavrisk_exchange mavrisk_project LABELS core)
 # The 6-D wrench model (docs/wrench-6d.md): core checks and the CLI option through the real executable.
