@@ -389,6 +389,34 @@ void faultSection(Builder& b, const Airframe& a, const FaultTable& table, const 
     b.content.extraFiles.emplace_back(QStringLiteral("engine_fault_table.csv"), faultTableToCsv(table));
 }
 
+// The pre-flight fault audit (docs/fault-audit.md), a part of the fault table's section.
+void auditSection(Builder& b, const Airframe& a, const FaultAudit& audit) {
+    b.subheading(QStringLiteral("Pre-flight fault audit"));
+    b.para(QStringLiteral(
+               "What a flight stack's allocator meets after removing the failed rotors, and the settings that fit. A "
+               "near-singular allocation (full rank, but a row-normalised condition number above %1) makes a plain "
+               "pseudo-inverse allocator amplify demands and geometry errors. CA_FAILURE_MODE is PX4's (1 removes the "
+               "first failed motor from the effectiveness matrix); the ArduPilot margin keeps the hover thrust at most "
+               "%2 of the remaining rotors' full thrust. The reasons are the cells' details and the second table.")
+               .arg(audit.settings.conditionLimit, 0, 'g', 3)
+               .arg(audit.settings.hoverThrustLimit, 0, 'g', 3));
+    b.table(reportTableOf(faultAuditTable(audit)));
+    b.table(reportTableOf(faultAuditReasonsTable(audit)));
+    QStringList nearSingular, shortOfThrust;
+    for (const FaultAuditCase& c : audit.cases) {
+        if (c.allocation.nearSingular) nearSingular << QString::fromStdString(c.fault.name());
+        if (!c.ardupilot.thrustMarginOk) shortOfThrust << QString::fromStdString(c.fault.name());
+    }
+    b.content.summary << QStringLiteral("<b>Fault audit:</b> %1; thrust margin short in %2 of %3 cases.")
+                             .arg(nearSingular.isEmpty()
+                                      ? QStringLiteral("no near-singular allocation")
+                                      : QStringLiteral("near-singular allocation in %1").arg(nearSingular.join(", ")))
+                             .arg(shortOfThrust.size())
+                             .arg(audit.cases.size());
+    b.content.extraFiles.emplace_back(QStringLiteral("engine_fault_audit.json"),
+                                      faultAuditToJson(a, audit).dump(1) + "\n");
+}
+
 // ---------------------------------------------------------------------------------------------
 // 3 Admissible sets
 
@@ -1131,6 +1159,10 @@ ReportContent buildProjectReport(const Project& project, const studio::Simulatio
                                                settings, progress ? &tableProgress : nullptr);
     step(0.5, "fault table");
     faultSection(b, a, table, settings);
+    FaultAuditSettings auditSettings;
+    auditSettings.maxOrder = std::min(2, a.rotorCount());
+    SubProgress auditProgress(progress, 0.5, 0.55, "fault audit: ");
+    auditSection(b, a, auditFaults(a, auditSettings, progress ? &auditProgress : nullptr));
     step(0.55, "admissible sets");
     setsSection(b, project, table, options);
     step(0.75, "planner comparison");

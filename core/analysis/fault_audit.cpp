@@ -341,4 +341,92 @@ FaultAudit auditFaults(const Airframe& airframe, const FaultAuditSettings& setti
     return audit;
 }
 
+namespace {
+
+CellTone classTone(HoverClass c) {
+    return c == HoverClass::Controllable ? CellTone::Good : c == HoverClass::Marginal ? CellTone::Plain : CellTone::Bad;
+}
+
+std::string failureModeText(const FaultAuditCase& c) {
+    if (c.fault.order() == 0) return "-";
+    return c.px4.failureMode ? std::to_string(*c.px4.failureMode) : "none";
+}
+
+std::string oppositeText(const FaultAuditCase& c) {
+    if (c.px4.oppositeRotor < 0) return "-";
+    return (c.px4.stopOpposite ? "yes (rotor " : "no (rotor ") + std::to_string(c.px4.oppositeRotor + 1) + ")";
+}
+
+}  // namespace
+
+Table faultAuditTable(const FaultAudit& audit) {
+    const FaultAuditSettings& s = audit.settings;
+    Table t;
+    t.id = "fault_audit";
+    t.title = "Fault audit";
+    t.caption = "Pre-flight fault audit up to order " + std::to_string(s.maxOrder) +
+                ": the allocation after removing the failed rotors (rank and condition number of the row-normalised "
+                "effectiveness matrix, near-singular above " +
+                generalText(s.conditionLimit, 3) +
+                "; gain growth: the largest pseudo-inverse gain over the healthy one; the two closest rows and their "
+                "angle), the hover class and margin, the hover thrust in % of the remaining rotors' full thrust, the "
+                "yaw authority at hover in % of the healthy frame's, the PX4 CA_FAILURE_MODE and whether to stop the "
+                "opposite motor, and the ArduPilot thrust margin (hover thrust ratio at most " +
+                generalText(s.hoverThrustLimit, 3) + ").";
+    t.columns = {{"fault", ""},           {"rotors left", ""},   {"rank", ""},
+                 {"condition", ""},       {"near-singular", ""}, {"gain growth", ""},
+                 {"closest rows", ""},    {"row angle", "deg"},  {"class", ""},
+                 {"margin", "N | N m"},   {"hover thrust", "%"}, {"yaw authority", "%"},
+                 {"CA_FAILURE_MODE", ""}, {"stop opposite", ""}, {"ArduPilot margin", ""}};
+    for (const FaultAuditCase& c : audit.cases) {
+        const AllocationAfterRemoval& a = c.allocation;
+        std::vector<TableCell> row;
+        row.push_back(textCell(c.fault.name()));
+        row.push_back(countCell(a.rotorsLeft));
+        row.push_back(countCell(a.rank));
+        TableCell condition = std::isfinite(a.conditionNumber) ? generalCell(a.conditionNumber, 3) : textCell("inf");
+        if (a.nearSingular) condition.tone = CellTone::Bad;
+        row.push_back(condition);
+        row.push_back(textCell(a.nearSingular ? "yes" : "no", a.nearSingular ? CellTone::Bad : CellTone::Plain));
+        row.push_back(generalCell(a.gainGrowth, 3));
+        row.push_back(textCell(std::string(wrenchAxisName(a.closestRowA)) + "/" + wrenchAxisName(a.closestRowB)));
+        row.push_back(fixedCell(a.closestRowAngle_deg, 2));
+        row.push_back(textCell(hoverClassName(c.hoverClass), classTone(c.hoverClass)));
+        row.push_back(fixedCell(c.margin, 4));
+        row.push_back(fixedCell(100 * c.hoverThrustRatio, 1));
+        row.push_back(c.yaw ? fixedCell(100 * c.yaw->authorityFraction, 1) : textCell("-"));
+        TableCell mode = textCell(failureModeText(c));
+        mode.detail = c.px4.reason;
+        row.push_back(mode);
+        TableCell opposite = textCell(oppositeText(c), c.px4.stopOpposite ? CellTone::Good : CellTone::Plain);
+        opposite.detail = c.px4.oppositeReason;
+        row.push_back(opposite);
+        TableCell margin = textCell(c.ardupilot.thrustMarginOk ? "ok" : "short",
+                                    c.ardupilot.thrustMarginOk ? CellTone::Good : CellTone::Bad);
+        margin.detail = c.ardupilot.reason;
+        row.push_back(margin);
+        t.rows.push_back(std::move(row));
+    }
+    return t;
+}
+
+Table faultAuditReasonsTable(const FaultAudit& audit) {
+    Table t;
+    t.id = "fault_audit_reasons";
+    t.title = "Fault audit reasons";
+    t.caption =
+        "Why each setting of the fault audit fits: PX4's control allocator removes the first failed motor "
+        "from its effectiveness matrix with CA_FAILURE_MODE 1; stopping the opposite motor is advised only "
+        "when the pair leaves a better allocation; ArduPilot asks for thrust in reserve so that no motor "
+        "saturates.";
+    t.columns = {{"fault", ""}, {"PX4", ""}, {"opposite motor", ""}, {"ArduPilot", ""}};
+    for (const FaultAuditCase& c : audit.cases) {
+        if (c.fault.order() == 0) continue;
+        t.rows.push_back({textCell(c.fault.name()), textCell(c.px4.reason),
+                          textCell(c.px4.oppositeReason.empty() ? "-" : c.px4.oppositeReason),
+                          textCell(c.ardupilot.reason)});
+    }
+    return t;
+}
+
 }  // namespace mavrisk

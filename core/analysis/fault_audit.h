@@ -12,6 +12,7 @@
 #include "core/analysis/controllability.h"
 #include "core/analysis/faults.h"
 #include "core/base/progress.h"
+#include "core/base/table.h"
 
 namespace mavrisk {
 
@@ -109,6 +110,11 @@ struct FaultAudit {
 // of range, or the airframe's field for an invalid airframe.
 FaultAudit auditFaults(const Airframe& airframe, const FaultAuditSettings& settings = {},
                        ProgressSink* progress = nullptr);
+
+// The audit as tables for every front end (report, studio): "fault_audit", one row per case with the reasons as
+// cell details, and "fault_audit_reasons", the reasons of every faulted case in words.
+Table faultAuditTable(const FaultAudit& audit);
+Table faultAuditReasonsTable(const FaultAudit& audit);
 
 // The allocation of one capacity vector (exposed for tests and single cases).
 AllocationAfterRemoval allocationAfterRemoval(const Airframe& airframe, const Eigen::VectorXd& capacity,

@@ -21,6 +21,7 @@
 
 #include "app/main_window.h"
 #include "core/analysis/controllability.h"
+#include "core/analysis/fault_audit.h"
 #include "core/project/design_requests.h"
 #include "core/project/project.h"
 #include "core/sim/simulation.h"
@@ -213,6 +214,28 @@ void TestReport::everyProject() {
         QCOMPARE(weak->rows.size(), weakRows);
         QVERIFY(weak->rows.front().back().text.startsWith(QStringLiteral("cannot add")));
     }
+    // The pre-flight fault audit is the engine's, case by case.
+    FaultAuditSettings auditSettings;
+    auditSettings.maxOrder = std::min(2, rotors);
+    const FaultAudit audit = auditFaults(project.airframe, auditSettings);
+    const ReportTable* auditTable = findTable(content, QStringLiteral("fault_audit"));
+    QVERIFY(auditTable);
+    QVERIFY(text.contains(QStringLiteral("Pre-flight fault audit")));
+    QCOMPARE(auditTable->rows.size(), audit.cases.size());
+    for (std::size_t i = 0; i < audit.cases.size(); ++i) {
+        const FaultAuditCase& c = audit.cases[i];
+        const auto& row = auditTable->rows[i];
+        QCOMPARE(row[0].text, QString::fromStdString(c.fault.name()));
+        QCOMPARE(*row[2].value, double(c.allocation.rank));
+        if (std::isfinite(c.allocation.conditionNumber)) QCOMPARE(*row[3].value, c.allocation.conditionNumber);
+        QCOMPARE(row[4].text, c.allocation.nearSingular ? QStringLiteral("yes") : QStringLiteral("no"));
+        QCOMPARE(*row[9].value, c.margin);
+        QCOMPARE(*row[10].value, 100 * c.hoverThrustRatio);
+    }
+    const ReportTable* reasons = findTable(content, QStringLiteral("fault_audit_reasons"));
+    QVERIFY(reasons);
+    QCOMPARE(reasons->rows.size(), audit.cases.size() - 1);
+    QCOMPARE(reasons->rows.front()[1].text, QString::fromStdString(audit.cases[1].px4.reason));
     // The stored design's RIP minimum time, in the table and in the text.
     const planning::DesignResult& r = project.design->result;
     QVERIFY(r.rip.tMin_s.has_value());
@@ -259,6 +282,7 @@ void TestReport::everyProject() {
     QCOMPARE(summaryJson["rows"][0][3].get<double>(),
              table.summary.front().percent(table.summary.front().controllable));
     QVERIFY(QFile::exists(QDir(options.tablesDirectory).filePath("engine_fault_table.json")));
+    QVERIFY(QFile::exists(QDir(options.tablesDirectory).filePath("engine_fault_audit.json")));
     QVERIFY(QFile::exists(QDir(options.tablesDirectory).filePath("engine_design.json")));
 
     // --- PDF through the library ---
