@@ -38,6 +38,7 @@
 #include "studio/messages.h"
 #include "widgets/airframe/admissible_set_view.h"
 #include "widgets/airframe/airframe_dialogs.h"
+#include "widgets/airframe/fault_audit_panel.h"
 #include "widgets/airframe/fault_matrix_view.h"
 #include "widgets/airframe/hover_section_view.h"
 #include "widgets/airframe/layout_search_panel.h"
@@ -299,6 +300,8 @@ void MainWindow::createDocks() {
         makeDock(tr("Fault matrix"), QStringLiteral("faultMatrixDock"), faultMatrix_, Qt::BottomDockWidgetArea);
     QDockWidget* undo =
         makeDock(tr("Undo history"), QStringLiteral("undoHistoryDock"), undoView_, Qt::RightDockWidgetArea);
+    faultAuditPanel_ = new widgets::FaultAuditPanel(document_);
+    makeDock(tr("Fault audit"), QStringLiteral("faultAuditDock"), faultAuditPanel_, Qt::BottomDockWidgetArea);
     layoutSearchPanel_ = new widgets::LayoutSearchPanel(document_);
     makeDock(tr("Layout search"), QStringLiteral("layoutSearchDock"), layoutSearchPanel_, Qt::BottomDockWidgetArea,
              true);
@@ -334,11 +337,11 @@ void MainWindow::createDocks() {
 }
 
 void MainWindow::arrangeMissionDocks() {
-    // Bottom: fault matrix | layout search | mission | planner comparison | readiness | simulation as tabs;
-    // right: the 3D path beside the admissible set, the undo history beside the hover section.
+    // Bottom: fault matrix | fault audit | layout search | mission | planner comparison | readiness | simulation as
+    // tabs; right: the 3D path beside the admissible set, the undo history beside the hover section.
     QDockWidget* faults = dock(QStringLiteral("faultMatrixDock"));
-    for (const char* name :
-         {"layoutSearchDock", "missionDock", "plannerDock", "readinessDock", "simulationDock", "campaignDock"})
+    for (const char* name : {"faultAuditDock", "layoutSearchDock", "missionDock", "plannerDock", "readinessDock",
+                             "simulationDock", "campaignDock"})
         tabifyDockWidget(faults, dock(QString::fromLatin1(name)));
     tabifyDockWidget(dock(QStringLiteral("admissibleSetDock")), dock(QStringLiteral("pathDock")));
     tabifyDockWidget(dock(QStringLiteral("hoverSectionDock")), dock(QStringLiteral("undoHistoryDock")));
