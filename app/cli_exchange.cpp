@@ -36,11 +36,13 @@ double numberArg(const std::string& flag, const std::string& value) {
 }
 
 const char* kExportHelp =
-    "Usage: mavrisk export FORMAT PROJECT [-o FILE|-]\n"
+    "Usage: mavrisk export FORMAT PROJECT [-o FILE|-] [--gazebo gz|classic]\n"
     "  FORMAT  px4          PX4 control-allocation geometry as a QGroundControl parameter file\n"
     "          px4-script   the same as 'param set-default' lines (an airframe file's body)\n"
     "          ardupilot    ArduPilot scripting motor matrix (Lua, FRAME_CLASS 15)\n"
-    "          sdf          Gazebo SDF model: rotor links, joints, one MulticopterMotorModel per rotor\n"
+    "          sdf          Gazebo SDF model: rotor links, joints, one MulticopterMotorModel per rotor;\n"
+    "                       --gazebo gz (default): Gazebo (gz-sim) as PX4's gz simulation spawns it,\n"
+    "                       --gazebo classic: Gazebo Classic with PX4's libgazebo_motor_model.so\n"
     "Output goes to standard output without -o. Conventions: docs/flight-stacks.md.\n";
 
 const char* kImportHelp =
@@ -63,10 +65,12 @@ int runExport(const Args& args, std::ostream& out, std::ostream&) {
         out << kExportHelp;
         return kExitOk;
     }
-    std::string format, projectPath, target = "-", value;
+    std::string format, projectPath, target = "-", value, gazebo;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeValue(args, i, "-o", value) || takeValue(args, i, "--output", value))
             target = value;
+        else if (takeValue(args, i, "--gazebo", value))
+            gazebo = value;
         else if (format.empty() && !args[i].empty() && args[i][0] != '-')
             format = args[i];
         else
@@ -76,6 +80,14 @@ int runExport(const Args& args, std::ostream& out, std::ostream&) {
     if (projectPath.empty()) throw UsageError{"no project given"};
     if (format != "px4" && format != "px4-script" && format != "ardupilot" && format != "sdf")
         throw UsageError{"unknown format '" + format + "' (px4, px4-script, ardupilot, sdf)"};
+    exchange::SdfSettings sdf;
+    if (!gazebo.empty()) {
+        if (format != "sdf") throw UsageError{"--gazebo is for the sdf format"};
+        if (gazebo == "classic")
+            sdf.target = exchange::GazeboTarget::Classic;
+        else if (gazebo != "gz")
+            throw UsageError{"--gazebo needs gz or classic, got '" + gazebo + "'"};
+    }
     refuseOutputIsInput(target, projectPath);
     const Project project = loadProject(projectPath);
     std::string text;
@@ -86,7 +98,7 @@ int runExport(const Args& args, std::ostream& out, std::ostream&) {
     else if (format == "ardupilot")
         text = exchange::exportArdupilot(project.airframe);
     else
-        text = exchange::exportSdf(project.airframe);
+        text = exchange::exportSdf(project.airframe, sdf);
     writeOutput(target, text, out);
     return kExitOk;
 }

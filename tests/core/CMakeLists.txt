@@ -19,6 +19,13 @@ mavrisk_add_test(test_audit_cli SOURCES test_audit_cli.cpp LIBS mavrisk_project 
 add_dependencies(test_audit_cli mavrisk)
 mavrisk_add_test(test_exchange_ardupilot SOURCES test_exchange_ardupilot.cpp LIBS mavrisk_exchange mavrisk_project LABELS core)
 mavrisk_add_test(test_exchange_sdf SOURCES test_exchange_sdf.cpp LIBS mavrisk_exchange mavrisk_project LABELS core)
+# libsdformat (Debian's libsdformat-dev, sdformat 12) loads the exported models; without it that test skips,
+# or fails under MAVRISK_REQUIRE_ENVIRONMENT=1.
+find_package(sdformat12 QUIET)
+if(sdformat12_FOUND)
+  target_link_libraries(test_exchange_sdf PRIVATE sdformat12::sdformat12)
+  target_compile_definitions(test_exchange_sdf PRIVATE MAVRISK_HAVE_SDFORMAT)
+endif()
 # The 6-D wrench model (docs/wrench-6d.md): core checks and the CLI option through the real executable.
 mavrisk_add_test(test_wrench6d SOURCES test_wrench6d.cpp LIBS mavrisk_project LABELS core COST 35)
 add_dependencies(test_wrench6d mavrisk)

@@ -119,16 +119,39 @@ private slots:
         QCOMPARE(cli({"import", "px4", px4Data("quad_x.sh"), "-o", out, "--arm-length", "1"}).exitCode, 2);
     }
 
+    // Gazebo (gz-sim) by default, Gazebo Classic byte for byte as before with --gazebo classic.
     void sdfExport() {
         QTemporaryDir dir;
         const QString sdf = dir.filePath("octo.sdf");
-        const Run r = cli({"export", "sdf", project("octo-pnpnpnpn"), "-o", sdf});
+        Run r = cli({"export", "sdf", project("octo-pnpnpnpn"), "-o", sdf});
         QCOMPARE(r.exitCode, 0);
-        const QByteArray text = readFile(sdf);
-        QCOMPARE(text.count("<plugin name=\"rotor_"), 8);
+        QByteArray text = readFile(sdf);
+        QVERIFY(text.contains("<sdf version=\"1.9\">"));
+        QCOMPARE(text.count("name=\"gz::sim::systems::MulticopterMotorModel\""), 8);
+        QCOMPARE(text.count("<commandSubTopic>command/motor_speed</commandSubTopic>"), 8);
+        QCOMPARE(text.count("<collision name="), 9);
         QVERIFY(text.contains("<motorConstant>8.5485e-06</motorConstant>"));
         QVERIFY(text.contains("<turningDirection>cw</turningDirection>"));
         QVERIFY(text.endsWith("</sdf>\n"));
+        QCOMPARE(cli({"export", "sdf", project("octo-pnpnpnpn"), "--gazebo", "gz"}).out, text);
+
+        r = cli({"export", "sdf", project("octo-pnpnpnpn"), "--gazebo", "classic", "-o", sdf});
+        QCOMPARE(r.exitCode, 0);
+        text = readFile(sdf);
+        QCOMPARE(text.count("<plugin name=\"rotor_"), 8);
+        QCOMPARE(text, readFile(test_paths::sourceTreeFile("/tests/core/data/sdf-classic/octo-pnpnpnpn.sdf")));
+
+        // Bad values: one line naming the option, exit 2, nothing written.
+        const QString out = dir.filePath("none.sdf");
+        for (const QStringList& args :
+             {QStringList{"export", "sdf", project("quad-pnpn"), "--gazebo", "gazebo11", "-o", out},
+              QStringList{"export", "px4", project("quad-pnpn"), "--gazebo", "gz", "-o", out}}) {
+            r = cli(args);
+            QCOMPARE(r.exitCode, 2);
+            QVERIFY2(r.err.startsWith("mavrisk export: --gazebo "), r.err.constData());
+            QCOMPARE(r.err.count('\n'), 1);
+            QVERIFY(!QFile::exists(out));
+        }
     }
 
     void outputThatIsTheInputIsRefused() {
