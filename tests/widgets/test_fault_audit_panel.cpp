@@ -70,7 +70,7 @@ private slots:
             QCOMPARE(shown(model, row, 14).toString(),
                      c.ardupilot.thrustMarginOk ? QStringLiteral("ok") : QStringLiteral("short"));
         }
-        // M14 as the threads describe it, as a person reads it.
+        // M14 as PX4's allocator fix describes it (roll and yaw rows 1.3 deg apart), as a person reads it.
         const int m14 = 9;  // healthy, M1..M6, M12, M13, M14
         QCOMPARE(shown(model, m14, 0).toString(), QStringLiteral("M14"));
         QCOMPARE(shown(model, m14, 3).toString(), QStringLiteral("153"));
