@@ -23,8 +23,9 @@ struct FaultAuditSettings {
     double rankTolerance = 1e-9;
     // A full-rank allocation whose row-normalised condition number exceeds this is near-singular: its
     // pseudo-inverse gains are large and the allocation follows noise in the geometry. Healthy symmetric
-    // frames have 1, the single and double faults of the paper's hexacopters stay below 5; a hexacopter whose
-    // roll and yaw rows are 1.3 deg apart after a motor and its opposite stopped has 153 (docs/fault-audit.md).
+    // frames have 1, every full-rank fault up to order 3 of the paper's five frames stays below 9; a hexacopter
+    // whose roll and yaw rows are 1.3 deg apart after a motor and its opposite stopped has 153
+    // (docs/fault-audit.md).
     double conditionLimit = 20;
     // Largest hover thrust ratio (hover thrust over the remaining rotors' full thrust) kept after a fault:
     // 0.5 is a 2:1 thrust-to-weight ratio in the rotors left.

@@ -88,6 +88,21 @@ private slots:
         QVERIFY(!caseNamed(auditFaults(surveyedHexa(), loose), "M14").allocation.nearSingular);
     }
 
+    // The default limit separates: no fault up to order 3 of the paper's five frames is near-singular (all
+    // below 9), the surveyed hexacopter's M14 is (153).
+    void conditionLimitSeparatesThePapersFrames() {
+        FaultAuditSettings settings;
+        settings.maxOrder = 3;
+        for (const Preset& p : paperPresets()) {
+            double largest = 0;
+            for (const FaultAuditCase& c : auditFaults(makeSymmetricAirframe(p.spec), settings).cases) {
+                QVERIFY2(!c.allocation.nearSingular, (p.id + " " + c.fault.name()).c_str());
+                if (c.allocation.rank == 4) largest = std::max(largest, c.allocation.conditionNumber);
+            }
+            QVERIFY2(largest >= 1 && largest < 9, (p.id + " " + std::to_string(largest)).c_str());
+        }
+    }
+
     // ArduPilot's fault-tolerant hexacopter (AP_Scripting example MotorMatrix_fault_tolerant_hex.lua, after
     // arXiv 1403.5986): PPNNPN keeps full control after 4 of its 6 single motor failures; the other two keep
     // thrust, roll and pitch with yaw released.
