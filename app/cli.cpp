@@ -110,10 +110,12 @@ void takeProjectArgument(const std::string& arg, std::string& projectPath) {
 }
 
 void writeOutput(const std::string& target, const std::string& text, std::ostream& out) {
-    if (target == "-")
+    if (target == "-") {
         out << text;
-    else
-        writeFileAtomically(target, text);
+        return;
+    }
+    out.flush();  // a stream target may be this process's standard output: keep the order
+    writeFileAtomically(target, text);
 }
 
 void checkOutputTargets(const std::vector<std::string>& inputs,
@@ -129,6 +131,7 @@ void checkOutputTargets(const std::vector<std::string>& inputs,
         for (const std::string& input : inputs)
             if (!input.empty() && sameFile(path, input))
                 throw ValidationError(option, "'" + path + "' is an input of this command; refusing to overwrite it");
+        if (isStreamTarget(path)) continue;  // /dev/null twice, say: written through, nothing replaced
         for (std::size_t k = 0; k < i; ++k)
             if (!targets[k].second.empty() && targets[k].second != "-" && sameFile(path, targets[k].second))
                 throw ValidationError(option, "'" + path + "' is also the file of " + targets[k].first);
@@ -150,6 +153,7 @@ void Outputs::commit() {
         std::fflush(stderr);
         for (;;) ::pause();
     }
+    out_.flush();  // a stream target may be this process's standard output: keep the order
     files_.commit();
     out_ << standardOutput_;
     standardOutput_.clear();

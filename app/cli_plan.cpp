@@ -22,7 +22,7 @@ const char* kPlanHelp =
     "                    [--planner rip|rcp|rsp|rsp-star|all] [--time T|--min-time]\n"
     "                    [--wrench-model linearised|exact] [--both-models]\n"
     "                    [--aerodynamics on|off] [--design-wind VX,VY,VZ]\n"
-    "                    [--json FILE|-] [--csv FILE|-] [--tables DIR] [--save-results FILE]\n"
+    "                    [--json FILE|-] [--csv FILE|-] [--tables DIR] [--save-results FILE|-]\n"
     "\n"
     "Plans the project's mission (its `mission` block, else the paper's 21-waypoint Viviani curve)\n"
     "with the risk-insensitive (RIP), risk-conservative (RCP, one per mode and all modes at once),\n"
@@ -115,7 +115,6 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
             if (value.empty() || value == "-") throw UsageError{"--tables needs a folder name"};
             tablesDir = value;
         } else if (takeValue(args, i, "--save-results", value)) {
-            if (value == "-") throw UsageError{"--save-results needs a file name"};
             saveTarget = value;
         } else {
             takeProjectArgument(args[i], projectPath);
@@ -126,6 +125,8 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     if (haveModes && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
     if (aerodynamics && !*aerodynamics && !designWinds.empty())
         throw ValidationError("--aerodynamics", "off is the vacuum: it excludes --design-wind");
+    if ((jsonTarget == "-") + (csvTarget == "-") + (saveTarget == "-") > 1)
+        throw UsageError{"only one of --json, --csv and --save-results can go to standard output"};
     // --save-results may name the project itself (it stores the comparison in it); the others may not.
     checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
     checkOutputTargets({}, {{"--json", jsonTarget}, {"--csv", csvTarget}, {"--save-results", saveTarget}});
@@ -190,7 +191,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
         }
     }
     outputs.commit();
-    if (!jsonTarget.empty() || !csvTarget.empty()) return kExitOk;
+    if (!jsonTarget.empty() || !csvTarget.empty() || saveTarget == "-") return kExitOk;
     out << project.name << ": " << mission.waypoints.size() << " waypoints, " << block.samples
         << " samples, waypoint tolerance " << block.waypointTolerance_m << " m, wrench model "
         << planning::wrenchModelName(result.wrenchModel) << "\n\n";

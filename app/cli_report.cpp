@@ -26,7 +26,7 @@ namespace mavrisk::cli {
 namespace {
 
 const char* kReportHelp =
-    "Usage: mavrisk report PROJECT -o FILE.pdf|FILE.html [--no-plan]\n"
+    "Usage: mavrisk report PROJECT -o FILE.pdf|FILE.html|- [--format pdf|html] [--no-plan]\n"
     "                      [--simulate PLANNER [--fault SPEC@TIME] [--attitude-reference small-angle|exact]]\n"
     "                      [--tables DIR] [--wrench 4d|6d]\n"
     "\n"
@@ -37,7 +37,9 @@ const char* kReportHelp =
     "airframes, the paper's Tables 1-7 printed vs computed. Every figure and table is numbered and\n"
     "captioned with units. The format follows the suffix: .html/.htm is one self-contained file\n"
     "(figures embedded as PNG), .pdf is A4 with page numbers. Files are replaced atomically.\n"
-    "  -o FILE, --output FILE  the report to write (required)\n"
+    "  -o FILE, --output FILE  the report to write (required); - is standard output, and a device,\n"
+    "                          FIFO or /dev/stdout is written through (give --format then)\n"
+    "  --format pdf|html       the format when the name has no .pdf/.html suffix\n"
     "  --wrench 4d|6d          the fault table's wrench model (default: the project's analysis.wrench, else\n"
     "                          4d; docs/wrench-6d.md)\n"
     "  --no-plan               without a stored planner comparison in the project, leave the planner\n"
@@ -77,7 +79,7 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
         out << kReportHelp;
         return kExitOk;
     }
-    std::string projectPath, output, tables, simulatePlanner, faultSpec, attitude, value;
+    std::string projectPath, output, reportFormat, tables, simulatePlanner, faultSpec, attitude, value;
     bool noPlan = false;
     std::optional<WrenchModel> wrench;
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -85,7 +87,11 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
             continue;
         else if (takeValue(args, i, "-o", value) || takeValue(args, i, "--output", value))
             output = value;
-        else if (args[i] == "--no-plan")
+        else if (takeValue(args, i, "--format", value)) {
+            if (value != "pdf" && value != "html")
+                throw UsageError{"--format must be pdf or html, got '" + printableText(value.substr(0, 40)) + "'"};
+            reportFormat = value;
+        } else if (args[i] == "--no-plan")
             noPlan = true;
         else if (takeValue(args, i, "--simulate", value))
             simulatePlanner = value;
@@ -106,6 +112,13 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
         throw UsageError{"--attitude-reference must be small-angle or exact, got '" + attitude + "'"};
 
     checkOutputTargets({projectPath}, {{"-o", output}});
+    // The report on standard output: what the command says about itself goes to stderr.
+    const std::string reportPath = output == "-" ? std::string("/dev/stdout") : output;
+    std::ostream& info = output == "-" ? err : out;
+    if (const QString error =
+            report::checkReportPath(QString::fromStdString(reportPath), QString::fromStdString(reportFormat));
+        !error.isEmpty())
+        throw ValidationError("-o", error.toStdString());
     Project project = loadProject(projectPath);
     if (wrench) project.analysis = AnalysisBlock{*wrench};
     const int rotors = project.airframe.rotorCount();
@@ -130,6 +143,7 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
 
     report::ReportOptions options;
     options.tablesDirectory = QString::fromStdString(tables);
+    options.format = QString::fromStdString(reportFormat);
     const QString platform = QGuiApplication::platformName();
     options.glFigures = platform != QLatin1String("offscreen") && platform != QLatin1String("minimal");
 
@@ -169,17 +183,18 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
         run->planner = QString::fromStdString(plan->name);
         run->faults = flight.settings.faults;
         run->result = flyPlan(project.airframe, flight, &never);
-        out << "simulated " << plan->name << " with fault " << fault->fault.name() << " at t = " << fault->time_s
-            << " s: " << (run->result.crashed ? "crashed (" + run->result.crashMessage + ")" : std::string("no crash"))
-            << ", e_R = " << run->result.metrics.eR_m << " m\n";
+        info << "simulated " << plan->name << " with fault " << fault->fault.name() << " at t = " << fault->time_s
+             << " s: " << (run->result.crashed ? "crashed (" + run->result.crashMessage + ")" : std::string("no crash"))
+             << ", e_R = " << run->result.metrics.eR_m << " m\n";
     }
 
-    const QString error = report::writeProjectReport(project, run.get(), QString::fromStdString(output), options);
+    const QString error = report::writeProjectReport(project, run.get(), QString::fromStdString(reportPath), options);
     if (!error.isEmpty()) {
         err << "mavrisk report: " << printableText(error.toStdString()) << "\n";
         return kExitBadInput;
     }
-    out << "wrote " << output << (tables.empty() ? "" : " and the tables in " + tables) << "\n";
+    info << "wrote " << (output == "-" ? std::string("the report to standard output") : output)
+         << (tables.empty() ? "" : " and the tables in " + tables) << "\n";
     return kExitOk;
 }
 

@@ -30,6 +30,9 @@ struct SimulationRun;
 namespace mavrisk::report {
 
 struct ReportOptions {
+    // "pdf" or "html"; empty: by the path's suffix (needed for "-", standard output, and for
+    // streams without one, such as /dev/stdout).
+    QString format;
     // Non-empty: one CSV and one JSON file per table are written into this directory (created),
     // plus the engine's own exports (fault_table.json/.csv, design.json, design_samples.csv).
     QString tablesDirectory;

@@ -1,19 +1,21 @@
 #include "report/report_pdf.h"
 
 #include <QAbstractTextDocumentLayout>
+#include <QBuffer>
 #include <QPageSize>
 #include <QPainter>
 #include <QPdfWriter>
-#include <QSaveFile>
 #include <QTextBlock>
 #include <QTextCursor>
 #include <QTextDocument>
 #include <QTextTable>
 #include <QUrl>
 #include <cmath>
+#include <exception>
 #include <memory>
 #include <vector>
 
+#include "core/base/output_files.h"
 #include "report/report_html.h"
 
 namespace mavrisk::report {
@@ -72,9 +74,10 @@ void breakBefore(QTextDocument& doc, int blockNumber) {
 }  // namespace
 
 QString writeReportPdf(const ReportContent& content, const QString& path) {
-    QSaveFile file(path);
-    if (!file.open(QIODevice::WriteOnly))
-        return QStringLiteral("%1: cannot be written (%2)").arg(path, file.errorString());
+    // Painted into memory, then written as every output is (atomically, or through a stream).
+    QByteArray pdf;
+    QBuffer file(&pdf);
+    file.open(QIODevice::WriteOnly);
 
     // Lay out at 96 dpi whatever the screen: figure widths and font sizes are then fixed on paper.
     QImage layoutDevice(8, 8, QImage::Format_ARGB32);
@@ -117,10 +120,7 @@ QString writeReportPdf(const ReportContent& content, const QString& path) {
     writer.setTitle(content.title);
     writer.setCreator(QStringLiteral("MAV Risk Studio %1").arg(content.version));
     QPainter painter;
-    if (!painter.begin(&writer)) {
-        file.cancelWriting();
-        return QStringLiteral("%1: cannot start the PDF").arg(path);
-    }
+    if (!painter.begin(&writer)) return QStringLiteral("%1: cannot start the PDF").arg(path);
     const double scale = writer.resolution() / kDpi;
     QFont small(QStringLiteral("DejaVu Sans"));
     small.setPixelSize(11);
@@ -150,7 +150,12 @@ QString writeReportPdf(const ReportContent& content, const QString& path) {
         painter.restore();
     }
     painter.end();
-    if (!file.commit()) return QStringLiteral("%1: cannot be written (%2)").arg(path, file.errorString());
+    file.close();
+    try {
+        writeFileAtomically(path.toStdString(), pdf.toStdString());
+    } catch (const std::exception& e) {
+        return QString::fromStdString(e.what());
+    }
     return {};
 }
 

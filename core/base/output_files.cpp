@@ -1,7 +1,9 @@
 #include "core/base/output_files.h"
 
 #include <fcntl.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/un.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -9,6 +11,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <set>
 #include <system_error>
 
@@ -170,18 +173,91 @@ fs::path folderOf(const fs::path& path) { return path.has_parent_path() ? path.p
 
 }  // namespace
 
+namespace {
+
+// "/dev/stdout", "/dev/stderr", "/dev/fd/N" and "/proc/self/fd/N" (a shell's redirection or process
+// substitution): the descriptor this process already has open, when it is open.
+std::optional<int> inheritedDescriptor(const fs::path& path) {
+    const std::string name = path.string();
+    int fd = -1;
+    if (name == "/dev/stdout")
+        fd = STDOUT_FILENO;
+    else if (name == "/dev/stderr")
+        fd = STDERR_FILENO;
+    else
+        for (const char* prefix : {"/dev/fd/", "/proc/self/fd/"})
+            if (name.rfind(prefix, 0) == 0) {
+                const std::string digits = name.substr(std::strlen(prefix));
+                if (digits.empty() || digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos)
+                    return std::nullopt;
+                fd = std::stoi(digits);
+            }
+    if (fd < 0 || ::fcntl(fd, F_GETFD) == -1) return std::nullopt;
+    return fd;
+}
+
+// What a stream target is, following links: nullopt for a path that is not a stream.
+enum class StreamKind { Descriptor, Device, Fifo, Socket };
+std::optional<StreamKind> streamKindOf(const fs::path& path) {
+    if (inheritedDescriptor(path)) return StreamKind::Descriptor;
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) return std::nullopt;
+    if (S_ISCHR(st.st_mode)) return StreamKind::Device;
+    if (S_ISFIFO(st.st_mode)) return StreamKind::Fifo;
+    if (S_ISSOCK(st.st_mode)) return StreamKind::Socket;
+    return std::nullopt;
+}
+
+// Writes `contents` through a stream target: the inherited descriptor, or the device, FIFO (which
+// waits for its reader, as Unix writers do) or Unix-domain stream socket the path names.
+void writeToStream(const fs::path& path, const std::string& contents) {
+    if (const std::optional<int> fd = inheritedDescriptor(path)) {
+        writeAll(*fd, contents, path);
+        return;
+    }
+    int fd = -1;
+    if (streamKindOf(path) == StreamKind::Socket) {
+        sockaddr_un address{};
+        address.sun_family = AF_UNIX;
+        if (path.string().size() >= sizeof address.sun_path)
+            throw FileError(path.string() + ": the socket's path is too long to connect to");
+        std::strcpy(address.sun_path, path.c_str());
+        fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+        if (fd >= 0 && ::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
+            const int error = errno;
+            ::close(fd);
+            throw FileError(path.string() + ": cannot connect to the socket (" + errnoText(error) + ")");
+        }
+    } else {
+        fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+    }
+    if (fd < 0) throw FileError(path.string() + ": cannot be written (" + errnoText(errno) + ")");
+    try {
+        writeAll(fd, contents, path);
+    } catch (const FileError&) {
+        ::close(fd);
+        throw;
+    }
+    if (::close(fd) != 0) throw FileError(path.string() + ": writing failed (" + errnoText(errno) + ")");
+}
+
+}  // namespace
+
+bool isStreamTarget(const fs::path& path) { return streamKindOf(path).has_value(); }
+
 void checkOutputPath(const fs::path& path) {
     const std::string name = path.string();
     if (path.empty()) throw FileError("an output file name is empty");
     if (!path.has_filename()) throw FileError(name + ": names a folder, not a file");
+    if (isStreamTarget(path)) return;
     std::error_code ec;
     const fs::file_status st = fs::symlink_status(path, ec);
     if (!ec && fs::exists(st)) {
         if (fs::is_symlink(st))
             throw FileError(name + ": is a symbolic link; refusing to replace it (give the file it points to)");
         if (fs::is_directory(st)) throw FileError(name + ": is a folder, not a file");
-        if (!fs::is_regular_file(st))
-            throw FileError(name + ": is not a regular file (a device, pipe or socket); refusing to write to it");
+        if (fs::is_block_file(st)) throw FileError(name + ": is a block device; refusing to write to it");
+        if (!fs::is_regular_file(st)) throw FileError(name + ": is neither a regular file nor a stream; refusing it");
         return;
     }
     const fs::path dir = folderOf(path);
@@ -203,6 +279,10 @@ AtomicFileBatch::~AtomicFileBatch() { discard(); }
 
 void AtomicFileBatch::stage(const fs::path& path, const std::string& contents) {
     checkOutputPath(path);
+    if (isStreamTarget(path)) {  // held until commit, then written through
+        streams_.push_back({path, contents});
+        return;
+    }
     for (const Staged& s : staged_)
         if (sameFile(s.target, path)) throw FileError(path.string() + ": is given as two outputs");
     const fs::path dir = folderOf(path);
@@ -316,6 +396,9 @@ void AtomicFileBatch::commit() {
     staged_.clear();
     for (const fs::path& dir : folders) fsyncFolder(dir);
     removeJournals();
+    std::vector<HeldStream> streams = std::move(streams_);
+    streams_.clear();
+    for (const HeldStream& s : streams) writeToStream(s.target, s.contents);
 }
 
 void AtomicFileBatch::discard() noexcept {
@@ -324,6 +407,7 @@ void AtomicFileBatch::discard() noexcept {
         unregisterTemporary(s.registration);
     }
     staged_.clear();
+    streams_.clear();
 }
 
 void writeFileAtomically(const fs::path& path, const std::string& contents) {

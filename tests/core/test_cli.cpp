@@ -1,7 +1,16 @@
 // The headless CLI: JSON/CSV fields, round trips through preset files, exit codes and messages.
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QtTest>
 
+#include <fcntl.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
 #include <csignal>
+#include <cstring>
 #include "tests/cli_runner.h"
 #include "tests/test_paths.h"
 
@@ -20,6 +29,45 @@ QByteArray readFile(const QString& path) {
 }
 
 QString project(const char* id) { return sourceTreeFile("/projects/") + id + ".json"; }
+
+// Runs the CLI with `args` while reading what it writes into the FIFO (or, with `socket`, the
+// Unix-domain socket) at `path`, and returns it.
+QByteArray readThroughStream(const QByteArray& path, const QStringList& args, bool socket) {
+    int listener = -1, fd = -1;
+    if (socket) {
+        listener = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+        sockaddr_un address{};
+        address.sun_family = AF_UNIX;
+        std::strncpy(address.sun_path, path.constData(), sizeof address.sun_path - 1);
+        if (::bind(listener, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0 ||
+            ::listen(listener, 1) != 0)
+            return "<no socket>";
+        ::fcntl(listener, F_SETFL, O_NONBLOCK);
+    } else {
+        fd = ::open(path.constData(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+        if (fd < 0) return "<no fifo>";
+    }
+    QProcess p;
+    p.start(cliExecutable(), args);
+    QByteArray got;
+    char buf[65536];
+    for (bool finished = false;;) {
+        if (socket && fd < 0) {
+            fd = ::accept4(listener, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
+            if (fd < 0 && finished) break;
+        }
+        const ssize_t n = fd >= 0 ? ::read(fd, buf, sizeof buf) : -1;
+        if (n > 0) {
+            got.append(buf, n);
+            continue;
+        }
+        if (finished) break;
+        finished = p.waitForFinished(20);
+    }
+    if (fd >= 0) ::close(fd);
+    if (listener >= 0) ::close(listener);
+    return p.exitCode() == 0 ? got : "<exit " + QByteArray::number(p.exitCode()) + ">" + p.readAllStandardError();
+}
 
 }  // namespace
 
@@ -261,7 +309,7 @@ private slots:
         QCOMPARE(QDir(dir.path()).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot).size(), 0);
     }
 
-    void linksAndDevicesAreRefused() {
+    void linksAndFoldersAreRefused() {
         QTemporaryDir dir;
         const QString target = dir.filePath("target.json"), link = dir.filePath("link.json");
         {
@@ -275,16 +323,86 @@ private slots:
         QVERIFY2(r.err.contains("link.json: is a symbolic link"), r.err.constData());
         QVERIFY(QFileInfo(link).isSymLink());
         QCOMPARE(readFile(target), QByteArray("keep\n"));
-        // (Only where /dev/null is still the device: a program that replaced it by a regular file
-        // breaks that.)
-        if (!QFileInfo(QStringLiteral("/dev/null")).isFile()) {
-            const Run d = mavrisk({"analyze", project("quad-pnpn"), "--max-order", "1", "--csv", "/dev/null"});
-            QCOMPARE(d.exitCode, 1);
-            QVERIFY2(d.err.contains("/dev/null: is not a regular file"), d.err.constData());
-        }
         const Run folder = mavrisk({"analyze", project("quad-pnpn"), "--json", dir.path()});
         QCOMPARE(folder.exitCode, 1);
         QVERIFY2(folder.err.contains("is a folder"), folder.err.constData());
+    }
+
+    // Streams are written through: devices, descriptors the shell opened, FIFOs and sockets get
+    // exactly what "-" prints; a run that fails writes nothing to them.
+    void streamsAreWrittenThrough() {
+        const QStringList analyze{"analyze", project("quad-pnpn"), "--max-order", "1"};
+        const Run reference = mavrisk(analyze + QStringList{"--json", "-"});
+        QCOMPARE(reference.exitCode, 0);
+        QVERIFY(reference.out.startsWith("{"));
+
+        if (!QFileInfo(QStringLiteral("/dev/null")).isFile()) {  // where /dev/null is still the device
+            const Run null = mavrisk(analyze + QStringList{"--json", "/dev/null", "--csv", "/dev/null"});
+            QCOMPARE(null.exitCode, 0);
+            QCOMPARE(null.out, QByteArray());
+        }
+        const Run stdoutPath = mavrisk(analyze + QStringList{"--json", "/dev/stdout"});
+        QCOMPARE(stdoutPath.exitCode, 0);
+        QCOMPARE(stdoutPath.out, reference.out);
+
+        QTemporaryDir dir;
+        // A descriptor opened by the shell (as a redirection or process substitution hands over).
+        const QString redirected = dir.filePath("fd3.json");
+        const Run fd = test_cli::runProgram(
+            QStringLiteral("/bin/sh"),
+            QStringList{"-c", "exec 3>\"$1\"; shift; exec \"$@\" --json /dev/fd/3", "sh", redirected, cliExecutable()} +
+                analyze);
+        QCOMPARE(fd.exitCode, 0);
+        QCOMPARE(readFile(redirected), reference.out);
+
+        // A FIFO: the reader is open before the run, as a shell pipeline's would be.
+        const QByteArray fifo = QFile::encodeName(dir.filePath("out.fifo"));
+        QCOMPARE(::mkfifo(fifo.constData(), 0600), 0);
+        QCOMPARE(readThroughStream(fifo, analyze + QStringList{"--json", QFile::decodeName(fifo)}, false),
+                 reference.out);
+        // A Unix-domain socket listening at the path.
+        const QByteArray socketPath = QFile::encodeName(dir.filePath("out.sock"));
+        QCOMPARE(readThroughStream(socketPath, analyze + QStringList{"--json", QFile::decodeName(socketPath)}, true),
+                 reference.out);
+
+        // A failing second output: nothing reaches the stream.
+        const Run failed =
+            mavrisk(analyze + QStringList{"--json", "/dev/stdout", "--csv", "/nonexistent-folder/x.csv"});
+        QCOMPARE(failed.exitCode, 1);
+        QCOMPARE(failed.out, QByteArray());
+        // A symbolic link to a regular file is still refused (give the file it points to).
+        const QString target = dir.filePath("t.json"), link = dir.filePath("l.json");
+        QVERIFY(QFile(target).open(QIODevice::WriteOnly));
+        QVERIFY(QFile::link(target, link));
+        const Run linked = mavrisk(analyze + QStringList{"--json", link});
+        QCOMPARE(linked.exitCode, 1);
+        QVERIFY2(linked.err.contains("is a symbolic link"), linked.err.constData());
+    }
+
+    void planAndReportGoToStandardOutput() {
+        QTemporaryDir dir;
+        const Run saved = mavrisk({"plan", project("quad-pnpn"), "--planner", "rip", "--save-results", "-"});
+        QCOMPARE(saved.exitCode, 0);
+        const QJsonDocument doc = QJsonDocument::fromJson(saved.out);
+        QVERIFY2(doc.isObject(), saved.err.constData());
+        QVERIFY(doc.object().contains("results"));
+        const Run twice = mavrisk({"plan", project("quad-pnpn"), "--json", "-", "--save-results", "-"});
+        QCOMPARE(twice.exitCode, 2);
+        QVERIFY2(twice.err.contains("only one of --json, --csv and --save-results"), twice.err.constData());
+
+        const Run html = mavrisk({"report", project("quad-pnpn"), "--no-plan", "-o", "-", "--format", "html"});
+        QCOMPARE(html.exitCode, 0);
+        QVERIFY2(html.out.trimmed().startsWith("<!DOCTYPE html") || html.out.trimmed().startsWith("<html"),
+                 html.out.left(80).constData());
+        QVERIFY(html.out.trimmed().endsWith("</html>"));
+        QVERIFY2(html.err.contains("wrote the report to standard output"), html.err.constData());
+        const Run pdf = mavrisk({"report", project("quad-pnpn"), "--no-plan", "-o", "/dev/stdout", "--format", "pdf"});
+        QCOMPARE(pdf.exitCode, 0);
+        QVERIFY(pdf.out.startsWith("%PDF-"));
+        const Run noFormat = mavrisk({"report", project("quad-pnpn"), "--no-plan", "-o", "-"});
+        QCOMPARE(noFormat.exitCode, 1);
+        QVERIFY2(noFormat.err.contains("give the format (pdf or html)"), noFormat.err.constData());
+        QCOMPARE(noFormat.out, QByteArray());
     }
 
     // SIGTERM / SIGINT with every file staged (the test hook stops there): the old target stays,
