@@ -18,6 +18,11 @@ packages=(
   xvfb xauth libgl1-mesa-dri fonts-dejavu-core poppler-utils
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
 )
+# Only the test suite needs these: a single-node Slurm cluster started in a temporary folder runs a
+# campaign through the real sbatch (no system service is configured or started).
+if [ "$action" = test ]; then
+  packages+=(slurm-wlm munge)
+fi
 
 # Each stage prints how long it took, so a slow machine shows where the time goes.
 stage_started=$SECONDS
