@@ -1,6 +1,7 @@
 # One executable: `mavrisk` with a command runs headless; without one it opens the studio.
 add_library(mavrisk_cli STATIC
   cli.cpp
+  cli_progress.cpp
   cli_analyze.cpp
   cli_hull.cpp
   cli_preset.cpp

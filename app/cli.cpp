@@ -1,4 +1,5 @@
 #include "app/cli.h"
+#include "app/cli_progress.h"
 
 #include <unistd.h>
 
@@ -39,7 +40,9 @@ const Command* findCommand(const std::string& name) {
 int runCommand(const Command& command, const Args& args, std::ostream& out, std::ostream& err) {
     const std::string prefix = std::string("mavrisk ") + command.name + ": ";
     try {
-        return command.run(args, out, err);
+        Args rest = args;
+        setProgressMode(takeProgressMode(rest));
+        return command.run(rest, out, err);
     } catch (const UsageError& e) {
         err << prefix << printableText(e.message) << " (see mavrisk " << command.name << " --help)\n";
         return kExitUsage;

@@ -12,6 +12,7 @@
 
 #include "app/cli.h"
 #include "app/cli_air.h"
+#include "app/cli_progress.h"
 #include "core/base/errors.h"
 #include "core/base/input_files.h"
 #include "core/base/json_fields.h"
@@ -312,7 +313,7 @@ int runMerge(const Args& args, std::ostream& out) {
 
 }  // namespace
 
-int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
+int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
     if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
         out << withAirOptionsHelp(kCampaignHelp);
         return kExitOk;
@@ -430,12 +431,17 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream&) {
 
     campaign::checkInputs(project, settings);
     // The plans: the stored design, or the design procedure now (as `mavrisk plan`).
-    const ProjectDesign design = namingProject(projectPath, [&] { return ensureDesign(project); });
+    std::unique_ptr<StderrProgress> progress = commandProgress("campaign", err);
+    const bool designNeeded = !project.design;
+    SubProgress designPart(progress.get(), 0.0, designNeeded ? 0.3 : 0.0, "design: ");
+    SubProgress flightsPart(progress.get(), designNeeded ? 0.3 : 0.0, 1.0);
+    const ProjectDesign design = namingProject(projectPath, [&] { return ensureDesign(project, &designPart); });
     if (!planners.empty() && planners != "all")
         for (const std::string& name : splitList(planners))
             settings.planners.push_back(findPlan(design, name, "--planners").name);
 
-    const campaign::CampaignResult result = campaign::runCampaign(project, *design.design, settings);
+    const campaign::CampaignResult result = campaign::runCampaign(project, *design.design, settings, &flightsPart);
+    progress.reset();  // the bar's line cleared before the summary
     const nlohmann::json inputs = campaign::campaignInputsJson(project, design.stored, result);
     Outputs outputs(out);
     if (!jsonTarget.empty()) outputs.add(jsonTarget, campaign::campaignJsonText(result, inputs));

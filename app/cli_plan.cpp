@@ -7,6 +7,7 @@
 
 #include "app/cli.h"
 #include "app/cli_air.h"
+#include "app/cli_progress.h"
 #include "core/planning/design_procedure.h"
 #include "core/planning/design_tables.h"
 #include "core/planning/plan_report.h"
@@ -59,7 +60,7 @@ const char* kPlanHelp =
 
 }  // namespace
 
-int runPlan(const Args& args, std::ostream& out, std::ostream&) {
+int runPlan(const Args& args, std::ostream& out, std::ostream& err) {
     if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
         out << kPlanHelp;
         return kExitOk;
@@ -147,7 +148,10 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     if (planner == "rsp") request.planners = {planning::Planner::Rsp};
     if (planner == "rsp-star") request.planners = {planning::Planner::Rsp, planning::Planner::RspStar};
     request.bothModels = bothModels;
-    const PlanOutcome outcome = namingProject(projectPath, [&] { return planProject(project, request); });
+    const PlanOutcome outcome = namingProject(projectPath, [&] {
+        const std::unique_ptr<StderrProgress> progress = commandProgress("plan", err);
+        return planProject(project, request, progress.get());
+    });
     const Project& planned = outcome.planned;
     const planning::DesignResult& result = planned.design->result;
     const std::optional<planning::DesignResult>& other = outcome.otherModel;

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "app/cli.h"
+#include "app/cli_progress.h"
 #include "app/cli_wrench.h"
 #include "core/base/errors.h"
 #include "core/planning/design_procedure.h"
@@ -147,10 +148,15 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
     const QString platform = QGuiApplication::platformName();
     options.glFigures = platform != QLatin1String("offscreen") && platform != QLatin1String("minimal");
 
+    std::unique_ptr<StderrProgress> progress = commandProgress("report", err);
+    const bool designNeeded = !project.design && !noPlan;
+    SubProgress designPart(progress.get(), 0.0, designNeeded ? 0.4 : 0.0, "design: ");
+    SubProgress reportPart(progress.get(), designNeeded ? 0.4 : 0.0, 1.0, "report: ");
+    options.progress = progress ? &reportPart : nullptr;
     std::optional<ProjectDesign> design;
     if (project.design || !noPlan) {
         // The same engine call as the studio's planner panel and `mavrisk plan`.
-        design = namingProject(projectPath, [&] { return ensureDesign(project); });
+        design = namingProject(projectPath, [&] { return ensureDesign(project, &designPart); });
         if (!design->stored) {
             project.design = design->design;
             options.designNote = QStringLiteral(
@@ -189,6 +195,7 @@ int runReport(const Args& args, std::ostream& out, std::ostream& err) {
     }
 
     const QString error = report::writeProjectReport(project, run.get(), QString::fromStdString(reportPath), options);
+    progress.reset();  // the bar's line cleared before the command's last words
     if (!error.isEmpty()) {
         err << "mavrisk report: " << printableText(error.toStdString()) << "\n";
         return kExitBadInput;

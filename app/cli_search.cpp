@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "app/cli.h"
+#include "app/cli_progress.h"
 #include "core/base/errors.h"
 #include "core/project/project.h"
 #include "core/search/layout_search.h"
@@ -121,7 +122,7 @@ std::vector<double> degrees(const std::string& option, const std::string& text) 
 
 }  // namespace
 
-int runSearch(const Args& args, std::ostream& out, std::ostream&) {
+int runSearch(const Args& args, std::ostream& out, std::ostream& err) {
     if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
         out << kSearchHelp;
         return kExitOk;
@@ -212,7 +213,9 @@ int runSearch(const Args& args, std::ostream& out, std::ostream&) {
     } catch (const ValidationError& e) {
         rethrowAsOption(e);
     }
-    const search::SearchResult result = search::runLayoutSearch(settings);
+    std::unique_ptr<StderrProgress> progress = commandProgress("search", err);
+    const search::SearchResult result = search::runLayoutSearch(settings, progress.get());
+    progress.reset();  // the bar's line cleared before the results
 
     Outputs outputs(out);
     if (!jsonTarget.empty()) outputs.add(jsonTarget, search::searchResultToJson(result).dump(2) + "\n");

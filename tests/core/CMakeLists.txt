@@ -8,6 +8,8 @@ mavrisk_add_test(test_project SOURCES test_project.cpp LIBS mavrisk_project LABE
 mavrisk_add_test(test_parallel SOURCES test_parallel.cpp LIBS mavrisk_base LABELS core)
 mavrisk_add_test(test_cli SOURCES test_cli.cpp LABELS core)
 add_dependencies(test_cli mavrisk)
+mavrisk_add_test(test_cli_progress SOURCES test_cli_progress.cpp LIBS mavrisk_cli LABELS core)
+add_dependencies(test_cli_progress mavrisk)
 # Hardening (no input crashes or corrupts anything): every reproducer through the real executable.
 mavrisk_add_test(test_hardening SOURCES test_hardening.cpp LABELS core)
 add_dependencies(test_hardening mavrisk)
