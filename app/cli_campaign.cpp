@@ -1,9 +1,14 @@
 // mavrisk campaign: many closed-loop flights of the project's plans with rotor faults injected
 // (every fault at every moment, or Monte Carlo), survival per plan and mode, the readiness
 // prediction checked; sharded runs and their merge.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -36,8 +41,8 @@ const char* kCampaignHelp =
     "                        [--turbulence light|moderate|severe --turbulence-seed N]\n"
     "                        [--wind-speeds LIST|LOW:HIGH] [--wind-directions LIST|LOW:HIGH]\n"
     "                        [--turbulence-levels LIST] [--wind-speed-bins B]\n"
-    "                        [--json FILE|-] [--csv FILE|-]\n"
-    "       mavrisk campaign merge PART.json... -o FILE.json [--csv FILE|-]\n"
+    "                        [--json FILE|-] [--flights all|summary] [--csv FILE|-] [--jsonl FILE|- [--resume]]\n"
+    "       mavrisk campaign merge PART.json|PART.jsonl... -o FILE.json [--csv FILE|-]\n"
     "\n"
     "Flies the project's plans (its stored design's planners at the comparison time, or the design\n"
     "procedure run first with the project's planner block, as `mavrisk plan`) in the closed-loop\n"
@@ -65,6 +70,12 @@ const char* kCampaignHelp =
     "  --allocation M    prioritised (default for plans), pinv or bvls: see `mavrisk simulate --help`\n"
     "  --degraded-threshold M  metres of tracking error after the fault above which a flight that\n"
     "                    did not crash counts as degraded (default 1)\n"
+    "  --jsonl FILE      stream the flights as JSON lines (a header line, then one line per flight in\n"
+    "                    index order) as they finish; --csv is then streamed too. Memory does not grow\n"
+    "                    with the flights unless --json needs them (--flights all)\n"
+    "  --resume          with --jsonl: go on from what a killed run of the same campaign wrote there\n"
+    "                    (its complete lines; a different campaign's file is refused); no file: start\n"
+    "  --flights all|summary  --json with every flight (default) or the aggregates only\n"
     "%s"
     "Wind as campaign dimensions (each flight's aerodynamics on, its steady wind horizontal):\n"
     "  --wind-speeds LIST  grid: the wind speeds flown, comma-separated [m/s] (e.g. 0,5,10), each in\n"
@@ -151,11 +162,61 @@ std::string pad(std::string s, std::size_t w) {
     return s;
 }
 
+// The flights counted in the result (its flights may have been streamed instead of kept).
+std::size_t shardFlights(const campaign::CampaignResult& r) {
+    std::size_t n = 0;
+    for (const campaign::PlanSummary& p : r.plans) n += static_cast<std::size_t>(p.overall.flights);
+    return n;
+}
+
+// A file the flights are written into as they finish: "-" is standard output, anything else is
+// opened (created) and written straight through, so what a killed run wrote stays readable.
+class StreamedFile {
+public:
+    StreamedFile() = default;
+    StreamedFile(const StreamedFile&) = delete;
+    StreamedFile& operator=(const StreamedFile&) = delete;
+    ~StreamedFile() {
+        if (fd_ > STDERR_FILENO) ::close(fd_);
+    }
+    // Opens `path` for writing from `keepBytes` on (0: emptied; more: a resumed file keeps its
+    // complete lines and loses a partial last one).
+    void open(const std::string& path, const std::string& option, std::size_t keepBytes) {
+        path_ = path;
+        if (path == "-") {
+            fd_ = STDOUT_FILENO;
+            return;
+        }
+        const bool stream = isStreamTarget(path);
+        fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (stream || keepBytes ? 0 : O_TRUNC), 0666);
+        if (fd_ < 0) throw ValidationError(option, "'" + path + "' cannot be written (" + std::strerror(errno) + ")");
+        if (!stream && (::ftruncate(fd_, static_cast<off_t>(keepBytes)) != 0 ||
+                        ::lseek(fd_, 0, SEEK_END) != static_cast<off_t>(keepBytes)))
+            throw ValidationError(option,
+                                  "'" + path + "' cannot be cut to its complete lines (" + std::strerror(errno) + ")");
+    }
+    bool isOpen() const { return fd_ >= 0; }
+    void write(const std::string& text) {
+        const char* p = text.data();
+        for (std::size_t left = text.size(); left > 0;) {
+            const ssize_t n = ::write(fd_, p, left);
+            if (n < 0 && errno == EINTR) continue;
+            if (n < 0) throw FileError(path_ + ": writing failed (" + std::strerror(errno) + ")");
+            p += n;
+            left -= static_cast<std::size_t>(n);
+        }
+    }
+
+private:
+    std::string path_;
+    int fd_ = -1;
+};
+
 void printSummary(const campaign::CampaignResult& r, const std::string& source, std::ostream& out) {
     const campaign::CampaignSettings& s = r.settings;
     out << "Campaign: " << r.totalFlights << " flights"
         << (s.shardCount > 1 ? " (this shard " + std::to_string(s.shardIndex) + "/" + std::to_string(s.shardCount) +
-                                   ": " + std::to_string(r.flights.size()) + ")"
+                                   ": " + std::to_string(shardFlights(r)) + ")"
                              : std::string())
         << ", " << r.plans.size() << " plans x "
         << (s.sampling == campaign::Sampling::Grid
@@ -275,6 +336,14 @@ campaign::WindSweep windSweepOptions(const std::string& speeds, const std::strin
     return w;
 }
 
+// A campaign's streamed flights (--jsonl) rather than a part file: its first line is the header.
+bool isStreamedFlights(const std::string& text) {
+    const std::size_t end = text.find('\n');
+    if (end == std::string::npos) return false;
+    const nlohmann::json header = nlohmann::json::parse(text.substr(0, end), nullptr, false);
+    return header.is_object() && header.contains("format") && header["format"] == "mavrisk-campaign-flights";
+}
+
 int runMerge(const Args& args, std::ostream& out) {
     std::vector<std::string> inputs;
     std::string output, csvTarget, value;
@@ -288,7 +357,7 @@ int runMerge(const Args& args, std::ostream& out) {
         else
             inputs.push_back(args[i]);
     }
-    if (inputs.empty()) throw UsageError{"merge needs the part files (PART.json...)"};
+    if (inputs.empty()) throw UsageError{"merge needs the part files (PART.json or PART.jsonl...)"};
     if (output.empty()) throw UsageError{"merge needs -o FILE.json"};
     if (output == "-" && csvTarget == "-") throw UsageError{"only one of -o and --csv can go to standard output"};
     // Before anything is read: an output naming a part (in any spelling, or through a link) would
@@ -296,8 +365,13 @@ int runMerge(const Args& args, std::ostream& out) {
     checkOutputTargets(inputs, {{"-o", output}, {"--csv", csvTarget}});
     std::vector<campaign::CampaignPart> parts;
     for (const std::string& path : inputs) {
+        const std::string text = readInputFile(path, "a campaign part");
+        if (isStreamedFlights(text)) {
+            parts.push_back(campaign::campaignPartFromJsonLines(text, path).part);
+            continue;
+        }
         // Bounded, nesting checked, line and column of a syntax error (as a project file).
-        const nlohmann::json j = jsonio::parseJsonText(readInputFile(path, "a campaign part"), path);
+        const nlohmann::json j = jsonio::parseJsonText(text, path);
         parts.push_back(campaign::campaignPartFromJson(j, path));
     }
     const campaign::MergedCampaign merged = campaign::mergeCampaignParts(parts);
@@ -320,7 +394,8 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
     }
     if (!args.empty() && args[0] == "merge") return runMerge(args, out);
 
-    std::string projectPath, jsonTarget, csvTarget, value, modeList, planners, detectionSpec, allocation;
+    std::string projectPath, jsonTarget, csvTarget, jsonlTarget, value, modeList, planners, detectionSpec, allocation;
+    bool resume = false, allFlights = true;
     int modeOrder = 0;
     campaign::CampaignSettings settings;
     bool haveTimes = false, haveSamples = false, haveCapacity = false;
@@ -392,17 +467,27 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
             jsonTarget = value;
         } else if (takeValue(args, i, "--csv", value)) {
             csvTarget = value;
+        } else if (takeValue(args, i, "--jsonl", value)) {
+            jsonlTarget = value;
+        } else if (args[i] == "--resume") {
+            resume = true;
+        } else if (takeValue(args, i, "--flights", value)) {
+            if (value != "all" && value != "summary")
+                throw UsageError{"--flights must be all or summary, got '" + printableText(value.substr(0, 40)) + "'"};
+            allFlights = value == "all";
         } else {
             takeProjectArgument(args[i], projectPath);
         }
     }
     if (projectPath.empty()) throw UsageError{"no project file given"};
+    if (resume && jsonlTarget.empty()) throw UsageError{"--resume needs --jsonl FILE (the flights it goes on from)"};
+    if (resume && jsonlTarget == "-") throw UsageError{"--resume needs --jsonl naming a file, not standard output"};
+    if ((jsonTarget == "-") + (csvTarget == "-") + (jsonlTarget == "-") > 1)
+        throw UsageError{"only one of --json, --csv and --jsonl can go to standard output"};
     if (haveTimes && haveSamples) throw UsageError{"--times and --samples exclude each other"};
     if (haveCapacity && !haveSamples) throw UsageError{"--capacity needs --samples (Monte Carlo)"};
     if (!modeList.empty() && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
-    if (jsonTarget == "-" && csvTarget == "-")
-        throw UsageError{"only one of --csv and --json can go to standard output"};
-    checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
+    checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}, {"--jsonl", jsonlTarget}});
     settings.sampling = haveSamples ? campaign::Sampling::MonteCarlo : campaign::Sampling::Grid;
     if (!windSpeeds.empty() || !windDirections.empty() || !turbulenceLevels.empty() || !windSpeedBins.empty())
         settings.wind =
@@ -440,14 +525,55 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
         for (const std::string& name : splitList(planners))
             settings.planners.push_back(findPlan(design, name, "--planners").name);
 
-    const campaign::CampaignResult result = campaign::runCampaign(project, *design.design, settings, &flightsPart);
+    // Streamed: the files are opened once the campaign is resolved (nothing is written on bad
+    // input), a resumed one after its header matched this run's.
+    const bool streamed = !jsonlTarget.empty();
+    StreamedFile jsonl, csv;
+    campaign::CampaignStream stream;
+    stream.keepFlights = !streamed || (!jsonTarget.empty() && allFlights);
+    stream.onStart = [&](const campaign::CampaignResult& resolved) {
+        const nlohmann::json inputs = campaign::campaignInputsJson(project, design.stored, resolved);
+        const std::string header = campaign::campaignFlightsHeaderLine(resolved, inputs);
+        std::vector<campaign::FlightOutcome> earlier;
+        std::size_t keep = 0;
+        std::error_code ec;
+        if (resume && std::filesystem::is_regular_file(jsonlTarget, ec)) {
+            const std::string text = readInputFile(jsonlTarget, "a campaign's streamed flights");
+            if (text.find('\n') != std::string::npos) {  // a file cut inside its header starts again
+                const campaign::StreamedCampaignPart part = campaign::campaignPartFromJsonLines(text, jsonlTarget);
+                const std::string d = campaign::firstDifference(part.part.inputs, inputs, "inputs");
+                if (!d.empty() || text.compare(0, header.size(), header) != 0)
+                    throw ValidationError(
+                        "--resume", jsonlTarget + ": was written by another campaign" +
+                                        (d.empty() ? std::string(" (its header differs)") : " (" + d + " differs)") +
+                                        "; --resume goes on only with the same inputs");
+                earlier = part.part.result.flights;
+                keep = part.completeBytes;
+            }
+        }
+        jsonl.open(jsonlTarget, "--jsonl", keep);
+        if (keep == 0) jsonl.write(header);
+        if (!csvTarget.empty()) {
+            csv.open(csvTarget, "--csv", 0);
+            std::string text = campaign::campaignCsvHeader(resolved);
+            for (const campaign::FlightOutcome& f : earlier) text += campaign::campaignCsvRow(resolved, f);
+            csv.write(text);
+        }
+        return earlier;
+    };
+    stream.onFlight = [&](const campaign::CampaignResult& r, const campaign::FlightOutcome& f) {
+        jsonl.write(campaign::campaignFlightLine(r, f));
+        if (csv.isOpen()) csv.write(campaign::campaignCsvRow(r, f));
+    };
+    const campaign::CampaignResult result =
+        campaign::runCampaign(project, *design.design, settings, &flightsPart, streamed ? &stream : nullptr);
     progress.reset();  // the bar's line cleared before the summary
     const nlohmann::json inputs = campaign::campaignInputsJson(project, design.stored, result);
     Outputs outputs(out);
-    if (!jsonTarget.empty()) outputs.add(jsonTarget, campaign::campaignJsonText(result, inputs));
-    if (!csvTarget.empty()) outputs.add(csvTarget, campaign::campaignCsv(result));
+    if (!jsonTarget.empty()) outputs.add(jsonTarget, campaign::campaignJsonText(result, inputs, allFlights));
+    if (!csvTarget.empty() && !streamed) outputs.add(csvTarget, campaign::campaignCsv(result));
     outputs.commit();
-    if (jsonTarget != "-" && csvTarget != "-") printSummary(result, design.source(), out);
+    if (jsonTarget != "-" && csvTarget != "-" && jsonlTarget != "-") printSummary(result, design.source(), out);
     return kExitOk;
 }
 

@@ -4,10 +4,12 @@
 #SBATCH --job-name=mavrisk-campaign
 #SBATCH --cpus-per-task=2
 #SBATCH --output=mavrisk-campaign-%A_%a.log
+#SBATCH --requeue
 #
 # Environment:
 #   PROJECT        the project file (with a stored design, or the design procedure runs per shard)
-#   OUT            directory for the parts (part-<i>.json)
+#   OUT            directory for the parts (part-<i>.jsonl: the flights streamed as they finish, so a
+#                  task that was pre-empted or killed goes on from them when it runs again)
 #   CAMPAIGN_ARGS  the campaign's options as shell words, e.g. '--all-single --times 50' or
 #                  '--planners "RIP,RCP M1" --samples 200' (no --shard / --json)
 #   SHARDS         number of shards N (default: SLURM_ARRAY_TASK_COUNT)
@@ -23,4 +25,4 @@ options=()
 eval "options=(${CAMPAIGN_ARGS:-})"  # shell words: quoted planner names keep their spaces
 mkdir -p "$OUT"
 exec "$mavrisk" campaign "$PROJECT" "${options[@]}" --shard "$shard/$shards" "${jobs[@]}" \
-    --json "$OUT/part-$shard.json"
+    --jsonl "$OUT/part-$shard.jsonl" --resume --quiet

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 
 #include "core/analysis/admissible_set.h"
 #include "core/base/errors.h"
@@ -142,7 +144,7 @@ void checkInputs(const Project& project, const CampaignSettings& settings) {
 }
 
 CampaignResult runCampaign(const Project& project, const planning::StoredDesign& design,
-                           const CampaignSettings& settingsIn, ProgressSink* progress) {
+                           const CampaignSettings& settingsIn, ProgressSink* progress, CampaignStream* stream) {
     const Airframe& airframe = project.airframe;
     const int rotors = airframe.rotorCount();
     checkInputs(project, settingsIn);
@@ -207,7 +209,6 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
     if (st.sampling == Sampling::MonteCarlo && !(weightSum > 0))
         throw ValidationError("rotor_failure_probability", "gives every mode probability 0");
 
-    std::vector<FlightCase> cases;
     // Grid wind conditions: every speed x direction x turbulence (one without a sweep).
     struct GridWind {
         double speed_mps = 0, direction_deg = 0;
@@ -223,63 +224,63 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
                                                               : static_cast<std::size_t>(st.samples);
     result.totalFlights = P * perPlan;
     const auto shard = static_cast<std::size_t>(st.shardIndex), shards = static_cast<std::size_t>(st.shardCount);
-    for (std::size_t p = 0; p < P; ++p) {
+    // This shard's flights are the indices shard, shard + N, ...: the k-th is made when it is flown,
+    // so nothing per flight is held before it flies.
+    const std::size_t shardFlights = result.totalFlights > shard ? (result.totalFlights - 1 - shard) / shards + 1 : 0;
+    const auto makeCase = [&](std::size_t index) {
+        const std::size_t p = index / perPlan, c = index % perPlan;
         const double T = runs[p]->plan.duration_s;
-        for (std::size_t c = 0; c < perPlan; ++c) {
-            const std::size_t index = p * perPlan + c;
-            if (index % shards != shard) continue;
-            FlightCase fc;
-            fc.index = index;
-            fc.plan = static_cast<int>(p);
-            // The draws depend on c only: every plan meets the same fault events (common numbers).
-            if (st.sampling == Sampling::Grid) {
-                const std::size_t m = c % perWind / static_cast<std::size_t>(st.times),
-                                  j = c % static_cast<std::size_t>(st.times);
-                if (!gridWinds.empty()) {
-                    const GridWind& w = gridWinds[c / perWind];
-                    fc.wind = FlightWind{
-                        .speed_mps = w.speed_mps, .direction_deg = w.direction_deg, .turbulence = w.turbulence};
-                }
-                fc.mode = static_cast<int>(m);
-                fc.time_s = T * (double(j) + 0.5) / st.times;
-                for (const RotorFault& f : st.modes[m].faults) fc.capacities.push_back(f.capacity);
-            } else {
-                std::uint64_t rng = streamState(st.seed, c, 1);
-                const double pick = unit(rng) * weightSum;
-                std::size_t m = M;
-                double acc = 0;
-                for (std::size_t i = 0; i < M && m == M; ++i)
-                    if (pick < (acc += weights[i])) m = i;
-                while (m == M || weights[m] <= 0) --m;  // rounding at the top end: the last probable mode
-                fc.mode = static_cast<int>(m);
-                fc.time_s = T * unit(rng);
-                for (const RotorFault& f : st.modes[m].faults)
-                    fc.capacities.push_back(st.capacity.kind == CapacityDistribution::Kind::Uniform
-                                                ? st.capacity.low + (st.capacity.high - st.capacity.low) * unit(rng)
-                                                : f.capacity);
+        FlightCase fc;
+        fc.index = index;
+        fc.plan = static_cast<int>(p);
+        // The draws depend on c only: every plan meets the same fault events (common numbers).
+        if (st.sampling == Sampling::Grid) {
+            const std::size_t m = c % perWind / static_cast<std::size_t>(st.times),
+                              j = c % static_cast<std::size_t>(st.times);
+            if (!gridWinds.empty()) {
+                const GridWind& w = gridWinds[c / perWind];
+                fc.wind =
+                    FlightWind{.speed_mps = w.speed_mps, .direction_deg = w.direction_deg, .turbulence = w.turbulence};
             }
-            std::uint64_t noise = streamState(st.seed, c, 2);
-            fc.noiseSeed = splitmix(noise);
-            if (st.wind && st.sampling == Sampling::MonteCarlo) {
-                const WindSweep& w = *st.wind;
-                std::uint64_t rng = streamState(st.seed, c, 3);
-                FlightWind drawn;
-                drawn.speed_mps = w.speedLow_mps + (w.speedHigh_mps - w.speedLow_mps) * unit(rng);
-                drawn.direction_deg = w.directionLow_deg + (w.directionHigh_deg - w.directionLow_deg) * unit(rng);
-                drawn.turbulence = w.turbulence[std::min(w.turbulence.size() - 1,
-                                                         static_cast<std::size_t>(unit(rng) * w.turbulence.size()))];
-                fc.wind = drawn;
-            }
-            if (fc.wind) {
-                if (fc.wind->turbulence) {
-                    std::uint64_t turbulence = streamState(st.seed, c, 4);
-                    fc.wind->turbulenceSeed = splitmix(turbulence);
-                }
-                fc.windClass = windClassOf(*st.wind, st.sampling, fc.wind->speed_mps, fc.wind->turbulence);
-            }
-            cases.push_back(std::move(fc));
+            fc.mode = static_cast<int>(m);
+            fc.time_s = T * (double(j) + 0.5) / st.times;
+            for (const RotorFault& f : st.modes[m].faults) fc.capacities.push_back(f.capacity);
+        } else {
+            std::uint64_t rng = streamState(st.seed, c, 1);
+            const double pick = unit(rng) * weightSum;
+            std::size_t m = M;
+            double acc = 0;
+            for (std::size_t i = 0; i < M && m == M; ++i)
+                if (pick < (acc += weights[i])) m = i;
+            while (m == M || weights[m] <= 0) --m;  // rounding at the top end: the last probable mode
+            fc.mode = static_cast<int>(m);
+            fc.time_s = T * unit(rng);
+            for (const RotorFault& f : st.modes[m].faults)
+                fc.capacities.push_back(st.capacity.kind == CapacityDistribution::Kind::Uniform
+                                            ? st.capacity.low + (st.capacity.high - st.capacity.low) * unit(rng)
+                                            : f.capacity);
         }
-    }
+        std::uint64_t noise = streamState(st.seed, c, 2);
+        fc.noiseSeed = splitmix(noise);
+        if (st.wind && st.sampling == Sampling::MonteCarlo) {
+            const WindSweep& w = *st.wind;
+            std::uint64_t rng = streamState(st.seed, c, 3);
+            FlightWind drawn;
+            drawn.speed_mps = w.speedLow_mps + (w.speedHigh_mps - w.speedLow_mps) * unit(rng);
+            drawn.direction_deg = w.directionLow_deg + (w.directionHigh_deg - w.directionLow_deg) * unit(rng);
+            drawn.turbulence = w.turbulence[std::min(w.turbulence.size() - 1,
+                                                     static_cast<std::size_t>(unit(rng) * w.turbulence.size()))];
+            fc.wind = drawn;
+        }
+        if (fc.wind) {
+            if (fc.wind->turbulence) {
+                std::uint64_t turbulence = streamState(st.seed, c, 4);
+                fc.wind->turbulenceSeed = splitmix(turbulence);
+            }
+            fc.windClass = windClassOf(*st.wind, st.sampling, fc.wind->speed_mps, fc.wind->turbulence);
+        }
+        return fc;
+    };
 
     // Admissible sets of the modes at their own capacities (Monte Carlo draws compute their own).
     std::vector<AdmissibleSet> modeSets;
@@ -316,14 +317,46 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
     };
 
     throwIfCancelled(progress);
-    // Flights on a pool; each writes only its own slot, so the result does not depend on the threads.
-    result.flights.resize(cases.size());
+    // Flights flown before (a resumed run): the first of this shard's, in order.
+    std::vector<FlightOutcome> earlier =
+        stream && stream->onStart ? stream->onStart(result) : std::vector<FlightOutcome>{};
+    if (earlier.size() > shardFlights)
+        throw ValidationError("flights", std::to_string(earlier.size()) +
+                                             " flights given as flown, but the shard has " +
+                                             std::to_string(shardFlights));
+    for (std::size_t k = 0; k < earlier.size(); ++k)
+        if (earlier[k].index != shard + k * shards)
+            throw ValidationError("flights[" + std::to_string(k) + "].index",
+                                  "is " + std::to_string(earlier[k].index) + ", the shard's flight " +
+                                      std::to_string(k) + " is " + std::to_string(shard + k * shards) +
+                                      " (flights in order, each once)");
+    const bool keep = !stream || stream->keepFlights;
+    resetSummaries(result);
+    for (const FlightOutcome& f : earlier) countFlight(result, f);
+    if (keep) result.flights = std::move(earlier);
+    const std::size_t first = keep ? result.flights.size() : earlier.size(), left = shardFlights - first;
+
+    // Flights on a pool. Each is counted, kept and handed to the stream in index order: a flight that
+    // ends before an earlier one waits in `finished` (at most the flights that end while the oldest
+    // one still flies), so the result and the streamed files do not depend on the threads.
+    std::mutex order;
+    std::map<std::size_t, FlightOutcome> finished;
+    std::size_t next = 0;  // the position (from `first`) to hand over next
     ParallelSettings pool;
     pool.threads = st.threads;
     pool.itemName = "flight";
-    parallelFor(cases.size(), pool, progress,
-                [&](std::size_t i, ProgressSink* sink) { result.flights[i] = fly(cases[i], sink); });
-    summarise(result);
+    parallelFor(left, pool, progress, [&](std::size_t i, ProgressSink* sink) {
+        FlightOutcome o = fly(makeCase(shard + (first + i) * shards), sink);
+        std::lock_guard lock(order);
+        finished.emplace(i, std::move(o));
+        for (auto it = finished.find(next); it != finished.end(); it = finished.find(++next)) {
+            countFlight(result, it->second);
+            if (stream && stream->onFlight) stream->onFlight(result, it->second);
+            if (keep) result.flights.push_back(std::move(it->second));
+            finished.erase(it);
+        }
+    });
+    finishSummaries(result);
     reportProgress(progress, 1.0, "done");
     return result;
 }

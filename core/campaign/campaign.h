@@ -8,6 +8,7 @@
 // result is the same for any thread count and a shard (the flights with k % N == i) is a
 // deterministic part of the whole. Qt-free; cancellable with progress (core/base/progress.h).
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,10 +27,26 @@ namespace mavrisk::campaign {
 // Cheap: callers check before the design procedure runs.
 void checkInputs(const Project& project, const CampaignSettings& settings);
 
+// Flights as they finish, for outputs that grow with the run (streamed files) and runs that go on
+// from what a killed one wrote.
+struct CampaignStream {
+    // Called once the plans, modes and flight count are resolved, before any flight flies (the
+    // result has no flights then); returns the flights of this shard flown before (a resumed run),
+    // which must be its first ones in order: they are counted and not flown again.
+    std::function<std::vector<FlightOutcome>(const CampaignResult& resolved)> onStart;
+    // Called for every flight flown now, in index order, one at a time (from a pool thread), after
+    // it was counted in the result's aggregates.
+    std::function<void(const CampaignResult& result, const FlightOutcome& flight)> onFlight;
+    // False: the result's flights stay empty and only the aggregates grow, so memory does not grow
+    // with the flights (the flights go to onFlight only).
+    bool keepFlights = true;
+};
+
 // Flies the campaign on the project's airframe and the plans of `design` (usually the project's
 // stored design, or runProjectDesign's). CancelledError when `progress` asks.
 CampaignResult runCampaign(const Project& project, const planning::StoredDesign& design,
-                           const CampaignSettings& settings, ProgressSink* progress = nullptr);
+                           const CampaignSettings& settings, ProgressSink* progress = nullptr,
+                           CampaignStream* stream = nullptr);
 
 // --- One case, as runCampaign flies and judges it (the studio flies a clicked cell with these) ---
 // The settings every flight of a campaign starts from: planFlightSettings(project) with the

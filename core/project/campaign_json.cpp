@@ -18,6 +18,7 @@ namespace {
 
 constexpr const char* kFormat = "mavrisk-campaign";
 constexpr int kVersion = 1;
+constexpr const char* kFlightsFormat = "mavrisk-campaign-flights";
 
 json modeJson(const FaultCase& f) {
     json faults = json::array();
@@ -225,7 +226,31 @@ json campaignInputsJson(const Project& project, bool designStored, const Campaig
     return j;
 }
 
-json campaignToJson(const CampaignResult& r, const json& inputs) {
+json flightJson(const CampaignResult& r, const FlightOutcome& f) {
+    const bool crashed = f.outcome == Outcome::Crashed;
+    json x = {{"index", f.index},
+              {"planner", r.plans.at(static_cast<std::size_t>(f.plan)).planner},
+              {"mode", r.modes.at(static_cast<std::size_t>(f.mode))},
+              {"time", f.faultTime_s},
+              {"capacity", f.capacities},
+              {"noise_seed", f.noiseSeed},
+              {"outcome", outcomeName(f.outcome)},
+              {"crash_reason", crashed ? json(f.crashReason) : json(nullptr)},
+              {"crash_time", crashed ? json(f.crashTime_s) : json(nullptr)},
+              {"rms_error_after", f.rmsErrorAfter_m},
+              {"max_error_after", f.maxErrorAfter_m},
+              {"theta_settling", optionalNumberJson(f.thetaSettling_s)},
+              {"margin", f.margin}};
+    if (f.wind) {
+        x["wind_speed"] = f.wind->speed_mps;
+        x["wind_direction"] = f.wind->direction_deg;
+        x["turbulence"] = turbulenceLevelName(f.wind->turbulence);
+        x["turbulence_seed"] = f.wind->turbulence ? json(f.wind->turbulenceSeed) : json(nullptr);
+    }
+    return x;
+}
+
+json campaignToJson(const CampaignResult& r, const json& inputs, bool withFlights) {
     json plans = json::array();
     for (const PlanSummary& p : r.plans) {
         json perMode = json::array();
@@ -256,76 +281,124 @@ json campaignToJson(const CampaignResult& r, const json& inputs) {
         plans.push_back(o);
     }
     json flights = json::array();
-    for (const FlightOutcome& f : r.flights) {
-        const bool crashed = f.outcome == Outcome::Crashed;
-        flights.push_back({{"index", f.index},
-                           {"planner", r.plans.at(static_cast<std::size_t>(f.plan)).planner},
-                           {"mode", r.modes.at(static_cast<std::size_t>(f.mode))},
-                           {"time", f.faultTime_s},
-                           {"capacity", f.capacities},
-                           {"noise_seed", f.noiseSeed},
-                           {"outcome", outcomeName(f.outcome)},
-                           {"crash_reason", crashed ? json(f.crashReason) : json(nullptr)},
-                           {"crash_time", crashed ? json(f.crashTime_s) : json(nullptr)},
-                           {"rms_error_after", f.rmsErrorAfter_m},
-                           {"max_error_after", f.maxErrorAfter_m},
-                           {"theta_settling", optionalNumberJson(f.thetaSettling_s)},
-                           {"margin", f.margin}});
-        if (f.wind) {
-            json& x = flights.back();
-            x["wind_speed"] = f.wind->speed_mps;
-            x["wind_direction"] = f.wind->direction_deg;
-            x["turbulence"] = turbulenceLevelName(f.wind->turbulence);
-            x["turbulence_seed"] = f.wind->turbulence ? json(f.wind->turbulenceSeed) : json(nullptr);
-        }
-    }
-    json j = {{"format", kFormat}, {"version", kVersion}, {"inputs", inputs}, {"total_flights", r.totalFlights},
-              {"plans", plans},    {"flights", flights}};
+    if (withFlights)
+        for (const FlightOutcome& f : r.flights) flights.push_back(flightJson(r, f));
+    json j = {{"format", kFormat},
+              {"version", kVersion},
+              {"inputs", inputs},
+              {"total_flights", r.totalFlights},
+              {"plans", plans}};
+    if (withFlights) j["flights"] = std::move(flights);
     if (r.settings.shardCount > 1) j["shard"] = {{"index", r.settings.shardIndex}, {"count", r.settings.shardCount}};
     return j;
 }
 
-std::string campaignJsonText(const CampaignResult& r, const json& inputs) {
-    return campaignToJson(r, inputs).dump(2) + "\n";
+std::string campaignJsonText(const CampaignResult& r, const json& inputs, bool withFlights) {
+    return campaignToJson(r, inputs, withFlights).dump(2) + "\n";
+}
+
+std::string campaignCsvHeader(const CampaignResult& r) {
+    std::string header =
+        "index,planner,mode,fault_time [s],capacity,noise_seed,outcome,crash_reason,crash_time [s],"
+        "rms_error_after [m],max_error_after [m],theta_settling [s],margin [N; N m]";
+    if (r.settings.wind) header += ",wind_speed [m/s],wind_direction [deg],turbulence,turbulence_seed";
+    return header + '\n';
+}
+
+std::string campaignCsvRow(const CampaignResult& r, const FlightOutcome& f) {
+    std::ostringstream out;
+    out.precision(17);
+    std::string caps;
+    for (std::size_t i = 0; i < f.capacities.size(); ++i) {
+        std::ostringstream c;
+        c.precision(17);
+        c << f.capacities[i];
+        if (i) caps += ';';
+        caps += c.str();
+    }
+    const bool crashed = f.outcome == Outcome::Crashed;
+    out << f.index << ',' << '"' << r.plans.at(static_cast<std::size_t>(f.plan)).planner << '"' << ','
+        << r.modes.at(static_cast<std::size_t>(f.mode)) << ',' << f.faultTime_s << ',' << caps << ',' << f.noiseSeed
+        << ',' << outcomeName(f.outcome) << ',' << (crashed ? f.crashReason : "") << ',';
+    if (crashed) out << f.crashTime_s;
+    out << ',' << f.rmsErrorAfter_m << ',' << f.maxErrorAfter_m << ',';
+    if (f.thetaSettling_s) out << *f.thetaSettling_s;
+    out << ',' << f.margin;
+    if (r.settings.wind) {
+        out << ',';
+        if (f.wind) {
+            out << f.wind->speed_mps << ',' << f.wind->direction_deg << ',' << turbulenceLevelName(f.wind->turbulence)
+                << ',';
+            if (f.wind->turbulence) out << f.wind->turbulenceSeed;
+        } else {
+            out << ",,";
+        }
+    }
+    out << '\n';
+    return out.str();
 }
 
 std::string campaignCsv(const CampaignResult& r) {
-    std::ostringstream out;
-    out.precision(17);
-    out << "index,planner,mode,fault_time [s],capacity,noise_seed,outcome,crash_reason,crash_time [s],"
-           "rms_error_after [m],max_error_after [m],theta_settling [s],margin [N; N m]";
-    if (r.settings.wind) out << ",wind_speed [m/s],wind_direction [deg],turbulence,turbulence_seed";
-    out << '\n';
-    for (const FlightOutcome& f : r.flights) {
-        std::string caps;
-        for (std::size_t i = 0; i < f.capacities.size(); ++i) {
-            std::ostringstream c;
-            c.precision(17);
-            c << f.capacities[i];
-            if (i) caps += ';';
-            caps += c.str();
-        }
-        const bool crashed = f.outcome == Outcome::Crashed;
-        out << f.index << ',' << '"' << r.plans.at(static_cast<std::size_t>(f.plan)).planner << '"' << ','
-            << r.modes.at(static_cast<std::size_t>(f.mode)) << ',' << f.faultTime_s << ',' << caps << ',' << f.noiseSeed
-            << ',' << outcomeName(f.outcome) << ',' << (crashed ? f.crashReason : "") << ',';
-        if (crashed) out << f.crashTime_s;
-        out << ',' << f.rmsErrorAfter_m << ',' << f.maxErrorAfter_m << ',';
-        if (f.thetaSettling_s) out << *f.thetaSettling_s;
-        out << ',' << f.margin;
-        if (r.settings.wind) {
-            out << ',';
-            if (f.wind) {
-                out << f.wind->speed_mps << ',' << f.wind->direction_deg << ','
-                    << turbulenceLevelName(f.wind->turbulence) << ',';
-                if (f.wind->turbulence) out << f.wind->turbulenceSeed;
-            } else {
-                out << ",,";
+    std::string text = campaignCsvHeader(r);
+    for (const FlightOutcome& f : r.flights) text += campaignCsvRow(r, f);
+    return text;
+}
+
+std::string campaignFlightsHeaderLine(const CampaignResult& r, const json& inputs) {
+    json plans = json::array();
+    for (const PlanSummary& p : r.plans) plans.push_back({{"planner", p.planner}, {"duration", p.duration_s}});
+    json j = {{"format", kFlightsFormat},
+              {"version", kVersion},
+              {"inputs", inputs},
+              {"total_flights", r.totalFlights},
+              {"plans", plans}};
+    if (r.settings.shardCount > 1) j["shard"] = {{"index", r.settings.shardIndex}, {"count", r.settings.shardCount}};
+    return j.dump() + "\n";
+}
+
+std::string campaignFlightLine(const CampaignResult& r, const FlightOutcome& f) {
+    return flightJson(r, f).dump() + "\n";
+}
+
+StreamedCampaignPart campaignPartFromJsonLines(const std::string& text, const std::string& source) {
+    StreamedCampaignPart streamed;
+    // Complete lines only: a writer killed in the middle of a line leaves it without its newline.
+    const std::size_t lastNewline = text.rfind('\n');
+    streamed.completeBytes = lastNewline == std::string::npos ? 0 : lastNewline + 1;
+    json header;
+    json flights = json::array();
+    std::size_t at = 0, line = 0;
+    try {
+        while (at < streamed.completeBytes) {
+            const std::size_t end = text.find('\n', at);
+            ++line;
+            json value;
+            try {
+                value = json::parse(text.begin() + static_cast<std::ptrdiff_t>(at),
+                                    text.begin() + static_cast<std::ptrdiff_t>(end));
+            } catch (const json::exception&) {
+                throw ValidationError("line " + std::to_string(line), "is not one JSON value");
             }
+            if (line == 1) {
+                if (!value.is_object() || !value.contains("format") || value["format"] != kFlightsFormat)
+                    throw ValidationError("line 1", std::string("must be the header of a \"") + kFlightsFormat +
+                                                        "\" file (streamed campaign flights)");
+                header = std::move(value);
+            } else {
+                flights.push_back(std::move(value));
+            }
+            at = end + 1;
         }
-        out << '\n';
+        if (header.is_null()) throw ValidationError("line 1", "the header is missing (an empty file)");
+    } catch (const ValidationError& e) {
+        throw e.inSource(source);
     }
-    return out.str();
+    // Read as the part file it streams (the same fields), so every check of a part applies.
+    json part = header;
+    part["format"] = kFormat;
+    part["flights"] = std::move(flights);
+    streamed.part = campaignPartFromJson(part, source);  // "flights[k]" is line k + 2 of the file
+    return streamed;
 }
 
 CampaignPart campaignPartFromJson(const json& j, const std::string& source) {

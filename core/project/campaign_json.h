@@ -18,11 +18,18 @@ namespace mavrisk::campaign {
 // What the flights of `result` depend on (compared by the merge).
 nlohmann::json campaignInputsJson(const Project& project, bool designStored, const CampaignResult& result);
 
-// The whole file; `inputs` as given by campaignInputsJson.
-nlohmann::json campaignToJson(const CampaignResult& result, const nlohmann::json& inputs);
-std::string campaignJsonText(const CampaignResult& result, const nlohmann::json& inputs);  // dump(2) + "\n"
-// One row per flight with a header row (units in brackets).
+// The whole file; `inputs` as given by campaignInputsJson. Without flights: the aggregates only
+// (the key "flights" left out; such a file is a summary and cannot be merged).
+nlohmann::json campaignToJson(const CampaignResult& result, const nlohmann::json& inputs, bool withFlights = true);
+std::string campaignJsonText(const CampaignResult& result, const nlohmann::json& inputs,
+                             bool withFlights = true);  // dump(2) + "\n"
+// One flight as the file's flights[] entry.
+nlohmann::json flightJson(const CampaignResult& result, const FlightOutcome& flight);
+// One row per flight with a header row (units in brackets); the header and a row alone for files
+// written as the flights finish.
 std::string campaignCsv(const CampaignResult& result);
+std::string campaignCsvHeader(const CampaignResult& result);
+std::string campaignCsvRow(const CampaignResult& result, const FlightOutcome& flight);
 
 // One part read back.
 struct CampaignPart {
@@ -33,6 +40,22 @@ struct CampaignPart {
 };
 // Throws ValidationError naming the source and the field ("a.json: flights[3].outcome: ...").
 CampaignPart campaignPartFromJson(const nlohmann::json& j, const std::string& source);
+
+// Streamed flights, JSON lines ("format": "mavrisk-campaign-flights"): a header line with the
+// part's `format`, `version`, `inputs`, `total_flights`, `plans` (`planner`, `duration`) and, for a
+// shard, `shard`; then one line per flight (flightJson), in index order. Each line is one compact
+// JSON value ended by a newline.
+std::string campaignFlightsHeaderLine(const CampaignResult& resolved, const nlohmann::json& inputs);
+std::string campaignFlightLine(const CampaignResult& result, const FlightOutcome& flight);
+// Reads such a file back as a part (its flights, not necessarily all of the shard's). A last line
+// without its newline (a writer killed in the middle of it) is left out: completeBytes is where the
+// complete lines end. Throws ValidationError naming the source and the line or field.
+struct StreamedCampaignPart {
+    CampaignPart part;
+    std::size_t completeBytes = 0;
+};
+
+StreamedCampaignPart campaignPartFromJsonLines(const std::string& text, const std::string& source);
 
 // Merges parts that together hold every shard of one campaign exactly once. Refuses (with a
 // ValidationError naming the field or shard) parts of different inputs, different shard counts,

@@ -184,33 +184,43 @@ void validateCampaignSettings(const CampaignSettings& s, int rotorCount) {
     if (s.wind) validateWindSweep(*s.wind, s.sampling);
 }
 
-void summarise(CampaignResult& r) {
+void resetSummaries(CampaignResult& r) {
     for (PlanSummary& p : r.plans) {
         p.perMode.assign(r.modes.size(), OutcomeCounts{});
         p.perWind.assign(r.winds.size(), OutcomeCounts{});
         p.overall = {};
         p.confusion = {};
     }
+}
+
+void countFlight(CampaignResult& r, const FlightOutcome& f) {
     const auto count = [](OutcomeCounts& c, Outcome o) {
         ++c.flights;
         c.survived += o == Outcome::Survived;
         c.degraded += o == Outcome::Degraded;
         c.crashed += o == Outcome::Crashed;
     };
-    for (const FlightOutcome& f : r.flights) {
-        PlanSummary& p = r.plans.at(static_cast<std::size_t>(f.plan));
-        count(p.perMode.at(static_cast<std::size_t>(f.mode)), f.outcome);
-        if (!r.winds.empty()) count(p.perWind.at(static_cast<std::size_t>(f.windClass)), f.outcome);
-        count(p.overall, f.outcome);
-        const bool ready = f.margin >= 0, survived = f.outcome == Outcome::Survived;
-        (ready ? (survived ? p.confusion.truePositive : p.confusion.falsePositive)
-               : (survived ? p.confusion.falseNegative : p.confusion.trueNegative))++;
-    }
+    PlanSummary& p = r.plans.at(static_cast<std::size_t>(f.plan));
+    count(p.perMode.at(static_cast<std::size_t>(f.mode)), f.outcome);
+    if (!r.winds.empty()) count(p.perWind.at(static_cast<std::size_t>(f.windClass)), f.outcome);
+    count(p.overall, f.outcome);
+    const bool ready = f.margin >= 0, survived = f.outcome == Outcome::Survived;
+    (ready ? (survived ? p.confusion.truePositive : p.confusion.falsePositive)
+           : (survived ? p.confusion.falseNegative : p.confusion.trueNegative))++;
+}
+
+void finishSummaries(CampaignResult& r) {
     for (PlanSummary& p : r.plans) {
         for (OutcomeCounts& c : p.perMode) c.survival = wilson(c.survived, c.flights);
         for (OutcomeCounts& c : p.perWind) c.survival = wilson(c.survived, c.flights);
         p.overall.survival = wilson(p.overall.survived, p.overall.flights);
     }
+}
+
+void summarise(CampaignResult& r) {
+    resetSummaries(r);
+    for (const FlightOutcome& f : r.flights) countFlight(r, f);
+    finishSummaries(r);
 }
 
 }  // namespace mavrisk::campaign

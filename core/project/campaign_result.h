@@ -170,5 +170,9 @@ void validateCampaignSettings(const CampaignSettings& settings, int rotorCount);
 
 // The aggregates of result.plans recomputed from result.flights (after a merge).
 void summarise(CampaignResult& result);
+// The same one flight at a time: reset, count each flight, then finish (the Wilson intervals).
+void resetSummaries(CampaignResult& result);
+void countFlight(CampaignResult& result, const FlightOutcome& flight);
+void finishSummaries(CampaignResult& result);
 
 }  // namespace mavrisk::campaign

@@ -8,6 +8,8 @@
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
+
+#include <csignal>
 #include "tests/cli_runner.h"
 #include "tests/test_paths.h"
 
@@ -51,7 +53,7 @@ private slots:
         const Run r = mavrisk({"campaign", "--help"});
         QCOMPARE(r.exitCode, 0);
         QVERIFY(r.out.startsWith("Usage: mavrisk campaign PROJECT"));
-        QVERIFY(r.outText().contains("mavrisk campaign merge PART.json... -o FILE.json"));
+        QVERIFY(r.outText().contains("mavrisk campaign merge PART.json|PART.jsonl... -o FILE.json"));
         QVERIFY(mavrisk({"--help"}).out.contains("campaign"));
     }
 
@@ -81,11 +83,16 @@ private slots:
             env.insert("SLURM_ARRAY_TASK_ID", QString::number(i));
             const Run shard = run("bash", {kScripts + "/campaign-shard.sh"}, env);
             QVERIFY2(shard.exitCode == 0, qPrintable(shard.err));
-            QVERIFY(QFile::exists(out + QString("/part-%1.json").arg(i)));
+            QVERIFY(QFile::exists(out + QString("/part-%1.jsonl").arg(i)));
         }
-        const QJsonObject part1 = QJsonDocument::fromJson(readAll(out + "/part-1.json")).object();
-        QCOMPARE(part1["shard"].toObject()["index"].toInt(), 1);
-        QCOMPARE(part1["flights"].toArray().size(), 3);  // indices 1, 4, 7
+        // The shard's flights streamed as JSON lines: the header, then indices 1, 4, 7.
+        const QList<QByteArray> part1 = readAll(out + "/part-1.jsonl").split('\n');
+        QCOMPARE(part1.size(), 5);  // 4 lines and the empty text after the last newline
+        const QJsonObject header = QJsonDocument::fromJson(part1[0]).object();
+        QCOMPARE(header["format"].toString(), QString("mavrisk-campaign-flights"));
+        QCOMPARE(header["shard"].toObject()["index"].toInt(), 1);
+        for (int k = 0; k < 3; ++k)
+            QCOMPARE(QJsonDocument::fromJson(part1[k + 1]).object()["index"].toInt(), 1 + 3 * k);
         const Run merge = run("bash", {kScripts + "/campaign-merge.sh"}, env);
         QVERIFY2(merge.exitCode == 0, qPrintable(merge.err));
         QCOMPARE(readAll(out + "/campaign.json"), readAll(one));
@@ -98,35 +105,139 @@ private slots:
             QVERIFY2(m.exitCode == 1 && m.errText().contains(what) && m.err.count('\n') == 1, qPrintable(m.err));
             QVERIFY(!QFile::exists(merged));
         };
-        refused({out + "/part-0.json", out + "/part-2.json"}, "shard 1/3 is missing");
-        refused({out + "/part-0.json", out + "/part-1.json", out + "/part-1.json", out + "/part-2.json"},
+        refused({out + "/part-0.jsonl", out + "/part-2.jsonl"}, "shard 1/3 is missing");
+        refused({out + "/part-0.jsonl", out + "/part-1.jsonl", out + "/part-1.jsonl", out + "/part-2.jsonl"},
                 "shard 1/3 is given twice");
         const QString seeded = dir_.filePath("seed2.json");
         QCOMPARE(mavrisk(QStringList{"campaign", project_} + kSmall +
                          QStringList{"--seed", "2", "--shard", "1/3", "--json", seeded})
                      .exitCode,
                  0);
-        refused({out + "/part-0.json", seeded, out + "/part-2.json"}, "inputs.seed:");
-        refused({out + "/part-0.json", dir_.filePath("absent.json")}, "absent.json: cannot be opened");
+        refused({out + "/part-0.jsonl", seeded, out + "/part-2.jsonl"}, "inputs.seed:");
+        refused({out + "/part-0.jsonl", dir_.filePath("absent.json")}, "absent.json: cannot be opened");
 
         // An output naming one of the parts, in any spelling, is refused before anything is read or
         // written: the part stays as it was.
-        const QByteArray part0 = readAll(out + "/part-0.json");
-        QVERIFY(QFile::link(out + "/part-0.json", out + "/link-0.json"));
-        const QStringList parts = {"part-0.json", "part-1.json", "part-2.json"};
+        const QByteArray part0 = readAll(out + "/part-0.jsonl");
+        QVERIFY(QFile::link(out + "/part-0.jsonl", out + "/link-0.json"));
+        const QStringList parts = {"part-0.jsonl", "part-1.jsonl", "part-2.jsonl"};
         for (const QStringList& target :
-             {QStringList{"-o", "part-0.json"}, QStringList{"-o", "./part-0.json"},
-              QStringList{"-o", out + "/part-0.json"}, QStringList{"-o", "link-0.json"},
-              QStringList{"-o", "../parts/part-0.json"}, QStringList{"-o", "m.json", "--csv", "part-2.json"}}) {
+             {QStringList{"-o", "part-0.jsonl"}, QStringList{"-o", "./part-0.jsonl"},
+              QStringList{"-o", out + "/part-0.jsonl"}, QStringList{"-o", "link-0.json"},
+              QStringList{"-o", "../parts/part-0.jsonl"}, QStringList{"-o", "m.json", "--csv", "part-2.jsonl"}}) {
             const Run m = run(cliExecutable(), QStringList{"campaign", "merge"} + parts + target, {}, out);
             QVERIFY2(m.exitCode == 1 && m.err.count('\n') == 1, qPrintable(target.join(' ') + ": " + m.err));
             QVERIFY2(m.errText().contains("is an input of this command") || m.errText().contains("is a symbolic link"),
                      qPrintable(m.err));
-            QCOMPARE(readAll(out + "/part-0.json"), part0);
+            QCOMPARE(readAll(out + "/part-0.jsonl"), part0);
             QVERIFY(!QFile::exists(out + "/m.json"));
         }
         QVERIFY(QFileInfo(out + "/link-0.json").isSymLink());
         QVERIFY(QFile::remove(out + "/link-0.json"));
+    }
+
+    // Flights streamed as they finish: the JSON-lines file (a header line, one line per flight), the
+    // CSV streamed beside it, the JSON at the end; the same bytes as the run that keeps its flights.
+    void streamedFlightsAreTheSameBytes() {
+        const QStringList campaign = QStringList{"campaign", project_, "--times", "3", "--jobs", "2"};
+        const QString kept = dir_.filePath("kept"), streamed = dir_.filePath("streamed");
+        const Run a = mavrisk(campaign + QStringList{"--json", kept + ".json", "--csv", kept + ".csv"});
+        QVERIFY2(a.exitCode == 0, a.err.constData());
+        const Run b = mavrisk(campaign + QStringList{"--json", streamed + ".json", "--csv", streamed + ".csv",
+                                                     "--jsonl", streamed + ".jsonl"});
+        QVERIFY2(b.exitCode == 0, b.err.constData());
+        QCOMPARE(readAll(streamed + ".json"), readAll(kept + ".json"));
+        QCOMPARE(readAll(streamed + ".csv"), readAll(kept + ".csv"));
+        const QList<QByteArray> lines = readAll(streamed + ".jsonl").split('\n');
+        const QJsonArray flights = QJsonDocument::fromJson(readAll(kept + ".json")).object()["flights"].toArray();
+        QCOMPARE(lines.size(), flights.size() + 2);  // header, the flights, the empty text after the last newline
+        for (int k = 0; k < flights.size(); ++k)
+            QCOMPARE(QJsonDocument::fromJson(lines[k + 1]).object(), flights[k].toObject());
+        // The summary keeps the aggregates and leaves the flights out.
+        const Run c = mavrisk(campaign + QStringList{"--json", streamed + "-summary.json", "--flights", "summary",
+                                                     "--jsonl", streamed + "-2.jsonl"});
+        QVERIFY2(c.exitCode == 0, c.err.constData());
+        const QJsonObject summary = QJsonDocument::fromJson(readAll(streamed + "-summary.json")).object();
+        QVERIFY(!summary.contains("flights"));
+        QCOMPARE(summary["plans"], QJsonDocument::fromJson(readAll(kept + ".json")).object()["plans"]);
+        QCOMPARE(readAll(streamed + "-2.jsonl"), readAll(streamed + ".jsonl"));
+        // The streamed file merges as a part (a whole campaign).
+        const Run m = mavrisk({"campaign", "merge", streamed + ".jsonl", "-o", streamed + "-merged.json"});
+        QVERIFY2(m.exitCode == 0, m.err.constData());
+        QCOMPARE(readAll(streamed + "-merged.json"), readAll(kept + ".json"));
+    }
+
+    // A shard killed with SIGKILL in the middle of its run goes on with --resume from its complete
+    // lines (a partial last line is dropped) and ends with the files of the run that was never
+    // killed; a file of another campaign is refused and left as it was.
+    void killedShardResumesByteForByte() {
+        const QStringList campaign = {"campaign", project_, "--times", "6", "--jobs", "1", "--shard", "1/2"};
+        const QString whole = dir_.filePath("whole"), killed = dir_.filePath("killed");
+        const Run a = mavrisk(
+            campaign + QStringList{"--json", whole + ".json", "--csv", whole + ".csv", "--jsonl", whole + ".jsonl"});
+        QVERIFY2(a.exitCode == 0, a.err.constData());
+        const int flights = readAll(whole + ".jsonl").count('\n') - 1;
+        QCOMPARE(flights, 36);  // 6 plans x 2 modes x 6 times / 2 shards
+
+        const QStringList killedArgs =
+            campaign + QStringList{"--json", killed + ".json", "--csv", killed + ".csv", "--jsonl", killed + ".jsonl"};
+        QProcess p;
+        p.start(test_paths::cliExecutable(), killedArgs);
+        QVERIFY(p.waitForStarted());
+        QTRY_VERIFY_WITH_TIMEOUT(readAll(killed + ".jsonl").count('\n') >= 8, 120000);
+        ::kill(static_cast<pid_t>(p.processId()), SIGKILL);
+        QVERIFY(p.waitForFinished(30000));
+        const QByteArray cut = readAll(killed + ".jsonl");
+        const int linesWritten = cut.count('\n');
+        QVERIFY2(linesWritten < flights + 1, "the run ended before it was killed: nothing to resume");
+        QVERIFY(!QFile::exists(killed + ".json"));  // the JSON comes at the end only
+        // A writer killed in the middle of a line leaves it without its newline.
+        {
+            QFile f(killed + ".jsonl");
+            QVERIFY(f.open(QIODevice::Append));
+            f.write("{\"index\":1");
+        }
+        const QByteArray before = readAll(killed + ".jsonl");
+        const Run other = mavrisk(campaign + QStringList{"--seed", "2", "--jsonl", killed + ".jsonl", "--resume"});
+        QCOMPARE(other.exitCode, 1);
+        QVERIFY2(other.errText().contains("was written by another campaign (inputs.seed differs)") &&
+                     other.err.count('\n') == 1,
+                 other.err.constData());
+        QCOMPARE(readAll(killed + ".jsonl"), before);
+
+        const Run resumed = mavrisk(killedArgs + QStringList{"--resume"});
+        QVERIFY2(resumed.exitCode == 0, resumed.err.constData());
+        QCOMPARE(readAll(killed + ".jsonl"), readAll(whole + ".jsonl"));
+        QCOMPARE(readAll(killed + ".csv"), readAll(whole + ".csv"));
+        QCOMPARE(readAll(killed + ".json"), readAll(whole + ".json"));
+        // Resuming a finished file flies nothing and writes the same again.
+        const Run again = mavrisk(killedArgs + QStringList{"--resume"});
+        QVERIFY2(again.exitCode == 0, again.err.constData());
+        QCOMPARE(readAll(killed + ".jsonl"), readAll(whole + ".jsonl"));
+
+        // An unfinished part is refused by the merge, naming the first missing flight.
+        const QString unfinished = dir_.filePath("unfinished.jsonl");
+        {
+            QFile f(unfinished);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write(cut.left(cut.indexOf('\n', cut.indexOf('\n') + 1) + 1));  // the header and one flight
+        }
+        const Run m = mavrisk({"campaign", "merge", unfinished, "-o", dir_.filePath("never.json")});
+        QCOMPARE(m.exitCode, 1);
+        QVERIFY2(m.errText().contains("missing"), m.err.constData());
+        QVERIFY(!QFile::exists(dir_.filePath("never.json")));
+    }
+
+    void streamingOptionsAreChecked() {
+        const Run resumeAlone = mavrisk({"campaign", project_, "--resume"});
+        QCOMPARE(resumeAlone.exitCode, 2);
+        QVERIFY2(resumeAlone.errText().contains("--resume needs --jsonl FILE"), resumeAlone.err.constData());
+        const Run flights = mavrisk({"campaign", project_, "--flights", "some"});
+        QCOMPARE(flights.exitCode, 2);
+        QVERIFY2(flights.errText().contains("--flights must be all or summary, got 'some'"), flights.err.constData());
+        const Run twoStdout = mavrisk({"campaign", project_, "--jsonl", "-", "--json", "-"});
+        QCOMPARE(twoStdout.exitCode, 2);
+        QVERIFY2(twoStdout.errText().contains("only one of --json, --csv and --jsonl"), twoStdout.err.constData());
     }
 
     // Integers of a part are read as written: beyond their range they are refused naming the field,

@@ -100,7 +100,7 @@ private slots:
         QVERIFY2(state == "COMPLETED", qPrintable("merge job " + merge + " ended " + state + "\n" +
                                                   readAll(cluster_ + "/logs/slurmd.log").right(3000)));
         // Every array task ran its shard (one part each) under sbatch, then the merge.
-        for (int i = 0; i < 4; ++i) QVERIFY(QFile::exists(work + QString("/parts/part-%1.json").arg(i)));
+        for (int i = 0; i < 4; ++i) QVERIFY(QFile::exists(work + QString("/parts/part-%1.jsonl").arg(i)));
         QCOMPARE(readAll(work + "/parts/campaign.json"), readAll(work + "/one.json"));
         QCOMPARE(readAll(work + "/parts/campaign.csv"), readAll(work + "/one.csv"));
         // The array's tasks logged as the shard script's #SBATCH --output says (JOB_TASK).
