@@ -7,6 +7,7 @@
 
 #include "app/cli.h"
 #include "app/cli_air.h"
+#include "app/cli_progress.h"
 #include "core/planning/design_procedure.h"
 #include "core/planning/design_tables.h"
 #include "core/planning/plan_report.h"
@@ -22,7 +23,7 @@ const char* kPlanHelp =
     "                    [--planner rip|rcp|rsp|rsp-star|all] [--time T|--min-time]\n"
     "                    [--wrench-model linearised|exact] [--both-models]\n"
     "                    [--aerodynamics on|off] [--design-wind VX,VY,VZ]\n"
-    "                    [--json FILE|-] [--csv FILE|-] [--tables DIR] [--save-results FILE]\n"
+    "                    [--json FILE|-] [--csv FILE|-] [--tables DIR] [--save-results FILE|-]\n"
     "\n"
     "Plans the project's mission (its `mission` block, else the paper's 21-waypoint Viviani curve)\n"
     "with the risk-insensitive (RIP), risk-conservative (RCP, one per mode and all modes at once),\n"
@@ -59,7 +60,7 @@ const char* kPlanHelp =
 
 }  // namespace
 
-int runPlan(const Args& args, std::ostream& out, std::ostream&) {
+int runPlan(const Args& args, std::ostream& out, std::ostream& err) {
     if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
         out << kPlanHelp;
         return kExitOk;
@@ -115,7 +116,6 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
             if (value.empty() || value == "-") throw UsageError{"--tables needs a folder name"};
             tablesDir = value;
         } else if (takeValue(args, i, "--save-results", value)) {
-            if (value == "-") throw UsageError{"--save-results needs a file name"};
             saveTarget = value;
         } else {
             takeProjectArgument(args[i], projectPath);
@@ -126,6 +126,8 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     if (haveModes && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
     if (aerodynamics && !*aerodynamics && !designWinds.empty())
         throw ValidationError("--aerodynamics", "off is the vacuum: it excludes --design-wind");
+    if ((jsonTarget == "-") + (csvTarget == "-") + (saveTarget == "-") > 1)
+        throw UsageError{"only one of --json, --csv and --save-results can go to standard output"};
     // --save-results may name the project itself (it stores the comparison in it); the others may not.
     checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
     checkOutputTargets({}, {{"--json", jsonTarget}, {"--csv", csvTarget}, {"--save-results", saveTarget}});
@@ -146,7 +148,10 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
     if (planner == "rsp") request.planners = {planning::Planner::Rsp};
     if (planner == "rsp-star") request.planners = {planning::Planner::Rsp, planning::Planner::RspStar};
     request.bothModels = bothModels;
-    const PlanOutcome outcome = namingProject(projectPath, [&] { return planProject(project, request); });
+    const PlanOutcome outcome = namingProject(projectPath, [&] {
+        const std::unique_ptr<StderrProgress> progress = commandProgress("plan", err);
+        return planProject(project, request, progress.get());
+    });
     const Project& planned = outcome.planned;
     const planning::DesignResult& result = planned.design->result;
     const std::optional<planning::DesignResult>& other = outcome.otherModel;
@@ -190,7 +195,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream&) {
         }
     }
     outputs.commit();
-    if (!jsonTarget.empty() || !csvTarget.empty()) return kExitOk;
+    if (!jsonTarget.empty() || !csvTarget.empty() || saveTarget == "-") return kExitOk;
     out << project.name << ": " << mission.waypoints.size() << " waypoints, " << block.samples
         << " samples, waypoint tolerance " << block.waypointTolerance_m << " m, wrench model "
         << planning::wrenchModelName(result.wrenchModel) << "\n\n";
