@@ -5,6 +5,7 @@
 #   sim/       mavrisk_sim       the 6-DOF flight simulation
 #   exchange/  mavrisk_exchange  flight-stack and simulator formats
 #   search/    mavrisk_search    the layout search
+#   optimise/  mavrisk_optimise  the geometry optimiser (NLopt)
 #   project/   mavrisk_project   projects, plan flights and stored campaign results
 #   campaign/  mavrisk_campaign  fault campaigns flown on a project
 add_subdirectory(base)
@@ -13,5 +14,6 @@ add_subdirectory(planning)
 add_subdirectory(sim)
 add_subdirectory(exchange)
 add_subdirectory(search)
+add_subdirectory(optimise)
 add_subdirectory(project)
 add_subdirectory(campaign)

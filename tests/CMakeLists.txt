@@ -58,7 +58,7 @@ target_link_libraries(mavrisk_test_nlopt_qp PUBLIC mavrisk_planning NLopt::nlopt
 target_include_directories(mavrisk_test_nlopt_qp PUBLIC "${PROJECT_SOURCE_DIR}")
 
 # One folder per layer of the tree, each test linking the narrowest library it tests.
-foreach(part core sim planning campaign search)
+foreach(part core sim planning campaign search optimise)
   add_subdirectory(${part})
 endforeach()
 if(MAVRISK_BUILD_GUI)
