@@ -10,11 +10,12 @@ add_library(mavrisk_cli STATIC
   cli_campaign.cpp
   cli_exchange.cpp
   cli_search.cpp
+  cli_optimize.cpp
   cli_wrench.cpp
   cli_air.cpp
 )
 target_include_directories(mavrisk_cli PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(mavrisk_cli PUBLIC mavrisk_project mavrisk_campaign mavrisk_search mavrisk_exchange mavrisk_options)
+target_link_libraries(mavrisk_cli PUBLIC mavrisk_project mavrisk_campaign mavrisk_search mavrisk_optimise mavrisk_exchange mavrisk_options)
 
 # `mavrisk` links the engine only (no Qt, no VTK: headless runs start in milliseconds); the studio
 # and `report` are `mavrisk-studio`, which `mavrisk` starts in its place when asked for them.

@@ -26,6 +26,7 @@ const std::vector<Command>& commands() {
          runExport},
         {"import", "PX4 parameters or an ArduPilot motor matrix to a project (docs/flight-stacks.md)", runImport},
         {"search", "layout search: spin strings and geometries ranked by fault tolerance, Pareto front", runSearch},
+        {"optimize", "geometry optimiser: arm angles, cant, dihedral chosen by NLopt for fault tolerance", runOptimize},
     };
     return table;
 }

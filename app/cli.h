@@ -86,8 +86,9 @@ int runPaperCheck(const Args&, std::ostream&, std::ostream&);
 int runSimulate(const Args&, std::ostream&, std::ostream&);
 int runPlan(const Args&, std::ostream&, std::ostream&);
 int runCampaign(const Args&, std::ostream&, std::ostream&);
-int runExport(const Args&, std::ostream&, std::ostream&);  // cli_exchange.cpp
-int runImport(const Args&, std::ostream&, std::ostream&);  // cli_exchange.cpp
-int runSearch(const Args&, std::ostream&, std::ostream&);  // cli_search.cpp
+int runExport(const Args&, std::ostream&, std::ostream&);    // cli_exchange.cpp
+int runImport(const Args&, std::ostream&, std::ostream&);    // cli_exchange.cpp
+int runSearch(const Args&, std::ostream&, std::ostream&);    // cli_search.cpp
+int runOptimize(const Args&, std::ostream&, std::ostream&);  // cli_optimize.cpp
 
 }  // namespace mavrisk::cli

@@ -860,7 +860,7 @@ OptimiseResult runGeometryOptimisation(const Airframe& start, const OptimiseSett
     MultiStartProgress multi(progress, long(settings.starts) * settings.maxEvaluations);
     ParallelSettings pool;
     pool.threads = settings.threads;
-    pool.itemName = "start";
+    pool.itemName = "starts done:";
     parallelFor(z0.size(), pool, &multi, [&](std::size_t k, ProgressSink* sink) {
         StartRun& run = result.runs[k];
         run.index = int(k);

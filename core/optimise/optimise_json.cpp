@@ -15,7 +15,7 @@ json numberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr);
 
 }  // namespace
 
-nlohmann::json exactAnalysisToJson(const ExactAnalysis& x, const OptimiseSettings& settings) {
+nlohmann::json exactAnalysisToJson(const ExactAnalysis& x) {
     json rotors = json::array();
     for (std::size_t k = 0; k < x.geometry.size(); ++k) {
         const RotorGeometry& g = x.geometry[k];
@@ -55,7 +55,6 @@ nlohmann::json exactAnalysisToJson(const ExactAnalysis& x, const OptimiseSetting
               {"infeasibility", e.infeasibility},
               {"summary", summaryToJson(x.table.summary)},
               {"cases", cases}};
-    (void)settings;
     return j;
 }
 
@@ -111,6 +110,7 @@ nlohmann::json optimiseResultToJson(const OptimiseResult& r) {
               {"objective", objectiveKindName(s.objective)},
               {"fault_order", orders ? s.faultOrder : 1},
               {"wrench", wrenchModelName(s.controllability.wrench)},
+              {"full_actuation", s.fullActuation},
               {"rotor_failure_probability", probabilities},
               {"min_margin", s.minMargin},
               {"power_weight", s.powerWeight},
@@ -126,8 +126,8 @@ nlohmann::json optimiseResultToJson(const OptimiseResult& r) {
             {"feasible", r.feasible},
             {"infeasibility", r.feasible ? std::string() : r.optimum.evaluation.infeasibility},
             {"evaluations", r.evaluations},
-            {"start_layout", exactAnalysisToJson(r.start, s)},
-            {"optimum", exactAnalysisToJson(r.optimum, s)},
+            {"start_layout", exactAnalysisToJson(r.start)},
+            {"optimum", exactAnalysisToJson(r.optimum)},
             {"comparison", comparison}};
 }
 

@@ -7,10 +7,10 @@
 
 namespace mavrisk::optimise {
 
-// {format, version, settings, method, variables, starts, best_start, feasible, evaluations,
-//  start_layout, optimum, comparison}
+// {format, version, settings, method, variables, starts, best_start, feasible, infeasibility,
+//  evaluations, start_layout, optimum, comparison}
 nlohmann::json optimiseResultToJson(const OptimiseResult& result);
 // One layout's exact analysis: rotors, classes and margins of every case, the constraints.
-nlohmann::json exactAnalysisToJson(const ExactAnalysis& analysis, const OptimiseSettings& settings);
+nlohmann::json exactAnalysisToJson(const ExactAnalysis& analysis);
 
 }  // namespace mavrisk::optimise
