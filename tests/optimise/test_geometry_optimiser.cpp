@@ -259,6 +259,31 @@ private slots:
         // Either side of the optimum offset by direct analysis: lower.
         QCOMPARE_LT(analysedAt(octo, s, r.values[0] - 1).evaluation.worstMargin, r.optimum.evaluation.worstMargin);
         QCOMPARE_LT(analysedAt(octo, s, r.values[0] + 1).evaluation.worstMargin, r.optimum.evaluation.worstMargin);
+        // With 0.127 m props the pairs may come less close: a smaller gain, the discs just apart.
+        auto props = s;
+        props.propDiameter_m = 0.127;
+        const OptimiseResult p = runGeometryOptimisation(octo, props);
+        QVERIFY(p.feasible);
+        QCOMPARE_GE(p.optimum.evaluation.minRotorDistance_m, 0.127);
+        QCOMPARE_GT(p.optimum.evaluation.worstMargin, 0.0205);
+        QCOMPARE_LT(p.optimum.evaluation.worstMargin, r.optimum.evaluation.worstMargin);
+        // PPNNPPNN keeps its four yaw-losing doubles whatever the pair offset.
+        const OptimiseResult q = runGeometryOptimisation(bundled("octo-ppnnppnn"), s);
+        QCOMPARE_GT(q.optimum.evaluation.worstMargin, q.start.evaluation.worstMargin);
+        QCOMPARE_LT(q.optimum.evaluation.worstMargin, 0.0);
+        QCOMPARE(q.optimum.table.summary[2].stabilizable, 4);
+    }
+
+    // From PPNNPN an alternating cant brings the two yaw-losing single faults to the boundary, not inside.
+    void alternatingCantBringsPpnnpnToTheBoundary() {
+        const Airframe hexa = bundled("hexa-ppnnpn");
+        auto s = settingsFor({VariableKind::Cant}, Symmetry::Alternating);
+        s.starts = 4;
+        const OptimiseResult r = runGeometryOptimisation(hexa, s);
+        QCOMPARE_LE(std::abs(r.optimum.evaluation.worstMargin), 1e-9);
+        QCOMPARE(r.optimum.table.summary[1].controllable + r.optimum.table.summary[1].marginal, 6);
+        QVERIFY(!r.optimum.faultTolerant);
+        QCOMPARE_LT(analysedAt(hexa, s, 0.0).evaluation.worstMargin, -0.03);
     }
 
     void sameResultForAnyThreadCountAndSeed() {
