@@ -28,3 +28,8 @@ target_link_libraries(bench_search PRIVATE mavrisk_search benchmark::benchmark m
 add_executable(bench_python bench_python.cpp)
 target_link_libraries(bench_python PRIVATE mavrisk_project benchmark::benchmark mavrisk_options)
 target_compile_definitions(bench_python PRIVATE MAVRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Geometry optimiser (docs/benchmarks.md): one evaluation (hexacopter, single faults, 6-D; well under 1 ms) and
+# a 6-variable optimisation from 16 starts (< 10 s on 2 cores).
+add_executable(bench_optimise bench_optimise.cpp)
+target_link_libraries(bench_optimise PRIVATE mavrisk_optimise benchmark::benchmark mavrisk_options)
