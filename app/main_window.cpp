@@ -39,6 +39,7 @@
 #include "widgets/airframe/admissible_set_view.h"
 #include "widgets/airframe/airframe_dialogs.h"
 #include "widgets/airframe/fault_matrix_view.h"
+#include "widgets/airframe/geometry_optimiser_panel.h"
 #include "widgets/airframe/hover_section_view.h"
 #include "widgets/airframe/layout_search_panel.h"
 #include "widgets/airframe/rotor_editor.h"
@@ -302,6 +303,9 @@ void MainWindow::createDocks() {
     layoutSearchPanel_ = new widgets::LayoutSearchPanel(document_);
     makeDock(tr("Layout search"), QStringLiteral("layoutSearchDock"), layoutSearchPanel_, Qt::BottomDockWidgetArea,
              true);
+    geometryOptimiserPanel_ = new widgets::GeometryOptimiserPanel(document_);
+    makeDock(tr("Optimise geometry"), QStringLiteral("geometryOptimiserDock"), geometryOptimiserPanel_,
+             Qt::BottomDockWidgetArea, true);
     missionEditor_ = new widgets::MissionEditor(document_);
     plannerPanel_ = new widgets::PlannerPanel(document_);
     pathView_ = new widgets::PathView(document_);
@@ -334,11 +338,11 @@ void MainWindow::createDocks() {
 }
 
 void MainWindow::arrangeMissionDocks() {
-    // Bottom: fault matrix | layout search | mission | planner comparison | readiness | simulation as tabs;
-    // right: the 3D path beside the admissible set, the undo history beside the hover section.
+    // Bottom: fault matrix | layout search | optimise geometry | mission | planner comparison | readiness | simulation
+    // as tabs; right: the 3D path beside the admissible set, the undo history beside the hover section.
     QDockWidget* faults = dock(QStringLiteral("faultMatrixDock"));
-    for (const char* name :
-         {"layoutSearchDock", "missionDock", "plannerDock", "readinessDock", "simulationDock", "campaignDock"})
+    for (const char* name : {"layoutSearchDock", "geometryOptimiserDock", "missionDock", "plannerDock", "readinessDock",
+                             "simulationDock", "campaignDock"})
         tabifyDockWidget(faults, dock(QString::fromLatin1(name)));
     tabifyDockWidget(dock(QStringLiteral("admissibleSetDock")), dock(QStringLiteral("pathDock")));
     tabifyDockWidget(dock(QStringLiteral("hoverSectionDock")), dock(QStringLiteral("undoHistoryDock")));

@@ -30,6 +30,7 @@ class HoverSectionView;
 class MissionEditor;
 class PlannerPanel;
 class LayoutSearchPanel;
+class GeometryOptimiserPanel;
 class PathView;
 class ReadinessMapView;
 class SimulationPanel;
@@ -53,6 +54,7 @@ public:
     widgets::MissionEditor* missionEditor() const { return missionEditor_; }
     widgets::PlannerPanel* plannerPanel() const { return plannerPanel_; }
     widgets::LayoutSearchPanel* layoutSearchPanel() const { return layoutSearchPanel_; }
+    widgets::GeometryOptimiserPanel* geometryOptimiserPanel() const { return geometryOptimiserPanel_; }
     widgets::PathView* pathView() const { return pathView_; }
     widgets::ReadinessMapView* readinessMap() const { return readinessMap_; }
     widgets::SimulationPanel* simulationPanel() const { return simulationPanel_; }
@@ -142,6 +144,7 @@ private:
     widgets::MissionEditor* missionEditor_;
     widgets::PlannerPanel* plannerPanel_;
     widgets::LayoutSearchPanel* layoutSearchPanel_;
+    widgets::GeometryOptimiserPanel* geometryOptimiserPanel_;
     widgets::PathView* pathView_;
     widgets::ReadinessMapView* readinessMap_;
     widgets::SimulationPanel* simulationPanel_;

@@ -71,8 +71,10 @@ private slots:
         w.document()->undoStack()->undo();
         QVERIFY(!w.isWindowModified());
         QVERIFY(w.dock("faultMatrixDock") && w.dock("admissibleSetDock") && w.dock("hoverSectionDock") &&
-                w.dock("undoHistoryDock") && w.dock("layoutSearchDock") && w.dock("campaignDock"));
+                w.dock("undoHistoryDock") && w.dock("layoutSearchDock") && w.dock("campaignDock") &&
+                w.dock("geometryOptimiserDock"));
         QVERIFY(w.layoutSearchPanel());
+        QVERIFY(w.geometryOptimiserPanel());
         QVERIFY(w.campaignPanel());
         w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
     }

@@ -4,6 +4,7 @@ mavrisk_add_test(test_fault_matrix SOURCES test_fault_matrix.cpp LIBS mavrisk_wi
 mavrisk_add_test(test_set_views SOURCES test_set_views.cpp LIBS mavrisk_widgets_airframe GL)
 mavrisk_add_test(test_dialogs SOURCES test_dialogs.cpp LIBS mavrisk_widgets_airframe)
 mavrisk_add_test(test_layout_search_panel SOURCES test_layout_search_panel.cpp LIBS mavrisk_widgets_airframe)
+mavrisk_add_test(test_geometry_optimiser_panel SOURCES test_geometry_optimiser_panel.cpp LIBS mavrisk_widgets_airframe)
 
 # Mission studio: mission editor, planner panel, path views, simulation and campaign panels.
 mavrisk_add_test(test_mission_editor SOURCES test_mission_editor.cpp LIBS mavrisk_widgets_mission)

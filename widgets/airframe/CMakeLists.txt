@@ -1,5 +1,5 @@
 # The airframe side of the studio: rotor layout and table, fault matrix, admissible-set and hover
-# section views, airframe dialogs, the layout search panel.
+# section views, airframe dialogs, the layout search and geometry optimiser panels.
 add_library(mavrisk_widgets_airframe STATIC
   rotor_layout_view.cpp
   rotor_table_model.cpp
@@ -10,6 +10,8 @@ add_library(mavrisk_widgets_airframe STATIC
   hover_section_view.cpp
   airframe_dialogs.cpp
   layout_search_panel.cpp
+  geometry_optimiser_panel.cpp
 )
-target_link_libraries(mavrisk_widgets_airframe PUBLIC mavrisk_document mavrisk_widgets_common mavrisk_search Qt6::Charts)
+target_link_libraries(mavrisk_widgets_airframe PUBLIC mavrisk_document mavrisk_widgets_common mavrisk_search mavrisk_optimise
+                      Qt6::Charts)
 vtk_module_autoinit(TARGETS mavrisk_widgets_airframe MODULES ${VTK_LIBRARIES})
