@@ -10,6 +10,7 @@
 #include "core/optimise/geometry_optimiser.h"
 #include "core/project/project.h"
 #include "core/search/layout_search.h"
+#include "tests/sanitizers.h"
 #include "tests/test_paths.h"
 
 using namespace test_paths;
@@ -287,6 +288,7 @@ private slots:
     }
 
     void sameResultForAnyThreadCountAndSeed() {
+        MAVRISK_RELEASE_RUN_ONLY("three runs of the multi-start the other functions run, to compare their numbers");
         auto s = settingsFor({VariableKind::Cant, VariableKind::Dihedral}, Symmetry::Alternating);
         s.controllability.wrench = WrenchModel::Full6D;
         s.starts = 6;

@@ -7,6 +7,7 @@
 #include "core/optimise/geometry_optimiser.h"
 #include "core/project/project.h"
 #include "tests/cli_runner.h"
+#include "tests/sanitizers.h"
 #include "tests/test_paths.h"
 
 using namespace test_paths;
@@ -73,6 +74,7 @@ private slots:
     }
 
     void threadCountDoesNotChangeTheOutput() {
+        MAVRISK_RELEASE_RUN_ONLY("two runs of the command the other functions run, to compare their output");
         const QStringList args{project("octo-ppnnppnn"),
                                "--vary",
                                "cant,dihedral",
