@@ -310,6 +310,39 @@ private slots:
         QVERIFY(other.runs[1].startValues != one.runs[1].startValues);
     }
 
+    // The FMEA objective: each fault weighted by prod p_i (failed) prod (1 - p_j) (healthy).
+    void fmeaWeightsTheFaultsByTheirProbability() {
+        const Airframe hexa = bundled("hexa-ppnnpn");
+        auto s = settingsFor({VariableKind::Cant}, Symmetry::Alike);
+        s.objective = ObjectiveKind::Fmea;
+        s.faultOrder = 2;
+        const LayoutEvaluation equal = evaluateLayout(hexa, s);
+        QCOMPARE(equal.margins.size(), std::size_t(6 + 15));
+        double mean = 0;
+        for (double m : equal.margins) mean += m / 21;
+        QCOMPARE_LE(std::abs(equal.expectedMargin - mean), 1e-15);
+        s.rotorFailureProbability = {0.01, 0.02, 0.03, 0.04, 0.05, 0.3};
+        const LayoutEvaluation weighted = evaluateLayout(hexa, s);
+        const std::vector<FaultCase> faults = objectiveFaults(6, s);
+        double sum = 0, weights = 0;
+        for (std::size_t i = 0; i < faults.size(); ++i) {
+            double w = 1;
+            for (int r = 0; r < 6; ++r) {
+                bool failed = false;
+                for (const RotorFault& f : faults[i].faults) failed = failed || f.rotor == r;
+                w *= failed ? s.rotorFailureProbability[std::size_t(r)] : 1 - s.rotorFailureProbability[std::size_t(r)];
+            }
+            sum += w * weighted.margins[i];
+            weights += w;
+        }
+        QCOMPARE_LE(std::abs(weighted.expectedMargin - sum / weights), 1e-15);
+        QCOMPARE(weighted.objective, weighted.expectedMargin);
+        QVERIFY(std::abs(weighted.expectedMargin - equal.expectedMargin) > 1e-4);  // rotor 6 (M6 loses yaw) weighs more
+        s.rotorFailureProbability = {0.1, 0.1};
+        QVERIFY(
+            errorOf([&] { designVariables(hexa, s); }).startsWith("rotor_failure_probability: 2 values for 6 rotors"));
+    }
+
     void infeasibleResultSaysWhy() {
         // Thrust ratio of at least 0.999 with a tilt of at least 10 deg: no layout meets it.
         auto s = settingsFor({VariableKind::Dihedral}, Symmetry::Alike);
