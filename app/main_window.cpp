@@ -306,6 +306,9 @@ void MainWindow::createDocks() {
     geometryOptimiserPanel_ = new widgets::GeometryOptimiserPanel(document_);
     makeDock(tr("Optimise geometry"), QStringLiteral("geometryOptimiserDock"), geometryOptimiserPanel_,
              Qt::BottomDockWidgetArea, true);
+    // The optimum over the current layout in the rotor editor, until applied or the airframe is edited.
+    connect(geometryOptimiserPanel_, &widgets::GeometryOptimiserPanel::previewChanged, this,
+            [this] { rotorEditor_->layoutView()->setPreview(geometryOptimiserPanel_->previewAirframe()); });
     missionEditor_ = new widgets::MissionEditor(document_);
     plannerPanel_ = new widgets::PlannerPanel(document_);
     pathView_ = new widgets::PathView(document_);

@@ -18,6 +18,7 @@
 #include <QScreen>
 #include <QScrollArea>
 #include <QSettings>
+#include <QSignalSpy>
 #include <QStatusBar>
 #include <QTableView>
 #include <QTemporaryDir>
@@ -35,6 +36,7 @@
 #include "widgets/airframe/admissible_set_view.h"
 #include "widgets/airframe/fault_matrix_view.h"
 #include "widgets/airframe/fault_table_model.h"
+#include "widgets/airframe/geometry_optimiser_panel.h"
 #include "widgets/airframe/hover_section_view.h"
 #include "widgets/airframe/rotor_editor.h"
 #include "widgets/airframe/rotor_layout_view.h"
@@ -76,6 +78,24 @@ private slots:
         QVERIFY(w.layoutSearchPanel());
         QVERIFY(w.geometryOptimiserPanel());
         QVERIFY(w.campaignPanel());
+        w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
+    }
+
+    // The geometry optimiser's optimum is drawn in the rotor editor until it is applied.
+    void optimisedGeometryPreviewedInTheRotorEditor() {
+        MainWindow w(sourceTreeFile("/projects"));
+        QVERIFY(w.openProject(projectPath("hexa-pnpnpn.json")));
+        widgets::GeometryOptimiserPanel* panel = w.geometryOptimiserPanel();
+        panel->setVaried({optimise::VariableKind::Dihedral});
+        panel->setStarts(1);
+        QSignalSpy finished(panel, &widgets::GeometryOptimiserPanel::optimisationFinished);
+        QVERIFY(panel->run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 60000);
+        const widgets::RotorLayoutView* view = w.rotorEditor()->layoutView();
+        QVERIFY(view->preview() && *view->preview() == panel->result()->optimum.airframe);
+        QVERIFY(savePicture(w.rotorEditor()->grab(), QStringLiteral("rotor_editor_optimised_preview.png")));
+        QCOMPARE(panel->apply(), QString());
+        QVERIFY(!view->preview());
         w.setUnsavedChangesQuestion([] { return QMessageBox::Discard; });
     }
 

@@ -56,6 +56,7 @@ private slots:
         QVERIFY(panel.message().contains(QStringLiteral("LN_COBYLA, 3 starts")));
         QVERIFY(panel.preview()->candidate().has_value());
         QVERIFY(*panel.preview()->candidate() == direct.optimum.airframe);
+        QVERIFY(panel.previewAirframe() && *panel.previewAirframe() == direct.optimum.airframe);
         QVERIFY(testing::savePicture(panel.grab(), QStringLiteral("geometry_optimiser_panel.png")));
 
         // Apply: one command, the optimum's airframe; undo restores the project's.
@@ -65,8 +66,10 @@ private slots:
         QCOMPARE(applied.count(), 1);
         QCOMPARE(doc.undoStack()->count(), commands + 1);
         QVERIFY(doc.airframe() == direct.optimum.airframe);
+        QVERIFY(!panel.previewAirframe());  // applied: nothing left to compare
         doc.undoStack()->undo();
         QVERIFY(doc.airframe() == before);
+        QVERIFY(panel.previewAirframe());
 
         // A result of another airframe is not applied.
         doc.flipSpin(0);

@@ -228,6 +228,7 @@ GeometryOptimiserPanel::GeometryOptimiserPanel(studio::Document* document, QWidg
     connect(document_, &studio::Document::projectChanged, this, [this] {
         preview_->setLayouts(document_->airframe(), preview_->candidate());
         updateButtons();
+        emit previewChanged();
     });
     takeProjectDefaults();
     updateButtons();
@@ -364,6 +365,7 @@ void GeometryOptimiserPanel::showResult() {
         summary_->clear();
         preview_->setLayouts(document_->airframe(), std::nullopt);
         updateButtons();
+        emit previewChanged();
         return;
     }
     const optimise::OptimiseResult& r = *result_;
@@ -388,6 +390,12 @@ void GeometryOptimiserPanel::showResult() {
                       tr("\nExact analysis (as Analyze); margins in N and N m mixed (eq. 31)."));
     preview_->setLayouts(document_->airframe(), r.optimum.airframe);
     updateButtons();
+    emit previewChanged();
+}
+
+std::optional<Airframe> GeometryOptimiserPanel::previewAirframe() const {
+    if (!result_ || !(document_->airframe() == resultStart_)) return std::nullopt;
+    return result_->optimum.airframe;
 }
 
 QString GeometryOptimiserPanel::apply() {

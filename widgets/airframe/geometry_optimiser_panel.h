@@ -4,7 +4,8 @@
 // seed) for the project's airframe; Run / Cancel in a BackgroundJob with progress and the best
 // objective so far; the variables at the start and the optimum, the exact analysis of both, and a
 // top view of the optimum over the current layout; Apply replaces the project's airframe with the
-// optimum as ONE undoable command (Document::editAirframe). What the panel computes, `mavrisk
+// optimum as ONE undoable command (Document::editAirframe); the main window draws previewAirframe()
+// in the rotor editor too. What the panel computes, `mavrisk
 // optimize` computes too (docs/cli.md).
 #include <QWidget>
 #include <map>
@@ -93,9 +94,14 @@ public:
     // refused (no result, or the airframe changed since the run), empty on success.
     QString apply();
 
+    // The optimum to show over the current layout: nullopt without a result, once applied, or when
+    // the airframe was edited since the run (it would no longer be the optimum of this frame).
+    std::optional<Airframe> previewAirframe() const;
+
 signals:
     void optimisationFinished();
     void geometryApplied();
+    void previewChanged();  // previewAirframe() may have changed
 
 private:
     void onFinished(const studio::JobOutcome<std::shared_ptr<const optimise::OptimiseResult>>& outcome);

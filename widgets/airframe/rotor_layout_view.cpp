@@ -12,6 +12,7 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QScrollBar>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -320,6 +321,9 @@ double RotorLayoutView::fitExtent_m() const {
     double extent = 0.1;
     for (const Rotor& r : document_->airframe().rotors)
         extent = std::max(extent, r.position_m.head<2>().lpNorm<Eigen::Infinity>());
+    if (preview_)
+        for (const Rotor& r : preview_->rotors)
+            extent = std::max(extent, r.position_m.head<2>().lpNorm<Eigen::Infinity>());
     return extent + displayRadius_m() * 1.6;
 }
 
@@ -350,7 +354,38 @@ void RotorLayoutView::drawBackground(QPainter* painter, const QRectF& rect) {
     }
 }
 
+void RotorLayoutView::setPreview(const std::optional<Airframe>& preview) {
+    preview_ = preview;
+    fitAirframe();
+    viewport()->update();
+}
+
 void RotorLayoutView::drawForeground(QPainter* painter, const QRectF&) {
+    if (preview_) {
+        // In scene coordinates: dashed discs and arms; the axis lean, half a disc radius per 15 deg.
+        const double r = displayRadius_m() * kPixelsPerMetre;
+        QPen dashed(QColor(130, 40, 190), 2, Qt::DashLine);
+        dashed.setCosmetic(true);
+        QPen lean(QColor(130, 40, 190), 3);
+        lean.setCosmetic(true);
+        painter->save();
+        painter->setBrush(Qt::NoBrush);
+        for (const Rotor& rotor : preview_->rotors) {
+            const QPointF c = sceneFromBody(rotor.position_m);
+            painter->setPen(dashed);
+            painter->drawLine(QPointF(0, 0), c);
+            painter->drawEllipse(c, r, r);
+            const Eigen::Vector3d u = rotor.axis.normalized();
+            if (u.head<2>().norm() > 1e-9) {
+                const double lean_deg = std::acos(std::clamp(u.z(), -1.0, 1.0)) * 180 / std::numbers::pi;
+                const Eigen::Vector2d h = u.head<2>().normalized();
+                const double length_m = 0.5 * displayRadius_m() * lean_deg / 15;
+                painter->setPen(lean);
+                painter->drawLine(c, sceneFromBody(rotor.position_m + length_m * Eigen::Vector3d(h.x(), h.y(), 0)));
+            }
+        }
+        painter->restore();
+    }
     // Metre scale in viewport coordinates: the longest 1-2-5 length under 30 % of the width.
     painter->save();
     painter->resetTransform();
@@ -380,9 +415,14 @@ void RotorLayoutView::drawForeground(QPainter* painter, const QRectF&) {
     x += fm.horizontalAdvance(tr("● CW (N)")) + 10;
     painter->setPen(style::ccwColour());
     painter->drawText(x, y0, tr("● CCW (P)"));
+    int line = 1;
+    if (preview_) {
+        painter->setPen(QColor(130, 40, 190));
+        painter->drawText(x0, y0 + line++ * (fm.height() + 2), tr("Dashed: the optimised geometry (not applied)"));
+    }
     if (!document_->currentFault().faults.empty()) {
         painter->setPen(QColor(170, 20, 20));
-        painter->drawText(x0, y0 + fm.height() + 2,
+        painter->drawText(x0, y0 + line * (fm.height() + 2),
                           tr("Fault case %1: crossed rotors failed")
                               .arg(studio::faultCaseName(document_->currentFault(), document_->airframe())));
     }

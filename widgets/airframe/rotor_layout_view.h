@@ -7,7 +7,10 @@
 #include <Eigen/Core>
 #include <QGraphicsView>
 #include <QLineF>
+#include <optional>
 #include <vector>
+
+#include "core/analysis/airframe.h"
 
 namespace mavrisk::studio {
 class Document;
@@ -46,6 +49,11 @@ public:
     std::vector<QRectF> rotorDiscs() const;  // scene boxes of the rotors' discs
     std::vector<QLineF> arms() const;        // scene lines from the hub to each rotor's centre
 
+    // Another layout drawn over the airframe for comparison (the geometry optimiser's optimum):
+    // dashed discs and arms, each thrust axis' lean as a line; not editable. nullopt: none.
+    void setPreview(const std::optional<Airframe>& preview);
+    const std::optional<Airframe>& preview() const { return preview_; }
+
 signals:
     void selectedRotorChanged(int rotor);  // -1: none
 
@@ -76,6 +84,7 @@ private:
     bool dragMoved_ = false;
     bool snapping_ = false;
     QString lastRejection_;
+    std::optional<Airframe> preview_;
 };
 
 }  // namespace mavrisk::widgets
