@@ -192,8 +192,9 @@ private slots:
         QCOMPARE_LT(analysedAt(hexa, s, best + 1).evaluation.worstMargin, m.optimum.evaluation.worstMargin);
     }
 
-    // Cant about the arm, alternating, only rescales the yaw column of the 4-D model: every single fault
-    // of PNPNPN stays on the boundary, whatever the angle.
+    // Cant about the arm, alternating, gives the 4-D columns of a planar PNPNPN with other coefficients
+    // (thrust b cos c, arm l - (d/b) tan c, drag d cos c + b l sin c): every single fault stays on the
+    // boundary, whatever the angle.
     void alternatingCantLeavesTheHexacopterMarginal() {
         const Airframe hexa = bundled("hexa-pnpnpn");
         const auto s = settingsFor({VariableKind::Cant}, Symmetry::Alternating);
