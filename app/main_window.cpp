@@ -40,6 +40,7 @@
 #include "widgets/airframe/airframe_dialogs.h"
 #include "widgets/airframe/fault_audit_panel.h"
 #include "widgets/airframe/fault_matrix_view.h"
+#include "widgets/airframe/geometry_optimiser_panel.h"
 #include "widgets/airframe/hover_section_view.h"
 #include "widgets/airframe/layout_search_panel.h"
 #include "widgets/airframe/rotor_editor.h"
@@ -305,6 +306,12 @@ void MainWindow::createDocks() {
     layoutSearchPanel_ = new widgets::LayoutSearchPanel(document_);
     makeDock(tr("Layout search"), QStringLiteral("layoutSearchDock"), layoutSearchPanel_, Qt::BottomDockWidgetArea,
              true);
+    geometryOptimiserPanel_ = new widgets::GeometryOptimiserPanel(document_);
+    makeDock(tr("Optimise geometry"), QStringLiteral("geometryOptimiserDock"), geometryOptimiserPanel_,
+             Qt::BottomDockWidgetArea, true);
+    // The optimum over the current layout in the rotor editor, until applied or the airframe is edited.
+    connect(geometryOptimiserPanel_, &widgets::GeometryOptimiserPanel::previewChanged, this,
+            [this] { rotorEditor_->layoutView()->setPreview(geometryOptimiserPanel_->previewAirframe()); });
     missionEditor_ = new widgets::MissionEditor(document_);
     plannerPanel_ = new widgets::PlannerPanel(document_);
     pathView_ = new widgets::PathView(document_);
@@ -337,11 +344,12 @@ void MainWindow::createDocks() {
 }
 
 void MainWindow::arrangeMissionDocks() {
-    // Bottom: fault matrix | fault audit | layout search | mission | planner comparison | readiness | simulation as
-    // tabs; right: the 3D path beside the admissible set, the undo history beside the hover section.
+    // Bottom: fault matrix | fault audit | layout search | optimise geometry | mission | planner comparison |
+    // readiness | simulation as tabs; right: the 3D path beside the admissible set, the undo history beside the
+    // hover section.
     QDockWidget* faults = dock(QStringLiteral("faultMatrixDock"));
-    for (const char* name : {"faultAuditDock", "layoutSearchDock", "missionDock", "plannerDock", "readinessDock",
-                             "simulationDock", "campaignDock"})
+    for (const char* name : {"faultAuditDock", "layoutSearchDock", "geometryOptimiserDock", "missionDock",
+                             "plannerDock", "readinessDock", "simulationDock", "campaignDock"})
         tabifyDockWidget(faults, dock(QString::fromLatin1(name)));
     tabifyDockWidget(dock(QStringLiteral("admissibleSetDock")), dock(QStringLiteral("pathDock")));
     tabifyDockWidget(dock(QStringLiteral("hoverSectionDock")), dock(QStringLiteral("undoHistoryDock")));

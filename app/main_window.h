@@ -31,6 +31,7 @@ class MissionEditor;
 class PlannerPanel;
 class LayoutSearchPanel;
 class FaultAuditPanel;
+class GeometryOptimiserPanel;
 class PathView;
 class ReadinessMapView;
 class SimulationPanel;
@@ -55,6 +56,7 @@ public:
     widgets::PlannerPanel* plannerPanel() const { return plannerPanel_; }
     widgets::LayoutSearchPanel* layoutSearchPanel() const { return layoutSearchPanel_; }
     widgets::FaultAuditPanel* faultAuditPanel() const { return faultAuditPanel_; }
+    widgets::GeometryOptimiserPanel* geometryOptimiserPanel() const { return geometryOptimiserPanel_; }
     widgets::PathView* pathView() const { return pathView_; }
     widgets::ReadinessMapView* readinessMap() const { return readinessMap_; }
     widgets::SimulationPanel* simulationPanel() const { return simulationPanel_; }
@@ -145,6 +147,7 @@ private:
     widgets::PlannerPanel* plannerPanel_;
     widgets::LayoutSearchPanel* layoutSearchPanel_;
     widgets::FaultAuditPanel* faultAuditPanel_;
+    widgets::GeometryOptimiserPanel* geometryOptimiserPanel_;
     widgets::PathView* pathView_;
     widgets::ReadinessMapView* readinessMap_;
     widgets::SimulationPanel* simulationPanel_;
