@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "app/cli.h"
+#include "app/cli_progress.h"
 #include "app/cli_wrench.h"
 #include "core/base/errors.h"
 #include "core/optimise/geometry_optimiser.h"
@@ -146,30 +147,6 @@ optimise::ObjectiveKind parseObjective(const std::string& value, int& order, boo
     throw e;
 }
 
-// Progress on standard error, only when it is a terminal: one line rewritten at most 5 times a second.
-class TerminalProgress : public ProgressSink {
-public:
-    explicit TerminalProgress(std::ostream& err) : err_(err) {}
-    ~TerminalProgress() override {
-        if (shown_) err_ << "\r\033[K" << std::flush;
-    }
-    void report(double fraction, std::string_view stage) override {
-        const auto now = std::chrono::steady_clock::now();
-        if (shown_ && now - last_ < std::chrono::milliseconds(200)) return;
-        last_ = now;
-        shown_ = true;
-        char percent[16];
-        std::snprintf(percent, sizeof percent, "%5.1f%% ", 100 * fraction);
-        err_ << "\r\033[K" << percent << stage << std::flush;
-    }
-    bool isCancelled() const override { return false; }
-
-private:
-    std::ostream& err_;
-    std::chrono::steady_clock::time_point last_{};
-    bool shown_ = false;
-};
-
 }  // namespace
 
 int runOptimize(const Args& args, std::ostream& out, std::ostream& err) {
@@ -266,10 +243,9 @@ int runOptimize(const Args& args, std::ostream& out, std::ostream& err) {
         if (e.field().rfind("airframe.", 0) == 0) throw e.inSource(projectPath);
         rethrowAsOptimizeOption(e);
     }
-    std::optional<TerminalProgress> terminal;
-    if (isatty(STDERR_FILENO)) terminal.emplace(err);
+    std::unique_ptr<StderrProgress> terminal = commandProgress("optimize", err);
     const optimise::OptimiseResult result =
-        optimise::runGeometryOptimisation(project.airframe, settings, terminal ? &*terminal : nullptr);
+        optimise::runGeometryOptimisation(project.airframe, settings, terminal.get());
     terminal.reset();
 
     Outputs outputs(out);
