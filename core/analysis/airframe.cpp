@@ -96,9 +96,13 @@ void validateAirframe(const Airframe& a) {
         requirePositive(r.thrustCoefficient, f + ".thrust_coefficient");
         requireWithin(r.thrustCoefficient, f + ".thrust_coefficient", kThrustCoefficientMin, kThrustCoefficientMax,
                       " N s^2/rad^2");
-        requirePositive(r.dragCoefficient, f + ".drag_coefficient");
-        requireWithin(r.dragCoefficient, f + ".drag_coefficient", kDragCoefficientMin, kDragCoefficientMax,
-                      " N m s^2/rad^2");
+        // d = 0 is a rotor without propeller torque: PX4's model of a VTOL's pusher.
+        if (!std::isfinite(r.dragCoefficient) || r.dragCoefficient < 0)
+            throw ValidationError(f + ".drag_coefficient",
+                                  "must be a finite number >= 0, got " + num(r.dragCoefficient));
+        if (r.dragCoefficient != 0)
+            requireWithin(r.dragCoefficient, f + ".drag_coefficient", kDragCoefficientMin, kDragCoefficientMax,
+                          " N m s^2/rad^2 (or 0: no propeller torque)");
         requirePositive(r.omegaMax_radps, f + ".omega_max");
         requireWithin(r.omegaMax_radps, f + ".omega_max", kOmegaMaxMin, kOmegaMaxMax, " rad/s");
         if (!std::isfinite(r.capacity) || r.capacity < 0 || r.capacity > 1)

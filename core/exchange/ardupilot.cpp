@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "core/analysis/actuation.h"
@@ -53,25 +54,6 @@ std::string luaString(const std::string& s) {
     return out + "\"";
 }
 
-// The line without its `--` comment (a `--` inside a string literal is kept).
-std::string withoutComment(const std::string& line) {
-    char quote = 0;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-        const char c = line[i];
-        if (quote) {
-            if (c == '\\')
-                ++i;
-            else if (c == quote)
-                quote = 0;
-        } else if (c == '"' || c == '\'') {
-            quote = c;
-        } else if (c == '-' && i + 1 < line.size() && line[i + 1] == '-') {
-            return line.substr(0, i);
-        }
-    }
-    return line;
-}
-
 // 15 significant digits (ArduPilot keeps 32-bit floats, about 7); below 1e-12 is rounding of
 // sin/cos in the positions (cos 90 deg = 6e-17) and is written as 0.
 std::string factorText(double v) {
@@ -108,122 +90,468 @@ std::string exportArdupilot(const Airframe& airframe) {
     return out.str();
 }
 
-ImportResult importArdupilot(const std::string& text, const std::string& source, const ImportSettings& settings) {
-    validateImportSettings(settings);
-    ImportResult result;
-    result.format = "ardupilot-scripting-matrix";
+namespace {
+
+// The part of Lua a motor-matrix script is written in (ArduPilot's scripting examples): numbers,
+// `local` and global number variables, + - * / % ^ and parentheses, math.cos/sin/rad/deg/sqrt/abs/pi,
+// numeric `for` loops, functions with number parameters, the MotorsMatrix calls, and `--` / `--[[ ]]`
+// comments anywhere. Anything else (if, while, tables, strings other than messages) is refused
+// with its line: what the import does not run it cannot read.
+struct LuaToken {
+    enum Kind { Number, Name, String, Symbol, End } kind = End;
+    std::string text;  // the name, the symbol, or a string's decoded value
+    double number = 0;
+    int line = 0;
+};
+
+std::vector<LuaToken> luaTokens(const std::string& s, const std::string& source) {
+    std::vector<LuaToken> out;
+    int line = 1;
+    std::size_t i = 0;
+    // A long bracket [[...]] or [==[...]==] starting at i; returns its end or npos.
+    auto longBracketEnd = [&](std::size_t at) -> std::size_t {
+        if (at >= s.size() || s[at] != '[') return std::string::npos;
+        std::size_t k = at + 1, level = 0;
+        while (k < s.size() && s[k] == '=') ++k, ++level;
+        if (k >= s.size() || s[k] != '[') return std::string::npos;
+        const std::string close = "]" + std::string(level, '=') + "]";
+        const std::size_t e = s.find(close, k + 1);
+        return e == std::string::npos ? e : e + close.size();
+    };
+    while (i < s.size()) {
+        const char c = s[i];
+        if (c == '\n') {
+            ++line, ++i;
+        } else if (std::isspace(static_cast<unsigned char>(c))) {
+            ++i;
+        } else if (c == '-' && i + 1 < s.size() && s[i + 1] == '-') {
+            const std::size_t e = longBracketEnd(i + 2);
+            const std::size_t afterEquals = s.find_first_not_of('=', i + 3);
+            if (e == std::string::npos && i + 2 < s.size() && s[i + 2] == '[' && afterEquals < s.size() &&
+                s[afterEquals] == '[')
+                failAt(source, line, "--[[", "the block comment is not closed");
+            const std::size_t stop = e != std::string::npos ? e : s.find('\n', i);
+            const std::size_t to = stop == std::string::npos ? s.size() : stop;
+            line += static_cast<int>(std::count(s.begin() + i, s.begin() + to, '\n'));
+            i = to;
+        } else if (std::isdigit(static_cast<unsigned char>(c)) ||
+                   (c == '.' && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])))) {
+            std::size_t e = i;
+            while (e < s.size() && (std::isalnum(static_cast<unsigned char>(s[e])) || s[e] == '.' ||
+                                    ((s[e] == '-' || s[e] == '+') && (s[e - 1] == 'e' || s[e - 1] == 'E'))))
+                ++e;
+            LuaToken t{LuaToken::Number, s.substr(i, e - i), 0, line};
+            if (!parseNumber(t.text, t.number))
+                failAt(source, line, printableText(t.text), "is not a number the import reads");
+            out.push_back(t);
+            i = e;
+        } else if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
+            std::size_t e = i;
+            while (e < s.size() && (std::isalnum(static_cast<unsigned char>(s[e])) || s[e] == '_')) ++e;
+            out.push_back({LuaToken::Name, s.substr(i, e - i), 0, line});
+            i = e;
+        } else if (c == '"' || c == '\'') {
+            std::string value;
+            std::size_t k = i + 1;
+            for (; k < s.size() && s[k] != c; ++k) {
+                if (s[k] == '\n') failAt(source, line, "string", "is not closed on its line");
+                if (s[k] != '\\' || k + 1 >= s.size()) {
+                    value += s[k];
+                    continue;
+                }
+                const char e = s[++k];
+                if (std::isdigit(static_cast<unsigned char>(e))) {  // \ddd
+                    int code = 0, digits = 0;
+                    for (; digits < 3 && k < s.size() && std::isdigit(static_cast<unsigned char>(s[k])); ++digits)
+                        code = 10 * code + (s[k++] - '0');
+                    --k;
+                    if (code > 255)
+                        failAt(source, line, "string", "has an escape \\" + std::to_string(code) + " above 255");
+                    value += static_cast<char>(code);
+                } else if (e == 'x' && k + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[k + 1])) &&
+                           std::isxdigit(static_cast<unsigned char>(s[k + 2]))) {
+                    value += static_cast<char>(std::stoi(s.substr(k + 1, 2), nullptr, 16));
+                    k += 2;
+                } else {
+                    const std::string from = "abfnrtv\\\"'\n", to = "\a\b\f\n\r\t\v\\\"'\n";
+                    const auto at = from.find(e);
+                    if (at == std::string::npos)
+                        failAt(source, line, "string", std::string("has an escape the import does not read: \\") + e);
+                    if (e == '\n') ++line;
+                    value += to[at];
+                }
+            }
+            if (k >= s.size()) failAt(source, line, "string", "is not closed");
+            out.push_back({LuaToken::String, value, 0, line});
+            i = k + 1;
+        } else {
+            const char* const two[] = {"==", "~=", "<=", ">=", "..", "::"};
+            std::string sym(1, c);
+            for (const char* t : two)
+                if (s.compare(i, 2, t) == 0) sym = t;
+            if (sym == "[" && longBracketEnd(i) != std::string::npos)
+                failAt(source, line, "[[", "long strings are not read");
+            out.push_back({LuaToken::Symbol, sym, 0, line});
+            i += sym.size();
+        }
+    }
+    out.push_back({LuaToken::End, "end of file", 0, line});
+    return out;
+}
+
+// What the script defines: the motors as added, init's count, the frame name.
+struct MotorScript {
     std::map<int, MotorFactors> motors;
     std::map<int, int> addedOn;
     int initCount = -1, initLine = 0;
     std::string frameName;
-    std::istringstream in(text);
-    std::string raw;
-    int lineNo = 0;
-    bool inBlockComment = false;
-    while (std::getline(in, raw)) {
-        ++lineNo;
-        std::string line = trimmed(raw);
-        if (inBlockComment) {
-            if (line.find("]]") != std::string::npos) inBlockComment = false;
-            continue;
+    bool frameNameRead = false;
+    int frameNameLine = 0;
+};
+
+class MotorScriptReader {
+public:
+    MotorScriptReader(std::vector<LuaToken> tokens, std::string source)
+        : t_(std::move(tokens)), source_(std::move(source)) {}
+
+    MotorScript run() {
+        scopes_.emplace_back();
+        block(0, t_.size() - 1);
+        return script_;
+    }
+
+private:
+    struct Function {
+        std::vector<std::string> params;
+        std::size_t body = 0, end = 0;  // tokens [body, end) ; t_[end] is its `end`
+    };
+    using Scope = std::map<std::string, double>;
+
+    [[noreturn]] void fail(std::size_t at, const std::string& what, const std::string& why) const {
+        failAt(source_, t_[at].line, printableText(what), why);
+    }
+    bool is(std::size_t at, const char* text) const {
+        return t_[at].kind != LuaToken::String && t_[at].kind != LuaToken::End && t_[at].text == text;
+    }
+    std::size_t expect(std::size_t at, const char* text, const std::string& after) const {
+        if (!is(at, text)) fail(at, t_[at].text, "expected '" + std::string(text) + "' " + after);
+        return at + 1;
+    }
+    void step(std::size_t at) {
+        if (++steps_ > 1000000) fail(at, t_[at].text, "the script runs too long for an airframe definition");
+    }
+
+    // The `end` closing the block that starts at `at` (after its `do` or parameter list); `opener`
+    // (the `for` or `function`) is named when there is none.
+    std::size_t matchingEnd(std::size_t opener, std::size_t at, std::size_t limit) const {
+        int depth = 1;
+        for (std::size_t k = at; k < limit; ++k) {
+            if (t_[k].kind != LuaToken::Name) continue;
+            if (t_[k].text == "do" || t_[k].text == "function") ++depth;
+            if (t_[k].text == "end" && --depth == 0) return k;
         }
-        if (line.rfind("--[[", 0) == 0) {
-            inBlockComment = line.find("]]") == std::string::npos;
-            continue;
+        fail(opener, t_[opener].text, "has no matching 'end'");
+    }
+
+    double* variable(const std::string& name) {
+        for (auto s = scopes_.rbegin(); s != scopes_.rend(); ++s)
+            if (const auto it = s->find(name); it != s->end()) return &it->second;
+        return nullptr;
+    }
+
+    void block(std::size_t at, std::size_t end) {
+        while (at < end) at = statement(at, end);
+    }
+
+    std::size_t statement(std::size_t at, std::size_t end) {
+        step(at);
+        const LuaToken& tk = t_[at];
+        if (is(at, ";")) return at + 1;
+        if (tk.kind != LuaToken::Name)
+            fail(at, tk.text,
+                 "a statement cannot start here (the import reads assignments, for loops, functions "
+                 "and calls)");
+        if (tk.text == "local" && is(at + 1, "function")) return functionDefinition(at + 2, end);
+        if (tk.text == "function") return functionDefinition(at + 1, end);
+        if (tk.text == "local") {
+            if (t_[at + 1].kind != LuaToken::Name) fail(at + 1, t_[at + 1].text, "expected a name after 'local'");
+            const std::string name = t_[at + 1].text;
+            std::size_t k = expect(at + 2, "=", "(a local is read as a number)");
+            const double v = expression(k, name);
+            scopes_.back()[name] = v;
+            return k;
         }
-        line = trimmed(withoutComment(line));
-        if (!line.empty() && line.back() == ';') line = trimmed(line.substr(0, line.size() - 1));
-        if (line.empty()) continue;
-        const auto open = line.find('(');
-        std::string call = trimmed(line.substr(0, open));
-        std::string inner;
-        bool asserted = false;
-        if (call == "assert") {  // assert(MotorsMatrix:init(N), "message")
-            asserted = true;
-            const std::string rest = line.substr(open + 1);
-            const auto open2 = rest.find('(');
-            call = trimmed(rest.substr(0, open2));
-            if (call != "MotorsMatrix:init" || open2 == std::string::npos)
-                failAt(source, lineNo, "assert", "only assert(MotorsMatrix:init(N), ...) is read, got '" + line + "'");
-            const auto close2 = rest.find(')', open2);
-            if (close2 == std::string::npos) failAt(source, lineNo, call, "has no closing ')'");
-            inner = rest.substr(open2 + 1, close2 - open2 - 1);
-        } else {
-            if (open == std::string::npos || line.back() != ')')
-                failAt(source, lineNo, call.empty() ? line : call,
-                       "unknown call: only MotorsMatrix:add_motor_raw, MotorsMatrix:set_throttle_factor, "
-                       "MotorsMatrix:init and motors:set_frame_string are read");
-            inner = line.substr(open + 1, line.size() - open - 2);
+        if (tk.text == "for") return forLoop(at, end);
+        if (is(at + 1, "=")) {
+            std::size_t k = at + 2;
+            const double v = expression(k, tk.text);
+            if (double* var = variable(tk.text))
+                *var = v;
+            else
+                scopes_.front()[tk.text] = v;
+            return k;
         }
-        if (call == "motors:set_frame_string") {
-            const std::string s = trimmed(inner);
-            if (s.size() < 2 || (s.front() != '"' && s.front() != '\'') || s.back() != s.front())
-                failAt(source, lineNo, call, "needs one string literal, got '" + inner + "'");
-            frameName = s.substr(1, s.size() - 2);
-            continue;
+        for (const char* keyword : {"if", "while", "repeat", "return", "goto", "break"})
+            if (tk.text == keyword)
+                fail(at, tk.text,
+                     std::string("'") + keyword +
+                         "' is not read (the import reads assignments, for loops, functions and calls)");
+        return call(at);
+    }
+
+    std::size_t functionDefinition(std::size_t at, std::size_t end) {
+        if (t_[at].kind != LuaToken::Name) fail(at, t_[at].text, "expected a function name");
+        const std::string name = t_[at].text;
+        Function f;
+        std::size_t k = expect(at + 1, "(", "after the function name");
+        while (!is(k, ")")) {
+            if (t_[k].kind != LuaToken::Name) fail(k, t_[k].text, "expected a parameter name");
+            f.params.push_back(t_[k++].text);
+            if (is(k, ",")) ++k;
         }
-        std::vector<std::string> args;
-        std::istringstream parts(inner);
-        for (std::string a; std::getline(parts, a, ',');) args.push_back(trimmed(a));
-        auto argNumber = [&](std::size_t k, const char* name) {
-            double v = 0;
-            if (!parseNumber(args[k], v))
-                failAt(source, lineNo, call + " " + name,
-                       "'" + args[k] + "' is not a number (only literal numbers are read)");
-            return v;
-        };
-        auto argInteger = [&](std::size_t k, const char* name, int lo, int hi) {
-            const double v = argNumber(k, name);
+        f.body = k + 1;
+        f.end = matchingEnd(at - 1, f.body, end);
+        functions_[name] = f;
+        return f.end + 1;
+    }
+
+    std::size_t forLoop(std::size_t at, std::size_t end) {
+        if (t_[at + 1].kind != LuaToken::Name || !is(at + 2, "="))
+            fail(at, "for", "only numeric loops 'for NAME = FIRST, LAST[, STEP] do ... end' are read");
+        const std::string name = t_[at + 1].text;
+        std::size_t k = at + 3;
+        const double first = expression(k, "for " + name);
+        k = expect(k, ",", "in the for loop");
+        const double last = expression(k, "for " + name);
+        double stepBy = 1;
+        if (is(k, ",")) stepBy = expression(++k, "for " + name);
+        if (stepBy == 0) fail(at, "for " + name, "the step is 0");
+        k = expect(k, "do", "in the for loop");
+        const std::size_t stop = matchingEnd(at, k, end);
+        for (double v = first; stepBy > 0 ? v <= last : v >= last; v += stepBy) {
+            step(at);
+            scopes_.push_back({{name, v}});
+            block(k, stop);
+            scopes_.pop_back();
+        }
+        return stop + 1;
+    }
+
+    // Top-level comma-separated arguments of the call whose '(' is at `open`: token ranges.
+    std::vector<std::pair<std::size_t, std::size_t>> arguments(std::size_t open, std::size_t& close) const {
+        std::vector<std::pair<std::size_t, std::size_t>> args;
+        int depth = 0;
+        std::size_t begin = open + 1;
+        for (std::size_t k = open + 1;; ++k) {
+            if (t_[k].kind == LuaToken::End) fail(open, t_[open - 1].text, "has no closing ')'");
+            if (t_[k].kind != LuaToken::Symbol) continue;
+            if (t_[k].text == "(") ++depth;
+            if (t_[k].text == ")" && depth-- == 0) {
+                if (k > begin) args.push_back({begin, k});
+                close = k;
+                return args;
+            }
+            if (t_[k].text == "," && depth == 0) {
+                args.push_back({begin, k});
+                begin = k + 1;
+            }
+        }
+    }
+
+    double argument(const std::pair<std::size_t, std::size_t>& range, const std::string& label) {
+        std::size_t k = range.first;
+        const double v = expression(k, label);
+        if (k != range.second) fail(k, label, "'" + t_[k].text + "' after the value is not read");
+        return v;
+    }
+
+    // NAME(args), OBJECT:METHOD(args) or assert(MotorsMatrix:init(N), "message"); returns the next token.
+    std::size_t call(std::size_t at) {
+        std::string callee = t_[at].text;
+        std::size_t k = at + 1;
+        if (is(k, ":") && t_[k + 1].kind == LuaToken::Name) {
+            callee += ":" + t_[k + 1].text;
+            k += 2;
+        }
+        if (!is(k, "("))
+            fail(at, callee, "unknown statement: the import reads assignments, for loops, functions and calls");
+        std::size_t close = 0;
+        const auto args = arguments(k, close);
+        const int line = t_[at].line;
+        if (callee == "gcs:send_text" || callee == "print") return close + 1;  // messages change nothing
+        if (callee == "assert") {
+            if (args.empty() || !is(args[0].first, "MotorsMatrix") || !is(args[0].first + 1, ":") ||
+                !is(args[0].first + 2, "init"))
+                fail(at, "assert", "only assert(MotorsMatrix:init(N), ...) is read");
+            const std::size_t end = call(args[0].first);
+            if (end != args[0].second) fail(end, "assert", "only assert(MotorsMatrix:init(N), ...) is read");
+            return close + 1;
+        }
+        if (const auto f = functions_.find(callee); f != functions_.end()) {
+            if (args.size() != f->second.params.size())
+                fail(at, callee,
+                     "takes " + std::to_string(f->second.params.size()) + " arguments, got " +
+                         std::to_string(args.size()));
+            Scope scope;
+            for (std::size_t p = 0; p < args.size(); ++p)
+                scope[f->second.params[p]] = argument(args[p], callee + " " + f->second.params[p]);
+            if (++depth_ > 32) fail(at, callee, "calls itself too deeply");
+            scopes_.push_back(std::move(scope));
+            block(f->second.body, f->second.end);
+            scopes_.pop_back();
+            --depth_;
+            return close + 1;
+        }
+        auto number = [&](std::size_t p, const char* name) { return argument(args[p], callee + " " + name); };
+        auto integer = [&](std::size_t p, const char* name, int lo, int hi) {
+            const double v = number(p, name);
             if (v != std::floor(v) || v < lo || v > hi)
-                failAt(source, lineNo, call + " " + name,
-                       "must be a whole number " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + args[k]);
+                failAt(source_, line, callee + " " + name,
+                       "must be a whole number " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
+                           exactNumber(v));
             return static_cast<int>(v);
         };
-        if (call == "MotorsMatrix:add_motor_raw") {
+        if (callee == "MotorsMatrix:add_motor_raw") {
             if (args.size() != 5)
-                failAt(source, lineNo, call,
+                failAt(source_, line, callee,
                        "takes 5 arguments (motor, roll, pitch, yaw, testing_order), got " +
                            std::to_string(args.size()) +
                            "; a throttle factor is set with MotorsMatrix:set_throttle_factor(motor, factor)");
-            const int m = argInteger(0, "motor", 0, kMaxRotors - 1);
-            if (addedOn.count(m))
-                failAt(source, lineNo, call + " motor",
-                       "motor " + std::to_string(m) + " is added twice (first on line " + std::to_string(addedOn[m]) +
-                           ")");
+            const int m = integer(0, "motor", 0, kMaxRotors - 1);
+            if (script_.addedOn.count(m))
+                failAt(source_, line, callee + " motor",
+                       "motor " + std::to_string(m) + " is added twice (first on line " +
+                           std::to_string(script_.addedOn[m]) + ")");
             MotorFactors f;
-            f.roll = argNumber(1, "roll");
-            f.pitch = argNumber(2, "pitch");
-            f.yaw = argNumber(3, "yaw");
-            f.testingOrder = argInteger(4, "testing_order", 0, 255);
+            f.roll = number(1, "roll");
+            f.pitch = number(2, "pitch");
+            f.yaw = number(3, "yaw");
+            f.testingOrder = integer(4, "testing_order", 0, 255);
             if (f.yaw == 0)
-                failAt(source, lineNo, call + " yaw",
+                failAt(source_, line, callee + " yaw",
                        "is 0 for motor " + std::to_string(m) + ": no drag torque, so no spin direction");
-            motors[m] = f;
-            addedOn[m] = lineNo;
-        } else if (call == "MotorsMatrix:set_throttle_factor") {
-            if (args.size() != 2) failAt(source, lineNo, call, "takes 2 arguments (motor, factor)");
-            const int m = argInteger(0, "motor", 0, kMaxRotors - 1);
-            if (!motors.count(m))
-                failAt(source, lineNo, call + " motor",
+            script_.motors[m] = f;
+            script_.addedOn[m] = line;
+        } else if (callee == "MotorsMatrix:set_throttle_factor") {
+            if (args.size() != 2) failAt(source_, line, callee, "takes 2 arguments (motor, factor)");
+            const int m = integer(0, "motor", 0, kMaxRotors - 1);
+            if (!script_.motors.count(m))
+                failAt(source_, line, callee + " motor",
                        "motor " + std::to_string(m) + " is not added yet (ArduPilot refuses it)");
-            const double t = argNumber(1, "factor");
-            if (t <= 0)
-                failAt(source, lineNo, call + " factor",
-                       "must be positive, got " + args[1] + " (the rotor gives no thrust)");
-            motors[m].throttle = t;
-        } else if (call == "MotorsMatrix:init") {
-            if (args.size() != 1) failAt(source, lineNo, call, "takes 1 argument (the number of motors)");
-            if (initCount >= 0)
-                failAt(source, lineNo, call, "is called twice (first on line " + std::to_string(initLine) + ")");
-            initCount = argInteger(0, "expected_num_motors", 1, kMaxRotors);
-            initLine = lineNo;
-            (void)asserted;
+            const double f = number(1, "factor");
+            if (f <= 0)
+                failAt(source_, line, callee + " factor",
+                       "must be positive, got " + exactNumber(f) + " (the rotor gives no thrust)");
+            script_.motors[m].throttle = f;
+        } else if (callee == "MotorsMatrix:init") {
+            if (args.size() != 1) failAt(source_, line, callee, "takes 1 argument (the number of motors)");
+            if (script_.initCount >= 0)
+                failAt(source_, line, callee,
+                       "is called twice (first on line " + std::to_string(script_.initLine) + ")");
+            script_.initCount = integer(0, "expected_num_motors", 1, kMaxRotors);
+            script_.initLine = line;
+        } else if (callee == "motors:set_frame_string") {
+            script_.frameNameLine = line;
+            if (args.size() == 1 && args[0].second == args[0].first + 1 && t_[args[0].first].kind == LuaToken::String) {
+                script_.frameName = t_[args[0].first].text;
+                script_.frameNameRead = true;
+            }
         } else {
-            failAt(source, lineNo, call,
+            failAt(source_, line, printableText(callee),
                    "unknown call: only MotorsMatrix:add_motor_raw, MotorsMatrix:set_throttle_factor, "
-                   "MotorsMatrix:init and motors:set_frame_string are read");
+                   "MotorsMatrix:init, motors:set_frame_string, gcs:send_text and the script's own functions are "
+                   "read");
         }
+        return close + 1;
     }
+
+    // expression := term {(+|-) term}; term := unary {(*|/|%) unary}; unary := -unary | power;
+    // power := primary [^ unary]. `label` names the value in a message.
+    double expression(std::size_t& k, const std::string& label) {
+        double v = term(k, label);
+        while (is(k, "+") || is(k, "-")) {
+            const bool plus = is(k++, "+");
+            const double r = term(k, label);
+            v = plus ? v + r : v - r;
+        }
+        return v;
+    }
+    double term(std::size_t& k, const std::string& label) {
+        double v = unary(k, label);
+        while (is(k, "*") || is(k, "/") || is(k, "%")) {
+            const std::string op = t_[k++].text;
+            const double r = unary(k, label);
+            v = op == "*" ? v * r : op == "/" ? v / r : v - std::floor(v / r) * r;
+        }
+        return v;
+    }
+    double unary(std::size_t& k, const std::string& label) {
+        if (is(k, "-")) return -unary(++k, label);
+        const double base = primary(k, label);
+        if (is(k, "^")) return std::pow(base, unary(++k, label));
+        return base;
+    }
+    double primary(std::size_t& k, const std::string& label) {
+        const LuaToken& tk = t_[k];
+        if (tk.kind == LuaToken::Number) return t_[k++].number;
+        if (is(k, "(")) {
+            const double v = expression(++k, label);
+            k = expect(k, ")", "closing the parenthesis");
+            return v;
+        }
+        if (tk.kind == LuaToken::Name && tk.text == "math" && is(k + 1, ".") && t_[k + 2].kind == LuaToken::Name) {
+            const std::string f = t_[k + 2].text;
+            k += 3;
+            if (f == "pi") return std::numbers::pi;
+            k = expect(k, "(", "after math." + f);
+            const double x = expression(k, label);
+            k = expect(k, ")", "closing math." + f);
+            if (f == "cos") return std::cos(x);
+            if (f == "sin") return std::sin(x);
+            if (f == "rad") return x * std::numbers::pi / 180;
+            if (f == "deg") return x * 180 / std::numbers::pi;
+            if (f == "sqrt") return std::sqrt(x);
+            if (f == "abs") return std::abs(x);
+            fail(k - 1, label, "math." + f + " is not read (cos, sin, rad, deg, sqrt, abs, pi are)");
+        }
+        if (tk.kind == LuaToken::Name) {
+            if (const double* v = variable(tk.text)) {
+                ++k;
+                return *v;
+            }
+            fail(k, label,
+                 "'" + tk.text +
+                     "' is not a number defined before this line (the import reads numbers, "
+                     "number variables and arithmetic on them)");
+        }
+        fail(k, label,
+             "'" + tk.text +
+                 "' is not a number (the import reads numbers, number variables and "
+                 "arithmetic on them)");
+    }
+
+    std::vector<LuaToken> t_;
+    std::string source_;
+    std::vector<Scope> scopes_;
+    std::map<std::string, Function> functions_;
+    MotorScript script_;
+    long steps_ = 0;
+    int depth_ = 0;
+};
+
+}  // namespace
+
+ImportResult importArdupilot(const std::string& text, const std::string& source, const ImportSettings& settings) {
+    validateImportSettings(settings);
+    ImportResult result;
+    result.format = "ardupilot-scripting-matrix";
+    MotorScript script = MotorScriptReader(luaTokens(text, source), source).run();
+    std::map<int, MotorFactors>& motors = script.motors;
+    const int initCount = script.initCount, initLine = script.initLine;
+    const std::string& frameName = script.frameName;
+    if (script.frameNameLine > 0 && !script.frameNameRead)
+        result.notes.push_back("the frame name (line " + std::to_string(script.frameNameLine) +
+                               ") is not a string literal; not read");
     if (initCount < 0)
         failAt(source, 0, "MotorsMatrix:init", "is missing (ArduPilot does not start a matrix without it)");
     if (static_cast<int>(motors.size()) != initCount)

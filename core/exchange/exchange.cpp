@@ -1,5 +1,6 @@
 #include "core/exchange/exchange.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -36,6 +37,26 @@ std::string trimmed(const std::string& s) {
     const auto b = s.find_first_not_of(" \t\r");
     if (b == std::string::npos) return {};
     return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+std::string nearestName(const std::string& name, const std::vector<std::string>& candidates) {
+    std::string best;
+    std::size_t bestDistance = std::string::npos;
+    std::vector<std::size_t> row(name.size() + 1), next(name.size() + 1);
+    for (const std::string& c : candidates) {
+        for (std::size_t i = 0; i <= name.size(); ++i) row[i] = i;
+        for (std::size_t j = 1; j <= c.size(); ++j) {
+            next[0] = j;
+            for (std::size_t i = 1; i <= name.size(); ++i)
+                next[i] = std::min({row[i] + 1, next[i - 1] + 1, row[i - 1] + (name[i - 1] == c[j - 1] ? 0 : 1)});
+            std::swap(row, next);
+        }
+        if (row[name.size()] < bestDistance) {
+            bestDistance = row[name.size()];
+            best = c;
+        }
+    }
+    return best;
 }
 
 std::string stemOf(const std::string& path) { return std::filesystem::path(path).stem().string(); }

@@ -53,6 +53,9 @@ std::string stemOf(const std::string& path);
 // s without leading and trailing spaces, tabs and carriage returns.
 std::string trimmed(const std::string& s);
 
+// The candidate closest to `name` by edit distance (the first of equals); empty when there is none.
+std::string nearestName(const std::string& name, const std::vector<std::string>& candidates);
+
 // Checks the settings themselves (positive, finite); names the command-line flag.
 void validateImportSettings(const ImportSettings& settings);
 

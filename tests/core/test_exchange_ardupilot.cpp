@@ -3,7 +3,9 @@
 #include <QtTest>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "core/analysis/actuation.h"
 #include "core/exchange/ardupilot.h"
@@ -44,6 +46,13 @@ void expectRejected(const std::string& text, const std::string& message) {
         return;
     }
     QFAIL(("accepted: " + message).c_str());
+}
+
+std::string readText(const std::string& name) {
+    std::ifstream in(sourceTreePath("/tests/core/data/ardupilot/") + name, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
 }
 
 const std::string kInit4 = "assert(MotorsMatrix:init(4), \"Failed to init MotorsMatrix\")\n";
@@ -173,6 +182,63 @@ private slots:
         QVERIFY((r.airframe.rotors[4].position_m - Eigen::Vector3d(0.5, 0, 0) / std::sqrt(2.0)).norm() < 1e-15);
     }
 
+    void arduPilotsFaultTolerantHexExampleIsRead() {
+        // Local constants and a local function around add_motor_raw with math.cos(math.rad(...)).
+        ImportSettings s;
+        s.armLength_m = 1;
+        const ImportResult r = importArdupilot(readText("fault_tolerant_hex.lua"), "hex.lua", s);
+        QCOMPARE(r.airframe.name, std::string("fault tolerant hex"));
+        const double angles[6] = {90, -90, -30, 150, 30, -150};  // clockwise from the nose
+        const Spin spins[6] = {Spin::CW, Spin::CCW, Spin::CCW, Spin::CCW, Spin::CW, Spin::CW};
+        for (int i = 0; i < 6; ++i) {
+            const double a = angles[i] * std::numbers::pi / 180;
+            // x forward = cos(angle), y left = -sin(angle) on the unit circle.
+            QVERIFY2((r.airframe.rotors[i].position_m - Eigen::Vector3d(std::cos(a), -std::sin(a), 0)).norm() < 1e-12,
+                     std::to_string(i).c_str());
+            QCOMPARE(r.airframe.rotors[i].spin, spins[i]);
+        }
+    }
+
+    void loopsBlockCommentsAfterCodeAndMultiLineCallsAreRead() {
+        const std::string text =
+            "local yaw = 1 -- the first motor turns CCW\n"
+            "for i = 0, 5 do\n"
+            "   local a = math.rad(60 * i) --[[ angle of motor i,\n"
+            "                                  clockwise from the nose ]] MotorsMatrix:add_motor_raw(i,\n"
+            "      -math.sin(a), math.cos(a),\n"
+            "      yaw, i + 1)\n"
+            "   yaw = -yaw\n"
+            "end\n"
+            "gcs:send_text(0, string.format(\"%d motors\", 6))\n"
+            "assert(MotorsMatrix:init(6), \"Failed to init MotorsMatrix\");\n";
+        ImportSettings s;
+        s.armLength_m = 1;
+        const ImportResult r = importArdupilot(text, "loop.lua", s);
+        QCOMPARE(r.airframe.rotorCount(), 6);
+        for (int i = 0; i < 6; ++i) {
+            const double a = i * std::numbers::pi / 3;
+            QVERIFY((r.airframe.rotors[i].position_m - Eigen::Vector3d(std::cos(a), -std::sin(a), 0)).norm() < 1e-12);
+            QCOMPARE(r.airframe.rotors[i].spin, i % 2 ? Spin::CW : Spin::CCW);
+        }
+    }
+
+    void luaThatTheImportDoesNotRunIsRefusedWithItsLine() {
+        const std::string four =
+            "MotorsMatrix:add_motor_raw(0, -1, 0, 1, 2)\nMotorsMatrix:add_motor_raw(1, 1, 0, 1, 4)\n"
+            "MotorsMatrix:add_motor_raw(2, 0, 1, -1, 1)\nMotorsMatrix:add_motor_raw(3, 0, -1, -1, 3)\n";
+        expectRejected("local ccw = true\nif ccw then\nend\n" + four + kInit4,
+                       "frame.lua:1: ccw: 'true' is not a number defined before this line (the import reads numbers, "
+                       "number variables and arithmetic on them)");
+        expectRejected(
+            "if 1 then end\n" + four + kInit4,
+            "frame.lua:1: if: 'if' is not read (the import reads assignments, for loops, functions and calls)");
+        expectRejected(four + "--[[ not closed\n" + kInit4, "frame.lua:5: --[[: the block comment is not closed");
+        expectRejected("for i = 0, 3 do\n" + four, "frame.lua:1: for: has no matching 'end'");
+        expectRejected(four + "local n = #motors\n" + kInit4,
+                       "frame.lua:5: n: '#' is not a number (the import reads numbers, number variables and "
+                       "arithmetic on them)");
+    }
+
     void badInputNamesFileLineAndCall() {
         const std::string m =
             "MotorsMatrix:add_motor_raw(0, -1, 0, 1, 2)\nMotorsMatrix:add_motor_raw(1, 1, 0, 1, 4)\n"
@@ -180,14 +246,13 @@ private slots:
         const std::string last = "MotorsMatrix:add_motor_raw(3, 0, -1, -1, 3)\n";
         QCOMPARE(importArdupilot(m + last + kInit4, "ok.lua", ImportSettings{}).airframe.rotorCount(), 4);
         const std::string known =
-            ": unknown call: only MotorsMatrix:add_motor_raw, MotorsMatrix:set_throttle_factor, MotorsMatrix:init "
-            "and motors:set_frame_string are read";
-        expectRejected("local CW = -1\n" + m + last + kInit4, "frame.lua:1: local CW = -1" + known);
+            ": unknown call: only MotorsMatrix:add_motor_raw, MotorsMatrix:set_throttle_factor, MotorsMatrix:init, "
+            "motors:set_frame_string, gcs:send_text and the script's own functions are read";
         expectRejected(m + "MotorsMatrix:add_motor(3, 180, -1, 3)\n" + kInit4,
                        "frame.lua:4: MotorsMatrix:add_motor" + known);
-        expectRejected(
-            m + "MotorsMatrix:add_motor_raw(3, 0, -1, CW, 3)\n" + kInit4,
-            "frame.lua:4: MotorsMatrix:add_motor_raw yaw: 'CW' is not a number (only literal numbers are read)");
+        expectRejected(m + "MotorsMatrix:add_motor_raw(3, 0, -1, CW, 3)\nlocal CW = -1\n" + kInit4,
+                       "frame.lua:4: MotorsMatrix:add_motor_raw yaw: 'CW' is not a number defined before this line "
+                       "(the import reads numbers, number variables and arithmetic on them)");
         expectRejected(m + "MotorsMatrix:add_motor_raw(2, 0, -1, -1, 3)\n" + kInit4,
                        "frame.lua:4: MotorsMatrix:add_motor_raw motor: motor 2 is added twice (first on line 3)");
         expectRejected(m + last,

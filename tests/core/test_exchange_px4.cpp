@@ -88,6 +88,17 @@ void expectRejected(const std::string& text, const std::string& message) {
     QFAIL(("accepted: " + message).c_str());
 }
 
+// `text` with its first `from` replaced by `to` (the test's own typo in a real file's form).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    if (at == std::string::npos) qFatal("'%s' is not in the text", from.c_str());
+    return text.replace(at, from.size(), to);
+}
+
+bool hasNote(const ImportResult& r, const std::string& note) {
+    return std::find(r.notes.begin(), r.notes.end(), note) != r.notes.end();
+}
+
 }  // namespace
 
 class TestExchangePx4 : public QObject {
@@ -229,6 +240,95 @@ private slots:
         } catch (const ValidationError& e) {
             QCOMPARE(e.field(), std::string("CA_ROTOR0_CT"));
         }
+    }
+
+    void x500ScriptHasEveryLineAccountedFor() {
+        const ImportResult r = importPx4(dataFile("x500.sh"), "x500.sh", ImportSettings{});
+        QCOMPARE(r.airframe.rotorCount(), 4);
+        QCOMPARE(r.airframe.rotors[1].position_m.y(), 0.20);  // FRD y -0.20 (left)
+        QCOMPARE(r.airframe.rotors[2].spin, Spin::CW);
+        QVERIFY(hasNote(r,
+                        "12 parameters of other PX4 modules (not CA_*) were skipped: they do not change the rotors' "
+                        "geometry"));
+        QVERIFY(hasNote(r,
+                        "4 shell commands that set no parameter were skipped (sourcing PX4's defaults scripts, "
+                        "variables, if/then/fi, echo)"));
+    }
+
+    void aMistypedCommandIsRefusedNotSkipped() {
+        // Skipped, the typo left KM at PX4's default +0.05: rotor 3 turned the other way, exit 0.
+        const std::string x500 = dataFile("x500.sh");
+        expectRejected(replaced(x500, "param set-default CA_ROTOR2_KM", "param set-defualt CA_ROTOR2_KM"),
+                       "bad.params:34: param set-defualt CA_ROTOR2_KM -0.05: unknown param command 'set-defualt'; "
+                       "did you mean 'param set-default'? (the import reads 'param set' and 'param set-default' only)");
+        expectRejected(replaced(x500, "param set-default CA_ROTOR2_KM", "paramset-default CA_ROTOR2_KM"),
+                       "bad.params:34: paramset-default CA_ROTOR2_KM -0.05: not a command the import reads ('param "
+                       "set', 'param set-default') nor one it knows sets no parameter (docs/flight-stacks.md lists "
+                       "them)");
+        expectRejected(replaced(x500, "param set-default CA_ROTOR2_KM -0.05",
+                                "if [ $X = 1 ]; then\nparam set-default CA_ROTOR2_KM -0.05\nfi"),
+                       "bad.params:35: CA_ROTOR2_KM: is set inside the 'if' block of line 34: the import cannot "
+                       "tell whether PX4 runs it");
+    }
+
+    void aMistypedParameterNameIsRefusedWithTheNearestKnownName() {
+        const std::string x500 = dataFile("x500.sh");
+        expectRejected(replaced(x500, "CA_ROTOR1_PY", "CA_ROTR1_PY"),
+                       "bad.params:29: CA_ROTR1_PY: is not a control-allocation parameter the import knows; did you "
+                       "mean CA_ROTOR1_PY? (a parameter not read would leave PX4's default in its place)");
+        expectRejected(replaced(x500, "CA_ROTOR_COUNT", "CA_ROTOR_CONT"),
+                       "bad.params:22: CA_ROTOR_CONT: is not a control-allocation parameter the import knows; did "
+                       "you mean CA_ROTOR_COUNT? (a parameter not read would leave PX4's default in its place)");
+        // Allocation settings that change no force at hover are known and skipped.
+        const ImportResult r =
+            importPx4(x500 + "param set-default CA_FAILURE_MODE 1\nparam set-default CA_R0_SLEW 0.1\n", "x", {});
+        QCOMPARE(r.airframe.rotorCount(), 4);
+    }
+
+    void reversibleRotorsAreRefusedWithTheReason() {
+        const std::string x500 = dataFile("x500.sh");
+        expectRejected(x500 + "param set-default CA_R_REV 255\n",
+                       "bad.params:50: CA_R_REV: 255 makes M1, M2, M3, M4 reversible (thrust both ways), which the "
+                       "analysis cannot model yet: its rotor speeds range over [0, omega_max] (thrust one way only), "
+                       "so it would judge this frame wrongly");
+        expectRejected(x500 + "param set-default CA_R_REV 4\n",
+                       "bad.params:50: CA_R_REV: 4 makes M3 reversible (thrust both ways), which the analysis cannot "
+                       "model yet: its rotor speeds range over [0, omega_max] (thrust one way only), so it would "
+                       "judge this frame wrongly");
+        // Bits of motors the frame does not have change nothing.
+        QCOMPARE(importPx4(x500 + "param set-default CA_R_REV 240\n", "x", {}).airframe.rotorCount(), 4);
+    }
+
+    void tiltedRotorsAndOtherAirframeTypesAreRefused() {
+        const std::string x500 = dataFile("x500.sh");
+        expectRejected(x500 + "param set-default CA_ROTOR1_TILT 2\n",
+                       "bad.params:50: CA_ROTOR1_TILT: M2 is tilted by tilt servo 2: the analysis models fixed rotor "
+                       "axes only (set 0 for an untilted rotor)");
+        QCOMPARE(importPx4(x500 + "param set-default CA_ROTOR1_TILT 0\n", "x", {}).airframe.rotorCount(), 4);
+        expectRejected(replaced(x500, "CA_AIRFRAME 0", "CA_AIRFRAME 3"),
+                       "bad.params:21: CA_AIRFRAME: 3 (Tiltrotor VTOL) is not read: the import reads 0 (Multirotor) "
+                       "and 2 (Standard VTOL), whose rotors have fixed axes");
+    }
+
+    void standardVtolPusherHasNoPropellerTorqueAsInPx4() {
+        ImportSettings s;
+        s.omegaMax_radps = 1000;
+        const ImportResult r = importPx4(dataFile("standard_vtol.sh"), "standard_vtol.sh", s);
+        QCOMPARE(r.airframe.rotorCount(), 5);
+        const Rotor& pusher = r.airframe.rotors[4];
+        QCOMPARE(pusher.axis, Eigen::Vector3d(1, 0, 0));
+        QCOMPARE(pusher.dragCoefficient, 0.0);
+        QCOMPARE(r.airframe.rotors[0].dragCoefficient, 0.05 * r.airframe.rotors[0].thrustCoefficient);
+        // Its column: no thrust along z, only the moment of its off-centre line of thrust (PZ -0.05).
+        const double b = 6.5 / 1e6;
+        const ActuationMatrix A = actuationMatrix(r.airframe);
+        QVERIFY((A.col(4) - Eigen::Vector4d(0, 0, 0.05 * b, 0)).norm() < 1e-20);
+        QVERIFY(hasNote(r,
+                        "M5: its axis does not point up, and PX4's standard VTOL (CA_AIRFRAME 2) allocates no "
+                        "propeller torque to such a rotor, so its drag torque is 0 (KM 0.05 not used)"));
+        QVERIFY(hasNote(r,
+                        "CA_SV_CS_COUNT 3: control surfaces are not modelled (they act with airspeed; the analysis "
+                        "is at hover)"));
     }
 
     void badInputNamesFileLineAndParameter() {
