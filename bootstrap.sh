@@ -15,7 +15,7 @@ packages=(
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev qt6-qpa-plugins
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libnlopt-dev libnlopt-cxx-dev nlohmann-json3-dev
   libvtk9-dev libbenchmark-dev ccache clang-format-14
-  xvfb xauth libgl1-mesa-dri fonts-dejavu-core poppler-utils
+  xvfb xauth libgl1-mesa-dri fonts-dejavu-core poppler-utils lua5.4 libxml2-utils
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
 )
 

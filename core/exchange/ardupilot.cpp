@@ -41,19 +41,6 @@ std::vector<MotorFactors> ardupilotFactors(const Airframe& airframe) {
 
 namespace {
 
-std::string luaString(const std::string& s) {
-    std::string out = "\"";
-    for (char c : s) {
-        if (c == '"' || c == '\\') out += '\\';
-        if (c == '\n') {
-            out += "\\n";
-            continue;
-        }
-        out += c;
-    }
-    return out + "\"";
-}
-
 // 15 significant digits (ArduPilot keeps 32-bit floats, about 7); below 1e-12 is rounding of
 // sin/cos in the positions (cos 90 deg = 6e-17) and is written as 0.
 std::string factorText(double v) {
@@ -68,10 +55,8 @@ std::string factorText(double v) {
 std::string exportArdupilot(const Airframe& airframe) {
     const std::vector<MotorFactors> motors = ardupilotFactors(airframe);
     std::ostringstream out;
-    std::string name = airframe.name;  // one comment line whatever the name holds
-    std::replace_if(
-        name.begin(), name.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
-    out << "-- ArduPilot scripting motor matrix of '" << name << "', written by MAV Risk Studio.\n"
+    out << "-- ArduPilot scripting motor matrix of '" << commentText(airframe.name)
+        << "', written by MAV Risk Studio.\n"
         << "-- Use with FRAME_CLASS = 15 (Scripting Matrix): copy to the APM/scripts folder, SCR_ENABLE = 1.\n"
         << "-- Factors as AP_MotorsMatrix::normalise_rpy_factors leaves them (largest |roll|, |pitch|, |yaw|\n"
         << "-- 0.5, largest throttle 1): roll = tau_x, pitch = -tau_y, yaw = -tau_z, throttle = T of the\n"
@@ -86,7 +71,7 @@ std::string exportArdupilot(const Airframe& airframe) {
         if (motors[i].throttle != 1)
             out << "MotorsMatrix:set_throttle_factor(" << i << ", " << factorText(motors[i].throttle) << ")\n";
     out << "assert(MotorsMatrix:init(" << motors.size() << "), \"Failed to init MotorsMatrix\")\n"
-        << "motors:set_frame_string(" << luaString(airframe.name) << ")\n";
+        << "motors:set_frame_string(" << luaStringLiteral(airframe.name) << ")\n";
     return out.str();
 }
 

@@ -39,6 +39,62 @@ std::string trimmed(const std::string& s) {
     return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
 }
 
+std::string commentText(const std::string& s) { return printableText(s); }
+
+std::string luaStringLiteral(const std::string& s) {
+    std::string out = "\"";
+    for (std::size_t i = 0; i < s.size();) {
+        const auto c = static_cast<unsigned char>(s[i]);
+        const std::size_t n = utf8SequenceLength(s, i);
+        if (c == '"' || c == '\\') {
+            out += '\\';
+            out += s[i++];
+        } else if (n == 0 || c < 0x20 || c == 0x7F) {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\%03u", static_cast<unsigned>(c));  // three digits: a digit after it stays
+            out += buf;
+            ++i;
+        } else {
+            out.append(s, i, n);
+            i += n;
+        }
+    }
+    return out + "\"";
+}
+
+std::string xmlText(const std::string& s) {
+    std::string out;
+    for (char c : printableText(s)) {
+        switch (c) {
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            case '\'':
+                out += "&apos;";
+                break;
+            default:
+                out += c;
+        }
+    }
+    return out;
+}
+
+std::string xmlCommentText(const std::string& s) {
+    std::string out = xmlText(s);
+    for (std::size_t i; (i = out.find("--")) != std::string::npos;) out.replace(i, 2, "- -");
+    if (!out.empty() && out.back() == '-') out += ' ';
+    return out;
+}
+
 std::string nearestName(const std::string& name, const std::vector<std::string>& candidates) {
     std::string best;
     std::size_t bestDistance = std::string::npos;

@@ -53,6 +53,20 @@ std::string stemOf(const std::string& path);
 // s without leading and trailing spaces, tabs and carriage returns.
 std::string trimmed(const std::string& s);
 
+// Names and text in the files written, escaped for each target so that its own parser reads them
+// (control characters, quotes and invalid UTF-8 included):
+// one comment line of any target (PX4 `#`, Lua `--`): control characters and invalid UTF-8 as
+// the four characters \xNN, so the text cannot end its line.
+std::string commentText(const std::string& s);
+// A Lua string literal with its quotes: ", \ and every control character or byte of invalid
+// UTF-8 as \ddd, which lua5.4 (and importArdupilot) read back as the same bytes.
+std::string luaStringLiteral(const std::string& s);
+// XML character data or attribute value: & < > " ' as entities, control characters (which XML 1.0
+// cannot carry, not even as references) and invalid UTF-8 as the text \xNN.
+std::string xmlText(const std::string& s);
+// Text inside <!-- -->: xmlText without "--" and not ending in '-'.
+std::string xmlCommentText(const std::string& s);
+
 // The candidate closest to `name` by edit distance (the first of equals); empty when there is none.
 std::string nearestName(const std::string& name, const std::vector<std::string>& candidates);
 

@@ -47,10 +47,7 @@ std::string exportPx4(const Airframe& airframe, Px4Format format) {
     const int n = airframe.rotorCount();
     out << (qgc ? "# Onboard parameters for Vehicle 1\n#\n# Stack: PX4 Pro\n# Vehicle: Multi-Rotor\n#\n"
                 : "#!/bin/sh\n#\n");
-    std::string name = airframe.name;  // one comment line whatever the name holds
-    std::replace_if(
-        name.begin(), name.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
-    out << "# PX4 control-allocation geometry of '" << name << "', written by MAV Risk Studio.\n"
+    out << "# PX4 control-allocation geometry of '" << commentText(airframe.name) << "', written by MAV Risk Studio.\n"
         << "# Body frame FRD (x forward, y right, z down); CT = b omega_max^2 [N] with u = omega/omega_max;\n"
         << "# KM = d/b [m], positive for counter-clockwise rotors. PX4 does not carry these values; give\n"
         << "# them back on import (mavrisk import px4 FILE --mass ... --inertia ... --omega-max ...):\n"

@@ -15,6 +15,7 @@ mavrisk_add_test(test_exchange_px4 SOURCES test_exchange_px4.cpp LIBS mavrisk_ex
 mavrisk_add_test(test_cli_exchange SOURCES test_cli_exchange.cpp LIBS mavrisk_project LABELS core)
 add_dependencies(test_cli_exchange mavrisk)
 mavrisk_add_test(test_exchange_ardupilot SOURCES test_exchange_ardupilot.cpp LIBS mavrisk_exchange mavrisk_project LABELS core)
+mavrisk_add_test(test_exchange_escaping SOURCES test_exchange_escaping.cpp LIBS mavrisk_exchange mavrisk_project LABELS core)
 mavrisk_add_test(test_exchange_sdf SOURCES test_exchange_sdf.cpp LIBS mavrisk_exchange mavrisk_project LABELS core)
 # The 6-D wrench model (docs/wrench-6d.md): core checks and the CLI option through the real executable.
 mavrisk_add_test(test_wrench6d SOURCES test_wrench6d.cpp LIBS mavrisk_project LABELS core COST 35)
