@@ -58,7 +58,7 @@ const char* kImportHelp =
 
 }  // namespace
 
-int runExport(const Args& args, std::ostream& out, std::ostream&) {
+int runExport(const Args& args, std::ostream& out, std::ostream& err) {
     if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
         out << kExportHelp;
         return kExitOk;
@@ -79,15 +79,21 @@ int runExport(const Args& args, std::ostream& out, std::ostream&) {
     refuseOutputIsInput(target, projectPath);
     const Project project = loadProject(projectPath);
     std::string text;
-    if (format == "px4")
+    std::vector<std::string> notes;
+    if (format == "px4") {
         text = exchange::exportPx4(project.airframe, exchange::Px4Format::QgcParameterFile);
-    else if (format == "px4-script")
+        notes = exchange::px4ExportLosses(project.airframe);
+    } else if (format == "px4-script") {
         text = exchange::exportPx4(project.airframe, exchange::Px4Format::ParamScript);
-    else if (format == "ardupilot")
+        notes = exchange::px4ExportLosses(project.airframe);
+    } else if (format == "ardupilot") {
         text = exchange::exportArdupilot(project.airframe);
-    else
+        notes = exchange::ardupilotExportLosses(project.airframe);
+    } else {
         text = exchange::exportSdf(project.airframe);
+    }
     writeOutput(target, text, out);
+    for (const std::string& note : notes) err << "mavrisk export: note: " << printableText(note) << "\n";
     return kExitOk;
 }
 

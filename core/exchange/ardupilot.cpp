@@ -27,14 +27,24 @@ void normaliseLikeArduPilot(std::vector<MotorFactors>& motors) {
     }
 }
 
+std::vector<int> ardupilotMotorRotors(const Airframe& airframe) {
+    std::vector<int> rotors;
+    for (int i = 0; i < airframe.rotorCount(); ++i)
+        if (airframe.rotors[i].axis.normalized().z() > 0.5) rotors.push_back(i);
+    return rotors;
+}
+
 std::vector<MotorFactors> ardupilotFactors(const Airframe& airframe) {
     validateAirframe(airframe);
     const ActuationMatrix A = actuationMatrix(airframe);
-    if (A.row(0).maxCoeff() <= 0)
+    const std::vector<int> rotors = ardupilotMotorRotors(airframe);
+    if (rotors.empty())
         throw ValidationError("airframe.rotors", "no rotor thrusts upwards: ArduPilot's throttle factors need one");
-    std::vector<MotorFactors> motors(airframe.rotorCount());
-    for (int i = 0; i < airframe.rotorCount(); ++i)
-        motors[i] = {A(1, i), -A(2, i), -A(3, i), A(0, i), i + 1};  // FLU torques -> FRD
+    std::vector<MotorFactors> motors(rotors.size());
+    for (std::size_t k = 0; k < rotors.size(); ++k) {
+        const int i = rotors[k];
+        motors[k] = {A(1, i), -A(2, i), -A(3, i), A(0, i), static_cast<int>(k) + 1};  // FLU torques -> FRD
+    }
     normaliseLikeArduPilot(motors);
     return motors;
 }
@@ -61,7 +71,19 @@ std::string exportArdupilot(const Airframe& airframe) {
         << "-- Factors as AP_MotorsMatrix::normalise_rpy_factors leaves them (largest |roll|, |pitch|, |yaw|\n"
         << "-- 0.5, largest throttle 1): roll = tau_x, pitch = -tau_y, yaw = -tau_z, throttle = T of the\n"
         << "-- project's actuation matrix (x forward, y left, z up), i.e. FRD torques; yaw > 0: CCW rotor.\n"
-        << "-- add_motor_raw(motor, roll, pitch, yaw, testing_order); motor n is the project's rotor n+1 (M(n+1)).\n";
+        << "-- add_motor_raw(motor, roll, pitch, yaw, testing_order).\n";
+    const std::vector<int> rotors = ardupilotMotorRotors(airframe);
+    if (static_cast<int>(rotors.size()) == airframe.rotorCount()) {
+        out << "-- Motor n is the project's rotor n+1 (M(n+1)).\n";
+    } else {
+        for (std::size_t k = 0; k < rotors.size(); ++k)
+            out << "-- Motor " << k << " is the project's M" << rotors[k] + 1 << ".\n";
+        for (int i = 0; i < airframe.rotorCount(); ++i)
+            if (std::find(rotors.begin(), rotors.end(), i) == rotors.end())
+                out << "-- M" << i + 1
+                    << " is left out: its thrust axis is more than 60 degrees from up (a forward motor, set up as "
+                       "its own output).\n";
+    }
     for (std::size_t i = 0; i < motors.size(); ++i) {
         const MotorFactors& m = motors[i];
         out << "MotorsMatrix:add_motor_raw(" << i << ", " << factorText(m.roll) << ", " << factorText(m.pitch) << ", "
@@ -593,7 +615,12 @@ ImportResult importArdupilot(const std::string& text, const std::string& source,
             result.notes.push_back(
                 "the rotors do not fit one circle: x and y scaled equally, the farthest rotor at the arm length "
                 "(ArduPilot's per-axis normalisation does not keep the frame's aspect ratio)");
+        circle = onCircle;
     }
+    if (circle)
+        result.notes.push_back("rotor positions rebuilt on the circle of radius " + exactNumber(R) +
+                               " m: ArduPilot's factors are normalised per axis, so a frame longer than wide (a "
+                               "rectangle, not a square) comes back with the proportions of the circle");
 
     const double B = settings.thrustCoefficient.value_or(kDefaultThrustCoefficient);
     const double D = settings.dragCoefficient.value_or(kDefaultDragCoefficient);
@@ -624,6 +651,62 @@ ImportResult importArdupilot(const std::string& text, const std::string& source,
     if (!settings.omegaMax_radps)
         result.notes.push_back("omega_max not given: " + exactNumber(kDefaultOmegaMax) + " rad/s");
     return result;
+}
+
+std::vector<std::string> ardupilotExportLosses(const Airframe& airframe) {
+    ardupilotFactors(airframe);  // validates: an airframe ArduPilot can take
+    const std::vector<int> rotors = ardupilotMotorRotors(airframe);
+    std::vector<std::string> notes;
+    for (int i = 0; i < airframe.rotorCount(); ++i)
+        if (std::find(rotors.begin(), rotors.end(), i) == rotors.end()) {
+            const Eigen::Vector3d a = airframe.rotors[i].axis.normalized();
+            char axis[96];
+            std::snprintf(axis, sizeof axis, "(%.3g, %.3g, %.3g)", a.x() + 0.0, a.y() + 0.0, a.z() + 0.0);
+            notes.push_back("M" + std::to_string(i + 1) + " is left out of the motor matrix: its thrust axis " + axis +
+                            " is more than 60 degrees from up, and ArduPilot mixes every matrix motor into roll, "
+                            "pitch, yaw and throttle (a forward motor is its own output)");
+        }
+    ImportSettings s;
+    s.mass_kg = airframe.mass_kg;
+    s.inertia_kgm2 = airframe.inertia_kgm2;
+    s.gravity_mps2 = airframe.gravity_mps2;
+    double arm = 0, b = 0, d = 0;
+    for (int i : rotors) {
+        const Rotor& r = airframe.rotors[i];
+        arm = std::max(arm, std::hypot(r.position_m.x(), r.position_m.y()));
+        b = std::max(b, r.thrustCoefficient);
+        d = std::max(d, r.dragCoefficient);
+    }
+    s.armLength_m = arm;
+    s.thrustCoefficient = b;
+    s.dragCoefficient = d;
+    s.omegaMax_radps = airframe.rotors[rotors[0]].omegaMax_radps;
+    Airframe back;
+    try {
+        back = importArdupilot(exportArdupilot(airframe), "export", s).airframe;
+    } catch (const ValidationError& e) {
+        notes.push_back(std::string("a re-import of the file is refused: ") + e.what());
+        return notes;
+    }
+    LostValueReasons why;
+    why.position =
+        "ArduPilot's roll and pitch factors are b y and b x each divided by its own largest value, so the arm "
+        "lengths and the frame's x:y proportions are not in the file (the import puts the rotors on the circle of "
+        "--arm-length, here the farthest rotor's)";
+    why.height = "the factors carry no height; the import sets z = 0";
+    why.axis =
+        "the factors carry no thrust direction; the import makes every axis vertical (a tilted rotor's lateral "
+        "force is not in ArduPilot's matrix)";
+    why.thrustCoefficient =
+        "the throttle factors carry b a_z up to one scale (--thrust-coefficient, here the largest b)";
+    why.dragCoefficient =
+        "the yaw factors carry the yaw torque up to one scale (--drag-coefficient, here the largest d)";
+    char omega[32];
+    std::snprintf(omega, sizeof omega, "%.6g", *s.omegaMax_radps);
+    why.omegaMax = "the factors carry no speed limit; the import gives every rotor --omega-max (here " +
+                   std::string(omega) + " rad/s)";
+    for (const std::string& note : lostValues(airframe, rotors, back, why)) notes.push_back(note);
+    return notes;
 }
 
 }  // namespace mavrisk::exchange

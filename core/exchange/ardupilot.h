@@ -21,10 +21,18 @@ struct MotorFactors {
 // over the motors and halved (largest 0.5), throttle divided by its largest value and clipped at 0.
 void normaliseLikeArduPilot(std::vector<MotorFactors>& motors);
 
-// The airframe's factors, normalised; motor n is rotor n+1 and is tested n+1-th. Throws
-// ValidationError for an invalid airframe or one with no upward thrust.
+// The rotors that go into ArduPilot's matrix, in order: those whose thrust axis is within 60 degrees
+// of up. A VTOL's pusher (axis along x) is left out: the matrix mixes every motor into roll, pitch,
+// yaw and throttle, and ArduPilot drives a forward motor as a separate output.
+std::vector<int> ardupilotMotorRotors(const Airframe& airframe);
+// The factors of those rotors, normalised; motor n is the n-th of them and is tested n+1-th.
+// Throws ValidationError for an invalid airframe or one with no upward thrust.
 std::vector<MotorFactors> ardupilotFactors(const Airframe& airframe);
 std::string exportArdupilot(const Airframe& airframe);
+// What a re-import of exportArdupilot's file (given the arm length of the farthest rotor, the
+// largest b and d, M1's omega_max, mass and inertia as flags) does not give back, one note per
+// kind of value (lostValues), and each rotor left out of the matrix.
+std::vector<std::string> ardupilotExportLosses(const Airframe& airframe);
 
 // Reads add_motor_raw / set_throttle_factor / init / set_frame_string lines and `--` comments;
 // anything else is an unknown call (ValidationError "SOURCE:LINE: CALL: problem"), as are

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 
 namespace mavrisk::exchange {
 
@@ -113,6 +114,99 @@ std::string nearestName(const std::string& name, const std::vector<std::string>&
         }
     }
     return best;
+}
+
+namespace {
+
+bool sameValue(double a, double b, double scale) { return std::abs(a - b) <= 1e-9 * std::max(scale, 1e-300); }
+
+std::string vectorText(const Eigen::Vector3d& v, int components) {
+    std::string out = "(";
+    for (int k = 0; k < components; ++k) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.6g", v[k] + 0.0);
+        out += (k ? ", " : "") + std::string(buf);
+    }
+    return out + ")";
+}
+
+std::string shortNumber(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+
+}  // namespace
+
+std::vector<std::string> lostValues(const Airframe& original, const std::vector<int>& rotorOf, const Airframe& back,
+                                    const LostValueReasons& why) {
+    struct Kind {
+        const char* what;
+        const std::string* reason;
+        std::string unit;
+        std::function<bool(const Rotor&, const Rotor&)> same;
+        std::function<std::string(const Rotor&)> text;
+    };
+    double size = 0, b = 0, d = 0;
+    for (const Rotor& r : original.rotors) {
+        size = std::max(size, r.position_m.norm());
+        b = std::max(b, r.thrustCoefficient);
+        d = std::max(d, r.dragCoefficient);
+    }
+    const std::vector<Kind> kinds = {
+        {"position (x, y)", &why.position, " m",
+         [&](const Rotor& o, const Rotor& r) {
+             return sameValue(o.position_m.x(), r.position_m.x(), size) &&
+                    sameValue(o.position_m.y(), r.position_m.y(), size);
+         },
+         [](const Rotor& r) { return vectorText(r.position_m, 2); }},
+        {"height z", &why.height, " m",
+         [&](const Rotor& o, const Rotor& r) { return sameValue(o.position_m.z(), r.position_m.z(), size); },
+         [](const Rotor& r) { return shortNumber(r.position_m.z()); }},
+        {"thrust axis", &why.axis, "",
+         [](const Rotor& o, const Rotor& r) { return (o.axis.normalized() - r.axis.normalized()).norm() <= 1e-9; },
+         [](const Rotor& r) { return vectorText(r.axis.normalized(), 3); }},
+        {"b", &why.thrustCoefficient, " N s^2/rad^2",
+         [&](const Rotor& o, const Rotor& r) { return sameValue(o.thrustCoefficient, r.thrustCoefficient, b); },
+         [](const Rotor& r) { return shortNumber(r.thrustCoefficient); }},
+        {"d", &why.dragCoefficient, " N m s^2/rad^2",
+         [&](const Rotor& o, const Rotor& r) { return sameValue(o.dragCoefficient, r.dragCoefficient, d); },
+         [](const Rotor& r) { return shortNumber(r.dragCoefficient); }},
+        {"omega_max", &why.omegaMax, " rad/s",
+         [](const Rotor& o, const Rotor& r) { return sameValue(o.omegaMax_radps, r.omegaMax_radps, o.omegaMax_radps); },
+         [](const Rotor& r) { return shortNumber(r.omegaMax_radps); }},
+    };
+    std::vector<std::string> notes;
+    for (const Kind& kind : kinds) {
+        std::string rotors;
+        int first = -1;
+        for (std::size_t k = 0; k < rotorOf.size() && k < back.rotors.size(); ++k) {
+            const Rotor& o = original.rotors[rotorOf[k]];
+            if (kind.same(o, back.rotors[k])) continue;
+            if (first < 0) first = static_cast<int>(k);
+            rotors += (rotors.empty() ? "M" : ", M") + std::to_string(rotorOf[k] + 1);
+        }
+        if (first < 0) continue;
+        const Rotor& o = original.rotors[rotorOf[first]];
+        notes.push_back(std::string("not restored by a re-import: ") + kind.what + " of " + rotors + " (M" +
+                        std::to_string(rotorOf[first] + 1) + ": " + kind.text(o) + kind.unit + " comes back as " +
+                        kind.text(back.rotors[first]) + kind.unit + ")" +
+                        (kind.reason->empty() ? std::string() : ": " + *kind.reason));
+    }
+    std::string failed;
+    for (int i : rotorOf)
+        if (original.rotors[i].capacity != 1) failed += (failed.empty() ? "M" : ", M") + std::to_string(i + 1);
+    if (!failed.empty())
+        notes.push_back("not restored by a re-import: the capacity (fault) of " + failed +
+                        ": a flight stack's file describes the healthy frame");
+    if (original.rotorInertia_kgm2 != back.rotorInertia_kgm2)
+        notes.push_back("not restored by a re-import: the rotor inertia " + shortNumber(original.rotorInertia_kgm2) +
+                        " kg m^2 (the file does not carry it; the import sets 0, the gyroscopic term off)");
+    if (!(original.aerodynamics == back.aerodynamics))
+        notes.push_back(
+            "not restored by a re-import: the aerodynamic coefficients (body drag, rotor drag, rolling moment, "
+            "rotor radius; the file does not carry them)");
+    return notes;
 }
 
 std::string stemOf(const std::string& path) { return std::filesystem::path(path).stem().string(); }

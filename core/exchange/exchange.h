@@ -40,6 +40,17 @@ struct ImportResult {
     std::vector<std::string> notes;
 };
 
+// Why a target cannot give a kind of rotor value back, for lostValues; empty: it always can.
+struct LostValueReasons {
+    std::string position, height, axis, thrustCoefficient, dragCoefficient, omegaMax;
+};
+// What a re-import of an export does not give back, one note per kind of value: the rotors in user
+// terms (M1, M3), the first one's value and what comes back, and why. rotorOf[k] is the original
+// rotor of the re-imported rotor k (rotors left out of the export are noted by the caller). Mass
+// and inertia are not compared: every import takes them as flags.
+std::vector<std::string> lostValues(const Airframe& original, const std::vector<int>& rotorOf, const Airframe& back,
+                                    const LostValueReasons& why);
+
 // Throws ValidationError(parameter, problem) with the message "SOURCE:LINE: PARAMETER: problem"
 // (LINE 0: no line, "SOURCE: PARAMETER: problem").
 [[noreturn]] void failAt(const std::string& source, int line, const std::string& parameter, const std::string& problem);

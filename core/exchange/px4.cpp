@@ -443,4 +443,27 @@ ImportResult importPx4(const std::string& text, const std::string& source, const
     return result;
 }
 
+std::vector<std::string> px4ExportLosses(const Airframe& airframe) {
+    validateAirframe(airframe);
+    ImportSettings s;
+    s.mass_kg = airframe.mass_kg;
+    s.inertia_kgm2 = airframe.inertia_kgm2;
+    s.gravity_mps2 = airframe.gravity_mps2;
+    s.omegaMax_radps = airframe.rotors[0].omegaMax_radps;
+    Airframe back;
+    try {
+        back = importPx4(exportPx4(airframe, Px4Format::ParamScript), "export", s).airframe;
+    } catch (const ValidationError& e) {
+        return {std::string("a re-import of the file is refused: ") + e.what()};
+    }
+    std::vector<int> rotors(airframe.rotorCount());
+    for (int i = 0; i < airframe.rotorCount(); ++i) rotors[i] = i;
+    LostValueReasons why;
+    why.omegaMax = why.thrustCoefficient =
+        "PX4 carries CT = b omega_max^2 only, so one --omega-max for every rotor (here M1's) gives each b = CT / "
+        "omega_max^2: the same thrust at full command";
+    why.dragCoefficient = "PX4 carries KM = d/b, so d follows b";
+    return lostValues(airframe, rotors, back, why);
+}
+
 }  // namespace mavrisk::exchange

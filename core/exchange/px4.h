@@ -4,6 +4,7 @@
 // x forward, y left, z up: (x, y, z) -> (x, -y, -z); CT = b omega_max^2; KM = +d/b for CCW rotors,
 // -d/b for CW ones (docs/flight-stacks.md).
 #include <string>
+#include <vector>
 
 #include "core/analysis/airframe.h"
 #include "core/exchange/exchange.h"
@@ -18,6 +19,11 @@ enum class Px4Format {
 // The rotors' geometry and coefficients; mass, inertia, omega_max and capacities are written as
 // comments only (PX4 does not carry them). Throws ValidationError for an invalid airframe.
 std::string exportPx4(const Airframe& airframe, Px4Format format);
+
+// What a re-import of exportPx4's file (given the airframe's mass, inertia and M1's omega_max as
+// flags) does not give back, one note per kind of value (lostValues): per-rotor omega_max and b
+// (PX4 carries CT = b omega_max^2 only), capacities, rotor inertia, aerodynamics.
+std::vector<std::string> px4ExportLosses(const Airframe& airframe);
 
 // Reads either format (detected from the first line that is not blank or a comment). Parameters
 // a file does not set take PX4's defaults (PX/PY/PZ/AX/AY 0, AZ -1, CT 6.5, KM 0.05); other

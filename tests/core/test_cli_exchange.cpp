@@ -102,7 +102,9 @@ private slots:
                  "--drag-coefficient", "1.3678e-7", "--omega-max", "874", "--mass", "1.54", "--inertia",
                  "0.0168,0.0168,0.0308"});
         QCOMPARE(r.exitCode, 0);
-        QVERIFY2(r.err.isEmpty(), r.err.constData());
+        QVERIFY2(r.err.startsWith("mavrisk import: note: rotor positions rebuilt on the circle of radius 0.211 m") &&
+                     r.err.count('\n') == 1,
+                 r.err.constData());  // nothing defaulted
         QVERIFY(matrixDifference(project("hexa-ppnnpn"), back) <= 1e-12);
         QCOMPARE(mavrisk::loadProject(back.toStdString()).airframe.name, std::string("Hexacopter PPNNPN"));
     }
@@ -117,6 +119,25 @@ private slots:
         QCOMPARE(r.err.count('\n'), 1);
         QVERIFY(!QFile::exists(out));
         QCOMPARE(cli({"import", "px4", px4Data("quad_x.sh"), "-o", out, "--arm-length", "1"}).exitCode, 2);
+    }
+
+    void exportNamesWhatARoundTripLoses() {
+        QTemporaryDir dir;
+        const QString vtol = dir.filePath("vtol.json");
+        mavrisk::Project p = mavrisk::loadProject(project("quad-pnpn").toStdString());
+        mavrisk::Rotor pusher = p.airframe.rotors[0];
+        pusher.position_m = {-0.3, 0, 0.05};
+        pusher.axis = {1, 0, 0};
+        pusher.dragCoefficient = 0;
+        p.airframe.rotors.push_back(pusher);
+        writeFile(vtol, QByteArray::fromStdString(mavrisk::projectToJsonText(p)));
+        const Run r = cli({"export", "ardupilot", vtol, "-o", dir.filePath("vtol.lua")});
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY2(
+            r.err.startsWith("mavrisk export: note: M5 is left out of the motor matrix: its thrust axis (1, 0, 0)"),
+            r.err.constData());
+        QVERIFY(r.err.contains("mavrisk export: note: not restored by a re-import: the rotor inertia"));
+        QCOMPARE(cli({"import", "ardupilot", dir.filePath("vtol.lua"), "-o", dir.filePath("back.json")}).exitCode, 0);
     }
 
     void sdfExport() {

@@ -114,7 +114,8 @@ private slots:
             if (entry.path().extension() != ".json") continue;
             const Airframe a = loadProject(entry.path()).airframe;
             const ImportResult back = importArdupilot(exportArdupilot(a), "x.lua", settingsOf(a));
-            QVERIFY2(back.notes.empty(), back.notes.empty() ? "" : back.notes[0].c_str());  // on their circle
+            QCOMPARE(back.notes.size(), std::size_t(1));  // on their circle, nothing defaulted
+            QVERIFY2(back.notes[0].rfind("rotor positions rebuilt on the circle", 0) == 0, back.notes[0].c_str());
             QVERIFY2(relativeDifference(actuationMatrix(a), actuationMatrix(back.airframe)) <= 1e-12,
                      entry.path().c_str());
             QCOMPARE(back.airframe.name, a.name);
@@ -154,7 +155,10 @@ private slots:
         ImportSettings s;
         s.armLength_m = 0.25;
         const ImportResult r = importArdupilot(text, "quad_x.lua", s);
-        QVERIFY(r.notes.size() == 3);  // b, d, omega_max defaulted; the arm length was given
+        QCOMPARE(r.notes.size(), std::size_t(4));  // the circle; b, d, omega_max defaulted; the arm length was given
+        QCOMPARE(r.notes[0], std::string("rotor positions rebuilt on the circle of radius 0.25 m: ArduPilot's factors "
+                                         "are normalised per axis, so a frame longer than wide (a rectangle, not a "
+                                         "square) comes back with the proportions of the circle"));
         const Airframe& a = r.airframe;
         const double e = 0.25 * h;
         const Eigen::Vector3d expected[4] = {{e, -e, 0}, {-e, e, 0}, {e, e, 0}, {-e, -e, 0}};  // FR, RL, FL, RR
@@ -237,6 +241,52 @@ private slots:
         expectRejected(four + "local n = #motors\n" + kInit4,
                        "frame.lua:5: n: '#' is not a number (the import reads numbers, number variables and "
                        "arithmetic on them)");
+    }
+
+    void roundTripsNameWhatTheyLose() {
+        // A rectangular quad: the factors are normalised per axis, so it comes back square.
+        Airframe a = projectAirframe("quad-pnpn");
+        const double x[4] = {0.25, -0.25, -0.25, 0.25}, y[4] = {0.18, 0.18, -0.18, -0.18};
+        for (int i = 0; i < 4; ++i) a.rotors[i].position_m = {x[i], y[i], 0};
+        a.rotors[2].omegaMax_radps = 900;
+        const std::vector<std::string> notes = ardupilotExportLosses(a);
+        QVERIFY(notes.size() >= 2);
+        QVERIFY2(notes[0].rfind("not restored by a re-import: position (x, y) of M1, M2, M3, M4 (M1: (0.25, 0.18) m "
+                                "comes back as (0.21783, 0.21783) m): ArduPilot's roll and pitch factors",
+                                0) == 0,
+                 notes[0].c_str());
+        QCOMPARE(notes[1], std::string("not restored by a re-import: omega_max of M3 (M3: 900 rad/s comes back as " +
+                                       std::to_string(static_cast<int>(a.rotors[0].omegaMax_radps)) +
+                                       " rad/s): the factors carry no speed limit; the import gives every rotor "
+                                       "--omega-max (here " +
+                                       std::to_string(static_cast<int>(a.rotors[0].omegaMax_radps)) + " rad/s)"));
+        // The paper's frames lose no rotor value, only what no flight-stack file carries.
+        for (const char* id : {"quad-pnpn", "hexa-ppnnpn", "octo-ppnnppnn"})
+            for (const std::string& note : ardupilotExportLosses(projectAirframe(id)))
+                QVERIFY2(note.find("rotor inertia") != std::string::npos ||
+                             note.find("aerodynamic coefficients") != std::string::npos,
+                         note.c_str());
+    }
+
+    void aVtolPusherIsLeftOutNotMixedIntoRoll() {
+        const Airframe quad = projectAirframe("quad-pnpn");
+        Airframe vtol = quad;
+        Rotor pusher = quad.rotors[0];
+        pusher.position_m = {-0.3, 0, 0.05};
+        pusher.axis = {1, 0, 0};
+        pusher.dragCoefficient = 0;
+        vtol.rotors.push_back(pusher);
+        const std::string script = exportArdupilot(vtol);
+        QCOMPARE(QString::fromStdString(script).count("MotorsMatrix:add_motor_raw("), 4);
+        QVERIFY(script.find("-- M5 is left out") != std::string::npos);
+        const std::vector<MotorFactors> f = ardupilotFactors(vtol), g = ardupilotFactors(quad);
+        QCOMPARE(f.size(), std::size_t(4));
+        for (int i = 0; i < 4; ++i) QVERIFY(f[i].roll == g[i].roll && f[i].throttle == g[i].throttle);
+        QCOMPARE(ardupilotExportLosses(vtol)[0],
+                 std::string("M5 is left out of the motor matrix: its thrust axis (1, 0, 0) is more than 60 degrees "
+                             "from up, and ArduPilot mixes every matrix motor into roll, pitch, yaw and throttle (a "
+                             "forward motor is its own output)"));
+        QCOMPARE(importArdupilot(script, "vtol.lua", settingsOf(quad)).airframe.rotorCount(), 4);
     }
 
     void badInputNamesFileLineAndCall() {

@@ -331,6 +331,32 @@ private slots:
                         "is at hover)"));
     }
 
+    void perRotorOmegaMaxAndBAreNamedAsLost() {
+        Airframe a = loadProject(sourceTreePath("/projects/quad-pnpn.json")).airframe;
+        a.rotors[2].omegaMax_radps = 900;
+        const std::vector<std::string> notes = px4ExportLosses(a);
+        QVERIFY(notes.size() >= 3);
+        const std::string why =
+            ": PX4 carries CT = b omega_max^2 only, so one --omega-max for every rotor (here M1's) gives each b = CT "
+            "/ omega_max^2: the same thrust at full command";
+        QVERIFY2(
+            notes[0].rfind("not restored by a re-import: b of M3 (M3: 9.9865e-06 N s^2/rad^2 comes back as ", 0) == 0,
+            notes[0].c_str());
+        QVERIFY(notes[0].size() > why.size() && notes[0].substr(notes[0].size() - why.size()) == why);
+        QCOMPARE(notes[2],
+                 "not restored by a re-import: omega_max of M3 (M3: 900 rad/s comes back as 840 rad/s)" + why);
+        // What PX4 does carry comes back: the thrust at full command, b omega_max^2.
+        const Rotor& back = importPx4(exportPx4(a, Px4Format::ParamScript), "x", settingsOf(a)).airframe.rotors[2];
+        QVERIFY(std::abs(back.thrustCoefficient * back.omegaMax_radps * back.omegaMax_radps - 9.9865e-06 * 900 * 900) <
+                1e-12);
+        // A frame with equal rotors loses only what no flight-stack file carries.
+        for (const std::string& note :
+             px4ExportLosses(loadProject(sourceTreePath("/projects/octo-ppnnppnn.json")).airframe))
+            QVERIFY2(note.find("rotor inertia") != std::string::npos ||
+                         note.find("aerodynamic coefficients") != std::string::npos,
+                     note.c_str());
+    }
+
     void badInputNamesFileLineAndParameter() {
         const std::string head = "param set CA_ROTOR_COUNT 2\n";
         const std::string ok = "param set CA_ROTOR0_PX 0.2\nparam set CA_ROTOR1_PX -0.2\n";
