@@ -46,14 +46,16 @@ const char* kExportHelp =
 const char* kImportHelp =
     "Usage: mavrisk import FORMAT FILE -o PROJECT.json|- [--mass KG] [--inertia IXX,IYY,IZZ]\n"
     "                     [--omega-max RAD_S] [--thrust-coefficient B]\n"
-    "                     [--drag-coefficient D] [--arm-length M]      (ardupilot only)\n"
+    "                     [--drag-coefficient D] [--arm-length M]\n"
+    "                     [--coaxial-spacing M]                        (ardupilot only)\n"
     "  FORMAT  px4        a QGroundControl parameter file or a 'param set'/'param set-default' script\n"
     "                     (detected from the file)\n"
     "          ardupilot  an ArduPilot scripting motor matrix (MotorsMatrix:add_motor_raw lines)\n"
     "What the file does not carry (defaults: the paper's octocopter): --mass 1.8, --inertia\n"
     "0.0429,0.0429,0.0748, --omega-max 874 (PX4: b = CT / omega_max^2; with --thrust-coefficient\n"
     "instead, omega_max = sqrt(CT / b)). ArduPilot carries no lengths or coefficients: --arm-length\n"
-    "0.211, --thrust-coefficient 8.5485e-6, --drag-coefficient 1.3678e-7 by default.\n"
+    "0.211, --thrust-coefficient 8.5485e-6, --drag-coefficient 1.3678e-7 by default; motors with\n"
+    "the same roll and pitch factors are stacked --coaxial-spacing 0.1 m apart (coaxial pairs).\n"
     "Conventions: docs/flight-stacks.md.\n";
 
 }  // namespace
@@ -126,6 +128,8 @@ int runImport(const Args& args, std::ostream& out, std::ostream& err) {
             settings.dragCoefficient = numberArg("--drag-coefficient", value);
         } else if (takeValue(args, i, "--arm-length", value)) {
             settings.armLength_m = numberArg("--arm-length", value);
+        } else if (takeValue(args, i, "--coaxial-spacing", value)) {
+            settings.coaxialSpacing_m = numberArg("--coaxial-spacing", value);
         } else if (format.empty() && !args[i].empty() && args[i][0] != '-') {
             format = args[i];
         } else {
@@ -134,8 +138,9 @@ int runImport(const Args& args, std::ostream& out, std::ostream& err) {
     }
     if (format.empty()) throw UsageError{"no format given (px4, ardupilot)"};
     if (format != "px4" && format != "ardupilot") throw UsageError{"unknown format '" + format + "' (px4, ardupilot)"};
-    if (format == "px4" && (settings.dragCoefficient || settings.armLength_m))
-        throw UsageError{"--drag-coefficient and --arm-length are for ardupilot (PX4 files carry them)"};
+    if (format == "px4" && (settings.dragCoefficient || settings.armLength_m || settings.coaxialSpacing_m))
+        throw UsageError{
+            "--drag-coefficient, --arm-length and --coaxial-spacing are for ardupilot (PX4 files carry them)"};
     if (input.empty()) throw UsageError{"no file to import given"};
     if (target.empty()) throw UsageError{"no output project given (-o PROJECT.json, or -o - for standard output)"};
     refuseOutputIsInput(target, input);

@@ -199,12 +199,13 @@ void airframeSection(Builder& b, const Airframe& a) {
     for (int i = 0; i < a.rotorCount(); ++i) {
         const Rotor& r = a.rotors[i];
         const Eigen::Vector3d ax = r.axis.normalized();
-        rotors.rows.push_back({intCell(i + 1), fixedCell(r.position_m.x(), 4), fixedCell(r.position_m.y(), 4),
-                               fixedCell(r.position_m.z(), 4),
-                               cell(QStringLiteral("%1, %2, %3").arg(fx(ax.x(), 3), fx(ax.y(), 3), fx(ax.z(), 3))),
-                               cell(QString::fromLatin1(spinName(r.spin))), num(r.thrustCoefficient, 5),
-                               num(r.dragCoefficient, 5), num(r.omegaMax_radps, 5), num(r.capacity, 3),
-                               num(r.thrustCoefficient * r.capacity * r.omegaMax_radps * r.omegaMax_radps, 4)});
+        rotors.rows.push_back(
+            {intCell(i + 1), fixedCell(r.position_m.x(), 4), fixedCell(r.position_m.y(), 4),
+             fixedCell(r.position_m.z(), 4),
+             cell(QStringLiteral("%1, %2, %3").arg(fx(ax.x(), 3), fx(ax.y(), 3), fx(ax.z(), 3))),
+             cell(QString::fromLatin1(spinName(r.spin))), num(r.thrustCoefficient, 5), num(r.dragCoefficient, 5),
+             num(r.omegaMax_radps, 5), num(r.capacity, 3),
+             num(r.effectiveThrustCoefficient() * r.capacity * r.omegaMax_radps * r.omegaMax_radps, 4)});
     }
     b.table(rotors);
 

@@ -9,8 +9,9 @@ ActuationMatrix actuationMatrix(const Airframe& airframe) {
     for (int i = 0; i < airframe.rotorCount(); ++i) {
         const Rotor& r = airframe.rotors[i];
         const Eigen::Vector3d a = r.axis.normalized();
-        A(0, i) = r.thrustCoefficient * a.z();  // thrust along body z
-        A.block<3, 1>(1, i) = r.thrustCoefficient * r.position_m.cross(a) + yawSign(r.spin) * r.dragCoefficient * a;
+        const double b = r.effectiveThrustCoefficient();
+        A(0, i) = b * a.z();  // thrust along body z
+        A.block<3, 1>(1, i) = b * r.position_m.cross(a) + yawSign(r.spin) * r.dragCoefficient * a;
     }
     return A;
 }

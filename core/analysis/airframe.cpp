@@ -107,10 +107,16 @@ void validateAirframe(const Airframe& a) {
         requireWithin(r.omegaMax_radps, f + ".omega_max", kOmegaMaxMin, kOmegaMaxMax, " rad/s");
         if (!std::isfinite(r.capacity) || r.capacity < 0 || r.capacity > 1)
             throw ValidationError(f + ".capacity", "must be in [0, 1], got " + num(r.capacity));
+        if (!std::isfinite(r.coaxialEfficiency) || r.coaxialEfficiency <= 0 || r.coaxialEfficiency > 1)
+            throw ValidationError(f + ".coaxial_efficiency",
+                                  "must be in (0, 1] (the share of its thrust a rotor keeps in another's downwash), "
+                                  "got " +
+                                      num(r.coaxialEfficiency));
         for (int j = 0; j < i; ++j)
             if ((a.rotors[j].position_m - r.position_m).norm() < 1e-6)
                 throw ValidationError(f + ".position", "coincides with rotor " + std::to_string(j + 1) + " (M" +
-                                                           std::to_string(j + 1) + ")");
+                                                           std::to_string(j + 1) +
+                                                           "); coaxial rotors share x and y and differ in z");
     }
 }
 

@@ -21,6 +21,11 @@ struct Rotor {
     double dragCoefficient = 0;    // d [N m s^2/rad^2]
     double omegaMax_radps = 0;     // speed limit [rad/s]
     double capacity = 1;           // theta in [0, 1]; 1 healthy, 0 failed
+    // The share of its thrust a rotor keeps in another's downwash (the lower rotor of a coaxial
+    // pair), in (0, 1]: thrust = coaxialEfficiency b omega^2; the drag torque d omega^2 is kept.
+    double coaxialEfficiency = 1;
+    // b as the airframe sees it: thrust per squared speed, the coaxial efficiency included.
+    double effectiveThrustCoefficient() const { return coaxialEfficiency * thrustCoefficient; }
     bool operator==(const Rotor&) const = default;
 };
 
@@ -76,7 +81,8 @@ struct Airframe {
 
 // Throws ValidationError naming the field ("rotors[3].omega_max") when the airframe is unusable:
 // NaN/inf, non-positive mass, gravity, inertia or coefficients, capacity outside [0,1],
-// zero-length axis, coincident rotors, no rotors or more than kMaxRotors.
+// zero-length axis, coincident rotors (coaxial ones differ in z), a coaxial efficiency outside
+// (0, 1], no rotors or more than kMaxRotors.
 void validateAirframe(const Airframe& airframe);
 
 // The paper's symmetric planar frames (Sec. 2.3): 2n rotors on arms of length l, rotor k at

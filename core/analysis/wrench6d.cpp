@@ -32,8 +32,8 @@ Eigen::Matrix<double, 2, Eigen::Dynamic> lateralForceMatrix(const Airframe& airf
     for (int i = 0; i < airframe.rotorCount(); ++i) {
         const Rotor& r = airframe.rotors[i];
         const Eigen::Vector3d a = r.axis.normalized();
-        L(0, i) = r.thrustCoefficient * a.x();  // thrust along body x
-        L(1, i) = r.thrustCoefficient * a.y();  // and body y
+        L(0, i) = r.effectiveThrustCoefficient() * a.x();  // thrust along body x
+        L(1, i) = r.effectiveThrustCoefficient() * a.y();  // and body y
     }
     return L;
 }

@@ -280,30 +280,46 @@ private:
                  "and calls)");
         if (tk.text == "local" && is(at + 1, "function")) return functionDefinition(at + 2, end);
         if (tk.text == "function") return functionDefinition(at + 1, end);
-        if (tk.text == "local") {
-            if (t_[at + 1].kind != LuaToken::Name) fail(at + 1, t_[at + 1].text, "expected a name after 'local'");
-            const std::string name = t_[at + 1].text;
-            std::size_t k = expect(at + 2, "=", "(a local is read as a number)");
-            const double v = expression(k, name);
-            scopes_.back()[name] = v;
-            return k;
-        }
+        if (tk.text == "local") return assignment(at + 1, true);
         if (tk.text == "for") return forLoop(at, end);
-        if (is(at + 1, "=")) {
-            std::size_t k = at + 2;
-            const double v = expression(k, tk.text);
-            if (double* var = variable(tk.text))
-                *var = v;
-            else
-                scopes_.front()[tk.text] = v;
-            return k;
-        }
+        if (is(at + 1, "=") || is(at + 1, ",")) return assignment(at, false);
         for (const char* keyword : {"if", "while", "repeat", "return", "goto", "break"})
             if (tk.text == keyword)
                 fail(at, tk.text,
                      std::string("'") + keyword +
                          "' is not read (the import reads assignments, for loops, functions and calls)");
         return call(at);
+    }
+
+    // NAME {, NAME} = EXPR {, EXPR}: numbers only; `local` declares the names in the current scope.
+    std::size_t assignment(std::size_t at, bool local) {
+        std::vector<std::string> names;
+        std::size_t k = at;
+        for (;;) {
+            if (t_[k].kind != LuaToken::Name) fail(k, t_[k].text, "expected a name");
+            names.push_back(t_[k++].text);
+            if (!is(k, ",")) break;
+            ++k;
+        }
+        k = expect(k, "=", "(a variable is read as a number)");
+        std::vector<double> values;
+        for (;;) {
+            values.push_back(expression(k, names[std::min(values.size(), names.size() - 1)]));
+            if (!is(k, ",")) break;
+            ++k;
+        }
+        if (values.size() != names.size())
+            fail(at, names.front(),
+                 std::to_string(names.size()) + " names take " + std::to_string(values.size()) +
+                     " values (each name needs its number)");
+        for (std::size_t v = 0; v < names.size(); ++v) {
+            double* existing = local ? nullptr : variable(names[v]);
+            if (existing)
+                *existing = values[v];
+            else
+                (local ? scopes_.back() : scopes_.front())[names[v]] = values[v];
+        }
+        return k;
     }
 
     std::size_t functionDefinition(std::size_t at, std::size_t end) {
@@ -630,21 +646,44 @@ ImportResult importArdupilot(const std::string& text, const std::string& source,
     a.inertia_kgm2 = settings.inertia_kgm2;
     a.gravity_mps2 = settings.gravity_mps2;
     a.rotorInertia_kgm2 = settings.rotorInertia_kgm2;
+    // Motors with the same roll and pitch factors are a coaxial stack (ArduPilot's OCTAQUAD, Y6): the
+    // factors carry no height, so they are stacked --coaxial-spacing apart, the lower-numbered
+    // motor on top (ArduPilot's own frames list the top motor of each pair first).
+    const double spacing = settings.coaxialSpacing_m.value_or(kDefaultCoaxialSpacing);
+    auto stacked = [&](int i, int j) {
+        return std::abs(p[i] - p[j]) <= 1e-9 * std::max(1.0, std::abs(p[i])) &&
+               std::abs(r[i] - r[j]) <= 1e-9 * std::max(1.0, std::abs(r[i]));
+    };
+    std::string stacks;
     for (int i = 0; i < n; ++i) {
+        int above = 0, count = 0;
+        for (int j = 0; j < n; ++j)
+            if (stacked(i, j)) {
+                ++count;
+                if (j < i) ++above;
+            }
         Rotor rotor;
-        rotor.position_m = {p[i] * Lx, r[i] * Ly, 0};
+        rotor.position_m = {p[i] * Lx, r[i] * Ly, ((count - 1) / 2.0 - above) * spacing};
         rotor.axis = Eigen::Vector3d::UnitZ();
         rotor.spin = f[i].yaw > 0 ? Spin::CCW : Spin::CW;
         rotor.thrustCoefficient = B * f[i].throttle;
         rotor.dragCoefficient = D * std::abs(f[i].yaw) / 0.5;
         rotor.omegaMax_radps = settings.omegaMax_radps.value_or(kDefaultOmegaMax);
         a.rotors.push_back(rotor);
+        if (above == 0 && count > 1) {
+            std::string stack = "M" + std::to_string(i + 1);
+            for (int j = i + 1; j < n; ++j)
+                if (stacked(i, j)) stack += " above M" + std::to_string(j + 1);
+            stacks += (stacks.empty() ? "" : ", ") + stack;
+        }
     }
-    try {
-        validateAirframe(a);
-    } catch (const ValidationError& e) {
-        throw e.inSource(source);
-    }
+    if (!stacks.empty())
+        result.notes.push_back("coaxial rotors (the same roll and pitch factors) stacked " + exactNumber(spacing) +
+                               " m apart, the lower-numbered motor on top: " + stacks +
+                               " (the factors carry no height; --coaxial-spacing)");
+    std::vector<int> lineOfRotor;
+    for (const auto& [m, line] : script.addedOn) lineOfRotor.push_back(line);
+    validateImportedAirframe(a, source, lineOfRotor);
     if (!settings.armLength_m) result.notes.push_back("arm length not given: " + exactNumber(R) + " m");
     if (!settings.thrustCoefficient) result.notes.push_back("thrust coefficient not given: b = " + exactNumber(B));
     if (!settings.dragCoefficient) result.notes.push_back("drag coefficient not given: d = " + exactNumber(D));

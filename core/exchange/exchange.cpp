@@ -140,6 +140,9 @@ std::string shortNumber(double v) {
 
 std::vector<std::string> lostValues(const Airframe& original, const std::vector<int>& rotorOf, const Airframe& back,
                                     const LostValueReasons& why) {
+    static const std::string kCoaxialReason =
+        "the file carries the thrust b times the efficiency only, which comes back as b with efficiency 1 (the "
+        "same thrust)";
     struct Kind {
         const char* what;
         const std::string* reason;
@@ -167,8 +170,13 @@ std::vector<std::string> lostValues(const Airframe& original, const std::vector<
          [](const Rotor& o, const Rotor& r) { return (o.axis.normalized() - r.axis.normalized()).norm() <= 1e-9; },
          [](const Rotor& r) { return vectorText(r.axis.normalized(), 3); }},
         {"b", &why.thrustCoefficient, " N s^2/rad^2",
-         [&](const Rotor& o, const Rotor& r) { return sameValue(o.thrustCoefficient, r.thrustCoefficient, b); },
-         [](const Rotor& r) { return shortNumber(r.thrustCoefficient); }},
+         [&](const Rotor& o, const Rotor& r) {
+             return sameValue(o.effectiveThrustCoefficient(), r.effectiveThrustCoefficient(), b);
+         },
+         [](const Rotor& r) { return shortNumber(r.effectiveThrustCoefficient()); }},
+        {"coaxial efficiency", &kCoaxialReason, "",
+         [](const Rotor& o, const Rotor& r) { return o.coaxialEfficiency == r.coaxialEfficiency; },
+         [](const Rotor& r) { return shortNumber(r.coaxialEfficiency); }},
         {"d", &why.dragCoefficient, " N m s^2/rad^2",
          [&](const Rotor& o, const Rotor& r) { return sameValue(o.dragCoefficient, r.dragCoefficient, d); },
          [](const Rotor& r) { return shortNumber(r.dragCoefficient); }},
@@ -209,6 +217,23 @@ std::vector<std::string> lostValues(const Airframe& original, const std::vector<
     return notes;
 }
 
+void validateImportedAirframe(const Airframe& airframe, const std::string& source,
+                              const std::vector<int>& lineOfRotor) {
+    try {
+        validateAirframe(airframe);
+    } catch (const ValidationError& e) {
+        const std::string& field = e.field();
+        const std::string prefix = "airframe.rotors[";
+        const auto close = field.find(']');
+        if (field.rfind(prefix, 0) != 0 || close == std::string::npos) throw e.inSource(source);
+        const int i = std::stoi(field.substr(prefix.size(), close - prefix.size()));
+        std::string what = "M" + std::to_string(i + 1);
+        if (close + 2 < field.size()) what += " " + field.substr(close + 2);  // ".position" -> " position"
+        const std::string problem = std::string(e.what()).substr(field.size() + 2);
+        failAt(source, i < static_cast<int>(lineOfRotor.size()) ? lineOfRotor[i] : 0, what, problem);
+    }
+}
+
 std::string stemOf(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 namespace {
@@ -225,6 +250,7 @@ void validateImportSettings(const ImportSettings& s) {
     requirePositive(s.thrustCoefficient, "--thrust-coefficient");
     requirePositive(s.dragCoefficient, "--drag-coefficient");
     requirePositive(s.armLength_m, "--arm-length");
+    requirePositive(s.coaxialSpacing_m, "--coaxial-spacing");
 }
 
 }  // namespace mavrisk::exchange

@@ -26,11 +26,14 @@ struct ImportSettings {
     // ArduPilot only: the factors carry no length and no drag/thrust ratio.
     std::optional<double> dragCoefficient;
     std::optional<double> armLength_m;
+    // ArduPilot only: the factors carry no height; motors at one x, y are stacked this far apart.
+    std::optional<double> coaxialSpacing_m;
 };
 constexpr double kDefaultOmegaMax = 874;                 // rad/s, the paper's octocopter
 constexpr double kDefaultThrustCoefficient = 8.5485e-6;  // N s^2/rad^2 (ArduPilot import)
 constexpr double kDefaultDragCoefficient = 1.3678e-7;    // N m s^2/rad^2 (ArduPilot import)
 constexpr double kDefaultArmLength = 0.211;              // m (ArduPilot import)
+constexpr double kDefaultCoaxialSpacing = 0.1;           // m between stacked rotors (ArduPilot import)
 
 // An import: the airframe and the values that were not in the file (taken from the settings or
 // their defaults), one sentence each, for the caller to show.
@@ -80,6 +83,10 @@ std::string xmlCommentText(const std::string& s);
 
 // The candidate closest to `name` by edit distance (the first of equals); empty when there is none.
 std::string nearestName(const std::string& name, const std::vector<std::string>& candidates);
+
+// validateAirframe for an imported airframe: a problem of rotor i is reported at lineOfRotor[i] of
+// the source and names the rotor in user terms ("frame.lua:5: M5 position: coincides with ...").
+void validateImportedAirframe(const Airframe& airframe, const std::string& source, const std::vector<int>& lineOfRotor);
 
 // Checks the settings themselves (positive, finite); names the command-line flag.
 void validateImportSettings(const ImportSettings& settings);

@@ -60,6 +60,7 @@ std::string exportPx4(const Airframe& airframe, Px4Format format) {
             << exactNumber(r.thrustCoefficient) << ", d " << exactNumber(r.dragCoefficient) << ", " << spinName(r.spin);
         if (r.capacity != 1)
             out << ", capacity " << exactNumber(r.capacity) << " (not exported: PX4 has no fault state)";
+        if (r.coaxialEfficiency != 1) out << ", coaxial efficiency " << exactNumber(r.coaxialEfficiency) << " (in CT)";
         out << "\n";
     }
     if (qgc) out << "#\n# Vehicle-Id Component-Id Name Value Type\n";
@@ -75,14 +76,15 @@ std::string exportPx4(const Airframe& airframe, Px4Format format) {
         const Rotor& r = airframe.rotors[i];
         const Eigen::Vector3d a = r.axis.normalized();
         // FLU -> FRD: a rotation by pi about x, so cross products (moments) map the same way.
-        const double values[8] = {r.position_m.x(),
-                                  -r.position_m.y(),
-                                  -r.position_m.z(),
-                                  a.x(),
-                                  -a.y(),
-                                  -a.z(),
-                                  r.thrustCoefficient * r.omegaMax_radps * r.omegaMax_radps,
-                                  (r.spin == Spin::CCW ? 1.0 : -1.0) * r.dragCoefficient / r.thrustCoefficient};
+        const double values[8] = {
+            r.position_m.x(),
+            -r.position_m.y(),
+            -r.position_m.z(),
+            a.x(),
+            -a.y(),
+            -a.z(),
+            r.effectiveThrustCoefficient() * r.omegaMax_radps * r.omegaMax_radps,
+            (r.spin == Spin::CCW ? 1.0 : -1.0) * r.dragCoefficient / r.effectiveThrustCoefficient()};
         for (int f = 0; f < 8; ++f) emit(rotorParam(i, kFields[f]), exactNumber(values[f] + 0.0), false);
     }
     return out.str();
@@ -417,11 +419,11 @@ ImportResult importPx4(const std::string& text, const std::string& source, const
                                    exactNumber(km) + " not used)");
         a.rotors.push_back(r);
     }
-    try {
-        validateAirframe(a);
-    } catch (const ValidationError& e) {
-        throw e.inSource(source);
-    }
+    std::vector<int> lineOfRotor(n, 0);
+    for (int i = 0; i < n; ++i)
+        for (int line : lines[i])
+            if (line > 0 && (lineOfRotor[i] == 0 || line < lineOfRotor[i])) lineOfRotor[i] = line;
+    validateImportedAirframe(a, source, lineOfRotor);
     if (defaulted > 0)
         result.notes.push_back(
             std::to_string(defaulted) +

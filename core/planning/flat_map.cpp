@@ -261,7 +261,7 @@ AirConstants airConstants(const Airframe& af, const PlannerAerodynamics& air, in
     for (const Rotor& r : af.rotors) {
         const Eigen::Vector3d a = r.axis.normalized();
         k.rotorInPlane += r.capacity * (Eigen::Matrix3d::Identity() - a * a.transpose());
-        k.thrustPerSquaredSpeed += r.capacity * r.thrustCoefficient * a.z();
+        k.thrustPerSquaredSpeed += r.capacity * r.effectiveThrustCoefficient() * a.z();
     }
     k.wind = air.wind(wind);
     return k;

@@ -24,8 +24,10 @@ namespace {
 constexpr const char* kFormat = "mavrisk-project";
 
 Rotor rotorFromJson(const json& j, const std::string& path) {
-    rejectUnknownKeys(
-        j, {"position", "axis", "spin", "thrust_coefficient", "drag_coefficient", "omega_max", "capacity"}, path);
+    rejectUnknownKeys(j,
+                      {"position", "axis", "spin", "thrust_coefficient", "drag_coefficient", "omega_max", "capacity",
+                       "coaxial_efficiency"},
+                      path);
     Rotor r;
     r.position_m = toVector3(require(j, "position", path), join(path, "position"));
     if (j.contains("axis")) r.axis = toVector3(j.at("axis"), join(path, "axis"));
@@ -40,17 +42,20 @@ Rotor rotorFromJson(const json& j, const std::string& path) {
     r.dragCoefficient = requireNumber(j, "drag_coefficient", path);
     r.omegaMax_radps = requireNumber(j, "omega_max", path);
     r.capacity = optionalNumber(j, "capacity", path, 1.0);
+    r.coaxialEfficiency = optionalNumber(j, "coaxial_efficiency", path, 1.0);
     return r;
 }
 
 json rotorToJson(const Rotor& r) {
-    return {{"position", toJsonArray(r.position_m)},
-            {"axis", toJsonArray(r.axis)},
-            {"spin", spinName(r.spin)},
-            {"thrust_coefficient", r.thrustCoefficient},
-            {"drag_coefficient", r.dragCoefficient},
-            {"omega_max", r.omegaMax_radps},
-            {"capacity", r.capacity}};
+    json j = {{"position", toJsonArray(r.position_m)},
+              {"axis", toJsonArray(r.axis)},
+              {"spin", spinName(r.spin)},
+              {"thrust_coefficient", r.thrustCoefficient},
+              {"drag_coefficient", r.dragCoefficient},
+              {"omega_max", r.omegaMax_radps},
+              {"capacity", r.capacity}};
+    if (r.coaxialEfficiency != 1) j["coaxial_efficiency"] = r.coaxialEfficiency;  // optional, default 1
+    return j;
 }
 
 AerodynamicCoefficients aerodynamicsFromJson(const json& j, const std::string& path) {

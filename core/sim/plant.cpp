@@ -63,7 +63,7 @@ Plant::Plant(const Airframe& airframe, double motorTimeConstant_s, bool rotorAcc
         spinMomentumSign_[i] = -yawSign(r.spin);
         rotorAxes_.col(i) = r.axis.normalized();
         rotorPositions_.col(i) = r.position_m;
-        thrustVectors_.col(i) = r.thrustCoefficient * rotorAxes_.col(i);
+        thrustVectors_.col(i) = r.effectiveThrustCoefficient() * rotorAxes_.col(i);
         allAxesUp_ = allAxesUp_ && (rotorAxes_.col(i) - Eigen::Vector3d::UnitZ()).norm() == 0;
     }
 }

@@ -140,6 +140,23 @@ private slots:
         QCOMPARE(cli({"import", "ardupilot", dir.filePath("vtol.lua"), "-o", dir.filePath("back.json")}).exitCode, 0);
     }
 
+    void coaxialArduPilotFrameImportsAndAnalyses() {
+        QTemporaryDir dir;
+        const QString out = dir.filePath("octaquad.json");
+        Run r = cli({"import", "ardupilot", sourceTreeFile("/tests/core/data/ardupilot/octaquad_x.lua"), "-o", out,
+                     "--coaxial-spacing", "0.12"});
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY(
+            r.err.contains("stacked 0.12 m apart, the lower-numbered motor on top: M1 above M6, M2 above M5, M3 "
+                           "above M8, M4 above M7"));
+        const mavrisk::Project p = mavrisk::loadProject(out.toStdString());
+        QCOMPARE(p.airframe.rotors[0].position_m.z(), 0.06);
+        QCOMPARE(p.airframe.rotors[5].position_m.z(), -0.06);
+        r = cli({"analyze", out});
+        QCOMPARE(r.exitCode, 0);
+        QCOMPARE(cli({"import", "px4", px4Data("octo_cox.sh"), "-o", "-", "--coaxial-spacing", "0.1"}).exitCode, 2);
+    }
+
     void sdfExport() {
         QTemporaryDir dir;
         const QString sdf = dir.filePath("octo.sdf");

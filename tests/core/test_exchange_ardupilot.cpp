@@ -1,6 +1,7 @@
 // ArduPilot scripting motor matrix out and in: the paper's frames against ArduPilot's own
 // add_motor(angle) formula, round trips on every bundled project, ArduPilot's quad X, bad input.
 #include <QtTest>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -30,7 +31,7 @@ ImportSettings settingsOf(const Airframe& a) {
     s.mass_kg = a.mass_kg;
     s.inertia_kgm2 = a.inertia_kgm2;
     s.omegaMax_radps = a.rotors[0].omegaMax_radps;
-    s.armLength_m = a.rotors[0].position_m.norm();
+    s.armLength_m = a.rotors[0].position_m.head<2>().norm();
     double b = 0, d = 0;
     for (const Rotor& r : a.rotors) b = std::max(b, r.thrustCoefficient), d = std::max(d, r.dragCoefficient);
     s.thrustCoefficient = b;
@@ -287,6 +288,58 @@ private slots:
                              "from up, and ArduPilot mixes every matrix motor into roll, pitch, yaw and throttle (a "
                              "forward motor is its own output)"));
         QCOMPARE(importArdupilot(script, "vtol.lua", settingsOf(quad)).airframe.rotorCount(), 4);
+    }
+
+    void y6bImportsAsCoaxialPairs() {
+        ImportSettings s;
+        s.armLength_m = 0.4;
+        const ImportResult r = importArdupilot(readText("y6b.lua"), "y6b.lua", s);
+        QCOMPARE(r.airframe.name, std::string("Y6B"));
+        const Airframe& a = r.airframe;
+        QCOMPARE(a.rotorCount(), 6);
+        for (int pair = 0; pair < 3; ++pair) {
+            const Rotor &top = a.rotors[2 * pair], &bottom = a.rotors[2 * pair + 1];
+            QVERIFY((top.position_m.head<2>() - bottom.position_m.head<2>()).norm() < 1e-15);
+            QCOMPARE(top.position_m.z(), 0.05);
+            QCOMPARE(bottom.position_m.z(), -0.05);
+            QCOMPARE(top.spin, Spin::CW);
+            QCOMPARE(bottom.spin, Spin::CCW);
+            QVERIFY(std::abs(top.position_m.head<2>().norm() - 0.4) < 1e-12);
+        }
+        QVERIFY(std::find(r.notes.begin(), r.notes.end(),
+                          "coaxial rotors (the same roll and pitch factors) stacked 0.1 m apart, the lower-numbered "
+                          "motor on top: M1 above M2, M3 above M4, M5 above M6 (the factors carry no height; "
+                          "--coaxial-spacing)") != r.notes.end());
+        // And back out and in: the same airframe, nothing lost but the rotor-free extras.
+        const ImportResult again = importArdupilot(exportArdupilot(a), "again.lua", settingsOf(a));
+        for (int i = 0; i < 6; ++i)
+            QVERIFY((again.airframe.rotors[i].position_m - a.rotors[i].position_m).norm() < 1e-12);
+        QVERIFY(ardupilotExportLosses(a).empty());
+    }
+
+    void octaquadRoundTrips() {
+        ImportSettings s;
+        s.armLength_m = 0.35 * std::sqrt(2.0);
+        s.coaxialSpacing_m = 0.1;
+        const ImportResult r = importArdupilot(readText("octaquad_x.lua"), "octaquad_x.lua", s);
+        QCOMPARE(r.airframe.rotorCount(), 8);
+        // Motor 5 (M6) sits below motor 1 (M1) at 45 degrees, front right: x = y_right = 0.35.
+        QVERIFY((r.airframe.rotors[0].position_m - Eigen::Vector3d(0.35, -0.35, 0.05)).norm() < 1e-12);
+        QVERIFY((r.airframe.rotors[5].position_m - Eigen::Vector3d(0.35, -0.35, -0.05)).norm() < 1e-12);
+        const ImportResult again = importArdupilot(exportArdupilot(r.airframe), "again.lua", settingsOf(r.airframe));
+        QVERIFY(relativeDifference(actuationMatrix(r.airframe), actuationMatrix(again.airframe)) <= 1e-12);
+        for (int i = 0; i < 8; ++i)
+            QVERIFY((again.airframe.rotors[i].position_m - r.airframe.rotors[i].position_m).norm() < 1e-12);
+        QVERIFY(ardupilotExportLosses(r.airframe).empty());
+    }
+
+    void rotorProblemsNameTheLineAndTheRotor() {
+        expectRejected(
+            "MotorsMatrix:add_motor_raw(0, -1, 0, 1, 2)\nMotorsMatrix:add_motor_raw(1, 1, 0, 1, 4)\n"
+            "MotorsMatrix:add_motor_raw(2, 0, 1, -1, 1)\nMotorsMatrix:set_throttle_factor(2, 1e-9)\n"
+            "MotorsMatrix:init(3)\n",
+            "frame.lua:3: M3 thrust_coefficient: must be between 1e-12 and 1 N s^2/rad^2 (a physically "
+            "plausible value), got 8.5485e-15");
     }
 
     void badInputNamesFileLineAndCall() {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/analysis/actuation.h"
+#include "core/exchange/ardupilot.h"
 #include "core/exchange/px4.h"
 #include "core/project/project.h"
 #include "tests/test_paths.h"
@@ -357,6 +358,42 @@ private slots:
                      note.c_str());
     }
 
+    void px4sCoaxialOctoImportsAndKeepsItsEfficiencyInCt() {
+        ImportSettings s;
+        s.omegaMax_radps = 1000;
+        const ImportResult r = importPx4(dataFile("octo_cox.sh"), "octo_cox.sh", s);
+        QCOMPARE(r.airframe.rotorCount(), 8);
+        // M1 on top of M6 at (0.35, -0.35): FRD PZ -0.05 is 5 cm up.
+        QCOMPARE(r.airframe.rotors[0].position_m, Eigen::Vector3d(0.35, -0.35, 0.05));
+        QCOMPARE(r.airframe.rotors[5].position_m, Eigen::Vector3d(0.35, -0.35, -0.05));
+        QVERIFY(r.airframe.rotors[0].spin != r.airframe.rotors[5].spin);
+        // The lower rotors' efficiency goes out in CT, and comes back as b (the same thrust), noted.
+        Airframe a = r.airframe;
+        for (int i = 4; i < 8; ++i) a.rotors[i].coaxialEfficiency = 0.8;
+        const std::string script = exportPx4(a, Px4Format::ParamScript);
+        QVERIFY(script.find("param set-default CA_ROTOR4_CT 5.2\n") != std::string::npos);
+        const ImportResult back = importPx4(script, "x", settingsOf(a));
+        QVERIFY(relativeDifference(actuationMatrix(a), actuationMatrix(back.airframe)) <= 1e-12);
+        bool noted = false;
+        for (const std::string& note : px4ExportLosses(a))
+            noted = noted || note.rfind(
+                                 "not restored by a re-import: coaxial efficiency of M5, M6, M7, M8 (M5: 0.8 "
+                                 "comes back as 1): the file carries the thrust b times the efficiency only",
+                                 0) == 0;
+        QVERIFY(noted);
+        // Through ArduPilot's matrix and back: refused before ("coincides with rotor 2"), now the same
+        // matrix and heights, the lower-numbered rotor of each pair on top as in this file.
+        ImportSettings ap;
+        ap.armLength_m = 0.35 * std::sqrt(2.0);
+        ap.thrustCoefficient = r.airframe.rotors[0].thrustCoefficient;
+        ap.dragCoefficient = r.airframe.rotors[0].dragCoefficient;
+        ap.omegaMax_radps = 1000;
+        const Airframe viaArdupilot = importArdupilot(exportArdupilot(r.airframe), "octo_cox.lua", ap).airframe;
+        QVERIFY(relativeDifference(actuationMatrix(r.airframe), actuationMatrix(viaArdupilot)) <= 1e-12);
+        for (int i = 0; i < 8; ++i)
+            QVERIFY((viaArdupilot.rotors[i].position_m - r.airframe.rotors[i].position_m).norm() < 1e-12);
+    }
+
     void badInputNamesFileLineAndParameter() {
         const std::string head = "param set CA_ROTOR_COUNT 2\n";
         const std::string ok = "param set CA_ROTOR0_PX 0.2\nparam set CA_ROTOR1_PX -0.2\n";
@@ -381,8 +418,10 @@ private slots:
         expectRejected("1\t1\tCA_ROTOR_COUNT\t2\t6\n1\t1\tCA_ROTOR0_PX\t0.2\n",
                        "bad.params:2: CA_ROTOR0_PX: is not a QGroundControl parameter line (vehicle id, component "
                        "id, name, value, type separated by tabs)");
-        expectRejected(head + "param set CA_ROTOR0_PX 0.2\nparam set CA_ROTOR1_PX 0.2\n",
-                       "bad.params: airframe.rotors[1].position: coincides with rotor 1 (M1)");
+        expectRejected(
+            head + "param set CA_ROTOR0_PX 0.2\nparam set CA_ROTOR1_PX 0.2\n",
+            "bad.params:3: M2 position: coincides with rotor 1 (M1); coaxial rotors share x and y and differ "
+            "in z");
     }
 };
 

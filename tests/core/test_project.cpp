@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/analysis/actuation.h"
 #include "core/base/errors.h"
 #include "core/project/project.h"
 
@@ -107,6 +108,29 @@ private slots:
         QCOMPARE(p.airframe.rotors[1].capacity, 0.5);
     }
 
+    // A coaxial pair (same x, y, different z) is a valid airframe; the lower rotor's efficiency is
+    // saved, loaded back and scales its thrust column, not its drag torque.
+    void coaxialPairAndItsEfficiency() {
+        Project p = projectFromJsonText(octoText(), "octo.json");
+        const Airframe single = p.airframe;
+        Rotor lower = p.airframe.rotors[0];
+        lower.position_m.z() = -0.08;
+        lower.spin = Spin::CW;
+        lower.coaxialEfficiency = 0.8;
+        p.airframe.rotors.push_back(lower);
+        const std::string text = projectToJsonText(p);
+        QVERIFY(text.find("\"coaxial_efficiency\": 0.8") != std::string::npos);
+        QCOMPARE(QString::fromStdString(text).count("coaxial_efficiency"), 1);  // written only where it is not 1
+        const Project back = projectFromJsonText(text, "coaxial.json");
+        QCOMPARE(back.airframe.rotors[8].coaxialEfficiency, 0.8);
+        const ActuationMatrix A = actuationMatrix(back.airframe);
+        const double b = single.rotors[0].thrustCoefficient, d = single.rotors[0].dragCoefficient;
+        QCOMPARE(A(0, 8), 0.8 * b);
+        QCOMPARE(A(1, 8), 0.8 * A(1, 0));
+        QCOMPARE(A(3, 8), d);  // CW: +d about z, the drag torque kept
+        QCOMPARE(A(3, 0), -d);
+    }
+
     void badInputNamesTheField_data() {
         QTest::addColumn<QString>("text");
         QTest::addColumn<QString>("expected");  // part of the message
@@ -138,7 +162,13 @@ private slots:
         QTest::newRow("zero b") << with("/airframe/rotors/0/thrust_coefficient", "0")
                                 << "airframe.rotors[0].thrust_coefficient: must be positive";
         QTest::newRow("negative d") << with("/airframe/rotors/2/drag_coefficient", "-1e-7")
-                                    << "airframe.rotors[2].drag_coefficient: must be positive";
+                                    << "airframe.rotors[2].drag_coefficient: must be a finite number >= 0";
+        QTest::newRow("zero coaxial efficiency")
+            << with("/airframe/rotors/4/coaxial_efficiency", "0")
+            << "airframe.rotors[4].coaxial_efficiency: must be in (0, 1] (the share of its thrust a rotor keeps in "
+               "another's downwash), got 0";
+        QTest::newRow("coaxial efficiency above 1") << with("/airframe/rotors/4/coaxial_efficiency", "1.2")
+                                                    << "airframe.rotors[4].coaxial_efficiency: must be in (0, 1]";
         QTest::newRow("zero omega_max") << with("/airframe/rotors/7/omega_max", "0")
                                         << "airframe.rotors[7].omega_max: must be positive";
         QTest::newRow("capacity above 1")
@@ -157,7 +187,8 @@ private slots:
             << with("/airframe/inertia", "[0.04, -0.04, 0.07]") << "airframe.inertia[1]: must be positive";
         QTest::newRow("unknown key") << with("/airframe/gravty", "1") << "airframe.gravty: is not a known field";
         QTest::newRow("coincident rotors") << with("/airframe/rotors/1/position", "[0, 0.211, 0]")
-                                           << "airframe.rotors[1].position: coincides with rotor 1";
+                                           << "airframe.rotors[1].position: coincides with rotor 1 (M1); coaxial "
+                                              "rotors share x and y and differ in z";
     }
     void badInputNamesTheField() {
         QFETCH(QString, text);

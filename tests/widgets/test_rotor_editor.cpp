@@ -7,10 +7,12 @@
 #include <QMouseEvent>
 #include <QSignalSpy>
 #include <QTableView>
+#include <QTemporaryDir>
 #include <QTest>
 
 #include "core/analysis/controllability.h"
 #include "core/analysis/faults.h"
+#include "core/project/project.h"
 #include "studio/document.h"
 #include "tests/test_paths.h"
 #include "tests/widgets/test_helpers.h"
@@ -186,6 +188,48 @@ private slots:
     // "failed"), a rotor's disc or an arm, and stay in view: every bundled project, healthy and with
     // each rotor failed in turn (the hexacopter's "x forward" sat on the front rotor's "failed", then
     // across M3's arm).
+    // A coaxial stack (same x, y, lower z) shows both discs: the lower rotor as a ring around the
+    // upper one, each with its number and spin, both hit by a click where they are drawn.
+    void coaxialRotorsShowBothDiscs() {
+        Project p = loadProject(sourceTreePath("/projects/quad-pnpn.json"));
+        for (int i = 0; i < 4; ++i) {
+            Rotor lower = p.airframe.rotors[i];
+            lower.position_m.z() = -0.06;
+            lower.spin = lower.spin == Spin::CW ? Spin::CCW : Spin::CW;
+            lower.coaxialEfficiency = 0.8;
+            p.airframe.rotors.push_back(lower);
+        }
+        QTemporaryDir dir;
+        const QString file = dir.filePath("coaxial.json");
+        QFile out(file);
+        QVERIFY(out.open(QIODevice::WriteOnly));
+        out.write(QByteArray::fromStdString(projectToJsonText(p)));
+        out.close();
+        studio::Document doc;
+        doc.openFile(file);
+        QCOMPARE(doc.airframe().rotorCount(), 8);
+        RotorLayoutView view(&doc);
+        view.resize(520, 520);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QVERIFY(savePicture(view.grab(), QStringLiteral("coaxial-quad-layout.png")));
+        const std::vector<QRectF> discs = view.rotorDiscs();
+        for (int i = 0; i < 4; ++i) {
+            QCOMPARE(discs[i + 4].center(), discs[i].center());
+            QVERIFY(discs[i + 4].width() > 1.3 * discs[i].width());  // the ring shows around the upper disc
+            const QPoint centre = view.viewPositionOfRotor(i);
+            QCOMPARE(view.rotorAt(centre), i);  // the upper rotor at the centre
+            const QPointF ringPoint(discs[i].center().x(), (discs[i].top() + discs[i + 4].top()) / 2);
+            QCOMPARE(view.rotorAt(view.mapFromScene(ringPoint)), i + 4);  // the lower one on its ring
+        }
+        const auto labels = view.paintedLabels();
+        QCOMPARE(static_cast<int>(labels.size()), 2 * 8 + 2);
+        for (std::size_t i = 0; i < labels.size(); ++i)
+            for (std::size_t j = i + 1; j < labels.size(); ++j)
+                QVERIFY2(!labels[i].rect.intersects(labels[j].rect),
+                         qPrintable(QStringLiteral("'%1' overlaps '%2'").arg(labels[i].text, labels[j].text)));
+    }
+
     void axisLabelsClearOfRotorLabels() {
         const QStringList files = QDir(sourceTreeFile("/projects")).entryList({"*.json"});
         QVERIFY(files.size() >= 7);

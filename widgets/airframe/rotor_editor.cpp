@@ -63,6 +63,7 @@ RotorEditor::RotorEditor(studio::Document* document, QWidget* parent) : QWidget(
         r.position_m.z() = a.rotors.empty() ? 0 : a.rotors.back().position_m.z();
         if (!a.rotors.empty()) r.spin = a.rotors.back().spin == Spin::CW ? Spin::CCW : Spin::CW;
         r.capacity = 1;
+        r.coaxialEfficiency = 1;  // a new rotor runs in free air
         document_->addRotor(r);
     });
     addAction_->setToolTip(tr("Add a rotor (copy of the last one, opposite spin); drag it where it belongs"));

@@ -12,6 +12,7 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QScrollBar>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -20,6 +21,31 @@
 #include "widgets/common/style.h"
 
 namespace mavrisk::widgets {
+
+namespace {
+
+bool sharePlanPosition(const Rotor& a, const Rotor& b) {
+    return (a.position_m.head<2>() - b.position_m.head<2>()).norm() < 1e-6;
+}
+
+// Per rotor, how many rotors at its x, y sit above it: 0 for the top rotor of a coaxial stack (and
+// for every rotor that shares its x, y with none).
+std::vector<int> coaxialLevels(const Airframe& a) {
+    std::vector<int> level(a.rotorCount(), 0);
+    for (int i = 0; i < a.rotorCount(); ++i)
+        for (int j = 0; j < a.rotorCount(); ++j) {
+            const Rotor &ri = a.rotors[i], &rj = a.rotors[j];
+            if (j != i && sharePlanPosition(ri, rj) &&
+                (rj.position_m.z() > ri.position_m.z() || (rj.position_m.z() == ri.position_m.z() && j < i)))
+                ++level[i];
+        }
+    return level;
+}
+
+// A lower rotor of a stack is drawn as a ring around the one above it, so both discs show.
+double ringScale(int level) { return 1 + 0.45 * level; }
+
+}  // namespace
 
 QPointF RotorLayoutView::sceneFromBody(const Eigen::Vector3d& p) {
     return {-p.y() * kPixelsPerMetre, -p.x() * kPixelsPerMetre};
@@ -59,7 +85,10 @@ double RotorLayoutView::displayRadius_m() const {
     double meanRadius = 0;
     for (const Rotor& r : a.rotors) meanRadius += r.position_m.head<2>().norm();
     meanRadius = std::max(0.05, meanRadius / a.rotorCount());
-    const double chordHalf = meanRadius * std::sin(std::numbers::pi / std::max(2, a.rotorCount()));
+    const std::vector<int> levels = coaxialLevels(a);
+    const int stacks = static_cast<int>(std::count(levels.begin(), levels.end(), 0));  // a coaxial pair is one place
+    const double chordHalf = meanRadius * std::sin(std::numbers::pi / std::max(2, stacks)) /
+                             ringScale(*std::max_element(levels.begin(), levels.end()));
     return std::clamp(0.75 * chordHalf, 0.02, 0.12);
 }
 
@@ -90,9 +119,15 @@ void RotorLayoutView::rebuild() {
     small.setPixelSize(std::max(1, static_cast<int>(r * 0.3)));
 
     std::vector<QRectF> obstacles;  // rotor discs and labels, then the axes' arrows and labels
-    for (int i = 0; i < a.rotorCount(); ++i) {
+    const std::vector<int> levels = coaxialLevels(a);
+    std::vector<int> order(a.rotorCount());
+    for (int i = 0; i < a.rotorCount(); ++i) order[i] = i;
+    // Lower rotors of a stack first, so the ones above paint over their centres.
+    std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return levels[x] > levels[y]; });
+    for (const int i : order) {
         const Rotor& rotor = a.rotors[i];
         const QPointF c = sceneFromBody(rotor.position_m);
+        const double rr = r * ringScale(levels[i]);  // this rotor's disc
         const bool failedInFault = document_->isRotorFailedInCurrentFault(i);
         const bool failed = failedInFault || rotor.capacity == 0;
         const QColor spinColour = rotor.spin == Spin::CW ? style::cwColour() : style::ccwColour();
@@ -100,12 +135,12 @@ void RotorLayoutView::rebuild() {
         QPen outline(i == selectedRotor_ ? QColor(20, 20, 20) : spinColour.darker(130),
                      r * (i == selectedRotor_ ? 0.12 : 0.06));
         if (i == selectedRotor_) outline.setStyle(Qt::DashLine);
-        auto* disc = scene_.addEllipse(c.x() - r, c.y() - r, 2 * r, 2 * r, outline, QBrush(fill));
+        auto* disc = scene_.addEllipse(c.x() - rr, c.y() - rr, 2 * rr, 2 * rr, outline, QBrush(fill));
         obstacles.push_back(disc->sceneBoundingRect());
         const double capacity = failedInFault ? 0.0 : rotor.capacity;
         disc->setToolTip(
             tr("M%1: %2 (%3)\nposition x = %4 m, y = %5 m, z = %6 m\nb = %7 N s²/rad², d = %8 N m s²/rad²\n"
-               "ω_max = %9 rad/s, capacity %10 %%11")
+               "ω_max = %9 rad/s, capacity %10 %%11%12")
                 .arg(i + 1)
                 .arg(QString::fromLatin1(spinName(rotor.spin)))
                 .arg(rotor.spin == Spin::CW ? tr("clockwise seen from above, N") : tr("counter-clockwise, P"))
@@ -118,11 +153,14 @@ void RotorLayoutView::rebuild() {
                 .arg(capacity * 100, 0, 'g', 4)
                 .arg(failedInFault ? tr("\nfailed in the selected fault case %1")
                                          .arg(studio::faultCaseName(document_->currentFault(), document_->airframe()))
+                                   : QString())
+                .arg(levels[i] > 0 ? tr("\ncoaxial: below another rotor (the outer ring), thrust efficiency %1 %")
+                                         .arg(rotor.coaxialEfficiency * 100, 0, 'g', 4)
                                    : QString()));
 
         // Spin arrow: a 270-degree arc with a head, drawn in the direction of rotation on screen.
         if (!failed) {
-            const double ar = r * 0.72;
+            const double ar = levels[i] > 0 ? (rr + r * ringScale(levels[i] - 1)) / 2 : r * 0.72;
             QRectF box(c.x() - ar, c.y() - ar, 2 * ar, 2 * ar);
             const double start = 135, sweep = rotor.spin == Spin::CCW ? 270 : -270;  // Qt: positive = CCW on screen
             QPainterPath arc;
@@ -153,7 +191,12 @@ void RotorLayoutView::rebuild() {
         auto* label = scene_.addSimpleText(QStringLiteral("M%1").arg(i + 1), font);
         label->setBrush(QColor(20, 20, 20));
         label->setData(kLabelRole, i);
-        label->setPos(c - label->boundingRect().center());
+        // A lower rotor's number sits on its ring, in the gap its spin arrow leaves.
+        const double gapDeg = rotor.spin == Spin::CCW ? 90 : 180, mid = (rr + r * ringScale(levels[i] - 1)) / 2;
+        const QPointF at = levels[i] > 0 ? c + QPointF(mid * std::cos(gapDeg * std::numbers::pi / 180),
+                                                       -mid * std::sin(gapDeg * std::numbers::pi / 180))
+                                         : c;
+        label->setPos(at - label->boundingRect().center());
         QString sub = QString::fromLatin1(spinName(rotor.spin));
         if (failed)
             sub = tr("failed");
@@ -162,7 +205,7 @@ void RotorLayoutView::rebuild() {
         auto* subLabel = scene_.addSimpleText(sub, small);
         subLabel->setBrush(failed ? QColor(170, 20, 20) : QColor(40, 40, 40));
         subLabel->setData(kLabelRole, i);
-        subLabel->setPos(c + QPointF(-subLabel->boundingRect().width() / 2, r + r * 0.05));
+        subLabel->setPos(c + QPointF(-subLabel->boundingRect().width() / 2, rr + r * 0.05));
         obstacles.push_back(label->sceneBoundingRect());
         obstacles.push_back(subLabel->sceneBoundingRect());
     }
@@ -317,10 +360,14 @@ void RotorLayoutView::rebuild() {
 }
 
 double RotorLayoutView::fitExtent_m() const {
-    double extent = 0.1;
-    for (const Rotor& r : document_->airframe().rotors)
-        extent = std::max(extent, r.position_m.head<2>().lpNorm<Eigen::Infinity>());
-    return extent + displayRadius_m() * 1.6;
+    const Airframe& a = document_->airframe();
+    const std::vector<int> levels = coaxialLevels(a);
+    const double r = displayRadius_m();
+    double extent = 0.1 + 1.6 * r;
+    for (int i = 0; i < a.rotorCount(); ++i)  // the disc (a lower rotor's ring) and its tag below
+        extent = std::max(
+            extent, a.rotors[i].position_m.head<2>().lpNorm<Eigen::Infinity>() + r * (ringScale(levels[i]) + 0.6));
+    return extent;
 }
 
 void RotorLayoutView::fitAirframe() {
@@ -409,9 +456,11 @@ std::vector<QLineF> RotorLayoutView::arms() const {
 
 std::vector<QRectF> RotorLayoutView::rotorDiscs() const {
     std::vector<QRectF> out;
-    const double r = displayRadius_m() * kPixelsPerMetre;
-    for (const Rotor& rotor : document_->airframe().rotors) {
-        const QPointF c = sceneFromBody(rotor.position_m);
+    const Airframe& a = document_->airframe();
+    const std::vector<int> levels = coaxialLevels(a);
+    for (int i = 0; i < a.rotorCount(); ++i) {
+        const double r = displayRadius_m() * kPixelsPerMetre * ringScale(levels[i]);
+        const QPointF c = sceneFromBody(a.rotors[i].position_m);
         out.emplace_back(c.x() - r, c.y() - r, 2 * r, 2 * r);
     }
     return out;
@@ -425,13 +474,17 @@ int RotorLayoutView::rotorAt(const QPoint& viewPos) const {
     const QPointF s = mapToScene(viewPos);
     const double r = displayRadius_m() * kPixelsPerMetre;
     int best = -1;
-    double bestDistance = r;
+    double bestDistance = 0, bestRadius = 0;
     const Airframe& a = document_->airframe();
+    const std::vector<int> levels = coaxialLevels(a);
     for (int i = 0; i < a.rotorCount(); ++i) {
         const QPointF c = sceneFromBody(a.rotors[i].position_m);
-        const double dist = std::hypot(c.x() - s.x(), c.y() - s.y());
-        if (dist <= bestDistance) {
+        const double dist = std::hypot(c.x() - s.x(), c.y() - s.y()), radius = r * ringScale(levels[i]);
+        // The nearest disc; within a stack, the innermost disc under the point (the upper rotor).
+        if (dist <= radius && (best < 0 || dist < bestDistance - 1e-9 ||
+                               (std::abs(dist - bestDistance) <= 1e-9 && radius < bestRadius))) {
             bestDistance = dist;
+            bestRadius = radius;
             best = i;
         }
     }
@@ -533,6 +586,7 @@ void RotorLayoutView::contextMenuEvent(QContextMenuEvent* e) {
                        const Eigen::Vector2d p = snapped(at);
                        r.position_m = {p.x(), p.y(), r.position_m.z()};
                        r.capacity = 1;
+                       r.coaxialEfficiency = 1;  // a new rotor runs in free air
                        if (!a.rotors.empty()) r.spin = a.rotors.back().spin == Spin::CW ? Spin::CCW : Spin::CW;
                        document_->addRotor(r);
                    });
