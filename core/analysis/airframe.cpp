@@ -96,17 +96,27 @@ void validateAirframe(const Airframe& a) {
         requirePositive(r.thrustCoefficient, f + ".thrust_coefficient");
         requireWithin(r.thrustCoefficient, f + ".thrust_coefficient", kThrustCoefficientMin, kThrustCoefficientMax,
                       " N s^2/rad^2");
-        requirePositive(r.dragCoefficient, f + ".drag_coefficient");
-        requireWithin(r.dragCoefficient, f + ".drag_coefficient", kDragCoefficientMin, kDragCoefficientMax,
-                      " N m s^2/rad^2");
+        // d = 0 is a rotor without propeller torque: PX4's model of a VTOL's pusher.
+        if (!std::isfinite(r.dragCoefficient) || r.dragCoefficient < 0)
+            throw ValidationError(f + ".drag_coefficient",
+                                  "must be a finite number >= 0, got " + num(r.dragCoefficient));
+        if (r.dragCoefficient != 0)
+            requireWithin(r.dragCoefficient, f + ".drag_coefficient", kDragCoefficientMin, kDragCoefficientMax,
+                          " N m s^2/rad^2 (or 0: no propeller torque)");
         requirePositive(r.omegaMax_radps, f + ".omega_max");
         requireWithin(r.omegaMax_radps, f + ".omega_max", kOmegaMaxMin, kOmegaMaxMax, " rad/s");
         if (!std::isfinite(r.capacity) || r.capacity < 0 || r.capacity > 1)
             throw ValidationError(f + ".capacity", "must be in [0, 1], got " + num(r.capacity));
+        if (!std::isfinite(r.coaxialEfficiency) || r.coaxialEfficiency <= 0 || r.coaxialEfficiency > 1)
+            throw ValidationError(f + ".coaxial_efficiency",
+                                  "must be in (0, 1] (the share of its thrust a rotor keeps in another's downwash), "
+                                  "got " +
+                                      num(r.coaxialEfficiency));
         for (int j = 0; j < i; ++j)
             if ((a.rotors[j].position_m - r.position_m).norm() < 1e-6)
                 throw ValidationError(f + ".position", "coincides with rotor " + std::to_string(j + 1) + " (M" +
-                                                           std::to_string(j + 1) + ")");
+                                                           std::to_string(j + 1) +
+                                                           "); coaxial rotors share x and y and differ in z");
     }
 }
 

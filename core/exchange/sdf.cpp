@@ -11,38 +11,6 @@ namespace mavrisk::exchange {
 
 namespace {
 
-std::string xmlEscaped(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        switch (c) {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            case '\'':
-                out += "&apos;";
-                break;
-            default:
-                out += c;
-        }
-    }
-    return out;
-}
-
-// XML comments may not contain "--".
-std::string commentSafe(std::string s) {
-    for (std::size_t i; (i = s.find("--")) != std::string::npos;) s.replace(i, 2, "- -");
-    return s;
-}
-
 std::string num(double v) { return exactNumber(v + 0.0); }
 
 }  // namespace
@@ -64,12 +32,12 @@ std::string exportClassic(const Airframe& airframe, const SdfSettings& s) {
                                                    " rotor links of " + num(s.rotorLinkMass_kg) + " kg");
     // A rotor link needs an inertia: the project's rotor inertia, or the PX4 iris propeller's.
     const double izz = airframe.rotorInertia_kgm2 > 0 ? airframe.rotorInertia_kgm2 : 2.74004e-4;
-    const std::string model = xmlEscaped(!s.modelName.empty()     ? s.modelName
-                                         : !airframe.name.empty() ? airframe.name
-                                                                  : "airframe");
+    const std::string model = xmlText(!s.modelName.empty()     ? s.modelName
+                                      : !airframe.name.empty() ? airframe.name
+                                                               : "airframe");
     std::ostringstream out;
     out << "<?xml version=\"1.0\"?>\n"
-        << "<!-- Gazebo model of '" << commentSafe(xmlEscaped(airframe.name)) << "', written by MAV Risk Studio.\n"
+        << "<!-- Gazebo model of '" << xmlCommentText(airframe.name) << "', written by MAV Risk Studio.\n"
         << "     Frame x forward, y left, z up (the project's and Gazebo's). One MulticopterMotorModel per rotor:\n"
         << "     thrust = motorConstant omega^2 along the rotor link's z (the thrust axis), drag torque =\n"
         << "     momentConstant thrust, against the turning direction. The rotor links' masses ("
@@ -144,8 +112,9 @@ std::string exportClassic(const Airframe& airframe, const SdfSettings& s) {
             << "      <timeConstantUp>" << num(s.timeConstantUp_s) << "</timeConstantUp>\n"
             << "      <timeConstantDown>" << num(s.timeConstantDown_s) << "</timeConstantDown>\n"
             << "      <maxRotVelocity>" << num(r.omegaMax_radps) << "</maxRotVelocity>\n"
-            << "      <motorConstant>" << num(r.thrustCoefficient) << "</motorConstant>\n"
-            << "      <momentConstant>" << num(r.dragCoefficient / r.thrustCoefficient) << "</momentConstant>\n"
+            << "      <motorConstant>" << num(r.effectiveThrustCoefficient()) << "</motorConstant>\n"
+            << "      <momentConstant>" << num(r.dragCoefficient / r.effectiveThrustCoefficient())
+            << "</momentConstant>\n"
             << "      <commandSubTopic>/gazebo/command/motor_speed</commandSubTopic>\n"
             << "      <motorNumber>" << i << "</motorNumber>\n"
             << "      <rotorDragCoefficient>" << num(airframe.aerodynamics.rotorDragCoefficient)
@@ -215,9 +184,9 @@ std::string exportGz(const Airframe& airframe, const SdfSettings& s) {
         throw ValidationError("airframe.mass", num(airframe.mass_kg) + " kg does not exceed the " + std::to_string(n) +
                                                    " rotor links of " + num(s.rotorLinkMass_kg) + " kg");
     const double izz = airframe.rotorInertia_kgm2 > 0 ? airframe.rotorInertia_kgm2 : 2.74004e-4;
-    const std::string model = xmlEscaped(!s.modelName.empty()     ? s.modelName
-                                         : !airframe.name.empty() ? airframe.name
-                                                                  : "airframe");
+    const std::string model = xmlText(!s.modelName.empty()     ? s.modelName
+                                      : !airframe.name.empty() ? airframe.name
+                                                               : "airframe");
     // The frame's extent: the base collision box spans the rotors' hub positions, the rotor boxes a
     // propeller each (the project's rotor radius, else a fraction of the shortest arm).
     double extentX = 0, extentY = 0, shortestArm = 0, lowest = 0;
@@ -239,8 +208,7 @@ std::string exportGz(const Airframe& airframe, const SdfSettings& s) {
 
     std::ostringstream out;
     out << "<?xml version=\"1.0\"?>\n"
-        << "<!-- Gazebo (gz-sim) model of '" << commentSafe(xmlEscaped(airframe.name))
-        << "', written by MAV Risk Studio.\n"
+        << "<!-- Gazebo (gz-sim) model of '" << xmlCommentText(airframe.name) << "', written by MAV Risk Studio.\n"
         << "     Frame x forward, y left, z up (the project's and Gazebo's). One MulticopterMotorModel per rotor:\n"
         << "     thrust = motorConstant omega^2 along the rotor link's z (the thrust axis), drag torque =\n"
         << "     momentConstant thrust, against the turning direction. The rotor links' masses ("
@@ -323,8 +291,9 @@ std::string exportGz(const Airframe& airframe, const SdfSettings& s) {
             << "      <timeConstantUp>" << num(s.timeConstantUp_s) << "</timeConstantUp>\n"
             << "      <timeConstantDown>" << num(s.timeConstantDown_s) << "</timeConstantDown>\n"
             << "      <maxRotVelocity>" << num(r.omegaMax_radps) << "</maxRotVelocity>\n"
-            << "      <motorConstant>" << num(r.thrustCoefficient) << "</motorConstant>\n"
-            << "      <momentConstant>" << num(r.dragCoefficient / r.thrustCoefficient) << "</momentConstant>\n"
+            << "      <motorConstant>" << num(r.effectiveThrustCoefficient()) << "</motorConstant>\n"
+            << "      <momentConstant>" << num(r.dragCoefficient / r.effectiveThrustCoefficient())
+            << "</momentConstant>\n"
             << "      <commandSubTopic>command/motor_speed</commandSubTopic>\n"
             << "      <motorNumber>" << i << "</motorNumber>\n"
             << "      <rotorDragCoefficient>" << num(airframe.aerodynamics.rotorDragCoefficient)

@@ -20,6 +20,7 @@ add_dependencies(test_cli_exchange mavrisk)
 mavrisk_add_test(test_audit_cli SOURCES test_audit_cli.cpp LIBS mavrisk_project LABELS core)
 add_dependencies(test_audit_cli mavrisk)
 mavrisk_add_test(test_exchange_ardupilot SOURCES test_exchange_ardupilot.cpp LIBS mavrisk_exchange mavrisk_project LABELS core)
+mavrisk_add_test(test_exchange_escaping SOURCES test_exchange_escaping.cpp LIBS mavrisk_exchange mavrisk_project LABELS core)
 mavrisk_add_test(test_exchange_sdf SOURCES test_exchange_sdf.cpp LIBS mavrisk_exchange mavrisk_project LABELS core)
 # libsdformat (Debian's libsdformat-dev, sdformat 12) loads the exported models; without it that test skips,
 # or fails under MAVRISK_REQUIRE_ENVIRONMENT=1.

@@ -102,7 +102,9 @@ private slots:
                  "--drag-coefficient", "1.3678e-7", "--omega-max", "874", "--mass", "1.54", "--inertia",
                  "0.0168,0.0168,0.0308"});
         QCOMPARE(r.exitCode, 0);
-        QVERIFY2(r.err.isEmpty(), r.err.constData());
+        QVERIFY2(r.err.startsWith("mavrisk import: note: rotor positions rebuilt on the circle of radius 0.211 m") &&
+                     r.err.count('\n') == 1,
+                 r.err.constData());  // nothing defaulted
         QVERIFY(matrixDifference(project("hexa-ppnnpn"), back) <= 1e-12);
         QCOMPARE(mavrisk::loadProject(back.toStdString()).airframe.name, std::string("Hexacopter PPNNPN"));
     }
@@ -117,6 +119,42 @@ private slots:
         QCOMPARE(r.err.count('\n'), 1);
         QVERIFY(!QFile::exists(out));
         QCOMPARE(cli({"import", "px4", px4Data("quad_x.sh"), "-o", out, "--arm-length", "1"}).exitCode, 2);
+    }
+
+    void exportNamesWhatARoundTripLoses() {
+        QTemporaryDir dir;
+        const QString vtol = dir.filePath("vtol.json");
+        mavrisk::Project p = mavrisk::loadProject(project("quad-pnpn").toStdString());
+        mavrisk::Rotor pusher = p.airframe.rotors[0];
+        pusher.position_m = {-0.3, 0, 0.05};
+        pusher.axis = {1, 0, 0};
+        pusher.dragCoefficient = 0;
+        p.airframe.rotors.push_back(pusher);
+        writeFile(vtol, QByteArray::fromStdString(mavrisk::projectToJsonText(p)));
+        const Run r = cli({"export", "ardupilot", vtol, "-o", dir.filePath("vtol.lua")});
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY2(
+            r.err.startsWith("mavrisk export: note: M5 is left out of the motor matrix: its thrust axis (1, 0, 0)"),
+            r.err.constData());
+        QVERIFY(r.err.contains("mavrisk export: note: not restored by a re-import: the rotor inertia"));
+        QCOMPARE(cli({"import", "ardupilot", dir.filePath("vtol.lua"), "-o", dir.filePath("back.json")}).exitCode, 0);
+    }
+
+    void coaxialArduPilotFrameImportsAndAnalyses() {
+        QTemporaryDir dir;
+        const QString out = dir.filePath("octaquad.json");
+        Run r = cli({"import", "ardupilot", sourceTreeFile("/tests/core/data/ardupilot/octaquad_x.lua"), "-o", out,
+                     "--coaxial-spacing", "0.12"});
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY(
+            r.err.contains("stacked 0.12 m apart, the lower-numbered motor on top: M1 above M6, M2 above M5, M3 "
+                           "above M8, M4 above M7"));
+        const mavrisk::Project p = mavrisk::loadProject(out.toStdString());
+        QCOMPARE(p.airframe.rotors[0].position_m.z(), 0.06);
+        QCOMPARE(p.airframe.rotors[5].position_m.z(), -0.06);
+        r = cli({"analyze", out});
+        QCOMPARE(r.exitCode, 0);
+        QCOMPARE(cli({"import", "px4", px4Data("octo_cox.sh"), "-o", "-", "--coaxial-spacing", "0.1"}).exitCode, 2);
     }
 
     // Gazebo (gz-sim) by default, Gazebo Classic byte for byte as before with --gazebo classic.

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/analysis/actuation.h"
+#include "core/exchange/ardupilot.h"
 #include "core/exchange/px4.h"
 #include "core/project/project.h"
 #include "tests/test_paths.h"
@@ -86,6 +87,17 @@ void expectRejected(const std::string& text, const std::string& message) {
         return;
     }
     QFAIL(("accepted: " + message).c_str());
+}
+
+// `text` with its first `from` replaced by `to` (the test's own typo in a real file's form).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    if (at == std::string::npos) qFatal("'%s' is not in the text", from.c_str());
+    return text.replace(at, from.size(), to);
+}
+
+bool hasNote(const ImportResult& r, const std::string& note) {
+    return std::find(r.notes.begin(), r.notes.end(), note) != r.notes.end();
 }
 
 }  // namespace
@@ -231,6 +243,157 @@ private slots:
         }
     }
 
+    void x500ScriptHasEveryLineAccountedFor() {
+        const ImportResult r = importPx4(dataFile("x500.sh"), "x500.sh", ImportSettings{});
+        QCOMPARE(r.airframe.rotorCount(), 4);
+        QCOMPARE(r.airframe.rotors[1].position_m.y(), 0.20);  // FRD y -0.20 (left)
+        QCOMPARE(r.airframe.rotors[2].spin, Spin::CW);
+        QVERIFY(hasNote(r,
+                        "12 parameters of other PX4 modules (not CA_*) were skipped: they do not change the rotors' "
+                        "geometry"));
+        QVERIFY(hasNote(r,
+                        "4 shell commands that set no parameter were skipped (sourcing PX4's defaults scripts, "
+                        "variables, if/then/fi, echo)"));
+    }
+
+    void aMistypedCommandIsRefusedNotSkipped() {
+        // Skipped, the typo left KM at PX4's default +0.05: rotor 3 turned the other way, exit 0.
+        const std::string x500 = dataFile("x500.sh");
+        expectRejected(replaced(x500, "param set-default CA_ROTOR2_KM", "param set-defualt CA_ROTOR2_KM"),
+                       "bad.params:34: param set-defualt CA_ROTOR2_KM -0.05: unknown param command 'set-defualt'; "
+                       "did you mean 'param set-default'? (the import reads 'param set' and 'param set-default' only)");
+        expectRejected(replaced(x500, "param set-default CA_ROTOR2_KM", "paramset-default CA_ROTOR2_KM"),
+                       "bad.params:34: paramset-default CA_ROTOR2_KM -0.05: not a command the import reads ('param "
+                       "set', 'param set-default') nor one it knows sets no parameter (docs/flight-stacks.md lists "
+                       "them)");
+        expectRejected(replaced(x500, "param set-default CA_ROTOR2_KM -0.05",
+                                "if [ $X = 1 ]; then\nparam set-default CA_ROTOR2_KM -0.05\nfi"),
+                       "bad.params:35: CA_ROTOR2_KM: is set inside the 'if' block of line 34: the import cannot "
+                       "tell whether PX4 runs it");
+    }
+
+    void aMistypedParameterNameIsRefusedWithTheNearestKnownName() {
+        const std::string x500 = dataFile("x500.sh");
+        expectRejected(replaced(x500, "CA_ROTOR1_PY", "CA_ROTR1_PY"),
+                       "bad.params:29: CA_ROTR1_PY: is not a control-allocation parameter the import knows; did you "
+                       "mean CA_ROTOR1_PY? (a parameter not read would leave PX4's default in its place)");
+        expectRejected(replaced(x500, "CA_ROTOR_COUNT", "CA_ROTOR_CONT"),
+                       "bad.params:22: CA_ROTOR_CONT: is not a control-allocation parameter the import knows; did "
+                       "you mean CA_ROTOR_COUNT? (a parameter not read would leave PX4's default in its place)");
+        // Allocation settings that change no force at hover are known and skipped.
+        const ImportResult r =
+            importPx4(x500 + "param set-default CA_FAILURE_MODE 1\nparam set-default CA_R0_SLEW 0.1\n", "x", {});
+        QCOMPARE(r.airframe.rotorCount(), 4);
+    }
+
+    void reversibleRotorsAreRefusedWithTheReason() {
+        const std::string x500 = dataFile("x500.sh");
+        expectRejected(x500 + "param set-default CA_R_REV 255\n",
+                       "bad.params:50: CA_R_REV: 255 makes M1, M2, M3, M4 reversible (thrust both ways), which the "
+                       "analysis cannot model yet: its rotor speeds range over [0, omega_max] (thrust one way only), "
+                       "so it would judge this frame wrongly");
+        expectRejected(x500 + "param set-default CA_R_REV 4\n",
+                       "bad.params:50: CA_R_REV: 4 makes M3 reversible (thrust both ways), which the analysis cannot "
+                       "model yet: its rotor speeds range over [0, omega_max] (thrust one way only), so it would "
+                       "judge this frame wrongly");
+        // Bits of motors the frame does not have change nothing.
+        QCOMPARE(importPx4(x500 + "param set-default CA_R_REV 240\n", "x", {}).airframe.rotorCount(), 4);
+    }
+
+    void tiltedRotorsAndOtherAirframeTypesAreRefused() {
+        const std::string x500 = dataFile("x500.sh");
+        expectRejected(x500 + "param set-default CA_ROTOR1_TILT 2\n",
+                       "bad.params:50: CA_ROTOR1_TILT: M2 is tilted by tilt servo 2: the analysis models fixed rotor "
+                       "axes only (set 0 for an untilted rotor)");
+        QCOMPARE(importPx4(x500 + "param set-default CA_ROTOR1_TILT 0\n", "x", {}).airframe.rotorCount(), 4);
+        expectRejected(replaced(x500, "CA_AIRFRAME 0", "CA_AIRFRAME 3"),
+                       "bad.params:21: CA_AIRFRAME: 3 (Tiltrotor VTOL) is not read: the import reads 0 (Multirotor) "
+                       "and 2 (Standard VTOL), whose rotors have fixed axes");
+    }
+
+    void standardVtolPusherHasNoPropellerTorqueAsInPx4() {
+        ImportSettings s;
+        s.omegaMax_radps = 1000;
+        const ImportResult r = importPx4(dataFile("standard_vtol.sh"), "standard_vtol.sh", s);
+        QCOMPARE(r.airframe.rotorCount(), 5);
+        const Rotor& pusher = r.airframe.rotors[4];
+        QCOMPARE(pusher.axis, Eigen::Vector3d(1, 0, 0));
+        QCOMPARE(pusher.dragCoefficient, 0.0);
+        QCOMPARE(r.airframe.rotors[0].dragCoefficient, 0.05 * r.airframe.rotors[0].thrustCoefficient);
+        // Its column: no thrust along z, only the moment of its off-centre line of thrust (PZ -0.05).
+        const double b = 6.5 / 1e6;
+        const ActuationMatrix A = actuationMatrix(r.airframe);
+        QVERIFY((A.col(4) - Eigen::Vector4d(0, 0, 0.05 * b, 0)).norm() < 1e-20);
+        QVERIFY(hasNote(r,
+                        "M5: its axis does not point up, and PX4's standard VTOL (CA_AIRFRAME 2) allocates no "
+                        "propeller torque to such a rotor, so its drag torque is 0 (KM 0.05 not used)"));
+        QVERIFY(hasNote(r,
+                        "CA_SV_CS_COUNT 3: control surfaces are not modelled (they act with airspeed; the analysis "
+                        "is at hover)"));
+    }
+
+    void perRotorOmegaMaxAndBAreNamedAsLost() {
+        Airframe a = loadProject(sourceTreePath("/projects/quad-pnpn.json")).airframe;
+        a.rotors[2].omegaMax_radps = 900;
+        const std::vector<std::string> notes = px4ExportLosses(a);
+        QVERIFY(notes.size() >= 3);
+        const std::string why =
+            ": PX4 carries CT = b omega_max^2 only, so one --omega-max for every rotor (here M1's) gives each b = CT "
+            "/ omega_max^2: the same thrust at full command";
+        QVERIFY2(
+            notes[0].rfind("not restored by a re-import: b of M3 (M3: 9.9865e-06 N s^2/rad^2 comes back as ", 0) == 0,
+            notes[0].c_str());
+        QVERIFY(notes[0].size() > why.size() && notes[0].substr(notes[0].size() - why.size()) == why);
+        QCOMPARE(notes[2],
+                 "not restored by a re-import: omega_max of M3 (M3: 900 rad/s comes back as 840 rad/s)" + why);
+        // What PX4 does carry comes back: the thrust at full command, b omega_max^2.
+        const Rotor& back = importPx4(exportPx4(a, Px4Format::ParamScript), "x", settingsOf(a)).airframe.rotors[2];
+        QVERIFY(std::abs(back.thrustCoefficient * back.omegaMax_radps * back.omegaMax_radps - 9.9865e-06 * 900 * 900) <
+                1e-12);
+        // A frame with equal rotors loses only what no flight-stack file carries.
+        for (const std::string& note :
+             px4ExportLosses(loadProject(sourceTreePath("/projects/octo-ppnnppnn.json")).airframe))
+            QVERIFY2(note.find("rotor inertia") != std::string::npos ||
+                         note.find("aerodynamic coefficients") != std::string::npos,
+                     note.c_str());
+    }
+
+    void px4sCoaxialOctoImportsAndKeepsItsEfficiencyInCt() {
+        ImportSettings s;
+        s.omegaMax_radps = 1000;
+        const ImportResult r = importPx4(dataFile("octo_cox.sh"), "octo_cox.sh", s);
+        QCOMPARE(r.airframe.rotorCount(), 8);
+        // M1 on top of M6 at (0.35, -0.35): FRD PZ -0.05 is 5 cm up.
+        QCOMPARE(r.airframe.rotors[0].position_m, Eigen::Vector3d(0.35, -0.35, 0.05));
+        QCOMPARE(r.airframe.rotors[5].position_m, Eigen::Vector3d(0.35, -0.35, -0.05));
+        QVERIFY(r.airframe.rotors[0].spin != r.airframe.rotors[5].spin);
+        // The lower rotors' efficiency goes out in CT, and comes back as b (the same thrust), noted.
+        Airframe a = r.airframe;
+        for (int i = 4; i < 8; ++i) a.rotors[i].coaxialEfficiency = 0.8;
+        const std::string script = exportPx4(a, Px4Format::ParamScript);
+        QVERIFY(script.find("param set-default CA_ROTOR4_CT 5.2\n") != std::string::npos);
+        const ImportResult back = importPx4(script, "x", settingsOf(a));
+        QVERIFY(relativeDifference(actuationMatrix(a), actuationMatrix(back.airframe)) <= 1e-12);
+        bool noted = false;
+        for (const std::string& note : px4ExportLosses(a))
+            noted = noted || note.rfind(
+                                 "not restored by a re-import: coaxial efficiency of M5, M6, M7, M8 (M5: 0.8 "
+                                 "comes back as 1): the file carries the thrust b times the efficiency only",
+                                 0) == 0;
+        QVERIFY(noted);
+        // Through ArduPilot's matrix and back: refused before ("coincides with rotor 2"), now the same
+        // matrix and heights, the lower-numbered rotor of each pair on top as in this file.
+        ImportSettings ap;
+        ap.armLength_m = 0.35 * std::sqrt(2.0);
+        ap.thrustCoefficient = r.airframe.rotors[0].thrustCoefficient;
+        ap.dragCoefficient = r.airframe.rotors[0].dragCoefficient;
+        ap.omegaMax_radps = 1000;
+        const Airframe viaArdupilot = importArdupilot(exportArdupilot(r.airframe), "octo_cox.lua", ap).airframe;
+        QVERIFY(relativeDifference(actuationMatrix(r.airframe), actuationMatrix(viaArdupilot)) <= 1e-12);
+        for (int i = 0; i < 8; ++i)
+            QVERIFY((viaArdupilot.rotors[i].position_m - r.airframe.rotors[i].position_m).norm() < 1e-12);
+    }
+
     void badInputNamesFileLineAndParameter() {
         const std::string head = "param set CA_ROTOR_COUNT 2\n";
         const std::string ok = "param set CA_ROTOR0_PX 0.2\nparam set CA_ROTOR1_PX -0.2\n";
@@ -255,8 +418,10 @@ private slots:
         expectRejected("1\t1\tCA_ROTOR_COUNT\t2\t6\n1\t1\tCA_ROTOR0_PX\t0.2\n",
                        "bad.params:2: CA_ROTOR0_PX: is not a QGroundControl parameter line (vehicle id, component "
                        "id, name, value, type separated by tabs)");
-        expectRejected(head + "param set CA_ROTOR0_PX 0.2\nparam set CA_ROTOR1_PX 0.2\n",
-                       "bad.params: airframe.rotors[1].position: coincides with rotor 1 (M1)");
+        expectRejected(
+            head + "param set CA_ROTOR0_PX 0.2\nparam set CA_ROTOR1_PX 0.2\n",
+            "bad.params:3: M2 position: coincides with rotor 1 (M1); coaxial rotors share x and y and differ "
+            "in z");
     }
 };
 
