@@ -45,6 +45,7 @@
 #include "widgets/airframe/rotor_layout_view.h"
 #include "widgets/common/version_info.h"
 #include "widgets/common/vtk_view.h"
+#include "widgets/common/wheel_guard.h"
 #include "widgets/mission/campaign_panel.h"
 #include "widgets/mission/mission_editor.h"
 #include "widgets/mission/path_view.h"
@@ -119,6 +120,7 @@ private:
 MainWindow::MainWindow(const QString& projectsDir, QWidget* parent)
     : QMainWindow(parent), projectsDir_(projectsDir), document_(new studio::Document(this)) {
     initStudioResources();
+    widgets::WheelGuard::install();
     setWindowIcon(QIcon(QStringLiteral(":/icons/mavrisk.svg")));
     rotorEditor_ = new widgets::RotorEditor(document_);
     setCentralWidget(rotorEditor_);

@@ -1,6 +1,7 @@
 // Main window: default project, title and modified mark, open errors keep the project, recent
 // files, close with unsaved changes asks, selecting a fault row updates every view, screenshots.
 // GL (the window hosts the VTK view): needs X.
+#include <QtTest/qtestspontaneevent.h>
 #include <vtkRenderer.h>
 #include <QAction>
 #include <QApplication>
@@ -17,12 +18,16 @@
 #include <QPushButton>
 #include <QScreen>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QTableView>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QUndoStack>
 #include <QUndoView>
+#include <QWheelEvent>
 
 #include "app/main_window.h"
 #include "core/analysis/controllability.h"
@@ -48,6 +53,16 @@ using namespace mavrisk;
 using namespace mavrisk::app;
 using namespace mavrisk::widgets;
 using namespace mavrisk::testing;
+
+// A wheel turn as the mouse makes it: spontaneous, so QApplication passes it on to the parents of a
+// widget that ignores it (sendEvent makes any event synthesised, and those stop at their receiver).
+void spontaneousWheel(QWidget* target, int angleDelta) {
+    const QPointF at = QPointF(target->rect().center());
+    QWheelEvent e(at, target->mapToGlobal(at), QPoint(), QPoint(0, angleDelta), Qt::NoButton, Qt::NoModifier,
+                  Qt::NoScrollPhase, false);
+    QSpontaneKeyEvent::setSpontaneous(&e);
+    qApp->notify(target, &e);
+}
 
 class TestMainWindow : public QObject {
     Q_OBJECT
@@ -569,6 +584,68 @@ private slots:
         qInfo("1600x1000: plot column viewport %dx%d, plot height %d", panel->plotScroll()->viewport()->width(),
               panel->plotScroll()->viewport()->height(), panel->chartView(0)->height());
         QVERIFY(savePicture(w.grab(), "main-window-1600x1000-simulation.png"));
+    }
+
+    // Once, scrolling the planner settings turned "RSP* max rounds" from 10 to 8 on the way. The wheel
+    // over a spin box without the keyboard focus scrolls the settings box and leaves the value; once
+    // the box has the focus, the wheel steps it.
+    void wheelOverUnfocusedSpinBoxScrollsInsteadOfEditing() {
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        w.showMissionLayout();
+        w.dock("plannerDock")->raise();
+        auto* rounds = w.findChild<QSpinBox*>("rspStarMaxRounds");
+        QVERIFY(rounds);
+        QTRY_VERIFY(rounds->isVisible());
+        w.activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(&w));
+        w.findChild<QPushButton*>("runComparison")->setFocus();
+        QVERIFY(!rounds->hasFocus());
+        const int before = rounds->value();
+        auto wheel = [](QWidget* target, int steps) { spontaneousWheel(target, 120 * steps); };
+        QScrollArea* box = nullptr;
+        for (QWidget* p = rounds->parentWidget(); p && !box; p = p->parentWidget()) box = qobject_cast<QScrollArea*>(p);
+        QVERIFY(box);
+        box->verticalScrollBar()->setValue(0);
+        wheel(rounds, -2);
+        QCOMPARE(rounds->value(), before);
+        QVERIFY(!rounds->hasFocus());
+        if (box->verticalScrollBar()->maximum() > 0) QVERIFY(box->verticalScrollBar()->value() > 0);
+        QCOMPARE(w.document()->undoStack()->count(), 0);
+        rounds->setFocus();
+        QTRY_VERIFY(rounds->hasFocus());
+        wheel(rounds, -1);
+        QCOMPARE(rounds->value(), before - 1);
+    }
+
+    // Once, the wheel over the waypoint table, at the end of its rows, scrolled the Mission dock's page
+    // and its toolbar out of view. The table keeps the wheel; the page stays where it was.
+    void wheelOverWaypointTableKeepsThePage() {
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        w.showMissionLayout();
+        QDockWidget* dock = w.dock("missionDock");
+        dock->raise();
+        // A short dock, so that the page scrolls (its contents are taller than the dock).
+        w.resizeDocks({dock}, {200}, Qt::Vertical);
+        auto* table = w.findChild<QTableView*>("waypointTable");
+        QVERIFY(table);
+        QTRY_VERIFY(table->isVisible());
+        auto* page = qobject_cast<QScrollArea*>(dock->widget());
+        QVERIFY(page);
+        QTRY_VERIFY(page->verticalScrollBar()->maximum() > 0);
+        QTRY_VERIFY(table->verticalScrollBar()->maximum() > 0);
+        table->verticalScrollBar()->setValue(table->verticalScrollBar()->maximum());
+        page->verticalScrollBar()->setValue(0);
+        spontaneousWheel(table->viewport(), -360);
+        QCOMPARE(page->verticalScrollBar()->value(), 0);
+        QCOMPARE(table->verticalScrollBar()->value(), table->verticalScrollBar()->maximum());
     }
 
     void screenshotsAreWritten() {

@@ -7,6 +7,7 @@ add_library(mavrisk_widgets_common STATIC
   plot_frame.cpp
   version_info.cpp
   table_model.cpp
+  wheel_guard.cpp
 )
 target_include_directories(mavrisk_widgets_common PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(mavrisk_widgets_common
