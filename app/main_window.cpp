@@ -43,6 +43,7 @@
 #include "widgets/airframe/layout_search_panel.h"
 #include "widgets/airframe/rotor_editor.h"
 #include "widgets/airframe/rotor_layout_view.h"
+#include "widgets/common/number_text.h"
 #include "widgets/common/version_info.h"
 #include "widgets/common/vtk_view.h"
 #include "widgets/common/wheel_guard.h"
@@ -541,7 +542,7 @@ void MainWindow::updateStatus() {
                 text += tr(" · %1: %2, margin %3")
                             .arg(studio::faultCaseName(fault, document_->airframe()),
                                  QString::fromLatin1(hoverClassName(h.hoverClass)))
-                            .arg(h.margin, 0, 'f', 4);
+                            .arg(widgets::fixedNumber(h.margin, 4));
                 break;
             }
     statusSummary_->setText(text);

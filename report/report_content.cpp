@@ -29,6 +29,7 @@
 #include "core/analysis/paper_check.h"
 #include "core/base/errors.h"
 #include "core/base/progress.h"
+#include "core/base/table.h"
 #include "core/planning/design_tables.h"
 #include "core/planning/plan_report.h"
 #include "core/project/campaign_json.h"
@@ -70,16 +71,9 @@ const QStringList& headings() {
 QString esc(const QString& s) { return s.toHtmlEscaped(); }
 QString esc(const std::string& s) { return QString::fromStdString(s).toHtmlEscaped(); }
 
-QString g(double v, int digits = 4) {
-    if (!std::isfinite(v)) return QStringLiteral("—");
-    if (std::abs(v) < 1e-300) return QStringLiteral("0");
-    return QString::number(v, 'g', digits);
-}
-QString fx(double v, int decimals) {
-    if (!std::isfinite(v)) return QStringLiteral("—");
-    if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0;  // no "-0.000"
-    return QString::number(v, 'f', decimals);
-}
+// The engine's number formats (core/base/table.h): one rule for "-0", noise and "—" everywhere.
+QString g(double v, int digits = 4) { return QString::fromStdString(generalText(v, digits)); }
+QString fx(double v, int decimals) { return QString::fromStdString(fixedText(v, decimals)); }
 
 ReportCell cell(const QString& text) { return ReportCell{text, std::nullopt, QColor()}; }
 ReportCell num(double v, const QString& text) { return ReportCell{text, v, QColor()}; }
@@ -448,7 +442,11 @@ void setsSection(Builder& b, const Project& project, const FaultTable& table, co
         QStringLiteral("The cases drawn: class, margin of the hover wrench [N | N m] and size of the set."),
         {QStringLiteral("case"), QStringLiteral("class"), QStringLiteral("margin [N | N m]"), QStringLiteral("facets"),
          QStringLiteral("dimension"), QStringLiteral("figure")}};
-    sets.rows.push_back({cell(QStringLiteral("healthy")), cell(QStringLiteral("–")), cell(QStringLiteral("–")),
+    const HoverAnalysis healthyHover = analyzeHover(a, FaultCase{});
+    const QColor healthyBg = widgets::style::classBackground(healthyHover.hoverClass);
+    sets.rows.push_back({coloured(cell(QStringLiteral("healthy")), healthyBg),
+                         coloured(cell(classLabel(healthyHover.hoverClass)), healthyBg),
+                         num(healthyHover.margin, fx(healthyHover.margin, 4)),
                          intCell(static_cast<int>(healthy.facets.size())), intCell(healthy.dimension), intCell(fig++)});
     for (const Drawn& d : drawn) {
         const QColor bg = widgets::style::classBackground(d.hover.hoverClass);

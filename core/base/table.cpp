@@ -15,9 +15,20 @@ int Table::rowNamed(const std::string& name) const {
 
 std::string generalText(double value, int significantDigits) {
     if (!std::isfinite(value)) return "—";
+    if (value == 0) return "0";  // also -0.0
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.*g", significantDigits, value);
     return buf;
+}
+
+std::string measuredText(double value, double tolerance, int decimals) {
+    if (!std::isfinite(value)) return "—";
+    if (std::abs(value) <= tolerance) return "0";
+    // The last decimal the tolerance still resolves (1e-6: the 6th).
+    const int resolved = tolerance > 0 ? static_cast<int>(std::floor(-std::log10(tolerance) + 1e-9)) : 17;
+    if (std::abs(value) >= 1e-3) return fixedText(value, std::clamp(resolved, 0, decimals));
+    const int leading = static_cast<int>(std::floor(std::log10(std::abs(value))));  // -5 for 2.5e-05
+    return generalText(value, std::clamp(resolved + leading + 1, 1, 3));
 }
 
 std::string fixedText(double value, int decimals) {
@@ -36,6 +47,9 @@ TableCell generalCell(double value, int significantDigits) {
     return numberCell(value, generalText(value, significantDigits));
 }
 TableCell fixedCell(double value, int decimals) { return numberCell(value, fixedText(value, decimals)); }
+TableCell measuredCell(double value, double tolerance, int decimals) {
+    return numberCell(value, measuredText(value, tolerance, decimals));
+}
 TableCell countCell(long long value) { return numberCell(static_cast<double>(value), std::to_string(value)); }
 
 namespace {

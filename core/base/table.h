@@ -40,8 +40,13 @@ TableCell numberCell(double value, std::string text, CellTone tone = CellTone::P
 TableCell generalCell(double value, int significantDigits = 4);  // "%.4g"; "—" when not finite
 TableCell fixedCell(double value, int decimals);                 // "%.2f" without "-0.00"; "—" when not finite
 TableCell countCell(long long value);
-std::string generalText(double value, int significantDigits = 4);
+std::string generalText(double value, int significantDigits = 4);  // never "-0"
 std::string fixedText(double value, int decimals);
+// A computed value known to within ±tolerance (a solver's): "0" inside it, never "-0" or rounding
+// noise such as 7.55e-15; else `decimals` decimals, a value under 1e-3 with 3 significant digits, and
+// never a digit finer than the tolerance.
+std::string measuredText(double value, double tolerance, int decimals = 4);
+TableCell measuredCell(double value, double tolerance, int decimals = 4);
 
 // Aligned plain text: the title on a line, the caption wrapped to `width` columns, then the header and the rows,
 // each line indented by two spaces. Widths count UTF-8 code points.

@@ -28,7 +28,7 @@ double worstReadiness(const PlannerRun& run, std::size_t mode) {
 // A margin: small ones in significant digits, so a boundary value does not read as 0.0000.
 TableCell marginCell(double v, double tolerance) {
     if (!std::isfinite(v)) return textCell("–");
-    TableCell c = numberCell(v, std::abs(v) < 1e-3 ? generalText(v, 3) : fixedText(v, 4));
+    TableCell c = measuredCell(v, tolerance);
     c.tone = v < -tolerance ? CellTone::Bad : CellTone::Good;
     return c;
 }
@@ -242,9 +242,11 @@ Table wrenchModelTable(const DesignResult& linearised, const DesignResult& exact
         TableCell cost = textCell("–");
         if (w.tMinLinearised_s && w.tMinExact_s) {
             const double c = *w.tMinExact_s - *w.tMinLinearised_s;
-            char buf[64];
-            std::snprintf(buf, sizeof buf, "%+.2f (%+.1f %%)", c, 100 * c / *w.tMinLinearised_s);
-            cost = numberCell(c, buf);
+            const std::string seconds = fixedText(c, 2), percent = fixedText(100 * c / *w.tMinLinearised_s, 1);
+            auto signedText = [](const std::string& t) {
+                return t[0] == '-' || t.find_first_not_of("0.") == std::string::npos ? t : "+" + t;
+            };
+            cost = numberCell(c, signedText(seconds) + " (" + signedText(percent) + " %)");
         }
         t.rows.push_back({textCell(w.name), time(w.tMinLinearised_s), time(w.tMinExact_s), cost,
                           margin(w.linearisedPlanOnLinearised, w.inLinearised),

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/base/errors.h"
+#include "core/base/table.h"
 #include "core/sim/message_number.h"
 
 namespace mavrisk::sim {
@@ -471,7 +472,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         } else if (state.position_m.z() < settings.limits.groundHeight_m) {
             crash(CrashReason::GroundContact,
                   "hit the ground at t = " + messageNumber(tNext) + " s (vertical speed " +
-                      messageNumber((rotationZYX(state.euler_rad) * state.velocity_mps).z()) + " m/s)");
+                      fixedText((rotationZYX(state.euler_rad) * state.velocity_mps).z(), 2) + " m/s)");
         } else if (std::max(std::abs(state.euler_rad[0]), std::abs(state.euler_rad[1])) > settings.limits.maxTilt_rad) {
             crash(CrashReason::AttitudeLimit, "tilt beyond " +
                                                   messageNumber(settings.limits.maxTilt_rad * 180 / std::numbers::pi) +

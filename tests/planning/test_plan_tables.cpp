@@ -89,6 +89,21 @@ private slots:
         QCOMPARE(fixedText(-0.005, 2), std::string("-0.01"));
         QCOMPARE(fixedText(18.0, 2), std::string("18.00"));
         QCOMPARE(generalText(INFINITY), std::string("—"));
+        QCOMPARE(generalText(-0.0), std::string("0"));
+    }
+
+    // Once, the readiness table printed 7.55e-15 for a margin the solver knows to 1e-6: that is 0.
+    void measuredTextShowsNoDigitBeyondTheTolerance() {
+        QCOMPARE(measuredText(7.55e-15, 1e-6), std::string("0"));
+        QCOMPARE(measuredText(-7.33e-15, 1e-6), std::string("0"));
+        QCOMPARE(measuredText(-1e-6, 1e-6), std::string("0"));
+        QCOMPARE(measuredText(0.28251234, 1e-6), std::string("0.2825"));
+        QCOMPARE(measuredText(-0.00004, 1e-6), std::string("-4e-05"));
+        QCOMPARE(measuredText(2.5345e-5, 1e-6), std::string("2.5e-05"));  // digits down to 1e-6 only
+        QCOMPARE(measuredText(0.000123456, 1e-9), std::string("0.000123"));
+        QCOMPARE(measuredText(1.23456, 0.01), std::string("1.23"));
+        QCOMPARE(measuredText(NAN, 1e-6), std::string("—"));
+        QCOMPARE(*measuredCell(-3e-12, 1e-6).value, -3e-12);  // the number behind the text is kept
     }
 
     void comparisonTableHoldsTheDesignsViolations() {

@@ -174,6 +174,25 @@ void TestReport::everyProject() {
                 if (*c.value == 0) QCOMPARE(c.text, QStringLiteral("0"));
             }
     }
+    // Once, the readiness table showed 7.55e-15 for a margin of 0, the fault-case tables "-0.0000", and
+    // the sets table "–" for the healthy margin. No number cell prints as minus zero or as rounding
+    // noise (an exponent below -9: the solvers' tolerances are 1e-6 and coarser).
+    static const QRegularExpression minusZero(QStringLiteral(R"(^[-−]0(\.0*)?$)")),
+        noise(QStringLiteral(R"(e-(1\d|[2-9]\d|\d{3}))"));
+    for (const ReportTable& t : content.tables)
+        for (const auto& row : t.rows)
+            for (const ReportCell& c : row) {
+                if (!c.value) continue;
+                QVERIFY2(!minusZero.match(c.text).hasMatch(), qPrintable(t.id + ": " + c.text));
+                QVERIFY2(!noise.match(c.text).hasMatch(), qPrintable(t.id + ": " + c.text));
+            }
+    const ReportTable* setCases = findTable(content, QStringLiteral("set_faults"));
+    QVERIFY(setCases);
+    const HoverAnalysis healthyHover = analyzeHover(project.airframe, FaultCase{});
+    QCOMPARE(setCases->rows.front()[0].text, QStringLiteral("healthy"));
+    QVERIFY(setCases->rows.front()[2].value.has_value());
+    QCOMPARE(*setCases->rows.front()[2].value, healthyHover.margin);
+    QCOMPARE(setCases->rows.front()[2].text, QString::number(healthyHover.margin, 'f', 4));
     const ReportTable* summary = findTable(content, QStringLiteral("fault_summary"));
     QVERIFY(summary);
     QCOMPARE(summary->rows.size(), table.summary.size());

@@ -180,6 +180,11 @@ private slots:
         const double expected = 1.0 + std::sqrt(2 * 2.0 / 9.81);  // free fall from 2 m
         QVERIFY2(std::abs(r.crashTime_s - expected) < 2e-3, qPrintable(QString::number(r.crashTime_s)));
         QVERIFY(QString::fromStdString(r.crashMessage).contains("ground"));
+        // The speed at impact with its centimetres per second, not "-6.26416".
+        const QRegularExpressionMatch speed =
+            QRegularExpression(R"(vertical speed (-?\d+\.\d+) m/s)").match(QString::fromStdString(r.crashMessage));
+        QVERIFY2(speed.hasMatch(), r.crashMessage.c_str());
+        QCOMPARE(speed.captured(1).section('.', 1).size(), 2);
         QVERIFY(r.metrics.simulatedTime_s < 1.7);
     }
 

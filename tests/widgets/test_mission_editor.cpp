@@ -124,6 +124,19 @@ private slots:
         if (generator == MissionEditor::Viviani) QVERIFY(savePicture(editor.grab(), "mission_editor_generate.png"));
     }
 
+    // Once, a generated waypoint at the origin showed y = "-0.000" (rounding of a sine).
+    void coordinatesNearZeroShowAsZero() {
+        studio::Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        MissionEditor editor(&doc);
+        WaypointTableModel* model = editor.waypointModel();
+        QVERIFY(model->setData(model->index(3, WaypointTableModel::Y), "-2.4e-16", Qt::EditRole));
+        QCOMPARE(model->index(3, WaypointTableModel::Y).data().toString(), QStringLiteral("0.000"));
+        QCOMPARE(model->index(3, WaypointTableModel::Y).data(Qt::UserRole).toDouble(), -2.4e-16);
+        QVERIFY(model->setData(model->index(3, WaypointTableModel::Psi), "-0.001", Qt::EditRole));
+        QCOMPARE(model->index(3, WaypointTableModel::Psi).data().toString(), QStringLiteral("0.00"));
+    }
+
     void cellEditIsOneCommandAndUndoRestoresBitForBit() {
         studio::Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));

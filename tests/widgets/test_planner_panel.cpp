@@ -483,9 +483,8 @@ private slots:
             QCOMPARE(t.item(i, 5).data(Qt::UserRole).toDouble(), r.linearisedPlanOnExact);
             QCOMPARE(t.item(i, 6).data(Qt::UserRole).toDouble(), r.exactPlanOnLinearised);
             QCOMPARE(t.item(i, 7).data(Qt::UserRole).toDouble(), r.exactPlanOnExact);
-            const double m = r.exactPlanOnExact;  // 4 decimals, 3 significant digits below 1e-3
-            QCOMPARE(t.item(i, 7).text(),
-                     QString::fromStdString(std::abs(m) < 1e-3 ? generalText(m, 3) : fixedText(m, 4)));
+            const double m = r.exactPlanOnExact;  // 4 decimals, 3 significant digits below 1e-3, 0 within 1e-6
+            QCOMPARE(t.item(i, 7).text(), QString::fromStdString(measuredText(m, 1e-6)));
             // Independent of the table: the rows are the planners' own worst margins.
             const planning::PlannerRun* l = planning::findComparisonRun(lin, r.name);
             const planning::PlannerRun* e = planning::findComparisonRun(exact, r.name);

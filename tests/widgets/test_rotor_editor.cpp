@@ -172,6 +172,20 @@ private slots:
         QCOMPARE(model.index(2, RotorTableModel::X).data().toString(), QStringLiteral("0.2500"));
     }
 
+    // Once, a rotor on the y axis showed x = "-0.0000" (the cosine's rounding, -1.8e-17).
+    void positionsNearZeroShowAsZero() {
+        studio::Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        RotorTableModel model(&doc);
+        QVERIFY(model.setData(model.index(2, RotorTableModel::X), "-1.8e-17", Qt::EditRole));
+        QVERIFY(model.setData(model.index(2, RotorTableModel::Y), "-0.00004", Qt::EditRole));
+        QCOMPARE(doc.airframe().rotors[2].position_m.x(), -1.8e-17);
+        QCOMPARE(model.index(2, RotorTableModel::X).data().toString(), QStringLiteral("0.0000"));
+        QCOMPARE(model.index(2, RotorTableModel::Y).data().toString(), QStringLiteral("0.0000"));
+        QVERIFY(model.setData(model.index(2, RotorTableModel::Y), "-0.00006", Qt::EditRole));
+        QCOMPARE(model.index(2, RotorTableModel::Y).data().toString(), QStringLiteral("-0.0001"));
+    }
+
     void failedRotorsOfCurrentFaultShown() {
         studio::Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));

@@ -6,6 +6,7 @@
 #include <QRegularExpression>
 
 #include "studio/document.h"
+#include "widgets/common/number_text.h"
 #include "widgets/common/style.h"
 
 namespace mavrisk::widgets {
@@ -34,7 +35,7 @@ int RotorTableModel::columnCount(const QModelIndex& parent) const { return paren
 namespace {
 
 QString axisText(const Eigen::Vector3d& a) {
-    return QStringLiteral("%1, %2, %3").arg(a.x(), 0, 'g', 4).arg(a.y(), 0, 'g', 4).arg(a.z(), 0, 'g', 4);
+    return QStringLiteral("%1, %2, %3").arg(generalNumber(a.x()), generalNumber(a.y()), generalNumber(a.z()));
 }
 
 const char* columnUnitTip(int column) {
@@ -74,11 +75,11 @@ QVariant RotorTableModel::data(const QModelIndex& index, int role) const {
             case Name:
                 return QStringLiteral("M%1").arg(index.row() + 1);
             case X:
-                return edit ? QString::number(r.position_m.x(), 'g', 17) : QString::number(r.position_m.x(), 'f', 4);
+                return edit ? QString::number(r.position_m.x(), 'g', 17) : fixedNumber(r.position_m.x(), 4);
             case Y:
-                return edit ? QString::number(r.position_m.y(), 'g', 17) : QString::number(r.position_m.y(), 'f', 4);
+                return edit ? QString::number(r.position_m.y(), 'g', 17) : fixedNumber(r.position_m.y(), 4);
             case Z:
-                return edit ? QString::number(r.position_m.z(), 'g', 17) : QString::number(r.position_m.z(), 'f', 4);
+                return edit ? QString::number(r.position_m.z(), 'g', 17) : fixedNumber(r.position_m.z(), 4);
             case Axis:
                 return axisText(r.axis);
             case SpinColumn:

@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "studio/document.h"
+#include "widgets/common/number_text.h"
 #include "widgets/common/plot_frame.h"
 #include "widgets/common/readiness_colours.h"
 
@@ -202,7 +203,7 @@ void paintMap(QPainter& p, const QRectF& area, const StoredDesign& design, const
                                  .arg(panel.samples * panel.modes);
         if (worstSample >= 0 && worstSample < static_cast<int>(run.plan.samples.size()))
             panelTitle += QObject::tr(" · smallest margin %1 [N, N m]: %2 at t = %3 s")
-                              .arg(worst, 0, 'f', 3)
+                              .arg(fixedNumber(worst, 3))
                               .arg(modeName(design, worstMode))
                               .arg(run.plan.samples[static_cast<std::size_t>(worstSample)].t, 0, 'f', 2);
         p.setPen(selected ? QColor(20, 20, 120) : Qt::black);
@@ -421,7 +422,7 @@ protected:
                     .arg(QString::fromStdString(run.name), modeName(*d, cell->mode))
                     .arg(t, 0, 'f', 2)
                     .arg(cell->sample + 1)
-                    .arg(v, 0, 'f', 3)
+                    .arg(fixedNumber(v, 3))
                     .arg(v < kNegativeThreshold ? tr(": outside, this fault would be fatal here") : tr(": inside")),
                 this);
             return true;

@@ -1,5 +1,6 @@
 #include "widgets/mission/waypoint_table_model.h"
 
+#include "widgets/common/number_text.h"
 #include "widgets/common/units.h"
 
 #include <cmath>
@@ -89,7 +90,7 @@ QVariant WaypointTableModel::data(const QModelIndex& index, int role) const {
             value = *w.time_s;
             break;
     }
-    if (role == Qt::DisplayRole) return QString::number(value, 'f', c == Weight ? 3 : c == Psi ? 2 : 3);
+    if (role == Qt::DisplayRole) return fixedNumber(value, c == Weight ? 3 : c == Psi ? 2 : 3);
     // Full precision as text: a QLineEdit editor (not a spin box), so any text can be typed and checked.
     if (role == Qt::EditRole) return QString::number(value, 'g', 17);
     if (role == Qt::UserRole) return value;
