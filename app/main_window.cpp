@@ -316,15 +316,11 @@ void MainWindow::createDocks() {
     makeDock(tr("Simulation"), QStringLiteral("simulationDock"), simulationPanel_, Qt::BottomDockWidgetArea, true);
     campaignPanel_ = new widgets::CampaignPanel(document_);
     makeDock(tr("Campaign"), QStringLiteral("campaignDock"), campaignPanel_, Qt::BottomDockWidgetArea, true);
-    // A clicked campaign cell is flown into the Document's simulation: show it with its fault events.
-    connect(campaignPanel_, &widgets::CampaignPanel::caseFlown, this, [this] {
-        if (const auto& run = document_->simulation()) {
-            simulationPanel_->clearFaultEvents();
-            for (const sim::FaultEvent& ev : run->faults)
-                simulationPanel_->addFaultEvent(ev.rotor + 1, ev.time_s, ev.capacity, ev.kind);
-        }
-        dock(QStringLiteral("simulationDock"))->raise();
-    });
+    // A clicked campaign cell is flown into the Document's simulation: show it. Its fault events are the
+    // run's (drawn on its plots), not an edit of the project's simulation block, which would make the
+    // campaign stale and add an undo step for a look.
+    connect(campaignPanel_, &widgets::CampaignPanel::caseFlown, this,
+            [this] { dock(QStringLiteral("simulationDock"))->raise(); });
     makeDock(tr("3D path"), QStringLiteral("pathDock"), pathView_, Qt::RightDockWidgetArea);
     setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
     setCorner(Qt::TopRightCorner, Qt::RightDockWidgetArea);

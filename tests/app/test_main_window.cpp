@@ -45,6 +45,7 @@
 #include "widgets/airframe/rotor_layout_view.h"
 #include "widgets/common/scene_band.h"
 #include "widgets/common/vtk_view.h"
+#include "widgets/mission/campaign_panel.h"
 #include "widgets/mission/simulation_panel.h"
 
 using namespace test_paths;
@@ -646,6 +647,80 @@ private slots:
         spontaneousWheel(table->viewport(), -360);
         QCOMPARE(page->verticalScrollBar()->value(), 0);
         QCOMPARE(table->verticalScrollBar()->value(), table->verticalScrollBar()->maximum());
+    }
+
+    // Once, clicking a campaign cell added an "Add fault event" undo step (the flown case's events were
+    // written into the project's simulation block) and so marked the campaign stale. Showing a flown case
+    // changes nothing of the project.
+    void flownCampaignCaseIsNoEdit() {
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        const Project before = w.document()->project();
+        auto run = std::make_shared<studio::SimulationRun>();
+        run->planner = QStringLiteral("RIP");
+        run->faults = {{12.5, 2, 0.0}, {12.5, 5, 0.0}};
+        w.document()->setSimulation(run);
+        emit w.campaignPanel()->caseFlown(0);
+        QCOMPARE(w.document()->undoStack()->count(), 0);
+        QVERIFY(!w.document()->isModified());
+        QVERIFY(w.document()->project().simulation == before.simulation);
+        QTRY_VERIFY(w.simulationPanel()->isVisible());
+    }
+
+    // Once, the Campaign dock's status line was cut to "stale: the": a word-wrapped label got the height
+    // of its text at its minimum width, not at the dock's. At both window sizes and in both layouts,
+    // every word-wrapped label of every dock is as high as its text needs at its width.
+    void wrappedLabelsShowEveryLine_data() {
+        QTest::addColumn<QSize>("size");
+        QTest::addColumn<bool>("mission");
+        for (const QSize size : {QSize(1280, 800), QSize(1600, 1000)})
+            for (const bool mission : {false, true})
+                QTest::addRow("%dx%d %s", size.width(), size.height(), mission ? "mission" : "design")
+                    << size << mission;
+    }
+    void wrappedLabelsShowEveryLine() {
+        QFETCH(QSize, size);
+        QFETCH(bool, mission);
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(size);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(waitForAnalysis(*w.document()));
+        mission ? w.showMissionLayout() : w.resetLayout();
+        // The status of a stale campaign, as long as it gets (the dock's longest line).
+        auto* campaignStatus = w.findChild<QLabel*>("campaignStatus");
+        QVERIFY(campaignStatus);
+        campaignStatus->setText(
+            "Stored campaign: 3 plans x 16 modes x 5 fault times = 240 flights, allocation exact, detection "
+            "rls; degraded beyond 0.5 m; stale: the airframe, mission, planner, simulation block or design "
+            "changed since it was flown");
+        for (QDockWidget* dock : w.findChildren<QDockWidget*>()) {
+            dock->raise();
+            QTRY_VERIFY(dock->widget()->isVisible());
+            QApplication::processEvents();
+            QString cut;
+            const bool whole = QTest::qWaitFor(
+                [&] {
+                    cut.clear();
+                    for (QLabel* label : dock->findChildren<QLabel*>()) {
+                        if (!label->isVisible() || !label->wordWrap() || label->text().isEmpty()) continue;
+                        const int needed = label->heightForWidth(label->width());
+                        if (label->height() + 1 < needed)
+                            cut += QStringLiteral("'%1' %2x%3 needs %4 px; ")
+                                       .arg(label->text().left(40))
+                                       .arg(label->width())
+                                       .arg(label->height())
+                                       .arg(needed);
+                    }
+                    return cut.isEmpty();
+                },
+                2000);
+            QVERIFY2(whole, qPrintable(dock->objectName() + ": " + cut));
+        }
     }
 
     void screenshotsAreWritten() {

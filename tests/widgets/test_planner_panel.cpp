@@ -28,6 +28,7 @@
 #include "studio/document.h"
 #include "tests/widgets/test_helpers.h"
 #include "widgets/mission/planner_panel.h"
+#include "widgets/mission/simulation_panel.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;
@@ -518,6 +519,52 @@ private slots:
         QCOMPARE(ShownTable{panel.table(PlannerPanel::WrenchModels)}.rowCount(), 0);
         doc.undoStack()->undo();
         QCOMPARE(panel.tableText(PlannerPanel::WrenchModels), shown);
+    }
+
+    // Once, after undoing an airframe edit the Simulation dock still called the plan stale while the
+    // Planner dock had no banner, and "Done in 21.08 s ... T = 35.41 s" stayed after undoing the run and
+    // after opening another project. Both docks follow the document's designIsCurrent(), and the
+    // status line speaks only of the design the project holds.
+    void staleFlagsAndStatusFollowUndoAndOpen() {
+        QTemporaryDir dir;
+        studio::Document doc;
+        doc.openFile(smallProject(dir));
+        PlannerPanel panel(&doc);
+        SimulationPanel simulation(&doc);
+        QSignalSpy finished(&panel, &PlannerPanel::runFinished);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 120000);
+        QVERIFY(finished.at(0).at(0).toBool());
+        QVERIFY2(panel.stageText().startsWith("Done in"), qPrintable(panel.stageText()));
+        auto stale = [&] { return panel.banner().contains("stale") || simulation.planInfoText().contains("stale"); };
+        auto bothStale = [&] {
+            return panel.banner().contains("stale") && simulation.planInfoText().contains("stale");
+        };
+        QVERIFY(!stale());
+        QVERIFY(simulation.planInfoText().startsWith("T = "));
+
+        Airframe heavier = doc.airframe();
+        heavier.mass_kg *= 1.1;
+        QVERIFY(doc.editAirframe(heavier, "Heavier").message().isEmpty());
+        QVERIFY(!doc.designIsCurrent());
+        QVERIFY2(bothStale(), qPrintable(panel.banner() + " | " + simulation.planInfoText()));
+        doc.undoStack()->undo();
+        QVERIFY(doc.designIsCurrent());
+        QVERIFY2(!stale(), qPrintable(panel.banner() + " | " + simulation.planInfoText()));
+        QVERIFY(panel.stageText().startsWith("Done in"));  // still the design shown
+
+        doc.undoStack()->undo();  // the run's result goes
+        QVERIFY(!doc.project().design);
+        QVERIFY2(panel.stageText().isEmpty(), qPrintable(panel.stageText()));
+        QVERIFY(panel.banner().startsWith("No planner comparison"));
+        doc.undoStack()->redo();
+        QVERIFY(doc.project().design);
+        QVERIFY(!stale());
+
+        doc.openFile(projectPath("quad-pnpn.json"));
+        QVERIFY2(panel.stageText().isEmpty(), qPrintable(panel.stageText()));
+        QVERIFY(panel.banner().startsWith("No planner comparison"));
+        QVERIFY(simulation.planInfoText().startsWith("No planner comparison"));
     }
 
     void cancellingTheBothModelsRunKeepsThePreviousResult() {

@@ -331,6 +331,7 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
     message_->setWordWrap(true);
     message_->hide();
     status_ = new QLabel;
+    status_->setObjectName("campaignStatus");
     status_->setWordWrap(true);
     side->addWidget(progress_);
     side->addWidget(stage_);

@@ -86,8 +86,7 @@ PlannerPanel::PlannerPanel(studio::Document* document, QWidget* parent)
     connect(job_, &studio::JobSignals::busyChanged, this, [this](bool busy) {
         runButton_->setEnabled(!busy);
         cancelButton_->setEnabled(busy);
-        if (!busy && stage_->text().startsWith(tr("Running")))
-            stage_->setText(tr("Cancelled; the previous result is kept."));
+        if (!busy && stage_->text().startsWith(tr("Running"))) setStage(tr("Cancelled; the previous result is kept."));
         // Empty after a cancel or a failure; a delivered result fills it (onJobFinished comes next).
         if (!busy) progress_->setValue(0);
     });
@@ -96,11 +95,14 @@ PlannerPanel::PlannerPanel(studio::Document* document, QWidget* parent)
     connect(document_, &studio::Document::plannerSettingsChanged, this, &PlannerPanel::refreshBanner);
     connect(document_, &studio::Document::projectChanged, this, &PlannerPanel::refreshBanner);
     connect(document_, &studio::Document::missionChanged, this, &PlannerPanel::refreshBanner);
+    connect(document_, &studio::Document::wrenchModelChanged, this, &PlannerPanel::refreshBanner);
     connect(document_, &studio::Document::designChanged, this, &PlannerPanel::refreshResults);
     connect(document_, &studio::Document::projectReplaced, this, [this] {
         // A run of the previous project must not land in the new one.
         if (job_->isBusy()) cancel();
         showMessage({});  // a message about the previous project does not apply to this one
+        stage_->clear();
+        stageDesign_.reset();
         refresh();
     });
     refresh();
@@ -169,13 +171,13 @@ bool PlannerPanel::run() {
 void PlannerPanel::cancel() {
     if (!job_->isBusy()) return;
     job_->cancel();
-    stage_->setText(tr("Cancelled; the previous result is kept."));
+    setStage(tr("Cancelled; the previous result is kept."));
 }
 
 void PlannerPanel::onJobFinished(const studio::JobOutcome<JobResult>& outcome) {
     if (!outcome.error.isEmpty()) {
         showMessage(tr("The comparison failed: %1").arg(outcome.error));
-        stage_->setText(tr("Failed; the previous result is kept."));
+        setStage(tr("Failed; the previous result is kept."));
         emit runFinished(false);
         return;
     }
@@ -196,7 +198,7 @@ void PlannerPanel::onJobFinished(const studio::JobOutcome<JobResult>& outcome) {
         return;
     }
     progress_->setValue(1000);
-    stage_->setText(tr("Done in %1 s: %2").arg(outcome.elapsed_ms / 1000, 0, 'f', 2).arg(text));
+    setStage(tr("Done in %1 s: %2").arg(outcome.elapsed_ms / 1000, 0, 'f', 2).arg(text));
     emit runFinished(true);
 }
 
@@ -215,8 +217,17 @@ void PlannerPanel::refreshBanner() {
     banner_->setVisible(!text.isEmpty());
 }
 
+void PlannerPanel::setStage(const QString& text) {
+    stage_->setText(text);
+    stageDesign_ = document_->project().design;
+}
+
 void PlannerPanel::refreshResults() {
     refreshBanner();
+    if (!job_->isBusy() && stageDesign_ != document_->project().design) {
+        stage_->clear();
+        stageDesign_.reset();
+    }
     const auto& stored = document_->project().design;
     clearButton_->setEnabled(stored != nullptr);
     results_->setResults(stored, otherModelDesign());

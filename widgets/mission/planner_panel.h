@@ -86,6 +86,7 @@ public slots:
 
 private:
     void refreshResults();
+    void setStage(const QString& text);
     void refreshBanner();
     void onJobFinished(const studio::JobOutcome<JobResult>& outcome);
     void showMessage(const QString& message);
@@ -102,6 +103,9 @@ private:
     QPushButton *runButton_ = nullptr, *cancelButton_ = nullptr, *clearButton_ = nullptr;
     QProgressBar* progress_ = nullptr;
     QLabel* stage_ = nullptr;
+    // The stored design the stage line speaks of ("Done ...", "Cancelled ..."): once the project holds
+    // another (undo, clear, open), the line is cleared.
+    std::shared_ptr<const planning::StoredDesign> stageDesign_;
 };
 
 }  // namespace mavrisk::widgets

@@ -301,6 +301,10 @@ SimulationPanel::SimulationPanel(studio::Document* document, QWidget* parent)
     job_->setOnFinished([this](const auto& outcome) { onJobFinished(outcome); });
 
     connect(document_, &studio::Document::designChanged, this, &SimulationPanel::refreshPlans);
+    // The design's inputs: an edit or its undo makes the plan stale or current again.
+    for (auto inputChanged : {&studio::Document::projectChanged, &studio::Document::missionChanged,
+                              &studio::Document::plannerSettingsChanged, &studio::Document::wrenchModelChanged})
+        connect(document_, inputChanged, this, &SimulationPanel::refreshPlans);
     connect(document_, &studio::Document::selectedPlannerChanged, this, &SimulationPanel::refreshPlans);
     connect(document_, &studio::Document::simulationChanged, this, &SimulationPanel::refreshPlots);
     connect(document_, &studio::Document::simulationSettingsChanged, this, &SimulationPanel::refreshSettings);
@@ -464,6 +468,8 @@ bool SimulationPanel::commitSettings(const QString& text) {
     showMessage({});
     return true;
 }
+
+QString SimulationPanel::planInfoText() const { return planInfo_->text(); }
 
 void SimulationPanel::refreshPlans() {
     refreshing_ = true;

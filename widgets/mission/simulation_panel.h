@@ -88,6 +88,7 @@ public:
     QProgressBar* progressBar() const { return progress_; }
     QString message() const;
     QString metricsText() const;
+    QString planInfoText() const;  // the chosen plan's duration, samples and whether it is stale
     // The charts shown now: 0 position, 1 tracking error, 2 rotor speeds, 3 capacity, 4 body rates.
     QChart* chart(int index) const;
     QChartView* chartView(int index) const { return index >= 0 && index < kCharts ? views_[index] : nullptr; }
