@@ -159,6 +159,28 @@ class TestSimulationPanel : public QObject {
 private slots:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
 
+    // Once, "CRASHED (attitude-limit) at 16.12 s" with the fault at 16.72 s read like the fault's outcome.
+    // A crash before the first fault event says so; one after it does not.
+    void crashBeforeTheFaultSaysSo() {
+        studio::SimulationRun run;
+        run.planner = QStringLiteral("RIP");
+        run.result.crashed = true;
+        run.result.crashReason = sim::CrashReason::AttitudeLimit;
+        run.result.crashTime_s = 16.12;
+        run.result.settings.faults = {{16.72, 5, 0.0}, {20.0, 2, 0.0}};
+        run.faults = run.result.settings.faults;
+        const QString before = simulationMetricsText(run);
+        QVERIFY2(before.contains(QStringLiteral("CRASHED (attitude-limit) at t = 16.120 s, 0.600 s before the fault "
+                                                "(M6 at 16.720 s)")),
+                 qPrintable(before));
+        run.result.crashTime_s = 17.5;
+        const QString after = simulationMetricsText(run);
+        QVERIFY2(after.contains(QStringLiteral("CRASHED (attitude-limit) at t = 17.500 s")), qPrintable(after));
+        QVERIFY2(!after.contains(QStringLiteral("before the fault")), qPrintable(after));
+        run.result.settings.faults.clear();  // no fault at all: nothing to be before
+        QVERIFY(!simulationMetricsText(run).contains(QStringLiteral("before the fault")));
+    }
+
     void plotsHoldTheSamples() {
         const studio::SimulationRun run = directRun();
         const auto& samples = run.result.samples;

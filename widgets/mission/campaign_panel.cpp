@@ -135,7 +135,11 @@ protected:
                                 QString::fromStdString(r.modes[static_cast<std::size_t>(f.mode)]),
                                 QString::number(f.faultTime_s, 'f', 2), QString::fromLatin1(outcomeName(f.outcome)));
         if (f.outcome == campaign::Outcome::Crashed)
-            text += tr(" (%1 at %2 s)").arg(QString::fromStdString(f.crashReason)).arg(f.crashTime_s, 0, 'f', 2);
+            text += tr(" (%1 at %2 s%3)")
+                        .arg(QString::fromStdString(f.crashReason))
+                        .arg(f.crashTime_s, 0, 'f', 2)
+                        .arg(f.crashTime_s < f.faultTime_s ? tr(", before the fault: the plan itself was not flyable")
+                                                           : QString());
         text += tr("\nmax error after the fault %1 m, readiness margin %2\nclick to fly it in the Simulation dock")
                     .arg(f.maxErrorAfter_m, 0, 'g', 3)
                     .arg(f.margin, 0, 'g', 3);

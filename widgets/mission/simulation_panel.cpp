@@ -727,7 +727,10 @@ void SimulationPanel::onJobFinished(const studio::JobOutcome<sim::SimulationResu
     stage_->setText(tr("Done in %1 s: %2 %3")
                         .arg(outcome.elapsed_ms / 1000, 0, 'f', 2)
                         .arg(runningPlanner_)
-                        .arg(run->result.crashed ? tr("crashed") : tr("completed")));
+                        .arg(!run->result.crashed ? tr("completed")
+                             : firstFault(run->result) && run->result.crashTime_s < firstFault(run->result)->time_s
+                                 ? tr("crashed before the fault")
+                                 : tr("crashed")));
     document_->setSimulation(std::move(run));
     emit runFinished(true);
 }

@@ -445,6 +445,28 @@ QImage renderSimulationPlots(const studio::SimulationRun& run, const QSize& size
     return image;
 }
 
+const sim::FaultEvent* firstFault(const sim::SimulationResult& result) {
+    const sim::FaultEvent* first = nullptr;
+    for (const sim::FaultEvent& ev : result.settings.faults)
+        if (!first || ev.time_s < first->time_s) first = &ev;
+    return first;
+}
+
+QString crashText(const sim::SimulationResult& r) {
+    QString text = QStringLiteral("CRASHED (%1) at t = %2 s")
+                       .arg(QString::fromLatin1(sim::crashReasonName(r.crashReason)))
+                       .arg(r.crashTime_s, 0, 'f', 3);
+    const sim::FaultEvent* fault = firstFault(r);
+    if (fault && r.crashTime_s < fault->time_s)
+        text += QStringLiteral(
+                    ", %1 s before the fault (M%2 at %3 s): the plan itself was not flyable there, "
+                    "whatever the fault")
+                    .arg(fault->time_s - r.crashTime_s, 0, 'f', 3)
+                    .arg(fault->rotor + 1)
+                    .arg(fault->time_s, 0, 'f', 3);
+    return text;
+}
+
 QString simulationMetricsText(const studio::SimulationRun& run) {
     const sim::SimulationResult& r = run.result;
     const sim::SimulationMetrics& m = r.metrics;
@@ -456,9 +478,7 @@ QString simulationMetricsText(const studio::SimulationRun& run) {
                        .arg(m.errorSamples)
                        .arg(m.maxTilt_rad * 180.0 / std::numbers::pi, 0, 'f', 1);
     if (r.crashed)
-        text += QStringLiteral("; CRASHED (%1) at t = %2 s")
-                    .arg(QString::fromLatin1(sim::crashReasonName(r.crashReason)))
-                    .arg(r.crashTime_s, 0, 'f', 3);
+        text += QStringLiteral("; ") + crashText(r);
     else
         text += QStringLiteral("; no crash");
     for (const sim::Detection& d : r.detections) {

@@ -8,6 +8,11 @@
 
 class QChart;
 
+namespace mavrisk::sim {
+struct FaultEvent;
+struct SimulationResult;
+}  // namespace mavrisk::sim
+
 namespace mavrisk::studio {
 struct SimulationRun;
 }  // namespace mavrisk::studio
@@ -40,5 +45,10 @@ QImage renderSimulationPlots(const studio::SimulationRun& run, const QSize& size
 
 // One line of metrics: RMS and max error, e_R, crash reason and time, theta settling.
 QString simulationMetricsText(const studio::SimulationRun& run);
+// The first fault event of a flight, or nullptr when it has none.
+const sim::FaultEvent* firstFault(const sim::SimulationResult& result);
+// "CRASHED (attitude-limit) at t = 16.120 s", and when that was before the first fault event,
+// "..., 0.600 s before the fault (M6 at 16.720 s): the plan itself was not flyable" (not a fault's outcome).
+QString crashText(const sim::SimulationResult& result);
 
 }  // namespace mavrisk::widgets
