@@ -2,6 +2,7 @@
 // numbers, the result is stored in the project (save + reopen shows the same tables), a cancelled
 // second run leaves the previous result intact while the event loop keeps turning, clear + undo,
 // and the fault-mode list syntax.
+#include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QElapsedTimer>
@@ -565,6 +566,42 @@ private slots:
         QVERIFY2(panel.stageText().isEmpty(), qPrintable(panel.stageText()));
         QVERIFY(panel.banner().startsWith("No planner comparison"));
         QVERIFY(simulation.planInfoText().startsWith("No planner comparison"));
+    }
+
+    // Once, choosing "all double faults" made the stored result stale and its banner, shown above Run,
+    // pushed Run and the settings down: the next click landed on the banner. Run, the mode choices and
+    // the wrench-model box stay where they were when the banner or a message comes and goes.
+    void runAndSettingsStayPutWhenTheBannerAppears() {
+        QTemporaryDir dir;
+        studio::Document doc;
+        doc.openFile(smallProject(dir));
+        PlannerPanel panel(&doc);
+        panel.resize(1200, 420);
+        panel.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&panel));
+        QSignalSpy finished(&panel, &PlannerPanel::runFinished);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 120000);
+        QVERIFY(doc.designIsCurrent());
+        QTRY_VERIFY(!panel.findChild<QLabel*>("plannerBanner")->isVisible());
+        QWidget* watched[] = {panel.findChild<QPushButton*>("runComparison"),
+                              panel.findChild<QWidget*>("modesAllDouble"), panel.findChild<QComboBox*>("wrenchModel")};
+        auto positions = [&] {
+            QList<QPoint> p;
+            for (QWidget* w : watched) p << w->mapTo(&panel, QPoint(0, 0));
+            return p;
+        };
+        for (QWidget* w : watched) QVERIFY(w);
+        const QList<QPoint> before = positions();
+        QVERIFY(panel.settings()->setModeChoice(PlannerSettingsForm::AllDouble).isEmpty());
+        QVERIFY(!doc.designIsCurrent());
+        QTRY_VERIFY(panel.findChild<QLabel*>("plannerBanner")->isVisible());
+        QApplication::processEvents();
+        QCOMPARE(positions(), before);
+        panel.settings()->setRspStarMaxRounds(0);  // refused: the message shows
+        QTRY_VERIFY(panel.findChild<QLabel*>("plannerMessage")->isVisible());
+        QApplication::processEvents();
+        QCOMPARE(positions(), before);
     }
 
     void cancellingTheBothModelsRunKeepsThePreviousResult() {

@@ -26,14 +26,12 @@ PlannerPanel::PlannerPanel(studio::Document* document, QWidget* parent)
     banner_->setObjectName("plannerBanner");
     banner_->setWordWrap(true);
     banner_->setStyleSheet("QLabel { background: #fff4d6; border: 1px solid #e0c070; padding: 3px; }");
-    outer->addWidget(banner_);
     message_ = new QLabel;
     message_->setObjectName("plannerMessage");
     message_->setWordWrap(true);
     message_->setTextInteractionFlags(Qt::TextSelectableByMouse);
     message_->setStyleSheet("QLabel { color: #b00020; background: #fde8e8; border: 1px solid #e8a0a0; padding: 3px; }");
     message_->hide();
-    outer->addWidget(message_);
 
     auto* runRow = new QHBoxLayout;
     runButton_ = new QPushButton(tr("Run comparison"));
@@ -73,7 +71,15 @@ PlannerPanel::PlannerPanel(studio::Document* document, QWidget* parent)
     splitter->addWidget(scroll);
     results_ = new PlannerResultsView(document_);
     connect(results_, &PlannerResultsView::exportFailed, this, &PlannerPanel::showMessage);
-    splitter->addWidget(results_);
+    // The banner and the message come and go with the settings (a stale result, a refusal): above the
+    // results, so that Run and the settings never move under the pointer as they appear.
+    auto* bottom = new QWidget;
+    auto* bottomLayout = new QVBoxLayout(bottom);
+    bottomLayout->setContentsMargins(0, 0, 0, 0);
+    bottomLayout->addWidget(banner_);
+    bottomLayout->addWidget(message_);
+    bottomLayout->addWidget(results_, 1);
+    splitter->addWidget(bottom);
     splitter->setStretchFactor(0, 0);
     splitter->setStretchFactor(1, 1);
     splitter->setSizes({250, 550});
