@@ -294,8 +294,11 @@ void MainWindow::createDocks() {
     undoView_->setEmptyLabel(tr("<opened project>"));
     undoView_->setCleanIcon(style()->standardIcon(QStyle::SP_DialogSaveButton));  // marks the saved state
     undoView_->setToolTip(tr("Every edit of the project; click an entry to go back to that state"));
-    QDockWidget* set3d =
-        makeDock(tr("Admissible set (τz = 0)"), QStringLiteral("admissibleSetDock"), setView_, Qt::RightDockWidgetArea);
+    QDockWidget* set3d = makeDock(tr("Admissible set (%1)").arg(setView_->sectionName()),
+                                  QStringLiteral("admissibleSetDock"), setView_, Qt::RightDockWidgetArea);
+    // The title names the section shown (T = 30 N once another coordinate is fixed).
+    connect(setView_, &widgets::AdmissibleSetView::sectionChanged, set3d,
+            [set3d](const QString& name) { set3d->setWindowTitle(tr("Admissible set (%1)").arg(name)); });
     QDockWidget* hover = makeDock(tr("Hover section (T = m g)"), QStringLiteral("hoverSectionDock"), hoverView_,
                                   Qt::RightDockWidgetArea);
     QDockWidget* faults =

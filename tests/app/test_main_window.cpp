@@ -723,6 +723,21 @@ private slots:
         }
     }
 
+    // Once, the dock kept "Admissible set (τz = 0)" while the view showed the section T = 30 N.
+    void admissibleSetDockNamesItsSection() {
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(waitForAnalysis(*w.document()));
+        QDockWidget* dock = w.dock("admissibleSetDock");
+        QCOMPARE(dock->windowTitle(), QString("Admissible set (τz = 0 N m)"));
+        QVERIFY(w.admissibleSetView()->setSection(0, 30.0).isEmpty());
+        QCOMPARE(dock->windowTitle(), QString("Admissible set (T = 30 N)"));
+        QVERIFY(w.admissibleSetView()->setSection(3, 0.0).isEmpty());
+        QCOMPARE(dock->windowTitle(), QString("Admissible set (τz = 0 N m)"));
+    }
+
     void screenshotsAreWritten() {
         QTemporaryDir dir;
         MainWindow w(sourceTreeFile("/projects"));

@@ -106,7 +106,7 @@ private slots:
         QVERIFY(waitForAnalysis(doc));
         const auto s = doc.sections();
         QCOMPARE(view.sectionAxis(), 3);
-        QCOMPARE(view.sectionName(), QString("tau_z = 0 N m"));
+        QCOMPARE(view.sectionName(), QString("τz = 0 N m"));
         QCOMPARE(view.shownHealthySection().vertices, s->healthyYawFree.vertices);
         // The general section with tau_z fixed at 0 is the yaw-free one (the core's two paths agree).
         const PolytopeMesh general = section(s->healthySet, {3}, {0.0});

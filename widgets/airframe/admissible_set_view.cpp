@@ -29,6 +29,7 @@
 #include "studio/document.h"
 #include "studio/messages.h"
 #include "widgets/common/mesh_export.h"
+#include "widgets/common/number_text.h"
 #include "widgets/common/plot_frame.h"
 #include "widgets/common/scene_band.h"
 #include "widgets/common/style.h"
@@ -308,6 +309,7 @@ void AdmissibleSetView::rebuildScene() {
 
     // The box: the healthy section's extent widened to whole tick steps (round labels at its ends).
     for (int k = 0; k < 3; ++k) axes_->setAxisData(k, range[k][0], range[k][1], scale_[k]);
+    // VTK's built-in fonts have no Greek letters: its texts write tau_x where Qt's write τx.
     static const char* const kTitles[4] = {"T [N]", "tau_x [N m]", "tau_y [N m]", "tau_z [N m]"};
     axes_->SetXTitle(kTitles[axes[0]]);
     axes_->SetYTitle(kTitles[axes[1]]);
@@ -327,7 +329,8 @@ void AdmissibleSetView::rebuildScene() {
     band_->setLegend(legend);
 
     // One line: the legend names the airframe and the fault.
-    QString title = tr("Section %1 of the admissible set").arg(sectionName());
+    QString title =
+        tr("Section %1 of the admissible set").arg(sectionName().replace(QStringLiteral("τ"), QStringLiteral("tau_")));
     if (!s->faultSet.hasInterior()) title += tr(" (fault set has no interior)");
     if (healthySection_.vertices.empty()) title += tr("\n(this section misses the set)");
     band_->setTitle(title);
@@ -361,14 +364,15 @@ QString AdmissibleSetView::setSection(int axis, double value) {
     sectionUnit_->setText(axis == 0 ? tr(" N") : tr(" N m"));
     if (newAxis) cameraInitialised_ = false;
     rebuildScene();
+    emit sectionChanged(sectionName());
     return {};
 }
 
 QString AdmissibleSetView::sectionName() const {
-    static const char* const kNames[4] = {"T", "tau_x", "tau_y", "tau_z"};
+    static const char* const kNames[4] = {"T", "τx", "τy", "τz"};
     return QStringLiteral("%1 = %2 %3")
-        .arg(QLatin1String(kNames[sectionAxis_]))
-        .arg(sectionValue_, 0, 'g', 6)
+        .arg(QString::fromUtf8(kNames[sectionAxis_]))
+        .arg(generalNumber(sectionValue_, 6))
         .arg(sectionAxis_ == 0 ? QStringLiteral("N") : QStringLiteral("N m"));
 }
 

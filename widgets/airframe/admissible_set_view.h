@@ -55,10 +55,13 @@ public:
     QString setSection(int axis, double value);
     int sectionAxis() const { return sectionAxis_; }
     double sectionValue() const { return sectionValue_; }
-    QString sectionName() const;  // "tau_z = 0 N m"
+    QString sectionName() const;  // "τz = 0 N m", "T = 30 N"
     // The meshes shown (coordinates: the free axes in order).
     const PolytopeMesh& shownHealthySection() const { return healthySection_; }
     const PolytopeMesh& shownFaultSection() const { return faultSection_; }
+
+signals:
+    void sectionChanged(const QString& name);  // another coordinate or value fixed (sectionName())
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
