@@ -16,6 +16,28 @@ using namespace mavrisk::testing;
 class TestDialogs : public QObject {
     Q_OBJECT
 private slots:
+    // Once, the dialog cut long project and airframe names; both fields show the whole name.
+    void propertiesDialogShowsWholeNames() {
+        studio::Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        Project p = doc.project();
+        p.name = "octocopter ppnnppnn, moderate Viviani mission, wind study";
+        p.airframe.name = "octo-ppnnppnn (paper Fig. 3, arm 0.211 m, 1.8 kg)";
+        QVERIFY(doc.editProject(p, "Long names").message().isEmpty());
+        AirframePropertiesDialog dialog(&doc);
+        dialog.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&dialog));
+        for (const char* name : {"name", "airframe"}) {
+            QLineEdit* edit = dialog.field(QLatin1String(name));
+            QVERIFY(edit);
+            edit->setCursorPosition(0);
+            const int needed = edit->fontMetrics().horizontalAdvance(edit->text());
+            QVERIFY2(
+                edit->width() >= needed + 8,
+                qPrintable(QStringLiteral("%1: %2 px for %3 px of text").arg(name).arg(edit->width()).arg(needed)));
+        }
+    }
+
     void propertiesDialogIsOneCommand() {
         studio::Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));

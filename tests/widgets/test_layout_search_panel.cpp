@@ -80,8 +80,10 @@ private slots:
         QVERIFY(doc.airframe() == expected);
         QVERIFY((actuationMatrix(doc.airframe()) - actuationMatrix(expected)).cwiseAbs().maxCoeff() == 0);
         QVERIFY(doc.airframe() != before);
+        QVERIFY(panel.message().startsWith("Applied"));
         doc.undoStack()->undo();
         QVERIFY(doc.airframe() == before);
+        QVERIFY2(panel.message().isEmpty(), qPrintable(panel.message()));  // once, "Applied ..." stayed
         doc.undoStack()->redo();
         QVERIFY(doc.airframe() == expected);
     }

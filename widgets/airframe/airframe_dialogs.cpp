@@ -64,9 +64,13 @@ AirframePropertiesDialog::AirframePropertiesDialog(studio::Document* document, Q
     auto* form = new QFormLayout;
     const Project& p = document->project();
     const Airframe& a = p.airframe;
-    addField(form, fields_, "name", tr("Project name"), QString::fromStdString(p.name),
-             tr("Shown in the window title"));
-    addField(form, fields_, "airframe", tr("Airframe name"), QString::fromStdString(a.name), tr("Airframe label"));
+    QLineEdit* names[2] = {
+        addField(form, fields_, "name", tr("Project name"), QString::fromStdString(p.name),
+                 tr("Shown in the window title")),
+        addField(form, fields_, "airframe", tr("Airframe name"), QString::fromStdString(a.name), tr("Airframe label"))};
+    // Wide enough for the whole name (a QLineEdit's default width cut "octo-ppnnppnn (paper ...").
+    for (QLineEdit* edit : names)
+        edit->setMinimumWidth(std::min(640, edit->fontMetrics().horizontalAdvance(edit->text()) + 24));
     addField(form, fields_, "mass", tr("Mass m [kg]"), num(a.mass_kg), tr("Vehicle mass [kg], positive"));
     addField(form, fields_, "gravity", tr("Gravity g [m/s²]"), num(a.gravity_mps2),
              tr("Gravitational acceleration [m/s²]"));

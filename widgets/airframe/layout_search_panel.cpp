@@ -209,6 +209,12 @@ LayoutSearchPanel::LayoutSearchPanel(studio::Document* document, QWidget* parent
     connect(job_, &studio::JobSignals::busyChanged, this, [this] { updateButtons(); });
     job_->setOnFinished([this](const auto& outcome) { onFinished(outcome); });
     connect(document_, &studio::Document::projectReplaced, this, [this] { takeProjectDefaults(); });
+    connect(document_, &studio::Document::projectChanged, this, [this] {
+        if (applied_ && document_->airframe() != *applied_) {
+            applied_.reset();
+            setMessage({});
+        }
+    });
     takeProjectDefaults();
     updateButtons();
 }
@@ -432,6 +438,7 @@ QString LayoutSearchPanel::applyRank(int rank) {
     setMessage(tr("Applied %1 (rank %2); Edit > Undo restores the previous airframe.")
                    .arg(QString::fromStdString(airframe.name))
                    .arg(rank));
+    applied_ = airframe;
     emit layoutApplied(rank);
     return {};
 }

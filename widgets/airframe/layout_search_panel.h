@@ -123,6 +123,8 @@ private:
     Job* job_;
     std::shared_ptr<const search::SearchResult> result_;
     bool cancelled_ = false;
+    // The airframe the "Applied ..." line speaks of: once the project's is another (undo, edit), it goes.
+    std::optional<Airframe> applied_;
 };
 
 }  // namespace mavrisk::widgets
