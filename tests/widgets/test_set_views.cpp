@@ -1,5 +1,7 @@
 // Admissible-set views: the VTK 3D view and the hover section render non-blank images that change
 // when the current fault changes (pixel content checked, not just "no crash"). GL: needs X.
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
 #include <QComboBox>
 #include <QFileInfo>
 #include <QImage>
@@ -92,6 +94,43 @@ private slots:
 
         view.setStandardView(AdmissibleSetView::StandardView::AlongT);
         QTRY_VERIFY(differentPixels(fault, view.grabImage()) > 500);
+    }
+
+    // Once, Reset camera (and Ctrl+R) kept the orientation of "View along T" or of a rotation. It returns
+    // to the standard isometric view: the same camera direction and view-up as a fresh view.
+    void resetCameraReturnsToTheStandardView() {
+        studio::Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        AdmissibleSetView view(&doc);
+        view.resize(640, 520);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QVERIFY(waitForAnalysis(doc));
+        QTRY_VERIFY(contentOf(view.grabImage()).nonBackground > 0.08);
+        vtkCamera* camera = view.vtkView()->renderer()->GetActiveCamera();
+        auto direction = [&] {
+            double p[3], f[3];
+            camera->GetPosition(p);
+            camera->GetFocalPoint(f);
+            return Eigen::Vector3d(p[0] - f[0], p[1] - f[1], p[2] - f[2]).normalized();
+        };
+        auto viewUp = [&] {
+            double u[3];
+            camera->GetViewUp(u);
+            return Eigen::Vector3d(u[0], u[1], u[2]).normalized();
+        };
+        view.grabImage();
+        const Eigen::Vector3d standard = direction(), standardUp = viewUp();
+        view.setStandardView(AdmissibleSetView::StandardView::AlongT);
+        camera->Azimuth(30);
+        camera->Elevation(20);
+        view.grabImage();
+        QVERIFY((direction() - standard).norm() > 0.1);
+        view.resetCamera();
+        view.grabImage();
+        QVERIFY2((direction() - standard).norm() < 1e-6,
+                 qPrintable(QStringLiteral("direction off by %1").arg((direction() - standard).norm())));
+        QVERIFY((viewUp() - standardUp).norm() < 1e-6);
     }
 
     // The section chooser. tau_z = 0 shows the document's section (Fig. 6); any

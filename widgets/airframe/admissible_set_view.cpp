@@ -76,7 +76,7 @@ AdmissibleSetView::AdmissibleSetView(studio::Document* document, QWidget* parent
     auto* bar = new QToolBar(tr("3D view"));
     bar->setToolButtonStyle(Qt::ToolButtonTextOnly);
     bar->addAction(tr("Reset camera"), this, &AdmissibleSetView::resetCamera)
-        ->setToolTip(tr("Fit the sets in view (R)"));
+        ->setToolTip(tr("Back to the standard (isometric) view, the sets fitted in (Ctrl+R)"));
     bar->addAction(tr("Iso"), this, [this] { setStandardView(StandardView::Isometric); })
         ->setToolTip(tr("Isometric view"));
     bar->addAction(tr("View along T"), this, [this] { setStandardView(StandardView::AlongT); })
@@ -160,7 +160,7 @@ bool AdmissibleSetView::eventFilter(QObject* watched, QEvent* event) {
                 fitRenders_ = 0;
                 break;
             case QEvent::Resize:
-                if (!userMovedCamera_ && cameraInitialised_) resetCamera();
+                if (!userMovedCamera_ && cameraInitialised_) fitCamera();
                 break;
             default:
                 break;
@@ -339,7 +339,7 @@ void AdmissibleSetView::rebuildScene() {
         setStandardView(StandardView::Isometric);
         cameraInitialised_ = true;
     } else if (!userMovedCamera_) {
-        resetCamera();  // the new texts fitted in as after a reset
+        fitCamera();  // the new texts fitted in as after a reset
     } else {
         renderer->ResetCameraClippingRange();
         view_->update();
@@ -376,7 +376,9 @@ QString AdmissibleSetView::sectionName() const {
         .arg(sectionAxis_ == 0 ? QStringLiteral("N") : QStringLiteral("N m"));
 }
 
-void AdmissibleSetView::resetCamera() {
+void AdmissibleSetView::resetCamera() { setStandardView(StandardView::Isometric); }
+
+void AdmissibleSetView::fitCamera() {
     view_->renderer()->ResetCamera();
     view_->renderer()->GetActiveCamera()->Zoom(0.9);
     userMovedCamera_ = false;
@@ -407,7 +409,7 @@ void AdmissibleSetView::setStandardView(StandardView v) {
             camera->SetViewUp(0, 1, 0);
             break;
     }
-    resetCamera();
+    fitCamera();
 }
 
 QImage AdmissibleSetView::grabImage() {

@@ -41,6 +41,7 @@ public:
     VtkView* vtkView() const { return view_; }
     SceneBand* band() const { return band_.get(); }       // the title and legend
     StudioCubeAxes* axes() const { return axes_.Get(); }  // for the positions of its texts
+    // The standard view (isometric), framed: from any orientation the user turned it to.
     void resetCamera();
     void setStandardView(StandardView v);
     QImage grabImage();  // after the renders a pending fit of the axes' texts needs
@@ -68,6 +69,7 @@ protected:
 
 private:
     void rebuildScene();
+    void fitCamera();     // frames the scene in the current orientation
     void fitAxesTexts();  // after a render: zoom out when an axis title or label leaves the view
 
     studio::Document* document_;
