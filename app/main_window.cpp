@@ -23,7 +23,10 @@
 #include <QStatusBar>
 #include <QStyle>
 #include <QTableView>
+#include <QTextBlock>
 #include <QTextBrowser>
+#include <QTextCursor>
+#include <QTextDocument>
 #include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
@@ -46,6 +49,7 @@
 #include "widgets/common/number_text.h"
 #include "widgets/common/version_info.h"
 #include "widgets/common/vtk_view.h"
+#include "widgets/common/welcome_panel.h"
 #include "widgets/common/wheel_guard.h"
 #include "widgets/mission/campaign_panel.h"
 #include "widgets/mission/mission_editor.h"
@@ -64,6 +68,7 @@ constexpr int kMaxRecentFiles = 8;
 const char* kRecentKey = "recentFiles";
 const char* kGeometryKey = "mainWindow/geometry";
 const char* kStateKey = "mainWindow/state";
+const char* kWelcomeDismissedKey = "welcome/dismissed";
 
 // A tall dock's contents scroll vertically when the dock is lower than their minimum height, so the
 // docks tabbed under the rotor editor do not push the window past a 1280 x 800 screen (their
@@ -124,7 +129,19 @@ MainWindow::MainWindow(const QString& projectsDir, QWidget* parent)
     widgets::WheelGuard::install();
     setWindowIcon(QIcon(QStringLiteral(":/icons/mavrisk.svg")));
     rotorEditor_ = new widgets::RotorEditor(document_);
-    setCentralWidget(rotorEditor_);
+    // The first-run welcome above the editor, until it is dismissed.
+    auto* central = new QWidget;
+    auto* centralLayout = new QVBoxLayout(central);
+    centralLayout->setContentsMargins(0, 0, 0, 0);
+    centralLayout->setSpacing(0);
+    welcome_ = new widgets::WelcomePanel;
+    welcome_->setVisible(!QSettings().value(kWelcomeDismissedKey, false).toBool());
+    connect(welcome_, &widgets::WelcomePanel::userGuideRequested, this, [this] { showUserGuide(); });
+    connect(welcome_, &widgets::WelcomePanel::dismissed, this,
+            [] { QSettings().setValue(kWelcomeDismissedKey, true); });
+    centralLayout->addWidget(welcome_);
+    centralLayout->addWidget(rotorEditor_, 1);
+    setCentralWidget(central);
     createDocks();
     createActions();
 
@@ -218,6 +235,11 @@ QSize MainWindow::initialWindowSize() const {
 QDockWidget* MainWindow::dock(const QString& objectName) const { return findChild<QDockWidget*>(objectName); }
 
 void MainWindow::resetLayout() {
+    welcome_->setVisible(!QSettings().value(kWelcomeDismissedKey, false).toBool());
+    arrangeDocks();
+}
+
+void MainWindow::arrangeDocks() {
     // Re-docking shows every dock side by side for a moment, which can grow the window past the
     // screen; the window keeps the size it had.
     const QSize windowSize = size();
@@ -245,7 +267,10 @@ void MainWindow::resetLayout() {
 }
 
 void MainWindow::showMissionLayout() {
-    resetLayout();
+    // The mission docks need the height; the welcome (its second step is this layout) steps aside
+    // until the design layout.
+    welcome_->hide();
+    arrangeDocks();
     // The mission docks need height for their tables and plots: they take ~60 % of it, the
     // rotor editor keeps the rest; the 3D path is in front on the right.
     QDockWidget* planner = dock(QStringLiteral("plannerDock"));
@@ -318,6 +343,8 @@ void MainWindow::createDocks() {
     makeDock(tr("Fault readiness"), QStringLiteral("readinessDock"), readinessMap_, Qt::BottomDockWidgetArea);
     makeDock(tr("Simulation"), QStringLiteral("simulationDock"), simulationPanel_, Qt::BottomDockWidgetArea, true);
     campaignPanel_ = new widgets::CampaignPanel(document_);
+    connect(campaignPanel_, &widgets::CampaignPanel::userGuideRequested, this,
+            [this](const QString& section) { showUserGuide(section); });
     makeDock(tr("Campaign"), QStringLiteral("campaignDock"), campaignPanel_, Qt::BottomDockWidgetArea, true);
     // A clicked campaign cell is flown into the Document's simulation: show it. Its fault events are the
     // run's (drawn on its plots), not an edit of the project's simulation block, which would make the
@@ -498,7 +525,7 @@ void MainWindow::createActions() {
         ->setShortcut(QKeySequence(tr("Ctrl+R")));
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
-    help->addAction(tr("&User guide"), this, &MainWindow::showUserGuide)->setShortcut(QKeySequence::HelpContents);
+    help->addAction(tr("&User guide"), this, [this] { showUserGuide(); })->setShortcut(QKeySequence::HelpContents);
     help->addAction(tr("&About MAV Risk Studio"), this, &MainWindow::showAbout);
     help->addAction(tr("About &Qt"), qApp, &QApplication::aboutQt);
 
@@ -724,7 +751,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     e->accept();
 }
 
-void MainWindow::showUserGuide() {
+void MainWindow::showUserGuide(const QString& section) {
     auto* dialog = new QDialog(this);
     dialog->setAttribute(Qt::WA_DeleteOnClose);
     dialog->setWindowTitle(tr("MAV Risk Studio — user guide"));
@@ -732,6 +759,16 @@ void MainWindow::showUserGuide() {
     auto* browser = new QTextBrowser;
     QFile guide(QStringLiteral(":/user-guide.md"));
     if (guide.open(QIODevice::ReadOnly)) browser->setMarkdown(QString::fromUtf8(guide.readAll()));
+    // Opened at the section asked for: its heading at the top.
+    for (QTextBlock b = browser->document()->begin(); !section.isEmpty() && b.isValid(); b = b.next())
+        if (b.blockFormat().headingLevel() > 0 && b.text() == section) {
+            QTextCursor at(browser->document()->lastBlock());
+            browser->setTextCursor(at);
+            browser->ensureCursorVisible();  // to the end first, so the heading then comes to the top
+            browser->setTextCursor(QTextCursor(b));
+            browser->ensureCursorVisible();
+            break;
+        }
     layout->addWidget(browser);
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close);
     connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::close);

@@ -34,6 +34,7 @@ class PathView;
 class ReadinessMapView;
 class SimulationPanel;
 class CampaignPanel;
+class WelcomePanel;
 }  // namespace mavrisk::widgets
 
 namespace mavrisk::app {
@@ -57,6 +58,7 @@ public:
     widgets::ReadinessMapView* readinessMap() const { return readinessMap_; }
     widgets::SimulationPanel* simulationPanel() const { return simulationPanel_; }
     widgets::CampaignPanel* campaignPanel() const { return campaignPanel_; }
+    widgets::WelcomePanel* welcomePanel() const { return welcome_; }
     QDockWidget* dock(const QString& objectName) const;
 
     QString defaultProjectPath() const;
@@ -124,12 +126,13 @@ private:
     void createActions();
     void createDocks();
     void arrangeMissionDocks();
+    void arrangeDocks();  // the design layout's docks, sized for the window
     void updateTitle();
     void updateStatus();
     void addRecentFile(const QString& path);
     void rebuildRecentMenu();
     void showMessage(QMessageBox::Icon icon, const QString& title, const QString& text);
-    void showUserGuide();
+    void showUserGuide(const QString& section = {});  // at the heading `section` when given
     void showAbout();
     void chooseExport(const QString& which, const QString& filter, const QString& suffix);
 
@@ -146,6 +149,7 @@ private:
     widgets::ReadinessMapView* readinessMap_;
     widgets::SimulationPanel* simulationPanel_;
     widgets::CampaignPanel* campaignPanel_;
+    widgets::WelcomePanel* welcome_;
     QUndoView* undoView_;
     QAction* wrench4d_ = nullptr;  // Analysis > Wrench model (exclusive, mirrors the project's block)
     QAction* wrench6d_ = nullptr;

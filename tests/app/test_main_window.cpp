@@ -45,6 +45,7 @@
 #include "widgets/airframe/rotor_layout_view.h"
 #include "widgets/common/scene_band.h"
 #include "widgets/common/vtk_view.h"
+#include "widgets/common/welcome_panel.h"
 #include "widgets/mission/campaign_panel.h"
 #include "widgets/mission/simulation_panel.h"
 
@@ -736,6 +737,36 @@ private slots:
         QCOMPARE(dock->windowTitle(), QString("Admissible set (T = 30 N)"));
         QVERIFY(w.admissibleSetView()->setSection(3, 0.0).isEmpty());
         QCOMPARE(dock->windowTitle(), QString("Admissible set (τz = 0 N m)"));
+    }
+
+    // A new user gets a welcome above the editor (what the studio does, three things to try, the user
+    // guide); dismissed, it stays away in the next window. It takes little of a 1280 x 800 window.
+    void welcomeShowsOnceUntilDismissed() {
+        QSettings().remove("welcome/dismissed");
+        {
+            MainWindow w(sourceTreeFile("/projects"));
+            w.newFromTemplate();
+            w.resize(1280, 800);
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            QWidget* welcome = w.welcomePanel();
+            QTRY_VERIFY(welcome->isVisible());
+            const QString text = w.findChild<QLabel*>("welcomeText")->text();
+            for (const char* part : {"fault matrix", "Run comparison", "Simulation", "user guide"})
+                QVERIFY2(text.contains(QLatin1String(part)), part);
+            auto* label = w.findChild<QLabel*>("welcomeText");
+            QVERIFY(label->height() + 1 >= label->heightForWidth(label->width()));  // every line shown
+            QVERIFY2(welcome->height() <= 110, qPrintable(QString::number(welcome->height())));
+            QVERIFY(savePicture(w.grab(), "main-window-1280x800-welcome.png"));
+            QTest::mouseClick(w.findChild<QPushButton*>("welcomeDismiss"), Qt::LeftButton);
+            QVERIFY(!welcome->isVisible());
+        }
+        MainWindow again(sourceTreeFile("/projects"));
+        again.newFromTemplate();
+        again.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&again));
+        QVERIFY(!again.welcomePanel()->isVisible());
+        QSettings().remove("welcome/dismissed");
     }
 
     void screenshotsAreWritten() {

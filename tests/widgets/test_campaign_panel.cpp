@@ -11,6 +11,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QLabel>
 #include <QLineEdit>
 #include <QLineSeries>
 #include <QListWidget>
@@ -137,6 +138,25 @@ private slots:
                                                                 .arg(100 * rip.overall.survival.high, 0, 'f', 1));
         QCOMPARE(panel.confusionTable()->item(1, 4)->text(), QString::number(direct.plans[1].confusion.trueNegative));
         QCOMPARE(panel.confusionTable()->item(0, 1)->text(), QString::number(rip.confusion.truePositive));
+        // Where the readiness prediction and the flights disagree, one line says so and why, with the
+        // user guide's section; where they agree, nothing.
+        int wrong = 0, wronglySafe = 0;
+        for (const campaign::PlanSummary& p : direct.plans) {
+            wrong += p.confusion.falsePositive + p.confusion.falseNegative;
+            wronglySafe += p.confusion.falsePositive;
+        }
+        qInfo("predicted and flown disagree in %d flights (%d predicted survivable)", wrong, wronglySafe);
+        QCOMPARE(panel.explanationText().isEmpty(), wrong == 0);
+        if (wrong > 0) {
+            QVERIFY2(panel.explanationText().contains(
+                         QStringLiteral("disagree</b> in %1 flights: %2 predicted").arg(wrong).arg(wronglySafe)),
+                     qPrintable(panel.explanationText()));
+            QVERIFY(panel.explanationText().contains("User guide: Campaign"));
+            QSignalSpy guide(&panel, &CampaignPanel::userGuideRequested);
+            emit panel.findChild<QLabel*>("predictionExplanation")->linkActivated("guide");
+            QCOMPARE(guide.count(), 1);
+            QCOMPARE(guide.at(0).at(0).toString(), QString("Campaign"));
+        }
 
         // The heat map: every flight's cell in its outcome's colour.
         QTRY_VERIFY_WITH_TIMEOUT(panel.mapData() && panel.mapData()->campaign == stored, 20000);

@@ -8,6 +8,7 @@ add_library(mavrisk_widgets_common STATIC
   version_info.cpp
   table_model.cpp
   wheel_guard.cpp
+  welcome_panel.cpp
 )
 target_include_directories(mavrisk_widgets_common PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(mavrisk_widgets_common

@@ -403,7 +403,17 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
     controlsScroll->setMinimumWidth(280);
     auto* layout = new QHBoxLayout(this);
     layout->addWidget(controlsScroll);
-    layout->addWidget(split, 1);
+    explanation_ = new QLabel;
+    explanation_->setObjectName("predictionExplanation");
+    explanation_->setWordWrap(true);
+    explanation_->setTextFormat(Qt::RichText);
+    explanation_->setStyleSheet("QLabel { background: #eef4fb; border: 1px solid #a8c4e0; padding: 3px; }");
+    explanation_->hide();
+    connect(explanation_, &QLabel::linkActivated, this, [this] { emit userGuideRequested(tr("Campaign")); });
+    auto* results = new QVBoxLayout;
+    results->addWidget(explanation_);
+    results->addWidget(split, 1);
+    layout->addLayout(results, 1);
 
     connect(modeChoice_, &QComboBox::currentIndexChanged, this, &CampaignPanel::updateControls);
     connect(sampling_, &QComboBox::currentIndexChanged, this, &CampaignPanel::updateControls);
@@ -652,6 +662,37 @@ void CampaignPanel::refreshStatus() {
     updateControls();
 }
 
+QString CampaignPanel::explanationText() const { return explanation_->isHidden() ? QString() : explanation_->text(); }
+
+void CampaignPanel::refreshExplanation() {
+    const auto& stored = document_->project().campaign;
+    int wronglySafe = 0, wronglyFatal = 0;
+    if (stored)
+        for (const campaign::PlanSummary& p : stored->result.plans) {
+            wronglySafe += p.confusion.falsePositive;
+            wronglyFatal += p.confusion.falseNegative;
+        }
+    if (wronglySafe + wronglyFatal == 0) {
+        explanation_->clear();
+        explanation_->hide();
+        return;
+    }
+    QString text = tr("<b>Predicted and flown disagree</b> in %1 flights: %2 predicted survivable (readiness margin "
+                      "&gt;= 0) were lost, %3 predicted fatal survived.")
+                       .arg(wronglySafe + wronglyFatal)
+                       .arg(wronglySafe)
+                       .arg(wronglyFatal);
+    const auto& design = document_->project().design;
+    if (wronglySafe > 0 && design && design->result.wrenchModel == planning::WrenchModel::Linearised)
+        text +=
+            tr(" The plans are fault-ready for the paper's linearised wrench model, but the simulated rotors "
+               "give the exact one: a fault early in the mission can crash a plan the readiness map calls "
+               "safe. Plan on the exact wrench model (Planner comparison) for flight-ready plans.");
+    text += tr(" <a href=\"guide\">User guide: Campaign</a>");
+    explanation_->setText(text);
+    explanation_->show();
+}
+
 void CampaignPanel::refreshResult() {
     survival_->setRowCount(0);
     confusion_->setRowCount(0);
@@ -685,6 +726,7 @@ void CampaignPanel::refreshResult() {
                 confusion_->setItem(row, col, new QTableWidgetItem(cells[col]));
         }
     }
+    refreshExplanation();
     windTable_->setRowCount(0);
     if (stored)
         for (const campaign::PlanSummary& p : stored->result.plans)

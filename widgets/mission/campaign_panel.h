@@ -106,6 +106,7 @@ public:
     QWidget* mapWidget() const;
     QString message() const;
     QString statusText() const;
+    QString explanationText() const;  // empty when predicted and flown outcomes agree
     // The figure data shown now (null until the margins are computed) and where flight `index`'s
     // cell sits in mapWidget() coordinates ((-1, -1): not shown).
     std::shared_ptr<const CampaignMapData> mapData() const { return mapData_; }
@@ -118,11 +119,14 @@ signals:
     void mapUpdated();              // the figure data was recomputed
     // A case was flown and stored as the Document's simulation (index into the campaign's flights).
     void caseFlown(int index);
+    // The explanation line's link: the user guide, at the section named ("Campaign").
+    void userGuideRequested(const QString& section);
 
 private:
     friend class CampaignCanvas;
     void refreshPlans();
     void refreshResult();
+    void refreshExplanation();
     void refreshWind();  // the wind widgets from the project's campaign block
     void commitWind();   // the wind widgets into the project (one undoable edit)
     void refreshStatus();
@@ -156,6 +160,7 @@ private:
     QLabel* stage_;
     QLabel* message_;
     QLabel* status_;
+    QLabel* explanation_;  // why predicted and flown outcomes disagree, when they do
     QTableWidget* survival_;
     QTableWidget* confusion_;
     QCheckBox* windOn_;
