@@ -1,6 +1,7 @@
 // Main window: default project, title and modified mark, open errors keep the project, recent
 // files, close with unsaved changes asks, selecting a fault row updates every view, screenshots.
 // GL (the window hosts the VTK view): needs X.
+#include <QtTest/qtestspontaneevent.h>
 #include <vtkRenderer.h>
 #include <QAction>
 #include <QApplication>
@@ -17,13 +18,17 @@
 #include <QPushButton>
 #include <QScreen>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QSignalSpy>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QTableView>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QUndoStack>
 #include <QUndoView>
+#include <QWheelEvent>
 
 #include "app/main_window.h"
 #include "core/analysis/controllability.h"
@@ -42,6 +47,8 @@
 #include "widgets/airframe/rotor_layout_view.h"
 #include "widgets/common/scene_band.h"
 #include "widgets/common/vtk_view.h"
+#include "widgets/common/welcome_panel.h"
+#include "widgets/mission/campaign_panel.h"
 #include "widgets/mission/simulation_panel.h"
 
 using namespace test_paths;
@@ -50,6 +57,16 @@ using namespace mavrisk;
 using namespace mavrisk::app;
 using namespace mavrisk::widgets;
 using namespace mavrisk::testing;
+
+// A wheel turn as the mouse makes it: spontaneous, so QApplication passes it on to the parents of a
+// widget that ignores it (sendEvent makes any event synthesised, and those stop at their receiver).
+void spontaneousWheel(QWidget* target, int angleDelta) {
+    const QPointF at = QPointF(target->rect().center());
+    QWheelEvent e(at, target->mapToGlobal(at), QPoint(), QPoint(0, angleDelta), Qt::NoButton, Qt::NoModifier,
+                  Qt::NoScrollPhase, false);
+    QSpontaneKeyEvent::setSpontaneous(&e);
+    qApp->notify(target, &e);
+}
 
 class TestMainWindow : public QObject {
     Q_OBJECT
@@ -591,6 +608,187 @@ private slots:
         qInfo("1600x1000: plot column viewport %dx%d, plot height %d", panel->plotScroll()->viewport()->width(),
               panel->plotScroll()->viewport()->height(), panel->chartView(0)->height());
         QVERIFY(savePicture(w.grab(), "main-window-1600x1000-simulation.png"));
+    }
+
+    // Once, scrolling the planner settings turned "RSP* max rounds" from 10 to 8 on the way. The wheel
+    // over a spin box without the keyboard focus scrolls the settings box and leaves the value; once
+    // the box has the focus, the wheel steps it.
+    void wheelOverUnfocusedSpinBoxScrollsInsteadOfEditing() {
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        w.showMissionLayout();
+        w.dock("plannerDock")->raise();
+        auto* rounds = w.findChild<QSpinBox*>("rspStarMaxRounds");
+        QVERIFY(rounds);
+        QTRY_VERIFY(rounds->isVisible());
+        w.activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(&w));
+        w.findChild<QPushButton*>("runComparison")->setFocus();
+        QVERIFY(!rounds->hasFocus());
+        const int before = rounds->value();
+        auto wheel = [](QWidget* target, int steps) { spontaneousWheel(target, 120 * steps); };
+        QScrollArea* box = nullptr;
+        for (QWidget* p = rounds->parentWidget(); p && !box; p = p->parentWidget()) box = qobject_cast<QScrollArea*>(p);
+        QVERIFY(box);
+        box->verticalScrollBar()->setValue(0);
+        wheel(rounds, -2);
+        QCOMPARE(rounds->value(), before);
+        QVERIFY(!rounds->hasFocus());
+        if (box->verticalScrollBar()->maximum() > 0) QVERIFY(box->verticalScrollBar()->value() > 0);
+        QCOMPARE(w.document()->undoStack()->count(), 0);
+        rounds->setFocus();
+        QTRY_VERIFY(rounds->hasFocus());
+        wheel(rounds, -1);
+        QCOMPARE(rounds->value(), before - 1);
+    }
+
+    // Once, the wheel over the waypoint table, at the end of its rows, scrolled the Mission dock's page
+    // and its toolbar out of view. The table keeps the wheel; the page stays where it was.
+    void wheelOverWaypointTableKeepsThePage() {
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        w.showMissionLayout();
+        QDockWidget* dock = w.dock("missionDock");
+        dock->raise();
+        // A short dock, so that the page scrolls (its contents are taller than the dock).
+        w.resizeDocks({dock}, {200}, Qt::Vertical);
+        auto* table = w.findChild<QTableView*>("waypointTable");
+        QVERIFY(table);
+        QTRY_VERIFY(table->isVisible());
+        auto* page = qobject_cast<QScrollArea*>(dock->widget());
+        QVERIFY(page);
+        QTRY_VERIFY(page->verticalScrollBar()->maximum() > 0);
+        QTRY_VERIFY(table->verticalScrollBar()->maximum() > 0);
+        table->verticalScrollBar()->setValue(table->verticalScrollBar()->maximum());
+        page->verticalScrollBar()->setValue(0);
+        spontaneousWheel(table->viewport(), -360);
+        QCOMPARE(page->verticalScrollBar()->value(), 0);
+        QCOMPARE(table->verticalScrollBar()->value(), table->verticalScrollBar()->maximum());
+    }
+
+    // Once, clicking a campaign cell added an "Add fault event" undo step (the flown case's events were
+    // written into the project's simulation block) and so marked the campaign stale. Showing a flown case
+    // changes nothing of the project.
+    void flownCampaignCaseIsNoEdit() {
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(1280, 800);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        const Project before = w.document()->project();
+        auto run = std::make_shared<studio::SimulationRun>();
+        run->planner = QStringLiteral("RIP");
+        run->faults = {{12.5, 2, 0.0}, {12.5, 5, 0.0}};
+        w.document()->setSimulation(run);
+        emit w.campaignPanel()->caseFlown(0);
+        QCOMPARE(w.document()->undoStack()->count(), 0);
+        QVERIFY(!w.document()->isModified());
+        QVERIFY(w.document()->project().simulation == before.simulation);
+        QTRY_VERIFY(w.simulationPanel()->isVisible());
+    }
+
+    // Once, the Campaign dock's status line was cut to "stale: the": a word-wrapped label got the height
+    // of its text at its minimum width, not at the dock's. At both window sizes and in both layouts,
+    // every word-wrapped label of every dock is as high as its text needs at its width.
+    void wrappedLabelsShowEveryLine_data() {
+        QTest::addColumn<QSize>("size");
+        QTest::addColumn<bool>("mission");
+        for (const QSize size : {QSize(1280, 800), QSize(1600, 1000)})
+            for (const bool mission : {false, true})
+                QTest::addRow("%dx%d %s", size.width(), size.height(), mission ? "mission" : "design")
+                    << size << mission;
+    }
+    void wrappedLabelsShowEveryLine() {
+        QFETCH(QSize, size);
+        QFETCH(bool, mission);
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(size);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(waitForAnalysis(*w.document()));
+        mission ? w.showMissionLayout() : w.resetLayout();
+        // The status of a stale campaign, as long as it gets (the dock's longest line).
+        auto* campaignStatus = w.findChild<QLabel*>("campaignStatus");
+        QVERIFY(campaignStatus);
+        campaignStatus->setText(
+            "Stored campaign: 3 plans x 16 modes x 5 fault times = 240 flights, allocation exact, detection "
+            "rls; degraded beyond 0.5 m; stale: the airframe, mission, planner, simulation block or design "
+            "changed since it was flown");
+        for (QDockWidget* dock : w.findChildren<QDockWidget*>()) {
+            dock->raise();
+            QTRY_VERIFY(dock->widget()->isVisible());
+            QApplication::processEvents();
+            QString cut;
+            const bool whole = QTest::qWaitFor(
+                [&] {
+                    cut.clear();
+                    for (QLabel* label : dock->findChildren<QLabel*>()) {
+                        if (!label->isVisible() || !label->wordWrap() || label->text().isEmpty()) continue;
+                        const int needed = label->heightForWidth(label->width());
+                        if (label->height() + 1 < needed)
+                            cut += QStringLiteral("'%1' %2x%3 needs %4 px; ")
+                                       .arg(label->text().left(40))
+                                       .arg(label->width())
+                                       .arg(label->height())
+                                       .arg(needed);
+                    }
+                    return cut.isEmpty();
+                },
+                2000);
+            QVERIFY2(whole, qPrintable(dock->objectName() + ": " + cut));
+        }
+    }
+
+    // Once, the dock kept "Admissible set (τz = 0)" while the view showed the section T = 30 N.
+    void admissibleSetDockNamesItsSection() {
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(waitForAnalysis(*w.document()));
+        QDockWidget* dock = w.dock("admissibleSetDock");
+        QCOMPARE(dock->windowTitle(), QString("Admissible set (τz = 0 N m)"));
+        QVERIFY(w.admissibleSetView()->setSection(0, 30.0).isEmpty());
+        QCOMPARE(dock->windowTitle(), QString("Admissible set (T = 30 N)"));
+        QVERIFY(w.admissibleSetView()->setSection(3, 0.0).isEmpty());
+        QCOMPARE(dock->windowTitle(), QString("Admissible set (τz = 0 N m)"));
+    }
+
+    // A new user gets a welcome above the editor (what the studio does, three things to try, the user
+    // guide); dismissed, it stays away in the next window. It takes little of a 1280 x 800 window.
+    void welcomeShowsOnceUntilDismissed() {
+        QSettings().remove("welcome/dismissed");
+        {
+            MainWindow w(sourceTreeFile("/projects"));
+            w.newFromTemplate();
+            w.resize(1280, 800);
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            QWidget* welcome = w.welcomePanel();
+            QTRY_VERIFY(welcome->isVisible());
+            const QString text = w.findChild<QLabel*>("welcomeText")->text();
+            for (const char* part : {"fault matrix", "Run comparison", "Simulation", "user guide"})
+                QVERIFY2(text.contains(QLatin1String(part)), part);
+            auto* label = w.findChild<QLabel*>("welcomeText");
+            QVERIFY(label->height() + 1 >= label->heightForWidth(label->width()));  // every line shown
+            QVERIFY2(welcome->height() <= 110, qPrintable(QString::number(welcome->height())));
+            QVERIFY(savePicture(w.grab(), "main-window-1280x800-welcome.png"));
+            QTest::mouseClick(w.findChild<QPushButton*>("welcomeDismiss"), Qt::LeftButton);
+            QVERIFY(!welcome->isVisible());
+        }
+        MainWindow again(sourceTreeFile("/projects"));
+        again.newFromTemplate();
+        again.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&again));
+        QVERIFY(!again.welcomePanel()->isVisible());
+        QSettings().remove("welcome/dismissed");
     }
 
     void screenshotsAreWritten() {

@@ -2,6 +2,7 @@
 // numbers, the result is stored in the project (save + reopen shows the same tables), a cancelled
 // second run leaves the previous result intact while the event loop keeps turning, clear + undo,
 // and the fault-mode list syntax.
+#include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QElapsedTimer>
@@ -28,6 +29,7 @@
 #include "studio/document.h"
 #include "tests/widgets/test_helpers.h"
 #include "widgets/mission/planner_panel.h"
+#include "widgets/mission/simulation_panel.h"
 
 using namespace mavrisk;
 using namespace mavrisk::widgets;
@@ -483,9 +485,8 @@ private slots:
             QCOMPARE(t.item(i, 5).data(Qt::UserRole).toDouble(), r.linearisedPlanOnExact);
             QCOMPARE(t.item(i, 6).data(Qt::UserRole).toDouble(), r.exactPlanOnLinearised);
             QCOMPARE(t.item(i, 7).data(Qt::UserRole).toDouble(), r.exactPlanOnExact);
-            const double m = r.exactPlanOnExact;  // 4 decimals, 3 significant digits below 1e-3
-            QCOMPARE(t.item(i, 7).text(),
-                     QString::fromStdString(std::abs(m) < 1e-3 ? generalText(m, 3) : fixedText(m, 4)));
+            const double m = r.exactPlanOnExact;  // 4 decimals, 3 significant digits below 1e-3, 0 within 1e-6
+            QCOMPARE(t.item(i, 7).text(), QString::fromStdString(measuredText(m, 1e-6)));
             // Independent of the table: the rows are the planners' own worst margins.
             const planning::PlannerRun* l = planning::findComparisonRun(lin, r.name);
             const planning::PlannerRun* e = planning::findComparisonRun(exact, r.name);
@@ -519,6 +520,88 @@ private slots:
         QCOMPARE(ShownTable{panel.table(PlannerPanel::WrenchModels)}.rowCount(), 0);
         doc.undoStack()->undo();
         QCOMPARE(panel.tableText(PlannerPanel::WrenchModels), shown);
+    }
+
+    // Once, after undoing an airframe edit the Simulation dock still called the plan stale while the
+    // Planner dock had no banner, and "Done in 21.08 s ... T = 35.41 s" stayed after undoing the run and
+    // after opening another project. Both docks follow the document's designIsCurrent(), and the
+    // status line speaks only of the design the project holds.
+    void staleFlagsAndStatusFollowUndoAndOpen() {
+        QTemporaryDir dir;
+        studio::Document doc;
+        doc.openFile(smallProject(dir));
+        PlannerPanel panel(&doc);
+        SimulationPanel simulation(&doc);
+        QSignalSpy finished(&panel, &PlannerPanel::runFinished);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 120000);
+        QVERIFY(finished.at(0).at(0).toBool());
+        QVERIFY2(panel.stageText().startsWith("Done in"), qPrintable(panel.stageText()));
+        auto stale = [&] { return panel.banner().contains("stale") || simulation.planInfoText().contains("stale"); };
+        auto bothStale = [&] {
+            return panel.banner().contains("stale") && simulation.planInfoText().contains("stale");
+        };
+        QVERIFY(!stale());
+        QVERIFY(simulation.planInfoText().startsWith("T = "));
+
+        Airframe heavier = doc.airframe();
+        heavier.mass_kg *= 1.1;
+        QVERIFY(doc.editAirframe(heavier, "Heavier").message().isEmpty());
+        QVERIFY(!doc.designIsCurrent());
+        QVERIFY2(bothStale(), qPrintable(panel.banner() + " | " + simulation.planInfoText()));
+        doc.undoStack()->undo();
+        QVERIFY(doc.designIsCurrent());
+        QVERIFY2(!stale(), qPrintable(panel.banner() + " | " + simulation.planInfoText()));
+        QVERIFY(panel.stageText().startsWith("Done in"));  // still the design shown
+
+        doc.undoStack()->undo();  // the run's result goes
+        QVERIFY(!doc.project().design);
+        QVERIFY2(panel.stageText().isEmpty(), qPrintable(panel.stageText()));
+        QVERIFY(panel.banner().startsWith("No planner comparison"));
+        doc.undoStack()->redo();
+        QVERIFY(doc.project().design);
+        QVERIFY(!stale());
+
+        doc.openFile(projectPath("quad-pnpn.json"));
+        QVERIFY2(panel.stageText().isEmpty(), qPrintable(panel.stageText()));
+        QVERIFY(panel.banner().startsWith("No planner comparison"));
+        QVERIFY(simulation.planInfoText().startsWith("No planner comparison"));
+    }
+
+    // Once, choosing "all double faults" made the stored result stale and its banner, shown above Run,
+    // pushed Run and the settings down: the next click landed on the banner. Run, the mode choices and
+    // the wrench-model box stay where they were when the banner or a message comes and goes.
+    void runAndSettingsStayPutWhenTheBannerAppears() {
+        QTemporaryDir dir;
+        studio::Document doc;
+        doc.openFile(smallProject(dir));
+        PlannerPanel panel(&doc);
+        panel.resize(1200, 420);
+        panel.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&panel));
+        QSignalSpy finished(&panel, &PlannerPanel::runFinished);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 120000);
+        QVERIFY(doc.designIsCurrent());
+        QTRY_VERIFY(!panel.findChild<QLabel*>("plannerBanner")->isVisible());
+        QWidget* watched[] = {panel.findChild<QPushButton*>("runComparison"),
+                              panel.findChild<QWidget*>("modesAllDouble"), panel.findChild<QComboBox*>("wrenchModel")};
+        auto positions = [&] {
+            QList<QPoint> p;
+            for (QWidget* w : watched) p << w->mapTo(&panel, QPoint(0, 0));
+            return p;
+        };
+        for (QWidget* w : watched) QVERIFY(w);
+        const QList<QPoint> before = positions();
+        QVERIFY(panel.settings()->setModeChoice(PlannerSettingsForm::AllDouble).isEmpty());
+        QVERIFY(!doc.designIsCurrent());
+        QTRY_VERIFY(panel.findChild<QLabel*>("plannerBanner")->isVisible());
+        QApplication::processEvents();
+        QCOMPARE(positions(), before);
+        panel.settings()->setRspStarMaxRounds(0);  // refused: the message shows
+        QTRY_VERIFY(panel.findChild<QLabel*>("plannerMessage")->isVisible());
+        QApplication::processEvents();
+        QCOMPARE(positions(), before);
     }
 
     void cancellingTheBothModelsRunKeepsThePreviousResult() {

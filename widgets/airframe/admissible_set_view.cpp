@@ -29,6 +29,7 @@
 #include "studio/document.h"
 #include "studio/messages.h"
 #include "widgets/common/mesh_export.h"
+#include "widgets/common/number_text.h"
 #include "widgets/common/plot_frame.h"
 #include "widgets/common/scene_band.h"
 #include "widgets/common/style.h"
@@ -75,7 +76,7 @@ AdmissibleSetView::AdmissibleSetView(studio::Document* document, QWidget* parent
     auto* bar = new QToolBar(tr("3D view"));
     bar->setToolButtonStyle(Qt::ToolButtonTextOnly);
     bar->addAction(tr("Reset camera"), this, &AdmissibleSetView::resetCamera)
-        ->setToolTip(tr("Fit the sets in view (R)"));
+        ->setToolTip(tr("Back to the standard (isometric) view, the sets fitted in (Ctrl+R)"));
     bar->addAction(tr("Iso"), this, [this] { setStandardView(StandardView::Isometric); })
         ->setToolTip(tr("Isometric view"));
     bar->addAction(tr("View along T"), this, [this] { setStandardView(StandardView::AlongT); })
@@ -159,7 +160,7 @@ bool AdmissibleSetView::eventFilter(QObject* watched, QEvent* event) {
                 fitRenders_ = 0;
                 break;
             case QEvent::Resize:
-                if (!userMovedCamera_ && cameraInitialised_) resetCamera();
+                if (!userMovedCamera_ && cameraInitialised_) fitCamera();
                 break;
             default:
                 break;
@@ -308,6 +309,7 @@ void AdmissibleSetView::rebuildScene() {
 
     // The box: the healthy section's extent widened to whole tick steps (round labels at its ends).
     for (int k = 0; k < 3; ++k) axes_->setAxisData(k, range[k][0], range[k][1], scale_[k]);
+    // VTK's built-in fonts have no Greek letters: its texts write tau_x where Qt's write τx.
     static const char* const kTitles[4] = {"T [N]", "tau_x [N m]", "tau_y [N m]", "tau_z [N m]"};
     axes_->SetXTitle(kTitles[axes[0]]);
     axes_->SetYTitle(kTitles[axes[1]]);
@@ -327,7 +329,8 @@ void AdmissibleSetView::rebuildScene() {
     band_->setLegend(legend);
 
     // One line: the legend names the airframe and the fault.
-    QString title = tr("Section %1 of the admissible set").arg(sectionName());
+    QString title =
+        tr("Section %1 of the admissible set").arg(sectionName().replace(QStringLiteral("τ"), QStringLiteral("tau_")));
     if (!s->faultSet.hasInterior()) title += tr(" (fault set has no interior)");
     if (healthySection_.vertices.empty()) title += tr("\n(this section misses the set)");
     band_->setTitle(title);
@@ -336,7 +339,7 @@ void AdmissibleSetView::rebuildScene() {
         setStandardView(StandardView::Isometric);
         cameraInitialised_ = true;
     } else if (!userMovedCamera_) {
-        resetCamera();  // the new texts fitted in as after a reset
+        fitCamera();  // the new texts fitted in as after a reset
     } else {
         renderer->ResetCameraClippingRange();
         view_->update();
@@ -361,18 +364,21 @@ QString AdmissibleSetView::setSection(int axis, double value) {
     sectionUnit_->setText(axis == 0 ? tr(" N") : tr(" N m"));
     if (newAxis) cameraInitialised_ = false;
     rebuildScene();
+    emit sectionChanged(sectionName());
     return {};
 }
 
 QString AdmissibleSetView::sectionName() const {
-    static const char* const kNames[4] = {"T", "tau_x", "tau_y", "tau_z"};
+    static const char* const kNames[4] = {"T", "τx", "τy", "τz"};
     return QStringLiteral("%1 = %2 %3")
-        .arg(QLatin1String(kNames[sectionAxis_]))
-        .arg(sectionValue_, 0, 'g', 6)
+        .arg(QString::fromUtf8(kNames[sectionAxis_]))
+        .arg(generalNumber(sectionValue_, 6))
         .arg(sectionAxis_ == 0 ? QStringLiteral("N") : QStringLiteral("N m"));
 }
 
-void AdmissibleSetView::resetCamera() {
+void AdmissibleSetView::resetCamera() { setStandardView(StandardView::Isometric); }
+
+void AdmissibleSetView::fitCamera() {
     view_->renderer()->ResetCamera();
     view_->renderer()->GetActiveCamera()->Zoom(0.9);
     userMovedCamera_ = false;
@@ -403,7 +409,7 @@ void AdmissibleSetView::setStandardView(StandardView v) {
             camera->SetViewUp(0, 1, 0);
             break;
     }
-    resetCamera();
+    fitCamera();
 }
 
 QImage AdmissibleSetView::grabImage() {

@@ -41,6 +41,7 @@ public:
     VtkView* vtkView() const { return view_; }
     SceneBand* band() const { return band_.get(); }       // the title and legend
     StudioCubeAxes* axes() const { return axes_.Get(); }  // for the positions of its texts
+    // The standard view (isometric), framed: from any orientation the user turned it to.
     void resetCamera();
     void setStandardView(StandardView v);
     QImage grabImage();  // after the renders a pending fit of the axes' texts needs
@@ -55,16 +56,20 @@ public:
     QString setSection(int axis, double value);
     int sectionAxis() const { return sectionAxis_; }
     double sectionValue() const { return sectionValue_; }
-    QString sectionName() const;  // "tau_z = 0 N m"
+    QString sectionName() const;  // "τz = 0 N m", "T = 30 N"
     // The meshes shown (coordinates: the free axes in order).
     const PolytopeMesh& shownHealthySection() const { return healthySection_; }
     const PolytopeMesh& shownFaultSection() const { return faultSection_; }
+
+signals:
+    void sectionChanged(const QString& name);  // another coordinate or value fixed (sectionName())
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
 
 private:
     void rebuildScene();
+    void fitCamera();     // frames the scene in the current orientation
     void fitAxesTexts();  // after a render: zoom out when an axis title or label leaves the view
 
     studio::Document* document_;
