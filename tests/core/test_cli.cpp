@@ -379,7 +379,7 @@ private slots:
         QVERIFY2(linked.err.contains("is a symbolic link"), linked.err.constData());
     }
 
-    void planAndReportGoToStandardOutput() {
+    void planGoesToStandardOutput() {
         QTemporaryDir dir;
         const Run saved = mavrisk({"plan", project("quad-pnpn"), "--planner", "rip", "--save-results", "-"});
         QCOMPARE(saved.exitCode, 0);
@@ -389,20 +389,6 @@ private slots:
         const Run twice = mavrisk({"plan", project("quad-pnpn"), "--json", "-", "--save-results", "-"});
         QCOMPARE(twice.exitCode, 2);
         QVERIFY2(twice.err.contains("only one of --json, --csv and --save-results"), twice.err.constData());
-
-        const Run html = mavrisk({"report", project("quad-pnpn"), "--no-plan", "-o", "-", "--format", "html"});
-        QCOMPARE(html.exitCode, 0);
-        QVERIFY2(html.out.trimmed().startsWith("<!DOCTYPE html") || html.out.trimmed().startsWith("<html"),
-                 html.out.left(80).constData());
-        QVERIFY(html.out.trimmed().endsWith("</html>"));
-        QVERIFY2(html.err.contains("wrote the report to standard output"), html.err.constData());
-        const Run pdf = mavrisk({"report", project("quad-pnpn"), "--no-plan", "-o", "/dev/stdout", "--format", "pdf"});
-        QCOMPARE(pdf.exitCode, 0);
-        QVERIFY(pdf.out.startsWith("%PDF-"));
-        const Run noFormat = mavrisk({"report", project("quad-pnpn"), "--no-plan", "-o", "-"});
-        QCOMPARE(noFormat.exitCode, 1);
-        QVERIFY2(noFormat.err.contains("give the format (pdf or html)"), noFormat.err.constData());
-        QCOMPARE(noFormat.out, QByteArray());
     }
 
     // SIGTERM / SIGINT with every file staged (the test hook stops there): the old target stays,

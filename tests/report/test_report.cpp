@@ -118,6 +118,7 @@ private slots:
     void simulationSection();
     void cliSimulationAndTables();
     void cliWithoutDisplay();
+    void cliToStandardOutputAndStreams();
     void badPaths();
     void studioExport();
     void wrenchModel();
@@ -418,6 +419,32 @@ void TestReport::cliSimulationAndTables() {
     QVERIFY(!QFile::exists(dir.filePath(QStringLiteral("x.pdf"))));
     QCOMPARE(runCli({QStringLiteral("report"), QStringLiteral("--help")}, &out), 0);
     QVERIFY(out.contains(QStringLiteral("--simulate PLANNER")));
+}
+
+// The report on standard output (-o - with --format) and through a stream (/dev/stdout): the
+// command's own words go to stderr then; without a format a stream is refused.
+void TestReport::cliToStandardOutputAndStreams() {
+    const QString project = testing::projectPath("quad-pnpn.json");
+    const auto run = [&](const QStringList& args, QByteArray& out, QByteArray& err) {
+        QProcess p;
+        p.start(cliExecutable(), QStringList{QStringLiteral("report"), project, QStringLiteral("--no-plan")} + args);
+        if (!p.waitForFinished(180000)) return -1;
+        out = p.readAllStandardOutput();
+        err = p.readAllStandardError();
+        return p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+    };
+    QByteArray out, err;
+    QCOMPARE(run({"-o", "-", "--format", "html"}, out, err), 0);
+    QVERIFY2(out.trimmed().startsWith("<!DOCTYPE html") || out.trimmed().startsWith("<html"), out.left(80).constData());
+    QVERIFY(out.trimmed().endsWith("</html>"));
+    QVERIFY2(err.contains("wrote the report to standard output"), err.constData());
+    QCOMPARE(run({"-o", "/dev/stdout", "--format", "pdf"}, out, err), 0);
+    QVERIFY(out.startsWith("%PDF-"));
+    QCOMPARE(run({"-o", "-"}, out, err), 1);
+    QVERIFY2(err.contains("give the format (pdf or html)"), err.constData());
+    QCOMPARE(out, QByteArray());
+    QCOMPARE(run({"-o", "-", "--format", "docx"}, out, err), 2);
+    QVERIFY2(err.contains("--format must be pdf or html, got 'docx'"), err.constData());
 }
 
 void TestReport::cliWithoutDisplay() {
