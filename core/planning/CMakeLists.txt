@@ -15,5 +15,7 @@ add_library(mavrisk_planning STATIC
   plan_report.cpp
   design_tables.cpp
   design_store.cpp
+  contingency.cpp
+  contingency_json.cpp
 )
 target_link_libraries(mavrisk_planning PUBLIC mavrisk_analysis PRIVATE Threads::Threads)

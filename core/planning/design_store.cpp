@@ -399,6 +399,10 @@ StoredDesign storedDesignFromJson(const json& j, int rotorCount, const std::stri
     return s;
 }
 
+json storedPlanToJson(const Plan& plan, bool withSamples) { return planToJson(plan, withSamples); }
+
+Plan storedPlanFromJson(const json& j, const std::string& path) { return planFromJson(j, path, false); }
+
 const PlannerRun* findComparisonRun(const DesignResult& result, const std::string& name) {
     for (const PlannerRun& r : result.atComparison)
         if (r.name == name) return &r;

@@ -29,6 +29,11 @@ nlohmann::json storedDesignToJson(const StoredDesign& stored);
 // `rotorCount` rotors of the airframe.
 StoredDesign storedDesignFromJson(const nlohmann::json& j, int rotorCount, const std::string& path = "results.design");
 
+// One plan as the results file holds it: scalars, and with `withSamples` its spline trajectory and
+// sample wrenches on both models; read back validated, errors naming the field under `path`.
+nlohmann::json storedPlanToJson(const Plan& plan, bool withSamples);
+Plan storedPlanFromJson(const nlohmann::json& j, const std::string& path);
+
 // The planner runs a table or view can show, in the order of Tables 9, 11, 13 (at the comparison
 // time): RIP, RCP per mode, [RCP over all modes], RSP, RSP*.
 const PlannerRun* findComparisonRun(const DesignResult& result, const std::string& name);

@@ -129,10 +129,11 @@ PlanningContext makePlanningContext(const Airframe& airframe, const Mission& mis
 }
 
 Eigen::VectorXd PlanModel::controlPointsOf(const Eigen::VectorXd& x, int axis) const {
-    const int n = bases[static_cast<std::size_t>(axis)].controlCount();
-    const int tie = tied[static_cast<std::size_t>(axis)], count = varCount[static_cast<std::size_t>(axis)];
+    const auto a = static_cast<std::size_t>(axis);
+    const int n = bases[a].controlCount(), lead = fixedLead[a];
     Eigen::VectorXd p(n);
-    for (int i = 0; i < n; ++i) p[i] = x[varOffset[static_cast<std::size_t>(axis)] + std::clamp(i - tie, 0, count - 1)];
+    for (int i = 0; i < n; ++i)
+        p[i] = i < lead ? fixedValues[a][i] : x[varOffset[a] + std::clamp(i - lead - tieStart[a], 0, varCount[a] - 1)];
     return p;
 }
 
@@ -149,17 +150,27 @@ double interpolateYaw(const std::vector<double>& times, const Mission& mission, 
     return w.back().q[kPsi];
 }
 
-// Global variable of control point i of `axis` (end points tied for rest at the ends).
+// Global variable of control point i of `axis` (end points tied for rest at the ends); -1 for a
+// control point the boundary fixes.
 int varOf(const PlanModel& m, int axis, int i) {
     const auto a = static_cast<std::size_t>(axis);
-    return m.varOffset[a] + std::clamp(i - m.tied[a], 0, m.varCount[a] - 1);
+    if (i < m.fixedLead[a]) return -1;
+    return m.varOffset[a] + std::clamp(i - m.fixedLead[a] - m.tieStart[a], 0, m.varCount[a] - 1);
 }
 
-// Adds coef * (basis row of `axis` at derivative r) to the sparse row (vars, coefs).
+double fixedValueOf(const PlanModel& m, int axis, int i) { return m.fixedValues[static_cast<std::size_t>(axis)][i]; }
+
+// Adds coef * (basis row of `axis` at derivative r) to the sparse row (vars, coefs); the fixed
+// control points' share goes to `constant`.
 void accumulate(const PlanModel& m, int axis, int first, const Eigen::VectorXd& basisRow, double coef,
-                std::vector<int>& vars, std::vector<double>& coefs) {
+                std::vector<int>& vars, std::vector<double>& coefs, double& constant) {
     for (Eigen::Index j = 0; j < basisRow.size(); ++j) {
-        const int v = varOf(m, axis, first + static_cast<int>(j));
+        const int i = first + static_cast<int>(j);
+        const int v = varOf(m, axis, i);
+        if (v < 0) {
+            constant += coef * basisRow[j] * fixedValueOf(m, axis, i);
+            continue;
+        }
         auto it = std::find(vars.begin(), vars.end(), v);
         if (it == vars.end()) {
             vars.push_back(v);
@@ -168,6 +179,41 @@ void accumulate(const PlanModel& m, int axis, int first, const Eigen::VectorXd& 
             coefs[static_cast<std::size_t>(it - vars.begin())] += coef * basisRow[j];
         }
     }
+}
+
+// Adds 1/2 w p_i p_j (i, j control points of `axis`) to the QP's objective.
+void addQuadratic(PlanModel& m, int axis, int i, int j, double w) {
+    const int vi = varOf(m, axis, i), vj = varOf(m, axis, j);
+    if (vi >= 0 && vj >= 0) {
+        m.qp.H(vi, vj) += w;
+    } else if (vi >= 0) {
+        m.qp.g[vi] += 0.5 * w * fixedValueOf(m, axis, j);
+    } else if (vj >= 0) {
+        m.qp.g[vj] += 0.5 * w * fixedValueOf(m, axis, i);
+    } else {
+        m.qp.constant += 0.5 * w * fixedValueOf(m, axis, i) * fixedValueOf(m, axis, j);
+    }
+}
+
+// Adds c p_i to the QP's objective.
+void addLinear(PlanModel& m, int axis, int i, double c) {
+    const int v = varOf(m, axis, i);
+    if (v >= 0)
+        m.qp.g[v] += c;
+    else
+        m.qp.constant += c * fixedValueOf(m, axis, i);
+}
+
+// The leading control points that give `axis` the boundary's derivatives 0..count-1 at t = 0 (the
+// clamped basis is triangular there: derivative r depends on control points 0..r only).
+Eigen::VectorXd leadingControlPoints(const BSplineBasis& basis, const FlatOutputSample& start, int axis, int count) {
+    Eigen::MatrixXd ders;
+    basis.evaluate(0.0, count - 1, ders);
+    const Eigen::Vector4d* derivative[5] = {&start.q, &start.dq, &start.d2q, &start.d3q, &start.d4q};
+    Eigen::VectorXd rhs(count);
+    for (int r = 0; r < count; ++r) rhs[r] = (*derivative[r])[axis];
+    const Eigen::MatrixXd L = ders.topLeftCorner(count, count);
+    return L.triangularView<Eigen::Lower>().solve(rhs);
 }
 
 }  // namespace
@@ -179,14 +225,27 @@ PlanModel buildPlanModel(const PlanningContext& ctx, double T) {
     const PlannerSettings& st = ctx.settings;
     PlanModel m;
     m.duration_s = T;
-    const int intervals = static_cast<int>(mission.waypoints.size() - 1) * st.knotsPerInterval;
+    const std::optional<PlanBoundary>& boundary = ctx.boundary;
+    int intervals = static_cast<int>(mission.waypoints.size() - 1) * st.knotsPerInterval;
+    if (boundary) intervals = std::max(intervals, boundary->minIntervals);
     int offset = 0;
     for (int a = 0; a < kAxes; ++a) {
         m.bases.emplace_back(degreeOf(a), intervals, T);
-        const int tie = st.restAtEnds ? (a < 2 ? 3 : 2) : 0;
-        m.tied.push_back(tie);
+        const int tie = a < 2 ? 3 : 2;
+        // A boundary start fixes position, velocity and acceleration of x, y, z (so the thrust
+        // vector, hence the attitude, is continuous) and yaw and yaw rate; jerk, snap and the yaw
+        // acceleration are free, so the torques may step at the switch.
+        const int lead = boundary ? (a == kPsi ? 2 : 3) : 0;
+        m.fixedLead.push_back(lead);
+        m.tieStart.push_back(!boundary && st.restAtEnds ? tie : 0);
+        m.tieEnd.push_back((boundary ? boundary->restAtEnd : st.restAtEnds) ? tie : 0);
+        m.fixedValues.push_back(boundary ? leadingControlPoints(m.bases.back(), boundary->start, a, lead)
+                                         : Eigen::VectorXd());
         m.varOffset.push_back(offset);
-        m.varCount.push_back(m.bases.back().controlCount() - 2 * tie);
+        m.varCount.push_back(m.bases.back().controlCount() - lead - m.tieStart.back() - m.tieEnd.back());
+        if (m.varCount.back() < 1)
+            throw ValidationError("planner.knots_per_interval",
+                                  std::to_string(intervals) + " spline intervals leave no free control point");
         offset += m.varCount.back();
     }
     const int n = offset;
@@ -213,24 +272,26 @@ PlanModel buildPlanModel(const PlanningContext& ctx, double T) {
                 const double w = 2.0 * weight * gw[q] * 0.5 * h;
                 for (int i = 0; i <= b.degree(); ++i)
                     for (int j = 0; j <= b.degree(); ++j)
-                        m.qp.H(varOf(m, a, first + i), varOf(m, a, first + j)) += w * ders(r, i) * ders(r, j);
+                        addQuadratic(m, a, first + i, first + j, w * ders(r, i) * ders(r, j));
             }
         for (std::size_t i = 0; i < mission.waypoints.size(); ++i) {
             const Waypoint& wp = mission.waypoints[i];
             if (wp.weight <= 0) continue;
             const int first = b.evaluate(m.waypointTimes[i], 0, ders);
             for (int p = 0; p <= b.degree(); ++p) {
-                const int vp = varOf(m, a, first + p);
-                m.qp.g[vp] -= 2.0 * wp.weight * wp.q[a] * ders(0, p);
+                addLinear(m, a, first + p, -2.0 * wp.weight * wp.q[a] * ders(0, p));
                 for (int q = 0; q <= b.degree(); ++q)
-                    m.qp.H(vp, varOf(m, a, first + q)) += 2.0 * wp.weight * ders(0, p) * ders(0, q);
+                    addQuadratic(m, a, first + p, first + q, 2.0 * wp.weight * ders(0, p) * ders(0, q));
             }
             m.qp.constant += wp.weight * wp.q[a] * wp.q[a];
         }
     }
 
     // Sample grid: wrench maps (eqs. 20, 22, 26) and the bound rows of eq. (46).
-    const int N = st.samples;
+    // A branch keeps the density of its constraint grid whatever T the search tries.
+    const int N = boundary && boundary->samplesPerSecond > 0
+                      ? std::max(21, static_cast<int>(std::ceil(boundary->samplesPerSecond * T)) + 1)
+                      : st.samples;
     const Eigen::Vector4d hover(ctx.airframe.hoverThrust_N(), 0, 0, 0);
     const MissionBounds& bounds = mission.bounds;
     const Eigen::Vector4d* lo[3] = {&bounds.qMin, &bounds.qdotMin, &bounds.qddotMin};
@@ -259,7 +320,10 @@ PlanModel buildPlanModel(const PlanningContext& ctx, double T) {
             const auto a = static_cast<std::size_t>(featureAxis[c]);
             std::vector<double> dummy;
             std::vector<int> vars;
-            accumulate(m, featureAxis[c], firsts[a], axisDers[a].row(featureOrder[c]).transpose(), 1.0, vars, dummy);
+            double fixedShare = 0;
+            accumulate(m, featureAxis[c], firsts[a], axisDers[a].row(featureOrder[c]).transpose(), 1.0, vars, dummy,
+                       fixedShare);
+            wm.constant += M.col(c) * fixedShare;
             for (std::size_t j = 0; j < vars.size(); ++j) {
                 auto it = std::find(wm.vars.begin(), wm.vars.end(), vars[j]);
                 std::size_t col = static_cast<std::size_t>(it - wm.vars.begin());
@@ -284,8 +348,9 @@ PlanModel buildPlanModel(const PlanningContext& ctx, double T) {
                     const double limit = sign > 0 ? (*hi[order])[a] : (*lo[order])[a];
                     if (!std::isfinite(limit)) continue;
                     SparseRow row;
-                    accumulate(m, a, firsts[ua], basisRow, sign, row.vars, row.coefs);
-                    row.rhs = sign * limit;
+                    double fixedShare = 0;
+                    accumulate(m, a, firsts[ua], basisRow, sign, row.vars, row.coefs, fixedShare);
+                    row.rhs = sign * limit - fixedShare;
                     m.qp.rows.push_back(std::move(row));
                 }
             }
@@ -316,7 +381,10 @@ FlatOutputSample sampleFlatOutputs(const PlanModel& m, int k, const Eigen::Vecto
         const auto i = static_cast<std::size_t>(4 * k + a);
         const Eigen::MatrixXd& d = m.sampleBasis[i];
         Eigen::VectorXd cp(d.cols());
-        for (Eigen::Index j = 0; j < d.cols(); ++j) cp[j] = x[varOf(m, a, m.sampleFirst[i] + static_cast<int>(j))];
+        for (Eigen::Index j = 0; j < d.cols(); ++j) {
+            const int c = m.sampleFirst[i] + static_cast<int>(j), v = varOf(m, a, c);
+            cp[j] = v < 0 ? fixedValueOf(m, a, c) : x[v];
+        }
         const Eigen::VectorXd v = d * cp;
         out.q[a] = v[0];
         out.dq[a] = v[1];
@@ -332,11 +400,18 @@ ExactFeatureBasis exactFeatureBasis(const PlanModel& m, int k) {
     static const int featureAxis[kExactFeatureCount] = {kX, kY, kZ, kX, kY, kZ, kX, kY, kZ, kPsi, kPsi, kPsi};
     static const int featureOrder[kExactFeatureCount] = {2, 2, 2, 3, 3, 3, 4, 4, 4, 0, 1, 2};
     ExactFeatureBasis fb;
-    std::vector<int> column[kAxes];  // column of each basis function of each axis
+    std::vector<int> column[kAxes];  // column of each basis function of each axis (-1: fixed)
+    std::vector<double> fixedValue[kAxes];
     for (int a = 0; a < kAxes; ++a) {
         const auto i = static_cast<std::size_t>(4 * k + a);
         for (Eigen::Index j = 0; j < m.sampleBasis[i].cols(); ++j) {
-            const int v = varOf(m, a, m.sampleFirst[i] + static_cast<int>(j));
+            const int c = m.sampleFirst[i] + static_cast<int>(j), v = varOf(m, a, c);
+            if (v < 0) {
+                column[a].push_back(-1);
+                fixedValue[a].push_back(fixedValueOf(m, a, c));
+                continue;
+            }
+            fixedValue[a].push_back(0);
             auto it = std::find(fb.vars.begin(), fb.vars.end(), v);
             column[a].push_back(static_cast<int>(it - fb.vars.begin()));
             if (it == fb.vars.end()) fb.vars.push_back(v);
@@ -346,13 +421,24 @@ ExactFeatureBasis exactFeatureBasis(const PlanModel& m, int k) {
     for (int f = 0; f < kExactFeatureCount; ++f) {
         const int a = featureAxis[f];
         const Eigen::MatrixXd& d = m.sampleBasis[static_cast<std::size_t>(4 * k + a)];
-        for (Eigen::Index j = 0; j < d.cols(); ++j)
-            fb.B(f, column[a][static_cast<std::size_t>(j)]) += d(featureOrder[f], j);
+        for (Eigen::Index j = 0; j < d.cols(); ++j) {
+            const int col = column[a][static_cast<std::size_t>(j)];
+            if (col < 0)
+                fb.offset[f] += d(featureOrder[f], j) * fixedValue[a][static_cast<std::size_t>(j)];
+            else
+                fb.B(f, col) += d(featureOrder[f], j);
+        }
     }
     fb.velocityB.setZero(3, static_cast<Eigen::Index>(fb.vars.size()));
     for (int a = 0; a < 3; ++a) {
         const Eigen::MatrixXd& d = m.sampleBasis[static_cast<std::size_t>(4 * k + a)];
-        for (Eigen::Index j = 0; j < d.cols(); ++j) fb.velocityB(a, column[a][static_cast<std::size_t>(j)]) += d(1, j);
+        for (Eigen::Index j = 0; j < d.cols(); ++j) {
+            const int col = column[a][static_cast<std::size_t>(j)];
+            if (col < 0)
+                fb.velocityOffset[a] += d(1, j) * fixedValue[a][static_cast<std::size_t>(j)];
+            else
+                fb.velocityB(a, col) += d(1, j);
+        }
     }
     return fb;
 }
@@ -360,13 +446,13 @@ ExactFeatureBasis exactFeatureBasis(const PlanModel& m, int k) {
 ExactFeatures ExactFeatureBasis::features(const Eigen::VectorXd& x) const {
     Eigen::VectorXd xv(static_cast<Eigen::Index>(vars.size()));
     for (std::size_t j = 0; j < vars.size(); ++j) xv[static_cast<Eigen::Index>(j)] = x[vars[j]];
-    return B * xv;
+    return B * xv + offset;
 }
 
 Eigen::Vector3d ExactFeatureBasis::velocity(const Eigen::VectorXd& x) const {
     Eigen::VectorXd xv(static_cast<Eigen::Index>(vars.size()));
     for (std::size_t j = 0; j < vars.size(); ++j) xv[static_cast<Eigen::Index>(j)] = x[vars[j]];
-    return velocityB * xv;
+    return velocityB * xv + velocityOffset;
 }
 
 FlatOutputSample ExactFeatureBasis::sample(const Eigen::VectorXd& x) const {
@@ -382,7 +468,7 @@ WrenchMap exactWrenchMap(const Airframe& airframe, const ExactFeatureBasis& fb, 
     WrenchMap wm;
     wm.vars = fb.vars;
     wm.G = e.jacobian * fb.B;
-    wm.constant = e.wrench - e.jacobian * f;
+    wm.constant = e.wrench - e.jacobian * (f - fb.offset);
     return wm;
 }
 
@@ -399,7 +485,7 @@ WrenchMap exactWrenchMap(const Airframe& airframe, const PlannerAerodynamics& ai
     WrenchMap wm;
     wm.vars = fb.vars;
     wm.G = e.jacobian * fb.B + e.velocityJacobian * fb.velocityB;
-    wm.constant = e.wrench - e.jacobian * f - e.velocityJacobian * v;
+    wm.constant = e.wrench - e.jacobian * (f - fb.offset) - e.velocityJacobian * (v - fb.velocityOffset);
     return wm;
 }
 

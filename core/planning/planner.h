@@ -168,6 +168,18 @@ struct Plan {
     std::shared_ptr<const SplineTrajectory> trajectory;
 };
 
+// How a plan that does not start at the mission's start begins and ends (a recovery branch from a
+// state in motion, core/planning/contingency.h).
+struct PlanBoundary {
+    // The flat outputs at t = 0: position, velocity and acceleration of x, y, z and the yaw and its
+    // rate are matched exactly (the leading control points are fixed, not optimised), so the thrust
+    // vector is continuous where the branch joins; the torques may step there.
+    FlatOutputSample start;
+    bool restAtEnd = false;       // zero velocity, acceleration (and jerk for x, y) at T
+    int minIntervals = 6;         // spline knot intervals at least (the fixed start uses the first ones)
+    double samplesPerSecond = 0;  // > 0: constraint samples per second of T (at least 21), else settings.samples
+};
+
 // Everything that stays fixed while T varies: airframe, mission, settings, modes of interest.
 struct PlanningContext {
     Airframe airframe;
@@ -175,6 +187,7 @@ struct PlanningContext {
     PlannerSettings settings;
     ModeSet healthy;
     std::vector<ModeSet> modes;
+    std::optional<PlanBoundary> boundary;  // none: the mission's own start (settings.restAtEnds)
 };
 // Validates the mission and settings; computes the admissible sets.
 PlanningContext makePlanningContext(const Airframe& airframe, const Mission& mission, const PlannerSettings& settings,
@@ -184,7 +197,10 @@ PlanningContext makePlanningContext(const Airframe& airframe, const Mission& mis
 struct PlanModel {
     double duration_s = 0;
     std::vector<BSplineBasis> bases;
-    std::vector<int> varOffset, varCount, tied;  // per axis
+    // Per axis: first variable, variable count, the leading control points fixed by the boundary
+    // (their values), and how many control points are tied to the first / last variable (rest).
+    std::vector<int> varOffset, varCount, fixedLead, tieStart, tieEnd;
+    std::vector<Eigen::VectorXd> fixedValues;
     std::vector<double> sampleTimes, waypointTimes, psiRef;
     // Basis derivatives 0..4 at each sample: sampleBasis[4 k + axis], first index sampleFirst[4 k + axis].
     std::vector<Eigen::MatrixXd> sampleBasis;
@@ -209,6 +225,9 @@ struct ExactFeatureBasis {
     std::vector<int> vars;
     Eigen::Matrix<double, kExactFeatureCount, Eigen::Dynamic> B;
     Eigen::Matrix<double, 3, Eigen::Dynamic> velocityB;  // the velocity [x', y', z'] (the map in the air)
+    // The fixed control points' share (a plan from a boundary state): features = B x(vars) + offset.
+    ExactFeatures offset = ExactFeatures::Zero();
+    Eigen::Vector3d velocityOffset = Eigen::Vector3d::Zero();
     ExactFeatures features(const Eigen::VectorXd& x) const;
     Eigen::Vector3d velocity(const Eigen::VectorXd& x) const;
     FlatOutputSample sample(const Eigen::VectorXd& x) const;  // the features and the velocity

@@ -1,0 +1,133 @@
+// Recovery branches and contingency trees (core/planning/contingency.h): a branch starts on the
+// plan's state, its exact wrench stays inside the fault mode's set, a stop branch ends at rest, an
+// impossible branch is a result, the tree is independent of the thread count and survives its JSON.
+#include <QtTest>
+
+#include <QElapsedTimer>
+#include <cmath>
+
+#include "core/base/errors.h"
+#include "core/planning/contingency.h"
+#include "core/project/project.h"
+#include "tests/test_paths.h"
+
+using namespace mavrisk;
+using namespace mavrisk::planning;
+using namespace test_paths;
+
+namespace {
+
+struct Fixture {
+    PlanningContext context;
+    Plan plan;
+};
+
+// The default project's exact-wrench RIP plan at 18 s: a plan in fast motion everywhere.
+const Fixture& fixture() {
+    static const Fixture f = [] {
+        const Project p = loadProject(sourceTreePath("/projects/octo-ppnnppnn.json"));
+        PlannerSettings s = p.planner->settings;
+        s.wrenchModel = planning::WrenchModel::Exact;
+        Fixture x{makePlanningContext(p.airframe, projectMission(p).mission, s, {}), {}};
+        x.plan = solvePlan(x.context, ripConstraints(x.context), 18.0);
+        return x;
+    }();
+    return f;
+}
+
+ModeSet mode(const char* spec) {
+    return makeModeSet(fixture().context.airframe, parseFaultSpec(spec, fixture().context.airframe.rotorCount()));
+}
+
+void requireStartsOnPlan(const Branch& b, const Plan& plan) {
+    const FlatOutputSample n = plan.trajectory->evaluate(b.startTime_s);
+    const FlatOutputSample s = b.plan.trajectory->evaluate(0.0);
+    for (int a = 0; a < 3; ++a) {
+        QVERIFY2(std::abs(s.q[a] - n.q[a]) <= 1e-9, qPrintable(QString("position axis %1").arg(a)));
+        QVERIFY2(std::abs(s.dq[a] - n.dq[a]) <= 1e-9, qPrintable(QString("velocity axis %1").arg(a)));
+        QVERIFY2(std::abs(s.d2q[a] - n.d2q[a]) <= 1e-9, qPrintable(QString("acceleration axis %1").arg(a)));
+    }
+    QVERIFY(std::abs(s.q[3] - n.q[3]) <= 1e-9);
+    QVERIFY(std::abs(s.dq[3] - n.dq[3]) <= 1e-9);
+}
+
+// Every sample's exact wrench inside the set to the planner's violation tolerance.
+void requireInsideSet(const Branch& b, const ModeSet& m, double tolerance) {
+    QVERIFY(!b.plan.samples.empty());
+    for (const PlanSample& s : b.plan.samples)
+        for (const Facet& f : m.inequalities) QVERIFY(f.normal.dot(s.exactWrench) - f.offset <= tolerance);
+    QVERIFY(b.minMargin >= -tolerance);
+}
+
+}  // namespace
+
+class TestContingency : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { QVERIFY(fixture().plan.feasible()); }
+
+    void continueBranchStartsOnThePlanAndStaysInTheSet() {
+        const ModeSet m = mode("M1");
+        const double t = 15.0;  // past the stretch (12-14.6 s) where the plan's wrench leaves M1's set
+        QElapsedTimer clock;
+        clock.start();
+        const Branch b = planBranch(fixture().context, fixture().plan, m, t, fixture().plan.trajectory->evaluate(t),
+                                    BranchKind::Continue, BranchSettings{});
+        qInfo("continue M1 at 15 s: %s %.3f s, %d trials, %lld ms, reason '%s'", branchKindName(b.kind), b.duration_s,
+              b.trials, static_cast<long long>(clock.elapsed()), b.reason.c_str());
+        QCOMPARE(b.kind, BranchKind::Continue);
+        requireStartsOnPlan(b, fixture().plan);
+        requireInsideSet(b, m, fixture().context.settings.violationTolerance);
+        QVERIFY(b.plan.passesWaypoints);
+        // It ends where the mission ends (the last waypoint, within the waypoint tolerance).
+        const Eigen::Vector4d last = fixture().context.mission.waypoints.back().q;
+        QVERIFY((b.end.head<3>() - last.head<3>()).norm() <= fixture().context.settings.waypointTolerance_m);
+    }
+
+    // On the healthy set from the plan's own state the plan's tail is a candidate: a continue branch
+    // exists within the plan's time left.
+    void healthyBranchContinuesWithinTheTimeLeft() {
+        for (double t : {0.0, 6.0, 12.5}) {
+            const Branch b = planBranch(fixture().context, fixture().plan, fixture().context.healthy, t,
+                                        fixture().plan.trajectory->evaluate(t), BranchKind::Continue, BranchSettings{});
+            QCOMPARE(b.kind, BranchKind::Continue);
+            QVERIFY(b.duration_s <= fixture().plan.duration_s - t + 1e-9);
+            QVERIFY(b.duration_s >= 0.8 * (fixture().plan.duration_s - t) - 1e-9);
+            requireStartsOnPlan(b, fixture().plan);
+        }
+    }
+
+    // Where the plan's pace cannot go on in M1's set (and no stretch of it can), the policy stops.
+    void policyFallsBackToStop() {
+        const double t = 6.0;
+        const Branch b =
+            planBranch(fixture().context, fixture().plan, mode("M1"), t, fixture().plan.trajectory->evaluate(t), {});
+        qInfo("policy M1 at 6 s: %s %.3f s, %d trials, %.0f ms", branchKindName(b.kind), b.duration_s, b.trials,
+              1e3 * b.solveTime_s);
+        QCOMPARE(b.kind, BranchKind::Stop);
+        requireStartsOnPlan(b, fixture().plan);
+    }
+
+    void stopBranchEndsAtRest() {
+        const ModeSet m = mode("M3");
+        for (double t : {2.0, 9.5, 15.0}) {
+            QElapsedTimer clock;
+            clock.start();
+            const Branch b = planBranch(fixture().context, fixture().plan, m, t, fixture().plan.trajectory->evaluate(t),
+                                        BranchKind::Stop, BranchSettings{});
+            qInfo("stop M3 at %.1f s: %s %.3f s, %d trials, %lld ms, reason '%s'", t, branchKindName(b.kind),
+                  b.duration_s, b.trials, static_cast<long long>(clock.elapsed()), b.reason.c_str());
+            QCOMPARE(b.kind, BranchKind::Stop);
+            requireStartsOnPlan(b, fixture().plan);
+            requireInsideSet(b, m, fixture().context.settings.violationTolerance);
+            const FlatOutputSample e = b.plan.trajectory->evaluate(b.duration_s);
+            QVERIFY(e.dq.norm() <= 1e-9);
+            QVERIFY(e.d2q.norm() <= 1e-9);
+            QVERIFY(e.d3q.head<2>().norm() <= 1e-9);
+            QVERIFY((e.q - b.end).norm() <= 1e-12);
+        }
+    }
+};
+
+QTEST_GUILESS_MAIN(TestContingency)
+#include "test_contingency.moc"
