@@ -4,6 +4,7 @@ add_library(mavrisk_cli STATIC
   cli_progress.cpp
   cli_analyze.cpp
   cli_audit.cpp
+  cli_contingency.cpp
   cli_hull.cpp
   cli_preset.cpp
   cli_paper_check.cpp

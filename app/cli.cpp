@@ -18,6 +18,8 @@ const std::vector<Command>& commands() {
     static const std::vector<Command> table = {
         {"analyze", "fault table: controllability of hover for every fault case (Sec. 3)", runAnalyze},
         {"audit", "pre-flight fault audit: allocation after removal, margins, PX4 and ArduPilot settings", runAudit},
+        {"contingency", "recovery branches for every fault at every moment of a plan (contingency trees)",
+         runContingency},
         {"hull", "admissible set of one case: facets, CGAL cross-check, sections (Figs. 6-9)", runHull},
         {"preset", "write one of the paper's airframes as a project file", runPreset},
         {"paper-check", "the paper's Tables 1-7, printed vs computed, cell by cell", runPaperCheck},

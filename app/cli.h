@@ -91,5 +91,6 @@ int runImport(const Args&, std::ostream&, std::ostream&);    // cli_exchange.cpp
 int runSearch(const Args&, std::ostream&, std::ostream&);    // cli_search.cpp
 int runAudit(const Args&, std::ostream&, std::ostream&);     // cli_audit.cpp
 int runOptimize(const Args&, std::ostream&, std::ostream&);  // cli_optimize.cpp
+int runContingency(const Args&, std::ostream&, std::ostream&);  // cli_contingency.cpp
 
 }  // namespace mavrisk::cli

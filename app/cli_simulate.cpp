@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "app/cli.h"
+#include "core/project/contingency_flight.h"
 #include "app/cli_air.h"
 #include "core/base/errors.h"
 #include "core/base/json_fields.h"
@@ -35,6 +36,7 @@ const char* kSimulateHelp =
     "                        [--attitude-error tilt-prioritised|geometric] [--max-tilt DEG]\n"
     "                        [--aerodynamics on|off] [--wind VX,VY,VZ]\n"
     "                        [--turbulence light|moderate|severe --turbulence-seed N]\n"
+    "                        [--contingency off|tree|online [--contingency-latency S]]\n"
     "                        [--duration S] [--csv FILE|-] [--json FILE|-]\n"
     "\n"
     "Flies the project's reference (the `simulation` block, default: the Viviani curve) or one\n"
@@ -49,6 +51,12 @@ const char* kSimulateHelp =
     "                    Unless the simulation block or an option sets them, a plan flies with the\n"
     "                    exact attitude reference and a tilt limit of 89 deg (the calibrated paper\n"
     "                    plans need up to 87 deg), as in the studio and `mavrisk report`.\n"
+    "  --contingency C   with --plan: at each fault detection switch to a recovery branch of the\n"
+    "                    detected mode (docs/contingency.md): tree (the branch planned before\n"
+    "                    take-off for the latest fault time of a 0.25 s grid at or before the\n"
+    "                    detection, joined over 0.5 s) or online (planned from the flown state at\n"
+    "                    the detection, in effect --contingency-latency later, default 0.05 s);\n"
+    "                    off (default) keeps the plan. The flight runs to the branch's end + 2 s\n"
     "  --worst-fault     with --plan: the worst single fault at the worst moment of that plan (the\n"
     "                    mode and sample with the most negative readiness margin) is injected;\n"
     "                    added to any --fault events\n"
@@ -163,6 +171,9 @@ void printSummary(const Project& project, const sim::SimulationSetup& setup, con
             << (std::isnan(d.withdrawnTime_s) ? std::string()
                                               : ", withdrawn at t = " + printfNumber("%.3f", d.withdrawnTime_s) + " s")
             << "\n";
+    for (const sim::ReferenceSwitchRecord& w : r.switches)
+        out << "Switched:    at t = " << printfNumber("%.3f", w.effectiveTime_s) << " s to the " << w.label
+            << " (planned in " << printfNumber("%.1f", 1e3 * w.solveTime_s) << " ms wall)\n";
     if (!r.samples.empty() && s.estimation.enabled) {
         out << "Final theta_hat:";
         for (Eigen::Index i = 0; i < r.samples.back().thetaHat.size(); ++i)
@@ -189,6 +200,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
         return kExitOk;
     }
     std::string projectPath, jsonTarget, csvTarget, allocation, attitude, attitudeError, detection, planName, value;
+    ContingencyFlightSettings contingency;
+    bool haveContingency = false;
     double detectionThreshold = NAN, detectionHold = NAN;
     std::vector<std::string> faultSpecs;
     bool noEstimation = false, injectWorst = false, havePlan = false;
@@ -196,6 +209,15 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
     AirOptions air;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeAirOption(args, i, air)) {
+        } else if (takeValue(args, i, "--contingency", value)) {
+            contingency.mode = parseContingencyMode(value, "--contingency");
+            haveContingency = true;
+        } else if (takeValue(args, i, "--contingency-latency", value)) {
+            char* end = nullptr;
+            contingency.latency_s = std::strtod(value.c_str(), &end);
+            if (value.empty() || *end != '\0')
+                throw UsageError{"--contingency-latency needs a number of seconds, got '" + value + "'"};
+            validateContingencyFlightSettings(contingency, "--contingency-latency");
         } else if (takeValue(args, i, "--plan", value)) {
             planName = value;
             havePlan = true;
@@ -246,6 +268,7 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
     if (jsonTarget == "-" && csvTarget == "-")
         throw UsageError{"only one of --csv and --json can go to standard output"};
     if (injectWorst && !havePlan) throw UsageError{"--worst-fault needs --plan NAME"};
+    if (haveContingency && !havePlan) throw UsageError{"--contingency needs --plan NAME (a plan to branch from)"};
     if (havePlan && planName.empty()) throw UsageError{"--plan needs a planner name (RIP, \"RCP M1\", RSP, RSP*)"};
     checkOutputTargets({projectPath}, {{"--csv", csvTarget}, {"--json", jsonTarget}});
 
@@ -294,6 +317,34 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
             for (const sim::FaultEvent& ev : worst->events()) faults.push_back(ev);
         }
         flight = planFlight(project, *run, faults, settings);
+        if (contingency.mode != ContingencyMode::Off) {
+            std::shared_ptr<const planning::ContingencyTree> tree;
+            if (contingency.mode == ContingencyMode::Tree) {
+                // The cells of the modes this flight's detector can declare: every non-empty set
+                // of its faulted rotors (a double fault may be declared one rotor at a time).
+                std::vector<int> rotors;
+                for (const sim::FaultEvent& ev : faults)
+                    if (std::find(rotors.begin(), rotors.end(), ev.rotor) == rotors.end()) rotors.push_back(ev.rotor);
+                if (rotors.empty()) throw ValidationError("--contingency", "tree needs a --fault to branch for");
+                if (rotors.size() > 4) throw ValidationError("--contingency", "tree takes at most 4 faulted rotors");
+                ContingencyRequest request;
+                request.planners = {run->name};
+                request.modes.emplace();
+                for (unsigned mask = 1; mask < (1u << rotors.size()); ++mask) {
+                    FaultCase f;
+                    for (std::size_t k = 0; k < rotors.size(); ++k)
+                        if (mask & (1u << k)) f.faults.push_back({rotors[k], 0.0});
+                    request.modes->push_back(f);
+                }
+                request.detection = settings.detection;
+                request.tree.branch = contingency.branch;
+                tree = std::make_shared<const planning::ContingencyTree>(
+                    namingProject(projectPath, [&] { return planContingency(project, *design->design, request); })
+                        .trees.front());
+            }
+            flight->options.supervisor =
+                makeContingencySupervisor(project, *design->design, *run, contingency, std::move(tree));
+        }
         planDescription = "plan " + run->name + " (T = " + printfNumber("%.2f", run->plan.duration_s) + " s) from " +
                           design->source();
         if (worst)
@@ -321,6 +372,7 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
             if (worst)
                 j["plan"]["worst_fault"] = {
                     {"mode", worst->fault.fault.name()}, {"time", worst->fault.time_s}, {"margin", worst->margin}};
+            j["plan"]["contingency"] = contingencyModeName(contingency.mode);
         }
         outputs.add(jsonTarget, j.dump(2) + "\n");
     }

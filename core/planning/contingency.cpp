@@ -50,6 +50,9 @@ void validateBranchSettings(const BranchSettings& s, const std::string& path) {
     requirePositiveFinite(s.timeTolerance_s, join(path, "time_tolerance"));
     if (s.timeTolerance_s < 1e-4 || s.timeTolerance_s > 10)
         throw ValidationError(join(path, "time_tolerance"), "must be between 0.0001 and 10 s");
+    if (s.maxScpIterations < 1 || s.maxScpIterations > 1000)
+        throw ValidationError(join(path, "max_scp_iterations"),
+                              "must be in [1, 1000], got " + std::to_string(s.maxScpIterations));
     if (!(s.samplesPerSecond >= 0) || !std::isfinite(s.samplesPerSecond) || s.samplesPerSecond > 1000)
         throw ValidationError(join(path, "samples_per_second"), "must be between 0 (the plan's density) and 1000");
 }
@@ -75,6 +78,7 @@ PlanningContext branchContext(const PlanningContext& nominal, const Plan& plan, 
     c.settings.wrenchModel = WrenchModel::Exact;
     c.settings.timeSearch.method = TimeSearchSettings::Method::Bisection;
     c.settings.timeSearch.tolerance_s = bs.timeTolerance_s;
+    c.settings.scp.maxIterations = bs.maxScpIterations;
     c.healthy = mode;
     c.modes = {mode};
     PlanBoundary b;

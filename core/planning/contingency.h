@@ -27,8 +27,11 @@ struct BranchSettings {
     bool tryContinue = true;
     bool tryStop = true;
     double stopMaxDuration_s = 8.0;   // longest stop branch tried
-    double continueMaxStretch = 3.0;  // continue: at most this times the plan's time left (+ 2 s)
+    double continueMaxStretch = 1.25;  // continue: the schedule ahead stretched at most this much
     double timeTolerance_s = 0.05;    // the minimum-time search's final bracket
+    // SCP linearisations per trial (the planner's scp.max_iterations for the mission): a branch is a
+    // replan with a budget; a trial not feasible within it is rejected.
+    int maxScpIterations = 10;
     // Constraint samples per second of branch (at least 21 per branch); 0: the plan's own density.
     double samplesPerSecond = 0;
     bool operator==(const BranchSettings&) const = default;

@@ -72,6 +72,7 @@ json contingencyTreeToJson(const ContingencyTree& tree, bool withBranches, bool 
             {"continue_max_stretch", s.branch.continueMaxStretch},
             {"time_tolerance", s.branch.timeTolerance_s},
             {"samples_per_second", s.branch.samplesPerSecond},
+            {"max_scp_iterations", s.branch.maxScpIterations},
             {"modes", modes},
             {"contingency_ready", tree.ready()},
             {"counts",
@@ -102,6 +103,8 @@ ContingencyTree contingencyTreeFromJson(const json& j, int rotorCount, const std
     s.branch.continueMaxStretch = requireNumber(j, "continue_max_stretch", path);
     s.branch.timeTolerance_s = requireNumber(j, "time_tolerance", path);
     s.branch.samplesPerSecond = requireNumber(j, "samples_per_second", path);
+    s.branch.maxScpIterations =
+        static_cast<int>(toInteger(require(j, "max_scp_iterations", path), join(path, "max_scp_iterations"), 1, 1000));
     validateContingencySettings(s, path);
     t.wallTime_s = optionalNumber(j, "wall_time", path, 0);
 

@@ -7,5 +7,6 @@ add_library(mavrisk_project STATIC
   design_requests.cpp
   campaign_result.cpp
   campaign_json.cpp
+  contingency_flight.cpp
 )
 target_link_libraries(mavrisk_project PUBLIC mavrisk_analysis mavrisk_planning mavrisk_sim)

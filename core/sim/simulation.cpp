@@ -239,7 +239,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
                      [](const FaultEvent& a, const FaultEvent& b) { return a.time_s < b.time_s; });
 
     const double h = settings.step_s;
-    const long long steps = std::llround(std::ceil(settings.duration_s / h - 1e-9));
+    long long steps = std::llround(std::ceil(settings.duration_s / h - 1e-9));  // a switch may extend it
     const long long outputEvery =
         settings.outputInterval_s > 0 ? std::max(1LL, std::llround(settings.outputInterval_s / h)) : 1;
 
@@ -335,12 +335,30 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
         stepSin[i] = std::sin(w * h);
     }
     FlatOutputSample ref = reference.evaluate(0.0);  // the reference at the current step
+    // The reference followed: the flight's own until a supervisor's switch takes effect.
+    const Trajectory* active = &reference;
+    std::shared_ptr<const Trajectory> switched;
+    std::optional<ReferenceSwitch> pendingSwitch;
+    int activeIndex = 0;
+    std::size_t detectionsSeen = 0;
 
     long long k = 0;
     for (; k <= steps; ++k) {
         const double t = k * h;
         if ((k & 255) == 0) throwIfCancelled(sink);
         if (k % progressEvery == 0) reportProgress(sink, double(k) / double(steps), "simulating");
+        if (pendingSwitch && t >= pendingSwitch->effectiveTime_s - 1e-12) {
+            switched = std::move(pendingSwitch->reference);
+            active = switched.get();
+            activeIndex = static_cast<int>(result.switches.size()) - 1;
+            if (pendingSwitch->endTime_s > settings.duration_s) {
+                requireDuration(pendingSwitch->endTime_s, h, "contingency.end_time");
+                settings.duration_s = pendingSwitch->endTime_s;
+                steps = std::llround(std::ceil(settings.duration_s / h - 1e-9));
+            }
+            pendingSwitch.reset();
+            ref = active->evaluate(std::min(t, active->duration()));
+        }
 
         while (nextFault < settings.faults.size() && settings.faults[nextFault].time_s <= t + 1e-12) {
             const FaultEvent& ev = settings.faults[nextFault];
@@ -386,6 +404,20 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
             estimator.update(meas.rates_radps, measuredSpeed, specificForceZ);
         }
         thetaHat = detector.update(t, estimate ? &estimator.estimate() : nullptr, truth, h);
+        if (options.supervisor && detector.detections().size() > detectionsSeen) {
+            detectionsSeen = detector.detections().size();
+            FlatOutputSample flown = ref;  // acceleration and yaw derivatives: the reference's
+            flown.t = t;
+            flown.q.head<3>() = meas.position_m;
+            flown.q[3] = meas.euler_rad[2];
+            flown.dq.head<3>() = meas.velocity_mps;
+            std::optional<ReferenceSwitch> sw = options.supervisor->onDetection(t, detector.declared(), flown, *active);
+            if (sw && sw->reference) {
+                sw->effectiveTime_s = std::max(sw->effectiveTime_s, t);
+                result.switches.push_back({t, sw->effectiveTime_s, sw->endTime_s, sw->solveTime_s, sw->label});
+                pendingSwitch = std::move(sw);
+            }
+        }
 
         const ControlOutput control = controller.update(ref, meas);
         if (excite) {
@@ -443,6 +475,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
             s.thetaHat = thetaHat;
             s.saturated.assign(alloc.saturated.data(), alloc.saturated.data() + m);
             s.detected = detector.declared();
+            s.reference = active == &reference ? 0 : activeIndex + 1;
             s.demanded = control.demanded;
             s.achieved = plant.wrench(state.rotorSpeed_radps);
             if (aerodynamics) {
@@ -478,7 +511,7 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
                                                   messageNumber(settings.limits.maxTilt_rad * 180 / std::numbers::pi) +
                                                   " deg at t = " + messageNumber(tNext) + " s");
         } else {
-            ref = reference.evaluate(std::min(tNext, reference.duration()));  // also the next step's
+            ref = active->evaluate(std::min(tNext, active->duration()));  // also the next step's
             const double err = (ref.q.head<3>() - state.position_m).norm();
             if (err > settings.limits.maxPositionError_m)
                 crash(CrashReason::TrackingLost, "position error " + messageNumber(err) + " m beyond the limit of " +

@@ -3,6 +3,7 @@
 // capacity estimation and mid-flight rotor faults, as a cancellable job.
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -130,6 +131,7 @@ struct SimulationSample {
     Eigen::VectorXd speedCommand_radps, speed_radps, thetaTrue, thetaHat;
     std::vector<bool> saturated;       // allocation hit a speed limit
     std::vector<bool> detected;        // the detector has declared the rotor failed (or been told)
+    int reference = 0;                 // the reference followed: 0 the flight's own, k the k-th switch's
     Wrench demanded = Wrench::Zero();  // controller output [T, tau]
     Wrench achieved = Wrench::Zero();  // A diag(theta) Omega_s of the actual rotor speeds
     // With aerodynamics on (else 0): the wind in {g}, the body's velocity through the air and the
@@ -171,12 +173,42 @@ struct SimulationMetrics {
     std::vector<FaultSettling> settling;  // empty when estimation is off
 };
 
+// A change of reference after a detected fault (contingency): from `effectiveTime_s` on the flight
+// follows `reference` (on the flight's clock) and runs at least until `endTime_s`.
+struct ReferenceSwitch {
+    std::shared_ptr<const Trajectory> reference;
+    double effectiveTime_s = 0;
+    double endTime_s = 0;
+    std::string label;       // what it is ("stop branch of M3 from 8.25 s"), informative
+    double solveTime_s = 0;  // wall time spent making it (the simulated flight does not wait for it)
+};
+
+// Chooses the reference after each declaration of the fault detector. Called on the simulation's
+// thread; const, so one supervisor serves many flights at once.
+class ReferenceSupervisor {
+public:
+    virtual ~ReferenceSupervisor() = default;
+    // `declared`: per rotor, declared failed after this declaration; `flown`: the estimated flown
+    // state at t_s (measured position, velocity and yaw; the current reference's acceleration and
+    // yaw rate); `current`: the reference followed now. None: keep it.
+    virtual std::optional<ReferenceSwitch> onDetection(double t_s, const std::vector<bool>& declared,
+                                                       const FlatOutputSample& flown,
+                                                       const Trajectory& current) const = 0;
+};
+
+// A switch the flight made.
+struct ReferenceSwitchRecord {
+    double detectionTime_s = 0, effectiveTime_s = 0, endTime_s = 0, solveTime_s = 0;
+    std::string label;
+};
+
 struct SimulationResult {
     SimulationSettings settings;     // as used (duration resolved)
     std::string allocation;          // "pinv" / "bvls" / "prioritised"
     Eigen::VectorXd omegaMax_radps;  // the rotors' speed limits (for plots of the speeds)
     std::vector<SimulationSample> samples;
     std::vector<Detection> detections;  // in time order
+    std::vector<ReferenceSwitchRecord> switches;  // in time order (with a supervisor)
     SimulationMetrics metrics;
     bool crashed = false;
     CrashReason crashReason = CrashReason::None;
@@ -193,6 +225,8 @@ struct SimulationOptions {
     // position, velocity, the attitude whose thrust axis gives its acceleration (exact inversion)
     // with the matching body rates, rotors at the allocation of that thrust. Ignored with initialState.
     bool startOnReference = false;
+    // Contingency: switches the reference after a detection (none: the reference is kept).
+    std::shared_ptr<const ReferenceSupervisor> supervisor;
 };
 
 // Runs the closed loop. Throws ValidationError for bad settings, CancelledError when `sink` asks.

@@ -99,6 +99,13 @@ json simulationSummaryJson(const SimulationResult& r, const ReferenceSpec& refer
              {"fault_time", std::isnan(d.faultTime_s) ? json(nullptr) : json(d.faultTime_s)},
              {"false_alarm", d.falseAlarm},
              {"withdrawn_time", std::isnan(d.withdrawnTime_s) ? json(nullptr) : json(d.withdrawnTime_s)}});
+    json switches = json::array();
+    for (const ReferenceSwitchRecord& w : r.switches)
+        switches.push_back({{"detection_time", w.detectionTime_s},
+                            {"effective_time", w.effectiveTime_s},
+                            {"end_time", w.endTime_s},
+                            {"solve_time", w.solveTime_s},
+                            {"branch", w.label}});
     json out = {{"format", "mavrisk-simulation"},
                 {"detections", detections},
                 {"settings", simulationSetupToJson(setup)},
@@ -149,6 +156,7 @@ json simulationSummaryJson(const SimulationResult& r, const ReferenceSpec& refer
         out["units"]["max_aero_force"] = "N";
         out["units"]["max_aero_moment"] = "N m";
     }
+    if (!switches.empty()) out["switches"] = switches;  // contingency flights only
     return out;
 }
 

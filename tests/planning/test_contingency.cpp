@@ -8,6 +8,7 @@
 
 #include "core/base/errors.h"
 #include "core/planning/contingency.h"
+#include "core/analysis/faults.h"
 #include "core/project/project.h"
 #include "tests/test_paths.h"
 
@@ -125,6 +126,94 @@ private slots:
             QVERIFY(e.d2q.norm() <= 1e-9);
             QVERIFY(e.d3q.head<2>().norm() <= 1e-9);
             QVERIFY((e.q - b.end).norm() <= 1e-12);
+        }
+    }
+
+    // An impossible branch is a result: with four rotors of one spin gone no hover is left.
+    void impossibleBranchIsNoneWithItsReason() {
+        const ModeSet m = mode("1,2,5,6");
+        const double t = 9.0;
+        const Branch b = planBranch(fixture().context, fixture().plan, m, t, fixture().plan.trajectory->evaluate(t), {});
+        QCOMPARE(b.kind, BranchKind::None);
+        QVERIFY(b.reason.find("continue") != std::string::npos);
+        QVERIFY(b.reason.find("stop") != std::string::npos);
+        QVERIFY(!b.plan.trajectory);
+    }
+
+    void badSettingsNameTheirField() {
+        ContingencySettings s;
+        s.step_s = 0;
+        QVERIFY_THROWS_EXCEPTION(ValidationError, validateContingencySettings(s, "contingency"));
+        try {
+            validateContingencySettings(s, "contingency");
+        } catch (const ValidationError& e) {
+            QVERIFY(std::string(e.what()).find("contingency.step") != std::string::npos);
+        }
+        s = {};
+        s.detectionDelay_s = -0.1;
+        QVERIFY_THROWS_EXCEPTION(ValidationError, validateContingencySettings(s, "contingency"));
+        s = {};
+        s.detectionDelay_s = std::nan("");
+        QVERIFY_THROWS_EXCEPTION(ValidationError, validateContingencySettings(s, "contingency"));
+        s = {};
+        s.branch.tryContinue = s.branch.tryStop = false;
+        QVERIFY_THROWS_EXCEPTION(ValidationError, validateContingencySettings(s, "contingency"));
+        s = {};
+        s.branch.stopMaxDuration_s = -1;
+        QVERIFY_THROWS_EXCEPTION(ValidationError, validateContingencySettings(s, "contingency"));
+    }
+
+    // Stop branches only (cheap): the same cells on 1 and 2 threads; the JSON round trip keeps every
+    // cell and rebuilds each branch's trajectory.
+    void treeIsIndependentOfThreadsAndRoundTrips() {
+        ContingencySettings s;
+        s.step_s = 5.0;
+        s.detectionDelay_s = 0.3;
+        s.branch.tryContinue = false;
+        const std::vector<ModeSet> modes = {mode("M2"), mode("M7")};
+        s.threads = 1;
+        const ContingencyTree one = planContingencyTree(fixture().context, "RIP", fixture().plan, modes, s);
+        s.threads = 2;
+        const ContingencyTree two = planContingencyTree(fixture().context, "RIP", fixture().plan, modes, s);
+        QCOMPARE(one.cells.size(), std::size_t(8));  // 0, 5, 10, 15 s for each mode
+        QCOMPARE(two.cells.size(), one.cells.size());
+        for (std::size_t i = 0; i < one.cells.size(); ++i) {
+            QCOMPARE(one.cells[i].branch.kind, two.cells[i].branch.kind);
+            QCOMPARE(one.cells[i].branch.duration_s, two.cells[i].branch.duration_s);
+            QCOMPARE(one.cells[i].detectionTime_s, one.cells[i].faultTime_s + 0.3);
+        }
+        QVERIFY(one.ready());
+        const nlohmann::json j = contingencyTreeToJson(one, true, true);
+        QCOMPARE(j.at("contingency_ready").get<bool>(), true);
+        QCOMPARE(j.at("cells").size(), one.cells.size());
+        QCOMPARE(j.at("cells")[0].at("samples").at("q")[0].size(), std::size_t(4));
+        const ContingencyTree back = contingencyTreeFromJson(nlohmann::json::parse(j.dump()), 8, "contingency");
+        QCOMPARE(back.cells.size(), one.cells.size());
+        QCOMPARE(back.modes, one.modes);
+        ContingencySettings stored = one.settings;
+        stored.threads = 0;  // how it was run, not what it is
+        QVERIFY(back.settings == stored);
+        for (std::size_t i = 0; i < one.cells.size(); ++i) {
+            const Branch &a = one.cells[i].branch, &b = back.cells[i].branch;
+            QCOMPARE(b.kind, a.kind);
+            QCOMPARE(b.duration_s, a.duration_s);
+            QVERIFY(b.plan.trajectory);
+            for (double t : {0.0, 0.5 * a.duration_s, a.duration_s}) {
+                const FlatOutputSample x = a.plan.trajectory->evaluate(t), y = b.plan.trajectory->evaluate(t);
+                QVERIFY((x.q - y.q).norm() <= 1e-12 && (x.d2q - y.d2q).norm() <= 1e-9);
+            }
+        }
+        // The cell of a detection: the latest at or before it.
+        QCOMPARE(one.cellFor(1, 10.4)->detectionTime_s, 10.3);
+        QCOMPARE(one.cellFor(1, 0.1)->detectionTime_s, 0.3);  // before the first: the first
+        // A cell whose mode is not in the tree is refused by name.
+        nlohmann::json bad = j;
+        bad["cells"][2]["mode"] = "M5";
+        try {
+            contingencyTreeFromJson(bad, 8, "results.contingency[0]");
+            QFAIL("a cell of an unknown mode was read");
+        } catch (const ValidationError& e) {
+            QVERIFY(std::string(e.what()).find("results.contingency[0].cells[2].mode") != std::string::npos);
         }
     }
 };

@@ -1,0 +1,211 @@
+// mavrisk contingency: the contingency trees of a project's plans (docs/cli.md#contingency).
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include "app/cli.h"
+#include "app/cli_progress.h"
+#include "core/base/errors.h"
+#include "core/planning/contingency.h"
+#include "core/project/contingency_flight.h"
+#include "core/project/design_requests.h"
+#include "core/project/project.h"
+
+namespace mavrisk::cli {
+
+namespace {
+
+const char* kContingencyHelp =
+    "Usage: mavrisk contingency PROJECT [--planners LIST] [--modes LIST|--all-single|--all-double]\n"
+    "                           [--step S] [--detection rls|ideal|delay:D] [--detection-delay S]\n"
+    "                           [--branches continue,stop|continue|stop] [--stop-max S] [--jobs N]\n"
+    "                           [--json FILE|-] [--csv FILE|-] [--with-trajectories]\n"
+    "\n"
+    "For each plan, every fault mode at fault times 0, S, 2S, ... (default S = 0.25 s): a recovery\n"
+    "branch from the plan's state at the detection time (fault time + the detector's expected delay),\n"
+    "planned on the mode's admissible set with the exact flat wrench, minimum-time: `continue` through\n"
+    "the waypoints ahead to the mission's end, else `stop` (brake to rest and hold), else `none` with\n"
+    "the reason. A plan is contingency-ready when every cell has a branch. Plans come from the\n"
+    "project's stored design, or the design procedure run now (as `mavrisk plan`).\n"
+    "  --planners LIST   comparison runs (RIP,RSP,\"RCP M1\"; default: every one with a plan)\n"
+    "  --modes LIST      fault modes (M1,M16,...; default: the design's modes of interest)\n"
+    "  --all-single      every single rotor fault;  --all-double  every double rotor fault\n"
+    "  --step S          fault-time grid [s] (default 0.25)\n"
+    "  --detection D     the detector whose delay is expected (default: the plan flights' rls)\n"
+    "  --detection-delay S  the expected delay [s] as given (default: ideal 0, delay:D D, rls the\n"
+    "                    median over probe flights of the plan with each mode at 1/4, 1/2, 3/4 of it)\n"
+    "  --branches K      which branches to try (default continue,stop)\n"
+    "  --stop-max S      longest stop branch tried [s] (default 8)\n"
+    "  --jobs N          threads (default: every core); the trees do not depend on it\n"
+    "  --json FILE       JSON (format mavrisk-contingency; fields in docs/cli.md); - for stdout\n"
+    "  --csv FILE        one row per cell; - for standard output\n"
+    "  --with-trajectories  JSON: each branch's spline trajectory too (as the results file stores it)\n"
+    "Without --json/--csv to standard output, a summary per plan is printed.\n";
+
+std::vector<std::string> splitCommas(const std::string& list) {
+    std::vector<std::string> out;
+    std::stringstream ss(list);
+    std::string item;
+    while (std::getline(ss, item, ','))
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+double number(const std::string& text, const std::string& flag) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(v)) throw UsageError{flag + " needs a number, got '" + text + "'"};
+    return v;
+}
+
+std::string csvText(const ContingencyResult& result) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "planner,mode,fault_time_s,detection_time_s,branch,duration_s,min_margin,end_x_m,end_y_m,end_z_m,end_psi_rad,"
+          "trials,solve_time_s,reason\n";
+    for (const planning::ContingencyTree& t : result.trees)
+        for (const planning::ContingencyCell& c : t.cells) {
+            const planning::Branch& b = c.branch;
+            std::string reason = b.reason;
+            for (char& ch : reason)
+                if (ch == '"') ch = '\'';
+            os << '"' << t.planner << "\"," << t.modes[static_cast<std::size_t>(c.mode)] << ',' << c.faultTime_s << ','
+               << c.detectionTime_s << ',' << planning::branchKindName(b.kind) << ',' << b.duration_s << ',';
+            if (b.exists() && std::isfinite(b.minMargin)) os << b.minMargin;
+            os << ',';
+            for (int a = 0; a < 4; ++a) {
+                if (b.exists()) os << b.end[a];
+                os << ',';
+            }
+            os << b.trials << ',' << b.solveTime_s << ",\"" << reason << "\"\n";
+        }
+    return os.str();
+}
+
+}  // namespace
+
+int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
+    if (hasFlag(args, "--help") || hasFlag(args, "-h")) {
+        out << kContingencyHelp;
+        return kExitOk;
+    }
+    std::string projectPath, jsonTarget, csvTarget, value, modeList, planners, detectionSpec, branches;
+    int modeOrder = 0;
+    bool withTrajectories = false;
+    ContingencyRequest request;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (takeValue(args, i, "--planners", value)) {
+            planners = value;
+        } else if (takeValue(args, i, "--modes", value)) {
+            modeList = value;
+        } else if (args[i] == "--all-single") {
+            modeOrder = 1;
+        } else if (args[i] == "--all-double") {
+            modeOrder = 2;
+        } else if (takeValue(args, i, "--step", value)) {
+            request.tree.step_s = number(value, "--step");
+            if (!(request.tree.step_s > 0)) throw ValidationError("--step", "must be positive, got " + value);
+        } else if (takeValue(args, i, "--detection", value)) {
+            detectionSpec = value;
+        } else if (takeValue(args, i, "--detection-delay", value)) {
+            request.detectionDelay_s = number(value, "--detection-delay");
+            if (!(*request.detectionDelay_s >= 0))
+                throw ValidationError("--detection-delay", "must be non-negative, got " + value);
+        } else if (takeValue(args, i, "--branches", value)) {
+            branches = value;
+        } else if (takeValue(args, i, "--stop-max", value)) {
+            request.tree.branch.stopMaxDuration_s = number(value, "--stop-max");
+        } else if (takeValue(args, i, "--jobs", value)) {
+            const double j = number(value, "--jobs");
+            if (!(j >= 1 && j <= 256 && j == std::floor(j)))
+                throw UsageError{"--jobs needs a whole number 1..256, got '" + value + "'"};
+            request.tree.threads = static_cast<int>(j);
+        } else if (takeValue(args, i, "--json", value)) {
+            jsonTarget = value;
+        } else if (takeValue(args, i, "--csv", value)) {
+            csvTarget = value;
+        } else if (args[i] == "--with-trajectories") {
+            withTrajectories = true;
+        } else {
+            takeProjectArgument(args[i], projectPath);
+        }
+    }
+    if (projectPath.empty()) throw UsageError{"no project file given"};
+    if (!modeList.empty() && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
+    if (jsonTarget == "-" && csvTarget == "-") throw UsageError{"only one of --json and --csv can go to standard output"};
+    if (!branches.empty()) {
+        if (branches != "continue,stop" && branches != "continue" && branches != "stop")
+            throw ValidationError("--branches", "must be continue,stop, continue or stop, got \"" + branches + "\"");
+        request.tree.branch.tryContinue = branches != "stop";
+        request.tree.branch.tryStop = branches != "continue";
+    }
+    planning::validateContingencySettings(request.tree, "");
+    checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
+
+    const Project project = loadProject(projectPath);
+    const int rotors = project.airframe.rotorCount();
+    if (!modeList.empty()) {
+        std::vector<FaultCase> modes;
+        for (const std::string& spec : splitCommas(modeList)) {
+            try {
+                modes.push_back(parseFaultSpec(spec, rotors));
+            } catch (const ValidationError& e) {
+                throw ValidationError("--modes", e.what());
+            }
+            if (modes.back().order() == 0) throw ValidationError("--modes", spec + " names no failed rotor");
+        }
+        request.modes = modes;
+    } else if (modeOrder) {
+        request.modes = faultCasesOfOrder(rotors, modeOrder);
+    }
+    if (!detectionSpec.empty())
+        request.detection = sim::parseDetection(detectionSpec, "--detection", planFlightSettings(project).detection);
+    if (!project.mission && !project.planner)
+        throw ValidationError("mission", "the project has no mission block: there is no plan to make safe");
+
+    std::unique_ptr<StderrProgress> progress = commandProgress("contingency", err);
+    const bool designNeeded = !project.design;
+    SubProgress designPart(progress.get(), 0.0, designNeeded ? 0.3 : 0.0, "design: ");
+    SubProgress treePart(progress.get(), designNeeded ? 0.3 : 0.0, 1.0);
+    const ProjectDesign design = namingProject(projectPath, [&] { return ensureDesign(project, &designPart); });
+    if (!planners.empty() && planners != "all")
+        for (const std::string& name : splitCommas(planners))
+            request.planners.push_back(findPlan(design, name, "--planners").name);
+    const ContingencyResult result =
+        namingProject(projectPath, [&] { return planContingency(project, *design.design, request, &treePart); });
+    progress.reset();
+
+    Outputs outputs(out);
+    if (!jsonTarget.empty()) {
+        nlohmann::json trees = nlohmann::json::array();
+        for (std::size_t i = 0; i < result.trees.size(); ++i) {
+            nlohmann::json t = planning::contingencyTreeToJson(result.trees[i], withTrajectories, true);
+            t["detection_delay_source"] = result.delays[i].how;
+            trees.push_back(std::move(t));
+        }
+        const nlohmann::json j = {{"format", "mavrisk-contingency"},
+                                  {"version", 1},
+                                  {"project", project.name},
+                                  {"design_source", design.source()},
+                                  {"trees", trees}};
+        outputs.add(jsonTarget, j.dump(1) + "\n");
+    }
+    if (!csvTarget.empty()) outputs.add(csvTarget, csvText(result));
+    outputs.commit();
+    if (jsonTarget != "-" && csvTarget != "-") {
+        out << "Contingency of " << project.name << " (" << design.source() << ")\n";
+        for (std::size_t i = 0; i < result.trees.size(); ++i) {
+            const planning::ContingencyTree& t = result.trees[i];
+            out << "  " << t.planner << " (T = " << printfNumber("%.2f", t.planDuration_s)
+                << " s): " << t.cells.size() << " cells, continue " << t.count(planning::BranchKind::Continue)
+                << ", stop " << t.count(planning::BranchKind::Stop) << ", none " << t.count(planning::BranchKind::None)
+                << (t.ready() ? "; contingency-ready" : "; not contingency-ready") << "\n"
+                << "    detection delay " << printfNumber("%.3f", t.settings.detectionDelay_s) << " s ("
+                << result.delays[i].how << "), " << printfNumber("%.1f", t.wallTime_s) << " s to plan\n";
+        }
+    }
+    return kExitOk;
+}
+
+}  // namespace mavrisk::cli

@@ -1,0 +1,75 @@
+#pragma once
+// Contingency on a project: the trees of a design's plans (core/planning/contingency.h) with the
+// detector's expected delay, and the supervisor that flies them: at a detection the flight switches
+// to the branch of the detected mode, `tree` (the precomputed branch of the latest grid cell at or
+// before the detection, joined smoothly) or `online` (a branch planned from the flown state at the
+// detection, taking effect a fixed latency later so results are deterministic).
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/base/progress.h"
+#include "core/planning/contingency.h"
+#include "core/planning/design_store.h"
+#include "core/project/flight.h"
+#include "core/project/project.h"
+#include "core/sim/simulation.h"
+
+namespace mavrisk {
+
+enum class ContingencyMode { Off, Tree, Online };
+const char* contingencyModeName(ContingencyMode mode);  // "off" | "tree" | "online"
+// ValidationError naming `field` for anything else.
+ContingencyMode parseContingencyMode(const std::string& text, const std::string& field);
+
+struct ContingencyFlightSettings {
+    ContingencyMode mode = ContingencyMode::Off;
+    double latency_s = 0.05;  // online: the switch takes effect this long after the detection
+    double blend_s = 0.5;     // tree: the reference joins the branch over this time
+    double hold_s = 2.0;      // the flight goes on this long after the branch's end
+    planning::BranchSettings branch;
+    bool operator==(const ContingencyFlightSettings&) const = default;
+};
+// Throws ValidationError naming the field under `path` ("contingency.latency").
+void validateContingencyFlightSettings(const ContingencyFlightSettings& settings, const std::string& path);
+
+// The planning context of a stored design's plans: the project's mission and planner settings with
+// the design's wrench model and air, no modes.
+planning::PlanningContext designPlanningContext(const Project& project, const planning::StoredDesign& design);
+
+// The detector's expected delay from fault to detection: 0 for ideal, D for delay:D; for rls (and
+// estimate) the median over probe flights of the plan, each mode failing at 1/4, 1/2 and 3/4 of it.
+struct DetectionDelay {
+    double delay_s = 0;
+    int probes = 0;    // flights flown to measure it (0: from the detector's settings)
+    int detected = 0;  // of them, with a declaration of the failed rotor
+    std::string how;   // "ideal: 0", "delay:0.5", "rls: median of 24 probe flights (24 detected)"
+};
+DetectionDelay expectedDetectionDelay(const Project& project, const PlanFlight& flight,
+                                      const std::vector<FaultCase>& modes, ProgressSink* progress = nullptr);
+
+struct ContingencyRequest {
+    std::vector<std::string> planners;            // empty: every comparison run with a plan
+    std::optional<std::vector<FaultCase>> modes;  // none: the design's modes of interest
+    planning::ContingencySettings tree;           // step, branch settings, threads (delay: below)
+    std::optional<sim::DetectionSettings> detection;  // none: the plan-flight default
+    std::optional<double> detectionDelay_s;           // none: expectedDetectionDelay
+};
+
+struct ContingencyResult {
+    std::vector<planning::ContingencyTree> trees;  // request.planners order
+    std::vector<DetectionDelay> delays;            // per tree
+};
+
+// The trees of the request. ValidationError naming the field ("--planners", "contingency.step"),
+// CancelledError when `progress` asks.
+ContingencyResult planContingency(const Project& project, const planning::StoredDesign& design,
+                                  const ContingencyRequest& request, ProgressSink* progress = nullptr);
+
+// The supervisor of a flight of `run` (nullptr for mode Off). Tree mode needs `tree` (of that run).
+std::shared_ptr<const sim::ReferenceSupervisor> makeContingencySupervisor(
+    const Project& project, const planning::StoredDesign& design, const planning::PlannerRun& run,
+    const ContingencyFlightSettings& settings, std::shared_ptr<const planning::ContingencyTree> tree = nullptr);
+
+}  // namespace mavrisk
