@@ -24,6 +24,7 @@
 #include "core/campaign/campaign.h"
 #include "core/planning/design_store.h"
 #include "core/project/campaign_json.h"
+#include "core/project/contingency_flight.h"
 #include "core/project/design_requests.h"
 #include "core/project/flight.h"
 #include "core/project/project.h"
@@ -37,6 +38,8 @@ const char* kCampaignHelp =
     "Usage: mavrisk campaign PROJECT [--planners all|RIP,RSP,...] [--modes LIST|--all-single|--all-double]\n"
     "                        [--times K | --samples N] [--seed S] [--detection D] [--allocation M]\n"
     "                        [--jobs J] [--shard i/N] [--capacity uniform:LOW:HIGH] [--degraded-threshold M]\n"
+    "                        [--contingency off|tree|online] [--contingency-latency S] [--contingency-step S]\n"
+    "                        [--branches continue,stop|continue|stop]\n"
     "                        [--aerodynamics on|off] [--wind VX,VY,VZ]\n"
     "                        [--turbulence light|moderate|severe --turbulence-seed N]\n"
     "                        [--wind-speeds LIST|LOW:HIGH] [--wind-directions LIST|LOW:HIGH]\n"
@@ -70,6 +73,14 @@ const char* kCampaignHelp =
     "  --allocation M    prioritised (default for plans), pinv or bvls: see `mavrisk simulate --help`\n"
     "  --degraded-threshold M  metres of tracking error after the fault above which a flight that\n"
     "                    did not crash counts as degraded (default 1)\n"
+    "  --contingency C   at the fault's detection switch to a recovery branch (docs/contingency.md):\n"
+    "                    tree (each plan's tree over the campaign's modes planned first, grid\n"
+    "                    --contingency-step, default 0.25 s) or online (planned from the flown state,\n"
+    "                    in effect --contingency-latency later, default 0.05 s); off (default). Adds\n"
+    "                    the outcome stopped (a stop branch's hold reached: within 1 m at under\n"
+    "                    0.5 m/s at the end), survival = survived + stopped, each flight's `branch`\n"
+    "                    and the confusion table of \"a branch existed\" against survived\n"
+    "  --branches K      the branches tried (default continue,stop)\n"
     "  --jsonl FILE      stream the flights as JSON lines (a header line, then one line per flight in\n"
     "                    index order) as they finish; --csv is then streamed too. Memory does not grow\n"
     "                    with the flights unless --json needs them (--flights all)\n"
@@ -244,6 +255,17 @@ void printSummary(const campaign::CampaignResult& r, const std::string& source, 
                    24)
             << pad(std::to_string(p.confusion.truePositive) + " / " + std::to_string(p.confusion.falsePositive), 23)
             << std::to_string(p.confusion.falseNegative) << " / " << std::to_string(p.confusion.trueNegative) << "\n";
+    }
+    if (s.contingency.mode != ContingencyMode::Off) {
+        out << "\nContingency " << contingencyModeName(s.contingency.mode)
+            << " (survived: the mission completed; stopped: a stop branch's hold reached):\n"
+            << pad("plan", 16) << pad("stopped", 9) << "branch: surv / not       no branch: surv / not\n";
+        for (const campaign::PlanSummary& p : r.plans)
+            out << pad(p.planner, 16) << pad(std::to_string(p.overall.stopped), 9)
+                << pad(std::to_string(p.branchConfusion.truePositive) + " / " +
+                           std::to_string(p.branchConfusion.falsePositive),
+                       25)
+                << p.branchConfusion.falseNegative << " / " << p.branchConfusion.trueNegative << "\n";
     }
     out << "\nSurvival per mode [%]:\n" << pad("plan", 16);
     for (const std::string& m : r.modes) out << pad(m, 8);
@@ -435,6 +457,20 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
             detectionSpec = value;
         } else if (takeValue(args, i, "--allocation", value)) {
             allocation = value;
+        } else if (takeValue(args, i, "--contingency", value)) {
+            settings.contingency.mode = parseContingencyMode(value, "--contingency");
+        } else if (takeValue(args, i, "--contingency-latency", value)) {
+            settings.contingency.latency_s = parseReal(value, "--contingency-latency");
+            validateContingencyFlightSettings(settings.contingency, "--contingency-latency");
+        } else if (takeValue(args, i, "--contingency-step", value)) {
+            settings.contingency.treeStep_s = parseReal(value, "--contingency-step");
+            if (!(settings.contingency.treeStep_s >= 1e-3))
+                throw ValidationError("--contingency-step", "must be at least 0.001 s, got " + value);
+        } else if (takeValue(args, i, "--branches", value)) {
+            if (value != "continue,stop" && value != "continue" && value != "stop")
+                throw ValidationError("--branches", "must be continue,stop, continue or stop, got \"" + value + "\"");
+            settings.contingency.branch.tryContinue = value != "stop";
+            settings.contingency.branch.tryStop = value != "continue";
         } else if (takeValue(args, i, "--jobs", value)) {
             settings.threads = parseCount(value, "--jobs");
             if (settings.threads > campaign::kMaxCampaignThreads)

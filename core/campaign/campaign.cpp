@@ -9,6 +9,7 @@
 #include "core/base/errors.h"
 #include "core/base/parallel.h"
 #include "core/planning/design_procedure.h"
+#include "core/project/contingency_flight.h"
 #include "core/project/flight.h"
 
 namespace mavrisk::campaign {
@@ -113,6 +114,12 @@ void judgeFlight(const sim::SimulationResult& r, double threshold, FlightOutcome
         o.outcome = Outcome::Crashed;
         o.crashReason = sim::crashReasonName(r.crashReason);
         o.crashTime_s = r.crashTime_s;
+    } else if (!r.switches.empty() && r.switches.back().holdPoint_m && !r.samples.empty()) {
+        // A stop branch: stopped when its hold was reached and held at the end.
+        const sim::SimulationSample& last = r.samples.back();
+        const bool held = (last.position_m - *r.switches.back().holdPoint_m).norm() <= kStoppedDistance_m &&
+                          last.worldVelocity_mps.norm() < kStoppedSpeed_mps;
+        o.outcome = held ? Outcome::Stopped : Outcome::Degraded;
     } else {
         o.outcome = o.maxErrorAfter_m > threshold ? Outcome::Degraded : Outcome::Survived;
     }
@@ -197,6 +204,36 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
     result.simulation = base;
     std::vector<PlanFlight> flights;
     for (const planning::PlannerRun* r : runs) flights.push_back(planFlight(project, *r, {}, base));
+    // Contingency: a supervisor per plan; the tree mode plans each plan's tree over the modes first.
+    const bool trees = st.contingency.mode == ContingencyMode::Tree;
+    SubProgress treePart(progress, 0.0, trees ? 0.5 : 0.0, "contingency trees: ");
+    SubProgress flightPart(progress, trees ? 0.5 : 0.0, 1.0);
+    if (st.contingency.mode != ContingencyMode::Off) {
+        if (base.detection.mode == sim::DetectionMode::Estimate)
+            throw ValidationError("detection", "contingency needs a detector that declares faults (rls, ideal or "
+                                               "delay:D), got estimate");
+        if (st.sampling == Sampling::MonteCarlo && trees)
+            throw ValidationError("contingency", "tree needs a grid campaign (the tree's modes are the campaign's)");
+        for (std::size_t p = 0; p < runs.size(); ++p) {
+            std::shared_ptr<const planning::ContingencyTree> tree;
+            if (trees) {
+                ContingencyRequest request;
+                request.planners = {runs[p]->name};
+                request.modes = st.modes;
+                request.detection = base.detection;
+                request.tree.step_s = st.contingency.treeStep_s;
+                request.tree.branch = st.contingency.branch;
+                request.tree.threads = st.threads;
+                const double share = 1.0 / static_cast<double>(runs.size());
+                SubProgress part(&treePart, share * static_cast<double>(p), share * static_cast<double>(p + 1),
+                                 runs[p]->name + ": ");
+                tree = std::make_shared<const planning::ContingencyTree>(
+                    planContingency(project, design, request, &part).trees.front());
+            }
+            flights[p].options.supervisor =
+                makeContingencySupervisor(project, design, *runs[p], st.contingency, std::move(tree));
+        }
+    }
 
     // Enumerate every flight of the campaign; keep this shard's.
     const std::size_t P = runs.size(), M = st.modes.size();
@@ -305,6 +342,7 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
         o.windClass = fc.windClass;
         o.wind = fc.wind;
         judgeFlight(r, st.degradedThreshold_m, o);
+        if (st.contingency.mode != ContingencyMode::Off) o.branch = !r.switches.empty();
         bool ownCapacities = true;
         for (std::size_t i = 0; i < mode.faults.size(); ++i)
             ownCapacities = ownCapacities && fc.capacities[i] == mode.faults[i].capacity;
@@ -345,7 +383,7 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
     ParallelSettings pool;
     pool.threads = st.threads;
     pool.itemName = "flight";
-    parallelFor(left, pool, progress, [&](std::size_t i, ProgressSink* sink) {
+    parallelFor(left, pool, &flightPart, [&](std::size_t i, ProgressSink* sink) {
         FlightOutcome o = fly(makeCase(shard + (first + i) * shards), sink);
         std::lock_guard lock(order);
         finished.emplace(i, std::move(o));

@@ -28,13 +28,25 @@ json modeJson(const FaultCase& f) {
 
 json proportionJson(const Proportion& p) { return {{"fraction", p.fraction}, {"low", p.low}, {"high", p.high}}; }
 
-json countsJson(const OutcomeCounts& c) {
-    return {{"flights", c.flights},
-            {"survived", c.survived},
-            {"degraded", c.degraded},
-            {"crashed", c.crashed},
-            {"survival", proportionJson(c.survival)}};
+// `stopped` only with contingency (campaigns without it write what they always wrote).
+json countsJson(const OutcomeCounts& c, bool contingency) {
+    json j = {{"flights", c.flights},
+              {"survived", c.survived},
+              {"degraded", c.degraded},
+              {"crashed", c.crashed},
+              {"survival", proportionJson(c.survival)}};
+    if (contingency) j["stopped"] = c.stopped;
+    return j;
 }
+
+json confusionJson(const Confusion& c) {
+    return {{"true_positive", c.truePositive},
+            {"false_positive", c.falsePositive},
+            {"false_negative", c.falseNegative},
+            {"true_negative", c.trueNegative}};
+}
+
+bool withContingency(const CampaignResult& r) { return r.settings.contingency.mode != ContingencyMode::Off; }
 
 json windSweepJson(const WindSweep& w, Sampling sampling) {
     json levels = json::array();
@@ -213,6 +225,20 @@ json campaignInputsJson(const Project& project, bool designStored, const Campaig
               {"allocation", sim::allocationMethodName(r.simulation.allocation)},
               {"degraded_threshold", s.degradedThreshold_m},
               {"simulation", simulation}};
+    if (s.contingency.mode != ContingencyMode::Off) {
+        const ContingencyFlightSettings& c = s.contingency;
+        j["contingency"] = {{"mode", contingencyModeName(c.mode)},
+                            {"latency", c.latency_s},
+                            {"blend", c.blend_s},
+                            {"hold", c.hold_s},
+                            {"tree_step", c.treeStep_s},
+                            {"branches", c.branch.tryContinue && c.branch.tryStop
+                                             ? "continue,stop"
+                                             : (c.branch.tryContinue ? "continue" : "stop")},
+                            {"stop_max_duration", c.branch.stopMaxDuration_s},
+                            {"continue_max_stretch", c.branch.continueMaxStretch},
+                            {"max_scp_iterations", c.branch.maxScpIterations}};
+    }
     if (s.wind) j["wind"] = windSweepJson(*s.wind, s.sampling);
     if (s.sampling == Sampling::Grid) {
         j["times"] = s.times;
@@ -241,6 +267,7 @@ json flightJson(const CampaignResult& r, const FlightOutcome& f) {
               {"max_error_after", f.maxErrorAfter_m},
               {"theta_settling", optionalNumberJson(f.thetaSettling_s)},
               {"margin", f.margin}};
+    if (withContingency(r)) x["branch"] = f.branch.value_or(false);
     if (f.wind) {
         x["wind_speed"] = f.wind->speed_mps;
         x["wind_direction"] = f.wind->direction_deg;
@@ -255,18 +282,18 @@ json campaignToJson(const CampaignResult& r, const json& inputs, bool withFlight
     for (const PlanSummary& p : r.plans) {
         json perMode = json::array();
         for (std::size_t m = 0; m < p.perMode.size(); ++m) {
-            json c = countsJson(p.perMode[m]);
+            json c = countsJson(p.perMode[m], withContingency(r));
             c["mode"] = r.modes[m];
             perMode.push_back(c);
         }
-        json o = countsJson(p.overall);
+        json o = countsJson(p.overall, withContingency(r));
         o["planner"] = p.planner;
         o["duration"] = p.duration_s;
         o["modes"] = perMode;
         if (!r.winds.empty()) {
             json perWind = json::array();
             for (std::size_t w = 0; w < p.perWind.size(); ++w) {
-                json c = countsJson(p.perWind[w]);
+                json c = countsJson(p.perWind[w], withContingency(r));
                 c["wind_speed_low"] = r.winds[w].speedLow_mps;
                 c["wind_speed_high"] = r.winds[w].speedHigh_mps;
                 c["turbulence"] = turbulenceLevelName(r.winds[w].turbulence);
@@ -274,10 +301,8 @@ json campaignToJson(const CampaignResult& r, const json& inputs, bool withFlight
             }
             o["winds"] = perWind;
         }
-        o["confusion"] = {{"true_positive", p.confusion.truePositive},
-                          {"false_positive", p.confusion.falsePositive},
-                          {"false_negative", p.confusion.falseNegative},
-                          {"true_negative", p.confusion.trueNegative}};
+        o["confusion"] = confusionJson(p.confusion);
+        if (withContingency(r)) o["branch_confusion"] = confusionJson(p.branchConfusion);
         plans.push_back(o);
     }
     json flights = json::array();
@@ -302,6 +327,7 @@ std::string campaignCsvHeader(const CampaignResult& r) {
         "index,planner,mode,fault_time [s],capacity,noise_seed,outcome,crash_reason,crash_time [s],"
         "rms_error_after [m],max_error_after [m],theta_settling [s],margin [N; N m]";
     if (r.settings.wind) header += ",wind_speed [m/s],wind_direction [deg],turbulence,turbulence_seed";
+    if (withContingency(r)) header += ",branch";
     return header + '\n';
 }
 
@@ -334,6 +360,7 @@ std::string campaignCsvRow(const CampaignResult& r, const FlightOutcome& f) {
             out << ",,";
         }
     }
+    if (withContingency(r)) out << ',' << (f.branch.value_or(false) ? "true" : "false");
     out << '\n';
     return out.str();
 }
@@ -477,6 +504,26 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
             s.detection = sim::DetectionSettings{.mode = sim::DetectionMode::Ideal};
         if (in.contains("allocation"))
             s.allocation = sim::parseAllocationMethod(requireString(in, "allocation", "inputs"), "inputs.allocation");
+        if (in.contains("contingency")) {
+            const json& c = require(in, "contingency", "inputs");
+            const std::string cp = "inputs.contingency";
+            ContingencyFlightSettings& cs = s.contingency;
+            cs.mode = parseContingencyMode(requireString(c, "mode", cp), join(cp, "mode"));
+            cs.latency_s = requireNumber(c, "latency", cp);
+            cs.blend_s = requireNumber(c, "blend", cp);
+            cs.hold_s = requireNumber(c, "hold", cp);
+            cs.treeStep_s = requireNumber(c, "tree_step", cp);
+            const std::string kinds = requireString(c, "branches", cp);
+            if (kinds != "continue,stop" && kinds != "continue" && kinds != "stop")
+                throw ValidationError(join(cp, "branches"), "must be continue,stop, continue or stop");
+            cs.branch.tryContinue = kinds != "stop";
+            cs.branch.tryStop = kinds != "continue";
+            cs.branch.stopMaxDuration_s = requireNumber(c, "stop_max_duration", cp);
+            cs.branch.continueMaxStretch = requireNumber(c, "continue_max_stretch", cp);
+            cs.branch.maxScpIterations =
+                static_cast<int>(toInteger(require(c, "max_scp_iterations", cp), join(cp, "max_scp_iterations"), 1, 1000));
+            validateContingencyFlightSettings(cs, cp);
+        }
         // The air the flights had (the plan-flight settings record it when it is not the vacuum).
         if (in.contains("simulation") && in.at("simulation").is_object() &&
             in.at("simulation").contains("aerodynamics")) {
@@ -546,9 +593,12 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
                 f.outcome = Outcome::Degraded;
             else if (outcome == "crashed")
                 f.outcome = Outcome::Crashed;
+            else if (outcome == "stopped" && s.contingency.mode != ContingencyMode::Off)
+                f.outcome = Outcome::Stopped;
             else
                 throw ValidationError(join(p, "outcome"),
-                                      "must be survived, degraded or crashed, got \"" + outcome + "\"");
+                                      "must be survived, degraded or crashed (stopped with contingency), got \"" +
+                                          outcome + "\"");
             if (f.outcome == Outcome::Crashed) {
                 f.crashReason = requireString(x, "crash_reason", p);
                 f.crashTime_s = requireNumber(x, "crash_time", p);
@@ -558,6 +608,7 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
             const json& settling = require(x, "theta_settling", p);
             if (!settling.is_null()) f.thetaSettling_s = toNumber(settling, join(p, "theta_settling"));
             f.margin = requireNumber(x, "margin", p);
+            if (s.contingency.mode != ContingencyMode::Off) f.branch = optionalBool(x, "branch", p, false);
             if (s.wind) {
                 FlightWind w;
                 w.speed_mps = requireNumber(x, "wind_speed", p);

@@ -19,6 +19,8 @@ const char* outcomeName(Outcome o) {
             return "degraded";
         case Outcome::Crashed:
             return "crashed";
+        case Outcome::Stopped:
+            return "stopped";
     }
     return "unknown";
 }
@@ -148,6 +150,9 @@ void validateWindSweep(const WindSweep& w, Sampling sampling) {
 }
 
 void validateCampaignSettings(const CampaignSettings& s, int rotorCount) {
+    validateContingencyFlightSettings(s.contingency, "contingency");
+    if (!(s.contingency.treeStep_s >= 1e-3) || !std::isfinite(s.contingency.treeStep_s))
+        throw ValidationError("contingency.tree_step", "must be at least 0.001 s");
     if (s.sampling == Sampling::Grid && s.times < 1)
         throw ValidationError("times", "must be at least 1 fault time per mode, got " + std::to_string(s.times));
     if (s.sampling == Sampling::MonteCarlo && s.samples < 1)
@@ -190,6 +195,7 @@ void resetSummaries(CampaignResult& r) {
         p.perWind.assign(r.winds.size(), OutcomeCounts{});
         p.overall = {};
         p.confusion = {};
+        p.branchConfusion = {};
     }
 }
 
@@ -199,21 +205,25 @@ void countFlight(CampaignResult& r, const FlightOutcome& f) {
         c.survived += o == Outcome::Survived;
         c.degraded += o == Outcome::Degraded;
         c.crashed += o == Outcome::Crashed;
+        c.stopped += o == Outcome::Stopped;
     };
     PlanSummary& p = r.plans.at(static_cast<std::size_t>(f.plan));
     count(p.perMode.at(static_cast<std::size_t>(f.mode)), f.outcome);
     if (!r.winds.empty()) count(p.perWind.at(static_cast<std::size_t>(f.windClass)), f.outcome);
     count(p.overall, f.outcome);
-    const bool ready = f.margin >= 0, survived = f.outcome == Outcome::Survived;
+    const bool ready = f.margin >= 0, survived = f.outcome == Outcome::Survived || f.outcome == Outcome::Stopped;
     (ready ? (survived ? p.confusion.truePositive : p.confusion.falsePositive)
            : (survived ? p.confusion.falseNegative : p.confusion.trueNegative))++;
+    if (f.branch)
+        (*f.branch ? (survived ? p.branchConfusion.truePositive : p.branchConfusion.falsePositive)
+                   : (survived ? p.branchConfusion.falseNegative : p.branchConfusion.trueNegative))++;
 }
 
 void finishSummaries(CampaignResult& r) {
     for (PlanSummary& p : r.plans) {
-        for (OutcomeCounts& c : p.perMode) c.survival = wilson(c.survived, c.flights);
-        for (OutcomeCounts& c : p.perWind) c.survival = wilson(c.survived, c.flights);
-        p.overall.survival = wilson(p.overall.survived, p.overall.flights);
+        for (OutcomeCounts& c : p.perMode) c.survival = wilson(c.survived + c.stopped, c.flights);
+        for (OutcomeCounts& c : p.perWind) c.survival = wilson(c.survived + c.stopped, c.flights);
+        p.overall.survival = wilson(p.overall.survived + p.overall.stopped, p.overall.flights);
     }
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/analysis/faults.h"
+#include "core/project/contingency_settings.h"
 #include "core/sim/simulation.h"
 
 namespace mavrisk::campaign {
@@ -97,12 +98,18 @@ struct CampaignSettings {
     std::optional<sim::AerodynamicsSettings> air;     // none: the simulation block's
     std::optional<WindSweep> wind;                    // none: every flight in the air of `air`
     double degradedThreshold_m = 1.0;                 // max tracking error after the fault above this: degraded
+    // At each detection switch to a recovery branch (core/project/contingency_flight.h); off: fly on.
+    ContingencyFlightSettings contingency;
     int threads = 0;                                  // 0: every core
     int shardIndex = 0, shardCount = 1;
 };
 
-enum class Outcome { Survived, Degraded, Crashed };
-const char* outcomeName(Outcome o);  // "survived" | "degraded" | "crashed"
+// Survived: flew to the end within the degraded threshold of its reference (with contingency: the
+// mission completed on the plan or a continue branch); Stopped (contingency): a stop branch's hold
+// reached and held, within kStoppedDistance_m of its point at under kStoppedSpeed_mps at the end.
+enum class Outcome { Survived, Degraded, Crashed, Stopped };
+const char* outcomeName(Outcome o);  // "survived" | "degraded" | "crashed" | "stopped"
+constexpr double kStoppedDistance_m = 1.0, kStoppedSpeed_mps = 0.5;
 
 struct FlightOutcome {
     std::size_t index = 0;           // in the whole campaign's enumeration
@@ -120,6 +127,8 @@ struct FlightOutcome {
     double maxErrorAfter_m = 0;
     std::optional<double> thetaSettling_s;  // faulted rotors' theta_hat within 5 % (none: never or no RLS)
     double margin = 0;  // readiness margin of that fault at the fault time (interpolated between samples)
+    // Contingency on: the flight switched to a recovery branch (the supervisor had one at the detection).
+    std::optional<bool> branch;
 };
 
 // Successes out of trials with the Wilson score interval at 95 % (z = 1.959964).
@@ -130,8 +139,8 @@ struct Proportion {
 Proportion wilson(int successes, int trials);
 
 struct OutcomeCounts {
-    int flights = 0, survived = 0, degraded = 0, crashed = 0;
-    Proportion survival;  // survived / flights
+    int flights = 0, survived = 0, degraded = 0, crashed = 0, stopped = 0;
+    Proportion survival;  // (survived + stopped) / flights
 };
 
 // "Readiness margin >= 0" (predicted survivable) against "survived".
@@ -149,6 +158,7 @@ struct PlanSummary {
     std::vector<OutcomeCounts> perWind;  // CampaignResult::winds order (empty without a wind sweep)
     OutcomeCounts overall;
     Confusion confusion;
+    Confusion branchConfusion;  // contingency on: "a branch existed" (as margin >= 0 above) against survived
 };
 
 struct CampaignResult {

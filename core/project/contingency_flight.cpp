@@ -92,6 +92,7 @@ public:
                                                        settings_.blend_s);
             sw.endTime_s = std::max(t, b.startTime_s + b.duration_s) + settings_.hold_s;
             sw.label = branchLabel("tree", b, tree_->modes[m]);
+            if (b.kind == planning::BranchKind::Stop) sw.holdPoint_m = b.end.head<3>();
             return sw;
         }
         return std::nullopt;
@@ -122,6 +123,7 @@ public:
         sw.reference = sim::makeRejoinedTrajectory(b.plan.trajectory, t, flown, sw.effectiveTime_s, 0.0);
         sw.endTime_s = t + b.duration_s + settings_.hold_s;
         sw.label = branchLabel("online", b, mode.name);
+        if (b.kind == planning::BranchKind::Stop) sw.holdPoint_m = b.end.head<3>();
         sw.solveTime_s = wall;
         return sw;
     }

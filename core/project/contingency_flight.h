@@ -11,28 +11,13 @@
 
 #include "core/base/progress.h"
 #include "core/planning/contingency.h"
+#include "core/project/contingency_settings.h"
 #include "core/planning/design_store.h"
 #include "core/project/flight.h"
 #include "core/project/project.h"
 #include "core/sim/simulation.h"
 
 namespace mavrisk {
-
-enum class ContingencyMode { Off, Tree, Online };
-const char* contingencyModeName(ContingencyMode mode);  // "off" | "tree" | "online"
-// ValidationError naming `field` for anything else.
-ContingencyMode parseContingencyMode(const std::string& text, const std::string& field);
-
-struct ContingencyFlightSettings {
-    ContingencyMode mode = ContingencyMode::Off;
-    double latency_s = 0.05;  // online: the switch takes effect this long after the detection
-    double blend_s = 0.5;     // tree: the reference joins the branch over this time
-    double hold_s = 2.0;      // the flight goes on this long after the branch's end
-    planning::BranchSettings branch;
-    bool operator==(const ContingencyFlightSettings&) const = default;
-};
-// Throws ValidationError naming the field under `path` ("contingency.latency").
-void validateContingencyFlightSettings(const ContingencyFlightSettings& settings, const std::string& path);
 
 // The planning context of a stored design's plans: the project's mission and planner settings with
 // the design's wrench model and air, no modes.

@@ -414,7 +414,8 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
             std::optional<ReferenceSwitch> sw = options.supervisor->onDetection(t, detector.declared(), flown, *active);
             if (sw && sw->reference) {
                 sw->effectiveTime_s = std::max(sw->effectiveTime_s, t);
-                result.switches.push_back({t, sw->effectiveTime_s, sw->endTime_s, sw->solveTime_s, sw->label});
+                result.switches.push_back(
+                    {t, sw->effectiveTime_s, sw->endTime_s, sw->solveTime_s, sw->label, sw->holdPoint_m});
                 pendingSwitch = std::move(sw);
             }
         }

@@ -181,6 +181,7 @@ struct ReferenceSwitch {
     double endTime_s = 0;
     std::string label;       // what it is ("stop branch of M3 from 8.25 s"), informative
     double solveTime_s = 0;  // wall time spent making it (the simulated flight does not wait for it)
+    std::optional<Eigen::Vector3d> holdPoint_m;  // a branch that stops: where it holds
 };
 
 // Chooses the reference after each declaration of the fault detector. Called on the simulation's
@@ -200,6 +201,7 @@ public:
 struct ReferenceSwitchRecord {
     double detectionTime_s = 0, effectiveTime_s = 0, endTime_s = 0, solveTime_s = 0;
     std::string label;
+    std::optional<Eigen::Vector3d> holdPoint_m;
 };
 
 struct SimulationResult {

@@ -105,7 +105,10 @@ json simulationSummaryJson(const SimulationResult& r, const ReferenceSpec& refer
                             {"effective_time", w.effectiveTime_s},
                             {"end_time", w.endTime_s},
                             {"solve_time", w.solveTime_s},
-                            {"branch", w.label}});
+                            {"branch", w.label},
+                            {"hold_point", w.holdPoint_m ? json::array({w.holdPoint_m->x(), w.holdPoint_m->y(),
+                                                                        w.holdPoint_m->z()})
+                                                         : json(nullptr)}});
     json out = {{"format", "mavrisk-simulation"},
                 {"detections", detections},
                 {"settings", simulationSetupToJson(setup)},

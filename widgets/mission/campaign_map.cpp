@@ -30,6 +30,8 @@ QColor campaignOutcomeColour(Outcome o) {
             return QColor(255, 176, 0);
         case Outcome::Crashed:
             return QColor(120, 0, 20);
+        case Outcome::Stopped:  // a recovery branch's safe hold: survived, mission given up
+            return QColor(31, 119, 180);
     }
     return QColor(150, 150, 150);
 }

@@ -1,0 +1,27 @@
+#pragma once
+// How a flight uses contingency (core/project/contingency_flight.h): off, the tree planned before
+// take-off, or branches planned online at each detection.
+#include <string>
+
+#include "core/planning/contingency.h"
+
+namespace mavrisk {
+
+enum class ContingencyMode { Off, Tree, Online };
+const char* contingencyModeName(ContingencyMode mode);  // "off" | "tree" | "online"
+// ValidationError naming `field` for anything else.
+ContingencyMode parseContingencyMode(const std::string& text, const std::string& field);
+
+struct ContingencyFlightSettings {
+    ContingencyMode mode = ContingencyMode::Off;
+    double latency_s = 0.05;  // online: the switch takes effect this long after the detection
+    double blend_s = 0.5;     // tree: the reference joins the branch over this time
+    double hold_s = 2.0;      // the flight goes on this long after the branch's end
+    double treeStep_s = 0.25; // tree: the fault-time grid of the tree
+    planning::BranchSettings branch;
+    bool operator==(const ContingencyFlightSettings&) const = default;
+};
+// Throws ValidationError naming the field under `path` ("contingency.latency").
+void validateContingencyFlightSettings(const ContingencyFlightSettings& settings, const std::string& path);
+
+}  // namespace mavrisk
