@@ -7,6 +7,7 @@ mavrisk_add_test(test_fault_grammar SOURCES test_fault_grammar.cpp LIBS mavrisk_
 mavrisk_add_test(test_admissible_set SOURCES test_admissible_set.cpp LIBS mavrisk_analysis LABELS core)
 mavrisk_add_test(test_project SOURCES test_project.cpp LIBS mavrisk_project LABELS core)
 mavrisk_add_test(test_parallel SOURCES test_parallel.cpp LIBS mavrisk_base LABELS core)
+mavrisk_add_test(test_json_writer SOURCES test_json_writer.cpp LIBS mavrisk_base LABELS core)
 mavrisk_add_test(test_cli SOURCES test_cli.cpp LABELS core)
 add_dependencies(test_cli mavrisk)
 mavrisk_add_test(test_cli_progress SOURCES test_cli_progress.cpp LIBS mavrisk_cli LABELS core)
