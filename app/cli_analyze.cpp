@@ -91,7 +91,7 @@ int runAnalyze(const Args& args, std::ostream& out, std::ostream&) {
     const FaultTable table = analyzeFaultTable(airframe, cases, settings);
 
     Outputs outputs(out);
-    if (!jsonTarget.empty()) outputs.add(jsonTarget, faultTableToJson(airframe, table, settings).dump(2) + "\n");
+    if (!jsonTarget.empty()) outputs.add(jsonTarget, faultTableToJsonText(airframe, table, settings, 2));
     if (!csvTarget.empty()) outputs.add(csvTarget, faultTableToCsv(table));
     outputs.commit();
     if (!jsonTarget.empty() || !csvTarget.empty()) return kExitOk;

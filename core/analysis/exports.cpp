@@ -6,6 +6,7 @@
 
 #include "core/analysis/actuation.h"
 #include "core/base/json_fields.h"
+#include "core/base/json_writer.h"
 
 namespace mavrisk {
 
@@ -199,6 +200,187 @@ nlohmann::json faultTableToJson(const Airframe& airframe, const FaultTable& tabl
         j["weak_direction_axes"] = {"T [N]", "tau_x [N m]", "tau_y [N m]", "tau_z [N m]"};
     }
     return j;
+}
+
+namespace {
+// The streamed fault table: the members of faultTableToJson in the order its dump() writes them
+// (the tree's keys sorted).
+using jsonio::JsonWriter;
+
+void writeLateralForce(JsonWriter& w, const HoverAnalysis& h) {
+    w.beginObject();
+    w.key("force").numberArray(h.lateralForce_N);
+    w.field("fraction_of_weight", h.lateralForceFraction);
+    w.field("magnitude", h.lateralForce_N.norm());
+    w.field("minimum_fraction_of_weight", h.minimumLateralForceFraction);
+    w.field("minimum_magnitude", h.minimumLateralForce_N);
+    w.endObject();
+}
+
+void writeHoverAnalysis(JsonWriter& w, const HoverAnalysis& h) {
+    const bool sixD = h.wrench == WrenchModel::Full6D;
+    w.beginObject();
+    w.key("capacity").numberArray(h.capacity);
+    w.field("class", hoverClassName(h.hoverClass));
+    w.field("converged", h.converged);
+    if (sixD) {
+        const Wrench6 ep = h.ep6();
+        const Eigen::Matrix<double, 5, 1> yawFree = h.epYawFree5();
+        w.key("e_p").numberArray(ep);
+        w.field("e_p_norm", ep.norm());
+        w.key("e_p_yaw_free").numberArray(yawFree);
+        w.field("e_p_yaw_free_norm", yawFree.norm());
+    } else {
+        w.key("e_p").numberArray(h.ep);
+        w.field("e_p_norm", h.ep.norm());
+        w.key("e_p_yaw_free").numberArray(h.epYawFree);
+        w.field("e_p_yaw_free_norm", h.epYawFree.norm());
+    }
+    w.field("facets", h.facets);
+    w.key("failed").beginArray();
+    for (int r : h.fault.failedRotors1()) w.value(r);
+    w.endArray();
+    w.field("fault", h.fault.name());
+    if (sixD) {
+        w.key("lateral_force");
+        writeLateralForce(w, h);
+    }
+    w.field("margin", h.margin);
+    if (!sixD && h.tiltedAxes) {
+        w.key("neglected_lateral_force");
+        writeLateralForce(w, h);
+    }
+    w.key("omega").beginArray();
+    for (Eigen::Index i = 0; i < h.omegaSquared.size(); ++i) w.value(std::sqrt(h.omegaSquared[i]));
+    w.endArray();
+    w.field("order", h.fault.order());
+    w.field("paper_class", hoverClassName(h.paperClass));
+    w.field("set_dimension", h.setDimension);
+    w.key("weak_directions").beginArray();
+    for (const WeakDirection& d : h.weakDirections) {
+        w.beginObject();
+        w.field("blocked", d.blocked);
+        w.field("description", describeWeakDirection(d));
+        w.field("kind", d.equality ? "equality" : "facet");
+        w.key("normal").beginArray();
+        for (int i = 0; i < 4; ++i) w.value(d.normal[i]);
+        if (sixD)
+            for (int i = 0; i < 2; ++i) w.value(d.normalLateral[i]);
+        w.endArray();
+        w.field("slack", d.slack);
+        w.endObject();
+    }
+    w.endArray();
+    if (sixD) w.field("wrench_dimension", h.wrenchDimension);
+    w.endObject();
+}
+
+void writeStrings(JsonWriter& w, std::initializer_list<const char*> items) {
+    w.beginArray();
+    for (const char* s : items) w.value(s);
+    w.endArray();
+}
+
+void writeWrench6Axes(JsonWriter& w) {
+    w.beginArray();
+    for (int i = 0; i < 6; ++i) w.value(wrench6AxisName(i));
+    w.endArray();
+}
+
+void writeSummary(JsonWriter& w, const std::vector<OrderSummary>& summary) {
+    w.beginArray();
+    for (const OrderSummary& s : summary) {
+        w.beginObject();
+        w.field("cases", s.cases);
+        w.field("controllable", s.controllable);
+        w.field("controllable_percent", s.percent(s.controllable));
+        w.field("lost_controllability_percent", s.percent(s.stabilizable + s.unstable));
+        w.field("marginal", s.marginal);
+        w.field("marginal_percent", s.percent(s.marginal));
+        w.field("order", s.order);
+        w.field("paper_controllable", s.paperControllable());
+        w.field("paper_controllable_percent", s.percent(s.paperControllable()));
+        w.field("stabilizable", s.stabilizable);
+        w.field("stabilizable_percent", s.percent(s.stabilizable));
+        w.field("unstable", s.unstable);
+        w.field("unstable_percent", s.percent(s.unstable));
+        w.endObject();
+    }
+    w.endArray();
+}
+}  // namespace
+
+void writeFaultTableJson(jsonio::JsonWriter& w, const Airframe& airframe, const FaultTable& table,
+                         const ControllabilitySettings& settings) {
+    const bool sixD = table.wrench == WrenchModel::Full6D;
+    w.beginObject();
+    w.key("actuation_matrix").beginArray();
+    if (sixD) {
+        const ActuationMatrix6 A = actuationMatrix6(airframe);
+        for (int i = 0; i < 6; ++i) w.numberArray(A.row(i));
+    } else {
+        const ActuationMatrix A = actuationMatrix(airframe);
+        for (int i = 0; i < 4; ++i) w.numberArray(A.row(i));
+    }
+    w.endArray();
+    w.key("airframe").beginObject();
+    w.field("gravity", airframe.gravity_mps2);
+    w.field("mass", airframe.mass_kg);
+    w.field("name", airframe.name);
+    w.field("rotors", airframe.rotorCount());
+    w.endObject();
+    w.key("cases").beginArray();
+    for (const HoverAnalysis& h : table.cases) writeHoverAnalysis(w, h);
+    w.endArray();
+    w.key("hover").beginObject();
+    if (sixD) {
+        w.key("u_ref").numberArray(hoverWrench6(airframe));
+        w.key("units");
+        writeStrings(w, {"N", "N m", "N m", "N m", "N", "N"});
+    } else {
+        w.key("u_ref").numberArray(hoverWrench(airframe));
+        w.key("units");
+        writeStrings(w, {"N", "N m", "N m", "N m"});
+    }
+    w.endObject();
+    const double scale = std::max(1.0, hoverWrench(airframe).norm());
+    w.field("margin_tolerance", settings.marginTolerance * scale);
+    w.field("sign_convention", "e_p = u_ref - A diag(theta) Omega* (eq. 31); the paper's tables print -e_p");
+    w.key("summary");
+    writeSummary(w, table.summary);
+    w.field("tilted_axes", table.tiltedAxes);
+    w.key("weak_direction_axes");
+    if (sixD)
+        writeWrench6Axes(w);
+    else
+        writeStrings(w, {"T [N]", "tau_x [N m]", "tau_y [N m]", "tau_z [N m]"});
+    w.field("wrench", wrenchModelName(table.wrench));
+    if (sixD) {
+        w.key("wrench_axes");
+        writeWrench6Axes(w);
+        const AdmissibleSet6 healthy = computeAdmissibleSet6(airframe, Eigen::VectorXd::Ones(airframe.rotorCount()));
+        w.key("wrench_space").beginObject();
+        w.field("dimension", healthy.wrenchDimension());
+        w.key("unactuated").beginArray();
+        for (const Wrench6& e : healthy.unactuated) w.numberArray(e);
+        w.endArray();
+        w.endObject();
+        w.key("yaw_free_axes");
+        writeStrings(w, {"T [N]", "tau_x [N m]", "tau_y [N m]", "F_x [N]", "F_y [N]"});
+    }
+    w.field("zero_tolerance", settings.zeroTolerance * scale);
+    w.endObject();
+}
+
+std::string faultTableToJsonText(const Airframe& airframe, const FaultTable& table,
+                                 const ControllabilitySettings& settings, int indent) {
+    std::string text;
+    text.reserve(4096 + 1536 * table.cases.size());  // about the size of an octocopter's case at indent 2
+    jsonio::JsonWriter w(text, indent);
+    writeFaultTableJson(w, airframe, table, settings);
+    w.finish();
+    text += '\n';
+    return text;
 }
 
 std::string faultTableToCsv(const FaultTable& table) {

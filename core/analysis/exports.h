@@ -7,6 +7,7 @@
 #include "core/analysis/controllability.h"
 #include "core/analysis/fault_audit.h"
 #include "core/analysis/hull_cgal.h"
+#include "core/base/json_writer.h"
 
 namespace mavrisk {
 
@@ -16,6 +17,12 @@ nlohmann::json lateralForceToJson(const HoverAnalysis& h);
 // {airframe, hover, actuation_matrix, sign_convention, tolerance, cases, summary}
 nlohmann::json faultTableToJson(const Airframe& airframe, const FaultTable& table,
                                 const ControllabilitySettings& settings);
+// The same document written as it is produced (no tree): the bytes of faultTableToJson(...).dump(indent)
+// followed by a newline.
+std::string faultTableToJsonText(const Airframe& airframe, const FaultTable& table,
+                                 const ControllabilitySettings& settings, int indent = 2);
+void writeFaultTableJson(jsonio::JsonWriter& w, const Airframe& airframe, const FaultTable& table,
+                         const ControllabilitySettings& settings);
 // One row per case; header names carry units.
 std::string faultTableToCsv(const FaultTable& table);
 nlohmann::json summaryToJson(const std::vector<OrderSummary>& summary);

@@ -1,6 +1,9 @@
 mavrisk_add_test(test_actuation SOURCES test_actuation.cpp LIBS mavrisk_analysis LABELS core)
 mavrisk_add_test(test_bvls SOURCES test_bvls.cpp LIBS mavrisk_analysis LABELS core COST 40)
 mavrisk_add_test(test_fault_analysis SOURCES test_fault_analysis.cpp LIBS mavrisk_analysis LABELS core)
+# The streamed fault table against the tree's dump, and what `analyze --json` prints.
+mavrisk_add_test(test_fault_table_json SOURCES test_fault_table_json.cpp LIBS mavrisk_project LABELS core)
+add_dependencies(test_fault_table_json mavrisk)
 mavrisk_add_test(test_marginal SOURCES test_marginal.cpp LIBS mavrisk_analysis LABELS core)
 mavrisk_add_test(test_fault_audit SOURCES test_fault_audit.cpp LIBS mavrisk_project LABELS core)
 mavrisk_add_test(test_fault_grammar SOURCES test_fault_grammar.cpp LIBS mavrisk_sim LABELS core)
