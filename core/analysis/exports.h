@@ -17,10 +17,12 @@ nlohmann::json lateralForceToJson(const HoverAnalysis& h);
 // {airframe, hover, actuation_matrix, sign_convention, tolerance, cases, summary}
 nlohmann::json faultTableToJson(const Airframe& airframe, const FaultTable& table,
                                 const ControllabilitySettings& settings);
-// The same document written as it is produced (no tree): the bytes of faultTableToJson(...).dump(indent)
-// followed by a newline.
+// The same document written as it is produced (no tree), followed by a newline: the bytes of
+// faultTableToJson(...).dump(indent) but for the rare number dump() does not write as the shortest
+// round trip (core/base/json_writer.h).
 std::string faultTableToJsonText(const Airframe& airframe, const FaultTable& table,
                                  const ControllabilitySettings& settings, int indent = 2);
+// The document as one value of `w`.
 void writeFaultTableJson(jsonio::JsonWriter& w, const Airframe& airframe, const FaultTable& table,
                          const ControllabilitySettings& settings);
 // One row per case; header names carry units.
