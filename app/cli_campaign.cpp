@@ -39,7 +39,7 @@ const char* kCampaignHelp =
     "                        [--times K | --samples N] [--seed S] [--detection D] [--allocation M]\n"
     "                        [--jobs J] [--shard i/N] [--capacity uniform:LOW:HIGH] [--degraded-threshold M]\n"
     "                        [--contingency off|tree|online] [--contingency-latency S] [--contingency-step S]\n"
-    "                        [--branches continue,stop|continue|stop]\n"
+    "                        [--contingency-join next|earlier] [--branches continue,stop|continue|stop]\n"
     "                        [--aerodynamics on|off] [--wind VX,VY,VZ]\n"
     "                        [--turbulence light|moderate|severe --turbulence-seed N]\n"
     "                        [--wind-speeds LIST|LOW:HIGH] [--wind-directions LIST|LOW:HIGH]\n"
@@ -80,6 +80,9 @@ const char* kCampaignHelp =
     "                    the outcome stopped (a stop branch's hold reached: within 1 m at under\n"
     "                    0.5 m/s at the end), survival = survived + stopped, each flight's `branch`\n"
     "                    and the confusion table of \"a branch existed\" against survived\n"
+    "  --contingency-join J  tree: at a detection between grid times take the next cell's branch, the\n"
+    "                    plan flown until it starts (next, default), or the earlier cell's, joined\n"
+    "                    from the reference over 0.5 s (earlier)\n"
     "  --branches K      the branches tried (default continue,stop)\n"
     "  --jsonl FILE      stream the flights as JSON lines (a header line, then one line per flight in\n"
     "                    index order) as they finish; --csv is then streamed too. Memory does not grow\n"
@@ -466,6 +469,8 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
             settings.contingency.treeStep_s = parseReal(value, "--contingency-step");
             if (!(settings.contingency.treeStep_s >= 1e-3))
                 throw ValidationError("--contingency-step", "must be at least 0.001 s, got " + value);
+        } else if (takeValue(args, i, "--contingency-join", value)) {
+            settings.contingency.treeJoin = parseTreeJoin(value, "--contingency-join");
         } else if (takeValue(args, i, "--branches", value)) {
             if (value != "continue,stop" && value != "continue" && value != "stop")
                 throw ValidationError("--branches", "must be continue,stop, continue or stop, got \"" + value + "\"");

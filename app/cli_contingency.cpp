@@ -1,6 +1,7 @@
 // mavrisk contingency: the contingency trees of a project's plans (docs/cli.md#contingency).
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <iostream>
 #include <sstream>
 
@@ -9,6 +10,7 @@
 #include "core/base/errors.h"
 #include "core/planning/contingency.h"
 #include "core/project/contingency_flight.h"
+#include "core/project/contingency_store.h"
 #include "core/project/design_requests.h"
 #include "core/project/project.h"
 
@@ -20,7 +22,7 @@ const char* kContingencyHelp =
     "Usage: mavrisk contingency PROJECT [--planners LIST] [--modes LIST|--all-single|--all-double]\n"
     "                           [--step S] [--detection rls|ideal|delay:D] [--detection-delay S]\n"
     "                           [--branches continue,stop|continue|stop] [--stop-max S] [--jobs N]\n"
-    "                           [--json FILE|-] [--csv FILE|-] [--with-trajectories]\n"
+    "                           [--json FILE|-] [--csv FILE|-] [--with-trajectories] [--save-results FILE|-]\n"
     "\n"
     "For each plan, every fault mode at fault times 0, S, 2S, ... (default S = 0.25 s): a recovery\n"
     "branch from the plan's state at the detection time (fault time + the detector's expected delay),\n"
@@ -41,6 +43,9 @@ const char* kContingencyHelp =
     "  --json FILE       JSON (format mavrisk-contingency; fields in docs/cli.md); - for stdout\n"
     "  --csv FILE        one row per cell; - for standard output\n"
     "  --with-trajectories  JSON: each branch's spline trajectory too (as the results file stores it)\n"
+    "  --save-results FILE  the project with the trees stored (its results.contingency block, with the\n"
+    "                    design they branch from): `simulate --contingency tree` and `campaign\n"
+    "                    --contingency tree` fly them while they are current; may name the project\n"
     "Without --json/--csv to standard output, a summary per plan is printed.\n";
 
 std::vector<std::string> splitCommas(const std::string& list) {
@@ -90,7 +95,7 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
         out << kContingencyHelp;
         return kExitOk;
     }
-    std::string projectPath, jsonTarget, csvTarget, value, modeList, planners, detectionSpec, branches;
+    std::string projectPath, jsonTarget, csvTarget, saveTarget, value, modeList, planners, detectionSpec, branches;
     int modeOrder = 0;
     bool withTrajectories = false;
     ContingencyRequest request;
@@ -125,6 +130,8 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
             jsonTarget = value;
         } else if (takeValue(args, i, "--csv", value)) {
             csvTarget = value;
+        } else if (takeValue(args, i, "--save-results", value)) {
+            saveTarget = value;
         } else if (args[i] == "--with-trajectories") {
             withTrajectories = true;
         } else {
@@ -133,7 +140,8 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
     }
     if (projectPath.empty()) throw UsageError{"no project file given"};
     if (!modeList.empty() && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
-    if (jsonTarget == "-" && csvTarget == "-") throw UsageError{"only one of --json and --csv can go to standard output"};
+    if ((jsonTarget == "-") + (csvTarget == "-") + (saveTarget == "-") > 1)
+        throw UsageError{"only one of --json, --csv and --save-results can go to standard output"};
     if (!branches.empty()) {
         if (branches != "continue,stop" && branches != "continue" && branches != "stop")
             throw ValidationError("--branches", "must be continue,stop, continue or stop, got \"" + branches + "\"");
@@ -141,7 +149,9 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
         request.tree.branch.tryStop = branches != "continue";
     }
     planning::validateContingencySettings(request.tree, "");
+    // --save-results may name the project itself (it stores the trees in it); the others may not.
     checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
+    checkOutputTargets({}, {{"--json", jsonTarget}, {"--csv", csvTarget}, {"--save-results", saveTarget}});
 
     const Project project = loadProject(projectPath);
     const int rotors = project.airframe.rotorCount();
@@ -161,8 +171,10 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
     }
     if (!detectionSpec.empty())
         request.detection = sim::parseDetection(detectionSpec, "--detection", planFlightSettings(project).detection);
-    if (!project.mission && !project.planner)
-        throw ValidationError("mission", "the project has no mission block: there is no plan to make safe");
+    if (!project.mission)
+        throw ValidationError("mission",
+                              "the project has no mission block: contingency branches from the plans of the "
+                              "project's own mission (add one, e.g. in the studio's Mission dock)");
 
     std::unique_ptr<StderrProgress> progress = commandProgress("contingency", err);
     const bool designNeeded = !project.design;
@@ -192,8 +204,22 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
         outputs.add(jsonTarget, j.dump(1) + "\n");
     }
     if (!csvTarget.empty()) outputs.add(csvTarget, csvText(result));
+    if (!saveTarget.empty()) {
+        Project saved = project;
+        saved.design = design.design;
+        StoredContingency stored;
+        stored.trees = result.trees;
+        for (const DetectionDelay& d : result.delays) stored.delaySources.push_back(d.how);
+        stored.inputs = contingencyInputsJson(saved);
+        const std::time_t now = std::time(nullptr);
+        char stamp[32];
+        std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+        stored.createdAt = stamp;
+        saved.contingency = std::make_shared<const StoredContingency>(std::move(stored));
+        outputs.add(saveTarget, projectToJsonText(saved));
+    }
     outputs.commit();
-    if (jsonTarget != "-" && csvTarget != "-") {
+    if (jsonTarget != "-" && csvTarget != "-" && saveTarget != "-") {
         out << "Contingency of " << project.name << " (" << design.source() << ")\n";
         for (std::size_t i = 0; i < result.trees.size(); ++i) {
             const planning::ContingencyTree& t = result.trees[i];

@@ -36,7 +36,8 @@ const char* kSimulateHelp =
     "                        [--attitude-error tilt-prioritised|geometric] [--max-tilt DEG]\n"
     "                        [--aerodynamics on|off] [--wind VX,VY,VZ]\n"
     "                        [--turbulence light|moderate|severe --turbulence-seed N]\n"
-    "                        [--contingency off|tree|online [--contingency-latency S]]\n"
+    "                        [--contingency off|tree|online [--contingency-latency S]\n"
+    "                        [--contingency-join next|earlier]]\n"
     "                        [--duration S] [--csv FILE|-] [--json FILE|-]\n"
     "\n"
     "Flies the project's reference (the `simulation` block, default: the Viviani curve) or one\n"
@@ -53,8 +54,9 @@ const char* kSimulateHelp =
     "                    plans need up to 87 deg), as in the studio and `mavrisk report`.\n"
     "  --contingency C   with --plan: at each fault detection switch to a recovery branch of the\n"
     "                    detected mode (docs/contingency.md): tree (the branch planned before\n"
-    "                    take-off for the latest fault time of a 0.25 s grid at or before the\n"
-    "                    detection, joined over 0.5 s) or online (planned from the flown state at\n"
+    "                    take-off for the next time of a 0.25 s grid at or after the detection,\n"
+    "                    the plan flown until it starts; --contingency-join earlier: the grid time\n"
+    "                    at or before it, joined over 0.5 s) or online (planned from the flown state at\n"
     "                    the detection, in effect --contingency-latency later, default 0.05 s);\n"
     "                    off (default) keeps the plan. The flight runs to the branch's end + 2 s\n"
     "  --worst-fault     with --plan: the worst single fault at the worst moment of that plan (the\n"
@@ -212,6 +214,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
         } else if (takeValue(args, i, "--contingency", value)) {
             contingency.mode = parseContingencyMode(value, "--contingency");
             haveContingency = true;
+        } else if (takeValue(args, i, "--contingency-join", value)) {
+            contingency.treeJoin = parseTreeJoin(value, "--contingency-join");
         } else if (takeValue(args, i, "--contingency-latency", value)) {
             char* end = nullptr;
             contingency.latency_s = std::strtod(value.c_str(), &end);
@@ -337,10 +341,14 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
                     request.modes->push_back(f);
                 }
                 request.detection = settings.detection;
+                request.tree.step_s = contingency.treeStep_s;
                 request.tree.branch = contingency.branch;
-                tree = std::make_shared<const planning::ContingencyTree>(
-                    namingProject(projectPath, [&] { return planContingency(project, *design->design, request); })
-                        .trees.front());
+                tree = storedTreeFor(project, run->name, *request.modes, contingency.treeStep_s, contingency.branch,
+                                     settings.detection);
+                if (!tree)
+                    tree = std::make_shared<const planning::ContingencyTree>(
+                        namingProject(projectPath, [&] { return planContingency(project, *design->design, request); })
+                            .trees.front());
             }
             flight->options.supervisor =
                 makeContingencySupervisor(project, *design->design, *run, contingency, std::move(tree));
@@ -372,7 +380,7 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
             if (worst)
                 j["plan"]["worst_fault"] = {
                     {"mode", worst->fault.fault.name()}, {"time", worst->fault.time_s}, {"margin", worst->margin}};
-            j["plan"]["contingency"] = contingencyModeName(contingency.mode);
+            if (contingency.mode != ContingencyMode::Off) j["plan"]["contingency"] = contingencyModeName(contingency.mode);
         }
         outputs.add(jsonTarget, j.dump(2) + "\n");
     }

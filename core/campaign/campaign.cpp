@@ -215,8 +215,11 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
         if (st.sampling == Sampling::MonteCarlo && trees)
             throw ValidationError("contingency", "tree needs a grid campaign (the tree's modes are the campaign's)");
         for (std::size_t p = 0; p < runs.size(); ++p) {
-            std::shared_ptr<const planning::ContingencyTree> tree;
-            if (trees) {
+            std::shared_ptr<const planning::ContingencyTree> tree =
+                trees ? storedTreeFor(project, runs[p]->name, st.modes, st.contingency.treeStep_s,
+                                      st.contingency.branch, base.detection)
+                      : nullptr;
+            if (trees && !tree) {
                 ContingencyRequest request;
                 request.planners = {runs[p]->name};
                 request.modes = st.modes;

@@ -276,6 +276,12 @@ const ContingencyCell* ContingencyTree::cellFor(int mode, double detectionTime_s
     return found;
 }
 
+const ContingencyCell* ContingencyTree::nextCellFor(int mode, double detectionTime_s) const {
+    for (const ContingencyCell& c : cells)
+        if (c.mode == mode && c.detectionTime_s >= detectionTime_s - 1e-9) return &c;
+    return nullptr;
+}
+
 std::vector<double> contingencyFaultTimes(double duration_s, double step_s) {
     std::vector<double> times;
     if (!(step_s > 0)) return times;

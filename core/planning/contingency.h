@@ -100,6 +100,9 @@ struct ContingencyTree {
     // The cell of `mode` whose detection time is the latest at or before `detectionTime_s` (the
     // first cell when none is); null when the mode has no cells.
     const ContingencyCell* cellFor(int mode, double detectionTime_s) const;
+    // The cell of `mode` whose detection time is the earliest at or after `detectionTime_s`; null
+    // when none is (a detection after the last cell's).
+    const ContingencyCell* nextCellFor(int mode, double detectionTime_s) const;
 };
 
 // Fault times of the grid: 0, step, ... while below `duration_s`.

@@ -8,5 +8,6 @@ add_library(mavrisk_project STATIC
   campaign_result.cpp
   campaign_json.cpp
   contingency_flight.cpp
+  contingency_store.cpp
 )
 target_link_libraries(mavrisk_project PUBLIC mavrisk_analysis mavrisk_planning mavrisk_sim)

@@ -232,6 +232,7 @@ json campaignInputsJson(const Project& project, bool designStored, const Campaig
                             {"blend", c.blend_s},
                             {"hold", c.hold_s},
                             {"tree_step", c.treeStep_s},
+                            {"tree_join", treeJoinName(c.treeJoin)},
                             {"branches", c.branch.tryContinue && c.branch.tryStop
                                              ? "continue,stop"
                                              : (c.branch.tryContinue ? "continue" : "stop")},
@@ -513,6 +514,7 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
             cs.blend_s = requireNumber(c, "blend", cp);
             cs.hold_s = requireNumber(c, "hold", cp);
             cs.treeStep_s = requireNumber(c, "tree_step", cp);
+            cs.treeJoin = parseTreeJoin(requireString(c, "tree_join", cp), join(cp, "tree_join"));
             const std::string kinds = requireString(c, "branches", cp);
             if (kinds != "continue,stop" && kinds != "continue" && kinds != "stop")
                 throw ValidationError(join(cp, "branches"), "must be continue,stop, continue or stop");

@@ -7,6 +7,7 @@
 
 #include "core/base/errors.h"
 #include "core/base/parallel.h"
+#include "core/project/contingency_store.h"
 #include "core/project/design_requests.h"
 #include "core/sim/message_number.h"
 #include "core/sim/reference.h"
@@ -23,6 +24,14 @@ const char* contingencyModeName(ContingencyMode mode) {
             break;
     }
     return "off";
+}
+
+const char* treeJoinName(TreeJoin join) { return join == TreeJoin::Earlier ? "earlier" : "next"; }
+
+TreeJoin parseTreeJoin(const std::string& text, const std::string& field) {
+    if (text == "next") return TreeJoin::Next;
+    if (text == "earlier") return TreeJoin::Earlier;
+    throw ValidationError(field, "must be next or earlier, got \"" + text + "\"");
 }
 
 ContingencyMode parseContingencyMode(const std::string& text, const std::string& field) {
@@ -82,15 +91,19 @@ public:
         const FaultCase detected = declaredCase(declared);
         for (std::size_t m = 0; m < tree_->faults.size(); ++m) {
             if (!sameRotors(tree_->faults[m], detected)) continue;
-            const planning::ContingencyCell* cell = tree_->cellFor(static_cast<int>(m), t);
+            const bool next = settings_.treeJoin == TreeJoin::Next;
+            const planning::ContingencyCell* cell =
+                next ? tree_->nextCellFor(static_cast<int>(m), t) : tree_->cellFor(static_cast<int>(m), t);
             if (!cell || !cell->branch.exists() || !cell->branch.plan.trajectory) return std::nullopt;
             const planning::Branch& b = cell->branch;
             sim::ReferenceSwitch sw;
-            sw.effectiveTime_s = t;
-            sw.reference = sim::makeRejoinedTrajectory(b.plan.trajectory, b.startTime_s,
-                                                       current.evaluate(std::min(t, current.duration())), t,
-                                                       settings_.blend_s);
-            sw.endTime_s = std::max(t, b.startTime_s + b.duration_s) + settings_.hold_s;
+            // next: the plan until the branch starts on it (no join needed); earlier: joined now.
+            sw.effectiveTime_s = next ? std::max(t, b.startTime_s) : t;
+            sw.reference = sim::makeRejoinedTrajectory(
+                b.plan.trajectory, b.startTime_s,
+                current.evaluate(std::min(sw.effectiveTime_s, current.duration())), sw.effectiveTime_s,
+                next ? 0.0 : settings_.blend_s);
+            sw.endTime_s = std::max(sw.effectiveTime_s, b.startTime_s + b.duration_s) + settings_.hold_s;
             sw.label = branchLabel("tree", b, tree_->modes[m]);
             if (b.kind == planning::BranchKind::Stop) sw.holdPoint_m = b.end.head<3>();
             return sw;
@@ -135,6 +148,21 @@ private:
 };
 
 }  // namespace
+
+std::shared_ptr<const planning::ContingencyTree> storedTreeFor(const Project& project, const std::string& planner,
+                                                               const std::vector<FaultCase>& modes, double step_s,
+                                                               const planning::BranchSettings& branch,
+                                                               const sim::DetectionSettings& detection) {
+    if (!contingencyIsCurrent(project)) return nullptr;
+    const planning::ContingencyTree* tree = project.contingency->treeOf(planner);
+    if (!tree || std::abs(tree->settings.step_s - step_s) > 1e-12 || !(tree->settings.branch == branch) ||
+        tree->settings.detection != sim::detectionSpec(detection))
+        return nullptr;
+    for (const FaultCase& m : modes)
+        if (std::none_of(tree->faults.begin(), tree->faults.end(), [&](const FaultCase& f) { return sameRotors(f, m); }))
+            return nullptr;
+    return std::shared_ptr<const planning::ContingencyTree>(project.contingency, tree);  // shares the store
+}
 
 std::shared_ptr<const sim::ReferenceSupervisor> makeContingencySupervisor(
     const Project& project, const planning::StoredDesign& design, const planning::PlannerRun& run,

@@ -52,6 +52,14 @@ struct ContingencyResult {
 ContingencyResult planContingency(const Project& project, const planning::StoredDesign& design,
                                   const ContingencyRequest& request, ProgressSink* progress = nullptr);
 
+// The project's stored tree of `planner` when it is current (contingencyIsCurrent) and was planned
+// as asked: every one of `modes` (by their rotors) among its modes, the same grid step, branch
+// settings and detector. Null otherwise (plan it: planContingency).
+std::shared_ptr<const planning::ContingencyTree> storedTreeFor(const Project& project, const std::string& planner,
+                                                               const std::vector<FaultCase>& modes, double step_s,
+                                                               const planning::BranchSettings& branch,
+                                                               const sim::DetectionSettings& detection);
+
 // The supervisor of a flight of `run` (nullptr for mode Off). Tree mode needs `tree` (of that run).
 std::shared_ptr<const sim::ReferenceSupervisor> makeContingencySupervisor(
     const Project& project, const planning::StoredDesign& design, const planning::PlannerRun& run,

@@ -12,12 +12,23 @@ const char* contingencyModeName(ContingencyMode mode);  // "off" | "tree" | "onl
 // ValidationError naming `field` for anything else.
 ContingencyMode parseContingencyMode(const std::string& text, const std::string& field);
 
+// Which precomputed branch a tree flight takes at a detection between two grid times.
+//   next     the cell at or after the detection: the plan is followed until that cell's detection
+//            time, where its branch starts on the plan's state (the reference is continuous there);
+//            up to one grid step of extra latency.
+//   earlier  the cell at or before it, joined from the reference over `blend_s` (its start lies
+//            behind the vehicle by up to one grid step of motion).
+enum class TreeJoin { Next, Earlier };
+const char* treeJoinName(TreeJoin join);  // "next" | "earlier"
+TreeJoin parseTreeJoin(const std::string& text, const std::string& field);
+
 struct ContingencyFlightSettings {
     ContingencyMode mode = ContingencyMode::Off;
     double latency_s = 0.05;  // online: the switch takes effect this long after the detection
     double blend_s = 0.5;     // tree: the reference joins the branch over this time
     double hold_s = 2.0;      // the flight goes on this long after the branch's end
     double treeStep_s = 0.25; // tree: the fault-time grid of the tree
+    TreeJoin treeJoin = TreeJoin::Next;
     planning::BranchSettings branch;
     bool operator==(const ContingencyFlightSettings&) const = default;
 };

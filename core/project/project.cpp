@@ -13,6 +13,7 @@
 #include "core/base/input_files.h"
 #include "core/base/json_fields.h"
 #include "core/project/campaign_json.h"
+#include "core/project/contingency_store.h"
 
 namespace mavrisk {
 
@@ -173,13 +174,16 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
         }
         if (root.contains("results")) {
             const json& results = root.at("results");
-            rejectUnknownKeys(results, {"design", "campaign"}, "results");
+            rejectUnknownKeys(results, {"design", "campaign", "contingency"}, "results");
             if (results.contains("design"))
                 p.design = std::make_shared<const planning::StoredDesign>(
                     planning::storedDesignFromJson(results.at("design"), p.airframe.rotorCount(), "results.design"));
             if (results.contains("campaign"))
                 p.campaign = std::make_shared<const campaign::StoredCampaign>(campaign::storedCampaignFromJson(
                     results.at("campaign"), p.airframe.rotorCount(), "results.campaign"));
+            if (results.contains("contingency"))
+                p.contingency = std::make_shared<const StoredContingency>(
+                    storedContingencyFromJson(results.at("contingency"), p.airframe.rotorCount()));
         }
         return p;
     } catch (const ValidationError& e) {
@@ -199,6 +203,7 @@ std::string projectToJsonText(const Project& p) {
     if (p.campaignWind) root["campaign"]["wind"] = campaign::windSettingsToJson(*p.campaignWind);
     if (p.design) root["results"]["design"] = planning::storedDesignToJson(*p.design);
     if (p.campaign) root["results"]["campaign"] = campaign::storedCampaignToJson(*p.campaign);
+    if (p.contingency) root["results"]["contingency"] = storedContingencyToJson(*p.contingency);
     return root.dump(2) + "\n";
 }
 

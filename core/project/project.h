@@ -20,6 +20,7 @@ namespace mavrisk {
 namespace campaign {
 struct StoredCampaign;  // core/project/campaign_json.h
 }
+struct StoredContingency;  // core/project/contingency_store.h
 
 constexpr int kProjectFormatVersion = 1;
 
@@ -45,6 +46,9 @@ struct Project {
     // The last fault campaign ("results": {"campaign": ...}, core/project/campaign_json.h), with
     // the inputs it was flown from (campaignIsCurrent there); shared and immutable like `design`.
     std::shared_ptr<const campaign::StoredCampaign> campaign;
+    // Contingency trees of the design's plans ("results": {"contingency": ...},
+    // core/project/contingency_store.h), shared and immutable like `design`.
+    std::shared_ptr<const StoredContingency> contingency;
 };
 
 // The wrench model of the project's hover analysis: its analysis block's, "4d" without one.

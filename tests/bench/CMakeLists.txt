@@ -33,3 +33,9 @@ target_compile_definitions(bench_python PRIVATE MAVRISK_SOURCE_DIR="${PROJECT_SO
 # a 6-variable optimisation from 16 starts (< 10 s on 2 cores).
 add_executable(bench_optimise bench_optimise.cpp)
 target_link_libraries(bench_optimise PRIVATE mavrisk_optimise benchmark::benchmark mavrisk_options)
+
+# Contingency (docs/benchmarks.md): one stop / continue branch (median, max), the whole tree of the plan
+# (8 single faults x 0.25 s; target 30 s on 2 cores), campaign flights per minute with online contingency.
+add_executable(bench_contingency bench_contingency.cpp)
+target_link_libraries(bench_contingency PRIVATE mavrisk_campaign benchmark::benchmark mavrisk_options)
+target_compile_definitions(bench_contingency PRIVATE MAVRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -133,6 +133,50 @@ private slots:
         qInfo("RIP survived %d/6, RCP M3 %d/6", r.plans[0].overall.survived, r.plans[1].overall.survived);
     }
 
+    // Online contingency (stop branches, ideal detection): every detected fault switches to a branch,
+    // the outcomes are judged against the branch's hold, and the result is the same for any thread
+    // count and for shards merged, with its settings in the inputs.
+    void contingencyCampaignIsDeterministicAndJudgedOnItsBranch() {
+        const Project p = moderateProject();
+        CampaignSettings s = small();
+        s.detection = sim::DetectionSettings{.mode = sim::DetectionMode::Ideal};
+        s.contingency.mode = ContingencyMode::Online;
+        s.contingency.branch.tryContinue = false;
+        s.threads = 1;
+        const CampaignResult r = runCampaign(p, design(), s);
+        const std::string one = text(p, r);
+        int stopped = 0;
+        for (const FlightOutcome& f : r.flights) {
+            QVERIFY(f.branch.has_value());
+            QVERIFY(*f.branch);  // ideal detection: every fault declared, a stop branch found
+            stopped += f.outcome == Outcome::Stopped;
+        }
+        QVERIFY(stopped > 0);
+        const PlanSummary& rip = r.plans[0];
+        QCOMPARE(rip.overall.survival.successes, rip.overall.survived + rip.overall.stopped);
+        QCOMPARE(rip.branchConfusion.truePositive + rip.branchConfusion.falsePositive, rip.overall.flights);
+        const nlohmann::json j = nlohmann::json::parse(one);
+        QCOMPARE(j.at("inputs").at("contingency").at("mode").get<std::string>(), std::string("online"));
+        QCOMPARE(j.at("plans")[0].at("stopped").get<int>(), rip.overall.stopped);
+        QVERIFY(j.at("plans")[0].contains("branch_confusion"));
+        QVERIFY(j.at("flights")[0].contains("branch"));
+        s.threads = 2;
+        QCOMPARE(text(p, runCampaign(p, design(), s)), one);
+        std::vector<CampaignPart> parts;
+        for (int i = 0; i < 2; ++i) {
+            CampaignSettings sh = s;
+            sh.shardIndex = i;
+            sh.shardCount = 2;
+            parts.push_back(part(text(p, runCampaign(p, design(), sh)), "part" + std::to_string(i) + ".json"));
+        }
+        const MergedCampaign merged = mergeCampaignParts(parts);
+        QCOMPARE(campaignJsonText(merged.result, merged.inputs), one);
+        // Without contingency a file may not claim the stopped outcome.
+        nlohmann::json off = nlohmann::json::parse(text(p, runCampaign(p, design(), small())));
+        off["flights"][0]["outcome"] = "stopped";
+        QVERIFY_THROWS_EXCEPTION(ValidationError, campaignPartFromJson(off, "off.json"));
+    }
+
     void deterministicOverThreadsAndShardsMergeByteForByte() {
         const Project p = moderateProject();
         CampaignSettings s = small();

@@ -19,3 +19,6 @@ mavrisk_add_test(test_plan_flat_wrench SOURCES test_plan_flat_wrench.cpp LIBS ma
 mavrisk_add_test(test_plan_tables SOURCES test_plan_tables.cpp LIBS mavrisk_planning COST 10)
 mavrisk_add_test(test_plan_drag SOURCES test_plan_drag.cpp LIBS mavrisk_planning mavrisk_sim COST 10)
 mavrisk_add_test(test_contingency SOURCES test_contingency.cpp LIBS mavrisk_project COST 30)
+mavrisk_add_test(test_contingency_flight SOURCES test_contingency_flight.cpp LIBS mavrisk_campaign COST 30)
+mavrisk_add_test(test_contingency_cli SOURCES test_contingency_cli.cpp COST 40)
+add_dependencies(test_contingency_cli mavrisk)
