@@ -14,8 +14,10 @@
 #include "studio/document.h"
 #include "tests/requirements.h"
 #include "tests/widgets/test_helpers.h"
+#include "tests/widgets/tick_labels.h"
 #include "widgets/airframe/admissible_set_view.h"
 #include "widgets/airframe/hover_section_view.h"
+#include "widgets/common/scene_band.h"
 #include "widgets/common/vtk_view.h"
 
 using namespace mavrisk;
@@ -131,6 +133,107 @@ private slots:
         QVERIFY2((direction() - standard).norm() < 1e-6,
                  qPrintable(QStringLiteral("direction off by %1").arg((direction() - standard).norm())));
         QVERIFY((viewUp() - standardUp).norm() < 1e-6);
+    }
+
+    // Once, the default camera left most of the pane empty: the set took about a sixth of it. At the
+    // sizes the window gives the view (1280 x 800: 389 x 239, 1600 x 1000: 576 x 339) the healthy
+    // section's footprint takes much of the scene's height (the pane is wider than the box's
+    // projection) and spreads across it, with every axis title and tick label inside the scene.
+    void threeDViewFramesTheSetToFillThePane_data() {
+        QTest::addColumn<QString>("project");
+        QTest::addColumn<QSize>("size");
+        for (const QSize size : {QSize(389, 239), QSize(576, 339)})
+            for (const char* project : {"octo-ppnnppnn.json", "hexa-pnpnpn.json", "quad-pnpn.json"})
+                QTest::addRow("%s %dx%d", project, size.width(), size.height()) << QString::fromLatin1(project) << size;
+    }
+    void threeDViewFramesTheSetToFillThePane() {
+        QFETCH(QString, project);
+        QFETCH(QSize, size);
+        studio::Document doc;
+        doc.openFile(projectPath(qPrintable(project)));
+        AdmissibleSetView view(&doc);
+        view.resize(size);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        view.resize(size + (view.size() - view.vtkView()->size()));  // the 3D view itself at `size`
+        QTRY_COMPARE(view.vtkView()->size(), size);
+        QVERIFY(waitForAnalysis(doc));
+        QTRY_VERIFY(contentOf(view.grabImage()).nonBackground > 0.05);
+        QImage image = view.grabImage();
+        vtkRenderer* renderer = view.vtkView()->renderer();
+        const QRectF scene(view.band()->sceneViewport());
+        const double* k = view.displayScale();
+        QRectF set;
+        for (const Eigen::Vector3d& v : view.shownHealthySection().vertices) {
+            renderer->SetWorldPoint(v.x() * k[0], v.y() * k[1], v.z() * k[2], 1.0);
+            renderer->WorldToDisplay();
+            const double* d = renderer->GetDisplayPoint();
+            set |= QRectF(d[0], d[1], 1e-6, 1e-6);
+        }
+        drawTickLabelBoxes(image, view.axes(), renderer);
+        QVERIFY(savePicture(image, QStringLiteral("3d-fill-%1-%2x%3.png")
+                                       .arg(QFileInfo(project).baseName())
+                                       .arg(size.width())
+                                       .arg(size.height())));
+        const double high = set.height() / scene.height(), wide = set.width() / scene.width();
+        const double area = set.width() * set.height() / (scene.width() * scene.height());
+        qInfo("set %.0fx%.0f in a scene of %.0fx%.0f: %.2f of the height, %.2f of the width, %.2f of the area",
+              set.width(), set.height(), scene.width(), scene.height(), high, wide, area);
+        QVERIFY2(wide >= 0.28, qPrintable(QStringLiteral("the set takes %1 of the scene's width").arg(wide)));
+        QVERIFY2(high >= 0.4, qPrintable(QStringLiteral("the set takes %1 of the scene's height").arg(high)));
+        QVERIFY2(area >= 0.125, qPrintable(QStringLiteral("the set takes %1 of the scene").arg(area)));
+        for (const std::vector<QRectF>& texts : {view.axes()->titleBoxes(renderer), view.axes()->labelBoxes(renderer)})
+            for (const QRectF& t : texts)
+                QVERIFY2(scene.contains(t), qPrintable(QStringLiteral("a text at (%1, %2) %3 x %4 outside the scene")
+                                                           .arg(t.x())
+                                                           .arg(t.y())
+                                                           .arg(t.width())
+                                                           .arg(t.height())));
+    }
+
+    // Once, with T fixed the tau_z ticks printed as "-0.0.0.2", and the tau_x and T labels ran together
+    // at the box's corner ("4 2 0 -2 0 20 40"). For every section and fault, at the window's two
+    // sizes, the labels are round and apart, also at the corners.
+    void threeDTickLabelsApartInEverySection_data() {
+        QTest::addColumn<QString>("project");
+        QTest::addColumn<QString>("fault");
+        QTest::addColumn<int>("axis");
+        QTest::addColumn<QSize>("size");
+        for (const QSize size : {QSize(389, 239), QSize(576, 339)})
+            for (int axis = 0; axis < 4; ++axis)
+                for (const auto& [project, fault] :
+                     {std::pair{"octo-ppnnppnn.json", "1,2"}, std::pair{"hexa-pnpnpn.json", ""},
+                      std::pair{"quad-pnpn.json", ""}})
+                    QTest::addRow("%s %s fix %d %dx%d", project, *fault ? fault : "healthy", axis, size.width(),
+                                  size.height())
+                        << QString::fromLatin1(project) << QString::fromLatin1(fault) << axis << size;
+    }
+    void threeDTickLabelsApartInEverySection() {
+        QFETCH(QString, project);
+        QFETCH(QString, fault);
+        QFETCH(int, axis);
+        QFETCH(QSize, size);
+        studio::Document doc;
+        doc.openFile(projectPath(qPrintable(project)));
+        AdmissibleSetView view(&doc);
+        view.resize(size);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        view.resize(size + (view.size() - view.vtkView()->size()));
+        QTRY_COMPARE(view.vtkView()->size(), size);
+        if (!fault.isEmpty()) doc.setCurrentFault(parseFaultSpec(fault.toStdString(), doc.airframe().rotorCount()));
+        QVERIFY(waitForAnalysis(doc));
+        QVERIFY(view.setSection(axis, axis == 0 ? doc.sections()->hoverThrust_N : 0.0).isEmpty());
+        QImage image = view.grabImage();
+        vtkRenderer* renderer = view.vtkView()->renderer();
+        drawTickLabelBoxes(image, view.axes(), renderer);
+        QVERIFY(savePicture(image, QStringLiteral("3d-ticks-%1-%2-fix%3-%4x%5.png")
+                                       .arg(QFileInfo(project).baseName(), fault.isEmpty() ? "healthy" : fault)
+                                       .arg(axis)
+                                       .arg(size.width())
+                                       .arg(size.height())));
+        const QString problems = tickLabelProblems(view.axes(), renderer);
+        QVERIFY2(problems.isEmpty(), qPrintable(problems));
     }
 
     // The section chooser. tau_z = 0 shows the document's section (Fig. 6); any

@@ -134,6 +134,9 @@ AdmissibleSetView::AdmissibleSetView(studio::Document* document, QWidget* parent
     renderer->GradientBackgroundOn();
 
     axes_ = makeStudioCubeAxes(renderer->GetActiveCamera());
+    // Texts nearer the box: in the docks' small panes their offsets took a quarter of the height.
+    axes_->SetLabelOffset(9);
+    axes_->SetTitleOffset(15);
     renderer->AddActor(axes_);
 
     band_ = std::make_unique<SceneBand>(renderer, 14, 13);
@@ -194,7 +197,7 @@ void AdmissibleSetView::fitAxesTexts() {
     for (const QRectF& l : axes_->labelBoxes(renderer)) all |= l;
     const double reach = std::max(all.width() / room.width(), all.height() / room.height());
     const bool inside = room.contains(all);
-    if (inside && reach >= 0.8) {  // in view and using most of it
+    if (inside && reach >= 0.93) {  // in view and filling it
         fitRenders_ = 0;
         return;
     }
@@ -259,9 +262,12 @@ void AdmissibleSetView::rebuildScene() {
                 range[k][1] = std::max(range[k][1], v[k]);
             }
     }
+    // The vertical axis a little shorter: the panes are wider than high, and a cube seen from above
+    // leaves their sides empty.
+    constexpr double kHeight[3] = {1.0, 1.0, 0.6};
     for (int k = 0; k < 3; ++k) {
         const double width = std::max(1e-9, range[k][1] - range[k][0]);
-        scale_[k] = 1.0 / width;
+        scale_[k] = kHeight[k] / width;
     }
 
     const bool showFault = s->fault.order() > 0;
@@ -382,7 +388,7 @@ void AdmissibleSetView::fitCamera() {
     view_->renderer()->ResetCamera();
     view_->renderer()->GetActiveCamera()->Zoom(0.9);
     userMovedCamera_ = false;
-    fitRenders_ = 12;
+    fitRenders_ = 16;
     view_->update();
 }
 
@@ -392,8 +398,9 @@ void AdmissibleSetView::setStandardView(StandardView v) {
     switch (v) {
         case StandardView::Isometric:
             // 45 degrees between the first two axes: neither is foreshortened so much that VTK's
-            // tick labels (it chooses their number) run together along it.
-            camera->SetPosition(-1.45, -1.45, 1.1);
+            // tick labels (it chooses their number) run together along it. Seen from 18 degrees above
+            // (a higher eye made the box's ground diagonal tall and the set small in a wide pane).
+            camera->SetPosition(-1.45, -1.45, 0.65);
             camera->SetViewUp(0, 0, 1);
             break;
         case StandardView::AlongT:

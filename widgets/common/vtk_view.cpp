@@ -351,6 +351,8 @@ void StudioCubeAxes::setAxisData(int axis, double lo, double hi, double scale) {
     ticks_[axis] = roundAxisTicks(lo, hi);
     stride_[axis] = 1;
     thinnedAtCorner_[axis] = false;
+    endsOnly_[axis] = false;
+    cornerEnd_[axis] = -1;
     scale_[axis] = scale;
     const AxisTicks& t = ticks_[axis];
     double b[6];
@@ -374,14 +376,31 @@ int StudioCubeAxes::labelledTicks(int axis, int stride) const {
     return n;
 }
 
+bool StudioCubeAxes::labelled(int axis, int tick) const {
+    const AxisTicks& t = ticks_[axis];
+    if (endsOnly_[axis]) {
+        const int first = cornerEnd_[axis] == 0 ? 1 : 0, last = t.count - 1 - (cornerEnd_[axis] == 1 ? 1 : 0);
+        return tick == first || tick == last;
+    }
+    const double multiple = (t.lo / t.step + tick) / stride_[axis];
+    return std::abs(multiple - std::round(multiple)) < 1e-6;
+}
+
+bool StudioCubeAxes::canThin(int axis) const {
+    const std::vector<int> choices = strideChoices(axis);
+    const auto at = std::find(choices.begin(), choices.end(), stride_[axis]);
+    if (endsOnly_[axis]) return false;
+    for (auto next = at + 1; next < choices.end(); ++next)
+        if (labelledTicks(axis, *next) >= 2) return true;
+    return labelledTicks(axis, stride_[axis]) > 2;  // the two ends are fewer
+}
+
 std::vector<std::string> StudioCubeAxes::labelTexts(int axis) const {
     const AxisTicks& t = ticks_[axis];
     std::vector<std::string> out;
-    for (int i = 0; i < t.count; ++i) {
-        const double multiple = (t.lo / t.step + i) / stride_[axis];
-        const bool labelled = std::abs(multiple - std::round(multiple)) < 1e-6;
-        out.push_back(labelled ? tickText(t.lo + i * t.step, t.step * stride_[axis]).toStdString() : std::string());
-    }
+    for (int i = 0; i < t.count; ++i)
+        out.push_back(labelled(axis, i) ? tickText(t.lo + i * t.step, t.step * labelStride(axis)).toStdString()
+                                        : std::string());
     return out;
 }
 
@@ -438,28 +457,37 @@ bool StudioCubeAxes::adaptLabelDensity(vtkRenderer* renderer) {
         boxes[axis] = labelBoxes(renderer, axis);
         for (std::size_t i = 1; i < boxes[axis].size(); ++i) crowded[axis] |= touch(boxes[axis][i - 1], boxes[axis][i]);
     }
-    auto canThin = [&](int axis) {
-        const std::vector<int> choices = strideChoices(axis);
-        const auto at = std::find(choices.begin(), choices.end(), stride_[axis]);
-        for (auto next = at + 1; next < choices.end(); ++next)
-            if (labelledTicks(axis, *next) >= 2) return true;
-        return false;
-    };
+    bool changed = false;
     // Two axes meet at a corner of the box: "-3" beside "0" read as "-30". Thin the axis with more
-    // labels there (or the other, if it cannot), and do not thicken it again for this data.
+    // labels there (or the other, if it cannot), and do not thicken it again for this data. When
+    // neither can, the end label of one at the corner moves to the tick next to it.
     for (int a = 0; a < 3; ++a)
         for (int b = a + 1; b < 3; ++b) {
-            bool meet = false;
-            for (const QRectF& p : boxes[a])
-                for (const QRectF& q : boxes[b]) meet |= touch(p, q);
-            if (!meet) continue;
+            int meetA = -1, meetB = -1;  // the labels that touch, by index
+            for (std::size_t i = 0; i < boxes[a].size(); ++i)
+                for (std::size_t j = 0; j < boxes[b].size(); ++j)
+                    if (touch(boxes[a][i], boxes[b][j])) meetA = int(i), meetB = int(j);
+            if (meetA < 0) continue;
             int thin = boxes[a].size() >= boxes[b].size() ? a : b;
             if (!canThin(thin)) thin = thin == a ? b : a;
-            if (!canThin(thin)) continue;
-            crowded[thin] = true;
-            thinnedAtCorner_[thin] = true;
+            if (canThin(thin)) {
+                crowded[thin] = true;
+                thinnedAtCorner_[thin] = true;
+                continue;
+            }
+            for (const auto& [axis, index] : {std::pair{a, meetA}, std::pair{b, meetB}}) {
+                const int n = static_cast<int>(boxes[axis].size());
+                const int end = index == 0 ? 0 : index == n - 1 ? 1 : -1;
+                if (end < 0 || ticks_[axis].count < 3 || cornerEnd_[axis] >= 0) continue;
+                endsOnly_[axis] = true;
+                cornerEnd_[axis] = end;
+                thinnedAtCorner_[axis] = true;
+                applyLabels(axis);
+                changed = true;
+                boxes[axis].clear();  // no more changes to it in this pass
+                break;
+            }
         }
-    bool changed = false;
     for (int axis = 0; axis < 3; ++axis) {
         if (boxes[axis].size() < 2) continue;
         double widest = 0, tallest = 0;
@@ -470,14 +498,20 @@ bool StudioCubeAxes::adaptLabelDensity(vtkRenderer* renderer) {
         const std::vector<int> choices = strideChoices(axis);
         const auto at = std::find(choices.begin(), choices.end(), stride_[axis]);
         if (crowded[axis]) {
-            for (auto next = at + 1; next < choices.end(); ++next)
+            if (endsOnly_[axis]) continue;
+            bool thinned = false;
+            for (auto next = at + 1; next < choices.end() && !thinned; ++next)
                 if (labelledTicks(axis, *next) >= 2) {
                     stride_[axis] = *next;
-                    changed = true;
-                    applyLabels(axis);
-                    break;
+                    thinned = true;
                 }
-        } else if (at != choices.begin() && !thinnedAtCorner_[axis]) {
+            // No round stride leaves two labels apart: the two ends, further apart than any others.
+            if (!thinned && labelledTicks(axis, stride_[axis]) > 2) thinned = endsOnly_[axis] = true;
+            if (thinned) {
+                changed = true;
+                applyLabels(axis);
+            }
+        } else if (at != choices.begin() && !thinnedAtCorner_[axis] && !endsOnly_[axis]) {
             // Room for the next finer stride? Its labels would be closer by the ratio of the strides;
             // they need their extent along the axis' screen direction, with room to spare.
             const int finer = *(at - 1);

@@ -92,8 +92,11 @@ public:
         // the axis' range (widened to whole steps), its part of the bounds and labels on every tick.
         void setAxisData(int axis, double lo, double hi, double scale = 1.0);
     const AxisTicks& ticks(int axis) const { return ticks_[axis]; }
-    // Labels are drawn at the ticks whose values are multiples of labelStride * step.
-    int labelStride(int axis) const { return stride_[axis]; }
+    // Labels are drawn at the ticks whose values are multiples of labelStride * step; on an axis too
+    // short for two such labels apart, at its two end ticks (or, where an end meets another axis'
+    // labels at a corner of the box, at the tick next to that end).
+    int labelStride(int axis) const { return endsOnly_[axis] ? 1 : stride_[axis]; }
+    bool endLabelsOnly(int axis) const { return endsOnly_[axis]; }
     // After a render: labels fewer ticks of an axis whose drawn labels touch (each other, or another
     // axis' at a corner), more where a finer choice fits with room to spare (so it never flips back
     // and forth). True when labels changed: render again to see them.
@@ -112,11 +115,15 @@ private:
     std::vector<QRectF> boxes(vtkRenderer* renderer, Texts texts, int onlyAxis);
     void applyLabels(int axis);
     int labelledTicks(int axis, int stride) const;
+    bool labelled(int axis, int tick) const;
+    bool canThin(int axis) const;
     std::vector<int> strideChoices(int axis) const;
 
     AxisTicks ticks_[3];
     int stride_[3] = {1, 1, 1};
     bool thinnedAtCorner_[3] = {false, false, false};  // thinned where it met another axis' labels
+    bool endsOnly_[3] = {false, false, false};
+    int cornerEnd_[3] = {-1, -1, -1};  // with endsOnly_: the end (0 first, 1 last) moved off a corner
     double scale_[3] = {1, 1, 1};
 };
 
