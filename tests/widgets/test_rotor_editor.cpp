@@ -198,6 +198,42 @@ private slots:
         QVERIFY(!model.index(0, RotorTableModel::Name).data(Qt::FontRole).value<QFont>().strikeOut());
     }
 
+    // Once, the fault caption ("Fault case M6: crossed rotors failed") ran across M3. At the sizes the
+    // window gives the view (1280 x 800 and 1600 x 1000, and a square), the texts at the top lie in
+    // the view, clear of every rotor's disc and text, for every bundled project and single fault.
+    void headerTextsClearOfTheRotors() {
+        const QStringList files = QDir(sourceTreeFile("/projects")).entryList({"*.json"});
+        for (const QSize size : {QSize(392, 330), QSize(452, 403), QSize(520, 520)})
+            for (const QString& file : files) {
+                studio::Document doc;
+                doc.openFile(sourceTreeFile("/projects/") + file);
+                RotorLayoutView view(&doc);
+                view.resize(size);
+                view.show();
+                QVERIFY(QTest::qWaitForWindowExposed(&view));
+                const int n = doc.airframe().rotorCount();
+                for (int failed = 1; failed <= n; ++failed) {
+                    doc.setCurrentFault(parseFaultSpec(std::to_string(failed), n));
+                    const QString where =
+                        QStringLiteral("%1 %2x%3, M%4").arg(file).arg(size.width()).arg(size.height()).arg(failed);
+                    const auto header = view.headerLines();
+                    QVERIFY2(header.size() >= 2 && header.back().text.startsWith("Fault case"), qPrintable(where));
+                    if (failed == 6 && size.width() == 392)
+                        QVERIFY(
+                            savePicture(view.grab(), QFileInfo(file).baseName() + QStringLiteral("-M6-caption.png")));
+                    for (const auto& line : header) {
+                        QVERIFY2(view.viewport()->rect().contains(line.box), qPrintable(where + ": " + line.text));
+                        for (const QRectF& disc : view.rotorDiscs())
+                            QVERIFY2(!view.mapFromScene(disc).boundingRect().intersects(line.box),
+                                     qPrintable(where + ": '" + line.text + "' on a rotor"));
+                        for (const auto& label : view.paintedLabels())
+                            QVERIFY2(!view.mapFromScene(label.rect).boundingRect().intersects(line.box),
+                                     qPrintable(where + ": '" + line.text + "' on '" + label.text + "'"));
+                    }
+                }
+            }
+    }
+
     // The body axes' labels ("x forward", "y left") never cover a rotor's number or its tag ("N", "P",
     // "failed"), a rotor's disc or an arm, and stay in view: every bundled project, healthy and with
     // each rotor failed in turn (the hexacopter's "x forward" sat on the front rotor's "failed", then

@@ -69,7 +69,10 @@ RotorLayoutView::RotorLayoutView(studio::Document* document, QWidget* parent)
         tr("Top view (x forward = up, y left = left).\nDrag a rotor to move it; double-click flips its spin;\n"
            "right-click for fail/restore, capacity, add and remove."));
     connect(document_, &studio::Document::projectChanged, this, &RotorLayoutView::rebuild);
-    connect(document_, &studio::Document::currentFaultChanged, this, &RotorLayoutView::rebuild);
+    connect(document_, &studio::Document::currentFaultChanged, this, [this] {
+        rebuild();
+        fitAirframe();  // the caption may take another line
+    });
     connect(document_, &studio::Document::projectReplaced, this, [this] {
         selectedRotor_ = -1;
         rebuild();
@@ -373,11 +376,36 @@ double RotorLayoutView::fitExtent_m() const {
     return extent;
 }
 
+std::vector<RotorLayoutView::HeaderLine> RotorLayoutView::headerLines() const {
+    const QFontMetrics fm(QApplication::font());
+    const int x0 = 10, width = std::max(40, viewport()->width() - 2 * x0);
+    std::vector<HeaderLine> out;
+    auto add = [&](const QString& text, const QColor& colour) {
+        const QString shown = fm.elidedText(text, Qt::ElideRight, width);
+        const int top = 4 + static_cast<int>(out.size()) * (fm.height() + 2);
+        out.push_back({shown, QRect(x0, top, fm.horizontalAdvance(shown), fm.height()), colour});
+    };
+    add(tr("Top view (x forward, y left) ·"), QColor(30, 30, 30));  // the spin legend follows on this line
+    if (preview_) add(tr("Dashed: the optimised geometry (not applied)"), QColor(130, 40, 190));
+    if (!document_->currentFault().faults.empty())
+        add(tr("Fault case %1: crossed rotors failed")
+                .arg(studio::faultCaseName(document_->currentFault(), document_->airframe())),
+            QColor(170, 20, 20));
+    return out;
+}
+
 void RotorLayoutView::fitAirframe() {
     const double extent = fitExtent_m() * kPixelsPerMetre;
     const QRectF box(-extent, -extent, 2 * extent, 2 * extent);
     scene_.setSceneRect(box.adjusted(-extent * 4, -extent * 4, extent * 4, extent * 4));
-    fitInView(box, Qt::KeepAspectRatio);
+    // Below the texts at the top: drawn over the airframe, the fault caption ran across a rotor.
+    const std::vector<HeaderLine> header = headerLines();
+    const int top = header.back().box.bottom() + 4;
+    const QRect vp = viewport()->rect();
+    const double scale =
+        std::max(1e-6, std::min((vp.width() - 4) / box.width(), (vp.height() - top - 4) / box.height()));
+    setTransform(QTransform::fromScale(scale, scale));
+    centerOn(box.center() - QPointF(0, top / 2.0 / scale));
 }
 
 void RotorLayoutView::resizeEvent(QResizeEvent* e) {
@@ -451,27 +479,19 @@ void RotorLayoutView::drawForeground(QPainter* painter, const QRectF&) {
     QFont f = QApplication::font();
     painter->setFont(f);
     painter->drawText(origin + QPointF(0, -8), QStringLiteral("%1 m").arg(length));
-    painter->setPen(QColor(30, 30, 30));
     const QFontMetrics fm(f);
-    const int x0 = 10, y0 = fm.height() + 4;
-    painter->drawText(x0, y0, tr("Top view (x forward, y left) ·"));
-    int x = x0 + fm.horizontalAdvance(tr("Top view (x forward, y left) ·")) + 6;
+    const std::vector<HeaderLine> header = headerLines();
+    for (const HeaderLine& line : header) {
+        painter->setPen(line.colour);
+        painter->drawText(line.box.left(), line.box.top() + fm.ascent(), line.text);
+    }
+    const int y0 = header.front().box.top() + fm.ascent();
+    int x = header.front().box.right() + 7;
     painter->setPen(style::cwColour());
     painter->drawText(x, y0, tr("● CW (N)"));
     x += fm.horizontalAdvance(tr("● CW (N)")) + 10;
     painter->setPen(style::ccwColour());
     painter->drawText(x, y0, tr("● CCW (P)"));
-    int line = 1;
-    if (preview_) {
-        painter->setPen(QColor(130, 40, 190));
-        painter->drawText(x0, y0 + line++ * (fm.height() + 2), tr("Dashed: the optimised geometry (not applied)"));
-    }
-    if (!document_->currentFault().faults.empty()) {
-        painter->setPen(QColor(170, 20, 20));
-        painter->drawText(x0, y0 + line * (fm.height() + 2),
-                          tr("Fault case %1: crossed rotors failed")
-                              .arg(studio::faultCaseName(document_->currentFault(), document_->airframe())));
-    }
     painter->restore();
 }
 

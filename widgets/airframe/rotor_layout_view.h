@@ -5,8 +5,11 @@
 // partial capacity, removes it or adds a rotor. Rotors failed in the current fault case are drawn
 // failed (grey, crossed).
 #include <Eigen/Core>
+#include <QColor>
 #include <QGraphicsView>
 #include <QLineF>
+#include <QRect>
+#include <QString>
 #include <optional>
 #include <vector>
 
@@ -53,6 +56,15 @@ public:
     // dashed discs and arms, each thrust axis' lean as a line; not editable. nullopt: none.
     void setPreview(const std::optional<Airframe>& preview);
     const std::optional<Airframe>& preview() const { return preview_; }
+
+    // The texts drawn above the airframe (the title and legend, the preview's note, the fault
+    // caption), with their boxes in viewport coordinates; the airframe is fitted in below them.
+    struct HeaderLine {
+        QString text;
+        QRect box;
+        QColor colour;
+    };
+    std::vector<HeaderLine> headerLines() const;
 
 signals:
     void selectedRotorChanged(int rotor);  // -1: none
