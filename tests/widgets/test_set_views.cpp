@@ -44,6 +44,19 @@ Content contentOf(const QImage& image) {
         }
     return {differing / double((img.width() / 2) * (img.height() / 2)), static_cast<int>(colours.size())};
 }
+// The display box (origin bottom-left) of the healthy section shown in the 3D view.
+QRectF setFootprint(AdmissibleSetView& view) {
+    vtkRenderer* renderer = view.vtkView()->renderer();
+    const double* k = view.displayScale();
+    QRectF set;
+    for (const Eigen::Vector3d& v : view.shownHealthySection().vertices) {
+        renderer->SetWorldPoint(v.x() * k[0], v.y() * k[1], v.z() * k[2], 1.0);
+        renderer->WorldToDisplay();
+        const double* d = renderer->GetDisplayPoint();
+        set |= QRectF(d[0], d[1], 1e-6, 1e-6);
+    }
+    return set;
+}
 int differentPixels(const QImage& a, const QImage& b) {
     if (a.size() != b.size()) return a.width() * a.height();
     int n = 0;
@@ -98,8 +111,10 @@ private slots:
         QTRY_VERIFY(differentPixels(fault, view.grabImage()) > 500);
     }
 
-    // Once, Reset camera (and Ctrl+R) kept the orientation of "View along T" or of a rotation. It returns
-    // to the standard isometric view: the same camera direction and view-up as a fresh view.
+    // Once, Reset camera (and Ctrl+R) kept the orientation of "View along T" or of a rotation, and left
+    // the T axis squeezed at the edge. It returns to the standard isometric view: the same camera
+    // direction and view-up as a fresh view, the set framed as in a fresh view (also after a zoom and
+    // a resize), every axis text inside the scene.
     void resetCameraReturnsToTheStandardView() {
         studio::Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
@@ -123,16 +138,35 @@ private slots:
         };
         view.grabImage();
         const Eigen::Vector3d standard = direction(), standardUp = viewUp();
+        const QRectF fresh = setFootprint(view);
         view.setStandardView(AdmissibleSetView::StandardView::AlongT);
         camera->Azimuth(30);
         camera->Elevation(20);
+        camera->Zoom(2.5);
         view.grabImage();
         QVERIFY((direction() - standard).norm() > 0.1);
+        view.resize(view.width() - 120, view.height());
+        QTest::qWait(50);
+        view.resize(view.width() + 120, view.height());
         view.resetCamera();
-        view.grabImage();
+        QImage image = view.grabImage();
         QVERIFY2((direction() - standard).norm() < 1e-6,
                  qPrintable(QStringLiteral("direction off by %1").arg((direction() - standard).norm())));
         QVERIFY((viewUp() - standardUp).norm() < 1e-6);
+        const QRectF reset = setFootprint(view);
+        vtkRenderer* renderer = view.vtkView()->renderer();
+        drawTickLabelBoxes(image, view.axes(), renderer);
+        QVERIFY(savePicture(image, "test-3d-after-reset.png"));
+        QVERIFY2(std::abs(reset.width() - fresh.width()) <= 0.08 * fresh.width() &&
+                     std::abs(reset.height() - fresh.height()) <= 0.08 * fresh.height(),
+                 qPrintable(QStringLiteral("set %1 x %2 after the reset, %3 x %4 fresh")
+                                .arg(reset.width())
+                                .arg(reset.height())
+                                .arg(fresh.width())
+                                .arg(fresh.height())));
+        const QRectF scene(view.band()->sceneViewport());
+        for (const std::vector<QRectF>& texts : {view.axes()->titleBoxes(renderer), view.axes()->labelBoxes(renderer)})
+            for (const QRectF& t : texts) QVERIFY(scene.contains(t));
     }
 
     // Once, the default camera left most of the pane empty: the set took about a sixth of it. At the
@@ -162,14 +196,7 @@ private slots:
         QImage image = view.grabImage();
         vtkRenderer* renderer = view.vtkView()->renderer();
         const QRectF scene(view.band()->sceneViewport());
-        const double* k = view.displayScale();
-        QRectF set;
-        for (const Eigen::Vector3d& v : view.shownHealthySection().vertices) {
-            renderer->SetWorldPoint(v.x() * k[0], v.y() * k[1], v.z() * k[2], 1.0);
-            renderer->WorldToDisplay();
-            const double* d = renderer->GetDisplayPoint();
-            set |= QRectF(d[0], d[1], 1e-6, 1e-6);
-        }
+        const QRectF set = setFootprint(view);
         drawTickLabelBoxes(image, view.axes(), renderer);
         QVERIFY(savePicture(image, QStringLiteral("3d-fill-%1-%2x%3.png")
                                        .arg(QFileInfo(project).baseName())

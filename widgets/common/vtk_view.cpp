@@ -378,21 +378,34 @@ int StudioCubeAxes::labelledTicks(int axis, int stride) const {
 
 bool StudioCubeAxes::labelled(int axis, int tick) const {
     const AxisTicks& t = ticks_[axis];
-    if (endsOnly_[axis]) {
-        const int first = cornerEnd_[axis] == 0 ? 1 : 0, last = t.count - 1 - (cornerEnd_[axis] == 1 ? 1 : 0);
-        return tick == first || tick == last;
+    std::vector<int> ticks;  // labelled by the stride (or the ends)...
+    for (int i = 0; i < t.count; ++i) {
+        const double multiple = (t.lo / t.step + i) / stride_[axis];
+        if (endsOnly_[axis] ? i == 0 || i == t.count - 1 : std::abs(multiple - std::round(multiple)) < 1e-6)
+            ticks.push_back(i);
     }
-    const double multiple = (t.lo / t.step + tick) / stride_[axis];
-    return std::abs(multiple - std::round(multiple)) < 1e-6;
+    if (cornerEnd_[axis] >= 0 && !ticks.empty()) {  // ...but for the end at a corner
+        const bool first = cornerEnd_[axis] == 0;
+        const int end = first ? ticks.front() : ticks.back();
+        ticks.erase(first ? ticks.begin() : ticks.end() - 1);
+        if (endsOnly_[axis]) ticks.push_back(first ? end + 1 : end - 1);
+    }
+    return std::find(ticks.begin(), ticks.end(), tick) != ticks.end();
+}
+
+int StudioCubeAxes::shownLabels(int axis) const {
+    int n = 0;
+    for (int i = 0; i < ticks_[axis].count; ++i) n += labelled(axis, i);
+    return n;
 }
 
 bool StudioCubeAxes::canThin(int axis) const {
+    if (endsOnly_[axis]) return false;
     const std::vector<int> choices = strideChoices(axis);
     const auto at = std::find(choices.begin(), choices.end(), stride_[axis]);
-    if (endsOnly_[axis]) return false;
     for (auto next = at + 1; next < choices.end(); ++next)
-        if (labelledTicks(axis, *next) >= 2) return true;
-    return labelledTicks(axis, stride_[axis]) > 2;  // the two ends are fewer
+        if (labelledTicks(axis, *next) - (cornerEnd_[axis] >= 0) >= 2) return true;
+    return false;
 }
 
 std::vector<std::string> StudioCubeAxes::labelTexts(int axis) const {
@@ -468,25 +481,29 @@ bool StudioCubeAxes::adaptLabelDensity(vtkRenderer* renderer) {
                 for (std::size_t j = 0; j < boxes[b].size(); ++j)
                     if (touch(boxes[a][i], boxes[b][j])) meetA = int(i), meetB = int(j);
             if (meetA < 0) continue;
-            int thin = boxes[a].size() >= boxes[b].size() ? a : b;
-            if (!canThin(thin)) thin = thin == a ? b : a;
-            if (canThin(thin)) {
-                crowded[thin] = true;
-                thinnedAtCorner_[thin] = true;
-                continue;
-            }
+            // Least lost first: one end label off the corner, from the axis with more labels.
+            int moved = -1;
             for (const auto& [axis, index] : {std::pair{a, meetA}, std::pair{b, meetB}}) {
                 const int n = static_cast<int>(boxes[axis].size());
-                const int end = index == 0 ? 0 : index == n - 1 ? 1 : -1;
-                if (end < 0 || ticks_[axis].count < 3 || cornerEnd_[axis] >= 0) continue;
-                endsOnly_[axis] = true;
-                cornerEnd_[axis] = end;
-                thinnedAtCorner_[axis] = true;
-                applyLabels(axis);
-                changed = true;
-                boxes[axis].clear();  // no more changes to it in this pass
-                break;
+                const bool atEnd = index == 0 || index == n - 1;
+                const bool keepsTwo = n >= 3 || (endsOnly_[axis] && ticks_[axis].count >= 4);
+                if (atEnd && keepsTwo && cornerEnd_[axis] < 0 &&
+                    (moved < 0 || n > static_cast<int>(boxes[moved].size())))
+                    moved = axis;
             }
+            if (moved >= 0) {
+                const int index = moved == a ? meetA : meetB;
+                cornerEnd_[moved] = index == 0 ? 0 : 1;
+                applyLabels(moved);
+                changed = true;
+                boxes[moved].clear();  // no more changes to it in this pass
+                continue;
+            }
+            int thin = boxes[a].size() >= boxes[b].size() ? a : b;
+            if (!canThin(thin)) thin = thin == a ? b : a;
+            if (!canThin(thin)) continue;
+            crowded[thin] = true;
+            thinnedAtCorner_[thin] = true;
         }
     for (int axis = 0; axis < 3; ++axis) {
         if (boxes[axis].size() < 2) continue;
@@ -501,12 +518,12 @@ bool StudioCubeAxes::adaptLabelDensity(vtkRenderer* renderer) {
             if (endsOnly_[axis]) continue;
             bool thinned = false;
             for (auto next = at + 1; next < choices.end() && !thinned; ++next)
-                if (labelledTicks(axis, *next) >= 2) {
+                if (labelledTicks(axis, *next) - (cornerEnd_[axis] >= 0) >= 2) {
                     stride_[axis] = *next;
                     thinned = true;
                 }
             // No round stride leaves two labels apart: the two ends, further apart than any others.
-            if (!thinned && labelledTicks(axis, stride_[axis]) > 2) thinned = endsOnly_[axis] = true;
+            if (!thinned && shownLabels(axis) > 2) thinned = endsOnly_[axis] = true;
             if (thinned) {
                 changed = true;
                 applyLabels(axis);

@@ -93,8 +93,8 @@ public:
         void setAxisData(int axis, double lo, double hi, double scale = 1.0);
     const AxisTicks& ticks(int axis) const { return ticks_[axis]; }
     // Labels are drawn at the ticks whose values are multiples of labelStride * step; on an axis too
-    // short for two such labels apart, at its two end ticks (or, where an end meets another axis'
-    // labels at a corner of the box, at the tick next to that end).
+    // short for two such labels apart, at its two end ticks. Where an end label meets another axis'
+    // labels at a corner of the box it is left out (with end labels only: the tick next to it).
     int labelStride(int axis) const { return endsOnly_[axis] ? 1 : stride_[axis]; }
     bool endLabelsOnly(int axis) const { return endsOnly_[axis]; }
     // After a render: labels fewer ticks of an axis whose drawn labels touch (each other, or another
@@ -116,14 +116,15 @@ private:
     void applyLabels(int axis);
     int labelledTicks(int axis, int stride) const;
     bool labelled(int axis, int tick) const;
-    bool canThin(int axis) const;
+    bool canThin(int axis) const;  // by a coarser round stride
+    int shownLabels(int axis) const;
     std::vector<int> strideChoices(int axis) const;
 
     AxisTicks ticks_[3];
     int stride_[3] = {1, 1, 1};
     bool thinnedAtCorner_[3] = {false, false, false};  // thinned where it met another axis' labels
     bool endsOnly_[3] = {false, false, false};
-    int cornerEnd_[3] = {-1, -1, -1};  // with endsOnly_: the end (0 first, 1 last) moved off a corner
+    int cornerEnd_[3] = {-1, -1, -1};  // the end label (0 first, 1 last) taken off a corner
     double scale_[3] = {1, 1, 1};
 };
 
