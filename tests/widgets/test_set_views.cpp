@@ -394,6 +394,68 @@ private slots:
         QVERIFY(plot.width() >= 100);
     }
 
+    // Once, at 1280 x 800 the hexacopter PPNNPN's and the quadcopter's hover sections collapsed: four
+    // "can add at most ..." lines took the room, the plot shrank to a few pixels, its ticks overprinted
+    // and the legend was cut ("hover (τ"). At the dock's sizes in the window (1280 x 800: 372 x 285,
+    // 1600 x 1000: 576 x 340) the plot keeps most of the room, its tick labels and the legend's
+    // entries lie apart and inside the view, and the note (cut to the lines that fit) stays clear.
+    void hoverSectionKeepsItsPlot_data() {
+        QTest::addColumn<QString>("project");
+        QTest::addColumn<QString>("fault");
+        QTest::addColumn<QSize>("size");
+        for (const QSize size : {QSize(372, 285), QSize(576, 340)})
+            for (const auto& [project, fault] :
+                 {std::pair{"hexa-ppnnpn.json", ""}, std::pair{"hexa-ppnnpn.json", "2"},
+                  std::pair{"quad-pnpn.json", ""}, std::pair{"quad-pnpn.json", "1"},
+                  std::pair{"octo-ppnnppnn.json", ""}, std::pair{"hexa-pnpnpn.json", "3,6"}})
+                QTest::addRow("%s %s %dx%d", project, *fault ? fault : "healthy", size.width(), size.height())
+                    << QString::fromLatin1(project) << QString::fromLatin1(fault) << size;
+    }
+    void hoverSectionKeepsItsPlot() {
+        QFETCH(QString, project);
+        QFETCH(QString, fault);
+        QFETCH(QSize, size);
+        studio::Document doc;
+        doc.openFile(projectPath(qPrintable(project)));
+        HoverSectionView view(&doc);
+        view.resize(size);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        if (!fault.isEmpty()) doc.setCurrentFault(parseFaultSpec(fault.toStdString(), doc.airframe().rotorCount()));
+        QVERIFY(waitForAnalysis(doc));
+        const QImage image = view.grab().toImage();
+        QVERIFY(savePicture(image, QStringLiteral("hover-%1-%2-%3x%4.png")
+                                       .arg(QFileInfo(project).baseName(), fault.isEmpty() ? "healthy" : fault)
+                                       .arg(size.width())
+                                       .arg(size.height())));
+        const auto text = [](const QRectF& r) {
+            return QStringLiteral("(%1, %2) %3 x %4").arg(r.x()).arg(r.y()).arg(r.width()).arg(r.height());
+        };
+        const QRectF plot = view.plotRect(), note = view.noteRect(), all(view.rect());
+        qInfo("plot %s, note %s", qPrintable(text(plot)), qPrintable(text(note)));
+        QVERIFY2(plot.width() >= 0.4 * std::min(size.width(), size.height()), qPrintable("plot " + text(plot)));
+        QVERIFY(all.contains(plot));
+        if (!note.isEmpty()) {
+            QVERIFY2(!note.intersects(plot), qPrintable("note " + text(note) + " on the plot"));
+            QVERIFY2(all.contains(note), qPrintable("note " + text(note) + " cut"));
+        }
+        const std::vector<QRectF> ticks = view.tickLabelRects(), legend = view.legendRects();
+        QVERIFY(ticks.size() >= 4);
+        QVERIFY(legend.size() >= 2);
+        for (std::size_t i = 0; i < ticks.size(); ++i) {
+            QVERIFY2(all.contains(ticks[i]), qPrintable("tick label " + text(ticks[i]) + " cut"));
+            QVERIFY2(!ticks[i].intersects(note), qPrintable("tick label " + text(ticks[i]) + " on the note"));
+            for (std::size_t j = i + 1; j < ticks.size(); ++j)
+                QVERIFY2(!ticks[i].adjusted(-2, -1, 2, 1).intersects(ticks[j]),
+                         qPrintable("tick labels " + text(ticks[i]) + " and " + text(ticks[j]) + " touch"));
+        }
+        for (std::size_t i = 0; i < legend.size(); ++i) {
+            QVERIFY2(all.contains(legend[i]), qPrintable("legend entry " + text(legend[i]) + " cut"));
+            QVERIFY2(!legend[i].intersects(plot), qPrintable("legend entry " + text(legend[i]) + " on the plot"));
+            for (std::size_t j = i + 1; j < legend.size(); ++j) QVERIFY(!legend[i].intersects(legend[j]));
+        }
+    }
+
     // The axis ticks of the 3D views: round steps, the data's range widened to whole steps.
     void roundAxisTicksWidenToWholeSteps_data() {
         QTest::addColumn<double>("lo");

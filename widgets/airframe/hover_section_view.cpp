@@ -12,10 +12,11 @@
 namespace mavrisk::widgets {
 
 HoverSectionView::HoverSectionView(studio::Document* document, QWidget* parent) : QWidget(parent), document_(document) {
-    setToolTip(
+    baseToolTip_ =
         tr("Section of the admissible set at T = m g [N] and τz = 0 [N m]: reachable roll and pitch torques "
            "τx, τy [N m] while hovering.\nOutline: healthy airframe; filled: current fault case.\nA marginal "
-           "case (hover on the set's boundary) shows its weak directions: the wrenches that cannot be added."));
+           "case (hover on the set's boundary) shows its weak directions: the wrenches that cannot be added.");
+    setToolTip(baseToolTip_);
     connect(document_, &studio::Document::sectionsUpdated, this, qOverload<>(&QWidget::update));
     setAutoFillBackground(true);
 }
@@ -61,19 +62,44 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
         std::max(std::abs(bounds.left()),
                  std::max(std::abs(bounds.right()), std::max(std::abs(bounds.top()), std::abs(bounds.bottom())))) *
         1.1;
-    const int marginLeft = fm.horizontalAdvance(QStringLiteral("-0.00")) + fm.height() + 12;
-    const int marginBottom = 2 * fm.height() + 14, marginTop = fm.height() * 3 + 10, marginRight = 12;
     QFont small = font();
     small.setPointSizeF(font().pointSizeF() * 0.9);
     const QFontMetrics sm(small);
+
+    // The legend's entries flow in rows across the view (on one line they ran past its right edge).
+    struct LegendEntry {
+        QColor colour;
+        Qt::PenStyle line;  // Qt::NoPen: the hover mark
+        QString text;
+    };
+    const QString base = studio::faultCaseName(FaultCase{}, document_->airframe());
+    const QString faultName = studio::faultCaseName(s->fault, document_->airframe());
+    std::vector<LegendEntry> entries{{style::healthySetColour().darker(140), Qt::DashLine, base}};
+    if (s->fault.order() > 0)
+        entries.push_back({style::faultSetColour(), Qt::SolidLine,
+                           fault.isEmpty() ? tr("%1: T = m g not reachable").arg(faultName) : faultName});
+    entries.push_back({Qt::black, Qt::NoPen, tr("hover (τx = τy = 0)")});
+    legendRects_.clear();
+    {
+        double x = 8, y = fm.height() + 8;
+        for (const LegendEntry& e : entries) {
+            const double w = 30 + fm.horizontalAdvance(e.text);
+            if (x > 8 && x + w > width() - 8) x = 8, y += fm.height() + 4;
+            legendRects_.emplace_back(x, y, w, fm.height());
+            x += w + 16;
+        }
+    }
+    const int legendBottom = static_cast<int>(std::ceil(legendRects_.back().bottom()));
+
+    const int marginLeft = fm.horizontalAdvance(QStringLiteral("-0.00")) + fm.height() + 12;
+    const int marginBottom = 2 * fm.height() + 14, marginTop = legendBottom + 10, marginRight = 12;
 
     // The weak directions of a marginal hover, or the least authority of another case, in words: beside
     // or below the plot, whichever leaves it larger (drawn on the plot, the text covered the sets).
     const HoverAnalysis& h = s->hover;
     const bool marginal = h.hoverClass == HoverClass::Marginal;
-    QString noteText;
+    QStringList lines;
     if (!h.weakDirections.empty()) {
-        QStringList lines;
         lines << (marginal ? tr("%1 marginal: hover is on the set's boundary (margin %2). Weak direction(s):")
                                  .arg(studio::faultCaseName(h.fault, document_->airframe()))
                                  .arg(std::abs(h.margin) < 1e-9 ? 0.0 : h.margin, 0, 'g', 2)  // 7.3e-17: 0
@@ -84,27 +110,46 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
         for (const WeakDirection& w : h.weakDirections)
             lines << QStringLiteral("· ") + QString::fromStdString(describeWeakDirection(w));
         if (marginal) lines << tr("(arrows: the weak directions' τx, τy part)");
-        noteText = lines.join(QLatin1Char('\n'));
     }
+    const QString fullNote = lines.join(QLatin1Char('\n'));
+    setToolTip(baseToolTip_ + (fullNote.isEmpty() ? QString() : QStringLiteral("\n\n") + fullNote));
     const int availW = width() - marginLeft - marginRight, availH = height() - marginTop - marginBottom;
-    auto noteHeight = [&](int w) {
-        return noteText.isEmpty()
-                   ? 0
-                   : sm.boundingRect(QRect(0, 0, std::max(1, w), 100000), Qt::TextWordWrap, noteText).height();
+    auto heightOf = [&](const QString& text, int w) {
+        return text.isEmpty() ? 0
+                              : sm.boundingRect(QRect(0, 0, std::max(1, w), 100000), Qt::TextWordWrap, text).height();
     };
-    const int belowW = width() - 16, belowH = noteHeight(belowW);
-    const int sideBelow = std::min(availW, availH - (belowH > 0 ? belowH + 8 : 0));
+    // The plot keeps most of the room: the note is cut to the lines that fit beside or below it (the
+    // rest is in the tooltip); with all of it, four weak directions left the plot a few pixels.
+    const int minSide = std::max(60, static_cast<int>(0.6 * std::min(availW, availH)));
+    auto fitted = [&](int w, int h) -> QString {
+        if (heightOf(fullNote, w) <= h) return fullNote;
+        for (qsizetype k = lines.size() - 1; k >= 1; --k) {
+            const QString text = (lines.mid(0, k) << tr("(more in the tooltip)")).join(QLatin1Char('\n'));
+            if (heightOf(text, w) <= h) return text;
+        }
+        return {};
+    };
     constexpr int kNoteMinWidth = 200, kNoteGap = 14;
-    int sideBeside = std::min(availH, availW - kNoteMinWidth - kNoteGap);
-    if (!noteText.isEmpty() && noteHeight(availW - sideBeside - kNoteGap) > height() - marginTop - 8) sideBeside = -1;
-    const bool beside = !noteText.isEmpty() && sideBeside > sideBelow;
+    const int belowW = width() - 16;
+    const int sideBelowFull = std::min(availW, availH - (heightOf(fullNote, belowW) + 8));
+    const QString noteBelow = fitted(belowW, availH - std::min(availW, std::max(minSide, sideBelowFull)) - 8);
+    // The plot takes what the note, as cut, leaves.
+    const int sideBelow =
+        std::min(availW, std::max(minSide, availH - (noteBelow.isEmpty() ? 0 : heightOf(noteBelow, belowW) + 8)));
+    const int sideBeside = std::min(availH, availW - kNoteMinWidth - kNoteGap);
+    const QString noteBeside =
+        sideBeside >= minSide ? fitted(availW - sideBeside - kNoteGap, height() - marginTop - 8) : QString();
+    // Beside when the plot is larger there, or as large and more of the note fits.
+    const bool beside = !lines.isEmpty() && !noteBeside.isEmpty() &&
+                        (sideBeside > sideBelow || (sideBeside == sideBelow && noteBeside.size() > noteBelow.size()));
+    const QString noteText = lines.isEmpty() ? QString() : beside ? noteBeside : noteBelow;
     const double side = std::max(10, beside ? sideBeside : sideBelow);
     const QRectF plot(beside ? marginLeft : marginLeft + (availW - side) / 2, marginTop, side, side);
     QRectF note;
     if (!noteText.isEmpty()) {
         note = beside ? QRectF(plot.right() + kNoteGap, plot.top(), width() - plot.right() - kNoteGap - 8,
-                               noteHeight(int(width() - plot.right() - kNoteGap - 8)))
-                      : QRectF(8, plot.bottom() + marginBottom, belowW, belowH);
+                               heightOf(noteText, int(width() - plot.right() - kNoteGap - 8)))
+                      : QRectF(8, plot.bottom() + marginBottom, belowW, heightOf(noteText, belowW));
     }
     plotRect_ = plot;
     noteRect_ = note;
@@ -114,19 +159,31 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
         return QPointF(plot.center().x() + v.x() * scale, plot.center().y() - v.y() * scale);
     };
 
-    // Grid and ticks.
-    const double step = niceStep(2 * half);
+    // Grid and ticks, as many as have room: a label's width apart (in a small plot they overprinted).
+    double step = niceStep(2 * half);
+    auto labelOf = [](double t) { return QString::number(std::abs(t) < 1e-12 ? 0.0 : t, 'g', 3); };
+    for (int guard = 0; guard < 8; ++guard) {
+        double widest = 0;
+        for (double t = -std::floor(half / step) * step; t <= half + 1e-12; t += step)
+            widest = std::max<double>(widest, sm.horizontalAdvance(labelOf(t)));
+        if (step * scale >= std::max(widest + 8, 2.0 * sm.height())) break;
+        step = niceStep(1.01 * step, 1);  // the next 1-2-5 step
+    }
     p.setPen(QPen(QColor(230, 230, 230), 1));
     p.setFont(small);
+    tickLabelRects_.clear();
     for (double t = -std::floor(half / step) * step; t <= half + 1e-12; t += step) {
         const QPointF vx = toScreen({t, 0}), vy = toScreen({0, t});
         p.setPen(QPen(QColor(232, 232, 232), 1));
         p.drawLine(QPointF(vx.x(), plot.top()), QPointF(vx.x(), plot.bottom()));
         p.drawLine(QPointF(plot.left(), vy.y()), QPointF(plot.right(), vy.y()));
         p.setPen(QColor(70, 70, 70));
-        const QString label = QString::number(std::abs(t) < 1e-12 ? 0.0 : t, 'g', 3);
+        const QString label = labelOf(t);
+        const double w = sm.horizontalAdvance(label);
         p.drawText(QRectF(vx.x() - 30, plot.bottom() + 2, 60, sm.height()), Qt::AlignHCenter, label);
         p.drawText(QRectF(plot.left() - 64, vy.y() - sm.height() / 2.0, 60, sm.height()), Qt::AlignRight, label);
+        tickLabelRects_.emplace_back(vx.x() - w / 2, plot.bottom() + 2, w, sm.height());
+        tickLabelRects_.emplace_back(plot.left() - 4 - w, vy.y() - sm.height() / 2.0, w, sm.height());
     }
     p.setPen(QPen(QColor(150, 150, 150), 1));
     p.drawRect(plot);
@@ -199,36 +256,22 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
     }
 
     // Legend.
-    int y = fm.height() + 8;
-    auto legend = [&](const QColor& colour, Qt::PenStyle styleLine, const QString& text) {
-        p.setPen(QPen(colour, 2, styleLine));
-        p.drawLine(QPointF(plot.left() + 6, y + fm.height() / 2.0), QPointF(plot.left() + 26, y + fm.height() / 2.0));
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        const LegendEntry& e = entries[i];
+        const QRectF& r = legendRects_[i];
+        const double mid = r.top() + fm.height() / 2.0;
+        if (e.line == Qt::NoPen) {
+            p.setPen(QPen(Qt::black, 2));
+            const QPointF mark(r.left() + 10, mid);
+            p.drawLine(mark + QPointF(-6, 0), mark + QPointF(6, 0));
+            p.drawLine(mark + QPointF(0, -6), mark + QPointF(0, 6));
+        } else {
+            p.setPen(QPen(e.colour, 2, e.line));
+            p.drawLine(QPointF(r.left(), mid), QPointF(r.left() + 20, mid));
+        }
         p.setPen(Qt::black);
-        p.drawText(QPointF(plot.left() + 30, y + fm.ascent()), text);
-    };
-    legend(style::healthySetColour().darker(140), Qt::DashLine,
-           studio::faultCaseName(FaultCase{}, document_->airframe()));
-    if (s->fault.order() > 0) {
-        p.translate(fm.horizontalAdvance(studio::faultCaseName(FaultCase{}, document_->airframe())) + 46, 0);
-        legend(style::faultSetColour(), Qt::SolidLine,
-               fault.isEmpty()
-                   ? tr("%1: T = m g not reachable").arg(studio::faultCaseName(s->fault, document_->airframe()))
-                   : studio::faultCaseName(s->fault, document_->airframe()));
-        p.translate(
-            fm.horizontalAdvance(
-                fault.isEmpty()
-                    ? tr("%1: T = m g not reachable").arg(studio::faultCaseName(s->fault, document_->airframe()))
-                    : studio::faultCaseName(s->fault, document_->airframe())) +
-                46,
-            0);
-    } else {
-        p.translate(fm.horizontalAdvance(studio::faultCaseName(FaultCase{}, document_->airframe())) + 46, 0);
+        p.drawText(QPointF(r.left() + 24, r.top() + fm.ascent()), e.text);
     }
-    p.setPen(QPen(Qt::black, 2));
-    const QPointF mark(plot.left() + 16, y + fm.height() / 2.0);
-    p.drawLine(mark + QPointF(-6, 0), mark + QPointF(6, 0));
-    p.drawLine(mark + QPointF(0, -6), mark + QPointF(0, 6));
-    p.drawText(QPointF(plot.left() + 30, y + fm.ascent()), tr("hover (τx = τy = 0)"));
     p.resetTransform();
 }
 

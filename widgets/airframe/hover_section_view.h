@@ -5,6 +5,7 @@
 #include <QRectF>
 #include <QString>
 #include <QWidget>
+#include <vector>
 
 namespace mavrisk::studio {
 class Document;
@@ -23,7 +24,9 @@ public:
     // words (weak directions or least authority; empty when there is none).
     QRectF plotRect() const { return plotRect_; }
     QRectF noteRect() const { return noteRect_; }
-    QString noteText() const { return noteText_; }
+    QString noteText() const { return noteText_; }  // as drawn (cut to the lines that fit; all in the tooltip)
+    std::vector<QRectF> legendRects() const { return legendRects_; }        // each entry, swatch and text
+    std::vector<QRectF> tickLabelRects() const { return tickLabelRects_; }  // the axes' tick labels
 
 protected:
     void paintEvent(QPaintEvent* e) override;
@@ -32,6 +35,8 @@ private:
     studio::Document* document_;
     QRectF plotRect_, noteRect_;
     QString noteText_;
+    std::vector<QRectF> legendRects_, tickLabelRects_;
+    QString baseToolTip_;
 };
 
 }  // namespace mavrisk::widgets
