@@ -4,7 +4,9 @@
 #include <QComboBox>
 #include <QDir>
 #include <QFile>
+#include <QHeaderView>
 #include <QLabel>
+#include <QScrollBar>
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QTableView>
@@ -285,6 +287,49 @@ private slots:
         QVERIFY(doc.setWrenchModel(WrenchModel::Full6D).accepted());
         QVERIFY(waitForAnalysis(doc));
         QVERIFY2(view.model()->wrenchNote().contains("dimension 5"), qPrintable(view.model()->wrenchNote()));
+    }
+
+    // Once, a failed rotor's base row ("base (M5 failed)") widened the first column so that Facets was
+    // cut and a horizontal scrollbar appeared at 1280 x 800. At the dock's widths in the window
+    // (1280 x 800: 885 px, 1600 x 1000: 1105 px) every column shows whole, with one or two rotors
+    // weakened; the base row's full name is in its tooltip.
+    void allColumnsShownWithAFailedRotor_data() {
+        QTest::addColumn<int>("width");
+        QTest::addColumn<bool>("twoRotors");
+        for (int width : {885, 1105})
+            for (bool two : {false, true}) QTest::addRow("%d px, %s", width, two ? "two rotors" : "M5") << width << two;
+    }
+    void allColumnsShownWithAFailedRotor() {
+        QFETCH(int, width);
+        QFETCH(bool, twoRotors);
+        studio::Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        FaultMatrixView view(&doc);
+        view.resize(width, 300);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QVERIFY(doc.setRotorCapacity(4, 0.0).accepted());
+        if (twoRotors) QVERIFY(doc.setRotorCapacity(1, 0.5).accepted());
+        QVERIFY(waitForAnalysis(doc));
+        QTableView* t = view.table();
+        const QString base = t->model()->index(0, FaultTableModel::FaultName).data().toString();
+        QVERIFY2(base.startsWith("base (M"), qPrintable(base));
+        QVERIFY(t->model()->index(0, FaultTableModel::FaultName).data(Qt::ToolTipRole).toString().contains(base));
+        QTest::qWait(50);  // the columns' widths follow the new rows
+        QVERIFY(savePicture(view.grab(),
+                            QStringLiteral("fault-matrix-failed-%1%2.png").arg(width).arg(twoRotors ? "-two" : "")));
+        const QHeaderView* h = t->horizontalHeader();
+        for (int c = 0; c < h->count(); ++c) {
+            const int right = h->sectionViewportPosition(c) + h->sectionSize(c);
+            QVERIFY2(h->sectionViewportPosition(c) >= 0 && right <= t->viewport()->width() + 1,
+                     qPrintable(QStringLiteral("column %1 ends at %2, the viewport is %3 wide")
+                                    .arg(t->model()->headerData(c, Qt::Horizontal).toString())
+                                    .arg(right)
+                                    .arg(t->viewport()->width())));
+        }
+        QVERIFY(!t->horizontalScrollBar()->isVisible());
+        // The name column still shows the fault names whole.
+        QVERIFY(t->columnWidth(FaultTableModel::FaultName) >= t->fontMetrics().horizontalAdvance("M123") + 8);
     }
 };
 

@@ -90,6 +90,7 @@ FaultMatrixView::FaultMatrixView(studio::Document* document, QWidget* parent) : 
     table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 6);
     table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     table_->horizontalHeader()->setStretchLastSection(true);
+    table_->horizontalHeader()->setSectionResizeMode(FaultTableModel::FaultName, QHeaderView::Interactive);
     auto* copyAction = new QAction(tr("Copy"), table_);
     copyAction->setShortcut(QKeySequence::Copy);
     copyAction->setShortcutContext(Qt::WidgetWithChildrenShortcut);
@@ -122,10 +123,12 @@ FaultMatrixView::FaultMatrixView(studio::Document* document, QWidget* parent) : 
     connect(document, &studio::Document::currentFaultChanged, this, &FaultMatrixView::selectCurrentFault);
     connect(document, &studio::Document::currentFaultChanged, this, &FaultMatrixView::updateSummary);
     connect(model_, &QAbstractItemModel::modelReset, this, [this] {
+        fitNameColumn();
         selectCurrentFault();
         updateSummary();
     });
     connect(model_, &QAbstractItemModel::dataChanged, this, &FaultMatrixView::updateSummary);
+    connect(model_, &QAbstractItemModel::dataChanged, this, &FaultMatrixView::fitNameColumn);
     connect(document, &studio::Document::projectChanged, this,
             [this] { rotorFilter_->setMaximum(document_->airframe().rotorCount()); });
     rotorFilter_->setMaximum(document->airframe().rotorCount());
@@ -140,6 +143,7 @@ void FaultMatrixView::applyFilter(const std::function<void()>& change) {
     change();
     selecting_ = false;
     table_->horizontalHeader()->resizeSections(QHeaderView::ResizeToContents);  // widths of the rows shown
+    fitNameColumn();
     const int row = model_->rowOfFault(document_->currentFault());
     const QModelIndex i = row < 0 ? QModelIndex() : proxy_->mapFromSource(model_->index(row, 0));
     if (!i.isValid()) {
@@ -152,6 +156,22 @@ void FaultMatrixView::applyFilter(const std::function<void()>& change) {
         table_->scrollTo(i);
     }
     updateSummary();
+}
+
+void FaultMatrixView::fitNameColumn() {
+    // As wide as the fault names, not the base case's: "base (M5 failed)" widened the column until
+    // Facets was cut at 1280 x 800. That row is elided; its tooltip names it whole.
+    const QFontMetrics fm(table_->font());
+    int widest = fm.horizontalAdvance(QStringLiteral("healthy"));
+    for (int r = 0; r < proxy_->rowCount(); ++r) {
+        const QModelIndex i = proxy_->index(r, FaultTableModel::FaultName);
+        if (i.data(FaultTableModel::OrderRole).toInt() > 0)
+            widest = std::max(widest, fm.horizontalAdvance(i.data().toString()));
+    }
+    table_->resizeColumnToContents(FaultTableModel::FaultName);
+    const int natural = table_->columnWidth(FaultTableModel::FaultName);
+    const int cap = std::max(widest + 16, table_->horizontalHeader()->sectionSizeHint(FaultTableModel::FaultName));
+    table_->setColumnWidth(FaultTableModel::FaultName, std::min(natural, cap));
 }
 
 void FaultMatrixView::onRowSelected() {

@@ -49,6 +49,7 @@ private:
     void selectCurrentFault();
     void updateSummary();
     void onRowSelected();
+    void fitNameColumn();
 
     studio::Document* document_;
     FaultTableModel* model_;
