@@ -238,6 +238,7 @@ QDockWidget* MainWindow::dock(const QString& objectName) const { return findChil
 
 void MainWindow::resetLayout() {
     welcome_->setVisible(!QSettings().value(kWelcomeDismissedKey, false).toBool());
+    centralWidget()->show();
     arrangeDocks();
 }
 
@@ -272,13 +273,14 @@ void MainWindow::showMissionLayout() {
     // The mission docks need the height; the welcome (its second step is this layout) steps aside
     // until the design layout.
     welcome_->hide();
+    // The rotor editor steps aside too (F6 brings it back): beside its minimum height, the planner's
+    // settings had a box some 60 px high at 1280 x 800, the bottom docks take the window's height.
+    centralWidget()->hide();
     arrangeDocks();
-    // The mission docks need height for their tables and plots: they take ~60 % of it, the
-    // rotor editor keeps the rest; the 3D path is in front on the right.
+    // The 3D path is in front on the right.
     QDockWidget* planner = dock(QStringLiteral("plannerDock"));
     planner->raise();
     dock(QStringLiteral("pathDock"))->raise();
-    resizeDocks({planner}, {height() * 3 / 5}, Qt::Vertical);
 }
 
 void MainWindow::showEvent(QShowEvent* e) {

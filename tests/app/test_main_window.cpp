@@ -299,6 +299,35 @@ private slots:
         QCOMPARE(asked, 1);
     }
 
+    // Once, the mission work was cramped at 1280 x 800: beside the rotor editor's minimum height the
+    // planner's settings had a scroll box about 60 px high and one result row showed, and F7 gave the
+    // bottom docks no more height. In the mission layout the editor steps aside, the planner dock
+    // takes most of the window's height and its settings have room; F6 brings the editor back.
+    void missionLayoutGivesTheBottomDocksTheHeight() {
+        for (const QSize size : {QSize(1280, 800), QSize(1600, 1000)}) {
+            MainWindow w(sourceTreeFile("/projects"));
+            w.openProject(w.defaultProjectPath());
+            w.resize(size);
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            w.showMissionLayout();
+            QDockWidget* planner = w.dock("plannerDock");
+            auto* settings = planner->findChild<QScrollArea*>("plannerSettingsScroll");
+            QVERIFY(settings);
+            QTRY_VERIFY(planner->isVisible() && planner->height() >= 0.7 * w.height());
+            qInfo("%dx%d: planner dock %d px high, settings box %d px", size.width(), size.height(), planner->height(),
+                  settings->viewport()->height());
+            QVERIFY2(settings->viewport()->height() >= 150,
+                     qPrintable(QStringLiteral("settings box %1 px").arg(settings->viewport()->height())));
+            QVERIFY(!w.rotorEditor()->isVisible());
+            QVERIFY(
+                savePicture(w.grab(), QStringLiteral("mission-layout-%1x%2.png").arg(size.width()).arg(size.height())));
+            w.resetLayout();
+            QTRY_VERIFY(w.rotorEditor()->isVisible());
+            QVERIFY(w.rotorEditor()->height() >= 300);
+        }
+    }
+
     void faultRowSelectionUpdatesEveryView() {
         MainWindow w(sourceTreeFile("/projects"));
         w.openProject(w.defaultProjectPath());
@@ -653,10 +682,10 @@ private slots:
         w.resize(1280, 800);
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
-        w.showMissionLayout();
         QDockWidget* dock = w.dock("missionDock");
         dock->raise();
-        // A short dock, so that the page scrolls (its contents are taller than the dock).
+        // A short dock, so that the page scrolls (its contents are taller than the dock); in the design
+        // layout, where the rotor editor takes the rest of the height.
         w.resizeDocks({dock}, {200}, Qt::Vertical);
         auto* table = w.findChild<QTableView*>("waypointTable");
         QVERIFY(table);

@@ -65,6 +65,7 @@ PlannerPanel::PlannerPanel(studio::Document* document, QWidget* parent)
     form_ = new PlannerSettingsForm(document_);
     connect(form_, &PlannerSettingsForm::messageChanged, this, &PlannerPanel::showMessage);
     auto* scroll = new QScrollArea;  // the dock may be short
+    scroll->setObjectName("plannerSettingsScroll");
     scroll->setWidgetResizable(true);
     scroll->setWidget(form_);
     scroll->setFrameShape(QFrame::NoFrame);
