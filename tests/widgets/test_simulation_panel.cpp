@@ -329,6 +329,54 @@ private slots:
         QCOMPARE(panel.findChild<QLabel*>("simulationStage")->text(), QString());
     }
 
+    // Once, the charts of a second run were clipped: rotor speeds and capacity lost their right part
+    // and their keys. After two runs in a row, at the 1280 x 800 window's dock size and at the
+    // screenshot's, every chart fills its view and draws its texts whole.
+    void chartsWholeAfterASecondRun() {
+        studio::Document doc;
+        doc.openFile(projectPath("octo-ppnnppnn.json"));
+        QVERIFY(doc.setDesign(computeDesign(doc.project()), "comparison").accepted());
+        SimulationPanel panel(&doc);
+        panel.resize(890, 400);
+        panel.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&panel));
+        panel.planCombo()->setCurrentIndex(panel.planCombo()->findText("RSP"));
+        QSignalSpy finished(&panel, &SimulationPanel::runFinished);
+        panel.addFaultEvent(3, 8.0, 0.0);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 60000);
+        panel.clearFaultEvents();
+        panel.addFaultEvent(5, 10.0, 0.0);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 2, 60000);
+        QVERIFY(finished.at(1).first().toBool());
+        QStringList rotors;
+        for (int i = 1; i <= 8; ++i) rotors << QStringLiteral("M%1").arg(i);
+        const std::vector<QStringList> labels = {{"x", "y", "z", "reference", "x, y, z [m]", "t [s]"},
+                                                 {"|e|", "|e| [m]", "t [s]"},
+                                                 rotors + QStringList{"ω [rad/s]", "t [s]"},
+                                                 rotors + QStringList{"θ [0..1]", "t [s]"},
+                                                 {"P", "Q", "R", "rate [rad/s]", "t [s]"}};
+        for (const QSize size : {QSize(890, 400), QSize(1018, 490)}) {
+            panel.resize(size);
+            QCoreApplication::processEvents();
+            QVERIFY(savePicture(
+                panel.grab(), QStringLiteral("simulation-second-run-%1x%2.png").arg(size.width()).arg(size.height())));
+            for (int c = 0; c < 5; ++c) {
+                const QSizeF chart = panel.chart(c)->size(), view = panel.chartView(c)->viewport()->size();
+                QVERIFY2(std::abs(chart.width() - view.width()) <= 1 && std::abs(chart.height() - view.height()) <= 1,
+                         qPrintable(QStringLiteral("%1: chart %2 x %3 in a view of %4 x %5")
+                                        .arg(panel.chart(c)->title())
+                                        .arg(chart.width())
+                                        .arg(chart.height())
+                                        .arg(view.width())
+                                        .arg(view.height())));
+            }
+            checkChartsReadable(panel, labels);
+            if (QTest::currentTestFailed()) return;
+        }
+    }
+
     // Fault rows are the project's simulation block: a bad cell is refused with the row and the value
     // named, and the block and the table stay as they were.
     void badFaultInputIsRefused_data() {

@@ -521,6 +521,10 @@ void SimulationPanel::refreshPlots() {
     }
     for (int k = 0; k < kCharts; ++k) {
         QChart* old = views_[k]->chart();
+        // QChartView raises its own minimum to its chart's and never lowers it: after a second run the
+        // plots grew wider than their column (no horizontal scrolling) and were cut at the right.
+        charts[k]->setMinimumSize(0, 0);
+        views_[k]->setMinimumWidth(220);
         views_[k]->setChart(charts[k]);  // the view owns the new chart; the old one is ours to delete
         delete old;
     }
