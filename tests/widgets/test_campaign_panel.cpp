@@ -11,6 +11,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QFontMetricsF>
 #include <QLabel>
 #include <QLineEdit>
 #include <QLineSeries>
@@ -240,6 +241,20 @@ private slots:
         QVERIFY(doc.editAirframe(heavier, "heavier").accepted());
         QVERIFY(!doc.campaignIsCurrent());
         QVERIFY(panel.statusText().contains("stale"));
+        // Once, the stale plan's title was cut at "stale: the" in the dock at 1280 x 800. Its header
+        // lines fit the map's width there (about 520 px) and at 1600 x 1000, the stale note whole.
+        QTRY_VERIFY_WITH_TIMEOUT(panel.mapData() && !panel.mapData()->current, 20000);
+        for (const double width : {520.0, 700.0})
+            for (int plan = 0; plan < 2; ++plan) {
+                const auto header = campaignPlanHeader(*panel.mapData(), plan, width, 13);
+                QCOMPARE(int(header.size()), 2);
+                QVERIFY2(header[0].text.endsWith("stale: the inputs changed"), qPrintable(header[0].text));
+                for (const auto& line : header) {
+                    QVERIFY2(QFontMetricsF(line.font).horizontalAdvance(line.text) <= width,
+                             qPrintable(QStringLiteral("'%1' wider than %2 px").arg(line.text).arg(width)));
+                    QVERIFY(line.font.pixelSize() >= 9);
+                }
+            }
         doc.undoStack()->undo();
         QVERIFY(doc.campaignIsCurrent());
         QVERIFY(!panel.statusText().contains("stale"));

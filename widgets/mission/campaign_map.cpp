@@ -128,6 +128,36 @@ CampaignPlanLayout campaignPlanLayout(const CampaignMapData& d, int plan, const 
     return l;
 }
 
+std::vector<CampaignHeaderLine> campaignPlanHeader(const CampaignMapData& d, int plan, double width, int fontPx) {
+    if (!d.campaign || plan < 0 || plan >= static_cast<int>(d.campaign->result.plans.size())) return {};
+    const campaign::PlanSummary& ps = d.campaign->result.plans[static_cast<std::size_t>(plan)];
+    const campaign::Proportion& s = ps.overall.survival;
+    const QString title = QObject::tr("%1 (T = %2 s): survived %3 of %4 = %5 % (95 %: %6-%7 %)%8")
+                              .arg(QString::fromStdString(ps.planner), QString::number(ps.duration_s, 'f', 2))
+                              .arg(ps.overall.survived)
+                              .arg(ps.overall.flights)
+                              .arg(percent(s.fraction), percent(s.low), percent(s.high))
+                              .arg(d.current ? QString() : QObject::tr("; stale: the inputs changed"));
+    const QString counts =
+        QObject::tr("degraded %1, crashed %2; readiness margin >= 0 vs survived: TP %3, FP %4, FN %5, TN %6")
+            .arg(ps.overall.degraded)
+            .arg(ps.overall.crashed)
+            .arg(ps.confusion.truePositive)
+            .arg(ps.confusion.falsePositive)
+            .arg(ps.confusion.falseNegative)
+            .arg(ps.confusion.trueNegative);
+    // The largest size up to fontPx that fits (down to 70 % of it, then elided).
+    auto fitted = [&](const QString& text, bool boldFont) {
+        for (int px = fontPx; px >= std::max(8, fontPx * 7 / 10); --px) {
+            const QFont f = pixelFont(px, boldFont);
+            if (QFontMetricsF(f).horizontalAdvance(text) <= width) return CampaignHeaderLine{text, f};
+        }
+        const QFont f = pixelFont(std::max(8, fontPx * 7 / 10), boldFont);
+        return CampaignHeaderLine{QFontMetrics(f).elidedText(text, Qt::ElideRight, static_cast<int>(width)), f};
+    };
+    return {fitted(title, true), fitted(counts, false)};
+}
+
 void paintCampaignPlan(QPainter& p, const CampaignMapData& d, int plan, const QRectF& area, int fontPx) {
     const CampaignPlanLayout l = campaignPlanLayout(d, plan, area, fontPx);
     if (l.modes == 0) return;
@@ -140,24 +170,12 @@ void paintCampaignPlan(QPainter& p, const CampaignMapData& d, int plan, const QR
     // Title: the plan and its survival with the Wilson 95 % interval.
     const QFont bold = pixelFont(fontPx, true), normal = pixelFont(fontPx), small = pixelFont(fontPx * 85 / 100);
     p.setPen(Qt::black);
-    p.setFont(bold);
-    const campaign::Proportion& s = ps.overall.survival;
-    p.drawText(QRectF(area.left(), area.top(), area.width(), fontPx + 6), Qt::AlignLeft | Qt::AlignVCenter,
-               QObject::tr("%1 (T = %2 s): survived %3 of %4 flights = %5 % (95 % interval %6-%7 %)%8")
-                   .arg(QString::fromStdString(ps.planner), QString::number(ps.duration_s, 'f', 2))
-                   .arg(ps.overall.survived)
-                   .arg(ps.overall.flights)
-                   .arg(percent(s.fraction), percent(s.low), percent(s.high))
-                   .arg(d.current ? QString() : QObject::tr("; stale: the inputs changed")));
-    p.setFont(normal);
-    p.drawText(QRectF(area.left(), area.top() + fontPx + 6, area.width(), fontPx + 6), Qt::AlignLeft | Qt::AlignVCenter,
-               QObject::tr("degraded %1, crashed %2; readiness margin >= 0 vs survived: TP %3, FP %4, FN %5, TN %6")
-                   .arg(ps.overall.degraded)
-                   .arg(ps.overall.crashed)
-                   .arg(ps.confusion.truePositive)
-                   .arg(ps.confusion.falsePositive)
-                   .arg(ps.confusion.falseNegative)
-                   .arg(ps.confusion.trueNegative));
+    const std::vector<CampaignHeaderLine> header = campaignPlanHeader(d, plan, area.width(), fontPx);
+    for (std::size_t i = 0; i < header.size(); ++i) {
+        p.setFont(header[i].font);
+        p.drawText(QRectF(area.left(), area.top() + i * (fontPx + 6), area.width(), fontPx + 6),
+                   Qt::AlignLeft | Qt::AlignVCenter, header[i].text);
+    }
     p.setFont(bold);
     p.drawText(QRectF(l.survival.left(), l.survival.top() - fontPx - 8, l.survival.width(), fontPx + 4),
                Qt::AlignHCenter | Qt::AlignBottom, QObject::tr("flown: outcome after the fault"));

@@ -5,6 +5,7 @@
 // Fault readiness dock), with a legend naming the outcomes and the margin colours. QPainter only,
 // so the report draws the same figure without GL.
 #include <QColor>
+#include <QFont>
 #include <QImage>
 #include <QPointF>
 #include <QRectF>
@@ -51,6 +52,15 @@ struct CampaignPlanLayout {
 // The height a plan's figure needs at `width` for `modes` rows, in pixels.
 int campaignPlanHeight(int modes, int fontPx);
 CampaignPlanLayout campaignPlanLayout(const CampaignMapData& data, int plan, const QRectF& area, int fontPx);
+
+// The two header lines of plan `plan`'s figure as drawn in an area `width` pixels wide: the text and
+// its font (at most `fontPx`, smaller where the line would not fit: a stale campaign's title was cut
+// at "stale: the").
+struct CampaignHeaderLine {
+    QString text;
+    QFont font;
+};
+std::vector<CampaignHeaderLine> campaignPlanHeader(const CampaignMapData& data, int plan, double width, int fontPx);
 
 // Paints plan `plan` (title with the survival fraction and interval, the two maps, axes with units,
 // the legend) into `area`.
