@@ -357,6 +357,8 @@ void MainWindow::createDocks() {
     campaignPanel_ = new widgets::CampaignPanel(document_);
     connect(campaignPanel_, &widgets::CampaignPanel::userGuideRequested, this,
             [this](const QString& section) { showUserGuide(section); });
+    connect(readinessMap_, &widgets::ReadinessMapView::userGuideRequested, this,
+            [this](const QString& section) { showUserGuide(section); });
     makeDock(tr("Campaign"), QStringLiteral("campaignDock"), campaignPanel_, Qt::BottomDockWidgetArea, true);
     // A clicked campaign cell is flown into the Document's simulation: show it. Its fault events are the
     // run's (drawn on its plots), not an edit of the project's simulation block, which would make the

@@ -33,6 +33,7 @@
 #include "tests/widgets/test_helpers.h"
 #include "widgets/mission/campaign_map.h"
 #include "widgets/mission/campaign_panel.h"
+#include "widgets/mission/readiness_map_view.h"
 
 using namespace mavrisk;
 using namespace mavrisk::report;
@@ -157,6 +158,36 @@ private slots:
             emit panel.findChild<QLabel*>("predictionExplanation")->linkActivated("guide");
             QCOMPARE(guide.count(), 1);
             QCOMPARE(guide.at(0).at(0).toString(), QString("Campaign"));
+        }
+        // The readiness map says it too, for the planner it shows (every planner: the campaign's
+        // total), with the same link; a planner whose flights agree gets no line.
+        {
+            ReadinessMapView readiness(&doc);
+            readiness.resize(900, 500);
+            readiness.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&readiness));
+            readiness.setShownPlanner(QString());
+            QCOMPARE(readiness.explanationText().isEmpty(), wrong == 0);
+            if (wrong > 0)
+                QVERIFY(readiness.explanationText().contains(QStringLiteral("disagree</b> in %1 flights").arg(wrong)));
+            for (const campaign::PlanSummary& p : direct.plans) {
+                const QString name = QString::fromStdString(p.planner);
+                readiness.setShownPlanner(name);
+                QCOMPARE(readiness.shownPlanner(), name);
+                const int planWrong = p.confusion.falsePositive + p.confusion.falseNegative;
+                QVERIFY2(readiness.explanationText().isEmpty() == (planWrong == 0),
+                         qPrintable(name + ": " + readiness.explanationText()));
+                if (planWrong == 0) continue;
+                QVERIFY2(readiness.explanationText().contains(
+                             QStringLiteral("disagree</b> for %1 in %2 flights").arg(name).arg(planWrong)),
+                         qPrintable(readiness.explanationText()));
+                QVERIFY(readiness.explanationText().contains("User guide: Campaign"));
+                QSignalSpy guide(&readiness, &ReadinessMapView::userGuideRequested);
+                emit readiness.findChild<QLabel*>("predictionExplanation")->linkActivated("guide");
+                QCOMPARE(guide.count(), 1);
+                QCOMPARE(guide.at(0).at(0).toString(), QString("Campaign"));
+            }
+            QVERIFY(savePicture(readiness.grab(), "readiness-disagreement.png"));
         }
 
         // The heat map: every flight's cell in its outcome's colour.

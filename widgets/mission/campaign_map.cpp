@@ -128,6 +128,35 @@ CampaignPlanLayout campaignPlanLayout(const CampaignMapData& d, int plan, const 
     return l;
 }
 
+QString predictionDisagreementText(const Project& project, const QString& planner) {
+    const auto& stored = project.campaign;
+    int wronglySafe = 0, wronglyFatal = 0;
+    if (stored)
+        for (const campaign::PlanSummary& p : stored->result.plans)
+            if (planner.isEmpty() || QString::fromStdString(p.planner) == planner) {
+                wronglySafe += p.confusion.falsePositive;
+                wronglyFatal += p.confusion.falseNegative;
+            }
+    if (wronglySafe + wronglyFatal == 0) return {};
+    const int wrong = wronglySafe + wronglyFatal;
+    QString text =
+        planner.isEmpty()
+            ? QObject::tr("<b>Predicted and flown disagree</b> in %1 flights: ").arg(wrong)
+            : QObject::tr("<b>Predicted and flown disagree</b> for %1 in %2 flights of the stored campaign: ")
+                  .arg(planner.toHtmlEscaped())
+                  .arg(wrong);
+    text += QObject::tr("%1 predicted survivable (readiness margin &gt;= 0) were lost, %2 predicted fatal survived.")
+                .arg(wronglySafe)
+                .arg(wronglyFatal);
+    const auto& design = project.design;
+    if (wronglySafe > 0 && design && design->result.wrenchModel == planning::WrenchModel::Linearised)
+        text += QObject::tr(
+            " The plans are fault-ready for the paper's linearised wrench model, but the simulated rotors "
+            "give the exact one: a fault early in the mission can crash a plan the readiness map calls "
+            "safe. Plan on the exact wrench model (Planner comparison) for flight-ready plans.");
+    return text + QObject::tr(" <a href=\"guide\">User guide: Campaign</a>");
+}
+
 std::vector<CampaignHeaderLine> campaignPlanHeader(const CampaignMapData& d, int plan, double width, int fontPx) {
     if (!d.campaign || plan < 0 || plan >= static_cast<int>(d.campaign->result.plans.size())) return {};
     const campaign::PlanSummary& ps = d.campaign->result.plans[static_cast<std::size_t>(plan)];

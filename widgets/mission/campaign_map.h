@@ -53,6 +53,12 @@ struct CampaignPlanLayout {
 int campaignPlanHeight(int modes, int fontPx);
 CampaignPlanLayout campaignPlanLayout(const CampaignMapData& data, int plan, const QRectF& area, int fontPx);
 
+// One line, rich text, for the views that show readiness: in how many flights of the stored campaign
+// the readiness prediction and the flight disagree, of plan `planner` (empty: every plan), why (a
+// linearised design flown on the exact rotors) and a link ("guide") to the user guide's Campaign
+// section. Empty when they agree or no campaign is stored.
+QString predictionDisagreementText(const Project& project, const QString& planner = {});
+
 // The two header lines of plan `plan`'s figure as drawn in an area `width` pixels wide: the text and
 // its font (at most `fontPx`, smaller where the line would not fit: a stale campaign's title was cut
 // at "stale: the").

@@ -665,32 +665,9 @@ void CampaignPanel::refreshStatus() {
 QString CampaignPanel::explanationText() const { return explanation_->isHidden() ? QString() : explanation_->text(); }
 
 void CampaignPanel::refreshExplanation() {
-    const auto& stored = document_->project().campaign;
-    int wronglySafe = 0, wronglyFatal = 0;
-    if (stored)
-        for (const campaign::PlanSummary& p : stored->result.plans) {
-            wronglySafe += p.confusion.falsePositive;
-            wronglyFatal += p.confusion.falseNegative;
-        }
-    if (wronglySafe + wronglyFatal == 0) {
-        explanation_->clear();
-        explanation_->hide();
-        return;
-    }
-    QString text = tr("<b>Predicted and flown disagree</b> in %1 flights: %2 predicted survivable (readiness margin "
-                      "&gt;= 0) were lost, %3 predicted fatal survived.")
-                       .arg(wronglySafe + wronglyFatal)
-                       .arg(wronglySafe)
-                       .arg(wronglyFatal);
-    const auto& design = document_->project().design;
-    if (wronglySafe > 0 && design && design->result.wrenchModel == planning::WrenchModel::Linearised)
-        text +=
-            tr(" The plans are fault-ready for the paper's linearised wrench model, but the simulated rotors "
-               "give the exact one: a fault early in the mission can crash a plan the readiness map calls "
-               "safe. Plan on the exact wrench model (Planner comparison) for flight-ready plans.");
-    text += tr(" <a href=\"guide\">User guide: Campaign</a>");
+    const QString text = predictionDisagreementText(document_->project());
     explanation_->setText(text);
-    explanation_->show();
+    explanation_->setVisible(!text.isEmpty());
 }
 
 void CampaignPanel::refreshResult() {

@@ -19,6 +19,7 @@
 #include "widgets/common/number_text.h"
 #include "widgets/common/plot_frame.h"
 #include "widgets/common/readiness_colours.h"
+#include "widgets/mission/campaign_map.h"
 
 namespace mavrisk::widgets {
 
@@ -451,6 +452,14 @@ ReadinessMapView::ReadinessMapView(studio::Document* document, QWidget* parent) 
     status_->setWordWrap(true);
     bar->addWidget(status_, 1);
     layout->addLayout(bar);
+    explanation_ = new QLabel;
+    explanation_->setObjectName("predictionExplanation");
+    explanation_->setWordWrap(true);
+    explanation_->setTextFormat(Qt::RichText);
+    explanation_->setStyleSheet("QLabel { background: #eef4fb; border: 1px solid #a8c4e0; padding: 3px; }");
+    explanation_->hide();
+    connect(explanation_, &QLabel::linkActivated, this, [this] { emit userGuideRequested(tr("Campaign")); });
+    layout->addWidget(explanation_);
     canvas_ = new ReadinessMapCanvas(this);
     // Small multiples of a dozen planners need more height than a dock has: scroll rather than squash the rows.
     scroll_ = new QScrollArea;
@@ -467,12 +476,15 @@ ReadinessMapView::ReadinessMapView(studio::Document* document, QWidget* parent) 
         followSelection_ = !planner.isEmpty();
         if (!planner.isEmpty()) document_->setSelectedPlanner(planner);
         updateCanvasHeight();
+        refreshExplanation();
         canvas_->update();
     });
     auto refresh = [this] {
         rebuildCombo();
+        refreshExplanation();
         canvas_->update();
     };
+    connect(document_, &studio::Document::campaignChanged, this, &ReadinessMapView::refreshExplanation);
     connect(document_, &studio::Document::designChanged, this, refresh);
     connect(document_, &studio::Document::projectReplaced, this, refresh);
     connect(document_, &studio::Document::projectChanged, this, refresh);
@@ -495,6 +507,16 @@ ReadinessMapView::ReadinessMapView(studio::Document* document, QWidget* parent) 
 }
 
 QString ReadinessMapView::shownPlanner() const { return combo_->currentData().toString(); }
+
+QString ReadinessMapView::explanationText() const {
+    return explanation_->isHidden() ? QString() : explanation_->text();
+}
+
+void ReadinessMapView::refreshExplanation() {
+    const QString text = predictionDisagreementText(document_->project(), shownPlanner());
+    explanation_->setText(text);
+    explanation_->setVisible(!text.isEmpty());
+}
 
 void ReadinessMapView::setShownPlanner(const QString& planner) {
     const int i = combo_->findData(planner);

@@ -39,16 +39,24 @@ public:
     QWidget* mapWidget() const { return canvas_; }
     // Centre of a cell in mapWidget() coordinates; (-1, -1) when that planner/sample/mode is not shown.
     QPoint cellCentre(const QString& planner, int sample, int mode) const;
+    // The line above the map where the stored campaign's flights disagree with the map's prediction
+    // for the planner shown (empty: none).
+    QString explanationText() const;
+
+signals:
+    void userGuideRequested(const QString& section);
 
 private:
     friend class ReadinessMapCanvas;
     void rebuildCombo();
     void updateCanvasHeight();
     void onCellClicked(const QPoint& pos);
+    void refreshExplanation();
 
     studio::Document* document_;
     QComboBox* combo_;
     QLabel* status_;
+    QLabel* explanation_;
     QWidget* canvas_;
     QScrollArea* scroll_;
     bool updatingCombo_ = false;
