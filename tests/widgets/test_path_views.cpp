@@ -476,6 +476,61 @@ private slots:
                  qPrintable(QString("%1 pixels changed").arg(differentPixels(before, after))));
     }
 
+    // Once, at 1600 x 1000 the crash's label beside its point ran over the x ticks, and at 1280 x 800 the
+    // title was clipped at the right. At the dock's sizes in the window's mission layout (1600 x 1000:
+    // 550 x 355, 1280 x 800: 362 x 270) the crash is a legend entry and the title fits its band; at
+    // the larger size the legend covers no axis title or tick label (the smaller pane has no room for
+    // the legend beside the scene: the user guide says so).
+    void crashInTheLegendAndTitleWhole_data() {
+        QTest::addColumn<QSize>("size");
+        QTest::newRow("1600x1000") << QSize(550, 355);
+        QTest::newRow("1280x800") << QSize(362, 270);
+    }
+    void crashInTheLegendAndTitleWhole() {
+        QFETCH(QSize, size);
+        studio::Document doc;
+        openWithDesign(doc);
+        doc.setSelectedPlanner(QStringLiteral("RIP"));
+        doc.setCurrentFault(parseFaultSpec("M4", 8));
+        doc.setCurrentTime(12.77);
+        PathView view(&doc);
+        view.resize(size);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        view.resize(size + (view.size() - view.vtkView()->size()));
+        QTRY_COMPARE(view.vtkView()->size(), size);
+        const planning::PlannerRun* rip = doc.selectedPlannerRun();
+        QVERIFY(rip && rip->plan.trajectory);
+        auto run = std::make_shared<studio::SimulationRun>();
+        run->planner = QStringLiteral("RIP");
+        run->faults = {sim::FaultEvent{12.77, 3, 0.0}};
+        sim::SimulationSettings settings;
+        settings.faults = run->faults;
+        sim::SimulationOptions options;
+        options.startOnReference = true;
+        run->result = sim::runSimulation(doc.airframe(), *rip->plan.trajectory, settings, options);
+        QVERIFY2(run->result.crashed, "RIP with M4 failing at 12.77 s crashes (the screenshot's flight)");
+        doc.setSimulation(run);
+        QImage image = view.grabImage();
+        const PathScene& scene = view.scene();
+        vtkRenderer* renderer = view.vtkView()->renderer();
+        drawTickLabelBoxes(image, scene.axes(), renderer);
+        QVERIFY(savePicture(image, QStringLiteral("pv-crash-%1x%2.png").arg(size.width()).arg(size.height())));
+        const QString crash = QStringLiteral("crash at t = %1 s (%2)")
+                                  .arg(run->result.crashTime_s, 0, 'f', 2)
+                                  .arg(QString::fromLatin1(sim::crashReasonName(run->result.crashReason)));
+        QVERIFY2(scene.legendTexts().contains(crash), qPrintable(scene.legendTexts().join(" | ")));
+        const QRect band = scene.titleBand(), title = scene.titleBox(), legend = scene.legendBox();
+        QVERIFY2(band.contains(title),
+                 qPrintable(QStringLiteral("title %1 px wide in a band of %2").arg(title.width()).arg(band.width())));
+        for (const std::vector<QRectF>& texts :
+             {scene.axes()->titleBoxes(renderer), scene.axes()->labelBoxes(renderer)})
+            for (const QRectF& t : texts) {
+                if (size.width() >= 550) QVERIFY2(!QRectF(legend).intersects(t), "the legend covers an axis text");
+                QVERIFY(QRectF(scene.sceneViewport()).contains(t));
+            }
+    }
+
     // A flight in the air: its steady wind is an arrow above the box, named in the legend; the vacuum has none.
     void windArrowShowsTheFlightsSteadyWind() {
         studio::Document doc;

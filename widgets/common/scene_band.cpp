@@ -114,11 +114,14 @@ void SceneBand::layout() {
 
     int titleW = 0, titleH = 0;
     const char* input = title_->GetInput();
-    if (input && *input) {
-        title_->GetBoundingBox(renderer_, bb);
-        titleW = static_cast<int>(std::ceil(bb[1] - bb[0]));
-        titleH = static_cast<int>(std::ceil(bb[3] - bb[2]));
-    }
+    if (input && *input)  // a smaller font where a line would pass the right edge (down to 70 %)
+        for (int px = titlePx_;; --px) {
+            title_->GetTextProperty()->SetFontSize(px);
+            title_->GetBoundingBox(renderer_, bb);
+            titleW = static_cast<int>(std::ceil(bb[1] - bb[0]));
+            titleH = static_cast<int>(std::ceil(bb[3] - bb[2]));
+            if (titleW <= W - 2 * pad || px <= std::max(9, titlePx_ * 7 / 10)) break;
+        }
 
     // The legend's entries in rows: each as wide as its swatch and text, a new row when the next
     // one would pass the right edge.

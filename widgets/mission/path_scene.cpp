@@ -496,17 +496,7 @@ void PathScene::rebuild(const PathSceneInput& input) {
             dot->GetProperty()->SetPointSize(16);
             dot->GetProperty()->RenderPointsAsSpheresOn();
             add(dot, props_);
-            vtkNew<vtkBillboardTextActor3D> label;
-            char text[96];
-            std::snprintf(text, sizeof text, "crash at t = %.2f s (%s)", result.crashTime_s,
-                          sim::crashReasonName(result.crashReason));
-            label->SetInput(text);
-            label->SetPosition(end.x(), end.y(), end.z());
-            label->SetDisplayOffset(10, -18);
-            label->GetTextProperty()->SetColor(0.6, 0.0, 0.0);
-            label->GetTextProperty()->SetFontSize(12);
-            label->GetTextProperty()->BoldOn();
-            add(label, props_);
+            // Its time and reason are in the legend: as a label beside the point it ran over the x ticks.
         }
     }
 
@@ -752,6 +742,12 @@ void PathScene::buildLegend(const PathSceneInput& input) {
         entries.push_back({LegendEntry::Dashed,
                            {QColor(20, 20, 20)},
                            QStringLiteral("simulated flight of %1").arg(input.simulation->planner)});
+    if (input.simulation && simulatedPoints_ > 0 && input.simulation->result.crashed)
+        entries.push_back({LegendEntry::Square,
+                           {QColor(191, 13, 13)},
+                           QStringLiteral("crash at t = %1 s (%2)")
+                               .arg(input.simulation->result.crashTime_s, 0, 'f', 2)
+                               .arg(QString::fromLatin1(sim::crashReasonName(input.simulation->result.crashReason)))});
     if (!windLabel_.isEmpty()) entries.push_back({LegendEntry::Line, {QColor(26, 115, 204)}, windLabel_});
     if (vehiclePosition_)
         entries.push_back({LegendEntry::Square,
