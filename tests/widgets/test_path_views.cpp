@@ -350,6 +350,18 @@ private slots:
                      qPrintable(
                          QStringLiteral("colour bar title %1 px wide, its box %2 px").arg(barTitle).arg(bar.width())));
             QVERIFY(!bar.intersects(legend));
+            const auto boxText = [](const QRectF& r) {
+                return QStringLiteral("(%1, %2)-(%3, %4)").arg(r.left()).arg(r.top()).arg(r.right()).arg(r.bottom());
+            };
+            // Once, the bar's title sat on its top tick label (in the report's picture too).
+            const QRectF barTitleBox = scene.colourBarTitleBox();
+            QVERIFY(!barTitleBox.isEmpty());
+            const std::vector<QRectF> barLabels = scene.colourBarLabelBoxes();
+            QVERIFY(barLabels.size() >= 3);
+            for (const QRectF& l : barLabels)
+                QVERIFY2(!barTitleBox.adjusted(-1, -2, 1, 2).intersects(l),
+                         qPrintable(QStringLiteral("the colour bar's title %1 on a tick label %2")
+                                        .arg(boxText(barTitleBox), boxText(l))));
             int covered = 0;
             for (const auto& sample : rip->plan.samples) {
                 const Eigen::Vector2d d = scene.toDisplay(sample.flat.q.head<3>());

@@ -22,6 +22,7 @@
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
+#include <vtkScalarBarActorInternal.h>
 #include <vtkSphereSource.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
@@ -160,6 +161,22 @@ public:
         TitleActor->GetBoundingBox(viewport, b);
         return b[1] - b[0];
     }
+    // The boxes of the last layout, in viewport pixels: the title's as VTK laid it out, each label's
+    // text box at its position.
+    QRectF titleBox() {
+        if (!GetTitle() || !*GetTitle()) return {};
+        return QRectF(P->TitleBox.Posn[0], P->TitleBox.Posn[1], P->TitleBox.Size[0], P->TitleBox.Size[1]);
+    }
+    std::vector<QRectF> labelBoxes(vtkViewport* viewport) {
+        std::vector<QRectF> out;
+        for (vtkTextActor* label : P->TextActors) {
+            double b[4] = {0, 0, 0, 0};
+            label->GetBoundingBox(viewport, b);
+            const double* at = label->GetPosition();
+            out.emplace_back(QPointF(at[0] + b[0], at[1] + b[2]), QPointF(at[0] + b[1], at[1] + b[3]));
+        }
+        return out;
+    }
 };
 vtkStandardNewMacro(StudioScalarBar);
 
@@ -222,6 +239,7 @@ PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
     colourBar_->GetLabelTextProperty()->ShadowOff();
     colourBar_->GetLabelTextProperty()->SetFontSize(12);
     colourBar_->UnconstrainedFontSizeOn();
+    colourBar_->SetVerticalTitleSeparation(8);  // the top tick's label reaches above the bar's end
     colourBar_->VisibilityOff();
     renderer_->AddViewProp(colourBar_);
 
@@ -926,6 +944,13 @@ QRect PathScene::titleBox() const { return band_->titleBox(); }
 QRect PathScene::titleBand() const { return band_->band(); }
 QRect PathScene::sceneViewport() const { return sceneViewport_; }
 QRect PathScene::colourBarBox() const { return colourBarBox_; }
+QRectF PathScene::colourBarTitleBox() const {
+    return colourBar_->GetVisibility() ? static_cast<StudioScalarBar*>(colourBar_.Get())->titleBox() : QRectF();
+}
+std::vector<QRectF> PathScene::colourBarLabelBoxes() const {
+    if (!colourBar_->GetVisibility()) return {};
+    return static_cast<StudioScalarBar*>(colourBar_.Get())->labelBoxes(renderer_);
+}
 double PathScene::colourBarTitleWidth() const {
     return colourBar_->GetVisibility() ? static_cast<StudioScalarBar*>(colourBar_.Get())->titleWidth(renderer_) : 0.0;
 }

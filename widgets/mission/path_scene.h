@@ -105,6 +105,9 @@ public:
     QRect sceneViewport() const;
     QRect colourBarBox() const;          // bar, labels and title (empty when hidden)
     double colourBarTitleWidth() const;  // of the title as last drawn, centred over the box (0: hidden)
+    // The colour bar's title and tick labels as last drawn, display pixels (empty: hidden).
+    QRectF colourBarTitleBox() const;
+    std::vector<QRectF> colourBarLabelBoxes() const;
     // After a render: thins or thickens the cube axes' tick labels to what fits (true: they changed,
     // render again to draw them).
     bool adaptAxisLabels();
