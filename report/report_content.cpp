@@ -595,7 +595,9 @@ void plannerSection(Builder& b, const Project& project, const ReportOptions& o) 
 // ---------------------------------------------------------------------------------------------
 // 5 Paths and readiness
 
-const QSize kPathPictureSize(1000, 720);
+// Not much wider than it is printed (90 % of the text width, about 590 px at 96 dpi): at 1000 px the
+// VTK texts, drawn at fixed pixel sizes, printed at about 5 pt.
+const QSize kPathPictureSize(720, 520);
 const QSize kSimulationPictureSize(1100, 800);
 
 // The 3D view of the studio's path dock: the simulated plan (or RIP) coloured by its margin to the

@@ -26,6 +26,7 @@
 #include "core/project/project.h"
 #include "core/sim/simulation.h"
 #include "report/report.h"
+#include "report/report_pdf.h"
 #include "studio/document.h"
 #include "tests/requirements.h"
 #include "tests/test_paths.h"
@@ -284,7 +285,15 @@ void TestReport::everyProject() {
     QVERIFY(!content.figures.empty());
     QCOMPARE(content.figures.front().id, QStringLiteral("airframe_layout"));
     bool has3d = false;
-    for (const ReportFigure& f : content.figures) has3d |= f.id == QLatin1String("paths_3d");
+    for (const ReportFigure& f : content.figures) {
+        if (f.id != QLatin1String("paths_3d")) continue;
+        has3d = true;
+        // Its texts are drawn at fixed pixel sizes (the legend's at 12 px): printed at least at 7 pt
+        // (once the picture was so wide that they printed at about 6 pt).
+        const double printedPx = 12.0 * pdf_page::textWidthPx() * f.widthPercent / 100.0 / f.image.width();
+        QVERIFY2(printedPx * 72.0 / pdf_page::kDpi >= 7.0,
+                 qPrintable(QStringLiteral("the 3D picture's 12 px text prints at %1 pt").arg(printedPx * 0.75)));
+    }
     QVERIFY(has3d);  // GL test: VTK is available
 
     // Tables as CSV and JSON beside it.
