@@ -264,10 +264,10 @@ void AdmissibleSetView::rebuildScene() {
     }
     // The vertical axis a little shorter: the panes are wider than high, and a cube seen from above
     // leaves their sides empty.
-    constexpr double kHeight[3] = {1.0, 1.0, 0.6};
+    constexpr double kLength[3] = {1.0, 1.0, 0.6};
     for (int k = 0; k < 3; ++k) {
         const double width = std::max(1e-9, range[k][1] - range[k][0]);
-        scale_[k] = kHeight[k] / width;
+        scale_[k] = kLength[k] / width;
     }
 
     const bool showFault = s->fault.order() > 0;

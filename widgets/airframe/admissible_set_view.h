@@ -6,8 +6,8 @@
 // title and legend in a band above the scene (they never cover the sets), camera reset and standard
 // views. A camera reset fits the axes' titles and tick labels inside the view too (it zooms out,
 // render by render, until they are), and follows resizes until the user moves the camera.
-// T and the torques differ by an order of magnitude, so each axis is scaled to a unit box for
-// display; the axis labels show the true values.
+// T and the torques differ by an order of magnitude, so each axis is scaled for display (the
+// horizontal ones to unit length, the vertical one to 0.6); the axis labels show the true values.
 #include <vtkSmartPointer.h>
 #include <QWidget>
 #include <memory>

@@ -112,7 +112,8 @@ void HoverSectionView::paintEvent(QPaintEvent*) {
         if (marginal) lines << tr("(arrows: the weak directions' τx, τy part)");
     }
     const QString fullNote = lines.join(QLatin1Char('\n'));
-    setToolTip(baseToolTip_ + (fullNote.isEmpty() ? QString() : QStringLiteral("\n\n") + fullNote));
+    const QString tip = baseToolTip_ + (fullNote.isEmpty() ? QString() : QStringLiteral("\n\n") + fullNote);
+    if (toolTip() != tip) setToolTip(tip);
     const int availW = width() - marginLeft - marginRight, availH = height() - marginTop - marginBottom;
     auto heightOf = [&](const QString& text, int w) {
         return text.isEmpty() ? 0

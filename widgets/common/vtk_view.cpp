@@ -471,9 +471,10 @@ bool StudioCubeAxes::adaptLabelDensity(vtkRenderer* renderer) {
         for (std::size_t i = 1; i < boxes[axis].size(); ++i) crowded[axis] |= touch(boxes[axis][i - 1], boxes[axis][i]);
     }
     bool changed = false;
-    // Two axes meet at a corner of the box: "-3" beside "0" read as "-30". Thin the axis with more
-    // labels there (or the other, if it cannot), and do not thicken it again for this data. When
-    // neither can, the end label of one at the corner moves to the tick next to it.
+    // Two axes meet at a corner of the box: "-3" beside "0" read as "-30". Leave out the end label
+    // there of the axis with more labels (with end labels only: label the tick next to it); where
+    // neither can spare one, thin the one with more labels (or the other, if it cannot) and do not
+    // thicken it again for this data.
     for (int a = 0; a < 3; ++a)
         for (int b = a + 1; b < 3; ++b) {
             int meetA = -1, meetB = -1;  // the labels that touch, by index
@@ -481,7 +482,6 @@ bool StudioCubeAxes::adaptLabelDensity(vtkRenderer* renderer) {
                 for (std::size_t j = 0; j < boxes[b].size(); ++j)
                     if (touch(boxes[a][i], boxes[b][j])) meetA = int(i), meetB = int(j);
             if (meetA < 0) continue;
-            // Least lost first: one end label off the corner, from the axis with more labels.
             int moved = -1;
             for (const auto& [axis, index] : {std::pair{a, meetA}, std::pair{b, meetB}}) {
                 const int n = static_cast<int>(boxes[axis].size());
