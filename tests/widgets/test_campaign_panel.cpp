@@ -11,6 +11,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QFontMetricsF>
 #include <QLabel>
 #include <QLineEdit>
 #include <QLineSeries>
@@ -32,6 +33,7 @@
 #include "tests/widgets/test_helpers.h"
 #include "widgets/mission/campaign_map.h"
 #include "widgets/mission/campaign_panel.h"
+#include "widgets/mission/readiness_map_view.h"
 
 using namespace mavrisk;
 using namespace mavrisk::report;
@@ -157,6 +159,36 @@ private slots:
             QCOMPARE(guide.count(), 1);
             QCOMPARE(guide.at(0).at(0).toString(), QString("Campaign"));
         }
+        // The readiness map says it too, for the planner it shows (every planner: the campaign's
+        // total), with the same link; a planner whose flights agree gets no line.
+        {
+            ReadinessMapView readiness(&doc);
+            readiness.resize(900, 500);
+            readiness.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&readiness));
+            readiness.setShownPlanner(QString());
+            QCOMPARE(readiness.explanationText().isEmpty(), wrong == 0);
+            if (wrong > 0)
+                QVERIFY(readiness.explanationText().contains(QStringLiteral("disagree</b> in %1 flights").arg(wrong)));
+            for (const campaign::PlanSummary& p : direct.plans) {
+                const QString name = QString::fromStdString(p.planner);
+                readiness.setShownPlanner(name);
+                QCOMPARE(readiness.shownPlanner(), name);
+                const int planWrong = p.confusion.falsePositive + p.confusion.falseNegative;
+                QVERIFY2(readiness.explanationText().isEmpty() == (planWrong == 0),
+                         qPrintable(name + ": " + readiness.explanationText()));
+                if (planWrong == 0) continue;
+                QVERIFY2(readiness.explanationText().contains(
+                             QStringLiteral("disagree</b> for %1 in %2 flights").arg(name).arg(planWrong)),
+                         qPrintable(readiness.explanationText()));
+                QVERIFY(readiness.explanationText().contains("User guide: Campaign"));
+                QSignalSpy guide(&readiness, &ReadinessMapView::userGuideRequested);
+                emit readiness.findChild<QLabel*>("predictionExplanation")->linkActivated("guide");
+                QCOMPARE(guide.count(), 1);
+                QCOMPARE(guide.at(0).at(0).toString(), QString("Campaign"));
+            }
+            QVERIFY(savePicture(readiness.grab(), "readiness-disagreement.png"));
+        }
 
         // The heat map: every flight's cell in its outcome's colour.
         QTRY_VERIFY_WITH_TIMEOUT(panel.mapData() && panel.mapData()->campaign == stored, 20000);
@@ -240,6 +272,20 @@ private slots:
         QVERIFY(doc.editAirframe(heavier, "heavier").accepted());
         QVERIFY(!doc.campaignIsCurrent());
         QVERIFY(panel.statusText().contains("stale"));
+        // Once, the stale plan's title was cut at "stale: the" in the dock at 1280 x 800. Its header
+        // lines fit the map's width there (about 520 px) and at 1600 x 1000, the stale note whole.
+        QTRY_VERIFY_WITH_TIMEOUT(panel.mapData() && !panel.mapData()->current, 20000);
+        for (const double width : {520.0, 700.0})
+            for (int plan = 0; plan < 2; ++plan) {
+                const auto header = campaignPlanHeader(*panel.mapData(), plan, width, 13);
+                QCOMPARE(int(header.size()), 2);
+                QVERIFY2(header[0].text.endsWith("stale: the inputs changed"), qPrintable(header[0].text));
+                for (const auto& line : header) {
+                    QVERIFY2(QFontMetricsF(line.font).horizontalAdvance(line.text) <= width,
+                             qPrintable(QStringLiteral("'%1' wider than %2 px").arg(line.text).arg(width)));
+                    QVERIFY(line.font.pixelSize() >= 9);
+                }
+            }
         doc.undoStack()->undo();
         QVERIFY(doc.campaignIsCurrent());
         QVERIFY(!panel.statusText().contains("stale"));

@@ -14,8 +14,10 @@
 #include "studio/document.h"
 #include "tests/requirements.h"
 #include "tests/widgets/test_helpers.h"
+#include "tests/widgets/tick_labels.h"
 #include "widgets/airframe/admissible_set_view.h"
 #include "widgets/airframe/hover_section_view.h"
+#include "widgets/common/scene_band.h"
 #include "widgets/common/vtk_view.h"
 
 using namespace mavrisk;
@@ -41,6 +43,19 @@ Content contentOf(const QImage& image) {
                 ++differing;
         }
     return {differing / double((img.width() / 2) * (img.height() / 2)), static_cast<int>(colours.size())};
+}
+// The display box (origin bottom-left) of the healthy section shown in the 3D view.
+QRectF setFootprint(AdmissibleSetView& view) {
+    vtkRenderer* renderer = view.vtkView()->renderer();
+    const double* k = view.displayScale();
+    QRectF set;
+    for (const Eigen::Vector3d& v : view.shownHealthySection().vertices) {
+        renderer->SetWorldPoint(v.x() * k[0], v.y() * k[1], v.z() * k[2], 1.0);
+        renderer->WorldToDisplay();
+        const double* d = renderer->GetDisplayPoint();
+        set |= QRectF(d[0], d[1], 1e-6, 1e-6);
+    }
+    return set;
 }
 int differentPixels(const QImage& a, const QImage& b) {
     if (a.size() != b.size()) return a.width() * a.height();
@@ -96,8 +111,10 @@ private slots:
         QTRY_VERIFY(differentPixels(fault, view.grabImage()) > 500);
     }
 
-    // Once, Reset camera (and Ctrl+R) kept the orientation of "View along T" or of a rotation. It returns
-    // to the standard isometric view: the same camera direction and view-up as a fresh view.
+    // Once, Reset camera (and Ctrl+R) kept the orientation of "View along T" or of a rotation, and left
+    // the T axis squeezed at the edge. It returns to the standard isometric view: the same camera
+    // direction and view-up as a fresh view, the set framed as in a fresh view (also after a zoom and
+    // a resize), every axis text inside the scene.
     void resetCameraReturnsToTheStandardView() {
         studio::Document doc;
         doc.openFile(projectPath("octo-ppnnppnn.json"));
@@ -121,16 +138,129 @@ private slots:
         };
         view.grabImage();
         const Eigen::Vector3d standard = direction(), standardUp = viewUp();
+        const QRectF fresh = setFootprint(view);
         view.setStandardView(AdmissibleSetView::StandardView::AlongT);
         camera->Azimuth(30);
         camera->Elevation(20);
+        camera->Zoom(2.5);
         view.grabImage();
         QVERIFY((direction() - standard).norm() > 0.1);
+        view.resize(view.width() - 120, view.height());
+        QTest::qWait(50);
+        view.resize(view.width() + 120, view.height());
         view.resetCamera();
-        view.grabImage();
+        QImage image = view.grabImage();
         QVERIFY2((direction() - standard).norm() < 1e-6,
                  qPrintable(QStringLiteral("direction off by %1").arg((direction() - standard).norm())));
         QVERIFY((viewUp() - standardUp).norm() < 1e-6);
+        const QRectF reset = setFootprint(view);
+        vtkRenderer* renderer = view.vtkView()->renderer();
+        drawTickLabelBoxes(image, view.axes(), renderer);
+        QVERIFY(savePicture(image, "test-3d-after-reset.png"));
+        QVERIFY2(std::abs(reset.width() - fresh.width()) <= 0.08 * fresh.width() &&
+                     std::abs(reset.height() - fresh.height()) <= 0.08 * fresh.height(),
+                 qPrintable(QStringLiteral("set %1 x %2 after the reset, %3 x %4 fresh")
+                                .arg(reset.width())
+                                .arg(reset.height())
+                                .arg(fresh.width())
+                                .arg(fresh.height())));
+        const QRectF scene(view.band()->sceneViewport());
+        for (const std::vector<QRectF>& texts : {view.axes()->titleBoxes(renderer), view.axes()->labelBoxes(renderer)})
+            for (const QRectF& t : texts) QVERIFY(scene.contains(t));
+    }
+
+    // Once, the default camera left most of the pane empty: the set took about a sixth of it. At the
+    // sizes the window gives the view (1280 x 800: 389 x 239, 1600 x 1000: 576 x 339) the healthy
+    // section's footprint takes much of the scene's height (the pane is wider than the box's
+    // projection) and spreads across it, with every axis title and tick label inside the scene.
+    void threeDViewFramesTheSetToFillThePane_data() {
+        QTest::addColumn<QString>("project");
+        QTest::addColumn<QSize>("size");
+        for (const QSize size : {QSize(389, 239), QSize(576, 339)})
+            for (const char* project : {"octo-ppnnppnn.json", "hexa-pnpnpn.json", "quad-pnpn.json"})
+                QTest::addRow("%s %dx%d", project, size.width(), size.height()) << QString::fromLatin1(project) << size;
+    }
+    void threeDViewFramesTheSetToFillThePane() {
+        QFETCH(QString, project);
+        QFETCH(QSize, size);
+        studio::Document doc;
+        doc.openFile(projectPath(qPrintable(project)));
+        AdmissibleSetView view(&doc);
+        view.resize(size);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        view.resize(size + (view.size() - view.vtkView()->size()));  // the 3D view itself at `size`
+        QTRY_COMPARE(view.vtkView()->size(), size);
+        QVERIFY(waitForAnalysis(doc));
+        QTRY_VERIFY(contentOf(view.grabImage()).nonBackground > 0.05);
+        QImage image = view.grabImage();
+        vtkRenderer* renderer = view.vtkView()->renderer();
+        const QRectF scene(view.band()->sceneViewport());
+        const QRectF set = setFootprint(view);
+        drawTickLabelBoxes(image, view.axes(), renderer);
+        QVERIFY(savePicture(image, QStringLiteral("3d-fill-%1-%2x%3.png")
+                                       .arg(QFileInfo(project).baseName())
+                                       .arg(size.width())
+                                       .arg(size.height())));
+        const double high = set.height() / scene.height(), wide = set.width() / scene.width();
+        const double area = set.width() * set.height() / (scene.width() * scene.height());
+        qInfo("set %.0fx%.0f in a scene of %.0fx%.0f: %.2f of the height, %.2f of the width, %.2f of the area",
+              set.width(), set.height(), scene.width(), scene.height(), high, wide, area);
+        QVERIFY2(wide >= 0.28, qPrintable(QStringLiteral("the set takes %1 of the scene's width").arg(wide)));
+        QVERIFY2(high >= 0.4, qPrintable(QStringLiteral("the set takes %1 of the scene's height").arg(high)));
+        QVERIFY2(area >= 0.125, qPrintable(QStringLiteral("the set takes %1 of the scene").arg(area)));
+        for (const std::vector<QRectF>& texts : {view.axes()->titleBoxes(renderer), view.axes()->labelBoxes(renderer)})
+            for (const QRectF& t : texts)
+                QVERIFY2(scene.contains(t), qPrintable(QStringLiteral("a text at (%1, %2) %3 x %4 outside the scene")
+                                                           .arg(t.x())
+                                                           .arg(t.y())
+                                                           .arg(t.width())
+                                                           .arg(t.height())));
+    }
+
+    // Once, with T fixed the tau_z ticks printed as "-0.0.0.2", and the tau_x and T labels ran together
+    // at the box's corner ("4 2 0 -2 0 20 40"). For every section and fault, at the window's two
+    // sizes, the labels are round and apart, also at the corners.
+    void threeDTickLabelsApartInEverySection_data() {
+        QTest::addColumn<QString>("project");
+        QTest::addColumn<QString>("fault");
+        QTest::addColumn<int>("axis");
+        QTest::addColumn<QSize>("size");
+        for (const QSize size : {QSize(389, 239), QSize(576, 339)})
+            for (int axis = 0; axis < 4; ++axis)
+                for (const auto& [project, fault] :
+                     {std::pair{"octo-ppnnppnn.json", "1,2"}, std::pair{"hexa-pnpnpn.json", ""},
+                      std::pair{"quad-pnpn.json", ""}})
+                    QTest::addRow("%s %s fix %d %dx%d", project, *fault ? fault : "healthy", axis, size.width(),
+                                  size.height())
+                        << QString::fromLatin1(project) << QString::fromLatin1(fault) << axis << size;
+    }
+    void threeDTickLabelsApartInEverySection() {
+        QFETCH(QString, project);
+        QFETCH(QString, fault);
+        QFETCH(int, axis);
+        QFETCH(QSize, size);
+        studio::Document doc;
+        doc.openFile(projectPath(qPrintable(project)));
+        AdmissibleSetView view(&doc);
+        view.resize(size);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        view.resize(size + (view.size() - view.vtkView()->size()));
+        QTRY_COMPARE(view.vtkView()->size(), size);
+        if (!fault.isEmpty()) doc.setCurrentFault(parseFaultSpec(fault.toStdString(), doc.airframe().rotorCount()));
+        QVERIFY(waitForAnalysis(doc));
+        QVERIFY(view.setSection(axis, axis == 0 ? doc.sections()->hoverThrust_N : 0.0).isEmpty());
+        QImage image = view.grabImage();
+        vtkRenderer* renderer = view.vtkView()->renderer();
+        drawTickLabelBoxes(image, view.axes(), renderer);
+        QVERIFY(savePicture(image, QStringLiteral("3d-ticks-%1-%2-fix%3-%4x%5.png")
+                                       .arg(QFileInfo(project).baseName(), fault.isEmpty() ? "healthy" : fault)
+                                       .arg(axis)
+                                       .arg(size.width())
+                                       .arg(size.height())));
+        const QString problems = tickLabelProblems(view.axes(), renderer);
+        QVERIFY2(problems.isEmpty(), qPrintable(problems));
     }
 
     // The section chooser. tau_z = 0 shows the document's section (Fig. 6); any
@@ -262,6 +392,68 @@ private slots:
         QVERIFY2(!note.intersects(plot), qPrintable("note " + text(note) + " on the plot " + text(plot)));
         QVERIFY2(QRectF(view.rect()).contains(note), qPrintable("note " + text(note) + " cut by the view's edge"));
         QVERIFY(plot.width() >= 100);
+    }
+
+    // Once, at 1280 x 800 the hexacopter PPNNPN's and the quadcopter's hover sections collapsed: four
+    // "can add at most ..." lines took the room, the plot shrank to a few pixels, its ticks overprinted
+    // and the legend was cut ("hover (τ"). At the dock's sizes in the window (1280 x 800: 372 x 285,
+    // 1600 x 1000: 576 x 340) the plot keeps most of the room, its tick labels and the legend's
+    // entries lie apart and inside the view, and the note (cut to the lines that fit) stays clear.
+    void hoverSectionKeepsItsPlot_data() {
+        QTest::addColumn<QString>("project");
+        QTest::addColumn<QString>("fault");
+        QTest::addColumn<QSize>("size");
+        for (const QSize size : {QSize(372, 285), QSize(576, 340)})
+            for (const auto& [project, fault] :
+                 {std::pair{"hexa-ppnnpn.json", ""}, std::pair{"hexa-ppnnpn.json", "2"},
+                  std::pair{"quad-pnpn.json", ""}, std::pair{"quad-pnpn.json", "1"},
+                  std::pair{"octo-ppnnppnn.json", ""}, std::pair{"hexa-pnpnpn.json", "3,6"}})
+                QTest::addRow("%s %s %dx%d", project, *fault ? fault : "healthy", size.width(), size.height())
+                    << QString::fromLatin1(project) << QString::fromLatin1(fault) << size;
+    }
+    void hoverSectionKeepsItsPlot() {
+        QFETCH(QString, project);
+        QFETCH(QString, fault);
+        QFETCH(QSize, size);
+        studio::Document doc;
+        doc.openFile(projectPath(qPrintable(project)));
+        HoverSectionView view(&doc);
+        view.resize(size);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        if (!fault.isEmpty()) doc.setCurrentFault(parseFaultSpec(fault.toStdString(), doc.airframe().rotorCount()));
+        QVERIFY(waitForAnalysis(doc));
+        const QImage image = view.grab().toImage();
+        QVERIFY(savePicture(image, QStringLiteral("hover-%1-%2-%3x%4.png")
+                                       .arg(QFileInfo(project).baseName(), fault.isEmpty() ? "healthy" : fault)
+                                       .arg(size.width())
+                                       .arg(size.height())));
+        const auto text = [](const QRectF& r) {
+            return QStringLiteral("(%1, %2) %3 x %4").arg(r.x()).arg(r.y()).arg(r.width()).arg(r.height());
+        };
+        const QRectF plot = view.plotRect(), note = view.noteRect(), all(view.rect());
+        qInfo("plot %s, note %s", qPrintable(text(plot)), qPrintable(text(note)));
+        QVERIFY2(plot.width() >= 0.4 * std::min(size.width(), size.height()), qPrintable("plot " + text(plot)));
+        QVERIFY(all.contains(plot));
+        if (!note.isEmpty()) {
+            QVERIFY2(!note.intersects(plot), qPrintable("note " + text(note) + " on the plot"));
+            QVERIFY2(all.contains(note), qPrintable("note " + text(note) + " cut"));
+        }
+        const std::vector<QRectF> ticks = view.tickLabelRects(), legend = view.legendRects();
+        QVERIFY(ticks.size() >= 4);
+        QVERIFY(legend.size() >= 2);
+        for (std::size_t i = 0; i < ticks.size(); ++i) {
+            QVERIFY2(all.contains(ticks[i]), qPrintable("tick label " + text(ticks[i]) + " cut"));
+            QVERIFY2(!ticks[i].intersects(note), qPrintable("tick label " + text(ticks[i]) + " on the note"));
+            for (std::size_t j = i + 1; j < ticks.size(); ++j)
+                QVERIFY2(!ticks[i].adjusted(-2, -1, 2, 1).intersects(ticks[j]),
+                         qPrintable("tick labels " + text(ticks[i]) + " and " + text(ticks[j]) + " touch"));
+        }
+        for (std::size_t i = 0; i < legend.size(); ++i) {
+            QVERIFY2(all.contains(legend[i]), qPrintable("legend entry " + text(legend[i]) + " cut"));
+            QVERIFY2(!legend[i].intersects(plot), qPrintable("legend entry " + text(legend[i]) + " on the plot"));
+            for (std::size_t j = i + 1; j < legend.size(); ++j) QVERIFY(!legend[i].intersects(legend[j]));
+        }
     }
 
     // The axis ticks of the 3D views: round steps, the data's range widened to whole steps.

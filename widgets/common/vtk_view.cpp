@@ -351,6 +351,8 @@ void StudioCubeAxes::setAxisData(int axis, double lo, double hi, double scale) {
     ticks_[axis] = roundAxisTicks(lo, hi);
     stride_[axis] = 1;
     thinnedAtCorner_[axis] = false;
+    endsOnly_[axis] = false;
+    cornerEnd_[axis] = -1;
     scale_[axis] = scale;
     const AxisTicks& t = ticks_[axis];
     double b[6];
@@ -374,14 +376,44 @@ int StudioCubeAxes::labelledTicks(int axis, int stride) const {
     return n;
 }
 
+bool StudioCubeAxes::labelled(int axis, int tick) const {
+    const AxisTicks& t = ticks_[axis];
+    std::vector<int> ticks;  // labelled by the stride (or the ends)...
+    for (int i = 0; i < t.count; ++i) {
+        const double multiple = (t.lo / t.step + i) / stride_[axis];
+        if (endsOnly_[axis] ? i == 0 || i == t.count - 1 : std::abs(multiple - std::round(multiple)) < 1e-6)
+            ticks.push_back(i);
+    }
+    if (cornerEnd_[axis] >= 0 && !ticks.empty()) {  // ...but for the end at a corner
+        const bool first = cornerEnd_[axis] == 0;
+        const int end = first ? ticks.front() : ticks.back();
+        ticks.erase(first ? ticks.begin() : ticks.end() - 1);
+        if (endsOnly_[axis]) ticks.push_back(first ? end + 1 : end - 1);
+    }
+    return std::find(ticks.begin(), ticks.end(), tick) != ticks.end();
+}
+
+int StudioCubeAxes::shownLabels(int axis) const {
+    int n = 0;
+    for (int i = 0; i < ticks_[axis].count; ++i) n += labelled(axis, i);
+    return n;
+}
+
+bool StudioCubeAxes::canThin(int axis) const {
+    if (endsOnly_[axis]) return false;
+    const std::vector<int> choices = strideChoices(axis);
+    const auto at = std::find(choices.begin(), choices.end(), stride_[axis]);
+    for (auto next = at + 1; next < choices.end(); ++next)
+        if (labelledTicks(axis, *next) - (cornerEnd_[axis] >= 0) >= 2) return true;
+    return false;
+}
+
 std::vector<std::string> StudioCubeAxes::labelTexts(int axis) const {
     const AxisTicks& t = ticks_[axis];
     std::vector<std::string> out;
-    for (int i = 0; i < t.count; ++i) {
-        const double multiple = (t.lo / t.step + i) / stride_[axis];
-        const bool labelled = std::abs(multiple - std::round(multiple)) < 1e-6;
-        out.push_back(labelled ? tickText(t.lo + i * t.step, t.step * stride_[axis]).toStdString() : std::string());
-    }
+    for (int i = 0; i < t.count; ++i)
+        out.push_back(labelled(axis, i) ? tickText(t.lo + i * t.step, t.step * labelStride(axis)).toStdString()
+                                        : std::string());
     return out;
 }
 
@@ -438,28 +470,41 @@ bool StudioCubeAxes::adaptLabelDensity(vtkRenderer* renderer) {
         boxes[axis] = labelBoxes(renderer, axis);
         for (std::size_t i = 1; i < boxes[axis].size(); ++i) crowded[axis] |= touch(boxes[axis][i - 1], boxes[axis][i]);
     }
-    auto canThin = [&](int axis) {
-        const std::vector<int> choices = strideChoices(axis);
-        const auto at = std::find(choices.begin(), choices.end(), stride_[axis]);
-        for (auto next = at + 1; next < choices.end(); ++next)
-            if (labelledTicks(axis, *next) >= 2) return true;
-        return false;
-    };
-    // Two axes meet at a corner of the box: "-3" beside "0" read as "-30". Thin the axis with more
-    // labels there (or the other, if it cannot), and do not thicken it again for this data.
+    bool changed = false;
+    // Two axes meet at a corner of the box: "-3" beside "0" read as "-30". Leave out the end label
+    // there of the axis with more labels (with end labels only: label the tick next to it); where
+    // neither can spare one, thin the one with more labels (or the other, if it cannot) and do not
+    // thicken it again for this data.
     for (int a = 0; a < 3; ++a)
         for (int b = a + 1; b < 3; ++b) {
-            bool meet = false;
-            for (const QRectF& p : boxes[a])
-                for (const QRectF& q : boxes[b]) meet |= touch(p, q);
-            if (!meet) continue;
+            int meetA = -1, meetB = -1;  // the labels that touch, by index
+            for (std::size_t i = 0; i < boxes[a].size(); ++i)
+                for (std::size_t j = 0; j < boxes[b].size(); ++j)
+                    if (touch(boxes[a][i], boxes[b][j])) meetA = int(i), meetB = int(j);
+            if (meetA < 0) continue;
+            int moved = -1;
+            for (const auto& [axis, index] : {std::pair{a, meetA}, std::pair{b, meetB}}) {
+                const int n = static_cast<int>(boxes[axis].size());
+                const bool atEnd = index == 0 || index == n - 1;
+                const bool keepsTwo = n >= 3 || (endsOnly_[axis] && ticks_[axis].count >= 4);
+                if (atEnd && keepsTwo && cornerEnd_[axis] < 0 &&
+                    (moved < 0 || n > static_cast<int>(boxes[moved].size())))
+                    moved = axis;
+            }
+            if (moved >= 0) {
+                const int index = moved == a ? meetA : meetB;
+                cornerEnd_[moved] = index == 0 ? 0 : 1;
+                applyLabels(moved);
+                changed = true;
+                boxes[moved].clear();  // no more changes to it in this pass
+                continue;
+            }
             int thin = boxes[a].size() >= boxes[b].size() ? a : b;
             if (!canThin(thin)) thin = thin == a ? b : a;
             if (!canThin(thin)) continue;
             crowded[thin] = true;
             thinnedAtCorner_[thin] = true;
         }
-    bool changed = false;
     for (int axis = 0; axis < 3; ++axis) {
         if (boxes[axis].size() < 2) continue;
         double widest = 0, tallest = 0;
@@ -470,14 +515,20 @@ bool StudioCubeAxes::adaptLabelDensity(vtkRenderer* renderer) {
         const std::vector<int> choices = strideChoices(axis);
         const auto at = std::find(choices.begin(), choices.end(), stride_[axis]);
         if (crowded[axis]) {
-            for (auto next = at + 1; next < choices.end(); ++next)
-                if (labelledTicks(axis, *next) >= 2) {
+            if (endsOnly_[axis]) continue;
+            bool thinned = false;
+            for (auto next = at + 1; next < choices.end() && !thinned; ++next)
+                if (labelledTicks(axis, *next) - (cornerEnd_[axis] >= 0) >= 2) {
                     stride_[axis] = *next;
-                    changed = true;
-                    applyLabels(axis);
-                    break;
+                    thinned = true;
                 }
-        } else if (at != choices.begin() && !thinnedAtCorner_[axis]) {
+            // No round stride leaves two labels apart: the two ends, further apart than any others.
+            if (!thinned && shownLabels(axis) > 2) thinned = endsOnly_[axis] = true;
+            if (thinned) {
+                changed = true;
+                applyLabels(axis);
+            }
+        } else if (at != choices.begin() && !thinnedAtCorner_[axis] && !endsOnly_[axis]) {
             // Room for the next finer stride? Its labels would be closer by the ratio of the strides;
             // they need their extent along the axis' screen direction, with room to spare.
             const int finer = *(at - 1);
