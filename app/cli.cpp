@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -95,6 +96,38 @@ bool namesAFile(const std::string& flag) {
     return false;
 }
 }  // namespace
+
+bool ModeOptions::take(const Args& args, std::size_t& i) {
+    if (takeValue(args, i, "--modes", list)) return true;
+    if (args[i] == "--all-single" || args[i] == "--all-double") {
+        order = args[i] == "--all-single" ? 1 : 2;
+        return true;
+    }
+    return false;
+}
+
+void ModeOptions::check() const {
+    if (!list.empty() && order) throw UsageError{"--modes excludes --all-single / --all-double"};
+}
+
+std::vector<FaultCase> ModeOptions::resolve(int rotorCount) const {
+    if (order) return faultCasesOfOrder(rotorCount, order);
+    std::vector<FaultCase> modes;
+    std::size_t start = 0;
+    while (start <= list.size() && !list.empty()) {
+        const std::size_t comma = std::min(list.find(',', start), list.size());
+        const std::string spec = list.substr(start, comma - start);
+        start = comma + 1;
+        if (spec.empty()) continue;
+        try {
+            modes.push_back(parseFaultSpec(spec, rotorCount));
+        } catch (const ValidationError& e) {
+            throw ValidationError("--modes", e.what());
+        }
+        if (modes.back().order() == 0) throw ValidationError("--modes", spec + " names no failed rotor");
+    }
+    return modes;
+}
 
 bool takeValue(const Args& args, std::size_t& i, const std::string& flag, std::string& value) {
     const std::string& a = args[i];

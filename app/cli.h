@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/analysis/faults.h"
 #include "core/base/errors.h"
 #include "core/base/output_files.h"
 
@@ -39,6 +40,21 @@ bool takeValue(const Args& args, std::size_t& i, const std::string& flag, std::s
 // The last branch of every command's argument loop: an unknown option is a UsageError, the first
 // positional argument is the project, a second one is a UsageError.
 void takeProjectArgument(const std::string& arg, std::string& projectPath);
+// --modes LIST | --all-single | --all-double, as the commands that fly or branch for fault modes
+// take them.
+struct ModeOptions {
+    std::string list;  // comma-separated fault specs (M1,M16,3:40%)
+    int order = 0;     // 1: every single fault, 2: every double fault
+    // True when args[i] is one of the options (consumed, with its value).
+    bool take(const Args& args, std::size_t& i);
+    // UsageError when --modes and --all-single / --all-double are both given.
+    void check() const;
+    bool given() const { return !list.empty() || order > 0; }
+    // The modes on `rotorCount` rotors (ValidationError naming --modes for a bad spec or one with
+    // no failed rotor); empty when neither option was given.
+    std::vector<FaultCase> resolve(int rotorCount) const;
+};
+
 // Runs `work` on the project read from `source`: a ValidationError it throws names a field of the
 // project's blocks ("planner.time_search.max: ... finds no plan"), so it gets the file in front, as
 // the errors of loading do.
@@ -86,11 +102,11 @@ int runPaperCheck(const Args&, std::ostream&, std::ostream&);
 int runSimulate(const Args&, std::ostream&, std::ostream&);
 int runPlan(const Args&, std::ostream&, std::ostream&);
 int runCampaign(const Args&, std::ostream&, std::ostream&);
-int runExport(const Args&, std::ostream&, std::ostream&);    // cli_exchange.cpp
-int runImport(const Args&, std::ostream&, std::ostream&);    // cli_exchange.cpp
-int runSearch(const Args&, std::ostream&, std::ostream&);    // cli_search.cpp
-int runAudit(const Args&, std::ostream&, std::ostream&);     // cli_audit.cpp
-int runOptimize(const Args&, std::ostream&, std::ostream&);  // cli_optimize.cpp
+int runExport(const Args&, std::ostream&, std::ostream&);       // cli_exchange.cpp
+int runImport(const Args&, std::ostream&, std::ostream&);       // cli_exchange.cpp
+int runSearch(const Args&, std::ostream&, std::ostream&);       // cli_search.cpp
+int runAudit(const Args&, std::ostream&, std::ostream&);        // cli_audit.cpp
+int runOptimize(const Args&, std::ostream&, std::ostream&);     // cli_optimize.cpp
 int runContingency(const Args&, std::ostream&, std::ostream&);  // cli_contingency.cpp
 
 }  // namespace mavrisk::cli

@@ -419,9 +419,9 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
     }
     if (!args.empty() && args[0] == "merge") return runMerge(args, out);
 
-    std::string projectPath, jsonTarget, csvTarget, jsonlTarget, value, modeList, planners, detectionSpec, allocation;
+    std::string projectPath, jsonTarget, csvTarget, jsonlTarget, value, planners, detectionSpec, allocation;
     bool resume = false, allFlights = true;
-    int modeOrder = 0;
+    ModeOptions modes;
     campaign::CampaignSettings settings;
     bool haveTimes = false, haveSamples = false, haveCapacity = false;
     AirOptions air;
@@ -438,12 +438,7 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
             windSpeedBins = value;
         } else if (takeValue(args, i, "--planners", value)) {
             planners = value;
-        } else if (takeValue(args, i, "--modes", value)) {
-            modeList = value;
-        } else if (args[i] == "--all-single") {
-            modeOrder = 1;
-        } else if (args[i] == "--all-double") {
-            modeOrder = 2;
+        } else if (modes.take(args, i)) {
         } else if (takeValue(args, i, "--times", value)) {
             settings.times = parseCount(value, "--times");
             haveTimes = true;
@@ -527,7 +522,7 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
         throw UsageError{"only one of --json, --csv and --jsonl can go to standard output"};
     if (haveTimes && haveSamples) throw UsageError{"--times and --samples exclude each other"};
     if (haveCapacity && !haveSamples) throw UsageError{"--capacity needs --samples (Monte Carlo)"};
-    if (!modeList.empty() && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
+    modes.check();
     checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}, {"--jsonl", jsonlTarget}});
     settings.sampling = haveSamples ? campaign::Sampling::MonteCarlo : campaign::Sampling::Grid;
     if (!windSpeeds.empty() || !windDirections.empty() || !turbulenceLevels.empty() || !windSpeedBins.empty())
@@ -536,18 +531,7 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
 
     const Project project = loadProject(projectPath);
     const int rotors = project.airframe.rotorCount();
-    if (!modeList.empty()) {
-        for (const std::string& spec : splitList(modeList)) {
-            try {
-                settings.modes.push_back(parseFaultSpec(spec, rotors));
-            } catch (const ValidationError& e) {
-                throw ValidationError("--modes", e.what());
-            }
-            if (settings.modes.back().order() == 0) throw ValidationError("--modes", spec + " names no failed rotor");
-        }
-    } else if (modeOrder) {
-        settings.modes = faultCasesOfOrder(rotors, modeOrder);
-    }
+    settings.modes = modes.resolve(rotors);
     if (!detectionSpec.empty())
         settings.detection = sim::parseDetection(detectionSpec, "--detection", planFlightSettings(project).detection);
     if (!allocation.empty()) settings.allocation = sim::parseAllocationMethod(allocation, "--allocation");

@@ -60,7 +60,8 @@ std::vector<std::string> splitCommas(const std::string& list) {
 double number(const std::string& text, const std::string& flag) {
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || !std::isfinite(v)) throw UsageError{flag + " needs a number, got '" + text + "'"};
+    if (text.empty() || *end != '\0' || !std::isfinite(v))
+        throw UsageError{flag + " needs a number, got '" + text + "'"};
     return v;
 }
 
@@ -95,19 +96,14 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
         out << kContingencyHelp;
         return kExitOk;
     }
-    std::string projectPath, jsonTarget, csvTarget, saveTarget, value, modeList, planners, detectionSpec, branches;
-    int modeOrder = 0;
+    std::string projectPath, jsonTarget, csvTarget, saveTarget, value, planners, detectionSpec, branches;
+    ModeOptions modes;
     bool withTrajectories = false;
     ContingencyRequest request;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeValue(args, i, "--planners", value)) {
             planners = value;
-        } else if (takeValue(args, i, "--modes", value)) {
-            modeList = value;
-        } else if (args[i] == "--all-single") {
-            modeOrder = 1;
-        } else if (args[i] == "--all-double") {
-            modeOrder = 2;
+        } else if (modes.take(args, i)) {
         } else if (takeValue(args, i, "--step", value)) {
             request.tree.step_s = number(value, "--step");
             if (!(request.tree.step_s > 0)) throw ValidationError("--step", "must be positive, got " + value);
@@ -139,7 +135,7 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
         }
     }
     if (projectPath.empty()) throw UsageError{"no project file given"};
-    if (!modeList.empty() && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
+    modes.check();
     if ((jsonTarget == "-") + (csvTarget == "-") + (saveTarget == "-") > 1)
         throw UsageError{"only one of --json, --csv and --save-results can go to standard output"};
     if (!branches.empty()) {
@@ -155,20 +151,7 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
 
     const Project project = loadProject(projectPath);
     const int rotors = project.airframe.rotorCount();
-    if (!modeList.empty()) {
-        std::vector<FaultCase> modes;
-        for (const std::string& spec : splitCommas(modeList)) {
-            try {
-                modes.push_back(parseFaultSpec(spec, rotors));
-            } catch (const ValidationError& e) {
-                throw ValidationError("--modes", e.what());
-            }
-            if (modes.back().order() == 0) throw ValidationError("--modes", spec + " names no failed rotor");
-        }
-        request.modes = modes;
-    } else if (modeOrder) {
-        request.modes = faultCasesOfOrder(rotors, modeOrder);
-    }
+    if (modes.given()) request.modes = modes.resolve(rotors);
     if (!detectionSpec.empty())
         request.detection = sim::parseDetection(detectionSpec, "--detection", planFlightSettings(project).detection);
     if (!project.mission)
@@ -223,9 +206,9 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
         out << "Contingency of " << project.name << " (" << design.source() << ")\n";
         for (std::size_t i = 0; i < result.trees.size(); ++i) {
             const planning::ContingencyTree& t = result.trees[i];
-            out << "  " << t.planner << " (T = " << printfNumber("%.2f", t.planDuration_s)
-                << " s): " << t.cells.size() << " cells, continue " << t.count(planning::BranchKind::Continue)
-                << ", stop " << t.count(planning::BranchKind::Stop) << ", none " << t.count(planning::BranchKind::None)
+            out << "  " << t.planner << " (T = " << printfNumber("%.2f", t.planDuration_s) << " s): " << t.cells.size()
+                << " cells, continue " << t.count(planning::BranchKind::Continue) << ", stop "
+                << t.count(planning::BranchKind::Stop) << ", none " << t.count(planning::BranchKind::None)
                 << (t.ready() ? "; contingency-ready" : "; not contingency-ready") << "\n"
                 << "    detection delay " << printfNumber("%.3f", t.settings.detectionDelay_s) << " s ("
                 << result.delays[i].how << "), " << printfNumber("%.1f", t.wallTime_s) << " s to plan\n";

@@ -10,13 +10,13 @@
 #include <optional>
 
 #include "app/cli.h"
-#include "core/project/contingency_flight.h"
 #include "app/cli_air.h"
 #include "core/base/errors.h"
 #include "core/base/json_fields.h"
 #include "core/planning/design_procedure.h"
 #include "core/planning/design_store.h"
 #include "core/planning/mission.h"
+#include "core/project/contingency_flight.h"
 #include "core/project/design_requests.h"
 #include "core/project/flight.h"
 #include "core/project/project.h"
@@ -346,9 +346,10 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
                 tree = storedTreeFor(project, run->name, *request.modes, contingency.treeStep_s, contingency.branch,
                                      settings.detection);
                 if (!tree)
-                    tree = std::make_shared<const planning::ContingencyTree>(
-                        namingProject(projectPath, [&] { return planContingency(project, *design->design, request); })
-                            .trees.front());
+                    tree = std::make_shared<const planning::ContingencyTree>(namingProject(projectPath, [&] {
+                                                                                 return planContingency(
+                                                                                     project, *design->design, request);
+                                                                             }).trees.front());
             }
             flight->options.supervisor =
                 makeContingencySupervisor(project, *design->design, *run, contingency, std::move(tree));
@@ -380,7 +381,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
             if (worst)
                 j["plan"]["worst_fault"] = {
                     {"mode", worst->fault.fault.name()}, {"time", worst->fault.time_s}, {"margin", worst->margin}};
-            if (contingency.mode != ContingencyMode::Off) j["plan"]["contingency"] = contingencyModeName(contingency.mode);
+            if (contingency.mode != ContingencyMode::Off)
+                j["plan"]["contingency"] = contingencyModeName(contingency.mode);
         }
         outputs.add(jsonTarget, j.dump(2) + "\n");
     }

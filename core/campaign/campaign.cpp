@@ -210,8 +210,9 @@ CampaignResult runCampaign(const Project& project, const planning::StoredDesign&
     SubProgress flightPart(progress, trees ? 0.5 : 0.0, 1.0);
     if (st.contingency.mode != ContingencyMode::Off) {
         if (base.detection.mode == sim::DetectionMode::Estimate)
-            throw ValidationError("detection", "contingency needs a detector that declares faults (rls, ideal or "
-                                               "delay:D), got estimate");
+            throw ValidationError("detection",
+                                  "contingency needs a detector that declares faults (rls, ideal or "
+                                  "delay:D), got estimate");
         if (st.sampling == Sampling::MonteCarlo && trees)
             throw ValidationError("contingency", "tree needs a grid campaign (the tree's modes are the campaign's)");
         for (std::size_t p = 0; p < runs.size(); ++p) {

@@ -26,9 +26,9 @@ BranchKind branchKindFromName(const std::string& name, const std::string& field)
 struct BranchSettings {
     bool tryContinue = true;
     bool tryStop = true;
-    double stopMaxDuration_s = 8.0;   // longest stop branch tried
+    double stopMaxDuration_s = 8.0;    // longest stop branch tried
     double continueMaxStretch = 1.25;  // continue: the schedule ahead stretched at most this much
-    double timeTolerance_s = 0.05;    // the minimum-time search's final bracket
+    double timeTolerance_s = 0.05;     // the minimum-time search's final bracket
     // SCP linearisations per trial (the planner's scp.max_iterations for the mission): a branch is a
     // replan with a budget; a trial not feasible within it is rejected.
     int maxScpIterations = 10;

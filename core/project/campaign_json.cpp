@@ -227,18 +227,18 @@ json campaignInputsJson(const Project& project, bool designStored, const Campaig
               {"simulation", simulation}};
     if (s.contingency.mode != ContingencyMode::Off) {
         const ContingencyFlightSettings& c = s.contingency;
-        j["contingency"] = {{"mode", contingencyModeName(c.mode)},
-                            {"latency", c.latency_s},
-                            {"blend", c.blend_s},
-                            {"hold", c.hold_s},
-                            {"tree_step", c.treeStep_s},
-                            {"tree_join", treeJoinName(c.treeJoin)},
-                            {"branches", c.branch.tryContinue && c.branch.tryStop
-                                             ? "continue,stop"
-                                             : (c.branch.tryContinue ? "continue" : "stop")},
-                            {"stop_max_duration", c.branch.stopMaxDuration_s},
-                            {"continue_max_stretch", c.branch.continueMaxStretch},
-                            {"max_scp_iterations", c.branch.maxScpIterations}};
+        j["contingency"] = {
+            {"mode", contingencyModeName(c.mode)},
+            {"latency", c.latency_s},
+            {"blend", c.blend_s},
+            {"hold", c.hold_s},
+            {"tree_step", c.treeStep_s},
+            {"tree_join", treeJoinName(c.treeJoin)},
+            {"branches",
+             c.branch.tryContinue && c.branch.tryStop ? "continue,stop" : (c.branch.tryContinue ? "continue" : "stop")},
+            {"stop_max_duration", c.branch.stopMaxDuration_s},
+            {"continue_max_stretch", c.branch.continueMaxStretch},
+            {"max_scp_iterations", c.branch.maxScpIterations}};
     }
     if (s.wind) j["wind"] = windSweepJson(*s.wind, s.sampling);
     if (s.sampling == Sampling::Grid) {
@@ -522,8 +522,8 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
             cs.branch.tryStop = kinds != "continue";
             cs.branch.stopMaxDuration_s = requireNumber(c, "stop_max_duration", cp);
             cs.branch.continueMaxStretch = requireNumber(c, "continue_max_stretch", cp);
-            cs.branch.maxScpIterations =
-                static_cast<int>(toInteger(require(c, "max_scp_iterations", cp), join(cp, "max_scp_iterations"), 1, 1000));
+            cs.branch.maxScpIterations = static_cast<int>(
+                toInteger(require(c, "max_scp_iterations", cp), join(cp, "max_scp_iterations"), 1, 1000));
             validateContingencyFlightSettings(cs, cp);
         }
         // The air the flights had (the plan-flight settings record it when it is not the vacuum).
@@ -598,9 +598,9 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
             else if (outcome == "stopped" && s.contingency.mode != ContingencyMode::Off)
                 f.outcome = Outcome::Stopped;
             else
-                throw ValidationError(join(p, "outcome"),
-                                      "must be survived, degraded or crashed (stopped with contingency), got \"" +
-                                          outcome + "\"");
+                throw ValidationError(
+                    join(p, "outcome"),
+                    "must be survived, degraded or crashed (stopped with contingency), got \"" + outcome + "\"");
             if (f.outcome == Outcome::Crashed) {
                 f.crashReason = requireString(x, "crash_reason", p);
                 f.crashTime_s = requireNumber(x, "crash_time", p);

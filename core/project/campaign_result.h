@@ -100,7 +100,7 @@ struct CampaignSettings {
     double degradedThreshold_m = 1.0;                 // max tracking error after the fault above this: degraded
     // At each detection switch to a recovery branch (core/project/contingency_flight.h); off: fly on.
     ContingencyFlightSettings contingency;
-    int threads = 0;                                  // 0: every core
+    int threads = 0;  // 0: every core
     int shardIndex = 0, shardCount = 1;
 };
 

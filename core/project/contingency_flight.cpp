@@ -43,8 +43,8 @@ ContingencyMode parseContingencyMode(const std::string& text, const std::string&
 void validateContingencyFlightSettings(const ContingencyFlightSettings& s, const std::string& path) {
     auto range = [&](double v, const char* key, double hi) {
         if (!(v >= 0) || !std::isfinite(v) || v > hi)
-            throw ValidationError(path + "." + key,
-                                  "must be between 0 and " + sim::messageNumber(hi) + " s, got " + sim::messageNumber(v));
+            throw ValidationError(path + "." + key, "must be between 0 and " + sim::messageNumber(hi) + " s, got " +
+                                                        sim::messageNumber(v));
     };
     range(s.latency_s, "latency", 10);
     range(s.blend_s, "blend", 10);
@@ -82,6 +82,12 @@ std::string branchLabel(const char* how, const planning::Branch& b, const std::s
            sim::messageNumber(b.startTime_s) + " s (" + sim::messageNumber(b.duration_s) + " s)";
 }
 
+// A stop branch is held for hold_s after it ends; a continue branch ends where the mission does, in
+// motion when the plan's does (rest_at_ends off): the flight ends with it, as a plan's flight ends at T.
+double holdAfter(const planning::Branch& b, const ContingencyFlightSettings& s) {
+    return b.kind == planning::BranchKind::Stop ? s.hold_s : 0.0;
+}
+
 class TreeSupervisor final : public sim::ReferenceSupervisor {
 public:
     TreeSupervisor(std::shared_ptr<const planning::ContingencyTree> tree, const ContingencyFlightSettings& s)
@@ -100,10 +106,9 @@ public:
             // next: the plan until the branch starts on it (no join needed); earlier: joined now.
             sw.effectiveTime_s = next ? std::max(t, b.startTime_s) : t;
             sw.reference = sim::makeRejoinedTrajectory(
-                b.plan.trajectory, b.startTime_s,
-                current.evaluate(std::min(sw.effectiveTime_s, current.duration())), sw.effectiveTime_s,
-                next ? 0.0 : settings_.blend_s);
-            sw.endTime_s = std::max(sw.effectiveTime_s, b.startTime_s + b.duration_s) + settings_.hold_s;
+                b.plan.trajectory, b.startTime_s, current.evaluate(std::min(sw.effectiveTime_s, current.duration())),
+                sw.effectiveTime_s, next ? 0.0 : settings_.blend_s);
+            sw.endTime_s = std::max(sw.effectiveTime_s, b.startTime_s + b.duration_s) + holdAfter(b, settings_);
             sw.label = branchLabel("tree", b, tree_->modes[m]);
             if (b.kind == planning::BranchKind::Stop) sw.holdPoint_m = b.end.head<3>();
             return sw;
@@ -134,7 +139,7 @@ public:
         sw.effectiveTime_s = t + settings_.latency_s;
         // The branch starts at the flown state: followed as it is (no join from the old reference).
         sw.reference = sim::makeRejoinedTrajectory(b.plan.trajectory, t, flown, sw.effectiveTime_s, 0.0);
-        sw.endTime_s = t + b.duration_s + settings_.hold_s;
+        sw.endTime_s = std::max(sw.effectiveTime_s, t + b.duration_s) + holdAfter(b, settings_);
         sw.label = branchLabel("online", b, mode.name);
         if (b.kind == planning::BranchKind::Stop) sw.holdPoint_m = b.end.head<3>();
         sw.solveTime_s = wall;
@@ -159,7 +164,8 @@ std::shared_ptr<const planning::ContingencyTree> storedTreeFor(const Project& pr
         tree->settings.detection != sim::detectionSpec(detection))
         return nullptr;
     for (const FaultCase& m : modes)
-        if (std::none_of(tree->faults.begin(), tree->faults.end(), [&](const FaultCase& f) { return sameRotors(f, m); }))
+        if (std::none_of(tree->faults.begin(), tree->faults.end(),
+                         [&](const FaultCase& f) { return sameRotors(f, m); }))
             return nullptr;
     return std::shared_ptr<const planning::ContingencyTree>(project.contingency, tree);  // shares the store
 }

@@ -11,8 +11,8 @@
 
 #include "core/base/progress.h"
 #include "core/planning/contingency.h"
-#include "core/project/contingency_settings.h"
 #include "core/planning/design_store.h"
+#include "core/project/contingency_settings.h"
 #include "core/project/flight.h"
 #include "core/project/project.h"
 #include "core/sim/simulation.h"
@@ -35,9 +35,9 @@ DetectionDelay expectedDetectionDelay(const Project& project, const PlanFlight& 
                                       const std::vector<FaultCase>& modes, ProgressSink* progress = nullptr);
 
 struct ContingencyRequest {
-    std::vector<std::string> planners;            // empty: every comparison run with a plan
-    std::optional<std::vector<FaultCase>> modes;  // none: the design's modes of interest
-    planning::ContingencySettings tree;           // step, branch settings, threads (delay: below)
+    std::vector<std::string> planners;                // empty: every comparison run with a plan
+    std::optional<std::vector<FaultCase>> modes;      // none: the design's modes of interest
+    planning::ContingencySettings tree;               // step, branch settings, threads (delay: below)
     std::optional<sim::DetectionSettings> detection;  // none: the plan-flight default
     std::optional<double> detectionDelay_s;           // none: expectedDetectionDelay
 };

@@ -24,10 +24,10 @@ TreeJoin parseTreeJoin(const std::string& text, const std::string& field);
 
 struct ContingencyFlightSettings {
     ContingencyMode mode = ContingencyMode::Off;
-    double latency_s = 0.05;  // online: the switch takes effect this long after the detection
-    double blend_s = 0.5;     // tree: the reference joins the branch over this time
-    double hold_s = 2.0;      // the flight goes on this long after the branch's end
-    double treeStep_s = 0.25; // tree: the fault-time grid of the tree
+    double latency_s = 0.05;   // online: the switch takes effect this long after the detection
+    double blend_s = 0.5;      // tree: the reference joins the branch over this time
+    double hold_s = 2.0;       // the flight goes on this long after a stop branch's end
+    double treeStep_s = 0.25;  // tree: the fault-time grid of the tree
     TreeJoin treeJoin = TreeJoin::Next;
     planning::BranchSettings branch;
     bool operator==(const ContingencyFlightSettings&) const = default;

@@ -46,12 +46,13 @@ public:
         // H0 = 1 - 10x^3 + 15x^4 - 6x^5, H1 = x - 6x^3 + 8x^4 - 3x^5, H2 = (x^2 - 3x^3 + 3x^4 - x^5) / 2:
         // their derivatives 0..4 in x.
         const double x2 = x * x, x3 = x2 * x, x4 = x3 * x, x5 = x4 * x;
-        const double h0[5] = {1 - 10 * x3 + 15 * x4 - 6 * x5, -30 * x2 + 60 * x3 - 30 * x4, -60 * x + 180 * x2 - 120 * x3,
-                              -60 + 360 * x - 360 * x2, 360 - 720 * x};
-        const double h1[5] = {x - 6 * x3 + 8 * x4 - 3 * x5, 1 - 18 * x2 + 32 * x3 - 15 * x4, -36 * x + 96 * x2 - 60 * x3,
-                              -36 + 192 * x - 180 * x2, 192 - 360 * x};
+        const double h0[5] = {1 - 10 * x3 + 15 * x4 - 6 * x5, -30 * x2 + 60 * x3 - 30 * x4,
+                              -60 * x + 180 * x2 - 120 * x3, -60 + 360 * x - 360 * x2, 360 - 720 * x};
+        const double h1[5] = {x - 6 * x3 + 8 * x4 - 3 * x5, 1 - 18 * x2 + 32 * x3 - 15 * x4,
+                              -36 * x + 96 * x2 - 60 * x3, -36 + 192 * x - 180 * x2, 192 - 360 * x};
         const double h2[5] = {0.5 * (x2 - 3 * x3 + 3 * x4 - x5), 0.5 * (2 * x - 9 * x2 + 12 * x3 - 5 * x4),
-                              0.5 * (2 - 18 * x + 36 * x2 - 20 * x3), 0.5 * (-18 + 72 * x - 60 * x2), 0.5 * (72 - 120 * x)};
+                              0.5 * (2 - 18 * x + 36 * x2 - 20 * x3), 0.5 * (-18 + 72 * x - 60 * x2),
+                              0.5 * (72 - 120 * x)};
         Eigen::Vector4d* out[5] = {&s.q, &s.dq, &s.d2q, &s.d3q, &s.d4q};
         double scale = 1;  // d^k/dt^k = B^-k d^k/dx^k
         for (int k = 0; k < 5; ++k) {
@@ -69,9 +70,8 @@ private:
 
 }  // namespace
 
-std::shared_ptr<const Trajectory> makeRejoinedTrajectory(std::shared_ptr<const Trajectory> branch,
-                                                         double branchStart_s, const FlatOutputSample& from,
-                                                         double at_s, double blend_s) {
+std::shared_ptr<const Trajectory> makeRejoinedTrajectory(std::shared_ptr<const Trajectory> branch, double branchStart_s,
+                                                         const FlatOutputSample& from, double at_s, double blend_s) {
     if (!branch) throw ValidationError("contingency.branch", "has no trajectory");
     if (!std::isfinite(branchStart_s) || !std::isfinite(at_s) || at_s < branchStart_s)
         throw ValidationError("contingency.switch_time", "must be finite and not before the branch starts");

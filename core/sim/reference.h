@@ -14,9 +14,8 @@ std::unique_ptr<Trajectory> makeHoldTrajectory(const Eigen::Vector4d& q, double 
 // it smoothly from `from` at `at_s`: the difference from - branch in position, velocity and
 // acceleration (yaw: angle, rate and acceleration) decays to 0 over `blend_s` along a quintic, so the
 // reference is C2 at the switch. blend_s = 0: the branch as it is from at_s on.
-std::shared_ptr<const Trajectory> makeRejoinedTrajectory(std::shared_ptr<const Trajectory> branch,
-                                                         double branchStart_s, const FlatOutputSample& from,
-                                                         double at_s, double blend_s);
+std::shared_ptr<const Trajectory> makeRejoinedTrajectory(std::shared_ptr<const Trajectory> branch, double branchStart_s,
+                                                         const FlatOutputSample& from, double at_s, double blend_s);
 
 // Times at which the Viviani reference passes its `count` waypoints uniformly spaced in the curve
 // parameter s (the paper's 21 mission points, Sec. 5.4), for e_R of eq. (49).

@@ -209,7 +209,7 @@ struct SimulationResult {
     std::string allocation;          // "pinv" / "bvls" / "prioritised"
     Eigen::VectorXd omegaMax_radps;  // the rotors' speed limits (for plots of the speeds)
     std::vector<SimulationSample> samples;
-    std::vector<Detection> detections;  // in time order
+    std::vector<Detection> detections;            // in time order
     std::vector<ReferenceSwitchRecord> switches;  // in time order (with a supervisor)
     SimulationMetrics metrics;
     bool crashed = false;

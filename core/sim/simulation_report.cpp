@@ -101,14 +101,14 @@ json simulationSummaryJson(const SimulationResult& r, const ReferenceSpec& refer
              {"withdrawn_time", std::isnan(d.withdrawnTime_s) ? json(nullptr) : json(d.withdrawnTime_s)}});
     json switches = json::array();
     for (const ReferenceSwitchRecord& w : r.switches)
-        switches.push_back({{"detection_time", w.detectionTime_s},
-                            {"effective_time", w.effectiveTime_s},
-                            {"end_time", w.endTime_s},
-                            {"solve_time", w.solveTime_s},
-                            {"branch", w.label},
-                            {"hold_point", w.holdPoint_m ? json::array({w.holdPoint_m->x(), w.holdPoint_m->y(),
-                                                                        w.holdPoint_m->z()})
-                                                         : json(nullptr)}});
+        switches.push_back(
+            {{"detection_time", w.detectionTime_s},
+             {"effective_time", w.effectiveTime_s},
+             {"end_time", w.endTime_s},
+             {"solve_time", w.solveTime_s},
+             {"branch", w.label},
+             {"hold_point", w.holdPoint_m ? json::array({w.holdPoint_m->x(), w.holdPoint_m->y(), w.holdPoint_m->z()})
+                                          : json(nullptr)}});
     json out = {{"format", "mavrisk-simulation"},
                 {"detections", detections},
                 {"settings", simulationSetupToJson(setup)},

@@ -67,9 +67,10 @@ void branchTimes(benchmark::State& state, planning::BranchKind kind) {
             const planning::ModeSet set = planning::makeModeSet(f.project.airframe, m);
             for (double t = 0.5; t < f.run->plan.duration_s; t += 1.0) {
                 const auto start = std::chrono::steady_clock::now();
-                const planning::Branch b = planning::planBranch(f.context, f.run->plan, set, t,
-                                                                f.run->plan.trajectory->evaluate(t), kind, {});
-                ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+                const planning::Branch b =
+                    planning::planBranch(f.context, f.run->plan, set, t, f.run->plan.trajectory->evaluate(t), kind, {});
+                ms.push_back(
+                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
                 found += b.exists();
             }
         }

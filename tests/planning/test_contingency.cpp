@@ -6,9 +6,9 @@
 #include <QElapsedTimer>
 #include <cmath>
 
+#include "core/analysis/faults.h"
 #include "core/base/errors.h"
 #include "core/planning/contingency.h"
-#include "core/analysis/faults.h"
 #include "core/project/project.h"
 #include "tests/test_paths.h"
 
@@ -133,7 +133,8 @@ private slots:
     void impossibleBranchIsNoneWithItsReason() {
         const ModeSet m = mode("1,2,5,6");
         const double t = 9.0;
-        const Branch b = planBranch(fixture().context, fixture().plan, m, t, fixture().plan.trajectory->evaluate(t), {});
+        const Branch b =
+            planBranch(fixture().context, fixture().plan, m, t, fixture().plan.trajectory->evaluate(t), {});
         QCOMPARE(b.kind, BranchKind::None);
         QVERIFY(b.reason.find("continue") != std::string::npos);
         QVERIFY(b.reason.find("stop") != std::string::npos);

@@ -29,8 +29,8 @@ private slots:
     void smallTreeHasTheDocumentedFields() {
         QTemporaryDir dir;
         const QString csv = dir.filePath("cells.csv");
-        const Run r = runCli({kModerate, "--planners", "RIP", "--modes", "M1,M6", "--step", "6", "--detection",
-                              "ideal", "--branches", "stop", "--json", "-", "--csv", csv});
+        const Run r = runCli({kModerate, "--planners", "RIP", "--modes", "M1,M6", "--step", "6", "--detection", "ideal",
+                              "--branches", "stop", "--json", "-", "--csv", csv});
         QVERIFY2(r.exitCode == 0, r.err.constData());
         const json j = json::parse(r.out.toStdString());
         QCOMPARE(j.at("format").get<std::string>(), std::string("mavrisk-contingency"));

@@ -150,8 +150,8 @@ private slots:
                                  makeContingencySupervisor(fixture().project, fixture().design, rip(), fs));
         sim::SimulationSettings s = planFlightSettings(fixture().project);
         s.detection.mode = sim::DetectionMode::Ideal;
-        PlanFlight other = planFlight(fixture().project, rip(),
-                                      sim::faultEvents(TimedFault{parseFaultSpec("M5", 8), 9.7}), s);
+        PlanFlight other =
+            planFlight(fixture().project, rip(), sim::faultEvents(TimedFault{parseFaultSpec("M5", 8), 9.7}), s);
         other.options.supervisor = f.options.supervisor;
         QVERIFY(flyPlan(fixture().project.airframe, other).switches.empty());
 

@@ -146,7 +146,7 @@ def long_batch(airframe, repeats):
 
 
 def test_a_progress_callback_sees_the_job_and_can_stop_it(hexa):
-    batch = long_batch(hexa, 400)  # 8800 cases: seconds of work
+    batch = long_batch(hexa, 4000)  # 88000 cases: about a second of work, stopped after its second report
     seen = []
 
     def stop_early(fraction, stage):
