@@ -42,6 +42,9 @@ using namespace mavrisk::testing;
 
 namespace {
 
+// "1 flight", "3 flights", as the disagreement lines count them.
+QString flightCount(int n) { return n == 1 ? QStringLiteral("1 flight") : QStringLiteral("%1 flights").arg(n); }
+
 // The bundled moderate octocopter with the design procedure at its mission's 10 s over M1 and M3
 // (the campaign flies M3 and the double fault 1+2, which is not one of the design's modes).
 Project projectWithDesign() {
@@ -151,7 +154,7 @@ private slots:
         QCOMPARE(panel.explanationText().isEmpty(), wrong == 0);
         if (wrong > 0) {
             QVERIFY2(panel.explanationText().contains(
-                         QStringLiteral("disagree</b> in %1 flights: %2 predicted").arg(wrong).arg(wronglySafe)),
+                         QStringLiteral("disagree</b> in %1: %2 predicted").arg(flightCount(wrong)).arg(wronglySafe)),
                      qPrintable(panel.explanationText()));
             QVERIFY(panel.explanationText().contains("User guide: Campaign"));
             QSignalSpy guide(&panel, &CampaignPanel::userGuideRequested);
@@ -169,7 +172,8 @@ private slots:
             readiness.setShownPlanner(QString());
             QCOMPARE(readiness.explanationText().isEmpty(), wrong == 0);
             if (wrong > 0)
-                QVERIFY(readiness.explanationText().contains(QStringLiteral("disagree</b> in %1 flights").arg(wrong)));
+                QVERIFY(
+                    readiness.explanationText().contains(QStringLiteral("disagree</b> in %1").arg(flightCount(wrong))));
             for (const campaign::PlanSummary& p : direct.plans) {
                 const QString name = QString::fromStdString(p.planner);
                 readiness.setShownPlanner(name);
@@ -179,7 +183,7 @@ private slots:
                          qPrintable(name + ": " + readiness.explanationText()));
                 if (planWrong == 0) continue;
                 QVERIFY2(readiness.explanationText().contains(
-                             QStringLiteral("disagree</b> for %1 in %2 flights").arg(name).arg(planWrong)),
+                             QStringLiteral("disagree</b> for %1 in %2 ").arg(name).arg(flightCount(planWrong))),
                          qPrintable(readiness.explanationText()));
                 QVERIFY(readiness.explanationText().contains("User guide: Campaign"));
                 QSignalSpy guide(&readiness, &ReadinessMapView::userGuideRequested);

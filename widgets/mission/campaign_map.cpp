@@ -141,12 +141,12 @@ QString predictionDisagreementText(const Project& project, const QString& planne
             }
     if (wronglySafe + wronglyFatal == 0) return {};
     const int wrong = wronglySafe + wronglyFatal;
-    QString text =
-        planner.isEmpty()
-            ? QObject::tr("<b>Predicted and flown disagree</b> in %1 flights: ").arg(wrong)
-            : QObject::tr("<b>Predicted and flown disagree</b> for %1 in %2 flights of the stored campaign: ")
-                  .arg(planner.toHtmlEscaped())
-                  .arg(wrong);
+    const QString flights = wrong == 1 ? QObject::tr("1 flight") : QObject::tr("%1 flights").arg(wrong);
+    QString text = planner.isEmpty()
+                       ? QObject::tr("<b>Predicted and flown disagree</b> in %1: ").arg(flights)
+                       : QObject::tr("<b>Predicted and flown disagree</b> for %1 in %2 of the stored campaign: ")
+                             .arg(planner.toHtmlEscaped())
+                             .arg(flights);
     text += QObject::tr("%1 predicted survivable (readiness margin &gt;= 0) were lost, %2 predicted fatal survived.")
                 .arg(wronglySafe)
                 .arg(wronglyFatal);
