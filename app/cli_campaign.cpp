@@ -467,10 +467,7 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
         } else if (takeValue(args, i, "--contingency-join", value)) {
             settings.contingency.treeJoin = parseTreeJoin(value, "--contingency-join");
         } else if (takeValue(args, i, "--branches", value)) {
-            if (value != "continue,stop" && value != "continue" && value != "stop")
-                throw ValidationError("--branches", "must be continue,stop, continue or stop, got \"" + value + "\"");
-            settings.contingency.branch.tryContinue = value != "stop";
-            settings.contingency.branch.tryStop = value != "continue";
+            planning::parseBranchKinds(value, "--branches", settings.contingency.branch);
         } else if (takeValue(args, i, "--jobs", value)) {
             settings.threads = parseCount(value, "--jobs");
             if (settings.threads > campaign::kMaxCampaignThreads)

@@ -138,12 +138,7 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
     modes.check();
     if ((jsonTarget == "-") + (csvTarget == "-") + (saveTarget == "-") > 1)
         throw UsageError{"only one of --json, --csv and --save-results can go to standard output"};
-    if (!branches.empty()) {
-        if (branches != "continue,stop" && branches != "continue" && branches != "stop")
-            throw ValidationError("--branches", "must be continue,stop, continue or stop, got \"" + branches + "\"");
-        request.tree.branch.tryContinue = branches != "stop";
-        request.tree.branch.tryStop = branches != "continue";
-    }
+    if (!branches.empty()) planning::parseBranchKinds(branches, "--branches", request.tree.branch);
     planning::validateContingencySettings(request.tree, "");
     // --save-results may name the project itself (it stores the trees in it); the others may not.
     checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});

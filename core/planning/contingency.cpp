@@ -29,6 +29,17 @@ BranchKind branchKindFromName(const std::string& name, const std::string& field)
     throw ValidationError(field, "must be continue, stop or none, got \"" + name + "\"");
 }
 
+std::string branchKindsSpec(const BranchSettings& s) {
+    return s.tryContinue && s.tryStop ? "continue,stop" : (s.tryContinue ? "continue" : "stop");
+}
+
+void parseBranchKinds(const std::string& spec, const std::string& field, BranchSettings& s) {
+    if (spec != "continue,stop" && spec != "continue" && spec != "stop")
+        throw ValidationError(field, "must be continue,stop, continue or stop, got \"" + spec + "\"");
+    s.tryContinue = spec != "stop";
+    s.tryStop = spec != "continue";
+}
+
 namespace {
 
 void requirePositiveFinite(double v, const std::string& field, const char* what = "must be positive and finite") {

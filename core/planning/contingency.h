@@ -36,6 +36,10 @@ struct BranchSettings {
     double samplesPerSecond = 0;
     bool operator==(const BranchSettings&) const = default;
 };
+// The branches tried as text: "continue,stop", "continue" or "stop" (files and options).
+std::string branchKindsSpec(const BranchSettings& settings);
+// Sets tryContinue / tryStop from that text; ValidationError naming `field` for anything else.
+void parseBranchKinds(const std::string& spec, const std::string& field, BranchSettings& settings);
 // Throws ValidationError naming the field under `path` ("contingency.stop_max_duration").
 void validateBranchSettings(const BranchSettings& settings, const std::string& path);
 

@@ -66,8 +66,7 @@ json contingencyTreeToJson(const ContingencyTree& tree, bool withBranches, bool 
             {"step", s.step_s},
             {"detection", s.detection},
             {"detection_delay", s.detectionDelay_s},
-            {"branches",
-             s.branch.tryContinue && s.branch.tryStop ? "continue,stop" : (s.branch.tryContinue ? "continue" : "stop")},
+            {"branches", branchKindsSpec(s.branch)},
             {"stop_max_duration", s.branch.stopMaxDuration_s},
             {"continue_max_stretch", s.branch.continueMaxStretch},
             {"time_tolerance", s.branch.timeTolerance_s},
@@ -94,11 +93,7 @@ ContingencyTree contingencyTreeFromJson(const json& j, int rotorCount, const std
     s.step_s = requireNumber(j, "step", path);
     s.detection = requireString(j, "detection", path);
     s.detectionDelay_s = requireNumber(j, "detection_delay", path);
-    const std::string kinds = requireString(j, "branches", path);
-    if (kinds != "continue,stop" && kinds != "continue" && kinds != "stop")
-        throw ValidationError(join(path, "branches"), "must be continue,stop, continue or stop, got \"" + kinds + "\"");
-    s.branch.tryContinue = kinds != "stop";
-    s.branch.tryStop = kinds != "continue";
+    parseBranchKinds(requireString(j, "branches", path), join(path, "branches"), s.branch);
     s.branch.stopMaxDuration_s = requireNumber(j, "stop_max_duration", path);
     s.branch.continueMaxStretch = requireNumber(j, "continue_max_stretch", path);
     s.branch.timeTolerance_s = requireNumber(j, "time_tolerance", path);

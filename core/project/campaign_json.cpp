@@ -227,18 +227,16 @@ json campaignInputsJson(const Project& project, bool designStored, const Campaig
               {"simulation", simulation}};
     if (s.contingency.mode != ContingencyMode::Off) {
         const ContingencyFlightSettings& c = s.contingency;
-        j["contingency"] = {
-            {"mode", contingencyModeName(c.mode)},
-            {"latency", c.latency_s},
-            {"blend", c.blend_s},
-            {"hold", c.hold_s},
-            {"tree_step", c.treeStep_s},
-            {"tree_join", treeJoinName(c.treeJoin)},
-            {"branches",
-             c.branch.tryContinue && c.branch.tryStop ? "continue,stop" : (c.branch.tryContinue ? "continue" : "stop")},
-            {"stop_max_duration", c.branch.stopMaxDuration_s},
-            {"continue_max_stretch", c.branch.continueMaxStretch},
-            {"max_scp_iterations", c.branch.maxScpIterations}};
+        j["contingency"] = {{"mode", contingencyModeName(c.mode)},
+                            {"latency", c.latency_s},
+                            {"blend", c.blend_s},
+                            {"hold", c.hold_s},
+                            {"tree_step", c.treeStep_s},
+                            {"tree_join", treeJoinName(c.treeJoin)},
+                            {"branches", planning::branchKindsSpec(c.branch)},
+                            {"stop_max_duration", c.branch.stopMaxDuration_s},
+                            {"continue_max_stretch", c.branch.continueMaxStretch},
+                            {"max_scp_iterations", c.branch.maxScpIterations}};
     }
     if (s.wind) j["wind"] = windSweepJson(*s.wind, s.sampling);
     if (s.sampling == Sampling::Grid) {
@@ -515,11 +513,7 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
             cs.hold_s = requireNumber(c, "hold", cp);
             cs.treeStep_s = requireNumber(c, "tree_step", cp);
             cs.treeJoin = parseTreeJoin(requireString(c, "tree_join", cp), join(cp, "tree_join"));
-            const std::string kinds = requireString(c, "branches", cp);
-            if (kinds != "continue,stop" && kinds != "continue" && kinds != "stop")
-                throw ValidationError(join(cp, "branches"), "must be continue,stop, continue or stop");
-            cs.branch.tryContinue = kinds != "stop";
-            cs.branch.tryStop = kinds != "continue";
+            planning::parseBranchKinds(requireString(c, "branches", cp), join(cp, "branches"), cs.branch);
             cs.branch.stopMaxDuration_s = requireNumber(c, "stop_max_duration", cp);
             cs.branch.continueMaxStretch = requireNumber(c, "continue_max_stretch", cp);
             cs.branch.maxScpIterations = static_cast<int>(
