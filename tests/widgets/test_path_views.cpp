@@ -489,10 +489,10 @@ private slots:
     }
 
     // Once, at 1600 x 1000 the crash's label beside its point ran over the x ticks, and at 1280 x 800 the
-    // title was clipped at the right. At the dock's sizes in the window's mission layout (1600 x 1000:
-    // 550 x 355, 1280 x 800: 362 x 270) the crash is a legend entry and the title fits its band; at
-    // the larger size the legend covers no axis title or tick label (the smaller pane has no room for
-    // the legend beside the scene: the user guide says so).
+    // title was clipped at the right and the legend covered a third of the scene. At the dock's sizes in
+    // the window's mission layout (1600 x 1000: 550 x 355, 1280 x 800: 362 x 270) the crash is a legend
+    // entry, the title fits its band and the legend covers no axis title or tick label: in the smaller
+    // pane it is folded to one line, which a click unfolds (and another folds again).
     void crashInTheLegendAndTitleWhole_data() {
         QTest::addColumn<QSize>("size");
         QTest::newRow("1600x1000") << QSize(550, 355);
@@ -528,9 +528,10 @@ private slots:
         vtkRenderer* renderer = view.vtkView()->renderer();
         drawTickLabelBoxes(image, scene.axes(), renderer);
         QVERIFY(savePicture(image, QStringLiteral("pv-crash-%1x%2.png").arg(size.width()).arg(size.height())));
-        const QString crash = QStringLiteral("crash at t = %1 s (%2)")
-                                  .arg(run->result.crashTime_s, 0, 'f', 2)
-                                  .arg(QString::fromLatin1(sim::crashReasonName(run->result.crashReason)));
+        // This flight (default simulation settings, not the project's) crashes before M4 fails.
+        QVERIFY(run->result.crashTime_s < 12.77);
+        const QString crash =
+            QStringLiteral("crash at t = %1 s, before the fault").arg(run->result.crashTime_s, 0, 'f', 2);
         QVERIFY2(scene.legendTexts().contains(crash), qPrintable(scene.legendTexts().join(" | ")));
         const QRect band = scene.titleBand(), title = scene.titleBox(), legend = scene.legendBox();
         QVERIFY2(band.contains(title),
@@ -538,9 +539,39 @@ private slots:
         for (const std::vector<QRectF>& texts :
              {scene.axes()->titleBoxes(renderer), scene.axes()->labelBoxes(renderer)})
             for (const QRectF& t : texts) {
-                if (size.width() >= 550) QVERIFY2(!QRectF(legend).intersects(t), "the legend covers an axis text");
+                QVERIFY2(!QRectF(legend).intersects(t), "the legend covers an axis text");
                 QVERIFY(QRectF(scene.sceneViewport()).contains(t));
             }
+        const bool small = size.width() < 550;
+        QCOMPARE(scene.legendFolded(), small);
+        const double viewportArea = double(scene.sceneViewport().width()) * scene.sceneViewport().height();
+        QVERIFY2(legend.width() * legend.height() <= PathScene::kLegendFoldShare * viewportArea,
+                 qPrintable(QStringLiteral("legend %1 x %2 px").arg(legend.width()).arg(legend.height())));
+        // A click on the legend (Qt's y runs down) flips it; the choice stays for the next renders.
+        auto clickLegend = [&] {
+            const QRect box = scene.legendBox();
+            QTest::mouseClick(view.vtkView(), Qt::LeftButton, {},
+                              QPoint(box.center().x(), view.vtkView()->height() - 1 - box.center().y()));
+        };
+        clickLegend();
+        QTRY_COMPARE(scene.legendFolded(), !small);
+        QVERIFY(scene.hasLegendChoice());
+        if (small) {
+            QVERIFY(scene.legendBox().height() > 3 * legend.height());  // every entry shown
+            QVERIFY(QRectF(scene.sceneViewport()).contains(scene.legendBox()));
+        }
+        QVERIFY(savePicture(view.grabImage(),
+                            QStringLiteral("pv-crash-%1x%2-clicked.png").arg(size.width()).arg(size.height())));
+        clickLegend();
+        QTRY_COMPARE(scene.legendFolded(), small);
+        // A drag over the legend rotates the view and leaves it as it is.
+        const QRect box = scene.legendBox();
+        const QPoint from(box.center().x(), view.vtkView()->height() - 1 - box.center().y());
+        QTest::mousePress(view.vtkView(), Qt::LeftButton, {}, from);
+        QTest::mouseMove(view.vtkView(), from + QPoint(40, 10));
+        QTest::mouseRelease(view.vtkView(), Qt::LeftButton, {}, from + QPoint(40, 10));
+        view.grabImage();
+        QCOMPARE(scene.legendFolded(), small);
     }
 
     // A flight in the air: its steady wind is an arrow above the box, named in the legend; the vacuum has none.

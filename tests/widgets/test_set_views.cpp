@@ -18,6 +18,7 @@
 #include "widgets/airframe/admissible_set_view.h"
 #include "widgets/airframe/hover_section_view.h"
 #include "widgets/common/scene_band.h"
+#include "widgets/common/vtk_fonts.h"
 #include "widgets/common/vtk_view.h"
 
 using namespace mavrisk;
@@ -276,6 +277,10 @@ private slots:
         const auto s = doc.sections();
         QCOMPARE(view.sectionAxis(), 3);
         QCOMPARE(view.sectionName(), QString("τz = 0 N m"));
+        // The title is drawn with a font that has τ (fonts-dejavu-core comes with the set-up).
+        QVERIFY(!studioFontFile().empty());
+        QCOMPARE(view.band()->title(), QString("Section τz = 0 N m of the admissible set"));
+        QVERIFY(view.band()->legendTexts().join('|').contains(QStringLiteral("τ = 0")));
         QCOMPARE(view.shownHealthySection().vertices, s->healthyYawFree.vertices);
         // The general section with tau_z fixed at 0 is the yaw-free one (the core's two paths agree).
         const PolytopeMesh general = section(s->healthySet, {3}, {0.0});
@@ -294,6 +299,7 @@ private slots:
         QTest::keyClicks(value, "30");
         QCOMPARE(view.sectionValue(), 30.0);
         QCOMPARE(view.sectionName(), QString("T = 30 N"));
+        QCOMPARE(view.band()->title(), QString("Section T = 30 N of the admissible set"));
         const PolytopeMesh t30 = section(s->healthySet, {0}, {30.0});
         QVERIFY(!t30.vertices.empty());
         QCOMPARE(view.shownHealthySection().vertices, t30.vertices);

@@ -33,6 +33,7 @@
 #include "widgets/common/plot_frame.h"
 #include "widgets/common/scene_band.h"
 #include "widgets/common/style.h"
+#include "widgets/common/vtk_fonts.h"
 #include "widgets/common/vtk_view.h"
 
 namespace mavrisk::widgets {
@@ -315,7 +316,7 @@ void AdmissibleSetView::rebuildScene() {
 
     // The box: the healthy section's extent widened to whole tick steps (round labels at its ends).
     for (int k = 0; k < 3; ++k) axes_->setAxisData(k, range[k][0], range[k][1], scale_[k]);
-    // VTK's built-in fonts have no Greek letters: its texts write tau_x where Qt's write τx.
+    // The axes' texts are VTK's vector font, ASCII only: tau_x where every other text writes τx.
     static const char* const kTitles[4] = {"T [N]", "tau_x [N m]", "tau_y [N m]", "tau_z [N m]"};
     axes_->SetXTitle(kTitles[axes[0]]);
     axes_->SetYTitle(kTitles[axes[1]]);
@@ -330,13 +331,12 @@ void AdmissibleSetView::rebuildScene() {
     // The hover point's value is in the legend (a caption beside the point was tiny and sat on the set).
     const QString thrust = QString::number(s->hoverThrust_N, 'f', 2);
     legend.push_back({QColor(13, 13, 13), hoverInSection
-                                              ? tr("hover point (m g = %1 N, tau = 0)").arg(thrust)
-                                              : tr("hover (m g = %1 N, tau = 0): not in this section").arg(thrust)});
+                                              ? tr("hover point (m g = %1 N, τ = 0)").arg(thrust)
+                                              : tr("hover (m g = %1 N, τ = 0): not in this section").arg(thrust)});
     band_->setLegend(legend);
 
     // One line: the legend names the airframe and the fault.
-    QString title =
-        tr("Section %1 of the admissible set").arg(sectionName().replace(QStringLiteral("τ"), QStringLiteral("tau_")));
+    QString title = tr("Section %1 of the admissible set").arg(sectionName());
     if (!s->faultSet.hasInterior()) title += tr(" (fault set has no interior)");
     if (healthySection_.vertices.empty()) title += tr("\n(this section misses the set)");
     band_->setTitle(title);

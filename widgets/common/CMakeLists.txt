@@ -3,6 +3,7 @@
 add_library(mavrisk_widgets_common STATIC
   vtk_view.cpp
   scene_band.cpp
+  vtk_fonts.cpp
   mesh_export.cpp
   plot_frame.cpp
   version_info.cpp

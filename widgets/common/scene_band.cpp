@@ -16,6 +16,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "widgets/common/vtk_fonts.h"
+
 namespace mavrisk::widgets {
 
 namespace {
@@ -32,6 +34,7 @@ public:
 void styleText(vtkTextActor* text, int px) {
     text->SetTextScaleModeToNone();
     vtkTextProperty* tp = text->GetTextProperty();
+    useStudioFont(tp);
     tp->SetFontSize(px);
     tp->SetColor(0.1, 0.1, 0.1);
     tp->SetJustificationToLeft();
@@ -76,9 +79,11 @@ SceneBand::~SceneBand() {
 }
 
 void SceneBand::setTitle(const QString& title) {
-    const QByteArray utf8 = title.toUtf8();
+    const QByteArray utf8 = vtkDrawableText(title).toUtf8();
     title_->SetInput(utf8.constData());
 }
+
+QString SceneBand::title() const { return QString::fromUtf8(title_->GetInput() ? title_->GetInput() : ""); }
 
 void SceneBand::setBackground(double r, double g, double b) { renderer_->SetBackground(r, g, b); }
 
@@ -87,7 +92,7 @@ void SceneBand::setLegend(const std::vector<Entry>& entries) {
     texts_.clear();
     for (const Entry& e : entries) {
         auto text = vtkSmartPointer<vtkTextActor>::New();
-        const QByteArray utf8 = e.text.toUtf8();
+        const QByteArray utf8 = vtkDrawableText(e.text).toUtf8();
         text->SetInput(utf8.constData());
         styleText(text, legendPx_);
         text->GetTextProperty()->SetVerticalJustificationToCentered();

@@ -31,6 +31,7 @@ public:
     SceneBand& operator=(const SceneBand&) = delete;
 
     void setTitle(const QString& title);  // lines separated by '\n'
+    QString title() const;                // as drawn
     void setLegend(const std::vector<Entry>& entries);
     void setBackground(double r, double g, double b);
 

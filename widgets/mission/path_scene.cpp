@@ -31,6 +31,7 @@
 #include <QStringList>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/analysis/admissible_set.h"
 #include "core/planning/flat_map.h"
@@ -40,6 +41,7 @@
 #include "studio/document.h"
 #include "widgets/common/readiness_colours.h"
 #include "widgets/common/scene_band.h"
+#include "widgets/common/vtk_fonts.h"
 #include "widgets/common/vtk_view.h"
 
 namespace mavrisk::widgets {
@@ -220,6 +222,17 @@ PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
     legendBorder_->GetProperty()->SetLineWidth(1);
     make2d(legendSymbols_);
     legendSymbols_->GetProperty()->SetLineWidth(3);
+    legendFoldText_ = vtkSmartPointer<vtkTextActor>::New();
+    legendFoldText_->SetTextScaleModeToNone();
+    useStudioFont(legendFoldText_->GetTextProperty());
+    legendFoldText_->GetTextProperty()->SetFontSize(kLegendFontPx);
+    legendFoldText_->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+    legendFoldText_->GetTextProperty()->SetJustificationToLeft();
+    legendFoldText_->GetTextProperty()->SetVerticalJustificationToCentered();
+    legendFoldText_->GetTextProperty()->ShadowOff();
+    legendFoldText_->GetPositionCoordinate()->SetCoordinateSystemToViewport();
+    legendFoldText_->VisibilityOff();
+    renderer_->AddViewProp(legendFoldText_);
 
     // The title in a band of its own above the scene (same colour as the gradient's top), not interactive.
     band_ = std::make_unique<SceneBand>(renderer_, 14);
@@ -229,6 +242,8 @@ PathScene::PathScene(vtkRenderer* renderer) : renderer_(renderer) {
     colourBar_->GetPosition2Coordinate()->SetCoordinateSystemToViewport();
     colourBar_->SetNumberOfLabels(5);
     colourBar_->SetLabelFormat("%.2f");
+    useStudioFont(colourBar_->GetTitleTextProperty());
+    useStudioFont(colourBar_->GetLabelTextProperty());
     colourBar_->GetTitleTextProperty()->SetColor(0.1, 0.1, 0.1);
     colourBar_->GetTitleTextProperty()->SetFontSize(13);
     colourBar_->GetTitleTextProperty()->ItalicOff();
@@ -254,7 +269,7 @@ PathScene::~PathScene() {
     for (auto& t : legendTexts_) renderer_->RemoveViewProp(t);
     for (vtkProp* p : {static_cast<vtkProp*>(axes_.Get()), static_cast<vtkProp*>(legendBackground_.Get()),
                        static_cast<vtkProp*>(legendBorder_.Get()), static_cast<vtkProp*>(legendSymbols_.Get()),
-                       static_cast<vtkProp*>(colourBar_.Get())})
+                       static_cast<vtkProp*>(legendFoldText_.Get()), static_cast<vtkProp*>(colourBar_.Get())})
         renderer_->RemoveViewProp(p);
     band_.reset();
     renderer_->SetViewport(0, 0, 1, 1);
@@ -760,12 +775,19 @@ void PathScene::buildLegend(const PathSceneInput& input) {
         entries.push_back({LegendEntry::Dashed,
                            {QColor(20, 20, 20)},
                            QStringLiteral("simulated flight of %1").arg(input.simulation->planner)});
-    if (input.simulation && simulatedPoints_ > 0 && input.simulation->result.crashed)
-        entries.push_back({LegendEntry::Square,
-                           {QColor(191, 13, 13)},
-                           QStringLiteral("crash at t = %1 s (%2)")
-                               .arg(input.simulation->result.crashTime_s, 0, 'f', 2)
-                               .arg(QString::fromLatin1(sim::crashReasonName(input.simulation->result.crashReason)))});
+    if (input.simulation && simulatedPoints_ > 0 && input.simulation->result.crashed) {
+        const sim::SimulationResult& flown = input.simulation->result;
+        double firstFault_s = std::numeric_limits<double>::infinity();
+        for (const sim::FaultEvent& e : input.simulation->faults) firstFault_s = std::min(firstFault_s, e.time_s);
+        // Before the fault it is not the fault's outcome but the plan's (the Simulation dock gives the reason).
+        const bool beforeFault = !input.simulation->faults.empty() && flown.crashTime_s < firstFault_s;
+        const QString when = QStringLiteral("crash at t = %1 s").arg(flown.crashTime_s, 0, 'f', 2);
+        const QString text =
+            beforeFault
+                ? when + QStringLiteral(", before the fault")
+                : when + QStringLiteral(" (%1)").arg(QString::fromLatin1(sim::crashReasonName(flown.crashReason)));
+        entries.push_back({LegendEntry::Square, {QColor(191, 13, 13)}, text});
+    }
     if (!windLabel_.isEmpty()) entries.push_back({LegendEntry::Line, {QColor(26, 115, 204)}, windLabel_});
     if (vehiclePosition_)
         entries.push_back({LegendEntry::Square,
@@ -778,10 +800,11 @@ void PathScene::buildLegend(const PathSceneInput& input) {
     legendTexts_.clear();
     for (const LegendEntry& e : entries) {
         auto text = vtkSmartPointer<vtkTextActor>::New();
-        const QByteArray utf8 = e.text.toUtf8();
+        const QByteArray utf8 = vtkDrawableText(e.text).toUtf8();
         text->SetInput(utf8.constData());
         text->SetTextScaleModeToNone();
         vtkTextProperty* tp = text->GetTextProperty();
+        useStudioFont(tp);
         tp->SetFontSize(kLegendFontPx);
         tp->SetColor(0.1, 0.1, 0.1);
         tp->SetJustificationToLeft();
@@ -834,6 +857,8 @@ void PathScene::layoutOverlay() {
     auto boxData = vtkSmartPointer<vtkPolyData>::New(), borderData = vtkSmartPointer<vtkPolyData>::New();
     legendBox_ = QRect();
     legendTextPx_ = 0;
+    legendFolded_ = false;
+    legendFoldText_->VisibilityOff();
     if (n > 0) {
         const int fit = std::max(1, (sceneH - 12 - 2 * pad) / rowH);
         const int cols = (n + fit - 1) / fit, rows = (n + cols - 1) / cols;
@@ -854,12 +879,24 @@ void PathScene::layoutOverlay() {
         const int left = 6, top = sceneH - 6;
         const int boxW = colX.back() - 3 * gap + 2 * pad, boxH = rows * rowH + 2 * pad;
         legendBox_ = QRect(left, top - boxH, boxW, boxH);
+        const double sceneArea = static_cast<double>(sceneViewport_.width()) * sceneH;
+        legendFolded_ = legendChoice_.value_or(static_cast<double>(boxW) * boxH > kLegendFoldShare * sceneArea);
+        for (auto& t : legendTexts_) t->SetVisibility(!legendFolded_);
+        legendFoldText_->SetVisibility(legendFolded_);
+        if (legendFolded_) {
+            const QByteArray line = QStringLiteral("legend (%1 entries): click to show").arg(n).toUtf8();
+            legendFoldText_->SetInput(line.constData());
+            legendFoldText_->GetBoundingBox(renderer_, bb);
+            const int textW = static_cast<int>(std::ceil(bb[1] - bb[0]));
+            legendFoldText_->GetPositionCoordinate()->SetValue(left + pad, top - pad - rowH / 2.0);
+            legendBox_ = QRect(left, top - rowH - 2 * pad, textW + 2 * pad, rowH + 2 * pad);
+        }
         auto segment = [&](double x0, double x1, double y, const QColor& c) {
             const vtkIdType ids[2] = {points->InsertNextPoint(x0, y, 0), points->InsertNextPoint(x1, y, 0)};
             lines->InsertNextCell(2, ids);
             lineColours.push_back(c);
         };
-        for (int i = 0; i < n; ++i) {
+        for (int i = 0; i < n && !legendFolded_; ++i) {
             const LegendEntry& e = legendEntries_[static_cast<std::size_t>(i)];
             const int c = i / rows, r = i % rows;
             const double x = left + pad + colX[static_cast<std::size_t>(c)];
@@ -892,7 +929,8 @@ void PathScene::layoutOverlay() {
         }
         // Box and border.
         vtkNew<vtkPoints> corners;
-        const double x0 = legendBox_.left(), x1 = legendBox_.left() + boxW, y0 = top - boxH, y1 = top;
+        const double x0 = legendBox_.left(), x1 = legendBox_.left() + legendBox_.width(),
+                     y0 = top - legendBox_.height(), y1 = top;
         const vtkIdType c[5] = {corners->InsertNextPoint(x0, y0, 0), corners->InsertNextPoint(x1, y0, 0),
                                 corners->InsertNextPoint(x1, y1, 0), corners->InsertNextPoint(x0, y1, 0), 0};
         vtkNew<vtkCellArray> quad, outline;
@@ -932,6 +970,9 @@ void PathScene::layoutOverlay() {
         colourBarBox_ = QRect(x, y, boxW, boxH);
     }
 }
+
+void PathScene::setLegendFolded(bool folded) { legendChoice_ = folded; }
+void PathScene::clearLegendChoice() { legendChoice_.reset(); }
 
 QStringList PathScene::legendTexts() const {
     QStringList out;

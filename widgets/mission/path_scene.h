@@ -100,8 +100,15 @@ public:
     QStringList legendTexts() const;
     int legendFontPx() const;  // the font size the legend's texts are drawn with
     QRect legendBox() const;   // empty: no legend
-    QRect titleBox() const;    // the title's text
-    QRect titleBand() const;   // the title's viewport
+    // The legend folds to one line ("legend: N entries, click to show") where it would cover more than
+    // kLegendFoldShare of the scene, unless the user chose; a click on it (PathView) flips the choice.
+    static constexpr double kLegendFoldShare = 0.25;
+    bool legendFolded() const { return legendFolded_; }  // as last drawn
+    void setLegendFolded(bool folded);                   // the user's choice, kept until clearLegendChoice
+    void clearLegendChoice();                            // back to folding by size
+    bool hasLegendChoice() const { return legendChoice_.has_value(); }
+    QRect titleBox() const;   // the title's text
+    QRect titleBand() const;  // the title's viewport
     QRect sceneViewport() const;
     QRect colourBarBox() const;          // bar, labels and title (empty when hidden)
     double colourBarTitleWidth() const;  // of the title as last drawn, centred over the box (0: hidden)
@@ -148,6 +155,9 @@ private:
     std::vector<LegendEntry> legendEntries_;
     std::vector<vtkSmartPointer<vtkTextActor>> legendTexts_;
     vtkSmartPointer<vtkActor2D> legendSymbols_, legendBackground_, legendBorder_;
+    vtkSmartPointer<vtkTextActor> legendFoldText_;  // the folded legend's one line
+    std::optional<bool> legendChoice_;              // folded or not, as the user clicked; none: by size
+    bool legendFolded_ = false;
     QRect legendBox_, sceneViewport_, colourBarBox_;
     int legendTextPx_ = 0;
     vtkSmartPointer<vtkScalarBarActor> colourBar_;

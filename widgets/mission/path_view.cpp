@@ -8,6 +8,7 @@
 #include <QCheckBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QPainter>
 #include <QPushButton>
@@ -76,6 +77,7 @@ QImage renderPathPicture(const Project& project, const PathPictureOptions& optio
     QImage image;
     {
         PathScene scene(renderer);
+        scene.setLegendFolded(false);  // a picture has no click to unfold it
         PathSceneInput input;
         input.project = &project;
         input.simulation = options.simulation;
@@ -147,7 +149,9 @@ PathView::PathView(studio::Document* document, QWidget* parent) : QWidget(parent
     view_ = new VtkView;
     view_->setToolTip(
         tr("Planned paths at the comparison time, axes x, y, z [m].\n"
-           "Left-drag rotates, right-drag or wheel zooms, middle-drag pans."));
+           "Left-drag rotates, right-drag or wheel zooms, middle-drag pans; a click on the legend folds or "
+           "unfolds it."));
+    view_->installEventFilter(this);
     layout->addWidget(view_, 1);
 
     auto* timeBar = new QHBoxLayout;
@@ -194,6 +198,29 @@ PathView::PathView(studio::Document* document, QWidget* parent) : QWidget(parent
 }
 
 PathView::~PathView() { scene_.reset(); }
+
+bool PathView::eventFilter(QObject* watched, QEvent* event) {
+    if (watched != view_) return QWidget::eventFilter(watched, event);
+    if (event->type() == QEvent::MouseButtonPress) {
+        const auto* e = static_cast<QMouseEvent*>(event);
+        pressedAt_.reset();
+        if (e->button() == Qt::LeftButton) pressedAt_ = e->position();
+    } else if (event->type() == QEvent::MouseButtonRelease && pressedAt_) {
+        const auto* e = static_cast<QMouseEvent*>(event);
+        const QPointF press = *pressedAt_;
+        pressedAt_.reset();
+        // A click, not a rotation: on the legend it folds or unfolds it (display pixels have y up).
+        const double ratio = view_->devicePixelRatioF();
+        const QPoint display(static_cast<int>(press.x() * ratio),
+                             static_cast<int>((view_->height() - press.y() - 1) * ratio));
+        if (e->button() == Qt::LeftButton && (e->position() - press).manhattanLength() <= 3 &&
+            scene_->legendBox().contains(display)) {
+            scene_->setLegendFolded(!scene_->legendFolded());
+            view_->update();
+        }
+    }
+    return QWidget::eventFilter(watched, event);
+}
 
 namespace {
 PathSceneInput inputOf(const studio::Document& document, bool colourByMargin, bool fullLegend) {

@@ -3,6 +3,7 @@
 // colouring, the simulated flight.
 #include <Eigen/Core>
 #include <QImage>
+#include <QPointF>
 #include <QSize>
 #include <QString>
 #include <QWidget>
@@ -66,6 +67,9 @@ public:
     double sliderTime() const;
     static constexpr double kSliderResolution_s = 0.01;
 
+protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
+
 private:
     void rebuild();
     void updateVehicle();
@@ -78,6 +82,7 @@ private:
     QLabel* timeLabel_;
     QCheckBox* marginBox_;
     QCheckBox* legendBox_;
+    std::optional<QPointF> pressedAt_;  // a left press on the scene, to tell a click from a drag
     QLabel* status_;
     bool syncing_ = false;
     bool cameraInitialised_ = false;
