@@ -4,7 +4,9 @@
 // The inequality n . u_exact(x) <= e is not convex in the control points x. Each iteration
 // linearises u_exact around the iterate x_k (exactWrenchMap: analytic Jacobian), solves the convex
 // QP of eq. (48) with those rows by the structured IPM, restricted to a trust region
-// |x - x_k|_inf <= Delta on the control points. Two phases:
+// |x - x_k|_inf <= Delta on the control points, with the curvature of the exact wrench weighed by
+// the multipliers of the last accepted subproblem added to the QP's objective (a Lagrangian Hessian,
+// each sample's share kept to its positive part so that the QP stays convex). Two phases:
 //  - while x_k violates an imposed inequality on the exact wrench (beyond violation_tolerance), a
 //    step is accepted when it lowers the exact l-inf merit objective + mu max(0, largest exact
 //    violation) (mu above twice the sum of the QP's multipliers, so that the penalty is exact) or
@@ -33,6 +35,8 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+
+#include <Eigen/Eigenvalues>
 
 #include "core/base/errors.h"
 #include "core/planning/planner.h"
@@ -91,6 +95,50 @@ ExactEvaluation evaluateExact(const PlanningContext& ctx, const PlanModel& model
         }
     if (cs.facets.empty()) e.maxViolation = 0;
     return e;
+}
+
+// The curvature of the wrench terms of the Lagrangian, sum over samples of lambda_k' N u_k(x), at x,
+// as a dense n x n matrix: per sample with a positive multiplier, the Hessian in the sample's
+// variables by central differences of the analytic Jacobian, kept to its positive part so that the
+// subproblem stays convex.
+Eigen::MatrixXd wrenchCurvature(const PlanningContext& ctx, const std::vector<ExactFeatureBasis>& bases,
+                                const Eigen::Matrix<double, Eigen::Dynamic, 4>& normals, const Eigen::MatrixXd& lambda,
+                                const Eigen::VectorXd& x) {
+    const Eigen::Index n = x.size();
+    Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, n);
+    const int N = static_cast<int>(bases.size());
+    for (Eigen::Index K = 0; K < lambda.cols(); ++K) {
+        const Eigen::Vector4d w = normals.transpose() * lambda.col(K).cwiseMax(0.0);
+        if (!(w.cwiseAbs().maxCoeff() > 0)) continue;
+        const int k = static_cast<int>(K % N), wind = static_cast<int>(K / N);
+        const ExactFeatureBasis& b = bases[static_cast<std::size_t>(k)];
+        const Eigen::Index m = static_cast<Eigen::Index>(b.vars.size());
+        Eigen::MatrixXd Hk(m, m);
+        try {
+            Eigen::VectorXd y = x;
+            for (Eigen::Index j = 0; j < m; ++j) {
+                const int v = b.vars[static_cast<std::size_t>(j)];
+                const double h = 1e-5 * (1 + std::abs(x[v]));
+                y[v] = x[v] + h;
+                const Eigen::Matrix<double, 4, Eigen::Dynamic> Gp =
+                    exactWrenchMap(ctx.airframe, ctx.settings.aerodynamics, b, y, wind).G;
+                y[v] = x[v] - h;
+                const Eigen::Matrix<double, 4, Eigen::Dynamic> Gm =
+                    exactWrenchMap(ctx.airframe, ctx.settings.aerodynamics, b, y, wind).G;
+                y[v] = x[v];
+                Hk.col(j) = (Gp - Gm).transpose() * w / (2 * h);
+            }
+        } catch (const SolverError&) {
+            continue;  // no exact wrench in the air near x at this sample: no curvature from it
+        }
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Hk + Hk.transpose()));
+        const Eigen::MatrixXd Hp =
+            es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() * es.eigenvectors().transpose();
+        for (Eigen::Index i = 0; i < m; ++i)
+            for (Eigen::Index j = 0; j < m; ++j)
+                W(b.vars[static_cast<std::size_t>(i)], b.vars[static_cast<std::size_t>(j)]) += Hp(i, j);
+    }
+    return W;
 }
 
 // Whether the plan at x passes the waypoints (the same test as planFromSolution's).
@@ -219,6 +267,9 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
             if (q.lambdaRows[i] > 0) activeRows.push_back(static_cast<int>(rowsF * K + i));
     };
     noteActive(last);
+    // Multipliers of the wrench rows at the last accepted subproblem (the linearised start's first):
+    // the curvature of the exact wrench they weigh enters the next subproblem's objective.
+    Eigen::MatrixXd lambda = last.lambdaWrench;
     std::vector<double> feasibleObjectives;  // of the accepted iterates since the last infeasible one
     auto merit = [&](const ExactEvaluation& e) { return e.objective + mu * std::max(0.0, e.maxViolation); };
     while (!done) {
@@ -234,6 +285,19 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
                     exactWrenchMap(ctx.airframe, ctx.settings.aerodynamics, bases[static_cast<std::size_t>(k)], x, w);
         setBackOff(cur);
         setTrustRegion(delta);
+        if (cur.maxViolation <= tol && lambda.rows() == qp.normals.rows() && lambda.size() > 0) {
+            // In the feasible phase (never left once entered) the subproblem's objective is eq. (48)'s
+            // cost plus 1/2 (x' - x)' W (x' - x), W the curvature of the exact wrench weighed by the
+            // multipliers (a Lagrangian Hessian): without it the model is flat along the curved
+            // boundary (the cost's smallest eigenvalue ~4e-4 against ~7 for W), every step runs to
+            // the trust radius, is pulled back by the correction, and the iterates creep. Not before:
+            // there the multipliers push towards feasibility and their curvature (weighed by ~mu)
+            // held the restoring steps short and led the iterates to a worse region.
+            const Eigen::MatrixXd Wc = wrenchCurvature(ctx, bases, qp.normals, lambda, x);
+            qp.H = model.qp.H + Wc;
+            qp.g = model.qp.g - Wc * x;
+            qp.constant = model.qp.constant + 0.5 * x.dot(Wc * x);
+        }
         // The working set of the subproblems: the rows that can be active inside the trust region and
         // are near active at the iterate (the others join if the relaxed solution comes near them;
         // the QP's optimum is the same, its cost is not: the full set has F x N rows, ~40 active).
@@ -280,6 +344,7 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
             return merit(e) <= phiCur + 1e-12 * (1 + std::abs(phiCur)) || e.maxViolation <= tol;
         };
         bool accepted = better(next);
+        Eigen::MatrixXd lambdaNext = r.lambdaWrench;
         Eigen::VectorXd xNext = r.x;
         // Second-order correction (constraint back-off by the observed linearisation error): the
         // exact wrench at the trial point differs from the linear model by e_k; shift each sample's
@@ -307,6 +372,7 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
             xTrial = rs.x;
             if (better(trial)) {
                 next = trial;
+                lambdaNext = rs.lambdaWrench;
                 xNext = xTrial;
                 accepted = true;
                 ++rep.corrections;
@@ -319,6 +385,7 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
             x = xNext;
             cur = std::move(next);
             last = r;
+            lambda = lambdaNext;
             ++rep.acceptedSteps;
             const bool interior = stepSize < 0.99 * delta;
             if (!interior) delta = std::min(2 * delta, sc.maxTrustRadius);
@@ -356,6 +423,7 @@ Plan solveExact(const PlanningContext& ctx, const PlanModel& model, const Constr
                 if (lower && better(e)) {
                     x = y;
                     cur = std::move(e);
+                    lambda = r.lambdaWrench;
                     if (cur.maxViolation <= tol)
                         feasibleObjectives.push_back(cur.objective);
                     else
