@@ -383,6 +383,39 @@ private slots:
         QCOMPARE(b.message, a.message);
     }
 
+    // RCP M1 at its exact minimum time on the default project (21.64 s): the plan lies on the curved
+    // boundary of M1's set on the exact wrench. With the curvature of the exact wrench in the
+    // subproblems the SCP converges there; with a model flat along the boundary it crept to the
+    // 30-iteration limit (every step held by the trust radius and pulled back by its correction),
+    // and its 30th iterate had the objective 0.02085767106.
+    void rcpAtItsMinimumTimeConvergesOnTheCurvedBoundary() {
+        const Airframe af = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);
+        PlannerSettings st;
+        st.wrenchModel = WrenchModel::Exact;
+        const PlanningContext ctx = makePlanningContext(af, makeVivianiMission(), st, {parseFaultSpec("M1", 8)});
+        const ConstraintSet cs = rcpConstraints(ctx, {0});
+        const double T = 21.64;
+        const Plan p = solvePlan(ctx, cs, T);
+        // The same SCP run far past its stopping rule: the optimum it converges to.
+        PlanningContext tight = ctx;
+        tight.settings.scp.maxIterations = 300;
+        tight.settings.scp.objectiveTolerance = 1e-12;
+        const Plan ref = solvePlan(tight, cs, T);
+        qInfo("%s, %d QP solves, objective %.10g; reference: %s after %d, objective %.10g", p.message.c_str(),
+              p.scp.qpSolves, p.objective, ref.scp.stopReason.c_str(), ref.scp.iterations, ref.objective);
+        QCOMPARE(p.scp.stopReason, std::string("converged"));
+        QVERIFY2(p.scp.iterations <= 20, p.message.c_str());
+        QVERIFY(acceptable(p));
+        QVERIFY(p.scp.maxExactViolation <= st.violationTolerance);
+        QCOMPARE(ref.scp.stopReason, std::string("converged"));
+        QVERIFY(ref.scp.maxExactViolation <= st.violationTolerance);
+        // Converged means within the objective tolerance of the 30th iterate of the creeping loop, and
+        // not below the optimum the same path reaches.
+        const double objTol = st.scp.objectiveTolerance * (1 + std::abs(p.objective));
+        QVERIFY2(std::abs(p.objective - 0.02085767106) <= objTol, qPrintable(QString::number(p.objective, 'g', 12)));
+        QVERIFY(ref.objective <= p.objective);
+    }
+
     void exactPlanTooShortIsRefusedWithTheMostViolatedInequality() {
         // Far below any feasible time: never a bad plan, the status says so and names the inequality.
         const Airframe af = makeSymmetricAirframe(findPreset("octo-ppnnppnn")->spec);
