@@ -11,6 +11,7 @@ add_library(mavrisk_planning STATIC
   time_search.cpp
   scp.cpp
   design_procedure.cpp
+  contingency_search.cpp
   mission_json.cpp
   plan_report.cpp
   design_tables.cpp

@@ -2,6 +2,7 @@
 #include "core/planning/contingency.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -306,7 +307,7 @@ std::vector<double> contingencyFaultTimes(double duration_s, double step_s) {
 
 ContingencyTree planContingencyTree(const PlanningContext& context, const std::string& planner, const Plan& plan,
                                     const std::vector<ModeSet>& modes, const ContingencySettings& settings,
-                                    ProgressSink* progress) {
+                                    ProgressSink* progress, TreeScope scope) {
     validateContingencySettings(settings, "contingency");
     if (!plan.trajectory) throw ValidationError("plan", "the plan " + planner + " holds no trajectory");
     const auto clockStart = std::chrono::steady_clock::now();
@@ -330,12 +331,22 @@ ContingencyTree planContingencyTree(const PlanningContext& context, const std::s
     ParallelSettings ps;
     ps.threads = settings.threads;
     ps.itemName = "cell";
+    std::atomic<bool> missing{false};
+    std::atomic<int> skipped{0};
     parallelFor(tree.cells.size(), ps, progress, [&](std::size_t i, ProgressSink* sink) {
         ContingencyCell& c = tree.cells[i];
+        if (scope == TreeScope::UntilMissing && missing.load()) {
+            c.branch.startTime_s = c.detectionTime_s;
+            c.branch.reason = "not planned: another cell of the tree has no branch";
+            skipped.fetch_add(1);
+            return;
+        }
         const FlatOutputSample start = plan.trajectory->evaluate(c.detectionTime_s);
         c.branch = planBranch(context, plan, modes[static_cast<std::size_t>(c.mode)], c.detectionTime_s, start,
                               settings.branch, sink);
+        if (!c.branch.exists()) missing.store(true);
     });
+    tree.skipped = skipped.load();
     tree.wallTime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - clockStart).count();
     return tree;
 }

@@ -98,6 +98,9 @@ struct ContingencyTree {
     std::vector<FaultCase> faults;       // the same modes
     std::vector<ContingencyCell> cells;  // mode-major, fault times ascending
     double wallTime_s = 0;               // of the whole tree (informative)
+    // Cells left unplanned (branch none, reason "not planned ...") because the tree was asked to stop
+    // at its first cell without a branch (TreeScope::UntilMissing).
+    int skipped = 0;
     // Every cell has a branch.
     bool ready() const;
     int count(BranchKind kind) const;
@@ -112,11 +115,15 @@ struct ContingencyTree {
 // Fault times of the grid: 0, step, ... while below `duration_s`.
 std::vector<double> contingencyFaultTimes(double duration_s, double step_s);
 
+// Every cell, or only until a cell without a branch is found: enough to tell that a tree is not
+// complete (ready() is then false whichever cells were left; which ones may depend on the schedule).
+enum class TreeScope { Full, UntilMissing };
+
 // The tree of `plan` for `modes` (admissible sets of the context's airframe). Cells run in
-// parallel; each writes only its own slot, so the tree does not depend on the thread count.
+// parallel; each writes only its own slot, so a full tree does not depend on the thread count.
 ContingencyTree planContingencyTree(const PlanningContext& context, const std::string& planner, const Plan& plan,
                                     const std::vector<ModeSet>& modes, const ContingencySettings& settings,
-                                    ProgressSink* progress = nullptr);
+                                    ProgressSink* progress = nullptr, TreeScope scope = TreeScope::Full);
 
 // JSON of a tree (format fields in docs/file-format.md: the results file's "contingency" block and
 // `mavrisk contingency --json`): per cell the branch with its trajectory when `withBranches`, and

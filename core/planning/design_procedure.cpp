@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <limits>
@@ -111,17 +112,54 @@ void runTasks(int count, int threads, ProgressSink* progress, double from, doubl
 }
 
 PlannerRun searchedRun(const PlanningContext& ctx, const std::string& name, const ConstraintSet& cs, double lower,
-                       ProgressSink* progress, const std::string& label, double from, double to, int threads = 1) {
+                       ProgressSink* progress, const std::string& label, double from, double to, int threads = 1,
+                       const ContingencyRequirement* requirement = nullptr) {
     PlannerRun run;
     run.name = name;
     run.searched = true;
     run.facetsPerSample = static_cast<int>(cs.facets.size());
-    SubProgress stepProgress(progress, from, to, label + ": ");
+    // With the requirement the plain search takes a small share of the step: trees cost far more.
+    const double plainTo = requirement ? from + 0.1 * (to - from) : to;
+    SubProgress stepProgress(progress, from, plainTo, label + ": ");
+    const auto clockStart = std::chrono::steady_clock::now();
     TimeSearchResult r = minimumTime(ctx, cs, lower, progress ? &stepProgress : nullptr, threads);
+    const double plainWall = std::chrono::duration<double>(std::chrono::steady_clock::now() - clockStart).count();
     run.tMin_s = r.tMin_s;
     run.plan = std::move(r.plan);
+    if (requirement) {
+        SubProgress treeProgress(progress, plainTo, to, label + " contingency: ");
+        r.plan = run.plan;
+        ContingencySearch c =
+            searchContingencyTime(ctx, name, cs, r, *requirement, run.plan, progress ? &treeProgress : nullptr);
+        c.plainWallTime_s = plainWall;
+        if (c.status == ContingencySearch::Status::Ready) run.tMin_s = c.tMin_s;
+        run.contingency = std::move(c);
+    }
     evaluate(ctx, run);
     return run;
+}
+
+std::string contingencySummary(const PlannerRun& r) {
+    const ContingencySearch& c = *r.contingency;
+    std::ostringstream os;
+    os << r.name << " contingency-ready (every mode of interest x fault times every " << fmt(c.step_s)
+       << " s, detection " << c.detection << ", delay " << fmt(c.detectionDelay_s, 3) << " s: " << c.delaySource
+       << "): ";
+    switch (c.status) {
+        case ContingencySearch::Status::Ready:
+            os << "T_min = " << timeText(c.tMin_s) << " against " << timeText(c.plainTMin_s) << " without (+"
+               << fmt(c.cost_s()) << " s)";
+            break;
+        case ContingencySearch::Status::NoCompleteTree:
+            os << "no time up to the search limit has a complete tree (T_min without: " << timeText(c.plainTMin_s)
+               << "; the plan stays there)";
+            break;
+        case ContingencySearch::Status::NoPlan:
+            os << "no plan to branch from";
+            break;
+    }
+    os << "; " << c.trees << " tree(s), " << c.cellsPlanned << " branch(es) planned, " << fmt(c.wallTime_s, 1) << " s";
+    return os.str();
 }
 
 PlannerRun fixedRun(const PlanningContext& ctx, const PlanModel& model, const std::string& name,
@@ -179,6 +217,9 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     if (design.fixedTime_s && !(*design.fixedTime_s > 0))
         throw ValidationError("time", "the mission time must be positive, got " + std::to_string(*design.fixedTime_s));
     if (design.fixedTime_s) requireMissionTime(*design.fixedTime_s, "time");
+    const ContingencyRequirement* requirement =
+        design.requireContingency.enabled ? &design.requireContingency : nullptr;
+    if (requirement) validateContingencyRequirement(*requirement, "planner.require_contingency");
 
     // (a) Modes of interest, optionally filtered by their probability.
     std::vector<FaultCase> modes;
@@ -253,8 +294,9 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     if (!design.fixedTime_s) {
         // (b) RIP minimum time.
         step("(b) RIP minimum time");
-        out.rip = searchedRun(ctx, "RIP", rip, 0, progress, "(b) RIP", stepFrom, stepTo, threads);
+        out.rip = searchedRun(ctx, "RIP", rip, 0, progress, "(b) RIP", stepFrom, stepTo, threads, requirement);
         out.steps.push_back("(b) " + runSummary(out.rip));
+        if (out.rip.contingency) out.steps.push_back("(b) " + contingencySummary(out.rip));
         if (!out.rip.tMin_s)
             // The project's settings leave no feasible mission time: an error of the input (exit 1
             // in the CLI), named by the field to change.
@@ -262,9 +304,11 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
                                   "step (b): the RIP planner finds no plan passing the waypoints up to " +
                                       fmt(settings.timeSearch.max_s) +
                                       " s; raise planner.time_search.max or the tolerance");
-        const double tRip = *out.rip.tMin_s;
+        // The plain RIP time bounds the other searches from below (their constraint sets contain
+        // RIP's); the mission time starts from RIP's minimum time, contingency-ready when required.
+        const double tRip = out.rip.contingency ? *out.rip.contingency->plainTMin_s : *out.rip.tMin_s;
         // (c) RCP minimum time per mode (their constraint sets contain RIP's: search from T_RIP).
-        out.missionTime_s = tRip;
+        out.missionTime_s = *out.rip.tMin_s;
         if (design.runRcp) {
             // The per-mode searches and the one over all modes at once are independent: run together.
             const bool intersection = design.runRcpIntersection && M > 1;
@@ -298,7 +342,8 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
         out.steps.push_back("(d) mission time T_d = " + fmt(out.missionTime_s) + " s");
     } else {
         out.missionTime_s = *design.fixedTime_s;
-        out.steps.push_back("(b)-(d) skipped: fixed mission time " + fmt(out.missionTime_s) + " s");
+        out.steps.push_back("(b)-(d) skipped: fixed mission time " + fmt(out.missionTime_s) + " s" +
+                            (requirement ? " (contingency readiness is required of minimum-time searches only)" : ""));
     }
 
     // (e) Inequalities of each mode violated by the RIP plan at T_d.
@@ -330,10 +375,12 @@ DesignResult runDesignProcedure(const Airframe& airframe, const Mission& mission
     if (design.runRsp) {
         step("(f) RSP minimum time");
         if (!design.fixedTime_s) {
-            out.rsp = searchedRun(ctx, "RSP", rsp, out.rip.tMin_s.value_or(0), progress, "(f) RSP", stepFrom, stepTo,
-                                  threads);
+            const double lower =
+                out.rip.contingency ? out.rip.contingency->plainTMin_s.value_or(0) : out.rip.tMin_s.value_or(0);
+            out.rsp = searchedRun(ctx, "RSP", rsp, lower, progress, "(f) RSP", stepFrom, stepTo, threads, requirement);
             out.steps.push_back("(f) " + runSummary(*out.rsp) + " with " + std::to_string(selectedTotal) +
                                 " selected inequalities");
+            if (out.rsp->contingency) out.steps.push_back("(f) " + contingencySummary(*out.rsp));
             if (out.rsp->tMin_s) out.comparisonTime_s = std::max(out.comparisonTime_s, *out.rsp->tMin_s);
         }
     }

@@ -13,6 +13,93 @@ using namespace mavrisk::jsonio;
 
 namespace {
 
+json storedTime(const std::optional<double>& t) { return t ? json(*t) : json(nullptr); }
+
+std::optional<double> optionalTime(const json& j, const std::string& key, const std::string& path) {
+    const json& v = require(j, key, path);
+    if (v.is_null()) return std::nullopt;
+    const double t = toNumber(v, join(path, key));
+    requireMissionTime(t, join(path, key));
+    return t;
+}
+
+}  // namespace
+
+json contingencySearchToJson(const ContingencySearch& c) {
+    json tried = json::array();
+    for (const auto& [T, complete] : c.tried) tried.push_back({{"time", T}, {"complete", complete}});
+    return {{"status", contingencySearchStatusName(c.status)},
+            {"t_min_plain", storedTime(c.plainTMin_s)},
+            {"t_min", storedTime(c.tMin_s)},
+            {"cost", c.tMin_s && c.plainTMin_s ? json(c.cost_s()) : json(nullptr)},
+            {"trees", c.trees},
+            {"branches_planned", c.cellsPlanned},
+            {"wall_time", c.wallTime_s},
+            {"plain_wall_time", c.plainWallTime_s},
+            {"step", c.step_s},
+            {"tolerance", c.tolerance_s},
+            {"detection", c.detection},
+            {"detection_delay", c.detectionDelay_s},
+            {"detection_delay_source", c.delaySource},
+            {"cells_at_plain", c.cellsAtPlain},
+            {"missing_at_plain", c.missingAtPlain},
+            {"ready_continue", c.readyContinue},
+            {"ready_stop", c.readyStop},
+            {"tried", tried}};
+}
+
+ContingencySearch contingencySearchFromJson(const json& j, const std::string& path) {
+    if (!j.is_object()) throw ValidationError(path, "must be an object, got " + describe(j));
+    rejectUnknownKeys(j,
+                      {"status", "t_min_plain", "t_min", "cost", "trees", "branches_planned", "wall_time",
+                       "plain_wall_time", "step", "tolerance", "detection", "detection_delay", "detection_delay_source",
+                       "cells_at_plain", "missing_at_plain", "ready_continue", "ready_stop", "tried"},
+                      path);
+    ContingencySearch c;
+    c.status = contingencySearchStatusFromName(requireString(j, "status", path), join(path, "status"));
+    c.plainTMin_s = optionalTime(j, "t_min_plain", path);
+    c.tMin_s = optionalTime(j, "t_min", path);
+    if ((c.status == ContingencySearch::Status::Ready) != c.tMin_s.has_value())
+        throw ValidationError(join(path, "t_min"), "is a time exactly when the status is ready");
+    if (c.status != ContingencySearch::Status::NoPlan && !c.plainTMin_s)
+        throw ValidationError(join(path, "t_min_plain"), "must be a time unless the status is no_plan");
+    auto count = [&](const char* key) {
+        return static_cast<int>(toInteger(require(j, key, path), join(path, key), 0, 2147483647LL));
+    };
+    auto seconds = [&](const char* key) {
+        const double v = requireNumber(j, key, path);
+        if (!(v >= 0) || !std::isfinite(v)) throw ValidationError(join(path, key), "must be non-negative");
+        return v;
+    };
+    c.trees = count("trees");
+    c.cellsPlanned = count("branches_planned");
+    c.cellsAtPlain = count("cells_at_plain");
+    c.missingAtPlain = count("missing_at_plain");
+    c.readyContinue = count("ready_continue");
+    c.readyStop = count("ready_stop");
+    c.wallTime_s = seconds("wall_time");
+    c.plainWallTime_s = seconds("plain_wall_time");
+    c.step_s = seconds("step");
+    c.tolerance_s = seconds("tolerance");
+    c.detectionDelay_s = seconds("detection_delay");
+    c.detection = requireString(j, "detection", path);
+    c.delaySource = requireString(j, "detection_delay_source", path);
+    const json& tried = requireArray(j, "tried", path);
+    for (std::size_t i = 0; i < tried.size(); ++i) {
+        const std::string tp = index(join(path, "tried"), i);
+        if (!tried[i].is_object()) throw ValidationError(tp, "must be an object, got " + describe(tried[i]));
+        rejectUnknownKeys(tried[i], {"time", "complete"}, tp);
+        const double T = requireNumber(tried[i], "time", tp);
+        requireMissionTime(T, join(tp, "time"));
+        const json& complete = require(tried[i], "complete", tp);
+        if (!complete.is_boolean()) throw ValidationError(join(tp, "complete"), "must be true or false");
+        c.tried.emplace_back(T, complete.get<bool>());
+    }
+    return c;
+}
+
+namespace {
+
 json vec(const Eigen::VectorXd& v) {
     json a = json::array();
     for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
@@ -195,6 +282,7 @@ json runToJson(const PlannerRun& r, bool withSamples) {
               {"plan", planToJson(r.plan, withSamples)},
               {"violations", v}};
     if (withSamples) j["readiness"] = r.readiness;
+    if (r.contingency) j["contingency"] = contingencySearchToJson(*r.contingency);
     return j;
 }
 
@@ -235,6 +323,8 @@ PlannerRun runFromJson(const json& j, const std::string& path) {
     if (j.contains("readiness")) r.readiness = matrixFromJson(j.at("readiness"), join(path, "readiness"));
     if (!r.readiness.empty() && r.readiness.size() != r.plan.samples.size())
         throw ValidationError(join(path, "readiness"), "must have one row per plan sample");
+    if (j.contains("contingency"))
+        r.contingency = contingencySearchFromJson(j.at("contingency"), join(path, "contingency"));
     return r;
 }
 

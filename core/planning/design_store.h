@@ -34,6 +34,11 @@ StoredDesign storedDesignFromJson(const nlohmann::json& j, int rotorCount, const
 nlohmann::json storedPlanToJson(const Plan& plan, bool withSamples);
 Plan storedPlanFromJson(const nlohmann::json& j, const std::string& path);
 
+// A run's contingency requirement (PlannerRun::contingency) as the results file and `mavrisk plan
+// --json` hold it (scalars; the accepted tree is not kept); read back validated under `path`.
+nlohmann::json contingencySearchToJson(const ContingencySearch& search);
+ContingencySearch contingencySearchFromJson(const nlohmann::json& j, const std::string& path);
+
 // The planner runs a table or view can show, in the order of Tables 9, 11, 13 (at the comparison
 // time): RIP, RCP per mode, [RCP over all modes], RSP, RSP*.
 const PlannerRun* findComparisonRun(const DesignResult& result, const std::string& name);

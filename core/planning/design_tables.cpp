@@ -63,13 +63,47 @@ Table minimumTimesTable(const DesignResult& r, const DesignTableOptions& o) {
                   std::to_string(r.rip.plan.waypointCount) + " waypoints; /N divides by N.";
     t.columns = {{"planner", ""}, {"T_min", "s"},   {"e_R", "m"},     {"e_R/N", "m"},
                  {"e_ψ", "rad"},  {"e_ψ/N", "rad"}, {"feasible", ""}, {"inequalities per sample", ""}};
+    const bool contingency =
+        std::any_of(runs.begin(), runs.end(), [](const PlannerRun* p) { return p->contingency.has_value(); });
+    if (contingency) {
+        t.columns.push_back({"T_min without contingency", "s"});
+        t.columns.push_back({"contingency", ""});
+        t.columns.push_back({"cost", "s"});
+        t.columns.push_back({"trees", ""});
+        t.columns.push_back({"contingency search", "s"});
+        t.caption +=
+            " Contingency-ready: T_min is the shortest time whose contingency tree (every mode of interest x "
+            "fault times on the grid) has a branch in every cell; cost = T_min - T_min without; trees planned "
+            "and the wall time of that search (RIP and RSP; RCP is not subject to it).";
+    }
     for (const PlannerRun* p : runs) {
         if (!plannerSelected(p->name, o.planners)) continue;
         const int n = std::max(1, p->plan.waypointCount);
-        t.rows.push_back({textCell(p->name), minimumTimeCell(p->tMin_s), generalCell(p->plan.eR_m),
-                          generalCell(p->plan.eR_m / n), generalCell(p->plan.ePsi_rad),
-                          generalCell(p->plan.ePsi_rad / n), textCell(feasibleText(p->plan)),
-                          countCell(p->facetsPerSample)});
+        std::vector<TableCell> row = {textCell(p->name),
+                                      minimumTimeCell(p->tMin_s),
+                                      generalCell(p->plan.eR_m),
+                                      generalCell(p->plan.eR_m / n),
+                                      generalCell(p->plan.ePsi_rad),
+                                      generalCell(p->plan.ePsi_rad / n),
+                                      textCell(feasibleText(p->plan)),
+                                      countCell(p->facetsPerSample)};
+        if (contingency) {
+            if (const auto& c = p->contingency) {
+                const bool ready = c->status == ContingencySearch::Status::Ready;
+                row.push_back(minimumTimeCell(c->plainTMin_s));
+                row.push_back(textCell(ready ? "ready"
+                                             : (c->status == ContingencySearch::Status::NoCompleteTree
+                                                    ? "no complete tree up to the search limit"
+                                                    : "no plan"),
+                                       ready ? CellTone::Plain : CellTone::Bad));
+                row.push_back(ready ? fixedCell(c->cost_s(), 2) : textCell("—"));
+                row.push_back(countCell(c->trees));
+                row.push_back(fixedCell(c->wallTime_s, 1));
+            } else {
+                for (int k = 0; k < 5; ++k) row.push_back(textCell("—"));
+            }
+        }
+        t.rows.push_back(std::move(row));
     }
     return t;
 }

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/base/json_fields.h"
+#include "core/planning/design_procedure.h"
 
 namespace mavrisk::planning {
 
@@ -177,7 +178,7 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
                           {"samples", "knots_per_interval", "rest_at_ends", "snap_weight", "acceleration_weight",
                            "waypoint_tolerance", "yaw_tolerance", "violation_tolerance", "time_search", "modes",
                            "rotor_failure_probability", "minimum_mode_probability", "rsp_star_max_rounds",
-                           "wrench_model", "scp", "aerodynamics", "air_density", "design_winds"},
+                           "wrench_model", "scp", "aerodynamics", "air_density", "design_winds", "require_contingency"},
                           path);
     PlannerBlock b;
     PlannerSettings& s = b.settings;
@@ -246,6 +247,9 @@ PlannerBlock plannerFromJson(const json& j, const std::string& path) {
     if (!(b.minimumModeProbability >= 0 && b.minimumModeProbability <= 1))
         throw ValidationError(jf::join(path, "minimum_mode_probability"),
                               "must be a probability in [0, 1], got " + jf::describe(j.at("minimum_mode_probability")));
+    if (j.contains("require_contingency"))
+        b.requireContingency =
+            contingencyRequirementFromJson(j.at("require_contingency"), jf::join(path, "require_contingency"));
     b.rspStarMaxRounds = requireInt(j, "rsp_star_max_rounds", path, b.rspStarMaxRounds, 1, 1000);
     if (b.rspStarMaxRounds < 1) throw ValidationError(jf::join(path, "rsp_star_max_rounds"), "must be at least 1");
     validatePlannerSettings(s);
@@ -299,6 +303,47 @@ json plannerToJson(const PlannerBlock& b) {
     if (!b.modes.empty()) j["modes"] = b.modes;
     if (!b.rotorFailureProbability.empty()) j["rotor_failure_probability"] = b.rotorFailureProbability;
     if (b.minimumModeProbability > 0) j["minimum_mode_probability"] = b.minimumModeProbability;
+    if (b.requireContingency) j["require_contingency"] = contingencyRequirementToJson(*b.requireContingency);
+    return j;
+}
+
+void validateContingencyRequirementBlock(const ContingencyRequirementBlock& b, const std::string& path) {
+    ContingencyRequirement r;
+    r.tree.step_s = b.step_s;
+    r.tree.detectionDelay_s = b.detectionDelay_s.value_or(0);
+    r.tree.branch = b.branch;
+    r.tolerance_s = b.tolerance_s;
+    validateContingencyRequirement(r, path);
+    if (b.detectionDelay_s && !(*b.detectionDelay_s >= 0))
+        throw ValidationError(jf::join(path, "detection_delay"), "must be non-negative");
+}
+
+ContingencyRequirementBlock contingencyRequirementFromJson(const json& j, const std::string& path) {
+    if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
+    jf::rejectUnknownKeys(
+        j, {"enabled", "step", "detection", "detection_delay", "tolerance", "branches", "stop_max_duration"}, path);
+    ContingencyRequirementBlock b;
+    b.enabled = jf::optionalBool(j, "enabled", path, b.enabled);
+    b.step_s = jf::optionalNumber(j, "step", path, b.step_s);
+    if (j.contains("detection")) b.detection = jf::requireString(j, "detection", path);
+    if (j.contains("detection_delay") && !j.at("detection_delay").is_null())
+        b.detectionDelay_s = jf::requireNumber(j, "detection_delay", path);
+    b.tolerance_s = jf::optionalNumber(j, "tolerance", path, b.tolerance_s);
+    if (j.contains("branches"))
+        parseBranchKinds(jf::requireString(j, "branches", path), jf::join(path, "branches"), b.branch);
+    b.branch.stopMaxDuration_s = jf::optionalNumber(j, "stop_max_duration", path, b.branch.stopMaxDuration_s);
+    validateContingencyRequirementBlock(b, path);
+    return b;
+}
+
+json contingencyRequirementToJson(const ContingencyRequirementBlock& b) {
+    json j = {{"enabled", b.enabled},
+              {"step", b.step_s},
+              {"tolerance", b.tolerance_s},
+              {"branches", branchKindsSpec(b.branch)},
+              {"stop_max_duration", b.branch.stopMaxDuration_s}};
+    if (!b.detection.empty()) j["detection"] = b.detection;
+    if (b.detectionDelay_s) j["detection_delay"] = *b.detectionDelay_s;
     return j;
 }
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/base/errors.h"
+#include "core/planning/design_store.h"
 #include "core/planning/design_tables.h"
 #include "core/planning/mission_json.h"
 
@@ -67,6 +68,7 @@ json runJson(const DesignResult& r, const PlannerRun& run, const ReportOptions& 
                     {"stop_reason", p.scp.stopReason}};
     const PlannerRun* searched = run.searched ? &run : searchedByName(r, run.name);
     j["t_min"] = searched ? timeOrNull(searched->tMin_s) : json(nullptr);
+    if (searched && searched->contingency) j["contingency"] = contingencySearchToJson(*searched->contingency);
     if (!p.message.empty()) j["message"] = p.message;
     json v = json::object();
     for (std::size_t m = 0; m < r.modes.size() && m < run.violations.size(); ++m)
