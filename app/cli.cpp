@@ -11,6 +11,7 @@
 #include <new>
 
 #include "core/base/errors.h"
+#include "core/planning/contingency.h"
 #include "core/project/project.h"
 
 namespace mavrisk::cli {
@@ -108,6 +109,63 @@ bool ModeOptions::take(const Args& args, std::size_t& i) {
 
 void ModeOptions::check() const {
     if (!list.empty() && order) throw UsageError{"--modes excludes --all-single / --all-double"};
+}
+
+namespace {
+double optionNumber(const std::string& text, const std::string& flag) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(v))
+        throw UsageError{flag + " needs a number, got '" + printableText(text.substr(0, 40)) + "'"};
+    return v;
+}
+}  // namespace
+
+bool ContingencyOptions::take(const Args& args, std::size_t& i) {
+    std::string value;
+    if (takeValue(args, i, stepFlag, value)) {
+        step_s = optionNumber(value, stepFlag);
+        if (!(*step_s > 0)) throw ValidationError(stepFlag, "must be positive, got " + value);
+        if (*step_s < 1e-3) throw ValidationError(stepFlag, "must be at least 0.001 s, got " + value);
+        return true;
+    }
+    if (takeValue(args, i, "--detection", value)) {
+        if (value.empty()) throw ValidationError("--detection", "needs rls, ideal or delay:D, got ''");
+        detection = value;
+        return true;
+    }
+    if (takeValue(args, i, "--detection-delay", value)) {
+        detectionDelay_s = optionNumber(value, "--detection-delay");
+        if (!(*detectionDelay_s >= 0)) throw ValidationError("--detection-delay", "must be non-negative, got " + value);
+        return true;
+    }
+    if (takeValue(args, i, "--branches", value)) {
+        planning::BranchSettings check;
+        planning::parseBranchKinds(value, "--branches", check);
+        branches = value;
+        return true;
+    }
+    if (takeValue(args, i, "--stop-max", value)) {
+        stopMax_s = optionNumber(value, "--stop-max");
+        planning::BranchSettings check;
+        check.stopMaxDuration_s = *stopMax_s;
+        try {
+            planning::validateBranchSettings(check, "");
+        } catch (const ValidationError& e) {
+            throw ValidationError("--stop-max", e.what());
+        }
+        return true;
+    }
+    return false;
+}
+
+bool ContingencyOptions::given() const {
+    return step_s || !detection.empty() || detectionDelay_s || !branches.empty() || stopMax_s;
+}
+
+void ContingencyOptions::applyBranches(planning::BranchSettings& branch) const {
+    if (!branches.empty()) planning::parseBranchKinds(branches, "--branches", branch);
+    if (stopMax_s) branch.stopMaxDuration_s = *stopMax_s;
 }
 
 std::vector<FaultCase> ModeOptions::resolve(int rotorCount) const {

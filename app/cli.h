@@ -2,6 +2,7 @@
 // Headless command-line front end. Each command lives in its own cli_*.cpp and is listed in
 // cli.cpp's table; commands use only the core engine, so they need no display.
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -9,6 +10,10 @@
 #include "core/analysis/faults.h"
 #include "core/base/errors.h"
 #include "core/base/output_files.h"
+
+namespace mavrisk::planning {
+struct BranchSettings;
+}
 
 namespace mavrisk::cli {
 
@@ -53,6 +58,24 @@ struct ModeOptions {
     // The modes on `rotorCount` rotors (ValidationError naming --modes for a bad spec or one with
     // no failed rotor); empty when neither option was given.
     std::vector<FaultCase> resolve(int rotorCount) const;
+};
+
+// The contingency tree's options, shared by `contingency` and `plan --require-contingency`: the
+// grid step (under the command's own flag: --step, --contingency-step), --detection,
+// --detection-delay, --branches and --stop-max. A bad value is a ValidationError naming the option.
+struct ContingencyOptions {
+    explicit ContingencyOptions(std::string stepFlag) : stepFlag(std::move(stepFlag)) {}
+    std::string stepFlag;
+    std::optional<double> step_s;
+    std::string detection;  // the detector's spec ("rls", "ideal", "delay:0.5"); empty: not given
+    std::optional<double> detectionDelay_s;
+    std::string branches;  // empty: not given
+    std::optional<double> stopMax_s;
+    // True when args[i] is one of the options (consumed, with its value).
+    bool take(const Args& args, std::size_t& i);
+    bool given() const;
+    // The branches and the longest stop given into `branch` (checked, naming the option).
+    void applyBranches(planning::BranchSettings& branch) const;
 };
 
 // Runs `work` on the project read from `source`: a ValidationError it throws names a field of the

@@ -96,27 +96,16 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
         out << kContingencyHelp;
         return kExitOk;
     }
-    std::string projectPath, jsonTarget, csvTarget, saveTarget, value, planners, detectionSpec, branches;
+    std::string projectPath, jsonTarget, csvTarget, saveTarget, value, planners;
     ModeOptions modes;
+    ContingencyOptions tree("--step");
     bool withTrajectories = false;
     ContingencyRequest request;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (takeValue(args, i, "--planners", value)) {
             planners = value;
         } else if (modes.take(args, i)) {
-        } else if (takeValue(args, i, "--step", value)) {
-            request.tree.step_s = number(value, "--step");
-            if (!(request.tree.step_s > 0)) throw ValidationError("--step", "must be positive, got " + value);
-        } else if (takeValue(args, i, "--detection", value)) {
-            detectionSpec = value;
-        } else if (takeValue(args, i, "--detection-delay", value)) {
-            request.detectionDelay_s = number(value, "--detection-delay");
-            if (!(*request.detectionDelay_s >= 0))
-                throw ValidationError("--detection-delay", "must be non-negative, got " + value);
-        } else if (takeValue(args, i, "--branches", value)) {
-            branches = value;
-        } else if (takeValue(args, i, "--stop-max", value)) {
-            request.tree.branch.stopMaxDuration_s = number(value, "--stop-max");
+        } else if (tree.take(args, i)) {
         } else if (takeValue(args, i, "--jobs", value)) {
             const double j = number(value, "--jobs");
             if (!(j >= 1 && j <= 256 && j == std::floor(j)))
@@ -138,7 +127,9 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
     modes.check();
     if ((jsonTarget == "-") + (csvTarget == "-") + (saveTarget == "-") > 1)
         throw UsageError{"only one of --json, --csv and --save-results can go to standard output"};
-    if (!branches.empty()) planning::parseBranchKinds(branches, "--branches", request.tree.branch);
+    if (tree.step_s) request.tree.step_s = *tree.step_s;
+    request.detectionDelay_s = tree.detectionDelay_s;
+    tree.applyBranches(request.tree.branch);
     planning::validateContingencySettings(request.tree, "");
     // --save-results may name the project itself (it stores the trees in it); the others may not.
     checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}});
@@ -147,8 +138,8 @@ int runContingency(const Args& args, std::ostream& out, std::ostream& err) {
     const Project project = loadProject(projectPath);
     const int rotors = project.airframe.rotorCount();
     if (modes.given()) request.modes = modes.resolve(rotors);
-    if (!detectionSpec.empty())
-        request.detection = sim::parseDetection(detectionSpec, "--detection", planFlightSettings(project).detection);
+    if (!tree.detection.empty())
+        request.detection = sim::parseDetection(tree.detection, "--detection", planFlightSettings(project).detection);
     if (!project.mission)
         throw ValidationError("mission",
                               "the project has no mission block: contingency branches from the plans of the "

@@ -13,6 +13,7 @@
 #include "core/planning/plan_report.h"
 #include "core/project/design_requests.h"
 #include "core/project/project.h"
+#include "core/sim/fault_detection.h"
 
 namespace mavrisk::cli {
 
@@ -23,6 +24,8 @@ const char* kPlanHelp =
     "                    [--planner rip|rcp|rsp|rsp-star|all] [--time T|--min-time]\n"
     "                    [--wrench-model linearised|exact] [--both-models]\n"
     "                    [--aerodynamics on|off] [--design-wind VX,VY,VZ]\n"
+    "                    [--require-contingency [--contingency-step S] [--detection rls|ideal|delay:D]\n"
+    "                     [--detection-delay S] [--branches K] [--stop-max S] [--contingency-tolerance S]]\n"
     "                    [--json FILE|-] [--csv FILE|-] [--tables DIR] [--save-results FILE|-]\n"
     "\n"
     "Plans the project's mission (its `mission` block, else the paper's 21-waypoint Viviani curve)\n"
@@ -48,6 +51,18 @@ const char* kPlanHelp =
     "  --design-wind VX,VY,VZ  a steady wind in {g} (ENU) [m/s], at most 50 m/s; repeated, a list:\n"
     "                   every sample's exact wrench holds the fault sets at each wind (in place of the\n"
     "                   planner block's design_winds); turns the aerodynamics on\n"
+    "  --require-contingency  the RIP and RSP minimum-time searches accept a time only when the plan's\n"
+    "                   contingency tree (every mode of interest x fault times on a grid, as\n"
+    "                   `mavrisk contingency` plans it) has a branch in every cell: the fastest plans\n"
+    "                   with a way out everywhere, with what that costs against the plain minimum times\n"
+    "                   (RCP searches are not subject to it); default: the planner block's\n"
+    "                   require_contingency. Trees are slow: a coarse grid makes fewer cells\n"
+    "  --contingency-step S  the fault-time grid [s] (default 0.25)\n"
+    "  --detection D    the detector whose expected delay the branches start after (default: the plan\n"
+    "                   flights' rls: measured once per search by probe flights of its plain plan)\n"
+    "  --detection-delay S  the expected delay [s] as given\n"
+    "  --branches K     continue,stop (default), continue or stop;  --stop-max S  longest stop (8 s)\n"
+    "  --contingency-tolerance S  the final bracket of that search (default: the time search's)\n"
     "  --json FILE      JSON (fields in docs/cli.md); - for standard output\n"
     "  --csv FILE       trajectories, wrenches and readiness margins per sample; - for standard output\n"
     "  --tables DIR     also write every table printed below as DIR/<id>.csv and DIR/<id>.json\n"
@@ -72,8 +87,23 @@ int runPlan(const Args& args, std::ostream& out, std::ostream& err) {
     std::optional<planning::WrenchModel> wrenchModel;
     std::optional<bool> aerodynamics;
     std::vector<Eigen::Vector3d> designWinds;
+    bool requireContingency = false;
+    ContingencyOptions contingency("--contingency-step");
+    std::optional<double> contingencyTolerance;
     for (std::size_t i = 0; i < args.size(); ++i) {
-        if (takeValue(args, i, "--modes", value)) {
+        if (contingency.take(args, i)) {
+        } else if (args[i] == "--require-contingency") {
+            requireContingency = true;
+        } else if (takeValue(args, i, "--contingency-tolerance", value)) {
+            char* end = nullptr;
+            const double t = std::strtod(value.c_str(), &end);
+            if (value.empty() || *end != '\0' || !std::isfinite(t))
+                throw UsageError{"--contingency-tolerance needs a number, got '" + printableText(value.substr(0, 40)) +
+                                 "'"};
+            if (!(t >= 1e-3 && t <= 100))
+                throw ValidationError("--contingency-tolerance", "must be between 0.001 and 100 s, got " + value);
+            contingencyTolerance = t;
+        } else if (takeValue(args, i, "--modes", value)) {
             if (value.empty()) throw UsageError{"--modes needs mode names (M1,M16,...), got ''"};
             modeList = value;
             haveModes = true;
@@ -126,6 +156,12 @@ int runPlan(const Args& args, std::ostream& out, std::ostream& err) {
     if (haveModes && modeOrder) throw UsageError{"--modes excludes --all-single / --all-double"};
     if (aerodynamics && !*aerodynamics && !designWinds.empty())
         throw ValidationError("--aerodynamics", "off is the vacuum: it excludes --design-wind");
+    if ((contingency.given() || contingencyTolerance) && !requireContingency)
+        throw UsageError{
+            "--contingency-step, --detection, --detection-delay, --branches, --stop-max and "
+            "--contingency-tolerance go with --require-contingency"};
+    if (requireContingency && fixedTime)
+        throw UsageError{"--require-contingency applies to the minimum-time searches: it excludes --time"};
     if ((jsonTarget == "-") + (csvTarget == "-") + (saveTarget == "-") > 1)
         throw UsageError{"only one of --json, --csv and --save-results can go to standard output"};
     // --save-results may name the project itself (it stores the comparison in it); the others may not.
@@ -148,6 +184,26 @@ int runPlan(const Args& args, std::ostream& out, std::ostream& err) {
     if (planner == "rsp") request.planners = {planning::Planner::Rsp};
     if (planner == "rsp-star") request.planners = {planning::Planner::Rsp, planning::Planner::RspStar};
     request.bothModels = bothModels;
+    if (requireContingency) {
+        // The project's block is the base: the options given replace its values.
+        planning::ContingencyRequirementBlock block = project.planner && project.planner->requireContingency
+                                                          ? *project.planner->requireContingency
+                                                          : planning::ContingencyRequirementBlock{};
+        block.enabled = true;
+        if (contingency.step_s) block.step_s = *contingency.step_s;
+        if (!contingency.detection.empty()) {
+            if (sim::parseDetection(contingency.detection, "--detection").mode == sim::DetectionMode::Estimate)
+                throw ValidationError("--detection",
+                                      "contingency needs a detector that declares faults (rls, "
+                                      "ideal or delay:D), got estimate");
+            block.detection = contingency.detection;
+            block.detectionDelay_s.reset();
+        }
+        if (contingency.detectionDelay_s) block.detectionDelay_s = contingency.detectionDelay_s;
+        contingency.applyBranches(block.branch);
+        if (contingencyTolerance) block.tolerance_s = *contingencyTolerance;
+        request.requireContingency = block;
+    }
     const PlanOutcome outcome = namingProject(projectPath, [&] {
         const std::unique_ptr<StderrProgress> progress = commandProgress("plan", err);
         return planProject(project, request, progress.get());

@@ -251,6 +251,44 @@ DetectionDelay expectedDetectionDelay(const Project& project, const PlanFlight& 
     return out;
 }
 
+planning::ContingencyRequirement contingencyRequirement(const Project& project,
+                                                        const planning::ContingencyRequirementBlock& block,
+                                                        const std::vector<FaultCase>& modes, const std::string& path) {
+    planning::validateContingencyRequirementBlock(block, path);
+    planning::ContingencyRequirement r;
+    r.enabled = block.enabled;
+    r.tree.step_s = block.step_s;
+    r.tree.branch = block.branch;
+    r.tolerance_s = block.tolerance_s;
+    sim::SimulationSettings flight = planFlightSettings(project);
+    if (!block.detection.empty())
+        flight.detection = sim::parseDetection(block.detection, path + ".detection", flight.detection);
+    r.tree.detection = sim::detectionSpec(flight.detection);
+    if (block.detectionDelay_s) {
+        r.tree.detectionDelay_s = *block.detectionDelay_s;
+        return r;
+    }
+    const sim::DetectionSettings& d = flight.detection;
+    if (d.mode == sim::DetectionMode::Estimate || (d.mode == sim::DetectionMode::Rls && !flight.estimation.enabled))
+        throw ValidationError(path + ".detection",
+                              "contingency needs a detector that declares faults (rls, ideal or delay:D), got " +
+                                  std::string(sim::detectionModeName(d.mode)));
+    if (d.mode == sim::DetectionMode::Ideal) return r;
+    if (d.mode == sim::DetectionMode::Delay) {
+        r.tree.detectionDelay_s = d.delay_s;
+        return r;
+    }
+    r.detectionDelay = [project, modes, flight](const std::string& planner, const planning::Plan& plan,
+                                                ProgressSink* progress) {
+        planning::PlannerRun run;
+        run.name = planner;
+        run.plan = plan;
+        const DetectionDelay d = expectedDetectionDelay(project, planFlight(project, run, {}, flight), modes, progress);
+        return planning::ExpectedDetectionDelay{d.delay_s, d.how};
+    };
+    return r;
+}
+
 ContingencyResult planContingency(const Project& project, const planning::StoredDesign& design,
                                   const ContingencyRequest& request, ProgressSink* progress) {
     planning::validateContingencySettings(request.tree, "contingency");

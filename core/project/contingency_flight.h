@@ -12,6 +12,7 @@
 #include "core/base/progress.h"
 #include "core/planning/contingency.h"
 #include "core/planning/design_store.h"
+#include "core/planning/mission_json.h"
 #include "core/project/contingency_settings.h"
 #include "core/project/flight.h"
 #include "core/project/project.h"
@@ -33,6 +34,15 @@ struct DetectionDelay {
 };
 DetectionDelay expectedDetectionDelay(const Project& project, const PlanFlight& flight,
                                       const std::vector<FaultCase>& modes, ProgressSink* progress = nullptr);
+
+// The design procedure's contingency requirement from a planner block's `require_contingency`: the
+// detector (the block's spec on the plan flights' detector, or theirs) and, for each plan searched,
+// its expected delay (the block's, or expectedDetectionDelay over `modes`, measured once per search).
+// ValidationError naming the field under `path` ("planner.require_contingency.detection").
+planning::ContingencyRequirement contingencyRequirement(const Project& project,
+                                                        const planning::ContingencyRequirementBlock& block,
+                                                        const std::vector<FaultCase>& modes,
+                                                        const std::string& path = "planner.require_contingency");
 
 struct ContingencyRequest {
     std::vector<std::string> planners;                // empty: every comparison run with a plan

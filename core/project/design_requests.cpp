@@ -5,6 +5,7 @@
 
 #include "core/base/errors.h"
 #include "core/base/json_fields.h"
+#include "core/project/contingency_flight.h"
 
 namespace mavrisk {
 
@@ -37,8 +38,12 @@ PlanOutcome planProject(const Project& project, const PlanRequest& request, Prog
     design.runRspStar = request.planners.count(planning::Planner::RspStar) > 0;
     if (request.aerodynamics && !*request.aerodynamics && !request.designWinds_mps.empty())
         throw ValidationError("aerodynamics", "off is the vacuum: it excludes a design wind");
-    if (request.modes || request.wrenchModel || request.aerodynamics || !request.designWinds_mps.empty()) {
+    if (request.requireContingency)
+        planning::validateContingencyRequirementBlock(*request.requireContingency, "require_contingency");
+    if (request.modes || request.wrenchModel || request.aerodynamics || !request.designWinds_mps.empty() ||
+        request.requireContingency) {
         planning::PlannerBlock block = project.planner.value_or(planning::PlannerBlock{});
+        if (request.requireContingency) block.requireContingency = request.requireContingency;
         if (request.wrenchModel) block.settings.wrenchModel = *request.wrenchModel;
         planning::PlannerAerodynamics& air = block.settings.aerodynamics;
         if (request.aerodynamics && !*request.aerodynamics) air = planning::PlannerAerodynamics{};
@@ -51,6 +56,15 @@ PlanOutcome planProject(const Project& project, const PlanRequest& request, Prog
     }
     const planning::WrenchModel model =
         out.planned.planner ? out.planned.planner->settings.wrenchModel : planning::PlannerSettings{}.wrenchModel;
+    if (out.planned.planner && out.planned.planner->requireContingency &&
+        out.planned.planner->requireContingency->enabled) {
+        // Checked (the detector too) before the searches run for minutes.
+        design.requireContingency =
+            contingencyRequirement(out.planned, *out.planned.planner->requireContingency, design.modes,
+                                   request.requireContingency ? "require_contingency" : "planner.require_contingency");
+        if (design.fixedTime_s && request.requireContingency)
+            throw ValidationError("require_contingency", "applies to the minimum-time searches, not to a fixed time");
+    }
     if (!request.bothModels) {
         out.planned.design =
             std::make_shared<const planning::StoredDesign>(runProjectDesign(out.planned, design, progress));

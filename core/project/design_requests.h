@@ -10,6 +10,7 @@
 #include "core/analysis/faults.h"
 #include "core/base/progress.h"
 #include "core/planning/design_store.h"
+#include "core/planning/mission_json.h"
 #include "core/project/project.h"
 #include "core/sim/simulation.h"
 
@@ -26,6 +27,9 @@ struct PlanRequest {
     std::vector<Eigen::Vector3d> designWinds_mps;
     planning::PlannerSet planners = planning::kAllPlanners;
     bool bothModels = false;  // also run the same design on the other wrench model (not stored)
+    // Contingency-ready minimum times (none: the planner block's require_contingency); given, it is
+    // written into the planner block like the modes.
+    std::optional<planning::ContingencyRequirementBlock> requireContingency;
 };
 
 struct PlanOutcome {

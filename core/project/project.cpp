@@ -164,6 +164,10 @@ Project projectFromJsonText(const std::string& text, const std::string& source) 
         if (root.contains("planner")) {
             p.planner = planning::plannerFromJson(root.at("planner"), "planner");
             (void)planning::plannerModes(*p.planner, p.airframe.rotorCount(), "planner");
+            // The detector's grammar is the simulation's: checked here, where both are known.
+            if (p.planner->requireContingency && !p.planner->requireContingency->detection.empty())
+                (void)sim::parseDetection(p.planner->requireContingency->detection,
+                                          "planner.require_contingency.detection");
         }
         if (root.contains("campaign")) {
             const json& block = root.at("campaign");
