@@ -3,6 +3,7 @@
 #include <QButtonGroup>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
@@ -20,8 +21,10 @@
 
 #include "core/base/errors.h"
 #include "core/project/design_requests.h"
+#include "core/project/flight.h"
 #include "core/project/project.h"
 #include "studio/document.h"
+#include "widgets/mission/detection_choice.h"
 
 namespace mavrisk::widgets {
 
@@ -174,6 +177,46 @@ PlannerSettingsForm::PlannerSettingsForm(studio::Document* document, QWidget* pa
         }
         setPlannerAir(planInAir_->isChecked(), winds);
     };
+    requireContingency_ = new QCheckBox(tr("contingency-ready plans"));
+    requireContingency_->setObjectName("requireContingency");
+    requireContingency_->setToolTip(
+        tr("The RIP and RSP minimum-time searches accept a time only when the plan's contingency tree (every mode "
+           "of interest at fault times on the grid, a recovery branch planned after the detector's expected "
+           "delay) has a branch in every cell: the fastest plans with a way out everywhere. The results show what "
+           "that costs. Each tree plans a branch per cell: a coarse grid keeps it short."));
+    contingencyStep_ = new QLineEdit("0.25");
+    contingencyStep_->setObjectName("contingencyStep");
+    contingencyStep_->setToolTip(tr("Fault times 0, step, 2 step, ... of the contingency tree [s]"));
+    contingencyDetection_ = new DetectionChoice(true);
+    contingencyDetection_->setObjectName("contingencyDetection");
+    contingencyDetection_->setToolTip(
+        tr("The detector whose expected delay the branches start after (plan default: the plan flights' "
+           "detector, rls unless the simulation block says otherwise)"));
+    tg->addWidget(requireContingency_, 7, 0, 1, 2);
+    tg->addWidget(new QLabel(tr("Contingency grid step [s]")), 8, 0);
+    tg->addWidget(contingencyStep_, 8, 1);
+    tg->addWidget(new QLabel(tr("Contingency detection")), 9, 0);
+    tg->addWidget(contingencyDetection_, 9, 1);
+    auto applyContingency = [this] {
+        if (refreshing_) return;
+        bool ok = false;
+        const double step = QLocale::c().toDouble(contingencyStep_->text().trimmed(), &ok);
+        if (!ok) {
+            report(tr("planner.require_contingency.step: '%1' is not a number of seconds")
+                       .arg(contingencyStep_->text().trimmed()));
+            refresh();
+            return;
+        }
+        std::string detection;
+        if (contingencyDetection_->mode())
+            detection =
+                sim::detectionSpec(contingencyDetection_->settings(planFlightSettings(document_->project()).detection));
+        setRequireContingency(requireContingency_->isChecked(), step, detection);
+    };
+    connect(requireContingency_, &QCheckBox::toggled, this, applyContingency);
+    connect(contingencyStep_, &QLineEdit::editingFinished, this, applyContingency);
+    connect(contingencyDetection_->combo(), &QComboBox::activated, this, applyContingency);
+    connect(contingencyDetection_->delaySpin(), &QDoubleSpinBox::editingFinished, this, applyContingency);
     connect(planInAir_, &QCheckBox::toggled, this, applyAir);
     connect(designWinds_, &QLineEdit::editingFinished, this, applyAir);
     connect(wrenchModel_, &QComboBox::currentIndexChanged, this, [this] {
@@ -283,7 +326,51 @@ void PlannerSettingsForm::refresh() {
         winds << QStringLiteral("%1,%2,%3").arg(w.x(), 0, 'g', 10).arg(w.y(), 0, 'g', 10).arg(w.z(), 0, 'g', 10);
     designWinds_->setText(winds.join(QStringLiteral("; ")));
     designWinds_->setEnabled(air.enabled);
+    const planning::ContingencyRequirementBlock contingency =
+        block.requireContingency.value_or(planning::ContingencyRequirementBlock{});
+    requireContingency_->setChecked(contingency.enabled);
+    contingencyStep_->setText(QString::number(contingency.step_s, 'g', 10));
+    contingencyStep_->setEnabled(contingency.enabled);
+    contingencyDetection_->setEnabled(contingency.enabled);
+    if (contingency.detection.empty()) {
+        contingencyDetection_->combo()->setCurrentIndex(contingencyDetection_->combo()->findData(QString()));
+    } else {
+        try {
+            contingencyDetection_->setSettings(sim::parseDetection(contingency.detection, "detection"));
+        } catch (const Error&) {
+        }
+    }
     refreshing_ = false;
+}
+
+QString PlannerSettingsForm::setRequireContingency(bool enabled, double step_s, const std::string& detection) {
+    planning::PlannerBlock block = document_->plannerOrDefault();
+    planning::ContingencyRequirementBlock c =
+        block.requireContingency.value_or(planning::ContingencyRequirementBlock{});
+    c.enabled = enabled;
+    c.step_s = step_s;
+    if (c.detection != detection) c.detectionDelay_s.reset();  // a given delay belongs to its detector
+    c.detection = detection;
+    if (block.requireContingency == c && document_->project().planner) {
+        refresh();
+        return {};
+    }
+    try {
+        planning::validateContingencyRequirementBlock(c, "planner.require_contingency");
+        if (!detection.empty()) (void)sim::parseDetection(detection, "planner.require_contingency.detection");
+    } catch (const Error& e) {
+        const QString m = QString::fromStdString(e.what());
+        report(m);
+        refresh();
+        return m;
+    }
+    block.requireContingency = c;
+    const QString text = enabled ? tr("Contingency-ready plans, grid step %1 s").arg(step_s)
+                                 : tr("Plans without the contingency requirement");
+    const QString m = document_->editPlanner(block, text).message();
+    report(m);
+    refresh();
+    return m;
 }
 
 PlannerSettingsForm::ModeChoice PlannerSettingsForm::modeChoice() const {

@@ -2,8 +2,9 @@
 // The planner comparison's settings: step (a)'s fault modes of interest (all single, all double, or
 // a list such as "M1, M3, 2+5, M4:40%", parsed by core/analysis/faults.h), optional per-rotor
 // failure probabilities (FMEA), the wrench model and RSP* rounds (the project's planner block, one
-// undoable command each), and the run's own choices kept in the form: minimum-time search or a
-// fixed time, and both wrench models side by side.
+// undoable command each), contingency-ready minimum times (the block's require_contingency: on/off,
+// grid step, detector), and the run's own choices kept in the form: minimum-time search or a fixed
+// time, and both wrench models side by side.
 #include <Eigen/Core>
 #include <QWidget>
 #include <optional>
@@ -31,6 +32,8 @@ class Document;
 
 namespace mavrisk::widgets {
 
+class DetectionChoice;
+
 class PlannerSettingsForm : public QWidget {
     Q_OBJECT
 public:
@@ -53,6 +56,10 @@ public:
     // Drag in the exact wrench, with design winds [m/s] in {g} (the planner block's aerodynamics and
     // design_winds): one undoable edit; the refusal names the field.
     QString setPlannerAir(bool enabled, const std::vector<Eigen::Vector3d>& designWinds_mps);
+    // Contingency-ready minimum times (the planner block's require_contingency): on or off, the
+    // fault-time grid step [s] and the detector's spec (empty: the plan flights'), one undoable edit;
+    // the refusal names the field.
+    QString setRequireContingency(bool enabled, double step_s, const std::string& detection = {});
     // The run's choices into `request`; the refusal naming the field when they are unusable.
     QString fillRequest(PlanRequest& request) const;
 
@@ -87,6 +94,9 @@ private:
     QCheckBox* bothModels_ = nullptr;
     QCheckBox* planInAir_ = nullptr;
     QLineEdit* designWinds_ = nullptr;
+    QCheckBox* requireContingency_ = nullptr;
+    QLineEdit* contingencyStep_ = nullptr;
+    DetectionChoice* contingencyDetection_ = nullptr;
     bool refreshing_ = false;
 };
 
