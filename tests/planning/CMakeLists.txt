@@ -22,3 +22,6 @@ mavrisk_add_test(test_contingency SOURCES test_contingency.cpp LIBS mavrisk_proj
 mavrisk_add_test(test_contingency_flight SOURCES test_contingency_flight.cpp LIBS mavrisk_campaign COST 30)
 mavrisk_add_test(test_contingency_cli SOURCES test_contingency_cli.cpp COST 40)
 add_dependencies(test_contingency_cli mavrisk)
+mavrisk_add_test(test_contingency_search SOURCES test_contingency_search.cpp LIBS mavrisk_project COST 40)
+mavrisk_add_test(test_require_contingency_cli SOURCES test_require_contingency_cli.cpp LIBS mavrisk_project COST 40)
+add_dependencies(test_require_contingency_cli mavrisk)

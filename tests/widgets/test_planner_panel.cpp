@@ -24,11 +24,13 @@
 #include "core/planning/design_procedure.h"
 #include "core/planning/design_store.h"
 #include "core/planning/plan_report.h"
+#include "core/project/design_requests.h"
 #include "core/project/project.h"
 #include "studio/background_job.h"
 #include "studio/document.h"
 #include "tests/widgets/test_helpers.h"
 #include "widgets/mission/planner_panel.h"
+#include "widgets/mission/planner_settings_form.h"
 #include "widgets/mission/simulation_panel.h"
 
 using namespace mavrisk;
@@ -404,6 +406,72 @@ private slots:
         doc.undoStack()->undo();
         QVERIFY(!air->isChecked());
         QVERIFY(!doc.project().planner || !doc.project().planner->settings.aerodynamics.enabled);
+    }
+
+    // Contingency-ready plans are the planner block's require_contingency: the check box and the grid
+    // step are one undo step each; a step <= 0 is refused naming the field, and nothing is pushed.
+    void requireContingencyIsAnUndoableSetting() {
+        studio::Document doc;
+        doc.openFile(projectPath("octo-moderate.json"));
+        PlannerPanel panel(&doc);
+        auto* box = panel.findChild<QCheckBox*>("requireContingency");
+        auto* step = panel.findChild<QLineEdit*>("contingencyStep");
+        QVERIFY(box && step);
+        QVERIFY(!box->isChecked() && !step->isEnabled());
+        const int before = doc.undoStack()->index();
+        box->setChecked(true);
+        QVERIFY(doc.project().planner && doc.project().planner->requireContingency);
+        QVERIFY(doc.project().planner->requireContingency->enabled);
+        QCOMPARE(doc.project().planner->requireContingency->step_s, 0.25);
+        QCOMPARE(doc.undoStack()->index(), before + 1);
+        QCOMPARE(doc.undoStack()->undoText(), QString("Contingency-ready plans, grid step 0.25 s"));
+        QVERIFY(step->isEnabled());
+        step->setText("2");
+        emit step->editingFinished();
+        QCOMPARE(doc.project().planner->requireContingency->step_s, 2.0);
+        QCOMPARE(doc.undoStack()->index(), before + 2);
+        step->setText("0");
+        emit step->editingFinished();
+        QCOMPARE(doc.undoStack()->index(), before + 2);
+        QVERIFY2(panel.message().contains("planner.require_contingency.step"), qPrintable(panel.message()));
+        QCOMPARE(step->text(), QString("2"));  // the block's step shown again
+        // The run takes it from the block (planProject reads the planner block).
+        PlanRequest request;
+        QVERIFY(panel.findChild<PlannerSettingsForm*>()->fillRequest(request).isEmpty());
+        QVERIFY(!request.requireContingency);
+        doc.undoStack()->undo();
+        QCOMPARE(doc.project().planner->requireContingency->step_s, 0.25);
+        QCOMPARE(step->text(), QString("0.25"));
+        doc.undoStack()->undo();
+        QVERIFY(!box->isChecked());
+        QVERIFY(!doc.project().planner || !doc.project().planner->requireContingency ||
+                !doc.project().planner->requireContingency->enabled);
+        QCOMPARE(doc.undoStack()->index(), before);
+    }
+
+    // A run with the requirement on shows what it cost in the minimum-times table, from the engine's
+    // result stored in the project.
+    void contingencyReadyRunShowsItsCost() {
+        QTemporaryDir dir;
+        studio::Document doc;
+        doc.openFile(smallProject(dir));
+        PlannerPanel panel(&doc);
+        QVERIFY(panel.settings()->setRequireContingency(true, 4.0, "ideal").isEmpty());
+        QSignalSpy finished(&panel, &PlannerPanel::runFinished);
+        QVERIFY(panel.run());
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 120000);
+        QVERIFY(finished.at(0).at(0).toBool());
+        const planning::DesignResult& r = doc.project().design->result;
+        QVERIFY(r.rip.contingency && r.rsp && r.rsp->contingency);
+        QCOMPARE(r.rip.contingency->step_s, 4.0);
+        QCOMPARE(r.rip.contingency->detection, std::string("ideal"));
+        const QString shown = panel.tableText(PlannerPanel::MinimumTimes);
+        qInfo("%s", qPrintable(shown));
+        QVERIFY(shown.contains("T_min without contingency"));
+        QVERIFY(shown.contains("cost"));
+        QVERIFY(shown.contains(fmt(*r.rip.contingency->plainTMin_s, "%.2f")));
+        QVERIFY(shown.contains(
+            r.rip.contingency->status == planning::ContingencySearch::Status::Ready ? "ready" : "no complete"));
     }
 
     void wrenchModelChoiceIsAnUndoableEditTheRunUses() {
