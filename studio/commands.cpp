@@ -22,4 +22,11 @@ bool ProjectEditCommand::mergeWith(const QUndoCommand* other) {
     return true;
 }
 
+ContingencyChoiceCommand::ContingencyChoiceCommand(Document* document, ContingencyMode before, ContingencyMode after,
+                                                   const QString& text)
+    : QUndoCommand(text), document_(document), before_(before), after_(after) {}
+
+void ContingencyChoiceCommand::undo() { document_->applySimulationContingency(before_); }
+void ContingencyChoiceCommand::redo() { document_->applySimulationContingency(after_); }
+
 }  // namespace mavrisk::studio

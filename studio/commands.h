@@ -4,6 +4,7 @@
 // edit was. Commands with the same non-zero merge key (one drag gesture) merge into one.
 #include <QUndoCommand>
 
+#include "core/project/contingency_settings.h"
 #include "core/project/project.h"
 
 namespace mavrisk::studio {
@@ -28,6 +29,19 @@ private:
     Document* document_;
     Project before_, after_;
     int mergeKey_;
+};
+
+// The Simulation dock's contingency choice: document state outside the project file, undone with
+// the project's edits in one history.
+class ContingencyChoiceCommand : public QUndoCommand {
+public:
+    ContingencyChoiceCommand(Document* document, ContingencyMode before, ContingencyMode after, const QString& text);
+    void undo() override;
+    void redo() override;
+
+private:
+    Document* document_;
+    ContingencyMode before_, after_;
 };
 
 }  // namespace mavrisk::studio

@@ -8,6 +8,7 @@
 #include "core/base/errors.h"
 #include "core/planning/mission_json.h"
 #include "core/project/campaign_json.h"
+#include "core/project/contingency_store.h"
 #include "studio/background_job.h"
 #include "studio/commands.h"
 
@@ -76,6 +77,9 @@ void Document::replaceProject(const Project& project, const QString& path) {
     faultTable_.reset();
     sections_.reset();
     simulation_.reset();
+    simulationContingency_ = ContingencyMode::Off;
+    shownBranchPlanner_.clear();
+    shownBranchCell_ = -1;
     currentTime_s_ = 0;
     selectedPlanner_.clear();
     if (project_.design && !project_.design->result.atComparison.empty())
@@ -90,6 +94,9 @@ void Document::replaceProject(const Project& project, const QString& path) {
     emit designChanged();
     emit wrenchModelChanged();
     emit campaignChanged();
+    emit contingencyChanged();
+    emit simulationContingencyChanged();
+    emit shownBranchChanged();
     emit currentTimeChanged(currentTime_s_);
     emit selectedPlannerChanged(selectedPlanner_);
     emit simulationChanged();
@@ -109,6 +116,7 @@ void Document::applyProjectState(const Project& state) {
     const bool wrenchDiffers = projectWrenchModel(state) != projectWrenchModel(project_);
     const bool campaignDiffers = state.campaign != project_.campaign;
     const bool simulationDiffers = state.simulation != project_.simulation;
+    const bool contingencyDiffers = state.contingency != project_.contingency;
     project_ = state;
     emit projectChanged();
     if (missionDiffers) emit missionChanged();
@@ -125,6 +133,10 @@ void Document::applyProjectState(const Project& state) {
         }
     }
     if (campaignDiffers) emit campaignChanged();
+    if (contingencyDiffers) {
+        emit contingencyChanged();
+        if (shownBranchCell_ >= 0 && !shownBranchCell()) clearShownBranch();
+    }
     if (rotorCountChanged) {
         const int m = project_.airframe.rotorCount();
         const bool valid = std::all_of(currentFault_.faults.begin(), currentFault_.faults.end(),
@@ -289,6 +301,60 @@ EditResult Document::clearCampaign() {
     Project p = project_;
     p.campaign.reset();
     return push(p, tr("Clear fault campaign"));
+}
+
+EditResult Document::setContingency(std::shared_ptr<const StoredContingency> contingency, const QString& text) {
+    Project p = project_;
+    p.contingency = std::move(contingency);
+    return push(p, text.isEmpty() ? tr("Contingency trees") : text);
+}
+
+EditResult Document::clearContingency() {
+    if (!project_.contingency) return {};
+    Project p = project_;
+    p.contingency.reset();
+    return push(p, tr("Clear contingency trees"));
+}
+
+EditResult Document::setSimulationContingency(ContingencyMode mode) {
+    if (mode == simulationContingency_) return {};
+    undoStack_.push(new ContingencyChoiceCommand(
+        this, simulationContingency_, mode,
+        tr("Simulation contingency %1").arg(QString::fromLatin1(contingencyModeName(mode)))));
+    return {};
+}
+
+void Document::applySimulationContingency(ContingencyMode mode) {
+    if (mode == simulationContingency_) return;
+    simulationContingency_ = mode;
+    emit simulationContingencyChanged();
+}
+
+bool Document::contingencyIsCurrent() const { return mavrisk::contingencyIsCurrent(project_); }
+
+void Document::setShownBranch(const QString& planner, int cell) {
+    if (planner == shownBranchPlanner_ && cell == shownBranchCell_) return;
+    shownBranchPlanner_ = planner;
+    shownBranchCell_ = cell;
+    if (!shownBranchCell()) {
+        shownBranchPlanner_.clear();
+        shownBranchCell_ = -1;
+    }
+    emit shownBranchChanged();
+}
+
+void Document::clearShownBranch() {
+    if (shownBranchCell_ < 0 && shownBranchPlanner_.isEmpty()) return;
+    shownBranchPlanner_.clear();
+    shownBranchCell_ = -1;
+    emit shownBranchChanged();
+}
+
+const planning::ContingencyCell* Document::shownBranchCell() const {
+    if (!project_.contingency || shownBranchCell_ < 0) return nullptr;
+    const planning::ContingencyTree* tree = project_.contingency->treeOf(shownBranchPlanner_.toStdString());
+    if (!tree || shownBranchCell_ >= static_cast<int>(tree->cells.size())) return nullptr;
+    return &tree->cells[static_cast<std::size_t>(shownBranchCell_)];
 }
 
 EditResult Document::editCampaignWind(const std::optional<campaign::WindSweep>& wind, const QString& text) {

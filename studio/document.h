@@ -11,6 +11,8 @@
 #include "core/analysis/admissible_set.h"
 #include "core/analysis/controllability.h"
 #include "core/analysis/faults.h"
+#include "core/planning/contingency.h"
+#include "core/project/contingency_settings.h"
 #include "core/project/project.h"
 #include "core/sim/simulation.h"
 #include "studio/messages.h"
@@ -23,6 +25,13 @@ template <class T>
 struct JobOutcome;
 struct FaultTableResult;
 struct SectionResult;
+}  // namespace mavrisk::studio
+
+namespace mavrisk {
+struct StoredContingency;  // core/project/contingency_store.h
+}
+
+namespace mavrisk::studio {
 
 // Everything the fault views show for one airframe state.
 struct FaultTableResult {
@@ -104,6 +113,17 @@ public:
     // The fault campaign stored in the project (core/project/campaign_json.h); undoable like the design.
     EditResult setCampaign(std::shared_ptr<const campaign::StoredCampaign> campaign, const QString& text);
     EditResult clearCampaign();
+    // The contingency trees stored in the project (results.contingency, core/project/contingency_store.h);
+    // undoable like the design and the campaign.
+    EditResult setContingency(std::shared_ptr<const StoredContingency> contingency, const QString& text);
+    EditResult clearContingency();
+    // How the Simulation dock's flights use contingency (off, the stored tree, online branches): one
+    // undoable edit of the document per change, like the dock's other settings. Not a block of the
+    // project file (`mavrisk simulate` takes it as --contingency), so a project opens with it off.
+    ContingencyMode simulationContingency() const { return simulationContingency_; }
+    EditResult setSimulationContingency(ContingencyMode mode);
+    // Called by its command only.
+    void applySimulationContingency(ContingencyMode mode);
     // The Campaign dock's wind dimensions (the project's campaign block; none: no wind sweep).
     EditResult editCampaignWind(const std::optional<campaign::WindSweep>& wind, const QString& text = {});
     // The project's mission, or the paper's Viviani mission when it has none (what the planner runs).
@@ -135,6 +155,17 @@ public:
     // True when the stored campaign was flown on the current airframe, mission, planner,
     // simulation block and stored design.
     bool campaignIsCurrent() const;
+    // True when the stored contingency trees were planned from the current inputs and stored design.
+    bool contingencyIsCurrent() const;
+
+    // The branch drawn in the 3D path view: a cell of the stored tree of `planner` (index into its
+    // cells). View state, not undoable; cleared when the stored trees no longer hold it.
+    void setShownBranch(const QString& planner, int cell);
+    void clearShownBranch();
+    QString shownBranchPlanner() const { return shownBranchPlanner_; }
+    int shownBranchCellIndex() const { return shownBranchCell_; }
+    // The shown cell (with its branch), or nullptr when none is shown.
+    const planning::ContingencyCell* shownBranchCell() const;
 
     const std::shared_ptr<const SimulationRun>& simulation() const { return simulation_; }
     void setSimulation(std::shared_ptr<const SimulationRun> run);
@@ -151,12 +182,15 @@ signals:
     void filePathChanged();
     void modifiedChanged(bool modified);
     void currentFaultChanged();
-    void missionChanged();             // the mission block changed (edit, undo, open)
-    void plannerSettingsChanged();     // the planner block changed
-    void simulationSettingsChanged();  // the simulation block changed
-    void designChanged();              // the stored planner comparison was set, cleared or restored
-    void wrenchModelChanged();         // the analysis block's wrench model changed (edit, undo, open)
-    void campaignChanged();            // the stored fault campaign was set, cleared or restored
+    void missionChanged();                // the mission block changed (edit, undo, open)
+    void plannerSettingsChanged();        // the planner block changed
+    void simulationSettingsChanged();     // the simulation block changed
+    void designChanged();                 // the stored planner comparison was set, cleared or restored
+    void wrenchModelChanged();            // the analysis block's wrench model changed (edit, undo, open)
+    void campaignChanged();               // the stored fault campaign was set, cleared or restored
+    void contingencyChanged();            // the stored contingency trees were set, cleared or restored
+    void simulationContingencyChanged();  // the Simulation dock's contingency choice changed
+    void shownBranchChanged();            // the branch drawn in the path view changed
     void currentTimeChanged(double t_s);
     void selectedPlannerChanged(const QString& name);
     void simulationChanged();
@@ -186,6 +220,9 @@ private:
     int lastDragId_ = 0;
     double currentTime_s_ = 0;
     QString selectedPlanner_;
+    ContingencyMode simulationContingency_ = ContingencyMode::Off;
+    QString shownBranchPlanner_;
+    int shownBranchCell_ = -1;
     std::shared_ptr<const SimulationRun> simulation_;
     std::shared_ptr<const FaultTableResult> faultTable_;
     std::shared_ptr<const SectionResult> sections_;

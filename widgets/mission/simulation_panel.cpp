@@ -25,6 +25,8 @@
 
 #include "core/planning/design_store.h"
 #include "core/planning/mission.h"
+#include "core/project/contingency_flight.h"
+#include "core/project/contingency_store.h"
 #include "core/project/flight.h"
 #include "core/sim/simulation_json.h"
 #include "studio/background_job.h"
@@ -39,6 +41,34 @@ namespace {
 enum FaultColumn { RotorColumn, TimeColumn, CapacityColumn };
 
 QString fixedText(double v, int decimals = 3) { return QString::number(v, 'f', decimals); }
+
+// The modes a flight's detector can declare, as `mavrisk simulate --contingency tree` asks its tree
+// for: every non-empty set of the faulted rotors (a double fault may be declared one rotor at a time).
+std::vector<FaultCase> declarableModes(const std::vector<sim::FaultEvent>& faults) {
+    std::vector<int> rotors;
+    for (const sim::FaultEvent& ev : faults)
+        if (std::find(rotors.begin(), rotors.end(), ev.rotor) == rotors.end()) rotors.push_back(ev.rotor);
+    std::vector<FaultCase> modes;
+    if (rotors.empty() || rotors.size() > 4) return modes;
+    for (unsigned mask = 1; mask < (1u << rotors.size()); ++mask) {
+        FaultCase f;
+        for (std::size_t k = 0; k < rotors.size(); ++k)
+            if (mask & (1u << k)) f.faults.push_back({rotors[k], 0.0});
+        modes.push_back(f);
+    }
+    return modes;
+}
+
+// The tree flights of `planner` use: the grid step of its stored tree, else the flight default.
+ContingencyFlightSettings contingencyFlightSettings(const Project& project, const std::string& planner,
+                                                    ContingencyMode mode) {
+    ContingencyFlightSettings s;
+    s.mode = mode;
+    if (project.contingency)
+        if (const planning::ContingencyTree* t = project.contingency->treeOf(planner))
+            s.treeStep_s = t->settings.step_s;
+    return s;
+}
 
 }  // namespace
 
@@ -155,6 +185,22 @@ SimulationPanel::SimulationPanel(studio::Document* document, QWidget* parent)
     form->addRow(aerodynamics_);
     form->addRow(tr("Wind x, y, z [m/s]"), windRow);
     form->addRow(tr("Turbulence, seed"), turbulenceRow);
+    contingency_ = new QComboBox;
+    contingency_->addItem(tr("off"), QStringLiteral("off"));
+    contingency_->addItem(tr("tree (stored branches)"), QStringLiteral("tree"));
+    contingency_->addItem(tr("online (replanned)"), QStringLiteral("online"));
+    contingency_->setToolTip(
+        tr("At each fault detection switch the reference to a recovery branch of the detected mode "
+           "(CLI: simulate --contingency). tree: the branch of the project's stored contingency tree at the "
+           "next grid time; online: a branch planned from the flown state, in effect 0.05 s after the detection"));
+    contingencyInfo_ = new QLabel;
+    contingencyInfo_->setWordWrap(true);
+    contingencyInfo_->setObjectName(QStringLiteral("contingencyInfo"));
+    computeTree_ = new QPushButton(tr("Compute the tree..."));
+    computeTree_->setToolTip(tr("Plan the contingency tree of this plan in the Contingency map dock"));
+    form->addRow(tr("Contingency"), contingency_);
+    form->addRow(contingencyInfo_);
+    form->addRow(computeTree_);
     side->addWidget(controllerBox);
 
     // Run.
@@ -283,6 +329,14 @@ SimulationPanel::SimulationPanel(studio::Document* document, QWidget* parent)
     connect(turbulenceSeed_, &QSpinBox::editingFinished, this, [this] {
         if (!refreshing_) commitSettings(tr("Turbulence seed %1").arg(turbulenceSeed_->value()));
     });
+    connect(contingency_, &QComboBox::currentIndexChanged, this, [this] {
+        if (refreshing_) return;
+        document_->setSimulationContingency(
+            parseContingencyMode(contingency_->currentData().toString().toStdString(), "contingency"));
+    });
+    connect(computeTree_, &QPushButton::clicked, this, [this] { emit treeRequested(planCombo_->currentText()); });
+    connect(document_, &studio::Document::simulationContingencyChanged, this, &SimulationPanel::refreshContingency);
+    connect(document_, &studio::Document::contingencyChanged, this, &SimulationPanel::refreshContingency);
     connect(fromMap, &QPushButton::clicked, this, &SimulationPanel::useReadinessSelection);
     connect(worst, &QPushButton::clicked, this, &SimulationPanel::useWorstMoment);
     connect(runButton_, &QPushButton::clicked, this, &SimulationPanel::run);
@@ -495,6 +549,43 @@ void SimulationPanel::refreshPlans() {
                                         ? QString()
                                         : tr("; stale: the inputs changed since it was computed")));
     runButton_->setEnabled(run && !job_->isBusy());
+    refreshContingency();
+}
+
+QString SimulationPanel::contingencyText() const { return contingencyInfo_->text(); }
+
+void SimulationPanel::refreshContingency() {
+    const ContingencyMode mode = document_->simulationContingency();
+    refreshing_ = true;
+    contingency_->setCurrentIndex(contingency_->findData(QString::fromLatin1(contingencyModeName(mode))));
+    refreshing_ = false;
+    bool needTree = false;
+    QString text;
+    const Project& project = document_->project();
+    const std::string planner = planCombo_->currentText().toStdString();
+    if (mode == ContingencyMode::Online) {
+        text = tr("A branch is planned from the flown state at each detection (continue, else stop).");
+    } else if (mode == ContingencyMode::Tree) {
+        const planning::ContingencyTree* tree = project.contingency ? project.contingency->treeOf(planner) : nullptr;
+        if (!tree) {
+            text = tr("Tree mode needs the contingency tree of %1: none is stored.").arg(planCombo_->currentText());
+            needTree = !planner.empty();
+        } else if (!document_->contingencyIsCurrent()) {
+            text = tr("Tree mode needs a current contingency tree of %1: the stored one is stale (the design or its "
+                      "inputs changed).")
+                       .arg(planCombo_->currentText());
+            needTree = true;
+        } else {
+            text = tr("Flies the stored tree of %1 (%2 s grid, %3 cells, detection %4).")
+                       .arg(planCombo_->currentText())
+                       .arg(tree->settings.step_s, 0, 'g', 4)
+                       .arg(tree->cells.size())
+                       .arg(QString::fromStdString(tree->settings.detection));
+        }
+    }
+    contingencyInfo_->setText(text);
+    contingencyInfo_->setVisible(!text.isEmpty());
+    computeTree_->setVisible(needTree);
 }
 
 void SimulationPanel::refreshPlots() {
@@ -648,7 +739,30 @@ std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* m
                                      : sim::AttitudeReference::SmallAngle;
     settings.limits.maxTilt_rad = tiltLimit_->value() * std::numbers::pi / 180;
     try {
-        r.flight = planFlight(document_->project(), *run, std::move(*faults), std::move(settings));
+        const Project& project = document_->project();
+        r.flight = planFlight(project, *run, std::move(*faults), std::move(settings));
+        const ContingencyMode mode = document_->simulationContingency();
+        if (mode != ContingencyMode::Off) {
+            // The engine calls of `mavrisk simulate --contingency`: the stored tree when current (tree),
+            // and the supervisor that switches at each detection.
+            const ContingencyFlightSettings contingency = contingencyFlightSettings(project, run->name, mode);
+            std::shared_ptr<const planning::ContingencyTree> tree;
+            if (mode == ContingencyMode::Tree) {
+                const std::vector<FaultCase> modes = declarableModes(r.flight.settings.faults);
+                if (modes.empty())
+                    return fail(
+                        tr("contingency: tree needs one to four faulted rotors to branch for (add a fault "
+                           "event)"));
+                tree = storedTreeFor(project, run->name, modes, contingency.treeStep_s, contingency.branch,
+                                     r.flight.settings.detection);
+                if (!tree)
+                    return fail(tr("contingency: tree mode needs a current contingency tree of %1 for %2 with "
+                                   "detection %3; compute it in the Contingency map dock (or fly online)")
+                                    .arg(planner, QString::fromStdString(modes.back().name()),
+                                         QString::fromStdString(sim::detectionSpec(r.flight.settings.detection))));
+            }
+            r.flight.options.supervisor = makeContingencySupervisor(project, *design, *run, contingency, tree);
+        }
     } catch (const std::exception& e) {
         return fail(QString::fromStdString(e.what()));
     }
@@ -728,10 +842,12 @@ void SimulationPanel::onJobFinished(const studio::JobOutcome<sim::SimulationResu
     run->faults = runningFaults_;
     run->result = *outcome.value;
     progress_->setValue(1000);
+    const QString contingencyOutcome = contingencyOutcomeText(run->result);
     stage_->setText(tr("Done in %1 s: %2 %3")
                         .arg(outcome.elapsed_ms / 1000, 0, 'f', 2)
                         .arg(runningPlanner_)
-                        .arg(!run->result.crashed ? tr("completed")
+                        .arg(!contingencyOutcome.isEmpty() ? contingencyOutcome
+                             : !run->result.crashed        ? tr("completed")
                              : firstFault(run->result) && run->result.crashTime_s < firstFault(run->result)->time_s
                                  ? tr("crashed before the fault")
                                  : tr("crashed")));

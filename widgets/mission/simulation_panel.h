@@ -83,6 +83,11 @@ public:
     QDoubleSpinBox* windSpin(int axis) const { return wind_[axis]; }
     QComboBox* turbulenceCombo() const { return turbulence_; }
     QSpinBox* turbulenceSeedSpin() const { return turbulenceSeed_; }
+    // Contingency (off, tree, online; the document's undoable choice) and, in tree mode without a
+    // current stored tree of the plan, the button that asks for one (treeRequested).
+    QComboBox* contingencyCombo() const { return contingency_; }
+    QPushButton* computeTreeButton() const { return computeTree_; }
+    QString contingencyText() const;  // the line under the choice: which tree is flown, or why none
     QPushButton* runButton() const { return runButton_; }
     QPushButton* cancelButton() const { return cancelButton_; }
     QProgressBar* progressBar() const { return progress_; }
@@ -102,6 +107,8 @@ public:
 
 signals:
     void runFinished(bool stored);  // after each finished job (false: failed or cancelled)
+    // Tree mode needs the contingency tree of `planner`: the Contingency map dock computes it.
+    void treeRequested(const QString& planner);
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
@@ -117,6 +124,7 @@ private:
     std::optional<std::vector<sim::FaultEvent>> tableFaults(QString* message) const;
     void refreshPlans();
     void refreshPlots();
+    void refreshContingency();
     void onJobFinished(const studio::JobOutcome<sim::SimulationResult>& outcome);
     void showMessage(const QString& text, bool error = true);
     void setFaultRows(const std::vector<sim::FaultEvent>& events, const QString& text);
@@ -136,6 +144,9 @@ private:
     QDoubleSpinBox* wind_[3];
     QComboBox* turbulence_;
     QSpinBox* turbulenceSeed_;
+    QComboBox* contingency_;
+    QLabel* contingencyInfo_;
+    QPushButton* computeTree_;
     QPushButton* runButton_;
     QPushButton* cancelButton_;
     QProgressBar* progress_;

@@ -16,6 +16,7 @@
 #include <numbers>
 #include <vector>
 
+#include "core/campaign/campaign.h"
 #include "studio/document.h"
 #include "widgets/common/plot_frame.h"
 
@@ -203,6 +204,11 @@ public:
 
     // Vertical lines at the fault events and the crash, then the axis ranges.
     QChart* finish(bool markersInLegend) {
+        // A flight that switched marks its detections and switches on every plot.
+        if (!run_.result.switches.empty()) {
+            if (!showDetections_) showDetections();
+            keyEntry(QStringLiteral("switch"), QPen(QColor("#7b2cbf"), 1.6, Qt::SolidLine));
+        }
         if (!(yMin_ <= yMax_)) yMin_ = 0, yMax_ = 1;
         double pad = 0.05 * (yMax_ - yMin_);
         if (pad <= 0) pad = std::max(0.05, 0.05 * std::abs(yMax_));
@@ -227,6 +233,12 @@ public:
             QPen pen(QColor("#1b7f3b"), 1.2, Qt::DotLine);
             vertical(QStringLiteral("M%1 detected, %2 s").arg(d.rotor + 1).arg(d.time_s, 0, 'f', 2),
                      QStringLiteral("detection %1").arg(i + 1), pen, d.time_s, lo, hi, false);
+        }
+        for (std::size_t i = 0; i < r.switches.size(); ++i) {
+            const sim::ReferenceSwitchRecord& sw = r.switches[i];
+            QPen pen(QColor("#7b2cbf"), 1.6, Qt::SolidLine);
+            vertical(QStringLiteral("switch to branch, %1 s").arg(sw.effectiveTime_s, 0, 'f', 2),
+                     QStringLiteral("switch %1").arg(i + 1), pen, sw.effectiveTime_s, lo, hi, false);
         }
         if (r.crashed) {
             QPen pen(QColor("#d00000"), 1.5, Qt::DashLine);
@@ -467,6 +479,25 @@ QString crashText(const sim::SimulationResult& r) {
     return text;
 }
 
+QString contingencyOutcomeText(const sim::SimulationResult& r) {
+    if (r.switches.empty()) return {};
+    campaign::FlightOutcome o;
+    if (const sim::FaultEvent* fault = firstFault(r)) o.faultTime_s = fault->time_s;
+    campaign::judgeFlight(r, campaign::CampaignSettings{}.degradedThreshold_m, o);
+    switch (o.outcome) {
+        case campaign::Outcome::Stopped:
+            return QStringLiteral("stopped (the stop branch's hold reached and held)");
+        case campaign::Outcome::Survived:
+            return QStringLiteral("completed on the branch");
+        case campaign::Outcome::Degraded:
+            return r.switches.back().holdPoint_m ? QStringLiteral("degraded (the stop branch's hold not reached)")
+                                                 : QStringLiteral("degraded");
+        case campaign::Outcome::Crashed:
+            break;
+    }
+    return QStringLiteral("crashed");
+}
+
 QString simulationMetricsText(const studio::SimulationRun& run) {
     const sim::SimulationResult& r = run.result;
     const sim::SimulationMetrics& m = r.metrics;
@@ -492,6 +523,12 @@ QString simulationMetricsText(const studio::SimulationRun& run) {
         if (!std::isnan(d.withdrawnTime_s))
             text += QStringLiteral(", withdrawn at %1 s").arg(d.withdrawnTime_s, 0, 'f', 3);
     }
+    for (const sim::ReferenceSwitchRecord& sw : r.switches)
+        text += QStringLiteral("; detected at %1 s, switched at %2 s to the %3")
+                    .arg(sw.detectionTime_s, 0, 'f', 3)
+                    .arg(sw.effectiveTime_s, 0, 'f', 3)
+                    .arg(QString::fromStdString(sw.label));
+    if (!r.switches.empty()) text += QStringLiteral("; outcome: ") + contingencyOutcomeText(r);
     for (const sim::FaultSettling& f : m.settling) {
         text += QStringLiteral("; theta_hat after t = %1 s: ").arg(f.eventTime_s, 0, 'f', 2);
         text += f.faultedSettled ? QStringLiteral("settled in %1 s").arg(f.faultedSettlingTime_s, 0, 'f', 3)

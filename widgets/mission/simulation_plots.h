@@ -27,7 +27,8 @@ namespace mavrisk::widgets {
 //   rates:    "P", "Q", "R" (body rates)
 //   air:      "airspeed", "wind" (magnitudes; aerodynamics on only)
 //   aero:     "F_x", "F_y", "F_z" (the aerodynamic force in the body frame; aerodynamics on only)
-//   markers:  "fault 1" ... (one per event), "crash"
+//   markers:  "fault 1" ... (one per event), "crash"; with contingency "detection 1" ... and
+//             "switch 1" ... (the reference switched to a recovery branch, at its effective time)
 // Each returns a new chart the caller owns (or hands to a QChartView / QGraphicsScene).
 QChart* makePositionChart(const studio::SimulationRun& run);
 QChart* makeTrackingErrorChart(const studio::SimulationRun& run);
@@ -50,5 +51,9 @@ const sim::FaultEvent* firstFault(const sim::SimulationResult& result);
 // "CRASHED (attitude-limit) at t = 16.120 s", and when that was before the first fault event,
 // "..., 0.600 s before the fault (M6 at 16.720 s): the plan itself was not flyable" (not a fault's outcome).
 QString crashText(const sim::SimulationResult& result);
+// A flight that switched to a recovery branch, judged as a campaign judges it
+// (campaign::judgeFlight): "stopped (hold reached and held)", "completed on the branch",
+// "degraded ..." or "crashed"; empty for a flight that did not switch.
+QString contingencyOutcomeText(const sim::SimulationResult& result);
 
 }  // namespace mavrisk::widgets
