@@ -137,12 +137,15 @@ private slots:
         QCOMPARE(panel.survivalTable()->item(0, 0)->text(), QString("RIP"));
         QCOMPARE(panel.survivalTable()->item(0, 1)->text(), QString("all"));
         QCOMPARE(panel.survivalTable()->item(0, 3)->text(), QString::number(rip.overall.survived));
-        QCOMPARE(panel.survivalTable()->item(0, 5)->text(), QString::number(rip.overall.crashed));
-        QCOMPARE(panel.survivalTable()->item(0, 7)->text(), QString("%1 - %2")
+        QCOMPARE(panel.survivalTable()->item(0, 4)->text(), QString::number(rip.overall.stopped));
+        QCOMPARE(panel.survivalTable()->item(0, 6)->text(), QString::number(rip.overall.crashed));
+        QCOMPARE(panel.survivalTable()->item(0, 8)->text(), QString("%1 - %2")
                                                                 .arg(100 * rip.overall.survival.low, 0, 'f', 1)
                                                                 .arg(100 * rip.overall.survival.high, 0, 'f', 1));
         QCOMPARE(panel.confusionTable()->item(1, 4)->text(), QString::number(direct.plans[1].confusion.trueNegative));
         QCOMPARE(panel.confusionTable()->item(0, 1)->text(), QString::number(rip.confusion.truePositive));
+        // Without contingency there is no branch table.
+        QVERIFY(panel.branchConfusionTable()->isHidden());
         // Where the readiness prediction and the flights disagree, one line says so and why, with the
         // user guide's section; where they agree, nothing.
         int wrong = 0, wronglySafe = 0;

@@ -30,6 +30,7 @@
 #include "core/base/errors.h"
 #include "core/planning/design_store.h"
 #include "core/project/campaign_json.h"
+#include "core/project/contingency_store.h"
 #include "core/project/flight.h"
 #include "core/sim/simulation_json.h"
 #include "studio/background_job.h"
@@ -258,6 +259,16 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
     form->addRow(tr("Detection"), detection_);
     form->addRow(tr("Allocation"), allocation_);
     form->addRow(tr("Degraded above"), degradedThreshold_);
+    contingency_ = new QComboBox;
+    contingency_->addItem(tr("off"), QStringLiteral("off"));
+    contingency_->addItem(tr("tree"), QStringLiteral("tree"));
+    contingency_->addItem(tr("online"), QStringLiteral("online"));
+    contingency_->setToolTip(
+        tr("At each detection switch to a recovery branch (CLI: --contingency): tree, the plan's contingency "
+           "tree over the campaign's modes (the stored one when current, else planned first); online, a branch "
+           "planned from the flown state. Outcomes add stopped (a stop branch's hold reached and held); "
+           "survival counts survived + stopped"));
+    form->addRow(tr("Contingency"), contingency_);
     form->addRow(tr("Jobs"), jobs_);
     side->addWidget(faultBox);
 
@@ -348,9 +359,12 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
     scroll_ = new QScrollArea;
     scroll_->setWidget(canvas_);
     scroll_->setWidgetResizable(true);
-    survival_ = new QTableWidget(0, 8);
-    survival_->setHorizontalHeaderLabels({tr("plan"), tr("mode"), tr("flights"), tr("survived"), tr("degraded"),
-                                          tr("crashed"), tr("survival [%]"), tr("95 % interval [%]")});
+    survival_ = new QTableWidget(0, 9);
+    survival_->setHorizontalHeaderLabels({tr("plan"), tr("mode"), tr("flights"), tr("survived"), tr("stopped"),
+                                          tr("degraded"), tr("crashed"), tr("survival [%]"), tr("95 % interval [%]")});
+    survival_->horizontalHeaderItem(4)->setToolTip(
+        tr("Contingency: a stop branch was flown and its hold reached and held (within 1 m, under 0.5 m/s)"));
+    survival_->horizontalHeaderItem(7)->setToolTip(tr("survived + stopped, of the flights"));
     survival_->setEditTriggers(QAbstractItemView::NoEditTriggers);
     survival_->verticalHeader()->hide();
     survival_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
@@ -374,6 +388,20 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
     tableLayout->addWidget(survival_, 3);
     tableLayout->addWidget(confusionTitle);
     tableLayout->addWidget(confusion_, 1);
+    branchConfusion_ = new QTableWidget(0, 5);
+    branchConfusion_->setHorizontalHeaderLabels({tr("plan"), tr("TP: branch, survived"), tr("FP: branch, not survived"),
+                                                 tr("FN: no branch, survived"), tr("TN: no branch, not survived")});
+    branchConfusion_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    branchConfusion_->verticalHeader()->hide();
+    branchConfusion_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    branchConfusionTitle_ = new QLabel(
+        tr("<b>Contingency prediction vs flight</b>: a branch existed at the detection (the flight switched) "
+           "against survived (survived or stopped)"));
+    branchConfusionTitle_->setWordWrap(true);
+    tableLayout->addWidget(branchConfusionTitle_);
+    tableLayout->addWidget(branchConfusion_, 1);
+    branchConfusionTitle_->hide();
+    branchConfusion_->hide();
     windChart_ = new QChartView;
     windChart_->setRenderHint(QPainter::Antialiasing);
     windChart_->setMinimumHeight(260);
@@ -645,6 +673,9 @@ void CampaignPanel::refreshStatus() {
             text += tr("; faulted rotors keep %1-%2 % (uniform)")
                         .arg(100 * r.settings.capacity.low)
                         .arg(100 * r.settings.capacity.high);
+        if (r.settings.contingency.mode != ContingencyMode::Off)
+            text += tr("; contingency %1 (survival counts survived + stopped)")
+                        .arg(QString::fromLatin1(contingencyModeName(r.settings.contingency.mode)));
         if (!r.winds.empty())
             text += tr("; in wind: %1 conditions (speed x turbulence, directions pooled)").arg(r.winds.size());
         if (!document_->campaignIsCurrent())
@@ -673,7 +704,11 @@ void CampaignPanel::refreshExplanation() {
 void CampaignPanel::refreshResult() {
     survival_->setRowCount(0);
     confusion_->setRowCount(0);
+    branchConfusion_->setRowCount(0);
     const auto& stored = document_->project().campaign;
+    const bool withContingency = stored && stored->result.settings.contingency.mode != ContingencyMode::Off;
+    branchConfusionTitle_->setVisible(withContingency);
+    branchConfusion_->setVisible(withContingency);
     if (stored) {
         const campaign::CampaignResult& r = stored->result;
         const auto addRow = [this](const QString& plan, const QString& mode, const campaign::OutcomeCounts& c) {
@@ -683,6 +718,7 @@ void CampaignPanel::refreshResult() {
                                        mode,
                                        QString::number(c.flights),
                                        QString::number(c.survived),
+                                       QString::number(c.stopped),
                                        QString::number(c.degraded),
                                        QString::number(c.crashed),
                                        pct(c.survival.fraction),
@@ -701,6 +737,15 @@ void CampaignPanel::refreshResult() {
                 QString::number(p.confusion.falseNegative), QString::number(p.confusion.trueNegative)};
             for (int col = 0; col < cells.size(); ++col)
                 confusion_->setItem(row, col, new QTableWidgetItem(cells[col]));
+            if (withContingency) {
+                const campaign::Confusion& b = p.branchConfusion;
+                const int brow = branchConfusion_->rowCount();
+                branchConfusion_->insertRow(brow);
+                const QStringList bcells = {plan, QString::number(b.truePositive), QString::number(b.falsePositive),
+                                            QString::number(b.falseNegative), QString::number(b.trueNegative)};
+                for (int col = 0; col < bcells.size(); ++col)
+                    branchConfusion_->setItem(brow, col, new QTableWidgetItem(bcells[col]));
+            }
         }
     }
     refreshExplanation();
@@ -816,6 +861,10 @@ std::optional<CampaignPanel::Request> CampaignPanel::buildRequest(QString* messa
     } catch (const std::exception& e) {
         return fail(QString::fromStdString(e.what()));
     }
+    s.contingency.mode = parseContingencyMode(contingency_->currentData().toString().toStdString(), "contingency");
+    // Tree: the grid of the project's stored trees, so a current stored tree is flown as it is.
+    if (s.contingency.mode == ContingencyMode::Tree && r.project.contingency && !r.project.contingency->trees.empty())
+        s.contingency.treeStep_s = r.project.contingency->trees.front().settings.step_s;
     s.threads = jobs_->value();
     s.wind = r.project.campaignWind;
     try {

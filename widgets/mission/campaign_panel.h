@@ -89,6 +89,10 @@ public:
     QProgressBar* progressBar() const { return progress_; }
     QTableWidget* survivalTable() const { return survival_; }
     QTableWidget* confusionTable() const { return confusion_; }
+    // Contingency of every flight (off, tree, online; CLI: campaign --contingency) and, for a
+    // campaign flown with it, "a branch existed" against survived (hidden otherwise).
+    QComboBox* contingencyCombo() const { return contingency_; }
+    QTableWidget* branchConfusionTable() const { return branchConfusion_; }
     QTabWidget* resultTabs() const { return tabs_; }  // 0: the maps, 1: the tables, 2: survival against wind
     // Wind dimensions (the project's campaign block, each edit one undo step): on/off, grid lists
     // "0, 5, 10" [m/s] and [deg], Monte Carlo ranges and speed bins, the turbulence levels flown.
@@ -148,6 +152,7 @@ private:
     QSpinBox* seed_;
     DetectionChoice* detection_;
     QComboBox* allocation_;
+    QComboBox* contingency_;
     QComboBox* capacityChoice_;
     QDoubleSpinBox* capacityLow_;
     QDoubleSpinBox* capacityHigh_;
@@ -163,6 +168,8 @@ private:
     QLabel* explanation_;  // why predicted and flown outcomes disagree, when they do
     QTableWidget* survival_;
     QTableWidget* confusion_;
+    QLabel* branchConfusionTitle_;
+    QTableWidget* branchConfusion_;
     QCheckBox* windOn_;
     QLineEdit* windSpeeds_;
     QLineEdit* windDirections_;
