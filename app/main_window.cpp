@@ -54,6 +54,7 @@
 #include "widgets/common/welcome_panel.h"
 #include "widgets/common/wheel_guard.h"
 #include "widgets/mission/campaign_panel.h"
+#include "widgets/mission/contingency_map_view.h"
 #include "widgets/mission/mission_editor.h"
 #include "widgets/mission/path_view.h"
 #include "widgets/mission/planner_panel.h"
@@ -353,6 +354,17 @@ void MainWindow::createDocks() {
     makeDock(tr("Mission"), QStringLiteral("missionDock"), missionEditor_, Qt::BottomDockWidgetArea, true);
     makeDock(tr("Planner comparison"), QStringLiteral("plannerDock"), plannerPanel_, Qt::BottomDockWidgetArea, true);
     makeDock(tr("Fault readiness"), QStringLiteral("readinessDock"), readinessMap_, Qt::BottomDockWidgetArea);
+    contingencyMap_ = new widgets::ContingencyMapView(document_);
+    makeDock(tr("Contingency map"), QStringLiteral("contingencyDock"), contingencyMap_, Qt::BottomDockWidgetArea);
+    // Tree-mode flights need the plan's tree: the Simulation dock asks, the map computes it in view.
+    connect(simulationPanel_, &widgets::SimulationPanel::treeRequested, this, [this](const QString& planner) {
+        dock(QStringLiteral("contingencyDock"))->raise();
+        contingencyMap_->computeFor(planner);
+    });
+    // A clicked branch is drawn in the 3D path view: show it.
+    connect(document_, &studio::Document::shownBranchChanged, this, [this] {
+        if (document_->shownBranchCell()) dock(QStringLiteral("pathDock"))->raise();
+    });
     makeDock(tr("Simulation"), QStringLiteral("simulationDock"), simulationPanel_, Qt::BottomDockWidgetArea, true);
     campaignPanel_ = new widgets::CampaignPanel(document_);
     connect(campaignPanel_, &widgets::CampaignPanel::userGuideRequested, this,
@@ -378,11 +390,11 @@ void MainWindow::createDocks() {
 
 void MainWindow::arrangeMissionDocks() {
     // Bottom: fault matrix | fault audit | layout search | optimise geometry | mission | planner comparison |
-    // readiness | simulation as tabs; right: the 3D path beside the admissible set, the undo history beside the
-    // hover section.
+    // readiness | contingency | simulation | campaign as tabs; right: the 3D path beside the admissible set, the undo
+    // history beside the hover section.
     QDockWidget* faults = dock(QStringLiteral("faultMatrixDock"));
     for (const char* name : {"faultAuditDock", "layoutSearchDock", "geometryOptimiserDock", "missionDock",
-                             "plannerDock", "readinessDock", "simulationDock", "campaignDock"})
+                             "plannerDock", "readinessDock", "contingencyDock", "simulationDock", "campaignDock"})
         tabifyDockWidget(faults, dock(QString::fromLatin1(name)));
     tabifyDockWidget(dock(QStringLiteral("admissibleSetDock")), dock(QStringLiteral("pathDock")));
     tabifyDockWidget(dock(QStringLiteral("hoverSectionDock")), dock(QStringLiteral("undoHistoryDock")));
@@ -826,6 +838,8 @@ bool MainWindow::exportView(const QString& which, const QString& path) {
             image = plannerPanel_->grab().toImage();
         else if (which == QLatin1String("readiness"))
             image = readinessMap_->grab().toImage();
+        else if (which == QLatin1String("contingency"))
+            image = contingencyMap_->grab().toImage();
         else if (which == QLatin1String("simulation"))
             image = simulationPanel_->grab().toImage();
         else if (which == QLatin1String("campaign"))

@@ -36,6 +36,7 @@ class PathView;
 class ReadinessMapView;
 class SimulationPanel;
 class CampaignPanel;
+class ContingencyMapView;
 class WelcomePanel;
 }  // namespace mavrisk::widgets
 
@@ -62,6 +63,7 @@ public:
     widgets::ReadinessMapView* readinessMap() const { return readinessMap_; }
     widgets::SimulationPanel* simulationPanel() const { return simulationPanel_; }
     widgets::CampaignPanel* campaignPanel() const { return campaignPanel_; }
+    widgets::ContingencyMapView* contingencyMap() const { return contingencyMap_; }
     widgets::WelcomePanel* welcomePanel() const { return welcome_; }
     QDockWidget* dock(const QString& objectName) const;
 
@@ -155,6 +157,7 @@ private:
     widgets::ReadinessMapView* readinessMap_;
     widgets::SimulationPanel* simulationPanel_;
     widgets::CampaignPanel* campaignPanel_;
+    widgets::ContingencyMapView* contingencyMap_;
     widgets::WelcomePanel* welcome_;
     QUndoView* undoView_;
     QAction* wrench4d_ = nullptr;  // Analysis > Wrench model (exclusive, mirrors the project's block)

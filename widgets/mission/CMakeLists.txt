@@ -9,6 +9,7 @@ add_library(mavrisk_widgets_mission STATIC
   path_view.cpp
   path_scene.cpp
   readiness_map_view.cpp
+  contingency_map_view.cpp
   detection_choice.cpp
   simulation_panel.cpp
   simulation_plots.cpp

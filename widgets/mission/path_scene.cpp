@@ -33,11 +33,13 @@
 #include <cmath>
 
 #include "core/analysis/admissible_set.h"
+#include "core/planning/contingency.h"
 #include "core/planning/flat_map.h"
 #include "core/planning/mission_json.h"
 #include "core/project/project.h"
 #include "core/sim/simulation_json.h"
 #include "studio/document.h"
+#include "widgets/common/branch_colours.h"
 #include "widgets/common/readiness_colours.h"
 #include "widgets/common/scene_band.h"
 #include "widgets/common/vtk_view.h"
@@ -279,6 +281,8 @@ void PathScene::clear() {
     paths_.clear();
     order_.clear();
     waypointCount_ = referencePoints_ = simulatedPoints_ = 0;
+    branchPoints_.clear();
+    branchLabel_.clear();
     marginColoured_ = false;
     margins_.clear();
 }
@@ -359,6 +363,14 @@ void PathScene::rebuild(const PathSceneInput& input) {
         if (!samples.empty() && (samples.size() - 1) % stride != 0) flight.push_back(samples.back().position_m);
         simulatedPoints_ = static_cast<int>(flight.size());
         for (const auto& p : flight) extend(p);
+    }
+    // The branch, sampled along its own clock from the switch point (t = 0) to its end.
+    if (input.branch && input.branch->plan.trajectory) {
+        const Trajectory& b = *input.branch->plan.trajectory;
+        const int n = 300;
+        for (int k = 0; k <= n; ++k) branchPoints_.push_back(b.evaluate(b.duration() * k / n).q.head<3>());
+        branchLabel_ = input.branchLabel;
+        for (const auto& p : branchPoints_) extend(p);
     }
     if (!(lo.array() <= hi.array()).all()) {
         lo = Eigen::Vector3d::Zero();
@@ -516,6 +528,31 @@ void PathScene::rebuild(const PathSceneInput& input) {
             add(dot, props_);
             // Its time and reason are in the legend: as a label beside the point it ran over the x ticks.
         }
+    }
+
+    if (branchPoints_.size() >= 2) {
+        const QColor c = branches::drawnBranchColour();
+        auto actor = actorOf(polyline(branchPoints_));
+        setColour(actor->GetProperty(), c);
+        actor->GetProperty()->SetLineWidth(5);
+        actor->GetProperty()->SetRenderLinesAsTubes(true);
+        actor->GetProperty()->LightingOff();
+        add(actor, props_);
+        // The switch point and the branch's end (a stop's hold point).
+        auto marker = vtkSmartPointer<vtkPolyData>::New();
+        vtkNew<vtkPoints> points;
+        vtkNew<vtkCellArray> verts;
+        for (const Eigen::Vector3d& p : {branchPoints_.front(), branchPoints_.back()}) {
+            const vtkIdType id = points->InsertNextPoint(p.x(), p.y(), p.z());
+            verts->InsertNextCell(1, &id);
+        }
+        marker->SetPoints(points);
+        marker->SetVerts(verts);
+        auto dots = actorOf(marker);
+        setColour(dots->GetProperty(), c.darker(130));
+        dots->GetProperty()->SetPointSize(13);
+        dots->GetProperty()->RenderPointsAsSpheresOn();
+        add(dots, props_);
     }
 
     buildWindArrow(input, extent);
@@ -766,6 +803,8 @@ void PathScene::buildLegend(const PathSceneInput& input) {
                            QStringLiteral("crash at t = %1 s (%2)")
                                .arg(input.simulation->result.crashTime_s, 0, 'f', 2)
                                .arg(QString::fromLatin1(sim::crashReasonName(input.simulation->result.crashReason)))});
+    if (branchPoints_.size() >= 2)
+        entries.push_back({LegendEntry::Line, {branches::drawnBranchColour()}, branchLabel_});
     if (!windLabel_.isEmpty()) entries.push_back({LegendEntry::Line, {QColor(26, 115, 204)}, windLabel_});
     if (vehiclePosition_)
         entries.push_back({LegendEntry::Square,

@@ -33,6 +33,10 @@ namespace mavrisk::studio {
 struct SimulationRun;
 }  // namespace mavrisk::studio
 
+namespace mavrisk::planning {
+struct Branch;
+}
+
 namespace mavrisk::widgets {
 class StudioCubeAxes;
 }
@@ -53,6 +57,10 @@ struct PathSceneInput {
     double vehicleScale = 0;
     // The legend names every plan; otherwise (compact) the selected one and "N other plans".
     bool fullLegend = false;
+    // A contingency branch (the Contingency map's clicked cell), drawn from its switch point in its own
+    // colour with a legend entry; its clock starts at the switch. None: no branch drawn.
+    const planning::Branch* branch = nullptr;
+    QString branchLabel;  // the legend's text ("stop branch of M3 from 9.50 s")
 };
 
 class PathScene {
@@ -76,6 +84,8 @@ public:
     int waypointCount() const { return waypointCount_; }
     int referencePointCount() const { return referencePoints_; }
     int simulatedPointCount() const { return simulatedPoints_; }
+    // The drawn contingency branch's points (empty: none drawn); the first is its switch point.
+    const std::vector<Eigen::Vector3d>& branchPoints() const { return branchPoints_; }
     std::optional<Eigen::Vector3d> vehiclePosition() const { return vehiclePosition_; }
     Eigen::Vector3d vehicleEuler() const { return vehicleEuler_; }  // [roll, pitch, yaw] [rad] drawn
     int rotorDiscCount() const { return static_cast<int>(rotorColours_.size()); }
@@ -153,6 +163,8 @@ private:
     vtkSmartPointer<vtkScalarBarActor> colourBar_;
 
     std::map<QString, std::vector<Eigen::Vector3d>> paths_;
+    std::vector<Eigen::Vector3d> branchPoints_;
+    QString branchLabel_;
     QStringList order_;
     int waypointCount_ = 0, referencePoints_ = 0, simulatedPoints_ = 0;
     std::optional<Eigen::Vector3d> vehiclePosition_;

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/project/contingency_store.h"
 #include "studio/document.h"
 #include "studio/messages.h"
 #include "widgets/common/vtk_view.h"
@@ -189,6 +190,7 @@ PathView::PathView(studio::Document* document, QWidget* parent) : QWidget(parent
           &studio::Document::simulationChanged, &studio::Document::projectChanged})
         connect(document_, signal, this, &PathView::rebuild);
     connect(document_, &studio::Document::selectedPlannerChanged, this, &PathView::rebuild);
+    connect(document_, &studio::Document::shownBranchChanged, this, &PathView::rebuild);
     connect(document_, &studio::Document::projectReplaced, this, [this] { cameraInitialised_ = false; });
     rebuild();
 }
@@ -205,6 +207,17 @@ PathSceneInput inputOf(const studio::Document& document, bool colourByMargin, bo
     input.time_s = document.currentTime();
     input.colourByMargin = colourByMargin;
     input.fullLegend = fullLegend;
+    if (const planning::ContingencyCell* cell = document.shownBranchCell()) {
+        const planning::ContingencyTree* tree =
+            document.project().contingency->treeOf(document.shownBranchPlanner().toStdString());
+        input.branch = &cell->branch;
+        input.branchLabel = QStringLiteral("%1 branch of %2 (%3) from %4 s, %5 s long")
+                                .arg(QLatin1String(planning::branchKindName(cell->branch.kind)),
+                                     QString::fromStdString(tree->modes[static_cast<std::size_t>(cell->mode)]),
+                                     document.shownBranchPlanner())
+                                .arg(cell->detectionTime_s, 0, 'f', 2)
+                                .arg(cell->branch.duration_s, 0, 'f', 2);
+    }
     return input;
 }
 }  // namespace
