@@ -33,6 +33,8 @@
 #include "core/planning/design_tables.h"
 #include "core/planning/plan_report.h"
 #include "core/project/campaign_json.h"
+#include "core/project/contingency_settings.h"
+#include "core/project/contingency_store.h"
 #include "core/project/design_requests.h"
 #include "core/project/project.h"
 #include "core/sim/simulation_report.h"
@@ -43,6 +45,7 @@
 #include "widgets/common/style.h"
 #include "widgets/common/vtk_view.h"
 #include "widgets/mission/campaign_map.h"
+#include "widgets/mission/contingency_map_view.h"
 #include "widgets/mission/path_view.h"
 #include "widgets/mission/readiness_map_view.h"
 #include "widgets/mission/simulation_plots.h"
@@ -62,8 +65,9 @@ const QStringList& headings() {
         QStringLiteral("5 Paths and fault readiness"),
         QStringLiteral("6 Simulation"),
         QStringLiteral("7 Fault campaign"),
-        QStringLiteral("8 Comparison with the paper"),
-        QStringLiteral("9 Data files"),
+        QStringLiteral("8 Contingency"),
+        QStringLiteral("9 Comparison with the paper"),
+        QStringLiteral("10 Data files"),
     };
     return h;
 }
@@ -992,7 +996,116 @@ void campaignSection(Builder& b, const Project& project, const ReportOptions& o)
 }
 
 // ---------------------------------------------------------------------------------------------
-// 8 Paper comparison
+// 8 Contingency
+
+void contingencySection(Builder& b, const Project& project, const ReportOptions& o) {
+    b.heading(headings()[7]);
+    if (!project.contingency) {
+        b.content.summary << QStringLiteral("<b>Contingency:</b> no tree stored.");
+        b.para(QStringLiteral(
+            "<b>No contingency tree stored.</b> A contingency tree plans, for every fault mode at every fault time "
+            "of a plan, a recovery branch (continue to the mission's end, else stop and hold, else none): the "
+            "studio's Contingency map dock, or <code>mavrisk contingency --save-results</code>."));
+    } else {
+        const StoredContingency& stored = *project.contingency;
+        const bool current = contingencyIsCurrent(project);
+        b.para(QStringLiteral("Recovery branches planned before take-off from each plan's state at the detection "
+                              "time (fault time + the detector's expected delay), on the detected mode's admissible "
+                              "set with the exact flat wrench. A plan is <i>contingency-ready</i> when every cell "
+                              "has a branch.%1")
+                   .arg(current ? QString()
+                                : QStringLiteral(" <b style=\"color:#b02020\">Stale:</b> the design or its inputs "
+                                                 "changed since the trees were planned; tree-mode flights do not "
+                                                 "use them.")));
+        ReportTable completeness{
+            QStringLiteral("contingency_completeness"),
+            QStringLiteral("Tree completeness per plan: the cells (modes x fault times) and the kind of branch "
+                           "each has."),
+            {QStringLiteral("plan"), QStringLiteral("T [s]"), QStringLiteral("step [s]"), QStringLiteral("detection"),
+             QStringLiteral("delay [s]"), QStringLiteral("modes"), QStringLiteral("cells"), QStringLiteral("continue"),
+             QStringLiteral("stop"), QStringLiteral("none"), QStringLiteral("contingency_ready")}};
+        for (const planning::ContingencyTree& t : stored.trees) {
+            const bool ready = t.ready();
+            completeness.rows.push_back(
+                {cell(QString::fromStdString(t.planner)), num(t.planDuration_s, fx(t.planDuration_s, 2)),
+                 num(t.settings.step_s, g(t.settings.step_s)), cell(QString::fromStdString(t.settings.detection)),
+                 num(t.settings.detectionDelay_s, g(t.settings.detectionDelay_s)),
+                 intCell(static_cast<int>(t.modes.size())), intCell(static_cast<int>(t.cells.size())),
+                 intCell(t.count(planning::BranchKind::Continue)), intCell(t.count(planning::BranchKind::Stop)),
+                 coloured(intCell(t.count(planning::BranchKind::None)), ready ? goodColour() : badColour()),
+                 coloured(cell(ready ? QStringLiteral("yes") : QStringLiteral("no")),
+                          ready ? goodColour() : badColour())});
+            b.content.summary << QStringLiteral(
+                                     "<b>Contingency, %1:</b> %2 of %3 cells have a branch (continue %4, stop %5); "
+                                     "%6.")
+                                     .arg(esc(t.planner))
+                                     .arg(t.count(planning::BranchKind::Continue) + t.count(planning::BranchKind::Stop))
+                                     .arg(t.cells.size())
+                                     .arg(t.count(planning::BranchKind::Continue))
+                                     .arg(t.count(planning::BranchKind::Stop))
+                                     .arg(ready ? QStringLiteral("contingency-ready")
+                                                : QStringLiteral("not contingency-ready"));
+        }
+        b.table(completeness);
+        for (std::size_t i = 0; i < stored.trees.size(); ++i) {
+            const planning::ContingencyTree& t = stored.trees[i];
+            const int height = 260 + 34 * static_cast<int>(t.modes.size());
+            b.figure(QStringLiteral("contingency_%1").arg(i + 1),
+                     widgets::renderContingencyMap(t, QSize(1400, std::min(1400, height))),
+                     QStringLiteral("Contingency map of the %1 plan: fault time t [s] (x, one cell every %2 s) and "
+                                    "fault mode (y), each cell coloured by the branch planned from t + %3 s: continue "
+                                    "to the mission's end (green), stop and hold (amber) or none (red: no way out).")
+                         .arg(esc(t.planner))
+                         .arg(g(t.settings.step_s))
+                         .arg(g(t.settings.detectionDelay_s)));
+        }
+    }
+
+    // Survival with and without contingency: one row per plan of each campaign held.
+    std::vector<const campaign::StoredCampaign*> campaigns;
+    if (project.campaign) campaigns.push_back(project.campaign.get());
+    for (const auto& c : o.comparedCampaigns)
+        if (c) campaigns.push_back(c.get());
+    if (campaigns.empty()) {
+        b.note(
+            QStringLiteral("No fault campaign stored: survival with and without contingency is compared when "
+                           "campaigns flown both ways are given."));
+        return;
+    }
+    ReportTable survival{
+        QStringLiteral("contingency_campaigns"),
+        QStringLiteral("Fault-campaign survival with and without contingency: survival counts survived + stopped "
+                       "(a stop branch's hold reached and held), with the Wilson 95 % interval."),
+        {QStringLiteral("plan"), QStringLiteral("contingency"), QStringLiteral("detection"), QStringLiteral("flights"),
+         QStringLiteral("survived"), QStringLiteral("stopped"), QStringLiteral("degraded"), QStringLiteral("crashed"),
+         QStringLiteral("survival [%]"), QStringLiteral("95 % low [%]"), QStringLiteral("95 % high [%]")}};
+    bool with = false, without = false;
+    for (const campaign::StoredCampaign* c : campaigns) {
+        const campaign::CampaignResult& r = c->result;
+        const ContingencyMode mode = r.settings.contingency.mode;
+        (mode == ContingencyMode::Off ? without : with) = true;
+        for (const campaign::PlanSummary& p : r.plans) {
+            const campaign::OutcomeCounts& n = p.overall;
+            survival.rows.push_back(
+                {cell(QString::fromStdString(p.planner)), cell(QString::fromLatin1(contingencyModeName(mode))),
+                 cell(QString::fromStdString(sim::detectionSpec(r.simulation.detection))), intCell(n.flights),
+                 intCell(n.survived), intCell(n.stopped), intCell(n.degraded), intCell(n.crashed),
+                 num(100 * n.survival.fraction, fx(100 * n.survival.fraction, 1)),
+                 num(100 * n.survival.low, fx(100 * n.survival.low, 1)),
+                 num(100 * n.survival.high, fx(100 * n.survival.high, 1))});
+        }
+    }
+    b.table(survival);
+    if (!with || !without)
+        b.note(QStringLiteral("The project holds one campaign, flown %1 contingency; the other row comes from a "
+                              "campaign flown %2 it (the Campaign dock's Contingency choice, or <code>mavrisk "
+                              "campaign --contingency</code>), and a project stores its last campaign only.")
+                   .arg(with ? QStringLiteral("with") : QStringLiteral("without"),
+                        with ? QStringLiteral("without") : QStringLiteral("with")));
+}
+
+// ---------------------------------------------------------------------------------------------
+// 9 Paper comparison
 
 // Near, not equal: a file's positions are decimals where the preset's come from cos/sin.
 bool matchesPreset(const Airframe& a, const Airframe& p) {
@@ -1014,7 +1127,7 @@ bool matchesPreset(const Airframe& a, const Airframe& p) {
 }
 
 void paperSection(Builder& b, const Airframe& a) {
-    b.heading(headings()[7]);
+    b.heading(headings()[8]);
     const Preset* match = nullptr;
     QStringList ids;
     for (const Preset& p : paperPresets()) {
@@ -1115,7 +1228,7 @@ void paperSection(Builder& b, const Airframe& a) {
 // 8 Data files
 
 void dataSection(Builder& b) {
-    b.heading(headings()[8], false);
+    b.heading(headings()[9], false);
     QString list = QStringLiteral(
         "<p>Every table of this report is also written as CSV (header row with units) and JSON "
         "({\"id\", \"caption\", \"columns\", \"rows\"}, numbers at full precision) when tables are exported "
@@ -1174,6 +1287,8 @@ ReportContent buildProjectReport(const Project& project, const studio::Simulatio
     simulationSection(b, project, simulation, options);
     step(0.89, "campaign");
     campaignSection(b, project, options);
+    step(0.895, "contingency");
+    contingencySection(b, project, options);
     step(0.9, "comparison with the paper");
     paperSection(b, a);
     dataSection(b);

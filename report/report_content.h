@@ -2,11 +2,13 @@
 // The content of a project report, independent of its format: numbered sections, tables (with the
 // number behind every cell, for CSV and JSON) and captioned figures with units. Sections: airframe,
 // fault table, admissible sets, planner comparison, paths and fault readiness, simulation,
-// comparison with the paper, data files. Formats: report_html.h, report_pdf.h, report_tables.h.
+// fault campaign, contingency, comparison with the paper, data files. Formats: report_html.h, report_pdf.h,
+// report_tables.h.
 #include <QColor>
 #include <QImage>
 #include <QString>
 #include <QStringList>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -21,6 +23,9 @@ namespace planning {
 struct StoredDesign;
 struct PlannerRun;
 }  // namespace planning
+namespace campaign {
+struct StoredCampaign;
+}
 }  // namespace mavrisk
 
 namespace mavrisk::studio {
@@ -51,6 +56,9 @@ struct ReportOptions {
     std::optional<QImage> pathPicture;        // the 3D path picture of the paths section
     std::optional<QImage> simulationPicture;  // the simulation plots
     std::optional<QImage> windPicture;        // the stored campaign's survival against wind speed
+    // Campaigns compared in the contingency section beside the project's stored one (a project
+    // keeps its last campaign only): survival with and without contingency, a row per plan each.
+    std::vector<std::shared_ptr<const campaign::StoredCampaign>> comparedCampaigns;
     // Progress (fraction, the section being built) and Cancel (CancelledError between steps and
     // inside the fault analysis); null: none.
     ProgressSink* progress = nullptr;
