@@ -357,10 +357,11 @@ void MainWindow::createDocks() {
     contingencyMap_ = new widgets::ContingencyMapView(document_);
     makeDock(tr("Contingency map"), QStringLiteral("contingencyDock"), contingencyMap_, Qt::BottomDockWidgetArea);
     // Tree-mode flights need the plan's tree: the Simulation dock asks, the map computes it in view.
-    connect(simulationPanel_, &widgets::SimulationPanel::treeRequested, this, [this](const QString& planner) {
-        dock(QStringLiteral("contingencyDock"))->raise();
-        contingencyMap_->computeFor(planner);
-    });
+    connect(simulationPanel_, &widgets::SimulationPanel::treeRequested, this,
+            [this](const QString& planner, const std::vector<FaultCase>& modes) {
+                dock(QStringLiteral("contingencyDock"))->raise();
+                contingencyMap_->computeFor(planner, modes);
+            });
     // A clicked branch is drawn in the 3D path view: show it.
     connect(document_, &studio::Document::shownBranchChanged, this, [this] {
         if (document_->shownBranchCell()) dock(QStringLiteral("pathDock"))->raise();

@@ -10,3 +10,7 @@ add_dependencies(mavrisk-studio-test mavrisk_sample_projects)
 
 mavrisk_add_test(test_recovery SOURCES test_recovery.cpp GL)
 add_dependencies(test_recovery mavrisk-studio-test)
+
+# Contingency in the studio: the map, its background computation and stored tree, the Simulation and
+# Campaign docks with contingency, the drawn branch, the report section, the layout at two sizes.
+mavrisk_add_test(test_contingency_studio SOURCES test_contingency_studio.cpp LIBS mavrisk_main_window GL)

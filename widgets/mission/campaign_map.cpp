@@ -163,9 +163,14 @@ std::vector<CampaignHeaderLine> campaignPlanHeader(const CampaignMapData& d, int
     if (!d.campaign || plan < 0 || plan >= static_cast<int>(d.campaign->result.plans.size())) return {};
     const campaign::PlanSummary& ps = d.campaign->result.plans[static_cast<std::size_t>(plan)];
     const campaign::Proportion& s = ps.overall.survival;
+    // With contingency survival counts the stop branches' safe holds too.
+    const bool contingency = d.campaign->result.settings.contingency.mode != ContingencyMode::Off;
     const QString title = QObject::tr("%1 (T = %2 s): survived %3 of %4 = %5 % (95 %: %6-%7 %)%8")
                               .arg(QString::fromStdString(ps.planner), QString::number(ps.duration_s, 'f', 2))
-                              .arg(ps.overall.survived)
+                              .arg(contingency ? QObject::tr("%1 + stopped %2")
+                                                     .arg(ps.overall.survived)
+                                                     .arg(ps.overall.stopped)
+                                               : QString::number(ps.overall.survived))
                               .arg(ps.overall.flights)
                               .arg(percent(s.fraction), percent(s.low), percent(s.high))
                               .arg(d.current ? QString() : QObject::tr("; stale: the inputs changed"));
@@ -303,6 +308,8 @@ void paintCampaignPlan(QPainter& p, const CampaignMapData& d, int plan, const QR
     swatch(campaignOutcomeColour(Outcome::Degraded),
            QObject::tr("degraded (error > %1 m)").arg(r.settings.degradedThreshold_m, 0, 'g', 3));
     swatch(campaignOutcomeColour(Outcome::Crashed), QObject::tr("crashed"));
+    if (r.settings.contingency.mode != ContingencyMode::Off)
+        swatch(campaignOutcomeColour(Outcome::Stopped), QObject::tr("stopped (hold reached)"));
     // The margin colours, short enough to fit under the readiness map.
     x = std::max(x, l.readiness.left());
     p.setPen(Qt::black);

@@ -11,6 +11,7 @@
 #include <QPainter>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QToolTip>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -213,7 +214,7 @@ class ContingencyMapCanvas : public QWidget {
 public:
     explicit ContingencyMapCanvas(ContingencyMapView* view) : QWidget(view), view_(view) {
         setMouseTracking(true);
-        setMinimumSize(360, 180);
+        setMinimumSize(360, 160);
         setAttribute(Qt::WA_OpaquePaintEvent);
     }
     QRectF area() const { return QRectF(4, 4, width() - 8, height() - 8); }
@@ -312,6 +313,7 @@ ContingencyMapView::ContingencyMapView(studio::Document* document, QWidget* pare
     progress_->setMaximumWidth(220);
     progress_->hide();  // while a tree is planned
     stage_ = new QLabel;
+    stage_->hide();
     progressRow->addWidget(progress_);
     progressRow->addWidget(stage_, 1);
     layout->addLayout(progressRow);
@@ -329,7 +331,14 @@ ContingencyMapView::ContingencyMapView(studio::Document* document, QWidget* pare
     summary_->setWordWrap(true);
     layout->addWidget(summary_);
     canvas_ = new ContingencyMapCanvas(this);
-    layout->addWidget(canvas_, 1);
+    // Trees of many modes need more height than a dock has: scroll rather than squash the rows (and the
+    // dock keeps the small minimum height of its neighbours in the tab group).
+    auto* scroll = new QScrollArea;
+    scroll->setWidget(canvas_);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    layout->addWidget(scroll, 1);
 
     connect(planner_, &QComboBox::currentIndexChanged, this, [this] {
         if (updatingCombo_) return;
@@ -341,7 +350,7 @@ ContingencyMapView::ContingencyMapView(studio::Document* document, QWidget* pare
     connect(clearBranch_, &QPushButton::clicked, document_, &studio::Document::clearShownBranch);
     connect(job_, &studio::JobSignals::progressChanged, this, [this](double fraction, const QString& stage) {
         progress_->setValue(static_cast<int>(std::lround(1000 * fraction)));
-        stage_->setText(tr("Planning %1: %2").arg(runningPlanner_, stage));
+        setStage(tr("Planning %1: %2").arg(runningPlanner_, stage));
     });
     connect(job_, &studio::JobSignals::busyChanged, this, [this](bool busy) {
         computeButton_->setEnabled(!busy && planner_->count() > 0);
@@ -361,7 +370,7 @@ ContingencyMapView::ContingencyMapView(studio::Document* document, QWidget* pare
         connect(document_, changed, this, rebuild);
     connect(document_, &studio::Document::projectReplaced, this, [this] {
         if (job_->isBusy()) cancel();  // a tree of the previous project must not land in the new one
-        stage_->clear();
+        setStage({});
     });
     connect(document_, &studio::Document::shownBranchChanged, this, [this] {
         clearBranch_->setEnabled(document_->shownBranchCell() != nullptr);
@@ -388,6 +397,11 @@ QString ContingencyMapView::bannerText() const { return banner_->isHidden() ? QS
 QString ContingencyMapView::message() const { return message_->isHidden() ? QString() : message_->text(); }
 QString ContingencyMapView::summaryText() const { return summary_->text(); }
 bool ContingencyMapView::isComputing() const { return job_->isBusy(); }
+
+void ContingencyMapView::setStage(const QString& text) {
+    stage_->setText(text);
+    stage_->setVisible(!text.isEmpty());
+}
 
 void ContingencyMapView::showMessage(const QString& text, bool error) {
     message_->setText(text);
@@ -460,7 +474,7 @@ void ContingencyMapView::refresh() {
     clearBranch_->setEnabled(document_->shownBranchCell() != nullptr);
     // Rows of at least 14 px, so a tree of many modes scrolls the dock rather than squashing them.
     const int lines = canvas_->fontMetrics().height();
-    canvas_->setMinimumHeight(std::max(180, (tree ? static_cast<int>(tree->modes.size()) : 1) * 14 + 5 * lines + 40));
+    canvas_->setMinimumHeight(std::max(160, (tree ? static_cast<int>(tree->modes.size()) : 1) * 14 + 5 * lines + 40));
     canvas_->update();
 }
 
@@ -512,7 +526,7 @@ bool ContingencyMapView::compute() {
     submitted_ = r->project;
     runningPlanner_ = planner_->currentText();
     progress_->setValue(0);
-    stage_->setText(tr("Planning %1: starting").arg(runningPlanner_));
+    setStage(tr("Planning %1: starting").arg(runningPlanner_));
     const Request request = *r;
     job_->submit(
         [request](ProgressSink& progress) {
@@ -522,16 +536,34 @@ bool ContingencyMapView::compute() {
     return true;
 }
 
-void ContingencyMapView::computeFor(const QString& planner) {
+void ContingencyMapView::computeFor(const QString& planner, const std::vector<FaultCase>& needed) {
     const int i = planner_->findText(planner);
     if (i >= 0) planner_->setCurrentIndex(i);
+    // The form's modes (empty: the design's), with the needed ones added when they are not among them.
+    std::vector<FaultCase> modes;
+    const QString text = modes_->text().trimmed();
+    try {
+        if (!text.isEmpty())
+            modes = parseFaultList(text.toStdString(), document_->airframe().rotorCount());
+        else if (document_->project().design)
+            modes = document_->project().design->modes;
+    } catch (const std::exception&) {
+        modes.clear();  // compute() names the bad list
+    }
+    bool added = false;
+    for (const FaultCase& f : needed)
+        if (std::find(modes.begin(), modes.end(), f) == modes.end()) {
+            modes.push_back(f);
+            added = true;
+        }
+    if (added) modes_->setText(QString::fromStdString(faultListText(modes)));
     compute();
 }
 
 void ContingencyMapView::cancel() {
     if (!job_->isBusy()) return;
     job_->cancel();
-    stage_->setText(tr("Cancelled; the stored trees are kept."));
+    setStage(tr("Cancelled; the stored trees are kept."));
     emit computeFinished(false);
 }
 
@@ -564,7 +596,7 @@ std::shared_ptr<const StoredContingency> ContingencyMapView::mergedStore(const P
 void ContingencyMapView::onFinished(const studio::JobOutcome<ContingencyResult>& outcome) {
     if (!outcome.error.isEmpty()) {
         showMessage(tr("The contingency tree failed: %1").arg(outcome.error));
-        stage_->setText(tr("Failed; the stored trees are kept."));
+        setStage(tr("Failed; the stored trees are kept."));
         emit computeFinished(false);
         return;
     }
@@ -573,7 +605,7 @@ void ContingencyMapView::onFinished(const studio::JobOutcome<ContingencyResult>&
         showMessage(
             tr("The design or its inputs changed while the tree was planned: it was not stored. Compute "
                "again."));
-        stage_->clear();
+        setStage({});
         emit computeFinished(false);
         return;
     }
@@ -586,12 +618,12 @@ void ContingencyMapView::onFinished(const studio::JobOutcome<ContingencyResult>&
     }
     progress_->setValue(1000);
     const ContingencyTree& t = outcome.value->trees.front();
-    stage_->setText(tr("Done in %1 s: %2 cells, continue %3, stop %4, none %5")
-                        .arg(outcome.elapsed_ms / 1000, 0, 'f', 1)
-                        .arg(t.cells.size())
-                        .arg(t.count(BranchKind::Continue))
-                        .arg(t.count(BranchKind::Stop))
-                        .arg(t.count(BranchKind::None)));
+    setStage(tr("Done in %1 s: %2 cells, continue %3, stop %4, none %5")
+                 .arg(outcome.elapsed_ms / 1000, 0, 'f', 1)
+                 .arg(t.cells.size())
+                 .arg(t.count(BranchKind::Continue))
+                 .arg(t.count(BranchKind::Stop))
+                 .arg(t.count(BranchKind::None)));
     emit computeFinished(true);
 }
 

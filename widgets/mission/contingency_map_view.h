@@ -88,8 +88,9 @@ public:
     QStringList cutTexts() const;
 
 public slots:
-    // Shows `planner` and computes its tree (the Simulation dock's "Compute the tree").
-    void computeFor(const QString& planner);
+    // Shows `planner` and computes its tree with the form's modes and `needed` besides (the
+    // Simulation dock's "Compute the tree": the modes its flight can declare).
+    void computeFor(const QString& planner, const std::vector<mavrisk::FaultCase>& needed = {});
 
 signals:
     void computeFinished(bool stored);  // false: failed or cancelled
@@ -100,6 +101,7 @@ private:
     void rebuildCombo();
     void onFinished(const studio::JobOutcome<ContingencyResult>& outcome);
     void showMessage(const QString& text, bool error = true);
+    void setStage(const QString& text);  // the progress line; hidden when empty
     void onCellClicked(const QPoint& pos);
 
     studio::Document* document_;

@@ -334,7 +334,10 @@ SimulationPanel::SimulationPanel(studio::Document* document, QWidget* parent)
         document_->setSimulationContingency(
             parseContingencyMode(contingency_->currentData().toString().toStdString(), "contingency"));
     });
-    connect(computeTree_, &QPushButton::clicked, this, [this] { emit treeRequested(planCombo_->currentText()); });
+    connect(computeTree_, &QPushButton::clicked, this, [this] {
+        const std::optional<std::vector<sim::FaultEvent>> faults = tableFaults(nullptr);
+        emit treeRequested(planCombo_->currentText(), faults ? declarableModes(*faults) : std::vector<FaultCase>{});
+    });
     connect(document_, &studio::Document::simulationContingencyChanged, this, &SimulationPanel::refreshContingency);
     connect(document_, &studio::Document::contingencyChanged, this, &SimulationPanel::refreshContingency);
     connect(fromMap, &QPushButton::clicked, this, &SimulationPanel::useReadinessSelection);

@@ -107,8 +107,9 @@ public:
 
 signals:
     void runFinished(bool stored);  // after each finished job (false: failed or cancelled)
-    // Tree mode needs the contingency tree of `planner`: the Contingency map dock computes it.
-    void treeRequested(const QString& planner);
+    // Tree mode needs the contingency tree of `planner` with at least `modes` (the modes the flight's
+    // detector can declare): the Contingency map dock computes it.
+    void treeRequested(const QString& planner, const std::vector<mavrisk::FaultCase>& modes);
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
