@@ -492,14 +492,17 @@ private slots:
     // title was clipped at the right and the legend covered a third of the scene. At the dock's sizes in
     // the window's mission layout (1600 x 1000: 550 x 355, 1280 x 800: 362 x 270) the crash is a legend
     // entry, the title fits its band and the legend covers no axis title or tick label: in the smaller
-    // pane it is folded to one line, which a click unfolds (and another folds again).
+    // pane it would cover a quarter of the scene, in the larger the z ticks, so in both it is folded to
+    // one line, which a click unfolds (and another folds again).
     void crashInTheLegendAndTitleWhole_data() {
         QTest::addColumn<QSize>("size");
-        QTest::newRow("1600x1000") << QSize(550, 355);
-        QTest::newRow("1280x800") << QSize(362, 270);
+        QTest::addColumn<bool>("folded");
+        QTest::newRow("1600x1000") << QSize(550, 355) << true;
+        QTest::newRow("1280x800") << QSize(362, 270) << true;
     }
     void crashInTheLegendAndTitleWhole() {
         QFETCH(QSize, size);
+        QFETCH(bool, folded);
         studio::Document doc;
         openWithDesign(doc);
         doc.setSelectedPlanner(QStringLiteral("RIP"));
@@ -542,8 +545,7 @@ private slots:
                 QVERIFY2(!QRectF(legend).intersects(t), "the legend covers an axis text");
                 QVERIFY(QRectF(scene.sceneViewport()).contains(t));
             }
-        const bool small = size.width() < 550;
-        QCOMPARE(scene.legendFolded(), small);
+        QCOMPARE(scene.legendFolded(), folded);
         const double viewportArea = double(scene.sceneViewport().width()) * scene.sceneViewport().height();
         QVERIFY2(legend.width() * legend.height() <= PathScene::kLegendFoldShare * viewportArea,
                  qPrintable(QStringLiteral("legend %1 x %2 px").arg(legend.width()).arg(legend.height())));
@@ -554,16 +556,16 @@ private slots:
                               QPoint(box.center().x(), view.vtkView()->height() - 1 - box.center().y()));
         };
         clickLegend();
-        QTRY_COMPARE(scene.legendFolded(), !small);
+        QTRY_COMPARE(scene.legendFolded(), !folded);
         QVERIFY(scene.hasLegendChoice());
-        if (small) {
+        if (folded) {
             QVERIFY(scene.legendBox().height() > 3 * legend.height());  // every entry shown
             QVERIFY(QRectF(scene.sceneViewport()).contains(scene.legendBox()));
         }
         QVERIFY(savePicture(view.grabImage(),
                             QStringLiteral("pv-crash-%1x%2-clicked.png").arg(size.width()).arg(size.height())));
         clickLegend();
-        QTRY_COMPARE(scene.legendFolded(), small);
+        QTRY_COMPARE(scene.legendFolded(), folded);
         // A drag over the legend rotates the view and leaves it as it is.
         const QRect box = scene.legendBox();
         const QPoint from(box.center().x(), view.vtkView()->height() - 1 - box.center().y());
@@ -571,7 +573,7 @@ private slots:
         QTest::mouseMove(view.vtkView(), from + QPoint(40, 10));
         QTest::mouseRelease(view.vtkView(), Qt::LeftButton, {}, from + QPoint(40, 10));
         view.grabImage();
-        QCOMPARE(scene.legendFolded(), small);
+        QCOMPARE(scene.legendFolded(), folded);
     }
 
     // A flight in the air: its steady wind is an arrow above the box, named in the legend; the vacuum has none.

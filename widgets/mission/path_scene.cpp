@@ -862,13 +862,33 @@ bool PathScene::fitAxesTexts() {
     if (fitRenders_ <= 0) return false;
     --fitRenders_;
     // Every axis title and tick label of the last render inside the scene's viewport, or zoom out a step.
+    // An open legend covers none of them either: a few more steps, then the legend folds (unless the user chose).
     const QRectF room = QRectF(sceneViewport_).adjusted(2, 2, -2, -2);
-    bool inside = true;
-    for (const QRectF& t : axes_->titleBoxes(renderer_)) inside &= room.contains(t);
-    for (const QRectF& l : axes_->labelBoxes(renderer_)) inside &= room.contains(l);
-    if (inside || room.isEmpty()) {
+    const bool legendOpen = !legendFolded_ && !legendBox_.isEmpty();
+    bool inside = true, clear = true;
+    auto check = [&](const QRectF& t) {
+        inside &= room.contains(t);
+        if (legendOpen) clear &= !QRectF(legendBox_).intersects(t);
+    };
+    for (const QRectF& t : axes_->titleBoxes(renderer_)) check(t);
+    for (const QRectF& l : axes_->labelBoxes(renderer_)) check(l);
+    if ((inside && clear) || room.isEmpty()) {
         fitRenders_ = 0;
         return false;
+    }
+    if (inside && !clear) {
+        if (legendChoice_) {  // the user opened it over the axes
+            fitRenders_ = 0;
+            return false;
+        }
+        if (legendZoomsLeft_ <= 0) {
+            // Folded at the next layout, with the scene as large as before these steps.
+            legendCoversAxes_ = true;
+            renderer_->GetActiveCamera()->Zoom(std::pow(0.93, -kLegendZoomSteps));
+            renderer_->ResetCameraClippingRange();
+            return true;
+        }
+        --legendZoomsLeft_;
     }
     renderer_->GetActiveCamera()->Zoom(0.93);
     renderer_->ResetCameraClippingRange();
@@ -919,7 +939,8 @@ void PathScene::layoutOverlay() {
         const int boxW = colX.back() - 3 * gap + 2 * pad, boxH = rows * rowH + 2 * pad;
         legendBox_ = QRect(left, top - boxH, boxW, boxH);
         const double sceneArea = static_cast<double>(sceneViewport_.width()) * sceneH;
-        legendFolded_ = legendChoice_.value_or(static_cast<double>(boxW) * boxH > kLegendFoldShare * sceneArea);
+        legendFolded_ = legendChoice_.value_or(legendCoversAxes_ ||
+                                               static_cast<double>(boxW) * boxH > kLegendFoldShare * sceneArea);
         for (auto& t : legendTexts_) t->SetVisibility(!legendFolded_);
         legendFoldText_->SetVisibility(legendFolded_);
         if (legendFolded_) {
@@ -1057,6 +1078,8 @@ void PathScene::resetCamera() {
     camera->Zoom(0.8);
     renderer_->ResetCameraClippingRange();
     fitRenders_ = 10;  // the next renders zoom out until the axes' texts are in view (fitAxesTexts)
+    legendZoomsLeft_ = kLegendZoomSteps;
+    legendCoversAxes_ = false;
 }
 
 }  // namespace mavrisk::widgets

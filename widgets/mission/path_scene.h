@@ -111,8 +111,10 @@ public:
     int legendFontPx() const;  // the font size the legend's texts are drawn with
     QRect legendBox() const;   // empty: no legend
     // The legend folds to one line ("legend: N entries, click to show") where it would cover more than
-    // kLegendFoldShare of the scene, unless the user chose; a click on it (PathView) flips the choice.
+    // kLegendFoldShare of the scene or, after a camera reset, an axis text that a few zoom steps do not
+    // clear, unless the user chose; a click on it (PathView) flips the choice.
     static constexpr double kLegendFoldShare = 0.25;
+    static constexpr int kLegendZoomSteps = 3;           // of 0.93 each
     bool legendFolded() const { return legendFolded_; }  // as last drawn
     void setLegendFolded(bool folded);                   // the user's choice, kept until clearLegendChoice
     void clearLegendChoice();                            // back to folding by size
@@ -183,7 +185,9 @@ private:
     bool marginColoured_ = false;
     std::vector<double> margins_;
     QString title_;
-    int fitRenders_ = 0;  // renders left to fit the axes' texts in after a camera reset
+    int fitRenders_ = 0;             // renders left to fit the axes' texts in after a camera reset
+    int legendZoomsLeft_ = 0;        // of them, zoom steps to clear the open legend before it folds
+    bool legendCoversAxes_ = false;  // it did not clear: folded until the next camera reset
     QString colourBarTitle_;
     QString referenceLabel_;
     std::optional<Eigen::Vector3d> wind_mps_;
