@@ -165,15 +165,14 @@ std::vector<CampaignHeaderLine> campaignPlanHeader(const CampaignMapData& d, int
     const campaign::Proportion& s = ps.overall.survival;
     // With contingency survival counts the stop branches' safe holds too.
     const bool contingency = d.campaign->result.settings.contingency.mode != ContingencyMode::Off;
-    const QString title = QObject::tr("%1 (T = %2 s): survived %3 of %4 = %5 % (95 %: %6-%7 %)%8")
-                              .arg(QString::fromStdString(ps.planner), QString::number(ps.duration_s, 'f', 2))
-                              .arg(contingency ? QObject::tr("%1 + stopped %2")
-                                                     .arg(ps.overall.survived)
-                                                     .arg(ps.overall.stopped)
-                                               : QString::number(ps.overall.survived))
-                              .arg(ps.overall.flights)
-                              .arg(percent(s.fraction), percent(s.low), percent(s.high))
-                              .arg(d.current ? QString() : QObject::tr("; stale: the inputs changed"));
+    const QString title =
+        QObject::tr("%1 (T = %2 s): survived %3 of %4 = %5 % (95 %: %6-%7 %)%8")
+            .arg(QString::fromStdString(ps.planner), QString::number(ps.duration_s, 'f', 2))
+            .arg(contingency ? QObject::tr("%1 + stopped %2").arg(ps.overall.survived).arg(ps.overall.stopped)
+                             : QString::number(ps.overall.survived))
+            .arg(ps.overall.flights)
+            .arg(percent(s.fraction), percent(s.low), percent(s.high))
+            .arg(d.current ? QString() : QObject::tr("; stale: the inputs changed"));
     const QString counts =
         QObject::tr("degraded %1, crashed %2; readiness margin >= 0 vs survived: TP %3, FP %4, FN %5, TN %6")
             .arg(ps.overall.degraded)
