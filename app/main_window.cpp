@@ -22,6 +22,7 @@
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QStyle>
+#include <QTabBar>
 #include <QTableView>
 #include <QTextBlock>
 #include <QTextBrowser>
@@ -219,6 +220,7 @@ MainWindow::MainWindow(const QString& projectsDir, QWidget* parent)
     resize(initialWindowSize());
     restoreGeometry(settings.value(kGeometryKey).toByteArray());
     restoreState(settings.value(kStateKey).toByteArray());
+    showWholeTabTexts();
     rebuildRecentMenu();
     updateTitle();
     updateStatus();
@@ -315,6 +317,9 @@ void MainWindow::createDocks() {
         d->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetClosable |
                        QDockWidget::DockWidgetFloatable);
         addDockWidget(area, d);
+        // Docks dragged into a new tab group get a new tab bar: keep its tab texts whole too.
+        connect(d, &QDockWidget::dockLocationChanged, this,
+                [this] { QTimer::singleShot(0, this, &MainWindow::showWholeTabTexts); });
         return d;
     };
     faultMatrix_ = new widgets::FaultMatrixView(document_);
@@ -341,8 +346,8 @@ void MainWindow::createDocks() {
     makeDock(tr("Layout search"), QStringLiteral("layoutSearchDock"), layoutSearchPanel_, Qt::BottomDockWidgetArea,
              true);
     geometryOptimiserPanel_ = new widgets::GeometryOptimiserPanel(document_);
-    makeDock(tr("Optimise geometry"), QStringLiteral("geometryOptimiserDock"), geometryOptimiserPanel_,
-             Qt::BottomDockWidgetArea, true);
+    makeDock(tr("Optimise"), QStringLiteral("geometryOptimiserDock"), geometryOptimiserPanel_, Qt::BottomDockWidgetArea,
+             true);
     // The optimum over the current layout in the rotor editor, until applied or the airframe is edited.
     connect(geometryOptimiserPanel_, &widgets::GeometryOptimiserPanel::previewChanged, this,
             [this] { rotorEditor_->layoutView()->setPreview(geometryOptimiserPanel_->previewAirframe()); });
@@ -352,10 +357,10 @@ void MainWindow::createDocks() {
     readinessMap_ = new widgets::ReadinessMapView(document_);
     simulationPanel_ = new widgets::SimulationPanel(document_);
     makeDock(tr("Mission"), QStringLiteral("missionDock"), missionEditor_, Qt::BottomDockWidgetArea, true);
-    makeDock(tr("Planner comparison"), QStringLiteral("plannerDock"), plannerPanel_, Qt::BottomDockWidgetArea, true);
-    makeDock(tr("Fault readiness"), QStringLiteral("readinessDock"), readinessMap_, Qt::BottomDockWidgetArea);
+    makeDock(tr("Planners"), QStringLiteral("plannerDock"), plannerPanel_, Qt::BottomDockWidgetArea, true);
+    makeDock(tr("Readiness"), QStringLiteral("readinessDock"), readinessMap_, Qt::BottomDockWidgetArea);
     contingencyMap_ = new widgets::ContingencyMapView(document_);
-    makeDock(tr("Contingency map"), QStringLiteral("contingencyDock"), contingencyMap_, Qt::BottomDockWidgetArea);
+    makeDock(tr("Contingency"), QStringLiteral("contingencyDock"), contingencyMap_, Qt::BottomDockWidgetArea);
     // Tree-mode flights need the plan's tree: the Simulation dock asks, the map computes it in view.
     connect(simulationPanel_, &widgets::SimulationPanel::treeRequested, this,
             [this](const QString& planner, const std::vector<FaultCase>& modes) {
@@ -399,6 +404,16 @@ void MainWindow::arrangeMissionDocks() {
         tabifyDockWidget(faults, dock(QString::fromLatin1(name)));
     tabifyDockWidget(dock(QStringLiteral("admissibleSetDock")), dock(QStringLiteral("pathDock")));
     tabifyDockWidget(dock(QStringLiteral("hoverSectionDock")), dock(QStringLiteral("undoHistoryDock")));
+    showWholeTabTexts();
+}
+
+void MainWindow::showWholeTabTexts() {
+    // Qt's dock tab bars elide their texts ("Simulat…", "Campa…") when the group is narrow: whole texts,
+    // with scroll arrows where they do not fit (1280 x 800).
+    for (QTabBar* bar : findChildren<QTabBar*>(Qt::FindDirectChildrenOnly)) {
+        bar->setElideMode(Qt::ElideNone);
+        bar->setUsesScrollButtons(true);
+    }
 }
 
 void MainWindow::createActions() {

@@ -132,6 +132,7 @@ private:
     void createActions();
     void createDocks();
     void arrangeMissionDocks();
+    void showWholeTabTexts();
     void arrangeDocks();  // the design layout's docks, sized for the window
     void updateTitle();
     void updateStatus();

@@ -358,7 +358,7 @@ private slots:
         bare.setSimulationContingency(ContingencyMode::Tree);
         QString error;
         QVERIFY(!barePanel.buildRequest(&error));
-        QVERIFY2(error.contains("Contingency map"), qPrintable(error));
+        QVERIFY2(error.contains("Contingency dock"), qPrintable(error));
         QVERIFY(barePanel.computeTreeButton()->isVisibleTo(&barePanel));
         QStringList asked;
         connect(&barePanel, &SimulationPanel::treeRequested, this,

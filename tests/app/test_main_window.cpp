@@ -23,6 +23,7 @@
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QStatusBar>
+#include <QTabBar>
 #include <QTableView>
 #include <QTemporaryDir>
 #include <QTest>
@@ -773,6 +774,43 @@ private slots:
                 2000);
             QVERIFY2(whole, qPrintable(dock->objectName() + ": " + cut));
         }
+    }
+
+    // Once, the bottom tabs read "Fault ma…", "Simulat…", "Campa…" at 1600 x 1000: every tab's text is whole
+    // (a group too narrow for them scrolls), in both layouts and at both sizes.
+    void dockTabsShowWholeNames_data() { wrappedLabelsShowEveryLine_data(); }
+    void dockTabsShowWholeNames() {
+        QFETCH(QSize, size);
+        QFETCH(bool, mission);
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(size);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        mission ? w.showMissionLayout() : w.resetLayout();
+        QApplication::processEvents();
+        int tabs = 0;
+        for (QTabBar* bar : w.findChildren<QTabBar*>(Qt::FindDirectChildrenOnly)) {
+            if (!bar->isVisible()) continue;
+            const int pad = bar->style()->pixelMetric(QStyle::PM_TabBarTabHSpace, nullptr, bar);
+            for (int i = 0; i < bar->count(); ++i, ++tabs) {
+                const int needed = bar->fontMetrics().horizontalAdvance(bar->tabText(i)) + pad;
+                QVERIFY2(bar->tabRect(i).width() + 1 >= needed,
+                         qPrintable(QStringLiteral("tab '%1' %2 px wide, its text needs %3")
+                                        .arg(bar->tabText(i))
+                                        .arg(bar->tabRect(i).width())
+                                        .arg(needed)));
+            }
+        }
+        QVERIFY(tabs >= 14);  // ten beside the fault matrix, two beside each set view
+        // The short names fit the bottom group without scrolling at 1600 x 1000.
+        if (size.width() >= 1600 && !mission)
+            for (QTabBar* bar : w.findChildren<QTabBar*>(Qt::FindDirectChildrenOnly))
+                if (bar->isVisible() && bar->count() >= 10)
+                    QVERIFY2(bar->tabRect(bar->count() - 1).right() <= bar->width(),
+                             qPrintable(QStringLiteral("the last tab ends at %1 of %2 px")
+                                            .arg(bar->tabRect(bar->count() - 1).right())
+                                            .arg(bar->width())));
     }
 
     // Once, the dock kept "Admissible set (τz = 0)" while the view showed the section T = 30 N.

@@ -1,5 +1,5 @@
 #pragma once
-// Geometry optimiser (dock "Optimise geometry", beside the layout search; docs/engine.md): the
+// Geometry optimiser (dock "Optimise", beside the layout search; docs/engine.md): the
 // settings of core/optimise (variables, symmetry, objective, wrench model, constraints, starts and
 // seed) for the project's airframe; Run / Cancel in a BackgroundJob with progress and the best
 // objective so far; the variables at the start and the optimum, the exact analysis of both, and a

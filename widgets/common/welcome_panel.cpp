@@ -16,7 +16,7 @@ WelcomePanel::WelcomePanel(QWidget* parent) : QFrame(parent) {
         tr("<b>Welcome to MAV Risk Studio.</b> It shows which rotor faults a multirotor survives, plans missions "
            "that stay flyable after a fault, and flies them in simulation. On this project, try: "
            "<b>1</b> click a row of the fault matrix (every view shows that fault); "
-           "<b>2</b> press F7, then <i>Run comparison</i> in the Planner comparison dock (the paper's planners "
+           "<b>2</b> press F7, then <i>Run comparison</i> in the Planners dock (the paper's planners "
            "and their fault-readiness maps); "
            "<b>3</b> in the Simulation dock, fly a plan with a rotor failing mid-mission. "
            "The user guide (F1) explains every view."));

@@ -1,5 +1,5 @@
 #pragma once
-// Planner comparison (dock "Planner comparison"): the settings form (planner_settings_form.h), Run
+// Planner comparison (dock "Planners"): the settings form (planner_settings_form.h), Run
 // / Cancel with the progress, and the results view (planner_results_view.h). The design procedure
 // (b)-(f) runs in a BackgroundJob on a snapshot of the project through the same core call as
 // `mavrisk plan` (planProject), with progress naming the step and planner and a Cancel that stops

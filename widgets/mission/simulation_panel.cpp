@@ -197,7 +197,7 @@ SimulationPanel::SimulationPanel(studio::Document* document, QWidget* parent)
     contingencyInfo_->setWordWrap(true);
     contingencyInfo_->setObjectName(QStringLiteral("contingencyInfo"));
     computeTree_ = new QPushButton(tr("Compute the tree..."));
-    computeTree_->setToolTip(tr("Plan the contingency tree of this plan in the Contingency map dock"));
+    computeTree_->setToolTip(tr("Plan the contingency tree of this plan in the Contingency dock"));
     form->addRow(tr("Contingency"), contingency_);
     form->addRow(contingencyInfo_);
     form->addRow(computeTree_);
@@ -760,7 +760,7 @@ std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* m
                                      r.flight.settings.detection);
                 if (!tree)
                     return fail(tr("contingency: tree mode needs a current contingency tree of %1 for %2 with "
-                                   "detection %3; compute it in the Contingency map dock (or fly online)")
+                                   "detection %3; compute it in the Contingency dock (or fly online)")
                                     .arg(planner, QString::fromStdString(modes.back().name()),
                                          QString::fromStdString(sim::detectionSpec(r.flight.settings.detection))));
             }

@@ -108,7 +108,7 @@ public:
 signals:
     void runFinished(bool stored);  // after each finished job (false: failed or cancelled)
     // Tree mode needs the contingency tree of `planner` with at least `modes` (the modes the flight's
-    // detector can declare): the Contingency map dock computes it.
+    // detector can declare): the Contingency dock computes it.
     void treeRequested(const QString& planner, const std::vector<mavrisk::FaultCase>& modes);
 
 protected:
