@@ -813,6 +813,38 @@ private slots:
                                             .arg(bar->width())));
     }
 
+    // Once, the Campaign dock's settings were cut at the right ("0.500", "Clea") by a scroll area that
+    // never scrolls sideways: in every dock, such an area's content is no wider than its viewport.
+    void noSidewaysCutInDocks_data() { wrappedLabelsShowEveryLine_data(); }
+    void noSidewaysCutInDocks() {
+        QFETCH(QSize, size);
+        QFETCH(bool, mission);
+        MainWindow w(sourceTreeFile("/projects"));
+        w.openProject(w.defaultProjectPath());
+        w.resize(size);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        mission ? w.showMissionLayout() : w.resetLayout();
+        int checked = 0;
+        for (QDockWidget* dock : w.findChildren<QDockWidget*>()) {
+            dock->raise();
+            QTRY_VERIFY(dock->widget()->isVisible());
+            QApplication::processEvents();
+            for (QScrollArea* area : dock->findChildren<QScrollArea*>()) {
+                if (!area->isVisible() || !area->widget() || !area->widgetResizable() ||
+                    area->horizontalScrollBarPolicy() != Qt::ScrollBarAlwaysOff)
+                    continue;
+                ++checked;
+                QTRY_VERIFY2(area->widget()->width() <= area->viewport()->width(),
+                             qPrintable(QStringLiteral("%1: content %2 px wide in a viewport of %3")
+                                            .arg(dock->objectName())
+                                            .arg(area->widget()->width())
+                                            .arg(area->viewport()->width())));
+            }
+        }
+        QVERIFY(checked >= 3);
+    }
+
     // Once, the dock kept "Admissible set (τz = 0)" while the view showed the section T = 30 N.
     void admissibleSetDockNamesItsSection() {
         MainWindow w(sourceTreeFile("/projects"));

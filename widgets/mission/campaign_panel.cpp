@@ -19,6 +19,7 @@
 #include <QScrollArea>
 #include <QSignalBlocker>
 #include <QSpinBox>
+#include <QStyle>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QToolTip>
@@ -427,8 +428,9 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
     controlsScroll->setWidgetResizable(true);
     controlsScroll->setFrameShape(QFrame::NoFrame);
     controlsScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    controlsScroll->setMaximumWidth(360);
-    controlsScroll->setMinimumWidth(280);
+    // As wide as the settings need (two ranges side by side), never sideways-cut: it does not scroll sideways.
+    controlsScroll->setFixedWidth(controls->minimumSizeHint().width() +
+                                  controlsScroll->style()->pixelMetric(QStyle::PM_ScrollBarExtent) + 4);
     auto* layout = new QHBoxLayout(this);
     layout->addWidget(controlsScroll);
     explanation_ = new QLabel;

@@ -16,6 +16,7 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSpinBox>
+#include <QStyle>
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -120,6 +121,7 @@ SimulationPanel::SimulationPanel(studio::Document* document, QWidget* parent)
     // Controller.
     auto* controllerBox = new QGroupBox(tr("Controller"));
     auto* form = new QFormLayout(controllerBox);
+    form->setRowWrapPolicy(QFormLayout::WrapLongRows);
     estimation_ = new QCheckBox(tr("RLS capacity estimation"));
     estimation_->setChecked(true);
     estimation_->setToolTip(tr("Off: fault-ignorant (the allocation assumes healthy rotors)"));
@@ -267,8 +269,12 @@ SimulationPanel::SimulationPanel(studio::Document* document, QWidget* parent)
     controlsScroll->setWidgetResizable(true);
     controlsScroll->setFrameShape(QFrame::NoFrame);
     controlsScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    // Never narrower than the settings need beside a vertical scroll bar (it does not scroll sideways): in a
+    // narrow dock the controller's fields go under their labels.
     controlsScroll->setMaximumWidth(380);
-    controlsScroll->setMinimumWidth(300);
+    controlsScroll->setMinimumWidth(std::min(
+        380,
+        controls->minimumSizeHint().width() + controlsScroll->style()->pixelMetric(QStyle::PM_ScrollBarExtent) + 4));
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(4, 4, 4, 4);  // the plots' column gets the pixels
     layout->addWidget(controlsScroll);
