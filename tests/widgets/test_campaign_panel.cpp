@@ -16,6 +16,8 @@
 #include <QLineEdit>
 #include <QLineSeries>
 #include <QListWidget>
+#include <QPaintEngine>
+#include <QPainter>
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QTabWidget>
@@ -77,12 +79,126 @@ void configure(CampaignPanel& panel, int times) {
     panel.jobsSpin()->setValue(2);
 }
 
+// A paint device that records where each text is drawn and the clip it was drawn in: a text whole
+// inside its clip and the area, apart from every other, is readable.
+class TextRecorder : public QPaintEngine {
+public:
+    struct Text {
+        QString text;
+        QRectF box, clip;
+    };
+    std::vector<Text> texts;
+    TextRecorder() : QPaintEngine(QPaintEngine::AllFeatures) {}
+    bool begin(QPaintDevice*) override { return true; }
+    bool end() override { return true; }
+    void updateState(const QPaintEngineState& state) override {
+        if (state.state() & DirtyTransform) transform_ = state.transform();
+        if (state.state() & DirtyClipEnabled) clipped_ = state.isClipEnabled();
+        if (state.state() & DirtyClipRegion) clip_ = state.clipRegion().boundingRect();
+        if (state.state() & DirtyClipPath) clip_ = state.clipPath().boundingRect();
+        if (state.state() & (DirtyClipRegion | DirtyClipPath)) clipped_ = state.clipOperation() != Qt::NoClip;
+    }
+    void drawPixmap(const QRectF&, const QPixmap&, const QRectF&) override {}
+    void drawPolygon(const QPointF*, int, PolygonDrawMode) override {}  // shapes are not recorded
+    void drawPath(const QPainterPath&) override {}
+    void drawTextItem(const QPointF& p, const QTextItem& item) override {
+        const QFontMetricsF fm(item.font());
+        const QRectF box(p.x(), p.y() - fm.ascent(), fm.horizontalAdvance(item.text()), fm.ascent() + fm.descent());
+        texts.push_back({item.text(), transform_.mapRect(box), clipped_ ? clip_ : QRectF()});
+    }
+    Type type() const override { return User; }
+
+private:
+    QTransform transform_;
+    QRectF clip_;
+    bool clipped_ = false;
+};
+
+class TextRecordingDevice : public QPaintDevice {
+public:
+    explicit TextRecordingDevice(QSize size) : size_(size) {}
+    QPaintEngine* paintEngine() const override { return &engine_; }
+    const std::vector<TextRecorder::Text>& texts() const { return engine_.texts; }
+
+protected:
+    int metric(PaintDeviceMetric m) const override {
+        switch (m) {
+            case PdmWidth:
+                return size_.width();
+            case PdmHeight:
+                return size_.height();
+            case PdmDpiX:
+            case PdmDpiY:
+            case PdmPhysicalDpiX:
+            case PdmPhysicalDpiY:
+                return 96;
+            case PdmDepth:
+                return 32;
+            case PdmDevicePixelRatio:
+                return 1;
+            case PdmDevicePixelRatioScaled:
+                return static_cast<int>(QPaintDevice::devicePixelRatioFScale());
+            default:
+                return 0;
+        }
+    }
+
+private:
+    QSize size_;
+    mutable TextRecorder engine_;
+};
+
 }  // namespace
 
 class TestCampaignPanel : public QObject {
     Q_OBJECT
 private slots:
     void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    // Once, in a dock narrower than the map's texts, the title "flown: outcome after the fault" was cut at
+    // both ends and the margin legend ran past the right edge: at every width from the 1280 x 800
+    // layout's up, each text of a plan's map is whole, inside the area and apart from the others.
+    void planMapTextsWholeAtDockWidths_data() {
+        QTest::addColumn<int>("width");
+        for (const int w : {400, 480, 560, 640, 900}) QTest::addRow("%d px", w) << w;
+    }
+    void planMapTextsWholeAtDockWidths() {
+        QFETCH(int, width);
+        Project p = projectWithDesign();
+        campaign::CampaignSettings settings = smallSettings();
+        p.campaign = std::make_shared<const campaign::StoredCampaign>(
+            campaign::makeStoredCampaign(p, campaign::runCampaign(p, *p.design, settings)));
+        const CampaignMapData data = campaignMapData(p);
+        const int fontPx = 15;
+        const QRectF area(8, 4, width - 16, campaignPlanHeight(2, fontPx));
+        TextRecordingDevice device(QSize(width, static_cast<int>(area.bottom()) + 4));
+        {
+            QPainter painter(&device);
+            paintCampaignPlan(painter, data, 0, area, fontPx);
+        }
+        const auto& texts = device.texts();
+        QVERIFY(texts.size() > 10);
+        QStringList all;
+        for (const auto& t : texts) all << t.text;
+        QVERIFY2(all.contains("flown: outcome after the fault"), qPrintable(all.join(" | ")));
+        for (std::size_t i = 0; i < texts.size(); ++i) {
+            const auto& t = texts[i];
+            QVERIFY2(area.adjusted(-1, -1, 1, 1).contains(t.box), qPrintable(QString("'%1' at %2..%3 outside 8..%4")
+                                                                                 .arg(t.text)
+                                                                                 .arg(t.box.left())
+                                                                                 .arg(t.box.right())
+                                                                                 .arg(area.right())));
+            if (!t.clip.isNull())
+                QVERIFY2(t.clip.adjusted(-1.5, -1.5, 1.5, 1.5).contains(t.box),
+                         qPrintable(QString("'%1' cut by its box (%2 px of %3)")
+                                        .arg(t.text)
+                                        .arg(t.clip.width())
+                                        .arg(t.box.width())));
+            for (std::size_t j = i + 1; j < texts.size(); ++j)
+                QVERIFY2(!t.box.adjusted(1, 1, -1, -1).intersects(texts[j].box.adjusted(1, 1, -1, -1)),
+                         qPrintable(QString("'%1' overlaps '%2'").arg(t.text, texts[j].text)));
+        }
+    }
 
     void drivesTheDockAgainstTheEngine() {
         const Project start = projectWithDesign();

@@ -86,7 +86,12 @@ void drawTimeAxis(QPainter& p, const QRectF& plot, double T, const QString& labe
         p.drawText(QRectF(x - 60, plot.bottom() + 8, 120, sm.height()), Qt::AlignHCenter | Qt::AlignTop,
                    tickText(t, step));
     }
-    p.setFont(normal);
+    // The label smaller where the plot is narrower than it (down to 60 %), never cut.
+    QFont font = normal;
+    for (int px = fontPx - 1; QFontMetricsF(font).horizontalAdvance(label) + 2 > plot.width() && px >= fontPx * 6 / 10;
+         --px)
+        font = pixelFont(px);
+    p.setFont(font);
     p.drawText(QRectF(plot.left(), plot.bottom() + 10 + sm.height(), plot.width(), QFontMetrics(normal).height() + 2),
                Qt::AlignHCenter | Qt::AlignTop, label);
 }
@@ -212,10 +217,24 @@ void paintCampaignPlan(QPainter& p, const CampaignMapData& d, int plan, const QR
                    Qt::AlignLeft | Qt::AlignVCenter, header[i].text);
     }
     p.setFont(bold);
-    p.drawText(QRectF(l.survival.left(), l.survival.top() - fontPx - 8, l.survival.width(), fontPx + 4),
-               Qt::AlignHCenter | Qt::AlignBottom, QObject::tr("flown: outcome after the fault"));
-    p.drawText(QRectF(l.readiness.left(), l.readiness.top() - fontPx - 8, l.readiness.width(), fontPx + 4),
-               Qt::AlignHCenter | Qt::AlignBottom, QObject::tr("predicted: readiness margin"));
+    // Each map's title centred over it, shifted (not cut) where it is wider than the map: within its column.
+    const auto mapTitle = [&](const QRectF& map, double columnLeft, double columnRight, const QString& text) {
+        QFont font = bold;  // smaller where the column is narrower than the title, down to 60 %
+        double w = QFontMetricsF(font).horizontalAdvance(text) + 2;
+        for (int px = fontPx - 1; w > columnRight - columnLeft && px >= fontPx * 6 / 10; --px) {
+            font = pixelFont(px, true);
+            w = QFontMetricsF(font).horizontalAdvance(text) + 2;
+        }
+        p.setFont(font);
+        const double left = std::clamp(map.center().x() - w / 2, columnLeft, std::max(columnLeft, columnRight - w));
+        p.drawText(QRectF(left, map.top() - fontPx - 8, w, fontPx + 4), Qt::AlignLeft | Qt::AlignBottom, text);
+    };
+    // (Right of each map's rotated "fault mode", which a map of few rows does not cover in height.)
+    const double between = (l.survival.right() + l.readiness.left()) / 2, rotated = fontPx + 6;
+    mapTitle(l.survival, area.left() + rotated, between - 4, QObject::tr("flown: outcome after the fault"));
+    mapTitle(l.readiness, std::max(between + 4, l.survival.right() + 24 + rotated), area.right(),
+             QObject::tr("predicted: readiness margin"));
+    p.setFont(bold);
 
     // Survival cells (grid) or dots (Monte Carlo).
     const double rowH = l.rowHeight();
@@ -290,7 +309,7 @@ void paintCampaignPlan(QPainter& p, const CampaignMapData& d, int plan, const QR
     drawTimeAxis(p, l.readiness, T, QObject::tr("time along the plan t [s]"), fontPx);
 
     // Legend: the three outcomes, then the margin colours.
-    const double ly = l.survival.bottom() + fontPx * 3 + 16;
+    double ly = l.survival.bottom() + fontPx * 3 + 16;
     p.setFont(small);
     const QFontMetrics sm(small);
     double x = l.survival.left();
@@ -309,18 +328,25 @@ void paintCampaignPlan(QPainter& p, const CampaignMapData& d, int plan, const QR
     swatch(campaignOutcomeColour(Outcome::Crashed), QObject::tr("crashed"));
     if (r.settings.contingency.mode != ContingencyMode::Off)
         swatch(campaignOutcomeColour(Outcome::Stopped), QObject::tr("stopped (hold reached)"));
-    // The margin colours, short enough to fit under the readiness map.
-    x = std::max(x, l.readiness.left());
-    p.setPen(Qt::black);
+    // The margin colours under the readiness map, on a second line when they do not fit beside the outcomes.
     const QString marginLabel = QObject::tr("margin [N, N m]:");
+    const QString fatalText = QObject::tr("%1 (fatal)").arg(-negScale, 0, 'g', 3);
+    const QString positiveText = QString::number(posScale, 'g', 3);
+    const auto swatchWidth = [&](const QString& text) { return fontPx + 4 + sm.horizontalAdvance(text) + 14.0; };
+    const double marginWidth = sm.horizontalAdvance(marginLabel) + 8 + (negScale > 0 ? swatchWidth(fatalText) : 0) +
+                               swatchWidth(QObject::tr("0")) + (posScale > 0 ? swatchWidth(positiveText) : 0) - 14;
+    x = std::max(x, l.readiness.left());
+    if (x + marginWidth > area.right()) {
+        ly += fontPx + 6;
+        x = std::max(area.left(), std::min(l.readiness.left(), area.right() - marginWidth));
+    }
+    p.setPen(Qt::black);
     p.drawText(QRectF(x, ly - 2, sm.horizontalAdvance(marginLabel) + 4, fontPx + 4), Qt::AlignLeft | Qt::AlignVCenter,
                marginLabel);
     x += sm.horizontalAdvance(marginLabel) + 8;
-    if (negScale > 0)
-        swatch(readiness::marginColour(-negScale, negScale, posScale),
-               QObject::tr("%1 (fatal)").arg(-negScale, 0, 'g', 3));
+    if (negScale > 0) swatch(readiness::marginColour(-negScale, negScale, posScale), fatalText);
     swatch(readiness::marginColour(0, negScale, posScale), QObject::tr("0"));
-    if (posScale > 0) swatch(readiness::marginColour(posScale, negScale, posScale), QString::number(posScale, 'g', 3));
+    if (posScale > 0) swatch(readiness::marginColour(posScale, negScale, posScale), positiveText);
     p.restore();
 }
 

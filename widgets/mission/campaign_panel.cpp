@@ -176,6 +176,7 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
 
     auto* faultBox = new QGroupBox(tr("Fault events"));
     auto* form = new QFormLayout(faultBox);
+    form->setRowWrapPolicy(QFormLayout::WrapLongRows);  // in a narrow dock the fields go under their labels
     modeChoice_ = new QComboBox;
     modeChoice_->addItem(tr("all single faults"));
     modeChoice_->addItem(tr("all double faults"));
@@ -275,6 +276,7 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
 
     auto* windBox = new QGroupBox(tr("Wind (campaign dimensions)"));
     auto* windForm = new QFormLayout(windBox);
+    windForm->setRowWrapPolicy(QFormLayout::WrapLongRows);
     windOn_ = new QCheckBox(tr("fly in wind"));
     windOn_->setToolTip(
         tr("Every flight in a horizontal steady wind (aerodynamics on): grid, every speed x direction x "
@@ -428,9 +430,12 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
     controlsScroll->setWidgetResizable(true);
     controlsScroll->setFrameShape(QFrame::NoFrame);
     controlsScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    // As wide as the settings need (two ranges side by side), never sideways-cut: it does not scroll sideways.
-    controlsScroll->setFixedWidth(controls->minimumSizeHint().width() +
-                                  controlsScroll->style()->pixelMetric(QStyle::PM_ScrollBarExtent) + 4);
+    // Never narrower than the settings need beside a vertical scroll bar (it does not scroll sideways); in a
+    // narrow dock their fields go under their labels and the maps keep the width.
+    const int scrollBar = controlsScroll->style()->pixelMetric(QStyle::PM_ScrollBarExtent) + 4;
+    controlsScroll->setMaximumWidth(std::max(controls->sizeHint().width() + scrollBar, 300));
+    controlsScroll->setMinimumWidth(
+        std::min(controlsScroll->maximumWidth(), controls->minimumSizeHint().width() + scrollBar));
     auto* layout = new QHBoxLayout(this);
     layout->addWidget(controlsScroll);
     explanation_ = new QLabel;
