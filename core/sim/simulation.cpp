@@ -242,6 +242,9 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
     long long steps = std::llround(std::ceil(settings.duration_s / h - 1e-9));  // a switch may extend it
     const long long outputEvery =
         settings.outputInterval_s > 0 ? std::max(1LL, std::llround(settings.outputInterval_s / h)) : 1;
+    // The samples' room at once: growing it by doubling touched twice the memory, and a short CLI run
+    // spends a quarter of its time in the kernel's first-touch page faults.
+    result.samples.reserve(static_cast<std::size_t>(std::min(steps / outputEvery + 2, 200'000LL)));
 
     Plant plant(airframe, settings.motorTimeConstant_s, settings.plant.rotorAccelerationTorque);
     const bool aerodynamics = settings.air.enabled;
