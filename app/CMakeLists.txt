@@ -1,4 +1,10 @@
 # One executable: `mavrisk` with a command runs headless; without one it opens the studio.
+
+# How the allocator keeps freed memory, set by each executable at its start.
+add_library(mavrisk_process_memory STATIC process_memory.cpp)
+target_include_directories(mavrisk_process_memory PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(mavrisk_process_memory PRIVATE mavrisk_options)
+
 add_library(mavrisk_cli STATIC
   cli.cpp
   cli_progress.cpp
@@ -18,7 +24,7 @@ add_library(mavrisk_cli STATIC
   cli_air.cpp
 )
 target_include_directories(mavrisk_cli PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(mavrisk_cli PUBLIC mavrisk_project mavrisk_campaign mavrisk_search mavrisk_optimise mavrisk_exchange mavrisk_options)
+target_link_libraries(mavrisk_cli PUBLIC mavrisk_process_memory mavrisk_project mavrisk_campaign mavrisk_search mavrisk_optimise mavrisk_exchange mavrisk_options)
 
 # `mavrisk` links the engine only (no Qt, no VTK: headless runs start in milliseconds); the studio
 # and `report` are `mavrisk-studio`, which `mavrisk` starts in its place when asked for them.
@@ -54,7 +60,7 @@ if(MAVRISK_BUILD_GUI)
     "${MAVRISK_RESOURCE_DIR}/studio.qrc"
   )
   target_link_libraries(mavrisk_main_window
-    PUBLIC mavrisk_widgets_airframe mavrisk_widgets_mission mavrisk_report
+    PUBLIC mavrisk_widgets_airframe mavrisk_widgets_mission mavrisk_report mavrisk_process_memory
     PRIVATE Qt6::Svg)  # the window icon is SVG
   vtk_module_autoinit(TARGETS mavrisk_main_window MODULES ${VTK_LIBRARIES})
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/cli.h"
+#include "app/process_memory.h"
 #include "core/base/errors.h"
 #include "core/base/output_files.h"
 
@@ -63,6 +64,7 @@ void printUsage(std::ostream& out) {
 
 int main(int argc, char** argv) {
     using namespace mavrisk::cli;
+    mavrisk::app::keepFreedMemoryForReuse();
     if (argc >= 2) {
         const std::string first = argv[1];
         if (first == "--help" || first == "-h" || first == "help") {

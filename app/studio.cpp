@@ -1,6 +1,8 @@
 // The GUI entry point: a QApplication and the main window (everything else lives in widgets/).
 #include "app/studio.h"
 
+#include "app/process_memory.h"
+
 #include <QApplication>
 #include <QIcon>
 #include <QMessageBox>
@@ -49,6 +51,7 @@ private:
 }  // namespace
 
 int runStudio(int argc, char** argv, const char* projectsDir, const StudioHooks& hooks) {
+    app::keepFreedMemoryForReuse();  // also for drivers other than mavrisk-studio
     // VTK needs a core-profile context; set it before any GL widget exists.
     QSurfaceFormat format = QSurfaceFormat::defaultFormat();
     format.setVersion(3, 2);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "app/cli.h"
+#include "app/process_memory.h"
 #include "app/studio.h"
 
 namespace mavrisk::cli {
@@ -26,6 +27,7 @@ std::string sampleProjectsDir(const char* argv0) {
 
 int main(int argc, char** argv) {
     using namespace mavrisk::cli;
+    mavrisk::app::keepFreedMemoryForReuse();
     if (argc >= 2 && std::string(argv[1]) == "report") {
         const Command report{"report", "project report as PDF or HTML", runReport};
         return runCommand(report, Args(argv + 2, argv + argc), std::cout, std::cerr);
