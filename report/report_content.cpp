@@ -1005,7 +1005,7 @@ void contingencySection(Builder& b, const Project& project, const ReportOptions&
         b.para(QStringLiteral(
             "<b>No contingency tree stored.</b> A contingency tree plans, for every fault mode at every fault time "
             "of a plan, a recovery branch (continue to the mission's end, else stop and hold, else none): the "
-            "studio's Contingency map dock, or <code>mavrisk contingency --save-results</code>."));
+            "studio's Contingency dock, or <code>mavrisk contingency --save-results</code>."));
     } else {
         const StoredContingency& stored = *project.contingency;
         const bool current = contingencyIsCurrent(project);

@@ -160,7 +160,7 @@ QString predictionDisagreementText(const Project& project, const QString& planne
         text += QObject::tr(
             " The plans are fault-ready for the paper's linearised wrench model, but the simulated rotors "
             "give the exact one: a fault early in the mission can crash a plan the readiness map calls "
-            "safe. Plan on the exact wrench model (Planner comparison) for flight-ready plans.");
+            "safe. Plan on the exact wrench model (the Planners dock) for flight-ready plans.");
     return text + QObject::tr(" <a href=\"guide\">User guide: Campaign</a>");
 }
 

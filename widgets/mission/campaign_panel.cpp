@@ -658,7 +658,7 @@ void CampaignPanel::refreshStatus() {
     const auto& stored = document_->project().campaign;
     QString text;
     if (!document_->project().design)
-        text = tr("No planner comparison in the project: run one in the Planner comparison panel first.");
+        text = tr("No planner comparison in the project: run one in the Planners dock first.");
     else if (!stored)
         text = tr("No campaign stored.");
     else {
@@ -814,7 +814,7 @@ std::optional<CampaignPanel::Request> CampaignPanel::buildRequest(QString* messa
     Request r;
     r.project = document_->project();
     if (!r.project.design)
-        return fail(tr("No planner comparison in the project: run one in the Planner comparison panel."));
+        return fail(tr("No planner comparison in the project: run one in the Planners dock."));
     campaign::CampaignSettings& s = r.settings;
     for (int i = 0; i < plans_->count(); ++i)
         if (plans_->item(i)->checkState() == Qt::Checked) s.planners.push_back(plans_->item(i)->text().toStdString());

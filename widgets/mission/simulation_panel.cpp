@@ -547,7 +547,7 @@ void SimulationPanel::refreshPlans() {
     const planning::PlannerRun* run =
         design ? planning::findComparisonRun(design->result, planCombo_->currentText().toStdString()) : nullptr;
     if (!design)
-        planInfo_->setText(tr("No planner comparison in the project: run one in the Planner comparison panel."));
+        planInfo_->setText(tr("No planner comparison in the project: run one in the Planners dock."));
     else if (!run)
         planInfo_->setText(tr("Choose a plan."));
     else
@@ -729,7 +729,7 @@ std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* m
         return std::nullopt;
     };
     const auto& design = document_->project().design;
-    if (!design) return fail(tr("No planner comparison in the project: run one in the Planner comparison panel."));
+    if (!design) return fail(tr("No planner comparison in the project: run one in the Planners dock."));
     const QString planner = planCombo_->currentText();
     const planning::PlannerRun* run = planning::findComparisonRun(design->result, planner.toStdString());
     if (!run || !run->plan.trajectory)
