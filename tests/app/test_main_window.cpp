@@ -69,6 +69,17 @@ void spontaneousWheel(QWidget* target, int angleDelta) {
     qApp->notify(target, &e);
 }
 
+// The default project open in `w` at `size`, in the mission or the design layout, shown.
+bool showDefaultProjectAt(MainWindow& w, QSize size, bool mission) {
+    w.openProject(w.defaultProjectPath());
+    w.resize(size);
+    w.show();
+    if (!QTest::qWaitForWindowExposed(&w)) return false;
+    mission ? w.showMissionLayout() : w.resetLayout();
+    QApplication::processEvents();
+    return true;
+}
+
 class TestMainWindow : public QObject {
     Q_OBJECT
 private slots:
@@ -738,12 +749,8 @@ private slots:
         QFETCH(QSize, size);
         QFETCH(bool, mission);
         MainWindow w(sourceTreeFile("/projects"));
-        w.openProject(w.defaultProjectPath());
-        w.resize(size);
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(showDefaultProjectAt(w, size, mission));
         QVERIFY(waitForAnalysis(*w.document()));
-        mission ? w.showMissionLayout() : w.resetLayout();
         // The status of a stale campaign, as long as it gets (the dock's longest line).
         auto* campaignStatus = w.findChild<QLabel*>("campaignStatus");
         QVERIFY(campaignStatus);
@@ -783,12 +790,7 @@ private slots:
         QFETCH(QSize, size);
         QFETCH(bool, mission);
         MainWindow w(sourceTreeFile("/projects"));
-        w.openProject(w.defaultProjectPath());
-        w.resize(size);
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        mission ? w.showMissionLayout() : w.resetLayout();
-        QApplication::processEvents();
+        QVERIFY(showDefaultProjectAt(w, size, mission));
         int tabs = 0;
         for (QTabBar* bar : w.findChildren<QTabBar*>(Qt::FindDirectChildrenOnly)) {
             if (!bar->isVisible()) continue;
@@ -820,11 +822,7 @@ private slots:
         QFETCH(QSize, size);
         QFETCH(bool, mission);
         MainWindow w(sourceTreeFile("/projects"));
-        w.openProject(w.defaultProjectPath());
-        w.resize(size);
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        mission ? w.showMissionLayout() : w.resetLayout();
+        QVERIFY(showDefaultProjectAt(w, size, mission));
         int checked = 0;
         for (QDockWidget* dock : w.findChildren<QDockWidget*>()) {
             dock->raise();
