@@ -813,8 +813,7 @@ std::optional<CampaignPanel::Request> CampaignPanel::buildRequest(QString* messa
     };
     Request r;
     r.project = document_->project();
-    if (!r.project.design)
-        return fail(tr("No planner comparison in the project: run one in the Planners dock."));
+    if (!r.project.design) return fail(tr("No planner comparison in the project: run one in the Planners dock."));
     campaign::CampaignSettings& s = r.settings;
     for (int i = 0; i < plans_->count(); ++i)
         if (plans_->item(i)->checkState() == Qt::Checked) s.planners.push_back(plans_->item(i)->text().toStdString());
