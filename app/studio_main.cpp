@@ -27,8 +27,8 @@ std::string sampleProjectsDir(const char* argv0) {
 
 int main(int argc, char** argv) {
     using namespace mavrisk::cli;
-    mavrisk::app::keepFreedMemoryForReuse();
     if (argc >= 2 && std::string(argv[1]) == "report") {
+        mavrisk::app::keepFreedMemoryForReuse();  // runStudio sets it for the studio
         const Command report{"report", "project report as PDF or HTML", runReport};
         return runCommand(report, Args(argv + 2, argv + argc), std::cout, std::cerr);
     }
