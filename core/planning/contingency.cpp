@@ -9,6 +9,7 @@
 
 #include "core/base/errors.h"
 #include "core/base/parallel.h"
+#include "core/planning/scp_trial.h"
 
 namespace mavrisk::planning {
 
@@ -125,12 +126,14 @@ double minimumMargin(const Plan& plan, const ModeSet& mode) {
 // plan's own schedule (T = time left) is tried first; when acceptable, shorter times are bisected
 // down to 0.8 of it (hurrying only gets harder there) to 2 % of the time left or the tolerance;
 // when not, the schedule is stretched by the factors below and the first acceptable stretch is taken.
-TimeSearchResult continueSearch(const PlanningContext& c, double left, const BranchSettings& bs,
-                                ProgressSink* progress) {
+// Trials stop at their first acceptable iterate when `untilAcceptable` (as the minimum-time search's).
+TimeSearchResult continueSearch(const PlanningContext& c, double left, const BranchSettings& bs, ProgressSink* progress,
+                                bool untilAcceptable) {
     TimeSearchResult r;
+    const ConstraintSet cs = ripConstraints(c);
     auto trial = [&](double T) {
         throwIfCancelled(progress);
-        Plan p = solvePlan(c, ripConstraints(c), T);
+        Plan p = untilAcceptable ? solveExactPlanUntilAcceptable(c, buildPlanModel(c, T), cs) : solvePlan(c, cs, T);
         const bool ok = acceptable(p);
         r.tried.emplace_back(T, ok);
         return std::make_pair(ok, std::move(p));
@@ -171,6 +174,21 @@ TimeSearchResult continueSearch(const PlanningContext& c, double left, const Bra
         }
     }
     return r;
+}
+
+// The continue search with trials that stop early, its answer then solved in full; should that plan
+// not be acceptable, the search again with full trials (as minimumTime on the exact model).
+TimeSearchResult continueSearch(const PlanningContext& c, double left, const BranchSettings& bs,
+                                ProgressSink* progress) {
+    TimeSearchResult r = continueSearch(c, left, bs, progress, true);
+    if (!r.tMin_s) return r;
+    throwIfCancelled(progress);
+    Plan full = solvePlan(c, ripConstraints(c), *r.tMin_s);
+    if (acceptable(full)) {
+        r.plan = std::move(full);
+        return r;
+    }
+    return continueSearch(c, left, bs, progress, false);
 }
 
 std::string lastTrialMessage(const TimeSearchResult& r) {
@@ -222,7 +240,12 @@ Branch planBranch(const PlanningContext& nominal, const Plan& plan, const ModeSe
         if (stop) {
             c.settings.timeSearch.min_s = lo;
             c.settings.timeSearch.max_s = hi;
-            r = minimumTime(c, ripConstraints(c), 0, progress, 1);
+            // The linearised wrench's minimum time (one QP per trial) is the exact search's guess.
+            PlanningContext linearised = c;
+            linearised.settings.wrenchModel = WrenchModel::Linearised;
+            const TimeSearchResult guess = minimumTime(linearised, ripConstraints(linearised), 0, progress, 1);
+            r = guess.tMin_s ? minimumTimeNear(c, ripConstraints(c), *guess.tMin_s, progress)
+                             : minimumTime(c, ripConstraints(c), 0, progress, 1);
         } else {
             r = continueSearch(c, T - startTime_s, bs, progress);
             hi = bs.continueMaxStretch * (T - startTime_s);

@@ -54,8 +54,8 @@ struct Branch {
     Eigen::Vector4d end = Eigen::Vector4d::Zero();  // [x, y, z, psi] where it ends (stop: the hold point)
     std::string reason;                             // none: why neither kind was found
     double solveTime_s = 0;                         // wall time of the searches (informative)
-    int trials = 0;                                 // plans solved by the minimum-time searches
-    int qpIterations = 0;                           // interior point iterations of the plans kept
+    int trials = 0;        // exact-wrench plans tried by the searches (the stop's linearised guess not counted)
+    int qpIterations = 0;  // interior point iterations of the plans kept
     bool exists() const { return kind != BranchKind::None; }
 };
 

@@ -281,5 +281,9 @@ bool acceptable(const Plan& plan);
 // bisection evaluates the trials it may need next at once (same trials used, same result).
 TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& constraints, double lowerBound_s = 0,
                              ProgressSink* progress = nullptr, int threads = 1);
+// The same search started from a guess `seed_s` of the answer (sequential): the guess is tried first
+// and the bracket grown or shrunk from it by 1.25x; fewer trials when the guess is close.
+TimeSearchResult minimumTimeNear(const PlanningContext& ctx, const ConstraintSet& constraints, double seed_s,
+                                 ProgressSink* progress = nullptr);
 
 }  // namespace mavrisk::planning

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -46,7 +47,7 @@ std::vector<std::pair<bool, Plan>> evaluateAll(const PlanningContext& ctx, const
 }
 
 TimeSearchResult search(const PlanningContext& ctx, const ConstraintSet& cs, double lowerBound, ProgressSink* progress,
-                        int threads, bool untilAcceptable);
+                        int threads, bool untilAcceptable, std::optional<double> seed = std::nullopt);
 
 }  // namespace
 
@@ -55,10 +56,13 @@ TimeSearchResult search(const PlanningContext& ctx, const ConstraintSet& cs, dou
 // and the plan at the minimum time found is then solved in full. Should that full plan not be
 // acceptable (an iterate was, the converged plan is not), the search is repeated with full trials,
 // as on the linearised model.
-TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs, double lowerBound,
-                             ProgressSink* progress, int threads) {
-    if (ctx.settings.wrenchModel != WrenchModel::Exact) return search(ctx, cs, lowerBound, progress, threads, false);
-    TimeSearchResult r = search(ctx, cs, lowerBound, progress, threads, true);
+namespace {
+
+TimeSearchResult searchExactOrNot(const PlanningContext& ctx, const ConstraintSet& cs, double lowerBound,
+                                  ProgressSink* progress, int threads, std::optional<double> seed) {
+    if (ctx.settings.wrenchModel != WrenchModel::Exact)
+        return search(ctx, cs, lowerBound, progress, threads, false, seed);
+    TimeSearchResult r = search(ctx, cs, lowerBound, progress, threads, true, seed);
     if (!r.tMin_s) return r;
     throwIfCancelled(progress);
     Plan full = solvePlan(ctx, cs, *r.tMin_s);
@@ -66,13 +70,25 @@ TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs
         r.plan = std::move(full);
         return r;
     }
-    return search(ctx, cs, lowerBound, progress, threads, false);
+    return search(ctx, cs, lowerBound, progress, threads, false, seed);
+}
+
+}  // namespace
+
+TimeSearchResult minimumTime(const PlanningContext& ctx, const ConstraintSet& cs, double lowerBound,
+                             ProgressSink* progress, int threads) {
+    return searchExactOrNot(ctx, cs, lowerBound, progress, threads, std::nullopt);
+}
+
+TimeSearchResult minimumTimeNear(const PlanningContext& ctx, const ConstraintSet& cs, double seed_s,
+                                 ProgressSink* progress) {
+    return searchExactOrNot(ctx, cs, 0, progress, 1, seed_s);
 }
 
 namespace {
 
 TimeSearchResult search(const PlanningContext& ctx, const ConstraintSet& cs, double lowerBound, ProgressSink* progress,
-                        int threads, bool untilAcceptable) {
+                        int threads, bool untilAcceptable, std::optional<double> seed) {
     const TimeSearchSettings& ts = ctx.settings.timeSearch;
     TimeSearchResult res;
     threads = std::max(1, threads);
@@ -114,6 +130,35 @@ TimeSearchResult search(const PlanningContext& ctx, const ConstraintSet& cs, dou
     Plan best;
     bool found = false;
     bool first = true;
+    if (seed && *seed > lo0 + ts.tolerance_s) {
+        // From a guess: its bracket, grown by 1.25x upwards when the guess is not acceptable, shrunk
+        // by 1.25x downwards (to min) when it is. Sequential.
+        hi = std::min(ts.max_s, *seed);
+        auto [ok, p] = tryTime(hi);
+        if (ok) {
+            best = std::move(p);
+            found = true;
+            for (;;) {
+                lo = std::max(lo0, std::min(hi / 1.25, hi - ts.tolerance_s));
+                auto [okLo, pLo] = tryTime(lo);
+                if (!okLo) {
+                    res.plan = std::move(pLo);
+                    break;
+                }
+                hi = lo;
+                best = std::move(pLo);
+                if (lo <= lo0) {
+                    res.tMin_s = lo0;
+                    res.plan = std::move(best);
+                    return res;
+                }
+            }
+        } else {
+            res.plan = std::move(p);
+            lo = hi;
+        }
+        first = false;
+    }
     while (!found && (first || hi < ts.max_s)) {
         std::vector<double> batch;
         double T = hi;

@@ -59,10 +59,11 @@ const Fixture& fixture() {
 void branchTimes(benchmark::State& state, planning::BranchKind kind) {
     const Fixture& f = fixture();
     std::vector<double> ms;
-    int found = 0;
+    int found = 0, trials = 0;
     for (auto _ : state) {
         ms.clear();
         found = 0;
+        trials = 0;
         for (const FaultCase& m : faultCasesOfOrder(f.project.airframe.rotorCount(), 1)) {
             const planning::ModeSet set = planning::makeModeSet(f.project.airframe, m);
             for (double t = 0.5; t < f.run->plan.duration_s; t += 1.0) {
@@ -72,6 +73,7 @@ void branchTimes(benchmark::State& state, planning::BranchKind kind) {
                 ms.push_back(
                     std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
                 found += b.exists();
+                trials += b.trials;
             }
         }
     }
@@ -80,6 +82,7 @@ void branchTimes(benchmark::State& state, planning::BranchKind kind) {
     state.counters["found"] = found;
     state.counters["median_ms"] = ms[ms.size() / 2];
     state.counters["max_ms"] = ms.back();
+    state.counters["trials_mean"] = static_cast<double>(trials) / static_cast<double>(ms.size());
 }
 
 void BM_StopBranch(benchmark::State& state) { branchTimes(state, planning::BranchKind::Stop); }

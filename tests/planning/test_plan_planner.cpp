@@ -274,6 +274,31 @@ private slots:
         QVERIFY(rg.tMin_s && *rg.tMin_s >= t - 1e-9 && *rg.tMin_s <= t + 0.5 + 1e-9);
     }
 
+    void minimumTimeNearAGuessFindsTheSameBracket() {
+        MAVRISK_RELEASE_RUN_ONLY("four searches; the search itself runs in the other functions");
+        // From a guess below, at, or above the answer the seeded search ends on the same answer (the
+        // linearised model's acceptability is monotone in T) to within the tolerance, its bracket
+        // accepted above and rejected below, with fewer trials than from min when the guess is close.
+        PlannerSettings s;
+        s.timeSearch.tolerance_s = 0.05;
+        const PlanningContext ctx = context(s);
+        const ConstraintSet cs = ripConstraints(ctx);
+        const TimeSearchResult plain = minimumTime(ctx, cs);
+        QVERIFY(plain.tMin_s.has_value());
+        const double t = *plain.tMin_s;
+        for (double guess : {0.6 * t, t, 1.02 * t, 1.7 * t}) {
+            const TimeSearchResult r = minimumTimeNear(ctx, cs, guess);
+            QVERIFY2(r.tMin_s.has_value(), qPrintable(QString::number(guess)));
+            QVERIFY2(std::abs(*r.tMin_s - t) <= s.timeSearch.tolerance_s + 1e-9,
+                     qPrintable(QString("guess %1: %2 against %3").arg(guess).arg(*r.tMin_s).arg(t)));
+            QCOMPARE(r.tried.front().first, guess);
+            QVERIFY(acceptable(r.plan));
+            QCOMPARE(r.plan.duration_s, *r.tMin_s);
+            QVERIFY(!acceptable(solvePlan(ctx, cs, *r.tMin_s - s.timeSearch.tolerance_s)));
+            if (std::abs(guess - t) < 0.05 * t) QVERIFY(r.tried.size() < plain.tried.size());
+        }
+    }
+
     void minimumTimeDoesNotDependOnTheThreadCount() {
         MAVRISK_RELEASE_RUN_ONLY("three full searches; threads are checked by the tsan preset");
         // The threaded bisection evaluates ahead but must try, accept and return exactly what the
