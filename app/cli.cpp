@@ -145,6 +145,10 @@ bool ContingencyOptions::take(const Args& args, std::size_t& i) {
         branches = value;
         return true;
     }
+    if (takeValue(args, i, "--continue-pace", value)) {
+        continuePace = planning::continuePaceFromName(value, "--continue-pace");
+        return true;
+    }
     if (takeValue(args, i, "--stop-max", value)) {
         stopMax_s = optionNumber(value, "--stop-max");
         planning::BranchSettings check;
@@ -160,12 +164,13 @@ bool ContingencyOptions::take(const Args& args, std::size_t& i) {
 }
 
 bool ContingencyOptions::given() const {
-    return step_s || !detection.empty() || detectionDelay_s || !branches.empty() || stopMax_s;
+    return step_s || !detection.empty() || detectionDelay_s || !branches.empty() || stopMax_s || continuePace;
 }
 
 void ContingencyOptions::applyBranches(planning::BranchSettings& branch) const {
     if (!branches.empty()) planning::parseBranchKinds(branches, "--branches", branch);
     if (stopMax_s) branch.stopMaxDuration_s = *stopMax_s;
+    if (continuePace) branch.continuePace = *continuePace;
 }
 
 std::vector<FaultCase> ModeOptions::resolve(int rotorCount) const {

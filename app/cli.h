@@ -13,6 +13,7 @@
 
 namespace mavrisk::planning {
 struct BranchSettings;
+enum class ContinuePace : int;
 }
 
 namespace mavrisk::cli {
@@ -62,7 +63,7 @@ struct ModeOptions {
 
 // The contingency tree's options, shared by `contingency` and `plan --require-contingency`: the
 // grid step (under the command's own flag: --step, --contingency-step), --detection,
-// --detection-delay, --branches and --stop-max. A bad value is a ValidationError naming the option.
+// --detection-delay, --branches, --stop-max and --continue-pace. A bad value is a ValidationError naming the option.
 struct ContingencyOptions {
     explicit ContingencyOptions(std::string stepFlag) : stepFlag(std::move(stepFlag)) {}
     std::string stepFlag;
@@ -71,6 +72,7 @@ struct ContingencyOptions {
     std::optional<double> detectionDelay_s;
     std::string branches;  // empty: not given
     std::optional<double> stopMax_s;
+    std::optional<planning::ContinuePace> continuePace;
     // True when args[i] is one of the options (consumed, with its value).
     bool take(const Args& args, std::size_t& i);
     bool given() const;

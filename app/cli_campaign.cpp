@@ -40,6 +40,7 @@ const char* kCampaignHelp =
     "                        [--jobs J] [--shard i/N] [--capacity uniform:LOW:HIGH] [--degraded-threshold M]\n"
     "                        [--contingency off|tree|online] [--contingency-latency S] [--contingency-step S]\n"
     "                        [--contingency-join next|earlier] [--branches continue,stop|continue|stop]\n"
+    "                        [--continue-pace minimum|schedule]\n"
     "                        [--aerodynamics on|off] [--wind VX,VY,VZ]\n"
     "                        [--turbulence light|moderate|severe --turbulence-seed N]\n"
     "                        [--wind-speeds LIST|LOW:HIGH] [--wind-directions LIST|LOW:HIGH]\n"
@@ -84,6 +85,8 @@ const char* kCampaignHelp =
     "                    plan flown until it starts (next, default), or the earlier cell's, joined\n"
     "                    from the reference over 0.5 s (earlier)\n"
     "  --branches K      the branches tried (default continue,stop)\n"
+    "  --continue-pace P  a continue branch's time: minimum (default; down to 0.8 of the plan's\n"
+    "                    schedule) or schedule (the plan's own, stretched only when the set needs it)\n"
     "  --jsonl FILE      stream the flights as JSON lines (a header line, then one line per flight in\n"
     "                    index order) as they finish; --csv is then streamed too. Memory does not grow\n"
     "                    with the flights unless --json needs them (--flights all)\n"
@@ -468,6 +471,8 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
             settings.contingency.treeJoin = parseTreeJoin(value, "--contingency-join");
         } else if (takeValue(args, i, "--branches", value)) {
             planning::parseBranchKinds(value, "--branches", settings.contingency.branch);
+        } else if (takeValue(args, i, "--continue-pace", value)) {
+            settings.contingency.branch.continuePace = planning::continuePaceFromName(value, "--continue-pace");
         } else if (takeValue(args, i, "--jobs", value)) {
             settings.threads = parseCount(value, "--jobs");
             if (settings.threads > campaign::kMaxCampaignThreads)

@@ -25,7 +25,8 @@ const char* kPlanHelp =
     "                    [--wrench-model linearised|exact] [--both-models]\n"
     "                    [--aerodynamics on|off] [--design-wind VX,VY,VZ]\n"
     "                    [--require-contingency [--contingency-step S] [--detection rls|ideal|delay:D]\n"
-    "                     [--detection-delay S] [--branches K] [--stop-max S] [--contingency-tolerance S]]\n"
+    "                     [--detection-delay S] [--branches K] [--stop-max S] [--continue-pace P]\n"
+    "                     [--contingency-tolerance S]]\n"
     "                    [--json FILE|-] [--csv FILE|-] [--tables DIR] [--save-results FILE|-]\n"
     "\n"
     "Plans the project's mission (its `mission` block, else the paper's 21-waypoint Viviani curve)\n"
@@ -62,6 +63,7 @@ const char* kPlanHelp =
     "                   flights' rls: measured once per search by probe flights of its plain plan)\n"
     "  --detection-delay S  the expected delay [s] as given\n"
     "  --branches K     continue,stop (default), continue or stop;  --stop-max S  longest stop (8 s)\n"
+    "  --continue-pace P  minimum (default) or schedule: a continue branch's time (`mavrisk contingency`)\n"
     "  --contingency-tolerance S  the final bracket of that search (default: the time search's)\n"
     "  --json FILE      JSON (fields in docs/cli.md); - for standard output\n"
     "  --csv FILE       trajectories, wrenches and readiness margins per sample; - for standard output\n"
@@ -158,7 +160,7 @@ int runPlan(const Args& args, std::ostream& out, std::ostream& err) {
         throw ValidationError("--aerodynamics", "off is the vacuum: it excludes --design-wind");
     if ((contingency.given() || contingencyTolerance) && !requireContingency)
         throw UsageError{
-            "--contingency-step, --detection, --detection-delay, --branches, --stop-max and "
+            "--contingency-step, --detection, --detection-delay, --branches, --stop-max, --continue-pace and "
             "--contingency-tolerance go with --require-contingency"};
     if (requireContingency && fixedTime)
         throw UsageError{"--require-contingency applies to the minimum-time searches: it excludes --time"};

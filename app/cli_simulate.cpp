@@ -37,7 +37,7 @@ const char* kSimulateHelp =
     "                        [--aerodynamics on|off] [--wind VX,VY,VZ]\n"
     "                        [--turbulence light|moderate|severe --turbulence-seed N]\n"
     "                        [--contingency off|tree|online [--contingency-latency S]\n"
-    "                        [--contingency-join next|earlier]]\n"
+    "                        [--contingency-join next|earlier] [--continue-pace minimum|schedule]]\n"
     "                        [--duration S] [--csv FILE|-] [--json FILE|-]\n"
     "\n"
     "Flies the project's reference (the `simulation` block, default: the Viviani curve) or one\n"
@@ -59,6 +59,8 @@ const char* kSimulateHelp =
     "                    at or before it, joined over 0.5 s) or online (planned from the flown state at\n"
     "                    the detection, in effect --contingency-latency later, default 0.05 s);\n"
     "                    off (default) keeps the plan. The flight runs to the branch's end + 2 s\n"
+    "  --continue-pace P  with --contingency: a continue branch's time, minimum (default) or\n"
+    "                    schedule (the plan's own; see `mavrisk contingency --help`)\n"
     "  --worst-fault     with --plan: the worst single fault at the worst moment of that plan (the\n"
     "                    mode and sample with the most negative readiness margin) is injected;\n"
     "                    added to any --fault events\n"
@@ -216,6 +218,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
             haveContingency = true;
         } else if (takeValue(args, i, "--contingency-join", value)) {
             contingency.treeJoin = parseTreeJoin(value, "--contingency-join");
+        } else if (takeValue(args, i, "--continue-pace", value)) {
+            contingency.branch.continuePace = planning::continuePaceFromName(value, "--continue-pace");
         } else if (takeValue(args, i, "--contingency-latency", value)) {
             char* end = nullptr;
             contingency.latency_s = std::strtod(value.c_str(), &end);

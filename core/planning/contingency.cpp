@@ -31,6 +31,14 @@ BranchKind branchKindFromName(const std::string& name, const std::string& field)
     throw ValidationError(field, "must be continue, stop or none, got \"" + name + "\"");
 }
 
+const char* continuePaceName(ContinuePace pace) { return pace == ContinuePace::Schedule ? "schedule" : "minimum"; }
+
+ContinuePace continuePaceFromName(const std::string& name, const std::string& field) {
+    for (ContinuePace p : {ContinuePace::Minimum, ContinuePace::Schedule})
+        if (name == continuePaceName(p)) return p;
+    throw ValidationError(field, "must be minimum or schedule, got \"" + name + "\"");
+}
+
 std::string branchKindsSpec(const BranchSettings& s) {
     return s.tryContinue && s.tryStop ? "continue,stop" : (s.tryContinue ? "continue" : "stop");
 }
@@ -123,9 +131,10 @@ double minimumMargin(const Plan& plan, const ModeSet& mode) {
 
 // The continue branch's time. It starts in motion, so stretching the time of the waypoints ahead
 // makes it brake as surely as shrinking it makes it hurry: acceptability is not monotone in T. The
-// plan's own schedule (T = time left) is tried first; when acceptable, shorter times are bisected
-// down to 0.8 of it (hurrying only gets harder there) to 2 % of the time left or the tolerance;
-// when not, the schedule is stretched by the factors below and the first acceptable stretch is taken.
+// plan's own schedule (T = time left) is tried first; when acceptable it is kept at the schedule
+// pace, and at the minimum pace shorter times are bisected down to 0.8 of it (hurrying only gets
+// harder there) to 2 % of the time left or the tolerance; when not, the schedule is stretched by the
+// factors below and the first acceptable stretch is taken.
 // Trials stop at their first acceptable iterate when `untilAcceptable` (as the minimum-time search's).
 TimeSearchResult continueSearch(const PlanningContext& c, double left, const BranchSettings& bs, ProgressSink* progress,
                                 bool untilAcceptable) {
@@ -144,6 +153,7 @@ TimeSearchResult continueSearch(const PlanningContext& c, double left, const Bra
         const double tolerance = std::max(bs.timeTolerance_s, 0.02 * left);
         r.tMin_s = left;
         r.plan = std::move(plan);
+        if (bs.continuePace == ContinuePace::Schedule) return r;
         auto [okLo, planLo] = trial(lo);
         if (okLo) {
             r.tMin_s = lo;

@@ -23,12 +23,21 @@ const char* branchKindName(BranchKind kind);  // "continue" | "stop" | "none"
 // ValidationError naming `field` for anything else.
 BranchKind branchKindFromName(const std::string& name, const std::string& field);
 
+// How fast a continue branch flies the waypoints ahead: `minimum`, the shortest time the fault
+// mode's set allows (down to 0.8 of the schedule); `schedule`, the plan's own schedule, hurried by
+// nothing, stretched only when the set does not allow it.
+enum class ContinuePace : int { Minimum, Schedule };
+const char* continuePaceName(ContinuePace pace);  // "minimum" | "schedule"
+// ValidationError naming `field` for anything else.
+ContinuePace continuePaceFromName(const std::string& name, const std::string& field);
+
 struct BranchSettings {
     bool tryContinue = true;
     bool tryStop = true;
     double stopMaxDuration_s = 8.0;    // longest stop branch tried
     double continueMaxStretch = 1.25;  // continue: the schedule ahead stretched at most this much
-    double timeTolerance_s = 0.05;     // the minimum-time search's final bracket
+    ContinuePace continuePace = ContinuePace::Minimum;
+    double timeTolerance_s = 0.05;  // the minimum-time search's final bracket
     // SCP linearisations per trial (the planner's scp.max_iterations for the mission): a branch is a
     // replan with a budget; a trial not feasible within it is rejected.
     int maxScpIterations = 10;

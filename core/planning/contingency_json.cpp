@@ -69,6 +69,7 @@ json contingencyTreeToJson(const ContingencyTree& tree, bool withBranches, bool 
             {"branches", branchKindsSpec(s.branch)},
             {"stop_max_duration", s.branch.stopMaxDuration_s},
             {"continue_max_stretch", s.branch.continueMaxStretch},
+            {"continue_pace", continuePaceName(s.branch.continuePace)},
             {"time_tolerance", s.branch.timeTolerance_s},
             {"samples_per_second", s.branch.samplesPerSecond},
             {"max_scp_iterations", s.branch.maxScpIterations},
@@ -96,6 +97,9 @@ ContingencyTree contingencyTreeFromJson(const json& j, int rotorCount, const std
     parseBranchKinds(requireString(j, "branches", path), join(path, "branches"), s.branch);
     s.branch.stopMaxDuration_s = requireNumber(j, "stop_max_duration", path);
     s.branch.continueMaxStretch = requireNumber(j, "continue_max_stretch", path);
+    if (j.contains("continue_pace"))
+        s.branch.continuePace =
+            continuePaceFromName(requireString(j, "continue_pace", path), join(path, "continue_pace"));
     s.branch.timeTolerance_s = requireNumber(j, "time_tolerance", path);
     s.branch.samplesPerSecond = requireNumber(j, "samples_per_second", path);
     s.branch.maxScpIterations =

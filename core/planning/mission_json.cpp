@@ -321,7 +321,9 @@ void validateContingencyRequirementBlock(const ContingencyRequirementBlock& b, c
 ContingencyRequirementBlock contingencyRequirementFromJson(const json& j, const std::string& path) {
     if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
     jf::rejectUnknownKeys(
-        j, {"enabled", "step", "detection", "detection_delay", "tolerance", "branches", "stop_max_duration"}, path);
+        j, {"enabled", "step", "detection", "detection_delay", "tolerance", "branches", "stop_max_duration",
+                              "continue_pace"},
+        path);
     ContingencyRequirementBlock b;
     b.enabled = jf::optionalBool(j, "enabled", path, b.enabled);
     b.step_s = jf::optionalNumber(j, "step", path, b.step_s);
@@ -332,6 +334,9 @@ ContingencyRequirementBlock contingencyRequirementFromJson(const json& j, const 
     if (j.contains("branches"))
         parseBranchKinds(jf::requireString(j, "branches", path), jf::join(path, "branches"), b.branch);
     b.branch.stopMaxDuration_s = jf::optionalNumber(j, "stop_max_duration", path, b.branch.stopMaxDuration_s);
+    if (j.contains("continue_pace"))
+        b.branch.continuePace =
+            continuePaceFromName(jf::requireString(j, "continue_pace", path), jf::join(path, "continue_pace"));
     validateContingencyRequirementBlock(b, path);
     return b;
 }
@@ -342,6 +347,7 @@ json contingencyRequirementToJson(const ContingencyRequirementBlock& b) {
               {"tolerance", b.tolerance_s},
               {"branches", branchKindsSpec(b.branch)},
               {"stop_max_duration", b.branch.stopMaxDuration_s}};
+    if (b.branch.continuePace != ContinuePace::Minimum) j["continue_pace"] = continuePaceName(b.branch.continuePace);
     if (!b.detection.empty()) j["detection"] = b.detection;
     if (b.detectionDelay_s) j["detection_delay"] = *b.detectionDelay_s;
     return j;

@@ -236,6 +236,7 @@ json campaignInputsJson(const Project& project, bool designStored, const Campaig
                             {"branches", planning::branchKindsSpec(c.branch)},
                             {"stop_max_duration", c.branch.stopMaxDuration_s},
                             {"continue_max_stretch", c.branch.continueMaxStretch},
+                            {"continue_pace", planning::continuePaceName(c.branch.continuePace)},
                             {"max_scp_iterations", c.branch.maxScpIterations}};
     }
     if (s.wind) j["wind"] = windSweepJson(*s.wind, s.sampling);
@@ -516,6 +517,9 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
             planning::parseBranchKinds(requireString(c, "branches", cp), join(cp, "branches"), cs.branch);
             cs.branch.stopMaxDuration_s = requireNumber(c, "stop_max_duration", cp);
             cs.branch.continueMaxStretch = requireNumber(c, "continue_max_stretch", cp);
+            if (c.contains("continue_pace"))
+                cs.branch.continuePace =
+                    planning::continuePaceFromName(requireString(c, "continue_pace", cp), join(cp, "continue_pace"));
             cs.branch.maxScpIterations = static_cast<int>(
                 toInteger(require(c, "max_scp_iterations", cp), join(cp, "max_scp_iterations"), 1, 1000));
             validateContingencyFlightSettings(cs, cp);

@@ -98,6 +98,28 @@ private slots:
         }
     }
 
+    // The schedule pace keeps the plan's time left where the set allows it; the minimum pace hurries
+    // below it on the same cell (the healthy set allows both from the plan's own state).
+    void schedulePaceKeepsTheTimeLeft() {
+        const double t = 12.5, left = fixture().plan.duration_s - t;
+        const FlatOutputSample start = fixture().plan.trajectory->evaluate(t);
+        BranchSettings schedule;
+        schedule.continuePace = ContinuePace::Schedule;
+        const Branch kept = planBranch(fixture().context, fixture().plan, fixture().context.healthy, t, start,
+                                       BranchKind::Continue, schedule);
+        QCOMPARE(kept.kind, BranchKind::Continue);
+        QCOMPARE(kept.duration_s, left);
+        QCOMPARE(kept.trials, 1);
+        requireStartsOnPlan(kept, fixture().plan);
+        const Branch hurried = planBranch(fixture().context, fixture().plan, fixture().context.healthy, t, start,
+                                          BranchKind::Continue, BranchSettings{});
+        QCOMPARE(hurried.kind, BranchKind::Continue);
+        QVERIFY2(hurried.duration_s < left - 0.02 * left + 1e-9, qPrintable(QString::number(hurried.duration_s)));
+        QVERIFY(kept.minMargin > hurried.minMargin);
+        QCOMPARE(continuePaceFromName("schedule", "x"), ContinuePace::Schedule);
+        QVERIFY_THROWS_EXCEPTION(ValidationError, continuePaceFromName("fast", "contingency.continue_pace"));
+    }
+
     // Where the plan's pace cannot go on in M1's set (and no stretch of it can), the policy stops.
     void policyFallsBackToStop() {
         const double t = 6.0;
@@ -171,6 +193,7 @@ private slots:
         s.step_s = 5.0;
         s.detectionDelay_s = 0.3;
         s.branch.tryContinue = false;
+        s.branch.continuePace = ContinuePace::Schedule;  // stored and read back (no continue tried here)
         const std::vector<ModeSet> modes = {mode("M2"), mode("M7")};
         s.threads = 1;
         const ContingencyTree one = planContingencyTree(fixture().context, "RIP", fixture().plan, modes, s);

@@ -39,6 +39,7 @@ private slots:
         QCOMPARE(t.at("planner").get<std::string>(), std::string("RIP"));
         QCOMPARE(t.at("detection").get<std::string>(), std::string("ideal"));
         QCOMPARE(t.at("detection_delay").get<double>(), 0.0);
+        QCOMPARE(t.at("continue_pace").get<std::string>(), std::string("minimum"));
         const double T = t.at("plan_duration").get<double>();
         const std::size_t perMode = static_cast<std::size_t>(std::ceil(T / 6.0 - 1e-9));
         QCOMPARE(t.at("cells").size(), 2 * perMode);
@@ -84,6 +85,7 @@ private slots:
             {{"--modes", "M99"}, "--modes", 1},
             {{"--planners", "RCP M9"}, "--planners", 1},
             {{"--branches", "sideways"}, "--branches", 1},
+            {{"--continue-pace", "fast"}, "--continue-pace", 1},
             {{"--modes", "M1", "--all-single"}, "excludes", 2},
         };
         for (const Case& c : cases) {

@@ -115,6 +115,7 @@ private slots:
         b.tolerance_s = 0.2;
         b.branch.tryContinue = false;
         b.branch.stopMaxDuration_s = 6;
+        b.branch.continuePace = planning::ContinuePace::Schedule;
         p.planner->requireContingency = b;
         const std::string text = projectToJsonText(p);
         const Project back = projectFromJsonText(text);
@@ -137,6 +138,7 @@ private slots:
             {"detection", "sometimes", "planner.require_contingency.detection"},
             {"tolerance", -2, "planner.require_contingency.tolerance"},
             {"branches", "left", "planner.require_contingency.branches"},
+            {"continue_pace", "fast", "planner.require_contingency.continue_pace"},
             {"colour", "blue", "planner.require_contingency.colour"},
         };
         for (const Bad& c : bad) {
