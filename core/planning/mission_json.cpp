@@ -320,10 +320,10 @@ void validateContingencyRequirementBlock(const ContingencyRequirementBlock& b, c
 
 ContingencyRequirementBlock contingencyRequirementFromJson(const json& j, const std::string& path) {
     if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
-    jf::rejectUnknownKeys(
-        j, {"enabled", "step", "detection", "detection_delay", "tolerance", "branches", "stop_max_duration",
-                              "continue_pace"},
-        path);
+    jf::rejectUnknownKeys(j,
+                          {"enabled", "step", "detection", "detection_delay", "tolerance", "branches",
+                           "stop_max_duration", "continue_pace"},
+                          path);
     ContingencyRequirementBlock b;
     b.enabled = jf::optionalBool(j, "enabled", path, b.enabled);
     b.step_s = jf::optionalNumber(j, "step", path, b.step_s);
