@@ -121,6 +121,18 @@ double optionNumber(const std::string& text, const std::string& flag) {
 }
 }  // namespace
 
+double parseStopStretch(const std::string& value) {
+    const double f = optionNumber(value, "--stop-stretch");
+    planning::BranchSettings check;
+    check.stopStretch = f;
+    try {
+        planning::validateBranchSettings(check, "");
+    } catch (const ValidationError& e) {
+        throw ValidationError("--stop-stretch", e.what());
+    }
+    return f;
+}
+
 bool ContingencyOptions::take(const Args& args, std::size_t& i) {
     std::string value;
     if (takeValue(args, i, stepFlag, value)) {
@@ -145,6 +157,10 @@ bool ContingencyOptions::take(const Args& args, std::size_t& i) {
         branches = value;
         return true;
     }
+    if (takeValue(args, i, "--stop-stretch", value)) {
+        stopStretch = parseStopStretch(value);
+        return true;
+    }
     if (takeValue(args, i, "--continue-pace", value)) {
         continuePace = planning::continuePaceFromName(value, "--continue-pace");
         return true;
@@ -164,13 +180,15 @@ bool ContingencyOptions::take(const Args& args, std::size_t& i) {
 }
 
 bool ContingencyOptions::given() const {
-    return step_s || !detection.empty() || detectionDelay_s || !branches.empty() || stopMax_s || continuePace;
+    return step_s || !detection.empty() || detectionDelay_s || !branches.empty() || stopMax_s || continuePace ||
+           stopStretch;
 }
 
 void ContingencyOptions::applyBranches(planning::BranchSettings& branch) const {
     if (!branches.empty()) planning::parseBranchKinds(branches, "--branches", branch);
     if (stopMax_s) branch.stopMaxDuration_s = *stopMax_s;
     if (continuePace) branch.continuePace = *continuePace;
+    if (stopStretch) branch.stopStretch = *stopStretch;
 }
 
 std::vector<FaultCase> ModeOptions::resolve(int rotorCount) const {

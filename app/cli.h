@@ -14,7 +14,7 @@
 namespace mavrisk::planning {
 struct BranchSettings;
 enum class ContinuePace : int;
-}
+}  // namespace mavrisk::planning
 
 namespace mavrisk::cli {
 
@@ -63,7 +63,11 @@ struct ModeOptions {
 
 // The contingency tree's options, shared by `contingency` and `plan --require-contingency`: the
 // grid step (under the command's own flag: --step, --contingency-step), --detection,
-// --detection-delay, --branches, --stop-max and --continue-pace. A bad value is a ValidationError naming the option.
+// --detection-delay, --branches, --stop-max, --stop-stretch and --continue-pace. A bad value is a ValidationError
+// naming the option.
+// --stop-stretch F: checked (1 .. 100), a ValidationError naming the option otherwise.
+double parseStopStretch(const std::string& value);
+
 struct ContingencyOptions {
     explicit ContingencyOptions(std::string stepFlag) : stepFlag(std::move(stepFlag)) {}
     std::string stepFlag;
@@ -73,6 +77,7 @@ struct ContingencyOptions {
     std::string branches;  // empty: not given
     std::optional<double> stopMax_s;
     std::optional<planning::ContinuePace> continuePace;
+    std::optional<double> stopStretch;
     // True when args[i] is one of the options (consumed, with its value).
     bool take(const Args& args, std::size_t& i);
     bool given() const;

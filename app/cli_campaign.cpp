@@ -40,7 +40,7 @@ const char* kCampaignHelp =
     "                        [--jobs J] [--shard i/N] [--capacity uniform:LOW:HIGH] [--degraded-threshold M]\n"
     "                        [--contingency off|tree|online] [--contingency-latency S] [--contingency-step S]\n"
     "                        [--contingency-join next|earlier] [--branches continue,stop|continue|stop]\n"
-    "                        [--continue-pace minimum|schedule]\n"
+    "                        [--continue-pace minimum|schedule] [--stop-stretch F]\n"
     "                        [--aerodynamics on|off] [--wind VX,VY,VZ]\n"
     "                        [--turbulence light|moderate|severe --turbulence-seed N]\n"
     "                        [--wind-speeds LIST|LOW:HIGH] [--wind-directions LIST|LOW:HIGH]\n"
@@ -85,6 +85,8 @@ const char* kCampaignHelp =
     "                    plan flown until it starts (next, default), or the earlier cell's, joined\n"
     "                    from the reference over 0.5 s (earlier)\n"
     "  --branches K      the branches tried (default continue,stop)\n"
+    "  --stop-stretch F  a stop branch lasts F times its minimum time (1 .. 100, default 1; at most\n"
+    "                    the longest stop), when that longer brake is acceptable too\n"
     "  --continue-pace P  a continue branch's time: minimum (default; down to 0.8 of the plan's\n"
     "                    schedule) or schedule (the plan's own, stretched only when the set needs it)\n"
     "  --jsonl FILE      stream the flights as JSON lines (a header line, then one line per flight in\n"
@@ -471,6 +473,8 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
             settings.contingency.treeJoin = parseTreeJoin(value, "--contingency-join");
         } else if (takeValue(args, i, "--branches", value)) {
             planning::parseBranchKinds(value, "--branches", settings.contingency.branch);
+        } else if (takeValue(args, i, "--stop-stretch", value)) {
+            settings.contingency.branch.stopStretch = parseStopStretch(value);
         } else if (takeValue(args, i, "--continue-pace", value)) {
             settings.contingency.branch.continuePace = planning::continuePaceFromName(value, "--continue-pace");
         } else if (takeValue(args, i, "--jobs", value)) {

@@ -26,6 +26,7 @@ const char* kPlanHelp =
     "                    [--aerodynamics on|off] [--design-wind VX,VY,VZ]\n"
     "                    [--require-contingency [--contingency-step S] [--detection rls|ideal|delay:D]\n"
     "                     [--detection-delay S] [--branches K] [--stop-max S] [--continue-pace P]\n"
+    "                     [--stop-stretch F]\n"
     "                     [--contingency-tolerance S]]\n"
     "                    [--json FILE|-] [--csv FILE|-] [--tables DIR] [--save-results FILE|-]\n"
     "\n"
@@ -64,6 +65,7 @@ const char* kPlanHelp =
     "  --detection-delay S  the expected delay [s] as given\n"
     "  --branches K     continue,stop (default), continue or stop;  --stop-max S  longest stop (8 s)\n"
     "  --continue-pace P  minimum (default) or schedule: a continue branch's time (`mavrisk contingency`)\n"
+    "  --stop-stretch F  a stop branch F times its minimum time (default 1)\n"
     "  --contingency-tolerance S  the final bracket of that search (default: the time search's)\n"
     "  --json FILE      JSON (fields in docs/cli.md); - for standard output\n"
     "  --csv FILE       trajectories, wrenches and readiness margins per sample; - for standard output\n"
@@ -160,7 +162,8 @@ int runPlan(const Args& args, std::ostream& out, std::ostream& err) {
         throw ValidationError("--aerodynamics", "off is the vacuum: it excludes --design-wind");
     if ((contingency.given() || contingencyTolerance) && !requireContingency)
         throw UsageError{
-            "--contingency-step, --detection, --detection-delay, --branches, --stop-max, --continue-pace and "
+            "--contingency-step, --detection, --detection-delay, --branches, --stop-max, --continue-pace, "
+            "--stop-stretch and "
             "--contingency-tolerance go with --require-contingency"};
     if (requireContingency && fixedTime)
         throw UsageError{"--require-contingency applies to the minimum-time searches: it excludes --time"};

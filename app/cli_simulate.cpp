@@ -37,7 +37,8 @@ const char* kSimulateHelp =
     "                        [--aerodynamics on|off] [--wind VX,VY,VZ]\n"
     "                        [--turbulence light|moderate|severe --turbulence-seed N]\n"
     "                        [--contingency off|tree|online [--contingency-latency S]\n"
-    "                        [--contingency-join next|earlier] [--continue-pace minimum|schedule]]\n"
+    "                        [--contingency-join next|earlier] [--continue-pace minimum|schedule]\n"
+    "                        [--stop-stretch F]]\n"
     "                        [--duration S] [--csv FILE|-] [--json FILE|-]\n"
     "\n"
     "Flies the project's reference (the `simulation` block, default: the Viviani curve) or one\n"
@@ -60,7 +61,8 @@ const char* kSimulateHelp =
     "                    the detection, in effect --contingency-latency later, default 0.05 s);\n"
     "                    off (default) keeps the plan. The flight runs to the branch's end + 2 s\n"
     "  --continue-pace P  with --contingency: a continue branch's time, minimum (default) or\n"
-    "                    schedule (the plan's own; see `mavrisk contingency --help`)\n"
+    "                    schedule (the plan's own; see `mavrisk contingency --help`);\n"
+    "                    --stop-stretch F  a stop branch F times its minimum time (default 1)\n"
     "  --worst-fault     with --plan: the worst single fault at the worst moment of that plan (the\n"
     "                    mode and sample with the most negative readiness margin) is injected;\n"
     "                    added to any --fault events\n"
@@ -218,6 +220,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
             haveContingency = true;
         } else if (takeValue(args, i, "--contingency-join", value)) {
             contingency.treeJoin = parseTreeJoin(value, "--contingency-join");
+        } else if (takeValue(args, i, "--stop-stretch", value)) {
+            contingency.branch.stopStretch = parseStopStretch(value);
         } else if (takeValue(args, i, "--continue-pace", value)) {
             contingency.branch.continuePace = planning::continuePaceFromName(value, "--continue-pace");
         } else if (takeValue(args, i, "--contingency-latency", value)) {

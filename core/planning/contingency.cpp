@@ -65,6 +65,9 @@ void validateBranchSettings(const BranchSettings& s, const std::string& path) {
     requirePositiveFinite(s.stopMaxDuration_s, join(path, "stop_max_duration"));
     if (s.stopMaxDuration_s < 0.2 || s.stopMaxDuration_s > kMaxMissionTime_s)
         throw ValidationError(join(path, "stop_max_duration"), "must be between 0.2 and 100000 s");
+    requirePositiveFinite(s.stopStretch, join(path, "stop_stretch"));
+    if (s.stopStretch < 1 || s.stopStretch > 100)
+        throw ValidationError(join(path, "stop_stretch"), "must be between 1 and 100");
     requirePositiveFinite(s.continueMaxStretch, join(path, "continue_max_stretch"));
     if (s.continueMaxStretch < 1 || s.continueMaxStretch > 100)
         throw ValidationError(join(path, "continue_max_stretch"), "must be between 1 and 100");
@@ -256,6 +259,18 @@ Branch planBranch(const PlanningContext& nominal, const Plan& plan, const ModeSe
             const TimeSearchResult guess = minimumTime(linearised, ripConstraints(linearised), 0, progress, 1);
             r = guess.tMin_s ? minimumTimeNear(c, ripConstraints(c), *guess.tMin_s, progress)
                              : minimumTime(c, ripConstraints(c), 0, progress, 1);
+            // A longer brake than the minimum when asked (kept only when acceptable too).
+            if (r.tMin_s && bs.stopStretch > 1) {
+                const double longer = std::min(hi, bs.stopStretch * *r.tMin_s);
+                throwIfCancelled(progress);
+                Plan p = solvePlan(c, ripConstraints(c), longer);
+                const bool ok = acceptable(p);
+                r.tried.emplace_back(longer, ok);
+                if (ok) {
+                    r.tMin_s = longer;
+                    r.plan = std::move(p);
+                }
+            }
         } else {
             r = continueSearch(c, T - startTime_s, bs, progress);
             hi = bs.continueMaxStretch * (T - startTime_s);

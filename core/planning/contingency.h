@@ -34,7 +34,10 @@ ContinuePace continuePaceFromName(const std::string& name, const std::string& fi
 struct BranchSettings {
     bool tryContinue = true;
     bool tryStop = true;
-    double stopMaxDuration_s = 8.0;    // longest stop branch tried
+    double stopMaxDuration_s = 8.0;  // longest stop branch tried
+    // A stop branch's duration: its minimum time times this (at most stopMaxDuration_s), when that
+    // longer brake is acceptable too; 1: the minimum time.
+    double stopStretch = 1.0;
     double continueMaxStretch = 1.25;  // continue: the schedule ahead stretched at most this much
     ContinuePace continuePace = ContinuePace::Minimum;
     double timeTolerance_s = 0.05;  // the minimum-time search's final bracket

@@ -70,6 +70,7 @@ json contingencyTreeToJson(const ContingencyTree& tree, bool withBranches, bool 
             {"stop_max_duration", s.branch.stopMaxDuration_s},
             {"continue_max_stretch", s.branch.continueMaxStretch},
             {"continue_pace", continuePaceName(s.branch.continuePace)},
+            {"stop_stretch", s.branch.stopStretch},
             {"time_tolerance", s.branch.timeTolerance_s},
             {"samples_per_second", s.branch.samplesPerSecond},
             {"max_scp_iterations", s.branch.maxScpIterations},
@@ -97,6 +98,7 @@ ContingencyTree contingencyTreeFromJson(const json& j, int rotorCount, const std
     parseBranchKinds(requireString(j, "branches", path), join(path, "branches"), s.branch);
     s.branch.stopMaxDuration_s = requireNumber(j, "stop_max_duration", path);
     s.branch.continueMaxStretch = requireNumber(j, "continue_max_stretch", path);
+    s.branch.stopStretch = optionalNumber(j, "stop_stretch", path, 1.0);
     if (j.contains("continue_pace"))
         s.branch.continuePace =
             continuePaceFromName(requireString(j, "continue_pace", path), join(path, "continue_pace"));

@@ -322,7 +322,7 @@ ContingencyRequirementBlock contingencyRequirementFromJson(const json& j, const 
     if (!j.is_object()) throw ValidationError(path, "must be an object, got " + jf::describe(j));
     jf::rejectUnknownKeys(j,
                           {"enabled", "step", "detection", "detection_delay", "tolerance", "branches",
-                           "stop_max_duration", "continue_pace"},
+                           "stop_max_duration", "continue_pace", "stop_stretch"},
                           path);
     ContingencyRequirementBlock b;
     b.enabled = jf::optionalBool(j, "enabled", path, b.enabled);
@@ -334,6 +334,7 @@ ContingencyRequirementBlock contingencyRequirementFromJson(const json& j, const 
     if (j.contains("branches"))
         parseBranchKinds(jf::requireString(j, "branches", path), jf::join(path, "branches"), b.branch);
     b.branch.stopMaxDuration_s = jf::optionalNumber(j, "stop_max_duration", path, b.branch.stopMaxDuration_s);
+    b.branch.stopStretch = jf::optionalNumber(j, "stop_stretch", path, b.branch.stopStretch);
     if (j.contains("continue_pace"))
         b.branch.continuePace =
             continuePaceFromName(jf::requireString(j, "continue_pace", path), jf::join(path, "continue_pace"));
@@ -348,6 +349,7 @@ json contingencyRequirementToJson(const ContingencyRequirementBlock& b) {
               {"branches", branchKindsSpec(b.branch)},
               {"stop_max_duration", b.branch.stopMaxDuration_s}};
     if (b.branch.continuePace != ContinuePace::Minimum) j["continue_pace"] = continuePaceName(b.branch.continuePace);
+    if (b.branch.stopStretch != 1) j["stop_stretch"] = b.branch.stopStretch;
     if (!b.detection.empty()) j["detection"] = b.detection;
     if (b.detectionDelay_s) j["detection_delay"] = *b.detectionDelay_s;
     return j;

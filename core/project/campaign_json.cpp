@@ -237,6 +237,7 @@ json campaignInputsJson(const Project& project, bool designStored, const Campaig
                             {"stop_max_duration", c.branch.stopMaxDuration_s},
                             {"continue_max_stretch", c.branch.continueMaxStretch},
                             {"continue_pace", planning::continuePaceName(c.branch.continuePace)},
+                            {"stop_stretch", c.branch.stopStretch},
                             {"max_scp_iterations", c.branch.maxScpIterations}};
     }
     if (s.wind) j["wind"] = windSweepJson(*s.wind, s.sampling);
@@ -517,6 +518,7 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
             planning::parseBranchKinds(requireString(c, "branches", cp), join(cp, "branches"), cs.branch);
             cs.branch.stopMaxDuration_s = requireNumber(c, "stop_max_duration", cp);
             cs.branch.continueMaxStretch = requireNumber(c, "continue_max_stretch", cp);
+            cs.branch.stopStretch = optionalNumber(c, "stop_stretch", cp, 1.0);
             if (c.contains("continue_pace"))
                 cs.branch.continuePace =
                     planning::continuePaceFromName(requireString(c, "continue_pace", cp), join(cp, "continue_pace"));

@@ -151,6 +151,30 @@ private slots:
         }
     }
 
+    // A stretched stop brakes for the asked multiple of the minimum stop, still at rest at its end and
+    // inside the set, with more margin than the minimum-time brake.
+    void stretchedStopBrakesLonger() {
+        const ModeSet m = mode("M3");
+        const double t = 9.5;
+        const FlatOutputSample start = fixture().plan.trajectory->evaluate(t);
+        const Branch fastest = planBranch(fixture().context, fixture().plan, m, t, start, BranchKind::Stop, {});
+        BranchSettings longer;
+        longer.stopStretch = 1.5;
+        const Branch gentle = planBranch(fixture().context, fixture().plan, m, t, start, BranchKind::Stop, longer);
+        QCOMPARE(fastest.kind, BranchKind::Stop);
+        QCOMPARE(gentle.kind, BranchKind::Stop);
+        QVERIFY2(std::abs(gentle.duration_s - 1.5 * fastest.duration_s) <= 1e-9,
+                 qPrintable(QString("%1 against %2").arg(gentle.duration_s).arg(fastest.duration_s)));
+        QCOMPARE(gentle.trials, fastest.trials + 1);
+        requireStartsOnPlan(gentle, fixture().plan);
+        requireInsideSet(gentle, m, fixture().context.settings.violationTolerance);
+        const FlatOutputSample e = gentle.plan.trajectory->evaluate(gentle.duration_s);
+        QVERIFY(e.dq.norm() <= 1e-9 && e.d2q.norm() <= 1e-9);
+        QVERIFY(gentle.minMargin > fastest.minMargin);
+        longer.stopStretch = 0.5;
+        QVERIFY_THROWS_EXCEPTION(ValidationError, validateBranchSettings(longer, "contingency"));
+    }
+
     // An impossible branch is a result: with four rotors of one spin gone no hover is left.
     void impossibleBranchIsNoneWithItsReason() {
         const ModeSet m = mode("1,2,5,6");
@@ -194,6 +218,7 @@ private slots:
         s.detectionDelay_s = 0.3;
         s.branch.tryContinue = false;
         s.branch.continuePace = ContinuePace::Schedule;  // stored and read back (no continue tried here)
+        s.branch.stopStretch = 1.25;
         const std::vector<ModeSet> modes = {mode("M2"), mode("M7")};
         s.threads = 1;
         const ContingencyTree one = planContingencyTree(fixture().context, "RIP", fixture().plan, modes, s);

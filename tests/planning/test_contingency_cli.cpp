@@ -40,6 +40,7 @@ private slots:
         QCOMPARE(t.at("detection").get<std::string>(), std::string("ideal"));
         QCOMPARE(t.at("detection_delay").get<double>(), 0.0);
         QCOMPARE(t.at("continue_pace").get<std::string>(), std::string("minimum"));
+        QCOMPARE(t.at("stop_stretch").get<double>(), 1.0);
         const double T = t.at("plan_duration").get<double>();
         const std::size_t perMode = static_cast<std::size_t>(std::ceil(T / 6.0 - 1e-9));
         QCOMPARE(t.at("cells").size(), 2 * perMode);
@@ -86,6 +87,7 @@ private slots:
             {{"--planners", "RCP M9"}, "--planners", 1},
             {{"--branches", "sideways"}, "--branches", 1},
             {{"--continue-pace", "fast"}, "--continue-pace", 1},
+            {{"--stop-stretch", "0.5"}, "--stop-stretch", 1},
             {{"--modes", "M1", "--all-single"}, "excludes", 2},
         };
         for (const Case& c : cases) {

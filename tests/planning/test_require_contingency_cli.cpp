@@ -116,6 +116,7 @@ private slots:
         b.branch.tryContinue = false;
         b.branch.stopMaxDuration_s = 6;
         b.branch.continuePace = planning::ContinuePace::Schedule;
+        b.branch.stopStretch = 1.5;
         p.planner->requireContingency = b;
         const std::string text = projectToJsonText(p);
         const Project back = projectFromJsonText(text);
@@ -139,6 +140,7 @@ private slots:
             {"tolerance", -2, "planner.require_contingency.tolerance"},
             {"branches", "left", "planner.require_contingency.branches"},
             {"continue_pace", "fast", "planner.require_contingency.continue_pace"},
+            {"stop_stretch", 0.9, "planner.require_contingency.stop_stretch"},
             {"colour", "blue", "planner.require_contingency.colour"},
         };
         for (const Bad& c : bad) {
