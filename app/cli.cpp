@@ -123,13 +123,7 @@ double optionNumber(const std::string& text, const std::string& flag) {
 
 double parseStopStretch(const std::string& value) {
     const double f = optionNumber(value, "--stop-stretch");
-    planning::BranchSettings check;
-    check.stopStretch = f;
-    try {
-        planning::validateBranchSettings(check, "");
-    } catch (const ValidationError& e) {
-        throw ValidationError("--stop-stretch", e.what());
-    }
+    if (!(f >= 1 && f <= 100)) throw ValidationError("--stop-stretch", "must be between 1 and 100, got " + value);
     return f;
 }
 
@@ -171,8 +165,8 @@ bool ContingencyOptions::take(const Args& args, std::size_t& i) {
         check.stopMaxDuration_s = *stopMax_s;
         try {
             planning::validateBranchSettings(check, "");
-        } catch (const ValidationError& e) {
-            throw ValidationError("--stop-max", e.what());
+        } catch (const ValidationError&) {
+            throw ValidationError("--stop-max", "must be between 0.2 and 100000 s, got " + value);
         }
         return true;
     }
