@@ -3,7 +3,8 @@
 //
 // A branch starts from a state of the plan (position, velocity, acceleration, yaw and yaw rate at
 // the detection time, matched exactly) and is planned on the detected fault mode's admissible set
-// with the exact flat wrench (SCP of scp.cpp), minimum-time:
+// with the exact flat wrench (SCP of scp.cpp), minimum-time unless the settings ask for the plan's
+// own schedule (continue) or a longer brake (stop):
 //   continue  through the waypoints still ahead to the mission's end (their times stretched with
 //             the branch's duration);
 //   stop      brake to rest and hold where the branch ends (the point it chooses);
