@@ -190,9 +190,12 @@ TimeSearchResult continueSearch(const PlanningContext& c, double left, const Bra
 }
 
 // The continue search with trials that stop early, its answer then solved in full; should that plan
-// not be acceptable, the search again with full trials (as minimumTime on the exact model).
+// not be acceptable, the search again with full trials (as minimumTime on the exact model). At the
+// schedule pace the first acceptable trial is the answer, so full trials from the start give the
+// same branch without solving its first iterates twice.
 TimeSearchResult continueSearch(const PlanningContext& c, double left, const BranchSettings& bs,
                                 ProgressSink* progress) {
+    if (bs.continuePace == ContinuePace::Schedule) return continueSearch(c, left, bs, progress, false);
     TimeSearchResult r = continueSearch(c, left, bs, progress, true);
     if (!r.tMin_s) return r;
     throwIfCancelled(progress);
