@@ -40,7 +40,7 @@ const char* kCampaignHelp =
     "                        [--jobs J] [--shard i/N] [--capacity uniform:LOW:HIGH] [--degraded-threshold M]\n"
     "                        [--contingency off|tree|online] [--contingency-latency S] [--contingency-step S]\n"
     "                        [--contingency-join next|earlier] [--branches continue,stop|continue|stop]\n"
-    "                        [--continue-pace minimum|schedule] [--stop-stretch F]\n"
+    "                        [--continue-pace minimum|schedule] [--stop-stretch F] [--keep-ready-plan]\n"
     "                        [--aerodynamics on|off] [--wind VX,VY,VZ]\n"
     "                        [--turbulence light|moderate|severe --turbulence-seed N]\n"
     "                        [--wind-speeds LIST|LOW:HIGH] [--wind-directions LIST|LOW:HIGH]\n"
@@ -89,6 +89,9 @@ const char* kCampaignHelp =
     "                    the longest stop), when that longer brake is acceptable too\n"
     "  --continue-pace P  a continue branch's time: minimum (default; down to 0.8 of the plan's\n"
     "                    schedule) or schedule (the plan's own, stretched only when the set needs it)\n"
+    "  --keep-ready-plan at a detection keep flying the plan when what is left of it stays in the\n"
+    "                    detected mode's set (exact wrench, the planner's violation tolerance); branch\n"
+    "                    only where it does not (the flight's `branch` is then true)\n"
     "  --jsonl FILE      stream the flights as JSON lines (a header line, then one line per flight in\n"
     "                    index order) as they finish; --csv is then streamed too. Memory does not grow\n"
     "                    with the flights unless --json needs them (--flights all)\n"
@@ -266,6 +269,7 @@ void printSummary(const campaign::CampaignResult& r, const std::string& source, 
     }
     if (s.contingency.mode != ContingencyMode::Off) {
         out << "\nContingency " << contingencyModeName(s.contingency.mode)
+            << (s.contingency.keepReadyPlan ? ", ready plans kept" : "")
             << " (survived: the mission completed; stopped: a stop branch's hold reached):\n"
             << pad("plan", 16) << pad("stopped", 9) << "branch: surv / not       no branch: surv / not\n";
         for (const campaign::PlanSummary& p : r.plans)
@@ -471,6 +475,8 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
                 throw ValidationError("--contingency-step", "must be at least 0.001 s, got " + value);
         } else if (takeValue(args, i, "--contingency-join", value)) {
             settings.contingency.treeJoin = parseTreeJoin(value, "--contingency-join");
+        } else if (args[i] == "--keep-ready-plan") {
+            settings.contingency.keepReadyPlan = true;
         } else if (takeValue(args, i, "--branches", value)) {
             planning::parseBranchKinds(value, "--branches", settings.contingency.branch);
         } else if (takeValue(args, i, "--stop-stretch", value)) {
@@ -528,6 +534,8 @@ int runCampaign(const Args& args, std::ostream& out, std::ostream& err) {
         throw UsageError{"only one of --json, --csv and --jsonl can go to standard output"};
     if (haveTimes && haveSamples) throw UsageError{"--times and --samples exclude each other"};
     if (haveCapacity && !haveSamples) throw UsageError{"--capacity needs --samples (Monte Carlo)"};
+    if (settings.contingency.keepReadyPlan && settings.contingency.mode == ContingencyMode::Off)
+        throw UsageError{"--keep-ready-plan needs --contingency tree or online"};
     modes.check();
     checkOutputTargets({projectPath}, {{"--json", jsonTarget}, {"--csv", csvTarget}, {"--jsonl", jsonlTarget}});
     settings.sampling = haveSamples ? campaign::Sampling::MonteCarlo : campaign::Sampling::Grid;

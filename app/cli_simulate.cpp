@@ -38,7 +38,7 @@ const char* kSimulateHelp =
     "                        [--turbulence light|moderate|severe --turbulence-seed N]\n"
     "                        [--contingency off|tree|online [--contingency-latency S]\n"
     "                        [--contingency-join next|earlier] [--continue-pace minimum|schedule]\n"
-    "                        [--stop-stretch F]]\n"
+    "                        [--stop-stretch F] [--keep-ready-plan]]\n"
     "                        [--duration S] [--csv FILE|-] [--json FILE|-]\n"
     "\n"
     "Flies the project's reference (the `simulation` block, default: the Viviani curve) or one\n"
@@ -63,6 +63,8 @@ const char* kSimulateHelp =
     "  --continue-pace P  with --contingency: a continue branch's time, minimum (default) or\n"
     "                    schedule (the plan's own; see `mavrisk contingency --help`);\n"
     "                    --stop-stretch F  a stop branch F times its minimum time (default 1)\n"
+    "  --keep-ready-plan with --contingency: at a detection keep flying the plan when what is left\n"
+    "                    of it stays in the detected mode's set (exact wrench); branch elsewhere\n"
     "  --worst-fault     with --plan: the worst single fault at the worst moment of that plan (the\n"
     "                    mode and sample with the most negative readiness margin) is injected;\n"
     "                    added to any --fault events\n"
@@ -178,8 +180,12 @@ void printSummary(const Project& project, const sim::SimulationSetup& setup, con
                                               : ", withdrawn at t = " + printfNumber("%.3f", d.withdrawnTime_s) + " s")
             << "\n";
     for (const sim::ReferenceSwitchRecord& w : r.switches)
-        out << "Switched:    at t = " << printfNumber("%.3f", w.effectiveTime_s) << " s to the " << w.label
-            << " (planned in " << printfNumber("%.1f", 1e3 * w.solveTime_s) << " ms wall)\n";
+        if (w.kept)
+            out << "Kept:        at t = " << printfNumber("%.3f", w.effectiveTime_s) << " s, " << w.label
+                << " (checked in " << printfNumber("%.1f", 1e3 * w.solveTime_s) << " ms wall)\n";
+        else
+            out << "Switched:    at t = " << printfNumber("%.3f", w.effectiveTime_s) << " s to the " << w.label
+                << " (planned in " << printfNumber("%.1f", 1e3 * w.solveTime_s) << " ms wall)\n";
     if (!r.samples.empty() && s.estimation.enabled) {
         out << "Final theta_hat:";
         for (Eigen::Index i = 0; i < r.samples.back().thetaHat.size(); ++i)
@@ -220,6 +226,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
             haveContingency = true;
         } else if (takeValue(args, i, "--contingency-join", value)) {
             contingency.treeJoin = parseTreeJoin(value, "--contingency-join");
+        } else if (args[i] == "--keep-ready-plan") {
+            contingency.keepReadyPlan = true;
         } else if (takeValue(args, i, "--stop-stretch", value)) {
             contingency.branch.stopStretch = parseStopStretch(value);
         } else if (takeValue(args, i, "--continue-pace", value)) {
@@ -281,6 +289,8 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
         throw UsageError{"only one of --csv and --json can go to standard output"};
     if (injectWorst && !havePlan) throw UsageError{"--worst-fault needs --plan NAME"};
     if (haveContingency && !havePlan) throw UsageError{"--contingency needs --plan NAME (a plan to branch from)"};
+    if (contingency.keepReadyPlan && contingency.mode == ContingencyMode::Off)
+        throw UsageError{"--keep-ready-plan needs --contingency tree or online"};
     if (havePlan && planName.empty()) throw UsageError{"--plan needs a planner name (RIP, \"RCP M1\", RSP, RSP*)"};
     checkOutputTargets({projectPath}, {{"--csv", csvTarget}, {"--json", jsonTarget}});
 
@@ -389,8 +399,10 @@ int runSimulate(const Args& args, std::ostream& out, std::ostream&) {
             if (worst)
                 j["plan"]["worst_fault"] = {
                     {"mode", worst->fault.fault.name()}, {"time", worst->fault.time_s}, {"margin", worst->margin}};
-            if (contingency.mode != ContingencyMode::Off)
+            if (contingency.mode != ContingencyMode::Off) {
                 j["plan"]["contingency"] = contingencyModeName(contingency.mode);
+                j["plan"]["keep_ready_plan"] = contingency.keepReadyPlan;
+            }
         }
         outputs.add(jsonTarget, j.dump(2) + "\n");
     }

@@ -2,6 +2,7 @@
 #include "core/planning/planner.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace mavrisk::planning {
 
@@ -70,4 +71,16 @@ std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vec
     }
     return map;
 }
+
+double readinessFrom(const Plan& plan, const ModeSet& mode, double fromTime_s, WrenchModel model) {
+    double margin = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd nearest;
+    for (const PlanSample& s : plan.samples)
+        if (s.t >= fromTime_s - 1e-12)
+            forEachWrench(s, model, [&](const Eigen::Vector4d& u) {
+                margin = std::min(margin, mode.set.signedDistance(u, &nearest));
+            });
+    return margin;
+}
+
 }  // namespace mavrisk::planning

@@ -269,6 +269,9 @@ ViolationCount countViolations(const Plan& plan, const ModeSet& mode, double tol
 // result[sample][mode].
 std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vector<ModeSet>& modes);
 std::vector<std::vector<double>> faultReadiness(const Plan& plan, const std::vector<ModeSet>& modes, WrenchModel model);
+// Smallest readiness margin of `mode` over the samples at or after `fromTime_s` (what is left of the
+// plan from then on) on `model`; +infinity when no sample is left.
+double readinessFrom(const Plan& plan, const ModeSet& mode, double fromTime_s, WrenchModel model);
 
 struct TimeSearchResult {
     std::optional<double> tMin_s;                // none: no acceptable plan up to max_s

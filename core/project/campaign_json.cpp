@@ -233,6 +233,7 @@ json campaignInputsJson(const Project& project, bool designStored, const Campaig
                             {"hold", c.hold_s},
                             {"tree_step", c.treeStep_s},
                             {"tree_join", treeJoinName(c.treeJoin)},
+                            {"keep_ready_plan", c.keepReadyPlan},
                             {"branches", planning::branchKindsSpec(c.branch)},
                             {"stop_max_duration", c.branch.stopMaxDuration_s},
                             {"continue_max_stretch", c.branch.continueMaxStretch},
@@ -515,6 +516,7 @@ CampaignPart campaignPartFromJson(const json& j, const std::string& source) {
             cs.hold_s = requireNumber(c, "hold", cp);
             cs.treeStep_s = requireNumber(c, "tree_step", cp);
             cs.treeJoin = parseTreeJoin(requireString(c, "tree_join", cp), join(cp, "tree_join"));
+            cs.keepReadyPlan = optionalBool(c, "keep_ready_plan", cp, false);
             planning::parseBranchKinds(requireString(c, "branches", cp), join(cp, "branches"), cs.branch);
             cs.branch.stopMaxDuration_s = requireNumber(c, "stop_max_duration", cp);
             cs.branch.continueMaxStretch = requireNumber(c, "continue_max_stretch", cp);

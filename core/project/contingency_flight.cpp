@@ -88,13 +88,44 @@ double holdAfter(const planning::Branch& b, const ContingencyFlightSettings& s) 
     return b.kind == planning::BranchKind::Stop ? s.hold_s : 0.0;
 }
 
+// keepReadyPlan: the plan is itself a way out of the detected mode when what is left of it stays in
+// that mode's set (it was certified for it); the flight then goes on with it, as without contingency.
+class ReadyPlanKeeper {
+public:
+    ReadyPlanKeeper(const Airframe& airframe, planning::Plan plan, double tolerance, bool enabled)
+        : airframe_(airframe), plan_(std::move(plan)), tolerance_(tolerance), enabled_(enabled) {}
+    std::optional<sim::ReferenceSwitch> keep(double t, const FaultCase& detected, const Trajectory& current) const {
+        // Only while the plan is followed (a branch taken earlier is not the plan).
+        if (!enabled_ || detected.faults.empty() || !plan_.trajectory || &current != plan_.trajectory.get())
+            return std::nullopt;
+        const planning::ModeSet mode = planning::makeModeSet(airframe_, detected);
+        const double margin = planning::readinessFrom(plan_, mode, t, planning::WrenchModel::Exact);
+        if (!(margin >= -tolerance_)) return std::nullopt;
+        sim::ReferenceSwitch sw;
+        sw.keepsReference = true;
+        sw.effectiveTime_s = t;
+        sw.endTime_s = plan_.duration_s;
+        sw.label = "plan kept: ready for " + mode.name + " from " + sim::messageNumber(t) + " s (margin " +
+                   (std::isfinite(margin) ? sim::messageNumber(margin) : std::string("none left")) + ")";
+        return sw;
+    }
+
+private:
+    Airframe airframe_;
+    planning::Plan plan_;
+    double tolerance_ = 0;
+    bool enabled_ = false;
+};
+
 class TreeSupervisor final : public sim::ReferenceSupervisor {
 public:
-    TreeSupervisor(std::shared_ptr<const planning::ContingencyTree> tree, const ContingencyFlightSettings& s)
-        : tree_(std::move(tree)), settings_(s) {}
+    TreeSupervisor(std::shared_ptr<const planning::ContingencyTree> tree, const ContingencyFlightSettings& s,
+                   ReadyPlanKeeper keeper)
+        : tree_(std::move(tree)), settings_(s), keeper_(std::move(keeper)) {}
     std::optional<sim::ReferenceSwitch> onDetection(double t, const std::vector<bool>& declared,
                                                     const FlatOutputSample&, const Trajectory& current) const override {
         const FaultCase detected = declaredCase(declared);
+        if (std::optional<sim::ReferenceSwitch> kept = keeper_.keep(t, detected, current)) return kept;
         for (std::size_t m = 0; m < tree_->faults.size(); ++m) {
             if (!sameRotors(tree_->faults[m], detected)) continue;
             const bool next = settings_.treeJoin == TreeJoin::Next;
@@ -119,17 +150,26 @@ public:
 private:
     std::shared_ptr<const planning::ContingencyTree> tree_;
     ContingencyFlightSettings settings_;
+    ReadyPlanKeeper keeper_;
 };
 
 class OnlineSupervisor final : public sim::ReferenceSupervisor {
 public:
     OnlineSupervisor(planning::PlanningContext context, planning::Plan plan, const ContingencyFlightSettings& s)
-        : context_(std::move(context)), plan_(std::move(plan)), settings_(s) {}
+        : context_(std::move(context)),
+          plan_(std::move(plan)),
+          settings_(s),
+          keeper_(context_.airframe, plan_, context_.settings.violationTolerance, s.keepReadyPlan) {}
     std::optional<sim::ReferenceSwitch> onDetection(double t, const std::vector<bool>& declared,
-                                                    const FlatOutputSample& flown, const Trajectory&) const override {
+                                                    const FlatOutputSample& flown,
+                                                    const Trajectory& current) const override {
         const auto clockStart = std::chrono::steady_clock::now();
         const FaultCase detected = declaredCase(declared);
         if (detected.faults.empty()) return std::nullopt;
+        if (std::optional<sim::ReferenceSwitch> kept = keeper_.keep(t, detected, current)) {
+            kept->solveTime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - clockStart).count();
+            return kept;
+        }
         const planning::ModeSet mode = planning::makeModeSet(context_.airframe, detected);
         const planning::Branch b =
             planning::planBranch(context_, plan_, mode, std::min(t, plan_.duration_s), flown, settings_.branch);
@@ -150,6 +190,7 @@ private:
     planning::PlanningContext context_;
     planning::Plan plan_;
     ContingencyFlightSettings settings_;
+    ReadyPlanKeeper keeper_;
 };
 
 }  // namespace
@@ -181,7 +222,13 @@ std::shared_ptr<const sim::ReferenceSupervisor> makeContingencySupervisor(
             if (!tree) throw ValidationError("contingency", "tree mode needs the contingency tree of " + run.name);
             if (tree->planner != run.name)
                 throw ValidationError("contingency", "the tree is of " + tree->planner + ", not of " + run.name);
-            return std::make_shared<TreeSupervisor>(std::move(tree), settings);
+            {
+                const double tolerance = project.planner ? project.planner->settings.violationTolerance
+                                                         : planning::PlannerSettings{}.violationTolerance;
+                return std::make_shared<TreeSupervisor>(
+                    std::move(tree), settings,
+                    ReadyPlanKeeper(project.airframe, run.plan, tolerance, settings.keepReadyPlan));
+            }
         case ContingencyMode::Online:
             if (!run.plan.trajectory) throw ValidationError("plan", run.name + " holds no trajectory");
             return std::make_shared<OnlineSupervisor>(designPlanningContext(project, design), run.plan, settings);

@@ -29,6 +29,10 @@ struct ContingencyFlightSettings {
     double hold_s = 2.0;       // the flight goes on this long after a stop branch's end
     double treeStep_s = 0.25;  // tree: the fault-time grid of the tree
     TreeJoin treeJoin = TreeJoin::Next;
+    // At a detection while the flight follows its plan: keep the plan when what is left of it stays
+    // in the detected mode's set on the exact wrench (readiness margin >= minus the planner's
+    // violation tolerance at every sample from the detection on); branch only where it does not.
+    bool keepReadyPlan = false;
     planning::BranchSettings branch;
     bool operator==(const ContingencyFlightSettings&) const = default;
 };

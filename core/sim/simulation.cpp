@@ -415,11 +415,14 @@ SimulationResult runSimulation(const Airframe& airframe, const Trajectory& refer
             flown.q[3] = meas.euler_rad[2];
             flown.dq.head<3>() = meas.velocity_mps;
             std::optional<ReferenceSwitch> sw = options.supervisor->onDetection(t, detector.declared(), flown, *active);
-            if (sw && sw->reference) {
+            if (sw && (sw->reference || sw->keepsReference)) {
                 sw->effectiveTime_s = std::max(sw->effectiveTime_s, t);
-                result.switches.push_back(
-                    {t, sw->effectiveTime_s, sw->endTime_s, sw->solveTime_s, sw->label, sw->holdPoint_m});
-                pendingSwitch = std::move(sw);
+                result.switches.push_back({t, sw->effectiveTime_s, sw->endTime_s, sw->solveTime_s, sw->label,
+                                           sw->holdPoint_m, sw->keepsReference});
+                if (sw->keepsReference)
+                    pendingSwitch.reset();
+                else
+                    pendingSwitch = std::move(sw);
             }
         }
 

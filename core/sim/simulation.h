@@ -174,9 +174,12 @@ struct SimulationMetrics {
 };
 
 // A change of reference after a detected fault (contingency): from `effectiveTime_s` on the flight
-// follows `reference` (on the flight's clock) and runs at least until `endTime_s`.
+// follows `reference` (on the flight's clock) and runs at least until `endTime_s`. With
+// `keepsReference` the decision is to go on with the reference followed now (recorded as a switch
+// that changes nothing; a switch still pending is dropped).
 struct ReferenceSwitch {
     std::shared_ptr<const Trajectory> reference;
+    bool keepsReference = false;
     double effectiveTime_s = 0;
     double endTime_s = 0;
     std::string label;       // what it is ("stop branch of M3 from 8.25 s"), informative
@@ -202,6 +205,7 @@ struct ReferenceSwitchRecord {
     double detectionTime_s = 0, effectiveTime_s = 0, endTime_s = 0, solveTime_s = 0;
     std::string label;
     std::optional<Eigen::Vector3d> holdPoint_m;
+    bool kept = false;  // the reference followed was kept (ReferenceSwitch::keepsReference)
 };
 
 struct SimulationResult {

@@ -107,6 +107,7 @@ json simulationSummaryJson(const SimulationResult& r, const ReferenceSpec& refer
              {"end_time", w.endTime_s},
              {"solve_time", w.solveTime_s},
              {"branch", w.label},
+             {"kept", w.kept},
              {"hold_point", w.holdPoint_m ? json::array({w.holdPoint_m->x(), w.holdPoint_m->y(), w.holdPoint_m->z()})
                                           : json(nullptr)}});
     json out = {{"format", "mavrisk-simulation"},

@@ -7,6 +7,7 @@
 // report's contingency section; the new views at 1280 x 800 and 1600 x 1000 without cut text.
 #include <QApplication>
 #include <QChart>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
@@ -119,11 +120,12 @@ int firstCellWithBranch(const planning::ContingencyTree& tree, int after = -1) {
 
 // `mavrisk simulate --plan RIP --fault ... --contingency MODE` as the command line calls the engine.
 sim::SimulationResult cliFlight(const Project& project, const std::vector<sim::FaultEvent>& faults,
-                                ContingencyMode mode) {
+                                ContingencyMode mode, bool keepReadyPlan = false) {
     const sim::SimulationSettings settings = planFlightSettings(project);
     PlanFlight flight = planFlight(project, rip(project), faults, settings);
     ContingencyFlightSettings c;
     c.mode = mode;
+    c.keepReadyPlan = keepReadyPlan;
     std::shared_ptr<const planning::ContingencyTree> tree;
     if (mode == ContingencyMode::Tree) {
         c.treeStep_s = kStep_s;
@@ -349,6 +351,28 @@ private slots:
         }
         QVERIFY(savePicture(panel.grab(), "simulation-contingency.png"));
 
+        // Keep a ready plan: offered with a contingency mode, flown as `simulate --keep-ready-plan`.
+        QVERIFY(panel.keepReadyPlanCheck()->isEnabled());
+        doc.setSimulationContingency(ContingencyMode::Off);
+        QVERIFY(!panel.keepReadyPlanCheck()->isEnabled());
+        doc.setSimulationContingency(ContingencyMode::Online);
+        QVERIFY(panel.keepReadyPlanCheck()->isEnabled());
+        panel.keepReadyPlanCheck()->setChecked(true);
+        {
+            QString error;
+            const auto request = panel.buildRequest(&error);
+            QVERIFY2(request, qPrintable(error));
+            const sim::SimulationResult kept = cliFlight(doc.project(), faults, ContingencyMode::Online, true);
+            requireSameFlight(flyPlan(request->airframe, request->flight), kept);
+            QCOMPARE(kept.switches.size(), std::size_t(1));
+            // Kept exactly where what is left of the plan stays in M3's set.
+            const planning::ModeSet m3 = planning::makeModeSet(doc.project().airframe, parseFaultSpec("M3", 8));
+            const double margin = planning::readinessFrom(rip(doc.project()).plan, m3, kept.switches[0].detectionTime_s,
+                                                          planning::WrenchModel::Exact);
+            QCOMPARE(kept.switches[0].kept, margin >= -doc.project().planner->settings.violationTolerance);
+        }
+        panel.keepReadyPlanCheck()->setChecked(false);
+
         // Tree mode without a current tree says so and offers to compute one.
         studio::Document bare;
         bare.newProject(baseProject());
@@ -440,6 +464,15 @@ private slots:
         const auto request = panel.buildRequest(&error);
         QVERIFY2(request, qPrintable(error));
         QCOMPARE(request->settings.contingency.mode, ContingencyMode::Online);
+        QVERIFY(!request->settings.contingency.keepReadyPlan);
+        QVERIFY(panel.keepReadyPlanCheck()->isEnabled());
+        panel.keepReadyPlanCheck()->setChecked(true);
+        QVERIFY(panel.buildRequest(&error)->settings.contingency.keepReadyPlan);
+        panel.contingencyCombo()->setCurrentIndex(panel.contingencyCombo()->findData("off"));
+        QVERIFY(!panel.keepReadyPlanCheck()->isEnabled());
+        QVERIFY(!panel.buildRequest(&error)->settings.contingency.keepReadyPlan);
+        panel.keepReadyPlanCheck()->setChecked(false);
+        panel.contingencyCombo()->setCurrentIndex(panel.contingencyCombo()->findData("online"));
         QSignalSpy finished(&panel, &CampaignPanel::runFinished);
         QVERIFY(panel.run());
         QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 120000);

@@ -177,6 +177,61 @@ private slots:
         QVERIFY_THROWS_EXCEPTION(ValidationError, campaignPartFromJson(off, "off.json"));
     }
 
+    // Keeping a ready plan: a flight whose plan stays in the detected mode's set from the detection
+    // on flies as without contingency (the same flight to the last sample, recorded as a branch);
+    // every other flight as online contingency without the option. In the inputs, read back.
+    void keepingAReadyPlanFliesItAndBranchesElsewhere() {
+        const Project p = moderateProject();
+        CampaignSettings s = small();
+        s.times = 5;
+        s.detection = sim::DetectionSettings{.mode = sim::DetectionMode::Ideal};
+        const CampaignResult off = runCampaign(p, design(), s);
+        s.contingency.mode = ContingencyMode::Online;
+        const CampaignResult online = runCampaign(p, design(), s);
+        s.contingency.keepReadyPlan = true;
+        const CampaignResult kept = runCampaign(p, design(), s);
+        QCOMPARE(kept.flights.size(), off.flights.size());
+        const double tolerance = planning::PlannerSettings{}.violationTolerance;
+        int keptFlights = 0, branched = 0;
+        for (std::size_t i = 0; i < kept.flights.size(); ++i) {
+            const FlightOutcome& f = kept.flights[i];
+            const planning::PlannerRun* run =
+                planning::findComparisonRun(design().result, kept.plans[static_cast<std::size_t>(f.plan)].planner);
+            const planning::ModeSet mode =
+                planning::makeModeSet(p.airframe, kept.settings.modes[static_cast<std::size_t>(f.mode)]);
+            // Ideal detection declares the fault at its time: the plan's readiness from then on decides.
+            const bool ready =
+                planning::readinessFrom(run->plan, mode, f.faultTime_s, planning::WrenchModel::Exact) >= -tolerance;
+            const FlightOutcome& same = ready ? off.flights[i] : online.flights[i];
+            QCOMPARE(f.outcome, same.outcome);
+            QCOMPARE(f.maxErrorAfter_m, same.maxErrorAfter_m);
+            QCOMPARE(f.rmsErrorAfter_m, same.rmsErrorAfter_m);
+            if (ready) {
+                QVERIFY(f.branch && *f.branch);  // the plan itself is the way out
+                ++keptFlights;
+            } else {
+                QCOMPARE(f.branch, online.flights[i].branch);
+                ++branched;
+            }
+        }
+        QVERIFY2(keptFlights > 0 && branched > 0,
+                 qPrintable(QStringLiteral("kept %1, branched %2").arg(keptFlights).arg(branched)));
+        const std::string one = text(p, kept);
+        nlohmann::json j = nlohmann::json::parse(one);
+        QCOMPARE(j.at("inputs").at("contingency").at("keep_ready_plan").get<bool>(), true);
+        QCOMPARE(part(one, "kept.json").result.settings.contingency.keepReadyPlan, true);
+        j["inputs"]["contingency"].erase("keep_ready_plan");  // a file from before the option
+        QCOMPARE(campaignPartFromJson(j, "old.json").result.settings.contingency.keepReadyPlan, false);
+        j["inputs"]["contingency"]["keep_ready_plan"] = "yes";
+        try {
+            (void)campaignPartFromJson(j, "bad.json");
+            QFAIL("keep_ready_plan \"yes\" was read");
+        } catch (const ValidationError& e) {
+            QVERIFY2(std::string(e.what()).find("keep_ready_plan") != std::string::npos, e.what());
+        }
+        qInfo("ready plan kept in %d flights, branched in %d", keptFlights, branched);
+    }
+
     void deterministicOverThreadsAndShardsMergeByteForByte() {
         const Project p = moderateProject();
         CampaignSettings s = small();

@@ -70,6 +70,31 @@ private slots:
         QVERIFY(lines[0].startsWith("planner,mode,fault_time_s,detection_time_s,branch"));
     }
 
+    // --keep-ready-plan on simulate: recorded in the plan block, each switch says whether it kept
+    // the plan; the bundled project's linearised RSP leaves M3's set ahead of 8 s, so it branches.
+    // Without a contingency mode the option is refused by name, on simulate and campaign.
+    void keepReadyPlanIsRecordedAndNeedsAContingencyMode() {
+        QTemporaryDir dir;
+        const Run r = test_cli::runCli({"simulate", kModerate, "--plan", "RSP", "--fault", "3@8", "--detection",
+                                        "ideal", "--contingency", "online", "--keep-ready-plan", "--json", "-"},
+                                       {.timeout_ms = 300000});
+        QVERIFY2(r.exitCode == 0, r.err.constData());
+        const json j = json::parse(r.out.toStdString());
+        QCOMPARE(j.at("plan").at("keep_ready_plan").get<bool>(), true);
+        QCOMPARE(j.at("switches").size(), std::size_t(1));
+        QCOMPARE(j.at("switches")[0].at("kept").get<bool>(), false);
+        QVERIFY(j.at("switches")[0].at("branch").get<std::string>().find("online") == 0);
+        const QString out = dir.filePath("never.json");
+        for (const QStringList& args :
+             {QStringList{"simulate", kModerate, "--plan", "RSP", "--keep-ready-plan", "--json", out},
+              QStringList{"campaign", kModerate, "--planners", "RSP", "--keep-ready-plan", "--json", out}}) {
+            const Run bad = test_cli::runCli(args);
+            QVERIFY2(bad.exitCode == 2, qPrintable(args.join(' ') + ": " + QString::fromUtf8(bad.err)));
+            QVERIFY2(bad.err.contains("--keep-ready-plan needs --contingency"), bad.err.constData());
+            QVERIFY(!QFile::exists(out));
+        }
+    }
+
     void badInputNamesTheOptionAndWritesNothing() {
         QTemporaryDir dir;
         const QString out = dir.filePath("never.json");

@@ -4,6 +4,7 @@
 #include <QtTest>
 
 #include <cmath>
+#include <limits>
 
 #include "core/base/errors.h"
 #include "core/campaign/campaign.h"
@@ -108,6 +109,89 @@ private slots:
         const sim::SimulationResult off = flyPlan(fixture().project.airframe, flightWithFault(9.5));
         QVERIFY(off.switches.empty());
         QCOMPARE(off.settings.duration_s, 18.0);
+    }
+
+    // What is left of a plan from a time on: the smallest readiness margin of the samples from then.
+    void readinessFromIsTheMapsMinimumOverWhatIsLeft() {
+        const planning::Plan& plan = rip().plan;
+        const planning::ModeSet m3 = planning::makeModeSet(fixture().project.airframe, parseFaultSpec("M3", 8));
+        const std::vector<std::vector<double>> map = planning::faultReadiness(plan, {m3}, planning::WrenchModel::Exact);
+        for (double t : {0.0, 9.5, 13.0, 16.2, 18.0}) {
+            double expected = std::numeric_limits<double>::infinity();
+            for (std::size_t k = 0; k < plan.samples.size(); ++k)
+                if (plan.samples[k].t >= t - 1e-12) expected = std::min(expected, map[k][0]);
+            QCOMPARE(planning::readinessFrom(plan, m3, t, planning::WrenchModel::Exact), expected);
+        }
+        QVERIFY(std::isinf(planning::readinessFrom(plan, m3, 18.5, planning::WrenchModel::Exact)));
+    }
+
+    // keepReadyPlan: where what is left of the plan stays in the detected mode's set the flight goes
+    // on with the plan (the flight without contingency, sample for sample; a kept switch recorded);
+    // where it does not, the online branch is flown as without the option; tree mode keeps it too.
+    void keepReadyPlanFliesThePlanWhereItIsReady() {
+        const planning::Plan& plan = rip().plan;
+        const planning::ModeSet m3 = planning::makeModeSet(fixture().project.airframe, parseFaultSpec("M3", 8));
+        const double tolerance = fixture().project.planner->settings.violationTolerance;
+        // The plan leaves M3's set near 13.5 s: not ready from 9.5 s; ready from the last sample after it.
+        QVERIFY(planning::readinessFrom(plan, m3, 9.5, planning::WrenchModel::Exact) < -tolerance);
+        double readyFrom = -1;
+        for (auto k = plan.samples.size(); k-- > 0;) {
+            if (planning::readinessFrom(plan, m3, plan.samples[k].t, planning::WrenchModel::Exact) < -tolerance) break;
+            readyFrom = plan.samples[k].t;
+        }
+        QVERIFY2(readyFrom > 13.5 && readyFrom < 17.0, qPrintable(QString::number(readyFrom)));
+        const double ready = readyFrom + 0.3;
+
+        ContingencyFlightSettings c;
+        c.mode = ContingencyMode::Online;
+        c.keepReadyPlan = true;
+        PlanFlight f = flightWithFault(ready);
+        f.options.supervisor = makeContingencySupervisor(fixture().project, fixture().design, rip(), c);
+        const sim::SimulationResult r = flyPlan(fixture().project.airframe, f);
+        const sim::SimulationResult off = flyPlan(fixture().project.airframe, flightWithFault(ready));
+        QCOMPARE(r.switches.size(), std::size_t(1));
+        QVERIFY(r.switches[0].kept);
+        QVERIFY(!r.switches[0].holdPoint_m);
+        QVERIFY2(r.switches[0].label.find("plan kept: ready for M3") != std::string::npos, r.switches[0].label.c_str());
+        QCOMPARE(r.samples.size(), off.samples.size());
+        for (std::size_t i = 0; i < r.samples.size(); ++i) {
+            QCOMPARE(r.samples[i].reference, 0);
+            QVERIFY(r.samples[i].position_m == off.samples[i].position_m);
+        }
+        campaign::FlightOutcome o;
+        o.faultTime_s = ready;
+        campaign::judgeFlight(r, 1.0, o);
+        QCOMPARE(o.outcome, campaign::Outcome::Survived);
+
+        // Not ready: the same branch as online contingency without the option.
+        ContingencyFlightSettings plain = c;
+        plain.keepReadyPlan = false;
+        PlanFlight g = flightWithFault(9.5), h = flightWithFault(9.5);
+        g.options.supervisor = makeContingencySupervisor(fixture().project, fixture().design, rip(), c);
+        h.options.supervisor = makeContingencySupervisor(fixture().project, fixture().design, rip(), plain);
+        const sim::SimulationResult rg = flyPlan(fixture().project.airframe, g);
+        const sim::SimulationResult rh = flyPlan(fixture().project.airframe, h);
+        QCOMPARE(rg.switches.size(), std::size_t(1));
+        QVERIFY(!rg.switches[0].kept);
+        QCOMPARE(rg.switches[0].label, rh.switches[0].label);
+        QCOMPARE(rg.samples.size(), rh.samples.size());
+        QVERIFY(rg.samples.back().position_m == rh.samples.back().position_m);
+
+        // Tree mode: kept where ready, without looking at the tree's cell.
+        planning::ContingencySettings ts;
+        ts.step_s = 6.0;
+        ts.branch.tryContinue = false;
+        const planning::PlanningContext pc = designPlanningContext(fixture().project, fixture().design);
+        auto tree =
+            std::make_shared<const planning::ContingencyTree>(planning::planContingencyTree(pc, "RIP", plan, {m3}, ts));
+        ContingencyFlightSettings t = c;
+        t.mode = ContingencyMode::Tree;
+        PlanFlight e = flightWithFault(ready);
+        e.options.supervisor = makeContingencySupervisor(fixture().project, fixture().design, rip(), t, tree);
+        const sim::SimulationResult re = flyPlan(fixture().project.airframe, e);
+        QCOMPARE(re.switches.size(), std::size_t(1));
+        QVERIFY(re.switches[0].kept);
+        QVERIFY(re.samples.back().position_m == off.samples.back().position_m);
     }
 
     void treeStopBranchIsJoinedAndHeld() {

@@ -271,6 +271,16 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
            "planned from the flown state. Outcomes add stopped (a stop branch's hold reached and held); "
            "survival counts survived + stopped"));
     form->addRow(tr("Contingency"), contingency_);
+    keepReadyPlan_ = new QCheckBox(tr("keep a ready plan"));
+    keepReadyPlan_->setObjectName(QStringLiteral("keepReadyPlan"));
+    keepReadyPlan_->setToolTip(
+        tr("At a detection while the plan is flown, keep the plan when what is left of it stays in the detected "
+           "mode's admissible set on the exact wrench (it was certified for that mode); a branch only where it "
+           "does not (CLI: --keep-ready-plan)"));
+    keepReadyPlan_->setEnabled(false);
+    form->addRow(QString(), keepReadyPlan_);
+    connect(contingency_, &QComboBox::currentIndexChanged, this,
+            [this] { keepReadyPlan_->setEnabled(contingency_->currentData().toString() != QLatin1String("off")); });
     form->addRow(tr("Jobs"), jobs_);
     side->addWidget(faultBox);
 
@@ -868,6 +878,7 @@ std::optional<CampaignPanel::Request> CampaignPanel::buildRequest(QString* messa
         return fail(QString::fromStdString(e.what()));
     }
     s.contingency.mode = parseContingencyMode(contingency_->currentData().toString().toStdString(), "contingency");
+    s.contingency.keepReadyPlan = s.contingency.mode != ContingencyMode::Off && keepReadyPlan_->isChecked();
     // Tree: the grid of the project's stored trees, so a current stored tree is flown as it is.
     if (s.contingency.mode == ContingencyMode::Tree && r.project.contingency && !r.project.contingency->trees.empty())
         s.contingency.treeStep_s = r.project.contingency->trees.front().settings.step_s;

@@ -92,6 +92,7 @@ public:
     // Contingency of every flight (off, tree, online; CLI: campaign --contingency) and, for a
     // campaign flown with it, "a branch existed" against survived (hidden otherwise).
     QComboBox* contingencyCombo() const { return contingency_; }
+    QCheckBox* keepReadyPlanCheck() const { return keepReadyPlan_; }
     QTableWidget* branchConfusionTable() const { return branchConfusion_; }
     QTabWidget* resultTabs() const { return tabs_; }  // 0: the maps, 1: the tables, 2: survival against wind
     // Wind dimensions (the project's campaign block, each edit one undo step): on/off, grid lists
@@ -153,6 +154,7 @@ private:
     DetectionChoice* detection_;
     QComboBox* allocation_;
     QComboBox* contingency_;
+    QCheckBox* keepReadyPlan_;
     QComboBox* capacityChoice_;
     QDoubleSpinBox* capacityLow_;
     QDoubleSpinBox* capacityHigh_;

@@ -201,6 +201,14 @@ SimulationPanel::SimulationPanel(studio::Document* document, QWidget* parent)
     computeTree_ = new QPushButton(tr("Compute the tree..."));
     computeTree_->setToolTip(tr("Plan the contingency tree of this plan in the Contingency dock"));
     form->addRow(tr("Contingency"), contingency_);
+    keepReadyPlan_ = new QCheckBox(tr("keep a ready plan"));
+    keepReadyPlan_->setObjectName(QStringLiteral("keepReadyPlan"));
+    keepReadyPlan_->setToolTip(
+        tr("At a detection while the plan is flown, keep the plan when what is left of it stays in the detected "
+           "mode's admissible set on the exact wrench (it was certified for that mode); a branch only where it "
+           "does not (CLI: --keep-ready-plan)"));
+    keepReadyPlan_->setEnabled(false);
+    form->addRow(QString(), keepReadyPlan_);
     form->addRow(contingencyInfo_);
     form->addRow(computeTree_);
     side->addWidget(controllerBox);
@@ -568,6 +576,7 @@ void SimulationPanel::refreshContingency() {
     refreshing_ = true;
     contingency_->setCurrentIndex(contingency_->findData(QString::fromLatin1(contingencyModeName(mode))));
     refreshing_ = false;
+    keepReadyPlan_->setEnabled(mode != ContingencyMode::Off);
     bool needTree = false;
     QString text;
     const Project& project = document_->project();
@@ -754,7 +763,8 @@ std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* m
         if (mode != ContingencyMode::Off) {
             // The engine calls of `mavrisk simulate --contingency`: the stored tree when current (tree),
             // and the supervisor that switches at each detection.
-            const ContingencyFlightSettings contingency = contingencyFlightSettings(project, run->name, mode);
+            ContingencyFlightSettings contingency = contingencyFlightSettings(project, run->name, mode);
+            contingency.keepReadyPlan = keepReadyPlan_->isChecked();
             std::shared_ptr<const planning::ContingencyTree> tree;
             if (mode == ContingencyMode::Tree) {
                 const std::vector<FaultCase> modes = declarableModes(r.flight.settings.faults);

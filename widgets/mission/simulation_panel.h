@@ -86,6 +86,7 @@ public:
     // Contingency (off, tree, online; the document's undoable choice) and, in tree mode without a
     // current stored tree of the plan, the button that asks for one (treeRequested).
     QComboBox* contingencyCombo() const { return contingency_; }
+    QCheckBox* keepReadyPlanCheck() const { return keepReadyPlan_; }
     QPushButton* computeTreeButton() const { return computeTree_; }
     QString contingencyText() const;  // the line under the choice: which tree is flown, or why none
     QPushButton* runButton() const { return runButton_; }
@@ -146,6 +147,7 @@ private:
     QComboBox* turbulence_;
     QSpinBox* turbulenceSeed_;
     QComboBox* contingency_;
+    QCheckBox* keepReadyPlan_;
     QLabel* contingencyInfo_;
     QPushButton* computeTree_;
     QPushButton* runButton_;

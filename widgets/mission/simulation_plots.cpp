@@ -237,7 +237,8 @@ public:
         for (std::size_t i = 0; i < r.switches.size(); ++i) {
             const sim::ReferenceSwitchRecord& sw = r.switches[i];
             QPen pen(QColor("#7b2cbf"), 1.6, Qt::SolidLine);
-            vertical(QStringLiteral("switch to branch, %1 s").arg(sw.effectiveTime_s, 0, 'f', 2),
+            vertical((sw.kept ? QStringLiteral("plan kept, %1 s") : QStringLiteral("switch to branch, %1 s"))
+                         .arg(sw.effectiveTime_s, 0, 'f', 2),
                      QStringLiteral("switch %1").arg(i + 1), pen, sw.effectiveTime_s, lo, hi, false);
         }
         if (r.crashed) {
@@ -488,7 +489,8 @@ QString contingencyOutcomeText(const sim::SimulationResult& r) {
         case campaign::Outcome::Stopped:
             return QStringLiteral("stopped (the stop branch's hold reached and held)");
         case campaign::Outcome::Survived:
-            return QStringLiteral("completed on the branch");
+            return r.switches.back().kept ? QStringLiteral("completed on the plan")
+                                          : QStringLiteral("completed on the branch");
         case campaign::Outcome::Degraded:
             return r.switches.back().holdPoint_m ? QStringLiteral("degraded (the stop branch's hold not reached)")
                                                  : QStringLiteral("degraded");
@@ -524,10 +526,13 @@ QString simulationMetricsText(const studio::SimulationRun& run) {
             text += QStringLiteral(", withdrawn at %1 s").arg(d.withdrawnTime_s, 0, 'f', 3);
     }
     for (const sim::ReferenceSwitchRecord& sw : r.switches)
-        text += QStringLiteral("; detected at %1 s, switched at %2 s to the %3")
-                    .arg(sw.detectionTime_s, 0, 'f', 3)
-                    .arg(sw.effectiveTime_s, 0, 'f', 3)
-                    .arg(QString::fromStdString(sw.label));
+        text += sw.kept ? QStringLiteral("; detected at %1 s, %2")
+                              .arg(sw.detectionTime_s, 0, 'f', 3)
+                              .arg(QString::fromStdString(sw.label))
+                        : QStringLiteral("; detected at %1 s, switched at %2 s to the %3")
+                              .arg(sw.detectionTime_s, 0, 'f', 3)
+                              .arg(sw.effectiveTime_s, 0, 'f', 3)
+                              .arg(QString::fromStdString(sw.label));
     if (!r.switches.empty()) text += QStringLiteral("; outcome: ") + contingencyOutcomeText(r);
     for (const sim::FaultSettling& f : m.settling) {
         text += QStringLiteral("; theta_hat after t = %1 s: ").arg(f.eventTime_s, 0, 'f', 2);
