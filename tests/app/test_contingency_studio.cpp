@@ -312,8 +312,9 @@ private slots:
             QString error;
             const auto request = panel.buildRequest(&error);
             QVERIFY2(request, qPrintable(error));
-            QVERIFY(request->flight.options.supervisor);
-            const sim::SimulationResult dock = flyPlan(request->airframe, request->flight);
+            QVERIFY(request->supervisor);
+            QVERIFY(!request->flight.options.supervisor);  // made on the worker thread
+            const sim::SimulationResult dock = request->fly();
             const sim::SimulationResult cli = cliFlight(doc.project(), faults, mode);
             QVERIFY(!cli.switches.empty());
             requireSameFlight(dock, cli);
@@ -363,7 +364,7 @@ private slots:
             const auto request = panel.buildRequest(&error);
             QVERIFY2(request, qPrintable(error));
             const sim::SimulationResult kept = cliFlight(doc.project(), faults, ContingencyMode::Online, true);
-            requireSameFlight(flyPlan(request->airframe, request->flight), kept);
+            requireSameFlight(request->fly(), kept);
             QCOMPARE(kept.switches.size(), std::size_t(1));
             // Kept exactly where what is left of the plan stays in M3's set.
             const planning::ModeSet m3 = planning::makeModeSet(doc.project().airframe, parseFaultSpec("M3", 8));

@@ -732,6 +732,13 @@ bool SimulationPanel::useWorstMoment() {
     return true;
 }
 
+sim::SimulationResult SimulationPanel::Request::fly(ProgressSink* progress) const {
+    if (!supervisor) return flyPlan(airframe, flight, progress);
+    PlanFlight f = flight;
+    f.options.supervisor = supervisor();
+    return flyPlan(airframe, f, progress);
+}
+
 std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* message) const {
     const auto fail = [&](const QString& text) -> std::optional<Request> {
         if (message) *message = text;
@@ -780,7 +787,11 @@ std::optional<SimulationPanel::Request> SimulationPanel::buildRequest(QString* m
                                     .arg(planner, QString::fromStdString(modes.back().name()),
                                          QString::fromStdString(sim::detectionSpec(r.flight.settings.detection))));
             }
-            r.flight.options.supervisor = makeContingencySupervisor(project, *design, *run, contingency, tree);
+            validateContingencyFlightSettings(contingency, "contingency");
+            r.supervisor = [project, design, runName = run->name, contingency, tree] {
+                const planning::PlannerRun* flown = planning::findComparisonRun(design->result, runName);
+                return makeContingencySupervisor(project, *design, *flown, contingency, tree);
+            };
         }
     } catch (const std::exception& e) {
         return fail(QString::fromStdString(e.what()));
@@ -836,9 +847,7 @@ bool SimulationPanel::run() {
     progress_->setValue(0);
     stage_->setText(tr("Running %1: starting").arg(runningPlanner_));
     const Request r = *request;
-    job_->submit(
-        [r](ProgressSink& progress) -> sim::SimulationResult { return flyPlan(r.airframe, r.flight, &progress); },
-        true);
+    job_->submit([r](ProgressSink& progress) -> sim::SimulationResult { return r.fly(&progress); }, true);
     return true;
 }
 

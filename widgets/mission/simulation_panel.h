@@ -5,6 +5,7 @@
 // current fault on that plan); the run is stored in the document (setSimulation) and the plots
 // (widgets/simulation_plots.h) show the document's simulation.
 #include <QWidget>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -50,6 +51,11 @@ public:
         QString planner;
         Airframe airframe;
         PlanFlight flight;  // core/project/flight.h: the plan, settings and options
+        // Contingency on: makes the flight's supervisor (the online one builds its planning
+        // context, the modes' admissible sets), called by fly() on the worker thread.
+        std::function<std::shared_ptr<const sim::ReferenceSupervisor>()> supervisor;
+        // The flight, with its supervisor when there is one.
+        sim::SimulationResult fly(ProgressSink* progress = nullptr) const;
     };
     // Reads the panel's inputs; an error (naming the field and value) leaves `message` set.
     std::optional<Request> buildRequest(QString* message) const;
