@@ -268,8 +268,7 @@ void printSummary(const campaign::CampaignResult& r, const std::string& source, 
             << std::to_string(p.confusion.falseNegative) << " / " << std::to_string(p.confusion.trueNegative) << "\n";
     }
     if (s.contingency.mode != ContingencyMode::Off) {
-        out << "\nContingency " << contingencyModeName(s.contingency.mode)
-            << (s.contingency.keepReadyPlan ? ", ready plans kept" : "")
+        out << "\nContingency " << contingencyDescription(s.contingency)
             << " (survived: the mission completed; stopped: a stop branch's hold reached):\n"
             << pad("plan", 16) << pad("stopped", 9) << "branch: surv / not       no branch: surv / not\n";
         for (const campaign::PlanSummary& p : r.plans)

@@ -1086,13 +1086,14 @@ void contingencySection(Builder& b, const Project& project, const ReportOptions&
         (mode == ContingencyMode::Off ? without : with) = true;
         for (const campaign::PlanSummary& p : r.plans) {
             const campaign::OutcomeCounts& n = p.overall;
-            survival.rows.push_back(
-                {cell(QString::fromStdString(p.planner)), cell(QString::fromLatin1(contingencyModeName(mode))),
-                 cell(QString::fromStdString(sim::detectionSpec(r.simulation.detection))), intCell(n.flights),
-                 intCell(n.survived), intCell(n.stopped), intCell(n.degraded), intCell(n.crashed),
-                 num(100 * n.survival.fraction, fx(100 * n.survival.fraction, 1)),
-                 num(100 * n.survival.low, fx(100 * n.survival.low, 1)),
-                 num(100 * n.survival.high, fx(100 * n.survival.high, 1))});
+            survival.rows.push_back({cell(QString::fromStdString(p.planner)),
+                                     cell(QString::fromStdString(contingencyDescription(r.settings.contingency))),
+                                     cell(QString::fromStdString(sim::detectionSpec(r.simulation.detection))),
+                                     intCell(n.flights), intCell(n.survived), intCell(n.stopped), intCell(n.degraded),
+                                     intCell(n.crashed),
+                                     num(100 * n.survival.fraction, fx(100 * n.survival.fraction, 1)),
+                                     num(100 * n.survival.low, fx(100 * n.survival.low, 1)),
+                                     num(100 * n.survival.high, fx(100 * n.survival.high, 1))});
         }
     }
     b.table(survival);

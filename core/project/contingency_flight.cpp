@@ -40,6 +40,16 @@ ContingencyMode parseContingencyMode(const std::string& text, const std::string&
     throw ValidationError(field, "must be off, tree or online, got \"" + text + "\"");
 }
 
+std::string contingencyDescription(const ContingencyFlightSettings& s) {
+    std::string text = contingencyModeName(s.mode);
+    if (s.mode == ContingencyMode::Off) return text;
+    if (s.branch.continuePace != planning::ContinuePace::Minimum)
+        text += std::string(", ") + planning::continuePaceName(s.branch.continuePace) + " pace";
+    if (s.branch.stopStretch != 1.0) text += ", stop x" + sim::messageNumber(s.branch.stopStretch);
+    if (s.keepReadyPlan) text += ", ready plan kept";
+    return text;
+}
+
 void validateContingencyFlightSettings(const ContingencyFlightSettings& s, const std::string& path) {
     auto range = [&](double v, const char* key, double hi) {
         if (!(v >= 0) || !std::isfinite(v) || v > hi)

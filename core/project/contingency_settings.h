@@ -36,6 +36,9 @@ struct ContingencyFlightSettings {
     planning::BranchSettings branch;
     bool operator==(const ContingencyFlightSettings&) const = default;
 };
+// The mode with what differs from the defaults, for labels: "off", "online", "tree, schedule pace,
+// stop x1.5, ready plan kept".
+std::string contingencyDescription(const ContingencyFlightSettings& settings);
 // Throws ValidationError naming the field under `path` ("contingency.latency").
 void validateContingencyFlightSettings(const ContingencyFlightSettings& settings, const std::string& path);
 

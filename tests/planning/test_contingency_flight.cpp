@@ -111,6 +111,21 @@ private slots:
         QCOMPARE(off.settings.duration_s, 18.0);
     }
 
+    void descriptionNamesWhatDiffersFromTheDefaults() {
+        ContingencyFlightSettings s;
+        QCOMPARE(contingencyDescription(s), std::string("off"));
+        s.keepReadyPlan = true;  // meaningless without a mode
+        QCOMPARE(contingencyDescription(s), std::string("off"));
+        s.mode = ContingencyMode::Online;
+        s.keepReadyPlan = false;
+        QCOMPARE(contingencyDescription(s), std::string("online"));
+        s.mode = ContingencyMode::Tree;
+        s.branch.continuePace = planning::ContinuePace::Schedule;
+        s.branch.stopStretch = 1.5;
+        s.keepReadyPlan = true;
+        QCOMPARE(contingencyDescription(s), std::string("tree, schedule pace, stop x1.5, ready plan kept"));
+    }
+
     // What is left of a plan from a time on: the smallest readiness margin of the samples from then.
     void readinessFromIsTheMapsMinimumOverWhatIsLeft() {
         const planning::Plan& plan = rip().plan;

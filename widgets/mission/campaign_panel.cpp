@@ -692,7 +692,7 @@ void CampaignPanel::refreshStatus() {
                         .arg(100 * r.settings.capacity.high);
         if (r.settings.contingency.mode != ContingencyMode::Off)
             text += tr("; contingency %1 (survival counts survived + stopped)")
-                        .arg(QString::fromLatin1(contingencyModeName(r.settings.contingency.mode)));
+                        .arg(QString::fromStdString(contingencyDescription(r.settings.contingency)));
         if (!r.winds.empty())
             text += tr("; in wind: %1 conditions (speed x turbulence, directions pooled)").arg(r.winds.size());
         if (!document_->campaignIsCurrent())
