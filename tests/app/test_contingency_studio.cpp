@@ -371,6 +371,38 @@ private slots:
             const double margin = planning::readinessFrom(rip(doc.project()).plan, m3, kept.switches[0].detectionTime_s,
                                                           planning::WrenchModel::Exact);
             QCOMPARE(kept.switches[0].kept, margin >= -doc.project().planner->settings.violationTolerance);
+            // Run in the dock: the metrics line and the plots' marker say what the supervisor did.
+            QSignalSpy finished(&panel, &SimulationPanel::runFinished);
+            QVERIFY(panel.run());
+            QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 60000);
+            const QString said = kept.switches[0].kept ? QStringLiteral("plan kept") : QStringLiteral("switched at");
+            QVERIFY2(panel.metricsText().contains(said), qPrintable(panel.metricsText()));
+            QVERIFY(savePicture(panel.grab(), "simulation-keep-ready-plan.png"));
+            // A fault from where the plan stays in M3's set to its end: the dock keeps the plan.
+            const planning::Plan& plan = rip(doc.project()).plan;
+            double readyFrom = -1;
+            for (auto k = plan.samples.size(); k-- > 0;) {
+                if (planning::readinessFrom(plan, m3, plan.samples[k].t, planning::WrenchModel::Exact) <
+                    -doc.project().planner->settings.violationTolerance)
+                    break;
+                readyFrom = plan.samples[k].t;
+            }
+            QVERIFY(readyFrom > 0 && readyFrom < plan.duration_s - 0.5);
+            panel.clearFaultEvents();
+            panel.addFaultEvent(3, readyFrom + 0.2, 0.0);
+            QVERIFY(panel.run());
+            QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 2, 60000);
+            QCOMPARE(doc.simulation()->result.switches.size(), std::size_t(1));
+            QVERIFY(doc.simulation()->result.switches[0].kept);
+            QVERIFY2(panel.metricsText().contains("plan kept: ready for M3"), qPrintable(panel.metricsText()));
+            QVERIFY2(panel.metricsText().contains("completed on the plan"), qPrintable(panel.metricsText()));
+            bool keptMarker = false;
+            for (QAbstractSeries* series : panel.chart(0)->series()) keptMarker |= series->name() == "switch 1";
+            QVERIFY(keptMarker);
+            QTest::qWait(300);
+            QVERIFY(savePicture(panel.grab(), "simulation-plan-kept.png"));
+            panel.clearFaultEvents();
+            panel.addFaultEvent(3, faultTime, 0.0);
         }
         panel.keepReadyPlanCheck()->setChecked(false);
 

@@ -24,6 +24,11 @@ namespace mavrisk::widgets {
 
 namespace {
 
+// A contingency switch's marker: violet for a switch to a branch, teal dashed for a plan kept.
+QPen switchPen(bool kept) {
+    return kept ? QPen(QColor("#168a80"), 1.6, Qt::DashLine) : QPen(QColor("#7b2cbf"), 1.6, Qt::SolidLine);
+}
+
 // Distinct colours for axes and rotors (Tableau 10).
 QColor paletteColor(int i) {
     static const char* const kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
@@ -207,7 +212,11 @@ public:
         // A flight that switched marks its detections and switches on every plot.
         if (!run_.result.switches.empty()) {
             if (!showDetections_) showDetections();
-            keyEntry(QStringLiteral("switch"), QPen(QColor("#7b2cbf"), 1.6, Qt::SolidLine));
+            const auto& sw = run_.result.switches;
+            if (std::any_of(sw.begin(), sw.end(), [](const sim::ReferenceSwitchRecord& w) { return !w.kept; }))
+                keyEntry(QStringLiteral("switch"), switchPen(false));
+            if (std::any_of(sw.begin(), sw.end(), [](const sim::ReferenceSwitchRecord& w) { return w.kept; }))
+                keyEntry(QStringLiteral("plan kept"), switchPen(true));
         }
         if (!(yMin_ <= yMax_)) yMin_ = 0, yMax_ = 1;
         double pad = 0.05 * (yMax_ - yMin_);
@@ -236,7 +245,7 @@ public:
         }
         for (std::size_t i = 0; i < r.switches.size(); ++i) {
             const sim::ReferenceSwitchRecord& sw = r.switches[i];
-            QPen pen(QColor("#7b2cbf"), 1.6, Qt::SolidLine);
+            const QPen pen = switchPen(sw.kept);
             vertical((sw.kept ? QStringLiteral("plan kept, %1 s") : QStringLiteral("switch to branch, %1 s"))
                          .arg(sw.effectiveTime_s, 0, 'f', 2),
                      QStringLiteral("switch %1").arg(i + 1), pen, sw.effectiveTime_s, lo, hi, false);
