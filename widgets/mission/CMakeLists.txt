@@ -11,6 +11,7 @@ add_library(mavrisk_widgets_mission STATIC
   readiness_map_view.cpp
   contingency_map_view.cpp
   detection_choice.cpp
+  contingency_choice.cpp
   simulation_panel.cpp
   simulation_plots.cpp
   campaign_map.cpp

@@ -37,6 +37,7 @@
 #include "studio/background_job.h"
 #include "studio/document.h"
 #include "widgets/common/plot_frame.h"
+#include "widgets/mission/contingency_choice.h"
 #include "widgets/mission/detection_choice.h"
 
 namespace mavrisk::widgets {
@@ -271,13 +272,7 @@ CampaignPanel::CampaignPanel(studio::Document* document, QWidget* parent)
            "planned from the flown state. Outcomes add stopped (a stop branch's hold reached and held); "
            "survival counts survived + stopped"));
     form->addRow(tr("Contingency"), contingency_);
-    keepReadyPlan_ = new QCheckBox(tr("keep a ready plan"));
-    keepReadyPlan_->setObjectName(QStringLiteral("keepReadyPlan"));
-    keepReadyPlan_->setToolTip(
-        tr("At a detection while the plan is flown, keep the plan when what is left of it stays in the detected "
-           "mode's admissible set on the exact wrench (it was certified for that mode); a branch only where it "
-           "does not (CLI: --keep-ready-plan)"));
-    keepReadyPlan_->setEnabled(false);
+    keepReadyPlan_ = makeKeepReadyPlanCheckBox();
     form->addRow(QString(), keepReadyPlan_);
     connect(contingency_, &QComboBox::currentIndexChanged, this,
             [this] { keepReadyPlan_->setEnabled(contingency_->currentData().toString() != QLatin1String("off")); });

@@ -32,6 +32,7 @@
 #include "core/sim/simulation_json.h"
 #include "studio/background_job.h"
 #include "studio/document.h"
+#include "widgets/mission/contingency_choice.h"
 #include "widgets/mission/detection_choice.h"
 #include "widgets/mission/simulation_plots.h"
 
@@ -201,13 +202,7 @@ SimulationPanel::SimulationPanel(studio::Document* document, QWidget* parent)
     computeTree_ = new QPushButton(tr("Compute the tree..."));
     computeTree_->setToolTip(tr("Plan the contingency tree of this plan in the Contingency dock"));
     form->addRow(tr("Contingency"), contingency_);
-    keepReadyPlan_ = new QCheckBox(tr("keep a ready plan"));
-    keepReadyPlan_->setObjectName(QStringLiteral("keepReadyPlan"));
-    keepReadyPlan_->setToolTip(
-        tr("At a detection while the plan is flown, keep the plan when what is left of it stays in the detected "
-           "mode's admissible set on the exact wrench (it was certified for that mode); a branch only where it "
-           "does not (CLI: --keep-ready-plan)"));
-    keepReadyPlan_->setEnabled(false);
+    keepReadyPlan_ = makeKeepReadyPlanCheckBox();
     form->addRow(QString(), keepReadyPlan_);
     form->addRow(contingencyInfo_);
     form->addRow(computeTree_);
