@@ -91,7 +91,7 @@ const char* kCampaignHelp =
     "                    schedule) or schedule (the plan's own, stretched only when the set needs it)\n"
     "  --keep-ready-plan at a detection keep flying the plan when what is left of it stays in the\n"
     "                    detected mode's set (exact wrench, the planner's violation tolerance); branch\n"
-    "                    only where it does not (the flight's `branch` is then true)\n"
+    "                    only where it does not (a kept plan counts as the flight's `branch`)\n"
     "  --jsonl FILE      stream the flights as JSON lines (a header line, then one line per flight in\n"
     "                    index order) as they finish; --csv is then streamed too. Memory does not grow\n"
     "                    with the flights unless --json needs them (--flights all)\n"
