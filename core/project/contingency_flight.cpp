@@ -104,11 +104,17 @@ class ReadyPlanKeeper {
 public:
     ReadyPlanKeeper(const Airframe& airframe, planning::Plan plan, double tolerance, bool enabled)
         : airframe_(airframe), plan_(std::move(plan)), tolerance_(tolerance), enabled_(enabled) {}
+    // Only while the plan is followed (a branch taken earlier is not the plan).
+    bool applies(const FaultCase& detected, const Trajectory& current) const {
+        return enabled_ && !detected.faults.empty() && plan_.trajectory && &current == plan_.trajectory.get();
+    }
+    // Builds the detected mode's set only when the keeper applies.
     std::optional<sim::ReferenceSwitch> keep(double t, const FaultCase& detected, const Trajectory& current) const {
-        // Only while the plan is followed (a branch taken earlier is not the plan).
-        if (!enabled_ || detected.faults.empty() || !plan_.trajectory || &current != plan_.trajectory.get())
-            return std::nullopt;
-        const planning::ModeSet mode = planning::makeModeSet(airframe_, detected);
+        if (!applies(detected, current)) return std::nullopt;
+        return keep(t, planning::makeModeSet(airframe_, detected), current);
+    }
+    std::optional<sim::ReferenceSwitch> keep(double t, const planning::ModeSet& mode, const Trajectory& current) const {
+        if (!applies(mode.fault, current)) return std::nullopt;
         const double margin = planning::readinessFrom(plan_, mode, t, planning::WrenchModel::Exact);
         if (!(margin >= -tolerance_)) return std::nullopt;
         sim::ReferenceSwitch sw;
@@ -176,11 +182,11 @@ public:
         const auto clockStart = std::chrono::steady_clock::now();
         const FaultCase detected = declaredCase(declared);
         if (detected.faults.empty()) return std::nullopt;
-        if (std::optional<sim::ReferenceSwitch> kept = keeper_.keep(t, detected, current)) {
+        const planning::ModeSet mode = planning::makeModeSet(context_.airframe, detected);  // kept or branched on
+        if (std::optional<sim::ReferenceSwitch> kept = keeper_.keep(t, mode, current)) {
             kept->solveTime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - clockStart).count();
             return kept;
         }
-        const planning::ModeSet mode = planning::makeModeSet(context_.airframe, detected);
         const planning::Branch b =
             planning::planBranch(context_, plan_, mode, std::min(t, plan_.duration_s), flown, settings_.branch);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - clockStart).count();
